@@ -1,0 +1,33 @@
+# Installation of libtrack (+ adapters) with a CMake package config and pkg-config files.
+# Daemon parts (trackd, systemd unit, example config) are installed by daemon/CMakeLists.txt.
+include(CMakePackageConfigHelpers)
+
+set(_trk_targets trk_static trk_shared)
+if(TARGET trka_static)
+  list(APPEND _trk_targets trka_static trka_shared)
+endif()
+install(TARGETS ${_trk_targets} EXPORT trkTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/libtrack/include/trk DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TARGET trka_static)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/firmware-adapters/include/trka DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+
+set(TRK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/libtrack)
+install(EXPORT trkTargets NAMESPACE trk:: DESTINATION ${TRK_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/libtrackConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/libtrackConfig.cmake INSTALL_DESTINATION ${TRK_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/libtrackConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/libtrackConfig.cmake ${PROJECT_BINARY_DIR}/libtrackConfigVersion.cmake
+  DESTINATION ${TRK_CMAKE_DIR})
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/libtrack.pc.in ${PROJECT_BINARY_DIR}/libtrack.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/libtrack.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(TARGET trka_static)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/libtrka.pc.in ${PROJECT_BINARY_DIR}/libtrka.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/libtrka.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()

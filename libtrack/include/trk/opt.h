@@ -1,0 +1,48 @@
+/**
+ * @file trk/opt.h
+ * @brief Compile-time maxima and defaults of libtrack.
+ *
+ * Every value can be overridden by defining it before this header is included, or by
+ * providing a "trk_opts.h" in the include path and compiling with -DTRK_HAVE_OPTS_H
+ * (the lwgps/lwrb convention). Sizes of every fixed table follow from these values, so
+ * memory use is known at build time.
+ */
+#ifndef TRK_OPT_H
+#define TRK_OPT_H
+
+#ifdef TRK_HAVE_OPTS_H
+#include "trk_opts.h"
+#endif
+
+/** Maximum number of access points (ceiling nodes) in one site. */
+#ifndef TRK_MAX_APS
+#define TRK_MAX_APS 256
+#endif
+/** Maximum number of rooms in one site. */
+#ifndef TRK_MAX_ROOMS
+#define TRK_MAX_ROOMS 512
+#endif
+/** Maximum number of floors in one site. */
+#ifndef TRK_MAX_FLOORS
+#define TRK_MAX_FLOORS 8
+#endif
+/** Bytes of a room / AP-set name, including the terminating NUL. */
+#ifndef TRK_NAME_MAX
+#define TRK_NAME_MAX 32
+#endif
+/** Maximum APs in one measurement (after the aggregator's top-N selection). */
+#ifndef TRK_MAX_MEAS_APS
+#define TRK_MAX_MEAS_APS 32
+#endif
+
+#if TRK_MAX_APS > 65535
+#error "TRK_MAX_APS must fit in uint16_t"
+#endif
+#if TRK_MAX_ROOMS > 65534
+#error "TRK_MAX_ROOMS must fit in uint16_t (0xFFFF means no room)"
+#endif
+#if TRK_NAME_MAX < 8
+#error "TRK_NAME_MAX must be at least 8"
+#endif
+
+#endif /* TRK_OPT_H */
