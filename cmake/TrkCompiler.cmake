@@ -5,7 +5,10 @@
 # The daemon may use C11/POSIX where a platform API needs it and calls trk_host_target().
 
 set(CMAKE_C_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Position-independent code for the shared library and cffi; bare-metal builds do not want it.
+if(NOT TRK_FREESTANDING)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 set(TRK_WARN_FLAGS -Wall -Wextra -pedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
     -Wpointer-arith -Wcast-qual -Wformat=2 -Wundef -Wvla)

@@ -20,7 +20,7 @@ cross_arches=(arm64 armhf)
 cross_pkgs=(gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf qemu-user
   gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
 for a in "${cross_arches[@]}"; do
-  for p in libcmocka-dev libserialport-dev libmosquitto-dev libyaml-dev libcjson-dev; do
+  for p in libc6-dev libcmocka-dev libserialport-dev libmosquitto-dev libyaml-dev libcjson-dev; do
     cross_pkgs+=("$p:$a")
   done
 done

@@ -1,0 +1,36 @@
+# Top-level wrapper. Every target bootstraps what it needs (Debian packages, Python venv).
+#   make demo     build, replay the bundled capture, stream output, write a plot
+#   make test     every test: native ctest (+ ASan/UBSan), ARM64/ARMHF under qemu-user,
+#                 Cortex-M4 size, pytest
+#   make install  cmake --install into $(DESTDIR)$(PREFIX)
+# Variables: BUILD (native build dir), PREFIX (/usr/local), DESTDIR, JOBS.
+BUILD   ?= build
+PREFIX  ?= /usr/local
+JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_FLAGS ?=
+
+.PHONY: all bootstrap bootstrap-native build demo test install clean
+
+all: build
+
+bootstrap:
+	@bash scripts/bootstrap.sh
+
+bootstrap-native:
+	@bash scripts/bootstrap.sh --native
+
+build: bootstrap-native
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_INSTALL_PREFIX=$(PREFIX) $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD) -j$(JOBS)
+
+demo: build
+	@bash scripts/demo.sh $(BUILD)
+
+test: bootstrap
+	@bash scripts/test.sh $(BUILD)
+
+install: build
+	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
+
+clean:
+	rm -rf $(BUILD) build-asan build-aarch64 build-armhf build-cortex-m4 out
