@@ -1,0 +1,7 @@
+# Packaging tests (host only): install into a staging DESTDIR, then build a consumer with
+# find_package(), with pkg-config, and with add_subdirectory().
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME install_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+endif()
