@@ -1,0 +1,115 @@
+/**
+ * @file capture.h
+ * @brief Reader and writer of the capture format (docs/capture-format.md), host side.
+ *
+ * Used by trackd (replay, recording) and track-decode. Errors are reported as text in a
+ * caller-supplied buffer naming "file:line: what" (no global error state).
+ */
+#ifndef TRKD_CAPTURE_H
+#define TRKD_CAPTURE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include "trk/status.h"
+
+#define TRKD_CAPTURE_VERSION 1
+#define TRKD_CAPTURE_MAX_SOURCES 64
+#define TRKD_CAPTURE_NAME_MAX 32
+#define TRKD_CAPTURE_LINE_MAX 4096
+/** Writers split data into lines of at most this many bytes. */
+#define TRKD_CAPTURE_CHUNK 64
+
+/** One source declared in the header. Empty strings / 0 mean "not given". */
+typedef struct trkd_capture_source {
+    char name[TRKD_CAPTURE_NAME_MAX];
+    char adapter[TRKD_CAPTURE_NAME_MAX];
+    uint32_t ap;           /**< fixed AP id, valid when has_ap */
+    int has_ap;
+    char device[256];
+    uint32_t baud;
+    char framing[8];
+} trkd_capture_source_t;
+
+/** The header of a capture. */
+typedef struct trkd_capture_header {
+    int version;
+    char created[64];
+    char command[1024];
+    char site[256];
+    char notes[1024];      /**< repeated notes lines joined with "\n" (truncated if longer) */
+    unsigned n_sources;
+    trkd_capture_source_t sources[TRKD_CAPTURE_MAX_SOURCES];
+} trkd_capture_header_t;
+
+typedef enum trkd_capture_kind {
+    TRKD_CAPTURE_DATA = 0,
+    TRKD_CAPTURE_EVENT = 1
+} trkd_capture_kind_t;
+
+/** One record. For data, data[0..len-1]; for events, event ("open", "close", "error") and text. */
+typedef struct trkd_capture_rec {
+    int64_t t_us;           /**< gateway time [microseconds since epoch], exact */
+    unsigned source;        /**< index into the header's sources */
+    trkd_capture_kind_t kind;
+    size_t len;
+    uint8_t data[TRKD_CAPTURE_LINE_MAX / 2];
+    char event[16];
+    char text[256];
+    unsigned long line;     /**< line number of the record in the file */
+} trkd_capture_rec_t;
+
+typedef struct trkd_capture_reader {
+    FILE *f;
+    int owns_f;
+    char path[512];
+    unsigned long line;
+    int64_t last_t_us;
+    int pending;            /**< a data line was read while scanning the header */
+    char buf[TRKD_CAPTURE_LINE_MAX + 2];
+    trkd_capture_header_t hdr;
+} trkd_capture_reader_t;
+
+/**
+ * @brief Opens a capture and reads its header.
+ * @param r      reader to initialise (caller memory)
+ * @param path   file path, or "-" for stdin
+ * @param err    buffer for a message "file:line: what" on error (may be NULL)
+ * @param errlen size of err
+ * @return TRK_OK; TRK_E_IO (cannot open), TRK_E_FORMAT (bad magic or header line),
+ *         TRK_E_VERSION (other major version), TRK_E_RANGE (too many sources), TRK_E_ARG.
+ */
+trk_status_t trkd_capture_open(trkd_capture_reader_t *r, const char *path, char *err, size_t errlen);
+
+/** @brief Same, on an already open stream (not closed by trkd_capture_close()). @p name is
+ *  used in messages. */
+trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const char *name,
+                                      char *err, size_t errlen);
+
+/**
+ * @brief Reads the next record.
+ * @return TRK_OK with @p rec filled; TRK_E_EMPTY at end of file; TRK_E_FORMAT for a malformed
+ *         line (bad time, unknown source, odd or bad hex, time going back, unknown event),
+ *         TRK_E_IO on a read error. The message names file:line.
+ */
+trk_status_t trkd_capture_next(trkd_capture_reader_t *r, trkd_capture_rec_t *rec, char *err, size_t errlen);
+
+/** @brief Index of the source called @p name, or -1. */
+int trkd_capture_find_source(const trkd_capture_header_t *h, const char *name);
+
+/** @brief Closes the file if the reader opened it. Safe on a zeroed reader. */
+void trkd_capture_close(trkd_capture_reader_t *r);
+
+/** @brief Writes the header (magic line, keys, one line per source). @return TRK_OK or TRK_E_IO. */
+trk_status_t trkd_capture_write_header(FILE *f, const trkd_capture_header_t *h);
+
+/** @brief Writes @p len bytes of source @p src read at gateway time @p t_us
+ *  (microseconds since epoch), split into lines of at most
+ *  TRKD_CAPTURE_CHUNK bytes. @return TRK_OK, TRK_E_ARG (len 0), TRK_E_IO. */
+trk_status_t trkd_capture_write_data(FILE *f, int64_t t_us, const char *src, const uint8_t *data, size_t len);
+
+/** @brief Writes an event record ("open", "close", "error") with optional text (may be NULL).
+ *  @return TRK_OK, TRK_E_ARG (unknown event), TRK_E_IO. */
+trk_status_t trkd_capture_write_event(FILE *f, int64_t t_us, const char *src, const char *event, const char *text);
+
+#endif /* TRKD_CAPTURE_H */

@@ -1,0 +1,149 @@
+/* Capture format: round trip, chunking, and one exact message per error class. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "capture.h"
+
+static FILE *from_text(const char *text)
+{
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    fputs(text, f);
+    rewind(f);
+    return f;
+}
+
+static void test_round_trip(void **state)
+{
+    static trkd_capture_header_t h;
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    uint8_t data[150];
+    char err[256] = "";
+    size_t i, total = 0;
+    int lines = 0;
+    FILE *f = tmpfile();
+    (void)state;
+    assert_non_null(f);
+    memset(&h, 0, sizeof h);
+    strcpy(h.created, "2026-12-13T08:00:00Z");
+    strcpy(h.command, "trk-sim --seed 1");
+    strcpy(h.notes, "first\nsecond");
+    h.n_sources = 2;
+    strcpy(h.sources[0].name, "port0");
+    strcpy(h.sources[0].adapter, "sensniff");
+    h.sources[0].ap = 12;
+    h.sources[0].has_ap = 1;
+    h.sources[0].baud = 460800;
+    strcpy(h.sources[0].framing, "8N1");
+    strcpy(h.sources[1].name, "can0");
+    strcpy(h.sources[1].adapter, "candump");
+    for (i = 0; i < sizeof data; i++)
+        data[i] = (uint8_t)(i * 7);
+    assert_int_equal(trkd_capture_write_header(f, &h), TRK_OK);
+    assert_int_equal(trkd_capture_write_event(f, 1700000000000000, "port0", "open", NULL), TRK_OK);
+    assert_int_equal(trkd_capture_write_data(f, 1700000000104512, "port0", data, sizeof data), TRK_OK);
+    assert_int_equal(trkd_capture_write_event(f, 1700000012500001, "can0", "close", "unplugged"), TRK_OK);
+    rewind(f);
+
+    assert_int_equal(trkd_capture_open_stream(&r, f, "rt.trkcap", err, sizeof err), TRK_OK);
+    assert_string_equal(r.hdr.created, "2026-12-13T08:00:00Z");
+    assert_string_equal(r.hdr.command, "trk-sim --seed 1");
+    assert_string_equal(r.hdr.notes, "first\nsecond");
+    assert_int_equal(r.hdr.n_sources, 2);
+    assert_string_equal(r.hdr.sources[0].adapter, "sensniff");
+    assert_int_equal(r.hdr.sources[0].ap, 12);
+    assert_int_equal(r.hdr.sources[0].baud, 460800);
+    assert_int_equal(r.hdr.sources[1].has_ap, 0);
+
+    assert_int_equal(trkd_capture_next(&r, &rec, err, sizeof err), TRK_OK);
+    assert_int_equal(rec.kind, TRKD_CAPTURE_EVENT);
+    assert_string_equal(rec.event, "open");
+    while (trkd_capture_next(&r, &rec, err, sizeof err) == TRK_OK && rec.kind == TRKD_CAPTURE_DATA) {
+        assert_true(rec.t_us == 1700000000104512);
+        assert_true(rec.len <= TRKD_CAPTURE_CHUNK);
+        assert_memory_equal(rec.data, data + total, rec.len);
+        total += rec.len;
+        lines++;
+    }
+    assert_int_equal(total, sizeof data);
+    assert_int_equal(lines, 3); /* 64 + 64 + 22 */
+    assert_int_equal(rec.kind, TRKD_CAPTURE_EVENT);
+    assert_int_equal(rec.source, 1);
+    assert_string_equal(rec.text, "unplugged");
+    assert_true(rec.t_us == 1700000012500001);
+    assert_int_equal(trkd_capture_next(&r, &rec, err, sizeof err), TRK_E_EMPTY);
+    fclose(f);
+}
+
+static void expect_error(const char *text, trk_status_t want, const char *msg)
+{
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    char err[256] = "";
+    trk_status_t st;
+    FILE *f = from_text(text);
+    st = trkd_capture_open_stream(&r, f, "bad.trkcap", err, sizeof err);
+    while (st == TRK_OK)
+        st = trkd_capture_next(&r, &rec, err, sizeof err);
+    fclose(f);
+    assert_int_equal(st, want);
+    assert_string_equal(err, msg);
+}
+
+#define HDR "# trk-capture 1\n# source: p0 adapter=nrf ap=3\n"
+
+static void test_errors_name_file_and_line(void **state)
+{
+    (void)state;
+    expect_error("hello\n", TRK_E_FORMAT,
+                 "bad.trkcap:1: not a capture file (first line must be '# trk-capture 1')");
+    expect_error("# trk-capture 2\n", TRK_E_VERSION,
+                 "bad.trkcap:1: capture version 2 is not supported (this reader reads 1)");
+    expect_error("# trk-capture 1\n# source: p0\n", TRK_E_FORMAT, "bad.trkcap:2: source p0: missing adapter=");
+    expect_error("# trk-capture 1\n# source: p0 adapter=nrf\n# source: p0 adapter=ti\n", TRK_E_FORMAT,
+                 "bad.trkcap:3: source: duplicate name 'p0'");
+    expect_error(HDR "1.5 p1 00\n", TRK_E_FORMAT, "bad.trkcap:3: source 'p1' is not declared in the header");
+    expect_error(HDR "1.5 p0 abc\n", TRK_E_FORMAT,
+                 "bad.trkcap:3: data must be an even, non-zero number of hex digits");
+    expect_error(HDR "1.5 p0 00zz\n", TRK_E_FORMAT, "bad.trkcap:3: bad hex digit at column 10");
+    expect_error(HDR "2.0 p0 00\n1.9 p0 00\n", TRK_E_FORMAT,
+                 "bad.trkcap:4: time goes back (1.9 s is before the previous record)");
+    expect_error(HDR "1.1234567 p0 00\n", TRK_E_FORMAT,
+                 "bad.trkcap:3: bad time '1.1234567' (seconds with up to 6 decimals)");
+    expect_error(HDR "1.0 p0 !unplug\n", TRK_E_FORMAT, "bad.trkcap:3: unknown event '!unplug' (open, close, error)");
+}
+
+static void test_comments_and_blank_lines_are_skipped(void **state)
+{
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    char err[256] = "";
+    int n = 0;
+    FILE *f = from_text(HDR "\n# a comment\n1 p0 0102\n\n3.25 p0 ff\r\n");
+    (void)state;
+    assert_int_equal(trkd_capture_open_stream(&r, f, "c.trkcap", err, sizeof err), TRK_OK);
+    while (trkd_capture_next(&r, &rec, err, sizeof err) == TRK_OK)
+        n++;
+    assert_int_equal(n, 2);
+    assert_true(rec.t_us == 3250000);
+    assert_int_equal(rec.len, 1);
+    assert_int_equal(rec.data[0], 0xff);
+    assert_int_equal(rec.line, 7);
+    fclose(f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_round_trip),
+        cmocka_unit_test(test_errors_name_file_and_line),
+        cmocka_unit_test(test_comments_and_blank_lines_are_skipped),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
