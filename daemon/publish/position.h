@@ -1,0 +1,36 @@
+/**
+ * @file position.h
+ * @brief The published position: what trackd tells the world, in every publisher.
+ *
+ * One record per entity per update and kind. Field names are the project's names
+ * (DESIGN.md: position {entity, t, x, y, room, heading, kind: rt | smoothed}); the JSON
+ * object (docs/output-format.md) uses exactly these names, with "class":"POSITION".
+ */
+#ifndef TRKD_POSITION_H
+#define TRKD_POSITION_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define TRKD_ENTITY_NAME_MAX 64
+#define TRKD_ROOM_NAME_MAX 32
+
+typedef enum trkd_kind {
+    TRKD_KIND_RT = 0,       /**< real-time: end of the best path at this update */
+    TRKD_KIND_SMOOTHED = 1  /**< fixed-lag smoothed ("Viterbi") position for time t */
+} trkd_kind_t;
+
+typedef struct trkd_position {
+    char entity[TRKD_ENTITY_NAME_MAX]; /**< entity id from the config (or "tag-0x11f4" for unknown tags) */
+    int64_t t_us;        /**< time the position refers to [us since epoch, gateway clock] */
+    trkd_kind_t kind;
+    float x, y;          /**< site coordinates [m] */
+    uint8_t floor;       /**< floor index */
+    char room[TRKD_ROOM_NAME_MAX]; /**< room name, "" when the cell has no room */
+    float heading_deg;   /**< 0..360, 0 = +x (east), counter-clockwise; NaN when unknown */
+    float cost;          /**< path cost per update of the best path (MSE, dB^2) */
+    uint8_t n_tags;      /**< tags of the entity that reported in this update */
+    uint8_t n_aps;       /**< (tag, AP) pairs used in this update */
+} trkd_position_t;
+
+#endif /* TRKD_POSITION_H */
