@@ -1,0 +1,236 @@
+/**
+ * @file trka/adapter.h
+ * @brief Streaming parsers for sniffer and ceiling-node protocols, behind one interface.
+ *
+ * An adapter is a constant descriptor found by name (see trka_adapter_find()):
+ *
+ * | name       | input                                                                 |
+ * |------------|-----------------------------------------------------------------------|
+ * | `nrf`      | nRF Sniffer for 802.15.4 text lines (`received: <hex> power: ..`)     |
+ * | `sensniff` | sensniff binary frames, version 2 (`C1 1F FE 72`) and legacy `Snif`   |
+ * | `ti`       | TI SmartRF Packet Sniffer 2 serial packets (`40 53` .. `40 45`)        |
+ * | `xbee`     | XBee 802.15.4 API frames 0x80..0x83, API mode 1 (unescaped)            |
+ * | `xbee2`    | the same in API mode 2 (escaped with 0x7D)                             |
+ * | `node`     | the project's ceiling-node report protocol (docs/node-protocol.md)     |
+ * | `candump`  | candump log lines `(sec.usec) can0 ID#DATA` (docs/can-reports.md)      |
+ * | `csv`      | measurement log CSV `t,ap,tag,rssi[,lqi,seq,channel]` with a header     |
+ *
+ * A parser (trka_parser_t) lives in caller memory; trka_parser_feed() takes any chunk size and
+ * calls the frame callback once per decoded frame, in stream order. After garbage or a broken
+ * packet it resynchronises on the next sync pattern / line.
+ *
+ * Counters: frames_good (frames delivered), frames_bad (packets that started like a packet
+ * but failed a check: checksum, length, terminator, field syntax; a packet cut by garbage
+ * counts here), frames_ignored (valid packets that carry no tag measurement: sniffer status
+ * replies, acknowledgements without a source address, CAN traffic that is not a report),
+ * bytes_skipped (bytes outside any packet: garbage, shell echo, comment lines, and the bytes
+ * of a bad packet after its first byte, which are rescanned).
+ *
+ * Thread safety: a parser is used by one thread at a time; descriptors are immutable.
+ */
+#ifndef TRKA_ADAPTER_H
+#define TRKA_ADAPTER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "trk/status.h"
+#include "trka/frame.h"
+#include "trka/opt.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Most frames one packet can yield (a node packet carries up to 15 reports). */
+#define TRKA_MAX_FRAMES_PER_PACKET 15
+
+/** Parser options (bit flags for trka_parser_set_options()). */
+enum {
+    /** Do not verify the 802.15.4 FCS delivered by the `ti` firmware (for builds that do not
+        deliver a valid one); the firmware's CRC-OK status bit is still required. */
+    TRKA_OPT_NO_FCS = 1u << 0,
+    /** Accept frames the radio flagged with a failed CRC (ti, legacy sensniff) instead of
+        counting them bad. */
+    TRKA_OPT_KEEP_BAD_CRC = 1u << 1
+};
+
+/** Counters of one parser (monotonic since init). */
+typedef struct trka_counters {
+    uint64_t frames_good;    /**< frames delivered to the callback / pull buffer */
+    uint64_t frames_bad;     /**< broken packets / lines */
+    uint64_t frames_ignored; /**< valid packets without a tag measurement */
+    uint64_t bytes_skipped;  /**< bytes outside any packet */
+} trka_counters_t;
+
+/** Opaque adapter descriptor (constant table entry). */
+typedef struct trka_adapter trka_adapter_t;
+
+/**
+ * @brief Frame callback.
+ * @param user the pointer given to trka_parser_init().
+ * @param frame the decoded frame; valid only during the call.
+ */
+typedef void (*trka_frame_fn)(void *user, const trka_frame_t *frame);
+
+/**
+ * @brief Error callback, called once per bad packet (optional).
+ * @param user the pointer given to trka_parser_init().
+ * @param offset stream offset (bytes fed since init) of the first byte of the bad packet.
+ * @param why TRK_E_FORMAT, TRK_E_CHECKSUM, TRK_E_VERSION, TRK_E_RANGE or TRK_E_UNSUPPORTED.
+ */
+typedef void (*trka_error_fn)(void *user, uint64_t offset, trk_status_t why);
+
+/** Parser handle: caller-allocated; fields under priv are private. */
+typedef struct trka_parser {
+    const trka_adapter_t *adapter; /**< the adapter this parser runs */
+    trka_counters_t counters;      /**< read with trka_parser_counters() */
+    uint64_t offset;               /**< bytes fed since init */
+    trk_status_t last_error;       /**< why the latest bad packet was bad (TRK_OK if none) */
+    uint64_t last_error_offset;    /**< stream offset of the latest bad packet */
+    struct {
+        trka_frame_fn on_frame;
+        trka_error_fn on_error;
+        void *user;
+        trka_frame_t *pull_out;
+        size_t pull_cap;
+        size_t pull_n;
+        size_t len;               /* bytes in buf */
+        uint32_t options;
+        uint8_t channel;          /* current channel, 0 = unknown */
+        uint8_t csv_ncols;        /* 0 until the header (or first row) fixed the columns */
+        uint8_t csv_col[TRKA_CSV_MAX_COLS];
+        uint32_t t_last;          /* last raw 32-bit device timestamp */
+        uint64_t t_high;          /* added to raw device timestamps (counter wraps) */
+        uint8_t t_seen;
+        uint8_t buf[TRKA_BUF_SIZE];
+    } priv;
+} trka_parser_t;
+
+/**
+ * @brief Find an adapter by name.
+ * @param name one of the names in the table above (case-sensitive); NULL allowed.
+ * @return the descriptor, or NULL if unknown.
+ */
+const trka_adapter_t *trka_adapter_find(const char *name);
+
+/** @brief Number of adapters (for listing). @return the count. */
+size_t trka_adapter_count(void);
+
+/**
+ * @brief Adapter by index.
+ * @param i 0 .. trka_adapter_count()-1.
+ * @return the descriptor, or NULL when i is out of range.
+ */
+const trka_adapter_t *trka_adapter_at(size_t i);
+
+/** @brief Name of an adapter. @param a descriptor (NULL gives ""). @return static string. */
+const char *trka_adapter_name(const trka_adapter_t *a);
+
+/** @brief One-line description. @param a descriptor (NULL gives ""). @return static string. */
+const char *trka_adapter_description(const trka_adapter_t *a);
+
+/**
+ * @brief Initialise a parser in caller memory (sizeof(trka_parser_t) bytes).
+ * @param p the handle.
+ * @param a the adapter.
+ * @param on_frame frame callback; may be NULL when only trka_parser_pull() is used.
+ * @param user passed to the callbacks.
+ * @return TRK_OK; TRK_E_ARG if p or a is NULL.
+ */
+trk_status_t trka_parser_init(trka_parser_t *p, const trka_adapter_t *a, trka_frame_fn on_frame,
+                              void *user);
+
+/**
+ * @brief Set the error callback (optional, NULL to remove).
+ * @param p the handle.
+ * @param on_error called once per bad packet with its stream offset.
+ * @return TRK_OK; TRK_E_ARG if p is NULL.
+ */
+trk_status_t trka_parser_set_error_fn(trka_parser_t *p, trka_error_fn on_error);
+
+/**
+ * @brief Set option flags (TRKA_OPT_*).
+ * @param p the handle.
+ * @param options bitwise or of TRKA_OPT_* values; unknown bits are rejected.
+ * @return TRK_OK; TRK_E_ARG if p is NULL or options has unknown bits.
+ */
+trk_status_t trka_parser_set_options(trka_parser_t *p, uint32_t options);
+
+/**
+ * @brief Set the channel the sniffer listens on, for adapters whose frames do not say it
+ *        (nrf, xbee, csv without a channel column). sensniff and ti update it themselves from
+ *        their channel messages.
+ * @param p the handle.
+ * @param channel 11..26 (2.4 GHz), 0..10 (sub-GHz pages), or 0 to mark it unknown.
+ * @return TRK_OK; TRK_E_ARG if p is NULL or channel > 26.
+ */
+trk_status_t trka_parser_set_channel(trka_parser_t *p, uint8_t channel);
+
+/**
+ * @brief Feed bytes; decoded frames go to the frame callback before this returns.
+ * @param p the handle.
+ * @param data bytes (may be NULL when len is 0).
+ * @param len any length.
+ * @return TRK_OK (bad packets are counted, not returned); TRK_E_ARG if p is NULL, or data is
+ *         NULL with len > 0; TRK_E_STATE if no frame callback was given.
+ */
+trk_status_t trka_parser_feed(trka_parser_t *p, const uint8_t *data, size_t len);
+
+/**
+ * @brief Pull variant of feed for callers without callbacks (Python through cffi).
+ *
+ * Consumes input until out cannot take the frames of another packet, then stops. Call again
+ * with the rest of the input; at the end call with len 0 until *n_out is 0 to drain packets
+ * already buffered.
+ * @param p the handle.
+ * @param data bytes (may be NULL when len is 0).
+ * @param len bytes available.
+ * @param consumed receives how many of them were taken (they are buffered or decoded).
+ * @param out frame array.
+ * @param cap its capacity, at least TRKA_MAX_FRAMES_PER_PACKET.
+ * @param n_out receives the number of frames written.
+ * @return TRK_OK; TRK_E_ARG on NULL pointers (data may be NULL when len is 0) or
+ *         cap < TRKA_MAX_FRAMES_PER_PACKET.
+ */
+trk_status_t trka_parser_pull(trka_parser_t *p, const uint8_t *data, size_t len, size_t *consumed,
+                              trka_frame_t *out, size_t cap, size_t *n_out);
+
+/**
+ * @brief Signal the end of the stream: a last text line without a terminator is decoded;
+ *        the bytes of an incomplete binary packet are counted as skipped. The parser can then
+ *        be fed again (a new stream).
+ * @param p the handle.
+ * @return TRK_OK; TRK_E_ARG if p is NULL; TRK_E_STATE if no frame callback was given.
+ */
+trk_status_t trka_parser_finish(trka_parser_t *p);
+
+/**
+ * @brief Read the counters.
+ * @param p the handle.
+ * @param out receives a copy.
+ * @return TRK_OK; TRK_E_ARG on NULL.
+ */
+trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out);
+
+/**
+ * @brief Encode one frame in an adapter's wire format (what that sniffer / node would send for
+ *        it), for tests, sample captures and the Python simulator. Sniffer formats carry a
+ *        synthesized MPDU (trka_mac_build_data()); see trka/encode.h for encoders taking your
+ *        own MPDU.
+ * @param a the adapter.
+ * @param frame the frame; fields the format cannot carry are dropped.
+ * @param out output buffer; TRKA_BUF_SIZE bytes always suffice.
+ * @param cap its capacity.
+ * @param out_len receives the number of bytes written.
+ * @return TRK_OK; TRK_E_ARG on NULL or a frame the format cannot express (for example a 64-bit
+ *         tag in a candump standard-id report is fine, but has_ap = 0 in `node` is not);
+ *         TRK_E_NOMEM when cap is too small; TRK_E_RANGE when a value does not fit the format.
+ */
+trk_status_t trka_encode(const trka_adapter_t *a, const trka_frame_t *frame, uint8_t *out,
+                         size_t cap, size_t *out_len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* TRKA_ADAPTER_H */

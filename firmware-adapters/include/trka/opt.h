@@ -1,0 +1,45 @@
+/**
+ * @file trka/opt.h
+ * @brief Compile-time maxima of firmware-adapters.
+ *
+ * Override any value by defining it before including a trka header, or provide "trka_opts.h"
+ * and compile with -DTRKA_HAVE_OPTS_H (the lwgps convention). The parser handle size follows
+ * from these values, so its memory use is known at build time.
+ */
+#ifndef TRKA_OPT_H
+#define TRKA_OPT_H
+
+#ifdef TRKA_HAVE_OPTS_H
+#include "trka_opts.h"
+#endif
+
+/**
+ * Bytes the parser buffers while it waits for the rest of a packet or line. It must hold the
+ * largest unit of every adapter: a 127-byte PSDU as nRF hex text (~330 characters), a TI
+ * packet (~150), an escaped XBee frame (~230), a CSV or candump line.
+ */
+#ifndef TRKA_BUF_SIZE
+#define TRKA_BUF_SIZE 512
+#endif
+
+/** Longest text line (nrf, candump, csv), terminator excluded; longer lines are bad frames. */
+#ifndef TRKA_LINE_MAX
+#define TRKA_LINE_MAX 400
+#endif
+
+/** Maximum columns in a CSV header (extra columns are ignored when they are not needed). */
+#ifndef TRKA_CSV_MAX_COLS
+#define TRKA_CSV_MAX_COLS 16
+#endif
+
+#if TRKA_BUF_SIZE < 300
+#error "TRKA_BUF_SIZE must hold the largest packet of every adapter (>= 300)"
+#endif
+#if TRKA_LINE_MAX + 2 > TRKA_BUF_SIZE
+#error "TRKA_LINE_MAX + 2 must fit in TRKA_BUF_SIZE"
+#endif
+#if TRKA_CSV_MAX_COLS < 4 || TRKA_CSV_MAX_COLS > 255
+#error "TRKA_CSV_MAX_COLS must be in 4..255"
+#endif
+
+#endif /* TRKA_OPT_H */

@@ -1,0 +1,264 @@
+/* Measurement log CSV: a header naming the columns (any order; t, ap, tag, rssi required;
+ * lqi, seq, channel optional; others ignored), then one row per measurement. Without a
+ * header the columns are t,ap,tag,rssi,lqi,seq,channel. Blank lines and lines starting with
+ * '#' are skipped. No quoting: no field of this format needs it. */
+#include "prv.h"
+
+enum { COL_IGNORE = 0, COL_T, COL_AP, COL_TAG, COL_RSSI, COL_LQI, COL_SEQ, COL_CHANNEL };
+
+/* 2000-01-01 in microseconds: smaller t values are relative times of the log, not dates. */
+#define PRV_UNIX_MIN 946684800000000
+
+static int prv_lower(int c)
+{
+    return (c >= 'A' && c <= 'Z') ? c + ('a' - 'A') : c;
+}
+
+static int prv_is(const uint8_t *s, size_t n, const char *name)
+{
+    size_t i;
+    for (i = 0; i < n && name[i] != '\0'; i++) {
+        if (prv_lower(s[i]) != name[i]) {
+            return 0;
+        }
+    }
+    return i == n && name[i] == '\0';
+}
+
+static uint8_t prv_col_kind(const uint8_t *s, size_t n)
+{
+    if (prv_is(s, n, "t") || prv_is(s, n, "time") || prv_is(s, n, "timestamp")) {
+        return COL_T;
+    }
+    if (prv_is(s, n, "ap") || prv_is(s, n, "node")) {
+        return COL_AP;
+    }
+    if (prv_is(s, n, "tag")) {
+        return COL_TAG;
+    }
+    if (prv_is(s, n, "rssi") || prv_is(s, n, "rssi_dbm") || prv_is(s, n, "rss")) {
+        return COL_RSSI;
+    }
+    if (prv_is(s, n, "lqi")) {
+        return COL_LQI;
+    }
+    if (prv_is(s, n, "seq")) {
+        return COL_SEQ;
+    }
+    if (prv_is(s, n, "channel")) {
+        return COL_CHANNEL;
+    }
+    return COL_IGNORE;
+}
+
+/* Next field [*fs, *fe) of the line, trimmed; returns 0 at the end of the line. */
+static int prv_field(const uint8_t *s, size_t n, size_t *pos, size_t *fs, size_t *fe)
+{
+    size_t i = *pos;
+    if (i > n) {
+        return 0;
+    }
+    trka_skip_sp_(s, n, &i);
+    *fs = i;
+    while (i < n && s[i] != ',') {
+        i++;
+    }
+    *fe = i;
+    while (*fe > *fs && (s[*fe - 1] == ' ' || s[*fe - 1] == '\t')) {
+        (*fe)--;
+    }
+    *pos = i + 1;
+    return 1;
+}
+
+static trka_scan_t prv_header(trka_parser_t *p, const uint8_t *s, size_t n)
+{
+    size_t pos = 0, fs, fe;
+    unsigned seen = 0, nc = 0;
+    while (prv_field(s, n, &pos, &fs, &fe)) {
+        uint8_t k = prv_col_kind(s + fs, fe - fs);
+        if (nc == TRKA_CSV_MAX_COLS) {
+            break; /* later columns cannot be required ones we miss: checked below */
+        }
+        if (k != COL_IGNORE && (seen & (1u << k))) {
+            k = COL_IGNORE; /* a repeated name: the first one wins */
+        }
+        seen |= 1u << k;
+        p->priv.csv_col[nc++] = k;
+    }
+    if ((seen & (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) !=
+        (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) {
+        p->priv.csv_ncols = 0;
+        return TRKA_SCAN_BAD;
+    }
+    p->priv.csv_ncols = (uint8_t)nc;
+    return TRKA_SCAN_IGNORED;
+}
+
+static int prv_uint(const uint8_t *s, size_t n, uint64_t max, uint64_t *v)
+{
+    size_t i = 0;
+    if (n > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
+        uint64_t acc = 0;
+        if (n - 2 > 16) {
+            return -1;
+        }
+        for (i = 2; i < n; i++) {
+            int h = trka_hexval_(s[i]);
+            if (h < 0) {
+                return -1;
+            }
+            acc = acc << 4 | (uint64_t)h;
+        }
+        *v = acc;
+    } else if (trka_parse_u64_(s, n, &i, v) != 0 || i != n) {
+        return -1;
+    }
+    return *v <= max ? 0 : -1;
+}
+
+/* 0x11f4 (up to 4 digits: short), 0x0011223344556677 (5..16 digits: extended),
+ * 00:11:22:33:44:55:66:77 (extended), or decimal (short when <= 65535). */
+static int prv_tag(const uint8_t *s, size_t n, trka_frame_t *f)
+{
+    uint64_t v = 0;
+    size_t i;
+    if (n == 23 && s[2] == ':') {
+        for (i = 0; i < 8; i++) {
+            int a = trka_hexval_(s[3 * i]), b = trka_hexval_(s[3 * i + 1]);
+            if (a < 0 || b < 0 || (i < 7 && s[3 * i + 2] != ':')) {
+                return -1;
+            }
+            v = v << 8 | (uint64_t)(a << 4 | b);
+        }
+        f->tag = v;
+        f->tag_mode = TRKA_ADDR_EXT;
+        return 0;
+    }
+    if (prv_uint(s, n, UINT64_MAX, &v) != 0) {
+        return -1;
+    }
+    f->tag = v;
+    if (n > 2 && (s[1] == 'x' || s[1] == 'X')) {
+        f->tag_mode = n - 2 <= 4 ? TRKA_ADDR_SHORT : TRKA_ADDR_EXT;
+    } else {
+        f->tag_mode = v <= 0xFFFFu ? TRKA_ADDR_SHORT : TRKA_ADDR_EXT;
+    }
+    return 0;
+}
+
+static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
+{
+    size_t pos = 0, fs, fe, c;
+    unsigned seen = 0;
+    trka_frame_t f;
+
+    trka_frame_clear_(&f);
+    for (c = 0; c < p->priv.csv_ncols && prv_field(s, n, &pos, &fs, &fe); c++) {
+        const uint8_t *v = s + fs;
+        size_t vn = fe - fs, i = 0;
+        uint64_t u;
+        int64_t m;
+        uint8_t k = p->priv.csv_col[c];
+
+        if (k == COL_IGNORE || vn == 0) {
+            continue; /* empty optional fields are absent values; required ones fail below */
+        }
+        switch (k) {
+        case COL_T:
+            if (trka_parse_micro_(v, vn, &i, &m) != 0 || i != vn) {
+                return TRKA_SCAN_BAD;
+            }
+            f.t = m;
+            f.t_kind = m >= PRV_UNIX_MIN ? TRKA_T_UNIX : TRKA_T_DEVICE;
+            break;
+        case COL_AP:
+            if (prv_uint(v, vn, 0xFFFFFFFFu, &u) != 0) {
+                return TRKA_SCAN_BAD;
+            }
+            f.ap = (uint32_t)u;
+            f.has_ap = 1;
+            break;
+        case COL_TAG:
+            if (prv_tag(v, vn, &f) != 0) {
+                return TRKA_SCAN_BAD;
+            }
+            break;
+        case COL_RSSI:
+            if (trka_parse_micro_(v, vn, &i, &m) != 0 || i != vn || m < -200000000 ||
+                m > 100000000) {
+                return TRKA_SCAN_BAD;
+            }
+            f.rssi_dbm = (float)((double)m / 1e6);
+            break;
+        case COL_LQI:
+        case COL_SEQ:
+        case COL_CHANNEL:
+            if (prv_uint(v, vn, k == COL_CHANNEL ? 26u : 255u, &u) != 0) {
+                return TRKA_SCAN_BAD;
+            }
+            if (k == COL_LQI) {
+                f.lqi = (uint8_t)u;
+                f.has_lqi = 1;
+            } else if (k == COL_SEQ) {
+                f.seq = (uint8_t)u;
+                f.has_seq = 1;
+            } else if (u != 0) {
+                f.channel = (uint8_t)u;
+                f.has_channel = 1;
+            }
+            break;
+        default:
+            break;
+        }
+        seen |= 1u << k;
+    }
+    if ((seen & (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) !=
+        (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) {
+        return TRKA_SCAN_BAD;
+    }
+    trka_emit_(p, &f);
+    return TRKA_SCAN_DONE;
+}
+
+trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                           trk_status_t *why)
+{
+    static const uint8_t defaults[7] = {COL_T, COL_AP, COL_TAG, COL_RSSI, COL_LQI, COL_SEQ,
+                                        COL_CHANNEL};
+    size_t eol = trka_find_eol_(b, n), len, k = 0, i;
+    uint8_t c;
+
+    *why = TRK_E_FORMAT;
+    if (eol == n && !eof) {
+        if (n <= TRKA_LINE_MAX) {
+            return TRKA_SCAN_NEED;
+        }
+        *used = n;
+        return TRKA_SCAN_BAD;
+    }
+    len = eol;
+    *used = eol < n ? eol + 1 : n;
+    while (len > 0 && (b[len - 1] == '\r' || b[len - 1] == ' ' || b[len - 1] == '\t')) {
+        len--;
+    }
+    trka_skip_sp_(b, len, &k);
+    if (k == len || b[k] == '#') {
+        return TRKA_SCAN_SKIP;
+    }
+    if (len > TRKA_LINE_MAX) {
+        *why = TRK_E_RANGE;
+        return TRKA_SCAN_BAD;
+    }
+    c = (uint8_t)prv_lower(b[k]);
+    if (c >= 'a' && c <= 'z') {
+        return prv_header(p, b, len);
+    }
+    if (p->priv.csv_ncols == 0) {
+        for (i = 0; i < sizeof(defaults); i++) {
+            p->priv.csv_col[i] = defaults[i];
+        }
+        p->priv.csv_ncols = (uint8_t)sizeof(defaults);
+    }
+    return prv_row(p, b, len);
+}

@@ -1,0 +1,120 @@
+/* nRF Sniffer for 802.15.4: one text line per frame,
+ *   received: <hex PSDU> power: <dBm> lqi: <0..255> time: <us>
+ * The last two PSDU bytes are not an FCS (the radio driver puts LQI there) and are dropped,
+ * as the Nordic host tool does. Lines without "received:" are shell noise and are skipped. */
+#include "prv.h"
+
+#define PRV_KEY "received:"
+#define PRV_KEY_LEN 9u
+
+static size_t prv_find_key(const uint8_t *b, size_t n)
+{
+    size_t i, k;
+    for (i = 0; i + PRV_KEY_LEN <= n; i++) {
+        for (k = 0; k < PRV_KEY_LEN && b[i + k] == (uint8_t)PRV_KEY[k]; k++) {
+        }
+        if (k == PRV_KEY_LEN) {
+            return i;
+        }
+    }
+    return n;
+}
+
+static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_status_t *why)
+{
+    uint8_t psdu[127];
+    size_t i = PRV_KEY_LEN, nhex = 0, plen;
+    int64_t power;
+    uint64_t v;
+    trka_frame_t f;
+    trk_status_t st;
+
+    trka_frame_clear_(&f);
+    *why = TRK_E_FORMAT;
+    trka_skip_sp_(s, n, &i);
+    while (i + 1 < n && trka_hexval_(s[i]) >= 0 && trka_hexval_(s[i + 1]) >= 0) {
+        if (nhex == sizeof(psdu)) {
+            *why = TRK_E_RANGE;
+            return TRKA_SCAN_BAD;
+        }
+        psdu[nhex++] = (uint8_t)(trka_hexval_(s[i]) << 4 | trka_hexval_(s[i + 1]));
+        i += 2;
+    }
+    if (nhex < 5 || (i < n && s[i] != ' ' && s[i] != '\t')) {
+        return TRKA_SCAN_BAD; /* odd digit count, stray character, or too short for a MAC header */
+    }
+    plen = nhex - 2;
+    trka_skip_sp_(s, n, &i);
+    if (trka_expect_(s, n, &i, "power:") != 0) {
+        return TRKA_SCAN_BAD;
+    }
+    trka_skip_sp_(s, n, &i);
+    if (trka_parse_i64_(s, n, &i, &power) != 0 || power < -128 || power > 127) {
+        return TRKA_SCAN_BAD;
+    }
+    f.rssi_dbm = (float)power;
+    trka_skip_sp_(s, n, &i);
+    if (trka_expect_(s, n, &i, "lqi:") == 0) {
+        trka_skip_sp_(s, n, &i);
+        if (trka_parse_u64_(s, n, &i, &v) != 0 || v > 255) {
+            return TRKA_SCAN_BAD;
+        }
+        f.lqi = (uint8_t)v;
+        f.has_lqi = 1;
+        trka_skip_sp_(s, n, &i);
+    }
+    if (trka_expect_(s, n, &i, "time:") == 0) {
+        trka_skip_sp_(s, n, &i);
+        if (trka_parse_u64_(s, n, &i, &v) != 0) {
+            return TRKA_SCAN_BAD;
+        }
+        f.t = trka_device_time_(p, v);
+        f.t_kind = TRKA_T_DEVICE;
+        trka_skip_sp_(s, n, &i);
+    }
+    if (i != n) {
+        return TRKA_SCAN_BAD;
+    }
+    st = trka_mpdu_to_frame_(psdu, plen, &f);
+    if (st == TRK_E_EMPTY) {
+        return TRKA_SCAN_IGNORED;
+    }
+    if (st != TRK_OK) {
+        *why = st;
+        return TRKA_SCAN_BAD;
+    }
+    trka_emit_(p, &f);
+    return TRKA_SCAN_DONE;
+}
+
+trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                           trk_status_t *why)
+{
+    size_t eol = trka_find_eol_(b, n), len, k;
+
+    if (eol == n && !eof) {
+        if (n <= TRKA_LINE_MAX) {
+            return TRKA_SCAN_NEED;
+        }
+        *used = n;
+        return prv_find_key(b, n) == 0 ? TRKA_SCAN_BAD : TRKA_SCAN_SKIP;
+    }
+    len = eol;
+    *used = eol < n ? eol + 1 : n;
+    k = prv_find_key(b, len);
+    if (k == len) {
+        return TRKA_SCAN_SKIP;
+    }
+    if (k > 0) {
+        *used = k; /* prompt or echo in front of the frame */
+        return TRKA_SCAN_SKIP;
+    }
+    while (len > 0 && (b[len - 1] == '\r' || b[len - 1] == ' ' || b[len - 1] == '\t')) {
+        len--;
+    }
+    if (len > TRKA_LINE_MAX) {
+        *why = TRK_E_RANGE;
+        return TRKA_SCAN_BAD;
+    }
+    return prv_line(p, b, len, why);
+}

@@ -1,0 +1,86 @@
+/* Internal interface between the generic parser driver and the adapters. Not installed. */
+#ifndef TRKA_PRV_H
+#define TRKA_PRV_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "trka/adapter.h"
+
+/* What an adapter's scan found at the start of the buffer. */
+typedef enum trka_scan {
+    TRKA_SCAN_NEED = 0, /* a unit may start here but is incomplete: wait for more bytes */
+    TRKA_SCAN_SKIP,     /* *used bytes are outside any unit */
+    TRKA_SCAN_BAD,      /* a unit started here and is broken; drop *used bytes */
+    TRKA_SCAN_DONE,     /* a unit of *used bytes was decoded; its frames were emitted */
+    TRKA_SCAN_IGNORED   /* a valid unit of *used bytes without tag measurements */
+} trka_scan_t;
+
+/* Scan the buffered bytes. eof is 1 when no more bytes will come (text adapters then treat
+ * the rest as a last line). *used must be >= 1 for every result but NEED. On BAD, *why says
+ * what failed. Frames go out through trka_emit_(). */
+typedef trka_scan_t (*trka_scan_fn)(trka_parser_t *p, const uint8_t *buf, size_t len, int eof,
+                                    size_t *used, trk_status_t *why);
+
+typedef trk_status_t (*trka_encode_fn)(const trka_frame_t *frame, uint8_t *out, size_t cap,
+                                       size_t *out_len);
+
+struct trka_adapter {
+    const char *name;
+    const char *description;
+    trka_scan_fn scan;
+    trka_encode_fn encode;
+};
+
+void trka_emit_(trka_parser_t *p, const trka_frame_t *f);
+/* Extend a device timestamp across 32-bit counter wraps (values above 32 bits pass through). */
+int64_t trka_device_time_(trka_parser_t *p, uint64_t raw);
+void trka_frame_clear_(trka_frame_t *f);
+
+/* Scanners (one file each). */
+trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                           trk_status_t *why);
+trka_scan_t trka_scan_sensniff_(trka_parser_t *p, const uint8_t *b, size_t n, int eof,
+                                size_t *used, trk_status_t *why);
+trka_scan_t trka_scan_ti_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                          trk_status_t *why);
+trka_scan_t trka_scan_xbee1_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                             trk_status_t *why);
+trka_scan_t trka_scan_xbee2_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                             trk_status_t *why);
+trka_scan_t trka_scan_node_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                            trk_status_t *why);
+trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int eof,
+                               size_t *used, trk_status_t *why);
+trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                           trk_status_t *why);
+
+/* Text helpers (text.c). All parse within [*i, n) and advance *i; return 0 on success. */
+int trka_hexval_(uint8_t c);
+size_t trka_find_eol_(const uint8_t *b, size_t n);
+int trka_parse_u64_(const uint8_t *s, size_t n, size_t *i, uint64_t *v);
+int trka_parse_i64_(const uint8_t *s, size_t n, size_t *i, int64_t *v);
+/* Decimal number with up to 6 fractional digits, as an integer in millionths. */
+int trka_parse_micro_(const uint8_t *s, size_t n, size_t *i, int64_t *v);
+void trka_skip_sp_(const uint8_t *s, size_t n, size_t *i);
+int trka_expect_(const uint8_t *s, size_t n, size_t *i, const char *word);
+/* Writers: return 0 on success, -1 when out of space. */
+int trka_put_str_(uint8_t *out, size_t cap, size_t *pos, const char *s);
+int trka_put_u64_(uint8_t *out, size_t cap, size_t *pos, uint64_t v);
+int trka_put_i64_(uint8_t *out, size_t cap, size_t *pos, int64_t v);
+int trka_put_hex_(uint8_t *out, size_t cap, size_t *pos, uint64_t v, unsigned digits, int upper);
+/* Fixed-point with 6 decimals ("-12.500000"), from millionths. */
+int trka_put_micro_(uint8_t *out, size_t cap, size_t *pos, int64_t v);
+int trka_put_char_(uint8_t *out, size_t cap, size_t *pos, char c);
+
+/* Encoders used by the adapter table (encode.c). */
+trk_status_t trka_enc_nrf_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
+trk_status_t trka_enc_sensniff_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
+trk_status_t trka_enc_ti_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
+trk_status_t trka_enc_xbee1_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
+trk_status_t trka_enc_xbee2_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
+
+/* Decode an MPDU (without FCS) into f's tag fields; TRK_E_EMPTY when it names no source. */
+trk_status_t trka_mpdu_to_frame_(const uint8_t *mpdu, size_t len, trka_frame_t *f);
+
+#endif /* TRKA_PRV_H */

@@ -1,0 +1,116 @@
+/* TI SmartRF Packet Sniffer 2 serial protocol: 40 53 | info | len LE | payload | [fcs] | 40 45.
+ * Data packets (info 0xC0) carry: timestamp (6 LE, us), PHR, MPDU with its FCS, RSSI (int8
+ * dBm), status (bit 7 CRC OK). Command and response packets carry a 1-byte sum check. */
+#include "prv.h"
+#include "trka/mac.h"
+
+enum { PRV_INFO_DATA = 0xC0, PRV_INFO_CFG_FREQ = 0x45, PRV_MAX_LEN = 255 };
+
+static uint64_t prv_le(const uint8_t *p, size_t n)
+{
+    uint64_t v = 0;
+    while (n-- > 0) {
+        v = (v << 8) | p[n];
+    }
+    return v;
+}
+
+static trka_scan_t prv_data(trka_parser_t *p, const uint8_t *d, size_t len, trk_status_t *why)
+{
+    size_t phr;
+    uint8_t status;
+    trka_frame_t f;
+    trk_status_t st;
+
+    if (len < 9) {
+        return TRKA_SCAN_BAD;
+    }
+    phr = d[6];
+    if (phr < 5 || phr > 127 || len != 6u + 1u + phr + 2u) {
+        return TRKA_SCAN_BAD;
+    }
+    status = d[7 + phr + 1];
+    if ((status & 0x80u) == 0 && (p->priv.options & TRKA_OPT_KEEP_BAD_CRC) == 0) {
+        *why = TRK_E_CHECKSUM;
+        return TRKA_SCAN_BAD;
+    }
+    if ((p->priv.options & (TRKA_OPT_NO_FCS | TRKA_OPT_KEEP_BAD_CRC)) == 0 &&
+        trka_mac_check_fcs(d + 7, phr) != TRK_OK) {
+        *why = TRK_E_CHECKSUM;
+        return TRKA_SCAN_BAD;
+    }
+    trka_frame_clear_(&f);
+    f.rssi_dbm = (float)(int8_t)d[7 + phr];
+    f.t = trka_device_time_(p, prv_le(d, 6));
+    f.t_kind = TRKA_T_DEVICE;
+    st = trka_mpdu_to_frame_(d + 7, phr - 2, &f);
+    if (st == TRK_E_EMPTY) {
+        return TRKA_SCAN_IGNORED;
+    }
+    if (st != TRK_OK) {
+        *why = st;
+        return TRKA_SCAN_BAD;
+    }
+    trka_emit_(p, &f);
+    return TRKA_SCAN_DONE;
+}
+
+trka_scan_t trka_scan_ti_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                          trk_status_t *why)
+{
+    size_t k, len, total, i;
+    int is_data;
+    uint8_t sum;
+    trka_scan_t r;
+
+    (void)eof;
+    for (k = 0; k < n; k++) {
+        if (b[k] == 0x40 && (k + 1 == n || b[k + 1] == 0x53)) {
+            break;
+        }
+    }
+    if (k > 0) {
+        *used = k;
+        return TRKA_SCAN_SKIP;
+    }
+    *used = 1;
+    if (n < 5) {
+        return TRKA_SCAN_NEED;
+    }
+    len = (size_t)b[3] | (size_t)b[4] << 8;
+    if (len > PRV_MAX_LEN) {
+        return TRKA_SCAN_BAD;
+    }
+    is_data = b[2] == PRV_INFO_DATA;
+    total = 5 + len + (is_data ? 0u : 1u) + 2;
+    if (n < total) {
+        return TRKA_SCAN_NEED;
+    }
+    if (b[total - 2] != 0x40 || b[total - 1] != 0x45) {
+        return TRKA_SCAN_BAD;
+    }
+    if (is_data) {
+        r = prv_data(p, b + 5, len, why);
+        if (r != TRKA_SCAN_BAD) {
+            *used = total;
+        }
+        return r;
+    }
+    sum = (uint8_t)(b[2] + b[3] + b[4]);
+    for (i = 0; i < len; i++) {
+        sum = (uint8_t)(sum + b[5 + i]);
+    }
+    if (sum != b[5 + len]) {
+        *why = TRK_E_CHECKSUM;
+        return TRKA_SCAN_BAD;
+    }
+    if (b[2] == PRV_INFO_CFG_FREQ && len >= 2) {
+        /* Host command seen in a two-way capture: 2405 + 5 (ch - 11) MHz on 2.4 GHz. */
+        unsigned mhz = (unsigned)b[5] | (unsigned)b[6] << 8;
+        if (mhz >= 2405 && mhz <= 2480 && (mhz - 2405) % 5 == 0) {
+            p->priv.channel = (uint8_t)(11 + (mhz - 2405) / 5);
+        }
+    }
+    *used = total;
+    return TRKA_SCAN_IGNORED;
+}
