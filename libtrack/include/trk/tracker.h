@@ -1,0 +1,214 @@
+/**
+ * @file trk/tracker.h
+ * @brief The fixed-memory Viterbi tracker (seed ch. 2, Algorithm 1) with fixed-lag smoothing.
+ *
+ * One tracker follows one entity. It lives entirely in a caller buffer whose size is given
+ * by trk_tracker_mem_size(); it never allocates and holds no global state. Many trackers
+ * share one read-only trk_site_t. Every update also needs a scratch area (trk_scratch_t),
+ * sized by the site, that trackers running on the same thread share.
+ *
+ * Per update: every kept path is extended over the cells reachable from its end (site
+ * reach table, applied k = round(dt / site->dt_s) times); paths meeting on a cell coincide
+ * (the cheapest survives); the cost of a path grows by the MSE between the measurement and
+ * the radio map at its new end (seed eq. 2.2 / 3.4 over all (tag, AP) pairs used); the
+ * max_paths cheapest are kept. Outputs: the real-time position (end of the cheapest path)
+ * and, L updates later, the smoothed position read back through a ring of backpointers.
+ * See docs/tracker.md for the exact semantics of gaps, restarts and flushing.
+ *
+ * Thread safety: a tracker and a scratch area are used by one thread at a time; the site
+ * is only read.
+ *
+ * Memory alignment: every buffer passed to an init function must be aligned to TRK_ALIGN.
+ */
+#ifndef TRK_TRACKER_H
+#define TRK_TRACKER_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "trk/tracker_opt.h"
+#include "trk/status.h"
+#include "trk/site.h"
+#include "trk/meas.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Alignment [bytes] required of tracker and scratch buffers (malloc'd memory satisfies it). */
+#define TRK_ALIGN 8u
+
+/** Kinds of published positions (the `kind` field). */
+#define TRK_KIND_RT 0u        /**< real time: end of the best path at this update */
+#define TRK_KIND_SMOOTHED 1u  /**< smoothed: the best path L updates later (or at flush) */
+
+/** A published position: {entity, t, x, y, room, heading, kind} as in DESIGN.md, plus details. */
+typedef struct trk_position {
+    double t;          /**< time of the measurement this position belongs to [s] */
+    double cost;       /**< accumulated cost (sum of MSE [dB^2]) of the path it was read from */
+    uint32_t entity;   /**< trk_tracker_cfg_t::entity */
+    uint32_t cell;     /**< site cell index */
+    float x;           /**< [m], site coordinates (cell centre) */
+    float y;           /**< [m] */
+    float heading;     /**< [rad] counter-clockwise from +x, in (-pi, pi]; NaN while unknown (seed eq. 3.5) */
+    uint16_t room;     /**< site room index or TRK_ROOM_NONE */
+    uint8_t kind;      /**< TRK_KIND_RT or TRK_KIND_SMOOTHED */
+    uint8_t floor;     /**< site floor index */
+} trk_position_t;
+
+/**
+ * Optional per-(tag, AP) compensation term (seed eq. 3.9), subtracted from the measured RSS
+ * before it is compared with the radio map. Not implemented here: this is the hook the
+ * body-shadowing compensation plugs into. Must be pure (same arguments, same result).
+ * @param user       trk_tracker_cfg_t::comp_user
+ * @param site       the tracker's site
+ * @param cell       candidate cell the pair is matched at
+ * @param prev_cell  cell of the candidate's path at the previous update (== cell at a start)
+ * @param tag        tag slot index in the measurement
+ * @param ap         site AP index
+ * @return the compensation [dB]
+ */
+typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
+                             uint32_t prev_cell, uint32_t tag, uint32_t ap);
+
+/** Runtime settings of a tracker. Fill with trk_tracker_cfg_default(), then change fields. */
+typedef struct trk_tracker_cfg {
+    uint32_t entity;          /**< copied into every position */
+    uint32_t max_paths;       /**< MP, 1..TRK_TRACKER_MAX_PATHS (default 100) */
+    uint32_t lag;             /**< L, smoothing delay in updates, 0..TRK_TRACKER_MAX_LAG (default 9) */
+    uint32_t n_strongest;     /**< APs used per tag and update (strongest first), >= 1 (default 10) */
+    uint32_t start_levels;    /**< robust start circles, 0..TRK_TRACKER_MAX_START_LEVELS (default 5) */
+    float start_spacing_m;    /**< distance between robust start circles [m], > 0 (default 1) */
+    float restart_gap_s;      /**< a silence >= this restarts with the robust start; 0 = never (default 10) */
+    float gate_mse_db2;       /**< candidates with an update MSE above this are dropped; 0 = off (default) */
+    float missing_rss_dbm;    /**< reference used where the radio map holds TRK_RSS_NONE (default -100) */
+    trk_comp_fn comp_fn;      /**< compensation hook (eq. 3.9) or NULL (default) */
+    void *comp_user;          /**< passed to comp_fn */
+} trk_tracker_cfg_t;
+
+/** Results of one update. Set smoothed/smoothed_cap before the call; the rest is written. */
+typedef struct trk_update_out {
+    trk_position_t rt;         /**< real-time position; valid only if has_rt */
+    trk_position_t *smoothed;  /**< caller array receiving the smoothed positions emitted now */
+    uint32_t smoothed_cap;     /**< its capacity; lag + 1 is always enough */
+    uint32_t n_smoothed;       /**< entries written, in time order */
+    uint32_t n_pairs;          /**< (tag, AP) pairs matched in this update */
+    uint32_t n_unknown_aps;    /**< readings ignored because their AP id is not in the site */
+    uint32_t steps;            /**< reach steps applied (k), 0 at a (re)start */
+    uint32_t n_paths;          /**< paths kept after this update */
+    uint8_t has_rt;            /**< 1 if rt is valid; 0 for an empty measurement (time is only banked) */
+    uint8_t restarted;         /**< 1 if this update (re)started the track with the robust start */
+} trk_update_out_t;
+
+/** Opaque tracker; lives at the start of the caller's buffer. */
+typedef struct trk_tracker trk_tracker_t;
+/** Opaque scratch area; lives at the start of the caller's buffer. */
+typedef struct trk_scratch trk_scratch_t;
+
+/** Fills @p cfg with the defaults listed in trk_tracker_cfg_t. @p cfg must not be NULL. */
+void trk_tracker_cfg_default(trk_tracker_cfg_t *cfg);
+
+/**
+ * @brief Checks @p cfg against the limits documented in trk_tracker_cfg_t.
+ * @return TRK_OK; TRK_E_ARG if @p cfg is NULL or a value is out of its documented range
+ *         (e.g. max_paths 0, n_strongest 0, spacing <= 0, negative gap/gate, non-finite floats);
+ *         TRK_E_RANGE if max_paths, lag or start_levels exceed the compile-time maxima.
+ */
+trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg);
+
+/**
+ * @brief Bytes a tracker with settings @p cfg needs (independent of the site).
+ * @param cfg   settings (checked with trk_tracker_cfg_check())
+ * @param size  receives the size
+ * @return TRK_OK; TRK_E_ARG if @p size is NULL or @p cfg is invalid; TRK_E_RANGE (see cfg_check).
+ */
+trk_status_t trk_tracker_mem_size(const trk_tracker_cfg_t *cfg, size_t *size);
+
+/**
+ * @brief Creates a tracker in @p buf. The tracker uses exactly trk_tracker_mem_size() bytes.
+ * @param buf   caller memory, aligned to TRK_ALIGN, kept alive and untouched while in use
+ * @param len   bytes at @p buf
+ * @param cfg   settings (copied)
+ * @param site  loaded site (kept by pointer; must outlive the tracker), with n_cells >= 1
+ * @param out   receives the tracker handle (== buf)
+ * @return TRK_OK; TRK_E_ARG for NULL pointers, a misaligned @p buf, an invalid @p cfg or an
+ *         empty site; TRK_E_RANGE (see cfg_check); TRK_E_NOMEM if @p len is too small.
+ */
+trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cfg,
+                              const trk_site_t *site, trk_tracker_t **out);
+
+/** Forgets the track: the next update starts again with the robust start. NULL is ignored. */
+void trk_tracker_reset(trk_tracker_t *t);
+
+/**
+ * @brief Bytes of a scratch area serving trackers on sites of up to site->n_cells cells.
+ * @return TRK_OK; TRK_E_ARG if an argument is NULL.
+ */
+trk_status_t trk_scratch_size(const trk_site_t *site, size_t *size);
+
+/**
+ * @brief Creates a scratch area in @p buf for sites with at most site->n_cells cells.
+ * @param buf  caller memory aligned to TRK_ALIGN; one scratch per thread
+ * @param len  bytes at @p buf (>= trk_scratch_size())
+ * @param site the (largest) site it will serve; only n_cells is read
+ * @param out  receives the handle (== buf)
+ * @return TRK_OK; TRK_E_ARG for NULL pointers or a misaligned @p buf; TRK_E_NOMEM if @p len is too small.
+ */
+trk_status_t trk_scratch_init(void *buf, size_t len, const trk_site_t *site, trk_scratch_t **out);
+
+/**
+ * @brief One update with the measurement @p m taken @p dt_s after the previous one.
+ *
+ * The first update (and every restart) places the robust start cells around the basic
+ * fingerprinting fix of @p m. A measurement with no usable pair (no tags, or only unknown
+ * APs) is empty: no position is produced (has_rt = 0) and dt_s is banked, so the next
+ * non-empty update applies the reach relation for the whole elapsed time. A restart happens
+ * when the banked silence reaches cfg.restart_gap_s or when no candidate survives the gate;
+ * the old track's pending smoothed positions are then emitted first (restarted = 1).
+ *
+ * @param t     tracker
+ * @param s     scratch area sized for the tracker's site
+ * @param m     measurement (see trk/meas.h)
+ * @param dt_s  time since the previous update [s], >= 0 and finite (ignored at the first update)
+ * @param out   results; out->smoothed may be NULL only if out->smoothed_cap is 0
+ * @return TRK_OK; TRK_E_ARG for NULL pointers, a negative or non-finite dt_s, non-finite RSS,
+ *         n_tags > TRK_MAX_TAGS or n_aps > TRK_MAX_MEAS_APS; TRK_E_NOMEM if the scratch area is
+ *         smaller than the site or out->smoothed_cap < lag + 1. On error the tracker is unchanged.
+ */
+trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_meas_t *m,
+                                double dt_s, trk_update_out_t *out);
+
+/**
+ * @brief End of stream: emits the best path for the updates not yet emitted, then resets.
+ * @param t    tracker
+ * @param pos  receives up to @p cap positions (kind TRK_KIND_SMOOTHED), in time order
+ * @param cap  capacity of @p pos; lag + 1 is always enough
+ * @param n    receives the count written (0 if nothing was pending)
+ * @return TRK_OK; TRK_E_ARG for NULL pointers (pos may be NULL if cap is 0);
+ *         TRK_E_NOMEM if @p cap is smaller than the pending count (nothing is written then).
+ */
+trk_status_t trk_tracker_flush(trk_tracker_t *t, trk_position_t *pos, uint32_t cap, uint32_t *n);
+
+/**
+ * @brief The robust start cells for measurement @p m (seed sec. 2.4.3): the basic fix and
+ * 8 points on each of cfg->start_levels circles of radius i * start_spacing_m around it,
+ * each snapped to the nearest cell of the same floor; duplicates are removed.
+ * @param site  site
+ * @param cfg   settings (n_strongest, start_levels, start_spacing_m, missing_rss_dbm are read)
+ * @param m     measurement with at least one known AP
+ * @param cells receives the cell indices (the basic fix first)
+ * @param cap   capacity of @p cells; 1 + 8 * start_levels is always enough
+ * @param n     receives the count
+ * @return TRK_OK; TRK_E_ARG for NULL pointers, invalid cfg or measurement; TRK_E_EMPTY if @p m
+ *         has no usable pair; TRK_E_NOMEM if @p cap is too small.
+ */
+trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_cfg_t *cfg,
+                                     const trk_meas_t *m, uint32_t *cells, uint32_t cap,
+                                     uint32_t *n);
+
+/** Sizes of the public structs, so bindings (cffi ABI mode) can check their declarations. */
+size_t trk_abi_sizeof(const char *type_name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* TRK_TRACKER_H */

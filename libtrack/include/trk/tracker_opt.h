@@ -1,0 +1,80 @@
+/**
+ * @file trk/tracker_opt.h
+ * @brief Compile-time maxima and defaults of the tracker, the measurement type and the baselines.
+ *
+ * Same convention as trk/opt.h: define a value before including this header (or in the
+ * "trk_opts.h" picked up with -DTRK_HAVE_OPTS_H) to override it. The maxima bound the runtime
+ * settings of trk_tracker_cfg_t; the sizes of trk_meas_t follow from TRK_MAX_TAGS and
+ * TRK_MAX_MEAS_APS, so a measurement has a fixed size known at build time.
+ */
+#ifndef TRK_TRACKER_OPT_H
+#define TRK_TRACKER_OPT_H
+
+#include "trk/opt.h"
+
+/** Maximum tags (radio transmitters) worn by one entity in one measurement (seed ch. 3: 3). */
+#ifndef TRK_MAX_TAGS
+#define TRK_MAX_TAGS 4
+#endif
+/** Upper bound of trk_tracker_cfg_t::max_paths (MP). Backpointers are 16 bit, so <= 65535. */
+#ifndef TRK_TRACKER_MAX_PATHS
+#define TRK_TRACKER_MAX_PATHS 16384
+#endif
+/** Upper bound of trk_tracker_cfg_t::lag (L, updates of smoothing delay). */
+#ifndef TRK_TRACKER_MAX_LAG
+#define TRK_TRACKER_MAX_LAG 64
+#endif
+/** Upper bound of trk_tracker_cfg_t::start_levels (robust start circles). */
+#ifndef TRK_TRACKER_MAX_START_LEVELS
+#define TRK_TRACKER_MAX_START_LEVELS 16
+#endif
+/** Positions averaged by the heading estimator (seed eq. 3.5, K). */
+#ifndef TRK_TRACKER_HEADING_K
+#define TRK_TRACKER_HEADING_K 4
+#endif
+
+/** Default MP: paths kept per update (seed sec. 2.8.3: 100 at 1 m is the real-time choice). */
+#ifndef TRK_TRACKER_DEFAULT_PATHS
+#define TRK_TRACKER_DEFAULT_PATHS 100
+#endif
+/** Default L: smoothing delay in updates (seed sec. 2.8.6: 9 s suffices at 1 Hz). */
+#ifndef TRK_TRACKER_DEFAULT_LAG
+#define TRK_TRACKER_DEFAULT_LAG 9
+#endif
+/** Default number of strongest APs used per tag and update (seed sec. 2.5.1). */
+#ifndef TRK_TRACKER_DEFAULT_STRONGEST
+#define TRK_TRACKER_DEFAULT_STRONGEST 10
+#endif
+/** Default robust start levels (circles) and their spacing [m] (seed sec. 2.4.3). */
+#ifndef TRK_TRACKER_DEFAULT_START_LEVELS
+#define TRK_TRACKER_DEFAULT_START_LEVELS 5
+#endif
+#ifndef TRK_TRACKER_DEFAULT_START_SPACING_M
+#define TRK_TRACKER_DEFAULT_START_SPACING_M 1.0f
+#endif
+/** Default silence [s] after which a tracker restarts with the robust start. */
+#ifndef TRK_TRACKER_DEFAULT_RESTART_GAP_S
+#define TRK_TRACKER_DEFAULT_RESTART_GAP_S 10.0f
+#endif
+/** Default reference RSS [dBm] used where the radio map says TRK_RSS_NONE (not expected). */
+#ifndef TRK_TRACKER_DEFAULT_MISSING_RSS_DBM
+#define TRK_TRACKER_DEFAULT_MISSING_RSS_DBM (-100.0f)
+#endif
+
+#if TRK_MAX_TAGS < 1 || TRK_MAX_TAGS > 255
+#error "TRK_MAX_TAGS must be in 1..255"
+#endif
+#if TRK_TRACKER_MAX_PATHS < 1 || TRK_TRACKER_MAX_PATHS > 65535
+#error "TRK_TRACKER_MAX_PATHS must be in 1..65535 (16-bit backpointers)"
+#endif
+#if TRK_TRACKER_MAX_LAG < 0 || TRK_TRACKER_MAX_LAG > 4096
+#error "TRK_TRACKER_MAX_LAG must be in 0..4096"
+#endif
+#if TRK_TRACKER_DEFAULT_PATHS > TRK_TRACKER_MAX_PATHS || TRK_TRACKER_DEFAULT_LAG > TRK_TRACKER_MAX_LAG
+#error "tracker defaults exceed the tracker maxima"
+#endif
+#if TRK_TRACKER_HEADING_K < 1 || TRK_TRACKER_HEADING_K > 16
+#error "TRK_TRACKER_HEADING_K must be in 1..16"
+#endif
+
+#endif /* TRK_TRACKER_OPT_H */

@@ -1,0 +1,75 @@
+/* From a measurement to the (tag, AP) pairs the cost runs over: id mapping, per-AP offset,
+ * N strongest per tag (seed sec. 2.5.1). */
+#include <math.h>
+#include "tracker_int.h"
+
+trk_status_t trk_prv_meas_check(const trk_meas_t *m)
+{
+    uint32_t b, i;
+    if (m->n_tags > TRK_MAX_TAGS) {
+        return TRK_E_ARG;
+    }
+    for (b = 0; b < m->n_tags; b++) {
+        const trk_meas_tag_t *tg = &m->tags[b];
+        if (tg->n_aps > TRK_MAX_MEAS_APS) {
+            return TRK_E_ARG;
+        }
+        for (i = 0; i < tg->n_aps; i++) {
+            if (!isfinite(tg->ap[i].rss_dbm)) {
+                return TRK_E_ARG;
+            }
+        }
+    }
+    return TRK_OK;
+}
+
+/* Linear scan: sites have at most a few hundred APs and a measurement a few dozen readings;
+ * a sorted index would need per-site memory that the site view does not have. */
+static int prv_ap_index(const trk_site_t *site, uint32_t id)
+{
+    uint32_t a;
+    for (a = 0; a < site->n_aps; a++) {
+        if (site->aps[a].id == id) {
+            return (int)a;
+        }
+    }
+    return -1;
+}
+
+uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest,
+                             trk_prv_pair_t *pairs, uint32_t *n_unknown)
+{
+    uint32_t b, i, np = 0, unknown = 0;
+    for (b = 0; b < m->n_tags; b++) {
+        const trk_meas_tag_t *tg = &m->tags[b];
+        trk_prv_pair_t tmp[TRK_MAX_MEAS_APS];
+        uint32_t nt = 0, keep;
+        for (i = 0; i < tg->n_aps; i++) {
+            int a = prv_ap_index(site, tg->ap[i].ap_id);
+            trk_prv_pair_t p;
+            uint32_t j;
+            if (a < 0) {
+                unknown++;
+                continue;
+            }
+            p.ap = (uint16_t)a;
+            p.tag = (uint16_t)b;
+            p.m_c = (tg->ap[i].rss_dbm + site->aps[a].offset_db) * (float)TRK_RSS_SCALE;
+            /* Insertion keeps the strongest first; equal values keep input order, so the
+             * selection is deterministic. */
+            j = nt;
+            while (j > 0 && tmp[j - 1].m_c < p.m_c) {
+                tmp[j] = tmp[j - 1];
+                j--;
+            }
+            tmp[j] = p;
+            nt++;
+        }
+        keep = nt < n_strongest ? nt : n_strongest;
+        for (i = 0; i < keep; i++) {
+            pairs[np++] = tmp[i];
+        }
+    }
+    *n_unknown = unknown;
+    return np;
+}

@@ -1,0 +1,11 @@
+# Tracker component: measurement handling, baselines, robust start, Viterbi tracker.
+list(APPEND TRK_LIB_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/meas.c
+  ${CMAKE_CURRENT_LIST_DIR}/pairs.c
+  ${CMAKE_CURRENT_LIST_DIR}/baseline.c
+  ${CMAKE_CURRENT_LIST_DIR}/select.c
+  ${CMAKE_CURRENT_LIST_DIR}/scratch.c
+  ${CMAKE_CURRENT_LIST_DIR}/start.c
+  ${CMAKE_CURRENT_LIST_DIR}/tracker.c
+  ${CMAKE_CURRENT_LIST_DIR}/abi.c
+)
