@@ -1,0 +1,155 @@
+"""replay -> real ptys -> capture: the recorded bytes come out unchanged; CAN says clearly
+when the kernel has no SocketCAN; capture stops cleanly on SIGINT without losing bytes."""
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from trktools import capfile, replay
+
+PY = [sys.executable, "-m"]
+
+
+def _make_capture(path, n_sources=2, seed=7):
+    rng = random.Random(seed)
+    h = capfile.Header(created="2026-12-13T08:00:00Z", command="test",
+                       sources=[capfile.Source(f"port{i}", "sensniff", ap=10 + i)
+                                for i in range(n_sources)])
+    t = 1700000000000000
+    with capfile.Writer(str(path), h) as w:
+        for s in h.sources:
+            w.event(t, s.name, "open")
+        # Bytes a cooked tty would eat or rewrite: CR, LF, ^C, ^D, ^S, ^Q, DEL, 0xff.
+        for s in h.sources:
+            t += 1000
+            w.data(t, s.name, bytes([0x0d, 0x0a, 0x03, 0x04, 0x13, 0x11, 0x7f, 0xff, 0x00]))
+        for _ in range(300):
+            t += rng.randrange(100, 3000)
+            s = rng.choice(h.sources)
+            w.data(t, s.name, bytes(rng.randrange(256) for _ in range(rng.randrange(1, 200))))
+    return h
+
+
+def _wait_file(path, proc, timeout=20):
+    end = time.monotonic() + timeout
+    while not os.path.exists(path):
+        if proc.poll() is not None:
+            raise AssertionError(f"replay exited early: {proc.stderr.read()}")
+        if time.monotonic() > end:
+            raise AssertionError("replay did not create its ptys")
+        time.sleep(0.02)
+    with open(path) as f:
+        return json.load(f)
+
+
+def _replay(cap, ready, *extra):
+    return subprocess.Popen(PY + ["trktools.replay", str(cap), "--ready-file", str(ready)]
+                            + list(extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+
+
+def _capture_cmd(out, ptys, header, *extra):
+    cmd = PY + ["trktools.capture", "-o", str(out), "-q"]
+    for s in header.sources:
+        cmd += ["--port", f"{ptys[s.name]},adapter={s.adapter},name={s.name},ap={s.ap},"
+                          f"baud=460800"]
+    return cmd + list(extra)
+
+
+def test_capture_replay_capture_gives_the_same_bytes(tmp_path):
+    cap1, cap2, ready = tmp_path / "a.trkcap", tmp_path / "b.trkcap", tmp_path / "ptys.json"
+    h = _make_capture(cap1)
+    rp = _replay(cap1, ready, "--speed", "50")
+    ptys = _wait_file(ready, rp)
+    assert sorted(ptys) == ["port0", "port1"]
+    assert all(p.startswith("/dev/pts/") for p in ptys.values())
+    cp = subprocess.run(_capture_cmd(cap2, ptys, h), capture_output=True, text=True, timeout=60)
+    assert cp.returncode == 0, cp.stderr
+    assert rp.wait(timeout=30) == 0, rp.stderr.read()
+
+    h1, r1 = capfile.read(cap1)
+    h2, r2 = capfile.read(cap2)
+    assert capfile.source_streams(r2, h2) == capfile.source_streams(r1, h1)
+    assert sum(len(v) for v in capfile.source_streams(r1, h1).values()) > 10000
+    # The second capture describes its ports and carries its own command line.
+    assert [(s.name, s.adapter, s.ap, s.baud) for s in h2.sources] == \
+        [(s.name, s.adapter, s.ap, 460800) for s in h1.sources]
+    assert h2.command.startswith("trk-capture -o ")
+    assert "--port" in h2.command
+    # Each port was opened, and closed when replay hung up.
+    for s in h2.sources:
+        evs = [r.event for r in r2 if r.source_name == s.name and r.kind == "event"]
+        assert evs == ["open", "close"]
+    # Replay announced the ptys on stdout too.
+    out = rp.stdout.read().split()
+    assert out[0] == "port0" and out[1] == ptys["port0"]
+
+
+def test_capture_stops_cleanly_on_sigint_with_nothing_lost(tmp_path):
+    cap1, cap2, ready = tmp_path / "a.trkcap", tmp_path / "b.trkcap", tmp_path / "ptys.json"
+    h = _make_capture(cap1, n_sources=1, seed=3)
+    # --hold 0 and a long --wait would not do; instead replay keeps the pty open 60 s after
+    # the data (it waits for the reader to take everything, which the reader does at once),
+    # and we stop the capture with SIGINT while its port is still open.
+    rp = _replay(cap1, ready, "--speed", "0")
+    ptys = _wait_file(ready, rp)
+    cp = subprocess.Popen(_capture_cmd(cap2, ptys, h), stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True)
+    want = capfile.source_streams(*reversed(capfile.read(cap1)))["port0"]
+    # Wait until the capture file holds every byte, then interrupt.
+    end = time.monotonic() + 30
+    while True:
+        try:
+            h2, r2 = capfile.read(cap2)
+            got = capfile.source_streams(r2, h2)["port0"]
+        except capfile.CaptureError:
+            got = b""
+        if len(got) >= len(want) or time.monotonic() > end:
+            break
+        time.sleep(0.05)
+    cp.send_signal(signal.SIGINT)
+    assert cp.wait(timeout=20) == 0, cp.stderr.read()
+    h2, r2 = capfile.read(cap2)
+    assert capfile.source_streams(r2, h2)["port0"] == want
+    rp.wait(timeout=30)
+
+
+def test_replay_without_readers_times_out_clearly(tmp_path):
+    cap1, ready = tmp_path / "a.trkcap", tmp_path / "ptys.json"
+    _make_capture(cap1, n_sources=1)
+    rp = _replay(cap1, ready, "--wait-timeout", "0.3")
+    assert rp.wait(timeout=20) == 3
+    assert "timed out waiting for readers" in rp.stderr.read()
+
+
+def test_replay_rejects_unknown_source(tmp_path):
+    cap1 = tmp_path / "a.trkcap"
+    _make_capture(cap1, n_sources=1)
+    assert replay.main([str(cap1), "--source", "nope"]) == 2
+
+
+@pytest.mark.skipif(replay.socketcan_problem("vcan0") is None,
+                    reason="this kernel has SocketCAN; the no-CAN message cannot be tested")
+def test_can_replay_says_clearly_that_the_kernel_has_no_socketcan(tmp_path, capsys):
+    log = tmp_path / "x.log"
+    log.write_text("(1700000000.000000) can0 48C#0110077CB40F\n")
+    assert replay.main(["--candump", str(log), "--can", "vcan0"]) == 2
+    err = capsys.readouterr().err
+    assert "this kernel has no SocketCAN" in err
+    assert "socket(AF_CAN, SOCK_RAW, CAN_RAW) failed" in err
+    assert "modprobe" in err
+
+
+def test_capture_rejects_bad_port_specs(capsys):
+    from trktools import capture
+    assert capture.main(["-o", "/dev/null", "--port", "/dev/null"]) == 2
+    assert "missing adapter=" in capsys.readouterr().err
+    assert capture.main(["-o", "/dev/null", "--port", "/dev/null,adapter=nrf,name=a/b"]) == 2
+    assert "bad or missing name 'a/b'" in capsys.readouterr().err
+    assert capture.main(["-o", "/dev/null", "--port", "/nonexistent/tty,adapter=nrf"]) == 2
+    assert "cannot open /nonexistent/tty" in capsys.readouterr().err
