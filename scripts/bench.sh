@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Runs the benchmarks of a build directory and prints their tables (numbers only, no pass/fail).
+#
+#   bash scripts/bench.sh <build dir>
+#
+# Tracker: bench/tracker/bench_tracker prints us/update and bytes for grid 0.2/0.5/1/2 m x MP
+# 10/100/1000 and writes <build>/bench/tracker/tracker_bench.csv (header documented in the file);
+# then valgrind --tool=callgrind counts the instructions per update of the default configuration
+# (1 m, MP 100, 10 APs), a number that is stable on a noisy machine.
+# Other benchmarks add their own block below.
+set -euo pipefail
+build=${1:?usage: bench.sh <build dir>}
+build=$(cd "$build" && pwd)
+
+# ---- tracker ----
+tb="$build/bench/tracker/bench_tracker"
+if [ -x "$tb" ]; then
+  echo "== tracker =="
+  "$tb" --csv "$build/bench/tracker/tracker_bench.csv"
+  echo "csv: $build/bench/tracker/tracker_bench.csv"
+  if command -v valgrind >/dev/null 2>&1; then
+    out="$build/bench/tracker/callgrind.out"
+    log=$("$build/bench/tracker/bench_tracker" --default-only 2>/dev/null)
+    updates=$(printf '%s\n' "$log" | sed -n 's/.*: \([0-9][0-9]*\) updates.*/\1/p')
+    # Only trk_tracker_update (and what it calls) is counted: site building and measurement
+    # simulation are outside the toggle.
+    valgrind --tool=callgrind --toggle-collect=trk_tracker_update --callgrind-out-file="$out" \
+      "$tb" --default-only >/dev/null 2>"$out.log"
+    ir=$(callgrind_annotate "$out" 2>/dev/null | sed -n 's/^ *\([0-9,][0-9,]*\) .*PROGRAM TOTALS.*/\1/p' | tr -d ,)
+    if [ -n "$ir" ] && [ -n "$updates" ]; then
+      echo "callgrind (1 m, MP 100, 10 APs): $ir instructions in $updates updates = $((ir / updates)) instructions/update (incl. the start update)"
+      echo "top functions (inclusive of inlined code, self cost):"
+      callgrind_annotate "$out" 2>/dev/null | sed -n '/file:function/,$p' | sed -n '2,9p'
+    else
+      echo "callgrind: could not read $out (see $out.log)"
+    fi
+  else
+    echo "callgrind: valgrind not installed (scripts/bootstrap.sh installs it)"
+  fi
+else
+  echo "== tracker == (not built: $tb missing)"
+fi
