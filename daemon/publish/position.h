@@ -33,4 +33,22 @@ typedef struct trkd_position {
     uint8_t n_aps;       /**< (tag, AP) pairs used in this update */
 } trkd_position_t;
 
+/** What trackd knows about one configured tag of an entity (the TAG class). */
+typedef enum trkd_tag_state {
+    TRKD_TAG_REPORTING = 0,  /**< heard within the silence timeout */
+    TRKD_TAG_SILENT = 1,     /**< heard before, but not within the silence timeout */
+    TRKD_TAG_NEVER_SEEN = 2  /**< configured, never heard since trackd started: flagged so a
+                                  dead battery or a wrong id in the config gets noticed */
+} trkd_tag_state_t;
+
+/** A tag status record, published when a tag changes state (not per update). */
+typedef struct trkd_tag_status {
+    char entity[TRKD_ENTITY_NAME_MAX]; /**< entity the tag belongs to ("" for unknown tags) */
+    uint64_t tag;        /**< tag address (802.15.4 source address) */
+    uint8_t tag_mode;    /**< 16 (short) or 64 (extended), as trka_frame_t::tag_mode */
+    trkd_tag_state_t state;
+    int64_t t_us;        /**< time of this status [us since epoch, gateway clock] */
+    int64_t last_seen_us; /**< last time the tag was heard [us since epoch]; 0 = never */
+} trkd_tag_status_t;
+
 #endif /* TRKD_POSITION_H */

@@ -1,0 +1,13 @@
+# Publishers of trackd (JSON encoding, stdout, local socket, MQTT) and the pcapng writer.
+# Two libraries so a CLI that only writes pcapng does not pull in libmosquitto.
+add_library(trkd_publish STATIC publog.c json.c out.c sock.c mqtt.c mqtt_queue.c publish.c)
+trk_host_target(trkd_publish)
+target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(trkd_publish PRIVATE TRKD_RELEASE="${PROJECT_VERSION}")
+target_link_libraries(trkd_publish PUBLIC trk_static PkgConfig::CJSON PkgConfig::MOSQUITTO m)
+
+add_library(trkd_pcapng STATIC pcapng.c)
+trk_host_target(trkd_pcapng)
+target_include_directories(trkd_pcapng PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/firmware-adapters/include)
+target_link_libraries(trkd_pcapng PUBLIC trk_static)

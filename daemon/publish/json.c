@@ -1,0 +1,159 @@
+/* JSON objects of trackd. Numbers go in as raw text formatted here, not through cJSON's
+ * double printer: its output for a float (1.2300000190734863) differs between cJSON
+ * versions and is not what a reader wants. The C locale is assumed (trackd never calls
+ * setlocale), so the decimal point is '.'. */
+#include "json.h"
+
+#include <cjson/cJSON.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *trkd_kind_name(trkd_kind_t kind)
+{
+    switch (kind) {
+    case TRKD_KIND_RT: return "rt";
+    case TRKD_KIND_SMOOTHED: return "smoothed";
+    }
+    return NULL;
+}
+
+static const char *tag_state_name(trkd_tag_state_t st)
+{
+    switch (st) {
+    case TRKD_TAG_REPORTING: return "reporting";
+    case TRKD_TAG_SILENT: return "silent";
+    case TRKD_TAG_NEVER_SEEN: return "never_seen";
+    }
+    return NULL;
+}
+
+/* Microseconds to seconds with 3 decimals, rounded to the nearest millisecond. */
+static cJSON *add_time(cJSON *obj, const char *key, int64_t t_us)
+{
+    char txt[32];
+    int64_t ms = t_us >= 0 ? (t_us + 500) / 1000 : -((-t_us + 500) / 1000);
+    uint64_t a = ms < 0 ? (uint64_t)(-(ms + 1)) + 1u : (uint64_t)ms;
+
+    snprintf(txt, sizeof txt, "%s%" PRIu64 ".%03u", ms < 0 ? "-" : "", a / 1000u,
+             (unsigned)(a % 1000u));
+    return cJSON_AddRawToObject(obj, key, txt);
+}
+
+/* A finite value with a fixed number of decimals; "-0.00" is written as "0.00". */
+static cJSON *add_fixed(cJSON *obj, const char *key, double v, int decimals)
+{
+    char txt[48];
+
+    snprintf(txt, sizeof txt, "%.*f", decimals, v);
+    if (txt[0] == '-' && strspn(txt + 1, "0.") == strlen(txt + 1))
+        memmove(txt, txt + 1, strlen(txt));
+    return cJSON_AddRawToObject(obj, key, txt);
+}
+
+static cJSON *add_uint(cJSON *obj, const char *key, unsigned v)
+{
+    char txt[16];
+
+    snprintf(txt, sizeof txt, "%u", v);
+    return cJSON_AddRawToObject(obj, key, txt);
+}
+
+/* Print obj into buf and free it. */
+static trk_status_t finish(cJSON *obj, int ok, char *buf, size_t cap, size_t *len)
+{
+    trk_status_t st = TRK_OK;
+
+    buf[0] = '\0';
+    if (!ok)
+        st = TRK_E_IO;
+    else if (cap > (size_t)INT32_MAX ||
+             !cJSON_PrintPreallocated(obj, buf, (int)cap, 0)) {
+        buf[0] = '\0';
+        st = TRK_E_NOMEM;
+    }
+    cJSON_Delete(obj);
+    if (len != NULL)
+        *len = st == TRK_OK ? strlen(buf) : 0;
+    return st;
+}
+
+trk_status_t trkd_json_position(const trkd_position_t *p, char *buf, size_t cap, size_t *len)
+{
+    cJSON *o;
+    const char *kind;
+    int ok;
+
+    if (p == NULL || buf == NULL || cap == 0)
+        return TRK_E_ARG;
+    kind = trkd_kind_name(p->kind);
+    if (kind == NULL)
+        return TRK_E_ARG;
+    o = cJSON_CreateObject();
+    ok = o != NULL && cJSON_AddStringToObject(o, "class", "POSITION") != NULL &&
+         cJSON_AddStringToObject(o, "entity", p->entity) != NULL &&
+         add_time(o, "t", p->t_us) != NULL &&
+         cJSON_AddStringToObject(o, "kind", kind) != NULL;
+    if (ok && isfinite(p->x) && isfinite(p->y))
+        ok = add_fixed(o, "x", p->x, 2) != NULL && add_fixed(o, "y", p->y, 2) != NULL;
+    ok = ok && add_uint(o, "floor", p->floor) != NULL;
+    if (ok && p->room[0] != '\0')
+        ok = cJSON_AddStringToObject(o, "room", p->room) != NULL;
+    if (ok && isfinite(p->heading_deg))
+        ok = add_fixed(o, "heading", p->heading_deg, 1) != NULL;
+    if (ok && isfinite(p->cost))
+        ok = add_fixed(o, "cost", p->cost, 2) != NULL;
+    ok = ok && add_uint(o, "n_tags", p->n_tags) != NULL && add_uint(o, "n_aps", p->n_aps) != NULL;
+    if (o == NULL)
+        return TRK_E_IO;
+    return finish(o, ok, buf, cap, len);
+}
+
+trk_status_t trkd_json_version(const char *release, char *buf, size_t cap, size_t *len)
+{
+    cJSON *o;
+    int ok;
+
+    if (release == NULL || buf == NULL || cap == 0)
+        return TRK_E_ARG;
+    o = cJSON_CreateObject();
+    if (o == NULL)
+        return TRK_E_IO;
+    ok = cJSON_AddStringToObject(o, "class", "VERSION") != NULL &&
+         cJSON_AddStringToObject(o, "release", release) != NULL &&
+         add_uint(o, "proto_major", TRKD_PROTO_MAJOR) != NULL &&
+         add_uint(o, "proto_minor", TRKD_PROTO_MINOR) != NULL;
+    return finish(o, ok, buf, cap, len);
+}
+
+trk_status_t trkd_json_tag(const trkd_tag_status_t *s, char *buf, size_t cap, size_t *len)
+{
+    cJSON *o;
+    const char *state;
+    char tag[24];
+    int ok;
+
+    if (s == NULL || buf == NULL || cap == 0)
+        return TRK_E_ARG;
+    state = tag_state_name(s->state);
+    if (state == NULL)
+        return TRK_E_ARG;
+    if (s->tag_mode == 16)
+        snprintf(tag, sizeof tag, "0x%04" PRIx64, s->tag & 0xFFFFu);
+    else if (s->tag_mode == 64)
+        snprintf(tag, sizeof tag, "0x%016" PRIx64, s->tag);
+    else
+        return TRK_E_ARG;
+    o = cJSON_CreateObject();
+    if (o == NULL)
+        return TRK_E_IO;
+    ok = cJSON_AddStringToObject(o, "class", "TAG") != NULL;
+    if (ok && s->entity[0] != '\0')
+        ok = cJSON_AddStringToObject(o, "entity", s->entity) != NULL;
+    ok = ok && cJSON_AddStringToObject(o, "tag", tag) != NULL &&
+         cJSON_AddStringToObject(o, "state", state) != NULL && add_time(o, "t", s->t_us) != NULL;
+    if (ok && s->last_seen_us != 0)
+        ok = add_time(o, "last_seen", s->last_seen_us) != NULL;
+    return finish(o, ok, buf, cap, len);
+}

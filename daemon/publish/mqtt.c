@@ -1,0 +1,550 @@
+#include "mqtt.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <mosquitto.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <syslog.h>
+#include <time.h>
+
+#include "json.h"
+#include "mqtt_queue.h"
+
+#ifndef TRKD_RELEASE
+#define TRKD_RELEASE "unknown"
+#endif
+
+#define NAME_MAX_ 64
+
+_Static_assert(TRKD_MQTT_PAYLOAD_MAX >= TRKD_JSON_MAX, "a published object must fit a queue slot");
+
+typedef struct entity {
+    char name[TRKD_ENTITY_NAME_MAX];
+    char obj[TRKD_ENTITY_NAME_MAX];
+} entity_t;
+
+typedef enum conn_state {
+    ST_WAIT = 0,    /* no socket; next attempt at retry_at_ms */
+    ST_CONNECTING,  /* socket open, CONNACK not yet received */
+    ST_CONNECTED
+} conn_state_t;
+
+struct trkd_mqtt {
+    struct mosquitto *mosq;
+    char base[96], node[NAME_MAX_], disc[96], release[32];
+    char avail_topic[TRKD_MQTT_TOPIC_MAX], status_topic[TRKD_MQTT_TOPIC_MAX];
+    int qos;
+    unsigned kinds, backoff_min, backoff_max, backoff;
+    int64_t retry_at_ms;
+    conn_state_t state;
+    entity_t *entities;
+    size_t n_entities, max_entities;
+    trkd_mqtt_queue_t queue;
+    trkd_mqtt_stats_t st;
+    trkd_pub_log_t log;
+};
+
+static int64_t now_ms(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+trk_status_t trkd_mqtt_object_id(const char *entity, char *out, size_t cap)
+{
+    size_t i, n;
+
+    if (entity == NULL || out == NULL || entity[0] == '\0')
+        return TRK_E_ARG;
+    n = strlen(entity);
+    if (cap <= n)
+        return TRK_E_NOMEM;
+    for (i = 0; i < n; i++) {
+        char c = entity[i];
+        int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                 c == '_' || c == '-';
+        out[i] = ok ? c : '_';
+    }
+    out[n] = '\0';
+    return TRK_OK;
+}
+
+/* A configured id goes into topics and unique ids unchanged, so it must already be clean. */
+static int clean_id(const char *s)
+{
+    char tmp[NAME_MAX_];
+
+    return trkd_mqtt_object_id(s, tmp, sizeof tmp) == TRK_OK && strcmp(tmp, s) == 0;
+}
+
+/* A topic prefix may hold '/' levels but no wildcards. */
+static int clean_prefix(const char *s, size_t cap)
+{
+    return strlen(s) < cap && strpbrk(s, "+#") == NULL;
+}
+
+/* Hand a message to libmosquitto if the connection takes it now, else queue it. */
+static void send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len,
+                          int qos, int retain)
+{
+    if (m->state == ST_CONNECTED && m->queue.count == 0 && !mosquitto_want_write(m->mosq) &&
+        mosquitto_publish(m->mosq, NULL, topic, (int)len, payload, qos, retain != 0) ==
+            MOSQ_ERR_SUCCESS) {
+        m->st.published++;
+        return;
+    }
+    if (trkd_mqtt_queue_push(&m->queue, topic, payload, len, retain) != TRK_OK)
+        trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: message for %s too long, not sent", topic);
+}
+
+/* Send queued messages while the connection takes them. */
+static void drain_queue(trkd_mqtt_t *m)
+{
+    const trkd_mqtt_msg_t *q;
+
+    while (m->state == ST_CONNECTED && !mosquitto_want_write(m->mosq) &&
+           (q = trkd_mqtt_queue_front(&m->queue)) != NULL) {
+        if (mosquitto_publish(m->mosq, NULL, q->topic, (int)q->len, q->payload, m->qos,
+                              q->retain != 0) != MOSQ_ERR_SUCCESS)
+            return;
+        m->st.published++;
+        trkd_mqtt_queue_pop(&m->queue);
+    }
+}
+
+static void send_discovery(trkd_mqtt_t *m, const entity_t *e)
+{
+    char topic[TRKD_MQTT_TOPIC_MAX], t_state[TRKD_MQTT_TOPIC_MAX], t_attr[TRKD_MQTT_TOPIC_MAX];
+    char uid[2 * NAME_MAX_ + 2], dev_id[NAME_MAX_ + 8], dev_name[NAME_MAX_ + 8];
+    cJSON *o, *dev, *ids;
+    char *txt;
+
+    if (m->disc[0] == '\0' || m->state != ST_CONNECTED)
+        return;
+    snprintf(topic, sizeof topic, "%s/device_tracker/%s/%s/config", m->disc, m->node, e->obj);
+    snprintf(t_state, sizeof t_state, "%s/%s/state", m->base, e->obj);
+    snprintf(t_attr, sizeof t_attr, "%s/%s/attributes", m->base, e->obj);
+    snprintf(uid, sizeof uid, "%s_%s", m->node, e->obj);
+    snprintf(dev_id, sizeof dev_id, "trackd_%s", m->node);
+    snprintf(dev_name, sizeof dev_name, "trackd %s", m->node);
+    o = cJSON_CreateObject();
+    dev = cJSON_CreateObject();
+    ids = cJSON_CreateArray();
+    if (o == NULL || dev == NULL || ids == NULL) {
+        cJSON_Delete(o);
+        cJSON_Delete(dev);
+        cJSON_Delete(ids);
+        return;
+    }
+    cJSON_AddItemToArray(ids, cJSON_CreateString(dev_id));
+    cJSON_AddItemToObject(dev, "identifiers", ids);
+    cJSON_AddStringToObject(dev, "name", dev_name);
+    cJSON_AddStringToObject(dev, "model", "trackd");
+    cJSON_AddStringToObject(dev, "sw_version", m->release);
+    cJSON_AddStringToObject(o, "name", e->name);
+    cJSON_AddStringToObject(o, "unique_id", uid);
+    cJSON_AddStringToObject(o, "object_id", e->obj);
+    cJSON_AddStringToObject(o, "state_topic", t_state);
+    cJSON_AddStringToObject(o, "json_attributes_topic", t_attr);
+    cJSON_AddStringToObject(o, "availability_topic", m->avail_topic);
+    cJSON_AddStringToObject(o, "payload_available", "online");
+    cJSON_AddStringToObject(o, "payload_not_available", "offline");
+    cJSON_AddStringToObject(o, "payload_not_home", "not_home");
+    cJSON_AddStringToObject(o, "source_type", "router");
+    cJSON_AddItemToObject(o, "device", dev);
+    txt = cJSON_PrintUnformatted(o);
+    cJSON_Delete(o);
+    if (txt == NULL)
+        return;
+    if (mosquitto_publish(m->mosq, NULL, topic, (int)strlen(txt), txt, 1, true) ==
+        MOSQ_ERR_SUCCESS) {
+        m->st.discoveries++;
+        m->st.published++;
+    }
+    cJSON_free(txt);
+}
+
+static void send_all_discovery(trkd_mqtt_t *m)
+{
+    size_t i;
+
+    for (i = 0; i < m->n_entities; i++)
+        send_discovery(m, &m->entities[i]);
+}
+
+static void schedule_retry(trkd_mqtt_t *m)
+{
+    m->state = ST_WAIT;
+    m->retry_at_ms = now_ms() + m->backoff;
+    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: retrying in %u ms", m->backoff);
+    m->backoff = m->backoff >= m->backoff_max / 2 ? m->backoff_max : m->backoff * 2;
+}
+
+static void on_connect(struct mosquitto *mosq, void *obj, int rc)
+{
+    trkd_mqtt_t *m = obj;
+
+    if (rc != 0) {
+        /* The library closes the socket and reports a disconnect next; only explain why. */
+        trkd_pub_logf(&m->log, LOG_ERR, "mqtt: broker refused the connection: %s",
+                      mosquitto_connack_string(rc));
+        return;
+    }
+    m->state = ST_CONNECTED;
+    m->backoff = m->backoff_min;
+    m->st.connected = 1;
+    m->st.connects++;
+    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: connected");
+    mosquitto_publish(mosq, NULL, m->avail_topic, 6, "online", 1, true);
+    m->st.published++;
+    if (m->disc[0] != '\0')
+        mosquitto_subscribe(mosq, NULL, m->status_topic, 1);
+    send_all_discovery(m);
+    drain_queue(m);
+}
+
+static void on_disconnect(struct mosquitto *mosq, void *obj, int rc)
+{
+    trkd_mqtt_t *m = obj;
+
+    (void)mosq;
+    if (m->state == ST_WAIT)
+        return;
+    m->st.connected = 0;
+    m->st.disconnects++;
+    trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: connection lost (%s)",
+                  rc == MOSQ_ERR_ERRNO ? strerror(errno) : mosquitto_strerror(rc));
+    schedule_retry(m);
+}
+
+static void on_message(struct mosquitto *mosq, void *obj, const struct mosquitto_message *msg)
+{
+    trkd_mqtt_t *m = obj;
+
+    (void)mosq;
+    if (strcmp(msg->topic, m->status_topic) == 0 && msg->payloadlen == 6 &&
+        memcmp(msg->payload, "online", 6) == 0) {
+        trkd_pub_logf(&m->log, LOG_INFO, "mqtt: Home Assistant online, resending discovery");
+        send_all_discovery(m);
+    }
+}
+
+static void try_connect(trkd_mqtt_t *m, int first, const char *host, int port, int keepalive)
+{
+    int rc = first ? mosquitto_connect_async(m->mosq, host, port, keepalive)
+                   : mosquitto_reconnect_async(m->mosq);
+
+    if (rc == MOSQ_ERR_SUCCESS) {
+        m->state = ST_CONNECTING;
+        return;
+    }
+    trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: cannot connect: %s",
+                  rc == MOSQ_ERR_ERRNO ? strerror(errno) : mosquitto_strerror(rc));
+    schedule_retry(m);
+}
+
+static trk_status_t copy_str(char *dst, size_t cap, const char *src, const char *dflt)
+{
+    const char *s = src != NULL ? src : dflt;
+
+    if (strlen(s) >= cap)
+        return TRK_E_CONFIG;
+    strcpy(dst, s);
+    return TRK_OK;
+}
+
+static trk_status_t configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
+{
+    int tls = cfg->ca_file != NULL || cfg->ca_path != NULL;
+    int rc;
+
+    if (cfg->qos < 0 || cfg->qos > 1 || cfg->port < 0 || cfg->port > 65535 ||
+        (cfg->cert_file != NULL) != (cfg->key_file != NULL) ||
+        (cfg->password != NULL && cfg->username == NULL) ||
+        (cfg->kinds & ~(TRKD_MQTT_KIND_RT | TRKD_MQTT_KIND_SMOOTHED)) != 0)
+        return TRK_E_CONFIG;
+    if (copy_str(m->base, sizeof m->base, cfg->base_topic, "trackd") != TRK_OK ||
+        copy_str(m->node, sizeof m->node, cfg->node_id, "trackd") != TRK_OK ||
+        copy_str(m->disc, sizeof m->disc, cfg->discovery_prefix, "homeassistant") != TRK_OK ||
+        copy_str(m->release, sizeof m->release, cfg->release, TRKD_RELEASE) != TRK_OK ||
+        m->base[0] == '\0' || !clean_prefix(m->base, sizeof m->base) ||
+        !clean_prefix(m->disc, sizeof m->disc) || !clean_id(m->node))
+        return TRK_E_CONFIG;
+    snprintf(m->avail_topic, sizeof m->avail_topic, "%s/availability", m->base);
+    snprintf(m->status_topic, sizeof m->status_topic, "%s/status", m->disc);
+    m->qos = cfg->qos;
+    m->kinds = cfg->kinds ? cfg->kinds : TRKD_MQTT_KIND_RT;
+    m->backoff_min = cfg->backoff_min_ms ? cfg->backoff_min_ms : 1000;
+    m->backoff_max = cfg->backoff_max_ms ? cfg->backoff_max_ms : 60000;
+    if (m->backoff_max < m->backoff_min)
+        m->backoff_max = m->backoff_min;
+    m->backoff = m->backoff_min;
+    mosquitto_int_option(m->mosq, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V311);
+    if (cfg->username != NULL &&
+        mosquitto_username_pw_set(m->mosq, cfg->username, cfg->password) != MOSQ_ERR_SUCCESS)
+        return TRK_E_CONFIG;
+    if (tls) {
+        rc = mosquitto_tls_set(m->mosq, cfg->ca_file, cfg->ca_path, cfg->cert_file,
+                               cfg->key_file, NULL);
+        if (rc == MOSQ_ERR_NOT_SUPPORTED)
+            return TRK_E_UNSUPPORTED;
+        if (rc != MOSQ_ERR_SUCCESS) {
+            trkd_pub_logf(&m->log, LOG_ERR, "mqtt: TLS settings rejected: %s",
+                          mosquitto_strerror(rc));
+            return TRK_E_CONFIG;
+        }
+    } else if (cfg->cert_file != NULL) {
+        return TRK_E_CONFIG;
+    }
+    if (mosquitto_will_set(m->mosq, m->avail_topic, 7, "offline", 1, true) != MOSQ_ERR_SUCCESS)
+        return TRK_E_CONFIG;
+    return TRK_OK;
+}
+
+trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
+{
+    trkd_mqtt_t *m;
+    char client_id[NAME_MAX_ + 8];
+    trk_status_t st;
+    int tls;
+
+    if (cfg == NULL || out == NULL)
+        return TRK_E_ARG;
+    *out = NULL;
+    m = calloc(1, sizeof *m);
+    if (m == NULL)
+        return TRK_E_NOMEM;
+    m->log = cfg->log;
+    m->max_entities = cfg->max_entities ? cfg->max_entities : 256;
+    m->entities = calloc(m->max_entities, sizeof *m->entities);
+    st = m->entities != NULL ? trkd_mqtt_queue_init(&m->queue, cfg->queue_max ? cfg->queue_max
+                                                                              : 256)
+                             : TRK_E_NOMEM;
+    if (st == TRK_OK) {
+        mosquitto_lib_init();
+        snprintf(client_id, sizeof client_id, "trackd-%.*s", NAME_MAX_ - 1,
+                 cfg->node_id ? cfg->node_id : "trackd");
+        m->mosq = mosquitto_new(cfg->client_id ? cfg->client_id : client_id, true, m);
+        st = m->mosq != NULL ? configure(m, cfg) : TRK_E_NOMEM;
+    }
+    if (st != TRK_OK) {
+        if (st == TRK_E_CONFIG)
+            trkd_pub_logf(&m->log, LOG_ERR, "mqtt: invalid settings");
+        trkd_mqtt_close(m);
+        return st;
+    }
+    mosquitto_connect_callback_set(m->mosq, on_connect);
+    mosquitto_disconnect_callback_set(m->mosq, on_disconnect);
+    mosquitto_message_callback_set(m->mosq, on_message);
+    tls = cfg->ca_file != NULL || cfg->ca_path != NULL;
+    m->state = ST_WAIT;
+    try_connect(m, 1, cfg->host ? cfg->host : "127.0.0.1",
+                cfg->port ? cfg->port : (tls ? 8883 : 1883),
+                cfg->keepalive_s > 0 ? cfg->keepalive_s : 60);
+    *out = m;
+    return TRK_OK;
+}
+
+/* At shutdown only: wait up to 10 x 50 ms for the socket to take what is pending. */
+static void flush_bounded(trkd_mqtt_t *m)
+{
+    int i;
+
+    for (i = 0; i < 10 && mosquitto_want_write(m->mosq); i++) {
+        struct pollfd p = {mosquitto_socket(m->mosq), POLLOUT, 0};
+        if (poll(&p, 1, 50) > 0)
+            mosquitto_loop_write(m->mosq, 1);
+    }
+}
+
+void trkd_mqtt_close(trkd_mqtt_t *m)
+{
+
+    if (m == NULL)
+        return;
+    if (m->mosq != NULL) {
+        if (m->state == ST_CONNECTED) {
+            mosquitto_publish(m->mosq, NULL, m->avail_topic, 7, "offline", 1, true);
+            /* Give the socket a bounded chance to take "offline" before DISCONNECT (after
+             * which the broker no longer sends the will). */
+            flush_bounded(m);
+            m->state = ST_WAIT;
+            mosquitto_disconnect(m->mosq);
+            flush_bounded(m);
+        }
+        mosquitto_destroy(m->mosq);
+    }
+    trkd_mqtt_queue_free(&m->queue);
+    free(m->entities);
+    free(m);
+}
+
+static entity_t *find_or_add(trkd_mqtt_t *m, const char *name, int *added)
+{
+    size_t i;
+    entity_t *e;
+
+    *added = 0;
+    for (i = 0; i < m->n_entities; i++)
+        if (strcmp(m->entities[i].name, name) == 0)
+            return &m->entities[i];
+    if (m->n_entities == m->max_entities) {
+        m->st.entities_refused++;
+        return NULL;
+    }
+    e = &m->entities[m->n_entities];
+    if (strlen(name) >= sizeof e->name ||
+        trkd_mqtt_object_id(name, e->obj, sizeof e->obj) != TRK_OK)
+        return NULL;
+    strcpy(e->name, name);
+    m->n_entities++;
+    *added = 1;
+    return e;
+}
+
+trk_status_t trkd_mqtt_announce(trkd_mqtt_t *m, const char *entity)
+{
+    entity_t *e;
+    int added;
+
+    if (m == NULL || entity == NULL || entity[0] == '\0' ||
+        strlen(entity) >= TRKD_ENTITY_NAME_MAX)
+        return TRK_E_ARG;
+    e = find_or_add(m, entity, &added);
+    if (e == NULL)
+        return TRK_E_RANGE;
+    if (added)
+        send_discovery(m, e);
+    return TRK_OK;
+}
+
+/* Topic of an entity; entities beyond max_entities still get one (no discovery). */
+static trk_status_t entity_topic(trkd_mqtt_t *m, const char *entity, const char *leaf,
+                                 char *topic, size_t cap)
+{
+    char obj[TRKD_ENTITY_NAME_MAX];
+
+    if (memchr(entity, '\0', TRKD_ENTITY_NAME_MAX) == NULL || entity[0] == '\0')
+        return TRK_E_ARG;
+    (void)trkd_mqtt_announce(m, entity);
+    if (trkd_mqtt_object_id(entity, obj, sizeof obj) != TRK_OK)
+        return TRK_E_ARG;
+    snprintf(topic, cap, "%s/%s/%s", m->base, obj, leaf);
+    return TRK_OK;
+}
+
+trk_status_t trkd_mqtt_position(trkd_mqtt_t *m, const trkd_position_t *p)
+{
+    char topic[TRKD_MQTT_TOPIC_MAX], json[TRKD_JSON_MAX];
+    const char *state;
+    size_t len;
+    trk_status_t st;
+
+    if (m == NULL || p == NULL)
+        return TRK_E_ARG;
+    st = trkd_json_position(p, json, sizeof json, &len);
+    if (st != TRK_OK)
+        return st == TRK_E_IO ? TRK_OK : st;
+    if ((m->kinds & (1u << p->kind)) == 0)
+        return TRK_OK;
+    st = entity_topic(m, p->entity, "state", topic, sizeof topic);
+    if (st != TRK_OK)
+        return st;
+    state = memchr(p->room, '\0', sizeof p->room) != NULL && p->room[0] != '\0' ? p->room
+                                                                                : "not_home";
+    send_or_queue(m, topic, state, strlen(state), m->qos, 1);
+    if (entity_topic(m, p->entity, "attributes", topic, sizeof topic) == TRK_OK)
+        send_or_queue(m, topic, json, len, m->qos, 1);
+    return TRK_OK;
+}
+
+trk_status_t trkd_mqtt_tag(trkd_mqtt_t *m, const trkd_tag_status_t *s)
+{
+    char topic[TRKD_MQTT_TOPIC_MAX], json[TRKD_JSON_MAX];
+    size_t len;
+    trk_status_t st;
+
+    if (m == NULL || s == NULL)
+        return TRK_E_ARG;
+    st = trkd_json_tag(s, json, sizeof json, &len);
+    if (st != TRK_OK)
+        return st == TRK_E_IO ? TRK_OK : st;
+    if (s->entity[0] == '\0')
+        return TRK_OK;
+    st = entity_topic(m, s->entity, "tag", topic, sizeof topic);
+    if (st != TRK_OK)
+        return st;
+    send_or_queue(m, topic, json, len, m->qos, 1);
+    return TRK_OK;
+}
+
+size_t trkd_mqtt_pollfds(const trkd_mqtt_t *m, struct pollfd *fds, size_t cap)
+{
+    int fd;
+
+    if (m == NULL || m->state == ST_WAIT)
+        return 0;
+    fd = mosquitto_socket(m->mosq);
+    if (fd < 0)
+        return 0;
+    if (cap > 0) {
+        fds[0].fd = fd;
+        fds[0].events = (short)(POLLIN | (mosquitto_want_write(m->mosq) ? POLLOUT : 0));
+        fds[0].revents = 0;
+    }
+    return 1;
+}
+
+int trkd_mqtt_timeout_ms(const trkd_mqtt_t *m)
+{
+    int64_t d;
+
+    if (m == NULL)
+        return 1000;
+    if (m->state != ST_WAIT)
+        return 1000; /* keepalive is checked by mosquitto_loop_misc() at this pace */
+    d = m->retry_at_ms - now_ms();
+    return d < 0 ? 0 : d > 1000 ? 1000 : (int)d;
+}
+
+void trkd_mqtt_handle(trkd_mqtt_t *m, const struct pollfd *fds, size_t n)
+{
+    size_t k;
+    int fd;
+
+    if (m == NULL)
+        return;
+    if (m->state == ST_WAIT) {
+        if (now_ms() >= m->retry_at_ms)
+            try_connect(m, 0, NULL, 0, 0);
+        return;
+    }
+    fd = mosquitto_socket(m->mosq);
+    for (k = 0; fds != NULL && k < n && m->state != ST_WAIT; k++) {
+        if (fds[k].fd != fd || fd < 0 || fds[k].revents == 0)
+            continue;
+        if (fds[k].revents & (POLLIN | POLLHUP | POLLERR))
+            mosquitto_loop_read(m->mosq, 1);
+        if (m->state != ST_WAIT && (fds[k].revents & POLLOUT))
+            mosquitto_loop_write(m->mosq, 1);
+    }
+    if (m->state != ST_WAIT)
+        mosquitto_loop_misc(m->mosq);
+    if (m->state == ST_CONNECTED)
+        drain_queue(m);
+}
+
+trk_status_t trkd_mqtt_stats(const trkd_mqtt_t *m, trkd_mqtt_stats_t *st)
+{
+    if (m == NULL || st == NULL)
+        return TRK_E_ARG;
+    *st = m->st;
+    st->queued = m->queue.count;
+    st->dropped = m->queue.dropped;
+    st->entities = m->n_entities;
+    return TRK_OK;
+}

@@ -1,0 +1,65 @@
+/**
+ * @file mqtt_queue.h
+ * @brief Internal to the MQTT publisher: the bounded queue of messages waiting for the broker.
+ *
+ * libmosquitto's own queue has no bound, so messages go there only while the connection
+ * takes them; otherwise they wait here. When the queue is full the OLDEST message is dropped
+ * (the newest position is the one worth having) and counted.
+ */
+#ifndef TRKD_MQTT_QUEUE_H
+#define TRKD_MQTT_QUEUE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "trk/status.h"
+
+#define TRKD_MQTT_TOPIC_MAX 256
+#define TRKD_MQTT_PAYLOAD_MAX 1024
+
+typedef struct trkd_mqtt_msg {
+    char topic[TRKD_MQTT_TOPIC_MAX];
+    char payload[TRKD_MQTT_PAYLOAD_MAX];
+    size_t len;
+    uint8_t retain;
+} trkd_mqtt_msg_t;
+
+typedef struct trkd_mqtt_queue {
+    trkd_mqtt_msg_t *slots;  /**< cap slots */
+    size_t cap, head, count; /**< head: index of the oldest message */
+    uint64_t dropped;        /**< messages dropped because the queue was full */
+} trkd_mqtt_queue_t;
+
+/**
+ * @brief Allocate the slots.
+ * @param q the queue (zeroed first).
+ * @param cap number of messages it holds (>= 1).
+ * @return TRK_OK; TRK_E_ARG on NULL or cap 0; TRK_E_NOMEM.
+ */
+trk_status_t trkd_mqtt_queue_init(trkd_mqtt_queue_t *q, size_t cap);
+
+/** @brief Free the slots. @param q the queue; NULL is ignored. */
+void trkd_mqtt_queue_free(trkd_mqtt_queue_t *q);
+
+/**
+ * @brief Append a message, dropping the oldest one when full.
+ * @param q the queue.
+ * @param topic the topic (shorter than TRKD_MQTT_TOPIC_MAX).
+ * @param payload the payload bytes.
+ * @param len payload length (at most TRKD_MQTT_PAYLOAD_MAX).
+ * @param retain retain flag.
+ * @return TRK_OK; TRK_E_ARG on NULL; TRK_E_RANGE when topic or payload is too long.
+ */
+trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const void *payload,
+                                  size_t len, int retain);
+
+/**
+ * @brief The oldest message, or NULL when empty. It stays queued until trkd_mqtt_queue_pop().
+ * @param q the queue.
+ */
+const trkd_mqtt_msg_t *trkd_mqtt_queue_front(const trkd_mqtt_queue_t *q);
+
+/** @brief Remove the oldest message (no-op when empty). @param q the queue. */
+void trkd_mqtt_queue_pop(trkd_mqtt_queue_t *q);
+
+#endif /* TRKD_MQTT_QUEUE_H */

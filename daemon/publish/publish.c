@@ -1,0 +1,155 @@
+#include "publish.h"
+
+#include <stdlib.h>
+
+struct trkd_publish {
+    trkd_out_t out;       /* out.f NULL: no line output */
+    trkd_sock_t *sock;
+    trkd_mqtt_t *mqtt;
+    size_t sock_fds;
+};
+
+trk_status_t trkd_publish_open(const trkd_publish_cfg_t *cfg, trkd_publish_t **out)
+{
+    trkd_publish_t *p;
+    trk_status_t st = TRK_OK;
+
+    if (cfg == NULL || out == NULL)
+        return TRK_E_ARG;
+    *out = NULL;
+    p = calloc(1, sizeof *p);
+    if (p == NULL)
+        return TRK_E_NOMEM;
+    p->out.f = cfg->out;
+    if (cfg->sock != NULL) {
+        trkd_sock_cfg_t sc = *cfg->sock;
+
+        if (sc.log.fn == NULL)
+            sc.log = cfg->log;
+        st = trkd_sock_open(&sc, &p->sock);
+        p->sock_fds = 2 + (sc.max_clients ? sc.max_clients : TRKD_SOCK_DEFAULT_CLIENTS);
+    }
+    if (st == TRK_OK && cfg->mqtt != NULL) {
+        trkd_mqtt_cfg_t mc = *cfg->mqtt;
+
+        if (mc.log.fn == NULL)
+            mc.log = cfg->log;
+        st = trkd_mqtt_open(&mc, &p->mqtt);
+    }
+    if (st != TRK_OK) {
+        trkd_publish_close(p);
+        return st;
+    }
+    *out = p;
+    return TRK_OK;
+}
+
+void trkd_publish_close(trkd_publish_t *p)
+{
+    if (p == NULL)
+        return;
+    trkd_mqtt_close(p->mqtt);
+    trkd_sock_close(p->sock);
+    free(p);
+}
+
+trk_status_t trkd_publish_announce(trkd_publish_t *p, const char *entity)
+{
+    if (p == NULL || entity == NULL)
+        return TRK_E_ARG;
+    return p->mqtt != NULL ? trkd_mqtt_announce(p->mqtt, entity) : TRK_OK;
+}
+
+/* The same line to the stream and the socket clients. */
+static trk_status_t lines(trkd_publish_t *p, const char *json, size_t len)
+{
+    trk_status_t st = TRK_OK;
+
+    if (p->out.f != NULL)
+        st = trkd_out_line(&p->out, json, len);
+    if (p->sock != NULL)
+        trkd_sock_send(p->sock, json, len);
+    return st;
+}
+
+trk_status_t trkd_publish_position(trkd_publish_t *p, const trkd_position_t *pos)
+{
+    char json[TRKD_JSON_MAX];
+    size_t len;
+    trk_status_t st;
+
+    if (p == NULL || pos == NULL)
+        return TRK_E_ARG;
+    st = trkd_json_position(pos, json, sizeof json, &len);
+    if (st != TRK_OK)
+        return st;
+    if (p->mqtt != NULL)
+        trkd_mqtt_position(p->mqtt, pos);
+    return lines(p, json, len);
+}
+
+trk_status_t trkd_publish_tag(trkd_publish_t *p, const trkd_tag_status_t *s)
+{
+    char json[TRKD_JSON_MAX];
+    size_t len;
+    trk_status_t st;
+
+    if (p == NULL || s == NULL)
+        return TRK_E_ARG;
+    st = trkd_json_tag(s, json, sizeof json, &len);
+    if (st != TRK_OK)
+        return st;
+    if (p->mqtt != NULL)
+        trkd_mqtt_tag(p->mqtt, s);
+    return lines(p, json, len);
+}
+
+size_t trkd_publish_pollfds(const trkd_publish_t *p, struct pollfd *fds, size_t cap)
+{
+    size_t n = 0, k;
+
+    if (p == NULL)
+        return 0;
+    if (p->sock != NULL) {
+        k = trkd_sock_pollfds(p->sock, fds, cap);
+        n += k;
+    }
+    if (p->mqtt != NULL)
+        n += trkd_mqtt_pollfds(p->mqtt, n < cap ? fds + n : NULL, n < cap ? cap - n : 0);
+    return n;
+}
+
+size_t trkd_publish_max_fds(const trkd_publish_t *p)
+{
+    return p == NULL ? 0 : p->sock_fds + (p->mqtt != NULL ? 1 : 0);
+}
+
+int trkd_publish_timeout_ms(const trkd_publish_t *p)
+{
+    return p != NULL && p->mqtt != NULL ? trkd_mqtt_timeout_ms(p->mqtt) : -1;
+}
+
+void trkd_publish_handle(trkd_publish_t *p, const struct pollfd *fds, size_t n)
+{
+    if (p == NULL)
+        return;
+    if (p->sock != NULL)
+        trkd_sock_handle(p->sock, fds, n);
+    if (p->mqtt != NULL)
+        trkd_mqtt_handle(p->mqtt, fds, n);
+}
+
+trkd_sock_t *trkd_publish_sock(trkd_publish_t *p)
+{
+    return p != NULL ? p->sock : NULL;
+}
+
+trkd_mqtt_t *trkd_publish_mqtt(trkd_publish_t *p)
+{
+    return p != NULL ? p->mqtt : NULL;
+}
+
+const trkd_out_t *trkd_publish_out(const trkd_publish_t *p)
+{
+    return p != NULL && p->out.f != NULL ? &p->out : NULL;
+}

@@ -1,0 +1,367 @@
+#include "sock.h"
+
+#include <arpa/inet.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <syslog.h>
+#include <unistd.h>
+
+#include "json.h"
+
+#ifndef TRKD_RELEASE
+#define TRKD_RELEASE "unknown"
+#endif
+
+typedef struct client {
+    int fd;          /* -1 when the slot is free */
+    size_t len;      /* bytes pending at buf */
+    char *buf;       /* client_buf bytes */
+} client_t;
+
+struct trkd_sock {
+    int unix_fd, tcp_fd;
+    int tcp_port;
+    char unix_path[sizeof(((struct sockaddr_un *)0)->sun_path)];
+    char banner[TRKD_JSON_MAX + 1];
+    size_t banner_len;
+    size_t max_clients, client_buf;
+    client_t *clients;
+    trkd_sock_stats_t st;
+    trkd_pub_log_t log;
+};
+
+static int set_nonblock(int fd)
+{
+    int fl = fcntl(fd, F_GETFL);
+
+    if (fl < 0 || fcntl(fd, F_SETFL, fl | O_NONBLOCK) < 0)
+        return -1;
+    return fcntl(fd, F_SETFD, FD_CLOEXEC);
+}
+
+/* A socket file that nobody accepts on is left over from a crash and may be replaced;
+ * anything else at the path is not ours to remove. */
+static trk_status_t clear_stale(trkd_sock_t *s, const struct sockaddr_un *sa)
+{
+    struct stat sb;
+    int fd;
+
+    if (lstat(sa->sun_path, &sb) != 0)
+        return TRK_OK;
+    if (!S_ISSOCK(sb.st_mode)) {
+        trkd_pub_logf(&s->log, LOG_ERR, "socket: %s exists and is not a socket", sa->sun_path);
+        return TRK_E_IO;
+    }
+    fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd >= 0 && connect(fd, (const struct sockaddr *)sa, sizeof *sa) == 0) {
+        close(fd);
+        trkd_pub_logf(&s->log, LOG_ERR, "socket: %s is in use by another process",
+                      sa->sun_path);
+        return TRK_E_IO;
+    }
+    if (fd >= 0)
+        close(fd);
+    unlink(sa->sun_path);
+    return TRK_OK;
+}
+
+static trk_status_t open_unix(trkd_sock_t *s, const char *path)
+{
+    struct sockaddr_un sa;
+    trk_status_t st;
+
+    memset(&sa, 0, sizeof sa);
+    sa.sun_family = AF_UNIX;
+    if (strlen(path) >= sizeof sa.sun_path)
+        return TRK_E_CONFIG;
+    strcpy(sa.sun_path, path);
+    st = clear_stale(s, &sa);
+    if (st != TRK_OK)
+        return st;
+    s->unix_fd = socket(AF_UNIX, SOCK_STREAM, 0);
+    if (s->unix_fd < 0 || set_nonblock(s->unix_fd) != 0 ||
+        bind(s->unix_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
+        listen(s->unix_fd, 8) != 0) {
+        trkd_pub_logf(&s->log, LOG_ERR, "socket: cannot listen on %s: %s", path,
+                      strerror(errno));
+        return TRK_E_IO;
+    }
+    strcpy(s->unix_path, path);
+    trkd_pub_logf(&s->log, LOG_INFO, "socket: listening on %s", path);
+    return TRK_OK;
+}
+
+static trk_status_t open_tcp(trkd_sock_t *s, const char *addr, int port)
+{
+    struct sockaddr_in sa;
+    socklen_t sl = sizeof sa;
+    int one = 1;
+
+    if (port > 65535)
+        return TRK_E_CONFIG;
+    memset(&sa, 0, sizeof sa);
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons((uint16_t)port);
+    if (inet_pton(AF_INET, addr, &sa.sin_addr) != 1) {
+        trkd_pub_logf(&s->log, LOG_ERR, "socket: bad TCP address '%s'", addr);
+        return TRK_E_CONFIG;
+    }
+    s->tcp_fd = socket(AF_INET, SOCK_STREAM, 0);
+    if (s->tcp_fd < 0 || set_nonblock(s->tcp_fd) != 0 ||
+        setsockopt(s->tcp_fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
+        bind(s->tcp_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
+        listen(s->tcp_fd, 8) != 0 ||
+        getsockname(s->tcp_fd, (struct sockaddr *)&sa, &sl) != 0) {
+        trkd_pub_logf(&s->log, LOG_ERR, "socket: cannot listen on %s:%d: %s", addr, port,
+                      strerror(errno));
+        return TRK_E_IO;
+    }
+    s->tcp_port = ntohs(sa.sin_port);
+    trkd_pub_logf(&s->log, LOG_INFO, "socket: listening on %s:%d", addr, s->tcp_port);
+    return TRK_OK;
+}
+
+trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out)
+{
+    trkd_sock_t *s;
+    trk_status_t st = TRK_OK;
+    int want_unix;
+    size_t i;
+
+    if (cfg == NULL || out == NULL)
+        return TRK_E_ARG;
+    *out = NULL;
+    want_unix = cfg->unix_path != NULL && cfg->unix_path[0] != '\0';
+    if (!want_unix && cfg->tcp_port < 0)
+        return TRK_E_ARG;
+    s = calloc(1, sizeof *s);
+    if (s == NULL)
+        return TRK_E_NOMEM;
+    s->unix_fd = s->tcp_fd = s->tcp_port = -1;
+    s->log = cfg->log;
+    s->max_clients = cfg->max_clients ? cfg->max_clients : TRKD_SOCK_DEFAULT_CLIENTS;
+    s->client_buf = cfg->client_buf ? cfg->client_buf : TRKD_SOCK_DEFAULT_BUF;
+    s->clients = calloc(s->max_clients, sizeof *s->clients);
+    if (s->clients == NULL) {
+        free(s);
+        return TRK_E_NOMEM;
+    }
+    for (i = 0; i < s->max_clients; i++)
+        s->clients[i].fd = -1;
+    st = trkd_json_version(cfg->release ? cfg->release : TRKD_RELEASE, s->banner,
+                           sizeof s->banner - 1, &s->banner_len);
+    if (st == TRK_OK) {
+        s->banner[s->banner_len++] = '\n';
+        if (s->banner_len > s->client_buf)
+            st = TRK_E_ARG;
+    }
+    if (st == TRK_OK && want_unix)
+        st = open_unix(s, cfg->unix_path);
+    if (st == TRK_OK && cfg->tcp_port >= 0)
+        st = open_tcp(s, cfg->tcp_addr ? cfg->tcp_addr : "127.0.0.1", cfg->tcp_port);
+    if (st != TRK_OK) {
+        trkd_sock_close(s);
+        return st;
+    }
+    *out = s;
+    return TRK_OK;
+}
+
+static void drop(trkd_sock_t *s, client_t *c, const char *why)
+{
+    trkd_pub_logf(&s->log, LOG_INFO, "socket: client %d disconnected (%s)", c->fd, why);
+    close(c->fd);
+    free(c->buf);
+    c->fd = -1;
+    c->buf = NULL;
+    c->len = 0;
+    s->st.clients--;
+}
+
+/* Write what the socket takes now; 0 on success (also when some remains), -1 on error. */
+static int flush(client_t *c)
+{
+    size_t off = 0;
+
+    while (off < c->len) {
+        ssize_t n = send(c->fd, c->buf + off, c->len - off, MSG_NOSIGNAL | MSG_DONTWAIT);
+        if (n > 0) {
+            off += (size_t)n;
+        } else if (n < 0 && errno == EINTR) {
+            continue;
+        } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+            break;
+        } else {
+            return -1;
+        }
+    }
+    memmove(c->buf, c->buf + off, c->len - off);
+    c->len -= off;
+    return 0;
+}
+
+void trkd_sock_close(trkd_sock_t *s)
+{
+    size_t i;
+
+    if (s == NULL)
+        return;
+    for (i = 0; i < s->max_clients; i++)
+        if (s->clients[i].fd >= 0)
+            drop(s, &s->clients[i], "shutdown");
+    if (s->unix_fd >= 0) {
+        close(s->unix_fd);
+        unlink(s->unix_path);
+    }
+    if (s->tcp_fd >= 0)
+        close(s->tcp_fd);
+    free(s->clients);
+    free(s);
+}
+
+static void accept_on(trkd_sock_t *s, int lfd)
+{
+    for (;;) {
+        client_t *c = NULL;
+        size_t i;
+        int fd = accept(lfd, NULL, NULL);
+
+        if (fd < 0)
+            return; /* EAGAIN: nothing more; other errors: try at the next event */
+        for (i = 0; i < s->max_clients && c == NULL; i++)
+            if (s->clients[i].fd < 0)
+                c = &s->clients[i];
+        if (c == NULL || set_nonblock(fd) != 0 || (c->buf = malloc(s->client_buf)) == NULL) {
+            s->st.rejected++;
+            trkd_pub_logf(&s->log, LOG_WARNING, "socket: connection refused (%zu clients)",
+                          s->st.clients);
+            close(fd);
+            continue;
+        }
+        c->fd = fd;
+        memcpy(c->buf, s->banner, s->banner_len);
+        c->len = s->banner_len;
+        s->st.accepted++;
+        s->st.clients++;
+        trkd_pub_logf(&s->log, LOG_INFO, "socket: client %d connected", fd);
+        if (flush(c) != 0)
+            drop(s, c, "write error");
+    }
+}
+
+trk_status_t trkd_sock_send(trkd_sock_t *s, const char *line, size_t len)
+{
+    size_t i;
+
+    if (s == NULL || line == NULL)
+        return TRK_E_ARG;
+    s->st.lines++;
+    for (i = 0; i < s->max_clients; i++) {
+        client_t *c = &s->clients[i];
+
+        if (c->fd < 0)
+            continue;
+        if (c->len + len + 1 > s->client_buf) {
+            s->st.dropped++;
+            trkd_pub_logf(&s->log, LOG_WARNING, "socket: client %d too slow, dropping it",
+                          c->fd);
+            drop(s, c, "too slow");
+            continue;
+        }
+        memcpy(c->buf + c->len, line, len);
+        c->buf[c->len + len] = '\n';
+        c->len += len + 1;
+        if (flush(c) != 0)
+            drop(s, c, "write error");
+    }
+    return TRK_OK;
+}
+
+size_t trkd_sock_pollfds(const trkd_sock_t *s, struct pollfd *fds, size_t cap)
+{
+    size_t n = 0, i;
+
+    if (s == NULL)
+        return 0;
+#define TRKD_PUT(fd_, ev_)                   \
+    do {                                     \
+        if (n < cap) {                       \
+            fds[n].fd = (fd_);               \
+            fds[n].events = (short)(ev_);    \
+            fds[n].revents = 0;              \
+        }                                    \
+        n++;                                 \
+    } while (0)
+    if (s->unix_fd >= 0)
+        TRKD_PUT(s->unix_fd, POLLIN);
+    if (s->tcp_fd >= 0)
+        TRKD_PUT(s->tcp_fd, POLLIN);
+    for (i = 0; i < s->max_clients; i++)
+        if (s->clients[i].fd >= 0)
+            TRKD_PUT(s->clients[i].fd, POLLIN | (s->clients[i].len ? POLLOUT : 0));
+#undef TRKD_PUT
+    return n;
+}
+
+/* Client input is not interpreted; read it so the socket does not fill up, and notice EOF. */
+static int drain(client_t *c)
+{
+    char junk[512];
+
+    for (;;) {
+        ssize_t n = recv(c->fd, junk, sizeof junk, MSG_DONTWAIT);
+        if (n > 0)
+            continue;
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK))
+            return 0;
+        return -1; /* 0: peer closed; other errors: gone */
+    }
+}
+
+void trkd_sock_handle(trkd_sock_t *s, const struct pollfd *fds, size_t n)
+{
+    size_t k, i;
+
+    if (s == NULL || fds == NULL)
+        return;
+    for (k = 0; k < n; k++) {
+        if (fds[k].revents == 0 || fds[k].fd < 0)
+            continue;
+        if (fds[k].fd == s->unix_fd || fds[k].fd == s->tcp_fd) {
+            accept_on(s, fds[k].fd);
+            continue;
+        }
+        for (i = 0; i < s->max_clients; i++) {
+            client_t *c = &s->clients[i];
+
+            if (c->fd != fds[k].fd)
+                continue;
+            if ((fds[k].revents & (POLLIN | POLLHUP | POLLERR)) && drain(c) != 0)
+                drop(s, c, "closed by peer");
+            else if ((fds[k].revents & POLLOUT) && flush(c) != 0)
+                drop(s, c, "write error");
+            break;
+        }
+    }
+}
+
+int trkd_sock_tcp_port(const trkd_sock_t *s)
+{
+    return s != NULL ? s->tcp_port : -1;
+}
+
+trk_status_t trkd_sock_stats(const trkd_sock_t *s, trkd_sock_stats_t *st)
+{
+    if (s == NULL || st == NULL)
+        return TRK_E_ARG;
+    *st = s->st;
+    return TRK_OK;
+}

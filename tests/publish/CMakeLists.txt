@@ -1,0 +1,2 @@
+# Publishers of trackd: JSON encoding, stdout, socket, MQTT (real mosquitto), pcapng (tshark).
+trk_add_host_test(test_publish_json SOURCES test_publish_json.c LIBS trkd_publish m)
