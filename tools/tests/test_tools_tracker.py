@@ -1,0 +1,148 @@
+"""Bindings of libtrack's tracker and baselines (tools/trktools/libtrack.py) on a small site."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from trktools import ffi as trkffi
+
+if not trkffi.lib_path().exists():
+    pytest.skip(f"{trkffi.lib_path()} not built (run `make` first)", allow_module_level=True)
+
+from trktools import libtrack as lt  # noqa: E402
+
+import _synth_site as synth  # noqa: E402
+
+WALK = [(1.5, 4.5), (2.5, 3.5), (3.5, 2.5), (3.5, 1.5), (4.5, 0.5), (5.5, 0.5), (6.5, 1.5),
+        (7.5, 2.5), (8.5, 3.5), (8.5, 4.5), (7.5, 5.5), (6.5, 5.5)]
+
+
+@pytest.fixture(scope="module")
+def site_arrays():
+    return synth.build()
+
+
+@pytest.fixture(scope="module")
+def site(site_arrays):
+    xy, rmap, off, idx, rooms = site_arrays
+    return lt.Site.from_arrays(xy, rmap, off, idx, synth.AP_IDS, step_m=2.0, dt_s=1.0,
+                               rooms=rooms, room_names=["west", "east"], ap_xyz=[(x, y, 1.0) for x, y in synth.APS])
+
+
+def test_site_view(site, site_arrays):
+    xy = site_arrays[0]
+    assert site.n_cells == 60 and site.n_aps == 6
+    np.testing.assert_allclose(site.cells_xy(), xy)
+    assert list(site.ap_ids()) == synth.AP_IDS
+    assert site.room_name(1) == "east"
+    assert list(site.cell_rooms()[:5]) == [0] * 5
+
+
+def test_noiseless_walk_reconstructed(site, site_arrays):
+    rmap = site_arrays[1]
+    trk = lt.Tracker(site, lag=3, entity=42)
+    got_sm = []
+    for i, (x, y) in enumerate(WALK):
+        res = trk.update(synth.meas_at_cell(rmap, synth.cell_at(x, y)), dt=1.0, t=float(i))
+        assert res.rt is not None and res.rt.kind == "rt"
+        assert (res.rt.x, res.rt.y) == (x, y)
+        assert res.rt.entity == 42
+        assert res.rt.room == (0 if x < 5 else 1)
+        assert res.restarted == (i == 0)
+        assert len(res.smoothed) == (1 if i >= 3 else 0)
+        got_sm += res.smoothed
+    got_sm += trk.flush()
+    assert [(p.x, p.y) for p in got_sm] == WALK
+    assert all(p.kind == "smoothed" for p in got_sm)
+    assert [p.t for p in got_sm] == [float(i) for i in range(len(WALK))]
+
+
+def test_run_arrays_and_determinism(site, site_arrays):
+    rmap = site_arrays[1]
+    rng = np.random.default_rng(5)
+    ms = []
+    for x, y in WALK * 3:
+        m = synth.meas_at_cell(rmap, synth.cell_at(x, y))
+        ms.append({k: v + float(rng.normal(0, 4)) for k, v in m.items()})
+    a = lt.Tracker(site, max_paths=20).run(ms)
+    b = lt.Tracker(site, max_paths=20).run(ms)
+    assert a["rt_xy"].shape == (len(ms), 2) and a["sm_xy"].shape == (len(ms), 2)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k])
+    # the smoothed track is walkable: consecutive cells are in the reach table
+    off, idx = site_arrays[2], site_arrays[3]
+    for c0, c1 in zip(a["sm_cell"][:-1], a["sm_cell"][1:]):
+        assert c1 in idx[off[c0]:off[c0 + 1]]
+
+
+def test_empty_and_unknown(site, site_arrays):
+    rmap = site_arrays[1]
+    trk = lt.Tracker(site)
+    m = synth.meas_at_cell(rmap, 13)
+    m[987654] = -40.0
+    res = trk.update(m)
+    assert res.n_unknown_aps == 1 and res.n_pairs == 6
+    res = trk.update({})
+    assert res.rt is None and res.smoothed == []
+    res = trk.update(synth.meas_at_cell(rmap, 13))
+    assert res.steps == 2
+
+
+def test_multi_tag(site, site_arrays):
+    rmap = site_arrays[1]
+    trk = lt.Tracker(site)
+    m = synth.meas_at_cell(rmap, 20)
+    res = trk.update([m, {k: v - 1.0 for k, v in m.items()}])
+    assert res.n_pairs == 12 and res.rt.cell == 20
+
+
+def test_baselines(site, site_arrays):
+    rmap = site_arrays[1]
+    for c in (0, 17, 59):
+        m = synth.meas_at_cell(rmap, c)
+        f = lt.basic(site, m)
+        assert f.cell == c and f.cost < 1e-6 and f.n_pairs == 6
+        w = lt.wls(site, m)
+        assert w.cell == c
+    assert lt.basic(site, synth.meas_at_cell(rmap, 5), n_strongest=2).n_pairs == 2
+    with pytest.raises(lt.TrkError) as e:
+        lt.basic(site, {})
+    assert e.value.status == -9
+
+
+def test_start_cells(site, site_arrays):
+    rmap = site_arrays[1]
+    cells = lt.start_cells(site, synth.meas_at_cell(rmap, 24))
+    assert cells[0] == 24 and len(set(cells.tolist())) == len(cells) <= 41
+    assert len(lt.start_cells(site, synth.meas_at_cell(rmap, 24), start_levels=0)) == 1
+
+
+def test_memory_and_errors(site):
+    assert lt.tracker_mem_size() <= 16384
+    assert lt.Tracker(site).mem_size == lt.tracker_mem_size()
+    assert lt.tracker_mem_size(max_paths=1000) > lt.tracker_mem_size()
+    with pytest.raises(lt.TrkError) as e:
+        lt.Tracker(site, max_paths=0)
+    assert e.value.status == -1
+    with pytest.raises(lt.TrkError) as e:
+        lt.Tracker(site, lag=100000)
+    assert e.value.status == -3
+    with pytest.raises(TypeError):
+        lt.Tracker(site, no_such_setting=1)
+    trk = lt.Tracker(site)
+    with pytest.raises(lt.TrkError):
+        trk.update({1000: float("nan")})
+    with pytest.raises(lt.TrkError):
+        trk.update({1000: -50.0}, dt=-1.0)
+
+
+def test_heading(site, site_arrays):
+    rmap = site_arrays[1]
+    trk = lt.Tracker(site)
+    hs = [trk.update(synth.meas_at_cell(rmap, synth.cell_at(0.5 + i, 3.5))).rt.heading
+          for i in range(4)]
+    assert hs[0] is None and all(abs(h) < 1e-5 for h in hs[1:])
+    assert math.isclose(trk.update(synth.meas_at_cell(rmap, synth.cell_at(3.5, 5.5))).rt.heading,
+                        math.atan2(5.5 - 3.5, 3.5 - 2.0), abs_tol=1e-5)

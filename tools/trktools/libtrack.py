@@ -1,0 +1,387 @@
+"""Pythonic wrapper of libtrack's tracker and baselines (the C code does all the work).
+
+    site = Site.from_arrays(cells_xy, rss_dbm, reach_off, reach_idx, ap_ids, step_m=2, dt_s=1)
+    site = Site.load("office.trksite")               # a compiled site file (trk/sitefile.h)
+    trk = Tracker(site, max_paths=100, lag=9)
+    res = trk.update({1001: -61.0, 1002: -70.5}, dt=1.0, t=12.0)
+    res.rt, res.smoothed                             # Position dataclasses
+    tail = trk.flush()
+    fix = basic(site, {1001: -61.0}); fix = wls(site, meas)
+
+A measurement is a mapping {ap_id: rss_dbm} for one tag, or a sequence of such mappings
+(one per tag of the entity). Position fields follow DESIGN.md: entity, t, x, y, room,
+heading, kind ("rt" | "smoothed"), plus cell, cost and floor.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import ffi as _f
+
+Measurement = Union[Mapping[int, float], Sequence[Mapping[int, float]]]
+
+
+class TrkError(RuntimeError):
+    """A libtrack call failed; `status` is the trk_status_t value."""
+
+    def __init__(self, call: str, status: int):
+        _, lib = _f.load()
+        msg = _f.load()[0].string(lib.trk_status_str(status)).decode()
+        super().__init__(f"{call}: {msg} ({status})")
+        self.status = status
+
+
+def _check(call: str, status: int) -> None:
+    if status != 0:
+        raise TrkError(call, status)
+
+
+@dataclasses.dataclass(frozen=True)
+class Position:
+    entity: int
+    t: float
+    x: float
+    y: float
+    room: Optional[int]
+    heading: Optional[float]
+    kind: str
+    cell: int
+    cost: float
+    floor: int
+
+
+@dataclasses.dataclass(frozen=True)
+class Update:
+    rt: Optional[Position]
+    smoothed: List[Position]
+    n_pairs: int
+    n_unknown_aps: int
+    steps: int
+    n_paths: int
+    restarted: bool
+
+
+@dataclasses.dataclass(frozen=True)
+class Fix:
+    cell: int
+    x: float
+    y: float
+    room: Optional[int]
+    floor: int
+    cost: float
+    n_pairs: int
+    n_unknown_aps: int
+
+
+def _position(p) -> Position:
+    return Position(entity=int(p.entity), t=float(p.t), x=float(p.x), y=float(p.y),
+                    room=None if p.room == _f.ROOM_NONE else int(p.room),
+                    heading=None if math.isnan(p.heading) else float(p.heading),
+                    kind="rt" if p.kind == _f.KIND_RT else "smoothed",
+                    cell=int(p.cell), cost=float(p.cost), floor=int(p.floor))
+
+
+def _meas(meas: Measurement, t: float, entity: int = 0):
+    """A trk_meas_t from a mapping (one tag) or a sequence of mappings (several tags)."""
+    ffi, _ = _f.load()
+    tags = [meas] if isinstance(meas, Mapping) else list(meas)
+    if len(tags) > _f.MAX_TAGS:
+        raise ValueError(f"{len(tags)} tags; at most {_f.MAX_TAGS}")
+    m = ffi.new("trk_meas_t *")
+    m.entity = entity
+    m.t = t
+    m.n_tags = len(tags)
+    for b, tag in enumerate(tags):
+        if len(tag) > _f.MAX_MEAS_APS:
+            raise ValueError(f"tag {b}: {len(tag)} APs; at most {_f.MAX_MEAS_APS}")
+        m.tags[b].tag_id = b
+        m.tags[b].n_aps = len(tag)
+        for i, (ap, rss) in enumerate(tag.items()):
+            m.tags[b].ap[i].ap_id = int(ap)
+            m.tags[b].ap[i].rss_dbm = float(rss)
+    return m
+
+
+class Site:
+    """A trk_site_t and the memory behind it (kept alive as long as this object)."""
+
+    def __init__(self, ptr, keep: list):
+        self._ptr = ptr
+        self._keep = keep
+        self._scratch = None
+
+    # -- construction -------------------------------------------------------------------
+    @classmethod
+    def from_arrays(cls, cells_xy, rss_dbm, reach_off, reach_idx, ap_ids, *, step_m: float,
+                    dt_s: float, cell_size_m: float = 1.0, rooms=None, room_names=None,
+                    ap_xyz=None, ap_offset_db=None, floors=None) -> "Site":
+        """A site from numpy arrays: cells_xy (n, 2) [m]; rss_dbm (n, n_aps) [dBm] with NaN
+        where an AP is not expected to hear; CSR reach_off (n + 1) / reach_idx; ap_ids (n_aps)
+        wire ids; rooms (n) room index per cell (-1: none)."""
+        ffi, lib = _f.load()
+        cells_xy = np.asarray(cells_xy, dtype=np.float32)
+        rss = np.asarray(rss_dbm, dtype=np.float64)
+        n, n_aps = rss.shape
+        if cells_xy.shape != (n, 2):
+            raise ValueError("cells_xy must be (n_cells, 2) and match rss_dbm")
+        reach_off = np.ascontiguousarray(reach_off, dtype=np.uint32)
+        reach_idx = np.ascontiguousarray(reach_idx, dtype=np.uint32)
+        if reach_off.shape != (n + 1,) or reach_off[-1] != reach_idx.size:
+            raise ValueError("reach_off must have n_cells + 1 entries ending at len(reach_idx)")
+        if reach_idx.size and int(reach_idx.max()) >= n:
+            raise ValueError("reach_idx holds a cell index >= n_cells")
+        room = np.full(n, -1) if rooms is None else np.asarray(rooms)
+        n_rooms = int(room.max()) + 1 if room.size and room.max() >= 0 else 0
+        names = list(room_names) if room_names is not None else [f"room{i}" for i in range(n_rooms)]
+        n_rooms = max(n_rooms, len(names))
+
+        c_cells = ffi.new("trk_cell_t[]", n)
+        for i in range(n):
+            c_cells[i].x = float(cells_xy[i, 0])
+            c_cells[i].y = float(cells_xy[i, 1])
+            c_cells[i].room = _f.ROOM_NONE if room[i] < 0 else int(room[i])
+            c_cells[i].floor = 0 if floors is None else int(floors[i])
+        c_aps = ffi.new("trk_ap_t[]", max(1, n_aps))
+        for a in range(n_aps):
+            c_aps[a].id = int(ap_ids[a])
+            if ap_xyz is not None:
+                c_aps[a].x, c_aps[a].y, c_aps[a].z = (float(v) for v in ap_xyz[a])
+            c_aps[a].offset_db = 0.0 if ap_offset_db is None else float(ap_offset_db[a])
+        c_rooms = ffi.new("trk_room_t[]", max(1, n_rooms))
+        for r, name in enumerate(names):
+            c_rooms[r].name = name.encode()[: _f.NAME_MAX - 1]
+        centi = np.where(np.isnan(rss), _f.RSS_NONE, np.round(rss * _f.RSS_SCALE))
+        centi = np.ascontiguousarray(np.clip(centi, -32768, 32767), dtype=np.int16)
+
+        raw = _f.aligned(lib.trk_abi_sizeof(b"trk_site_t"))
+        s = ffi.cast("trk_site_t *", raw)
+        s.n_cells = n
+        s.n_aps = n_aps
+        s.n_rooms = n_rooms
+        s.n_floors = 1 if floors is None else int(np.max(floors)) + 1
+        s.cell_size_m = cell_size_m
+        s.step_m = step_m
+        s.dt_s = dt_s
+        s.cells = c_cells
+        s.aps = c_aps
+        s.rooms = c_rooms
+        s.rss = ffi.cast("int16_t *", ffi.from_buffer(centi))
+        s.reach_off = ffi.cast("uint32_t *", ffi.from_buffer(reach_off))
+        s.reach_idx = ffi.cast("uint32_t *", ffi.from_buffer(reach_idx))
+        return cls(s, [raw, c_cells, c_aps, c_rooms, centi, reach_off, reach_idx])
+
+    @classmethod
+    def load(cls, path: Union[str, Path]) -> "Site":
+        """A compiled site file (trk/sitefile.h), mapped by the C loader without copying."""
+        ffi, lib = _f.load()
+        store_size = lib.trk_abi_sizeof(b"trk_site_store_t")
+        if not _f.has("trk_sitefile_load") or store_size == 0:
+            raise TrkError("trk_sitefile_load (not in this libtrack build)", -12)
+        data = Path(path).read_bytes()
+        buf = _f.aligned(len(data))
+        ffi.memmove(buf, data, len(data))
+        store = _f.aligned(store_size)
+        _check(f"trk_sitefile_load({path})", lib.trk_sitefile_load(buf, len(data), store))
+        # trk_site_t is the first member of trk_site_store_t.
+        return cls(ffi.cast("trk_site_t *", store), [buf, store])
+
+    # -- views --------------------------------------------------------------------------
+    @property
+    def ptr(self):
+        """The trk_site_t * (for other bindings)."""
+        return self._ptr
+
+    @property
+    def n_cells(self) -> int:
+        return int(self._ptr.n_cells)
+
+    @property
+    def n_aps(self) -> int:
+        return int(self._ptr.n_aps)
+
+    @property
+    def step_m(self) -> float:
+        return float(self._ptr.step_m)
+
+    @property
+    def dt_s(self) -> float:
+        return float(self._ptr.dt_s)
+
+    def cells_xy(self) -> np.ndarray:
+        """(n_cells, 2) cell centres [m]."""
+        ffi, _ = _f.load()
+        raw = np.frombuffer(ffi.buffer(self._ptr.cells, self.n_cells * ffi.sizeof("trk_cell_t")),
+                            dtype=np.dtype([("x", "<f4"), ("y", "<f4"), ("room", "<u2"),
+                                            ("floor", "u1"), ("flags", "u1")]))
+        return np.stack([raw["x"], raw["y"]], axis=1).astype(np.float64)
+
+    def cell_rooms(self) -> np.ndarray:
+        ffi, _ = _f.load()
+        return np.array([self._ptr.cells[i].room for i in range(self.n_cells)], dtype=np.int64)
+
+    def ap_ids(self) -> np.ndarray:
+        return np.array([self._ptr.aps[a].id for a in range(self.n_aps)], dtype=np.int64)
+
+    def room_name(self, room: Optional[int]) -> Optional[str]:
+        ffi, _ = _f.load()
+        if room is None or room >= self._ptr.n_rooms:
+            return None
+        return ffi.string(self._ptr.rooms[room].name).decode()
+
+    def scratch(self):
+        """The scratch area shared by this site's trackers (tools are single-threaded)."""
+        if self._scratch is None:
+            ffi, lib = _f.load()
+            size = ffi.new("size_t *")
+            _check("trk_scratch_size", lib.trk_scratch_size(self._ptr, size))
+            buf = _f.aligned(size[0])
+            out = ffi.new("trk_scratch_t **")
+            _check("trk_scratch_init", lib.trk_scratch_init(buf, size[0], self._ptr, out))
+            self._scratch = (buf, out[0])
+        return self._scratch[1]
+
+
+def _cfg(**kw):
+    ffi, lib = _f.load()
+    cfg = ffi.new("trk_tracker_cfg_t *")
+    lib.trk_tracker_cfg_default(cfg)
+    for k, v in kw.items():
+        if v is None:
+            continue
+        if not hasattr(cfg, k) or k in ("comp_fn", "comp_user"):
+            raise TypeError(f"unknown tracker setting {k!r}")
+        setattr(cfg, k, v)
+    return cfg
+
+
+def tracker_mem_size(**settings) -> int:
+    """Bytes of one tracker with these settings (trk_tracker_mem_size)."""
+    ffi, lib = _f.load()
+    size = ffi.new("size_t *")
+    _check("trk_tracker_mem_size", lib.trk_tracker_mem_size(_cfg(**settings), size))
+    return int(size[0])
+
+
+class Tracker:
+    """One entity's tracker in memory owned by this object. Settings are the fields of
+    trk_tracker_cfg_t: entity, max_paths, lag, n_strongest, start_levels, start_spacing_m,
+    restart_gap_s, gate_mse_db2, missing_rss_dbm."""
+
+    def __init__(self, site: Site, **settings):
+        ffi, lib = _f.load()
+        self.site = site
+        self._cfg = _cfg(**settings)
+        size = ffi.new("size_t *")
+        _check("trk_tracker_mem_size", lib.trk_tracker_mem_size(self._cfg, size))
+        self.mem_size = int(size[0])
+        self._buf = _f.aligned(self.mem_size)
+        out = ffi.new("trk_tracker_t **")
+        _check("trk_tracker_init", lib.trk_tracker_init(self._buf, self.mem_size, self._cfg,
+                                                        site.ptr, out))
+        self._t = out[0]
+        self._cap = self._cfg.lag + 1
+        self._sm = ffi.new("trk_position_t[]", self._cap)
+        self._out = ffi.new("trk_update_out_t *")
+        self._time = 0.0
+
+    @property
+    def lag(self) -> int:
+        return int(self._cfg.lag)
+
+    @property
+    def max_paths(self) -> int:
+        return int(self._cfg.max_paths)
+
+    def update(self, meas: Measurement, dt: float = 1.0, t: Optional[float] = None) -> Update:
+        """One update; t defaults to the previous t + dt."""
+        _, lib = _f.load()
+        self._time = self._time + dt if t is None else float(t)
+        m = _meas(meas, self._time, int(self._cfg.entity))
+        o = self._out
+        o.smoothed = self._sm
+        o.smoothed_cap = self._cap
+        _check("trk_tracker_update", lib.trk_tracker_update(self._t, self.site.scratch(), m,
+                                                            float(dt), o))
+        return Update(rt=_position(o.rt) if o.has_rt else None,
+                      smoothed=[_position(self._sm[i]) for i in range(o.n_smoothed)],
+                      n_pairs=int(o.n_pairs), n_unknown_aps=int(o.n_unknown_aps),
+                      steps=int(o.steps), n_paths=int(o.n_paths), restarted=bool(o.restarted))
+
+    def flush(self) -> List[Position]:
+        """End of stream: the remaining smoothed positions; the tracker starts over after."""
+        ffi, lib = _f.load()
+        n = ffi.new("uint32_t *")
+        _check("trk_tracker_flush", lib.trk_tracker_flush(self._t, self._sm, self._cap, n))
+        return [_position(self._sm[i]) for i in range(n[0])]
+
+    def reset(self) -> None:
+        _, lib = _f.load()
+        lib.trk_tracker_reset(self._t)
+
+    def run(self, measurements: Sequence[Measurement], dt: float = 1.0,
+            t0: float = 0.0) -> Dict[str, np.ndarray]:
+        """Feeds a whole track (one measurement per dt) and flushes. Returns numpy arrays:
+        rt_t, rt_xy, rt_cell, rt_room (one row per non-empty update) and sm_t, sm_xy,
+        sm_cell, sm_room (the smoothed track, same length)."""
+        rt: List[Position] = []
+        sm: List[Position] = []
+        for i, meas in enumerate(measurements):
+            res = self.update(meas, dt=dt, t=t0 + i * dt)
+            if res.rt is not None:
+                rt.append(res.rt)
+            sm.extend(res.smoothed)
+        sm.extend(self.flush())
+
+        def arr(ps: List[Position], prefix: str) -> Dict[str, np.ndarray]:
+            return {f"{prefix}_t": np.array([p.t for p in ps]),
+                    f"{prefix}_xy": np.array([(p.x, p.y) for p in ps]).reshape(-1, 2),
+                    f"{prefix}_cell": np.array([p.cell for p in ps], dtype=np.int64),
+                    f"{prefix}_room": np.array([-1 if p.room is None else p.room for p in ps],
+                                               dtype=np.int64)}
+        return {**arr(rt, "rt"), **arr(sm, "sm")}
+
+
+def start_cells(site: Site, meas: Measurement, **settings) -> np.ndarray:
+    """The robust start cells for a measurement (seed sec. 2.4.3), the basic fix first."""
+    ffi, lib = _f.load()
+    cfg = _cfg(**settings)
+    cap = 1 + 8 * int(cfg.start_levels)
+    cells = ffi.new("uint32_t[]", cap)
+    n = ffi.new("uint32_t *")
+    _check("trk_tracker_start_cells",
+           lib.trk_tracker_start_cells(site.ptr, cfg, _meas(meas, 0.0), cells, cap, n))
+    return np.array([cells[i] for i in range(n[0])], dtype=np.int64)
+
+
+def _baseline(fn_name: str, site: Site, meas: Measurement, n_strongest: Optional[int],
+              missing_rss_dbm: Optional[float]) -> Fix:
+    ffi, lib = _f.load()
+    cfg = ffi.new("trk_baseline_cfg_t *")
+    lib.trk_baseline_cfg_default(cfg)
+    if n_strongest is not None:
+        cfg.n_strongest = n_strongest
+    if missing_rss_dbm is not None:
+        cfg.missing_rss_dbm = missing_rss_dbm
+    out = ffi.new("trk_fix_t *")
+    _check(fn_name, getattr(lib, fn_name)(site.ptr, cfg, _meas(meas, 0.0), out))
+    return Fix(cell=int(out.cell), x=float(out.x), y=float(out.y),
+               room=None if out.room == _f.ROOM_NONE else int(out.room), floor=int(out.floor),
+               cost=float(out.cost), n_pairs=int(out.n_pairs),
+               n_unknown_aps=int(out.n_unknown_aps))
+
+
+def basic(site: Site, meas: Measurement, n_strongest: Optional[int] = None,
+          missing_rss_dbm: Optional[float] = None) -> Fix:
+    """Basic fingerprinting: argmin MSE over all cells (seed eq. 3.1/3.2)."""
+    return _baseline("trk_baseline_basic", site, meas, n_strongest, missing_rss_dbm)
+
+
+def wls(site: Site, meas: Measurement, n_strongest: Optional[int] = None,
+        missing_rss_dbm: Optional[float] = None) -> Fix:
+    """Weighted least squares (seed eq. 4.17, weights 1/|RSS|)."""
+    return _baseline("trk_baseline_wls", site, meas, n_strongest, missing_rss_dbm)
