@@ -1,0 +1,117 @@
+/**
+ * @file agg.h
+ * @brief Aggregator building blocks: sniffer clock mapping, duplicate filter, window sums.
+ *
+ * Clocks (docs/trackd.md, "Clocks"): every frame carries the gateway time at which its bytes
+ * were read. Sniffers that stamp frames with their own clock (microseconds since their boot)
+ * let us undo the read latency (USB batching, a node buffering 15 reports in one packet):
+ * per source we track offset = min(gateway - device) over the recent past, which is the
+ * smallest transport latency seen, and place each frame at device + offset. The estimate may
+ * only creep upward slowly (TRKD_CLOCK_CREEP_PPM) so a burst of delayed reads does not move
+ * it, and it is re-seeded when the device clock jumps (reboot, wrap the parser could not
+ * see, a replug). The mapped time is never later than the read time. Sources without a
+ * device clock use the read time as is. Windows are then cut on the gateway time line,
+ * which is common to all sources.
+ */
+#ifndef TRKD_AGG_H
+#define TRKD_AGG_H
+
+#include <stdint.h>
+#include "trk/meas.h"
+#include "trk/status.h"
+
+/** (tag, AP) pairs one tag can collect in one window; more are counted as overflow. */
+#define TRKD_AGG_MAX_APS 64
+/** Windows open at once per entity: the current one and the ones still in their grace. */
+#define TRKD_AGG_NWIN 4
+/** Recent (AP, seq) pairs remembered per tag for the duplicate filter. */
+#define TRKD_DEDUP_RING 32
+/** A device-minus-gateway step larger than this re-seeds the clock mapping [us]. */
+#define TRKD_CLOCK_RESEED_US 2000000
+/** Upward creep allowed to the latency estimate, in microseconds per second of gateway time. */
+#define TRKD_CLOCK_CREEP_PPM 2000
+
+/** Maps one source's device clock onto the gateway clock. Zero-initialise. */
+typedef struct trkd_clocksync {
+    int init;
+    int64_t offset_us;   /**< gateway - device, smallest latency seen (creeping up slowly) */
+    int64_t last_gw_us;  /**< gateway time of the previous frame */
+} trkd_clocksync_t;
+
+/**
+ * @brief Gateway time of a frame stamped @p dev_us on the device clock, read at @p gw_us.
+ * @return a time <= @p gw_us.
+ */
+int64_t trkd_clocksync_map(trkd_clocksync_t *cs, int64_t dev_us, int64_t gw_us);
+
+/** Duplicate filter of one tag: the same (AP, seq) within a horizon is the same packet. */
+typedef struct trkd_dedup {
+    struct { uint32_t ap; uint8_t seq; int64_t t_us; } e[TRKD_DEDUP_RING];
+    unsigned next;
+    unsigned n;
+} trkd_dedup_t;
+
+/**
+ * @brief Checks and remembers one packet.
+ * @param d        the tag's filter (zero-initialised before first use)
+ * @param ap       AP id that heard it
+ * @param seq      802.15.4 sequence number
+ * @param t_us     frame time
+ * @param horizon_us two copies further apart than this are different packets (the 8-bit
+ *                 sequence number wraps every 25.6 s at 10 packets/s)
+ * @return 1 if this (ap, seq) was seen within the horizon (a duplicate), else 0.
+ */
+int trkd_dedup_check(trkd_dedup_t *d, uint32_t ap, uint8_t seq, int64_t t_us, int64_t horizon_us);
+
+/** Sum of one (tag, AP) pair in a window. */
+typedef struct trkd_aggap {
+    uint32_t ap;
+    uint32_t n;
+    double sum;
+} trkd_aggap_t;
+
+/** One tag's sums in a window. */
+typedef struct trkd_aggtag {
+    uint32_t n_aps;
+    uint32_t overflow;   /**< frames dropped because TRKD_AGG_MAX_APS was reached */
+    trkd_aggap_t ap[TRKD_AGG_MAX_APS];
+} trkd_aggtag_t;
+
+/** No window: value of trkd_aggwin_t::k when the slot is free. */
+#define TRKD_WIN_NONE INT64_MIN
+
+/** One entity's sums for window k = [k W, (k+1) W). */
+typedef struct trkd_aggwin {
+    int64_t k;
+    uint32_t n_frames;
+    trkd_aggtag_t tag[TRK_MAX_TAGS];
+} trkd_aggwin_t;
+
+/** @brief Empties @p w and gives it window index @p k (TRKD_WIN_NONE frees it). */
+void trkd_aggwin_reset(trkd_aggwin_t *w, int64_t k);
+
+/**
+ * @brief Adds one RSS reading.
+ * @param w    window
+ * @param slot tag slot of the entity (< TRK_MAX_TAGS)
+ * @param ap   AP id
+ * @param rss_dbm reading
+ * @return TRK_OK; TRK_E_ARG for a bad slot; TRK_E_RANGE when the tag already has
+ *         TRKD_AGG_MAX_APS APs in this window (the reading is counted as overflow).
+ */
+trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm);
+
+/**
+ * @brief Converts the sums into a measurement: per tag, the mean RSS per AP, strongest
+ *        first, at most TRK_MAX_MEAS_APS APs (the weakest beyond that are dropped).
+ * @param w       window
+ * @param n_tags  tag slots of the entity (<= TRK_MAX_TAGS)
+ * @param tag_ids wire ids (low 32 bits) of the slots
+ * @param entity  entity id put into the measurement
+ * @param t_s     measurement time [s]
+ * @param m       receives the measurement; tags without readings get n_aps = 0
+ */
+void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint32_t *tag_ids,
+                      uint32_t entity, double t_s, trk_meas_t *m);
+
+#endif /* TRKD_AGG_H */

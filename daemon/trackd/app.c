@@ -1,0 +1,391 @@
+/* The running daemon: see app.h. */
+#include "app.h"
+
+#include <errno.h>
+#include <math.h>
+#include <inttypes.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "log.h"
+
+int64_t trkd_wall_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void prv_on_meas(void *user, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m)
+{
+    trkd_app_t *a = user;
+    trkd_emit_meas(&a->emit, e, t_us, m);
+    trkd_track_meas(&a->track, e, t_us, m);
+}
+
+static void prv_on_drop(void *user, trkd_entity_t *e)
+{
+    trkd_app_t *a = user;
+    trkd_track_drop(&a->track, e);
+}
+
+static void prv_on_frame(void *user, const trka_frame_t *f)
+{
+    trkd_source_t *s = user;
+    trkd_app_t *a = s->app;
+    trkd_tagkey_t key;
+    uint32_t ap;
+    int64_t t;
+
+    if (f->has_ap) {
+        ap = f->ap;
+    } else if (s->cfg.has_ap) {
+        ap = s->cfg.ap;
+    } else {
+        s->no_ap++;
+        return;
+    }
+    t = f->t_kind == TRKA_T_NONE ? a->now_us : trkd_clocksync_map(&s->clock, f->t, a->now_us);
+    key.tag = f->tag;
+    key.mode = f->tag_mode;
+    s->frames++;
+    a->frames_total++;
+    (void)trkd_registry_frame(&a->reg, key, ap, f->has_seq, f->seq, f->rssi_dbm, t, a->now_us);
+}
+
+static void prv_on_bad(void *user, uint64_t offset, trk_status_t why)
+{
+    trkd_source_t *s = user;
+    uint64_t n = trkd_ratelimit_hit(&s->rl_bad, s->app->now_us);
+    (void)offset;
+    if (n) {
+        trka_counters_t c;
+        trka_parser_counters(&s->parser, &c);
+        trkd_log(TRKD_LOG_WARN, "%s: bad data (%s): %" PRIu64 " bad packets, %" PRIu64
+                 " bytes skipped since the last report; further reports at most every %d s",
+                 s->cfg.name, trk_status_str(why), c.frames_bad - s->bad_logged,
+                 c.bytes_skipped - s->skipped_logged, TRKD_GARBAGE_LOG_US / 1000000);
+        s->bad_logged = c.frames_bad;
+        s->skipped_logged = c.bytes_skipped;
+    }
+}
+
+static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd_source_cfg_t *c)
+{
+    memset(s, 0, sizeof *s);
+    s->cfg = *c;
+    s->fd = -1;
+    s->app = a;
+    s->state = TRKD_ST_CLOSED;
+    trkd_ratelimit_init(&s->rl_bad, TRKD_GARBAGE_LOG_US);
+    s->adapter = trka_adapter_find(c->adapter);
+    if (!s->adapter) {
+        trkd_log(TRKD_LOG_ERROR, "%s: unknown adapter \"%s\"", c->name, c->adapter);
+        return TRK_E_CONFIG;
+    }
+    trka_parser_init(&s->parser, s->adapter, prv_on_frame, s);
+    trka_parser_set_error_fn(&s->parser, prv_on_bad);
+    if (c->channel > 0 && c->channel <= 26)
+        trka_parser_set_channel(&s->parser, (uint8_t)c->channel);
+    return TRK_OK;
+}
+
+/* Bounded copy that truncates silently (header fields have their own, shorter limits). */
+static void prv_scopy(char *dst, size_t cap, const char *src)
+{
+    size_t n = strlen(src);
+    if (n >= cap)
+        n = cap - 1;
+    memcpy(dst, src, n);
+    dst[n] = '\0';
+}
+
+static void prv_record_header(trkd_app_t *a)
+{
+    trkd_capture_header_t *h = calloc(1, sizeof *h);
+    time_t now = (time_t)(a->now_us / 1000000);
+    struct tm tm;
+
+    if (!h)
+        return;
+    h->version = TRKD_CAPTURE_VERSION;
+    gmtime_r(&now, &tm);
+    strftime(h->created, sizeof h->created, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    snprintf(h->command, sizeof h->command, "trackd -c ");
+    prv_scopy(h->command + 10, sizeof h->command - 10, a->cfg.path);
+    prv_scopy(h->site, sizeof h->site, a->cfg.site);
+    snprintf(h->notes, sizeof h->notes, "recorded by trackd");
+    for (unsigned i = 0; i < a->n_sources && h->n_sources < TRKD_CAPTURE_MAX_SOURCES; i++) {
+        const trkd_source_t *s = &a->src[i];
+        trkd_capture_source_t *cs = &h->sources[h->n_sources++];
+        snprintf(cs->name, sizeof cs->name, "%s", s->cfg.name);
+        snprintf(cs->adapter, sizeof cs->adapter, "%s", s->cfg.adapter);
+        cs->has_ap = s->cfg.has_ap;
+        cs->ap = s->cfg.ap;
+        if (s->cfg.type != TRKD_SRC_CAPTURED && s->cfg.type != TRKD_SRC_STDIN)
+            prv_scopy(cs->device, sizeof cs->device, s->cfg.device);
+        cs->baud = s->cfg.baud;
+        snprintf(cs->framing, sizeof cs->framing, "%s", s->cfg.framing);
+    }
+    if (trkd_capture_write_header(a->record, h) != TRK_OK)
+        trkd_log(TRKD_LOG_ERROR, "record: cannot write the header");
+    free(h);
+}
+
+static trk_status_t prv_open_replay(trkd_app_t *a, const trkd_source_cfg_t *rc)
+{
+    char err[600];
+    trk_status_t st;
+
+    a->replay = calloc(1, sizeof *a->replay);
+    a->rec = calloc(1, sizeof *a->rec);
+    if (!a->replay || !a->rec)
+        return TRK_E_NOMEM;
+    st = trkd_capture_open(a->replay, rc->device, err, sizeof err);
+    if (st != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "%s", err);
+        return st;
+    }
+    a->replay_base = a->n_sources;
+    for (unsigned i = 0; i < a->replay->hdr.n_sources; i++) {
+        const trkd_capture_source_t *cs = &a->replay->hdr.sources[i];
+        trkd_source_cfg_t c;
+        if (a->n_sources >= TRKD_APP_MAX_SOURCES)
+            return TRK_E_RANGE;
+        memset(&c, 0, sizeof c);
+        c.type = TRKD_SRC_CAPTURED;
+        snprintf(c.name, sizeof c.name, "%s", cs->name);
+        snprintf(c.adapter, sizeof c.adapter, "%s", cs->adapter);
+        snprintf(c.device, sizeof c.device, "%s", rc->device);
+        snprintf(c.framing, sizeof c.framing, "%s", cs->framing);
+        c.baud = cs->baud;
+        c.ap = cs->ap;
+        c.has_ap = cs->has_ap;
+        c.channel = rc->channel;
+        st = prv_source_setup(a, &a->src[a->n_sources], &c);
+        if (st != TRK_OK)
+            return st;
+        a->src[a->n_sources].state = TRKD_ST_OPEN;
+        a->src[a->n_sources].how = "capture";
+        a->n_sources++;
+    }
+    a->virtual_clock = rc->speed <= 0;
+    trkd_log(TRKD_LOG_INFO, "replaying %s (%u sources) %s", rc->device, a->replay->hdr.n_sources,
+             a->virtual_clock ? "on a virtual clock, as fast as possible" : "at real speed");
+    return TRK_OK;
+}
+
+trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg)
+{
+    trkd_registry_cfg_t rc;
+    char err[700];
+    trk_status_t st;
+
+    memset(a, 0, sizeof *a);
+    a->cfg = *cfg;
+    a->replay_idx = -1;
+    a->now_us = trkd_wall_us();
+    a->emit.out = cfg->out_stdout ? stdout : NULL;
+    a->emit.measurements = cfg->out_measurements;
+    a->emit.rt = cfg->out_rt;
+    a->emit.smoothed = cfg->out_smoothed;
+    for (unsigned i = 0; i < cfg->n_sources; i++) {
+        const trkd_source_cfg_t *c = &cfg->sources[i];
+        if (c->type == TRKD_SRC_REPLAY) {
+            a->replay_idx = (int)i;
+            st = prv_open_replay(a, c);
+        } else {
+            st = prv_source_setup(a, &a->src[a->n_sources++], c);
+        }
+        if (st != TRK_OK)
+            return st;
+    }
+    memset(&rc, 0, sizeof rc);
+    rc.window_us = (int64_t)llround(cfg->window_s * 1e6);
+    rc.grace_us = (int64_t)llround(cfg->grace_s * 1e6);
+    rc.timeout_us = (int64_t)llround(cfg->timeout_s * 1e6);
+    rc.dedup_us = (int64_t)llround(cfg->dedup_s * 1e6);
+    rc.track_unknown = cfg->track_unknown;
+    rc.max_unknown = cfg->max_unknown;
+    rc.n_entities = cfg->n_entities;
+    rc.entities = cfg->entities;
+    st = trkd_registry_init(&a->reg, &rc, prv_on_meas, prv_on_drop, a);
+    if (st != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "entity registry: %s", trk_status_str(st));
+        return st;
+    }
+    st = trkd_track_init(&a->track, cfg->site, &cfg->tracker, &a->emit, err, sizeof err);
+    if (st != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "%s", err);
+        return st;
+    }
+    if (!cfg->site[0])
+        trkd_log(TRKD_LOG_INFO, "no site configured: aggregating only, no positions");
+    if (cfg->record[0]) {
+        a->record = fopen(cfg->record, "w");
+        if (!a->record) {
+            trkd_log(TRKD_LOG_ERROR, "record: %s: %s", cfg->record, strerror(errno));
+            return TRK_E_IO;
+        }
+    }
+    return TRK_OK;
+}
+
+static void prv_record_data(trkd_app_t *a, const trkd_source_t *s, const uint8_t *data, size_t len)
+{
+    if (a->record && trkd_capture_write_data(a->record, a->now_us, s->cfg.name, data, len) != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "record: write failed (%s); recording stopped", strerror(errno));
+        fclose(a->record);
+        a->record = NULL;
+    }
+}
+
+static void prv_record_event(trkd_app_t *a, const trkd_source_t *s, const char *ev, const char *text)
+{
+    if (a->record)
+        (void)trkd_capture_write_event(a->record, a->now_us, s->cfg.name, ev, text);
+}
+
+static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
+{
+    char err[600];
+    trk_status_t st;
+
+    err[0] = '\0';
+    switch (s->cfg.type) {
+    case TRKD_SRC_SERIAL:
+        st = trkd_serial_open(s, err, sizeof err);
+        break;
+    case TRKD_SRC_CAN:
+        st = trkd_can_open(s, err, sizeof err);
+        break;
+    case TRKD_SRC_STDIN:
+        s->fd = STDIN_FILENO;
+        s->how = "stdin";
+        st = TRK_OK;
+        break;
+    default:
+        return TRK_OK;
+    }
+    if (st != TRK_OK) {
+        if (!quiet)
+            trkd_log(TRKD_LOG_WARN, "%s: %s; retrying every %d s", s->cfg.name, err, TRKD_RETRY_US / 1000000);
+        s->state = TRKD_ST_RETRY;
+        s->retry_at_us = a->now_us + TRKD_RETRY_US;
+        return st;
+    }
+    s->state = TRKD_ST_OPEN;
+    if (s->cfg.type == TRKD_SRC_SERIAL)
+        trkd_serial_start(s);
+    trkd_log(TRKD_LOG_INFO, "%s: %s opened (%s, adapter %s)", s->cfg.name,
+             s->cfg.type == TRKD_SRC_STDIN ? "stdin" : s->cfg.device, s->how, s->cfg.adapter);
+    prv_record_event(a, s, "open", s->how);
+    return TRK_OK;
+}
+
+void trkd_app_open_sources(trkd_app_t *a)
+{
+    if (a->record)
+        prv_record_header(a);
+    for (unsigned i = 0; i < a->n_sources; i++)
+        if (a->src[i].state == TRKD_ST_CLOSED)
+            (void)prv_open_one(a, &a->src[i], 0);
+}
+
+void trkd_app_retry(trkd_app_t *a)
+{
+    for (unsigned i = 0; i < a->n_sources; i++) {
+        trkd_source_t *s = &a->src[i];
+        if (s->state == TRKD_ST_RETRY && s->cfg.type != TRKD_SRC_CAPTURED && a->now_us >= s->retry_at_us)
+            (void)prv_open_one(a, s, 1); /* quiet: the loss was logged once */
+    }
+}
+
+void trkd_app_bytes(trkd_app_t *a, trkd_source_t *s, const uint8_t *data, size_t len)
+{
+    s->bytes += len;
+    prv_record_data(a, s, data, len);
+    trkd_registry_advance(&a->reg, a->now_us);
+    (void)trka_parser_feed(&s->parser, data, len);
+}
+
+void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof)
+{
+    /* A text line cut by the unplug is complete as far as it goes; binary leftovers are
+     * dropped. The next bytes after a replug start a new stream. */
+    (void)trka_parser_finish(&s->parser);
+    prv_record_event(a, s, "close", why);
+    if (s->cfg.type == TRKD_SRC_SERIAL)
+        trkd_serial_close(s);
+    else if (s->cfg.type == TRKD_SRC_CAN)
+        trkd_can_close(s);
+    else
+        s->fd = -1;
+    if (eof) {
+        s->state = TRKD_ST_EOF;
+        trkd_log(TRKD_LOG_INFO, "%s: end of input (%s)", s->cfg.name, why);
+    } else {
+        s->state = TRKD_ST_RETRY;
+        s->retry_at_us = a->now_us + TRKD_RETRY_US;
+        trkd_log(TRKD_LOG_WARN, "%s: lost (%s); retrying every %d s", s->cfg.name, why, TRKD_RETRY_US / 1000000);
+    }
+}
+
+void trkd_app_advance(trkd_app_t *a, int64_t now_us)
+{
+    if (now_us > a->now_us)
+        a->now_us = now_us;
+    trkd_registry_advance(&a->reg, a->now_us);
+}
+
+void trkd_app_finish(trkd_app_t *a)
+{
+    for (unsigned i = 0; i < a->n_sources; i++)
+        if (a->src[i].state == TRKD_ST_OPEN)
+            (void)trka_parser_finish(&a->src[i].parser);
+    trkd_registry_finish(&a->reg);
+    if (a->record)
+        fflush(a->record);
+}
+
+void trkd_app_stats(const trkd_app_t *a)
+{
+    const trkd_registry_stats_t *r = &a->reg.stats;
+    for (unsigned i = 0; i < a->n_sources; i++) {
+        const trkd_source_t *s = &a->src[i];
+        trka_counters_t c;
+        trka_parser_counters(&s->parser, &c);
+        trkd_log(TRKD_LOG_INFO, "%s: %" PRIu64 " bytes, %" PRIu64 " frames, %" PRIu64 " bad, %"
+                 PRIu64 " ignored, %" PRIu64 " bytes skipped, %" PRIu64 " without AP id",
+                 s->cfg.name, s->bytes, c.frames_good, c.frames_bad, c.frames_ignored,
+                 c.bytes_skipped, s->no_ap);
+    }
+    trkd_log(TRKD_LOG_INFO, "aggregator: %" PRIu64 " frames used, %" PRIu64 " duplicates, %" PRIu64
+             " late, %" PRIu64 " unknown tags, %" PRIu64 " over the unknown-tag limit; %" PRIu64
+             " windows; %" PRIu64 " positions", r->used, r->duplicate, r->late, r->unknown_tag,
+             r->unknown_full, r->windows, a->emit.positions);
+}
+
+void trkd_app_free(trkd_app_t *a)
+{
+    for (unsigned i = 0; i < a->n_sources; i++) {
+        trkd_source_t *s = &a->src[i];
+        if (s->state == TRKD_ST_OPEN && s->cfg.type == TRKD_SRC_SERIAL)
+            trkd_serial_close(s);
+        else if (s->state == TRKD_ST_OPEN && s->cfg.type == TRKD_SRC_CAN)
+            trkd_can_close(s);
+    }
+    if (a->replay)
+        trkd_capture_close(a->replay);
+    free(a->replay);
+    free(a->rec);
+    a->replay = NULL;
+    a->rec = NULL;
+    if (a->record)
+        fclose(a->record);
+    a->record = NULL;
+    trkd_registry_free(&a->reg);
+    trkd_track_free(&a->track);
+}

@@ -1,0 +1,81 @@
+/**
+ * @file app.h
+ * @brief The running daemon: sources, registry, trackers, outputs, recording, clock.
+ *
+ * Data path (DESIGN.md): source bytes -> (recorded) -> adapter parser -> frame -> AP id
+ * (the protocol's, or the port's fixed one) -> sniffer clock mapped to the gateway clock
+ * (agg.h) -> registry window sums -> measurement per entity per window -> tracker ->
+ * positions -> publishers. Everything runs on one thread, driven by loop.c.
+ */
+#ifndef TRKD_APP_H
+#define TRKD_APP_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "capture.h"
+#include "config.h"
+#include "registry.h"
+#include "source.h"
+#include "track.h"
+#include "emit.h"
+
+#define TRKD_APP_MAX_SOURCES (TRKD_MAX_SOURCES + TRKD_CAPTURE_MAX_SOURCES)
+
+typedef struct trkd_app {
+    trkd_config_t cfg;
+    unsigned n_sources;
+    trkd_source_t src[TRKD_APP_MAX_SOURCES];
+    trkd_registry_t reg;
+    trkd_track_t track;
+    trkd_emit_t emit;
+    FILE *record;              /**< capture being written, or NULL */
+    int64_t now_us;            /**< gateway clock (virtual during a fast replay) */
+    int virtual_clock;         /**< 1: fast replay, the clock follows the capture */
+    /* replay */
+    int replay_idx;            /**< index of the replay source config, -1 if none */
+    trkd_capture_reader_t *replay;
+    trkd_capture_rec_t *rec;   /**< the next record, when rec_pending */
+    int rec_pending;
+    unsigned replay_base;      /**< src[] index of the capture's first source */
+    int64_t replay_t0_us;      /**< real-speed replay: time of the first record ... */
+    int64_t replay_wall0_us;   /**< ... and the wall time it was replayed at */
+    uint64_t frames_total;
+} trkd_app_t;
+
+/**
+ * @brief Builds the daemon from a checked config: loads the site, opens the replay
+ *        capture's header, creates the registry, the tracking glue and the outputs.
+ *        Does not open live ports (trkd_app_open_sources()).
+ * @return TRK_OK or an error already logged.
+ */
+trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg);
+
+/** @brief Opens every live source; failures are logged and put into retry. */
+void trkd_app_open_sources(trkd_app_t *a);
+
+/** @brief Reopens lost ports whose retry time has come (quietly: the loss was logged). */
+void trkd_app_retry(trkd_app_t *a);
+
+/** @brief Handles bytes read from source @p s at the current clock. */
+void trkd_app_bytes(trkd_app_t *a, trkd_source_t *s, const uint8_t *data, size_t len);
+
+/** @brief A source went away (unplug, EOF, read error): one log line, retry unless @p eof. */
+void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof);
+
+/** @brief Advances the gateway clock to @p now_us (never backwards) and closes windows. */
+void trkd_app_advance(trkd_app_t *a, int64_t now_us);
+
+/** @brief End of run (SIGTERM, end of replay): close all windows, flush every tracker. */
+void trkd_app_finish(trkd_app_t *a);
+
+/** @brief Frees everything. */
+void trkd_app_free(trkd_app_t *a);
+
+/** @brief Logs the counters of every source and of the registry (at info level). */
+void trkd_app_stats(const trkd_app_t *a);
+
+/** @brief Gateway wall clock [us since epoch]. */
+int64_t trkd_wall_us(void);
+
+#endif /* TRKD_APP_H */

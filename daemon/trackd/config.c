@@ -1,0 +1,463 @@
+/* Config file parser over the document tree of daemon/common (file:line: key messages). */
+#include "config.h"
+
+#include <ctype.h>
+#include <limits.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "doc.h"
+#include "log.h"
+#include "trka/adapter.h"
+
+static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture"};
+
+const char *trkd_src_type_name(trkd_src_type_t t)
+{
+    return (unsigned)t < sizeof type_names / sizeof type_names[0] ? type_names[t] : "?";
+}
+
+void trkd_config_defaults(trkd_config_t *c)
+{
+    memset(c, 0, sizeof *c);
+    c->window_s = 1.0;
+    c->grace_s = 0.3;
+    c->timeout_s = 30.0;
+    c->dedup_s = 2.0;
+    c->max_unknown = 16;
+    trk_tracker_cfg_default(&c->tracker);
+    c->out_stdout = 1;
+    c->out_rt = 1;
+    c->out_smoothed = 1;
+    c->log_level = TRKD_LOG_INFO;
+    c->mqtt_port = 1883;
+    snprintf(c->mqtt_prefix, sizeof c->mqtt_prefix, "trackd");
+    c->mqtt_discovery = 1;
+}
+
+void trkd_config_free(trkd_config_t *c)
+{
+    free(c->entities);
+    c->entities = NULL;
+    c->n_entities = 0;
+}
+
+/* Names appear in capture files, JSON and MQTT topics: keep them to a safe alphabet. */
+static int prv_name_ok(const char *s, size_t max)
+{
+    size_t n = strlen(s);
+    if (n == 0 || n >= max)
+        return 0;
+    for (; *s; s++)
+        if (!isalnum((unsigned char)*s) && !strchr("_.:-", *s))
+            return 0;
+    return 1;
+}
+
+/* Relative paths in the file are relative to the file's directory. */
+static void prv_path(const char *cfgpath, const char *p, char *out, size_t cap)
+{
+    const char *slash = strrchr(cfgpath, '/');
+    if (p[0] == '/' || p[0] == '\0' || strcmp(p, "-") == 0 || !slash)
+        snprintf(out, cap, "%s", p);
+    else
+        snprintf(out, cap, "%.*s/%s", (int)(slash - cfgpath), cfgpath, p);
+}
+
+static trk_status_t prv_str(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int req,
+                            char *out, size_t cap)
+{
+    const char *s = NULL;
+    trk_status_t st = trkd_get_string(cx, map, key, req, NULL, &s);
+    if (st != TRK_OK)
+        return st;
+    if (!s)
+        return TRK_OK;
+    if (strlen(s) >= cap)
+        return trkd_fail(cx, trkd_map_get(map, key), "longer than %zu characters", cap - 1);
+    snprintf(out, cap, "%s", s);
+    return TRK_OK;
+}
+
+static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n, unsigned idx)
+{
+    static const char *const keys[] = {"name", "type", "device", "interface", "path", "adapter", "ap",
+                                       "baud", "framing", "channel", "speed", NULL};
+    trkd_source_cfg_t *s = &c->sources[idx];
+    char type[16] = "serial";
+    int64_t v;
+    trk_status_t st;
+    const trkd_node_t *an;
+
+    memset(s, 0, sizeof *s);
+    s->line = n->line;
+    if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK)
+        return st;
+    if ((st = prv_str(cx, n, "type", 0, type, sizeof type)) != TRK_OK)
+        return st;
+    for (v = 0; v < 4 && strcmp(type, type_names[v]) != 0; v++) {
+    }
+    if (v == 4)
+        return trkd_fail(cx, trkd_map_get(n, "type"), "unknown source type '%s' (serial, can, stdin, replay)", type);
+    s->type = (trkd_src_type_t)v;
+    if ((st = prv_str(cx, n, "name", 1, s->name, sizeof s->name)) != TRK_OK)
+        return st;
+    if (!prv_name_ok(s->name, sizeof s->name))
+        return trkd_fail(cx, trkd_map_get(n, "name"), "'%s' is not a valid name (1..31 of A-Z a-z 0-9 _ . : -)", s->name);
+    for (unsigned i = 0; i < idx; i++)
+        if (strcmp(c->sources[i].name, s->name) == 0)
+            return trkd_fail(cx, trkd_map_get(n, "name"), "source name '%s' is used twice", s->name);
+    switch (s->type) {
+    case TRKD_SRC_SERIAL:
+        st = prv_str(cx, n, "device", 1, s->device, sizeof s->device);
+        break;
+    case TRKD_SRC_CAN:
+        st = prv_str(cx, n, "interface", 1, s->device, sizeof s->device);
+        snprintf(s->adapter, sizeof s->adapter, "candump");
+        break;
+    case TRKD_SRC_REPLAY: {
+        char p[TRKD_PATH_MAX];
+        st = prv_str(cx, n, "path", 1, p, sizeof p);
+        if (st == TRK_OK)
+            prv_path(c->path, p, s->device, sizeof s->device);
+        break;
+    }
+    default:
+        break;
+    }
+    if (st != TRK_OK)
+        return st;
+    if (s->type == TRKD_SRC_SERIAL || s->type == TRKD_SRC_STDIN) {
+        if ((st = prv_str(cx, n, "adapter", 1, s->adapter, sizeof s->adapter)) != TRK_OK)
+            return st;
+        if (!trka_adapter_find(s->adapter)) {
+            char list[256] = "";
+            for (size_t i = 0; i < trka_adapter_count(); i++) {
+                strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+                strncat(list, trka_adapter_name(trka_adapter_at(i)), sizeof list - strlen(list) - 1);
+            }
+            return trkd_fail(cx, trkd_map_get(n, "adapter"), "unknown adapter '%s' (known: %s)", s->adapter, list);
+        }
+    }
+    an = trkd_map_get(n, "ap");
+    if (an && !trkd_is_null(an)) {
+        if ((st = trkd_node_int(cx, an, 0, UINT32_MAX, &v)) != TRK_OK)
+            return st;
+        s->ap = (uint32_t)v;
+        s->has_ap = 1;
+    }
+    if ((st = trkd_get_int(cx, n, "baud", 0, 50, 12000000, 0, &v)) != TRK_OK)
+        return st;
+    s->baud = (uint32_t)v;
+    if ((st = prv_str(cx, n, "framing", 0, s->framing, sizeof s->framing)) != TRK_OK)
+        return st;
+    if (s->framing[0] && (strlen(s->framing) != 3 || s->framing[0] < '5' || s->framing[0] > '8' ||
+                          !strchr("NEO", s->framing[1]) || (s->framing[2] != '1' && s->framing[2] != '2')))
+        return trkd_fail(cx, trkd_map_get(n, "framing"), "expected data bits, parity, stop bits like 8N1, got '%s'", s->framing);
+    if ((st = trkd_get_int(cx, n, "channel", 0, 0, 26, 0, &v)) != TRK_OK)
+        return st;
+    s->channel = (int)v;
+    if (s->type == TRKD_SRC_REPLAY) {
+        const trkd_node_t *sp = trkd_map_get(n, "speed");
+        s->speed = 0;
+        if (sp && !trkd_is_null(sp)) {
+            if (sp->kind == TRKD_SCALAR && strcmp(sp->text, "fast") == 0)
+                s->speed = 0;
+            else if (sp->kind == TRKD_SCALAR && strcmp(sp->text, "real") == 0)
+                s->speed = 1;
+            else if ((st = trkd_node_double(cx, sp, &s->speed)) != TRK_OK)
+                return st;
+            else if (s->speed <= 0)
+                return trkd_fail(cx, sp, "expected fast, real or a factor > 0");
+        }
+    }
+    return TRK_OK;
+}
+
+static trk_status_t prv_entities(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *seq)
+{
+    static const char *const ekeys[] = {"id", "tags", NULL};
+    static const char *const tkeys[] = {"id", "body", NULL};
+    trk_status_t st;
+
+    if ((st = trkd_expect(cx, seq, TRKD_SEQ)) != TRK_OK)
+        return st;
+    if (seq->n > TRKD_MAX_ENTITIES)
+        return trkd_fail(cx, seq, "at most %d entities", TRKD_MAX_ENTITIES);
+    c->entities = calloc(seq->n ? seq->n : 1, sizeof *c->entities);
+    if (!c->entities)
+        return trkd_fail(cx, seq, "out of memory");
+    for (size_t i = 0; i < seq->n; i++) {
+        const trkd_node_t *en = seq->items[i], *tags;
+        trkd_entity_cfg_t *e = &c->entities[i];
+        if ((st = trkd_expect(cx, en, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, en, ekeys)) != TRK_OK ||
+            (st = prv_str(cx, en, "id", 1, e->name, sizeof e->name)) != TRK_OK ||
+            (st = trkd_get_node(cx, en, "tags", TRKD_SEQ, 1, &tags)) != TRK_OK)
+            return st;
+        c->n_entities = (unsigned)i + 1;
+        if (!prv_name_ok(e->name, sizeof e->name))
+            return trkd_fail(cx, trkd_map_get(en, "id"), "'%s' is not a valid entity id (A-Z a-z 0-9 _ . : -)", e->name);
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(c->entities[j].name, e->name) == 0)
+                return trkd_fail(cx, trkd_map_get(en, "id"), "entity id '%s' is used twice", e->name);
+        if (tags->n == 0 || tags->n > TRK_MAX_TAGS)
+            return trkd_fail(cx, tags, "an entity wears 1..%d tags", TRK_MAX_TAGS);
+        e->n_tags = (unsigned)tags->n;
+        for (size_t t = 0; t < tags->n; t++) {
+            const trkd_node_t *tn = tags->items[t], *idn;
+            const char *id = NULL;
+            if (tn->kind == TRKD_SCALAR) {
+                idn = tn; /* shorthand: "- 0x11f4" */
+            } else {
+                if ((st = trkd_expect(cx, tn, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, tn, tkeys)) != TRK_OK ||
+                    (st = prv_str(cx, tn, "body", 0, e->tags[t].body, sizeof e->tags[t].body)) != TRK_OK ||
+                    (st = trkd_get_node(cx, tn, "id", TRKD_SCALAR, 1, &idn)) != TRK_OK)
+                    return st;
+            }
+            id = idn->text;
+            if (trkd_tagkey_parse(id, &e->tags[t].key) != TRK_OK)
+                return trkd_fail(cx, idn, "'%s' is not a tag address (0x1234 short, or 16 hex digits / 8 octets aa:bb:.. extended)", id);
+            for (size_t j = 0; j <= i; j++)
+                for (size_t u = 0; u < (j == i ? t : c->entities[j].n_tags); u++)
+                    if (c->entities[j].tags[u].key.tag == e->tags[t].key.tag &&
+                        c->entities[j].tags[u].key.mode == e->tags[t].key.mode)
+                        return trkd_fail(cx, idn, "tag %s is already worn by '%s'", id, c->entities[j].name);
+        }
+    }
+    return TRK_OK;
+}
+
+static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
+{
+    static const char *const keys[] = {"max_paths", "lag", "strongest", "start_levels", "start_spacing",
+                                       "restart_gap", "gate_mse", "missing_rss", NULL};
+    trk_tracker_cfg_t *t = &c->tracker;
+    int64_t v;
+    double d;
+    trk_status_t st;
+
+    if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK)
+        return st;
+#define INT_KEY(k, lo, hi, field)                                                   \
+    if ((st = trkd_get_int(cx, n, k, 0, lo, hi, t->field, &v)) != TRK_OK)          \
+        return st;                                                                  \
+    t->field = (uint32_t)v;
+#define DBL_KEY(k, lo, hi, field)                                                   \
+    if ((st = trkd_get_double(cx, n, k, 0, t->field, &d)) != TRK_OK)               \
+        return st;                                                                  \
+    if (d < (lo) || d > (hi))                                                       \
+        return trkd_fail(cx, trkd_map_get(n, k), "expected a value in [%g, %g], got %g", (double)(lo), (double)(hi), d); \
+    t->field = (float)d;
+    INT_KEY("max_paths", 1, TRK_TRACKER_MAX_PATHS, max_paths)
+    INT_KEY("lag", 0, TRK_TRACKER_MAX_LAG, lag)
+    INT_KEY("strongest", 1, TRK_MAX_MEAS_APS, n_strongest)
+    INT_KEY("start_levels", 0, TRK_TRACKER_MAX_START_LEVELS, start_levels)
+    DBL_KEY("start_spacing", 0.01, 100.0, start_spacing_m)
+    DBL_KEY("restart_gap", 0.0, 86400.0, restart_gap_s)
+    DBL_KEY("gate_mse", 0.0, 1e6, gate_mse_db2)
+    DBL_KEY("missing_rss", -200.0, 0.0, missing_rss_dbm)
+#undef INT_KEY
+#undef DBL_KEY
+    return TRK_OK;
+}
+
+static trk_status_t prv_range(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, double lo,
+                              double hi, double *v)
+{
+    trk_status_t st = trkd_get_double(cx, map, key, 0, *v, v);
+    if (st == TRK_OK && (*v < lo || *v > hi))
+        return trkd_fail(cx, trkd_map_get(map, key), "expected a value in [%g, %g], got %g", lo, hi, *v);
+    return st;
+}
+
+static trk_status_t prv_output(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
+{
+    static const char *const keys[] = {"stdout", "measurements", "kinds", "socket", "mqtt", NULL};
+    static const char *const skeys[] = {"path", "tcp_port", NULL};
+    static const char *const mkeys[] = {"host", "port", "prefix", "username", "password", "cafile", "discovery", NULL};
+    const trkd_node_t *k, *s, *m;
+    int64_t v;
+    trk_status_t st;
+
+    if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK ||
+        (st = trkd_get_bool(cx, n, "stdout", 0, c->out_stdout, &c->out_stdout)) != TRK_OK ||
+        (st = trkd_get_bool(cx, n, "measurements", 0, c->out_measurements, &c->out_measurements)) != TRK_OK)
+        return st;
+    k = trkd_map_get(n, "kinds");
+    if (k && !trkd_is_null(k)) {
+        if ((st = trkd_expect(cx, k, TRKD_SEQ)) != TRK_OK)
+            return st;
+        c->out_rt = c->out_smoothed = 0;
+        for (size_t i = 0; i < k->n; i++) {
+            const trkd_node_t *it = k->items[i];
+            if (it->kind == TRKD_SCALAR && strcmp(it->text, "rt") == 0)
+                c->out_rt = 1;
+            else if (it->kind == TRKD_SCALAR && strcmp(it->text, "smoothed") == 0)
+                c->out_smoothed = 1;
+            else
+                return trkd_fail(cx, it, "expected rt or smoothed");
+        }
+    }
+    s = trkd_map_get(n, "socket");
+    if (s && !trkd_is_null(s)) {
+        if ((st = trkd_expect(cx, s, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, s, skeys)) != TRK_OK ||
+            (st = prv_str(cx, s, "path", 0, c->sock_path, sizeof c->sock_path)) != TRK_OK ||
+            (st = trkd_get_int(cx, s, "tcp_port", 0, 0, 65535, 0, &v)) != TRK_OK)
+            return st;
+        c->sock_tcp_port = (int)v;
+    }
+    m = trkd_map_get(n, "mqtt");
+    if (m && !trkd_is_null(m)) {
+        if ((st = trkd_expect(cx, m, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, m, mkeys)) != TRK_OK ||
+            (st = prv_str(cx, m, "host", 1, c->mqtt_host, sizeof c->mqtt_host)) != TRK_OK ||
+            (st = trkd_get_int(cx, m, "port", 0, 1, 65535, c->mqtt_port, &v)) != TRK_OK)
+            return st;
+        c->mqtt_port = (int)v;
+        if ((st = prv_str(cx, m, "prefix", 0, c->mqtt_prefix, sizeof c->mqtt_prefix)) != TRK_OK ||
+            (st = prv_str(cx, m, "username", 0, c->mqtt_user, sizeof c->mqtt_user)) != TRK_OK ||
+            (st = prv_str(cx, m, "password", 0, c->mqtt_password, sizeof c->mqtt_password)) != TRK_OK ||
+            (st = prv_str(cx, m, "cafile", 0, c->mqtt_cafile, sizeof c->mqtt_cafile)) != TRK_OK ||
+            (st = trkd_get_bool(cx, m, "discovery", 0, c->mqtt_discovery, &c->mqtt_discovery)) != TRK_OK)
+            return st;
+    }
+    return TRK_OK;
+}
+
+static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *root)
+{
+    static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
+                                       "silence_timeout", "tracker", "output", "record", NULL};
+    static const char *const akeys[] = {"window", "grace", "duplicate_horizon", NULL};
+    static const char *const ukeys[] = {"track", "max", NULL};
+    static const char *const lkeys[] = {"level", NULL};
+    const trkd_node_t *n;
+    char buf[TRKD_PATH_MAX];
+    int64_t v;
+    trk_status_t st;
+
+    if ((st = trkd_expect(cx, root, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, root, keys)) != TRK_OK)
+        return st;
+    buf[0] = '\0';
+    if ((st = prv_str(cx, root, "site", 0, buf, sizeof buf)) != TRK_OK)
+        return st;
+    prv_path(c->path, buf, c->site, sizeof c->site);
+    buf[0] = '\0';
+    if ((st = prv_str(cx, root, "record", 0, buf, sizeof buf)) != TRK_OK)
+        return st;
+    prv_path(c->path, buf, c->record, sizeof c->record);
+    if ((n = trkd_map_get(root, "log")) && !trkd_is_null(n)) {
+        char lv[16] = "info";
+        trkd_log_level_t l;
+        if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, lkeys)) != TRK_OK ||
+            (st = prv_str(cx, n, "level", 0, lv, sizeof lv)) != TRK_OK)
+            return st;
+        if (trkd_log_parse_level(lv, &l) != 0)
+            return trkd_fail(cx, trkd_map_get(n, "level"), "expected error, warning, info or debug, got '%s'", lv);
+        c->log_level = (int)l;
+    }
+    if ((st = trkd_get_node(cx, root, "sources", TRKD_SEQ, 1, &n)) != TRK_OK)
+        return st;
+    if (n->n == 0 || n->n > TRKD_MAX_SOURCES)
+        return trkd_fail(cx, n, "expected 1..%d sources", TRKD_MAX_SOURCES);
+    for (size_t i = 0; i < n->n; i++) {
+        if ((st = prv_source(cx, c, n->items[i], (unsigned)i)) != TRK_OK)
+            return st;
+        c->n_sources = (unsigned)i + 1;
+    }
+    if ((n = trkd_map_get(root, "aggregator")) && !trkd_is_null(n)) {
+        if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, akeys)) != TRK_OK ||
+            (st = prv_range(cx, n, "window", 0.05, 60.0, &c->window_s)) != TRK_OK ||
+            (st = prv_range(cx, n, "grace", 0.0, 60.0, &c->grace_s)) != TRK_OK ||
+            (st = prv_range(cx, n, "duplicate_horizon", 0.0, 20.0, &c->dedup_s)) != TRK_OK)
+            return st;
+        if (c->grace_s >= (TRKD_AGG_NWIN - 1) * c->window_s)
+            return trkd_fail(cx, trkd_map_get(n, "grace"), "must be shorter than %d windows", TRKD_AGG_NWIN - 1);
+    }
+    if ((n = trkd_map_get(root, "entities")) && !trkd_is_null(n))
+        if ((st = prv_entities(cx, c, n)) != TRK_OK)
+            return st;
+    if ((n = trkd_map_get(root, "unknown_tags")) && !trkd_is_null(n)) {
+        if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, ukeys)) != TRK_OK ||
+            (st = trkd_get_bool(cx, n, "track", 0, c->track_unknown, &c->track_unknown)) != TRK_OK ||
+            (st = trkd_get_int(cx, n, "max", 0, 0, 100000, c->max_unknown, &v)) != TRK_OK)
+            return st;
+        c->max_unknown = (unsigned)v;
+    }
+    if ((st = prv_range(cx, root, "silence_timeout", 1.0, 86400.0, &c->timeout_s)) != TRK_OK)
+        return st;
+    if ((n = trkd_map_get(root, "tracker")) && !trkd_is_null(n))
+        if ((st = prv_tracker(cx, c, n)) != TRK_OK)
+            return st;
+    if ((n = trkd_map_get(root, "output")) && !trkd_is_null(n))
+        if ((st = prv_output(cx, c, n)) != TRK_OK)
+            return st;
+    return TRK_OK;
+}
+
+trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, size_t errlen)
+{
+    trkd_doc_t *doc = NULL;
+    trkd_ctx_t cx;
+    trk_status_t st;
+
+    trkd_config_defaults(c);
+    snprintf(c->path, sizeof c->path, "%s", path);
+    st = trkd_doc_load(path, &doc, err, errlen);
+    if (st != TRK_OK)
+        return st;
+    cx.doc = doc;
+    cx.err = err;
+    cx.errlen = errlen;
+    st = prv_root(&cx, c, doc->root);
+    trkd_doc_free(doc);
+    if (st != TRK_OK)
+        return TRK_E_CONFIG;
+    return trkd_config_check(c, err, errlen);
+}
+
+trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
+{
+    unsigned n_replay = 0, n_live = 0, fast = 0, n_stdin = 0;
+    const trkd_source_cfg_t *bad = NULL;
+
+    for (unsigned i = 0; i < c->n_sources; i++) {
+        const trkd_source_cfg_t *s = &c->sources[i];
+        if (s->type == TRKD_SRC_REPLAY) {
+            n_replay++;
+            fast |= s->speed <= 0;
+            if (n_replay > 1)
+                bad = s;
+        } else {
+            n_live++;
+            if (s->type == TRKD_SRC_STDIN && ++n_stdin > 1)
+                bad = s;
+        }
+        if (!bad && s->type == TRKD_SRC_REPLAY && n_replay == 1 && fast && n_live) {
+            bad = s;
+        }
+    }
+    if (n_replay && fast && n_live) {
+        for (unsigned i = 0; i < c->n_sources; i++)
+            if (c->sources[i].type == TRKD_SRC_REPLAY)
+                bad = &c->sources[i];
+        snprintf(err, errlen, "%s:%lu: key 'sources': a replay as fast as possible runs on a virtual clock and "
+                 "cannot be mixed with live sources (use speed: real)", c->path, bad->line);
+        return TRK_E_CONFIG;
+    }
+    if (bad) {
+        snprintf(err, errlen, "%s:%lu: key 'sources': at most one %s source", c->path, bad->line,
+                 trkd_src_type_name(bad->type));
+        return TRK_E_CONFIG;
+    }
+    if (c->track_unknown && c->max_unknown == 0) {
+        snprintf(err, errlen, "%s: key 'unknown_tags.max': must be > 0 when track is true", c->path);
+        return TRK_E_CONFIG;
+    }
+    if (trk_tracker_cfg_check(&c->tracker) != TRK_OK) {
+        snprintf(err, errlen, "%s: key 'tracker': invalid combination of settings", c->path);
+        return TRK_E_CONFIG;
+    }
+    return TRK_OK;
+}

@@ -1,0 +1,96 @@
+/**
+ * @file config.h
+ * @brief trackd's configuration: the YAML file (docs/config.md) parsed into plain structs.
+ *
+ * Every error names the file, the line and the key ("trackd.yaml:12: sources[1].baud: ...").
+ * Paths in the file (site, replay captures, record) are relative to the file's directory.
+ */
+#ifndef TRKD_CONFIG_H
+#define TRKD_CONFIG_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "registry.h"
+#include "trk/tracker.h"
+#include "trk/status.h"
+
+#define TRKD_MAX_SOURCES 32
+#define TRKD_MAX_ENTITIES 1024
+#define TRKD_NAME_MAX 32
+#define TRKD_PATH_MAX 512
+
+typedef enum trkd_src_type {
+    TRKD_SRC_SERIAL = 0,
+    TRKD_SRC_CAN,
+    TRKD_SRC_STDIN,
+    TRKD_SRC_REPLAY,
+    TRKD_SRC_CAPTURED     /**< one source of a replayed capture (made at run time) */
+} trkd_src_type_t;
+
+/** One entry of `sources:`. */
+typedef struct trkd_source_cfg {
+    char name[TRKD_NAME_MAX];
+    trkd_src_type_t type;
+    char device[TRKD_PATH_MAX];   /**< serial device, CAN interface, or replay file */
+    char adapter[TRKD_NAME_MAX];  /**< adapter name (trka_adapter_find) */
+    uint32_t ap;
+    int has_ap;
+    uint32_t baud;                /**< 0: the adapter's default */
+    char framing[8];              /**< "8N1" */
+    int channel;                  /**< 0: leave the sniffer's channel alone */
+    double speed;                 /**< replay: 0 = as fast as possible, 1 = real time, x = factor */
+    unsigned long line;           /**< line of the entry in the config, for messages */
+} trkd_source_cfg_t;
+
+/** The whole configuration. */
+typedef struct trkd_config {
+    char path[TRKD_PATH_MAX];     /**< the file it came from */
+    char site[TRKD_PATH_MAX];     /**< compiled site file, "" = none (measurements only) */
+    unsigned n_sources;
+    trkd_source_cfg_t sources[TRKD_MAX_SOURCES];
+    unsigned n_entities;
+    trkd_entity_cfg_t *entities;  /**< [n_entities], heap */
+    int track_unknown;
+    unsigned max_unknown;
+    double window_s, grace_s, timeout_s, dedup_s;
+    trk_tracker_cfg_t tracker;
+    int out_stdout;               /**< JSON lines on stdout */
+    int out_measurements;         /**< also MEASUREMENT objects on stdout (debug) */
+    int out_rt, out_smoothed;     /**< which kinds are published */
+    char record[TRKD_PATH_MAX];   /**< capture file to record into, "" = none */
+    int log_level;                /**< trkd_log_level_t */
+    /* publishers beyond stdout (daemon/publish) */
+    char sock_path[TRKD_PATH_MAX];
+    int sock_tcp_port;            /**< 0 = off */
+    char mqtt_host[256];
+    int mqtt_port;
+    char mqtt_prefix[64];
+    char mqtt_user[64], mqtt_password[128];
+    char mqtt_cafile[TRKD_PATH_MAX];
+    int mqtt_discovery;
+} trkd_config_t;
+
+/** @brief Fills @p c with the defaults documented in docs/config.md. */
+void trkd_config_defaults(trkd_config_t *c);
+
+/**
+ * @brief Parses a config file over the defaults.
+ * @param c      config to fill (trkd_config_defaults() is applied first)
+ * @param path   file
+ * @param err    receives "file:line: key: what" on error
+ * @param errlen size of err
+ * @return TRK_OK; TRK_E_IO (cannot read); TRK_E_FORMAT (not YAML); TRK_E_CONFIG (a key is
+ *         unknown, has the wrong type, is out of range, or the combination is invalid).
+ */
+trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, size_t errlen);
+
+/** @brief Checks cross-field rules (also after command-line overrides). Same errors. */
+trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen);
+
+/** @brief Frees the heap parts. Safe on a defaulted config. */
+void trkd_config_free(trkd_config_t *c);
+
+/** @brief Name of a source type as in the file ("serial", "can", "stdin", "replay"). */
+const char *trkd_src_type_name(trkd_src_type_t t);
+
+#endif /* TRKD_CONFIG_H */

@@ -1,0 +1,267 @@
+/* Event loop: see loop.h. */
+#include "loop.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <inttypes.h>
+#include <poll.h>
+#include <signal.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "log.h"
+
+/* Signal handlers can only talk through process state: two flags and a self-pipe that
+ * wakes poll(). */
+static volatile sig_atomic_t g_stop, g_reload;
+static int g_pipe[2] = {-1, -1};
+
+static void prv_handler(int sig)
+{
+    int saved = errno;
+    if (sig == SIGHUP)
+        g_reload = 1;
+    else
+        g_stop = 1;
+    if (g_pipe[1] >= 0)
+        (void)!write(g_pipe[1], "x", 1);
+    errno = saved;
+}
+
+int trkd_loop_signals(void)
+{
+    struct sigaction sa;
+
+    if (g_pipe[0] < 0) {
+        if (pipe(g_pipe) != 0)
+            return -1;
+        for (int i = 0; i < 2; i++) {
+            fcntl(g_pipe[i], F_SETFL, fcntl(g_pipe[i], F_GETFL) | O_NONBLOCK);
+            fcntl(g_pipe[i], F_SETFD, FD_CLOEXEC);
+        }
+    }
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = prv_handler;
+    sigemptyset(&sa.sa_mask);
+    if (sigaction(SIGTERM, &sa, NULL) != 0 || sigaction(SIGINT, &sa, NULL) != 0 ||
+        sigaction(SIGHUP, &sa, NULL) != 0)
+        return -1;
+    sa.sa_handler = SIG_IGN;
+    return sigaction(SIGPIPE, &sa, NULL);
+}
+
+static void prv_drain_pipe(void)
+{
+    char b[64];
+    while (read(g_pipe[0], b, sizeof b) > 0) {
+    }
+}
+
+/* One capture record: data to its source, events as a real port would have them. */
+static void prv_dispatch(trkd_app_t *a, const trkd_capture_rec_t *r)
+{
+    trkd_source_t *s = &a->src[a->replay_base + r->source];
+
+    if (r->kind == TRKD_CAPTURE_DATA) {
+        if (s->state != TRKD_ST_OPEN)
+            s->state = TRKD_ST_OPEN; /* data without !open: a capture started mid-stream */
+        trkd_app_bytes(a, s, r->data, r->len);
+    } else if (strcmp(r->event, "open") == 0) {
+        if (s->state == TRKD_ST_RETRY)
+            trkd_log(TRKD_LOG_INFO, "%s: reopened (%s)", s->cfg.name, s->how);
+        s->state = TRKD_ST_OPEN;
+        if (a->record)
+            (void)trkd_capture_write_event(a->record, a->now_us, s->cfg.name, "open", r->text[0] ? r->text : NULL);
+    } else if (strcmp(r->event, "close") == 0) {
+        if (s->state == TRKD_ST_OPEN)
+            trkd_app_lost(a, s, r->text[0] ? r->text : "closed", 0);
+    } else {
+        trkd_log(TRKD_LOG_WARN, "%s: error recorded in the capture: %s", s->cfg.name, r->text);
+        if (a->record)
+            (void)trkd_capture_write_event(a->record, a->now_us, s->cfg.name, "error", r->text);
+    }
+}
+
+/* Reads the next record into a->rec. @return 1 read, 0 end, -1 damaged. */
+static int prv_next_rec(trkd_app_t *a)
+{
+    char err[600];
+    trk_status_t st = trkd_capture_next(a->replay, a->rec, err, sizeof err);
+
+    if (st == TRK_OK) {
+        a->rec_pending = 1;
+        return 1;
+    }
+    a->rec_pending = 0;
+    if (st == TRK_E_EMPTY)
+        return 0;
+    trkd_log(TRKD_LOG_ERROR, "%s", err);
+    return -1;
+}
+
+static void prv_replay_end(trkd_app_t *a)
+{
+    for (unsigned i = a->replay_base; i < a->replay_base + a->replay->hdr.n_sources; i++)
+        if (a->src[i].state == TRKD_ST_OPEN) {
+            (void)trka_parser_finish(&a->src[i].parser);
+            a->src[i].state = TRKD_ST_EOF;
+        }
+    trkd_capture_close(a->replay);
+}
+
+static trkd_loop_result_t prv_fast(trkd_app_t *a)
+{
+    int r;
+    while ((r = prv_next_rec(a)) == 1) {
+        if (g_stop)
+            return TRKD_LOOP_STOP;
+        if (g_reload)
+            return TRKD_LOOP_RELOAD;
+        trkd_app_advance(a, a->rec->t_us);
+        prv_dispatch(a, a->rec);
+    }
+    if (r < 0)
+        return TRKD_LOOP_ERROR;
+    prv_replay_end(a);
+    return TRKD_LOOP_DONE;
+}
+
+/* Wall time at which the pending record is due: the capture's time line, started now and
+ * run at @p speed times real time. */
+static int64_t prv_due(const trkd_app_t *a, double speed)
+{
+    return a->replay_wall0_us + (int64_t)((double)(a->rec->t_us - a->replay_t0_us) / speed);
+}
+
+static int64_t prv_min(int64_t x, int64_t y)
+{
+    return x < y ? x : y;
+}
+
+static int prv_more_input(const trkd_app_t *a)
+{
+    if (a->rec_pending)
+        return 1;
+    for (unsigned i = 0; i < a->n_sources; i++) {
+        const trkd_source_t *s = &a->src[i];
+        if (s->cfg.type != TRKD_SRC_CAPTURED && s->state != TRKD_ST_EOF)
+            return 1;
+    }
+    return 0;
+}
+
+static void prv_read(trkd_app_t *a, trkd_source_t *s)
+{
+    uint8_t buf[4096];
+
+    if (s->cfg.type == TRKD_SRC_CAN) {
+        /* Drain a burst, bounded so one busy bus cannot starve the other sources. */
+        for (int i = 0; i < 64; i++) {
+            ssize_t n = trkd_can_read_line(s, a->now_us, (char *)buf, sizeof buf);
+            if (n < 0) {
+                trkd_app_lost(a, s, strerror(errno), 0);
+                return;
+            }
+            if (n == 0)
+                return;
+            trkd_app_bytes(a, s, buf, (size_t)n);
+        }
+        return;
+    }
+    {
+        ssize_t n = read(s->fd, buf, sizeof buf);
+        if (n > 0) {
+            trkd_app_bytes(a, s, buf, (size_t)n);
+        } else if (n == 0) {
+            trkd_app_lost(a, s, "end of file", s->cfg.type == TRKD_SRC_STDIN);
+        } else if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+            trkd_app_lost(a, s, strerror(errno), s->cfg.type == TRKD_SRC_STDIN);
+        }
+    }
+}
+
+trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
+{
+    struct pollfd fds[TRKD_APP_MAX_SOURCES + 1];
+    unsigned idx[TRKD_APP_MAX_SOURCES + 1];
+    double speed = a->replay_idx >= 0 ? a->cfg.sources[a->replay_idx].speed : 1.0;
+
+    g_stop = 0;
+    g_reload = 0;
+    if (a->replay && a->virtual_clock)
+        return prv_fast(a);
+    if (a->replay) {
+        int r = prv_next_rec(a);
+        if (r < 0)
+            return TRKD_LOOP_ERROR;
+        if (r == 0)
+            prv_replay_end(a);
+        else {
+            a->replay_t0_us = a->rec->t_us;
+            a->replay_wall0_us = trkd_wall_us();
+        }
+    }
+    for (;;) {
+        nfds_t n = 0;
+        int64_t deadline, now;
+        int timeout;
+
+        if (g_stop)
+            return TRKD_LOOP_STOP;
+        if (g_reload)
+            return TRKD_LOOP_RELOAD;
+        if (!prv_more_input(a))
+            return TRKD_LOOP_DONE;
+        fds[n].fd = g_pipe[0];
+        fds[n].events = POLLIN;
+        idx[n++] = 0;
+        deadline = trkd_registry_next_deadline(&a->reg);
+        for (unsigned i = 0; i < a->n_sources; i++) {
+            trkd_source_t *s = &a->src[i];
+            if (s->state == TRKD_ST_OPEN && s->fd >= 0) {
+                fds[n].fd = s->fd;
+                fds[n].events = POLLIN;
+                idx[n++] = i;
+            } else if (s->state == TRKD_ST_RETRY && s->cfg.type != TRKD_SRC_CAPTURED) {
+                deadline = prv_min(deadline, s->retry_at_us);
+            }
+        }
+        if (a->rec_pending)
+            deadline = prv_min(deadline, prv_due(a, speed));
+        now = trkd_wall_us();
+        if (deadline == INT64_MAX)
+            timeout = -1;
+        else if (deadline <= now)
+            timeout = 0;
+        else
+            timeout = (int)prv_min((deadline - now + 999) / 1000, 60000);
+        if (poll(fds, n, timeout) < 0 && errno != EINTR) {
+            trkd_log(TRKD_LOG_ERROR, "poll: %s", strerror(errno));
+            return TRKD_LOOP_ERROR;
+        }
+        trkd_app_advance(a, trkd_wall_us());
+        if (fds[0].revents)
+            prv_drain_pipe();
+        for (nfds_t k = 1; k < n; k++) {
+            trkd_source_t *s = &a->src[idx[k]];
+            if (s->state != TRKD_ST_OPEN)
+                continue;
+            if (fds[k].revents & POLLIN)
+                prv_read(a, s);
+            else if (fds[k].revents & (POLLHUP | POLLERR | POLLNVAL))
+                trkd_app_lost(a, s, (fds[k].revents & POLLHUP) ? "hang-up" : "device error",
+                              s->cfg.type == TRKD_SRC_STDIN);
+        }
+        trkd_app_retry(a);
+        /* Real-speed replay: the capture's times shifted to now, scaled by the speed. */
+        while (a->rec_pending) {
+            if (prv_due(a, speed) > a->now_us)
+                break;
+            prv_dispatch(a, a->rec);
+            if (prv_next_rec(a) < 0)
+                return TRKD_LOOP_ERROR;
+            if (!a->rec_pending)
+                prv_replay_end(a);
+        }
+    }
+}

@@ -1,0 +1,236 @@
+/* trackd: the gateway daemon. Options, config (re)loading, the run. See trackd.8. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "config.h"
+#include "log.h"
+#include "loop.h"
+#include "source.h"
+
+#ifndef TRKD_RELEASE
+#define TRKD_RELEASE "0.0.0"
+#endif
+#define TRKD_DEFAULT_CONFIG "/etc/trackd/trackd.yaml"
+
+enum { EXIT_CONFIG = 1, EXIT_USAGE = 2, EXIT_RUNTIME = 3 };
+
+/* Command-line settings that override the file, re-applied after every reload. */
+typedef struct prv_opts {
+    const char *config;
+    const char *replay;
+    const char *speed;
+    const char *record;
+    const char *level;
+    int measurements;
+    int check;
+} prv_opts_t;
+
+static void prv_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: trackd [options]\n"
+            "Indoor location tracking gateway: reads sniffer reports from serial ports, CAN and\n"
+            "captures, tracks every configured entity, publishes positions (JSON lines on stdout).\n\n"
+            "  -c, --config FILE    configuration file (default " TRKD_DEFAULT_CONFIG ")\n"
+            "      --check-config   validate the configuration, the site file and exit\n"
+            "  -r, --replay FILE    replay a capture (trk-capture) instead of the configured sources\n"
+            "      --speed S        replay speed: fast (virtual clock, default), real, or a factor\n"
+            "      --record FILE    record every byte read into a capture file\n"
+            "      --measurements   also print the aggregator's MEASUREMENT objects\n"
+            "  -l, --log-level L    error, warning, info (default) or debug\n"
+            "  -N, --foreground     stay in the foreground (trackd never forks; accepted for habit)\n"
+            "      --list-ports     list serial ports, USB VID:PID and recognised sniffers\n"
+            "      --list-adapters  list the adapters (sniffer protocols)\n"
+            "  -V, --version        print the version\n"
+            "  -h, --help           this help\n\n"
+            "Signals: SIGHUP reloads the configuration; SIGTERM/SIGINT flush the smoothed output\n"
+            "and exit 0. Exit status: 0 ok, 1 configuration error, 2 usage, 3 runtime error.\n");
+}
+
+static int prv_load(const prv_opts_t *o, trkd_config_t *c)
+{
+    char err[1024];
+    trkd_log_level_t lv;
+    trk_status_t st = trkd_config_load(c, o->config, err, sizeof err);
+
+    if (st != TRK_OK) {
+        fprintf(stderr, "trackd: %s\n", err);
+        trkd_config_free(c);
+        return -1;
+    }
+    if (o->replay) {
+        trkd_source_cfg_t *s = &c->sources[0];
+        memset(s, 0, sizeof *s);
+        c->n_sources = 1;
+        s->type = TRKD_SRC_REPLAY;
+        snprintf(s->name, sizeof s->name, "replay");
+        snprintf(s->device, sizeof s->device, "%s", o->replay);
+    }
+    if (o->speed) {
+        for (unsigned i = 0; i < c->n_sources; i++) {
+            trkd_source_cfg_t *s = &c->sources[i];
+            if (s->type != TRKD_SRC_REPLAY)
+                continue;
+            if (strcmp(o->speed, "fast") == 0)
+                s->speed = 0;
+            else if (strcmp(o->speed, "real") == 0)
+                s->speed = 1;
+            else
+                s->speed = atof(o->speed);
+        }
+    }
+    if (o->record)
+        snprintf(c->record, sizeof c->record, "%s", o->record);
+    if (o->measurements)
+        c->out_measurements = 1;
+    if (o->level && trkd_log_parse_level(o->level, &lv) == 0)
+        c->log_level = (int)lv;
+    st = trkd_config_check(c, err, sizeof err);
+    if (st != TRK_OK) {
+        fprintf(stderr, "trackd: %s\n", err);
+        trkd_config_free(c);
+        return -1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"config", required_argument, NULL, 'c'}, {"check-config", no_argument, NULL, 'C'},
+        {"replay", required_argument, NULL, 'r'}, {"speed", required_argument, NULL, 'S'},
+        {"record", required_argument, NULL, 'R'}, {"measurements", no_argument, NULL, 'M'},
+        {"log-level", required_argument, NULL, 'l'}, {"foreground", no_argument, NULL, 'N'},
+        {"list-ports", no_argument, NULL, 'P'}, {"list-adapters", no_argument, NULL, 'A'},
+        {"version", no_argument, NULL, 'V'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0},
+    };
+    prv_opts_t o;
+    trkd_config_t *cfg = calloc(1, sizeof *cfg);
+    trkd_app_t *app = calloc(1, sizeof *app);
+    trkd_log_level_t lv;
+    int ch, rc = 0;
+
+    memset(&o, 0, sizeof o);
+    o.config = TRKD_DEFAULT_CONFIG;
+    if (!cfg || !app) {
+        fprintf(stderr, "trackd: out of memory\n");
+        return EXIT_RUNTIME;
+    }
+    while ((ch = getopt_long(argc, argv, "c:r:l:NVh", longopts, NULL)) != -1) {
+        switch (ch) {
+        case 'c': o.config = optarg; break;
+        case 'C': o.check = 1; break;
+        case 'r': o.replay = optarg; break;
+        case 'S':
+            if (strcmp(optarg, "fast") != 0 && strcmp(optarg, "real") != 0 && atof(optarg) <= 0) {
+                fprintf(stderr, "trackd: --speed: expected fast, real or a factor > 0\n");
+                return EXIT_USAGE;
+            }
+            o.speed = optarg;
+            break;
+        case 'R': o.record = optarg; break;
+        case 'M': o.measurements = 1; break;
+        case 'l':
+            if (trkd_log_parse_level(optarg, &lv) != 0) {
+                fprintf(stderr, "trackd: --log-level: expected error, warning, info or debug\n");
+                return EXIT_USAGE;
+            }
+            o.level = optarg;
+            break;
+        case 'N': break;
+        case 'P': {
+            int n = trkd_serial_list(stdout);
+            if (n < 0) {
+                fprintf(stderr, "trackd: cannot enumerate serial ports\n");
+                return EXIT_RUNTIME;
+            }
+            if (n == 0)
+                fprintf(stderr, "trackd: no serial ports found\n");
+            return 0;
+        }
+        case 'A':
+            for (size_t i = 0; i < trka_adapter_count(); i++)
+                printf("%-10s %s\n", trka_adapter_name(trka_adapter_at(i)),
+                       trka_adapter_description(trka_adapter_at(i)));
+            return 0;
+        case 'V': printf("trackd %s\n", TRKD_RELEASE); return 0;
+        case 'h': prv_usage(stdout); return 0;
+        default: prv_usage(stderr); return EXIT_USAGE;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "trackd: unexpected argument '%s'\n", argv[optind]);
+        prv_usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (prv_load(&o, cfg) != 0)
+        return EXIT_CONFIG;
+    trkd_log_set_level((trkd_log_level_t)cfg->log_level);
+    if (o.check) {
+        /* Also load the site and the capture header: a config that names a missing or
+         * damaged file is not valid. No port is opened. */
+        cfg->record[0] = '\0';
+        rc = trkd_app_init(app, cfg) == TRK_OK ? 0 : EXIT_CONFIG;
+        trkd_app_free(app);
+        if (rc == 0)
+            printf("%s: configuration ok (%u sources, %u entities)\n", o.config, cfg->n_sources, cfg->n_entities);
+        trkd_config_free(cfg);
+        return rc;
+    }
+    if (trkd_loop_signals() != 0) {
+        fprintf(stderr, "trackd: cannot install signal handlers\n");
+        return EXIT_RUNTIME;
+    }
+    if (trkd_app_init(app, cfg) != TRK_OK) {
+        trkd_app_free(app);
+        trkd_config_free(cfg);
+        return EXIT_CONFIG;
+    }
+    trkd_log(TRKD_LOG_INFO, "trackd %s started: %u sources, %u entities", TRKD_RELEASE, app->n_sources, cfg->n_entities);
+    trkd_app_open_sources(app);
+    for (;;) {
+        trkd_loop_result_t r = trkd_loop_run(app);
+        if (r == TRKD_LOOP_RELOAD) {
+            trkd_config_t *nc = calloc(1, sizeof *nc);
+            trkd_app_t *na = calloc(1, sizeof *na);
+            trkd_log(TRKD_LOG_INFO, "SIGHUP: reloading %s", o.config);
+            if (!nc || !na || prv_load(&o, nc) != 0) {
+                trkd_log(TRKD_LOG_ERROR, "reload failed; keeping the running configuration");
+                free(nc);
+                free(na);
+                continue;
+            }
+            /* The old trackers' smoothed tails are published before the new set starts;
+             * the ports are closed and reopened (a changed device path takes effect). */
+            trkd_app_finish(app);
+            trkd_app_free(app);
+            trkd_config_free(cfg);
+            free(app);
+            free(cfg);
+            app = na;
+            cfg = nc;
+            trkd_log_set_level((trkd_log_level_t)cfg->log_level);
+            if (trkd_app_init(app, cfg) != TRK_OK) {
+                rc = EXIT_CONFIG;
+                break;
+            }
+            trkd_app_open_sources(app);
+            continue;
+        }
+        if (r == TRKD_LOOP_ERROR)
+            rc = EXIT_RUNTIME;
+        if (r == TRKD_LOOP_STOP)
+            trkd_log(TRKD_LOG_INFO, "stopping: flushing smoothed positions");
+        trkd_app_finish(app);
+        break;
+    }
+    trkd_app_stats(app);
+    trkd_app_free(app);
+    trkd_config_free(cfg);
+    free(app);
+    free(cfg);
+    return rc;
+}

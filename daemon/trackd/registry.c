@@ -1,0 +1,388 @@
+/* Entity registry and window aggregation: see registry.h. */
+#include "registry.h"
+
+#include <ctype.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int64_t prv_floordiv(int64_t a, int64_t b)
+{
+    int64_t q = a / b;
+    return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+}
+
+static size_t prv_hash(trkd_tagkey_t k, size_t mask)
+{
+    uint64_t h = (k.tag ^ ((uint64_t)k.mode << 56)) * UINT64_C(0x9E3779B97F4A7C15);
+    return (size_t)(h >> 32) & mask;
+}
+
+static int prv_key_eq(trkd_tagkey_t a, trkd_tagkey_t b)
+{
+    return a.tag == b.tag && a.mode == b.mode;
+}
+
+static struct trkd_slot *prv_find(const trkd_registry_t *r, trkd_tagkey_t k)
+{
+    for (size_t i = prv_hash(k, r->hash_mask);; i = (i + 1) & r->hash_mask) {
+        struct trkd_slot *s = &r->hash[i];
+        if (!s->used)
+            return NULL;
+        if (prv_key_eq(s->key, k))
+            return s;
+    }
+}
+
+static int prv_insert(trkd_registry_t *r, trkd_tagkey_t k, uint32_t ent, uint8_t tag)
+{
+    for (size_t i = prv_hash(k, r->hash_mask);; i = (i + 1) & r->hash_mask) {
+        struct trkd_slot *s = &r->hash[i];
+        if (!s->used) {
+            s->used = 1;
+            s->key = k;
+            s->ent = ent;
+            s->tag = tag;
+            return 0;
+        }
+        if (prv_key_eq(s->key, k))
+            return -1;
+    }
+}
+
+/* Linear probing delete with backward shift, so lookups never need tombstones. */
+static void prv_remove(trkd_registry_t *r, trkd_tagkey_t k)
+{
+    size_t i = prv_hash(k, r->hash_mask);
+    while (r->hash[i].used && !prv_key_eq(r->hash[i].key, k))
+        i = (i + 1) & r->hash_mask;
+    if (!r->hash[i].used)
+        return;
+    for (;;) {
+        size_t j = i;
+        r->hash[i].used = 0;
+        for (;;) {
+            size_t home;
+            j = (j + 1) & r->hash_mask;
+            if (!r->hash[j].used)
+                return;
+            home = prv_hash(r->hash[j].key, r->hash_mask);
+            /* Move j back to i unless its home lies cyclically in (i, j]. */
+            if (i <= j ? (i < home && home <= j) : (i < home || home <= j))
+                continue;
+            break;
+        }
+        r->hash[i] = r->hash[j];
+        i = j;
+    }
+}
+
+void trkd_tagkey_format(trkd_tagkey_t key, char *buf, size_t len)
+{
+    if (key.mode == 64) {
+        uint64_t t = key.tag;
+        snprintf(buf, len, "%02x:%02x:%02x:%02x:%02x:%02x:%02x:%02x",
+                 (unsigned)(t >> 56) & 0xFF, (unsigned)(t >> 48) & 0xFF, (unsigned)(t >> 40) & 0xFF,
+                 (unsigned)(t >> 32) & 0xFF, (unsigned)(t >> 24) & 0xFF, (unsigned)(t >> 16) & 0xFF,
+                 (unsigned)(t >> 8) & 0xFF, (unsigned)t & 0xFF);
+    } else {
+        snprintf(buf, len, "0x%04x", (unsigned)(key.tag & 0xFFFF));
+    }
+}
+
+trk_status_t trkd_tagkey_parse(const char *s, trkd_tagkey_t *key)
+{
+    uint64_t v = 0;
+    unsigned nd = 0, ncolon = 0;
+    int prefixed = 0;
+
+    if (!s || !key)
+        return TRK_E_ARG;
+    if (s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
+        s += 2;
+        prefixed = 1;
+    }
+    for (const char *p = s; *p; p++) {
+        if (*p == ':') {
+            /* octets: exactly two digits between colons */
+            if (prefixed || nd == 0 || nd % 2 != 0 || nd / 2 != ncolon + 1)
+                return TRK_E_FORMAT;
+            ncolon++;
+            continue;
+        }
+        if (!isxdigit((unsigned char)*p) || nd >= 16)
+            return TRK_E_FORMAT;
+        v = (v << 4) | (uint64_t)(isdigit((unsigned char)*p) ? *p - '0' : (tolower((unsigned char)*p) - 'a' + 10));
+        nd++;
+    }
+    if (ncolon != 0) {
+        if (ncolon != 7 || nd != 16)
+            return TRK_E_FORMAT;
+        key->mode = 64;
+    } else if (nd == 16) {
+        key->mode = 64;
+    } else if (prefixed && nd >= 1 && nd <= 4) {
+        key->mode = 16;
+    } else {
+        return TRK_E_FORMAT;
+    }
+    key->tag = v;
+    return TRK_OK;
+}
+
+static void prv_entity_clear(trkd_entity_t *e)
+{
+    for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
+        trkd_aggwin_reset(&e->win[w], TRKD_WIN_NONE);
+    memset(e->dedup, 0, sizeof e->dedup);
+}
+
+trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
+                                trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user)
+{
+    size_t n_keys = 0, cap = 16;
+
+    if (!r || !cfg || cfg->window_us <= 0 || cfg->grace_us < 0 ||
+        cfg->grace_us >= (TRKD_AGG_NWIN - 1) * cfg->window_us || cfg->timeout_us <= 0 ||
+        (cfg->n_entities && !cfg->entities))
+        return TRK_E_ARG;
+    memset(r, 0, sizeof *r);
+    r->cfg = *cfg;
+    r->on_meas = on_meas;
+    r->on_drop = on_drop;
+    r->user = user;
+    r->n_ent = cfg->n_entities + (cfg->track_unknown ? cfg->max_unknown : 0);
+    for (unsigned i = 0; i < cfg->n_entities; i++) {
+        if (cfg->entities[i].n_tags == 0 || cfg->entities[i].n_tags > TRK_MAX_TAGS)
+            return TRK_E_ARG;
+        n_keys += cfg->entities[i].n_tags;
+    }
+    n_keys += r->n_ent - cfg->n_entities;
+    while (cap < 2 * n_keys + 2)
+        cap *= 2;
+    r->hash = calloc(cap, sizeof *r->hash);
+    r->hash_mask = cap - 1;
+    r->ent = calloc(r->n_ent ? r->n_ent : 1, sizeof *r->ent);
+    r->ecfg = calloc(cfg->n_entities ? cfg->n_entities : 1, sizeof *r->ecfg);
+    if (!r->hash || !r->ent || !r->ecfg) {
+        trkd_registry_free(r);
+        return TRK_E_NOMEM;
+    }
+    if (cfg->n_entities)
+        memcpy(r->ecfg, cfg->entities, cfg->n_entities * sizeof *r->ecfg);
+    r->cfg.entities = r->ecfg;
+    for (unsigned i = 0; i < r->n_ent; i++) {
+        trkd_entity_t *e = &r->ent[i];
+        e->id = i;
+        prv_entity_clear(e);
+        if (i < cfg->n_entities) {
+            const trkd_entity_cfg_t *c = &cfg->entities[i];
+            e->configured = 1;
+            snprintf(e->name, sizeof e->name, "%s", c->name);
+            e->n_tags = c->n_tags;
+            for (unsigned t = 0; t < c->n_tags; t++) {
+                e->keys[t] = c->tags[t].key;
+                snprintf(e->body[t], sizeof e->body[t], "%s", c->tags[t].body);
+                if (prv_insert(r, c->tags[t].key, i, (uint8_t)t) != 0) {
+                    trkd_registry_free(r);
+                    return TRK_E_CONFIG;
+                }
+            }
+        }
+    }
+    return TRK_OK;
+}
+
+void trkd_registry_free(trkd_registry_t *r)
+{
+    if (!r)
+        return;
+    free(r->hash);
+    free(r->ent);
+    free(r->ecfg);
+    r->hash = NULL;
+    r->ent = NULL;
+    r->ecfg = NULL;
+}
+
+trkd_entity_t *trkd_registry_lookup(trkd_registry_t *r, trkd_tagkey_t key, unsigned *slot)
+{
+    struct trkd_slot *s = prv_find(r, key);
+    if (!s)
+        return NULL;
+    if (slot)
+        *slot = s->tag;
+    return &r->ent[s->ent];
+}
+
+static trkd_entity_t *prv_new_unknown(trkd_registry_t *r, trkd_tagkey_t key)
+{
+    char tag[32];
+    for (unsigned i = r->cfg.n_entities; i < r->n_ent; i++) {
+        trkd_entity_t *e = &r->ent[i];
+        if (e->n_tags == 0) {
+            e->n_tags = 1;
+            e->keys[0] = key;
+            e->body[0][0] = '\0';
+            trkd_tagkey_format(key, tag, sizeof tag);
+            snprintf(e->name, sizeof e->name, "tag-%s", tag);
+            prv_entity_clear(e);
+            prv_insert(r, key, i, 0);
+            r->n_unknown++;
+            return e;
+        }
+    }
+    return NULL;
+}
+
+trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, uint32_t ap,
+                                        int has_seq, uint8_t seq, float rss_dbm, int64_t t_us,
+                                        int64_t now_us)
+{
+    const int64_t W = r->cfg.window_us;
+    unsigned slot = 0;
+    trkd_entity_t *e = trkd_registry_lookup(r, key, &slot);
+    int64_t k;
+    trkd_aggwin_t *w;
+
+    if (t_us > now_us)
+        t_us = now_us;
+    k = prv_floordiv(t_us, W);
+    if ((k + 1) * W + r->cfg.grace_us <= now_us) {
+        r->stats.late++;
+        return TRKD_FRAME_LATE;
+    }
+    if (!e) {
+        if (!r->cfg.track_unknown) {
+            r->stats.unknown_tag++;
+            return TRKD_FRAME_UNKNOWN;
+        }
+        e = prv_new_unknown(r, key);
+        if (!e) {
+            r->stats.unknown_full++;
+            return TRKD_FRAME_UNKNOWN_FULL;
+        }
+        slot = 0;
+    }
+    if (has_seq && trkd_dedup_check(&e->dedup[slot], ap, seq, t_us, r->cfg.dedup_us)) {
+        r->stats.duplicate++;
+        return TRKD_FRAME_DUPLICATE;
+    }
+    w = &e->win[(size_t)(((k % TRKD_AGG_NWIN) + TRKD_AGG_NWIN) % TRKD_AGG_NWIN)];
+    if (w->k != k) {
+        /* The slot can only hold an older window already closed by advance(): the grace
+         * bound in init() guarantees windows k - NWIN + 1 .. k-1 are the only open ones. */
+        trkd_aggwin_reset(w, k);
+    }
+    e->active = 1;
+    e->last_heard_us = now_us;
+    if (trkd_aggwin_add(w, slot, ap, rss_dbm) != TRK_OK) {
+        r->stats.ap_overflow++;
+        return TRKD_FRAME_AP_OVERFLOW;
+    }
+    r->stats.used++;
+    return TRKD_FRAME_USED;
+}
+
+static void prv_close(trkd_registry_t *r, trkd_entity_t *e, trkd_aggwin_t *w)
+{
+    uint32_t ids[TRK_MAX_TAGS];
+    const int64_t W = r->cfg.window_us;
+    int64_t t_us = w->k * W + W / 2;
+
+    for (unsigned t = 0; t < e->n_tags; t++)
+        ids[t] = (uint32_t)e->keys[t].tag;
+    trkd_aggwin_meas(w, e->n_tags, ids, e->id, (double)t_us / 1e6, &r->meas);
+    trkd_aggwin_reset(w, TRKD_WIN_NONE);
+    r->stats.windows++;
+    if (r->on_meas)
+        r->on_meas(r->user, e, t_us, &r->meas);
+}
+
+/* Smallest open window index over all entities, TRKD_WIN_NONE if none is open. */
+static int64_t prv_min_open(const trkd_registry_t *r)
+{
+    int64_t kmin = TRKD_WIN_NONE;
+    for (unsigned i = 0; i < r->n_ent; i++) {
+        const trkd_entity_t *e = &r->ent[i];
+        if (!e->active)
+            continue;
+        for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
+            if (e->win[w].k != TRKD_WIN_NONE && (kmin == TRKD_WIN_NONE || e->win[w].k < kmin))
+                kmin = e->win[w].k;
+    }
+    return kmin;
+}
+
+/* Closes windows in time order, entities in registry order within one window, so the
+ * output order is deterministic for the regression tests. */
+static void prv_close_until(trkd_registry_t *r, int64_t now_us, int all)
+{
+    const int64_t W = r->cfg.window_us;
+    for (;;) {
+        int64_t k = prv_min_open(r);
+        if (k == TRKD_WIN_NONE || (!all && (k + 1) * W + r->cfg.grace_us > now_us))
+            return;
+        for (unsigned i = 0; i < r->n_ent; i++) {
+            trkd_entity_t *e = &r->ent[i];
+            if (!e->active)
+                continue;
+            for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
+                if (e->win[w].k == k)
+                    prv_close(r, e, &e->win[w]);
+        }
+    }
+}
+
+static void prv_drop(trkd_registry_t *r, trkd_entity_t *e)
+{
+    if (r->on_drop)
+        r->on_drop(r->user, e);
+    r->stats.drops++;
+    e->active = 0;
+    e->last_heard_us = 0;
+    prv_entity_clear(e);
+    if (!e->configured) {
+        prv_remove(r, e->keys[0]);
+        e->n_tags = 0;
+        e->name[0] = '\0';
+        r->n_unknown--;
+    }
+}
+
+void trkd_registry_advance(trkd_registry_t *r, int64_t now_us)
+{
+    prv_close_until(r, now_us, 0);
+    for (unsigned i = 0; i < r->n_ent; i++) {
+        trkd_entity_t *e = &r->ent[i];
+        int open = 0;
+        if (!e->active || now_us - e->last_heard_us < r->cfg.timeout_us)
+            continue;
+        for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
+            open |= e->win[w].k != TRKD_WIN_NONE;
+        if (!open)
+            prv_drop(r, e);
+    }
+}
+
+int64_t trkd_registry_next_deadline(const trkd_registry_t *r)
+{
+    int64_t k = prv_min_open(r), d = INT64_MAX;
+    if (k != TRKD_WIN_NONE)
+        d = (k + 1) * r->cfg.window_us + r->cfg.grace_us;
+    for (unsigned i = 0; i < r->n_ent; i++) {
+        const trkd_entity_t *e = &r->ent[i];
+        if (e->active && e->last_heard_us + r->cfg.timeout_us < d)
+            d = e->last_heard_us + r->cfg.timeout_us;
+    }
+    return d;
+}
+
+void trkd_registry_finish(trkd_registry_t *r)
+{
+    prv_close_until(r, 0, 1);
+    for (unsigned i = 0; i < r->n_ent; i++)
+        if (r->ent[i].active)
+            prv_drop(r, &r->ent[i]);
+}

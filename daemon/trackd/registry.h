@@ -1,0 +1,156 @@
+/**
+ * @file registry.h
+ * @brief The entity registry and the per-window aggregation on top of it.
+ *
+ * Entities are the configured people/assets, each wearing 1..TRK_MAX_TAGS tags (with a body
+ * position), plus, when enabled, one entity per unknown tag up to a maximum, so memory stays
+ * bounded under a flood of new tag ids. Frames are summed per entity, per tag, per AP in
+ * windows of W microseconds aligned to multiples of W on the gateway clock; window k closes
+ * when the clock reaches (k + 1) W + grace, and is then handed to the measurement callback.
+ * A frame for a window that has already closed is late: counted and dropped. An entity not
+ * heard for the silence timeout is dropped (drop callback: the tracking glue flushes and
+ * frees its tracker); an unknown-tag entity also gives its slot back.
+ *
+ * All memory is allocated by trkd_registry_init(); nothing grows afterwards.
+ */
+#ifndef TRKD_REGISTRY_H
+#define TRKD_REGISTRY_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "agg.h"
+#include "trk/meas.h"
+#include "trk/status.h"
+
+#define TRKD_BODY_MAX 16
+/** Entity name length, = TRKD_ENTITY_NAME_MAX of position.h (checked in emit.c; position.h
+ *  is not included here because its trkd_kind_t clashes with daemon/common/doc.h). */
+#define TRKD_REG_NAME_MAX 64
+
+/** A tag address as the adapters deliver it (trka_frame_t::tag, tag_mode 16 or 64). */
+typedef struct trkd_tagkey {
+    uint64_t tag;
+    uint8_t mode;
+} trkd_tagkey_t;
+
+typedef struct trkd_tag_cfg {
+    trkd_tagkey_t key;
+    char body[TRKD_BODY_MAX];   /**< body position ("chest", "back", ...), "" if not given */
+} trkd_tag_cfg_t;
+
+typedef struct trkd_entity_cfg {
+    char name[TRKD_REG_NAME_MAX];
+    unsigned n_tags;
+    trkd_tag_cfg_t tags[TRK_MAX_TAGS];
+} trkd_entity_cfg_t;
+
+typedef struct trkd_registry_cfg {
+    int64_t window_us;      /**< W, > 0 */
+    int64_t grace_us;       /**< 0 .. (TRKD_AGG_NWIN - 1) * W - 1 */
+    int64_t timeout_us;     /**< silence after which an entity is dropped, > 0 */
+    int64_t dedup_us;       /**< duplicate horizon */
+    int track_unknown;      /**< 1: unknown tags become entities */
+    unsigned max_unknown;   /**< at most this many at once */
+    unsigned n_entities;
+    const trkd_entity_cfg_t *entities; /**< copied by init */
+} trkd_registry_cfg_t;
+
+typedef struct trkd_entity {
+    uint32_t id;            /**< index in the registry */
+    char name[TRKD_REG_NAME_MAX];
+    int configured;
+    int active;             /**< heard since the last drop */
+    unsigned n_tags;
+    trkd_tagkey_t keys[TRK_MAX_TAGS];
+    char body[TRK_MAX_TAGS][TRKD_BODY_MAX];
+    trkd_dedup_t dedup[TRK_MAX_TAGS];
+    trkd_aggwin_t win[TRKD_AGG_NWIN];
+    int64_t last_heard_us;
+    void *track;            /**< owned by the tracking glue */
+} trkd_entity_t;
+
+/** Registry-wide frame counters. */
+typedef struct trkd_registry_stats {
+    uint64_t used, duplicate, late, unknown_tag, unknown_full, ap_overflow;
+    uint64_t windows, drops;
+} trkd_registry_stats_t;
+
+/** Called for each closed window with data: @p t_us is the window centre. */
+typedef void (*trkd_meas_fn)(void *user, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m);
+/** Called when an entity is dropped after its silence timeout (or at shutdown). */
+typedef void (*trkd_drop_fn)(void *user, trkd_entity_t *e);
+
+typedef struct trkd_registry {
+    trkd_registry_cfg_t cfg;
+    trkd_entity_cfg_t *ecfg;
+    trkd_entity_t *ent;
+    unsigned n_ent;         /**< configured + max_unknown */
+    unsigned n_unknown;     /**< unknown-tag entities in use */
+    struct trkd_slot { trkd_tagkey_t key; uint32_t ent; uint8_t tag; uint8_t used; } *hash;
+    size_t hash_mask;
+    trkd_meas_fn on_meas;
+    trkd_drop_fn on_drop;
+    void *user;
+    trkd_registry_stats_t stats;
+    trk_meas_t meas;        /* scratch, too large for small stacks */
+} trkd_registry_t;
+
+/** Outcome of one frame. */
+typedef enum trkd_frame_result {
+    TRKD_FRAME_USED = 0,
+    TRKD_FRAME_DUPLICATE,
+    TRKD_FRAME_LATE,
+    TRKD_FRAME_UNKNOWN,      /**< tag not configured and unknown tags not tracked */
+    TRKD_FRAME_UNKNOWN_FULL, /**< unknown tag, but max_unknown are already tracked */
+    TRKD_FRAME_AP_OVERFLOW
+} trkd_frame_result_t;
+
+/**
+ * @brief Allocates and fills the registry.
+ * @return TRK_OK; TRK_E_ARG for NULL or bad cfg values; TRK_E_CONFIG if a tag is worn by two
+ *         entities; TRK_E_NOMEM if allocation fails.
+ */
+trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
+                                trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user);
+
+/** @brief Frees what init allocated (no callbacks). Safe on a zeroed registry. */
+void trkd_registry_free(trkd_registry_t *r);
+
+/**
+ * @brief Adds one frame. Call trkd_registry_advance(@p now_us) first, so windows whose
+ *        grace ran out are closed and the late test is exact.
+ * @param key     tag address
+ * @param ap      AP id that heard it
+ * @param has_seq 1 if @p seq is valid (else the duplicate filter is skipped)
+ * @param seq     sequence number
+ * @param rss_dbm RSS
+ * @param t_us    frame time on the gateway clock (<= now)
+ * @param now_us  gateway clock
+ */
+trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, uint32_t ap,
+                                        int has_seq, uint8_t seq, float rss_dbm, int64_t t_us,
+                                        int64_t now_us);
+
+/** @brief Closes every window whose grace ended by @p now_us, then drops silent entities. */
+void trkd_registry_advance(trkd_registry_t *r, int64_t now_us);
+
+/** @brief Earliest time at which advance() has something to do, INT64_MAX if never. */
+int64_t trkd_registry_next_deadline(const trkd_registry_t *r);
+
+/** @brief End of input: closes all open windows now, then drops every active entity. */
+void trkd_registry_finish(trkd_registry_t *r);
+
+/** @brief Looks a tag up. @return the entity or NULL; @p slot receives the tag slot. */
+trkd_entity_t *trkd_registry_lookup(trkd_registry_t *r, trkd_tagkey_t key, unsigned *slot);
+
+/** @brief Formats a tag address: "0x11f4" (short) or "00:12:4b:00:01:02:03:04" (extended). */
+void trkd_tagkey_format(trkd_tagkey_t key, char *buf, size_t len);
+
+/**
+ * @brief Parses a tag address: "0x" + 1..4 hex digits (short), 16 hex digits with or
+ *        without "0x" or eight ':'-separated octets (extended).
+ * @return TRK_OK or TRK_E_FORMAT.
+ */
+trk_status_t trkd_tagkey_parse(const char *s, trkd_tagkey_t *key);
+
+#endif /* TRKD_REGISTRY_H */

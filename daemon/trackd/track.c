@@ -1,0 +1,222 @@
+/* Tracking glue: see track.h. */
+#include "track.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "log.h"
+#include "trk/sitefile.h"
+
+/* Per-entity state hung on trkd_entity_t::track. */
+typedef struct prv_ent {
+    trk_tracker_t *t;
+    double last_t;
+    int started;
+    uint64_t n_updates;       /* since the last (re)start, for the cost per update */
+    struct { double t; uint8_t n_tags, n_aps; } hist[TRKD_HIST];
+    unsigned hist_next;
+    max_align_t buf[];        /* the tracker */
+} prv_ent_t;
+
+static trk_status_t prv_read_file(const char *path, void **buf, size_t *len, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    long sz;
+    void *b;
+
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return TRK_E_IO;
+    }
+    if (fseek(f, 0, SEEK_END) != 0 || (sz = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
+        snprintf(err, errlen, "%s: cannot size the file", path);
+        fclose(f);
+        return TRK_E_IO;
+    }
+    b = malloc(sz > 0 ? (size_t)sz : 1); /* malloc memory is 8-byte aligned, as the loader wants */
+    if (!b) {
+        fclose(f);
+        snprintf(err, errlen, "%s: out of memory", path);
+        return TRK_E_NOMEM;
+    }
+    if (fread(b, 1, (size_t)sz, f) != (size_t)sz) {
+        snprintf(err, errlen, "%s: read error", path);
+        free(b);
+        fclose(f);
+        return TRK_E_IO;
+    }
+    fclose(f);
+    *buf = b;
+    *len = (size_t)sz;
+    return TRK_OK;
+}
+
+trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_tracker_cfg_t *cfg,
+                             trkd_emit_t *emit, char *err, size_t errlen)
+{
+    size_t len = 0, ss = 0;
+    trk_status_t st;
+
+    memset(tr, 0, sizeof *tr);
+    tr->emit = emit;
+    tr->cfg = *cfg;
+    if (!site_path || !site_path[0])
+        return TRK_OK;
+    st = prv_read_file(site_path, &tr->site_buf, &len, err, errlen);
+    if (st != TRK_OK)
+        return st;
+    st = trk_sitefile_load(tr->site_buf, len, &tr->store);
+    if (st != TRK_OK) {
+        snprintf(err, errlen, "%s: not a loadable site file: %s", site_path, trk_status_str(st));
+        trkd_track_free(tr);
+        return st;
+    }
+    tr->site = &tr->store.site;
+    st = trk_tracker_mem_size(cfg, &tr->tracker_size);
+    if (st == TRK_OK)
+        st = trk_scratch_size(tr->site, &ss);
+    if (st != TRK_OK) {
+        snprintf(err, errlen, "tracker settings: %s", trk_status_str(st));
+        trkd_track_free(tr);
+        return st;
+    }
+    tr->scratch_buf = malloc(ss ? ss : 1);
+    tr->sm_cap = cfg->lag + 1;
+    tr->sm = calloc(tr->sm_cap, sizeof *tr->sm);
+    if (!tr->scratch_buf || !tr->sm || trk_scratch_init(tr->scratch_buf, ss, tr->site, &tr->scratch) != TRK_OK) {
+        snprintf(err, errlen, "cannot allocate the tracker scratch area (%zu bytes)", ss);
+        trkd_track_free(tr);
+        return TRK_E_NOMEM;
+    }
+    trkd_log(TRKD_LOG_INFO, "site %s: %u cells, %u APs, %u rooms; tracker %zu bytes per entity",
+             site_path, (unsigned)tr->site->n_cells, (unsigned)tr->site->n_aps,
+             (unsigned)tr->site->n_rooms, tr->tracker_size);
+    return TRK_OK;
+}
+
+static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe, const trk_position_t *p)
+{
+    trkd_position_t out;
+    double h = p->heading;
+
+    memset(&out, 0, sizeof out);
+    snprintf(out.entity, sizeof out.entity, "%s", e->name);
+    out.t_us = (int64_t)llround(p->t * 1e6);
+    out.kind = p->kind == TRK_KIND_SMOOTHED ? TRKD_KIND_SMOOTHED : TRKD_KIND_RT;
+    out.x = p->x;
+    out.y = p->y;
+    out.floor = p->floor;
+    if (p->room != TRK_ROOM_NONE && p->room < tr->site->n_rooms)
+        snprintf(out.room, sizeof out.room, "%s", tr->site->rooms[p->room].name);
+    if (isnan(h)) {
+        out.heading_deg = NAN;
+    } else {
+        h = h * 180.0 / 3.14159265358979323846;
+        if (h < 0)
+            h += 360.0;
+        out.heading_deg = (float)h;
+    }
+    out.cost = pe->n_updates ? (float)(p->cost / (double)pe->n_updates) : (float)p->cost;
+    for (unsigned i = 0; i < TRKD_HIST; i++) {
+        if (pe->hist[i].t == p->t) {
+            out.n_tags = pe->hist[i].n_tags;
+            out.n_aps = pe->hist[i].n_aps;
+            break;
+        }
+    }
+    trkd_emit_position(tr->emit, &out);
+}
+
+void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m)
+{
+    prv_ent_t *pe = e->track;
+    trk_update_out_t out;
+    double t = (double)t_us / 1e6, dt = 0.0;
+    trk_status_t st;
+    uint8_t n_tags = 0;
+
+    if (!tr->site)
+        return;
+    if (!pe) {
+        pe = calloc(1, sizeof *pe + tr->tracker_size);
+        if (!pe || trk_tracker_init(pe->buf, tr->tracker_size, &tr->cfg, tr->site, &pe->t) != TRK_OK) {
+            free(pe);
+            tr->errors++;
+            trkd_log(TRKD_LOG_ERROR, "%s: cannot create a tracker", e->name);
+            return;
+        }
+        e->track = pe;
+        tr->created++;
+        tr->live++;
+        trkd_log(TRKD_LOG_DEBUG, "%s: tracker created", e->name);
+    }
+    if (pe->started) {
+        dt = t - pe->last_t;
+        if (dt < 0) {
+            /* The gateway clock stepped back: the old track's times mean nothing now. */
+            trkd_log(TRKD_LOG_WARN, "%s: time went back %.3f s, track restarted", e->name, -dt);
+            trk_tracker_reset(pe->t);
+            dt = 0;
+            pe->n_updates = 0;
+        }
+    }
+    memset(&out, 0, sizeof out);
+    out.smoothed = tr->sm;
+    out.smoothed_cap = tr->sm_cap;
+    st = trk_tracker_update(pe->t, tr->scratch, m, dt, &out);
+    if (st != TRK_OK) {
+        tr->errors++;
+        trkd_log(TRKD_LOG_WARN, "%s: tracker update failed: %s", e->name, trk_status_str(st));
+        return;
+    }
+    tr->updates++;
+    pe->started = 1;
+    pe->last_t = t;
+    if (out.restarted)
+        pe->n_updates = 0;
+    for (uint32_t i = 0; i < m->n_tags; i++)
+        n_tags += m->tags[i].n_aps > 0;
+    pe->hist[pe->hist_next].t = t;
+    pe->hist[pe->hist_next].n_tags = n_tags;
+    pe->hist[pe->hist_next].n_aps = (uint8_t)(out.n_pairs > 255 ? 255 : out.n_pairs);
+    pe->hist_next = (pe->hist_next + 1) % TRKD_HIST;
+    /* Smoothed positions emitted now belong to older updates: publish them first so each
+     * kind's stream stays in time order. */
+    for (uint32_t i = 0; i < out.n_smoothed; i++)
+        prv_publish(tr, e, pe, &tr->sm[i]);
+    if (out.has_rt) {
+        pe->n_updates++;
+        prv_publish(tr, e, pe, &out.rt);
+    }
+}
+
+void trkd_track_drop(trkd_track_t *tr, trkd_entity_t *e)
+{
+    prv_ent_t *pe = e->track;
+    uint32_t n = 0;
+
+    if (!pe)
+        return;
+    if (trk_tracker_flush(pe->t, tr->sm, tr->sm_cap, &n) == TRK_OK)
+        for (uint32_t i = 0; i < n; i++)
+            prv_publish(tr, e, pe, &tr->sm[i]);
+    free(pe);
+    e->track = NULL;
+    tr->dropped++;
+    tr->live--;
+    trkd_log(TRKD_LOG_DEBUG, "%s: tracker dropped", e->name);
+}
+
+void trkd_track_free(trkd_track_t *tr)
+{
+    free(tr->site_buf);
+    free(tr->scratch_buf);
+    free(tr->sm);
+    tr->site_buf = NULL;
+    tr->scratch_buf = NULL;
+    tr->sm = NULL;
+    tr->site = NULL;
+}

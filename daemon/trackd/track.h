@@ -1,0 +1,54 @@
+/**
+ * @file track.h
+ * @brief Tracking glue: the loaded site, one libtrack tracker per entity, positions out.
+ *
+ * A tracker is created when an entity's first measurement arrives and freed when the
+ * registry drops the entity after its silence timeout (its pending smoothed positions are
+ * flushed first), so memory follows the number of entities actually in the building.
+ * Without a site (config `site:` empty) nothing is tracked: measurements only.
+ */
+#ifndef TRKD_TRACK_H
+#define TRKD_TRACK_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "emit.h"
+#include "registry.h"
+#include "trk/compile.h"
+#include "trk/tracker.h"
+
+#define TRKD_HIST (TRK_TRACKER_MAX_LAG + 2)
+
+typedef struct trkd_track {
+    void *site_buf;
+    trk_site_store_t store;
+    const trk_site_t *site;   /**< NULL: no tracking */
+    void *scratch_buf;
+    trk_scratch_t *scratch;
+    trk_tracker_cfg_t cfg;
+    size_t tracker_size;
+    trk_position_t *sm;       /**< [sm_cap] smoothed output buffer */
+    uint32_t sm_cap;
+    trkd_emit_t *emit;
+    uint64_t updates, created, dropped, errors;
+    unsigned live;            /**< trackers allocated now */
+} trkd_track_t;
+
+/**
+ * @brief Loads the compiled site (if @p site_path is not "") and sizes the trackers.
+ * @return TRK_OK; TRK_E_IO (cannot read the file); errors of trk_sitefile_load(),
+ *         trk_tracker_mem_size(); TRK_E_NOMEM. A message is written to err.
+ */
+trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_tracker_cfg_t *cfg,
+                             trkd_emit_t *emit, char *err, size_t errlen);
+
+/** @brief One measurement of entity @p e (registry callback). */
+void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m);
+
+/** @brief Entity dropped: flush its smoothed positions and free its tracker. */
+void trkd_track_drop(trkd_track_t *tr, trkd_entity_t *e);
+
+/** @brief Frees the site and the scratch area (trackers must have been dropped). */
+void trkd_track_free(trkd_track_t *tr);
+
+#endif /* TRKD_TRACK_H */
