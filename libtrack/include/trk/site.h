@@ -29,6 +29,10 @@ extern "C" {
 /** Radio map values are stored in hundredths of a dB (centi-dBm): -65.25 dBm is -6525. */
 #define TRK_RSS_SCALE 100
 
+struct trk_floor;
+struct trk_plan;
+struct trk_radio_aux;
+
 /** One walkable grid cell (a candidate position of the tracker). */
 typedef struct trk_cell {
     float x;          /**< centre x [m] */
@@ -74,7 +78,18 @@ typedef struct trk_site {
     const int16_t *rss;        /**< [n_cells * n_aps], cell-major: rss[c * n_aps + a], centi-dBm */
     const uint32_t *reach_off; /**< [n_cells + 1] */
     const uint32_t *reach_idx; /**< [reach_off[n_cells]] */
+
+    /* ---- Added by the site compiler (fields above are the tracker contract). ---- */
+    uint32_t n_reach;                  /**< reach_off[n_cells]: entries of reach_idx */
+    const struct trk_floor *floors;    /**< [n_floors] floors with their grid layout (trk/plan.h) */
+    const uint32_t *grid_map;          /**< [grid_map_len] grid square -> cell index or TRK_CELL_NONE */
+    uint32_t grid_map_len;             /**< sum over floors of nx * ny */
+    const struct trk_plan *plan;       /**< geometry, AP sets, radio settings (trk/plan.h) */
+    const struct trk_radio_aux *aux;   /**< model state for point queries (trk/radio.h) */
 } trk_site_t;
+
+/** grid_map value of a grid square that holds no walkable cell. */
+#define TRK_CELL_NONE 0xFFFFFFFFu
 
 /** Raw radio map value of cell @p c for AP index @p a: centi-dBm, or TRK_RSS_NONE.
  *  No bounds checks: c < n_cells and a < n_aps are the caller's duty. */
