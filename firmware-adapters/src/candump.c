@@ -91,6 +91,14 @@ trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int
     }
     len = eol;
     *used = eol < n ? eol + 1 : n;
+    /* '(' only starts a line: a line cut short ends where the next one begins. */
+    for (k = 1; k < len && b[k] != '('; k++) {
+    }
+    if (k < len && b[0] == '(') {
+        len = k;
+        *used = k;
+    }
+    k = 0;
     while (len > 0 && (b[len - 1] == '\r' || b[len - 1] == ' ' || b[len - 1] == '\t')) {
         len--;
     }

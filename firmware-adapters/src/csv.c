@@ -73,7 +73,8 @@ static int prv_field(const uint8_t *s, size_t n, size_t *pos, size_t *fs, size_t
 
 static trka_scan_t prv_header(trka_parser_t *p, const uint8_t *s, size_t n)
 {
-    size_t pos = 0, fs, fe;
+    uint8_t col[TRKA_CSV_MAX_COLS];
+    size_t pos = 0, fs, fe, i;
     unsigned seen = 0, nc = 0;
     while (prv_field(s, n, &pos, &fs, &fe)) {
         uint8_t k = prv_col_kind(s + fs, fe - fs);
@@ -84,12 +85,14 @@ static trka_scan_t prv_header(trka_parser_t *p, const uint8_t *s, size_t n)
             k = COL_IGNORE; /* a repeated name: the first one wins */
         }
         seen |= 1u << k;
-        p->priv.csv_col[nc++] = k;
+        col[nc++] = k;
     }
     if ((seen & (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) !=
         (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) {
-        p->priv.csv_ncols = 0;
-        return TRKA_SCAN_BAD;
+        return TRKA_SCAN_BAD; /* the columns in force stay */
+    }
+    for (i = 0; i < nc; i++) {
+        p->priv.csv_col[i] = col[i];
     }
     p->priv.csv_ncols = (uint8_t)nc;
     return TRKA_SCAN_IGNORED;

@@ -3,15 +3,6 @@
 #include "prv.h"
 #include "trka/node.h"
 
-static uint64_t prv_le(const uint8_t *p, size_t n)
-{
-    uint64_t v = 0;
-    while (n-- > 0) {
-        v = (v << 8) | p[n];
-    }
-    return v;
-}
-
 trka_scan_t trka_scan_node_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
                             trk_status_t *why)
 {
@@ -56,7 +47,7 @@ trka_scan_t trka_scan_node_(trka_parser_t *p, const uint8_t *b, size_t n, int eo
     if (b[9] != cnt) {
         return TRKA_SCAN_BAD;
     }
-    node = (uint32_t)prv_le(b + 4, 4);
+    node = (uint32_t)trka_le_(b + 4, 4);
     ch = b[8];
     for (i = 0; i < cnt; i++) {
         const uint8_t *r = b + 12 + TRKA_NODE_REPORT_SIZE * i;
@@ -64,7 +55,7 @@ trka_scan_t trka_scan_node_(trka_parser_t *p, const uint8_t *b, size_t n, int eo
         trka_frame_clear_(&f[i]);
         f[i].ap = node;
         f[i].has_ap = 1;
-        f[i].tag = prv_le(r + 8, 8);
+        f[i].tag = trka_le_(r + 8, 8);
         f[i].tag_mode = (fl & TRKA_NODE_F_EXT) ? TRKA_ADDR_EXT : TRKA_ADDR_SHORT;
         if (!(fl & TRKA_NODE_F_EXT) && f[i].tag > 0xFFFFu) {
             return TRKA_SCAN_BAD;
@@ -81,7 +72,7 @@ trka_scan_t trka_scan_node_(trka_parser_t *p, const uint8_t *b, size_t n, int eo
         }
         if (fl & TRKA_NODE_F_TIME) {
             /* Raw 32-bit node clock: one line may carry several nodes, so no wrap extension. */
-            f[i].t = (int64_t)prv_le(r + 4, 4);
+            f[i].t = (int64_t)trka_le_(r + 4, 4);
             f[i].t_kind = TRKA_T_DEVICE;
         }
         if (ch != 0 && ch <= 26) {

@@ -27,7 +27,6 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
     int64_t power;
     uint64_t v;
     trka_frame_t f;
-    trk_status_t st;
 
     trka_frame_clear_(&f);
     *why = TRK_E_FORMAT;
@@ -75,16 +74,7 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
     if (i != n) {
         return TRKA_SCAN_BAD;
     }
-    st = trka_mpdu_to_frame_(psdu, plen, &f);
-    if (st == TRK_E_EMPTY) {
-        return TRKA_SCAN_IGNORED;
-    }
-    if (st != TRK_OK) {
-        *why = st;
-        return TRKA_SCAN_BAD;
-    }
-    trka_emit_(p, &f);
-    return TRKA_SCAN_DONE;
+    return trka_emit_mpdu_(p, &f, psdu, plen, why);
 }
 
 trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
@@ -108,6 +98,13 @@ trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
     if (k > 0) {
         *used = k; /* prompt or echo in front of the frame */
         return TRKA_SCAN_SKIP;
+    }
+    /* A line cut short runs into the next frame's "received:": end it there, so losing bytes on
+     * the serial line costs one frame, not two. */
+    k = prv_find_key(b + PRV_KEY_LEN, len - PRV_KEY_LEN);
+    if (k < len - PRV_KEY_LEN) {
+        len = PRV_KEY_LEN + k;
+        *used = len;
     }
     while (len > 0 && (b[len - 1] == '\r' || b[len - 1] == ' ' || b[len - 1] == '\t')) {
         len--;

@@ -88,14 +88,23 @@ void trka_frame_clear_(trka_frame_t *f)
     memset(f, 0, sizeof(*f));
 }
 
-trk_status_t trka_mpdu_to_frame_(const uint8_t *mpdu, size_t len, trka_frame_t *f)
+trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mpdu, size_t len,
+                            trk_status_t *why)
 {
     trka_mac_hdr_t h;
     trk_status_t st = trka_mac_decode(mpdu, len, &h);
-    if (st != TRK_OK) {
-        return st;
+    if (st == TRK_OK) {
+        st = trka_mac_to_frame(&h, f);
     }
-    return trka_mac_to_frame(&h, f);
+    if (st == TRK_E_EMPTY) {
+        return TRKA_SCAN_IGNORED;
+    }
+    if (st != TRK_OK) {
+        *why = st;
+        return TRKA_SCAN_BAD;
+    }
+    trka_emit_(p, f);
+    return TRKA_SCAN_DONE;
 }
 
 trk_status_t trka_parser_init(trka_parser_t *p, const trka_adapter_t *a, trka_frame_fn on_frame,

@@ -80,7 +80,12 @@ trk_status_t trka_enc_ti_(const trka_frame_t *f, uint8_t *out, size_t cap, size_
 trk_status_t trka_enc_xbee1_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
 trk_status_t trka_enc_xbee2_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
 
-/* Decode an MPDU (without FCS) into f's tag fields; TRK_E_EMPTY when it names no source. */
-trk_status_t trka_mpdu_to_frame_(const uint8_t *mpdu, size_t len, trka_frame_t *f);
+/* Decode an MPDU (without FCS) into f's tag fields and emit f: DONE, IGNORED when the MPDU
+ * names no source (an acknowledgement), BAD with *why set when its header is broken. */
+trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mpdu, size_t len,
+                            trk_status_t *why);
+
+/* Little-endian unsigned integer of n <= 8 bytes. */
+uint64_t trka_le_(const uint8_t *b, size_t n);
 
 #endif /* TRKA_PRV_H */

@@ -1,7 +1,8 @@
 /* sensniff: version 2 frames (C1 1F FE 72, version, cmd, BE length, data) and the legacy
  * "Snif" form (magic, 1-byte length, frame, RSSI, CRC-OK|correlation). There is no checksum,
  * so every structural check counts: version, command, length bounds, the CRC-OK bit, a MAC
- * header that fits, and no second magic inside the frame (the sign of a frame cut short). */
+ * header that fits, and no magic of either form inside the frame (the sign of a frame cut
+ * short; a payload containing "Snif" is lost with it, a price worth paying). */
 #include <string.h>
 
 #include "prv.h"
@@ -32,7 +33,6 @@ static int prv_contains_magic(const uint8_t *b, size_t n, const uint8_t *magic)
 static trka_scan_t prv_frame(trka_parser_t *p, const uint8_t *d, size_t len, trk_status_t *why)
 {
     trka_frame_t f;
-    trk_status_t st;
     uint8_t tail = d[len - 1];
 
     trka_frame_clear_(&f);
@@ -43,16 +43,7 @@ static trka_scan_t prv_frame(trka_parser_t *p, const uint8_t *d, size_t len, trk
     f.rssi_dbm = (float)(int8_t)d[len - 2];
     f.lqi = (uint8_t)(tail & 0x7Fu);
     f.has_lqi = 1;
-    st = trka_mpdu_to_frame_(d, len - 2, &f);
-    if (st == TRK_E_EMPTY) {
-        return TRKA_SCAN_IGNORED;
-    }
-    if (st != TRK_OK) {
-        *why = st;
-        return TRKA_SCAN_BAD;
-    }
-    trka_emit_(p, &f);
-    return TRKA_SCAN_DONE;
+    return trka_emit_mpdu_(p, &f, d, len - 2, why);
 }
 
 static trka_scan_t prv_v2(trka_parser_t *p, const uint8_t *b, size_t n, size_t *used,
@@ -83,7 +74,8 @@ static trka_scan_t prv_v2(trka_parser_t *p, const uint8_t *b, size_t n, size_t *
     if (n < total) {
         return TRKA_SCAN_NEED;
     }
-    if (prv_contains_magic(b + 4, total - 4, prv_magic2)) {
+    if (prv_contains_magic(b + 4, total - 4, prv_magic2) ||
+        prv_contains_magic(b + 4, total - 4, prv_magic1)) {
         return TRKA_SCAN_BAD;
     }
     *used = total;
@@ -117,7 +109,8 @@ static trka_scan_t prv_v1(trka_parser_t *p, const uint8_t *b, size_t n, size_t *
     if (n < total) {
         return TRKA_SCAN_NEED;
     }
-    if (prv_contains_magic(b + 4, total - 4, prv_magic1)) {
+    if (prv_contains_magic(b + 4, total - 4, prv_magic2) ||
+        prv_contains_magic(b + 4, total - 4, prv_magic1)) {
         return TRKA_SCAN_BAD;
     }
     r = prv_frame(p, b + 5, len, why);

@@ -203,3 +203,12 @@ int trka_put_micro_(uint8_t *out, size_t cap, size_t *pos, int64_t v)
     }
     return 0;
 }
+
+uint64_t trka_le_(const uint8_t *b, size_t n)
+{
+    uint64_t v = 0;
+    while (n-- > 0) {
+        v = (v << 8) | b[n];
+    }
+    return v;
+}

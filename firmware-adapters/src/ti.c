@@ -6,21 +6,11 @@
 
 enum { PRV_INFO_DATA = 0xC0, PRV_INFO_CFG_FREQ = 0x45, PRV_MAX_LEN = 255 };
 
-static uint64_t prv_le(const uint8_t *p, size_t n)
-{
-    uint64_t v = 0;
-    while (n-- > 0) {
-        v = (v << 8) | p[n];
-    }
-    return v;
-}
-
 static trka_scan_t prv_data(trka_parser_t *p, const uint8_t *d, size_t len, trk_status_t *why)
 {
     size_t phr;
     uint8_t status;
     trka_frame_t f;
-    trk_status_t st;
 
     if (len < 9) {
         return TRKA_SCAN_BAD;
@@ -41,18 +31,9 @@ static trka_scan_t prv_data(trka_parser_t *p, const uint8_t *d, size_t len, trk_
     }
     trka_frame_clear_(&f);
     f.rssi_dbm = (float)(int8_t)d[7 + phr];
-    f.t = trka_device_time_(p, prv_le(d, 6));
+    f.t = trka_device_time_(p, trka_le_(d, 6));
     f.t_kind = TRKA_T_DEVICE;
-    st = trka_mpdu_to_frame_(d + 7, phr - 2, &f);
-    if (st == TRK_E_EMPTY) {
-        return TRKA_SCAN_IGNORED;
-    }
-    if (st != TRK_OK) {
-        *why = st;
-        return TRKA_SCAN_BAD;
-    }
-    trka_emit_(p, &f);
-    return TRKA_SCAN_DONE;
+    return trka_emit_mpdu_(p, &f, d + 7, phr - 2, why);
 }
 
 trka_scan_t trka_scan_ti_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,

@@ -1,0 +1,246 @@
+/* track-decode: decode a sniffer / node capture with a named adapter and print one JSON object
+ * per frame, then the counters (like gpsd's gpsdecode). Reads a file or stdin.
+ *
+ * Exit codes: 0 all input decoded; 1 the input contained bad packets (each one is reported on
+ * stderr with its byte offset); 2 usage error; 3 I/O error. */
+#include <errno.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "trk/status.h"
+#include "trka/adapter.h"
+
+enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+
+typedef struct ctx {
+    const char *adapter;
+    const char *input;
+    long fixed_ap; /* --ap: AP id for frames whose protocol does not name one; -1 none */
+    int quiet;
+    int failed;    /* an output error happened (stdout closed) */
+} ctx_t;
+
+static void usage(FILE *to)
+{
+    fprintf(to,
+            "usage: track-decode -a ADAPTER [options] [FILE|-]\n"
+            "       track-decode --list\n"
+            "Decode FILE (or stdin) with ADAPTER and print one JSON object per frame\n"
+            "({\"class\":\"FRAME\",...}), then {\"class\":\"COUNTERS\",...}.\n"
+            "  -a, --adapter NAME  nrf, sensniff, ti, xbee, xbee2, node, candump, csv\n"
+            "  -c, --channel N     channel to report for adapters whose frames do not say it\n"
+            "      --ap N          AP id for frames whose protocol does not name the node\n"
+            "      --no-fcs        ti: do not verify the 802.15.4 FCS\n"
+            "      --keep-bad-crc  keep frames the radio flagged with a CRC error\n"
+            "  -q, --quiet         do not report bad packets on stderr\n"
+            "  -l, --list          list the adapters and exit\n"
+            "  -h, --help          show this help\n"
+            "Exit status: 0 ok, 1 bad packets found, 2 usage error, 3 I/O error.\n");
+}
+
+static void print_json(ctx_t *c, cJSON *o)
+{
+    char *s = cJSON_PrintUnformatted(o);
+    if (s == NULL || puts(s) == EOF) {
+        c->failed = 1;
+    }
+    free(s);
+    cJSON_Delete(o);
+}
+
+static void add_hex(cJSON *o, const char *key, uint64_t v, int digits)
+{
+    char buf[24];
+    snprintf(buf, sizeof(buf), "0x%0*" PRIx64, digits, v);
+    cJSON_AddStringToObject(o, key, buf);
+}
+
+static void on_frame(void *user, const trka_frame_t *f)
+{
+    ctx_t *c = user;
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        c->failed = 1;
+        return;
+    }
+    cJSON_AddStringToObject(o, "class", "FRAME");
+    cJSON_AddStringToObject(o, "adapter", c->adapter);
+    if (f->has_ap) {
+        cJSON_AddNumberToObject(o, "ap", (double)f->ap);
+    } else if (c->fixed_ap >= 0) {
+        cJSON_AddNumberToObject(o, "ap", (double)c->fixed_ap);
+    }
+    add_hex(o, "tag", f->tag, f->tag_mode == TRKA_ADDR_EXT ? 16 : 4);
+    cJSON_AddNumberToObject(o, "tag_mode", f->tag_mode);
+    if (f->has_seq) {
+        cJSON_AddNumberToObject(o, "seq", f->seq);
+    }
+    cJSON_AddNumberToObject(o, "rssi_dbm", (double)f->rssi_dbm);
+    if (f->has_lqi) {
+        cJSON_AddNumberToObject(o, "lqi", f->lqi);
+    }
+    if (f->t_kind != TRKA_T_NONE) {
+        cJSON_AddNumberToObject(o, "t", (double)f->t);
+        cJSON_AddStringToObject(o, "t_kind", f->t_kind == TRKA_T_UNIX ? "unix" : "device");
+    }
+    if (f->has_channel) {
+        cJSON_AddNumberToObject(o, "channel", f->channel);
+    }
+    if (f->has_pan) {
+        add_hex(o, "pan", f->pan, 4);
+    }
+    print_json(c, o);
+}
+
+static void on_error(void *user, uint64_t offset, trk_status_t why)
+{
+    ctx_t *c = user;
+    if (!c->quiet) {
+        fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)\n", c->input,
+                offset, c->adapter, trk_status_str(why));
+    }
+}
+
+static int list_adapters(void)
+{
+    size_t i;
+    for (i = 0; i < trka_adapter_count(); i++) {
+        const trka_adapter_t *a = trka_adapter_at(i);
+        printf("%-9s %s\n", trka_adapter_name(a), trka_adapter_description(a));
+    }
+    return 0;
+}
+
+static int parse_num(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 0);
+    if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    ctx_t c = {NULL, "-", -1, 0, 0};
+    long channel = 0;
+    uint32_t options = 0;
+    const trka_adapter_t *a;
+    trka_parser_t *p;
+    trka_counters_t k;
+    FILE *in;
+    cJSON *o;
+    int i, rc = 0;
+    const char *file = NULL;
+
+    for (i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        if (strcmp(s, "-h") == 0 || strcmp(s, "--help") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(s, "-l") == 0 || strcmp(s, "--list") == 0) {
+            return list_adapters();
+        } else if ((strcmp(s, "-a") == 0 || strcmp(s, "--adapter") == 0) && i + 1 < argc) {
+            c.adapter = argv[++i];
+        } else if ((strcmp(s, "-c") == 0 || strcmp(s, "--channel") == 0) && i + 1 < argc) {
+            if (parse_num(argv[++i], 0, 26, &channel) != 0) {
+                fprintf(stderr, "track-decode: bad channel '%s' (0..26)\n", argv[i]);
+                return EXIT_USAGE;
+            }
+        } else if (strcmp(s, "--ap") == 0 && i + 1 < argc) {
+            if (parse_num(argv[++i], 0, 0x7FFFFFFFL, &c.fixed_ap) != 0) {
+                fprintf(stderr, "track-decode: bad AP id '%s'\n", argv[i]);
+                return EXIT_USAGE;
+            }
+        } else if (strcmp(s, "--no-fcs") == 0) {
+            options |= TRKA_OPT_NO_FCS;
+        } else if (strcmp(s, "--keep-bad-crc") == 0) {
+            options |= TRKA_OPT_KEEP_BAD_CRC;
+        } else if (strcmp(s, "-q") == 0 || strcmp(s, "--quiet") == 0) {
+            c.quiet = 1;
+        } else if ((s[0] != '-' || strcmp(s, "-") == 0) && file == NULL) {
+            file = s;
+        } else {
+            fprintf(stderr, "track-decode: unknown or incomplete option '%s'\n", s);
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (c.adapter == NULL) {
+        fprintf(stderr, "track-decode: no adapter given (-a NAME; --list shows them)\n");
+        return EXIT_USAGE;
+    }
+    a = trka_adapter_find(c.adapter);
+    if (a == NULL) {
+        fprintf(stderr, "track-decode: unknown adapter '%s' (--list shows them)\n", c.adapter);
+        return EXIT_USAGE;
+    }
+    if (file == NULL || strcmp(file, "-") == 0) {
+        in = stdin;
+        c.input = "<stdin>";
+    } else {
+        in = fopen(file, "rb");
+        c.input = file;
+        if (in == NULL) {
+            fprintf(stderr, "track-decode: %s: %s\n", file, strerror(errno));
+            return EXIT_IO;
+        }
+    }
+    /* The parser is ~600 bytes; on the heap here only because this is a host program. */
+    p = malloc(sizeof(*p));
+    if (p == NULL || trka_parser_init(p, a, on_frame, &c) != TRK_OK ||
+        trka_parser_set_error_fn(p, on_error) != TRK_OK ||
+        trka_parser_set_options(p, options) != TRK_OK ||
+        trka_parser_set_channel(p, (uint8_t)channel) != TRK_OK) {
+        fprintf(stderr, "track-decode: cannot set up the parser\n");
+        free(p);
+        return EXIT_IO;
+    }
+    for (;;) {
+        uint8_t buf[4096];
+        size_t n = fread(buf, 1, sizeof(buf), in);
+        if (n > 0) {
+            (void)trka_parser_feed(p, buf, n);
+        }
+        if (n < sizeof(buf)) {
+            if (ferror(in)) {
+                fprintf(stderr, "track-decode: %s: read error: %s\n", c.input, strerror(errno));
+                rc = EXIT_IO;
+            }
+            break;
+        }
+    }
+    (void)trka_parser_finish(p);
+    (void)trka_parser_counters(p, &k);
+    o = cJSON_CreateObject();
+    if (o != NULL) {
+        cJSON_AddStringToObject(o, "class", "COUNTERS");
+        cJSON_AddStringToObject(o, "adapter", c.adapter);
+        cJSON_AddNumberToObject(o, "bytes", (double)p->offset);
+        cJSON_AddNumberToObject(o, "frames_good", (double)k.frames_good);
+        cJSON_AddNumberToObject(o, "frames_bad", (double)k.frames_bad);
+        cJSON_AddNumberToObject(o, "frames_ignored", (double)k.frames_ignored);
+        cJSON_AddNumberToObject(o, "bytes_skipped", (double)k.bytes_skipped);
+        print_json(&c, o);
+    }
+    if (in != stdin) {
+        fclose(in);
+    }
+    free(p);
+    if (fflush(stdout) != 0 || c.failed) {
+        fprintf(stderr, "track-decode: write error on stdout\n");
+        return EXIT_IO;
+    }
+    if (rc == 0 && k.frames_bad > 0) {
+        rc = EXIT_BAD;
+    }
+    return rc;
+}
