@@ -2,6 +2,7 @@
 #   make demo     build, replay the bundled capture, stream output, write a plot
 #   make test     every test: native ctest (+ ASan/UBSan), ARM64/ARMHF under qemu-user,
 #                 Cortex-M4 size, pytest
+#   make bench    benchmarks (tables of numbers, callgrind instruction counts)
 #   make install  cmake --install into $(DESTDIR)$(PREFIX)
 # Variables: BUILD (native build dir), PREFIX (/usr/local), DESTDIR, JOBS.
 BUILD   ?= build
@@ -9,7 +10,7 @@ PREFIX  ?= /usr/local
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all bootstrap bootstrap-native build demo test install clean
+.PHONY: all bootstrap bootstrap-native build demo test bench install clean
 
 all: build
 
@@ -28,6 +29,9 @@ demo: build
 
 test: bootstrap
 	@bash scripts/test.sh $(BUILD)
+
+bench: build
+	@bash scripts/bench.sh $(BUILD)
 
 install: build
 	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
