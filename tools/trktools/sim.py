@@ -1,0 +1,459 @@
+"""trk-sim: simulate people walking on a site; write a capture in any adapter's wire format
+and a ground-truth file.
+
+The RSS of every packet starts from the site's own radio model, evaluated in C at the tag's
+exact position (trk_site_model_rss(); never a Python path-loss model).  The simulator adds
+its own effects, all seeded and deterministic (numpy default_rng, one child stream each):
+
+* per-AP receiver offset and per-tag (device) offset, fixed for the run;
+* room deviation DIFF_room[room, AP] and local deviation DIFF_local[cell, AP] (seed sec.
+  4.5.1: zero-mean Gaussians fixed per room / per grid cell);
+* body shadowing per tag from its mount and the person's heading (reference/models.md
+  parametric model: A(phi) = A_max ((1 - cos phi) / 2)^k, times cos^m of the elevation);
+* temporal noise per packet (Gaussian), radio quantisation, clipping at the top of the
+  radio's range, sensitivity (packets below it are not heard) and random packet loss.
+
+Each surviving reception becomes a trka frame and is encoded by libtrka (trka_encode()), so
+the capture holds what that sniffer firmware would send and goes through the real parsers.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime
+import json
+import math
+import shlex
+import sys
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import capfile, trka
+from .sitelib import ROOM_NONE, Site
+
+# Adapters whose frames name the node that heard them: their capture has one shared source.
+SHARED_SOURCE = {"candump": "can0", "csv": "log0"}
+UNIX_TIME_ADAPTERS = ("candump", "csv")
+
+# Body mounts: outward normal relative to the heading [deg], default A_max [dB].
+MOUNTS = {"chest": (0.0, 12.0), "back": (180.0, 12.0), "left_wrist": (90.0, 6.0),
+          "right_wrist": (-90.0, 6.0), "hand": (0.0, 8.0), "none": (0.0, 0.0)}
+
+
+@dataclass
+class Tag:
+    id: int
+    mount: str = "chest"
+
+
+@dataclass
+class Person:
+    """One walking entity: a polyline with times (t [s from start], x, y) on one floor."""
+    name: str
+    tags: List[Tag]
+    floor: int = 0
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    y: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def at(self, tq: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position and heading [rad, CCW from +x] at times tq (held at the ends)."""
+        x = np.interp(tq, self.t, self.x)
+        y = np.interp(tq, self.t, self.y)
+        seg = np.clip(np.searchsorted(self.t, tq, side="right") - 1, 0, len(self.t) - 2)
+        dx, dy = self.x[seg + 1] - self.x[seg], self.y[seg + 1] - self.y[seg]
+        hd = np.arctan2(dy, dx)
+        # Standing still (pauses): keep the heading of the last move.
+        still = (dx == 0) & (dy == 0)
+        if still.any():
+            moving = np.nonzero(np.hypot(np.diff(self.x), np.diff(self.y)) > 0)[0]
+            for i in np.nonzero(still)[0]:
+                prev = moving[moving < seg[i]]
+                j = prev[-1] if len(prev) else (moving[0] if len(moving) else None)
+                hd[i] = 0.0 if j is None else math.atan2(self.y[j + 1] - self.y[j],
+                                                         self.x[j + 1] - self.x[j])
+        return x, y, hd
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1]) if len(self.t) else 0.0
+
+
+def waypoint_track(points: Sequence[Tuple[float, float]], speed: float,
+                   rng: Optional[np.random.Generator] = None,
+                   speed_range: Optional[Tuple[float, float]] = None, pause_s: float = 0.0):
+    """Times of a walk through points: constant speed, or per-leg speeds drawn uniformly from
+    speed_range; pause_s of standing at every inner waypoint."""
+    pts = np.asarray(points, dtype=float)
+    if len(pts) < 2:
+        raise ValueError("a waypoint trajectory needs at least 2 points")
+    t, xs, ys = [0.0], [pts[0, 0]], [pts[0, 1]]
+    for i in range(1, len(pts)):
+        v = speed if speed_range is None else float(rng.uniform(*speed_range))
+        d = float(np.hypot(*(pts[i] - pts[i - 1])))
+        t.append(t[-1] + d / v)
+        xs.append(pts[i, 0])
+        ys.append(pts[i, 1])
+        if pause_s > 0 and i < len(pts) - 1:
+            t.append(t[-1] + pause_s)
+            xs.append(pts[i, 0])
+            ys.append(pts[i, 1])
+    return np.array(t), np.array(xs), np.array(ys)
+
+
+def random_walk_points(site: Site, floor: int, duration_s: float, speed_max: float,
+                       rng: np.random.Generator, start: Optional[Tuple[float, float]] = None):
+    """Cell-centre waypoints of a random walk on floor: repeatedly pick a random walkable
+    goal and go there over neighbouring cells (the site's reach table, so never through a
+    wall), until the walk is long enough for duration_s at speed_max."""
+    on_floor = np.nonzero(site.cell_floor == floor)[0]
+    if len(on_floor) == 0:
+        raise ValueError(f"floor {floor} has no walkable cell")
+    near = 1.5 * site.cell_size_m + 1e-3
+    if start is not None:
+        cur = site.cell_at(floor, *start)
+        if cur is None:
+            raise ValueError(f"random walk start {start} is not on a walkable cell")
+    else:
+        cur = int(rng.choice(on_floor))
+    path = [cur]
+    length, need = 0.0, duration_s * speed_max + site.cell_size_m
+    while length < need:
+        goal = int(rng.choice(on_floor))
+        prev = {cur: -1}
+        q = deque([cur])
+        while q and goal not in prev:   # breadth-first over the 8-neighbourhood
+            c = q.popleft()
+            for n in site.reach(c):
+                n = int(n)
+                if n not in prev and math.hypot(site.cell_x[n] - site.cell_x[c],
+                                                site.cell_y[n] - site.cell_y[c]) <= near:
+                    prev[n] = c
+                    q.append(n)
+        if goal not in prev or goal == cur:
+            continue
+        leg = []
+        c = goal
+        while c != cur:
+            leg.append(c)
+            c = prev[c]
+        for c in reversed(leg):
+            length += math.hypot(site.cell_x[c] - site.cell_x[path[-1]],
+                                 site.cell_y[c] - site.cell_y[path[-1]])
+            path.append(c)
+        cur = goal
+    return [(float(site.cell_x[c]), float(site.cell_y[c])) for c in path]
+
+
+@dataclass
+class Radio:
+    """The simulator's own effects on top of the model RSS (see the module docstring)."""
+    noise_db: float = 4.0
+    room_dev_db: float = 0.0
+    local_dev_db: float = 0.0
+    ap_offset_db: float = 0.0
+    device_offset_db: float = 0.0
+    body_scale: float = 1.0
+    body_k: float = 1.5
+    body_m: float = 1.0
+    quant_db: float = 1.0
+    rss_max_dbm: float = 0.0
+    sensitivity_dbm: float = -95.0
+    loss: float = 0.0
+    rate_hz: float = 10.0
+
+
+def body_loss(mount: str, heading: np.ndarray, tag_xyz: np.ndarray, ap_xyz: np.ndarray,
+              radio: Radio) -> np.ndarray:
+    """Shadowing loss [dB] of a tag worn at mount, facing heading [rad], towards an AP."""
+    rel_deg, a_max = MOUNTS[mount]
+    if a_max == 0 or radio.body_scale == 0:
+        return np.zeros(len(heading))
+    normal = heading + math.radians(rel_deg)
+    dx, dy = ap_xyz[0] - tag_xyz[:, 0], ap_xyz[1] - tag_xyz[:, 1]
+    dz = ap_xyz[2] - tag_xyz[:, 2]
+    phi = np.arctan2(dy, dx) - normal
+    elev = np.arctan2(np.abs(dz), np.hypot(dx, dy))
+    return (radio.body_scale * a_max * ((1 - np.cos(phi)) / 2) ** radio.body_k
+            * np.cos(elev) ** radio.body_m)
+
+
+@dataclass
+class Reception:
+    t: float            # packet time [s since start]
+    ap: int             # AP index
+    tag: int            # tag id
+    seq: int
+    rss: float          # quantised dBm
+
+
+def simulate(site: Site, people: List[Person], radio: Radio, seed: int) -> List[Reception]:
+    """Every reception of every packet of every tag, in time order."""
+    root = np.random.SeedSequence(seed)
+    g_fixed, g_phase, g_noise, g_loss = (np.random.default_rng(s) for s in root.spawn(4))
+    n_aps = site.n_aps
+    ap_off = g_fixed.normal(0, radio.ap_offset_db, n_aps) if radio.ap_offset_db else np.zeros(n_aps)
+    room_dev = (g_fixed.normal(0, radio.room_dev_db, (site.n_rooms + 1, n_aps))
+                if radio.room_dev_db else np.zeros((site.n_rooms + 1, n_aps)))
+    local_dev = (g_fixed.normal(0, radio.local_dev_db, (site.n_cells, n_aps))
+                 if radio.local_dev_db else None)
+    ap_xyz = [np.array([a["x"], a["y"], a["z"] + site.floors[a["floor"]]["z"]]) for a in site.aps]
+    out: List[Reception] = []
+    for person in people:
+        dev_off = {tg.id: (g_fixed.normal(0, radio.device_offset_db) if radio.device_offset_db
+                           else 0.0) for tg in person.tags}
+        for tg in person.tags:
+            phase = g_phase.uniform(0, 1.0 / radio.rate_hz)
+            tq = np.arange(phase, person.duration, 1.0 / radio.rate_hz)
+            tq = tq + g_phase.uniform(-0.002, 0.002, len(tq))
+            tq = np.clip(tq, 0, None)
+            x, y, hd = person.at(tq)
+            z = site.rx_height_m + site.floors[person.floor]["z"]
+            tag_xyz = np.column_stack([x, y, np.full(len(x), z)])
+            cells = [site.cell_at(person.floor, xi, yi) for xi, yi in zip(x, y)]
+            rooms = np.array([site.cell_room[c] if c is not None else ROOM_NONE for c in cells])
+            rooms = np.where(rooms == ROOM_NONE, site.n_rooms, rooms)
+            for a in range(n_aps):
+                model = np.array([site.model_rss(a, xi, yi, site.rx_height_m, person.floor)
+                                  for xi, yi in zip(x, y)])
+                rss = model + ap_off[a] + dev_off[tg.id] + room_dev[rooms, a]
+                if local_dev is not None:
+                    rss += np.array([local_dev[c, a] if c is not None else 0.0 for c in cells])
+                rss -= body_loss(tg.mount, hd, tag_xyz, ap_xyz[a], radio)
+                rss += g_noise.normal(0, radio.noise_db, len(rss)) if radio.noise_db else 0.0
+                if radio.quant_db > 0:
+                    rss = np.round(rss / radio.quant_db) * radio.quant_db
+                rss = np.minimum(rss, radio.rss_max_dbm)
+                heard = rss >= radio.sensitivity_dbm
+                if radio.loss > 0:
+                    heard &= g_loss.random(len(rss)) >= radio.loss
+                for i in np.nonzero(heard)[0]:
+                    out.append(Reception(float(tq[i]), a, tg.id, int(i % 256), float(rss[i])))
+    out.sort(key=lambda r: (r.t, r.ap, r.tag))
+    return out
+
+
+def lqi_of(rss: float) -> int:
+    """A plausible LQI (0..127, CC2420-like) for an RSS, so LQI fields are filled."""
+    return int(min(127, max(0, round((rss + 100) * 2))))
+
+
+def write_capture(path, site: Site, people: List[Person], recs: List[Reception], adapter: str,
+                  start_us: int, header: capfile.Header, seed: int, channel: int = 15,
+                  latency_us: int = 2000) -> int:
+    """Encodes every reception with libtrka's encoder for adapter into a capture file."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(5)[4])
+    boot_us = [int(v) for v in rng.integers(0, 10**9, site.n_aps)]  # each node's clock
+    shared = SHARED_SOURCE.get(adapter)
+    if shared:
+        header.sources = [capfile.Source(shared, adapter)]
+        names = [shared] * site.n_aps
+    else:
+        ids = [a["id"] for a in site.aps]
+        prefix = "node" if adapter == "node" else "ap"
+        names = [f"{prefix}{i}" for i in ids]
+        header.sources = [capfile.Source(n, adapter, ap=None if adapter == "node" else i)
+                          for n, i in zip(names, ids)]
+    n = 0
+    with capfile.Writer(path, header) as w:
+        if adapter == "csv":
+            w.data(start_us, shared, (trka.csv_header() + "\n").encode())
+        for r in recs:
+            t_us = start_us + int(round(r.t * 1e6))
+            ap = site.aps[r.ap]
+            f = trka.Frame(tag=r.tag, rssi_dbm=r.rss, tag_mode=16 if r.tag <= 0xFFFF else 64,
+                           ap=ap["id"], seq=r.seq, lqi=lqi_of(r.rss), channel=channel)
+            if adapter in UNIX_TIME_ADAPTERS:
+                f.t, f.t_kind = t_us, trka.T_UNIX
+            else:
+                f.t, f.t_kind = boot_us[r.ap] + t_us - start_us, trka.T_DEVICE
+            w.data(t_us + latency_us, names[r.ap], trka.encode(adapter, f))
+            n += 1
+    return n
+
+
+def write_truth(path, site: Site, people: List[Person], start_s: float, rate_hz: float) -> int:
+    """Ground truth CSV t,entity,x,y,floor,room,heading (docs/tools.md)."""
+    n = 0
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(["t", "entity", "x", "y", "floor", "room", "heading"])
+        rows = []
+        for p in people:
+            tq = np.arange(0.0, p.duration + 1e-9, 1.0 / rate_hz)
+            x, y, hd = p.at(tq)
+            for ti, xi, yi, hi in zip(tq, x, y, hd):
+                rows.append((round(start_s + ti, 6), p.name, xi, yi, hi))
+        rows.sort(key=lambda r: (r[0], r[1]))
+        floor_of = {p.name: p.floor for p in people}
+        for t, name, x, y, hd in rows:
+            fl = floor_of[name]
+            w.writerow([f"{t:.6f}", name, f"{x:.3f}", f"{y:.3f}", fl, site.room_at(fl, x, y),
+                        f"{math.degrees(hd) % 360.0:.1f}"])
+            n += 1
+    return n
+
+
+def parse_tag_list(text: str) -> List[Tag]:
+    """"0x1001:chest,0x1002:back" -> tags."""
+    tags = []
+    for item in text.split(","):
+        tid, _, mount = item.partition(":")
+        mount = mount or "chest"
+        if mount not in MOUNTS:
+            raise ValueError(f"unknown mount '{mount}' ({', '.join(MOUNTS)})")
+        tags.append(Tag(int(tid, 0), mount))
+    return tags
+
+
+def people_from_args(args, site: Site, rng: np.random.Generator) -> List[Person]:
+    people: List[Person] = []
+    specs = []
+    if args.scenario:
+        with open(args.scenario) as f:
+            sc = json.load(f)
+        specs = sc.get("people", [])
+    for i, w in enumerate(args.walk or []):
+        name, _, pts = w.partition(":")
+        specs.append({"name": name, "waypoints": [[float(v) for v in p.split(",")]
+                                                  for p in pts.split(";") if p]})
+    for w in args.random_walk or []:
+        name, _, dur = w.partition(":")
+        specs.append({"name": name, "random_walk": float(dur or 60)})
+    if not specs:
+        raise ValueError("nothing to simulate: give --walk, --random-walk or --scenario")
+    next_tag = args.first_tag
+    for spec in specs:
+        if "tags" in spec:
+            tags = [Tag(int(str(t["id"]), 0), t.get("mount", "chest")) for t in spec["tags"]]
+        else:
+            mounts = args.mounts.split(",")
+            tags = [Tag(next_tag + k, m) for k, m in enumerate(mounts)]
+            next_tag += len(mounts)
+        floor = int(spec.get("floor", 0))
+        speed = float(spec.get("speed", args.speed))
+        vr = spec.get("speed_range", args.speed_range)
+        vr = tuple(float(v) for v in vr) if vr else None
+        if "random_walk" in spec:
+            vmax = vr[1] if vr else speed
+            pts = random_walk_points(site, floor, float(spec["random_walk"]), vmax, rng,
+                                     tuple(spec["start"]) if "start" in spec else None)
+        else:
+            pts = spec["waypoints"]
+            for x, y in pts:
+                if site.cell_at(floor, x, y) is None:
+                    print(f"trk-sim: warning: waypoint ({x}, {y}) of {spec['name']} is not on a "
+                          "walkable cell", file=sys.stderr)
+        t, x, y = waypoint_track(pts, speed, rng, vr, float(spec.get("pause", args.pause)))
+        if "random_walk" in spec:  # cut to the asked duration
+            d = float(spec["random_walk"])
+            keep = t <= d
+            x_end, y_end = np.interp(d, t, x), np.interp(d, t, y)
+            t, x, y = (np.append(t[keep], d), np.append(x[keep], x_end), np.append(y[keep], y_end))
+        people.append(Person(spec["name"], tags, floor, t, x, y))
+    ids = [tg.id for p in people for tg in p.tags]
+    if len(set(ids)) != len(ids):
+        raise ValueError("two tags have the same id")
+    return people
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="trk-sim",
+        description="Simulate people walking on a compiled site: model RSS from the site's "
+                    "radio model (libtrack, in C) plus the simulator's noise, offsets, body "
+                    "shadowing, quantisation, sensitivity and packet loss; write a capture in "
+                    "any adapter's wire format (libtrka encoders) and a ground-truth CSV. "
+                    "Deterministic for a seed.")
+    p.add_argument("--site", required=True, help="compiled site file (track-site compile)")
+    p.add_argument("-o", "--output", required=True, help="capture file to write (.trkcap)")
+    p.add_argument("--truth", help="ground-truth CSV (default: <output without .trkcap>.truth.csv)")
+    p.add_argument("--adapter", default="sensniff",
+                   help="wire format of the capture: an adapter name (trka; default sensniff)")
+    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    g = p.add_argument_group("trajectories")
+    g.add_argument("--walk", action="append", metavar="NAME:X,Y;X,Y;...",
+                   help="a person walking through waypoints [m] (repeatable)")
+    g.add_argument("--random-walk", action="append", metavar="NAME:SECONDS",
+                   help="a person walking randomly for SECONDS over walkable cells (repeatable)")
+    g.add_argument("--scenario", help="JSON file with people (docs/tools.md)")
+    g.add_argument("--speed", type=float, default=1.1, help="walking speed [m/s] (default 1.1)")
+    g.add_argument("--speed-range", type=float, nargs=2, metavar=("MIN", "MAX"),
+                   help="variable speed: each leg drawn uniformly from [MIN, MAX] m/s")
+    g.add_argument("--pause", type=float, default=0.0, help="seconds standing at each inner "
+                   "waypoint (default 0)")
+    g.add_argument("--mounts", default="chest", help="tags per person when the scenario does "
+                   "not list them: comma list of mounts (chest, back, left_wrist, right_wrist, "
+                   "hand, none; default chest)")
+    g.add_argument("--first-tag", type=lambda v: int(v, 0), default=0x1001,
+                   help="id of the first automatically numbered tag (default 0x1001)")
+    g.add_argument("--start", type=float, default=1700000000.0,
+                   help="gateway time of the start [s since epoch] (default 1700000000)")
+    r = p.add_argument_group("radio (simulator effects on top of the model RSS)")
+    r.add_argument("--rate", type=float, default=10.0, help="packets per second per tag (10)")
+    r.add_argument("--noise-db", type=float, default=4.0, help="temporal Gaussian noise std (4)")
+    r.add_argument("--room-dev-db", type=float, default=0.0,
+                   help="std of the fixed per-(room, AP) deviation, seed sec. 4.5.1 (0; seed's "
+                        "measured value 5.7)")
+    r.add_argument("--local-dev-db", type=float, default=0.0,
+                   help="std of the fixed per-(cell, AP) deviation (0; seed's measured 3.7)")
+    r.add_argument("--ap-offset-db", type=float, default=0.0, help="std of a fixed per-AP "
+                   "receiver offset (0)")
+    r.add_argument("--device-offset-db", type=float, default=0.0, help="std of a fixed per-tag "
+                   "offset (0; models.md suggests 3-6)")
+    r.add_argument("--body-scale", type=float, default=1.0, help="scale of the body shadowing "
+                   "(1 = chest/back 12 dB, wrist 6, hand 8 at the back side; 0 = off)")
+    r.add_argument("--quant-db", type=float, default=1.0, help="RSS quantisation step (1; 0 = off)")
+    r.add_argument("--rss-max-dbm", type=float, default=0.0, help="top of the radio's range (0)")
+    r.add_argument("--sensitivity-dbm", type=float, default=-95.0,
+                   help="packets below this RSS are not heard (-95, CC2420)")
+    r.add_argument("--loss", type=float, default=0.0, help="packet loss probability (0)")
+    r.add_argument("--channel", type=int, default=15, help="802.15.4 channel in the frames (15)")
+    p.add_argument("--truth-rate", type=float, default=10.0, help="ground-truth rows per second "
+                   "per person (10)")
+    p.add_argument("--notes", action="append", default=[], help="extra header notes")
+    return p
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    raw = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser().parse_args(raw)
+    try:
+        site = Site.load(args.site)
+        rng = np.random.default_rng(np.random.SeedSequence(args.seed).spawn(6)[5])
+        people = people_from_args(args, site, rng)
+        radio = Radio(noise_db=args.noise_db, room_dev_db=args.room_dev_db,
+                      local_dev_db=args.local_dev_db, ap_offset_db=args.ap_offset_db,
+                      device_offset_db=args.device_offset_db, body_scale=args.body_scale,
+                      quant_db=args.quant_db, rss_max_dbm=args.rss_max_dbm,
+                      sensitivity_dbm=args.sensitivity_dbm, loss=args.loss, rate_hz=args.rate)
+        trka.Parser(args.adapter)  # fails early, listing the adapters, on a bad name
+    except (ValueError, KeyError, OSError) as e:
+        print(f"trk-sim: {e}", file=sys.stderr)
+        return 2
+    recs = simulate(site, people, radio, args.seed)
+    start_us = int(round(args.start * 1e6))
+    created = datetime.datetime.fromtimestamp(args.start, datetime.timezone.utc)
+    header = capfile.Header(
+        created=created.strftime("%Y-%m-%dT%H:%M:%SZ"), command=shlex.join(["trk-sim"] + raw),
+        site=args.site,
+        notes=[f"simulated: {len(people)} people, {sum(len(p.tags) for p in people)} tags, "
+               f"seed {args.seed}, model RSS from the site's {site.model} model"] + args.notes,
+        extra=[("entity", f"{p.name} tags=" + ",".join(f"0x{t.id:04x}" for t in p.tags)
+                + f" mounts=" + ",".join(t.mount for t in p.tags)) for p in people])
+    n = write_capture(args.output, site, people, recs, args.adapter, start_us, header, args.seed,
+                      args.channel)
+    truth = args.truth or (args.output[:-7] if args.output.endswith(".trkcap")
+                           else args.output) + ".truth.csv"
+    nt = write_truth(truth, site, people, args.start, args.truth_rate)
+    print(f"trk-sim: {n} receptions of {len(people)} people -> {args.output}; "
+          f"{nt} truth rows -> {truth}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
