@@ -86,8 +86,6 @@ static size_t synth_mpdu(const trka_frame_t *fr, uint8_t *out)
         for (i = 0; i < 8; i++)
             out[n++] = (uint8_t)(fr->tag >> (8 * i)); /* least significant octet first */
     }
-    out[n++] = 'h';
-    out[n++] = 'i';
     put16(out + n, fcs16(out, n));
     return n + 2;
 }

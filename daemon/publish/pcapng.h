@@ -16,8 +16,9 @@
  * are known (node protocol, CAN, CSV), a minimal data frame is synthesised from the frame:
  * frame version 2006, PAN-ID compression, destination broadcast 0xFFFF, destination PAN =
  * frame->pan (0xFFFF when absent), source = frame->tag (short or extended), sequence number =
- * frame->seq (0 when absent), payload "hi", and a correct 16-bit FCS (CRC-16/KERMIT); the same
- * layout as trka_mac_build_data() documents. The packet timestamp is the gateway time given by
+ * frame->seq (0 when absent), no payload, and a correct 16-bit FCS (CRC-16/KERMIT). This is
+ * trka_mac_build_data()'s layout without its 2-byte payload: Wireshark hands any data payload
+ * to its 6LoWPAN dissector, which marks "hi" malformed. The packet timestamp is the gateway time given by
  * the caller (microsecond resolution, the pcapng default). When the frame names its AP, the
  * packet carries the comment "ap=<id>" (decimal), since the TAP format has no receiver field.
  *

@@ -2,3 +2,14 @@
 trk_add_host_test(test_publish_json SOURCES test_publish_json.c LIBS trkd_publish m)
 trk_add_host_test(test_publish_sock SOURCES test_publish_sock.c LIBS trkd_publish)
 trk_add_host_test(test_publish_mqtt SOURCES test_publish_mqtt.c LIBS trkd_publish)
+trk_add_host_test(test_publish_pcapng SOURCES test_publish_pcapng.c LIBS trkd_pcapng)
+
+# pcapng export read back by tshark (runs natively; the generator runs through the emulator).
+add_executable(pcapng_gen pcapng_gen.c)
+trk_host_target(pcapng_gen)
+target_link_libraries(pcapng_gen PRIVATE trkd_pcapng)
+add_test(NAME test_publish_tshark
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_tshark.sh "${TRK_TEST_EMULATOR}"
+          $<TARGET_FILE:pcapng_gen> ${CMAKE_CURRENT_BINARY_DIR}/tshark
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/tshark_expected.txt)
+set_tests_properties(test_publish_tshark PROPERTIES SKIP_RETURN_CODE 77)
