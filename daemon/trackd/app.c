@@ -55,21 +55,27 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
     (void)trkd_registry_frame(&a->reg, key, ap, f->has_seq, f->seq, f->rssi_dbm, t, a->now_us);
 }
 
-static void prv_on_bad(void *user, uint64_t offset, trk_status_t why)
+/* Garbage is reported from the parser's counters after each read, at most once per
+ * TRKD_GARBAGE_LOG_US per source, so a port that floods noise costs one line per period. */
+static void prv_check_garbage(trkd_source_t *s)
 {
-    trkd_source_t *s = user;
-    uint64_t n = trkd_ratelimit_hit(&s->rl_bad, s->app->now_us);
-    (void)offset;
-    if (n) {
-        trka_counters_t c;
-        trka_parser_counters(&s->parser, &c);
-        trkd_log(TRKD_LOG_WARN, "%s: bad data (%s): %" PRIu64 " bad packets, %" PRIu64
-                 " bytes skipped since the last report; further reports at most every %d s",
-                 s->cfg.name, trk_status_str(why), c.frames_bad - s->bad_logged,
-                 c.bytes_skipped - s->skipped_logged, TRKD_GARBAGE_LOG_US / 1000000);
-        s->bad_logged = c.frames_bad;
-        s->skipped_logged = c.bytes_skipped;
-    }
+    trka_counters_t c;
+    uint64_t n;
+
+    trka_parser_counters(&s->parser, &c);
+    if (c.frames_bad == s->bad_logged && c.bytes_skipped == s->skipped_logged)
+        return;
+    n = trkd_ratelimit_hit(&s->rl_bad, s->app->now_us);
+    if (!n)
+        return;
+    trkd_log(TRKD_LOG_WARN, "%s: bad data: %" PRIu64 " bad packets%s%s%s, %" PRIu64 " bytes skipped%s;"
+             " reported at most every %d s", s->cfg.name, c.frames_bad - s->bad_logged,
+             c.frames_bad > s->bad_logged ? " (last: " : "",
+             c.frames_bad > s->bad_logged ? trk_status_str(s->parser.last_error) : "",
+             c.frames_bad > s->bad_logged ? ")" : "", c.bytes_skipped - s->skipped_logged,
+             s->bad_logged || s->skipped_logged ? " since the last report" : "", TRKD_GARBAGE_LOG_US / 1000000);
+    s->bad_logged = c.frames_bad;
+    s->skipped_logged = c.bytes_skipped;
 }
 
 static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd_source_cfg_t *c)
@@ -86,7 +92,6 @@ static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd
         return TRK_E_CONFIG;
     }
     trka_parser_init(&s->parser, s->adapter, prv_on_frame, s);
-    trka_parser_set_error_fn(&s->parser, prv_on_bad);
     if (c->channel > 0 && c->channel <= 26)
         trka_parser_set_channel(&s->parser, (uint8_t)c->channel);
     return TRK_OK;
@@ -202,6 +207,8 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg)
         if (st != TRK_OK)
             return st;
     }
+    if (a->virtual_clock)
+        a->now_us = 0; /* the capture's first record sets the clock */
     memset(&rc, 0, sizeof rc);
     rc.window_us = (int64_t)llround(cfg->window_s * 1e6);
     rc.grace_us = (int64_t)llround(cfg->grace_s * 1e6);
@@ -309,6 +316,7 @@ void trkd_app_bytes(trkd_app_t *a, trkd_source_t *s, const uint8_t *data, size_t
     prv_record_data(a, s, data, len);
     trkd_registry_advance(&a->reg, a->now_us);
     (void)trka_parser_feed(&s->parser, data, len);
+    prv_check_garbage(s);
 }
 
 void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof)

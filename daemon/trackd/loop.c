@@ -63,8 +63,10 @@ static void prv_dispatch(trkd_app_t *a, const trkd_capture_rec_t *r)
     trkd_source_t *s = &a->src[a->replay_base + r->source];
 
     if (r->kind == TRKD_CAPTURE_DATA) {
-        if (s->state != TRKD_ST_OPEN)
-            s->state = TRKD_ST_OPEN; /* data without !open: a capture started mid-stream */
+        /* Data without !open: a capture started mid-stream, or a writer that logs no events. */
+        if (s->state == TRKD_ST_RETRY)
+            trkd_log(TRKD_LOG_INFO, "%s: reopened (%s)", s->cfg.name, s->how);
+        s->state = TRKD_ST_OPEN;
         trkd_app_bytes(a, s, r->data, r->len);
     } else if (strcmp(r->event, "open") == 0) {
         if (s->state == TRKD_ST_RETRY)

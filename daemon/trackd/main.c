@@ -24,6 +24,7 @@ typedef struct prv_opts {
     const char *speed;
     const char *record;
     const char *level;
+    const char *site;
     int measurements;
     int check;
 } prv_opts_t;
@@ -39,6 +40,7 @@ static void prv_usage(FILE *f)
             "  -r, --replay FILE    replay a capture (trk-capture) instead of the configured sources\n"
             "      --speed S        replay speed: fast (virtual clock, default), real, or a factor\n"
             "      --record FILE    record every byte read into a capture file\n"
+            "      --site FILE      compiled site file (overrides the config's site)\n"
             "      --measurements   also print the aggregator's MEASUREMENT objects\n"
             "  -l, --log-level L    error, warning, info (default) or debug\n"
             "  -N, --foreground     stay in the foreground (trackd never forks; accepted for habit)\n"
@@ -82,6 +84,8 @@ static int prv_load(const prv_opts_t *o, trkd_config_t *c)
                 s->speed = atof(o->speed);
         }
     }
+    if (o->site)
+        snprintf(c->site, sizeof c->site, "%s", o->site);
     if (o->record)
         snprintf(c->record, sizeof c->record, "%s", o->record);
     if (o->measurements)
@@ -102,7 +106,7 @@ int main(int argc, char **argv)
     static const struct option longopts[] = {
         {"config", required_argument, NULL, 'c'}, {"check-config", no_argument, NULL, 'C'},
         {"replay", required_argument, NULL, 'r'}, {"speed", required_argument, NULL, 'S'},
-        {"record", required_argument, NULL, 'R'}, {"measurements", no_argument, NULL, 'M'},
+        {"record", required_argument, NULL, 'R'}, {"site", required_argument, NULL, 's'}, {"measurements", no_argument, NULL, 'M'},
         {"log-level", required_argument, NULL, 'l'}, {"foreground", no_argument, NULL, 'N'},
         {"list-ports", no_argument, NULL, 'P'}, {"list-adapters", no_argument, NULL, 'A'},
         {"version", no_argument, NULL, 'V'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0},
@@ -132,6 +136,7 @@ int main(int argc, char **argv)
             o.speed = optarg;
             break;
         case 'R': o.record = optarg; break;
+        case 's': o.site = optarg; break;
         case 'M': o.measurements = 1; break;
         case 'l':
             if (trkd_log_parse_level(optarg, &lv) != 0) {

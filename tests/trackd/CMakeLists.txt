@@ -1,0 +1,24 @@
+# trackd tests: unit tests of the aggregator/registry/config, and script tests that run the
+# real trackd binary (replay regression, pty, config errors, CAN) through ${TRK_TEST_EMULATOR}.
+if(NOT TARGET trackd)
+  return()
+endif()
+
+add_executable(trkd-gen-capture gen_capture.c)
+trk_host_target(trkd-gen-capture)
+target_link_libraries(trkd-gen-capture PRIVATE trkd_capture trka_static trk_static m)
+
+trk_add_host_test(test_trackd_agg SOURCES test_trackd_agg.c LIBS trkd_core)
+
+# The test site, compiled from tests/trackd/site.json by the real site compiler.
+set(TRKD_TEST_SITE ${CMAKE_CURRENT_BINARY_DIR}/trackd-test.site)
+add_custom_command(OUTPUT ${TRKD_TEST_SITE}
+  COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:track-site> compile
+          ${CMAKE_CURRENT_SOURCE_DIR}/site.json -o ${TRKD_TEST_SITE}
+  DEPENDS track-site ${CMAKE_CURRENT_SOURCE_DIR}/site.json
+  COMMENT "Compiling the trackd test site")
+add_custom_target(trkd_test_site ALL DEPENDS ${TRKD_TEST_SITE})
+
+add_test(NAME trackd_replay
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,276 @@
+/* Unit tests of the aggregator pieces and the entity registry (daemon/trackd). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "agg.h"
+#include "registry.h"
+
+#define S 1000000 /* one second in us */
+#define T0 (INT64_C(1700000000) * S)
+
+static void test_clock_min_latency(void **st)
+{
+    trkd_clocksync_t cs;
+    (void)st;
+    memset(&cs, 0, sizeof cs);
+    /* device clock starts at 0 when the gateway says T0; first read has 40 ms latency */
+    assert_int_equal(trkd_clocksync_map(&cs, 0, T0 + 40000), T0 + 40000);
+    /* a read with 5 ms latency lowers the estimate */
+    assert_int_equal(trkd_clocksync_map(&cs, 100000, T0 + 105000), T0 + 105000);
+    /* a batch read late (50 ms) is placed at its device time + the best latency */
+    assert_int_equal(trkd_clocksync_map(&cs, 200000, T0 + 250000), T0 + 205000 + 290);
+    /* mapped times never pass the read time */
+    assert_true(trkd_clocksync_map(&cs, 300000, T0 + 301000) <= T0 + 301000);
+}
+
+static void test_clock_reseed(void **st)
+{
+    trkd_clocksync_t cs;
+    (void)st;
+    memset(&cs, 0, sizeof cs);
+    trkd_clocksync_map(&cs, 5000000, T0);
+    /* the sniffer rebooted: its clock restarts near 0; the mapping follows at once */
+    assert_int_equal(trkd_clocksync_map(&cs, 1000, T0 + S), T0 + S);
+    assert_int_equal(trkd_clocksync_map(&cs, 101000, T0 + S + 100000), T0 + S + 100000);
+}
+
+static void test_dedup(void **st)
+{
+    trkd_dedup_t d;
+    (void)st;
+    memset(&d, 0, sizeof d);
+    assert_int_equal(trkd_dedup_check(&d, 11, 7, T0, 2 * S), 0);
+    assert_int_equal(trkd_dedup_check(&d, 11, 7, T0 + 3000, 2 * S), 1);  /* same packet again */
+    assert_int_equal(trkd_dedup_check(&d, 12, 7, T0 + 3000, 2 * S), 0);  /* another AP heard it */
+    assert_int_equal(trkd_dedup_check(&d, 11, 8, T0 + 100000, 2 * S), 0);
+    assert_int_equal(trkd_dedup_check(&d, 11, 7, T0 + 26 * S, 2 * S), 0); /* seq wrapped: new packet */
+}
+
+static void test_window_mean_sorted(void **st)
+{
+    static trkd_aggwin_t w;
+    static trk_meas_t m;
+    uint32_t ids[1] = {0x11f4};
+    (void)st;
+    trkd_aggwin_reset(&w, 5);
+    assert_int_equal(trkd_aggwin_add(&w, 0, 12, -60.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, 0, 12, -62.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, 0, 11, -50.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, 0, 13, -70.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, TRK_MAX_TAGS, 13, -70.0f), TRK_E_ARG);
+    trkd_aggwin_meas(&w, 1, ids, 3, 12.5, &m);
+    assert_int_equal(m.entity, 3);
+    assert_int_equal(m.n_tags, 1);
+    assert_int_equal(m.tags[0].n_aps, 3);
+    assert_int_equal(m.tags[0].ap[0].ap_id, 11);
+    assert_true(m.tags[0].ap[1].ap_id == 12 && m.tags[0].ap[1].rss_dbm == -61.0f);
+    assert_int_equal(m.tags[0].ap[2].ap_id, 13);
+}
+
+static void test_window_keeps_strongest(void **st)
+{
+    static trkd_aggwin_t w;
+    static trk_meas_t m;
+    uint32_t ids[1] = {1};
+    (void)st;
+    trkd_aggwin_reset(&w, 0);
+    for (uint32_t a = 0; a < TRK_MAX_MEAS_APS + 10; a++)
+        trkd_aggwin_add(&w, 0, 100 + a, -90.0f + (float)a);
+    trkd_aggwin_meas(&w, 1, ids, 0, 0, &m);
+    assert_int_equal(m.tags[0].n_aps, TRK_MAX_MEAS_APS);
+    assert_int_equal(m.tags[0].ap[0].ap_id, 100 + TRK_MAX_MEAS_APS + 9);
+    assert_int_equal(m.tags[0].ap[TRK_MAX_MEAS_APS - 1].ap_id, 110);
+}
+
+static void test_tagkey(void **st)
+{
+    trkd_tagkey_t k;
+    char buf[32];
+    (void)st;
+    assert_int_equal(trkd_tagkey_parse("0x11f4", &k), TRK_OK);
+    assert_true(k.mode == 16 && k.tag == 0x11f4);
+    assert_int_equal(trkd_tagkey_parse("00:12:4b:00:01:02:03:04", &k), TRK_OK);
+    assert_true(k.mode == 64 && k.tag == UINT64_C(0x00124b0001020304));
+    trkd_tagkey_format(k, buf, sizeof buf);
+    assert_string_equal(buf, "00:12:4b:00:01:02:03:04");
+    assert_int_equal(trkd_tagkey_parse("00124B0001020304", &k), TRK_OK);
+    assert_int_equal(k.mode, 64);
+    assert_int_equal(trkd_tagkey_parse("1234", &k), TRK_E_FORMAT);     /* ambiguous without 0x */
+    assert_int_equal(trkd_tagkey_parse("0x12345", &k), TRK_E_FORMAT);
+    assert_int_equal(trkd_tagkey_parse("0:12:4b:00:01:02:03:04", &k), TRK_E_FORMAT);
+    assert_int_equal(trkd_tagkey_parse("0xzz", &k), TRK_E_FORMAT);
+}
+
+/* Registry fixture: collects what the callbacks saw. */
+typedef struct {
+    int n_meas, n_drop;
+    char last_entity[64];
+    int64_t last_t;
+    trk_meas_t last;
+} seen_t;
+
+static void on_meas(void *u, trkd_entity_t *e, int64_t t, const trk_meas_t *m)
+{
+    seen_t *s = u;
+    s->n_meas++;
+    snprintf(s->last_entity, sizeof s->last_entity, "%s", e->name);
+    s->last_t = t;
+    s->last = *m;
+}
+
+static void on_drop(void *u, trkd_entity_t *e)
+{
+    seen_t *s = u;
+    (void)e;
+    s->n_drop++;
+}
+
+static void prv_cfg(trkd_registry_cfg_t *c, trkd_entity_cfg_t *e, int unknown, unsigned max_unknown)
+{
+    memset(c, 0, sizeof *c);
+    memset(e, 0, sizeof *e);
+    snprintf(e->name, sizeof e->name, "bob");
+    e->n_tags = 2;
+    e->tags[0].key.tag = 0x2201;
+    e->tags[0].key.mode = 16;
+    e->tags[1].key.tag = 0x2202;
+    e->tags[1].key.mode = 16;
+    c->window_us = S;
+    c->grace_us = 300000;
+    c->timeout_us = 5 * S;
+    c->dedup_us = 2 * S;
+    c->track_unknown = unknown;
+    c->max_unknown = max_unknown;
+    c->n_entities = 1;
+    c->entities = e;
+}
+
+static trkd_tagkey_t K(uint64_t t)
+{
+    trkd_tagkey_t k = {t, 16};
+    return k;
+}
+
+static void test_registry_window_grace_late(void **st)
+{
+    static trkd_registry_t r;
+    static seen_t s;
+    trkd_registry_cfg_t c;
+    trkd_entity_cfg_t e;
+    (void)st;
+    memset(&s, 0, sizeof s);
+    prv_cfg(&c, &e, 0, 0);
+    assert_int_equal(trkd_registry_init(&r, &c, on_meas, on_drop, &s), TRK_OK);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0 + 100000, T0 + 100000), TRKD_FRAME_USED);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2202), 11, 1, 1, -70, T0 + 200000, T0 + 200000), TRKD_FRAME_USED);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0 + 200000, T0 + 200000), TRKD_FRAME_DUPLICATE);
+    assert_int_equal(trkd_registry_frame(&r, K(0x9999), 11, 1, 1, -50, T0 + 200000, T0 + 200000), TRKD_FRAME_UNKNOWN);
+    /* window [T0, T0+1s) is still open during the grace: a late frame of it still counts */
+    trkd_registry_advance(&r, T0 + S + 200000);
+    assert_int_equal(s.n_meas, 0);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 12, 1, 2, -60, T0 + 900000, T0 + S + 200000), TRKD_FRAME_USED);
+    trkd_registry_advance(&r, T0 + S + 300000);
+    assert_int_equal(s.n_meas, 1);
+    assert_string_equal(s.last_entity, "bob");
+    assert_int_equal(s.last_t, T0 + S / 2);
+    assert_int_equal(s.last.n_tags, 2);
+    assert_int_equal(s.last.tags[0].n_aps, 2);
+    assert_int_equal(s.last.tags[1].n_aps, 1);
+    /* after the grace the same window is closed: late */
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 13, 1, 3, -60, T0 + 950000, T0 + S + 400000), TRKD_FRAME_LATE);
+    assert_int_equal(r.stats.late, 1);
+    /* silence: dropped after the timeout */
+    trkd_registry_advance(&r, T0 + 10 * S);
+    assert_int_equal(s.n_drop, 1);
+    trkd_registry_free(&r);
+}
+
+static void test_registry_unknown_bounded(void **st)
+{
+    static trkd_registry_t r;
+    static seen_t s;
+    trkd_registry_cfg_t c;
+    trkd_entity_cfg_t e;
+    (void)st;
+    memset(&s, 0, sizeof s);
+    prv_cfg(&c, &e, 1, 3);
+    assert_int_equal(trkd_registry_init(&r, &c, on_meas, on_drop, &s), TRK_OK);
+    for (uint64_t t = 0; t < 100; t++) {
+        trkd_frame_result_t res = trkd_registry_frame(&r, K(0x5000 + t), 11, 1, 1, -50, T0, T0);
+        assert_int_equal(res, t < 3 ? TRKD_FRAME_USED : TRKD_FRAME_UNKNOWN_FULL);
+    }
+    assert_int_equal(r.n_unknown, 3);
+    trkd_registry_advance(&r, T0 + 2 * S);
+    assert_int_equal(s.n_meas, 3);
+    assert_string_equal(s.last_entity, "tag-0x5002");
+    /* after their silence timeout the slots are free for new tags */
+    trkd_registry_advance(&r, T0 + 10 * S);
+    assert_int_equal(s.n_drop, 3);
+    assert_int_equal(r.n_unknown, 0);
+    assert_null(trkd_registry_lookup(&r, K(0x5000), NULL));
+    assert_int_equal(trkd_registry_frame(&r, K(0x6000), 11, 1, 1, -50, T0 + 10 * S, T0 + 10 * S), TRKD_FRAME_USED);
+    assert_non_null(trkd_registry_lookup(&r, K(0x6000), NULL));
+    /* the configured tags are still found after the deletions (hash backward shift) */
+    assert_non_null(trkd_registry_lookup(&r, K(0x2201), NULL));
+    assert_non_null(trkd_registry_lookup(&r, K(0x2202), NULL));
+    trkd_registry_free(&r);
+}
+
+static void test_registry_duplicate_tag_rejected(void **st)
+{
+    static trkd_registry_t r;
+    trkd_registry_cfg_t c;
+    trkd_entity_cfg_t e[2];
+    (void)st;
+    prv_cfg(&c, &e[0], 0, 0);
+    e[1] = e[0];
+    snprintf(e[1].name, sizeof e[1].name, "eve");
+    c.n_entities = 2;
+    c.entities = e;
+    assert_int_equal(trkd_registry_init(&r, &c, on_meas, on_drop, NULL), TRK_E_CONFIG);
+    c.n_entities = 1;
+    c.grace_us = 3 * S; /* grace must be shorter than NWIN-1 windows */
+    assert_int_equal(trkd_registry_init(&r, &c, on_meas, on_drop, NULL), TRK_E_ARG);
+}
+
+static void test_registry_finish_order(void **st)
+{
+    static trkd_registry_t r;
+    static seen_t s;
+    trkd_registry_cfg_t c;
+    trkd_entity_cfg_t e;
+    (void)st;
+    memset(&s, 0, sizeof s);
+    prv_cfg(&c, &e, 0, 0);
+    assert_int_equal(trkd_registry_init(&r, &c, on_meas, on_drop, &s), TRK_OK);
+    trkd_registry_frame(&r, K(0x2201), 11, 0, 0, -50, T0 + 900000, T0 + 900000);
+    trkd_registry_frame(&r, K(0x2201), 11, 0, 0, -52, T0 + S + 100000, T0 + S + 100000);
+    assert_int_equal(trkd_registry_next_deadline(&r), T0 + S + 300000);
+    trkd_registry_finish(&r);
+    assert_int_equal(s.n_meas, 2);
+    assert_int_equal(s.last_t, T0 + S + S / 2);
+    assert_int_equal(s.n_drop, 1);
+    trkd_registry_free(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_clock_min_latency),
+        cmocka_unit_test(test_clock_reseed),
+        cmocka_unit_test(test_dedup),
+        cmocka_unit_test(test_window_mean_sorted),
+        cmocka_unit_test(test_window_keeps_strongest),
+        cmocka_unit_test(test_tagkey),
+        cmocka_unit_test(test_registry_window_grace_late),
+        cmocka_unit_test(test_registry_unknown_bounded),
+        cmocka_unit_test(test_registry_duplicate_tag_rejected),
+        cmocka_unit_test(test_registry_finish_order),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
