@@ -169,8 +169,8 @@ static float survey_resid(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, u
         d = trk_pt_dist(q, &ax->survey->pts[i]);
         if (d > r->survey_idw_radius_m)
             continue;
-        if (d < 0.05f)
-            d = 0.05f;
+        if (d < 1e-3f)
+            return v; /* IDW is exact at its data points */
         w = pow((double)d, -(double)r->survey_idw_power);
         sw += w;
         swr += w * v;

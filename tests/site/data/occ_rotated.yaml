@@ -1,0 +1,3 @@
+image: occ_map.pgm
+resolution: 0.5
+origin: [0.0, 0.0, 0.5]
