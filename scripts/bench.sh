@@ -4,7 +4,9 @@
 #   bash scripts/bench.sh <build dir>
 #
 # Tracker: bench/tracker/bench_tracker prints us/update and bytes for grid 0.2/0.5/1/2 m x MP
-# 10/100/1000 and writes <build>/bench/tracker/tracker_bench.csv (header documented in the file);
+# 10/100/1000 on examples/office (compiled with track-site into <build>/bench/tracker/, cached;
+# a synthetic office of the same size if track-site is not built) and writes
+# <build>/bench/tracker/tracker_bench.csv (header documented in the file);
 # then valgrind --tool=callgrind counts the instructions per update of the default configuration
 # (1 m, MP 100, 10 APs), a number that is stable on a noisy machine.
 # Other benchmarks add their own block below.
@@ -16,21 +18,39 @@ build=$(cd "$build" && pwd)
 tb="$build/bench/tracker/bench_tracker"
 if [ -x "$tb" ]; then
   echo "== tracker =="
-  "$tb" --csv "$build/bench/tracker/tracker_bench.csv"
+  here=$(cd "$(dirname "$0")/.." && pwd)
+  ts="$build/daemon/track-site/track-site"
+  office="$here/examples/office/office.json"
+  site_args=()
+  default_site=()
+  if [ -x "$ts" ] && [ -f "$office" ]; then
+    # The example office compiled at the four grid sizes of seed fig. 2.9 (cached).
+    for g in 0.2 0.5 1 2; do
+      f="$build/bench/tracker/office-$g.site"
+      if [ ! -f "$f" ] || [ "$office" -nt "$f" ] || [ "$ts" -nt "$f" ]; then
+        "$ts" compile "$office" -o "$f" --cell "$g" >/dev/null
+      fi
+      site_args+=(--site "$f")
+    done
+    default_site=(--site "$build/bench/tracker/office-1.site")
+  else
+    echo "(track-site not built: benchmarking the synthetic office of the same size instead)"
+  fi
+  "$tb" "${site_args[@]}" --csv "$build/bench/tracker/tracker_bench.csv"
   echo "csv: $build/bench/tracker/tracker_bench.csv"
   if command -v valgrind >/dev/null 2>&1; then
     out="$build/bench/tracker/callgrind.out"
-    log=$("$build/bench/tracker/bench_tracker" --default-only 2>/dev/null)
+    log=$("$tb" --default-only "${default_site[@]}" 2>/dev/null)
     updates=$(printf '%s\n' "$log" | sed -n 's/.*: \([0-9][0-9]*\) updates.*/\1/p')
-    # Only trk_tracker_update (and what it calls) is counted: site building and measurement
+    # Only trk_tracker_update (and what it calls) is counted: site loading and measurement
     # simulation are outside the toggle.
     valgrind --tool=callgrind --toggle-collect=trk_tracker_update --callgrind-out-file="$out" \
-      "$tb" --default-only >/dev/null 2>"$out.log"
+      "$tb" --default-only "${default_site[@]}" >/dev/null 2>"$out.log"
     ir=$(callgrind_annotate "$out" 2>/dev/null | sed -n 's/^ *\([0-9,][0-9,]*\) .*PROGRAM TOTALS.*/\1/p' | tr -d ,)
     if [ -n "$ir" ] && [ -n "$updates" ]; then
       echo "callgrind (1 m, MP 100, 10 APs): $ir instructions in $updates updates = $((ir / updates)) instructions/update (incl. the start update)"
-      echo "top functions (inclusive of inlined code, self cost):"
-      callgrind_annotate "$out" 2>/dev/null | sed -n '/file:function/,$p' | sed -n '2,9p'
+      echo "where they go (self cost per function; inlined helpers are listed under their header):"
+      callgrind_annotate "$out" 2>/dev/null | sed -n '/file:function/,$p' | sed -n '3,10p'
     else
       echo "callgrind: could not read $out (see $out.log)"
     fi

@@ -1,10 +1,12 @@
-/* bench_tracker: microseconds per update, bytes per tracker and accuracy for grid 0.2/0.5/1/2 m
- * x MP 10/100/1000 on a synthetic office of the seed's size (90 x 17 m, 57 APs).
+/* bench_tracker: microseconds per update, bytes per tracker and accuracy for MP 10/100/1000 on
+ * compiled site files (the example office at 0.2/0.5/1/2 m, made by scripts/bench.sh with
+ * track-site), or, without --site, on a synthetic office of the same size built here.
  *
- *   bench_tracker [--csv FILE] [--default-only] [--laps N]
+ *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--laps N]
  *
- * --default-only runs only 1 m / MP 100 (what scripts/bench.sh runs under callgrind).
- * Prints numbers only; no assertions. */
+ * Measurements come from the site's own radio model at the true (continuous) position
+ * (trk_site_model_rss), so every grid sees the same signals. --default-only runs only MP 100
+ * on the 1 m site (what scripts/bench.sh runs under callgrind). Prints numbers only. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -14,6 +16,8 @@
 
 #include "trk/tracker.h"
 #include "trk/baseline.h"
+#include "trk/sitefile.h"
+#include "trk/radio.h"
 #include "synth_site.h"
 
 #define HEARD 25   /* APs that hear the tag per window (seed: 25 of 57 on average) */
@@ -21,8 +25,13 @@
 
 typedef struct { float x, y; } pt_t;
 
-/* A walk through corridor and rooms (doors at x0+2..x0+4 of each 6 m room). */
-static const pt_t k_way[] = {
+/* Walks through corridor and rooms. Synthetic office: doors at x0+2..x0+4 of each 6 m room.
+ * examples/office: corridor y 7.2..9.6, 1 m doors (S03 at x 22..23, N06 at 49..50, S12 at 85..86). */
+static const pt_t k_way_office[] = {
+    {3, 8.4f}, {22.5f, 8.4f}, {22.5f, 5}, {16, 4.5f}, {22.5f, 5}, {22.5f, 8.4f}, {49.5f, 8.4f},
+    {49.5f, 12}, {52.5f, 15.5f}, {49.5f, 12}, {49.5f, 8.4f}, {85.5f, 8.4f}, {87, 3.5f},
+    {85.5f, 6}, {85.5f, 8.4f}, {3, 8.4f}};
+static const pt_t k_way_synth[] = {
     {3, 7}, {21, 7}, {21, 3}, {19, 1.5f}, {23, 4}, {21, 7}, {51, 7}, {51, 12}, {53, 15.5f},
     {49, 13}, {51, 7}, {87, 7}, {87, 3}, {85, 1.5f}, {87, 7}, {3, 7}};
 
@@ -40,15 +49,15 @@ static double rnd_gauss(void)
     return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
 }
 
-/* Positions at 1 s intervals walking at 1.1 m/s along k_way, `laps` times. */
-static size_t make_walk(pt_t *out, size_t cap, int laps)
+/* Positions at 1 s intervals walking at 1.1 m/s along the waypoints, `laps` times. */
+static size_t make_walk(const pt_t *k_way, size_t n_way, pt_t *out, size_t cap, int laps)
 {
     size_t n = 0;
     int lap;
     for (lap = 0; lap < laps; lap++) {
         size_t i;
         double carry = 0.0;
-        for (i = 0; i + 1 < sizeof(k_way) / sizeof(k_way[0]); i++) {
+        for (i = 0; i + 1 < n_way; i++) {
             double dx = k_way[i + 1].x - k_way[i].x, dy = k_way[i + 1].y - k_way[i].y;
             double len = sqrt(dx * dx + dy * dy), s;
             for (s = carry; s < len && n < cap; s += 1.1) {
@@ -63,13 +72,19 @@ static size_t make_walk(pt_t *out, size_t cap, int laps)
 }
 
 /* The HEARD strongest APs at the true point, with noise, rounded to 1 dB like real radios. */
-static void measure(const synth_site_t *s, pt_t p, double t, trk_meas_t *m)
+static void measure(const trk_site_t *site, const synth_site_t *syn, pt_t p, double t, trk_meas_t *m)
 {
-    float v[64];
-    int idx[64];
-    uint32_t a, n = s->site.n_aps, i, j;
+    float v[TRK_MAX_APS];
+    int idx[TRK_MAX_APS];
+    uint32_t a, n = site->n_aps, i, j;
     for (a = 0; a < n; a++) {
-        v[a] = roundf((float)(synth_rss_dbm(s, a, p.x, p.y) + SIGMA * rnd_gauss()));
+        float model = -200.0f;
+        if (syn != NULL) {
+            model = synth_rss_dbm(syn, a, p.x, p.y);
+        } else if (trk_site_model_rss(site, a, p.x, p.y, 1.5f, 0, &model) != TRK_OK) {
+            model = -200.0f;
+        }
+        v[a] = roundf((float)(model + SIGMA * rnd_gauss()));
         idx[a] = (int)a;
     }
     for (i = 0; i < n; i++) {
@@ -83,7 +98,7 @@ static void measure(const synth_site_t *s, pt_t p, double t, trk_meas_t *m)
     }
     trk_meas_clear(m, 1, t);
     for (i = 0; i < HEARD && i < n; i++) {
-        (void)trk_meas_add(m, 0, 1, s->aps[idx[i]].id, v[idx[i]]);
+        (void)trk_meas_add(m, 0, 1, site->aps[idx[i]].id, v[idx[i]]);
     }
 }
 
@@ -100,7 +115,7 @@ typedef struct {
     size_t updates;
 } result_t;
 
-static int run(const synth_site_t *s, const pt_t *walk, const trk_meas_t *ms, size_t n,
+static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, size_t n,
                uint32_t mp, int timing, result_t *r)
 {
     trk_tracker_cfg_t cfg;
@@ -116,13 +131,13 @@ static int run(const synth_site_t *s, const pt_t *walk, const trk_meas_t *ms, si
     trk_tracker_cfg_default(&cfg);
     cfg.max_paths = mp;
     if (trk_tracker_mem_size(&cfg, &r->bytes) != TRK_OK ||
-        trk_scratch_size(&s->site, &r->scratch) != TRK_OK) {
+        trk_scratch_size(site, &r->scratch) != TRK_OK) {
         return -1;
     }
     buf = malloc(r->bytes);
     sbuf = malloc(r->scratch);
-    if (!buf || !sbuf || trk_tracker_init(buf, r->bytes, &cfg, &s->site, &t) != TRK_OK ||
-        trk_scratch_init(sbuf, r->scratch, &s->site, &sc) != TRK_OK) {
+    if (!buf || !sbuf || trk_tracker_init(buf, r->bytes, &cfg, site, &t) != TRK_OK ||
+        trk_scratch_init(sbuf, r->scratch, site, &sc) != TRK_OK) {
         return -1;
     }
     r->us_max = 0.0;
@@ -154,7 +169,7 @@ static int run(const synth_site_t *s, const pt_t *walk, const trk_meas_t *ms, si
     if (timing) {
         for (i = 0; i < n; i++) {
             trk_fix_t f;
-            if (trk_baseline_basic(&s->site, NULL, &ms[i], &f) == TRK_OK) {
+            if (trk_baseline_basic(site, NULL, &ms[i], &f) == TRK_OK) {
                 err_b += hypot(f.x - walk[i].x, f.y - walk[i].y);
             }
         }
@@ -169,33 +184,70 @@ static int run(const synth_site_t *s, const pt_t *walk, const trk_meas_t *ms, si
     return 0;
 }
 
+/* A loaded site file: the buffer must stay alive as long as the site. */
+typedef struct {
+    void *buf;
+    trk_site_store_t store;
+} loaded_t;
+
+static int load_site(const char *path, loaded_t *l)
+{
+    FILE *f = fopen(path, "rb");
+    long len;
+    trk_status_t st;
+    if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
+        perror(path);
+        return -1;
+    }
+    l->buf = malloc((size_t)len);
+    if (l->buf == NULL || fread(l->buf, 1, (size_t)len, f) != (size_t)len) {
+        fprintf(stderr, "%s: read failed\n", path);
+        fclose(f);
+        return -1;
+    }
+    fclose(f);
+    st = trk_sitefile_load(l->buf, (size_t)len, &l->store);
+    if (st != TRK_OK) {
+        fprintf(stderr, "%s: %s\n", path, trk_status_str(st));
+        return -1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     static const float grids[] = {0.2f, 0.5f, 1.0f, 2.0f};
     static const uint32_t mps[] = {10, 100, 1000};
-    const char *csv_path = NULL;
-    int default_only = 0, laps = 2, a;
+    const char *csv_path = NULL, *sites[8];
+    int default_only = 0, laps = 2, a, n_sites = 0, n_runs, ri;
     FILE *csv = NULL;
-    size_t gi, mi, n;
+    size_t mi, n;
     pt_t *walk;
     trk_meas_t *ms;
 
     for (a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--csv") == 0 && a + 1 < argc) {
             csv_path = argv[++a];
+        } else if (strcmp(argv[a], "--site") == 0 && a + 1 < argc && n_sites < 8) {
+            sites[n_sites++] = argv[++a];
         } else if (strcmp(argv[a], "--default-only") == 0) {
             default_only = 1;
         } else if (strcmp(argv[a], "--laps") == 0 && a + 1 < argc) {
             laps = atoi(argv[++a]);
         } else {
-            fprintf(stderr, "usage: %s [--csv FILE] [--default-only] [--laps N]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--laps N]\n", argv[0]);
             return 2;
         }
     }
     walk = malloc(10000 * sizeof(pt_t));
-    n = make_walk(walk, 10000, laps);
+    if (walk == NULL) return 1;
+    if (n_sites > 0) {
+        n = make_walk(k_way_office, sizeof(k_way_office) / sizeof(k_way_office[0]), walk, 10000, laps);
+    } else {
+        n = make_walk(k_way_synth, sizeof(k_way_synth) / sizeof(k_way_synth[0]), walk, 10000, laps);
+    }
     ms = malloc(n * sizeof(trk_meas_t));
-    if (!walk || !ms) return 1;
+    if (ms == NULL) return 1;
     if (csv_path != NULL) {
         csv = fopen(csv_path, "w");
         if (csv == NULL) {
@@ -203,53 +255,77 @@ int main(int argc, char **argv)
             return 1;
         }
         fprintf(csv,
-                "# bench_tracker: synthetic office 90x17 m (57 APs, free space + 3 dB/wall), walk at 1.1 m/s,\n"
-                "# 1 update/s, %d APs heard per update (noise %.1f dB, 1 dB steps), N strongest = %d, L = %d.\n"
-                "# grid_m: cell pitch; mp: paths kept; n_cells: walkable cells; reach_avg: mean cells reachable per step;\n"
-                "# updates: updates timed (+1 start); us_mean/us_max: microseconds per update after the start;\n"
-                "# us_start: the robust start update; tracker_bytes: trk_tracker_mem_size; scratch_bytes: trk_scratch_size;\n"
-                "# err_rt_m/err_smoothed_m/err_basic_m: mean distance to the true position of RT, smoothed and basic fingerprinting.\n",
+                "# bench_tracker on %s; walk at 1.1 m/s through corridor and rooms,\n"
+                "# 1 update/s, %d strongest APs heard per update (model RSS at the true point + %.1f dB noise, 1 dB steps),\n"
+                "# N strongest used = %d, L = %d. Columns:\n"
+                "# site: site file (or 'synthetic'); grid_m: cell pitch; mp: paths kept; n_cells: walkable cells;\n"
+                "# reach_avg: mean cells reachable per step; updates: updates timed (after the start update);\n"
+                "# us_mean/us_max: microseconds per update after the start; us_start: the robust start update;\n"
+                "# tracker_bytes: trk_tracker_mem_size; scratch_bytes: trk_scratch_size;\n"
+                "# err_rt_m/err_smoothed_m/err_basic_m: mean distance to the true position of RT, smoothed, basic fingerprinting.\n",
+                n_sites > 0 ? "compiled site files (examples/office via track-site)" :
+                              "a synthetic office 90x17 m (57 APs, free space + 3 dB/wall)",
                 HEARD, SIGMA, TRK_TRACKER_DEFAULT_STRONGEST, TRK_TRACKER_DEFAULT_LAG);
-        fprintf(csv, "grid_m,mp,n_cells,reach_avg,updates,us_mean,us_max,us_start,tracker_bytes,scratch_bytes,"
+        fprintf(csv, "site,grid_m,mp,n_cells,reach_avg,updates,us_mean,us_max,us_start,tracker_bytes,scratch_bytes,"
                      "err_rt_m,err_smoothed_m,err_basic_m\n");
     }
     if (!default_only) {
-        printf("tracker benchmark: synthetic office 90 x 17 m, 57 APs (%d heard, 10 used), %zu updates, L = 9\n",
-               HEARD, n);
+        printf("tracker benchmark: %s, %zu updates, %d APs heard, 10 used, L = 9\n",
+               n_sites > 0 ? "examples/office (compiled site files)" : "synthetic office 90 x 17 m, 57 APs",
+               n, HEARD);
         printf("%6s %5s %7s %6s %10s %10s %10s %8s %9s %7s %7s %7s\n", "grid", "MP", "cells", "reach",
                "us_mean", "us_max", "us_start", "bytes", "scratch", "err_rt", "err_sm", "err_bas");
     }
-    for (gi = 0; gi < sizeof(grids) / sizeof(grids[0]); gi++) {
-        synth_site_t s;
+    n_runs = n_sites > 0 ? n_sites : (int)(sizeof(grids) / sizeof(grids[0]));
+    for (ri = 0; ri < n_runs; ri++) {
+        synth_site_t syn;
+        loaded_t *ld = NULL;
+        const trk_site_t *site;
+        const char *name = n_sites > 0 ? sites[ri] : "synthetic";
         size_t i;
-        if (default_only && grids[gi] != 1.0f) continue;
-        if (synth_build_office(grids[gi], &s) != 0) return 1;
+        if (n_sites > 0) {
+            ld = malloc(sizeof(*ld));
+            if (ld == NULL || load_site(sites[ri], ld) != 0) return 1;
+            site = &ld->store.site;
+        } else {
+            if (default_only && grids[ri] != 1.0f) continue;
+            if (synth_build_office(grids[ri], &syn) != 0) return 1;
+            site = &syn.site;
+        }
+        if (default_only && fabsf(site->cell_size_m - 1.0f) > 1e-3f) {
+            continue;
+        }
         g_rng = 12345;
-        for (i = 0; i < n; i++) measure(&s, walk[i], (double)i, &ms[i]);
+        for (i = 0; i < n; i++) measure(site, n_sites > 0 ? NULL : &syn, walk[i], (double)i, &ms[i]);
         for (mi = 0; mi < sizeof(mps) / sizeof(mps[0]); mi++) {
             result_t r;
-            double reach = (double)s.site.reach_off[s.site.n_cells] / s.site.n_cells;
+            double reach = (double)site->reach_off[site->n_cells] / site->n_cells;
             if (default_only && mps[mi] != 100) continue;
             memset(&r, 0, sizeof(r));
-            if (run(&s, walk, ms, n, mps[mi], !default_only, &r) != 0) {
+            if (run(site, walk, ms, n, mps[mi], !default_only, &r) != 0) {
                 fprintf(stderr, "run failed\n");
                 return 1;
             }
             if (default_only) {
-                printf("default run (1 m, MP 100, 10 APs): %zu updates\n", r.updates);
+                printf("default run (%s, 1 m, MP 100, 10 APs): %zu updates\n", name, r.updates);
                 continue;
             }
             printf("%6.1f %5" PRIu32 " %7" PRIu32 " %6.1f %10.2f %10.2f %10.2f %8zu %9zu %7.2f %7.2f %7.2f\n",
-                   grids[gi], mps[mi], s.site.n_cells, reach, r.us_mean, r.us_max, r.us_start, r.bytes,
-                   r.scratch, r.err_rt, r.err_sm, r.err_basic);
+                   site->cell_size_m, mps[mi], site->n_cells, reach, r.us_mean, r.us_max, r.us_start,
+                   r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
             fflush(stdout);
             if (csv) {
-                fprintf(csv, "%.1f,%" PRIu32 ",%" PRIu32 ",%.1f,%zu,%.3f,%.3f,%.3f,%zu,%zu,%.3f,%.3f,%.3f\n",
-                        grids[gi], mps[mi], s.site.n_cells, reach, r.updates - 1, r.us_mean, r.us_max,
-                        r.us_start, r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
+                fprintf(csv, "%s,%.1f,%" PRIu32 ",%" PRIu32 ",%.1f,%zu,%.3f,%.3f,%.3f,%zu,%zu,%.3f,%.3f,%.3f\n",
+                        name, site->cell_size_m, mps[mi], site->n_cells, reach, r.updates - 1, r.us_mean,
+                        r.us_max, r.us_start, r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
             }
         }
-        synth_free(&s);
+        if (ld != NULL) {
+            free(ld->buf);
+            free(ld);
+        } else {
+            synth_free(&syn);
+        }
     }
     if (csv) fclose(csv);
     free(walk);

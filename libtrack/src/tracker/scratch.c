@@ -47,11 +47,12 @@ trk_status_t trk_scratch_init(void *buf, size_t len, const trk_site_t *site, trk
     if (len < prv_layout(site->n_cells, NULL, NULL)) {
         return TRK_E_NOMEM;
     }
+    /* Touching every page now keeps page faults out of the first updates (real time). */
+    memset(buf, 0, prv_layout(site->n_cells, NULL, NULL));
     s = (trk_scratch_t *)buf;
     prv_layout(site->n_cells, s, (unsigned char *)buf);
     s->cap_cells = site->n_cells;
     s->epoch = 0;
-    memset(s->stamp, 0, (size_t)site->n_cells * sizeof(uint32_t));
     *out = s;
     return TRK_OK;
 }

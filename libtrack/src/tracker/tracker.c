@@ -171,7 +171,8 @@ trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cf
         return TRK_E_NOMEM;
     }
     t = (trk_tracker_t *)buf;
-    memset(t, 0, sizeof(*t));
+    /* All of it, not just the header: no page faults and no stale bytes in later updates. */
+    memset(buf, 0, prv_layout(cfg, NULL, NULL));
     prv_layout(cfg, t, (unsigned char *)buf);
     t->cfg = *cfg;
     t->site = site;
