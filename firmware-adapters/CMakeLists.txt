@@ -16,6 +16,10 @@ set(TRKA_SOURCES
   src/encode.c
 )
 
+# Absolute paths for fuzz/ (instrumented rebuild of the same sources).
+list(TRANSFORM TRKA_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE _trka_abs)
+set(TRKA_SOURCE_FILES ${_trka_abs} PARENT_SCOPE)
+
 add_library(trka_objects OBJECT ${TRKA_SOURCES})
 trk_c99_target(trka_objects)
 target_include_directories(trka_objects PUBLIC

@@ -52,6 +52,20 @@ static void print_json(ctx_t *c, cJSON *o)
     cJSON_Delete(o);
 }
 
+/* Numbers cJSON would print through a double: 64-bit microseconds lose digits or turn into
+ * exponents, and a float RSS shows binary noise (-67.30000305). */
+static void add_raw(cJSON *o, const char *key, const char *fmt_buf)
+{
+    cJSON_AddRawToObject(o, key, fmt_buf);
+}
+
+static void add_u64(cJSON *o, const char *key, uint64_t v)
+{
+    char buf[32];
+    snprintf(buf, sizeof(buf), "%" PRIu64, v);
+    add_raw(o, key, buf);
+}
+
 static void add_hex(cJSON *o, const char *key, uint64_t v, int digits)
 {
     char buf[24];
@@ -79,12 +93,18 @@ static void on_frame(void *user, const trka_frame_t *f)
     if (f->has_seq) {
         cJSON_AddNumberToObject(o, "seq", f->seq);
     }
-    cJSON_AddNumberToObject(o, "rssi_dbm", (double)f->rssi_dbm);
+    {
+        char buf[32];
+        snprintf(buf, sizeof(buf), "%.7g", (double)f->rssi_dbm);
+        add_raw(o, "rssi_dbm", buf);
+    }
     if (f->has_lqi) {
         cJSON_AddNumberToObject(o, "lqi", f->lqi);
     }
     if (f->t_kind != TRKA_T_NONE) {
-        cJSON_AddNumberToObject(o, "t", (double)f->t);
+        char buf[32];
+        snprintf(buf, sizeof(buf), "%" PRId64, f->t);
+        add_raw(o, "t", buf);
         cJSON_AddStringToObject(o, "t_kind", f->t_kind == TRKA_T_UNIX ? "unix" : "device");
     }
     if (f->has_channel) {
@@ -224,11 +244,11 @@ int main(int argc, char **argv)
     if (o != NULL) {
         cJSON_AddStringToObject(o, "class", "COUNTERS");
         cJSON_AddStringToObject(o, "adapter", c.adapter);
-        cJSON_AddNumberToObject(o, "bytes", (double)p->offset);
-        cJSON_AddNumberToObject(o, "frames_good", (double)k.frames_good);
-        cJSON_AddNumberToObject(o, "frames_bad", (double)k.frames_bad);
-        cJSON_AddNumberToObject(o, "frames_ignored", (double)k.frames_ignored);
-        cJSON_AddNumberToObject(o, "bytes_skipped", (double)k.bytes_skipped);
+        add_u64(o, "bytes", p->offset);
+        add_u64(o, "frames_good", k.frames_good);
+        add_u64(o, "frames_bad", k.frames_bad);
+        add_u64(o, "frames_ignored", k.frames_ignored);
+        add_u64(o, "bytes_skipped", k.bytes_skipped);
         print_json(&c, o);
     }
     if (in != stdin) {

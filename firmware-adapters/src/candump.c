@@ -80,27 +80,15 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
 trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int eof,
                                size_t *used, trk_status_t *why)
 {
-    size_t eol = trka_find_eol_(b, n), len, k = 0;
+    size_t len = 0, k = 0;
+    int r = trka_line_(b, n, eof, &len, used);
 
-    if (eol == n && !eof) {
-        if (n <= TRKA_LINE_MAX) {
-            return TRKA_SCAN_NEED;
-        }
-        *used = n;
+    if (r == TRKA_LINE_NEED) {
+        return TRKA_SCAN_NEED;
+    }
+    if (r == TRKA_LINE_LONG) {
+        *why = TRK_E_RANGE;
         return b[0] == '(' ? TRKA_SCAN_BAD : TRKA_SCAN_SKIP;
-    }
-    len = eol;
-    *used = eol < n ? eol + 1 : n;
-    /* '(' only starts a line: a line cut short ends where the next one begins. */
-    for (k = 1; k < len && b[k] != '('; k++) {
-    }
-    if (k < len && b[0] == '(') {
-        len = k;
-        *used = k;
-    }
-    k = 0;
-    while (len > 0 && (b[len - 1] == '\r' || b[len - 1] == ' ' || b[len - 1] == '\t')) {
-        len--;
     }
     trka_skip_sp_(b, len, &k);
     if (k >= len || b[k] != '(') {
@@ -109,6 +97,16 @@ trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int
     if (k > 0) {
         *used = k;
         return TRKA_SCAN_SKIP;
+    }
+    /* '(' only starts a line: a line cut short ends where the next one begins. */
+    for (k = 1; k < len && b[k] != '('; k++) {
+    }
+    if (k < len) {
+        len = k;
+        *used = k;
+        while (len > 0 && (b[len - 1] == ' ' || b[len - 1] == '\t')) {
+            len--;
+        }
     }
     return prv_line(p, b, len, why);
 }

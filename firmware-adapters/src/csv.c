@@ -229,29 +229,21 @@ trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
 {
     static const uint8_t defaults[7] = {COL_T, COL_AP, COL_TAG, COL_RSSI, COL_LQI, COL_SEQ,
                                         COL_CHANNEL};
-    size_t eol = trka_find_eol_(b, n), len, k = 0, i;
+    size_t len = 0, k = 0, i;
+    int r = trka_line_(b, n, eof, &len, used);
     uint8_t c;
 
     *why = TRK_E_FORMAT;
-    if (eol == n && !eof) {
-        if (n <= TRKA_LINE_MAX) {
-            return TRKA_SCAN_NEED;
-        }
-        *used = n;
-        return TRKA_SCAN_BAD;
+    if (r == TRKA_LINE_NEED) {
+        return TRKA_SCAN_NEED;
     }
-    len = eol;
-    *used = eol < n ? eol + 1 : n;
-    while (len > 0 && (b[len - 1] == '\r' || b[len - 1] == ' ' || b[len - 1] == '\t')) {
-        len--;
+    if (r == TRKA_LINE_LONG) {
+        *why = TRK_E_RANGE;
+        return TRKA_SCAN_BAD;
     }
     trka_skip_sp_(b, len, &k);
     if (k == len || b[k] == '#') {
         return TRKA_SCAN_SKIP;
-    }
-    if (len > TRKA_LINE_MAX) {
-        *why = TRK_E_RANGE;
-        return TRKA_SCAN_BAD;
     }
     c = (uint8_t)prv_lower(b[k]);
     if (c >= 'a' && c <= 'z') {

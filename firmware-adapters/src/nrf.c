@@ -80,17 +80,16 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
 trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
                            trk_status_t *why)
 {
-    size_t eol = trka_find_eol_(b, n), len, k;
+    size_t len = 0, k;
+    int r = trka_line_(b, n, eof, &len, used);
 
-    if (eol == n && !eof) {
-        if (n <= TRKA_LINE_MAX) {
-            return TRKA_SCAN_NEED;
-        }
-        *used = n;
-        return prv_find_key(b, n) == 0 ? TRKA_SCAN_BAD : TRKA_SCAN_SKIP;
+    if (r == TRKA_LINE_NEED) {
+        return TRKA_SCAN_NEED;
     }
-    len = eol;
-    *used = eol < n ? eol + 1 : n;
+    if (r == TRKA_LINE_LONG) {
+        *why = TRK_E_RANGE;
+        return prv_find_key(b, *used) == 0 ? TRKA_SCAN_BAD : TRKA_SCAN_SKIP;
+    }
     k = prv_find_key(b, len);
     if (k == len) {
         return TRKA_SCAN_SKIP;
@@ -105,13 +104,9 @@ trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
     if (k < len - PRV_KEY_LEN) {
         len = PRV_KEY_LEN + k;
         *used = len;
-    }
-    while (len > 0 && (b[len - 1] == '\r' || b[len - 1] == ' ' || b[len - 1] == '\t')) {
-        len--;
-    }
-    if (len > TRKA_LINE_MAX) {
-        *why = TRK_E_RANGE;
-        return TRKA_SCAN_BAD;
+        while (len > 0 && (b[len - 1] == ' ' || b[len - 1] == '\t')) {
+            len--;
+        }
     }
     return prv_line(p, b, len, why);
 }

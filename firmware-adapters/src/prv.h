@@ -57,7 +57,12 @@ trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
 
 /* Text helpers (text.c). All parse within [*i, n) and advance *i; return 0 on success. */
 int trka_hexval_(uint8_t c);
-size_t trka_find_eol_(const uint8_t *b, size_t n);
+/* The text line at the start of the buffer. Decisions depend only on the first
+ * TRKA_LINE_MAX + 1 bytes, so any chunking of the input gives the same result.
+ * Returns TRKA_LINE_OK with *len (terminator and trailing blanks removed) and *used (with the
+ * terminator), TRKA_LINE_NEED, or TRKA_LINE_LONG with *used = TRKA_LINE_MAX + 1. */
+enum { TRKA_LINE_OK, TRKA_LINE_NEED, TRKA_LINE_LONG };
+int trka_line_(const uint8_t *b, size_t n, int eof, size_t *len, size_t *used);
 int trka_parse_u64_(const uint8_t *s, size_t n, size_t *i, uint64_t *v);
 int trka_parse_i64_(const uint8_t *s, size_t n, size_t *i, int64_t *v);
 /* Decimal number with up to 6 fractional digits, as an integer in millionths. */

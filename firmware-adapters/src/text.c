@@ -15,15 +15,29 @@ int trka_hexval_(uint8_t c)
     return -1;
 }
 
-size_t trka_find_eol_(const uint8_t *b, size_t n)
+int trka_line_(const uint8_t *b, size_t n, int eof, size_t *len, size_t *used)
 {
-    size_t i;
-    for (i = 0; i < n; i++) {
-        if (b[i] == '\n') {
-            return i;
-        }
+    size_t lim = n < TRKA_LINE_MAX + 1u ? n : TRKA_LINE_MAX + 1u, i, l;
+    for (i = 0; i < lim && b[i] != '\n'; i++) {
     }
-    return n;
+    if (i == lim) {
+        if (lim > TRKA_LINE_MAX) {
+            *used = lim;
+            return TRKA_LINE_LONG;
+        }
+        if (!eof) {
+            return TRKA_LINE_NEED;
+        }
+        *used = n;
+    } else {
+        *used = i + 1;
+    }
+    l = i;
+    while (l > 0 && (b[l - 1] == '\r' || b[l - 1] == ' ' || b[l - 1] == '\t')) {
+        l--;
+    }
+    *len = l;
+    return TRKA_LINE_OK;
 }
 
 void trka_skip_sp_(const uint8_t *s, size_t n, size_t *i)

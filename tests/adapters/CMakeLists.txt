@@ -2,3 +2,40 @@
 # encoders (round trips), and the replay of the fuzz seed corpora.
 trk_add_cmocka_test(test_adapters_mac SOURCES test_mac.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_parsers SOURCES test_adapters.c common.c LIBS trka_static)
+trk_add_cmocka_test(test_adapters_encoders SOURCES test_encoders.c common.c LIBS trka_static)
+
+# Corpus replay: each fuzz target's LLVMFuzzerTestOneInput over its seed corpus (and every
+# prefix of each seed), built with the normal compiler, so it runs in every ctest and under
+# TRK_SANITIZE. The seeds are in tests/adapters/corpus/<target>/ (scripts/fuzz.sh uses them).
+include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
+foreach(t IN LISTS TRKA_FUZZ_TARGETS)
+  trka_fuzz_sources(${t} _src _def)
+  add_executable(fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/replay.c ${_src})
+  trk_host_target(fuzz_replay_${t})
+  target_compile_definitions(fuzz_replay_${t} PRIVATE ${_def})
+  target_link_libraries(fuzz_replay_${t} PRIVATE trka_static)
+  add_test(NAME test_adapters_fuzz_replay_${t}
+           COMMAND fuzz_replay_${t} ${TRK_TEST_DATA_DIR}/adapters/corpus/${t})
+endforeach()
+
+# Generator of data/ and corpus/ (not a test; run by hand after a format change).
+add_executable(gen_samples gen_samples.c)
+trk_host_target(gen_samples)
+target_link_libraries(gen_samples PRIVATE trka_static)
+
+# Sample captures decoded by track-decode against their expected JSON lines.
+if(TARGET track-decode)
+  foreach(s nrf:sample.nrf.txt sensniff:sample.sensniff.bin sensniff:sample.sensniff-legacy.bin
+            ti:sample.ti.bin xbee:sample.xbee.bin xbee2:sample.xbee2.bin node:sample.node.bin
+            candump:sample.candump.log csv:sample.csv)
+    string(REPLACE ":" ";" _p ${s})
+    list(GET _p 0 _a)
+    list(GET _p 1 _f)
+    add_test(NAME test_adapters_decode_${_f}
+             COMMAND ${CMAKE_COMMAND} -DDECODER=$<TARGET_FILE:track-decode>
+                     "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DADAPTER=${_a}
+                     -DINPUT=${TRK_TEST_DATA_DIR}/adapters/data/${_f}
+                     -DEXPECTED=${TRK_TEST_DATA_DIR}/adapters/data/${_f}.jsonl
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/decode_check.cmake)
+  endforeach()
+endif()

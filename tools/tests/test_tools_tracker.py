@@ -146,3 +146,30 @@ def test_heading(site, site_arrays):
     assert hs[0] is None and all(abs(h) < 1e-5 for h in hs[1:])
     assert math.isclose(trk.update(synth.meas_at_cell(rmap, synth.cell_at(3.5, 5.5))).rt.heading,
                         math.atan2(5.5 - 3.5, 3.5 - 2.0), abs_tol=1e-5)
+
+
+def test_load_compiled_office(tmp_path):
+    """A site file compiled by track-site from examples/office, loaded by the C loader."""
+    import subprocess
+
+    from trktools import build
+    exe = build.artefact("daemon", "track-site", "track-site")
+    if not exe.exists():
+        pytest.skip(f"{exe} not built (run `make` first)")
+    office = build.REPO / "examples" / "office" / "office.json"
+    out = tmp_path / "office-2.site"
+    subprocess.run([str(exe), "compile", str(office), "-o", str(out), "--cell", "2"], check=True,
+                   stdout=subprocess.DEVNULL)
+    site = lt.Site.load(out)
+    assert site.n_aps == 57 and site.n_cells > 300
+    xy = site.cells_xy()
+    ids = site.ap_ids()
+    ffi, _ = trkffi.load()
+    # a noiseless measurement of a cell's own fingerprint (the 10 strongest APs)
+    c = int(np.argmin(np.hypot(xy[:, 0] - 45.0, xy[:, 1] - 8.4)))
+    row = [site.ptr.rss[c * site.n_aps + a] for a in range(site.n_aps)]
+    best = np.argsort(row)[::-1][:10]
+    meas = {int(ids[a]): row[a] / 100.0 for a in best}
+    assert lt.basic(site, meas).cell == c
+    res = lt.Tracker(site).update(meas)
+    assert res.rt.cell == c and site.room_name(res.rt.room) == "corridor"

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "trk/tracker.h"
 #include "trk/baseline.h"
+#include "trk/compile.h"
 
 size_t trk_abi_sizeof(const char *type_name)
 {
@@ -22,6 +23,7 @@ size_t trk_abi_sizeof(const char *type_name)
         {"trk_update_out_t", sizeof(trk_update_out_t)},
         {"trk_baseline_cfg_t", sizeof(trk_baseline_cfg_t)},
         {"trk_fix_t", sizeof(trk_fix_t)},
+        {"trk_site_store_t", sizeof(trk_site_store_t)},
     };
     size_t i;
     if (type_name == NULL) {
