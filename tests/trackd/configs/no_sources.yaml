@@ -1,0 +1,2 @@
+# expect: no_sources.yaml:2: key 'sources': required key missing
+entities: []

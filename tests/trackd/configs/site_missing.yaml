@@ -1,0 +1,3 @@
+# expect: no-such.site: No such file
+site: no-such.site
+sources: [{name: a, type: can, interface: can0}]

@@ -1,0 +1,2 @@
+# expect: syntax error
+sources: [ {name: a, type: serial

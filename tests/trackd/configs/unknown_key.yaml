@@ -1,0 +1,3 @@
+# expect: unknown_key.yaml:3: unknown key 'colour'
+sources: [{name: a, type: stdin, adapter: nrf}]
+colour: blue

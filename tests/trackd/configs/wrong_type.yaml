@@ -1,0 +1,2 @@
+# expect: wrong_type.yaml:2: key 'sources': expected a list
+sources: {name: a}

@@ -1,0 +1,40 @@
+#!/bin/sh
+# One config file per error class under tests/trackd/configs/: each bad file's first line is
+# "# expect: <text>", and `trackd --check-config` must exit 1 with <text> in its message
+# (which names file:line: key). good.yaml ("# expect-ok") must pass.
+#   run_config_errors.sh "<emulator>" TRACKD SITE.site TESTDIR
+emu=$1 trackd=$2 site=$3 dir=$4
+fail=0 n=0
+for f in "$dir"/configs/*.yaml; do
+  n=$((n + 1))
+  name=$(basename "$f")
+  first=$(head -n 1 "$f")
+  if [ "$first" = "# expect-ok" ]; then
+    # shellcheck disable=SC2086
+    if out=$($emu "$trackd" --check-config -c "$f" --site "$site" 2>&1); then
+      echo "ok   $name: accepted"
+    else
+      echo "FAIL $name: rejected: $out"; fail=1
+    fi
+    continue
+  fi
+  want=${first#\# expect: }
+  # shellcheck disable=SC2086
+  out=$($emu "$trackd" --check-config -c "$f" 2>&1); rc=$?
+  if [ $rc != 1 ]; then
+    echo "FAIL $name: exit status $rc, expected 1; output: $out"; fail=1
+  elif ! printf '%s' "$out" | grep -qF -- "$want"; then
+    echo "FAIL $name: expected \"$want\" in: $out"; fail=1
+  else
+    echo "ok   $name: $out"
+  fi
+done
+# shellcheck disable=SC2086
+out=$($emu "$trackd" --check-config -c "$dir/configs/no-such-file.yaml" 2>&1); rc=$?
+if [ $rc = 1 ] && printf '%s' "$out" | grep -q "no-such-file.yaml: cannot open"; then
+  echo "ok   missing file: $out"
+else
+  echo "FAIL missing file: status $rc: $out"; fail=1
+fi
+[ $n -gt 1 ] || { echo "FAIL: no config files"; exit 1; }
+exit $fail
