@@ -21,4 +21,14 @@ static inline void *compile_or_die(const trk_plan_t *p, trk_site_store_t *st)
     return ws;
 }
 
+/* Is b in the reach list of a? */
+static inline int reaches(const trk_site_t *s, uint32_t a, uint32_t b)
+{
+    uint32_t k;
+    for (k = s->reach_off[a]; k < s->reach_off[a + 1]; k++)
+        if (s->reach_idx[k] == b)
+            return 1;
+    return 0;
+}
+
 #endif

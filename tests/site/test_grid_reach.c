@@ -51,15 +51,6 @@ static void test_obstacle_removes_cells(void **state)
     free(ws);
 }
 
-static int reaches(const trk_site_t *s, uint32_t a, uint32_t b)
-{
-    uint32_t k;
-    for (k = s->reach_off[a]; k < s->reach_off[a + 1]; k++)
-        if (s->reach_idx[k] == b)
-            return 1;
-    return 0;
-}
-
 static void check_reach(const trk_site_t *s, const fixture_t *f)
 {
     uint32_t c, k;

@@ -140,15 +140,6 @@ static void test_occ_yaml_errors(void **state)
     assert_null(pix);
 }
 
-static int reaches(const trk_site_t *s, uint32_t a, uint32_t b)
-{
-    uint32_t k;
-    for (k = s->reach_off[a]; k < s->reach_off[a + 1]; k++)
-        if (s->reach_idx[k] == b)
-            return 1;
-    return 0;
-}
-
 static void test_occupancy_site(void **state)
 {
     trkd_site_plan_t sp;

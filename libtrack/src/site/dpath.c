@@ -12,6 +12,8 @@
 #include "site_internal.h"
 
 #define NOT_IN_HEAP 0xFFFFFFFFu
+/* Up to this many door nodes the turn losses are tabulated (n^3 floats, 1 MiB at 64). */
+#define TURN_MAX 64u
 #define DONE 0xFFFFFFFEu
 
 typedef struct dp_ws {
@@ -19,6 +21,8 @@ typedef struct dp_ws {
     float *leg_loss;   /* [n*n] loss of the leg i->j, excluding doors i and j; <0: other floor */
     float *leg_len;    /* [n*n] */
     float *ap_loss;    /* [n] */
+    float *turn;       /* [n*n*n] interaction pred->node->next, or NULL (n > TURN_MAX) */
+    float *ap_turn;    /* [n*n] interaction AP->node->next for the current AP */
     float *key, *add, *len; /* [S] */
     uint32_t *heap, *pos;   /* [S] */
     uint32_t heap_n;
@@ -35,6 +39,9 @@ size_t trk__dp_ws_bytes(const trk_plan_t *p)
     trk_size_add(&t, s, sizeof(float));
     trk_size_add(&t, s, sizeof(uint32_t));
     trk_size_add(&t, s, sizeof(uint32_t));
+    trk_size_add(&t, n * n, sizeof(float));
+    if (n <= TURN_MAX)
+        trk_size_add(&t, n * n * n, sizeof(float));
     return t;
 }
 
@@ -107,6 +114,20 @@ static void unit(float dx, float dy, float *ux, float *uy)
     *uy = (float)(dy / l);
 }
 
+/* out[m] = interaction at node for the turn from (from -> node) to (node -> door m). */
+static void turn_row(const trk_plan_t *p, float *out, trk_pt_t from, uint32_t node)
+{
+    trk_pt_t b = trk__door_mid(&p->doors[node]);
+    float inx, iny, ox, oy;
+    uint32_t m;
+    unit(b.x - from.x, b.y - from.y, &inx, &iny);
+    for (m = 0; m < p->n_doors; m++) {
+        trk_pt_t c = trk__door_mid(&p->doors[m]);
+        unit(c.x - b.x, c.y - b.y, &ox, &oy);
+        out[m] = trk__interaction(&p->radio, inx, iny, ox, oy);
+    }
+}
+
 static void run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, float lambda,
                        trk_dp_label_t *out, uint32_t k)
 {
@@ -163,10 +184,16 @@ static void run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, floa
             ns = m * np1 + node;
             if (w->pos[ns] == DONE)
                 continue;
-            c = trk__door_mid(&p->doors[m]);
-            unit(c.x - b.x, c.y - b.y, &ox, &oy);
-            nadd = w->add[cur] + ll + p->materials[p->doors[m].material].loss_db +
-                   trk__interaction(r, inx, iny, ox, oy);
+            if (pred == n) {
+                nadd = w->ap_turn[(size_t)node * n + m];
+            } else if (w->turn) {
+                nadd = w->turn[((size_t)pred * n + node) * n + m];
+            } else {
+                c = trk__door_mid(&p->doors[m]);
+                unit(c.x - b.x, c.y - b.y, &ox, &oy);
+                nadd = trk__interaction(r, inx, iny, ox, oy);
+            }
+            nadd += w->add[cur] + ll + p->materials[p->doors[m].material].loss_db;
             nlen = w->len[cur] + w->leg_len[(size_t)node * n + m];
             nkey = nadd + lambda * nlen;
             if (nkey < w->key[ns]) {
@@ -197,6 +224,10 @@ trk_status_t trk__dp_build(const trk_plan_t *p, trk_dp_label_t *labels, void *ws
     TAKE(w.len, float, S);
     TAKE(w.heap, uint32_t, S);
     TAKE(w.pos, uint32_t, S);
+    TAKE(w.ap_turn, float, (size_t)n * n);
+    w.turn = NULL;
+    if (n <= TURN_MAX)
+        TAKE(w.turn, float, (size_t)n * n * n);
 #undef TAKE
     for (i = 0; i < n; i++) {
         trk_pt_t mi = trk__door_mid(&p->doors[i]);
@@ -217,6 +248,11 @@ trk_status_t trk__dp_build(const trk_plan_t *p, trk_dp_label_t *labels, void *ws
             w.leg_len[ij] = trk_pt_dist(&mi, &mj);
         }
     }
+    if (w.turn) {
+        for (i = 0; i < n; i++) /* pred */
+            for (j = 0; j < n; j++) /* node */
+                turn_row(p, &w.turn[((size_t)i * n + j) * n], trk__door_mid(&p->doors[i]), j);
+    }
     for (a = 0; a < p->n_aps; a++) {
         const trk_ap_t *ap = &p->aps[a];
         trk_dp_label_t *out = &labels[(size_t)a * n * TRK_DP_LAMBDAS];
@@ -235,6 +271,8 @@ trk_status_t trk__dp_build(const trk_plan_t *p, trk_dp_label_t *labels, void *ws
                                ? trk__segment_loss(p, ap->floor, &apt, &mi, i, TRK_NO_DOOR)
                                : -1.0f;
         }
+        for (j = 0; j < n; j++)
+            turn_row(p, &w.ap_turn[(size_t)j * n], apt, j);
         for (k = 0; k < TRK_DP_LAMBDAS; k++)
             run_lambda(p, ap, &w, trk__dp_lambda(&p->radio, k), out, k);
     }

@@ -38,7 +38,13 @@ int trk__in_door(const trk_plan_t *p, uint32_t floor, const trk_pt_t *q)
     uint32_t i;
     for (i = 0; i < p->n_doors; i++) {
         const trk_door_t *d = &p->doors[i];
-        if (d->floor == floor && trk_point_seg_dist(q, &d->a, &d->b) <= TRK_DOOR_TOL_M)
+        const float t = TRK_DOOR_TOL_M;
+        if (d->floor != floor || q->x < (d->a.x < d->b.x ? d->a.x : d->b.x) - t ||
+            q->x > (d->a.x > d->b.x ? d->a.x : d->b.x) + t ||
+            q->y < (d->a.y < d->b.y ? d->a.y : d->b.y) - t ||
+            q->y > (d->a.y > d->b.y ? d->a.y : d->b.y) + t)
+            continue;
+        if (trk_point_seg_dist(q, &d->a, &d->b) <= t)
             return 1;
     }
     return 0;
@@ -250,6 +256,13 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
             float len, pl;
             double l3;
             if (lb->len_m < 0.0f)
+                continue;
+            /* Neighbouring lambdas usually find the same path: evaluate it once. */
+            if (k > 0 && lb[-1].len_m == lb->len_m && lb[-1].add_db == lb->add_db &&
+                lb[-1].dir_x == lb->dir_x && lb[-1].dir_y == lb->dir_y)
+                continue;
+            /* Lower bound without the turn: skip labels that cannot win. */
+            if (lb->add_db >= best)
                 continue;
             len = lb->len_m + leg;
             l3 = sqrt((double)len * len + dz * dz);
