@@ -15,12 +15,14 @@ uint16_t trka_crc16_ccitt(uint16_t crc, const uint8_t *data, size_t len)
     return crc;
 }
 
-static void prv_put_le(uint8_t *out, uint64_t v, unsigned n)
+/* 32-bit shifts only: a variable 64-bit shift would pull __aeabi_llsr from libgcc on
+ * Cortex-M, and this file must link with nothing at all. */
+static void prv_put_le32(uint8_t *out, uint32_t v)
 {
-    unsigned i;
-    for (i = 0; i < n; i++) {
-        out[i] = (uint8_t)(v >> (8u * i));
-    }
+    out[0] = (uint8_t)v;
+    out[1] = (uint8_t)(v >> 8);
+    out[2] = (uint8_t)(v >> 16);
+    out[3] = (uint8_t)(v >> 24);
 }
 
 trk_status_t trka_node_encode(uint32_t node_id, uint8_t channel, const trka_node_report_t *reports,
@@ -53,7 +55,7 @@ trk_status_t trka_node_encode(uint32_t node_id, uint8_t channel, const trka_node
     out[1] = TRKA_NODE_SYNC1;
     out[2] = TRKA_NODE_VERSION;
     out[3] = (uint8_t)(8u + TRKA_NODE_REPORT_SIZE * n);
-    prv_put_le(out + 4, node_id, 4);
+    prv_put_le32(out + 4, node_id);
     out[8] = channel;
     out[9] = (uint8_t)n;
     out[10] = 0;
@@ -64,8 +66,9 @@ trk_status_t trka_node_encode(uint32_t node_id, uint8_t channel, const trka_node
         r[1] = reports[i].seq;
         r[2] = (uint8_t)reports[i].rssi_dbm;
         r[3] = reports[i].lqi;
-        prv_put_le(r + 4, reports[i].t_us, 4);
-        prv_put_le(r + 8, reports[i].tag, 8);
+        prv_put_le32(r + 4, reports[i].t_us);
+        prv_put_le32(r + 8, (uint32_t)reports[i].tag);
+        prv_put_le32(r + 12, (uint32_t)(reports[i].tag >> 32));
     }
     crc = trka_crc16_ccitt(0xFFFFu, out + 2, total - 4);
     out[total - 2] = (uint8_t)(crc & 0xFFu);

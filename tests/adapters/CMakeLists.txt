@@ -39,3 +39,18 @@ if(TARGET track-decode)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/decode_check.cmake)
   endforeach()
 endif()
+
+# The node encoder builds for a Cortex-M4 with no C library at all: compile and link the
+# example firmware with -nostdlib in every test run where arm-none-eabi-gcc is installed.
+find_program(TRKA_ARM_GCC arm-none-eabi-gcc)
+if(TRKA_ARM_GCC AND NOT CMAKE_CROSSCOMPILING)
+  set(_ex ${PROJECT_SOURCE_DIR}/firmware-adapters/examples/node-m4)
+  add_test(NAME test_adapters_node_encoder_cortex_m4
+           COMMAND ${TRKA_ARM_GCC} -std=c99 -pedantic -Wall -Wextra -Werror -mcpu=cortex-m4
+                   -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffreestanding -Os -nostdlib
+                   -I${PROJECT_SOURCE_DIR}/firmware-adapters/include
+                   -I${PROJECT_SOURCE_DIR}/libtrack/include -T ${_ex}/node-m4.ld
+                   -Wl,--gc-sections ${_ex}/main.c ${_ex}/startup.c
+                   ${PROJECT_SOURCE_DIR}/firmware-adapters/src/node_enc.c
+                   -o ${CMAKE_CURRENT_BINARY_DIR}/node-m4.elf)
+endif()
