@@ -230,6 +230,8 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg)
     }
     if (!cfg->site[0])
         trkd_log(TRKD_LOG_INFO, "no site configured: aggregating only, no positions");
+    if (trkd_emit_open(&a->emit, cfg) != TRK_OK)
+        return TRK_E_IO;
     if (cfg->record[0]) {
         a->record = fopen(cfg->record, "w");
         if (!a->record) {
@@ -396,4 +398,5 @@ void trkd_app_free(trkd_app_t *a)
     a->record = NULL;
     trkd_registry_free(&a->reg);
     trkd_track_free(&a->track);
+    trkd_emit_close(&a->emit);
 }

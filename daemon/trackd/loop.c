@@ -11,6 +11,9 @@
 
 #include "log.h"
 
+/** Poll entries reserved for the publishers (socket listeners and clients, MQTT). */
+#define TRKD_PUB_MAX_FDS 72
+
 /* Signal handlers can only talk through process state: two flags and a self-pipe that
  * wakes poll(). */
 static volatile sig_atomic_t g_stop, g_reload;
@@ -113,6 +116,7 @@ static void prv_replay_end(trkd_app_t *a)
 
 static trkd_loop_result_t prv_fast(trkd_app_t *a)
 {
+    uint64_t n_recs = 0;
     int r;
     while ((r = prv_next_rec(a)) == 1) {
         if (g_stop)
@@ -121,7 +125,11 @@ static trkd_loop_result_t prv_fast(trkd_app_t *a)
             return TRKD_LOOP_RELOAD;
         trkd_app_advance(a, a->rec->t_us);
         prv_dispatch(a, a->rec);
+        /* No poll() on a virtual clock: let the publishers flush and accept now and then. */
+        if (++n_recs % 256 == 0)
+            trkd_emit_handle(&a->emit, NULL, 0);
     }
+    trkd_emit_handle(&a->emit, NULL, 0);
     if (r < 0)
         return TRKD_LOOP_ERROR;
     prv_replay_end(a);
@@ -184,8 +192,9 @@ static void prv_read(trkd_app_t *a, trkd_source_t *s)
 
 trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
 {
-    struct pollfd fds[TRKD_APP_MAX_SOURCES + 1];
+    struct pollfd fds[TRKD_APP_MAX_SOURCES + 1 + TRKD_PUB_MAX_FDS];
     unsigned idx[TRKD_APP_MAX_SOURCES + 1];
+    nfds_t n_own;
     double speed = a->replay_idx >= 0 ? a->cfg.sources[a->replay_idx].speed : 1.0;
 
     g_stop = 0;
@@ -237,6 +246,13 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
             timeout = 0;
         else
             timeout = (int)prv_min((deadline - now + 999) / 1000, 60000);
+        {
+            int pt = trkd_emit_timeout_ms(&a->emit);
+            if (pt >= 0 && (timeout < 0 || pt < timeout))
+                timeout = pt;
+        }
+        n_own = n;
+        n += (nfds_t)trkd_emit_pollfds(&a->emit, fds + n, TRKD_PUB_MAX_FDS);
         if (poll(fds, n, timeout) < 0 && errno != EINTR) {
             trkd_log(TRKD_LOG_ERROR, "poll: %s", strerror(errno));
             return TRKD_LOOP_ERROR;
@@ -244,7 +260,8 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
         trkd_app_advance(a, trkd_wall_us());
         if (fds[0].revents)
             prv_drain_pipe();
-        for (nfds_t k = 1; k < n; k++) {
+        trkd_emit_handle(&a->emit, fds, n);
+        for (nfds_t k = 1; k < n_own; k++) {
             trkd_source_t *s = &a->src[idx[k]];
             if (s->state != TRKD_ST_OPEN)
                 continue;

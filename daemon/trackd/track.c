@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "log.h"
+#include "position.h"
 #include "trk/sitefile.h"
 
 /* Per-entity state hung on trkd_entity_t::track. */

@@ -1,0 +1,103 @@
+# trackd example configuration: every key, with its default where it has one.
+# Reference: docs/config.md. Validate with: trackd --check-config -c /etc/trackd/trackd.yaml
+# Relative paths are relative to this file's directory.
+
+# Compiled site file (track-site compile office.json -o office.site). Without a site,
+# trackd aggregates and prints measurements (--measurements) but tracks nobody.
+site: /etc/trackd/office.site
+
+log:
+  level: info                  # error | warning | info | debug
+
+# Where the reports come from; several at once. Names appear in logs and captures.
+sources:
+  # A sniffer on USB. Prefer the stable /dev/serial/by-id name (trackd --list-ports).
+  - name: ap11
+    type: serial
+    device: /dev/serial/by-id/usb-Nordic_Semiconductor_nRF52_USB_Product_0123456789-if00
+    adapter: nrf               # trackd --list-adapters
+    ap: 11                     # this sniffer is AP 11 of the site (its protocol does not say)
+    channel: 15                # sent to the sniffer at start (nrf, sensniff); 0 = leave alone
+  - name: ap12
+    type: serial
+    device: /dev/ttyUSB0
+    adapter: sensniff
+    baud: 460800               # default: the adapter's (sensniff 460800, ti 921600, xbee 9600)
+    framing: 8N1
+    ap: 12
+  # Ceiling nodes daisy-chained on one RS-485 line: the protocol names each node (no ap:).
+  - name: nodes
+    type: serial
+    device: /dev/ttyAMA0
+    adapter: node
+    baud: 115200
+  # Ceiling nodes on a CAN bus (SocketCAN; the adapter is always candump).
+  - name: can0
+    type: can
+    interface: can0
+  # A capture replayed at real speed together with the live sources (speed: fast, the
+  # virtual clock, is only allowed when the capture is the only source).
+  # - name: replay
+  #   type: replay
+  #   path: walk.trkcap
+  #   speed: real              # fast | real | a factor such as 2.5
+  # Raw sniffer bytes on standard input (ser2net, socat, a pipe):
+  # - name: in
+  #   type: stdin
+  #   adapter: nrf
+  #   ap: 13
+
+aggregator:
+  window: 1.0                  # seconds per measurement (the tracker's update interval)
+  grace: 0.3                   # seconds a window stays open for late frames
+  duplicate_horizon: 2.0       # the same (tag, seq) heard by one AP within this is one packet
+
+# People and assets. Each wears 1..4 tags; short addresses as 0x1234, extended ones as
+# 00:12:4b:00:01:02:03:04. body: where the tag is worn (for body-shadow compensation).
+entities:
+  - id: alice
+    tags: [0x11f4]
+  - id: bob
+    tags:
+      - {id: 0x2201, body: chest}
+      - {id: 0x2202, body: back}
+      - {id: 0x2203, body: left_arm}
+  - id: forklift-3
+    tags: ["00:12:4b:00:01:02:03:04"]
+
+# Tags not listed above: tracked as entities "tag-0x1234" when track is true, at most max
+# at once (a flood of new ids cannot exhaust memory).
+unknown_tags:
+  track: false
+  max: 16
+
+silence_timeout: 30            # seconds without a frame before an entity's tracker is dropped
+
+tracker:
+  max_paths: 100               # MP, paths kept per update
+  lag: 9                       # L, smoothing delay in updates
+  strongest: 10                # APs used per tag and update
+  start_levels: 5              # robust start circles
+  start_spacing: 1.0           # metres between them
+  restart_gap: 10              # seconds of silence that restart a track
+  gate_mse: 0                  # drop candidates above this update MSE [dB^2]; 0 = off
+  missing_rss: -100            # dBm used where the radio map expects nothing
+
+output:
+  stdout: true                 # JSON lines on standard output (docs/output-format.md)
+  kinds: [rt, smoothed]        # which positions are published
+  measurements: false          # also MEASUREMENT objects (debugging)
+  socket:
+    path: /run/trackd/trackd.sock   # gpsd-style JSON stream with a VERSION banner
+    tcp_port: 0                # loopback TCP port, 0 = none
+  # mqtt:
+  #   host: localhost
+  #   port: 1883
+  #   prefix: trackd           # topics trackd/<entity>/...
+  #   username: trackd
+  #   password: secret
+  #   cafile: /etc/ssl/certs/ca-certificates.crt   # enables TLS
+  #   discovery: true          # Home Assistant discovery (device_tracker per entity)
+
+# Record every byte read into a capture file (docs/capture-format.md), for replay later.
+# record: /var/lib/trackd/session.trkcap
