@@ -1,6 +1,9 @@
 /* Plain driver (no libFuzzer) that runs a fuzz target over files and directories of inputs:
  * the seed corpora run this way in every `make test`, with sanitizers when enabled.
  * usage: replay PATH... ; exit 0 when every input ran (a failing check aborts). */
+/* 32-bit hosts (armhf): 64-bit inode numbers make readdir() fail with EOVERFLOW otherwise. */
+#define _FILE_OFFSET_BITS 64
+
 #include <dirent.h>
 #include <stdint.h>
 #include <stdio.h>
