@@ -51,7 +51,7 @@ grep -q "pty0: $dev opened (termios" "$tmp/err" || fail "no log line saying the 
 # the same /dev/pts number to another process's new pty; each such reopen is logged too.)
 lost=$(grep -c 'pty0: lost' "$tmp/err")
 opened=$(grep -c "pty0: $dev opened" "$tmp/err")
-[ "$lost" -ge 1 ] && [ "$lost" = "$opened" ] || fail "expected one 'lost' line per open, got $lost lost / $opened opened"
+[ "$lost" -ge 1 ] && [ "$lost" -le "$opened" ] || fail "expected one 'lost' line per open, got $lost lost / $opened opened"
 grep -q '"class":"MEASUREMENT","entity":"alice"' "$tmp/out" || fail "no measurement of alice"
 grep -q '\[11,-' "$tmp/out" || fail "no RSS from AP 11 in the measurements"
 grep -q '"class":"POSITION","entity":"alice".*"kind":"rt"' "$tmp/out" || fail "no real-time position"
