@@ -230,7 +230,7 @@ trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
     static const uint8_t defaults[7] = {COL_T, COL_AP, COL_TAG, COL_RSSI, COL_LQI, COL_SEQ,
                                         COL_CHANNEL};
     size_t len = 0, k = 0, i;
-    int r = trka_line_(b, n, eof, &len, used);
+    int r = trka_line_(p, b, n, eof, &len, used);
     uint8_t c;
 
     *why = TRK_E_FORMAT;

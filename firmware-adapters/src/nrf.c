@@ -81,7 +81,7 @@ trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
                            trk_status_t *why)
 {
     size_t len = 0, k;
-    int r = trka_line_(b, n, eof, &len, used);
+    int r = trka_line_(p, b, n, eof, &len, used);
 
     if (r == TRKA_LINE_NEED) {
         return TRKA_SCAN_NEED;

@@ -221,6 +221,7 @@ static void prv_run(trka_parser_t *p, int eof)
         if (used == 0 || used > avail) {
             used = 1; /* never loop without progress, whatever the scanner says */
         }
+        p->priv.line_scanned = 0; /* the next unit starts elsewhere */
         switch (r) {
         case TRKA_SCAN_SKIP:
             p->counters.bytes_skipped += used;

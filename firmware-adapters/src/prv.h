@@ -60,9 +60,12 @@ int trka_hexval_(uint8_t c);
 /* The text line at the start of the buffer. Decisions depend only on the first
  * TRKA_LINE_MAX + 1 bytes, so any chunking of the input gives the same result.
  * Returns TRKA_LINE_OK with *len (terminator and trailing blanks removed) and *used (with the
- * terminator), TRKA_LINE_NEED, or TRKA_LINE_LONG with *used = TRKA_LINE_MAX + 1. */
+ * terminator), TRKA_LINE_NEED, or TRKA_LINE_LONG with *used = TRKA_LINE_MAX + 1.
+ * A partial line is not searched again from its start when more bytes arrive (one byte per
+ * feed would otherwise cost a full rescan each time). */
 enum { TRKA_LINE_OK, TRKA_LINE_NEED, TRKA_LINE_LONG };
-int trka_line_(const uint8_t *b, size_t n, int eof, size_t *len, size_t *used);
+int trka_line_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *len,
+               size_t *used);
 int trka_parse_u64_(const uint8_t *s, size_t n, size_t *i, uint64_t *v);
 int trka_parse_i64_(const uint8_t *s, size_t n, size_t *i, int64_t *v);
 /* Decimal number with up to 6 fractional digits, as an integer in millionths. */

@@ -15,10 +15,12 @@ int trka_hexval_(uint8_t c)
     return -1;
 }
 
-int trka_line_(const uint8_t *b, size_t n, int eof, size_t *len, size_t *used)
+int trka_line_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *len,
+               size_t *used)
 {
     size_t lim = n < TRKA_LINE_MAX + 1u ? n : TRKA_LINE_MAX + 1u, i, l;
-    for (i = 0; i < lim && b[i] != '\n'; i++) {
+    i = p->priv.line_scanned < lim ? p->priv.line_scanned : 0;
+    for (; i < lim && b[i] != '\n'; i++) {
     }
     if (i == lim) {
         if (lim > TRKA_LINE_MAX) {
@@ -26,6 +28,7 @@ int trka_line_(const uint8_t *b, size_t n, int eof, size_t *len, size_t *used)
             return TRKA_LINE_LONG;
         }
         if (!eof) {
+            p->priv.line_scanned = lim;
             return TRKA_LINE_NEED;
         }
         *used = n;

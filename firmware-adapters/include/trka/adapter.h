@@ -96,6 +96,7 @@ typedef struct trka_parser {
         size_t pull_cap;
         size_t pull_n;
         size_t len;               /* bytes in buf */
+        size_t line_scanned;      /* bytes of a partial line already known to hold no '\n' */
         uint32_t options;
         uint8_t channel;          /* current channel, 0 = unknown */
         uint8_t csv_ncols;        /* 0 until the header (or first row) fixed the columns */
