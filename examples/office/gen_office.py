@@ -76,8 +76,11 @@ def main():
     dx = W / 19
     for r, y in enumerate((3.6, 8.4, 13.3)):
         for k in range(19):
-            x = dx * (k + 0.5)
-            aps.append({"id": 1 + r * 19 + k, "x": round(x, 2), "y": y, "z": 2.5})
+            x, yy = dx * (k + 0.5), y
+            if r != 1 and CORE[0] < x < CORE[1]:
+                # No node inside the core: move it into the neighbouring room.
+                x, yy = (CORE[0] - 2.0, 1.5) if r == 0 else (CORE[1] + 2.0, 15.5)
+            aps.append({"id": 1 + r * 19 + k, "x": round(x, 2), "y": yy, "z": 2.5})
 
     def subset(k):
         """Nearest unused AP to each of k targets zig-zagging along the floor (sec. 2.6.1:
