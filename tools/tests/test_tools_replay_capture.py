@@ -47,6 +47,20 @@ def _wait_file(path, proc, timeout=20):
         return json.load(f)
 
 
+def _start_when_recording(cap, n_ports, rp, timeout=30):
+    """Sends replay its start signal once the capture has opened every port (its `!open`
+    records are written after pyserial opened and flushed the ports), so no byte can be
+    flushed away by the reader's open, however loaded the machine is."""
+    end = time.monotonic() + timeout
+    while True:
+        text = cap.read_text() if cap.exists() else ""
+        if text.count(" !open") >= n_ports:
+            break
+        assert time.monotonic() < end, "capture did not open its ports"
+        time.sleep(0.02)
+    rp.send_signal(signal.SIGUSR1)
+
+
 def _replay(cap, ready, *extra):
     return subprocess.Popen(PY + ["trktools.replay", str(cap), "--ready-file", str(ready)]
                             + list(extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -64,12 +78,14 @@ def _capture_cmd(out, ptys, header, *extra):
 def test_capture_replay_capture_gives_the_same_bytes(tmp_path):
     cap1, cap2, ready = tmp_path / "a.trkcap", tmp_path / "b.trkcap", tmp_path / "ptys.json"
     h = _make_capture(cap1)
-    rp = _replay(cap1, ready, "--speed", "50")
+    rp = _replay(cap1, ready, "--speed", "50", "--start-on-usr1")
     ptys = _wait_file(ready, rp)
     assert sorted(ptys) == ["port0", "port1"]
     assert all(p.startswith("/dev/pts/") for p in ptys.values())
-    cp = subprocess.run(_capture_cmd(cap2, ptys, h), capture_output=True, text=True, timeout=60)
-    assert cp.returncode == 0, cp.stderr
+    cp = subprocess.Popen(_capture_cmd(cap2, ptys, h), stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True)
+    _start_when_recording(cap2, 2, rp)
+    assert cp.wait(timeout=60) == 0, cp.stderr.read()
     assert rp.wait(timeout=30) == 0, rp.stderr.read()
 
     h1, r1 = capfile.read(cap1)
@@ -93,13 +109,13 @@ def test_capture_replay_capture_gives_the_same_bytes(tmp_path):
 def test_capture_stops_cleanly_on_sigint_with_nothing_lost(tmp_path):
     cap1, cap2, ready = tmp_path / "a.trkcap", tmp_path / "b.trkcap", tmp_path / "ptys.json"
     h = _make_capture(cap1, n_sources=1, seed=3)
-    # --hold 0 and a long --wait would not do; instead replay keeps the pty open 60 s after
-    # the data (it waits for the reader to take everything, which the reader does at once),
-    # and we stop the capture with SIGINT while its port is still open.
-    rp = _replay(cap1, ready, "--speed", "0")
+    # Stop the capture with SIGINT once the file holds every byte, while replay still holds
+    # the pty open (it waits until the reader took everything, then 0.3 s more).
+    rp = _replay(cap1, ready, "--speed", "0", "--start-on-usr1", "--linger", "60")
     ptys = _wait_file(ready, rp)
     cp = subprocess.Popen(_capture_cmd(cap2, ptys, h), stdout=subprocess.PIPE,
                           stderr=subprocess.PIPE, text=True)
+    _start_when_recording(cap2, 1, rp)
     want = capfile.source_streams(*reversed(capfile.read(cap1)))["port0"]
     # Wait until the capture file holds every byte, then interrupt.
     end = time.monotonic() + 30
@@ -116,6 +132,9 @@ def test_capture_stops_cleanly_on_sigint_with_nothing_lost(tmp_path):
     assert cp.wait(timeout=20) == 0, cp.stderr.read()
     h2, r2 = capfile.read(cap2)
     assert capfile.source_streams(r2, h2)["port0"] == want
+    # Stopped by the signal, not by the port going away.
+    assert [r.event for r in r2 if r.kind == "event"] == ["open"]
+    rp.terminate()
     rp.wait(timeout=30)
 
 

@@ -160,13 +160,30 @@ def build_parser() -> argparse.ArgumentParser:
                    "(repeatable)")
     p.add_argument("--duration", type=float, default=None, metavar="S",
                    help="stop after S seconds (default: until Ctrl-C or all ports gone)")
+    p.add_argument("--time-scale", type=float, default=1.0, metavar="X",
+                   help="recorded times advance X times as fast as the wall clock (record a "
+                        "replay played at --speed X at its original pace; default 1)")
+    p.add_argument("--time-origin", type=float, default=None, metavar="T",
+                   help="time of the start [s since epoch] (default: the wall clock)")
     p.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
     return p
+
+
+def scaled_clock(origin_s: Optional[float], scale: float):
+    """A clock in microseconds: origin + scale * (monotonic time elapsed since now)."""
+    origin_us = time.time_ns() // 1000 if origin_s is None else int(round(origin_s * 1e6))
+    if origin_s is None and scale == 1.0:
+        return lambda: time.time_ns() // 1000
+    t0 = time.monotonic_ns()
+    return lambda: origin_us + int((time.monotonic_ns() - t0) * scale) // 1000
 
 
 def main(argv: Optional[List[str]] = None) -> int:
     raw = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(raw)
+    if args.time_scale <= 0:
+        print("trk-capture: --time-scale must be > 0", file=sys.stderr)
+        return 2
     try:
         sources = [parse_port_spec(s, i) for i, s in enumerate(args.port)]
         names = [s.name for s in sources]
@@ -177,12 +194,15 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"trk-capture: {e}", file=sys.stderr)
         return 2
     header = capfile.Header(
-        created=datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        created=(datetime.datetime.now(datetime.timezone.utc) if args.time_origin is None else
+                 datetime.datetime.fromtimestamp(args.time_origin, datetime.timezone.utc))
+        .strftime("%Y-%m-%dT%H:%M:%SZ"),
         command=shlex.join(["trk-capture"] + raw), site=args.site, notes=args.notes,
         sources=sources)
     out = sys.stdout if args.output == "-" else open(args.output, "w", encoding="utf-8",
                                                       newline="\n")
-    rec = Recorder(capfile.Writer(out, header), ports)
+    rec = Recorder(capfile.Writer(out, header), ports,
+                   scaled_clock(args.time_origin, args.time_scale))
 
     def on_signal(signum, frame):
         rec.stop = True

@@ -18,6 +18,7 @@ import fcntl
 import json
 import os
 import select
+import signal
 import socket
 import struct
 import sys
@@ -122,8 +123,8 @@ class PtyReplay:
             total += len(r.data)
         return total
 
-    def drain_and_close(self, timeout: float = 5.0) -> None:
-        """Waits (up to timeout s) until readers have taken every byte, then hangs up."""
+    def drain_and_close(self, timeout: float = 5.0, linger: float = 0.0) -> None:
+        """Waits (up to timeout s) until readers have taken every byte, lingers, hangs up."""
         fds = {}
         for name, path in self.slaves.items():
             try:
@@ -148,6 +149,7 @@ class PtyReplay:
                 elif now - empty_since >= 0.3:
                     break
                 time.sleep(0.02)
+            time.sleep(linger)
         finally:
             for fd in fds.values():
                 os.close(fd)
@@ -212,6 +214,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="play only this source (repeatable; default: all)")
     p.add_argument("--no-wait", action="store_true",
                    help="start at once instead of waiting until every pty has a reader")
+    p.add_argument("--start-on-usr1", action="store_true",
+                   help="start when this process receives SIGUSR1 instead of when the readers "
+                        "open the ptys (for scripts that know when their reader is ready)")
     p.add_argument("--wait-timeout", type=float, default=None, metavar="S",
                    help="give up (exit 3) if the readers have not opened the ptys after S seconds")
     p.add_argument("--settle", type=float, default=0.5, metavar="S",
@@ -220,6 +225,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--hold", type=float, default=5.0, metavar="S",
                    help="at the end, wait up to S seconds for readers to take every byte "
                         "before hanging up (default 5)")
+    p.add_argument("--linger", type=float, default=0.0, metavar="S",
+                   help="keep the ptys open S more seconds after the readers took every byte "
+                        "(a sniffer that stays plugged in but quiet; default 0)")
     p.add_argument("--link-dir", metavar="DIR",
                    help="also create symlinks DIR/<source> -> pty (stable device paths for a "
                         "trackd config)")
@@ -237,6 +245,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.start_on_usr1:  # blocked before the ptys are announced, so none can be missed
+        signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGUSR1])
 
     def log(msg):
         if args.verbose:
@@ -270,7 +280,16 @@ def main(argv: Optional[List[str]] = None) -> int:
                 link.symlink_to(path)
         if args.ready_file:
             _write_ready(args.ready_file, slaves)
-        if rp and not args.no_wait:
+        if args.start_on_usr1:
+            log("waiting for SIGUSR1")
+            got = signal.sigtimedwait([signal.SIGUSR1], args.wait_timeout) \
+                if args.wait_timeout is not None else signal.sigwaitinfo([signal.SIGUSR1])
+            if got is None:
+                print("trk-replay: timed out waiting for SIGUSR1", file=sys.stderr)
+                if rp:
+                    rp.close()
+                return 3
+        elif rp and not args.no_wait:
             log("waiting for readers to open " + ", ".join(slaves.values()))
             if not rp.wait_readers(args.wait_timeout, args.settle):
                 print("trk-replay: timed out waiting for readers", file=sys.stderr)
@@ -285,7 +304,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         if rp:
             n = rp.play(log)
             log(f"wrote {n} bytes to {len(slaves)} ptys")
-            rp.drain_and_close(args.hold)
+            rp.drain_and_close(args.hold, args.linger)
         for th in threads:
             th.join()
         return 0
