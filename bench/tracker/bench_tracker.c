@@ -2,7 +2,7 @@
  * compiled site files (the example office at 0.2/0.5/1/2 m, made by scripts/bench.sh with
  * track-site), or, without --site, on a synthetic office of the same size built here.
  *
- *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--laps N]
+ *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--laps N]
  *
  * Measurements come from the site's own radio model at the true (continuous) position
  * (trk_site_model_rss), so every grid sees the same signals. --default-only runs only MP 100
@@ -220,6 +220,7 @@ int main(int argc, char **argv)
     static const uint32_t mps[] = {10, 100, 1000};
     const char *csv_path = NULL, *sites[8];
     int default_only = 0, laps = 2, a, n_sites = 0, n_runs, ri;
+    long only_mp = 0;
     FILE *csv = NULL;
     size_t mi, n;
     pt_t *walk;
@@ -232,10 +233,12 @@ int main(int argc, char **argv)
             sites[n_sites++] = argv[++a];
         } else if (strcmp(argv[a], "--default-only") == 0) {
             default_only = 1;
+        } else if (strcmp(argv[a], "--mp") == 0 && a + 1 < argc) {
+            only_mp = atol(argv[++a]);
         } else if (strcmp(argv[a], "--laps") == 0 && a + 1 < argc) {
             laps = atoi(argv[++a]);
         } else {
-            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--laps N]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--laps N]\n", argv[0]);
             return 2;
         }
     }
@@ -301,6 +304,7 @@ int main(int argc, char **argv)
             result_t r;
             double reach = (double)site->reach_off[site->n_cells] / site->n_cells;
             if (default_only && mps[mi] != 100) continue;
+            if (only_mp > 0 && mps[mi] != (uint32_t)only_mp) continue;
             memset(&r, 0, sizeof(r));
             if (run(site, walk, ms, n, mps[mi], !default_only, &r) != 0) {
                 fprintf(stderr, "run failed\n");

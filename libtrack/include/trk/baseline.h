@@ -48,7 +48,7 @@ void trk_baseline_cfg_default(trk_baseline_cfg_t *cfg);
  * @param m     measurement
  * @param out   result
  * @return TRK_OK; TRK_E_ARG for NULL pointers, an empty site, invalid cfg or measurement
- *         (non-finite RSS, counts above the maxima); TRK_E_EMPTY if no pair is usable.
+ *         (RSS NaN or beyond TRK_MEAS_MAX_ABS_DBM, counts above the maxima); TRK_E_EMPTY if no pair is usable.
  */
 trk_status_t trk_baseline_basic(const trk_site_t *site, const trk_baseline_cfg_t *cfg,
                                 const trk_meas_t *m, trk_fix_t *out);

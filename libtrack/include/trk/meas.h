@@ -18,10 +18,14 @@
 extern "C" {
 #endif
 
+/** Largest accepted |RSS| [dBm]; beyond it a value is a caller error (keeps every squared
+ *  difference finite in float). */
+#define TRK_MEAS_MAX_ABS_DBM 1000.0f
+
 /** The mean RSS of one tag at one AP during the update window. */
 typedef struct trk_meas_ap {
     uint32_t ap_id;  /**< AP id as on the wire (trk_ap_t::id); ids unknown to the site are ignored and counted */
-    float rss_dbm;   /**< mean RSS [dBm]; must be finite */
+    float rss_dbm;   /**< mean RSS [dBm]; finite with |rss_dbm| <= TRK_MEAS_MAX_ABS_DBM */
 } trk_meas_ap_t;
 
 /** What the APs heard from one tag. */
@@ -49,7 +53,7 @@ void trk_meas_clear(trk_meas_t *m, uint32_t entity, double t);
  * @param tag_id   wire id stored in the slot
  * @param ap_id    AP wire id
  * @param rss_dbm  RSS [dBm]
- * @return TRK_OK; TRK_E_ARG if @p m is NULL or @p rss_dbm is not finite;
+ * @return TRK_OK; TRK_E_ARG if @p m is NULL or |@p rss_dbm| > TRK_MEAS_MAX_ABS_DBM (or NaN);
  *         TRK_E_RANGE if @p tag >= TRK_MAX_TAGS or the slot already holds TRK_MAX_MEAS_APS readings.
  */
 trk_status_t trk_meas_add(trk_meas_t *m, uint32_t tag, uint32_t tag_id, uint32_t ap_id, float rss_dbm);

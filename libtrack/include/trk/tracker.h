@@ -170,7 +170,8 @@ trk_status_t trk_scratch_init(void *buf, size_t len, const trk_site_t *site, trk
  * @param m     measurement (see trk/meas.h)
  * @param dt_s  time since the previous update [s], >= 0 and finite (ignored at the first update)
  * @param out   results; out->smoothed may be NULL only if out->smoothed_cap is 0
- * @return TRK_OK; TRK_E_ARG for NULL pointers, a negative or non-finite dt_s, non-finite RSS,
+ * @return TRK_OK; TRK_E_ARG for NULL pointers, a negative or non-finite dt_s, an RSS that is
+ *         NaN or beyond TRK_MEAS_MAX_ABS_DBM,
  *         n_tags > TRK_MAX_TAGS or n_aps > TRK_MAX_MEAS_APS; TRK_E_NOMEM if the scratch area is
  *         smaller than the site or out->smoothed_cap < lag + 1. On error the tracker is unchanged.
  */

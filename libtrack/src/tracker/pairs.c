@@ -15,7 +15,8 @@ trk_status_t trk_prv_meas_check(const trk_meas_t *m)
             return TRK_E_ARG;
         }
         for (i = 0; i < tg->n_aps; i++) {
-            if (!isfinite(tg->ap[i].rss_dbm)) {
+            /* Bounded, not just finite, so squared differences can never overflow a float. */
+            if (!(fabsf(tg->ap[i].rss_dbm) <= TRK_MEAS_MAX_ABS_DBM)) {
                 return TRK_E_ARG;
             }
         }
@@ -23,11 +24,18 @@ trk_status_t trk_prv_meas_check(const trk_meas_t *m)
     return TRK_OK;
 }
 
-/* Linear scan: sites have at most a few hundred APs and a measurement a few dozen readings;
- * a sorted index would need per-site memory that the site view does not have. */
+/* Sites usually number their APs contiguously, so the id's offset from the first id is tried
+ * first; otherwise a linear scan (at most a few hundred APs; a sorted index would need
+ * per-site memory that the site view does not have). */
 static int prv_ap_index(const trk_site_t *site, uint32_t id)
 {
     uint32_t a;
+    if (site->n_aps > 0) {
+        uint32_t guess = id - site->aps[0].id;
+        if (guess < site->n_aps && site->aps[guess].id == id) {
+            return (int)guess;
+        }
+    }
     for (a = 0; a < site->n_aps; a++) {
         if (site->aps[a].id == id) {
             return (int)a;

@@ -1,5 +1,6 @@
-/* The per-thread scratch area: O(n_cells) tables indexed by cell. A stamp per cell marks
- * which entries belong to the current expansion step, so nothing is cleared per update. */
+/* The per-thread scratch area: O(n_cells) tables indexed by cell. Between expansion steps
+ * every cell's best cost is +inf; a step resets only what it touched. */
+#include <math.h>
 #include <stdint.h>
 #include <string.h>
 #include "tracker_int.h"
@@ -14,12 +15,8 @@ static size_t prv_layout(uint32_t cap, trk_scratch_t *s, unsigned char *base)
 {
     size_t off = prv_round(sizeof(trk_scratch_t));
     size_t n = cap;
-    if (s != NULL) s->stamp = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + n * sizeof(uint32_t));
-    if (s != NULL) s->best = (float *)(void *)(base + off);
-    off = prv_round(off + n * sizeof(float));
-    if (s != NULL) s->from = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + n * sizeof(uint32_t));
+    if (s != NULL) s->cell = (trk_prv_cell_t *)(void *)(base + off);
+    off = prv_round(off + n * sizeof(trk_prv_cell_t));
     if (s != NULL) s->touched = (uint32_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(uint32_t));
     if (s != NULL) s->fa = (trk_prv_entry_t *)(void *)(base + off);
@@ -27,6 +24,15 @@ static size_t prv_layout(uint32_t cap, trk_scratch_t *s, unsigned char *base)
     if (s != NULL) s->fb = (trk_prv_entry_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_entry_t));
     return off;
+}
+
+static void prv_release_all(trk_scratch_t *s)
+{
+    uint32_t c;
+    for (c = 0; c < s->cap_cells; c++) {
+        s->cell[c].best = INFINITY;
+        s->cell[c].from = 0;
+    }
 }
 
 trk_status_t trk_scratch_size(const trk_site_t *site, size_t *size)
@@ -52,18 +58,15 @@ trk_status_t trk_scratch_init(void *buf, size_t len, const trk_site_t *site, trk
     s = (trk_scratch_t *)buf;
     prv_layout(site->n_cells, s, (unsigned char *)buf);
     s->cap_cells = site->n_cells;
-    s->epoch = 0;
+    prv_release_all(s);
     *out = s;
     return TRK_OK;
 }
 
-uint32_t trk_prv_scratch_epoch(trk_scratch_t *s)
+void trk_prv_scratch_release(trk_scratch_t *s, uint32_t n_touched)
 {
-    s->epoch++;
-    if (s->epoch == 0) {
-        /* After 2^32 steps old stamps could alias the new value: start over. */
-        memset(s->stamp, 0, (size_t)s->cap_cells * sizeof(uint32_t));
-        s->epoch = 1;
+    uint32_t i;
+    for (i = 0; i < n_touched; i++) {
+        s->cell[s->touched[i]].best = INFINITY;
     }
-    return s->epoch;
 }

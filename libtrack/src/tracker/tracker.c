@@ -341,28 +341,27 @@ static uint32_t prv_steps(const trk_site_t *site, double dt)
     return (uint32_t)k;
 }
 
-/* Applies the reach relation once to in[0..nin): per touched cell the cheapest incoming cost
- * and its origin. Returns the touched count (cells in s->touched). */
+/* Applies the reach relation once to in[0..nin): per reached cell the cheapest incoming cost
+ * and its origin (s->cell). Returns the reached count (cells in s->touched); the caller
+ * releases them with trk_prv_scratch_release() once it has read them. */
 static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
                            uint32_t nin)
 {
-    uint32_t epoch = trk_prv_scratch_epoch(s), nt = 0, i;
-    uint32_t *stamp = s->stamp, *from = s->from, *touched = s->touched;
-    float *best = s->best;
+    uint32_t nt = 0, i;
+    uint32_t *touched = s->touched;
+    trk_prv_cell_t *cell = s->cell;
     const uint32_t *off = site->reach_off, *idx = site->reach_idx;
     for (i = 0; i < nin; i++) {
         uint32_t c = in[i].cell, o = in[i].origin, j, end = off[c + 1u];
         float cc = in[i].cost;
         for (j = off[c]; j < end; j++) {
-            uint32_t r = idx[j];
-            if (stamp[r] != epoch) {
-                stamp[r] = epoch;
-                best[r] = cc;
-                from[r] = o;
-                touched[nt++] = r;
-            } else if (cc < best[r]) {
-                best[r] = cc;
-                from[r] = o;
+            trk_prv_cell_t *p = &cell[idx[j]];
+            if (cc < p->best) {
+                if (p->best == INFINITY) {
+                    touched[nt++] = idx[j];
+                }
+                p->best = cc;
+                p->from = o;
             }
         }
     }
@@ -436,32 +435,34 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     ob = s->fb;
     for (step = 1; step <= k; step++) {
         uint32_t nt = prv_expand(site, s, in, nin);
-        const uint32_t *touched = s->touched, *from = s->from;
-        const float *best = s->best;
+        const uint32_t *touched = s->touched;
+        const trk_prv_cell_t *cell = s->cell;
         ob = (in == s->fa) ? s->fb : s->fa;
         if (step < k) {
             /* Intermediate steps have no measurement: costs carry over unchanged. */
             for (i = 0; i < nt; i++) {
                 uint32_t r = touched[i];
-                ob[i].cost = best[r];
+                ob[i].cost = cell[r].best;
                 ob[i].cell = r;
-                ob[i].origin = from[r];
+                ob[i].origin = cell[r].from;
             }
+            trk_prv_scratch_release(s, nt);
             in = ob;
             nin = nt;
             continue;
         }
         for (i = 0; i < nt; i++) {
-            uint32_t r = touched[i], o = from[r];
+            uint32_t r = touched[i], o = cell[r].from;
             float e = prv_emission(t, r, t->cells[base + o], pairs, np, missing_c, scale);
             if (gate > 0.0f && e > gate) {
                 continue;
             }
-            ob[nc].cost = best[r] + e;
+            ob[nc].cost = cell[r].best + e;
             ob[nc].cell = r;
             ob[nc].origin = o;
             nc++;
         }
+        trk_prv_scratch_release(s, nt);
     }
     out->steps = k;
     if (nc == 0) {

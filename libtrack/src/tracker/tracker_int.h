@@ -26,13 +26,19 @@ typedef struct trk_prv_entry {
     uint32_t origin;  /* index of the path at the previous update it descends from */
 } trk_prv_entry_t;
 
+/* Per-cell state of one expansion step: the cheapest cost reaching the cell and its origin.
+ * best is +inf for every cell outside a step; a step resets only the cells it touched, so
+ * nothing proportional to the site is cleared per update. Cost and origin share a cache line. */
+typedef struct trk_prv_cell {
+    float best;
+    uint32_t from;
+} trk_prv_cell_t;
+
 struct trk_scratch {
     uint32_t cap_cells;
-    uint32_t epoch;        /* stamp value of the current expansion step */
-    uint32_t *stamp;       /* [cap] == epoch: best/from hold this step's values */
-    float *best;           /* [cap] cheapest cost reaching the cell in this step */
-    uint32_t *from;        /* [cap] origin of that cost */
-    uint32_t *touched;     /* [cap] cells stamped in this step, in first-touch order */
+    uint32_t reserved;
+    trk_prv_cell_t *cell;  /* [cap] */
+    uint32_t *touched;     /* [cap] cells reached in this step, in first-touch order */
     trk_prv_entry_t *fa;   /* [cap] frontier / candidate buffers */
     trk_prv_entry_t *fb;
 };
@@ -57,8 +63,8 @@ uint32_t trk_prv_start_cells(const trk_site_t *site, const trk_prv_pair_t *pairs
 /* Rearranges a[0..n) so that a[0..k) are the k smallest by (cost, cell). */
 void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
 
-/* Next stamp value of a scratch area; clears the stamps when the counter wraps. */
-uint32_t trk_prv_scratch_epoch(trk_scratch_t *s);
+/* Puts the touched cells of a step back to +inf. */
+void trk_prv_scratch_release(trk_scratch_t *s, uint32_t n_touched);
 
 /* Sum of squared differences [centi-dB^2] between the pairs and the radio map at cell c. */
 static inline float trk_prv_sse_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p,
