@@ -107,6 +107,11 @@ trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mp
     return TRKA_SCAN_DONE;
 }
 
+size_t trka_parser_size(void)
+{
+    return sizeof(trka_parser_t);
+}
+
 trk_status_t trka_parser_init(trka_parser_t *p, const trka_adapter_t *a, trka_frame_fn on_frame,
                               void *user)
 {
@@ -313,5 +318,20 @@ trk_status_t trka_parser_finish(trka_parser_t *p)
         return TRK_E_STATE;
     }
     prv_run(p, 1);
+    return TRK_OK;
+}
+
+trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t cap,
+                                     size_t *n_out)
+{
+    if (p == NULL || out == NULL || n_out == NULL || cap < TRKA_MAX_FRAMES_PER_PACKET) {
+        return TRK_E_ARG;
+    }
+    p->priv.pull_out = out;
+    p->priv.pull_cap = cap;
+    p->priv.pull_n = 0;
+    prv_run(p, 1);
+    *n_out = p->priv.pull_n;
+    p->priv.pull_out = NULL;
     return TRK_OK;
 }

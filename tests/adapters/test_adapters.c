@@ -579,6 +579,29 @@ static void test_pull_api(void **state)
     } while (n > 0);
     assert_int_equal(got, 40);
     assert_int_equal(p.counters.frames_good, 40);
+    assert_true(trka_parser_size() == sizeof(trka_parser_t));
+}
+
+static void test_pull_finish(void **state)
+{
+    trka_parser_t p;
+    trka_frame_t out[TRKA_MAX_FRAMES_PER_PACKET];
+    const char *csv = "t,ap,tag,rssi\n1,2,0x1,-50\n3,4,0x2,-60"; /* no final newline */
+    size_t used, n;
+    (void)state;
+    assert_int_equal(trka_parser_init(&p, trka_adapter_find("csv"), NULL, NULL), TRK_OK);
+    assert_int_equal(trka_parser_pull(&p, (const uint8_t *)csv, strlen(csv), &used, out, N(out),
+                                      &n),
+                     TRK_OK);
+    assert_int_equal(used, strlen(csv));
+    assert_int_equal(n, 1);
+    assert_int_equal(trka_parser_pull_finish(&p, out, N(out), &n), TRK_OK);
+    assert_int_equal(n, 1);
+    assert_int_equal(out[0].tag, 2);
+    assert_int_equal(out[0].ap, 4);
+    assert_int_equal(trka_parser_pull_finish(&p, out, N(out), &n), TRK_OK);
+    assert_int_equal(n, 0);
+    assert_int_equal(trka_parser_pull_finish(&p, out, 2, &n), TRK_E_ARG);
 }
 
 static void test_lookup(void **state)
@@ -619,6 +642,7 @@ int main(void)
         cmocka_unit_test(test_candump_bad),
         cmocka_unit_test(test_csv_variants),
         cmocka_unit_test(test_pull_api),
+        cmocka_unit_test(test_pull_finish),
         cmocka_unit_test(test_lookup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

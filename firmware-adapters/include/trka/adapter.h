@@ -132,7 +132,14 @@ const char *trka_adapter_name(const trka_adapter_t *a);
 const char *trka_adapter_description(const trka_adapter_t *a);
 
 /**
- * @brief Initialise a parser in caller memory (sizeof(trka_parser_t) bytes).
+ * @brief sizeof(trka_parser_t) of this build, for callers that treat the handle as opaque
+ *        bytes (cffi in ABI mode); the size follows TRKA_BUF_SIZE and friends.
+ * @return the size in bytes.
+ */
+size_t trka_parser_size(void);
+
+/**
+ * @brief Initialise a parser in caller memory (trka_parser_size() bytes, aligned for uint64_t).
  * @param p the handle.
  * @param a the adapter.
  * @param on_frame frame callback; may be NULL when only trka_parser_pull() is used.
@@ -196,6 +203,17 @@ trk_status_t trka_parser_feed(trka_parser_t *p, const uint8_t *data, size_t len)
  */
 trk_status_t trka_parser_pull(trka_parser_t *p, const uint8_t *data, size_t len, size_t *consumed,
                               trka_frame_t *out, size_t cap, size_t *n_out);
+
+/**
+ * @brief trka_parser_finish() for pull users: decodes a last unterminated text line into out.
+ * @param p the handle.
+ * @param out frame array.
+ * @param cap its capacity, at least TRKA_MAX_FRAMES_PER_PACKET.
+ * @param n_out receives the number of frames written; call again until it is 0.
+ * @return TRK_OK; TRK_E_ARG on NULL pointers or cap < TRKA_MAX_FRAMES_PER_PACKET.
+ */
+trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t cap,
+                                     size_t *n_out);
 
 /**
  * @brief Signal the end of the stream: a last text line without a terminator is decoded;
