@@ -324,6 +324,56 @@ static void test_deterministic(void **state)
     assert_true(ca[49] > ca[10]);
 }
 
+/* Two trackers interleaved on one scratch give the same outputs as each run alone. */
+static void test_shared_scratch(void **state)
+{
+    trk_tracker_cfg_t cfg;
+    trk_tracker_t *t2;
+    trk_update_out_t o1, o2;
+    trk_position_t sm2[TRK_TRACKER_MAX_LAG + 1];
+    trk_position_t alone[2][40], mixed[2][40];
+    trk_meas_t m;
+    size_t sz;
+    void *buf2;
+    uint32_t i, k;
+    (void)state;
+    trk_tracker_cfg_default(&cfg);
+    cfg.max_paths = 12;
+    assert_int_equal(trk_tracker_mem_size(&cfg, &sz), TRK_OK);
+    buf2 = malloc(sz);
+    for (k = 0; k < 2; k++) {
+        rng_t r = {0};
+        r.s = 100 + k;
+        make(&cfg);
+        for (i = 0; i < 40; i++) {
+            const float *p = k_walk[(i + 5 * k) % WALK_N];
+            meas_at(&g->site, p[0], p[1], 5.0, &r, (double)i, &m);
+            upd(&m, i % 7 == 3 ? 2.0 : 1.0, &o1);
+            alone[k][i] = o1.rt;
+        }
+    }
+    {
+        rng_t r1 = {100}, r2 = {101};
+        make(&cfg);
+        assert_int_equal(trk_tracker_init(buf2, sz, &cfg, &g->site.site, &t2), TRK_OK);
+        for (i = 0; i < 40; i++) {
+            const float *p = k_walk[i % WALK_N], *q = k_walk[(i + 5) % WALK_N];
+            double dt = i % 7 == 3 ? 2.0 : 1.0;
+            meas_at(&g->site, p[0], p[1], 5.0, &r1, (double)i, &m);
+            upd(&m, dt, &o1);
+            mixed[0][i] = o1.rt;
+            meas_at(&g->site, q[0], q[1], 5.0, &r2, (double)i, &m);
+            memset(&o2, 0, sizeof(o2));
+            o2.smoothed = sm2;
+            o2.smoothed_cap = TRK_TRACKER_MAX_LAG + 1;
+            assert_int_equal(trk_tracker_update(t2, g->scratch, &m, dt, &o2), TRK_OK);
+            mixed[1][i] = o2.rt;
+        }
+    }
+    assert_memory_equal(alone, mixed, sizeof(alone));
+    free(buf2);
+}
+
 static void test_memory_equals_size_query(void **state)
 {
     trk_tracker_cfg_t cfg;
@@ -702,6 +752,8 @@ static void test_bad_arguments(void **state)
     o.smoothed_cap = cfg.lag + 1;
     m.tags[0].ap[1].rss_dbm = NAN;
     assert_int_equal(trk_tracker_update(g->t, g->scratch, &m, 1.0, &o), TRK_E_ARG);
+    m.tags[0].ap[1].rss_dbm = 2000.0f;
+    assert_int_equal(trk_tracker_update(g->t, g->scratch, &m, 1.0, &o), TRK_E_ARG);
     m.tags[0].ap[1].rss_dbm = -50.0f;
     m.n_tags = TRK_MAX_TAGS + 1;
     assert_int_equal(trk_tracker_update(g->t, g->scratch, &m, 1.0, &o), TRK_E_ARG);
@@ -776,6 +828,7 @@ int main(void)
         cmocka_unit_test(test_robust_start_recovers_wrong_room),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_memory_equals_size_query),
+        cmocka_unit_test(test_shared_scratch),
         cmocka_unit_test(test_gap_applies_k_steps),
         cmocka_unit_test(test_empty_measurement_banks_time),
         cmocka_unit_test(test_unknown_aps_and_single_ap),
