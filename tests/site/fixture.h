@@ -9,7 +9,7 @@
 
 typedef struct fixture {
     trk_plan_t plan;
-    trk_floor_t floors[1];
+    trk_floor_t floors[2];
     trk_pt_t verts[FX_MAX];
     trk_material_t mats[4];
     trk_wall_t walls[FX_MAX];

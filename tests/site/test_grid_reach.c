@@ -188,6 +188,42 @@ static void test_apset_mask(void **state)
     free(ws);
 }
 
+static void test_two_floors(void **state)
+{
+    fixture_t f;
+    trk_site_store_t st;
+    void *ws;
+    uint32_t c, k, up;
+    float v;
+    (void)state;
+    fx_init(&f);
+    f.plan.n_floors = 2;
+    strcpy(f.floors[1].name, "1");
+    f.floors[1].z_m = 3.5f;
+    fx_room(&f, "ground", 0, 0, 10, 6);
+    fx_room(&f, "upper", 0, 0, 10, 6);
+    f.rooms[1].poly.floor = 1;
+    fx_ap(&f, 1, 5.0f, 3.0f, 2.5f);
+    f.plan.radio.model = TRK_RADIO_MULTI_WALL;
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    assert_int_equal(st.site.n_floors, 2);
+    assert_int_equal(st.site.n_cells, 120);
+    assert_int_equal(st.site.floors[1].map_first, 60);
+    up = trk_site_cell_at(&st.site, 1, 5.5f, 3.5f);
+    assert_true(up >= 60 && up != TRK_CELL_NONE);
+    assert_int_equal(st.site.cells[up].floor, 1);
+    assert_int_equal(st.site.cells[up].room, 1);
+    /* Reachability never changes floors (no stairs are modelled). */
+    for (c = 0; c < st.site.n_cells; c++)
+        for (k = st.site.reach_off[c]; k < st.site.reach_off[c + 1]; k++)
+            assert_int_equal(st.site.cells[st.site.reach_idx[k]].floor, st.site.cells[c].floor);
+    /* Straight above the AP: |(0 + 2.5) - (3.5 + 1.5)| = 2.5 m and one floor of 18.3 dB. */
+    assert_int_equal(trk_site_model_rss(&st.site, 0, 5.0f, 3.0f, 1.5f, 1, &v), TRK_OK);
+    assert_float_equal(-v, 40.05f + 20.0f * log10f(2.5f) + 18.3f, 1e-3f);
+    free(ws);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -197,6 +233,7 @@ int main(void)
         cmocka_unit_test(test_reach_open_floor_counts),
         cmocka_unit_test(test_workspace_too_small),
         cmocka_unit_test(test_apset_mask),
+        cmocka_unit_test(test_two_floors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
