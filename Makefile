@@ -3,6 +3,7 @@
 #   make test     every test: native ctest (+ ASan/UBSan), ARM64/ARMHF under qemu-user,
 #                 Cortex-M4 size, pytest
 #   make bench    benchmarks (tables of numbers, callgrind instruction counts)
+#   make fuzz     libFuzzer (clang) on every adapter for FUZZ_SECONDS each (default 30)
 #   make install  cmake --install into $(DESTDIR)$(PREFIX)
 # Variables: BUILD (native build dir), PREFIX (/usr/local), DESTDIR, JOBS.
 BUILD   ?= build
@@ -10,7 +11,7 @@ PREFIX  ?= /usr/local
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all bootstrap bootstrap-native build demo test bench install clean
+.PHONY: all bootstrap bootstrap-native build demo test bench fuzz install clean
 
 all: build
 
@@ -32,6 +33,9 @@ test: bootstrap
 
 bench: build
 	@bash scripts/bench.sh $(BUILD)
+
+fuzz: bootstrap-native
+	@bash scripts/fuzz.sh
 
 install: build
 	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
