@@ -33,3 +33,9 @@ add_test(NAME trackd_pty
 add_test(NAME trackd_config_errors
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_config_errors.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME trackd_record_roundtrip
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_record.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME trackd_replay_missing_expected
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR} --self-test-missing)

@@ -4,10 +4,22 @@
 # A capture without its .chk FAILS: regenerate deliberately with scripts/regen-expected.sh
 # and explain the change in the commit.
 #   run_replay.sh "<emulator>" TRACKD SITE.site TESTDIR [capture-name]
+#   run_replay.sh "<emulator>" TRACKD SITE.site TESTDIR --self-test-missing
+#     checks that a capture without an expected file makes this script fail.
 emu=$1 trackd=$2 site=$3 dir=$4 only=$5
-tmp=${TMPDIR:-/tmp}/trkd-replay.$$
-mkdir -p "$tmp" || exit 1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/trkd-replay.XXXXXX") || exit 1
 trap 'rm -rf "$tmp"' EXIT
+if [ "$only" = "--self-test-missing" ]; then
+  mkdir -p "$tmp/t/captures"
+  cp "$dir/replay.yaml" "$tmp/t/"
+  cp "$dir/captures/sensniff.trkcap" "$tmp/t/captures/"
+  if sh "$0" "$emu" "$trackd" "$site" "$tmp/t" >"$tmp/log" 2>&1; then
+    echo "FAIL: a capture without its .chk passed"; cat "$tmp/log"; exit 1
+  fi
+  grep -q "no expected output" "$tmp/log" || { echo "FAIL: no 'no expected output' message"; cat "$tmp/log"; exit 1; }
+  echo "ok   a missing expected file fails: $(cat "$tmp/log")"
+  exit 0
+fi
 fail=0 n=0
 for cap in "$dir"/captures/*.trkcap; do
   name=$(basename "$cap" .trkcap)

@@ -1,0 +1,161 @@
+/* Seed tables 3.1 and 3.2 on the simulated walk (tests/body/body_sim.c): accuracy with 1, 2
+ * and 3 tags (all combinations of chest, back, right wrist, pooled), basic fingerprinting vs
+ * the tracker, and the tracker without and with body compensation. Prints numbers only.
+ * Usage: bench_body [seeds (default 5)] [noise_db (default 4)] */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "body_sim.h"
+
+#define MAX_SEEDS 50
+#define POOL (SIM_MAX_STEPS * MAX_SEEDS * 3)
+
+enum { S_BASIC, S_RT, S_NONE, S_OFFSET, S_OU, S_TABLE, S_TABLE_EXACT, S_COUNT };
+static const char *const k_names[S_COUNT] = {
+    "basic", "tracker RT, no comp", "tracker, no comp", "offset only", "offset + o/u (eq. 3.8)",
+    "offset + table (eq. 3.9)", "offset + table, exact heading"};
+
+typedef struct { double mu, sd, p50, p95; uint32_t n; } stats_t;
+
+static float g_pool[S_COUNT][4][POOL];
+static uint32_t g_n[S_COUNT][4];
+static float g_head[4][POOL];
+static uint32_t g_nh[4];
+
+static int cmp_f(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+static stats_t stats(float *v, uint32_t n)
+{
+    stats_t s;
+    uint32_t i;
+    double sum = 0, ss = 0;
+    memset(&s, 0, sizeof(s));
+    if (n == 0) return s;
+    qsort(v, n, sizeof(float), cmp_f);
+    for (i = 0; i < n; i++) sum += v[i];
+    s.mu = sum / n;
+    for (i = 0; i < n; i++) ss += (v[i] - s.mu) * (v[i] - s.mu);
+    s.sd = n > 1 ? sqrt(ss / (n - 1)) : 0;
+    s.p50 = v[(uint32_t)(0.50 * (n - 1) + 0.5)];
+    s.p95 = v[(uint32_t)(0.95 * (n - 1) + 0.5)];
+    s.n = n;
+    return s;
+}
+
+static void add(float *pool, uint32_t *n, const float *v, uint32_t cnt)
+{
+    uint32_t i;
+    for (i = 0; i < cnt; i++) {
+        if (!isnan(v[i]) && *n < POOL) pool[(*n)++] = v[i];
+    }
+}
+
+static double imp(double a, double b) { return 100.0 * (a - b) / a; }
+
+static void row4(const stats_t *s) { printf(" %5.2f %5.2f %5.2f %5.2f ", s->mu, s->sd, s->p50, s->p95); }
+
+static void rowimp(const stats_t *a, const stats_t *b)
+{
+    printf(" %5.1f %5.1f %5.1f %5.1f", imp(a->mu, b->mu), imp(a->sd, b->sd), imp(a->p50, b->p50),
+           imp(a->p95, b->p95));
+}
+
+int main(int argc, char **argv)
+{
+    static const uint32_t masks[3][3] = {{1, 2, 4}, {3, 5, 6}, {7, 0, 0}};
+    static const uint32_t n_masks[3] = {3, 3, 1};
+    uint32_t seeds = argc > 1 ? (uint32_t)atoi(argv[1]) : 5u, sd, nt, mi, sc;
+    float noise = argc > 2 ? (float)atof(argv[2]) : 4.0f;
+    stats_t st[S_COUNT][4];
+    synth_site_t site;
+    static sim_result_t r;
+
+    if (seeds < 1 || seeds > MAX_SEEDS || sim_build_site(&site) != 0) {
+        fprintf(stderr, "usage: bench_body [seeds 1..%d] [noise_db]\n", MAX_SEEDS);
+        return 2;
+    }
+    for (nt = 1; nt <= 3; nt++) {
+        for (mi = 0; mi < n_masks[nt - 1]; mi++) {
+            for (sd = 1; sd <= seeds; sd++) {
+                for (sc = S_NONE; sc < S_COUNT; sc++) {
+                    sim_cfg_t c;
+                    sim_cfg_default(&c);
+                    c.seed = sd;
+                    c.noise_db = noise;
+                    c.tag_mask = masks[nt - 1][mi];
+                    c.calibrate = sc >= S_OFFSET;
+                    c.model = sc == S_OU ? TRK_BODY_MODEL_OU
+                            : sc >= S_TABLE ? TRK_BODY_MODEL_TABLE : TRK_BODY_MODEL_NONE;
+                    c.exact_heading = sc == S_TABLE_EXACT;
+                    if (sim_run(&site, &c, &r) != 0) {
+                        fprintf(stderr, "simulation failed\n");
+                        return 1;
+                    }
+                    add(g_pool[sc][nt], &g_n[sc][nt], r.err_sm, r.n);
+                    if (sc == S_NONE) {
+                        add(g_pool[S_BASIC][nt], &g_n[S_BASIC][nt], r.err_basic, r.n);
+                        add(g_pool[S_RT][nt], &g_n[S_RT][nt], r.err_rt, r.n);
+                    }
+                    if (sc == S_TABLE) add(g_head[nt], &g_nh[nt], r.err_heading, r.n);
+                }
+            }
+        }
+    }
+    for (sc = 0; sc < S_COUNT; sc++) {
+        for (nt = 1; nt <= 3; nt++) st[sc][nt] = stats(g_pool[sc][nt], g_n[sc][nt]);
+    }
+    printf("simulated walk: %u m, 24 x 12 m office, 10 APs, noise %.1f dB, true body loss behind "
+           "20/20/10 dB (chest/back/wrist), seeds 1..%u, all tag combinations pooled\n",
+           (unsigned)r.n, noise, (unsigned)seeds);
+    printf("\nTable 3.1 shape: errors [m] (mu sigma 50th 95th); tracker = smoothed (L = 9)\n");
+    printf("# tags |          basic          |     tracker, no comp    | improvement [%%]\n");
+    for (nt = 1; nt <= 3; nt++) {
+        printf("%6u |", (unsigned)nt);
+        row4(&st[S_BASIC][nt]);
+        printf("|");
+        row4(&st[S_NONE][nt]);
+        printf("|");
+        rowimp(&st[S_BASIC][nt], &st[S_NONE][nt]);
+        printf("\n");
+    }
+    {
+        static const uint32_t pa[3][2] = {{2, 1}, {3, 2}, {3, 1}};
+        static const char *const pn[3] = {"2 vs 1", "3 vs 2", "3 vs 1"};
+        uint32_t q;
+        for (q = 0; q < 3; q++) {
+            printf("%6s |", pn[q]);
+            rowimp(&st[S_BASIC][pa[q][1]], &st[S_BASIC][pa[q][0]]);
+            printf("  |");
+            rowimp(&st[S_NONE][pa[q][1]], &st[S_NONE][pa[q][0]]);
+            printf("\n");
+        }
+    }
+    printf("\nTable 3.2 shape: tracker without / with compensation (offset + parametric table, "
+           "6 dB range, estimated heading)\n");
+    printf("# tags |      no compensation    |       compensation      | improvement [%%]\n");
+    for (nt = 1; nt <= 3; nt++) {
+        printf("%6u |", (unsigned)nt);
+        row4(&st[S_NONE][nt]);
+        printf("|");
+        row4(&st[S_TABLE][nt]);
+        printf("|");
+        rowimp(&st[S_NONE][nt], &st[S_TABLE][nt]);
+        printf("\n");
+    }
+    printf("\nAll scenarios, mean error [m] for 1 / 2 / 3 tags:\n");
+    for (sc = 0; sc < S_COUNT; sc++) {
+        printf("  %-32s %5.2f %5.2f %5.2f\n", k_names[sc], st[sc][1].mu, st[sc][2].mu, st[sc][3].mu);
+    }
+    for (nt = 1; nt <= 3; nt++) {
+        stats_t h = stats(g_head[nt], g_nh[nt]);
+        printf("  median orientation error (eq. 3.7), %u tag(s): %.0f deg (sigma %.0f)\n",
+               (unsigned)nt, h.p50, h.sd);
+    }
+    synth_free(&site);
+    return 0;
+}

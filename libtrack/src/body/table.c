@@ -1,0 +1,136 @@
+/* Direction tables C_b(azimuth, elevation): shape checks, bilinear lookup, the parametric
+ * default and the seed's normalisation (zero mean, fixed range). */
+#include <math.h>
+#include "trk/body.h"
+#include "body_int.h"
+
+trk_status_t trk_body_table_check(const trk_body_table_t *t)
+{
+    uint32_t j, n;
+    if (t == NULL) {
+        return TRK_E_ARG;
+    }
+    if (t->n_az < 4 || t->n_az > TRK_BODY_TABLE_MAX_AZ || t->n_el < 1 ||
+        t->n_el > TRK_BODY_TABLE_MAX_EL) {
+        return TRK_E_FORMAT;
+    }
+    for (j = 0; j < t->n_el; j++) {
+        float e = t->el_deg[j];
+        if (!isfinite(e) || e < -90.0f || e > 90.0f || (j > 0 && !(e > t->el_deg[j - 1]))) {
+            return TRK_E_FORMAT;
+        }
+    }
+    n = (uint32_t)t->n_el * t->n_az;
+    for (j = 0; j < n; j++) {
+        if (!isfinite(t->gain_db[j])) {
+            return TRK_E_FORMAT;
+        }
+    }
+    return TRK_OK;
+}
+
+/* Value of row j at fractional azimuth sample u in [0, n_az). */
+static float prv_row(const trk_body_table_t *t, uint32_t j, float u)
+{
+    const float *row = &t->gain_db[(size_t)j * t->n_az];
+    float fl = floorf(u), f = u - fl;
+    uint32_t i0 = (uint32_t)fl % t->n_az, i1 = (i0 + 1u) % t->n_az;
+    return row[i0] + f * (row[i1] - row[i0]);
+}
+
+float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad)
+{
+    float az, el, u, f;
+    uint32_t j;
+    if (t == NULL || t->n_az == 0 || t->n_el == 0 || !isfinite(az_rad) || !isfinite(el_rad)) {
+        return 0.0f;
+    }
+    az = fmodf(az_rad / TRK_PRV_DEG, 360.0f);
+    if (az < 0.0f) {
+        az += 360.0f;
+    }
+    u = az * (float)t->n_az / 360.0f;
+    if (u >= (float)t->n_az) {
+        u = 0.0f; /* rounding of values just below 360 */
+    }
+    el = el_rad / TRK_PRV_DEG;
+    if (t->n_el == 1 || el <= t->el_deg[0]) {
+        return prv_row(t, 0, u);
+    }
+    if (el >= t->el_deg[t->n_el - 1u]) {
+        return prv_row(t, t->n_el - 1u, u);
+    }
+    for (j = 0; j + 2u < t->n_el && el > t->el_deg[j + 1u]; j++) {
+    }
+    f = (el - t->el_deg[j]) / (t->el_deg[j + 1u] - t->el_deg[j]);
+    return prv_row(t, j, u) + f * (prv_row(t, j + 1u, u) - prv_row(t, j, u));
+}
+
+trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, float k, float m,
+                                       uint32_t n_az, uint32_t n_el)
+{
+    uint32_t i, j;
+    if (t == NULL || !isfinite(a_max_db) || a_max_db < 0.0f || !isfinite(k) || k <= 0.0f ||
+        !isfinite(m) || m < 0.0f || n_az < 4 || n_az > TRK_BODY_TABLE_MAX_AZ || n_el < 2 ||
+        n_el > TRK_BODY_TABLE_MAX_EL) {
+        return TRK_E_ARG;
+    }
+    t->n_az = (uint16_t)n_az;
+    t->n_el = (uint16_t)n_el;
+    for (j = 0; j < n_el; j++) {
+        double e = -90.0 + 180.0 * (double)j / (double)(n_el - 1u);
+        double ce = cos(e * TRK_PRV_PI / 180.0);
+        double w = pow(ce < 0.0 ? 0.0 : ce, (double)m);
+        t->el_deg[j] = (float)e;
+        for (i = 0; i < n_az; i++) {
+            double az = 2.0 * TRK_PRV_PI * (double)i / (double)n_az;
+            double s = (1.0 - cos(az)) / 2.0;
+            t->gain_db[(size_t)j * n_az + i] = (float)(-(double)a_max_db * pow(s, (double)k) * w);
+        }
+    }
+    return TRK_OK;
+}
+
+trk_status_t trk_body_table_normalize(trk_body_table_t *t, float range_db)
+{
+    uint32_t i, j, n;
+    float lo, hi;
+    trk_status_t st;
+    if (t == NULL || !isfinite(range_db) || range_db < 0.0f) {
+        return TRK_E_ARG;
+    }
+    st = trk_body_table_check(t);
+    if (st != TRK_OK) {
+        return st;
+    }
+    for (j = 0; j < t->n_el; j++) {
+        float *row = &t->gain_db[(size_t)j * t->n_az];
+        double sum = 0.0;
+        for (i = 0; i < t->n_az; i++) {
+            sum += row[i];
+        }
+        for (i = 0; i < t->n_az; i++) {
+            row[i] = (float)((double)row[i] - sum / (double)t->n_az);
+        }
+    }
+    if (range_db == 0.0f) {
+        return TRK_OK;
+    }
+    n = (uint32_t)t->n_el * t->n_az;
+    lo = hi = t->gain_db[0];
+    for (i = 1; i < n; i++) {
+        lo = fminf(lo, t->gain_db[i]);
+        hi = fmaxf(hi, t->gain_db[i]);
+    }
+    if (hi - lo > 1e-6f) {
+        float s = range_db / (hi - lo);
+        for (i = 0; i < n; i++) {
+            t->gain_db[i] *= s;
+        }
+    } else {
+        for (i = 0; i < n; i++) {
+            t->gain_db[i] = 0.0f;
+        }
+    }
+    return TRK_OK;
+}
