@@ -170,30 +170,45 @@ static int prv_skip(const prv_line_t *l)
     return n == 0 || p[0] == '#';
 }
 
-/* Splits a data row into its three numbers; on failure writes the message. */
-static trk_status_t prv_row(const prv_line_t *l, float v[3], trk_body_csv_err_t *err)
+static const char *const k_cols[3] = {"azimuth_deg", "elevation_deg", "gain_db"};
+
+/* Splits a line into exactly three comma-separated fields, each trimmed. 0 if not three. */
+static int prv_fields(const prv_line_t *l, const char *fp[3], size_t fn[3])
 {
-    static const char *const names[3] = {"azimuth_deg", "elevation_deg", "gain_db"};
     const char *p = l->p, *end = l->p + l->n;
     uint32_t f;
     for (f = 0; f < 3; f++) {
         const char *q = p;
-        size_t n;
         while (q < end && *q != ',') {
             q++;
         }
         if ((f < 2 && q == end) || (f == 2 && q != end)) {
-            return prv_fail(err, TRK_E_FORMAT, l->no, "expected 3 comma-separated fields");
+            return 0;
         }
-        n = (size_t)(q - p);
-        prv_trim(&p, &n);
-        if (!prv_number(p, n, &v[f])) {
+        fp[f] = p;
+        fn[f] = (size_t)(q - p);
+        prv_trim(&fp[f], &fn[f]);
+        p = q + 1;
+    }
+    return 1;
+}
+
+/* Parses a data row into its three numbers; on failure writes the message. */
+static trk_status_t prv_row(const prv_line_t *l, float v[3], trk_body_csv_err_t *err)
+{
+    const char *fp[3];
+    size_t fn[3];
+    uint32_t f;
+    if (!prv_fields(l, fp, fn)) {
+        return prv_fail(err, TRK_E_FORMAT, l->no, "expected 3 comma-separated fields");
+    }
+    for (f = 0; f < 3; f++) {
+        if (!prv_number(fp[f], fn[f], &v[f])) {
             char msg[64] = "";
-            prv_app(msg, names[f]);
+            prv_app(msg, k_cols[f]);
             prv_app(msg, " is not a number");
             return prv_fail(err, TRK_E_FORMAT, l->no, msg);
         }
-        p = q + 1;
     }
     if (v[1] < -90.0f || v[1] > 90.0f) {
         return prv_fail(err, TRK_E_FORMAT, l->no, "elevation_deg out of [-90, 90]");
@@ -249,24 +264,16 @@ static int prv_find(const float *a, uint32_t n, float v)
 /* 1 if the line is the header: the three column names, spaces around them allowed. */
 static int prv_is_header(const prv_line_t *l)
 {
-    static const char *const names[3] = {"azimuth_deg", "elevation_deg", "gain_db"};
-    const char *p = l->p, *end = l->p + l->n;
+    const char *fp[3];
+    size_t fn[3];
     uint32_t f;
+    if (!prv_fields(l, fp, fn)) {
+        return 0;
+    }
     for (f = 0; f < 3; f++) {
-        const char *q = p;
-        size_t n;
-        while (q < end && *q != ',') {
-            q++;
-        }
-        if ((f < 2 && q == end) || (f == 2 && q != end)) {
+        if (fn[f] != strlen(k_cols[f]) || memcmp(fp[f], k_cols[f], fn[f]) != 0) {
             return 0;
         }
-        n = (size_t)(q - p);
-        prv_trim(&p, &n);
-        if (n != strlen(names[f]) || memcmp(p, names[f], n) != 0) {
-            return 0;
-        }
-        p = q + 1;
     }
     return 1;
 }
