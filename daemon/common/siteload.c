@@ -272,6 +272,19 @@ static trk_status_t load_walls(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
+/* Both jambs on one wall of the door's floor: a door is an opening IN a wall. */
+static int door_on_wall(const ld_t *L, const trk_door_t *d)
+{
+    size_t i;
+    for (i = 0; i < L->n_walls; i++) {
+        const trk_wall_t *w = &L->sp->walls[i];
+        if (w->floor == d->floor && trk_point_seg_dist(&d->a, &w->a, &w->b) <= TRK_DOOR_TOL_M &&
+            trk_point_seg_dist(&d->b, &w->a, &w->b) <= TRK_DOOR_TOL_M)
+            return 1;
+    }
+    return 0;
+}
+
 static trk_status_t load_doors(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *ds;
@@ -293,6 +306,9 @@ static trk_status_t load_doors(ld_t *L, const trkd_node_t *root)
         TRY(trkd_get_node(&L->cx, d, "to", TRKD_SEQ, 1, &tn));
         TRY(get_pt(L, fn, &D->a));
         TRY(get_pt(L, tn, &D->b));
+        if (!door_on_wall(L, D))
+            return trkd_fail(&L->cx, d, "door does not lie on a wall (within %.2f m)",
+                             (double)TRK_DOOR_TOL_M);
         L->n_doors++;
     }
     return TRK_OK;
@@ -483,9 +499,142 @@ static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
+static char *resolve(const char *dir, const char *rel);
+
+/* Survey CSV: header x,y,floor,ap,rss_dbm; rows of one (x, y, floor) form one point, several
+ * rows for the same point and AP are averaged. */
+static trk_status_t load_survey_csv(ld_t *L, const char *rel)
+{
+    trkd_site_plan_t *sp = L->sp;
+    size_t len = 0, na = L->n_aps, np = 0, cap = 0, i, a;
+    char *path = resolve(L->dir, rel), *buf, *line, *save = NULL;
+    unsigned lineno = 0;
+    float *sum = NULL;
+    uint32_t *cnt = NULL;
+    trk_status_t st = TRK_OK;
+
+    if (!path)
+        return OOM(&L->cx);
+    buf = trkd_read_file(path, &len, L->cx.err, L->cx.errlen);
+    if (!buf) {
+        free(path);
+        return TRK_E_IO;
+    }
+    {
+        char *nb = realloc(buf, len + 1);
+        if (!nb) {
+            free(buf);
+            free(path);
+            return OOM(&L->cx);
+        }
+        buf = nb;
+        buf[len] = 0;
+    }
+    for (line = strtok_r(buf, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        double v[5];
+        char *p = line, *end;
+        int k;
+        lineno++;
+        if (line[strlen(line) - 1] == '\r')
+            line[strlen(line) - 1] = 0;
+        if (lineno == 1) {
+            if (strcmp(line, "x,y,floor,ap,rss_dbm") != 0) {
+                snprintf(L->cx.err, L->cx.errlen,
+                         "%s:1: expected the header 'x,y,floor,ap,rss_dbm'", path);
+                st = TRK_E_FORMAT;
+                break;
+            }
+            continue;
+        }
+        if (!line[0])
+            continue;
+        for (k = 0; k < 5; k++) {
+            v[k] = strtod(p, &end);
+            if (end == p || (k < 4 ? *end != ',' : *end != 0)) {
+                static const char *const cols[] = {"x", "y", "floor", "ap", "rss_dbm"};
+                snprintf(L->cx.err, L->cx.errlen, "%s:%u: column '%s': expected a number",
+                         path, lineno, cols[k]);
+                st = TRK_E_FORMAT;
+                goto done;
+            }
+            p = end + 1;
+        }
+        for (a = 0; a < na; a++)
+            if (sp->aps[a].id == (uint32_t)v[3] && v[3] >= 0)
+                break;
+        if (a == na || v[2] < 0 || v[2] >= (double)L->n_floors) {
+            snprintf(L->cx.err, L->cx.errlen, "%s:%u: %s %g", path, lineno,
+                     a == na ? "unknown AP id" : "floor out of range", a == na ? v[3] : v[2]);
+            st = TRK_E_FORMAT;
+            goto done;
+        }
+        for (i = 0; i < np; i++)
+            if (sp->survey_pts[i].x == (float)v[0] && sp->survey_pts[i].y == (float)v[1] &&
+                sp->survey_floors[i] == (uint8_t)v[2])
+                break;
+        if (i == np) {
+            if (np == cap) {
+                size_t nc = cap ? cap * 2 : 64;
+                trk_pt_t *np_pts = realloc(sp->survey_pts, nc * sizeof *np_pts);
+                uint8_t *np_fl;
+                float *ns;
+                uint32_t *nn;
+                if (np_pts)
+                    sp->survey_pts = np_pts;
+                np_fl = realloc(sp->survey_floors, nc);
+                if (np_fl)
+                    sp->survey_floors = np_fl;
+                ns = realloc(sum, nc * (na ? na : 1) * sizeof *ns);
+                if (ns)
+                    sum = ns;
+                nn = realloc(cnt, nc * (na ? na : 1) * sizeof *nn);
+                if (nn)
+                    cnt = nn;
+                if (!np_pts || !np_fl || !ns || !nn) {
+                    st = OOM(&L->cx);
+                    goto done;
+                }
+                memset(sum + cap * na, 0, (nc - cap) * na * sizeof *sum);
+                memset(cnt + cap * na, 0, (nc - cap) * na * sizeof *cnt);
+                cap = nc;
+            }
+            sp->survey_pts[np].x = (float)v[0];
+            sp->survey_pts[np].y = (float)v[1];
+            sp->survey_floors[np] = (uint8_t)v[2];
+            np++;
+        }
+        sum[i * na + a] += (float)v[4];
+        cnt[i * na + a]++;
+    }
+    if (st == TRK_OK && np == 0) {
+        snprintf(L->cx.err, L->cx.errlen, "%s: no survey rows", path);
+        st = TRK_E_FORMAT;
+    }
+    if (st == TRK_OK) {
+        sp->survey_rss = malloc(np * (na ? na : 1) * sizeof(float));
+        if (!sp->survey_rss) {
+            st = OOM(&L->cx);
+            goto done;
+        }
+        for (i = 0; i < np * na; i++)
+            sp->survey_rss[i] = cnt[i] ? sum[i] / (float)cnt[i] : NAN;
+        sp->survey.n_points = (uint32_t)np;
+        sp->survey.pts = sp->survey_pts;
+        sp->survey.floors = sp->survey_floors;
+        sp->survey.rss = sp->survey_rss;
+        sp->plan.survey = &sp->survey;
+    }
+done:
+    free(sum);
+    free(cnt);
+    free(buf);
+    free(path);
+    return st;
+}
+
 static trk_status_t load_survey(ld_t *L, const trkd_node_t *root)
 {
-    static const char *const skeys[] = {"points", NULL};
+    static const char *const skeys[] = {"points", "csv", NULL};
     static const char *const pkeys[] = {"x", "y", "floor", "rss", NULL};
     const trkd_node_t *s, *pts;
     trkd_site_plan_t *sp = L->sp;
@@ -494,6 +643,13 @@ static trk_status_t load_survey(ld_t *L, const trkd_node_t *root)
     if (!s)
         return TRK_OK;
     TRY(trkd_check_keys(&L->cx, s, skeys));
+    if (trkd_map_get(s, "csv")) {
+        const char *rel;
+        if (trkd_map_get(s, "points"))
+            return trkd_fail(&L->cx, s, "give either 'points' or 'csv'");
+        TRY(trkd_get_string(&L->cx, s, "csv", 1, NULL, &rel));
+        return load_survey_csv(L, rel);
+    }
     TRY(trkd_get_node(&L->cx, s, "points", TRKD_SEQ, 1, &pts));
     if (pts->n == 0)
         return trkd_fail(&L->cx, pts, "no survey points");

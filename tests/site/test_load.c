@@ -86,6 +86,13 @@ static void test_bad_cell_size(void **state)
                       ":3: key 'grid.cell_m': must be in (0, 1000], got -1");
 }
 
+static void test_door_off_wall(void **state)
+{
+    (void)state;
+    expect_site_error(DATA "bad_door.json", TRK_E_FORMAT,
+                      ":6: key 'doors[1]': door does not lie on a wall (within 0.05 m)");
+}
+
 static void test_missing_file(void **state)
 {
     (void)state;
@@ -172,6 +179,30 @@ static void test_occupancy_site(void **state)
     trkd_site_plan_free(&sp);
 }
 
+static void test_survey_csv(void **state)
+{
+    trkd_site_plan_t sp;
+    trk_site_store_t st;
+    char err[512] = "";
+    void *ws;
+    (void)state;
+    assert_int_equal(trkd_site_load(DATA "survey_site.json", &sp, err, sizeof err), TRK_OK);
+    assert_int_equal(sp.survey.n_points, 60);
+    ws = compile_or_die(&sp.plan, &st);
+    assert_non_null(ws);
+    /* The +-0.5 dB rows average out: the planted model comes back. */
+    assert_float_equal(st.aux.fit[0].pl0_db, 45.0f, 0.01f);
+    assert_float_equal(st.aux.fit[0].gamma, 2.7f, 0.001f);
+    assert_float_equal(st.aux.fit[1].pl0_db, 38.0f, 0.01f);
+    assert_float_equal(st.aux.fit[1].gamma, 3.3f, 0.001f);
+    free(ws);
+    trkd_site_plan_free(&sp);
+    assert_int_equal(trkd_site_load(DATA "survey_bad_site.json", &sp, err, sizeof err),
+                     TRK_E_FORMAT);
+    assert_string_equal(err, DATA "survey_bad.csv:3: column 'rss_dbm': expected a number");
+    trkd_site_plan_free(&sp);
+}
+
 static void test_doc_tree_yaml_and_getters(void **state)
 {
     static const char y[] = "a: 1.5\nb:\n  - x\n  - 'y'\nc: {d: true}\nn: null\n";
@@ -215,10 +246,12 @@ int main(void)
         cmocka_unit_test(test_unknown_ap_in_set),
         cmocka_unit_test(test_unknown_model),
         cmocka_unit_test(test_bad_cell_size),
+        cmocka_unit_test(test_door_off_wall),
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_pgm_errors),
         cmocka_unit_test(test_occ_yaml_errors),
         cmocka_unit_test(test_occupancy_site),
+        cmocka_unit_test(test_survey_csv),
         cmocka_unit_test(test_doc_tree_yaml_and_getters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
