@@ -71,6 +71,19 @@ static int prv_field(const uint8_t *s, size_t n, size_t *pos, size_t *fs, size_t
     return 1;
 }
 
+/* A header is a line with at least one field that names a known column; no data row has
+ * one (a tag such as aa:bb:.. starts with a letter, so the first character cannot decide). */
+static int prv_names_a_column(const uint8_t *s, size_t n)
+{
+    size_t pos = 0, fs, fe;
+    while (prv_field(s, n, &pos, &fs, &fe)) {
+        if (prv_col_kind(s + fs, fe - fs) != COL_IGNORE) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static trka_scan_t prv_header(trka_parser_t *p, const uint8_t *s, size_t n)
 {
     uint8_t col[TRKA_CSV_MAX_COLS];
@@ -231,8 +244,6 @@ trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
                                         COL_CHANNEL};
     size_t len = 0, k = 0, i;
     int r = trka_line_(p, b, n, eof, &len, used);
-    uint8_t c;
-
     *why = TRK_E_FORMAT;
     if (r == TRKA_LINE_NEED) {
         return TRKA_SCAN_NEED;
@@ -245,8 +256,7 @@ trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof
     if (k == len || b[k] == '#') {
         return TRKA_SCAN_SKIP;
     }
-    c = (uint8_t)prv_lower(b[k]);
-    if (c >= 'a' && c <= 'z') {
+    if (prv_names_a_column(b, len)) {
         return prv_header(p, b, len);
     }
     if (p->priv.csv_ncols == 0) {

@@ -546,6 +546,11 @@ static void test_csv_variants(void **state)
     /* a header without rssi is bad; the row then has the default columns and lacks rssi */
     k = feed_str("csv", "t,ap,tag\n1,2,0x1\n", &s);
     assert_int_equal(k.frames_bad, 2);
+    /* a data row starting with a letter is not a header */
+    k = feed_str("csv", "tag,t,ap,rssi\naa:bb:cc:dd:ee:ff:00:11,5,1,-60\n", &s);
+    assert_int_equal(k.frames_good, 1);
+    assert_int_equal(s.f[0].tag, 0xAABBCCDDEEFF0011u);
+    assert_int_equal(s.f[0].tag_mode, TRKA_ADDR_EXT);
     k = feed_str("csv", "t,ap,tag,rssi\n1,2,0x1,\n1,2,zz,-3\n1,4294967296,1,-3\n1,2,1,-3x\n", &s);
     assert_int_equal(k.frames_bad, 4);
     assert_int_equal(k.frames_good, 0);
