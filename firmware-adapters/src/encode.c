@@ -18,32 +18,50 @@ static trk_status_t prv_round_i8(float v, int8_t *out)
     return TRK_OK;
 }
 
-/* The caller's MPDU, or the synthesized one in tmp. */
-static trk_status_t prv_mpdu(const trka_frame_t *f, const uint8_t **mpdu, size_t *len,
-                             uint8_t *tmp, size_t tmp_cap)
+/* What every sniffer encoder starts with: argument checks, the MPDU (the caller's, or the
+ * synthesized one in tmp) and the RSS as an integer dBm. */
+typedef struct prv_sniff {
+    uint8_t tmp[32];
+    const uint8_t *mpdu;
+    size_t len;
+    int8_t rssi;
+} prv_sniff_t;
+
+static trk_status_t prv_sniff_begin(prv_sniff_t *s, const trka_frame_t *f, const uint8_t *mpdu,
+                                    size_t mpdu_len, const uint8_t *out, const size_t *out_len)
 {
-    if (*mpdu != NULL) {
-        return *len <= PRV_MPDU_MAX && *len >= 3 ? TRK_OK : TRK_E_ARG;
+    trk_status_t st;
+    if (f == NULL || out == NULL || out_len == NULL) {
+        return TRK_E_ARG;
     }
-    *mpdu = tmp;
-    return trka_mac_build_data(f, tmp, tmp_cap, len);
+    if (mpdu != NULL) {
+        if (mpdu_len > PRV_MPDU_MAX || mpdu_len < 3) {
+            return TRK_E_ARG;
+        }
+        s->mpdu = mpdu;
+        s->len = mpdu_len;
+    } else {
+        st = trka_mac_build_data(f, s->tmp, sizeof(s->tmp), &s->len);
+        if (st != TRK_OK) {
+            return st;
+        }
+        s->mpdu = s->tmp;
+    }
+    return prv_round_i8(f->rssi_dbm, &s->rssi);
 }
 
 trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
                              uint8_t *out, size_t cap, size_t *out_len)
 {
-    uint8_t tmp[32];
+    prv_sniff_t sn;
     size_t pos = 0, i;
-    int8_t rssi;
-    trk_status_t st;
+    trk_status_t st = prv_sniff_begin(&sn, frame, mpdu, mpdu_len, out, out_len);
 
-    if (frame == NULL || out == NULL || out_len == NULL) {
-        return TRK_E_ARG;
-    }
-    if ((st = prv_mpdu(frame, &mpdu, &mpdu_len, tmp, sizeof(tmp))) != TRK_OK ||
-        (st = prv_round_i8(frame->rssi_dbm, &rssi)) != TRK_OK) {
+    if (st != TRK_OK) {
         return st;
     }
+    mpdu = sn.mpdu;
+    mpdu_len = sn.len;
     if (trka_put_str_(out, cap, &pos, "received: ") != 0) {
         return TRK_E_NOMEM;
     }
@@ -53,10 +71,10 @@ trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, siz
         }
     }
     /* The two bytes where the FCS was: this driver's copy of RSSI and LQI. */
-    if (trka_put_hex_(out, cap, &pos, (uint8_t)rssi, 2, 0) != 0 ||
+    if (trka_put_hex_(out, cap, &pos, (uint8_t)sn.rssi, 2, 0) != 0 ||
         trka_put_hex_(out, cap, &pos, frame->lqi, 2, 0) != 0 ||
         trka_put_str_(out, cap, &pos, " power: ") != 0 ||
-        trka_put_i64_(out, cap, &pos, rssi) != 0 || trka_put_str_(out, cap, &pos, " lqi: ") != 0 ||
+        trka_put_i64_(out, cap, &pos, sn.rssi) != 0 || trka_put_str_(out, cap, &pos, " lqi: ") != 0 ||
         trka_put_u64_(out, cap, &pos, frame->has_lqi ? frame->lqi : 0) != 0 ||
         trka_put_str_(out, cap, &pos, " time: ") != 0 ||
         trka_put_u64_(out, cap, &pos, frame->t_kind != TRKA_T_NONE ? (uint64_t)frame->t : 0) != 0 ||
@@ -72,18 +90,15 @@ static trk_status_t prv_sensniff(const trka_frame_t *frame, const uint8_t *mpdu,
 {
     static const uint8_t m2[8] = {0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x00, 0x00, 0x00};
     static const uint8_t m1[4] = {'S', 'n', 'i', 'f'};
-    uint8_t tmp[32];
+    prv_sniff_t sn;
     size_t hdr = legacy ? 5u : 8u, len;
-    int8_t rssi;
-    trk_status_t st;
+    trk_status_t st = prv_sniff_begin(&sn, frame, mpdu, mpdu_len, out, out_len);
 
-    if (frame == NULL || out == NULL || out_len == NULL) {
-        return TRK_E_ARG;
-    }
-    if ((st = prv_mpdu(frame, &mpdu, &mpdu_len, tmp, sizeof(tmp))) != TRK_OK ||
-        (st = prv_round_i8(frame->rssi_dbm, &rssi)) != TRK_OK) {
+    if (st != TRK_OK) {
         return st;
     }
+    mpdu = sn.mpdu;
+    mpdu_len = sn.len;
     if (frame->has_lqi && frame->lqi > 127) {
         return TRK_E_RANGE;
     }
@@ -100,7 +115,7 @@ static trk_status_t prv_sensniff(const trka_frame_t *frame, const uint8_t *mpdu,
         out[7] = (uint8_t)len;
     }
     memcpy(out + hdr, mpdu, mpdu_len);
-    out[hdr + mpdu_len] = (uint8_t)rssi;
+    out[hdr + mpdu_len] = (uint8_t)sn.rssi;
     out[hdr + mpdu_len + 1] = (uint8_t)(0x80u | (frame->has_lqi ? frame->lqi : 0u));
     *out_len = hdr + len;
     return TRK_OK;
@@ -122,20 +137,17 @@ trk_status_t trka_encode_sensniff_legacy(const trka_frame_t *frame, const uint8_
 trk_status_t trka_encode_ti(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
                             uint8_t *out, size_t cap, size_t *out_len)
 {
-    uint8_t tmp[32];
+    prv_sniff_t sn;
     size_t phr, len, i;
     uint64_t ts;
     uint16_t fcs;
-    int8_t rssi;
-    trk_status_t st;
+    trk_status_t st = prv_sniff_begin(&sn, frame, mpdu, mpdu_len, out, out_len);
 
-    if (frame == NULL || out == NULL || out_len == NULL) {
-        return TRK_E_ARG;
-    }
-    if ((st = prv_mpdu(frame, &mpdu, &mpdu_len, tmp, sizeof(tmp))) != TRK_OK ||
-        (st = prv_round_i8(frame->rssi_dbm, &rssi)) != TRK_OK) {
+    if (st != TRK_OK) {
         return st;
     }
+    mpdu = sn.mpdu;
+    mpdu_len = sn.len;
     phr = mpdu_len + 2;
     len = 6 + 1 + phr + 2;
     if (cap < 5 + len + 2) {
@@ -155,7 +167,7 @@ trk_status_t trka_encode_ti(const trka_frame_t *frame, const uint8_t *mpdu, size
     fcs = trka_crc16_kermit(mpdu, mpdu_len);
     out[12 + mpdu_len] = (uint8_t)fcs;
     out[13 + mpdu_len] = (uint8_t)(fcs >> 8);
-    out[14 + mpdu_len] = (uint8_t)rssi;
+    out[14 + mpdu_len] = (uint8_t)sn.rssi;
     out[15 + mpdu_len] = 0x80;
     out[16 + mpdu_len] = 0x40;
     out[17 + mpdu_len] = 0x45;

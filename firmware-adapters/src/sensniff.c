@@ -29,6 +29,14 @@ static int prv_contains_magic(const uint8_t *b, size_t n, const uint8_t *magic)
     return 0;
 }
 
+/* A magic of either form after the frame's own: the frame was cut short and the next one
+ * started inside it. */
+static int prv_cut_short(const uint8_t *b, size_t total)
+{
+    return prv_contains_magic(b + 4, total - 4, prv_magic2) ||
+           prv_contains_magic(b + 4, total - 4, prv_magic1);
+}
+
 /* MPDU + RSSI + (CRC-OK | LQI) -> frame. */
 static trka_scan_t prv_frame(trka_parser_t *p, const uint8_t *d, size_t len, trk_status_t *why)
 {
@@ -74,8 +82,7 @@ static trka_scan_t prv_v2(trka_parser_t *p, const uint8_t *b, size_t n, size_t *
     if (n < total) {
         return TRKA_SCAN_NEED;
     }
-    if (prv_contains_magic(b + 4, total - 4, prv_magic2) ||
-        prv_contains_magic(b + 4, total - 4, prv_magic1)) {
+    if (prv_cut_short(b, total)) {
         return TRKA_SCAN_BAD;
     }
     *used = total;
@@ -109,8 +116,7 @@ static trka_scan_t prv_v1(trka_parser_t *p, const uint8_t *b, size_t n, size_t *
     if (n < total) {
         return TRKA_SCAN_NEED;
     }
-    if (prv_contains_magic(b + 4, total - 4, prv_magic2) ||
-        prv_contains_magic(b + 4, total - 4, prv_magic1)) {
+    if (prv_cut_short(b, total)) {
         return TRKA_SCAN_BAD;
     }
     r = prv_frame(p, b + 5, len, why);
