@@ -1,11 +1,12 @@
 /* Robust start position (seed sec. 2.4.3): candidate starts on circles around the basic fix,
  * so a wrong first room can be left again without crossing walls. */
 #include <math.h>
+#include "trk/plan.h"
 #include "tracker_int.h"
 
-/* Nearest cell of the given floor. A linear scan: it runs only at (re)starts, and the site
- * view has no spatial index. */
-static uint32_t prv_snap(const trk_site_t *site, float x, float y, uint8_t floor)
+/* Nearest cell of the given floor by a linear scan: for sites without a grid map (built in
+ * memory by hand or by tests). Ties go to the lowest index. */
+static uint32_t prv_snap_scan(const trk_site_t *site, float x, float y, uint8_t floor)
 {
     uint32_t c, best = 0;
     float best_d = INFINITY;
@@ -24,6 +25,74 @@ static uint32_t prv_snap(const trk_site_t *site, float x, float y, uint8_t floor
         }
     }
     return best;
+}
+
+/* Distance^2 from (x, y) to the cell in grid square (ix, iy), or -1 if none is there. */
+static float prv_square_d2(const trk_site_t *site, const trk_floor_t *f, long ix, long iy,
+                           float x, float y, uint32_t *cell)
+{
+    uint32_t c;
+    float dx, dy;
+    if (ix < 0 || iy < 0 || ix >= (long)f->nx || iy >= (long)f->ny) {
+        return -1.0f;
+    }
+    c = site->grid_map[f->map_first + (uint32_t)iy * f->nx + (uint32_t)ix];
+    if (c == TRK_CELL_NONE) {
+        return -1.0f;
+    }
+    dx = site->cells[c].x - x;
+    dy = site->cells[c].y - y;
+    *cell = c;
+    return dx * dx + dy * dy;
+}
+
+/* Nearest cell through the compiled grid map: squares in growing rings around the point,
+ * stopping once a ring cannot hold anything nearer. Same answer as the scan (ties to the
+ * lowest index), without touching every cell: a start at 0.2 m stays cheap. */
+static uint32_t prv_snap(const trk_site_t *site, float x, float y, uint8_t floor)
+{
+    const trk_floor_t *f;
+    float p = site->cell_size_m, best_d = INFINITY;
+    float gx, gy;
+    long ix, iy, d, dmax;
+    uint32_t best = TRK_CELL_NONE;
+    if (site->floors == NULL || site->grid_map == NULL || floor >= site->n_floors || !(p > 0.0f)) {
+        return prv_snap_scan(site, x, y, floor);
+    }
+    f = &site->floors[floor];
+    gx = floorf((x - f->x0) / p);
+    gy = floorf((y - f->y0) / p);
+    if (!(fabsf(gx) < 1e6f && fabsf(gy) < 1e6f)) {
+        /* far off the grid (huge start spacing): not worth a ring search */
+        return prv_snap_scan(site, x, y, floor);
+    }
+    ix = (long)gx;
+    iy = (long)gy;
+    dmax = (long)(f->nx > f->ny ? f->nx : f->ny) + (ix < 0 ? -ix : ix) + (iy < 0 ? -iy : iy);
+    for (d = 0; d <= dmax; d++) {
+        long k;
+        if (best != TRK_CELL_NONE && ((float)d - 1.0f) * p > sqrtf(best_d)) {
+            break;
+        }
+        for (k = -d; k <= d; k++) {
+            /* the ring's four sides; corners are visited twice, which is harmless */
+            long sx[4], sy[4];
+            int e;
+            sx[0] = ix + k; sy[0] = iy - d;
+            sx[1] = ix + k; sy[1] = iy + d;
+            sx[2] = ix - d; sy[2] = iy + k;
+            sx[3] = ix + d; sy[3] = iy + k;
+            for (e = 0; e < 4; e++) {
+                uint32_t c = 0;
+                float d2 = prv_square_d2(site, f, sx[e], sy[e], x, y, &c);
+                if (d2 >= 0.0f && (d2 < best_d || (d2 == best_d && c < best))) {
+                    best_d = d2;
+                    best = c;
+                }
+            }
+        }
+    }
+    return best != TRK_CELL_NONE ? best : prv_snap_scan(site, x, y, floor);
 }
 
 uint32_t trk_prv_start_cells(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n,
