@@ -126,6 +126,66 @@ static void test_corruption_is_detected(void **state)
     free(bad);
 }
 
+/* Re-seal a modified file so only the structural checks can catch the change. */
+static void reseal(unsigned char *f, size_t len)
+{
+    uint32_t crc = trk_crc32(0, f + 16, len - 16);
+    f[12] = (unsigned char)crc;
+    f[13] = (unsigned char)(crc >> 8);
+    f[14] = (unsigned char)(crc >> 16);
+    f[15] = (unsigned char)(crc >> 24);
+}
+
+static void test_crafted_indices_are_rejected(void **state)
+{
+    ctx_t *c = *state;
+    trk_site_store_t ld;
+    unsigned char *bad = malloc(c->len);
+    size_t at;
+    assert_non_null(bad);
+    memcpy(bad, c->file, c->len);
+    assert_int_equal(trk_sitefile_load(bad, c->len, &ld), TRK_OK);
+    /* Point the first reach entry past the last cell. */
+    at = (size_t)((const unsigned char *)ld.site.reach_idx - bad);
+    bad[at] = 0xFF;
+    bad[at + 1] = 0xFF;
+    reseal(bad, c->len);
+    assert_int_equal(trk_sitefile_load(bad, c->len, &ld), TRK_E_FORMAT);
+    free(bad);
+}
+
+static void test_random_damage_never_crashes(void **state)
+{
+    ctx_t *c = *state;
+    trk_site_store_t ld;
+    unsigned char *bad = malloc(c->len);
+    uint32_t rng = 12345u;
+    int i, k, ok = 0;
+    assert_non_null(bad);
+    for (i = 0; i < 3000; i++) {
+        memcpy(bad, c->file, c->len);
+        for (k = 0; k < 1 + i % 4; k++) {
+            rng = rng * 1103515245u + 12345u;
+            bad[16 + (rng >> 8) % (c->len - 16)] ^= (unsigned char)(1u << (rng & 7u));
+        }
+        reseal(bad, c->len);
+        if (trk_sitefile_load(bad, c->len, &ld) == TRK_OK) {
+            /* Accepted files are safe to use: walk every table the tracker reads. */
+            uint32_t n, sum = 0;
+            float v;
+            ok++;
+            for (n = 0; n < ld.site.n_reach; n++)
+                sum += ld.site.cells[ld.site.reach_idx[n]].room;
+            (void)sum;
+            if (ld.site.n_aps)
+                (void)trk_site_model_rss(&ld.site, 0, 1.0f, 1.0f, 1.5f, 0, &v);
+        }
+    }
+    /* Most flips land in float payload (coordinates, RSS) and are accepted. */
+    assert_true(ok > 0);
+    free(bad);
+}
+
 static void test_write_needs_room(void **state)
 {
     ctx_t *c = *state;
@@ -148,6 +208,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_round_trip, setup, teardown),
         cmocka_unit_test_setup_teardown(test_corruption_is_detected, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_crafted_indices_are_rejected, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_random_damage_never_crashes, setup, teardown),
         cmocka_unit_test_setup_teardown(test_write_needs_room, setup, teardown),
         cmocka_unit_test(test_crc32_check_value),
     };

@@ -305,6 +305,74 @@ static const size_t k_elem[SEC_COUNT + 1] = {
     sizeof(trk_ap_fit_t), sizeof(trk_pt_t), 1, 4, sizeof(trk_dp_label_t),
 };
 
+static int poly_in(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
+{
+    if (g->count == 0)
+        return allow_empty;
+    return g->count >= 3 && g->first <= p->n_verts && g->count <= p->n_verts - g->first &&
+           g->floor < p->n_floors;
+}
+
+/* The CRC only catches accidents: check every index so a crafted file cannot make the
+ * tracker or the point model read out of bounds. */
+static int validate(const trk_site_store_t *st)
+{
+    const trk_site_t *s = &st->site;
+    const trk_plan_t *p = &st->plan;
+    uint64_t map_total = 0;
+    uint32_t i;
+
+    for (i = 0; i < s->n_floors; i++) {
+        const trk_floor_t *f = &s->floors[i];
+        if (f->map_first != map_total || !poly_in(p, &f->outline, 1))
+            return 0;
+        map_total += (uint64_t)f->nx * f->ny;
+    }
+    if (map_total != s->grid_map_len)
+        return 0;
+    for (i = 0; i < s->grid_map_len; i++)
+        if (s->grid_map[i] != TRK_CELL_NONE && s->grid_map[i] >= s->n_cells)
+            return 0;
+    for (i = 0; i < s->n_cells; i++) {
+        const trk_cell_t *c = &s->cells[i];
+        if (c->floor >= s->n_floors || (c->room != TRK_ROOM_NONE && c->room >= s->n_rooms) ||
+            s->reach_off[i + 1] < s->reach_off[i])
+            return 0;
+    }
+    for (i = 0; i < s->n_reach; i++)
+        if (s->reach_idx[i] >= s->n_cells)
+            return 0;
+    for (i = 0; i < s->n_aps; i++)
+        if (s->aps[i].floor >= s->n_floors)
+            return 0;
+    for (i = 0; i < s->n_rooms; i++)
+        if (s->rooms[i].floor >= s->n_floors || !poly_in(p, &p->rooms[i].poly, 0))
+            return 0;
+    for (i = 0; i < p->n_walls; i++)
+        if (p->walls[i].material >= p->n_materials || p->walls[i].floor >= p->n_floors)
+            return 0;
+    for (i = 0; i < p->n_doors; i++)
+        if (p->doors[i].material >= p->n_materials || p->doors[i].floor >= p->n_floors)
+            return 0;
+    for (i = 0; i < p->n_obstacles; i++)
+        if (!poly_in(p, &p->obstacles[i], 0))
+            return 0;
+    for (i = 0; i < p->n_apsets; i++)
+        if (p->apsets[i].first > p->n_apset_members ||
+            p->apsets[i].count > p->n_apset_members - p->apsets[i].first)
+            return 0;
+    for (i = 0; i < p->n_apset_members; i++)
+        if (p->apset_members[i] >= s->n_aps)
+            return 0;
+    if (st->aux.survey)
+        for (i = 0; i < st->survey.n_points; i++)
+            if (st->survey.floors[i] >= s->n_floors)
+                return 0;
+    if (p->radio.model > TRK_RADIO_SURVEY || !(s->cell_size_m > 0.0f))
+        return 0;
+    return 1;
+}
+
 trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *store)
 {
     const unsigned char *b = (const unsigned char *)buf;
@@ -442,6 +510,10 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
     if (cnt[SEC_DP_LABELS]) {
         store->aux.n_dp_nodes = w[9];
         store->aux.dp_labels = (const trk_dp_label_t *)ptr[SEC_DP_LABELS];
+    }
+    if (!validate(store)) {
+        memset(store, 0, sizeof *store);
+        return TRK_E_FORMAT;
     }
     return TRK_OK;
 }
