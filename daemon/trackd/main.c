@@ -222,6 +222,7 @@ int main(int argc, char **argv)
                 rc = EXIT_CONFIG;
                 break;
             }
+            trkd_log(TRKD_LOG_INFO, "configuration reloaded: %u sources, %u entities", app->n_sources, cfg->n_entities);
             trkd_app_open_sources(app);
             continue;
         }

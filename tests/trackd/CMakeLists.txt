@@ -39,3 +39,6 @@ add_test(NAME trackd_record_roundtrip
 add_test(NAME trackd_replay_missing_expected
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR} --self-test-missing)
+add_test(NAME trackd_signals
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_signals.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
