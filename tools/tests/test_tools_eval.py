@@ -132,3 +132,12 @@ def test_walking_noise_free_tracks_within_a_cell(tmp_path, site_file, capsys):
             if r["trajectory"] == "overall"}
     assert int(rows["rt"]["n"]) >= 15
     assert float(rows["smoothed"]["mean"]) < 1.0
+
+
+def test_aggregator_keeps_the_32_strongest_aps_like_trackd():
+    tag = {ap: -50.0 - ap for ap in range(40)}
+    tag[39] = -50.0   # ties with AP 0: the lower id comes first
+    got = ev._strongest(tag)
+    assert len(got) == 32
+    assert list(got)[:3] == [0, 39, 1]
+    assert 31 not in got and 30 in got

@@ -171,3 +171,15 @@ def test_bad_arguments_are_reported(tmp_path, site_file, capsys):
     assert sim.main(["--site", str(site_file), "-o", out, "--walk", WALK,
                      "--adapter", "nosuch"]) == 2
     assert "unknown adapter 'nosuch'" in capsys.readouterr().err
+
+
+def test_apset_limits_the_hearing_aps(tmp_path, site_file, capsys):
+    site = Site.load(site_file)
+    assert site.apset("all") == list(range(len(tinysite.APS)))
+    t, x, y = sim.waypoint_track(tinysite.WALK, 1.1)
+    person = sim.Person("p", [sim.Tag(0x1001, "none")], 0, t, x, y)
+    recs = sim.simulate(site, [person], sim.Radio(sensitivity_dbm=-200), 1, aps=[1, 3])
+    assert {r.ap for r in recs} == {1, 3}
+    assert sim.main(["--site", str(site_file), "-o", str(tmp_path / "x.trkcap"), "--walk", WALK,
+                     "--apset", "nope"]) == 2
+    assert "AP set 'nope': not found" in capsys.readouterr().err

@@ -123,6 +123,13 @@ def parse_entity_opt(specs: Sequence[str]) -> Dict[int, Tuple[str, int]]:
     return out
 
 
+def _strongest(tag: Dict[int, float]) -> Dict[int, float]:
+    """The TRK_MAX_MEAS_APS strongest readings of a tag, strongest first, ties by AP id
+    (what trackd's aggregator hands to the tracker)."""
+    from .ffi import MAX_MEAS_APS
+    return dict(sorted(tag.items(), key=lambda kv: (-kv[1], kv[0]))[:MAX_MEAS_APS])
+
+
 def windows_from_capture(path, tags: Dict[int, Tuple[str, int]], window_s: float):
     """Per entity, the windows in time order: [(t_centre, [{ap: mean rss} per tag slot])]."""
     from . import trka
@@ -154,7 +161,7 @@ def windows_from_capture(path, tags: Dict[int, Tuple[str, int]], window_s: float
         seq = []
         for k in sorted(wins):
             n_slots = max(wins[k]) + 1
-            meas = [{ap: float(np.mean(v)) for ap, v in wins[k].get(s, {}).items()}
+            meas = [_strongest({ap: float(np.mean(v)) for ap, v in wins[k].get(s, {}).items()})
                     for s in range(n_slots)]
             seq.append(((k * w_us + w_us / 2) / 1e6, meas))
         out[ent] = seq

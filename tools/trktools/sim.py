@@ -191,8 +191,10 @@ class Reception:
     rss: float          # quantised dBm
 
 
-def simulate(site: Site, people: List[Person], radio: Radio, seed: int) -> List[Reception]:
-    """Every reception of every packet of every tag, in time order."""
+def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
+             aps: Optional[Sequence[int]] = None) -> List[Reception]:
+    """Every reception of every packet of every tag, in time order; only the AP indices in
+    aps hear anything when given (node density experiments)."""
     root = np.random.SeedSequence(seed)
     g_fixed, g_phase, g_noise, g_loss = (np.random.default_rng(s) for s in root.spawn(4))
     n_aps = site.n_aps
@@ -217,7 +219,7 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int) -> List[
             cells = [site.cell_at(person.floor, xi, yi) for xi, yi in zip(x, y)]
             rooms = np.array([site.cell_room[c] if c is not None else ROOM_NONE for c in cells])
             rooms = np.where(rooms == ROOM_NONE, site.n_rooms, rooms)
-            for a in range(n_aps):
+            for a in (range(n_aps) if aps is None else aps):
                 model = np.array([site.model_rss(a, xi, yi, site.rx_height_m, person.floor)
                                   for xi, yi in zip(x, y)])
                 rss = model + ap_off[a] + dev_off[tg.id] + room_dev[rooms, a]
@@ -244,8 +246,9 @@ def lqi_of(rss: float) -> int:
 
 def write_capture(path, site: Site, people: List[Person], recs: List[Reception], adapter: str,
                   start_us: int, header: capfile.Header, seed: int, channel: int = 15,
-                  latency_us: int = 2000) -> int:
-    """Encodes every reception with libtrka's encoder for adapter into a capture file."""
+                  latency_us: int = 2000, aps: Optional[Sequence[int]] = None) -> int:
+    """Encodes every reception with libtrka's encoder for adapter into a capture file (one
+    source per AP of aps, default all, for the sniffer formats)."""
     rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(5)[4])
     boot_us = [int(v) for v in rng.integers(0, 10**9, site.n_aps)]  # each node's clock
     shared = SHARED_SOURCE.get(adapter)
@@ -256,8 +259,9 @@ def write_capture(path, site: Site, people: List[Person], recs: List[Reception],
         ids = [a["id"] for a in site.aps]
         prefix = "node" if adapter == "node" else "ap"
         names = [f"{prefix}{i}" for i in ids]
-        header.sources = [capfile.Source(n, adapter, ap=None if adapter == "node" else i)
-                          for n, i in zip(names, ids)]
+        header.sources = [capfile.Source(names[a], adapter,
+                                         ap=None if adapter == "node" else ids[a])
+                          for a in (range(site.n_aps) if aps is None else aps)]
     n = 0
     with capfile.Writer(path, header) as w:
         if adapter == "csv":
@@ -394,6 +398,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--start", type=float, default=1700000000.0,
                    help="gateway time of the start [s since epoch] (default 1700000000)")
     r = p.add_argument_group("radio (simulator effects on top of the model RSS)")
+    r.add_argument("--apset", help="only the APs of this AP set of the site hear the tags "
+                   "(e.g. ap10; seed sec. 2.6.1 node densities)")
     r.add_argument("--rate", type=float, default=10.0, help="packets per second per tag (10)")
     r.add_argument("--noise-db", type=float, default=4.0, help="temporal Gaussian noise std (4)")
     r.add_argument("--room-dev-db", type=float, default=0.0,
@@ -435,7 +441,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     except (ValueError, KeyError, OSError) as e:
         print(f"trk-sim: {e}", file=sys.stderr)
         return 2
-    recs = simulate(site, people, radio, args.seed)
+    try:
+        aps = site.apset(args.apset) if args.apset else None
+    except RuntimeError as e:
+        print(f"trk-sim: {e}", file=sys.stderr)
+        return 2
+    recs = simulate(site, people, radio, args.seed, aps)
     start_us = int(round(args.start * 1e6))
     created = datetime.datetime.fromtimestamp(args.start, datetime.timezone.utc)
     header = capfile.Header(
@@ -446,7 +457,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         extra=[("entity", f"{p.name} tags=" + ",".join(f"0x{t.id:04x}" for t in p.tags)
                 + f" mounts=" + ",".join(t.mount for t in p.tags)) for p in people])
     n = write_capture(args.output, site, people, recs, args.adapter, start_us, header, args.seed,
-                      args.channel)
+                      args.channel, aps=aps)
     truth = args.truth or (args.output[:-7] if args.output.endswith(".trkcap")
                            else args.output) + ".truth.csv"
     nt = write_truth(truth, site, people, args.start, args.truth_rate)

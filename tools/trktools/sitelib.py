@@ -107,6 +107,8 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
 uint32_t trk_site_cell_at(const trk_site_t *site, uint32_t floor, float x, float y);
 trk_status_t trk_site_model_rss(const trk_site_t *site, uint32_t ap, float x, float y,
                                 float z, uint32_t floor, float *rss_dbm);
+trk_status_t trk_site_apset_mask(const trk_site_t *site, const char *name, uint32_t *mask,
+                                 uint32_t mask_words, uint32_t *n_members);
 float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a,
                             const trk_pt_t *b);
 """
@@ -357,6 +359,16 @@ class Site:
         out = raw.astype(float) / RSS_SCALE
         out[raw == RSS_NONE] = np.nan
         return out
+
+    def apset(self, name: str) -> List[int]:
+        """AP indices of the named AP set (trk_site_apset_mask(); "all" always exists)."""
+        ffi, lib = load()
+        words = max(1, (self.n_aps + 31) // 32)
+        mask = ffi.new("uint32_t[]", words)
+        st = lib.trk_site_apset_mask(self.c, name.encode(), mask, words, ffi.NULL)
+        if st != 0:
+            raise SiteError(f"AP set '{name}'", st)
+        return [a for a in range(self.n_aps) if mask[a // 32] >> (a % 32) & 1]
 
     def segment_loss(self, floor: int, a: Tuple[float, float], b: Tuple[float, float]) -> float:
         """Wall and door loss [dB] crossed by the straight segment a -> b."""
