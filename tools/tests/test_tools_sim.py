@@ -60,7 +60,7 @@ def test_clean_rss_is_the_c_model_rss_rounded(site_file):
     """Without noise, offsets and body, every reception is round(trk_site_model_rss())."""
     site = Site.load(site_file)
     t, x, y = sim.waypoint_track(tinysite.WALK, 1.1)
-    person = sim.Person("p", [sim.Tag(0x1001, "chest")], 0, t, x, y)
+    person = sim.Person("p", [sim.Tag(0x1001, "none")], 0, t, x, y)
     radio = sim.Radio(noise_db=0, body_scale=0, sensitivity_dbm=-200)
     recs = sim.simulate(site, [person], radio, seed=1)
     assert len(recs) == pytest.approx(site.n_aps * 10 * person.duration, abs=site.n_aps)
@@ -90,6 +90,21 @@ def test_noise_room_and_local_deviation_have_their_std(site_file):
     # One fixed deviation per (room, AP): never a different value in the same room.
     assert all(len(v) == 1 for v in dr.values())
     assert len({next(iter(v)) for v in dr.values()}) == len(dr)
+
+
+def test_tags_sit_at_their_mount_on_the_body(site_file):
+    """Walking east, the chest tag is 0.12 m ahead and the left wrist 0.25 m to the north."""
+    site = Site.load(site_file)
+    t, x, y = sim.waypoint_track([(2.0, 3.0), (8.0, 3.0)], 1.0)
+    radio = sim.Radio(noise_db=0, body_scale=0, quant_db=0, sensitivity_dbm=-300,
+                      rss_max_dbm=100)
+    for mount, dx, dy in (("chest", 0.12, 0.0), ("left_wrist", 0.0, 0.25)):
+        p = sim.Person("p", [sim.Tag(0x1001, mount)], 0, t, x, y)
+        for r in sim.simulate(site, [p], radio, 1)[::11]:
+            px, py, _ = p.at(np.array([r.t]))
+            want = site.model_rss(r.ap, float(px[0]) + dx, float(py[0]) + dy,
+                                  site.rx_height_m, 0)
+            assert r.rss == pytest.approx(want, abs=1e-4)
 
 
 def test_body_shadowing_model():

@@ -42,6 +42,9 @@ UNIX_TIME_ADAPTERS = ("candump", "csv")
 # Body mounts: outward normal relative to the heading [deg], default A_max [dB].
 MOUNTS = {"chest": (0.0, 12.0), "back": (180.0, 12.0), "left_wrist": (90.0, 6.0),
           "right_wrist": (-90.0, 6.0), "hand": (0.0, 8.0), "none": (0.0, 0.0)}
+# Where a mount sits relative to the person's centre [m]: (forward, left) in the heading frame.
+MOUNT_OFFSET = {"chest": (0.12, 0.0), "back": (-0.12, 0.0), "left_wrist": (0.0, 0.25),
+                "right_wrist": (0.0, -0.25), "hand": (0.3, -0.2), "none": (0.0, 0.0)}
 
 
 @dataclass
@@ -214,6 +217,9 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
             tq = tq + g_phase.uniform(-0.002, 0.002, len(tq))
             tq = np.clip(tq, 0, None)
             x, y, hd = person.at(tq)
+            fwd, left = MOUNT_OFFSET[tg.mount]   # the tag itself sits off the body centre
+            x = x + fwd * np.cos(hd) - left * np.sin(hd)
+            y = y + fwd * np.sin(hd) + left * np.cos(hd)
             z = site.rx_height_m + site.floors[person.floor]["z"]
             tag_xyz = np.column_stack([x, y, np.full(len(x), z)])
             cells = [site.cell_at(person.floor, xi, yi) for xi, yi in zip(x, y)]
