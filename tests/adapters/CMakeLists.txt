@@ -38,6 +38,11 @@ if(TARGET track-decode)
                      -DEXPECTED=${TRK_TEST_DATA_DIR}/adapters/data/${_f}.jsonl
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/decode_check.cmake)
   endforeach()
+  add_test(NAME test_adapters_track_decode_cli
+           COMMAND ${CMAKE_COMMAND} -DDECODER=$<TARGET_FILE:track-decode>
+                   "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                   -DDATA=${TRK_TEST_DATA_DIR}/adapters -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.cmake)
 endif()
 
 # The node encoder builds for a Cortex-M4 with no C library at all: compile and link the

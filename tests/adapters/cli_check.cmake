@@ -1,0 +1,37 @@
+# track-decode's command-line contract: exit codes, --list, --help, and bad packets reported
+# with their byte offset. Variables: DECODER, EMULATOR (may be empty), DATA (tests/adapters),
+# OUT_DIR (scratch directory).
+function(run expect_rc)
+  execute_process(COMMAND ${EMULATOR} ${DECODER} ${ARGN}
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL expect_rc)
+    message(FATAL_ERROR "track-decode ${ARGN}: exit ${rc}, want ${expect_rc}\n${out}${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
+endfunction()
+
+run(0 --list)
+foreach(a nrf sensniff ti xbee xbee2 node candump csv)
+  if(NOT out MATCHES "(^|\n)${a} ")
+    message(FATAL_ERROR "--list lacks ${a}:\n${out}")
+  endif()
+endforeach()
+run(0 --help)
+if(NOT out MATCHES "usage: track-decode")
+  message(FATAL_ERROR "--help prints no usage")
+endif()
+run(2)
+run(2 -a nosuch ${DATA}/data/sample.csv)
+run(2 -a csv --bogus)
+run(3 -a csv ${DATA}/data/does-not-exist)
+# a bad row is reported with its byte offset and makes the exit status 1; the rest decodes
+file(WRITE ${OUT_DIR}/bad.csv "t,ap,tag,rssi\n1,2,0x1,-50\n1,2,zz,-3\n3,4,0x2,-60\n")
+run(1 -a csv ${OUT_DIR}/bad.csv)
+if(NOT err MATCHES "offset 26: bad csv packet")
+  message(FATAL_ERROR "no offset in the error report:\n${err}")
+endif()
+if(NOT out MATCHES "\"frames_good\":2,\"frames_bad\":1")
+  message(FATAL_ERROR "unexpected counters:\n${out}")
+endif()
+run(0 -a csv -q --ap 9 ${DATA}/data/sample.csv)
