@@ -179,6 +179,30 @@ static void test_occupancy_site(void **state)
     trkd_site_plan_free(&sp);
 }
 
+static void test_thin_occupied_line_blocks_moves(void **state)
+{
+    trkd_site_plan_t sp;
+    trk_site_store_t st;
+    char err[512] = "";
+    void *ws;
+    uint32_t a, b;
+    (void)state;
+    /* A 10 cm occupied line at x 5.0..5.1 with a gap at y 4..5, mapped at 0.1 m, gridded at
+     * 1 m: every cell centre is free, but moves across the line are blocked outside the gap. */
+    assert_int_equal(trkd_site_load(DATA "thin_wall_site.json", &sp, err, sizeof err), TRK_OK);
+    ws = compile_or_die(&sp.plan, &st);
+    assert_non_null(ws);
+    assert_int_equal(st.site.n_cells, 60);
+    a = trk_site_cell_at(&st.site, 0, 4.5f, 0.5f);
+    b = trk_site_cell_at(&st.site, 0, 5.5f, 0.5f);
+    assert_false(reaches(&st.site, a, b));
+    a = trk_site_cell_at(&st.site, 0, 4.5f, 4.5f);
+    b = trk_site_cell_at(&st.site, 0, 5.5f, 4.5f);
+    assert_true(reaches(&st.site, a, b));
+    free(ws);
+    trkd_site_plan_free(&sp);
+}
+
 static void test_survey_csv(void **state)
 {
     trkd_site_plan_t sp;
@@ -251,6 +275,7 @@ int main(void)
         cmocka_unit_test(test_pgm_errors),
         cmocka_unit_test(test_occ_yaml_errors),
         cmocka_unit_test(test_occupancy_site),
+        cmocka_unit_test(test_thin_occupied_line_blocks_moves),
         cmocka_unit_test(test_survey_csv),
         cmocka_unit_test(test_doc_tree_yaml_and_getters),
     };

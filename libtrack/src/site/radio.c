@@ -102,10 +102,31 @@ float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt
     return trk__segment_loss(plan, floor, a, b, TRK_NO_DOOR, TRK_NO_DOOR);
 }
 
+/* Walk the segment through the occupancy map in steps of a quarter pixel: a move between two
+ * free cell centres must not jump over a thin occupied line (a 5 cm wall in a 1 m grid). */
+static int occ_segment_blocked(const trk_occmap_t *o, const trk_pt_t *a, const trk_pt_t *b)
+{
+    double dx = (double)b->x - a->x, dy = (double)b->y - a->y;
+    double len = sqrt(dx * dx + dy * dy), step = 0.25 * o->resolution_m;
+    uint32_t n = (uint32_t)ceil(len / step), i;
+    for (i = 0; i <= n; i++) {
+        double t = n ? (double)i / n : 0.0;
+        double cx = floor(((double)a->x + t * dx - o->x0) / o->resolution_m);
+        double cy = floor(((double)a->y + t * dy - o->y0) / o->resolution_m);
+        if (cx < 0 || cy < 0 || cx >= o->width || cy >= o->height ||
+            !o->walkable[(size_t)cy * o->width + (size_t)cx])
+            return 1;
+    }
+    return 0;
+}
+
 int trk__move_blocked(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
                       const trk_pt_t *b)
 {
     uint32_t i, k;
+
+    if (p->occ && p->occ->floor == floor && occ_segment_blocked(p->occ, a, b))
+        return 1;
 
     for (i = 0; i < p->n_walls; i++) {
         if (wall_crossed(p, &p->walls[i], floor, a, b))
