@@ -31,6 +31,17 @@ static void prv_on_drop(void *user, trkd_entity_t *e)
     trkd_track_drop(&a->track, e);
 }
 
+static void prv_on_tag(void *user, const trkd_entity_t *e, unsigned slot, int state, int64_t now_us)
+{
+    trkd_app_t *a = user;
+    char tag[32];
+    static const char *const names[] = {"reporting", "silent", "never seen"};
+    trkd_tagkey_format(e->keys[slot], tag, sizeof tag);
+    trkd_log(state == 0 ? TRKD_LOG_INFO : TRKD_LOG_WARN, "%s: tag %s %s", e->name, tag,
+             (unsigned)state < 3 ? names[state] : "?");
+    trkd_emit_tag(&a->emit, e, slot, state, now_us);
+}
+
 static void prv_on_frame(void *user, const trka_frame_t *f)
 {
     trkd_source_t *s = user;
@@ -223,6 +234,7 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg)
         trkd_log(TRKD_LOG_ERROR, "entity registry: %s", trk_status_str(st));
         return st;
     }
+    trkd_registry_set_tag_fn(&a->reg, prv_on_tag);
     st = trkd_track_init(&a->track, cfg->site, &cfg->tracker, &a->emit, err, sizeof err);
     if (st != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "%s", err);

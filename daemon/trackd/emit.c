@@ -73,6 +73,21 @@ void trkd_emit_position(trkd_emit_t *em, const trkd_position_t *p)
         em->errors++;
 }
 
+void trkd_emit_tag(trkd_emit_t *em, const trkd_entity_t *e, unsigned slot, int state, int64_t now_us)
+{
+    trkd_tag_status_t ts;
+
+    memset(&ts, 0, sizeof ts);
+    snprintf(ts.entity, sizeof ts.entity, "%s", e->name);
+    ts.tag = e->keys[slot].tag;
+    ts.tag_mode = e->keys[slot].mode;
+    ts.state = (trkd_tag_state_t)state;
+    ts.t_us = now_us;
+    ts.last_seen_us = e->tag_seen_us[slot];
+    if (em->pub && trkd_publish_tag(em->pub, &ts) != TRK_OK)
+        em->errors++;
+}
+
 size_t trkd_emit_pollfds(const trkd_emit_t *em, struct pollfd *fds, size_t cap)
 {
     return em->pub ? trkd_publish_pollfds(em->pub, fds, cap) : 0;

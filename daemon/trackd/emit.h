@@ -42,6 +42,12 @@ void trkd_emit_close(trkd_emit_t *em);
 void trkd_emit_position(trkd_emit_t *em, const struct trkd_position *p);
 
 /**
+ * @brief Publishes a configured tag's new state (TAG object, MQTT).
+ * @param state trkd_tag_state_t value (reporting, silent, never_seen).
+ */
+void trkd_emit_tag(trkd_emit_t *em, const trkd_entity_t *e, unsigned slot, int state, int64_t now_us);
+
+/**
  * @brief Writes {"class":"MEASUREMENT","entity":..,"t":..,"tags":[{"tag":..,"body":..,
  *        "aps":[[ap,rss],..]},..]} with RSS to 2 decimals, strongest AP first.
  */

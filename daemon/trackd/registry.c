@@ -138,6 +138,43 @@ static void prv_entity_clear(trkd_entity_t *e)
     memset(e->dedup, 0, sizeof e->dedup);
 }
 
+void trkd_registry_set_tag_fn(trkd_registry_t *r, trkd_tag_fn on_tag)
+{
+    r->on_tag = on_tag;
+}
+
+/* Tag states are reported for configured tags only: an unknown tag's entity comes and goes
+ * with the tag itself. The statuses are TRKD_TAG_* of position.h (0, 1, 2). */
+static void prv_tag_state(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int state, int64_t now_us)
+{
+    if (!e->configured || e->tag_state[slot] == state)
+        return;
+    e->tag_state[slot] = (uint8_t)state;
+    if (r->on_tag)
+        r->on_tag(r->user, e, slot, state, now_us);
+}
+
+static void prv_check_tags(trkd_registry_t *r, int64_t now_us)
+{
+    if (r->start_us == 0)
+        r->start_us = now_us;
+    if (now_us < r->next_tag_check_us)
+        return;
+    /* Once per second is precise enough for a timeout of seconds, and cheap with many tags. */
+    r->next_tag_check_us = now_us + 1000000;
+    for (unsigned i = 0; i < r->cfg.n_entities; i++) {
+        trkd_entity_t *e = &r->ent[i];
+        for (unsigned t = 0; t < e->n_tags; t++) {
+            if (e->tag_seen_us[t] == 0) {
+                if (now_us - r->start_us >= r->cfg.timeout_us)
+                    prv_tag_state(r, e, t, 2, now_us);
+            } else if (now_us - e->tag_seen_us[t] >= r->cfg.timeout_us) {
+                prv_tag_state(r, e, t, 1, now_us);
+            }
+        }
+    }
+}
+
 trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
                                 trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user)
 {
@@ -181,6 +218,7 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
             e->configured = 1;
             snprintf(e->name, sizeof e->name, "%s", c->name);
             e->n_tags = c->n_tags;
+            memset(e->tag_state, TRKD_TAG_UNREPORTED, sizeof e->tag_state);
             for (unsigned t = 0; t < c->n_tags; t++) {
                 e->keys[t] = c->tags[t].key;
                 snprintf(e->body[t], sizeof e->body[t], "%s", c->tags[t].body);
@@ -277,6 +315,8 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
     }
     e->active = 1;
     e->last_heard_us = now_us;
+    e->tag_seen_us[slot] = now_us;
+    prv_tag_state(r, e, slot, 0, now_us);
     if (trkd_aggwin_add(w, slot, ap, rss_dbm) != TRK_OK) {
         r->stats.ap_overflow++;
         return TRKD_FRAME_AP_OVERFLOW;
@@ -354,6 +394,7 @@ static void prv_drop(trkd_registry_t *r, trkd_entity_t *e)
 void trkd_registry_advance(trkd_registry_t *r, int64_t now_us)
 {
     prv_close_until(r, now_us, 0);
+    prv_check_tags(r, now_us);
     for (unsigned i = 0; i < r->n_ent; i++) {
         trkd_entity_t *e = &r->ent[i];
         int open = 0;

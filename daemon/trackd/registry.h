@@ -64,6 +64,8 @@ typedef struct trkd_entity {
     trkd_tagkey_t keys[TRK_MAX_TAGS];
     char body[TRK_MAX_TAGS][TRKD_BODY_MAX];
     trkd_dedup_t dedup[TRK_MAX_TAGS];
+    int64_t tag_seen_us[TRK_MAX_TAGS];   /**< last time each tag was heard, 0 = never */
+    uint8_t tag_state[TRK_MAX_TAGS];     /**< trkd_tag_state_t last reported, TRKD_TAG_UNREPORTED before */
     trkd_aggwin_t win[TRKD_AGG_NWIN];
     int64_t last_heard_us;
     void *track;            /**< owned by the tracking glue */
@@ -80,6 +82,16 @@ typedef void (*trkd_meas_fn)(void *user, trkd_entity_t *e, int64_t t_us, const t
 /** Called when an entity is dropped after its silence timeout (or at shutdown). */
 typedef void (*trkd_drop_fn)(void *user, trkd_entity_t *e);
 
+/** tag_state before any status was reported. The other values are position.h's
+ *  trkd_tag_state_t: 0 reporting, 1 silent, 2 never_seen. */
+#define TRKD_TAG_UNREPORTED 0xFF
+/**
+ * Called when a configured tag changes state: reporting (heard, first time or after a
+ * silence), silent (not heard for the silence timeout), never_seen (not heard during the
+ * first silence timeout since the start). @p state is a trkd_tag_state_t value.
+ */
+typedef void (*trkd_tag_fn)(void *user, const trkd_entity_t *e, unsigned slot, int state, int64_t now_us);
+
 typedef struct trkd_registry {
     trkd_registry_cfg_t cfg;
     trkd_entity_cfg_t *ecfg;
@@ -90,7 +102,10 @@ typedef struct trkd_registry {
     size_t hash_mask;
     trkd_meas_fn on_meas;
     trkd_drop_fn on_drop;
+    trkd_tag_fn on_tag;
     void *user;
+    int64_t start_us;       /* first clock value seen by advance(), 0 before */
+    int64_t next_tag_check_us;
     trkd_registry_stats_t stats;
     trk_meas_t meas;        /* scratch, too large for small stacks */
 } trkd_registry_t;
@@ -112,6 +127,9 @@ typedef enum trkd_frame_result {
  */
 trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
                                 trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user);
+
+/** @brief Sets the tag status callback (optional). */
+void trkd_registry_set_tag_fn(trkd_registry_t *r, trkd_tag_fn on_tag);
 
 /** @brief Frees what init allocated (no callbacks). Safe on a zeroed registry. */
 void trkd_registry_free(trkd_registry_t *r);

@@ -5,7 +5,8 @@
  * 50 ms, as a USB CDC port does.
  *
  *   trkd-gen-capture SITE.site SCENARIO OUT.trkcap
- * Scenarios: sensniff nrf node candump multi garbage (see prv_scenarios below).
+ * Scenarios: sensniff nrf ti node candump multi garbage (regression captures), crowd
+ * (benchmark input: 100 people, 60 s).
  */
 #include <inttypes.h>
 #include <math.h>
@@ -23,7 +24,7 @@
 
 #define T0_US INT64_C(1700000000000000)
 #define MAX_PORTS 8
-#define MAX_TAGS 8
+#define MAX_TAGS 128
 
 typedef struct { float x, y; } pt_t;
 
@@ -216,6 +217,16 @@ static int prv_scenario(scen_t *s, const char *name)
         s->ports[0].garbage = 1;
         s->ports[1].garbage = 1;
         s->tags[s->n_tags++] = (tag_t){0x11f4, 0, 0};
+    } else if (strcmp(name, "crowd") == 0) {
+        /* Benchmark input (not a regression capture): 100 people, one tag each, 60 s. */
+        s->notes = "100 people (tags 0x5000..0x5063, one each) on four sensniff sniffers, 60 s";
+        s->seconds = 60;
+        prv_port(s, "ap11", "sensniff", 11);
+        prv_port(s, "ap12", "sensniff", 12);
+        prv_port(s, "ap13", "sensniff", 13);
+        prv_port(s, "ap14", "sensniff", 14);
+        for (int i = 0; i < 100; i++)
+            s->tags[s->n_tags++] = (tag_t){(uint16_t)(0x5000 + i), i % 3, 0};
     } else {
         return -1;
     }
@@ -292,7 +303,7 @@ int main(int argc, char **argv)
                 pt_t p;
                 if ((t - T0_US) % pkt_us != (k * 10000) % pkt_us)
                     continue;
-                p = prv_pos(tg->path, (double)(t - T0_US) / 1e6);
+                p = prv_pos(tg->path, (double)(t - T0_US) / 1e6 + (k >= 8 ? 0.37 * k : 0.0));
                 seq[k]++;
                 for (uint16_t a = 0; a < site->n_aps; a++) {
                     float rss;

@@ -258,6 +258,37 @@ static void test_registry_finish_order(void **st)
     trkd_registry_free(&r);
 }
 
+static int g_tag_events[3];
+static void on_tag(void *u, const trkd_entity_t *e, unsigned slot, int state, int64_t now)
+{
+    (void)u; (void)e; (void)slot; (void)now;
+    g_tag_events[state]++;
+}
+
+static void test_registry_tag_states(void **st)
+{
+    static trkd_registry_t r;
+    trkd_registry_cfg_t c;
+    trkd_entity_cfg_t e;
+    (void)st;
+    memset(g_tag_events, 0, sizeof g_tag_events);
+    prv_cfg(&c, &e, 0, 0);
+    assert_int_equal(trkd_registry_init(&r, &c, NULL, NULL, NULL), TRK_OK);
+    trkd_registry_set_tag_fn(&r, on_tag);
+    trkd_registry_advance(&r, T0);
+    trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0, T0);
+    trkd_registry_frame(&r, K(0x2201), 11, 1, 2, -50, T0 + 100000, T0 + 100000);
+    assert_int_equal(g_tag_events[0], 1);   /* reporting, once */
+    trkd_registry_advance(&r, T0 + 6 * S);  /* timeout 5 s: 0x2201 silent, 0x2202 never seen */
+    assert_int_equal(g_tag_events[1], 1);
+    assert_int_equal(g_tag_events[2], 1);
+    trkd_registry_advance(&r, T0 + 8 * S);  /* no repeats */
+    assert_int_equal(g_tag_events[1] + g_tag_events[2], 2);
+    trkd_registry_frame(&r, K(0x2201), 11, 1, 3, -50, T0 + 9 * S, T0 + 9 * S);
+    assert_int_equal(g_tag_events[0], 2);   /* reporting again */
+    trkd_registry_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -271,6 +302,7 @@ int main(void)
         cmocka_unit_test(test_registry_unknown_bounded),
         cmocka_unit_test(test_registry_duplicate_tag_rejected),
         cmocka_unit_test(test_registry_finish_order),
+        cmocka_unit_test(test_registry_tag_states),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
