@@ -9,6 +9,7 @@
 
 #include "log.h"
 #include "position.h"
+#include "siteload.h"
 #include "trk/sitefile.h"
 
 /* Per-entity state hung on trkd_entity_t::track. */
@@ -55,6 +56,36 @@ static trk_status_t prv_read_file(const char *path, void **buf, size_t *len, cha
     return TRK_OK;
 }
 
+static int prv_is_json(const char *p)
+{
+    size_t n = strlen(p);
+    return (n > 5 && strcmp(p + n - 5, ".json") == 0) || (n > 5 && strcmp(p + n - 5, ".yaml") == 0);
+}
+
+static trk_status_t prv_compile(trkd_track_t *tr, const char *path, char *err, size_t errlen)
+{
+    size_t ws = 0;
+    trk_status_t st;
+
+    tr->plan = calloc(1, sizeof *tr->plan);
+    if (!tr->plan)
+        return TRK_E_NOMEM;
+    st = trkd_site_load(path, tr->plan, err, errlen);
+    if (st != TRK_OK)
+        return st;
+    st = trk_site_compile_size(&tr->plan->plan, &ws);
+    if (st == TRK_OK) {
+        tr->site_buf = malloc(ws ? ws : 1);
+        if (!tr->site_buf)
+            st = TRK_E_NOMEM;
+    }
+    if (st == TRK_OK)
+        st = trk_site_compile(&tr->plan->plan, tr->site_buf, ws, &tr->store, NULL);
+    if (st != TRK_OK)
+        snprintf(err, errlen, "%s: cannot compile the site: %s", path, trk_status_str(st));
+    return st;
+}
+
 trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_tracker_cfg_t *cfg,
                              trkd_emit_t *emit, char *err, size_t errlen)
 {
@@ -66,14 +97,22 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
     tr->cfg = *cfg;
     if (!site_path || !site_path[0])
         return TRK_OK;
-    st = prv_read_file(site_path, &tr->site_buf, &len, err, errlen);
-    if (st != TRK_OK)
-        return st;
-    st = trk_sitefile_load(tr->site_buf, len, &tr->store);
-    if (st != TRK_OK) {
-        snprintf(err, errlen, "%s: not a loadable site file: %s", site_path, trk_status_str(st));
-        trkd_track_free(tr);
-        return st;
+    if (prv_is_json(site_path)) {
+        st = prv_compile(tr, site_path, err, errlen);
+        if (st != TRK_OK) {
+            trkd_track_free(tr);
+            return st;
+        }
+    } else {
+        st = prv_read_file(site_path, &tr->site_buf, &len, err, errlen);
+        if (st != TRK_OK)
+            return st;
+        st = trk_sitefile_load(tr->site_buf, len, &tr->store);
+        if (st != TRK_OK) {
+            snprintf(err, errlen, "%s: not a loadable site file: %s", site_path, trk_status_str(st));
+            trkd_track_free(tr);
+            return st;
+        }
     }
     tr->site = &tr->store.site;
     st = trk_tracker_mem_size(cfg, &tr->tracker_size);
@@ -213,6 +252,11 @@ void trkd_track_drop(trkd_track_t *tr, trkd_entity_t *e)
 
 void trkd_track_free(trkd_track_t *tr)
 {
+    if (tr->plan) {
+        trkd_site_plan_free(tr->plan);
+        free(tr->plan);
+        tr->plan = NULL;
+    }
     free(tr->site_buf);
     free(tr->scratch_buf);
     free(tr->sm);

@@ -19,8 +19,11 @@
 
 #define TRKD_HIST (TRK_TRACKER_MAX_LAG + 2)
 
+struct trkd_site_plan;
+
 typedef struct trkd_track {
     void *site_buf;
+    struct trkd_site_plan *plan; /**< site JSON compiled at start: the plan the tables point into */
     trk_site_store_t store;
     const trk_site_t *site;   /**< NULL: no tracking */
     void *scratch_buf;
@@ -35,7 +38,9 @@ typedef struct trkd_track {
 } trkd_track_t;
 
 /**
- * @brief Loads the compiled site (if @p site_path is not "") and sizes the trackers.
+ * @brief Loads the site (if @p site_path is not "") and sizes the trackers. A path ending in
+ *        ".json" or ".yaml" is a site JSON (docs/site-format.md), compiled here at start
+ *        (the gateway compiles it itself); anything else is a compiled site file.
  * @return TRK_OK; TRK_E_IO (cannot read the file); errors of trk_sitefile_load(),
  *         trk_tracker_mem_size(); TRK_E_NOMEM. A message is written to err.
  */
