@@ -225,12 +225,51 @@ static void test_ordering(void **state)
     assert_true(hmed < 70.0);             /* eq. 3.5 beats a random heading (median 90 deg) */
 }
 
+/* Eq. 3.5/3.6 on the tracker's own positions: walking east gives heading 0 once K positions
+ * are known, standing still keeps it, turning north moves it to +90 deg; trk_body_observe()
+ * hands the published heading to the compensation. */
+static void test_heading_from_positions(void **state)
+{
+    static run_out_t o;
+    trk_tracker_cfg_t cfg;
+    trk_body_t body;
+    uint32_t k, n = 0, a;
+    float path[][2] = {{1.5f, 6.5f}, {2.5f, 6.5f}, {3.5f, 6.5f}, {4.5f, 6.5f}, {5.5f, 6.5f},
+                       {6.5f, 6.5f}, {6.5f, 6.5f}, {6.5f, 6.5f}, {6.5f, 6.5f}, {6.5f, 6.5f},
+                       {8.5f, 6.5f}, {8.5f, 7.5f}, {8.5f, 8.5f}, {8.5f, 9.5f}, {8.5f, 10.5f},
+                       {8.5f, 11.5f}};
+    (void)state;
+    for (k = 0; k < sizeof(path) / sizeof(path[0]); k++) {
+        uint32_t c = synth_cell_at(&g_site, path[k][0], path[k][1]);
+        trk_meas_clear(&g_meas[k], 7, (double)k);
+        for (a = 0; a < g_site.site.n_aps; a++) {
+            (void)trk_meas_add(&g_meas[k], 0, 101, g_site.aps[a].id,
+                               (float)g_site.rss[(size_t)c * g_site.site.n_aps + a] / TRK_RSS_SCALE);
+        }
+        n++;
+    }
+    trk_body_init(&body);
+    assert_int_equal(trk_body_add_tag(&body, 101, TRK_MOUNT_CHEST, NULL), TRK_OK);
+    trk_tracker_cfg_default(&cfg); /* noiseless map values: no compensation, exact cells */
+    run(&cfg, &body, n, &o);
+    for (k = 0; k < n; k++) {
+        assert_true(hypotf(o.rt[k].x - path[k][0], o.rt[k].y - path[k][1]) < 1e-3f);
+    }
+    assert_true(isnan(o.rt[0].heading));
+    for (k = 1; k <= 9; k++) {
+        assert_true(fabsf(o.rt[k].heading) < 1e-6f); /* east, kept while standing (k >= 5) */
+    }
+    assert_true(fabsf(o.rt[n - 1].heading - 1.5707963f) < 1e-5f); /* north once K = 4 steps north */
+    assert_true(body.heading == o.rt[n - 1].heading);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_without_compensation_identical),
         cmocka_unit_test(test_missing_and_silent_tags),
         cmocka_unit_test(test_ordering),
+        cmocka_unit_test(test_heading_from_positions),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
