@@ -188,8 +188,12 @@ static trk_status_t prv_open_replay(trkd_app_t *a, const trkd_source_cfg_t *rc)
         a->n_sources++;
     }
     a->virtual_clock = rc->speed <= 0;
-    trkd_log(TRKD_LOG_INFO, "replaying %s (%u sources) %s", rc->device, a->replay->hdr.n_sources,
-             a->virtual_clock ? "on a virtual clock, as fast as possible" : "at real speed");
+    if (a->virtual_clock)
+        trkd_log(TRKD_LOG_INFO, "replaying %s (%u sources) on a virtual clock, as fast as possible",
+                 rc->device, a->replay->hdr.n_sources);
+    else
+        trkd_log(TRKD_LOG_INFO, "replaying %s (%u sources) at %g x real speed", rc->device,
+                 a->replay->hdr.n_sources, rc->speed);
     return TRK_OK;
 }
 
