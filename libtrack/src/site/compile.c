@@ -68,7 +68,7 @@ static trk_status_t compute_sizes(const trk_plan_t *p, trk_floor_t *fl_tmp, size
     if (p->radio.model == TRK_RADIO_DOMINANT_PATH) {
         ok &= trk_size_add(&r, (size_t)p->n_aps * nd * TRK_DP_LAMBDAS, sizeof(trk_dp_label_t));
         t2 = trk__dp_ws_bytes(p);
-        ok &= trk_size_add(&t3, (nd + 31u) / 32u, sizeof(uint32_t));
+        ok &= trk_size_add(&t3, nd, sizeof(float));
     }
     t1 = trk__reach_temp_bytes(z->n_cells, step, p->grid.cell_m);
     if (!ok)
@@ -121,7 +121,7 @@ static int16_t to_centi(float rss, float cutoff)
     return (int16_t)v;
 }
 
-static void radio_map(const trk_site_t *s, uint32_t *vis, int16_t *rss)
+static void radio_map(const trk_site_t *s, float *leg, int16_t *rss)
 {
     const trk_plan_t *p = s->plan;
     const trk_radio_params_t *r = &p->radio;
@@ -132,20 +132,19 @@ static void radio_map(const trk_site_t *s, uint32_t *vis, int16_t *rss)
         trk_pt_t q;
         q.x = s->cells[c].x;
         q.y = s->cells[c].y;
-        if (dp) {
-            memset(vis, 0, ((nd + 31u) / 32u) * sizeof(uint32_t));
-            for (n = 0; n < nd; n++) {
-                trk_pt_t m;
-                if (p->doors[n].floor != s->cells[c].floor)
-                    continue;
-                m = trk__door_mid(&p->doors[n]);
-                if (trk__segment_loss(p, s->cells[c].floor, &m, &q, n, TRK_NO_DOOR) <= 0.0f)
-                    vis[n >> 5] |= 1u << (n & 31);
+        /* The last leg's wall loss does not depend on the AP: once per cell. */
+        for (n = 0; dp && n < nd; n++) {
+            trk_pt_t m;
+            if (p->doors[n].floor != s->cells[c].floor) {
+                leg[n] = 0.0f;
+                continue;
             }
+            m = trk__door_mid(&p->doors[n]);
+            leg[n] = trk__segment_loss(p, s->cells[c].floor, &m, &q, n, TRK_NO_DOOR);
         }
         for (a = 0; a < s->n_aps; a++) {
             float pl = trk__model_pl(s, a, &q, r->rx_height_m, s->cells[c].floor,
-                                     dp ? vis : NULL);
+                                     dp ? leg : NULL);
             rss[(size_t)c * s->n_aps + a] = to_centi(r->tx_dbm - pl, r->none_below_dbm);
         }
     }
@@ -262,7 +261,7 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     if (st != TRK_OK)
         return st;
     s->n_reach = n_reach;
-    radio_map(s, (uint32_t *)temp, rss);
+    radio_map(s, (float *)temp, rss);
     if (stats) {
         stats->n_cells = n_cells;
         stats->n_reach = n_reach;

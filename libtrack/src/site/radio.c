@@ -206,7 +206,7 @@ static float survey_resid(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, u
 }
 
 float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z,
-                    uint32_t floor, const uint32_t *vis_mask)
+                    uint32_t floor, const float *leg_loss)
 {
     const trk_plan_t *p = s->plan;
     const trk_radio_params_t *r = &p->radio;
@@ -216,7 +216,7 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     double dz = ((double)floor_z(p, a->floor) + a->z) - ((double)floor_z(p, floor) + z);
     float d = (float)sqrt(dx * dx + dy * dy + dz * dz);
     float nfl = (float)(a->floor > floor ? a->floor - floor : floor - a->floor);
-    float best;
+    float best, base;
     uint32_t n, k;
 
     if (d < r->d_min_m)
@@ -243,27 +243,22 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     default:
         break;
     }
-    /* Dominant path: the direct ray, or a bent path through door nodes whose last leg is
-     * unobstructed (see docs/site.md). */
+    /* Dominant path: the direct ray, or a bent path through door nodes; every leg, the last
+     * one included, may pass walls (see docs/site.md). */
     if (nfl > 0.0f)
         return trk_pl_log_distance(d, r) + nfl * r->floor_loss_db;
-    best = trk_pl_log_distance(d, r) +
-           trk__segment_loss(p, floor, &apt, q, TRK_NO_DOOR, TRK_NO_DOOR);
+    base = trk_pl_log_distance(d, r);
+    best = base + trk__segment_loss(p, floor, &apt, q, TRK_NO_DOOR, TRK_NO_DOOR);
     if (!s->aux || !s->aux->dp_labels)
         return best;
     for (n = 0; n < s->aux->n_dp_nodes; n++) {
         const trk_door_t *door = &p->doors[n];
         trk_pt_t m;
-        float lx, ly, leg;
+        float lx, ly, leg, wall;
         if (door->floor != floor)
             continue;
         m = trk__door_mid(door);
-        if (vis_mask) {
-            if (!(vis_mask[n >> 5] & (1u << (n & 31))))
-                continue;
-        } else if (trk__segment_loss(p, floor, &m, q, n, TRK_NO_DOOR) > 0.0f) {
-            continue;
-        }
+        wall = leg_loss ? leg_loss[n] : trk__segment_loss(p, floor, &m, q, n, TRK_NO_DOOR);
         lx = q->x - m.x;
         ly = q->y - m.y;
         leg = (float)sqrt((double)lx * lx + (double)ly * ly);
@@ -282,14 +277,15 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
             if (k > 0 && lb[-1].len_m == lb->len_m && lb[-1].add_db == lb->add_db &&
                 lb[-1].dir_x == lb->dir_x && lb[-1].dir_y == lb->dir_y)
                 continue;
-            /* Lower bound without the turn: skip labels that cannot win. */
-            if (lb->add_db >= best)
+            /* A bent path is never shorter than the straight line: lower bound without the
+             * log and the turn. */
+            if (base + lb->add_db + wall >= best)
                 continue;
             len = lb->len_m + leg;
             l3 = sqrt((double)len * len + dz * dz);
             if (l3 < r->d_min_m)
                 l3 = r->d_min_m;
-            pl = trk_pl_log_distance((float)l3, r) + lb->add_db +
+            pl = trk_pl_log_distance((float)l3, r) + lb->add_db + wall +
                  (leg > 1e-6f ? trk__interaction(r, lb->dir_x, lb->dir_y, lx, ly) : 0.0f);
             if (pl < best)
                 best = pl;

@@ -39,10 +39,10 @@ float trk__interaction(const trk_radio_params_t *r, float ax, float ay, float bx
 /* Lambda k of the dominant-path sweep. */
 float trk__dp_lambda(const trk_radio_params_t *r, uint32_t k);
 
-/* Evaluate the model at a point; vis_mask (bit n = door node n visible from q) may be
- * NULL to compute visibility on the fly. Returns path loss [dB]. */
+/* Evaluate the model at a point; leg_loss[n] (wall loss of door node n -> q) may be NULL to
+ * compute it on the fly. Returns path loss [dB]. */
 float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z,
-                    uint32_t floor, const uint32_t *vis_mask);
+                    uint32_t floor, const float *leg_loss);
 
 /* Survey fit + residuals (survey.c). resid: [n_points * n_aps]. */
 trk_status_t trk__survey_fit(const trk_plan_t *p, trk_ap_fit_t *fit, float *resid);
