@@ -2,7 +2,10 @@
  * compiled site files (the example office at 0.2/0.5/1/2 m, made by scripts/bench.sh with
  * track-site), or, without --site, on a synthetic office of the same size built here.
  *
- *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--laps N]
+ *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--repeat R] [--laps N]
+ *
+ * Times are the fastest of R replays of the same track per update (default 3), which keeps
+ * other processes' preemptions out of the numbers on a shared machine.
  *
  * Measurements come from the site's own radio model at the true (continuous) position
  * (trk_site_model_rss), so every grid sees the same signals. --default-only runs only MP 100
@@ -110,13 +113,22 @@ static double now_us(void)
 }
 
 typedef struct {
-    double us_mean, us_max, us_start, err_rt, err_sm, err_basic;
+    double us_mean, us_median, us_max, us_start, err_rt, err_sm, err_basic;
     size_t bytes, scratch;
     size_t updates;
 } result_t;
 
+static int cmp_dbl(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The track is replayed `repeat` times (the tracker is deterministic, so every replay does
+ * the same work) and each update keeps its fastest time: a preemption by another process
+ * would have to hit the same update in every replay to show. */
 static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, size_t n,
-               uint32_t mp, int timing, result_t *r)
+               uint32_t mp, int timing, int repeat, result_t *r)
 {
     trk_tracker_cfg_t cfg;
     trk_update_out_t o;
@@ -124,47 +136,58 @@ static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, s
     trk_tracker_t *t;
     trk_scratch_t *sc;
     void *buf, *sbuf;
+    double *best = malloc(n * sizeof(double)), *sorted = malloc(n * sizeof(double));
     size_t i, n_sm = 0, k;
     uint32_t nf;
+    int rep;
     double sum = 0.0, err_rt = 0.0, err_sm = 0.0, err_b = 0.0;
 
     trk_tracker_cfg_default(&cfg);
     cfg.max_paths = mp;
-    if (trk_tracker_mem_size(&cfg, &r->bytes) != TRK_OK ||
+    if (!best || !sorted || trk_tracker_mem_size(&cfg, &r->bytes) != TRK_OK ||
         trk_scratch_size(site, &r->scratch) != TRK_OK) {
         return -1;
     }
     buf = malloc(r->bytes);
     sbuf = malloc(r->scratch);
-    if (!buf || !sbuf || trk_tracker_init(buf, r->bytes, &cfg, site, &t) != TRK_OK ||
-        trk_scratch_init(sbuf, r->scratch, site, &sc) != TRK_OK) {
+    if (!buf || !sbuf || trk_scratch_init(sbuf, r->scratch, site, &sc) != TRK_OK) {
         return -1;
     }
-    r->us_max = 0.0;
-    for (i = 0; i < n; i++) {
-        double t0 = 0.0, dt;
-        memset(&o, 0, sizeof(o));
-        o.smoothed = sm;
-        o.smoothed_cap = TRK_TRACKER_MAX_LAG + 1;
-        if (timing) t0 = now_us();
-        if (trk_tracker_update(t, sc, &ms[i], 1.0, &o) != TRK_OK) return -1;
-        if (timing) {
-            dt = now_us() - t0;
-            if (i == 0) {
-                r->us_start = dt;
-            } else {
-                sum += dt;
-                if (dt > r->us_max) r->us_max = dt;
+    for (i = 0; i < n; i++) best[i] = INFINITY;
+    for (rep = 0; rep < (timing ? repeat : 1); rep++) {
+        if (trk_tracker_init(buf, r->bytes, &cfg, site, &t) != TRK_OK) return -1;
+        for (i = 0; i < n; i++) {
+            double t0 = 0.0, dt;
+            memset(&o, 0, sizeof(o));
+            o.smoothed = sm;
+            o.smoothed_cap = TRK_TRACKER_MAX_LAG + 1;
+            if (timing) t0 = now_us();
+            if (trk_tracker_update(t, sc, &ms[i], 1.0, &o) != TRK_OK) return -1;
+            if (timing) {
+                dt = now_us() - t0;
+                if (dt < best[i]) best[i] = dt;
+            }
+            if (rep > 0) continue;
+            err_rt += hypot(o.rt.x - walk[i].x, o.rt.y - walk[i].y);
+            for (k = 0; k < o.n_smoothed; k++, n_sm++) {
+                err_sm += hypot(sm[k].x - walk[n_sm].x, sm[k].y - walk[n_sm].y);
             }
         }
-        err_rt += hypot(o.rt.x - walk[i].x, o.rt.y - walk[i].y);
-        for (k = 0; k < o.n_smoothed; k++, n_sm++) {
+        if (trk_tracker_flush(t, sm, TRK_TRACKER_MAX_LAG + 1, &nf) != TRK_OK) return -1;
+        for (k = 0; rep == 0 && k < nf; k++, n_sm++) {
             err_sm += hypot(sm[k].x - walk[n_sm].x, sm[k].y - walk[n_sm].y);
         }
     }
-    if (trk_tracker_flush(t, sm, TRK_TRACKER_MAX_LAG + 1, &nf) != TRK_OK) return -1;
-    for (k = 0; k < nf; k++, n_sm++) {
-        err_sm += hypot(sm[k].x - walk[n_sm].x, sm[k].y - walk[n_sm].y);
+    r->us_max = 0.0;
+    r->us_start = best[0];
+    for (i = 1; i < n; i++) {
+        sum += best[i];
+        if (best[i] > r->us_max) r->us_max = best[i];
+        sorted[i - 1] = best[i];
+    }
+    if (n > 1) {
+        qsort(sorted, n - 1, sizeof(double), cmp_dbl);
+        r->us_median = sorted[(n - 1) / 2];
     }
     if (timing) {
         for (i = 0; i < n; i++) {
@@ -181,6 +204,8 @@ static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, s
     r->err_basic = err_b / (double)n;
     free(buf);
     free(sbuf);
+    free(best);
+    free(sorted);
     return 0;
 }
 
@@ -221,6 +246,7 @@ int main(int argc, char **argv)
     const char *csv_path = NULL, *sites[8];
     int default_only = 0, laps = 2, a, n_sites = 0, n_runs, ri;
     long only_mp = 0;
+    int repeat = 3;
     FILE *csv = NULL;
     size_t mi, n;
     pt_t *walk;
@@ -233,12 +259,15 @@ int main(int argc, char **argv)
             sites[n_sites++] = argv[++a];
         } else if (strcmp(argv[a], "--default-only") == 0) {
             default_only = 1;
+        } else if (strcmp(argv[a], "--repeat") == 0 && a + 1 < argc) {
+            repeat = atoi(argv[++a]);
+            if (repeat < 1) repeat = 1;
         } else if (strcmp(argv[a], "--mp") == 0 && a + 1 < argc) {
             only_mp = atol(argv[++a]);
         } else if (strcmp(argv[a], "--laps") == 0 && a + 1 < argc) {
             laps = atoi(argv[++a]);
         } else {
-            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--laps N]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--repeat R] [--laps N]\n", argv[0]);
             return 2;
         }
     }
@@ -263,21 +292,23 @@ int main(int argc, char **argv)
                 "# N strongest used = %d, L = %d. Columns:\n"
                 "# site: site file (or 'synthetic'); grid_m: cell pitch; mp: paths kept; n_cells: walkable cells;\n"
                 "# reach_avg: mean cells reachable per step; updates: updates timed (after the start update);\n"
-                "# us_mean/us_max: microseconds per update after the start; us_start: the robust start update;\n"
+                "# us_mean/us_median/us_max: microseconds per update after the start (each update: fastest of %d replays);\n"
+                "# us_start: the robust start update;\n"
                 "# tracker_bytes: trk_tracker_mem_size; scratch_bytes: trk_scratch_size;\n"
                 "# err_rt_m/err_smoothed_m/err_basic_m: mean distance to the true position of RT, smoothed, basic fingerprinting.\n",
                 n_sites > 0 ? "compiled site files (examples/office via track-site)" :
                               "a synthetic office 90x17 m (57 APs, free space + 3 dB/wall)",
-                HEARD, SIGMA, TRK_TRACKER_DEFAULT_STRONGEST, TRK_TRACKER_DEFAULT_LAG);
-        fprintf(csv, "site,grid_m,mp,n_cells,reach_avg,updates,us_mean,us_max,us_start,tracker_bytes,scratch_bytes,"
+                HEARD, SIGMA, TRK_TRACKER_DEFAULT_STRONGEST, TRK_TRACKER_DEFAULT_LAG, repeat);
+        fprintf(csv, "site,grid_m,mp,n_cells,reach_avg,updates,us_mean,us_median,us_max,us_start,tracker_bytes,scratch_bytes,"
                      "err_rt_m,err_smoothed_m,err_basic_m\n");
     }
     if (!default_only) {
         printf("tracker benchmark: %s, %zu updates, %d APs heard, 10 used, L = 9\n",
                n_sites > 0 ? "examples/office (compiled site files)" : "synthetic office 90 x 17 m, 57 APs",
                n, HEARD);
-        printf("%6s %5s %7s %6s %10s %10s %10s %8s %9s %7s %7s %7s\n", "grid", "MP", "cells", "reach",
-               "us_mean", "us_max", "us_start", "bytes", "scratch", "err_rt", "err_sm", "err_bas");
+        printf("(us: per update after the start, fastest of %d replays; err: mean distance to the truth [m])\n", repeat);
+        printf("%6s %5s %7s %6s %9s %9s %9s %9s %8s %9s %7s %7s %7s\n", "grid", "MP", "cells", "reach",
+               "us_mean", "us_med", "us_max", "us_start", "bytes", "scratch", "err_rt", "err_sm", "err_bas");
     }
     n_runs = n_sites > 0 ? n_sites : (int)(sizeof(grids) / sizeof(grids[0]));
     for (ri = 0; ri < n_runs; ri++) {
@@ -306,7 +337,7 @@ int main(int argc, char **argv)
             if (default_only && mps[mi] != 100) continue;
             if (only_mp > 0 && mps[mi] != (uint32_t)only_mp) continue;
             memset(&r, 0, sizeof(r));
-            if (run(site, walk, ms, n, mps[mi], !default_only, &r) != 0) {
+            if (run(site, walk, ms, n, mps[mi], !default_only, repeat, &r) != 0) {
                 fprintf(stderr, "run failed\n");
                 return 1;
             }
@@ -314,14 +345,14 @@ int main(int argc, char **argv)
                 printf("default run (%s, 1 m, MP 100, 10 APs): %zu updates\n", name, r.updates);
                 continue;
             }
-            printf("%6.1f %5" PRIu32 " %7" PRIu32 " %6.1f %10.2f %10.2f %10.2f %8zu %9zu %7.2f %7.2f %7.2f\n",
-                   site->cell_size_m, mps[mi], site->n_cells, reach, r.us_mean, r.us_max, r.us_start,
+            printf("%6.1f %5" PRIu32 " %7" PRIu32 " %6.1f %9.2f %9.2f %9.2f %9.2f %8zu %9zu %7.2f %7.2f %7.2f\n",
+                   site->cell_size_m, mps[mi], site->n_cells, reach, r.us_mean, r.us_median, r.us_max, r.us_start,
                    r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
             fflush(stdout);
             if (csv) {
-                fprintf(csv, "%s,%.1f,%" PRIu32 ",%" PRIu32 ",%.1f,%zu,%.3f,%.3f,%.3f,%zu,%zu,%.3f,%.3f,%.3f\n",
+                fprintf(csv, "%s,%.1f,%" PRIu32 ",%" PRIu32 ",%.1f,%zu,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%.3f,%.3f,%.3f\n",
                         name, site->cell_size_m, mps[mi], site->n_cells, reach, r.updates - 1, r.us_mean,
-                        r.us_max, r.us_start, r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
+                        r.us_median, r.us_max, r.us_start, r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
             }
         }
         if (ld != NULL) {
