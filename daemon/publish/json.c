@@ -33,9 +33,11 @@ static const char *tag_state_name(trkd_tag_state_t st)
 static cJSON *add_time(cJSON *obj, const char *key, int64_t t_us)
 {
     char txt[32];
-    int64_t ms = t_us >= 0 ? (t_us + 500) / 1000 : -((-t_us + 500) / 1000);
-    uint64_t a = ms < 0 ? (uint64_t)(-(ms + 1)) + 1u : (uint64_t)ms;
+    int64_t ms = t_us / 1000, rem = t_us % 1000; /* no overflow even at INT64_MAX */
+    uint64_t a;
 
+    ms += rem >= 500 ? 1 : rem <= -500 ? -1 : 0;
+    a = ms < 0 ? (uint64_t)(-(ms + 1)) + 1u : (uint64_t)ms;
     snprintf(txt, sizeof txt, "%s%" PRIu64 ".%03u", ms < 0 ? "-" : "", a / 1000u,
              (unsigned)(a % 1000u));
     return cJSON_AddRawToObject(obj, key, txt);

@@ -117,6 +117,7 @@ static void test_longest_position_fits(void **state)
     p.n_aps = 255;
     assert_int_equal(trkd_json_position(&p, buf, sizeof buf, NULL), TRK_OK);
     assert_int_equal(buf[0], '{');
+    assert_non_null(strstr(buf, "\"t\":9223372036854.776,"));
 }
 
 static void test_version(void **state)
