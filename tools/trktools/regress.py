@@ -137,7 +137,16 @@ def main(argv: Optional[List[str]] = None) -> int:
         subprocess.run([str(ts), "compile", args.site_json, "-o", str(site)], check=True,
                        capture_output=True)
         for name in args.scenario or sorted(SCENARIOS):
-            out = make(name, site, args.site_json, out_dir, args.speed, raw, tmp)
+            for attempt in range(3):
+                try:
+                    out = make(name, site, args.site_json, out_dir, args.speed, raw, tmp)
+                    break
+                except RuntimeError as e:
+                    # Another process may open a freed /dev/pts number it still retries
+                    # (a reconnecting daemon) and read some of the bytes: try again.
+                    print(f"regress: {e}; trying again", file=sys.stderr)
+            else:
+                return 1
             print(f"wrote {out}")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
