@@ -419,36 +419,27 @@ trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, siz
 
 trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
 {
-    unsigned n_replay = 0, n_live = 0, fast = 0, n_stdin = 0;
-    const trkd_source_cfg_t *bad = NULL;
+    const trkd_source_cfg_t *replay = NULL, *stdin_src = NULL;
+    unsigned n_live = 0;
 
     for (unsigned i = 0; i < c->n_sources; i++) {
         const trkd_source_cfg_t *s = &c->sources[i];
-        if (s->type == TRKD_SRC_REPLAY) {
-            n_replay++;
-            fast |= s->speed <= 0;
-            if (n_replay > 1)
-                bad = s;
-        } else {
+        const trkd_source_cfg_t **one = s->type == TRKD_SRC_REPLAY ? &replay
+                                        : s->type == TRKD_SRC_STDIN ? &stdin_src : NULL;
+        if (s->type != TRKD_SRC_REPLAY)
             n_live++;
-            if (s->type == TRKD_SRC_STDIN && ++n_stdin > 1)
-                bad = s;
+        if (one && *one) {
+            snprintf(err, errlen, "%s:%lu: key 'sources[%u]': at most one %s source", c->path, s->line, i,
+                     trkd_src_type_name(s->type));
+            return TRK_E_CONFIG;
         }
-        if (!bad && s->type == TRKD_SRC_REPLAY && n_replay == 1 && fast && n_live) {
-            bad = s;
-        }
+        if (one)
+            *one = s;
     }
-    if (n_replay && fast && n_live) {
-        for (unsigned i = 0; i < c->n_sources; i++)
-            if (c->sources[i].type == TRKD_SRC_REPLAY)
-                bad = &c->sources[i];
+    /* A virtual clock that jumps to each record's time cannot serve live ports as well. */
+    if (replay && replay->speed <= 0 && n_live) {
         snprintf(err, errlen, "%s:%lu: key 'sources': a replay as fast as possible runs on a virtual clock and "
-                 "cannot be mixed with live sources (use speed: real)", c->path, bad->line);
-        return TRK_E_CONFIG;
-    }
-    if (bad) {
-        snprintf(err, errlen, "%s:%lu: key 'sources': at most one %s source", c->path, bad->line,
-                 trkd_src_type_name(bad->type));
+                 "cannot be mixed with live sources (use speed: real)", c->path, replay->line);
         return TRK_E_CONFIG;
     }
     if (c->track_unknown && c->max_unknown == 0) {

@@ -16,7 +16,7 @@
 
 /* Signal handlers can only talk through process state: two flags and a self-pipe that
  * wakes poll(). */
-static volatile sig_atomic_t g_stop, g_reload;
+static volatile sig_atomic_t g_stop, g_reload, g_stats;
 static int g_pipe[2] = {-1, -1};
 
 static void prv_handler(int sig)
@@ -24,6 +24,8 @@ static void prv_handler(int sig)
     int saved = errno;
     if (sig == SIGHUP)
         g_reload = 1;
+    else if (sig == SIGUSR1)
+        g_stats = 1;
     else
         g_stop = 1;
     if (g_pipe[1] >= 0)
@@ -47,7 +49,7 @@ int trkd_loop_signals(void)
     sa.sa_handler = prv_handler;
     sigemptyset(&sa.sa_mask);
     if (sigaction(SIGTERM, &sa, NULL) != 0 || sigaction(SIGINT, &sa, NULL) != 0 ||
-        sigaction(SIGHUP, &sa, NULL) != 0)
+        sigaction(SIGHUP, &sa, NULL) != 0 || sigaction(SIGUSR1, &sa, NULL) != 0)
         return -1;
     sa.sa_handler = SIG_IGN;
     return sigaction(SIGPIPE, &sa, NULL);
@@ -221,6 +223,10 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
             return TRKD_LOOP_STOP;
         if (g_reload)
             return TRKD_LOOP_RELOAD;
+        if (g_stats) {
+            g_stats = 0;
+            trkd_app_stats(a);
+        }
         if (!prv_more_input(a))
             return TRKD_LOOP_DONE;
         fds[n].fd = g_pipe[0];

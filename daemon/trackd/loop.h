@@ -16,7 +16,8 @@ typedef enum trkd_loop_result {
     TRKD_LOOP_ERROR        /**< a damaged capture, or poll() failed */
 } trkd_loop_result_t;
 
-/** @brief Installs the signal handlers (TERM, INT, HUP; PIPE ignored). @return 0 or -1. */
+/** @brief Installs the signal handlers (TERM, INT, HUP, USR1 = log the counters; PIPE
+ *  ignored). @return 0 or -1. */
 int trkd_loop_signals(void);
 
 /** @brief Runs until input ends, a signal arrives or an error happens. */

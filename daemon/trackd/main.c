@@ -48,8 +48,9 @@ static void prv_usage(FILE *f)
             "      --list-adapters  list the adapters (sniffer protocols)\n"
             "  -V, --version        print the version\n"
             "  -h, --help           this help\n\n"
-            "Signals: SIGHUP reloads the configuration; SIGTERM/SIGINT flush the smoothed output\n"
-            "and exit 0. Exit status: 0 ok, 1 configuration error, 2 usage, 3 runtime error.\n");
+            "Signals: SIGHUP reloads the configuration; SIGUSR1 logs the counters; SIGTERM/SIGINT\n"
+            "flush the smoothed output and exit 0. "
+            "Exit status: 0 ok, 1 configuration error, 2 usage, 3 runtime error.\n");
 }
 
 static int prv_load(const prv_opts_t *o, trkd_config_t *c)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# stdin source, SIGHUP reload (an invalid file keeps the running configuration, a valid one
+# stdin source, SIGUSR1 counters, SIGHUP reload (an invalid file keeps the running configuration, a valid one
 # is applied) and SIGTERM (flush, exit 0).
 #   run_signals.sh "<emulator>" TRACKD SITE.site TESTDIR
 emu=$1 trackd=$2 site=$3 dir=$4
@@ -53,9 +53,11 @@ entities: [{id: alice, tags: [0x11f4]}, {id: bob, tags: [0x2201]}]
 EOC
 kill -HUP "$tpid"; sleep 1
 grep -q "configuration reloaded: 1 sources, 2 entities" "$tmp/err" || fail "valid reload not applied"
+kill -USR1 "$tpid"; sleep 1
+grep -q "aggregator: .* frames used" "$tmp/err" || fail "SIGUSR1 did not log the counters"
 kill -TERM "$tpid"
 wait "$tpid"; rc=$?; tpid=
 exec 3>&-
 [ $rc = 0 ] || fail "exit status $rc after SIGTERM"
 grep -q "stopping: flushing smoothed positions" "$tmp/err" || fail "SIGTERM not logged"
-echo "ok   SIGHUP (invalid kept, valid applied), SIGTERM exit 0"
+echo "ok   SIGHUP (invalid kept, valid applied), SIGUSR1 counters, SIGTERM exit 0"
