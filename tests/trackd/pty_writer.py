@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Feeds one source of a capture into a pseudo-terminal, as a sniffer on a USB port would.
 
-    pty_writer.py CAPTURE SOURCE NAMEFILE GOFILE SPEED
+    pty_writer.py CAPTURE SOURCE NAMEFILE GOFILE SPEED DONEFILE
 
 Writes the slave's path into NAMEFILE, waits for GOFILE to exist (trackd has been started),
-then writes the source's bytes paced by the capture's times divided by SPEED, and finally
-closes the pty (an unplug, as far as the reader can tell)."""
+then writes the source's bytes paced by the capture's times divided by SPEED, and closes
+the master side: an unplug, as far as the reader can tell (its /dev/pts node goes away).
+It keeps its own slave descriptor open until DONEFILE exists, so the kernel cannot hand
+the pty's number to another process meanwhile (trackd's retries would open that one)."""
 import os
 import pty
 import sys
@@ -14,7 +16,7 @@ import tty
 
 
 def main():
-    cap, source, namefile, gofile, speed = sys.argv[1:6]
+    cap, source, namefile, gofile, speed, donefile = sys.argv[1:7]
     speed = float(speed)
     chunks = []
     with open(cap) as f:
@@ -44,8 +46,11 @@ def main():
             time.sleep(delay)
         os.write(master, data)
     time.sleep(0.5)
-    os.close(slave)
     os.close(master)
+    deadline = time.monotonic() + 30
+    while not os.path.exists(donefile) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.close(slave)
 
 
 if __name__ == "__main__":

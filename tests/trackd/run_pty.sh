@@ -11,7 +11,7 @@ cleanup() { [ -n "$wpid" ] && kill "$wpid" 2>/dev/null; [ -n "$tpid" ] && kill "
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; echo "--- trackd stderr"; cat "$tmp/err"; echo "--- trackd stdout"; head -n 20 "$tmp/out"; exit 1; }
 
-python3 "$dir/pty_writer.py" "$dir/captures/sensniff.trkcap" ap11 "$tmp/name" "$tmp/go" 10 &
+python3 "$dir/pty_writer.py" "$dir/captures/sensniff.trkcap" ap11 "$tmp/name" "$tmp/go" 10 "$tmp/done" &
 wpid=$!
 i=0
 while [ ! -f "$tmp/name" ]; do
@@ -39,25 +39,28 @@ $emu "$trackd" -c "$tmp/pty.yaml" --site "$site" >"$tmp/out" 2>"$tmp/err" &
 tpid=$!
 sleep 1
 touch "$tmp/go"
-wait "$wpid"; wrc=$?; wpid=
-[ $wrc = 0 ] || fail "the writer failed ($wrc)"
-# After the unplug, give trackd time for a retry round (every 2 s). Not longer: the kernel
-# may give the freed /dev/pts number to another process, which trackd would then read.
-sleep 3
+# Wait for the unplug (the writer closes the master and its pty node disappears).
+i=0
+while [ -e "$dev" ]; do
+  i=$((i + 1)); [ $i -gt 200 ] && fail "the pty never went away"
+  sleep 0.1
+done
+# Give trackd time for two (failing, silent) retry rounds, every 2 s.
+sleep 5
 kill -TERM "$tpid"
 wait "$tpid"; rc=$?; tpid=
+touch "$tmp/done"
+wait "$wpid"; wrc=$?; wpid=
+[ $wrc = 0 ] || fail "the writer failed ($wrc)"
 [ $rc = 0 ] || fail "trackd exited with $rc after SIGTERM (expected 0)"
 grep -q "pty0: $dev opened (termios" "$tmp/err" || fail "no log line saying the termios path was used"
-# One 'lost' line per loss, none per failed retry. (A retry may succeed: the kernel can hand
-# the same /dev/pts number to another process's new pty; each such reopen is logged too.)
-lost=$(grep -c 'pty0: lost' "$tmp/err")
-opened=$(grep -c "pty0: $dev opened" "$tmp/err")
-[ "$lost" -ge 1 ] && [ "$lost" -le "$opened" ] || fail "expected one 'lost' line per open, got $lost lost / $opened opened"
+# One 'lost' line for the unplug, none for the failed retries.
+[ "$(grep -c 'pty0: lost' "$tmp/err")" = 1 ] || fail "expected exactly one 'lost' log line"
+[ "$(grep -c "pty0: $dev opened" "$tmp/err")" = 1 ] || fail "expected exactly one 'opened' log line"
 grep -q '"class":"MEASUREMENT","entity":"alice"' "$tmp/out" || fail "no measurement of alice"
 grep -q '\[11,-' "$tmp/out" || fail "no RSS from AP 11 in the measurements"
 grep -q '"class":"POSITION","entity":"alice".*"kind":"rt"' "$tmp/out" || fail "no real-time position"
 grep -q '"class":"POSITION","entity":"alice".*"kind":"smoothed"' "$tmp/out" || fail "no smoothed position (SIGTERM flush)"
 frames=$(grep -o 'pty0: [0-9]* bytes, [0-9]* frames' "$tmp/err" | awk '{print $4}')
-# >= : a reopened /dev/pts number may belong to another process's pty by then.
-[ "${frames:-0}" -ge 200 ] || fail "expected all 200 frames of ap11 to be decoded, got ${frames:-none}"
+[ "${frames:-0}" = 200 ] || fail "expected all 200 frames of ap11 to be decoded, got ${frames:-none}"
 echo "ok   pty: $(grep -c POSITION "$tmp/out") positions, $frames frames"
