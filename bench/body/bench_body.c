@@ -6,7 +6,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include "body_sim.h"
+#include "../tracker/test_util.h"
 
 #define MAX_SEEDS 50
 #define POOL (SIM_MAX_STEPS * MAX_SEEDS * 3)
@@ -63,6 +65,85 @@ static void rowimp(const stats_t *a, const stats_t *b)
 {
     printf(" %5.1f %5.1f %5.1f %5.1f", imp(a->mu, b->mu), imp(a->sd, b->sd), imp(a->p50, b->p50),
            imp(a->p95, b->p95));
+}
+
+/* CPU time per update [us] of 3 tags x 10 strongest APs on the 90 x 17 m office (1 m grid,
+ * 57 APs, MP 100), walking the corridor and back, with model NONE (no hook), o/u and table. */
+static void bench_cost(void)
+{
+    static const char *const names[3] = {"none (no hook)", "o/u", "table"};
+    static trk_body_table_t tab;
+    static trk_meas_t ms[176];
+    trk_position_t sm[TRK_TRACKER_DEFAULT_LAG + 1u];
+    synth_site_t office;
+    uint32_t k, n = 0, model, b, a;
+    rng_t rng;
+    rng.s = 7;
+    if (synth_build_office(1.0f, &office) != 0) return;
+    for (k = 0; k < 176; k++, n++) {
+        float x = k < 88 ? 1.5f + (float)k : 88.5f - (float)(k - 88);
+        uint32_t c = synth_cell_at(&office, x, 7.5f);
+        trk_meas_clear(&ms[k], 7, (double)k);
+        for (b = 0; b < 3; b++) {
+            for (a = 0; a < office.site.n_aps && a < TRK_MAX_MEAS_APS; a++) {
+                float v = (float)office.rss[(size_t)c * office.site.n_aps + a] / TRK_RSS_SCALE;
+                (void)trk_meas_add(&ms[k], b, 101 + b, office.aps[a].id, v + 4.0f * (float)rng_gauss(&rng));
+            }
+        }
+    }
+    (void)trk_body_table_parametric(&tab, 12.0f, 1.5f, 1.0f, 72, 19);
+    (void)trk_body_table_normalize(&tab, 6.0f);
+    printf("\nCost: 3 tags x 10 strongest of 57 APs, 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
+           (unsigned)n);
+    for (model = 0; model < 3; model++) {
+        trk_tracker_cfg_t cfg;
+        trk_body_t body;
+        trk_tracker_t *t;
+        trk_scratch_t *s;
+        size_t tsz, ssz;
+        void *tb, *sb;
+        clock_t c0;
+        double us;
+        trk_body_init(&body);
+        body.model = model;
+        for (b = 0; b < 3; b++) {
+            static const uint32_t mounts[3] = {TRK_MOUNT_CHEST, TRK_MOUNT_BACK, TRK_MOUNT_RIGHT_WRIST};
+            uint32_t idx;
+            (void)trk_body_add_tag(&body, 101 + b, mounts[b], &idx);
+            body.tags[idx].table = &tab;
+        }
+        trk_tracker_cfg_default(&cfg);
+        (void)trk_body_install(&body, &cfg);
+        (void)trk_tracker_mem_size(&cfg, &tsz);
+        (void)trk_scratch_size(&office.site, &ssz);
+        tb = malloc(tsz);
+        sb = malloc(ssz);
+        if (tb == NULL || sb == NULL || trk_tracker_init(tb, tsz, &cfg, &office.site, &t) != TRK_OK ||
+            trk_scratch_init(sb, ssz, &office.site, &s) != TRK_OK) {
+            free(tb);
+            free(sb);
+            break;
+        }
+        c0 = clock();
+        for (k = 0; k < n; k++) {
+            trk_update_out_t out;
+            memset(&out, 0, sizeof(out));
+            out.smoothed = sm;
+            out.smoothed_cap = cfg.lag + 1u;
+            (void)trk_body_prepare(&body, &ms[k]);
+            if (trk_tracker_update(t, s, &ms[k], 1.0, &out) != TRK_OK || !out.has_rt) {
+                printf("  update %u failed\n", (unsigned)k);
+                break;
+            }
+            if (k + 1 == n) printf("  (last update: %u paths, error %.1f m)\n", (unsigned)out.n_paths, (double)fabsf(out.rt.x - 88.5f + (float)(k - 88)));
+            trk_body_observe(&body, &out);
+        }
+        us = (double)(clock() - c0) / CLOCKS_PER_SEC * 1e6 / n;
+        printf("  %-16s %8.0f us/update\n", names[model], us);
+        free(tb);
+        free(sb);
+    }
+    synth_free(&office);
 }
 
 int main(int argc, char **argv)
@@ -157,5 +238,6 @@ int main(int argc, char **argv)
                (unsigned)nt, h.p50, h.sd);
     }
     synth_free(&site);
+    bench_cost();
     return 0;
 }

@@ -389,6 +389,30 @@ static void test_hook_value(void **state)
     assert_true(fabsf(el - atan2f(1.2f, 5.0f)) < 1e-5f);
     assert_int_equal(trk_body_angles(&site, 2, 1, 0.0f, 1.3f, &az, &el), TRK_E_ARG);
 
+    /* The o/u hook (by the AP's side of the tag) agrees with eq. 3.8 on the angle. */
+    {
+        int h;
+        for (h = 0; h < 360; h++) {
+            float hd = ((float)h + 0.37f) * DEG;
+            uint32_t c, a, slot;
+            out.rt.heading = hd;
+            trk_body_observe(&b, &out);
+            for (c = 0; c < 2; c++) {
+                for (a = 0; a < 2; a++) {
+                    for (slot = 0; slot < 2; slot++) {
+                        const trk_body_tag_t *tg = &b.tags[b.slot_tag[slot]];
+                        assert_int_equal(trk_body_angles(&site, c, a, hd + tg->normal_deg * DEG,
+                                                         tg->height_m, &az, &el), TRK_OK);
+                        assert_true(trk_body_comp(&b, &site, c, c, slot, a) ==
+                                    tg->offset_db + trk_body_ou(az, b.comp_db));
+                    }
+                }
+            }
+        }
+        out.rt.heading = 0.0f;
+        trk_body_observe(&b, &out);
+    }
+
     /* Table model: chest facing the AP gets the table's front value. */
     assert_int_equal(trk_body_table_parametric(&tab, 12.0f, 1.5f, 1.0f, 72, 19), TRK_OK);
     assert_int_equal(trk_body_table_normalize(&tab, 6.0f), TRK_OK);

@@ -123,6 +123,8 @@ typedef struct trk_body {
     uint32_t reports[TRK_MAX_TAGS];   /**< per configured tag: measurements it appeared in */
     uint32_t last_seen[TRK_MAX_TAGS]; /**< per configured tag: n_updates when it last appeared (0: never) */
     int16_t slot_tag[TRK_MAX_TAGS];   /**< measurement slot -> configured tag index, or -1 */
+    float n_cos[TRK_MAX_TAGS];        /**< per configured tag: cos of its normal's direction (heading + normal) */
+    float n_sin[TRK_MAX_TAGS];        /**< ... and its sin; refreshed by prepare, observe and set_heading */
 } trk_body_t;
 
 /** Sets @p b to an entity with no tags, model NONE and the defaults above. @p b must not be NULL. */
@@ -240,7 +242,8 @@ float trk_body_ou(float az_rad, float comp_db);
 /**
  * @brief Direction from a tag at the centre of @p cell, at @p height_m, whose normal points
  * to @p normal_rad, to AP @p ap of @p site.
- * @param az_rad receives the azimuth relative to the normal, in (-pi, pi]
+ * @param az_rad receives the azimuth relative to the normal, in (-pi, pi]; 0 for an AP
+ *               straight above or below the cell centre (counted as in front)
  * @param el_rad receives the elevation, in [-pi/2, pi/2]
  * @return TRK_OK; TRK_E_ARG for NULL pointers, out-of-range indices or a non-finite angle.
  */

@@ -172,6 +172,18 @@ trk_status_t trk_body_install(trk_body_t *b, trk_tracker_cfg_t *cfg)
     return TRK_OK;
 }
 
+/* The o/u model only needs the side of the tag an AP is on: caching the normal's direction
+ * per tag spares the hook a cosf/sinf/atan2f per (cell, tag, AP) pair. */
+static void prv_refresh(trk_body_t *b)
+{
+    uint32_t i;
+    for (i = 0; i < b->n_tags && i < TRK_MAX_TAGS; i++) {
+        float a = b->heading + b->tags[i].normal_deg * TRK_PRV_DEG;
+        b->n_cos[i] = cosf(a);
+        b->n_sin[i] = sinf(a);
+    }
+}
+
 trk_status_t trk_body_prepare(trk_body_t *b, const trk_meas_t *m)
 {
     uint32_t s, i, unknown = 0;
@@ -204,6 +216,7 @@ trk_status_t trk_body_prepare(trk_body_t *b, const trk_meas_t *m)
         }
     }
     b->n_unknown_tags = unknown;
+    prv_refresh(b);
     return TRK_OK;
 }
 
@@ -218,6 +231,7 @@ void trk_body_observe(trk_body_t *b, const trk_update_out_t *out)
     if (out->has_rt) {
         b->heading = out->rt.heading;
     }
+    prv_refresh(b);
 }
 
 trk_status_t trk_body_set_heading(trk_body_t *b, float heading_rad)
@@ -229,6 +243,7 @@ trk_status_t trk_body_set_heading(trk_body_t *b, float heading_rad)
         return TRK_E_STATE;
     }
     b->heading = heading_rad;
+    prv_refresh(b);
     return TRK_OK;
 }
 

@@ -30,9 +30,9 @@ trk_status_t trk_body_angles(const trk_site_t *site, uint32_t cell, uint32_t ap,
     a = &site->aps[ap];
     dx = a->x - c->x;
     dy = a->y - c->y;
-    /* Straight above or below the tag the azimuth is undefined; atan2(0, 0) = 0 keeps it
-     * finite, and the elevation (+-90 deg) then dominates any sensible table. */
-    *az_rad = trk_prv_wrap_pi(atan2f(dy, dx) - normal_rad);
+    /* Straight above or below the tag the azimuth is undefined: it counts as in front
+     * (0), and the elevation (+-90 deg) then dominates any sensible table. */
+    *az_rad = (dx == 0.0f && dy == 0.0f) ? 0.0f : trk_prv_wrap_pi(atan2f(dy, dx) - normal_rad);
     *el_rad = atan2f(a->z - height_m, sqrtf(dx * dx + dy * dy));
     return TRK_OK;
 }
@@ -67,12 +67,20 @@ float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t 
     if (b->model == TRK_BODY_MODEL_NONE || !isfinite(b->heading)) {
         return c;
     }
-    if (trk_body_angles(site, cell, ap, b->heading + t->normal_deg * TRK_PRV_DEG, t->height_m,
-                        &az, &el) != TRK_OK) {
+    if (site == NULL || cell >= site->n_cells || ap >= site->n_aps) {
         return c;
     }
     if (b->model == TRK_BODY_MODEL_OU) {
-        return c + trk_body_ou(az, b->comp_db);
+        /* Eq. 3.8 by the side of the AP: cos(alpha) = d . n, sin(alpha) = n x d; an AP
+         * straight above the tag counts as in front (alpha = 0, as atan2(0, 0)). */
+        float dx = site->aps[ap].x - site->cells[cell].x, dy = site->aps[ap].y - site->cells[cell].y;
+        float ca = dx * b->n_cos[k] + dy * b->n_sin[k], sa = b->n_cos[k] * dy - b->n_sin[k] * dx;
+        int front = ca > 0.0f || (ca == 0.0f && sa >= 0.0f);
+        return c + (front ? 0.5f * b->comp_db : -0.5f * b->comp_db);
+    }
+    if (trk_body_angles(site, cell, ap, b->heading + t->normal_deg * TRK_PRV_DEG, t->height_m,
+                        &az, &el) != TRK_OK) {
+        return c;
     }
     return c + trk_body_table_eval(t->table, az, el);
 }
