@@ -11,3 +11,11 @@ trk_host_target(trkd_pcapng)
 target_include_directories(trkd_pcapng PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/firmware-adapters/include)
 target_link_libraries(trkd_pcapng PUBLIC trk_static)
+
+# track-pcap: captures or raw adapter input to pcapng (needs the adapters).
+if(TARGET trka_static)
+  add_executable(track-pcap track-pcap.c)
+  trk_host_target(track-pcap)
+  target_link_libraries(track-pcap PRIVATE trkd_pcapng trkd_capture trka_static trk_static)
+  install(TARGETS track-pcap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -10,6 +10,16 @@ trk_host_target(pcapng_gen)
 target_link_libraries(pcapng_gen PRIVATE trkd_pcapng)
 add_test(NAME test_publish_tshark
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_tshark.sh "${TRK_TEST_EMULATOR}"
-          $<TARGET_FILE:pcapng_gen> ${CMAKE_CURRENT_BINARY_DIR}/tshark
-          ${CMAKE_CURRENT_SOURCE_DIR}/data/tshark_expected.txt)
+          ${CMAKE_CURRENT_BINARY_DIR}/tshark ${CMAKE_CURRENT_SOURCE_DIR}/data/tshark_expected.txt
+          $<TARGET_FILE:pcapng_gen>)
 set_tests_properties(test_publish_tshark PROPERTIES SKIP_RETURN_CODE 77)
+
+# track-pcap on a two-source capture (nrf port with a fixed AP, CSV naming its APs), read by tshark.
+if(TARGET track-pcap)
+  add_test(NAME test_publish_track_pcap
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_tshark.sh "${TRK_TEST_EMULATOR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/track-pcap
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/two_sources.tshark_expected.txt
+            $<TARGET_FILE:track-pcap> ${CMAKE_CURRENT_SOURCE_DIR}/data/two_sources.trkcap)
+  set_tests_properties(test_publish_track_pcap PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -1,5 +1,7 @@
-/* Writes the export that run_tshark.sh reads with tshark: the frames of pcapng_frames.h. */
+/* Writes the export that run_tshark.sh reads with tshark: the frames of pcapng_frames.h.
+ * usage: pcapng_gen -o OUT.pcapng */
 #include <stdio.h>
+#include <string.h>
 
 #include "pcapng.h"
 #include "pcapng_frames.h"
@@ -11,11 +13,11 @@ int main(int argc, char **argv)
     FILE *out;
     int bad = 0;
 
-    if (argc != 2) {
-        fprintf(stderr, "usage: %s out.pcapng\n", argv[0]);
+    if (argc != 3 || strcmp(argv[1], "-o") != 0) {
+        fprintf(stderr, "usage: %s -o out.pcapng\n", argv[0]);
         return 2;
     }
-    out = fopen(argv[1], "wb");
+    out = fopen(argv[2], "wb");
     if (out == NULL || trkd_pcapng_open(&w, out) != TRK_OK)
         return 1;
     f = frame_short();

@@ -1,15 +1,17 @@
 #!/bin/sh
 # tshark reads trackd's pcapng export (link type 283) and must decode the expected fields.
-# usage: run_tshark.sh "<emulator or empty>" <pcapng_gen> <work dir> <expected file>
+# usage: run_tshark.sh "<emulator or empty>" <work dir> <expected file> PROGRAM [ARGS...]
+# PROGRAM ARGS -o <work dir>/export.pcapng must write the export.
 # The payload of the FCS check vector ("hi") is not 6LoWPAN, so that dissector is off.
 # The generator runs through the emulator (qemu-user in cross builds); tshark runs natively.
 set -eu
-emu=$1 gen=$2 dir=$3 expected=$4
+emu=$1 dir=$2 expected=$3
+shift 3
 command -v tshark >/dev/null 2>&1 || { echo "SKIP: tshark not installed"; exit 77; }
 mkdir -p "$dir"
 rm -f "$dir/export.pcapng"
 # shellcheck disable=SC2086 # the emulator is a command with arguments
-$emu "$gen" "$dir/export.pcapng"
+$emu "$@" -o "$dir/export.pcapng"
 tshark --disable-protocol 6lowpan -r "$dir/export.pcapng" -T fields -E separator=';' \
   -e frame.interface_id -e frame.time_epoch -e wpan-tap.fcs_type -e wpan-tap.rss \
   -e wpan-tap.ch_num -e wpan-tap.lqi -e wpan-tap.sof_ts -e wpan.frame_type \

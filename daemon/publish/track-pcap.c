@@ -1,0 +1,215 @@
+/* track-pcap: decoded frames as pcapng (link type 283, IEEE 802.15.4 TAP) for Wireshark.
+ *
+ * Input is a capture (docs/capture-format.md): every source is decoded with the adapter its
+ * header line names, its fixed AP id fills in frames that do not name their node, and the
+ * packet times are the capture's gateway times. With -a, the input is raw adapter bytes
+ * instead (a file or stdin), and the packet times are the frames' own UNIX times (0 for
+ * frames on a sniffer clock). The adapters give decoded fields only, so every MPDU is the
+ * minimal data frame of docs/output-format.md.
+ *
+ * Exit codes: 0 ok; 1 bad input (bad packets, unknown adapter in the capture); 2 usage;
+ * 3 I/O error. */
+#include <errno.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "capture.h"
+#include "pcapng.h"
+#include "trka/adapter.h"
+
+enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+
+typedef struct src_ctx {
+    struct tool *tool;
+    trka_parser_t parser;
+    long fixed_ap;     /* -1: none */
+    int64_t t_us;      /* gateway time of the bytes being fed; -1: use the frame's */
+} src_ctx_t;
+
+typedef struct tool {
+    trkd_pcapng_t w;
+    int io_error;
+    uint64_t bad;
+} tool_t;
+
+static void usage(FILE *to)
+{
+    fprintf(to,
+            "usage: track-pcap [-o OUT.pcapng] CAPTURE.trkcap\n"
+            "       track-pcap -a ADAPTER [-c CHANNEL] [--ap N] [-o OUT.pcapng] [FILE|-]\n"
+            "Write the decoded frames as pcapng (link type 283, IEEE 802.15.4 TAP).\n"
+            "  -o, --output FILE   output file (default: stdout, which must not be a terminal)\n"
+            "  -a, --adapter NAME  input is raw bytes for this adapter, not a capture\n"
+            "  -c, --channel N     channel for adapters whose frames do not carry it\n"
+            "      --ap N          AP id for frames that do not name their node (with -a)\n"
+            "  -h, --help          show this help\n"
+            "Exit status: 0 ok, 1 bad input, 2 usage error, 3 I/O error.\n");
+}
+
+static void on_frame(void *user, const trka_frame_t *f)
+{
+    src_ctx_t *s = user;
+    trka_frame_t fr = *f;
+    int64_t ts = s->t_us;
+
+    if (!fr.has_ap && s->fixed_ap >= 0) {
+        fr.ap = (uint32_t)s->fixed_ap;
+        fr.has_ap = 1;
+    }
+    if (ts < 0)
+        ts = fr.t_kind == TRKA_T_UNIX ? fr.t : 0;
+    if (trkd_pcapng_write(&s->tool->w, &fr, NULL, 0, 0, ts) == TRK_E_IO)
+        s->tool->io_error = 1;
+}
+
+static void on_error(void *user, uint64_t offset, trk_status_t why)
+{
+    src_ctx_t *s = user;
+
+    s->tool->bad++;
+    fprintf(stderr, "track-pcap: bad packet at byte %" PRIu64 ": %s\n", offset,
+            trk_status_str(why));
+}
+
+static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, long ap)
+{
+    const trka_adapter_t *a = trka_adapter_find(adapter);
+
+    if (a == NULL) {
+        fprintf(stderr, "track-pcap: unknown adapter '%s' (track-decode --list)\n", adapter);
+        return EXIT_BAD;
+    }
+    s->tool = t;
+    s->fixed_ap = ap;
+    s->t_us = -1;
+    if (trka_parser_init(&s->parser, a, on_frame, s) != TRK_OK ||
+        trka_parser_set_error_fn(&s->parser, on_error) != TRK_OK ||
+        (channel > 0 && trka_parser_set_channel(&s->parser, (uint8_t)channel) != TRK_OK)) {
+        fprintf(stderr, "track-pcap: bad adapter settings\n");
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+static int run_raw(tool_t *t, const char *adapter, int channel, long ap, const char *in)
+{
+    src_ctx_t s;
+    uint8_t buf[4096];
+    size_t n;
+    FILE *f = strcmp(in, "-") == 0 ? stdin : fopen(in, "rb");
+    int rc;
+
+    if (f == NULL) {
+        fprintf(stderr, "track-pcap: %s: %s\n", in, strerror(errno));
+        return EXIT_IO;
+    }
+    rc = src_init(&s, t, adapter, channel, ap);
+    while (rc == 0 && (n = fread(buf, 1, sizeof buf, f)) > 0)
+        trka_parser_feed(&s.parser, buf, n);
+    if (rc == 0 && ferror(f)) {
+        fprintf(stderr, "track-pcap: %s: read error\n", in);
+        rc = EXIT_IO;
+    }
+    if (rc == 0)
+        trka_parser_finish(&s.parser);
+    if (f != stdin)
+        fclose(f);
+    return rc;
+}
+
+static int run_capture(tool_t *t, int channel, const char *in)
+{
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    static src_ctx_t srcs[TRKD_CAPTURE_MAX_SOURCES];
+    char err[512];
+    unsigned i;
+    int rc = 0;
+    trk_status_t st;
+
+    if (trkd_capture_open(&r, in, err, sizeof err) != TRK_OK) {
+        fprintf(stderr, "track-pcap: %s\n", err);
+        return EXIT_BAD;
+    }
+    for (i = 0; i < r.hdr.n_sources && rc == 0; i++) {
+        const trkd_capture_source_t *cs = &r.hdr.sources[i];
+        rc = src_init(&srcs[i], t, cs->adapter, channel, cs->has_ap ? (long)cs->ap : -1);
+    }
+    while (rc == 0 && (st = trkd_capture_next(&r, &rec, err, sizeof err)) == TRK_OK) {
+        if (rec.kind != TRKD_CAPTURE_DATA || rec.source >= r.hdr.n_sources)
+            continue;
+        srcs[rec.source].t_us = rec.t_us;
+        trka_parser_feed(&srcs[rec.source].parser, rec.data, rec.len);
+    }
+    if (rc == 0 && st != TRK_E_EMPTY) {
+        fprintf(stderr, "track-pcap: %s\n", err);
+        rc = st == TRK_E_IO ? EXIT_IO : EXIT_BAD;
+    }
+    for (i = 0; i < r.hdr.n_sources && rc == 0; i++)
+        trka_parser_finish(&srcs[i].parser);
+    trkd_capture_close(&r);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    const char *out = NULL, *adapter = NULL, *in = NULL;
+    long ap = -1;
+    int channel = 0, i, rc;
+    tool_t t;
+    FILE *of;
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has_val = i + 1 < argc;
+
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            return 0;
+        } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_val) {
+            out = argv[++i];
+        } else if ((!strcmp(a, "-a") || !strcmp(a, "--adapter")) && has_val) {
+            adapter = argv[++i];
+        } else if ((!strcmp(a, "-c") || !strcmp(a, "--channel")) && has_val) {
+            channel = atoi(argv[++i]);
+        } else if (!strcmp(a, "--ap") && has_val) {
+            ap = strtol(argv[++i], NULL, 0);
+        } else if ((a[0] != '-' || !strcmp(a, "-")) && in == NULL) {
+            in = a;
+        } else {
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (in == NULL && adapter != NULL)
+        in = "-";
+    if (in == NULL || channel < 0 || channel > 26 || ap < -1 || ap > (long)UINT32_MAX) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    of = out == NULL || !strcmp(out, "-") ? stdout : fopen(out, "wb");
+    if (of == stdout && isatty(STDOUT_FILENO)) {
+        fprintf(stderr, "track-pcap: not writing pcapng to a terminal; use -o FILE\n");
+        return EXIT_USAGE;
+    }
+    if (of == NULL) {
+        fprintf(stderr, "track-pcap: %s: %s\n", out, strerror(errno));
+        return EXIT_IO;
+    }
+    memset(&t, 0, sizeof t);
+    if (trkd_pcapng_open(&t.w, of) != TRK_OK) {
+        fprintf(stderr, "track-pcap: cannot write the output\n");
+        return EXIT_IO;
+    }
+    rc = adapter != NULL ? run_raw(&t, adapter, channel, ap, in) : run_capture(&t, channel, in);
+    if (fclose(of) != 0 || t.io_error) {
+        fprintf(stderr, "track-pcap: write error\n");
+        return EXIT_IO;
+    }
+    fprintf(stderr, "track-pcap: %" PRIu64 " frames written, %" PRIu64 " bad packets\n",
+            t.w.packets, t.bad);
+    return rc != 0 ? rc : t.bad ? EXIT_BAD : 0;
+}
