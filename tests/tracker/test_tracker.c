@@ -442,6 +442,29 @@ static void test_gap_applies_k_steps(void **state)
     }
 }
 
+/* A huge gap with restarts disabled: everything becomes reachable, and it stays cheap. */
+static void test_huge_gap_without_restart(void **state)
+{
+    trk_tracker_cfg_t cfg;
+    trk_update_out_t o;
+    trk_meas_t m;
+    (void)state;
+    trk_tracker_cfg_default(&cfg);
+    cfg.restart_gap_s = 0.0f;
+    cfg.start_levels = 0;
+    make(&cfg);
+    meas_cell(&g->site, cell(0.5f, 5.5f), 0.0, &m);
+    upd(&m, 1.0, &o);
+    meas_cell(&g->site, cell(9.5f, 5.5f), 1e6, &m);
+    upd(&m, 1e6, &o);
+    assert_false(o.restarted);
+    assert_int_equal(o.steps, g->site.site.n_cells);
+    assert_int_equal(o.rt.cell, cell(9.5f, 5.5f));
+    /* and the two-update track is a valid smoothed output */
+    assert_int_equal(trk_tracker_flush(g->t, g->sm, TRK_TRACKER_MAX_LAG + 1, &o.n_smoothed), TRK_OK);
+    assert_int_equal(o.n_smoothed, 2);
+}
+
 static void test_empty_measurement_banks_time(void **state)
 {
     trk_tracker_cfg_t cfg;
@@ -831,6 +854,7 @@ int main(void)
         cmocka_unit_test(test_shared_scratch),
         cmocka_unit_test(test_gap_applies_k_steps),
         cmocka_unit_test(test_empty_measurement_banks_time),
+        cmocka_unit_test(test_huge_gap_without_restart),
         cmocka_unit_test(test_unknown_aps_and_single_ap),
         cmocka_unit_test(test_long_silence_restarts),
         cmocka_unit_test(test_no_survivor_restarts),

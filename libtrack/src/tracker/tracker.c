@@ -334,7 +334,8 @@ static uint32_t prv_steps(const trk_site_t *site, double dt)
         return 1;
     }
     /* More steps than cells cannot change anything: after the site's diameter in steps every
-     * cell already holds the cheapest reachable origin. */
+     * cell already holds the cheapest reachable origin (the expansion also stops early at
+     * that fixed point). */
     if (k > (double)site->n_cells) {
         return site->n_cells;
     }
@@ -439,7 +440,12 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
         const trk_prv_cell_t *cell = s->cell;
         ob = (in == s->fa) ? s->fb : s->fa;
         if (step < k) {
-            /* Intermediate steps have no measurement: costs carry over unchanged. */
+            /* Intermediate steps have no measurement: costs carry over unchanged. Once a
+             * step reaches no new cell and lowers no cost, the rest would repeat it. */
+            int changed = nt != nin;
+            for (i = 0; !changed && i < nin; i++) {
+                changed = cell[in[i].cell].best < in[i].cost;
+            }
             for (i = 0; i < nt; i++) {
                 uint32_t r = touched[i];
                 ob[i].cost = cell[r].best;
@@ -449,6 +455,9 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
             trk_prv_scratch_release(s, nt);
             in = ob;
             nin = nt;
+            if (!changed) {
+                step = k - 1u;
+            }
             continue;
         }
         for (i = 0; i < nt; i++) {
