@@ -120,6 +120,7 @@ static void on_error(void *user, uint64_t offset, trk_status_t why)
 {
     ctx_t *c = user;
     if (!c->quiet) {
+        fflush(stdout); /* keep the report next to the frames around it on a terminal */
         fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)\n", c->input,
                 offset, c->adapter, trk_status_str(why));
     }
