@@ -38,6 +38,7 @@ def test_site_view(site, site_arrays):
     assert list(site.ap_ids()) == synth.AP_IDS
     assert site.room_name(1) == "east"
     assert list(site.cell_rooms()[:5]) == [0] * 5
+    np.testing.assert_allclose(site.rss_dbm(), site_arrays[1], atol=0.006)
 
 
 def test_noiseless_walk_reconstructed(site, site_arrays):
@@ -167,9 +168,9 @@ def test_load_compiled_office(tmp_path):
     ffi, _ = trkffi.load()
     # a noiseless measurement of a cell's own fingerprint (the 10 strongest APs)
     c = int(np.argmin(np.hypot(xy[:, 0] - 45.0, xy[:, 1] - 8.4)))
-    row = [site.ptr.rss[c * site.n_aps + a] for a in range(site.n_aps)]
+    row = np.nan_to_num(site.rss_dbm()[c], nan=-999.0)
     best = np.argsort(row)[::-1][:10]
-    meas = {int(ids[a]): row[a] / 100.0 for a in best}
+    meas = {int(ids[a]): float(row[a]) for a in best}
     assert lt.basic(site, meas).cell == c
     res = lt.Tracker(site).update(meas)
     assert res.rt.cell == c and site.room_name(res.rt.room) == "corridor"

@@ -140,12 +140,16 @@ class Site:
         names = list(room_names) if room_names is not None else [f"room{i}" for i in range(n_rooms)]
         n_rooms = max(n_rooms, len(names))
 
-        c_cells = ffi.new("trk_cell_t[]", n)
-        for i in range(n):
-            c_cells[i].x = float(cells_xy[i, 0])
-            c_cells[i].y = float(cells_xy[i, 1])
-            c_cells[i].room = _f.ROOM_NONE if room[i] < 0 else int(room[i])
-            c_cells[i].floor = 0 if floors is None else int(floors[i])
+        # trk_cell_t as a numpy record array (layout checked against the library at load)
+        cell_dt = np.dtype([("x", "<f4"), ("y", "<f4"), ("room", "<u2"), ("floor", "u1"),
+                            ("flags", "u1")])
+        assert cell_dt.itemsize == ffi.sizeof("trk_cell_t")
+        cells = np.zeros(n, dtype=cell_dt)
+        cells["x"] = cells_xy[:, 0]
+        cells["y"] = cells_xy[:, 1]
+        cells["room"] = np.where(room < 0, _f.ROOM_NONE, room)
+        cells["floor"] = 0 if floors is None else np.asarray(floors)
+        c_cells = ffi.cast("trk_cell_t *", ffi.from_buffer(cells))
         c_aps = ffi.new("trk_ap_t[]", max(1, n_aps))
         for a in range(n_aps):
             c_aps[a].id = int(ap_ids[a])
@@ -173,7 +177,7 @@ class Site:
         s.rss = ffi.cast("int16_t *", ffi.from_buffer(centi))
         s.reach_off = ffi.cast("uint32_t *", ffi.from_buffer(reach_off))
         s.reach_idx = ffi.cast("uint32_t *", ffi.from_buffer(reach_idx))
-        return cls(s, [raw, c_cells, c_aps, c_rooms, centi, reach_off, reach_idx])
+        return cls(s, [raw, cells, c_aps, c_rooms, centi, reach_off, reach_idx])
 
     @classmethod
     def load(cls, path: Union[str, Path]) -> "Site":
@@ -214,15 +218,26 @@ class Site:
 
     def cells_xy(self) -> np.ndarray:
         """(n_cells, 2) cell centres [m]."""
-        ffi, _ = _f.load()
-        raw = np.frombuffer(ffi.buffer(self._ptr.cells, self.n_cells * ffi.sizeof("trk_cell_t")),
-                            dtype=np.dtype([("x", "<f4"), ("y", "<f4"), ("room", "<u2"),
-                                            ("floor", "u1"), ("flags", "u1")]))
+        raw = self._cells()
         return np.stack([raw["x"], raw["y"]], axis=1).astype(np.float64)
 
-    def cell_rooms(self) -> np.ndarray:
+    def _cells(self) -> np.ndarray:
         ffi, _ = _f.load()
-        return np.array([self._ptr.cells[i].room for i in range(self.n_cells)], dtype=np.int64)
+        return np.frombuffer(ffi.buffer(self._ptr.cells, self.n_cells * ffi.sizeof("trk_cell_t")),
+                             dtype=np.dtype([("x", "<f4"), ("y", "<f4"), ("room", "<u2"),
+                                             ("floor", "u1"), ("flags", "u1")]))
+
+    def cell_rooms(self) -> np.ndarray:
+        """(n_cells,) room index per cell, -1 for none."""
+        r = self._cells()["room"].astype(np.int64)
+        return np.where(r == _f.ROOM_NONE, -1, r)
+
+    def rss_dbm(self) -> np.ndarray:
+        """(n_cells, n_aps) radio map [dBm], NaN where TRK_RSS_NONE."""
+        ffi, _ = _f.load()
+        raw = np.frombuffer(ffi.buffer(self._ptr.rss, self.n_cells * self.n_aps * 2),
+                            dtype="<i2").reshape(self.n_cells, self.n_aps)
+        return np.where(raw == _f.RSS_NONE, np.nan, raw / _f.RSS_SCALE)
 
     def ap_ids(self) -> np.ndarray:
         return np.array([self._ptr.aps[a].id for a in range(self.n_aps)], dtype=np.int64)
