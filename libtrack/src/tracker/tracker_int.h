@@ -66,20 +66,33 @@ void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
 /* Puts the touched cells of a step back to +inf. */
 void trk_prv_scratch_release(trk_scratch_t *s, uint32_t n_touched);
 
-/* Sum of squared differences [centi-dB^2] between the pairs and the radio map at cell c. */
+/* Squared difference of one pair at a radio map row. */
+static inline float trk_prv_sq(const int16_t *row, const trk_prv_pair_t *p, float missing_c)
+{
+    int16_t r = row[p->ap];
+    float d = p->m_c - ((r == TRK_RSS_NONE) ? missing_c : (float)r);
+    return d * d;
+}
+
+/* Sum of squared differences [centi-dB^2] between the pairs and the radio map at cell c.
+ * Four partial sums: one running sum would make every pair wait for the previous addition
+ * (latency-bound); this is the hottest loop of the tracker. */
 static inline float trk_prv_sse_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p,
                                   uint32_t n, float missing_c)
 {
     const int16_t *row = site->rss + (size_t)c * site->n_aps;
-    float sum = 0.0f;
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        int16_t r = row[p[i].ap];
-        float ref = (r == TRK_RSS_NONE) ? missing_c : (float)r;
-        float d = p[i].m_c - ref;
-        sum += d * d;
+    float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
+    uint32_t i = 0;
+    for (; i + 4u <= n; i += 4u) {
+        s0 += trk_prv_sq(row, &p[i], missing_c);
+        s1 += trk_prv_sq(row, &p[i + 1u], missing_c);
+        s2 += trk_prv_sq(row, &p[i + 2u], missing_c);
+        s3 += trk_prv_sq(row, &p[i + 3u], missing_c);
     }
-    return sum;
+    for (; i < n; i++) {
+        s0 += trk_prv_sq(row, &p[i], missing_c);
+    }
+    return (s0 + s1) + (s2 + s3);
 }
 
 #endif /* TRK_TRACKER_INT_H */
