@@ -53,15 +53,16 @@ aggregator:
   duplicate_horizon: 2.0       # the same (tag, seq) heard by one AP within this is one packet
 
 # People and assets. Each wears 1..4 tags; short addresses as 0x1234, extended ones as
-# 00:12:4b:00:01:02:03:04. body: where the tag is worn (for body-shadow compensation).
+# 00:12:4b:00:01:02:03:04. body: where the tag is worn, for body-shadow compensation
+# (chest, back, right_wrist, left_wrist, hand, custom); offset: calibration offset [dB].
 entities:
   - id: alice
     tags: [0x11f4]
   - id: bob
     tags:
       - {id: 0x2201, body: chest}
-      - {id: 0x2202, body: back}
-      - {id: 0x2203, body: left_arm}
+      - {id: 0x2202, body: back, offset: 1.5}
+      - {id: 0x2203, body: left_wrist}
   - id: forklift-3
     tags: ["00:12:4b:00:01:02:03:04"]
 
@@ -82,6 +83,8 @@ tracker:
   restart_gap: 10              # seconds of silence that restart a track
   gate_mse: 0                  # drop candidates above this update MSE [dB^2]; 0 = off
   missing_rss: -100            # dBm used where the radio map expects nothing
+  body_model: none             # body-shadow compensation: none | ou (eq. 3.8) | table (eq. 3.9)
+  body_comp: 6                 # dB, the eq. 3.8 range (ou)
 
 output:
   stdout: true                 # JSON lines on standard output (docs/output-format.md)

@@ -244,6 +244,10 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg)
         trkd_log(TRKD_LOG_ERROR, "%s", err);
         return st;
     }
+    if (trkd_track_set_body(&a->track, (uint32_t)cfg->body_model, cfg->body_comp_db) != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "body compensation: invalid settings");
+        return TRK_E_CONFIG;
+    }
     if (!cfg->site[0])
         trkd_log(TRKD_LOG_INFO, "no site configured: aggregating only, no positions");
     if (trkd_emit_open(&a->emit, cfg) != TRK_OK)

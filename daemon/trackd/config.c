@@ -10,6 +10,7 @@
 
 #include "doc.h"
 #include "log.h"
+#include "trk/body.h"
 #include "trka/adapter.h"
 
 static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture"};
@@ -28,6 +29,8 @@ void trkd_config_defaults(trkd_config_t *c)
     c->dedup_s = 2.0;
     c->max_unknown = 16;
     trk_tracker_cfg_default(&c->tracker);
+    c->body_model = TRK_BODY_MODEL_NONE;
+    c->body_comp_db = TRK_BODY_DEFAULT_COMP_DB;
     c->out_stdout = 1;
     c->out_rt = 1;
     c->out_smoothed = 1;
@@ -179,7 +182,7 @@ static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
 static trk_status_t prv_entities(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *seq)
 {
     static const char *const ekeys[] = {"id", "tags", NULL};
-    static const char *const tkeys[] = {"id", "body", NULL};
+    static const char *const tkeys[] = {"id", "body", "offset", NULL};
     trk_status_t st;
 
     if ((st = trkd_expect(cx, seq, TRKD_SEQ)) != TRK_OK)
@@ -215,6 +218,20 @@ static trk_status_t prv_entities(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
                     (st = prv_str(cx, tn, "body", 0, e->tags[t].body, sizeof e->tags[t].body)) != TRK_OK ||
                     (st = trkd_get_node(cx, tn, "id", TRKD_SCALAR, 1, &idn)) != TRK_OK)
                     return st;
+                if (e->tags[t].body[0]) {
+                    trk_body_mount_t mt;
+                    if (trk_body_mount_parse(e->tags[t].body, &mt) != TRK_OK)
+                        return trkd_fail(cx, trkd_map_get(tn, "body"), "unknown body position '%s' (chest, back, "
+                                         "right_wrist, left_wrist, hand, custom)", e->tags[t].body);
+                }
+                {
+                    double off = 0;
+                    if ((st = trkd_get_double(cx, tn, "offset", 0, 0.0, &off)) != TRK_OK)
+                        return st;
+                    if (off < -50 || off > 50)
+                        return trkd_fail(cx, trkd_map_get(tn, "offset"), "expected a value in [-50, 50] dB, got %g", off);
+                    e->tags[t].offset_db = (float)off;
+                }
             }
             id = idn->text;
             if (trkd_tagkey_parse(id, &e->tags[t].key) != TRK_OK)
@@ -232,7 +249,7 @@ static trk_status_t prv_entities(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
 static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
 {
     static const char *const keys[] = {"max_paths", "lag", "strongest", "start_levels", "start_spacing",
-                                       "restart_gap", "gate_mse", "missing_rss", NULL};
+                                       "restart_gap", "gate_mse", "missing_rss", "body_model", "body_comp", NULL};
     trk_tracker_cfg_t *t = &c->tracker;
     int64_t v;
     double d;
@@ -260,6 +277,24 @@ static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_nod
     DBL_KEY("missing_rss", -200.0, 0.0, missing_rss_dbm)
 #undef INT_KEY
 #undef DBL_KEY
+    {
+        static const char *const models[] = {"none", "ou", "table"};
+        const trkd_node_t *bm = trkd_map_get(n, "body_model");
+        if (bm && !trkd_is_null(bm)) {
+            int found = -1;
+            for (int i = 0; i < 3; i++)
+                if (bm->kind == TRKD_SCALAR && strcmp(bm->text, models[i]) == 0)
+                    found = i;
+            if (found < 0)
+                return trkd_fail(cx, bm, "expected none, ou or table");
+            c->body_model = found; /* the order of trk_body_model_t */
+        }
+        if ((st = trkd_get_double(cx, n, "body_comp", 0, c->body_comp_db, &d)) != TRK_OK)
+            return st;
+        if (d < 0 || d > 60)
+            return trkd_fail(cx, trkd_map_get(n, "body_comp"), "expected a value in [0, 60] dB, got %g", d);
+        c->body_comp_db = (float)d;
+    }
     return TRK_OK;
 }
 

@@ -54,6 +54,8 @@ typedef struct trkd_config {
     unsigned max_unknown;
     double window_s, grace_s, timeout_s, dedup_s;
     trk_tracker_cfg_t tracker;
+    int body_model;               /**< trk_body_model_t: none, ou, table (parametric default) */
+    float body_comp_db;           /**< eq. 3.8 compensation range [dB] (model ou) */
     int out_stdout;               /**< JSON lines on stdout */
     int out_measurements;         /**< also MEASUREMENT objects on stdout (debug) */
     int out_rt, out_smoothed;     /**< which kinds are published */

@@ -222,6 +222,7 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
             for (unsigned t = 0; t < c->n_tags; t++) {
                 e->keys[t] = c->tags[t].key;
                 snprintf(e->body[t], sizeof e->body[t], "%s", c->tags[t].body);
+                e->offset_db[t] = c->tags[t].offset_db;
                 if (prv_insert(r, c->tags[t].key, i, (uint8_t)t) != 0) {
                     trkd_registry_free(r);
                     return TRK_E_CONFIG;

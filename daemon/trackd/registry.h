@@ -35,7 +35,8 @@ typedef struct trkd_tagkey {
 
 typedef struct trkd_tag_cfg {
     trkd_tagkey_t key;
-    char body[TRKD_BODY_MAX];   /**< body position ("chest", "back", ...), "" if not given */
+    char body[TRKD_BODY_MAX];   /**< body mount (trk_body_mount_parse() name), "" if not given */
+    float offset_db;            /**< calibration offset of the tag (seed sec. 3.6.2.2) [dB] */
 } trkd_tag_cfg_t;
 
 typedef struct trkd_entity_cfg {
@@ -63,6 +64,7 @@ typedef struct trkd_entity {
     unsigned n_tags;
     trkd_tagkey_t keys[TRK_MAX_TAGS];
     char body[TRK_MAX_TAGS][TRKD_BODY_MAX];
+    float offset_db[TRK_MAX_TAGS];
     trkd_dedup_t dedup[TRK_MAX_TAGS];
     int64_t tag_seen_us[TRK_MAX_TAGS];   /**< last time each tag was heard, 0 = never */
     uint8_t tag_state[TRK_MAX_TAGS];     /**< trkd_tag_state_t last reported, TRKD_TAG_UNREPORTED before */

@@ -15,6 +15,7 @@
 /* Per-entity state hung on trkd_entity_t::track. */
 typedef struct prv_ent {
     trk_tracker_t *t;
+    trk_body_t body;          /* compensation state; the tracker's hook points here */
     double last_t;
     int started;
     uint64_t n_updates;       /* since the last (re)start, for the cost per update */
@@ -170,6 +171,57 @@ static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe,
     trkd_emit_position(tr->emit, &out);
 }
 
+trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db)
+{
+    if (model > TRK_BODY_MODEL_TABLE || !(comp_db >= 0))
+        return TRK_E_ARG;
+    tr->body_model = model;
+    tr->body_comp_db = comp_db;
+    if (model == TRK_BODY_MODEL_TABLE && !tr->tables) {
+        tr->tables = calloc(TRK_MOUNT_COUNT, sizeof *tr->tables);
+        if (!tr->tables)
+            return TRK_E_NOMEM;
+        for (uint32_t mt = 0; mt < TRK_MOUNT_COUNT; mt++) {
+            float a_max = 8.0f;
+            trk_status_t st;
+            (void)trk_body_mount_defaults(mt, NULL, NULL, &a_max);
+            /* 10 degree azimuth steps, 30 degree elevation rows; zero mean per row so the
+             * calibration offset stays unbiased (docs/body.md). */
+            st = trk_body_table_parametric(&tr->tables[mt], a_max, 1.5f, 1.0f, 36, 7);
+            if (st == TRK_OK)
+                st = trk_body_table_normalize(&tr->tables[mt], 0.0f);
+            if (st != TRK_OK)
+                return st;
+        }
+    }
+    return TRK_OK;
+}
+
+/* Tags with a body position get compensation; the others are matched as measured. An
+ * entity without any active term installs no hook (tracked bit for bit as without it). */
+static void prv_body_setup(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe, trk_tracker_cfg_t *cfg)
+{
+    trk_body_init(&pe->body);
+    pe->body.model = tr->body_model;
+    pe->body.comp_db = tr->body_comp_db;
+    for (unsigned t = 0; t < e->n_tags; t++) {
+        trk_body_mount_t mt;
+        uint32_t idx;
+        if (!e->body[t][0] || trk_body_mount_parse(e->body[t], &mt) != TRK_OK)
+            continue;
+        if (trk_body_add_tag(&pe->body, (uint32_t)e->keys[t].tag, mt, &idx) != TRK_OK)
+            continue;
+        pe->body.tags[idx].offset_db = e->offset_db[t];
+        if (tr->tables)
+            pe->body.tags[idx].table = &tr->tables[mt];
+    }
+    if (trk_body_install(&pe->body, cfg) != TRK_OK) {
+        trkd_log(TRKD_LOG_WARN, "%s: body compensation settings rejected; tracking without", e->name);
+        cfg->comp_fn = NULL;
+        cfg->comp_user = NULL;
+    }
+}
+
 void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m)
 {
     prv_ent_t *pe = e->track;
@@ -181,8 +233,11 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
     if (!tr->site)
         return;
     if (!pe) {
+        trk_tracker_cfg_t cfg = tr->cfg;
         pe = calloc(1, sizeof *pe + tr->tracker_size);
-        if (!pe || trk_tracker_init(pe->buf, tr->tracker_size, &tr->cfg, tr->site, &pe->t) != TRK_OK) {
+        if (pe)
+            prv_body_setup(tr, e, pe, &cfg);
+        if (!pe || trk_tracker_init(pe->buf, tr->tracker_size, &cfg, tr->site, &pe->t) != TRK_OK) {
             free(pe);
             tr->errors++;
             trkd_log(TRKD_LOG_ERROR, "%s: cannot create a tracker", e->name);
@@ -206,7 +261,10 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
     memset(&out, 0, sizeof out);
     out.smoothed = tr->sm;
     out.smoothed_cap = tr->sm_cap;
+    (void)trk_body_prepare(&pe->body, m);
     st = trk_tracker_update(pe->t, tr->scratch, m, dt, &out);
+    if (st == TRK_OK)
+        trk_body_observe(&pe->body, &out);
     if (st != TRK_OK) {
         tr->errors++;
         trkd_log(TRKD_LOG_WARN, "%s: tracker update failed: %s", e->name, trk_status_str(st));
@@ -260,6 +318,8 @@ void trkd_track_free(trkd_track_t *tr)
     free(tr->site_buf);
     free(tr->scratch_buf);
     free(tr->sm);
+    free(tr->tables);
+    tr->tables = NULL;
     tr->site_buf = NULL;
     tr->scratch_buf = NULL;
     tr->sm = NULL;

@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include "emit.h"
 #include "registry.h"
+#include "trk/body.h"
 #include "trk/compile.h"
 #include "trk/tracker.h"
 
@@ -33,6 +34,9 @@ typedef struct trkd_track {
     trk_position_t *sm;       /**< [sm_cap] smoothed output buffer */
     uint32_t sm_cap;
     trkd_emit_t *emit;
+    uint32_t body_model;      /**< trk_body_model_t for every entity */
+    float body_comp_db;
+    trk_body_table_t *tables; /**< [TRK_MOUNT_COUNT] parametric default tables (model table) */
     uint64_t updates, created, dropped, errors;
     unsigned live;            /**< trackers allocated now */
 } trkd_track_t;
@@ -46,6 +50,14 @@ typedef struct trkd_track {
  */
 trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_tracker_cfg_t *cfg,
                              trkd_emit_t *emit, char *err, size_t errlen);
+
+/**
+ * @brief Sets the body-shadow compensation (seed ch. 3) applied to every entity whose tags
+ *        name a body position: model none (calibration offsets only), ou (eq. 3.8) or table
+ *        (parametric default table of each mount, eq. 3.9). Call after init.
+ * @return TRK_OK; TRK_E_ARG for a bad model or range; TRK_E_NOMEM.
+ */
+trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db);
 
 /** @brief One measurement of entity @p e (registry callback). */
 void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m);

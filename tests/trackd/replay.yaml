@@ -15,7 +15,7 @@ entities:
     tags:
       - {id: 0x2201, body: chest}
       - {id: 0x2202, body: back}
-      - {id: 0x2203, body: left_arm}
+      - {id: 0x2203, body: left_wrist}
   - id: carol
     tags: [0x3301]
 silence_timeout: 5
