@@ -49,6 +49,11 @@ if(NOT TRK_FREESTANDING)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_include_directories(trka_shared PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/libtrack/include>)
+  if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE)
+    target_link_options(trka_shared PRIVATE
+      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libtrka.map)
+    set_target_properties(trka_shared PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libtrka.map)
+  endif()
   add_library(trk::trka ALIAS trka_shared)
 endif()
 
