@@ -90,7 +90,8 @@ trk_status_t trkd_json_position(const trkd_position_t *p, char *buf, size_t cap,
     if (p == NULL || buf == NULL || cap == 0)
         return TRK_E_ARG;
     kind = trkd_kind_name(p->kind);
-    if (kind == NULL)
+    if (kind == NULL || memchr(p->entity, '\0', sizeof p->entity) == NULL ||
+        memchr(p->room, '\0', sizeof p->room) == NULL)
         return TRK_E_ARG;
     o = cJSON_CreateObject();
     ok = o != NULL && cJSON_AddStringToObject(o, "class", "POSITION") != NULL &&
@@ -139,7 +140,7 @@ trk_status_t trkd_json_tag(const trkd_tag_status_t *s, char *buf, size_t cap, si
     if (s == NULL || buf == NULL || cap == 0)
         return TRK_E_ARG;
     state = tag_state_name(s->state);
-    if (state == NULL)
+    if (state == NULL || memchr(s->entity, '\0', sizeof s->entity) == NULL)
         return TRK_E_ARG;
     if (s->tag_mode == 16)
         snprintf(tag, sizeof tag, "0x%04" PRIx64, s->tag & 0xFFFFu);

@@ -30,7 +30,8 @@
  * @param buf receives the NUL-terminated object.
  * @param cap capacity of buf (TRKD_JSON_MAX always suffices).
  * @param len receives strlen(buf); may be NULL.
- * @return TRK_OK; TRK_E_ARG on NULL or an unknown kind; TRK_E_NOMEM if cap is too small
+ * @return TRK_OK; TRK_E_ARG on NULL, an unknown kind, or entity/room not NUL-terminated
+ *         within their arrays; TRK_E_NOMEM if cap is too small
  *         (buf then holds ""); TRK_E_IO if cJSON cannot allocate.
  */
 trk_status_t trkd_json_position(const trkd_position_t *p, char *buf, size_t cap, size_t *len);
@@ -50,7 +51,8 @@ trk_status_t trkd_json_version(const char *release, char *buf, size_t cap, size_
  *        A short address is written as 0x + 4 hex digits, an extended one as 0x + 16.
  * @param s the status.
  * @param buf, cap, len as for trkd_json_position().
- * @return TRK_OK; TRK_E_ARG on NULL, unknown state or a tag_mode other than 16/64;
+ * @return TRK_OK; TRK_E_ARG on NULL, unknown state, a tag_mode other than 16/64, or an entity
+ *         not NUL-terminated within its array;
  *         TRK_E_NOMEM; TRK_E_IO.
  */
 trk_status_t trkd_json_tag(const trkd_tag_status_t *s, char *buf, size_t cap, size_t *len);

@@ -173,15 +173,20 @@ trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out)
     return TRK_OK;
 }
 
-static void drop(trkd_sock_t *s, client_t *c, const char *why)
+static void drop_prio(trkd_sock_t *s, client_t *c, int prio, const char *why)
 {
-    trkd_pub_logf(&s->log, LOG_INFO, "socket: client %d disconnected (%s)", c->fd, why);
+    trkd_pub_logf(&s->log, prio, "socket: client %d disconnected (%s)", c->fd, why);
     close(c->fd);
     free(c->buf);
     c->fd = -1;
     c->buf = NULL;
     c->len = 0;
     s->st.clients--;
+}
+
+static void drop(trkd_sock_t *s, client_t *c, const char *why)
+{
+    drop_prio(s, c, LOG_INFO, why);
 }
 
 /* Write what the socket takes now; 0 on success (also when some remains), -1 on error. */
@@ -269,9 +274,7 @@ trk_status_t trkd_sock_send(trkd_sock_t *s, const char *line, size_t len)
             continue;
         if (c->len + len + 1 > s->client_buf) {
             s->st.dropped++;
-            trkd_pub_logf(&s->log, LOG_WARNING, "socket: client %d too slow, dropping it",
-                          c->fd);
-            drop(s, c, "too slow");
+            drop_prio(s, c, LOG_WARNING, "too slow: its output buffer is full");
             continue;
         }
         memcpy(c->buf + c->len, line, len);

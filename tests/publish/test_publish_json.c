@@ -90,6 +90,9 @@ static void test_position_escapes_and_errors(void **state)
     assert_int_equal(trkd_json_position(&p, buf, 40, &len), TRK_E_NOMEM);
     assert_string_equal(buf, "");
     assert_int_equal(len, 0);
+    memset(p.room, 'r', sizeof p.room); /* no terminator: refused, not overread */
+    assert_int_equal(trkd_json_position(&p, buf, sizeof buf, NULL), TRK_E_ARG);
+    p.room[0] = '\0';
     p.kind = (trkd_kind_t)7;
     assert_int_equal(trkd_json_position(&p, buf, sizeof buf, NULL), TRK_E_ARG);
     assert_int_equal(trkd_json_position(NULL, buf, sizeof buf, NULL), TRK_E_ARG);
