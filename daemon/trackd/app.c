@@ -197,7 +197,7 @@ static trk_status_t prv_open_replay(trkd_app_t *a, const trkd_source_cfg_t *rc)
     return TRK_OK;
 }
 
-trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg)
+trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
 {
     trkd_registry_cfg_t rc;
     char err[700];
@@ -250,6 +250,8 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg)
     }
     if (!cfg->site[0])
         trkd_log(TRKD_LOG_INFO, "no site configured: aggregating only, no positions");
+    if (!outputs)
+        return TRK_OK;
     if (trkd_emit_open(&a->emit, cfg) != TRK_OK)
         return TRK_E_IO;
     if (cfg->record[0]) {

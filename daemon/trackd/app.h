@@ -47,9 +47,12 @@ typedef struct trkd_app {
  * @brief Builds the daemon from a checked config: loads the site, opens the replay
  *        capture's header, creates the registry, the tracking glue and the outputs.
  *        Does not open live ports (trkd_app_open_sources()).
+ * @param a       the daemon (caller memory)
+ * @param cfg     a checked configuration (copied)
+ * @param outputs 1: also open the publishers and the recording; 0 (--check-config): do not
  * @return TRK_OK or an error already logged.
  */
-trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg);
+trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs);
 
 /** @brief Opens every live source; failures are logged and put into retry. */
 void trkd_app_open_sources(trkd_app_t *a);

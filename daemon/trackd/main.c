@@ -178,8 +178,7 @@ int main(int argc, char **argv)
     if (o.check) {
         /* Also load the site and the capture header: a config that names a missing or
          * damaged file is not valid. No port is opened. */
-        cfg->record[0] = '\0';
-        rc = trkd_app_init(app, cfg) == TRK_OK ? 0 : EXIT_CONFIG;
+        rc = trkd_app_init(app, cfg, 0) == TRK_OK ? 0 : EXIT_CONFIG;
         trkd_app_free(app);
         if (rc == 0)
             printf("%s: configuration ok (%u sources, %u entities)\n", o.config, cfg->n_sources, cfg->n_entities);
@@ -190,7 +189,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "trackd: cannot install signal handlers\n");
         return EXIT_RUNTIME;
     }
-    if (trkd_app_init(app, cfg) != TRK_OK) {
+    if (trkd_app_init(app, cfg, 1) != TRK_OK) {
         trkd_app_free(app);
         trkd_config_free(cfg);
         return EXIT_CONFIG;
@@ -202,27 +201,47 @@ int main(int argc, char **argv)
         if (r == TRKD_LOOP_RELOAD) {
             trkd_config_t *nc = calloc(1, sizeof *nc);
             trkd_app_t *na = calloc(1, sizeof *na);
+            int ok;
             trkd_log(TRKD_LOG_INFO, "SIGHUP: reloading %s", o.config);
-            if (!nc || !na || prv_load(&o, nc) != 0) {
+            /* Validate as --check-config does (site, capture header) before touching the
+             * running set. */
+            ok = nc && na && prv_load(&o, nc) == 0;
+            if (ok) {
+                ok = trkd_app_init(na, nc, 0) == TRK_OK;
+                trkd_app_free(na);
+                if (!ok)
+                    trkd_config_free(nc);
+            }
+            if (!ok) {
                 trkd_log(TRKD_LOG_ERROR, "reload failed; keeping the running configuration");
                 free(nc);
                 free(na);
                 continue;
             }
             /* The old trackers' smoothed tails are published before the new set starts;
-             * the ports are closed and reopened (a changed device path takes effect). */
+             * ports and publishers are closed first so the new set can open them again. */
             trkd_app_finish(app);
             trkd_app_free(app);
+            trkd_log_set_level((trkd_log_level_t)nc->log_level);
+            if (trkd_app_init(na, nc, 1) != TRK_OK) {
+                trkd_app_free(na);
+                trkd_config_free(nc);
+                free(nc);
+                free(na);
+                trkd_log(TRKD_LOG_ERROR, "reload failed while opening; back to the previous configuration");
+                trkd_log_set_level((trkd_log_level_t)cfg->log_level);
+                if (trkd_app_init(app, cfg, 1) != TRK_OK) {
+                    rc = EXIT_RUNTIME;
+                    break;
+                }
+                trkd_app_open_sources(app);
+                continue;
+            }
             trkd_config_free(cfg);
             free(app);
             free(cfg);
             app = na;
             cfg = nc;
-            trkd_log_set_level((trkd_log_level_t)cfg->log_level);
-            if (trkd_app_init(app, cfg) != TRK_OK) {
-                rc = EXIT_CONFIG;
-                break;
-            }
             trkd_log(TRKD_LOG_INFO, "configuration reloaded: %u sources, %u entities", app->n_sources, cfg->n_entities);
             trkd_app_open_sources(app);
             continue;

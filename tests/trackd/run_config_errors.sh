@@ -29,6 +29,13 @@ for f in "$dir"/configs/*.yaml; do
     echo "ok   $name: $out"
   fi
 done
+# The shipped example must stay valid (its site path is for a real gateway: override it).
+# shellcheck disable=SC2086
+if out=$($emu "$trackd" --check-config -c "$dir/../../examples/trackd.yaml" --site "$site" 2>&1); then
+  echo "ok   examples/trackd.yaml: accepted"
+else
+  echo "FAIL examples/trackd.yaml: rejected: $out"; fail=1
+fi
 # shellcheck disable=SC2086
 out=$($emu "$trackd" --check-config -c "$dir/configs/no-such-file.yaml" 2>&1); rc=$?
 if [ $rc = 1 ] && printf '%s' "$out" | grep -q "no-such-file.yaml: cannot open"; then
