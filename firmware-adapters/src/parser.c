@@ -216,12 +216,18 @@ static void prv_run(trka_parser_t *p, int eof)
         }
         r = p->adapter->scan(p, b + pos, avail, eof, &used, &why);
         if (r == TRKA_SCAN_NEED) {
-            if (avail < TRKA_BUF_SIZE && !eof) {
+            if (eof) {
+                /* A packet cut by the end of the stream is broken; a packet that starts
+                 * inside the bytes it claimed is still found by the rescan. */
+                r = TRKA_SCAN_BAD;
+                used = 1;
+                why = TRK_E_FORMAT;
+            } else if (avail < TRKA_BUF_SIZE) {
                 break;
+            } else {
+                r = TRKA_SCAN_SKIP; /* full buffer: no adapter's unit is that long */
+                used = 1;
             }
-            /* Full buffer (no adapter's unit is that long) or a truncated tail. */
-            r = TRKA_SCAN_SKIP;
-            used = eof ? avail : 1;
         }
         if (used == 0 || used > avail) {
             used = 1; /* never loop without progress, whatever the scanner says */

@@ -482,6 +482,32 @@ static void test_xbee_bad(void **state)
     assert_int_equal(k.frames_good, 0);
 }
 
+static void test_truncated_at_end(void **state)
+{
+    /* xbee: a header claiming 200 bytes, cut by the end of the stream, with a whole frame in
+     * the bytes it claimed: the cut one is bad, the inner one is found at finish */
+    uint8_t b[3 + sizeof(xb1)];
+    uint8_t n2[sizeof(nd1) + 10];
+    sink_t s;
+    trka_counters_t k;
+    (void)state;
+    b[0] = 0x7E;
+    b[1] = 0x00;
+    b[2] = 0xC8;
+    memcpy(b + 3, xb1, sizeof(xb1));
+    k = run_chunked("xbee", b, sizeof(b), 0, &s);
+    assert_int_equal(k.frames_bad, 1);
+    assert_int_equal(k.frames_good, 1);
+    assert_frame_eq(&xb_want[0], &s.f[0]);
+    /* node: a whole packet, then the first 10 bytes of another */
+    memcpy(n2, nd1, sizeof(nd1));
+    memcpy(n2 + sizeof(nd1), nd1, 10);
+    k = run_chunked("node", n2, sizeof(n2), 3, &s);
+    assert_int_equal(k.frames_good, 2);
+    assert_int_equal(k.frames_bad, 1);
+    assert_int_equal(k.bytes_skipped, 9);
+}
+
 static void test_node_bad(void **state)
 {
     uint8_t b[sizeof(nd1)];
@@ -643,6 +669,7 @@ int main(void)
         cmocka_unit_test(test_ti_fcs_and_crc_flag),
         cmocka_unit_test(test_ti_cfg_frequency),
         cmocka_unit_test(test_xbee_bad),
+        cmocka_unit_test(test_truncated_at_end),
         cmocka_unit_test(test_node_bad),
         cmocka_unit_test(test_candump_bad),
         cmocka_unit_test(test_csv_variants),

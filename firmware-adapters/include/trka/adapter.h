@@ -217,8 +217,8 @@ trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t
 
 /**
  * @brief Signal the end of the stream: a last text line without a terminator is decoded;
- *        the bytes of an incomplete binary packet are counted as skipped. The parser can then
- *        be fed again (a new stream).
+ *        an incomplete binary packet counts as bad (packets inside its bytes are still
+ *        found). The parser can then be fed again (a new stream).
  * @param p the handle.
  * @return TRK_OK; TRK_E_ARG if p is NULL; TRK_E_STATE if no frame callback was given.
  */
