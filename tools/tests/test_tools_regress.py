@@ -1,5 +1,5 @@
 """Item 6: trackd regression captures made by trk-sim -> trk-replay (ptys) -> trk-capture, and
-trk-eval through the real trackd on them."""
+trk-eval on them through the real trackd and through the bindings."""
 import csv
 import subprocess
 
@@ -52,12 +52,14 @@ def test_committed_regression_captures_evaluate_through_trackd(name, trackd_site
     assert ev.main(["--via", "trackd", "--config", str(REPO / "tests/trackd/replay.yaml"),
                     "--site", str(trackd_site), "--capture", str(cap), "--format", "csv",
                     "-o", str(out)]) == 0
-    via_trackd = list(csv.DictReader(out.open()))
-    # trackd's output is the committed expected output, so both evaluations agree.
-    assert ev.main(["--positions", str(cap) + ".chk", "--truth",
-                    str(CAPTURES / f"{name}.truth.csv"), "--format", "csv",
-                    "-o", str(out)]) == 0
-    assert list(csv.DictReader(out.open())) == via_trackd
-    overall = {r["kind"]: r for r in via_trackd if r["trajectory"] == "overall"}
-    assert int(overall["smoothed"]["n"]) >= 10
-    assert float(overall["smoothed"]["mean"]) < 4.0   # a 12 x 6 m site: sane, not random
+    via_trackd = {(r["trajectory"], r["kind"]): r for r in csv.DictReader(out.open())}
+    # The bindings path (Python aggregation, the same C tracker) agrees with trackd closely.
+    assert ev.main(["--site", str(trackd_site), "--capture", str(cap), "--format", "csv",
+                    "-o", str(out), "--lag", "4"]) == 0
+    via_bindings = {(r["trajectory"], r["kind"]): r for r in csv.DictReader(out.open())}
+    for kind in ("rt", "smoothed"):
+        a, b = via_trackd[("overall", kind)], via_bindings[("overall", kind)]
+        assert int(a["n"]) >= 10
+        assert abs(int(a["n"]) - int(b["n"])) <= 2
+        assert float(a["mean"]) < 4.0   # a 12 x 6 m site: sane, not random
+        assert abs(float(a["mean"]) - float(b["mean"])) < 0.5
