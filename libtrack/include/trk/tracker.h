@@ -93,7 +93,7 @@ typedef struct trk_update_out {
     uint32_t n_smoothed;       /**< entries written, in time order */
     uint32_t n_pairs;          /**< (tag, AP) pairs matched in this update */
     uint32_t n_unknown_aps;    /**< readings ignored because their AP id is not in the site */
-    uint32_t steps;            /**< reach steps applied (k), 0 at a (re)start */
+    uint32_t steps;            /**< reach steps k of this update; 0 at the first update and after a silence restart */
     uint32_t n_paths;          /**< paths kept after this update */
     uint8_t has_rt;            /**< 1 if rt is valid; 0 for an empty measurement (time is only banked) */
     uint8_t restarted;         /**< 1 if this update (re)started the track with the robust start */
