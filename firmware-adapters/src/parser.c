@@ -96,7 +96,9 @@ trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mp
     if (st == TRK_OK) {
         st = trka_mac_to_frame(&h, f);
     }
-    if (st == TRK_E_EMPTY) {
+    /* No source address (an ack), or a frame type this decoder does not know (fragment,
+     * extended): the sniffer's framing was fine, the frame just names no tag. */
+    if (st == TRK_E_EMPTY || st == TRK_E_UNSUPPORTED) {
         return TRKA_SCAN_IGNORED;
     }
     if (st != TRK_OK) {

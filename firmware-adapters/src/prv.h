@@ -89,7 +89,8 @@ trk_status_t trka_enc_xbee1_(const trka_frame_t *f, uint8_t *out, size_t cap, si
 trk_status_t trka_enc_xbee2_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
 
 /* Decode an MPDU (without FCS) into f's tag fields and emit f: DONE, IGNORED when the MPDU
- * names no source (an acknowledgement), BAD with *why set when its header is broken. */
+ * names no source (an acknowledgement) or has a frame type the MAC decoder does not know,
+ * BAD with *why set when its header is broken. */
 trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mpdu, size_t len,
                             trk_status_t *why);
 

@@ -377,6 +377,12 @@ static void test_nrf_bad_lines(void **state)
         assert_int_equal(k.frames_bad, 1);
         assert_int_equal(k.frames_good, 0);
     }
+    /* a frame type the MAC decoder does not know (6: fragment) is ignored, not bad */
+    {
+        trka_counters_t k = feed_str("nrf", "received: 46885d3412ffff010068690000 power: -60\n", &s);
+        assert_int_equal(k.frames_bad, 0);
+        assert_int_equal(k.frames_ignored, 1);
+    }
     /* lqi and time are optional; the last line may lack its newline */
     assert_int_equal(feed_str("nrf", "received: 41885d3412ffff010068690000 power: -60", &s)
                          .frames_good,
