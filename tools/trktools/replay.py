@@ -218,7 +218,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="start when this process receives SIGUSR1 instead of when the readers "
                         "open the ptys (for scripts that know when their reader is ready)")
     p.add_argument("--wait-timeout", type=float, default=None, metavar="S",
-                   help="give up (exit 3) if the readers have not opened the ptys after S seconds")
+                   help="give up (exit 3) if the readers have not opened the ptys (or SIGUSR1 "
+                        "has not come, with --start-on-usr1) after S seconds")
     p.add_argument("--settle", type=float, default=0.5, metavar="S",
                    help="seconds between the last reader opening its pty and the first byte "
                         "(serial libraries flush their input on open; default 0.5)")
