@@ -17,5 +17,7 @@ target_link_libraries(trackd PRIVATE trkd_core)
 
 install(TARGETS trackd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
 install(FILES trackd.service DESTINATION lib/systemd/system)
-install(FILES ${PROJECT_SOURCE_DIR}/examples/trackd.yaml DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+install(FILES ${PROJECT_SOURCE_DIR}/examples/trackd.yaml DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/trackd/examples)
+install(FILES ${PROJECT_SOURCE_DIR}/docs/trackd.md ${PROJECT_SOURCE_DIR}/docs/config.md
+        DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/trackd)
 install(FILES trackd.8 DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)

@@ -3,3 +3,4 @@ sources:
   - name: a
     type: serial
     adapter: ti
+    ap: 3

@@ -5,3 +5,4 @@ sources:
     device: /dev/ttyUSB0
     baud: 10
     adapter: ti
+    ap: 3
