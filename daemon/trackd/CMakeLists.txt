@@ -16,7 +16,12 @@ target_compile_definitions(trackd PRIVATE TRKD_RELEASE="${PROJECT_VERSION}")
 target_link_libraries(trackd PRIVATE trkd_core)
 
 install(TARGETS trackd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
-install(FILES trackd.service DESTINATION lib/systemd/system)
+# The unit names /usr/sbin/trackd (the Debian package's path); another prefix gets a copy
+# pointing at the installed binary.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/trackd.service _trkd_unit)
+string(REPLACE "/usr/sbin/trackd" "${CMAKE_INSTALL_FULL_SBINDIR}/trackd" _trkd_unit "${_trkd_unit}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/trackd.service "${_trkd_unit}")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trackd.service DESTINATION lib/systemd/system)
 install(FILES ${PROJECT_SOURCE_DIR}/examples/trackd.yaml DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/trackd/examples)
 install(FILES ${PROJECT_SOURCE_DIR}/docs/trackd.md ${PROJECT_SOURCE_DIR}/docs/config.md
         DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/trackd)
