@@ -172,11 +172,15 @@ def test_random_walk_never_crosses_a_wall(site_file):
     pts = sim.random_walk_points(site, 0, 60, 1.5, rng)
     door = 0
     for a, b in zip(pts, pts[1:]):
-        assert math.dist(a, b) <= 1.5 * site.cell_size_m + 1e-3
+        assert math.dist(a, b) <= (1.5 + 2 * 0.3 * math.sqrt(2)) * site.cell_size_m + 1e-3
         if (a[0] - 10) * (b[0] - 10) < 0:  # crossed the inner wall line: only at the door
             door += 1
-            assert 2 <= (a[1] + b[1]) / 2 <= 3
+            y = a[1] + (b[1] - a[1]) * (10 - a[0]) / (b[0] - a[0])
+            assert 2 <= y <= 3
+        assert site.cell_at(0, *b) is not None
     assert len(pts) > 40
+    # Not on the cell centres (the grid lines of the tracker).
+    assert sum(1 for x, y in pts if abs(x % 1 - 0.5) > 0.05) > len(pts) / 2
 
 
 def test_bad_arguments_are_reported(tmp_path, site_file, capsys):

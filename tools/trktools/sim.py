@@ -109,14 +109,31 @@ def waypoint_track(points: Sequence[Tuple[float, float]], speed: float,
 
 
 def random_walk_points(site: Site, floor: int, duration_s: float, speed_max: float,
-                       rng: np.random.Generator, start: Optional[Tuple[float, float]] = None):
-    """Cell-centre waypoints of a random walk on floor: repeatedly pick a random walkable
-    goal and go there over neighbouring cells (the site's reach table, so never through a
-    wall), until the walk is long enough for duration_s at speed_max."""
+                       rng: np.random.Generator, start: Optional[Tuple[float, float]] = None,
+                       jitter: float = 0.3):
+    """Waypoints of a random walk on floor: repeatedly pick a random walkable goal and go
+    there over neighbouring cells of the site's reach table, until the walk is long enough
+    for duration_s at speed_max. Diagonal steps never pass a wall or door (doors are crossed
+    straight). Each waypoint is then moved by up to jitter cell sizes from its cell centre,
+    so the walk does not run along the tracker's grid lines (which would flatter it); a
+    moved leg that would cross other walls than the centre-to-centre leg (by the C plan's
+    segment loss) keeps the centres."""
     on_floor = np.nonzero(site.cell_floor == floor)[0]
     if len(on_floor) == 0:
         raise ValueError(f"floor {floor} has no walkable cell")
-    near = 1.5 * site.cell_size_m + 1e-3
+    cs = site.cell_size_m
+    centre = lambda c: (float(site.cell_x[c]), float(site.cell_y[c]))
+    blocked: Dict[Tuple[int, int], bool] = {}
+
+    def step_ok(c: int, n: int) -> bool:
+        d = math.dist(centre(c), centre(n))
+        if d > 1.5 * cs + 1e-3:
+            return False
+        if d < 1.01 * cs:
+            return True
+        if (c, n) not in blocked:
+            blocked[(c, n)] = site.segment_loss(floor, centre(c), centre(n)) > 0
+        return not blocked[(c, n)]
     if start is not None:
         cur = site.cell_at(floor, *start)
         if cur is None:
@@ -124,7 +141,7 @@ def random_walk_points(site: Site, floor: int, duration_s: float, speed_max: flo
     else:
         cur = int(rng.choice(on_floor))
     path = [cur]
-    length, need = 0.0, duration_s * speed_max + site.cell_size_m
+    length, need = 0.0, duration_s * speed_max + cs
     while length < need:
         goal = int(rng.choice(on_floor))
         prev = {cur: -1}
@@ -133,8 +150,7 @@ def random_walk_points(site: Site, floor: int, duration_s: float, speed_max: flo
             c = q.popleft()
             for n in site.reach(c):
                 n = int(n)
-                if n not in prev and math.hypot(site.cell_x[n] - site.cell_x[c],
-                                                site.cell_y[n] - site.cell_y[c]) <= near:
+                if n not in prev and step_ok(c, n):
                     prev[n] = c
                     q.append(n)
         if goal not in prev or goal == cur:
@@ -145,11 +161,22 @@ def random_walk_points(site: Site, floor: int, duration_s: float, speed_max: flo
             leg.append(c)
             c = prev[c]
         for c in reversed(leg):
-            length += math.hypot(site.cell_x[c] - site.cell_x[path[-1]],
-                                 site.cell_y[c] - site.cell_y[path[-1]])
+            length += math.dist(centre(c), centre(path[-1]))
             path.append(c)
         cur = goal
-    return [(float(site.cell_x[c]), float(site.cell_y[c])) for c in path]
+    pts = [centre(c) for c in path]
+    moved = list(pts)
+    if start is not None:
+        moved[0] = (float(start[0]), float(start[1]))
+    offs = rng.uniform(-jitter, jitter, (len(path), 2)) * cs
+    for i in range(1, len(pts)):
+        cand = (pts[i][0] + offs[i, 0], pts[i][1] + offs[i, 1])
+        want = site.segment_loss(floor, pts[i - 1], pts[i])
+        if abs(site.segment_loss(floor, moved[i - 1], cand) - want) < 1e-3:
+            moved[i] = cand
+        elif abs(site.segment_loss(floor, moved[i - 1], pts[i]) - want) >= 1e-3:
+            moved[i - 1] = pts[i - 1]   # (only when the previous point moved)
+    return moved
 
 
 @dataclass
