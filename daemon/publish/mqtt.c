@@ -545,6 +545,7 @@ trk_status_t trkd_mqtt_stats(const trkd_mqtt_t *m, trkd_mqtt_stats_t *st)
     *st = m->st;
     st->queued = m->queue.count;
     st->dropped = m->queue.dropped;
+    st->superseded = m->queue.superseded;
     st->entities = m->n_entities;
     return TRK_OK;
 }

@@ -18,8 +18,8 @@
  * and trkd_mqtt_timeout_ms() bounds the poll timeout. Connecting is non-blocking except for
  * the host name lookup (getaddrinfo): give an IP address, or a name in /etc/hosts, where a
  * DNS outage must not stall the daemon. When the broker is away, or the connection does not
- * take more data, messages wait in a bounded queue; when it is full the oldest is dropped and
- * counted. Reconnects back off exponentially from backoff_min_ms to backoff_max_ms.
+ * take more data, messages wait in a bounded queue where a newer retained message replaces
+ * the queued one of its topic; when it is full the oldest is dropped and counted. Reconnects back off exponentially from backoff_min_ms to backoff_max_ms.
  */
 #ifndef TRKD_MQTT_H
 #define TRKD_MQTT_H
@@ -70,6 +70,8 @@ typedef struct trkd_mqtt_stats {
     uint64_t disconnects;   /**< connections lost or refused */
     uint64_t published;     /**< messages handed to libmosquitto */
     uint64_t dropped;       /**< messages dropped from the full queue (oldest first) */
+    uint64_t superseded;    /**< queued retained messages replaced by a newer one of the
+                                 same topic (not lost: the broker keeps only the last) */
     size_t queued;          /**< messages waiting in the queue now */
     uint64_t discoveries;   /**< discovery config messages sent */
     size_t entities;        /**< entities known */

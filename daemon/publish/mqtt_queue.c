@@ -28,11 +28,22 @@ trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const
                                   size_t len, int retain)
 {
     trkd_mqtt_msg_t *m;
+    size_t i;
 
     if (q == NULL || q->slots == NULL || topic == NULL || (payload == NULL && len > 0))
         return TRK_E_ARG;
     if (strlen(topic) >= TRKD_MQTT_TOPIC_MAX || len > TRKD_MQTT_PAYLOAD_MAX)
         return TRK_E_RANGE;
+    for (i = 0; retain && i < q->count; i++) {
+        m = &q->slots[(q->head + i) % q->cap];
+        if (m->retain && strcmp(m->topic, topic) == 0) {
+            if (len > 0)
+                memcpy(m->payload, payload, len);
+            m->len = len;
+            q->superseded++;
+            return TRK_OK;
+        }
+    }
     if (q->count == q->cap) {
         trkd_mqtt_queue_pop(q);
         q->dropped++;

@@ -3,8 +3,10 @@
  * @brief Internal to the MQTT publisher: the bounded queue of messages waiting for the broker.
  *
  * libmosquitto's own queue has no bound, so messages go there only while the connection
- * takes them; otherwise they wait here. When the queue is full the OLDEST message is dropped
- * (the newest position is the one worth having) and counted.
+ * takes them; otherwise they wait here. A retained message replaces a queued retained message
+ * of the same topic (the broker would keep only the last one anyway), so an outage costs one
+ * slot per topic, not one per update. When the queue is still full the OLDEST message is
+ * dropped and counted.
  */
 #ifndef TRKD_MQTT_QUEUE_H
 #define TRKD_MQTT_QUEUE_H
@@ -28,6 +30,7 @@ typedef struct trkd_mqtt_queue {
     trkd_mqtt_msg_t *slots;  /**< cap slots */
     size_t cap, head, count; /**< head: index of the oldest message */
     uint64_t dropped;        /**< messages dropped because the queue was full */
+    uint64_t superseded;     /**< retained messages replaced by a newer one of their topic */
 } trkd_mqtt_queue_t;
 
 /**
@@ -42,7 +45,8 @@ trk_status_t trkd_mqtt_queue_init(trkd_mqtt_queue_t *q, size_t cap);
 void trkd_mqtt_queue_free(trkd_mqtt_queue_t *q);
 
 /**
- * @brief Append a message, dropping the oldest one when full.
+ * @brief Queue a message: replace the queued one of the same topic when both are retained,
+ *        else append, dropping the oldest message when full.
  * @param q the queue.
  * @param topic the topic (shorter than TRKD_MQTT_TOPIC_MAX).
  * @param payload the payload bytes.

@@ -374,6 +374,7 @@ static void test_mqtt_broker_roundtrip(void **state)
                             NULL) >= 0,
                m, a, NULL);
     assert_int_equal(stats(m).entities, 2);
+    assert_int_equal(stats(m).superseded, 0);
 
     /* Home Assistant restarts: discovery is sent again */
     mark = a->n;
@@ -403,16 +404,24 @@ static void test_mqtt_broker_roundtrip(void **state)
     assert_true(stats(m).disconnects >= 1);
     sub_free(a);
 
-    /* broker outage: positions queue up to queue_max messages, the oldest are dropped */
+    /* broker outage: messages wait in the queue (4 slots); a newer retained message replaces
+     * the queued one of its topic; beyond 4 topics the oldest message is dropped */
     stop_broker();
     WAIT_UNTIL(!stats(m).connected, m, NULL, NULL);
+    p = pos("Bob Smith", "b0", TRKD_KIND_RT);
+    assert_int_equal(trkd_mqtt_position(m, &p), TRK_OK);
+    p = pos("carol", "c0", TRKD_KIND_RT);
+    assert_int_equal(trkd_mqtt_position(m, &p), TRK_OK);
+    assert_int_equal(stats(m).queued, 4);
+    assert_int_equal(stats(m).dropped, 0);
     for (i = 0; i < 10; i++) {
         snprintf(room, sizeof room, "r%zu", i);
         p = pos("alice", room, TRKD_KIND_RT);
         assert_int_equal(trkd_mqtt_position(m, &p), TRK_OK);
     }
     assert_int_equal(stats(m).queued, 4);
-    assert_int_equal(stats(m).dropped, 16); /* 10 positions x (state + attributes) - 4 */
+    assert_int_equal(stats(m).dropped, 2);     /* Bob_Smith's state and attributes */
+    assert_int_equal(stats(m).superseded, 18); /* alice r0..r8, state and attributes */
     for (i = 0; i < 30; i++)
         pump(m, NULL, NULL); /* retries against a closed port must not block or crash */
     start_broker();
@@ -424,8 +433,13 @@ static void test_mqtt_broker_roundtrip(void **state)
     assert_int_equal(trkd_json_position(&p, json, sizeof json, NULL), TRK_OK);
     WAIT_UNTIL(sub_find(a, 0, "trackd/alice/state", "r9") >= 0 &&
                    sub_find(a, 0, "trackd/alice/attributes", json) >= 0 &&
-                   sub_find(a, 0, T_AVAIL, "online") >= 0 && sub_find(a, 0, T_CONF, NULL) >= 0,
+                   sub_find(a, 0, "trackd/carol/state", "c0") >= 0 &&
+                   sub_find(a, 0, T_AVAIL, "online") >= 0 && sub_find(a, 0, T_CONF, NULL) >= 0 &&
+                   /* still known: its discovery was sent to the new broker */
+                   sub_find(a, 0, "homeassistant/device_tracker/testgw/Bob_Smith/config",
+                            NULL) >= 0,
                m, a, NULL);
+    assert_int_equal(sub_find(a, 0, "trackd/Bob_Smith/state", "b0"), -1); /* dropped */
 
     /* a clean stop publishes "offline" itself (no will on a clean DISCONNECT) */
     mark = a->n;
@@ -557,6 +571,7 @@ static void test_mqtt_no_broker(void **state)
     cfg.queue_max = 8;
     assert_int_equal(trkd_mqtt_open(&cfg, &m), TRK_OK);
     for (i = 0; i < 20; i++) {
+        snprintf(p.entity, sizeof p.entity, "e%d", i); /* 40 distinct topics */
         assert_int_equal(trkd_mqtt_position(m, &p), TRK_OK);
         pump(m, NULL, NULL);
         assert_true(trkd_mqtt_timeout_ms(m) <= 1000);
@@ -565,6 +580,13 @@ static void test_mqtt_no_broker(void **state)
     assert_int_equal(stats(m).queued, 8);
     assert_int_equal(stats(m).dropped, 40 - 8);
     assert_int_equal(stats(m).published, 0);
+    /* newer positions of a queued entity replace its queued ones */
+    for (i = 0; i < 5; i++)
+        assert_int_equal(trkd_mqtt_position(m, &p), TRK_OK);
+    assert_int_equal(stats(m).queued, 8);
+    assert_int_equal(stats(m).dropped, 40 - 8);
+    assert_int_equal(stats(m).superseded, 10);
+    assert_int_equal(stats(m).entities, 20);
     trkd_mqtt_close(m);
 }
 
