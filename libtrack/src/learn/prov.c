@@ -1,0 +1,259 @@
+/* Learned site files: a compiled site file plus provenance and room-offset sections.
+ *
+ * trk_sitefile_write() lays out the site; this file then opens room in the section table
+ * for its own entries (24 bytes each, a multiple of 8, so every section keeps its
+ * alignment), appends the sections, and reseals the header (minor version, size, CRC).
+ * The site loader skips section ids it does not know, so learned files load everywhere. */
+#include <math.h>
+#include <string.h>
+#include "trk/learn.h"
+#include "trk/sitefile.h"
+
+#define ENTRY 24u
+#define PROV_VERSION 1u
+#define PROV_BYTES (64u + 3u * TRK_PROV_TEXT_MAX)
+/* Header fields (docs/site-format.md). */
+#define H_MINOR 10u
+#define H_CRC 12u
+#define H_TOTAL 16u
+#define H_NSEC 28u
+#define H_TABLE 32u
+
+static void put32(unsigned char *p, uint32_t v)
+{
+    p[0] = (unsigned char)v;
+    p[1] = (unsigned char)(v >> 8);
+    p[2] = (unsigned char)(v >> 16);
+    p[3] = (unsigned char)(v >> 24);
+}
+
+static void put64(unsigned char *p, uint64_t v)
+{
+    put32(p, (uint32_t)v);
+    put32(p + 4, (uint32_t)(v >> 32));
+}
+
+static uint32_t get32(const unsigned char *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static uint64_t get64(const unsigned char *p)
+{
+    return (uint64_t)get32(p) | (uint64_t)get32(p + 4) << 32;
+}
+
+static uint32_t f2u(float f)
+{
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    return u;
+}
+
+static float u2f(uint32_t u)
+{
+    float f;
+    memcpy(&f, &u, 4);
+    return f;
+}
+
+static size_t up8(size_t n)
+{
+    return (n + 7u) & ~(size_t)7u;
+}
+
+static size_t offsets_bytes(const trk_site_t *s)
+{
+    return (size_t)s->n_rooms * s->n_aps * 4u;
+}
+
+trk_status_t trk_learn_sitefile_size(const trk_site_t *site, int with_offsets, size_t *bytes)
+{
+    size_t base = 0, extra;
+    trk_status_t st;
+    if (!site || !bytes)
+        return TRK_E_ARG;
+    st = trk_sitefile_size(site, &base);
+    if (st != TRK_OK)
+        return st;
+    extra = (with_offsets ? 2u : 1u) * ENTRY + up8(PROV_BYTES) +
+            (with_offsets ? up8(offsets_bytes(site)) : 0u);
+    if (base > SIZE_MAX - extra || (uint64_t)base + extra > 0xFFFFFFFFu)
+        return TRK_E_RANGE;
+    *bytes = base + extra;
+    return TRK_OK;
+}
+
+static void put_text(unsigned char *d, const char *s)
+{
+    size_t n = strlen(s);
+    if (n > TRK_PROV_TEXT_MAX - 1u)
+        n = TRK_PROV_TEXT_MAX - 1u;
+    memset(d, 0, TRK_PROV_TEXT_MAX);
+    memcpy(d, s, n);
+}
+
+static void encode_prov(const trk_learn_prov_t *p, unsigned char *d)
+{
+    char tmp[TRK_PROV_TEXT_MAX];
+    memset(d, 0, PROV_BYTES);
+    put32(d + 0, PROV_VERSION);
+    put32(d + 4, p->base_crc);
+    put32(d + 8, p->iterations);
+    put32(d + 12, p->converged);
+    put32(d + 16, p->n_walks);
+    put32(d + 20, p->n_positions);
+    put32(d + 24, p->n_learned);
+    put64(d + 32, p->n_readings);
+    put64(d + 40, (uint64_t)p->created_unix_s);
+    put32(d + 48, f2u(p->calib_a));
+    put32(d + 52, f2u(p->calib_b));
+    put32(d + 56, f2u(p->mse_before_db2));
+    put32(d + 60, f2u(p->mse_after_db2));
+    /* The caller's strings may lack their NUL; never read past the field. */
+    memcpy(tmp, p->tool, sizeof tmp);
+    tmp[sizeof tmp - 1] = 0;
+    put_text(d + 64, tmp);
+    memcpy(tmp, p->base, sizeof tmp);
+    tmp[sizeof tmp - 1] = 0;
+    put_text(d + 64 + TRK_PROV_TEXT_MAX, tmp);
+    memcpy(tmp, p->source, sizeof tmp);
+    tmp[sizeof tmp - 1] = 0;
+    put_text(d + 64 + 2 * TRK_PROV_TEXT_MAX, tmp);
+}
+
+static void put_entry(unsigned char *e, uint32_t id, uint32_t elem, uint64_t off, uint64_t count)
+{
+    put32(e, id);
+    put32(e + 4, elem);
+    put64(e + 8, off);
+    put64(e + 16, count);
+}
+
+trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_prov_t *prov,
+                                      const float *offsets, void *buf, size_t len,
+                                      size_t *written)
+{
+    unsigned char *b = (unsigned char *)buf;
+    size_t need = 0, w = 0, table_end, shift, at;
+    uint32_t n, i, n_new = offsets ? 2u : 1u;
+    trk_status_t st;
+
+    if (!site || !prov || !buf)
+        return TRK_E_ARG;
+    st = trk_learn_sitefile_size(site, offsets != NULL, &need);
+    if (st != TRK_OK)
+        return st;
+    if (len < need)
+        return TRK_E_NOMEM;
+    st = trk_sitefile_write(site, buf, len, &w);
+    if (st != TRK_OK)
+        return st;
+    n = get32(b + H_NSEC);
+    table_end = (size_t)get32(b + H_TABLE) + (size_t)n * ENTRY;
+    shift = (size_t)n_new * ENTRY;
+    memmove(b + table_end + shift, b + table_end, w - table_end);
+    for (i = 0; i < n; i++) {
+        unsigned char *e = b + get32(b + H_TABLE) + (size_t)i * ENTRY;
+        put64(e + 8, get64(e + 8) + shift);
+    }
+    at = w + shift; /* w is a multiple of 8 */
+    put_entry(b + table_end, TRK_SITEFILE_SEC_LEARN_PROV, 1u, at, PROV_BYTES);
+    encode_prov(prov, b + at);
+    memset(b + at + PROV_BYTES, 0, up8(PROV_BYTES) - PROV_BYTES);
+    at += up8(PROV_BYTES);
+    if (offsets) {
+        size_t k, np = (size_t)site->n_rooms * site->n_aps;
+        put_entry(b + table_end + ENTRY, TRK_SITEFILE_SEC_LEARN_OFFSETS, 4u, at, np);
+        for (k = 0; k < np; k++)
+            put32(b + at + 4 * k, f2u(offsets[k]));
+        memset(b + at + 4 * np, 0, up8(4 * np) - 4 * np);
+        at += up8(4 * np);
+    }
+    b[H_MINOR] = 1u;
+    b[H_MINOR + 1] = 0u;
+    put64(b + H_TOTAL, at);
+    put32(b + H_NSEC, n + n_new);
+    put32(b + H_CRC, trk_crc32(0, b + 16, at - 16));
+    if (written)
+        *written = at;
+    return TRK_OK;
+}
+
+static void get_text(char *dst, const unsigned char *src)
+{
+    memcpy(dst, src, TRK_PROV_TEXT_MAX);
+    dst[TRK_PROV_TEXT_MAX - 1] = 0;
+}
+
+trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *prov,
+                                 float *offsets, uint32_t cap, uint32_t *n_offsets)
+{
+    const unsigned char *b = (const unsigned char *)buf;
+    const unsigned char *pv = NULL, *of = NULL;
+    uint64_t total, n_of = 0;
+    uint32_t n, i;
+
+    if (!buf || !prov)
+        return TRK_E_ARG;
+    if (n_offsets)
+        *n_offsets = 0;
+    if (len < TRK_SITEFILE_HEADER_SIZE)
+        return TRK_E_FORMAT;
+    total = get64(b + H_TOTAL);
+    n = get32(b + H_NSEC);
+    if (total > len || get32(b + H_TABLE) != TRK_SITEFILE_HEADER_SIZE ||
+        (uint64_t)n * ENTRY > total - TRK_SITEFILE_HEADER_SIZE)
+        return TRK_E_FORMAT;
+    for (i = 0; i < n; i++) {
+        const unsigned char *e = b + TRK_SITEFILE_HEADER_SIZE + (size_t)i * ENTRY;
+        uint32_t id = get32(e), elem = get32(e + 4);
+        uint64_t off = get64(e + 8), count = get64(e + 16);
+        if (id != TRK_SITEFILE_SEC_LEARN_PROV && id != TRK_SITEFILE_SEC_LEARN_OFFSETS)
+            continue;
+        if (off > total || (elem && count > (total - off) / elem))
+            return TRK_E_FORMAT;
+        if (id == TRK_SITEFILE_SEC_LEARN_PROV) {
+            if (elem != 1u || count < PROV_BYTES)
+                return TRK_E_FORMAT;
+            pv = b + off;
+        } else {
+            if (elem != 4u)
+                return TRK_E_FORMAT;
+            of = b + off;
+            n_of = count;
+        }
+    }
+    if (!pv)
+        return TRK_E_NOTFOUND;
+    if (get32(pv) != PROV_VERSION)
+        return TRK_E_FORMAT;
+    memset(prov, 0, sizeof *prov);
+    prov->base_crc = get32(pv + 4);
+    prov->iterations = get32(pv + 8);
+    prov->converged = get32(pv + 12);
+    prov->n_walks = get32(pv + 16);
+    prov->n_positions = get32(pv + 20);
+    prov->n_learned = get32(pv + 24);
+    prov->n_readings = get64(pv + 32);
+    prov->created_unix_s = (int64_t)get64(pv + 40);
+    prov->calib_a = u2f(get32(pv + 48));
+    prov->calib_b = u2f(get32(pv + 52));
+    prov->mse_before_db2 = u2f(get32(pv + 56));
+    prov->mse_after_db2 = u2f(get32(pv + 60));
+    get_text(prov->tool, pv + 64);
+    get_text(prov->base, pv + 64 + TRK_PROV_TEXT_MAX);
+    get_text(prov->source, pv + 64 + 2 * TRK_PROV_TEXT_MAX);
+    if (n_of > UINT32_MAX)
+        return TRK_E_FORMAT;
+    if (n_offsets)
+        *n_offsets = (uint32_t)n_of;
+    if (offsets && n_of) {
+        uint64_t k;
+        if (cap < n_of)
+            return TRK_E_NOMEM;
+        for (k = 0; k < n_of; k++)
+            offsets[k] = u2f(get32(of + 4 * k));
+    }
+    return TRK_OK;
+}

@@ -1,0 +1,3 @@
+# Learning: histogram self-calibration, unsupervised radio map learning, learned site files.
+trk_add_cmocka_test(test_learn SOURCES test_learn.c learn_fixture.c LIBS trk_static m)
+trk_add_cmocka_test(test_calib SOURCES test_calib.c learn_fixture.c LIBS trk_static m)
