@@ -462,6 +462,19 @@ trk_status_t trkd_mqtt_position(trkd_mqtt_t *m, const trkd_position_t *p)
     return TRK_OK;
 }
 
+trk_status_t trkd_mqtt_away(trkd_mqtt_t *m, const char *entity)
+{
+    char topic[TRKD_MQTT_TOPIC_MAX];
+    trk_status_t st;
+
+    if (m == NULL || entity == NULL)
+        return TRK_E_ARG;
+    st = entity_topic(m, entity, "state", topic, sizeof topic);
+    if (st == TRK_OK)
+        send_or_queue(m, topic, "not_home", 8, m->qos, 1);
+    return st;
+}
+
 trk_status_t trkd_mqtt_tag(trkd_mqtt_t *m, const trkd_tag_status_t *s)
 {
     char topic[TRKD_MQTT_TOPIC_MAX], json[TRKD_JSON_MAX];

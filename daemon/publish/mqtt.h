@@ -5,6 +5,7 @@
  * Per entity (its name with every character outside [A-Za-z0-9_-] replaced by '_', the
  * "object id"):
  *   <base>/<object id>/state       retained: the room name, or "not_home" when not in a room
+ *                                  or no longer tracked (trkd_mqtt_away())
  *   <base>/<object id>/attributes  retained: the POSITION object (json.h)
  *   <base>/<object id>/tag         retained: the latest TAG object of one of its tags
  *   <base>/availability            retained: "online"; the last will sets "offline"
@@ -120,6 +121,16 @@ trk_status_t trkd_mqtt_announce(trkd_mqtt_t *m, const char *entity);
  *         invalid position.
  */
 trk_status_t trkd_mqtt_position(trkd_mqtt_t *m, const trkd_position_t *p);
+
+/**
+ * @brief Say that an entity is no longer tracked (its tracker was dropped after the silence
+ *        timeout): state "not_home" (retained), so Home Assistant does not show the last room
+ *        forever. The attributes keep the last position.
+ * @param m the publisher.
+ * @param entity the entity name.
+ * @return TRK_OK (also when queued); TRK_E_ARG on NULL, "" or an over-long name.
+ */
+trk_status_t trkd_mqtt_away(trkd_mqtt_t *m, const char *entity);
 
 /**
  * @brief Publish a tag status on the entity's tag topic (not for tags of no entity).

@@ -60,6 +60,13 @@ trk_status_t trkd_publish_announce(trkd_publish_t *p, const char *entity)
     return p->mqtt != NULL ? trkd_mqtt_announce(p->mqtt, entity) : TRK_OK;
 }
 
+trk_status_t trkd_publish_away(trkd_publish_t *p, const char *entity)
+{
+    if (p == NULL || entity == NULL)
+        return TRK_E_ARG;
+    return p->mqtt != NULL ? trkd_mqtt_away(p->mqtt, entity) : TRK_OK;
+}
+
 /* The same line to the stream and the socket clients. */
 static trk_status_t lines(trkd_publish_t *p, const char *json, size_t len)
 {

@@ -69,6 +69,16 @@ trk_status_t trkd_publish_announce(trkd_publish_t *p, const char *entity);
 trk_status_t trkd_publish_position(trkd_publish_t *p, const trkd_position_t *pos);
 
 /**
+ * @brief An entity's tracker was dropped (silence timeout): MQTT state "not_home"
+ *        (trkd_mqtt_away()). Nothing is written to stdout or the socket: their consumers see
+ *        the positions stop, and the TAG objects say which tags went silent.
+ * @param p the fan-out.
+ * @param entity entity name.
+ * @return TRK_OK (also without MQTT); TRK_E_ARG on NULL or an invalid name.
+ */
+trk_status_t trkd_publish_away(trkd_publish_t *p, const char *entity);
+
+/**
  * @brief Publish one tag status everywhere.
  * @param p the fan-out.
  * @param s the status.

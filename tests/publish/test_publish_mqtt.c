@@ -441,6 +441,12 @@ static void test_mqtt_broker_roundtrip(void **state)
                m, a, NULL);
     assert_int_equal(sub_find(a, 0, "trackd/Bob_Smith/state", "b0"), -1); /* dropped */
 
+    /* alice's tracker is dropped: Home Assistant must not keep showing room r9 */
+    mark = a->n;
+    assert_int_equal(trkd_mqtt_away(m, "alice"), TRK_OK);
+    WAIT_UNTIL(sub_find(a, mark, "trackd/alice/state", "not_home") >= 0, m, a, NULL);
+    assert_int_equal(trkd_mqtt_away(m, ""), TRK_E_ARG);
+
     /* a clean stop publishes "offline" itself (no will on a clean DISCONNECT) */
     mark = a->n;
     trkd_mqtt_close(m);

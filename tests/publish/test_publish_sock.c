@@ -348,6 +348,8 @@ static void test_fanout(void **state)
     assert_int_equal(trkd_publish_out(p)->lines, 1);
     assert_null(trkd_publish_mqtt(p));
     assert_int_equal(trkd_publish_announce(p, "carol"), TRK_OK);
+    assert_int_equal(trkd_publish_away(p, "carol"), TRK_OK);
+    assert_int_equal(trkd_publish_out(p)->lines, 1); /* away writes no line */
     close(fd);
     trkd_publish_close(p);
     fclose(f);
