@@ -47,6 +47,7 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
     trkd_source_t *s = user;
     trkd_app_t *a = s->app;
     trkd_tagkey_t key;
+    trkd_frame_result_t res;
     uint32_t ap;
     int64_t t;
 
@@ -63,7 +64,20 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
     key.mode = f->tag_mode;
     s->frames++;
     a->frames_total++;
-    (void)trkd_registry_frame(&a->reg, key, ap, f->has_seq, f->seq, f->rssi_dbm, t, a->now_us);
+    res = trkd_registry_frame(&a->reg, key, ap, f->has_seq, f->seq, f->rssi_dbm, t, a->now_us);
+    if (res == TRKD_FRAME_UNKNOWN || res == TRKD_FRAME_UNKNOWN_FULL) {
+        /* Name one offending tag now and then: the usual cause is a tag missing from the
+         * config, which the operator wants to hear about, but not 10 times a second. */
+        uint64_t n = trkd_ratelimit_hit(&a->rl_unknown, a->now_us);
+        if (n) {
+            char tag[32];
+            trkd_tagkey_format(key, tag, sizeof tag);
+            trkd_log(TRKD_LOG_INFO, "%s: frames of tags no entity wears are %s (%" PRIu64 " since the last "
+                     "report, e.g. %s)%s", s->cfg.name, res == TRKD_FRAME_UNKNOWN ? "ignored" : "dropped",
+                     n, tag, res == TRKD_FRAME_UNKNOWN ? "; unknown_tags.track would track them"
+                                                        : ": unknown_tags.max reached");
+        }
+    }
 }
 
 /* Garbage is reported from the parser's counters after each read, at most once per
@@ -207,6 +221,7 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     a->cfg = *cfg;
     a->replay_idx = -1;
     a->now_us = trkd_wall_us();
+    trkd_ratelimit_init(&a->rl_unknown, 60000000);
     a->emit.out = cfg->out_stdout ? stdout : NULL;
     a->emit.measurements = cfg->out_measurements;
     a->emit.rt = cfg->out_rt;
@@ -370,6 +385,11 @@ void trkd_app_advance(trkd_app_t *a, int64_t now_us)
     if (now_us > a->now_us)
         a->now_us = now_us;
     trkd_registry_advance(&a->reg, a->now_us);
+    /* A recording should survive a crash or a power cut up to the last second or so. */
+    if (a->record && a->now_us - a->record_flushed_us >= 1000000) {
+        fflush(a->record);
+        a->record_flushed_us = a->now_us;
+    }
 }
 
 void trkd_app_finish(trkd_app_t *a)

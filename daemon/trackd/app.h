@@ -41,6 +41,8 @@ typedef struct trkd_app {
     int64_t replay_t0_us;      /**< real-speed replay: time of the first record ... */
     int64_t replay_wall0_us;   /**< ... and the wall time it was replayed at */
     uint64_t frames_total;
+    int64_t record_flushed_us;  /**< last flush of the recording */
+    trkd_ratelimit_t rl_unknown; /**< "frames of unconfigured tags" log lines */
 } trkd_app_t;
 
 /**
