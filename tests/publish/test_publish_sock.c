@@ -159,6 +159,16 @@ static void test_tcp_loopback(void **state)
     cfg.release = "9.9.9";
     assert_int_equal(trkd_sock_open(&cfg, &s), TRK_OK);
     assert_true(trkd_sock_tcp_port(s) > 0);
+    {
+        /* the listener (the only entry before any client) is bound to loopback only */
+        struct sockaddr_in bound;
+        socklen_t sl = sizeof bound;
+        struct pollfd lfd;
+
+        assert_int_equal(trkd_sock_pollfds(s, &lfd, 1), 1);
+        assert_int_equal(getsockname(lfd.fd, (struct sockaddr *)&bound, &sl), 0);
+        assert_int_equal(ntohl(bound.sin_addr.s_addr), INADDR_LOOPBACK);
+    }
     fd = connect_tcp(trkd_sock_tcp_port(s));
     read_line(s, fd, line, sizeof line);
     assert_string_equal(line, BANNER);
