@@ -93,17 +93,18 @@ def test_noise_room_and_local_deviation_have_their_std(site_file):
 
 
 def test_tags_sit_at_their_mount_on_the_body(site_file):
-    """Walking east, the chest tag is 0.12 m ahead and the left wrist 0.25 m to the north."""
+    """Walking east, the chest tag is 0.12 m ahead (1.3 m high) and the left wrist 0.25 m to
+    the north (1.0 m high)."""
     site = Site.load(site_file)
     t, x, y = sim.waypoint_track([(2.0, 3.0), (8.0, 3.0)], 1.0)
     radio = sim.Radio(noise_db=0, body_scale=0, quant_db=0, sensitivity_dbm=-300,
                       rss_max_dbm=100)
-    for mount, dx, dy in (("chest", 0.12, 0.0), ("left_wrist", 0.0, 0.25)):
+    for mount, dx, dy, h in (("chest", 0.12, 0.0, 1.3), ("left_wrist", 0.0, 0.25, 1.0)):
+        assert sim.mount_geometry(mount)[1] == pytest.approx(h)  # libtrack's mount height
         p = sim.Person("p", [sim.Tag(0x1001, mount)], 0, t, x, y)
         for r in sim.simulate(site, [p], radio, 1)[::11]:
             px, py, _ = p.at(np.array([r.t]))
-            want = site.model_rss(r.ap, float(px[0]) + dx, float(py[0]) + dy,
-                                  site.rx_height_m, 0)
+            want = site.model_rss(r.ap, float(px[0]) + dx, float(py[0]) + dy, h, 0)
             assert r.rss == pytest.approx(want, abs=1e-4)
 
 

@@ -33,18 +33,28 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import capfile, trka
-from .sitelib import ROOM_NONE, Site
+from .sitelib import ROOM_NONE, Site, mount_defaults
 
 # Adapters whose frames name the node that heard them: their capture has one shared source.
 SHARED_SOURCE = {"candump": "can0", "csv": "log0"}
 UNIX_TIME_ADAPTERS = ("candump", "csv")
 
-# Body mounts: outward normal relative to the heading [deg], default A_max [dB].
-MOUNTS = {"chest": (0.0, 12.0), "back": (180.0, 12.0), "left_wrist": (90.0, 6.0),
-          "right_wrist": (-90.0, 6.0), "hand": (0.0, 8.0), "none": (0.0, 0.0)}
-# Where a mount sits relative to the person's centre [m]: (forward, left) in the heading frame.
+# Body mounts: libtrack's (trk/body.h) plus "none" (a tag without a body, at the radio map's
+# tag height). Their normal angle, height and A_max come from trk_body_mount_defaults().
+MOUNT_NAMES = ("chest", "back", "left_wrist", "right_wrist", "hand", "custom", "none")
 MOUNT_OFFSET = {"chest": (0.12, 0.0), "back": (-0.12, 0.0), "left_wrist": (0.0, 0.25),
-                "right_wrist": (0.0, -0.25), "hand": (0.3, -0.2), "none": (0.0, 0.0)}
+                "right_wrist": (0.0, -0.25), "hand": (0.3, -0.2), "custom": (0.0, 0.0),
+                "none": (0.0, 0.0)}
+
+
+def mount_geometry(name: str, site: Optional[Site] = None) -> Tuple[float, float, float]:
+    """(normal [deg], height [m], A_max [dB]) of a mount; "none" has no body at the site's
+    tag height (1.5 m without a site)."""
+    if name == "none":
+        return 0.0, site.rx_height_m if site else 1.5, 0.0
+    if name not in MOUNT_NAMES:
+        raise ValueError(f"unknown mount '{name}' ({', '.join(MOUNT_NAMES)})")
+    return mount_defaults(name)
 
 
 @dataclass
@@ -200,7 +210,7 @@ class Radio:
 def body_loss(mount: str, heading: np.ndarray, tag_xyz: np.ndarray, ap_xyz: np.ndarray,
               radio: Radio) -> np.ndarray:
     """Shadowing loss [dB] of a tag worn at mount, facing heading [rad], towards an AP."""
-    rel_deg, a_max = MOUNTS[mount]
+    rel_deg, _, a_max = mount_geometry(mount)
     if a_max == 0 or radio.body_scale == 0:
         return np.zeros(len(heading))
     normal = heading + math.radians(rel_deg)
@@ -247,13 +257,14 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
             fwd, left = MOUNT_OFFSET[tg.mount]   # the tag itself sits off the body centre
             x = x + fwd * np.cos(hd) - left * np.sin(hd)
             y = y + fwd * np.sin(hd) + left * np.cos(hd)
-            z = site.rx_height_m + site.floors[person.floor]["z"]
+            _, height, _ = mount_geometry(tg.mount, site)
+            z = height + site.floors[person.floor]["z"]
             tag_xyz = np.column_stack([x, y, np.full(len(x), z)])
             cells = [site.cell_at(person.floor, xi, yi) for xi, yi in zip(x, y)]
             rooms = np.array([site.cell_room[c] if c is not None else ROOM_NONE for c in cells])
             rooms = np.where(rooms == ROOM_NONE, site.n_rooms, rooms)
             for a in (range(n_aps) if aps is None else aps):
-                model = np.array([site.model_rss(a, xi, yi, site.rx_height_m, person.floor)
+                model = np.array([site.model_rss(a, xi, yi, height, person.floor)
                                   for xi, yi in zip(x, y)])
                 rss = model + ap_off[a] + dev_off[tg.id] + room_dev[rooms, a]
                 if local_dev is not None:
@@ -341,8 +352,8 @@ def parse_tag_list(text: str) -> List[Tag]:
     for item in text.split(","):
         tid, _, mount = item.partition(":")
         mount = mount or "chest"
-        if mount not in MOUNTS:
-            raise ValueError(f"unknown mount '{mount}' ({', '.join(MOUNTS)})")
+        if mount not in MOUNT_NAMES:
+            raise ValueError(f"unknown mount '{mount}' ({', '.join(MOUNT_NAMES)})")
         tags.append(Tag(int(tid, 0), mount))
     return tags
 
@@ -392,6 +403,9 @@ def people_from_args(args, site: Site, rng: np.random.Generator) -> List[Person]
             x_end, y_end = np.interp(d, t, x), np.interp(d, t, y)
             t, x, y = (np.append(t[keep], d), np.append(x[keep], x_end), np.append(y[keep], y_end))
         people.append(Person(spec["name"], tags, floor, t, x, y))
+    for tg in (tg for p in people for tg in p.tags):
+        if tg.mount not in MOUNT_NAMES:
+            raise ValueError(f"unknown mount '{tg.mount}' ({', '.join(MOUNT_NAMES)})")
     ids = [tg.id for p in people for tg in p.tags]
     if len(set(ids)) != len(ids):
         raise ValueError("two tags have the same id")

@@ -109,6 +109,9 @@ trk_status_t trk_site_model_rss(const trk_site_t *site, uint32_t ap, float x, fl
                                 float z, uint32_t floor, float *rss_dbm);
 trk_status_t trk_site_apset_mask(const trk_site_t *site, const char *name, uint32_t *mask,
                                  uint32_t mask_words, uint32_t *n_members);
+trk_status_t trk_body_mount_parse(const char *name, int *mount);
+trk_status_t trk_body_mount_defaults(uint32_t mount, float *normal_deg, float *height_m,
+                                     float *a_max_db);
 float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a,
                             const trk_pt_t *b);
 """
@@ -150,6 +153,22 @@ def _aligned(ffi, n: int):
 
 def _name(ffi, arr) -> str:
     return ffi.string(arr).decode("utf-8", "replace")
+
+
+def mount_defaults(name: str) -> Tuple[float, float, float]:
+    """(normal angle [deg], height above the floor [m], parametric A_max [dB]) of a body mount
+    ("chest", "back", "right_wrist", "left_wrist", "hand", "custom"), as libtrack defines them
+    (trk_body_mount_parse() / trk_body_mount_defaults())."""
+    ffi, lib = load()
+    m = ffi.new("int *")
+    st = lib.trk_body_mount_parse(name.encode(), m)
+    if st != 0:
+        raise KeyError(f"unknown mount '{name}'")
+    out = ffi.new("float[3]")
+    st = lib.trk_body_mount_defaults(m[0], out, out + 1, out + 2)
+    if st != 0:
+        raise SiteError("trk_body_mount_defaults", st)
+    return float(out[0]), float(out[1]), float(out[2])
 
 
 class Site:
