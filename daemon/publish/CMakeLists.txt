@@ -1,5 +1,6 @@
 # Publishers of trackd (JSON encoding, stdout, local socket, MQTT) and the pcapng writer.
-# Two libraries so a CLI that only writes pcapng does not pull in libmosquitto.
+# Two libraries so a CLI that only writes pcapng does not pull in libmosquitto. trkd_pcapng
+# uses the adapters' FCS (trka_crc16_kermit).
 add_library(trkd_publish STATIC publog.c json.c out.c sock.c mqtt.c mqtt_queue.c publish.c)
 trk_host_target(trkd_publish)
 target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -10,12 +11,10 @@ add_library(trkd_pcapng STATIC pcapng.c)
 trk_host_target(trkd_pcapng)
 target_include_directories(trkd_pcapng PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/firmware-adapters/include)
-target_link_libraries(trkd_pcapng PUBLIC trk_static)
+target_link_libraries(trkd_pcapng PUBLIC trka_static trk_static)
 
-# track-pcap: captures or raw adapter input to pcapng (needs the adapters).
-if(TARGET trka_static)
-  add_executable(track-pcap track-pcap.c)
-  trk_host_target(track-pcap)
-  target_link_libraries(track-pcap PRIVATE trkd_pcapng trkd_capture trka_static trk_static)
-  install(TARGETS track-pcap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+# track-pcap: captures or raw adapter input to pcapng.
+add_executable(track-pcap track-pcap.c)
+trk_host_target(track-pcap)
+target_link_libraries(track-pcap PRIVATE trkd_pcapng trkd_capture trka_static trk_static)
+install(TARGETS track-pcap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,7 @@
 #include "pcapng.h"
 
+#include "trka/mac.h"
+
 #include <inttypes.h>
 #include <string.h>
 
@@ -44,22 +46,6 @@ static size_t tlv(uint8_t *p, uint16_t type, const uint8_t *val, uint16_t len)
     return total;
 }
 
-/* CRC-16/KERMIT (reflected 0x1021, init 0): the 802.15.4 FCS. Kept local because the
- * adapters' trka_crc16_kermit() is not yet built in every configuration. */
-static uint16_t fcs16(const uint8_t *d, size_t n)
-{
-    uint16_t crc = 0;
-    size_t i;
-    int b;
-
-    for (i = 0; i < n; i++) {
-        crc ^= d[i];
-        for (b = 0; b < 8; b++)
-            crc = (crc & 1u) ? (uint16_t)((crc >> 1) ^ 0x8408u) : (uint16_t)(crc >> 1);
-    }
-    return crc;
-}
-
 /* Minimal 2006 data frame from the tag to broadcast (layout in pcapng.h); returns its length
  * with FCS, or 0 for a bad address mode. */
 static size_t synth_mpdu(const trka_frame_t *fr, uint8_t *out)
@@ -86,7 +72,7 @@ static size_t synth_mpdu(const trka_frame_t *fr, uint8_t *out)
         for (i = 0; i < 8; i++)
             out[n++] = (uint8_t)(fr->tag >> (8 * i)); /* least significant octet first */
     }
-    put16(out + n, fcs16(out, n));
+    put16(out + n, trka_crc16_kermit(out, n));
     return n + 2;
 }
 
