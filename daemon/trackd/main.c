@@ -113,17 +113,13 @@ int main(int argc, char **argv)
         {"version", no_argument, NULL, 'V'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0},
     };
     prv_opts_t o;
-    trkd_config_t *cfg = calloc(1, sizeof *cfg);
-    trkd_app_t *app = calloc(1, sizeof *app);
+    trkd_config_t *cfg;
+    trkd_app_t *app;
     trkd_log_level_t lv;
     int ch, rc = 0;
 
     memset(&o, 0, sizeof o);
     o.config = TRKD_DEFAULT_CONFIG;
-    if (!cfg || !app) {
-        fprintf(stderr, "trackd: out of memory\n");
-        return EXIT_RUNTIME;
-    }
     while ((ch = getopt_long(argc, argv, "c:r:l:NVh", longopts, NULL)) != -1) {
         switch (ch) {
         case 'c': o.config = optarg; break;
@@ -172,8 +168,19 @@ int main(int argc, char **argv)
         prv_usage(stderr);
         return EXIT_USAGE;
     }
-    if (prv_load(&o, cfg) != 0)
+    cfg = calloc(1, sizeof *cfg);
+    app = calloc(1, sizeof *app);
+    if (!cfg || !app) {
+        fprintf(stderr, "trackd: out of memory\n");
+        free(cfg);
+        free(app);
+        return EXIT_RUNTIME;
+    }
+    if (prv_load(&o, cfg) != 0) {
+        free(cfg);
+        free(app);
         return EXIT_CONFIG;
+    }
     trkd_log_set_level((trkd_log_level_t)cfg->log_level);
     if (o.check) {
         /* Also load the site and the capture header: a config that names a missing or
@@ -183,15 +190,15 @@ int main(int argc, char **argv)
         if (rc == 0)
             printf("%s: configuration ok (%u sources, %u entities)\n", o.config, cfg->n_sources, cfg->n_entities);
         trkd_config_free(cfg);
+        free(cfg);
+        free(app);
         return rc;
     }
-    if (trkd_loop_signals() != 0) {
-        fprintf(stderr, "trackd: cannot install signal handlers\n");
-        return EXIT_RUNTIME;
-    }
-    if (trkd_app_init(app, cfg, 1) != TRK_OK) {
+    if (trkd_loop_signals() != 0 || trkd_app_init(app, cfg, 1) != TRK_OK) {
         trkd_app_free(app);
         trkd_config_free(cfg);
+        free(cfg);
+        free(app);
         return EXIT_CONFIG;
     }
     trkd_log(TRKD_LOG_INFO, "trackd %s started: %u sources, %u entities", TRKD_RELEASE, app->n_sources, cfg->n_entities);
