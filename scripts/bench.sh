@@ -60,3 +60,19 @@ if [ -x "$tb" ]; then
 else
   echo "== tracker == (not built: $tb missing)"
 fi
+
+# ---- site compiler: compile time and table bytes for the office at 0.2 / 0.5 / 1 / 2 m ----
+run_bench() {  # title, program, args...
+  local title=$1 prog=$2; shift 2
+  if [ -x "$prog" ]; then
+    printf '\n== %s ==\n' "$title"
+    "$prog" "$@"
+  else
+    printf '\n== %s == (not built: %s missing)\n' "$title" "$prog"
+  fi
+}
+run_bench "site compiler (examples/office)" "$build/bench/site/bench_site"
+# ---- adapters: frames per second per adapter ----
+run_bench "adapters (frames per second)" "$build/bench/adapters/bench_adapters"
+# ---- body shadowing: tables 3.1 / 3.2 shape on the synthetic body simulation, 5 seeds ----
+run_bench "body compensation (1/2/3 tags, basic vs tracker, with/without compensation)" "$build/bench/body/bench_body" 5
