@@ -63,3 +63,22 @@ def test_committed_regression_captures_evaluate_through_trackd(name, trackd_site
         assert abs(int(a["n"]) - int(b["n"])) <= 2
         assert float(a["mean"]) < 4.0   # a 12 x 6 m site: sane, not random
         assert abs(float(a["mean"]) - float(b["mean"])) < 0.5
+
+
+def test_trackd_config_made_from_the_capture_header(trackd_site, tmp_path):
+    """Without --config, trk-eval --via trackd describes the capture's people to trackd
+    itself; trackd and the bindings then run the same tracker on the same windows."""
+    cap = CAPTURES / "tools-multi.trkcap"
+    text = ev.trackd_config(cap, capfile.read(cap)[0], {"lag": 4})
+    assert "      - {id: 0x2203, body: left_wrist}" in text.splitlines()
+    assert "  lag: 4" in text.splitlines()
+    rows = {}
+    for via in ("trackd", "bindings"):
+        out = tmp_path / f"{via}.csv"
+        assert ev.main(["--via", via, "--site", str(trackd_site), "--capture", str(cap),
+                        "--format", "csv", "-o", str(out)]) == 0
+        rows[via] = {(r["trajectory"], r["kind"]): r for r in csv.DictReader(out.open())}
+    for key in (("overall", "rt"), ("overall", "smoothed")):
+        a, b = rows["trackd"][key], rows["bindings"][key]
+        assert a["n"] == b["n"]
+        assert float(a["mean"]) == pytest.approx(float(b["mean"]), abs=0.1)

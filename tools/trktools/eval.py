@@ -215,12 +215,54 @@ def run_bindings(capture, site_path, tags, window_s=1.0, baselines=(), **setting
     return out
 
 
-def run_trackd(capture, site_path, config, trackd=None) -> List[dict]:
-    """POSITION objects from the real trackd replaying the capture as fast as possible."""
+def trackd_config(capture, header: capfile.Header, settings: Dict[str, int]) -> str:
+    """A trackd config (docs/config.md) for replaying capture: its entities and tags (with
+    their body mounts) from the `entity:` header lines, the tracker settings given."""
+    lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}",
+             "entities:"]
+    n = 0
+    for k, v in header.extra:
+        if k != "entity":
+            continue
+        name, *kv = v.split()
+        fields = dict(item.split("=", 1) for item in kv if "=" in item)
+        tags = fields.get("tags", "").split(",")
+        mounts = fields.get("mounts", "").split(",") if "mounts" in fields else []
+        lines += [f"  - id: {json.dumps(name)}", "    tags:"]
+        for i, t in enumerate(tags):
+            m = mounts[i] if i < len(mounts) else "none"
+            lines.append(f"      - {{id: {t}}}" if m == "none" else f"      - {{id: {t}, body: {m}}}")
+        n += 1
+    if not n:
+        raise ValueError(f"{capture}: no `entity:` header lines; give --config")
+    keys = {"max_paths": "max_paths", "lag": "lag", "n_strongest": "strongest"}
+    if settings:
+        lines.append("tracker:")
+        lines += [f"  {keys[k]}: {v}" for k, v in settings.items()]
+    lines += ["output:", "  stdout: true", "log:", "  level: warning"]
+    return "\n".join(lines) + "\n"
+
+
+def run_trackd(capture, site_path, config=None, trackd=None,
+               settings: Optional[Dict[str, int]] = None) -> List[dict]:
+    """POSITION objects from the real trackd replaying the capture as fast as possible;
+    without config, one is made from the capture's header (trackd_config())."""
+    import tempfile
     exe = Path(trackd) if trackd else build.artefact("daemon", "trackd", "trackd")
     build.need(exe, "trackd")
+    tmp = None
+    if config is None:
+        h, _ = capfile.read(capture)
+        tmp = tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="trk-eval.", delete=False)
+        tmp.write(trackd_config(Path(capture).resolve(), h, settings or {}))
+        tmp.close()
+        config = tmp.name
     cmd = [str(exe), "-c", str(config), "--site", str(site_path), "--replay", str(capture)]
-    p = subprocess.run(cmd, capture_output=True, text=True)
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True)
+    finally:
+        if tmp:
+            os.unlink(tmp.name)
     if p.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} exited with {p.returncode}: {p.stderr.strip()}")
     return load_positions(p.stdout.splitlines())
@@ -322,7 +364,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--site", help="compiled site file (needed to run a capture)")
     p.add_argument("--via", choices=("bindings", "trackd"), default="bindings",
                    help="run captures through the libtrack bindings (default) or the trackd binary")
-    p.add_argument("--config", help="trackd config (with --via trackd)")
+    p.add_argument("--config", help="trackd config (with --via trackd; default: one made from "
+                   "the capture's `entity:` header lines and the tracker options here)")
     p.add_argument("--trackd", help="trackd binary (default: <build>/daemon/trackd/trackd)")
     p.add_argument("--entity", action="append", default=[], metavar="NAME=TAG[,TAG]",
                    help="tags of an entity (default: the capture's `entity:` header lines)")
@@ -365,9 +408,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             if what == "positions":
                 pos = load_positions(path)
             elif args.via == "trackd":
-                if not args.site or not args.config:
-                    raise ValueError("--via trackd needs --site and --config")
-                pos = run_trackd(path, args.site, args.config, args.trackd)
+                if not args.site:
+                    raise ValueError("--via trackd needs --site")
+                pos = run_trackd(path, args.site, args.config, args.trackd, settings)
             else:
                 if not args.site:
                     raise ValueError("running a capture needs --site")
