@@ -108,6 +108,21 @@ def test_tags_sit_at_their_mount_on_the_body(site_file):
             assert r.rss == pytest.approx(want, abs=1e-4)
 
 
+def test_a_tag_never_sits_behind_a_wall(site_file):
+    """Walking north 0.15 m west of the drywall at x = 10, the right wrist would be east of
+    the wall: it stays at the person's centre instead."""
+    site = Site.load(site_file)
+    t, x, y = sim.waypoint_track([(9.85, 3.5), (9.85, 5.5)], 1.0)
+    p = sim.Person("p", [sim.Tag(0x1001, "right_wrist")], 0, t, x, y)
+    radio = sim.Radio(noise_db=0, body_scale=0, quant_db=0, sensitivity_dbm=-300,
+                      rss_max_dbm=100)
+    h = sim.mount_geometry("right_wrist")[1]
+    for r in sim.simulate(site, [p], radio, 1)[::5]:
+        px, py, _ = p.at(np.array([r.t]))
+        assert r.rss == pytest.approx(site.model_rss(r.ap, float(px[0]), float(py[0]), h, 0),
+                                      abs=1e-4)
+
+
 def test_body_shadowing_model():
     radio = sim.Radio()
     tag = np.array([[0.0, 0.0, 1.5]])

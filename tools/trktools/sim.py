@@ -253,10 +253,14 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
             tq = np.arange(phase, person.duration, 1.0 / radio.rate_hz)
             tq = tq + g_phase.uniform(-0.002, 0.002, len(tq))
             tq = np.clip(tq, 0, None)
-            x, y, hd = person.at(tq)
-            fwd, left = MOUNT_OFFSET[tg.mount]   # the tag itself sits off the body centre
-            x = x + fwd * np.cos(hd) - left * np.sin(hd)
-            y = y + fwd * np.sin(hd) + left * np.cos(hd)
+            cx, cy, hd = person.at(tq)
+            fwd, left = MOUNT_OFFSET[tg.mount]   # the tag itself sits off the body centre ...
+            x = cx + fwd * np.cos(hd) - left * np.sin(hd)
+            y = cy + fwd * np.sin(hd) + left * np.cos(hd)
+            if fwd or left:                      # ... but never on the far side of a wall
+                through = np.array([site.segment_loss(person.floor, (a, b), (c, d)) > 0
+                                    for a, b, c, d in zip(cx, cy, x, y)], dtype=bool)
+                x, y = np.where(through, cx, x), np.where(through, cy, y)
             _, height, _ = mount_geometry(tg.mount, site)
             z = height + site.floors[person.floor]["z"]
             tag_xyz = np.column_stack([x, y, np.full(len(x), z)])
