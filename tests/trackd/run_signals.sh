@@ -2,7 +2,7 @@
 # stdin source, SIGUSR1 counters, SIGHUP reload (an invalid file keeps the running configuration, a valid one
 # is applied) and SIGTERM (flush, exit 0).
 #   run_signals.sh "<emulator>" TRACKD SITE.site TESTDIR
-emu=$1 trackd=$2 site=$3 dir=$4
+emu=$1 trackd=$2 site=$3 dir=$(cd "$4" && pwd)
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/trkd-sig.XXXXXX") || exit 1
 tpid=
 trap '[ -n "$tpid" ] && kill "$tpid" 2>/dev/null; rm -rf "$tmp"' EXIT
@@ -61,3 +61,24 @@ exec 3>&-
 [ $rc = 0 ] || fail "exit status $rc after SIGTERM"
 grep -q "stopping: flushing smoothed positions" "$tmp/err" || fail "SIGTERM not logged"
 echo "ok   SIGHUP (invalid kept, valid applied), SIGUSR1 counters, SIGTERM exit 0"
+
+# 3. A CAN port next to a real-speed replay (x20): the CAN port cannot open here (no AF_CAN,
+#    or no can interface): one clear line, then silent retries; the replay still runs.
+cat >"$tmp/r.yaml" <<EOC
+sources:
+  - {name: bus, type: can, interface: trkdtest0}
+  - {name: r, type: replay, path: $dir/captures/sensniff.trkcap, speed: 20}
+entities: [{id: alice, tags: [0x11f4]}]
+EOC
+# shellcheck disable=SC2086
+$emu "$trackd" -c "$tmp/r.yaml" --site "$site" >"$tmp/out" 2>"$tmp/err" &
+tpid=$!
+sleep 3
+kill -TERM "$tpid"
+wait "$tpid"; rc=$?; tpid=
+[ $rc = 0 ] || fail "CAN + replay: exit status $rc"
+grep -q "at 20 x real speed" "$tmp/err" || fail "replay speed not logged"
+grep -Eq "bus: trkdtest0: (this kernel has no SocketCAN|no such CAN interface)" "$tmp/err" || fail "no clear CAN message"
+[ "$(grep -c 'bus: ' "$tmp/err")" -le 2 ] || fail "CAN retries are not silent"
+grep -q '"class":"POSITION","entity":"alice"' "$tmp/out" || fail "real-speed replay gave no position"
+echo "ok   CAN unavailable logged once, real-speed replay x20: $(grep -c POSITION "$tmp/out") positions"
