@@ -1,6 +1,7 @@
 #!/bin/sh
 # Regenerates the expected outputs of the trackd replay regression tests
-# (tests/trackd/captures/*.trkcap.chk) from the current trackd. This is deliberate: review
+# (tests/trackd/captures/*.trkcap.chk, and *.trkcap.<variant>.chk for the runs listed in
+# tests/trackd/variants) from the current trackd. This is deliberate: review
 # the diff (git diff tests/trackd/captures) and say in the commit message why it changed.
 #   scripts/regen-expected.sh [BUILD_DIR] [--captures]
 # --captures also rewrites the captures themselves with trkd-gen-capture (only needed when
@@ -24,4 +25,11 @@ fi
 for cap in "$dir"/captures/*.trkcap; do
   "$build/daemon/trackd/trackd" -c "$dir/replay.yaml" --site "$site" --replay "$cap" >"$cap.chk"
   echo "wrote $cap.chk ($(wc -l <"$cap.chk") lines)"
+done
+# Variant runs (tests/trackd/variants: "<capture name> <variant>").
+grep -v '^#' "$dir/variants" | while read -r name variant; do
+  [ -n "$name" ] || continue
+  out=$dir/captures/$name.trkcap.$variant.chk
+  "$build/daemon/trackd/trackd" -c "$dir/replay-$variant.yaml" --site "$site" --replay "$dir/captures/$name.trkcap" >"$out"
+  echo "wrote $out ($(wc -l <"$out") lines)"
 done

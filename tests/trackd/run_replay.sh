@@ -1,6 +1,7 @@
 #!/bin/sh
 # Capture-replay regression (gpsd style): every tests/trackd/captures/*.trkcap is replayed
-# through the real trackd binary and its stdout compared with <capture>.chk.
+# through the real trackd binary and its stdout compared with <capture>.chk; the runs listed
+# in tests/trackd/variants use replay-<variant>.yaml and <capture>.<variant>.chk.
 # A capture without its .chk FAILS: regenerate deliberately with scripts/regen-expected.sh
 # and explain the change in the commit.
 #   run_replay.sh "<emulator>" TRACKD SITE.site TESTDIR [capture-name]
@@ -21,28 +22,40 @@ if [ "$only" = "--self-test-missing" ]; then
   exit 0
 fi
 fail=0 n=0
+# check NAME CAPTURE CONFIG EXPECTED
+check() {
+  name=$1 cap=$2 conf=$3 chk=$4
+  n=$((n + 1))
+  if [ ! -f "$chk" ]; then
+    echo "FAIL $name: no expected output $chk (run scripts/regen-expected.sh)"
+    fail=1
+    return
+  fi
+  # shellcheck disable=SC2086
+  if ! $emu "$trackd" -c "$conf" --site "$site" --replay "$cap" >"$tmp/$name.out" 2>"$tmp/$name.err"; then
+    echo "FAIL $name: trackd exited with status $?"; cat "$tmp/$name.err"
+    fail=1
+    return
+  fi
+  if ! diff -u "$chk" "$tmp/$name.out" >"$tmp/$name.diff"; then
+    echo "FAIL $name: output differs from $chk:"; head -n 40 "$tmp/$name.diff"
+    fail=1
+    return
+  fi
+  echo "ok   $name ($(wc -l <"$chk") lines)"
+}
 for cap in "$dir"/captures/*.trkcap; do
   name=$(basename "$cap" .trkcap)
   [ -n "$only" ] && [ "$only" != "$name" ] && continue
-  n=$((n + 1))
-  if [ ! -f "$cap.chk" ]; then
-    echo "FAIL $name: no expected output $cap.chk (run scripts/regen-expected.sh)"
-    fail=1
-    continue
-  fi
-  # shellcheck disable=SC2086
-  if ! $emu "$trackd" -c "$dir/replay.yaml" --site "$site" --replay "$cap" >"$tmp/$name.out" 2>"$tmp/$name.err"; then
-    echo "FAIL $name: trackd exited with status $?"; cat "$tmp/$name.err"
-    fail=1
-    continue
-  fi
-  if ! diff -u "$cap.chk" "$tmp/$name.out" >"$tmp/$name.diff"; then
-    echo "FAIL $name: output differs from $cap.chk:"; head -n 40 "$tmp/$name.diff"
-    fail=1
-    continue
-  fi
-  echo "ok   $name ($(wc -l <"$cap.chk") lines)"
+  check "$name" "$cap" "$dir/replay.yaml" "$cap.chk"
 done
+if [ -f "$dir/variants" ]; then
+  while read -r name variant; do
+    case $name in ''|'#'*) continue ;; esac
+    [ -n "$only" ] && [ "$only" != "$name" ] && continue
+    check "$name.$variant" "$dir/captures/$name.trkcap" "$dir/replay-$variant.yaml" "$dir/captures/$name.trkcap.$variant.chk"
+  done <"$dir/variants"
+fi
 if [ "$n" = 0 ]; then
   echo "FAIL: no capture found in $dir/captures"
   exit 1
