@@ -196,3 +196,23 @@ def test_capture_rejects_bad_port_specs(capsys):
     assert "bad or missing name 'a/b'" in capsys.readouterr().err
     assert capture.main(["-o", "/dev/null", "--port", "/nonexistent/tty,adapter=nrf"]) == 2
     assert "cannot open /nonexistent/tty" in capsys.readouterr().err
+
+
+def test_candump_log_frames_are_sent_as_logged():
+    """The CAN path up to the bus (log parsing by python-can, pacing, sending), on
+    python-can's virtual bus since this kernel has no SocketCAN."""
+    import can
+    from trktools import trka
+    frames = [trka.Frame(tag=0x11f4, rssi_dbm=-50 - i, ap=12, seq=i, lqi=80,
+                         t=1700000000000000 + 10000 * i, t_kind=trka.T_UNIX) for i in range(5)]
+    log = b"".join(trka.encode("candump", f) for f in frames)
+    with can.Bus(interface="virtual", channel="trk-test") as rx:
+        assert replay.play_can("trk-test", log, 0, interface="virtual") == 5
+        got = [rx.recv(timeout=1) for _ in range(5)]
+    assert all(m is not None for m in got)
+    assert [m.arbitration_id for m in got] == [0x480 + 12] * 5
+    # What the C decoder reads back from the sent frames is what was logged.
+    for m, f in zip(got, frames):
+        line = f"(0.000000) can0 {m.arbitration_id:03X}#{m.data.hex().upper()}\n".encode()
+        (back,) = trka.decode("candump", line)
+        assert (back.tag, back.rssi_dbm, back.seq, back.ap) == (f.tag, f.rssi_dbm, f.seq, 12)

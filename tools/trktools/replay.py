@@ -164,18 +164,20 @@ class PtyReplay:
         self.masters.clear()
 
 
-def play_can(iface: str, lines: bytes, speed: float, log=None) -> int:
+def play_can(iface: str, lines: bytes, speed: float, log=None,
+             interface: str = "socketcan") -> int:
     """Sends the frames of candump log text onto SocketCAN interface iface with python-can
-    (its canutils reader parses the log), paced by the log's timestamps."""
+    (its canutils reader parses the log), paced by the log's timestamps. interface is the
+    python-can interface (tests use "virtual")."""
     import io
 
     import can
-    problem = socketcan_problem(iface)
+    problem = socketcan_problem(iface) if interface == "socketcan" else None
     if problem:
         raise ReplayError(problem)
     reader = can.CanutilsLogReader(io.StringIO(lines.decode("ascii", "replace")))
     n = 0
-    with can.Bus(interface="socketcan", channel=iface) as bus:
+    with can.Bus(interface=interface, channel=iface) as bus:
         start = time.monotonic()
         first = None
         for msg in reader:
