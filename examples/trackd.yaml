@@ -18,6 +18,8 @@ sources:
     adapter: nrf               # trackd --list-adapters
     ap: 11                     # this sniffer is AP 11 of the site (its protocol does not say)
     channel: 15                # sent to the sniffer at start (nrf, sensniff); 0 = leave alone
+  # Or by USB id (libserialport enumeration), found again after a replug:
+  # - {name: ap13, type: serial, usb: "1915:154b:ABCDEF012345", adapter: nrf, ap: 13}
   - name: ap12
     type: serial
     device: /dev/ttyUSB0

@@ -294,6 +294,29 @@ static void prv_record_event(trkd_app_t *a, const trkd_source_t *s, const char *
         (void)trkd_capture_write_event(a->record, a->now_us, s->cfg.name, ev, text);
 }
 
+/* A usb: source takes the first matching port that no other open source holds, so two
+ * identical dongles configured by VID:PID alone each get one. */
+static int prv_resolve_usb(const trkd_app_t *a, trkd_source_t *s)
+{
+    char names[8][TRKD_PATH_MAX];
+    size_t n = trkd_serial_find_usb(s->cfg.usb_vid, s->cfg.usb_pid, s->cfg.usb_serial, names, 8);
+
+    for (size_t i = 0; i < n; i++) {
+        int taken = 0;
+        for (unsigned j = 0; j < a->n_sources; j++) {
+            const trkd_source_t *o = &a->src[j];
+            if (o != s && o->state == TRKD_ST_OPEN && o->cfg.type == TRKD_SRC_SERIAL &&
+                strcmp(o->cfg.usb_vid ? o->usb_dev : o->cfg.device, names[i]) == 0)
+                taken = 1;
+        }
+        if (!taken) {
+            snprintf(s->usb_dev, sizeof s->usb_dev, "%s", names[i]);
+            return 0;
+        }
+    }
+    return -1;
+}
+
 static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
 {
     char err[600];
@@ -302,6 +325,11 @@ static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
     err[0] = '\0';
     switch (s->cfg.type) {
     case TRKD_SRC_SERIAL:
+        if (s->cfg.usb_vid && prv_resolve_usb(a, s) != 0) {
+            snprintf(err, sizeof err, "%s: no such USB serial device plugged in", s->cfg.device);
+            st = TRK_E_IO;
+            break;
+        }
         st = trkd_serial_open(s, err, sizeof err);
         break;
     case TRKD_SRC_CAN:
@@ -325,8 +353,12 @@ static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
     s->state = TRKD_ST_OPEN;
     if (s->cfg.type == TRKD_SRC_SERIAL)
         trkd_serial_start(s);
-    trkd_log(TRKD_LOG_INFO, "%s: %s opened (%s, adapter %s)", s->cfg.name,
-             s->cfg.type == TRKD_SRC_STDIN ? "stdin" : s->cfg.device, s->how, s->cfg.adapter);
+    if (s->cfg.usb_vid)
+        trkd_log(TRKD_LOG_INFO, "%s: %s is %s, opened (%s, adapter %s)", s->cfg.name, s->cfg.device,
+                 s->usb_dev, s->how, s->cfg.adapter);
+    else
+        trkd_log(TRKD_LOG_INFO, "%s: %s opened (%s, adapter %s)", s->cfg.name,
+                 s->cfg.type == TRKD_SRC_STDIN ? "stdin" : s->cfg.device, s->how, s->cfg.adapter);
     prv_record_event(a, s, "open", s->how);
     return TRK_OK;
 }

@@ -86,7 +86,7 @@ static trk_status_t prv_str(trkd_ctx_t *cx, const trkd_node_t *map, const char *
 
 static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n, unsigned idx)
 {
-    static const char *const keys[] = {"name", "type", "device", "interface", "path", "adapter", "ap",
+    static const char *const keys[] = {"name", "type", "device", "usb", "interface", "path", "adapter", "ap",
                                        "baud", "framing", "channel", "speed", NULL};
     trkd_source_cfg_t *s = &c->sources[idx];
     char type[16] = "serial";
@@ -113,9 +113,30 @@ static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
         if (strcmp(c->sources[i].name, s->name) == 0)
             return trkd_fail(cx, trkd_map_get(n, "name"), "source name '%s' is used twice", s->name);
     switch (s->type) {
-    case TRKD_SRC_SERIAL:
-        st = prv_str(cx, n, "device", 1, s->device, sizeof s->device);
+    case TRKD_SRC_SERIAL: {
+        char usb[96] = "";
+        const trkd_node_t *un = trkd_map_get(n, "usb");
+        if ((st = prv_str(cx, n, "usb", 0, usb, sizeof usb)) != TRK_OK)
+            return st;
+        if (usb[0]) {
+            unsigned vid, pid;
+            int used = 0;
+            if (sscanf(usb, "%4x:%4x%n", &vid, &pid, &used) != 2 || (usb[used] != '\0' && usb[used] != ':') ||
+                vid == 0 || strlen(usb + used) > sizeof s->usb_serial)
+                return trkd_fail(cx, un, "expected VID:PID or VID:PID:SERIAL in hex, like 1915:154b, got '%s'", usb);
+            s->usb_vid = (int)vid;
+            s->usb_pid = (int)pid;
+            if (usb[used] == ':')
+                snprintf(s->usb_serial, sizeof s->usb_serial, "%s", usb + used + 1);
+            if (trkd_map_get(n, "device"))
+                return trkd_fail(cx, un, "give either device or usb, not both");
+            snprintf(s->device, sizeof s->device, "usb:%s", usb);
+            st = TRK_OK;
+        } else {
+            st = prv_str(cx, n, "device", 1, s->device, sizeof s->device);
+        }
         break;
+    }
     case TRKD_SRC_CAN:
         st = prv_str(cx, n, "interface", 1, s->device, sizeof s->device);
         snprintf(s->adapter, sizeof s->adapter, "candump");

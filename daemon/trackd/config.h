@@ -32,6 +32,8 @@ typedef struct trkd_source_cfg {
     char name[TRKD_NAME_MAX];
     trkd_src_type_t type;
     char device[TRKD_PATH_MAX];   /**< serial device, CAN interface, or replay file */
+    int usb_vid, usb_pid;         /**< serial: pick the port by USB id instead (0 = not set) */
+    char usb_serial[64];          /**< ... and by USB serial number ("" = any) */
     char adapter[TRKD_NAME_MAX];  /**< adapter name (trka_adapter_find) */
     uint32_t ap;
     int has_ap;

@@ -53,13 +53,19 @@ static speed_t prv_speed(uint32_t baud)
     return B0;
 }
 
+/* The path to open: the configured one, or what a usb: source resolved to. */
+static const char *prv_dev(const trkd_source_t *s)
+{
+    return s->cfg.usb_vid ? s->usb_dev : s->cfg.device;
+}
+
 static trk_status_t prv_open_sp(trkd_source_t *s, uint32_t baud, int bits, char parity, int stop,
                                 char *err, size_t errlen)
 {
     struct sp_port *p = NULL;
     int fd = -1;
 
-    if (sp_get_port_by_name(s->cfg.device, &p) != SP_OK)
+    if (sp_get_port_by_name(prv_dev(s), &p) != SP_OK)
         return TRK_E_NOTFOUND; /* not a port libserialport knows: try termios */
     if (sp_open(p, SP_MODE_READ_WRITE) != SP_OK) {
         char *m = sp_last_error_message();
@@ -97,7 +103,7 @@ static trk_status_t prv_open_termios(trkd_source_t *s, uint32_t baud, int bits, 
 {
     struct termios tio;
     speed_t sp = prv_speed(baud);
-    int fd = open(s->cfg.device, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    int fd = open(prv_dev(s), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
 
     if (fd < 0) {
         snprintf(err, errlen, "%s: %s", s->cfg.device, strerror(errno));
@@ -136,6 +142,28 @@ static trk_status_t prv_open_termios(trkd_source_t *s, uint32_t baud, int bits, 
     s->fd = fd;
     s->how = "termios";
     return TRK_OK;
+}
+
+size_t trkd_serial_find_usb(int vid, int pid, const char *serial, char names[][TRKD_PATH_MAX], size_t cap)
+{
+    struct sp_port **ports = NULL;
+    size_t n = 0;
+
+    if (sp_list_ports(&ports) != SP_OK)
+        return 0;
+    for (size_t i = 0; ports[i] && n < cap; i++) {
+        int v = 0, p = 0;
+        const char *sn;
+        if (sp_get_port_transport(ports[i]) != SP_TRANSPORT_USB ||
+            sp_get_port_usb_vid_pid(ports[i], &v, &p) != SP_OK || v != vid || p != pid)
+            continue;
+        sn = sp_get_port_usb_serial(ports[i]);
+        if (serial && serial[0] && (!sn || strcmp(sn, serial) != 0))
+            continue;
+        snprintf(names[n++], TRKD_PATH_MAX, "%s", sp_get_port_name(ports[i]));
+    }
+    sp_free_port_list(ports);
+    return n;
 }
 
 trk_status_t trkd_serial_open(trkd_source_t *s, char *err, size_t errlen)

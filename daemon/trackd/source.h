@@ -44,6 +44,7 @@ typedef struct trkd_source {
     trkd_src_state_t state;
     int64_t retry_at_us;
     const char *how;             /**< which open path is in use, for the log */
+    char usb_dev[TRKD_PATH_MAX]; /**< device a usb: source resolved to at its last open */
     trkd_clocksync_t clock;
     trkd_ratelimit_t rl_bad;
     uint64_t bad_logged;         /**< frames_bad at the last bad-data log line */
@@ -60,6 +61,14 @@ typedef struct trkd_source {
  * @return TRK_OK (s->fd set, s->how says which path); TRK_E_IO with a message in err.
  */
 trk_status_t trkd_serial_open(trkd_source_t *s, char *err, size_t errlen);
+
+/**
+ * @brief Serial ports whose USB VID:PID (and serial number, when @p serial is not "") match,
+ *        in libserialport's enumeration order.
+ * @param names receives up to @p cap device names
+ * @return the number of matches written (0 if none, or enumeration failed).
+ */
+size_t trkd_serial_find_usb(int vid, int pid, const char *serial, char names[][TRKD_PATH_MAX], size_t cap);
 
 /** @brief Closes a serial port opened by trkd_serial_open(). */
 void trkd_serial_close(trkd_source_t *s);
