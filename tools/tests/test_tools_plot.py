@@ -88,7 +88,7 @@ def test_bench_curves(tmp_path, capsys):
     p.write_text("# comment\nmp,grid_m,us_mean\n10,1,5\n100,1,50\n10,0.5,20\n100,0.5,200\n")
     fig = plot.fig_bench(plot.read_bench_csv(p), "mp", "us_mean", "grid_m", logx=True)
     lines = fig.axes[0].lines
-    assert [ln.get_label() for ln in lines] == ["grid_m = 1", "grid_m = 0.5"]
-    assert list(lines[1].get_ydata()) == [20, 200]
+    assert [ln.get_label() for ln in lines] == ["grid_m = 0.5", "grid_m = 1"]  # numeric order
+    assert list(lines[0].get_ydata()) == [20, 200]
     assert plot.main(["bench", str(p), "--x", "mp", "--y", "nope", "-o", str(tmp_path / "x.png")]) == 2
     assert "no column 'nope'" in capsys.readouterr().err

@@ -168,7 +168,12 @@ def fig_bench(rows, x: str, y: str, group: Optional[str] = None, logx=False, log
     groups = defaultdict(list)
     for r in rows:
         groups[r[group] if group else ""].append((float(r[x]), float(r[y])))
-    for g in sorted(groups, key=lambda v: (len(v), v)):
+    def num_first(v):
+        try:
+            return (0, float(v), "")
+        except ValueError:
+            return (1, 0.0, v)
+    for g in sorted(groups, key=num_first):
         pts = np.array(sorted(groups[g]))
         ax.plot(pts[:, 0], pts[:, 1], marker="o", label=f"{group} = {g}" if group else None)
     ax.set_xlabel(x)
