@@ -29,7 +29,7 @@ typedef struct job {
 
 struct trkd_relearn {
     trkd_relearn_opts_t o;
-    char *out_path, *base_name;
+    char *out_path, *base_name, *tool, *source;
     trk_site_t base;
     size_t map_len, n_pairs;
     int16_t *base_rss, *live_rss, *prev_rss;
@@ -109,6 +109,8 @@ void trkd_relearn_destroy(trkd_relearn_t *l)
     pthread_mutex_destroy(&l->mu);
     free(l->out_path);
     free(l->base_name);
+    free(l->tool);
+    free(l->source);
     free(l->base_rss);
     free(l->live_rss);
     free(l->prev_rss);
@@ -140,6 +142,10 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     l->base_name = dup_or_null(o->base_name);
     l->o.out_path = l->out_path;
     l->o.base_name = l->base_name;
+    l->tool = dup_or_null(o->tool);
+    l->source = dup_or_null(o->source);
+    l->o.tool = l->tool;
+    l->o.source = l->source;
     l->map_len = (size_t)base->n_cells * base->n_aps;
     l->n_pairs = (size_t)base->n_rooms * base->n_aps;
     l->base_rss = malloc((l->map_len ? l->map_len : 1) * sizeof(int16_t));
@@ -149,7 +155,8 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     l->prev_off = calloc(l->n_pairs ? l->n_pairs : 1, sizeof(float));
     l->ring = malloc((size_t)o->max_meas * sizeof *l->ring);
     l->tags = calloc(TRKD_RELEARN_MAX_TAGS, sizeof *l->tags);
-    if ((o->out_path && !l->out_path) || (o->base_name && !l->base_name) || !l->base_rss ||
+    if ((o->out_path && !l->out_path) || (o->base_name && !l->base_name) ||
+        (o->tool && !l->tool) || (o->source && !l->source) || !l->base_rss ||
         !l->live_rss || !l->prev_rss || !l->live_off || !l->prev_off || !l->ring || !l->tags) {
         trkd_relearn_destroy(l);
         return TRK_E_NOMEM;
@@ -265,6 +272,11 @@ uint32_t trkd_relearn_count(const trkd_relearn_t *l)
 const int16_t *trkd_relearn_live_rss(const trkd_relearn_t *l)
 {
     return l ? l->live_rss : NULL;
+}
+
+const float *trkd_relearn_live_offsets(const trkd_relearn_t *l)
+{
+    return l ? l->live_off : NULL;
 }
 
 uint32_t trkd_relearn_generation(const trkd_relearn_t *l)
@@ -404,10 +416,13 @@ static trk_status_t write_site(trkd_relearn_t *l, const job_t *j)
     p.calib_b = j->calib.b;
     p.mse_before_db2 = (float)j->res.score_live;
     p.mse_after_db2 = (float)j->res.score_cand;
-    snprintf(p.tool, sizeof p.tool, "trackd learn module (libtrack %s)", "0.1");
+    snprintf(p.tool, sizeof p.tool, "%s", l->tool ? l->tool : "trackd");
     snprintf(p.base, sizeof p.base, "%s", l->base_name ? l->base_name : "");
-    snprintf(p.source, sizeof p.source, "trackd: %u measurements collected, %u held back",
-             (unsigned)(j->split.n_train + j->split.n_valid), (unsigned)j->split.n_valid);
+    if (l->source)
+        snprintf(p.source, sizeof p.source, "%s", l->source);
+    else
+        snprintf(p.source, sizeof p.source, "trackd: %u measurements collected, %u held back",
+                 (unsigned)(j->split.n_train + j->split.n_valid), (unsigned)j->split.n_valid);
     st = trk_learn_sitefile_size(&s, 1, &need);
     if (st != TRK_OK)
         return st;
@@ -430,7 +445,7 @@ static void decide(trkd_relearn_t *l, job_t *j)
               trk_status_str(r->status), (unsigned)r->n_train, (unsigned)r->n_valid);
         return;
     }
-    if (!(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
+    if (!l->o.force && !(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
         logf_(l, 2, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
               r->score_cand, r->score_live, (unsigned)r->learn.iterations);
         return;

@@ -56,6 +56,10 @@ typedef struct trkd_relearn_opts {
     const char *out_path;        /**< learned site file (written on a switch), NULL = none */
     const char *base_name;       /**< base site name for the provenance */
     uint32_t base_crc;           /**< CRC field of the base site file (provenance), 0 = unknown */
+    const char *tool;            /**< provenance: writing program, NULL = "trackd" */
+    const char *source;          /**< provenance: the data, NULL = "trackd: N measurements" */
+    int force;                   /**< 1: switch even if the candidate does not validate better
+                                      (offline use by track-learn --force; never in trackd) */
     trkd_relearn_log_fn log;     /**< log sink */
     void *log_user;
 } trkd_relearn_opts_t;
@@ -112,6 +116,9 @@ uint32_t trkd_relearn_count(const trkd_relearn_t *l);
 
 /** The live map ([n_cells * n_aps], centi-dBm); valid until the next switch or rollback. */
 const int16_t *trkd_relearn_live_rss(const trkd_relearn_t *l);
+
+/** Room offsets of the live map relative to the base ([n_rooms * n_aps], dB). */
+const float *trkd_relearn_live_offsets(const trkd_relearn_t *l);
 
 /** Generation of the live map: 0 = base, +1 per switch or rollback. */
 uint32_t trkd_relearn_generation(const trkd_relearn_t *l);

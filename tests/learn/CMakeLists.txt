@@ -6,3 +6,10 @@ trk_add_cmocka_test(test_calib SOURCES test_calib.c learn_fixture.c LIBS trk_sta
 if(TARGET trkd_learn)
   trk_add_host_test(test_relearn SOURCES test_relearn.c learn_fixture.c LIBS trkd_learn trk_static m)
 endif()
+
+if(TARGET track-learn AND TARGET track-site)
+  add_test(NAME test_track_learn_cli
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+                   "${TRK_TEST_EMULATOR}" $<TARGET_FILE:track-learn> $<TARGET_FILE:track-site>
+                   ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/cli)
+endif()

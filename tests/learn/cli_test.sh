@@ -1,0 +1,72 @@
+#!/bin/sh
+# track-learn end to end on examples/tiny: a measurement log of a walk through the west room
+# whose readings are the map plus planted offsets; learning must move the west room's offsets
+# toward them (with 3 APs the walk is reconstructed with some position bias, so they are not
+# recovered exactly: the exact recovery is test_learn's job), leave the east room alone, write
+# a learned site that loads, and record its provenance. Also the exit codes of the errors.
+# Usage: cli_test.sh EMULATOR TRACK_LEARN TRACK_SITE EXAMPLES OUTDIR (EMULATOR may be "":
+# qemu-user in a cross build; the programs are run as `$EMULATOR program`, unquoted).
+set -u
+L="$1 $2" S="$1 $3" EX=$4 OUT=$5
+mkdir -p "$OUT"
+fail=0 pass=0
+check() { # name expected actual
+    if [ "$2" = "$3" ]; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); printf 'FAIL %s\n  want: %s\n  got:  %s\n' "$1" "$2" "$3"; fi
+}
+$S compile "$EX/tiny/tiny.json" -o "$OUT/tiny.site" > /dev/null 2>&1
+check compile 0 $?
+$S export "$OUT/tiny.site" --rss "$OUT/rss.csv" > /dev/null 2>&1
+check export 0 $?
+# Serpentine over the west room (x 0.5..4.5, y 0.5..5.5), forth and back, 1 cell per second;
+# AP 11 reads 2 dB low and AP 12 3 dB high there.
+awk -F, 'NR > 1 && $2 < 5 { v[$2 "," $3 "," $5] = $6 }
+END {
+    n = 0
+    for (y = 0; y < 6; y++)
+        for (k = 0; k < 5; k++) {
+            x = (y % 2 == 0) ? k : 4 - k
+            px[n] = sprintf("%.3f", x + 0.5); py[n] = sprintf("%.3f", y + 0.5); n++
+        }
+    print "t,ap,tag,rssi"
+    t = 0
+    for (loop = 0; loop < 12; loop++)
+        for (j = 0; j < n; j++) {
+            i = (loop % 2 == 0) ? j : n - 1 - j
+            for (a = 11; a <= 13; a++) {
+                key = px[i] "," py[i] "," a
+                if (!(key in v)) continue
+                off = (a == 11) ? -2 : (a == 12 ? 3 : 0)
+                printf "%.1f,%d,0x1001,%.2f\n", t + 0.1, a, v[key] + off
+            }
+            t++
+        }
+}' "$OUT/rss.csv" > "$OUT/walk.csv"
+check log-rows 1081 "$(wc -l < "$OUT/walk.csv" | tr -d ' ')"
+$L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/learned.site" --calib none \
+    --chunk 30 --offsets > "$OUT/learn.txt" 2> "$OUT/learn.err"
+check learn-rc 0 $?
+check learn-written "written: $OUT/learned.site" "$(grep '^written' "$OUT/learn.txt")"
+check west-ap11 ok "$(awk -F, '$1 == "west" { print ($2 < -1.0 && $2 > -3.0) ? "ok" : $2 }' "$OUT/learn.txt")"
+check west-ap12 ok "$(awk -F, '$1 == "west" { print ($3 > 1.5 && $3 < 4.0) ? "ok" : $3 }' "$OUT/learn.txt")"
+check validated-better ok "$(awk '/^validation/ { print ($(NF-1) + 0 < $(NF-3) + 0) ? "ok" : $0 }' "$OUT/learn.txt")"
+check east-untouched "east,0.00,0.00,0.00" "$(grep '^east' "$OUT/learn.txt")"
+$S info "$OUT/learned.site" > /dev/null 2>&1
+check learned-loads 0 $?
+$L info "$OUT/learned.site" > "$OUT/info.txt" 2>&1
+check info-rc 0 $?
+check info-tool "tool: track-learn" "$(grep '^tool' "$OUT/info.txt")"
+check info-source "source: $OUT/walk.csv" "$(grep '^source' "$OUT/info.txt")"
+# Error paths.
+$L info "$OUT/tiny.site" > /dev/null 2>&1
+check info-not-learned 1 $?
+$L > /dev/null 2>&1
+check usage 1 $?
+head -20 "$OUT/walk.csv" > "$OUT/short.csv"
+$L learn --site "$OUT/tiny.site" --log "$OUT/short.csv" -o "$OUT/none.site" > /dev/null 2>&1
+check too-little 3 $?
+check not-written 1 "$(test -e "$OUT/none.site"; echo $?)"
+$L learn --site "$OUT/missing.site" --log "$OUT/walk.csv" -o "$OUT/none.site" > /dev/null 2>&1
+check missing-site 1 $?
+printf '%d passed, %d failed\n' "$pass" "$fail"
+[ "$fail" -eq 0 ]
