@@ -223,7 +223,7 @@ trk_status_t trkd_relearn_add(trkd_relearn_t *l, const trk_meas_t *m)
         tc = find_tag(l, m->tags[t].tag_id, 1);
         if (!tc)
             continue;
-        (void)trk_hist_add_meas(&tc->h, &l->base, m, t, NULL);
+        (void)trk_hist_add_meas(&tc->h, &l->base, m, t, l->o.learn.tracker.n_strongest, NULL);
         update_calib(l, tc);
     }
     return TRK_OK;

@@ -82,11 +82,20 @@ static void test_shift_recovers_bias(void **state)
     trk_hist_clear(&meas);
     for (i = 0; i < n; i++) {
         uint32_t k = 0;
-        assert_int_equal(trk_hist_add_meas(&meas, &s.store.site, &m[i], 0, &k), TRK_OK);
+        assert_int_equal(trk_hist_add_meas(&meas, &s.store.site, &m[i], 0, 0, &k), TRK_OK);
         added += k;
     }
     assert_int_equal(added, meas.n);
     assert_int_equal(meas.n, n * LF_APS);
+    {
+        /* Only the two strongest of each measurement. */
+        trk_hist_t top2;
+        uint32_t k = 0;
+        trk_hist_clear(&top2);
+        assert_int_equal(trk_hist_add_meas(&top2, &s.store.site, &m[0], 0, 2, &k), TRK_OK);
+        assert_int_equal(k, 2);
+        assert_int_equal(trk_hist_add_meas(&top2, &s.store.site, &m[0], 1, 2, &k), TRK_E_ARG);
+    }
     assert_int_equal(trk_calib_shift(&ref, &meas, 0, &cal), TRK_OK);
     assert_true(cal.a == 1.0f);
     /* The walk skips room c and carries +-3 dB room offsets: a couple of dB is expected. */

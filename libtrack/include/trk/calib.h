@@ -80,14 +80,18 @@ trk_status_t trk_hist_merge(trk_hist_t *dst, const trk_hist_t *src);
 trk_status_t trk_hist_quantile(const trk_hist_t *h, float y, float *q);
 
 /**
- * @brief Counts every reading of tag slot @p tag of @p m whose AP is in @p site, after the
- *        AP's offset_db (what the tracker compares with the map). Unknown APs are skipped.
+ * @brief Counts the readings of tag slot @p tag of @p m whose AP is in @p site, after the
+ *        AP's offset_db (what the tracker compares with the map): the @p n_strongest
+ *        strongest of them (all for 0). Use the same n_strongest as for the reference
+ *        (trk_hist_from_map()): the tracker, and so the reference, sees only the strongest
+ *        APs, and weak readings would drag the measured quantiles down. Unknown APs are skipped.
  * @param h histogram; @param site site; @param m measurement; @param tag slot (< m->n_tags)
+ * @param n_strongest readings counted at most, 0 = all
  * @param n_added if not NULL, receives the readings counted
  * @return TRK_OK; TRK_E_ARG for NULL or tag >= m->n_tags; TRK_E_RANGE on count overflow
  */
 trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_meas_t *m,
-                               uint32_t tag, uint32_t *n_added);
+                               uint32_t tag, uint32_t n_strongest, uint32_t *n_added);
 
 /**
  * @brief Reference histogram: the radio map values a receiver could report.

@@ -71,30 +71,50 @@ trk_status_t trk_hist_quantile(const trk_hist_t *h, float y, float *q)
     return TRK_E_EMPTY;
 }
 
+static int known_ap(const trk_site_t *site, uint32_t id, uint16_t *a)
+{
+    uint16_t i;
+    for (i = 0; i < site->n_aps; i++)
+        if (site->aps[i].id == id) {
+            *a = i;
+            return 1;
+        }
+    return 0;
+}
+
 trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_meas_t *m,
-                               uint32_t tag, uint32_t *n_added)
+                               uint32_t tag, uint32_t n_strongest, uint32_t *n_added)
 {
     const trk_meas_tag_t *tg;
-    uint32_t i, n = 0;
+    uint32_t taken = 0, n = 0, k, na;
     if (n_added)
         *n_added = 0;
     if (!h || !site || !m || tag >= m->n_tags || tag >= TRK_MAX_TAGS)
         return TRK_E_ARG;
     tg = &m->tags[tag];
-    for (i = 0; i < tg->n_aps && i < TRK_MAX_MEAS_APS; i++) {
-        uint16_t a;
-        for (a = 0; a < site->n_aps; a++)
-            if (site->aps[a].id == tg->ap[i].ap_id)
-                break;
-        if (a == site->n_aps)
-            continue;
-        {
-            trk_status_t st = trk_hist_add(h, tg->ap[i].rss_dbm + site->aps[a].offset_db);
-            if (st == TRK_E_ARG)
-                continue; /* a NaN reading is the tracker's error to report, not ours */
-            if (st != TRK_OK)
-                return st;
+    na = tg->n_aps < TRK_MAX_MEAS_APS ? tg->n_aps : TRK_MAX_MEAS_APS;
+    if (n_strongest == 0 || n_strongest > na)
+        n_strongest = na;
+    /* Strongest first, by repeated maximum over at most 32 readings. */
+    for (k = 0; k < n_strongest; k++) {
+        uint32_t i, best = UINT32_MAX;
+        uint16_t a = 0, best_a = 0;
+        trk_status_t st;
+        for (i = 0; i < na; i++) {
+            if ((taken >> i) & 1u || !isfinite(tg->ap[i].rss_dbm) ||
+                !known_ap(site, tg->ap[i].ap_id, &a))
+                continue;
+            if (best == UINT32_MAX || tg->ap[i].rss_dbm > tg->ap[best].rss_dbm) {
+                best = i;
+                best_a = a;
+            }
         }
+        if (best == UINT32_MAX)
+            break;
+        taken |= 1u << best;
+        st = trk_hist_add(h, tg->ap[best].rss_dbm + site->aps[best_a].offset_db);
+        if (st != TRK_OK)
+            return st;
         n++;
         if (n_added)
             *n_added = n;
