@@ -216,3 +216,61 @@ def test_candump_log_frames_are_sent_as_logged():
         line = f"(0.000000) can0 {m.arbitration_id:03X}#{m.data.hex().upper()}\n".encode()
         (back,) = trka.decode("candump", line)
         assert (back.tag, back.rssi_dbm, back.seq, back.ap) == (f.tag, f.rssi_dbm, f.seq, 12)
+
+
+def test_events_unplug_and_replug_the_pty(tmp_path):
+    """--events: !close hangs up (the reader gets EIO), data while unplugged is dropped, and
+    !open makes a new pty that the --link-dir symlink then points at."""
+    import threading
+    cap, links = tmp_path / "e.trkcap", tmp_path / "links"
+    links.mkdir()
+    h = capfile.Header(sources=[capfile.Source("p0", "nrf", ap=1)])
+    t = 1700000000000000
+    with capfile.Writer(str(cap), h) as w:
+        w.event(t, "p0", "open")
+        w.data(t, "p0", b"A" * 100)
+        w.event(t + 500000, "p0", "close", "unplugged")
+        w.data(t + 600000, "p0", b"B" * 100)
+        w.event(t + 1000000, "p0", "open")
+        w.data(t + 1500000, "p0", b"C" * 100)
+    rp = subprocess.Popen(PY + ["trktools.replay", str(cap), "--events", "--link-dir",
+                                str(links), "--start-on-usr1", "-v"],
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    got, opened, stop = [], [], threading.Event()
+
+    def reader():   # a reader that reopens the link after a hang-up, like trackd does
+        while not stop.is_set():
+            try:
+                fd = os.open(links / "p0", os.O_RDONLY | os.O_NOCTTY)
+            except OSError:
+                time.sleep(0.01)
+                continue
+            opened.append(os.readlink(links / "p0"))
+            try:
+                while True:
+                    b = os.read(fd, 4096)
+                    if not b:
+                        break
+                    got.append(b)
+            except OSError:
+                pass
+            finally:
+                os.close(fd)
+    th = threading.Thread(target=reader, daemon=True)
+    th.start()
+    try:
+        end = time.monotonic() + 20
+        while not opened:
+            assert time.monotonic() < end and rp.poll() is None, "reader could not open the pty"
+            time.sleep(0.01)
+        rp.send_signal(signal.SIGUSR1)
+        assert rp.wait(timeout=30) == 0
+    finally:
+        stop.set()
+        th.join(timeout=5)
+    out, err = rp.communicate()
+    assert b"".join(got) == b"A" * 100 + b"C" * 100
+    assert len(opened) >= 2                 # reopened after the hang-up
+    assert "p0: hung up (!close unplugged)" in err
+    assert "100 bytes of unplugged ports dropped" in err
+    assert [ln.split()[0] for ln in out.splitlines()] == ["p0", "p0"]   # announced twice

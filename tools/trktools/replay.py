@@ -57,10 +57,16 @@ def socketcan_problem(iface: str) -> Optional[str]:
 
 
 class PtyReplay:
-    """Plays the data records of some sources of a capture into one pty each."""
+    """Plays the data records of some sources of a capture into one pty each.
+
+    With events=True the capture's events are played too: `!close` hangs the source's pty up
+    (after its reader took the bytes so far), like an unplug; data of a closed source is
+    dropped; a later `!open` makes a new pty for it (a new /dev/pts path, reported through
+    on_new_pty(name, path), e.g. to move a --link-dir symlink), like a replug."""
 
     def __init__(self, header: capfile.Header, records: List[capfile.Record],
-                 sources: Optional[List[str]] = None, speed: float = 1.0):
+                 sources: Optional[List[str]] = None, speed: float = 1.0,
+                 events: bool = False, hold: float = 5.0, on_new_pty=None):
         if speed < 0:
             raise ReplayError("--speed must be >= 0 (0 = as fast as possible)")
         names = [s.name for s in header.sources]
@@ -70,17 +76,25 @@ class PtyReplay:
         self.names = list(sources) if sources else names
         self.records = [r for r in records if r.source_name in self.names]
         self.speed = speed
+        self.events = events
+        self.hold = hold
+        self.on_new_pty = on_new_pty
+        self.dropped = 0
         self.masters: Dict[str, int] = {}
         self.slaves: Dict[str, str] = {}
+
+    def _new_pty(self, name: str) -> str:
+        m, s = os.openpty()
+        tty.setraw(s)  # raw: no echo, no CR/LF mapping, every byte passes unchanged
+        self.masters[name] = m
+        self.slaves[name] = os.ttyname(s)
+        os.close(s)  # the reader opens it; until then the master shows POLLHUP
+        return self.slaves[name]
 
     def open(self) -> Dict[str, str]:
         """Creates the ptys; returns source name -> slave device path."""
         for name in self.names:
-            m, s = os.openpty()
-            tty.setraw(s)  # raw: no echo, no CR/LF mapping, every byte passes unchanged
-            self.masters[name] = m
-            self.slaves[name] = os.ttyname(s)
-            os.close(s)  # the reader opens it; until then the master shows POLLHUP
+            self._new_pty(name)
         return dict(self.slaves)
 
     def wait_readers(self, timeout: Optional[float] = None, settle: float = 0.5) -> bool:
@@ -98,6 +112,20 @@ class PtyReplay:
         time.sleep(settle)
         return True
 
+    def _event(self, r: capfile.Record, log) -> None:
+        name = r.source_name
+        if r.event == "close" and name in self.masters:
+            self._drain([name], self.hold)
+            os.close(self.masters.pop(name))
+            if log:
+                log(f"{name}: hung up (!close {r.text})".rstrip())
+        elif r.event == "open" and name not in self.masters:
+            path = self._new_pty(name)
+            if log:
+                log(f"{name}: replugged as {path}")
+            if self.on_new_pty:
+                self.on_new_pty(name, path)
+
     def play(self, log=None) -> int:
         """Writes every record at its (scaled) time; returns the number of bytes written."""
         if not self.records:
@@ -112,10 +140,15 @@ class PtyReplay:
                 if delay > 0:
                     time.sleep(delay)
             if r.kind == "event":
-                if log:
+                if self.events:
+                    self._event(r, log)
+                elif log:
                     log(f"{capfile.format_time(r.t_us)} {r.source_name} event !{r.event} {r.text}")
                 continue
-            fd = self.masters[r.source_name]
+            fd = self.masters.get(r.source_name)
+            if fd is None:  # unplugged (events mode): the bytes were never read
+                self.dropped += len(r.data)
+                continue
             view = memoryview(r.data)
             while view:
                 n = os.write(fd, view)
@@ -123,12 +156,12 @@ class PtyReplay:
             total += len(r.data)
         return total
 
-    def drain_and_close(self, timeout: float = 5.0, linger: float = 0.0) -> None:
-        """Waits (up to timeout s) until readers have taken every byte, lingers, hangs up."""
+    def _drain(self, names: List[str], timeout: float) -> None:
+        """Waits (up to timeout s) until the readers of these sources took every byte."""
         fds = {}
-        for name, path in self.slaves.items():
+        for name in names:
             try:
-                fds[name] = os.open(path, os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
+                fds[name] = os.open(self.slaves[name], os.O_RDWR | os.O_NOCTTY | os.O_NONBLOCK)
             except OSError:
                 pass
         end = time.monotonic() + timeout
@@ -149,10 +182,16 @@ class PtyReplay:
                 elif now - empty_since >= 0.3:
                     break
                 time.sleep(0.02)
-            time.sleep(linger)
         finally:
             for fd in fds.values():
                 os.close(fd)
+
+    def drain_and_close(self, timeout: float = 5.0, linger: float = 0.0) -> None:
+        """Waits (up to timeout s) until readers have taken every byte, lingers, hangs up."""
+        try:
+            self._drain(list(self.masters), timeout)
+            time.sleep(linger)
+        finally:
             self.close()
 
     def close(self) -> None:
@@ -231,6 +270,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--linger", type=float, default=0.0, metavar="S",
                    help="keep the ptys open S more seconds after the readers took every byte "
                         "(a sniffer that stays plugged in but quiet; default 0)")
+    p.add_argument("--events", action="store_true",
+                   help="play the capture's events: !close hangs the source's pty up (an "
+                        "unplug; its data until the next !open is dropped), a later !open "
+                        "makes a new pty (announced again, --link-dir symlink moved)")
     p.add_argument("--link-dir", metavar="DIR",
                    help="also create symlinks DIR/<source> -> pty (stable device paths for a "
                         "trackd config)")
@@ -272,17 +315,24 @@ def main(argv: Optional[List[str]] = None) -> int:
         can_names = [s.name for s in header.sources if s.name in names and args.can
                      and s.adapter == "candump"]
         pty_names = [n for n in names if n not in can_names]
-        rp = PtyReplay(header, records, pty_names, args.speed) if pty_names else None
-        slaves = rp.open() if rp else {}
-        for name, path in slaves.items():
+        def announce(name, path):
             print(f"{name} {path}", flush=True)
             if args.link_dir:
                 link = Path(args.link_dir, name)
-                if link.is_symlink() or link.exists():
-                    link.unlink()
-                link.symlink_to(path)
-        if args.ready_file:
-            _write_ready(args.ready_file, slaves)
+                tmp = link.with_name(f".{name}.new")
+                if tmp.is_symlink() or tmp.exists():
+                    tmp.unlink()
+                tmp.symlink_to(path)
+                os.replace(tmp, link)  # readers see the old or the new pty, never none
+            if args.ready_file and rp:
+                _write_ready(args.ready_file, dict(rp.slaves))
+        rp = PtyReplay(header, records, pty_names, args.speed, events=args.events,
+                       hold=args.hold, on_new_pty=announce) if pty_names else None
+        slaves = rp.open() if rp else {}
+        for name, path in slaves.items():
+            announce(name, path)
+        if args.ready_file and not rp:
+            _write_ready(args.ready_file, {})
         if args.start_on_usr1:
             log("waiting for SIGUSR1")
             got = signal.sigtimedwait([signal.SIGUSR1], args.wait_timeout) \
@@ -306,7 +356,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             threads.append(th)
         if rp:
             n = rp.play(log)
-            log(f"wrote {n} bytes to {len(slaves)} ptys")
+            log(f"wrote {n} bytes to {len(slaves)} ptys"
+                + (f"; {rp.dropped} bytes of unplugged ports dropped" if rp.dropped else ""))
             rp.drain_and_close(args.hold, args.linger)
         for th in threads:
             th.join()
