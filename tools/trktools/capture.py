@@ -199,8 +199,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         .strftime("%Y-%m-%dT%H:%M:%SZ"),
         command=shlex.join(["trk-capture"] + raw), site=args.site, notes=args.notes,
         sources=sources)
-    out = sys.stdout if args.output == "-" else open(args.output, "w", encoding="utf-8",
-                                                      newline="\n")
+    try:
+        out = sys.stdout if args.output == "-" else open(args.output, "w", encoding="utf-8",
+                                                          newline="\n")
+    except OSError as e:
+        print(f"trk-capture: cannot write {args.output}: {e.strerror}", file=sys.stderr)
+        for ser in ports.values():
+            ser.close()
+        return 2
     rec = Recorder(capfile.Writer(out, header), ports,
                    scaled_clock(args.time_origin, args.time_scale))
 

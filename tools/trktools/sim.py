@@ -507,11 +507,15 @@ def main(argv: Optional[List[str]] = None) -> int:
                f"seed {args.seed}, model RSS from the site's {site.model} model"] + args.notes,
         extra=[("entity", f"{p.name} tags=" + ",".join(f"0x{t.id:04x}" for t in p.tags)
                 + f" mounts=" + ",".join(t.mount for t in p.tags)) for p in people])
-    n = write_capture(args.output, site, people, recs, args.adapter, start_us, header, args.seed,
-                      args.channel, aps=aps)
     truth = args.truth or (args.output[:-7] if args.output.endswith(".trkcap")
                            else args.output) + ".truth.csv"
-    nt = write_truth(truth, site, people, args.start, args.truth_rate)
+    try:
+        n = write_capture(args.output, site, people, recs, args.adapter, start_us, header,
+                          args.seed, args.channel, aps=aps)
+        nt = write_truth(truth, site, people, args.start, args.truth_rate)
+    except OSError as e:
+        print(f"trk-sim: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
+        return 2
     print(f"trk-sim: {n} receptions of {len(people)} people -> {args.output}; "
           f"{nt} truth rows -> {truth}", file=sys.stderr)
     return 0
