@@ -36,7 +36,7 @@ static void usage(FILE *f)
           "                         [--calib none|shift|linear] [--sensitivity DBM] [--window S]\n"
           "                         [--iter N] [--tol DB] [--min-samples N] [--paths N] [--lag N]\n"
           "                         [--strongest N] [--chunk S] [--holdback-every N]\n"
-          "                         [--min-gain F] [--force] [--offsets]\n"
+          "                         [--min-gain F] [--tag TAG]... [--force] [--offsets]\n"
           "       track-learn info FILE\n"
           "Learns per-room, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
           "site file with its provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
@@ -202,10 +202,11 @@ static int cmd_learn(int argc, char **argv)
         {"paths", required_argument, 0, 'p'}, {"lag", required_argument, 0, 'L'},
         {"strongest", required_argument, 0, 'n'}, {"chunk", required_argument, 0, 'k'},
         {"holdback-every", required_argument, 0, 'H'}, {"min-gain", required_argument, 0, 'g'},
-        {"force", no_argument, 0, 'f'}, {"offsets", no_argument, 0, 'O'},
+        {"tag", required_argument, 0, 'T'}, {"force", no_argument, 0, 'f'}, {"offsets", no_argument, 0, 'O'},
         {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     const char *site_path = NULL, *out = NULL, *inputs[MAX_INPUTS];
-    int is_cap[MAX_INPUTS], n_in = 0, c, print_off = 0, rc = 1;
+    int is_cap[MAX_INPUTS], n_in = 0, c, print_off = 0, rc = 1, n_keep = 0;
+    uint64_t keep[MAX_INPUTS];
     double window = 1.0, d;
     trkd_relearn_opts_t o;
     site_in_t site;
@@ -254,6 +255,17 @@ static int cmd_learn(int argc, char **argv)
         case 'k': bad = parse_f(optarg, &o.chunk_s); break;
         case 'H': bad = parse_u32(optarg, &o.holdback_every); break;
         case 'g': bad = parse_f(optarg, &o.min_gain); break;
+        case 'T': {
+            char *end;
+            errno = 0;
+            if (n_keep == MAX_INPUTS) {
+                bad = 1;
+                break;
+            }
+            keep[n_keep++] = strtoull(optarg, &end, 0);
+            bad = errno || end == optarg || *end;
+            break;
+        }
         case 'f': o.force = 1; break;
         case 'O': print_off = 1; break;
         case 'h': usage(stdout); return 0;
@@ -282,6 +294,17 @@ static int cmd_learn(int argc, char **argv)
             fprintf(stderr, "track-learn: %s\n", err);
             goto done;
         }
+    }
+    if (n_keep) {
+        size_t k, w = 0;
+        for (k = 0; k < fr.n; k++) {
+            int j, hit = 0;
+            for (j = 0; j < n_keep; j++)
+                hit |= fr.v[k].tag == keep[j];
+            if (hit)
+                fr.v[w++] = fr.v[k];
+        }
+        fr.n = w;
     }
     st = trkl_aggregate(&fr, window, &meas, &n_meas, &n_tags);
     if (st != TRK_OK) {
