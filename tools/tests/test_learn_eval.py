@@ -48,4 +48,4 @@ def test_eval_end_to_end_tiny(tmp_path):
     assert len(rows) == 1
     # The learned site was written, carries provenance, and the table has before -> after.
     assert (tmp_path / "w" / "dominant_path-3.learned.site").exists()
-    assert rows[0].count("->") == 6
+    assert rows[0].count("->") == 7

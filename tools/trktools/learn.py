@@ -126,9 +126,13 @@ def evaluate(args) -> int:
                     raise RuntimeError(f"track-learn failed:\n{p.stderr}")
                 iters = next((ln.split()[1] for ln in p.stdout.splitlines()
                               if ln.startswith("learning:")), "?")
+                # "validation: held-back mean squared difference A -> B dB^2"
+                val = next((ln.split() for ln in p.stdout.splitlines()
+                            if ln.startswith("validation:")), None)
+                mse = (float(val[-4]), float(val[-2])) if val else (float("nan"),) * 2
                 b = eval_p2(cap, base, log)
                 a = eval_p2(cap, learned, log)
-                rows.append((n, label, iters, b, a))
+                rows.append((n, label, iters, mse, b, a))
                 print(f"{n} APs {label}: smoothed median {b['smoothed']['median']:.2f} -> "
                       f"{a['smoothed']['median']:.2f} m, wls median {b['wls']['median']:.2f} -> "
                       f"{a['wls']['median']:.2f} m", file=sys.stderr, flush=True)
@@ -137,14 +141,17 @@ def evaluate(args) -> int:
         f"{args.local_dev} dB, noise {args.noise} dB; {args.train_s:g} s unlabeled training walk, "
         f"{args.test_s:g} s test walk (seed {args.seed}); calibration {args.calib}.",
         "",
-        "| APs | initial map | iterations | smoothed median [m] | smoothed mean [m] | "
-        "WLS median [m] | WLS mean [m] | WLS p95 [m] | room acc. smoothed [%] |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| APs | initial map | iterations | held-back MSE [dB^2] (guard) | smoothed median [m] | "
+        "smoothed mean [m] | WLS median [m] | WLS mean [m] | WLS p95 [m] | "
+        "room acc. smoothed [%] |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for n, label, iters, b, a in rows:
+    for n, label, iters, mse, b, a in rows:
         s0, s1, w0, w1 = b["smoothed"], a["smoothed"], b["wls"], a["wls"]
+        guard = "switch" if mse[1] < mse[0] * 0.98 else "keep"
         lines.append(
-            f"| {n} | {label} | {iters} | {s0['median']:.2f} -> {s1['median']:.2f} "
+            f"| {n} | {label} | {iters} | {mse[0]:.1f} -> {mse[1]:.1f} ({guard}) | "
+            f"{s0['median']:.2f} -> {s1['median']:.2f} "
             f"({rel(s0['median'], s1['median'])}) | {s0['mean']:.2f} -> {s1['mean']:.2f} | "
             f"{w0['median']:.2f} -> {w1['median']:.2f} ({rel(w0['median'], w1['median'])}) | "
             f"{w0['mean']:.2f} -> {w1['mean']:.2f} | {w0['p95']:.2f} -> {w1['p95']:.2f} | "
