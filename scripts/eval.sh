@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# make eval: the seed's ch. 2 / ch. 3 studies on examples/office (trktools.study, trk-study).
+#
+#   bash scripts/eval.sh [<build dir>] [trk-study options...]
+#
+# Builds what the study runs (libtrack.so, track-site, bench_body) in <build dir> (default
+# $BUILD or build), then writes docs/eval/*.md tables and docs/eval/*.png figures, each
+# naming the exact command that produced it. About 10-15 minutes on 2 cores (TRK_JOBS worker
+# processes, default 2). `--quick` runs the few-second version used by the tests.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${BUILD:-build}
+if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then build=$1; shift; fi
+case "$build" in /*) ;; *) build="$here/$build" ;; esac
+py="$here/.venv/bin/python"
+[ -x "$py" ] || bash "$here/scripts/bootstrap.sh" --native
+[ -f "$build/CMakeCache.txt" ] || cmake -S "$here" -B "$build" -G Ninja >/dev/null
+cmake --build "$build" -j"${JOBS:-2}" --target track-site trk_shared bench_body >/dev/null
+cd "$here"
+export TRK_BUILD_DIR="$build" TRK_STUDY_VIA="make eval = bash scripts/eval.sh"
+exec "$py" -m trktools.study --jobs "${TRK_JOBS:-2}" "$@"
