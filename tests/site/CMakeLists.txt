@@ -14,4 +14,5 @@ if(TARGET track-site)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:track-site>
                    ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR}/data
                    ${CMAKE_CURRENT_BINARY_DIR}/cli)
+  set_tests_properties(test_track_site_cli PROPERTIES ENVIRONMENT "TRK_TEST_EMULATOR=${TRK_TEST_EMULATOR}")
 endif()
