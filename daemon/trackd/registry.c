@@ -154,14 +154,17 @@ static void prv_tag_state(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, i
         r->on_tag(r->user, e, slot, state, now_us);
 }
 
-static void prv_check_tags(trkd_registry_t *r, int64_t now_us)
+static void prv_drop(trkd_registry_t *r, trkd_entity_t *e);
+
+/* Tag states and silence timeouts: once per second of gateway time is precise enough for
+ * timeouts of seconds, and keeps the per-read cost independent of the number of entities. */
+static void prv_periodic(trkd_registry_t *r, int64_t now_us)
 {
     if (r->start_us == 0)
         r->start_us = now_us;
-    if (now_us < r->next_tag_check_us)
+    if (now_us < r->next_check_us)
         return;
-    /* Once per second is precise enough for a timeout of seconds, and cheap with many tags. */
-    r->next_tag_check_us = now_us + 1000000;
+    r->next_check_us = now_us + 1000000;
     for (unsigned i = 0; i < r->cfg.n_entities; i++) {
         trkd_entity_t *e = &r->ent[i];
         for (unsigned t = 0; t < e->n_tags; t++) {
@@ -172,6 +175,16 @@ static void prv_check_tags(trkd_registry_t *r, int64_t now_us)
                 prv_tag_state(r, e, t, 1, now_us);
             }
         }
+    }
+    for (unsigned i = 0; i < r->n_ent; i++) {
+        trkd_entity_t *e = &r->ent[i];
+        int open = 0;
+        if (!e->active || now_us - e->last_heard_us < r->cfg.timeout_us)
+            continue;
+        for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
+            open |= e->win[w].k != TRKD_WIN_NONE;
+        if (!open)
+            prv_drop(r, e);
     }
 }
 
@@ -186,6 +199,7 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
         return TRK_E_ARG;
     memset(r, 0, sizeof *r);
     r->cfg = *cfg;
+    r->kmin = TRKD_WIN_NONE;
     r->on_meas = on_meas;
     r->on_drop = on_drop;
     r->user = user;
@@ -313,6 +327,8 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
         /* The slot can only hold an older window already closed by advance(): the grace
          * bound in init() guarantees windows k - NWIN + 1 .. k-1 are the only open ones. */
         trkd_aggwin_reset(w, k);
+        if (r->kmin == TRKD_WIN_NONE || k < r->kmin)
+            r->kmin = k;
     }
     e->active = 1;
     e->last_heard_us = now_us;
@@ -361,8 +377,13 @@ static int64_t prv_min_open(const trkd_registry_t *r)
 static void prv_close_until(trkd_registry_t *r, int64_t now_us, int all)
 {
     const int64_t W = r->cfg.window_us;
+    /* r->kmin makes the common case (nothing due) O(1); the full scan runs once per closed
+     * window index. */
+    if (r->kmin == TRKD_WIN_NONE || (!all && (r->kmin + 1) * W + r->cfg.grace_us > now_us))
+        return;
     for (;;) {
         int64_t k = prv_min_open(r);
+        r->kmin = k;
         if (k == TRKD_WIN_NONE || (!all && (k + 1) * W + r->cfg.grace_us > now_us))
             return;
         for (unsigned i = 0; i < r->n_ent; i++) {
@@ -395,29 +416,22 @@ static void prv_drop(trkd_registry_t *r, trkd_entity_t *e)
 void trkd_registry_advance(trkd_registry_t *r, int64_t now_us)
 {
     prv_close_until(r, now_us, 0);
-    prv_check_tags(r, now_us);
-    for (unsigned i = 0; i < r->n_ent; i++) {
-        trkd_entity_t *e = &r->ent[i];
-        int open = 0;
-        if (!e->active || now_us - e->last_heard_us < r->cfg.timeout_us)
-            continue;
-        for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
-            open |= e->win[w].k != TRKD_WIN_NONE;
-        if (!open)
-            prv_drop(r, e);
-    }
+    prv_periodic(r, now_us);
 }
 
 int64_t trkd_registry_next_deadline(const trkd_registry_t *r)
 {
-    int64_t k = prv_min_open(r), d = INT64_MAX;
-    if (k != TRKD_WIN_NONE)
-        d = (k + 1) * r->cfg.window_us + r->cfg.grace_us;
-    for (unsigned i = 0; i < r->n_ent; i++) {
-        const trkd_entity_t *e = &r->ent[i];
-        if (e->active && e->last_heard_us + r->cfg.timeout_us < d)
-            d = e->last_heard_us + r->cfg.timeout_us;
-    }
+    int64_t d = INT64_MAX;
+    if (r->kmin != TRKD_WIN_NONE)
+        d = (r->kmin + 1) * r->cfg.window_us + r->cfg.grace_us;
+    /* The periodic pass is only needed while someone can time out or a tag can change. */
+    if (r->next_check_us != 0)
+        for (unsigned i = 0; i < r->n_ent; i++)
+            if (r->ent[i].active || r->ent[i].configured) {
+                if (r->next_check_us < d)
+                    d = r->next_check_us;
+                break;
+            }
     return d;
 }
 

@@ -107,7 +107,8 @@ typedef struct trkd_registry {
     trkd_tag_fn on_tag;
     void *user;
     int64_t start_us;       /* first clock value seen by advance(), 0 before */
-    int64_t next_tag_check_us;
+    int64_t next_check_us;  /* next pass over tags and silence timeouts */
+    int64_t kmin;           /* smallest open window index of any entity, or TRKD_WIN_NONE */
     trkd_registry_stats_t stats;
     trk_meas_t meas;        /* scratch, too large for small stacks */
 } trkd_registry_t;

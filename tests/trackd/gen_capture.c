@@ -6,7 +6,8 @@
  *
  *   trkd-gen-capture SITE.site SCENARIO OUT.trkcap
  * Scenarios: sensniff nrf ti node candump multi garbage (regression captures), crowd
- * (benchmark input: 100 people, 60 s).
+ * (benchmark input: 100 people, 60 s, four sniffers), crowd-node (the same on one node line
+ * carrying every AP of any site).
  */
 #include <inttypes.h>
 #include <math.h>
@@ -38,7 +39,7 @@ typedef struct {
     const char *name, *adapter;
     uint32_t ap;       /* AP served; 0 = a node port carrying every AP (has_ap in protocol) */
     int64_t boot_us;   /* device clock = gateway time - boot_us */
-    uint8_t buf[16384];
+    uint8_t buf[262144];  /* one read's bytes; a node line with 57 APs and 100 tags needs ~50 KB */
     size_t len;
     int64_t gap_from, gap_to; /* unplugged between these times (0 = never) */
     int garbage;       /* inject garbage bursts */
@@ -217,6 +218,13 @@ static int prv_scenario(scen_t *s, const char *name)
         s->ports[0].garbage = 1;
         s->ports[1].garbage = 1;
         s->tags[s->n_tags++] = (tag_t){0x11f4, 0, 0};
+    } else if (strcmp(name, "crowd-node") == 0) {
+        /* Benchmark input for any site: 100 people, one node line reporting every AP. */
+        s->notes = "100 people (tags 0x5000..0x5063) heard by every AP of the site, reported on one node line, 60 s";
+        s->seconds = 60;
+        prv_port(s, "bus", "node", 0);
+        for (int i = 0; i < 100; i++)
+            s->tags[s->n_tags++] = (tag_t){(uint16_t)(0x5000 + i), i % 3, 0};
     } else if (strcmp(name, "crowd") == 0) {
         /* Benchmark input (not a regression capture): 100 people, one tag each, 60 s. */
         s->notes = "100 people (tags 0x5000..0x5063, one each) on four sensniff sniffers, 60 s";
@@ -248,7 +256,7 @@ int main(int argc, char **argv)
 {
     static trkd_capture_header_t hdr;
     static trk_site_store_t store;
-    scen_t sc;
+    static scen_t sc; /* 2 MB of port buffers: not on the stack */
     FILE *in, *out;
     void *buf;
     long sz;
