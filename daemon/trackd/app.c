@@ -184,6 +184,13 @@ static trk_status_t prv_open_replay(trkd_app_t *a, const trkd_source_cfg_t *rc)
         trkd_source_cfg_t c;
         if (a->n_sources >= TRKD_APP_MAX_SOURCES)
             return TRK_E_RANGE;
+        for (unsigned j = 0; j < a->n_sources; j++)
+            if (strcmp(a->src[j].cfg.name, cs->name) == 0) {
+                /* Names key the log and a recording's header: they must stay unique. */
+                trkd_log(TRKD_LOG_ERROR, "%s: capture source '%s' has the name of a configured source; rename one",
+                         rc->device, cs->name);
+                return TRK_E_CONFIG;
+            }
         memset(&c, 0, sizeof c);
         c.type = TRKD_SRC_CAPTURED;
         snprintf(c.name, sizeof c.name, "%s", cs->name);
