@@ -317,7 +317,7 @@ static int prv_resolve_usb(const trkd_app_t *a, trkd_source_t *s)
                 taken = 1;
         }
         if (!taken) {
-            snprintf(s->usb_dev, sizeof s->usb_dev, "%s", names[i]);
+            prv_scopy(s->usb_dev, sizeof s->usb_dev, names[i]);
             return 0;
         }
     }
