@@ -125,6 +125,10 @@ static trkd_loop_result_t prv_fast(trkd_app_t *a)
             return TRKD_LOOP_STOP;
         if (g_reload)
             return TRKD_LOOP_RELOAD;
+        if (g_stats) {
+            g_stats = 0;
+            trkd_app_stats(a);
+        }
         trkd_app_advance(a, a->rec->t_us);
         prv_dispatch(a, a->rec);
         /* No poll() on a virtual clock: let the publishers flush and accept now and then. */
