@@ -43,5 +43,21 @@ if [ $rc = 1 ] && printf '%s' "$out" | grep -q "no-such-file.yaml: cannot open";
 else
   echo "FAIL missing file: status $rc: $out"; fail=1
 fi
+# Informational options and usage errors.
+# shellcheck disable=SC2086
+$emu "$trackd" --version | grep -Eq '^trackd [0-9]+\.[0-9]+\.[0-9]+$' || { echo "FAIL --version"; fail=1; }
+# shellcheck disable=SC2086
+$emu "$trackd" --help | grep -q -- '--check-config' || { echo "FAIL --help"; fail=1; }
+# shellcheck disable=SC2086
+[ "$($emu "$trackd" --list-adapters | grep -cE '^(nrf|sensniff|ti|xbee|xbee2|node|candump|csv) ')" = 8 ] || { echo "FAIL --list-adapters"; fail=1; }
+# shellcheck disable=SC2086
+$emu "$trackd" --list-ports >/dev/null 2>&1 || { echo "FAIL --list-ports exit status"; fail=1; }
+# shellcheck disable=SC2086
+$emu "$trackd" --no-such-option >/dev/null 2>&1; rc=$?
+[ $rc = 2 ] || { echo "FAIL unknown option: status $rc, expected 2"; fail=1; }
+# shellcheck disable=SC2086
+$emu "$trackd" --speed slow >/dev/null 2>&1; rc=$?
+[ $rc = 2 ] || { echo "FAIL bad --speed: status $rc, expected 2"; fail=1; }
+[ $fail = 0 ] && echo "ok   --version, --help, --list-adapters, --list-ports, usage errors"
 [ $n -gt 1 ] || { echo "FAIL: no config files"; exit 1; }
 exit $fail
