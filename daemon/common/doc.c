@@ -363,12 +363,12 @@ static trk_status_t fail_at(trkd_ctx_t *cx, unsigned line, const char *path, con
     return st;
 }
 
-static const char *kind_name(trkd_kind_t k)
+static const char *kind_name(trkd_node_kind_t k)
 {
     return k == TRKD_MAP ? "a map" : k == TRKD_SEQ ? "a list" : "a scalar";
 }
 
-trk_status_t trkd_expect(trkd_ctx_t *cx, const trkd_node_t *n, trkd_kind_t kind)
+trk_status_t trkd_expect(trkd_ctx_t *cx, const trkd_node_t *n, trkd_node_kind_t kind)
 {
     if (n->kind != kind)
         return trkd_fail(cx, n, "expected %s, got %s", kind_name(kind), kind_name(n->kind));
@@ -505,7 +505,7 @@ trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *k
 }
 
 trk_status_t trkd_get_node(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                           trkd_kind_t kind, int required, const trkd_node_t **out)
+                           trkd_node_kind_t kind, int required, const trkd_node_t **out)
 {
     const trkd_node_t *n = trkd_map_get(map, key);
     *out = NULL;

@@ -15,10 +15,10 @@
 #include <stdint.h>
 #include "trk/status.h"
 
-typedef enum trkd_kind { TRKD_SCALAR = 0, TRKD_SEQ = 1, TRKD_MAP = 2 } trkd_kind_t;
+typedef enum trkd_node_kind { TRKD_SCALAR = 0, TRKD_SEQ = 1, TRKD_MAP = 2 } trkd_node_kind_t;
 
 typedef struct trkd_node {
-    trkd_kind_t kind;
+    trkd_node_kind_t kind;
     unsigned line;               /**< 1-based line of the node's start */
     unsigned col;                /**< 1-based column */
     char *path;                  /**< key path from the root: "walls[3].material"; "" for root */
@@ -82,7 +82,7 @@ trk_status_t trkd_fail(trkd_ctx_t *cx, const trkd_node_t *n, const char *fmt, ..
     ;
 
 /** @brief Require kind @p kind: "expected a map|list|scalar". */
-trk_status_t trkd_expect(trkd_ctx_t *cx, const trkd_node_t *n, trkd_kind_t kind);
+trk_status_t trkd_expect(trkd_ctx_t *cx, const trkd_node_t *n, trkd_node_kind_t kind);
 
 /** @brief Every key of @p map must be in the NULL-terminated list: "unknown key 'x'". */
 trk_status_t trkd_check_keys(trkd_ctx_t *cx, const trkd_node_t *map, const char *const *allowed);
@@ -111,6 +111,6 @@ trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *k
                            int required, int def, int *out);
 /** @brief Required member of a given kind (missing: "required key missing"). */
 trk_status_t trkd_get_node(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                           trkd_kind_t kind, int required, const trkd_node_t **out);
+                           trkd_node_kind_t kind, int required, const trkd_node_t **out);
 
 #endif /* TRKD_DOC_H */

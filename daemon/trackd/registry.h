@@ -23,8 +23,7 @@
 #include "trk/status.h"
 
 #define TRKD_BODY_MAX 16
-/** Entity name length, = TRKD_ENTITY_NAME_MAX of position.h (checked in emit.c; position.h
- *  is not included here because its trkd_kind_t clashes with daemon/common/doc.h). */
+/** Entity name length, = TRKD_ENTITY_NAME_MAX of position.h (checked in emit.c). */
 #define TRKD_REG_NAME_MAX 64
 
 /** A tag address as the adapters deliver it (trka_frame_t::tag, tag_mode 16 or 64). */
