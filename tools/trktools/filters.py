@@ -300,8 +300,10 @@ def particle(site: libtrack.Site, measurements: Sequence[Meas], noise_db: float,
 
 def _sqdist(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(len(a), len(b)) squared distances, through one matrix product."""
-    d = (a * a).sum(axis=1)[:, None] + (b * b).sum(axis=1)[None, :] - 2.0 * (a @ b.T)
-    return np.maximum(d, 0.0)
+    d = a @ (-2.0 * b.T)
+    d += (a * a).sum(axis=1)[:, None]
+    d += (b * b).sum(axis=1)[None, :]
+    return np.maximum(d, 0.0, out=d)
 
 
 def smooth(run: ParticleRun, mapview: MapView) -> np.ndarray:
@@ -325,8 +327,12 @@ def smooth(run: ParticleRun, mapview: MapView) -> np.ndarray:
         sa2 = 2 * gap * run.sigma_acc ** 2
         sp2 = 2 * gap * (run.sigma_pos ** 2 + (gap - 1) * (run.vmax * run.dt) ** 2 / 4)
         uj = xj - vj * (run.dt * gap)       # |x_i + v_j dt - x_j|^2 = |x_i - u_j|^2
-        lf = -(_sqdist(xi, uj) / sp2 + _sqdist(vi, vj) / sa2)               # (i, j)
-        f = np.exp(lf - lf.max())
+        # -log f (i, j), scaled by the smallest entry so exp() cannot underflow everywhere.
+        f = _sqdist(xi / math.sqrt(sp2), uj / math.sqrt(sp2))
+        f += _sqdist(vi / math.sqrt(sa2), vj / math.sqrt(sa2))
+        f -= f.min()
+        np.negative(f, out=f)
+        np.exp(f, out=f)
         if gap == 1:
             f *= mapview.allowed_matrix(ci, cj)
         den = wi @ f                                                      # (j,)
