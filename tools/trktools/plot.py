@@ -75,12 +75,19 @@ def fig_floor(site, floor: int = 0):
 
 
 def fig_paths(site, truth, positions, entity: Optional[str] = None, floor: int = 0):
+    """One panel per entity (so several people stay readable): the floor, the ground truth
+    and each kind of tracker output."""
     ents = sorted(truth) if entity is None else [entity]
-    fig, ax = plt.subplots(figsize=(10, 5))
-    draw_floor(ax, site, floor, labels=False)
-    for e in ents:
+    xs = [p for w in site.walls for p in (w["a"][0], w["b"][0])] or [0.0, 1.0]
+    ys = [p for w in site.walls for p in (w["a"][1], w["b"][1])] or [0.0, 1.0]
+    aspect = (max(ys) - min(ys) + 1.0) / (max(xs) - min(xs) + 1.0)
+    width = 11.0
+    fig, axes = plt.subplots(len(ents), 1, squeeze=False,
+                             figsize=(width, len(ents) * (width * aspect + 0.9) + 0.4))
+    for ax, e in zip(axes[:, 0], ents):
+        draw_floor(ax, site, floor, labels=False)
         tr = truth[e]
-        ax.plot(tr.x, tr.y, color="tab:green", lw=2, label=f"{e}: ground truth")
+        ax.plot(tr.x, tr.y, color="tab:green", lw=2.5, label="ground truth")
         by_kind = defaultdict(list)
         for p in positions:
             if str(p.get("entity")) == e and "x" in p:
@@ -88,10 +95,10 @@ def fig_paths(site, truth, positions, entity: Optional[str] = None, floor: int =
         for kind, pts in sorted(by_kind.items()):
             pts = np.array(sorted(pts))
             st = KIND_STYLE.get(kind, dict(label=kind))
-            ax.plot(pts[:, 1], pts[:, 2], marker=".", ms=3, lw=1,
-                    **{**st, "label": f"{e}: {st['label']}"})
-    ax.legend(fontsize=7, loc="best")
-    ax.set_title("ground truth vs tracker")
+            ax.plot(pts[:, 1], pts[:, 2], marker=".", ms=3, lw=1, **st)
+        ax.set_title(f"{e}: ground truth vs tracker", fontsize=10)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
     return fig
 
 

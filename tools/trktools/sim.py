@@ -295,20 +295,29 @@ def lqi_of(rss: float) -> int:
 def write_capture(path, site: Site, people: List[Person], recs: List[Reception], adapter: str,
                   start_us: int, header: capfile.Header, seed: int, channel: int = 15,
                   latency_us: int = 2000, aps: Optional[Sequence[int]] = None) -> int:
-    """Encodes every reception with libtrka's encoder for adapter into a capture file (one
-    source per AP of aps, default all, for the sniffer formats)."""
+    """Encodes every reception with libtrka's encoder into a capture file: one source per AP
+    of aps (default all) for the per-port formats, one shared source for candump/csv.
+
+    adapter is one adapter name, or a comma list of per-port adapters ("sensniff,nrf,ti,node")
+    given to the APs in turn (AP i gets adapters[i % n]), so one capture exercises several
+    parsers at once, as a gateway with mixed sniffers does."""
     rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(5)[4])
     boot_us = [int(v) for v in rng.integers(0, 10**9, site.n_aps)]  # each node's clock
+    adapters = adapter.split(",")
     shared = SHARED_SOURCE.get(adapter)
+    if len(adapters) > 1 and any(a in SHARED_SOURCE for a in adapters):
+        raise ValueError(f"{', '.join(SHARED_SOURCE)} write one shared source and cannot be "
+                         "mixed with other adapters")
     if shared:
         header.sources = [capfile.Source(shared, adapter)]
         names = [shared] * site.n_aps
+        per_ap = [adapter] * site.n_aps
     else:
         ids = [a["id"] for a in site.aps]
-        prefix = "node" if adapter == "node" else "ap"
-        names = [f"{prefix}{i}" for i in ids]
-        header.sources = [capfile.Source(names[a], adapter,
-                                         ap=None if adapter == "node" else ids[a])
+        per_ap = [adapters[a % len(adapters)] for a in range(site.n_aps)]
+        names = [f"{'node' if per_ap[a] == 'node' else 'ap'}{ids[a]}" for a in range(site.n_aps)]
+        header.sources = [capfile.Source(names[a], per_ap[a],
+                                         ap=None if per_ap[a] == "node" else ids[a])
                           for a in (range(site.n_aps) if aps is None else aps)]
     n = 0
     with capfile.Writer(path, header) as w:
@@ -319,11 +328,11 @@ def write_capture(path, site: Site, people: List[Person], recs: List[Reception],
             ap = site.aps[r.ap]
             f = trka.Frame(tag=r.tag, rssi_dbm=r.rss, tag_mode=16 if r.tag <= 0xFFFF else 64,
                            ap=ap["id"], seq=r.seq, lqi=lqi_of(r.rss), channel=channel)
-            if adapter in UNIX_TIME_ADAPTERS:
+            if per_ap[r.ap] in UNIX_TIME_ADAPTERS:
                 f.t, f.t_kind = t_us, trka.T_UNIX
             else:
                 f.t, f.t_kind = boot_us[r.ap] + t_us - start_us, trka.T_DEVICE
-            w.data(t_us + latency_us, names[r.ap], trka.encode(adapter, f))
+            w.data(t_us + latency_us, names[r.ap], trka.encode(per_ap[r.ap], f))
             n += 1
     return n
 
@@ -428,7 +437,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", required=True, help="capture file to write (.trkcap)")
     p.add_argument("--truth", help="ground-truth CSV (default: <output without .trkcap>.truth.csv)")
     p.add_argument("--adapter", default="sensniff",
-                   help="wire format of the capture: an adapter name (trka; default sensniff)")
+                   help="wire format of the capture: an adapter name (trka; default sensniff), "
+                        "or a comma list of per-port adapters given to the APs in turn "
+                        "(e.g. sensniff,nrf,ti,node)")
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     g = p.add_argument_group("trajectories")
     g.add_argument("--walk", action="append", metavar="NAME:X,Y;X,Y;...",
@@ -488,7 +499,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                       device_offset_db=args.device_offset_db, body_scale=args.body_scale,
                       quant_db=args.quant_db, rss_max_dbm=args.rss_max_dbm,
                       sensitivity_dbm=args.sensitivity_dbm, loss=args.loss, rate_hz=args.rate)
-        trka.Parser(args.adapter)  # fails early, listing the adapters, on a bad name
+        for name in args.adapter.split(","):
+            trka.Parser(name)  # fails early, listing the adapters, on a bad name
     except (ValueError, KeyError, OSError) as e:
         print(f"trk-sim: {e}", file=sys.stderr)
         return 2

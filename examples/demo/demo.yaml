@@ -1,0 +1,28 @@
+# trackd configuration of `make demo` (scripts/demo.sh): the example office, three people,
+# bob wearing three tags with body-shadow compensation. The site is given on the command
+# line (--site, compiled by the demo from examples/office/office.json) and the sources come
+# from the bundled capture (--replay office-demo.trkcap: 20 ceiling nodes on four adapters,
+# sensniff, nrf, ti and the project's node protocol).
+sources:
+  - name: replay
+    type: replay
+    path: office-demo.trkcap
+entities:
+  - id: alice
+    tags: [{id: 0x11f4, body: chest}]
+  - id: bob
+    tags:
+      - {id: 0x2201, body: chest}
+      - {id: 0x2202, body: back}
+      - {id: 0x2203, body: left_wrist}
+  - id: carol
+    tags: [{id: 0x3301, body: hand}]
+tracker:
+  max_paths: 100
+  lag: 9
+  body_model: table
+output:
+  stdout: true
+  kinds: [rt, smoothed]
+log:
+  level: info
