@@ -25,6 +25,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/libtrackConfigVersion.cma
 install(FILES ${PROJECT_BINARY_DIR}/libtrackConfig.cmake ${PROJECT_BINARY_DIR}/libtrackConfigVersion.cmake
   DESTINATION ${TRK_CMAKE_DIR})
 
+# pkg-config files locate the prefix from their own directory (${pcfiledir}).
+file(RELATIVE_PATH TRK_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/libtrack.pc.in ${PROJECT_BINARY_DIR}/libtrack.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/libtrack.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 if(TARGET trka_static)

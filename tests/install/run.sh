@@ -7,7 +7,10 @@ stage=$work/stage prefix=/usr/local
 
 DESTDIR=$stage cmake --install "$bin" --prefix "$prefix" >"$work/install.log"
 root=$stage$prefix
-for f in include/trk/status.h lib/libtrack.a lib/pkgconfig/libtrack.pc lib/cmake/libtrack/libtrackConfig.cmake; do
+for f in include/trk/status.h include/trka/frame.h lib/libtrack.a lib/libtrka.a \
+         lib/pkgconfig/libtrack.pc lib/pkgconfig/libtrka.pc lib/cmake/libtrack/libtrackConfig.cmake \
+         sbin/trackd bin/track-site bin/track-decode lib/systemd/system/trackd.service \
+         share/man/man8/trackd.8 share/doc/trackd/examples/trackd.yaml; do
   [ -e "$root/$f" ] || { echo "install_consumer: missing $root/$f after cmake --install"; exit 1; }
 done
 ls "$root"/lib/libtrack.so.* >/dev/null || { echo "install_consumer: no shared libtrack installed"; exit 1; }
@@ -19,7 +22,7 @@ cmake --build "$work/pkg" >/dev/null
 "$work/pkg/trk_consumer"
 
 # 2. pkg-config (prefix rewritten to the staging root)
-pc() { PKG_CONFIG_PATH="$root/lib/pkgconfig" pkg-config --define-variable=prefix="$root" "$@" libtrack; }
+pc() { PKG_CONFIG_PATH="$root/lib/pkgconfig" pkg-config "$@" libtrack; }  # no prefix override: the .pc is relocatable
 cc -std=c99 "$src/examples/consumer/main.c" -o "$work/pc" $(pc --cflags) $(pc --libs)
 LD_LIBRARY_PATH="$root/lib" "$work/pc"
 
