@@ -3,6 +3,7 @@
 #   make test     every test: native ctest (+ ASan/UBSan), ARM64/ARMHF under qemu-user,
 #                 Cortex-M4 size, pytest
 #   make bench    benchmarks (tables of numbers, callgrind instruction counts)
+#   make eval     the evaluation study (seed ch. 2/3 tables and figures into docs/eval/)
 #   make fuzz     libFuzzer (clang) on every adapter for FUZZ_SECONDS each (default 30)
 #   make install  cmake --install into $(DESTDIR)$(PREFIX)
 # Variables: BUILD (native build dir), PREFIX (/usr/local), DESTDIR, JOBS.
@@ -11,7 +12,7 @@ PREFIX  ?= /usr/local
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all bootstrap bootstrap-native build demo test bench fuzz install clean
+.PHONY: all bootstrap bootstrap-native build demo test bench eval fuzz install clean
 
 all: build
 
@@ -33,6 +34,9 @@ test: bootstrap
 
 bench: build
 	@bash scripts/bench.sh $(BUILD)
+
+eval: build
+	@bash scripts/eval.sh $(BUILD)
 
 fuzz: bootstrap-native
 	@bash scripts/fuzz.sh
