@@ -10,6 +10,9 @@
 #include "split.h"
 #include "trk/sitefile.h"
 
+/* Worker thread stack [bytes]. */
+#define TRKD_RELEARN_STACK (8u << 20)
+
 typedef struct tagcal {
     uint32_t id;
     uint32_t last_n;     /* readings at the last calibration attempt */
@@ -575,10 +578,21 @@ trk_status_t trkd_relearn_start(trkd_relearn_t *l)
         return st;
     l->job = j;
     l->done = 0;
-    if (pthread_create(&l->th, NULL, worker, l) != 0) {
-        l->job = NULL;
-        job_free(j);
-        return TRK_E_IO;
+    {
+        /* An explicit stack: the default differs between libcs and emulators, and the
+         * tracker keeps its per-update state on the stack. */
+        pthread_attr_t at;
+        int rc = pthread_attr_init(&at);
+        if (rc == 0) {
+            (void)pthread_attr_setstacksize(&at, TRKD_RELEARN_STACK);
+            rc = pthread_create(&l->th, &at, worker, l);
+            pthread_attr_destroy(&at);
+        }
+        if (rc != 0) {
+            l->job = NULL;
+            job_free(j);
+            return TRK_E_IO;
+        }
     }
     l->running = 1;
     return TRK_OK;

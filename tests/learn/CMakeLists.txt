@@ -5,6 +5,11 @@ trk_add_cmocka_test(test_calib SOURCES test_calib.c learn_fixture.c LIBS trk_sta
 # The daemon's learning module (host code: threads, files).
 if(TARGET trkd_learn)
   trk_add_host_test(test_relearn SOURCES test_relearn.c learn_fixture.c LIBS trkd_learn trk_static m)
+  # qemu-user (the cross builds' test runner) crashes or hangs on any pthread_create of the
+  # guest here, even an empty thread: the worker test runs natively only.
+  if(CMAKE_CROSSCOMPILING)
+    target_compile_definitions(test_relearn PRIVATE TRK_TEST_NO_THREADS=1)
+  endif()
 endif()
 
 if(TARGET track-learn AND TARGET track-site)

@@ -282,6 +282,12 @@ static void test_worker_thread(void **state)
     trkd_relearn_t *l = make(c, NULL, TRKD_CALIB_NONE);
     trkd_relearn_result_t r;
     struct timespec ms = {0, 1000000};
+#ifdef TRK_TEST_NO_THREADS
+    trkd_relearn_destroy(l);
+    (void)r;
+    (void)ms;
+    skip();
+#endif
     memset(&r, 0, sizeof r);
     assert_int_equal(trkd_relearn_start(l), TRK_OK);
     assert_int_equal(trkd_relearn_start(l), TRK_E_STATE);
