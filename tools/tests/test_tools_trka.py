@@ -44,3 +44,14 @@ def test_errors():
         trka.encode("node", trka.Frame(tag=1, rssi_dbm=-50))
     assert e.value.status == -1
     assert "invalid argument" in str(e.value)
+
+
+def test_parser_memory_follows_the_library():
+    """The handle is as big as this libtrka.so says (trka_parser_size()), not a guess: a
+    library built with a larger TRKA_BUF_SIZE must not overrun it."""
+    n = trka.parser_size()
+    assert 64 <= n < (1 << 20)
+    p = trka.Parser("nrf")
+    ffi, _ = trka._load()
+    assert ffi.sizeof(p._mem) == (n + 7) // 8 * 8
+    assert int(ffi.cast("uintptr_t", p._p)) % 8 == 0

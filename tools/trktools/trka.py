@@ -44,12 +44,9 @@ trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out);
 trk_status_t trka_encode(const trka_adapter_t *a, const trka_frame_t *frame, uint8_t *out,
                          size_t cap, size_t *out_len);
 const char *trka_csv_header(void);
+size_t trka_parser_size(void);
 """
 
-# trka_parser_t is declared opaque above (its private part follows compile-time options), so
-# the handle is allocated as this many 8-byte-aligned bytes; trka_parser_t is ~700 bytes with
-# the default options (TRKA_BUF_SIZE 512).
-PARSER_BYTES = 16384
 ENCODE_CAP = 4096        # >= TRKA_BUF_SIZE, which "always suffices"
 
 T_NONE, T_DEVICE, T_UNIX = 0, 1, 2
@@ -79,6 +76,14 @@ def _load():
         _lib = ffi.dlopen(str(path))
         _ffi = ffi
     return _ffi, _lib
+
+
+def parser_size() -> int:
+    """sizeof(trka_parser_t) of the loaded libtrka.so (trka_parser_size()): the handle is
+    opaque in the declarations above because its size follows the library's compile-time
+    options (TRKA_BUF_SIZE), so only the library can say how much memory it needs."""
+    _, lib = _load()
+    return int(lib.trka_parser_size())
 
 
 def status_str(st: int) -> str:
@@ -176,7 +181,8 @@ class Parser:
     def __init__(self, adapter: str, options: int = 0, channel: Optional[int] = None):
         ffi, lib = _load()
         self.adapter = adapter
-        self._mem = ffi.new("uint64_t[]", PARSER_BYTES // 8)
+        # uint64_t words: the handle must be aligned for uint64_t (trka/adapter.h)
+        self._mem = ffi.new("uint64_t[]", max(1, (parser_size() + 7) // 8))
         self._p = ffi.cast("trka_parser_t *", self._mem)
         self._out: List[Frame] = []
         out = self._out
