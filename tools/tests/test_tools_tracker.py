@@ -174,3 +174,28 @@ def test_load_compiled_office(tmp_path):
     assert lt.basic(site, meas).cell == c
     res = lt.Tracker(site).update(meas)
     assert res.rt.cell == c and site.room_name(res.rt.room) == "corridor"
+
+
+def test_one_declaration_for_both_bindings(tmp_path):
+    """sitelib and ffi share one cffi instance (one cdef of trk_site_t), so a site loaded by
+    sitelib is handed to the tracker as is, and both loaders see the same tables."""
+    import subprocess
+
+    from trktools import build, sitelib
+    assert sitelib.load()[0] is trkffi.load()[0]
+    ffi, lib = trkffi.load()
+    assert ffi.sizeof("trk_site_store_t") == lib.trk_abi_sizeof(b"trk_site_store_t")
+    exe = build.artefact("daemon", "track-site", "track-site")
+    if not exe.exists():
+        pytest.skip(f"{exe} not built (run `make` first)")
+    out = tmp_path / "office-2.site"
+    subprocess.run([str(exe), "compile", str(build.REPO / "examples" / "office" / "office.json"),
+                    "-o", str(out), "--cell", "2"], check=True, stdout=subprocess.DEVNULL)
+    s = sitelib.Site.load(out)
+    via_sitelib = lt.Site(s.c, [s])
+    direct = lt.Site.load(out)
+    assert via_sitelib.n_cells == direct.n_cells == s.n_cells
+    assert np.array_equal(via_sitelib.cells_xy(), direct.cells_xy())
+    assert direct.ptr.plan.n_walls == s.c.plan.n_walls > 0
+    meas = {int(a): -60.0 for a in direct.ap_ids()[:5]}
+    assert lt.basic(via_sitelib, meas).cell == lt.basic(direct, meas).cell

@@ -189,10 +189,11 @@ class Site:
         data = Path(path).read_bytes()
         buf = _f.aligned(len(data))
         ffi.memmove(buf, data, len(data))
-        store = _f.aligned(store_size)
+        # the library's own size (equal to the declared one: checked at load)
+        raw = _f.aligned(store_size)
+        store = ffi.cast("trk_site_store_t *", raw)
         _check(f"trk_sitefile_load({path})", lib.trk_sitefile_load(buf, len(data), store))
-        # trk_site_t is the first member of trk_site_store_t.
-        return cls(ffi.cast("trk_site_t *", store), [buf, store])
+        return cls(ffi.addressof(store[0], "site"), [buf, raw])
 
     # -- views --------------------------------------------------------------------------
     @property

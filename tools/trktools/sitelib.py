@@ -3,19 +3,18 @@
 A Site wraps a loaded compiled site file (trk_sitefile_load()) or a site compiled in memory
 (trk_site_compile(), used by the tests to build tiny sites).  Everything radio comes from C:
 trk_site_model_rss() gives the model RSS at any point, the radio map is the compiled table,
-trk_site_cell_at() maps points to cells and rooms.  The struct declarations below mirror
+trk_site_cell_at() maps points to cells and rooms.  The struct declarations mirror
 libtrack/include/trk/{geom,plan,site,radio,compile}.h; sizes are checked against the
-library's trk_abi_sizeof() where it knows the type.
+library's trk_abi_sizeof() (trktools.ffi holds the one declaration of the structs).
 """
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
-import cffi
 import numpy as np
 
-from . import build
+from . import ffi as _f
 
 NAME_MAX = 32            # TRK_NAME_MAX (trk/opt.h default)
 ROOM_NONE = 0xFFFF
@@ -24,99 +23,11 @@ RSS_SCALE = 100
 CELL_NONE = 0xFFFFFFFF
 MODELS = ("free_space", "seed_two_slope", "tgn", "multi_wall", "dominant_path", "survey")
 
-CDEF = """
-typedef int trk_status_t;
-typedef struct trk_pt { float x; float y; } trk_pt_t;
-typedef struct trk_poly { uint32_t first; uint32_t count; uint8_t floor; uint8_t pad[3]; } trk_poly_t;
-typedef struct trk_material { char name[32]; float loss_db; } trk_material_t;
-typedef struct trk_wall { trk_pt_t a, b; uint16_t material; uint8_t floor; uint8_t flags; } trk_wall_t;
-typedef struct trk_door { trk_pt_t a, b; uint16_t material; uint8_t floor; uint8_t flags; } trk_door_t;
-typedef struct trk_plan_room { char name[32]; trk_poly_t poly; } trk_plan_room_t;
-typedef struct trk_floor {
-    char name[32]; float z_m; trk_poly_t outline; float x0, y0; uint32_t nx, ny; uint32_t map_first;
-} trk_floor_t;
-typedef struct trk_ap { uint32_t id; float x, y, z; float offset_db; uint8_t floor; } trk_ap_t;
-typedef struct trk_apset { char name[32]; uint32_t first; uint32_t count; } trk_apset_t;
-typedef struct trk_radio_params {
-    uint32_t model; float freq_mhz; float tx_dbm; float pl0_db; float d0_m; float gamma;
-    float n1, n2; float d_br_m; float tgn_bp_m; float interaction_db_per_90; float floor_loss_db;
-    float rx_height_m; float d_min_m; float none_below_dbm; float survey_idw_power;
-    float survey_idw_radius_m;
-} trk_radio_params_t;
-typedef struct trk_grid_params { float cell_m; float vmax_mps; float dt_s; } trk_grid_params_t;
-typedef struct trk_occmap {
-    uint32_t width, height; float resolution_m; float x0, y0; uint8_t floor; uint8_t pad[3];
-    const uint8_t *walkable;
-} trk_occmap_t;
-typedef struct trk_survey {
-    uint32_t n_points; const trk_pt_t *pts; const uint8_t *floors; const float *rss;
-} trk_survey_t;
-typedef struct trk_plan {
-    const trk_floor_t *floors; uint32_t n_floors;
-    const trk_pt_t *verts; uint32_t n_verts;
-    const trk_material_t *materials; uint32_t n_materials;
-    const trk_wall_t *walls; uint32_t n_walls;
-    const trk_door_t *doors; uint32_t n_doors;
-    const trk_plan_room_t *rooms; uint32_t n_rooms;
-    const trk_poly_t *obstacles; uint32_t n_obstacles;
-    const trk_ap_t *aps; uint32_t n_aps;
-    const trk_apset_t *apsets; uint32_t n_apsets;
-    const uint16_t *apset_members; uint32_t n_apset_members;
-    const trk_occmap_t *occ;
-    const trk_survey_t *survey;
-    trk_grid_params_t grid;
-    trk_radio_params_t radio;
-} trk_plan_t;
-typedef struct trk_ap_fit { float pl0_db; float gamma; float rmse_db; uint32_t n_used; } trk_ap_fit_t;
-typedef struct trk_dp_label { float len_m; float add_db; float dir_x; float dir_y; } trk_dp_label_t;
-typedef struct trk_radio_aux {
-    const trk_ap_fit_t *fit; const trk_survey_t *survey; const float *resid;
-    uint32_t n_dp_nodes; const trk_dp_label_t *dp_labels;
-} trk_radio_aux_t;
-typedef struct trk_cell { float x; float y; uint16_t room; uint8_t floor; uint8_t flags; } trk_cell_t;
-typedef struct trk_room { char name[32]; uint8_t floor; } trk_room_t;
-typedef struct trk_site {
-    uint32_t n_cells; uint16_t n_aps; uint16_t n_rooms; uint8_t n_floors;
-    float cell_size_m; float step_m; float dt_s;
-    const trk_cell_t *cells; const trk_ap_t *aps; const trk_room_t *rooms; const int16_t *rss;
-    const uint32_t *reach_off; const uint32_t *reach_idx;
-    uint32_t n_reach; const trk_floor_t *floors; const uint32_t *grid_map; uint32_t grid_map_len;
-    const trk_plan_t *plan; const trk_radio_aux_t *aux;
-} trk_site_t;
-typedef struct trk_site_store {
-    trk_site_t site; trk_plan_t plan; trk_radio_aux_t aux; trk_survey_t survey;
-} trk_site_store_t;
-typedef struct trk_compile_stats {
-    uint32_t n_cells; uint32_t n_reach; size_t ws_used; size_t table_bytes;
-} trk_compile_stats_t;
+# The declarations live in trktools.ffi (one cdef for the tracker and the site side, so the
+# struct layouts cannot drift between the two bindings); kept under this name for readers.
+CDEF = _f.SITE_TYPES + _f.CDEF_SITE
 
-const char *trk_status_str(trk_status_t st);
-size_t trk_abi_sizeof(const char *type_name);
-trk_radio_params_t trk_radio_defaults(void);
-trk_grid_params_t trk_grid_defaults(void);
-const trk_material_t *trk_material_defaults(uint32_t *n);
-trk_status_t trk_radio_model_parse(const char *name, uint32_t *model);
-const char *trk_radio_model_name(uint32_t model);
-trk_status_t trk_plan_check(const trk_plan_t *plan, const char **what);
-trk_status_t trk_site_compile_size(const trk_plan_t *plan, size_t *bytes);
-trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
-                              trk_site_store_t *store, trk_compile_stats_t *stats);
-trk_status_t trk_sitefile_size(const trk_site_t *site, size_t *bytes);
-trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, size_t *written);
-trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *store);
-uint32_t trk_site_cell_at(const trk_site_t *site, uint32_t floor, float x, float y);
-trk_status_t trk_site_model_rss(const trk_site_t *site, uint32_t ap, float x, float y,
-                                float z, uint32_t floor, float *rss_dbm);
-trk_status_t trk_site_apset_mask(const trk_site_t *site, const char *name, uint32_t *mask,
-                                 uint32_t mask_words, uint32_t *n_members);
-trk_status_t trk_body_mount_parse(const char *name, int *mount);
-trk_status_t trk_body_mount_defaults(uint32_t mount, float *normal_deg, float *height_m,
-                                     float *a_max_db);
-float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a,
-                            const trk_pt_t *b);
-"""
-
-_ffi: Optional[cffi.FFI] = None
+_ffi = None
 _lib = None
 
 
@@ -131,18 +42,11 @@ class SiteError(RuntimeError):
 
 
 def load():
-    """(ffi, lib) of libtrack.so, loaded once; checks the declared struct sizes."""
+    """(ffi, lib) of libtrack.so: the same instance as trktools.ffi.load(), which checks the
+    declared struct sizes against the library's trk_abi_sizeof()."""
     global _ffi, _lib
     if _lib is None:
-        ffi = cffi.FFI()
-        ffi.cdef(CDEF)
-        lib = ffi.dlopen(str(build.need(build.artefact("libtrack", "libtrack.so"), "libtrack.so")))
-        for t in ("trk_cell_t", "trk_ap_t", "trk_room_t", "trk_site_t"):
-            want = lib.trk_abi_sizeof(t.encode())
-            if want and want != ffi.sizeof(t):
-                raise RuntimeError(f"sitelib: {t} is {want} bytes in libtrack.so but "
-                                   f"{ffi.sizeof(t)} here: the bindings are out of date")
-        _ffi, _lib = ffi, lib
+        _ffi, _lib = _f.load()
     return _ffi, _lib
 
 
