@@ -29,28 +29,40 @@ static const char *tag_state_name(trkd_tag_state_t st)
     return NULL;
 }
 
-/* Microseconds to seconds with 3 decimals, rounded to the nearest millisecond. */
-static cJSON *add_time(cJSON *obj, const char *key, int64_t t_us)
+void trkd_json_time_text(int64_t t_us, char *buf, size_t cap)
 {
-    char txt[32];
     int64_t ms = t_us / 1000, rem = t_us % 1000; /* no overflow even at INT64_MAX */
     uint64_t a;
 
     ms += rem >= 500 ? 1 : rem <= -500 ? -1 : 0;
     a = ms < 0 ? (uint64_t)(-(ms + 1)) + 1u : (uint64_t)ms;
-    snprintf(txt, sizeof txt, "%s%" PRIu64 ".%03u", ms < 0 ? "-" : "", a / 1000u,
-             (unsigned)(a % 1000u));
+    snprintf(buf, cap, "%s%" PRIu64 ".%03u", ms < 0 ? "-" : "", a / 1000u, (unsigned)(a % 1000u));
+}
+
+void trkd_json_fixed_text(double v, int decimals, char *buf, size_t cap)
+{
+    if (cap == 0)
+        return;
+    snprintf(buf, cap, "%.*f", decimals, v);
+    if (buf[0] == '-' && strspn(buf + 1, "0.") == strlen(buf + 1))
+        memmove(buf, buf + 1, strlen(buf));
+}
+
+/* Microseconds to seconds with 3 decimals, rounded to the nearest millisecond. */
+static cJSON *add_time(cJSON *obj, const char *key, int64_t t_us)
+{
+    char txt[TRKD_JSON_NUM_MAX];
+
+    trkd_json_time_text(t_us, txt, sizeof txt);
     return cJSON_AddRawToObject(obj, key, txt);
 }
 
 /* A finite value with a fixed number of decimals; "-0.00" is written as "0.00". */
 static cJSON *add_fixed(cJSON *obj, const char *key, double v, int decimals)
 {
-    char txt[48];
+    char txt[TRKD_JSON_NUM_MAX];
 
-    snprintf(txt, sizeof txt, "%.*f", decimals, v);
-    if (txt[0] == '-' && strspn(txt + 1, "0.") == strlen(txt + 1))
-        memmove(txt, txt + 1, strlen(txt));
+    trkd_json_fixed_text(v, decimals, txt, sizeof txt);
     return cJSON_AddRawToObject(obj, key, txt);
 }
 

@@ -11,6 +11,7 @@
 #define TRKD_JSON_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "position.h"
 #include "trk/status.h"
@@ -21,6 +22,29 @@
 
 /** Every object this module writes fits in this many bytes, terminating NUL included. */
 #define TRKD_JSON_MAX 1024
+
+/** Text of the longest number trkd_json_time_text() / trkd_json_fixed_text() write, NUL included. */
+#define TRKD_JSON_NUM_MAX 48
+
+/**
+ * @brief A time as JSON number text: seconds with 3 decimals, rounded to the nearest
+ *        millisecond ("-1.500" for -1.5 s), the form of every "t" this module writes.
+ *        For other writers of trackd's JSON (MEASUREMENT objects).
+ * @param t_us time [us]
+ * @param buf  receives the text; TRKD_JSON_NUM_MAX bytes suffice
+ * @param cap  its size (text truncated if smaller)
+ */
+void trkd_json_time_text(int64_t t_us, char *buf, size_t cap);
+
+/**
+ * @brief A finite value as JSON number text with a fixed number of decimals ("-0.00" is
+ *        written "0.00").
+ * @param v        the value (finite)
+ * @param decimals digits after the point (0..9)
+ * @param buf      receives the text; TRKD_JSON_NUM_MAX bytes suffice for |v| < 1e30
+ * @param cap      its size (text truncated if smaller)
+ */
+void trkd_json_fixed_text(double v, int decimals, char *buf, size_t cap);
 
 /**
  * @brief {"class":"POSITION","entity":..,"t":..,"kind":"rt"|"smoothed","x":..,"y":..,

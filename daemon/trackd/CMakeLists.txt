@@ -7,7 +7,7 @@ add_library(trkd_core STATIC
   log.c agg.c registry.c config.c serial.c can.c app.c emit.c track.c loop.c)
 trk_host_target(trkd_core)
 target_include_directories(trkd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(trkd_core PUBLIC trkd_capture trkd_common trkd_publish
+target_link_libraries(trkd_core PUBLIC trkd_capture trkd_common trkd_publish trkd_pcapng
   trka_static trk_static PkgConfig::SERIALPORT PkgConfig::YAML PkgConfig::CJSON m)
 
 add_executable(trackd main.c)

@@ -28,7 +28,9 @@ static void prv_on_meas(void *user, trkd_entity_t *e, int64_t t_us, const trk_me
 static void prv_on_drop(void *user, trkd_entity_t *e)
 {
     trkd_app_t *a = user;
+    /* Smoothed tail first, then "not_home": the last state must be the away one. */
     trkd_track_drop(&a->track, e);
+    trkd_emit_away(&a->emit, e->name);
 }
 
 static void prv_on_tag(void *user, const trkd_entity_t *e, unsigned slot, int state, int64_t now_us)
@@ -51,6 +53,15 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
     uint32_t ap;
     int64_t t;
 
+    if (a->emit.pcap_f) {
+        /* Every decoded frame, also those no entity wears or without an AP id. */
+        trka_frame_t pf = *f;
+        if (!pf.has_ap && s->cfg.has_ap) {
+            pf.ap = s->cfg.ap;
+            pf.has_ap = 1;
+        }
+        trkd_emit_frame(&a->emit, &pf, a->now_us);
+    }
     if (f->has_ap) {
         ap = f->ap;
     } else if (s->cfg.has_ap) {
@@ -135,7 +146,10 @@ static void prv_scopy(char *dst, size_t cap, const char *src)
 static void prv_record_header(trkd_app_t *a)
 {
     trkd_capture_header_t *h = calloc(1, sizeof *h);
-    time_t now = (time_t)(a->now_us / 1000000);
+    /* The wall time the recording was made, also during a replay: a->now_us follows the
+     * replayed capture on a virtual clock (and is 0 before its first record). The replayed
+     * capture's own creation time goes into the notes instead. */
+    time_t now = (time_t)(trkd_wall_us() / 1000000);
     struct tm tm;
 
     if (!h)
@@ -143,10 +157,16 @@ static void prv_record_header(trkd_app_t *a)
     h->version = TRKD_CAPTURE_VERSION;
     gmtime_r(&now, &tm);
     strftime(h->created, sizeof h->created, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    snprintf(h->command, sizeof h->command, "trackd -c ");
-    prv_scopy(h->command + 10, sizeof h->command - 10, a->cfg.path);
+    if (a->cfg.command[0])
+        prv_scopy(h->command, sizeof h->command, a->cfg.command);
+    else
+        snprintf(h->command, sizeof h->command, "trackd -c %.*s", (int)(sizeof h->command - 16), a->cfg.path);
     prv_scopy(h->site, sizeof h->site, a->cfg.site);
-    snprintf(h->notes, sizeof h->notes, "recorded by trackd");
+    if (a->replay)
+        snprintf(h->notes, sizeof h->notes, "recorded by trackd, replaying %.400s (created %.64s)",
+                 a->replay->path, a->replay->hdr.created[0] ? a->replay->hdr.created : "unknown");
+    else
+        snprintf(h->notes, sizeof h->notes, "recorded by trackd");
     for (unsigned i = 0; i < a->n_sources && h->n_sources < TRKD_CAPTURE_MAX_SOURCES; i++) {
         const trkd_source_t *s = &a->src[i];
         trkd_capture_source_t *cs = &h->sources[h->n_sources++];

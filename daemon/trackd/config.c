@@ -3,6 +3,9 @@
 
 #include <ctype.h>
 #include <limits.h>
+#include <math.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -333,13 +336,117 @@ static trk_status_t prv_range(trkd_ctx_t *cx, const trkd_node_t *map, const char
     return st;
 }
 
+/* Seconds in the file, milliseconds for the publisher. */
+static trk_status_t prv_ms(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, double lo, double hi,
+                           unsigned *ms)
+{
+    double v = *ms / 1000.0;
+    trk_status_t st = prv_range(cx, map, key, lo, hi, &v);
+    if (st == TRK_OK)
+        *ms = (unsigned)llround(v * 1000.0);
+    return st;
+}
+
+static trk_status_t prv_socket(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *s)
+{
+    static const char *const skeys[] = {"path", "tcp_port", "tcp_addr", "max_clients", "client_buf", NULL};
+    struct in_addr ia;
+    int64_t v;
+    trk_status_t st;
+
+    if ((st = trkd_expect(cx, s, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, s, skeys)) != TRK_OK ||
+        (st = prv_str(cx, s, "path", 0, c->sock_path, sizeof c->sock_path)) != TRK_OK ||
+        (st = trkd_get_int(cx, s, "tcp_port", 0, 0, 65535, 0, &v)) != TRK_OK)
+        return st;
+    c->sock_tcp_port = (int)v;
+    if ((st = prv_str(cx, s, "tcp_addr", 0, c->sock_tcp_addr, sizeof c->sock_tcp_addr)) != TRK_OK)
+        return st;
+    /* The publisher binds an IPv4 literal; a host name would fail only at start. */
+    if (c->sock_tcp_addr[0] && inet_pton(AF_INET, c->sock_tcp_addr, &ia) != 1)
+        return trkd_fail(cx, trkd_map_get(s, "tcp_addr"), "expected an IPv4 address like 127.0.0.1, got '%s'",
+                         c->sock_tcp_addr);
+    if (c->sock_tcp_addr[0] && c->sock_tcp_port == 0)
+        return trkd_fail(cx, trkd_map_get(s, "tcp_addr"), "tcp_addr needs tcp_port");
+    /* trackd's poll set reserves room for this many clients (loop.c). */
+    if ((st = trkd_get_int(cx, s, "max_clients", 0, 1, TRKD_SOCK_MAX_CLIENTS, 0, &v)) != TRK_OK)
+        return st;
+    c->sock_max_clients = (unsigned)v;
+    if ((st = trkd_get_int(cx, s, "client_buf", 0, 4096, 16777216, 0, &v)) != TRK_OK)
+        return st;
+    c->sock_client_buf = (unsigned)v;
+    return TRK_OK;
+}
+
+/* Characters the publisher accepts in a node id (discovery topics, unique ids). */
+static int prv_node_id_ok(const char *s)
+{
+    for (; *s; s++)
+        if (!isalnum((unsigned char)*s) && *s != '_' && *s != '-')
+            return 0;
+    return 1;
+}
+
+static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *m)
+{
+    static const char *const mkeys[] = {"host", "port", "prefix", "username", "password", "cafile", "capath",
+                                        "certfile", "keyfile", "discovery", "node_id", "client_id", "qos",
+                                        "keepalive", "queue_max", "backoff_min", "backoff_max", NULL};
+    int64_t v;
+    trk_status_t st;
+
+    if ((st = trkd_expect(cx, m, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, m, mkeys)) != TRK_OK ||
+        (st = prv_str(cx, m, "host", 1, c->mqtt_host, sizeof c->mqtt_host)) != TRK_OK ||
+        (st = trkd_get_int(cx, m, "port", 0, 1, 65535, c->mqtt_port, &v)) != TRK_OK)
+        return st;
+    c->mqtt_port = (int)v;
+    if ((st = prv_str(cx, m, "prefix", 0, c->mqtt_prefix, sizeof c->mqtt_prefix)) != TRK_OK ||
+        (st = prv_str(cx, m, "username", 0, c->mqtt_user, sizeof c->mqtt_user)) != TRK_OK ||
+        (st = prv_str(cx, m, "password", 0, c->mqtt_password, sizeof c->mqtt_password)) != TRK_OK ||
+        (st = prv_str(cx, m, "cafile", 0, c->mqtt_cafile, sizeof c->mqtt_cafile)) != TRK_OK ||
+        (st = prv_str(cx, m, "capath", 0, c->mqtt_capath, sizeof c->mqtt_capath)) != TRK_OK ||
+        (st = trkd_get_bool(cx, m, "discovery", 0, c->mqtt_discovery, &c->mqtt_discovery)) != TRK_OK ||
+        (st = prv_str(cx, m, "node_id", 0, c->mqtt_node_id, sizeof c->mqtt_node_id)) != TRK_OK ||
+        (st = prv_str(cx, m, "client_id", 0, c->mqtt_client_id, sizeof c->mqtt_client_id)) != TRK_OK)
+        return st;
+    if ((st = prv_str(cx, m, "certfile", 0, c->mqtt_certfile, sizeof c->mqtt_certfile)) != TRK_OK ||
+        (st = prv_str(cx, m, "keyfile", 0, c->mqtt_keyfile, sizeof c->mqtt_keyfile)) != TRK_OK)
+        return st;
+    if (!c->mqtt_certfile[0] != !c->mqtt_keyfile[0])
+        return trkd_fail(cx, trkd_map_get(m, c->mqtt_certfile[0] ? "certfile" : "keyfile"),
+                         "a TLS client certificate needs both certfile and keyfile");
+    if (c->mqtt_certfile[0] && !c->mqtt_cafile[0] && !c->mqtt_capath[0])
+        return trkd_fail(cx, trkd_map_get(m, "certfile"), "a client certificate needs TLS: give cafile or capath");
+    if (c->mqtt_password[0] && !c->mqtt_user[0])
+        return trkd_fail(cx, trkd_map_get(m, "password"), "a password needs a username");
+    if (c->mqtt_node_id[0] && !prv_node_id_ok(c->mqtt_node_id))
+        return trkd_fail(cx, trkd_map_get(m, "node_id"), "'%s' is not a valid node id (A-Z a-z 0-9 _ -)",
+                         c->mqtt_node_id);
+    if ((st = trkd_get_int(cx, m, "qos", 0, 0, 1, c->mqtt_qos, &v)) != TRK_OK)
+        return st;
+    c->mqtt_qos = (int)v;
+    if ((st = trkd_get_int(cx, m, "keepalive", 0, 5, 65535, 60, &v)) != TRK_OK)
+        return st;
+    c->mqtt_keepalive_s = (int)v;
+    if ((st = trkd_get_int(cx, m, "queue_max", 0, 1, 1000000, 256, &v)) != TRK_OK)
+        return st;
+    c->mqtt_queue_max = (unsigned)v;
+    c->mqtt_backoff_min_ms = 1000;
+    c->mqtt_backoff_max_ms = 60000;
+    if ((st = prv_ms(cx, m, "backoff_min", 0.1, 3600.0, &c->mqtt_backoff_min_ms)) != TRK_OK ||
+        (st = prv_ms(cx, m, "backoff_max", 0.1, 3600.0, &c->mqtt_backoff_max_ms)) != TRK_OK)
+        return st;
+    if (c->mqtt_backoff_max_ms < c->mqtt_backoff_min_ms)
+        return trkd_fail(cx, trkd_map_get(m, trkd_map_get(m, "backoff_max") ? "backoff_max" : "backoff_min"),
+                         "backoff_max (%g s) is shorter than backoff_min (%g s)", c->mqtt_backoff_max_ms / 1000.0,
+                         c->mqtt_backoff_min_ms / 1000.0);
+    return TRK_OK;
+}
+
 static trk_status_t prv_output(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
 {
-    static const char *const keys[] = {"stdout", "measurements", "kinds", "socket", "mqtt", NULL};
-    static const char *const skeys[] = {"path", "tcp_port", NULL};
-    static const char *const mkeys[] = {"host", "port", "prefix", "username", "password", "cafile", "discovery", NULL};
+    static const char *const keys[] = {"stdout", "measurements", "kinds", "socket", "mqtt", "pcap", NULL};
     const trkd_node_t *k, *s, *m;
-    int64_t v;
+    char p[TRKD_PATH_MAX];
     trk_status_t st;
 
     if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK ||
@@ -361,28 +468,16 @@ static trk_status_t prv_output(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
                 return trkd_fail(cx, it, "expected rt or smoothed");
         }
     }
+    p[0] = '\0';
+    if ((st = prv_str(cx, n, "pcap", 0, p, sizeof p)) != TRK_OK)
+        return st;
+    prv_path(c->path, p, c->pcap, sizeof c->pcap);
     s = trkd_map_get(n, "socket");
-    if (s && !trkd_is_null(s)) {
-        if ((st = trkd_expect(cx, s, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, s, skeys)) != TRK_OK ||
-            (st = prv_str(cx, s, "path", 0, c->sock_path, sizeof c->sock_path)) != TRK_OK ||
-            (st = trkd_get_int(cx, s, "tcp_port", 0, 0, 65535, 0, &v)) != TRK_OK)
-            return st;
-        c->sock_tcp_port = (int)v;
-    }
+    if (s && !trkd_is_null(s) && (st = prv_socket(cx, c, s)) != TRK_OK)
+        return st;
     m = trkd_map_get(n, "mqtt");
-    if (m && !trkd_is_null(m)) {
-        if ((st = trkd_expect(cx, m, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, m, mkeys)) != TRK_OK ||
-            (st = prv_str(cx, m, "host", 1, c->mqtt_host, sizeof c->mqtt_host)) != TRK_OK ||
-            (st = trkd_get_int(cx, m, "port", 0, 1, 65535, c->mqtt_port, &v)) != TRK_OK)
-            return st;
-        c->mqtt_port = (int)v;
-        if ((st = prv_str(cx, m, "prefix", 0, c->mqtt_prefix, sizeof c->mqtt_prefix)) != TRK_OK ||
-            (st = prv_str(cx, m, "username", 0, c->mqtt_user, sizeof c->mqtt_user)) != TRK_OK ||
-            (st = prv_str(cx, m, "password", 0, c->mqtt_password, sizeof c->mqtt_password)) != TRK_OK ||
-            (st = prv_str(cx, m, "cafile", 0, c->mqtt_cafile, sizeof c->mqtt_cafile)) != TRK_OK ||
-            (st = trkd_get_bool(cx, m, "discovery", 0, c->mqtt_discovery, &c->mqtt_discovery)) != TRK_OK)
-            return st;
-    }
+    if (m && !trkd_is_null(m) && (st = prv_mqtt(cx, c, m)) != TRK_OK)
+        return st;
     return TRK_OK;
 }
 

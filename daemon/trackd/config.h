@@ -18,6 +18,8 @@
 #define TRKD_MAX_ENTITIES 1024
 #define TRKD_NAME_MAX 32
 #define TRKD_PATH_MAX 512
+/** Most socket clients at once (trackd's poll set reserves room for them, loop.c). */
+#define TRKD_SOCK_MAX_CLIENTS 64
 
 typedef enum trkd_src_type {
     TRKD_SRC_SERIAL = 0,
@@ -62,16 +64,29 @@ typedef struct trkd_config {
     int out_measurements;         /**< also MEASUREMENT objects on stdout (debug) */
     int out_rt, out_smoothed;     /**< which kinds are published */
     char record[TRKD_PATH_MAX];   /**< capture file to record into, "" = none */
+    char pcap[TRKD_PATH_MAX];     /**< pcapng export of every decoded frame, "" = none */
+    char command[1024];           /**< the command line (main.c), for a recording's header */
     int log_level;                /**< trkd_log_level_t */
     /* publishers beyond stdout (daemon/publish) */
     char sock_path[TRKD_PATH_MAX];
     int sock_tcp_port;            /**< 0 = off */
+    char sock_tcp_addr[64];       /**< IPv4 listen address, "" = 127.0.0.1 */
+    unsigned sock_max_clients;    /**< 0 = the publisher's default */
+    unsigned sock_client_buf;     /**< bytes per client, 0 = the publisher's default */
     char mqtt_host[256];
     int mqtt_port;
     char mqtt_prefix[64];
     char mqtt_user[64], mqtt_password[128];
     char mqtt_cafile[TRKD_PATH_MAX];
+    char mqtt_capath[TRKD_PATH_MAX];
+    char mqtt_certfile[TRKD_PATH_MAX], mqtt_keyfile[TRKD_PATH_MAX];
+    char mqtt_client_id[64];      /**< "" = trackd-<node_id> */
+    char mqtt_node_id[64];        /**< "" = trackd */
     int mqtt_discovery;
+    int mqtt_qos;                 /**< 0 or 1 */
+    int mqtt_keepalive_s;         /**< 0 = the publisher's default (60) */
+    unsigned mqtt_queue_max;      /**< 0 = the publisher's default (256) */
+    unsigned mqtt_backoff_min_ms, mqtt_backoff_max_ms; /**< 0 = defaults (1 s, 60 s) */
 } trkd_config_t;
 
 /** @brief Fills @p c with the defaults documented in docs/config.md. */

@@ -1,7 +1,10 @@
 /* Output of positions (through daemon/publish) and measurements. */
 #include "emit.h"
 
+#include <cjson/cJSON.h>
+#include <errno.h>
 #include <inttypes.h>
+#include <stdlib.h>
 #include <string.h>
 #include <syslog.h>
 
@@ -17,6 +20,41 @@ static void prv_publog(void *user, int prio, const char *msg)
              : prio == LOG_DEBUG ? TRKD_LOG_DEBUG : TRKD_LOG_INFO, "%s", msg);
 }
 
+void trkd_emit_mqtt_cfg(const trkd_config_t *cfg, trkd_mqtt_cfg_t *mc)
+{
+    memset(mc, 0, sizeof *mc);
+    mc->host = cfg->mqtt_host;
+    mc->port = cfg->mqtt_port;
+    mc->client_id = cfg->mqtt_client_id[0] ? cfg->mqtt_client_id : NULL;
+    mc->node_id = cfg->mqtt_node_id[0] ? cfg->mqtt_node_id : NULL;
+    mc->username = cfg->mqtt_user[0] ? cfg->mqtt_user : NULL;
+    mc->password = cfg->mqtt_password[0] ? cfg->mqtt_password : NULL;
+    mc->ca_file = cfg->mqtt_cafile[0] ? cfg->mqtt_cafile : NULL;
+    mc->ca_path = cfg->mqtt_capath[0] ? cfg->mqtt_capath : NULL;
+    mc->cert_file = cfg->mqtt_certfile[0] ? cfg->mqtt_certfile : NULL;
+    mc->key_file = cfg->mqtt_keyfile[0] ? cfg->mqtt_keyfile : NULL;
+    mc->base_topic = cfg->mqtt_prefix;
+    mc->discovery_prefix = cfg->mqtt_discovery ? NULL : "";
+    mc->qos = cfg->mqtt_qos;
+    mc->keepalive_s = cfg->mqtt_keepalive_s;
+    mc->queue_max = cfg->mqtt_queue_max;
+    mc->backoff_min_ms = cfg->mqtt_backoff_min_ms;
+    mc->backoff_max_ms = cfg->mqtt_backoff_max_ms;
+    /* 0 would mean "RT only" to the publisher, so an empty kinds list sends RT, as before;
+     * trkd_emit_position() has already filtered the disabled kinds. */
+    mc->kinds = (cfg->out_rt ? TRKD_MQTT_KIND_RT : 0u) | (cfg->out_smoothed ? TRKD_MQTT_KIND_SMOOTHED : 0u);
+}
+
+void trkd_emit_sock_cfg(const trkd_config_t *cfg, trkd_sock_cfg_t *sc)
+{
+    memset(sc, 0, sizeof *sc);
+    sc->unix_path = cfg->sock_path[0] ? cfg->sock_path : NULL;
+    sc->tcp_addr = cfg->sock_tcp_addr[0] ? cfg->sock_tcp_addr : NULL;
+    sc->tcp_port = cfg->sock_tcp_port > 0 ? cfg->sock_tcp_port : -1;
+    sc->max_clients = cfg->sock_max_clients;
+    sc->client_buf = cfg->sock_client_buf;
+}
+
 trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
 {
     trkd_publish_cfg_t pc;
@@ -28,22 +66,12 @@ trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
     pc.out = em->out;
     pc.log.fn = prv_publog;
     if (cfg->sock_path[0] || cfg->sock_tcp_port > 0) {
-        memset(&sc, 0, sizeof sc);
-        sc.unix_path = cfg->sock_path[0] ? cfg->sock_path : NULL;
-        sc.tcp_port = cfg->sock_tcp_port > 0 ? cfg->sock_tcp_port : -1;
+        trkd_emit_sock_cfg(cfg, &sc);
         sc.log.fn = prv_publog;
         pc.sock = &sc;
     }
     if (cfg->mqtt_host[0]) {
-        memset(&mc, 0, sizeof mc);
-        mc.host = cfg->mqtt_host;
-        mc.port = cfg->mqtt_port;
-        mc.username = cfg->mqtt_user[0] ? cfg->mqtt_user : NULL;
-        mc.password = cfg->mqtt_password[0] ? cfg->mqtt_password : NULL;
-        mc.ca_file = cfg->mqtt_cafile[0] ? cfg->mqtt_cafile : NULL;
-        mc.base_topic = cfg->mqtt_prefix;
-        mc.discovery_prefix = cfg->mqtt_discovery ? NULL : "";
-        mc.kinds = (cfg->out_rt ? TRKD_MQTT_KIND_RT : 0u);
+        trkd_emit_mqtt_cfg(cfg, &mc);
         mc.log.fn = prv_publog;
         pc.mqtt = &mc;
     }
@@ -55,13 +83,56 @@ trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
     }
     for (unsigned i = 0; i < cfg->n_entities; i++)
         (void)trkd_publish_announce(em->pub, cfg->entities[i].name);
+    if (cfg->pcap[0])
+        return trkd_emit_pcap_open(em, cfg->pcap);
     return TRK_OK;
+}
+
+trk_status_t trkd_emit_pcap_open(trkd_emit_t *em, const char *path)
+{
+    em->pcap_f = fopen(path, "wb");
+    if (!em->pcap_f) {
+        trkd_log(TRKD_LOG_ERROR, "pcap: %s: %s", path, strerror(errno));
+        return TRK_E_IO;
+    }
+    if (trkd_pcapng_open(&em->pcap, em->pcap_f) != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "pcap: %s: cannot write", path);
+        fclose(em->pcap_f);
+        em->pcap_f = NULL;
+        return TRK_E_IO;
+    }
+    return TRK_OK;
+}
+
+void trkd_emit_frame(trkd_emit_t *em, const trka_frame_t *f, int64_t now_us)
+{
+    trk_status_t st;
+
+    if (!em->pcap_f)
+        return;
+    st = trkd_pcapng_write(&em->pcap, f, NULL, 0, 0, now_us);
+    if (st == TRK_E_IO) {
+        trkd_log(TRKD_LOG_ERROR, "pcap: write failed (%s); export stopped", strerror(errno));
+        fclose(em->pcap_f);
+        em->pcap_f = NULL;
+    } else if (st != TRK_OK) {
+        em->errors++; /* a frame the TAP format cannot carry (no tag address) */
+    }
+}
+
+void trkd_emit_away(trkd_emit_t *em, const char *entity)
+{
+    if (em->pub && trkd_publish_away(em->pub, entity) != TRK_OK)
+        em->errors++;
 }
 
 void trkd_emit_close(trkd_emit_t *em)
 {
     trkd_publish_close(em->pub);
     em->pub = NULL;
+    if (em->pcap_f && fclose(em->pcap_f) != 0)
+        trkd_log(TRKD_LOG_ERROR, "pcap: closing the export failed: %s", strerror(errno));
+    em->pcap_f = NULL;
 }
 
 void trkd_emit_position(trkd_emit_t *em, const trkd_position_t *p)
@@ -104,33 +175,79 @@ void trkd_emit_handle(trkd_emit_t *em, const struct pollfd *fds, size_t n)
         trkd_publish_handle(em->pub, fds, n);
 }
 
+static int prv_add_num(cJSON *arr_or_obj, const char *key, const char *txt)
+{
+    if (key)
+        return cJSON_AddRawToObject(arr_or_obj, key, txt) != NULL;
+    {
+        cJSON *v = cJSON_CreateRaw(txt);
+        return v && cJSON_AddItemToArray(arr_or_obj, v);
+    }
+}
+
+/* The measurement as a cJSON tree (strings escaped by cJSON), or NULL when out of memory. */
+static cJSON *prv_meas_json(const trkd_entity_t *e, int64_t t_us, const trk_meas_t *m)
+{
+    cJSON *o = cJSON_CreateObject(), *tags;
+    char num[TRKD_JSON_NUM_MAX];
+    int ok;
+
+    trkd_json_time_text(t_us, num, sizeof num);
+    ok = o && cJSON_AddStringToObject(o, "class", "MEASUREMENT") && cJSON_AddStringToObject(o, "entity", e->name) &&
+         prv_add_num(o, "t", num) && (tags = cJSON_AddArrayToObject(o, "tags")) != NULL;
+    for (uint32_t i = 0; ok && i < m->n_tags && i < e->n_tags; i++) {
+        cJSON *t = cJSON_CreateObject(), *aps;
+        char tag[32];
+        ok = t && cJSON_AddItemToArray(tags, t);
+        if (!ok) {
+            cJSON_Delete(t);
+            break;
+        }
+        trkd_tagkey_format(e->keys[i], tag, sizeof tag);
+        ok = cJSON_AddStringToObject(t, "tag", tag) != NULL;
+        if (ok && e->body[i][0])
+            ok = cJSON_AddStringToObject(t, "body", e->body[i]) != NULL;
+        ok = ok && (aps = cJSON_AddArrayToObject(t, "aps")) != NULL;
+        for (uint32_t j = 0; ok && j < m->tags[i].n_aps; j++) {
+            cJSON *pair = cJSON_CreateArray();
+            ok = pair && cJSON_AddItemToArray(aps, pair);
+            if (!ok) {
+                cJSON_Delete(pair);
+                break;
+            }
+            snprintf(num, sizeof num, "%" PRIu32, m->tags[i].ap[j].ap_id);
+            ok = prv_add_num(pair, NULL, num);
+            trkd_json_fixed_text((double)m->tags[i].ap[j].rss_dbm, 2, num, sizeof num);
+            ok = ok && prv_add_num(pair, NULL, num);
+        }
+    }
+    if (!ok) {
+        cJSON_Delete(o);
+        return NULL;
+    }
+    return o;
+}
+
 void trkd_emit_meas(trkd_emit_t *em, const trkd_entity_t *e, int64_t t_us, const trk_meas_t *m)
 {
-    /* 4 tags x 32 APs x ~16 characters fit easily. */
-    char buf[8192];
-    size_t n = 0;
+    cJSON *o;
+    char *txt;
+    size_t n;
 
     if (!em->measurements || !em->out)
         return;
-    n += (size_t)snprintf(buf + n, sizeof buf - n,
-                          "{\"class\":\"MEASUREMENT\",\"entity\":\"%s\",\"t\":%" PRId64 ".%03" PRId64 ",\"tags\":[",
-                          e->name, t_us / 1000000, (t_us % 1000000) / 1000);
-    for (uint32_t i = 0; i < m->n_tags && i < e->n_tags; i++) {
-        char tag[32];
-        trkd_tagkey_format(e->keys[i], tag, sizeof tag);
-        n += (size_t)snprintf(buf + n, sizeof buf - n, "%s{\"tag\":\"%s\"", i ? "," : "", tag);
-        if (e->body[i][0])
-            n += (size_t)snprintf(buf + n, sizeof buf - n, ",\"body\":\"%s\"", e->body[i]);
-        n += (size_t)snprintf(buf + n, sizeof buf - n, ",\"aps\":[");
-        for (uint32_t j = 0; j < m->tags[i].n_aps; j++)
-            n += (size_t)snprintf(buf + n, sizeof buf - n, "%s[%" PRIu32 ",%.2f]", j ? "," : "",
-                                  m->tags[i].ap[j].ap_id, (double)m->tags[i].ap[j].rss_dbm);
-        n += (size_t)snprintf(buf + n, sizeof buf - n, "]}");
-    }
-    n += (size_t)snprintf(buf + n, sizeof buf - n, "]}\n");
+    o = prv_meas_json(e, t_us, m);
+    txt = o ? cJSON_PrintUnformatted(o) : NULL;
+    cJSON_Delete(o);
     em->meas++;
-    if (fwrite(buf, 1, n, em->out) != n || fflush(em->out) != 0) {
+    if (!txt) {
+        em->errors++;
+        return;
+    }
+    n = strlen(txt);
+    if (fwrite(txt, 1, n, em->out) != n || fputc('\n', em->out) == EOF || fflush(em->out) != 0) {
         em->errors++;
         clearerr(em->out);
     }
+    cJSON_free(txt);
 }

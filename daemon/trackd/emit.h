@@ -12,8 +12,12 @@
 #include <stdint.h>
 #include <stdio.h>
 #include "config.h"
+#include "mqtt.h"
+#include "pcapng.h"
 #include "registry.h"
+#include "sock.h"
 #include "trk/meas.h"
+#include "trka/frame.h"
 
 struct trkd_publish;
 struct trkd_position;
@@ -23,6 +27,8 @@ typedef struct trkd_emit {
     int measurements;     /**< also write MEASUREMENT objects */
     int rt, smoothed;     /**< kinds published */
     struct trkd_publish *pub;
+    FILE *pcap_f;         /**< pcapng export stream, NULL = none */
+    trkd_pcapng_t pcap;   /**< its writer */
     uint64_t positions;   /**< positions published */
     uint64_t meas;        /**< measurements written */
     uint64_t errors;      /**< lines that could not be written */
@@ -35,7 +41,47 @@ typedef struct trkd_emit {
  */
 trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg);
 
-/** @brief Closes the publishers (MQTT says offline). */
+/**
+ * @brief The MQTT publisher settings of a config (strings point into @p cfg). Position kinds:
+ *        the config's output.kinds, so smoothed positions reach MQTT when they are enabled.
+ * @param cfg the configuration
+ * @param mc  receives the settings (log callback not set)
+ */
+void trkd_emit_mqtt_cfg(const trkd_config_t *cfg, trkd_mqtt_cfg_t *mc);
+
+/**
+ * @brief The socket publisher settings of a config (strings point into @p cfg).
+ * @param cfg the configuration
+ * @param sc  receives the settings (log callback not set)
+ */
+void trkd_emit_sock_cfg(const trkd_config_t *cfg, trkd_sock_cfg_t *sc);
+
+/**
+ * @brief Opens the pcapng export (config output.pcap / --pcap) for trkd_emit_frame().
+ * @param em   the outputs
+ * @param path file to create (truncated)
+ * @return TRK_OK; TRK_E_IO when it cannot be created or written (logged).
+ */
+trk_status_t trkd_emit_pcap_open(trkd_emit_t *em, const char *path);
+
+/**
+ * @brief Appends one decoded frame to the pcapng export (if open). The packet time is the
+ *        gateway clock @p now_us (the capture's time during a fast replay). A write error is
+ *        logged once and stops the export; tracking goes on.
+ * @param em     the outputs
+ * @param f      the frame as decoded, with the port's fixed AP filled in when it has one
+ * @param now_us gateway time [us since epoch]
+ */
+void trkd_emit_frame(trkd_emit_t *em, const trka_frame_t *f, int64_t now_us);
+
+/**
+ * @brief An entity's tracker was dropped after the silence timeout: MQTT state not_home.
+ * @param em     the outputs
+ * @param entity entity name
+ */
+void trkd_emit_away(trkd_emit_t *em, const char *entity);
+
+/** @brief Closes the publishers (MQTT says offline) and the pcapng export. */
 void trkd_emit_close(trkd_emit_t *em);
 
 /** @brief Publishes one position (if its kind is enabled). */
@@ -49,7 +95,8 @@ void trkd_emit_tag(trkd_emit_t *em, const trkd_entity_t *e, unsigned slot, int s
 
 /**
  * @brief Writes {"class":"MEASUREMENT","entity":..,"t":..,"tags":[{"tag":..,"body":..,
- *        "aps":[[ap,rss],..]},..]} with RSS to 2 decimals, strongest AP first.
+ *        "aps":[[ap,rss],..]},..]} with RSS to 2 decimals, strongest AP first, t in seconds
+ *        with 3 decimals (also before 1970), strings JSON-escaped (cJSON).
  */
 void trkd_emit_meas(trkd_emit_t *em, const trkd_entity_t *e, int64_t t_us, const trk_meas_t *m);
 

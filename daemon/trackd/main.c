@@ -23,11 +23,41 @@ typedef struct prv_opts {
     const char *replay;
     const char *speed;
     const char *record;
+    const char *pcap;
     const char *level;
     const char *site;
     int measurements;
     int check;
+    char command[1024];   /**< argv joined, for a recording's header */
 } prv_opts_t;
+
+/* argv as one shell-readable line: words with anything but safe characters are quoted. */
+static void prv_command_line(int argc, char **argv, char *out, size_t cap)
+{
+    size_t n = 0;
+
+    out[0] = '\0';
+    for (int i = 0; i < argc && n + 1 < cap; i++) {
+        const char *w = argv[i];
+        int plain = w[0] != '\0' && strspn(w, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                               "0123456789_-+=./:,@%") == strlen(w);
+        if (i && n + 1 < cap)
+            out[n++] = ' ';
+        if (!plain && n + 1 < cap)
+            out[n++] = '\'';
+        for (; *w && n + 5 < cap; w++) {
+            if (*w == '\'') {
+                memcpy(out + n, "'\\''", 4); /* close, escaped quote, reopen */
+                n += 4;
+            } else if (*w != '\n' && *w != '\r') {
+                out[n++] = *w;
+            }
+        }
+        if (!plain && n + 1 < cap)
+            out[n++] = '\'';
+        out[n] = '\0';
+    }
+}
 
 static void prv_usage(FILE *f)
 {
@@ -40,6 +70,7 @@ static void prv_usage(FILE *f)
             "  -r, --replay FILE    replay a capture (trk-capture) instead of the configured sources\n"
             "      --speed S        replay speed: fast (virtual clock, default), real, or a factor\n"
             "      --record FILE    record every byte read into a capture file\n"
+            "      --pcap FILE      export every decoded frame as pcapng (link type 283, Wireshark)\n"
             "      --site FILE      compiled site file (overrides the config's site)\n"
             "      --measurements   also print the aggregator's MEASUREMENT objects\n"
             "  -l, --log-level L    error, warning, info (default) or debug\n"
@@ -89,6 +120,9 @@ static int prv_load(const prv_opts_t *o, trkd_config_t *c)
         snprintf(c->site, sizeof c->site, "%s", o->site);
     if (o->record)
         snprintf(c->record, sizeof c->record, "%s", o->record);
+    if (o->pcap)
+        snprintf(c->pcap, sizeof c->pcap, "%s", o->pcap);
+    snprintf(c->command, sizeof c->command, "%s", o->command);
     if (o->measurements)
         c->out_measurements = 1;
     if (o->level && trkd_log_parse_level(o->level, &lv) == 0)
@@ -107,7 +141,7 @@ int main(int argc, char **argv)
     static const struct option longopts[] = {
         {"config", required_argument, NULL, 'c'}, {"check-config", no_argument, NULL, 'C'},
         {"replay", required_argument, NULL, 'r'}, {"speed", required_argument, NULL, 'S'},
-        {"record", required_argument, NULL, 'R'}, {"site", required_argument, NULL, 's'}, {"measurements", no_argument, NULL, 'M'},
+        {"record", required_argument, NULL, 'R'}, {"pcap", required_argument, NULL, 'p'}, {"site", required_argument, NULL, 's'}, {"measurements", no_argument, NULL, 'M'},
         {"log-level", required_argument, NULL, 'l'}, {"foreground", no_argument, NULL, 'N'},
         {"list-ports", no_argument, NULL, 'P'}, {"list-adapters", no_argument, NULL, 'A'},
         {"version", no_argument, NULL, 'V'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0},
@@ -120,6 +154,7 @@ int main(int argc, char **argv)
 
     memset(&o, 0, sizeof o);
     o.config = TRKD_DEFAULT_CONFIG;
+    prv_command_line(argc, argv, o.command, sizeof o.command);
     while ((ch = getopt_long(argc, argv, "c:r:l:NVh", longopts, NULL)) != -1) {
         switch (ch) {
         case 'c': o.config = optarg; break;
@@ -133,6 +168,7 @@ int main(int argc, char **argv)
             o.speed = optarg;
             break;
         case 'R': o.record = optarg; break;
+        case 'p': o.pcap = optarg; break;
         case 's': o.site = optarg; break;
         case 'M': o.measurements = 1; break;
         case 'l':

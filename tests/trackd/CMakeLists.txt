@@ -9,6 +9,7 @@ trk_host_target(trkd-gen-capture)
 target_link_libraries(trkd-gen-capture PRIVATE trkd_capture trka_static trk_static m)
 
 trk_add_host_test(test_trackd_agg SOURCES test_trackd_agg.c LIBS trkd_core)
+trk_add_host_test(test_trackd_emit SOURCES test_trackd_emit.c LIBS trkd_core)
 
 # The test site, compiled from tests/trackd/site.json by the real site compiler.
 set(TRKD_TEST_SITE ${CMAKE_CURRENT_BINARY_DIR}/trackd-test.site)
@@ -42,3 +43,7 @@ add_test(NAME trackd_replay_missing_expected
 add_test(NAME trackd_signals
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_signals.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME trackd_pcap
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_pcap.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(trackd_pcap PROPERTIES SKIP_RETURN_CODE 77)
