@@ -37,10 +37,13 @@ static void usage(FILE *f)
           "                         [--iter N] [--tol DB] [--min-samples N] [--paths N] [--lag N]\n"
           "                         [--strongest N] [--chunk S] [--holdback-every N]\n"
           "                         [--min-gain F] [--tag TAG]... [--force] [--offsets]\n"
+          "       track-learn calib --site SITE (--log LOG.csv | --capture CAPTURE)...\n"
+          "                         [--sensitivity DBM] [--strongest N] [--window S] [--tag TAG]...\n"
           "       track-learn info FILE\n"
           "Learns per-room, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
           "site file with its provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
-          "3 too little data.\n", f);
+          "3 too little data. `calib` prints each tag's histogram self-calibration (seed\n"
+          "eq. 4.6 shift and the linear variant) as CSV.\n", f);
 }
 
 static int ends_with(const char *s, const char *suf)
@@ -191,7 +194,52 @@ static int parse_f(const char *s, double *v)
     return (errno || end == s || *end || !isfinite(*v)) ? -1 : 0;
 }
 
-static int cmd_learn(int argc, char **argv)
+/* Per-tag self-calibration of the aggregated measurements, both variants. */
+static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, const trk_meas_t *m,
+                       size_t n)
+{
+    trk_hist_t ref, *h;
+    uint32_t *ids, n_ids = 0, k;
+    size_t i;
+    int rc = 0;
+    if (trk_hist_from_map(site, o->learn.tracker.n_strongest, o->sensitivity_dbm, &ref) != TRK_OK) {
+        fprintf(stderr, "track-learn: the map has no value above %.1f dBm\n",
+                (double)o->sensitivity_dbm);
+        return 1;
+    }
+    h = calloc(n ? n : 1, sizeof *h);
+    ids = calloc(n ? n : 1, sizeof *ids);
+    if (!h || !ids) {
+        free(h);
+        free(ids);
+        return 1;
+    }
+    for (i = 0; i < n; i++) {
+        uint32_t id = m[i].tags[0].tag_id;
+        for (k = 0; k < n_ids && ids[k] != id; k++)
+            ;
+        if (k == n_ids)
+            ids[n_ids++] = id;
+        (void)trk_hist_add_meas(&h[k], site, &m[i], 0, o->learn.tracker.n_strongest, NULL);
+    }
+    printf("tag,readings,shift_db,shift_fit_db,linear_a,linear_b_db,linear_fit_db\n");
+    for (k = 0; k < n_ids; k++) {
+        trk_calib_t cs, cl;
+        if (trk_calib_shift(&ref, &h[k], o->calib_min_count, &cs) != TRK_OK ||
+            trk_calib_linear(&ref, &h[k], o->calib_min_count, &cl) != TRK_OK) {
+            printf("0x%x,%u,,,,,\n", (unsigned)ids[k], (unsigned)h[k].n);
+            rc = EXIT_NODATA;
+            continue;
+        }
+        printf("0x%x,%u,%.2f,%.2f,%.3f,%.2f,%.2f\n", (unsigned)ids[k], (unsigned)h[k].n,
+               (double)cs.b, (double)cs.resid_db, (double)cl.a, (double)cl.b, (double)cl.resid_db);
+    }
+    free(h);
+    free(ids);
+    return rc;
+}
+
+static int cmd_learn(int argc, char **argv, int calib_only)
 {
     static const struct option lo[] = {
         {"site", required_argument, 0, 's'}, {"log", required_argument, 0, 'l'},
@@ -276,7 +324,7 @@ static int cmd_learn(int argc, char **argv)
             return 1;
         }
     }
-    if (!site_path || !out || n_in == 0 || optind != argc) {
+    if (!site_path || (!out && !calib_only) || n_in == 0 || optind != argc) {
         usage(stderr);
         return 1;
     }
@@ -311,11 +359,17 @@ static int cmd_learn(int argc, char **argv)
         fprintf(stderr, "track-learn: aggregation: %s\n", trk_status_str(st));
         goto done;
     }
-    printf("site: %s: %u cells, %u APs, %u rooms\n", site_path, (unsigned)site.store.site.n_cells,
+    /* calib prints CSV on stdout; the summary goes to stderr then. */
+    fprintf(calib_only ? stderr : stdout, "site: %s: %u cells, %u APs, %u rooms\n", site_path, (unsigned)site.store.site.n_cells,
            (unsigned)site.store.site.n_aps, (unsigned)site.store.site.n_rooms);
-    printf("data: %zu frames (%llu bad packets, %llu without AP), %zu measurements of %u tags\n",
+    fprintf(calib_only ? stderr : stdout,
+            "data: %zu frames (%llu bad packets, %llu without AP), %zu measurements of %u tags\n",
            fr.n, (unsigned long long)fr.bad, (unsigned long long)fr.no_ap, n_meas,
            (unsigned)n_tags);
+    if (calib_only) {
+        rc = print_calib(&site.store.site, &o, meas, n_meas);
+        goto done;
+    }
     snprintf(source, sizeof source, "%s%s", inputs[0], n_in > 1 ? " (+ more)" : "");
     o.source = source;
     o.out_path = out;
@@ -373,7 +427,9 @@ done:
 int main(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "learn"))
-        return cmd_learn(argc - 1, argv + 1);
+        return cmd_learn(argc - 1, argv + 1, 0);
+    if (argc >= 2 && !strcmp(argv[1], "calib"))
+        return cmd_learn(argc - 1, argv + 1, 1);
     if (argc == 3 && !strcmp(argv[1], "info"))
         return cmd_info(argv[2]);
     if (argc >= 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {

@@ -57,6 +57,11 @@ $L info "$OUT/learned.site" > "$OUT/info.txt" 2>&1
 check info-rc 0 $?
 check info-tool "tool: track-learn" "$(grep '^tool' "$OUT/info.txt")"
 check info-source "source: $OUT/walk.csv" "$(grep '^source' "$OUT/info.txt")"
+$L calib --site "$OUT/tiny.site" --log "$OUT/walk.csv" > "$OUT/calib.txt" 2> "$OUT/calib.err"
+check calib-rc 0 $?
+check calib-header "tag,readings,shift_db,shift_fit_db,linear_a,linear_b_db,linear_fit_db" \
+    "$(sed -n 1p "$OUT/calib.txt")"
+check calib-tag "0x1001,1080" "$(sed -n 2p "$OUT/calib.txt" | cut -d, -f1,2)"
 # Error paths.
 $L info "$OUT/tiny.site" > /dev/null 2>&1
 check info-not-learned 1 $?
