@@ -1,6 +1,7 @@
-# libFuzzer targets (clang, -DTRK_FUZZ=ON): one per adapter, plus the MAC and CAN decoders.
+# libFuzzer targets (clang, -DTRK_FUZZ=ON): one per adapter, plus the MAC and CAN decoders
+# and libtrack's compiled site file loader.
 # scripts/fuzz.sh builds and runs them for a bounded time; the plain replay of their seed
-# corpora (fuzz/corpus/<target>/) runs in every ctest via tests/adapters.
+# corpora (tests/adapters/corpus/<target>/) runs in every ctest via tests/adapters.
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TRK_FUZZ needs clang (CC=clang-14)")
 endif()
@@ -10,6 +11,17 @@ add_library(trka_fuzz_lib STATIC ${TRKA_SOURCE_FILES})
 target_include_directories(trka_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/firmware-adapters/include
   ${PROJECT_SOURCE_DIR}/libtrack/include)
 target_compile_options(trka_fuzz_lib PRIVATE -fsanitize=fuzzer-no-link,address,undefined -g)
+# libtrack likewise, for the site file target: its component source lists, as libtrack/ reads
+# them (each sources.cmake appends absolute paths to TRK_LIB_SOURCES).
+set(TRK_LIB_SOURCES ${PROJECT_SOURCE_DIR}/libtrack/src/status.c)
+file(GLOB _trk_lists ${PROJECT_SOURCE_DIR}/libtrack/src/*/sources.cmake)
+foreach(f IN LISTS _trk_lists)
+  include(${f})
+endforeach()
+add_library(trk_fuzz_lib STATIC ${TRK_LIB_SOURCES})
+target_include_directories(trk_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/libtrack/include)
+target_compile_options(trk_fuzz_lib PRIVATE -fsanitize=fuzzer-no-link,address,undefined -g)
+target_link_libraries(trk_fuzz_lib PUBLIC m)
 
 foreach(t IN LISTS TRKA_FUZZ_TARGETS)
   trka_fuzz_sources(${t} _src _def)
@@ -17,5 +29,5 @@ foreach(t IN LISTS TRKA_FUZZ_TARGETS)
   target_compile_definitions(fuzz_${t} PRIVATE ${_def})
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined -g)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_${t} PRIVATE trka_fuzz_lib)
+  target_link_libraries(fuzz_${t} PRIVATE trka_fuzz_lib trk_fuzz_lib)
 endforeach()

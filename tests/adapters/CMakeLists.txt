@@ -13,7 +13,7 @@ foreach(t IN LISTS TRKA_FUZZ_TARGETS)
   add_executable(fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/replay.c ${_src})
   trk_host_target(fuzz_replay_${t})
   target_compile_definitions(fuzz_replay_${t} PRIVATE ${_def})
-  target_link_libraries(fuzz_replay_${t} PRIVATE trka_static)
+  target_link_libraries(fuzz_replay_${t} PRIVATE trka_static trk_static)
   add_test(NAME test_adapters_fuzz_replay_${t}
            COMMAND fuzz_replay_${t} ${TRK_TEST_DATA_DIR}/adapters/corpus/${t})
 endforeach()
