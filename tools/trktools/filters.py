@@ -203,6 +203,7 @@ class ParticleRun:
     sigma_pos: float
     vmax: float
     dt: float
+    motion: str = "cv"
 
 
 def _init_particles(mv: MapView, a, r, sig, n, rng):
@@ -227,8 +228,8 @@ def _clip_speed(v: np.ndarray, vmax: float) -> np.ndarray:
 
 def particle(site: libtrack.Site, measurements: Sequence[Meas], noise_db: float,
              n_particles: int = 500, dt: float = 1.0, vmax: float = 2.0, n_strongest: int = 10,
-             seed: int = 0, mapview: Optional[MapView] = None, inject: float = 0.02
-             ) -> ParticleRun:
+             seed: int = 0, mapview: Optional[MapView] = None, inject: float = 0.02,
+             motion: str = "cv") -> ParticleRun:
     """SIR particle filter with map constraints (see the module docstring).
 
     State: position and velocity. Motion: the velocity takes a Gaussian step (std
@@ -238,7 +239,12 @@ def particle(site: libtrack.Site, measurements: Sequence[Meas], noise_db: float,
     Gaussian likelihood of the n strongest RSS against the radio map at the particle's cell.
     Systematic resampling after every update; `inject` of the cloud is then redrawn from the
     current measurement alone (as at the start), so a filter that lost the walker can find
-    him again. If no particle survives an update, the whole cloud restarts."""
+    him again. If no particle survives an update, the whole cloud restarts.
+
+    motion="rw" is the seed's simpler model: a fresh velocity every update (Gaussian, std
+    vmax / 2 per axis, cut at vmax), no memory of the previous one."""
+    if motion not in ("cv", "rw"):
+        raise ValueError(f"motion must be 'cv' or 'rw', not {motion!r}")
     mv = mapview or MapView.of(site)
     rng = np.random.default_rng(seed)
     sig = _lik_sigma(noise_db)
@@ -267,7 +273,7 @@ def particle(site: libtrack.Site, measurements: Sequence[Meas], noise_db: float,
             ok = c_new >= 0
         else:
             c_old = mv.cell_of(x)
-            v = _clip_speed(v + rng.normal(0, s_acc, v.shape), vmax)
+            v = _clip_speed((v if motion == "cv" else 0.0) + rng.normal(0, s_acc, v.shape), vmax)
             x = x + v * dt + rng.normal(0, s_pos, x.shape)
             c_new = mv.cell_of(x)
             ok = mv.allowed(c_old, c_new)
@@ -295,7 +301,7 @@ def particle(site: libtrack.Site, measurements: Sequence[Meas], noise_db: float,
             x[j] = _init_particles(mv, a, r, sig, k, rng)
             v[j] = _clip_speed(rng.normal(0, s_acc, (k, 2)), vmax)
     return ParticleRun(est=est, xs=xs, vs=vs, ws=ws, cs=cs, prev=prev, sigma_acc=s_acc, sigma_pos=s_pos,
-                       vmax=vmax, dt=dt)
+                       vmax=vmax, dt=dt, motion=motion)
 
 
 def _sqdist(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -310,6 +316,7 @@ def smooth(run: ParticleRun, mapview: MapView) -> np.ndarray:
     """Forward filtering - backward smoothing (marginal FFBSm) of a particle run:
     w_{t|T}^i = w_t^i sum_j w_{t+1|T}^j f(s_{t+1}^j | s_t^i) / sum_k w_t^k f(s_{t+1}^j | s_t^k)
     with s = (position, velocity) and f the filter's own motion model: N(v'; v, sigma_acc)
+    (N(v'; 0, sigma_acc) for motion "rw")
     times N(x'; x + v' dt, sigma_pos), zero where the reach table forbids x -> x'.
     Returns (T, 2) smoothed means. O(N^2) per update."""
     T = len(run.xs)
@@ -329,7 +336,8 @@ def smooth(run: ParticleRun, mapview: MapView) -> np.ndarray:
         uj = xj - vj * (run.dt * gap)       # |x_i + v_j dt - x_j|^2 = |x_i - u_j|^2
         # -log f (i, j), scaled by the smallest entry so exp() cannot underflow everywhere.
         f = _sqdist(xi / math.sqrt(sp2), uj / math.sqrt(sp2))
-        f += _sqdist(vi / math.sqrt(sa2), vj / math.sqrt(sa2))
+        if run.motion == "cv":     # rw: N(v'; 0, .) does not depend on i and cancels
+            f += _sqdist(vi / math.sqrt(sa2), vj / math.sqrt(sa2))
         f -= f.min()
         np.negative(f, out=f)
         np.exp(f, out=f)

@@ -35,6 +35,9 @@ from . import eval as tev
 from . import sitelib
 
 METHODS = ("Basic", "KF", "PF", "PFS", "Viterbi-RT", "Viterbi")
+# The seed's simpler PF (no velocity state), run at the table 2.2 noise level only.
+METHODS_RW = ("PF-RW", "PFS-RW")
+TABLE_ROWS = ("Basic", "KF", "PF", "PFS", "PF-RW", "PFS-RW", "Viterbi-RT", "Viterbi")
 APSETS = (("sparse", "ap5"), ("normal", "ap10"), ("dense", "ap20"), ("very dense", "all"))
 MODELS_TRACK = ("dominant_path", "multi_wall", "seed_two_slope", "free_space")
 
@@ -229,6 +232,11 @@ def run_all(site, mv, meas, noise_db, seed, methods=METHODS, n_particles=500, **
         est["PF"] = pr.est
         if "PFS" in methods:
             est["PFS"] = filters.smooth(pr, mv)
+    if "PF-RW" in methods or "PFS-RW" in methods:
+        pr = filters.particle(site, meas, noise_db, n_particles=n_particles, seed=seed,
+                              mapview=mv, motion="rw")
+        est["PF-RW"] = pr.est
+        est["PFS-RW"] = filters.smooth(pr, mv)
     if "Viterbi-RT" in methods or "Viterbi" in methods:
         rt, sm = run_viterbi(site, meas, T, **settings)
         est["Viterbi-RT"], est["Viterbi"] = rt, sm
@@ -321,8 +329,9 @@ def job_noise(a):
         for rep in seeds:
             rng = np.random.default_rng([k, rep, int(noise * 10), len(idx)])
             meas = noisy(clean, idx, ids, noise, rng)
-            est = run_all(site, mv, meas, noise, seed=rep, n_particles=cfg.particles,
-                          max_paths=cfg.mp, lag=cfg.lag)
+            methods = METHODS + (METHODS_RW if noise == 10.0 else ())
+            est = run_all(site, mv, meas, noise, seed=rep, methods=methods,
+                          n_particles=cfg.particles, max_paths=cfg.mp, lag=cfg.lag)
             out.append((apset, noise, rep, {m: errors(e, truth) for m, e in est.items()}))
     return out
 
@@ -436,14 +445,17 @@ def write_noise(cfg: Config, res, setup: str) -> Dict[str, dict]:
     at = 10.0 if 10.0 in cfg.noise else cfg.noise[-1]
     md = [_header(cfg, "Table 2.2 equivalent: noise study, 10 dB",
                   setup + f"\n\nNoise level {at:g} dB. Viterbi = smoothed output at lag "
-                  f"L = {cfg.lag}; Viterbi-RT = real-time output; MP = {cfg.mp}. Seed "
-                  "column: the seed's Viterbi improvement (table 2.2).")]
+                  f"L = {cfg.lag}; Viterbi-RT = real-time output; MP = {cfg.mp}. PF / PFS: "
+                  "particles with a velocity state (constant-velocity prior); PF-RW / PFS-RW: "
+                  "the seed's simpler PF, a fresh bounded velocity every update (no memory). "
+                  "Seed column: the seed's Viterbi improvement over that algorithm (table "
+                  "2.2; its PF is the PF-RW kind).")]
     summary = {}
     for dens, aps in cfg.apsets:
         d = res.get((aps, at))
         if not d:
             continue
-        rows = _stats_rows(d)
+        rows = _stats_rows(d, TABLE_ROWS)
         vit = stats(d["Viterbi"])
         summary[dens] = {m: s for m, s, _ in rows}
         md.append(f"## {dens} ({aps})\n")
@@ -451,7 +463,7 @@ def write_noise(cfg: Config, res, setup: str) -> Dict[str, dict]:
         md.append("|---|---:|---:|---:|---:|---:|---:|")
         for m, s, n in rows:
             imp = "/" if m == "Viterbi" else " / ".join(_f1(v) for v in _impr(vit, s))
-            seed = SEED_T22.get(dens, {}).get(m)
+            seed = SEED_T22.get(dens, {}).get(m.replace("-RW", ""))
             seed_s = "/" if seed is None else " / ".join(f"{v:.1f}" for v in seed)
             md.append(f"| {m} | {_f2(s[0])} | {_f2(s[1])} | {_f2(s[2])} | {_f2(s[3])} | {imp} | {seed_s} |")
         md.append(f"\nSeed Viterbi mean at 10 dB: {SEED_T22_MEAN_VITERBI.get(dens, math.nan):.2f} m "
