@@ -29,7 +29,7 @@
 #include "trk/site.h"
 #include "trk/status.h"
 
-/** Tags whose histograms are kept (more are not calibrated; counted in stats). */
+/** Tags whose histograms are kept; readings of further tags are not calibrated. */
 #define TRKD_RELEARN_MAX_TAGS 256
 
 /** Calibration methods. */
