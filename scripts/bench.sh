@@ -76,3 +76,7 @@ run_bench "site compiler (examples/office)" "$build/bench/site/bench_site"
 run_bench "adapters (frames per second)" "$build/bench/adapters/bench_adapters"
 # ---- body shadowing: tables 3.1 / 3.2 shape on the synthetic body simulation, 5 seeds ----
 run_bench "body compensation (1/2/3 tags, basic vs tracker, with/without compensation)" "$build/bench/body/bench_body" 5
+# ---- trackd: replay throughput and peak RSS with 100 entities (trkd-gen-capture crowd) ----
+# The first run compiles the sites and generates the captures into <build>/bench/trackd/ (cached).
+run_bench "trackd replay (100 entities, virtual clock; frames/s, simulated hours per wall second, peak RSS)" \
+  "$build/bench/trackd/bench_trackd" 3
