@@ -3,6 +3,17 @@
 trk_add_cmocka_test(test_adapters_mac SOURCES test_mac.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_parsers SOURCES test_adapters.c common.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_encoders SOURCES test_encoders.c common.c LIBS trka_static)
+# The node CRC in both variants (table, and bitwise for flash-tight firmware), node_enc.c alone.
+foreach(_v table:1 bitwise:0)
+  string(REPLACE ":" ";" _p ${_v})
+  list(GET _p 0 _n)
+  list(GET _p 1 _d)
+  trk_add_cmocka_test(test_adapters_node_crc_${_n} SOURCES test_node_crc.c
+                      ${PROJECT_SOURCE_DIR}/firmware-adapters/src/node_enc.c)
+  target_include_directories(test_adapters_node_crc_${_n} PRIVATE
+    ${PROJECT_SOURCE_DIR}/firmware-adapters/include ${PROJECT_SOURCE_DIR}/libtrack/include)
+  target_compile_definitions(test_adapters_node_crc_${_n} PRIVATE TRKA_NODE_CRC_TABLE=${_d})
+endforeach()
 
 # Corpus replay: each fuzz target's LLVMFuzzerTestOneInput over its seed corpus (and every
 # prefix of each seed), built with the normal compiler, so it runs in every ctest and under

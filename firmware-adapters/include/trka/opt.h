@@ -32,6 +32,21 @@
 #define TRKA_CSV_MAX_COLS 16
 #endif
 
+/**
+ * CRC-16 of the node protocol (trka_crc16_ccitt()): 1 = a 256-entry constant table (512 bytes
+ * of read-only data; the gateway's node decoder ran 4x to 9x faster in bench_adapters), 0 = the bitwise loop without a
+ * table. The default is the table, except on Cortex-M (M-profile ARM), where the CRC only
+ * covers the node's own few packets per second and the table would add ~500 bytes of flash
+ * for no gain. docs/node-protocol.md has the measurements.
+ */
+#ifndef TRKA_NODE_CRC_TABLE
+#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
+#define TRKA_NODE_CRC_TABLE 0
+#else
+#define TRKA_NODE_CRC_TABLE 1
+#endif
+#endif
+
 #if TRKA_BUF_SIZE < 300
 #error "TRKA_BUF_SIZE must hold the largest packet of every adapter (>= 300)"
 #endif
