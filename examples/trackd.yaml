@@ -92,17 +92,31 @@ output:
   stdout: true                 # JSON lines on standard output (docs/output-format.md)
   kinds: [rt, smoothed]        # which positions are published
   measurements: false          # also MEASUREMENT objects (debugging)
+  # pcap: /var/lib/trackd/frames.pcapng   # every decoded frame as pcapng (Wireshark); --pcap
   socket:
     path: /run/trackd/trackd.sock   # gpsd-style JSON stream with a VERSION banner
-    tcp_port: 0                # loopback TCP port, 0 = none
+    tcp_port: 0                # TCP port for the same stream, 0 = none
+    # tcp_addr: 127.0.0.1      # IPv4 address to listen on (default loopback; needs tcp_port)
+    max_clients: 16            # clients at once (1..64); more are accepted and closed
+    client_buf: 65536          # bytes buffered per client before a slow one is dropped
   # mqtt:
   #   host: localhost
   #   port: 1883
   #   prefix: trackd           # topics trackd/<entity>/...
   #   username: trackd
-  #   password: secret
+  #   password: secret         # needs username
   #   cafile: /etc/ssl/certs/ca-certificates.crt   # enables TLS
+  #   capath: /etc/ssl/certs   # directory of CA certificates; also enables TLS
+  #   certfile: /etc/trackd/client.crt   # TLS client certificate (PEM); needs keyfile and TLS
+  #   keyfile: /etc/trackd/client.key
   #   discovery: true          # Home Assistant discovery (device_tracker per entity)
+  #   node_id: trackd          # gateway id in discovery topics and unique ids (A-Z a-z 0-9 _ -)
+  #   client_id: trackd-trackd # MQTT client id, default trackd-<node_id>; unique per broker
+  #   qos: 0                   # QoS of state, attributes and tag messages (0 or 1)
+  #   keepalive: 60            # seconds (5..65535)
+  #   queue_max: 256           # messages held while the broker is away (oldest dropped)
+  #   backoff_min: 1           # seconds before the first reconnect attempt ...
+  #   backoff_max: 60          # ... doubling up to this
 
 # Record every byte read into a capture file (docs/capture-format.md), for replay later.
 # record: /var/lib/trackd/session.trkcap
