@@ -47,3 +47,7 @@ add_test(NAME trackd_pcap
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_pcap.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(trackd_pcap PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME trackd_mqtt_away
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_mqtt_away.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(trackd_mqtt_away PROPERTIES SKIP_RETURN_CODE 77)
