@@ -2,7 +2,7 @@
  * handed any file, so on arbitrary bytes the loader must never read outside the buffer, and a
  * site it accepts must be safe for every reader of its tables. Checks, beyond "no crash":
  *  - a refusal is one of the documented statuses;
- *  - an accepted site has every index in range (walked here, element by element, so ASan sees
+ *  - an accepted site has every index in range and every name terminated (walked here, element by element, so ASan sees
  *    any table that extends past the buffer) and answers the site queries without error;
  *  - an accepted site writes back (trk_sitefile_write()) into a file that loads again with the
  *    same counts.
@@ -47,6 +47,12 @@ static uint32_t sum(const void *p, size_t bytes)
         s += b[i];
     }
     return s;
+}
+
+/* every accepted name is a C string within its array (readers print them with %s) */
+static void name_ok(const char *name)
+{
+    check(memchr(name, 0, TRK_NAME_MAX) != NULL);
 }
 
 static void poly_ok(const trk_plan_t *p, const trk_poly_t *g)
@@ -97,12 +103,18 @@ static uint32_t walk(const trk_site_store_t *st)
     }
     for (i = 0; i < p->n_rooms; i++) {
         poly_ok(p, &p->rooms[i].poly);
+        name_ok(p->rooms[i].name);
+        name_ok(s->rooms[i].name);
+    }
+    for (i = 0; i < p->n_materials; i++) {
+        name_ok(p->materials[i].name);
     }
     for (i = 0; i < p->n_obstacles; i++) {
         poly_ok(p, &p->obstacles[i]);
     }
     for (i = 0; i < s->n_floors; i++) {
         poly_ok(p, &s->floors[i].outline);
+        name_ok(s->floors[i].name);
     }
     acc += sum(p->materials, (size_t)p->n_materials * sizeof(trk_material_t));
     acc += sum(p->apset_members, (size_t)p->n_apset_members * sizeof(uint16_t));
@@ -110,6 +122,7 @@ static uint32_t walk(const trk_site_store_t *st)
         char name[TRK_NAME_MAX + 1];
         uint32_t n = 0;
         trk_status_t q;
+        name_ok(p->apsets[i].name);
         check(p->apsets[i].first <= p->n_apset_members &&
               p->apsets[i].count <= p->n_apset_members - p->apsets[i].first);
         /* the stored name need not be terminated: the query gets a terminated copy */

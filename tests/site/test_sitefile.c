@@ -154,6 +154,34 @@ static void test_crafted_indices_are_rejected(void **state)
     free(bad);
 }
 
+/* Readers print names as C strings (track-site info, trackd's room field): a name that fills
+ * its array without a terminator would run into the next record, so the loader refuses it. */
+static void unterminate(ctx_t *c, size_t at)
+{
+    trk_site_store_t ld;
+    unsigned char *bad = malloc(c->len);
+    assert_non_null(bad);
+    memcpy(bad, c->file, c->len);
+    memset(bad + at, 'A', TRK_NAME_MAX);
+    reseal(bad, c->len);
+    assert_int_equal(trk_sitefile_load(bad, c->len, &ld), TRK_E_FORMAT);
+    free(bad);
+}
+
+static void test_unterminated_names_are_rejected(void **state)
+{
+    ctx_t *c = *state;
+    trk_site_store_t ld;
+    const unsigned char *f = c->file;
+    assert_int_equal(trk_sitefile_load(c->file, c->len, &ld), TRK_OK);
+    assert_true(ld.site.n_rooms > 0 && ld.plan.n_materials > 0 && ld.plan.n_apsets > 0);
+    unterminate(c, (size_t)((const unsigned char *)ld.site.rooms[0].name - f));
+    unterminate(c, (size_t)((const unsigned char *)ld.plan.rooms[0].name - f));
+    unterminate(c, (size_t)((const unsigned char *)ld.site.floors[0].name - f));
+    unterminate(c, (size_t)((const unsigned char *)ld.plan.materials[0].name - f));
+    unterminate(c, (size_t)((const unsigned char *)ld.plan.apsets[0].name - f));
+}
+
 static void test_random_damage_never_crashes(void **state)
 {
     ctx_t *c = *state;
@@ -209,6 +237,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_round_trip, setup, teardown),
         cmocka_unit_test_setup_teardown(test_corruption_is_detected, setup, teardown),
         cmocka_unit_test_setup_teardown(test_crafted_indices_are_rejected, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_unterminated_names_are_rejected, setup, teardown),
         cmocka_unit_test_setup_teardown(test_random_damage_never_crashes, setup, teardown),
         cmocka_unit_test_setup_teardown(test_write_needs_room, setup, teardown),
         cmocka_unit_test(test_crc32_check_value),

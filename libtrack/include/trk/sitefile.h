@@ -50,7 +50,9 @@ trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, s
  * @param store receives the site; pointers reference buf
  * @return TRK_OK;
  *         TRK_E_ARG for NULL or a misaligned buf;
- *         TRK_E_FORMAT for a wrong magic (not a site file) or inconsistent sections;
+ *         TRK_E_FORMAT for a wrong magic (not a site file), inconsistent sections, an
+ *         index out of range or a name (room, floor, material, AP set) that fills its
+ *         array without a terminating NUL;
  *         TRK_E_VERSION for another major version;
  *         TRK_E_NOMEM when len is shorter than the header or the size it announces
  *         (truncated file);

@@ -313,6 +313,13 @@ static int poly_in(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
            g->floor < p->n_floors;
 }
 
+/* Names are read as C strings (printed, compared): one without a terminator inside its
+ * array would run into the next record or past the buffer. */
+static int named(const char *name)
+{
+    return memchr(name, 0, TRK_NAME_MAX) != NULL;
+}
+
 /* The CRC only catches accidents: check every index so a crafted file cannot make the
  * tracker or the point model read out of bounds. */
 static int validate(const trk_site_store_t *st)
@@ -324,7 +331,7 @@ static int validate(const trk_site_store_t *st)
 
     for (i = 0; i < s->n_floors; i++) {
         const trk_floor_t *f = &s->floors[i];
-        if (f->map_first != map_total || !poly_in(p, &f->outline, 1))
+        if (f->map_first != map_total || !poly_in(p, &f->outline, 1) || !named(f->name))
             return 0;
         map_total += (uint64_t)f->nx * f->ny;
     }
@@ -346,7 +353,8 @@ static int validate(const trk_site_store_t *st)
         if (s->aps[i].floor >= s->n_floors)
             return 0;
     for (i = 0; i < s->n_rooms; i++)
-        if (s->rooms[i].floor >= s->n_floors || !poly_in(p, &p->rooms[i].poly, 0))
+        if (s->rooms[i].floor >= s->n_floors || !poly_in(p, &p->rooms[i].poly, 0) ||
+            !named(s->rooms[i].name) || !named(p->rooms[i].name))
             return 0;
     for (i = 0; i < p->n_walls; i++)
         if (p->walls[i].material >= p->n_materials || p->walls[i].floor >= p->n_floors)
@@ -357,8 +365,11 @@ static int validate(const trk_site_store_t *st)
     for (i = 0; i < p->n_obstacles; i++)
         if (!poly_in(p, &p->obstacles[i], 0))
             return 0;
+    for (i = 0; i < p->n_materials; i++)
+        if (!named(p->materials[i].name))
+            return 0;
     for (i = 0; i < p->n_apsets; i++)
-        if (p->apsets[i].first > p->n_apset_members ||
+        if (!named(p->apsets[i].name) || p->apsets[i].first > p->n_apset_members ||
             p->apsets[i].count > p->n_apset_members - p->apsets[i].first)
             return 0;
     for (i = 0; i < p->n_apset_members; i++)
