@@ -49,6 +49,8 @@ $emu "$trackd" --version | grep -Eq '^trackd [0-9]+\.[0-9]+\.[0-9]+$' || { echo 
 # shellcheck disable=SC2086
 $emu "$trackd" --help | grep -q -- '--check-config' || { echo "FAIL --help"; fail=1; }
 # shellcheck disable=SC2086
+$emu "$trackd" --help | grep -q -- '--pcap FILE' || { echo "FAIL --help does not list --pcap"; fail=1; }
+# shellcheck disable=SC2086
 [ "$($emu "$trackd" --list-adapters | grep -cE '^(nrf|sensniff|ti|xbee|xbee2|node|candump|csv) ')" = 8 ] || { echo "FAIL --list-adapters"; fail=1; }
 # shellcheck disable=SC2086
 $emu "$trackd" --list-ports >/dev/null 2>&1 || { echo "FAIL --list-ports exit status"; fail=1; }
