@@ -50,8 +50,10 @@ def test_paths_and_cdf(site_file, run):
     truth = ev.load_truth(run / "t.csv")
     pos = ev.load_positions(run / "p.jsonl")
     fig = plot.fig_paths(site, truth, pos)
+    # one panel per entity, titled with its name
+    assert fig.axes[0].get_title().startswith("a:")
     labels = [ln.get_label() for ln in fig.axes[0].lines]
-    assert {"a: ground truth", "a: real time", "a: smoothed"} <= set(labels)
+    assert {"ground truth", "real time", "smoothed"} <= set(labels)
     fig = plot.fig_cdf([("", ev.compare(truth, pos))])
     steps = {ln.get_label(): ln for ln in fig.axes[0].lines}
     rt = steps["real time"].get_xdata()
