@@ -36,7 +36,7 @@ for arch in aarch64 armhf; do
   stage "$arch cross build, tests under qemu-user"
   if configure_build "build-$arch" -DCMAKE_TOOLCHAIN_FILE="cmake/toolchain-$arch.cmake" \
        -DCMAKE_BUILD_TYPE=RelWithDebInfo; then
-    ctest --test-dir "build-$arch" --output-on-failure -j"$jobs" ||
+    ctest --test-dir "build-$arch" --output-on-failure --timeout 300 -j"$jobs" ||
       failed+=("$arch ctest")
   else
     failed+=("$arch build")
@@ -46,14 +46,14 @@ done
 stage "native build with AddressSanitizer + UndefinedBehaviorSanitizer"
 if configure_build build-asan -DTRK_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" || failed+=("asan ctest")
+    ctest --test-dir build-asan --output-on-failure --timeout 300 -j"$jobs" || failed+=("asan ctest")
 else
   failed+=("asan build")
 fi
 
 stage "native build and tests"
 if configure_build "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo; then
-  ctest --test-dir "$build" --output-on-failure -j"$jobs" || failed+=("native ctest")
+  ctest --test-dir "$build" --output-on-failure --timeout 300 -j"$jobs" || failed+=("native ctest")
 else
   failed+=("native build")
 fi
