@@ -16,8 +16,8 @@ if not trkffi.lib_path().exists() or not build.artefact("daemon", "track-site", 
 from trktools import study  # noqa: E402
 
 FILES = ("trajectories.md", "table_2_2.md", "fig_2_8.md", "fig_2_8.png", "table_2_6.md",
-         "table_mp.md", "table_2_8.md", "table_2_7.md", "fig_2_10.md", "fig_2_10.png",
-         "realistic.md", "table_3_1.md", "summary.json")
+         "table_mp.md", "table_nstrongest.md", "table_2_8.md", "table_2_7.md", "fig_2_10.md", "fig_2_10.png",
+         "table_proposed.md", "realistic.md", "table_3_1.md", "summary.json")
 
 
 @pytest.fixture(scope="module")
@@ -90,3 +90,16 @@ def test_semantic_none_equals_basic_and_both_is_best(quick):
 def test_unknown_part_is_refused(tmp_path, capsys):
     assert study.main(["--quick", "--parts", "noise,bogus", "--out", str(tmp_path)]) == 2
     assert "bogus" in capsys.readouterr().err
+
+
+def test_prototype_matches_the_c_tracker(quick):
+    """The numpy prototype without the proposed terms is the same algorithm as libtrack's
+    tracker (up to the start and the lag), so its gains can be credited to the terms."""
+    out, _ = quick
+    vals = {}
+    for line in (out / "table_proposed.md").read_text().splitlines():
+        m = re.match(r"\| normal \| ([^|]+) \| ([\d.]+) / .* \| ([\d.]+) / .*\|$", line)
+        if m:
+            vals[m.group(1).strip()] = (float(m.group(2)), float(m.group(3)))
+    c, p = vals["C tracker"], vals["prototype, same cost"]
+    assert p[0] == pytest.approx(c[0], rel=0.15) and p[1] == pytest.approx(c[1], rel=0.15)

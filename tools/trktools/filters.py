@@ -351,3 +351,68 @@ def smooth(run: ParticleRun, mapview: MapView) -> np.ndarray:
         out[t] = ws @ xi
         w_next = ws
     return out
+
+
+# -- prototype of the proposed tracker changes ---------------------------------------------
+def viterbi_proto(site: libtrack.Site, measurements: Sequence[Meas], noise_db: float,
+                  mapview: Optional[MapView] = None, max_paths: int = 100,
+                  sigma_acc: Optional[float] = None, soft_rt: bool = False,
+                  n_strongest: int = 10) -> Tuple[np.ndarray, np.ndarray]:
+    """A numpy Viterbi on the site's grid and reach table, to measure two proposed changes
+    to libtrack's tracker before anyone writes them in C (docs/evaluation.md). Not the
+    product: no robust start (the max_paths best cells of the first update start), no lag
+    (the smoothed output is the full backtrack at the end), no gaps.
+
+    Cost per step: sum of squared dB differences / (2 sigma^2) (sigma as the filters use),
+    plus, with sigma_acc [m/s^2], a constant-velocity term |x_t - (2 x_{t-1} - x_{t-2})|^2
+    / (2 sigma_acc^2) on every path (dt = 1 s) (x_{t-2} is the path's previous cell, which the C
+    ring buffer of backpointers already holds). soft_rt: the real-time output is the mean
+    of the kept paths' end points weighted by exp(-cost) instead of the best path's end.
+    Returns (RT (T, 2), smoothed (T, 2))."""
+    mv = mapview or MapView.of(site)
+    n = mv.n_cells
+    src, dst = mv.reach_keys // n, mv.reach_keys % n
+    off = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=n))])
+    sig = _lik_sigma(noise_db)
+    T = len(measurements)
+    rt = np.full((T, 2), np.nan)
+    hist: List[Tuple[np.ndarray, np.ndarray]] = []
+    cur = prv = cost = None
+    for t, m in enumerate(measurements):
+        a, r = mv.pairs(m, n_strongest)
+        if len(a) == 0:
+            raise ValueError("viterbi_proto does not handle updates without a measurement")
+        e = mv.sq_err(np.arange(n), a, r) / (2 * sig * sig)
+        if cur is None:
+            cur = np.argsort(e)[:max_paths]
+            prv = np.full(len(cur), -1)
+            cost = e[cur]
+            hist.append((cur, np.full(len(cur), -1)))
+        else:
+            cnt = off[cur + 1] - off[cur]
+            k = np.repeat(np.arange(len(cur)), cnt)
+            first = np.repeat(np.cumsum(cnt) - cnt, cnt)
+            c = dst[np.repeat(off[cur], cnt) + np.arange(len(k)) - first]
+            cc = cost[k] + e[c]
+            if sigma_acc:
+                pred = 2 * mv.cells[cur[k]] - mv.cells[np.maximum(prv[k], 0)]
+                acc2 = ((mv.cells[c] - pred) ** 2).sum(axis=1)
+                cc = cc + np.where(prv[k] >= 0, acc2 / (2 * sigma_acc ** 2), 0.0)
+            o = np.lexsort((cc, c))                  # one path per cell: its cheapest
+            _, fi = np.unique(c[o], return_index=True)
+            best = o[fi]
+            best = best[np.argsort(cc[best], kind="stable")[:max_paths]]
+            hist.append((c[best], k[best]))
+            prv, cur, cost = cur[k[best]], c[best], cc[best]
+        if soft_rt:
+            w = np.exp(-(cost - cost.min()))
+            rt[t] = (w / w.sum()) @ mv.cells[cur]
+        else:
+            rt[t] = mv.cells[cur[np.argmin(cost)]]
+    sm = np.full((T, 2), np.nan)
+    j = int(np.argmin(cost))
+    for t in range(T - 1, -1, -1):
+        cells, parent = hist[t]
+        sm[t] = mv.cells[cells[j]]
+        j = int(parent[j])
+    return rt, sm

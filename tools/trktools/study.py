@@ -11,7 +11,8 @@ once per trajectory (simulate() with all its effects off) and the noise is added
 so one C pass serves all noise levels and repetitions.
 
 Parts (--parts, default all): noise (table 2.2, fig. 2.8), grid (table 2.6), mp, semantic
-(table 2.8), model (table 2.7), lag (fig. 2.10), realistic, tags (tables 3.1/3.2).
+(table 2.8), model (table 2.7), lag (fig. 2.10), nstrongest (APs used per update),
+proto (proposed tracker changes on a numpy prototype), realistic, tags (tables 3.1/3.2).
 """
 from __future__ import annotations
 
@@ -208,11 +209,11 @@ def run_viterbi(site: libtrack.Site, meas, T: int, **settings):
     return rt, sm
 
 
-def run_basic(site: libtrack.Site, meas, T: int):
+def run_basic(site: libtrack.Site, meas, T: int, n_strongest: Optional[int] = None):
     out = np.full((T, 2), np.nan)
     for i, m in enumerate(meas):
         try:
-            f = libtrack.basic(site, m)
+            f = libtrack.basic(site, m, n_strongest=n_strongest)
         except libtrack.TrkError:
             continue
         out[i] = (f.x, f.y)
@@ -223,7 +224,7 @@ def run_all(site, mv, meas, noise_db, seed, methods=METHODS, n_particles=500, **
     T = len(meas)
     est = {}
     if "Basic" in methods:
-        est["Basic"] = run_basic(site, meas, T)
+        est["Basic"] = run_basic(site, meas, T, settings.get("n_strongest"))
     if "KF" in methods:
         est["KF"] = filters.kalman(site, meas, noise_db)
     if "PF" in methods or "PFS" in methods:
@@ -341,27 +342,84 @@ def job_sens(a):
     cfg, k, person, sim_path, variants, seeds = a
     ss = _ssite(sim_path)
     truth, clean = clean_rss(ss, person, seed=77 + k)
-    idx = ss.apset(cfg.sens_apset)
     ids = [ap["id"] for ap in ss.aps]
     out = []
     for rep in seeds:
         rng = np.random.default_rng([k, rep, 999])
         noise_rng_state = rng.bit_generator.state
         for v in variants:
+            idx = ss.apset(v.get("apset", cfg.sens_apset))
+            noise = v.get("noise", cfg.sens_noise)
             rng.bit_generator.state = noise_rng_state    # same noise for every variant
             kind = v["kind"]
             if kind == "semantic":
                 site, mv = _semantic_site(v["value"], Path(v["site"]), Path(v["walls"]))
             else:
                 site, mv = _tsite(Path(v["site"]))
-            meas = noisy(clean, idx, ids, cfg.sens_noise, rng, v.get("shift", 0.0))
+            meas = noisy(clean, idx, ids, noise, rng, v.get("shift", 0.0))
             settings = dict(max_paths=v.get("mp", cfg.mp), lag=v.get("lag", cfg.lag))
+            if "n_strongest" in v:
+                settings["n_strongest"] = v["n_strongest"]
             methods = v.get("methods", ("Basic", "Viterbi-RT", "Viterbi"))
-            est = run_all(site, mv, meas, cfg.sens_noise, seed=rep, methods=methods,
+            est = run_all(site, mv, meas, noise, seed=rep, methods=methods,
                           n_particles=cfg.particles, **settings)
             # Grids differ: compare positions, so the same truth applies.
             out.append((kind, v["value"], rep, {m: errors(e, truth) for m, e in est.items()}))
     return out
+
+
+PROTO = (("C tracker", None, False), ("prototype, same cost", None, False),
+         ("prototype + CV term (sigma_acc 1 m/s^2)", 1.0, False),
+         ("prototype + CV term + soft RT", 1.0, True))
+
+
+def job_proto(a):
+    """The C tracker next to the numpy prototype of the proposed changes, 10 dB."""
+    cfg, k, person, apset, sim_path, seeds = a
+    ss = _ssite(sim_path)
+    site, mv = _tsite(sim_path)
+    truth, clean = clean_rss(ss, person, seed=77 + k)
+    idx = ss.apset(apset)
+    ids = [ap["id"] for ap in ss.aps]
+    out = []
+    for rep in seeds:
+        rng = np.random.default_rng([k, rep, 100, len(idx)])   # table 2.2's draws at 10 dB
+        meas = noisy(clean, idx, ids, 10.0, rng)
+        for label, sa, soft in PROTO:
+            if label == "C tracker":
+                rt, sm = run_viterbi(site, meas, len(meas), max_paths=cfg.mp, lag=cfg.lag)
+            else:
+                rt, sm = filters.viterbi_proto(site, meas, 10.0, mv, max_paths=cfg.mp,
+                                               sigma_acc=sa, soft_rt=soft)
+            out.append(((apset, label), {"Viterbi-RT": errors(rt, truth),
+                                         "Viterbi": errors(sm, truth)}))
+    return out
+
+
+def part_proto(cfg, people, sim_path, setup):
+    jobs = [(cfg, k, p, aps, sim_path, list(range(cfg.reps)))
+            for _, aps in cfg.apsets for k, p in enumerate(people)]
+    res = _pool(_map(cfg, job_proto, jobs), lambda it: (it[0], it[1]))
+    md = [_header(cfg, "Proposed tracker changes, measured on a numpy prototype",
+                  "Noise 10 dB, the same noise draws as table 2.2. *C tracker*: libtrack "
+                  f"(MP {cfg.mp}, L {cfg.lag}). *prototype* (trktools.filters.viterbi_proto): "
+                  "the same Viterbi in numpy on the same grid and reach table, full backtrack "
+                  "instead of L, the MP best cells as the start instead of the robust start; "
+                  "*same cost* checks that it matches the C tracker; *CV term* adds a "
+                  "constant-velocity cost |x_t - (2 x_(t-1) - x_(t-2))|^2 / (2 sigma_acc^2) to "
+                  "the RSS cost (both as log-likelihoods); *soft RT* outputs the exp(-cost) "
+                  "weighted mean of the kept paths' ends instead of the best path's end. "
+                  + setup)]
+    md.append("| density | variant | Viterbi-RT mu / sigma / 50th / 95th [m] | Viterbi mu / sigma / 50th / 95th [m] |")
+    md.append("|---|---|---:|---:|")
+    for dens, aps in cfg.apsets:
+        for label, _, _ in PROTO:
+            d = res.get((aps, label))
+            if d:
+                md.append(f"| {dens} | {label} | "
+                          + " | ".join(" / ".join(_f2(v) for v in stats(d[m]))
+                                       for m in ("Viterbi-RT", "Viterbi")) + " |")
+    (cfg.out / "table_proposed.md").write_text("\n".join(md) + "\n")
 
 
 def job_windowed(a):
@@ -544,6 +602,11 @@ def part_sens(cfg, people, sim_path, setup, sites):
         for L in ((0, 3, 9) if cfg.quick else (0, 1, 2, 3, 4, 5, 6, 7, 9, 12, 15, 20, 30, 60)):
             variants.append(dict(kind="lag", value=L, site=str(sim_path), lag=L,
                                  methods=("Viterbi",)))
+    if "nstrongest" in parts:
+        for aps in (("ap20",) if cfg.quick else ("ap20", "all")):
+            for ns in (10, 20, 32):
+                variants.append(dict(kind="nstrongest", value=f"{aps} n={ns}", apset=aps,
+                                     noise=10.0, n_strongest=ns, site=str(sim_path)))
     if not variants:
         return
     jobs = [(cfg, k, p, sim_path, variants, list(range(cfg.reps))) for k, p in enumerate(people)]
@@ -581,6 +644,15 @@ def part_sens(cfg, people, sim_path, setup, sites):
                     scen + "\n\n" + note)
             + _sens_table(res, "model", list(sites["models"]), ("Basic", "Viterbi-RT", "Viterbi"),
                           "tracking model"))
+    if "nstrongest" in parts:
+        vals = [v["value"] for v in variants if v["kind"] == "nstrongest"]
+        (cfg.out / "table_nstrongest.md").write_text(
+            _header(cfg, "Sensitivity: APs used per update (n_strongest)",
+                    "Scenario: noise 10 dB (table 2.2 level), AP sets ap20 and all, the same "
+                    "noise draws for every n. The n strongest *noisy* readings are used by "
+                    "Basic and the tracker (default 10, as in the seed). " + setup)
+            + _sens_table(res, "nstrongest", vals, ("Basic", "Viterbi-RT", "Viterbi"),
+                          "AP set, n_strongest"))
     if "lag" in parts:
         vals = [v["value"] for v in variants if v["kind"] == "lag"]
         import matplotlib
@@ -713,7 +785,8 @@ def calib_shift(sim_ss: sitelib.Site, track_path: Path) -> float:
 
 
 # -- main -----------------------------------------------------------------------------------
-ALL_PARTS = ("noise", "grid", "mp", "semantic", "model", "lag", "realistic", "tags")
+ALL_PARTS = ("noise", "grid", "mp", "semantic", "model", "lag", "nstrongest", "proto",
+             "realistic", "tags")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -777,17 +850,21 @@ def main(argv: Optional[List[str]] = None) -> int:
     if "noise" in cfg.parts:
         summary["noise"] = part_noise(cfg, people, sim_path, setup)
         print(f"trk-study: noise study done ({time.time() - t0:.0f} s)", flush=True)
-    if any(p in cfg.parts for p in ("grid", "mp", "semantic", "model", "lag")):
+    if any(p in cfg.parts for p in ("grid", "mp", "semantic", "model", "lag", "nstrongest")):
         part_sens(cfg, people, sim_path, setup, sites)
         print(f"trk-study: sensitivity done ({time.time() - t0:.0f} s)", flush=True)
+    if "proto" in cfg.parts:
+        part_proto(cfg, people, sim_path, setup)
+        print(f"trk-study: prototype done ({time.time() - t0:.0f} s)", flush=True)
     if "realistic" in cfg.parts:
         part_realistic(cfg, sim_path, sites, simsite, setup)
         print(f"trk-study: realistic mode done ({time.time() - t0:.0f} s)", flush=True)
     if "tags" in cfg.parts:
         part_tags(cfg, sim_path, simsite, setup)
         print(f"trk-study: tags study done ({time.time() - t0:.0f} s)", flush=True)
-    (cfg.out / "summary.json").write_text(json.dumps(
-        {"command": cfg.command, "seconds": round(time.time() - t0, 1), **summary}, indent=1))
+    if summary:   # table 2.2 numbers (machine-readable); partial runs leave it alone
+        (cfg.out / "summary.json").write_text(json.dumps(
+            {"command": cfg.command, "seconds": round(time.time() - t0, 1), **summary}, indent=1))
     print(f"trk-study: wrote {cfg.out} in {time.time() - t0:.0f} s")
     return 0
 
