@@ -317,14 +317,18 @@ def _semantic_site(kind: str, base_path: Path, walls_path: Path):
 
 
 # -- jobs -----------------------------------------------------------------------------------
-def job_noise(a):
-    """One trajectory, one AP set: every noise level and repetition, every method."""
-    cfg, k, person, apset, sim_path, seeds = a
+def _trajectory(k: int, person: sim.Person, apset: str, sim_path: Path):
+    """Tracking site, its map view, truth, noise-free RSS, AP indices and ids of a job."""
     ss = _ssite(sim_path)
     site, mv = _tsite(sim_path)
     truth, clean = clean_rss(ss, person, seed=77 + k)
-    idx = ss.apset(apset)
-    ids = [ap["id"] for ap in ss.aps]
+    return site, mv, truth, clean, ss.apset(apset), [ap["id"] for ap in ss.aps]
+
+
+def job_noise(a):
+    """One trajectory, one AP set: every noise level and repetition, every method."""
+    cfg, k, person, apset, sim_path, seeds = a
+    site, mv, truth, clean, idx, ids = _trajectory(k, person, apset, sim_path)
     out = []
     for noise in cfg.noise:
         for rep in seeds:
@@ -376,11 +380,7 @@ PROTO = (("C tracker", None, False), ("prototype, same cost", None, False),
 def job_proto(a):
     """The C tracker next to the numpy prototype of the proposed changes, 10 dB."""
     cfg, k, person, apset, sim_path, seeds = a
-    ss = _ssite(sim_path)
-    site, mv = _tsite(sim_path)
-    truth, clean = clean_rss(ss, person, seed=77 + k)
-    idx = ss.apset(apset)
-    ids = [ap["id"] for ap in ss.aps]
+    site, mv, truth, clean, idx, ids = _trajectory(k, person, apset, sim_path)
     out = []
     for rep in seeds:
         rng = np.random.default_rng([k, rep, 100, len(idx)])   # table 2.2's draws at 10 dB
