@@ -120,3 +120,19 @@ output:
 
 # Record every byte read into a capture file (docs/capture-format.md), for replay later.
 # record: /var/lib/trackd/session.trkcap
+
+# Re-learn the radio map from the people walking around (docs/learning.md): every tag is
+# self-calibrated, and every hour the map is learned again from the collected walks; a
+# learned map replaces the live one only if it fits held-back data at least min_gain better.
+learning:
+  enable: false
+  output: /var/lib/trackd/learned.site   # written crash-safely on a switch (+ .prev)
+  every: 3600                  # seconds between re-learns
+  mode: thread                 # thread (keeps reading while learning) or blocking
+  min_measurements: 300        # training measurements needed
+  max_measurements: 36000      # measurements kept, oldest dropped (~1 KiB each)
+  chunk: 120                   # seconds per train/held-back chunk
+  holdback_every: 5            # every 5th chunk validates
+  min_gain: 0.02               # held-back score must drop by 2 %
+  calibration: shift           # none, shift (eq. 4.6) or linear
+  iterations: 10

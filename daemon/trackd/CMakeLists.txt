@@ -7,7 +7,7 @@ add_library(trkd_core STATIC
   log.c agg.c registry.c config.c serial.c can.c app.c emit.c track.c loop.c)
 trk_host_target(trkd_core)
 target_include_directories(trkd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(trkd_core PUBLIC trkd_capture trkd_common trkd_publish trkd_pcapng
+target_link_libraries(trkd_core PUBLIC trkd_capture trkd_common trkd_publish trkd_pcapng trkd_learn
   trka_static trk_static PkgConfig::SERIALPORT PkgConfig::YAML PkgConfig::CJSON m)
 
 add_executable(trackd main.c)
@@ -23,6 +23,6 @@ string(REPLACE "/usr/sbin/trackd" "${CMAKE_INSTALL_FULL_SBINDIR}/trackd" _trkd_u
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/trackd.service "${_trkd_unit}")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trackd.service DESTINATION lib/systemd/system)
 install(FILES ${PROJECT_SOURCE_DIR}/examples/trackd.yaml DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/trackd/examples)
-install(FILES ${PROJECT_SOURCE_DIR}/docs/trackd.md ${PROJECT_SOURCE_DIR}/docs/config.md
+install(FILES ${PROJECT_SOURCE_DIR}/docs/trackd.md ${PROJECT_SOURCE_DIR}/docs/config.md ${PROJECT_SOURCE_DIR}/docs/learning.md
         DESTINATION ${CMAKE_INSTALL_DATAROOTDIR}/doc/trackd)
 install(FILES trackd.8 DESTINATION ${CMAKE_INSTALL_MANDIR}/man8)

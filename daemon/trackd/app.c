@@ -290,6 +290,12 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         trkd_log(TRKD_LOG_ERROR, "body compensation: invalid settings");
         return TRK_E_CONFIG;
     }
+    /* --check-config and the SIGHUP pre-check only validate: no learner, no memory for it. */
+    st = trkd_track_learn_init(&a->track, &cfg->learn, outputs, err, sizeof err);
+    if (st != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "%s", err);
+        return st;
+    }
     if (!cfg->site[0])
         trkd_log(TRKD_LOG_INFO, "no site configured: aggregating only, no positions");
     if (!outputs)
@@ -413,6 +419,8 @@ void trkd_app_bytes(trkd_app_t *a, trkd_source_t *s, const uint8_t *data, size_t
     s->bytes += len;
     prv_record_data(a, s, data, len);
     trkd_registry_advance(&a->reg, a->now_us);
+    /* After the windows closed: no tracker is mid-update here, so a learned map may switch. */
+    trkd_track_learn_tick(&a->track, a->now_us);
     (void)trka_parser_feed(&s->parser, data, len);
     prv_check_garbage(s);
 }
@@ -444,6 +452,8 @@ void trkd_app_advance(trkd_app_t *a, int64_t now_us)
     if (now_us > a->now_us)
         a->now_us = now_us;
     trkd_registry_advance(&a->reg, a->now_us);
+    /* After the windows closed: no tracker is mid-update here, so a learned map may switch. */
+    trkd_track_learn_tick(&a->track, a->now_us);
     /* A recording should survive a crash or a power cut up to the last second or so. */
     if (a->record && a->now_us - a->record_flushed_us >= 1000000) {
         fflush(a->record);
@@ -457,6 +467,7 @@ void trkd_app_finish(trkd_app_t *a)
         if (a->src[i].state == TRKD_ST_OPEN)
             (void)trka_parser_finish(&a->src[i].parser);
     trkd_registry_finish(&a->reg);
+    trkd_track_learn_finish(&a->track);
     if (a->record)
         fflush(a->record);
 }

@@ -14,6 +14,7 @@
 #include "doc.h"
 #include "log.h"
 #include "trk/body.h"
+#include "trk/learn.h"
 #include "trka/adapter.h"
 
 static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture"};
@@ -41,6 +42,15 @@ void trkd_config_defaults(trkd_config_t *c)
     c->mqtt_port = 1883;
     snprintf(c->mqtt_prefix, sizeof c->mqtt_prefix, "trackd");
     c->mqtt_discovery = 1;
+    /* Defaults of trkd_relearn_opts_default() (daemon/learn), but hourly. */
+    c->learn.every_s = 3600.0;
+    c->learn.min_meas = 300;
+    c->learn.max_meas = 36000;
+    c->learn.chunk_s = 120.0;
+    c->learn.holdback_every = 5;
+    c->learn.min_gain = 0.02;
+    c->learn.calib = 1;
+    c->learn.iterations = 10;
 }
 
 void trkd_config_free(trkd_config_t *c)
@@ -481,10 +491,70 @@ static trk_status_t prv_output(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
     return TRK_OK;
 }
 
+/* Picks one of @p names (NULL-terminated) for @p key; leaves *out alone when absent. */
+static trk_status_t prv_choice(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
+                               const char *const *names, const char *what, int *out)
+{
+    const trkd_node_t *n = trkd_map_get(map, key);
+    if (!n || trkd_is_null(n))
+        return TRK_OK;
+    for (int i = 0; names[i]; i++)
+        if (n->kind == TRKD_SCALAR && strcmp(n->text, names[i]) == 0) {
+            *out = i;
+            return TRK_OK;
+        }
+    return trkd_fail(cx, n, "expected %s", what);
+}
+
+static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
+{
+    static const char *const keys[] = {"enable", "output", "every", "mode", "min_measurements",
+                                       "max_measurements", "chunk", "holdback_every", "min_gain",
+                                       "calibration", "iterations", NULL};
+    static const char *const modes[] = {"thread", "blocking", NULL};
+    static const char *const calibs[] = {"none", "shift", "linear", NULL};
+    trkd_learn_cfg_t *l = &c->learn;
+    char buf[TRKD_PATH_MAX];
+    int64_t v;
+    trk_status_t st;
+
+    if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK)
+        return st;
+    l->line = n->line;
+    buf[0] = '\0';
+    if ((st = trkd_get_bool(cx, n, "enable", 0, l->enable, &l->enable)) != TRK_OK ||
+        (st = prv_str(cx, n, "output", 0, buf, sizeof buf)) != TRK_OK ||
+        (st = prv_range(cx, n, "every", 10.0, 7.0 * 86400.0, &l->every_s)) != TRK_OK ||
+        (st = prv_choice(cx, n, "mode", modes, "thread or blocking", &l->blocking)) != TRK_OK ||
+        (st = prv_range(cx, n, "chunk", 1.0, 86400.0, &l->chunk_s)) != TRK_OK ||
+        (st = prv_range(cx, n, "min_gain", 0.0, 0.99, &l->min_gain)) != TRK_OK ||
+        (st = prv_choice(cx, n, "calibration", calibs, "none, shift or linear", &l->calib)) != TRK_OK)
+        return st;
+    prv_path(c->path, buf, l->output, sizeof l->output);
+    if ((st = trkd_get_int(cx, n, "max_measurements", 0, 10, 10000000, l->max_meas, &v)) != TRK_OK)
+        return st;
+    l->max_meas = (unsigned)v;
+    if ((st = trkd_get_int(cx, n, "min_measurements", 0, 1, 10000000, l->min_meas, &v)) != TRK_OK)
+        return st;
+    l->min_meas = (unsigned)v;
+    if ((st = trkd_get_int(cx, n, "holdback_every", 0, 2, 1000, l->holdback_every, &v)) != TRK_OK)
+        return st;
+    l->holdback_every = (unsigned)v;
+    if ((st = trkd_get_int(cx, n, "iterations", 0, 1, TRK_LEARN_MAX_ITER, l->iterations, &v)) != TRK_OK)
+        return st;
+    l->iterations = (unsigned)v;
+    if (l->min_meas >= l->max_meas)
+        return trkd_fail(cx, trkd_map_get(n, "min_measurements"),
+                         "must be below max_measurements (%u)", l->max_meas);
+    if (l->enable && !l->output[0])
+        return trkd_fail(cx, trkd_map_get(n, "enable"), "needs learning.output (the learned site file)");
+    return TRK_OK;
+}
+
 static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *root)
 {
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
-                                       "silence_timeout", "tracker", "output", "record", NULL};
+                                       "silence_timeout", "tracker", "output", "record", "learning", NULL};
     static const char *const akeys[] = {"window", "grace", "duplicate_horizon", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
     static const char *const lkeys[] = {"level", NULL};
@@ -549,6 +619,9 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     if ((n = trkd_map_get(root, "output")) && !trkd_is_null(n))
         if ((st = prv_output(cx, c, n)) != TRK_OK)
             return st;
+    if ((n = trkd_map_get(root, "learning")) && !trkd_is_null(n))
+        if ((st = prv_learning(cx, c, n)) != TRK_OK)
+            return st;
     return TRK_OK;
 }
 
@@ -600,6 +673,18 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
     }
     if (c->track_unknown && c->max_unknown == 0) {
         snprintf(err, errlen, "%s: key 'unknown_tags.max': must be > 0 when track is true", c->path);
+        return TRK_E_CONFIG;
+    }
+    /* Learning needs a map to improve, and must not write over the file it started from:
+     * that one is the provenance's base and the operator's fallback. */
+    if (c->learn.enable && !c->site[0]) {
+        snprintf(err, errlen, "%s:%lu: key 'learning.enable': learning needs a site (site:)", c->path,
+                 c->learn.line);
+        return TRK_E_CONFIG;
+    }
+    if (c->learn.enable && strcmp(c->learn.output, c->site) == 0) {
+        snprintf(err, errlen, "%s:%lu: key 'learning.output': must not be the site file itself (%s)",
+                 c->path, c->learn.line, c->site);
         return TRK_E_CONFIG;
     }
     if (trk_tracker_cfg_check(&c->tracker) != TRK_OK) {

@@ -46,6 +46,22 @@ typedef struct trkd_source_cfg {
     unsigned long line;           /**< line of the entry in the config, for messages */
 } trkd_source_cfg_t;
 
+/** `learning:` (docs/config.md, docs/learning.md): re-learning the radio map on line. */
+typedef struct trkd_learn_cfg {
+    int enable;
+    char output[TRKD_PATH_MAX];   /**< learned site file, written atomically on a switch */
+    double every_s;               /**< re-learn period [s] */
+    int blocking;                 /**< 1: learn on the loop's thread (mode: blocking) */
+    unsigned min_meas;            /**< training measurements needed before a re-learn */
+    unsigned max_meas;            /**< measurements kept (oldest dropped) */
+    double chunk_s;               /**< length of the train/held-back chunks [s] */
+    unsigned holdback_every;      /**< every n-th chunk is held back for validation */
+    double min_gain;              /**< relative held-back score gain needed to switch */
+    int calib;                    /**< trkd_calib_method_t: 0 none, 1 shift, 2 linear */
+    unsigned iterations;          /**< learning iterations at most */
+    unsigned long line;           /**< line of `learning:`, for messages */
+} trkd_learn_cfg_t;
+
 /** The whole configuration. */
 typedef struct trkd_config {
     char path[TRKD_PATH_MAX];     /**< the file it came from */
@@ -87,6 +103,7 @@ typedef struct trkd_config {
     int mqtt_keepalive_s;         /**< 0 = the publisher's default (60) */
     unsigned mqtt_queue_max;      /**< 0 = the publisher's default (256) */
     unsigned mqtt_backoff_min_ms, mqtt_backoff_max_ms; /**< 0 = defaults (1 s, 60 s) */
+    trkd_learn_cfg_t learn;
 } trkd_config_t;
 
 /** @brief Fills @p c with the defaults documented in docs/config.md. */

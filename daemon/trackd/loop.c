@@ -261,6 +261,9 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
             if (pt >= 0 && (timeout < 0 || pt < timeout))
                 timeout = pt;
         }
+        /* A learning worker has no descriptor to wake poll(): look at it every second. */
+        if (trkd_track_learn_busy(&a->track) && (timeout < 0 || timeout > 1000))
+            timeout = 1000;
         n_own = n;
         n += (nfds_t)trkd_emit_pollfds(&a->emit, fds + n, TRKD_PUB_MAX_FDS);
         if (poll(fds, n, timeout) < 0 && errno != EINTR) {

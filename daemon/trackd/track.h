@@ -12,6 +12,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "config.h"
 #include "emit.h"
 #include "registry.h"
 #include "trk/body.h"
@@ -21,6 +22,7 @@
 #define TRKD_HIST (TRK_TRACKER_MAX_LAG + 2)
 
 struct trkd_site_plan;
+struct trkd_relearn;
 
 typedef struct trkd_track {
     void *site_buf;
@@ -39,6 +41,15 @@ typedef struct trkd_track {
     trk_body_table_t *tables; /**< [TRK_MOUNT_COUNT] parametric default tables (model table) */
     uint64_t updates, created, dropped, errors;
     unsigned live;            /**< trackers allocated now */
+    size_t site_len;          /**< bytes of a loaded site file (0: compiled from JSON) */
+    char site_name[TRKD_PATH_MAX]; /**< the site path, for the learned file's provenance */
+    /* learning (trkd_track_learn_init); NULL learn = off */
+    struct trkd_relearn *learn;
+    trk_meas_t *cal;          /**< the calibrated copy handed to the trackers */
+    int64_t learn_every_us, learn_next_us;
+    int learn_blocking;
+    int learn_running;        /**< a worker is learning */
+    uint64_t relearns, switches;
 } trkd_track_t;
 
 /**
@@ -58,6 +69,34 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
  * @return TRK_OK; TRK_E_ARG for a bad model or range; TRK_E_NOMEM.
  */
 trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db);
+
+/**
+ * @brief Starts collecting for re-learning (docs/learning.md) after trkd_track_init(); the
+ *        trackers read the learner's live map from now on (the base map until a switch).
+ *        Does nothing when learning is off or no site is loaded.
+ * @param lc     the `learning:` settings
+ * @param create 0: only check that learning can run on this site (--check-config)
+ * @return TRK_OK; TRK_E_ARG (settings the module rejects); TRK_E_NOMEM. A message is in err.
+ */
+trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc, int create,
+                                   char *err, size_t errlen);
+
+/**
+ * @brief Runs the re-learning timer at gateway time @p now_us: starts a re-learn when due
+ *        (on the worker thread, or blocking), and applies a finished worker's result. Call
+ *        between measurements only (never from inside trkd_track_meas()): a switch must not
+ *        happen while a tracker is mid-update.
+ */
+void trkd_track_learn_tick(trkd_track_t *tr, int64_t now_us);
+
+/**
+ * @brief End of run (SIGTERM, end of input, before a SIGHUP reload): waits for a running
+ *        worker and applies its result, so a finished re-learn is not lost.
+ */
+void trkd_track_learn_finish(trkd_track_t *tr);
+
+/** @brief 1 while a worker is learning (the loop then polls it at least once a second). */
+int trkd_track_learn_busy(const trkd_track_t *tr);
 
 /** @brief One measurement of entity @p e (registry callback). */
 void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m);

@@ -51,3 +51,10 @@ add_test(NAME trackd_mqtt_away
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_mqtt_away.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(trackd_mqtt_away PROPERTIES SKIP_RETURN_CODE 77)
+# Learning wired into trackd (docs/learning.md): switch, rejection, provenance, on a replay.
+if(TARGET track-learn AND TARGET track-site)
+  add_test(NAME trackd_learn
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_learn.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+            $<TARGET_FILE:track-site> $<TARGET_FILE:track-learn> ${TRKD_TEST_SITE}
+            ${CMAKE_CURRENT_BINARY_DIR}/learn)
+endif()

@@ -10,3 +10,15 @@ entities:
   - id: bob
     tags: [{id: 0x2201, body: chest}, {id: '00:12:4b:00:01:02:03:04', body: back}]
 unknown_tags: {track: true, max: 8}
+learning:
+  enable: true
+  output: learned.site
+  every: 600
+  mode: blocking
+  min_measurements: 100
+  max_measurements: 1000
+  chunk: 60
+  holdback_every: 3
+  min_gain: 0.05
+  calibration: linear
+  iterations: 5
