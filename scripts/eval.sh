@@ -5,8 +5,9 @@
 #
 # Builds what the study runs (libtrack.so, track-site, bench_body) in <build dir> (default
 # $BUILD or build), then writes docs/eval/*.md tables and docs/eval/*.png figures, each
-# naming the exact command that produced it. About 10-15 minutes on 2 cores (TRK_JOBS worker
-# processes, default 2). `--quick` runs the few-second version used by the tests.
+# naming the exact command that produced it. 5-9 minutes on 2 cores (316 and 523 s measured;
+# TRK_JOBS worker processes, default 2). `--quick` runs the few-second version used by the
+# tests (it writes <build dir>/study/quick/, not docs/eval).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-build}

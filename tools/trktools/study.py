@@ -792,8 +792,8 @@ ALL_PARTS = ("noise", "grid", "mp", "semantic", "model", "lag", "nstrongest", "p
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="trk-study", description=__doc__.split("\n\n")[0])
     p.add_argument("--site-json", default=str(build.REPO / "examples" / "office" / "office.json"))
-    p.add_argument("--out", default=str(build.REPO / "docs" / "eval"),
-                   help="where the markdown tables and PNG figures go (docs/eval)")
+    p.add_argument("--out", help="where the markdown tables and PNG figures go (docs/eval; "
+                                 "with --quick <build>/study/quick, so docs keep the full run)")
     p.add_argument("--work", help="work dir for compiled sites (default <build>/study)")
     p.add_argument("--reps", type=int, help="repetitions (seeds) per setting (2; quick 1)")
     p.add_argument("--jobs", type=int, default=2, help="worker processes (2)")
@@ -814,6 +814,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"trk-study: unknown part(s) {', '.join(bad)}", file=sys.stderr)
         return 2
     args.work = args.work or str(build.build_dir() / "study")
+    if not args.out:
+        args.out = str(Path(args.work) / "quick" if args.quick else build.REPO / "docs" / "eval")
     cfg = Config(args)
     cfg.out.mkdir(parents=True, exist_ok=True)
     cfg.work.mkdir(parents=True, exist_ok=True)
