@@ -524,7 +524,7 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
     buf[0] = '\0';
     if ((st = trkd_get_bool(cx, n, "enable", 0, l->enable, &l->enable)) != TRK_OK ||
         (st = prv_str(cx, n, "output", 0, buf, sizeof buf)) != TRK_OK ||
-        (st = prv_range(cx, n, "every", 10.0, 7.0 * 86400.0, &l->every_s)) != TRK_OK ||
+        (st = prv_range(cx, n, "every", 1.0, 7.0 * 86400.0, &l->every_s)) != TRK_OK ||
         (st = prv_choice(cx, n, "mode", modes, "thread or blocking", &l->blocking)) != TRK_OK ||
         (st = prv_range(cx, n, "chunk", 1.0, 86400.0, &l->chunk_s)) != TRK_OK ||
         (st = prv_range(cx, n, "min_gain", 0.0, 0.99, &l->min_gain)) != TRK_OK ||

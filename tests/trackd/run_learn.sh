@@ -132,5 +132,32 @@ if [ -z "$emu" ]; then
     check run3-switch 1 "$(grep -c 'learning: trackers switched to map 1' "$out/thread.log")"
     check run3-written yes "$(test -s "$out/thread.site" && echo yes)"
 fi
+# Run 4: signals while learning. The same walk replayed at 20 x real speed on the wall
+# clock, re-learning every 2 s (worker natively, blocking under an emulator); SIGHUP
+# after 4.5 s (a running re-learn is finished first, then the new configuration starts its
+# own learner), SIGTERM 2.5 s later: trackd must exit 0, log the reload, and never log a
+# re-learn start without its outcome. Whether a switch happened by then depends on the
+# machine's speed and is not asserted.
+mode=thread; [ -n "$emu" ] && mode=blocking
+cfg signals $mode 0.02 none
+# 20 x real speed with 0.05 s windows keeps one capture second per window.
+sed -i "s|path: $out/walk.trkcap}|path: $out/walk.trkcap, speed: 20}|; s|every: 360|every: 2|; s|min_measurements: 200|min_measurements: 50|; s|chunk: 30|chunk: 1|" "$out/signals.yaml"
+printf 'aggregator: {window: 0.05, grace: 0.01}\n' >> "$out/signals.yaml"
+rm -f "$out/signals.site"
+# shellcheck disable=SC2086
+$emu "$T" -c "$out/signals.yaml" -l debug > "$out/signals.jsonl" 2> "$out/signals.log" &
+tpid=$!
+sleep 4.5; kill -HUP $tpid
+sleep 2.5; kill -TERM $tpid
+wait $tpid
+check run4-rc 0 $?
+check run4-reloaded 1 "$(grep -c 'configuration reloaded' "$out/signals.log")"
+check run4-stopped 1 "$(grep -c 'stopping: flushing smoothed positions' "$out/signals.log")"
+check run4-outcomes ok "$(awk '/learning: re-learning from/ { s++ }
+    /learning: (map [0-9]+ live|candidate rejected|nothing learned|cannot)/ { o++ }
+    END { print (s == o) ? "ok" : s " started, " o " outcomes" }' "$out/signals.log")"
+check run4-file-consistent ok "$(if grep -q 'trackers switched' "$out/signals.log"; then
+    $emu "$L" info "$out/signals.site" > /dev/null 2>&1 && echo ok; else echo ok; fi)"
+
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]
