@@ -97,7 +97,9 @@ def test_prototype_matches_the_c_tracker(quick):
     tracker (up to the start and the lag), so its gains can be credited to the terms."""
     out, _ = quick
     vals = {}
-    for line in (out / "table_proposed.md").read_text().splitlines():
+    text = (out / "table_proposed.md").read_text()
+    assert "## Walks: three 6 s stops" in text
+    for line in text.split("## Walks: three")[0].splitlines():
         m = re.match(r"\| normal \| ([^|]+) \| ([\d.]+) / .* \| ([\d.]+) / .*\|$", line)
         if m:
             vals[m.group(1).strip()] = (float(m.group(2)), float(m.group(3)))

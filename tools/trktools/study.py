@@ -379,7 +379,7 @@ PROTO = (("C tracker", None, False), ("prototype, same cost", None, False),
 
 def job_proto(a):
     """The C tracker next to the numpy prototype of the proposed changes, 10 dB."""
-    cfg, k, person, apset, sim_path, seeds = a
+    cfg, k, person, apset, sim_path, seeds, walk = a
     site, mv, truth, clean, idx, ids = _trajectory(k, person, apset, sim_path)
     out = []
     for rep in seeds:
@@ -391,14 +391,28 @@ def job_proto(a):
             else:
                 rt, sm = filters.viterbi_proto(site, meas, 10.0, mv, max_paths=cfg.mp,
                                                sigma_acc=sa, soft_rt=soft)
-            out.append(((apset, label), {"Viterbi-RT": errors(rt, truth),
+            out.append(((walk, apset, label), {"Viterbi-RT": errors(rt, truth),
                                          "Viterbi": errors(sm, truth)}))
     return out
 
 
+def with_stops(p: sim.Person, n_stops: int = 3, pause_s: float = 6.0) -> sim.Person:
+    """The same walk with n_stops standing pauses of pause_s, evenly spread in time."""
+    t, x, y = p.t.copy(), p.x.copy(), p.y.copy()
+    for i in range(n_stops, 0, -1):      # from the end, so earlier stop times stay valid
+        tau = p.duration * i / (n_stops + 1)
+        px, py = np.interp(tau, t, x), np.interp(tau, t, y)
+        j = int(np.searchsorted(t, tau))
+        t = np.concatenate([t[:j], [tau, tau + pause_s], t[j:] + pause_s])
+        x = np.concatenate([x[:j], [px, px], x[j:]])
+        y = np.concatenate([y[:j], [py, py], y[j:]])
+    return sim.Person(p.name, p.tags, p.floor, t, x, y)
+
+
 def part_proto(cfg, people, sim_path, setup):
-    jobs = [(cfg, k, p, aps, sim_path, list(range(cfg.reps)))
-            for _, aps in cfg.apsets for k, p in enumerate(people)]
+    walks = (("constant speed", people), ("three 6 s stops", [with_stops(p) for p in people]))
+    jobs = [(cfg, k, p, aps, sim_path, list(range(cfg.reps)), walk)
+            for walk, ps in walks for _, aps in cfg.apsets for k, p in enumerate(ps)]
     res = _pool(_map(cfg, job_proto, jobs), lambda it: (it[0], it[1]))
     md = [_header(cfg, "Proposed tracker changes, measured on a numpy prototype",
                   "Noise 10 dB, the same noise draws as table 2.2. *C tracker*: libtrack "
@@ -409,16 +423,20 @@ def part_proto(cfg, people, sim_path, setup):
                   "constant-velocity cost |x_t - (2 x_(t-1) - x_(t-2))|^2 / (2 sigma_acc^2) to "
                   "the RSS cost (both as log-likelihoods); *soft RT* outputs the exp(-cost) "
                   "weighted mean of the kept paths' ends instead of the best path's end. "
+                  "Second block: the same walks with three standing stops of 6 s each (the CV "
+                  "term assumes steady walking; this checks what it costs when people stop). "
                   + setup)]
-    md.append("| density | variant | Viterbi-RT mu / sigma / 50th / 95th [m] | Viterbi mu / sigma / 50th / 95th [m] |")
-    md.append("|---|---|---:|---:|")
-    for dens, aps in cfg.apsets:
-        for label, _, _ in PROTO:
-            d = res.get((aps, label))
-            if d:
-                md.append(f"| {dens} | {label} | "
-                          + " | ".join(" / ".join(_f2(v) for v in stats(d[m]))
-                                       for m in ("Viterbi-RT", "Viterbi")) + " |")
+    for walk, _ in walks:
+        md.append(f"\n## Walks: {walk}\n")
+        md.append("| density | variant | Viterbi-RT mu / sigma / 50th / 95th [m] | Viterbi mu / sigma / 50th / 95th [m] |")
+        md.append("|---|---|---:|---:|")
+        for dens, aps in cfg.apsets:
+            for label, _, _ in PROTO:
+                d = res.get((walk, aps, label))
+                if d:
+                    md.append(f"| {dens} | {label} | "
+                              + " | ".join(" / ".join(_f2(v) for v in stats(d[m]))
+                                           for m in ("Viterbi-RT", "Viterbi")) + " |")
     (cfg.out / "table_proposed.md").write_text("\n".join(md) + "\n")
 
 
