@@ -809,7 +809,8 @@ ALL_PARTS = ("noise", "grid", "mp", "semantic", "model", "lag", "nstrongest", "p
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="trk-study", description=__doc__.split("\n\n")[0])
-    p.add_argument("--site-json", default=str(build.REPO / "examples" / "office" / "office.json"))
+    p.add_argument("--site-json", default=str(build.REPO / "examples" / "office" / "office.json"),
+                   help="site JSON to study (examples/office/office.json)")
     p.add_argument("--out", help="where the markdown tables and PNG figures go (docs/eval; "
                                  "with --quick <build>/study/quick, so docs keep the full run)")
     p.add_argument("--work", help="work dir for compiled sites (default <build>/study)")
