@@ -439,6 +439,19 @@ static trk_status_t write_site(trkd_relearn_t *l, const job_t *j)
     return st;
 }
 
+/* Mean magnitude of the pairs that carry an offset (unlearned pairs are exactly 0). */
+static double mean_abs_offset(const float *off, size_t n)
+{
+    double sum = 0.0;
+    size_t i, c = 0;
+    for (i = 0; i < n; i++)
+        if (off[i] != 0.0f) {
+            sum += fabs((double)off[i]);
+            c++;
+        }
+    return c ? sum / (double)c : 0.0;
+}
+
 /* Caller's thread: switch if the candidate is better. */
 static void decide(trkd_relearn_t *l, job_t *j)
 {
@@ -448,9 +461,17 @@ static void decide(trkd_relearn_t *l, job_t *j)
               trk_status_str(r->status), (unsigned)r->n_train, (unsigned)r->n_valid);
         return;
     }
+    r->mean_abs_off_db = mean_abs_offset(j->off, l->n_pairs);
     if (!l->o.force && !(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
         logf_(l, 2, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
               r->score_cand, r->score_live, (unsigned)r->learn.iterations);
+        return;
+    }
+    if (!l->o.force && l->o.max_mean_offset_db > 0.0f && r->mean_abs_off_db > (double)l->o.max_mean_offset_db) {
+        r->guard_rejected = 1;
+        logf_(l, 2, "learning: candidate rejected by the offset guard, mean |offset| %.2f dB > %.2f dB "
+              "(held-back score %.2f -> %.2f dB^2)", r->mean_abs_off_db, (double)l->o.max_mean_offset_db,
+              r->score_live, r->score_cand);
         return;
     }
     if (l->out_path) {

@@ -16,7 +16,8 @@
  * longer than the tracker's restart gap); every holdback_every-th chunk is held back for
  * validation, the others are learned from. A candidate replaces the live map only if its
  * held-back score (trk_learn_score(): mean squared reading-vs-map difference along the
- * smoothed tracks) is lower than the live map's by at least min_gain (relative).
+ * smoothed tracks) is lower than the live map's by at least min_gain (relative), and, when
+ * max_mean_offset_db is set, its learned offsets stay plausible on average.
  */
 #ifndef TRKD_RELEARN_H
 #define TRKD_RELEARN_H
@@ -58,6 +59,11 @@ typedef struct trkd_relearn_opts {
     uint32_t base_crc;           /**< CRC field of the base site file (provenance), 0 = unknown */
     const char *tool;            /**< provenance: writing program, NULL = "trackd" */
     const char *source;          /**< provenance: the data, NULL = "trackd: N measurements" */
+    float max_mean_offset_db;    /**< offset guard: reject a candidate whose learned (room, AP)
+                                      offsets average more than this in magnitude [dB]; 0 = off
+                                      (default). The held-back score cannot tell a right fit
+                                      from a self-consistent wrong one (docs/learning.md); a
+                                      wrong reconstruction shows as implausibly large offsets. */
     int force;                   /**< 1: switch even if the candidate does not validate better
                                       (offline use by track-learn --force; never in trackd) */
     trkd_relearn_log_fn log;     /**< log sink */
@@ -72,6 +78,8 @@ typedef struct trkd_relearn_result {
     uint32_t n_train, n_valid; /**< measurements learned from / held back */
     double score_live;         /**< held-back score of the live map [dB^2] */
     double score_cand;         /**< held-back score of the candidate [dB^2] */
+    double mean_abs_off_db;    /**< mean |offset| of the candidate's non-zero (room, AP) pairs [dB] */
+    int guard_rejected;        /**< 1 if the offset guard (max_mean_offset_db) rejected it */
     trk_learn_stats_t learn;   /**< figures of the learning run */
 } trkd_relearn_result_t;
 

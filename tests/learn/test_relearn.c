@@ -67,26 +67,36 @@ static int teardown(void **state)
     return 0;
 }
 
-static trkd_relearn_t *make(ctx_t *c, const char *out, trkd_calib_method_t calib)
+static void test_opts(ctx_t *c, trkd_relearn_opts_t *o, const char *out, trkd_calib_method_t calib)
 {
-    trkd_relearn_opts_t o;
+    trkd_relearn_opts_default(o);
+    o->chunk_s = 30.0;
+    o->holdback_every = 4;
+    o->min_train_meas = 100;
+    o->calib = calib;
+    o->out_path = out;
+    o->base_name = "fixture";
+    o->log = capture_log;
+    o->log_user = c;
+    c->log[0] = 0;
+}
+
+static trkd_relearn_t *make_with(ctx_t *c, const trkd_relearn_opts_t *o)
+{
     trkd_relearn_t *l = NULL;
     uint32_t i;
-    trkd_relearn_opts_default(&o);
-    o.chunk_s = 30.0;
-    o.holdback_every = 4;
-    o.min_train_meas = 100;
-    o.calib = calib;
-    o.out_path = out;
-    o.base_name = "fixture";
-    o.log = capture_log;
-    o.log_user = c;
-    c->log[0] = 0;
-    assert_int_equal(trkd_relearn_create(&o, &c->s.store.site, &l), TRK_OK);
+    assert_int_equal(trkd_relearn_create(o, &c->s.store.site, &l), TRK_OK);
     for (i = 0; i < c->n; i++)
         assert_int_equal(trkd_relearn_add(l, &c->meas[i]), TRK_OK);
     assert_int_equal(trkd_relearn_count(l), c->n);
     return l;
+}
+
+static trkd_relearn_t *make(ctx_t *c, const char *out, trkd_calib_method_t calib)
+{
+    trkd_relearn_opts_t o;
+    test_opts(c, &o, out, calib);
+    return make_with(c, &o);
 }
 
 static size_t map_bytes(const ctx_t *c)
@@ -195,6 +205,34 @@ static void test_worse_map_not_switched(void **state)
     free(bad);
     free(live);
     trkd_relearn_destroy(l);
+}
+
+/* The offset guard: a candidate that validates better but whose learned offsets average more
+ * than max_mean_offset_db is not switched in; with a looser limit the same data switches. */
+static void test_offset_guard(void **state)
+{
+    ctx_t *c = *state;
+    trkd_relearn_opts_t o;
+    trkd_relearn_t *l;
+    trkd_relearn_result_t r;
+    float lim[2] = {0.2f, 30.0f};
+    for (int k = 0; k < 2; k++) {
+        test_opts(c, &o, NULL, TRKD_CALIB_NONE);
+        o.max_mean_offset_db = lim[k];
+        l = make_with(c, &o);
+        assert_int_equal(trkd_relearn_now(l, &r), TRK_OK);
+        assert_int_equal(r.status, TRK_OK);
+        assert_true(r.score_cand < r.score_live * (1.0 - o.min_gain));
+        assert_true(r.mean_abs_off_db > 0.2 && r.mean_abs_off_db < 30.0);
+        assert_int_equal(r.guard_rejected, k == 0);
+        assert_int_equal(r.switched, k == 1);
+        assert_int_equal(trkd_relearn_generation(l), (uint32_t)k);
+        if (k == 0) {
+            assert_memory_equal(trkd_relearn_live_rss(l), c->s.store.site.rss, map_bytes(c));
+            assert_non_null(strstr(c->log, "rejected by the offset guard"));
+        }
+        trkd_relearn_destroy(l);
+    }
 }
 
 static void test_failed_write_keeps_live_map(void **state)
@@ -329,6 +367,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_switches_and_writes),
         cmocka_unit_test(test_worse_map_not_switched),
+        cmocka_unit_test(test_offset_guard),
         cmocka_unit_test(test_failed_write_keeps_live_map),
         cmocka_unit_test(test_atomic_write_keeps_previous),
         cmocka_unit_test(test_calibration_logged),
