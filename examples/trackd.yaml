@@ -134,6 +134,7 @@ learning:
   chunk: 120                   # seconds per train/held-back chunk
   holdback_every: 5            # every 5th chunk validates
   min_gain: 0.02               # held-back score must drop by 2 %
+  max_offset: 24               # dB; a map with a larger (room, AP) offset is not used (0 = off)
   max_mean_offset: 0           # dB; > 0 rejects maps whose offsets average more (off)
   calibration: shift           # none, shift (eq. 4.6) or linear
   iterations: 10

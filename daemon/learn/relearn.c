@@ -439,17 +439,43 @@ static trk_status_t write_site(trkd_relearn_t *l, const job_t *j)
     return st;
 }
 
-/* Mean magnitude of the pairs that carry an offset (unlearned pairs are exactly 0). */
-static double mean_abs_offset(const float *off, size_t n)
+/* Mean and largest magnitude of the pairs that carry an offset (unlearned pairs are 0). */
+static void offset_stats(const float *off, size_t n, double *mean, double *max)
 {
     double sum = 0.0;
     size_t i, c = 0;
+    *max = 0.0;
     for (i = 0; i < n; i++)
         if (off[i] != 0.0f) {
-            sum += fabs((double)off[i]);
+            double a = fabs((double)off[i]);
+            sum += a;
             c++;
+            if (a > *max)
+                *max = a;
         }
-    return c ? sum / (double)c : 0.0;
+    *mean = c ? sum / (double)c : 0.0;
+}
+
+/* The offset guards (docs/learning.md "A stricter guard"). @return 1 if one rejects (logged). */
+static int offset_guard(const trkd_relearn_t *l, trkd_relearn_result_t *r)
+{
+    const char *what = NULL;
+    double v = 0.0, lim = 0.0;
+    if (l->o.max_mean_offset_db > 0.0f && r->mean_abs_off_db > (double)l->o.max_mean_offset_db) {
+        what = "mean";
+        v = r->mean_abs_off_db;
+        lim = l->o.max_mean_offset_db;
+    } else if (l->o.max_abs_offset_db > 0.0f && r->max_abs_off_db > (double)l->o.max_abs_offset_db) {
+        what = "largest";
+        v = r->max_abs_off_db;
+        lim = l->o.max_abs_offset_db;
+    }
+    if (!what)
+        return 0;
+    r->guard_rejected = 1;
+    logf_(l, 2, "learning: candidate rejected by the offset guard, %s |offset| %.2f dB > %.2f dB "
+          "(held-back score %.2f -> %.2f dB^2)", what, v, lim, r->score_live, r->score_cand);
+    return 1;
 }
 
 /* Caller's thread: switch if the candidate is better. */
@@ -461,19 +487,14 @@ static void decide(trkd_relearn_t *l, job_t *j)
               trk_status_str(r->status), (unsigned)r->n_train, (unsigned)r->n_valid);
         return;
     }
-    r->mean_abs_off_db = mean_abs_offset(j->off, l->n_pairs);
+    offset_stats(j->off, l->n_pairs, &r->mean_abs_off_db, &r->max_abs_off_db);
     if (!l->o.force && !(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
         logf_(l, 2, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
               r->score_cand, r->score_live, (unsigned)r->learn.iterations);
         return;
     }
-    if (!l->o.force && l->o.max_mean_offset_db > 0.0f && r->mean_abs_off_db > (double)l->o.max_mean_offset_db) {
-        r->guard_rejected = 1;
-        logf_(l, 2, "learning: candidate rejected by the offset guard, mean |offset| %.2f dB > %.2f dB "
-              "(held-back score %.2f -> %.2f dB^2)", r->mean_abs_off_db, (double)l->o.max_mean_offset_db,
-              r->score_live, r->score_cand);
+    if (!l->o.force && offset_guard(l, r))
         return;
-    }
     if (l->out_path) {
         trk_status_t st = write_site(l, j);
         if (st != TRK_OK) {

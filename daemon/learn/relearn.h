@@ -17,7 +17,7 @@
  * validation, the others are learned from. A candidate replaces the live map only if its
  * held-back score (trk_learn_score(): mean squared reading-vs-map difference along the
  * smoothed tracks) is lower than the live map's by at least min_gain (relative), and, when
- * max_mean_offset_db is set, its learned offsets stay plausible on average.
+ * the offset guards are set, its learned offsets stay plausible (mean and largest magnitude).
  */
 #ifndef TRKD_RELEARN_H
 #define TRKD_RELEARN_H
@@ -64,6 +64,10 @@ typedef struct trkd_relearn_opts {
                                       (default). The held-back score cannot tell a right fit
                                       from a self-consistent wrong one (docs/learning.md); a
                                       wrong reconstruction shows as implausibly large offsets. */
+    float max_abs_offset_db;     /**< offset guard: reject a candidate with any learned (room, AP)
+                                      offset larger than this in magnitude [dB]; 0 = off
+                                      (default). Wrong reconstructions push offsets toward the
+                                      clamp (learn.max_abs_db), see docs/learning.md. */
     int force;                   /**< 1: switch even if the candidate does not validate better
                                       (offline use by track-learn --force; never in trackd) */
     trkd_relearn_log_fn log;     /**< log sink */
@@ -79,7 +83,9 @@ typedef struct trkd_relearn_result {
     double score_live;         /**< held-back score of the live map [dB^2] */
     double score_cand;         /**< held-back score of the candidate [dB^2] */
     double mean_abs_off_db;    /**< mean |offset| of the candidate's non-zero (room, AP) pairs [dB] */
-    int guard_rejected;        /**< 1 if the offset guard (max_mean_offset_db) rejected it */
+    double max_abs_off_db;     /**< largest |offset| of the candidate [dB] */
+    int guard_rejected;        /**< 1 if an offset guard (max_mean_offset_db, max_abs_offset_db)
+                                    rejected it */
     trk_learn_stats_t learn;   /**< figures of the learning run */
 } trkd_relearn_result_t;
 

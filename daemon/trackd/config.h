@@ -59,7 +59,8 @@ typedef struct trkd_learn_cfg {
     double min_gain;              /**< relative held-back score gain needed to switch */
     int calib;                    /**< trkd_calib_method_t: 0 none, 1 shift, 2 linear */
     unsigned iterations;          /**< learning iterations at most */
-    double max_mean_offset_db;    /**< offset guard [dB], 0 = off */
+    double max_mean_offset_db;    /**< offset guard on the mean |offset| [dB], 0 = off */
+    double max_offset_db;         /**< offset guard on the largest |offset| [dB], 0 = off */
     unsigned long line;           /**< line of `learning:`, for messages */
 } trkd_learn_cfg_t;
 

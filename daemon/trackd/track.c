@@ -152,7 +152,7 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
                                    char *err, size_t errlen)
 {
     trkd_relearn_opts_t o;
-    char guard[48];
+    char guard[96];
     trk_status_t st;
 
     if (!lc->enable || !tr->site)
@@ -166,6 +166,7 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
     o.holdback_every = lc->holdback_every;
     o.min_gain = lc->min_gain;
     o.max_mean_offset_db = (float)lc->max_mean_offset_db;
+    o.max_abs_offset_db = (float)lc->max_offset_db;
     o.calib = (trkd_calib_method_t)lc->calib;
     o.out_path = lc->output;
     o.base_name = tr->site_name;
@@ -195,9 +196,13 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
     tr->learn_every_us = (int64_t)llround(lc->every_s * 1e6);
     tr->learn_next_us = 0;
     tr->learn_blocking = lc->blocking;
-    guard[0] = '\0';
+    snprintf(guard, sizeof guard, "%s%.1f dB", lc->max_offset_db > 0 ? " and |offset| <= " : "",
+             lc->max_offset_db);
+    if (lc->max_offset_db <= 0)
+        guard[0] = '\0';
     if (lc->max_mean_offset_db > 0)
-        snprintf(guard, sizeof guard, " and mean |offset| <= %.1f dB", lc->max_mean_offset_db);
+        snprintf(guard + strlen(guard), sizeof guard - strlen(guard), " and mean |offset| <= %.1f dB",
+                 lc->max_mean_offset_db);
     trkd_log(TRKD_LOG_INFO, "learning: every %.0f s (%s), %u..%u measurements, every %u-th %.0f s chunk "
              "held back, switch on %.1f %% gain%s, calibration %s, learned site %s",
              lc->every_s, lc->blocking ? "blocking" : "worker thread", lc->min_meas, lc->max_meas,

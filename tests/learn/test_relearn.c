@@ -207,27 +207,31 @@ static void test_worse_map_not_switched(void **state)
     trkd_relearn_destroy(l);
 }
 
-/* The offset guard: a candidate that validates better but whose learned offsets average more
- * than max_mean_offset_db is not switched in; with a looser limit the same data switches. */
+/* The offset guards: a candidate that validates better but whose learned offsets average more
+ * than max_mean_offset_db, or has one larger than max_abs_offset_db, is not switched in; with
+ * looser limits the same data switches. */
 static void test_offset_guard(void **state)
 {
     ctx_t *c = *state;
     trkd_relearn_opts_t o;
     trkd_relearn_t *l;
     trkd_relearn_result_t r;
-    float lim[2] = {0.2f, 30.0f};
-    for (int k = 0; k < 2; k++) {
+    /* mean limit, largest limit: rejected by each, then both loose enough (the clamp is 30). */
+    const float lim[3][2] = {{0.2f, 0.0f}, {0.0f, 0.2f}, {30.0f, 30.0f}};
+    for (int k = 0; k < 3; k++) {
         test_opts(c, &o, NULL, TRKD_CALIB_NONE);
-        o.max_mean_offset_db = lim[k];
+        o.max_mean_offset_db = lim[k][0];
+        o.max_abs_offset_db = lim[k][1];
         l = make_with(c, &o);
         assert_int_equal(trkd_relearn_now(l, &r), TRK_OK);
         assert_int_equal(r.status, TRK_OK);
         assert_true(r.score_cand < r.score_live * (1.0 - o.min_gain));
-        assert_true(r.mean_abs_off_db > 0.2 && r.mean_abs_off_db < 30.0);
-        assert_int_equal(r.guard_rejected, k == 0);
-        assert_int_equal(r.switched, k == 1);
-        assert_int_equal(trkd_relearn_generation(l), (uint32_t)k);
-        if (k == 0) {
+        assert_true(r.mean_abs_off_db > 0.2 && r.mean_abs_off_db <= r.max_abs_off_db);
+        assert_true(r.max_abs_off_db < 30.0);
+        assert_int_equal(r.guard_rejected, k < 2);
+        assert_int_equal(r.switched, k == 2);
+        assert_int_equal(trkd_relearn_generation(l), k == 2 ? 1u : 0u);
+        if (k < 2) {
             assert_memory_equal(trkd_relearn_live_rss(l), c->s.store.site.rss, map_bytes(c));
             assert_non_null(strstr(c->log, "rejected by the offset guard"));
         }

@@ -125,8 +125,8 @@ check run2-no-switch 0 "$(grep -c 'trackers switched' "$out/rejected.log")"
 check run2-not-written no "$(test -e "$out/rejected.site" && echo yes || echo no)"
 check run2-calib-logged ok "$(grep -q 'calibration tag 0x1001: rss. = ' "$out/rejected.log" && echo ok)"
 
-# Run 5: the offset guard. The offsets of run 1 average about 3 dB; a 1 dB limit rejects
-# the same candidate although it validates better.
+# Run 5: the offset guards. The offsets of run 1 average about 3 dB; a 1 dB limit on the
+# mean rejects the same candidate although it validates better.
 cfg guard blocking 0.02 none
 printf '  max_mean_offset: 1.0\n' >> "$out/guard.yaml"
 run guard
@@ -134,6 +134,13 @@ check run5-rc 0 $?
 check run5-guard ok "$(grep -q 'learning: candidate rejected by the offset guard, mean |offset| [0-9.]* dB > 1.00 dB' "$out/guard.log" && echo ok)"
 check run5-no-switch 0 "$(grep -c 'trackers switched' "$out/guard.log")"
 check run5-not-written no "$(test -e "$out/guard.site" && echo yes || echo no)"
+# ... and the largest offset (about 4.2 dB here) against a 2 dB limit.
+cfg guardmax blocking 0.02 none
+printf '  max_offset: 2.0\n' >> "$out/guardmax.yaml"
+run guardmax
+check run5-max-rc 0 $?
+check run5-max-guard ok "$(grep -q 'learning: candidate rejected by the offset guard, largest |offset| [0-9.]* dB > 2.00 dB' "$out/guardmax.log" && echo ok)"
+check run5-max-not-written no "$(test -e "$out/guardmax.site" && echo yes || echo no)"
 
 if [ -z "$emu" ]; then
     cfg thread thread 0.02 none
