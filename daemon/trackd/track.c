@@ -177,9 +177,13 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
         o.base_crc = (uint32_t)b[12] | (uint32_t)b[13] << 8 | (uint32_t)b[14] << 16 | (uint32_t)b[15] << 24;
     }
     o.log = prv_learn_log;
-    if (!create)
-        return trk_learn_cfg_check(&o.learn) == TRK_OK ? TRK_OK
-               : (snprintf(err, errlen, "learning: the tracker settings cannot be used for learning"), TRK_E_ARG);
+    if (!create) {
+        st = trk_learn_cfg_check(&o.learn);
+        if (st != TRK_OK)
+            snprintf(err, errlen, "learning: the tracker settings cannot be used for learning: %s",
+                     trk_status_str(st));
+        return st;
+    }
     tr->cal = malloc(sizeof *tr->cal);
     if (!tr->cal) {
         snprintf(err, errlen, "learning: out of memory");
@@ -196,10 +200,9 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
     tr->learn_every_us = (int64_t)llround(lc->every_s * 1e6);
     tr->learn_next_us = 0;
     tr->learn_blocking = lc->blocking;
-    snprintf(guard, sizeof guard, "%s%.1f dB", lc->max_offset_db > 0 ? " and |offset| <= " : "",
-             lc->max_offset_db);
-    if (lc->max_offset_db <= 0)
-        guard[0] = '\0';
+    guard[0] = '\0';
+    if (lc->max_offset_db > 0)
+        snprintf(guard, sizeof guard, " and |offset| <= %.1f dB", lc->max_offset_db);
     if (lc->max_mean_offset_db > 0)
         snprintf(guard + strlen(guard), sizeof guard - strlen(guard), " and mean |offset| <= %.1f dB",
                  lc->max_mean_offset_db);
