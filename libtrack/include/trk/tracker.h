@@ -57,8 +57,9 @@ typedef struct trk_position {
 
 /**
  * Optional per-(tag, AP) compensation term (seed eq. 3.9), subtracted from the measured RSS
- * before it is compared with the radio map. Not implemented here: this is the hook the
- * body-shadowing compensation plugs into. Must be pure (same arguments, same result).
+ * before it is compared with the radio map. The tracker only calls it; the body-shadow
+ * models of trk/body.h provide it (trk_body_install()). Must be pure (same arguments, same
+ * result).
  * @param user       trk_tracker_cfg_t::comp_user
  * @param site       the tracker's site
  * @param cell       candidate cell the pair is matched at
