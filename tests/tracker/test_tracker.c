@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include "trk/tracker.h"
+#include "trk/body.h"
 #include "test_util.h"
 
 typedef struct ctx {
@@ -816,6 +817,8 @@ static void test_bad_arguments(void **state)
     assert_int_equal(trk_tracker_init(g->buf, 100000, &cfg, &small.site, &g->t), TRK_E_ARG);
     make(&cfg);
     assert_int_equal(trk_abi_sizeof("trk_meas_t"), sizeof(trk_meas_t));
+    assert_int_equal(trk_abi_sizeof("trk_body_t"), sizeof(trk_body_t));
+    assert_int_equal(trk_abi_sizeof("trk_body_table_t"), sizeof(trk_body_table_t));
     assert_int_equal(trk_abi_sizeof("nope"), 0);
 }
 

@@ -199,3 +199,69 @@ def test_one_declaration_for_both_bindings(tmp_path):
     assert direct.ptr.plan.n_walls == s.c.plan.n_walls > 0
     meas = {int(a): -60.0 for a in direct.ap_ids()[:5]}
     assert lt.basic(via_sitelib, meas).cell == lt.basic(direct, meas).cell
+
+
+# -- body shadowing compensation (trk/body.h through libtrack.Body) ---------------------------
+BODY_TAG = 0x10
+
+
+def _shadowed_walk(rmap, a_max_db: float, noise_db: float, seed: int):
+    """A chest tag walking WALK four times: the map RSS minus the parametric body loss of
+    reference/models.md (the AP behind the walker loses up to a_max_db), plus noise."""
+    rng = np.random.default_rng(seed)
+    pts = WALK * 4
+    truth, ms = [], []
+    for i, (x, y) in enumerate(pts):
+        (px, py), (qx, qy) = pts[max(i - 1, 0)], pts[min(i + 1, len(pts) - 1)]
+        heading = math.atan2(qy - py, qx - px)   # the walking direction
+        m = synth.meas_at_cell(rmap, synth.cell_at(x, y))
+        out = {}
+        for ap, v in m.items():
+            ax, ay = synth.APS[synth.AP_IDS.index(ap)]
+            phi = math.atan2(ay - y, ax - x) - heading
+            elev = math.atan2(0.3, math.hypot(ax - x, ay - y))
+            loss = a_max_db * ((1 - math.cos(phi)) / 2) ** 1.5 * math.cos(elev)
+            out[ap] = v - loss + float(rng.normal(0, noise_db))
+        truth.append((x, y))
+        ms.append(out)
+    return np.array(truth), ms
+
+
+def _mean_err(res, truth):
+    return float(np.mean(np.hypot(*(res["sm_xy"] - truth).T)))
+
+
+def test_body_none_is_bit_identical(site, site_arrays):
+    truth, ms = _shadowed_walk(site_arrays[1], 12.0, 2.0, seed=3)
+    plain = lt.Tracker(site, max_paths=30, lag=3).run(ms)
+    trk = lt.Tracker(site, max_paths=30, lag=3, body=lt.Body([(BODY_TAG, "chest")]))
+    assert not trk.compensating
+    with_body = trk.run(ms)
+    for k in plain:
+        np.testing.assert_array_equal(plain[k], with_body[k])
+
+
+def test_body_compensation_lowers_error(site, site_arrays):
+    truth, ms = _shadowed_walk(site_arrays[1], 25.0, 1.0, seed=7)
+    errs = {}
+    for model in (None, "ou", "table"):
+        trk = lt.Tracker(site, max_paths=30, lag=3,
+                         body=lt.Body([(BODY_TAG, "chest")], model=model, normalize=False))
+        assert trk.compensating == (model is not None)
+        errs[model] = _mean_err(trk.run(ms), truth)
+        if model is not None:
+            assert trk.body_heading is not None   # the tracker's heading reached the body
+    assert errs["table"] < errs[None]
+
+
+def test_body_settings_rejected(site):
+    with pytest.raises(ValueError):
+        lt.Body([(1, "chest")], model="magic")
+    with pytest.raises(lt.TrkError):
+        lt.Body([(1, "elbow")])
+    with pytest.raises(lt.TrkError):   # duplicate tag id
+        lt.Tracker(site, body=lt.Body([(1, "chest"), (1, "back")]))
+    trk = lt.Tracker(site, body=lt.Body([(1, "chest"), (2, "back")], model="ou"))
+    trk.update([{1000: -60.0}, {}], dt=1.0)
+    assert trk.body_tag_flags(0) == 0
+    assert trk.body_tag_flags(1) & 0x2     # TRK_BODY_TAG_MISSING: back tag not in the update

@@ -25,6 +25,8 @@ from . import build
 MAX_TAGS = 4          # TRK_MAX_TAGS (trk/tracker_opt.h default)
 MAX_MEAS_APS = 32     # TRK_MAX_MEAS_APS (trk/opt.h default)
 NAME_MAX = 32         # TRK_NAME_MAX
+BODY_TABLE_MAX_AZ = 72   # TRK_BODY_TABLE_MAX_AZ (trk/body_opt.h default)
+BODY_TABLE_MAX_EL = 19   # TRK_BODY_TABLE_MAX_EL
 RSS_NONE = -32768     # TRK_RSS_NONE
 RSS_SCALE = 100       # TRK_RSS_SCALE
 ROOM_NONE = 0xFFFF    # TRK_ROOM_NONE
@@ -179,6 +181,46 @@ float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt
 """
 CDEF_SITEFILE = CDEF_SITE   # the old name
 
+# trk/body.h (several tags per person, body-shadowing compensation). trk_body_mount_parse and
+# trk_body_mount_defaults are declared in CDEF_SITE already.
+CDEF_BODY = f"""
+typedef struct trk_body_table {{
+    uint16_t n_az; uint16_t n_el; float el_deg[{BODY_TABLE_MAX_EL}];
+    float gain_db[{BODY_TABLE_MAX_EL * BODY_TABLE_MAX_AZ}];
+}} trk_body_table_t;
+typedef struct trk_body_tag {{
+    uint32_t tag_id; uint8_t mount; float normal_deg; float height_m; float offset_db;
+    const trk_body_table_t *table;
+}} trk_body_tag_t;
+typedef struct trk_body {{
+    uint32_t model; float comp_db; uint32_t heading_src; uint32_t never_after; uint32_t n_tags;
+    trk_body_tag_t tags[{MAX_TAGS}];
+    float heading; uint32_t n_updates; uint32_t n_unknown_tags;
+    uint32_t reports[{MAX_TAGS}]; uint32_t last_seen[{MAX_TAGS}]; int16_t slot_tag[{MAX_TAGS}];
+    float n_cos[{MAX_TAGS}]; float n_sin[{MAX_TAGS}];
+}} trk_body_t;
+void trk_body_init(trk_body_t *b);
+const char *trk_body_mount_name(uint32_t mount);
+trk_status_t trk_body_add_tag(trk_body_t *b, uint32_t tag_id, uint32_t mount, uint32_t *index);
+trk_status_t trk_body_check(const trk_body_t *b);
+int trk_body_active(const trk_body_t *b);
+trk_status_t trk_body_install(trk_body_t *b, trk_tracker_cfg_t *cfg);
+trk_status_t trk_body_prepare(trk_body_t *b, const trk_meas_t *m);
+void trk_body_observe(trk_body_t *b, const trk_update_out_t *out);
+trk_status_t trk_body_set_heading(trk_body_t *b, float heading_rad);
+uint32_t trk_body_tag_flags(const trk_body_t *b, uint32_t index);
+float trk_body_ou(float az_rad, float comp_db);
+float trk_body_orientation_error_deg(float est_deg, float exact_deg);
+trk_status_t trk_body_table_check(const trk_body_table_t *t);
+float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad);
+trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, float k, float m,
+                                       uint32_t n_az, uint32_t n_el);
+trk_status_t trk_body_table_normalize(trk_body_table_t *t, float range_db);
+"""
+# Checked only when the library knows the name (trk_abi_sizeof returns 0 for builds that
+# predate the body entries): the body structs are needed only by libtrack.Body.
+_EXACT_IF_KNOWN = ("trk_body_t", "trk_body_table_t")
+
 # Structs whose full layout is declared above and must match the library exactly.
 _EXACT = ("trk_cell_t", "trk_ap_t", "trk_room_t", "trk_meas_ap_t", "trk_meas_tag_t", "trk_meas_t",
           "trk_position_t", "trk_tracker_cfg_t", "trk_update_out_t", "trk_baseline_cfg_t",
@@ -207,12 +249,13 @@ def load():
         ffi = cffi.FFI()
         ffi.cdef(CDEF)
         ffi.cdef(CDEF_SITE)
+        ffi.cdef(CDEF_BODY)
         path = build.need(lib_path(), "libtrack.so")
         lib = ffi.dlopen(str(path))
-        for name in _EXACT:
+        for name in _EXACT + _EXACT_IF_KNOWN:
             want = lib.trk_abi_sizeof(name.encode())
             have = ffi.sizeof(name)
-            if want != have:
+            if want != have and not (want == 0 and name in _EXACT_IF_KNOWN):
                 raise AbiMismatch(f"{path}: sizeof({name}) is {want} in the library but {have} in "
                                   f"trktools/ffi.py (rebuild, or update the declarations)")
         _ffi, _lib = ffi, lib

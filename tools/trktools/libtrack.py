@@ -7,6 +7,8 @@
     res.rt, res.smoothed                             # Position dataclasses
     tail = trk.flush()
     fix = basic(site, {1001: -61.0}); fix = wls(site, meas)
+    body = Body(tags=[(0x100, "chest"), (0x101, "back")], model="table")
+    trk = Tracker(site, body=body)                   # trk/body.h compensation, as trackd
 
 A measurement is a mapping {ap_id: rss_dbm} for one tag, or a sequence of such mappings
 (one per tag of the entity). Position fields follow DESIGN.md: entity, t, x, y, room,
@@ -86,8 +88,9 @@ def _position(p) -> Position:
                     cell=int(p.cell), cost=float(p.cost), floor=int(p.floor))
 
 
-def _meas(meas: Measurement, t: float, entity: int = 0):
-    """A trk_meas_t from a mapping (one tag) or a sequence of mappings (several tags)."""
+def _meas(meas: Measurement, t: float, entity: int = 0, tag_ids: Sequence[int] = ()):
+    """A trk_meas_t from a mapping (one tag) or a sequence of mappings (several tags).
+    Slot b gets wire id tag_ids[b] when given, else b."""
     ffi, _ = _f.load()
     tags = [meas] if isinstance(meas, Mapping) else list(meas)
     if len(tags) > _f.MAX_TAGS:
@@ -99,7 +102,7 @@ def _meas(meas: Measurement, t: float, entity: int = 0):
     for b, tag in enumerate(tags):
         if len(tag) > _f.MAX_MEAS_APS:
             raise ValueError(f"tag {b}: {len(tag)} APs; at most {_f.MAX_MEAS_APS}")
-        m.tags[b].tag_id = b
+        m.tags[b].tag_id = int(tag_ids[b]) if b < len(tag_ids) else b
         m.tags[b].n_aps = len(tag)
         for i, (ap, rss) in enumerate(tag.items()):
             m.tags[b].ap[i].ap_id = int(ap)
@@ -261,6 +264,80 @@ class Site:
             self._scratch = (buf, out[0])
         return self._scratch[1]
 
+BODY_MODELS = {None: 0, "none": 0, "ou": 1, "table": 2}   # trk_body_model_t
+
+
+class Body:
+    """Settings of trk/body.h for one entity (seed ch. 3): the tags it wears and the
+    compensation model. Each Tracker given a Body builds its own trk_body_t from them (the
+    per-update state belongs to one tracker), installs it and calls prepare / observe around
+    every update exactly as trackd does (daemon/trackd/track.c).
+
+    tags: [(tag_id, mount)] or [(tag_id, mount, offset_db)], in measurement slot order (slot b
+    of a measurement is tags[b]); mount is a trk_body_mount_parse() name ("chest", "back",
+    "right_wrist", ...). model: None / "none" (no orientation term), "ou" (eq. 3.8) or
+    "table" (eq. 3.9). comp_db: eq. 3.8 range (None: the library default). The "table" model
+    uses, per mount, trackd's table: the parametric default (A_max of the mount, k 1.5, m 1,
+    36 azimuths x 7 elevations), normalised to zero mean per row; normalize=False keeps it
+    unnormalised (the simulator's own loss, i.e. the calibration offset folded in).
+    An entity with model None and no offsets installs no hook: tracked bit for bit as
+    without a Body."""
+
+    def __init__(self, tags: Sequence[tuple], model: Optional[str] = None,
+                 comp_db: Optional[float] = None, normalize: bool = True):
+        if model not in BODY_MODELS:
+            raise ValueError(f"unknown body model {model!r} (None, 'ou', 'table')")
+        if len(tags) > _f.MAX_TAGS:
+            raise ValueError(f"{len(tags)} tags; at most {_f.MAX_TAGS}")
+        ffi, lib = _f.load()
+        self.model = model
+        self.comp_db = comp_db
+        self.normalize = normalize
+        self.tags = []
+        for t in tags:
+            tag_id, mount = int(t[0]), str(t[1])
+            off = float(t[2]) if len(t) > 2 else 0.0
+            mt = ffi.new("int *")
+            _check(f"trk_body_mount_parse({mount!r})", lib.trk_body_mount_parse(mount.encode(), mt))
+            self.tags.append((tag_id, int(mt[0]), off))
+        self._tables: Dict[int, object] = {}
+
+    @property
+    def tag_ids(self) -> List[int]:
+        return [t[0] for t in self.tags]
+
+    def table(self, mount: int):
+        """The direction table (trk_body_table_t *) used for `mount` by the "table" model."""
+        if mount not in self._tables:
+            ffi, lib = _f.load()
+            a_max = ffi.new("float *")
+            _check("trk_body_mount_defaults", lib.trk_body_mount_defaults(mount, ffi.NULL,
+                                                                           ffi.NULL, a_max))
+            tab = ffi.new("trk_body_table_t *")
+            _check("trk_body_table_parametric",
+                   lib.trk_body_table_parametric(tab, a_max[0], 1.5, 1.0, 36, 7))
+            if self.normalize:
+                _check("trk_body_table_normalize", lib.trk_body_table_normalize(tab, 0.0))
+            self._tables[mount] = tab
+        return self._tables[mount]
+
+    def make(self):
+        """A fresh, checked trk_body_t * with these settings (kept alive with its tables)."""
+        ffi, lib = _f.load()
+        b = ffi.new("trk_body_t *")
+        lib.trk_body_init(b)
+        b.model = BODY_MODELS[self.model]
+        if self.comp_db is not None:
+            b.comp_db = float(self.comp_db)
+        idx = ffi.new("uint32_t *")
+        for tag_id, mount, off in self.tags:
+            _check("trk_body_add_tag", lib.trk_body_add_tag(b, tag_id, mount, idx))
+            b.tags[idx[0]].offset_db = off
+            if self.model == "table":
+                b.tags[idx[0]].table = self.table(mount)
+        _check("trk_body_check", lib.trk_body_check(b))
+        return b
+
 
 def _cfg(**kw):
     ffi, lib = _f.load()
@@ -286,12 +363,18 @@ def tracker_mem_size(**settings) -> int:
 class Tracker:
     """One entity's tracker in memory owned by this object. Settings are the fields of
     trk_tracker_cfg_t: entity, max_paths, lag, n_strongest, start_levels, start_spacing_m,
-    restart_gap_s, gate_mse_db2, missing_rss_dbm."""
+    restart_gap_s, gate_mse_db2, missing_rss_dbm. body: an optional Body (trk/body.h
+    compensation); measurement slot b then carries the wire id of the Body's tag b."""
 
-    def __init__(self, site: Site, **settings):
+    def __init__(self, site: Site, body: Optional[Body] = None, **settings):
         ffi, lib = _f.load()
         self.site = site
         self._cfg = _cfg(**settings)
+        self.body = body
+        self._body = None
+        if body is not None:
+            self._body = body.make()
+            _check("trk_body_install", lib.trk_body_install(self._body, self._cfg))
         size = ffi.new("size_t *")
         _check("trk_tracker_mem_size", lib.trk_tracker_mem_size(self._cfg, size))
         self.mem_size = int(size[0])
@@ -317,12 +400,17 @@ class Tracker:
         """One update; t defaults to the previous t + dt."""
         _, lib = _f.load()
         self._time = self._time + dt if t is None else float(t)
-        m = _meas(meas, self._time, int(self._cfg.entity))
+        ids = self.body.tag_ids if self.body is not None else ()
+        m = _meas(meas, self._time, int(self._cfg.entity), ids)
         o = self._out
         o.smoothed = self._sm
         o.smoothed_cap = self._cap
+        if self._body is not None:
+            _check("trk_body_prepare", lib.trk_body_prepare(self._body, m))
         _check("trk_tracker_update", lib.trk_tracker_update(self._t, self.site.scratch(), m,
                                                             float(dt), o))
+        if self._body is not None:
+            lib.trk_body_observe(self._body, o)
         return Update(rt=_position(o.rt) if o.has_rt else None,
                       smoothed=[_position(self._sm[i]) for i in range(o.n_smoothed)],
                       n_pairs=int(o.n_pairs), n_unknown_aps=int(o.n_unknown_aps),
@@ -338,6 +426,25 @@ class Tracker:
     def reset(self) -> None:
         _, lib = _f.load()
         lib.trk_tracker_reset(self._t)
+        if self._body is not None:   # the restarted track has no heading yet
+            self._body.heading = math.nan
+
+    @property
+    def compensating(self) -> bool:
+        """True if a body hook is installed (a model or a calibration offset)."""
+        return self._cfg.comp_fn != _f.load()[0].NULL
+
+    @property
+    def body_heading(self) -> Optional[float]:
+        """The heading [rad] the body compensation uses next, None while unknown or no Body."""
+        if self._body is None or math.isnan(self._body.heading):
+            return None
+        return float(self._body.heading)
+
+    def body_tag_flags(self, index: int) -> int:
+        """trk_body_tag_flags() of the Body's tag `index` (0 without a Body)."""
+        _, lib = _f.load()
+        return int(lib.trk_body_tag_flags(self._body, index)) if self._body is not None else 0
 
     def run(self, measurements: Sequence[Measurement], dt: float = 1.0,
             t0: float = 0.0) -> Dict[str, np.ndarray]:

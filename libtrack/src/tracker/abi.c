@@ -4,6 +4,7 @@
 #include "trk/tracker.h"
 #include "trk/baseline.h"
 #include "trk/compile.h"
+#include "trk/body.h"
 
 size_t trk_abi_sizeof(const char *type_name)
 {
@@ -24,6 +25,8 @@ size_t trk_abi_sizeof(const char *type_name)
         {"trk_baseline_cfg_t", sizeof(trk_baseline_cfg_t)},
         {"trk_fix_t", sizeof(trk_fix_t)},
         {"trk_site_store_t", sizeof(trk_site_store_t)},
+        {"trk_body_t", sizeof(trk_body_t)},
+        {"trk_body_table_t", sizeof(trk_body_table_t)},
     };
     size_t i;
     if (type_name == NULL) {
