@@ -17,7 +17,8 @@ from trktools import study  # noqa: E402
 
 FILES = ("trajectories.md", "table_2_2.md", "fig_2_8.md", "fig_2_8.png", "table_2_6.md",
          "table_mp.md", "table_nstrongest.md", "table_2_8.md", "table_2_7.md", "fig_2_10.md", "fig_2_10.png",
-         "table_proposed.md", "realistic.md", "table_3_1.md", "summary.json")
+         "table_proposed.md", "realistic.md", "table_3_1.md", "table_3_2.md",
+         "summary.json")
 
 
 @pytest.fixture(scope="module")

@@ -280,11 +280,15 @@ class Body:
     uses, per mount, trackd's table: the parametric default (A_max of the mount, k 1.5, m 1,
     36 azimuths x 7 elevations), normalised to zero mean per row; normalize=False keeps it
     unnormalised (the simulator's own loss, i.e. the calibration offset folded in).
+    calibrate=True gives every tag without an explicit offset the calibration offset of sec.
+    3.6.2.2 as the parametric model predicts it: the mean gain of its mount over a full
+    rotation at elevation 0 (what a calibration at the tag's height would measure).
     An entity with model None and no offsets installs no hook: tracked bit for bit as
     without a Body."""
 
     def __init__(self, tags: Sequence[tuple], model: Optional[str] = None,
-                 comp_db: Optional[float] = None, normalize: bool = True):
+                 comp_db: Optional[float] = None, normalize: bool = True,
+                 calibrate: bool = False):
         if model not in BODY_MODELS:
             raise ValueError(f"unknown body model {model!r} (None, 'ou', 'table')")
         if len(tags) > _f.MAX_TAGS:
@@ -296,11 +300,34 @@ class Body:
         self.tags = []
         for t in tags:
             tag_id, mount = int(t[0]), str(t[1])
-            off = float(t[2]) if len(t) > 2 else 0.0
             mt = ffi.new("int *")
             _check(f"trk_body_mount_parse({mount!r})", lib.trk_body_mount_parse(mount.encode(), mt))
+            if len(t) > 2:
+                off = float(t[2])
+            else:
+                off = self.rotation_mean_db(int(mt[0])) if calibrate else 0.0
             self.tags.append((tag_id, int(mt[0]), off))
         self._tables: Dict[int, object] = {}
+
+    @staticmethod
+    def _parametric(mount: int, normalize: bool):
+        ffi, lib = _f.load()
+        a_max = ffi.new("float *")
+        _check("trk_body_mount_defaults", lib.trk_body_mount_defaults(mount, ffi.NULL,
+                                                                       ffi.NULL, a_max))
+        tab = ffi.new("trk_body_table_t *")
+        _check("trk_body_table_parametric",
+               lib.trk_body_table_parametric(tab, a_max[0], 1.5, 1.0, 36, 7))
+        if normalize:
+            _check("trk_body_table_normalize", lib.trk_body_table_normalize(tab, 0.0))
+        return tab
+
+    @staticmethod
+    def rotation_mean_db(mount: int) -> float:
+        """Mean parametric gain [dB] of `mount` over a full rotation at elevation 0 (<= 0)."""
+        tab = Body._parametric(mount, False)
+        row = 3   # 7 rows from -90 to 90 deg: row 3 is elevation 0
+        return float(np.mean([tab.gain_db[row * tab.n_az + i] for i in range(tab.n_az)]))
 
     @property
     def tag_ids(self) -> List[int]:
@@ -309,16 +336,7 @@ class Body:
     def table(self, mount: int):
         """The direction table (trk_body_table_t *) used for `mount` by the "table" model."""
         if mount not in self._tables:
-            ffi, lib = _f.load()
-            a_max = ffi.new("float *")
-            _check("trk_body_mount_defaults", lib.trk_body_mount_defaults(mount, ffi.NULL,
-                                                                           ffi.NULL, a_max))
-            tab = ffi.new("trk_body_table_t *")
-            _check("trk_body_table_parametric",
-                   lib.trk_body_table_parametric(tab, a_max[0], 1.5, 1.0, 36, 7))
-            if self.normalize:
-                _check("trk_body_table_normalize", lib.trk_body_table_normalize(tab, 0.0))
-            self._tables[mount] = tab
+            self._tables[mount] = self._parametric(mount, self.normalize)
         return self._tables[mount]
 
     def make(self):
