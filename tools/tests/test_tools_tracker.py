@@ -265,3 +265,13 @@ def test_body_settings_rejected(site):
     trk.update([{1000: -60.0}, {}], dt=1.0)
     assert trk.body_tag_flags(0) == 0
     assert trk.body_tag_flags(1) & 0x2     # TRK_BODY_TAG_MISSING: back tag not in the update
+
+
+def test_body_calibration_offset(site):
+    chest = lt.Body.rotation_mean_db(0)
+    wrist = lt.Body.rotation_mean_db(2)
+    assert chest < wrist < 0          # A_max 12 dB on the chest, 6 dB on the wrist
+    body = lt.Body([(1, "chest"), (2, "right_wrist"), (3, "back", 0.0)], calibrate=True)
+    assert [t[2] for t in body.tags] == [chest, wrist, 0.0]
+    assert lt.Tracker(site, body=body).compensating   # an offset alone installs the hook
+    assert not lt.Tracker(site, body=lt.Body([(1, "chest")], model=None)).compensating

@@ -342,6 +342,8 @@ class Body:
     def make(self):
         """A fresh, checked trk_body_t * with these settings (kept alive with its tables)."""
         ffi, lib = _f.load()
+        if lib.trk_abi_sizeof(b"trk_body_t") == 0:   # a library older than the body sizes
+            raise _f.AbiMismatch("libtrack.so does not report sizeof(trk_body_t): rebuild it")
         b = ffi.new("trk_body_t *")
         lib.trk_body_init(b)
         b.model = BODY_MODELS[self.model]
