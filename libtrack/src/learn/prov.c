@@ -8,6 +8,7 @@
 #include <string.h>
 #include "trk/learn.h"
 #include "trk/sitefile.h"
+#include "../le.h"
 
 #define ENTRY 24u
 #define PROV_VERSION 1u
@@ -18,44 +19,6 @@
 #define H_TOTAL 16u
 #define H_NSEC 28u
 #define H_TABLE 32u
-
-static void put32(unsigned char *p, uint32_t v)
-{
-    p[0] = (unsigned char)v;
-    p[1] = (unsigned char)(v >> 8);
-    p[2] = (unsigned char)(v >> 16);
-    p[3] = (unsigned char)(v >> 24);
-}
-
-static void put64(unsigned char *p, uint64_t v)
-{
-    put32(p, (uint32_t)v);
-    put32(p + 4, (uint32_t)(v >> 32));
-}
-
-static uint32_t get32(const unsigned char *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
-
-static uint64_t get64(const unsigned char *p)
-{
-    return (uint64_t)get32(p) | (uint64_t)get32(p + 4) << 32;
-}
-
-static uint32_t f2u(float f)
-{
-    uint32_t u;
-    memcpy(&u, &f, 4);
-    return u;
-}
-
-static float u2f(uint32_t u)
-{
-    float f;
-    memcpy(&f, &u, 4);
-    return f;
-}
 
 static size_t up8(size_t n)
 {
@@ -97,19 +60,19 @@ static void encode_prov(const trk_learn_prov_t *p, unsigned char *d)
 {
     char tmp[TRK_PROV_TEXT_MAX];
     memset(d, 0, PROV_BYTES);
-    put32(d + 0, PROV_VERSION);
-    put32(d + 4, p->base_crc);
-    put32(d + 8, p->iterations);
-    put32(d + 12, p->converged);
-    put32(d + 16, p->n_walks);
-    put32(d + 20, p->n_positions);
-    put32(d + 24, p->n_learned);
-    put64(d + 32, p->n_readings);
-    put64(d + 40, (uint64_t)p->created_unix_s);
-    put32(d + 48, f2u(p->calib_a));
-    put32(d + 52, f2u(p->calib_b));
-    put32(d + 56, f2u(p->mse_before_db2));
-    put32(d + 60, f2u(p->mse_after_db2));
+    trk_le_put32(d + 0, PROV_VERSION);
+    trk_le_put32(d + 4, p->base_crc);
+    trk_le_put32(d + 8, p->iterations);
+    trk_le_put32(d + 12, p->converged);
+    trk_le_put32(d + 16, p->n_walks);
+    trk_le_put32(d + 20, p->n_positions);
+    trk_le_put32(d + 24, p->n_learned);
+    trk_le_put64(d + 32, p->n_readings);
+    trk_le_put64(d + 40, (uint64_t)p->created_unix_s);
+    trk_le_put32(d + 48, trk_le_f2u(p->calib_a));
+    trk_le_put32(d + 52, trk_le_f2u(p->calib_b));
+    trk_le_put32(d + 56, trk_le_f2u(p->mse_before_db2));
+    trk_le_put32(d + 60, trk_le_f2u(p->mse_after_db2));
     /* The caller's strings may lack their NUL; never read past the field. */
     memcpy(tmp, p->tool, sizeof tmp);
     tmp[sizeof tmp - 1] = 0;
@@ -124,10 +87,10 @@ static void encode_prov(const trk_learn_prov_t *p, unsigned char *d)
 
 static void put_entry(unsigned char *e, uint32_t id, uint32_t elem, uint64_t off, uint64_t count)
 {
-    put32(e, id);
-    put32(e + 4, elem);
-    put64(e + 8, off);
-    put64(e + 16, count);
+    trk_le_put32(e, id);
+    trk_le_put32(e + 4, elem);
+    trk_le_put64(e + 8, off);
+    trk_le_put64(e + 16, count);
 }
 
 trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_prov_t *prov,
@@ -149,13 +112,13 @@ trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_pr
     st = trk_sitefile_write(site, buf, len, &w);
     if (st != TRK_OK)
         return st;
-    n = get32(b + H_NSEC);
-    table_end = (size_t)get32(b + H_TABLE) + (size_t)n * ENTRY;
+    n = trk_le_get32(b + H_NSEC);
+    table_end = (size_t)trk_le_get32(b + H_TABLE) + (size_t)n * ENTRY;
     shift = (size_t)n_new * ENTRY;
     memmove(b + table_end + shift, b + table_end, w - table_end);
     for (i = 0; i < n; i++) {
-        unsigned char *e = b + get32(b + H_TABLE) + (size_t)i * ENTRY;
-        put64(e + 8, get64(e + 8) + shift);
+        unsigned char *e = b + trk_le_get32(b + H_TABLE) + (size_t)i * ENTRY;
+        trk_le_put64(e + 8, trk_le_get64(e + 8) + shift);
     }
     at = w + shift; /* w is a multiple of 8 */
     put_entry(b + table_end, TRK_SITEFILE_SEC_LEARN_PROV, 1u, at, PROV_BYTES);
@@ -166,15 +129,15 @@ trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_pr
         size_t k, np = (size_t)site->n_rooms * site->n_aps;
         put_entry(b + table_end + ENTRY, TRK_SITEFILE_SEC_LEARN_OFFSETS, 4u, at, np);
         for (k = 0; k < np; k++)
-            put32(b + at + 4 * k, f2u(offsets[k]));
+            trk_le_put32(b + at + 4 * k, trk_le_f2u(offsets[k]));
         memset(b + at + 4 * np, 0, up8(4 * np) - 4 * np);
         at += up8(4 * np);
     }
     b[H_MINOR] = 1u;
     b[H_MINOR + 1] = 0u;
-    put64(b + H_TOTAL, at);
-    put32(b + H_NSEC, n + n_new);
-    put32(b + H_CRC, trk_crc32(0, b + 16, at - 16));
+    trk_le_put64(b + H_TOTAL, at);
+    trk_le_put32(b + H_NSEC, n + n_new);
+    trk_le_put32(b + H_CRC, trk_crc32(0, b + 16, at - 16));
     if (written)
         *written = at;
     return TRK_OK;
@@ -200,15 +163,15 @@ trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *
         *n_offsets = 0;
     if (len < TRK_SITEFILE_HEADER_SIZE)
         return TRK_E_FORMAT;
-    total = get64(b + H_TOTAL);
-    n = get32(b + H_NSEC);
-    if (total > len || get32(b + H_TABLE) != TRK_SITEFILE_HEADER_SIZE ||
+    total = trk_le_get64(b + H_TOTAL);
+    n = trk_le_get32(b + H_NSEC);
+    if (total > len || trk_le_get32(b + H_TABLE) != TRK_SITEFILE_HEADER_SIZE ||
         (uint64_t)n * ENTRY > total - TRK_SITEFILE_HEADER_SIZE)
         return TRK_E_FORMAT;
     for (i = 0; i < n; i++) {
         const unsigned char *e = b + TRK_SITEFILE_HEADER_SIZE + (size_t)i * ENTRY;
-        uint32_t id = get32(e), elem = get32(e + 4);
-        uint64_t off = get64(e + 8), count = get64(e + 16);
+        uint32_t id = trk_le_get32(e), elem = trk_le_get32(e + 4);
+        uint64_t off = trk_le_get64(e + 8), count = trk_le_get64(e + 16);
         if (id != TRK_SITEFILE_SEC_LEARN_PROV && id != TRK_SITEFILE_SEC_LEARN_OFFSETS)
             continue;
         if (off > total || (elem && count > (total - off) / elem))
@@ -226,21 +189,21 @@ trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *
     }
     if (!pv)
         return TRK_E_NOTFOUND;
-    if (get32(pv) != PROV_VERSION)
+    if (trk_le_get32(pv) != PROV_VERSION)
         return TRK_E_FORMAT;
     memset(prov, 0, sizeof *prov);
-    prov->base_crc = get32(pv + 4);
-    prov->iterations = get32(pv + 8);
-    prov->converged = get32(pv + 12);
-    prov->n_walks = get32(pv + 16);
-    prov->n_positions = get32(pv + 20);
-    prov->n_learned = get32(pv + 24);
-    prov->n_readings = get64(pv + 32);
-    prov->created_unix_s = (int64_t)get64(pv + 40);
-    prov->calib_a = u2f(get32(pv + 48));
-    prov->calib_b = u2f(get32(pv + 52));
-    prov->mse_before_db2 = u2f(get32(pv + 56));
-    prov->mse_after_db2 = u2f(get32(pv + 60));
+    prov->base_crc = trk_le_get32(pv + 4);
+    prov->iterations = trk_le_get32(pv + 8);
+    prov->converged = trk_le_get32(pv + 12);
+    prov->n_walks = trk_le_get32(pv + 16);
+    prov->n_positions = trk_le_get32(pv + 20);
+    prov->n_learned = trk_le_get32(pv + 24);
+    prov->n_readings = trk_le_get64(pv + 32);
+    prov->created_unix_s = (int64_t)trk_le_get64(pv + 40);
+    prov->calib_a = trk_le_u2f(trk_le_get32(pv + 48));
+    prov->calib_b = trk_le_u2f(trk_le_get32(pv + 52));
+    prov->mse_before_db2 = trk_le_u2f(trk_le_get32(pv + 56));
+    prov->mse_after_db2 = trk_le_u2f(trk_le_get32(pv + 60));
     get_text(prov->tool, pv + 64);
     get_text(prov->base, pv + 64 + TRK_PROV_TEXT_MAX);
     get_text(prov->source, pv + 64 + 2 * TRK_PROV_TEXT_MAX);
@@ -253,7 +216,7 @@ trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *
         if (cap < n_of)
             return TRK_E_NOMEM;
         for (k = 0; k < n_of; k++)
-            offsets[k] = u2f(get32(of + 4 * k));
+            offsets[k] = trk_le_u2f(trk_le_get32(of + 4 * k));
     }
     return TRK_OK;
 }

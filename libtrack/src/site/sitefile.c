@@ -2,6 +2,7 @@
 #include <stddef.h>
 #include <string.h>
 #include "trk/sitefile.h"
+#include "../le.h"
 
 /* The zero-copy contract: these records have one layout on every supported ABI. */
 #define TRK_STATIC_ASSERT(name, cond) typedef char trk_sa_##name[(cond) ? 1 : -1]
@@ -55,44 +56,6 @@ static int host_is_le(void)
 {
     const uint32_t one = 1;
     return *(const unsigned char *)&one == 1;
-}
-
-static void put32(unsigned char *p, uint32_t v)
-{
-    p[0] = (unsigned char)v;
-    p[1] = (unsigned char)(v >> 8);
-    p[2] = (unsigned char)(v >> 16);
-    p[3] = (unsigned char)(v >> 24);
-}
-
-static void put64(unsigned char *p, uint64_t v)
-{
-    put32(p, (uint32_t)v);
-    put32(p + 4, (uint32_t)(v >> 32));
-}
-
-static uint32_t get32(const unsigned char *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
-
-static uint64_t get64(const unsigned char *p)
-{
-    return (uint64_t)get32(p) | (uint64_t)get32(p + 4) << 32;
-}
-
-static uint32_t f2u(float f)
-{
-    uint32_t u;
-    memcpy(&u, &f, 4);
-    return u;
-}
-
-static float u2f(uint32_t u)
-{
-    float f;
-    memcpy(&f, &u, 4);
-    return f;
 }
 
 typedef struct sec {
@@ -171,38 +134,38 @@ static void encode_meta(const trk_site_t *s, unsigned char *m)
     w[1] = s->n_aps;
     w[2] = s->n_rooms;
     w[3] = s->n_floors;
-    w[4] = f2u(s->cell_size_m);
-    w[5] = f2u(s->step_m);
-    w[6] = f2u(s->dt_s);
+    w[4] = trk_le_f2u(s->cell_size_m);
+    w[5] = trk_le_f2u(s->step_m);
+    w[6] = trk_le_f2u(s->dt_s);
     w[7] = s->n_reach;
     w[8] = s->grid_map_len;
     w[9] = ax ? ax->n_dp_nodes : 0;
     w[10] = TRK_DP_LAMBDAS;
     w[11] = (ax && ax->survey) ? ax->survey->n_points : 0;
-    w[12] = f2u(p->grid.cell_m);
-    w[13] = f2u(p->grid.vmax_mps);
-    w[14] = f2u(p->grid.dt_s);
+    w[12] = trk_le_f2u(p->grid.cell_m);
+    w[13] = trk_le_f2u(p->grid.vmax_mps);
+    w[14] = trk_le_f2u(p->grid.dt_s);
     w[15] = r->model;
-    w[16] = f2u(r->freq_mhz);
-    w[17] = f2u(r->tx_dbm);
-    w[18] = f2u(r->pl0_db);
-    w[19] = f2u(r->d0_m);
-    w[20] = f2u(r->gamma);
-    w[21] = f2u(r->n1);
-    w[22] = f2u(r->n2);
-    w[23] = f2u(r->d_br_m);
-    w[24] = f2u(r->tgn_bp_m);
-    w[25] = f2u(r->interaction_db_per_90);
-    w[26] = f2u(r->floor_loss_db);
-    w[27] = f2u(r->rx_height_m);
-    w[28] = f2u(r->d_min_m);
-    w[29] = f2u(r->none_below_dbm);
-    w[30] = f2u(r->survey_idw_power);
-    w[31] = f2u(r->survey_idw_radius_m);
+    w[16] = trk_le_f2u(r->freq_mhz);
+    w[17] = trk_le_f2u(r->tx_dbm);
+    w[18] = trk_le_f2u(r->pl0_db);
+    w[19] = trk_le_f2u(r->d0_m);
+    w[20] = trk_le_f2u(r->gamma);
+    w[21] = trk_le_f2u(r->n1);
+    w[22] = trk_le_f2u(r->n2);
+    w[23] = trk_le_f2u(r->d_br_m);
+    w[24] = trk_le_f2u(r->tgn_bp_m);
+    w[25] = trk_le_f2u(r->interaction_db_per_90);
+    w[26] = trk_le_f2u(r->floor_loss_db);
+    w[27] = trk_le_f2u(r->rx_height_m);
+    w[28] = trk_le_f2u(r->d_min_m);
+    w[29] = trk_le_f2u(r->none_below_dbm);
+    w[30] = trk_le_f2u(r->survey_idw_power);
+    w[31] = trk_le_f2u(r->survey_idw_radius_m);
     {
         uint32_t i;
         for (i = 0; i < META_WORDS; i++)
-            put32(m + 4 * i, w[i]);
+            trk_le_put32(m + 4 * i, w[i]);
     }
 }
 
@@ -274,17 +237,17 @@ trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, s
     memcpy(b, k_magic, 8);
     b[8] = (unsigned char)TRK_SITEFILE_VERSION_MAJOR;
     b[10] = (unsigned char)TRK_SITEFILE_VERSION_MINOR;
-    put64(b + 16, total);
-    put32(b + 24, TRK_SITEFILE_HEADER_SIZE);
-    put32(b + 28, n);
-    put32(b + 32, TRK_SITEFILE_HEADER_SIZE);
+    trk_le_put64(b + 16, total);
+    trk_le_put32(b + 24, TRK_SITEFILE_HEADER_SIZE);
+    trk_le_put32(b + 28, n);
+    trk_le_put32(b + 32, TRK_SITEFILE_HEADER_SIZE);
     for (i = 0; i < n; i++) {
         unsigned char *e = b + TRK_SITEFILE_HEADER_SIZE + i * ENTRY_SIZE;
         size_t bytes = (size_t)(v[i].elem * v[i].count);
-        put32(e, v[i].id);
-        put32(e + 4, v[i].elem);
-        put64(e + 8, offs[i]);
-        put64(e + 16, v[i].count);
+        trk_le_put32(e, v[i].id);
+        trk_le_put32(e + 4, v[i].elem);
+        trk_le_put64(e + 8, offs[i]);
+        trk_le_put64(e + 16, v[i].count);
         if (v[i].id == SEC_META) {
             encode_meta(site, b + offs[i]);
         } else if (bytes) {
@@ -292,7 +255,7 @@ trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, s
             scrub(v[i].id, b + offs[i], v[i].count);
         }
     }
-    put32(b + 12, trk_crc32(0, b + 16, (size_t)total - 16));
+    trk_le_put32(b + 12, trk_crc32(0, b + 16, (size_t)total - 16));
     if (written)
         *written = (size_t)total;
     return TRK_OK;
@@ -404,23 +367,23 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
         return TRK_E_NOMEM;
     if (b[8] != TRK_SITEFILE_VERSION_MAJOR || b[9] != 0)
         return TRK_E_VERSION;
-    total = get64(b + 16);
+    total = trk_le_get64(b + 16);
     if (total > len)
         return TRK_E_NOMEM;
     if (total < TRK_SITEFILE_HEADER_SIZE)
         return TRK_E_FORMAT;
-    if (get32(b + 12) != trk_crc32(0, b + 16, (size_t)total - 16))
+    if (trk_le_get32(b + 12) != trk_crc32(0, b + 16, (size_t)total - 16))
         return TRK_E_CHECKSUM;
-    n = get32(b + 28);
-    if (get32(b + 24) != TRK_SITEFILE_HEADER_SIZE || get32(b + 32) != TRK_SITEFILE_HEADER_SIZE ||
+    n = trk_le_get32(b + 28);
+    if (trk_le_get32(b + 24) != TRK_SITEFILE_HEADER_SIZE || trk_le_get32(b + 32) != TRK_SITEFILE_HEADER_SIZE ||
         (uint64_t)n * ENTRY_SIZE > total - TRK_SITEFILE_HEADER_SIZE)
         return TRK_E_FORMAT;
     memset(ptr, 0, sizeof ptr);
     memset(cnt, 0, sizeof cnt);
     for (i = 0; i < n; i++) {
         const unsigned char *e = b + TRK_SITEFILE_HEADER_SIZE + (size_t)i * ENTRY_SIZE;
-        uint32_t id = get32(e), elem = get32(e + 4);
-        uint64_t off = get64(e + 8), count = get64(e + 16);
+        uint32_t id = trk_le_get32(e), elem = trk_le_get32(e + 4);
+        uint64_t off = trk_le_get64(e + 8), count = trk_le_get64(e + 16);
         /* Unknown sections of a newer minor version are skipped. */
         if (id == 0 || id > SEC_COUNT)
             continue;
@@ -433,7 +396,7 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
     if (!ptr[SEC_META] || cnt[SEC_META] != 1)
         return TRK_E_FORMAT;
     for (i = 0; i < META_WORDS; i++)
-        w[i] = get32((const unsigned char *)ptr[SEC_META] + 4 * i);
+        w[i] = trk_le_get32((const unsigned char *)ptr[SEC_META] + 4 * i);
     if (cnt[SEC_FLOORS] != w[3] || w[3] < 1 || cnt[SEC_CELLS] != w[0] || cnt[SEC_APS] != w[1] ||
         cnt[SEC_ROOMS] != w[2] || cnt[SEC_RSS] != (uint64_t)w[0] * w[1] ||
         cnt[SEC_REACH_OFF] != (uint64_t)w[0] + 1 || cnt[SEC_REACH_IDX] != w[7] ||
@@ -457,9 +420,9 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
     s->n_aps = (uint16_t)w[1];
     s->n_rooms = (uint16_t)w[2];
     s->n_floors = (uint8_t)w[3];
-    s->cell_size_m = u2f(w[4]);
-    s->step_m = u2f(w[5]);
-    s->dt_s = u2f(w[6]);
+    s->cell_size_m = trk_le_u2f(w[4]);
+    s->step_m = trk_le_u2f(w[5]);
+    s->dt_s = trk_le_u2f(w[6]);
     s->n_reach = w[7];
     s->grid_map_len = w[8];
     s->cells = (const trk_cell_t *)ptr[SEC_CELLS];
@@ -487,26 +450,26 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
 #undef GEOM
     p->aps = s->aps;
     p->n_aps = w[1];
-    p->grid.cell_m = u2f(w[12]);
-    p->grid.vmax_mps = u2f(w[13]);
-    p->grid.dt_s = u2f(w[14]);
+    p->grid.cell_m = trk_le_u2f(w[12]);
+    p->grid.vmax_mps = trk_le_u2f(w[13]);
+    p->grid.dt_s = trk_le_u2f(w[14]);
     r->model = w[15];
-    r->freq_mhz = u2f(w[16]);
-    r->tx_dbm = u2f(w[17]);
-    r->pl0_db = u2f(w[18]);
-    r->d0_m = u2f(w[19]);
-    r->gamma = u2f(w[20]);
-    r->n1 = u2f(w[21]);
-    r->n2 = u2f(w[22]);
-    r->d_br_m = u2f(w[23]);
-    r->tgn_bp_m = u2f(w[24]);
-    r->interaction_db_per_90 = u2f(w[25]);
-    r->floor_loss_db = u2f(w[26]);
-    r->rx_height_m = u2f(w[27]);
-    r->d_min_m = u2f(w[28]);
-    r->none_below_dbm = u2f(w[29]);
-    r->survey_idw_power = u2f(w[30]);
-    r->survey_idw_radius_m = u2f(w[31]);
+    r->freq_mhz = trk_le_u2f(w[16]);
+    r->tx_dbm = trk_le_u2f(w[17]);
+    r->pl0_db = trk_le_u2f(w[18]);
+    r->d0_m = trk_le_u2f(w[19]);
+    r->gamma = trk_le_u2f(w[20]);
+    r->n1 = trk_le_u2f(w[21]);
+    r->n2 = trk_le_u2f(w[22]);
+    r->d_br_m = trk_le_u2f(w[23]);
+    r->tgn_bp_m = trk_le_u2f(w[24]);
+    r->interaction_db_per_90 = trk_le_u2f(w[25]);
+    r->floor_loss_db = trk_le_u2f(w[26]);
+    r->rx_height_m = trk_le_u2f(w[27]);
+    r->d_min_m = trk_le_u2f(w[28]);
+    r->none_below_dbm = trk_le_u2f(w[29]);
+    r->survey_idw_power = trk_le_u2f(w[30]);
+    r->survey_idw_radius_m = trk_le_u2f(w[31]);
     if (r->model == TRK_RADIO_SURVEY && !cnt[SEC_AP_FIT])
         return TRK_E_FORMAT;
     if (cnt[SEC_AP_FIT])
