@@ -1,5 +1,5 @@
 # expect-ok
-site: ../site-placeholder.site
+site: office.site   # never read: run_config_errors.sh passes --site, which overrides it
 sources:
   - {name: port0, type: serial, device: /dev/ttyACM0, adapter: sensniff, ap: 11}
   - {name: can0, type: can, interface: can0}
