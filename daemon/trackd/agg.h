@@ -21,7 +21,7 @@
 #include "trk/status.h"
 
 /** (tag, AP) pairs one tag can collect in one window; more are counted as overflow. */
-#define TRKD_AGG_MAX_APS 64
+#define TRKD_AGG_MAX_APS (TRK_MAX_MEAS_APS + 32)
 /** Windows open at once per entity: the current one and the ones still in their grace. */
 #define TRKD_AGG_NWIN 4
 /** Recent (AP, seq) pairs remembered per tag for the duplicate filter. */

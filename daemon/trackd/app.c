@@ -488,6 +488,9 @@ void trkd_app_stats(const trkd_app_t *a)
              " late, %" PRIu64 " unknown tags, %" PRIu64 " over the unknown-tag limit; %" PRIu64
              " windows; %" PRIu64 " positions", r->used, r->duplicate, r->late, r->unknown_tag,
              r->unknown_full, r->windows, a->emit.positions);
+    trkd_log(TRKD_LOG_INFO, "tracker: %" PRIu64 " updates, %" PRIu64 " implausible readings dropped, %"
+             PRIu64 " clipped pairs, %" PRIu64 " errors", a->track.updates, a->track.implausible,
+             a->track.clipped, a->track.errors);
 }
 
 void trkd_app_free(trkd_app_t *a)

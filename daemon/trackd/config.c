@@ -290,7 +290,9 @@ static trk_status_t prv_entities(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
 static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
 {
     static const char *const keys[] = {"max_paths", "lag", "strongest", "start_levels", "start_spacing",
-                                       "restart_gap", "gate_mse", "missing_rss", "body_model", "body_comp", NULL};
+                                       "restart_gap", "gate_mse", "missing_rss", "rss_sigma", "rss_clip",
+                                       "rss_norm", "rss_min", "rss_max", "rss_floor", "rss_sigma_auto", "motion_sigma", "soft_rt",
+                                       "soft_smoothed", "body_model", "body_comp", NULL};
     trk_tracker_cfg_t *t = &c->tracker;
     int64_t v;
     double d;
@@ -310,14 +312,50 @@ static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_nod
     t->field = (float)d;
     INT_KEY("max_paths", 1, TRK_TRACKER_MAX_PATHS, max_paths)
     INT_KEY("lag", 0, TRK_TRACKER_MAX_LAG, lag)
-    INT_KEY("strongest", 1, TRK_MAX_MEAS_APS, n_strongest)
+    INT_KEY("strongest", 0, TRK_MAX_MEAS_APS, n_strongest)
     INT_KEY("start_levels", 0, TRK_TRACKER_MAX_START_LEVELS, start_levels)
     DBL_KEY("start_spacing", 0.01, 100.0, start_spacing_m)
     DBL_KEY("restart_gap", 0.0, 86400.0, restart_gap_s)
     DBL_KEY("gate_mse", 0.0, 1e6, gate_mse_db2)
     DBL_KEY("missing_rss", -200.0, 0.0, missing_rss_dbm)
+    DBL_KEY("rss_sigma", 0.1, 100.0, rss_sigma_db)
+    DBL_KEY("rss_clip", 0.0, 100.0, rss_clip_sigma)
+    DBL_KEY("rss_min", -200.0, 100.0, rss_min_dbm)
+    DBL_KEY("rss_max", -200.0, 100.0, rss_max_dbm)
+    DBL_KEY("motion_sigma", 0.0, 100.0, motion_sigma_m)
+    DBL_KEY("rss_floor", -1000.0, 0.0, rss_floor_dbm)
 #undef INT_KEY
 #undef DBL_KEY
+    if (t->rss_min_dbm >= t->rss_max_dbm)
+        return trkd_fail(cx, trkd_map_get(n, "rss_min") ? trkd_map_get(n, "rss_min") : trkd_map_get(n, "rss_max"),
+                         "expected rss_min < rss_max, got %g >= %g", (double)t->rss_min_dbm,
+                         (double)t->rss_max_dbm);
+    {
+        static const char *const norms[] = {"mean", "sqrt", "sum"}; /* TRK_RSS_NORM_* order */
+        const trkd_node_t *rn = trkd_map_get(n, "rss_norm");
+        int b;
+        if (rn && !trkd_is_null(rn)) {
+            int found = -1;
+            for (int i = 0; i < 3; i++)
+                if (rn->kind == TRKD_SCALAR && strcmp(rn->text, norms[i]) == 0)
+                    found = i;
+            if (found < 0)
+                return trkd_fail(cx, rn, "expected mean, sqrt or sum");
+            t->rss_norm = (uint32_t)found;
+        }
+        b = t->rss_sigma_auto != 0;
+        if ((st = trkd_get_bool(cx, n, "rss_sigma_auto", 0, b, &b)) != TRK_OK)
+            return st;
+        t->rss_sigma_auto = (uint32_t)b;
+        b = t->soft_rt != 0;
+        if ((st = trkd_get_bool(cx, n, "soft_rt", 0, b, &b)) != TRK_OK)
+            return st;
+        t->soft_rt = (uint32_t)b;
+        b = t->soft_smoothed != 0;
+        if ((st = trkd_get_bool(cx, n, "soft_smoothed", 0, b, &b)) != TRK_OK)
+            return st;
+        t->soft_smoothed = (uint32_t)b;
+    }
     {
         static const char *const models[] = {"none", "ou", "table"};
         const trkd_node_t *bm = trkd_map_get(n, "body_model");

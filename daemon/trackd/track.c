@@ -373,6 +373,27 @@ static void prv_body_setup(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *
     }
 }
 
+/* A tag's configured offset reaches the tracker through its body hook when it has a body
+ * position; a tag without one has no hook, so its offset is applied to the readings here,
+ * before the tracker sees them (start, updates and fix alike). Slot t is entity tag t. */
+static const trk_meas_t *prv_fixed_offsets(trkd_track_t *tr, const trkd_entity_t *e,
+                                           const trk_meas_t *m)
+{
+    int any = 0;
+    for (unsigned t = 0; t < e->n_tags && t < m->n_tags; t++)
+        any |= !e->body[t][0] && e->offset_db[t] != 0.0f;
+    if (!any)
+        return m;
+    tr->adj = *m;
+    for (unsigned t = 0; t < e->n_tags && t < m->n_tags; t++) {
+        if (e->body[t][0] || e->offset_db[t] == 0.0f)
+            continue;
+        for (uint32_t i = 0; i < tr->adj.tags[t].n_aps; i++)
+            tr->adj.tags[t].ap[i].rss_dbm -= e->offset_db[t];
+    }
+    return &tr->adj;
+}
+
 void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk_meas_t *m)
 {
     prv_ent_t *pe = e->track;
@@ -420,6 +441,7 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         (void)trkd_relearn_calibrate(tr->learn, tr->cal);
         m = tr->cal;
     }
+    m = prv_fixed_offsets(tr, e, m);
     (void)trk_body_prepare(&pe->body, m);
     st = trk_tracker_update(pe->t, tr->scratch, m, dt, &out);
     if (st == TRK_OK)
@@ -430,6 +452,8 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         return;
     }
     tr->updates++;
+    tr->implausible += out.n_implausible;
+    tr->clipped += out.n_clipped;
     pe->started = 1;
     pe->last_t = t;
     if (out.restarted)

@@ -40,6 +40,9 @@ typedef struct trkd_track {
     float body_comp_db;
     trk_body_table_t *tables; /**< [TRK_MOUNT_COUNT] parametric default tables (model table) */
     uint64_t updates, created, dropped, errors;
+    uint64_t implausible;     /**< readings the trackers dropped as implausible (rss_min/rss_max) */
+    uint64_t clipped;         /**< pairs whose difference at the best cell exceeded rss_clip */
+    trk_meas_t adj;           /**< a measurement with the fixed offsets of tags without a body applied */
     unsigned live;            /**< trackers allocated now */
     size_t site_len;          /**< bytes of a loaded site file (0: compiled from JSON) */
     char site_name[TRKD_PATH_MAX]; /**< the site path, for the learned file's provenance */

@@ -13,6 +13,7 @@
 #include <cmocka.h>
 #include "trk/body.h"
 #include "body_sim.h"
+#include "../tracker/test_util.h"
 
 #define N_SEEDS 4
 
@@ -250,7 +251,7 @@ static void test_heading_from_positions(void **state)
     }
     trk_body_init(&body);
     assert_int_equal(trk_body_add_tag(&body, 101, TRK_MOUNT_CHEST, NULL), TRK_OK);
-    trk_tracker_cfg_default(&cfg); /* noiseless map values: no compensation, exact cells */
+    cfg_classic(&cfg); /* noiseless map values, hard outputs: no compensation, exact cells */
     run(&cfg, &body, n, &o);
     for (k = 0; k < n; k++) {
         assert_true(hypotf(o.rt[k].x - path[k][0], o.rt[k].y - path[k][1]) < 1e-3f);

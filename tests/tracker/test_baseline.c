@@ -94,7 +94,7 @@ static void test_errors(void **state)
     assert_int_equal(trk_baseline_basic(&g_site.site, NULL, NULL, &f), TRK_E_ARG);
     assert_int_equal(trk_baseline_wls(&g_site.site, NULL, &m, NULL), TRK_E_ARG);
     trk_baseline_cfg_default(&cfg);
-    cfg.n_strongest = 0;
+    cfg.missing_rss_dbm = NAN;
     assert_int_equal(trk_baseline_basic(&g_site.site, &cfg, &m, &f), TRK_E_ARG);
     m.tags[0].ap[0].rss_dbm = NAN;
     assert_int_equal(trk_baseline_wls(&g_site.site, NULL, &m, &f), TRK_E_ARG);

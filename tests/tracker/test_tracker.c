@@ -84,7 +84,7 @@ static void test_noiseless_walk_exact(void **state)
     trk_position_t fl[TRK_TRACKER_MAX_LAG + 1];
     uint32_t i, n, got = 0;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     make(&cfg);
     for (i = 0; i < WALK_N; i++) {
         meas_cell(&g->site, cell(k_walk[i][0], k_walk[i][1]), (double)i, &m);
@@ -174,7 +174,7 @@ static void test_smoothed_equals_offline(void **state)
     for (seed = 1; seed <= 3; seed++) {
         rng_t r = {0};
         r.s = seed;
-        trk_tracker_cfg_default(&cfg);
+        cfg_classic(&cfg);
         cfg.max_paths = g->site.site.n_cells;
         cfg.lag = 30;
         make(&cfg);
@@ -208,7 +208,7 @@ static void test_paths_respect_walls_and_vmax(void **state)
     for (seed = 11; seed <= 15; seed++) {
         rng_t r = {0};
         r.s = seed;
-        trk_tracker_cfg_default(&cfg);
+        cfg_classic(&cfg);
         cfg.max_paths = 20;
         cfg.lag = 40;
         make(&cfg);
@@ -254,7 +254,7 @@ static void test_robust_start_recovers_wrong_room(void **state)
     uint32_t i, n, levels;
     (void)state;
     for (levels = 0; levels <= 5; levels += 5) {
-        trk_tracker_cfg_default(&cfg);
+        cfg_classic(&cfg);
         cfg.start_levels = levels;
         cfg.lag = 20;
         make(&cfg);
@@ -309,7 +309,7 @@ static void test_deterministic(void **state)
     double ca[50], cb[50];
     uint32_t na, nb;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.max_paths = 15;
     make(&cfg);
     memset(a, 0, sizeof(a));
@@ -338,7 +338,7 @@ static void test_shared_scratch(void **state)
     void *buf2;
     uint32_t i, k;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.max_paths = 12;
     assert_int_equal(trk_tracker_mem_size(&cfg, &sz), TRK_OK);
     buf2 = malloc(sz);
@@ -386,7 +386,7 @@ static void test_memory_equals_size_query(void **state)
     uint32_t k;
     rng_t r = {5};
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     assert_int_equal(trk_tracker_mem_size(&cfg, &sz), TRK_OK);
     assert_true(sz <= 16384);   /* design target: <= 16 KiB per tracker at the defaults */
     buf = malloc(sz + 256);
@@ -425,7 +425,7 @@ static void test_gap_applies_k_steps(void **state)
     double dts[2] = {1.0, 3.0};
     int i;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.start_levels = 0;
     for (i = 0; i < 2; i++) {
         make(&cfg);
@@ -450,7 +450,7 @@ static void test_huge_gap_without_restart(void **state)
     trk_update_out_t o;
     trk_meas_t m;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.restart_gap_s = 0.0f;
     cfg.start_levels = 0;
     make(&cfg);
@@ -475,7 +475,7 @@ static void test_empty_measurement_banks_time(void **state)
     uint32_t na, nb, i;
     rng_t r1 = {3}, r2 = {3};
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.lag = 20;
     trk_meas_clear(&empty, 7, 0.0);
     /* A: m0, empty (dt 1), m1 (dt 1), ...   B: m0, m1 (dt 2), ... */
@@ -517,7 +517,7 @@ static void test_unknown_aps_and_single_ap(void **state)
     trk_meas_t m, m2;
     uint32_t c = cell(2.5f, 2.5f), a;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     make(&cfg);
     meas_cell(&g->site, c, 0.0, &m);
     m2 = m;
@@ -556,7 +556,7 @@ static void test_long_silence_restarts(void **state)
     trk_meas_t m;
     uint32_t i;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.lag = 4;
     cfg.restart_gap_s = 10.0f;
     make(&cfg);
@@ -591,7 +591,7 @@ static void test_no_survivor_restarts(void **state)
     trk_meas_t m;
     uint32_t i, a;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.gate_mse_db2 = 30.0f;
     make(&cfg);
     for (i = 0; i < 3; i++) {
@@ -616,7 +616,7 @@ static void test_fixed_lag_emission(void **state)
     trk_position_t fl[8];
     uint32_t i, n;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.lag = 3;
     make(&cfg);
     for (i = 0; i < 10; i++) {
@@ -661,7 +661,7 @@ static void test_compensation_hook(void **state)
     (void)state;
     /* A hook that removes a known +4 dB body effect gives the uncompensated clean result. */
     for (i = 0; i < 6; i++) {
-        trk_tracker_cfg_default(&cfg);
+        cfg_classic(&cfg);
         make(&cfg);
         meas_cell(&g->site, cell(k_walk[i][0], k_walk[i][1]), 0.0, &m);
         upd(&m, 1.0, &o1);
@@ -683,7 +683,7 @@ static void test_multi_tag_and_large_mp(void **state)
     uint32_t i, a;
     rng_t r = {77};
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     cfg.max_paths = 2000;
     make(&cfg);
     for (i = 0; i < WALK_N; i++) {
@@ -708,7 +708,7 @@ static void test_heading(void **state)
     trk_meas_t m;
     uint32_t i;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     make(&cfg);
     for (i = 0; i < 5; i++) {
         meas_cell(&g->site, cell(0.5f + (float)i, 3.5f), (double)i, &m);
@@ -732,7 +732,7 @@ static void test_bad_arguments(void **state)
     synth_site_t small;
     void *sbuf;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     make(&cfg);
     assert_int_equal(trk_tracker_cfg_check(NULL), TRK_E_ARG);
     assert_int_equal(trk_tracker_mem_size(&cfg, NULL), TRK_E_ARG);
@@ -744,7 +744,17 @@ static void test_bad_arguments(void **state)
     assert_int_equal(trk_tracker_mem_size(&bad, &sz), TRK_E_RANGE);
     bad = cfg; bad.start_levels = TRK_TRACKER_MAX_START_LEVELS + 1u;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_RANGE);
-    bad = cfg; bad.n_strongest = 0;
+    bad = cfg; bad.rss_sigma_db = 0.0f;
+    assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
+    bad = cfg; bad.motion_sigma_m = -1.0f;
+    assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
+    bad = cfg; bad.rss_clip_sigma = NAN;
+    assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
+    bad = cfg; bad.rss_min_dbm = bad.rss_max_dbm;
+    assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
+    bad = cfg; bad.rss_norm = TRK_RSS_NORM_SUM + 1u;
+    assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
+    bad = cfg; bad.soft_rt = 2;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
     bad = cfg; bad.start_spacing_m = 0.0f;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
@@ -829,7 +839,7 @@ static void test_start_cells_geometry(void **state)
     uint32_t cells[64], n, i, j, fix = cell(4.5f, 2.5f);
     synth_site_t office;
     (void)state;
-    trk_tracker_cfg_default(&cfg);
+    cfg_classic(&cfg);
     meas_cell(&g->site, fix, 0.0, &m);
     assert_int_equal(trk_tracker_start_cells(&g->site.site, &cfg, &m, cells, 64, &n), TRK_OK);
     assert_int_equal(cells[0], fix);

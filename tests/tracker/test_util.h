@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdint.h>
 #include "trk/meas.h"
+#include "trk/tracker.h"
 #include "synth_site.h"
 
 typedef struct { uint64_t s; } rng_t;
@@ -42,6 +43,27 @@ static inline void meas_cell(const synth_site_t *s, uint32_t c, double t, trk_me
         (void)trk_meas_add(m, 0, 1, s->aps[a].id,
                            (float)s->rss[(size_t)c * s->site.n_aps + a] / (float)TRK_RSS_SCALE);
     }
+}
+
+/* The tracker as the seed defines it (ch. 2): path cost = sum of the updates' MSE [dB^2],
+ * output = the best path's cells, no motion term, no clipping, every reading plausible, the
+ * 10 strongest APs. The tests of the Viterbi machinery (gaps, restarts, offline equivalence,
+ * pruning) check it exactly; the v2 defaults are tested in test_tracker_v2.c. sigma = 1/sqrt(2)
+ * makes the RSS term in nats equal the MSE. */
+static inline void cfg_classic(trk_tracker_cfg_t *cfg)
+{
+    trk_tracker_cfg_default(cfg);
+    cfg->n_strongest = 10;
+    cfg->rss_norm = TRK_RSS_NORM_MEAN;
+    cfg->rss_sigma_db = 0.70710678f;
+    cfg->rss_sigma_auto = 0;
+    cfg->rss_clip_sigma = 0.0f;
+    cfg->motion_sigma_m = 0.0f;
+    cfg->rss_min_dbm = -1000.0f;
+    cfg->rss_max_dbm = 1000.0f;
+    cfg->rss_floor_dbm = -1000.0f;
+    cfg->soft_rt = 0;
+    cfg->soft_smoothed = 0;
 }
 
 #endif

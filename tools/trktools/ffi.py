@@ -23,7 +23,7 @@ import cffi
 from . import build
 
 MAX_TAGS = 4          # TRK_MAX_TAGS (trk/tracker_opt.h default)
-MAX_MEAS_APS = 32     # TRK_MAX_MEAS_APS (trk/opt.h default)
+MAX_MEAS_APS = 64     # TRK_MAX_MEAS_APS (trk/opt.h default)
 NAME_MAX = 32         # TRK_NAME_MAX
 BODY_TABLE_MAX_AZ = 72   # TRK_BODY_TABLE_MAX_AZ (trk/body_opt.h default)
 BODY_TABLE_MAX_EL = 19   # TRK_BODY_TABLE_MAX_EL
@@ -116,11 +116,14 @@ typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
 typedef struct trk_tracker_cfg {{
     uint32_t entity; uint32_t max_paths; uint32_t lag; uint32_t n_strongest; uint32_t start_levels;
     float start_spacing_m; float restart_gap_s; float gate_mse_db2; float missing_rss_dbm;
+    float rss_sigma_db; uint32_t rss_sigma_auto; float rss_clip_sigma; float motion_sigma_m; float rss_min_dbm; float rss_max_dbm; float rss_floor_dbm;
+    uint32_t rss_norm; uint32_t soft_rt; uint32_t soft_smoothed;
     trk_comp_fn comp_fn; void *comp_user;
 }} trk_tracker_cfg_t;
 typedef struct trk_update_out {{
-    trk_position_t rt; trk_position_t *smoothed; uint32_t smoothed_cap; uint32_t n_smoothed;
-    uint32_t n_pairs; uint32_t n_unknown_aps; uint32_t steps; uint32_t n_paths;
+    trk_position_t rt; trk_position_t best; trk_position_t *smoothed; uint32_t smoothed_cap;
+    uint32_t n_smoothed; uint32_t n_pairs; uint32_t n_unknown_aps; uint32_t n_implausible;
+    uint32_t n_clipped; uint32_t steps; uint32_t n_paths;
     uint8_t has_rt; uint8_t restarted;
 }} trk_update_out_t;
 typedef struct trk_tracker trk_tracker_t;

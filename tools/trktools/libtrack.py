@@ -66,6 +66,9 @@ class Update:
     steps: int
     n_paths: int
     restarted: bool
+    best: Optional[Position] = None  # end of the single cheapest path
+    n_implausible: int = 0
+    n_clipped: int = 0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -383,7 +386,8 @@ def tracker_mem_size(**settings) -> int:
 class Tracker:
     """One entity's tracker in memory owned by this object. Settings are the fields of
     trk_tracker_cfg_t: entity, max_paths, lag, n_strongest, start_levels, start_spacing_m,
-    restart_gap_s, gate_mse_db2, missing_rss_dbm. body: an optional Body (trk/body.h
+    restart_gap_s, gate_mse_db2, missing_rss_dbm, rss_sigma_db, rss_clip_sigma, motion_sigma_m,
+    rss_min_dbm, rss_max_dbm, soft_rt, soft_smoothed (docs/tracker.md). body: an optional Body (trk/body.h
     compensation); measurement slot b then carries the wire id of the Body's tag b."""
 
     def __init__(self, site: Site, body: Optional[Body] = None, **settings):
@@ -434,7 +438,9 @@ class Tracker:
         return Update(rt=_position(o.rt) if o.has_rt else None,
                       smoothed=[_position(self._sm[i]) for i in range(o.n_smoothed)],
                       n_pairs=int(o.n_pairs), n_unknown_aps=int(o.n_unknown_aps),
-                      steps=int(o.steps), n_paths=int(o.n_paths), restarted=bool(o.restarted))
+                      steps=int(o.steps), n_paths=int(o.n_paths), restarted=bool(o.restarted),
+                      best=_position(o.best) if o.has_rt else None,
+                      n_implausible=int(o.n_implausible), n_clipped=int(o.n_clipped))
 
     def flush(self) -> List[Position]:
         """End of stream: the remaining smoothed positions; the tracker starts over after."""

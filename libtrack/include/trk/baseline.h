@@ -21,7 +21,7 @@ extern "C" {
 
 /** Settings of the baselines. */
 typedef struct trk_baseline_cfg {
-    uint32_t n_strongest;   /**< APs used per tag (strongest first), >= 1 (default 10) */
+    uint32_t n_strongest;   /**< APs used per tag (strongest first); 0 = all heard (default 10, the seed's) */
     float missing_rss_dbm;  /**< reference where the radio map has TRK_RSS_NONE (default -100) */
 } trk_baseline_cfg_t;
 

@@ -30,9 +30,11 @@
 #ifndef TRK_NAME_MAX
 #define TRK_NAME_MAX 32
 #endif
-/** Maximum APs in one measurement (after the aggregator's top-N selection). */
+/** Maximum APs per tag in one measurement (the aggregator keeps the strongest beyond it).
+ *  64: a dense ceiling grid hears 50-60 nodes, and choosing a subset by the measured value
+ *  biases the cost towards readings with positive noise (docs/tracker.md). */
 #ifndef TRK_MAX_MEAS_APS
-#define TRK_MAX_MEAS_APS 32
+#define TRK_MAX_MEAS_APS 64
 #endif
 
 #if TRK_MAX_APS > 65535
@@ -40,6 +42,9 @@
 #endif
 #if TRK_MAX_ROOMS > 65534
 #error "TRK_MAX_ROOMS must fit in uint16_t (0xFFFF means no room)"
+#endif
+#if TRK_MAX_MEAS_APS < 1 || TRK_MAX_MEAS_APS > 64
+#error "TRK_MAX_MEAS_APS must be in 1..64 (the learner marks used readings in a 64-bit mask)"
 #endif
 #if TRK_NAME_MAX < 8
 #error "TRK_NAME_MAX must be at least 8"

@@ -9,10 +9,12 @@
  *
  * Per update: every kept path is extended over the cells reachable from its end (site
  * reach table, applied k = round(dt / site->dt_s) times); paths meeting on a cell coincide
- * (the cheapest survives); the cost of a path grows by the MSE between the measurement and
- * the radio map at its new end (seed eq. 2.2 / 3.4 over all (tag, AP) pairs used); the
- * max_paths cheapest are kept. Outputs: the real-time position (end of the cheapest path)
- * and, L updates later, the smoothed position read back through a ring of backpointers.
+ * (the cheapest survives); the cost of a path grows by a robust log-likelihood of the
+ * measurement at its new end (seed eq. 2.2 / 3.4 made a mean of truncated squared
+ * differences over all (tag, AP) pairs heard) and by a constant-velocity motion term; the
+ * max_paths cheapest are kept. Outputs: the real-time position (the cost-weighted mean of
+ * the kept paths' ends, or the end of the cheapest) and, L updates later, the smoothed
+ * position read back through a ring of backpointers.
  * See docs/tracker.md for the exact semantics of gaps, restarts and flushing.
  *
  * Thread safety: a tracker and a scratch area are used by one thread at a time; the site
@@ -44,10 +46,10 @@ extern "C" {
 /** A published position: {entity, t, x, y, room, heading, kind} as in DESIGN.md, plus details. */
 typedef struct trk_position {
     double t;          /**< time of the measurement this position belongs to [s] */
-    double cost;       /**< accumulated cost (sum of MSE [dB^2]) of the path it was read from */
+    double cost;       /**< accumulated cost [nats] (RSS and motion terms) of the best path at the time it was emitted */
     uint32_t entity;   /**< trk_tracker_cfg_t::entity */
-    uint32_t cell;     /**< site cell index */
-    float x;           /**< [m], site coordinates (cell centre) */
+    uint32_t cell;     /**< site cell index (the cell holding x, y) */
+    float x;           /**< [m], site coordinates: the cell centre, or the soft (cost-weighted) mean */
     float y;           /**< [m] */
     float heading;     /**< [rad] counter-clockwise from +x, in (-pi, pi]; NaN while unknown (seed eq. 3.5) */
     uint16_t room;     /**< site room index or TRK_ROOM_NONE */
@@ -71,17 +73,55 @@ typedef struct trk_position {
 typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
                              uint32_t prev_cell, uint32_t tag, uint32_t ap);
 
-/** Runtime settings of a tracker. Fill with trk_tracker_cfg_default(), then change fields. */
+/** Values of trk_tracker_cfg_t::rss_norm. */
+#define TRK_RSS_NORM_MEAN 0u
+#define TRK_RSS_NORM_SQRT 1u
+#define TRK_RSS_NORM_SUM 2u
+
+/** Runtime settings of a tracker. Fill with trk_tracker_cfg_default(), then change fields.
+ *
+ * The cost of a path is a negative log-likelihood [nats]: per update, the RSS term (the sum,
+ * by default, over the (tag, AP) pairs of min(d^2, (rss_clip_sigma sigma)^2) / (2 sigma^2), d
+ * the measured minus the reference RSS [dB]; rss_norm) plus the motion term |x - x_pred|^2 / (2 (k motion_sigma_m)^2),
+ * x_pred the constant-velocity prediction of the path over its k reach steps. See
+ * docs/tracker.md ("The cost"). */
 typedef struct trk_tracker_cfg {
     uint32_t entity;          /**< copied into every position */
     uint32_t max_paths;       /**< MP, 1..TRK_TRACKER_MAX_PATHS (default 100) */
     uint32_t lag;             /**< L, smoothing delay in updates, 0..TRK_TRACKER_MAX_LAG (default 9) */
-    uint32_t n_strongest;     /**< APs used per tag and update (strongest first), >= 1 (default 10) */
+    uint32_t n_strongest;     /**< APs used per tag and update (strongest first); 0 = every heard AP
+                                   up to TRK_MAX_MEAS_APS (default 0) */
     uint32_t start_levels;    /**< robust start circles, 0..TRK_TRACKER_MAX_START_LEVELS (default 5) */
     float start_spacing_m;    /**< distance between robust start circles [m], > 0 (default 1) */
     float restart_gap_s;      /**< a silence >= this restarts with the robust start; 0 = never (default 10) */
-    float gate_mse_db2;       /**< candidates with an update MSE above this are dropped; 0 = off (default) */
+    float gate_mse_db2;       /**< candidates whose mean (clipped) squared RSS difference [dB^2] exceeds
+                                   this are dropped; 0 = off (default) */
     float missing_rss_dbm;    /**< reference used where the radio map holds TRK_RSS_NONE (default -100) */
+    float rss_sigma_db;       /**< RSS noise of one reading [dB], > 0 (default TRK_TRACKER_DEFAULT_RSS_SIGMA_DB);
+                                   with rss_sigma_auto the starting value and the upper bound */
+    uint32_t rss_sigma_auto;  /**< 1: the sigma used follows the readings: TRK_TRACKER_SIGMA_AUTO_GAIN
+                                   times the RMS difference at the best path's end (a running
+                                   mean over about 10 updates), within [TRK_TRACKER_SIGMA_AUTO_MIN_DB,
+                                   rss_sigma_db]; 0: rss_sigma_db always (default 0) */
+    float rss_clip_sigma;     /**< per-reading difference beyond which the penalty stops growing, in
+                                   sigmas (truncated quadratic; sigma as used, see rss_sigma_auto);
+                                   0 = no clipping (default TRK_TRACKER_DEFAULT_RSS_CLIP_SIGMA) */
+    float motion_sigma_m;     /**< deviation from constant velocity per reach step [m]; 0 = no motion
+                                   term (default TRK_TRACKER_DEFAULT_MOTION_SIGMA_M) */
+    float rss_min_dbm;        /**< readings below this are implausible: dropped and counted (default -120) */
+    float rss_max_dbm;        /**< readings above this are implausible: dropped and counted (default 10) */
+    float rss_floor_dbm;      /**< the radios' sensitivity [dBm]: a reference below it is compared as this
+                                   value (a reading near the floor is biased high: packets below it
+                                   are not heard); <= -1000 = no floor (default -1000) */
+    uint32_t rss_norm;        /**< how the RSS term scales with the number n of pairs heard:
+                                   TRK_RSS_NORM_SUM (the sum: a log-likelihood of independent
+                                   readings; default), TRK_RSS_NORM_SQRT (mean * sqrt(n)),
+                                   TRK_RSS_NORM_MEAN (the mean: no dependence on n) */
+    uint32_t soft_rt;         /**< 1: the RT position is the cost-weighted mean of the kept paths'
+                                   ends (on the walkable grid); 0: the end of the best path (default 1) */
+    uint32_t soft_smoothed;   /**< 1: the smoothed position is the cost-weighted mean of the kept
+                                   paths' positions L updates back; 0: the best path's (default
+                                   TRK_TRACKER_DEFAULT_SOFT_SMOOTHED) */
     trk_comp_fn comp_fn;      /**< compensation hook (eq. 3.9) or NULL (default) */
     void *comp_user;          /**< passed to comp_fn */
 } trk_tracker_cfg_t;
@@ -89,11 +129,14 @@ typedef struct trk_tracker_cfg {
 /** Results of one update. Set smoothed/smoothed_cap before the call; the rest is written. */
 typedef struct trk_update_out {
     trk_position_t rt;         /**< real-time position; valid only if has_rt */
+    trk_position_t best;       /**< the end of the single cheapest path (== rt when soft_rt is 0); valid only if has_rt */
     trk_position_t *smoothed;  /**< caller array receiving the smoothed positions emitted now */
     uint32_t smoothed_cap;     /**< its capacity; lag + 1 is always enough */
     uint32_t n_smoothed;       /**< entries written, in time order */
     uint32_t n_pairs;          /**< (tag, AP) pairs matched in this update */
     uint32_t n_unknown_aps;    /**< readings ignored because their AP id is not in the site */
+    uint32_t n_implausible;    /**< readings dropped: outside [rss_min_dbm, rss_max_dbm] */
+    uint32_t n_clipped;        /**< pairs whose difference at the best path's end exceeded the clip (rss_clip_sigma) */
     uint32_t steps;            /**< reach steps k of this update; 0 at the first update and after a silence restart */
     uint32_t n_paths;          /**< paths kept after this update */
     uint8_t has_rt;            /**< 1 if rt is valid; 0 for an empty measurement (time is only banked) */

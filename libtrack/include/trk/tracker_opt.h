@@ -41,9 +41,63 @@
 #ifndef TRK_TRACKER_DEFAULT_LAG
 #define TRK_TRACKER_DEFAULT_LAG 9
 #endif
-/** Default number of strongest APs used per tag and update (seed sec. 2.5.1). */
+/** Default number of strongest APs used per tag and update by the tracker: 0 = every heard
+ *  AP (the top-N selection of seed sec. 2.5.1 biases the cost towards near APs whose
+ *  readings are the most body-shadowed; docs/tracker.md). */
 #ifndef TRK_TRACKER_DEFAULT_STRONGEST
-#define TRK_TRACKER_DEFAULT_STRONGEST 10
+#define TRK_TRACKER_DEFAULT_STRONGEST 0
+#endif
+/** Default number of strongest APs of the baselines (seed sec. 2.5.1). */
+#ifndef TRK_BASELINE_DEFAULT_STRONGEST
+#define TRK_BASELINE_DEFAULT_STRONGEST 10
+#endif
+/** Default RSS noise of one reading [dB] (trk_tracker_cfg_t::rss_sigma_db). */
+#ifndef TRK_TRACKER_DEFAULT_RSS_SIGMA_DB
+#define TRK_TRACKER_DEFAULT_RSS_SIGMA_DB 14.0f
+#endif
+/** rss_sigma_auto: gain on the RMS difference at the best path's end (on the office harness
+ *  at 10 dB per-reading noise the RMS is ~9.5 dB and sigma 14-16 dB measures best). */
+#ifndef TRK_TRACKER_SIGMA_AUTO_GAIN
+#define TRK_TRACKER_SIGMA_AUTO_GAIN 1.5f
+#endif
+/** rss_sigma_auto: the smallest sigma used [dB] (quantisation and map resolution). */
+#ifndef TRK_TRACKER_SIGMA_AUTO_MIN_DB
+#define TRK_TRACKER_SIGMA_AUTO_MIN_DB 2.0f
+#endif
+/** Default truncation of one reading's difference, in sigmas (rss_clip_sigma). */
+#ifndef TRK_TRACKER_DEFAULT_RSS_CLIP_SIGMA
+#define TRK_TRACKER_DEFAULT_RSS_CLIP_SIGMA 3.0f
+#endif
+/** Default deviation from constant velocity per reach step [m] (motion_sigma_m). */
+#ifndef TRK_TRACKER_DEFAULT_MOTION_SIGMA_M
+#define TRK_TRACKER_DEFAULT_MOTION_SIGMA_M 1.0f
+#endif
+/** Default plausible range of one reading [dBm] (rss_min_dbm, rss_max_dbm). */
+#ifndef TRK_TRACKER_DEFAULT_RSS_MIN_DBM
+#define TRK_TRACKER_DEFAULT_RSS_MIN_DBM (-120.0f)
+#endif
+#ifndef TRK_TRACKER_DEFAULT_RSS_MAX_DBM
+#define TRK_TRACKER_DEFAULT_RSS_MAX_DBM 10.0f
+#endif
+/** Default of rss_floor_dbm: off (-1000). -95 dBm (a common 802.15.4 / BLE sensitivity)
+ *  changed nothing measurable on the demo capture (docs/tracker.md). */
+#ifndef TRK_TRACKER_DEFAULT_RSS_FLOOR_DBM
+#define TRK_TRACKER_DEFAULT_RSS_FLOOR_DBM (-1000.0f)
+#endif
+/** Default of rss_sigma_auto: on. Measured: on the office harness (independent 10 dB noise)
+ *  it equals the fixed sigma; at 3 dB noise a fixed 14 dB loses a person who stops and walks
+ *  back (tests/tracker/test_tracker_v2.c); on the demo capture (low noise, errors shared by
+ *  the APs: device offset, body shadow) it trusts the readings more than is best (docs/tracker.md). */
+#ifndef TRK_TRACKER_DEFAULT_RSS_SIGMA_AUTO
+#define TRK_TRACKER_DEFAULT_RSS_SIGMA_AUTO 1u
+#endif
+/** Default of rss_norm (TRK_RSS_NORM_*). */
+#ifndef TRK_TRACKER_DEFAULT_RSS_NORM
+#define TRK_TRACKER_DEFAULT_RSS_NORM 2u
+#endif
+/** Default of soft_smoothed (soft_rt defaults to 1 as well). */
+#ifndef TRK_TRACKER_DEFAULT_SOFT_SMOOTHED
+#define TRK_TRACKER_DEFAULT_SOFT_SMOOTHED 1
 #endif
 /** Default robust start levels (circles) and their spacing [m] (seed sec. 2.4.3). */
 #ifndef TRK_TRACKER_DEFAULT_START_LEVELS

@@ -123,13 +123,15 @@ static int ap_index(const trk_site_t *s, uint32_t id, uint16_t *a)
     return 0;
 }
 
-/* The readings of one tag the tracker would match: the n_strongest known ones. */
+/* The readings of one tag the tracker would match: the n_strongest (0 = all) known ones. */
 static void use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
 {
     const trk_site_t *s = p->site;
     uint16_t room = s->cells[cell].room;
-    uint32_t taken = 0, k, n = tg->n_aps < TRK_MAX_MEAS_APS ? tg->n_aps : TRK_MAX_MEAS_APS;
-    for (k = 0; k < p->cfg->tracker.n_strongest; k++) {
+    uint32_t k, n = tg->n_aps < TRK_MAX_MEAS_APS ? tg->n_aps : TRK_MAX_MEAS_APS;
+    uint32_t want = p->cfg->tracker.n_strongest ? p->cfg->tracker.n_strongest : n;
+    uint64_t taken = 0;
+    for (k = 0; k < want; k++) {
         uint32_t i, best = UINT32_MAX;
         uint16_t a = 0, best_a = 0;
         float v, ref;
@@ -143,7 +145,7 @@ static void use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
         }
         if (best == UINT32_MAX)
             return;
-        taken |= 1u << best;
+        taken |= (uint64_t)1u << best;
         v = tg->ap[best].rss_dbm + s->aps[best_a].offset_db;
         if (p->sum) {
             int16_t b = trk_site_rss_raw(p->base, cell, best_a);
@@ -195,8 +197,17 @@ static trk_status_t run_pass(pass_t *p, const layout_t *L, unsigned char *ws,
     for (w = 0; w < n_walks; w++) {
         const trk_learn_walk_t *wk = &walks[w];
         trk_tracker_t *tr;
+        trk_tracker_cfg_t tc = p->cfg->tracker;
         uint32_t i, cursor = 0, nf = 0;
-        st = trk_tracker_init(ws + L->tracker, L->tracker_len, &p->cfg->tracker, p->site, &tr);
+        /* Each reading is credited to one cell of one consistent path: the best path's, not
+         * the soft (weighted-mean) output, which may sit between the modes. And without the
+         * motion term: it rounds the corners of a walk, and the readings of the corner cells
+         * then bias the learned offsets (tests/learn/cli_test.sh, noiseless serpentine, AP 11
+         * planted -2 dB: -0.53 dB learned with the term, -1.57 dB without). */
+        tc.soft_rt = 0;
+        tc.soft_smoothed = 0;
+        tc.motion_sigma_m = 0.0f;
+        st = trk_tracker_init(ws + L->tracker, L->tracker_len, &tc, p->site, &tr);
         if (st != TRK_OK)
             return st;
         for (i = 0; i < wk->n; i++) {

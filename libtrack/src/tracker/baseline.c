@@ -5,7 +5,7 @@
 
 void trk_baseline_cfg_default(trk_baseline_cfg_t *cfg)
 {
-    cfg->n_strongest = TRK_TRACKER_DEFAULT_STRONGEST;
+    cfg->n_strongest = TRK_BASELINE_DEFAULT_STRONGEST;
     cfg->missing_rss_dbm = TRK_TRACKER_DEFAULT_MISSING_RSS_DBM;
 }
 
@@ -29,6 +29,7 @@ static trk_status_t prv_prepare(const trk_site_t *site, const trk_baseline_cfg_t
                                 const trk_meas_t *m, trk_fix_t *out, trk_baseline_cfg_t *use,
                                 trk_prv_pair_t *pairs, uint32_t *np)
 {
+    uint32_t implausible = 0;
     trk_status_t st;
     if (site == NULL || m == NULL || out == NULL || site->n_cells == 0) {
         return TRK_E_ARG;
@@ -38,14 +39,17 @@ static trk_status_t prv_prepare(const trk_site_t *site, const trk_baseline_cfg_t
     } else {
         trk_baseline_cfg_default(use);
     }
-    if (use->n_strongest == 0 || !isfinite(use->missing_rss_dbm)) {
+    if (!isfinite(use->missing_rss_dbm)) {
         return TRK_E_ARG;
     }
     st = trk_prv_meas_check(m);
     if (st != TRK_OK) {
         return st;
     }
-    *np = trk_prv_pairs_build(site, m, use->n_strongest, pairs, &out->n_unknown_aps);
+    /* The baselines see every reading as measured (no plausibility range): they are the
+     * seed's methods, kept for comparison. */
+    *np = trk_prv_pairs_build(site, m, use->n_strongest, -INFINITY, INFINITY, pairs,
+                              &out->n_unknown_aps, &implausible);
     out->n_pairs = *np;
     return *np == 0 ? TRK_E_EMPTY : TRK_OK;
 }

@@ -1,5 +1,5 @@
 /* From a measurement to the (tag, AP) pairs the cost runs over: id mapping, per-AP offset,
- * N strongest per tag (seed sec. 2.5.1). */
+ * plausibility range, optionally the N strongest per tag (seed sec. 2.5.1). */
 #include <math.h>
 #include "tracker_int.h"
 
@@ -45,9 +45,10 @@ static int prv_ap_index(const trk_site_t *site, uint32_t id)
 }
 
 uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest,
-                             trk_prv_pair_t *pairs, uint32_t *n_unknown)
+                             float rss_min, float rss_max, trk_prv_pair_t *pairs,
+                             uint32_t *n_unknown, uint32_t *n_implausible)
 {
-    uint32_t b, i, np = 0, unknown = 0;
+    uint32_t b, i, np = 0, unknown = 0, implausible = 0;
     for (b = 0; b < m->n_tags; b++) {
         const trk_meas_tag_t *tg = &m->tags[b];
         trk_prv_pair_t tmp[TRK_MAX_MEAS_APS];
@@ -58,6 +59,12 @@ uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32
             uint32_t j;
             if (a < 0) {
                 unknown++;
+                continue;
+            }
+            /* A reading no radio can produce (a sniffer glitch) is not evidence of anything:
+             * dropped before it can pull a path, and counted. */
+            if (!(tg->ap[i].rss_dbm >= rss_min && tg->ap[i].rss_dbm <= rss_max)) {
+                implausible++;
                 continue;
             }
             p.ap = (uint16_t)a;
@@ -73,11 +80,12 @@ uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32
             tmp[j] = p;
             nt++;
         }
-        keep = nt < n_strongest ? nt : n_strongest;
+        keep = (n_strongest == 0 || nt < n_strongest) ? nt : n_strongest;
         for (i = 0; i < keep; i++) {
             pairs[np++] = tmp[i];
         }
     }
     *n_unknown = unknown;
+    *n_implausible = implausible;
     return np;
 }

@@ -23,6 +23,10 @@ static size_t prv_layout(uint32_t cap, trk_scratch_t *s, unsigned char *base)
     off = prv_round(off + n * sizeof(trk_prv_entry_t));
     if (s != NULL) s->fb = (trk_prv_entry_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_entry_t));
+    if (s != NULL) s->pred = (trk_prv_pred_t *)(void *)(base + off);
+    off = prv_round(off + n * sizeof(trk_prv_pred_t));
+    if (s != NULL) s->prev = (uint32_t *)(void *)(base + off);
+    off = prv_round(off + n * sizeof(uint32_t));
     return off;
 }
 

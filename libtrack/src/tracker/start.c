@@ -95,16 +95,30 @@ static uint32_t prv_snap(const trk_site_t *site, float x, float y, uint8_t floor
     return best != TRK_CELL_NONE ? best : prv_snap_scan(site, x, y, floor);
 }
 
-uint32_t trk_prv_start_cells(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n,
-                             float missing_c, uint32_t levels, float spacing_m, uint32_t *cells)
+uint32_t trk_prv_locate(const trk_site_t *site, float x, float y, uint8_t floor, int *inside)
+{
+    uint32_t c = prv_snap(site, x, y, floor);
+    const trk_cell_t *cl = &site->cells[c];
+    float half = 0.5f * site->cell_size_m;
+    if (site->floors != NULL && site->grid_map != NULL && floor < site->n_floors && half > 0.0f) {
+        const trk_floor_t *f = &site->floors[floor];
+        float gx = floorf((x - f->x0) / site->cell_size_m), gy = floorf((y - f->y0) / site->cell_size_m);
+        *inside = gx >= 0.0f && gy >= 0.0f && gx < (float)f->nx && gy < (float)f->ny &&
+                  site->grid_map[f->map_first + (uint32_t)gy * f->nx + (uint32_t)gx] == c;
+    } else {
+        *inside = half > 0.0f && fabsf(cl->x - x) <= half && fabsf(cl->y - y) <= half;
+    }
+    return c;
+}
+
+uint32_t trk_prv_start_around(const trk_site_t *site, uint32_t fix, uint32_t levels,
+                              float spacing_m, uint32_t *cells)
 {
     /* cos/sin of k * 45 degrees, exact to float precision. */
     static const float dir[8][2] = {
         {1.0f, 0.0f}, {0.70710678f, 0.70710678f}, {0.0f, 1.0f}, {-0.70710678f, 0.70710678f},
         {-1.0f, 0.0f}, {-0.70710678f, -0.70710678f}, {0.0f, -1.0f}, {0.70710678f, -0.70710678f}
     };
-    double mse;
-    uint32_t fix = trk_prv_basic_cell(site, pairs, n, missing_c, &mse);
     const trk_cell_t *fc = &site->cells[fix];
     uint32_t count = 0, lv, k, j;
     cells[count++] = fix;

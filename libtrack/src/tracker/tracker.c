@@ -7,35 +7,6 @@
 #define PRV_NO_PARENT 0xFFFFu
 #define PRV_MAX_START (1u + 8u * TRK_TRACKER_MAX_START_LEVELS)
 
-/* Heading from the last estimates (seed eq. 3.5): current position minus the mean of the
- * previous K. Standing still keeps the last heading. */
-typedef struct prv_heading {
-    float x[TRK_TRACKER_HEADING_K];
-    float y[TRK_TRACKER_HEADING_K];
-    uint32_t n;
-    uint32_t pos;
-    float h;
-} prv_heading_t;
-
-struct trk_tracker {
-    trk_tracker_cfg_t cfg;
-    const trk_site_t *site;
-    double cost_offset;   /* the stored costs are relative to this, so float keeps precision */
-    double banked_s;      /* silence banked by empty updates, applied at the next real one */
-    double *slot_t;       /* [n_slots] time of the update held by each ring slot */
-    float *cost;          /* [MP] costs of the newest slot's paths (relative) */
-    uint32_t *slot_n;     /* [n_slots] paths in each slot */
-    uint32_t *cells;      /* [n_slots * MP] end cell of every kept path */
-    uint16_t *parent;     /* [n_slots * MP] index of its path in the previous slot */
-    uint32_t n_slots;     /* lag + 1 */
-    uint32_t head;        /* newest slot */
-    uint32_t best;        /* cheapest path of the newest slot */
-    uint32_t n_pending;   /* updates whose smoothed position has not been emitted */
-    uint32_t started;
-    prv_heading_t h_rt;
-    prv_heading_t h_sm;
-};
-
 /* ---- settings and memory ---------------------------------------------------------------- */
 
 void trk_tracker_cfg_default(trk_tracker_cfg_t *cfg)
@@ -49,19 +20,36 @@ void trk_tracker_cfg_default(trk_tracker_cfg_t *cfg)
     cfg->restart_gap_s = TRK_TRACKER_DEFAULT_RESTART_GAP_S;
     cfg->gate_mse_db2 = 0.0f;
     cfg->missing_rss_dbm = TRK_TRACKER_DEFAULT_MISSING_RSS_DBM;
+    cfg->rss_sigma_db = TRK_TRACKER_DEFAULT_RSS_SIGMA_DB;
+    cfg->rss_sigma_auto = TRK_TRACKER_DEFAULT_RSS_SIGMA_AUTO;
+    cfg->rss_clip_sigma = TRK_TRACKER_DEFAULT_RSS_CLIP_SIGMA;
+    cfg->motion_sigma_m = TRK_TRACKER_DEFAULT_MOTION_SIGMA_M;
+    cfg->rss_min_dbm = TRK_TRACKER_DEFAULT_RSS_MIN_DBM;
+    cfg->rss_floor_dbm = TRK_TRACKER_DEFAULT_RSS_FLOOR_DBM;
+    cfg->rss_max_dbm = TRK_TRACKER_DEFAULT_RSS_MAX_DBM;
+    cfg->rss_norm = TRK_TRACKER_DEFAULT_RSS_NORM;
+    cfg->soft_rt = 1;
+    cfg->soft_smoothed = TRK_TRACKER_DEFAULT_SOFT_SMOOTHED;
     cfg->comp_fn = NULL;
     cfg->comp_user = NULL;
 }
 
 trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg)
 {
-    if (cfg == NULL || cfg->max_paths == 0 || cfg->n_strongest == 0) {
+    if (cfg == NULL || cfg->max_paths == 0 || cfg->soft_rt > 1u || cfg->soft_smoothed > 1u || cfg->rss_sigma_auto > 1u ||
+        cfg->rss_norm > TRK_RSS_NORM_SUM) {
         return TRK_E_ARG;
     }
     if (!isfinite(cfg->start_spacing_m) || cfg->start_spacing_m <= 0.0f ||
         !isfinite(cfg->restart_gap_s) || cfg->restart_gap_s < 0.0f ||
         !isfinite(cfg->gate_mse_db2) || cfg->gate_mse_db2 < 0.0f ||
-        !isfinite(cfg->missing_rss_dbm)) {
+        !isfinite(cfg->missing_rss_dbm) ||
+        !isfinite(cfg->rss_sigma_db) || cfg->rss_sigma_db <= 0.0f ||
+        !isfinite(cfg->rss_clip_sigma) || cfg->rss_clip_sigma < 0.0f ||
+        !isfinite(cfg->motion_sigma_m) || cfg->motion_sigma_m < 0.0f ||
+        !isfinite(cfg->rss_min_dbm) || !isfinite(cfg->rss_max_dbm) ||
+        !isfinite(cfg->rss_floor_dbm) ||
+        cfg->rss_min_dbm >= cfg->rss_max_dbm) {
         return TRK_E_ARG;
     }
     if (cfg->max_paths > TRK_TRACKER_MAX_PATHS || cfg->lag > TRK_TRACKER_MAX_LAG ||
@@ -85,6 +73,12 @@ static size_t prv_layout(const trk_tracker_cfg_t *cfg, trk_tracker_t *t, unsigne
     off = prv_round(off + slots * sizeof(double));
     if (t != NULL) t->cost = (float *)(void *)(base + off);
     off = prv_round(off + mp * sizeof(float));
+    if (t != NULL) t->wa = (float *)(void *)(base + off);
+    off = prv_round(off + mp * sizeof(float));
+    if (t != NULL) t->wb = (float *)(void *)(base + off);
+    off = prv_round(off + mp * sizeof(float));
+    if (t != NULL) t->prev_cell = (uint32_t *)(void *)(base + off);
+    off = prv_round(off + mp * sizeof(uint32_t));
     if (t != NULL) t->slot_n = (uint32_t *)(void *)(base + off);
     off = prv_round(off + slots * sizeof(uint32_t));
     if (t != NULL) t->cells = (uint32_t *)(void *)(base + off);
@@ -108,37 +102,6 @@ trk_status_t trk_tracker_mem_size(const trk_tracker_cfg_t *cfg, size_t *size)
     return TRK_OK;
 }
 
-static void prv_heading_reset(prv_heading_t *h)
-{
-    h->n = 0;
-    h->pos = 0;
-    h->h = NAN;
-}
-
-static float prv_heading_push(prv_heading_t *h, float x, float y)
-{
-    if (h->n > 0) {
-        float mx = 0.0f, my = 0.0f, dx, dy;
-        uint32_t i;
-        for (i = 0; i < h->n; i++) {
-            mx += h->x[i];
-            my += h->y[i];
-        }
-        dx = x - mx / (float)h->n;
-        dy = y - my / (float)h->n;
-        if (dx * dx + dy * dy > 1e-12f) {
-            h->h = atan2f(dy, dx);
-        }
-    }
-    h->x[h->pos] = x;
-    h->y[h->pos] = y;
-    h->pos = (h->pos + 1u) % TRK_TRACKER_HEADING_K;
-    if (h->n < TRK_TRACKER_HEADING_K) {
-        h->n++;
-    }
-    return h->h;
-}
-
 void trk_tracker_reset(trk_tracker_t *t)
 {
     if (t == NULL) {
@@ -150,8 +113,9 @@ void trk_tracker_reset(trk_tracker_t *t)
     t->cost_offset = 0.0;
     t->head = 0;
     t->best = 0;
-    prv_heading_reset(&t->h_rt);
-    prv_heading_reset(&t->h_sm);
+    t->last_k = 0;
+    trk_prv_heading_reset(&t->h_rt);
+    trk_prv_heading_reset(&t->h_sm);
 }
 
 trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cfg,
@@ -177,99 +141,45 @@ trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cf
     t->cfg = *cfg;
     t->site = site;
     t->n_slots = cfg->lag + 1u;
+    t->sigma_db = cfg->rss_sigma_db;
+    /* the running residual starts where rss_sigma_db puts it */
+    t->resid_db2 = (double)(cfg->rss_sigma_db / TRK_TRACKER_SIGMA_AUTO_GAIN) *
+                   (double)(cfg->rss_sigma_db / TRK_TRACKER_SIGMA_AUTO_GAIN);
     trk_tracker_reset(t);
     *out = t;
     return TRK_OK;
 }
 
-/* ---- outputs ------------------------------------------------------------------------------ */
-
-static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uint8_t kind,
-                         trk_position_t *p)
-{
-    const trk_cell_t *c = &t->site->cells[cell];
-    p->t = time;
-    p->cost = t->cost_offset + (double)t->cost[t->best];
-    p->entity = t->cfg.entity;
-    p->cell = cell;
-    p->x = c->x;
-    p->y = c->y;
-    p->heading = NAN;
-    p->room = c->room;
-    p->kind = kind;
-    p->floor = c->floor;
-}
-
-static uint32_t prv_prev_slot(const trk_tracker_t *t, uint32_t slot)
-{
-    return slot == 0 ? t->n_slots - 1u : slot - 1u;
-}
-
-/* Writes the best path's positions for the n_pending oldest-unemitted updates, in time order. */
-static uint32_t prv_flush_into(trk_tracker_t *t, trk_position_t *pos)
-{
-    uint32_t n = t->n_pending, d, slot = t->head, idx = t->best;
-    size_t mp = t->cfg.max_paths;
-    for (d = 0; d < n; d++) {
-        prv_position(t, t->cells[slot * mp + idx], t->slot_t[slot], TRK_KIND_SMOOTHED, &pos[n - 1u - d]);
-        if (d + 1u < n) {
-            idx = t->parent[slot * mp + idx];
-            slot = prv_prev_slot(t, slot);
-        }
-    }
-    for (d = 0; d < n; d++) {
-        pos[d].heading = prv_heading_push(&t->h_sm, pos[d].x, pos[d].y);
-    }
-    t->n_pending = 0;
-    return n;
-}
-
-/* After every committed update: the RT output and, once L updates are pending, the smoothed
- * position of the oldest of them (read back through L backpointers). */
-static void prv_publish(trk_tracker_t *t, trk_update_out_t *out)
-{
-    size_t mp = t->cfg.max_paths;
-    uint32_t head = t->head;
-    prv_position(t, t->cells[head * mp + t->best], t->slot_t[head], TRK_KIND_RT, &out->rt);
-    out->rt.heading = prv_heading_push(&t->h_rt, out->rt.x, out->rt.y);
-    out->has_rt = 1;
-    out->n_paths = t->slot_n[head];
-    if (t->n_pending > t->cfg.lag) {
-        uint32_t d, slot = head, idx = t->best;
-        trk_position_t *p = &out->smoothed[out->n_smoothed++];
-        for (d = 0; d < t->cfg.lag; d++) {
-            idx = t->parent[slot * mp + idx];
-            slot = prv_prev_slot(t, slot);
-        }
-        prv_position(t, t->cells[slot * mp + idx], t->slot_t[slot], TRK_KIND_SMOOTHED, p);
-        p->heading = prv_heading_push(&t->h_sm, p->x, p->y);
-        t->n_pending--;
-    }
-}
-
 /* ---- the update ------------------------------------------------------------------------------ */
 
-/* MSE [dB^2] of one candidate; the compensation hook (eq. 3.9) shifts each measured value. */
-static float prv_emission(const trk_tracker_t *t, uint32_t cell, uint32_t prev_cell,
-                          const trk_prv_pair_t *pairs, uint32_t np, float missing_c, float scale)
+/* The per-update constants of the cost (docs/tracker.md, "The cost"). */
+typedef struct prv_costs {
+    float missing_c;  /* missing_rss_dbm [centi-dBm] */
+    float floor_c;    /* rss_floor_dbm [centi-dBm] (-inf: no floor) */
+    float clip2_c;    /* (rss_clip_sigma sigma)^2 [centi-dB^2], +inf without clipping */
+    float to_mse;     /* sum of squares [centi-dB^2] -> mean [dB^2] */
+    float to_nats;    /* mean [dB^2] -> nats: 1 / (2 sigma^2) */
+} prv_costs_t;
+
+static void prv_costs(const trk_tracker_cfg_t *cfg, float sigma_db, uint32_t np, prv_costs_t *c)
 {
-    const trk_site_t *site = t->site;
-    trk_prv_pair_t shifted[TRK_PRV_MAX_PAIRS];
-    uint32_t i;
-    if (t->cfg.comp_fn == NULL) {
-        return trk_prv_sse_c(site, cell, pairs, np, missing_c) * scale;
+    float clip_c = cfg->rss_clip_sigma * sigma_db * (float)TRK_RSS_SCALE;
+    c->missing_c = cfg->missing_rss_dbm * (float)TRK_RSS_SCALE;
+    c->floor_c = cfg->rss_floor_dbm > -1000.0f ? cfg->rss_floor_dbm * (float)TRK_RSS_SCALE : -INFINITY;
+    c->clip2_c = cfg->rss_clip_sigma > 0.0f ? clip_c * clip_c : INFINITY;
+    c->to_mse = 1.0f / ((float)TRK_RSS_SCALE * (float)TRK_RSS_SCALE * (float)np);
+    c->to_nats = 1.0f / (2.0f * sigma_db * sigma_db);
+    if (cfg->rss_norm == TRK_RSS_NORM_SQRT) {
+        c->to_nats *= sqrtf((float)np);
+    } else if (cfg->rss_norm == TRK_RSS_NORM_SUM) {
+        c->to_nats *= (float)np;
     }
-    for (i = 0; i < np; i++) {
-        shifted[i] = pairs[i];
-        shifted[i].m_c -= t->cfg.comp_fn(t->cfg.comp_user, site, cell, prev_cell, pairs[i].tag,
-                                         pairs[i].ap) * (float)TRK_RSS_SCALE;
-    }
-    return trk_prv_sse_c(site, cell, shifted, np, missing_c) * scale;
 }
 
-/* Makes the first kept[0..n) candidates the newest ring slot (n <= MP, already selected). */
-static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, uint32_t n, double time,
-                       int first)
+/* Makes the first kept[0..n) candidates the newest ring slot (n <= MP, already selected).
+ * prev[i] is the cell of candidate i's parent (the cell itself at a start). */
+static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, const uint32_t *prev,
+                       uint32_t n, double time, int first)
 {
     size_t mp = t->cfg.max_paths, base;
     uint32_t i, best = 0, slot;
@@ -286,6 +196,7 @@ static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, uint32_t n
     for (i = 0; i < n; i++) {
         t->cells[base + i] = kept[i].cell;
         t->parent[base + i] = first ? (uint16_t)PRV_NO_PARENT : (uint16_t)kept[i].origin;
+        t->prev_cell[i] = prev[i];
         t->cost[i] = kept[i].cost - min_c;
     }
     t->slot_n[slot] = n;
@@ -299,28 +210,34 @@ static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, uint32_t n
 static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *pairs,
                       uint32_t np, double time, trk_update_out_t *out)
 {
-    uint32_t cells[PRV_MAX_START], n, i, keep;
-    float missing_c = t->cfg.missing_rss_dbm * (float)TRK_RSS_SCALE;
-    float scale = 1.0f / ((float)TRK_RSS_SCALE * (float)TRK_RSS_SCALE * (float)np);
+    uint32_t cells[PRV_MAX_START], n, i, keep, fix;
     trk_prv_entry_t *e = s->fa;
-    n = trk_prv_start_cells(t->site, pairs, np, missing_c, t->cfg.start_levels,
-                            t->cfg.start_spacing_m, cells);
+    prv_costs_t k;
+    prv_costs(&t->cfg, t->sigma_db, np, &k);
+    /* The fix sees the same corrected, robust cost as the updates: a tag offset or a body
+     * model that moves the track must move its start too. */
+    fix = trk_prv_cost_fix(&t->cfg, t->site, pairs, np, k.missing_c, k.floor_c, k.clip2_c);
+    n = trk_prv_start_around(t->site, fix, t->cfg.start_levels, t->cfg.start_spacing_m, cells);
     for (i = 0; i < n; i++) {
         e[i].cell = cells[i];
         e[i].origin = 0;
-        e[i].cost = prv_emission(t, cells[i], cells[i], pairs, np, missing_c, scale);
+        e[i].cost = trk_prv_cost_sse(&t->cfg, t->site, cells[i], cells[i], pairs, np, k.missing_c, k.floor_c, k.clip2_c) * k.to_mse * k.to_nats;
     }
     keep = n < t->cfg.max_paths ? n : t->cfg.max_paths;
     trk_prv_select(e, n, keep);
+    for (i = 0; i < keep; i++) {
+        s->prev[i] = e[i].cell;
+    }
     t->n_pending = 0;
     t->banked_s = 0.0;
-    prv_heading_reset(&t->h_rt);
-    prv_heading_reset(&t->h_sm);
-    prv_commit(t, e, keep, time, 1);
+    t->last_k = 0;
+    trk_prv_heading_reset(&t->h_rt);
+    trk_prv_heading_reset(&t->h_sm);
+    prv_commit(t, e, s->prev, keep, time, 1);
     t->started = 1;
     out->restarted = 1;
     out->steps = 0;
-    prv_publish(t, out);
+    trk_prv_publish(t, out);
 }
 
 static uint32_t prv_steps(const trk_site_t *site, double dt)
@@ -342,26 +259,55 @@ static uint32_t prv_steps(const trk_site_t *site, double dt)
     return (uint32_t)k;
 }
 
+/* Constant-velocity predictions of the kept paths for an update of k steps: the velocity per
+ * step is the path's last move over the last update's steps; the allowed miss grows with k
+ * (sigma k), so a gap weakens the term instead of forcing a long straight extrapolation. */
+static void prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
+{
+    const trk_cell_t *cells = t->site->cells;
+    size_t base = (size_t)t->head * t->cfg.max_paths;
+    uint32_t i, n = t->slot_n[t->head];
+    float sk = t->cfg.motion_sigma_m * (float)k;
+    float w = (t->last_k > 0 && sk > 0.0f) ? 1.0f / (2.0f * sk * sk) : 0.0f;
+    float f = t->last_k > 0 ? (float)k / (float)t->last_k : 0.0f;
+    for (i = 0; i < n; i++) {
+        const trk_cell_t *c1 = &cells[t->cells[base + i]], *c0 = &cells[t->prev_cell[i]];
+        s->pred[i].x = c1->x + f * (c1->x - c0->x);
+        s->pred[i].y = c1->y + f * (c1->y - c0->y);
+        s->pred[i].w = w;
+    }
+}
+
 /* Applies the reach relation once to in[0..nin): per reached cell the cheapest incoming cost
- * and its origin (s->cell). Returns the reached count (cells in s->touched); the caller
- * releases them with trk_prv_scratch_release() once it has read them. */
+ * and its origin (s->cell). With motion set, each edge also pays the origin path's miss of
+ * its constant-velocity prediction (the last step of an update). Returns the reached count
+ * (cells in s->touched); the caller releases them with trk_prv_scratch_release(). */
 static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
-                           uint32_t nin)
+                           uint32_t nin, int motion)
 {
     uint32_t nt = 0, i;
     uint32_t *touched = s->touched;
     trk_prv_cell_t *cell = s->cell;
     const uint32_t *off = site->reach_off, *idx = site->reach_idx;
+    const trk_cell_t *cells = site->cells;
     for (i = 0; i < nin; i++) {
         uint32_t c = in[i].cell, o = in[i].origin, j, end = off[c + 1u];
         float cc = in[i].cost;
+        const trk_prv_pred_t *pr = &s->pred[o];
+        int mv = motion && pr->w > 0.0f;
         for (j = off[c]; j < end; j++) {
-            trk_prv_cell_t *p = &cell[idx[j]];
-            if (cc < p->best) {
+            uint32_t r = idx[j];
+            trk_prv_cell_t *p = &cell[r];
+            float v = cc;
+            if (mv) {
+                float dx = cells[r].x - pr->x, dy = cells[r].y - pr->y;
+                v += (dx * dx + dy * dy) * pr->w;
+            }
+            if (v < p->best) {
                 if (p->best == INFINITY) {
-                    touched[nt++] = idx[j];
+                    touched[nt++] = r;
                 }
-                p->best = cc;
+                p->best = v;
                 p->from = o;
             }
         }
@@ -369,14 +315,35 @@ static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_p
     return nt;
 }
 
+/* rss_sigma_auto: how far the readings are from the map where the track is tells how much
+ * one reading can be trusted against the motion prior. A low-noise site (many packets per
+ * window, a surveyed map) then follows its readings cell by cell; a noisy one leans on the
+ * motion model. A running mean over ~10 updates, so one bad window moves it little; it
+ * starts from rss_sigma_db and is a plain mean until 10 updates are in. */
+static void prv_sigma_follow(trk_tracker_t *t, const trk_site_t *site, uint32_t cell,
+                             const trk_prv_pair_t *pairs, uint32_t np, const prv_costs_t *kc)
+{
+    float mse = trk_prv_cost_sse(&t->cfg, site, cell, t->prev_cell[t->best], pairs, np,
+                                 kc->missing_c, kc->floor_c, kc->clip2_c) * kc->to_mse;
+    float s;
+    /* a plain mean over the first 10 updates, then a running mean over about 10 */
+    t->n_resid += t->n_resid < 10u;
+    t->resid_db2 += ((double)mse - t->resid_db2) / (double)t->n_resid;
+    s = TRK_TRACKER_SIGMA_AUTO_GAIN * sqrtf((float)t->resid_db2);
+    if (s < TRK_TRACKER_SIGMA_AUTO_MIN_DB) {
+        s = TRK_TRACKER_SIGMA_AUTO_MIN_DB;
+    }
+    t->sigma_db = s < t->cfg.rss_sigma_db ? s : t->cfg.rss_sigma_db;
+}
+
 trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_meas_t *m,
                                 double dt_s, trk_update_out_t *out)
 {
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
-    uint32_t np, unknown = 0, k, step, nin, nc = 0, i, keep;
+    uint32_t np, unknown = 0, implausible = 0, k, step, nin, nc = 0, i, keep;
     const trk_site_t *site;
     trk_prv_entry_t *in, *ob;
-    float missing_c, scale, gate;
+    prv_costs_t kc;
     size_t mp, base;
     double total;
     trk_status_t st;
@@ -397,10 +364,13 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     out->has_rt = 0;
     out->restarted = 0;
     out->steps = 0;
+    out->n_clipped = 0;
     out->n_paths = t->started ? t->slot_n[t->head] : 0u;
-    np = trk_prv_pairs_build(site, m, t->cfg.n_strongest, pairs, &unknown);
+    np = trk_prv_pairs_build(site, m, t->cfg.n_strongest, t->cfg.rss_min_dbm, t->cfg.rss_max_dbm,
+                             pairs, &unknown, &implausible);
     out->n_pairs = np;
     out->n_unknown_aps = unknown;
+    out->n_implausible = implausible;
 
     if (np == 0) {
         if (t->started) {
@@ -408,15 +378,16 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
         }
         return TRK_OK;
     }
+    prv_costs(&t->cfg, t->sigma_db, np, &kc);
     if (!t->started) {
         prv_start(t, s, pairs, np, m->t, out);
-        return TRK_OK;
+        goto done;
     }
     total = t->banked_s + dt_s;
     if (t->cfg.restart_gap_s > 0.0f && total >= (double)t->cfg.restart_gap_s) {
-        out->n_smoothed = prv_flush_into(t, out->smoothed);
+        out->n_smoothed = trk_prv_flush_into(t, out->smoothed);
         prv_start(t, s, pairs, np, m->t, out);
-        return TRK_OK;
+        goto done;
     }
     t->banked_s = 0.0;
 
@@ -430,12 +401,10 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
         in[i].cell = t->cells[base + i];
         in[i].origin = i;
     }
-    missing_c = t->cfg.missing_rss_dbm * (float)TRK_RSS_SCALE;
-    scale = 1.0f / ((float)TRK_RSS_SCALE * (float)TRK_RSS_SCALE * (float)np);
-    gate = t->cfg.gate_mse_db2;
+    prv_predict(t, s, k);
     ob = s->fb;
     for (step = 1; step <= k; step++) {
-        uint32_t nt = prv_expand(site, s, in, nin);
+        uint32_t nt = prv_expand(site, s, in, nin, step == k);
         const uint32_t *touched = s->touched;
         const trk_prv_cell_t *cell = s->cell;
         ob = (in == s->fa) ? s->fb : s->fa;
@@ -462,11 +431,12 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
         }
         for (i = 0; i < nt; i++) {
             uint32_t r = touched[i], o = cell[r].from;
-            float e = prv_emission(t, r, t->cells[base + o], pairs, np, missing_c, scale);
-            if (gate > 0.0f && e > gate) {
+            float mse = trk_prv_cost_sse(&t->cfg, site, r, t->cells[base + o], pairs, np,
+                                         kc.missing_c, kc.floor_c, kc.clip2_c) * kc.to_mse;
+            if (t->cfg.gate_mse_db2 > 0.0f && mse > t->cfg.gate_mse_db2) {
                 continue;
             }
-            ob[nc].cost = cell[r].best + e;
+            ob[nc].cost = cell[r].best + mse * kc.to_nats;
             ob[nc].cell = r;
             ob[nc].origin = o;
             nc++;
@@ -476,15 +446,27 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     out->steps = k;
     if (nc == 0) {
         /* No path survived the gate: the track is lost, start over from this measurement. */
-        out->n_smoothed = prv_flush_into(t, out->smoothed);
+        out->n_smoothed = trk_prv_flush_into(t, out->smoothed);
         prv_start(t, s, pairs, np, m->t, out);
         out->steps = k;
-        return TRK_OK;
+        goto done;
     }
     keep = nc < t->cfg.max_paths ? nc : t->cfg.max_paths;
     trk_prv_select(ob, nc, keep);
-    prv_commit(t, ob, keep, m->t, 0);
-    prv_publish(t, out);
+    for (i = 0; i < keep; i++) {
+        s->prev[i] = t->cells[base + ob[i].origin];
+    }
+    prv_commit(t, ob, s->prev, keep, m->t, 0);
+    t->last_k = k;
+    trk_prv_publish(t, out);
+done:
+    if (t->cfg.rss_clip_sigma > 0.0f) {
+        out->n_clipped = trk_prv_cost_clipped(&t->cfg, site, out->best.cell,
+                                              t->prev_cell[t->best], pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c);
+    }
+    if (t->cfg.rss_sigma_auto) {
+        prv_sigma_follow(t, site, out->best.cell, pairs, np, &kc);
+    }
     return TRK_OK;
 }
 
@@ -496,7 +478,7 @@ trk_status_t trk_tracker_flush(trk_tracker_t *t, trk_position_t *pos, uint32_t c
     if (t->started && cap < t->n_pending) {
         return TRK_E_NOMEM;
     }
-    *n = t->started ? prv_flush_into(t, pos) : 0u;
+    *n = t->started ? trk_prv_flush_into(t, pos) : 0u;
     trk_tracker_reset(t);
     return TRK_OK;
 }
@@ -506,7 +488,8 @@ trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_c
                                      uint32_t *n)
 {
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
-    uint32_t tmp[PRV_MAX_START], np, unknown, cnt, i;
+    uint32_t tmp[PRV_MAX_START], np, unknown, implausible, cnt, i, fix;
+    prv_costs_t k;
     trk_status_t st;
     if (site == NULL || m == NULL || cells == NULL || n == NULL || site->n_cells == 0) {
         return TRK_E_ARG;
@@ -519,12 +502,14 @@ trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_c
     if (st != TRK_OK) {
         return st;
     }
-    np = trk_prv_pairs_build(site, m, cfg->n_strongest, pairs, &unknown);
+    np = trk_prv_pairs_build(site, m, cfg->n_strongest, cfg->rss_min_dbm, cfg->rss_max_dbm, pairs,
+                             &unknown, &implausible);
     if (np == 0) {
         return TRK_E_EMPTY;
     }
-    cnt = trk_prv_start_cells(site, pairs, np, cfg->missing_rss_dbm * (float)TRK_RSS_SCALE,
-                              cfg->start_levels, cfg->start_spacing_m, tmp);
+    prv_costs(cfg, cfg->rss_sigma_db, np, &k);
+    fix = trk_prv_cost_fix(cfg, site, pairs, np, k.missing_c, k.floor_c, k.clip2_c);
+    cnt = trk_prv_start_around(site, fix, cfg->start_levels, cfg->start_spacing_m, tmp);
     if (cap < cnt) {
         return TRK_E_NOMEM;
     }

@@ -34,6 +34,13 @@ typedef struct trk_prv_cell {
     uint32_t from;
 } trk_prv_cell_t;
 
+/* Constant-velocity prediction of one kept path for the motion term: where it is expected
+ * after this update's k steps and the weight 1 / (2 (k sigma)^2) of the squared miss
+ * (w = 0: no velocity known yet, no term). */
+typedef struct trk_prv_pred {
+    float x, y, w;
+} trk_prv_pred_t;
+
 struct trk_scratch {
     uint32_t cap_cells;
     uint32_t reserved;
@@ -41,24 +48,91 @@ struct trk_scratch {
     uint32_t *touched;     /* [cap] cells reached in this step, in first-touch order */
     trk_prv_entry_t *fa;   /* [cap] frontier / candidate buffers */
     trk_prv_entry_t *fb;
+    trk_prv_pred_t *pred;  /* [cap] per kept path (a slot never holds more paths than cells) */
+    uint32_t *prev;        /* [cap] per newly kept path: the cell of its parent */
+};
+
+/* Heading from the last estimates (seed eq. 3.5): current position minus the mean of the
+ * previous K. Standing still keeps the last heading. */
+typedef struct trk_prv_heading {
+    float x[TRK_TRACKER_HEADING_K];
+    float y[TRK_TRACKER_HEADING_K];
+    uint32_t n;
+    uint32_t pos;
+    float h;
+} trk_prv_heading_t;
+
+struct trk_tracker {
+    trk_tracker_cfg_t cfg;
+    const trk_site_t *site;
+    double cost_offset;   /* the stored costs are relative to this, so float keeps precision */
+    double banked_s;      /* silence banked by empty updates, applied at the next real one */
+    double *slot_t;       /* [n_slots] time of the update held by each ring slot */
+    float *cost;          /* [MP] costs of the newest slot's paths (relative) */
+    float *wa;            /* [MP] soft-output weights, per path of one slot */
+    float *wb;            /* [MP] the same for the slot before */
+    uint32_t *prev_cell;  /* [MP] cell of each newest path's parent (its end one update back) */
+    uint32_t *slot_n;     /* [n_slots] paths in each slot */
+    uint32_t *cells;      /* [n_slots * MP] end cell of every kept path */
+    uint16_t *parent;     /* [n_slots * MP] index of its path in the previous slot */
+    uint32_t n_slots;     /* lag + 1 */
+    uint32_t head;        /* newest slot */
+    uint32_t best;        /* cheapest path of the newest slot */
+    uint32_t n_pending;   /* updates whose smoothed position has not been emitted */
+    uint32_t started;
+    uint32_t last_k;      /* reach steps of the newest update; 0 right after a start */
+    float sigma_db;       /* the RSS sigma in use (rss_sigma_auto: follows the readings) */
+    double resid_db2;     /* running mean of the per-reading squared difference at the best end */
+    uint32_t n_resid;     /* updates in resid_db2, at most 10 */
+    trk_prv_heading_t h_rt;
+    trk_prv_heading_t h_sm;
 };
 
 /* Validates counts and RSS values of a measurement. TRK_E_ARG on error. */
 trk_status_t trk_prv_meas_check(const trk_meas_t *m);
 
-/* Maps AP ids, adds offsets and keeps the n_strongest readings of every tag.
+/* Maps AP ids, adds offsets, drops readings outside [rss_min, rss_max] dBm (counted in
+ * *n_implausible) and keeps the n_strongest (0 = all) readings of every tag.
  * Returns the number of pairs written to pairs[TRK_PRV_MAX_PAIRS]. */
 uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest,
-                             trk_prv_pair_t *pairs, uint32_t *n_unknown);
+                             float rss_min, float rss_max, trk_prv_pair_t *pairs,
+                             uint32_t *n_unknown, uint32_t *n_implausible);
 
 /* Basic fingerprinting over all cells; returns the best cell, its MSE [dB^2] in *mse. */
 uint32_t trk_prv_basic_cell(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n,
                             float missing_c, double *mse);
 
-/* Robust start cells around the basic fix (deduplicated, fix first); returns the count.
+/* Robust start cells around the cell fix (deduplicated, fix first); returns the count.
  * cells must hold 1 + 8 * levels entries. */
-uint32_t trk_prv_start_cells(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n,
-                             float missing_c, uint32_t levels, float spacing_m, uint32_t *cells);
+uint32_t trk_prv_start_around(const trk_site_t *site, uint32_t fix, uint32_t levels,
+                              float spacing_m, uint32_t *cells);
+
+/* Nearest cell of the floor to (x, y) (ties to the lowest index). *inside is 1 if the point
+ * lies in that cell's grid square (sites without a grid map: within half a cell of its
+ * centre in x and y). */
+uint32_t trk_prv_locate(const trk_site_t *site, float x, float y, uint8_t floor, int *inside);
+
+/* Sum over pairs of min(d^2, clip2_c) [centi-dB^2] at cell c, the measured values shifted
+ * by the compensation hook of cfg (evaluated at cell, prev_cell). */
+float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
+                       uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np,
+                       float missing_c, float floor_c, float clip2_c);
+
+/* Pairs whose squared difference at cell exceeds clip2_c (compensated like the cost). */
+uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
+                              uint32_t cell, uint32_t prev_cell, const trk_prv_pair_t *pairs,
+                              uint32_t np, float missing_c, float floor_c, float clip2_c);
+
+/* The cell minimising trk_prv_cost_sse over the whole site, the compensation hook evaluated
+ * with prev_cell == cell (ties to the lowest index): the basic fix every correction reaches. */
+uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
+                          const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
+                          float floor_c, float clip2_c);
+
+/* Output side (output.c): heading estimator, RT / best / smoothed positions, flush. */
+void trk_prv_heading_reset(trk_prv_heading_t *h);
+void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out);
+uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos);
 
 /* Rearranges a[0..n) so that a[0..k) are the k smallest by (cost, cell). */
 void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
@@ -72,6 +146,45 @@ static inline float trk_prv_sq(const int16_t *row, const trk_prv_pair_t *p, floa
     int16_t r = row[p->ap];
     float d = p->m_c - ((r == TRK_RSS_NONE) ? missing_c : (float)r);
     return d * d;
+}
+
+/* The tracker's squared difference: the reference is raised to the floor first. A radio hears
+ * a tag near its sensitivity only when the packet happens to arrive stronger than average,
+ * so a weak reading says "about the floor or below", not "exactly the map's value". */
+static inline float trk_prv_sq_floor(const int16_t *row, const trk_prv_pair_t *p, float missing_c,
+                                     float floor_c)
+{
+    int16_t r = row[p->ap];
+    float ref = (r == TRK_RSS_NONE) ? missing_c : (float)r;
+    float d = p->m_c - (ref > floor_c ? ref : floor_c);
+    return d * d;
+}
+
+/* The same, truncated at clip2 (a bounded penalty: one wild reading cannot dominate). */
+static inline float trk_prv_sq_clip(const int16_t *row, const trk_prv_pair_t *p, float missing_c,
+                                    float floor_c, float clip2)
+{
+    float d2 = trk_prv_sq_floor(row, p, missing_c, floor_c);
+    return d2 < clip2 ? d2 : clip2;
+}
+
+/* Sum of truncated squared differences at cell c, four partial sums as trk_prv_sse_c. */
+static inline float trk_prv_sse_clip_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p,
+                                       uint32_t n, float missing_c, float floor_c, float clip2)
+{
+    const int16_t *row = site->rss + (size_t)c * site->n_aps;
+    float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
+    uint32_t i = 0;
+    for (; i + 4u <= n; i += 4u) {
+        s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
+        s1 += trk_prv_sq_clip(row, &p[i + 1u], missing_c, floor_c, clip2);
+        s2 += trk_prv_sq_clip(row, &p[i + 2u], missing_c, floor_c, clip2);
+        s3 += trk_prv_sq_clip(row, &p[i + 3u], missing_c, floor_c, clip2);
+    }
+    for (; i < n; i++) {
+        s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
+    }
+    return (s0 + s1) + (s2 + s3);
 }
 
 /* Sum of squared differences [centi-dB^2] between the pairs and the radio map at cell c.

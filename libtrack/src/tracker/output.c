@@ -1,0 +1,186 @@
+/* What a tracker publishes: the real-time position (soft: the cost-weighted mean of the kept
+ * paths' ends; or the end of the cheapest path), the cheapest path's end, and the fixed-lag
+ * smoothed position read back through the ring of backpointers. */
+#include <math.h>
+#include "tracker_int.h"
+
+/* Paths more than this many nats above the best weigh < 1e-13 in a soft mean: skipped. */
+#define PRV_SOFT_MAX_NATS 30.0f
+
+void trk_prv_heading_reset(trk_prv_heading_t *h)
+{
+    h->n = 0;
+    h->pos = 0;
+    h->h = NAN;
+}
+
+static float prv_heading_push(trk_prv_heading_t *h, float x, float y)
+{
+    if (h->n > 0) {
+        float mx = 0.0f, my = 0.0f, dx, dy;
+        uint32_t i;
+        for (i = 0; i < h->n; i++) {
+            mx += h->x[i];
+            my += h->y[i];
+        }
+        dx = x - mx / (float)h->n;
+        dy = y - my / (float)h->n;
+        if (dx * dx + dy * dy > 1e-12f) {
+            h->h = atan2f(dy, dx);
+        }
+    }
+    h->x[h->pos] = x;
+    h->y[h->pos] = y;
+    h->pos = (h->pos + 1u) % TRK_TRACKER_HEADING_K;
+    if (h->n < TRK_TRACKER_HEADING_K) {
+        h->n++;
+    }
+    return h->h;
+}
+
+static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uint8_t kind,
+                         trk_position_t *p)
+{
+    const trk_cell_t *c = &t->site->cells[cell];
+    p->t = time;
+    p->cost = t->cost_offset + (double)t->cost[t->best];
+    p->entity = t->cfg.entity;
+    p->cell = cell;
+    p->x = c->x;
+    p->y = c->y;
+    p->heading = NAN;
+    p->room = c->room;
+    p->kind = kind;
+    p->floor = c->floor;
+}
+
+/* Turns p (a cell position on the best path) into the weighted mean of cells[0..n) with
+ * weights w. The mean of several modes can fall on a wall or outside the plan: it is then
+ * placed on the nearest walkable cell's centre (same floor as the best path), so a published
+ * position is always somewhere a person can be. */
+static void prv_soften(const trk_tracker_t *t, const uint32_t *cells, const float *w, uint32_t n,
+                       trk_position_t *p)
+{
+    const trk_site_t *site = t->site;
+    double sx = 0.0, sy = 0.0, sw = 0.0;
+    uint32_t i, c;
+    int inside = 0;
+    for (i = 0; i < n; i++) {
+        if (w[i] > 0.0f) {
+            sx += (double)w[i] * site->cells[cells[i]].x;
+            sy += (double)w[i] * site->cells[cells[i]].y;
+            sw += (double)w[i];
+        }
+    }
+    if (!(sw > 0.0)) {
+        return;
+    }
+    c = trk_prv_locate(site, (float)(sx / sw), (float)(sy / sw), p->floor, &inside);
+    p->cell = c;
+    p->room = site->cells[c].room;
+    if (inside) {
+        p->x = (float)(sx / sw);
+        p->y = (float)(sy / sw);
+    } else {
+        p->x = site->cells[c].x;
+        p->y = site->cells[c].y;
+    }
+}
+
+/* Weights exp(-(cost - best)) of the newest slot's paths into t->wa. */
+static void prv_head_weights(trk_tracker_t *t)
+{
+    uint32_t i, n = t->slot_n[t->head];
+    for (i = 0; i < n; i++) {
+        float c = t->cost[i];  /* relative to the best: >= 0 */
+        t->wa[i] = c < PRV_SOFT_MAX_NATS ? expf(-c) : 0.0f;
+    }
+}
+
+/* Moves the weights of slot's paths (in t->wa) to their parents in the slot before (t->wa
+ * again afterwards): the weight of a position d updates back is the sum over the paths
+ * descending from it. */
+static void prv_weights_back(trk_tracker_t *t, uint32_t slot)
+{
+    size_t mp = t->cfg.max_paths;
+    uint32_t prev = slot == 0 ? t->n_slots - 1u : slot - 1u, i;
+    float *tmp;
+    for (i = 0; i < t->slot_n[prev]; i++) {
+        t->wb[i] = 0.0f;
+    }
+    for (i = 0; i < t->slot_n[slot]; i++) {
+        t->wb[t->parent[slot * mp + i]] += t->wa[i];
+    }
+    tmp = t->wa;
+    t->wa = t->wb;
+    t->wb = tmp;
+}
+
+static uint32_t prv_prev_slot(const trk_tracker_t *t, uint32_t slot)
+{
+    return slot == 0 ? t->n_slots - 1u : slot - 1u;
+}
+
+uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos)
+{
+    uint32_t n = t->n_pending, d, slot = t->head, idx = t->best;
+    size_t mp = t->cfg.max_paths;
+    if (t->cfg.soft_smoothed) {
+        prv_head_weights(t);
+    }
+    for (d = 0; d < n; d++) {
+        trk_position_t *p = &pos[n - 1u - d];
+        prv_position(t, t->cells[slot * mp + idx], t->slot_t[slot], TRK_KIND_SMOOTHED, p);
+        if (t->cfg.soft_smoothed) {
+            prv_soften(t, &t->cells[slot * mp], t->wa, t->slot_n[slot], p);
+        }
+        if (d + 1u < n) {
+            if (t->cfg.soft_smoothed) {
+                prv_weights_back(t, slot);
+            }
+            idx = t->parent[slot * mp + idx];
+            slot = prv_prev_slot(t, slot);
+        }
+    }
+    for (d = 0; d < n; d++) {
+        pos[d].heading = prv_heading_push(&t->h_sm, pos[d].x, pos[d].y);
+    }
+    t->n_pending = 0;
+    return n;
+}
+
+void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out)
+{
+    size_t mp = t->cfg.max_paths;
+    uint32_t head = t->head;
+    int weights = t->cfg.soft_rt || t->cfg.soft_smoothed;
+    prv_position(t, t->cells[head * mp + t->best], t->slot_t[head], TRK_KIND_RT, &out->best);
+    out->rt = out->best;
+    if (weights) {
+        prv_head_weights(t);
+    }
+    if (t->cfg.soft_rt) {
+        prv_soften(t, &t->cells[head * mp], t->wa, t->slot_n[head], &out->rt);
+    }
+    out->rt.heading = prv_heading_push(&t->h_rt, out->rt.x, out->rt.y);
+    out->best.heading = out->rt.heading;
+    out->has_rt = 1;
+    out->n_paths = t->slot_n[head];
+    if (t->n_pending > t->cfg.lag) {
+        uint32_t d, slot = head, idx = t->best;
+        trk_position_t *p = &out->smoothed[out->n_smoothed++];
+        for (d = 0; d < t->cfg.lag; d++) {
+            if (t->cfg.soft_smoothed) {
+                prv_weights_back(t, slot);
+            }
+            idx = t->parent[slot * mp + idx];
+            slot = prv_prev_slot(t, slot);
+        }
+        prv_position(t, t->cells[slot * mp + idx], t->slot_t[slot], TRK_KIND_SMOOTHED, p);
+        if (t->cfg.soft_smoothed) {
+            prv_soften(t, &t->cells[slot * mp], t->wa, t->slot_n[slot], p);
+        }
+        p->heading = prv_heading_push(&t->h_sm, p->x, p->y);
+        t->n_pending--;
+    }
+}
