@@ -82,8 +82,9 @@ def test_semantic_none_equals_basic_and_both_is_best(quick):
             rows[m.group(1)] = [[float(v) for v in c.split(" / ")] for c in m.group(2).split(" | ")]
     assert set(rows) == {"none", "walls", "motion", "both"}
     basic, vit = 0, 2
-    # Without any constraint the Viterbi path is the sequence of best cells = the basic fix.
-    assert rows["none"][vit][0] == pytest.approx(rows["none"][basic][0], abs=0.05)
+    # Without a reach constraint the seed's Viterbi would be the sequence of best cells (the
+    # basic fix); the v2 tracker's motion term is a constraint of its own, so it does better.
+    assert rows["none"][vit][0] < rows["none"][basic][0]
     assert rows["both"][vit][0] < rows["none"][vit][0]
     assert rows["motion"][vit][0] < rows["none"][vit][0]
 
@@ -104,5 +105,5 @@ def test_prototype_matches_the_c_tracker(quick):
         m = re.match(r"\| normal \| ([^|]+) \| ([\d.]+) / .* \| ([\d.]+) / .*\|$", line)
         if m:
             vals[m.group(1).strip()] = (float(m.group(2)), float(m.group(3)))
-    c, p = vals["C tracker"], vals["prototype, same cost"]
+    c, p = vals["C tracker, seed cost"], vals["prototype, same cost"]
     assert p[0] == pytest.approx(c[0], rel=0.15) and p[1] == pytest.approx(c[1], rel=0.15)

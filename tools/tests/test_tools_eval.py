@@ -110,13 +110,15 @@ def test_capture_with_a_known_answer(tmp_path, site_file, capsys):
                     "--format", "csv", "--save-positions", str(tmp_path / "pos.jsonl")]) == 0
     rows = {(r["trajectory"], r["kind"]): r for r in csv.DictReader(capsys.readouterr().out
                                                                      .splitlines())}
-    for kind in ("rt", "smoothed", "basic"):
+    # basic is a cell centre: exact. The tracker's outputs are soft (cost-weighted means of the
+    # kept paths' ends, docs/tracker.md) and may sit a fraction of a cell off the centre.
+    for kind, tol in (("rt", 0.25), ("smoothed", 0.25), ("basic", 1e-4)):
         assert rows[("p", kind)]["n"] == "20"
-        assert float(rows[("p", kind)]["mean"]) == pytest.approx(3.0, abs=1e-4)
-        assert float(rows[("p", kind)]["p95"]) == pytest.approx(3.0, abs=1e-4)
-        assert float(rows[("q", kind)]["mean"]) == pytest.approx(0.0, abs=1e-4)
+        assert float(rows[("p", kind)]["mean"]) == pytest.approx(3.0, abs=tol)
+        assert float(rows[("p", kind)]["p95"]) == pytest.approx(3.0, abs=tol)
+        assert float(rows[("q", kind)]["mean"]) == pytest.approx(0.0, abs=tol)
         assert rows[("q", kind)]["room_acc"] == "100.0000"
-    assert float(rows[("overall", "rt")]["mean"]) == pytest.approx(1.5, abs=1e-4)
+    assert float(rows[("overall", "basic")]["mean"]) == pytest.approx(1.5, abs=1e-4)
     saved = ev.load_positions(tmp_path / "pos.jsonl")
     assert {p["kind"] for p in saved} == {"rt", "smoothed", "basic"}
 
@@ -134,10 +136,10 @@ def test_walking_noise_free_tracks_within_a_cell(tmp_path, site_file, capsys):
     assert float(rows["smoothed"]["mean"]) < 1.0
 
 
-def test_aggregator_keeps_the_32_strongest_aps_like_trackd():
-    tag = {ap: -50.0 - ap for ap in range(40)}
-    tag[39] = -50.0   # ties with AP 0: the lower id comes first
+def test_aggregator_keeps_the_64_strongest_aps_like_trackd():
+    tag = {ap: -50.0 - ap for ap in range(72)}
+    tag[71] = -50.0   # ties with AP 0: the lower id comes first
     got = ev._strongest(tag)
-    assert len(got) == 32
-    assert list(got)[:3] == [0, 39, 1]
-    assert 31 not in got and 30 in got
+    assert len(got) == 64
+    assert list(got)[:3] == [0, 71, 1]
+    assert 63 not in got and 62 in got

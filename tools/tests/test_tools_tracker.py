@@ -43,7 +43,7 @@ def test_site_view(site, site_arrays):
 
 def test_noiseless_walk_reconstructed(site, site_arrays):
     rmap = site_arrays[1]
-    trk = lt.Tracker(site, lag=3, entity=42)
+    trk = lt.Tracker(site, lag=3, entity=42, **lt.SEED_SETTINGS)  # exact cells: hard output
     got_sm = []
     for i, (x, y) in enumerate(WALK):
         res = trk.update(synth.meas_at_cell(rmap, synth.cell_at(x, y)), dt=1.0, t=float(i))
@@ -93,7 +93,7 @@ def test_empty_and_unknown(site, site_arrays):
 
 def test_multi_tag(site, site_arrays):
     rmap = site_arrays[1]
-    trk = lt.Tracker(site)
+    trk = lt.Tracker(site, **lt.SEED_SETTINGS)
     m = synth.meas_at_cell(rmap, 20)
     res = trk.update([m, {k: v - 1.0 for k, v in m.items()}])
     assert res.n_pairs == 12 and res.rt.cell == 20
@@ -141,7 +141,7 @@ def test_memory_and_errors(site):
 
 def test_heading(site, site_arrays):
     rmap = site_arrays[1]
-    trk = lt.Tracker(site)
+    trk = lt.Tracker(site, **lt.SEED_SETTINGS)   # heading arithmetic on exact cell centres
     hs = [trk.update(synth.meas_at_cell(rmap, synth.cell_at(0.5 + i, 3.5))).rt.heading
           for i in range(4)]
     assert hs[0] is None and all(abs(h) < 1e-5 for h in hs[1:])

@@ -372,7 +372,8 @@ def job_sens(a):
     return out
 
 
-PROTO = (("C tracker", None, False), ("prototype, same cost", None, False),
+PROTO = (("C tracker, seed cost", None, False), ("C tracker v2 (defaults)", None, False),
+         ("prototype, same cost", None, False),
          ("prototype + CV term (sigma_acc 1 m/s^2)", 1.0, False),
          ("prototype + CV term + soft RT", 1.0, True))
 
@@ -386,7 +387,10 @@ def job_proto(a):
         rng = np.random.default_rng([k, rep, 100, len(idx)])   # table 2.2's draws at 10 dB
         meas = noisy(clean, idx, ids, 10.0, rng)
         for label, sa, soft in PROTO:
-            if label == "C tracker":
+            if label == "C tracker, seed cost":
+                rt, sm = run_viterbi(site, meas, len(meas), max_paths=cfg.mp, lag=cfg.lag,
+                                     **libtrack.SEED_SETTINGS)
+            elif label.startswith("C tracker v2"):
                 rt, sm = run_viterbi(site, meas, len(meas), max_paths=cfg.mp, lag=cfg.lag)
             else:
                 rt, sm = filters.viterbi_proto(site, meas, 10.0, mv, max_paths=cfg.mp,
