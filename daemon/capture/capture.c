@@ -1,6 +1,7 @@
 /* Capture format reader/writer (docs/capture-format.md). Times are kept as integer
  * microseconds so that a capture written and read back is bit-identical. */
 #include "capture.h"
+#include "csvlog.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -9,12 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static trk_status_t fail(const trkd_capture_reader_t *r, char *err, size_t errlen,
-                         trk_status_t st, const char *fmt, ...)
-    __attribute__((format(printf, 5, 6)));
-
-static trk_status_t fail(const trkd_capture_reader_t *r, char *err, size_t errlen,
-                         trk_status_t st, const char *fmt, ...)
+trk_status_t trkd_capture_fail_(const trkd_capture_reader_t *r, char *err, size_t errlen,
+                                trk_status_t st, const char *fmt, ...)
 {
     if (err && errlen) {
         int n = snprintf(err, errlen, "%s:%lu: ", r->path, r->line);
@@ -35,7 +32,7 @@ static void copy_str(char *dst, size_t n, const char *src)
 
 /* Reads one line into r->buf without its newline. 1 = got a line, 0 = EOF, -1 = too long,
  * -2 = read error. */
-static int read_line(trkd_capture_reader_t *r)
+int trkd_capture_read_line_(trkd_capture_reader_t *r)
 {
     size_t n;
     if (!fgets(r->buf, sizeof r->buf, r->f))
@@ -74,33 +71,33 @@ static trk_status_t parse_source(trkd_capture_reader_t *r, char *val, char *err,
     unsigned i;
 
     if (h->n_sources >= TRKD_CAPTURE_MAX_SOURCES)
-        return fail(r, err, errlen, TRK_E_RANGE, "more than %d sources", TRKD_CAPTURE_MAX_SOURCES);
+        return trkd_capture_fail_(r, err, errlen, TRK_E_RANGE, "more than %d sources", TRKD_CAPTURE_MAX_SOURCES);
     s = &h->sources[h->n_sources];
     memset(s, 0, sizeof *s);
     tok = strtok_r(val, " \t", &save);
     if (!tok || !valid_name(tok))
-        return fail(r, err, errlen, TRK_E_FORMAT, "source: bad or missing name '%s'", tok ? tok : "");
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source: bad or missing name '%s'", tok ? tok : "");
     for (i = 0; i < h->n_sources; i++)
         if (strcmp(h->sources[i].name, tok) == 0)
-            return fail(r, err, errlen, TRK_E_FORMAT, "source: duplicate name '%s'", tok);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source: duplicate name '%s'", tok);
     copy_str(s->name, sizeof s->name, tok);
     while ((tok = strtok_r(NULL, " \t", &save)) != NULL) {
         char *eq = strchr(tok, '=');
         char *v, *end;
         if (!eq)
-            return fail(r, err, errlen, TRK_E_FORMAT, "source %s: expected key=value, got '%s'", s->name, tok);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source %s: expected key=value, got '%s'", s->name, tok);
         *eq = '\0';
         v = eq + 1;
         if (strcmp(tok, "adapter") == 0) {
             if (!valid_name(v))
-                return fail(r, err, errlen, TRK_E_FORMAT, "source %s: bad adapter name '%s'", s->name, v);
+                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source %s: bad adapter name '%s'", s->name, v);
             copy_str(s->adapter, sizeof s->adapter, v);
         } else if (strcmp(tok, "ap") == 0) {
             unsigned long ap;
             errno = 0;
             ap = strtoul(v, &end, 0);
             if (errno || *end || end == v || ap > UINT32_MAX)
-                return fail(r, err, errlen, TRK_E_FORMAT, "source %s: bad ap '%s'", s->name, v);
+                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source %s: bad ap '%s'", s->name, v);
             s->ap = (uint32_t)ap;
             s->has_ap = 1;
         } else if (strcmp(tok, "device") == 0) {
@@ -110,14 +107,14 @@ static trk_status_t parse_source(trkd_capture_reader_t *r, char *val, char *err,
             errno = 0;
             b = strtoul(v, &end, 10);
             if (errno || *end || end == v || b == 0 || b > 100000000ul)
-                return fail(r, err, errlen, TRK_E_FORMAT, "source %s: bad baud '%s'", s->name, v);
+                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source %s: bad baud '%s'", s->name, v);
             s->baud = (uint32_t)b;
         } else if (strcmp(tok, "framing") == 0) {
             copy_str(s->framing, sizeof s->framing, v);
         } /* unknown keys: ignored, for forward compatibility */
     }
     if (!s->adapter[0])
-        return fail(r, err, errlen, TRK_E_FORMAT, "source %s: missing adapter=", s->name);
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source %s: missing adapter=", s->name);
     h->n_sources++;
     return TRK_OK;
 }
@@ -161,30 +158,32 @@ trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const c
     memset(r, 0, sizeof *r);
     r->f = f;
     copy_str(r->path, sizeof r->path, name);
-    got = read_line(r);
+    got = trkd_capture_read_line_(r);
+    if (got > 0 && strncmp(r->buf, "# trk-capture ", 14) != 0 && trkd_csvlog_detect(name, r->buf))
+        return trkd_csvlog_open(r, err, errlen);
     if (got <= 0 || strncmp(r->buf, "# trk-capture ", 14) != 0) {
         if (r->line == 0)
             r->line = 1;
-        return fail(r, err, errlen, TRK_E_FORMAT, "not a capture file (first line must be '# trk-capture 1')");
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "not a capture file (first line must be '# trk-capture 1')");
     }
     {
         char *end;
         long v = strtol(r->buf + 14, &end, 10);
         if (end == r->buf + 14 || *end)
-            return fail(r, err, errlen, TRK_E_FORMAT, "bad version '%s'", r->buf + 14);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "bad version '%s'", r->buf + 14);
         if (v != TRKD_CAPTURE_VERSION)
-            return fail(r, err, errlen, TRK_E_VERSION, "capture version %ld is not supported (this reader reads %d)",
+            return trkd_capture_fail_(r, err, errlen, TRK_E_VERSION, "capture version %ld is not supported (this reader reads %d)",
                         v, TRKD_CAPTURE_VERSION);
         r->hdr.version = (int)v;
     }
     for (;;) {
-        got = read_line(r);
+        got = trkd_capture_read_line_(r);
         if (got == 0)
             return TRK_OK;
         if (got == -1)
-            return fail(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
         if (got == -2)
-            return fail(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
+            return trkd_capture_fail_(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
         if (r->buf[0] == '#') {
             st = parse_header_line(r, err, errlen);
             if (st != TRK_OK)
@@ -275,20 +274,20 @@ static trk_status_t parse_record(trkd_capture_reader_t *r, trkd_capture_rec_t *r
 
     sp1 = strchr(p, ' ');
     if (!sp1)
-        return fail(r, err, errlen, TRK_E_FORMAT, "expected '<time> <source> <payload>'");
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "expected '<time> <source> <payload>'");
     *sp1 = '\0';
     if (parse_time(p, &rec->t_us) != 0)
-        return fail(r, err, errlen, TRK_E_FORMAT, "bad time '%s' (seconds with up to 6 decimals)", p);
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "bad time '%s' (seconds with up to 6 decimals)", p);
     if (rec->t_us < r->last_t_us)
-        return fail(r, err, errlen, TRK_E_FORMAT, "time goes back (%s s is before the previous record)", p);
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "time goes back (%s s is before the previous record)", p);
     p = sp1 + 1;
     sp2 = strchr(p, ' ');
     if (!sp2)
-        return fail(r, err, errlen, TRK_E_FORMAT, "missing payload after source '%s'", p);
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "missing payload after source '%s'", p);
     *sp2 = '\0';
     src = trkd_capture_find_source(&r->hdr, p);
     if (src < 0)
-        return fail(r, err, errlen, TRK_E_FORMAT, "source '%s' is not declared in the header", p);
+        return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "source '%s' is not declared in the header", p);
     rec->source = (unsigned)src;
     rec->line = r->line;
     payload = sp2 + 1;
@@ -297,7 +296,7 @@ static trk_status_t parse_record(trkd_capture_reader_t *r, trkd_capture_rec_t *r
         if (txt)
             *txt++ = '\0';
         if (strcmp(payload + 1, "open") && strcmp(payload + 1, "close") && strcmp(payload + 1, "error"))
-            return fail(r, err, errlen, TRK_E_FORMAT, "unknown event '%s' (open, close, error)", payload);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "unknown event '%s' (open, close, error)", payload);
         rec->kind = TRKD_CAPTURE_EVENT;
         rec->len = 0;
         copy_str(rec->event, sizeof rec->event, payload + 1);
@@ -305,11 +304,11 @@ static trk_status_t parse_record(trkd_capture_reader_t *r, trkd_capture_rec_t *r
     } else {
         n = strlen(payload);
         if (n == 0 || n % 2)
-            return fail(r, err, errlen, TRK_E_FORMAT, "data must be an even, non-zero number of hex digits");
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "data must be an even, non-zero number of hex digits");
         for (i = 0; i < n / 2; i++) {
             int hi = hexval(payload[2 * i]), lo = hexval(payload[2 * i + 1]);
             if (hi < 0 || lo < 0)
-                return fail(r, err, errlen, TRK_E_FORMAT, "bad hex digit at column %zu",
+                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "bad hex digit at column %zu",
                             (size_t)(payload - r->buf) + 2 * i + (hi < 0 ? 1 : 2));
             rec->data[i] = (uint8_t)(hi << 4 | lo);
         }
@@ -325,17 +324,19 @@ trk_status_t trkd_capture_next(trkd_capture_reader_t *r, trkd_capture_rec_t *rec
 {
     if (!r || !rec || !r->f)
         return TRK_E_ARG;
+    if (r->csv)
+        return trkd_csvlog_next(r, rec, err, errlen);
     for (;;) {
         if (r->pending) {
             r->pending = 0;
         } else {
-            int got = read_line(r);
+            int got = trkd_capture_read_line_(r);
             if (got == 0)
                 return TRK_E_EMPTY;
             if (got == -1)
-                return fail(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
+                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
             if (got == -2)
-                return fail(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
+                return trkd_capture_fail_(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
         }
         if (r->buf[0] == '#' || r->buf[0] == '\0')
             continue;

@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include "trk/status.h"
+#include "trka/adapter.h"
 
 #define TRKD_CAPTURE_VERSION 1
 #define TRKD_CAPTURE_MAX_SOURCES 64
@@ -59,6 +60,9 @@ typedef struct trkd_capture_rec {
     unsigned long line;     /**< line number of the record in the file */
 } trkd_capture_rec_t;
 
+/** Name of the one source a CSV measurement log is read as (adapter csv). */
+#define TRKD_CAPTURE_CSV_SOURCE "csv0"
+
 typedef struct trkd_capture_reader {
     FILE *f;
     int owns_f;
@@ -68,10 +72,26 @@ typedef struct trkd_capture_reader {
     int pending;            /**< a data line was read while scanning the header */
     char buf[TRKD_CAPTURE_LINE_MAX + 2];
     trkd_capture_header_t hdr;
+    /* CSV measurement log mode (csvlog.c): the file is a t,ap,tag,rssi log, not a capture. */
+    int csv;                /**< 1: each row is one record of source csv0, at the row's own t */
+    int csv_head;           /**< the CSV header line is in csv_headbuf, not yet returned */
+    unsigned long csv_head_line;
+    char csv_headbuf[TRKD_CAPTURE_LINE_MAX + 2];
+    int csv_fed;            /**< buf holds a row already fed to csv_parser (csv_t is its time) */
+    int64_t csv_t;          /**< t of the latest row's frame [us] */
+    unsigned long csv_rows; /**< rows returned so far */
+    unsigned csv_frames;    /**< frames the latest row gave */
+    trka_parser_t csv_parser; /**< the csv adapter, to read each row's t as trackd will */
 } trkd_capture_reader_t;
 
 /**
- * @brief Opens a capture and reads its header.
+ * @brief Opens a capture (or a CSV measurement log) and reads its header.
+ *
+ * A file whose first line is not the capture magic is read as a CSV measurement log
+ * (docs/capture-format.md "CSV logs") when its name ends in ".csv" or its first line holds a
+ * comma: one source csv0 with adapter csv, each row one data record (the row's bytes and its
+ * LF) stamped with the row's own t, as the csv adapter reads it (epoch, or relative seconds
+ * since 1970-01-01 so a relative log replays on its own clock). Rows must not go back in time.
  * @param r      reader to initialise (caller memory)
  * @param path   file path, or "-" for stdin
  * @param err    buffer for a message "file:line: what" on error (may be NULL)

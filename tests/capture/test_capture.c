@@ -138,12 +138,52 @@ static void test_comments_and_blank_lines_are_skipped(void **state)
     fclose(f);
 }
 
+/* A CSV measurement log is read as one csv0 source, each row at its own t, the header line
+ * first at the first row's time (docs/capture-format.md "CSV logs"). */
+static void test_csv_log_rows_at_their_own_time(void **state)
+{
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    static const int64_t want_t[] = {500000, 500000, 1250000, 1700000000250000};
+    static const char *const want_line[] = {"t,ap,tag,rssi,extra", "0.5,11,0x11f4,-60,a",
+                                            "1.25,12,0x11f4,-61.5,b", "1700000000.25,12,4596,-70,c"};
+    char err[256] = "";
+    int n = 0;
+    FILE *f = from_text("# a comment\nt,ap,tag,rssi,extra\n0.5,11,0x11f4,-60,a\n\n1.25,12,0x11f4,-61.5,b\n"
+                        "1700000000.25,12,4596,-70,c\n");
+    (void)state;
+    assert_int_equal(trkd_capture_open_stream(&r, f, "log.csv", err, sizeof err), TRK_OK);
+    assert_int_equal(r.hdr.n_sources, 1);
+    assert_string_equal(r.hdr.sources[0].name, TRKD_CAPTURE_CSV_SOURCE);
+    assert_string_equal(r.hdr.sources[0].adapter, "csv");
+    assert_int_equal(r.hdr.sources[0].has_ap, 0);
+    while (trkd_capture_next(&r, &rec, err, sizeof err) == TRK_OK) {
+        size_t len = strlen(want_line[n]);
+        assert_true(n < 4);
+        assert_true(rec.t_us == want_t[n]);
+        assert_int_equal(rec.kind, TRKD_CAPTURE_DATA);
+        assert_int_equal(rec.len, len + 1);
+        assert_memory_equal(rec.data, want_line[n], len);
+        assert_int_equal(rec.data[len], '\n');
+        n++;
+    }
+    assert_int_equal(n, 4);
+    assert_int_equal(rec.line, 6);
+    fclose(f);
+    expect_error("t,ap,tag,rssi\n1,1,1,-50\n0.5,1,1,-50\n", TRK_E_FORMAT,
+                 "bad.trkcap:3: time goes back (t is before the previous row; sort the log by t)");
+    expect_error("t,ap,tag,rssi\n1,1,1,x\n", TRK_E_FORMAT,
+                 "bad.trkcap:2: CSV row not understood by the csv adapter (columns t,ap,tag,rssi "
+                 "by header names or in this order; docs/adapters.md)");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_errors_name_file_and_line),
         cmocka_unit_test(test_comments_and_blank_lines_are_skipped),
+        cmocka_unit_test(test_csv_log_rows_at_their_own_time),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

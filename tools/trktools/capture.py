@@ -1,5 +1,8 @@
 """trk-capture: record serial ports (pyserial) into a capture file (docs/capture-format.md).
 
+`trk-capture import LOG.csv -o F.trkcap` converts a CSV measurement log instead
+(csvimport.py).
+
 Every read is written at once with the gateway clock (microseconds) and flushed, so a
 SIGINT / SIGTERM (Ctrl-C) loses nothing: the signal only sets a flag; the loop then takes
 whatever the ports still hold, flushes and exits 0.  A port that goes away (unplugged, or
@@ -146,6 +149,8 @@ class Recorder:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="trk-capture",
+        epilog="trk-capture import LOG.csv -o F.trkcap: convert a CSV measurement log "
+               "(t,ap,tag,rssi) instead; trk-capture import --help for its options.",
         description="Record one or more serial ports into a capture file "
                     "(docs/capture-format.md): every read with the gateway time in "
                     "microseconds, the header with the sources and this exact command line. "
@@ -180,6 +185,9 @@ def scaled_clock(origin_s: Optional[float], scale: float):
 
 def main(argv: Optional[List[str]] = None) -> int:
     raw = sys.argv[1:] if argv is None else list(argv)
+    if raw[:1] == ["import"]:
+        from . import csvimport  # the CSV log import: no serial ports involved
+        return csvimport.main(raw[1:])
     args = build_parser().parse_args(raw)
     if args.time_scale <= 0:
         print("trk-capture: --time-scale must be > 0", file=sys.stderr)
