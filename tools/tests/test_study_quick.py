@@ -17,7 +17,7 @@ from trktools import study  # noqa: E402
 
 FILES = ("trajectories.md", "table_2_2.md", "fig_2_8.md", "fig_2_8.png", "table_2_6.md",
          "table_mp.md", "table_nstrongest.md", "table_2_8.md", "table_2_7.md", "fig_2_10.md", "fig_2_10.png",
-         "table_proposed.md", "realistic.md", "table_3_1.md", "table_3_2.md",
+         "table_proposed.md", "realistic.md", "table_3_1.md", "table_3_2.md", "real.md",
          "summary.json")
 
 
@@ -106,3 +106,14 @@ def test_prototype_matches_the_c_tracker(quick):
             vals[m.group(1).strip()] = (float(m.group(2)), float(m.group(3)))
     c, p = vals["C tracker"], vals["prototype, same cost"]
     assert p[0] == pytest.approx(c[0], rel=0.15) and p[1] == pytest.approx(c[1], rel=0.15)
+
+
+def test_real_part_tables(quick):
+    out, _ = quick
+    md = (out / "real.md").read_text()
+    for run in ("robot", "walk"):
+        assert f"## {run}" in md
+    # Every method of both maps at the quick grid (1 m), and the module comparison.
+    for m in ("Viterbi-RT", "Viterbi", "Basic", "WLS", "KF", "PF", "PFS", "kNN"):
+        assert re.search(r"^\| " + re.escape(m) + r" \| [\d.]+ / ", md, re.M), m
+    assert "| robot | (a) | Viterbi | " in md and "tag shift" in md

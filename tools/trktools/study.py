@@ -12,7 +12,8 @@ so one C pass serves all noise levels and repetitions.
 
 Parts (--parts, default all): noise (table 2.2, fig. 2.8), grid (table 2.6), mp, semantic
 (table 2.8), model (table 2.7), lag (fig. 2.10), nstrongest (APs used per update),
-proto (proposed tracker changes on a numpy prototype), realistic, tags (tables 3.1/3.2).
+proto (proposed tracker changes on a numpy prototype), realistic, tags (tables 3.1/3.2),
+real (the flat_ble recording through trackd: realeval.py, docs/eval/real.md).
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import build, filters, libtrack, sim
+from . import build, filters, libtrack, real, realeval, sim
 from . import eval as tev
 from . import sitelib
 
@@ -848,7 +849,7 @@ def calib_shift(sim_ss: sitelib.Site, track_path: Path) -> float:
 
 # -- main -----------------------------------------------------------------------------------
 ALL_PARTS = ("noise", "grid", "mp", "semantic", "model", "lag", "nstrongest", "proto",
-             "realistic", "tags")
+             "realistic", "tags", "real")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -862,6 +863,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=2, help="worker processes (2)")
     p.add_argument("--parts", default=",".join(ALL_PARTS),
                    help="comma list of " + ", ".join(ALL_PARTS))
+    p.add_argument("--tracker", action="append", default=[], metavar="KEY=VALUE",
+                   help="real part: a trackd tracker: setting (docs/config.md), repeatable")
     p.add_argument("--quick", action="store_true",
                    help="2 short trajectories, 10 APs, noise 0 and 10 dB, 1 repetition")
     return p
@@ -910,7 +913,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                "|---|---:|---:|---|"]
     for p, L in zip(people, lens):
         traj_md.append(f"| {p.name} | {L:.1f} | {p.duration:.0f} | {' > '.join(rooms_visited(simsite, p))} |")
-    (cfg.out / "trajectories.md").write_text("\n".join(traj_md) + "\n")
+    if any(p != "real" for p in cfg.parts):  # the real part alone uses no office walk
+        (cfg.out / "trajectories.md").write_text("\n".join(traj_md) + "\n")
     summary = {}
     if "noise" in cfg.parts:
         summary["noise"] = part_noise(cfg, people, sim_path, setup)
@@ -927,6 +931,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     if "tags" in cfg.parts:
         part_tags(cfg, sim_path, simsite, setup)
         print(f"trk-study: tags study done ({time.time() - t0:.0f} s)", flush=True)
+    if "real" in cfg.parts:
+        try:
+            realeval.write(cfg.out, cfg.work / "real", cfg.quick,
+                           real.parse_tracker_opts(args.tracker), cfg.command)
+        except (ValueError, RuntimeError, build.MissingBuild) as e:
+            print(f"trk-study: real part: {e}", file=sys.stderr)
+            return 2
+        print(f"trk-study: real data done ({time.time() - t0:.0f} s)", flush=True)
     if summary:   # table 2.2 numbers (machine-readable); partial runs leave it alone
         (cfg.out / "summary.json").write_text(json.dumps(
             {"command": cfg.command, "seconds": round(time.time() - t0, 1), **summary}, indent=1))
