@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Layout conversion of the flat_ble data (data/) into the product's inputs, nothing else:
 
-    python3 examples/flat_ble/make_site.py      # rewrites flat.json, flat_survey.json,
-                                                # survey_calib.csv next to this script
+    python3 examples/flat_ble/make_site.py [OUT_DIR]   # rewrites flat.json, flat_survey.json
+                                                      # and survey_calib.csv (default: here)
 
 * flat.json: site JSON (docs/site-format.md) with the walls of walls.csv (every segment of
   the plan's outline, material layered_drywall: the source gives no materials, and each
@@ -20,6 +20,7 @@ trackd, libtrack).
 """
 import csv
 import json
+import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -68,18 +69,19 @@ def survey_rows():
             yield [r["x"], r["y"], 0, r["anchor"], r["rss_dbm"]]
 
 
-def main():
+def main(out: Path = HERE):
+    out.mkdir(parents=True, exist_ok=True)
     p = plan()
-    (HERE / "flat.json").write_text(json.dumps(p, indent=1) + "\n")
-    with open(HERE / "survey_calib.csv", "w", newline="") as f:
+    (out / "flat.json").write_text(json.dumps(p, indent=1) + "\n")
+    with open(out / "survey_calib.csv", "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(["x", "y", "floor", "ap", "rss_dbm"])
         w.writerows(survey_rows())
     p["name"] = "flat_ble_survey"
     p["radio"] = dict(p["radio"], model="survey")
     p["survey"] = {"csv": "survey_calib.csv"}
-    (HERE / "flat_survey.json").write_text(json.dumps(p, indent=1) + "\n")
+    (out / "flat_survey.json").write_text(json.dumps(p, indent=1) + "\n")
 
 
 if __name__ == "__main__":
-    main()
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else HERE)

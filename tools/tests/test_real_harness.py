@@ -45,3 +45,11 @@ def test_truth_gaps_are_not_scored():
     assert tr.at(float(tr.t[5]) + 0.1) is not None
     s = real.score(tr, lambda x, y: "", [(90.0, 0.0, 0.0), (float(tr.t[5]), tr.x[5] + 3, tr.y[5] + 4)])
     assert s["n"] == 1 and abs(s["mean"] - 5.0) < 1e-9
+
+
+def test_committed_site_files_are_what_make_site_writes(tmp_path):
+    import subprocess
+    import sys
+    subprocess.run([sys.executable, str(real.DATA_DIR / "make_site.py"), str(tmp_path)], check=True)
+    for name in ("flat.json", "flat_survey.json", "survey_calib.csv"):
+        assert (tmp_path / name).read_bytes() == (real.DATA_DIR / name).read_bytes(), name
