@@ -82,10 +82,9 @@ def test_semantic_none_equals_basic_and_both_is_best(quick):
             rows[m.group(1)] = [[float(v) for v in c.split(" / ")] for c in m.group(2).split(" | ")]
     assert set(rows) == {"none", "walls", "motion", "both"}
     basic, vit = 0, 2
-    # Without a reach constraint the seed's Viterbi is the sequence of best cells (the basic
-    # fix); the v2 tracker's motion term is a constraint of its own: at most about the basic
-    # fix's error, often far below (quick runs measured 1.24 vs 1.21 m and 1.21 vs 3.81 m).
-    assert rows["none"][vit][0] <= rows["none"][basic][0] + 0.15
+    # The table runs the seed's cost (SEMANTIC_NOTE): without any constraint the Viterbi path
+    # is the sequence of best cells = the basic fix.
+    assert rows["none"][vit][0] == pytest.approx(rows["none"][basic][0], abs=0.05)
     assert rows["both"][vit][0] < rows["none"][vit][0]
     assert rows["motion"][vit][0] < rows["none"][vit][0]
 

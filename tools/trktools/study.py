@@ -363,6 +363,8 @@ def job_sens(a):
                 site, mv = _tsite(Path(v["site"]))
             meas = noisy(clean, idx, ids, noise, rng, v.get("shift", 0.0))
             settings = dict(max_paths=v.get("mp", cfg.mp), lag=v.get("lag", cfg.lag))
+            if v.get("seed_cost"):
+                settings.update(libtrack.SEED_SETTINGS)
             if "n_strongest" in v:
                 settings["n_strongest"] = v["n_strongest"]
             methods = v.get("methods", ("Basic", "Viterbi-RT", "Viterbi"))
@@ -616,7 +618,7 @@ def part_sens(cfg, people, sim_path, setup, sites):
                                  methods=("Viterbi-RT", "Viterbi")))
     if "semantic" in parts:
         for s in ("none", "walls", "motion", "both"):
-            variants.append(dict(kind="semantic", value=s, site=str(sim_path),
+            variants.append(dict(kind="semantic", value=s, site=str(sim_path), seed_cost=True,
                                  walls=str(sites["walls"]), methods=("Basic", "Viterbi-RT", "Viterbi")))
     if "model" in parts:
         for m, (path, shift) in sites["models"].items():
@@ -700,6 +702,9 @@ def part_sens(cfg, people, sim_path, setup, sites):
 
 
 SEMANTIC_NOTE = (
+    "This table runs the tracker with the seed's cost (libtrack.SEED_SETTINGS: MSE, no motion "
+    "term, hard output), so it isolates what the reach table contributes, as the seed's table "
+    "2.8 does; the v2 tracker's motion term is a constraint of its own. "
     "The site compiler (track-site, trk/compile.h) has no switch to drop walls or the speed "
     "limit from the reach table, so the four tables are made like this: *both* = the compiled "
     "table (walking distance <= vmax dt = 2 m, doors the only openings); *motion* = every cell "
