@@ -1,8 +1,57 @@
-/* candump log lines (candump -l / -L): "(1700000000.123456) can0 123#DEADBEEF".
- * 3 hex digits are a standard id, 8 an extended one; "ID#R" is a remote request and "ID##"
- * a CAN FD frame (not a report: ignored). Other lines (comments, blank) are skipped. */
+/* candump log lines (candump -l / -L): "(1700000000.123456) can0 123#DEADBEEF [R|T]".
+ * The frame token is read as can-utils' parse_canframe() (lib.c) reads it: 3 hex digits are
+ * a standard id, 8 an extended one (an 8-digit id with CAN_ERR_FLAG is an error frame); the
+ * data bytes may be separated by '.' ("11.22.33"); an 8-byte frame may end in "_N", its raw
+ * DLC 9..F (other digits are ignored, as lib.c ignores them); "ID#R.." is a remote request
+ * and "ID##.." a CAN FD frame (neither is a report: ignored). candump -x appends the
+ * direction, " R" (received) or " T" (transmitted), which log2asc reads as the next token.
+ * A time before 2000-01-01 is a zero-based log (candump -t z): a relative time, not a date.
+ * Other lines (comments, blank) are skipped. */
 #include "prv.h"
 #include "trka/can.h"
+
+/* 2000-01-01 in microseconds, as in csv.c: smaller times are relative to the log's start. */
+#define PRV_UNIX_MIN 946684800000000
+
+#define PRV_CAN_ERR_FLAG 0x20000000u
+
+static int prv_blank(uint8_t c)
+{
+    return c == ' ' || c == '\t';
+}
+
+/* Data bytes of a classic frame from i up to the end of the token; '.' may precede any
+ * byte. Returns 0 and advances *i, -1 on an odd digit, a stray character or > 8 bytes. */
+static int prv_data(const uint8_t *s, size_t n, size_t *i, trka_can_msg_t *m)
+{
+    size_t j = *i;
+    while (j < n && !prv_blank(s[j])) {
+        int hi, lo;
+        if (s[j] == '.') {
+            j++;
+            if (j == n || prv_blank(s[j])) {
+                break; /* a trailing separator: the end of the data, as in lib.c */
+            }
+        }
+        if (s[j] == '_' && m->dlc == 8) {
+            /* Raw DLC of an 8-byte frame: one hex digit; only 9..F mean anything. */
+            if (j + 1 >= n || trka_hexval_(s[j + 1]) < 0) {
+                return -1;
+            }
+            j += 2;
+            break;
+        }
+        hi = trka_hexval_(s[j]);
+        lo = j + 1 < n ? trka_hexval_(s[j + 1]) : -1;
+        if (hi < 0 || lo < 0 || m->dlc == 8) {
+            return -1;
+        }
+        m->data[m->dlc++] = (uint8_t)(hi << 4 | lo);
+        j += 2;
+    }
+    *i = j;
+    return 0;
+}
 
 static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_status_t *why)
 {
@@ -24,7 +73,7 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
         return TRKA_SCAN_BAD;
     }
     j = i;
-    while (i < n && s[i] != ' ' && s[i] != '\t') {
+    while (i < n && !prv_blank(s[i])) {
         i++;
     }
     if (i == j || i - j > 16) {
@@ -42,6 +91,9 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
         return TRKA_SCAN_BAD;
     }
     i++;
+    if (nd == 8 && (id & PRV_CAN_ERR_FLAG) != 0) {
+        return TRKA_SCAN_IGNORED; /* an error frame: bus state, not a report */
+    }
     m.id = id;
     m.ext = (uint8_t)(nd == 8);
     m.rtr = 0;
@@ -52,14 +104,14 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
     if (i < n && (s[i] == '#' || s[i] == 'R' || s[i] == 'r')) {
         return TRKA_SCAN_IGNORED; /* CAN FD or remote request */
     }
-    while (i + 1 < n && trka_hexval_(s[i]) >= 0 && trka_hexval_(s[i + 1]) >= 0) {
-        if (m.dlc == 8) {
-            return TRKA_SCAN_BAD;
-        }
-        m.data[m.dlc++] = (uint8_t)(trka_hexval_(s[i]) << 4 | trka_hexval_(s[i + 1]));
-        i += 2;
+    if (prv_data(s, n, &i, &m) != 0) {
+        return TRKA_SCAN_BAD;
     }
     trka_skip_sp_(s, n, &i);
+    if (i < n && (s[i] == 'R' || s[i] == 'T') && (i + 1 == n || prv_blank(s[i + 1]))) {
+        i++; /* candump -x direction */
+        trka_skip_sp_(s, n, &i);
+    }
     if (i != n) {
         return TRKA_SCAN_BAD;
     }
@@ -72,7 +124,7 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
         return TRKA_SCAN_BAD;
     }
     f.t = t;
-    f.t_kind = TRKA_T_UNIX;
+    f.t_kind = t >= PRV_UNIX_MIN ? TRKA_T_UNIX : TRKA_T_DEVICE;
     trka_emit_(p, &f);
     return TRKA_SCAN_DONE;
 }

@@ -1,7 +1,11 @@
 /* nRF Sniffer for 802.15.4: one text line per frame,
  *   received: <hex PSDU> power: <dBm> lqi: <0..255> time: <us>
  * The last two PSDU bytes are not an FCS (the radio driver puts LQI there) and are dropped,
- * as the Nordic host tool does. Lines without "received:" are shell noise and are skipped. */
+ * as the Nordic host tool does. Lines without "received:" are shell noise and are skipped.
+ * The host finds the fields with a regular-expression search (RCV_REGEX in
+ * nrf802154_sniffer.py), so text after the last field is accepted, and it masks `time:` to
+ * 32 bits (older firmware prints the counter as a signed number: "-2147483000"), then extends
+ * it across wraps; trka_device_time_() does the extension here. */
 #include "prv.h"
 
 #define PRV_KEY "received:"
@@ -18,6 +22,12 @@ static size_t prv_find_key(const uint8_t *b, size_t n)
         }
     }
     return n;
+}
+
+/* A number field ends at a blank or the end of the line ("power: -39x" is not -39). */
+static int prv_field_end(const uint8_t *s, size_t n, size_t i)
+{
+    return i == n || s[i] == ' ' || s[i] == '\t';
 }
 
 static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_status_t *why)
@@ -48,14 +58,15 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
         return TRKA_SCAN_BAD;
     }
     trka_skip_sp_(s, n, &i);
-    if (trka_parse_i64_(s, n, &i, &power) != 0 || power < -128 || power > 127) {
+    if (trka_parse_i64_(s, n, &i, &power) != 0 || power < -128 || power > 127 ||
+        !prv_field_end(s, n, i)) {
         return TRKA_SCAN_BAD;
     }
     f.rssi_dbm = (float)power;
     trka_skip_sp_(s, n, &i);
     if (trka_expect_(s, n, &i, "lqi:") == 0) {
         trka_skip_sp_(s, n, &i);
-        if (trka_parse_u64_(s, n, &i, &v) != 0 || v > 255) {
+        if (trka_parse_u64_(s, n, &i, &v) != 0 || v > 255 || !prv_field_end(s, n, i)) {
             return TRKA_SCAN_BAD;
         }
         f.lqi = (uint8_t)v;
@@ -63,18 +74,22 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
         trka_skip_sp_(s, n, &i);
     }
     if (trka_expect_(s, n, &i, "time:") == 0) {
+        int64_t t;
         trka_skip_sp_(s, n, &i);
-        if (trka_parse_u64_(s, n, &i, &v) != 0) {
+        if (trka_parse_i64_(s, n, &i, &t) != 0 || !prv_field_end(s, n, i)) {
             return TRKA_SCAN_BAD;
         }
+        /* A negative value is the 32-bit counter printed signed: masked to 32 bits as the
+         * host does. A value above 32 bits (a 64-bit counter) is taken as it is. */
+        if (t < -(int64_t)0x80000000) {
+            return TRKA_SCAN_BAD;
+        }
+        v = t < 0 ? (uint64_t)(t + (int64_t)0x100000000) : (uint64_t)t;
         f.t = trka_device_time_(p, v);
         f.t_kind = TRKA_T_DEVICE;
-        trka_skip_sp_(s, n, &i);
     }
-    if (i != n) {
-        return TRKA_SCAN_BAD;
-    }
-    return trka_emit_mpdu_(p, &f, psdu, plen, why);
+    /* Anything after the last field is ignored, as the host's search ignores it. */
+    return trka_emit_mpdu_(p, &f, psdu, plen, 0, why);
 }
 
 trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,

@@ -89,7 +89,7 @@ void trka_frame_clear_(trka_frame_t *f)
 }
 
 trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mpdu, size_t len,
-                            trk_status_t *why)
+                            size_t fcs_len, trk_status_t *why)
 {
     trka_mac_hdr_t h;
     trk_status_t st = trka_mac_decode(mpdu, len, &h);
@@ -105,8 +105,28 @@ trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mp
         *why = st;
         return TRKA_SCAN_BAD;
     }
+    p->priv.mpdu = mpdu;
+    p->priv.mpdu_len = (uint8_t)(len + fcs_len);
+    p->priv.mpdu_fcs = (uint8_t)(fcs_len == 2);
     trka_emit_(p, f);
+    p->priv.mpdu = NULL; /* the bytes are gone once the scanner returns */
+    p->priv.mpdu_len = 0;
     return TRKA_SCAN_DONE;
+}
+
+trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len,
+                              int *has_fcs)
+{
+    if (p == NULL || mpdu == NULL || len == NULL || has_fcs == NULL) {
+        return TRK_E_ARG;
+    }
+    if (p->priv.mpdu == NULL || p->priv.mpdu_len == 0 || p->priv.pull_out != NULL) {
+        return TRK_E_EMPTY;
+    }
+    *mpdu = p->priv.mpdu;
+    *len = p->priv.mpdu_len;
+    *has_fcs = p->priv.mpdu_fcs;
+    return TRK_OK;
 }
 
 size_t trka_parser_size(void)
@@ -152,6 +172,7 @@ trk_status_t trka_parser_set_channel(trka_parser_t *p, uint8_t channel)
         return TRK_E_ARG;
     }
     p->priv.channel = channel;
+    p->priv.has_channel = (uint8_t)(channel != 0);
     return TRK_OK;
 }
 
@@ -167,7 +188,7 @@ trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out)
 void trka_emit_(trka_parser_t *p, const trka_frame_t *f)
 {
     trka_frame_t g = *f;
-    if (!g.has_channel && p->priv.channel != 0) {
+    if (!g.has_channel && p->priv.has_channel) {
         g.channel = p->priv.channel;
         g.has_channel = 1;
     }

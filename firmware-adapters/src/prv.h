@@ -88,11 +88,12 @@ trk_status_t trka_enc_ti_(const trka_frame_t *f, uint8_t *out, size_t cap, size_
 trk_status_t trka_enc_xbee1_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
 trk_status_t trka_enc_xbee2_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len);
 
-/* Decode an MPDU (without FCS) into f's tag fields and emit f: DONE, IGNORED when the MPDU
- * names no source (an acknowledgement) or has a frame type the MAC decoder does not know,
- * BAD with *why set when its header is broken. */
+/* Decode an MPDU (len bytes without FCS; fcs_len 0 or 2 FCS bytes as heard follow it) into
+ * f's tag fields and emit f, the bytes visible to trka_parser_mpdu() during the callback:
+ * DONE, IGNORED when the MPDU names no source (an acknowledgement) or has a frame type the
+ * MAC decoder does not know, BAD with *why set when its header is broken. */
 trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mpdu, size_t len,
-                            trk_status_t *why);
+                            size_t fcs_len, trk_status_t *why);
 
 /* Little-endian unsigned integer of n <= 8 bytes. */
 uint64_t trka_le_(const uint8_t *b, size_t n);

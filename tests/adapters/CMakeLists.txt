@@ -3,6 +3,8 @@
 trk_add_cmocka_test(test_adapters_mac SOURCES test_mac.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_parsers SOURCES test_adapters.c common.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_encoders SOURCES test_encoders.c common.c LIBS trka_static)
+# Each format read as its official host tool reads it (sources cited in the file).
+trk_add_cmocka_test(test_adapters_host_rules SOURCES test_host_rules.c LIBS trka_static)
 # The node CRC in both variants (table, and bitwise for flash-tight firmware), node_enc.c alone.
 foreach(_v table:1 bitwise:0)
   string(REPLACE ":" ";" _p ${_v})

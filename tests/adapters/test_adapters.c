@@ -318,8 +318,11 @@ static void test_cut_short(void **state)
     (void)state;
     for (ci = 0; ci < N(cases); ci++) {
         const acase_t *c = &cases[ci];
-        if (strcmp(c->adapter, "csv") == 0) {
-            continue; /* CSV rows have no start marker: a cut row swallows the next one */
+        if (strcmp(c->adapter, "csv") == 0 || strcmp(c->adapter, "sensniff") == 0) {
+            /* CSV rows have no start marker: a cut row swallows the next one. sensniff
+             * frames are read by their length field, as the official host reads them, so a
+             * cut frame swallows the start of the next one too (test_host_rules.c). */
+            continue;
         }
         for (cut = 0; cut + 1 < c->nu; cut++) {
             sink_t s;
@@ -365,7 +368,7 @@ static void test_nrf_bad_lines(void **state)
         "received: 41885d3412ffff010068690000 power: -600 lqi: 1 time: 5\n",
         "received: 41885d3412ffff010068690000 power: -60 lqi: 256 time: 5\n",
         "received: 41885d3412ffff010068690000 power: x lqi: 1 time: 5\n",
-        "received: 41885d3412ffff010068690000 power: -60 lqi: 1 time: 5 extra\n",
+        "received: 41885d3412ffff010068690000 power: -60x lqi: 1 time: 5\n",
         "received: 4188 power: -60 lqi: 1 time: 5\n",           /* too short */
         "received: 41b85d3412ffff010068690000 power: -60\n",    /* frame version 3 */
     };

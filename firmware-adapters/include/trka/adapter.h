@@ -98,12 +98,16 @@ typedef struct trka_parser {
         size_t len;               /* bytes in buf */
         size_t line_scanned;      /* bytes of a partial line already known to hold no '\n' */
         uint32_t options;
-        uint8_t channel;          /* current channel, 0 = unknown */
+        uint8_t channel;          /* current channel, valid when has_channel */
+        uint8_t has_channel;      /* 0: unknown (channel 0, 868.3 MHz, is a real one) */
         uint8_t csv_ncols;        /* 0 until the header (or first row) fixed the columns */
         uint8_t csv_col[TRKA_CSV_MAX_COLS];
         uint32_t t_last;          /* last raw 32-bit device timestamp */
         uint64_t t_high;          /* added to raw device timestamps (counter wraps) */
         uint8_t t_seen;
+        uint8_t mpdu_len;         /* bytes at mpdu during a frame callback, 0 = none */
+        uint8_t mpdu_fcs;         /* 1 when the last 2 of them are the FCS as heard */
+        const uint8_t *mpdu;      /* the MPDU being emitted (in buf or on the scanner's stack) */
         uint8_t buf[TRKA_BUF_SIZE];
     } priv;
 } trka_parser_t;
@@ -223,6 +227,25 @@ trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t
  * @return TRK_OK; TRK_E_ARG if p is NULL; TRK_E_STATE if no frame callback was given.
  */
 trk_status_t trka_parser_finish(trka_parser_t *p);
+
+/**
+ * @brief The MPDU of the frame being delivered, as the sniffer reported it, for exports that
+ *        must show the frame as heard (pcapng). Call it from the frame callback only.
+ *
+ * Sniffer adapters that carry the captured frame (nrf, sensniff, ti) give it; adapters that
+ * carry decoded fields only (xbee, node, candump, csv) do not. ti gives the MPDU with its FCS
+ * as received; nrf and sensniff give it without FCS (the 2 bytes in its place are radio
+ * metadata, not an FCS: the Nordic host drops them, sensniff puts RSSI and LQI there).
+ * @param p the handle.
+ * @param mpdu receives a pointer to the bytes, valid until the callback returns.
+ * @param len receives their number (1..127), the FCS included when *has_fcs is 1.
+ * @param has_fcs receives 1 when the last 2 bytes are the 802.15.4 FCS as the sniffer gave it
+ *        (not checked here: with TRKA_OPT_NO_FCS it may be wrong), else 0.
+ * @return TRK_OK; TRK_E_EMPTY outside a frame callback, in pull mode, or when the adapter
+ *         gives decoded fields only; TRK_E_ARG on NULL pointers.
+ */
+trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len,
+                              int *has_fcs);
 
 /**
  * @brief Read the counters.
