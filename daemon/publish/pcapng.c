@@ -197,3 +197,17 @@ trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const u
     w->packets++;
     return TRK_OK;
 }
+
+trk_status_t trkd_pcapng_write_heard(trkd_pcapng_t *w, const trka_parser_t *p,
+                                     const trka_frame_t *fr, int64_t ts_us)
+{
+    const uint8_t *mpdu = NULL;
+    size_t len = 0;
+    int has_fcs = 0;
+
+    if (p == NULL)
+        return TRK_E_ARG;
+    if (trka_parser_mpdu(p, &mpdu, &len, &has_fcs) != TRK_OK)
+        mpdu = NULL; /* decoded fields only: synthesise */
+    return trkd_pcapng_write(w, fr, mpdu, len, has_fcs, ts_us);
+}

@@ -12,8 +12,11 @@
  *     5 start-of-frame timestamp (u64 ns)  when t_kind is not TRKA_T_NONE and t >= 0: the
  *                                          frame's own clock (the sniffer's for TRKA_T_DEVICE)
  *     10 LQI (u8)                          when has_lqi
- * The MPDU is the one the sniffer reported when the caller has it. When only decoded fields
- * are known (node protocol, CAN, CSV), a minimal data frame is synthesised from the frame:
+ * The MPDU is the one the sniffer reported when the caller has it (trkd_pcapng_write_heard():
+ * nrf, sensniff and ti frames keep their frame version, type, security flags and PAN ids as
+ * heard), with FCS type 1 when the sniffer gave the FCS (ti) and 0 when it gave none (nrf,
+ * sensniff put radio metadata in its place). When only decoded fields are known (xbee, node
+ * protocol, CAN, CSV), a minimal data frame is synthesised from the frame:
  * frame version 2006, PAN-ID compression, destination broadcast 0xFFFF, destination PAN =
  * frame->pan (0xFFFF when absent), source = frame->tag (short or extended), sequence number =
  * frame->seq (0 when absent), no payload, and a correct 16-bit FCS (CRC-16/KERMIT). This is
@@ -32,6 +35,7 @@
 #include <stdio.h>
 
 #include "trk/status.h"
+#include "trka/adapter.h"
 #include "trka/frame.h"
 
 #define TRKD_PCAPNG_LINKTYPE_TAP 283
@@ -79,5 +83,19 @@ trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, siz
  */
 trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const uint8_t *mpdu,
                                size_t mpdu_len, int has_fcs, int64_t ts_us);
+
+/**
+ * @brief trkd_pcapng_write() for a frame being delivered by @p p's frame callback: the MPDU
+ *        as the sniffer reported it (trka_parser_mpdu(), with its FCS when the sniffer gave
+ *        one), or the synthesised one when the adapter gives decoded fields only. Call it
+ *        from the frame callback.
+ * @param w the writer.
+ * @param p the parser whose callback is running.
+ * @param fr the frame to write (the callback's frame, possibly with the AP filled in).
+ * @param ts_us packet time [us since epoch, gateway clock].
+ * @return as trkd_pcapng_write(); TRK_E_ARG when p is NULL.
+ */
+trk_status_t trkd_pcapng_write_heard(trkd_pcapng_t *w, const trka_parser_t *p,
+                                     const trka_frame_t *fr, int64_t ts_us);
 
 #endif /* TRKD_PCAPNG_H */

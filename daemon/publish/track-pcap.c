@@ -3,17 +3,20 @@
  * Input is a capture (docs/capture-format.md): every source is decoded with the adapter its
  * header line names, its fixed AP id fills in frames that do not name their node, and the
  * packet times are the capture's gateway times. With -a, the input is raw adapter bytes
- * instead (a file or stdin), and the packet times are the frames' own UNIX times (0 for
- * frames on a sniffer clock). The adapters give decoded fields only, so every MPDU is the
- * minimal data frame of docs/output-format.md.
+ * instead (a file or stdin), and the packet times are the frames' own UNIX times; frames on a
+ * sniffer clock only are placed on the wall clock as the nRF host does (the first one at the
+ * start time, --start or now, the others at their sniffer-clock distance from it), so none is
+ * stamped 1970. Sniffer adapters that carry the frame (nrf, sensniff, ti) are written with the
+ * MPDU as heard; the others with the minimal data frame of docs/output-format.md.
  *
- * Exit codes: 0 ok; 1 bad input (bad packets, unknown adapter in the capture); 2 usage;
- * 3 I/O error. */
+ * Exit codes: 0 ok; 1 bad input (bad packets, unknown adapter in the capture, input that
+ * yields no frame at all: the wrong adapter); 2 usage; 3 I/O error. */
 #include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "capture.h"
@@ -27,12 +30,16 @@ typedef struct src_ctx {
     trka_parser_t parser;
     long fixed_ap;     /* -1: none */
     int64_t t_us;      /* gateway time of the bytes being fed; -1: use the frame's */
+    int have_dev0;     /* dev0_us is set */
+    int64_t dev0_us;   /* first sniffer-clock time of this source */
+    int64_t last_us;   /* packet time of the previous frame (for frames without a time) */
 } src_ctx_t;
 
 typedef struct tool {
     trkd_pcapng_t w;
     int io_error;
     uint64_t bad;
+    int64_t start_us;  /* wall-clock time of the first sniffer-clock frame (-a) */
 } tool_t;
 
 static void usage(FILE *to)
@@ -45,8 +52,30 @@ static void usage(FILE *to)
             "  -a, --adapter NAME  input is raw bytes for this adapter, not a capture\n"
             "  -c, --channel N     channel for adapters whose frames do not carry it\n"
             "      --ap N          AP id for frames that do not name their node (with -a)\n"
+            "      --start T       with -a: packet time [s since 1970] of the first frame on a\n"
+            "                      sniffer clock (default: now); later ones follow its clock\n"
             "  -h, --help          show this help\n"
-            "Exit status: 0 ok, 1 bad input, 2 usage error, 3 I/O error.\n");
+            "Exit status: 0 ok, 1 bad input (bad packets, or no packet at all: the wrong\n"
+            "adapter), 2 usage error, 3 I/O error.\n");
+}
+
+/* Packet time of a raw-input frame: its UNIX time, or its sniffer clock anchored at the
+ * start time (nrf802154_sniffer.py's correct_time() anchors at the host clock the same way). */
+static int64_t raw_time(src_ctx_t *s, const trka_frame_t *fr)
+{
+    int64_t ts = s->last_us > 0 ? s->last_us : s->tool->start_us;
+
+    if (fr->t_kind == TRKA_T_UNIX) {
+        ts = fr->t;
+    } else if (fr->t_kind == TRKA_T_DEVICE) {
+        if (!s->have_dev0) {
+            s->dev0_us = fr->t;
+            s->have_dev0 = 1;
+        }
+        ts = s->tool->start_us + (fr->t - s->dev0_us);
+    }
+    s->last_us = ts;
+    return ts;
 }
 
 static void on_frame(void *user, const trka_frame_t *f)
@@ -60,8 +89,8 @@ static void on_frame(void *user, const trka_frame_t *f)
         fr.has_ap = 1;
     }
     if (ts < 0)
-        ts = fr.t_kind == TRKA_T_UNIX ? fr.t : 0;
-    if (trkd_pcapng_write(&s->tool->w, &fr, NULL, 0, 0, ts) == TRK_E_IO)
+        ts = raw_time(s, &fr);
+    if (trkd_pcapng_write_heard(&s->tool->w, &s->parser, &fr, ts) == TRK_E_IO)
         s->tool->io_error = 1;
 }
 
@@ -74,6 +103,18 @@ static void on_error(void *user, uint64_t offset, trk_status_t why)
             trk_status_str(why));
 }
 
+/* After trka_parser_finish(): input of another adapter is a failure, not an empty file. */
+static int src_check(src_ctx_t *s, const char *what)
+{
+    if (!trka_parser_wrong_adapter(&s->parser))
+        return 0;
+    fprintf(stderr,
+            "track-pcap: %s: all %" PRIu64 " bytes skipped, no %s packet found: wrong adapter? "
+            "(track-decode --list)\n",
+            what, s->parser.offset, trka_adapter_name(s->parser.adapter));
+    return EXIT_BAD;
+}
+
 static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, long ap)
 {
     const trka_adapter_t *a = trka_adapter_find(adapter);
@@ -82,6 +123,7 @@ static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, l
         fprintf(stderr, "track-pcap: unknown adapter '%s' (track-decode --list)\n", adapter);
         return EXIT_BAD;
     }
+    memset(s, 0, sizeof *s);
     s->tool = t;
     s->fixed_ap = ap;
     s->t_us = -1;
@@ -113,8 +155,10 @@ static int run_raw(tool_t *t, const char *adapter, int channel, long ap, const c
         fprintf(stderr, "track-pcap: %s: read error\n", in);
         rc = EXIT_IO;
     }
-    if (rc == 0)
+    if (rc == 0) {
         trka_parser_finish(&s.parser);
+        rc = src_check(&s, strcmp(in, "-") == 0 ? "<stdin>" : in);
+    }
     if (f != stdin)
         fclose(f);
     return rc;
@@ -150,6 +194,14 @@ static int run_capture(tool_t *t, int channel, const char *in)
     }
     for (i = 0; i < r.hdr.n_sources && rc == 0; i++)
         trka_parser_finish(&srcs[i].parser);
+    if (rc == 0) {
+        for (i = 0; i < r.hdr.n_sources; i++) {
+            char what[600];
+            snprintf(what, sizeof what, "%s: source %s", in, r.hdr.sources[i].name);
+            if (src_check(&srcs[i], what) != 0)
+                rc = EXIT_BAD; /* every such source is named */
+        }
+    }
     trkd_capture_close(&r);
     return rc;
 }
@@ -158,6 +210,7 @@ int main(int argc, char **argv)
 {
     const char *out = NULL, *adapter = NULL, *in = NULL;
     long ap = -1;
+    int64_t start_us = -1;
     int channel = 0, i, rc;
     tool_t t;
     FILE *of;
@@ -177,6 +230,14 @@ int main(int argc, char **argv)
             channel = atoi(argv[++i]);
         } else if (!strcmp(a, "--ap") && has_val) {
             ap = strtol(argv[++i], NULL, 0);
+        } else if (!strcmp(a, "--start") && has_val) {
+            char *end;
+            double v = strtod(argv[++i], &end);
+            if (*end != '\0' || !(v >= 0 && v < 1e11)) {
+                usage(stderr);
+                return EXIT_USAGE;
+            }
+            start_us = (int64_t)(v * 1e6 + 0.5);
         } else if ((a[0] != '-' || !strcmp(a, "-")) && in == NULL) {
             in = a;
         } else {
@@ -200,6 +261,12 @@ int main(int argc, char **argv)
         return EXIT_IO;
     }
     memset(&t, 0, sizeof t);
+    if (start_us < 0) {
+        struct timespec now;
+        clock_gettime(CLOCK_REALTIME, &now);
+        start_us = (int64_t)now.tv_sec * 1000000 + now.tv_nsec / 1000;
+    }
+    t.start_us = start_us;
     if (trkd_pcapng_open(&t.w, of) != TRK_OK) {
         fprintf(stderr, "track-pcap: cannot write the output\n");
         return EXIT_IO;

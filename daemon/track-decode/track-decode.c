@@ -2,7 +2,8 @@
  * per frame, then the counters (like gpsd's gpsdecode). Reads a file or stdin.
  *
  * Exit codes: 0 all input decoded; 1 the input contained bad packets (each one is reported on
- * stderr with its byte offset); 2 usage error; 3 I/O error. */
+ * stderr with its byte offset), or every byte was skipped without a packet (the wrong adapter,
+ * said on stderr); 2 usage error; 3 I/O error. */
 #include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
@@ -39,7 +40,8 @@ static void usage(FILE *to)
             "  -q, --quiet         do not report bad packets on stderr\n"
             "  -l, --list          list the adapters and exit\n"
             "  -h, --help          show this help\n"
-            "Exit status: 0 ok, 1 bad packets found, 2 usage error, 3 I/O error.\n");
+            "Exit status: 0 ok, 1 bad packets found or no packet at all (wrong adapter),\n"
+            "2 usage error, 3 I/O error.\n");
 }
 
 static void print_json(ctx_t *c, cJSON *o)
@@ -159,7 +161,7 @@ int main(int argc, char **argv)
     trka_counters_t k;
     FILE *in;
     cJSON *o;
-    int i, rc = 0;
+    int i, rc = 0, wrong;
     const char *file = NULL;
 
     for (i = 1; i < argc; i++) {
@@ -241,6 +243,7 @@ int main(int argc, char **argv)
     }
     (void)trka_parser_finish(p);
     (void)trka_parser_counters(p, &k);
+    wrong = trka_parser_wrong_adapter(p);
     o = cJSON_CreateObject();
     if (o != NULL) {
         cJSON_AddStringToObject(o, "class", "COUNTERS");
@@ -261,6 +264,13 @@ int main(int argc, char **argv)
         return EXIT_IO;
     }
     if (rc == 0 && k.frames_bad > 0) {
+        rc = EXIT_BAD;
+    }
+    if (rc == 0 && wrong) {
+        fprintf(stderr,
+                "track-decode: %s: all %" PRIu64 " bytes skipped, no %s packet found: wrong "
+                "adapter? (--list shows them)\n",
+                c.input, k.bytes_skipped, c.adapter);
         rc = EXIT_BAD;
     }
     return rc;

@@ -60,7 +60,7 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
             pf.ap = s->cfg.ap;
             pf.has_ap = 1;
         }
-        trkd_emit_frame(&a->emit, &pf, a->now_us);
+        trkd_emit_frame(&a->emit, &s->parser, &pf, a->now_us);
     }
     if (f->has_ap) {
         ap = f->ap;

@@ -104,13 +104,14 @@ trk_status_t trkd_emit_pcap_open(trkd_emit_t *em, const char *path)
     return TRK_OK;
 }
 
-void trkd_emit_frame(trkd_emit_t *em, const trka_frame_t *f, int64_t now_us)
+void trkd_emit_frame(trkd_emit_t *em, const trka_parser_t *p, const trka_frame_t *f,
+                     int64_t now_us)
 {
     trk_status_t st;
 
     if (!em->pcap_f)
         return;
-    st = trkd_pcapng_write(&em->pcap, f, NULL, 0, 0, now_us);
+    st = trkd_pcapng_write_heard(&em->pcap, p, f, now_us);
     if (st == TRK_E_IO) {
         trkd_log(TRKD_LOG_ERROR, "pcap: write failed (%s); export stopped", strerror(errno));
         fclose(em->pcap_f);

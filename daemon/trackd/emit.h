@@ -68,11 +68,15 @@ trk_status_t trkd_emit_pcap_open(trkd_emit_t *em, const char *path);
  * @brief Appends one decoded frame to the pcapng export (if open). The packet time is the
  *        gateway clock @p now_us (the capture's time during a fast replay). A write error is
  *        logged once and stops the export; tracking goes on.
+ *        The MPDU is the one the sniffer reported when the adapter has it
+ *        (trkd_pcapng_write_heard()): call this from @p p's frame callback.
  * @param em     the outputs
+ * @param p      the parser delivering @p f
  * @param f      the frame as decoded, with the port's fixed AP filled in when it has one
  * @param now_us gateway time [us since epoch]
  */
-void trkd_emit_frame(trkd_emit_t *em, const trka_frame_t *f, int64_t now_us);
+void trkd_emit_frame(trkd_emit_t *em, const trka_parser_t *p, const trka_frame_t *f,
+                     int64_t now_us);
 
 /**
  * @brief An entity's tracker was dropped after the silence timeout: MQTT state not_home.

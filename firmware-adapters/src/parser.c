@@ -185,6 +185,17 @@ trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out)
     return TRK_OK;
 }
 
+int trka_parser_wrong_adapter(const trka_parser_t *p)
+{
+    const trka_counters_t *c;
+    if (p == NULL || p->offset == 0) {
+        return 0;
+    }
+    c = &p->counters;
+    return c->frames_good == 0 && c->frames_bad == 0 && c->frames_ignored == 0 &&
+           c->bytes_skipped == p->offset;
+}
+
 void trka_emit_(trka_parser_t *p, const trka_frame_t *f)
 {
     trka_frame_t g = *f;

@@ -1,15 +1,10 @@
 # track-decode's command-line contract: exit codes, --list, --help, and bad packets reported
 # with their byte offset. Variables: DECODER, EMULATOR (may be empty), DATA (tests/adapters),
 # OUT_DIR (scratch directory).
-function(run expect_rc)
-  execute_process(COMMAND ${EMULATOR} ${DECODER} ${ARGN}
-                  OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
-  if(NOT rc EQUAL expect_rc)
-    message(FATAL_ERROR "track-decode ${ARGN}: exit ${rc}, want ${expect_rc}\n${out}${err}")
-  endif()
-  set(out "${out}" PARENT_SCOPE)
-  set(err "${err}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../cli_run.cmake)
+macro(run expect_rc)
+  cli_run(${DECODER} ${expect_rc} ${ARGN})
+endmacro()
 
 run(0 --list)
 foreach(a nrf sensniff ti xbee xbee2 node candump csv)
@@ -35,3 +30,12 @@ if(NOT out MATCHES "\"frames_good\":2,\"frames_bad\":1")
   message(FATAL_ERROR "unexpected counters:\n${out}")
 endif()
 run(0 -a csv -q --ap 9 ${DATA}/data/sample.csv)
+# the wrong adapter: every byte skipped, no packet: said on stderr, exit status 1
+run(1 -a ti ${DATA}/data/sample.nrf.txt)
+if(NOT err MATCHES "all 923 bytes skipped, no ti packet found: wrong adapter" OR
+   NOT out MATCHES "frames_good.:0,.frames_bad.:0,.frames_ignored.:0,.bytes_skipped.:923")
+  message(FATAL_ERROR "no wrong-adapter report or unexpected counters:\n${err}${out}")
+endif()
+# an empty input is not the wrong adapter
+file(WRITE ${OUT_DIR}/empty.bin "")
+run(0 -a ti ${OUT_DIR}/empty.bin)

@@ -22,4 +22,23 @@ if(TARGET track-pcap)
             ${CMAKE_CURRENT_SOURCE_DIR}/data/two_sources.tshark_expected.txt
             $<TARGET_FILE:track-pcap> ${CMAKE_CURRENT_SOURCE_DIR}/data/two_sources.trkcap)
   set_tests_properties(test_publish_track_pcap PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME test_publish_track_pcap_cli
+    COMMAND ${CMAKE_COMMAND} -DPCAP=$<TARGET_FILE:track-pcap>
+            "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DDATA=${TRK_TEST_DATA_DIR}
+            -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/pcap-cli
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/pcap_cli_check.cmake)
+endif()
+
+# Frames written as heard (nrf, sensniff, ti through track-pcap -a): tshark shows their
+# original frame version, type, security and PANs, and wall-clock packet times.
+if(TARGET track-pcap)
+  add_executable(asheard_gen asheard_gen.c)
+  trk_host_target(asheard_gen)
+  target_link_libraries(asheard_gen PRIVATE trka_static)
+  add_test(NAME test_publish_pcap_as_heard
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_asheard.sh "${TRK_TEST_EMULATOR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/asheard
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/asheard.tshark_expected.txt
+            $<TARGET_FILE:asheard_gen> $<TARGET_FILE:track-pcap>)
+  set_tests_properties(test_publish_pcap_as_heard PROPERTIES SKIP_RETURN_CODE 77)
 endif()

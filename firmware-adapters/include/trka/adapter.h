@@ -256,6 +256,15 @@ trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size
 trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out);
 
 /**
+ * @brief Whether a stream looks like the input of another adapter: bytes were fed, every one
+ *        of them was skipped, and nothing (good, bad or ignored) was recognised. Tools say so
+ *        and fail instead of printing an empty result.
+ * @param p the handle, after trka_parser_finish().
+ * @return 1 when so, 0 otherwise (also for NULL or an empty stream).
+ */
+int trka_parser_wrong_adapter(const trka_parser_t *p);
+
+/**
  * @brief Encode one frame in an adapter's wire format (what that sniffer / node would send for
  *        it), for tests, sample captures and the Python simulator. Sniffer formats carry a
  *        synthesized MPDU (trka_mac_build_data()); see trka/encode.h for encoders taking your
