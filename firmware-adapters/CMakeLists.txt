@@ -13,6 +13,7 @@ set(TRKA_SOURCES
   src/can.c
   src/candump.c
   src/csv.c
+  src/tag.c
   src/encode.c
 )
 

@@ -9,12 +9,13 @@
 #include "relearn.h"
 #include "split.h"
 #include "trk/sitefile.h"
+#include "trka/tag.h"
 
 /* Worker thread stack [bytes]. */
 #define TRKD_RELEARN_STACK (8u << 20)
 
 typedef struct tagcal {
-    uint32_t id;
+    uint64_t id;         /* the full tag address: two tags sharing the low half differ */
     uint32_t last_n;     /* readings at the last calibration attempt */
     int have;
     trk_calib_t c;
@@ -174,7 +175,7 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     return TRK_OK;
 }
 
-static tagcal_t *find_tag(trkd_relearn_t *l, uint32_t id, int create)
+static tagcal_t *find_tag(trkd_relearn_t *l, uint64_t id, int create)
 {
     uint32_t i;
     for (i = 0; i < l->n_tags; i++)
@@ -203,9 +204,12 @@ static void update_calib(trkd_relearn_t *l, tagcal_t *tc)
                                          : trk_calib_shift(&l->ref, &tc->h, l->o.calib_min_count, &c);
     if (st != TRK_OK)
         return;
-    if (!tc->have || fabsf(c.b - tc->c.b) > 0.5f || fabsf(c.a - tc->c.a) > 0.02f)
-        logf_(l, 2, "calibration tag 0x%x: rss' = %.3f * rss %+.2f dB (%u readings, quantile fit %.2f dB)",
-              (unsigned)tc->id, (double)c.a, (double)c.b, (unsigned)c.n, (double)c.resid_db);
+    if (!tc->have || fabsf(c.b - tc->c.b) > 0.5f || fabsf(c.a - tc->c.a) > 0.02f) {
+        char tag[TRKA_TAG_TEXT_MAX]; /* the canonical text (trka/tag.h) */
+        (void)trka_tag_format_id(tc->id, tag, sizeof tag);
+        logf_(l, 2, "calibration tag %s: rss' = %.3f * rss %+.2f dB (%u readings, quantile fit %.2f dB)",
+              tag, (double)c.a, (double)c.b, (unsigned)c.n, (double)c.resid_db);
+    }
     tc->c = c;
     tc->have = 1;
 }
@@ -252,7 +256,7 @@ uint32_t trkd_relearn_calibrate(const trkd_relearn_t *l, trk_meas_t *m)
     return (l && m) ? calibrate(l, m) : 0;
 }
 
-trk_status_t trkd_relearn_tag_calib(const trkd_relearn_t *l, uint32_t tag_id, trk_calib_t *out)
+trk_status_t trkd_relearn_tag_calib(const trkd_relearn_t *l, uint64_t tag_id, trk_calib_t *out)
 {
     uint32_t i;
     if (!l || !out)

@@ -123,7 +123,7 @@ uint32_t trkd_relearn_calibrate(const trkd_relearn_t *l, trk_meas_t *m);
  * @return TRK_OK; TRK_E_NOTFOUND if the tag was never seen; TRK_E_EMPTY if it has too few
  *         readings yet; TRK_E_ARG for NULL
  */
-trk_status_t trkd_relearn_tag_calib(const trkd_relearn_t *l, uint32_t tag_id, trk_calib_t *out);
+trk_status_t trkd_relearn_tag_calib(const trkd_relearn_t *l, uint64_t tag_id, trk_calib_t *out);
 
 /** Measurements collected now. */
 uint32_t trkd_relearn_count(const trkd_relearn_t *l);

@@ -5,7 +5,7 @@ add_library(trkd_publish STATIC publog.c json.c out.c sock.c mqtt.c mqtt_queue.c
 trk_host_target(trkd_publish)
 target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(trkd_publish PRIVATE TRKD_RELEASE="${PROJECT_VERSION}")
-target_link_libraries(trkd_publish PUBLIC trk_static PkgConfig::CJSON PkgConfig::MOSQUITTO m)
+target_link_libraries(trkd_publish PUBLIC trk_static trka_static PkgConfig::CJSON PkgConfig::MOSQUITTO m)
 
 add_library(trkd_pcapng STATIC pcapng.c)
 trk_host_target(trkd_pcapng)

@@ -10,6 +10,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "trka/tag.h"
+
 const char *trkd_kind_name(trkd_kind_t kind)
 {
     switch (kind) {
@@ -154,12 +156,8 @@ trk_status_t trkd_json_tag(const trkd_tag_status_t *s, char *buf, size_t cap, si
     state = tag_state_name(s->state);
     if (state == NULL || memchr(s->entity, '\0', sizeof s->entity) == NULL)
         return TRK_E_ARG;
-    if (s->tag_mode == 16)
-        snprintf(tag, sizeof tag, "0x%04" PRIx64, s->tag & 0xFFFFu);
-    else if (s->tag_mode == 64)
-        snprintf(tag, sizeof tag, "0x%016" PRIx64, s->tag);
-    else
-        return TRK_E_ARG;
+    if (trka_tag_format(s->tag, s->tag_mode, tag, sizeof tag) != TRK_OK)
+        return TRK_E_ARG; /* not a short, extended or BLE address */
     o = cJSON_CreateObject();
     if (o == NULL)
         return TRK_E_IO;

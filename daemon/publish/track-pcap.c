@@ -98,9 +98,11 @@ static void on_error(void *user, uint64_t offset, trk_status_t why)
 {
     src_ctx_t *s = user;
 
+    const char *d = trka_parser_error_detail(&s->parser);
+
     s->tool->bad++;
-    fprintf(stderr, "track-pcap: bad packet at byte %" PRIu64 ": %s\n", offset,
-            trk_status_str(why));
+    fprintf(stderr, "track-pcap: bad packet at byte %" PRIu64 ": %s%s%s\n", offset,
+            trk_status_str(why), d[0] ? ": " : "", d);
 }
 
 /* After trka_parser_finish(): input of another adapter is a failure, not an empty file. */

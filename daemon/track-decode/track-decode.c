@@ -14,6 +14,7 @@
 
 #include "trk/status.h"
 #include "trka/adapter.h"
+#include "trka/tag.h"
 
 enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 
@@ -23,6 +24,7 @@ typedef struct ctx {
     long fixed_ap; /* --ap: AP id for frames whose protocol does not name one; -1 none */
     int quiet;
     int failed;    /* an output error happened (stdout closed) */
+    const trka_parser_t *parser; /* for the error detail */
 } ctx_t;
 
 static void usage(FILE *to)
@@ -90,7 +92,11 @@ static void on_frame(void *user, const trka_frame_t *f)
     } else if (c->fixed_ap >= 0) {
         cJSON_AddNumberToObject(o, "ap", (double)c->fixed_ap);
     }
-    add_hex(o, "tag", f->tag, f->tag_mode == TRKA_ADDR_EXT ? 16 : 4);
+    {
+        char tag[TRKA_TAG_TEXT_MAX];
+        (void)trka_tag_format(f->tag, f->tag_mode, tag, sizeof tag);
+        cJSON_AddStringToObject(o, "tag", tag);
+    }
     cJSON_AddNumberToObject(o, "tag_mode", f->tag_mode);
     if (f->has_seq) {
         cJSON_AddNumberToObject(o, "seq", f->seq);
@@ -122,9 +128,10 @@ static void on_error(void *user, uint64_t offset, trk_status_t why)
 {
     ctx_t *c = user;
     if (!c->quiet) {
+        const char *d = trka_parser_error_detail(c->parser);
         fflush(stdout); /* keep the report next to the frames around it on a terminal */
-        fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)\n", c->input,
-                offset, c->adapter, trk_status_str(why));
+        fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)%s%s\n",
+                c->input, offset, c->adapter, trk_status_str(why), d[0] ? ": " : "", d);
     }
 }
 
@@ -153,7 +160,7 @@ static int parse_num(const char *s, long lo, long hi, long *out)
 
 int main(int argc, char **argv)
 {
-    ctx_t c = {NULL, "-", -1, 0, 0};
+    ctx_t c = {NULL, "-", -1, 0, 0, NULL};
     long channel = 0;
     uint32_t options = 0;
     const trka_adapter_t *a;
@@ -219,6 +226,7 @@ int main(int argc, char **argv)
     }
     /* The parser is ~600 bytes; on the heap here only because this is a host program. */
     p = malloc(sizeof(*p));
+    c.parser = p;
     if (p == NULL || trka_parser_init(p, a, on_frame, &c) != TRK_OK ||
         trka_parser_set_error_fn(p, on_error) != TRK_OK ||
         trka_parser_set_options(p, options) != TRK_OK ||

@@ -15,6 +15,7 @@
 #include "input.h"
 #include "relearn.h"
 #include "siteload.h"
+#include "trka/tag.h"
 #include "trk/compile.h"
 #include "trk/sitefile.h"
 
@@ -199,7 +200,8 @@ static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, con
                        size_t n)
 {
     trk_hist_t ref, *h;
-    uint32_t *ids, n_ids = 0, k;
+    uint64_t *ids;
+    uint32_t n_ids = 0, k;
     size_t i;
     int rc = 0;
     if (trk_hist_from_map(site, o->learn.tracker.n_strongest, o->sensitivity_dbm, &ref) != TRK_OK) {
@@ -215,7 +217,7 @@ static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, con
         return 1;
     }
     for (i = 0; i < n; i++) {
-        uint32_t id = m[i].tags[0].tag_id;
+        uint64_t id = m[i].tags[0].tag_id;
         for (k = 0; k < n_ids && ids[k] != id; k++)
             ;
         if (k == n_ids)
@@ -225,13 +227,15 @@ static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, con
     printf("tag,readings,shift_db,shift_fit_db,linear_a,linear_b_db,linear_fit_db\n");
     for (k = 0; k < n_ids; k++) {
         trk_calib_t cs, cl;
+        char tag[TRKA_TAG_TEXT_MAX];
+        (void)trka_tag_format_id(ids[k], tag, sizeof tag);
         if (trk_calib_shift(&ref, &h[k], o->calib_min_count, &cs) != TRK_OK ||
             trk_calib_linear(&ref, &h[k], o->calib_min_count, &cl) != TRK_OK) {
-            printf("0x%x,%u,,,,,\n", (unsigned)ids[k], (unsigned)h[k].n);
+            printf("%s,%u,,,,,\n", tag, (unsigned)h[k].n);
             rc = EXIT_NODATA;
             continue;
         }
-        printf("0x%x,%u,%.2f,%.2f,%.3f,%.2f,%.2f\n", (unsigned)ids[k], (unsigned)h[k].n,
+        printf("%s,%u,%.2f,%.2f,%.3f,%.2f,%.2f\n", tag, (unsigned)h[k].n,
                (double)cs.b, (double)cs.resid_db, (double)cl.a, (double)cl.b, (double)cl.resid_db);
     }
     free(h);

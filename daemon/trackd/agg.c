@@ -78,7 +78,7 @@ trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float
     return TRK_OK;
 }
 
-void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint32_t *tag_ids,
+void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint64_t *tag_ids,
                       uint32_t entity, double t_s, trk_meas_t *m)
 {
     trk_meas_clear(m, entity, t_s);

@@ -106,12 +106,12 @@ trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float
  *        first, at most TRK_MAX_MEAS_APS APs (the weakest beyond that are dropped).
  * @param w       window
  * @param n_tags  tag slots of the entity (<= TRK_MAX_TAGS)
- * @param tag_ids wire ids (low 32 bits) of the slots
+ * @param tag_ids wire ids (full 64-bit tag addresses) of the slots
  * @param entity  entity id put into the measurement
  * @param t_s     measurement time [s]
  * @param m       receives the measurement; tags without readings get n_aps = 0
  */
-void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint32_t *tag_ids,
+void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint64_t *tag_ids,
                       uint32_t entity, double t_s, trk_meas_t *m);
 
 #endif /* TRKD_AGG_H */

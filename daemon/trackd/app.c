@@ -98,16 +98,20 @@ static void prv_check_garbage(trkd_source_t *s)
     trka_counters_t c;
     uint64_t n;
 
+    const char *detail = trka_parser_error_detail(&s->parser); /* csv: column and value */
+
     trka_parser_counters(&s->parser, &c);
     if (c.frames_bad == s->bad_logged && c.bytes_skipped == s->skipped_logged)
         return;
     n = trkd_ratelimit_hit(&s->rl_bad, s->app->now_us);
     if (!n)
         return;
-    trkd_log(TRKD_LOG_WARN, "%s: bad data: %" PRIu64 " bad packets%s%s%s, %" PRIu64 " bytes skipped%s;"
+    trkd_log(TRKD_LOG_WARN, "%s: bad data: %" PRIu64 " bad packets%s%s%s%s%s, %" PRIu64 " bytes skipped%s;"
              " reported at most every %d s", s->cfg.name, c.frames_bad - s->bad_logged,
              c.frames_bad > s->bad_logged ? " (last: " : "",
              c.frames_bad > s->bad_logged ? trk_status_str(s->parser.last_error) : "",
+             c.frames_bad > s->bad_logged && detail[0] ? ": " : "",
+             c.frames_bad > s->bad_logged ? detail : "",
              c.frames_bad > s->bad_logged ? ")" : "", c.bytes_skipped - s->skipped_logged,
              s->bad_logged || s->skipped_logged ? " since the last report" : "", TRKD_GARBAGE_LOG_US / 1000000);
     s->bad_logged = c.frames_bad;

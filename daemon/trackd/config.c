@@ -276,7 +276,7 @@ static trk_status_t prv_entities(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
             }
             id = idn->text;
             if (trkd_tagkey_parse(id, &e->tags[t].key) != TRK_OK)
-                return trkd_fail(cx, idn, "'%s' is not a tag address (0x1234 short, or 16 hex digits / 8 octets aa:bb:.. extended)", id);
+                return trkd_fail(cx, idn, "'%s' is not a tag address (0x1234 short, 16 hex digits / 8 octets aa:bb:.. extended, 12 hex digits / 6 octets aa:bb:cc:dd:ee:ff BLE)", id);
             for (size_t j = 0; j <= i; j++)
                 for (size_t u = 0; u < (j == i ? t : c->entities[j].n_tags); u++)
                     if (c->entities[j].tags[u].key.tag == e->tags[t].key.tag &&

@@ -1,7 +1,7 @@
 /* Entity registry and window aggregation: see registry.h. */
 #include "registry.h"
+#include "trka/tag.h"
 
-#include <ctype.h>
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -80,55 +80,15 @@ static void prv_remove(trkd_registry_t *r, trkd_tagkey_t k)
 
 void trkd_tagkey_format(trkd_tagkey_t key, char *buf, size_t len)
 {
-    if (key.mode == 64) {
-        uint64_t t = key.tag;
-        snprintf(buf, len, "%02x:%02x:%02x:%02x:%02x:%02x:%02x:%02x",
-                 (unsigned)(t >> 56) & 0xFF, (unsigned)(t >> 48) & 0xFF, (unsigned)(t >> 40) & 0xFF,
-                 (unsigned)(t >> 32) & 0xFF, (unsigned)(t >> 24) & 0xFF, (unsigned)(t >> 16) & 0xFF,
-                 (unsigned)(t >> 8) & 0xFF, (unsigned)t & 0xFF);
-    } else {
-        snprintf(buf, len, "0x%04x", (unsigned)(key.tag & 0xFFFF));
-    }
+    if (trka_tag_format(key.tag, key.mode, buf, len) != TRK_OK && len > 0)
+        snprintf(buf, len, "?");
 }
 
 trk_status_t trkd_tagkey_parse(const char *s, trkd_tagkey_t *key)
 {
-    uint64_t v = 0;
-    unsigned nd = 0, ncolon = 0;
-    int prefixed = 0;
-
     if (!s || !key)
         return TRK_E_ARG;
-    if (s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
-        s += 2;
-        prefixed = 1;
-    }
-    for (const char *p = s; *p; p++) {
-        if (*p == ':') {
-            /* octets: exactly two digits between colons */
-            if (prefixed || nd == 0 || nd % 2 != 0 || nd / 2 != ncolon + 1)
-                return TRK_E_FORMAT;
-            ncolon++;
-            continue;
-        }
-        if (!isxdigit((unsigned char)*p) || nd >= 16)
-            return TRK_E_FORMAT;
-        v = (v << 4) | (uint64_t)(isdigit((unsigned char)*p) ? *p - '0' : (tolower((unsigned char)*p) - 'a' + 10));
-        nd++;
-    }
-    if (ncolon != 0) {
-        if (ncolon != 7 || nd != 16)
-            return TRK_E_FORMAT;
-        key->mode = 64;
-    } else if (nd == 16) {
-        key->mode = 64;
-    } else if (prefixed && nd >= 1 && nd <= 4) {
-        key->mode = 16;
-    } else {
-        return TRK_E_FORMAT;
-    }
-    key->tag = v;
-    return TRK_OK;
+    return trka_tag_parse(s, strlen(s), 0, &key->tag, &key->mode) == TRK_OK ? TRK_OK : TRK_E_FORMAT;
 }
 
 static void prv_entity_clear(trkd_entity_t *e)
@@ -344,12 +304,12 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
 
 static void prv_close(trkd_registry_t *r, trkd_entity_t *e, trkd_aggwin_t *w)
 {
-    uint32_t ids[TRK_MAX_TAGS];
+    uint64_t ids[TRK_MAX_TAGS];
     const int64_t W = r->cfg.window_us;
     int64_t t_us = w->k * W + W / 2;
 
     for (unsigned t = 0; t < e->n_tags; t++)
-        ids[t] = (uint32_t)e->keys[t].tag;
+        ids[t] = e->keys[t].tag;
     trkd_aggwin_meas(w, e->n_tags, ids, e->id, (double)t_us / 1e6, &r->meas);
     trkd_aggwin_reset(w, TRKD_WIN_NONE);
     r->stats.windows++;

@@ -26,7 +26,7 @@
 /** Entity name length, = TRKD_ENTITY_NAME_MAX of position.h (checked in emit.c). */
 #define TRKD_REG_NAME_MAX 64
 
-/** A tag address as the adapters deliver it (trka_frame_t::tag, tag_mode 16 or 64). */
+/** A tag address as the adapters deliver it (trka_frame_t::tag, tag_mode 16, 48 or 64). */
 typedef struct trkd_tagkey {
     uint64_t tag;
     uint8_t mode;
@@ -163,13 +163,15 @@ void trkd_registry_finish(trkd_registry_t *r);
 /** @brief Looks a tag up. @return the entity or NULL; @p slot receives the tag slot. */
 trkd_entity_t *trkd_registry_lookup(trkd_registry_t *r, trkd_tagkey_t key, unsigned *slot);
 
-/** @brief Formats a tag address: "0x11f4" (short) or "00:12:4b:00:01:02:03:04" (extended). */
+/** @brief Formats a tag address in its one text form (trka/tag.h): "0x11f4" (short),
+ *         "0x00124b0001020304" (extended), "aa:bb:cc:dd:ee:ff" (BLE); "?" for a bad mode. */
 void trkd_tagkey_format(trkd_tagkey_t key, char *buf, size_t len);
 
 /**
- * @brief Parses a tag address: "0x" + 1..4 hex digits (short), 16 hex digits with or
- *        without "0x" or eight ':'-separated octets (extended).
- * @return TRK_OK or TRK_E_FORMAT.
+ * @brief Parses a tag address as trka_tag_parse() does without TRKA_TAG_LOOSE: "0x" + 1..4
+ *        hex digits (short), 16 hex digits with or without "0x" or eight ':'-separated octets
+ *        (extended), 12 hex digits or six octets (BLE).
+ * @return TRK_OK; TRK_E_FORMAT; TRK_E_ARG for NULL.
  */
 trk_status_t trkd_tagkey_parse(const char *s, trkd_tagkey_t *key);
 

@@ -360,7 +360,7 @@ static void prv_body_setup(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *
         uint32_t idx;
         if (!e->body[t][0] || trk_body_mount_parse(e->body[t], &mt) != TRK_OK)
             continue;
-        if (trk_body_add_tag(&pe->body, (uint32_t)e->keys[t].tag, mt, &idx) != TRK_OK)
+        if (trk_body_add_tag(&pe->body, e->keys[t].tag, mt, &idx) != TRK_OK)
             continue;
         pe->body.tags[idx].offset_db = e->offset_db[t];
         if (tr->tables)

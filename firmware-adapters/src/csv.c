@@ -3,6 +3,7 @@
  * header the columns are t,ap,tag,rssi,lqi,seq,channel. Blank lines and lines starting with
  * '#' are skipped. No quoting: no field of this format needs it. */
 #include "prv.h"
+#include "trka/tag.h"
 
 enum { COL_IGNORE = 0, COL_T, COL_AP, COL_TAG, COL_RSSI, COL_LQI, COL_SEQ, COL_CHANNEL };
 
@@ -133,34 +134,45 @@ static int prv_uint(const uint8_t *s, size_t n, uint64_t max, uint64_t *v)
     return *v <= max ? 0 : -1;
 }
 
-/* 0x11f4 (up to 4 digits: short), 0x0011223344556677 (5..16 digits: extended),
- * 00:11:22:33:44:55:66:77 (extended), or decimal (short when <= 65535). */
+/* Any form of trka/tag.h: 0x11f4, 0x0011223344556677, 00:11:22:33:44:55:66:77,
+ * aa:bb:cc:dd:ee:ff or 12 hex digits (BLE), decimal. */
 static int prv_tag(const uint8_t *s, size_t n, trka_frame_t *f)
 {
-    uint64_t v = 0;
-    size_t i;
-    if (n == 23 && s[2] == ':') {
-        for (i = 0; i < 8; i++) {
-            int a = trka_hexval_(s[3 * i]), b = trka_hexval_(s[3 * i + 1]);
-            if (a < 0 || b < 0 || (i < 7 && s[3 * i + 2] != ':')) {
-                return -1;
-            }
-            v = v << 8 | (uint64_t)(a << 4 | b);
-        }
-        f->tag = v;
-        f->tag_mode = TRKA_ADDR_EXT;
-        return 0;
+    return trka_tag_parse((const char *)s, n, TRKA_TAG_LOOSE, &f->tag, &f->tag_mode) == TRK_OK ? 0 : -1;
+}
+
+static const char *const prv_col_name[] = {"", "t", "ap", "tag", "rssi", "lqi", "seq", "channel"};
+
+/* "column 3 (tag): 'zz'" (value cut at 20 bytes) into the parser's error detail. */
+static trka_scan_t prv_bad_field(trka_parser_t *p, size_t col, uint8_t kind, const uint8_t *v,
+                                 size_t vn)
+{
+    uint8_t *out = (uint8_t *)p->priv.detail;
+    size_t pos = 0, i, cap = sizeof(p->priv.detail) - 1;
+    (void)(trka_put_str_(out, cap, &pos, "column ") || trka_put_u64_(out, cap, &pos, col + 1) ||
+           trka_put_str_(out, cap, &pos, " (") ||
+           trka_put_str_(out, cap, &pos, prv_col_name[kind]) ||
+           trka_put_str_(out, cap, &pos, "): '"));
+    for (i = 0; i < vn && i < 20; i++) {
+        (void)trka_put_char_(out, cap, &pos, (char)(v[i] >= 0x20 && v[i] < 0x7F ? v[i] : '?'));
     }
-    if (prv_uint(s, n, UINT64_MAX, &v) != 0) {
-        return -1;
+    (void)trka_put_str_(out, cap, &pos, i < vn ? "...'" : "'");
+    out[pos] = 0;
+    return TRKA_SCAN_BAD;
+}
+
+/* "missing column: tag" when a required field is absent or empty. */
+static trka_scan_t prv_missing(trka_parser_t *p, unsigned seen)
+{
+    uint8_t *out = (uint8_t *)p->priv.detail;
+    size_t pos = 0, cap = sizeof(p->priv.detail) - 1;
+    uint8_t k;
+    for (k = COL_T; k <= COL_RSSI && (seen & (1u << k)); k++) {
     }
-    f->tag = v;
-    if (n > 2 && (s[1] == 'x' || s[1] == 'X')) {
-        f->tag_mode = n - 2 <= 4 ? TRKA_ADDR_SHORT : TRKA_ADDR_EXT;
-    } else {
-        f->tag_mode = v <= 0xFFFFu ? TRKA_ADDR_SHORT : TRKA_ADDR_EXT;
-    }
-    return 0;
+    (void)(trka_put_str_(out, cap, &pos, "no value in column ") ||
+           trka_put_str_(out, cap, &pos, prv_col_name[k]));
+    out[pos] = 0;
+    return TRKA_SCAN_BAD;
 }
 
 static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
@@ -183,27 +195,27 @@ static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
         switch (k) {
         case COL_T:
             if (trka_parse_micro_(v, vn, &i, &m) != 0 || i != vn) {
-                return TRKA_SCAN_BAD;
+                return prv_bad_field(p, c, k, v, vn);
             }
             f.t = m;
             f.t_kind = m >= PRV_UNIX_MIN ? TRKA_T_UNIX : TRKA_T_DEVICE;
             break;
         case COL_AP:
             if (prv_uint(v, vn, 0xFFFFFFFFu, &u) != 0) {
-                return TRKA_SCAN_BAD;
+                return prv_bad_field(p, c, k, v, vn);
             }
             f.ap = (uint32_t)u;
             f.has_ap = 1;
             break;
         case COL_TAG:
             if (prv_tag(v, vn, &f) != 0) {
-                return TRKA_SCAN_BAD;
+                return prv_bad_field(p, c, k, v, vn);
             }
             break;
         case COL_RSSI:
             if (trka_parse_micro_(v, vn, &i, &m) != 0 || i != vn || m < -200000000 ||
                 m > 100000000) {
-                return TRKA_SCAN_BAD;
+                return prv_bad_field(p, c, k, v, vn);
             }
             f.rssi_dbm = (float)((double)m / 1e6);
             break;
@@ -211,7 +223,7 @@ static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
         case COL_SEQ:
         case COL_CHANNEL:
             if (prv_uint(v, vn, k == COL_CHANNEL ? 26u : 255u, &u) != 0) {
-                return TRKA_SCAN_BAD;
+                return prv_bad_field(p, c, k, v, vn);
             }
             if (k == COL_LQI) {
                 f.lqi = (uint8_t)u;
@@ -231,7 +243,7 @@ static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
     }
     if ((seen & (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) !=
         (1u << COL_T | 1u << COL_AP | 1u << COL_TAG | 1u << COL_RSSI)) {
-        return TRKA_SCAN_BAD;
+        return prv_missing(p, seen);
     }
     trka_emit_(p, &f);
     return TRKA_SCAN_DONE;

@@ -185,6 +185,11 @@ trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out)
     return TRK_OK;
 }
 
+const char *trka_parser_error_detail(const trka_parser_t *p)
+{
+    return p != NULL ? p->last_error_detail : "";
+}
+
 int trka_parser_wrong_adapter(const trka_parser_t *p)
 {
     const trka_counters_t *c;
@@ -248,6 +253,7 @@ static void prv_run(trka_parser_t *p, int eof)
             p->priv.pull_cap - p->priv.pull_n < TRKA_MAX_FRAMES_PER_PACKET) {
             break;
         }
+        p->priv.detail[0] = '\0';
         r = p->adapter->scan(p, b + pos, avail, eof, &used, &why);
         if (r == TRKA_SCAN_NEED) {
             if (eof) {
@@ -278,6 +284,7 @@ static void prv_run(trka_parser_t *p, int eof)
             p->counters.bytes_skipped += used - 1;
             p->last_error = why;
             p->last_error_offset = base + pos;
+            memcpy(p->last_error_detail, p->priv.detail, sizeof p->last_error_detail);
             if (p->priv.on_error != NULL) {
                 p->priv.on_error(p->priv.user, base + pos, why);
             }

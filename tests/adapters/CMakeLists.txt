@@ -5,6 +5,8 @@ trk_add_cmocka_test(test_adapters_parsers SOURCES test_adapters.c common.c LIBS 
 trk_add_cmocka_test(test_adapters_encoders SOURCES test_encoders.c common.c LIBS trka_static)
 # Each format read as its official host tool reads it (sources cited in the file).
 trk_add_cmocka_test(test_adapters_host_rules SOURCES test_host_rules.c LIBS trka_static)
+# Tag address text: every accepted form and the one canonical form (trka/tag.h).
+trk_add_cmocka_test(test_adapters_tag SOURCES test_tag.c LIBS trka_static)
 # The node CRC in both variants (table, and bitwise for flash-tight firmware), node_enc.c alone.
 foreach(_v table:1 bitwise:0)
   string(REPLACE ":" ";" _p ${_v})

@@ -23,7 +23,7 @@ run(3 -a csv ${DATA}/data/does-not-exist)
 # a bad row is reported with its byte offset and makes the exit status 1; the rest decodes
 file(WRITE ${OUT_DIR}/bad.csv "t,ap,tag,rssi\n1,2,0x1,-50\n1,2,zz,-3\n3,4,0x2,-60\n")
 run(1 -a csv ${OUT_DIR}/bad.csv)
-if(NOT err MATCHES "offset 26: bad csv packet")
+if(NOT err MATCHES "offset 26: bad csv packet \\(malformed input\\): column 3 \\(tag\\): 'zz'")
   message(FATAL_ERROR "no offset in the error report:\n${err}")
 endif()
 if(NOT out MATCHES "\"frames_good\":2,\"frames_bad\":1")
@@ -39,3 +39,11 @@ endif()
 # an empty input is not the wrong adapter
 file(WRITE ${OUT_DIR}/empty.bin "")
 run(0 -a ti ${OUT_DIR}/empty.bin)
+# BLE tags in a CSV (six octets or 12 hex digits) print in their canonical form; a row
+# missing a value names the column
+file(WRITE ${OUT_DIR}/ble.csv "t,ap,tag,rssi\n1,2,AA:BB:CC:DD:EE:FF,-50\n2,2,aabbccddee01,-51\n3,,0x1,-52\n")
+run(1 -a csv ${OUT_DIR}/ble.csv)
+if(NOT out MATCHES "\"tag\":\"aa:bb:cc:dd:ee:ff\",\"tag_mode\":48.*\"tag\":\"aa:bb:cc:dd:ee:01\"" OR
+   NOT err MATCHES "no value in column ap")
+  message(FATAL_ERROR "BLE tags or the missing column:\n${out}${err}")
+endif()

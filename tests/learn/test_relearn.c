@@ -285,17 +285,11 @@ static void test_atomic_write_keeps_previous(void **state)
     assert_int_equal(access(tmp, F_OK), -1);
 }
 
-static void test_calibration_logged(void **state)
+/* A learner with the default (shift) calibration, logging into c->log. */
+static trkd_relearn_t *make_calibrating(ctx_t *c)
 {
-    ctx_t *c = *state;
-    trk_meas_t *biased = calloc(WALK_CAP, sizeof *biased);
     trkd_relearn_opts_t o;
     trkd_relearn_t *l = NULL;
-    trk_calib_t cal;
-    trk_meas_t m;
-    uint32_t n, i;
-    assert_non_null(biased);
-    n = lf_walk(&c->s.store.site, 8, 6.0f, biased, NULL, WALK_CAP);
     trkd_relearn_opts_default(&o);
     o.log = capture_log;
     o.log_user = c;
@@ -303,6 +297,20 @@ static void test_calibration_logged(void **state)
     o.learn.tracker.n_strongest = LF_APS;
     c->log[0] = 0;
     assert_int_equal(trkd_relearn_create(&o, &c->s.store.site, &l), TRK_OK);
+    return l;
+}
+
+static void test_calibration_logged(void **state)
+{
+    ctx_t *c = *state;
+    trk_meas_t *biased = calloc(WALK_CAP, sizeof *biased);
+    trkd_relearn_t *l;
+    trk_calib_t cal;
+    trk_meas_t m;
+    uint32_t n, i;
+    assert_non_null(biased);
+    n = lf_walk(&c->s.store.site, 8, 6.0f, biased, NULL, WALK_CAP);
+    l = make_calibrating(c);
     assert_int_equal(trkd_relearn_tag_calib(l, 7, &cal), TRK_E_NOTFOUND);
     assert_int_equal(trkd_relearn_add(l, &biased[0]), TRK_OK);
     assert_int_equal(trkd_relearn_tag_calib(l, 7, &cal), TRK_E_EMPTY);
@@ -310,12 +318,46 @@ static void test_calibration_logged(void **state)
         assert_int_equal(trkd_relearn_add(l, &biased[i]), TRK_OK);
     assert_int_equal(trkd_relearn_tag_calib(l, 7, &cal), TRK_OK);
     assert_true(fabsf(cal.b - 6.0f) < 2.5f);
-    assert_non_null(strstr(c->log, "calibration tag 0x7"));
+    assert_non_null(strstr(c->log, "calibration tag 0x0007"));
     m = biased[0];
     assert_int_equal(trkd_relearn_calibrate(l, &m), 1);
     assert_true(fabsf(m.tags[0].ap[0].rss_dbm - (biased[0].tags[0].ap[0].rss_dbm + cal.b)) < 1e-4f);
     trkd_relearn_destroy(l);
     free(biased);
+}
+
+/* Two EUI-64 tags that share their low 32 bits (same device serial, different OUI) are two
+ * tags: each keeps its own calibration (the measurement carries all 64 bits of the id). */
+static void test_calibration_64bit_ids(void **state)
+{
+    static const uint64_t ids[2] = {UINT64_C(0x00124b0000000007), UINT64_C(0x00158d0000000007)};
+    static const float bias[2] = {6.0f, -4.0f};
+    ctx_t *c = *state;
+    trk_meas_t *walk = calloc(WALK_CAP, sizeof *walk);
+    trkd_relearn_t *l;
+    trk_calib_t cal[2];
+    uint32_t n[2], i, k;
+    assert_non_null(walk);
+    l = make_calibrating(c);
+    for (k = 0; k < 2; k++) {
+        n[k] = lf_walk(&c->s.store.site, 8, bias[k], walk, NULL, WALK_CAP);
+        assert_true(n[k] > 0);
+        for (i = 0; i < n[k]; i++) {
+            walk[i].tags[0].tag_id = ids[k];
+            assert_int_equal(trkd_relearn_add(l, &walk[i]), TRK_OK);
+        }
+    }
+    for (k = 0; k < 2; k++) {
+        assert_int_equal(trkd_relearn_tag_calib(l, ids[k], &cal[k]), TRK_OK);
+        assert_true(fabsf(cal[k].b - bias[k]) < 2.5f);
+    }
+    assert_true(fabsf(cal[0].b - cal[1].b) > 5.0f);
+    /* the low half alone names neither tag */
+    assert_int_equal(trkd_relearn_tag_calib(l, 7, &cal[0]), TRK_E_NOTFOUND);
+    assert_non_null(strstr(c->log, "calibration tag 0x00124b0000000007"));
+    assert_non_null(strstr(c->log, "calibration tag 0x00158d0000000007"));
+    trkd_relearn_destroy(l);
+    free(walk);
 }
 
 static void test_worker_thread(void **state)
@@ -375,6 +417,7 @@ int main(void)
         cmocka_unit_test(test_failed_write_keeps_live_map),
         cmocka_unit_test(test_atomic_write_keeps_previous),
         cmocka_unit_test(test_calibration_logged),
+        cmocka_unit_test(test_calibration_64bit_ids),
         cmocka_unit_test(test_worker_thread),
         cmocka_unit_test(test_too_little_data),
     };

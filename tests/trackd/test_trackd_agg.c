@@ -55,7 +55,7 @@ static void test_window_mean_sorted(void **st)
 {
     static trkd_aggwin_t w;
     static trk_meas_t m;
-    uint32_t ids[1] = {0x11f4};
+    uint64_t ids[1] = {0x11f4};
     (void)st;
     trkd_aggwin_reset(&w, 5);
     assert_int_equal(trkd_aggwin_add(&w, 0, 12, -60.0f), TRK_OK);
@@ -76,7 +76,7 @@ static void test_window_keeps_strongest(void **st)
 {
     static trkd_aggwin_t w;
     static trk_meas_t m;
-    uint32_t ids[1] = {1};
+    uint64_t ids[1] = {1};
     (void)st;
     trkd_aggwin_reset(&w, 0);
     for (uint32_t a = 0; a < TRK_MAX_MEAS_APS + 10; a++)
@@ -97,7 +97,13 @@ static void test_tagkey(void **st)
     assert_int_equal(trkd_tagkey_parse("00:12:4b:00:01:02:03:04", &k), TRK_OK);
     assert_true(k.mode == 64 && k.tag == UINT64_C(0x00124b0001020304));
     trkd_tagkey_format(k, buf, sizeof buf);
-    assert_string_equal(buf, "00:12:4b:00:01:02:03:04");
+    assert_string_equal(buf, "0x00124b0001020304"); /* the one text form (trka/tag.h) */
+    assert_int_equal(trkd_tagkey_parse("AA:bb:cc:dd:ee:0f", &k), TRK_OK); /* BLE */
+    assert_true(k.mode == 48 && k.tag == UINT64_C(0xaabbccddee0f));
+    trkd_tagkey_format(k, buf, sizeof buf);
+    assert_string_equal(buf, "aa:bb:cc:dd:ee:0f");
+    assert_int_equal(trkd_tagkey_parse("aabbccddee0f", &k), TRK_OK);
+    assert_true(k.mode == 48 && k.tag == UINT64_C(0xaabbccddee0f));
     assert_int_equal(trkd_tagkey_parse("00124B0001020304", &k), TRK_OK);
     assert_int_equal(k.mode, 64);
     assert_int_equal(trkd_tagkey_parse("1234", &k), TRK_E_FORMAT);     /* ambiguous without 0x */

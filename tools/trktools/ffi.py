@@ -104,7 +104,7 @@ const char *trk_status_str(trk_status_t st);
 
 {SITE_TYPES}
 typedef struct trk_meas_ap {{ uint32_t ap_id; float rss_dbm; }} trk_meas_ap_t;
-typedef struct trk_meas_tag {{ uint32_t tag_id; uint32_t n_aps; trk_meas_ap_t ap[{MAX_MEAS_APS}]; }} trk_meas_tag_t;
+typedef struct trk_meas_tag {{ uint64_t tag_id; uint32_t n_aps; trk_meas_ap_t ap[{MAX_MEAS_APS}]; }} trk_meas_tag_t;
 typedef struct trk_meas {{ uint32_t entity; uint32_t n_tags; double t; trk_meas_tag_t tags[{MAX_TAGS}]; }} trk_meas_t;
 
 typedef struct trk_position {{
@@ -189,7 +189,7 @@ typedef struct trk_body_table {{
     float gain_db[{BODY_TABLE_MAX_EL * BODY_TABLE_MAX_AZ}];
 }} trk_body_table_t;
 typedef struct trk_body_tag {{
-    uint32_t tag_id; uint8_t mount; float normal_deg; float height_m; float offset_db;
+    uint64_t tag_id; uint8_t mount; float normal_deg; float height_m; float offset_db;
     const trk_body_table_t *table;
 }} trk_body_tag_t;
 typedef struct trk_body {{
@@ -201,7 +201,7 @@ typedef struct trk_body {{
 }} trk_body_t;
 void trk_body_init(trk_body_t *b);
 const char *trk_body_mount_name(uint32_t mount);
-trk_status_t trk_body_add_tag(trk_body_t *b, uint32_t tag_id, uint32_t mount, uint32_t *index);
+trk_status_t trk_body_add_tag(trk_body_t *b, uint64_t tag_id, uint32_t mount, uint32_t *index);
 trk_status_t trk_body_check(const trk_body_t *b);
 int trk_body_active(const trk_body_t *b);
 trk_status_t trk_body_install(trk_body_t *b, trk_tracker_cfg_t *cfg);

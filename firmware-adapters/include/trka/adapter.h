@@ -42,6 +42,9 @@
 extern "C" {
 #endif
 
+/** Size of the text of trka_parser_error_detail(), NUL included. */
+#define TRKA_DETAIL_MAX 64
+
 /** Most frames one packet can yield (a node packet carries up to 15 reports). */
 #define TRKA_MAX_FRAMES_PER_PACKET 15
 
@@ -88,6 +91,7 @@ typedef struct trka_parser {
     uint64_t offset;               /**< bytes fed since init */
     trk_status_t last_error;       /**< why the latest bad packet was bad (TRK_OK if none) */
     uint64_t last_error_offset;    /**< stream offset of the latest bad packet */
+    char last_error_detail[TRKA_DETAIL_MAX]; /**< trka_parser_error_detail() */
     struct {
         trka_frame_fn on_frame;
         trka_error_fn on_error;
@@ -108,6 +112,7 @@ typedef struct trka_parser {
         uint8_t mpdu_len;         /* bytes at mpdu during a frame callback, 0 = none */
         uint8_t mpdu_fcs;         /* 1 when the last 2 of them are the FCS as heard */
         const uint8_t *mpdu;      /* the MPDU being emitted (in buf or on the scanner's stack) */
+        char detail[TRKA_DETAIL_MAX]; /* what the unit being scanned got wrong, "" if unknown */
         uint8_t buf[TRKA_BUF_SIZE];
     } priv;
 } trka_parser_t;
@@ -227,6 +232,16 @@ trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t
  * @return TRK_OK; TRK_E_ARG if p is NULL; TRK_E_STATE if no frame callback was given.
  */
 trk_status_t trka_parser_finish(trka_parser_t *p);
+
+/**
+ * @brief What the latest bad packet got wrong, in words, where the adapter can say more than
+ *        its status: the csv adapter names the column and the value (`column 3 (tag): 'zz'`).
+ *        Set before the error callback runs; kept until the next bad packet.
+ * @param p the handle.
+ * @return a NUL-terminated text of at most TRKA_DETAIL_MAX - 1 bytes; "" when there is
+ *         nothing to add (or p is NULL).
+ */
+const char *trka_parser_error_detail(const trka_parser_t *p);
 
 /**
  * @brief The MPDU of the frame being delivered, as the sniffer reported it, for exports that

@@ -28,6 +28,8 @@ typedef enum trka_time_kind {
 typedef enum trka_addr_mode {
     TRKA_ADDR_NONE = 0,  /**< no source address (never in a yielded frame) */
     TRKA_ADDR_SHORT = 16, /**< 16-bit short address in the low 16 bits of tag */
+    TRKA_ADDR_BLE = 48,  /**< 48-bit BLE device address (MAC-48) in the low 48 bits of tag
+                              (CSV logs; no 802.15.4 frame carries one) */
     TRKA_ADDR_EXT = 64   /**< 64-bit extended address (EUI-64), most significant octet first
                               when printed */
 } trka_addr_mode_t;
@@ -39,7 +41,7 @@ typedef struct trka_frame {
     float rssi_dbm;    /**< received signal strength in dBm (always present) */
     uint32_t ap;       /**< id of the node that heard the packet; valid when has_ap */
     uint16_t pan;      /**< source PAN id of the MAC frame; valid when has_pan */
-    uint8_t tag_mode;  /**< trka_addr_mode_t: 16 or 64 */
+    uint8_t tag_mode;  /**< trka_addr_mode_t: 16, 48 or 64 */
     uint8_t seq;       /**< 802.15.4 sequence number; valid when has_seq */
     uint8_t lqi;       /**< link quality indicator 0..255; valid when has_lqi */
     uint8_t channel;   /**< 802.15.4 channel (11..26 on 2.4 GHz); valid when has_channel */

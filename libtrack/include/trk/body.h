@@ -96,7 +96,7 @@ typedef struct trk_body_csv_err {
 
 /** One tag worn by the entity. Filled by trk_body_add_tag(); fields may be changed after. */
 typedef struct trk_body_tag {
-    uint32_t tag_id;                 /**< wire id (trk_meas_tag_t::tag_id) */
+    uint64_t tag_id;                 /**< wire id, all 64 bits (trk_meas_tag_t::tag_id) */
     uint8_t mount;                   /**< trk_body_mount_t */
     float normal_deg;                /**< outward normal relative to the walking direction [deg], CCW */
     float height_m;                  /**< height of the tag above the floor [m] (elevation angle) */
@@ -164,7 +164,7 @@ const char *trk_body_mount_name(uint32_t mount);
  * @return TRK_OK; TRK_E_ARG for a NULL @p b, an invalid mount or a duplicate id;
  *         TRK_E_RANGE if TRK_MAX_TAGS tags are configured already.
  */
-trk_status_t trk_body_add_tag(trk_body_t *b, uint32_t tag_id, uint32_t mount, uint32_t *index);
+trk_status_t trk_body_add_tag(trk_body_t *b, uint64_t tag_id, uint32_t mount, uint32_t *index);
 
 /**
  * @brief Checks the settings of @p b.

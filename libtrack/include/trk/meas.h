@@ -30,7 +30,9 @@ typedef struct trk_meas_ap {
 
 /** What the APs heard from one tag. */
 typedef struct trk_meas_tag {
-    uint32_t tag_id;                      /**< tag id as on the wire (informative) */
+    uint64_t tag_id;                      /**< tag address as on the wire, all 64 bits (an EUI-64,
+                                               a BLE MAC or a short address): keys the per-tag
+                                               calibration and the body binding */
     uint32_t n_aps;                       /**< valid entries of ap[], <= TRK_MAX_MEAS_APS */
     trk_meas_ap_t ap[TRK_MAX_MEAS_APS];   /**< any order; the strongest are selected by the user of the measurement */
 } trk_meas_tag_t;
@@ -50,7 +52,8 @@ void trk_meas_clear(trk_meas_t *m, uint32_t entity, double t);
  * @brief Appends one (AP, RSS) reading to tag slot @p tag of @p m, opening the slot if needed.
  * @param m        measurement; not NULL
  * @param tag      tag slot index (< TRK_MAX_TAGS); slots up to @p tag are opened (n_tags grows)
- * @param tag_id   wire id stored in the slot
+ * @param tag_id   wire id stored in the slot (32 bits through this call; for a wider address
+ *                 set m->tags[tag].tag_id after it)
  * @param ap_id    AP wire id
  * @param rss_dbm  RSS [dBm]
  * @return TRK_OK; TRK_E_ARG if @p m is NULL or |@p rss_dbm| > TRK_MEAS_MAX_ABS_DBM (or NaN);

@@ -72,7 +72,7 @@ const char *trk_body_mount_name(uint32_t mount)
     return mount < TRK_MOUNT_COUNT ? k_mounts[mount].name : "?";
 }
 
-static int prv_find(const trk_body_t *b, uint32_t tag_id)
+static int prv_find(const trk_body_t *b, uint64_t tag_id)
 {
     uint32_t i;
     for (i = 0; i < b->n_tags && i < TRK_MAX_TAGS; i++) {
@@ -83,7 +83,7 @@ static int prv_find(const trk_body_t *b, uint32_t tag_id)
     return -1;
 }
 
-trk_status_t trk_body_add_tag(trk_body_t *b, uint32_t tag_id, uint32_t mount, uint32_t *index)
+trk_status_t trk_body_add_tag(trk_body_t *b, uint64_t tag_id, uint32_t mount, uint32_t *index)
 {
     trk_body_tag_t *t;
     if (b == NULL || mount >= TRK_MOUNT_COUNT || prv_find(b, tag_id) >= 0) {
