@@ -3,4 +3,4 @@
 add_library(trkd_common STATIC doc.c siteload.c occ.c)
 trk_host_target(trkd_common)
 target_include_directories(trkd_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(trkd_common PUBLIC trk_static PkgConfig::YAML m)
+target_link_libraries(trkd_common PUBLIC trk_static trka_static PkgConfig::YAML m)

@@ -27,7 +27,7 @@ typedef struct ld {
     trkd_site_plan_t *sp;
     const char *dir;          /* directory of the JSON, for relative paths */
     size_t n_floors, c_floors, n_verts, c_verts, n_mat, c_mat, n_walls, c_walls;
-    size_t n_doors, c_doors, n_rooms, c_rooms, n_obst, c_obst, n_aps, c_aps;
+    size_t n_doors, c_doors, n_rooms, c_rooms, n_obst, c_obst, n_aps, c_aps, c_apn;
     size_t n_sets, c_sets, n_mem, c_mem;
 } ld_t;
 
@@ -361,6 +361,44 @@ static trk_status_t load_rooms(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
+/* aps[].name: 1..31 bytes, unique, not starting with a digit (a CSV reader takes a field
+ * that starts like a number for an id). */
+static trk_status_t get_ap_name(ld_t *L, const trkd_node_t *a)
+{
+    const char *name = NULL;
+    char *dst = L->sp->ap_name_text[L->n_aps];
+    size_t k;
+    memset(dst, 0, TRK_NAME_MAX);
+    TRY(trkd_get_string(&L->cx, a, "name", 0, NULL, &name));
+    if (name == NULL)
+        return TRK_OK;
+    TRY(copy_name(&L->cx, trkd_map_get(a, "name"), dst, name));
+    if ((name[0] >= '0' && name[0] <= '9') || strpbrk(name, ", \t") != NULL)
+        return trkd_fail(&L->cx, trkd_map_get(a, "name"),
+                         "AP name '%s' must not start with a digit or hold ',' or blanks", name);
+    for (k = 0; k < L->n_aps; k++)
+        if (strcmp(L->sp->ap_name_text[k], name) == 0)
+            return trkd_fail(&L->cx, trkd_map_get(a, "name"), "duplicate AP name '%s'", name);
+    return TRK_OK;
+}
+
+/* The name -> id table of the named APs (after all APs are read: the texts stay put). */
+static trk_status_t index_ap_names(ld_t *L)
+{
+    size_t i;
+    L->sp->ap_names = calloc(L->n_aps ? L->n_aps : 1, sizeof *L->sp->ap_names);
+    if (!L->sp->ap_names)
+        return OOM(&L->cx);
+    for (i = 0; i < L->n_aps; i++) {
+        if (L->sp->ap_name_text[i][0] == '\0')
+            continue;
+        L->sp->ap_names[L->sp->n_ap_names].name = L->sp->ap_name_text[i];
+        L->sp->ap_names[L->sp->n_ap_names].id = L->sp->aps[i].id;
+        L->sp->n_ap_names++;
+    }
+    return TRK_OK;
+}
+
 static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *as;
@@ -379,8 +417,11 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
             return trkd_fail(&L->cx, a, "more than %d APs", TRK_MAX_APS);
         if (!GROW(L->sp->aps, L->n_aps, L->c_aps))
             return OOM(&L->cx);
+        if (!GROW(L->sp->ap_name_text, L->n_aps, L->c_apn))
+            return OOM(&L->cx);
         A = &L->sp->aps[L->n_aps];
         memset(A, 0, sizeof *A);
+        TRY(get_ap_name(L, a));
         TRY(trkd_get_int(&L->cx, a, "id", 1, 0, 0xFFFFFFFFll, 0, &id));
         for (k = 0; k < L->n_aps; k++)
             if (L->sp->aps[k].id == (uint32_t)id)
@@ -398,7 +439,7 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
         A->offset_db = (float)off;
         L->n_aps++;
     }
-    return TRK_OK;
+    return index_ap_names(L);
 }
 
 static trk_status_t ap_by_id(ld_t *L, const trkd_node_t *n, uint16_t *index)
@@ -846,6 +887,8 @@ void trkd_site_plan_free(trkd_site_plan_t *sp)
     free(sp->rooms);
     free(sp->obstacles);
     free(sp->aps);
+    free(sp->ap_name_text);
+    free(sp->ap_names);
     free(sp->apsets);
     free(sp->members);
     free(sp->occ_pixels);

@@ -9,6 +9,7 @@
 
 #include <stdint.h>
 #include "trk/plan.h"
+#include "trka/adapter.h"
 
 typedef struct trkd_site_plan {
     trk_plan_t plan;          /**< ready for trk_site_compile() */
@@ -21,6 +22,10 @@ typedef struct trkd_site_plan {
     trk_plan_room_t *rooms;
     trk_poly_t *obstacles;
     trk_ap_t *aps;
+    char (*ap_name_text)[TRK_NAME_MAX]; /**< aps[i]'s "name", "" when it has none */
+    trka_ap_name_t *ap_names; /**< the named APs, for trka_parser_set_ap_names() (CSV logs
+                                   may name an AP instead of giving its id) */
+    size_t n_ap_names;
     trk_apset_t *apsets;
     uint16_t *members;
     trk_occmap_t occ;

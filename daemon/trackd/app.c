@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "log.h"
+#include "siteload.h"
 
 int64_t trkd_wall_us(void)
 {
@@ -135,6 +136,17 @@ static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd
     if (c->channel > 0 && c->channel <= 26)
         trka_parser_set_channel(&s->parser, (uint8_t)c->channel);
     return TRK_OK;
+}
+
+/* AP names of a site JSON (aps[].name) for the sources whose logs may name APs (csv). A
+ * compiled site file keeps no names: rows naming an AP are then bad, and say which name. */
+static void prv_set_ap_names(trkd_app_t *a)
+{
+    const struct trkd_site_plan *sp = a->track.plan;
+    if (!sp || sp->n_ap_names == 0)
+        return;
+    for (unsigned i = 0; i < a->n_sources; i++)
+        (void)trka_parser_set_ap_names(&a->src[i].parser, sp->ap_names, sp->n_ap_names);
 }
 
 /* Bounded copy that truncates silently (header fields have their own, shorter limits). */
@@ -290,6 +302,7 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         trkd_log(TRKD_LOG_ERROR, "%s", err);
         return st;
     }
+    prv_set_ap_names(a);
     if (trkd_track_set_body(&a->track, (uint32_t)cfg->body_model, cfg->body_comp_db) != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "body compensation: invalid settings");
         return TRK_E_CONFIG;

@@ -141,6 +141,22 @@ static int prv_tag(const uint8_t *s, size_t n, trka_frame_t *f)
     return trka_tag_parse((const char *)s, n, TRKA_TAG_LOOSE, &f->tag, &f->tag_mode) == TRK_OK ? 0 : -1;
 }
 
+/* An AP given by name: its id from the caller's table (trka_parser_set_ap_names()). */
+static int prv_ap_name(const trka_parser_t *p, const uint8_t *s, size_t n, uint64_t *id)
+{
+    size_t i, k;
+    for (i = 0; i < p->priv.n_ap_names; i++) {
+        const char *name = p->priv.ap_names[i].name;
+        for (k = 0; k < n && name[k] != '\0' && (uint8_t)name[k] == s[k]; k++) {
+        }
+        if (k == n && name[k] == '\0') {
+            *id = p->priv.ap_names[i].id;
+            return 0;
+        }
+    }
+    return -1;
+}
+
 static const char *const prv_col_name[] = {"", "t", "ap", "tag", "rssi", "lqi", "seq", "channel"};
 
 /* "column 3 (tag): 'zz'" (value cut at 20 bytes) into the parser's error detail. */
@@ -201,7 +217,7 @@ static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
             f.t_kind = m >= PRV_UNIX_MIN ? TRKA_T_UNIX : TRKA_T_DEVICE;
             break;
         case COL_AP:
-            if (prv_uint(v, vn, 0xFFFFFFFFu, &u) != 0) {
+            if (prv_uint(v, vn, 0xFFFFFFFFu, &u) != 0 && prv_ap_name(p, v, vn, &u) != 0) {
                 return prv_bad_field(p, c, k, v, vn);
             }
             f.ap = (uint32_t)u;

@@ -166,6 +166,16 @@ trk_status_t trka_parser_set_options(trka_parser_t *p, uint32_t options)
     return TRK_OK;
 }
 
+trk_status_t trka_parser_set_ap_names(trka_parser_t *p, const trka_ap_name_t *names, size_t n)
+{
+    if (p == NULL || (names == NULL && n > 0)) {
+        return TRK_E_ARG;
+    }
+    p->priv.ap_names = names;
+    p->priv.n_ap_names = n;
+    return TRK_OK;
+}
+
 trk_status_t trka_parser_set_channel(trka_parser_t *p, uint8_t channel)
 {
     if (p == NULL || channel > 26) {

@@ -71,6 +71,27 @@ static void test_unknown_ap_in_set(void **state)
                       ":4: key 'ap_sets.few[1]': unknown AP id 99");
 }
 
+/* AP names (aps[].name): kept with their ids for CSV logs that name APs; unique; never
+ * read as numbers. */
+static void test_ap_names(void **state)
+{
+    trkd_site_plan_t sp;
+    char err[512] = "";
+    (void)state;
+    assert_int_equal(trkd_site_load(DATA "ap_names.json", &sp, err, sizeof err), TRK_OK);
+    assert_int_equal(sp.n_ap_names, 2);
+    assert_string_equal(sp.ap_names[0].name, "hall-north");
+    assert_int_equal(sp.ap_names[0].id, 12);
+    assert_string_equal(sp.ap_names[1].name, "kitchen");
+    assert_int_equal(sp.ap_names[1].id, 14);
+    trkd_site_plan_free(&sp);
+    expect_site_error(DATA "bad_ap_name.json", TRK_E_FORMAT,
+                      ":4: key 'aps[1].name': duplicate AP name 'kitchen'");
+    expect_site_error(DATA "bad_ap_name_digit.json", TRK_E_FORMAT,
+                      ":3: key 'aps[0].name': AP name '12b' must not start with a digit or "
+                      "hold ',' or blanks");
+}
+
 static void test_unknown_model(void **state)
 {
     (void)state;
@@ -268,6 +289,7 @@ int main(void)
         cmocka_unit_test(test_not_a_number),
         cmocka_unit_test(test_unknown_key),
         cmocka_unit_test(test_unknown_ap_in_set),
+        cmocka_unit_test(test_ap_names),
         cmocka_unit_test(test_unknown_model),
         cmocka_unit_test(test_bad_cell_size),
         cmocka_unit_test(test_door_off_wall),

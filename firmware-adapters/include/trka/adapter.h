@@ -66,6 +66,12 @@ typedef struct trka_counters {
     uint64_t bytes_skipped;  /**< bytes outside any packet */
 } trka_counters_t;
 
+/** A receiver (AP) name and the numeric id it stands for (site JSON `aps[].name`). */
+typedef struct trka_ap_name {
+    const char *name; /**< NUL-terminated, compared byte for byte */
+    uint32_t id;      /**< the AP's numeric id (trka_frame_t::ap) */
+} trka_ap_name_t;
+
 /** Opaque adapter descriptor (constant table entry). */
 typedef struct trka_adapter trka_adapter_t;
 
@@ -102,6 +108,8 @@ typedef struct trka_parser {
         size_t len;               /* bytes in buf */
         size_t line_scanned;      /* bytes of a partial line already known to hold no '\n' */
         uint32_t options;
+        const trka_ap_name_t *ap_names; /* caller's table for named APs (csv), may be NULL */
+        size_t n_ap_names;
         uint8_t channel;          /* current channel, valid when has_channel */
         uint8_t has_channel;      /* 0: unknown (channel 0, 868.3 MHz, is a real one) */
         uint8_t csv_ncols;        /* 0 until the header (or first row) fixed the columns */
@@ -173,6 +181,17 @@ trk_status_t trka_parser_set_error_fn(trka_parser_t *p, trka_error_fn on_error);
  * @return TRK_OK; TRK_E_ARG if p is NULL or options has unknown bits.
  */
 trk_status_t trka_parser_set_options(trka_parser_t *p, uint32_t options);
+
+/**
+ * @brief Give the names that AP fields may use instead of numbers (csv: an `ap` value that is
+ *        not a number is looked up here; an unknown name makes the row bad, naming it).
+ * @param p the handle.
+ * @param names the table; it stays in the caller's memory and must outlive the parsing (the
+ *        parser keeps the pointer); NULL with n 0 removes it.
+ * @param n its entries.
+ * @return TRK_OK; TRK_E_ARG if p is NULL, or names is NULL with n > 0.
+ */
+trk_status_t trka_parser_set_ap_names(trka_parser_t *p, const trka_ap_name_t *names, size_t n);
 
 /**
  * @brief Set the channel the sniffer listens on, for adapters whose frames do not say it
