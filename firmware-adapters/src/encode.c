@@ -2,6 +2,7 @@
 #include <string.h>
 
 #include "prv.h"
+#include "trka/tag.h"
 #include "trka/can.h"
 #include "trka/encode.h"
 #include "trka/mac.h"
@@ -297,23 +298,23 @@ trk_status_t trka_encode_csv(const trka_frame_t *frame, uint8_t *out, size_t cap
                              size_t *out_len)
 {
     size_t pos = 0;
-    int ext;
+    char tag[TRKA_TAG_TEXT_MAX];
 
     if (frame == NULL || out == NULL || out_len == NULL || !frame->has_ap) {
         return TRK_E_ARG;
     }
-    if (frame->tag_mode != TRKA_ADDR_SHORT && frame->tag_mode != TRKA_ADDR_EXT) {
+    /* The one text form of the tag (short, extended or BLE), which the csv parser reads back. */
+    if (trka_tag_format(frame->tag, frame->tag_mode, tag, sizeof tag) != TRK_OK) {
         return TRK_E_ARG;
     }
     if (!(frame->rssi_dbm >= -200.0f && frame->rssi_dbm <= 100.0f)) {
         return TRK_E_RANGE;
     }
-    ext = frame->tag_mode == TRKA_ADDR_EXT;
     if (trka_put_micro_(out, cap, &pos, frame->t_kind != TRKA_T_NONE ? frame->t : 0) != 0 ||
         trka_put_char_(out, cap, &pos, ',') != 0 ||
         trka_put_u64_(out, cap, &pos, frame->ap) != 0 ||
-        trka_put_str_(out, cap, &pos, ",0x") != 0 ||
-        trka_put_hex_(out, cap, &pos, frame->tag, ext ? 16u : 4u, 0) != 0 ||
+        trka_put_char_(out, cap, &pos, ',') != 0 ||
+        trka_put_str_(out, cap, &pos, tag) != 0 ||
         trka_put_char_(out, cap, &pos, ',') != 0 ||
         prv_put_rssi(out, cap, &pos, frame->rssi_dbm) != 0 ||
         trka_put_char_(out, cap, &pos, ',') != 0 ||

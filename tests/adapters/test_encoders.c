@@ -236,6 +236,10 @@ static trka_frame_t rand_frame(const char *a, size_t i)
         }
         if (strcmp(a, "csv") == 0) {
             f.rssi_dbm += (float)(rnd() % 4) * 0.25f;
+            if (rnd() % 3 == 0) { /* CSV logs also carry BLE device addresses */
+                f.tag_mode = TRKA_ADDR_BLE;
+                f.tag = (((uint64_t)rnd() << 24) ^ rnd()) & UINT64_C(0xFFFFFFFFFFFF);
+            }
         }
         if (strcmp(a, "candump") == 0 && f.tag_mode == TRKA_ADDR_SHORT) {
             f.has_lqi = 1; /* short-tag CAN reports always carry the LQI byte */
