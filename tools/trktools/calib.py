@@ -140,9 +140,11 @@ def _point(text: str) -> Tuple[float, float, int]:
 
 def _tag(text: str) -> int:
     try:
-        return int(text, 0)
+        return trka.parse_tag(text, loose=True)[0]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"tag id '{text}' is not an integer (decimal or 0x..)") from None
+        raise argparse.ArgumentTypeError(
+            f"tag id '{text}' is not a tag address (0x11f4, 0x00124b0001020304, "
+            "aa:bb:cc:dd:ee:ff, decimal)") from None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -195,9 +197,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     print("tag,offset_db,std_db,n_aps,n_windows,n_packets")
     bad = 0
     for r in res:
-        print(f"0x{r.tag:x},{r.offset_db:.2f},{r.std_db:.2f},{r.n_aps},{r.n_windows},{r.n_packets}")
+        print(f"{trka.tag_text(r.tag)},{r.offset_db:.2f},{r.std_db:.2f},{r.n_aps},{r.n_windows},{r.n_packets}")
         if r.n_aps == 0:
-            print(f"trk-calib: tag 0x{r.tag:x}: no AP heard in {args.min_coverage:.0%} of the windows",
+            print(f"trk-calib: tag {trka.tag_text(r.tag)}: no AP heard in {args.min_coverage:.0%} of the windows",
                   file=sys.stderr)
             bad += 1
     if args.json:

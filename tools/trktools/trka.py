@@ -45,12 +45,18 @@ trk_status_t trka_encode(const trka_adapter_t *a, const trka_frame_t *frame, uin
                          size_t cap, size_t *out_len);
 const char *trka_csv_header(void);
 size_t trka_parser_size(void);
+trk_status_t trka_tag_format(uint64_t tag, uint8_t mode, char *buf, size_t cap);
+trk_status_t trka_tag_format_id(uint64_t id, char *buf, size_t cap);
+trk_status_t trka_tag_parse(const char *s, size_t n, unsigned flags, uint64_t *tag,
+                            uint8_t *mode);
 """
 
 ENCODE_CAP = 4096        # >= TRKA_BUF_SIZE, which "always suffices"
 
 T_NONE, T_DEVICE, T_UNIX = 0, 1, 2
-ADDR_SHORT, ADDR_EXT = 16, 64
+ADDR_SHORT, ADDR_BLE, ADDR_EXT = 16, 48, 64
+TAG_LOOSE = 1            # trka_tag_parse(): also decimal and 0x + 5..15 digits (CSV logs)
+_TAG_TEXT_MAX = 19
 OPT_NO_FCS, OPT_KEEP_BAD_CRC = 1, 2
 
 
@@ -137,6 +143,28 @@ class Frame:
         return cls(tag=int(f.tag), rssi_dbm=float(f.rssi_dbm), tag_mode=int(f.tag_mode),
                    ap=opt("ap"), seq=opt("seq"), lqi=opt("lqi"), channel=opt("channel"),
                    pan=opt("pan"), t=int(f.t), t_kind=int(f.t_kind))
+
+
+def tag_text(tag: int, mode: Optional[int] = None) -> str:
+    """The one text form of a tag (trka/tag.h): 0x11f4, 0x00124b0001020304, aa:bb:cc:dd:ee:ff.
+    Without mode (an id whose mode is not known): short when it fits 16 bits, else extended."""
+    ffi, lib = _load()
+    buf = ffi.new("char[]", _TAG_TEXT_MAX)
+    st = (lib.trka_tag_format_id(tag, buf, _TAG_TEXT_MAX) if mode is None
+          else lib.trka_tag_format(tag, mode, buf, _TAG_TEXT_MAX))
+    if st != 0:
+        raise TrkaError("trka_tag_format", st)
+    return ffi.string(buf).decode()
+
+
+def parse_tag(text: str, loose: bool = False) -> Tuple[int, int]:
+    """(tag, mode) of a tag address in any form trka_tag_parse() accepts; ValueError if none."""
+    ffi, lib = _load()
+    raw = text.encode()
+    tag, mode = ffi.new("uint64_t *"), ffi.new("uint8_t *")
+    if lib.trka_tag_parse(raw, len(raw), TAG_LOOSE if loose else 0, tag, mode) != 0:
+        raise ValueError(f"'{text}' is not a tag address")
+    return int(tag[0]), int(mode[0])
 
 
 def _adapter(name: str):
