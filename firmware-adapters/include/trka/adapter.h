@@ -7,7 +7,7 @@
  * | name       | input                                                                 |
  * |------------|-----------------------------------------------------------------------|
  * | `nrf`      | nRF Sniffer for 802.15.4 text lines (`received: <hex> power: ..`)     |
- * | `sensniff` | sensniff binary frames, version 2 (`C1 1F FE 72`) and legacy `Snif`   |
+ * | `sensniff` | sensniff frames, version 2 (`C1 1F FE 72 02`) and legacy (length byte) |
  * | `ti`       | TI SmartRF Packet Sniffer 2 serial packets (`40 53` .. `40 45`)        |
  * | `xbee`     | XBee 802.15.4 API frames 0x80..0x83, API mode 1 (unescaped)            |
  * | `xbee2`    | the same in API mode 2 (escaped with 0x7D)                             |
