@@ -252,7 +252,8 @@ trk_status_t trka_encode_candump(const trka_frame_t *frame, uint8_t *out, size_t
     if ((st = trka_can_encode(frame, &m)) != TRK_OK) {
         return st;
     }
-    t = frame->t_kind == TRKA_T_UNIX && frame->t > 0 ? frame->t : 0;
+    /* A device time is a zero-based log's relative time (candump -t z). */
+    t = frame->t_kind != TRKA_T_NONE && frame->t > 0 ? frame->t : 0;
     if (trka_put_char_(out, cap, &pos, '(') != 0 || trka_put_micro_(out, cap, &pos, t) != 0 ||
         trka_put_str_(out, cap, &pos, ") can0 ") != 0 ||
         trka_put_hex_(out, cap, &pos, m.id, m.ext ? 8u : 3u, 1) != 0 ||

@@ -73,7 +73,8 @@ trk_status_t trka_encode_xbee(const trka_frame_t *frame, const uint8_t *payload,
 
 /**
  * @brief candump log line `(sec.usec) can0 ID#DATA\n` of the CAN report for the frame.
- * @param frame needs has_ap (1..127); t_kind TRKA_T_UNIX gives the time, else 0.
+ * @param frame needs has_ap (1..127); t is written when t_kind is not TRKA_T_NONE (a device
+ *        time as a zero-based log's relative time), else 0.
  * @param out buffer. @param cap capacity. @param out_len receives the length.
  */
 trk_status_t trka_encode_candump(const trka_frame_t *frame, uint8_t *out, size_t cap,
