@@ -16,5 +16,5 @@ target_link_libraries(trkd_pcapng PUBLIC trka_static trk_static)
 # track-pcap: captures or raw adapter input to pcapng.
 add_executable(track-pcap track-pcap.c)
 trk_host_target(track-pcap)
-target_link_libraries(track-pcap PRIVATE trkd_pcapng trkd_capture trka_static trk_static)
+target_link_libraries(track-pcap PRIVATE trkd_pcapng trkd_capture trkd_common trka_static trk_static)
 install(TARGETS track-pcap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

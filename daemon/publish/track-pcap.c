@@ -21,6 +21,7 @@
 
 #include "capture.h"
 #include "pcapng.h"
+#include "siteload.h"
 #include "trka/adapter.h"
 
 enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
@@ -40,6 +41,7 @@ typedef struct tool {
     int io_error;
     uint64_t bad;
     int64_t start_us;  /* wall-clock time of the first sniffer-clock frame (-a) */
+    trkd_site_plan_t site; /* --site: AP names for CSV logs that name APs */
 } tool_t;
 
 static void usage(FILE *to)
@@ -52,6 +54,7 @@ static void usage(FILE *to)
             "  -a, --adapter NAME  input is raw bytes for this adapter, not a capture\n"
             "  -c, --channel N     channel for adapters whose frames do not carry it\n"
             "      --ap N          AP id for frames that do not name their node (with -a)\n"
+            "      --site FILE     site JSON whose aps[].name a CSV log may use for the AP\n"
             "      --start T       with -a: packet time [s since 1970] of the first frame on a\n"
             "                      sniffer clock (default: now); later ones follow its clock\n"
             "  -h, --help          show this help\n"
@@ -131,7 +134,8 @@ static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, l
     s->t_us = -1;
     if (trka_parser_init(&s->parser, a, on_frame, s) != TRK_OK ||
         trka_parser_set_error_fn(&s->parser, on_error) != TRK_OK ||
-        (channel > 0 && trka_parser_set_channel(&s->parser, (uint8_t)channel) != TRK_OK)) {
+        (channel > 0 && trka_parser_set_channel(&s->parser, (uint8_t)channel) != TRK_OK) ||
+        trka_parser_set_ap_names(&s->parser, t->site.ap_names, t->site.n_ap_names) != TRK_OK) {
         fprintf(stderr, "track-pcap: bad adapter settings\n");
         return EXIT_USAGE;
     }
@@ -213,6 +217,7 @@ int main(int argc, char **argv)
     const char *out = NULL, *adapter = NULL, *in = NULL;
     long ap = -1;
     int64_t start_us = -1;
+    const char *site_path = NULL;
     int channel = 0, i, rc;
     tool_t t;
     FILE *of;
@@ -232,6 +237,8 @@ int main(int argc, char **argv)
             channel = atoi(argv[++i]);
         } else if (!strcmp(a, "--ap") && has_val) {
             ap = strtol(argv[++i], NULL, 0);
+        } else if (!strcmp(a, "--site") && has_val) {
+            site_path = argv[++i];
         } else if (!strcmp(a, "--start") && has_val) {
             char *end;
             double v = strtod(argv[++i], &end);
@@ -263,6 +270,17 @@ int main(int argc, char **argv)
         return EXIT_IO;
     }
     memset(&t, 0, sizeof t);
+    if (site_path != NULL) {
+        char err[512];
+        trk_status_t st = trkd_site_load(site_path, &t.site, err, sizeof err);
+        if (st != TRK_OK) {
+            fprintf(stderr, "track-pcap: %s\n", err);
+            trkd_site_plan_free(&t.site);
+            if (of != stdout)
+                fclose(of);
+            return st == TRK_E_IO ? EXIT_IO : EXIT_USAGE;
+        }
+    }
     if (start_us < 0) {
         struct timespec now;
         clock_gettime(CLOCK_REALTIME, &now);
@@ -271,9 +289,11 @@ int main(int argc, char **argv)
     t.start_us = start_us;
     if (trkd_pcapng_open(&t.w, of) != TRK_OK) {
         fprintf(stderr, "track-pcap: cannot write the output\n");
+        trkd_site_plan_free(&t.site);
         return EXIT_IO;
     }
     rc = adapter != NULL ? run_raw(&t, adapter, channel, ap, in) : run_capture(&t, channel, in);
+    trkd_site_plan_free(&t.site);
     if (fclose(of) != 0 || t.io_error) {
         fprintf(stderr, "track-pcap: write error\n");
         return EXIT_IO;

@@ -12,6 +12,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "siteload.h"
 #include "trk/status.h"
 #include "trka/adapter.h"
 #include "trka/tag.h"
@@ -37,6 +38,7 @@ static void usage(FILE *to)
             "  -a, --adapter NAME  nrf, sensniff, ti, xbee, xbee2, node, candump, csv\n"
             "  -c, --channel N     channel to report for adapters whose frames do not say it\n"
             "      --ap N          AP id for frames whose protocol does not name the node\n"
+            "      --site FILE     site JSON whose aps[].name a CSV log may use for the AP\n"
             "      --no-fcs        ti: do not verify the 802.15.4 FCS\n"
             "      --keep-bad-crc  keep frames the radio flagged with a CRC error\n"
             "  -q, --quiet         do not report bad packets on stderr\n"
@@ -169,7 +171,8 @@ int main(int argc, char **argv)
     FILE *in;
     cJSON *o;
     int i, rc = 0, wrong;
-    const char *file = NULL;
+    const char *file = NULL, *site_path = NULL;
+    static trkd_site_plan_t site; /* AP names for --site; ~1 KiB of pointers, not on the stack */
 
     for (i = 1; i < argc; i++) {
         const char *s = argv[i];
@@ -190,6 +193,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "track-decode: bad AP id '%s'\n", argv[i]);
                 return EXIT_USAGE;
             }
+        } else if (strcmp(s, "--site") == 0 && i + 1 < argc) {
+            site_path = argv[++i];
         } else if (strcmp(s, "--no-fcs") == 0) {
             options |= TRKA_OPT_NO_FCS;
         } else if (strcmp(s, "--keep-bad-crc") == 0) {
@@ -213,6 +218,15 @@ int main(int argc, char **argv)
         fprintf(stderr, "track-decode: unknown adapter '%s' (--list shows them)\n", c.adapter);
         return EXIT_USAGE;
     }
+    if (site_path != NULL) {
+        char err[512];
+        trk_status_t st = trkd_site_load(site_path, &site, err, sizeof err);
+        if (st != TRK_OK) {
+            fprintf(stderr, "track-decode: %s\n", err);
+            trkd_site_plan_free(&site);
+            return st == TRK_E_IO ? EXIT_IO : EXIT_USAGE;
+        }
+    }
     if (file == NULL || strcmp(file, "-") == 0) {
         in = stdin;
         c.input = "<stdin>";
@@ -221,6 +235,7 @@ int main(int argc, char **argv)
         c.input = file;
         if (in == NULL) {
             fprintf(stderr, "track-decode: %s: %s\n", file, strerror(errno));
+            trkd_site_plan_free(&site);
             return EXIT_IO;
         }
     }
@@ -230,9 +245,11 @@ int main(int argc, char **argv)
     if (p == NULL || trka_parser_init(p, a, on_frame, &c) != TRK_OK ||
         trka_parser_set_error_fn(p, on_error) != TRK_OK ||
         trka_parser_set_options(p, options) != TRK_OK ||
-        trka_parser_set_channel(p, (uint8_t)channel) != TRK_OK) {
+        trka_parser_set_channel(p, (uint8_t)channel) != TRK_OK ||
+        trka_parser_set_ap_names(p, site.ap_names, site.n_ap_names) != TRK_OK) {
         fprintf(stderr, "track-decode: cannot set up the parser\n");
         free(p);
+        trkd_site_plan_free(&site);
         return EXIT_IO;
     }
     for (;;) {
@@ -267,6 +284,7 @@ int main(int argc, char **argv)
         fclose(in);
     }
     free(p);
+    trkd_site_plan_free(&site);
     if (fflush(stdout) != 0 || c.failed) {
         fprintf(stderr, "track-decode: write error on stdout\n");
         return EXIT_IO;

@@ -47,3 +47,14 @@ if(NOT out MATCHES "\"tag\":\"aa:bb:cc:dd:ee:ff\",\"tag_mode\":48.*\"tag\":\"aa:
    NOT err MATCHES "no value in column ap")
   message(FATAL_ERROR "BLE tags or the missing column:\n${out}${err}")
 endif()
+# --site: a CSV log may name its APs as the site JSON does (tests/site/data/ap_names.json:
+# hall-north = 12, kitchen = 14); a name the site does not know is a bad row naming it
+file(WRITE ${OUT_DIR}/named.csv "t,ap,tag,rssi\n1,kitchen,0x1,-50\n2,hall-north,0x1,-51\n3,attic,0x1,-52\n")
+run(1 -a csv --site ${DATA}/../site/data/ap_names.json ${OUT_DIR}/named.csv)
+if(NOT out MATCHES "\"ap\":14,.*\"ap\":12," OR NOT err MATCHES "column 2 \\(ap\\): 'attic'")
+  message(FATAL_ERROR "AP names not mapped:\n${out}${err}")
+endif()
+run(2 -a csv --site ${DATA}/../site/data/bad_ap_name.json ${OUT_DIR}/named.csv)
+if(NOT err MATCHES "duplicate AP name 'kitchen'")
+  message(FATAL_ERROR "bad site not reported:\n${err}")
+endif()
