@@ -5,7 +5,7 @@ add_library(trkd_publish STATIC publog.c json.c out.c sock.c mqtt.c mqtt_queue.c
 trk_host_target(trkd_publish)
 target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(trkd_publish PRIVATE TRKD_RELEASE="${PROJECT_VERSION}")
-target_link_libraries(trkd_publish PUBLIC trk_static PkgConfig::CJSON PkgConfig::MOSQUITTO m)
+target_link_libraries(trkd_publish PUBLIC trk_static trka_static PkgConfig::CJSON PkgConfig::MOSQUITTO m)
 
 add_library(trkd_pcapng STATIC pcapng.c)
 trk_host_target(trkd_pcapng)
@@ -16,5 +16,5 @@ target_link_libraries(trkd_pcapng PUBLIC trka_static trk_static)
 # track-pcap: captures or raw adapter input to pcapng.
 add_executable(track-pcap track-pcap.c)
 trk_host_target(track-pcap)
-target_link_libraries(track-pcap PRIVATE trkd_pcapng trkd_capture trka_static trk_static)
+target_link_libraries(track-pcap PRIVATE trkd_pcapng trkd_capture trkd_common trka_static trk_static)
 install(TARGETS track-pcap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,7 +2,8 @@
  * per frame, then the counters (like gpsd's gpsdecode). Reads a file or stdin.
  *
  * Exit codes: 0 all input decoded; 1 the input contained bad packets (each one is reported on
- * stderr with its byte offset); 2 usage error; 3 I/O error. */
+ * stderr with its byte offset), or every byte was skipped without a packet (the wrong adapter,
+ * said on stderr); 2 usage error; 3 I/O error. */
 #include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
@@ -11,8 +12,10 @@
 
 #include <cjson/cJSON.h>
 
+#include "siteload.h"
 #include "trk/status.h"
 #include "trka/adapter.h"
+#include "trka/tag.h"
 
 enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 
@@ -22,6 +25,7 @@ typedef struct ctx {
     long fixed_ap; /* --ap: AP id for frames whose protocol does not name one; -1 none */
     int quiet;
     int failed;    /* an output error happened (stdout closed) */
+    const trka_parser_t *parser; /* for the error detail */
 } ctx_t;
 
 static void usage(FILE *to)
@@ -34,12 +38,14 @@ static void usage(FILE *to)
             "  -a, --adapter NAME  nrf, sensniff, ti, xbee, xbee2, node, candump, csv\n"
             "  -c, --channel N     channel to report for adapters whose frames do not say it\n"
             "      --ap N          AP id for frames whose protocol does not name the node\n"
+            "      --site FILE     site JSON whose aps[].name a CSV log may use for the AP\n"
             "      --no-fcs        ti: do not verify the 802.15.4 FCS\n"
             "      --keep-bad-crc  keep frames the radio flagged with a CRC error\n"
             "  -q, --quiet         do not report bad packets on stderr\n"
             "  -l, --list          list the adapters and exit\n"
             "  -h, --help          show this help\n"
-            "Exit status: 0 ok, 1 bad packets found, 2 usage error, 3 I/O error.\n");
+            "Exit status: 0 ok, 1 bad packets found or no packet at all (wrong adapter),\n"
+            "2 usage error, 3 I/O error.\n");
 }
 
 static void print_json(ctx_t *c, cJSON *o)
@@ -88,7 +94,11 @@ static void on_frame(void *user, const trka_frame_t *f)
     } else if (c->fixed_ap >= 0) {
         cJSON_AddNumberToObject(o, "ap", (double)c->fixed_ap);
     }
-    add_hex(o, "tag", f->tag, f->tag_mode == TRKA_ADDR_EXT ? 16 : 4);
+    {
+        char tag[TRKA_TAG_TEXT_MAX];
+        (void)trka_tag_format(f->tag, f->tag_mode, tag, sizeof tag);
+        cJSON_AddStringToObject(o, "tag", tag);
+    }
     cJSON_AddNumberToObject(o, "tag_mode", f->tag_mode);
     if (f->has_seq) {
         cJSON_AddNumberToObject(o, "seq", f->seq);
@@ -120,9 +130,10 @@ static void on_error(void *user, uint64_t offset, trk_status_t why)
 {
     ctx_t *c = user;
     if (!c->quiet) {
+        const char *d = trka_parser_error_detail(c->parser);
         fflush(stdout); /* keep the report next to the frames around it on a terminal */
-        fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)\n", c->input,
-                offset, c->adapter, trk_status_str(why));
+        fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)%s%s\n",
+                c->input, offset, c->adapter, trk_status_str(why), d[0] ? ": " : "", d);
     }
 }
 
@@ -151,7 +162,7 @@ static int parse_num(const char *s, long lo, long hi, long *out)
 
 int main(int argc, char **argv)
 {
-    ctx_t c = {NULL, "-", -1, 0, 0};
+    ctx_t c = {NULL, "-", -1, 0, 0, NULL};
     long channel = 0;
     uint32_t options = 0;
     const trka_adapter_t *a;
@@ -159,8 +170,9 @@ int main(int argc, char **argv)
     trka_counters_t k;
     FILE *in;
     cJSON *o;
-    int i, rc = 0;
-    const char *file = NULL;
+    int i, rc = 0, wrong;
+    const char *file = NULL, *site_path = NULL;
+    static trkd_site_plan_t site; /* AP names for --site; ~1 KiB of pointers, not on the stack */
 
     for (i = 1; i < argc; i++) {
         const char *s = argv[i];
@@ -181,6 +193,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "track-decode: bad AP id '%s'\n", argv[i]);
                 return EXIT_USAGE;
             }
+        } else if (strcmp(s, "--site") == 0 && i + 1 < argc) {
+            site_path = argv[++i];
         } else if (strcmp(s, "--no-fcs") == 0) {
             options |= TRKA_OPT_NO_FCS;
         } else if (strcmp(s, "--keep-bad-crc") == 0) {
@@ -204,6 +218,15 @@ int main(int argc, char **argv)
         fprintf(stderr, "track-decode: unknown adapter '%s' (--list shows them)\n", c.adapter);
         return EXIT_USAGE;
     }
+    if (site_path != NULL) {
+        char err[512];
+        trk_status_t st = trkd_site_load(site_path, &site, err, sizeof err);
+        if (st != TRK_OK) {
+            fprintf(stderr, "track-decode: %s\n", err);
+            trkd_site_plan_free(&site);
+            return st == TRK_E_IO ? EXIT_IO : EXIT_USAGE;
+        }
+    }
     if (file == NULL || strcmp(file, "-") == 0) {
         in = stdin;
         c.input = "<stdin>";
@@ -212,17 +235,21 @@ int main(int argc, char **argv)
         c.input = file;
         if (in == NULL) {
             fprintf(stderr, "track-decode: %s: %s\n", file, strerror(errno));
+            trkd_site_plan_free(&site);
             return EXIT_IO;
         }
     }
     /* The parser is ~600 bytes; on the heap here only because this is a host program. */
     p = malloc(sizeof(*p));
+    c.parser = p;
     if (p == NULL || trka_parser_init(p, a, on_frame, &c) != TRK_OK ||
         trka_parser_set_error_fn(p, on_error) != TRK_OK ||
         trka_parser_set_options(p, options) != TRK_OK ||
-        trka_parser_set_channel(p, (uint8_t)channel) != TRK_OK) {
+        trka_parser_set_channel(p, (uint8_t)channel) != TRK_OK ||
+        trka_parser_set_ap_names(p, site.ap_names, site.n_ap_names) != TRK_OK) {
         fprintf(stderr, "track-decode: cannot set up the parser\n");
         free(p);
+        trkd_site_plan_free(&site);
         return EXIT_IO;
     }
     for (;;) {
@@ -241,6 +268,7 @@ int main(int argc, char **argv)
     }
     (void)trka_parser_finish(p);
     (void)trka_parser_counters(p, &k);
+    wrong = trka_parser_wrong_adapter(p);
     o = cJSON_CreateObject();
     if (o != NULL) {
         cJSON_AddStringToObject(o, "class", "COUNTERS");
@@ -256,11 +284,19 @@ int main(int argc, char **argv)
         fclose(in);
     }
     free(p);
+    trkd_site_plan_free(&site);
     if (fflush(stdout) != 0 || c.failed) {
         fprintf(stderr, "track-decode: write error on stdout\n");
         return EXIT_IO;
     }
     if (rc == 0 && k.frames_bad > 0) {
+        rc = EXIT_BAD;
+    }
+    if (rc == 0 && wrong) {
+        fprintf(stderr,
+                "track-decode: %s: all %" PRIu64 " bytes skipped, no %s packet found: wrong "
+                "adapter? (--list shows them)\n",
+                c.input, k.bytes_skipped, c.adapter);
         rc = EXIT_BAD;
     }
     return rc;

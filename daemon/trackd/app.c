@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "log.h"
+#include "siteload.h"
 
 int64_t trkd_wall_us(void)
 {
@@ -60,7 +61,7 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
             pf.ap = s->cfg.ap;
             pf.has_ap = 1;
         }
-        trkd_emit_frame(&a->emit, &pf, a->now_us);
+        trkd_emit_frame(&a->emit, &s->parser, &pf, a->now_us);
     }
     if (f->has_ap) {
         ap = f->ap;
@@ -98,16 +99,20 @@ static void prv_check_garbage(trkd_source_t *s)
     trka_counters_t c;
     uint64_t n;
 
+    const char *detail = trka_parser_error_detail(&s->parser); /* csv: column and value */
+
     trka_parser_counters(&s->parser, &c);
     if (c.frames_bad == s->bad_logged && c.bytes_skipped == s->skipped_logged)
         return;
     n = trkd_ratelimit_hit(&s->rl_bad, s->app->now_us);
     if (!n)
         return;
-    trkd_log(TRKD_LOG_WARN, "%s: bad data: %" PRIu64 " bad packets%s%s%s, %" PRIu64 " bytes skipped%s;"
+    trkd_log(TRKD_LOG_WARN, "%s: bad data: %" PRIu64 " bad packets%s%s%s%s%s, %" PRIu64 " bytes skipped%s;"
              " reported at most every %d s", s->cfg.name, c.frames_bad - s->bad_logged,
              c.frames_bad > s->bad_logged ? " (last: " : "",
              c.frames_bad > s->bad_logged ? trk_status_str(s->parser.last_error) : "",
+             c.frames_bad > s->bad_logged && detail[0] ? ": " : "",
+             c.frames_bad > s->bad_logged ? detail : "",
              c.frames_bad > s->bad_logged ? ")" : "", c.bytes_skipped - s->skipped_logged,
              s->bad_logged || s->skipped_logged ? " since the last report" : "", TRKD_GARBAGE_LOG_US / 1000000);
     s->bad_logged = c.frames_bad;
@@ -131,6 +136,17 @@ static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd
     if (c->channel > 0 && c->channel <= 26)
         trka_parser_set_channel(&s->parser, (uint8_t)c->channel);
     return TRK_OK;
+}
+
+/* AP names of a site JSON (aps[].name) for the sources whose logs may name APs (csv). A
+ * compiled site file keeps no names: rows naming an AP are then bad, and say which name. */
+static void prv_set_ap_names(trkd_app_t *a)
+{
+    const struct trkd_site_plan *sp = a->track.plan;
+    if (!sp || sp->n_ap_names == 0)
+        return;
+    for (unsigned i = 0; i < a->n_sources; i++)
+        (void)trka_parser_set_ap_names(&a->src[i].parser, sp->ap_names, sp->n_ap_names);
 }
 
 /* Bounded copy that truncates silently (header fields have their own, shorter limits). */
@@ -286,6 +302,7 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         trkd_log(TRKD_LOG_ERROR, "%s", err);
         return st;
     }
+    prv_set_ap_names(a);
     if (trkd_track_set_body(&a->track, (uint32_t)cfg->body_model, cfg->body_comp_db) != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "body compensation: invalid settings");
         return TRK_E_CONFIG;

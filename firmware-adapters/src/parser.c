@@ -89,7 +89,7 @@ void trka_frame_clear_(trka_frame_t *f)
 }
 
 trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mpdu, size_t len,
-                            trk_status_t *why)
+                            size_t fcs_len, trk_status_t *why)
 {
     trka_mac_hdr_t h;
     trk_status_t st = trka_mac_decode(mpdu, len, &h);
@@ -105,8 +105,28 @@ trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mp
         *why = st;
         return TRKA_SCAN_BAD;
     }
+    p->priv.mpdu = mpdu;
+    p->priv.mpdu_len = (uint8_t)(len + fcs_len);
+    p->priv.mpdu_fcs = (uint8_t)(fcs_len == 2);
     trka_emit_(p, f);
+    p->priv.mpdu = NULL; /* the bytes are gone once the scanner returns */
+    p->priv.mpdu_len = 0;
     return TRKA_SCAN_DONE;
+}
+
+trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len,
+                              int *has_fcs)
+{
+    if (p == NULL || mpdu == NULL || len == NULL || has_fcs == NULL) {
+        return TRK_E_ARG;
+    }
+    if (p->priv.mpdu == NULL || p->priv.mpdu_len == 0 || p->priv.pull_out != NULL) {
+        return TRK_E_EMPTY;
+    }
+    *mpdu = p->priv.mpdu;
+    *len = p->priv.mpdu_len;
+    *has_fcs = p->priv.mpdu_fcs;
+    return TRK_OK;
 }
 
 size_t trka_parser_size(void)
@@ -146,12 +166,23 @@ trk_status_t trka_parser_set_options(trka_parser_t *p, uint32_t options)
     return TRK_OK;
 }
 
+trk_status_t trka_parser_set_ap_names(trka_parser_t *p, const trka_ap_name_t *names, size_t n)
+{
+    if (p == NULL || (names == NULL && n > 0)) {
+        return TRK_E_ARG;
+    }
+    p->priv.ap_names = names;
+    p->priv.n_ap_names = n;
+    return TRK_OK;
+}
+
 trk_status_t trka_parser_set_channel(trka_parser_t *p, uint8_t channel)
 {
     if (p == NULL || channel > 26) {
         return TRK_E_ARG;
     }
     p->priv.channel = channel;
+    p->priv.has_channel = (uint8_t)(channel != 0);
     return TRK_OK;
 }
 
@@ -164,10 +195,26 @@ trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out)
     return TRK_OK;
 }
 
+const char *trka_parser_error_detail(const trka_parser_t *p)
+{
+    return p != NULL ? p->last_error_detail : "";
+}
+
+int trka_parser_wrong_adapter(const trka_parser_t *p)
+{
+    const trka_counters_t *c;
+    if (p == NULL || p->offset == 0) {
+        return 0;
+    }
+    c = &p->counters;
+    return c->frames_good == 0 && c->frames_bad == 0 && c->frames_ignored == 0 &&
+           c->bytes_skipped == p->offset;
+}
+
 void trka_emit_(trka_parser_t *p, const trka_frame_t *f)
 {
     trka_frame_t g = *f;
-    if (!g.has_channel && p->priv.channel != 0) {
+    if (!g.has_channel && p->priv.has_channel) {
         g.channel = p->priv.channel;
         g.has_channel = 1;
     }
@@ -216,6 +263,7 @@ static void prv_run(trka_parser_t *p, int eof)
             p->priv.pull_cap - p->priv.pull_n < TRKA_MAX_FRAMES_PER_PACKET) {
             break;
         }
+        p->priv.detail[0] = '\0';
         r = p->adapter->scan(p, b + pos, avail, eof, &used, &why);
         if (r == TRKA_SCAN_NEED) {
             if (eof) {
@@ -246,6 +294,7 @@ static void prv_run(trka_parser_t *p, int eof)
             p->counters.bytes_skipped += used - 1;
             p->last_error = why;
             p->last_error_offset = base + pos;
+            memcpy(p->last_error_detail, p->priv.detail, sizeof p->last_error_detail);
             if (p->priv.on_error != NULL) {
                 p->priv.on_error(p->priv.user, base + pos, why);
             }

@@ -7,7 +7,7 @@
  * | name       | input                                                                 |
  * |------------|-----------------------------------------------------------------------|
  * | `nrf`      | nRF Sniffer for 802.15.4 text lines (`received: <hex> power: ..`)     |
- * | `sensniff` | sensniff binary frames, version 2 (`C1 1F FE 72`) and legacy `Snif`   |
+ * | `sensniff` | sensniff frames, version 2 (`C1 1F FE 72 02`) and legacy (length byte) |
  * | `ti`       | TI SmartRF Packet Sniffer 2 serial packets (`40 53` .. `40 45`)        |
  * | `xbee`     | XBee 802.15.4 API frames 0x80..0x83, API mode 1 (unescaped)            |
  * | `xbee2`    | the same in API mode 2 (escaped with 0x7D)                             |
@@ -42,6 +42,9 @@
 extern "C" {
 #endif
 
+/** Size of the text of trka_parser_error_detail(), NUL included. */
+#define TRKA_DETAIL_MAX 64
+
 /** Most frames one packet can yield (a node packet carries up to 15 reports). */
 #define TRKA_MAX_FRAMES_PER_PACKET 15
 
@@ -62,6 +65,12 @@ typedef struct trka_counters {
     uint64_t frames_ignored; /**< valid packets without a tag measurement */
     uint64_t bytes_skipped;  /**< bytes outside any packet */
 } trka_counters_t;
+
+/** A receiver (AP) name and the numeric id it stands for (site JSON `aps[].name`). */
+typedef struct trka_ap_name {
+    const char *name; /**< NUL-terminated, compared byte for byte */
+    uint32_t id;      /**< the AP's numeric id (trka_frame_t::ap) */
+} trka_ap_name_t;
 
 /** Opaque adapter descriptor (constant table entry). */
 typedef struct trka_adapter trka_adapter_t;
@@ -88,6 +97,7 @@ typedef struct trka_parser {
     uint64_t offset;               /**< bytes fed since init */
     trk_status_t last_error;       /**< why the latest bad packet was bad (TRK_OK if none) */
     uint64_t last_error_offset;    /**< stream offset of the latest bad packet */
+    char last_error_detail[TRKA_DETAIL_MAX]; /**< trka_parser_error_detail() */
     struct {
         trka_frame_fn on_frame;
         trka_error_fn on_error;
@@ -98,12 +108,19 @@ typedef struct trka_parser {
         size_t len;               /* bytes in buf */
         size_t line_scanned;      /* bytes of a partial line already known to hold no '\n' */
         uint32_t options;
-        uint8_t channel;          /* current channel, 0 = unknown */
+        const trka_ap_name_t *ap_names; /* caller's table for named APs (csv), may be NULL */
+        size_t n_ap_names;
+        uint8_t channel;          /* current channel, valid when has_channel */
+        uint8_t has_channel;      /* 0: unknown (channel 0, 868.3 MHz, is a real one) */
         uint8_t csv_ncols;        /* 0 until the header (or first row) fixed the columns */
         uint8_t csv_col[TRKA_CSV_MAX_COLS];
         uint32_t t_last;          /* last raw 32-bit device timestamp */
         uint64_t t_high;          /* added to raw device timestamps (counter wraps) */
         uint8_t t_seen;
+        uint8_t mpdu_len;         /* bytes at mpdu during a frame callback, 0 = none */
+        uint8_t mpdu_fcs;         /* 1 when the last 2 of them are the FCS as heard */
+        const uint8_t *mpdu;      /* the MPDU being emitted (in buf or on the scanner's stack) */
+        char detail[TRKA_DETAIL_MAX]; /* what the unit being scanned got wrong, "" if unknown */
         uint8_t buf[TRKA_BUF_SIZE];
     } priv;
 } trka_parser_t;
@@ -166,6 +183,17 @@ trk_status_t trka_parser_set_error_fn(trka_parser_t *p, trka_error_fn on_error);
 trk_status_t trka_parser_set_options(trka_parser_t *p, uint32_t options);
 
 /**
+ * @brief Give the names that AP fields may use instead of numbers (csv: an `ap` value that is
+ *        not a number is looked up here; an unknown name makes the row bad, naming it).
+ * @param p the handle.
+ * @param names the table; it stays in the caller's memory and must outlive the parsing (the
+ *        parser keeps the pointer); NULL with n 0 removes it.
+ * @param n its entries.
+ * @return TRK_OK; TRK_E_ARG if p is NULL, or names is NULL with n > 0.
+ */
+trk_status_t trka_parser_set_ap_names(trka_parser_t *p, const trka_ap_name_t *names, size_t n);
+
+/**
  * @brief Set the channel the sniffer listens on, for adapters whose frames do not say it
  *        (nrf, xbee, csv without a channel column). sensniff and ti update it themselves from
  *        their channel messages.
@@ -225,12 +253,50 @@ trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t
 trk_status_t trka_parser_finish(trka_parser_t *p);
 
 /**
+ * @brief What the latest bad packet got wrong, in words, where the adapter can say more than
+ *        its status: the csv adapter names the column and the value (`column 3 (tag): 'zz'`).
+ *        Set before the error callback runs; kept until the next bad packet.
+ * @param p the handle.
+ * @return a NUL-terminated text of at most TRKA_DETAIL_MAX - 1 bytes; "" when there is
+ *         nothing to add (or p is NULL).
+ */
+const char *trka_parser_error_detail(const trka_parser_t *p);
+
+/**
+ * @brief The MPDU of the frame being delivered, as the sniffer reported it, for exports that
+ *        must show the frame as heard (pcapng). Call it from the frame callback only.
+ *
+ * Sniffer adapters that carry the captured frame (nrf, sensniff, ti) give it; adapters that
+ * carry decoded fields only (xbee, node, candump, csv) do not. ti gives the MPDU with its FCS
+ * as received; nrf and sensniff give it without FCS (the 2 bytes in its place are radio
+ * metadata, not an FCS: the Nordic host drops them, sensniff puts RSSI and LQI there).
+ * @param p the handle.
+ * @param mpdu receives a pointer to the bytes, valid until the callback returns.
+ * @param len receives their number (1..127), the FCS included when *has_fcs is 1.
+ * @param has_fcs receives 1 when the last 2 bytes are the 802.15.4 FCS as the sniffer gave it
+ *        (not checked here: with TRKA_OPT_NO_FCS it may be wrong), else 0.
+ * @return TRK_OK; TRK_E_EMPTY outside a frame callback, in pull mode, or when the adapter
+ *         gives decoded fields only; TRK_E_ARG on NULL pointers.
+ */
+trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len,
+                              int *has_fcs);
+
+/**
  * @brief Read the counters.
  * @param p the handle.
  * @param out receives a copy.
  * @return TRK_OK; TRK_E_ARG on NULL.
  */
 trk_status_t trka_parser_counters(const trka_parser_t *p, trka_counters_t *out);
+
+/**
+ * @brief Whether a stream looks like the input of another adapter: bytes were fed, every one
+ *        of them was skipped, and nothing (good, bad or ignored) was recognised. Tools say so
+ *        and fail instead of printing an empty result.
+ * @param p the handle, after trka_parser_finish().
+ * @return 1 when so, 0 otherwise (also for NULL or an empty stream).
+ */
+int trka_parser_wrong_adapter(const trka_parser_t *p);
 
 /**
  * @brief Encode one frame in an adapter's wire format (what that sniffer / node would send for
