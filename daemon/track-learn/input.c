@@ -178,8 +178,7 @@ static void emit(const apsum_t *a, uint32_t na, uint32_t entity, uint64_t tag, d
         if (best == UINT32_MAX)
             break;
         taken[best] = 1;
-        if (trk_meas_add(m, 0, (uint32_t)tag, a[best].ap, (float)(a[best].sum / a[best].n)) == TRK_OK)
-            m->tags[0].tag_id = tag; /* all 64 bits: trk_meas_add() takes 32 */
+        (void)trk_meas_add(m, 0, tag, a[best].ap, (float)(a[best].sum / a[best].n));
         used++;
     }
     (void)used;

@@ -52,14 +52,13 @@ void trk_meas_clear(trk_meas_t *m, uint32_t entity, double t);
  * @brief Appends one (AP, RSS) reading to tag slot @p tag of @p m, opening the slot if needed.
  * @param m        measurement; not NULL
  * @param tag      tag slot index (< TRK_MAX_TAGS); slots up to @p tag are opened (n_tags grows)
- * @param tag_id   wire id stored in the slot (32 bits through this call; for a wider address
- *                 set m->tags[tag].tag_id after it)
+ * @param tag_id   wire id stored in the slot (all 64 bits)
  * @param ap_id    AP wire id
  * @param rss_dbm  RSS [dBm]
  * @return TRK_OK; TRK_E_ARG if @p m is NULL or |@p rss_dbm| > TRK_MEAS_MAX_ABS_DBM (or NaN);
  *         TRK_E_RANGE if @p tag >= TRK_MAX_TAGS or the slot already holds TRK_MAX_MEAS_APS readings.
  */
-trk_status_t trk_meas_add(trk_meas_t *m, uint32_t tag, uint32_t tag_id, uint32_t ap_id, float rss_dbm);
+trk_status_t trk_meas_add(trk_meas_t *m, uint32_t tag, uint64_t tag_id, uint32_t ap_id, float rss_dbm);
 
 #ifdef __cplusplus
 }

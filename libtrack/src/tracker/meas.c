@@ -11,7 +11,7 @@ void trk_meas_clear(trk_meas_t *m, uint32_t entity, double t)
     m->t = t;
 }
 
-trk_status_t trk_meas_add(trk_meas_t *m, uint32_t tag, uint32_t tag_id, uint32_t ap_id, float rss_dbm)
+trk_status_t trk_meas_add(trk_meas_t *m, uint32_t tag, uint64_t tag_id, uint32_t ap_id, float rss_dbm)
 {
     trk_meas_tag_t *tg;
     if (m == NULL || !(fabsf(rss_dbm) <= TRK_MEAS_MAX_ABS_DBM)) {
