@@ -291,7 +291,7 @@ static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_nod
 {
     static const char *const keys[] = {"max_paths", "lag", "strongest", "start_levels", "start_spacing",
                                        "restart_gap", "gate_mse", "missing_rss", "rss_sigma", "rss_clip",
-                                       "rss_norm", "rss_min", "rss_max", "rss_floor", "rss_sigma_auto", "motion_sigma", "soft_rt",
+                                       "rss_norm", "rss_min", "rss_max", "rss_floor", "rss_span", "rss_sigma_auto", "motion_persistence", "motion_sigma", "soft_rt",
                                        "soft_smoothed", "body_model", "body_comp", NULL};
     trk_tracker_cfg_t *t = &c->tracker;
     int64_t v;
@@ -324,6 +324,8 @@ static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_nod
     DBL_KEY("rss_max", -200.0, 100.0, rss_max_dbm)
     DBL_KEY("motion_sigma", 0.0, 100.0, motion_sigma_m)
     DBL_KEY("rss_floor", -1000.0, 0.0, rss_floor_dbm)
+    DBL_KEY("rss_span", 0.0, 200.0, rss_span_db)
+    DBL_KEY("motion_persistence", 0.0, 1.0, motion_persistence)
 #undef INT_KEY
 #undef DBL_KEY
     if (t->rss_min_dbm >= t->rss_max_dbm)

@@ -58,8 +58,7 @@ def test_overall_accuracy_stays_within_bounds(demo_run):
     assert float(rows[("overall", "rt")]["mean"]) < 4.5
     assert float(rows[("overall", "smoothed")]["mean"]) < 3.3
     assert float(rows[("overall", "smoothed")]["p95"]) < 7.0
-    # tracker v2 measured 69.9 % (seed cost: 73 %); the soft output sits between rooms more often
-    assert float(rows[("overall", "smoothed")]["room_acc"]) > 65.0
+    assert float(rows[("overall", "smoothed")]["room_acc"]) > 70.0
 
 
 def test_smoothing_beats_real_time(demo_run):

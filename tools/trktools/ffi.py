@@ -116,7 +116,7 @@ typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
 typedef struct trk_tracker_cfg {{
     uint32_t entity; uint32_t max_paths; uint32_t lag; uint32_t n_strongest; uint32_t start_levels;
     float start_spacing_m; float restart_gap_s; float gate_mse_db2; float missing_rss_dbm;
-    float rss_sigma_db; uint32_t rss_sigma_auto; float rss_clip_sigma; float motion_sigma_m; float rss_min_dbm; float rss_max_dbm; float rss_floor_dbm;
+    float rss_sigma_db; uint32_t rss_sigma_auto; float rss_clip_sigma; float motion_sigma_m; float motion_persistence; float rss_min_dbm; float rss_max_dbm; float rss_span_db; float rss_floor_dbm;
     uint32_t rss_norm; uint32_t soft_rt; uint32_t soft_smoothed;
     trk_comp_fn comp_fn; void *comp_user;
 }} trk_tracker_cfg_t;

@@ -301,5 +301,9 @@ def parse_tracker_opts(opts: Sequence[str]) -> Dict[str, str]:
         if "=" not in o:
             raise ValueError(f"--tracker {o}: expected KEY=VALUE (docs/config.md, tracker:)")
         k, v = o.split("=", 1)
-        out[k.strip()] = v.strip() if _NUM.match(v.strip()) else json.dumps(v.strip())
+        v = v.strip()
+        # numbers, booleans and bare words (rss_norm: sum) go in as YAML scalars; anything
+        # else quoted
+        plain = _NUM.match(v) or v in ("true", "false") or v.replace("_", "").isalnum()
+        out[k.strip()] = v if plain else json.dumps(v)
     return out

@@ -108,8 +108,15 @@ typedef struct trk_tracker_cfg {
                                    0 = no clipping (default TRK_TRACKER_DEFAULT_RSS_CLIP_SIGMA) */
     float motion_sigma_m;     /**< deviation from constant velocity per reach step [m]; 0 = no motion
                                    term (default TRK_TRACKER_DEFAULT_MOTION_SIGMA_M) */
+    float motion_persistence; /**< share of the last move the prediction carries on, 0..1: 1 = constant
+                                   velocity, 0 = no velocity (the prediction is where the path is,
+                                   the term then only penalises speed) (default
+                                   TRK_TRACKER_DEFAULT_MOTION_PERSISTENCE) */
     float rss_min_dbm;        /**< readings below this are implausible: dropped and counted (default -120) */
     float rss_max_dbm;        /**< readings above this are implausible: dropped and counted (default 10) */
+    float rss_span_db;        /**< readings more than this below the tag's strongest reading of the
+                                   update are not used [dB]; 0 = all (default
+                                   TRK_TRACKER_DEFAULT_RSS_SPAN_DB) */
     float rss_floor_dbm;      /**< the radios' sensitivity [dBm]: a reference below it is compared as this
                                    value (a reading near the floor is biased high: packets below it
                                    are not heard); <= -1000 = no floor (default -1000) */

@@ -72,6 +72,10 @@
 #ifndef TRK_TRACKER_DEFAULT_MOTION_SIGMA_M
 #define TRK_TRACKER_DEFAULT_MOTION_SIGMA_M 1.0f
 #endif
+/** Default motion_persistence (1 = constant velocity). */
+#ifndef TRK_TRACKER_DEFAULT_MOTION_PERSISTENCE
+#define TRK_TRACKER_DEFAULT_MOTION_PERSISTENCE 1.0f
+#endif
 /** Default plausible range of one reading [dBm] (rss_min_dbm, rss_max_dbm). */
 #ifndef TRK_TRACKER_DEFAULT_RSS_MIN_DBM
 #define TRK_TRACKER_DEFAULT_RSS_MIN_DBM (-120.0f)
@@ -90,6 +94,10 @@
  *  the APs: device offset, body shadow) it trusts the readings more than is best (docs/tracker.md). */
 #ifndef TRK_TRACKER_DEFAULT_RSS_SIGMA_AUTO
 #define TRK_TRACKER_DEFAULT_RSS_SIGMA_AUTO 1u
+#endif
+/** Default of rss_span_db (0 = every reading). */
+#ifndef TRK_TRACKER_DEFAULT_RSS_SPAN_DB
+#define TRK_TRACKER_DEFAULT_RSS_SPAN_DB 0.0f
 #endif
 /** Default of rss_norm (TRK_RSS_NORM_*). */
 #ifndef TRK_TRACKER_DEFAULT_RSS_NORM

@@ -48,7 +48,7 @@ static trk_status_t prv_prepare(const trk_site_t *site, const trk_baseline_cfg_t
     }
     /* The baselines see every reading as measured (no plausibility range): they are the
      * seed's methods, kept for comparison. */
-    *np = trk_prv_pairs_build(site, m, use->n_strongest, -INFINITY, INFINITY, pairs,
+    *np = trk_prv_pairs_build(site, m, use->n_strongest, -INFINITY, INFINITY, INFINITY, pairs,
                               &out->n_unknown_aps, &implausible);
     out->n_pairs = *np;
     return *np == 0 ? TRK_E_EMPTY : TRK_OK;

@@ -45,7 +45,7 @@ static int prv_ap_index(const trk_site_t *site, uint32_t id)
 }
 
 uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest,
-                             float rss_min, float rss_max, trk_prv_pair_t *pairs,
+                             float rss_min, float rss_max, float span_db, trk_prv_pair_t *pairs,
                              uint32_t *n_unknown, uint32_t *n_implausible)
 {
     uint32_t b, i, np = 0, unknown = 0, implausible = 0;
@@ -81,6 +81,10 @@ uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32
             nt++;
         }
         keep = (n_strongest == 0 || nt < n_strongest) ? nt : n_strongest;
+        /* tmp is strongest first: keep the readings within span_db of the tag's strongest */
+        while (keep > 1 && tmp[0].m_c - tmp[keep - 1].m_c > span_db * (float)TRK_RSS_SCALE) {
+            keep--;
+        }
         for (i = 0; i < keep; i++) {
             pairs[np++] = tmp[i];
         }

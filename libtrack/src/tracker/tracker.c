@@ -24,8 +24,10 @@ void trk_tracker_cfg_default(trk_tracker_cfg_t *cfg)
     cfg->rss_sigma_auto = TRK_TRACKER_DEFAULT_RSS_SIGMA_AUTO;
     cfg->rss_clip_sigma = TRK_TRACKER_DEFAULT_RSS_CLIP_SIGMA;
     cfg->motion_sigma_m = TRK_TRACKER_DEFAULT_MOTION_SIGMA_M;
+    cfg->motion_persistence = TRK_TRACKER_DEFAULT_MOTION_PERSISTENCE;
     cfg->rss_min_dbm = TRK_TRACKER_DEFAULT_RSS_MIN_DBM;
     cfg->rss_floor_dbm = TRK_TRACKER_DEFAULT_RSS_FLOOR_DBM;
+    cfg->rss_span_db = TRK_TRACKER_DEFAULT_RSS_SPAN_DB;
     cfg->rss_max_dbm = TRK_TRACKER_DEFAULT_RSS_MAX_DBM;
     cfg->rss_norm = TRK_TRACKER_DEFAULT_RSS_NORM;
     cfg->soft_rt = 1;
@@ -47,8 +49,9 @@ trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg)
         !isfinite(cfg->rss_sigma_db) || cfg->rss_sigma_db <= 0.0f ||
         !isfinite(cfg->rss_clip_sigma) || cfg->rss_clip_sigma < 0.0f ||
         !isfinite(cfg->motion_sigma_m) || cfg->motion_sigma_m < 0.0f ||
+        !(cfg->motion_persistence >= 0.0f && cfg->motion_persistence <= 1.0f) ||
         !isfinite(cfg->rss_min_dbm) || !isfinite(cfg->rss_max_dbm) ||
-        !isfinite(cfg->rss_floor_dbm) ||
+        !isfinite(cfg->rss_floor_dbm) || !isfinite(cfg->rss_span_db) || cfg->rss_span_db < 0.0f ||
         cfg->rss_min_dbm >= cfg->rss_max_dbm) {
         return TRK_E_ARG;
     }
@@ -151,6 +154,12 @@ trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cf
 }
 
 /* ---- the update ------------------------------------------------------------------------------ */
+
+/* rss_span_db as the pair builder takes it: +inf when off. */
+static float prv_span(const trk_tracker_cfg_t *cfg)
+{
+    return cfg->rss_span_db > 0.0f ? cfg->rss_span_db : INFINITY;
+}
 
 /* The per-update constants of the cost (docs/tracker.md, "The cost"). */
 typedef struct prv_costs {
@@ -269,7 +278,7 @@ static void prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
     uint32_t i, n = t->slot_n[t->head];
     float sk = t->cfg.motion_sigma_m * (float)k;
     float w = (t->last_k > 0 && sk > 0.0f) ? 1.0f / (2.0f * sk * sk) : 0.0f;
-    float f = t->last_k > 0 ? (float)k / (float)t->last_k : 0.0f;
+    float f = t->last_k > 0 ? t->cfg.motion_persistence * (float)k / (float)t->last_k : 0.0f;
     for (i = 0; i < n; i++) {
         const trk_cell_t *c1 = &cells[t->cells[base + i]], *c0 = &cells[t->prev_cell[i]];
         s->pred[i].x = c1->x + f * (c1->x - c0->x);
@@ -367,7 +376,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     out->n_clipped = 0;
     out->n_paths = t->started ? t->slot_n[t->head] : 0u;
     np = trk_prv_pairs_build(site, m, t->cfg.n_strongest, t->cfg.rss_min_dbm, t->cfg.rss_max_dbm,
-                             pairs, &unknown, &implausible);
+                             prv_span(&t->cfg), pairs, &unknown, &implausible);
     out->n_pairs = np;
     out->n_unknown_aps = unknown;
     out->n_implausible = implausible;
@@ -502,7 +511,8 @@ trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_c
     if (st != TRK_OK) {
         return st;
     }
-    np = trk_prv_pairs_build(site, m, cfg->n_strongest, cfg->rss_min_dbm, cfg->rss_max_dbm, pairs,
+    np = trk_prv_pairs_build(site, m, cfg->n_strongest, cfg->rss_min_dbm, cfg->rss_max_dbm,
+                             prv_span(cfg), pairs,
                              &unknown, &implausible);
     if (np == 0) {
         return TRK_E_EMPTY;

@@ -92,10 +92,11 @@ struct trk_tracker {
 trk_status_t trk_prv_meas_check(const trk_meas_t *m);
 
 /* Maps AP ids, adds offsets, drops readings outside [rss_min, rss_max] dBm (counted in
- * *n_implausible) and keeps the n_strongest (0 = all) readings of every tag.
+ * *n_implausible) and keeps the n_strongest (0 = all) readings of every tag that lie within
+ * span_db of its strongest (+inf: all).
  * Returns the number of pairs written to pairs[TRK_PRV_MAX_PAIRS]. */
 uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest,
-                             float rss_min, float rss_max, trk_prv_pair_t *pairs,
+                             float rss_min, float rss_max, float span_db, trk_prv_pair_t *pairs,
                              uint32_t *n_unknown, uint32_t *n_implausible);
 
 /* Basic fingerprinting over all cells; returns the best cell, its MSE [dB^2] in *mse. */
