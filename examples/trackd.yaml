@@ -79,12 +79,23 @@ silence_timeout: 30            # seconds without a frame before an entity's trac
 tracker:
   max_paths: 100               # MP, paths kept per update
   lag: 9                       # L, smoothing delay in updates
-  strongest: 10                # APs used per tag and update
+  strongest: 0                 # APs used per tag and update, strongest first; 0 = every heard AP
   start_levels: 5              # robust start circles
   start_spacing: 1.0           # metres between them
   restart_gap: 10              # seconds of silence that restart a track
   gate_mse: 0                  # drop candidates above this update MSE [dB^2]; 0 = off
   missing_rss: -100            # dBm used where the radio map expects nothing
+  rss_sigma: 14                # dB, RSS noise of one reading in the cost (docs/tracker.md)
+  rss_sigma_auto: true         # the sigma follows the readings (1.5 x RMS difference, 2 dB..rss_sigma)
+  rss_norm: sum                # sum | sqrt | mean: how the RSS term grows with the readings heard
+  rss_clip: 3                  # sigmas: a wild reading costs no more than this (0 = no clipping)
+  rss_min: -120                # dBm: readings below or above [rss_min, rss_max] are dropped
+  rss_max: 10
+  rss_span: 0                  # dB: only readings within this of the strongest; 0 = all
+  motion_sigma: 1.0            # m: deviation from constant velocity per step; 0 = no motion term
+  motion_persistence: 1.0      # 1 = constant velocity, 0 = no velocity
+  soft_rt: true                # RT = cost-weighted mean of the kept paths (on the grid)
+  soft_smoothed: true          # the same for the smoothed output
   body_model: none             # body-shadow compensation: none | ou (eq. 3.8) | table (eq. 3.9)
   body_comp: 6                 # dB, the eq. 3.8 range (ou)
 
