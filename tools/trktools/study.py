@@ -416,8 +416,28 @@ def with_stops(p: sim.Person, n_stops: int = 3, pause_s: float = 6.0) -> sim.Per
     return sim.Person(p.name, p.tags, p.floor, t, x, y)
 
 
+def with_reversals(p: sim.Person, n_turns: int = 3, back_s: float = 4.0,
+                   pause_s: float = 2.0) -> sim.Person:
+    """The same walk where, n_turns times, the person stops for pause_s, turns round, walks
+    back the way they came for back_s, stops again and turns back onto the route (each turn
+    adds 2 (back_s + pause_s) seconds)."""
+    t, x, y = p.t.copy(), p.x.copy(), p.y.copy()
+    for i in range(n_turns, 0, -1):      # from the end, so earlier turn times stay valid
+        tau = p.duration * i / (n_turns + 1)
+        px, py = np.interp(tau, t, x), np.interp(tau, t, y)
+        bx, by = np.interp(tau - back_s, t, x), np.interp(tau - back_s, t, y)
+        j = int(np.searchsorted(t, tau))
+        d = 2.0 * (back_s + pause_s)
+        ins_t = tau + np.array([0.0, pause_s, pause_s + back_s, 2 * pause_s + back_s, d])
+        t = np.concatenate([t[:j], ins_t, t[j:] + d])
+        x = np.concatenate([x[:j], [px, px, bx, bx, px], x[j:]])
+        y = np.concatenate([y[:j], [py, py, by, by, py], y[j:]])
+    return sim.Person(p.name, p.tags, p.floor, t, x, y)
+
+
 def part_proto(cfg, people, sim_path, setup):
-    walks = (("constant speed", people), ("three 6 s stops", [with_stops(p) for p in people]))
+    walks = (("constant speed", people), ("three 6 s stops", [with_stops(p) for p in people]),
+             ("three stops with a 4 s walk back", [with_reversals(p) for p in people]))
     jobs = [(cfg, k, p, aps, sim_path, list(range(cfg.reps)), walk)
             for walk, ps in walks for _, aps in cfg.apsets for k, p in enumerate(ps)]
     res = _pool(_map(cfg, job_proto, jobs), lambda it: (it[0], it[1]))
