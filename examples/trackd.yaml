@@ -79,7 +79,8 @@ silence_timeout: 30            # seconds without a frame before an entity's trac
 tracker:
   max_paths: 100               # MP, paths kept per update
   lag: 9                       # L, smoothing delay in updates
-  strongest: 0                 # APs used per tag and update, strongest first; 0 = every heard AP
+  nearest: 10                  # per tag, the APs the map puts strongest at the track's position
+  strongest: 0                 # per tag, the N strongest readings (the seed's rule); 0 = off
   start_levels: 5              # robust start circles
   start_spacing: 1.0           # metres between them
   restart_gap: 10              # seconds of silence that restart a track

@@ -291,7 +291,7 @@ static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_nod
 {
     static const char *const keys[] = {"max_paths", "lag", "strongest", "start_levels", "start_spacing",
                                        "restart_gap", "gate_mse", "missing_rss", "rss_sigma", "rss_clip",
-                                       "rss_norm", "rss_min", "rss_max", "rss_floor", "rss_span", "rss_sigma_auto", "motion_persistence", "motion_sigma", "soft_rt",
+                                       "rss_norm", "rss_min", "rss_max", "rss_floor", "rss_span", "nearest", "rss_sigma_auto", "motion_persistence", "motion_sigma", "soft_rt",
                                        "soft_smoothed", "body_model", "body_comp", NULL};
     trk_tracker_cfg_t *t = &c->tracker;
     int64_t v;
@@ -313,6 +313,7 @@ static trk_status_t prv_tracker(trkd_ctx_t *cx, trkd_config_t *c, const trkd_nod
     INT_KEY("max_paths", 1, TRK_TRACKER_MAX_PATHS, max_paths)
     INT_KEY("lag", 0, TRK_TRACKER_MAX_LAG, lag)
     INT_KEY("strongest", 0, TRK_MAX_MEAS_APS, n_strongest)
+    INT_KEY("nearest", 0, TRK_MAX_MEAS_APS, n_nearest)
     INT_KEY("start_levels", 0, TRK_TRACKER_MAX_START_LEVELS, start_levels)
     DBL_KEY("start_spacing", 0.01, 100.0, start_spacing_m)
     DBL_KEY("restart_gap", 0.0, 86400.0, restart_gap_s)

@@ -70,7 +70,8 @@ static void test_defaults_are_v2(void **state)
     trk_tracker_cfg_t cfg;
     (void)state;
     trk_tracker_cfg_default(&cfg);
-    assert_int_equal(cfg.n_strongest, 0);          /* every heard AP */
+    assert_int_equal(cfg.n_strongest, 0);          /* no selection by the noisy readings */
+    assert_int_equal(cfg.n_nearest, 10);           /* the map's 10 strongest at the track */
     assert_true(cfg.motion_sigma_m > 0.0f);        /* constant-velocity term on */
     assert_true(cfg.rss_clip_sigma > 0.0f);           /* bounded per-reading penalty */
     assert_int_equal(cfg.soft_rt, 1);
@@ -274,6 +275,67 @@ static void test_tag_offset_reaches_the_start(void **state)
     assert_true(moved >= 1);  /* the offset matters for the start on this site */
 }
 
+/* The default selection (n_nearest 10) takes the APs the map puts strongest where the track
+ * is, not the strongest readings: a far AP that suddenly reads strong (a reflection at the
+ * other end of the building) is not even used, so it cannot move the output. */
+static void test_nearest_ignores_a_strong_far_reading(void **state)
+{
+    synth_site_t office;
+    trk_tracker_cfg_t cfg;
+    trk_scratch_t *sc;
+    void *sbuf, *ba, *bb;
+    trk_tracker_t *a, *b;
+    size_t sz;
+    uint32_t i, far = 0;
+    float best_d = 0.0f;
+    rng_t ra = {3}, rb = {3};
+    (void)state;
+    assert_int_equal(synth_build_office(1.0f, &office), 0);
+    assert_int_equal(trk_scratch_size(&office.site, &sz), TRK_OK);
+    sbuf = malloc(sz);
+    assert_int_equal(trk_scratch_init(sbuf, sz, &office.site, &sc), TRK_OK);
+    trk_tracker_cfg_default(&cfg);
+    assert_int_equal(trk_tracker_mem_size(&cfg, &sz), TRK_OK);
+    ba = malloc(sz);
+    bb = malloc(sz);
+    assert_int_equal(trk_tracker_init(ba, sz, &cfg, &office.site, &a), TRK_OK);
+    assert_int_equal(trk_tracker_init(bb, sz, &cfg, &office.site, &b), TRK_OK);
+    for (i = 0; i < office.site.n_aps && i < TRK_MAX_MEAS_APS; i++) {   /* the AP farthest from x 10 */
+        float d = fabsf(office.site.aps[i].x - 10.0f);
+        if (d > best_d) {
+            best_d = d;
+            far = i;
+        }
+    }
+    for (i = 0; i < 8; i++) {
+        trk_meas_t m;
+        trk_update_out_t oa, ob;
+        float x = 8.5f + (float)i * 0.5f;
+        meas_at(&office, x, 8.5f, 2.0, &ra, (double)i, &m);
+        memset(&oa, 0, sizeof oa);
+        oa.smoothed = g_sm;
+        oa.smoothed_cap = TRK_TRACKER_MAX_LAG + 1;
+        assert_int_equal(trk_tracker_update(a, sc, &m, 1.0, &oa), TRK_OK);
+        meas_at(&office, x, 8.5f, 2.0, &rb, (double)i, &m);
+        if (i >= 4)
+            m.tags[0].ap[far].rss_dbm = -30.0f;
+        memset(&ob, 0, sizeof ob);
+        ob.smoothed = g_sm;
+        ob.smoothed_cap = TRK_TRACKER_MAX_LAG + 1;
+        assert_int_equal(trk_tracker_update(b, sc, &m, 1.0, &ob), TRK_OK);
+        assert_int_equal(ob.n_pairs, 10);
+        if (i >= 4) {
+            /* the far AP is not among the pairs: same pairs, same output */
+            assert_float_equal(oa.rt.x, ob.rt.x, 1e-6);
+            assert_float_equal(oa.rt.y, ob.rt.y, 1e-6);
+        }
+    }
+    free(ba);
+    free(bb);
+    free(sbuf);
+    synth_free(&office);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -284,6 +346,7 @@ int main(void)
         cmocka_unit_test(test_soft_rt_on_the_walkable_grid),
         cmocka_unit_test(test_gap_with_velocity),
         cmocka_unit_test(test_tag_offset_reaches_the_start),
+        cmocka_unit_test(test_nearest_ignores_a_strong_far_reading),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -54,6 +54,7 @@ static inline void cfg_classic(trk_tracker_cfg_t *cfg)
 {
     trk_tracker_cfg_default(cfg);
     cfg->n_strongest = 10;
+    cfg->n_nearest = 0;
     cfg->rss_norm = TRK_RSS_NORM_MEAN;
     cfg->rss_sigma_db = 0.70710678f;
     cfg->rss_sigma_auto = 0;

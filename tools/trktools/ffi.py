@@ -114,7 +114,7 @@ typedef struct trk_position {{
 typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
                              uint32_t prev_cell, uint32_t tag, uint32_t ap);
 typedef struct trk_tracker_cfg {{
-    uint32_t entity; uint32_t max_paths; uint32_t lag; uint32_t n_strongest; uint32_t start_levels;
+    uint32_t entity; uint32_t max_paths; uint32_t lag; uint32_t n_strongest; uint32_t n_nearest; uint32_t start_levels;
     float start_spacing_m; float restart_gap_s; float gate_mse_db2; float missing_rss_dbm;
     float rss_sigma_db; uint32_t rss_sigma_auto; float rss_clip_sigma; float motion_sigma_m; float motion_persistence; float rss_min_dbm; float rss_max_dbm; float rss_span_db; float rss_floor_dbm;
     uint32_t rss_norm; uint32_t soft_rt; uint32_t soft_smoothed;

@@ -365,7 +365,7 @@ class Body:
 # The tracker as the seed defines it (ch. 2): cost = sum of the updates' MSE [dB^2] (sigma
 # 1/sqrt(2) makes nats equal dB^2), the best path's cells as output, no motion term, no
 # clipping, the 10 strongest APs. For comparisons with the seed and for exact-cell checks.
-SEED_SETTINGS = dict(n_strongest=10, rss_norm=0, rss_sigma_db=0.70710678, rss_sigma_auto=0,
+SEED_SETTINGS = dict(n_strongest=10, n_nearest=0, rss_norm=0, rss_sigma_db=0.70710678, rss_sigma_auto=0,
                      rss_clip_sigma=0.0, motion_sigma_m=0.0, rss_min_dbm=-1000.0,
                      rss_max_dbm=1000.0, rss_floor_dbm=-1000.0, soft_rt=0, soft_smoothed=0)
 

@@ -41,11 +41,16 @@
 #ifndef TRK_TRACKER_DEFAULT_LAG
 #define TRK_TRACKER_DEFAULT_LAG 9
 #endif
-/** Default number of strongest APs used per tag and update by the tracker: 0 = every heard
- *  AP (the top-N selection of seed sec. 2.5.1 biases the cost towards near APs whose
- *  readings are the most body-shadowed; docs/tracker.md). */
+/** Default number of strongest APs (by the measured value) used per tag and update by the
+ *  tracker: 0 = no selection by the readings themselves (choosing the N strongest noisy
+ *  readings prefers positive noise, the seed sec. 2.5.1 selection's bias; docs/tracker.md). */
 #ifndef TRK_TRACKER_DEFAULT_STRONGEST
 #define TRK_TRACKER_DEFAULT_STRONGEST 0
+#endif
+/** Default n_nearest: per tag, the readings of the 10 APs the radio map puts strongest at the
+ *  track's current position (docs/tracker.md, "Which readings"). */
+#ifndef TRK_TRACKER_DEFAULT_NEAREST
+#define TRK_TRACKER_DEFAULT_NEAREST 10
 #endif
 /** Default number of strongest APs of the baselines (seed sec. 2.5.1). */
 #ifndef TRK_BASELINE_DEFAULT_STRONGEST
