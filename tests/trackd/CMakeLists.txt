@@ -28,6 +28,9 @@ trk_add_host_test(test_trackd_can SOURCES test_trackd_can.c LIBS trkd_core)
 trk_add_host_test(test_trackd_can_live SOURCES test_trackd_can_live.c LIBS trkd_core)
 set_tests_properties(test_trackd_can_live PROPERTIES SKIP_RETURN_CODE 77)
 
+add_test(NAME trackd_tag_offset
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_offset.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME trackd_pty
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_pty.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})

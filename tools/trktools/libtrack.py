@@ -393,9 +393,11 @@ def tracker_mem_size(**settings) -> int:
 
 class Tracker:
     """One entity's tracker in memory owned by this object. Settings are the fields of
-    trk_tracker_cfg_t: entity, max_paths, lag, n_strongest, start_levels, start_spacing_m,
-    restart_gap_s, gate_mse_db2, missing_rss_dbm, rss_sigma_db, rss_clip_sigma, motion_sigma_m,
-    rss_min_dbm, rss_max_dbm, soft_rt, soft_smoothed (docs/tracker.md). body: an optional Body (trk/body.h
+    trk_tracker_cfg_t: entity, max_paths, lag, n_strongest, n_nearest, start_levels,
+    start_spacing_m, restart_gap_s, gate_mse_db2, missing_rss_dbm, rss_sigma_db,
+    rss_sigma_auto, rss_clip_sigma, motion_sigma_m, motion_persistence, rss_min_dbm,
+    rss_max_dbm, rss_span_db, rss_floor_dbm, rss_norm, soft_rt, soft_smoothed
+    (docs/tracker.md; SEED_SETTINGS gives the seed's tracker). body: an optional Body (trk/body.h
     compensation); measurement slot b then carries the wire id of the Body's tag b."""
 
     def __init__(self, site: Site, body: Optional[Body] = None, **settings):
