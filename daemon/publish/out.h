@@ -1,36 +1,58 @@
 /**
  * @file out.h
- * @brief The stdout publisher: one JSON object per line, flushed per line.
+ * @brief The stdout publisher: one JSON object per line, each line handed to the
+ *        descriptor at once, through a bounded non-blocking buffer (sink.h).
  *
- * The embedded default: `trackd | consumer`. Writes are blocking, as for any pipe: a reader
- * that stops reading stops trackd once the pipe buffer is full. A reader that cannot be
- * trusted to keep up should use the socket publisher (sock.h), which drops slow clients.
- * trackd must ignore SIGPIPE so that a reader that exits gives TRK_E_IO here, not death.
+ * The embedded default: `trackd | consumer`. A reader that stops reading no longer stops
+ * trackd: lines wait in the buffer (TRKD_SINK_DEFAULT_BUF, `output.stdout_buffer`), and
+ * when it is full new lines are dropped and counted (sink.h has the policy). A reader that
+ * goes away (EPIPE) or a full disk stops the output with one log line. trackd must ignore
+ * SIGPIPE (and SIGXFSZ) so such errors come back here instead of killing it.
  */
 #ifndef TRKD_OUT_H
 #define TRKD_OUT_H
 
 #include <stddef.h>
 #include <stdint.h>
-#include <stdio.h>
 
+#include "publog.h"
+#include "sink.h"
 #include "trk/status.h"
 
-/** A line publisher on a stdio stream. Plain data; zero-initialise, then set f. */
+/** Longest line trkd_out_line() takes (MEASUREMENT objects exceed TRKD_JSON_MAX). */
+#define TRKD_OUT_LINE_MAX 8192
+
+/** A line publisher on a descriptor. */
 typedef struct trkd_out {
-    FILE *f;          /**< the stream (stdout in trackd, a temporary file in tests) */
-    uint64_t lines;   /**< lines written and flushed */
-    uint64_t errors;  /**< lines that could not be written (reader gone, disk full) */
+    trkd_sink_t sink;
+    uint64_t lines;   /**< lines accepted */
+    uint64_t errors;  /**< lines lost: dropped (buffer full), output stopped, too long */
 } trkd_out_t;
 
 /**
- * @brief Write one line and flush it.
+ * @brief Set up the publisher on a descriptor (stdout in trackd, a file in tests).
  * @param o the publisher.
- * @param line the JSON object, without newline (a newline is appended).
- * @param len its length.
- * @return TRK_OK; TRK_E_ARG on NULL; TRK_E_IO when the write or flush fails (the stream's
- *         error flag is cleared so later lines are tried again).
+ * @param fd the descriptor (not closed by trkd_out_close()).
+ * @param cap buffer size [bytes]; 0 = TRKD_SINK_DEFAULT_BUF.
+ * @param log where drops and errors are reported (may be NULL).
+ * @return as trkd_sink_init().
+ */
+trk_status_t trkd_out_open(trkd_out_t *o, int fd, size_t cap, const trkd_pub_log_t *log);
+
+/**
+ * @brief Queue one line (a newline is appended) and write what the descriptor takes now.
+ * @param o the publisher.
+ * @param line the JSON object, without newline.
+ * @param len its length (at most TRKD_OUT_LINE_MAX - 1).
+ * @return TRK_OK; TRK_E_ARG on NULL or a line that is too long; TRK_E_NOMEM when dropped
+ *         because the buffer is full; TRK_E_IO when the output has stopped.
  */
 trk_status_t trkd_out_line(trkd_out_t *o, const char *line, size_t len);
+
+/**
+ * @brief Write what is pending, waiting at most @p wait_ms for the reader, and release the
+ *        buffer. @param o the publisher. @param wait_ms the bound.
+ */
+void trkd_out_close(trkd_out_t *o, int wait_ms);
 
 #endif /* TRKD_OUT_H */

@@ -3,7 +3,9 @@
 #include <stdlib.h>
 
 struct trkd_publish {
-    trkd_out_t out;       /* out.f NULL: no line output */
+    int has_out;
+    int close_wait_ms;
+    trkd_out_t out;
     trkd_sock_t *sock;
     trkd_mqtt_t *mqtt;
     size_t sock_fds;
@@ -20,7 +22,15 @@ trk_status_t trkd_publish_open(const trkd_publish_cfg_t *cfg, trkd_publish_t **o
     p = calloc(1, sizeof *p);
     if (p == NULL)
         return TRK_E_NOMEM;
-    p->out.f = cfg->out;
+    p->close_wait_ms = cfg->close_wait_ms;
+    if (cfg->out != NULL) {
+        st = trkd_out_open(&p->out, fileno(cfg->out), cfg->out_buf, &cfg->log);
+        if (st != TRK_OK) {
+            free(p);
+            return st;
+        }
+        p->has_out = 1;
+    }
     if (cfg->sock != NULL) {
         trkd_sock_cfg_t sc = *cfg->sock;
 
@@ -50,6 +60,8 @@ void trkd_publish_close(trkd_publish_t *p)
         return;
     trkd_mqtt_close(p->mqtt);
     trkd_sock_close(p->sock);
+    if (p->has_out)
+        trkd_out_close(&p->out, p->close_wait_ms);
     free(p);
 }
 
@@ -72,7 +84,7 @@ static trk_status_t lines(trkd_publish_t *p, const char *json, size_t len)
 {
     trk_status_t st = TRK_OK;
 
-    if (p->out.f != NULL)
+    if (p->has_out)
         st = trkd_out_line(&p->out, json, len);
     if (p->sock != NULL)
         trkd_sock_send(p->sock, json, len);
@@ -93,6 +105,20 @@ trk_status_t trkd_publish_position(trkd_publish_t *p, const trkd_position_t *pos
     if (p->mqtt != NULL)
         trkd_mqtt_position(p->mqtt, pos);
     return lines(p, json, len);
+}
+
+trk_status_t trkd_publish_line(trkd_publish_t *p, const char *line, size_t len)
+{
+    if (p == NULL || line == NULL)
+        return TRK_E_ARG;
+    return p->has_out ? trkd_out_line(&p->out, line, len) : TRK_OK;
+}
+
+size_t trkd_publish_out_pending(const trkd_publish_t *p, size_t *cap)
+{
+    if (cap != NULL)
+        *cap = p != NULL && p->has_out ? p->out.sink.cap : 0;
+    return p != NULL && p->has_out ? trkd_sink_pending(&p->out.sink) : 0;
 }
 
 trk_status_t trkd_publish_tag(trkd_publish_t *p, const trkd_tag_status_t *s)
@@ -117,8 +143,10 @@ size_t trkd_publish_pollfds(const trkd_publish_t *p, struct pollfd *fds, size_t 
 
     if (p == NULL)
         return 0;
+    if (p->has_out)
+        n += trkd_sink_pollfds(&p->out.sink, fds, cap);
     if (p->sock != NULL) {
-        k = trkd_sock_pollfds(p->sock, fds, cap);
+        k = trkd_sock_pollfds(p->sock, n < cap ? fds + n : NULL, n < cap ? cap - n : 0);
         n += k;
     }
     if (p->mqtt != NULL)
@@ -128,7 +156,7 @@ size_t trkd_publish_pollfds(const trkd_publish_t *p, struct pollfd *fds, size_t 
 
 size_t trkd_publish_max_fds(const trkd_publish_t *p)
 {
-    return p == NULL ? 0 : p->sock_fds + (p->mqtt != NULL ? 1 : 0);
+    return p == NULL ? 0 : (size_t)p->has_out + p->sock_fds + (p->mqtt != NULL ? 1 : 0);
 }
 
 int trkd_publish_timeout_ms(const trkd_publish_t *p)
@@ -140,6 +168,8 @@ void trkd_publish_handle(trkd_publish_t *p, const struct pollfd *fds, size_t n)
 {
     if (p == NULL)
         return;
+    if (p->has_out)
+        trkd_sink_handle(&p->out.sink, fds, n);
     if (p->sock != NULL)
         trkd_sock_handle(p->sock, fds, n);
     if (p->mqtt != NULL)
@@ -158,5 +188,5 @@ trkd_mqtt_t *trkd_publish_mqtt(trkd_publish_t *p)
 
 const trkd_out_t *trkd_publish_out(const trkd_publish_t *p)
 {
-    return p != NULL && p->out.f != NULL ? &p->out : NULL;
+    return p != NULL && p->has_out ? &p->out : NULL;
 }

@@ -11,7 +11,7 @@
  *   timeout = min(own timeout, trkd_publish_timeout_ms(p));
  *   poll(fds, k + n, timeout);
  *   trkd_publish_handle(p, fds, k + n);              // after EVERY return, timeouts too
- * Publishing calls never block on a socket; stdout blocks like any pipe (out.h).
+ * Publishing calls never block: the socket, MQTT and stdout (out.h) all buffer, bounded.
  */
 #ifndef TRKD_PUBLISH_H
 #define TRKD_PUBLISH_H
@@ -29,7 +29,11 @@
 #include "trk/status.h"
 
 typedef struct trkd_publish_cfg {
-    FILE *out;                    /**< JSON lines stream (stdout); NULL = no line output */
+    FILE *out;                    /**< JSON lines stream (stdout); NULL = no line output. Only
+                                       its descriptor is used (written through sink.h, not
+                                       stdio) */
+    size_t out_buf;               /**< its buffer [bytes]; 0 = TRKD_SINK_DEFAULT_BUF */
+    int close_wait_ms;            /**< trkd_publish_close(): longest wait for slow readers */
     const trkd_sock_cfg_t *sock;  /**< socket publisher settings; NULL = none */
     const trkd_mqtt_cfg_t *mqtt;  /**< MQTT publisher settings; NULL = none */
     trkd_pub_log_t log;           /**< used where sock/mqtt settings have no log of their own */
@@ -47,7 +51,8 @@ typedef struct trkd_publish trkd_publish_t;
 trk_status_t trkd_publish_open(const trkd_publish_cfg_t *cfg, trkd_publish_t **out);
 
 /**
- * @brief Close every publisher (MQTT says "offline" first). @param p NULL is ignored.
+ * @brief Close every publisher (MQTT says "offline" first): pending stdout lines get at most
+ *        close_wait_ms to be taken, MQTT about 0.5 s. @param p NULL is ignored.
  */
 void trkd_publish_close(trkd_publish_t *p);
 
@@ -77,6 +82,24 @@ trk_status_t trkd_publish_position(trkd_publish_t *p, const trkd_position_t *pos
  * @return TRK_OK (also without MQTT); TRK_E_ARG on NULL or an invalid name.
  */
 trk_status_t trkd_publish_away(trkd_publish_t *p, const char *entity);
+
+/**
+ * @brief One more line on stdout only (MEASUREMENT objects, which are for debugging).
+ * @param p the fan-out.
+ * @param line the JSON object without newline.
+ * @param len its length.
+ * @return TRK_OK (also without stdout); as trkd_out_line() otherwise.
+ */
+trk_status_t trkd_publish_line(trkd_publish_t *p, const char *line, size_t len);
+
+/**
+ * @brief Bytes waiting in the stdout buffer, and its size (a fast replay waits for the
+ *        reader instead of dropping lines: nothing live is lost by waiting).
+ * @param p the fan-out.
+ * @param cap receives the buffer size (0 without stdout); may be NULL.
+ * @return pending bytes.
+ */
+size_t trkd_publish_out_pending(const trkd_publish_t *p, size_t *cap);
 
 /**
  * @brief Publish one tag status everywhere.

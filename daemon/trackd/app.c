@@ -53,7 +53,7 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
     uint32_t ap;
     int64_t t;
 
-    if (a->emit.pcap_f) {
+    if (trkd_emit_pcap_on(&a->emit)) {
         /* Every decoded frame, also those no entity wears or without an AP id. */
         trka_frame_t pf = *f;
         if (!pf.has_ap && s->cfg.has_ap) {
@@ -179,7 +179,8 @@ static void prv_record_header(trkd_app_t *a)
         cs->baud = s->cfg.baud;
         snprintf(cs->framing, sizeof cs->framing, "%s", s->cfg.framing);
     }
-    if (trkd_capture_write_header(a->record, h) != TRK_OK)
+    if (trkd_capture_write_header(trkd_recfile_begin(a->record), h) != TRK_OK ||
+        trkd_recfile_end(a->record) != TRK_OK)
         trkd_log(TRKD_LOG_ERROR, "record: cannot write the header");
     free(h);
 }
@@ -250,6 +251,8 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     a->now_us = trkd_wall_us();
     trkd_ratelimit_init(&a->rl_unknown, 60000000);
     a->emit.out = cfg->out_stdout ? stdout : NULL;
+    a->emit.out_buf = cfg->out_stdout_buf;
+    a->emit.close_wait_ms = (int)cfg->out_exit_wait_ms;
     a->emit.measurements = cfg->out_measurements;
     a->emit.rt = cfg->out_rt;
     a->emit.smoothed = cfg->out_smoothed;
@@ -303,28 +306,34 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     if (trkd_emit_open(&a->emit, cfg) != TRK_OK)
         return TRK_E_IO;
     if (cfg->record[0]) {
-        a->record = fopen(cfg->record, "w");
-        if (!a->record) {
-            trkd_log(TRKD_LOG_ERROR, "record: %s: %s", cfg->record, strerror(errno));
+        const trkd_pub_log_t log = {trkd_emit_publog, NULL};
+        a->record = calloc(1, sizeof *a->record);
+        if (!a->record || trkd_recfile_open(a->record, cfg->record, "record", 0, &log) != TRK_OK) {
+            trkd_log(TRKD_LOG_ERROR, "record: %s: %s", cfg->record, a->record ? strerror(errno) : "out of memory");
+            free(a->record);
+            a->record = NULL;
             return TRK_E_IO;
         }
     }
     return TRK_OK;
 }
 
+/* A failed write is logged by the sink (once, "record: write failed (...); output stopped")
+ * and the file ends at the last whole record; drops and losses are counted there. */
 static void prv_record_data(trkd_app_t *a, const trkd_source_t *s, const uint8_t *data, size_t len)
 {
-    if (a->record && trkd_capture_write_data(a->record, a->now_us, s->cfg.name, data, len) != TRK_OK) {
-        trkd_log(TRKD_LOG_ERROR, "record: write failed (%s); recording stopped", strerror(errno));
-        fclose(a->record);
-        a->record = NULL;
-    }
+    FILE *f = trkd_recfile_begin(a->record);
+
+    if (f && trkd_capture_write_data(f, a->now_us, s->cfg.name, data, len) == TRK_OK)
+        (void)trkd_recfile_end(a->record);
 }
 
-static void prv_record_event(trkd_app_t *a, const trkd_source_t *s, const char *ev, const char *text)
+void trkd_app_record_event(trkd_app_t *a, const trkd_source_t *s, const char *ev, const char *text)
 {
-    if (a->record)
-        (void)trkd_capture_write_event(a->record, a->now_us, s->cfg.name, ev, text);
+    FILE *f = trkd_recfile_begin(a->record);
+
+    if (f && trkd_capture_write_event(f, a->now_us, s->cfg.name, ev, text) == TRK_OK)
+        (void)trkd_recfile_end(a->record);
 }
 
 /* A usb: source takes the first matching port that no other open source holds, so two
@@ -392,7 +401,7 @@ static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
     else
         trkd_log(TRKD_LOG_INFO, "%s: %s opened (%s, adapter %s)", s->cfg.name,
                  s->cfg.type == TRKD_SRC_STDIN ? "stdin" : s->cfg.device, s->how, s->cfg.adapter);
-    prv_record_event(a, s, "open", s->how);
+    trkd_app_record_event(a, s, "open", s->how);
     return TRK_OK;
 }
 
@@ -430,7 +439,7 @@ void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof)
     /* A text line cut by the unplug is complete as far as it goes; binary leftovers are
      * dropped. The next bytes after a replug start a new stream. */
     (void)trka_parser_finish(&s->parser);
-    prv_record_event(a, s, "close", why);
+    trkd_app_record_event(a, s, "close", why);
     if (s->cfg.type == TRKD_SRC_SERIAL)
         trkd_serial_close(s);
     else if (s->cfg.type == TRKD_SRC_CAN)
@@ -455,10 +464,8 @@ void trkd_app_advance(trkd_app_t *a, int64_t now_us)
     /* After the windows closed: no tracker is mid-update here, so a learned map may switch. */
     trkd_track_learn_tick(&a->track, a->now_us);
     /* A recording should survive a crash or a power cut up to the last second or so. */
-    if (a->record && a->now_us - a->record_flushed_us >= 1000000) {
-        fflush(a->record);
-        a->record_flushed_us = a->now_us;
-    }
+    trkd_recfile_tick(a->record, a->now_us);
+    trkd_emit_tick(&a->emit, a->now_us);
 }
 
 void trkd_app_finish(trkd_app_t *a)
@@ -468,8 +475,8 @@ void trkd_app_finish(trkd_app_t *a)
             (void)trka_parser_finish(&a->src[i].parser);
     trkd_registry_finish(&a->reg);
     trkd_track_learn_finish(&a->track);
-    if (a->record)
-        fflush(a->record);
+    if (trkd_recfile_on(a->record))
+        (void)trkd_sink_flush(&a->record->sink);
 }
 
 void trkd_app_stats(const trkd_app_t *a)
@@ -505,8 +512,10 @@ void trkd_app_free(trkd_app_t *a)
     free(a->rec);
     a->replay = NULL;
     a->rec = NULL;
-    if (a->record)
-        fclose(a->record);
+    if (a->record) {
+        (void)trkd_recfile_close(a->record, a->emit.close_wait_ms); /* losses are logged there */
+        free(a->record);
+    }
     a->record = NULL;
     trkd_registry_free(&a->reg);
     trkd_track_free(&a->track);

@@ -15,6 +15,7 @@
 
 #include "capture.h"
 #include "config.h"
+#include "recfile.h"
 #include "registry.h"
 #include "source.h"
 #include "track.h"
@@ -29,7 +30,7 @@ typedef struct trkd_app {
     trkd_registry_t reg;
     trkd_track_t track;
     trkd_emit_t emit;
-    FILE *record;              /**< capture being written, or NULL */
+    trkd_recfile_t *record;    /**< capture being written (bounded, non-blocking), or NULL */
     int64_t now_us;            /**< gateway clock (virtual during a fast replay) */
     int virtual_clock;         /**< 1: fast replay, the clock follows the capture */
     /* replay */
@@ -41,7 +42,6 @@ typedef struct trkd_app {
     int64_t replay_t0_us;      /**< real-speed replay: time of the first record ... */
     int64_t replay_wall0_us;   /**< ... and the wall time it was replayed at */
     uint64_t frames_total;
-    int64_t record_flushed_us;  /**< last flush of the recording */
     trkd_ratelimit_t rl_unknown; /**< "frames of unconfigured tags" log lines */
 } trkd_app_t;
 
@@ -67,6 +67,12 @@ void trkd_app_bytes(trkd_app_t *a, trkd_source_t *s, const uint8_t *data, size_t
 
 /** @brief A source went away (unplug, EOF, read error): one log line, retry unless @p eof. */
 void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof);
+
+/**
+ * @brief Appends an event record ("open", "close", "error") of source @p s to the recording.
+ * @param text free text or NULL.
+ */
+void trkd_app_record_event(trkd_app_t *a, const trkd_source_t *s, const char *ev, const char *text);
 
 /** @brief Advances the gateway clock to @p now_us (never backwards) and closes windows. */
 void trkd_app_advance(trkd_app_t *a, int64_t now_us);

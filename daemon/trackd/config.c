@@ -36,6 +36,8 @@ void trkd_config_defaults(trkd_config_t *c)
     c->body_model = TRK_BODY_MODEL_NONE;
     c->body_comp_db = TRK_BODY_DEFAULT_COMP_DB;
     c->out_stdout = 1;
+    c->out_stdout_buf = 1048576;
+    c->out_exit_wait_ms = 1000;
     c->out_rt = 1;
     c->out_smoothed = 1;
     c->log_level = TRKD_LOG_INFO;
@@ -402,7 +404,8 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
 {
     static const char *const mkeys[] = {"host", "port", "prefix", "username", "password", "cafile", "capath",
                                         "certfile", "keyfile", "discovery", "node_id", "client_id", "qos",
-                                        "keepalive", "queue_max", "backoff_min", "backoff_max", NULL};
+                                        "keepalive", "queue_max", "backoff_min", "backoff_max", "persistent",
+                                        NULL};
     int64_t v;
     trk_status_t st;
 
@@ -436,7 +439,8 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     if ((st = trkd_get_int(cx, m, "qos", 0, 0, 1, c->mqtt_qos, &v)) != TRK_OK)
         return st;
     c->mqtt_qos = (int)v;
-    if ((st = trkd_get_int(cx, m, "keepalive", 0, 5, 65535, 60, &v)) != TRK_OK)
+    if ((st = trkd_get_int(cx, m, "keepalive", 0, 5, 65535, 15, &v)) != TRK_OK ||
+        (st = trkd_get_bool(cx, m, "persistent", 0, 0, &c->mqtt_persistent)) != TRK_OK)
         return st;
     c->mqtt_keepalive_s = (int)v;
     if ((st = trkd_get_int(cx, m, "queue_max", 0, 1, 1000000, 256, &v)) != TRK_OK)
@@ -456,14 +460,20 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
 
 static trk_status_t prv_output(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
 {
-    static const char *const keys[] = {"stdout", "measurements", "kinds", "socket", "mqtt", "pcap", NULL};
+    static const char *const keys[] = {"stdout", "measurements", "kinds", "socket", "mqtt", "pcap",
+                                       "stdout_buffer", "exit_wait", NULL};
     const trkd_node_t *k, *s, *m;
     char p[TRKD_PATH_MAX];
+    int64_t v;
     trk_status_t st;
 
     if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK ||
         (st = trkd_get_bool(cx, n, "stdout", 0, c->out_stdout, &c->out_stdout)) != TRK_OK ||
-        (st = trkd_get_bool(cx, n, "measurements", 0, c->out_measurements, &c->out_measurements)) != TRK_OK)
+        (st = trkd_get_bool(cx, n, "measurements", 0, c->out_measurements, &c->out_measurements)) != TRK_OK ||
+        (st = trkd_get_int(cx, n, "stdout_buffer", 0, 65536, 1073741824, c->out_stdout_buf, &v)) != TRK_OK)
+        return st;
+    c->out_stdout_buf = (unsigned)v;
+    if ((st = prv_ms(cx, n, "exit_wait", 0.0, 30.0, &c->out_exit_wait_ms)) != TRK_OK)
         return st;
     k = trkd_map_get(n, "kinds");
     if (k && !trkd_is_null(k)) {

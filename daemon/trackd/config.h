@@ -81,6 +81,8 @@ typedef struct trkd_config {
     int out_stdout;               /**< JSON lines on stdout */
     int out_measurements;         /**< also MEASUREMENT objects on stdout (debug) */
     int out_rt, out_smoothed;     /**< which kinds are published */
+    unsigned out_stdout_buf;      /**< stdout buffer [bytes] (output.stdout_buffer) */
+    unsigned out_exit_wait_ms;    /**< at exit, longest wait for a slow reader per output */
     char record[TRKD_PATH_MAX];   /**< capture file to record into, "" = none */
     char pcap[TRKD_PATH_MAX];     /**< pcapng export of every decoded frame, "" = none */
     char command[1024];           /**< the command line (main.c), for a recording's header */
@@ -102,7 +104,8 @@ typedef struct trkd_config {
     char mqtt_node_id[64];        /**< "" = trackd */
     int mqtt_discovery;
     int mqtt_qos;                 /**< 0 or 1 */
-    int mqtt_keepalive_s;         /**< 0 = the publisher's default (60) */
+    int mqtt_keepalive_s;         /**< 0 = the publisher's default (15) */
+    int mqtt_persistent;          /**< 1: clean_session false, QoS 1 messages redelivered */
     unsigned mqtt_queue_max;      /**< 0 = the publisher's default (256) */
     unsigned mqtt_backoff_min_ms, mqtt_backoff_max_ms; /**< 0 = defaults (1 s, 60 s) */
     trkd_learn_cfg_t learn;

@@ -13,7 +13,7 @@
 
 _Static_assert(TRKD_REG_NAME_MAX == TRKD_ENTITY_NAME_MAX, "entity name sizes differ");
 
-static void prv_publog(void *user, int prio, const char *msg)
+void trkd_emit_publog(void *user, int prio, const char *msg)
 {
     (void)user;
     trkd_log(prio <= LOG_ERR ? TRKD_LOG_ERROR : prio == LOG_WARNING ? TRKD_LOG_WARN
@@ -64,15 +64,17 @@ trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
 
     memset(&pc, 0, sizeof pc);
     pc.out = em->out;
-    pc.log.fn = prv_publog;
+    pc.out_buf = em->out_buf;
+    pc.close_wait_ms = em->close_wait_ms;
+    pc.log.fn = trkd_emit_publog;
     if (cfg->sock_path[0] || cfg->sock_tcp_port > 0) {
         trkd_emit_sock_cfg(cfg, &sc);
-        sc.log.fn = prv_publog;
+        sc.log.fn = trkd_emit_publog;
         pc.sock = &sc;
     }
     if (cfg->mqtt_host[0]) {
         trkd_emit_mqtt_cfg(cfg, &mc);
-        mc.log.fn = prv_publog;
+        mc.log.fn = trkd_emit_publog;
         pc.mqtt = &mc;
     }
     st = trkd_publish_open(&pc, &em->pub);
@@ -90,34 +92,52 @@ trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
 
 trk_status_t trkd_emit_pcap_open(trkd_emit_t *em, const char *path)
 {
-    em->pcap_f = fopen(path, "wb");
-    if (!em->pcap_f) {
-        trkd_log(TRKD_LOG_ERROR, "pcap: %s: %s", path, strerror(errno));
+    const trkd_pub_log_t log = {trkd_emit_publog, NULL};
+    FILE *f;
+
+    em->pcap = calloc(1, sizeof *em->pcap);
+    if (!em->pcap || trkd_recfile_open(em->pcap, path, "pcap", 0, &log) != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "pcap: %s: %s", path, em->pcap ? strerror(errno) : "out of memory");
+        free(em->pcap);
+        em->pcap = NULL;
         return TRK_E_IO;
     }
-    if (trkd_pcapng_open(&em->pcap, em->pcap_f) != TRK_OK) {
+    f = trkd_recfile_begin(em->pcap);
+    if (trkd_pcapng_open(&em->pcapw, f) != TRK_OK || trkd_recfile_end(em->pcap) != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "pcap: %s: cannot write", path);
-        fclose(em->pcap_f);
-        em->pcap_f = NULL;
+        (void)trkd_recfile_close(em->pcap, 0);
+        free(em->pcap);
+        em->pcap = NULL;
         return TRK_E_IO;
     }
     return TRK_OK;
 }
 
+int trkd_emit_pcap_on(const trkd_emit_t *em)
+{
+    return trkd_recfile_on(em->pcap);
+}
+
 void trkd_emit_frame(trkd_emit_t *em, const trka_frame_t *f, int64_t now_us)
 {
     trk_status_t st;
+    FILE *mem = trkd_recfile_begin(em->pcap);
 
-    if (!em->pcap_f)
+    if (!mem)
         return;
-    st = trkd_pcapng_write(&em->pcap, f, NULL, 0, 0, now_us);
-    if (st == TRK_E_IO) {
-        trkd_log(TRKD_LOG_ERROR, "pcap: write failed (%s); export stopped", strerror(errno));
-        fclose(em->pcap_f);
-        em->pcap_f = NULL;
-    } else if (st != TRK_OK) {
-        em->errors++; /* a frame the TAP format cannot carry (no tag address) */
-    }
+    /* The writer keeps its stream; each block is formatted into the record stream and goes
+     * to the file whole (a write error is logged by the sink and stops the export). */
+    em->pcapw.f = mem;
+    st = trkd_pcapng_write(&em->pcapw, f, NULL, 0, 0, now_us);
+    if (st == TRK_OK)
+        st = trkd_recfile_end(em->pcap);
+    if (st != TRK_OK)
+        em->errors++; /* a frame the TAP format cannot carry (no tag address), or dropped */
+}
+
+void trkd_emit_tick(trkd_emit_t *em, int64_t now_us)
+{
+    trkd_recfile_tick(em->pcap, now_us);
 }
 
 void trkd_emit_away(trkd_emit_t *em, const char *entity)
@@ -130,9 +150,11 @@ void trkd_emit_close(trkd_emit_t *em)
 {
     trkd_publish_close(em->pub);
     em->pub = NULL;
-    if (em->pcap_f && fclose(em->pcap_f) != 0)
-        trkd_log(TRKD_LOG_ERROR, "pcap: closing the export failed: %s", strerror(errno));
-    em->pcap_f = NULL;
+    if (em->pcap) {
+        (void)trkd_recfile_close(em->pcap, em->close_wait_ms); /* losses are logged there */
+        free(em->pcap);
+    }
+    em->pcap = NULL;
 }
 
 void trkd_emit_position(trkd_emit_t *em, const trkd_position_t *p)
@@ -157,6 +179,11 @@ void trkd_emit_tag(trkd_emit_t *em, const trkd_entity_t *e, unsigned slot, int s
     ts.last_seen_us = e->tag_seen_us[slot];
     if (em->pub && trkd_publish_tag(em->pub, &ts) != TRK_OK)
         em->errors++;
+}
+
+size_t trkd_emit_out_pending(const trkd_emit_t *em, size_t *cap)
+{
+    return trkd_publish_out_pending(em->pub, cap);
 }
 
 size_t trkd_emit_pollfds(const trkd_emit_t *em, struct pollfd *fds, size_t cap)
@@ -234,7 +261,7 @@ void trkd_emit_meas(trkd_emit_t *em, const trkd_entity_t *e, int64_t t_us, const
     char *txt;
     size_t n;
 
-    if (!em->measurements || !em->out)
+    if (!em->measurements || !em->out || !em->pub)
         return;
     o = prv_meas_json(e, t_us, m);
     txt = o ? cJSON_PrintUnformatted(o) : NULL;
@@ -245,9 +272,7 @@ void trkd_emit_meas(trkd_emit_t *em, const trkd_entity_t *e, int64_t t_us, const
         return;
     }
     n = strlen(txt);
-    if (fwrite(txt, 1, n, em->out) != n || fputc('\n', em->out) == EOF || fflush(em->out) != 0) {
+    if (trkd_publish_line(em->pub, txt, n) != TRK_OK)
         em->errors++;
-        clearerr(em->out);
-    }
     cJSON_free(txt);
 }

@@ -14,6 +14,7 @@
 #include "config.h"
 #include "mqtt.h"
 #include "pcapng.h"
+#include "recfile.h"
 #include "registry.h"
 #include "sock.h"
 #include "trk/meas.h"
@@ -23,15 +24,18 @@ struct trkd_publish;
 struct trkd_position;
 
 typedef struct trkd_emit {
-    FILE *out;            /**< JSON lines stream (stdout), NULL = no stdout output */
+    FILE *out;            /**< JSON lines stream (stdout), NULL = no stdout output; written
+                               through the publishers' bounded buffer, never blocking */
+    size_t out_buf;       /**< that buffer [bytes] (output.stdout_buffer); 0 = default */
+    int close_wait_ms;    /**< at exit, the longest wait for slow readers of each output */
     int measurements;     /**< also write MEASUREMENT objects */
     int rt, smoothed;     /**< kinds published */
     struct trkd_publish *pub;
-    FILE *pcap_f;         /**< pcapng export stream, NULL = none */
-    trkd_pcapng_t pcap;   /**< its writer */
+    trkd_recfile_t *pcap; /**< pcapng export file, NULL = none */
+    trkd_pcapng_t pcapw;  /**< its writer (formats into pcap's record stream) */
     uint64_t positions;   /**< positions published */
     uint64_t meas;        /**< measurements written */
-    uint64_t errors;      /**< lines that could not be written */
+    uint64_t errors;      /**< lines that could not be written or were dropped */
 } trkd_emit_t;
 
 /**
@@ -67,7 +71,7 @@ trk_status_t trkd_emit_pcap_open(trkd_emit_t *em, const char *path);
 /**
  * @brief Appends one decoded frame to the pcapng export (if open). The packet time is the
  *        gateway clock @p now_us (the capture's time during a fast replay). A write error is
- *        logged once and stops the export; tracking goes on.
+ *        logged once and stops the export at the last whole block; tracking goes on.
  * @param em     the outputs
  * @param f      the frame as decoded, with the port's fixed AP filled in when it has one
  * @param now_us gateway time [us since epoch]
@@ -80,6 +84,15 @@ void trkd_emit_frame(trkd_emit_t *em, const trka_frame_t *f, int64_t now_us);
  * @param entity entity name
  */
 void trkd_emit_away(trkd_emit_t *em, const char *entity);
+
+/** @brief The publishers' log callback (publog.h) writing through trackd's logger. */
+void trkd_emit_publog(void *user, int prio, const char *msg);
+
+/** @brief 1 while the pcapng export takes frames. */
+int trkd_emit_pcap_on(const trkd_emit_t *em);
+
+/** @brief Once per second of gateway time: flush the export's batch to its file. */
+void trkd_emit_tick(trkd_emit_t *em, int64_t now_us);
 
 /** @brief Closes the publishers (MQTT says offline) and the pcapng export. */
 void trkd_emit_close(trkd_emit_t *em);
@@ -99,6 +112,13 @@ void trkd_emit_tag(trkd_emit_t *em, const trkd_entity_t *e, unsigned slot, int s
  *        with 3 decimals (also before 1970), strings JSON-escaped (cJSON).
  */
 void trkd_emit_meas(trkd_emit_t *em, const trkd_entity_t *e, int64_t t_us, const trk_meas_t *m);
+
+/**
+ * @brief Bytes waiting for the stdout reader and the buffer's size (a fast replay waits while
+ *        more than half of it is pending, instead of dropping lines).
+ * @param cap receives the buffer size, 0 without stdout.
+ */
+size_t trkd_emit_out_pending(const trkd_emit_t *em, size_t *cap);
 
 /** @brief The publishers' poll entries (see publish.h); @return entries written. */
 size_t trkd_emit_pollfds(const trkd_emit_t *em, struct pollfd *fds, size_t cap);

@@ -51,8 +51,10 @@ int trkd_loop_signals(void)
     if (sigaction(SIGTERM, &sa, NULL) != 0 || sigaction(SIGINT, &sa, NULL) != 0 ||
         sigaction(SIGHUP, &sa, NULL) != 0 || sigaction(SIGUSR1, &sa, NULL) != 0)
         return -1;
+    /* A reader that left (EPIPE) and `ulimit -f` (EFBIG) must come back as write errors that
+     * the outputs log and count, not kill the daemon. */
     sa.sa_handler = SIG_IGN;
-    return sigaction(SIGPIPE, &sa, NULL);
+    return sigaction(SIGPIPE, &sa, NULL) != 0 || sigaction(SIGXFSZ, &sa, NULL) != 0 ? -1 : 0;
 }
 
 static void prv_drain_pipe(void)
@@ -77,15 +79,13 @@ static void prv_dispatch(trkd_app_t *a, const trkd_capture_rec_t *r)
         if (s->state == TRKD_ST_RETRY)
             trkd_log(TRKD_LOG_INFO, "%s: reopened (%s)", s->cfg.name, s->how);
         s->state = TRKD_ST_OPEN;
-        if (a->record)
-            (void)trkd_capture_write_event(a->record, a->now_us, s->cfg.name, "open", r->text[0] ? r->text : NULL);
+        trkd_app_record_event(a, s, "open", r->text[0] ? r->text : NULL);
     } else if (strcmp(r->event, "close") == 0) {
         if (s->state == TRKD_ST_OPEN)
             trkd_app_lost(a, s, r->text[0] ? r->text : "closed", 0);
     } else {
         trkd_log(TRKD_LOG_WARN, "%s: error recorded in the capture: %s", s->cfg.name, r->text);
-        if (a->record)
-            (void)trkd_capture_write_event(a->record, a->now_us, s->cfg.name, "error", r->text);
+        trkd_app_record_event(a, s, "error", r->text);
     }
 }
 
@@ -116,6 +116,31 @@ static void prv_replay_end(trkd_app_t *a)
     trkd_capture_close(a->replay);
 }
 
+/* A fast replay makes lines as fast as the CPU allows; a slower stdout reader would lose
+ * them to the buffer's drop policy although nothing live is waiting. So the replay waits
+ * while the buffer is more than half full, still serving the socket and MQTT, and still
+ * ending at SIGTERM. @return 0 to go on, 1 when a signal asks to stop or reload. */
+static int prv_wait_for_reader(trkd_app_t *a)
+{
+    struct pollfd fds[1 + TRKD_PUB_MAX_FDS];
+    size_t cap, n;
+
+    while (trkd_emit_out_pending(&a->emit, &cap) > cap / 2) {
+        if (g_stop || g_reload)
+            return 1;
+        fds[0].fd = g_pipe[0];
+        fds[0].events = POLLIN;
+        fds[0].revents = 0;
+        n = 1 + trkd_emit_pollfds(&a->emit, fds + 1, TRKD_PUB_MAX_FDS);
+        if (poll(fds, (nfds_t)n, 1000) < 0 && errno != EINTR)
+            return 0;
+        if (fds[0].revents)
+            prv_drain_pipe();
+        trkd_emit_handle(&a->emit, fds, n);
+    }
+    return 0;
+}
+
 static trkd_loop_result_t prv_fast(trkd_app_t *a)
 {
     uint64_t n_recs = 0;
@@ -129,6 +154,8 @@ static trkd_loop_result_t prv_fast(trkd_app_t *a)
             g_stats = 0;
             trkd_app_stats(a);
         }
+        if (prv_wait_for_reader(a))
+            return g_stop ? TRKD_LOOP_STOP : TRKD_LOOP_RELOAD;
         trkd_app_advance(a, a->rec->t_us);
         prv_dispatch(a, a->rec);
         /* No poll() on a virtual clock: let the publishers flush and accept now and then. */

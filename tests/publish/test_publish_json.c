@@ -1,5 +1,7 @@
 /* JSON encoding of the published objects: exact strings, omission rules, limits; and the
  * stdout publisher's line framing. */
+#include <errno.h>
+#include <fcntl.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,6 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <math.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -185,11 +188,11 @@ static void test_stdout_lines(void **state)
 
     (void)state;
     assert_non_null(f);
-    memset(&o, 0, sizeof o);
-    o.f = f;
+    assert_int_equal(trkd_out_open(&o, fileno(f), 0, NULL), TRK_OK);
     assert_int_equal(trkd_out_line(&o, "{\"a\":1}", 7), TRK_OK);
     assert_int_equal(trkd_out_line(&o, "{\"b\":2}", 7), TRK_OK);
     assert_int_equal(o.lines, 2);
+    trkd_out_close(&o, 0);
     rewind(f);
     assert_non_null(fgets(line, sizeof line, f));
     assert_string_equal(line, "{\"a\":1}\n");
@@ -203,17 +206,20 @@ static void test_stdout_lines(void **state)
 static void test_stdout_error(void **state)
 {
     trkd_out_t o;
-    FILE *f = fopen("/dev/full", "w");
+    int fd = open("/dev/full", O_WRONLY);
 
     (void)state;
-    if (f == NULL)
+    if (fd < 0)
         skip();
-    memset(&o, 0, sizeof o);
-    o.f = f;
+    assert_int_equal(trkd_out_open(&o, fd, 0, NULL), TRK_OK);
     assert_int_equal(trkd_out_line(&o, "{}", 2), TRK_E_IO);
-    assert_int_equal(o.errors, 1);
+    assert_int_equal(o.sink.st.stop_errno, ENOSPC);
+    /* Stopped: later lines are counted as lost, not retried into the full device. */
+    assert_int_equal(trkd_out_line(&o, "{}", 2), TRK_E_IO);
+    assert_int_equal(o.errors, 2);
     assert_int_equal(o.lines, 0);
-    fclose(f);
+    trkd_out_close(&o, 0);
+    close(fd);
 }
 
 int main(void)

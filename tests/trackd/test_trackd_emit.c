@@ -90,19 +90,18 @@ static void test_config_publisher_keys(void **state)
     assert_int_equal(sc.max_clients, 0);
 }
 
-/* Reads what was written to f since the start, NUL-terminated. */
+/* Reads what was written to f since the start, NUL-terminated. The publishers write its
+ * descriptor, not the stdio stream, so the size comes from the file itself. */
 static char *slurp(FILE *f)
 {
-    long n;
+    off_t n;
     char *buf;
 
-    assert_int_equal(fflush(f), 0);
-    n = ftell(f);
+    n = lseek(fileno(f), 0, SEEK_END);
     assert_true(n > 0);
     buf = calloc(1, (size_t)n + 1);
     assert_non_null(buf);
-    rewind(f);
-    assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
+    assert_int_equal(pread(fileno(f), buf, (size_t)n, 0), (ssize_t)n);
     return buf;
 }
 
@@ -122,6 +121,13 @@ static void test_meas_json(void **state)
     memset(&em, 0, sizeof em);
     em.out = f;
     em.measurements = 1;
+    {
+        /* MEASUREMENT lines go through the stdout publisher's buffer like every line. */
+        trkd_publish_cfg_t pc;
+        memset(&pc, 0, sizeof pc);
+        pc.out = f;
+        assert_int_equal(trkd_publish_open(&pc, &em.pub), TRK_OK);
+    }
     /* Config ids are a safe alphabet, but the writer must not rely on its callers. */
     snprintf(e->name, sizeof e->name, "a\"b\\c\n");
     e->n_tags = 1;
@@ -157,14 +163,15 @@ static void test_meas_json(void **state)
     free(txt);
 
     /* -0.4 ms rounds to 0, not to "-0.000"; positive times keep 3 decimals. */
-    rewind(f);
     assert_int_equal(ftruncate(fileno(f), 0), 0);
+    assert_int_equal(lseek(fileno(f), 0, SEEK_SET), 0);
     trkd_emit_meas(&em, e, INT64_C(-400), m);
     trkd_emit_meas(&em, e, INT64_C(1700000000123456), m);
     txt = slurp(f);
     assert_non_null(strstr(txt, "\"t\":0.000,"));
     assert_non_null(strstr(txt, "\"t\":1700000000.123,"));
     free(txt);
+    trkd_publish_close(em.pub);
     fclose(f);
     free(e);
     free(m);

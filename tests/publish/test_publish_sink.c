@@ -1,0 +1,190 @@
+/* The bounded non-blocking output (sink.h) on real descriptors: a pipe nobody reads, a pipe
+ * whose reader left, a file under a size limit (RLIMIT_FSIZE), and the bounded close. */
+#include <errno.h>
+#include <fcntl.h>
+#include <setjmp.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "sink.h"
+
+static int count_logs;
+
+static void logfn(void *user, int prio, const char *msg)
+{
+    (void)user;
+    (void)prio;
+    (void)msg;
+    count_logs++;
+}
+
+static const trkd_pub_log_t LOG = {logfn, NULL};
+
+/* Line i: "line NNNNNN " padded with 'x' to 100 bytes including the newline. */
+static void make_line(char *b, unsigned i)
+{
+    memset(b, 'x', 100);
+    snprintf(b, 100, "line %06u ", i);
+    b[strlen(b)] = 'x';
+    b[99] = '\n';
+}
+
+static void test_stalled_pipe_drops_newest_whole_lines(void **state)
+{
+    trkd_sink_t s;
+    int p[2];
+    char line[100], got[100];
+    unsigned i, accepted = 0, dropped = 0;
+    FILE *r;
+
+    (void)state;
+    assert_int_equal(pipe(p), 0);
+    count_logs = 0;
+    assert_int_equal(trkd_sink_init(&s, p[1], 1, "test", TRKD_SINK_MIN_BUF, &LOG), TRK_OK);
+    /* Nobody reads: the pipe (64 KiB on Linux) and the buffer fill, then lines are dropped,
+     * and not one call waits. */
+    for (i = 0; i < 3000; i++) {
+        trk_status_t st;
+
+        make_line(line, accepted);
+        st = trkd_sink_write(&s, line, sizeof line);
+        assert_true(st == TRK_OK || st == TRK_E_NOMEM);
+        if (st == TRK_OK)
+            accepted++;
+        else
+            dropped++;
+    }
+    assert_true(dropped > 0);
+    assert_int_equal(s.st.dropped, dropped);
+    assert_int_equal(s.st.records, accepted);
+    assert_true(count_logs >= 1); /* the first drop is reported at once */
+    assert_true(trkd_sink_pending(&s) > 0);
+    /* The reader comes back: it gets every accepted line whole and in order. */
+    r = fdopen(p[0], "r");
+    assert_non_null(r);
+    for (i = 0; i < accepted; i++) {
+        if (i % 200 == 0) {
+            struct pollfd pf;
+            assert_int_equal(trkd_sink_pollfds(&s, &pf, 1), trkd_sink_pending(&s) ? 1 : 0);
+            (void)trkd_sink_flush(&s);
+        }
+        if (fread(got, 1, sizeof got, r) != sizeof got) {
+            (void)trkd_sink_flush(&s);
+            fail_msg("short read at line %u", i);
+        }
+        make_line(line, i);
+        assert_memory_equal(got, line, sizeof line);
+        (void)trkd_sink_flush(&s);
+    }
+    assert_int_equal(trkd_sink_pending(&s), 0);
+    /* And a fresh line goes straight through. */
+    make_line(line, accepted);
+    assert_int_equal(trkd_sink_write(&s, line, sizeof line), TRK_OK);
+    assert_int_equal(fread(got, 1, sizeof got, r), sizeof got);
+    assert_memory_equal(got, line, sizeof line);
+    assert_int_equal(trkd_sink_close(&s, 0), 0);
+    fclose(r);
+}
+
+static void test_reader_gone_stops(void **state)
+{
+    trkd_sink_t s;
+    int p[2];
+    char line[100];
+
+    (void)state;
+    signal(SIGPIPE, SIG_IGN);
+    assert_int_equal(pipe(p), 0);
+    close(p[0]);
+    assert_int_equal(trkd_sink_init(&s, p[1], 1, "test", 0, &LOG), TRK_OK);
+    make_line(line, 0);
+    assert_int_equal(trkd_sink_write(&s, line, sizeof line), TRK_E_IO);
+    assert_int_equal(s.st.stop_errno, EPIPE);
+    assert_false(trkd_sink_running(&s));
+    assert_int_equal(trkd_sink_write(&s, line, sizeof line), TRK_E_IO);
+    assert_int_equal(s.st.dropped, 2);
+    assert_int_equal(trkd_sink_close(&s, 0), -1);
+}
+
+/* `ulimit -f`: the write fails with EFBIG (SIGXFSZ ignored, as trackd does) and the file is
+ * cut back to the last whole record. */
+static void test_file_size_limit_ends_on_record(void **state)
+{
+    char path[] = "/tmp/trkd-sink-XXXXXX";
+    struct rlimit old, lim;
+    trkd_sink_t s;
+    char rec[300];
+    struct stat sb;
+    int fd, i, stopped = 0;
+
+    (void)state;
+    fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    signal(SIGXFSZ, SIG_IGN);
+    assert_int_equal(getrlimit(RLIMIT_FSIZE, &old), 0);
+    lim = old;
+    lim.rlim_cur = 10000;
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    assert_int_equal(trkd_sink_create(&s, path, "record", 0, &LOG), TRK_OK);
+    memset(rec, 'r', sizeof rec);
+    rec[sizeof rec - 1] = '\n';
+    for (i = 0; i < 100 && !stopped; i++) {
+        if (trkd_sink_write(&s, rec, sizeof rec) != TRK_OK || trkd_sink_flush(&s) != 0)
+            stopped = 1;
+    }
+    assert_true(stopped);
+    assert_int_equal(s.st.stop_errno, EFBIG);
+    assert_int_equal(stat(path, &sb), 0);
+    assert_int_equal(sb.st_size % (off_t)sizeof rec, 0);
+    assert_int_equal(sb.st_size, 33 * (off_t)sizeof rec); /* 9900 of 10000 bytes */
+    (void)trkd_sink_close(&s, 0);
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &old), 0);
+    unlink(path);
+}
+
+static void test_close_is_bounded(void **state)
+{
+    trkd_sink_t s;
+    int p[2];
+    char line[100];
+    struct timespec t0, t1;
+    double dt;
+
+    (void)state;
+    assert_int_equal(pipe(p), 0);
+    assert_int_equal(trkd_sink_init(&s, p[1], 1, "test", TRKD_SINK_MIN_BUF, &LOG), TRK_OK);
+    make_line(line, 0);
+    for (int i = 0; i < 1000; i++)
+        (void)trkd_sink_write(&s, line, sizeof line);
+    assert_true(trkd_sink_pending(&s) > 0);
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    assert_int_equal(trkd_sink_close(&s, 300), -1);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    dt = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9;
+    assert_true(dt < 5.0); /* generous: the bound is 0.3 s */
+    assert_true(s.st.unwritten > 0);
+    close(p[0]);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_stalled_pipe_drops_newest_whole_lines),
+        cmocka_unit_test(test_reader_gone_stops),
+        cmocka_unit_test(test_file_size_limit_ends_on_record),
+        cmocka_unit_test(test_close_is_bounded),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
