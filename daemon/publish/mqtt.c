@@ -2,6 +2,7 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
+#include <inttypes.h>
 #include <mosquitto.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,12 @@
 #endif
 
 #define NAME_MAX_ 64
+/** QoS 1 messages handed to libmosquitto and not yet acknowledged, at most: beyond this
+ * they wait in our bounded queue, since libmosquitto's own queue has no bound (a broker that
+ * hangs without closing the connection would otherwise grow it without limit). */
+#define INFLIGHT_MAX 64
+/** Queue drops and replacements are reported at most this often. */
+#define QUEUE_LOG_MS 10000
 
 _Static_assert(TRKD_MQTT_PAYLOAD_MAX >= TRKD_JSON_MAX, "a published object must fit a queue slot");
 
@@ -44,6 +51,12 @@ struct trkd_mqtt {
     trkd_mqtt_queue_t queue;
     trkd_mqtt_stats_t st;
     trkd_pub_log_t log;
+    int persistent;                /* clean_session false: the broker keeps our QoS 1 messages */
+    int inflight[INFLIGHT_MAX];    /* message ids of unacknowledged QoS 1 messages; 0 = free */
+    unsigned n_inflight;
+    uint64_t dropped_logged, superseded_logged; /* queue counters at the last report */
+    int64_t queue_logged_ms;
+    uint32_t rng;                  /* backoff jitter (xorshift; quality does not matter) */
 };
 
 static int64_t now_ms(void)
@@ -87,18 +100,64 @@ static int clean_prefix(const char *s, size_t cap)
     return strlen(s) < cap && strpbrk(s, "+#") == NULL;
 }
 
+/* Hand one message to libmosquitto, remembering QoS 1 ids until the broker acknowledges. */
+static int publish_now(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos,
+                       int retain)
+{
+    int mid = 0;
+
+    if (mosquitto_publish(m->mosq, &mid, topic, (int)len, payload, qos, retain != 0) != MOSQ_ERR_SUCCESS)
+        return -1;
+    m->st.published++;
+    if (qos > 0 && m->n_inflight < INFLIGHT_MAX) {
+        for (unsigned i = 0; i < INFLIGHT_MAX; i++)
+            if (m->inflight[i] == 0) {
+                m->inflight[i] = mid;
+                m->n_inflight++;
+                break;
+            }
+    }
+    return 0;
+}
+
+/* The connection takes a message now: connected, socket not backed up, not too many
+ * unacknowledged ones (a hung broker stops acknowledging long before TCP notices). */
+static int can_send(const trkd_mqtt_t *m)
+{
+    return m->state == ST_CONNECTED && !mosquitto_want_write(m->mosq) && m->n_inflight < INFLIGHT_MAX;
+}
+
+/* Losses in the queue are logged, at most every QUEUE_LOG_MS, with the counts since. */
+static void log_queue(trkd_mqtt_t *m)
+{
+    uint64_t d = m->queue.dropped - m->dropped_logged, r = m->queue.superseded - m->superseded_logged;
+    int64_t now = now_ms();
+
+    if (d == 0 && r == 0)
+        return;
+    if (m->queue_logged_ms != 0 && now - m->queue_logged_ms < QUEUE_LOG_MS)
+        return;
+    if (d > 0)
+        trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: queue full (%zu messages): %" PRIu64 " oldest messages "
+                      "dropped, %" PRIu64 " replaced by newer ones of their topic (reported at most every %d s)",
+                      m->queue.cap, d, r, QUEUE_LOG_MS / 1000);
+    else
+        trkd_pub_logf(&m->log, LOG_INFO, "mqtt: broker not taking messages: %" PRIu64 " queued retained "
+                      "messages replaced by newer ones of their topic (nothing lost)", r);
+    m->dropped_logged = m->queue.dropped;
+    m->superseded_logged = m->queue.superseded;
+    m->queue_logged_ms = now;
+}
+
 /* Hand a message to libmosquitto if the connection takes it now, else queue it. */
 static void send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len,
                           int qos, int retain)
 {
-    if (m->state == ST_CONNECTED && m->queue.count == 0 && !mosquitto_want_write(m->mosq) &&
-        mosquitto_publish(m->mosq, NULL, topic, (int)len, payload, qos, retain != 0) ==
-            MOSQ_ERR_SUCCESS) {
-        m->st.published++;
+    if (can_send(m) && m->queue.count == 0 && publish_now(m, topic, payload, len, qos, retain) == 0)
         return;
-    }
-    if (trkd_mqtt_queue_push(&m->queue, topic, payload, len, retain) != TRK_OK)
+    if (trkd_mqtt_queue_push(&m->queue, topic, payload, len, qos, retain) != TRK_OK)
         trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: message for %s too long, not sent", topic);
+    log_queue(m);
 }
 
 /* Send queued messages while the connection takes them. */
@@ -106,14 +165,24 @@ static void drain_queue(trkd_mqtt_t *m)
 {
     const trkd_mqtt_msg_t *q;
 
-    while (m->state == ST_CONNECTED && !mosquitto_want_write(m->mosq) &&
-           (q = trkd_mqtt_queue_front(&m->queue)) != NULL) {
-        if (mosquitto_publish(m->mosq, NULL, q->topic, (int)q->len, q->payload, m->qos,
-                              q->retain != 0) != MOSQ_ERR_SUCCESS)
+    while (can_send(m) && (q = trkd_mqtt_queue_front(&m->queue)) != NULL) {
+        if (publish_now(m, q->topic, q->payload, q->len, q->qos, q->retain) != 0)
             return;
-        m->st.published++;
         trkd_mqtt_queue_pop(&m->queue);
     }
+}
+
+static void on_publish(struct mosquitto *mosq, void *obj, int mid)
+{
+    trkd_mqtt_t *m = obj;
+
+    (void)mosq;
+    for (unsigned i = 0; i < INFLIGHT_MAX && m->n_inflight > 0; i++)
+        if (m->inflight[i] == mid) {
+            m->inflight[i] = 0;
+            m->n_inflight--;
+            return;
+        }
 }
 
 static void send_discovery(trkd_mqtt_t *m, const entity_t *e)
@@ -160,11 +229,8 @@ static void send_discovery(trkd_mqtt_t *m, const entity_t *e)
     cJSON_Delete(o);
     if (txt == NULL)
         return;
-    if (mosquitto_publish(m->mosq, NULL, topic, (int)strlen(txt), txt, 1, true) ==
-        MOSQ_ERR_SUCCESS) {
+    if (publish_now(m, topic, txt, strlen(txt), 1, 1) == 0)
         m->st.discoveries++;
-        m->st.published++;
-    }
     cJSON_free(txt);
 }
 
@@ -176,11 +242,19 @@ static void send_all_discovery(trkd_mqtt_t *m)
         send_discovery(m, &m->entities[i]);
 }
 
+/* The delay doubles up to backoff_max; each wait is drawn from [delay/2, delay] so that
+ * gateways that lost the same broker do not all come back in the same millisecond. */
 static void schedule_retry(trkd_mqtt_t *m)
 {
+    unsigned wait;
+
+    m->rng ^= m->rng << 13;
+    m->rng ^= m->rng >> 17;
+    m->rng ^= m->rng << 5;
+    wait = m->backoff / 2 + (m->backoff / 2 ? m->rng % (m->backoff / 2 + 1) : 0);
     m->state = ST_WAIT;
-    m->retry_at_ms = now_ms() + m->backoff;
-    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: retrying in %u ms", m->backoff);
+    m->retry_at_ms = now_ms() + wait;
+    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: retrying in %u ms", wait);
     m->backoff = m->backoff >= m->backoff_max / 2 ? m->backoff_max : m->backoff * 2;
 }
 
@@ -198,9 +272,13 @@ static void on_connect(struct mosquitto *mosq, void *obj, int rc)
     m->backoff = m->backoff_min;
     m->st.connected = 1;
     m->st.connects++;
-    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: connected");
-    mosquitto_publish(mosq, NULL, m->avail_topic, 6, "online", 1, true);
-    m->st.published++;
+    if (!m->persistent) {
+        /* A clean session: the broker forgot what it had not acknowledged. */
+        memset(m->inflight, 0, sizeof m->inflight);
+        m->n_inflight = 0;
+    }
+    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: connected%s", m->persistent ? " (persistent session)" : "");
+    (void)publish_now(m, m->avail_topic, "online", 6, 1, 1);
     if (m->disc[0] != '\0')
         mosquitto_subscribe(mosq, NULL, m->status_topic, 1);
     send_all_discovery(m);
@@ -279,11 +357,12 @@ static trk_status_t configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
     m->qos = cfg->qos;
     m->kinds = cfg->kinds ? cfg->kinds : TRKD_MQTT_KIND_RT;
     m->backoff_min = cfg->backoff_min_ms ? cfg->backoff_min_ms : 1000;
-    m->backoff_max = cfg->backoff_max_ms ? cfg->backoff_max_ms : 60000;
+    m->backoff_max = cfg->backoff_max_ms ? cfg->backoff_max_ms : 15000;
     if (m->backoff_max < m->backoff_min)
         m->backoff_max = m->backoff_min;
     m->backoff = m->backoff_min;
     mosquitto_int_option(m->mosq, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V311);
+    (void)mosquitto_max_inflight_messages_set(m->mosq, INFLIGHT_MAX);
     if (cfg->username != NULL &&
         mosquitto_username_pw_set(m->mosq, cfg->username, cfg->password) != MOSQ_ERR_SUCCESS)
         return TRK_E_CONFIG;
@@ -328,7 +407,11 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
         mosquitto_lib_init();
         snprintf(client_id, sizeof client_id, "trackd-%.*s", NAME_MAX_ - 1,
                  cfg->node_id ? cfg->node_id : "trackd");
-        m->mosq = mosquitto_new(cfg->client_id ? cfg->client_id : client_id, true, m);
+        /* A persistent session needs the same client id at every connect: the configured
+         * one, or trackd-<node_id>, never a random one. */
+        m->persistent = cfg->persistent != 0;
+        m->rng = (uint32_t)now_ms() | 1u;
+        m->mosq = mosquitto_new(cfg->client_id ? cfg->client_id : client_id, !m->persistent, m);
         st = m->mosq != NULL ? configure(m, cfg) : TRK_E_NOMEM;
     }
     if (st != TRK_OK) {
@@ -340,11 +423,12 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
     mosquitto_connect_callback_set(m->mosq, on_connect);
     mosquitto_disconnect_callback_set(m->mosq, on_disconnect);
     mosquitto_message_callback_set(m->mosq, on_message);
+    mosquitto_publish_callback_set(m->mosq, on_publish);
     tls = cfg->ca_file != NULL || cfg->ca_path != NULL;
     m->state = ST_WAIT;
     try_connect(m, 1, cfg->host ? cfg->host : "127.0.0.1",
                 cfg->port ? cfg->port : (tls ? 8883 : 1883),
-                cfg->keepalive_s > 0 ? cfg->keepalive_s : 60);
+                cfg->keepalive_s > 0 ? cfg->keepalive_s : 15);
     *out = m;
     return TRK_OK;
 }
@@ -368,7 +452,7 @@ void trkd_mqtt_close(trkd_mqtt_t *m)
         return;
     if (m->mosq != NULL) {
         if (m->state == ST_CONNECTED) {
-            mosquitto_publish(m->mosq, NULL, m->avail_topic, 7, "offline", 1, true);
+            (void)publish_now(m, m->avail_topic, "offline", 7, 1, 1);
             /* Give the socket a bounded chance to take "offline" before DISCONNECT (after
              * which the broker no longer sends the will). */
             flush_bounded(m);

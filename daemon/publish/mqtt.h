@@ -20,7 +20,11 @@
  * the host name lookup (getaddrinfo): give an IP address, or a name in /etc/hosts, where a
  * DNS outage must not stall the daemon. When the broker is away, or the connection does not
  * take more data, messages wait in a bounded queue where a newer retained message replaces
- * the queued one of its topic; when it is full the oldest is dropped and counted. Reconnects back off exponentially from backoff_min_ms to backoff_max_ms.
+ * the queued one of its topic; when it is full the oldest is dropped and counted (and
+ * logged, at most every 10 s). At most 64 QoS 1 messages are handed to libmosquitto without
+ * an acknowledgement, so a broker that hangs without closing the connection cannot grow
+ * libmosquitto's unbounded queue. Reconnects back off exponentially from backoff_min_ms to
+ * backoff_max_ms, each wait jittered.
  */
 #ifndef TRKD_MQTT_H
 #define TRKD_MQTT_H
@@ -52,13 +56,16 @@ typedef struct trkd_mqtt_cfg {
     const char *node_id;       /**< gateway id in discovery topics and unique ids; NULL =
                                     "trackd"; [A-Za-z0-9_-] */
     const char *discovery_prefix; /**< NULL = "homeassistant"; "" = no discovery */
-    int keepalive_s;           /**< 0 = 60 */
+    int keepalive_s;           /**< 0 = 15: a dead connection is noticed within 1.5 x this */
+    int persistent;            /**< 1: clean_session false with a stable client id, so the
+                                    broker keeps (and libmosquitto resends) QoS 1 messages
+                                    not yet acknowledged when the connection died */
     int qos;                   /**< QoS of state/attributes/tag messages, 0 or 1 (0 default);
                                     availability and discovery always use 1 */
     unsigned kinds;            /**< which position kinds are published: TRKD_MQTT_KIND_* bits;
                                     0 = RT only (Home Assistant wants the freshest room) */
     unsigned backoff_min_ms;   /**< first reconnect delay; 0 = 1000 */
-    unsigned backoff_max_ms;   /**< delay cap; 0 = 60000 */
+    unsigned backoff_max_ms;   /**< delay cap; 0 = 15000. Each wait is jittered to [d/2, d] */
     size_t queue_max;          /**< messages held while the broker is away; 0 = 256 */
     size_t max_entities;       /**< entities remembered for discovery; 0 = 256 */
     const char *release;       /**< sw_version in discovery; NULL = this build's */

@@ -6,7 +6,10 @@
  * takes them; otherwise they wait here. A retained message replaces a queued retained message
  * of the same topic (the broker would keep only the last one anyway), so an outage costs one
  * slot per topic, not one per update. When the queue is still full the OLDEST message is
- * dropped and counted.
+ * dropped and counted. The queued retained message of a topic is found through a hash
+ * table (open addressing, linear probing), so replacing costs the same whatever queue_max.
+ * Memory: about 1.3 KiB per slot (topic 256 + payload 1024 + index), allocated with calloc
+ * at start, so pages are only touched as slots fill.
  */
 #ifndef TRKD_MQTT_QUEUE_H
 #define TRKD_MQTT_QUEUE_H
@@ -24,11 +27,14 @@ typedef struct trkd_mqtt_msg {
     char payload[TRKD_MQTT_PAYLOAD_MAX];
     size_t len;
     uint8_t retain;
+    uint8_t qos;
 } trkd_mqtt_msg_t;
 
 typedef struct trkd_mqtt_queue {
     trkd_mqtt_msg_t *slots;  /**< cap slots */
     size_t cap, head, count; /**< head: index of the oldest message */
+    int32_t *index;          /**< hash of queued retained topics -> slot; -1 = empty */
+    size_t index_mask;       /**< index size - 1 (a power of two >= 2 cap) */
     uint64_t dropped;        /**< messages dropped because the queue was full */
     uint64_t superseded;     /**< retained messages replaced by a newer one of their topic */
 } trkd_mqtt_queue_t;
@@ -41,6 +47,9 @@ typedef struct trkd_mqtt_queue {
  */
 trk_status_t trkd_mqtt_queue_init(trkd_mqtt_queue_t *q, size_t cap);
 
+/** @brief Bytes trkd_mqtt_queue_init() allocates for @p cap slots (for the memory check). */
+size_t trkd_mqtt_queue_mem(size_t cap);
+
 /** @brief Free the slots. @param q the queue; NULL is ignored. */
 void trkd_mqtt_queue_free(trkd_mqtt_queue_t *q);
 
@@ -51,11 +60,12 @@ void trkd_mqtt_queue_free(trkd_mqtt_queue_t *q);
  * @param topic the topic (shorter than TRKD_MQTT_TOPIC_MAX).
  * @param payload the payload bytes.
  * @param len payload length (at most TRKD_MQTT_PAYLOAD_MAX).
+ * @param qos QoS it is to be published with.
  * @param retain retain flag.
  * @return TRK_OK; TRK_E_ARG on NULL; TRK_E_RANGE when topic or payload is too long.
  */
 trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const void *payload,
-                                  size_t len, int retain);
+                                  size_t len, int qos, int retain);
 
 /**
  * @brief The oldest message, or NULL when empty. It stays queued until trkd_mqtt_queue_pop().

@@ -447,7 +447,7 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
         return st;
     c->mqtt_queue_max = (unsigned)v;
     c->mqtt_backoff_min_ms = 1000;
-    c->mqtt_backoff_max_ms = 60000;
+    c->mqtt_backoff_max_ms = 15000;
     if ((st = prv_ms(cx, m, "backoff_min", 0.1, 3600.0, &c->mqtt_backoff_min_ms)) != TRK_OK ||
         (st = prv_ms(cx, m, "backoff_max", 0.1, 3600.0, &c->mqtt_backoff_max_ms)) != TRK_OK)
         return st;

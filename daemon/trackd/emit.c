@@ -37,6 +37,7 @@ void trkd_emit_mqtt_cfg(const trkd_config_t *cfg, trkd_mqtt_cfg_t *mc)
     mc->discovery_prefix = cfg->mqtt_discovery ? NULL : "";
     mc->qos = cfg->mqtt_qos;
     mc->keepalive_s = cfg->mqtt_keepalive_s;
+    mc->persistent = cfg->mqtt_persistent;
     mc->queue_max = cfg->mqtt_queue_max;
     mc->backoff_min_ms = cfg->mqtt_backoff_min_ms;
     mc->backoff_max_ms = cfg->mqtt_backoff_max_ms;
