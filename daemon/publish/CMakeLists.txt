@@ -1,7 +1,7 @@
 # Publishers of trackd (JSON encoding, stdout, local socket, MQTT) and the pcapng writer.
 # Two libraries so a CLI that only writes pcapng does not pull in libmosquitto. trkd_pcapng
 # uses the adapters' FCS (trka_crc16_kermit).
-add_library(trkd_publish STATIC publog.c json.c sink.c recfile.c out.c sock.c mqtt.c mqtt_queue.c publish.c)
+add_library(trkd_publish STATIC publog.c json.c sink.c recfile.c out.c sockcmd.c sock.c mqtt.c mqtt_queue.c publish.c)
 trk_host_target(trkd_publish)
 target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(trkd_publish PRIVATE TRKD_RELEASE="${PROJECT_VERSION}")

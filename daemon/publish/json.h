@@ -18,7 +18,7 @@
 
 /** Protocol version in the VERSION banner: major changes break clients, minor adds fields. */
 #define TRKD_PROTO_MAJOR 1
-#define TRKD_PROTO_MINOR 0
+#define TRKD_PROTO_MINOR 1
 
 /** Every object this module writes fits in this many bytes, terminating NUL included. */
 #define TRKD_JSON_MAX 1024
@@ -62,7 +62,7 @@ trk_status_t trkd_json_position(const trkd_position_t *p, char *buf, size_t cap,
 
 /**
  * @brief The banner sent to each socket client on connect:
- *        {"class":"VERSION","release":..,"proto_major":1,"proto_minor":0}.
+ *        {"class":"VERSION","release":..,"proto_major":1,"proto_minor":1}.
  * @param release the program version, e.g. "0.1.0".
  * @param buf, cap, len as for trkd_json_position().
  * @return TRK_OK; TRK_E_ARG on NULL; TRK_E_NOMEM; TRK_E_IO.

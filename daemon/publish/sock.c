@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include "json.h"
+#include "sockcmd.h"
 
 #ifndef TRKD_RELEASE
 #define TRKD_RELEASE "unknown"
@@ -22,6 +24,10 @@ typedef struct client {
     int fd;          /* -1 when the slot is free */
     size_t len;      /* bytes pending at buf */
     char *buf;       /* client_buf bytes */
+    int rd_closed;   /* the client shut down its writing side: no more reads, still sends */
+    int in_over;     /* the command line being read is too long: skip to its end */
+    size_t in_len;
+    char in[TRKD_SOCKCMD_LINE_MAX];
 } client_t;
 
 struct trkd_sock {
@@ -34,6 +40,8 @@ struct trkd_sock {
     client_t *clients;
     trkd_sock_stats_t st;
     trkd_pub_log_t log;
+    trkd_sock_stats_fn stats_fn;
+    void *stats_user;
 };
 
 static int set_nonblock(int fd)
@@ -145,6 +153,8 @@ trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out)
         return TRK_E_NOMEM;
     s->unix_fd = s->tcp_fd = s->tcp_port = -1;
     s->log = cfg->log;
+    s->stats_fn = cfg->stats_fn;
+    s->stats_user = cfg->stats_user;
     s->max_clients = cfg->max_clients ? cfg->max_clients : TRKD_SOCK_DEFAULT_CLIENTS;
     s->client_buf = cfg->client_buf ? cfg->client_buf : TRKD_SOCK_DEFAULT_BUF;
     s->clients = calloc(s->max_clients, sizeof *s->clients);
@@ -181,6 +191,8 @@ static void drop_prio(trkd_sock_t *s, client_t *c, int prio, const char *why)
     c->fd = -1;
     c->buf = NULL;
     c->len = 0;
+    c->rd_closed = c->in_over = 0;
+    c->in_len = 0;
     s->st.clients--;
 }
 
@@ -307,25 +319,89 @@ size_t trkd_sock_pollfds(const trkd_sock_t *s, struct pollfd *fds, size_t cap)
         TRKD_PUT(s->tcp_fd, POLLIN);
     for (i = 0; i < s->max_clients; i++)
         if (s->clients[i].fd >= 0)
-            TRKD_PUT(s->clients[i].fd, POLLIN | (s->clients[i].len ? POLLOUT : 0));
+            TRKD_PUT(s->clients[i].fd, (s->clients[i].rd_closed ? 0 : POLLIN) |
+                                           (s->clients[i].len ? POLLOUT : 0));
 #undef TRKD_PUT
     return n;
 }
 
-/* Client input is not interpreted; read it so the socket does not fill up, and notice EOF. */
-static int drain(client_t *c)
+/* Queue a reply for one client; 0, or -1 when it does not fit (the client is not dropped
+ * for asking: it gets a short ERROR instead, if even that fits). */
+static int reply(client_t *c, size_t cap, const char *txt, size_t len)
 {
-    char junk[512];
+    if (c->len + len + 1 > cap)
+        return -1;
+    memcpy(c->buf + c->len, txt, len);
+    c->buf[c->len + len] = '\n';
+    c->len += len + 1;
+    return 0;
+}
+
+static void error_reply(client_t *c, size_t cap, const char *msg)
+{
+    char txt[160];
+    int n = snprintf(txt, sizeof txt, "{\"class\":\"ERROR\",\"message\":\"%s\"}", msg);
+
+    if (n > 0 && (size_t)n < sizeof txt)
+        (void)reply(c, cap, txt, (size_t)n);
+}
+
+static void command(trkd_sock_t *s, client_t *c)
+{
+    char out[16384];
+    size_t n;
+
+    s->st.commands++;
+    switch (trkd_sockcmd_parse(c->in, c->in_len)) {
+    case TRKD_SOCKCMD_NONE:
+        s->st.commands--;
+        return;
+    case TRKD_SOCKCMD_VERSION:
+        (void)reply(c, s->client_buf, s->banner, s->banner_len - 1);
+        return;
+    case TRKD_SOCKCMD_STATS:
+        n = s->stats_fn != NULL ? s->stats_fn(s->stats_user, out, sizeof out) : 0;
+        if (n == 0)
+            error_reply(c, s->client_buf, "no statistics available");
+        else if (reply(c, s->client_buf, out, n) != 0)
+            error_reply(c, s->client_buf, "STATS does not fit the free output buffer");
+        return;
+    default:
+        error_reply(c, s->client_buf, "unknown command (STATS, VERSION)");
+        return;
+    }
+}
+
+/* Read client input: command lines are answered. 0 = nothing more now; 1 = the client
+ * half-closed (end of its input); -1 = error. */
+static int drain(trkd_sock_t *s, client_t *c)
+{
+    char in[512];
 
     for (;;) {
-        ssize_t n = recv(c->fd, junk, sizeof junk, MSG_DONTWAIT);
-        if (n > 0)
+        ssize_t n = recv(c->fd, in, sizeof in, MSG_DONTWAIT);
+        if (n > 0) {
+            for (ssize_t i = 0; i < n; i++) {
+                if (in[i] == '\n') {
+                    if (c->in_over)
+                        error_reply(c, s->client_buf, "command line too long");
+                    else
+                        command(s, c);
+                    c->in_len = 0;
+                    c->in_over = 0;
+                } else if (c->in_len < sizeof c->in) {
+                    c->in[c->in_len++] = in[i];
+                } else {
+                    c->in_over = 1;
+                }
+            }
             continue;
+        }
         if (n < 0 && errno == EINTR)
             continue;
         if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK))
             return 0;
-        return -1; /* 0: peer closed; other errors: gone */
+        return n == 0 ? 1 : -1;
     }
 }
 
@@ -347,9 +423,23 @@ void trkd_sock_handle(trkd_sock_t *s, const struct pollfd *fds, size_t n)
 
             if (c->fd != fds[k].fd)
                 continue;
-            if ((fds[k].revents & (POLLIN | POLLHUP | POLLERR)) && drain(c) != 0)
+            if (c->rd_closed && (fds[k].revents & (POLLHUP | POLLERR))) {
                 drop(s, c, "closed by peer");
-            else if ((fds[k].revents & POLLOUT) && flush(c) != 0)
+                break;
+            }
+            if (!c->rd_closed && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
+                int r = drain(s, c);
+                if (r < 0) {
+                    drop(s, c, "closed by peer");
+                    break;
+                }
+                if (r > 0) {
+                    /* Half-closed (or gone: the next write or POLLHUP will tell). */
+                    c->rd_closed = 1;
+                    trkd_pub_logf(&s->log, LOG_DEBUG, "socket: client %d closed its input", c->fd);
+                }
+            }
+            if (c->len > 0 && flush(c) != 0)
                 drop(s, c, "write error");
             break;
         }

@@ -4,7 +4,9 @@
  *
  * A unix stream socket (path configurable) and optionally a TCP listener on loopback.
  * Like gpsd, each client first receives a VERSION object, then every published line.
- * Input from clients is read and ignored (there are no commands in protocol 1.0).
+ * Clients may send commands, one per line (sockcmd.h: STATS, VERSION); the replies are
+ * queued in the client's buffer like any line. A client that half-closes (shutdown of its
+ * writing side) keeps receiving until it closes completely.
  *
  * Nothing here ever blocks: sockets are non-blocking, each client has a bounded output
  * buffer, and a client whose buffer would overflow (it stopped reading) is disconnected and
@@ -26,6 +28,15 @@
 #define TRKD_SOCK_DEFAULT_CLIENTS 16
 #define TRKD_SOCK_DEFAULT_BUF 65536
 
+/**
+ * @brief Writes the STATS object (without newline) for a client's STATS command.
+ * @param user trkd_sock_cfg_t::stats_user.
+ * @param buf where to write.
+ * @param cap its size.
+ * @return the length written; 0 when it does not fit or there is nothing to say.
+ */
+typedef size_t (*trkd_sock_stats_fn)(void *user, char *buf, size_t cap);
+
 typedef struct trkd_sock_cfg {
     const char *unix_path;  /**< unix socket path; NULL or "" for none. A stale socket file
                                  is replaced; a live one (another trackd) is an error. */
@@ -37,6 +48,8 @@ typedef struct trkd_sock_cfg {
     size_t client_buf;      /**< output buffer per client [bytes]; 0 = TRKD_SOCK_DEFAULT_BUF */
     const char *release;    /**< release in the VERSION banner; NULL = this build's */
     trkd_pub_log_t log;     /**< where connects and drops are reported */
+    trkd_sock_stats_fn stats_fn; /**< STATS replies; NULL: STATS gets an ERROR object */
+    void *stats_user;
 } trkd_sock_cfg_t;
 
 typedef struct trkd_sock_stats {
@@ -44,6 +57,7 @@ typedef struct trkd_sock_stats {
     uint64_t rejected;   /**< connections closed at once because max_clients were connected */
     uint64_t dropped;    /**< clients disconnected because their buffer overflowed */
     uint64_t lines;      /**< lines published (to however many clients) */
+    uint64_t commands;   /**< client command lines answered */
     size_t clients;      /**< clients connected now */
 } trkd_sock_stats_t;
 

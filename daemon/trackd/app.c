@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "log.h"
+#include "stats.h"
 
 int64_t trkd_wall_us(void)
 {
@@ -253,6 +254,8 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     a->emit.out = cfg->out_stdout ? stdout : NULL;
     a->emit.out_buf = cfg->out_stdout_buf;
     a->emit.close_wait_ms = (int)cfg->out_exit_wait_ms;
+    a->emit.stats_fn = trkd_stats_sock_fn;
+    a->emit.stats_user = a;
     a->emit.measurements = cfg->out_measurements;
     a->emit.rt = cfg->out_rt;
     a->emit.smoothed = cfg->out_smoothed;
@@ -495,6 +498,7 @@ void trkd_app_stats(const trkd_app_t *a)
              " late, %" PRIu64 " unknown tags, %" PRIu64 " over the unknown-tag limit; %" PRIu64
              " windows; %" PRIu64 " positions", r->used, r->duplicate, r->late, r->unknown_tag,
              r->unknown_full, r->windows, a->emit.positions);
+    trkd_stats_log_outputs(a);
 }
 
 void trkd_app_free(trkd_app_t *a)

@@ -71,6 +71,8 @@ trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
     if (cfg->sock_path[0] || cfg->sock_tcp_port > 0) {
         trkd_emit_sock_cfg(cfg, &sc);
         sc.log.fn = trkd_emit_publog;
+        sc.stats_fn = em->stats_fn;
+        sc.stats_user = em->stats_user;
         pc.sock = &sc;
     }
     if (cfg->mqtt_host[0]) {

@@ -28,6 +28,8 @@ typedef struct trkd_emit {
                                through the publishers' bounded buffer, never blocking */
     size_t out_buf;       /**< that buffer [bytes] (output.stdout_buffer); 0 = default */
     int close_wait_ms;    /**< at exit, the longest wait for slow readers of each output */
+    trkd_sock_stats_fn stats_fn; /**< the socket's STATS replies (stats.h), NULL = none */
+    void *stats_user;
     int measurements;     /**< also write MEASUREMENT objects */
     int rt, smoothed;     /**< kinds published */
     struct trkd_publish *pub;

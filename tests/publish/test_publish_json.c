@@ -133,7 +133,7 @@ static void test_version(void **state)
     (void)state;
     assert_int_equal(trkd_json_version("0.1.0", buf, sizeof buf, NULL), TRK_OK);
     assert_string_equal(buf, "{\"class\":\"VERSION\",\"release\":\"0.1.0\",\"proto_major\":1,"
-                             "\"proto_minor\":0}");
+                             "\"proto_minor\":1}");
 }
 
 static void test_tag(void **state)

@@ -22,7 +22,7 @@
 
 #include "publish.h"
 
-#define BANNER "{\"class\":\"VERSION\",\"release\":\"9.9.9\",\"proto_major\":1,\"proto_minor\":0}\n"
+#define BANNER "{\"class\":\"VERSION\",\"release\":\"9.9.9\",\"proto_major\":1,\"proto_minor\":1}\n"
 
 static char g_dir[64];
 static char g_path[128];
@@ -314,6 +314,70 @@ static void test_socket_file_rules(void **state)
     assert_int_equal(trkd_sock_open(&cfg, &s2), TRK_E_CONFIG);
 }
 
+static size_t fake_stats(void *user, char *buf, size_t cap)
+{
+    int n = snprintf(buf, cap, "{\"class\":\"STATS\",\"n\":%d}", *(int *)user);
+    return n > 0 && (size_t)n < cap ? (size_t)n : 0;
+}
+
+/* Commands (sockcmd.h): STATS from the callback, VERSION again, ERROR for anything else and
+ * for an over-long line; then the client half-closes and still receives every line. */
+static void test_commands_and_half_close(void **state)
+{
+    trkd_sock_cfg_t cfg;
+    trkd_sock_t *s = NULL;
+    trkd_sock_stats_t st;
+    char line[TRKD_JSON_MAX + 1], big[600];
+    int fd, n = 42;
+
+    (void)state;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.unix_path = g_path;
+    cfg.tcp_port = -1;
+    cfg.release = "9.9.9";
+    cfg.stats_fn = fake_stats;
+    cfg.stats_user = &n;
+    assert_int_equal(trkd_sock_open(&cfg, &s), TRK_OK);
+    fd = connect_unix(g_path);
+    read_line(s, fd, line, sizeof line);
+    assert_string_equal(line, BANNER);
+    {
+        static const char cmds[] = "STATS\n?VERSION;\n\n  bogus \n";
+        assert_int_equal(send(fd, cmds, strlen(cmds), 0), (ssize_t)strlen(cmds));
+    }
+    read_line(s, fd, line, sizeof line);
+    assert_string_equal(line, "{\"class\":\"STATS\",\"n\":42}\n");
+    read_line(s, fd, line, sizeof line);
+    assert_string_equal(line, BANNER);
+    read_line(s, fd, line, sizeof line);
+    assert_non_null(strstr(line, "\"class\":\"ERROR\""));
+    memset(big, 'A', sizeof big);
+    big[sizeof big - 1] = '\n';
+    assert_int_equal(send(fd, big, sizeof big, 0), (ssize_t)sizeof big);
+    read_line(s, fd, line, sizeof line);
+    assert_non_null(strstr(line, "too long"));
+    assert_int_equal(trkd_sock_stats(s, &st), TRK_OK);
+    assert_int_equal(st.commands, 3); /* the empty line is no command */
+    /* Half-close: the client is done talking, not listening. */
+    assert_int_equal(shutdown(fd, SHUT_WR), 0);
+    for (int i = 0; i < 5; i++)
+        pump(s, 10);
+    assert_int_equal(trkd_sock_send(s, "{\"x\":1}", 7), TRK_OK);
+    read_line(s, fd, line, sizeof line);
+    assert_string_equal(line, "{\"x\":1}\n");
+    assert_int_equal(trkd_sock_stats(s, &st), TRK_OK);
+    assert_int_equal(st.clients, 1);
+    /* Closing completely ends it. */
+    close(fd);
+    for (int i = 0; i < 5 && st.clients > 0; i++) {
+        (void)trkd_sock_send(s, "{\"x\":2}", 7);
+        pump(s, 10);
+        assert_int_equal(trkd_sock_stats(s, &st), TRK_OK);
+    }
+    assert_int_equal(st.clients, 0);
+    trkd_sock_close(s);
+}
+
 static void test_fanout(void **state)
 {
     trkd_sock_cfg_t sc;
@@ -372,6 +436,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_tcp_loopback, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stalled_client_dropped, setup, teardown),
         cmocka_unit_test_setup_teardown(test_client_limit, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_commands_and_half_close, setup, teardown),
         cmocka_unit_test_setup_teardown(test_socket_file_rules, setup, teardown),
         cmocka_unit_test_setup_teardown(test_fanout, setup, teardown),
     };
