@@ -34,24 +34,38 @@ static void copy_str(char *dst, size_t n, const char *src)
 }
 
 /* Reads one line into r->buf without its newline. 1 = got a line, 0 = EOF, -1 = too long,
- * -2 = read error. */
+ * -2 = read error, -3 = a NUL byte (r->nul_col: its column). A last line without newline
+ * sets r->unterminated. getc_unlocked rather than fgets: fgets cannot tell a NUL byte from
+ * the end of the line. */
 static int read_line(trkd_capture_reader_t *r)
 {
-    size_t n;
-    if (!fgets(r->buf, sizeof r->buf, r->f))
-        return ferror(r->f) ? -2 : 0;
-    r->line++;
-    n = strlen(r->buf);
-    if (n && r->buf[n - 1] == '\n') {
-        r->buf[--n] = '\0';
-    } else if (!feof(r->f)) {
-        int c;
-        while ((c = fgetc(r->f)) != EOF && c != '\n')
-            ;
-        return -1;
+    size_t n = 0;
+    int c, nul = 0;
+
+    r->unterminated = 0;
+    while ((c = getc_unlocked(r->f)) != EOF && c != '\n') {
+        if (c == '\0' && !nul) {
+            nul = 1;
+            r->nul_col = (unsigned long)n + 1;
+        }
+        if (n < TRKD_CAPTURE_LINE_MAX)
+            r->buf[n] = (char)c;
+        n++;
     }
+    if (c == EOF && ferror(r->f))
+        return -2;
+    if (c == EOF && n == 0)
+        return 0;
+    r->line++;
+    if (c == EOF)
+        r->unterminated = 1;
+    if (n > TRKD_CAPTURE_LINE_MAX)
+        return -1;
+    if (nul)
+        return -3;
     if (n && r->buf[n - 1] == '\r')
-        r->buf[--n] = '\0';
+        n--;
+    r->buf[n] = '\0';
     return 1;
 }
 
@@ -185,6 +199,9 @@ trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const c
             return fail(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
         if (got == -2)
             return fail(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
+        if (got == -3)
+            return fail(r, err, errlen, TRK_E_FORMAT, "NUL byte at column %lu (a binary file, or a "
+                        "disk error?)", r->nul_col);
         if (r->buf[0] == '#') {
             st = parse_header_line(r, err, errlen);
             if (st != TRK_OK)
@@ -321,10 +338,24 @@ static trk_status_t parse_record(trkd_capture_reader_t *r, trkd_capture_rec_t *r
     return TRK_OK;
 }
 
+/* The last line had no newline and does not parse: the file was cut in the middle of a
+ * record (a crash, a full disk, a copy that stopped). Everything before it is good. */
+static trk_status_t truncated(trkd_capture_reader_t *r, char *err, size_t errlen)
+{
+    r->truncated = 1;
+    (void)fail(r, err, errlen, TRK_E_EMPTY, "the capture ends in the middle of a record (cut off?); "
+               "replayed everything before this line");
+    return TRK_E_EMPTY;
+}
+
 trk_status_t trkd_capture_next(trkd_capture_reader_t *r, trkd_capture_rec_t *rec, char *err, size_t errlen)
 {
+    trk_status_t st;
+
     if (!r || !rec || !r->f)
         return TRK_E_ARG;
+    if (r->truncated)
+        return TRK_E_EMPTY;
     for (;;) {
         if (r->pending) {
             r->pending = 0;
@@ -332,14 +363,22 @@ trk_status_t trkd_capture_next(trkd_capture_reader_t *r, trkd_capture_rec_t *rec
             int got = read_line(r);
             if (got == 0)
                 return TRK_E_EMPTY;
+            if (got < 0 && got != -2 && r->unterminated)
+                return truncated(r, err, errlen);
             if (got == -1)
                 return fail(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
             if (got == -2)
                 return fail(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
+            if (got == -3)
+                return fail(r, err, errlen, TRK_E_FORMAT, "NUL byte at column %lu (a binary file, or a "
+                            "disk error?)", r->nul_col);
         }
         if (r->buf[0] == '#' || r->buf[0] == '\0')
             continue;
-        return parse_record(r, rec, err, errlen);
+        st = parse_record(r, rec, err, errlen);
+        if (st == TRK_E_FORMAT && r->unterminated)
+            return truncated(r, err, errlen);
+        return st;
     }
 }
 

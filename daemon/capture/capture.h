@@ -66,6 +66,9 @@ typedef struct trkd_capture_reader {
     unsigned long line;
     int64_t last_t_us;
     int pending;            /**< a data line was read while scanning the header */
+    int unterminated;       /**< the line in buf had no newline (the last of the file) */
+    int truncated;          /**< the file ends in the middle of a record (see _next()) */
+    unsigned long nul_col;  /**< column of a NUL byte in the line just read */
     char buf[TRKD_CAPTURE_LINE_MAX + 2];
     trkd_capture_header_t hdr;
 } trkd_capture_reader_t;
@@ -88,8 +91,10 @@ trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const c
 
 /**
  * @brief Reads the next record.
- * @return TRK_OK with @p rec filled; TRK_E_EMPTY at end of file; TRK_E_FORMAT for a malformed
- *         line (bad time, unknown source, odd or bad hex, time going back, unknown event),
+ * @return TRK_OK with @p rec filled; TRK_E_EMPTY at end of file, also when the file was cut
+ *         in the middle of its last record: then r->truncated is set and @p err says so (a
+ *         warning: every record before is good); TRK_E_FORMAT for a malformed line (bad time,
+ *         unknown source, odd or bad hex, time going back, unknown event, a NUL byte),
  *         TRK_E_IO on a read error. The message names file:line.
  */
 trk_status_t trkd_capture_next(trkd_capture_reader_t *r, trkd_capture_rec_t *rec, char *err, size_t errlen);

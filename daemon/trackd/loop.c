@@ -100,8 +100,11 @@ static int prv_next_rec(trkd_app_t *a)
         return 1;
     }
     a->rec_pending = 0;
-    if (st == TRK_E_EMPTY)
+    if (st == TRK_E_EMPTY) {
+        if (a->replay->truncated)
+            trkd_log(TRKD_LOG_WARN, "%s", err);
         return 0;
+    }
     trkd_log(TRKD_LOG_ERROR, "%s", err);
     return -1;
 }

@@ -138,12 +138,68 @@ static void test_comments_and_blank_lines_are_skipped(void **state)
     fclose(f);
 }
 
+/* A file cut in the middle of its last record (crash, full disk): every record before it
+ * is read, then the end, with a warning naming the line. */
+static void test_truncated_capture_reads_up_to_the_cut(void **state)
+{
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    static const char *const cuts[] = {HDR "1 p0 0102\n2 p0 0304\n3 p0 05", HDR "1 p0 0102\n2 p0 0304\n3 p0 !clo",
+                                       HDR "1 p0 0102\n2 p0 0304\n3.", HDR "1 p0 0102\n2 p0 0304\n3 p0 0"};
+    (void)state;
+    for (size_t i = 0; i < sizeof cuts / sizeof cuts[0]; i++) {
+        char err[256] = "";
+        int n = 0;
+        trk_status_t st;
+        FILE *f = from_text(cuts[i]);
+
+        assert_int_equal(trkd_capture_open_stream(&r, f, "cut.trkcap", err, sizeof err), TRK_OK);
+        while ((st = trkd_capture_next(&r, &rec, err, sizeof err)) == TRK_OK)
+            n++;
+        assert_int_equal(st, TRK_E_EMPTY);
+        if (i == 0) {
+            /* "05" is a whole byte: the cut may have been after it; it is read. */
+            assert_int_equal(n, 3);
+            assert_false(r.truncated);
+        } else {
+            assert_int_equal(n, 2);
+            assert_true(r.truncated);
+            assert_string_equal(err, "cut.trkcap:5: the capture ends in the middle of a record (cut off?); "
+                                     "replayed everything before this line");
+        }
+        assert_int_equal(trkd_capture_next(&r, &rec, err, sizeof err), TRK_E_EMPTY);
+        fclose(f);
+    }
+}
+
+/* A NUL byte is its own error, not a confusing "bad hex digit" further on. */
+static void test_nul_byte(void **state)
+{
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    static const char text[] = HDR "1 p0 00\n2 p0 01\0002\n3 p0 03\n";
+    char err[256] = "";
+    FILE *f = tmpfile();
+
+    (void)state;
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, sizeof text - 1, f), sizeof text - 1);
+    rewind(f);
+    assert_int_equal(trkd_capture_open_stream(&r, f, "nul.trkcap", err, sizeof err), TRK_OK);
+    assert_int_equal(trkd_capture_next(&r, &rec, err, sizeof err), TRK_OK);
+    assert_int_equal(trkd_capture_next(&r, &rec, err, sizeof err), TRK_E_FORMAT);
+    assert_string_equal(err, "nul.trkcap:4: NUL byte at column 8 (a binary file, or a disk error?)");
+    fclose(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_errors_name_file_and_line),
         cmocka_unit_test(test_comments_and_blank_lines_are_skipped),
+        cmocka_unit_test(test_truncated_capture_reads_up_to_the_cut),
+        cmocka_unit_test(test_nul_byte),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
