@@ -1,4 +1,4 @@
-/* Document tree over libyaml's document API. */
+/* Document tree over libyaml's document API, bounded in depth and size (see build_t). */
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -60,12 +60,21 @@ static void node_free(trkd_node_t *n)
     free(n);
 }
 
+/* Hostile or broken files must fail fast and small: nesting is checked on libyaml's event
+ * stream before the document is loaded (libyaml's scanner slows down with the depth, so a
+ * deep file is stopped at level 65 instead of being parsed whole), and the tree built from
+ * the document may hold at most TRKD_DOC_MAX_NODES nodes, aliases counted at each use (an
+ * "alias bomb" of nested anchors would otherwise expand exponentially). */
+#define TRKD_DOC_MAX_DEPTH 64
+#define TRKD_DOC_MAX_NODES 200000
+
 typedef struct build {
     yaml_document_t *yd;
     const char *name;
     char *err;
     size_t errlen;
     int depth;
+    size_t nodes;
 } build_t;
 
 static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_node_t **out)
@@ -80,8 +89,14 @@ static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_nod
     n->path = path;
     n->line = (unsigned)yn->start_mark.line + 1;
     n->col = (unsigned)yn->start_mark.column + 1;
-    if (++b->depth > 64) {
-        set_err(b->err, b->errlen, "%s:%u: nesting deeper than 64 levels", b->name, n->line);
+    if (++b->depth > TRKD_DOC_MAX_DEPTH) {
+        set_err(b->err, b->errlen, "%s:%u: nesting deeper than %d levels", b->name, n->line, TRKD_DOC_MAX_DEPTH);
+        st = TRK_E_FORMAT;
+        goto out;
+    }
+    if (++b->nodes > TRKD_DOC_MAX_NODES) {
+        set_err(b->err, b->errlen, "%s:%u: more than %d values (aliases counted at each use)", b->name,
+                n->line, TRKD_DOC_MAX_NODES);
         st = TRK_E_FORMAT;
         goto out;
     }
@@ -186,6 +201,43 @@ out:
     return TRK_OK;
 }
 
+/* The event pass: syntax errors and nesting, without building anything. */
+static trk_status_t prescan(const char *name, const char *data, size_t len, char *err, size_t errlen)
+{
+    yaml_parser_t parser;
+    yaml_event_t ev;
+    trk_status_t st = TRK_OK;
+    int depth = 0, done = 0;
+
+    if (!yaml_parser_initialize(&parser))
+        return TRK_E_NOMEM;
+    yaml_parser_set_input_string(&parser, (const unsigned char *)data, len);
+    while (!done && st == TRK_OK) {
+        if (!yaml_parser_parse(&parser, &ev)) {
+            set_err(err, errlen, "%s:%u:%u: syntax error: %s%s%s", name,
+                    (unsigned)parser.problem_mark.line + 1, (unsigned)parser.problem_mark.column + 1,
+                    parser.problem ? parser.problem : "unknown",
+                    parser.context ? " " : "", parser.context ? parser.context : "");
+            st = TRK_E_FORMAT;
+            break;
+        }
+        if (ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT) {
+            if (++depth > TRKD_DOC_MAX_DEPTH) {
+                set_err(err, errlen, "%s:%u: nesting deeper than %d levels", name,
+                        (unsigned)ev.start_mark.line + 1, TRKD_DOC_MAX_DEPTH);
+                st = TRK_E_FORMAT;
+            }
+        } else if (ev.type == YAML_SEQUENCE_END_EVENT || ev.type == YAML_MAPPING_END_EVENT) {
+            depth--;
+        } else if (ev.type == YAML_STREAM_END_EVENT) {
+            done = 1;
+        }
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&parser);
+    return st;
+}
+
 trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd_doc_t **out,
                             char *err, size_t errlen)
 {
@@ -199,6 +251,9 @@ trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd
     if (!name || !data || !out)
         return TRK_E_ARG;
     *out = NULL;
+    st = prescan(name, data, len, err, errlen);
+    if (st != TRK_OK)
+        return st;
     if (!yaml_parser_initialize(&parser))
         return TRK_E_NOMEM;
     yaml_parser_set_input_string(&parser, (const unsigned char *)data, len);
@@ -229,6 +284,7 @@ trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd
     b.err = err;
     b.errlen = errlen;
     b.depth = 0;
+    b.nodes = 0;
     st = build_node(&b, root, dupn("", 0), &d->root);
     yaml_document_delete(&yd);
     yaml_parser_delete(&parser);

@@ -388,6 +388,12 @@ static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
     default:
         return TRK_OK;
     }
+    if (st == TRK_E_CONFIG) {
+        /* Not a port at all (trkd_serial_not_port()): retrying cannot help. */
+        trkd_log(TRKD_LOG_ERROR, "%s: %s; not opened", s->cfg.name, err);
+        s->state = TRKD_ST_EOF;
+        return st;
+    }
     if (st != TRK_OK) {
         if (!quiet)
             trkd_log(TRKD_LOG_WARN, "%s: %s; retrying every %d s", s->cfg.name, err, TRKD_RETRY_US / 1000000);

@@ -10,6 +10,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+#include <sys/sysmacros.h>
+#include <sys/stat.h>
 
 #include "doc.h"
 #include "log.h"
@@ -101,6 +104,30 @@ static trk_status_t prv_str(trkd_ctx_t *cx, const trkd_node_t *map, const char *
     return TRK_OK;
 }
 
+/* A device path that exists and certainly is no tty: a regular file, a directory, or a
+ * character device whose sysfs class is not "tty" (/dev/null is "mem"). Checked without
+ * opening it: opening a real port would toggle its modem lines. Unknown (missing, ptys
+ * without a sysfs entry): accepted here, decided when it is opened. */
+static int prv_not_a_port(const char *dev)
+{
+    char link[64], target[256];
+    struct stat sb;
+    ssize_t n;
+
+    if (stat(dev, &sb) != 0)
+        return 0;
+    if (S_ISREG(sb.st_mode) || S_ISDIR(sb.st_mode))
+        return 1;
+    if (!S_ISCHR(sb.st_mode))
+        return 0;
+    snprintf(link, sizeof link, "/sys/dev/char/%u:%u/subsystem", major(sb.st_rdev), minor(sb.st_rdev));
+    n = readlink(link, target, sizeof target - 1);
+    if (n <= 0)
+        return 0;
+    target[n] = '\0';
+    return strcmp(strrchr(target, '/') ? strrchr(target, '/') + 1 : target, "tty") != 0;
+}
+
 static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n, unsigned idx)
 {
     static const char *const keys[] = {"name", "type", "device", "usb", "interface", "path", "adapter", "ap",
@@ -151,6 +178,10 @@ static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
             st = TRK_OK;
         } else {
             st = prv_str(cx, n, "device", 1, s->device, sizeof s->device);
+            if (st == TRK_OK && prv_not_a_port(s->device))
+                return trkd_fail(cx, trkd_map_get(n, "device"), "%s is not a serial port (a regular file, a "
+                                 "directory or a device that is no terminal); replay captures with type: replay",
+                                 s->device);
         }
         break;
     }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -98,6 +99,20 @@ static trk_status_t prv_open_sp(trkd_source_t *s, uint32_t baud, int bits, char 
     return TRK_OK;
 }
 
+int trkd_serial_not_port(int fd, char *err, size_t errlen, const char *name)
+{
+    struct stat sb;
+
+    if (fstat(fd, &sb) != 0 || S_ISFIFO(sb.st_mode) || S_ISSOCK(sb.st_mode) || isatty(fd))
+        return 0;
+    /* A regular file reads to its end at once and /dev/null reads nothing: both look like
+     * a sniffer that was unplugged immediately, every 2 s, which helps nobody. */
+    snprintf(err, errlen, "%s is not a serial port (%s); give the sniffer's tty, or replay a capture with "
+             "type: replay", name, S_ISREG(sb.st_mode) ? "a regular file" : S_ISDIR(sb.st_mode) ? "a directory"
+             : "a device that is not a terminal");
+    return -1;
+}
+
 static trk_status_t prv_open_termios(trkd_source_t *s, uint32_t baud, int bits, char parity, int stop,
                                      char *err, size_t errlen)
 {
@@ -137,8 +152,11 @@ static trk_status_t prv_open_termios(trkd_source_t *s, uint32_t baud, int bits, 
         snprintf(err, errlen, "%s: %s", s->cfg.device, strerror(errno));
         close(fd);
         return TRK_E_IO;
+    } else if (trkd_serial_not_port(fd, err, errlen, s->cfg.device) != 0) {
+        close(fd);
+        return TRK_E_CONFIG;
     }
-    /* A FIFO or plain file also works (tests, ser2net's raw mode behind socat). */
+    /* A FIFO or a socket also works (ser2net's raw mode behind socat). */
     s->fd = fd;
     s->how = "termios";
     return TRK_OK;

@@ -56,6 +56,14 @@ typedef struct trkd_source {
 } trkd_source_t;
 
 /**
+ * @brief Whether an opened "serial" descriptor is something no sniffer can be behind: a
+ *        regular file, a directory, a character device that is no terminal (/dev/null).
+ *        FIFOs and sockets are accepted (ser2net / socat setups).
+ * @return 0 when usable; -1 with a message in @p err naming @p name.
+ */
+int trkd_serial_not_port(int fd, char *err, size_t errlen, const char *name);
+
+/**
  * @brief Opens a serial port: libserialport first; when it refuses the device (ptys,
  *        socat/ser2net ports have no sysfs entry) plain open() + termios.
  * @return TRK_OK (s->fd set, s->how says which path); TRK_E_IO with a message in err.
