@@ -433,6 +433,31 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
     return TRK_OK;
 }
 
+/* At shutdown only: hand the queue to the connection and wait until the broker has
+ * acknowledged every QoS 1 message, for at most 10 x 50 ms; the last positions are the
+ * ones a consumer keeps (retained), so they are worth this wait. (Disconnecting right after
+ * the last QoS 1 PUBLISH was seen to lose it with libmosquitto 2.0.11.) */
+static void drain_bounded(trkd_mqtt_t *m)
+{
+    for (int i = 0; i < 10 && m->state == ST_CONNECTED; i++) {
+        struct pollfd p = {mosquitto_socket(m->mosq), POLLIN, 0};
+
+        drain_queue(m);
+        if (m->queue.count == 0 && !mosquitto_want_write(m->mosq) && m->n_inflight == 0)
+            return;
+        if (mosquitto_want_write(m->mosq))
+            p.events |= POLLOUT;
+        if (poll(&p, 1, 50) <= 0)
+            continue;
+        if (p.revents & (POLLIN | POLLHUP | POLLERR))
+            mosquitto_loop_read(m->mosq, 1);
+        if (m->state == ST_CONNECTED && (p.revents & POLLOUT))
+            mosquitto_loop_write(m->mosq, 1);
+    }
+    if (m->queue.count > 0)
+        trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: %zu queued messages not sent at exit", m->queue.count);
+}
+
 /* At shutdown only: wait up to 10 x 50 ms for the socket to take what is pending. */
 static void flush_bounded(trkd_mqtt_t *m)
 {
@@ -451,6 +476,7 @@ void trkd_mqtt_close(trkd_mqtt_t *m)
     if (m == NULL)
         return;
     if (m->mosq != NULL) {
+        drain_bounded(m);
         if (m->state == ST_CONNECTED) {
             (void)publish_now(m, m->avail_topic, "offline", 7, 1, 1);
             /* Give the socket a bounded chance to take "offline" before DISCONNECT (after

@@ -59,6 +59,7 @@ void trkd_publish_close(trkd_publish_t *p)
     if (p == NULL)
         return;
     trkd_mqtt_close(p->mqtt);
+    (void)trkd_sock_drain_wait(p->sock, p->close_wait_ms);
     trkd_sock_close(p->sock);
     if (p->has_out)
         trkd_out_close(&p->out, p->close_wait_ms);

@@ -61,16 +61,25 @@ trk_status_t trkd_sink_init(trkd_sink_t *s, int fd, int owns_fd, const char *nam
         cap = TRKD_SINK_DEFAULT_BUF;
     if (cap < TRKD_SINK_MIN_BUF)
         cap = TRKD_SINK_MIN_BUF;
+    s->ends_cap = cap / 128;
     s->buf = malloc(cap);
-    if (s->buf == NULL)
+    s->ends = malloc(s->ends_cap * sizeof *s->ends);
+    if (s->buf == NULL || s->ends == NULL) {
+        free(s->buf);
+        free(s->ends);
+        s->buf = NULL;
+        s->ends = NULL;
         return TRK_E_NOMEM;
+    }
     s->cap = cap;
     snprintf(s->name, sizeof s->name, "%s", name);
     if (log != NULL)
         s->log = *log;
     if (fstat(fd, &sb) != 0) {
         free(s->buf);
+        free(s->ends);
         s->buf = NULL;
+        s->ends = NULL;
         return TRK_E_IO;
     }
     s->regular = S_ISREG(sb.st_mode);
@@ -107,20 +116,34 @@ trk_status_t trkd_sink_create(trkd_sink_t *s, const char *path, const char *name
 /* Records whose end has been written move the boundary up. */
 static void advance_boundary(trkd_sink_t *s)
 {
-    unsigned k = 0;
-
-    while (k < s->n_ends && s->pending_ends[k] <= s->stream_off)
-        s->boundary = s->pending_ends[k++];
-    if (k > 0) {
-        memmove(s->pending_ends, s->pending_ends + k, (s->n_ends - k) * sizeof s->pending_ends[0]);
-        s->n_ends -= k;
+    while (s->n_ends > 0 && s->ends[s->ends_head].end <= s->stream_off) {
+        s->boundary = s->ends[s->ends_head].end;
+        s->pending_records -= s->ends[s->ends_head].n;
+        s->ends_head = (s->ends_head + 1) % s->ends_cap;
+        s->n_ends--;
     }
+}
+
+static void push_end(trkd_sink_t *s, uint64_t end)
+{
+    s->pending_records++;
+    if (s->n_ends == s->ends_cap) {
+        /* Full (tiny records): move the newest end instead of forgetting the oldest, so the
+         * boundary keeps following the write position closely. */
+        struct trkd_sink_end *e = &s->ends[(s->ends_head + s->n_ends - 1) % s->ends_cap];
+        e->end = end;
+        e->n++;
+        return;
+    }
+    s->ends[(s->ends_head + s->n_ends) % s->ends_cap].end = end;
+    s->ends[(s->ends_head + s->n_ends) % s->ends_cap].n = 1;
+    s->n_ends++;
 }
 
 static void stop(trkd_sink_t *s, int err)
 {
     /* Records not completely out; the one cut in the middle counts too. */
-    uint64_t lost = s->n_ends;
+    uint64_t lost = s->pending_records;
 
     s->st.stop_errno = err != 0 ? err : EIO;
     if (s->regular && s->stream_off > s->boundary && ftruncate(s->fd, (off_t)s->boundary) == 0) {
@@ -131,8 +154,10 @@ static void stop(trkd_sink_t *s, int err)
         trkd_pub_logf(&s->log, LOG_ERR, "%s: write failed (%s); output stopped", s->name,
                       strerror(s->st.stop_errno));
     }
-    s->st.dropped += lost;
+    s->st.lost += lost;
     s->n_ends = 0;
+    s->ends_head = 0;
+    s->pending_records = 0;
     s->off = s->len = 0;
 }
 
@@ -205,12 +230,7 @@ trk_status_t trkd_sink_write(trkd_sink_t *s, const void *rec, size_t len)
     memcpy(s->buf + s->len, rec, len);
     s->len += len;
     s->st.records++;
-    if (s->n_ends == sizeof s->pending_ends / sizeof s->pending_ends[0]) {
-        /* Forget the oldest end: the boundary then lags a little, but stays a boundary. */
-        memmove(s->pending_ends, s->pending_ends + 1, (s->n_ends - 1) * sizeof s->pending_ends[0]);
-        s->n_ends--;
-    }
-    s->pending_ends[s->n_ends++] = s->stream_off + (s->len - s->off);
+    push_end(s, s->stream_off + (s->len - s->off));
     /* Files we created are written in batches (a quarter buffer, or trkd_sink_flush() by the
      * caller's clock); streams get every record at once (`trackd | jq` sees each line). */
     if (!s->owns_fd || !s->regular || s->len - s->off >= s->cap / 4)
@@ -270,10 +290,10 @@ int trkd_sink_close(trkd_sink_t *s, int wait_ms)
     }
     if (s->len > s->off) {
         s->st.unwritten = s->len - s->off;
-        s->st.dropped += s->n_ends;
-        trkd_pub_logf(&s->log, LOG_WARNING, "%s: %" PRIu64 " bytes (%u records) not written at exit: "
-                      "the consumer did not read within %d ms", s->name, s->st.unwritten, s->n_ends,
-                      wait_ms);
+        s->st.lost += s->pending_records;
+        trkd_pub_logf(&s->log, LOG_WARNING, "%s: %" PRIu64 " bytes (%" PRIu64 " records) not written at "
+                      "exit: the consumer did not read within %d ms", s->name, s->st.unwritten,
+                      s->pending_records, wait_ms);
         rc = -1;
     }
     if (s->drops_unlogged > 0)
@@ -287,7 +307,9 @@ int trkd_sink_close(trkd_sink_t *s, int wait_ms)
     }
     s->fd = -1;
     free(s->buf);
+    free(s->ends);
     s->buf = NULL;
+    s->ends = NULL;
     s->off = s->len = 0;
     return rc;
 }

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <syslog.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "json.h"
@@ -221,6 +222,48 @@ static int flush(client_t *c)
     memmove(c->buf, c->buf + off, c->len - off);
     c->len -= off;
     return 0;
+}
+
+static int64_t mono_ms(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+size_t trkd_sock_drain_wait(trkd_sock_t *s, int wait_ms)
+{
+    int64_t end = mono_ms() + (wait_ms > 0 ? wait_ms : 0);
+    size_t left = 0, i;
+
+    if (s == NULL)
+        return 0;
+    for (;;) {
+        struct pollfd p[64];
+        size_t n = 0;
+        int64_t now = mono_ms();
+
+        for (i = 0; i < s->max_clients && n < 64; i++)
+            if (s->clients[i].fd >= 0 && s->clients[i].len > 0) {
+                p[n].fd = s->clients[i].fd;
+                p[n].events = POLLOUT;
+                p[n++].revents = 0;
+            }
+        if (n == 0 || now >= end)
+            break;
+        if (poll(p, (nfds_t)n, (int)(end - now > 100 ? 100 : end - now)) > 0)
+            for (i = 0; i < s->max_clients; i++)
+                if (s->clients[i].fd >= 0 && s->clients[i].len > 0 && flush(&s->clients[i]) != 0)
+                    drop(s, &s->clients[i], "write error");
+    }
+    for (i = 0; i < s->max_clients; i++)
+        if (s->clients[i].fd >= 0 && s->clients[i].len > 0) {
+            trkd_pub_logf(&s->log, LOG_WARNING, "socket: client %d: %zu bytes not delivered at exit",
+                          s->clients[i].fd, s->clients[i].len);
+            left += s->clients[i].len;
+        }
+    return left;
 }
 
 void trkd_sock_close(trkd_sock_t *s)

@@ -75,6 +75,15 @@ typedef struct trkd_sock trkd_sock_t;
 trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out);
 
 /**
+ * @brief At shutdown: give the clients at most @p wait_ms to take what is buffered for them
+ *        (a client that reads keeps every line up to the last; a stalled one costs the bound).
+ * @param s the publisher; NULL is ignored.
+ * @param wait_ms the bound.
+ * @return bytes still undelivered when the time ran out (logged per client).
+ */
+size_t trkd_sock_drain_wait(trkd_sock_t *s, int wait_ms);
+
+/**
  * @brief Disconnect all clients, close the listeners, remove the unix socket file.
  * @param s the publisher; NULL is ignored.
  */

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "budget.h"
 #include "log.h"
 #include "stats.h"
 
@@ -304,6 +305,18 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     }
     if (!cfg->site[0])
         trkd_log(TRKD_LOG_INFO, "no site configured: aggregating only, no positions");
+    {
+        /* In --check-config (the unit's ExecStartPre) and at every start: settings whose
+         * memory could exceed the ceiling are refused, not discovered by the OOM killer. */
+        trkd_budget_t b;
+        trkd_budget_compute(cfg, a->track.tracker_size, &b);
+        if (trkd_budget_check(cfg, &b, err, sizeof err) != 0) {
+            trkd_log(TRKD_LOG_ERROR, "%s", err);
+            return TRK_E_CONFIG;
+        }
+        trkd_log(TRKD_LOG_DEBUG, "memory bound %.1f MiB of memory_max %u MiB", (double)b.total / 1048576.0,
+                 cfg->memory_max_mb);
+    }
     if (!outputs)
         return TRK_OK;
     if (trkd_emit_open(&a->emit, cfg) != TRK_OK)

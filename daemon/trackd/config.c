@@ -40,6 +40,7 @@ void trkd_config_defaults(trkd_config_t *c)
     c->body_comp_db = TRK_BODY_DEFAULT_COMP_DB;
     c->out_stdout = 1;
     c->out_stdout_buf = 1048576;
+    c->memory_max_mb = 512;
     c->out_exit_wait_ms = 1000;
     c->out_rt = 1;
     c->out_smoothed = 1;
@@ -600,7 +601,8 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
 static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *root)
 {
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
-                                       "silence_timeout", "tracker", "output", "record", "learning", NULL};
+                                       "silence_timeout", "tracker", "output", "record", "learning",
+                                       "memory_max", NULL};
     static const char *const akeys[] = {"window", "grace", "duplicate_horizon", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
     static const char *const lkeys[] = {"level", NULL};
@@ -657,8 +659,10 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
             return st;
         c->max_unknown = (unsigned)v;
     }
-    if ((st = prv_range(cx, root, "silence_timeout", 1.0, 86400.0, &c->timeout_s)) != TRK_OK)
+    if ((st = prv_range(cx, root, "silence_timeout", 1.0, 86400.0, &c->timeout_s)) != TRK_OK ||
+        (st = trkd_get_int(cx, root, "memory_max", 0, 16, 1048576, c->memory_max_mb, &v)) != TRK_OK)
         return st;
+    c->memory_max_mb = (unsigned)v;
     if ((n = trkd_map_get(root, "tracker")) && !trkd_is_null(n))
         if ((st = prv_tracker(cx, c, n)) != TRK_OK)
             return st;

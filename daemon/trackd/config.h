@@ -87,6 +87,7 @@ typedef struct trkd_config {
     char pcap[TRKD_PATH_MAX];     /**< pcapng export of every decoded frame, "" = none */
     char command[1024];           /**< the command line (main.c), for a recording's header */
     int log_level;                /**< trkd_log_level_t */
+    unsigned memory_max_mb;       /**< refuse settings needing more (budget.h) [MiB] */
     /* publishers beyond stdout (daemon/publish) */
     char sock_path[TRKD_PATH_MAX];
     int sock_tcp_port;            /**< 0 = off */

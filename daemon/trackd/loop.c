@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "log.h"
+#include "notify.h"
 
 /** Poll entries reserved for the publishers (socket listeners and clients, MQTT). */
 #define TRKD_PUB_MAX_FDS 72
@@ -137,6 +138,7 @@ static int prv_wait_for_reader(trkd_app_t *a)
         n = 1 + trkd_emit_pollfds(&a->emit, fds + 1, TRKD_PUB_MAX_FDS);
         if (poll(fds, (nfds_t)n, 1000) < 0 && errno != EINTR)
             return 0;
+        trkd_notify_watchdog();
         if (fds[0].revents)
             prv_drain_pipe();
         trkd_emit_handle(&a->emit, fds, n);
@@ -162,8 +164,10 @@ static trkd_loop_result_t prv_fast(trkd_app_t *a)
         trkd_app_advance(a, a->rec->t_us);
         prv_dispatch(a, a->rec);
         /* No poll() on a virtual clock: let the publishers flush and accept now and then. */
-        if (++n_recs % 256 == 0)
+        if (++n_recs % 256 == 0) {
             trkd_emit_handle(&a->emit, NULL, 0);
+            trkd_notify_watchdog();
+        }
     }
     trkd_emit_handle(&a->emit, NULL, 0);
     if (r < 0)
@@ -294,12 +298,19 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
         /* A learning worker has no descriptor to wake poll(): look at it every second. */
         if (trkd_track_learn_busy(&a->track) && (timeout < 0 || timeout > 1000))
             timeout = 1000;
+        /* The watchdog must hear from the loop in time, also when nothing happens. */
+        {
+            int64_t wd = trkd_notify_watchdog_period_us();
+            if (wd > 0 && (timeout < 0 || timeout > wd / 1000))
+                timeout = (int)(wd / 1000);
+        }
         n_own = n;
         n += (nfds_t)trkd_emit_pollfds(&a->emit, fds + n, TRKD_PUB_MAX_FDS);
         if (poll(fds, n, timeout) < 0 && errno != EINTR) {
             trkd_log(TRKD_LOG_ERROR, "poll: %s", strerror(errno));
             return TRKD_LOOP_ERROR;
         }
+        trkd_notify_watchdog();
         trkd_app_advance(a, trkd_wall_us());
         if (fds[0].revents)
             prv_drain_pipe();

@@ -8,6 +8,7 @@
 #include "config.h"
 #include "log.h"
 #include "loop.h"
+#include "notify.h"
 #include "source.h"
 
 #ifndef TRKD_RELEASE
@@ -239,6 +240,7 @@ int main(int argc, char **argv)
     }
     trkd_log(TRKD_LOG_INFO, "trackd %s started: %u sources, %u entities", TRKD_RELEASE, app->n_sources, cfg->n_entities);
     trkd_app_open_sources(app);
+    (void)trkd_notify("READY=1");
     for (;;) {
         trkd_loop_result_t r = trkd_loop_run(app);
         if (r == TRKD_LOOP_RELOAD) {
@@ -246,6 +248,7 @@ int main(int argc, char **argv)
             trkd_app_t *na = calloc(1, sizeof *na);
             int ok;
             trkd_log(TRKD_LOG_INFO, "SIGHUP: reloading %s", o.config);
+            (void)trkd_notify("RELOADING=1");
             /* Validate as --check-config does (site, capture header) before touching the
              * running set. */
             ok = nc && na && prv_load(&o, nc) == 0;
@@ -257,6 +260,7 @@ int main(int argc, char **argv)
             }
             if (!ok) {
                 trkd_log(TRKD_LOG_ERROR, "reload failed; keeping the running configuration");
+                (void)trkd_notify("READY=1");
                 free(nc);
                 free(na);
                 continue;
@@ -278,6 +282,7 @@ int main(int argc, char **argv)
                     break;
                 }
                 trkd_app_open_sources(app);
+                (void)trkd_notify("READY=1");
                 continue;
             }
             trkd_config_free(cfg);
@@ -287,12 +292,14 @@ int main(int argc, char **argv)
             cfg = nc;
             trkd_log(TRKD_LOG_INFO, "configuration reloaded: %u sources, %u entities", app->n_sources, cfg->n_entities);
             trkd_app_open_sources(app);
+            (void)trkd_notify("READY=1");
             continue;
         }
         if (r == TRKD_LOOP_ERROR)
             rc = EXIT_RUNTIME;
         if (r == TRKD_LOOP_STOP)
             trkd_log(TRKD_LOG_INFO, "stopping: flushing smoothed positions");
+        (void)trkd_notify("STOPPING=1");
         trkd_app_finish(app);
         break;
     }

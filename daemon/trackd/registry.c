@@ -133,9 +133,29 @@ trk_status_t trkd_tagkey_parse(const char *s, trkd_tagkey_t *key)
 
 static void prv_entity_clear(trkd_entity_t *e)
 {
+    if (!e->st)
+        return;
     for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
-        trkd_aggwin_reset(&e->win[w], TRKD_WIN_NONE);
-    memset(e->dedup, 0, sizeof e->dedup);
+        trkd_aggwin_reset(&e->st->win[w], TRKD_WIN_NONE);
+    memset(e->st->dedup, 0, sizeof e->st->dedup);
+}
+
+static size_t prv_hash_cap(size_t n_keys)
+{
+    size_t cap = 16;
+
+    while (cap < 2 * n_keys + 2)
+        cap *= 2;
+    return cap;
+}
+
+size_t trkd_registry_mem(unsigned n_entities, unsigned n_tags, int track_unknown, unsigned max_unknown)
+{
+    size_t n_ent = (size_t)n_entities + (track_unknown ? max_unknown : 0);
+
+    return n_ent * (sizeof(trkd_entity_t) + sizeof(trkd_entstate_t)) +
+           prv_hash_cap(n_tags + n_ent - n_entities) * sizeof(((trkd_registry_t *)0)->hash[0]) +
+           n_entities * sizeof(trkd_entity_cfg_t);
 }
 
 void trkd_registry_set_tag_fn(trkd_registry_t *r, trkd_tag_fn on_tag)
@@ -182,7 +202,7 @@ static void prv_periodic(trkd_registry_t *r, int64_t now_us)
         if (!e->active || now_us - e->last_heard_us < r->cfg.timeout_us)
             continue;
         for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
-            open |= e->win[w].k != TRKD_WIN_NONE;
+            open |= e->st->win[w].k != TRKD_WIN_NONE;
         if (!open)
             prv_drop(r, e);
     }
@@ -191,7 +211,7 @@ static void prv_periodic(trkd_registry_t *r, int64_t now_us)
 trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
                                 trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user)
 {
-    size_t n_keys = 0, cap = 16;
+    size_t n_keys = 0, cap;
 
     if (!r || !cfg || cfg->window_us <= 0 || cfg->grace_us < 0 ||
         cfg->grace_us >= (TRKD_AGG_NWIN - 1) * cfg->window_us || cfg->timeout_us <= 0 ||
@@ -210,13 +230,13 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
         n_keys += cfg->entities[i].n_tags;
     }
     n_keys += r->n_ent - cfg->n_entities;
-    while (cap < 2 * n_keys + 2)
-        cap *= 2;
+    cap = prv_hash_cap(n_keys);
     r->hash = calloc(cap, sizeof *r->hash);
     r->hash_mask = cap - 1;
     r->ent = calloc(r->n_ent ? r->n_ent : 1, sizeof *r->ent);
     r->ecfg = calloc(cfg->n_entities ? cfg->n_entities : 1, sizeof *r->ecfg);
-    if (!r->hash || !r->ent || !r->ecfg) {
+    r->states = calloc(cfg->n_entities ? cfg->n_entities : 1, sizeof *r->states);
+    if (!r->hash || !r->ent || !r->ecfg || !r->states) {
         trkd_registry_free(r);
         return TRK_E_NOMEM;
     }
@@ -226,8 +246,9 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
     for (unsigned i = 0; i < r->n_ent; i++) {
         trkd_entity_t *e = &r->ent[i];
         e->id = i;
-        prv_entity_clear(e);
         if (i < cfg->n_entities) {
+            e->st = &r->states[i];
+            prv_entity_clear(e);
             const trkd_entity_cfg_t *c = &cfg->entities[i];
             e->configured = 1;
             snprintf(e->name, sizeof e->name, "%s", c->name);
@@ -251,12 +272,21 @@ void trkd_registry_free(trkd_registry_t *r)
 {
     if (!r)
         return;
+    for (unsigned i = r->cfg.n_entities; r->ent && i < r->n_ent; i++)
+        free(r->ent[i].st);
+    while (r->free_states) {
+        trkd_entstate_t *n = r->free_states->next_free;
+        free(r->free_states);
+        r->free_states = n;
+    }
     free(r->hash);
     free(r->ent);
     free(r->ecfg);
+    free(r->states);
     r->hash = NULL;
     r->ent = NULL;
     r->ecfg = NULL;
+    r->states = NULL;
 }
 
 trkd_entity_t *trkd_registry_lookup(trkd_registry_t *r, trkd_tagkey_t key, unsigned *slot)
@@ -269,12 +299,34 @@ trkd_entity_t *trkd_registry_lookup(trkd_registry_t *r, trkd_tagkey_t key, unsig
     return &r->ent[s->ent];
 }
 
+/* A window state for a new unknown-tag entity: a given-back one, else a new one (at most
+ * max_unknown exist, as there are at most that many unknown-tag entities). */
+static trkd_entstate_t *prv_take_state(trkd_registry_t *r)
+{
+    trkd_entstate_t *st = r->free_states;
+
+    if (st) {
+        r->free_states = st->next_free;
+        return st;
+    }
+    st = malloc(sizeof *st);
+    if (st)
+        r->n_unknown_states++;
+    return st;
+}
+
 static trkd_entity_t *prv_new_unknown(trkd_registry_t *r, trkd_tagkey_t key)
 {
     char tag[32];
+    /* A flood of new tag ids meets a full table here at once, not after a scan of it. */
+    if (r->n_unknown >= r->n_ent - r->cfg.n_entities)
+        return NULL;
     for (unsigned i = r->cfg.n_entities; i < r->n_ent; i++) {
         trkd_entity_t *e = &r->ent[i];
         if (e->n_tags == 0) {
+            e->st = prv_take_state(r);
+            if (!e->st)
+                return NULL; /* out of memory: counted as over the limit */
             e->n_tags = 1;
             e->keys[0] = key;
             e->body[0][0] = '\0';
@@ -318,11 +370,11 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
         }
         slot = 0;
     }
-    if (has_seq && trkd_dedup_check(&e->dedup[slot], ap, seq, t_us, r->cfg.dedup_us)) {
+    if (has_seq && trkd_dedup_check(&e->st->dedup[slot], ap, seq, t_us, r->cfg.dedup_us)) {
         r->stats.duplicate++;
         return TRKD_FRAME_DUPLICATE;
     }
-    w = &e->win[(size_t)(((k % TRKD_AGG_NWIN) + TRKD_AGG_NWIN) % TRKD_AGG_NWIN)];
+    w = &e->st->win[(size_t)(((k % TRKD_AGG_NWIN) + TRKD_AGG_NWIN) % TRKD_AGG_NWIN)];
     if (w->k != k) {
         /* The slot can only hold an older window already closed by advance(): the grace
          * bound in init() guarantees windows k - NWIN + 1 .. k-1 are the only open ones. */
@@ -366,8 +418,8 @@ static int64_t prv_min_open(const trkd_registry_t *r)
         if (!e->active)
             continue;
         for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
-            if (e->win[w].k != TRKD_WIN_NONE && (kmin == TRKD_WIN_NONE || e->win[w].k < kmin))
-                kmin = e->win[w].k;
+            if (e->st->win[w].k != TRKD_WIN_NONE && (kmin == TRKD_WIN_NONE || e->st->win[w].k < kmin))
+                kmin = e->st->win[w].k;
     }
     return kmin;
 }
@@ -391,8 +443,8 @@ static void prv_close_until(trkd_registry_t *r, int64_t now_us, int all)
             if (!e->active)
                 continue;
             for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
-                if (e->win[w].k == k)
-                    prv_close(r, e, &e->win[w]);
+                if (e->st->win[w].k == k)
+                    prv_close(r, e, &e->st->win[w]);
         }
     }
 }
@@ -409,6 +461,9 @@ static void prv_drop(trkd_registry_t *r, trkd_entity_t *e)
         prv_remove(r, e->keys[0]);
         e->n_tags = 0;
         e->name[0] = '\0';
+        e->st->next_free = r->free_states;
+        r->free_states = e->st;
+        e->st = NULL;
         r->n_unknown--;
     }
 }

@@ -11,7 +11,13 @@
  * heard for the silence timeout is dropped (drop callback: the tracking glue flushes and
  * frees its tracker); an unknown-tag entity also gives its slot back.
  *
- * All memory is allocated by trkd_registry_init(); nothing grows afterwards.
+ * Memory: trkd_registry_init() allocates the entity table (about 300 bytes per configured
+ * entity and per unknown-tag slot, plus 2 hash entries of 24 bytes per tag) and the window
+ * state of the configured entities. The window state (trkd_entstate_t, about 18 KiB: window
+ * sums for 4 tags x 32 APs x 4 windows and the duplicate filter) of an unknown-tag entity is
+ * taken when the tag is first heard and given back to a free list when it is dropped, so an
+ * idle `unknown_tags.max` of 100 000 costs about 35 MB, not 1.8 GB; at most max_unknown
+ * states exist at once (trkd_registry_mem() is the bound --check-config compares).
  */
 #ifndef TRKD_REGISTRY_H
 #define TRKD_REGISTRY_H
@@ -55,6 +61,13 @@ typedef struct trkd_registry_cfg {
     const trkd_entity_cfg_t *entities; /**< copied by init */
 } trkd_registry_cfg_t;
 
+/** The bulk of an entity's memory: its open windows and its tags' duplicate filters. */
+typedef struct trkd_entstate {
+    trkd_dedup_t dedup[TRK_MAX_TAGS];
+    trkd_aggwin_t win[TRKD_AGG_NWIN];
+    struct trkd_entstate *next_free;     /**< on the registry's free list */
+} trkd_entstate_t;
+
 typedef struct trkd_entity {
     uint32_t id;            /**< index in the registry */
     char name[TRKD_REG_NAME_MAX];
@@ -64,10 +77,10 @@ typedef struct trkd_entity {
     trkd_tagkey_t keys[TRK_MAX_TAGS];
     char body[TRK_MAX_TAGS][TRKD_BODY_MAX];
     float offset_db[TRK_MAX_TAGS];
-    trkd_dedup_t dedup[TRK_MAX_TAGS];
     int64_t tag_seen_us[TRK_MAX_TAGS];   /**< last time each tag was heard, 0 = never */
     uint8_t tag_state[TRK_MAX_TAGS];     /**< trkd_tag_state_t last reported, TRKD_TAG_UNREPORTED before */
-    trkd_aggwin_t win[TRKD_AGG_NWIN];
+    struct trkd_entstate *st;            /**< window sums and duplicate filter; NULL for a
+                                              free unknown-tag slot */
     int64_t last_heard_us;
     void *track;            /**< owned by the tracking glue */
 } trkd_entity_t;
@@ -99,6 +112,9 @@ typedef struct trkd_registry {
     trkd_entity_t *ent;
     unsigned n_ent;         /**< configured + max_unknown */
     unsigned n_unknown;     /**< unknown-tag entities in use */
+    trkd_entstate_t *states;     /**< the configured entities' window states */
+    trkd_entstate_t *free_states; /**< unknown-tag states given back, for reuse */
+    size_t n_unknown_states;     /**< unknown-tag states allocated (<= max_unknown) */
     struct trkd_slot { trkd_tagkey_t key; uint32_t ent; uint8_t tag; uint8_t used; } *hash;
     size_t hash_mask;
     trkd_meas_fn on_meas;
@@ -129,6 +145,12 @@ typedef enum trkd_frame_result {
  */
 trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
                                 trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user);
+
+/**
+ * @brief The most memory a registry with these settings can use [bytes]: tables at start,
+ *        plus a window state for every configured entity and every unknown-tag slot.
+ */
+size_t trkd_registry_mem(unsigned n_entities, unsigned n_tags, int track_unknown, unsigned max_unknown);
 
 /** @brief Sets the tag status callback (optional). */
 void trkd_registry_set_tag_fn(trkd_registry_t *r, trkd_tag_fn on_tag);

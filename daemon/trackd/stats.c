@@ -34,8 +34,8 @@ static void sink_json(cJSON *parent, const char *key, const trkd_sink_stats_t *s
     if (o == NULL)
         return;
     {
-        static const char *const k[] = {"records", "bytes", "dropped", "unwritten"};
-        const uint64_t v[] = {st->records, st->bytes, st->dropped, st->unwritten};
+        static const char *const k[] = {"records", "dropped", "lost", "bytes", "unwritten"};
+        const uint64_t v[] = {st->records, st->dropped, st->lost, st->bytes, st->unwritten};
         nums(o, k, v, sizeof v / sizeof v[0]);
     }
     cJSON_AddBoolToObject(o, "running", on);
@@ -125,9 +125,9 @@ size_t trkd_stats_sock_fn(void *user, char *buf, size_t cap)
 
 static void prv_log_sink(const char *name, const trkd_sink_stats_t *st)
 {
-    trkd_log(TRKD_LOG_INFO, "%s: %" PRIu64 " records, %" PRIu64 " bytes written, %" PRIu64 " dropped, %"
-             PRIu64 " bytes unwritten%s%s", name, st->records, st->bytes, st->dropped, st->unwritten,
-             st->stop_errno ? "; stopped: " : "", st->stop_errno ? strerror(st->stop_errno) : "");
+    trkd_log(TRKD_LOG_INFO, "%s: %" PRIu64 " records, %" PRIu64 " dropped (buffer full or stopped), %" PRIu64
+             " lost (write error); %" PRIu64 " bytes written%s%s", name, st->records, st->dropped, st->lost,
+             st->bytes, st->stop_errno ? "; stopped: " : "", st->stop_errno ? strerror(st->stop_errno) : "");
 }
 
 void trkd_stats_log_outputs(const trkd_app_t *a)

@@ -113,7 +113,9 @@ static void test_reader_gone_stops(void **state)
     assert_int_equal(s.st.stop_errno, EPIPE);
     assert_false(trkd_sink_running(&s));
     assert_int_equal(trkd_sink_write(&s, line, sizeof line), TRK_E_IO);
-    assert_int_equal(s.st.dropped, 2);
+    assert_int_equal(s.st.records, 1); /* taken, then lost to the error */
+    assert_int_equal(s.st.lost, 1);
+    assert_int_equal(s.st.dropped, 1); /* refused: the sink had stopped */
     assert_int_equal(trkd_sink_close(&s, 0), -1);
 }
 
@@ -150,6 +152,19 @@ static void test_file_size_limit_ends_on_record(void **state)
     assert_int_equal(sb.st_size % (off_t)sizeof rec, 0);
     assert_int_equal(sb.st_size, 33 * (off_t)sizeof rec); /* 9900 of 10000 bytes */
     (void)trkd_sink_close(&s, 0);
+
+    /* A batch of many records written at once and cut in its middle: still whole records. */
+    assert_int_equal(trkd_sink_create(&s, path, "record", 0, &LOG), TRK_OK);
+    for (i = 0; i < 100; i++)
+        assert_int_equal(trkd_sink_write(&s, rec, sizeof rec), TRK_OK); /* batched, not written yet */
+    assert_int_equal(stat(path, &sb), 0);
+    assert_int_equal(sb.st_size, 0);
+    assert_int_equal(trkd_sink_flush(&s), -1);
+    assert_int_equal(s.st.stop_errno, EFBIG);
+    assert_int_equal(stat(path, &sb), 0);
+    assert_int_equal(sb.st_size, 33 * (off_t)sizeof rec);
+    assert_int_equal(s.st.lost, 100 - 33);
+    (void)trkd_sink_close(&s, 0);
     assert_int_equal(setrlimit(RLIMIT_FSIZE, &old), 0);
     unlink(path);
 }
@@ -175,6 +190,7 @@ static void test_close_is_bounded(void **state)
     dt = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9;
     assert_true(dt < 5.0); /* generous: the bound is 0.3 s */
     assert_true(s.st.unwritten > 0);
+    assert_true(s.st.lost > 0 && s.st.lost <= s.st.records);
     close(p[0]);
 }
 

@@ -58,3 +58,9 @@ if(TARGET track-learn AND TARGET track-site)
             $<TARGET_FILE:track-site> $<TARGET_FILE:track-learn> ${TRKD_TEST_SITE}
             ${CMAKE_CURRENT_BINARY_DIR}/learn)
 endif()
+# The fault suite (issue 17): stalled readers, write errors, ulimit -f, disk full, truncated
+# captures, floods, unplug/replug, watchdog, broker kill and hang (tests/trackd/faults.py).
+add_test(NAME trackd_faults
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults.py "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:trkd-gen-capture>)
+set_tests_properties(trackd_faults PROPERTIES TIMEOUT 600)
