@@ -75,6 +75,7 @@ unknown_tags:
   max: 16
 
 silence_timeout: 30            # seconds without a frame before an entity's tracker is dropped
+memory_max: 512                # MiB: --check-config refuses settings that could need more (docs/config.md "Memory")
 
 tracker:
   max_paths: 100               # MP, paths kept per update
@@ -92,6 +93,8 @@ output:
   stdout: true                 # JSON lines on standard output (docs/output-format.md)
   kinds: [rt, smoothed]        # which positions are published
   measurements: false          # also MEASUREMENT objects (debugging)
+  stdout_buffer: 1048576       # bytes waiting for a slow stdout reader; when full, new lines are dropped (counted)
+  exit_wait: 1                 # seconds each output may wait for a slow reader at SIGTERM
   # pcap: /var/lib/trackd/frames.pcapng   # every decoded frame as pcapng (Wireshark); --pcap
   socket:
     path: /run/trackd/trackd.sock   # gpsd-style JSON stream with a VERSION banner
@@ -113,10 +116,11 @@ output:
   #   node_id: trackd          # gateway id in discovery topics and unique ids (A-Z a-z 0-9 _ -)
   #   client_id: trackd-trackd # MQTT client id, default trackd-<node_id>; unique per broker
   #   qos: 0                   # QoS of state, attributes and tag messages (0 or 1)
-  #   keepalive: 60            # seconds (5..65535)
-  #   queue_max: 256           # messages held while the broker is away (oldest dropped)
+  #   keepalive: 15            # seconds (5..65535); a hung broker is noticed within 1.5 x this
+  #   persistent: false        # true: persistent session, unacknowledged QoS 1 messages are resent
+  #   queue_max: 256           # messages held while the broker is away (newest per topic; oldest dropped)
   #   backoff_min: 1           # seconds before the first reconnect attempt ...
-  #   backoff_max: 60          # ... doubling up to this
+  #   backoff_max: 15          # ... doubling up to this (each wait jittered to [d/2, d])
 
 # Record every byte read into a capture file (docs/capture-format.md), for replay later.
 # record: /var/lib/trackd/session.trkcap

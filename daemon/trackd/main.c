@@ -67,7 +67,8 @@ static void prv_usage(FILE *f)
             "Indoor location tracking gateway: reads sniffer reports from serial ports, CAN and\n"
             "captures, tracks every configured entity, publishes positions (JSON lines on stdout).\n\n"
             "  -c, --config FILE    configuration file (default " TRKD_DEFAULT_CONFIG ")\n"
-            "      --check-config   validate the configuration, the site file and exit\n"
+            "      --check-config   validate the configuration, the site file and the memory bound\n"
+            "                       (memory_max), then exit\n"
             "  -r, --replay FILE    replay a capture (trk-capture) instead of the configured sources\n"
             "      --speed S        replay speed: fast (virtual clock, default), real, or a factor\n"
             "      --record FILE    record every byte read into a capture file\n"
@@ -80,8 +81,11 @@ static void prv_usage(FILE *f)
             "      --list-adapters  list the adapters (sniffer protocols)\n"
             "  -V, --version        print the version\n"
             "  -h, --help           this help\n\n"
-            "Signals: SIGHUP reloads the configuration; SIGUSR1 logs the counters; SIGTERM/SIGINT\n"
-            "flush the smoothed output and exit 0. "
+            "Signals: SIGHUP reloads the configuration; SIGUSR1 logs the counters (inputs, losses,\n"
+            "outputs); SIGTERM/SIGINT flush the smoothed output and exit 0, waiting at most\n"
+            "output.exit_wait per slow reader. No output blocks trackd: each has a bounded buffer\n"
+            "(stdout: new lines are dropped and counted when it is full). Socket clients may send\n"
+            "STATS for the counters. "
             "Exit status: 0 ok, 1 configuration error, 2 usage, 3 runtime error.\n");
 }
 
