@@ -31,3 +31,18 @@ foreach(t IN LISTS TRKA_FUZZ_TARGETS)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${t} PRIVATE trka_fuzz_lib trk_fuzz_lib)
 endforeach()
+
+# The daemon's readers (fuzz/targets.cmake TRKD_FUZZ_TARGETS), compiled from their sources
+# with the same instrumentation; the config reader needs libyaml.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZ_YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+foreach(t IN LISTS TRKD_FUZZ_TARGETS)
+  trkd_fuzz_sources(${t} _src)
+  add_executable(fuzz_${t} ${_src})
+  target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/daemon/trackd
+    ${PROJECT_SOURCE_DIR}/daemon/common ${PROJECT_SOURCE_DIR}/daemon/capture ${PROJECT_SOURCE_DIR}/daemon/publish)
+  target_compile_definitions(fuzz_${t} PRIVATE _POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined -g)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${t} PRIVATE trka_fuzz_lib trk_fuzz_lib PkgConfig::FUZZ_YAML m)
+endforeach()

@@ -675,17 +675,12 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     return TRK_OK;
 }
 
-trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, size_t errlen)
+/* Both entry points end here: the document, over the defaults, then the cross checks. */
+static trk_status_t prv_from_doc(trkd_config_t *c, trkd_doc_t *doc, char *err, size_t errlen)
 {
-    trkd_doc_t *doc = NULL;
     trkd_ctx_t cx;
     trk_status_t st;
 
-    trkd_config_defaults(c);
-    snprintf(c->path, sizeof c->path, "%s", path);
-    st = trkd_doc_load(path, &doc, err, errlen);
-    if (st != TRK_OK)
-        return st;
     cx.doc = doc;
     cx.err = err;
     cx.errlen = errlen;
@@ -694,6 +689,29 @@ trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, siz
     if (st != TRK_OK)
         return TRK_E_CONFIG;
     return trkd_config_check(c, err, errlen);
+}
+
+trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, size_t errlen)
+{
+    trkd_doc_t *doc = NULL;
+    trk_status_t st;
+
+    trkd_config_defaults(c);
+    snprintf(c->path, sizeof c->path, "%s", path);
+    st = trkd_doc_load(path, &doc, err, errlen);
+    return st != TRK_OK ? st : prv_from_doc(c, doc, err, errlen);
+}
+
+trk_status_t trkd_config_parse(trkd_config_t *c, const char *name, const char *data, size_t len, char *err,
+                               size_t errlen)
+{
+    trkd_doc_t *doc = NULL;
+    trk_status_t st;
+
+    trkd_config_defaults(c);
+    snprintf(c->path, sizeof c->path, "%s", name);
+    st = trkd_doc_parse(name, data, len, &doc, err, errlen);
+    return st != TRK_OK ? st : prv_from_doc(c, doc, err, errlen);
 }
 
 trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)

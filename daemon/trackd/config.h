@@ -126,6 +126,13 @@ void trkd_config_defaults(trkd_config_t *c);
  */
 trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, size_t errlen);
 
+/**
+ * @brief The same from memory (the fuzz target; relative paths are relative to the
+ *        directory part of @p name). @param name used in messages. @return as above.
+ */
+trk_status_t trkd_config_parse(trkd_config_t *c, const char *name, const char *data, size_t len, char *err,
+                               size_t errlen);
+
 /** @brief Checks cross-field rules (also after command-line overrides). Same errors. */
 trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen);
 

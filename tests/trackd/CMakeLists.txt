@@ -64,3 +64,16 @@ add_test(NAME trackd_faults
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults.py "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:trkd-gen-capture>)
 set_tests_properties(trackd_faults PROPERTIES TIMEOUT 600)
+
+# Corpus replay of the daemon's fuzz targets (fuzz/targets.cmake): every seed and its
+# prefixes through the same LLVMFuzzerTestOneInput, with the sanitizers of this build.
+include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
+foreach(t IN LISTS TRKD_FUZZ_TARGETS)
+  trkd_fuzz_sources(${t} _src)
+  list(GET _src 0 _main)
+  add_executable(fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/replay.c ${_main})
+  trk_host_target(fuzz_replay_${t})
+  target_link_libraries(fuzz_replay_${t} PRIVATE trkd_core)
+  add_test(NAME trackd_fuzz_replay_${t}
+           COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+endforeach()
