@@ -4,7 +4,9 @@
 #                 Cortex-M4 size, pytest
 #   make bench    benchmarks (tables of numbers, callgrind instruction counts)
 #   make eval     the evaluation study (seed ch. 2/3 tables and figures into docs/eval/)
-#   make fuzz     libFuzzer (clang) on every adapter for FUZZ_SECONDS each (default 30)
+#   make fuzz     libFuzzer (clang) on every adapter and the daemon's readers for FUZZ_SECONDS
+#                 each (default 30): executions per target and a total
+#   make coverage branch coverage of the native test suite per directory (gcovr)
 #   make install  cmake --install into $(DESTDIR)$(PREFIX)
 # Variables: BUILD (native build dir), PREFIX (/usr/local), DESTDIR, JOBS.
 BUILD   ?= build
@@ -12,7 +14,7 @@ PREFIX  ?= /usr/local
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 
-.PHONY: all bootstrap bootstrap-native build demo test bench eval fuzz install clean
+.PHONY: all bootstrap bootstrap-native build demo test bench eval fuzz coverage install clean
 
 all: build
 
@@ -41,8 +43,11 @@ eval: build
 fuzz: bootstrap-native
 	@bash scripts/fuzz.sh
 
+coverage: bootstrap-native
+	@bash scripts/coverage.sh
+
 install: build
 	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
-	rm -rf $(BUILD) build-asan build-aarch64 build-armhf build-cortex-m4 out
+	rm -rf $(BUILD) build-asan build-aarch64 build-armhf build-cortex-m4 build-coverage build-fuzz out

@@ -1,6 +1,9 @@
 #include "publish.h"
 
+#include <errno.h>
 #include <stdlib.h>
+#include <string.h>
+#include <syslog.h>
 
 struct trkd_publish {
     int has_out;
@@ -25,11 +28,17 @@ trk_status_t trkd_publish_open(const trkd_publish_cfg_t *cfg, trkd_publish_t **o
     p->close_wait_ms = cfg->close_wait_ms;
     if (cfg->out != NULL) {
         st = trkd_out_open(&p->out, fileno(cfg->out), cfg->out_buf, &cfg->log);
-        if (st != TRK_OK) {
+        if (st == TRK_E_IO) {
+            /* Started with stdout closed: the other outputs still work. */
+            trkd_pub_logf(&cfg->log, LOG_WARNING, "stdout: not open (%s); no JSON lines on stdout",
+                          strerror(errno));
+            st = TRK_OK;
+        } else if (st != TRK_OK) {
             free(p);
             return st;
+        } else {
+            p->has_out = 1;
         }
-        p->has_out = 1;
     }
     if (cfg->sock != NULL) {
         trkd_sock_cfg_t sc = *cfg->sock;

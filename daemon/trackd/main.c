@@ -1,8 +1,11 @@
 /* trackd: the gateway daemon. Options, config (re)loading, the run. See trackd.8. */
+#include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "app.h"
 #include "config.h"
@@ -141,6 +144,15 @@ static int prv_load(const prv_opts_t *o, trkd_config_t *c)
     return 0;
 }
 
+/* Started with stdin, stdout or stderr closed, the next open() would take that number and
+ * JSON lines or log lines would land in a capture, a socket or the signal pipe. */
+static void prv_std_fds(void)
+{
+    for (int fd = 0; fd <= 2; fd++)
+        if (fcntl(fd, F_GETFD) < 0 && errno == EBADF && open("/dev/null", O_RDWR) != fd)
+            _exit(EXIT_RUNTIME);
+}
+
 int main(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -157,6 +169,7 @@ int main(int argc, char **argv)
     trkd_log_level_t lv;
     int ch, rc = 0;
 
+    prv_std_fds();
     memset(&o, 0, sizeof o);
     o.config = TRKD_DEFAULT_CONFIG;
     prv_command_line(argc, argv, o.command, sizeof o.command);

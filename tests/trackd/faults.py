@@ -321,6 +321,20 @@ log: {{level: info}}
         self.assertEqual(p.returncode, 0, err.decode()[-2000:])
         self.assertEqual(err.decode().count("stdout: write failed (Broken pipe); output stopped"), 1)
 
+    def test_started_with_stdout_closed(self):
+        """A closed stdout at start must not let JSON lines land in the next file opened."""
+        rec = self.path("closed.trkcap")
+        res = subprocess.run(trackd_cmd("-c", os.path.join(TESTDIR, "replay.yaml"), "--site", SITE, "--replay",
+                                        os.path.join(TESTDIR, "captures", "sensniff.trkcap"), "--record", rec),
+                             preexec_fn=lambda: os.close(1), stderr=subprocess.PIPE, timeout=60)
+        self.assertEqual(res.returncode, 0, res.stderr.decode())
+        # stdout is /dev/null then: no write goes astray into whatever took descriptor 1.
+        self.assertNotIn(b"stdout: write failed", res.stderr)
+        self.assertNotIn(b'"class"', slurp(rec))
+        again = subprocess.run(trackd_cmd("-c", os.path.join(TESTDIR, "replay.yaml"), "--site", SITE, "--replay", rec),
+                               capture_output=True, timeout=60)
+        self.assertEqual(again.returncode, 0, again.stderr.decode())
+
     def test_truncated_capture_replays_up_to_the_cut(self):
         src = os.path.join(TESTDIR, "captures", "multi.trkcap")
         text = slurp(src)
