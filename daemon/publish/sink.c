@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <syslog.h>
 #include <time.h>
@@ -23,8 +24,9 @@ static int64_t mono_ms(void)
 }
 
 /* A pipe or terminal gets a file description of its own, opened non-blocking, so that the
- * shell (or whoever shares the original one) keeps its blocking writes; a socket cannot be
- * reopened that way and is switched itself (the journal's stream socket is ours alone). */
+ * shell (or stderr, when both go to the same place) keeps blocking writes. A socket is left
+ * as it is and written with MSG_DONTWAIT: under systemd stdout and stderr are one journal
+ * stream socket, and a non-blocking stderr would lose log lines. */
 static void make_nonblocking(int fd, const struct stat *sb)
 {
     char path[64];
@@ -83,9 +85,8 @@ trk_status_t trkd_sink_init(trkd_sink_t *s, int fd, int owns_fd, const char *nam
         return TRK_E_IO;
     }
     s->regular = S_ISREG(sb.st_mode);
-    if (!s->regular && !S_ISCHR(sb.st_mode) && !S_ISBLK(sb.st_mode))
-        make_nonblocking(fd, &sb);
-    else if (S_ISCHR(sb.st_mode) && isatty(fd))
+    s->sock = S_ISSOCK(sb.st_mode);
+    if (S_ISFIFO(sb.st_mode) || (S_ISCHR(sb.st_mode) && isatty(fd)))
         make_nonblocking(fd, &sb);
     s->fd = fd;
     s->owns_fd = owns_fd;
@@ -166,7 +167,8 @@ int trkd_sink_flush(trkd_sink_t *s)
     if (s == NULL || s->fd < 0 || s->st.stop_errno != 0)
         return -1;
     while (s->off < s->len) {
-        ssize_t n = write(s->fd, s->buf + s->off, s->len - s->off);
+        ssize_t n = s->sock ? send(s->fd, s->buf + s->off, s->len - s->off, MSG_DONTWAIT | MSG_NOSIGNAL)
+                            : write(s->fd, s->buf + s->off, s->len - s->off);
         if (n > 0) {
             s->off += (size_t)n;
             s->stream_off += (uint64_t)n;

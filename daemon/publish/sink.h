@@ -50,6 +50,7 @@ typedef struct trkd_sink {
     int fd;                  /**< -1: closed */
     int owns_fd;             /**< close fd in trkd_sink_close() */
     int regular;             /**< a regular file: never polled, truncated on error */
+    int sock;                /**< a socket: written with send(MSG_DONTWAIT), left blocking */
     char name[32];           /**< in log lines: "stdout", "record", "pcap" */
     char *buf;
     size_t cap, off, len;    /**< pending bytes are buf[off .. len) */
@@ -70,9 +71,9 @@ typedef struct trkd_sink {
 } trkd_sink_t;
 
 /**
- * @brief Set up a sink on an open descriptor (made non-blocking when it is a pipe, socket
- *        or terminal; a terminal or pipe is reopened through /proc/self/fd so that the
- *        shell's own file description stays blocking).
+ * @brief Set up a sink on an open descriptor. A pipe or terminal is reopened non-blocking
+ *        through /proc/self/fd (the shell's file description, often shared with stderr,
+ *        stays blocking); a socket is written with MSG_DONTWAIT.
  * @param s the sink (caller memory).
  * @param fd the descriptor; it is replaced (dup2) when reopened.
  * @param owns_fd 1: close it in trkd_sink_close().

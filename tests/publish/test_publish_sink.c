@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -95,6 +96,39 @@ static void test_stalled_pipe_drops_newest_whole_lines(void **state)
     assert_memory_equal(got, line, sizeof line);
     assert_int_equal(trkd_sink_close(&s, 0), 0);
     fclose(r);
+}
+
+/* The descriptor the sink writes is non-blocking; whoever shares the original file
+ * description (the shell, stderr on the same pipe or journal socket) is not changed. */
+static void test_shared_description_stays_blocking(void **state)
+{
+    trkd_sink_t s;
+    int p[2], sp[2], keep;
+    char line[100];
+    unsigned dropped = 0;
+
+    (void)state;
+    assert_int_equal(pipe(p), 0);
+    keep = dup(p[1]); /* like stderr pointing at the same pipe */
+    assert_int_equal(trkd_sink_init(&s, p[1], 1, "test", TRKD_SINK_MIN_BUF, &LOG), TRK_OK);
+    assert_true(fcntl(p[1], F_GETFL) & O_NONBLOCK);
+    assert_false(fcntl(keep, F_GETFL) & O_NONBLOCK);
+    (void)trkd_sink_close(&s, 0);
+    close(keep);
+    close(p[0]);
+
+    /* A socket (the journal's stream) stays blocking and is still never waited for. */
+    assert_int_equal(socketpair(AF_UNIX, SOCK_STREAM, 0, sp), 0);
+    assert_int_equal(trkd_sink_init(&s, sp[1], 1, "test", TRKD_SINK_MIN_BUF, &LOG), TRK_OK);
+    assert_false(fcntl(sp[1], F_GETFL) & O_NONBLOCK);
+    make_line(line, 0);
+    for (int i = 0; i < 20000; i++)
+        if (trkd_sink_write(&s, line, sizeof line) == TRK_E_NOMEM)
+            dropped++;
+    assert_true(dropped > 0);
+    assert_int_equal(s.st.stop_errno, 0);
+    (void)trkd_sink_close(&s, 0);
+    close(sp[0]);
 }
 
 static void test_reader_gone_stops(void **state)
@@ -198,6 +232,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_stalled_pipe_drops_newest_whole_lines),
+        cmocka_unit_test(test_shared_description_stays_blocking),
         cmocka_unit_test(test_reader_gone_stops),
         cmocka_unit_test(test_file_size_limit_ends_on_record),
         cmocka_unit_test(test_close_is_bounded),
