@@ -17,11 +17,18 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
 cmake --build "$build" -j"$jobs"
 find "$build" -name '*.gcda' -delete
 # Failing tests still count for coverage; their status is reported, and sets the exit status.
+# install_consumer builds a downstream project against the installed library, which has no
+# --coverage runtime: it cannot link here and measures nothing of ours.
 set +e
-ctest --test-dir "$build" -j"$jobs" --output-on-failure ${COVERAGE_TESTS:+-R "$COVERAGE_TESTS"} >"$build/coverage-ctest.log" 2>&1
+ctest --test-dir "$build" -j"$jobs" --output-on-failure -E '^install_consumer$' \
+  ${COVERAGE_TESTS:+-R "$COVERAGE_TESTS"} >"$build/coverage-ctest.log" 2>&1
 rc=$?
 set -e
 grep -E "tests passed|tests failed" "$build/coverage-ctest.log" || true
+# Count the libraries and programs as built, not the copies of a source that a test compiles
+# with other macros (node_enc.c with and without its CRC table): gcovr 5.2 cannot merge
+# functions that sit on different lines in two compilations of one file.
+find "$build/tests" "$build/bench" \( -name '*.gcda' -o -name '*.gcno' \) -delete 2>/dev/null || true
 # Only the project's own sources: not the tests, benches, tools or generated files.
 gcovr --root "$root" --object-directory "$build" --json-summary "$build/coverage.json" \
   --filter "$root/libtrack/" --filter "$root/firmware-adapters/" --filter "$root/daemon/" \
@@ -37,8 +44,10 @@ def add(key, f):
 for f in sorted(files, key=lambda f: f["filename"]):
     parts = f["filename"].split("/")
     add(parts[0], f)
-    if len(parts) > 2:
-        add("/".join(parts[:2]), f)
+    # libtrack/src/tracker, daemon/trackd, firmware-adapters/src: one level of parts.
+    depth = 3 if len(parts) > 3 and parts[1] == "src" else 2
+    if len(parts) > depth:
+        add("/".join(parts[:depth]), f)
     add("total", f)
 pct = lambda a, b: 100.0 * a / b if b else 100.0
 print("%-32s %10s %8s %10s %8s" % ("directory", "branches", "branch%", "lines", "line%"))
