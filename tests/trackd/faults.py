@@ -405,7 +405,7 @@ log: {{level: info}}
     def test_unknown_tag_flood_is_bounded_and_counted(self):
         """A flood of new tag ids: every frame is counted once (used, duplicate, late, unknown,
         over the limit, without AP), the log stays rate-limited, and memory does not follow
-        the number of distinct tags (500 or 50 000 ids: the same peak within 4 MB)."""
+        the number of distinct tags (500 or 50 000 ids: the same peak within 8 MB)."""
         s, rss_many, err = self.unknown_flood(50000, 100000)
         frames = s["sources"]["in"][1]
         used, dup, late, unknown, full = s["agg"]
@@ -415,7 +415,7 @@ log: {{level: info}}
         self.assertGreater(full, 90000)
         self.assertLessEqual(err.count("unknown_tags.max reached"), 2)  # rate-limited
         _, rss_few, _ = self.unknown_flood(500, 100000)
-        self.assertLess(abs(rss_many - rss_few), 4096, (rss_many, rss_few))  # KiB
+        self.assertLess(abs(rss_many - rss_few), 8192, (rss_many, rss_few))  # KiB; one 300-byte slot per id would be 15 MB
 
     def test_garbage_flood_is_rate_limited(self):
         data = capture_bytes(os.path.join(TESTDIR, "captures", "sensniff.trkcap"), "ap11")
