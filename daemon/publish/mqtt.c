@@ -272,11 +272,11 @@ static void on_connect(struct mosquitto *mosq, void *obj, int rc)
     m->backoff = m->backoff_min;
     m->st.connected = 1;
     m->st.connects++;
-    if (!m->persistent) {
-        /* A clean session: the broker forgot what it had not acknowledged. */
-        memset(m->inflight, 0, sizeof m->inflight);
-        m->n_inflight = 0;
-    }
+    /* A new connection opens the window again: with a clean session the broker forgot what
+     * it had not acknowledged; with a persistent one libmosquitto resends those, and an ack
+     * that never comes must not close the window for good. */
+    memset(m->inflight, 0, sizeof m->inflight);
+    m->n_inflight = 0;
     trkd_pub_logf(&m->log, LOG_INFO, "mqtt: connected%s", m->persistent ? " (persistent session)" : "");
     (void)publish_now(m, m->avail_topic, "online", 6, 1, 1);
     if (m->disc[0] != '\0')
