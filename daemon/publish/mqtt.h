@@ -102,8 +102,9 @@ typedef struct trkd_mqtt trkd_mqtt_t;
 trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out);
 
 /**
- * @brief Publish "offline" on the availability topic, disconnect cleanly and free. Waits
- *        at most about 0.5 s for the socket to take the last messages.
+ * @brief Hand the queue to the broker and wait for the acknowledgements of QoS 1 messages
+ *        (at most 0.5 s), publish "offline" on the availability topic, disconnect cleanly
+ *        and free: at most about 1.5 s in all, also when the broker hangs.
  * @param m the publisher; NULL is ignored.
  */
 void trkd_mqtt_close(trkd_mqtt_t *m);
