@@ -18,6 +18,7 @@
 
 #include <cmocka.h>
 
+#include "recfile.h"
 #include "sink.h"
 
 static int count_logs;
@@ -228,6 +229,56 @@ static void test_close_is_bounded(void **state)
     close(p[0]);
 }
 
+/* The recording's path: records formatted with stdio, written whole, in batches flushed
+ * once per second of the caller's clock; a record too long for one unit is dropped whole. */
+static void test_recfile_batches_and_limits(void **state)
+{
+    char dir[] = "/tmp/trkd-recfile-XXXXXX", path[64], fifo[64];
+    static trkd_recfile_t r;
+    struct stat sb;
+    FILE *f;
+
+    (void)state;
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/rec", dir);
+    assert_int_equal(trkd_recfile_open(&r, path, "record", 0, &LOG), TRK_OK);
+    assert_true(trkd_recfile_on(&r));
+    f = trkd_recfile_begin(&r);
+    assert_non_null(f);
+    fprintf(f, "line %d\n", 1);
+    assert_int_equal(trkd_recfile_end(&r), TRK_OK);
+    trkd_recfile_tick(&r, 500000); /* within the first second: still batched */
+    assert_int_equal(stat(path, &sb), 0);
+    assert_int_equal(sb.st_size, 0);
+    f = trkd_recfile_begin(&r);
+    fprintf(f, "line %d\n", 2);
+    assert_int_equal(trkd_recfile_end(&r), TRK_OK);
+    trkd_recfile_tick(&r, 900000);
+    assert_int_equal(stat(path, &sb), 0);
+    assert_int_equal(sb.st_size, 0);
+    trkd_recfile_tick(&r, 1600000);
+    assert_int_equal(stat(path, &sb), 0);
+    assert_int_equal(sb.st_size, 14);
+    f = trkd_recfile_begin(&r);
+    for (int i = 0; i < TRKD_RECFILE_REC_MAX / 8 + 1; i++)
+        fputs("xxxxxxx\n", f);
+    assert_int_equal(trkd_recfile_end(&r), TRK_E_RANGE);
+    assert_int_equal(r.sink.st.dropped, 1);
+    assert_int_equal(trkd_recfile_close(&r, 0), -1); /* a record was lost: say so */
+    assert_int_equal(stat(path, &sb), 0);
+    assert_int_equal(sb.st_size, 14);
+    assert_null(trkd_recfile_begin(&r));
+    unlink(path);
+
+    /* A FIFO nobody reads: refused at once (ENXIO), never a hang in open(). */
+    snprintf(fifo, sizeof fifo, "%s/fifo", dir);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(trkd_recfile_open(&r, fifo, "pcap", 0, &LOG), TRK_E_IO);
+    assert_int_equal(errno, ENXIO);
+    unlink(fifo);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -236,6 +287,7 @@ int main(void)
         cmocka_unit_test(test_reader_gone_stops),
         cmocka_unit_test(test_file_size_limit_ends_on_record),
         cmocka_unit_test(test_close_is_bounded),
+        cmocka_unit_test(test_recfile_batches_and_limits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
