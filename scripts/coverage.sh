@@ -32,6 +32,7 @@ find "$build/tests" "$build/bench" \( -name '*.gcda' -o -name '*.gcno' \) -delet
 # Only the project's own sources: not the tests, benches, tools or generated files.
 gcovr --root "$root" --object-directory "$build" --json-summary "$build/coverage.json" \
   --filter "$root/libtrack/" --filter "$root/firmware-adapters/" --filter "$root/daemon/" \
+  --exclude-directories ".*/CMakeFiles/[0-9.]+/CompilerId.*" \
   --exclude-unreachable-branches --exclude-throw-branches >/dev/null
 python3 - "$build/coverage.json" <<'EOP'
 import json, sys, collections
