@@ -62,6 +62,7 @@ static void test_config_publisher_keys(void **state)
     assert_string_equal(mc.client_id, "trackd-hall-1");
     assert_int_equal(mc.qos, 1);
     assert_int_equal(mc.keepalive_s, 30);
+    assert_int_equal(mc.persistent, 1);
     assert_int_equal(mc.queue_max, 1000);
     assert_int_equal(mc.backoff_min_ms, 500);
     assert_int_equal(mc.backoff_max_ms, 120000);
@@ -84,6 +85,7 @@ static void test_config_publisher_keys(void **state)
     assert_null(mc.cert_file);
     assert_int_equal(mc.qos, 0);
     assert_int_equal(mc.keepalive_s, 0);
+    assert_int_equal(mc.persistent, 0);
     trkd_emit_sock_cfg(&c, &sc);
     assert_null(sc.tcp_addr);
     assert_int_equal(sc.tcp_port, -1);

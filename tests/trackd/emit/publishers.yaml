@@ -23,6 +23,7 @@ output:
     client_id: trackd-hall-1
     qos: 1
     keepalive: 30
+    persistent: true
     queue_max: 1000
     backoff_min: 0.5
     backoff_max: 120
