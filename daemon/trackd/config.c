@@ -10,6 +10,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+#include <sys/sysmacros.h>
+#include <sys/stat.h>
 
 #include "doc.h"
 #include "log.h"
@@ -36,6 +39,9 @@ void trkd_config_defaults(trkd_config_t *c)
     c->body_model = TRK_BODY_MODEL_NONE;
     c->body_comp_db = TRK_BODY_DEFAULT_COMP_DB;
     c->out_stdout = 1;
+    c->out_stdout_buf = 1048576;
+    c->memory_max_mb = 512;
+    c->out_exit_wait_ms = 1000;
     c->out_rt = 1;
     c->out_smoothed = 1;
     c->log_level = TRKD_LOG_INFO;
@@ -99,6 +105,30 @@ static trk_status_t prv_str(trkd_ctx_t *cx, const trkd_node_t *map, const char *
     return TRK_OK;
 }
 
+/* A device path that exists and certainly is no tty: a regular file, a directory, or a
+ * character device whose sysfs class is not "tty" (/dev/null is "mem"). Checked without
+ * opening it: opening a real port would toggle its modem lines. Unknown (missing, ptys
+ * without a sysfs entry): accepted here, decided when it is opened. */
+static int prv_not_a_port(const char *dev)
+{
+    char link[64], target[256];
+    struct stat sb;
+    ssize_t n;
+
+    if (stat(dev, &sb) != 0)
+        return 0;
+    if (S_ISREG(sb.st_mode) || S_ISDIR(sb.st_mode))
+        return 1;
+    if (!S_ISCHR(sb.st_mode))
+        return 0;
+    snprintf(link, sizeof link, "/sys/dev/char/%u:%u/subsystem", major(sb.st_rdev), minor(sb.st_rdev));
+    n = readlink(link, target, sizeof target - 1);
+    if (n <= 0)
+        return 0;
+    target[n] = '\0';
+    return strcmp(strrchr(target, '/') ? strrchr(target, '/') + 1 : target, "tty") != 0;
+}
+
 static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n, unsigned idx)
 {
     static const char *const keys[] = {"name", "type", "device", "usb", "interface", "path", "adapter", "ap",
@@ -149,6 +179,10 @@ static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
             st = TRK_OK;
         } else {
             st = prv_str(cx, n, "device", 1, s->device, sizeof s->device);
+            if (st == TRK_OK && prv_not_a_port(s->device))
+                return trkd_fail(cx, trkd_map_get(n, "device"), "%s is not a serial port (a regular file, a "
+                                 "directory or a device that is no terminal); replay captures with type: replay",
+                                 s->device);
         }
         break;
     }
@@ -443,7 +477,8 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
 {
     static const char *const mkeys[] = {"host", "port", "prefix", "username", "password", "cafile", "capath",
                                         "certfile", "keyfile", "discovery", "node_id", "client_id", "qos",
-                                        "keepalive", "queue_max", "backoff_min", "backoff_max", NULL};
+                                        "keepalive", "queue_max", "backoff_min", "backoff_max", "persistent",
+                                        NULL};
     int64_t v;
     trk_status_t st;
 
@@ -477,14 +512,15 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     if ((st = trkd_get_int(cx, m, "qos", 0, 0, 1, c->mqtt_qos, &v)) != TRK_OK)
         return st;
     c->mqtt_qos = (int)v;
-    if ((st = trkd_get_int(cx, m, "keepalive", 0, 5, 65535, 60, &v)) != TRK_OK)
+    if ((st = trkd_get_int(cx, m, "keepalive", 0, 5, 65535, 15, &v)) != TRK_OK ||
+        (st = trkd_get_bool(cx, m, "persistent", 0, 0, &c->mqtt_persistent)) != TRK_OK)
         return st;
     c->mqtt_keepalive_s = (int)v;
     if ((st = trkd_get_int(cx, m, "queue_max", 0, 1, 1000000, 256, &v)) != TRK_OK)
         return st;
     c->mqtt_queue_max = (unsigned)v;
     c->mqtt_backoff_min_ms = 1000;
-    c->mqtt_backoff_max_ms = 60000;
+    c->mqtt_backoff_max_ms = 15000;
     if ((st = prv_ms(cx, m, "backoff_min", 0.1, 3600.0, &c->mqtt_backoff_min_ms)) != TRK_OK ||
         (st = prv_ms(cx, m, "backoff_max", 0.1, 3600.0, &c->mqtt_backoff_max_ms)) != TRK_OK)
         return st;
@@ -497,14 +533,20 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
 
 static trk_status_t prv_output(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
 {
-    static const char *const keys[] = {"stdout", "measurements", "kinds", "socket", "mqtt", "pcap", NULL};
+    static const char *const keys[] = {"stdout", "measurements", "kinds", "socket", "mqtt", "pcap",
+                                       "stdout_buffer", "exit_wait", NULL};
     const trkd_node_t *k, *s, *m;
     char p[TRKD_PATH_MAX];
+    int64_t v;
     trk_status_t st;
 
     if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK ||
         (st = trkd_get_bool(cx, n, "stdout", 0, c->out_stdout, &c->out_stdout)) != TRK_OK ||
-        (st = trkd_get_bool(cx, n, "measurements", 0, c->out_measurements, &c->out_measurements)) != TRK_OK)
+        (st = trkd_get_bool(cx, n, "measurements", 0, c->out_measurements, &c->out_measurements)) != TRK_OK ||
+        (st = trkd_get_int(cx, n, "stdout_buffer", 0, 65536, 1073741824, c->out_stdout_buf, &v)) != TRK_OK)
+        return st;
+    c->out_stdout_buf = (unsigned)v;
+    if ((st = prv_ms(cx, n, "exit_wait", 0.0, 30.0, &c->out_exit_wait_ms)) != TRK_OK)
         return st;
     k = trkd_map_get(n, "kinds");
     if (k && !trkd_is_null(k)) {
@@ -600,7 +642,8 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
 static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *root)
 {
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
-                                       "silence_timeout", "tracker", "output", "record", "learning", NULL};
+                                       "silence_timeout", "tracker", "output", "record", "learning",
+                                       "memory_max", NULL};
     static const char *const akeys[] = {"window", "grace", "duplicate_horizon", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
     static const char *const lkeys[] = {"level", NULL};
@@ -657,8 +700,10 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
             return st;
         c->max_unknown = (unsigned)v;
     }
-    if ((st = prv_range(cx, root, "silence_timeout", 1.0, 86400.0, &c->timeout_s)) != TRK_OK)
+    if ((st = prv_range(cx, root, "silence_timeout", 1.0, 86400.0, &c->timeout_s)) != TRK_OK ||
+        (st = trkd_get_int(cx, root, "memory_max", 0, 16, 1048576, c->memory_max_mb, &v)) != TRK_OK)
         return st;
+    c->memory_max_mb = (unsigned)v;
     if ((n = trkd_map_get(root, "tracker")) && !trkd_is_null(n))
         if ((st = prv_tracker(cx, c, n)) != TRK_OK)
             return st;
@@ -671,17 +716,12 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     return TRK_OK;
 }
 
-trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, size_t errlen)
+/* Both entry points end here: the document, over the defaults, then the cross checks. */
+static trk_status_t prv_from_doc(trkd_config_t *c, trkd_doc_t *doc, char *err, size_t errlen)
 {
-    trkd_doc_t *doc = NULL;
     trkd_ctx_t cx;
     trk_status_t st;
 
-    trkd_config_defaults(c);
-    snprintf(c->path, sizeof c->path, "%s", path);
-    st = trkd_doc_load(path, &doc, err, errlen);
-    if (st != TRK_OK)
-        return st;
     cx.doc = doc;
     cx.err = err;
     cx.errlen = errlen;
@@ -690,6 +730,29 @@ trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, siz
     if (st != TRK_OK)
         return TRK_E_CONFIG;
     return trkd_config_check(c, err, errlen);
+}
+
+trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, size_t errlen)
+{
+    trkd_doc_t *doc = NULL;
+    trk_status_t st;
+
+    trkd_config_defaults(c);
+    snprintf(c->path, sizeof c->path, "%s", path);
+    st = trkd_doc_load(path, &doc, err, errlen);
+    return st != TRK_OK ? st : prv_from_doc(c, doc, err, errlen);
+}
+
+trk_status_t trkd_config_parse(trkd_config_t *c, const char *name, const char *data, size_t len, char *err,
+                               size_t errlen)
+{
+    trkd_doc_t *doc = NULL;
+    trk_status_t st;
+
+    trkd_config_defaults(c);
+    snprintf(c->path, sizeof c->path, "%s", name);
+    st = trkd_doc_parse(name, data, len, &doc, err, errlen);
+    return st != TRK_OK ? st : prv_from_doc(c, doc, err, errlen);
 }
 
 trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)

@@ -1,13 +1,17 @@
 /* trackd: the gateway daemon. Options, config (re)loading, the run. See trackd.8. */
+#include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "app.h"
 #include "config.h"
 #include "log.h"
 #include "loop.h"
+#include "notify.h"
 #include "source.h"
 
 #ifndef TRKD_RELEASE
@@ -66,7 +70,8 @@ static void prv_usage(FILE *f)
             "Indoor location tracking gateway: reads sniffer reports from serial ports, CAN and\n"
             "captures, tracks every configured entity, publishes positions (JSON lines on stdout).\n\n"
             "  -c, --config FILE    configuration file (default " TRKD_DEFAULT_CONFIG ")\n"
-            "      --check-config   validate the configuration, the site file and exit\n"
+            "      --check-config   validate the configuration, the site file and the memory bound\n"
+            "                       (memory_max), then exit\n"
             "  -r, --replay FILE    replay a capture (trk-capture), or a CSV log t,ap,tag,rssi on its\n"
             "                       own clock, instead of the configured sources\n"
             "      --speed S        replay speed: fast (virtual clock, default), real, or a factor\n"
@@ -80,8 +85,11 @@ static void prv_usage(FILE *f)
             "      --list-adapters  list the adapters (sniffer protocols)\n"
             "  -V, --version        print the version\n"
             "  -h, --help           this help\n\n"
-            "Signals: SIGHUP reloads the configuration; SIGUSR1 logs the counters; SIGTERM/SIGINT\n"
-            "flush the smoothed output and exit 0. "
+            "Signals: SIGHUP reloads the configuration; SIGUSR1 logs the counters (inputs, losses,\n"
+            "outputs); SIGTERM/SIGINT flush the smoothed output and exit 0, waiting at most\n"
+            "output.exit_wait per slow reader. No output blocks trackd: each has a bounded buffer\n"
+            "(stdout: new lines are dropped and counted when it is full). Socket clients may send\n"
+            "STATS for the counters. "
             "Exit status: 0 ok, 1 configuration error, 2 usage, 3 runtime error.\n");
 }
 
@@ -137,6 +145,15 @@ static int prv_load(const prv_opts_t *o, trkd_config_t *c)
     return 0;
 }
 
+/* Started with stdin, stdout or stderr closed, the next open() would take that number and
+ * JSON lines or log lines would land in a capture, a socket or the signal pipe. */
+static void prv_std_fds(void)
+{
+    for (int fd = 0; fd <= 2; fd++)
+        if (fcntl(fd, F_GETFD) < 0 && errno == EBADF && open("/dev/null", O_RDWR) != fd)
+            _exit(EXIT_RUNTIME);
+}
+
 int main(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -153,6 +170,7 @@ int main(int argc, char **argv)
     trkd_log_level_t lv;
     int ch, rc = 0;
 
+    prv_std_fds();
     memset(&o, 0, sizeof o);
     o.config = TRKD_DEFAULT_CONFIG;
     prv_command_line(argc, argv, o.command, sizeof o.command);
@@ -240,6 +258,7 @@ int main(int argc, char **argv)
     }
     trkd_log(TRKD_LOG_INFO, "trackd %s started: %u sources, %u entities", TRKD_RELEASE, app->n_sources, cfg->n_entities);
     trkd_app_open_sources(app);
+    (void)trkd_notify("READY=1");
     for (;;) {
         trkd_loop_result_t r = trkd_loop_run(app);
         if (r == TRKD_LOOP_RELOAD) {
@@ -247,6 +266,7 @@ int main(int argc, char **argv)
             trkd_app_t *na = calloc(1, sizeof *na);
             int ok;
             trkd_log(TRKD_LOG_INFO, "SIGHUP: reloading %s", o.config);
+            (void)trkd_notify("RELOADING=1");
             /* Validate as --check-config does (site, capture header) before touching the
              * running set. */
             ok = nc && na && prv_load(&o, nc) == 0;
@@ -258,6 +278,7 @@ int main(int argc, char **argv)
             }
             if (!ok) {
                 trkd_log(TRKD_LOG_ERROR, "reload failed; keeping the running configuration");
+                (void)trkd_notify("READY=1");
                 free(nc);
                 free(na);
                 continue;
@@ -279,6 +300,7 @@ int main(int argc, char **argv)
                     break;
                 }
                 trkd_app_open_sources(app);
+                (void)trkd_notify("READY=1");
                 continue;
             }
             trkd_config_free(cfg);
@@ -288,12 +310,14 @@ int main(int argc, char **argv)
             cfg = nc;
             trkd_log(TRKD_LOG_INFO, "configuration reloaded: %u sources, %u entities", app->n_sources, cfg->n_entities);
             trkd_app_open_sources(app);
+            (void)trkd_notify("READY=1");
             continue;
         }
         if (r == TRKD_LOOP_ERROR)
             rc = EXIT_RUNTIME;
         if (r == TRKD_LOOP_STOP)
             trkd_log(TRKD_LOG_INFO, "stopping: flushing smoothed positions");
+        (void)trkd_notify("STOPPING=1");
         trkd_app_finish(app);
         break;
     }

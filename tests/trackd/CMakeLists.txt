@@ -61,3 +61,22 @@ if(TARGET track-learn AND TARGET track-site)
             $<TARGET_FILE:track-site> $<TARGET_FILE:track-learn> ${TRKD_TEST_SITE}
             ${CMAKE_CURRENT_BINARY_DIR}/learn)
 endif()
+# The fault suite (issue 17): stalled readers, write errors, ulimit -f, disk full, truncated
+# captures, floods, unplug/replug, watchdog, broker kill and hang (tests/trackd/faults.py).
+add_test(NAME trackd_faults
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults.py "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR} $<TARGET_FILE:trkd-gen-capture>)
+set_tests_properties(trackd_faults PROPERTIES TIMEOUT 600)
+
+# Corpus replay of the daemon's fuzz targets (fuzz/targets.cmake): every seed and its
+# prefixes through the same LLVMFuzzerTestOneInput, with the sanitizers of this build.
+include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
+foreach(t IN LISTS TRKD_FUZZ_TARGETS)
+  trkd_fuzz_sources(${t} _src)
+  list(GET _src 0 _main)
+  add_executable(fuzz_replay_${t} ${PROJECT_SOURCE_DIR}/fuzz/replay.c ${_main})
+  trk_host_target(fuzz_replay_${t})
+  target_link_libraries(fuzz_replay_${t} PRIVATE trkd_core)
+  add_test(NAME trackd_fuzz_replay_${t}
+           COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+endforeach()
