@@ -51,29 +51,95 @@ void trkd_aggwin_reset(trkd_aggwin_t *w, int64_t k)
     }
 }
 
+/* The (slot, ap) entry, NULL if the tag has none in this window. */
+static trkd_aggap_t *prv_find(trkd_aggtag_t *t, uint32_t ap)
+{
+    for (uint32_t i = 0; i < t->n_aps; i++)
+        if (t->ap[i].ap == ap)
+            return &t->ap[i];
+    return NULL;
+}
+
+/* A new entry holding one packet, or NULL (counted as overflow) when the tag is full. */
+static trkd_aggap_t *prv_new(trkd_aggtag_t *t, uint32_t ap, float rss_dbm, int64_t t_us, int has_seq,
+                             uint8_t seq)
+{
+    trkd_aggap_t *a;
+    if (t->n_aps >= TRKD_AGG_MAX_APS) {
+        t->overflow++;
+        return NULL;
+    }
+    a = &t->ap[t->n_aps++];
+    a->ap = ap;
+    a->n = 1;
+    a->sum = rss_dbm;
+    a->pkt_t_us = t_us;
+    a->pkt_max = rss_dbm;
+    a->pkt_seq = seq;
+    a->pkt_has_seq = (uint8_t)(has_seq != 0);
+    return a;
+}
+
 trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm)
 {
-    trkd_aggtag_t *t;
+    trkd_aggap_t *a;
 
     if (slot >= TRK_MAX_TAGS)
         return TRK_E_ARG;
-    t = &w->tag[slot];
-    for (uint32_t i = 0; i < t->n_aps; i++) {
-        if (t->ap[i].ap == ap) {
-            t->ap[i].n++;
-            t->ap[i].sum += rss_dbm;
-            w->n_frames++;
-            return TRK_OK;
-        }
-    }
-    if (t->n_aps >= TRKD_AGG_MAX_APS) {
-        t->overflow++;
+    a = prv_find(&w->tag[slot], ap);
+    if (a) {
+        a->n++;
+        a->sum += rss_dbm;
+    } else if (!prv_new(&w->tag[slot], ap, rss_dbm, 0, 0, 0)) {
         return TRK_E_RANGE;
     }
-    t->ap[t->n_aps].ap = ap;
-    t->ap[t->n_aps].n = 1;
-    t->ap[t->n_aps].sum = rss_dbm;
-    t->n_aps++;
+    w->n_frames++;
+    return TRK_OK;
+}
+
+/* Is a reading at t_us (seq if has_seq) another copy of a's last packet? */
+static int prv_same_packet(const trkd_aggap_t *a, int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us)
+{
+    int64_t dt = t_us - a->pkt_t_us;
+    if (has_seq && a->pkt_has_seq)
+        return seq == a->pkt_seq;
+    return (dt < 0 ? -dt : dt) <= gap_us;
+}
+
+trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm,
+                                    int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
+                                    int merge_only, int *merged)
+{
+    trkd_aggap_t *a;
+
+    if (merged)
+        *merged = 0;
+    if (slot >= TRK_MAX_TAGS)
+        return TRK_E_ARG;
+    a = prv_find(&w->tag[slot], ap);
+    if (a && prv_same_packet(a, t_us, has_seq, seq, gap_us)) {
+        /* The sum holds the packet's strongest reading so far: swap it for a stronger one. */
+        if (rss_dbm > a->pkt_max) {
+            a->sum += (double)rss_dbm - (double)a->pkt_max;
+            a->pkt_max = rss_dbm;
+        }
+        w->n_frames++;
+        if (merged)
+            *merged = 1;
+        return TRK_OK;
+    }
+    if (merge_only)
+        return TRK_E_NOTFOUND;
+    if (a) {
+        a->n++;
+        a->sum += rss_dbm;
+        a->pkt_t_us = t_us;
+        a->pkt_max = rss_dbm;
+        a->pkt_seq = seq;
+        a->pkt_has_seq = (uint8_t)(has_seq != 0);
+    } else if (!prv_new(&w->tag[slot], ap, rss_dbm, t_us, has_seq, seq)) {
+        return TRK_E_RANGE;
+    }
     w->n_frames++;
     return TRK_OK;
 }

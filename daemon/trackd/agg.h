@@ -63,11 +63,31 @@ typedef struct trkd_dedup {
  */
 int trkd_dedup_check(trkd_dedup_t *d, uint32_t ap, uint8_t seq, int64_t t_us, int64_t horizon_us);
 
-/** Sum of one (tag, AP) pair in a window. */
+/**
+ * How the readings of one (tag, AP) pair in a window become its RSS. An AP with several
+ * receivers (two radio modules, one per antenna) reports each packet once per receiver that
+ * heard it, a few milliseconds apart.
+ * - TRKD_COMBINE_MEAN: the mean of every reading (each receiver's copy counts).
+ * - TRKD_COMBINE_MAX_PER_PACKET: the readings of one packet are first reduced to their
+ *   strongest, then the packets are averaged. Two readings are one packet when both carry a
+ *   sequence number and it is the same (within the window), or, when either has none, when
+ *   they are at most the packet gap apart (measured from the packet's first reading).
+ *   With a single receiver per AP both give the same value.
+ */
+typedef enum trkd_combine {
+    TRKD_COMBINE_MEAN = 0,
+    TRKD_COMBINE_MAX_PER_PACKET = 1
+} trkd_combine_t;
+
+/** Sum of one (tag, AP) pair in a window, and the packet heard last (for the max). */
 typedef struct trkd_aggap {
     uint32_t ap;
-    uint32_t n;
+    uint32_t n;          /**< packets (MAX_PER_PACKET) or readings (MEAN) in the sum */
     double sum;
+    int64_t pkt_t_us;    /**< first reading of the last packet */
+    float pkt_max;       /**< its strongest reading so far (already in sum) */
+    uint8_t pkt_seq;
+    uint8_t pkt_has_seq;
 } trkd_aggap_t;
 
 /** One tag's sums in a window. */
@@ -100,6 +120,24 @@ void trkd_aggwin_reset(trkd_aggwin_t *w, int64_t k);
  *         TRKD_AGG_MAX_APS APs in this window (the reading is counted as overflow).
  */
 trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm);
+
+/**
+ * @brief Adds one reading under TRKD_COMBINE_MAX_PER_PACKET: a new packet, or another
+ *        receiver's copy of the (tag, AP) pair's last packet, which replaces that packet's
+ *        value when stronger.
+ * @param w, slot, ap, rss_dbm as trkd_aggwin_add()
+ * @param t_us     reading time
+ * @param has_seq  1 if @p seq is valid
+ * @param seq      sequence number
+ * @param gap_us   readings without sequence numbers at most this far apart are one packet
+ * @param merge_only 1: only merge into the last packet, never start a new one
+ * @param merged   receives 1 if the reading was another copy of the last packet (may be NULL)
+ * @return TRK_OK; TRK_E_ARG; TRK_E_RANGE as trkd_aggwin_add(); TRK_E_NOTFOUND with
+ *         @p merge_only when it is not a copy of the last packet (nothing changed).
+ */
+trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm,
+                                    int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
+                                    int merge_only, int *merged);
 
 /**
  * @brief Converts the sums into a measurement: per tag, the mean RSS per AP, strongest

@@ -287,6 +287,8 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     rc.grace_us = (int64_t)llround(cfg->grace_s * 1e6);
     rc.timeout_us = (int64_t)llround(cfg->timeout_s * 1e6);
     rc.dedup_us = (int64_t)llround(cfg->dedup_s * 1e6);
+    rc.combine = cfg->combine;
+    rc.packet_gap_us = (int64_t)llround(cfg->packet_gap_s * 1e6);
     rc.track_unknown = cfg->track_unknown;
     rc.max_unknown = cfg->max_unknown;
     rc.n_entities = cfg->n_entities;
@@ -502,9 +504,9 @@ void trkd_app_stats(const trkd_app_t *a)
                  c.bytes_skipped, s->no_ap);
     }
     trkd_log(TRKD_LOG_INFO, "aggregator: %" PRIu64 " frames used, %" PRIu64 " duplicates, %" PRIu64
-             " late, %" PRIu64 " unknown tags, %" PRIu64 " over the unknown-tag limit; %" PRIu64
-             " windows; %" PRIu64 " positions", r->used, r->duplicate, r->late, r->unknown_tag,
-             r->unknown_full, r->windows, a->emit.positions);
+             " late, %" PRIu64 " unknown tags, %" PRIu64 " over the unknown-tag limit, %" PRIu64
+             " merged receiver copies; %" PRIu64 " windows; %" PRIu64 " positions", r->used, r->duplicate,
+             r->late, r->unknown_tag, r->unknown_full, r->merged, r->windows, a->emit.positions);
     trkd_log(TRKD_LOG_INFO, "tracker: %" PRIu64 " updates, %" PRIu64 " implausible readings dropped, %"
              PRIu64 " clipped pairs, %" PRIu64 " errors", a->track.updates, a->track.implausible,
              a->track.clipped, a->track.errors);

@@ -31,6 +31,8 @@ void trkd_config_defaults(trkd_config_t *c)
     c->grace_s = 0.3;
     c->timeout_s = 30.0;
     c->dedup_s = 2.0;
+    c->combine = TRKD_COMBINE_MEAN;
+    c->packet_gap_s = 0.005;
     c->max_unknown = 16;
     trk_tracker_cfg_default(&c->tracker);
     c->body_model = TRK_BODY_MODEL_NONE;
@@ -600,7 +602,8 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
 {
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
                                        "silence_timeout", "tracker", "output", "record", "learning", NULL};
-    static const char *const akeys[] = {"window", "grace", "duplicate_horizon", NULL};
+    static const char *const akeys[] = {"window", "grace", "duplicate_horizon", "combine", "packet_gap", NULL};
+    static const char *const combines[] = {"mean", "max_per_packet", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
     static const char *const lkeys[] = {"level", NULL};
     const trkd_node_t *n;
@@ -641,7 +644,9 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
         if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, akeys)) != TRK_OK ||
             (st = prv_range(cx, n, "window", 0.05, 60.0, &c->window_s)) != TRK_OK ||
             (st = prv_range(cx, n, "grace", 0.0, 60.0, &c->grace_s)) != TRK_OK ||
-            (st = prv_range(cx, n, "duplicate_horizon", 0.0, 20.0, &c->dedup_s)) != TRK_OK)
+            (st = prv_range(cx, n, "duplicate_horizon", 0.0, 20.0, &c->dedup_s)) != TRK_OK ||
+            (st = prv_choice(cx, n, "combine", combines, "mean or max_per_packet", &c->combine)) != TRK_OK ||
+            (st = prv_range(cx, n, "packet_gap", 0.0, 0.1, &c->packet_gap_s)) != TRK_OK)
             return st;
         if (c->grace_s >= (TRKD_AGG_NWIN - 1) * c->window_s)
             return trkd_fail(cx, trkd_map_get(n, "grace"), "must be shorter than %d windows", TRKD_AGG_NWIN - 1);

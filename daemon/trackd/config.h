@@ -75,6 +75,8 @@ typedef struct trkd_config {
     int track_unknown;
     unsigned max_unknown;
     double window_s, grace_s, timeout_s, dedup_s;
+    int combine;                  /**< trkd_combine_t (agg.h): aggregator.combine */
+    double packet_gap_s;          /**< aggregator.packet_gap */
     trk_tracker_cfg_t tracker;
     int body_model;               /**< trk_body_model_t: none, ou, table (parametric default) */
     float body_comp_db;           /**< eq. 3.8 compensation range [dB] (model ou) */

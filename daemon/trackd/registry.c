@@ -249,6 +249,35 @@ static trkd_entity_t *prv_new_unknown(trkd_registry_t *r, trkd_tagkey_t key)
     return NULL;
 }
 
+/* The window slot of index k (it holds k, an older closed window, or nothing). */
+static trkd_aggwin_t *prv_win(trkd_entity_t *e, int64_t k)
+{
+    return &e->win[(size_t)(((k % TRKD_AGG_NWIN) + TRKD_AGG_NWIN) % TRKD_AGG_NWIN)];
+}
+
+static void prv_heard(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int64_t now_us)
+{
+    e->active = 1;
+    e->last_heard_us = now_us;
+    e->tag_seen_us[slot] = now_us;
+    prv_tag_state(r, e, slot, 0, now_us);
+}
+
+/* MAX_PER_PACKET: merges a copy of the AP's last packet of this tag, in window k or, for a
+ * packet whose copies straddle the boundary, in window k - 1 while that is still open.
+ * Returns 1 if merged. Never opens a window. */
+static int prv_merge(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int64_t k, uint32_t ap,
+                     int has_seq, uint8_t seq, float rss_dbm, int64_t t_us)
+{
+    for (int64_t j = k; j >= k - 1; j--) {
+        trkd_aggwin_t *w = prv_win(e, j);
+        if (w->k == j && trkd_aggwin_add_packet(w, slot, ap, rss_dbm, t_us, has_seq, seq,
+                                                r->cfg.packet_gap_us, 1, NULL) == TRK_OK)
+            return 1;
+    }
+    return 0;
+}
+
 trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, uint32_t ap,
                                         int has_seq, uint8_t seq, float rss_dbm, int64_t t_us,
                                         int64_t now_us)
@@ -258,6 +287,7 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
     trkd_entity_t *e = trkd_registry_lookup(r, key, &slot);
     int64_t k;
     trkd_aggwin_t *w;
+    int dup;
 
     if (t_us > now_us)
         t_us = now_us;
@@ -278,11 +308,17 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
         }
         slot = 0;
     }
-    if (has_seq && trkd_dedup_check(&e->dedup[slot], ap, seq, t_us, r->cfg.dedup_us)) {
+    dup = has_seq && trkd_dedup_check(&e->dedup[slot], ap, seq, t_us, r->cfg.dedup_us);
+    if (r->cfg.combine == TRKD_COMBINE_MAX_PER_PACKET && prv_merge(r, e, slot, k, ap, has_seq, seq, rss_dbm, t_us)) {
+        prv_heard(r, e, slot, now_us);
+        r->stats.merged++;
+        return TRKD_FRAME_MERGED;
+    }
+    if (dup) {
         r->stats.duplicate++;
         return TRKD_FRAME_DUPLICATE;
     }
-    w = &e->win[(size_t)(((k % TRKD_AGG_NWIN) + TRKD_AGG_NWIN) % TRKD_AGG_NWIN)];
+    w = prv_win(e, k);
     if (w->k != k) {
         /* The slot can only hold an older window already closed by advance(): the grace
          * bound in init() guarantees windows k - NWIN + 1 .. k-1 are the only open ones. */
@@ -290,11 +326,10 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
         if (r->kmin == TRKD_WIN_NONE || k < r->kmin)
             r->kmin = k;
     }
-    e->active = 1;
-    e->last_heard_us = now_us;
-    e->tag_seen_us[slot] = now_us;
-    prv_tag_state(r, e, slot, 0, now_us);
-    if (trkd_aggwin_add(w, slot, ap, rss_dbm) != TRK_OK) {
+    prv_heard(r, e, slot, now_us);
+    if ((r->cfg.combine == TRKD_COMBINE_MAX_PER_PACKET
+             ? trkd_aggwin_add_packet(w, slot, ap, rss_dbm, t_us, has_seq, seq, r->cfg.packet_gap_us, 0, NULL)
+             : trkd_aggwin_add(w, slot, ap, rss_dbm)) != TRK_OK) {
         r->stats.ap_overflow++;
         return TRKD_FRAME_AP_OVERFLOW;
     }

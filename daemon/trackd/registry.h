@@ -49,6 +49,8 @@ typedef struct trkd_registry_cfg {
     int64_t grace_us;       /**< 0 .. (TRKD_AGG_NWIN - 1) * W - 1 */
     int64_t timeout_us;     /**< silence after which an entity is dropped, > 0 */
     int64_t dedup_us;       /**< duplicate horizon */
+    int combine;            /**< trkd_combine_t: several receivers' copies of one packet (agg.h) */
+    int64_t packet_gap_us;  /**< MAX_PER_PACKET: copies without sequence numbers within this are one packet */
     int track_unknown;      /**< 1: unknown tags become entities */
     unsigned max_unknown;   /**< at most this many at once */
     unsigned n_entities;
@@ -75,6 +77,7 @@ typedef struct trkd_entity {
 /** Registry-wide frame counters. */
 typedef struct trkd_registry_stats {
     uint64_t used, duplicate, late, unknown_tag, unknown_full, ap_overflow;
+    uint64_t merged;        /**< MAX_PER_PACKET: another receiver's copy of a packet already counted */
     uint64_t windows, drops;
 } trkd_registry_stats_t;
 
@@ -119,7 +122,8 @@ typedef enum trkd_frame_result {
     TRKD_FRAME_LATE,
     TRKD_FRAME_UNKNOWN,      /**< tag not configured and unknown tags not tracked */
     TRKD_FRAME_UNKNOWN_FULL, /**< unknown tag, but max_unknown are already tracked */
-    TRKD_FRAME_AP_OVERFLOW
+    TRKD_FRAME_AP_OVERFLOW,
+    TRKD_FRAME_MERGED        /**< MAX_PER_PACKET: a copy of a packet the AP already reported */
 } trkd_frame_result_t;
 
 /**
@@ -141,7 +145,11 @@ void trkd_registry_free(trkd_registry_t *r);
  *        grace ran out are closed and the late test is exact.
  * @param key     tag address
  * @param ap      AP id that heard it
- * @param has_seq 1 if @p seq is valid (else the duplicate filter is skipped)
+ * @param has_seq 1 if @p seq is valid (else the duplicate filter is skipped). Under
+ *                TRKD_COMBINE_MAX_PER_PACKET a copy of the AP's last packet of this tag
+ *                (same seq, or within the packet gap; in this window or the one before,
+ *                while it is open) is merged (the stronger copy counts) before the
+ *                duplicate filter is asked.
  * @param seq     sequence number
  * @param rss_dbm RSS
  * @param t_us    frame time on the gateway clock (<= now)

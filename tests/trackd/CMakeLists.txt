@@ -9,6 +9,7 @@ trk_host_target(trkd-gen-capture)
 target_link_libraries(trkd-gen-capture PRIVATE trkd_capture trka_static trk_static m)
 
 trk_add_host_test(test_trackd_agg SOURCES test_trackd_agg.c LIBS trkd_core)
+trk_add_host_test(test_trackd_combine SOURCES test_trackd_combine.c LIBS trkd_core)
 trk_add_host_test(test_trackd_emit SOURCES test_trackd_emit.c LIBS trkd_core)
 
 # The test site, compiled from tests/trackd/site.json by the real site compiler.
