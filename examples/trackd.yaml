@@ -53,6 +53,8 @@ aggregator:
   window: 1.0                  # seconds per measurement (the tracker's update interval)
   grace: 0.3                   # seconds a window stays open for late frames
   duplicate_horizon: 2.0       # the same (tag, seq) heard by one AP within this is one packet
+  combine: mean                # or max_per_packet: several receivers of one AP, strongest copy
+  packet_gap: 0.005            # max_per_packet: copies without seq this close are one packet
 
 # People and assets. Each wears 1..4 tags; short addresses as 0x1234, extended ones as
 # 00:12:4b:00:01:02:03:04. body: where the tag is worn, for body-shadow compensation

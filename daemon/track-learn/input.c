@@ -40,6 +40,7 @@ static void on_frame(void *user, const trka_frame_t *f)
     e->t_us = s->t_us == INT64_MIN ? f->t : s->t_us;
     e->ap = f->has_ap ? f->ap : s->fixed_ap;
     e->rss = f->rssi_dbm;
+    e->seq = f->has_seq ? (int16_t)f->seq : -1;
 }
 
 static trka_parser_t *new_parser(const char *adapter, sink_t *s)
@@ -182,6 +183,45 @@ static void emit(const apsum_t *a, uint32_t na, uint32_t entity, uint64_t tag, d
         used++;
     }
     (void)used;
+}
+
+size_t trkl_merge_copies(trkl_frames_t *fr, int64_t gap_us)
+{
+    struct { uint32_t ap; size_t at; } last[WIN_APS];
+    size_t i, w = 0;
+    uint32_t nl = 0;
+    if (fr->n == 0)
+        return 0;
+    qsort(fr->v, fr->n, sizeof *fr->v, cmp_frame);
+    for (i = 0; i < fr->n; i++) {
+        trkl_frame_t f = fr->v[i];
+        uint32_t k;
+        if (i > 0 && f.tag != fr->v[i - 1].tag)
+            nl = 0;     /* frames are grouped by tag: a new tag starts a new table */
+        for (k = 0; k < nl && last[k].ap != f.ap; k++)
+            ;
+        if (k < nl) {
+            trkl_frame_t *p = &fr->v[last[k].at];
+            int64_t dt = f.t_us - p->t_us;
+            int same = (f.seq >= 0 && p->seq >= 0) ? f.seq == p->seq : (dt < 0 ? -dt : dt) <= gap_us;
+            if (same) {
+                if (f.rss > p->rss)
+                    p->rss = f.rss;
+                continue;
+            }
+        } else if (nl < WIN_APS) {
+            last[nl].ap = f.ap;
+            nl++;
+        } else {
+            fr->v[w++] = f;  /* more APs than the table: kept as they are */
+            continue;
+        }
+        last[k].at = w;
+        fr->v[w++] = f;
+    }
+    i = fr->n - w;
+    fr->n = w;
+    return i;
 }
 
 trk_status_t trkl_aggregate(trkl_frames_t *fr, double window_s, trk_meas_t **out, size_t *n,

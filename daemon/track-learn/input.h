@@ -12,6 +12,7 @@ typedef struct trkl_frame {
     int64_t t_us;
     uint32_t ap;
     float rss;
+    int16_t seq;       /* sequence number, -1 if the frame has none */
 } trkl_frame_t;
 
 typedef struct trkl_frames {
@@ -31,6 +32,12 @@ trk_status_t trkl_read_capture(const char *path, trkl_frames_t *fr, char *err, s
  * one entity per tag. *out is malloc'ed, time-ordered per tag. Sorts fr. */
 trk_status_t trkl_aggregate(trkl_frames_t *fr, double window_s, trk_meas_t **out, size_t *n,
                             uint32_t *n_tags);
+
+/* trackd's aggregator.combine max_per_packet before trkl_aggregate(): the copies of one
+ * packet that one AP reported (several receivers: the same seq, or, without one, within
+ * gap_us of the packet's first reading) become one frame at the strongest copy, at the first
+ * copy's time. Sorts fr by tag and time; returns the number of copies merged away. */
+size_t trkl_merge_copies(trkl_frames_t *fr, int64_t gap_us);
 
 void trkl_frames_free(trkl_frames_t *fr);
 

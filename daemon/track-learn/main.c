@@ -38,8 +38,10 @@ static void usage(FILE *f)
           "                         [--iter N] [--tol DB] [--min-samples N] [--paths N] [--lag N]\n"
           "                         [--strongest N] [--chunk S] [--holdback-every N]\n"
           "                         [--min-gain F] [--tag TAG]... [--force] [--offsets]\n"
+          "                         [--combine mean|max_per_packet] [--packet-gap S]\n"
           "       track-learn calib --site SITE (--log LOG.csv | --capture CAPTURE)...\n"
           "                         [--sensitivity DBM] [--strongest N] [--window S] [--tag TAG]...\n"
+          "                         [--combine mean|max_per_packet] [--packet-gap S]\n"
           "       track-learn info FILE\n"
           "Learns per-room, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
           "site file with its provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
@@ -255,11 +257,13 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         {"strongest", required_argument, 0, 'n'}, {"chunk", required_argument, 0, 'k'},
         {"holdback-every", required_argument, 0, 'H'}, {"min-gain", required_argument, 0, 'g'},
         {"tag", required_argument, 0, 'T'}, {"force", no_argument, 0, 'f'}, {"offsets", no_argument, 0, 'O'},
+        {"combine", required_argument, 0, 'M'}, {"packet-gap", required_argument, 0, 'G'},
         {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     const char *site_path = NULL, *out = NULL, *inputs[MAX_INPUTS];
     int is_cap[MAX_INPUTS], n_in = 0, c, print_off = 0, rc = 1, n_keep = 0;
     uint64_t keep[MAX_INPUTS];
-    double window = 1.0, d;
+    double window = 1.0, gap = 0.005, d;
+    int max_per_packet = 0;
     trkd_relearn_opts_t o;
     site_in_t site;
     trkl_frames_t fr;
@@ -298,6 +302,11 @@ static int cmd_learn(int argc, char **argv, int calib_only)
             break;
         case 'S': bad = parse_f(optarg, &d); o.sensitivity_dbm = (float)d; break;
         case 'w': bad = parse_f(optarg, &window) || !(window > 0); break;
+        case 'M':
+            max_per_packet = !strcmp(optarg, "max_per_packet");
+            bad = !max_per_packet && strcmp(optarg, "mean") != 0;
+            break;
+        case 'G': bad = parse_f(optarg, &gap) || !(gap >= 0 && gap <= 0.1); break;
         case 'i': bad = parse_u32(optarg, &o.learn.max_iter); break;
         case 't': bad = parse_f(optarg, &d); o.learn.tol_db = (float)d; break;
         case 'm': bad = parse_u32(optarg, &o.learn.min_samples); break;
@@ -358,6 +367,9 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         }
         fr.n = w;
     }
+    if (max_per_packet)
+        fprintf(calib_only ? stderr : stdout, "combine: max_per_packet: %zu receiver copies merged\n",
+                trkl_merge_copies(&fr, (int64_t)llround(gap * 1e6)));
     st = trkl_aggregate(&fr, window, &meas, &n_meas, &n_tags);
     if (st != TRK_OK) {
         fprintf(stderr, "track-learn: aggregation: %s\n", trk_status_str(st));

@@ -9,14 +9,15 @@ from collections import defaultdict
 
 import pytest
 
-from trktools import build
+from trktools import build, real
 
 SITE_JSON = build.REPO / "tests" / "trackd" / "site.json"
 APS = (11, 12, 13, 14)
 
 
 def config(combine, gap=None):
-    agg = f"aggregator: {{combine: {combine}" + (f", packet_gap: {gap}" if gap is not None else "") + "}"
+    agg = ("" if combine is None else
+           f"aggregator: {{combine: {combine}" + (f", packet_gap: {gap}" if gap is not None else "") + "}")
     return f"""\
 sources:
   - name: replay
@@ -34,13 +35,13 @@ log:
 """
 
 
-def two_module_log(path, seq=False, second_after=0.002):
-    """20 s, 3 packets/s per AP, each heard by module 1 and (mostly) module 2 `second_after`
+def two_module_log(path, seq=False, second_after=0.002, n_packets=60):
+    """n_packets / 3 s (20 s), 3 packets/s per AP, each heard by module 1 and (mostly) module 2 `second_after`
     s later, module 2 about 5 dB stronger. Returns {(window, ap): [per-packet rows]}."""
     rnd = random.Random(3)
     packets = defaultdict(list)
     rows = []
-    for k in range(60):
+    for k in range(n_packets):
         for ap in APS:
             t = k / 3 + ap * 0.01 + 0.004
             copies = [(t, -70 + rnd.randint(-4, 4), 1)]
@@ -56,7 +57,7 @@ def two_module_log(path, seq=False, second_after=0.002):
 
 
 def run(tmp_path, log, combine, gap=None):
-    conf = tmp_path / f"{combine}.yaml"
+    conf = tmp_path / f"{combine or 'default'}.yaml"
     conf.write_text(config(combine, gap))
     exe = build.need(build.artefact("daemon", "trackd", "trackd"), "trackd")
     p = subprocess.run([str(exe), "-c", str(conf), "--site", str(SITE_JSON), "--replay", str(log)],
@@ -109,3 +110,31 @@ def test_a_gap_shorter_than_the_modules_delay_keeps_both(tmp_path):
     want = expected(packets, "mean")
     for k in want:
         assert got[k] == pytest.approx(want[k], abs=0.006), k
+
+
+def test_the_default_is_the_one_the_real_data_harness_assumes(tmp_path):
+    """real.DEFAULT_COMBINE picks the survey map the harness builds (docs/eval/real.md)."""
+    packets = two_module_log(tmp_path / "log.csv")
+    got, _ = run(tmp_path, tmp_path / "log.csv", None)
+    want = expected(packets, "max" if real.DEFAULT_COMBINE == "max_per_packet" else "mean")
+    for k in want:
+        assert got[k] == pytest.approx(want[k], abs=0.006), k
+
+
+def test_track_learn_merges_the_same_copies(tmp_path):
+    """track-learn --combine max_per_packet trains on windows combined as trackd's are."""
+    packets = two_module_log(tmp_path / "log.csv", n_packets=600)
+    exe = build.need(build.artefact("daemon", "track-learn", "track-learn"), "track-learn")
+    site = tmp_path / "t.site"
+    subprocess.run([str(build.need(build.artefact("daemon", "track-site", "track-site"), "track-site")),
+                    "compile", str(SITE_JSON), "-o", str(site)], check=True, capture_output=True)
+    copies = sum(len(p) - 1 for pk in packets.values() for p in pk)
+    for combine, want in (("max_per_packet", copies), ("mean", None)):
+        p = subprocess.run([str(exe), "calib", "--site", str(site), "--log", str(tmp_path / "log.csv"),
+                            "--combine", combine], capture_output=True, text=True)
+        assert p.returncode == 0, p.stderr
+        merged = [ln for ln in p.stderr.splitlines() if ln.startswith("combine:")]
+        assert merged == ([f"combine: max_per_packet: {want} receiver copies merged"] if want else [])
+    p = subprocess.run([str(exe), "calib", "--site", str(site), "--log", str(tmp_path / "log.csv"),
+                        "--combine", "median"], capture_output=True, text=True)
+    assert p.returncode == 1 and "bad value 'median'" in p.stderr

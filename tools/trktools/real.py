@@ -41,6 +41,9 @@ MAX_TRUTH_GAP_S = {"robot": 0.7, "walk": 2.0}
 # (4.5-6.8 dB per anchor, calibration data; dataset README) -- not tuned on the test runs.
 FILTER_NOISE_DB = 6.0
 KNN_K = 3
+# trackd's aggregator.combine default (docs/config.md; test_combine_replay.py checks it): the
+# harness builds the survey map for the combination in force.
+DEFAULT_COMBINE = "mean"
 METHODS = ("Viterbi-RT", "Viterbi", "Basic", "WLS", "KF", "PF", "PFS")
 
 
@@ -97,14 +100,16 @@ def module_csv(work: Path, run: str, mode: str) -> Path:
 
 
 # -- trackd -------------------------------------------------------------------------------
-def trackd_config(log: Path, tracker: Dict[str, str], offset_db: float = 0.0) -> str:
+def trackd_config(log: Path, tracker: Dict[str, str], offset_db: float = 0.0,
+                  aggregator: Optional[Dict[str, str]] = None) -> str:
     """A config for replaying one run: one entity wearing the dataset's tag; offset_db is
     the tag's calibration offset (trackd subtracts it; it applies to tags with a body
-    position, so the tag is declared `custom` with body_model none: offsets only)."""
+    position, so the tag is declared `custom` with body_model none: offsets only);
+    aggregator: further aggregator: settings (combine, packet_gap)."""
     tag = f"{{id: {TAG}}}" if offset_db == 0.0 else f"{{id: {TAG}, body: custom, offset: {offset_db:.3f}}}"
     lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(log))}",
-             "aggregator:", "  window: 1.0", "entities:", "  - id: tag", f"    tags: [{tag}]",
-             "silence_timeout: 30"]
+             "aggregator:"] + [f"  {k}: {v}" for k, v in dict({"window": 1.0}, **(aggregator or {})).items()]
+    lines += ["entities:", "  - id: tag", f"    tags: [{tag}]", "silence_timeout: 30"]
     if tracker:
         lines.append("tracker:")
         lines += [f"  {k}: {v}" for k, v in tracker.items()]
@@ -113,10 +118,11 @@ def trackd_config(log: Path, tracker: Dict[str, str], offset_db: float = 0.0) ->
 
 
 def run_trackd(work: Path, log: Path, site: Path, tracker: Dict[str, str], offset_db: float = 0.0,
-               tag: str = "") -> Tuple[List[Tuple[float, Dict[int, float]]], List[dict]]:
+               tag: str = "", aggregator: Optional[Dict[str, str]] = None
+               ) -> Tuple[List[Tuple[float, Dict[int, float]]], List[dict]]:
     """(measurements [(t, {ap: mean RSS})], POSITION objects) of trackd replaying the log."""
     conf = work / f"trackd{tag}.yaml"
-    conf.write_text(trackd_config(log, tracker, offset_db))
+    conf.write_text(trackd_config(log, tracker, offset_db, aggregator))
     p = _run([_tool("daemon", "trackd", "trackd"), "-c", conf, "--site", site, "--replay", log])
     meas, pos = [], []
     for ln in p.stdout.splitlines():
@@ -147,21 +153,24 @@ def calib_captures(work: Path) -> List[Path]:
     return out
 
 
-def learn(work: Path, base_site: Path, caps: Sequence[Path]) -> Tuple[float, Path, str]:
+def learn(work: Path, base_site: Path, caps: Sequence[Path],
+          aggregator: Optional[Dict[str, str]] = None) -> Tuple[float, Path, str]:
     """(tag shift b [dB]: calibrated RSS = RSS + b, learned site, track-learn's summary) from
-    the calibration drives' RSS alone (no positions)."""
+    the calibration drives' RSS alone (no positions); aggregator's combine / packet_gap go to
+    track-learn too, so training windows are combined as the test windows are."""
     tl = _tool("daemon", "track-learn", "track-learn")
-    inputs = []
+    agg = aggregator or {}
+    inputs = [f"--{k.replace('_', '-')}={agg[k]}" for k in ("combine", "packet_gap") if k in agg]
     for c in caps:
         inputs += ["--capture", c]
     p = _run([tl, "calib", "--site", base_site] + inputs)
     row = next(csv.DictReader(p.stdout.splitlines()))
     shift = float(row["shift_db"])
-    out = work / f"{base_site.stem}.learned.site"
+    out = work / f"{base_site.stem}.{agg.get('combine', 'default')}.learned.site"
     # --force: every learned map is evaluated (the validation verdict is reported, not used).
     p = _run([tl, "learn", "--site", base_site, "-o", out, "--force"] + inputs)
     summary = "; ".join(ln for ln in p.stdout.splitlines()
-                        if ln.startswith(("validation", "learning:", "data:")))
+                        if ln.startswith(("validation", "learning:", "data:", "combine:")))
     return shift, out, summary
 
 
@@ -247,28 +256,24 @@ def algorithms(site_path: Path, ts: np.ndarray, seq: List[Dict[int, float]], pos
     return out
 
 
-def survey_points() -> Tuple[np.ndarray, np.ndarray, List[int]]:
-    """Survey points of calib1-4: positions (n, 2), RSS (n, 6) with NaN where unheard."""
-    pts: Dict[str, Tuple[float, float, Dict[int, float]]] = {}
-    for r in csv.DictReader(open(DATA_DIR / "data" / "survey.csv", newline="")):
-        if r["session"] not in CALIB:
-            continue
-        key = f"{r['session']}:{r['point']}"
-        p = pts.setdefault(key, (float(r["x"]), float(r["y"]), {}))
-        if int(r["n"]) > 0:
-            p[2][int(r["anchor"])] = float(r["rss_dbm"])
-    aps = sorted({a for p in pts.values() for a in p[2]})
-    xy = np.array([(p[0], p[1]) for p in pts.values()])
-    rss = np.array([[p[2].get(a, np.nan) for a in aps] for p in pts.values()])
+def survey_points(path: Optional[Path] = None) -> Tuple[np.ndarray, np.ndarray, List[int]]:
+    """Survey points of calib1-4 from a survey CSV `x,y,floor,ap,rss_dbm` (default the
+    shipped survey_calib.csv): positions (n, 2), RSS (n, n_aps) with NaN where unheard."""
+    pts: Dict[Tuple[str, str], Dict[int, float]] = {}
+    for r in csv.DictReader(open(path or DATA_DIR / "survey_calib.csv", newline="")):
+        pts.setdefault((r["x"], r["y"]), {})[int(r["ap"])] = float(r["rss_dbm"])
+    aps = sorted({a for p in pts.values() for a in p})
+    xy = np.array([(float(x), float(y)) for x, y in pts])
+    rss = np.array([[p.get(a, np.nan) for a in aps] for p in pts.values()])
     return xy, rss, aps
 
 
 def knn(ts: np.ndarray, seq: List[Dict[int, float]], k: int = KNN_K,
-        missing_dbm: float = -100.0) -> List[Tuple[float, float, float]]:
+        missing_dbm: float = -100.0, survey: Optional[Path] = None) -> List[Tuple[float, float, float]]:
     """Weighted kNN fingerprinting on the survey points (reference method): Euclidean
     distance in dB over the heard anchors, unheard values taken as missing_dbm; weights
     1 / distance."""
-    xy, rss, aps = survey_points()
+    xy, rss, aps = survey_points(survey)
     ref = np.where(np.isfinite(rss), rss, missing_dbm)
     out = []
     for t, m in zip(ts, seq):
@@ -294,12 +299,13 @@ def zone_lookup(site_path: Path):
 _NUM = re.compile(r"^-?\d+(\.\d+)?$")
 
 
-def parse_tracker_opts(opts: Sequence[str]) -> Dict[str, str]:
-    """--tracker KEY=VALUE pairs for trackd's tracker: section (docs/config.md)."""
+def parse_tracker_opts(opts: Sequence[str], flag: str = "--tracker") -> Dict[str, str]:
+    """--tracker (or --aggregator) KEY=VALUE pairs for trackd's tracker: (aggregator:)
+    section (docs/config.md)."""
     out = {}
     for o in opts:
         if "=" not in o:
-            raise ValueError(f"--tracker {o}: expected KEY=VALUE (docs/config.md, tracker:)")
+            raise ValueError(f"{flag} {o}: expected KEY=VALUE (docs/config.md, {flag[2:]}:)")
         k, v = o.split("=", 1)
         v = v.strip()
         # numbers, booleans and bare words (rss_norm: sum) go in as YAML scalars; anything

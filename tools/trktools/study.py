@@ -874,6 +874,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="comma list of " + ", ".join(ALL_PARTS))
     p.add_argument("--tracker", action="append", default=[], metavar="KEY=VALUE",
                    help="real part: a trackd tracker: setting (docs/config.md), repeatable")
+    p.add_argument("--aggregator", action="append", default=[], metavar="KEY=VALUE",
+                   help="real part: a trackd aggregator: setting (combine=mean|max_per_packet, "
+                        "packet_gap=S; docs/config.md), repeatable")
     p.add_argument("--quick", action="store_true",
                    help="2 short trajectories, 10 APs, noise 0 and 10 dB, 1 repetition")
     return p
@@ -943,7 +946,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     if "real" in cfg.parts:
         try:
             realeval.write(cfg.out, cfg.work / "real", cfg.quick,
-                           real.parse_tracker_opts(args.tracker), cfg.command)
+                           real.parse_tracker_opts(args.tracker), cfg.command,
+                           aggregator=real.parse_tracker_opts(args.aggregator, "--aggregator"))
         except (ValueError, RuntimeError, build.MissingBuild) as e:
             print(f"trk-study: real part: {e}", file=sys.stderr)
             return 2
