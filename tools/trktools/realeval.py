@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence
 
-from . import build, real, realfind, realsurvey
+from . import build, real, realsurvey, simcheck
 
 MAPS = (("a", "survey", "flat_survey.json"), ("b", "model", "flat.json"),
         ("c", "model + calib + learn", "flat.json"))
@@ -221,7 +221,11 @@ def write(out: Path, work: Path, quick: bool, tracker: Dict[str, str], command: 
               "mismatch: `aggregator.combine` stays `mean` (docs/config.md); `max_per_packet` is for "
               "gateways whose map is made from windows of the same setting, or whose receivers differ "
               "a lot and are not always both heard.", ""]
-    lines += realfind.markdown(h.site("flat.json", cells[0]))
+    if quick:
+        lines += ["## Simulator against the real data", "", "(the full run only)", ""]
+    else:
+        lines += simcheck.markdown(work, {f"{k[0]}/{k[1]}/{k[2]:g}": v for k, v in res.items()},
+                                   cells[0], tracker)
     out.mkdir(parents=True, exist_ok=True)
     (out / "real.md").write_text("\n".join(lines) + "\n")
     return {f"{k[0]}/{k[1]}/{k[2]:g}": v for k, v in res.items()}

@@ -11,7 +11,14 @@ the calibration drives only (examples/flat_ble/data: calib1-4 logs and their sur
   compiled model-only site) at the survey points: its mean per anchor is the tag's transmit
   level + anchor offset the model does not know, its spread what a room/local deviation
   would have to explain;
-* packet rate: advertising events per second and anchor (sim: --rate 10).
+* packet rate: advertising events per second and anchor (sim: --rate 10);
+* module hearing: the share of events both modules heard; the module difference's spread
+  within one standstill (noise) and across standstills (per-module spatial effects);
+* the map deviation's spatial correlation: the correlation of survey - model residuals of
+  one anchor at survey point pairs by distance.
+
+Every measurement takes a Data (logs, survey rows): Data.real() is the recording; simcheck.py
+builds the same from trk-sim runs of the calibration drives, so both are measured alike.
 """
 from __future__ import annotations
 
@@ -19,7 +26,8 @@ import csv
 import math
 from collections import defaultdict
 from pathlib import Path
-from typing import Dict, List, Tuple
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -36,6 +44,32 @@ def _log(session: str):
     return t, ap, rx, rss
 
 
+@dataclass
+class Data:
+    """Per session the log arrays (t, ap, rx, rss), and the survey rows of the sessions
+    (dicts with session, anchor, x, y, z, rss_dbm, n as in survey.csv)."""
+    logs: Dict[str, Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+    survey: List[dict]
+
+    @classmethod
+    def real(cls) -> "Data":
+        rows = [r for r in csv.DictReader(open(DATA_DIR / "data" / "survey.csv", newline=""))
+                if r["session"] in CALIB]
+        return cls({s: _log(s) for s in CALIB}, rows)
+
+
+_REAL: Optional[Data] = None
+
+
+def _data(d: Optional[Data]) -> Data:
+    global _REAL
+    if d is not None:
+        return d
+    if _REAL is None:
+        _REAL = Data.real()
+    return _REAL
+
+
 def _standstills() -> List[Tuple[str, float, float, float, float]]:
     """(session, t_start, t_end, x, y) of the survey points of >= 3 s standstill."""
     seen, out = set(), []
@@ -48,8 +82,8 @@ def _standstills() -> List[Tuple[str, float, float, float, float]]:
     return out
 
 
-def noise() -> Dict[str, float]:
-    logs = {s: _log(s) for s in CALIB}
+def noise(data: Optional[Data] = None) -> Dict[str, float]:
+    logs = _data(data).logs
     pkt_std, win_std, win_pred, n_per_win = [], [], [], []
     for sess, t0, t1, _, _ in _standstills():
         t, ap, rx, rss = logs[sess]
@@ -78,11 +112,10 @@ def noise() -> Dict[str, float]:
             "per_window_median": float(np.median(n_per_win)), "n_win": len(win_std)}
 
 
-def module_offsets() -> Dict[int, Tuple[float, float, int]]:
+def module_offsets(data: Optional[Data] = None) -> Dict[int, Tuple[float, float, int]]:
     """Per anchor: mean and sd of module 1 - module 2 on the same event, pairs."""
     diffs: Dict[int, List[float]] = defaultdict(list)
-    for s in CALIB:
-        t, ap, rx, rss = _log(s)
+    for s, (t, ap, rx, rss) in _data(data).logs.items():
         last: Dict[int, int] = {}
         for i in range(len(t)):
             j = last.get(int(ap[i]))
@@ -95,11 +128,10 @@ def module_offsets() -> Dict[int, Tuple[float, float, int]]:
     return {a: (float(np.mean(v)), float(np.std(v)), len(v)) for a, v in sorted(diffs.items())}
 
 
-def event_rate() -> float:
+def event_rate(data: Optional[Data] = None) -> float:
     """Advertising events per second and anchor (module pairs counted once), calib1-4."""
     ev, dur = 0, 0.0
-    for s in CALIB:
-        t, ap, rx, _ = _log(s)
+    for s, (t, ap, rx, _) in _data(data).logs.items():
         dur += (t[-1] - t[0]) * len(np.unique(ap))
         for a in np.unique(ap):
             ta = t[ap == a]
@@ -107,65 +139,90 @@ def event_rate() -> float:
     return ev / dur
 
 
-def survey_vs_model(model_site: Path) -> Dict[int, Tuple[float, float, int]]:
-    """Per anchor: mean and sd of survey RSS - model RSS at survey points with n >= 3."""
+def _residuals(model_site: Path, data: Optional[Data]) -> Dict[int, np.ndarray]:
+    """Per anchor rows (x, y, survey RSS - model RSS, session index) at survey points with
+    n >= 3."""
     s = sitelib.Site.load(model_site)
     index = {a["id"]: i for i, a in enumerate(s.aps)}
-    res: Dict[int, List[float]] = defaultdict(list)
-    for r in csv.DictReader(open(DATA_DIR / "data" / "survey.csv", newline="")):
-        if r["session"] not in CALIB or int(r["n"]) < 3:
+    res: Dict[int, List[Tuple[float, float, float, int]]] = defaultdict(list)
+    for r in _data(data).survey:
+        if int(r["n"]) < 3:
             continue
         a = int(r["anchor"])
         m = s.model_rss(index[a], float(r["x"]), float(r["y"]), float(r["z"]), 0)
-        res[a].append(float(r["rss_dbm"]) - m)
-    return {a: (float(np.mean(v)), float(np.std(v)), len(v)) for a, v in sorted(res.items())}
+        res[a].append((float(r["x"]), float(r["y"]), float(r["rss_dbm"]) - m, CALIB.index(r["session"])))
+    return {a: np.array(v) for a, v in sorted(res.items())}
 
 
-def markdown(model_site: Path) -> List[str]:
-    nz = noise()
-    mo = module_offsets()
-    sv = survey_vs_model(model_site)
-    rate = event_rate()
-    ratio = nz["win_std_median"] / nz["win_pred_median"]
-    avg_note = ("averaging helps less than independent noise would: readings of one window "
-                "are correlated (same spot, same BLE channel, which modules heard it)"
-                if ratio > 1.25 else "close to independent per-packet noise")
-    allres = [v for v in sv.values()]
-    mean_off = float(np.mean([v[0] for v in allres]))
-    spread = float(np.sqrt(np.mean([v[1] ** 2 for v in allres])))
-    out = [
-        "## Real data against the simulator's assumptions",
-        "",
-        "Measured on the calibration drives only (`trktools.realfind`; the survey's standstill "
-        f"points: {nz['points']} points of >= 3 s), against trk-sim's defaults "
-        "(docs/tools.md, trk-sim).",
-        "",
-        "| quantity | real (calib1-4) | trk-sim default | consequence |",
-        "|---|---|---|---|",
-        f"| per-packet noise, one anchor and module at a standstill | median std "
-        f"{nz['pkt_std_median']:.1f} dB (p90 {nz['pkt_std_p90']:.1f}; {nz['n_pkt']} anchor-module "
-        "series) | `--noise-db 4`, independent per packet | about the same level |",
-        f"| noise of the 1-s window mean (both modules, as trackd averages) | median std "
-        f"{nz['win_std_median']:.1f} dB with {nz['per_window_median']:.1f} readings per window; "
-        f"independent per-packet noise would give {nz['win_pred_median']:.1f} dB (ratio "
-        f"{ratio:.2f}) | 4 dB / sqrt(10) = 1.3 dB | {avg_note} |",
-        "| receiver modules | module 1 - module 2 on the same event: "
-        + ", ".join(f"anchor {a} {m:+.1f} dB (sd {sd:.1f})" for a, (m, sd, _) in mo.items())
-        + " | one receiver per AP; `--ap-offset-db 0` | the window mean depends on which "
-        "modules heard the packet: a per-module offset that changes from window to window |",
-        f"| packet rate | {rate:.1f} advertising events/s per anchor (x 2 modules) | `--rate 10` "
-        "per tag | fewer readings per window |",
-        "| tag level + anchor offset vs the model default (tx 0 dBm, PL0 40.05 dB, gamma 2, "
-        "drywall faces) | survey - model mean per anchor: "
-        + ", ".join(f"{a}: {m:+.1f}" for a, (m, _, _) in sv.items())
-        + f" dB (mean {mean_off:+.1f}) | `--device-offset-db 0`, `--ap-offset-db 0` | a "
-        "model-only map is off by this much before calibration; the self-calibration's "
-        "tag shift (map c) is the same correction |",
-        "| spread of survey - model after the anchor's mean | per anchor "
-        + ", ".join(f"{a}: {sd:.1f}" for a, (_, sd, _) in sv.items())
-        + f" dB (rms {spread:.1f}) | `--room-dev-db 0 --local-dev-db 0` (the realistic study "
-        "used 3 / 2) | furniture, the person/robot and wall losses the plan does not know: "
-        "larger than the simulator's deviations |",
-        "",
-    ]
-    return out
+def session_correlation(model_site: Path, data: Optional[Data] = None, near_m: float = 0.3
+                        ) -> Tuple[float, float]:
+    """Correlation of one anchor's residuals (after its mean) at point pairs closer than
+    near_m: (same calibration drive, different drives). What the drives do not share
+    changed between them (people, doors, the tag's orientation): a survey cannot learn it."""
+    acc, cnt = np.zeros(2), np.zeros(2)
+    for v in _residuals(model_site, data).values():
+        r = v[:, 2] - v[:, 2].mean()
+        iu = np.triu_indices(len(r), 1)
+        near = np.hypot(v[:, 0][:, None] - v[:, 0][None], v[:, 1][:, None] - v[:, 1][None])[iu] < near_m
+        same = (v[:, 3][:, None] == v[:, 3][None])[iu]
+        prod = (r[:, None] * r[None] / r.var())[iu]
+        for k, sel in enumerate((near & same, near & ~same)):
+            acc[k] += prod[sel].sum()
+            cnt[k] += sel.sum()
+    return float(acc[0] / max(cnt[0], 1)), float(acc[1] / max(cnt[1], 1))
+
+
+def survey_vs_model(model_site: Path, data: Optional[Data] = None) -> Dict[int, Tuple[float, float, int]]:
+    """Per anchor: mean and sd of survey RSS - model RSS at survey points with n >= 3."""
+    return {a: (float(np.mean(v[:, 2])), float(np.std(v[:, 2])), len(v))
+            for a, v in _residuals(model_site, data).items()}
+
+
+CORR_BINS = (0.0, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
+
+
+def field_correlation(model_site: Path, data: Optional[Data] = None) -> List[float]:
+    """Correlation of one anchor's survey - model residuals (after its mean) at point pairs
+    whose distance falls in each bin of CORR_BINS, pooled over the anchors."""
+    acc = np.zeros(len(CORR_BINS) - 1)
+    cnt = np.zeros(len(CORR_BINS) - 1)
+    for v in _residuals(model_site, data).values():
+        r = v[:, 2] - v[:, 2].mean()
+        iu = np.triu_indices(len(r), 1)
+        d = np.hypot(v[:, 0][:, None] - v[:, 0][None], v[:, 1][:, None] - v[:, 1][None])[iu]
+        prod = (r[:, None] * r[None] / r.var())[iu]
+        b = np.digitize(d, CORR_BINS) - 1
+        for k in range(len(acc)):
+            acc[k] += prod[b == k].sum()
+            cnt[k] += np.sum(b == k)
+    return [float(a / max(c, 1)) for a, c in zip(acc, cnt)]
+
+
+def module_hearing(data: Optional[Data] = None) -> Dict[str, float]:
+    """Events (rows of one anchor <= 5 ms from the event's first) heard by both modules [%],
+    and the module 1 - module 2 difference's sd within one standstill (median) and the sd
+    over the standstills of its mean per standstill (median over the anchors)."""
+    d = _data(data)
+    both = total = 0
+    for t, ap, rx, _ in d.logs.values():
+        for a in np.unique(ap):
+            ta, ra = t[ap == a], rx[ap == a]
+            start = np.concatenate([[True], np.diff(ta) > 0.005])
+            ev = np.cumsum(start)
+            mods = np.zeros((ev[-1] + 1, 2), bool)
+            mods[ev, ra - 1] = True
+            both += int(np.sum(mods[1:].all(axis=1)))
+            total += int(ev[-1])
+    within, means = [], defaultdict(list)
+    for sess, t0, t1, _, _ in _standstills():
+        t, ap, rx, rss = d.logs[sess]
+        sel = (t >= t0) & (t <= t1)
+        for a in np.unique(ap[sel]):
+            i = np.nonzero(sel & (ap == a))[0]
+            pair = (np.diff(t[i]) <= 0.003) & (rx[i][:-1] != rx[i][1:])
+            dd = np.where(rx[i][:-1] == 1, rss[i][:-1] - rss[i][1:], rss[i][1:] - rss[i][:-1])[pair]
+            if len(dd) >= 5:
+                within.append(float(np.std(dd, ddof=1)))
+                means[int(a)].append(float(np.mean(dd)))
+    return {"both_pct": 100.0 * both / max(total, 1), "diff_within_sd": float(np.median(within)),
+            "diff_across_sd": float(np.median([np.std(v, ddof=1) for v in means.values() if len(v) > 2]))}

@@ -5,9 +5,15 @@ The RSS of every packet starts from the site's own radio model, evaluated in C a
 exact position (trk_site_model_rss(); never a Python path-loss model).  The simulator adds
 its own effects, all seeded and deterministic (numpy default_rng, one child stream each):
 
-* per-AP receiver offset and per-tag (device) offset, fixed for the run;
+* per-AP receiver offset and per-tag (device) offset, fixed for the run, and a tag level
+  common to every tag;
 * room deviation DIFF_room[room, AP] and local deviation DIFF_local[cell, AP] (seed sec.
-  4.5.1: zero-mean Gaussians fixed per room / per grid cell);
+  4.5.1: zero-mean Gaussians fixed per room / per grid cell), and spatially correlated
+  fields per AP (simfield.py: map deviations over about a metre, one part fixed and one
+  drawn anew per person, i.e. per walk; small-scale fading per receiver module over
+  centimetres);
+* optionally several receiver modules per AP, each with its own offset, fading, noise and
+  loss, reporting the same packet (same seq) a millisecond apart;
 * body shadowing per tag from its mount and the person's heading (reference/models.md
   parametric model: A(phi) = A_max ((1 - cos phi) / 2)^k, times cos^m of the elevation);
 * temporal noise per packet (Gaussian), radio quantisation, clipping at the top of the
@@ -32,7 +38,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import capfile, trka
+from . import capfile, simfield, trka
 from .sitelib import ROOM_NONE, Site, mount_defaults
 
 # Adapters whose frames name the node that heard them: their capture has one shared source.
@@ -205,6 +211,20 @@ class Radio:
     sensitivity_dbm: float = -95.0
     loss: float = 0.0
     rate_hz: float = 10.0
+    tag_level_db: float = 0.0        # added to every tag's RSS (transmit level vs the model)
+    field_dev_db: float = 0.0        # sd of the correlated map deviation per AP
+    field_corr_m: float = 0.8        # its correlation length
+    session_dev_db: float = 0.0      # sd of a correlated deviation per AP drawn anew per person
+    fading_db: float = 0.0           # sd of the small-scale fading per AP and module
+    fading_corr_m: float = 0.05      # its correlation length
+    modules: int = 1                 # receiver modules per AP
+    module_offset_db: float = 0.0    # mean of module k+1 - module k, per AP
+    module_offset_sd_db: float = 0.0  # its sd over the APs
+    module_delay_s: float = 0.001    # module k+1 reports the packet this much after module k
+
+
+def radio_fields() -> Tuple[str, ...]:
+    return tuple(Radio.__dataclass_fields__)
 
 
 def body_loss(mount: str, heading: np.ndarray, tag_xyz: np.ndarray, ap_xyz: np.ndarray,
@@ -229,6 +249,7 @@ class Reception:
     tag: int            # tag id
     seq: int
     rss: float          # quantised dBm
+    rx: int = 1         # receiver module of the AP (1..Radio.modules)
 
 
 def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
@@ -244,8 +265,12 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
     local_dev = (g_fixed.normal(0, radio.local_dev_db, (site.n_cells, n_aps))
                  if radio.local_dev_db else None)
     ap_xyz = [np.array([a["x"], a["y"], a["z"] + site.floors[a["floor"]]["z"]]) for a in site.aps]
+    fields, fading, mod_off = _spatial(radio, n_aps, root.spawn(1)[0])
+    g_session = np.random.default_rng(root.spawn(1)[0])
     out: List[Reception] = []
     for person in people:
+        session = [simfield.Field(g_session, radio.session_dev_db, radio.field_corr_m)
+                   if radio.session_dev_db else None for _ in range(n_aps)]
         dev_off = {tg.id: (g_fixed.normal(0, radio.device_offset_db) if radio.device_offset_db
                            else 0.0) for tg in person.tags}
         for tg in person.tags:
@@ -270,21 +295,49 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
             for a in (range(n_aps) if aps is None else aps):
                 model = np.array([site.model_rss(a, xi, yi, height, person.floor)
                                   for xi, yi in zip(x, y)])
-                rss = model + ap_off[a] + dev_off[tg.id] + room_dev[rooms, a]
+                base = model + ap_off[a] + dev_off[tg.id] + room_dev[rooms, a]
                 if local_dev is not None:
-                    rss += np.array([local_dev[c, a] if c is not None else 0.0 for c in cells])
-                rss -= body_loss(tg.mount, hd, tag_xyz, ap_xyz[a], radio)
-                rss += g_noise.normal(0, radio.noise_db, len(rss)) if radio.noise_db else 0.0
-                if radio.quant_db > 0:
-                    rss = np.round(rss / radio.quant_db) * radio.quant_db
-                rss = np.minimum(rss, radio.rss_max_dbm)
-                heard = rss >= radio.sensitivity_dbm
-                if radio.loss > 0:
-                    heard &= g_loss.random(len(rss)) >= radio.loss
-                for i in np.nonzero(heard)[0]:
-                    out.append(Reception(float(tq[i]), a, tg.id, int(i % 256), float(rss[i])))
+                    base += np.array([local_dev[c, a] if c is not None else 0.0 for c in cells])
+                if radio.tag_level_db:
+                    base += radio.tag_level_db
+                if fields[a] is not None:
+                    base += fields[a](x, y, person.floor)
+                if session[a] is not None:
+                    base += session[a](x, y, person.floor)
+                base -= body_loss(tg.mount, hd, tag_xyz, ap_xyz[a], radio)
+                for m in range(radio.modules):
+                    rss = base + mod_off[a, m] if radio.modules > 1 else base
+                    if fading[a][m] is not None:
+                        rss = rss + fading[a][m](x, y, person.floor)
+                    rss = rss + (g_noise.normal(0, radio.noise_db, len(rss)) if radio.noise_db else 0.0)
+                    if radio.quant_db > 0:
+                        rss = np.round(rss / radio.quant_db) * radio.quant_db
+                    rss = np.minimum(rss, radio.rss_max_dbm)
+                    heard = rss >= radio.sensitivity_dbm
+                    if radio.loss > 0:
+                        heard &= g_loss.random(len(rss)) >= radio.loss
+                    for i in np.nonzero(heard)[0]:
+                        out.append(Reception(float(tq[i]) + m * radio.module_delay_s, a, tg.id,
+                                             int(i % 256), float(rss[i]), m + 1))
     out.sort(key=lambda r: (r.t, r.ap, r.tag))
     return out
+
+
+def _spatial(radio: Radio, n_aps: int, seed: np.random.SeedSequence):
+    """Per AP the correlated deviation field (or None), per AP and module the fading field
+    (or None), and the module offsets [n_aps, modules] (centred: the AP's level is their
+    mean). Drawn from their own stream, so runs without them are as before."""
+    g = np.random.default_rng(seed)
+    if radio.modules < 1:
+        raise ValueError("modules must be >= 1")
+    fields = [simfield.Field(g, radio.field_dev_db, radio.field_corr_m) if radio.field_dev_db else None
+              for _ in range(n_aps)]
+    fading = [[simfield.Field(g, radio.fading_db, radio.fading_corr_m) if radio.fading_db else None
+               for _ in range(radio.modules)] for _ in range(n_aps)]
+    step = g.normal(radio.module_offset_db, radio.module_offset_sd_db, n_aps) \
+        if radio.module_offset_sd_db else np.full(n_aps, radio.module_offset_db)
+    k = np.arange(radio.modules) - (radio.modules - 1) / 2.0
+    return fields, fading, step[:, None] * k[None, :]
 
 
 def lqi_of(rss: float) -> int:
@@ -460,31 +513,53 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--start", type=float, default=1700000000.0,
                    help="gateway time of the start [s since epoch] (default 1700000000)")
     r = p.add_argument_group("radio (simulator effects on top of the model RSS)")
+    r.add_argument("--radio", choices=sorted(simfield.PRESETS), help="a measured preset of "
+                   "the settings below (ble-flat: the flat_ble recording, docs/eval/real.md); "
+                   "options given as well override it")
     r.add_argument("--apset", help="only the APs of this AP set of the site hear the tags "
                    "(e.g. ap10; seed sec. 2.6.1 node densities)")
-    r.add_argument("--rate", type=float, default=10.0, help="packets per second per tag (10)")
-    r.add_argument("--noise-db", type=float, default=4.0, help="temporal Gaussian noise std (4)")
-    r.add_argument("--room-dev-db", type=float, default=0.0,
-                   help="std of the fixed per-(room, AP) deviation, seed sec. 4.5.1 (0; seed's "
-                        "measured value 5.7)")
-    r.add_argument("--local-dev-db", type=float, default=0.0,
-                   help="std of the fixed per-(cell, AP) deviation (0; seed's measured 3.7)")
-    r.add_argument("--ap-offset-db", type=float, default=0.0, help="std of a fixed per-AP "
-                   "receiver offset (0)")
-    r.add_argument("--device-offset-db", type=float, default=0.0, help="std of a fixed per-tag "
-                   "offset (0; models.md suggests 3-6)")
-    r.add_argument("--body-scale", type=float, default=1.0, help="scale of the body shadowing "
-                   "(1 = chest/back 12 dB, wrist 6, hand 8 at the back side; 0 = off)")
-    r.add_argument("--quant-db", type=float, default=1.0, help="RSS quantisation step (1; 0 = off)")
-    r.add_argument("--rss-max-dbm", type=float, default=0.0, help="top of the radio's range (0)")
-    r.add_argument("--sensitivity-dbm", type=float, default=-95.0,
-                   help="packets below this RSS are not heard (-95, CC2420)")
-    r.add_argument("--loss", type=float, default=0.0, help="packet loss probability (0)")
+    opt = lambda flag, field, help_, type_=float: r.add_argument(
+        flag, dest=field, type=type_, default=None, help=help_)
+    opt("--rate", "rate_hz", "packets per second per tag (10)")
+    opt("--noise-db", "noise_db", "temporal Gaussian noise std per reading (4)")
+    opt("--room-dev-db", "room_dev_db", "std of the fixed per-(room, AP) deviation, seed sec. "
+        "4.5.1 (0; seed's measured value 5.7)")
+    opt("--local-dev-db", "local_dev_db", "std of the fixed per-(cell, AP) deviation (0; seed's "
+        "measured 3.7)")
+    opt("--ap-offset-db", "ap_offset_db", "std of a fixed per-AP receiver offset (0)")
+    opt("--device-offset-db", "device_offset_db", "std of a fixed per-tag offset (0; models.md "
+        "suggests 3-6)")
+    opt("--tag-level-db", "tag_level_db", "level added to every tag's RSS, the transmit level "
+        "against the site model (0)")
+    opt("--field-dev-db", "field_dev_db", "std of the spatially correlated deviation per AP (0)")
+    opt("--field-corr-m", "field_corr_m", "its correlation length [m] (0.8)")
+    opt("--session-dev-db", "session_dev_db", "std of a correlated deviation per AP drawn anew "
+        "for every person (the building's state during that walk; 0)")
+    opt("--fading-db", "fading_db", "std of the small-scale fading per AP and module (0)")
+    opt("--fading-corr-m", "fading_corr_m", "its correlation length [m] (0.05)")
+    opt("--modules", "modules", "receiver modules per AP, each reporting every packet it hears "
+        "(1)", int)
+    opt("--module-offset-db", "module_offset_db", "mean of module k+1 - module k per AP (0)")
+    opt("--module-offset-sd-db", "module_offset_sd_db", "its std over the APs (0)")
+    opt("--body-scale", "body_scale", "scale of the body shadowing (1 = chest/back 12 dB, wrist "
+        "6, hand 8 at the back side; 0 = off)")
+    opt("--quant-db", "quant_db", "RSS quantisation step (1; 0 = off)")
+    opt("--rss-max-dbm", "rss_max_dbm", "top of the radio's range (0)")
+    opt("--sensitivity-dbm", "sensitivity_dbm", "readings below this RSS are not heard (-95, "
+        "CC2420)")
+    opt("--loss", "loss", "loss probability per reading (0)")
     r.add_argument("--channel", type=int, default=15, help="802.15.4 channel in the frames (15)")
     p.add_argument("--truth-rate", type=float, default=10.0, help="ground-truth rows per second "
                    "per person (10)")
     p.add_argument("--notes", action="append", default=[], help="extra header notes")
     return p
+
+
+def radio_of_args(args) -> Radio:
+    """Radio from the defaults, then the --radio preset, then the options given."""
+    v = dict(simfield.PRESETS[args.radio]) if args.radio else {}
+    v.update({f: getattr(args, f) for f in radio_fields() if getattr(args, f, None) is not None})
+    return Radio(**v)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -494,11 +569,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         site = Site.load(args.site)
         rng = np.random.default_rng(np.random.SeedSequence(args.seed).spawn(6)[5])
         people = people_from_args(args, site, rng)
-        radio = Radio(noise_db=args.noise_db, room_dev_db=args.room_dev_db,
-                      local_dev_db=args.local_dev_db, ap_offset_db=args.ap_offset_db,
-                      device_offset_db=args.device_offset_db, body_scale=args.body_scale,
-                      quant_db=args.quant_db, rss_max_dbm=args.rss_max_dbm,
-                      sensitivity_dbm=args.sensitivity_dbm, loss=args.loss, rate_hz=args.rate)
+        radio = radio_of_args(args)
         for name in args.adapter.split(","):
             trka.Parser(name)  # fails early, listing the adapters, on a bad name
     except (ValueError, KeyError, OSError) as e:
