@@ -82,8 +82,8 @@ memory_max: 512                # MiB: --check-config refuses settings that could
 tracker:
   max_paths: 100               # MP, paths kept per update
   lag: 9                       # L, smoothing delay in updates
-  nearest: 10                  # per tag, the APs the map puts strongest at the track's position
-  strongest: 0                 # per tag, the N strongest readings (the seed's rule); 0 = off
+  strongest: 10                # per tag, the N strongest readings (the seed's rule)
+  nearest: 5                   # ... and the N APs the map puts strongest at the track's position
   start_levels: 5              # robust start circles
   start_spacing: 1.0           # metres between them
   restart_gap: 10              # seconds of silence that restart a track

@@ -24,7 +24,7 @@ tracker:
   # Body-worn tags under ceiling nodes: the links to far nodes run at a low elevation through
   # the wearer's torso and read several dB under the map, so readings more than 20 dB under
   # the tag's strongest are left out (docs/tracker.md, "Which readings"; measured on this
-  # capture: 2.17 / 1.55 m RT / smoothed with it, 2.57 / 1.89 m without).
+  # capture: 2.16 / 1.51 m RT / smoothed with it, 2.41 / 1.90 m without).
   rss_span: 20
 output:
   stdout: true

@@ -70,8 +70,8 @@ static void test_defaults_are_v2(void **state)
     trk_tracker_cfg_t cfg;
     (void)state;
     trk_tracker_cfg_default(&cfg);
-    assert_int_equal(cfg.n_strongest, 0);          /* no selection by the noisy readings */
-    assert_int_equal(cfg.n_nearest, 10);           /* the map's 10 strongest at the track */
+    assert_int_equal(cfg.n_strongest, 10);         /* the 10 strongest readings ... */
+    assert_int_equal(cfg.n_nearest, 5);            /* ... and the map's 5 strongest at the track */
     assert_true(cfg.motion_sigma_m > 0.0f);        /* constant-velocity term on */
     assert_true(cfg.rss_clip_sigma > 0.0f);           /* bounded per-reading penalty */
     assert_int_equal(cfg.soft_rt, 1);
@@ -275,9 +275,9 @@ static void test_tag_offset_reaches_the_start(void **state)
     assert_true(moved >= 1);  /* the offset matters for the start on this site */
 }
 
-/* The default selection (n_nearest 10) takes the APs the map puts strongest where the track
- * is, not the strongest readings: a far AP that suddenly reads strong (a reflection at the
- * other end of the building) is not even used, so it cannot move the output. */
+/* n_nearest alone takes the APs the map puts strongest where the track is, not the strongest
+ * readings: a far AP that suddenly reads strong (a reflection at the other end of the
+ * building) is not even used, so it cannot move the output. */
 static void test_nearest_ignores_a_strong_far_reading(void **state)
 {
     synth_site_t office;
@@ -295,6 +295,8 @@ static void test_nearest_ignores_a_strong_far_reading(void **state)
     sbuf = malloc(sz);
     assert_int_equal(trk_scratch_init(sbuf, sz, &office.site, &sc), TRK_OK);
     trk_tracker_cfg_default(&cfg);
+    cfg.n_strongest = 0;
+    cfg.n_nearest = 10;
     assert_int_equal(trk_tracker_mem_size(&cfg, &sz), TRK_OK);
     ba = malloc(sz);
     bb = malloc(sz);

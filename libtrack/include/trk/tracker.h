@@ -90,12 +90,12 @@ typedef struct trk_tracker_cfg {
     uint32_t max_paths;       /**< MP, 1..TRK_TRACKER_MAX_PATHS (default 100) */
     uint32_t lag;             /**< L, smoothing delay in updates, 0..TRK_TRACKER_MAX_LAG (default 9) */
     uint32_t n_strongest;     /**< per tag and update, the N strongest readings by their measured value;
-                                   0 = no such selection (default 0) */
+                                   0 = no such selection (default 10) */
     uint32_t n_nearest;       /**< per tag, the readings of the N APs the radio map puts strongest at
                                    the track's best cell (the previous update's); with n_strongest
                                    as well, the union of both sets; 0 with n_strongest 0 = every
                                    heard AP up to TRK_MAX_MEAS_APS. A start (no track yet) takes the
-                                   max(N, n_strongest) strongest readings (default 10) */
+                                   max(N, n_strongest) strongest readings (default 5) */
     uint32_t start_levels;    /**< robust start circles, 0..TRK_TRACKER_MAX_START_LEVELS (default 5) */
     float start_spacing_m;    /**< distance between robust start circles [m], > 0 (default 1) */
     float restart_gap_s;      /**< a silence >= this restarts with the robust start; 0 = never (default 10) */

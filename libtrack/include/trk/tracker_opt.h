@@ -41,16 +41,16 @@
 #ifndef TRK_TRACKER_DEFAULT_LAG
 #define TRK_TRACKER_DEFAULT_LAG 9
 #endif
-/** Default number of strongest APs (by the measured value) used per tag and update by the
- *  tracker: 0 = no selection by the readings themselves (choosing the N strongest noisy
- *  readings prefers positive noise, the seed sec. 2.5.1 selection's bias; docs/tracker.md). */
+/** Default number of strongest readings (by the measured value) used per tag and update by the
+ *  tracker (seed sec. 2.5.1), together with the n_nearest APs of the map (docs/tracker.md,
+ *  "Which readings": every heard AP loses badly once tags are body-worn or the map is off). */
 #ifndef TRK_TRACKER_DEFAULT_STRONGEST
-#define TRK_TRACKER_DEFAULT_STRONGEST 0
+#define TRK_TRACKER_DEFAULT_STRONGEST 10
 #endif
-/** Default n_nearest: per tag, the readings of the 10 APs the radio map puts strongest at the
- *  track's current position (docs/tracker.md, "Which readings"). */
+/** Default n_nearest: per tag, also the readings of the 5 APs the radio map puts strongest at
+ *  the track's current position (docs/tracker.md, "Which readings"). */
 #ifndef TRK_TRACKER_DEFAULT_NEAREST
-#define TRK_TRACKER_DEFAULT_NEAREST 10
+#define TRK_TRACKER_DEFAULT_NEAREST 5
 #endif
 /** Default number of strongest APs of the baselines (seed sec. 2.5.1). */
 #ifndef TRK_BASELINE_DEFAULT_STRONGEST
