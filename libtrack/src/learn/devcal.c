@@ -1,0 +1,155 @@
+/* Device offset estimated jointly with the position: a profile likelihood over a grid of
+ * candidate offsets, the position re-optimised per window (trk/devcal.h). */
+#include <math.h>
+#include <string.h>
+#include "trk/compile.h"
+#include "trk/devcal.h"
+
+void trk_devcal_cfg_default(trk_devcal_cfg_t *cfg)
+{
+    if (!cfg)
+        return;
+    memset(cfg, 0, sizeof *cfg);
+    cfg->min_db = -40.0f;
+    cfg->max_db = 40.0f;
+    cfg->step_db = 1.0f;
+    cfg->sigma_db = 4.0f;
+    cfg->clip_db = 12.0f;
+    cfg->missing_rss_dbm = -100.0f;
+    cfg->min_pairs = 3;
+    cfg->forget = 1.0f;
+}
+
+static int fin(float v)
+{
+    return isfinite(v) != 0;
+}
+
+trk_status_t trk_devcal_init(trk_devcal_t *d, const trk_devcal_cfg_t *cfg)
+{
+    float span;
+    if (!d || !cfg || !fin(cfg->min_db) || !fin(cfg->max_db) || !(cfg->max_db > cfg->min_db) ||
+        !(cfg->step_db > 0.0f) || !fin(cfg->step_db) || !(cfg->sigma_db > 0.0f) ||
+        !fin(cfg->sigma_db) || !(cfg->clip_db >= 0.0f) || !fin(cfg->clip_db) ||
+        !fin(cfg->missing_rss_dbm) || cfg->min_pairs < 2 || !(cfg->forget > 0.0f) ||
+        !(cfg->forget <= 1.0f))
+        return TRK_E_ARG;
+    span = (cfg->max_db - cfg->min_db) / cfg->step_db;
+    if (!(span < (float)TRK_DEVCAL_MAX_CAND - 0.5f))
+        return TRK_E_RANGE;
+    memset(d, 0, sizeof *d);
+    d->cfg = *cfg;
+    /* Rounded, so (max - min) / step that is an integer up to float error gets its end point. */
+    d->n_cand = (uint32_t)floorf(span + 1e-3f) + 1u;
+    return TRK_OK;
+}
+
+void trk_devcal_reset(trk_devcal_t *d)
+{
+    if (!d)
+        return;
+    d->n_windows = 0;
+    d->n_skipped = 0;
+    memset(d->prof, 0, sizeof d->prof);
+}
+
+trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_meas_t *m,
+                            uint32_t tag, uint8_t *used)
+{
+    float rss[TRK_MAX_MEAS_APS], best[TRK_DEVCAL_MAX_CAND];
+    uint16_t ap[TRK_MAX_MEAS_APS];
+    const trk_meas_tag_t *tg;
+    uint32_t i, k, c, n = 0;
+    float clip2, inv;
+
+    if (!d || !site || !m || tag >= m->n_tags || tag >= TRK_MAX_TAGS || !site->rss ||
+        site->n_cells == 0)
+        return TRK_E_ARG;
+    tg = &m->tags[tag];
+    if (tg->n_aps > TRK_MAX_MEAS_APS)
+        return TRK_E_ARG;
+    for (i = 0; i < tg->n_aps; i++) {
+        uint32_t a;
+        if (!(fabsf(tg->ap[i].rss_dbm) <= TRK_MEAS_MAX_ABS_DBM))
+            return TRK_E_ARG;
+        if (trk_site_ap_index(site, tg->ap[i].ap_id, &a) != TRK_OK)
+            continue;
+        ap[n] = (uint16_t)a;
+        rss[n] = tg->ap[i].rss_dbm + site->aps[a].offset_db;
+        n++;
+    }
+    if (used)
+        *used = 0;
+    if (n < d->cfg.min_pairs) {
+        d->n_skipped++;
+        return TRK_OK;
+    }
+    clip2 = d->cfg.clip_db * d->cfg.clip_db;
+    for (k = 0; k < d->n_cand; k++)
+        best[k] = INFINITY;
+    for (c = 0; c < site->n_cells; c++) {
+        float diff[TRK_MAX_MEAS_APS];
+        double s1 = 0.0, s2 = 0.0;
+        for (i = 0; i < n; i++) {
+            int16_t v = trk_site_rss_raw(site, c, ap[i]);
+            float ref = v == TRK_RSS_NONE ? d->cfg.missing_rss_dbm : (float)v / TRK_RSS_SCALE;
+            diff[i] = rss[i] - ref;
+            s1 += diff[i];
+            s2 += (double)diff[i] * diff[i];
+        }
+        for (k = 0; k < d->n_cand; k++) {
+            float b = d->cfg.min_db + (float)k * d->cfg.step_db, cost;
+            if (clip2 > 0.0f) {
+                cost = 0.0f;
+                for (i = 0; i < n && cost < best[k]; i++) {
+                    float e = diff[i] + b;
+                    e *= e;
+                    cost += e < clip2 ? e : clip2;
+                }
+            } else {
+                /* sum (diff + b)^2 = S2 + 2 b S1 + n b^2: O(1) per candidate. */
+                cost = (float)(s2 + 2.0 * b * s1 + (double)n * b * b);
+            }
+            if (cost < best[k])
+                best[k] = cost;
+        }
+    }
+    inv = 1.0f / (2.0f * d->cfg.sigma_db * d->cfg.sigma_db);
+    for (k = 0; k < d->n_cand; k++)
+        d->prof[k] = d->prof[k] * d->cfg.forget + best[k] * inv;
+    d->n_windows++;
+    if (used)
+        *used = 1;
+    return TRK_OK;
+}
+
+trk_status_t trk_devcal_get(const trk_devcal_t *d, trk_devcal_est_t *out)
+{
+    uint32_t k, kb = 0;
+    float off, spread = INFINITY;
+    if (!d || !out)
+        return TRK_E_ARG;
+    if (d->n_windows == 0)
+        return TRK_E_EMPTY;
+    for (k = 1; k < d->n_cand; k++)
+        if (d->prof[k] < d->prof[kb])
+            kb = k;
+    off = d->cfg.min_db + (float)kb * d->cfg.step_db;
+    if (kb > 0 && kb + 1 < d->n_cand) {
+        /* Parabola through the minimum and its neighbours: sub-grid offset and curvature. */
+        float ym = d->prof[kb - 1], y0 = d->prof[kb], yp = d->prof[kb + 1];
+        float curv = ym - 2.0f * y0 + yp;
+        if (curv > 0.0f) {
+            float h = 0.5f * (ym - yp) / curv;
+            off += h * d->cfg.step_db;
+            /* P(b) ~ curv / (2 step^2) (b - b0)^2 is a negative log-likelihood in nats:
+             * the variance of b is step^2 / curv. */
+            spread = d->cfg.step_db / sqrtf(curv);
+        }
+    }
+    out->offset_db = off;
+    out->spread_db = spread;
+    out->n_windows = d->n_windows;
+    out->at_edge = (uint8_t)(kb == 0 || kb + 1 == d->n_cand);
+    return TRK_OK;
+}
