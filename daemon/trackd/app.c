@@ -291,6 +291,11 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         return TRK_E_CONFIG;
     }
     /* --check-config and the SIGHUP pre-check only validate: no learner, no memory for it. */
+    st = trkd_track_calib_init(&a->track, &cfg->calib, outputs, err, sizeof err);
+    if (st != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "%s", err);
+        return st;
+    }
     st = trkd_track_learn_init(&a->track, &cfg->learn, outputs, err, sizeof err);
     if (st != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "%s", err);

@@ -53,6 +53,10 @@ void trkd_config_defaults(trkd_config_t *c)
     c->learn.iterations = 10;
     /* docs/learning.md "A stricter guard": 18 simulated runs, failures >= 26.8 dB, good <= 21.5. */
     c->learn.max_offset_db = 24.0;
+    c->calib.warn_db = 10.0;
+    c->calib.warn_windows = 10;
+    c->calib.save_every_s = 60.0;
+    c->calib.sensitivity_dbm = -1000.0;
 }
 
 void trkd_config_free(trkd_config_t *c)
@@ -597,7 +601,8 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
 static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *root)
 {
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
-                                       "silence_timeout", "tracker", "output", "record", "learning", NULL};
+                                       "silence_timeout", "tracker", "output", "record", "learning",
+                                       "calibration", NULL};
     static const char *const akeys[] = {"window", "grace", "duplicate_horizon", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
     static const char *const lkeys[] = {"level", NULL};
@@ -665,6 +670,12 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     if ((n = trkd_map_get(root, "learning")) && !trkd_is_null(n))
         if ((st = prv_learning(cx, c, n)) != TRK_OK)
             return st;
+    if ((n = trkd_map_get(root, "calibration")) && !trkd_is_null(n)) {
+        if ((st = trkd_config_calibration(cx, c, n)) != TRK_OK)
+            return st;
+        snprintf(buf, sizeof buf, "%s", c->calib.state_dir);
+        prv_path(c->path, buf, c->calib.state_dir, sizeof c->calib.state_dir);
+    }
     return TRK_OK;
 }
 

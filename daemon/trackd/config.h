@@ -64,6 +64,21 @@ typedef struct trkd_learn_cfg {
     unsigned long line;           /**< line of `learning:`, for messages */
 } trkd_learn_cfg_t;
 
+/** `calibration:` (docs/config.md): per-tag offsets estimated jointly with the position. */
+typedef struct trkd_calib_cfg {
+    int joint;                    /**< mode: 0 none (the mismatch warning only), 1 joint */
+    char state_dir[TRKD_PATH_MAX];/**< state directory (tag offsets), "" = not persisted */
+    double warn_db;               /**< warn when a tag's offset exceeds this [dB] */
+    unsigned warn_windows;        /**< ... after this many windows */
+    double save_every_s;          /**< state written at most this often [s] */
+    double sensitivity_dbm;       /**< the receivers' sensitivity in raw readings [dBm], -1000 = unknown */
+    unsigned strongest;           /**< readings per window the estimate uses, 0 = all */
+    unsigned long line;           /**< line of `calibration:`, for messages */
+} trkd_calib_cfg_t;
+
+struct trkd_ctx;
+struct trkd_node;
+
 /** The whole configuration. */
 typedef struct trkd_config {
     char path[TRKD_PATH_MAX];     /**< the file it came from */
@@ -106,6 +121,7 @@ typedef struct trkd_config {
     unsigned mqtt_queue_max;      /**< 0 = the publisher's default (256) */
     unsigned mqtt_backoff_min_ms, mqtt_backoff_max_ms; /**< 0 = defaults (1 s, 60 s) */
     trkd_learn_cfg_t learn;
+    trkd_calib_cfg_t calib;
 } trkd_config_t;
 
 /** @brief Fills @p c with the defaults documented in docs/config.md. */
@@ -124,6 +140,13 @@ trk_status_t trkd_config_load(trkd_config_t *c, const char *path, char *err, siz
 
 /** @brief Checks cross-field rules (also after command-line overrides). Same errors. */
 trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen);
+
+/**
+ * @brief Parses the `calibration:` map @p n into c->calib (config_calib.c); state_dir is
+ *        stored as written (config.c resolves it against the file's directory).
+ * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'calibration.x': ..." in the context
+ */
+trk_status_t trkd_config_calibration(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n);
 
 /** @brief Frees the heap parts. Safe on a defaulted config. */
 void trkd_config_free(trkd_config_t *c);

@@ -11,6 +11,7 @@
 #include "log.h"
 #include "position.h"
 #include "relearn.h"
+#include "tagcal.h"
 #include "siteload.h"
 #include "trk/sitefile.h"
 
@@ -167,7 +168,9 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
     o.min_gain = lc->min_gain;
     o.max_mean_offset_db = (float)lc->max_mean_offset_db;
     o.max_abs_offset_db = (float)lc->max_offset_db;
-    o.calib = (trkd_calib_method_t)lc->calib;
+    /* With the joint calibration the learner gets corrected readings: calibrating them
+     * again would count the offset twice. */
+    o.calib = tr->calib_joint ? TRKD_CALIB_NONE : (trkd_calib_method_t)lc->calib;
     o.out_path = lc->output;
     o.base_name = tr->site_name;
     /* The provenance names the base by the CRC field of its header (bytes 12..15, as
@@ -210,7 +213,42 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
              "held back, switch on %.1f %% gain%s, calibration %s, learned site %s",
              lc->every_s, lc->blocking ? "blocking" : "worker thread", lc->min_meas, lc->max_meas,
              lc->holdback_every, lc->chunk_s, lc->min_gain * 100.0, guard,
-             lc->calib == 0 ? "none" : lc->calib == 1 ? "shift" : "linear", lc->output);
+             tr->calib_joint ? "joint (calibration:)" : lc->calib == 0 ? "none" : lc->calib == 1 ? "shift" : "linear",
+             lc->output);
+    return TRK_OK;
+}
+
+trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create,
+                                   char *err, size_t errlen)
+{
+    trkd_tagcal_opts_t o;
+    trk_status_t st;
+
+    if (!tr->site)
+        return TRK_OK;
+    if (!create) {
+        if (!cc->state_dir[0])
+            return TRK_OK;
+        return trkd_tagcal_check_state(cc->state_dir, trkd_tagcal_map_crc(tr->site), err, errlen);
+    }
+    memset(&o, 0, sizeof o);
+    o.joint = cc->joint;
+    o.state_dir = cc->state_dir;
+    o.warn_db = cc->warn_db;
+    o.warn_windows = cc->warn_windows;
+    o.save_every_s = cc->save_every_s;
+    o.sensitivity_dbm = (float)cc->sensitivity_dbm;
+    o.strongest = cc->strongest;
+    tr->tcm = malloc(sizeof *tr->tcm);
+    st = tr->tcm ? trkd_tagcal_create(&o, tr->site, &tr->tagcal) : TRK_E_NOMEM;
+    if (st != TRK_OK) {
+        snprintf(err, errlen, "calibration: cannot start: %s", trk_status_str(st));
+        return st;
+    }
+    tr->calib_joint = cc->joint;
+    if (cc->joint)
+        trkd_log(TRKD_LOG_INFO, "calibration: joint (each tag's offset estimated with its position)%s%s",
+                 cc->state_dir[0] ? ", state in " : "", cc->state_dir);
     return TRK_OK;
 }
 
@@ -234,6 +272,7 @@ void trkd_track_learn_tick(trkd_track_t *tr, int64_t now_us)
     trkd_relearn_result_t r;
     trk_status_t st;
 
+    trkd_tagcal_tick(tr->tagcal, now_us, 0);
     if (!tr->learn)
         return;
     if (tr->learn_running) {
@@ -433,12 +472,23 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
     memset(&out, 0, sizeof out);
     out.smoothed = tr->sm;
     out.smoothed_cap = tr->sm_cap;
+    if (tr->tagcal) {
+        /* Tags with a configured offset are not estimated: their offset is known. */
+        uint32_t skip = 0;
+        for (unsigned i = 0; i < e->n_tags && i < 32; i++)
+            skip |= (uint32_t)(e->offset_db[i] != 0.0f) << i;
+        *tr->tcm = *m;
+        (void)trkd_tagcal_apply(tr->tagcal, tr->tcm, skip);
+        m = tr->tcm;
+    }
     if (tr->learn) {
-        /* The learner keeps the raw readings (it calibrates them itself); the trackers get
-         * the calibrated copy. */
+        /* The learner keeps the readings before its own calibration (it calibrates them
+         * itself, unless the joint calibration already did); the trackers get the
+         * calibrated copy. */
         (void)trkd_relearn_add(tr->learn, m);
         *tr->cal = *m;
-        (void)trkd_relearn_calibrate(tr->learn, tr->cal);
+        if (!tr->calib_joint)
+            (void)trkd_relearn_calibrate(tr->learn, tr->cal);
         m = tr->cal;
     }
     m = prv_fixed_offsets(tr, e, m);
@@ -499,6 +549,10 @@ void trkd_track_free(trkd_track_t *tr)
     tr->learn_running = 0;
     free(tr->cal);
     tr->cal = NULL;
+    trkd_tagcal_destroy(tr->tagcal);
+    tr->tagcal = NULL;
+    free(tr->tcm);
+    tr->tcm = NULL;
     if (tr->plan) {
         trkd_site_plan_free(tr->plan);
         free(tr->plan);

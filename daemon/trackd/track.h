@@ -23,6 +23,7 @@
 
 struct trkd_site_plan;
 struct trkd_relearn;
+struct trkd_tagcal;
 
 typedef struct trkd_track {
     void *site_buf;
@@ -53,6 +54,10 @@ typedef struct trkd_track {
     int learn_blocking;
     int learn_running;        /**< a worker is learning */
     uint64_t relearns, switches;
+    /* per-tag calibration (trkd_track_calib_init); NULL = no site */
+    struct trkd_tagcal *tagcal;
+    trk_meas_t *tcm;          /**< the tag-calibrated copy */
+    int calib_joint;          /**< readings are corrected by tagcal (learning calibrates none) */
 } trkd_track_t;
 
 /**
@@ -85,7 +90,20 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
                                    char *err, size_t errlen);
 
 /**
- * @brief Runs the re-learning timer at gateway time @p now_us: starts a re-learn when due
+ * @brief Sets up the per-tag calibration (config `calibration:`, tagcal.h) after
+ *        trkd_track_init() and before trkd_track_learn_init(). Does nothing without a site.
+ * @param cc     the `calibration:` settings
+ * @param create 0: only check the state directory and its file (--check-config): a corrupt
+ *               state file is an error there; at a real start it is logged and ignored
+ * @return TRK_OK; TRK_E_IO, TRK_E_FORMAT, TRK_E_VERSION, TRK_E_STATE (check only, see
+ *         trkd_tagcal_check_state()); TRK_E_NOMEM. A message is in err.
+ */
+trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create,
+                                   char *err, size_t errlen);
+
+/**
+ * @brief Runs the re-learning timer at gateway time @p now_us (and saves the tag calibration
+ *        state when due): starts a re-learn when due
  *        (on the worker thread, or blocking), and applies a finished worker's result. Call
  *        between measurements only (never from inside trkd_track_meas()): a switch must not
  *        happen while a tracker is mid-update.

@@ -205,6 +205,20 @@ static void test_grid_edge_forget_and_args(void **state)
     }
     assert_int_equal(trk_devcal_get(&d, &e), TRK_OK);
     assert_true(fabsf(e.offset_db - (OFFSET_DB + 8.0f)) < 2.0f);
+    /* A prior (a restored calibration) is the estimate before any window, and windows move it. */
+    trk_devcal_cfg_default(&cfg);
+    assert_int_equal(trk_devcal_init(&d, &cfg), TRK_OK);
+    assert_int_equal(trk_devcal_prior(&d, 3.3f, 1.0f), TRK_OK);
+    assert_int_equal(trk_devcal_get(&d, &e), TRK_OK);
+    assert_true(fabsf(e.offset_db - 3.3f) < 0.05f);
+    assert_true(fabsf(e.spread_db - 1.0f) < 0.05f);
+    assert_int_equal(e.n_windows, 0);
+    for (i = 0; i < 20; i++)
+        assert_int_equal(trk_devcal_add(&d, &s.store.site, &m[i], 0, NULL), TRK_OK);
+    assert_int_equal(trk_devcal_get(&d, &e), TRK_OK);
+    assert_true(e.offset_db > 10.0f);
+    assert_int_equal(trk_devcal_prior(&d, NAN, 1.0f), TRK_E_ARG);
+    assert_int_equal(trk_devcal_prior(&d, 0.0f, 0.0f), TRK_E_ARG);
     /* Argument errors. */
     cfg.step_db = 0.0f;
     assert_int_equal(trk_devcal_init(&d, &cfg), TRK_E_ARG);

@@ -51,6 +51,12 @@ add_test(NAME trackd_mqtt_away
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_mqtt_away.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(trackd_mqtt_away PROPERTIES SKIP_RETURN_CODE 77)
+# Per-tag calibration: joint estimate, state directory, restart, corrupt state (issue 14).
+if(TARGET track-site)
+  add_test(NAME trackd_calib
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_calib.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+            $<TARGET_FILE:track-site> ${TRKD_TEST_SITE} ${CMAKE_CURRENT_BINARY_DIR}/calib)
+endif()
 # Learning wired into trackd (docs/learning.md): switch, rejection, provenance, on a replay.
 if(TARGET track-learn AND TARGET track-site)
   add_test(NAME trackd_learn

@@ -183,6 +183,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--seed", type=int, default=1)
     e.add_argument("--workdir", default="learn-eval", help="where sites, captures, logs go")
     e.add_argument("-o", "--output", help="also write the markdown table here")
+    from . import nosurvey
+    nosurvey.add_parser(sub)
     return p
 
 
@@ -190,6 +192,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     if args.cmd == "eval":
         return evaluate(args)
+    if args.cmd == "nosurvey":
+        from . import nosurvey
+        return nosurvey.evaluate(args)
     return 2
 
 

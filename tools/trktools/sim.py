@@ -197,6 +197,7 @@ class Radio:
     local_dev_db: float = 0.0
     ap_offset_db: float = 0.0
     device_offset_db: float = 0.0
+    tag_level_db: float = 0.0       # fixed offset of every tag (a weak BLE tag: -16)
     body_scale: float = 1.0
     body_k: float = 1.5
     body_m: float = 1.0
@@ -246,8 +247,9 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
     ap_xyz = [np.array([a["x"], a["y"], a["z"] + site.floors[a["floor"]]["z"]]) for a in site.aps]
     out: List[Reception] = []
     for person in people:
-        dev_off = {tg.id: (g_fixed.normal(0, radio.device_offset_db) if radio.device_offset_db
-                           else 0.0) for tg in person.tags}
+        dev_off = {tg.id: radio.tag_level_db + (g_fixed.normal(0, radio.device_offset_db)
+                                                if radio.device_offset_db else 0.0)
+                   for tg in person.tags}
         for tg in person.tags:
             phase = g_phase.uniform(0, 1.0 / radio.rate_hz)
             tq = np.arange(phase, person.duration, 1.0 / radio.rate_hz)
@@ -473,6 +475,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "receiver offset (0)")
     r.add_argument("--device-offset-db", type=float, default=0.0, help="std of a fixed per-tag "
                    "offset (0; models.md suggests 3-6)")
+    r.add_argument("--tag-level-db", type=float, default=0.0, help="fixed offset of every tag "
+                   "against the model, on top of --device-offset-db (0; a BLE tag on the 0 dBm "
+                   "model: about -16)")
     r.add_argument("--body-scale", type=float, default=1.0, help="scale of the body shadowing "
                    "(1 = chest/back 12 dB, wrist 6, hand 8 at the back side; 0 = off)")
     r.add_argument("--quant-db", type=float, default=1.0, help="RSS quantisation step (1; 0 = off)")
@@ -496,7 +501,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         people = people_from_args(args, site, rng)
         radio = Radio(noise_db=args.noise_db, room_dev_db=args.room_dev_db,
                       local_dev_db=args.local_dev_db, ap_offset_db=args.ap_offset_db,
-                      device_offset_db=args.device_offset_db, body_scale=args.body_scale,
+                      device_offset_db=args.device_offset_db, tag_level_db=args.tag_level_db,
+                      body_scale=args.body_scale,
                       quant_db=args.quant_db, rss_max_dbm=args.rss_max_dbm,
                       sensitivity_dbm=args.sensitivity_dbm, loss=args.loss, rate_hz=args.rate)
         for name in args.adapter.split(","):

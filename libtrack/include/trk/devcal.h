@@ -54,6 +54,11 @@ typedef struct trk_devcal_cfg {
     float missing_rss_dbm; /**< reference where the map holds TRK_RSS_NONE (default -100) */
     uint32_t min_pairs;    /**< windows with fewer known APs are not used, >= 2 (default 3: with
                                 two APs offset and position are confounded) */
+    uint32_t n_strongest;  /**< readings used per window, strongest first; 0 = all (default 0) */
+    float floor_dbm;       /**< the receivers' sensitivity in raw readings [dBm]: a packet below
+                                it is not heard, so a reading near it is biased high; the
+                                reference of a candidate b is then max(ref, floor_dbm + b)
+                                (what a raw reading can show). <= -1000 = no floor (default) */
     float forget;          /**< the profile is multiplied by this before each window, in (0, 1]
                                 (default 1: all windows weigh alike) */
 } trk_devcal_cfg_t;
@@ -64,6 +69,7 @@ typedef struct trk_devcal {
     uint32_t n_cand;                    /**< candidates on the grid */
     uint32_t n_windows;                 /**< windows used */
     uint32_t n_skipped;                 /**< windows skipped (fewer than min_pairs known APs) */
+    uint8_t has_prior;                  /**< 1 after trk_devcal_prior() */
     float prof[TRK_DEVCAL_MAX_CAND];    /**< accumulated profile [nats] per candidate */
 } trk_devcal_t;
 
@@ -91,6 +97,18 @@ trk_status_t trk_devcal_init(trk_devcal_t *d, const trk_devcal_cfg_t *cfg);
 void trk_devcal_reset(trk_devcal_t *d);
 
 /**
+ * @brief Replaces the profile with a quadratic prior centred at @p offset_db: what a
+ *        restart restores from a saved calibration, so the first windows are corrected
+ *        with it and later windows refine it. The prior weighs as much as windows whose
+ *        profile would have the standard deviation @p spread_db; n_windows becomes 0.
+ * @param d estimator; @param offset_db centre [dB], finite
+ * @param spread_db its standard deviation [dB], > 0 (a larger value lets new windows move
+ *        the estimate sooner)
+ * @return TRK_OK; TRK_E_ARG for NULL or non-finite / non-positive values
+ */
+trk_status_t trk_devcal_prior(trk_devcal_t *d, float offset_db, float spread_db);
+
+/**
  * @brief Adds the readings of tag slot @p tag of @p m (one window) to the profile.
  * @param d     estimator
  * @param site  site with its radio map
@@ -106,7 +124,8 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
 
 /**
  * @brief The current estimate.
- * @return TRK_OK; TRK_E_ARG for NULL; TRK_E_EMPTY before the first used window (out unchanged)
+ * @return TRK_OK; TRK_E_ARG for NULL; TRK_E_EMPTY before the first used window and without a
+ *         prior (out unchanged)
  */
 trk_status_t trk_devcal_get(const trk_devcal_t *d, trk_devcal_est_t *out);
 

@@ -17,6 +17,8 @@ void trk_devcal_cfg_default(trk_devcal_cfg_t *cfg)
     cfg->clip_db = 12.0f;
     cfg->missing_rss_dbm = -100.0f;
     cfg->min_pairs = 3;
+    cfg->n_strongest = 0;
+    cfg->floor_dbm = -1000.0f;
     cfg->forget = 1.0f;
 }
 
@@ -31,7 +33,7 @@ trk_status_t trk_devcal_init(trk_devcal_t *d, const trk_devcal_cfg_t *cfg)
     if (!d || !cfg || !fin(cfg->min_db) || !fin(cfg->max_db) || !(cfg->max_db > cfg->min_db) ||
         !(cfg->step_db > 0.0f) || !fin(cfg->step_db) || !(cfg->sigma_db > 0.0f) ||
         !fin(cfg->sigma_db) || !(cfg->clip_db >= 0.0f) || !fin(cfg->clip_db) ||
-        !fin(cfg->missing_rss_dbm) || cfg->min_pairs < 2 || !(cfg->forget > 0.0f) ||
+        !fin(cfg->missing_rss_dbm) || cfg->min_pairs < 2 || !fin(cfg->floor_dbm) || !(cfg->forget > 0.0f) ||
         !(cfg->forget <= 1.0f))
         return TRK_E_ARG;
     span = (cfg->max_db - cfg->min_db) / cfg->step_db;
@@ -50,7 +52,22 @@ void trk_devcal_reset(trk_devcal_t *d)
         return;
     d->n_windows = 0;
     d->n_skipped = 0;
+    d->has_prior = 0;
     memset(d->prof, 0, sizeof d->prof);
+}
+
+trk_status_t trk_devcal_prior(trk_devcal_t *d, float offset_db, float spread_db)
+{
+    uint32_t k;
+    if (!d || !fin(offset_db) || !fin(spread_db) || !(spread_db > 0.0f))
+        return TRK_E_ARG;
+    trk_devcal_reset(d);
+    for (k = 0; k < d->n_cand; k++) {
+        float e = (d->cfg.min_db + (float)k * d->cfg.step_db - offset_db) / spread_db;
+        d->prof[k] = 0.5f * e * e;
+    }
+    d->has_prior = 1;
+    return TRK_OK;
 }
 
 trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_meas_t *m,
@@ -61,6 +78,7 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
     const trk_meas_tag_t *tg;
     uint32_t i, k, c, n = 0;
     float clip2, inv;
+    int floor_on;
 
     if (!d || !site || !m || tag >= m->n_tags || tag >= TRK_MAX_TAGS || !site->rss ||
         site->n_cells == 0)
@@ -74,10 +92,22 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
             return TRK_E_ARG;
         if (trk_site_ap_index(site, tg->ap[i].ap_id, &a) != TRK_OK)
             continue;
-        ap[n] = (uint16_t)a;
-        rss[n] = tg->ap[i].rss_dbm + site->aps[a].offset_db;
-        n++;
+        {
+            /* Strongest first (insertion; equal values keep input order). */
+            uint32_t j = n;
+            float v = tg->ap[i].rss_dbm + site->aps[a].offset_db;
+            while (j > 0 && rss[j - 1] < v) {
+                rss[j] = rss[j - 1];
+                ap[j] = ap[j - 1];
+                j--;
+            }
+            rss[j] = v;
+            ap[j] = (uint16_t)a;
+            n++;
+        }
     }
+    if (d->cfg.n_strongest && n > d->cfg.n_strongest)
+        n = d->cfg.n_strongest;
     if (used)
         *used = 0;
     if (n < d->cfg.min_pairs) {
@@ -85,21 +115,30 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
         return TRK_OK;
     }
     clip2 = d->cfg.clip_db * d->cfg.clip_db;
+    floor_on = d->cfg.floor_dbm > -1000.0f;
     for (k = 0; k < d->n_cand; k++)
         best[k] = INFINITY;
     for (c = 0; c < site->n_cells; c++) {
-        float diff[TRK_MAX_MEAS_APS];
+            float diff[TRK_MAX_MEAS_APS], ref[TRK_MAX_MEAS_APS];
         double s1 = 0.0, s2 = 0.0;
         for (i = 0; i < n; i++) {
             int16_t v = trk_site_rss_raw(site, c, ap[i]);
-            float ref = v == TRK_RSS_NONE ? d->cfg.missing_rss_dbm : (float)v / TRK_RSS_SCALE;
-            diff[i] = rss[i] - ref;
+            ref[i] = v == TRK_RSS_NONE ? d->cfg.missing_rss_dbm : (float)v / TRK_RSS_SCALE;
+            diff[i] = rss[i] - ref[i];
             s1 += diff[i];
             s2 += (double)diff[i] * diff[i];
         }
         for (k = 0; k < d->n_cand; k++) {
             float b = d->cfg.min_db + (float)k * d->cfg.step_db, cost;
-            if (clip2 > 0.0f) {
+            if (floor_on) {
+                float fl = d->cfg.floor_dbm + b;
+                cost = 0.0f;
+                for (i = 0; i < n && cost < best[k]; i++) {
+                    float e = rss[i] + b - (ref[i] > fl ? ref[i] : fl);
+                    e *= e;
+                    cost += clip2 > 0.0f && e > clip2 ? clip2 : e;
+                }
+            } else if (clip2 > 0.0f) {
                 cost = 0.0f;
                 for (i = 0; i < n && cost < best[k]; i++) {
                     float e = diff[i] + b;
@@ -129,7 +168,7 @@ trk_status_t trk_devcal_get(const trk_devcal_t *d, trk_devcal_est_t *out)
     float off, spread = INFINITY;
     if (!d || !out)
         return TRK_E_ARG;
-    if (d->n_windows == 0)
+    if (d->n_windows == 0 && !d->has_prior)
         return TRK_E_EMPTY;
     for (k = 1; k < d->n_cand; k++)
         if (d->prof[k] < d->prof[kb])
