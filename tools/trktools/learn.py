@@ -185,6 +185,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("-o", "--output", help="also write the markdown table here")
     from . import nosurvey
     nosurvey.add_parser(sub)
+    nosurvey.add_real_parser(sub)
     return p
 
 
@@ -195,6 +196,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     if args.cmd == "nosurvey":
         from . import nosurvey
         return nosurvey.evaluate(args)
+    if args.cmd == "nosurvey-real":
+        from . import nosurvey
+        return nosurvey.evaluate_real(args)
     return 2
 
 

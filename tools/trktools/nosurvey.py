@@ -182,3 +182,73 @@ def add_parser(sub) -> None:
     e.add_argument("--tag-level", type=float, default=-16.0, help="the tag against the model [dB] (-16)")
     e.add_argument("--workdir", default="nosurvey-eval")
     e.add_argument("-o", "--output", help="also write the markdown table here")
+
+
+# -- the real recording (examples/flat_ble): does the joint calibration help on real radios --
+REAL_METHODS = (("survey", "survey map (a)"), ("model", "model only (b)"),
+                ("shift", "model + track-learn calib shift (calib1-4)"),
+                ("joint", "model + joint calibration (cold start)"))
+
+
+def evaluate_real(args) -> int:
+    from . import real
+    work = Path(args.workdir)
+    work.mkdir(parents=True, exist_ok=True)
+    log = open(work / "log.txt", "w")
+    zones_site = None
+    res: Dict[tuple, dict] = {}
+    for cell in args.cells:
+        model = real.compile_site(work, "flat.json", cell)
+        survey = real.compile_site(work, "flat_survey.json", cell)
+        zones_site = zones_site or model
+        shift, _, _ = real.learn(work, model, real.calib_captures(work))
+        print(f"track-learn calib shift on calib1-4 ({cell:g} m): {shift:+.2f} dB", file=log)
+        zone_of = real.zone_lookup(model)
+        for run in real.RUNS:
+            csvlog = real.DATA_DIR / "data" / f"{run}.csv"
+            truth = real.RunTruth(run)
+            for m, _ in REAL_METHODS:
+                site = survey if m == "survey" else model
+                conf = work / f"{run}-{m}-{cell:g}.yaml"
+                tag = f"{{id: {real.TAG}}}"
+                if m == "shift":   # trackd subtracts a configured offset; the shift is added
+                    tag = f"{{id: {real.TAG}, offset: {-shift:.3f}}}"
+                lines = ["sources:", "  - name: replay", "    type: replay",
+                         f"    path: {json.dumps(str(csvlog))}", "aggregator:", "  window: 1.0",
+                         "entities:", "  - id: tag", f"    tags: [{tag}]", "silence_timeout: 30",
+                         "output: {stdout: true}", "log: {level: info}"]
+                if m == "joint":
+                    lines.append("calibration: {mode: joint}")
+                conf.write_text("\n".join(lines) + "\n")
+                exe = build.artefact("daemon", "trackd", "trackd")
+                p = subprocess.run([str(exe), "-c", str(conf), "--site", str(site), "--replay",
+                                    str(csvlog)], capture_output=True, text=True)
+                log.write(f"$ trackd -c {conf} --site {site} --replay {csvlog}\n{p.stderr}")
+                if p.returncode != 0:
+                    raise RuntimeError(p.stderr)
+                pos = [json.loads(ln) for ln in p.stdout.splitlines() if '"POSITION"' in ln]
+                for kind in ("rt", "smoothed"):
+                    est = [(float(o["t"]), float(o["x"]), float(o["y"])) for o in pos if o["kind"] == kind]
+                    res[(run, cell, m, kind)] = real.score(truth, zone_of, est)
+    out = ["Mean error [m] (zone accuracy) on examples/flat_ble, trackd replay, smoothed / RT:", "",
+           "| run | grid | " + " | ".join(label for _, label in REAL_METHODS) + " |",
+           "|---|---|" + "---:|" * len(REAL_METHODS)]
+    for run in real.RUNS:
+        for cell in args.cells:
+            cells = []
+            for m, _ in REAL_METHODS:
+                s, r = res[(run, cell, m, "smoothed")], res[(run, cell, m, "rt")]
+                cells.append(f"{s['mean']:.2f} / {r['mean']:.2f} ({s['zone']:.0f} %)")
+            out.append(f"| {run} | {cell:g} m | " + " | ".join(cells) + " |")
+    text = "\n".join(out) + "\n"
+    if args.output:
+        Path(args.output).write_text(text)
+    print(text, end="")
+    return 0
+
+
+def add_real_parser(sub) -> None:
+    e = sub.add_parser("nosurvey-real", help="the joint calibration on examples/flat_ble")
+    e.add_argument("--cells", type=lambda s: [float(v) for v in s.split(",")], default=[0.5, 1.0])
+    e.add_argument("--workdir", default="nosurvey-real")
+    e.add_argument("-o", "--output", help="also write the markdown table here")
