@@ -35,6 +35,8 @@ struct trkd_relearn {
     char *out_path, *base_name, *tool, *source;
     trk_site_t base;
     size_t map_len, n_pairs;
+    uint16_t *zones;     /* [n_cells] automatic zones (o.learn.zones points here), or NULL */
+    uint32_t n_zones;
     int16_t *base_rss, *live_rss, *prev_rss;
     float *live_off, *prev_off;
     int have_prev;
@@ -71,6 +73,14 @@ static void logf_(const trkd_relearn_t *l, int level, const char *fmt, ...)
     l->o.log(l->o.log_user, level, msg);
 }
 
+static uint32_t count_roomless(const trk_site_t *s)
+{
+    uint32_t c, n = 0;
+    for (c = 0; c < s->n_cells; c++)
+        n += s->cells[c].room == TRK_ROOM_NONE || s->cells[c].room >= s->n_rooms;
+    return n;
+}
+
 void trkd_relearn_opts_default(trkd_relearn_opts_t *o)
 {
     memset(o, 0, sizeof *o);
@@ -83,6 +93,7 @@ void trkd_relearn_opts_default(trkd_relearn_opts_t *o)
     o->calib = TRKD_CALIB_SHIFT;
     o->sensitivity_dbm = -97.0f;
     o->calib_min_count = 200;
+    o->zone_m = TRK_LEARN_DEFAULT_ZONE_M;
 }
 
 static char *dup_or_null(const char *s)
@@ -119,6 +130,7 @@ void trkd_relearn_destroy(trkd_relearn_t *l)
     free(l->prev_rss);
     free(l->live_off);
     free(l->prev_off);
+    free(l->zones);
     free(l->ring);
     free(l->tags);
     free(l);
@@ -150,7 +162,38 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     l->o.tool = l->tool;
     l->o.source = l->source;
     l->map_len = (size_t)base->n_cells * base->n_aps;
-    l->n_pairs = (size_t)base->n_rooms * base->n_aps;
+    l->n_zones = base->n_rooms;
+    l->o.learn.zones = NULL;
+    if (o->zone_m > 0.0f) {
+        /* Automatic zones only when some cell has no room: a site whose cells all have
+         * rooms learns exactly as before. */
+        uint32_t nz = 0;
+        trk_status_t zst;
+        l->zones = malloc((base->n_cells ? base->n_cells : 1) * sizeof *l->zones);
+        if (!l->zones) {
+            trkd_relearn_destroy(l);
+            return TRK_E_NOMEM;
+        }
+        zst = trk_learn_zones(base, o->zone_m, l->zones, &nz);
+        if (zst != TRK_OK) {
+            logf_(l, 0, "learning: cannot partition the grid into %.1f m zones (%s): set a larger "
+                  "zone size or draw rooms", (double)o->zone_m, trk_status_str(zst));
+            trkd_relearn_destroy(l);
+            return zst;
+        }
+        if (nz > base->n_rooms) {
+            l->n_zones = nz;
+            l->o.learn.zones = l->zones;
+            l->o.learn.n_zones = nz;
+            logf_(l, 2, "learning: %u cells outside any room are learned in %u automatic zones of "
+                  "%.1f m (docs/learning.md, \"Automatic zones\")", (unsigned)count_roomless(base),
+                  (unsigned)(nz - base->n_rooms), (double)o->zone_m);
+        } else {
+            free(l->zones);
+            l->zones = NULL;
+        }
+    }
+    l->n_pairs = (size_t)l->n_zones * base->n_aps;
     l->base_rss = malloc((l->map_len ? l->map_len : 1) * sizeof(int16_t));
     l->live_rss = malloc((l->map_len ? l->map_len : 1) * sizeof(int16_t));
     l->prev_rss = malloc((l->map_len ? l->map_len : 1) * sizeof(int16_t));
@@ -275,6 +318,16 @@ uint32_t trkd_relearn_count(const trkd_relearn_t *l)
 const int16_t *trkd_relearn_live_rss(const trkd_relearn_t *l)
 {
     return l ? l->live_rss : NULL;
+}
+
+uint32_t trkd_relearn_n_zones(const trkd_relearn_t *l)
+{
+    return l ? l->n_zones : 0;
+}
+
+const uint16_t *trkd_relearn_zones(const trkd_relearn_t *l)
+{
+    return l ? l->zones : NULL;
 }
 
 const float *trkd_relearn_live_offsets(const trkd_relearn_t *l)
@@ -487,6 +540,16 @@ static void decide(trkd_relearn_t *l, job_t *j)
               trk_status_str(r->status), (unsigned)r->n_train, (unsigned)r->n_valid);
         return;
     }
+    if (r->learn.iterations > 0 && r->learn.n_learned == 0) {
+        /* A learning run (not trkd_relearn_consider()) that learned nothing: say why and what would help, rather than a score comparison of two equal maps. */
+        logf_(l, 2, "learning: nothing learned: no (zone, AP) pair got %u readings (%u positions, "
+              "%llu readings matched, %u zones%s); more walking in the building, a lower min_samples "
+              "or larger zones would help", (unsigned)l->o.learn.min_samples,
+              (unsigned)r->learn.n_positions, (unsigned long long)r->learn.n_readings,
+              (unsigned)l->n_zones, l->n_zones == 0 ? ": the site has no rooms and automatic zones are "
+              "off" : "");
+        return;
+    }
     offset_stats(j->off, l->n_pairs, &r->mean_abs_off_db, &r->max_abs_off_db);
     if (!l->o.force && !(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
         logf_(l, 2, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
@@ -512,7 +575,7 @@ static void decide(trkd_relearn_t *l, job_t *j)
     l->have_prev = 1;
     l->gen++;
     r->switched = 1;
-    logf_(l, 2, "learning: map %u live, held-back score %.2f -> %.2f dB^2, %u (room, AP) offsets from %u measurements, %u iterations%s%s",
+    logf_(l, 2, "learning: map %u live, held-back score %.2f -> %.2f dB^2, %u (zone, AP) offsets from %u measurements, %u iterations%s%s",
           (unsigned)l->gen, r->score_live, r->score_cand, (unsigned)r->learn.n_learned,
           (unsigned)r->n_train, (unsigned)r->learn.iterations,
           r->written ? ", written to " : "", r->written ? l->out_path : "");

@@ -68,6 +68,9 @@ typedef struct trkd_relearn_opts {
                                       offset larger than this in magnitude [dB]; 0 = off
                                       (default). Wrong reconstructions push offsets toward the
                                       clamp (learn.max_abs_db), see docs/learning.md. */
+    float zone_m;                /**< automatic zones for the cells without a room (trk_learn_zones()):
+                                      square side [m]; 0 = rooms only, cells outside rooms are
+                                      never learned (default TRK_LEARN_DEFAULT_ZONE_M) */
     int force;                   /**< 1: switch even if the candidate does not validate better
                                       (offline use by track-learn --force; never in trackd) */
     trkd_relearn_log_fn log;     /**< log sink */
@@ -131,8 +134,15 @@ uint32_t trkd_relearn_count(const trkd_relearn_t *l);
 /** The live map ([n_cells * n_aps], centi-dBm); valid until the next switch or rollback. */
 const int16_t *trkd_relearn_live_rss(const trkd_relearn_t *l);
 
-/** Room offsets of the live map relative to the base ([n_rooms * n_aps], dB). */
+/** Zone offsets of the live map relative to the base ([n_zones * n_aps], dB): the rooms'
+ *  first (zone = room index), then the automatic zones. */
 const float *trkd_relearn_live_offsets(const trkd_relearn_t *l);
+
+/** Zones learned over: the rooms plus the automatic zones (trkd_relearn_opts_t::zone_m). */
+uint32_t trkd_relearn_n_zones(const trkd_relearn_t *l);
+
+/** Zone of each cell ([n_cells], trk_learn_zones()); NULL when learning uses the rooms only. */
+const uint16_t *trkd_relearn_zones(const trkd_relearn_t *l);
 
 /** Generation of the live map: 0 = base, +1 per switch or rollback. */
 uint32_t trkd_relearn_generation(const trkd_relearn_t *l);

@@ -36,12 +36,14 @@ static void usage(FILE *f)
           "                         [--calib none|shift|linear] [--sensitivity DBM] [--window S]\n"
           "                         [--iter N] [--tol DB] [--min-samples N] [--paths N] [--lag N]\n"
           "                         [--strongest N] [--chunk S] [--holdback-every N]\n"
-          "                         [--min-gain F] [--tag TAG]... [--force] [--offsets]\n"
+          "                         [--min-gain F] [--zone M] [--tag TAG]... [--force] [--offsets]\n"
           "       track-learn calib --site SITE (--log LOG.csv | --capture CAPTURE)...\n"
           "                         [--sensitivity DBM] [--strongest N] [--window S] [--tag TAG]...\n"
           "       track-learn info FILE\n"
-          "Learns per-room, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
-          "site file with its provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
+          "Learns per-zone, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
+          "site file with its provenance. Zones are the rooms, and squares of --zone M metres\n"
+          "(default 4, 0 = off) for the cells outside any room (docs/learning.md). The learned\n"
+          "file carries the provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
           "3 too little data. `calib` prints each tag's histogram self-calibration (seed\n"
           "eq. 4.6 shift and the linear variant) as CSV.\n", f);
 }
@@ -159,15 +161,25 @@ static int cmd_info(const char *path)
     return 0;
 }
 
-static void print_offsets(const trk_site_t *s, const float *off)
+/* One row per zone: rooms by name, automatic zones as zone:<index>@<x>,<y> (the centre of
+ * the zone's first cell, so a user can find it on the plan). */
+static void print_offsets(const trk_site_t *s, const float *off, const uint16_t *zones,
+                          uint32_t n_zones)
 {
-    uint32_t r, a;
-    printf("room");
+    uint32_t r, a, c;
+    printf("zone");
     for (a = 0; a < s->n_aps; a++)
         printf(",ap%u", (unsigned)s->aps[a].id);
     printf("\n");
-    for (r = 0; r < s->n_rooms; r++) {
-        printf("%s", s->rooms[r].name);
+    for (r = 0; r < n_zones; r++) {
+        if (r < s->n_rooms) {
+            printf("%s", s->rooms[r].name);
+        } else {
+            for (c = 0; zones && c < s->n_cells && zones[c] != r; c++)
+                ;
+            printf("zone:%u@%.1f;%.1f", (unsigned)r, c < s->n_cells ? (double)s->cells[c].x : 0.0,
+                   c < s->n_cells ? (double)s->cells[c].y : 0.0);
+        }
         for (a = 0; a < s->n_aps; a++)
             printf(",%.2f", (double)off[(size_t)r * s->n_aps + a]);
         printf("\n");
@@ -250,6 +262,7 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         {"paths", required_argument, 0, 'p'}, {"lag", required_argument, 0, 'L'},
         {"strongest", required_argument, 0, 'n'}, {"chunk", required_argument, 0, 'k'},
         {"holdback-every", required_argument, 0, 'H'}, {"min-gain", required_argument, 0, 'g'},
+        {"zone", required_argument, 0, 'Z'},
         {"tag", required_argument, 0, 'T'}, {"force", no_argument, 0, 'f'}, {"offsets", no_argument, 0, 'O'},
         {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     const char *site_path = NULL, *out = NULL, *inputs[MAX_INPUTS];
@@ -303,6 +316,7 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         case 'k': bad = parse_f(optarg, &o.chunk_s); break;
         case 'H': bad = parse_u32(optarg, &o.holdback_every); break;
         case 'g': bad = parse_f(optarg, &o.min_gain); break;
+        case 'Z': bad = parse_f(optarg, &d) || d < 0.0 || d > 1000.0; o.zone_m = (float)d; break;
         case 'T': {
             char *end;
             errno = 0;
@@ -401,14 +415,23 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         rc = 1;
         goto done;
     }
-    printf("learning: %u iterations%s, last change %.3f dB, %u (room, AP) pairs in %u rooms\n",
+    printf("learning: %u iterations%s, last change %.3f dB, %u (zone, AP) pairs in %u zones\n",
            (unsigned)res.learn.iterations, res.learn.converged ? " (converged)" : "",
            (double)res.learn.last_change_db, (unsigned)res.learn.n_learned,
            (unsigned)res.learn.n_rooms);
     printf("validation: held-back mean squared difference %.3f -> %.3f dB^2\n", res.score_live,
            res.score_cand);
+    if (res.learn.n_learned == 0)
+        fprintf(stderr, "track-learn: nothing learned: no (zone, AP) pair got %u readings along the "
+                "reconstructed walks (%u positions, %llu readings matched to %u zones); record "
+                "longer walks through the building, lower --min-samples, or use larger --zone "
+                "squares%s\n", (unsigned)o.learn.min_samples, (unsigned)res.learn.n_positions,
+                (unsigned long long)res.learn.n_readings, (unsigned)trkd_relearn_n_zones(l),
+                trkd_relearn_n_zones(l) == 0 ? " (the site has no rooms and --zone 0: draw rooms "
+                "or give --zone)" : "");
     if (print_off)
-        print_offsets(&site.store.site, trkd_relearn_live_offsets(l));
+        print_offsets(&site.store.site, trkd_relearn_live_offsets(l), trkd_relearn_zones(l),
+                      trkd_relearn_n_zones(l));
     if (!res.switched) {
         fprintf(stderr, "track-learn: the learned map does not validate better; %s not written (--force writes it)\n", out);
         rc = EXIT_REJECTED;

@@ -53,6 +53,7 @@ void trkd_config_defaults(trkd_config_t *c)
     c->learn.iterations = 10;
     /* docs/learning.md "A stricter guard": 18 simulated runs, failures >= 26.8 dB, good <= 21.5. */
     c->learn.max_offset_db = 24.0;
+    c->learn.zone_m = TRK_LEARN_DEFAULT_ZONE_M;
     c->calib.warn_db = 10.0;
     c->calib.warn_windows = 10;
     c->calib.save_every_s = 60.0;
@@ -555,7 +556,7 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
     static const char *const keys[] = {"enable", "output", "every", "mode", "min_measurements",
                                        "max_measurements", "chunk", "holdback_every", "min_gain",
                                        "calibration", "iterations", "max_mean_offset", "max_offset",
-                                       NULL};
+                                       "zone", NULL};
     static const char *const modes[] = {"thread", "blocking", NULL};
     static const char *const calibs[] = {"none", "shift", "linear", NULL};
     trkd_learn_cfg_t *l = &c->learn;
@@ -575,6 +576,7 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
         (st = prv_range(cx, n, "min_gain", 0.0, 0.99, &l->min_gain)) != TRK_OK ||
         (st = prv_range(cx, n, "max_mean_offset", 0.0, 60.0, &l->max_mean_offset_db)) != TRK_OK ||
         (st = prv_range(cx, n, "max_offset", 0.0, 60.0, &l->max_offset_db)) != TRK_OK ||
+        (st = prv_range(cx, n, "zone", 0.0, 1000.0, &l->zone_m)) != TRK_OK ||
         (st = prv_choice(cx, n, "calibration", calibs, "none, shift or linear", &l->calib)) != TRK_OK)
         return st;
     prv_path(c->path, buf, l->output, sizeof l->output);

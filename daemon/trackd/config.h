@@ -61,6 +61,7 @@ typedef struct trkd_learn_cfg {
     unsigned iterations;          /**< learning iterations at most */
     double max_mean_offset_db;    /**< offset guard on the mean |offset| [dB], 0 = off */
     double max_offset_db;         /**< offset guard on the largest |offset| [dB], 0 = off */
+    double zone_m;                /**< automatic zones for cells outside rooms [m], 0 = off */
     unsigned long line;           /**< line of `learning:`, for messages */
 } trkd_learn_cfg_t;
 

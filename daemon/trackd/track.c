@@ -168,6 +168,7 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
     o.min_gain = lc->min_gain;
     o.max_mean_offset_db = (float)lc->max_mean_offset_db;
     o.max_abs_offset_db = (float)lc->max_offset_db;
+    o.zone_m = (float)lc->zone_m;
     /* With the joint calibration the learner gets corrected readings: calibrating them
      * again would count the offset twice. */
     o.calib = tr->calib_joint ? TRKD_CALIB_NONE : (trkd_calib_method_t)lc->calib;

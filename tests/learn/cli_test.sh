@@ -62,6 +62,27 @@ check calib-rc 0 $?
 check calib-header "tag,readings,shift_db,shift_fit_db,linear_a,linear_b_db,linear_fit_db" \
     "$(sed -n 1p "$OUT/calib.txt")"
 check calib-tag "0x1001,1080" "$(sed -n 2p "$OUT/calib.txt" | cut -d, -f1,2)"
+# The same plan without rooms (an open floor): automatic zones (docs/learning.md). With
+# 6 m squares zone 0 is x < 6 (the west room and the first column east of the wall, which
+# the walk never visits) and zone 1 the rest: zone 0 learns what the west room learned
+# above, zone 1 (no data) stays 0. (5 m squares split the walk at y = 5 into two zones, and
+# with 3 APs each half's reconstruction drifts: the small-site failure mode of "Limits".)
+# With --zone 0 nothing can be learned, and the message says why.
+sed '/"rooms": \[/,/^  \],/d' "$EX/tiny/tiny.json" > "$OUT/open.json"
+check open-no-rooms 0 "$(grep -c '"rooms"' "$OUT/open.json")"
+$S compile "$OUT/open.json" -o "$OUT/open.site" > /dev/null 2>&1
+check open-compile 0 $?
+$L learn --site "$OUT/open.site" --log "$OUT/walk.csv" -o "$OUT/open.learned.site" --calib none \
+    --chunk 30 --zone 6 --offsets > "$OUT/open.txt" 2> "$OUT/open.err"
+check open-learn-rc 0 $?
+check open-zones-logged ok "$(grep -q 'cells outside any room are learned in [0-9]* automatic zones of 6.0 m' "$OUT/open.err" && echo ok)"
+check open-zone0-ap11 ok "$(awk -F, '$1 ~ /^zone:0@0.5;0.5$/ { print ($2 < -1.0 && $2 > -3.0) ? "ok" : $2 }' "$OUT/open.txt")"
+check open-zone0-ap12 ok "$(awk -F, '$1 ~ /^zone:0@/ { print ($3 > 1.5 && $3 < 4.0) ? "ok" : $3 }' "$OUT/open.txt")"
+check open-zone1-untouched "zone:1@6.5;0.5,0.00,0.00,0.00" "$(grep '^zone:1@' "$OUT/open.txt")"
+$L learn --site "$OUT/open.site" --log "$OUT/walk.csv" -o "$OUT/open0.site" --calib none \
+    --chunk 30 --zone 0 > /dev/null 2> "$OUT/open0.err"
+check open-zone0-rc 2 $?
+check open-zone0-why ok "$(grep -q 'nothing learned: .*the site has no rooms and --zone 0: draw rooms or give --zone' "$OUT/open0.err" && echo ok)"
 # Error paths.
 $L info "$OUT/tiny.site" > /dev/null 2>&1
 check info-not-learned 1 $?

@@ -48,7 +48,19 @@ static void ap(uint32_t id, float x, float y)
     a->id = id; a->x = x; a->y = y; a->z = 2.5f;
 }
 
+static int build(lf_site_t *s, int open);
+
 int lf_site_build(lf_site_t *s)
+{
+    return build(s, 0);
+}
+
+int lf_site_build_open(lf_site_t *s)
+{
+    return build(s, 1);
+}
+
+static int build(lf_site_t *s, int open)
 {
     size_t need = 0;
     memset(&g_plan, 0, sizeof g_plan);
@@ -70,10 +82,22 @@ int lf_site_build(lf_site_t *s)
     g_plan.aps = g_aps;
     g_plan.grid = trk_grid_defaults();
     g_plan.radio = trk_radio_defaults();
-    room("a", 0, 0, 6, 4);
-    room("b", 6, 0, 12, 4);
-    room("c", 0, 4, 6, 8);
-    room("d", 6, 4, 12, 8);
+    if (open) {
+        /* The same walls, no rooms: the floor outline is the walkable area. */
+        uint32_t f = g_plan.n_verts;
+        g_verts[f].x = 0; g_verts[f].y = 0;
+        g_verts[f + 1].x = 12; g_verts[f + 1].y = 0;
+        g_verts[f + 2].x = 12; g_verts[f + 2].y = 8;
+        g_verts[f + 3].x = 0; g_verts[f + 3].y = 8;
+        g_plan.n_verts += 4;
+        g_floors[0].outline.first = f;
+        g_floors[0].outline.count = 4;
+    } else {
+        room("a", 0, 0, 6, 4);
+        room("b", 6, 0, 12, 4);
+        room("c", 0, 4, 6, 8);
+        room("d", 6, 4, 12, 8);
+    }
     wall(6, 0, 6, 8);
     wall(0, 4, 12, 4);
     door(6, 1.5f, 6, 2.5f);

@@ -18,6 +18,8 @@ typedef struct lf_site {
 
 /* Compiles the site; returns 0 on success. */
 int lf_site_build(lf_site_t *s);
+/* The same walls, doors and APs without rooms (walkable: the outline [0,12]x[0,8]). */
+int lf_site_build_open(lf_site_t *s);
 void lf_site_free(lf_site_t *s);
 
 /* Planted offset of (room, AP) [dB], within +-3 dB, 0.01 dB steps. */

@@ -42,6 +42,9 @@ extern "C" {
 #define TRK_LEARN_DEFAULT_MIN_SAMPLES 5u
 /** Default bound on a learned offset [dB]. */
 #define TRK_LEARN_DEFAULT_MAX_ABS_DB 30.0f
+/** Default side of an automatic zone [m] (trk_learn_zones()): a few cells of a 1 m grid,
+ *  about the size of a small office, so a zone collects readings within minutes. */
+#define TRK_LEARN_DEFAULT_ZONE_M 4.0f
 
 /** Settings. Fill with trk_learn_cfg_default(), then change fields. */
 typedef struct trk_learn_cfg {
@@ -50,6 +53,11 @@ typedef struct trk_learn_cfg {
     float tol_db;              /**< stop when max |offset change| <= this; >= 0 (default 0.05) */
     uint32_t min_samples;      /**< readings a (room, AP) pair needs, >= 1 (default 5) */
     float max_abs_db;          /**< learned offsets are clamped to +-this, > 0 (default 30) */
+    const uint16_t *zones;     /**< [n_cells] zone of each cell (trk_learn_zones()), or NULL
+                                    (default): the zones are the rooms, and cells without a
+                                    room are never learned */
+    uint32_t n_zones;          /**< zones when zones is set (<= TRK_MAX_ROOMS); offsets are
+                                    then [n_zones * n_aps]; ignored when zones is NULL */
 } trk_learn_cfg_t;
 
 /** One unlabeled walk: measurements of one entity in time order (dt = t[i] - t[i-1]). */
@@ -66,10 +74,35 @@ typedef struct trk_learn_stats {
     uint32_t n_positions;  /**< smoothed positions of the last pass */
     uint64_t n_readings;   /**< readings matched in the last pass (room and map value known) */
     uint32_t n_learned;    /**< (room, AP) pairs whose offset was set by the last iteration */
-    uint32_t n_rooms;      /**< rooms with at least one learned pair */
+    uint32_t n_rooms;      /**< rooms (zones, with cfg.zones) with at least one learned pair */
     double mse_db2;        /**< mean (meas - map)^2 over the readings of the last pass, on the
                                 map the pass ran with [dB^2]; NaN without readings */
 } trk_learn_stats_t;
+
+/**
+ * @brief The documented partition of the walkable grid that learning uses (docs/learning.md
+ *        "Automatic zones"): a cell in a room is in the zone of that room (zone = room
+ *        index); a cell without a room is in the automatic zone of the zone_m x zone_m
+ *        square of its floor's grid (squares aligned at the grid's lower-left corner
+ *        x0, y0) it lies in. Automatic zones are numbered after the rooms, in the order of
+ *        their first cell, so a site whose cells all have rooms gets exactly its rooms.
+ * @param site site; @param zone_m square side [m], > 0 and finite
+ * @param zone_of_cell [n_cells] receives the zones; @param n_zones receives their count
+ * @return TRK_OK; TRK_E_ARG for NULL, a bad zone_m or a site without floors; TRK_E_RANGE if
+ *         more than TRK_MAX_ROOMS zones would result (choose a larger zone_m)
+ */
+trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zone_of_cell,
+                             uint32_t *n_zones);
+
+/**
+ * @brief trk_learn_apply() over zones: rss[c][a] = base[c][a] + offsets[zones[c]][a].
+ * @param base site; @param zones [n_cells] (trk_learn_zones()) or NULL (rooms: exactly
+ *        trk_learn_apply()); @param n_zones their count; @param offsets [n_zones * n_aps]
+ * @param rss [n_cells * n_aps] output (may not alias base->rss)
+ * @return TRK_OK; TRK_E_ARG for NULL, aliasing, a zone >= n_zones or a non-finite offset
+ */
+trk_status_t trk_learn_apply_zones(const trk_site_t *base, const uint16_t *zones,
+                                   uint32_t n_zones, const float *offsets, int16_t *rss);
 
 /** Fills @p cfg with the defaults listed in trk_learn_cfg_t. NULL is ignored. */
 void trk_learn_cfg_default(trk_learn_cfg_t *cfg);
@@ -106,7 +139,7 @@ trk_status_t trk_learn_apply(const trk_site_t *base, const float *offsets, int16
  *                 and time-ordered within a walk
  * @param n_walks  count (0 is allowed: nothing is learned)
  * @param ws       workspace aligned to TRK_ALIGN; @param ws_len >= trk_learn_ws_size()
- * @param offsets  [n_rooms * n_aps] in: starting offsets (0 for a first learning); out: the
+ * @param offsets  [n_rooms * n_aps], or [n_zones * n_aps] with cfg->zones, in: starting offsets (0 for a first learning); out: the
  *                 learned offsets; pairs without min_samples readings keep their input
  * @param rss      [n_cells * n_aps] out: the learned map (trk_learn_apply() of the offsets)
  * @param stats    if not NULL, receives the figures

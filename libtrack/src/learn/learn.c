@@ -14,6 +14,17 @@ static size_t up8(size_t n)
     return (n + 7u) & ~(size_t)7u;
 }
 
+/* Zones of a learning: cfg->zones (automatic zones, trk_learn_zones()) or the rooms. */
+static uint32_t n_zones_of(const trk_site_t *site, const trk_learn_cfg_t *cfg)
+{
+    return cfg->zones ? cfg->n_zones : site->n_rooms;
+}
+
+static uint16_t zone_of(const trk_site_t *site, const trk_learn_cfg_t *cfg, uint32_t cell)
+{
+    return cfg->zones ? cfg->zones[cell] : site->cells[cell].room;
+}
+
 void trk_learn_cfg_default(trk_learn_cfg_t *cfg)
 {
     if (!cfg)
@@ -30,7 +41,8 @@ trk_status_t trk_learn_cfg_check(const trk_learn_cfg_t *cfg)
 {
     if (!cfg || cfg->max_iter < 1 || cfg->max_iter > TRK_LEARN_MAX_ITER ||
         !(cfg->tol_db >= 0.0f) || !isfinite(cfg->tol_db) || cfg->min_samples < 1 ||
-        !(cfg->max_abs_db > 0.0f) || !isfinite(cfg->max_abs_db))
+        !(cfg->max_abs_db > 0.0f) || !isfinite(cfg->max_abs_db) ||
+        (cfg->zones && cfg->n_zones > TRK_MAX_ROOMS))
         return TRK_E_ARG;
     return trk_tracker_cfg_check(&cfg->tracker);
 }
@@ -48,7 +60,7 @@ static trk_status_t plan_ws(const trk_site_t *site, const trk_learn_cfg_t *cfg, 
         st = trk_scratch_size(site, &L->scratch_len);
     if (st != TRK_OK)
         return st;
-    n_pairs = (size_t)site->n_rooms * site->n_aps;
+    n_pairs = (size_t)n_zones_of(site, cfg) * site->n_aps;
     L->tracker = 0;
     L->scratch = up8(L->tracker_len);
     L->pos = L->scratch + up8(L->scratch_len);
@@ -72,31 +84,7 @@ trk_status_t trk_learn_ws_size(const trk_site_t *site, const trk_learn_cfg_t *cf
 
 trk_status_t trk_learn_apply(const trk_site_t *base, const float *offsets, int16_t *rss)
 {
-    uint32_t c, a, n_pairs;
-    if (!base || !offsets || !rss || (base->n_cells && !base->rss) || rss == base->rss)
-        return TRK_E_ARG;
-    n_pairs = (uint32_t)base->n_rooms * base->n_aps;
-    for (a = 0; a < n_pairs; a++)
-        if (!isfinite(offsets[a]))
-            return TRK_E_ARG;
-    for (c = 0; c < base->n_cells; c++) {
-        uint16_t room = base->cells[c].room;
-        for (a = 0; a < base->n_aps; a++) {
-            size_t i = (size_t)c * base->n_aps + a;
-            int16_t v = base->rss[i];
-            if (v != TRK_RSS_NONE && room != TRK_ROOM_NONE && room < base->n_rooms) {
-                float w = (float)v + offsets[(size_t)room * base->n_aps + a] * TRK_RSS_SCALE;
-                w = floorf(w + 0.5f);
-                if (w > (float)INT16_MAX)
-                    w = (float)INT16_MAX;
-                if (w < (float)(INT16_MIN + 1))
-                    w = (float)(INT16_MIN + 1);
-                v = (int16_t)w;
-            }
-            rss[i] = v;
-        }
-    }
-    return TRK_OK;
+    return trk_learn_apply_zones(base, NULL, 0, offsets, rss);
 }
 
 /* One pass over all walks: the tracker runs on `site`; each smoothed position's readings are
@@ -127,7 +115,8 @@ static int ap_index(const trk_site_t *s, uint32_t id, uint16_t *a)
 static void use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
 {
     const trk_site_t *s = p->site;
-    uint16_t room = s->cells[cell].room;
+    uint16_t room = zone_of(s, p->cfg, cell);
+    uint32_t n_zones = n_zones_of(s, p->cfg);
     uint32_t k, n = tg->n_aps < TRK_MAX_MEAS_APS ? tg->n_aps : TRK_MAX_MEAS_APS;
     uint32_t want = p->cfg->tracker.n_strongest ? p->cfg->tracker.n_strongest : n;
     uint64_t taken = 0;
@@ -151,7 +140,7 @@ static void use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
             int16_t b = trk_site_rss_raw(p->base, cell, best_a);
             int16_t cur = trk_site_rss_raw(s, cell, best_a);
             size_t j;
-            if (room == TRK_ROOM_NONE || room >= s->n_rooms || b == TRK_RSS_NONE ||
+            if (room == TRK_ROOM_NONE || room >= n_zones || b == TRK_RSS_NONE ||
                 cur == TRK_RSS_NONE)
                 continue;
             j = (size_t)room * s->n_aps + best_a;
@@ -264,10 +253,10 @@ trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
     st = check_common(base, cfg, walks, n_walks, ws, ws_len, &L);
     if (st != TRK_OK)
         return st;
-    st = trk_learn_apply(base, offsets, rss);
+    st = trk_learn_apply_zones(base, cfg->zones, cfg->n_zones, offsets, rss);
     if (st != TRK_OK)
         return st;
-    n_pairs = (size_t)base->n_rooms * base->n_aps;
+    n_pairs = (size_t)n_zones_of(base, cfg) * base->n_aps;
     cur = *base;
     cur.rss = rss;
     memset(&S, 0, sizeof S);
@@ -307,14 +296,14 @@ trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
         S.n_rooms = 0;
         {
             uint32_t r, a;
-            for (r = 0; r < base->n_rooms; r++)
+            for (r = 0; r < n_zones_of(base, cfg); r++)
                 for (a = 0; a < base->n_aps; a++)
                     if (p.cnt[(size_t)r * base->n_aps + a] >= cfg->min_samples) {
                         S.n_rooms++;
                         break;
                     }
         }
-        st = trk_learn_apply(base, offsets, rss);
+        st = trk_learn_apply_zones(base, cfg->zones, cfg->n_zones, offsets, rss);
         if (st != TRK_OK)
             return st;
         S.iterations = it;
