@@ -29,6 +29,40 @@ static double now_s(void)
     return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+/* The radio parameters the map was built with, per AP: the site's reference level (RSS at
+ * d0) and slope, or the survey fit, and the AP's offset (docs/site-format.md, presets). The
+ * "reads as" level is what a reading of this AP at 1 m should be: ref - offset_db, since
+ * the offset is added to readings before they meet the map. */
+static void print_ap_params(const trk_site_t *s)
+{
+    const trk_plan_t *p = s->plan;
+    const trk_ap_fit_t *fit = s->aux ? s->aux->fit : NULL;
+    float ref = p->radio.tx_dbm - p->radio.pl0_db;
+    uint32_t a;
+    printf("radio        tx %.2f dBm, pl0 %.2f dB at %.2f m, gamma %.2f: reference level %.2f dBm "
+           "at %.2f m\n", (double)p->radio.tx_dbm, (double)p->radio.pl0_db, (double)p->radio.d0_m,
+           (double)p->radio.gamma, (double)ref, (double)p->radio.d0_m);
+    for (a = 0; a < s->n_aps; a++) {
+        const trk_ap_t *ap = &s->aps[a];
+        float r = ref, g = p->radio.gamma;
+        if (fit && fit[a].n_used > 0) {
+            r = p->radio.tx_dbm - fit[a].pl0_db;
+            g = fit[a].gamma;
+        }
+        printf("ap %-9" PRIu32 " (%.2f, %.2f, %.2f) floor %u: ref %.2f dBm, gamma %.2f, offset %+.2f dB, "
+               "reads %.2f dBm at 1 m", ap->id, (double)ap->x, (double)ap->y, (double)ap->z,
+               (unsigned)ap->floor, (double)r, (double)g, (double)ap->offset_db,
+               (double)(r - ap->offset_db));
+        if (fit && fit[a].n_used)
+            printf("; survey fit over %" PRIu32 " points, rmse %.2f dB\n", fit[a].n_used,
+                   (double)fit[a].rmse_db);
+        else if (fit)
+            printf("; survey: no point heard it (site defaults)\n");
+        else
+            printf("\n");
+    }
+}
+
 static void print_tables(const trk_site_t *s, size_t file_bytes)
 {
     const trk_plan_t *p = s->plan;
@@ -52,6 +86,7 @@ static void print_tables(const trk_site_t *s, size_t file_bytes)
     printf("geometry     %" PRIu32 " walls, %" PRIu32 " doors, %" PRIu32 " obstacles, %" PRIu32
            " materials\n", p->n_walls, p->n_doors, p->n_obstacles, p->n_materials);
     printf("radio model  %s\n", trk_radio_model_name(p->radio.model));
+    print_ap_params(s);
     printf("reach        step %.2f m (vmax %.2f m/s x dt %.2f s), %" PRIu32
            " entries, %.1f per cell\n", (double)s->step_m, (double)p->grid.vmax_mps,
            (double)s->dt_s, s->n_reach, s->n_cells ? (double)s->n_reach / s->n_cells : 0.0);

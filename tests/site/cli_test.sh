@@ -17,6 +17,9 @@ check compile-cells "cells        58 (cell 1.00 m)" "$(grep '^cells' "$OUT/compi
 T info "$OUT/tiny.site" > "$OUT/info.txt" 2>&1
 check info-rc 0 $?
 check info-aps "aps          3" "$(grep '^aps' "$OUT/info.txt")"
+check info-radio ok "$(grep -q '^radio        tx 0.00 dBm, pl0 40.05 dB at 1.00 m, gamma 2.00: reference level -40.05 dBm' "$OUT/info.txt" && echo ok)"
+check info-ap11 "ap 11        (2.50, 1.00, 2.50) floor 0: ref -40.05 dBm, gamma 2.00, offset +0.00 dB, reads -40.05 dBm at 1 m" \
+    "$(grep '^ap 11 ' "$OUT/info.txt")"
 T export "$OUT/tiny.site" --cells "$OUT/cells.csv" --rss "$OUT/rss.csv" --ap 12
 check export-rc 0 $?
 check export-cells 59 "$(wc -l < "$OUT/cells.csv" | tr -d ' ')"

@@ -147,6 +147,33 @@ static void test_occ_yaml_errors(void **state)
     assert_null(pix);
 }
 
+/* Radio presets (issue 14 item 4): the preset's level, ref_dbm over it, a per-AP reference
+ * level folded into the AP's offset, a key next to the preset overriding it; the errors. */
+static void test_radio_presets(void **state)
+{
+    trkd_site_plan_t sp;
+    char err[512] = "";
+    (void)state;
+    assert_int_equal(trkd_site_load(DATA "preset_site.json", &sp, err, sizeof err), TRK_OK);
+    /* ble, then ref_dbm -65: tx = -65 + 40.05 */
+    assert_float_equal(sp.plan.radio.tx_dbm - sp.plan.radio.pl0_db, -65.0f, 1e-4f);
+    assert_float_equal(sp.plan.radio.pl0_db, 40.05f, 1e-4f);
+    assert_float_equal(sp.plan.radio.gamma, 2.0f, 1e-6f);
+    assert_int_equal(sp.plan.n_aps, 2);
+    assert_float_equal(sp.plan.aps[0].offset_db, 0.0f, 1e-6f);
+    /* AP 2 hears its tags 5 dB stronger than the site's level: readings -5 dB, plus 1.5. */
+    assert_float_equal(sp.plan.aps[1].offset_db, 1.5f - 5.0f, 1e-4f);
+    trkd_site_plan_free(&sp);
+    assert_int_equal(trkd_site_load(DATA "preset_zigbee_site.json", &sp, err, sizeof err), TRK_OK);
+    assert_float_equal(sp.plan.radio.tx_dbm, 0.0f, 1e-4f);
+    assert_float_equal(sp.plan.radio.gamma, 2.5f, 1e-6f);
+    trkd_site_plan_free(&sp);
+    expect_site_error(DATA "bad_preset.json", TRK_E_FORMAT,
+                      ":3: key 'radio.preset': unknown preset 'lora' (zigbee, 802.15.4, ble)");
+    expect_site_error(DATA "bad_ref_tx.json", TRK_E_FORMAT,
+                      ":3: key 'radio.ref_dbm': give either tx_dbm or ref_dbm (ref_dbm = tx_dbm - pl0_db)");
+}
+
 static void test_occupancy_site(void **state)
 {
     trkd_site_plan_t sp;
@@ -277,6 +304,7 @@ int main(void)
         cmocka_unit_test(test_occupancy_site),
         cmocka_unit_test(test_thin_occupied_line_blocks_moves),
         cmocka_unit_test(test_survey_csv),
+        cmocka_unit_test(test_radio_presets),
         cmocka_unit_test(test_doc_tree_yaml_and_getters),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
