@@ -3,6 +3,7 @@ trk_add_cmocka_test(test_learn SOURCES test_learn.c learn_fixture.c LIBS trk_sta
 trk_add_cmocka_test(test_calib SOURCES test_calib.c learn_fixture.c LIBS trk_static m)
 trk_add_cmocka_test(test_devcal SOURCES test_devcal.c learn_fixture.c LIBS trk_static m)
 trk_add_cmocka_test(test_zones SOURCES test_zones.c learn_fixture.c LIBS trk_static m)
+trk_add_cmocka_test(test_n2n SOURCES test_n2n.c learn_fixture.c LIBS trk_static m)
 
 # The daemon's learning module (host code: threads, files).
 if(TARGET trkd_learn)
