@@ -70,6 +70,11 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
         s->no_ap++;
         return;
     }
+    if (trkd_track_node_frame(&a->track, ap, f->tag, (float)f->rssi_dbm)) {
+        s->frames++;
+        a->frames_total++;
+        return;
+    }
     t = f->t_kind == TRKA_T_NONE ? a->now_us : trkd_clocksync_map(&s->clock, f->t, a->now_us);
     key.tag = f->tag;
     key.mode = f->tag_mode;

@@ -58,6 +58,8 @@ void trkd_config_defaults(trkd_config_t *c)
     c->calib.warn_windows = 10;
     c->calib.save_every_s = 60.0;
     c->calib.sensitivity_dbm = -1000.0;
+    c->calib.node_fit_every_s = 60.0;
+    c->calib.node_slope = 1;
 }
 
 void trkd_config_free(trkd_config_t *c)
@@ -741,6 +743,13 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
     if (c->learn.enable && strcmp(c->learn.output, c->site) == 0) {
         snprintf(err, errlen, "%s:%lu: key 'learning.output': must not be the site file itself (%s)",
                  c->path, c->learn.line, c->site);
+        return TRK_E_CONFIG;
+    }
+    /* The learner copies the base map at start; a node-to-node correction switching the
+     * map under it would be undone by the learner's next switch. */
+    if (c->learn.enable && c->calib.node_reports) {
+        snprintf(err, errlen, "%s:%lu: key 'calibration.node_reports': cannot be combined with learning.enable "
+                 "yet (fit the nodes with track-learn n2n and learn on its output)", c->path, c->calib.line);
         return TRK_E_CONFIG;
     }
     if (trk_tracker_cfg_check(&c->tracker) != TRK_OK) {

@@ -74,6 +74,9 @@ typedef struct trkd_calib_cfg {
     double save_every_s;          /**< state written at most this often [s] */
     double sensitivity_dbm;       /**< the receivers' sensitivity in raw readings [dBm], -1000 = unknown */
     unsigned strongest;           /**< readings per window the estimate uses, 0 = all */
+    int node_reports;             /**< frames from site APs are node-to-node readings (nodecal.h) */
+    double node_fit_every_s;      /**< node-to-node fit period [s] */
+    int node_slope;               /**< also fit each AP's slope */
     unsigned long line;           /**< line of `calibration:`, for messages */
 } trkd_calib_cfg_t;
 

@@ -10,7 +10,8 @@
 trk_status_t trkd_config_calibration(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)
 {
     static const char *const keys[] = {"mode", "state_dir", "warn_offset", "warn_windows",
-                                       "save_every", "sensitivity", "strongest", NULL};
+                                       "save_every", "sensitivity", "strongest", "node_reports",
+                                       "node_fit_every", "node_slope", NULL};
     trkd_calib_cfg_t *k = &c->calib;
     const trkd_node_t *v;
     const char *s = NULL;
@@ -53,5 +54,14 @@ trk_status_t trkd_config_calibration(trkd_ctx_t *cx, trkd_config_t *c, const trk
     if ((st = trkd_get_int(cx, n, "strongest", 0, 0, TRK_MAX_MEAS_APS, k->strongest, &i)) != TRK_OK)
         return st;
     k->strongest = (unsigned)i;
+    if ((st = trkd_get_bool(cx, n, "node_reports", 0, k->node_reports, &k->node_reports)) != TRK_OK)
+        return st;
+    if ((st = trkd_get_bool(cx, n, "node_slope", 0, k->node_slope, &k->node_slope)) != TRK_OK)
+        return st;
+    if ((st = trkd_get_double(cx, n, "node_fit_every", 0, k->node_fit_every_s, &k->node_fit_every_s)) != TRK_OK)
+        return st;
+    if (k->node_fit_every_s < 1.0 || k->node_fit_every_s > 86400.0)
+        return trkd_fail(cx, trkd_map_get(n, "node_fit_every"), "expected a value in [1, 86400], got %g",
+                         k->node_fit_every_s);
     return TRK_OK;
 }

@@ -247,6 +247,15 @@ trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc,
         return st;
     }
     tr->calib_joint = cc->joint;
+    if (cc->node_reports) {
+        st = trkd_nodecal_init(&tr->nodes, &tr->store.site, cc->node_fit_every_s, cc->node_slope);
+        if (st != TRK_OK) {
+            snprintf(err, errlen, "calibration: node-to-node: cannot start: %s", trk_status_str(st));
+            return st;
+        }
+        trkd_log(TRKD_LOG_INFO, "node-to-node: frames from the site's %u nodes are calibration readings, "
+                 "fitted every %.0f s", (unsigned)tr->site->n_aps, cc->node_fit_every_s);
+    }
     if (cc->joint)
         trkd_log(TRKD_LOG_INFO, "calibration: joint (each tag's offset estimated with its position)%s%s",
                  cc->state_dir[0] ? ", state in " : "", cc->state_dir);
@@ -274,6 +283,7 @@ void trkd_track_learn_tick(trkd_track_t *tr, int64_t now_us)
     trk_status_t st;
 
     trkd_tagcal_tick(tr->tagcal, now_us, 0);
+    trkd_nodecal_tick(&tr->nodes, &tr->store.site, now_us);
     if (!tr->learn)
         return;
     if (tr->learn_running) {
@@ -322,6 +332,11 @@ void trkd_track_learn_finish(trkd_track_t *tr)
         (void)nanosleep(&ts, NULL);
     tr->learn_running = 0;
     prv_learn_result(tr, &r);
+}
+
+int trkd_track_node_frame(trkd_track_t *tr, uint32_t ap, uint64_t tag, float rss_dbm)
+{
+    return trkd_nodecal_frame(&tr->nodes, ap, tag, rss_dbm);
 }
 
 int trkd_track_learn_busy(const trkd_track_t *tr)
@@ -552,6 +567,9 @@ void trkd_track_free(trkd_track_t *tr)
     tr->cal = NULL;
     trkd_tagcal_destroy(tr->tagcal);
     tr->tagcal = NULL;
+    if (tr->nodes.acc)
+        tr->store.site.rss = tr->nodes.base_rss;
+    trkd_nodecal_free(&tr->nodes);
     free(tr->tcm);
     tr->tcm = NULL;
     if (tr->plan) {

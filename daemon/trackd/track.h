@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include "config.h"
 #include "emit.h"
+#include "nodecal.h"
 #include "registry.h"
 #include "trk/body.h"
 #include "trk/compile.h"
@@ -58,6 +59,7 @@ typedef struct trkd_track {
     struct trkd_tagcal *tagcal;
     trk_meas_t *tcm;          /**< the tag-calibrated copy */
     int calib_joint;          /**< readings are corrected by tagcal (learning calibrates none) */
+    trkd_nodecal_t nodes;     /**< node-to-node calibration (nodes.acc NULL = off) */
 } trkd_track_t;
 
 /**
@@ -100,6 +102,12 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
  */
 trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create,
                                    char *err, size_t errlen);
+
+/**
+ * @brief A decoded frame: 1 if it is a node-to-node reading (calibration.node_reports: its
+ *        transmitter is an AP of the site) and was taken, 0 if it is for the registry.
+ */
+int trkd_track_node_frame(trkd_track_t *tr, uint32_t ap, uint64_t tag, float rss_dbm);
 
 /**
  * @brief Runs the re-learning timer at gateway time @p now_us (and saves the tag calibration

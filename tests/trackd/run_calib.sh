@@ -7,7 +7,10 @@
 #  2. restart: the offset is restored from the state and used from the first window;
 #  3. a corrupt state file: --check-config refuses it naming file:line; a real start logs
 #     the same, runs uncalibrated-but-estimating, does not crash, and replaces the file;
-#  4. mode none: no correction, but the warning.
+#  4. mode none: no correction, but the warning;
+#  5. node-to-node: the four nodes beacon with their AP id as the tag address and hear each
+#     other at the model's RSS, AP 12 reading 4 dB high: the fit finds +4 dB for AP 12 and
+#     0 for the others, and those frames are not taken for tags.
 #   run_calib.sh "<emulator>" TRACKD TRACK_SITE SITE.site OUTDIR
 set -u
 emu=$1 T=$2 S=$3 site=$4 out=$5
@@ -120,5 +123,44 @@ check run4-no-state no "$(test -e "$out/state/tagcal.state" && echo yes || echo 
 # The calibrated runs explain the readings better: mean cost per update of the RT output.
 cost() { sed -n 's/.*"kind":"rt".*"cost":\([0-9.eE+-]*\).*/\1/p' "$1" | awk '{ s += $1; n++ } END { if (n) printf "%.3f", s / n }'; }
 check cost-calibrated-lower ok "$(awk -v a="$(cost "$out/restored.jsonl")" -v b="$(cost "$out/none.jsonl")" 'BEGIN { print (a != "" && b != "" && a < b) ? "ok" : a " vs " b }')"
+# 5. node-to-node
+nodes="11:1.5:1.5 12:4.5:4.5 13:7.5:1.5 14:10.5:4.5"
+: > "$out/n2n.rows"
+for rx in $nodes; do
+    r=${rx%%:*}
+    for tx in $nodes; do
+        t=${tx%%:*}
+        [ "$r" = "$t" ] && continue
+        xy=${tx#*:}
+        # shellcheck disable=SC2086
+        m=$($emu "$S" rss "$site" --ap "$r" "${xy%%:*}" "${xy#*:}" 2.5)
+        echo "$r $t $m" >> "$out/n2n.rows"
+    done
+done
+check n2n-model-rows 12 "$(wc -l < "$out/n2n.rows" | tr -d ' ')"
+awk 'BEGIN { for (i = 32; i < 127; i++) hx[sprintf("%c", i)] = sprintf("%02x", i); hx["\n"] = "0a" }
+function hex(s,   r, i) { r = ""; for (i = 1; i <= length(s); i++) r = r hx[substr(s, i, 1)]; return r }
+{ r[NR] = $1; t[NR] = $2; m[NR] = $3 + ($1 == 12 ? 4 : 0); n = NR }
+END {
+    t0 = 1700000000
+    print "# trk-capture 1"
+    print "# command: tests/trackd/run_calib.sh (node-to-node)"
+    print "# source: log adapter=csv"
+    printf "%d.000000 log !open\n", t0
+    printf "%d.000000 log %s\n", t0, hex("t,ap,tag,rssi\n")
+    for (s = 0; s < 30; s++)
+        for (k = 1; k <= n; k++)
+            printf "%d.%06d log %s\n", t0 + s, 1000 * k, hex(sprintf("%d.%03d,%d,0x%04x,%.2f\n", t0 + s, k, r[k], t[k], m[k]))
+}' "$out/n2n.rows" > "$out/n2n.trkcap"
+sed -e "s|$out/walk.trkcap|$out/n2n.trkcap|" -e 's/^  level: info/  level: debug/' "$out/joint.yaml" > "$out/n2n.yaml"
+printf '  node_reports: true\n  node_fit_every: 10\n' >> "$out/n2n.yaml"
+rm -f "$out/state/tagcal.state"
+run n2n
+check run5-rc 0 $?
+check run5-fitted ok "$(grep -q 'node-to-node: map corrected for 4 of 4 APs from [0-9]* readings' "$out/n2n.log" && echo ok)"
+check run5-ap12 ok "$(near "$(sed -n 's/.*node-to-node: AP 12: \([-+][0-9.]*\) dB.*/\1/p' "$out/n2n.log" | tail -1)" 4 0.2)"
+check run5-ap11 ok "$(near "$(sed -n 's/.*node-to-node: AP 11: \([-+][0-9.]*\) dB.*/\1/p' "$out/n2n.log" | tail -1)" 0 0.2)"
+check run5-no-tags 0 "$(grep -c '"class":"POSITION"' "$out/n2n.jsonl")"
+check run5-not-unknown 0 "$(grep -c 'frames of tags no entity wears' "$out/n2n.log")"
 echo "run_calib: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -13,8 +13,9 @@ start (no calibration state), and scored over all its windows with trk-eval's ma
 * model, offset known: the same map, the tag's offset configured (what the calibration
   should reach);
 * model + calibration: the same map, `calibration: {mode: joint}` (trk/devcal.h);
-* model + calibration + node-to-node: the map with each AP's offset fitted from simulated
-  node-to-node reports (trk/n2n.h), then the joint calibration (only with --n2n).
+* model + calibration + node-to-node: the same, and the nodes' beacons heard by the other
+  nodes (trk-sim --node-rate) fit each AP's level and slope (trk/n2n.h; trackd
+  `calibration.node_reports`, refitted every 10 s), the map corrected with them.
 """
 from __future__ import annotations
 
@@ -65,13 +66,15 @@ def true_map_site(base: Path, out: Path, seed: int, room_dev: float, local_dev: 
     raise ValueError(f"{base}: no RSS section")
 
 
-def trackd_yaml(capture: Path, offset_db: float = 0.0, joint: bool = False) -> str:
+def trackd_yaml(capture: Path, offset_db: float = 0.0, joint: bool = False,
+                nodes: bool = False) -> str:
     tag = f"{{id: {TAG:#x}}}" if offset_db == 0.0 else f"{{id: {TAG:#x}, offset: {offset_db:.3f}}}"
     lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}",
              "entities:", "  - id: p1", f"    tags: [{tag}]", "output: {stdout: true}",
              "log: {level: info}"]
-    if joint:
-        lines.append("calibration: {mode: joint}")
+    if joint or nodes:
+        lines.append("calibration: {mode: %s%s}" % ("joint" if joint else "none",
+                                                   ", node_reports: true, node_fit_every: 10" if nodes else ""))
     return "\n".join(lines) + "\n"
 
 
@@ -102,7 +105,7 @@ def simulate(site: Path, out: Path, seconds: float, seed: int, args, log) -> Pat
             "--seed", str(seed), "--speed-range", "1.1", "2.2", "--body-scale", "0",
             "--room-dev-db", str(args.room_dev), "--local-dev-db", str(args.local_dev),
             "--ap-offset-db", str(args.ap_offset), "--noise-db", str(args.noise),
-            "--tag-level-db", str(args.tag_level)]
+            "--tag-level-db", str(args.tag_level), "--node-rate", str(args.node_rate)]
     if args.apset:
         argv += ["--apset", args.apset]
     print("$ trk-sim " + " ".join(argv), file=log, flush=True)
@@ -113,7 +116,8 @@ def simulate(site: Path, out: Path, seconds: float, seed: int, args, log) -> Pat
 
 
 METHODS = (("true", "true map, offset known"), ("model", "model only"),
-           ("known", "model, offset known"), ("joint", "model + calibration (joint)"))
+           ("known", "model, offset known"), ("joint", "model + calibration (joint)"),
+           ("n2n", "model + calibration + node-to-node"))
 
 
 def evaluate(args) -> int:
@@ -141,6 +145,9 @@ def evaluate(args) -> int:
                     "known": run_trackd(work, f"known-{d:g}-{seed}", cap, base, log,
                                         offset_db=args.tag_level),
                     "joint": run_trackd(work, f"joint-{d:g}-{seed}", cap, base, log, joint=True)}
+            if args.node_rate > 0:
+                runs["n2n"] = run_trackd(work, f"n2n-{d:g}-{seed}", cap, base, log, joint=True,
+                                         nodes=True)
             for m, pos in runs.items():
                 rows.setdefault((d, m), []).append(score(pos, truth))
     text = format_table(args, rows)
@@ -153,13 +160,16 @@ def evaluate(args) -> int:
 def format_table(args, rows) -> str:
     hdr = (f"Simulated office ({args.apset or 'all'} APs hearing), dominant-path reality + room dev "
            f"{args.room_dev} dB, local dev {args.local_dev} dB, AP offsets {args.ap_offset} dB, "
-           f"noise {args.noise} dB, tag level {args.tag_level:+g} dB; {args.seeds} walks per "
+           f"noise {args.noise} dB, tag level {args.tag_level:+g} dB, node beacons {args.node_rate:g}/s; "
+           f"{args.seeds} walks per "
            f"duration (seeds {args.seed}..{args.seed + args.seeds - 1}), each from a cold start.\n\n")
     out = [hdr, "| walk | method | RT mean [m] | smoothed mean [m] | smoothed vs true map |",
            "|---|---|---:|---:|---:|"]
     for d in args.durations:
         ref = np.mean([r.get("smoothed", np.nan) for r in rows[(d, "true")]])
         for m, label in METHODS:
+            if (d, m) not in rows:
+                continue
             rt = np.mean([r.get("rt", np.nan) for r in rows[(d, m)]])
             sm = np.mean([r.get("smoothed", np.nan) for r in rows[(d, m)]])
             rel = f"{100.0 * (sm - ref) / ref:+.0f} %" if m != "true" else ""
@@ -180,6 +190,8 @@ def add_parser(sub) -> None:
     e.add_argument("--ap-offset", type=float, default=3.0, help="std of the AP offsets [dB] (3)")
     e.add_argument("--noise", type=float, default=4.0)
     e.add_argument("--tag-level", type=float, default=-16.0, help="the tag against the model [dB] (-16)")
+    e.add_argument("--node-rate", type=float, default=1.0, help="node-to-node beacons per second "
+                   "per node (trk-sim --node-rate; 1; 0 = no node-to-node row)")
     e.add_argument("--workdir", default="nosurvey-eval")
     e.add_argument("-o", "--output", help="also write the markdown table here")
 

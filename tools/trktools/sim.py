@@ -198,6 +198,7 @@ class Radio:
     ap_offset_db: float = 0.0
     device_offset_db: float = 0.0
     tag_level_db: float = 0.0       # fixed offset of every tag (a weak BLE tag: -16)
+    node_rate_hz: float = 0.0       # node-to-node beacons per second per node (0 = none)
     body_scale: float = 1.0
     body_k: float = 1.5
     body_m: float = 1.0
@@ -285,7 +286,39 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
                     heard &= g_loss.random(len(rss)) >= radio.loss
                 for i in np.nonzero(heard)[0]:
                     out.append(Reception(float(tq[i]), a, tg.id, int(i % 256), float(rss[i])))
+    if radio.node_rate_hz > 0 and people:
+        out += node_reports(site, radio, max(p.duration for p in people), aps, ap_off, room_dev,
+                            local_dev, np.random.default_rng(root.spawn(1)[0]))
     out.sort(key=lambda r: (r.t, r.ap, r.tag))
+    return out
+
+
+def node_reports(site: Site, radio: Radio, duration: float, aps, ap_off, room_dev, local_dev,
+                 g) -> List[Reception]:
+    """Ceiling nodes beaconing with their AP id as the tag address, heard by the other nodes:
+    the same reality as the tags' (the receiver's AP offset, the room and cell deviations at
+    the transmitter's position; the transmitter at the model's tx level, at its ceiling
+    height), temporal noise, quantisation, sensitivity (docs/learning.md, node-to-node)."""
+    out: List[Reception] = []
+    idx = list(range(site.n_aps)) if aps is None else list(aps)
+    for t in idx:
+        a = site.aps[t]
+        tq = np.arange(g.uniform(0, 1.0 / radio.node_rate_hz), duration, 1.0 / radio.node_rate_hz)
+        cell = site.cell_at(a["floor"], a["x"], a["y"])
+        room = site.cell_room[cell] if cell is not None else ROOM_NONE
+        room = site.n_rooms if room == ROOM_NONE else room
+        for r in idx:
+            if r == t:
+                continue
+            base = site.model_rss(r, a["x"], a["y"], a["z"], a["floor"]) + ap_off[r] + room_dev[room, r]
+            if local_dev is not None and cell is not None:
+                base += local_dev[cell, r]
+            rss = base + (g.normal(0, radio.noise_db, len(tq)) if radio.noise_db else 0.0)
+            if radio.quant_db > 0:
+                rss = np.round(rss / radio.quant_db) * radio.quant_db
+            rss = np.minimum(rss, radio.rss_max_dbm)
+            for i in np.nonzero(rss >= radio.sensitivity_dbm)[0]:
+                out.append(Reception(float(tq[i]), r, int(a["id"]), int(i % 256), float(rss[i])))
     return out
 
 
@@ -478,6 +511,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--tag-level-db", type=float, default=0.0, help="fixed offset of every tag "
                    "against the model, on top of --device-offset-db (0; a BLE tag on the 0 dBm "
                    "model: about -16)")
+    r.add_argument("--node-rate", type=float, default=0.0, help="node-to-node beacons per "
+                   "second per node, heard by the other nodes with the node's AP id as the tag "
+                   "address (0 = none; trackd calibration.node_reports)")
     r.add_argument("--body-scale", type=float, default=1.0, help="scale of the body shadowing "
                    "(1 = chest/back 12 dB, wrist 6, hand 8 at the back side; 0 = off)")
     r.add_argument("--quant-db", type=float, default=1.0, help="RSS quantisation step (1; 0 = off)")
@@ -502,6 +538,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         radio = Radio(noise_db=args.noise_db, room_dev_db=args.room_dev_db,
                       local_dev_db=args.local_dev_db, ap_offset_db=args.ap_offset_db,
                       device_offset_db=args.device_offset_db, tag_level_db=args.tag_level_db,
+                      node_rate_hz=args.node_rate,
                       body_scale=args.body_scale,
                       quant_db=args.quant_db, rss_max_dbm=args.rss_max_dbm,
                       sensitivity_dbm=args.sensitivity_dbm, loss=args.loss, rate_hz=args.rate)

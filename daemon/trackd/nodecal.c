@@ -1,0 +1,99 @@
+/* Node-to-node readings to per-AP map corrections, for trackd (nodecal.h). */
+#include "nodecal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "log.h"
+#include "trk/compile.h"
+
+trk_status_t trkd_nodecal_init(trkd_nodecal_t *n, trk_site_t *site, double every_s, int slope)
+{
+    size_t need, cells = (size_t)site->n_cells * site->n_aps;
+    trk_status_t st;
+    memset(n, 0, sizeof *n);
+    if (trk_n2n_size(site, &need) != TRK_OK || !(every_s > 0))
+        return TRK_E_ARG;
+    n->buf = malloc(need);
+    n->rss = malloc((cells ? cells : 1) * sizeof *n->rss);
+    n->fits = calloc(site->n_aps ? site->n_aps : 1, sizeof *n->fits);
+    if (!n->buf || !n->rss || !n->fits) {
+        trkd_nodecal_free(n);
+        return TRK_E_NOMEM;
+    }
+    st = trk_n2n_init(n->buf, need, site, &n->acc);
+    if (st != TRK_OK) {
+        trkd_nodecal_free(n);
+        return st;
+    }
+    n->site = site;
+    n->base_rss = site->rss;
+    n->every_us = (int64_t)(every_s * 1e6);
+    n->slope = slope;
+    return TRK_OK;
+}
+
+int trkd_nodecal_frame(trkd_nodecal_t *n, uint32_t ap, uint64_t tag, float rss_dbm)
+{
+    uint32_t idx;
+    if (!n->acc || tag > 0xFFFFFFFFull || trk_site_ap_index(n->site, (uint32_t)tag, &idx) != TRK_OK)
+        return 0;
+    /* A node's own transmission heard by itself or by a receiver outside the site is still a
+     * node, not a tag: taken (and dropped by the accumulator), never tracked. */
+    if (trk_n2n_add(n->acc, ap, (uint32_t)tag, rss_dbm) == TRK_OK)
+        n->readings++;
+    return 1;
+}
+
+void trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
+{
+    trk_n2n_cfg_t cfg;
+    uint32_t fitted = 0, a;
+    trk_site_t base;
+    if (!n->acc)
+        return;
+    if (n->next_us == 0) {
+        if (now_us > 0)
+            n->next_us = now_us + n->every_us;
+        return;
+    }
+    if (now_us < n->next_us || trk_n2n_count(n->acc) == n->fitted_count)
+        return;
+    while (n->next_us <= now_us)
+        n->next_us += n->every_us;
+    /* The fit compares with the model (geometry), the correction applies to the uncorrected
+     * map: each fit replaces the previous one instead of stacking on it. */
+    base = *site;
+    base.rss = n->base_rss;
+    trk_n2n_cfg_default(&cfg);
+    if (!n->slope)
+        cfg.min_slope_nodes = UINT32_MAX;
+    if (trk_n2n_fit(n->acc, &cfg, n->fits, &fitted) != TRK_OK ||
+        (fitted && trk_n2n_apply(&base, n->fits, n->rss) != TRK_OK)) {
+        trkd_log(TRKD_LOG_WARN, "node-to-node: the fit failed; map unchanged");
+        return;
+    }
+    n->fitted_count = trk_n2n_count(n->acc);
+    if (!fitted) {
+        trkd_log(TRKD_LOG_INFO, "node-to-node: %llu readings, no AP heard %u nodes with %u readings each yet",
+                 (unsigned long long)n->fitted_count, (unsigned)cfg.min_nodes, (unsigned)cfg.min_reports);
+        return;
+    }
+    site->rss = n->rss;
+    trkd_log(TRKD_LOG_INFO, "node-to-node: map corrected for %u of %u APs from %llu readings",
+             (unsigned)fitted, (unsigned)site->n_aps, (unsigned long long)n->fitted_count);
+    for (a = 0; a < site->n_aps; a++)
+        if (n->fits[a].fitted)
+            trkd_log(TRKD_LOG_DEBUG, "node-to-node: AP %u: %+.1f dB, gamma %+.2f%s (%u nodes, rmse %.1f dB)",
+                     (unsigned)site->aps[a].id, (double)n->fits[a].offset_db, (double)n->fits[a].dgamma,
+                     n->fits[a].slope ? "" : " (not fitted)", (unsigned)n->fits[a].n_nodes,
+                     (double)n->fits[a].rmse_db);
+}
+
+void trkd_nodecal_free(trkd_nodecal_t *n)
+{
+    free(n->buf);
+    free(n->rss);
+    free(n->fits);
+    memset(n, 0, sizeof *n);
+}
