@@ -13,7 +13,9 @@ start (no calibration state), and scored over all its windows with trk-eval's ma
 * model, offset known: the same map, the tag's offset configured (what the calibration
   should reach);
 * model + calibration: the same map, `calibration: {mode: joint}` (trk/devcal.h);
-* model + calibration + node-to-node: the same, and the nodes' beacons heard by the other
+* model + calibration + learning (walks of 400 s or more): the same, and trackd's
+  re-learning (`learning:` every 200 s, automatic zones for cells outside rooms);
+* model + calibration + node-to-node: the same as calibration, and the nodes' beacons heard by the other
   nodes (trk-sim --node-rate) fit each AP's level and slope (trk/n2n.h; trackd
   `calibration.node_reports`, refitted every 10 s), the map corrected with them.
 """
@@ -67,7 +69,7 @@ def true_map_site(base: Path, out: Path, seed: int, room_dev: float, local_dev: 
 
 
 def trackd_yaml(capture: Path, offset_db: float = 0.0, joint: bool = False,
-                nodes: bool = False) -> str:
+                nodes: bool = False, learn: str = "", learn_site: str = "") -> str:
     tag = f"{{id: {TAG:#x}}}" if offset_db == 0.0 else f"{{id: {TAG:#x}, offset: {offset_db:.3f}}}"
     lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}",
              "entities:", "  - id: p1", f"    tags: [{tag}]", "output: {stdout: true}",
@@ -75,6 +77,12 @@ def trackd_yaml(capture: Path, offset_db: float = 0.0, joint: bool = False,
     if joint or nodes:
         lines.append("calibration: {mode: %s%s}" % ("joint" if joint else "none",
                                                    ", node_reports: true, node_fit_every: 10" if nodes else ""))
+    if learn:
+        # trackd's re-learning as configured on a gateway, but every 200 s and blocking (a
+        # fast replay's virtual clock): the rest of the walk runs on the learned map.
+        lines += [f"site: {json.dumps(learn_site)}", "learning:", "  enable: true",
+                  f"  output: {json.dumps(learn)}", "  every: 200", "  mode: blocking",
+                  "  min_measurements: 150", "  chunk: 30"]
     return "\n".join(lines) + "\n"
 
 
@@ -117,6 +125,7 @@ def simulate(site: Path, out: Path, seconds: float, seed: int, args, log) -> Pat
 
 METHODS = (("true", "true map, offset known"), ("model", "model only"),
            ("known", "model, offset known"), ("joint", "model + calibration (joint)"),
+           ("learn", "model + calibration + trackd learning (every 200 s)"),
            ("n2n", "model + calibration + node-to-node"))
 
 
@@ -145,6 +154,10 @@ def evaluate(args) -> int:
                     "known": run_trackd(work, f"known-{d:g}-{seed}", cap, base, log,
                                         offset_db=args.tag_level),
                     "joint": run_trackd(work, f"joint-{d:g}-{seed}", cap, base, log, joint=True)}
+            if d >= 400:
+                runs["learn"] = run_trackd(work, f"learn-{d:g}-{seed}", cap, base, log, joint=True,
+                                           learn=str(work / f"learn-{d:g}-{seed}.learned.site"),
+                                           learn_site=str(base.resolve()))
             if args.node_rate > 0:
                 runs["n2n"] = run_trackd(work, f"n2n-{d:g}-{seed}", cap, base, log, joint=True,
                                          nodes=True)

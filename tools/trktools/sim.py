@@ -313,7 +313,7 @@ def node_reports(site: Site, radio: Radio, duration: float, aps, ap_off, room_de
             base = site.model_rss(r, a["x"], a["y"], a["z"], a["floor"]) + ap_off[r] + room_dev[room, r]
             if local_dev is not None and cell is not None:
                 base += local_dev[cell, r]
-            rss = base + (g.normal(0, radio.noise_db, len(tq)) if radio.noise_db else 0.0)
+            rss = base + (g.normal(0, radio.noise_db, len(tq)) if radio.noise_db else np.zeros(len(tq)))
             if radio.quant_db > 0:
                 rss = np.round(rss / radio.quant_db) * radio.quant_db
             rss = np.minimum(rss, radio.rss_max_dbm)
