@@ -138,3 +138,17 @@ learning:
   max_mean_offset: 0           # dB; > 0 rejects maps whose offsets average more (off)
   calibration: shift           # none, shift (eq. 4.6) or linear
   iterations: 10
+  zone: 4                      # m; cells outside any room are learned in squares this big (0 = off)
+
+# Per-tag calibration from the first windows (docs/learning.md, "Fast calibration"): each
+# tag's offset against the map is estimated with its position and applied; kept across
+# restarts in state_dir. Without it (mode none) a map far off the readings is still reported.
+calibration:
+  mode: joint                  # none or joint
+  # state_dir: /var/lib/trackd # tagcal.state there (the unit's StateDirectory; must exist)
+  warn_offset: 10              # dB: warn when a tag reads this far off the map ...
+  warn_windows: 10             # ... after this many windows
+  save_every: 60               # seconds between state writes while it changes
+  # sensitivity: -95           # dBm: the receivers' sensitivity (readings near it are biased)
+  # node_reports: true         # frames from the site's nodes (tag = AP id) fit each AP's
+  # node_fit_every: 60         #   level and slope; not with learning.enable yet

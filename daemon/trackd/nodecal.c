@@ -17,7 +17,8 @@ trk_status_t trkd_nodecal_init(trkd_nodecal_t *n, trk_site_t *site, double every
     n->buf = malloc(need);
     n->rss = malloc((cells ? cells : 1) * sizeof *n->rss);
     n->fits = calloc(site->n_aps ? site->n_aps : 1, sizeof *n->fits);
-    if (!n->buf || !n->rss || !n->fits) {
+    n->room_off = calloc((size_t)site->n_rooms * site->n_aps + 1, sizeof *n->room_off);
+    if (!n->buf || !n->rss || !n->fits || !n->room_off) {
         trkd_nodecal_free(n);
         return TRK_E_NOMEM;
     }
@@ -48,7 +49,7 @@ int trkd_nodecal_frame(trkd_nodecal_t *n, uint32_t ap, uint64_t tag, float rss_d
 void trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
 {
     trk_n2n_cfg_t cfg;
-    uint32_t fitted = 0, a;
+    uint32_t fitted = 0, rooms = 0, a;
     trk_site_t base;
     if (!n->acc)
         return;
@@ -69,19 +70,21 @@ void trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
     if (!n->slope)
         cfg.min_slope_nodes = UINT32_MAX;
     if (trk_n2n_fit(n->acc, &cfg, n->fits, &fitted) != TRK_OK ||
-        (fitted && trk_n2n_apply(&base, n->fits, n->rss) != TRK_OK)) {
+        trk_n2n_room_offsets(n->acc, &cfg, n->room_off, &rooms) != TRK_OK ||
+        ((fitted || rooms) && trk_n2n_apply(&base, n->fits, n->room_off, n->rss) != TRK_OK)) {
         trkd_log(TRKD_LOG_WARN, "node-to-node: the fit failed; map unchanged");
         return;
     }
     n->fitted_count = trk_n2n_count(n->acc);
-    if (!fitted) {
+    if (!fitted && !rooms) {
         trkd_log(TRKD_LOG_INFO, "node-to-node: %llu readings, no AP heard %u nodes with %u readings each yet",
                  (unsigned long long)n->fitted_count, (unsigned)cfg.min_nodes, (unsigned)cfg.min_reports);
         return;
     }
     site->rss = n->rss;
-    trkd_log(TRKD_LOG_INFO, "node-to-node: map corrected for %u of %u APs from %llu readings",
-             (unsigned)fitted, (unsigned)site->n_aps, (unsigned long long)n->fitted_count);
+    trkd_log(TRKD_LOG_INFO, "node-to-node: map corrected for %u of %u APs and %u (room, AP) pairs "
+             "seen through the nodes in them, from %llu readings", (unsigned)fitted,
+             (unsigned)site->n_aps, (unsigned)rooms, (unsigned long long)n->fitted_count);
     for (a = 0; a < site->n_aps; a++)
         if (n->fits[a].fitted)
             trkd_log(TRKD_LOG_DEBUG, "node-to-node: AP %u: %+.1f dB, gamma %+.2f%s (%u nodes, rmse %.1f dB)",
@@ -95,5 +98,6 @@ void trkd_nodecal_free(trkd_nodecal_t *n)
     free(n->buf);
     free(n->rss);
     free(n->fits);
+    free(n->room_off);
     memset(n, 0, sizeof *n);
 }

@@ -3,8 +3,9 @@
  * @brief trackd's node-to-node calibration (config `calibration.node_reports`, docs/learning.md
  *        "Node-to-node calibration"): frames whose transmitter is a ceiling node of the site
  *        (tag address == an AP id) are node-to-node readings, not tags. They are collected,
- *        each AP's level and slope are fitted from them (trk/n2n.h) every `node_fit_every`
- *        seconds, and the trackers switch to the corrected map between two updates.
+ *        each AP's level and slope, and the rooms that hold nodes, are fitted from them
+ *        (trk/n2n.h) every `node_fit_every` seconds, and the trackers switch to the
+ *        corrected map between two updates.
  */
 #ifndef TRKD_NODECAL_H
 #define TRKD_NODECAL_H
@@ -21,6 +22,7 @@ typedef struct trkd_nodecal {
     trk_n2n_t *acc;
     int16_t *rss;             /**< [n_cells * n_aps] the corrected map, once fitted */
     trk_n2n_fit_t *fits;      /**< [n_aps] the live fits */
+    float *room_off;          /**< [n_rooms * n_aps] room residuals (trk_n2n_room_offsets()) */
     int slope;                /**< 1: fit the slope too (trk_n2n_cfg_t defaults), 0: levels only */
     int64_t every_us, next_us;
     uint64_t fitted_count;    /**< readings behind the live fits */

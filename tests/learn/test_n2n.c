@@ -101,7 +101,7 @@ static void test_recovers_planted_parameters(void **state)
         uint32_t c;
         float worst = 0.0f;
         assert_non_null(rss);
-        assert_int_equal(trk_n2n_apply(site, fit, rss), TRK_OK);
+        assert_int_equal(trk_n2n_apply(site, fit, NULL, rss), TRK_OK);
         for (c = 0; c < site->n_cells; c++)
             for (a = 0; a < 4; a++) {
                 float d = dist3(site, a, site->cells[c].x, site->cells[c].y, site->plan->radio.rx_height_m);
@@ -113,7 +113,7 @@ static void test_recovers_planted_parameters(void **state)
             }
         /* Fit errors of ~0.1 in slope over 1..12 m are ~1 dB at most. */
         assert_true(worst < 1.5f);
-        assert_int_equal(trk_n2n_apply(site, fit, (int16_t *)(uintptr_t)site->rss), TRK_E_ARG);
+        assert_int_equal(trk_n2n_apply(site, fit, NULL, (int16_t *)(uintptr_t)site->rss), TRK_E_ARG);
         free(rss);
     }
     /* Too few readings per pair: nothing fitted. */
@@ -134,10 +134,92 @@ static void test_recovers_planted_parameters(void **state)
     lf_site_free(&s);
 }
 
+/* Nodes in rooms are room-level survey points: a planted per-(transmitter's room, receiver)
+ * deviation is recovered where a node other than the receiver sits in the room; NaN where
+ * none does; and the corrected map carries it in those rooms. */
+static void test_room_offsets(void **state)
+{
+    lf_site_t s;
+    const trk_site_t *site;
+    size_t need;
+    void *buf;
+    trk_n2n_t *n;
+    trk_n2n_cfg_t cfg;
+    trk_n2n_fit_t fit[LF_APS];
+    float room_off[LF_ROOMS * LF_APS];
+    uint16_t node_room[LF_APS];
+    uint32_t r, t, k, set = 0;
+    (void)state;
+    assert_int_equal(lf_site_build(&s), 0);
+    site = &s.store.site;
+    assert_int_equal(trk_n2n_size(site, &need), TRK_OK);
+    buf = malloc(need);
+    assert_non_null(buf);
+    assert_int_equal(trk_n2n_init(buf, need, site, &n), TRK_OK);
+    for (t = 0; t < LF_APS; t++) {
+        uint32_t c = trk_site_cell_at(site, 0, site->aps[t].x, site->aps[t].y);
+        assert_true(c != TRK_CELL_NONE);
+        node_room[t] = site->cells[c].room;
+    }
+    /* APs 101..104 in rooms a, b, c, d; AP 105 at (6.5, 4.5) in d. */
+    assert_int_equal(node_room[0], 0);
+    assert_int_equal(node_room[3], 3);
+    assert_int_equal(node_room[4], 3);
+    for (r = 0; r < LF_APS; r++)
+        for (t = 0; t < LF_APS; t++) {
+            float model;
+            const trk_ap_t *at = &site->aps[t];
+            if (r == t)
+                continue;
+            assert_int_equal(trk_site_model_rss(site, r, at->x, at->y, at->z, at->floor, &model), TRK_OK);
+            for (k = 0; k < 4; k++)
+                assert_int_equal(trk_n2n_add(n, site->aps[r].id, at->id, model + lf_planted(node_room[t], r)),
+                                 TRK_OK);
+        }
+    trk_n2n_cfg_default(&cfg);
+    assert_int_equal(trk_n2n_room_offsets(n, &cfg, room_off, &set), TRK_OK);
+    for (r = 0; r < LF_APS; r++)
+        for (k = 0; k < LF_ROOMS; k++) {
+            int others = 0;
+            for (t = 0; t < LF_APS; t++)
+                others += t != r && node_room[t] == k;
+            if (others)
+                assert_true(fabsf(room_off[k * LF_APS + r] - lf_planted(k, r)) < 1e-3f);
+            else
+                assert_true(isnan(room_off[k * LF_APS + r]));
+        }
+    /* 4 rooms x 5 APs, minus each of APs 101..103 alone in its room: 17 pairs. */
+    assert_int_equal(set, 17);
+    assert_int_equal(trk_n2n_fit(n, &cfg, fit, NULL), TRK_OK);
+    {
+        int16_t *rss = malloc((size_t)site->n_cells * LF_APS * sizeof *rss);
+        uint32_t c;
+        assert_non_null(rss);
+        assert_int_equal(trk_n2n_apply(site, fit, room_off, rss), TRK_OK);
+        for (c = 0; c < site->n_cells; c++) {
+            uint16_t rm = site->cells[c].room;
+            /* Room b seen by AP 105 (index 4): node 102 sits there. */
+            if (rm == 1) {
+                float got = (float)(rss[(size_t)c * LF_APS + 4] - trk_site_rss_raw(site, c, 4)) / TRK_RSS_SCALE;
+                assert_true(fabsf(got - lf_planted(1, 4)) <= 0.011f);
+            }
+            /* Room a seen by AP 101 itself: no other node there, the AP's fit applies. */
+            if (rm == 0) {
+                float got = (float)(rss[(size_t)c * LF_APS] - trk_site_rss_raw(site, c, 0)) / TRK_RSS_SCALE;
+                assert_true(fabsf(got - fit[0].offset_db) <= 0.011f);
+            }
+        }
+        free(rss);
+    }
+    free(buf);
+    lf_site_free(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_recovers_planted_parameters),
+        cmocka_unit_test(test_room_offsets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -157,7 +157,7 @@ printf '  node_reports: true\n  node_fit_every: 10\n' >> "$out/n2n.yaml"
 rm -f "$out/state/tagcal.state"
 run n2n
 check run5-rc 0 $?
-check run5-fitted ok "$(grep -q 'node-to-node: map corrected for 4 of 4 APs from [0-9]* readings' "$out/n2n.log" && echo ok)"
+check run5-fitted ok "$(grep -q 'node-to-node: map corrected for 4 of 4 APs and [0-9]* (room, AP) pairs seen through the nodes in them, from [0-9]* readings' "$out/n2n.log" && echo ok)"
 check run5-ap12 ok "$(near "$(sed -n 's/.*node-to-node: AP 12: \([-+][0-9.]*\) dB.*/\1/p' "$out/n2n.log" | tail -1)" 4 0.2)"
 check run5-ap11 ok "$(near "$(sed -n 's/.*node-to-node: AP 11: \([-+][0-9.]*\) dB.*/\1/p' "$out/n2n.log" | tail -1)" 0 0.2)"
 check run5-no-tags 0 "$(grep -c '"class":"POSITION"' "$out/n2n.jsonl")"

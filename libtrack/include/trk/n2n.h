@@ -16,7 +16,9 @@
  * cfg.min_log_spread), else dgamma_r = 0 and offset_r is the mean residual.
  * trk_n2n_apply() corrects a radio map with the fits: map[c][r] += offset_r -
  * 10 dgamma_r log10(d(c, r) / d0) (3-D distance from the AP to the cell centre at the tag
- * height). When the tags' radio differs from the nodes', the common level difference is the
+ * height). Where nodes sit in rooms, their residuals are also room-level survey points:
+ * trk_n2n_room_offsets() gives, per (room, AP), the mean residual of the nodes in that room
+ * that the AP hears, and trk_n2n_apply() uses it instead of the AP's fit in that room. When the tags' radio differs from the nodes', the common level difference is the
  * device offset the tag calibration (trk/devcal.h) removes.
  *
  * Memory: one accumulator of 8 bytes per (receiver, transmitter) pair in a caller buffer
@@ -95,13 +97,30 @@ trk_status_t trk_n2n_fit(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, trk_n2n_f
                          uint32_t *n_fitted);
 
 /**
- * @brief Writes @p site's map corrected by @p fits into @p rss (TRK_RSS_NONE entries and APs
- *        without a fit are copied unchanged; values rounded to 0.01 dB and kept off
- *        TRK_RSS_NONE).
- * @param site site; @param fits [n_aps]; @param rss [n_cells * n_aps], must not alias site->rss
+ * @brief Room-level residuals: room_off[room * n_aps + r] = mean over the nodes t in that
+ *        room (the room of t's cell) that AP r heard with >= cfg->min_reports readings of
+ *        their residual e_rt (a room whose deviation the AP sees through the nodes there);
+ *        NaN where no such node exists. The AP's own node is not used (it hears nothing
+ *        from itself).
+ * @param n accumulator; @param cfg settings (min_reports); @param room_off [n_rooms * n_aps]
+ * @param n_set if not NULL, receives the (room, AP) pairs set
+ * @return TRK_OK; TRK_E_ARG for NULL or bad settings; errors of trk_site_model_rss()
+ */
+trk_status_t trk_n2n_room_offsets(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, float *room_off,
+                                  uint32_t *n_set);
+
+/**
+ * @brief Writes @p site's map corrected by @p fits into @p rss: per cell and AP the room
+ *        residual of @p room_off where it is set (not NaN), else the AP's fit (APs without a
+ *        fit and TRK_RSS_NONE entries are copied unchanged; values rounded to 0.01 dB and
+ *        kept off TRK_RSS_NONE).
+ * @param site site; @param fits [n_aps]; @param room_off [n_rooms * n_aps] from
+ *        trk_n2n_room_offsets(), or NULL (the fits only)
+ * @param rss [n_cells * n_aps], must not alias site->rss
  * @return TRK_OK; TRK_E_ARG for NULL, aliasing or a non-finite fit
  */
-trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits, int16_t *rss);
+trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits,
+                           const float *room_off, int16_t *rss);
 
 #ifdef __cplusplus
 }

@@ -98,14 +98,18 @@ static float clampf(float v, float lim)
     return v > lim ? lim : v < -lim ? -lim : v;
 }
 
+static int cfg_ok(const trk_n2n_cfg_t *cfg)
+{
+    return cfg->min_reports >= 1 && cfg->min_nodes >= 1 && cfg->min_slope_nodes >= 3 &&
+           cfg->min_log_spread >= 0.0f && cfg->max_dgamma >= 0.0f && cfg->max_offset_db > 0.0f;
+}
+
 trk_status_t trk_n2n_fit(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, trk_n2n_fit_t *fits,
                          uint32_t *n_fitted)
 {
     const trk_site_t *s;
     uint32_t r, t, done = 0;
-    if (!n || !cfg || !fits || cfg->min_reports < 1 || cfg->min_nodes < 1 ||
-        cfg->min_slope_nodes < 3 || !(cfg->min_log_spread >= 0.0f) || !(cfg->max_dgamma >= 0.0f) ||
-        !(cfg->max_offset_db > 0.0f))
+    if (!n || !cfg || !fits || !cfg_ok(cfg))
         return TRK_E_ARG;
     s = n->site;
     if (!s->plan)
@@ -168,7 +172,60 @@ trk_status_t trk_n2n_fit(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, trk_n2n_f
     return TRK_OK;
 }
 
-trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits, int16_t *rss)
+trk_status_t trk_n2n_room_offsets(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, float *room_off,
+                                  uint32_t *n_set)
+{
+    /* Room of each node and, per receiver, nodes counted per room: fixed tables (1.5 KiB of
+     * stack at the maxima, once per fit). */
+    uint16_t node_room[TRK_MAX_APS], cnt[TRK_MAX_ROOMS];
+    const trk_site_t *s;
+    uint32_t r, t, set = 0;
+    if (!n || !cfg || !room_off || !cfg_ok(cfg))
+        return TRK_E_ARG;
+    s = n->site;
+    if (!s->plan)
+        return TRK_E_ARG;
+    for (t = 0; t < s->n_aps; t++) {
+        const trk_ap_t *at = &s->aps[t];
+        uint32_t c = trk_site_cell_at(s, at->floor, at->x, at->y);
+        node_room[t] = c == TRK_CELL_NONE ? TRK_ROOM_NONE : s->cells[c].room;
+    }
+    for (r = 0; r < s->n_aps; r++) {
+        uint32_t k;
+        for (k = 0; k < s->n_rooms; k++) {
+            room_off[(size_t)k * s->n_aps + r] = 0.0f;
+            cnt[k] = 0;
+        }
+        for (t = 0; t < s->n_aps; t++) {
+            const pair_acc_t *p = &n->acc[(size_t)r * s->n_aps + t];
+            const trk_ap_t *at = &s->aps[t];
+            float model;
+            trk_status_t st;
+            if (t == r || p->n < cfg->min_reports || node_room[t] >= s->n_rooms)
+                continue;
+            st = trk_site_model_rss(s, r, at->x, at->y, at->z, at->floor, &model);
+            if (st != TRK_OK)
+                return st;
+            room_off[(size_t)node_room[t] * s->n_aps + r] += p->sum / (float)p->n - model;
+            cnt[node_room[t]]++;
+        }
+        for (k = 0; k < s->n_rooms; k++) {
+            float *o = &room_off[(size_t)k * s->n_aps + r];
+            if (cnt[k]) {
+                *o = clampf(*o / (float)cnt[k], cfg->max_offset_db);
+                set++;
+            } else {
+                *o = NAN;
+            }
+        }
+    }
+    if (n_set)
+        *n_set = set;
+    return TRK_OK;
+}
+
+trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits,
+                           const float *room_off, int16_t *rss)
 {
     uint32_t c, a;
     if (!site || !fits || !rss || !site->rss || rss == site->rss || !site->plan || !site->floors)
@@ -184,9 +241,13 @@ trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits, in
             size_t i = (size_t)c * site->n_aps + a;
             int16_t v = site->rss[i];
             const trk_ap_t *ap = &site->aps[a];
-            if (v != TRK_RSS_NONE && fits[a].fitted) {
-                float corr = fits[a].offset_db - 10.0f * fits[a].dgamma *
-                                 log_dist(site, cl->x - ap->x, cl->y - ap->y, cz - ap_z(site, ap));
+            float ro = room_off && cl->room < site->n_rooms
+                           ? room_off[(size_t)cl->room * site->n_aps + a] : NAN;
+            if (v != TRK_RSS_NONE && (fits[a].fitted || !isnan(ro))) {
+                float corr = !isnan(ro) ? ro
+                                        : fits[a].offset_db - 10.0f * fits[a].dgamma *
+                                              log_dist(site, cl->x - ap->x, cl->y - ap->y,
+                                                       cz - ap_z(site, ap));
                 float w = floorf((float)v + corr * TRK_RSS_SCALE + 0.5f);
                 if (w > (float)INT16_MAX)
                     w = (float)INT16_MAX;
