@@ -23,8 +23,29 @@ static float dist3(const trk_site_t *s, uint32_t r, float x, float y, float z)
     return sqrtf(dx * dx + dy * dy + dz * dz);
 }
 
-/* Every AP hears every other `reps` times: model + planted offset and slope + noise. */
-static void feed(trk_n2n_t *n, const trk_site_t *s, uint32_t reps, float noise_db)
+static uint16_t node_room(const trk_site_t *s, uint32_t t)
+{
+    uint32_t c = trk_site_cell_at(s, 0, s->aps[t].x, s->aps[t].y);
+    assert_true(c != TRK_CELL_NONE);
+    return s->cells[c].room;
+}
+
+/* Planted residual of receiver r hearing node t: the AP's level and slope ... */
+static float plant_ap(const trk_site_t *s, uint32_t r, uint32_t t)
+{
+    const trk_ap_t *at = &s->aps[t];
+    return k_off[r] - 10.0f * k_dg[r] * log10f(dist3(s, r, at->x, at->y, at->z));
+}
+
+/* ... or the deviation of the transmitter's room for this receiver. */
+static float plant_room(const trk_site_t *s, uint32_t r, uint32_t t)
+{
+    return lf_planted(node_room(s, t), r);
+}
+
+/* Every AP hears every other `reps` times: model + planted residual + noise. */
+static void feed(trk_n2n_t *n, const trk_site_t *s, uint32_t reps, float noise_db,
+                 float (*plant)(const trk_site_t *, uint32_t, uint32_t))
 {
     uint32_t r, t, k, seed = 99u;
     for (r = 0; r < s->n_aps; r++)
@@ -34,7 +55,7 @@ static void feed(trk_n2n_t *n, const trk_site_t *s, uint32_t reps, float noise_d
             if (r == t)
                 continue;
             assert_int_equal(trk_site_model_rss(s, r, at->x, at->y, at->z, at->floor, &model), TRK_OK);
-            model += k_off[r] - 10.0f * k_dg[r] * log10f(dist3(s, r, at->x, at->y, at->z));
+            model += plant(s, r, t);
             for (k = 0; k < reps; k++) {
                 seed = seed * 1664525u + 1013904223u;
                 assert_int_equal(trk_n2n_add(n, s->aps[r].id, at->id,
@@ -42,6 +63,18 @@ static void feed(trk_n2n_t *n, const trk_site_t *s, uint32_t reps, float noise_d
                                  TRK_OK);
             }
         }
+}
+
+/* The fixture site and an empty accumulator on it (free *buf, lf_site_free()). */
+static trk_n2n_t *open_acc(lf_site_t *s, void **buf, size_t *need)
+{
+    trk_n2n_t *n = NULL;
+    assert_int_equal(lf_site_build(s), 0);
+    assert_int_equal(trk_n2n_size(&s->store.site, need), TRK_OK);
+    *buf = malloc(*need);
+    assert_non_null(*buf);
+    assert_int_equal(trk_n2n_init(*buf, *need, &s->store.site, &n), TRK_OK);
+    return n;
 }
 
 static void test_recovers_planted_parameters(void **state)
@@ -55,14 +88,10 @@ static void test_recovers_planted_parameters(void **state)
     trk_n2n_fit_t fit[LF_APS];
     uint32_t nf = 0, a;
     (void)state;
-    assert_int_equal(lf_site_build(&s), 0);
+    n = open_acc(&s, &buf, &need);
     site = &s.store.site;
-    assert_int_equal(trk_n2n_size(site, &need), TRK_OK);
-    buf = malloc(need);
-    assert_non_null(buf);
-    assert_int_equal(trk_n2n_init(buf, need, site, &n), TRK_OK);
     /* 20 readings per pair with +-1 dB of noise. */
-    feed(n, site, 20, 2.0f);
+    feed(n, site, 20, 2.0f, plant_ap);
     assert_int_equal(trk_n2n_count(n), 20u * LF_APS * (LF_APS - 1));
     /* Defaults: a slope needs 5 nodes and each AP hears 4, so every AP gets an offset only. */
     trk_n2n_cfg_default(&cfg);
@@ -147,42 +176,22 @@ static void test_room_offsets(void **state)
     trk_n2n_cfg_t cfg;
     trk_n2n_fit_t fit[LF_APS];
     float room_off[LF_ROOMS * LF_APS];
-    uint16_t node_room[LF_APS];
     uint32_t r, t, k, set = 0;
     (void)state;
-    assert_int_equal(lf_site_build(&s), 0);
+    n = open_acc(&s, &buf, &need);
     site = &s.store.site;
-    assert_int_equal(trk_n2n_size(site, &need), TRK_OK);
-    buf = malloc(need);
-    assert_non_null(buf);
-    assert_int_equal(trk_n2n_init(buf, need, site, &n), TRK_OK);
-    for (t = 0; t < LF_APS; t++) {
-        uint32_t c = trk_site_cell_at(site, 0, site->aps[t].x, site->aps[t].y);
-        assert_true(c != TRK_CELL_NONE);
-        node_room[t] = site->cells[c].room;
-    }
     /* APs 101..104 in rooms a, b, c, d; AP 105 at (6.5, 4.5) in d. */
-    assert_int_equal(node_room[0], 0);
-    assert_int_equal(node_room[3], 3);
-    assert_int_equal(node_room[4], 3);
-    for (r = 0; r < LF_APS; r++)
-        for (t = 0; t < LF_APS; t++) {
-            float model;
-            const trk_ap_t *at = &site->aps[t];
-            if (r == t)
-                continue;
-            assert_int_equal(trk_site_model_rss(site, r, at->x, at->y, at->z, at->floor, &model), TRK_OK);
-            for (k = 0; k < 4; k++)
-                assert_int_equal(trk_n2n_add(n, site->aps[r].id, at->id, model + lf_planted(node_room[t], r)),
-                                 TRK_OK);
-        }
+    assert_int_equal(node_room(site, 0), 0);
+    assert_int_equal(node_room(site, 3), 3);
+    assert_int_equal(node_room(site, 4), 3);
+    feed(n, site, 4, 0.0f, plant_room);
     trk_n2n_cfg_default(&cfg);
     assert_int_equal(trk_n2n_room_offsets(n, &cfg, room_off, &set), TRK_OK);
     for (r = 0; r < LF_APS; r++)
         for (k = 0; k < LF_ROOMS; k++) {
             int others = 0;
             for (t = 0; t < LF_APS; t++)
-                others += t != r && node_room[t] == k;
+                others += t != r && node_room(site, t) == k;
             if (others)
                 assert_true(fabsf(room_off[k * LF_APS + r] - lf_planted(k, r)) < 1e-3f);
             else
