@@ -11,6 +11,7 @@
 #ifndef TRKD_PRESET_H
 #define TRKD_PRESET_H
 
+#include "doc.h"
 #include "trk/plan.h"
 
 /** One preset. */
@@ -30,5 +31,26 @@ void trkd_radio_preset_apply(const trkd_radio_preset_t *pr, trk_radio_params_t *
 
 /** @brief "zigbee, 802.15.4, ble" (for messages). */
 const char *trkd_radio_preset_names(void);
+
+/**
+ * @brief `radio.preset` of the site JSON's `radio` map @p r (absent: nothing), applied to
+ *        @p p before the other keys are read, so keys written next to it override it.
+ * @return TRK_OK; TRK_E_FORMAT "file:line: key 'radio.preset': unknown preset ..."
+ */
+trk_status_t trkd_radio_preset_load(trkd_ctx_t *cx, const trkd_node_t *r, trk_radio_params_t *p);
+
+/**
+ * @brief `radio.ref_dbm` (absent: nothing), after pl0_db was read: tx_dbm = ref + pl0_db.
+ * @return TRK_OK; TRK_E_FORMAT for a value out of [-150, 30] or together with tx_dbm
+ */
+trk_status_t trkd_radio_ref_load(trkd_ctx_t *cx, const trkd_node_t *r, trk_radio_params_t *p);
+
+/**
+ * @brief `aps[i].ref_dbm` of AP map @p a (absent: nothing): folded into its offset,
+ *        *offset_db += (site reference level) - ref.
+ * @return TRK_OK; TRK_E_FORMAT for a value out of [-150, 30]
+ */
+trk_status_t trkd_ap_ref_load(trkd_ctx_t *cx, const trkd_node_t *a, const trk_radio_params_t *p,
+                              double *offset_db);
 
 #endif /* TRKD_PRESET_H */

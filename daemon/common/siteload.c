@@ -391,17 +391,7 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
         TRY(trkd_get_double(&L->cx, a, "y", 1, 0, &y));
         TRY(trkd_get_double(&L->cx, a, "z", 0, 2.5, &z));
         TRY(trkd_get_double(&L->cx, a, "offset_db", 0, 0, &off));
-        if (trkd_map_get(a, "ref_dbm") && !trkd_is_null(trkd_map_get(a, "ref_dbm"))) {
-            /* A receiver whose reference level differs from the site's (another radio, an
-             * antenna gain): shifting its readings by the difference is the same as
-             * shifting its map, for every model, so it folds into the AP's offset. */
-            const trk_radio_params_t *p = &L->sp->plan.radio;
-            double ref;
-            TRY(trkd_get_double(&L->cx, a, "ref_dbm", 0, 0, &ref));
-            if (!(ref >= -150 && ref <= 30))
-                return trkd_fail(&L->cx, trkd_map_get(a, "ref_dbm"), "must be in [-150, 30], got %g", ref);
-            off += (double)(p->tx_dbm - p->pl0_db) - ref;
-        }
+        TRY(trkd_ap_ref_load(&L->cx, a, &L->sp->plan.radio, &off));
         TRY(get_floor(L, a, &A->floor));
         A->id = (uint32_t)id;
         A->x = (float)x;
@@ -454,39 +444,6 @@ static trk_status_t load_apsets(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
-/* `radio.preset` first: the keys written next to it override its values. */
-static trk_status_t load_preset(ld_t *L, const trkd_node_t *r)
-{
-    const char *name = NULL;
-    const trkd_radio_preset_t *pr;
-    TRY(trkd_get_string(&L->cx, r, "preset", 0, NULL, &name));
-    if (!name)
-        return TRK_OK;
-    pr = trkd_radio_preset_find(name);
-    if (!pr)
-        return trkd_fail(&L->cx, trkd_map_get(r, "preset"), "unknown preset '%s' (%s)", name,
-                         trkd_radio_preset_names());
-    trkd_radio_preset_apply(pr, &L->sp->plan.radio);
-    return TRK_OK;
-}
-
-/* `radio.ref_dbm`: the RSS at d0_m, i.e. tx_dbm = ref_dbm + pl0_db (after pl0_db is read). */
-static trk_status_t load_ref(ld_t *L, const trkd_node_t *r)
-{
-    trk_radio_params_t *p = &L->sp->plan.radio;
-    double v;
-    if (!trkd_map_get(r, "ref_dbm") || trkd_is_null(trkd_map_get(r, "ref_dbm")))
-        return TRK_OK;
-    if (trkd_map_get(r, "tx_dbm"))
-        return trkd_fail(&L->cx, trkd_map_get(r, "ref_dbm"),
-                         "give either tx_dbm or ref_dbm (ref_dbm = tx_dbm - pl0_db)");
-    TRY(trkd_get_double(&L->cx, r, "ref_dbm", 0, 0, &v));
-    if (!(v >= -150 && v <= 30))
-        return trkd_fail(&L->cx, trkd_map_get(r, "ref_dbm"), "must be in [-150, 30], got %g", v);
-    p->tx_dbm = (float)v + p->pl0_db;
-    return TRK_OK;
-}
-
 static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
 {
     static const char *const gkeys[] = {"cell_m", "vmax_mps", "dt_s", NULL};
@@ -519,7 +476,7 @@ static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
             return trkd_fail(&L->cx, trkd_map_get(r, "model"),
                              "unknown model '%s' (free_space, seed_two_slope, tgn, multi_wall, "
                              "dominant_path, survey)", model);
-        TRY(load_preset(L, r));
+        TRY(trkd_radio_preset_load(&L->cx, r, &p->radio));
 #define RNUM(key, field, lo, hi) do { TRY(trkd_get_double(&L->cx, r, key, 0, p->radio.field, &v)); \
         if (!(v >= (lo) && v <= (hi))) return trkd_fail(&L->cx, trkd_map_get(r, key), \
         "must be in [%g, %g], got %g", (double)(lo), (double)(hi), v); \
@@ -541,7 +498,7 @@ static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
         RNUM("survey_idw_power", survey_idw_power, 0, 10);
         RNUM("survey_idw_radius_m", survey_idw_radius_m, 0.01, 10000);
 #undef RNUM
-        TRY(load_ref(L, r));
+        TRY(trkd_radio_ref_load(&L->cx, r, &p->radio));
     }
     return TRK_OK;
 }

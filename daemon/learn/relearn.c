@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 #include "relearn.h"
+#include "autozones.h"
 #include "split.h"
 #include "trk/sitefile.h"
 
@@ -71,14 +72,6 @@ static void logf_(const trkd_relearn_t *l, int level, const char *fmt, ...)
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     l->o.log(l->o.log_user, level, msg);
-}
-
-static uint32_t count_roomless(const trk_site_t *s)
-{
-    uint32_t c, n = 0;
-    for (c = 0; c < s->n_cells; c++)
-        n += s->cells[c].room == TRK_ROOM_NONE || s->cells[c].room >= s->n_rooms;
-    return n;
 }
 
 void trkd_relearn_opts_default(trkd_relearn_opts_t *o)
@@ -162,35 +155,22 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     l->o.tool = l->tool;
     l->o.source = l->source;
     l->map_len = (size_t)base->n_cells * base->n_aps;
-    l->n_zones = base->n_rooms;
     l->o.learn.zones = NULL;
-    if (o->zone_m > 0.0f) {
-        /* Automatic zones only when some cell has no room: a site whose cells all have
-         * rooms learns exactly as before. */
-        uint32_t nz = 0;
-        trk_status_t zst;
-        l->zones = malloc((base->n_cells ? base->n_cells : 1) * sizeof *l->zones);
-        if (!l->zones) {
-            trkd_relearn_destroy(l);
-            return TRK_E_NOMEM;
-        }
-        zst = trk_learn_zones(base, o->zone_m, l->zones, &nz);
+    {
+        uint32_t roomless = 0;
+        trk_status_t zst = trkd_autozones(base, o->zone_m, &l->zones, &l->n_zones, &roomless);
         if (zst != TRK_OK) {
             logf_(l, 0, "learning: cannot partition the grid into %.1f m zones (%s): set a larger "
                   "zone size or draw rooms", (double)o->zone_m, trk_status_str(zst));
             trkd_relearn_destroy(l);
             return zst;
         }
-        if (nz > base->n_rooms) {
-            l->n_zones = nz;
+        if (l->zones) {
             l->o.learn.zones = l->zones;
-            l->o.learn.n_zones = nz;
+            l->o.learn.n_zones = l->n_zones;
             logf_(l, 2, "learning: %u cells outside any room are learned in %u automatic zones of "
-                  "%.1f m (docs/learning.md, \"Automatic zones\")", (unsigned)count_roomless(base),
-                  (unsigned)(nz - base->n_rooms), (double)o->zone_m);
-        } else {
-            free(l->zones);
-            l->zones = NULL;
+                  "%.1f m (docs/learning.md, \"Automatic zones\")", (unsigned)roomless,
+                  (unsigned)(l->n_zones - base->n_rooms), (double)o->zone_m);
         }
     }
     l->n_pairs = (size_t)l->n_zones * base->n_aps;
