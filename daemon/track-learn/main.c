@@ -1,6 +1,7 @@
 /* track-learn: unsupervised radio map learning offline (docs/learning.md).
  *
  *   track-learn learn --site SITE (--log LOG.csv | --capture CAP)... -o OUT [options]
+ *   track-learn n2n --site SITE (--log LOG.csv | --capture CAP)... -o OUT
  *   track-learn info FILE
  *
  * The learning, validation and file writing are trackd's learning module (daemon/learn), so
@@ -13,6 +14,7 @@
 #include <string.h>
 #include <time.h>
 #include "input.h"
+#include "n2n.h"
 #include "relearn.h"
 #include "siteload.h"
 #include "trk/compile.h"
@@ -39,13 +41,17 @@ static void usage(FILE *f)
           "                         [--min-gain F] [--zone M] [--tag TAG]... [--force] [--offsets]\n"
           "       track-learn calib --site SITE (--log LOG.csv | --capture CAPTURE)...\n"
           "                         [--sensitivity DBM] [--strongest N] [--window S] [--tag TAG]...\n"
+          "       track-learn n2n --site SITE (--log LOG.csv | --capture CAPTURE)... -o OUT\n"
           "       track-learn info FILE\n"
           "Learns per-zone, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
           "site file with its provenance. Zones are the rooms, and squares of --zone M metres\n"
           "(default 4, 0 = off) for the cells outside any room (docs/learning.md). The learned\n"
           "file carries the provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
           "3 too little data. `calib` prints each tag's histogram self-calibration (seed\n"
-          "eq. 4.6 shift and the linear variant) as CSV.\n", f);
+          "eq. 4.6 shift and the linear variant) as CSV. `n2n` fits each AP's level and slope\n"
+          "from node-to-node frames (tag address = a node's AP id), prints the fits as CSV and\n"
+          "writes the corrected map as a site file (exit 3: nothing to fit). `learn` and `calib`\n"
+          "leave node-to-node frames out.\n", f);
 }
 
 static int ends_with(const char *s, const char *suf)
@@ -251,8 +257,11 @@ static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, con
     return rc;
 }
 
-static int cmd_learn(int argc, char **argv, int calib_only)
+enum { MODE_LEARN = 0, MODE_CALIB = 1, MODE_N2N = 2 };
+
+static int cmd_learn(int argc, char **argv, int mode)
 {
+    int calib_only = mode == MODE_CALIB;
     static const struct option lo[] = {
         {"site", required_argument, 0, 's'}, {"log", required_argument, 0, 'l'},
         {"capture", required_argument, 0, 'c'}, {"output", required_argument, 0, 'o'},
@@ -338,7 +347,7 @@ static int cmd_learn(int argc, char **argv, int calib_only)
             return 1;
         }
     }
-    if (!site_path || (!out && !calib_only) || n_in == 0 || optind != argc) {
+    if (!site_path || (!out && mode != MODE_CALIB) || n_in == 0 || optind != argc) {
         usage(stderr);
         return 1;
     }
@@ -356,6 +365,16 @@ static int cmd_learn(int argc, char **argv, int calib_only)
             fprintf(stderr, "track-learn: %s\n", err);
             goto done;
         }
+    }
+    if (mode == MODE_N2N) {
+        snprintf(source, sizeof source, "%s%s", inputs[0], n_in > 1 ? " (+ more)" : "");
+        rc = trkl_n2n(&site.store.site, &fr, out, site_path, site.crc, source);
+        goto done;
+    }
+    {
+        size_t dropped = trkl_drop_node_frames(&site.store.site, &fr);
+        if (dropped)
+            fprintf(stderr, "track-learn: %zu node-to-node frames (tag address = a node id) left out\n", dropped);
     }
     if (n_keep) {
         size_t k, w = 0;
@@ -450,9 +469,11 @@ done:
 int main(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "learn"))
-        return cmd_learn(argc - 1, argv + 1, 0);
+        return cmd_learn(argc - 1, argv + 1, MODE_LEARN);
     if (argc >= 2 && !strcmp(argv[1], "calib"))
-        return cmd_learn(argc - 1, argv + 1, 1);
+        return cmd_learn(argc - 1, argv + 1, MODE_CALIB);
+    if (argc >= 2 && !strcmp(argv[1], "n2n"))
+        return cmd_learn(argc - 1, argv + 1, MODE_N2N);
     if (argc == 3 && !strcmp(argv[1], "info"))
         return cmd_info(argv[2]);
     if (argc >= 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {

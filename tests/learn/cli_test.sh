@@ -83,6 +83,35 @@ $L learn --site "$OUT/open.site" --log "$OUT/walk.csv" -o "$OUT/open0.site" --ca
     --chunk 30 --zone 0 > /dev/null 2> "$OUT/open0.err"
 check open-zone0-rc 2 $?
 check open-zone0-why ok "$(grep -q 'nothing learned: .*the site has no rooms and --zone 0: draw rooms or give --zone' "$OUT/open0.err" && echo ok)"
+# Node-to-node (docs/learning.md): the three nodes hear each other at the model's RSS
+# (track-site rss at the node's position and 2.5 m height), AP 12 3 dB high. `n2n` fits
+# +3 dB for AP 12 and 0 for the others and writes a site that loads; `learn` leaves the
+# node frames out.
+printf 't,ap,tag,rssi\n' > "$OUT/nodes.csv"
+for r in 11:2.5:1.0 12:7.5:4.0 13:9.0:5.5; do
+    for t in 11:2.5:1.0 12:7.5:4.0 13:9.0:5.5; do
+        [ "${r%%:*}" = "${t%%:*}" ] && continue
+        xy=${t#*:}
+        m=$($S rss "$OUT/tiny.site" --ap "${r%%:*}" "${xy%%:*}" "${xy#*:}" 2.5)
+        awk -v r="${r%%:*}" -v t="${t%%:*}" -v m="$m" 'BEGIN { for (s = 0; s < 5; s++)
+            printf "%d.5,%d,0x%04x,%.2f\n", s, r, t, m + (r == 12 ? 3 : 0) }' >> "$OUT/nodes.csv"
+    done
+done
+check n2n-rows 31 "$(wc -l < "$OUT/nodes.csv" | tr -d ' ')"
+$L n2n --site "$OUT/tiny.site" --log "$OUT/nodes.csv" -o "$OUT/n2n.site" > "$OUT/n2n.txt" 2> "$OUT/n2n.err"
+check n2n-rc 0 $?
+check n2n-ap12 ok "$(awk -F, '$1 == 12 { d = $3 - 3; if (d < 0) d = -d; print (d < 0.05) ? "ok" : $3 }' "$OUT/n2n.txt")"
+check n2n-ap11 ok "$(awk -F, '$1 == 11 { d = $3; if (d < 0) d = -d; print (d < 0.05) ? "ok" : $3 }' "$OUT/n2n.txt")"
+$S info "$OUT/n2n.site" > /dev/null 2>&1
+check n2n-loads 0 $?
+check n2n-tool "tool: track-learn n2n" "$($L info "$OUT/n2n.site" 2>&1 | grep '^tool')"
+cat "$OUT/walk.csv" > "$OUT/mixed.csv"
+tail -n +2 "$OUT/nodes.csv" >> "$OUT/mixed.csv"
+$L calib --site "$OUT/tiny.site" --log "$OUT/mixed.csv" > "$OUT/mixed.txt" 2> "$OUT/mixed.err"
+check learn-drops-nodes ok "$(grep -q 'track-learn: 30 node-to-node frames (tag address = a node id) left out' "$OUT/mixed.err" && echo ok)"
+check learn-one-tag 2 "$(wc -l < "$OUT/mixed.txt" | tr -d ' ')"
+$L n2n --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/n2n0.site" > /dev/null 2>&1
+check n2n-nothing 3 $?
 # Error paths.
 $L info "$OUT/tiny.site" > /dev/null 2>&1
 check info-not-learned 1 $?
