@@ -7,6 +7,7 @@
 
 #include "doc.h"
 #include "siteload.h"
+#include "preset.h"
 
 #define GROW(arr, n, cap)                                                              \
     (((n) < (cap)) ? 1 : grow((void **)&(arr), &(cap), sizeof(*(arr))))
@@ -406,7 +407,7 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
     TRY(trkd_get_node(&L->cx, root, "aps", TRKD_SEQ, 0, &as));
     for (i = 0; as && i < as->n; i++) {
         static const char *const keys[] = {"id", "x", "y", "z", "floor", "offset_db", "name",
-                                           NULL};
+                                           "ref_dbm", NULL};
         const trkd_node_t *a = as->items[i];
         trk_ap_t *A;
         int64_t id;
@@ -431,6 +432,7 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
         TRY(trkd_get_double(&L->cx, a, "y", 1, 0, &y));
         TRY(trkd_get_double(&L->cx, a, "z", 0, 2.5, &z));
         TRY(trkd_get_double(&L->cx, a, "offset_db", 0, 0, &off));
+        TRY(trkd_ap_ref_load(&L->cx, a, &L->sp->plan.radio, &off));
         TRY(get_floor(L, a, &A->floor));
         A->id = (uint32_t)id;
         A->x = (float)x;
@@ -489,7 +491,7 @@ static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
     static const char *const rkeys[] = {
         "model", "freq_mhz", "tx_dbm", "pl0_db", "d0_m", "gamma", "n1", "n2", "d_br_m",
         "tgn_breakpoint_m", "interaction_db_per_90", "floor_loss_db", "rx_height_m", "d_min_m",
-        "none_below_dbm", "survey_idw_power", "survey_idw_radius_m", NULL};
+        "none_below_dbm", "survey_idw_power", "survey_idw_radius_m", "preset", "ref_dbm", NULL};
     trk_plan_t *p = &L->sp->plan;
     const trkd_node_t *g, *r;
     double v;
@@ -515,6 +517,7 @@ static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
             return trkd_fail(&L->cx, trkd_map_get(r, "model"),
                              "unknown model '%s' (free_space, seed_two_slope, tgn, multi_wall, "
                              "dominant_path, survey)", model);
+        TRY(trkd_radio_preset_load(&L->cx, r, &p->radio));
 #define RNUM(key, field, lo, hi) do { TRY(trkd_get_double(&L->cx, r, key, 0, p->radio.field, &v)); \
         if (!(v >= (lo) && v <= (hi))) return trkd_fail(&L->cx, trkd_map_get(r, key), \
         "must be in [%g, %g], got %g", (double)(lo), (double)(hi), v); \
@@ -536,6 +539,7 @@ static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
         RNUM("survey_idw_power", survey_idw_power, 0, 10);
         RNUM("survey_idw_radius_m", survey_idw_radius_m, 0.01, 10000);
 #undef RNUM
+        TRY(trkd_radio_ref_load(&L->cx, r, &p->radio));
     }
     return TRK_OK;
 }

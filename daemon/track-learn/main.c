@@ -1,6 +1,7 @@
 /* track-learn: unsupervised radio map learning offline (docs/learning.md).
  *
  *   track-learn learn --site SITE (--log LOG.csv | --capture CAP)... -o OUT [options]
+ *   track-learn n2n --site SITE (--log LOG.csv | --capture CAP)... -o OUT
  *   track-learn info FILE
  *
  * The learning, validation and file writing are trackd's learning module (daemon/learn), so
@@ -13,6 +14,7 @@
 #include <string.h>
 #include <time.h>
 #include "input.h"
+#include "n2n.h"
 #include "relearn.h"
 #include "siteload.h"
 #include "trka/tag.h"
@@ -37,16 +39,23 @@ static void usage(FILE *f)
           "                         [--calib none|shift|linear] [--sensitivity DBM] [--window S]\n"
           "                         [--iter N] [--tol DB] [--min-samples N] [--paths N] [--lag N]\n"
           "                         [--strongest N] [--chunk S] [--holdback-every N]\n"
-          "                         [--min-gain F] [--tag TAG]... [--force] [--offsets]\n"
-          "                         [--combine mean|max_per_packet] [--packet-gap S]\n"
+          "                         [--min-gain F] [--zone M] [--tag TAG]... [--force] [--offsets]\n"
+          "                         [--combine mean|max_per_packet] [--packet-gap S] [--nodes]\n"
           "       track-learn calib --site SITE (--log LOG.csv | --capture CAPTURE)...\n"
           "                         [--sensitivity DBM] [--strongest N] [--window S] [--tag TAG]...\n"
-          "                         [--combine mean|max_per_packet] [--packet-gap S]\n"
+          "                         [--combine mean|max_per_packet] [--packet-gap S] [--nodes]\n"
+          "       track-learn n2n --site SITE (--log LOG.csv | --capture CAPTURE)... -o OUT\n"
           "       track-learn info FILE\n"
-          "Learns per-room, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
-          "site file with its provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
+          "Learns per-zone, per-AP offsets from unlabeled data (seed ch. 4) and writes a learned\n"
+          "site file with its provenance. Zones are the rooms, and squares of --zone M metres\n"
+          "(default 4, 0 = off) for the cells outside any room (docs/learning.md). The learned\n"
+          "file carries the provenance. Exit: 0 written, 1 error, 2 rejected by validation,\n"
           "3 too little data. `calib` prints each tag's histogram self-calibration (seed\n"
-          "eq. 4.6 shift and the linear variant) as CSV.\n", f);
+          "eq. 4.6 shift and the linear variant) as CSV. `n2n` fits each AP's level and slope\n"
+          "from node-to-node frames (tag address = a node's AP id), prints the fits as CSV and\n"
+          "writes the corrected map as a site file (exit 3: nothing to fit). With --nodes, `learn`\n"
+          "and `calib` leave node-to-node frames out (as trackd's calibration.node_reports does;\n"
+          "without it a tag whose address equals a node id is an ordinary tag).\n", f);
 }
 
 static int ends_with(const char *s, const char *suf)
@@ -162,15 +171,25 @@ static int cmd_info(const char *path)
     return 0;
 }
 
-static void print_offsets(const trk_site_t *s, const float *off)
+/* One row per zone: rooms by name, automatic zones as zone:<index>@<x>,<y> (the centre of
+ * the zone's first cell, so a user can find it on the plan). */
+static void print_offsets(const trk_site_t *s, const float *off, const uint16_t *zones,
+                          uint32_t n_zones)
 {
-    uint32_t r, a;
-    printf("room");
+    uint32_t r, a, c;
+    printf("zone");
     for (a = 0; a < s->n_aps; a++)
         printf(",ap%u", (unsigned)s->aps[a].id);
     printf("\n");
-    for (r = 0; r < s->n_rooms; r++) {
-        printf("%s", s->rooms[r].name);
+    for (r = 0; r < n_zones; r++) {
+        if (r < s->n_rooms) {
+            printf("%s", s->rooms[r].name);
+        } else {
+            for (c = 0; zones && c < s->n_cells && zones[c] != r; c++)
+                ;
+            printf("zone:%u@%.1f;%.1f", (unsigned)r, c < s->n_cells ? (double)s->cells[c].x : 0.0,
+                   c < s->n_cells ? (double)s->cells[c].y : 0.0);
+        }
         for (a = 0; a < s->n_aps; a++)
             printf(",%.2f", (double)off[(size_t)r * s->n_aps + a]);
         printf("\n");
@@ -245,8 +264,11 @@ static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, con
     return rc;
 }
 
-static int cmd_learn(int argc, char **argv, int calib_only)
+enum { MODE_LEARN = 0, MODE_CALIB = 1, MODE_N2N = 2 };
+
+static int cmd_learn(int argc, char **argv, int mode)
 {
+    int calib_only = mode == MODE_CALIB;
     static const struct option lo[] = {
         {"site", required_argument, 0, 's'}, {"log", required_argument, 0, 'l'},
         {"capture", required_argument, 0, 'c'}, {"output", required_argument, 0, 'o'},
@@ -256,14 +278,16 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         {"paths", required_argument, 0, 'p'}, {"lag", required_argument, 0, 'L'},
         {"strongest", required_argument, 0, 'n'}, {"chunk", required_argument, 0, 'k'},
         {"holdback-every", required_argument, 0, 'H'}, {"min-gain", required_argument, 0, 'g'},
+        {"zone", required_argument, 0, 'Z'},
         {"tag", required_argument, 0, 'T'}, {"force", no_argument, 0, 'f'}, {"offsets", no_argument, 0, 'O'},
         {"combine", required_argument, 0, 'M'}, {"packet-gap", required_argument, 0, 'G'},
+        {"nodes", no_argument, 0, 'N'},
         {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     const char *site_path = NULL, *out = NULL, *inputs[MAX_INPUTS];
     int is_cap[MAX_INPUTS], n_in = 0, c, print_off = 0, rc = 1, n_keep = 0;
     uint64_t keep[MAX_INPUTS];
     double window = 1.0, gap = 0.005, d;
-    int max_per_packet = 0;
+    int max_per_packet = 0, skip_nodes = 0;
     trkd_relearn_opts_t o;
     site_in_t site;
     trkl_frames_t fr;
@@ -316,6 +340,7 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         case 'k': bad = parse_f(optarg, &o.chunk_s); break;
         case 'H': bad = parse_u32(optarg, &o.holdback_every); break;
         case 'g': bad = parse_f(optarg, &o.min_gain); break;
+        case 'Z': bad = parse_f(optarg, &d) || d < 0.0 || d > 1000.0; o.zone_m = (float)d; break;
         case 'T': {
             char *end;
             errno = 0;
@@ -328,6 +353,7 @@ static int cmd_learn(int argc, char **argv, int calib_only)
             break;
         }
         case 'f': o.force = 1; break;
+        case 'N': skip_nodes = 1; break;
         case 'O': print_off = 1; break;
         case 'h': usage(stdout); return 0;
         default: usage(stderr); return 1;
@@ -337,7 +363,7 @@ static int cmd_learn(int argc, char **argv, int calib_only)
             return 1;
         }
     }
-    if (!site_path || (!out && !calib_only) || n_in == 0 || optind != argc) {
+    if (!site_path || (!out && mode != MODE_CALIB) || n_in == 0 || optind != argc) {
         usage(stderr);
         return 1;
     }
@@ -355,6 +381,16 @@ static int cmd_learn(int argc, char **argv, int calib_only)
             fprintf(stderr, "track-learn: %s\n", err);
             goto done;
         }
+    }
+    if (mode == MODE_N2N) {
+        snprintf(source, sizeof source, "%s%s", inputs[0], n_in > 1 ? " (+ more)" : "");
+        rc = trkl_n2n(&site.store.site, &fr, out, site_path, site.crc, source);
+        goto done;
+    }
+    if (skip_nodes) {
+        size_t dropped = trkl_drop_node_frames(&site.store.site, &fr);
+        if (dropped)
+            fprintf(stderr, "track-learn: %zu node-to-node frames (tag address = a node id) left out\n", dropped);
     }
     if (n_keep) {
         size_t k, w = 0;
@@ -417,14 +453,23 @@ static int cmd_learn(int argc, char **argv, int calib_only)
         rc = 1;
         goto done;
     }
-    printf("learning: %u iterations%s, last change %.3f dB, %u (room, AP) pairs in %u rooms\n",
+    printf("learning: %u iterations%s, last change %.3f dB, %u (zone, AP) pairs in %u zones\n",
            (unsigned)res.learn.iterations, res.learn.converged ? " (converged)" : "",
            (double)res.learn.last_change_db, (unsigned)res.learn.n_learned,
            (unsigned)res.learn.n_rooms);
     printf("validation: held-back mean squared difference %.3f -> %.3f dB^2\n", res.score_live,
            res.score_cand);
+    if (res.learn.n_learned == 0)
+        fprintf(stderr, "track-learn: nothing learned: no (zone, AP) pair got %u readings along the "
+                "reconstructed walks (%u positions, %llu readings matched to %u zones); record "
+                "longer walks through the building, lower --min-samples, or use larger --zone "
+                "squares%s\n", (unsigned)o.learn.min_samples, (unsigned)res.learn.n_positions,
+                (unsigned long long)res.learn.n_readings, (unsigned)trkd_relearn_n_zones(l),
+                trkd_relearn_n_zones(l) == 0 ? " (the site has no rooms and --zone 0: draw rooms "
+                "or give --zone)" : "");
     if (print_off)
-        print_offsets(&site.store.site, trkd_relearn_live_offsets(l));
+        print_offsets(&site.store.site, trkd_relearn_live_offsets(l), trkd_relearn_zones(l),
+                      trkd_relearn_n_zones(l));
     if (!res.switched) {
         fprintf(stderr, "track-learn: the learned map does not validate better; %s not written (--force writes it)\n", out);
         rc = EXIT_REJECTED;
@@ -443,9 +488,11 @@ done:
 int main(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "learn"))
-        return cmd_learn(argc - 1, argv + 1, 0);
+        return cmd_learn(argc - 1, argv + 1, MODE_LEARN);
     if (argc >= 2 && !strcmp(argv[1], "calib"))
-        return cmd_learn(argc - 1, argv + 1, 1);
+        return cmd_learn(argc - 1, argv + 1, MODE_CALIB);
+    if (argc >= 2 && !strcmp(argv[1], "n2n"))
+        return cmd_learn(argc - 1, argv + 1, MODE_N2N);
     if (argc == 3 && !strcmp(argv[1], "info"))
         return cmd_info(argv[2]);
     if (argc >= 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {

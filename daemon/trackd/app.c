@@ -73,6 +73,11 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
         s->no_ap++;
         return;
     }
+    if (trkd_track_node_frame(&a->track, ap, f->tag, (float)f->rssi_dbm)) {
+        s->frames++;
+        a->frames_total++;
+        return;
+    }
     t = f->t_kind == TRKA_T_NONE ? a->now_us : trkd_clocksync_map(&s->clock, f->t, a->now_us);
     key.tag = f->tag;
     key.mode = f->tag_mode;
@@ -317,6 +322,11 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         return TRK_E_CONFIG;
     }
     /* --check-config and the SIGHUP pre-check only validate: no learner, no memory for it. */
+    st = trkd_track_calib_init(&a->track, &cfg->calib, outputs, err, sizeof err);
+    if (st != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "%s", err);
+        return st;
+    }
     st = trkd_track_learn_init(&a->track, &cfg->learn, outputs, err, sizeof err);
     if (st != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "%s", err);
@@ -509,8 +519,19 @@ void trkd_app_advance(trkd_app_t *a, int64_t now_us)
     trkd_emit_tick(&a->emit, a->now_us);
 }
 
+/* The end of a fast replay publishes every entity's pending smoothed positions at once, more
+ * than a stdout buffer holds: let the reader take them entity by entity, as the replay
+ * itself does (trkd_app_t::drain). */
+static void prv_finish_step(void *user)
+{
+    trkd_app_t *a = user;
+    if (a->drain)
+        a->drain(a);
+}
+
 void trkd_app_finish(trkd_app_t *a)
 {
+    a->reg.on_finish_step = prv_finish_step;
     for (unsigned i = 0; i < a->n_sources; i++)
         if (a->src[i].state == TRKD_ST_OPEN)
             (void)trka_parser_finish(&a->src[i].parser);

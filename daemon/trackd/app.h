@@ -33,6 +33,8 @@ typedef struct trkd_app {
     trkd_recfile_t *record;    /**< capture being written (bounded, non-blocking), or NULL */
     int64_t now_us;            /**< gateway clock (virtual during a fast replay) */
     int virtual_clock;         /**< 1: fast replay, the clock follows the capture */
+    void (*drain)(struct trkd_app *a); /**< fast replay: waits until the stdout buffer has room
+                                            (set by the loop, used by trkd_app_finish()) */
     /* replay */
     int replay_idx;            /**< index of the replay source config, -1 if none */
     trkd_capture_reader_t *replay;

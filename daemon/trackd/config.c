@@ -61,6 +61,13 @@ void trkd_config_defaults(trkd_config_t *c)
     c->learn.iterations = 10;
     /* docs/learning.md "A stricter guard": 18 simulated runs, failures >= 26.8 dB, good <= 21.5. */
     c->learn.max_offset_db = 24.0;
+    c->learn.zone_m = TRK_LEARN_DEFAULT_ZONE_M;
+    c->calib.warn_db = 10.0;
+    c->calib.warn_windows = 10;
+    c->calib.save_every_s = 60.0;
+    c->calib.sensitivity_dbm = -1000.0;
+    c->calib.node_fit_every_s = 60.0;
+    c->calib.node_slope = 1;
 }
 
 void trkd_config_free(trkd_config_t *c)
@@ -598,7 +605,7 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
     static const char *const keys[] = {"enable", "output", "every", "mode", "min_measurements",
                                        "max_measurements", "chunk", "holdback_every", "min_gain",
                                        "calibration", "iterations", "max_mean_offset", "max_offset",
-                                       NULL};
+                                       "zone", NULL};
     static const char *const modes[] = {"thread", "blocking", NULL};
     static const char *const calibs[] = {"none", "shift", "linear", NULL};
     trkd_learn_cfg_t *l = &c->learn;
@@ -618,6 +625,7 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
         (st = prv_range(cx, n, "min_gain", 0.0, 0.99, &l->min_gain)) != TRK_OK ||
         (st = prv_range(cx, n, "max_mean_offset", 0.0, 60.0, &l->max_mean_offset_db)) != TRK_OK ||
         (st = prv_range(cx, n, "max_offset", 0.0, 60.0, &l->max_offset_db)) != TRK_OK ||
+        (st = prv_range(cx, n, "zone", 0.0, 1000.0, &l->zone_m)) != TRK_OK ||
         (st = prv_choice(cx, n, "calibration", calibs, "none, shift or linear", &l->calib)) != TRK_OK)
         return st;
     prv_path(c->path, buf, l->output, sizeof l->output);
@@ -645,7 +653,7 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
 {
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
                                        "silence_timeout", "tracker", "output", "record", "learning",
-                                       "memory_max", NULL};
+                                       "memory_max", "calibration", NULL};
     static const char *const akeys[] = {"window", "grace", "duplicate_horizon", "combine", "packet_gap", NULL};
     static const char *const combines[] = {"mean", "max_per_packet", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
@@ -718,6 +726,12 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     if ((n = trkd_map_get(root, "learning")) && !trkd_is_null(n))
         if ((st = prv_learning(cx, c, n)) != TRK_OK)
             return st;
+    if ((n = trkd_map_get(root, "calibration")) && !trkd_is_null(n)) {
+        if ((st = trkd_config_calibration(cx, c, n)) != TRK_OK)
+            return st;
+        snprintf(buf, sizeof buf, "%s", c->calib.state_dir);
+        prv_path(c->path, buf, c->calib.state_dir, sizeof c->calib.state_dir);
+    }
     return TRK_OK;
 }
 
@@ -799,6 +813,13 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
     if (c->learn.enable && strcmp(c->learn.output, c->site) == 0) {
         snprintf(err, errlen, "%s:%lu: key 'learning.output': must not be the site file itself (%s)",
                  c->path, c->learn.line, c->site);
+        return TRK_E_CONFIG;
+    }
+    /* The learner copies the base map at start; a node-to-node correction switching the
+     * map under it would be undone by the learner's next switch. */
+    if (c->learn.enable && c->calib.node_reports) {
+        snprintf(err, errlen, "%s:%lu: key 'calibration.node_reports': cannot be combined with learning.enable "
+                 "yet (fit the nodes with track-learn n2n and learn on its output)", c->path, c->calib.line);
         return TRK_E_CONFIG;
     }
     if (trk_tracker_cfg_check(&c->tracker) != TRK_OK) {

@@ -148,10 +148,17 @@ static int prv_wait_for_reader(trkd_app_t *a)
     return 0;
 }
 
+/* trkd_app_t::drain for the end of a fast replay. */
+static void prv_drain(trkd_app_t *a)
+{
+    (void)prv_wait_for_reader(a);
+}
+
 static trkd_loop_result_t prv_fast(trkd_app_t *a)
 {
     uint64_t n_recs = 0;
     int r;
+    a->drain = prv_drain;
     while ((r = prv_next_rec(a)) == 1) {
         if (g_stop)
             return TRKD_LOOP_STOP;

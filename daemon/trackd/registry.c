@@ -487,8 +487,13 @@ int64_t trkd_registry_next_deadline(const trkd_registry_t *r)
 
 void trkd_registry_finish(trkd_registry_t *r)
 {
+    if (r->on_finish_step)
+        r->on_finish_step(r->user);
     prv_close_until(r, 0, 1);
     for (unsigned i = 0; i < r->n_ent; i++)
-        if (r->ent[i].active)
+        if (r->ent[i].active) {
+            if (r->on_finish_step)
+                r->on_finish_step(r->user);
             prv_drop(r, &r->ent[i]);
+        }
 }

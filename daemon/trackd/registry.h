@@ -123,6 +123,9 @@ typedef struct trkd_registry {
     trkd_meas_fn on_meas;
     trkd_drop_fn on_drop;
     trkd_tag_fn on_tag;
+    void (*on_finish_step)(void *user); /**< optional: called by finish() before each burst of output
+                                             (the windows' close, each entity's drop), e.g. to let a
+                                             slow reader catch up during a fast replay */
     void *user;
     int64_t start_us;       /* first clock value seen by advance(), 0 before */
     int64_t next_check_us;  /* next pass over tags and silence timeouts */
@@ -187,7 +190,8 @@ void trkd_registry_advance(trkd_registry_t *r, int64_t now_us);
 /** @brief Earliest time at which advance() has something to do, INT64_MAX if never. */
 int64_t trkd_registry_next_deadline(const trkd_registry_t *r);
 
-/** @brief End of input: closes all open windows now, then drops every active entity. */
+/** @brief End of input: closes all open windows now, then drops every active entity
+ *         (calling on_finish_step, when set, before each of these bursts). */
 void trkd_registry_finish(trkd_registry_t *r);
 
 /** @brief Looks a tag up. @return the entity or NULL; @p slot receives the tag slot. */

@@ -62,6 +62,58 @@ check calib-rc 0 $?
 check calib-header "tag,readings,shift_db,shift_fit_db,linear_a,linear_b_db,linear_fit_db" \
     "$(sed -n 1p "$OUT/calib.txt")"
 check calib-tag "0x1001,1080" "$(sed -n 2p "$OUT/calib.txt" | cut -d, -f1,2)"
+# The same plan without rooms (an open floor): automatic zones (docs/learning.md). With
+# 6 m squares zone 0 is x < 6 (the west room and the first column east of the wall, which
+# the walk never visits) and zone 1 the rest: zone 0 learns what the west room learned
+# above, zone 1 (no data) stays 0. (5 m squares split the walk at y = 5 into two zones, and
+# with 3 APs each half's reconstruction drifts: the small-site failure mode of "Limits".)
+# With --zone 0 nothing can be learned, and the message says why.
+sed '/"rooms": \[/,/^  \],/d' "$EX/tiny/tiny.json" > "$OUT/open.json"
+check open-no-rooms 0 "$(grep -c '"rooms"' "$OUT/open.json")"
+$S compile "$OUT/open.json" -o "$OUT/open.site" > /dev/null 2>&1
+check open-compile 0 $?
+$L learn --site "$OUT/open.site" --log "$OUT/walk.csv" -o "$OUT/open.learned.site" --calib none \
+    --chunk 30 --zone 6 --offsets > "$OUT/open.txt" 2> "$OUT/open.err"
+check open-learn-rc 0 $?
+check open-zones-logged ok "$(grep -q 'cells outside any room are learned in [0-9]* automatic zones of 6.0 m' "$OUT/open.err" && echo ok)"
+check open-zone0-ap11 ok "$(awk -F, '$1 ~ /^zone:0@0.5;0.5$/ { print ($2 < -1.0 && $2 > -3.0) ? "ok" : $2 }' "$OUT/open.txt")"
+check open-zone0-ap12 ok "$(awk -F, '$1 ~ /^zone:0@/ { print ($3 > 1.5 && $3 < 4.0) ? "ok" : $3 }' "$OUT/open.txt")"
+check open-zone1-untouched "zone:1@6.5;0.5,0.00,0.00,0.00" "$(grep '^zone:1@' "$OUT/open.txt")"
+$L learn --site "$OUT/open.site" --log "$OUT/walk.csv" -o "$OUT/open0.site" --calib none \
+    --chunk 30 --zone 0 > /dev/null 2> "$OUT/open0.err"
+check open-zone0-rc 2 $?
+check open-zone0-why ok "$(grep -q 'nothing learned: .*the site has no rooms and --zone 0: draw rooms or give --zone' "$OUT/open0.err" && echo ok)"
+# Node-to-node (docs/learning.md): the three nodes hear each other at the model's RSS
+# (track-site rss at the node's position and 2.5 m height), AP 12 3 dB high. `n2n` fits
+# +3 dB for AP 12 and 0 for the others and writes a site that loads; `learn` leaves the
+# node frames out.
+printf 't,ap,tag,rssi\n' > "$OUT/nodes.csv"
+for r in 11:2.5:1.0 12:7.5:4.0 13:9.0:5.5; do
+    for t in 11:2.5:1.0 12:7.5:4.0 13:9.0:5.5; do
+        [ "${r%%:*}" = "${t%%:*}" ] && continue
+        xy=${t#*:}
+        m=$($S rss "$OUT/tiny.site" --ap "${r%%:*}" "${xy%%:*}" "${xy#*:}" 2.5)
+        awk -v r="${r%%:*}" -v t="${t%%:*}" -v m="$m" 'BEGIN { for (s = 0; s < 5; s++)
+            printf "%d.5,%d,0x%04x,%.2f\n", s, r, t, m + (r == 12 ? 3 : 0) }' >> "$OUT/nodes.csv"
+    done
+done
+check n2n-rows 31 "$(wc -l < "$OUT/nodes.csv" | tr -d ' ')"
+$L n2n --site "$OUT/tiny.site" --log "$OUT/nodes.csv" -o "$OUT/n2n.site" > "$OUT/n2n.txt" 2> "$OUT/n2n.err"
+check n2n-rc 0 $?
+check n2n-ap12 ok "$(awk -F, '$1 == 12 { d = $3 - 3; if (d < 0) d = -d; print (d < 0.05) ? "ok" : $3 }' "$OUT/n2n.txt")"
+check n2n-ap11 ok "$(awk -F, '$1 == 11 { d = $3; if (d < 0) d = -d; print (d < 0.05) ? "ok" : $3 }' "$OUT/n2n.txt")"
+$S info "$OUT/n2n.site" > /dev/null 2>&1
+check n2n-loads 0 $?
+check n2n-tool "tool: track-learn n2n" "$($L info "$OUT/n2n.site" 2>&1 | grep '^tool')"
+cat "$OUT/walk.csv" > "$OUT/mixed.csv"
+tail -n +2 "$OUT/nodes.csv" >> "$OUT/mixed.csv"
+$L calib --site "$OUT/tiny.site" --log "$OUT/mixed.csv" > "$OUT/mixed-all.txt" 2> /dev/null
+check learn-keeps-nodes-by-default 5 "$(wc -l < "$OUT/mixed-all.txt" | tr -d ' ')"
+$L calib --site "$OUT/tiny.site" --log "$OUT/mixed.csv" --nodes > "$OUT/mixed.txt" 2> "$OUT/mixed.err"
+check learn-drops-nodes ok "$(grep -q 'track-learn: 30 node-to-node frames (tag address = a node id) left out' "$OUT/mixed.err" && echo ok)"
+check learn-one-tag 2 "$(wc -l < "$OUT/mixed.txt" | tr -d ' ')"
+$L n2n --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/n2n0.site" > /dev/null 2>&1
+check n2n-nothing 3 $?
 # Error paths.
 $L info "$OUT/tiny.site" > /dev/null 2>&1
 check info-not-learned 1 $?

@@ -203,6 +203,8 @@ class Radio:
     local_dev_db: float = 0.0
     ap_offset_db: float = 0.0
     device_offset_db: float = 0.0
+    tag_level_db: float = 0.0       # fixed offset of every tag (a weak BLE tag: -16)
+    node_rate_hz: float = 0.0       # node-to-node beacons per second per node (0 = none)
     body_scale: float = 1.0
     body_k: float = 1.5
     body_m: float = 1.0
@@ -211,7 +213,6 @@ class Radio:
     sensitivity_dbm: float = -95.0
     loss: float = 0.0
     rate_hz: float = 10.0
-    tag_level_db: float = 0.0        # added to every tag's RSS (transmit level vs the model)
     field_dev_db: float = 0.0        # sd of the correlated map deviation per AP
     field_corr_m: float = 0.8        # its correlation length
     session_dev_db: float = 0.0      # sd of a correlated deviation per AP drawn anew per person
@@ -319,6 +320,9 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
                     for i in np.nonzero(heard)[0]:
                         out.append(Reception(float(tq[i]) + m * radio.module_delay_s, a, tg.id,
                                              int(i % 256), float(rss[i]), m + 1))
+    if radio.node_rate_hz > 0 and people:
+        out += node_reports(site, radio, max(p.duration for p in people), aps, ap_off, room_dev,
+                            local_dev, np.random.default_rng(root.spawn(1)[0]))
     out.sort(key=lambda r: (r.t, r.ap, r.tag))
     return out
 
@@ -338,6 +342,35 @@ def _spatial(radio: Radio, n_aps: int, seed: np.random.SeedSequence):
         if radio.module_offset_sd_db else np.full(n_aps, radio.module_offset_db)
     k = np.arange(radio.modules) - (radio.modules - 1) / 2.0
     return fields, fading, step[:, None] * k[None, :]
+
+
+def node_reports(site: Site, radio: Radio, duration: float, aps, ap_off, room_dev, local_dev,
+                 g) -> List[Reception]:
+    """Ceiling nodes beaconing with their AP id as the tag address, heard by the other nodes:
+    the same reality as the tags' (the receiver's AP offset, the room and cell deviations at
+    the transmitter's position; the transmitter at the model's tx level, at its ceiling
+    height), temporal noise, quantisation, sensitivity (docs/learning.md, node-to-node)."""
+    out: List[Reception] = []
+    idx = list(range(site.n_aps)) if aps is None else list(aps)
+    for t in idx:
+        a = site.aps[t]
+        tq = np.arange(g.uniform(0, 1.0 / radio.node_rate_hz), duration, 1.0 / radio.node_rate_hz)
+        cell = site.cell_at(a["floor"], a["x"], a["y"])
+        room = site.cell_room[cell] if cell is not None else ROOM_NONE
+        room = site.n_rooms if room == ROOM_NONE else room
+        for r in idx:
+            if r == t:
+                continue
+            base = site.model_rss(r, a["x"], a["y"], a["z"], a["floor"]) + ap_off[r] + room_dev[room, r]
+            if local_dev is not None and cell is not None:
+                base += local_dev[cell, r]
+            rss = base + (g.normal(0, radio.noise_db, len(tq)) if radio.noise_db else np.zeros(len(tq)))
+            if radio.quant_db > 0:
+                rss = np.round(rss / radio.quant_db) * radio.quant_db
+            rss = np.minimum(rss, radio.rss_max_dbm)
+            for i in np.nonzero(rss >= radio.sensitivity_dbm)[0]:
+                out.append(Reception(float(tq[i]), r, int(a["id"]), int(i % 256), float(rss[i])))
+    return out
 
 
 def lqi_of(rss: float) -> int:
@@ -541,6 +574,9 @@ def build_parser() -> argparse.ArgumentParser:
         "(1)", int)
     opt("--module-offset-db", "module_offset_db", "mean of module k+1 - module k per AP (0)")
     opt("--module-offset-sd-db", "module_offset_sd_db", "its std over the APs (0)")
+    opt("--node-rate", "node_rate_hz", "node-to-node beacons per second per node, heard by the "
+        "other nodes with the node's AP id as the tag address (0 = none; trackd "
+        "calibration.node_reports)")
     opt("--body-scale", "body_scale", "scale of the body shadowing (1 = chest/back 12 dB, wrist "
         "6, hand 8 at the back side; 0 = off)")
     opt("--quant-db", "quant_db", "RSS quantisation step (1; 0 = off)")
