@@ -11,7 +11,7 @@ trk_status_t trkd_config_calibration(trkd_ctx_t *cx, trkd_config_t *c, const trk
 {
     static const char *const keys[] = {"mode", "state_dir", "warn_offset", "warn_windows",
                                        "save_every", "sensitivity", "strongest", "node_reports",
-                                       "node_fit_every", "node_slope", NULL};
+                                       "node_fit_every", "node_slope", "refine_every", NULL};
     trkd_calib_cfg_t *k = &c->calib;
     const trkd_node_t *v;
     const char *s = NULL;
@@ -51,6 +51,9 @@ trk_status_t trkd_config_calibration(trkd_ctx_t *cx, trkd_config_t *c, const trk
     if (k->sensitivity_dbm != -1000.0 && (k->sensitivity_dbm < -150.0 || k->sensitivity_dbm > 0.0))
         return trkd_fail(cx, trkd_map_get(n, "sensitivity"), "expected a value in [-150, 0] dBm, got %g",
                          k->sensitivity_dbm);
+    if ((st = trkd_get_int(cx, n, "refine_every", 0, 1, 100000, k->refine_every, &i)) != TRK_OK)
+        return st;
+    k->refine_every = (unsigned)i;
     if ((st = trkd_get_int(cx, n, "strongest", 0, 0, TRK_MAX_MEAS_APS, k->strongest, &i)) != TRK_OK)
         return st;
     k->strongest = (unsigned)i;

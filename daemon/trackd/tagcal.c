@@ -12,6 +12,7 @@
 #include "relearn.h"
 #include "trk/devcal.h"
 #include "trk/sitefile.h"
+#include "trka/tag.h"
 
 /* A restored offset counts like a profile with this spread: firm enough to be used from the
  * first window, loose enough that a few windows move it if the tag changed. */
@@ -19,9 +20,13 @@
 /* An estimate is logged once its spread is below this, and again when it moved this much. */
 #define PRV_LOG_SPREAD_DB 1.5f
 #define PRV_LOG_MOVE_DB 1.0f
+/* Windows of a tag that all refine its estimate (mode joint) before refine_every applies:
+ * the start that must converge within 20 windows (docs/learning.md). */
+#define PRV_WARM 30u
 
 typedef struct prv_tag {
-    uint32_t id;
+    uint64_t id;         /* the full address: two tags sharing their low half keep two offsets */
+    uint32_t seen;       /* windows of this tag, for refine_every */
     uint8_t used;
     uint8_t logged;      /* an estimate was logged (logged_db) */
     uint8_t warned;      /* the mismatch check ran */
@@ -48,7 +53,7 @@ uint32_t trkd_tagcal_map_crc(const trk_site_t *site)
     return trk_crc32(0, site->rss, (size_t)site->n_cells * site->n_aps * sizeof *site->rss);
 }
 
-static prv_tag_t *prv_find(trkd_tagcal_t *c, uint32_t id, int create)
+static prv_tag_t *prv_find(trkd_tagcal_t *c, uint64_t id, int create)
 {
     for (unsigned i = 0; i < c->n_tags; i++)
         if (c->tags[i].id == id)
@@ -83,7 +88,9 @@ static trk_status_t prv_parse(const char *path, uint32_t map_crc, trkd_tagcal_t 
         return TRK_E_IO;
     }
     while (st == TRK_OK && fgets(line, sizeof line, f)) {
-        unsigned long id;
+        uint64_t id = 0;
+        uint8_t mode;
+        char idtext[64];
         unsigned ver, n;
         unsigned long crc;
         float off, sp;
@@ -109,13 +116,13 @@ static trk_status_t prv_parse(const char *path, uint32_t map_crc, trkd_tagcal_t 
                          "0x%08X): the site or its radio settings changed", path, crc, (unsigned)map_crc);
                 st = TRK_E_STATE;
             }
-        } else if (sscanf(line, "tag 0x%lx %f %f %u %c", &id, &off, &sp, &n, &extra) != 4 ||
-                   id > 0xFFFFFFFFul || !isfinite(off) || fabsf(off) > 100.0f || !(sp > 0.0f) ||
-                   !isfinite(sp)) {
-            snprintf(err, errlen, "%s:%lu: expected 'tag 0x<id> <offset dB> <spread dB> <windows>'", path, ln);
+        } else if (sscanf(line, "tag %63s %f %f %u %c", idtext, &off, &sp, &n, &extra) != 4 ||
+                   trka_tag_parse(idtext, strlen(idtext), 0, &id, &mode) != TRK_OK ||
+                   !isfinite(off) || fabsf(off) > 100.0f || !(sp > 0.0f) || !isfinite(sp)) {
+            snprintf(err, errlen, "%s:%lu: expected 'tag <id> <offset dB> <spread dB> <windows>'", path, ln);
             st = TRK_E_FORMAT;
         } else if (c) {
-            prv_tag_t *t = prv_find(c, (uint32_t)id, 1);
+            prv_tag_t *t = prv_find(c, id, 1);
             if (t && trk_devcal_prior(&t->est, off, sp > PRV_PRIOR_SPREAD_DB ? sp : PRV_PRIOR_SPREAD_DB) == TRK_OK) {
                 t->restored = 1;
                 t->warned = 1;
@@ -191,23 +198,25 @@ trk_status_t trkd_tagcal_create(const trkd_tagcal_opts_t *o, const trk_site_t *s
 
 static void prv_warn(const trkd_tagcal_t *c, const prv_tag_t *t, const trk_devcal_est_t *e)
 {
+    char id[TRKA_TAG_TEXT_MAX];
     const char *fix = c->o.joint ? "calibration (mode joint) corrects it on line"
                                  : "no correction is applied (calibration.mode: joint corrects it on line)";
+    (void)trka_tag_format_id(t->id, id, sizeof id);
     if (e->at_edge) {
-        trkd_log(TRKD_LOG_WARN, "calibration: tag 0x%X: the readings fit the radio map at no offset within "
+        trkd_log(TRKD_LOG_WARN, "calibration: tag %s: the readings fit the radio map at no offset within "
                  "+-40 dB after %u windows: wrong site, AP ids or AP positions? (%s)",
-                 (unsigned)t->id, (unsigned)e->n_windows, fix);
+                 id, (unsigned)e->n_windows, fix);
     } else if (e->offset_db > c->o.warn_db) {
-        trkd_log(TRKD_LOG_WARN, "calibration: tag 0x%X: readings are %.1f dB weaker than the radio map over "
+        trkd_log(TRKD_LOG_WARN, "calibration: tag %s: readings are %.1f dB weaker than the radio map over "
                  "the first %u windows: the map's reference level is too high for this radio (BLE tags "
                  "transmit at their 'measured power', often -12..-20 dB below the model's 0 dBm: set the "
                  "site's radio.preset or tx_dbm, or the tag's offset); %s",
-                 (unsigned)t->id, e->offset_db, (unsigned)e->n_windows, fix);
+                 id, e->offset_db, (unsigned)e->n_windows, fix);
     } else if (e->offset_db < -c->o.warn_db) {
-        trkd_log(TRKD_LOG_WARN, "calibration: tag 0x%X: readings are %.1f dB stronger than the radio map over "
+        trkd_log(TRKD_LOG_WARN, "calibration: tag %s: readings are %.1f dB stronger than the radio map over "
                  "the first %u windows: the map's reference level is too low (a radio.preset or tx_dbm "
                  "for a weaker radio, receivers with a gain: the APs' offset_db); %s",
-                 (unsigned)t->id, -e->offset_db, (unsigned)e->n_windows, fix);
+                 id, -e->offset_db, (unsigned)e->n_windows, fix);
     }
 }
 
@@ -227,7 +236,13 @@ uint32_t trkd_tagcal_apply(trkd_tagcal_t *c, trk_meas_t *m, uint32_t skip_mask)
             continue;
         /* Mode none estimates only until the warning is decided: the cost per window is a
          * pass over the map, not worth paying for a correction nobody applies. */
-        if (c->o.joint || !t->warned)
+        /* A pass over the map per window is worth it while the offset is being found; after
+         * PRV_WARM windows it only drifts (temperature, a battery), so every refine_every-th
+         * window refines it: the steady cost per tag is 1/refine_every of a pass. */
+        t->seen++;
+        if ((c->o.joint && (t->seen <= PRV_WARM || c->o.refine_every <= 1 ||
+                            t->seen % c->o.refine_every == 0)) ||
+            (!c->o.joint && !t->warned))
             (void)trk_devcal_add(&t->est, c->site, m, s, &used);
         if (trk_devcal_get(&t->est, &e) != TRK_OK)
             continue;
@@ -241,8 +256,10 @@ uint32_t trkd_tagcal_apply(trkd_tagcal_t *c, trk_meas_t *m, uint32_t skip_mask)
             c->dirty = 1;
             if (e.spread_db < PRV_LOG_SPREAD_DB &&
                 (!t->logged || fabsf(e.offset_db - t->logged_db) > PRV_LOG_MOVE_DB)) {
-                trkd_log(TRKD_LOG_INFO, "calibration: tag 0x%X: offset %+.1f dB (+-%.1f dB, %u windows%s)",
-                         (unsigned)t->id, e.offset_db, e.spread_db, (unsigned)e.n_windows,
+                char id[TRKA_TAG_TEXT_MAX];
+                (void)trka_tag_format_id(t->id, id, sizeof id);
+                trkd_log(TRKD_LOG_INFO, "calibration: tag %s: offset %+.1f dB (+-%.1f dB, %u windows%s)",
+                         id, e.offset_db, e.spread_db, (unsigned)e.n_windows,
                          t->restored ? ", refined from the saved state" : "");
                 t->logged = 1;
                 t->logged_db = e.offset_db;
@@ -261,7 +278,7 @@ uint32_t trkd_tagcal_apply(trkd_tagcal_t *c, trk_meas_t *m, uint32_t skip_mask)
     return done;
 }
 
-trk_status_t trkd_tagcal_offset(const trkd_tagcal_t *c, uint32_t tag_id, float *offset_db)
+trk_status_t trkd_tagcal_offset(const trkd_tagcal_t *c, uint64_t tag_id, float *offset_db)
 {
     trk_devcal_est_t e;
     if (!c || !offset_db)
@@ -289,7 +306,9 @@ static trk_status_t prv_save(trkd_tagcal_t *c)
         trk_devcal_est_t e;
         if (trk_devcal_get(&c->tags[i].est, &e) != TRK_OK || !isfinite(e.spread_db))
             continue;
-        len += (size_t)snprintf(buf + len, cap - len, "tag 0x%X %.2f %.2f %u\n", (unsigned)c->tags[i].id,
+        char id[TRKA_TAG_TEXT_MAX];
+        (void)trka_tag_format_id(c->tags[i].id, id, sizeof id);
+        len += (size_t)snprintf(buf + len, cap - len, "tag %s %.2f %.2f %u\n", id,
                                 e.offset_db, e.spread_db, (unsigned)e.n_windows);
     }
     st = trkd_write_file_atomic(c->path, buf, len);

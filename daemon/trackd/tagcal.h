@@ -16,10 +16,12 @@
  *     trk-tagcal 1
  *     map 0x1A2B3C4D
  *     tag 0x1001 16.23 0.21 120
+ *     tag 0x00124b0001020304 -3.10 0.40 600
  *
  * `map` is the CRC-32 of the radio map the offsets were estimated against (a state of
  * another map is ignored with a message); each `tag` line: id, offset [dB] (added to the
- * readings), its spread [dB], windows behind it.
+ * readings), its spread [dB], windows behind it. The id is in the one text form of trka/tag.h
+ * (full 64 bits, BLE addresses as aa:bb:..).
  */
 #ifndef TRKD_TAGCAL_H
 #define TRKD_TAGCAL_H
@@ -45,6 +47,8 @@ typedef struct trkd_tagcal_opts {
     double save_every_s;      /**< state written at most this often while it changes [s] */
     float sensitivity_dbm;    /**< trk_devcal_cfg_t::floor_dbm (-1000 = off) */
     unsigned strongest;       /**< trk_devcal_cfg_t::n_strongest (0 = all) */
+    unsigned refine_every;    /**< mode joint: after a tag's first 30 windows, only every this many
+                                   windows refine its estimate (1 = every window) */
 } trkd_tagcal_opts_t;
 
 typedef struct trkd_tagcal trkd_tagcal_t;
@@ -77,7 +81,7 @@ void trkd_tagcal_tick(trkd_tagcal_t *c, int64_t now_us, int force);
  * @brief The offset applied to tag @p tag_id now.
  * @return TRK_OK; TRK_E_NOTFOUND (tag not seen); TRK_E_EMPTY (no estimate yet); TRK_E_ARG
  */
-trk_status_t trkd_tagcal_offset(const trkd_tagcal_t *c, uint32_t tag_id, float *offset_db);
+trk_status_t trkd_tagcal_offset(const trkd_tagcal_t *c, uint64_t tag_id, float *offset_db);
 
 /**
  * @brief Checks a state file (for --check-config and at start): header, map CRC @p map_crc,

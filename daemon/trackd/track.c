@@ -237,6 +237,7 @@ trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc,
     o.state_dir = cc->state_dir;
     o.warn_db = cc->warn_db;
     o.warn_windows = cc->warn_windows;
+    o.refine_every = cc->refine_every;
     o.save_every_s = cc->save_every_s;
     o.sensitivity_dbm = (float)cc->sensitivity_dbm;
     o.strongest = cc->strongest;

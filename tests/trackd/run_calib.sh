@@ -100,7 +100,7 @@ cp "$out/joint.jsonl" "$out/restored.jsonl"
 printf 'trk-tagcal 1\nmap 0x%s\ntag 0x1001 sixteen 0.2 10\n' "$(sed -n 's/^map 0x//p' "$out/saved.state")" > "$out/state/tagcal.state"
 msg=$($emu "$T" -c "$out/joint.yaml" --check-config 2>&1 > /dev/null)
 check check-config-corrupt-rc ok "$($emu "$T" -c "$out/joint.yaml" --check-config > /dev/null 2>&1 && echo accepted || echo ok)"
-check check-config-corrupt-msg ok "$(echo "$msg" | grep -q "state/tagcal.state:3: expected 'tag 0x<id> <offset dB> <spread dB> <windows>'" && echo ok)"
+check check-config-corrupt-msg ok "$(echo "$msg" | grep -q "state/tagcal.state:3: expected 'tag <id> <offset dB> <spread dB> <windows>'" && echo ok)"
 run joint
 check run3-rc 0 $?
 check run3-refused 1 "$(grep -c "error: calibration: .*state/tagcal.state:3: expected .* starting uncalibrated" "$out/joint.log")"
