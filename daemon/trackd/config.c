@@ -62,6 +62,7 @@ void trkd_config_defaults(trkd_config_t *c)
     /* docs/learning.md "A stricter guard": 18 simulated runs, failures >= 26.8 dB, good <= 21.5. */
     c->learn.max_offset_db = 24.0;
     c->learn.zone_m = TRK_LEARN_DEFAULT_ZONE_M;
+    c->calib.joint = 1;
     c->calib.warn_db = 10.0;
     c->calib.warn_windows = 10;
     c->calib.refine_every = 10;

@@ -63,6 +63,10 @@ output:
   stdout: true
 log:
   level: info
+# The learner's own calibration (learning.calibration) is what these runs test; the joint
+# per-tag calibration (on by default) would absorb the planted offsets' mean first.
+calibration:
+  mode: none
 learning:
   enable: true
   output: $out/$1.site

@@ -217,7 +217,9 @@ def run_bindings(capture, site_path, tags, window_s=1.0, baselines=(), **setting
 
 def trackd_config(capture, header: capfile.Header, settings: Dict[str, int]) -> str:
     """A trackd config (docs/config.md) for replaying capture: its entities and tags (with
-    their body mounts) from the `entity:` header lines, the tracker settings given."""
+    their body mounts) from the `entity:` header lines, the tracker settings given. trackd's
+    per-tag calibration is off, so trackd and `--via bindings` run the same tracker on the
+    same windows (give --config to evaluate trackd's defaults)."""
     lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}",
              "entities:"]
     n = 0
@@ -239,7 +241,8 @@ def trackd_config(capture, header: capfile.Header, settings: Dict[str, int]) -> 
     if settings:
         lines.append("tracker:")
         lines += [f"  {keys[k]}: {v}" for k, v in settings.items()]
-    lines += ["output:", "  stdout: true", "log:", "  level: warning"]
+    lines += ["calibration:", "  mode: none",
+              "output:", "  stdout: true", "log:", "  level: warning"]
     return "\n".join(lines) + "\n"
 
 
