@@ -12,3 +12,9 @@ target_compile_definitions(bench_trackd PRIVATE
   TRKD_BENCH_TEST_SITE="${PROJECT_SOURCE_DIR}/tests/trackd/site.json"
   TRKD_BENCH_OFFICE="${PROJECT_SOURCE_DIR}/examples/office/office.json"
   TRKD_BENCH_WORK="${CMAKE_CURRENT_BINARY_DIR}")
+
+# N people at 1 Hz through the real aggregator, trackers and JSON emitter, in one process
+# (issue 15 item 3): CPU share of one core at real time and memory per entity.
+add_executable(bench_trackd_scale bench_trackd_scale.c)
+trk_host_target(bench_trackd_scale)
+target_link_libraries(bench_trackd_scale PRIVATE trkd_core m)

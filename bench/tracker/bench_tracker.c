@@ -2,7 +2,7 @@
  * compiled site files (the example office at 0.2/0.5/1/2 m, made by scripts/bench.sh with
  * track-site), or, without --site, on a synthetic office of the same size built here.
  *
- *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--repeat R] [--laps N]
+ *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--heard N] [--repeat R] [--laps N]
  *
  * Times are the fastest of R replays of the same track per update (default 3), which keeps
  * other processes' preemptions out of the numbers on a shared machine.
@@ -23,7 +23,10 @@
 #include "trk/radio.h"
 #include "synth_site.h"
 
-#define HEARD 25   /* APs that hear the tag per window (seed: 25 of 57 on average) */
+/* APs that hear the tag per window: 20 by default (the ~20 ceiling nodes a person hears in
+ * the office; the seed reports 25 of 57), all of them used as the v2 default does. */
+#define HEARD_DEFAULT 20
+static int g_heard = HEARD_DEFAULT;
 #define SIGMA 4.0  /* dB of measurement noise */
 
 typedef struct { float x, y; } pt_t;
@@ -74,7 +77,7 @@ static size_t make_walk(const pt_t *k_way, size_t n_way, pt_t *out, size_t cap, 
     return n;
 }
 
-/* The HEARD strongest APs at the true point, with noise, rounded to 1 dB like real radios. */
+/* The g_heard strongest APs at the true point, with noise, rounded to 1 dB like real radios. */
 static void measure(const trk_site_t *site, const synth_site_t *syn, pt_t p, double t, trk_meas_t *m)
 {
     float v[TRK_MAX_APS];
@@ -100,7 +103,7 @@ static void measure(const trk_site_t *site, const synth_site_t *syn, pt_t p, dou
         }
     }
     trk_meas_clear(m, 1, t);
-    for (i = 0; i < HEARD && i < n; i++) {
+    for (i = 0; i < (uint32_t)g_heard && i < n; i++) {
         (void)trk_meas_add(m, 0, 1, site->aps[idx[i]].id, v[idx[i]]);
     }
 }
@@ -264,10 +267,13 @@ int main(int argc, char **argv)
             if (repeat < 1) repeat = 1;
         } else if (strcmp(argv[a], "--mp") == 0 && a + 1 < argc) {
             only_mp = atol(argv[++a]);
+        } else if (strcmp(argv[a], "--heard") == 0 && a + 1 < argc) {
+            g_heard = atoi(argv[++a]);
+            if (g_heard < 1) g_heard = 1;
         } else if (strcmp(argv[a], "--laps") == 0 && a + 1 < argc) {
             laps = atoi(argv[++a]);
         } else {
-            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--repeat R] [--laps N]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--heard N] [--repeat R] [--laps N]\n", argv[0]);
             return 2;
         }
     }
@@ -289,7 +295,7 @@ int main(int argc, char **argv)
         fprintf(csv,
                 "# bench_tracker on %s; walk at 1.1 m/s through corridor and rooms,\n"
                 "# 1 update/s, %d strongest APs heard per update (model RSS at the true point + %.1f dB noise, 1 dB steps),\n"
-                "# N strongest used = %d, L = %d. Columns:\n"
+                "# N strongest used = %d (0: every heard AP), L = %d. Columns:\n"
                 "# site: site file (or 'synthetic'); grid_m: cell pitch; mp: paths kept; n_cells: walkable cells;\n"
                 "# reach_avg: mean cells reachable per step; updates: updates timed (after the start update);\n"
                 "# us_mean/us_median/us_max: microseconds per update after the start (each update: fastest of %d replays);\n"
@@ -298,14 +304,14 @@ int main(int argc, char **argv)
                 "# err_rt_m/err_smoothed_m/err_basic_m: mean distance to the true position of RT, smoothed, basic fingerprinting.\n",
                 n_sites > 0 ? "compiled site files (examples/office via track-site)" :
                               "a synthetic office 90x17 m (57 APs, free space + 3 dB/wall)",
-                HEARD, SIGMA, TRK_TRACKER_DEFAULT_STRONGEST, TRK_TRACKER_DEFAULT_LAG, repeat);
+                g_heard, SIGMA, TRK_TRACKER_DEFAULT_STRONGEST, TRK_TRACKER_DEFAULT_LAG, repeat);
         fprintf(csv, "site,grid_m,mp,n_cells,reach_avg,updates,us_mean,us_median,us_max,us_start,tracker_bytes,scratch_bytes,"
                      "err_rt_m,err_smoothed_m,err_basic_m\n");
     }
     if (!default_only) {
-        printf("tracker benchmark: %s, %zu updates, %d APs heard, 10 used, L = 9\n",
+        printf("tracker benchmark: %s, %zu updates, %d APs heard, all used (v2 default), L = 9\n",
                n_sites > 0 ? "examples/office (compiled site files)" : "synthetic office 90 x 17 m, 57 APs",
-               n, HEARD);
+               n, g_heard);
         printf("(us: per update after the start, fastest of %d replays; err: mean distance to the truth [m])\n", repeat);
         printf("%6s %5s %7s %6s %9s %9s %9s %9s %8s %9s %7s %7s %7s\n", "grid", "MP", "cells", "reach",
                "us_mean", "us_med", "us_max", "us_start", "bytes", "scratch", "err_rt", "err_sm", "err_bas");
@@ -342,7 +348,8 @@ int main(int argc, char **argv)
                 return 1;
             }
             if (default_only) {
-                printf("default run (%s, 1 m, MP 100, 10 APs): %zu updates\n", name, r.updates);
+                printf("default run (%s, 1 m, MP 100, %d APs heard): %zu updates; err rt %.3f sm %.3f\n", name, g_heard,
+                       r.updates, r.err_rt, r.err_sm);
                 continue;
             }
             printf("%6.1f %5" PRIu32 " %7" PRIu32 " %6.1f %9.2f %9.2f %9.2f %9.2f %8zu %9zu %7.2f %7.2f %7.2f\n",

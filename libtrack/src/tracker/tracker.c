@@ -301,22 +301,35 @@ static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_p
     const trk_cell_t *cells = site->cells;
     for (i = 0; i < nin; i++) {
         uint32_t c = in[i].cell, o = in[i].origin, j, end = off[c + 1u];
-        float cc = in[i].cost;
+        const float cc = in[i].cost;
         const trk_prv_pred_t *pr = &s->pred[o];
-        int mv = motion && pr->w > 0.0f;
+        if (motion && pr->w > 0.0f) {
+            /* The prediction in locals: the stores into cell[] could alias it otherwise, and
+             * every edge would reload it. Same expression as before: cc + (dx^2 + dy^2) w. */
+            const float px = pr->x, py = pr->y, w = pr->w;
+            for (j = off[c]; j < end; j++) {
+                uint32_t r = idx[j];
+                trk_prv_cell_t *p = &cell[r];
+                float dx = cells[r].x - px, dy = cells[r].y - py;
+                float v = cc + (dx * dx + dy * dy) * w;
+                if (v < p->best) {
+                    if (p->best == INFINITY) {
+                        touched[nt++] = r;
+                    }
+                    p->best = v;
+                    p->from = o;
+                }
+            }
+            continue;
+        }
         for (j = off[c]; j < end; j++) {
             uint32_t r = idx[j];
             trk_prv_cell_t *p = &cell[r];
-            float v = cc;
-            if (mv) {
-                float dx = cells[r].x - pr->x, dy = cells[r].y - pr->y;
-                v += (dx * dx + dy * dy) * pr->w;
-            }
-            if (v < p->best) {
+            if (cc < p->best) {
                 if (p->best == INFINITY) {
                     touched[nt++] = r;
                 }
-                p->best = v;
+                p->best = cc;
                 p->from = o;
             }
         }

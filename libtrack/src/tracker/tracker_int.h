@@ -141,6 +141,8 @@ void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
 /* Puts the touched cells of a step back to +inf. */
 void trk_prv_scratch_release(trk_scratch_t *s, uint32_t n_touched);
 
+#include "sse_simd.h"
+
 /* Squared difference of one pair at a radio map row. */
 static inline float trk_prv_sq(const int16_t *row, const trk_prv_pair_t *p, float missing_c)
 {
@@ -169,19 +171,36 @@ static inline float trk_prv_sq_clip(const int16_t *row, const trk_prv_pair_t *p,
     return d2 < clip2 ? d2 : clip2;
 }
 
-/* Sum of truncated squared differences at cell c, four partial sums as trk_prv_sse_c. */
+/* Sum of truncated squared differences at cell c, four partial sums as trk_prv_sse_c. With SSE2
+ * (every x86-64) or NEON (aarch64) the four partial sums are the four lanes of one vector:
+ * lane j adds pairs j, j + 4, j + 8, ... in the same order as the scalar s_j, with the same
+ * IEEE single operations (convert, select, max, subtract, multiply, min, add), and the tail
+ * and the final (s0 + s1) + (s2 + s3) are scalar as before, so the result is bit-identical to
+ * the scalar loop (tests/tracker compare both); only the arithmetic is done 4 at a time. */
 static inline float trk_prv_sse_clip_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p,
                                        uint32_t n, float missing_c, float floor_c, float clip2)
 {
     const int16_t *row = site->rss + (size_t)c * site->n_aps;
     float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
     uint32_t i = 0;
+#if TRK_PRV_SIMD
+    if (n >= 4u) {
+        float lane[4];
+        trk_prv_sse4(row, p, n & ~3u, missing_c, floor_c, clip2, lane);
+        s0 = lane[0];
+        s1 = lane[1];
+        s2 = lane[2];
+        s3 = lane[3];
+        i = n & ~3u;
+    }
+#else
     for (; i + 4u <= n; i += 4u) {
         s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
         s1 += trk_prv_sq_clip(row, &p[i + 1u], missing_c, floor_c, clip2);
         s2 += trk_prv_sq_clip(row, &p[i + 2u], missing_c, floor_c, clip2);
         s3 += trk_prv_sq_clip(row, &p[i + 3u], missing_c, floor_c, clip2);
     }
+#endif
     for (; i < n; i++) {
         s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
     }
