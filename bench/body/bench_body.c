@@ -1,7 +1,9 @@
 /* Seed tables 3.1 and 3.2 on the simulated walk (tests/body/body_sim.c): accuracy with 1, 2
  * and 3 tags (all combinations of chest, back, right wrist, pooled), basic fingerprinting vs
  * the tracker, and the tracker without and with body compensation. Prints numbers only.
- * Usage: bench_body [seeds (default 5)] [noise_db (default 4)] */
+ * Usage: bench_body [seeds (default 5)] [noise_db (default 4)]
+ *        bench_body --cost-only [0|1|2]   (only the cost per update: all models, or one of
+ *                                          none / o/u / table, e.g. under callgrind) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -67,9 +69,9 @@ static void rowimp(const stats_t *a, const stats_t *b)
            imp(a->p95, b->p95));
 }
 
-/* CPU time per update [us] of 3 tags x 10 strongest APs on the 90 x 17 m office (1 m grid,
+/* CPU time per update [us] of 3 tags x all 57 APs (the v2 default uses every heard AP) on the 90 x 17 m office (1 m grid,
  * 57 APs, MP 100), walking the corridor and back, with model NONE (no hook), o/u and table. */
-static void bench_cost(void)
+static void bench_cost(int only_model)
 {
     static const char *const names[3] = {"none (no hook)", "o/u", "table"};
     static trk_body_table_t tab;
@@ -93,10 +95,11 @@ static void bench_cost(void)
     }
     (void)trk_body_table_parametric(&tab, 12.0f, 1.5f, 1.0f, 72, 19);
     (void)trk_body_table_normalize(&tab, 6.0f);
-    printf("\nCost: 3 tags x 10 strongest of 57 APs, 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
+    printf("\nCost: 3 tags x all 57 APs (v2 default), 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
            (unsigned)n);
     for (model = 0; model < 3; model++) {
         trk_tracker_cfg_t cfg;
+        if (only_model >= 0 && (uint32_t)only_model != model) continue;
         trk_body_t body;
         trk_tracker_t *t;
         trk_scratch_t *s;
@@ -150,12 +153,18 @@ int main(int argc, char **argv)
 {
     static const uint32_t masks[3][3] = {{1, 2, 4}, {3, 5, 6}, {7, 0, 0}};
     static const uint32_t n_masks[3] = {3, 3, 1};
-    uint32_t seeds = argc > 1 ? (uint32_t)atoi(argv[1]) : 5u, sd, nt, mi, sc;
+    uint32_t seeds, sd, nt, mi, sc;
     float noise = argc > 2 ? (float)atof(argv[2]) : 4.0f;
     stats_t st[S_COUNT][4];
     synth_site_t site;
     static sim_result_t r;
 
+    if (argc > 1 && strcmp(argv[1], "--cost-only") == 0) {
+        /* optional model index 0 none, 1 o/u, 2 table: one model per process for callgrind */
+        bench_cost(argc > 2 ? atoi(argv[2]) : -1);
+        return 0;
+    }
+    seeds = argc > 1 ? (uint32_t)atoi(argv[1]) : 5u;
     if (seeds < 1 || seeds > MAX_SEEDS || sim_build_site(&site) != 0) {
         fprintf(stderr, "usage: bench_body [seeds 1..%d] [noise_db]\n", MAX_SEEDS);
         return 2;
@@ -238,6 +247,6 @@ int main(int argc, char **argv)
                (unsigned)nt, h.p50, h.sd);
     }
     synth_free(&site);
-    bench_cost();
+    bench_cost(-1);
     return 0;
 }

@@ -267,6 +267,11 @@ trk_status_t trk_body_table_check(const trk_body_table_t *t);
 
 /**
  * @brief Value of the table at (@p az_rad, @p el_rad) [dB], bilinear (see trk_body_table_t).
+ * @param t      a table that passes trk_body_table_check() (the elevation row is found by a
+ *               binary search over the strictly ascending el_deg; for rows out of order the
+ *               value is one of the table's, but unspecified)
+ * @param az_rad azimuth [rad], any finite value (wrapped)
+ * @param el_rad elevation [rad]
  * @return the gain; 0 for a NULL table or non-finite angles.
  */
 float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad);

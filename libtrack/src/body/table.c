@@ -29,23 +29,39 @@ trk_status_t trk_body_table_check(const trk_body_table_t *t)
     return TRK_OK;
 }
 
-/* Value of row j at fractional azimuth sample u in [0, n_az). */
-static float prv_row(const trk_body_table_t *t, uint32_t j, float u)
+/* Azimuth interpolation at fractional sample u in [0, n_az): samples i0 = floor(u) and the
+ * next one (wrapping to 0), weight f of the second. u < n_az, so i0 < n_az needs no modulo. */
+typedef struct prv_az {
+    uint32_t i0, i1;
+    float f;
+} prv_az_t;
+
+static prv_az_t prv_az_at(const trk_body_table_t *t, float u)
+{
+    prv_az_t a;
+    float fl = floorf(u);
+    a.f = u - fl;
+    a.i0 = (uint32_t)fl;
+    a.i1 = a.i0 + 1u == t->n_az ? 0u : a.i0 + 1u;
+    return a;
+}
+
+/* Value of row j at the azimuth a. */
+static float prv_row(const trk_body_table_t *t, uint32_t j, prv_az_t a)
 {
     const float *row = &t->gain_db[(size_t)j * t->n_az];
-    float fl = floorf(u), f = u - fl;
-    uint32_t i0 = (uint32_t)fl % t->n_az, i1 = (i0 + 1u) % t->n_az;
-    return row[i0] + f * (row[i1] - row[i0]);
+    return row[a.i0] + a.f * (row[a.i1] - row[a.i0]);
 }
 
 float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad)
 {
-    float az, el, u, f;
-    uint32_t j;
+    float az, el, u, f, r0;
+    uint32_t lo, hi;
+    prv_az_t a;
     if (t == NULL || t->n_az == 0 || t->n_el == 0 || !isfinite(az_rad) || !isfinite(el_rad)) {
         return 0.0f;
     }
-    az = fmodf(az_rad / TRK_PRV_DEG, 360.0f);
+    az = trk_prv_fmodf_pos(az_rad / TRK_PRV_DEG, 360.0f);
     if (az < 0.0f) {
         az += 360.0f;
     }
@@ -53,17 +69,30 @@ float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad)
     if (u >= (float)t->n_az) {
         u = 0.0f; /* rounding of values just below 360 */
     }
+    a = prv_az_at(t, u);
     el = el_rad / TRK_PRV_DEG;
     if (t->n_el == 1 || el <= t->el_deg[0]) {
-        return prv_row(t, 0, u);
+        return prv_row(t, 0, a);
     }
     if (el >= t->el_deg[t->n_el - 1u]) {
-        return prv_row(t, t->n_el - 1u, u);
+        return prv_row(t, t->n_el - 1u, a);
     }
-    for (j = 0; j + 2u < t->n_el && el > t->el_deg[j + 1u]; j++) {
+    /* The lower row j: the first j in [0, n_el - 2] with el <= el_deg[j + 1] (rows strictly
+     * increase, so "el > el_deg[j + 1]" holds up to some j and then never again: a binary
+     * search finds the same row as a scan, in log2(n_el) steps instead of up to n_el). */
+    lo = 0;
+    hi = t->n_el - 2u;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2u;
+        if (el > t->el_deg[mid + 1u]) {
+            lo = mid + 1u;
+        } else {
+            hi = mid;
+        }
     }
-    f = (el - t->el_deg[j]) / (t->el_deg[j + 1u] - t->el_deg[j]);
-    return prv_row(t, j, u) + f * (prv_row(t, j + 1u, u) - prv_row(t, j, u));
+    f = (el - t->el_deg[lo]) / (t->el_deg[lo + 1u] - t->el_deg[lo]);
+    r0 = prv_row(t, lo, a);
+    return r0 + f * (prv_row(t, lo + 1u, a) - r0);
 }
 
 trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, float k, float m,
