@@ -4,7 +4,8 @@
  * partial sum s_j of trk_prv_sse_clip_c (pairs j, j + 4, ... added in order), computed with
  * the same IEEE single operations, so the sum is bit-identical with or without vectors.
  *
- * SSE2 is part of every x86-64; NEON is used on aarch64 only (32-bit ARMv7 NEON flushes
+ * SSE2 is part of every x86-64 (AVX2 gathers are used when the CPU has them); NEON is used on
+ * aarch64 only (32-bit ARMv7 NEON flushes
  * denormals, which would break bit-identity in principle, so armhf keeps the scalar loop).
  * TRK_NO_SIMD forces the scalar loop everywhere (the tests build both and compare). */
 #ifndef TRK_TRACKER_SSE_SIMD_H
@@ -15,9 +16,84 @@
 #else
 #define TRK_PRV_SIMD 0
 #endif
+/* AVX2 gathers, chosen at run time (GCC / clang on x86-64; TRK_NO_AVX2 turns them off). */
+#if TRK_PRV_SIMD && defined(__x86_64__) && defined(__GNUC__) && !defined(TRK_NO_AVX2)
+#define TRK_PRV_AVX2 1
+#include <immintrin.h>
+#else
+#define TRK_PRV_AVX2 0
+#endif
 
 #if TRK_PRV_SIMD && defined(__SSE2__)
 #include <emmintrin.h>
+
+/* One group of four pairs at p (row values r0..r3 already loaded) added to the lanes of acc. */
+static inline __m128 trk_prv_sse_group(__m128 acc, __m128 m, __m128i r, __m128 vmiss,
+                                       __m128 vfloor, __m128 vclip)
+{
+    const __m128i vnone = _mm_set1_epi32(TRK_RSS_NONE);
+    __m128 none = _mm_castsi128_ps(_mm_cmpeq_epi32(r, vnone));
+    __m128 ref = _mm_or_ps(_mm_and_ps(none, vmiss), _mm_andnot_ps(none, _mm_cvtepi32_ps(r)));
+    __m128 d;
+    ref = _mm_max_ps(ref, vfloor);  /* ref > floor ? ref : floor */
+    d = _mm_sub_ps(m, ref);
+    return _mm_add_ps(acc, _mm_min_ps(_mm_mul_ps(d, d), vclip));  /* d2 < clip2 ? d2 : clip2 */
+}
+
+#if TRK_PRV_AVX2
+/* Lanes of four terms from four gathered 32-bit words (the int16 map value is the low half). */
+__attribute__((target("avx2"))) static inline __m128i trk_prv_lo16(__m128i g)
+{
+    return _mm_srai_epi32(_mm_slli_epi32(g, 16), 16);
+}
+
+/* The whole sum of trk_prv_sse_clip_c on CPUs with AVX2 (a runtime check; the build stays
+ * plain x86-64): gathers load the map values, eight pairs a step; the eight terms go into the
+ * four lanes in two steps, pairs i..i+3 first and i+4..i+7 second, then a last group of four,
+ * then the scalar tail into lane 0 and (s0 + s1) + (s2 + s3): the scalar order throughout.
+ * A gather reads 4 bytes at each value, so the caller uses this only where another map value
+ * follows (not on the site's last cell). */
+__attribute__((target("avx2"))) static float trk_prv_sse_avx2(const int16_t *row,
+                                                              const trk_prv_pair_t *p, uint32_t n,
+                                                              float missing_c, float floor_c,
+                                                              float clip2)
+{
+    const __m128 vmiss = _mm_set1_ps(missing_c), vfloor = _mm_set1_ps(floor_c);
+    const __m128 vclip = _mm_set1_ps(clip2);
+    const __m256i vmask = _mm256_set1_epi32(0xFFFF), perm = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    const int *base = (const int *)(const void *)row;
+    __m128 acc = _mm_setzero_ps();
+    float lane[4], s0;
+    uint32_t i;
+    for (i = 0; i + 8u <= n; i += 8u) {
+        /* eight (m_c, ap|tag) words: even dwords to the low half, odd to the high half */
+        __m256 w0 = _mm256_permutevar8x32_ps(_mm256_loadu_ps(&p[i].m_c), perm);
+        __m256 w1 = _mm256_permutevar8x32_ps(_mm256_loadu_ps(&p[i + 4u].m_c), perm);
+        __m256 m = _mm256_permute2f128_ps(w0, w1, 0x20);
+        __m256i idx = _mm256_and_si256(_mm256_castps_si256(_mm256_permute2f128_ps(w0, w1, 0x31)), vmask);
+        __m256i g = _mm256_i32gather_epi32(base, idx, 2);
+        __m256i r = _mm256_srai_epi32(_mm256_slli_epi32(g, 16), 16);
+        acc = trk_prv_sse_group(acc, _mm256_castps256_ps128(m), _mm256_castsi256_si128(r), vmiss, vfloor, vclip);
+        acc = trk_prv_sse_group(acc, _mm256_extractf128_ps(m, 1), _mm256_extracti128_si256(r, 1), vmiss,
+                                vfloor, vclip);
+    }
+    if (i + 4u <= n) {
+        __m128 lo = _mm_loadu_ps(&p[i].m_c), hi = _mm_loadu_ps(&p[i + 2u].m_c);
+        __m128 m = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0));
+        __m128i idx = _mm_and_si128(_mm_castps_si128(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))),
+                                    _mm_set1_epi32(0xFFFF));
+        acc = trk_prv_sse_group(acc, m, trk_prv_lo16(_mm_i32gather_epi32(base, idx, 2)), vmiss, vfloor,
+                                vclip);
+        i += 4u;
+    }
+    _mm_storeu_ps(lane, acc);
+    s0 = lane[0];
+    for (; i < n; i++) {
+        s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
+    }
+    return (s0 + lane[1]) + (lane[2] + lane[3]);
+}
+#endif
 
 /* lane[j] = sum over groups g of min((m - max(ref, floor))^2, clip2) for pair 4g + j, n4 a
  * multiple of 4; ref is the map value, missing_c where it is TRK_RSS_NONE. */
@@ -26,7 +102,6 @@ static inline void trk_prv_sse4(const int16_t *row, const trk_prv_pair_t *p, uin
 {
     const __m128 vmiss = _mm_set1_ps(missing_c), vfloor = _mm_set1_ps(floor_c);
     const __m128 vclip = _mm_set1_ps(clip2);
-    const __m128i vnone = _mm_set1_epi32(TRK_RSS_NONE);
     __m128 acc = _mm_setzero_ps();
     uint32_t i;
     for (i = 0; i < n4; i += 4u, p += 4) {
@@ -34,12 +109,7 @@ static inline void trk_prv_sse4(const int16_t *row, const trk_prv_pair_t *p, uin
         __m128 lo = _mm_loadu_ps(&p[0].m_c), hi = _mm_loadu_ps(&p[2].m_c);
         __m128 m = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0));
         __m128i r = _mm_setr_epi32(row[p[0].ap], row[p[1].ap], row[p[2].ap], row[p[3].ap]);
-        __m128 none = _mm_castsi128_ps(_mm_cmpeq_epi32(r, vnone));
-        __m128 ref = _mm_or_ps(_mm_and_ps(none, vmiss), _mm_andnot_ps(none, _mm_cvtepi32_ps(r)));
-        __m128 d;
-        ref = _mm_max_ps(ref, vfloor);  /* ref > floor ? ref : floor */
-        d = _mm_sub_ps(m, ref);
-        acc = _mm_add_ps(acc, _mm_min_ps(_mm_mul_ps(d, d), vclip));  /* d2 < clip2 ? d2 : clip2 */
+        acc = trk_prv_sse_group(acc, m, r, vmiss, vfloor, vclip);
     }
     _mm_storeu_ps(lane, acc);
 }

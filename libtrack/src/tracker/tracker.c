@@ -310,8 +310,15 @@ static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_p
             for (j = off[c]; j < end; j++) {
                 uint32_t r = idx[j];
                 trk_prv_cell_t *p = &cell[r];
-                float dx = cells[r].x - px, dy = cells[r].y - py;
-                float v = cc + (dx * dx + dy * dy) * w;
+                float dx, dy, v;
+                /* The motion term is >= 0 and float addition is monotone, so v >= cc: when cc
+                 * alone does not beat the cell's best, neither does v (exact pruning). */
+                if (!(cc < p->best)) {
+                    continue;
+                }
+                dx = cells[r].x - px;
+                dy = cells[r].y - py;
+                v = cc + (dx * dx + dy * dy) * w;
                 if (v < p->best) {
                     if (p->best == INFINITY) {
                         touched[nt++] = r;
@@ -453,8 +460,12 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
         }
         for (i = 0; i < nt; i++) {
             uint32_t r = touched[i], o = cell[r].from;
-            float mse = trk_prv_cost_sse(&t->cfg, site, r, t->cells[base + o], pairs, np,
-                                         kc.missing_c, kc.floor_c, kc.clip2_c) * kc.to_mse;
+            /* without a hook the kernel directly: no call and copy per candidate */
+            float sse = t->cfg.comp_fn == NULL
+                            ? trk_prv_sse_clip_c(site, r, pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c)
+                            : trk_prv_cost_sse(&t->cfg, site, r, t->cells[base + o], pairs, np,
+                                               kc.missing_c, kc.floor_c, kc.clip2_c);
+            float mse = sse * kc.to_mse;
             if (t->cfg.gate_mse_db2 > 0.0f && mse > t->cfg.gate_mse_db2) {
                 continue;
             }

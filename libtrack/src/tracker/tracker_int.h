@@ -141,8 +141,6 @@ void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
 /* Puts the touched cells of a step back to +inf. */
 void trk_prv_scratch_release(trk_scratch_t *s, uint32_t n_touched);
 
-#include "sse_simd.h"
-
 /* Squared difference of one pair at a radio map row. */
 static inline float trk_prv_sq(const int16_t *row, const trk_prv_pair_t *p, float missing_c)
 {
@@ -171,6 +169,8 @@ static inline float trk_prv_sq_clip(const int16_t *row, const trk_prv_pair_t *p,
     return d2 < clip2 ? d2 : clip2;
 }
 
+#include "sse_simd.h"
+
 /* Sum of truncated squared differences at cell c, four partial sums as trk_prv_sse_c. With SSE2
  * (every x86-64) or NEON (aarch64) the four partial sums are the four lanes of one vector:
  * lane j adds pairs j, j + 4, j + 8, ... in the same order as the scalar s_j, with the same
@@ -183,6 +183,11 @@ static inline float trk_prv_sse_clip_c(const trk_site_t *site, uint32_t c, const
     const int16_t *row = site->rss + (size_t)c * site->n_aps;
     float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
     uint32_t i = 0;
+#if TRK_PRV_AVX2
+    if (c + 1u < site->n_cells && __builtin_cpu_supports("avx2")) {
+        return trk_prv_sse_avx2(row, p, n, missing_c, floor_c, clip2);
+    }
+#endif
 #if TRK_PRV_SIMD
     if (n >= 4u) {
         float lane[4];
