@@ -4,8 +4,8 @@
  * partial sum s_j of trk_prv_sse_clip_c (pairs j, j + 4, ... added in order), computed with
  * the same IEEE single operations, so the sum is bit-identical with or without vectors.
  *
- * SSE2 is part of every x86-64 (AVX2 gathers are used when the CPU has them); NEON is used on
- * aarch64 only (32-bit ARMv7 NEON flushes
+ * SSE2 is part of every x86-64 (AVX2 gathers with -DTRK_AVX2 when the CPU has them); NEON is
+ * used on aarch64 only (32-bit ARMv7 NEON flushes
  * denormals, which would break bit-identity in principle, so armhf keeps the scalar loop).
  * TRK_NO_SIMD forces the scalar loop everywhere (the tests build both and compare). */
 #ifndef TRK_TRACKER_SSE_SIMD_H
@@ -16,8 +16,10 @@
 #else
 #define TRK_PRV_SIMD 0
 #endif
-/* AVX2 gathers, chosen at run time (GCC / clang on x86-64; TRK_NO_AVX2 turns them off). */
-#if TRK_PRV_SIMD && defined(__x86_64__) && defined(__GNUC__) && !defined(TRK_NO_AVX2)
+/* AVX2 gathers, chosen at run time, only with -DTRK_AVX2 (GCC / clang on x86-64): they cut
+ * the instructions per update by a third (docs/tracker.md) but were slower in wall time on the
+ * build machine (a virtualised Xeon whose gathers are microcoded), so they are not the default. */
+#if TRK_PRV_SIMD && defined(__x86_64__) && defined(__GNUC__) && defined(TRK_AVX2)
 #define TRK_PRV_AVX2 1
 #include <immintrin.h>
 #else
