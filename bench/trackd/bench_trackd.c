@@ -218,5 +218,7 @@ int main(int argc, char **argv)
     }
     bench_case("test site (72 cells, 4 APs), 4 sensniff ports", TRKD_BENCH_TEST_SITE, "crowd", runs);
     bench_case("examples/office, 1 node line", TRKD_BENCH_OFFICE, "crowd-node", runs);
+    /* issue 15 item 4: 1 h x 3 people x every AP (57) x 10 packets/s, target <= 2 s wall */
+    bench_case("examples/office, 1 h x 3 people x 57 APs, 1 node line", TRKD_BENCH_OFFICE, "hour3", runs);
     return 0;
 }

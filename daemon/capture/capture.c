@@ -258,12 +258,17 @@ static int parse_time(const char *s, int64_t *out)
     return 0;
 }
 
+/* Hex digit value + 1 (0: not a hex digit): one lookup per character instead of three range
+ * tests; a replayed capture is mostly hex (an hour of three people on 57 APs is 430 MB). */
+static const unsigned char k_hex1[256] = {
+    ['0'] = 1, ['1'] = 2, ['2'] = 3, ['3'] = 4, ['4'] = 5, ['5'] = 6, ['6'] = 7, ['7'] = 8,
+    ['8'] = 9, ['9'] = 10, ['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
+    ['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
+};
+
 static int hexval(char c)
 {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
+    return (int)k_hex1[(unsigned char)c] - 1;
 }
 
 static trk_status_t parse_record(trkd_capture_reader_t *r, trkd_capture_rec_t *rec, char *err, size_t errlen)

@@ -7,7 +7,7 @@
  *   trkd-gen-capture SITE.site SCENARIO OUT.trkcap
  * Scenarios: sensniff nrf ti node candump multi garbage (regression captures), crowd
  * (benchmark input: 100 people, 60 s, four sniffers), crowd-node (the same on one node line
- * carrying every AP of any site).
+ * carrying every AP of any site), hour3 (3 people for an hour on one node line).
  */
 #include <inttypes.h>
 #include <math.h>
@@ -224,6 +224,13 @@ static int prv_scenario(scen_t *s, const char *name)
         s->seconds = 60;
         prv_port(s, "bus", "node", 0);
         for (int i = 0; i < 100; i++)
+            s->tags[s->n_tags++] = (tag_t){(uint16_t)(0x5000 + i), i % 3, 0};
+    } else if (strcmp(name, "hour3") == 0) {
+        /* Benchmark input (issue 15): an hour of three people, one node line reporting every AP. */
+        s->notes = "3 people (tags 0x5000..0x5002) heard by every AP of the site, reported on one node line, 1 h";
+        s->seconds = 3600;
+        prv_port(s, "bus", "node", 0);
+        for (int i = 0; i < 3; i++)
             s->tags[s->n_tags++] = (tag_t){(uint16_t)(0x5000 + i), i % 3, 0};
     } else if (strcmp(name, "crowd") == 0) {
         /* Benchmark input (not a regression capture): 100 people, one tag each, 60 s. */
