@@ -310,15 +310,11 @@ static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_p
             for (j = off[c]; j < end; j++) {
                 uint32_t r = idx[j];
                 trk_prv_cell_t *p = &cell[r];
-                float dx, dy, v;
-                /* The motion term is >= 0 and float addition is monotone, so v >= cc: when cc
-                 * alone does not beat the cell's best, neither does v (exact pruning). */
-                if (!(cc < p->best)) {
-                    continue;
-                }
-                dx = cells[r].x - px;
-                dy = cells[r].y - py;
-                v = cc + (dx * dx + dy * dy) * w;
+                /* Always computed: skipping the term when cc alone does not beat the cell is
+                 * exact (the term is >= 0) and saves 8 % of the instructions, but the extra
+                 * branch mispredicts and made 0.2 m / MP 100 25 % slower (docs/tracker.md). */
+                float dx = cells[r].x - px, dy = cells[r].y - py;
+                float v = cc + (dx * dx + dy * dy) * w;
                 if (v < p->best) {
                     if (p->best == INFINITY) {
                         touched[nt++] = r;
