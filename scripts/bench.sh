@@ -8,7 +8,7 @@
 # a synthetic office of the same size if track-site is not built) and writes
 # <build>/bench/tracker/tracker_bench.csv (header documented in the file);
 # then valgrind --tool=callgrind counts the instructions per update of the default configuration
-# (1 m, MP 100, 10 APs), a number that is stable on a noisy machine.
+# (1 m, MP 100, 20 APs heard, all used), a number that is stable on a noisy machine.
 # Other benchmarks add their own block below.
 set -euo pipefail
 build=${1:?usage: bench.sh <build dir>}
@@ -48,7 +48,7 @@ if [ -x "$tb" ]; then
       "$tb" --default-only "${default_site[@]}" >/dev/null 2>"$out.log"
     ir=$(callgrind_annotate "$out" 2>/dev/null | sed -n 's/^ *\([0-9,][0-9,]*\) .*PROGRAM TOTALS.*/\1/p' | tr -d ,)
     if [ -n "$ir" ] && [ -n "$updates" ]; then
-      echo "callgrind (1 m, MP 100, 10 APs): $ir instructions in $updates updates = $((ir / updates)) instructions/update (incl. the start update)"
+      echo "callgrind (1 m, MP 100, 20 APs heard, all used): $ir instructions in $updates updates = $((ir / updates)) instructions/update (incl. the start update)"
       echo "where they go (self cost per function; inlined helpers are listed under their header):"
       callgrind_annotate "$out" 2>/dev/null | sed -n '/file:function/,$p' | sed -n '3,10p'
     else
@@ -76,7 +76,38 @@ run_bench "site compiler (examples/office)" "$build/bench/site/bench_site"
 run_bench "adapters (frames per second)" "$build/bench/adapters/bench_adapters"
 # ---- body shadowing: tables 3.1 / 3.2 shape on the synthetic body simulation, 5 seeds ----
 run_bench "body compensation (1/2/3 tags, basic vs tracker, with/without compensation)" "$build/bench/body/bench_body" 5
+# The cost ratio of the compensation by instructions (stable): 3 tags x 57 APs, per update.
+callgrind_ir() {  # toggle function, program, args...: prints the instructions counted
+  local fn=$1 out="$build/bench/callgrind.tmp"; shift
+  valgrind --tool=callgrind "--toggle-collect=$fn" --callgrind-out-file="$out" "$@" >/dev/null 2>&1 || return 1
+  callgrind_annotate "$out" 2>/dev/null | sed -n 's/^ *\([0-9,][0-9,]*\) .*PROGRAM TOTALS.*/\1/p' | tr -d ,
+  rm -f "$out"
+}
+bb="$build/bench/body/bench_body"
+if [ -x "$bb" ] && command -v valgrind >/dev/null 2>&1; then
+  none=$(callgrind_ir trk_tracker_update "$bb" --cost-only 0 || true)
+  if [ -n "$none" ]; then
+    echo "callgrind, 3 tags x 57 APs, 176 updates: none $((none / 176)) instructions/update"
+    for m in "1 o/u" "2 table" "3 table + geometry"; do
+      ir=$(callgrind_ir trk_tracker_update "$bb" --cost-only "${m%% *}" || true)
+      [ -n "$ir" ] && echo "  ${m#* }: $((ir / 176)) instructions/update = $(awk -v a="$ir" -v b="$none" 'BEGIN { printf "%.1f", a / b }') x the no-hook cost"
+    done
+  fi
+fi
 # ---- trackd: replay throughput and peak RSS with 100 entities (trkd-gen-capture crowd) ----
 # The first run compiles the sites and generates the captures into <build>/bench/trackd/ (cached).
-run_bench "trackd replay (100 entities, virtual clock; frames/s, simulated hours per wall second, peak RSS)" \
+run_bench "trackd replay (100 entities, and 1 h x 3 people x 57 APs; virtual clock; frames/s, simulated hours per wall second, peak RSS)" \
   "$build/bench/trackd/bench_trackd" 3
+# ---- trackd end to end at scale: 10 000 people at 1 Hz, 20 APs each, in one process ----
+ts1="$build/bench/tracker/office-1.site"
+if [ -f "$ts1" ]; then
+  run_bench "trackd end to end, 10 000 people (aggregator + trackers + JSON, one thread)" \
+    "$build/bench/trackd/bench_trackd_scale" --site "$ts1"
+  sc="$build/bench/trackd/bench_trackd_scale"
+  if [ -x "$sc" ] && command -v valgrind >/dev/null 2>&1; then
+    log=$("$sc" --site "$ts1" --entities 1000 --seconds 5 --quiet 2>&1 >/dev/null)
+    upd=$(printf '%s\n' "$log" | sed -n 's/.*steady updates: \([0-9]*\).*/\1/p')
+    ir=$(callgrind_ir 'run_steady*' "$sc" --site "$ts1" --entities 1000 --seconds 5 --quiet || true)
+    [ -n "$ir" ] && [ -n "$upd" ] && echo "callgrind (1000 people, steady state): $((ir / upd)) instructions per update end to end (frame generation included)"
+  fi
+fi

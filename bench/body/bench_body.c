@@ -2,8 +2,9 @@
  * and 3 tags (all combinations of chest, back, right wrist, pooled), basic fingerprinting vs
  * the tracker, and the tracker without and with body compensation. Prints numbers only.
  * Usage: bench_body [seeds (default 5)] [noise_db (default 4)]
- *        bench_body --cost-only [0|1|2]   (only the cost per update: all models, or one of
- *                                          none / o/u / table, e.g. under callgrind) */
+ *        bench_body --cost-only [0|1|2|3]   (only the cost per update: all models, or one of
+ *                                            none / o/u / table / table with trk_body_geom_t,
+ *                                            e.g. under callgrind) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -73,7 +74,7 @@ static void rowimp(const stats_t *a, const stats_t *b)
  * 57 APs, MP 100), walking the corridor and back, with model NONE (no hook), o/u and table. */
 static void bench_cost(int only_model)
 {
-    static const char *const names[3] = {"none (no hook)", "o/u", "table"};
+    static const char *const names[4] = {"none (no hook)", "o/u", "table", "table + geometry"};
     static trk_body_table_t tab;
     static trk_meas_t ms[176];
     trk_position_t sm[TRK_TRACKER_DEFAULT_LAG + 1u];
@@ -97,7 +98,10 @@ static void bench_cost(int only_model)
     (void)trk_body_table_normalize(&tab, 6.0f);
     printf("\nCost: 3 tags x all 57 APs (v2 default), 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
            (unsigned)n);
-    for (model = 0; model < 3; model++) {
+    const trk_body_geom_t *geom = NULL;
+    void *geom_buf = NULL;
+    size_t geom_sz = 0;
+    for (model = 0; model < 4; model++) {
         trk_tracker_cfg_t cfg;
         if (only_model >= 0 && (uint32_t)only_model != model) continue;
         trk_body_t body;
@@ -108,12 +112,25 @@ static void bench_cost(int only_model)
         clock_t c0;
         double us;
         trk_body_init(&body);
-        body.model = model;
+        body.model = model < 3 ? model : TRK_BODY_MODEL_TABLE;
         for (b = 0; b < 3; b++) {
             static const uint32_t mounts[3] = {TRK_MOUNT_CHEST, TRK_MOUNT_BACK, TRK_MOUNT_RIGHT_WRIST};
             uint32_t idx;
             (void)trk_body_add_tag(&body, 101 + b, mounts[b], &idx);
             body.tags[idx].table = &tab;
+        }
+        if (model == 3) {
+            /* the mounts' two heights (chest = back, wrist), shared by all entities of a site */
+            float h[2];
+            h[0] = body.tags[0].height_m;
+            h[1] = body.tags[2].height_m;
+            if (geom_buf == NULL && trk_body_geom_size(&office.site, 2, &geom_sz) == TRK_OK) {
+                geom_buf = malloc(geom_sz);
+                if (geom_buf == NULL || trk_body_geom_init(geom_buf, geom_sz, &office.site, h, 2, &geom) != TRK_OK) {
+                    geom = NULL;
+                }
+            }
+            body.geom = geom;
         }
         trk_tracker_cfg_default(&cfg);
         (void)trk_body_install(&body, &cfg);
@@ -142,10 +159,13 @@ static void bench_cost(int only_model)
             trk_body_observe(&body, &out);
         }
         us = (double)(clock() - c0) / CLOCKS_PER_SEC * 1e6 / n;
-        printf("  %-16s %8.0f us/update\n", names[model], us);
+        printf("  %-16s %8.0f us/update", names[model], us);
+        if (model == 3) printf("  (geometry: %.2f MB, shared by every entity on the site)", (double)geom_sz / 1e6);
+        printf("\n");
         free(tb);
         free(sb);
     }
+    free(geom_buf);
     synth_free(&office);
 }
 

@@ -4,6 +4,8 @@
  * this program points at /dev/null.
  *
  *   bench_trackd_scale --site FILE [--entities N] [--seconds S] [--aps A] [--quiet]
+ *   valgrind --tool=callgrind --toggle-collect=run_steady bench_trackd_scale ...  (instructions
+ *   of the steady state: divide by the "steady updates" printed)
  *
  * Defaults: 10 000 entities, 20 simulated seconds, 20 APs hearing each packet. Every entity
  * wears one tag sending one packet a second; it random-walks over the site's reach relation
@@ -145,6 +147,18 @@ static uint64_t run_second(trkd_app_t *app, gen_t *g, person_t *ps, uint32_t n, 
     return frames;
 }
 
+/* Seconds 1 .. secs-1 and the last windows' close: the steady state (callgrind
+ * --toggle-collect=run_steady counts exactly this). Not inlined, so the toggle finds it. */
+__attribute__((noinline)) static uint64_t run_steady(trkd_app_t *app, gen_t *g, person_t *ps, uint32_t n,
+                                                     uint32_t secs, int64_t grace_us)
+{
+    uint64_t frames = 0;
+    for (uint32_t s = 1; s < secs; s++)
+        frames += run_second(app, g, ps, n, 1000000 + (int64_t)s * 1000000);
+    trkd_app_advance(app, 1000000 + (int64_t)secs * 1000000 + grace_us + 1);
+    return frames;
+}
+
 int main(int argc, char **argv)
 {
     const char *site = NULL;
@@ -214,9 +228,7 @@ int main(int argc, char **argv)
     trkd_app_advance(&app, 2000000 + (int64_t)(cfg.grace_s * 1e6) + 1);
     c1 = cpu_s();
     upd0 = app.track.updates;
-    for (uint32_t s = 1; s < secs; s++)
-        frames += run_second(&app, &g, ps, n, 1000000 + (int64_t)s * 1000000);
-    trkd_app_advance(&app, 1000000 + (int64_t)secs * 1000000 + (int64_t)(cfg.grace_s * 1e6) + 1);
+    frames += run_steady(&app, &g, ps, n, secs, (int64_t)(cfg.grace_s * 1e6));
     c2 = cpu_s();
     clock_gettime(CLOCK_MONOTONIC, &ts);
     rss1 = rss_kb();
@@ -239,8 +251,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "  first second (robust starts): %.2f CPU s\n", c1 - c0);
         fprintf(stderr, "  steady state: %.3f CPU s per simulated second = %.0f %% of one core at real time "
                 "(frame generation, %.3f s/s, subtracted)\n", per_s, 100.0 * per_s, gen_cpu / (secs - 1));
-        fprintf(stderr, "  %.0f updates/s of CPU, %.1f us per update end to end (aggregation + tracker + JSON)\n",
-                per_s > 0 ? (double)upd / steady : 0.0, upd ? 1e6 * steady / (double)upd : 0.0);
+        fprintf(stderr, "  %.0f updates/s of CPU, %.1f us per update end to end (aggregation + tracker + JSON); "
+                "steady updates: %" PRIu64 "\n", per_s > 0 ? (double)upd / steady : 0.0,
+                upd ? 1e6 * steady / (double)upd : 0.0, upd);
         fprintf(stderr, "  memory: RSS +%.1f MiB = %.1f KiB per entity (registry entity %zu B, tracker %zu B, "
                 "site and scratch shared)\n", (rss1 - rss0) / 1024.0, (double)(rss1 - rss0) / n,
                 sizeof(trkd_entity_t), app.track.tracker_size);

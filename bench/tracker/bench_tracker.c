@@ -2,14 +2,16 @@
  * compiled site files (the example office at 0.2/0.5/1/2 m, made by scripts/bench.sh with
  * track-site), or, without --site, on a synthetic office of the same size built here.
  *
- *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--heard N] [--repeat R] [--laps N]
+ *   bench_tracker [--site FILE]... [--csv FILE] [--default-only] [--count] [--mp N] [--heard N] [--repeat R] [--laps N]
  *
  * Times are the fastest of R replays of the same track per update (default 3), which keeps
  * other processes' preemptions out of the numbers on a shared machine.
  *
  * Measurements come from the site's own radio model at the true (continuous) position
  * (trk_site_model_rss), so every grid sees the same signals. --default-only runs only MP 100
- * on the 1 m site (what scripts/bench.sh runs under callgrind). Prints numbers only. */
+ * on the 1 m site (what scripts/bench.sh runs under callgrind); --count runs every selected
+ * configuration once, untimed and without the baseline (for callgrind on the other sizes).
+ * Prints numbers only. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -247,7 +249,7 @@ int main(int argc, char **argv)
     static const float grids[] = {0.2f, 0.5f, 1.0f, 2.0f};
     static const uint32_t mps[] = {10, 100, 1000};
     const char *csv_path = NULL, *sites[8];
-    int default_only = 0, laps = 2, a, n_sites = 0, n_runs, ri;
+    int default_only = 0, count_only = 0, laps = 2, a, n_sites = 0, n_runs, ri;
     long only_mp = 0;
     int repeat = 3;
     FILE *csv = NULL;
@@ -262,6 +264,8 @@ int main(int argc, char **argv)
             sites[n_sites++] = argv[++a];
         } else if (strcmp(argv[a], "--default-only") == 0) {
             default_only = 1;
+        } else if (strcmp(argv[a], "--count") == 0) {
+            count_only = 1;
         } else if (strcmp(argv[a], "--repeat") == 0 && a + 1 < argc) {
             repeat = atoi(argv[++a]);
             if (repeat < 1) repeat = 1;
@@ -273,7 +277,7 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[a], "--laps") == 0 && a + 1 < argc) {
             laps = atoi(argv[++a]);
         } else {
-            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--mp N] [--heard N] [--repeat R] [--laps N]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--count] [--mp N] [--heard N] [--repeat R] [--laps N]\n", argv[0]);
             return 2;
         }
     }
@@ -308,7 +312,7 @@ int main(int argc, char **argv)
         fprintf(csv, "site,grid_m,mp,n_cells,reach_avg,updates,us_mean,us_median,us_max,us_start,tracker_bytes,scratch_bytes,"
                      "err_rt_m,err_smoothed_m,err_basic_m\n");
     }
-    if (!default_only) {
+    if (!default_only && !count_only) {
         printf("tracker benchmark: %s, %zu updates, %d APs heard, all used (v2 default), L = 9\n",
                n_sites > 0 ? "examples/office (compiled site files)" : "synthetic office 90 x 17 m, 57 APs",
                n, g_heard);
@@ -343,12 +347,13 @@ int main(int argc, char **argv)
             if (default_only && mps[mi] != 100) continue;
             if (only_mp > 0 && mps[mi] != (uint32_t)only_mp) continue;
             memset(&r, 0, sizeof(r));
-            if (run(site, walk, ms, n, mps[mi], !default_only, repeat, &r) != 0) {
+            if (run(site, walk, ms, n, mps[mi], !default_only && !count_only, repeat, &r) != 0) {
                 fprintf(stderr, "run failed\n");
                 return 1;
             }
-            if (default_only) {
-                printf("default run (%s, 1 m, MP 100, %d APs heard): %zu updates; err rt %.3f sm %.3f\n", name, g_heard,
+            if (default_only || count_only) {
+                printf("%s run (%s, %.1f m, MP %u, %d APs heard): %zu updates; err rt %.3f sm %.3f\n",
+                       default_only ? "default" : "count", name, site->cell_size_m, (unsigned)mps[mi], g_heard,
                        r.updates, r.err_rt, r.err_sm);
                 continue;
             }

@@ -345,6 +345,31 @@ trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db
                 return st;
         }
     }
+    if (model == TRK_BODY_MODEL_TABLE && tr->site && !tr->geom_buf) {
+        /* The angles of every (cell, AP) for the mounts' heights, once for all entities: the
+         * table compensation then costs a table lookup per (cell, tag, AP), bit-identical to
+         * computing the angles each time (docs/body.md). Without memory it is computed. */
+        float h[TRK_BODY_GEOM_MAX_HEIGHTS];
+        uint32_t nh = 0;
+        size_t sz;
+        for (uint32_t mt = 0; mt < TRK_MOUNT_COUNT; mt++) {
+            float hm = 0.0f;
+            uint32_t j = 0;
+            (void)trk_body_mount_defaults(mt, NULL, &hm, NULL);
+            while (j < nh && h[j] != hm)
+                j++;
+            if (j == nh && nh < TRK_BODY_GEOM_MAX_HEIGHTS)
+                h[nh++] = hm;
+        }
+        if (nh > 0 && trk_body_geom_size(tr->site, nh, &sz) == TRK_OK) {
+            tr->geom_buf = malloc(sz);
+            if (tr->geom_buf && trk_body_geom_init(tr->geom_buf, sz, tr->site, h, nh, &tr->geom) != TRK_OK) {
+                free(tr->geom_buf);
+                tr->geom_buf = NULL;
+                tr->geom = NULL;
+            }
+        }
+    }
     return TRK_OK;
 }
 
@@ -366,6 +391,7 @@ static void prv_body_setup(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *
         if (tr->tables)
             pe->body.tags[idx].table = &tr->tables[mt];
     }
+    pe->body.geom = tr->geom;
     if (trk_body_install(&pe->body, cfg) != TRK_OK) {
         trkd_log(TRKD_LOG_WARN, "%s: body compensation settings rejected; tracking without", e->name);
         cfg->comp_fn = NULL;
@@ -509,6 +535,9 @@ void trkd_track_free(trkd_track_t *tr)
     free(tr->sm);
     free(tr->tables);
     tr->tables = NULL;
+    free(tr->geom_buf);
+    tr->geom_buf = NULL;
+    tr->geom = NULL;
     tr->site_buf = NULL;
     tr->scratch_buf = NULL;
     tr->sm = NULL;

@@ -39,6 +39,8 @@ typedef struct trkd_track {
     uint32_t body_model;      /**< trk_body_model_t for every entity */
     float body_comp_db;
     trk_body_table_t *tables; /**< [TRK_MOUNT_COUNT] parametric default tables (model table) */
+    void *geom_buf;           /**< memory of geom */
+    const trk_body_geom_t *geom; /**< angles of every (cell, AP) for the mounts' heights (model table), or NULL */
     uint64_t updates, created, dropped, errors;
     uint64_t implausible;     /**< readings the trackers dropped as implausible (rss_min/rss_max) */
     uint64_t clipped;         /**< pairs whose difference at the best cell exceeded rss_clip */

@@ -201,6 +201,7 @@ typedef struct trk_body {{
     float heading; uint32_t n_updates; uint32_t n_unknown_tags;
     uint32_t reports[{MAX_TAGS}]; uint32_t last_seen[{MAX_TAGS}]; int16_t slot_tag[{MAX_TAGS}];
     float n_cos[{MAX_TAGS}]; float n_sin[{MAX_TAGS}];
+    const void *geom;
 }} trk_body_t;
 void trk_body_init(trk_body_t *b);
 const char *trk_body_mount_name(uint32_t mount);

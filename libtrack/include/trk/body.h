@@ -94,6 +94,10 @@ typedef struct trk_body_csv_err {
     char msg[96];   /**< NUL-terminated message, without the file name (callers prefix "file:line: ") */
 } trk_body_csv_err_t;
 
+/** Precomputed geometry of one site for the direction-table model (trk_body_geom_init()):
+ *  read-only after init, shared by every entity on the site. Opaque. */
+typedef struct trk_body_geom trk_body_geom_t;
+
 /** One tag worn by the entity. Filled by trk_body_add_tag(); fields may be changed after. */
 typedef struct trk_body_tag {
     uint64_t tag_id;                 /**< wire id, all 64 bits (trk_meas_tag_t::tag_id) */
@@ -125,6 +129,8 @@ typedef struct trk_body {
     int16_t slot_tag[TRK_MAX_TAGS];   /**< measurement slot -> configured tag index, or -1 */
     float n_cos[TRK_MAX_TAGS];        /**< per configured tag: cos of its normal's direction (heading + normal) */
     float n_sin[TRK_MAX_TAGS];        /**< ... and its sin; refreshed by prepare, observe and set_heading */
+    /* ---- setting (last, so the fields above keep their offsets) ---- */
+    const trk_body_geom_t *geom;      /**< optional geometry of the site (trk_body_geom_init()); NULL (default): angles computed per call */
 } trk_body_t;
 
 /** Sets @p b to an entity with no tags, model NONE and the defaults above. @p b must not be NULL. */
@@ -229,6 +235,36 @@ uint32_t trk_body_tag_flags(const trk_body_t *b, uint32_t index);
  */
 float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
                     uint32_t tag, uint32_t ap);
+
+/**
+ * @brief Bytes trk_body_geom_init() needs: 4 x n_cells x n_aps x (1 + @p n_heights) plus a
+ * header (the example office at 1 m with the two default mount heights: 0.98 MB).
+ * @param site the site
+ * @param n_heights distinct tag heights, 1..TRK_BODY_GEOM_MAX_HEIGHTS
+ * @param bytes receives the size
+ * @return TRK_OK; TRK_E_ARG for NULL or a bad @p n_heights; TRK_E_RANGE if the size does not
+ *         fit a size_t.
+ */
+trk_status_t trk_body_geom_size(const trk_site_t *site, uint32_t n_heights, size_t *bytes);
+
+/**
+ * @brief Precomputes, for the direction-table model, the azimuth of every AP seen from every
+ * cell and the elevation for each tag height: exactly the values trk_body_comp() computes per
+ * call otherwise (same expressions, so the compensation is bit-identical), leaving it the
+ * table lookup. Set trk_body_t::geom to the result; tags whose height_m is none of
+ * @p heights_m (compared exactly), and sites other than @p site, fall back to the per-call
+ * computation. The site's cells and APs must not change while the geometry is in use.
+ * @param buf caller memory, TRK_ALIGN-aligned, at least trk_body_geom_size() bytes
+ * @param len bytes at @p buf
+ * @param site the site the trackers run on
+ * @param heights_m tag heights above the floor [m], finite, @p n_heights of them
+ * @param n_heights 1..TRK_BODY_GEOM_MAX_HEIGHTS
+ * @param out receives the geometry (inside @p buf)
+ * @return TRK_OK; TRK_E_ARG for NULL, misaligned @p buf, a bad count or height;
+ *         TRK_E_NOMEM if @p len is too small; TRK_E_RANGE as trk_body_geom_size().
+ */
+trk_status_t trk_body_geom_init(void *buf, size_t len, const trk_site_t *site, const float *heights_m,
+                                uint32_t n_heights, const trk_body_geom_t **out);
 
 /**
  * @brief Eq. 3.8: +comp_db/2 when the AP is in front of the tag (-90 < az <= 90 deg),

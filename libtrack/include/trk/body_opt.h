@@ -27,7 +27,14 @@
 #ifndef TRK_BODY_DEFAULT_NEVER_AFTER
 #define TRK_BODY_DEFAULT_NEVER_AFTER 10u
 #endif
+/** Most tag heights one trk_body_geom_t holds (the mounts' defaults need two). */
+#ifndef TRK_BODY_GEOM_MAX_HEIGHTS
+#define TRK_BODY_GEOM_MAX_HEIGHTS 8
+#endif
 
+#if TRK_BODY_GEOM_MAX_HEIGHTS < 1 || TRK_BODY_GEOM_MAX_HEIGHTS > 64
+#error "TRK_BODY_GEOM_MAX_HEIGHTS must be in 1..64"
+#endif
 #if TRK_BODY_TABLE_MAX_AZ < 4 || TRK_BODY_TABLE_MAX_AZ > 3600
 #error "TRK_BODY_TABLE_MAX_AZ must be in 4..3600"
 #endif

@@ -3,6 +3,7 @@
 #define TRK_BODY_INT_H
 
 #include <math.h>
+#include "trk/body.h"
 
 #define TRK_PRV_PI 3.14159265358979323846
 #define TRK_PRV_DEG ((float)(TRK_PRV_PI / 180.0))
@@ -27,5 +28,15 @@ static inline float trk_prv_wrap_pi(float a)
     }
     return a;
 }
+
+/* The precomputed geometry (geom.c). */
+struct trk_body_geom {
+    const trk_cell_t *cells;  /* the site it was built for: its cells and APs arrays */
+    const trk_ap_t *aps;
+    uint32_t n_cells, n_aps, n_heights, reserved;
+    float height_m[TRK_BODY_GEOM_MAX_HEIGHTS];
+    const float *az;          /* [cell * n_aps + ap] atan2f(dy, dx); NaN where dx == dy == 0 */
+    const float *el;          /* [h][cell * n_aps + ap] elevation for height_m[h] */
+};
 
 #endif /* TRK_BODY_INT_H */
