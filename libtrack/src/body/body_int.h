@@ -39,4 +39,9 @@ struct trk_body_geom {
     const float *el;          /* [h][cell * n_aps + ap] elevation for height_m[h] */
 };
 
+/* The table model's term of trk_body_comp(): c + C_b(az, el), c alone when the angles are
+ * undefined; the angles from b->geom where it covers the site and height (geom.c). */
+float trk_prv_body_table(const trk_body_t *b, const trk_body_tag_t *t, const trk_site_t *site,
+                         uint32_t cell, uint32_t ap, float c);
+
 #endif /* TRK_BODY_INT_H */

@@ -47,37 +47,12 @@ float trk_body_orientation_error_deg(float est_deg, float exact_deg)
     return d > 180.0f ? 360.0f - d : d;
 }
 
-/* trk_body_angles() from the precomputed geometry: 1 with *az_rad and *el_rad set to exactly
- * what it would compute, 0 when the geometry does not cover this site or height (the caller
- * computes them then; a non-finite normal makes both paths leave the term out). */
-static int prv_geom_angles(const trk_body_geom_t *g, const trk_site_t *site, uint32_t cell,
-                           uint32_t ap, float normal_rad, float height_m, float *az_rad, float *el_rad)
-{
-    size_t i;
-    uint32_t h;
-    float a;
-    if (g->cells != site->cells || g->aps != site->aps || g->n_cells != site->n_cells ||
-        g->n_aps != site->n_aps || !isfinite(normal_rad)) {
-        return 0;
-    }
-    for (h = 0; h < g->n_heights && g->height_m[h] != height_m; h++) {
-    }
-    if (h == g->n_heights) {
-        return 0;
-    }
-    i = (size_t)cell * g->n_aps + ap;
-    a = g->az[i];
-    *az_rad = isnan(a) ? 0.0f : trk_prv_wrap_pi(a - normal_rad);
-    *el_rad = g->el[(size_t)h * g->n_cells * g->n_aps + i];
-    return 1;
-}
-
 float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
                     uint32_t tag, uint32_t ap)
 {
     const trk_body_t *b = (const trk_body_t *)user;
     const trk_body_tag_t *t;
-    float c, az, el;
+    float c;
     int k;
     (void)prev_cell;
     if (b == NULL || tag >= TRK_MAX_TAGS) {
@@ -103,13 +78,6 @@ float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t 
         int front = ca > 0.0f || (ca == 0.0f && sa >= 0.0f);
         return c + (front ? 0.5f * b->comp_db : -0.5f * b->comp_db);
     }
-    if (b->geom != NULL && prv_geom_angles(b->geom, site, cell, ap, b->heading + t->normal_deg * TRK_PRV_DEG,
-                                           t->height_m, &az, &el)) {
-        return c + trk_body_table_eval(t->table, az, el);
-    }
-    if (trk_body_angles(site, cell, ap, b->heading + t->normal_deg * TRK_PRV_DEG, t->height_m,
-                        &az, &el) != TRK_OK) {
-        return c;
-    }
-    return c + trk_body_table_eval(t->table, az, el);
+    /* in geom.c: inlined here it made every call of this hook 12 instructions dearer */
+    return trk_prv_body_table(b, t, site, cell, ap, c);
 }
