@@ -5,9 +5,9 @@
  * the same IEEE single operations, so the sum is bit-identical with or without vectors.
  *
  * SSE2 is part of every x86-64 (AVX2 gathers with -DTRK_AVX2 when the CPU has them); NEON is
- * used on aarch64 only (32-bit ARMv7 NEON flushes
- * denormals, which would break bit-identity in principle, so armhf keeps the scalar loop).
- * TRK_NO_SIMD forces the scalar loop everywhere (the tests build both and compare). */
+ * used on aarch64 only (32-bit ARMv7 NEON flushes denormals, which would break bit-identity
+ * in principle, so armhf keeps the scalar loop). TRK_NO_SIMD forces the scalar loop
+ * everywhere; tests/tracker/test_sse_simd.c compares the vector sum with the scalar loop. */
 #ifndef TRK_TRACKER_SSE_SIMD_H
 #define TRK_TRACKER_SSE_SIMD_H
 
@@ -16,9 +16,9 @@
 #else
 #define TRK_PRV_SIMD 0
 #endif
-/* AVX2 gathers, chosen at run time, only with -DTRK_AVX2 (GCC / clang on x86-64): they cut
- * the instructions per update by a third (docs/tracker.md) but were slower in wall time on the
- * build machine (a virtualised Xeon whose gathers are microcoded), so they are not the default. */
+/* AVX2 gathers, chosen at run time, only with -DTRK_AVX2 (GCC / clang on x86-64): 9 % fewer
+ * instructions per update but 6 % slower in wall time on the build machine (a virtualised
+ * Xeon; docs/tracker.md), so they are not the default. */
 #if TRK_PRV_SIMD && defined(__x86_64__) && defined(__GNUC__) && defined(TRK_AVX2)
 #define TRK_PRV_AVX2 1
 #include <immintrin.h>
@@ -49,8 +49,8 @@ __attribute__((target("avx2"))) static inline __m128i trk_prv_lo16(__m128i g)
     return _mm_srai_epi32(_mm_slli_epi32(g, 16), 16);
 }
 
-/* The whole sum of trk_prv_sse_clip_c on CPUs with AVX2 (a runtime check; the build stays
- * plain x86-64): gathers load the map values, eight pairs a step; the eight terms go into the
+/* The whole sum of trk_prv_sse_clip_c on CPUs with AVX2 (checked by the caller at run time;
+ * the build stays plain x86-64): gathers load the map values, eight pairs a step; the eight terms go into the
  * four lanes in two steps, pairs i..i+3 first and i+4..i+7 second, then a last group of four,
  * then the scalar tail into lane 0 and (s0 + s1) + (s2 + s3): the scalar order throughout.
  * A gather reads 4 bytes at each value, so the caller uses this only where another map value
