@@ -52,7 +52,7 @@ float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t 
 {
     const trk_body_t *b = (const trk_body_t *)user;
     const trk_body_tag_t *t;
-    float c, az, el;
+    float c;
     int k;
     (void)prev_cell;
     if (b == NULL || tag >= TRK_MAX_TAGS) {
@@ -78,9 +78,6 @@ float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t 
         int front = ca > 0.0f || (ca == 0.0f && sa >= 0.0f);
         return c + (front ? 0.5f * b->comp_db : -0.5f * b->comp_db);
     }
-    if (trk_body_angles(site, cell, ap, b->heading + t->normal_deg * TRK_PRV_DEG, t->height_m,
-                        &az, &el) != TRK_OK) {
-        return c;
-    }
-    return c + trk_body_table_eval(t->table, az, el);
+    /* in geom.c: inlined here it made every call of this hook 12 instructions dearer */
+    return trk_prv_body_table(b, t, site, cell, ap, c);
 }

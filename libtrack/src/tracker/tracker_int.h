@@ -169,19 +169,43 @@ static inline float trk_prv_sq_clip(const int16_t *row, const trk_prv_pair_t *p,
     return d2 < clip2 ? d2 : clip2;
 }
 
-/* Sum of truncated squared differences at cell c, four partial sums as trk_prv_sse_c. */
+#include "sse_simd.h"
+
+/* Sum of truncated squared differences at cell c, four partial sums as trk_prv_sse_c. With SSE2
+ * (every x86-64) or NEON (aarch64) the four partial sums are the four lanes of one vector:
+ * lane j adds pairs j, j + 4, j + 8, ... in the same order as the scalar s_j, with the same
+ * IEEE single operations (convert, select, max, subtract, multiply, min, add), and the tail
+ * and the final (s0 + s1) + (s2 + s3) are scalar as before, so the result is bit-identical to
+ * the scalar loop (tests/tracker compare both); only the arithmetic is done 4 at a time. */
 static inline float trk_prv_sse_clip_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p,
                                        uint32_t n, float missing_c, float floor_c, float clip2)
 {
     const int16_t *row = site->rss + (size_t)c * site->n_aps;
     float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
     uint32_t i = 0;
+#if TRK_PRV_AVX2
+    if (c + 1u < site->n_cells && __builtin_cpu_supports("avx2")) {
+        return trk_prv_sse_avx2(row, p, n, missing_c, floor_c, clip2);
+    }
+#endif
+#if TRK_PRV_SIMD
+    if (n >= 4u) {
+        float lane[4];
+        trk_prv_sse4(row, p, n & ~3u, missing_c, floor_c, clip2, lane);
+        s0 = lane[0];
+        s1 = lane[1];
+        s2 = lane[2];
+        s3 = lane[3];
+        i = n & ~3u;
+    }
+#else
     for (; i + 4u <= n; i += 4u) {
         s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
         s1 += trk_prv_sq_clip(row, &p[i + 1u], missing_c, floor_c, clip2);
         s2 += trk_prv_sq_clip(row, &p[i + 2u], missing_c, floor_c, clip2);
         s3 += trk_prv_sq_clip(row, &p[i + 3u], missing_c, floor_c, clip2);
     }
+#endif
     for (; i < n; i++) {
         s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
     }
