@@ -71,7 +71,7 @@ typedef struct trkd_calib_cfg {
     char state_dir[TRKD_PATH_MAX];/**< state directory (tag offsets), "" = not persisted */
     double warn_db;               /**< warn when a tag's offset exceeds this [dB] */
     unsigned warn_windows;        /**< ... after this many windows */
-    unsigned refine_every;        /**< joint: after 30 windows, refine every this many windows */
+    unsigned refine_every;        /**< joint: after 30 windows, refine every this many windows (60) */
     double save_every_s;          /**< state written at most this often [s] */
     double sensitivity_dbm;       /**< the receivers' sensitivity in raw readings [dBm], -1000 = unknown */
     unsigned strongest;           /**< readings per window the estimate uses, 0 = all */
