@@ -152,7 +152,9 @@ def write(out: Path, work: Path, quick: bool, tracker: Dict[str, str], command: 
              "Maps: (a) `survey`: track-site's survey model over survey_calib.csv (calib1-4: "
              "per-anchor log-distance fit + IDW residuals); (b) model only: the product's "
              "default multi_wall model (tx 0 dBm, PL0 40.05 dB, gamma 2, every wall face "
-             "layered_drywall 2 dB) on the plan; (c) (b) + `track-learn calib` (the tag's "
+             "layered_drywall 2 dB) on the plan; trackd's per-tag joint calibration (on by "
+             "default, docs/learning.md) applies to (a) and (b) in the Viterbi rows, not to the "
+             "other methods, which see the raw windows; (c) (b) + `track-learn calib` (the tag's "
              "shift, applied as the tag's `offset` in trackd and to the windows of the other "
              "methods) + `track-learn learn` (per-zone, per-anchor offsets) on the calibration "
              "drives' RSS without positions.", "",
