@@ -18,7 +18,7 @@
  *            "_N" raw DLC after 8 data bytes (CC_DLC_DELIM), CAN_ERR_FLAG ids are error
  *            frames; candump.c -x appends " R"/" T", which log2asc.c reads as a 5th token;
  *            candump -t z logs start at (0.000000).
- * The report bytes are those of docs/can-reports.md and reference/protocols.md. */
+ * The report bytes are those of docs/can-reports.md and docs/adapters.md. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -7,7 +7,7 @@
 
 #include "trka/frame.h"
 
-/* The FCS check vector of reference/protocols.md: MPDU + FCS D3 7F. */
+/* The IEEE 802.15.4 FCS (CRC-16/KERMIT) check vector: MPDU + FCS D3 7F. */
 static const uint8_t k_ref_mpdu[] = {0x41, 0x88, 0x5D, 0x34, 0x12, 0xFF, 0xFF,
                                      0x01, 0x00, 0x68, 0x69, 0xD3, 0x7F};
 

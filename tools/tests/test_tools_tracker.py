@@ -207,7 +207,7 @@ BODY_TAG = 0x10
 
 def _shadowed_walk(rmap, a_max_db: float, noise_db: float, seed: int):
     """A chest tag walking WALK four times: the map RSS minus the parametric body loss of
-    reference/models.md (the AP behind the walker loses up to a_max_db), plus noise."""
+    docs/body.md (the AP behind the walker loses up to a_max_db), plus noise."""
     rng = np.random.default_rng(seed)
     pts = WALK * 4
     truth, ms = [], []

@@ -14,7 +14,7 @@ its own effects, all seeded and deterministic (numpy default_rng, one child stre
   centimetres);
 * optionally several receiver modules per AP, each with its own offset, fading, noise and
   loss, reporting the same packet (same seq) a millisecond apart;
-* body shadowing per tag from its mount and the person's heading (reference/models.md
+* body shadowing per tag from its mount and the person's heading (docs/body.md
   parametric model: A(phi) = A_max ((1 - cos phi) / 2)^k, times cos^m of the elevation);
 * temporal noise per packet (Gaussian), radio quantisation, clipping at the top of the
   radio's range, sensitivity (packets below it are not heard) and random packet loss.

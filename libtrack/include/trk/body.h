@@ -139,7 +139,7 @@ void trk_body_init(trk_body_t *b);
 /**
  * @brief Defaults of a mount: normal angle, height and the parametric amplitude A_max.
  * Chest 0 deg/1.3 m/12 dB, back 180/1.3/12, right wrist -90/1.0/6, left wrist 90/1.0/6,
- * hand 0/1.1/8, custom 0/1.2/8 (reference/models.md; heights and custom are estimates).
+ * hand 0/1.1/8, custom 0/1.2/8 (docs/body.md; heights and custom are estimates).
  * @param mount      a trk_body_mount_t
  * @param normal_deg receives the normal angle (may be NULL)
  * @param height_m   receives the height (may be NULL)
@@ -313,7 +313,7 @@ trk_status_t trk_body_table_check(const trk_body_table_t *t);
 float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad);
 
 /**
- * @brief The parametric default (reference/models.md, an estimate, not a measurement):
+ * @brief The parametric default (docs/body.md, an estimate, not a measurement):
  * gain = -a_max_db * ((1 - cos az) / 2)^k * cos(el)^m, i.e. no loss towards the tag's
  * normal, a_max_db straight behind, less shadowing towards steep elevations. Not normalised
  * (call trk_body_table_normalize()).

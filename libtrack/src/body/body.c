@@ -12,7 +12,7 @@ typedef struct prv_mount {
     float a_max_db;
 } prv_mount_t;
 
-/* Indexed by trk_body_mount_t. Normals follow trk-sim's mounts; A_max from reference/models.md. */
+/* Indexed by trk_body_mount_t. Normals follow trk-sim's mounts; A_max: the parametric default of docs/body.md (an estimate). */
 static const prv_mount_t k_mounts[TRK_MOUNT_COUNT] = {
     {"chest", 0.0f, 1.3f, 12.0f},
     {"back", 180.0f, 1.3f, 12.0f},

@@ -5,7 +5,7 @@
  * vertex of the lower convex hull of their (length, additive) pairs, and every such vertex
  * minimises additive + lambda * length for some lambda >= 0. A Dijkstra per lambda (the sweep
  * of trk__dp_lambda()) therefore finds the true minimum up to the sweep's resolution, which a
- * single Dijkstra on loss cannot (reference/models.md). The search state is (node,
+ * single Dijkstra on loss cannot (docs/site.md). The search state is (node,
  * predecessor) so the interaction loss of every turn is exact. */
 #include <math.h>
 #include <string.h>

@@ -4,7 +4,7 @@
 #include "trk/plan.h"
 
 static const trk_material_t k_materials[] = {
-    /* Sources: reference/models.md (WHIPP-style defaults, ITU-R P.2040 slab losses).
+    /* Sources: WHIPP-style public defaults and ITU-R P.2040 slab losses (docs/site.md).
      * EST marks estimates; every value can be overridden in the site JSON. */
     {"air", 0.0f},               /* open doorway */
     {"plasterboard", 1.2f},      /* 1.25 cm, ITU-R P.2040 */
