@@ -96,6 +96,17 @@ check run2-no-warning 0 "$(grep -c 'warning: calibration: tag' "$out/joint.log")
 # its cost per update is far below the uncalibrated start's (mode none, run 4).
 cp "$out/joint.jsonl" "$out/restored.jsonl"
 
+# 2b. 64-bit tag addresses: two tags that differ only in the high half of their EUI-64 keep
+# two offsets through a restart (the state file holds the full address, trka/tag.h's form).
+{ sed -n '1,2p' "$out/saved.state"; grep '^tag 0x1001 ' "$out/saved.state"
+  printf 'tag 0x00124b0000000007 6.00 0.50 100\ntag 0x00158d0000000007 -4.00 0.50 100\n'; } > "$out/state/tagcal.state"
+run joint
+check run2b-rc 0 $?
+check run2b-restored 1 "$(grep -c 'calibration: 3 tag offsets restored from' "$out/joint.log")"
+check run2b-high-a ok "$(near "$(awk '$1 == "tag" && $2 == "0x00124b0000000007" { print $3 }' "$out/state/tagcal.state")" 6 0.01)"
+check run2b-high-b ok "$(near "$(awk '$1 == "tag" && $2 == "0x00158d0000000007" { print $3 }' "$out/state/tagcal.state")" -4 0.01)"
+cp "$out/saved.state" "$out/state/tagcal.state"
+
 # 3. corrupt state
 printf 'trk-tagcal 1\nmap 0x%s\ntag 0x1001 sixteen 0.2 10\n' "$(sed -n 's/^map 0x//p' "$out/saved.state")" > "$out/state/tagcal.state"
 msg=$($emu "$T" -c "$out/joint.yaml" --check-config 2>&1 > /dev/null)
