@@ -8,7 +8,7 @@
 # a synthetic office of the same size if track-site is not built) and writes
 # <build>/bench/tracker/tracker_bench.csv (header documented in the file);
 # then valgrind --tool=callgrind counts the instructions per update of the default configuration
-# (1 m, MP 100, 20 APs heard, all used), a number that is stable on a noisy machine.
+# (1 m, MP 100, 20 APs heard, the default readings), a number that is stable on a noisy machine.
 # Other benchmarks add their own block below.
 set -euo pipefail
 build=${1:?usage: bench.sh <build dir>}
@@ -48,7 +48,7 @@ if [ -x "$tb" ]; then
       "$tb" --default-only "${default_site[@]}" >/dev/null 2>"$out.log"
     ir=$(callgrind_annotate "$out" 2>/dev/null | sed -n 's/^ *\([0-9,][0-9,]*\) .*PROGRAM TOTALS.*/\1/p' | tr -d ,)
     if [ -n "$ir" ] && [ -n "$updates" ]; then
-      echo "callgrind (1 m, MP 100, 20 APs heard, all used): $ir instructions in $updates updates = $((ir / updates)) instructions/update (incl. the start update)"
+      echo "callgrind (1 m, MP 100, 20 APs heard, default readings): $ir instructions in $updates updates = $((ir / updates)) instructions/update (incl. the start update)"
       echo "where they go (self cost per function; inlined helpers are listed under their header):"
       callgrind_annotate "$out" 2>/dev/null | sed -n '/file:function/,$p' | sed -n '3,10p'
     else

@@ -70,7 +70,7 @@ static void rowimp(const stats_t *a, const stats_t *b)
            imp(a->p95, b->p95));
 }
 
-/* CPU time per update [us] of 3 tags x all 57 APs (the v2 default uses every heard AP) on the 90 x 17 m office (1 m grid,
+/* CPU time per update [us] of 3 tags hearing all 57 APs (the tracker defaults choose each tag's readings) on the 90 x 17 m office (1 m grid,
  * 57 APs, MP 100), walking the corridor and back, with model NONE (no hook), o/u and table. */
 static void bench_cost(int only_model)
 {
@@ -96,7 +96,7 @@ static void bench_cost(int only_model)
     }
     (void)trk_body_table_parametric(&tab, 12.0f, 1.5f, 1.0f, 72, 19);
     (void)trk_body_table_normalize(&tab, 6.0f);
-    printf("\nCost: 3 tags x all 57 APs (v2 default), 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
+    printf("\nCost: 3 tags hearing 57 APs (default readings), 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
            (unsigned)n);
     const trk_body_geom_t *geom = NULL;
     void *geom_buf = NULL;

@@ -205,6 +205,9 @@ int main(int argc, char **argv)
     cfg.max_unknown = n;
     cfg.timeout_s = 30.0;
     cfg.log_level = TRKD_LOG_WARN;
+    /* 10 000 people need more than the 512 MiB default ceiling (memory_max, meant for a
+     * gateway); the bench reports what they use. */
+    cfg.memory_max_mb = 8192;
     rss0 = rss_kb();
     if (trkd_app_init(&app, &cfg, 1) != TRK_OK) {
         fprintf(stderr, "bench_trackd_scale: trackd init failed\n");

@@ -26,7 +26,8 @@
 #include "synth_site.h"
 
 /* APs that hear the tag per window: 20 by default (the ~20 ceiling nodes a person hears in
- * the office; the seed reports 25 of 57), all of them used as the v2 default does. */
+ * the office; the seed reports 25 of 57), chosen by the tracker defaults (the 10 strongest and
+ * the map's 5 nearest). */
 #define HEARD_DEFAULT 20
 static int g_heard = HEARD_DEFAULT;
 #define SIGMA 4.0  /* dB of measurement noise */
@@ -313,7 +314,7 @@ int main(int argc, char **argv)
                      "err_rt_m,err_smoothed_m,err_basic_m\n");
     }
     if (!default_only && !count_only) {
-        printf("tracker benchmark: %s, %zu updates, %d APs heard, all used (v2 default), L = 9\n",
+        printf("tracker benchmark: %s, %zu updates, %d APs heard, default readings (10 strongest + 5 nearest), L = 9\n",
                n_sites > 0 ? "examples/office (compiled site files)" : "synthetic office 90 x 17 m, 57 APs",
                n, g_heard);
         printf("(us: per update after the start, fastest of %d replays; err: mean distance to the truth [m])\n", repeat);

@@ -66,6 +66,7 @@ void trkd_config_defaults(trkd_config_t *c)
     c->calib.warn_db = 10.0;
     c->calib.warn_windows = 10;
     c->calib.refine_every = 60;
+    c->calib.strongest = 10;
     c->calib.save_every_s = 60.0;
     c->calib.sensitivity_dbm = -1000.0;
     c->calib.node_fit_every_s = 60.0;
