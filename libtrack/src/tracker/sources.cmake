@@ -2,6 +2,7 @@
 list(APPEND TRK_LIB_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/meas.c
   ${CMAKE_CURRENT_LIST_DIR}/pairs.c
+  ${CMAKE_CURRENT_LIST_DIR}/readings.c
   ${CMAKE_CURRENT_LIST_DIR}/baseline.c
   ${CMAKE_CURRENT_LIST_DIR}/select.c
   ${CMAKE_CURRENT_LIST_DIR}/scratch.c

@@ -156,67 +156,6 @@ trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cf
 
 /* ---- the update ------------------------------------------------------------------------------ */
 
-/* n_nearest: per tag, the readings of the APs the map puts strongest at the track's best cell
- * (chosen without this update's readings, so no winner's curse), together with the
- * n_strongest strongest readings when that is set too. pairs come grouped by tag, strongest
- * reading first; the kept ones stay in that order. */
-static uint32_t prv_nearest(const trk_tracker_t *t, trk_prv_pair_t *pairs, uint32_t np)
-{
-    const trk_site_t *site = t->site;
-    uint32_t cell = t->cells[(size_t)t->head * t->cfg.max_paths + t->best];
-    const int16_t *row = site->rss + (size_t)cell * site->n_aps;
-    uint32_t i = 0, out = 0;
-    while (i < np) {
-        uint8_t keep[TRK_MAX_MEAS_APS];
-        uint32_t j = i, a, k;
-        while (j < np && pairs[j].tag == pairs[i].tag) {
-            j++;
-        }
-        for (a = i; a < j; a++) {
-            keep[a - i] = (a - i) < t->cfg.n_strongest;  /* bit 0: among the strongest */
-        }
-        for (k = 0; k < t->cfg.n_nearest; k++) {         /* bit 1: k-th strongest by the map */
-            uint32_t best = j;
-            for (a = i; a < j; a++) {
-                if (!(keep[a - i] & 2u) && (best == j || row[pairs[a].ap] > row[pairs[best].ap])) {
-                    best = a;
-                }
-            }
-            if (best == j) {
-                break;
-            }
-            keep[best - i] |= 2u;
-        }
-        for (a = i; a < j; a++) {
-            if (keep[a - i]) {
-                pairs[out++] = pairs[a];
-            }
-        }
-        i = j;
-    }
-    return out;
-}
-
-/* How many readings per tag the pair builder keeps by their measured strength: all when the
- * map's choice (n_nearest) follows, which needs a track; a start has none, so it takes the
- * larger of the two counts by strength. */
-static uint32_t prv_first_n(const trk_tracker_cfg_t *cfg, uint32_t started)
-{
-    if (cfg->n_nearest == 0) {
-        return cfg->n_strongest;
-    }
-    if (started) {
-        return 0;
-    }
-    return cfg->n_strongest > cfg->n_nearest ? cfg->n_strongest : cfg->n_nearest;
-}
-
-/* rss_span_db as the pair builder takes it: +inf when off. */
-static float prv_span(const trk_tracker_cfg_t *cfg)
-{
-    return cfg->rss_span_db > 0.0f ? cfg->rss_span_db : INFINITY;
-}
-
 /* The per-update constants of the cost (docs/tracker.md, "The cost"). */
 typedef struct prv_costs {
     float missing_c;  /* missing_rss_dbm [centi-dBm] */
@@ -447,11 +386,10 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     out->steps = 0;
     out->n_clipped = 0;
     out->n_paths = t->started ? t->slot_n[t->head] : 0u;
-    np = trk_prv_pairs_build(site, m, prv_first_n(&t->cfg, t->started), t->cfg.rss_min_dbm,
-                             t->cfg.rss_max_dbm, prv_span(&t->cfg), pairs, &unknown, &implausible);
-    if (t->cfg.n_nearest && t->started) {
-        np = prv_nearest(t, pairs, np);
-    }
+    np = trk_prv_readings(&t->cfg, site, m,
+                          t->started ? t->cells[(size_t)t->head * t->cfg.max_paths + t->best]
+                                     : TRK_CELL_NONE,
+                          pairs, &unknown, &implausible);
     out->n_pairs = np;
     out->n_unknown_aps = unknown;
     out->n_implausible = implausible;
@@ -590,9 +528,7 @@ trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_c
     if (st != TRK_OK) {
         return st;
     }
-    np = trk_prv_pairs_build(site, m, cfg->n_strongest, cfg->rss_min_dbm, cfg->rss_max_dbm,
-                             prv_span(cfg), pairs,
-                             &unknown, &implausible);
+    np = trk_prv_readings(cfg, site, m, TRK_CELL_NONE, pairs, &unknown, &implausible);
     if (np == 0) {
         return TRK_E_EMPTY;
     }

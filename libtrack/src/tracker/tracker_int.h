@@ -99,6 +99,12 @@ uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32
                              float rss_min, float rss_max, float span_db, trk_prv_pair_t *pairs,
                              uint32_t *n_unknown, uint32_t *n_implausible);
 
+/* The pairs an update matches: trk_prv_pairs_build() with the tracker's settings, then the
+ * n_nearest choice at best_cell (TRK_CELL_NONE: no track yet, a start's choice). */
+uint32_t trk_prv_readings(const trk_tracker_cfg_t *cfg, const trk_site_t *site, const trk_meas_t *m,
+                          uint32_t best_cell, trk_prv_pair_t *pairs, uint32_t *n_unknown,
+                          uint32_t *n_implausible);
+
 /* Basic fingerprinting over all cells; returns the best cell, its MSE [dB^2] in *mse. */
 uint32_t trk_prv_basic_cell(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n,
                             float missing_c, double *mse);
