@@ -31,7 +31,8 @@ float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uin
 
 uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
                               uint32_t cell, uint32_t prev_cell, const trk_prv_pair_t *pairs,
-                              uint32_t np, float missing_c, float floor_c, float clip2_c)
+                              uint32_t np, float missing_c, float floor_c, float clip2_c,
+                              float *sse)
 {
     trk_prv_pair_t shifted[TRK_PRV_MAX_PAIRS];
     const trk_prv_pair_t *p = pairs;
@@ -43,6 +44,10 @@ uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *si
     }
     for (i = 0; i < np; i++) {
         n += trk_prv_sq_floor(row, &p[i], missing_c, floor_c) > clip2_c;
+    }
+    if (sse != NULL) {
+        /* the kernel of trk_prv_cost_sse(), so the sum is bit for bit the same */
+        *sse = trk_prv_sse_clip_c(site, cell, p, np, missing_c, floor_c, clip2_c);
     }
     return n;
 }

@@ -340,11 +340,9 @@ static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_p
  * window, a surveyed map) then follows its readings cell by cell; a noisy one leans on the
  * motion model. A running mean over ~10 updates, so one bad window moves it little; it
  * starts from rss_sigma_db and is a plain mean until 10 updates are in. */
-static void prv_sigma_follow(trk_tracker_t *t, const trk_site_t *site, uint32_t cell,
-                             const trk_prv_pair_t *pairs, uint32_t np, const prv_costs_t *kc)
+static void prv_sigma_follow(trk_tracker_t *t, float sse, const prv_costs_t *kc)
 {
-    float mse = trk_prv_cost_sse(&t->cfg, site, cell, t->prev_cell[t->best], pairs, np,
-                                 kc->missing_c, kc->floor_c, kc->clip2_c) * kc->to_mse;
+    float mse = sse * kc->to_mse;
     float s;
     /* a plain mean over the first 10 updates, then a running mean over about 10 */
     t->n_resid += t->n_resid < 10u;
@@ -486,12 +484,15 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     t->last_k = k;
     trk_prv_publish(t, out);
 done:
-    if (t->cfg.rss_clip_sigma > 0.0f) {
-        out->n_clipped = trk_prv_cost_clipped(&t->cfg, site, out->best.cell,
-                                              t->prev_cell[t->best], pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c);
-    }
-    if (t->cfg.rss_sigma_auto) {
-        prv_sigma_follow(t, site, out->best.cell, pairs, np, &kc);
+    if (t->cfg.rss_clip_sigma > 0.0f || t->cfg.rss_sigma_auto) {
+        float sse = 0.0f;
+        uint32_t n = trk_prv_cost_clipped(&t->cfg, site, out->best.cell, t->prev_cell[t->best], pairs,
+                                          np, kc.missing_c, kc.floor_c, kc.clip2_c,
+                                          t->cfg.rss_sigma_auto ? &sse : NULL);
+        out->n_clipped = t->cfg.rss_clip_sigma > 0.0f ? n : 0u;
+        if (t->cfg.rss_sigma_auto) {
+            prv_sigma_follow(t, sse, &kc);
+        }
     }
     return TRK_OK;
 }

@@ -125,10 +125,13 @@ float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uin
                        uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np,
                        float missing_c, float floor_c, float clip2_c);
 
-/* Pairs whose squared difference at cell exceeds clip2_c (compensated like the cost). */
+/* Pairs whose squared difference at cell exceeds clip2_c (compensated like the cost), and
+ * in *sse (when not NULL) the trk_prv_cost_sse() of the same cell: one compensation pass
+ * for both statistics of the best end. */
 uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
                               uint32_t cell, uint32_t prev_cell, const trk_prv_pair_t *pairs,
-                              uint32_t np, float missing_c, float floor_c, float clip2_c);
+                              uint32_t np, float missing_c, float floor_c, float clip2_c,
+                              float *sse);
 
 /* The cell minimising trk_prv_cost_sse over the whole site, the compensation hook evaluated
  * with prev_cell == cell (ties to the lowest index): the basic fix every correction reaches. */
