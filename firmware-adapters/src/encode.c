@@ -277,20 +277,26 @@ const char *trka_csv_header(void)
     return "t,ap,tag,rssi,lqi,seq,channel";
 }
 
-/* RSS with at most 6 decimals and no trailing zeros: -60, -67.5. */
+/* RSS with at most 6 decimals and no trailing zeros: -60, -67.5. Formatted in a scratch
+ * buffer first, so that the zeros it trims need no room in out (a row fits in exactly its
+ * length). The caller keeps v within -200..100 dBm: at most 11 characters. */
 static int prv_put_rssi(uint8_t *out, size_t cap, size_t *pos, float v)
 {
     double d = (double)v * 1e6;
     int64_t m = (int64_t)(d < 0 ? d - 0.5 : d + 0.5);
-    size_t start = *pos;
-    if (trka_put_micro_(out, cap, pos, m) != 0) {
-        return -1;
+    uint8_t tmp[24];
+    size_t n = 0, i;
+    (void)trka_put_micro_(tmp, sizeof tmp, &n, m);
+    while (n > 0 && tmp[n - 1] == '0') {
+        n--;
     }
-    while (*pos > start && out[*pos - 1] == '0') {
-        (*pos)--;
+    if (n > 0 && tmp[n - 1] == '.') {
+        n--;
     }
-    if (*pos > start && out[*pos - 1] == '.') {
-        (*pos)--;
+    for (i = 0; i < n; i++) {
+        if (trka_put_char_(out, cap, pos, (char)tmp[i]) != 0) {
+            return -1;
+        }
     }
     return 0;
 }

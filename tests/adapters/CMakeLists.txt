@@ -3,6 +3,10 @@
 trk_add_cmocka_test(test_adapters_mac SOURCES test_mac.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_parsers SOURCES test_adapters.c common.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_encoders SOURCES test_encoders.c common.c LIBS trka_static)
+# Encoder contracts: every short capacity, argument and range errors, optional fields.
+trk_add_cmocka_test(test_adapters_encode_limits SOURCES test_encode_limits.c LIBS trka_static)
+# Parser driver API checks and malformed input per adapter (status, detail, counters).
+trk_add_cmocka_test(test_adapters_parser_api SOURCES test_parser_api.c common.c LIBS trka_static)
 # Each format read as its official host tool reads it (sources cited in the file).
 trk_add_cmocka_test(test_adapters_host_rules SOURCES test_host_rules.c LIBS trka_static)
 # Tag address text: every accepted form and the one canonical form (trka/tag.h).
