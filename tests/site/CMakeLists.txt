@@ -3,6 +3,8 @@ trk_add_cmocka_test(test_site_geom SOURCES test_geom.c LIBS trk_static)
 trk_add_cmocka_test(test_site_radio SOURCES test_radio.c LIBS trk_static)
 trk_add_cmocka_test(test_site_grid_reach SOURCES test_grid_reach.c LIBS trk_static)
 trk_add_cmocka_test(test_sitefile SOURCES test_sitefile.c LIBS trk_static)
+# trk_plan_check(): every inconsistency with its status and message; compiler argument errors.
+trk_add_cmocka_test(test_site_plan_check SOURCES test_plan_check.c LIBS trk_static m)
 
 # Host side (daemon/common loaders, track-site CLI): only with the daemon layer.
 if(TARGET trkd_common)
