@@ -1,0 +1,286 @@
+/* Argument and shape contracts of the body model (trk/body.h): table checks, the parametric
+ * table's parameter ranges, normalisation of flat tables, CSV numbers in every accepted
+ * form and out of range, body settings one bad field at a time, tag management limits. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "trk/body.h"
+
+static trk_body_table_t g_t;
+
+static void flat_table(trk_body_table_t *t, uint16_t n_az, uint16_t n_el)
+{
+    uint32_t j;
+    memset(t, 0, sizeof(*t));
+    t->n_az = n_az;
+    t->n_el = n_el;
+    for (j = 0; j < n_el; j++) {
+        t->el_deg[j] = -80.0f + 10.0f * (float)j;
+    }
+}
+
+static void test_table_check(void **state)
+{
+    (void)state;
+    assert_int_equal(trk_body_table_check(NULL), TRK_E_ARG);
+    flat_table(&g_t, 4, 2);
+    assert_int_equal(trk_body_table_check(&g_t), TRK_OK);
+    flat_table(&g_t, 3, 2);
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    flat_table(&g_t, TRK_BODY_TABLE_MAX_AZ + 1, 2);
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    flat_table(&g_t, 4, 0);
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    flat_table(&g_t, 4, TRK_BODY_TABLE_MAX_EL + 1);
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    flat_table(&g_t, 4, 2);
+    g_t.el_deg[1] = g_t.el_deg[0]; /* not strictly ascending */
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    flat_table(&g_t, 4, 2);
+    g_t.el_deg[0] = -91.0f;
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    g_t.el_deg[0] = NAN;
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    flat_table(&g_t, 4, 2);
+    g_t.el_deg[1] = 90.5f;
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    flat_table(&g_t, 4, 2);
+    g_t.gain_db[5] = INFINITY;
+    assert_int_equal(trk_body_table_check(&g_t), TRK_E_FORMAT);
+    /* Evaluation of no table or at no angle is 0, not an error. */
+    flat_table(&g_t, 4, 1);
+    g_t.gain_db[1] = 3.0f;
+    assert_true(trk_body_table_eval(NULL, 0.0f, 0.0f) == 0.0f);
+    assert_true(trk_body_table_eval(&g_t, NAN, 0.0f) == 0.0f);
+    assert_true(trk_body_table_eval(&g_t, 0.0f, INFINITY) == 0.0f);
+    /* One elevation row: the elevation does not matter. */
+    assert_true(fabsf(trk_body_table_eval(&g_t, 1.57079633f, 1.0f) - 3.0f) < 1e-5f);
+    g_t.n_az = 0;
+    assert_true(trk_body_table_eval(&g_t, 0.0f, 0.0f) == 0.0f);
+}
+
+static void test_parametric_and_normalize(void **state)
+{
+    (void)state;
+    assert_int_equal(trk_body_table_parametric(NULL, 10, 1.5f, 1, 8, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, -1, 1.5f, 1, 8, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, NAN, 1.5f, 1, 8, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 0.0f, 1, 8, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, INFINITY, 1, 8, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, -1, 8, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, NAN, 8, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 3, 3), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, TRK_BODY_TABLE_MAX_AZ + 1, 3),
+                     TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 8, 1), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 8, TRK_BODY_TABLE_MAX_EL + 1),
+                     TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 8, 3), TRK_OK);
+    assert_true(fabsf(g_t.gain_db[8 + 4] - (-10.0f)) < 1e-4f); /* behind, at 0 deg elevation */
+    assert_int_equal(trk_body_table_normalize(NULL, 1.0f), TRK_E_ARG);
+    assert_int_equal(trk_body_table_normalize(&g_t, -1.0f), TRK_E_ARG);
+    assert_int_equal(trk_body_table_normalize(&g_t, INFINITY), TRK_E_ARG);
+    /* Normalising without scaling leaves zero-mean rows. */
+    assert_int_equal(trk_body_table_normalize(&g_t, 0.0f), TRK_OK);
+    {
+        double sum = 0.0;
+        int i;
+        for (i = 0; i < 8; i++) {
+            sum += g_t.gain_db[8 + i];
+        }
+        assert_true(fabs(sum) < 1e-4);
+    }
+    /* A flat table stays all zeros whatever the range. */
+    flat_table(&g_t, 4, 2);
+    g_t.gain_db[0] = g_t.gain_db[1] = g_t.gain_db[2] = g_t.gain_db[3] = 2.0f;
+    assert_int_equal(trk_body_table_normalize(&g_t, 6.0f), TRK_OK);
+    assert_true(g_t.gain_db[0] == 0.0f && g_t.gain_db[3] == 0.0f);
+    flat_table(&g_t, 3, 2);
+    assert_int_equal(trk_body_table_normalize(&g_t, 6.0f), TRK_E_FORMAT);
+}
+
+/* Four azimuths of one row with the given gain text for azimuth 90. */
+static trk_status_t parse_gain(const char *gain, trk_body_csv_err_t *err)
+{
+    char buf[256];
+    int n = snprintf(buf, sizeof(buf),
+                     "azimuth_deg,elevation_deg,gain_db\n0,0,0\n90,0,%s\n180,0,0\n270,0,0\n", gain);
+    return trk_body_table_parse_csv(buf, (size_t)n, &g_t, err);
+}
+
+static void test_csv_numbers(void **state)
+{
+    static const struct {
+        const char *text;
+        float want;
+    } ok[] = {{"+2.5", 2.5f}, {"-1e1", -10.0f}, {"1E+1", 10.0f}, {"25e-1", 2.5f}, {".5", 0.5f},
+              {"3.", 3.0f},   {" 4\t", 4.0f},  {"1e0999", 0.0f}};
+    static const char *bad[] = {"1e", "1e+", "e5", "-", "1e40", "1x", "", "+"};
+    trk_body_csv_err_t err;
+    size_t i;
+    (void)state;
+    for (i = 0; i + 1 < sizeof(ok) / sizeof(ok[0]); i++) {
+        if (parse_gain(ok[i].text, &err) != TRK_OK) {
+            fail_msg("'%s': line %u %s", ok[i].text, (unsigned)err.line, err.msg);
+        }
+        assert_true(fabsf(g_t.gain_db[1] - ok[i].want) < 1e-5f);
+    }
+    /* An exponent with too many digits is out of range, not wrapped to a small one. */
+    assert_int_equal(parse_gain("1e0999", &err), TRK_E_FORMAT);
+    for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+        if (parse_gain(bad[i], &err) != TRK_E_FORMAT || err.line != 3 ||
+            strstr(err.msg, "gain_db") == NULL) {
+            fail_msg("'%s' accepted or misreported: line %u %s", bad[i], (unsigned)err.line,
+                     err.msg);
+        }
+    }
+    /* Negative azimuths are taken modulo 360; beyond +-360 they are refused. */
+    {
+        static const char neg[] = "azimuth_deg,elevation_deg,gain_db\n0,0,0\n-270,0,1\n"
+                                  "-180,0,0\n-90,0,0\n";
+        static const char far[] = "azimuth_deg,elevation_deg,gain_db\n0,0,0\n361,0,1\n";
+        static const char el[] = "azimuth_deg,elevation_deg,gain_db\n0,-90.5,0\n";
+        assert_int_equal(trk_body_table_parse_csv(neg, strlen(neg), &g_t, &err), TRK_OK);
+        assert_true(g_t.gain_db[1] == 1.0f);
+        assert_int_equal(trk_body_table_parse_csv(far, strlen(far), &g_t, &err), TRK_E_FORMAT);
+        assert_int_equal(err.line, 3);
+        assert_int_equal(trk_body_table_parse_csv(el, strlen(el), &g_t, &err), TRK_E_FORMAT);
+        assert_int_equal(err.line, 2);
+        assert_int_equal(trk_body_table_parse_csv(el, strlen(el), NULL, &err), TRK_E_ARG);
+        assert_int_equal(trk_body_table_parse_csv(el, strlen(el), &g_t, NULL), TRK_E_FORMAT);
+    }
+}
+
+static void test_body_settings(void **state)
+{
+    trk_body_t b;
+    trk_body_mount_t mnt;
+    uint32_t idx, i;
+    float nd, h, a;
+    (void)state;
+    trk_body_init(&b);
+    assert_int_equal(trk_body_check(&b), TRK_OK);
+    assert_int_equal(trk_body_check(NULL), TRK_E_ARG);
+    assert_int_equal(trk_body_add_tag(NULL, 1, TRK_MOUNT_CHEST, &idx), TRK_E_ARG);
+    assert_int_equal(trk_body_add_tag(&b, 1, TRK_MOUNT_COUNT, &idx), TRK_E_ARG);
+    assert_int_equal(trk_body_add_tag(&b, 1, TRK_MOUNT_CHEST, &idx), TRK_OK);
+    assert_int_equal(trk_body_add_tag(&b, 1, TRK_MOUNT_BACK, &idx), TRK_E_ARG); /* duplicate */
+    for (i = 1; i < TRK_MAX_TAGS; i++) {
+        assert_int_equal(trk_body_add_tag(&b, 100 + i, TRK_MOUNT_HAND, NULL), TRK_OK);
+    }
+    assert_int_equal(trk_body_add_tag(&b, 999, TRK_MOUNT_HAND, NULL), TRK_E_RANGE);
+    assert_int_equal(trk_body_check(&b), TRK_OK);
+#define BAD(stmt, want)                                                                          \
+    do {                                                                                         \
+        trk_body_t c = b;                                                                        \
+        c.stmt;                                                                                  \
+        assert_int_equal(trk_body_check(&c), want);                                              \
+    } while (0)
+    BAD(model = TRK_BODY_MODEL_TABLE + 1, TRK_E_ARG);
+    BAD(heading_src = TRK_BODY_HEADING_EXTERNAL + 1, TRK_E_ARG);
+    BAD(comp_db = NAN, TRK_E_ARG);
+    BAD(comp_db = -1.0f, TRK_E_ARG);
+    BAD(never_after = 0, TRK_E_ARG);
+    BAD(n_tags = TRK_MAX_TAGS + 1, TRK_E_RANGE);
+    BAD(tags[0].mount = TRK_MOUNT_COUNT, TRK_E_ARG);
+    BAD(tags[0].normal_deg = INFINITY, TRK_E_ARG);
+    BAD(tags[0].height_m = NAN, TRK_E_ARG);
+    BAD(tags[0].offset_db = NAN, TRK_E_ARG);
+    BAD(tags[1].tag_id = 1, TRK_E_ARG);
+#undef BAD
+    /* A table of a bad shape is a state error only under the table model. */
+    flat_table(&g_t, 3, 1);
+    b.tags[0].table = &g_t;
+    assert_int_equal(trk_body_check(&b), TRK_OK);
+    b.model = TRK_BODY_MODEL_TABLE;
+    assert_int_equal(trk_body_check(&b), TRK_E_STATE);
+    assert_int_equal(trk_body_install(&b, NULL), TRK_E_ARG);
+    /* Mounts: every name round-trips; bad values are refused or named "?". */
+    for (i = 0; i < TRK_MOUNT_COUNT; i++) {
+        assert_int_equal(trk_body_mount_parse(trk_body_mount_name(i), &mnt), TRK_OK);
+        assert_int_equal(mnt, i);
+        assert_int_equal(trk_body_mount_defaults(i, &nd, &h, &a), TRK_OK);
+    }
+    assert_int_equal(trk_body_mount_parse("handheld", &mnt), TRK_OK);
+    assert_int_equal(mnt, TRK_MOUNT_HAND);
+    assert_int_equal(trk_body_mount_parse("knee", &mnt), TRK_E_NOTFOUND);
+    assert_int_equal(trk_body_mount_parse(NULL, &mnt), TRK_E_ARG);
+    assert_int_equal(trk_body_mount_parse("chest", NULL), TRK_E_ARG);
+    assert_string_equal(trk_body_mount_name(TRK_MOUNT_COUNT), "?");
+    assert_int_equal(trk_body_mount_defaults(TRK_MOUNT_COUNT, &nd, &h, &a), TRK_E_ARG);
+    assert_int_equal(trk_body_mount_defaults(TRK_MOUNT_BACK, NULL, NULL, NULL), TRK_OK);
+}
+
+static void test_body_state_calls(void **state)
+{
+    trk_body_t b;
+    trk_meas_t m;
+    (void)state;
+    trk_body_init(&b);
+    assert_int_equal(trk_body_add_tag(&b, 7, TRK_MOUNT_CHEST, NULL), TRK_OK);
+    assert_int_equal(trk_body_set_heading(&b, 1.0f), TRK_E_STATE); /* source TRACKER */
+    b.heading_src = TRK_BODY_HEADING_EXTERNAL;
+    assert_int_equal(trk_body_set_heading(NULL, 1.0f), TRK_E_ARG);
+    assert_int_equal(trk_body_set_heading(&b, INFINITY), TRK_E_ARG);
+    assert_int_equal(trk_body_set_heading(&b, NAN), TRK_OK);
+    assert_true(isnan(b.heading));
+    assert_int_equal(trk_body_set_heading(&b, 1.0f), TRK_OK);
+    trk_meas_clear(&m, 1, 0.0);
+    assert_int_equal(trk_body_prepare(NULL, &m), TRK_E_ARG);
+    assert_int_equal(trk_body_prepare(&b, NULL), TRK_E_ARG);
+    m.n_tags = TRK_MAX_TAGS + 1;
+    assert_int_equal(trk_body_prepare(&b, &m), TRK_E_ARG);
+    trk_body_observe(NULL, NULL); /* ignored */
+    trk_body_observe(&b, NULL);
+    assert_int_equal(trk_body_tag_flags(NULL, 0), 0);
+    assert_int_equal(trk_body_tag_flags(&b, 1), 0);
+    /* An empty measurement: the configured tag is missing. */
+    m.n_tags = 0;
+    assert_int_equal(trk_body_prepare(&b, &m), TRK_OK);
+    assert_true((trk_body_tag_flags(&b, 0) & TRK_BODY_TAG_MISSING) != 0);
+    assert_true(trk_body_orientation_error_deg(NAN, 0.0f) != trk_body_orientation_error_deg(NAN, 0.0f));
+    assert_true(fabsf(trk_body_orientation_error_deg(350.0f, 10.0f) - 20.0f) < 1e-4f);
+}
+
+static void test_geom_args(void **state)
+{
+    trk_site_t s;
+    size_t bytes;
+    float az, el;
+    uint64_t buf[8];
+    float heights[1] = {1.0f};
+    const trk_body_geom_t *g;
+    (void)state;
+    memset(&s, 0, sizeof(s));
+    assert_int_equal(trk_body_geom_size(NULL, 1, &bytes), TRK_E_ARG);
+    assert_int_equal(trk_body_geom_size(&s, 1, NULL), TRK_E_ARG);
+    assert_int_equal(trk_body_geom_size(&s, 0, &bytes), TRK_E_ARG);
+    assert_int_equal(trk_body_geom_size(&s, TRK_BODY_GEOM_MAX_HEIGHTS + 1, &bytes), TRK_E_ARG);
+    assert_int_equal(trk_body_geom_size(&s, 1, &bytes), TRK_OK);
+    assert_int_equal(trk_body_geom_init(NULL, sizeof(buf), &s, heights, 1, &g), TRK_E_ARG);
+    assert_int_equal(trk_body_geom_init(buf, sizeof(buf), &s, NULL, 1, &g), TRK_E_ARG);
+    assert_int_equal(trk_body_geom_init(buf, sizeof(buf), &s, heights, 1, NULL), TRK_E_ARG);
+    assert_int_equal(trk_body_geom_init((char *)buf + 1, sizeof(buf) - 1, &s, heights, 1, &g),
+                     TRK_E_ARG);
+    heights[0] = NAN;
+    assert_int_equal(trk_body_geom_init(buf, sizeof(buf), &s, heights, 1, &g), TRK_E_ARG);
+    assert_int_equal(trk_body_angles(NULL, 0, 0, 0.0f, 1.0f, &az, &el), TRK_E_ARG);
+    assert_int_equal(trk_body_angles(&s, 0, 0, 0.0f, 1.0f, &az, &el), TRK_E_ARG); /* no cell */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_table_check),   cmocka_unit_test(test_parametric_and_normalize),
+        cmocka_unit_test(test_csv_numbers),   cmocka_unit_test(test_body_settings),
+        cmocka_unit_test(test_body_state_calls), cmocka_unit_test(test_geom_args),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
