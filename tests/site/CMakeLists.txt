@@ -10,6 +10,11 @@ trk_add_cmocka_test(test_site_plan_check SOURCES test_plan_check.c LIBS trk_stat
 if(TARGET trkd_common)
   trk_add_cmocka_test(test_site_load SOURCES test_load.c LIBS trkd_common trk_static)
   trk_host_target(test_site_load)
+  # One malformed site JSON per case (written by the test): status and exact message.
+  trk_add_cmocka_test(test_site_load_errors SOURCES test_load_errors.c LIBS trkd_common trk_static)
+  trk_host_target(test_site_load_errors)
+  target_compile_definitions(test_site_load_errors PRIVATE
+                             TRK_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 endif()
 if(TARGET track-site)
   add_test(NAME test_track_site_cli
