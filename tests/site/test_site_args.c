@@ -1,0 +1,190 @@
+/* Argument contracts of the site queries (trk/compile.h, trk/radio.h), of the site file
+ * writer/loader (trk/sitefile.h: each damaged header field has its own status) and of the
+ * learned-site provenance reader (trk/learn.h). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "compile_util.h"
+#include "fixture.h"
+#include "trk/learn.h"
+#include "trk/radio.h"
+#include "trk/sitefile.h"
+
+static void test_queries(void **state)
+{
+    fixture_t f;
+    trk_site_store_t st;
+    const trk_site_t *s;
+    uint32_t idx, mask[2], n;
+    float rss;
+    void *ws;
+    (void)state;
+    fx_two_rooms(&f);
+    f.plan.n_apsets = 1;
+    f.plan.n_apset_members = 1;
+    strcpy(f.sets[0].name, "east");
+    f.sets[0].first = 0;
+    f.sets[0].count = 1;
+    f.members[0] = 1;
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    s = &st.site;
+    assert_int_equal(trk_site_ap_index(NULL, 1, &idx), TRK_E_ARG);
+    assert_int_equal(trk_site_ap_index(s, 1, NULL), TRK_E_ARG);
+    assert_int_equal(trk_site_ap_index(s, 3, &idx), TRK_E_NOTFOUND);
+    assert_int_equal(trk_site_ap_index(s, 2, &idx), TRK_OK);
+    assert_int_equal(idx, 1);
+    assert_int_equal(trk_site_apset_mask(NULL, "east", mask, 2, &n), TRK_E_ARG);
+    assert_int_equal(trk_site_apset_mask(s, NULL, mask, 2, &n), TRK_E_ARG);
+    assert_int_equal(trk_site_apset_mask(s, "east", NULL, 2, &n), TRK_E_ARG);
+    assert_int_equal(trk_site_apset_mask(s, "east", mask, 0, &n), TRK_E_NOMEM);
+    assert_int_equal(trk_site_apset_mask(s, "east", mask, 2, &n), TRK_OK);
+    assert_int_equal(mask[0], 2u);
+    assert_int_equal(mask[1], 0u);
+    assert_int_equal(n, 1);
+    assert_int_equal(trk_site_apset_mask(s, "east", mask, 1, NULL), TRK_OK);
+    assert_int_equal(trk_site_apset_mask(s, "all", mask, 1, &n), TRK_OK);
+    assert_int_equal(mask[0], 3u);
+    assert_int_equal(trk_site_apset_mask(s, "west", mask, 1, &n), TRK_E_NOTFOUND);
+    /* Cells: outside the grid, on another floor, and for a site without a grid map. */
+    assert_int_equal(trk_site_cell_at(s, 0, -0.5f, 1.0f), TRK_CELL_NONE);
+    assert_int_equal(trk_site_cell_at(s, 0, 1.0f, 60.0f), TRK_CELL_NONE);
+    assert_int_equal(trk_site_cell_at(s, 1, 1.0f, 1.0f), TRK_CELL_NONE);
+    assert_int_equal(trk_site_cell_at(NULL, 0, 1.0f, 1.0f), TRK_CELL_NONE);
+    assert_int_not_equal(trk_site_cell_at(s, 0, 1.0f, 1.0f), TRK_CELL_NONE);
+    assert_int_equal(trk_site_model_rss(NULL, 0, 1, 1, 1.5f, 0, &rss), TRK_E_ARG);
+    assert_int_equal(trk_site_model_rss(s, 0, 1, 1, 1.5f, 0, NULL), TRK_E_ARG);
+    assert_int_equal(trk_site_model_rss(s, 2, 1, 1, 1.5f, 0, &rss), TRK_E_ARG);
+    assert_int_equal(trk_site_model_rss(s, 0, 1, 1, 1.5f, 1, &rss), TRK_E_ARG);
+    /* At the AP itself the distance is clamped, not zero: a finite level. */
+    assert_int_equal(trk_site_model_rss(s, 0, 2.5f, 1.0f, 1.5f, 0, &rss), TRK_OK);
+    assert_true(rss == rss && rss < 100.0f);
+    free(ws);
+}
+
+/* Write the fixture site, then damage one header field at a time. */
+static void test_sitefile_damage(void **state)
+{
+    fixture_t f;
+    trk_site_store_t st, back;
+    trk_learn_prov_t prov;
+    size_t need = 0, wrote = 0;
+    uint64_t *buf, *copy;
+    unsigned char *b;
+    void *ws;
+    uint32_t crc;
+    (void)state;
+    fx_two_rooms(&f);
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    assert_int_equal(trk_sitefile_size(NULL, &need), TRK_E_ARG);
+    assert_int_equal(trk_sitefile_size(&st.site, NULL), TRK_E_ARG);
+    assert_int_equal(trk_sitefile_size(&st.site, &need), TRK_OK);
+    buf = calloc(need / 8 + 2, 8);
+    copy = calloc(need / 8 + 2, 8);
+    assert_non_null(buf);
+    assert_non_null(copy);
+    assert_int_equal(trk_sitefile_write(NULL, buf, need, &wrote), TRK_E_ARG);
+    assert_int_equal(trk_sitefile_write(&st.site, NULL, need, &wrote), TRK_E_ARG);
+    assert_int_equal(trk_sitefile_write(&st.site, buf, need - 1, &wrote), TRK_E_NOMEM);
+    assert_int_equal(trk_sitefile_write(&st.site, buf, need, NULL), TRK_OK);
+    assert_int_equal(trk_sitefile_write(&st.site, buf, need, &wrote), TRK_OK);
+    assert_int_equal(wrote, need);
+    assert_int_equal(trk_sitefile_load(buf, need, &back), TRK_OK);
+    assert_int_equal(trk_sitefile_load(NULL, need, &back), TRK_E_ARG);
+    assert_int_equal(trk_sitefile_load(buf, need, NULL), TRK_E_ARG);
+    assert_int_equal(trk_sitefile_load((char *)buf + 4, need - 4, &back), TRK_E_ARG);
+    assert_int_equal(trk_sitefile_load(buf, 7, &back), TRK_E_NOMEM);
+    assert_int_equal(trk_sitefile_load(buf, 12, &back), TRK_E_NOMEM);
+    assert_int_equal(trk_sitefile_load(buf, need - 1, &back), TRK_E_NOMEM);
+    b = (unsigned char *)copy;
+#define DAMAGE(off, val, want)                                                                   \
+    do {                                                                                         \
+        memcpy(copy, buf, need);                                                                 \
+        b[off] = (unsigned char)(val);                                                           \
+        assert_int_equal(trk_sitefile_load(copy, need, &back), want);                            \
+    } while (0)
+    DAMAGE(0, 'X', TRK_E_FORMAT);                         /* magic */
+    DAMAGE(8, b[8] + 1, TRK_E_VERSION);                   /* major version */
+    DAMAGE(9, 1, TRK_E_VERSION);                          /* reserved byte */
+    DAMAGE(12, b[12] ^ 1, TRK_E_CHECKSUM);                /* CRC */
+    DAMAGE(need - 1, b[need - 1] ^ 0x80, TRK_E_CHECKSUM); /* the last byte */
+#undef DAMAGE
+    /* A total size below the header, with a matching CRC, is a format error. */
+    memcpy(copy, buf, need);
+    memset(b + 16, 0, 8);
+    b[16] = 20;
+    crc = trk_crc32(0, b + 16, 4);
+    memcpy(b + 12, &crc, 4); /* little-endian hosts only load site files */
+    assert_int_equal(trk_sitefile_load(copy, need, &back), TRK_E_FORMAT);
+    /* A compiled (not learned) site has no provenance. */
+    assert_int_equal(trk_learn_prov_read(buf, need, &prov, NULL, 0, NULL), TRK_E_NOTFOUND);
+    assert_int_equal(trk_learn_prov_read(NULL, need, &prov, NULL, 0, NULL), TRK_E_ARG);
+    assert_int_equal(trk_learn_prov_read(buf, need, NULL, NULL, 0, NULL), TRK_E_ARG);
+    assert_int_equal(trk_learn_prov_read(buf, 16, &prov, NULL, 0, NULL), TRK_E_FORMAT);
+    assert_int_equal(trk_learn_sitefile_size(NULL, 0, &need), TRK_E_ARG);
+    assert_int_equal(trk_learn_sitefile_size(&st.site, 0, NULL), TRK_E_ARG);
+    free(copy);
+    free(buf);
+    free(ws);
+}
+
+/* A learned site file with long provenance texts: cut to TRK_PROV_TEXT_MAX - 1 bytes, read
+ * back with its offsets; too small an offsets array is TRK_E_NOMEM with prov filled. */
+static void test_prov_roundtrip(void **state)
+{
+    fixture_t f;
+    trk_site_store_t st;
+    trk_learn_prov_t prov, back;
+    float off[4] = {1.0f, -2.0f, 0.5f, 0.0f}, got[4];
+    size_t need = 0, wrote = 0;
+    uint32_t n = 0;
+    uint64_t *buf;
+    void *ws;
+    (void)state;
+    fx_two_rooms(&f);
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    memset(&prov, 0, sizeof(prov));
+    memset(prov.tool, 't', sizeof(prov.tool) - 1);
+    strcpy(prov.base, "base.site");
+    strcpy(prov.source, "trackd");
+    prov.iterations = 3;
+    assert_int_equal(trk_learn_sitefile_size(&st.site, 1, &need), TRK_OK);
+    buf = calloc(need / 8 + 1, 8);
+    assert_non_null(buf);
+    assert_int_equal(trk_learn_sitefile_write(NULL, &prov, off, buf, need, &wrote), TRK_E_ARG);
+    assert_int_equal(trk_learn_sitefile_write(&st.site, NULL, off, buf, need, &wrote), TRK_E_ARG);
+    assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, NULL, need, &wrote),
+                     TRK_E_ARG);
+    assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, buf, need - 1, &wrote),
+                     TRK_E_NOMEM);
+    assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, buf, need, NULL), TRK_OK);
+    assert_int_equal(trk_learn_prov_read(buf, need, &back, got, 4, &n), TRK_OK);
+    assert_int_equal(n, 4);
+    assert_memory_equal(got, off, sizeof(off));
+    assert_int_equal(strlen(back.tool), TRK_PROV_TEXT_MAX - 1);
+    assert_string_equal(back.source, "trackd");
+    memset(&back, 0, sizeof(back));
+    assert_int_equal(trk_learn_prov_read(buf, need, &back, got, 3, &n), TRK_E_NOMEM);
+    assert_int_equal(back.iterations, 3);
+    assert_int_equal(trk_learn_prov_read(buf, need, &back, NULL, 0, NULL), TRK_OK);
+    free(buf);
+    free(ws);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_queries),
+        cmocka_unit_test(test_sitefile_damage),
+        cmocka_unit_test(test_prov_roundtrip),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
