@@ -21,7 +21,7 @@ static void flat_table(trk_body_table_t *t, uint16_t n_az, uint16_t n_el)
     memset(t, 0, sizeof(*t));
     t->n_az = n_az;
     t->n_el = n_el;
-    for (j = 0; j < n_el; j++) {
+    for (j = 0; j < n_el && j < TRK_BODY_TABLE_MAX_EL; j++) { /* n_el may be over the max */
         t->el_deg[j] = -80.0f + 10.0f * (float)j;
     }
 }
