@@ -11,6 +11,8 @@ target_link_libraries(trkd-gen-capture PRIVATE trkd_capture trka_static trk_stat
 trk_add_host_test(test_trackd_agg SOURCES test_trackd_agg.c LIBS trkd_core)
 trk_add_host_test(test_trackd_combine SOURCES test_trackd_combine.c LIBS trkd_core)
 trk_add_host_test(test_trackd_emit SOURCES test_trackd_emit.c LIBS trkd_core)
+# The config parser on one malformed document per range check (status and exact message).
+trk_add_host_test(test_trackd_config SOURCES test_trackd_config.c LIBS trkd_core)
 
 # The test site, compiled from tests/trackd/site.json by the real site compiler.
 set(TRKD_TEST_SITE ${CMAKE_CURRENT_BINARY_DIR}/trackd-test.site)
