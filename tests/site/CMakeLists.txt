@@ -17,6 +17,11 @@ if(TARGET trkd_common)
   trk_host_target(test_site_load_errors)
   target_compile_definitions(test_site_load_errors PRIVATE
                              TRK_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  # Occupancy maps: malformed PGM and map YAML with status and exact message.
+  trk_add_cmocka_test(test_site_occ_errors SOURCES test_occ_errors.c LIBS trkd_common trk_static)
+  trk_host_target(test_site_occ_errors)
+  target_compile_definitions(test_site_occ_errors PRIVATE
+                             TRK_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 endif()
 if(TARGET track-site)
   add_test(NAME test_track_site_cli
