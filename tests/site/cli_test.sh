@@ -38,5 +38,45 @@ check foreign "track-site: $EX/tiny/tiny.json: not a valid compiled site file (b
     "$(T info "$EX/tiny/tiny.json" 2>&1)"
 check badjson "track-site: $DATA/bad_material.json:9: key 'walls[3].material': unknown material 'brik'" \
     "$(T compile "$DATA/bad_material.json" -o "$OUT/x.site" 2>&1)"
+# Usage errors exit 2 with the usage on stderr; -h prints it on stdout and exits 0.
+for args in "compile $EX/tiny/tiny.json" "compile $EX/tiny/tiny.json -o $OUT/x.site --bogus" \
+            "info" "info $OUT/tiny.site extra" "export $OUT/tiny.site" "rss $OUT/tiny.site" \
+            "bogus" ""; do
+    # shellcheck disable=SC2086
+    T $args > "$OUT/u.out" 2> "$OUT/u.err"
+    check "usage-rc '$args'" 2 $?
+    check "usage-text '$args'" usage: "$(head -n 1 "$OUT/u.err")"
+done
+T -h > "$OUT/h.out" 2>&1
+check help-rc 0 $?
+check help-text usage: "$(head -n 1 "$OUT/h.out")"
+check model-unknown "track-site: unknown model 'nonsense'" \
+    "$(T compile "$EX/tiny/tiny.json" -o "$OUT/x.site" --model nonsense 2>&1)"
+check model-survey "track-site: $EX/tiny/tiny.json: model 'survey' needs a 'survey' section" \
+    "$(T compile "$EX/tiny/tiny.json" -o "$OUT/x.site" --model survey 2>&1)"
+check unwritable "track-site: $OUT/no/dir/x.site: cannot write: No such file or directory" \
+    "$(T compile "$EX/tiny/tiny.json" -o "$OUT/no/dir/x.site" 2>&1)"
+check missing "track-site: $OUT/nope.site: cannot open: No such file or directory" \
+    "$(T info "$OUT/nope.site" 2>&1)"
+cp "$OUT/tiny.site" "$OUT/v2.site"
+printf '\002' | dd of="$OUT/v2.site" bs=1 seek=8 conv=notrunc 2>/dev/null
+check version "track-site: $OUT/v2.site: unsupported site file version 2.0 (this build reads 1.x)" \
+    "$(T info "$OUT/v2.site" 2>&1)"
+# export to stdout, one AP; bad AP ids and unwritable outputs
+check export-stdout "0,0.500,0.500,0,12,-65.95" "$(T export "$OUT/tiny.site" --rss - --ap 12 | sed -n 2p)"
+check export-cells-stdout "0,0.500,0.500,0,0,west,6" "$(T export "$OUT/tiny.site" --cells - | sed -n 2p)"
+check export-ap "track-site: unknown AP id '99'" "$(T export "$OUT/tiny.site" --cells "$OUT/c.csv" --ap 99 2>&1)"
+check export-unwritable "track-site: $OUT/no/c.csv: No such file or directory" \
+    "$(T export "$OUT/tiny.site" --cells "$OUT/no/c.csv" 2>&1)"
+check export-rss-unwritable "track-site: $OUT/no/r.csv: No such file or directory" \
+    "$(T export "$OUT/tiny.site" --rss "$OUT/no/r.csv" 2>&1)"
+# rss: the model at a point (AP 11 at (2.5, 1, 2.5); 1.80 m and 2.50 m away: 40.05 + 20 log10 d)
+check rss-point "-45.17" "$(T rss "$OUT/tiny.site" --ap 11 1 1)"
+check rss-point-z "-48.01" "$(T rss "$OUT/tiny.site" --ap 11 1 1 0.5)"
+check rss-ap "track-site: unknown AP id '99'" "$(T rss "$OUT/tiny.site" --ap 99 1 1 2>&1)"
+# a survey-model site: info shows each AP's fit
+T compile "$DATA/survey_site.json" -o "$OUT/survey.site" > /dev/null 2>&1
+check survey-compile-rc 0 $?
+check survey-fit ok "$(T info "$OUT/survey.site" | grep -q '^ap 1 .*; survey fit over 60 points, rmse' && echo ok)"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
