@@ -125,5 +125,46 @@ check too-little 3 $?
 check not-written 1 "$(test -e "$OUT/none.site"; echo $?)"
 $L learn --site "$OUT/missing.site" --log "$OUT/walk.csv" -o "$OUT/none.site" > /dev/null 2>&1
 check missing-site 1 $?
+# Option values out of range: exit 1, naming the value.
+for opt in "--calib cubic" "--window 0" "--combine median" "--packet-gap 0.5" "--iter x" \
+           "--zone -1" "--tag zz" "--sensitivity abc"; do
+    # shellcheck disable=SC2086
+    $L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/none.site" $opt \
+        > /dev/null 2> "$OUT/bad.err"
+    check "bad-rc $opt" 1 $?
+    check "bad-msg $opt" "track-learn: bad value '${opt#* }'" "$(cat "$OUT/bad.err")"
+done
+$L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/none.site" --iter 0 \
+    > /dev/null 2> "$OUT/bad.err"
+check iter0 "track-learn: learning settings out of range (docs/learning.md)" "$(cat "$OUT/bad.err")"
+$L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/none.site" extra > /dev/null 2>&1
+check extra-arg 1 $?
+$L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" > /dev/null 2>&1
+check no-output 1 $?
+$L learn --site "$OUT/tiny.site" --log "$OUT/nolog.csv" -o "$OUT/none.site" > /dev/null 2> "$OUT/bad.err"
+check missing-log "track-learn: $OUT/nolog.csv: No such file or directory" "$(cat "$OUT/bad.err")"
+$L learn -h > "$OUT/h.txt" 2>&1
+check help-rc 0 $?
+check help-text ok "$(grep -q '^usage: track-learn learn' "$OUT/h.txt" && echo ok)"
+$L --help > /dev/null 2>&1
+check help-top 0 $?
+# The site given as JSON is compiled by the tool; a JSON with an error names file and key.
+$L learn --site "$EX/tiny/tiny.json" --log "$OUT/walk.csv" -o "$OUT/json.site" --calib none \
+    --chunk 30 > "$OUT/json.txt" 2> /dev/null
+check json-site "written: $OUT/json.site" "$(grep '^written' "$OUT/json.txt")"
+printf '{"format": "trk-site", "version": 7}\n' > "$OUT/bad.json"
+$L learn --site "$OUT/bad.json" --log "$OUT/walk.csv" -o "$OUT/none.site" > /dev/null 2> "$OUT/bad.err"
+check json-bad "track-learn: $OUT/bad.json:1: key 'version': unsupported version 7 (this build reads 1)" \
+    "$(cat "$OUT/bad.err")"
+# Per-packet combining, another window, and a tag filter (the one tag of the walk is kept).
+$L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/mpp.site" --chunk 30 \
+    --calib shift --window 2 --combine max_per_packet --packet-gap 0.01 --tag 0x1001 \
+    --tag 0x2002 > "$OUT/mpp.txt" 2> "$OUT/mpp.err"
+check mpp-rc 0 $?
+check mpp-combine "combine: max_per_packet: 0 receiver copies merged" "$(grep '^combine' "$OUT/mpp.txt")"
+check mpp-calib ok "$(grep -q '^track-learn: calibration tag 0x1001: ' "$OUT/mpp.err" && echo ok)"
+$L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/none.site" --tag 0x2002 \
+    > /dev/null 2>&1
+check tag-filter-empty 3 $?
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]
