@@ -166,5 +166,24 @@ check mpp-calib ok "$(grep -q '^track-learn: calibration tag 0x1001: ' "$OUT/mpp
 $L learn --site "$OUT/tiny.site" --log "$OUT/walk.csv" -o "$OUT/none.site" --tag 0x2002 \
     > /dev/null 2>&1
 check tag-filter-empty 3 $?
+# Captures as input (the recorded trackd test captures on the trackd test site): every
+# source of a multi-source capture is decoded; max_per_packet merges the receiver copies.
+CAP="$EX/../tests/trackd/captures"
+$S compile "$EX/../tests/trackd/site.json" -o "$OUT/trackd.site" > /dev/null 2>&1
+check trackd-site 0 $?
+$L calib --site "$OUT/trackd.site" --capture "$CAP/multi.trkcap" > "$OUT/cap.txt" 2> "$OUT/cap.err"
+check cap-data "data: 7319 frames (0 bad packets, 0 without AP), 151 measurements of 6 tags" \
+    "$(grep '^data' "$OUT/cap.err")"
+check cap-tags 7 "$(wc -l < "$OUT/cap.txt" | tr -d ' ')"
+$L calib --site "$OUT/trackd.site" --capture "$CAP/multi.trkcap" --combine max_per_packet \
+    > /dev/null 2> "$OUT/cap.err"
+check cap-merged "combine: max_per_packet: 1500 receiver copies merged" "$(grep '^combine' "$OUT/cap.err")"
+check cap-merged-data "data: 5819 frames (0 bad packets, 0 without AP), 151 measurements of 6 tags" \
+    "$(grep '^data' "$OUT/cap.err")"
+printf 'not a capture\n' > "$OUT/nc.trkcap"
+$L calib --site "$OUT/trackd.site" --capture "$OUT/nc.trkcap" > /dev/null 2> "$OUT/cap.err"
+check cap-foreign-rc 1 $?
+check cap-foreign "track-learn: $OUT/nc.trkcap:1: not a capture file (first line must be '# trk-capture 1')" \
+    "$(cat "$OUT/cap.err")"
 printf '%d passed, %d failed\n' "$pass" "$fail"
 [ "$fail" -eq 0 ]
