@@ -7,6 +7,8 @@ trk_add_cmocka_test(test_sitefile SOURCES test_sitefile.c LIBS trk_static)
 trk_add_cmocka_test(test_site_plan_check SOURCES test_plan_check.c LIBS trk_static m)
 # Site queries, site file header damage, learned-site provenance: argument and format errors.
 trk_add_cmocka_test(test_site_args SOURCES test_site_args.c LIBS trk_static m)
+# Radio models across floors (exact floor loss), walls per floor, the 1 mm distance clamp.
+trk_add_cmocka_test(test_site_radio_floors SOURCES test_radio_floors.c LIBS trk_static m)
 
 # Host side (daemon/common loaders, track-site CLI): only with the daemon layer.
 if(TARGET trkd_common)
