@@ -342,6 +342,75 @@ static void test_n2n_args(void **state)
     free(buf);
 }
 
+/* Room residuals from node-to-node readings 3 dB above the model (50 dB above: clamped to
+ * max_offset_db), applied to the map where set and nowhere else. */
+static void test_n2n_room_offsets(void **state)
+{
+    const trk_site_t *s = &g_site.store.site;
+    trk_n2n_cfg_t cfg;
+    trk_n2n_fit_t fits[LF_APS];
+    float room_off[LF_ROOMS * LF_APS];
+    int16_t *rss;
+    uint64_t *buf;
+    trk_n2n_t *n;
+    size_t bytes;
+    uint32_t r, t, k, c, n_set = 0, changed = 0;
+    int pass;
+    (void)state;
+    trk_n2n_cfg_default(&cfg);
+    assert_int_equal(trk_n2n_size(s, &bytes), TRK_OK);
+    buf = malloc(bytes);
+    rss = malloc((size_t)s->n_cells * s->n_aps * sizeof(int16_t));
+    assert_non_null(buf);
+    assert_non_null(rss);
+    for (pass = 0; pass < 2; pass++) {
+        float extra = pass == 0 ? 3.0f : 50.0f;
+        assert_int_equal(trk_n2n_init(buf, bytes, s, &n), TRK_OK);
+        for (r = 0; r < s->n_aps; r++) {
+            for (t = 0; t < s->n_aps; t++) {
+                float model;
+                if (r == t) {
+                    continue;
+                }
+                assert_int_equal(trk_site_model_rss(s, r, s->aps[t].x, s->aps[t].y, s->aps[t].z,
+                                                    s->aps[t].floor, &model),
+                                 TRK_OK);
+                for (k = 0; k < cfg.min_reports; k++) {
+                    assert_int_equal(trk_n2n_add(n, s->aps[r].id, s->aps[t].id, model + extra),
+                                     TRK_OK);
+                }
+            }
+        }
+        cfg.max_offset_db = 30.0f;
+        assert_int_equal(trk_n2n_room_offsets(n, &cfg, room_off, &n_set), TRK_OK);
+        assert_true(n_set > 0);
+        for (k = 0; k < LF_ROOMS * LF_APS; k++) {
+            float want = extra > cfg.max_offset_db ? cfg.max_offset_db : extra;
+            assert_true(isnan(room_off[k]) || fabsf(room_off[k] - want) < 1e-3f);
+        }
+        assert_int_equal(trk_n2n_room_offsets(n, &cfg, room_off, NULL), TRK_OK);
+    }
+    /* No AP fitted: only the (room, AP) pairs with a residual move, by 30 dB (clamped). */
+    memset(fits, 0, sizeof(fits));
+    assert_int_equal(trk_n2n_apply(s, fits, room_off, rss), TRK_OK);
+    for (c = 0; c < s->n_cells; c++) {
+        for (k = 0; k < s->n_aps; k++) {
+            int16_t v = s->rss[(size_t)c * s->n_aps + k], w = rss[(size_t)c * s->n_aps + k];
+            uint16_t room = s->cells[c].room;
+            float ro = room < s->n_rooms ? room_off[(size_t)room * s->n_aps + k] : NAN;
+            if (v == TRK_RSS_NONE || isnan(ro)) {
+                assert_int_equal(w, v);
+            } else {
+                assert_int_equal(w, v + 3000);
+                changed++;
+            }
+        }
+    }
+    assert_true(changed > 0);
+    free(rss);
+    free(buf);
+}
+
 static void test_learn_cfg(void **state)
 {
     trk_learn_cfg_t cfg, bad;
@@ -451,7 +520,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hist_args),      cmocka_unit_test(test_calib_args),
         cmocka_unit_test(test_devcal_args),    cmocka_unit_test(test_devcal_floor),
-        cmocka_unit_test(test_n2n_args),       cmocka_unit_test(test_learn_cfg),
+        cmocka_unit_test(test_n2n_args),       cmocka_unit_test(test_n2n_room_offsets),
+        cmocka_unit_test(test_learn_cfg),
         cmocka_unit_test(test_learn_run_args), cmocka_unit_test(test_zones_args),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
