@@ -179,12 +179,141 @@ static void test_prov_roundtrip(void **state)
     free(ws);
 }
 
+/* Section ids of the site file format (docs/site-format.md), as the loader numbers them. */
+enum { S_META = 1, S_FLOORS, S_GRID_MAP, S_CELLS, S_ROOMS, S_APS, S_RSS, S_REACH_OFF,
+       S_REACH_IDX, S_VERTS, S_MATERIALS, S_WALLS, S_DOORS };
+
+static uint32_t get32(const unsigned char *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static void put32(unsigned char *p, uint32_t v)
+{
+    p[0] = (unsigned char)v;
+    p[1] = (unsigned char)(v >> 8);
+    p[2] = (unsigned char)(v >> 16);
+    p[3] = (unsigned char)(v >> 24);
+}
+
+/* The table entry (24 bytes: id, elem, off u64, count u64) of section id. */
+static unsigned char *entry_of(unsigned char *b, uint32_t id)
+{
+    uint32_t n = get32(b + 28), i;
+    for (i = 0; i < n; i++) {
+        unsigned char *e = b + TRK_SITEFILE_HEADER_SIZE + (size_t)i * 24u;
+        if (get32(e) == id) {
+            return e;
+        }
+    }
+    fail_msg("no section %u", (unsigned)id);
+    return NULL;
+}
+
+static unsigned char *section(unsigned char *b, uint32_t id)
+{
+    return b + get32(entry_of(b, id) + 8);
+}
+
+/* A new CRC over the damaged bytes: the loader's structure checks must catch them. */
+static void reseal(unsigned char *b, size_t total)
+{
+    put32(b + 12, trk_crc32(0, b + 16, total - 16));
+}
+
+typedef void (*damage_fn)(unsigned char *b);
+#define DMG(id, body)                                                                            \
+    static void dmg_##id(unsigned char *b)                                                       \
+    {                                                                                            \
+        body;                                                                                    \
+    }
+DMG(table_off, put32(b + 24, 0))
+DMG(table_end, put32(b + 32, 7))
+DMG(n_entries, put32(b + 28, 0x7FFFFFFFu))
+DMG(elem, put32(entry_of(b, S_CELLS) + 4, 3))
+DMG(misaligned, put32(entry_of(b, S_CELLS) + 8, get32(entry_of(b, S_CELLS) + 8) + 4))
+DMG(off_past, put32(entry_of(b, S_CELLS) + 12, 1))
+DMG(count_past, put32(entry_of(b, S_RSS) + 20, 1))
+DMG(no_meta, put32(entry_of(b, S_META), 99))
+DMG(meta_twice, put32(entry_of(b, S_META) + 16, 2))
+DMG(w_cells, put32(section(b, S_META) + 0, get32(section(b, S_META) + 0) + 1))
+DMG(w_aps, put32(section(b, S_META) + 4, get32(section(b, S_META) + 4) + 1))
+DMG(w_rooms, put32(section(b, S_META) + 8, get32(section(b, S_META) + 8) + 1))
+DMG(w_floors0, put32(section(b, S_META) + 12, 0))
+DMG(w_reach, put32(section(b, S_META) + 28, get32(section(b, S_META) + 28) + 1))
+DMG(w_map, put32(section(b, S_META) + 32, get32(section(b, S_META) + 32) + 1))
+DMG(w_dp_nodes, put32(section(b, S_META) + 36, 99))
+DMG(w_lambdas, put32(section(b, S_META) + 40, 0))
+DMG(w_survey, put32(section(b, S_META) + 44, 1))
+DMG(w_model, put32(section(b, S_META) + 60, 9))
+DMG(w_survey_model, put32(section(b, S_META) + 60, TRK_RADIO_SURVEY))
+DMG(w_cell_size, put32(section(b, S_META) + 16, 0))
+DMG(reach_off0, put32(section(b, S_REACH_OFF), 1))
+DMG(reach_idx, put32(section(b, S_REACH_IDX), 0xFFFFFFu))
+DMG(map_cell, put32(section(b, S_GRID_MAP), 0xFFFFFFu))
+DMG(ap_floor, section(b, S_APS)[offsetof(trk_ap_t, floor)] = 5)
+DMG(cell_floor, section(b, S_CELLS)[offsetof(trk_cell_t, floor)] = 5)
+DMG(room_floor, section(b, S_ROOMS)[offsetof(trk_room_t, floor)] = 5)
+DMG(room_name, memset(section(b, S_ROOMS), 'x', TRK_NAME_MAX))
+DMG(wall_mat, section(b, S_WALLS)[offsetof(trk_wall_t, material)] = 77)
+DMG(door_floor, section(b, S_DOORS)[offsetof(trk_door_t, floor)] = 5)
+DMG(mat_name, memset(section(b, S_MATERIALS), 'm', TRK_NAME_MAX))
+DMG(floor_name, memset(section(b, S_FLOORS), 'f', TRK_NAME_MAX))
+
+static void test_sitefile_resealed(void **state)
+{
+    static const damage_fn dmg[] = {
+        dmg_table_off, dmg_table_end, dmg_n_entries, dmg_elem, dmg_misaligned, dmg_off_past,
+        dmg_count_past, dmg_no_meta, dmg_meta_twice, dmg_w_cells, dmg_w_aps, dmg_w_rooms,
+        dmg_w_floors0, dmg_w_reach, dmg_w_map, dmg_w_dp_nodes, dmg_w_lambdas, dmg_w_survey,
+        dmg_w_model, dmg_w_survey_model, dmg_w_cell_size, dmg_reach_off0, dmg_reach_idx,
+        dmg_map_cell, dmg_ap_floor, dmg_cell_floor, dmg_room_floor, dmg_room_name,
+        dmg_wall_mat, dmg_door_floor, dmg_mat_name, dmg_floor_name};
+    fixture_t f;
+    trk_site_store_t st, back;
+    size_t need = 0, i;
+    uint64_t *buf, *copy;
+    void *ws;
+    (void)state;
+    fx_two_rooms(&f);
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    assert_int_equal(trk_sitefile_size(&st.site, &need), TRK_OK);
+    buf = calloc(need / 8 + 1, 8);
+    copy = calloc(need / 8 + 1, 8);
+    assert_non_null(buf);
+    assert_non_null(copy);
+    assert_int_equal(trk_sitefile_write(&st.site, buf, need, NULL), TRK_OK);
+    /* Resealing an undamaged file changes nothing: the helper itself is right. */
+    memcpy(copy, buf, need);
+    reseal((unsigned char *)copy, need);
+    assert_memory_equal(copy, buf, need);
+    assert_int_equal(trk_sitefile_load(copy, need, &back), TRK_OK);
+    for (i = 0; i < sizeof(dmg) / sizeof(dmg[0]); i++) {
+        memcpy(copy, buf, need);
+        dmg[i]((unsigned char *)copy);
+        reseal((unsigned char *)copy, need);
+        if (trk_sitefile_load(copy, need, &back) != TRK_E_FORMAT) {
+            fail_msg("damage %zu: status %d", i, (int)trk_sitefile_load(copy, need, &back));
+        }
+    }
+    /* A section of a newer minor version (unknown id) is skipped. */
+    memcpy(copy, buf, need);
+    put32(entry_of((unsigned char *)copy, 17u) , 200u);
+    reseal((unsigned char *)copy, need);
+    assert_int_equal(trk_sitefile_load(copy, need, &back), TRK_OK);
+    free(copy);
+    free(buf);
+    free(ws);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_queries),
         cmocka_unit_test(test_sitefile_damage),
         cmocka_unit_test(test_prov_roundtrip),
+        cmocka_unit_test(test_sitefile_resealed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
