@@ -156,6 +156,35 @@ static void test_csv_numbers(void **state)
         assert_int_equal(trk_body_table_parse_csv(el, strlen(el), NULL, &err), TRK_E_ARG);
         assert_int_equal(trk_body_table_parse_csv(el, strlen(el), &g_t, NULL), TRK_E_FORMAT);
     }
+    /* Below -360 is refused too; 360 is azimuth 0 again; a header with other names or
+     * fields is not the header. */
+    {
+        static const char below[] = "azimuth_deg,elevation_deg,gain_db\n-361,0,1\n";
+        static const char full[] = "azimuth_deg,elevation_deg,gain_db\n0,0,5\n90,0,0\n"
+                                   "180,0,0\n270,0,0\n360,0,5\n";
+        static const char hdr2[] = "azimuth_deg,elevation_deg\n0,0\n";
+        static const char hdr3[] = "azimuth_deg,elevation_deg,gain_dbx\n0,0,1\n";
+        assert_int_equal(trk_body_table_parse_csv(below, strlen(below), &g_t, &err), TRK_E_FORMAT);
+        assert_int_equal(err.line, 2);
+        assert_int_equal(trk_body_table_parse_csv(full, strlen(full), &g_t, &err), TRK_OK);
+        assert_int_equal(g_t.n_az, 4);
+        assert_true(g_t.gain_db[0] == 5.0f);
+        assert_int_equal(trk_body_table_parse_csv(hdr2, strlen(hdr2), &g_t, &err), TRK_E_FORMAT);
+        assert_int_equal(err.line, 1);
+        assert_int_equal(trk_body_table_parse_csv(hdr3, strlen(hdr3), &g_t, &err), TRK_E_FORMAT);
+        assert_int_equal(err.line, 1);
+    }
+    /* More elevation rows than TRK_BODY_TABLE_MAX_EL: a range error at the first extra row. */
+    {
+        char buf[4096];
+        size_t n = (size_t)snprintf(buf, sizeof buf, "azimuth_deg,elevation_deg,gain_db\n");
+        int j;
+        for (j = 0; j <= TRK_BODY_TABLE_MAX_EL; j++) {
+            n += (size_t)snprintf(buf + n, sizeof buf - n, "0,%d,0\n", -90 + j);
+        }
+        assert_int_equal(trk_body_table_parse_csv(buf, n, &g_t, &err), TRK_E_RANGE);
+        assert_int_equal(err.line, TRK_BODY_TABLE_MAX_EL + 2);
+    }
 }
 
 static void test_body_settings(void **state)

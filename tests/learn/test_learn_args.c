@@ -411,6 +411,64 @@ static void test_n2n_room_offsets(void **state)
     free(buf);
 }
 
+/* A site without its plan, floors, map or APs is refused by every n2n call that needs
+ * them; fits beyond the int16 centi-dBm range saturate the corrected map. */
+static void test_n2n_site_parts(void **state)
+{
+    const trk_site_t *s = &g_site.store.site;
+    trk_site_t part;
+    trk_n2n_cfg_t cfg;
+    trk_n2n_fit_t fits[LF_APS];
+    float room_off[LF_ROOMS * LF_APS];
+    uint64_t *buf;
+    int16_t *rss;
+    trk_n2n_t *n;
+    size_t bytes;
+    uint32_t k, nf;
+    (void)state;
+    trk_n2n_cfg_default(&cfg);
+    assert_int_equal(trk_n2n_size(s, &bytes), TRK_OK);
+    buf = malloc(bytes);
+    rss = malloc((size_t)s->n_cells * s->n_aps * sizeof(int16_t));
+    assert_non_null(buf);
+    assert_non_null(rss);
+    part = *s;
+    part.aps = NULL;
+    assert_int_equal(trk_n2n_init(buf, bytes, &part, &n), TRK_E_ARG);
+    part = *s;
+    part.plan = NULL;
+    assert_int_equal(trk_n2n_init(buf, bytes, &part, &n), TRK_OK);
+    assert_int_equal(trk_n2n_fit(n, &cfg, fits, &nf), TRK_E_ARG);
+    assert_int_equal(trk_n2n_room_offsets(n, &cfg, room_off, &nf), TRK_E_ARG);
+    cfg.max_dgamma = -1.0f;
+    assert_int_equal(trk_n2n_fit(n, &cfg, fits, &nf), TRK_E_ARG);
+    trk_n2n_cfg_default(&cfg);
+    memset(fits, 0, sizeof(fits));
+    assert_int_equal(trk_n2n_apply(&part, fits, NULL, rss), TRK_E_ARG);
+    part = *s;
+    part.floors = NULL;
+    assert_int_equal(trk_n2n_apply(&part, fits, NULL, rss), TRK_E_ARG);
+    part = *s;
+    part.rss = NULL;
+    assert_int_equal(trk_n2n_apply(&part, fits, NULL, rss), TRK_E_ARG);
+    fits[1].dgamma = INFINITY;
+    assert_int_equal(trk_n2n_apply(s, fits, NULL, rss), TRK_E_ARG);
+    /* +-1000 dB fits (no slope): every known value saturates. */
+    memset(fits, 0, sizeof(fits));
+    for (k = 0; k < s->n_aps; k++) {
+        fits[k].fitted = 1;
+        fits[k].offset_db = k % 2 ? 1000.0f : -1000.0f;
+    }
+    assert_int_equal(trk_n2n_apply(s, fits, NULL, rss), TRK_OK);
+    for (k = 0; k < s->n_cells * s->n_aps; k++) {
+        if (s->rss[k] != TRK_RSS_NONE) {
+            assert_int_equal(rss[k], (k % s->n_aps) % 2 ? INT16_MAX : INT16_MIN + 1);
+        }
+    }
+    free(rss);
+    free(buf);
+}
+
 static void test_learn_cfg(void **state)
 {
     trk_learn_cfg_t cfg, bad;
@@ -521,7 +579,7 @@ int main(void)
         cmocka_unit_test(test_hist_args),      cmocka_unit_test(test_calib_args),
         cmocka_unit_test(test_devcal_args),    cmocka_unit_test(test_devcal_floor),
         cmocka_unit_test(test_n2n_args),       cmocka_unit_test(test_n2n_room_offsets),
-        cmocka_unit_test(test_learn_cfg),
+        cmocka_unit_test(test_n2n_site_parts), cmocka_unit_test(test_learn_cfg),
         cmocka_unit_test(test_learn_run_args), cmocka_unit_test(test_zones_args),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

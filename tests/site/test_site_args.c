@@ -1,6 +1,7 @@
 /* Argument contracts of the site queries (trk/compile.h, trk/radio.h), of the site file
  * writer/loader (trk/sitefile.h: each damaged header field has its own status) and of the
  * learned-site provenance reader (trk/learn.h). */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -307,6 +308,61 @@ static void test_sitefile_resealed(void **state)
     free(ws);
 }
 
+/* The path-loss formulas clamp the distance at 1 mm (0 and 0.1 mm give the same loss); the two-slope model is continuous at
+ * its breakpoint and TGn is free space up to its breakpoint, 35 dB/decade after. */
+static void test_pl_formulas(void **state)
+{
+    trk_radio_params_t r = trk_radio_defaults();
+    float bp;
+    (void)state;
+    assert_true(trk_pl_free_space(0.0f, 2400.0f) == trk_pl_free_space(1e-4f, 2400.0f));
+    assert_true(trk_pl_seed_two_slope(0.0f, &r) == trk_pl_seed_two_slope(1e-4f, &r));
+    assert_true(trk_pl_log_distance(0.0f, &r) == trk_pl_log_distance(1e-4f, &r));
+    assert_true(fabsf(trk_pl_seed_two_slope(r.d_br_m, &r) -
+                      trk_pl_seed_two_slope(r.d_br_m * 1.0001f, &r)) < 0.01f);
+    assert_true(fabsf((trk_pl_seed_two_slope(10.0f * r.d_br_m, &r) -
+                       trk_pl_seed_two_slope(r.d_br_m, &r)) - 10.0f * r.n2) < 1e-3f);
+    bp = r.tgn_bp_m;
+    assert_true(trk_pl_tgn(bp, &r) == trk_pl_free_space(bp, r.freq_mhz));
+    assert_true(fabsf((trk_pl_tgn(10.0f * bp, &r) - trk_pl_tgn(bp, &r)) - 35.0f) < 1e-3f);
+}
+
+static void test_query_edges(void **state)
+{
+    fixture_t f;
+    trk_site_store_t st;
+    trk_site_t s;
+    float v;
+    void *ws;
+    (void)state;
+    fx_two_rooms(&f);
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    s = st.site;
+    /* The grid's far edges and a site without its grid map. */
+    assert_int_equal(trk_site_cell_at(&s, 0, 10.5f, 1.0f), TRK_CELL_NONE);
+    assert_int_equal(trk_site_cell_at(&s, 0, 1.0f, -0.5f), TRK_CELL_NONE);
+    s.grid_map = NULL;
+    assert_int_equal(trk_site_cell_at(&s, 0, 1.0f, 1.0f), TRK_CELL_NONE);
+    s = st.site;
+    s.floors = NULL;
+    assert_int_equal(trk_site_cell_at(&s, 0, 1.0f, 1.0f), TRK_CELL_NONE);
+    /* The model needs the plan and the APs; the survey model its fit. */
+    s = st.site;
+    s.plan = NULL;
+    assert_int_equal(trk_site_model_rss(&s, 0, 1, 1, 1.5f, 0, &v), TRK_E_ARG);
+    s = st.site;
+    s.aps = NULL;
+    assert_int_equal(trk_site_model_rss(&s, 0, 1, 1, 1.5f, 0, &v), TRK_E_ARG);
+    s = st.site;
+    st.plan.radio.model = TRK_RADIO_SURVEY;
+    assert_int_equal(trk_site_model_rss(&s, 0, 1, 1, 1.5f, 0, &v), TRK_E_ARG);
+    s.aux = NULL;
+    assert_int_equal(trk_site_model_rss(&s, 0, 1, 1, 1.5f, 0, &v), TRK_E_ARG);
+    st.plan.radio.model = TRK_RADIO_MULTI_WALL;
+    free(ws);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -314,6 +370,8 @@ int main(void)
         cmocka_unit_test(test_sitefile_damage),
         cmocka_unit_test(test_prov_roundtrip),
         cmocka_unit_test(test_sitefile_resealed),
+        cmocka_unit_test(test_pl_formulas),
+        cmocka_unit_test(test_query_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

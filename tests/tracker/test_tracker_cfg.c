@@ -113,6 +113,13 @@ static void test_entry_points(void **state)
     assert_int_equal(trk_tracker_start_cells(&s.site, &cfg, &m, NULL, 8, &n), TRK_E_ARG);
     assert_int_equal(trk_tracker_start_cells(&s.site, &cfg, &m, cells, 8, NULL), TRK_E_ARG);
     assert_int_equal(trk_tracker_start_cells(&empty, &cfg, &m, cells, 8, &n), TRK_E_ARG);
+    cfg.max_paths = 0;
+    assert_int_equal(trk_tracker_start_cells(&s.site, &cfg, &m, cells, 8, &n), TRK_E_ARG);
+    /* A measurement with more tags than the maximum is refused before any reading. */
+    trk_tracker_cfg_default(&cfg);
+    m.n_tags = TRK_MAX_TAGS + 1;
+    assert_int_not_equal(trk_tracker_start_cells(&s.site, &cfg, &m, cells, 8, &n), TRK_OK);
+    m.n_tags = 0;
     /* A configuration over a maximum is an argument error here (documented). */
     cfg.max_paths = TRK_TRACKER_MAX_PATHS + 1;
     assert_int_equal(trk_tracker_start_cells(&s.site, &cfg, &m, cells, 8, &n), TRK_E_ARG);
@@ -123,11 +130,88 @@ static void test_entry_points(void **state)
     synth_free(&s);
 }
 
+/* A walk through the synthetic site's cells with the non-default settings (sqrt
+ * normalisation, a receiver floor, the adaptive sigma without clipping, soft outputs): every
+ * update has an RT position on a site cell, nothing is clipped, and the smoothed positions
+ * come out lag updates later; a site without a step time takes one step per update. */
+static void test_run_variants(void **state)
+{
+    synth_site_t s;
+    trk_tracker_cfg_t cfg;
+    trk_tracker_t *t;
+    trk_scratch_t *sc;
+    trk_update_out_t out;
+    trk_position_t sm[16];
+    char *raw, *buf, *sraw, *sbuf;
+    size_t sz, ssz;
+    uint32_t c, a, got = 0, n;
+    int variant;
+    (void)state;
+    assert_int_equal(synth_build_test_site(&s), 0);
+    for (variant = 0; variant < 2; variant++) {
+        trk_tracker_cfg_default(&cfg);
+        cfg.rss_norm = TRK_RSS_NORM_SQRT;
+        cfg.rss_floor_dbm = -95.0f;
+        cfg.rss_sigma_auto = 1;
+        cfg.rss_clip_sigma = 0.0f;
+        cfg.soft_rt = 1;
+        cfg.soft_smoothed = 1;
+        cfg.lag = 3;
+        if (variant == 1) {
+            s.site.dt_s = 0.0f; /* no step time: one reach step per update */
+        }
+        assert_int_equal(trk_tracker_mem_size(&cfg, &sz), TRK_OK);
+        assert_int_equal(trk_scratch_size(&s.site, &ssz), TRK_OK);
+        raw = malloc(sz + 2 * TRK_ALIGN);
+        sraw = malloc(ssz + 2 * TRK_ALIGN);
+        assert_non_null(raw);
+        assert_non_null(sraw);
+        buf = raw + (TRK_ALIGN - (uintptr_t)raw % TRK_ALIGN) % TRK_ALIGN;
+        sbuf = sraw + (TRK_ALIGN - (uintptr_t)sraw % TRK_ALIGN) % TRK_ALIGN;
+        assert_int_equal(trk_tracker_init(buf, sz, &cfg, &s.site, &t), TRK_OK);
+        assert_int_equal(trk_scratch_init(sbuf, ssz, &s.site, &sc), TRK_OK);
+        memset(&out, 0, sizeof(out));
+        out.smoothed = NULL;
+        out.smoothed_cap = 4;
+        {
+            trk_meas_t m;
+            trk_meas_clear(&m, 1, 0.0);
+            assert_int_equal(trk_tracker_update(t, sc, &m, 1.0, &out), TRK_E_ARG);
+        }
+        out.smoothed = sm;
+        out.smoothed_cap = 16;
+        for (c = 0; c < s.site.n_cells && c < 20; c++) {
+            trk_meas_t m;
+            trk_meas_clear(&m, 1, (double)c);
+            for (a = 0; a < s.site.n_aps; a++) {
+                int16_t v = s.site.rss[(size_t)c * s.site.n_aps + a];
+                if (v != TRK_RSS_NONE) {
+                    assert_int_equal(trk_meas_add(&m, 0, 1, s.site.aps[a].id, (float)v / 100.0f),
+                                     TRK_OK);
+                }
+            }
+            assert_int_equal(trk_tracker_update(t, sc, &m, c ? 1.0 : 0.0, &out), TRK_OK);
+            assert_int_equal(out.has_rt, 1);
+            assert_true(out.rt.cell < s.site.n_cells);
+            assert_int_equal(out.n_clipped, 0);
+            got += out.n_smoothed;
+        }
+        assert_int_equal(got, c - cfg.lag);
+        assert_int_equal(trk_tracker_flush(t, sm, 16, &n), TRK_OK);
+        assert_int_equal(n, cfg.lag);
+        got = 0;
+        free(sraw);
+        free(raw);
+    }
+    synth_free(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cfg_fields),
         cmocka_unit_test(test_entry_points),
+        cmocka_unit_test(test_run_variants),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
