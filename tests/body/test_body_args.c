@@ -12,6 +12,8 @@
 #include <cmocka.h>
 
 #include "trk/body.h"
+#include "../site/compile_util.h"
+#include "../site/fixture.h"
 
 static trk_body_table_t g_t;
 
@@ -304,12 +306,73 @@ static void test_geom_args(void **state)
     assert_int_equal(trk_body_angles(&s, 0, 0, 0.0f, 1.0f, &az, &el), TRK_E_ARG); /* no cell */
 }
 
+/* Angles and the compensation hook on a compiled site: argument errors, the AP straight
+ * above a tag (azimuth 0), slots that name no configured tag, and the OU model's sign by
+ * the side of the AP. */
+static void test_angles_and_hook(void **state)
+{
+    static fixture_t f;
+    trk_site_store_t st;
+    const trk_site_t *s;
+    trk_body_t b;
+    trk_meas_t m;
+    float az, el;
+    uint32_t c;
+    void *ws;
+    (void)state;
+    fx_two_rooms(&f);
+    f.aps[0].y = 1.5f; /* over a cell centre */
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    s = &st.site;
+    assert_int_equal(trk_body_angles(s, 0, 0, 0.0f, 1.0f, NULL, &el), TRK_E_ARG);
+    assert_int_equal(trk_body_angles(s, 0, 0, 0.0f, 1.0f, &az, NULL), TRK_E_ARG);
+    assert_int_equal(trk_body_angles(s, 0, s->n_aps, 0.0f, 1.0f, &az, &el), TRK_E_ARG);
+    assert_int_equal(trk_body_angles(s, s->n_cells, 0, 0.0f, 1.0f, &az, &el), TRK_E_ARG);
+    assert_int_equal(trk_body_angles(s, 0, 0, NAN, 1.0f, &az, &el), TRK_E_ARG);
+    assert_int_equal(trk_body_angles(s, 0, 0, 0.0f, INFINITY, &az, &el), TRK_E_ARG);
+    /* The cell under AP 1 (2.5, 1.5): the AP is straight above, azimuth 0, elevation > 0. */
+    c = trk_site_cell_at(s, 0, 2.5f, 1.5f);
+    assert_int_not_equal(c, TRK_CELL_NONE);
+    assert_true(s->cells[c].x == 2.5f && s->cells[c].y == 1.5f);
+    assert_int_equal(trk_body_angles(s, c, 0, 0.3f, 1.0f, &az, &el), TRK_OK);
+    assert_true(az == 0.0f);
+    assert_true(el > 0.0f);
+    /* The hook: one chest tag (offset 2 dB), OU model, heading +x (set externally). */
+    trk_body_init(&b);
+    b.model = TRK_BODY_MODEL_OU;
+    b.comp_db = 6.0f;
+    b.heading_src = TRK_BODY_HEADING_EXTERNAL;
+    assert_int_equal(trk_body_add_tag(&b, 7, TRK_MOUNT_CHEST, NULL), TRK_OK);
+    b.tags[0].offset_db = 2.0f;
+    trk_meas_clear(&m, 1, 0.0);
+    assert_int_equal(trk_meas_add(&m, 0, 7, s->aps[0].id, -50.0f), TRK_OK);
+    assert_int_equal(trk_body_prepare(&b, &m), TRK_OK);
+    assert_true(trk_body_comp(NULL, s, c, c, 0, 0) == 0.0f);
+    assert_true(trk_body_comp(&b, s, c, c, TRK_MAX_TAGS, 0) == 0.0f);
+    assert_true(trk_body_comp(&b, s, c, c, 1, 0) == 0.0f);   /* slot 1 is not bound */
+    /* Heading unknown: the offset alone. */
+    assert_true(trk_body_comp(&b, s, c, c, 0, 0) == 2.0f);
+    assert_int_equal(trk_body_set_heading(&b, 0.0f), TRK_OK);
+    assert_true(trk_body_comp(&b, NULL, c, c, 0, 0) == 2.0f);
+    assert_true(trk_body_comp(&b, s, s->n_cells, c, 0, 0) == 2.0f);
+    assert_true(trk_body_comp(&b, s, c, c, 0, s->n_aps) == 2.0f);
+    /* From the west room's cell at (0.5, 1.5), AP 1 at x 2.5 is in front (heading +x, chest
+     * normal 0): +comp/2; from (4.5, 1.5) it is behind: -comp/2. */
+    c = trk_site_cell_at(s, 0, 0.5f, 1.5f);
+    assert_true(fabsf(trk_body_comp(&b, s, c, c, 0, 0) - 5.0f) < 1e-5f);
+    c = trk_site_cell_at(s, 0, 4.5f, 1.5f);
+    assert_true(fabsf(trk_body_comp(&b, s, c, c, 0, 0) - (-1.0f)) < 1e-5f);
+    free(ws);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_check),   cmocka_unit_test(test_parametric_and_normalize),
         cmocka_unit_test(test_csv_numbers),   cmocka_unit_test(test_body_settings),
         cmocka_unit_test(test_body_state_calls), cmocka_unit_test(test_geom_args),
+        cmocka_unit_test(test_angles_and_hook),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -469,6 +469,64 @@ static void test_n2n_site_parts(void **state)
     free(buf);
 }
 
+/* A site lacking a part each learning call reads: refused, not read. */
+static void test_site_parts(void **state)
+{
+    const trk_site_t *s = &g_site.store.site;
+    trk_site_t part;
+    trk_hist_t h;
+    trk_devcal_cfg_t dc;
+    trk_devcal_t d;
+    trk_meas_t m;
+    trk_learn_cfg_t cfg;
+    size_t bytes;
+    uint64_t *ws;
+    uint16_t *zones = malloc(s->n_cells * sizeof(uint16_t));
+    float off[LF_ROOMS * LF_APS];
+    int16_t *rss = malloc((size_t)s->n_cells * s->n_aps * sizeof(int16_t));
+    uint32_t nz;
+    uint8_t used;
+    (void)state;
+    assert_non_null(zones);
+    assert_non_null(rss);
+    memset(off, 0, sizeof(off));
+    part = *s;
+    part.rss = NULL;
+    assert_int_equal(trk_hist_from_map(&part, 0, -100.0f, &h), TRK_E_ARG);
+    assert_int_equal(trk_learn_apply(&part, off, rss), TRK_E_ARG);
+    assert_int_equal(trk_learn_apply_zones(&part, NULL, 0, off, rss), TRK_E_ARG);
+    trk_devcal_cfg_default(&dc);
+    assert_int_equal(trk_devcal_init(&d, &dc), TRK_OK);
+    trk_meas_clear(&m, 1, 0.0);
+    m.n_tags = 1;
+    assert_int_equal(trk_devcal_add(&d, &part, &m, 0, &used), TRK_E_ARG);
+    trk_learn_cfg_default(&cfg);
+    assert_int_equal(trk_learn_ws_size(s, &cfg, &bytes), TRK_OK);
+    ws = malloc(bytes);
+    assert_non_null(ws);
+    assert_int_equal(trk_learn_run(&part, &cfg, NULL, 0, ws, bytes, off, rss, NULL), TRK_E_ARG);
+    part = *s;
+    part.n_cells = 0;
+    assert_int_equal(trk_devcal_add(&d, &part, &m, 0, &used), TRK_E_ARG);
+    part = *s;
+    part.cells = NULL;
+    assert_int_equal(trk_learn_zones(&part, 3.0f, zones, &nz), TRK_E_ARG);
+    part = *s;
+    part.floors = NULL;
+    assert_int_equal(trk_learn_zones(&part, 3.0f, zones, &nz), TRK_E_ARG);
+    part = *s;
+    part.n_floors = 0;
+    assert_int_equal(trk_learn_zones(&part, 3.0f, zones, &nz), TRK_E_ARG);
+    assert_int_equal(trk_learn_apply_zones(s, NULL, 0, off, map_alias(s)), TRK_E_ARG);
+    /* Histograms of a tag slot beyond the measurement, and beyond TRK_MAX_TAGS. */
+    trk_hist_clear(&h);
+    assert_int_equal(trk_hist_add_meas(&h, s, &m, 1, 0, NULL), TRK_E_ARG);
+    assert_int_equal(trk_hist_add_meas(&h, s, &m, TRK_MAX_TAGS, 0, NULL), TRK_E_ARG);
+    free(ws);
+    free(rss);
+    free(zones);
+}
+
 static void test_learn_cfg(void **state)
 {
     trk_learn_cfg_t cfg, bad;
@@ -579,7 +637,8 @@ int main(void)
         cmocka_unit_test(test_hist_args),      cmocka_unit_test(test_calib_args),
         cmocka_unit_test(test_devcal_args),    cmocka_unit_test(test_devcal_floor),
         cmocka_unit_test(test_n2n_args),       cmocka_unit_test(test_n2n_room_offsets),
-        cmocka_unit_test(test_n2n_site_parts), cmocka_unit_test(test_learn_cfg),
+        cmocka_unit_test(test_n2n_site_parts), cmocka_unit_test(test_site_parts),
+        cmocka_unit_test(test_learn_cfg),
         cmocka_unit_test(test_learn_run_args), cmocka_unit_test(test_zones_args),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
