@@ -309,6 +309,65 @@ static const cfg_case_t k_cases[] = {
     {"sources:\n  - {name: x, type: stdin, adapter: [1], ap: 1}\n" ENT, TRK_E_CONFIG, ":2: key 'sources[0].adapter': expected a string, got a list"},
     {"sources:\n  - {name: x, type: serial, usb: [1], adapter: nrf, ap: 1}\n" ENT, TRK_E_CONFIG, ":2: key 'sources[0].usb': expected a string, got a list"},
     {"sources:\n  - {name: x, type: replay, path: a.trkcap, speed: [1]}\n" ENT, TRK_E_CONFIG, ":2: key 'sources[0].speed': expected a number, got a list"},
+    {BASE "calibration: 1\n", TRK_E_CONFIG,
+     ":5: key 'calibration': expected a map, got a scalar"},
+    {BASE "calibration: {colour: 1}\n", TRK_E_CONFIG,
+     ":5: key 'calibration': unknown key 'colour'"},
+    {BASE "calibration: {mode: [1]}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.mode': expected none or joint"},
+    {BASE "calibration: {mode: half}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.mode': expected none or joint"},
+    {BASE "calibration: {state_dir: [1]}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.state_dir': expected a string, got a list"},
+    {BASE "calibration: {state_dir: "
+     "dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+     "dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+     "dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+     "dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+     "dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+     "dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+     "dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+     "dddddddddddddddddddddddddddddddddddddddd"
+     "}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.state_dir': longer than 510 characters"},
+    {BASE "calibration: {warn_offset: x}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.warn_offset': expected a number, got 'x'"},
+    {BASE "calibration: {warn_offset: 0.5}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.warn_offset': expected a value in [1, 60], got 0.5"},
+    {BASE "calibration: {warn_offset: 61}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.warn_offset': expected a value in [1, 60], got 61"},
+    {BASE "calibration: {warn_windows: 0}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.warn_windows': expected an integer in [1, 100000], got '0'"},
+    {BASE "calibration: {save_every: x}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.save_every': expected a number, got 'x'"},
+    {BASE "calibration: {save_every: 0.5}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.save_every': expected a value in [1, 86400], got 0.5"},
+    {BASE "calibration: {save_every: 90000}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.save_every': expected a value in [1, 86400], got 90000"},
+    {BASE "calibration: {sensitivity: x}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.sensitivity': expected a number, got 'x'"},
+    {BASE "calibration: {sensitivity: -151}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.sensitivity': expected a value in [-150, 0] dBm, got -151"},
+    {BASE "calibration: {sensitivity: 1}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.sensitivity': expected a value in [-150, 0] dBm, got 1"},
+    {BASE "calibration: {sensitivity: -90}\n", TRK_OK,
+     ""},
+    {BASE "calibration: {refine_every: 0}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.refine_every': expected an integer in [1, 100000], got '0'"},
+    {BASE "calibration: {strongest: 100}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.strongest': expected an integer in [0, 64], got '100'"},
+    {BASE "calibration: {node_reports: 3}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.node_reports': expected true or false, got '3'"},
+    {BASE "calibration: {node_slope: x}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.node_slope': expected true or false, got 'x'"},
+    {BASE "calibration: {node_fit_every: x}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.node_fit_every': expected a number, got 'x'"},
+    {BASE "calibration: {node_fit_every: 0.5}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.node_fit_every': expected a value in [1, 86400], got 0.5"},
+    {BASE "calibration: {node_fit_every: 90000}\n", TRK_E_CONFIG,
+     ":5: key 'calibration.node_fit_every': expected a value in [1, 86400], got 90000"},
+    {BASE "calibration: {mode: joint, state_dir: st, node_reports: true, node_slope: true, node_fit_every: 60}\n", TRK_OK,
+     ""},
 };
 
 static void test_each_case(void **state)
