@@ -10,6 +10,9 @@ trk_add_cmocka_test(test_learn_args SOURCES test_learn_args.c learn_fixture.c LI
 # The daemon's learning module (host code: threads, files).
 if(TARGET trkd_learn)
   trk_add_host_test(test_relearn SOURCES test_relearn.c learn_fixture.c LIBS trkd_learn trk_static m)
+  # Crash-safe file replace: .prev kept, names without a directory, argument and I/O errors.
+  trk_add_host_test(test_atomic_file SOURCES test_atomic_file.c LIBS trkd_learn trk_static m)
+  target_compile_definitions(test_atomic_file PRIVATE TRK_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   # qemu-user (the cross builds' test runner) crashes or hangs on any pthread_create of the
   # guest here, even an empty thread: the worker test runs natively only.
   if(CMAKE_CROSSCOMPILING)
