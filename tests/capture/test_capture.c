@@ -231,10 +231,109 @@ static void test_nul_byte(void **state)
     fclose(f);
 }
 
+/* Every other header and record check, each with its status and message. */
+typedef struct cap_case {
+    const char *text;
+    trk_status_t st;
+    const char *msg;
+} cap_case_t;
+
+static void test_every_check(void **state)
+{
+    static const cap_case_t cs[] = {
+        {"# trk-capture x\n", TRK_E_FORMAT, ":1: bad version 'x'"},
+        {"# trk-capture 1x\n", TRK_E_FORMAT, ":1: bad version '1x'"},
+        {"# trk-capture 1\n# source: \n", TRK_E_FORMAT, ":2: source: bad or missing name ''"},
+        {"# trk-capture 1\n# source: p/0 adapter=nrf\n", TRK_E_FORMAT, ":2: source: bad or missing name 'p/0'"},
+        {"# trk-capture 1\n# source: p0 adapter\n", TRK_E_FORMAT, ":2: source p0: expected key=value, got 'adapter'"},
+        {"# trk-capture 1\n# source: p0 adapter=n/rf\n", TRK_E_FORMAT, ":2: source p0: bad adapter name 'n/rf'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf ap=x\n", TRK_E_FORMAT, ":2: source p0: bad ap 'x'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf ap=99999999999\n", TRK_E_FORMAT, ":2: source p0: bad ap '99999999999'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf baud=0\n", TRK_E_FORMAT, ":2: source p0: bad baud '0'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf baud=fast\n", TRK_E_FORMAT, ":2: source p0: bad baud 'fast'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf baud=200000000\n", TRK_E_FORMAT, ":2: source p0: bad baud '200000000'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf colour=red device=/dev/x framing=8N1\n"
+         "# site: office.site\n# notes: a\n# notes: b\n#\n# plain comment\n",
+         TRK_E_EMPTY, ""},
+        {HDR "1234567890123.0 p0 00\n", TRK_E_FORMAT, ":3: bad time '1234567890123.0' (seconds with up to 6 decimals)"},
+        {HDR ".5 p0 00\n", TRK_E_FORMAT, ":3: bad time '.5' (seconds with up to 6 decimals)"},
+        {HDR "1. p0 00\n", TRK_E_FORMAT, ":3: bad time '1.' (seconds with up to 6 decimals)"},
+        {HDR "1.5x p0 00\n", TRK_E_FORMAT, ":3: bad time '1.5x' (seconds with up to 6 decimals)"},
+        {HDR "1.5\n", TRK_E_FORMAT, ":3: expected '<time> <source> <payload>'"},
+        {HDR "1.5 p0\n", TRK_E_FORMAT, ":3: missing payload after source 'p0'"},
+        {HDR "1.5 p0 \n", TRK_E_FORMAT, ":3: data must be an even, non-zero number of hex digits"},
+        {HDR "1.5 p0 z0\n", TRK_E_FORMAT, ":3: bad hex digit at column 8"},
+        {HDR "1.5 p0 !open\n1.6 p0 !close unplugged\n1.7 p0 !error EIO\n", TRK_E_EMPTY, ""},
+    };
+    static trkd_capture_reader_t r;
+    static trkd_capture_rec_t rec;
+    char err[256], want[300];
+    size_t i;
+    int bad = 0;
+    (void)state;
+    for (i = 0; i < sizeof(cs) / sizeof(cs[0]); i++) {
+        trk_status_t st;
+        FILE *f = from_text(cs[i].text);
+        err[0] = '\0';
+        st = trkd_capture_open_stream(&r, f, "bad.trkcap", err, sizeof err);
+        while (st == TRK_OK)
+            st = trkd_capture_next(&r, &rec, err, sizeof err);
+        fclose(f);
+        snprintf(want, sizeof want, "%s%s", cs[i].msg[0] ? "bad.trkcap" : "", cs[i].msg);
+        if (st != cs[i].st || strcmp(err, want) != 0) {
+            print_message("cap %zu: status %d, message '%s'\n", i, (int)st,
+                          strncmp(err, "bad.trkcap", 10) == 0 ? err + 10 : err);
+            bad++;
+        }
+    }
+    assert_int_equal(bad, 0);
+}
+
+/* More sources than the format allows. */
+static void test_too_many_sources(void **state)
+{
+    char text[8192];
+    size_t n = (size_t)snprintf(text, sizeof text, "# trk-capture 1\n");
+    int i;
+    (void)state;
+    for (i = 0; i <= TRKD_CAPTURE_MAX_SOURCES; i++) {
+        n += (size_t)snprintf(text + n, sizeof text - n, "# source: s%d adapter=nrf\n", i);
+    }
+    expect_error(text, TRK_E_RANGE, "bad.trkcap:66: more than 64 sources");
+}
+
+/* The writers refuse what the reader could not read back. */
+static void test_writer_args(void **state)
+{
+    static trkd_capture_header_t h;
+    FILE *f = tmpfile();
+    const uint8_t d[1] = {0};
+    (void)state;
+    assert_non_null(f);
+    memset(&h, 0, sizeof h);
+    assert_int_equal(trkd_capture_write_header(NULL, &h), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_header(f, NULL), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_data(NULL, 1, "p0", d, 1), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_data(f, 1, NULL, d, 1), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_data(f, 1, "p0", NULL, 1), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_data(f, 1, "p0", d, 0), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_data(f, -1, "p0", d, 1), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_event(NULL, 1, "p0", "open", NULL), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_event(f, 1, NULL, "open", NULL), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_event(f, 1, "p0", NULL, NULL), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_event(f, -1, "p0", "open", NULL), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_event(f, 1, "p0", "boot", NULL), TRK_E_ARG);
+    assert_int_equal(trkd_capture_write_event(f, 1, "p0", "error", ""), TRK_OK);
+    fclose(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),
+        cmocka_unit_test(test_every_check),
+        cmocka_unit_test(test_too_many_sources),
+        cmocka_unit_test(test_writer_args),
         cmocka_unit_test(test_errors_name_file_and_line),
         cmocka_unit_test(test_comments_and_blank_lines_are_skipped),
         cmocka_unit_test(test_csv_log_rows_at_their_own_time),
