@@ -29,7 +29,7 @@ enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 typedef struct src_ctx {
     struct tool *tool;
     trka_parser_t parser;
-    long fixed_ap;     /* -1: none */
+    int64_t fixed_ap;  /* -1: none; 64 bits so every uint32 AP id fits on 32-bit hosts */
     int64_t t_us;      /* gateway time of the bytes being fed; -1: use the frame's */
     int have_dev0;     /* dev0_us is set */
     int64_t dev0_us;   /* first sniffer-clock time of this source */
@@ -120,7 +120,7 @@ static int src_check(src_ctx_t *s, const char *what)
     return EXIT_BAD;
 }
 
-static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, long ap)
+static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, int64_t ap)
 {
     const trka_adapter_t *a = trka_adapter_find(adapter);
 
@@ -142,7 +142,7 @@ static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, l
     return 0;
 }
 
-static int run_raw(tool_t *t, const char *adapter, int channel, long ap, const char *in)
+static int run_raw(tool_t *t, const char *adapter, int channel, int64_t ap, const char *in)
 {
     src_ctx_t s;
     uint8_t buf[4096];
@@ -186,7 +186,7 @@ static int run_capture(tool_t *t, int channel, const char *in)
     }
     for (i = 0; i < r.hdr.n_sources && rc == 0; i++) {
         const trkd_capture_source_t *cs = &r.hdr.sources[i];
-        rc = src_init(&srcs[i], t, cs->adapter, channel, cs->has_ap ? (long)cs->ap : -1);
+        rc = src_init(&srcs[i], t, cs->adapter, channel, cs->has_ap ? (int64_t)cs->ap : -1);
     }
     while (rc == 0 && (st = trkd_capture_next(&r, &rec, err, sizeof err)) == TRK_OK) {
         if (rec.kind != TRKD_CAPTURE_DATA || rec.source >= r.hdr.n_sources)
@@ -215,7 +215,7 @@ static int run_capture(tool_t *t, int channel, const char *in)
 int main(int argc, char **argv)
 {
     const char *out = NULL, *adapter = NULL, *in = NULL;
-    long ap = -1;
+    int64_t ap = -1;
     int64_t start_us = -1;
     const char *site_path = NULL;
     int channel = 0, i, rc;
@@ -236,7 +236,7 @@ int main(int argc, char **argv)
         } else if ((!strcmp(a, "-c") || !strcmp(a, "--channel")) && has_val) {
             channel = atoi(argv[++i]);
         } else if (!strcmp(a, "--ap") && has_val) {
-            ap = strtol(argv[++i], NULL, 0);
+            ap = strtoll(argv[++i], NULL, 0);
         } else if (!strcmp(a, "--site") && has_val) {
             site_path = argv[++i];
         } else if (!strcmp(a, "--start") && has_val) {
@@ -256,7 +256,7 @@ int main(int argc, char **argv)
     }
     if (in == NULL && adapter != NULL)
         in = "-";
-    if (in == NULL || channel < 0 || channel > 26 || ap < -1 || ap > (long)UINT32_MAX) {
+    if (in == NULL || channel < 0 || channel > 26 || ap < -1 || ap > (int64_t)UINT32_MAX) {
         usage(stderr);
         return EXIT_USAGE;
     }

@@ -53,6 +53,9 @@ run(0 -a nrf --start 1700000000 -c 15 --ap 4 -o ${OUT_DIR}/start.pcapng ${_nrf})
 if(NOT err MATCHES "9 frames written, 0 bad packets")
   message(FATAL_ERROR "raw input with --start:\n${err}")
 endif()
+# --ap takes every 32-bit AP id, on 32-bit hosts too (a long there is 32 bits), and no more
+run(0 -a nrf --ap 4294967295 -o ${OUT_DIR}/apmax.pcapng ${_nrf})
+run(2 -a nrf --ap 4294967296 -o ${OUT_DIR}/apmax.pcapng ${_nrf})
 # I/O errors exit 3: an unwritable output, an unreadable input or site
 run(3 -a nrf -o ${OUT_DIR}/no/dir/x.pcapng ${_nrf})
 if(NOT err MATCHES "no/dir/x.pcapng: No such file or directory")
