@@ -275,6 +275,67 @@ static void test_rss_saturates(void **state)
     free(ws);
 }
 
+/* Levels below none_below_dbm are stored as "not heard"; a survey fits every AP (one
+ * distance: the site's gamma with a fitted intercept; no point: the site's values); a reach
+ * table beyond 32-bit indices is refused. */
+static void test_compile_limits(void **state)
+{
+    static fixture_t f;
+    trk_site_store_t st;
+    trk_pt_t pts[3] = {{1.0f, 1.0f}, {3.0f, 2.0f}, {8.0f, 2.0f}};
+    uint8_t floors[3] = {0, 0, 0};
+    float rss[6];
+    trk_survey_t sv;
+    size_t need, i, none = 0, heard = 0;
+    void *ws;
+    (void)state;
+    fx_two_rooms(&f);
+    f.plan.radio.none_below_dbm = -55.0f;
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    for (i = 0; i < (size_t)st.site.n_cells * st.site.n_aps; i++) {
+        if (st.site.rss[i] == TRK_RSS_NONE) {
+            none++;
+        } else {
+            assert_true(st.site.rss[i] >= -5500);
+            heard++;
+        }
+    }
+    assert_true(none > 0 && heard > 0);
+    free(ws);
+    /* Survey: AP 1 heard at three points, AP 2 at one (and then at none). */
+    fx_two_rooms(&f);
+    rss[0] = -40.0f; rss[1] = -70.0f;
+    rss[2] = -50.0f; rss[3] = NAN;
+    rss[4] = -60.0f; rss[5] = NAN;
+    sv.n_points = 3;
+    sv.pts = pts;
+    sv.floors = floors;
+    sv.rss = rss;
+    f.plan.survey = &sv;
+    f.plan.radio.model = TRK_RADIO_SURVEY;
+    assert_int_equal(trk_site_compile_size(&f.plan, &need), TRK_OK);
+    ws = malloc(need);
+    assert_non_null(ws);
+    assert_int_equal(trk_site_compile(&f.plan, ws, need, &st, NULL), TRK_OK);
+    assert_int_equal(st.aux.fit[0].n_used, 3);
+    assert_int_equal(st.aux.fit[1].n_used, 1);
+    assert_true(st.aux.fit[1].gamma == f.plan.radio.gamma);
+    assert_true(st.aux.fit[1].rmse_db < 1e-4f); /* one point: the intercept fits it exactly */
+    rss[1] = NAN;
+    assert_int_equal(trk_site_compile(&f.plan, ws, need, &st, NULL), TRK_OK);
+    assert_int_equal(st.aux.fit[1].n_used, 0);
+    assert_true(st.aux.fit[1].gamma == f.plan.radio.gamma);
+    assert_true(st.aux.fit[1].pl0_db == f.plan.radio.pl0_db);
+    free(ws);
+    /* A 60 m step on a 10 cm grid: 6000 cells, each reaching about a million: more reach
+     * entries than 32 bits index. */
+    fx_two_rooms(&f);
+    f.plan.grid.cell_m = 0.1f;
+    f.plan.grid.vmax_mps = 60.0f;
+    assert_int_equal(trk_site_compile_size(&f.plan, &need), TRK_E_RANGE);
+}
+
 static void test_names_and_tables(void **state)
 {
     uint32_t m = 99, n = 0, i;
@@ -299,7 +360,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_each_inconsistency), cmocka_unit_test(test_walkable_alternatives),
         cmocka_unit_test(test_compile_args),       cmocka_unit_test(test_rss_saturates),
-        cmocka_unit_test(test_names_and_tables),
+        cmocka_unit_test(test_compile_limits),     cmocka_unit_test(test_names_and_tables),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

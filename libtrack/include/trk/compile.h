@@ -58,8 +58,10 @@ trk_status_t trk_site_compile_size(const trk_plan_t *plan, size_t *bytes);
  * @param store receives the site (must not be NULL)
  * @param stats if not NULL, receives figures of the compile
  * @return TRK_OK; TRK_E_ARG for NULL or a misaligned ws; TRK_E_NOMEM if ws_len is short;
- *         errors of trk_plan_check(); TRK_E_EMPTY without walkable cells; TRK_E_FORMAT
- *         if the survey model cannot fit an AP (fewer than 2 points heard it)
+ *         errors of trk_plan_check(); TRK_E_EMPTY without walkable cells. With the survey
+ *         model every AP gets a fit: an AP heard at one distance only keeps the site's
+ *         gamma (the intercept is fitted), an AP no point heard keeps the site's pl0_db and
+ *         gamma (its fit has n_used 0)
  */
 trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
                               trk_site_store_t *store, trk_compile_stats_t *stats);
