@@ -11,8 +11,10 @@ build=${COVERAGE_BUILD_DIR:-$root/build-coverage}
 jobs=${JOBS:-2}
 command -v gcovr >/dev/null || { echo "coverage: gcovr missing (apt-get install gcovr)" >&2; exit 1; }
 
+# -fprofile-update=atomic: the learning worker runs tracker code on a second thread; with
+# plain counter updates the two threads' races left negative branch counts that gcovr refuses.
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_C_FLAGS="--coverage -O0" -DCMAKE_EXE_LINKER_FLAGS="--coverage" \
+  -DCMAKE_C_FLAGS="--coverage -fprofile-update=atomic -O0" -DCMAKE_EXE_LINKER_FLAGS="--coverage" \
   -DCMAKE_SHARED_LINKER_FLAGS="--coverage" >/dev/null
 cmake --build "$build" -j"$jobs"
 find "$build" -name '*.gcda' -delete
