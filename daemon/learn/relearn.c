@@ -644,6 +644,30 @@ trk_status_t trkd_relearn_rollback(trkd_relearn_t *l)
     return TRK_OK;
 }
 
+trk_status_t trkd_relearn_set_map(trkd_relearn_t *l, const int16_t *base_rss, const float *off)
+{
+    trk_status_t st;
+    if (!l || (!base_rss && !off))
+        return TRK_E_ARG;
+    if (l->running)
+        return TRK_E_STATE;
+    for (size_t i = 0; off && i < l->n_pairs; i++)
+        if (!isfinite(off[i]))
+            return TRK_E_ARG;
+    memcpy(l->prev_rss, l->live_rss, l->map_len * sizeof(int16_t));
+    memcpy(l->prev_off, l->live_off, l->n_pairs * sizeof(float));
+    if (base_rss)
+        memcpy(l->base_rss, base_rss, l->map_len * sizeof(int16_t));
+    if (off)
+        memcpy(l->live_off, off, l->n_pairs * sizeof(float));
+    st = trk_learn_apply_zones(&l->base, l->zones, l->n_zones, l->live_off, l->live_rss);
+    if (st != TRK_OK)
+        return st;
+    l->have_prev = 1;
+    l->gen++;
+    return TRK_OK;
+}
+
 static void *worker(void *arg)
 {
     trkd_relearn_t *l = arg;

@@ -169,6 +169,18 @@ trk_status_t trkd_relearn_consider(trkd_relearn_t *l, const int16_t *cand_rss,
 trk_status_t trkd_relearn_rollback(trkd_relearn_t *l);
 
 /**
+ * @brief Replaces the base map and/or the live offsets, and rebuilds the live map as the base
+ *        plus the offsets (trk_learn_apply_zones()). Used at start to resume a learned map
+ *        (resume.h) and when node-to-node calibration corrects the base under the learner.
+ *        The previous map becomes the live map before the call (for trkd_relearn_rollback()).
+ * @param base_rss new base map [n_cells * n_aps] (copied), or NULL to keep the base
+ * @param off      new live offsets [n_zones * n_aps] in dB (copied), or NULL to keep them
+ * @return TRK_OK (generation advanced); TRK_E_STATE while a worker runs (it reads the base);
+ *         TRK_E_ARG for NULL @p l, both NULL, or a non-finite offset
+ */
+trk_status_t trkd_relearn_set_map(trkd_relearn_t *l, const int16_t *base_rss, const float *off);
+
+/**
  * @brief Starts trkd_relearn_now() on a worker thread on a snapshot of the data.
  * @return TRK_OK; TRK_E_STATE if one is running; TRK_E_NOMEM; TRK_E_IO if no thread
  */

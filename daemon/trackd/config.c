@@ -62,6 +62,7 @@ void trkd_config_defaults(trkd_config_t *c)
     /* docs/learning.md "A stricter guard": 18 simulated runs, failures >= 26.8 dB, good <= 21.5. */
     c->learn.max_offset_db = 24.0;
     c->learn.zone_m = TRK_LEARN_DEFAULT_ZONE_M;
+    c->learn.resume = 1;
     c->calib.joint = 1;
     c->calib.warn_db = 10.0;
     c->calib.warn_windows = 10;
@@ -608,7 +609,7 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
     static const char *const keys[] = {"enable", "output", "every", "mode", "min_measurements",
                                        "max_measurements", "chunk", "holdback_every", "min_gain",
                                        "calibration", "iterations", "max_mean_offset", "max_offset",
-                                       "zone", NULL};
+                                       "zone", "resume", NULL};
     static const char *const modes[] = {"thread", "blocking", NULL};
     static const char *const calibs[] = {"none", "shift", "linear", NULL};
     trkd_learn_cfg_t *l = &c->learn;
@@ -621,6 +622,7 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
     l->line = n->line;
     buf[0] = '\0';
     if ((st = trkd_get_bool(cx, n, "enable", 0, l->enable, &l->enable)) != TRK_OK ||
+        (st = trkd_get_bool(cx, n, "resume", 0, l->resume, &l->resume)) != TRK_OK ||
         (st = prv_str(cx, n, "output", 0, buf, sizeof buf)) != TRK_OK ||
         (st = prv_range(cx, n, "every", 1.0, 7.0 * 86400.0, &l->every_s)) != TRK_OK ||
         (st = prv_choice(cx, n, "mode", modes, "thread or blocking", &l->blocking)) != TRK_OK ||
@@ -647,8 +649,6 @@ static trk_status_t prv_learning(trkd_ctx_t *cx, trkd_config_t *c, const trkd_no
     if (l->min_meas >= l->max_meas)
         return trkd_fail(cx, trkd_map_get(n, "min_measurements"),
                          "must be below max_measurements (%u)", l->max_meas);
-    if (l->enable && !l->output[0])
-        return trkd_fail(cx, trkd_map_get(n, "enable"), "needs learning.output (the learned site file)");
     return TRK_OK;
 }
 
@@ -735,6 +735,17 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
         snprintf(buf, sizeof buf, "%s", c->calib.state_dir);
         prv_path(c->path, buf, c->calib.state_dir, sizeof c->calib.state_dir);
     }
+    /* The learned map is state like the tag offsets: it lives in the state directory unless
+     * the operator names another file. */
+    if (c->learn.enable && !c->learn.output[0]) {
+        if (!c->calib.state_dir[0])
+            return trkd_fail(cx, trkd_map_get(trkd_map_get(root, "learning"), "enable"),
+                             "needs learning.output (the learned site file) or calibration.state_dir "
+                             "(the learned map is then kept there as learned.site)");
+        if (strlen(c->calib.state_dir) + sizeof "/learned.site" > sizeof c->learn.output)
+            return trkd_fail(cx, trkd_map_get(root, "calibration"), "state_dir too long for the learned map's path");
+        snprintf(c->learn.output, sizeof c->learn.output, "%s/learned.site", c->calib.state_dir);
+    }
     return TRK_OK;
 }
 
@@ -816,13 +827,6 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
     if (c->learn.enable && strcmp(c->learn.output, c->site) == 0) {
         snprintf(err, errlen, "%s:%lu: key 'learning.output': must not be the site file itself (%s)",
                  c->path, c->learn.line, c->site);
-        return TRK_E_CONFIG;
-    }
-    /* The learner copies the base map at start; a node-to-node correction switching the
-     * map under it would be undone by the learner's next switch. */
-    if (c->learn.enable && c->calib.node_reports) {
-        snprintf(err, errlen, "%s:%lu: key 'calibration.node_reports': cannot be combined with learning.enable "
-                 "yet (fit the nodes with track-learn n2n and learn on its output)", c->path, c->calib.line);
         return TRK_E_CONFIG;
     }
     if (trk_tracker_cfg_check(&c->tracker) != TRK_OK) {

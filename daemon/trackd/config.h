@@ -49,7 +49,9 @@ typedef struct trkd_source_cfg {
 /** `learning:` (docs/config.md, docs/learning.md): re-learning the radio map on line. */
 typedef struct trkd_learn_cfg {
     int enable;
-    char output[TRKD_PATH_MAX];   /**< learned site file, written atomically on a switch */
+    char output[TRKD_PATH_MAX];   /**< learned site file, written atomically on a switch;
+                                       default `<calibration.state_dir>/learned.site` */
+    int resume;                   /**< 1: start from `output` if it was learned from this site */
     double every_s;               /**< re-learn period [s] */
     int blocking;                 /**< 1: learn on the loop's thread (mode: blocking) */
     unsigned min_meas;            /**< training measurements needed before a re-learn */

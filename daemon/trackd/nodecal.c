@@ -46,20 +46,20 @@ int trkd_nodecal_frame(trkd_nodecal_t *n, uint32_t ap, uint64_t tag, float rss_d
     return 1;
 }
 
-void trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
+int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
 {
     trk_n2n_cfg_t cfg;
     uint32_t fitted = 0, rooms = 0, a;
     trk_site_t base;
     if (!n->acc)
-        return;
+        return 0;
     if (n->next_us == 0) {
         if (now_us > 0)
             n->next_us = now_us + n->every_us;
-        return;
+        return 0;
     }
     if (now_us < n->next_us || trk_n2n_count(n->acc) == n->fitted_count)
-        return;
+        return 0;
     while (n->next_us <= now_us)
         n->next_us += n->every_us;
     /* The fit compares with the model (geometry), the correction applies to the uncorrected
@@ -73,13 +73,13 @@ void trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
         trk_n2n_room_offsets(n->acc, &cfg, n->room_off, &rooms) != TRK_OK ||
         ((fitted || rooms) && trk_n2n_apply(&base, n->fits, n->room_off, n->rss) != TRK_OK)) {
         trkd_log(TRKD_LOG_WARN, "node-to-node: the fit failed; map unchanged");
-        return;
+        return 0;
     }
     n->fitted_count = trk_n2n_count(n->acc);
     if (!fitted && !rooms) {
         trkd_log(TRKD_LOG_INFO, "node-to-node: %llu readings, no AP heard %u nodes with %u readings each yet",
                  (unsigned long long)n->fitted_count, (unsigned)cfg.min_nodes, (unsigned)cfg.min_reports);
-        return;
+        return 0;
     }
     site->rss = n->rss;
     trkd_log(TRKD_LOG_INFO, "node-to-node: map corrected for %u of %u APs and %u (room, AP) pairs "
@@ -91,6 +91,7 @@ void trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
                      (unsigned)site->aps[a].id, (double)n->fits[a].offset_db, (double)n->fits[a].dgamma,
                      n->fits[a].slope ? "" : " (not fitted)", (unsigned)n->fits[a].n_nodes,
                      (double)n->fits[a].rmse_db);
+    return 1;
 }
 
 void trkd_nodecal_free(trkd_nodecal_t *n)

@@ -40,8 +40,11 @@ trk_status_t trkd_nodecal_init(trkd_nodecal_t *n, trk_site_t *site, double every
 /** @brief 1 if (ap, tag) is a node-to-node reading (taken); 0 if the tag is not a node. */
 int trkd_nodecal_frame(trkd_nodecal_t *n, uint32_t ap, uint64_t tag, float rss_dbm);
 
-/** @brief Fits and switches the map when due (between two tracker updates only). */
-void trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us);
+/**
+ * @brief Fits and switches the map when due (between two tracker updates only).
+ * @return 1 when site->rss now points at a new corrected map (`rss`), 0 otherwise
+ */
+int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us);
 
 /** @brief Frees the buffers (the caller points its site back at its own map first). */
 void trkd_nodecal_free(trkd_nodecal_t *n);

@@ -143,82 +143,6 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
     return TRK_OK;
 }
 
-static void prv_learn_log(void *user, int level, const char *msg)
-{
-    (void)user;
-    trkd_log((trkd_log_level_t)level, "%s", msg);
-}
-
-trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc, int create,
-                                   char *err, size_t errlen)
-{
-    trkd_relearn_opts_t o;
-    char guard[96];
-    trk_status_t st;
-
-    if (!lc->enable || !tr->site)
-        return TRK_OK;
-    trkd_relearn_opts_default(&o);
-    o.learn.tracker = tr->cfg;
-    o.learn.max_iter = lc->iterations;
-    o.max_meas = lc->max_meas;
-    o.min_train_meas = lc->min_meas;
-    o.chunk_s = lc->chunk_s;
-    o.holdback_every = lc->holdback_every;
-    o.min_gain = lc->min_gain;
-    o.max_mean_offset_db = (float)lc->max_mean_offset_db;
-    o.max_abs_offset_db = (float)lc->max_offset_db;
-    o.zone_m = (float)lc->zone_m;
-    /* With the joint calibration the learner gets corrected readings: calibrating them
-     * again would count the offset twice. */
-    o.calib = tr->calib_joint ? TRKD_CALIB_NONE : (trkd_calib_method_t)lc->calib;
-    o.out_path = lc->output;
-    o.base_name = tr->site_name;
-    /* The provenance names the base by the CRC field of its header (bytes 12..15, as
-     * track-learn records it); a site compiled from JSON at start has no file: 0. */
-    if (tr->site_len >= 16) {
-        const unsigned char *b = tr->site_buf;
-        o.base_crc = (uint32_t)b[12] | (uint32_t)b[13] << 8 | (uint32_t)b[14] << 16 | (uint32_t)b[15] << 24;
-    }
-    o.log = prv_learn_log;
-    if (!create) {
-        st = trk_learn_cfg_check(&o.learn);
-        if (st != TRK_OK)
-            snprintf(err, errlen, "learning: the tracker settings cannot be used for learning: %s",
-                     trk_status_str(st));
-        return st;
-    }
-    tr->cal = malloc(sizeof *tr->cal);
-    if (!tr->cal) {
-        snprintf(err, errlen, "learning: out of memory");
-        return TRK_E_NOMEM;
-    }
-    st = trkd_relearn_create(&o, tr->site, &tr->learn);
-    if (st != TRK_OK) {
-        snprintf(err, errlen, "learning: cannot start: %s", trk_status_str(st));
-        return st;
-    }
-    /* From here on the trackers read the learner's live table; a switch rewrites it
-     * between two updates (trkd_track_learn_tick()), never during one. */
-    tr->store.site.rss = trkd_relearn_live_rss(tr->learn);
-    tr->learn_every_us = (int64_t)llround(lc->every_s * 1e6);
-    tr->learn_next_us = 0;
-    tr->learn_blocking = lc->blocking;
-    guard[0] = '\0';
-    if (lc->max_offset_db > 0)
-        snprintf(guard, sizeof guard, " and |offset| <= %.1f dB", lc->max_offset_db);
-    if (lc->max_mean_offset_db > 0)
-        snprintf(guard + strlen(guard), sizeof guard - strlen(guard), " and mean |offset| <= %.1f dB",
-                 lc->max_mean_offset_db);
-    trkd_log(TRKD_LOG_INFO, "learning: every %.0f s (%s), %u..%u measurements, every %u-th %.0f s chunk "
-             "held back, switch on %.1f %% gain%s, calibration %s, learned site %s",
-             lc->every_s, lc->blocking ? "blocking" : "worker thread", lc->min_meas, lc->max_meas,
-             lc->holdback_every, lc->chunk_s, lc->min_gain * 100.0, guard,
-             tr->calib_joint ? "joint (calibration:)" : lc->calib == 0 ? "none" : lc->calib == 1 ? "shift" : "linear",
-             lc->output);
-    return TRK_OK;
-}
-
 trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create,
                                    char *err, size_t errlen)
 {
@@ -263,86 +187,9 @@ trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc,
     return TRK_OK;
 }
 
-static void prv_learn_result(trkd_track_t *tr, const trkd_relearn_result_t *r)
-{
-    tr->relearns++;
-    if (!r->switched)
-        return;
-    /* Single-threaded: no tracker is inside trk_tracker_update() now. The learner rewrote
-     * its live table in place, and the previous map is kept in its own table, so the
-     * pointer is only refreshed in case the module ever moves it. */
-    tr->store.site.rss = trkd_relearn_live_rss(tr->learn);
-    tr->switches++;
-    trkd_log(TRKD_LOG_INFO, "learning: trackers switched to map %u (held-back score %.2f -> %.2f dB^2, "
-             "%u live trackers)", (unsigned)trkd_relearn_generation(tr->learn), r->score_live,
-             r->score_cand, tr->live);
-}
-
-void trkd_track_learn_tick(trkd_track_t *tr, int64_t now_us)
-{
-    trkd_relearn_result_t r;
-    trk_status_t st;
-
-    trkd_tagcal_tick(tr->tagcal, now_us, 0);
-    trkd_nodecal_tick(&tr->nodes, &tr->store.site, now_us);
-    if (!tr->learn)
-        return;
-    if (tr->learn_running) {
-        if (trkd_relearn_poll(tr->learn, &r) != 1)
-            return;
-        tr->learn_running = 0;
-        prv_learn_result(tr, &r);
-    }
-    /* The period starts at the first tick with a clock (a virtual clock starts at 0). */
-    if (tr->learn_next_us == 0) {
-        if (now_us > 0)
-            tr->learn_next_us = now_us + tr->learn_every_us;
-        return;
-    }
-    if (now_us < tr->learn_next_us)
-        return;
-    /* A clock that jumped far ahead does not run the missed re-learns one by one. */
-    while (tr->learn_next_us <= now_us)
-        tr->learn_next_us += tr->learn_every_us;
-    trkd_log(TRKD_LOG_DEBUG, "learning: re-learning from %u measurements", (unsigned)trkd_relearn_count(tr->learn));
-    if (tr->learn_blocking) {
-        memset(&r, 0, sizeof r);
-        st = trkd_relearn_now(tr->learn, &r);
-        if (st == TRK_OK)
-            prv_learn_result(tr, &r);
-        else
-            trkd_log(TRKD_LOG_WARN, "learning: %s", trk_status_str(st));
-        return;
-    }
-    st = trkd_relearn_start(tr->learn);
-    if (st == TRK_OK)
-        tr->learn_running = 1;
-    else
-        trkd_log(TRKD_LOG_WARN, "learning: cannot start the worker: %s", trk_status_str(st));
-}
-
-void trkd_track_learn_finish(trkd_track_t *tr)
-{
-    trkd_relearn_result_t r;
-    const struct timespec ts = {0, 10 * 1000 * 1000};
-
-    if (!tr->learn || !tr->learn_running)
-        return;
-    trkd_log(TRKD_LOG_INFO, "learning: waiting for the running re-learn");
-    while (trkd_relearn_poll(tr->learn, &r) != 1)
-        (void)nanosleep(&ts, NULL);
-    tr->learn_running = 0;
-    prv_learn_result(tr, &r);
-}
-
 int trkd_track_node_frame(trkd_track_t *tr, uint32_t ap, uint64_t tag, float rss_dbm)
 {
     return trkd_nodecal_frame(&tr->nodes, ap, tag, rss_dbm);
-}
-
-int trkd_track_learn_busy(const trkd_track_t *tr)
-{
-    return tr->learn_running;
 }
 
 static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe, const trk_position_t *p)

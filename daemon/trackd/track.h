@@ -56,6 +56,7 @@ typedef struct trkd_track {
     int64_t learn_every_us, learn_next_us;
     int learn_blocking;
     int learn_running;        /**< a worker is learning */
+    int learn_rebase;         /**< a node-to-node correction waits for the worker to finish */
     uint64_t relearns, switches;
     /* per-tag calibration (trkd_track_calib_init); NULL = no site */
     struct trkd_tagcal *tagcal;

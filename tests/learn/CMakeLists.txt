@@ -8,6 +8,7 @@ trk_add_cmocka_test(test_n2n SOURCES test_n2n.c learn_fixture.c LIBS trk_static 
 # The daemon's learning module (host code: threads, files).
 if(TARGET trkd_learn)
   trk_add_host_test(test_relearn SOURCES test_relearn.c learn_fixture.c LIBS trkd_learn trk_static m)
+  trk_add_host_test(test_resume SOURCES test_resume.c learn_fixture.c LIBS trkd_learn trk_static m)
   # qemu-user (the cross builds' test runner) crashes or hangs on any pthread_create of the
   # guest here, even an empty thread: the worker test runs natively only.
   if(CMAKE_CROSSCOMPILING)

@@ -173,5 +173,13 @@ check run5-ap12 ok "$(near "$(sed -n 's/.*node-to-node: AP 12: \([-+][0-9.]*\) d
 check run5-ap11 ok "$(near "$(sed -n 's/.*node-to-node: AP 11: \([-+][0-9.]*\) dB.*/\1/p' "$out/n2n.log" | tail -1)" 0 0.2)"
 check run5-no-tags 0 "$(grep -c '"class":"POSITION"' "$out/n2n.jsonl")"
 check run5-not-unknown 0 "$(grep -c 'frames of tags no entity wears' "$out/n2n.log")"
+# 5b. node-to-node together with learning: the correction becomes the learner's base (the
+# live map is the corrected base plus the learned offsets), so a later switch keeps it.
+sed 's|^calibration:|learning: {enable: true, mode: blocking, every: 5}\ncalibration:|' "$out/n2n.yaml" > "$out/n2nlearn.yaml"
+rm -f "$out/state/tagcal.state" "$out/state/learned.site"
+run n2nlearn
+check run5b-rc 0 $?
+check run5b-fitted ok "$(grep -q 'node-to-node: map corrected for 4 of 4 APs' "$out/n2nlearn.log" && echo ok)"
+check run5b-rebased ok "$(grep -q "learning: the node-to-node correction is the learner's base now (map [0-9]*" "$out/n2nlearn.log" && echo ok)"
 echo "run_calib: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -5,7 +5,8 @@
 # learned site with trackd's provenance (`track-learn info`); the west room's cells must have
 # moved toward the planted offsets, the east room (no data) must be untouched. Run 2 demands
 # an impossible improvement: validation rejects, nothing is switched or written. Run 3
-# (natively only: qemu-user cannot run guest threads) does run 1 on the worker thread.
+# (natively only: qemu-user cannot run guest threads) does run 1 on the worker thread. Run 6
+# restarts on run 1's learned map (learning.resume) and refuses damaged learned files.
 #   run_learn.sh "<emulator>" TRACKD TRACK_SITE TRACK_LEARN SITE.site OUTDIR
 set -u
 emu=$1 T=$2 S=$3 L=$4 site=$5 out=$6
@@ -119,6 +120,47 @@ for p in "west,11 -4" "west,12 5" "west,13 -3" "west,14 0"; do
 done
 check east-untouched "east,11,0.00 east,12,0.00 east,13,0.00 east,14,0.00" \
     "$(grep '^east' "$out/learned.diff" | tr '\n' ' ' | sed 's/ $//')"
+
+# Run 6: the learned map survives a restart. With calibration.state_dir and no
+# learning.output the learned map is <state_dir>/learned.site; learning.resume (on by
+# default) starts from it when it was learned from this site: run 1's four west-room
+# offsets (mean |offset| about 3 dB) are live before the first window.
+mkdir -p "$out/state"; rm -f "$out/state/"*
+cp "$out/learned.site" "$out/state/learned.site"
+cfg resumed blocking 0.02 none
+sed -i "/  output: /d; s|  mode: none|  mode: none\n  state_dir: $out/state|; s|every: 360|every: 100000|" "$out/resumed.yaml"
+# shellcheck disable=SC2086
+$emu "$T" -c "$out/resumed.yaml" --check-config > /dev/null 2> "$out/resumed.check"
+check run6-check-rc 0 $?
+# shellcheck disable=SC2086
+$emu "$T" -c "$out/resumed.yaml" > "$out/resumed.jsonl" 2> "$out/resumed.log"
+check run6-rc 0 $?
+check run6-resumed 1 "$(grep -c "learning: resumed the learned map $out/state/learned.site (trackd, " "$out/resumed.log")"
+check run6-offsets "4" "$(sed -n 's/.*: \([0-9]*\) (zone, AP) offsets, mean .*/\1/p' "$out/resumed.log")"
+check run6-mean ok "$(near "$(sed -n 's/.*mean |offset| \([0-9.]*\) dB$/\1/p' "$out/resumed.log")" 3.1 1.0)"
+# learning.resume: false starts from the site's map.
+sed 's|  enable: true|  enable: true\n  resume: false|' "$out/resumed.yaml" > "$out/noresume.yaml"
+# shellcheck disable=SC2086
+$emu "$T" -c "$out/noresume.yaml" > /dev/null 2> "$out/noresume.log"
+check run6-noresume 0 "$(grep -c 'learning: resumed' "$out/noresume.log")"
+# A damaged learned file (one byte changed: the CRC no longer matches) is refused by
+# --check-config naming the file; a start logs it and begins from the site's map.
+printf '\377' | dd of="$out/state/learned.site" bs=1 seek=300 conv=notrunc 2> /dev/null
+# shellcheck disable=SC2086
+$emu "$T" -c "$out/resumed.yaml" --check-config > /dev/null 2> "$out/damaged.check"
+check run6-damaged-check-rc 1 $?
+check run6-damaged-check-msg 1 "$(grep -c "$out/state/learned.site: damaged learned site file" "$out/damaged.check")"
+# shellcheck disable=SC2086
+$emu "$T" -c "$out/resumed.yaml" > "$out/damaged.jsonl" 2> "$out/damaged.log"
+check run6-damaged-rc 0 $?
+check run6-damaged-log 1 "$(grep -c "learned.site: damaged learned site file .*; starting from the site's map" "$out/damaged.log")"
+check run6-damaged-tracks ok "$(test "$(grep -c '"kind":"smoothed"' "$out/damaged.jsonl")" -gt 600 && echo ok)"
+# A compiled (not learned) site file where the learned map should be.
+cp "$site" "$out/state/learned.site"
+# shellcheck disable=SC2086
+$emu "$T" -c "$out/resumed.yaml" --check-config > /dev/null 2> "$out/plain.check"
+check run6-plain-check-rc 1 $?
+check run6-plain-check-msg 1 "$(grep -c 'a compiled site file, not a learned one' "$out/plain.check")"
 
 # Run 2: nothing can improve the fit by 99 %; the shift calibration is on and logged.
 cfg rejected blocking 0.99 shift
