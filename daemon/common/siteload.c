@@ -5,14 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "doc.h"
-#include "siteload.h"
 #include "preset.h"
+#include "siteload_int.h"
 
-#define GROW(arr, n, cap)                                                              \
-    (((n) < (cap)) ? 1 : grow((void **)&(arr), &(cap), sizeof(*(arr))))
-
-static int grow(void **arr, size_t *cap, size_t elem)
+int trkd_sl_grow(void **arr, size_t *cap, size_t elem)
 {
     size_t nc = *cap ? *cap * 2 : 16;
     void *p = realloc(*arr, nc * elem);
@@ -23,25 +19,13 @@ static int grow(void **arr, size_t *cap, size_t elem)
     return 1;
 }
 
-typedef struct ld {
-    trkd_ctx_t cx;
-    trkd_site_plan_t *sp;
-    const char *dir;          /* directory of the JSON, for relative paths */
-    size_t n_floors, c_floors, n_verts, c_verts, n_mat, c_mat, n_walls, c_walls;
-    size_t n_doors, c_doors, n_rooms, c_rooms, n_obst, c_obst, n_aps, c_aps, c_apn;
-    size_t n_sets, c_sets, n_mem, c_mem;
-} ld_t;
-
-#define TRY(x) do { trk_status_t st_ = (x); if (st_ != TRK_OK) return st_; } while (0)
-#define OOM(cx) oom(cx)
-
-static trk_status_t oom(trkd_ctx_t *cx)
+trk_status_t trkd_sl_oom(trkd_ctx_t *cx)
 {
     snprintf(cx->err, cx->errlen, "%s: out of memory", cx->doc->name);
     return TRK_E_NOMEM;
 }
 
-static trk_status_t copy_name(trkd_ctx_t *cx, const trkd_node_t *n, char *dst, const char *s)
+trk_status_t trkd_sl_copy_name(trkd_ctx_t *cx, const trkd_node_t *n, char *dst, const char *s)
 {
     size_t len = strlen(s);
     if (len == 0 || len >= TRK_NAME_MAX)
@@ -51,7 +35,7 @@ static trk_status_t copy_name(trkd_ctx_t *cx, const trkd_node_t *n, char *dst, c
     return TRK_OK;
 }
 
-static trk_status_t get_pt(ld_t *L, const trkd_node_t *n, trk_pt_t *p)
+trk_status_t trkd_sl_get_pt(ld_t *L, const trkd_node_t *n, trk_pt_t *p)
 {
     double x, y;
     if (n->kind != TRKD_SEQ || n->n != 2)
@@ -63,7 +47,7 @@ static trk_status_t get_pt(ld_t *L, const trkd_node_t *n, trk_pt_t *p)
     return TRK_OK;
 }
 
-static trk_status_t get_floor(ld_t *L, const trkd_node_t *map, uint8_t *floor)
+trk_status_t trkd_sl_get_floor(ld_t *L, const trkd_node_t *map, uint8_t *floor)
 {
     const trkd_node_t *n = trkd_map_get(map, "floor");
     size_t i;
@@ -88,7 +72,7 @@ static trk_status_t get_floor(ld_t *L, const trkd_node_t *map, uint8_t *floor)
     return TRK_OK;
 }
 
-static trk_status_t get_poly(ld_t *L, const trkd_node_t *n, uint8_t floor, trk_poly_t *g)
+trk_status_t trkd_sl_get_poly(ld_t *L, const trkd_node_t *n, uint8_t floor, trk_poly_t *g)
 {
     size_t i;
     TRY(trkd_expect(&L->cx, n, TRKD_SEQ));
@@ -101,13 +85,13 @@ static trk_status_t get_poly(ld_t *L, const trkd_node_t *n, uint8_t floor, trk_p
     for (i = 0; i < n->n; i++) {
         if (!GROW(L->sp->verts, L->n_verts, L->c_verts))
             return OOM(&L->cx);
-        TRY(get_pt(L, n->items[i], &L->sp->verts[L->n_verts]));
+        TRY(trkd_sl_get_pt(L, n->items[i], &L->sp->verts[L->n_verts]));
         L->n_verts++;
     }
     return TRK_OK;
 }
 
-static trk_status_t find_material(ld_t *L, const trkd_node_t *n, const char *name, uint16_t *m)
+trk_status_t trkd_sl_find_material(ld_t *L, const trkd_node_t *n, const char *name, uint16_t *m)
 {
     size_t i;
     for (i = 0; i < L->n_mat; i++) {
@@ -119,12 +103,12 @@ static trk_status_t find_material(ld_t *L, const trkd_node_t *n, const char *nam
     return trkd_fail(&L->cx, n, "unknown material '%s'", name);
 }
 
-static trk_status_t get_material(ld_t *L, const trkd_node_t *map, const char *def, uint16_t *m)
+trk_status_t trkd_sl_get_material(ld_t *L, const trkd_node_t *map, const char *def, uint16_t *m)
 {
     const char *name;
     const trkd_node_t *n = trkd_map_get(map, "material");
     TRY(trkd_get_string(&L->cx, map, "material", def == NULL, def, &name));
-    return find_material(L, n ? n : map, name, m);
+    return trkd_sl_find_material(L, n ? n : map, name, m);
 }
 
 static trk_status_t load_materials(ld_t *L, const trkd_node_t *root)
@@ -159,7 +143,7 @@ static trk_status_t load_materials(ld_t *L, const trkd_node_t *root)
         if (k == L->n_mat) {
             if (!GROW(L->sp->materials, L->n_mat, L->c_mat))
                 return OOM(&L->cx);
-            TRY(copy_name(&L->cx, v, L->sp->materials[k].name, mm->keys[i]));
+            TRY(trkd_sl_copy_name(&L->cx, v, L->sp->materials[k].name, mm->keys[i]));
             L->n_mat++;
         }
         L->sp->materials[k].loss_db = (float)loss;
@@ -167,50 +151,6 @@ static trk_status_t load_materials(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
-static trk_status_t load_floors(ld_t *L, const trkd_node_t *root)
-{
-    const trkd_node_t *fl, *ol;
-    size_t i;
-    TRY(trkd_get_node(&L->cx, root, "floors", TRKD_SEQ, 0, &fl));
-    if (!fl || fl->n == 0) {
-        if (!GROW(L->sp->floors, L->n_floors, L->c_floors))
-            return OOM(&L->cx);
-        memset(&L->sp->floors[0], 0, sizeof L->sp->floors[0]);
-        strcpy(L->sp->floors[0].name, "0");
-        L->n_floors = 1;
-    } else {
-        if (fl->n > TRK_MAX_FLOORS)
-            return trkd_fail(&L->cx, fl, "at most %d floors", TRK_MAX_FLOORS);
-        for (i = 0; i < fl->n; i++) {
-            static const char *const keys[] = {"name", "z_m", "outline", NULL};
-            const trkd_node_t *f = fl->items[i];
-            const char *name;
-            double z;
-            trk_floor_t *F;
-            TRY(trkd_expect(&L->cx, f, TRKD_MAP));
-            TRY(trkd_check_keys(&L->cx, f, keys));
-            if (!GROW(L->sp->floors, L->n_floors, L->c_floors))
-                return OOM(&L->cx);
-            F = &L->sp->floors[L->n_floors];
-            memset(F, 0, sizeof *F);
-            TRY(trkd_get_string(&L->cx, f, "name", 1, NULL, &name));
-            TRY(copy_name(&L->cx, trkd_map_get(f, "name"), F->name, name));
-            TRY(trkd_get_double(&L->cx, f, "z_m", 0, 3.5 * (double)i, &z));
-            F->z_m = (float)z;
-            L->n_floors++;
-            TRY(trkd_get_node(&L->cx, f, "outline", TRKD_SEQ, 0, &ol));
-            if (ol)
-                TRY(get_poly(L, ol, (uint8_t)(L->n_floors - 1), &L->sp->floors[L->n_floors - 1].outline));
-        }
-    }
-    TRY(trkd_get_node(&L->cx, root, "outline", TRKD_SEQ, 0, &ol));
-    if (ol) {
-        if (L->sp->floors[0].outline.count)
-            return trkd_fail(&L->cx, ol, "floor 0 already has an outline");
-        TRY(get_poly(L, ol, 0, &L->sp->floors[0].outline));
-    }
-    return TRK_OK;
-}
 
 static trk_status_t add_wall(ld_t *L, const trk_pt_t *a, const trk_pt_t *b, uint16_t m,
                              uint8_t floor)
@@ -240,8 +180,8 @@ static trk_status_t load_walls(ld_t *L, const trkd_node_t *root)
         uint8_t floor;
         TRY(trkd_expect(&L->cx, w, TRKD_MAP));
         TRY(trkd_check_keys(&L->cx, w, keys));
-        TRY(get_material(L, w, NULL, &m));
-        TRY(get_floor(L, w, &floor));
+        TRY(trkd_sl_get_material(L, w, NULL, &m));
+        TRY(trkd_sl_get_floor(L, w, &floor));
         TRY(trkd_get_node(&L->cx, w, "points", TRKD_SEQ, 0, &pts));
         if (pts) {
             int closed;
@@ -251,10 +191,10 @@ static trk_status_t load_walls(ld_t *L, const trkd_node_t *root)
             if (pts->n < 2)
                 return trkd_fail(&L->cx, pts, "a wall polyline needs at least 2 points");
             TRY(trkd_get_bool(&L->cx, w, "closed", 0, 0, &closed));
-            TRY(get_pt(L, pts->items[0], &first));
+            TRY(trkd_sl_get_pt(L, pts->items[0], &first));
             a = first;
             for (k = 1; k < pts->n; k++) {
-                TRY(get_pt(L, pts->items[k], &b));
+                TRY(trkd_sl_get_pt(L, pts->items[k], &b));
                 TRY(add_wall(L, &a, &b, m, floor));
                 a = b;
             }
@@ -265,8 +205,8 @@ static trk_status_t load_walls(ld_t *L, const trkd_node_t *root)
             trk_pt_t a, b;
             TRY(trkd_get_node(&L->cx, w, "from", TRKD_SEQ, 1, &fn));
             TRY(trkd_get_node(&L->cx, w, "to", TRKD_SEQ, 1, &tn));
-            TRY(get_pt(L, fn, &a));
-            TRY(get_pt(L, tn, &b));
+            TRY(trkd_sl_get_pt(L, fn, &a));
+            TRY(trkd_sl_get_pt(L, tn, &b));
             TRY(add_wall(L, &a, &b, m, floor));
         }
     }
@@ -301,12 +241,12 @@ static trk_status_t load_doors(ld_t *L, const trkd_node_t *root)
             return OOM(&L->cx);
         D = &L->sp->doors[L->n_doors];
         memset(D, 0, sizeof *D);
-        TRY(get_material(L, d, "wood", &D->material));
-        TRY(get_floor(L, d, &D->floor));
+        TRY(trkd_sl_get_material(L, d, "wood", &D->material));
+        TRY(trkd_sl_get_floor(L, d, &D->floor));
         TRY(trkd_get_node(&L->cx, d, "from", TRKD_SEQ, 1, &fn));
         TRY(trkd_get_node(&L->cx, d, "to", TRKD_SEQ, 1, &tn));
-        TRY(get_pt(L, fn, &D->a));
-        TRY(get_pt(L, tn, &D->b));
+        TRY(trkd_sl_get_pt(L, fn, &D->a));
+        TRY(trkd_sl_get_pt(L, tn, &D->b));
         if (!door_on_wall(L, D))
             return trkd_fail(&L->cx, d, "door does not lie on a wall (within %.2f m)",
                              (double)TRK_DOOR_TOL_M);
@@ -335,14 +275,14 @@ static trk_status_t load_rooms(ld_t *L, const trkd_node_t *root)
         R = &L->sp->rooms[L->n_rooms];
         memset(R, 0, sizeof *R);
         TRY(trkd_get_string(&L->cx, r, "name", 1, NULL, &name));
-        TRY(copy_name(&L->cx, trkd_map_get(r, "name"), R->name, name));
+        TRY(trkd_sl_copy_name(&L->cx, trkd_map_get(r, "name"), R->name, name));
         for (k = 0; k < L->n_rooms; k++)
             if (strcmp(L->sp->rooms[k].name, R->name) == 0)
                 return trkd_fail(&L->cx, trkd_map_get(r, "name"), "duplicate room name '%s'",
                                  name);
-        TRY(get_floor(L, r, &floor));
+        TRY(trkd_sl_get_floor(L, r, &floor));
         TRY(trkd_get_node(&L->cx, r, "polygon", TRKD_SEQ, 1, &pg));
-        TRY(get_poly(L, pg, floor, &L->sp->rooms[L->n_rooms].poly));
+        TRY(trkd_sl_get_poly(L, pg, floor, &L->sp->rooms[L->n_rooms].poly));
         L->n_rooms++;
     }
     TRY(trkd_get_node(&L->cx, root, "obstacles", TRKD_SEQ, 0, &os));
@@ -354,9 +294,9 @@ static trk_status_t load_rooms(ld_t *L, const trkd_node_t *root)
         TRY(trkd_check_keys(&L->cx, o, keys));
         if (!GROW(L->sp->obstacles, L->n_obst, L->c_obst))
             return OOM(&L->cx);
-        TRY(get_floor(L, o, &floor));
+        TRY(trkd_sl_get_floor(L, o, &floor));
         TRY(trkd_get_node(&L->cx, o, "polygon", TRKD_SEQ, 1, &pg));
-        TRY(get_poly(L, pg, floor, &L->sp->obstacles[L->n_obst]));
+        TRY(trkd_sl_get_poly(L, pg, floor, &L->sp->obstacles[L->n_obst]));
         L->n_obst++;
     }
     return TRK_OK;
@@ -373,7 +313,7 @@ static trk_status_t get_ap_name(ld_t *L, const trkd_node_t *a)
     TRY(trkd_get_string(&L->cx, a, "name", 0, NULL, &name));
     if (name == NULL)
         return TRK_OK;
-    TRY(copy_name(&L->cx, trkd_map_get(a, "name"), dst, name));
+    TRY(trkd_sl_copy_name(&L->cx, trkd_map_get(a, "name"), dst, name));
     if ((name[0] >= '0' && name[0] <= '9') || strpbrk(name, ", \t") != NULL)
         return trkd_fail(&L->cx, trkd_map_get(a, "name"),
                          "AP name '%s' must not start with a digit or hold ',' or blanks", name);
@@ -433,7 +373,7 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
         TRY(trkd_get_double(&L->cx, a, "z", 0, 2.5, &z));
         TRY(trkd_get_double(&L->cx, a, "offset_db", 0, 0, &off));
         TRY(trkd_ap_ref_load(&L->cx, a, &L->sp->plan.radio, &off));
-        TRY(get_floor(L, a, &A->floor));
+        TRY(trkd_sl_get_floor(L, a, &A->floor));
         A->id = (uint32_t)id;
         A->x = (float)x;
         A->y = (float)y;
@@ -471,7 +411,7 @@ static trk_status_t load_apsets(ld_t *L, const trkd_node_t *root)
             return OOM(&L->cx);
         S = &L->sp->apsets[L->n_sets];
         memset(S, 0, sizeof *S);
-        TRY(copy_name(&L->cx, s, S->name, ss->keys[i]));
+        TRY(trkd_sl_copy_name(&L->cx, s, S->name, ss->keys[i]));
         S->first = (uint32_t)L->n_mem;
         S->count = (uint32_t)s->n;
         for (k = 0; k < s->n; k++) {
@@ -485,262 +425,10 @@ static trk_status_t load_apsets(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
-static trk_status_t load_grid_radio(ld_t *L, const trkd_node_t *root)
-{
-    static const char *const gkeys[] = {"cell_m", "vmax_mps", "dt_s", NULL};
-    static const char *const rkeys[] = {
-        "model", "freq_mhz", "tx_dbm", "pl0_db", "d0_m", "gamma", "n1", "n2", "d_br_m",
-        "tgn_breakpoint_m", "interaction_db_per_90", "floor_loss_db", "rx_height_m", "d_min_m",
-        "none_below_dbm", "survey_idw_power", "survey_idw_radius_m", "preset", "ref_dbm", NULL};
-    trk_plan_t *p = &L->sp->plan;
-    const trkd_node_t *g, *r;
-    double v;
-    p->grid = trk_grid_defaults();
-    p->radio = trk_radio_defaults();
-    TRY(trkd_get_node(&L->cx, root, "grid", TRKD_MAP, 0, &g));
-    if (g) {
-        TRY(trkd_check_keys(&L->cx, g, gkeys));
-#define GPOS(key, field) do { TRY(trkd_get_double(&L->cx, g, key, 0, p->grid.field, &v)); \
-        if (!(v > 0) || v > 1000) return trkd_fail(&L->cx, trkd_map_get(g, key), \
-        "must be in (0, 1000], got %g", v); p->grid.field = (float)v; } while (0)
-        GPOS("cell_m", cell_m);
-        GPOS("vmax_mps", vmax_mps);
-        GPOS("dt_s", dt_s);
-#undef GPOS
-    }
-    TRY(trkd_get_node(&L->cx, root, "radio", TRKD_MAP, 0, &r));
-    if (r) {
-        const char *model;
-        TRY(trkd_check_keys(&L->cx, r, rkeys));
-        TRY(trkd_get_string(&L->cx, r, "model", 0, trk_radio_model_name(p->radio.model), &model));
-        if (trk_radio_model_parse(model, &p->radio.model) != TRK_OK)
-            return trkd_fail(&L->cx, trkd_map_get(r, "model"),
-                             "unknown model '%s' (free_space, seed_two_slope, tgn, multi_wall, "
-                             "dominant_path, survey)", model);
-        TRY(trkd_radio_preset_load(&L->cx, r, &p->radio));
-#define RNUM(key, field, lo, hi) do { TRY(trkd_get_double(&L->cx, r, key, 0, p->radio.field, &v)); \
-        if (!(v >= (lo) && v <= (hi))) return trkd_fail(&L->cx, trkd_map_get(r, key), \
-        "must be in [%g, %g], got %g", (double)(lo), (double)(hi), v); \
-        p->radio.field = (float)v; } while (0)
-        RNUM("freq_mhz", freq_mhz, 1, 100000);
-        RNUM("tx_dbm", tx_dbm, -100, 100);
-        RNUM("pl0_db", pl0_db, -100, 200);
-        RNUM("d0_m", d0_m, 0.01, 100);
-        RNUM("gamma", gamma, 0.1, 10);
-        RNUM("n1", n1, 0.1, 10);
-        RNUM("n2", n2, 0.1, 10);
-        RNUM("d_br_m", d_br_m, 0.01, 10000);
-        RNUM("tgn_breakpoint_m", tgn_bp_m, 0.01, 10000);
-        RNUM("interaction_db_per_90", interaction_db_per_90, 0, 100);
-        RNUM("floor_loss_db", floor_loss_db, 0, 200);
-        RNUM("rx_height_m", rx_height_m, -10, 100);
-        RNUM("d_min_m", d_min_m, 0.001, 100);
-        RNUM("none_below_dbm", none_below_dbm, -300, 100);
-        RNUM("survey_idw_power", survey_idw_power, 0, 10);
-        RNUM("survey_idw_radius_m", survey_idw_radius_m, 0.01, 10000);
-#undef RNUM
-        TRY(trkd_radio_ref_load(&L->cx, r, &p->radio));
-    }
-    return TRK_OK;
-}
 
-static char *resolve(const char *dir, const char *rel);
 
-/* Survey CSV: header x,y,floor,ap,rss_dbm; rows of one (x, y, floor) form one point, several
- * rows for the same point and AP are averaged. */
-static trk_status_t load_survey_csv(ld_t *L, const char *rel)
-{
-    trkd_site_plan_t *sp = L->sp;
-    size_t len = 0, na = L->n_aps, np = 0, cap = 0, i, a;
-    char *path = resolve(L->dir, rel), *buf, *line, *save = NULL;
-    unsigned lineno = 0;
-    float *sum = NULL;
-    uint32_t *cnt = NULL;
-    trk_status_t st = TRK_OK;
 
-    if (!path)
-        return OOM(&L->cx);
-    buf = trkd_read_file(path, &len, L->cx.err, L->cx.errlen);
-    if (!buf) {
-        free(path);
-        return TRK_E_IO;
-    }
-    {
-        char *nb = realloc(buf, len + 1);
-        if (!nb) {
-            free(buf);
-            free(path);
-            return OOM(&L->cx);
-        }
-        buf = nb;
-        buf[len] = 0;
-    }
-    for (line = strtok_r(buf, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
-        double v[5];
-        char *p = line, *end;
-        int k;
-        lineno++;
-        if (line[strlen(line) - 1] == '\r')
-            line[strlen(line) - 1] = 0;
-        if (lineno == 1) {
-            if (strcmp(line, "x,y,floor,ap,rss_dbm") != 0) {
-                snprintf(L->cx.err, L->cx.errlen,
-                         "%s:1: expected the header 'x,y,floor,ap,rss_dbm'", path);
-                st = TRK_E_FORMAT;
-                break;
-            }
-            continue;
-        }
-        if (!line[0])
-            continue;
-        for (k = 0; k < 5; k++) {
-            v[k] = strtod(p, &end);
-            if (end == p || (k < 4 ? *end != ',' : *end != 0)) {
-                static const char *const cols[] = {"x", "y", "floor", "ap", "rss_dbm"};
-                snprintf(L->cx.err, L->cx.errlen, "%s:%u: column '%s': expected a number",
-                         path, lineno, cols[k]);
-                st = TRK_E_FORMAT;
-                goto done;
-            }
-            p = end + 1;
-        }
-        for (a = 0; a < na; a++)
-            if (sp->aps[a].id == (uint32_t)v[3] && v[3] >= 0)
-                break;
-        if (a == na || v[2] < 0 || v[2] >= (double)L->n_floors) {
-            snprintf(L->cx.err, L->cx.errlen, "%s:%u: %s %g", path, lineno,
-                     a == na ? "unknown AP id" : "floor out of range", a == na ? v[3] : v[2]);
-            st = TRK_E_FORMAT;
-            goto done;
-        }
-        for (i = 0; i < np; i++)
-            if (sp->survey_pts[i].x == (float)v[0] && sp->survey_pts[i].y == (float)v[1] &&
-                sp->survey_floors[i] == (uint8_t)v[2])
-                break;
-        if (i == np) {
-            if (np == cap) {
-                size_t nc = cap ? cap * 2 : 64;
-                trk_pt_t *np_pts = realloc(sp->survey_pts, nc * sizeof *np_pts);
-                uint8_t *np_fl;
-                float *ns;
-                uint32_t *nn;
-                if (np_pts)
-                    sp->survey_pts = np_pts;
-                np_fl = realloc(sp->survey_floors, nc);
-                if (np_fl)
-                    sp->survey_floors = np_fl;
-                ns = realloc(sum, nc * (na ? na : 1) * sizeof *ns);
-                if (ns)
-                    sum = ns;
-                nn = realloc(cnt, nc * (na ? na : 1) * sizeof *nn);
-                if (nn)
-                    cnt = nn;
-                if (!np_pts || !np_fl || !ns || !nn) {
-                    st = OOM(&L->cx);
-                    goto done;
-                }
-                memset(sum + cap * na, 0, (nc - cap) * na * sizeof *sum);
-                memset(cnt + cap * na, 0, (nc - cap) * na * sizeof *cnt);
-                cap = nc;
-            }
-            sp->survey_pts[np].x = (float)v[0];
-            sp->survey_pts[np].y = (float)v[1];
-            sp->survey_floors[np] = (uint8_t)v[2];
-            np++;
-        }
-        sum[i * na + a] += (float)v[4];
-        cnt[i * na + a]++;
-    }
-    if (st == TRK_OK && np == 0) {
-        snprintf(L->cx.err, L->cx.errlen, "%s: no survey rows", path);
-        st = TRK_E_FORMAT;
-    }
-    if (st == TRK_OK) {
-        sp->survey_rss = malloc(np * (na ? na : 1) * sizeof(float));
-        if (!sp->survey_rss) {
-            st = OOM(&L->cx);
-            goto done;
-        }
-        for (i = 0; i < np * na; i++)
-            sp->survey_rss[i] = cnt[i] ? sum[i] / (float)cnt[i] : NAN;
-        sp->survey.n_points = (uint32_t)np;
-        sp->survey.pts = sp->survey_pts;
-        sp->survey.floors = sp->survey_floors;
-        sp->survey.rss = sp->survey_rss;
-        sp->plan.survey = &sp->survey;
-    }
-done:
-    free(sum);
-    free(cnt);
-    free(buf);
-    free(path);
-    return st;
-}
-
-static trk_status_t load_survey(ld_t *L, const trkd_node_t *root)
-{
-    static const char *const skeys[] = {"points", "csv", NULL};
-    static const char *const pkeys[] = {"x", "y", "floor", "rss", NULL};
-    const trkd_node_t *s, *pts;
-    trkd_site_plan_t *sp = L->sp;
-    size_t i, k, na = L->n_aps;
-    TRY(trkd_get_node(&L->cx, root, "survey", TRKD_MAP, 0, &s));
-    if (!s)
-        return TRK_OK;
-    TRY(trkd_check_keys(&L->cx, s, skeys));
-    if (trkd_map_get(s, "csv")) {
-        const char *rel;
-        if (trkd_map_get(s, "points"))
-            return trkd_fail(&L->cx, s, "give either 'points' or 'csv'");
-        TRY(trkd_get_string(&L->cx, s, "csv", 1, NULL, &rel));
-        return load_survey_csv(L, rel);
-    }
-    TRY(trkd_get_node(&L->cx, s, "points", TRKD_SEQ, 1, &pts));
-    if (pts->n == 0)
-        return trkd_fail(&L->cx, pts, "no survey points");
-    sp->survey_pts = calloc(pts->n, sizeof *sp->survey_pts);
-    sp->survey_floors = calloc(pts->n, 1);
-    sp->survey_rss = malloc(pts->n * (na ? na : 1) * sizeof(float));
-    if (!sp->survey_pts || !sp->survey_floors || !sp->survey_rss)
-        return OOM(&L->cx);
-    for (i = 0; i < pts->n * na; i++)
-        sp->survey_rss[i] = NAN;
-    for (i = 0; i < pts->n; i++) {
-        const trkd_node_t *p = pts->items[i], *rs;
-        double x, y;
-        TRY(trkd_expect(&L->cx, p, TRKD_MAP));
-        TRY(trkd_check_keys(&L->cx, p, pkeys));
-        TRY(trkd_get_double(&L->cx, p, "x", 1, 0, &x));
-        TRY(trkd_get_double(&L->cx, p, "y", 1, 0, &y));
-        TRY(get_floor(L, p, &sp->survey_floors[i]));
-        TRY(trkd_get_node(&L->cx, p, "rss", TRKD_MAP, 1, &rs));
-        sp->survey_pts[i].x = (float)x;
-        sp->survey_pts[i].y = (float)y;
-        for (k = 0; k < rs->n; k++) {
-            char *end;
-            unsigned long id = strtoul(rs->keys[k], &end, 10);
-            size_t a;
-            double v;
-            if (end == rs->keys[k] || *end)
-                return trkd_fail(&L->cx, rs->items[k], "survey key must be an AP id");
-            for (a = 0; a < na; a++)
-                if (sp->aps[a].id == id)
-                    break;
-            if (a == na)
-                return trkd_fail(&L->cx, rs->items[k], "unknown AP id %lu", id);
-            TRY(trkd_node_double(&L->cx, rs->items[k], &v));
-            sp->survey_rss[i * na + a] = (float)v;
-        }
-    }
-    sp->survey.n_points = (uint32_t)pts->n;
-    sp->survey.pts = sp->survey_pts;
-    sp->survey.floors = sp->survey_floors;
-    sp->survey.rss = sp->survey_rss;
-    sp->plan.survey = &sp->survey;
-    return TRK_OK;
-}
-
-static char *resolve(const char *dir, const char *rel)
+char *trkd_sl_resolve(const char *dir, const char *rel)
 {
     size_t n;
     char *p;
@@ -766,8 +454,8 @@ static trk_status_t load_occ(ld_t *L, const trkd_node_t *root)
         return TRK_OK;
     TRY(trkd_check_keys(&L->cx, o, keys));
     TRY(trkd_get_string(&L->cx, o, "yaml", 1, NULL, &rel));
-    TRY(get_floor(L, o, &floor));
-    path = resolve(L->dir, rel);
+    TRY(trkd_sl_get_floor(L, o, &floor));
+    path = trkd_sl_resolve(L->dir, rel);
     if (!path)
         return OOM(&L->cx);
     st = trkd_occ_load(path, &L->sp->occ, &L->sp->occ_pixels, L->cx.err, L->cx.errlen);
@@ -783,7 +471,8 @@ static trk_status_t load_root(ld_t *L, const trkd_node_t *root)
 {
     static const char *const keys[] = {
         "format", "version", "name", "grid", "radio", "materials", "floors", "outline", "walls",
-        "doors", "rooms", "obstacles", "aps", "ap_sets", "occupancy", "survey", "notes", NULL};
+        "doors", "rooms", "obstacles", "aps", "ap_sets", "occupancy", "survey", "connectors", "notes",
+        NULL};
     const char *fmt, *name;
     int64_t ver;
     TRY(trkd_expect(&L->cx, root, TRKD_MAP));
@@ -798,15 +487,16 @@ static trk_status_t load_root(ld_t *L, const trkd_node_t *root)
                          "unsupported version %lld (this build reads 1)", (long long)ver);
     TRY(trkd_get_string(&L->cx, root, "name", 0, "", &name));
     snprintf(L->sp->name, sizeof L->sp->name, "%s", name);
-    TRY(load_grid_radio(L, root));
+    TRY(trkd_sl_load_grid_radio(L, root));
     TRY(load_materials(L, root));
-    TRY(load_floors(L, root));
+    TRY(trkd_sl_load_floors(L, root));
     TRY(load_walls(L, root));
     TRY(load_doors(L, root));
     TRY(load_rooms(L, root));
     TRY(load_aps(L, root));
+    TRY(trkd_sl_load_connectors(L, root));
     TRY(load_apsets(L, root));
-    TRY(load_survey(L, root));
+    TRY(trkd_sl_load_survey(L, root));
     TRY(load_occ(L, root));
     return TRK_OK;
 }
@@ -899,5 +589,7 @@ void trkd_site_plan_free(trkd_site_plan_t *sp)
     free(sp->survey_pts);
     free(sp->survey_floors);
     free(sp->survey_rss);
+    free(sp->connectors);
+    free(sp->slabs);
     memset(sp, 0, sizeof *sp);
 }

@@ -34,6 +34,8 @@ typedef struct trkd_site_plan {
     trk_pt_t *survey_pts;
     uint8_t *survey_floors;
     float *survey_rss;
+    trk_connector_t *connectors; /**< stairs and lifts (plan.connectors) */
+    float *slabs;             /**< [TRK_MAX_FLOORS] slab loss under each floor, or NULL */
 } trkd_site_plan_t;
 
 /**

@@ -216,7 +216,11 @@ static int cmd_compile(int argc, char **argv)
     st = trk_site_compile(&sp.plan, ws, need, &store, &stats);
     t1 = now_s();
     if (st != TRK_OK) {
-        fprintf(stderr, "track-site: %s: compile failed: %s\n", in, trk_status_str(st));
+        if (stats.bad_connector)
+            fprintf(stderr, "track-site: %s: connector '%s': an end is not on a walkable cell of its floor\n", in,
+                    sp.plan.connectors[stats.bad_connector - 1].name);
+        else
+            fprintf(stderr, "track-site: %s: compile failed: %s\n", in, trk_status_str(st));
         free(ws);
         trkd_site_plan_free(&sp);
         return 1;

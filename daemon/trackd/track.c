@@ -68,6 +68,7 @@ static int prv_is_json(const char *p)
 
 static trk_status_t prv_compile(trkd_track_t *tr, const char *path, char *err, size_t errlen)
 {
+    trk_compile_stats_t stats;
     size_t ws = 0;
     trk_status_t st;
 
@@ -83,9 +84,13 @@ static trk_status_t prv_compile(trkd_track_t *tr, const char *path, char *err, s
         if (!tr->site_buf)
             st = TRK_E_NOMEM;
     }
+    memset(&stats, 0, sizeof stats);
     if (st == TRK_OK)
-        st = trk_site_compile(&tr->plan->plan, tr->site_buf, ws, &tr->store, NULL);
-    if (st != TRK_OK)
+        st = trk_site_compile(&tr->plan->plan, tr->site_buf, ws, &tr->store, &stats);
+    if (st != TRK_OK && stats.bad_connector)
+        snprintf(err, errlen, "%s: connector '%s': an end is not on a walkable cell of its floor", path,
+                 tr->plan->plan.connectors[stats.bad_connector - 1].name);
+    else if (st != TRK_OK)
         snprintf(err, errlen, "%s: cannot compile the site: %s", path, trk_status_str(st));
     return st;
 }

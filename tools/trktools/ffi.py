@@ -58,6 +58,10 @@ typedef struct trk_occmap {{
 typedef struct trk_survey {{
     uint32_t n_points; const trk_pt_t *pts; const uint8_t *floors; const float *rss;
 }} trk_survey_t;
+typedef struct trk_connector {{
+    char name[{NAME_MAX}]; trk_pt_t a, b; float travel_s; uint32_t cell_a, cell_b; uint32_t first_cell;
+    uint32_t n_cells; uint8_t floor_a, floor_b; uint8_t kind; uint8_t pad;
+}} trk_connector_t;
 typedef struct trk_plan {{
     const trk_floor_t *floors; uint32_t n_floors;
     const trk_pt_t *verts; uint32_t n_verts;
@@ -73,6 +77,8 @@ typedef struct trk_plan {{
     const trk_survey_t *survey;
     trk_grid_params_t grid;
     trk_radio_params_t radio;
+    const trk_connector_t *connectors; uint32_t n_connectors;
+    const float *slab_loss_db;
 }} trk_plan_t;
 typedef struct trk_ap_fit {{ float pl0_db; float gamma; float rmse_db; uint32_t n_used; }} trk_ap_fit_t;
 typedef struct trk_dp_label {{ float len_m; float add_db; float dir_x; float dir_y; }} trk_dp_label_t;
@@ -94,7 +100,7 @@ typedef struct trk_site_store {{
     trk_site_t site; trk_plan_t plan; trk_radio_aux_t aux; trk_survey_t survey;
 }} trk_site_store_t;
 typedef struct trk_compile_stats {{
-    uint32_t n_cells; uint32_t n_reach; size_t ws_used; size_t table_bytes;
+    uint32_t n_cells; uint32_t n_reach; size_t ws_used; size_t table_bytes; uint32_t bad_connector;
 }} trk_compile_stats_t;
 """
 
@@ -228,7 +234,8 @@ _EXACT_IF_KNOWN = ("trk_body_t", "trk_body_table_t")
 # Structs whose full layout is declared above and must match the library exactly.
 _EXACT = ("trk_cell_t", "trk_ap_t", "trk_room_t", "trk_meas_ap_t", "trk_meas_tag_t", "trk_meas_t",
           "trk_position_t", "trk_tracker_cfg_t", "trk_update_out_t", "trk_baseline_cfg_t",
-          "trk_fix_t", "trk_site_t", "trk_site_store_t")
+          "trk_fix_t", "trk_site_t", "trk_site_store_t", "trk_plan_t", "trk_connector_t",
+          "trk_compile_stats_t")
 
 _ffi: Optional[cffi.FFI] = None
 _lib = None

@@ -37,6 +37,8 @@ typedef struct trk_compile_stats {
     uint32_t n_reach;       /**< reachability entries */
     size_t ws_used;         /**< workspace bytes actually used */
     size_t table_bytes;     /**< bytes of cells + rss + reach tables */
+    uint32_t bad_connector; /**< also on failure: 1 + index of the connector whose end is not
+                                 on a walkable cell (TRK_E_FORMAT), else 0 */
 } trk_compile_stats_t;
 
 /**
@@ -59,7 +61,8 @@ trk_status_t trk_site_compile_size(const trk_plan_t *plan, size_t *bytes);
  * @param stats if not NULL, receives figures of the compile
  * @return TRK_OK; TRK_E_ARG for NULL or a misaligned ws; TRK_E_NOMEM if ws_len is short;
  *         errors of trk_plan_check(); TRK_E_EMPTY without walkable cells; TRK_E_FORMAT
- *         if the survey model cannot fit an AP (fewer than 2 points heard it)
+ *         if the survey model cannot fit an AP (fewer than 2 points heard it) or a
+ *         connector's end is not on a walkable cell of its floor (stats->bad_connector)
  */
 trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
                               trk_site_store_t *store, trk_compile_stats_t *stats);

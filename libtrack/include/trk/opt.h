@@ -26,6 +26,14 @@
 #ifndef TRK_MAX_FLOORS
 #define TRK_MAX_FLOORS 8
 #endif
+/** Maximum number of connectors (stairs, lifts) between floors in one site. */
+#ifndef TRK_MAX_CONNECTORS
+#define TRK_MAX_CONNECTORS 64
+#endif
+/** Maximum transit cells of one connector: a traversal of at most this many + 1 updates. */
+#ifndef TRK_MAX_TRANSIT
+#define TRK_MAX_TRANSIT 120
+#endif
 /** Bytes of a room / AP-set name, including the terminating NUL. */
 #ifndef TRK_NAME_MAX
 #define TRK_NAME_MAX 32

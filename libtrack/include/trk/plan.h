@@ -89,6 +89,32 @@ typedef struct trk_floor {
     uint32_t map_first;      /**< [compiled] offset of this floor in grid_map */
 } trk_floor_t;
 
+/** Kinds of connector between floors (trk_connector_t::kind). */
+typedef enum trk_connector_kind {
+    TRK_CONNECTOR_STAIRS = 0,  /**< walked: default travel time from its length and speed */
+    TRK_CONNECTOR_LIFT = 1     /**< ridden: default travel time from the height and the lift's speed */
+} trk_connector_kind_t;
+
+/**
+ * A connector between two floors: stairs or a lift, entered at point a on floor_a and left at
+ * point b on floor_b (both on walkable cells). Input fields: name, a, b, floor_a, floor_b,
+ * kind, travel_s. The compiler turns a traversal of travel_s into ceil(travel_s / dt_s) reach
+ * steps: ceil(travel_s / dt_s) - 1 transit cells (TRK_CELL_TRANSIT) on the line from a to b,
+ * chained from the end cell at a to the end cell at b, so a path changes floor only through
+ * a connector and takes at least that many updates (docs/site.md "Floors and connectors").
+ */
+typedef struct trk_connector {
+    char name[TRK_NAME_MAX]; /**< NUL-terminated name, unique in the site */
+    trk_pt_t a, b;           /**< end points on floor_a and floor_b [m] */
+    float travel_s;          /**< time from a to b [s], > 0 */
+    uint32_t cell_a, cell_b; /**< [compiled] end cells (grid cells containing a and b) */
+    uint32_t first_cell;     /**< [compiled] first transit cell */
+    uint32_t n_cells;        /**< [compiled] transit cells, first_cell .. first_cell + n_cells - 1 */
+    uint8_t floor_a, floor_b;/**< floors of the ends (different) */
+    uint8_t kind;            /**< trk_connector_kind_t */
+    uint8_t pad;             /**< 0 */
+} trk_connector_t;
+
 /** A named AP set: indices (not ids) of APs, trk_plan_t::apset_members[first .. first+count-1]. */
 typedef struct trk_apset {
     char name[TRK_NAME_MAX]; /**< NUL-terminated name, e.g. "ap10" */
@@ -162,6 +188,11 @@ typedef struct trk_plan {
     const trk_survey_t *survey;       /**< optional survey (required for TRK_RADIO_SURVEY) */
     trk_grid_params_t grid;           /**< grid and motion settings */
     trk_radio_params_t radio;         /**< radio model settings */
+    const trk_connector_t *connectors; uint32_t n_connectors; /**< stairs and lifts between floors */
+    /** [n_floors] loss of the slab under each floor [dB] (entry 0 unused): a path between
+     *  floors fa < fb loses slab_loss_db[fa+1] + ... + slab_loss_db[fb] (ITU-R P.1238's floor
+     *  penetration per floor crossed, one material per slab); NULL: radio.floor_loss_db each */
+    const float *slab_loss_db;
 } trk_plan_t;
 
 /** @brief Documented defaults for the radio settings (see trk_radio_params_t). */

@@ -39,8 +39,16 @@ typedef struct trk_cell {
     float y;          /**< centre y [m] */
     uint16_t room;    /**< index into trk_site_t::rooms, or TRK_ROOM_NONE */
     uint8_t floor;    /**< index into the site's floors */
-    uint8_t flags;    /**< reserved, 0 */
+    uint8_t flags;    /**< TRK_CELL_TRANSIT or 0 */
 } trk_cell_t;
+
+/**
+ * trk_cell_t::flags: the cell is a step inside a connector (stairs, lift) between two
+ * floors, not a square of a floor's grid. Such cells follow the grid cells, are not in
+ * grid_map, have no room, and carry the floor of the nearer end; reach links them in a
+ * chain from one end cell to the other (trk/plan.h, trk_connector_t).
+ */
+#define TRK_CELL_TRANSIT 0x01u
 
 /** One access point / ceiling node. */
 typedef struct trk_ap {

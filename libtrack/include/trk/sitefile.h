@@ -21,9 +21,11 @@
 extern "C" {
 #endif
 
-/** Format version written by this library; the loader accepts only this major version. */
+/** Format version written by this library; the loader accepts only this major version. The
+ *  highest minor version it writes: 2 when a site has connectors or slab losses (files
+ *  without them are written as minor 0, byte for byte as before; 1 marks learned files). */
 #define TRK_SITEFILE_VERSION_MAJOR 1u
-#define TRK_SITEFILE_VERSION_MINOR 0u
+#define TRK_SITEFILE_VERSION_MINOR 2u
 /** Size of the fixed header [bytes]. */
 #define TRK_SITEFILE_HEADER_SIZE 64u
 

@@ -133,7 +133,8 @@ trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_pr
         memset(b + at + 4 * np, 0, up8(4 * np) - 4 * np);
         at += up8(4 * np);
     }
-    b[H_MINOR] = 1u;
+    if (b[H_MINOR] < 1u) /* 1: learned sections; a higher minor of the base stays */
+        b[H_MINOR] = 1u;
     b[H_MINOR + 1] = 0u;
     trk_le_put64(b + H_TOTAL, at);
     trk_le_put32(b + H_NSEC, n + n_new);

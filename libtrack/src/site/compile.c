@@ -4,6 +4,7 @@
 #include "site_internal.h"
 #include "grid_internal.h"
 #include "reach_internal.h"
+#include "connect_internal.h"
 
 void *trk_arena_take(trk_arena_t *a, size_t bytes)
 {
@@ -29,7 +30,7 @@ int trk_size_add(size_t *total, size_t count, size_t elem)
 }
 
 typedef struct sizes {
-    uint32_t map_len, n_cells;
+    uint32_t map_len, n_grid, n_cells;
     uint64_t reach_cap;
     size_t result, temp;
 } sizes_t;
@@ -45,12 +46,19 @@ static trk_status_t compute_sizes(const trk_plan_t *p, trk_floor_t *fl_tmp, size
     st = trk__grid_layout(p, fl_tmp, &z->map_len);
     if (st != TRK_OK)
         return st;
-    st = trk__grid_cells(p, fl_tmp, NULL, NULL, &z->n_cells);
+    st = trk__grid_cells(p, fl_tmp, NULL, NULL, &z->n_grid);
     if (st != TRK_OK)
         return st;
-    if (z->n_cells == 0)
+    if (z->n_grid == 0)
         return TRK_E_EMPTY;
-    z->reach_cap = (uint64_t)z->n_cells * trk__reach_bound(step, p->grid.cell_m);
+    {
+        /* Transit cells follow the grid cells: a chain of 3 entries each, and one more
+         * entry in each end cell's row. */
+        uint32_t nt = trk__connectors_cells(p);
+        z->n_cells = z->n_grid + nt;
+        z->reach_cap = (uint64_t)z->n_grid * trk__reach_bound(step, p->grid.cell_m) +
+                       3u * (uint64_t)nt + 2u * (uint64_t)p->n_connectors;
+    }
     if (z->reach_cap > 0xFFFFFFFFu || z->reach_cap > SIZE_MAX / 4)
         return TRK_E_RANGE;
     np = p->survey ? p->survey->n_points : 0;
@@ -58,6 +66,7 @@ static trk_status_t compute_sizes(const trk_plan_t *p, trk_floor_t *fl_tmp, size
     ok &= trk_size_add(&r, z->map_len, sizeof(uint32_t));
     ok &= trk_size_add(&r, z->n_cells, sizeof(trk_cell_t));
     ok &= trk_size_add(&r, p->n_rooms, sizeof(trk_room_t));
+    ok &= trk_size_add(&r, p->n_connectors, sizeof(trk_connector_t));
     ok &= trk_size_add(&r, (size_t)z->n_cells * p->n_aps, sizeof(int16_t));
     ok &= trk_size_add(&r, (size_t)z->n_cells + 1, sizeof(uint32_t));
     ok &= trk_size_add(&r, (size_t)z->reach_cap, sizeof(uint32_t));
@@ -142,9 +151,14 @@ static void radio_map(const trk_site_t *s, float *leg, int16_t *rss)
             m = trk__door_mid(&p->doors[n]);
             leg[n] = trk__segment_loss(p, s->cells[c].floor, &m, &q, n, TRK_NO_DOOR);
         }
+        /* A transit cell is between its floors: the tag is higher or lower than on the
+         * cell's floor by the share of the climb done. */
+        float z = (s->cells[c].flags & TRK_CELL_TRANSIT)
+                      ? trk__connector_z(p, p->connectors, p->n_connectors, c, r->rx_height_m,
+                                         s->cells[c].floor)
+                      : r->rx_height_m;
         for (a = 0; a < s->n_aps; a++) {
-            float pl = trk__model_pl(s, a, &q, r->rx_height_m, s->cells[c].floor,
-                                     dp ? leg : NULL);
+            float pl = trk__model_pl(s, a, &q, z, s->cells[c].floor, dp ? leg : NULL);
             rss[(size_t)c * s->n_aps + a] = to_centi(r->tx_dbm - pl, r->none_below_dbm);
         }
     }
@@ -162,6 +176,7 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     uint32_t *map, *off, *idx, i, n_reach = 0, n_cells = 0;
     trk_cell_t *cells;
     trk_room_t *rooms;
+    trk_connector_t *conn;
     int16_t *rss;
     void *temp;
     size_t mark;
@@ -189,10 +204,12 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     map = (uint32_t *)trk_arena_take(&ar, (size_t)z.map_len * sizeof(uint32_t));
     cells = (trk_cell_t *)trk_arena_take(&ar, (size_t)z.n_cells * sizeof(trk_cell_t));
     rooms = (trk_room_t *)trk_arena_take(&ar, plan->n_rooms * sizeof(trk_room_t));
+    conn = (trk_connector_t *)trk_arena_take(&ar, plan->n_connectors * sizeof(trk_connector_t));
     rss = (int16_t *)trk_arena_take(&ar, (size_t)z.n_cells * plan->n_aps * sizeof(int16_t));
     off = (uint32_t *)trk_arena_take(&ar, ((size_t)z.n_cells + 1) * sizeof(uint32_t));
     idx = (uint32_t *)trk_arena_take(&ar, (size_t)z.reach_cap * sizeof(uint32_t));
     if (!floors || !map || !cells || (plan->n_rooms && !rooms) || !off || !idx ||
+        (plan->n_connectors && !conn) ||
         (z.n_cells && plan->n_aps && !rss))
         return TRK_E_NOMEM;
     memcpy(floors, fl_tmp, plan->n_floors * sizeof(trk_floor_t));
@@ -200,12 +217,24 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     st = trk__grid_cells(plan, floors, map, cells, &n_cells);
     if (st != TRK_OK)
         return st;
+    {
+        uint32_t bad = 0;
+        st = trk__connectors_place(plan, floors, map, cells, n_cells, conn, &bad);
+        if (st != TRK_OK) {
+            if (stats) {
+                memset(stats, 0, sizeof *stats);
+                stats->bad_connector = bad;
+            }
+            return st;
+        }
+    }
+    store->plan.connectors = plan->n_connectors ? conn : NULL;
     for (i = 0; i < plan->n_rooms; i++) {
         memset(&rooms[i], 0, sizeof rooms[i]);
         copy_name(rooms[i].name, plan->rooms[i].name);
         rooms[i].floor = plan->rooms[i].poly.floor;
     }
-    s->n_cells = n_cells;
+    s->n_cells = z.n_cells;
     s->n_aps = (uint16_t)plan->n_aps;
     s->n_rooms = (uint16_t)plan->n_rooms;
     s->n_floors = (uint8_t)plan->n_floors;
@@ -256,13 +285,15 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
         if (!temp)
             return TRK_E_NOMEM;
     }
-    st = trk__reach_build(plan, floors, map, cells, n_cells, step, temp, off, idx,
-                          z.reach_cap, &n_reach);
+    st = trk__reach_build(plan, floors, map, cells, n_cells, conn, plan->n_connectors, z.n_cells, step,
+                          temp, off, idx, z.reach_cap, &n_reach);
     if (st != TRK_OK)
         return st;
     s->n_reach = n_reach;
     radio_map(s, (float *)temp, rss);
+    n_cells = z.n_cells;
     if (stats) {
+        stats->bad_connector = 0;
         stats->n_cells = n_cells;
         stats->n_reach = n_reach;
         stats->ws_used = mark + z.temp;

@@ -195,6 +195,33 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
                 FAIL("survey point floor out of range");
         }
     }
+    if (p->n_connectors > TRK_MAX_CONNECTORS) {
+        st = TRK_E_RANGE;
+        FAIL("more connectors than trk/opt.h allows");
+    }
+    if (p->n_connectors && !p->connectors) {
+        st = TRK_E_ARG;
+        FAIL("NULL array with a non-zero count");
+    }
+    for (i = 0; i < p->n_connectors; i++) {
+        const trk_connector_t *c = &p->connectors[i];
+        if (!name_ok(c->name) || c->floor_a >= p->n_floors || c->floor_b >= p->n_floors ||
+            c->floor_a == c->floor_b || c->kind > TRK_CONNECTOR_LIFT || !pos(c->travel_s) ||
+            !(c->a.x == c->a.x && c->a.y == c->a.y && c->b.x == c->b.x && c->b.y == c->b.y))
+            FAIL("bad connector (floors must differ and exist, travel time > 0)");
+        if (c->travel_s / p->grid.dt_s > (float)(TRK_MAX_TRANSIT + 1)) {
+            st = TRK_E_RANGE;
+            FAIL("connector travel time longer than TRK_MAX_TRANSIT + 1 updates");
+        }
+        for (j = 0; j < i; j++) {
+            if (strncmp(p->connectors[j].name, c->name, TRK_NAME_MAX) == 0)
+                FAIL("duplicate connector name");
+        }
+    }
+    for (i = 1; p->slab_loss_db && i < p->n_floors; i++) {
+        if (!(p->slab_loss_db[i] >= 0.0f && p->slab_loss_db[i] < 1000.0f))
+            FAIL("floor slab loss out of range");
+    }
     if (p->n_rooms == 0 && !p->occ && p->floors[0].outline.count == 0)
         FAIL("no walkable area: no rooms, no outline, no occupancy map");
 #undef FAIL

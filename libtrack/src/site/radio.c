@@ -178,6 +178,15 @@ static float floor_z(const trk_plan_t *p, uint32_t f)
     return f < p->n_floors ? p->floors[f].z_m : 0.0f;
 }
 
+float trk__slab_loss(const trk_plan_t *p, uint32_t fa, uint32_t fb)
+{
+    uint32_t lo = fa < fb ? fa : fb, hi = fa < fb ? fb : fa, f;
+    float sum = 0.0f;
+    for (f = lo + 1u; f <= hi; f++)
+        sum += (p->slab_loss_db && f < p->n_floors) ? p->slab_loss_db[f] : p->radio.floor_loss_db;
+    return sum;
+}
+
 static float survey_resid(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, uint32_t floor)
 {
     const trk_radio_aux_t *ax = s->aux;
@@ -215,7 +224,9 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     double dx = (double)q->x - a->x, dy = (double)q->y - a->y;
     double dz = ((double)floor_z(p, a->floor) + a->z) - ((double)floor_z(p, floor) + z);
     float d = (float)sqrt(dx * dx + dy * dy + dz * dz);
-    float nfl = (float)(a->floor > floor ? a->floor - floor : floor - a->floor);
+    /* Floors between AP and tag: the slabs' losses (the ray's walls on other floors are not
+     * traced; seed sec. 2.5 / ITU-R P.1238's floor penetration factor). */
+    float slabs = a->floor == floor ? 0.0f : trk__slab_loss(p, a->floor, floor);
     float best, base;
     uint32_t n, k;
 
@@ -233,11 +244,13 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     case TRK_RADIO_SURVEY: {
         const trk_ap_fit_t *f = &s->aux->fit[ap];
         float pl = (float)(f->pl0_db + 10.0 * f->gamma * log10((double)d / r->d0_m));
+        if (slabs > 0.0f)
+            return pl + slabs; /* the fit and its residuals are of the AP's own floor */
         return pl - survey_resid(s, ap, q, floor);
     }
     case TRK_RADIO_MULTI_WALL:
-        if (nfl > 0.0f)
-            return trk_pl_log_distance(d, r) + nfl * r->floor_loss_db;
+        if (slabs > 0.0f)
+            return trk_pl_log_distance(d, r) + slabs;
         return trk_pl_log_distance(d, r) +
                trk__segment_loss(p, floor, &apt, q, TRK_NO_DOOR, TRK_NO_DOOR);
     default:
@@ -245,8 +258,8 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     }
     /* Dominant path: the direct ray, or a bent path through door nodes; every leg, the last
      * one included, may pass walls (see docs/site.md). */
-    if (nfl > 0.0f)
-        return trk_pl_log_distance(d, r) + nfl * r->floor_loss_db;
+    if (slabs > 0.0f)
+        return trk_pl_log_distance(d, r) + slabs;
     base = trk_pl_log_distance(d, r);
     best = base + trk__segment_loss(p, floor, &apt, q, TRK_NO_DOOR, TRK_NO_DOOR);
     if (!s->aux || !s->aux->dp_labels)

@@ -8,6 +8,7 @@
 #include "site_internal.h"
 #include "grid_internal.h"
 #include "reach_internal.h"
+#include "connect_internal.h"
 
 static const int k_dx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 static const int k_dy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
@@ -121,8 +122,35 @@ static void move_masks(const trk_plan_t *p, const trk_floor_t *fl, const uint32_
     }
 }
 
+/* Appends cell c's connector links to its row idx[from .. *total) and keeps the row sorted
+ * ascending without duplicates (the documented CSR contract). */
+static trk_status_t prv_add_links(const trk_connector_t *conn, uint32_t n_conn, uint32_t c,
+                                  uint32_t *idx, uint64_t from, uint64_t *total, uint64_t cap)
+{
+    uint32_t links[3u * TRK_MAX_CONNECTORS + 2u], n, i;
+    n = trk__connector_links(conn, n_conn, c, links, (uint32_t)(sizeof links / sizeof links[0]));
+    for (i = 0; i < n; i++) {
+        uint64_t k = *total, j;
+        int dup = 0;
+        for (j = from; j < *total; j++)
+            dup |= idx[j] == links[i];
+        if (dup)
+            continue;
+        if (*total >= cap || *total >= 0xFFFFFFFFu)
+            return TRK_E_NOMEM;
+        while (k > from && idx[k - 1] > links[i]) {
+            idx[k] = idx[k - 1];
+            k--;
+        }
+        idx[k] = links[i];
+        (*total)++;
+    }
+    return TRK_OK;
+}
+
 trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
                               const uint32_t *grid_map, const trk_cell_t *cells,
+                              uint32_t n_grid, const trk_connector_t *conn, uint32_t n_conn,
                               uint32_t n_cells, float step_m, void *temp, uint32_t *off,
                               uint32_t *idx, uint64_t cap, uint32_t *n_reach)
 {
@@ -137,8 +165,8 @@ trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
     uint64_t total = 0;
     uint32_t c;
 
-    move_masks(p, fl, grid_map, cells, n_cells, mask);
-    for (c = 0; c < n_cells; c++) {
+    move_masks(p, fl, grid_map, cells, n_grid, mask);
+    for (c = 0; c < n_grid; c++) {
         const trk_floor_t *f = &fl[cells[c].floor];
         long sx = (long)floor_div(cells[c].x, f->x0, cs);
         long sy = (long)floor_div(cells[c].y, f->y0, cs);
@@ -181,6 +209,14 @@ trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
                 }
             }
         }
+        if (n_conn && prv_add_links(conn, n_conn, c, idx, off[c], &total, cap) != TRK_OK)
+            return TRK_E_NOMEM;
+    }
+    /* Transit cells: their chain only. */
+    for (; c < n_cells; c++) {
+        off[c] = (uint32_t)total;
+        if (prv_add_links(conn, n_conn, c, idx, off[c], &total, cap) != TRK_OK)
+            return TRK_E_NOMEM;
     }
     off[n_cells] = (uint32_t)total;
     *n_reach = (uint32_t)total;

@@ -39,6 +39,10 @@ float trk__interaction(const trk_radio_params_t *r, float ax, float ay, float bx
 /* Lambda k of the dominant-path sweep. */
 float trk__dp_lambda(const trk_radio_params_t *r, uint32_t k);
 
+/* Loss of the floor slabs between floors fa and fb [dB] (plan.slab_loss_db, or
+ * radio.floor_loss_db per slab). */
+float trk__slab_loss(const trk_plan_t *p, uint32_t fa, uint32_t fb);
+
 /* Evaluate the model at a point; leg_loss[n] (wall loss of door node n -> q) may be NULL to
  * compute it on the fly. Returns path loss [dB]. */
 float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z,

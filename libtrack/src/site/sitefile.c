@@ -20,14 +20,26 @@ TRK_STATIC_ASSERT(apset, sizeof(trk_apset_t) == TRK_NAME_MAX + 8);
 TRK_STATIC_ASSERT(fit, sizeof(trk_ap_fit_t) == 16);
 TRK_STATIC_ASSERT(dpl, sizeof(trk_dp_label_t) == 16);
 TRK_STATIC_ASSERT(flt, sizeof(float) == 4);
+TRK_STATIC_ASSERT(conn, sizeof(trk_connector_t) == TRK_NAME_MAX + 40 &&
+                        offsetof(trk_connector_t, floor_a) == TRK_NAME_MAX + 36);
 
 enum {
     SEC_META = 1, SEC_FLOORS, SEC_GRID_MAP, SEC_CELLS, SEC_ROOMS, SEC_APS, SEC_RSS,
     SEC_REACH_OFF, SEC_REACH_IDX, SEC_VERTS, SEC_MATERIALS, SEC_WALLS, SEC_DOORS,
     SEC_ROOM_POLYS, SEC_OBSTACLES, SEC_APSETS, SEC_APSET_MEMBERS, SEC_AP_FIT,
     SEC_SURVEY_PTS, SEC_SURVEY_FLOORS, SEC_SURVEY_RESID, SEC_DP_LABELS,
-    SEC_COUNT = SEC_DP_LABELS
+    /* minor version 2: floors joined by connectors, per-floor slab losses */
+    SEC_SLABS, SEC_CONNECTORS,
+    SEC_COUNT = SEC_CONNECTORS
 };
+
+/* The minor version a site needs: 2 with connectors or slab losses (sections older readers
+ * skip: they would load the floors unconnected), 0 otherwise, so single-floor files stay
+ * byte for byte what they were. */
+static unsigned char prv_minor(const trk_site_t *s)
+{
+    return (s->plan->n_connectors || s->plan->slab_loss_db) ? 2u : 0u;
+}
 
 #define META_WORDS 32u          /* 128-byte META record of u32/f32 words */
 #define ENTRY_SIZE 24u
@@ -94,6 +106,10 @@ static uint32_t collect(const trk_site_t *s, sec_t *v)
     ADD(SEC_SURVEY_RESID, 4, np ? ax->resid : NULL, (uint64_t)np * s->n_aps);
     ADD(SEC_DP_LABELS, sizeof(trk_dp_label_t), ax ? ax->dp_labels : NULL,
         (ax && ax->dp_labels) ? (uint64_t)s->n_aps * ax->n_dp_nodes * TRK_DP_LAMBDAS : 0);
+    if (p->slab_loss_db)
+        ADD(SEC_SLABS, 4, p->slab_loss_db, s->n_floors);
+    if (p->n_connectors)
+        ADD(SEC_CONNECTORS, sizeof(trk_connector_t), p->connectors, p->n_connectors);
 #undef ADD
     return n;
 }
@@ -212,6 +228,10 @@ static void scrub(uint32_t id, unsigned char *d, uint64_t count)
         case SEC_APSETS:
             scrub_name(d + i * sizeof(trk_apset_t));
             break;
+        case SEC_CONNECTORS:
+            scrub_name(d + i * sizeof(trk_connector_t));
+            d[i * sizeof(trk_connector_t) + offsetof(trk_connector_t, pad)] = 0;
+            break;
         default:
             return;
         }
@@ -236,7 +256,7 @@ trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, s
     memset(b, 0, (size_t)total);
     memcpy(b, k_magic, 8);
     b[8] = (unsigned char)TRK_SITEFILE_VERSION_MAJOR;
-    b[10] = (unsigned char)TRK_SITEFILE_VERSION_MINOR;
+    b[10] = prv_minor(site);
     trk_le_put64(b + 16, total);
     trk_le_put32(b + 24, TRK_SITEFILE_HEADER_SIZE);
     trk_le_put32(b + 28, n);
@@ -265,7 +285,7 @@ static const size_t k_elem[SEC_COUNT + 1] = {
     0, META_WORDS * 4u, sizeof(trk_floor_t), 4, sizeof(trk_cell_t), sizeof(trk_room_t),
     sizeof(trk_ap_t), 2, 4, 4, sizeof(trk_pt_t), sizeof(trk_material_t), sizeof(trk_wall_t),
     sizeof(trk_door_t), sizeof(trk_plan_room_t), sizeof(trk_poly_t), sizeof(trk_apset_t), 2,
-    sizeof(trk_ap_fit_t), sizeof(trk_pt_t), 1, 4, sizeof(trk_dp_label_t),
+    sizeof(trk_ap_fit_t), sizeof(trk_pt_t), 1, 4, sizeof(trk_dp_label_t), 4, sizeof(trk_connector_t),
 };
 
 static int poly_in(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
@@ -344,6 +364,13 @@ static int validate(const trk_site_store_t *st)
                 return 0;
     if (p->radio.model > TRK_RADIO_SURVEY || !(s->cell_size_m > 0.0f))
         return 0;
+    for (i = 0; i < p->n_connectors; i++) {
+        const trk_connector_t *c = &p->connectors[i];
+        if (!named(c->name) || c->floor_a >= s->n_floors || c->floor_b >= s->n_floors ||
+            c->cell_a >= s->n_cells || c->cell_b >= s->n_cells || c->first_cell > s->n_cells ||
+            c->n_cells > s->n_cells - c->first_cell)
+            return 0;
+    }
     return 1;
 }
 
@@ -485,6 +512,13 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
         store->aux.n_dp_nodes = w[9];
         store->aux.dp_labels = (const trk_dp_label_t *)ptr[SEC_DP_LABELS];
     }
+    if (cnt[SEC_SLABS] && cnt[SEC_SLABS] != w[3])
+        return TRK_E_FORMAT;
+    p->slab_loss_db = cnt[SEC_SLABS] ? (const float *)ptr[SEC_SLABS] : NULL;
+    if (cnt[SEC_CONNECTORS] > TRK_MAX_CONNECTORS)
+        return TRK_E_FORMAT;
+    p->connectors = cnt[SEC_CONNECTORS] ? (const trk_connector_t *)ptr[SEC_CONNECTORS] : NULL;
+    p->n_connectors = (uint32_t)cnt[SEC_CONNECTORS];
     if (!validate(store)) {
         memset(store, 0, sizeof *store);
         return TRK_E_FORMAT;

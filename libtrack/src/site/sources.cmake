@@ -7,6 +7,7 @@ list(APPEND TRK_LIB_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/survey.c
   ${CMAKE_CURRENT_LIST_DIR}/grid.c
   ${CMAKE_CURRENT_LIST_DIR}/reach.c
+  ${CMAKE_CURRENT_LIST_DIR}/connect.c
   ${CMAKE_CURRENT_LIST_DIR}/compile.c
   ${CMAKE_CURRENT_LIST_DIR}/site_query.c
   ${CMAKE_CURRENT_LIST_DIR}/sitefile.c

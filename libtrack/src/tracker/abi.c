@@ -25,6 +25,9 @@ size_t trk_abi_sizeof(const char *type_name)
         {"trk_baseline_cfg_t", sizeof(trk_baseline_cfg_t)},
         {"trk_fix_t", sizeof(trk_fix_t)},
         {"trk_site_store_t", sizeof(trk_site_store_t)},
+        {"trk_plan_t", sizeof(trk_plan_t)},
+        {"trk_connector_t", sizeof(trk_connector_t)},
+        {"trk_compile_stats_t", sizeof(trk_compile_stats_t)},
         {"trk_body_t", sizeof(trk_body_t)},
         {"trk_body_table_t", sizeof(trk_body_table_t)},
     };

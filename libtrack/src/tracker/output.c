@@ -55,7 +55,8 @@ static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uin
 }
 
 /* Turns p (a cell position on the best path) into the weighted mean of cells[0..n) with
- * weights w. The mean of several modes can fall on a wall or outside the plan: it is then
+ * weights w, over the cells on the best path's floor only (a mean of two floors' points is
+ * on neither). The mean of several modes can fall on a wall or outside the plan: it is then
  * placed on the nearest walkable cell's centre (same floor as the best path), so a published
  * position is always somewhere a person can be. */
 static void prv_soften(const trk_tracker_t *t, const uint32_t *cells, const float *w, uint32_t n,
@@ -66,7 +67,7 @@ static void prv_soften(const trk_tracker_t *t, const uint32_t *cells, const floa
     uint32_t i, c;
     int inside = 0;
     for (i = 0; i < n; i++) {
-        if (w[i] > 0.0f) {
+        if (w[i] > 0.0f && site->cells[cells[i]].floor == p->floor) {
             sx += (double)w[i] * site->cells[cells[i]].x;
             sy += (double)w[i] * site->cells[cells[i]].y;
             sw += (double)w[i];
