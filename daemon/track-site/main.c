@@ -16,7 +16,7 @@ static void usage(FILE *f)
     fputs("usage:\n"
           "  track-site compile SITE.json -o OUT.site [--cell M] [--model NAME]\n"
           "  track-site info FILE.site\n"
-          "  track-site export FILE.site [--cells CELLS.csv] [--rss RSS.csv [--ap ID]]\n"
+          "  track-site export FILE.site [--cells CELLS.csv] [--rss RSS.csv [--ap ID]] [--floor F]\n"
           "  track-site rss FILE.site --ap ID X Y [Z]\n"
           "models: free_space seed_two_slope tgn multi_wall dominant_path survey\n",
           f);
@@ -63,6 +63,35 @@ static void print_ap_params(const trk_site_t *s)
     }
 }
 
+/* One floor: its grid, what is on it, and the slab under it. */
+static void print_floor(const trk_site_t *s, uint32_t f)
+{
+    const trk_plan_t *p = s->plan;
+    uint32_t c, n_cells = 0, n_rooms = 0, n_aps = 0, i;
+    for (c = 0; c < s->n_cells; c++)
+        n_cells += s->cells[c].floor == f && !(s->cells[c].flags & TRK_CELL_TRANSIT);
+    for (i = 0; i < s->n_rooms; i++)
+        n_rooms += s->rooms[i].floor == f;
+    for (i = 0; i < s->n_aps; i++)
+        n_aps += s->aps[i].floor == f;
+    printf("floor %-6" PRIu32 " '%s' z %.2f m, grid %" PRIu32 " x %" PRIu32 " at (%.2f, %.2f): %" PRIu32
+           " cells, %" PRIu32 " rooms, %" PRIu32 " APs", f, s->floors[f].name, (double)s->floors[f].z_m,
+           s->floors[f].nx, s->floors[f].ny, (double)s->floors[f].x0, (double)s->floors[f].y0, n_cells, n_rooms,
+           n_aps);
+    if (f > 0)
+        printf(", slab below %.1f dB", (double)(p->slab_loss_db ? p->slab_loss_db[f] : p->radio.floor_loss_db));
+    printf("\n");
+}
+
+static void print_connector(const trk_site_t *s, const trk_connector_t *c)
+{
+    printf("connector    %s (%s): '%s' (%.2f, %.2f) cell %" PRIu32 " -> '%s' (%.2f, %.2f) cell %" PRIu32
+           ", %.1f s = %" PRIu32 " updates (%" PRIu32 " transit cells)\n", c->name,
+           c->kind == TRK_CONNECTOR_LIFT ? "lift" : "stairs", s->floors[c->floor_a].name, (double)c->a.x,
+           (double)c->a.y, c->cell_a, s->floors[c->floor_b].name, (double)c->b.x, (double)c->b.y, c->cell_b,
+           (double)c->travel_s, c->n_cells + 1u, c->n_cells);
+}
+
 static void print_tables(const trk_site_t *s, size_t file_bytes)
 {
     const trk_plan_t *p = s->plan;
@@ -74,9 +103,9 @@ static void print_tables(const trk_site_t *s, size_t file_bytes)
 
     printf("cells        %" PRIu32 " (cell %.2f m)\n", s->n_cells, (double)s->cell_size_m);
     for (f = 0; f < s->n_floors; f++)
-        printf("floor %-6" PRIu32 " '%s' grid %" PRIu32 " x %" PRIu32 " at (%.2f, %.2f)\n", f,
-               s->floors[f].name, s->floors[f].nx, s->floors[f].ny, (double)s->floors[f].x0,
-               (double)s->floors[f].y0);
+        print_floor(s, f);
+    for (f = 0; f < p->n_connectors; f++)
+        print_connector(s, &p->connectors[f]);
     printf("aps          %u\n", (unsigned)s->n_aps);
     printf("rooms        %u\n", (unsigned)s->n_rooms);
     printf("ap sets     ");
@@ -283,17 +312,53 @@ static int parse_ap(const trk_site_t *s, const char *arg, uint32_t *index)
     return 0;
 }
 
+/* --floor: an index or a floor's name. */
+static int parse_floor(const trk_site_t *s, const char *arg, uint32_t *out)
+{
+    char *end;
+    unsigned long v = strtoul(arg, &end, 10);
+    uint32_t f;
+    if (end != arg && *end == '\0' && v < s->n_floors) {
+        *out = (uint32_t)v;
+        return 0;
+    }
+    for (f = 0; f < s->n_floors; f++)
+        if (strcmp(s->floors[f].name, arg) == 0) {
+            *out = f;
+            return 0;
+        }
+    fprintf(stderr, "track-site: --floor %s: no such floor (0..%u or a floor name)\n", arg,
+            (unsigned)s->n_floors - 1u);
+    return -1;
+}
+
+/* The connector a transit cell belongs to, "" for a floor's cell. */
+static const char *connector_of(const trk_site_t *s, uint32_t c)
+{
+    uint32_t i;
+    if (!(s->cells[c].flags & TRK_CELL_TRANSIT))
+        return "";
+    for (i = 0; i < s->plan->n_connectors; i++) {
+        const trk_connector_t *k = &s->plan->connectors[i];
+        if (c >= k->first_cell && c < k->first_cell + k->n_cells)
+            return k->name;
+    }
+    return "";
+}
+
 static int cmd_export(int argc, char **argv)
 {
-    const char *file = NULL, *cells = NULL, *rss = NULL, *ap = NULL;
+    const char *file = NULL, *cells = NULL, *rss = NULL, *ap = NULL, *floor_arg = NULL;
     trk_site_store_t store;
     const trk_site_t *s;
     void *buf;
-    uint32_t c, a, a0 = 0, a1, only = 0;
+    uint32_t c, a, a0 = 0, a1, only = 0, fl = UINT32_MAX;
     int i, rc = 0;
     for (i = 0; i < argc; i++) {
         if (strcmp(argv[i], "--cells") == 0 && i + 1 < argc)
             cells = argv[++i];
+        else if (strcmp(argv[i], "--floor") == 0 && i + 1 < argc)
+            floor_arg = argv[++i];
         else if (strcmp(argv[i], "--rss") == 0 && i + 1 < argc)
             rss = argv[++i];
         else if (strcmp(argv[i], "--ap") == 0 && i + 1 < argc)
@@ -313,6 +378,10 @@ static int cmd_export(int argc, char **argv)
         return 1;
     s = &store.site;
     a1 = s->n_aps;
+    if (floor_arg && parse_floor(s, floor_arg, &fl) != 0) {
+        free(buf);
+        return 1;
+    }
     if (ap) {
         if (parse_ap(s, ap, &only) != 0) {
             free(buf);
@@ -328,13 +397,15 @@ static int cmd_export(int argc, char **argv)
             free(buf);
             return 1;
         }
-        fprintf(f, "cell,x,y,floor,room,room_name,reach\n");
+        fprintf(f, "cell,x,y,floor,room,room_name,reach,connector\n");
         for (c = 0; c < s->n_cells; c++) {
             const trk_cell_t *e = &s->cells[c];
-            fprintf(f, "%" PRIu32 ",%.3f,%.3f,%u,%d,%s,%" PRIu32 "\n", c, (double)e->x,
+            if (fl != UINT32_MAX && e->floor != fl)
+                continue;
+            fprintf(f, "%" PRIu32 ",%.3f,%.3f,%u,%d,%s,%" PRIu32 ",%s\n", c, (double)e->x,
                     (double)e->y, (unsigned)e->floor, e->room == TRK_ROOM_NONE ? -1 : e->room,
                     e->room == TRK_ROOM_NONE ? "" : s->rooms[e->room].name,
-                    s->reach_off[c + 1] - s->reach_off[c]);
+                    s->reach_off[c + 1] - s->reach_off[c], connector_of(s, c));
         }
         if (f != stdout && fclose(f) != 0)
             rc = 1;
@@ -348,6 +419,8 @@ static int cmd_export(int argc, char **argv)
         }
         fprintf(f, "cell,x,y,floor,ap,rss_dbm\n");
         for (c = 0; c < s->n_cells; c++) {
+            if (fl != UINT32_MAX && s->cells[c].floor != fl)
+                continue;
             for (a = a0; a < a1; a++) {
                 int16_t v = trk_site_rss_raw(s, c, (uint16_t)a);
                 if (v == TRK_RSS_NONE)

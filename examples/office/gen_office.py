@@ -23,7 +23,9 @@ def pt(x, y):
     return [round(x, 3), round(y, 3)]
 
 
-def main():
+def parts():
+    """The floor's geometry: (walls, doors, rooms, obstacles, aps, ap_sets), for main() and
+    for examples/two-floor/gen_two_floor.py, which stacks two of these floors."""
     walls, doors, rooms, obstacles = [], [], [], []
 
     # Facades: glazing with metal blinds on the long sides, thick concrete gables.
@@ -96,6 +98,11 @@ def main():
 
     ap_sets = {"ap5": subset(5), "ap10": subset(10), "ap20": subset(20),
                "all": [a["id"] for a in aps]}
+    return walls, doors, rooms, obstacles, aps, ap_sets
+
+
+def main():
+    walls, doors, rooms, obstacles, aps, ap_sets = parts()
 
     site = {
         "format": "trk-site",

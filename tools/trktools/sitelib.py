@@ -21,6 +21,7 @@ ROOM_NONE = 0xFFFF
 RSS_NONE = -32768
 RSS_SCALE = 100
 CELL_NONE = 0xFFFFFFFF
+CELL_TRANSIT = 0x01      # TRK_CELL_TRANSIT (trk/site.h)
 MODELS = ("free_space", "seed_two_slope", "tgn", "multi_wall", "dominant_path", "survey")
 
 # The declarations live in trktools.ffi (one cdef for the tracker and the site side, so the
@@ -93,6 +94,8 @@ class Site:
         self.cell_y = np.array([c.y for c in cells], dtype=float)
         self.cell_room = np.array([c.room for c in cells], dtype=np.int64)
         self.cell_floor = np.array([c.floor for c in cells], dtype=np.int64)
+        # Steps inside a stair or lift (TRK_CELL_TRANSIT): not squares of a floor's grid.
+        self.cell_transit = np.array([bool(c.flags & CELL_TRANSIT) for c in cells], dtype=bool)
         self.aps = [dict(id=int(a.id), x=float(a.x), y=float(a.y), z=float(a.z),
                          offset_db=float(a.offset_db), floor=int(a.floor))
                     for a in ffi.unpack(s.aps, self.n_aps)]
@@ -119,6 +122,13 @@ class Site:
                            for r in ffi.unpack(p.rooms, p.n_rooms)]
         self.obstacles = [poly(o) for o in ffi.unpack(p.obstacles, p.n_obstacles)]
         self.ap_index = {a["id"]: i for i, a in enumerate(self.aps)}
+        kinds = ("stairs", "lift")
+        self.connectors = [dict(name=_name(ffi, c.name), kind=kinds[c.kind] if c.kind < 2 else str(c.kind),
+                                a=(float(c.a.x), float(c.a.y)), b=(float(c.b.x), float(c.b.y)),
+                                floor_a=int(c.floor_a), floor_b=int(c.floor_b), travel_s=float(c.travel_s),
+                                cell_a=int(c.cell_a), cell_b=int(c.cell_b), first_cell=int(c.first_cell),
+                                n_cells=int(c.n_cells))
+                           for c in (ffi.unpack(p.connectors, p.n_connectors) if p.n_connectors else [])]
 
     # -- construction ----------------------------------------------------------------------
     @classmethod
