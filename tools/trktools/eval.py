@@ -272,10 +272,13 @@ def run_trackd(capture, site_path, config=None, trackd=None,
 
 
 # -- comparison ---------------------------------------------------------------------------
-def compare(truth: Dict[str, Truth], positions: Iterable[dict], time_shift_s: float = 0.0):
+def compare(truth: Dict[str, Truth], positions: Iterable[dict], time_shift_s: float = 0.0,
+            floors: bool = False):
     """{(entity, kind): (errors [m], room hits [bool or None])}; positions of entities
-    without truth, or outside the truth's time span, are left out."""
-    res: Dict[Tuple[str, str], Tuple[List[float], List[Optional[bool]]]] = {}
+    without truth, or outside the truth's time span, are left out. With floors, a third list
+    per key: floor hits (the position's floor is the truth's). The error is the distance in
+    the plane, whatever the floors."""
+    res: Dict[Tuple[str, str], tuple] = {}
     for p in positions:
         tr = truth.get(str(p.get("entity")))
         if tr is None or "x" not in p or "y" not in p:
@@ -283,36 +286,49 @@ def compare(truth: Dict[str, Truth], positions: Iterable[dict], time_shift_s: fl
         at = tr.at(float(p["t"]) + time_shift_s)
         if at is None:
             continue
-        x, y, _, room = at
-        errs, hits = res.setdefault((str(p["entity"]), p.get("kind", "rt")), ([], []))
-        errs.append(math.hypot(float(p["x"]) - x, float(p["y"]) - y))
-        hits.append((p.get("room") or "") == room if room else None)
+        x, y, fl, room = at
+        lists = res.setdefault((str(p["entity"]), p.get("kind", "rt")), ([], [], []) if floors else ([], []))
+        lists[0].append(math.hypot(float(p["x"]) - x, float(p["y"]) - y))
+        lists[1].append((p.get("room") or "") == room if room else None)
+        if floors:
+            lists[2].append(int(p.get("floor", 0)) == fl)
     return res
 
 
-def stats(errors: Sequence[float], hits: Sequence[Optional[bool]]) -> dict:
+def multi_floor(truth: Dict[str, Truth]) -> bool:
+    """Does any entity's ground truth visit more than one floor?"""
+    return any(len(set(tr.floor.tolist())) > 1 for tr in truth.values())
+
+
+def stats(errors: Sequence[float], hits: Sequence[Optional[bool]],
+          floor_hits: Optional[Sequence[bool]] = None) -> dict:
     e = np.asarray(errors, float)
     h = [v for v in hits if v is not None]
-    return {"n": int(len(e)), "mean": float(e.mean()) if len(e) else math.nan,
-            "std": float(e.std()) if len(e) else math.nan,
-            "median": float(np.median(e)) if len(e) else math.nan,
-            "p95": float(np.percentile(e, 95)) if len(e) else math.nan,
-            "room_acc": (100.0 * sum(h) / len(h)) if h else math.nan}
+    out = {"n": int(len(e)), "mean": float(e.mean()) if len(e) else math.nan,
+           "std": float(e.std()) if len(e) else math.nan,
+           "median": float(np.median(e)) if len(e) else math.nan,
+           "p95": float(np.percentile(e, 95)) if len(e) else math.nan,
+           "room_acc": (100.0 * sum(h) / len(h)) if h else math.nan}
+    if floor_hits is not None:
+        out["floor_acc"] = (100.0 * sum(floor_hits) / len(floor_hits)) if floor_hits else math.nan
+    return out
 
 
 def summarize(runs: List[Tuple[str, Dict[Tuple[str, str], tuple]]]) -> List[dict]:
     """Rows per trajectory and kind, then the overall rows per kind."""
-    rows, overall = [], defaultdict(lambda: ([], []))
+    rows, overall = [], defaultdict(lambda: ([], [], []))
     kind_key = lambda k: (KINDS_ORDER.index(k) if k in KINDS_ORDER else 99, k)
+    with_floors = any(len(v) > 2 for _, res in runs for v in res.values())
     for run, res in runs:
         for (ent, kind) in sorted(res, key=lambda ek: (ek[0], kind_key(ek[1]))):
-            errs, hits = res[(ent, kind)]
+            lists = res[(ent, kind)]
             traj = f"{run}:{ent}" if run else ent
-            rows.append({"trajectory": traj, "kind": kind, **stats(errs, hits)})
-            overall[kind][0].extend(errs)
-            overall[kind][1].extend(hits)
+            rows.append({"trajectory": traj, "kind": kind, **stats(*lists)})
+            for k, v in enumerate(lists):
+                overall[kind][k].extend(v)
     for kind in sorted(overall, key=kind_key):
-        rows.append({"trajectory": "overall", "kind": kind, **stats(*overall[kind])})
+        lists = overall[kind] if with_floors else overall[kind][:2]
+        rows.append({"trajectory": "overall", "kind": kind, **stats(*lists)})
     return rows
 
 
@@ -324,22 +340,30 @@ COLUMNS = [("trajectory", "trajectory"), ("kind", "kind"), ("n", "n"), ("mean", 
 def _cell(row, key):
     v = row[key]
     if isinstance(v, float):
-        return "-" if math.isnan(v) else (f"{v:.1f}" if key == "room_acc" else f"{v:.2f}")
+        return "-" if math.isnan(v) else (f"{v:.1f}" if key.endswith("_acc") else f"{v:.2f}")
     return str(v)
+
+
+def _columns(rows: List[dict]):
+    """COLUMNS, and the floor accuracy when the rows have it (a multi-floor truth)."""
+    if rows and all("floor_acc" in r for r in rows):
+        return COLUMNS + [("floor_acc", "floor acc [%]")]
+    return COLUMNS
 
 
 def format_table(rows: List[dict], fmt: str = "text") -> str:
     """The rows as an aligned text table, a markdown table or CSV."""
+    cols = _columns(rows)
     if fmt == "csv":
         s = io.StringIO()
         w = csv.writer(s, lineterminator="\n")
-        w.writerow([k for k, _ in COLUMNS])
+        w.writerow([k for k, _ in cols])
         for r in rows:
             w.writerow(["" if isinstance(r[k], float) and math.isnan(r[k]) else
-                        (f"{r[k]:.4f}" if isinstance(r[k], float) else r[k]) for k, _ in COLUMNS])
+                        (f"{r[k]:.4f}" if isinstance(r[k], float) else r[k]) for k, _ in cols])
         return s.getvalue()
-    head = [h for _, h in COLUMNS]
-    body = [[_cell(r, k) for k, _ in COLUMNS] for r in rows]
+    head = [h for _, h in cols]
+    body = [[_cell(r, k) for k, _ in cols] for r in rows]
     if fmt == "markdown":
         out = ["| " + " | ".join(head) + " |",
                "|" + "|".join("---" if i < 2 else "---:" for i in range(len(head))) + "|"]
@@ -427,7 +451,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             for suffix in (".trkcap", ".jsonl", ".json"):
                 if name.endswith(suffix):
                     name = name[:-len(suffix)]
-            runs.append((name if len(inputs) > 1 else "", compare(truth, pos, args.time_shift)))
+            runs.append((name if len(inputs) > 1 else "",
+                         compare(truth, pos, args.time_shift, floors=multi_floor(truth))))
     except (ValueError, OSError, RuntimeError, capfile.CaptureError) as e:
         print(f"trk-eval: {e}", file=sys.stderr)
         return 2

@@ -39,6 +39,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import capfile, simfield, trka
+from . import simfloors
 from .sitelib import ROOM_NONE, Site, mount_defaults
 
 # Adapters whose frames name the node that heard them: their capture has one shared source.
@@ -321,36 +322,38 @@ def simulate(site: Site, people: List[Person], radio: Radio, seed: int,
             tq = tq + g_phase.uniform(-0.002, 0.002, len(tq))
             tq = np.clip(tq, 0, None)
             cx, cy, hd = person.at(tq)
+            fq = person.floor_at(tq)             # the floor of each packet (stairs: the nearer end's)
+            hq = person.height_at(tq, site)      # above that floor (0 but inside stairs and lifts)
             fwd, left = MOUNT_OFFSET[tg.mount]   # the tag itself sits off the body centre ...
             x = cx + fwd * np.cos(hd) - left * np.sin(hd)
             y = cy + fwd * np.sin(hd) + left * np.cos(hd)
             if fwd or left:                      # ... but never on the far side of a wall
-                through = np.array([site.segment_loss(person.floor, (a, b), (c, d)) > 0
-                                    for a, b, c, d in zip(cx, cy, x, y)], dtype=bool)
+                through = np.array([site.segment_loss(int(f), (a, b), (c, d)) > 0
+                                    for f, a, b, c, d in zip(fq, cx, cy, x, y)], dtype=bool)
                 x, y = np.where(through, cx, x), np.where(through, cy, y)
             _, height, _ = mount_geometry(tg.mount, site)
-            z = height + site.floors[person.floor]["z"]
-            tag_xyz = np.column_stack([x, y, np.full(len(x), z)])
-            cells = [site.cell_at(person.floor, xi, yi) for xi, yi in zip(x, y)]
+            z = height + hq + np.array([site.floors[int(f)]["z"] for f in fq])
+            tag_xyz = np.column_stack([x, y, z])
+            cells = [site.cell_at(int(f), xi, yi) for f, xi, yi in zip(fq, x, y)]
             rooms = np.array([site.cell_room[c] if c is not None else ROOM_NONE for c in cells])
             rooms = np.where(rooms == ROOM_NONE, site.n_rooms, rooms)
             for a in (range(n_aps) if aps is None else aps):
-                model = np.array([site.model_rss(a, xi, yi, height, person.floor)
-                                  for xi, yi in zip(x, y)])
+                model = np.array([site.model_rss(a, xi, yi, height + hi, int(f))
+                                  for f, xi, yi, hi in zip(fq, x, y, hq)])
                 base = model + ap_off[a] + dev_off[tg.id] + room_dev[rooms, a]
                 if local_dev is not None:
                     base += np.array([local_dev[c, a] if c is not None else 0.0 for c in cells])
                 if radio.tag_level_db:
                     base += radio.tag_level_db
                 if fields[a] is not None:
-                    base += fields[a](x, y, person.floor)
+                    base += fields[a](x, y, fq)
                 if session[a] is not None:
-                    base += session[a](x, y, person.floor)
+                    base += session[a](x, y, fq)
                 base -= body_loss(tg.mount, hd, tag_xyz, ap_xyz[a], radio)
                 for m in range(radio.modules):
                     rss = base + mod_off[a, m] if radio.modules > 1 else base
                     if fading[a][m] is not None:
-                        rss = rss + fading[a][m](x, y, person.floor)
+                        rss = rss + fading[a][m](x, y, fq)
                     rss = rss + (g_noise.normal(0, radio.noise_db, len(rss)) if radio.noise_db else 0.0)
                     if radio.quant_db > 0:
                         rss = np.round(rss / radio.quant_db) * radio.quant_db
@@ -474,12 +477,10 @@ def write_truth(path, site: Site, people: List[Person], start_s: float, rate_hz:
         for p in people:
             tq = np.arange(0.0, p.duration + 1e-9, 1.0 / rate_hz)
             x, y, hd = p.at(tq)
-            for ti, xi, yi, hi in zip(tq, x, y, hd):
-                rows.append((round(start_s + ti, 6), p.name, xi, yi, hi))
+            for ti, xi, yi, hi, fi in zip(tq, x, y, hd, p.floor_at(tq)):
+                rows.append((round(start_s + ti, 6), p.name, xi, yi, hi, int(fi)))
         rows.sort(key=lambda r: (r[0], r[1]))
-        floor_of = {p.name: p.floor for p in people}
-        for t, name, x, y, hd in rows:
-            fl = floor_of[name]
+        for t, name, x, y, hd, fl in rows:
             w.writerow([f"{t:.6f}", name, f"{x:.3f}", f"{y:.3f}", fl, site.room_at(fl, x, y),
                         f"{math.degrees(hd) % 360.0:.1f}"])
             n += 1
@@ -496,6 +497,32 @@ def parse_tag_list(text: str) -> List[Tag]:
             raise ValueError(f"unknown mount '{mount}' ({', '.join(MOUNT_NAMES)})")
         tags.append(Tag(int(tid, 0), mount))
     return tags
+
+
+def _multi_floor(site: Site, spec: dict, tags: List[Tag], floor: int, speed: float, vr, pause: float,
+                 walk_floors, rng: np.random.Generator) -> Person:
+    """A person whose walk changes floor through the site's connectors (simfloors.py):
+    waypoints [x, y, floor], or a random walk over `floors`."""
+    vmax = vr[1] if vr else speed
+
+    def walk(pts):
+        return waypoint_track(pts, speed, rng, vr, pause)
+
+    def walk_points(f, dur, here, goal=None):
+        return random_walk_points(site, f, dur, vmax, rng, here, goal=goal)
+    if "random_walk" in spec:
+        floors = sorted(set(int(f) for f in walk_floors) | {floor})
+        t, x, y, fl, dz = simfloors.random_walk(site, floor, float(spec["random_walk"]), floors,
+                                                walk_points, walk, rng,
+                                                tuple(spec["start"]) if "start" in spec else None)
+    else:
+        pts = [(p[0], p[1], int(p[2]) if len(p) > 2 else floor) for p in spec["waypoints"]]
+        for x0, y0, f0 in pts:
+            if site.cell_at(f0, x0, y0) is None:
+                print(f"trk-sim: warning: waypoint ({x0}, {y0}) on floor {f0} of {spec['name']} is not "
+                      "on a walkable cell", file=sys.stderr)
+        t, x, y, fl, dz = simfloors.route(site, pts, walk, walk_points)
+    return Person(spec["name"], tags, int(fl[0]), t, x, y, fl, dz)
 
 
 def people_from_args(args, site: Site, rng: np.random.Generator) -> List[Person]:
@@ -526,17 +553,24 @@ def people_from_args(args, site: Site, rng: np.random.Generator) -> List[Person]
         speed = float(spec.get("speed", args.speed))
         vr = spec.get("speed_range", args.speed_range)
         vr = tuple(float(v) for v in vr) if vr else None
+        pause = float(spec.get("pause", args.pause))
+        walk_floors = spec.get("floors", args.walk_floors)
+        multi = (("random_walk" in spec and walk_floors and len(set(walk_floors) | {floor}) > 1) or
+                 ("waypoints" in spec and any(len(p) > 2 and int(p[2]) != floor for p in spec["waypoints"])))
+        if multi:
+            people.append(_multi_floor(site, spec, tags, floor, speed, vr, pause, walk_floors, rng))
+            continue
         if "random_walk" in spec:
             vmax = vr[1] if vr else speed
             pts = random_walk_points(site, floor, float(spec["random_walk"]), vmax, rng,
                                      tuple(spec["start"]) if "start" in spec else None)
         else:
-            pts = spec["waypoints"]
+            pts = [p[:2] for p in spec["waypoints"]]
             for x, y in pts:
                 if site.cell_at(floor, x, y) is None:
                     print(f"trk-sim: warning: waypoint ({x}, {y}) of {spec['name']} is not on a "
                           "walkable cell", file=sys.stderr)
-        t, x, y = waypoint_track(pts, speed, rng, vr, float(spec.get("pause", args.pause)))
+        t, x, y = waypoint_track(pts, speed, rng, vr, pause)
         if "random_walk" in spec:  # cut to the asked duration
             d = float(spec["random_walk"])
             keep = t <= d
@@ -569,10 +603,14 @@ def build_parser() -> argparse.ArgumentParser:
                         "(e.g. sensniff,nrf,ti,node)")
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     g = p.add_argument_group("trajectories")
-    g.add_argument("--walk", action="append", metavar="NAME:X,Y;X,Y;...",
-                   help="a person walking through waypoints [m] (repeatable)")
+    g.add_argument("--walk", action="append", metavar="NAME:X,Y[,F];X,Y[,F];...",
+                   help="a person walking through waypoints [m], optionally on floor F: a floor "
+                        "change goes through the nearest stairs or lift (repeatable)")
     g.add_argument("--random-walk", action="append", metavar="NAME:SECONDS",
                    help="a person walking randomly for SECONDS over walkable cells (repeatable)")
+    g.add_argument("--walk-floors", type=lambda v: [int(f) for f in v.split(",")], metavar="F,F,...",
+                   help="random walks visit these floors, changing floor through the site's "
+                        "stairs and lifts (default: stay on the start floor)")
     g.add_argument("--scenario", help="JSON file with people (docs/tools.md)")
     g.add_argument("--speed", type=float, default=1.1, help="walking speed [m/s] (default 1.1)")
     g.add_argument("--speed-range", type=float, nargs=2, metavar=("MIN", "MAX"),

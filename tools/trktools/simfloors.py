@@ -77,10 +77,12 @@ def best_connector(site: Site, f_from: int, f_to: int, here: Tuple[float, float]
     return best
 
 
-def route(site: Site, points: Sequence[Sequence[float]], walk) -> Piece:
-    """A waypoint route [(x, y, floor), ...]: straight legs on a floor (timed by
-    walk(points) -> (t, x, y), sim.waypoint_track with the person's speed), and the nearest
-    connector wherever two consecutive points are on different floors."""
+def route(site: Site, points: Sequence[Sequence[float]], walk, walk_points) -> Piece:
+    """A waypoint route [(x, y, floor), ...]: straight legs between waypoints on a floor (timed
+    by walk(points) -> (t, x, y), sim.waypoint_track with the person's speed), and the nearest
+    connector wherever two consecutive points are on different floors: the walks to its end
+    and from its other end to the next waypoint go over walkable cells
+    (walk_points(floor, None, here, goal=...), sim.random_walk_points), not through walls."""
     pieces: List[Piece] = []
     leg = [tuple(points[0][:2])]
     floor = int(points[0][2])
@@ -88,10 +90,12 @@ def route(site: Site, points: Sequence[Sequence[float]], walk) -> Piece:
         f = int(p[2])
         if f != floor:
             c, fwd = best_connector(site, floor, f, leg[-1], tuple(p[:2]))
-            leg.append(c["a"] if fwd else c["b"])
+            leg += [tuple(q) for q in walk_points(floor, None, leg[-1], goal=c["a"] if fwd else c["b"])[1:]]
             pieces.append(on_floor(*walk(leg), floor))
             pieces.append(traversal(site, c, fwd))
-            leg, floor = [c["b"] if fwd else c["a"]], f
+            floor = f
+            leg = [tuple(q) for q in walk_points(floor, None, c["b"] if fwd else c["a"], goal=tuple(p[:2]))]
+            continue
         leg.append(tuple(p[:2]))
     if len(leg) > 1:
         pieces.append(on_floor(*walk(leg), floor))
