@@ -3,10 +3,11 @@ trk_add_cmocka_test(test_site_geom SOURCES test_geom.c LIBS trk_static)
 trk_add_cmocka_test(test_site_radio SOURCES test_radio.c LIBS trk_static)
 trk_add_cmocka_test(test_site_grid_reach SOURCES test_grid_reach.c LIBS trk_static)
 trk_add_cmocka_test(test_sitefile SOURCES test_sitefile.c LIBS trk_static)
+trk_add_cmocka_test(test_site_floors SOURCES test_floors.c LIBS trk_static m)
 
 # Host side (daemon/common loaders, track-site CLI): only with the daemon layer.
 if(TARGET trkd_common)
-  trk_add_cmocka_test(test_site_load SOURCES test_load.c LIBS trkd_common trk_static)
+  trk_add_cmocka_test(test_site_load SOURCES test_load.c LIBS trkd_common trk_static m)
   trk_host_target(test_site_load)
 endif()
 if(TARGET track-site)

@@ -3,6 +3,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -275,6 +276,67 @@ static void test_survey_csv(void **state)
     trkd_site_plan_free(&sp);
 }
 
+/* Floors with slabs and the connectors between them (docs/site-format.md "Connectors"). */
+static void test_floors_and_connectors(void **state)
+{
+    trkd_site_plan_t sp;
+    trk_site_store_t st;
+    char err[512] = "";
+    const trk_connector_t *c;
+    void *ws;
+    (void)state;
+    assert_int_equal(trkd_site_load(DATA "floors_site.json", &sp, err, sizeof err), TRK_OK);
+    assert_int_equal(sp.plan.n_floors, 3);
+    assert_non_null(sp.plan.slab_loss_db);
+    assert_float_equal(sp.plan.slab_loss_db[1], 22.0f, 0);       /* a material */
+    assert_float_equal(sp.plan.slab_loss_db[2], 12.5f, 0);       /* dB */
+    assert_int_equal(sp.plan.n_connectors, 3);
+    c = sp.plan.connectors;
+    assert_string_equal(c[0].name, "stairs");
+    assert_int_equal(c[0].kind, TRK_CONNECTOR_STAIRS);
+    assert_int_equal(c[0].floor_a, 0);
+    assert_int_equal(c[0].floor_b, 1);
+    /* Default stairs time: run (hypot(7, 1) m) plus rise (3 m) at 0.6 m/s. */
+    assert_float_equal(c[0].travel_s, (float)((sqrt(50.0) + 3.0) / 0.6), 1e-3);
+    assert_int_equal(c[1].kind, TRK_CONNECTOR_LIFT);
+    assert_int_equal(c[1].floor_b, 2);
+    assert_float_equal(c[1].travel_s, 5.0f + 6.0f, 1e-4); /* doors + 6 m at 1 m/s */
+    assert_float_equal(c[2].travel_s, 6.0f, 0);           /* given */
+    ws = compile_or_die(&sp.plan, &st);
+    assert_non_null(ws);
+    assert_int_equal(st.site.n_cells, 3 * 40 + 16 + 10 + 5);
+    assert_int_equal(st.plan.connectors[2].n_cells, 5);
+    free(ws);
+    trkd_site_plan_free(&sp);
+}
+
+static void test_connector_errors(void **state)
+{
+    trkd_site_plan_t sp;
+    trk_site_store_t st;
+    trk_compile_stats_t stats;
+    char err[512] = "";
+    size_t need = 0;
+    void *ws;
+    (void)state;
+    expect_site_error(DATA "bad_connector_floor.json", TRK_E_FORMAT,
+                      ":5: key 'connectors[0].to': a connector joins two different floors");
+    expect_site_error(DATA "bad_connector_kind.json", TRK_E_FORMAT,
+                      ":5: key 'connectors[0].kind': expected stairs or lift, got 'escalator'");
+    expect_site_error(DATA "bad_slab.json", TRK_E_FORMAT,
+                      ":2: key 'floors[0].slab': the lowest floor has no slab under it (give 'slab' on the "
+                      "floors above)");
+    /* An end off the grid loads (the loader has no grid) and is named by the compiler. */
+    assert_int_equal(trkd_site_load(DATA "bad_connector_end.json", &sp, err, sizeof err), TRK_OK);
+    assert_int_equal(trk_site_compile_size(&sp.plan, &need), TRK_OK);
+    ws = malloc(need);
+    assert_non_null(ws);
+    assert_int_equal(trk_site_compile(&sp.plan, ws, need, &st, &stats), TRK_E_FORMAT);
+    assert_int_equal(stats.bad_connector, 1);
+    free(ws);
+    trkd_site_plan_free(&sp);
+}
+
 static void test_doc_tree_yaml_and_getters(void **state)
 {
     static const char y[] = "a: 1.5\nb:\n  - x\n  - 'y'\nc: {d: true}\nn: null\n";
@@ -326,6 +388,8 @@ int main(void)
         cmocka_unit_test(test_occupancy_site),
         cmocka_unit_test(test_thin_occupied_line_blocks_moves),
         cmocka_unit_test(test_survey_csv),
+        cmocka_unit_test(test_floors_and_connectors),
+        cmocka_unit_test(test_connector_errors),
         cmocka_unit_test(test_radio_presets),
         cmocka_unit_test(test_doc_tree_yaml_and_getters),
     };
