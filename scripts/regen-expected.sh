@@ -10,6 +10,7 @@ set -e
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$here/build}
 [ "$1" = "--captures" ] && build=$here/build
+build=$(cd "$build" && pwd)
 regen_caps=0
 for a in "$@"; do [ "$a" = "--captures" ] && regen_caps=1; done
 cmake --build "$build" --target trackd trkd-gen-capture track-site >/dev/null
@@ -33,3 +34,8 @@ grep -v '^#' "$dir/variants" | while read -r name variant; do
   "$build/daemon/trackd/trackd" -c "$dir/replay-$variant.yaml" --site "$site" --replay "$dir/captures/$name.trkcap" >"$out"
   echo "wrote $out ($(wc -l <"$out") lines)"
 done
+# Two floors (tests/trackd/run_floors.sh): examples/two-floor and its stairs walk.
+two=$build/tests/trackd/two_floor.site
+"$build/daemon/track-site/track-site" compile "$here/examples/two-floor/two_floor.json" -o "$two" >/dev/null
+(cd "$dir/floors" && "$build/daemon/trackd/trackd" -c stairs.yaml --site "$two" >stairs.trkcap.chk)
+echo "wrote $dir/floors/stairs.trkcap.chk ($(wc -l <"$dir/floors/stairs.trkcap.chk") lines)"

@@ -61,6 +61,12 @@ if(TARGET track-site)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_calib.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
             $<TARGET_FILE:track-site> ${TRKD_TEST_SITE} ${CMAKE_CURRENT_BINARY_DIR}/calib)
 endif()
+# Two floors (issue 22): examples/two-floor compiled, a walk up the stairs replayed, .chk.
+if(TARGET track-site)
+  add_test(NAME trackd_floors
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_floors.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+            $<TARGET_FILE:track-site> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/floors)
+endif()
 # Learning wired into trackd (docs/learning.md): switch, rejection, provenance, on a replay.
 if(TARGET track-learn AND TARGET track-site)
   add_test(NAME trackd_learn

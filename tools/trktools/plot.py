@@ -1,6 +1,6 @@
 """trk-plot: figures of sites, tracks, errors, radio maps and benchmarks (matplotlib).
 
-    trk-plot floor    --site S                      walls (by material), doors, rooms, APs
+    trk-plot floor    --site S [--floor F]          walls (by material), doors, rooms, APs (a panel per floor)
     trk-plot paths    --site S --truth T --positions P   ground truth vs real-time vs smoothed
     trk-plot cdf      --truth T --positions P ...   error CDF per kind (and per run)
     trk-plot radiomap --site S --ap ID [--model]    one AP's radio map as a heat map
@@ -67,36 +67,67 @@ def draw_floor(ax, site, floor: int = 0, labels: bool = True, fill: bool = True)
     ax.set_ylabel("y [m]")
 
 
-def fig_floor(site, floor: int = 0):
-    fig, ax = plt.subplots(figsize=(10, 5))
-    draw_floor(ax, site, floor)
-    ax.set_title(f"{site.floors[floor]['name']}: walls, doors, APs")
+def fig_floor(site, floor: Optional[int] = None):
+    """The floor plan; without floor, one panel per floor of the site."""
+    floors = list(range(site.n_floors)) if floor is None else [floor]
+    fig, axes = plt.subplots(len(floors), 1, squeeze=False, figsize=(10, 5 * len(floors)))
+    for ax, f in zip(axes[:, 0], floors):
+        draw_floor(ax, site, f)
+        draw_connectors(ax, site, f)
+        ax.set_title(f"{site.floors[f]['name']}: walls, doors, APs")
     return fig
 
 
-def fig_paths(site, truth, positions, entity: Optional[str] = None, floor: int = 0):
-    """One panel per entity (so several people stay readable): the floor, the ground truth
-    and each kind of tracker output."""
+def draw_connectors(ax, site, floor: int) -> None:
+    """The ends of the stairs and lifts on this floor, named."""
+    for c in site.connectors:
+        for end, f in ((c["a"], c["floor_a"]), (c["b"], c["floor_b"])):
+            if f == floor:
+                ax.scatter([end[0]], [end[1]], marker="s", s=40, facecolors="none",
+                           edgecolors="tab:purple", zorder=6)
+                ax.annotate(c["name"], end, textcoords="offset points", xytext=(4, -9), fontsize=6,
+                            color="tab:purple")
+
+
+def _on_floor(x, y, fl, floor):
+    """x, y with NaN where the floor differs, so a line breaks where the path leaves it."""
+    keep = np.asarray(fl) == floor
+    return np.where(keep, x, np.nan), np.where(keep, y, np.nan)
+
+
+def fig_paths(site, truth, positions, entity: Optional[str] = None, floor: Optional[int] = None):
+    """One panel per entity (so several people stay readable) and floor it visits (on a
+    multi-floor site; or only the given floor): the floor, the ground truth and each kind of
+    tracker output on that floor."""
     ents = sorted(truth) if entity is None else [entity]
     xs = [p for w in site.walls for p in (w["a"][0], w["b"][0])] or [0.0, 1.0]
     ys = [p for w in site.walls for p in (w["a"][1], w["b"][1])] or [0.0, 1.0]
     aspect = (max(ys) - min(ys) + 1.0) / (max(xs) - min(xs) + 1.0)
     width = 11.0
-    fig, axes = plt.subplots(len(ents), 1, squeeze=False,
-                             figsize=(width, len(ents) * (width * aspect + 0.9) + 0.4))
-    for ax, e in zip(axes[:, 0], ents):
-        draw_floor(ax, site, floor, labels=False)
+    by_ent = {e: defaultdict(list) for e in ents}
+    for p in positions:
+        e = str(p.get("entity"))
+        if e in by_ent and "x" in p:
+            by_ent[e][p.get("kind", "rt")].append((p["t"], p["x"], p["y"], int(p.get("floor", 0))))
+    panels = []
+    for e in ents:
+        seen = set(int(f) for f in truth[e].floor) | {q[3] for v in by_ent[e].values() for q in v}
+        panels += [(e, f) for f in (sorted(seen) if floor is None else [floor])]
+    fig, axes = plt.subplots(len(panels), 1, squeeze=False,
+                             figsize=(width, len(panels) * (width * aspect + 0.9) + 0.4))
+    multi = site.n_floors > 1
+    for ax, (e, f) in zip(axes[:, 0], panels):
+        draw_floor(ax, site, f, labels=False)
+        if multi:
+            draw_connectors(ax, site, f)
         tr = truth[e]
-        ax.plot(tr.x, tr.y, color="tab:green", lw=2.5, label="ground truth")
-        by_kind = defaultdict(list)
-        for p in positions:
-            if str(p.get("entity")) == e and "x" in p:
-                by_kind[p.get("kind", "rt")].append((p["t"], p["x"], p["y"]))
-        for kind, pts in sorted(by_kind.items()):
+        ax.plot(*_on_floor(tr.x, tr.y, tr.floor, f), color="tab:green", lw=2.5, label="ground truth")
+        for kind, pts in sorted(by_ent[e].items()):
             pts = np.array(sorted(pts))
             st = KIND_STYLE.get(kind, dict(label=kind))
-            ax.plot(pts[:, 1], pts[:, 2], marker=".", ms=3, lw=1, **st)
-        ax.set_title(f"{e}: ground truth vs tracker", fontsize=10)
+            ax.plot(*_on_floor(pts[:, 1], pts[:, 2], pts[:, 3], f), marker=".", ms=3, lw=1, **st)
+        title = f"{e}: ground truth vs tracker"
+        ax.set_title(title + (f", floor '{site.floors[f]['name']}'" if multi else ""), fontsize=10)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     return fig
@@ -203,7 +234,8 @@ def build_parser() -> argparse.ArgumentParser:
     def common(sp, site=True):
         if site:
             sp.add_argument("--site", required=True, help="compiled site file")
-            sp.add_argument("--floor", type=int, default=0, help="floor index (0)")
+            sp.add_argument("--floor", type=int, help="floor index (floor, paths: every floor, one "
+                            "panel each; radiomap: the AP's floor)")
         sp.add_argument("-o", "--output", required=True, help="image file (.png, .svg, .pdf)")
     common(sub.add_parser("floor", help="floor plan: walls, doors, rooms, APs"))
     sp = sub.add_parser("paths", help="ground truth vs real-time vs smoothed paths")
@@ -256,7 +288,11 @@ def main(argv: Optional[List[str]] = None) -> int:
                     for lab, t, p in zip(labels, args.truth, args.positions)]
             fig = fig_cdf(runs)
         elif args.cmd == "radiomap":
-            fig = fig_radiomap(site, args.ap, args.model, args.res, args.floor)
+            floor = args.floor
+            if floor is None:
+                ap = [a for a in site.aps if a["id"] == args.ap]
+                floor = ap[0]["floor"] if ap else 0
+            fig = fig_radiomap(site, args.ap, args.model, args.res, floor)
         else:
             fig = fig_bench(read_bench_csv(args.csv), args.x, args.y, args.group, args.logx,
                             args.logy)

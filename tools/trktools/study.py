@@ -13,7 +13,8 @@ so one C pass serves all noise levels and repetitions.
 Parts (--parts, default all): noise (table 2.2, fig. 2.8), grid (table 2.6), mp, semantic
 (table 2.8), model (table 2.7), lag (fig. 2.10), nstrongest (APs used per update),
 proto (proposed tracker changes on a numpy prototype), realistic, tags (tables 3.1/3.2),
-real (the flat_ble recording through trackd: realeval.py, docs/eval/real.md).
+real (the flat_ble recording through trackd: realeval.py, docs/eval/real.md), floors
+(floor accuracy on examples/two-floor through trackd: floorstudy.py, docs/eval/floors.md).
 """
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import build, filters, libtrack, real, realeval, sim
+from . import build, filters, floorstudy, libtrack, real, realeval, sim
 from . import eval as tev
 from . import sitelib
 
@@ -878,7 +879,7 @@ def calib_shift(sim_ss: sitelib.Site, track_path: Path) -> float:
 
 # -- main -----------------------------------------------------------------------------------
 ALL_PARTS = ("noise", "grid", "mp", "semantic", "model", "lag", "nstrongest", "proto",
-             "realistic", "tags", "real")
+             "realistic", "tags", "real", "floors")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -945,7 +946,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                "|---|---:|---:|---|"]
     for p, L in zip(people, lens):
         traj_md.append(f"| {p.name} | {L:.1f} | {p.duration:.0f} | {' > '.join(rooms_visited(simsite, p))} |")
-    if any(p != "real" for p in cfg.parts):  # the real part alone uses no office walk
+    if any(p not in ("real", "floors") for p in cfg.parts):  # those two use no office walk
         (cfg.out / "trajectories.md").write_text("\n".join(traj_md) + "\n")
     summary = {}
     if "noise" in cfg.parts:
@@ -972,6 +973,13 @@ def main(argv: Optional[List[str]] = None) -> int:
             print(f"trk-study: real part: {e}", file=sys.stderr)
             return 2
         print(f"trk-study: real data done ({time.time() - t0:.0f} s)", flush=True)
+    if "floors" in cfg.parts:
+        try:
+            floorstudy.write(cfg.out, cfg.work / "floors", cfg.quick, cfg.command)
+        except (ValueError, RuntimeError, build.MissingBuild) as e:
+            print(f"trk-study: floors part: {e}", file=sys.stderr)
+            return 2
+        print(f"trk-study: floors done ({time.time() - t0:.0f} s)", flush=True)
     if summary:   # table 2.2 numbers (machine-readable); partial runs leave it alone
         (cfg.out / "summary.json").write_text(json.dumps(
             {"command": cfg.command, "seconds": round(time.time() - t0, 1), **summary}, indent=1))
