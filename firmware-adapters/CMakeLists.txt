@@ -39,7 +39,7 @@ target_include_directories(trka_static PUBLIC
 # it), so libtrka works alone on a node and does not break when libtrack does.
 target_include_directories(trka_static PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/libtrack/include>)
-add_library(trk::trka_static ALIAS trka_static)
+add_library(trk::trka_static ALIAS trka_static)  # as exported (cmake/TrkInstall.cmake)
 
 if(NOT TRK_FREESTANDING)
   add_library(trka_shared SHARED $<TARGET_OBJECTS:trka_objects>)
@@ -55,7 +55,7 @@ if(NOT TRK_FREESTANDING)
       -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/libtrka.map)
     set_target_properties(trka_shared PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libtrka.map)
   endif()
-  add_library(trk::trka ALIAS trka_shared)
+  add_library(trk::trka_shared ALIAS trka_shared)
 endif()
 
 # Bare-metal example: node firmware that links only node_enc.c, with -nostdlib.

@@ -25,7 +25,9 @@ target_include_directories(trk_static PUBLIC
 if(NOT TRK_FREESTANDING)
   target_link_libraries(trk_static PUBLIC m)
 endif()
-add_library(trk::track_static ALIAS trk_static)
+# The same names as the installed package exports (trk::trk_static, trk::trk_shared), so a
+# consumer links one name whether it uses the source tree or the installed package.
+add_library(trk::trk_static ALIAS trk_static)
 
 if(NOT TRK_FREESTANDING)
   add_library(trk_shared SHARED $<TARGET_OBJECTS:trk_objects>)
@@ -35,6 +37,6 @@ if(NOT TRK_FREESTANDING)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(trk_shared PUBLIC m)
-  add_library(trk::track ALIAS trk_shared)
+  add_library(trk::trk_shared ALIAS trk_shared)
 endif()
 
