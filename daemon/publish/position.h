@@ -3,7 +3,7 @@
  * @brief The published position: what trackd tells the world, in every publisher.
  *
  * One record per entity per update and kind. Field names are the project's names
- * (DESIGN.md: position {entity, t, x, y, room, heading, kind: rt | smoothed}); the JSON
+ * (position {entity, t, x, y, room, heading, kind: rt | smoothed}, docs/design.md); the JSON
  * object (docs/output-format.md) uses exactly these names, with "class":"POSITION".
  */
 #ifndef TRKD_POSITION_H

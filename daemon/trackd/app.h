@@ -2,7 +2,7 @@
  * @file app.h
  * @brief The running daemon: sources, registry, trackers, outputs, recording, clock.
  *
- * Data path (DESIGN.md): source bytes -> (recorded) -> adapter parser -> frame -> AP id
+ * Data path (docs/design.md): source bytes -> (recorded) -> adapter parser -> frame -> AP id
  * (the protocol's, or the port's fixed one) -> sniffer clock mapped to the gateway clock
  * (agg.h) -> registry window sums -> measurement per entity per window -> tracker ->
  * positions -> publishers. Everything runs on one thread, driven by loop.c.

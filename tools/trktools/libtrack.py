@@ -11,7 +11,7 @@
     trk = Tracker(site, body=body)                   # trk/body.h compensation, as trackd
 
 A measurement is a mapping {ap_id: rss_dbm} for one tag, or a sequence of such mappings
-(one per tag of the entity). Position fields follow DESIGN.md: entity, t, x, y, room,
+(one per tag of the entity). Position fields are trackd's (docs/output-format.md): entity, t, x, y, room,
 heading, kind ("rt" | "smoothed"), plus cell, cost and floor.
 """
 from __future__ import annotations

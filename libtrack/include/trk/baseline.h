@@ -6,6 +6,9 @@
  * Both scan every cell of the site (O(n_cells * pairs)), use the n_strongest APs of every
  * tag, add the site's per-AP offset to measured RSS and use missing_rss_dbm where the radio
  * map holds TRK_RSS_NONE, exactly like the tracker's cost.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_BASELINE_H
 #define TRK_BASELINE_H

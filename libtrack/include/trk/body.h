@@ -27,6 +27,9 @@
  * in radians counter-clockwise from +x, like trk_position_t::heading.
  *
  * Thread safety: a trk_body_t belongs to one entity; its hook only reads it during an update.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_BODY_H
 #define TRK_BODY_H

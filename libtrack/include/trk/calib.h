@@ -16,6 +16,9 @@
  * Histograms have 1 dB bins over [TRK_HIST_MIN_DBM, TRK_HIST_MAX_DBM]; values outside are
  * counted in the edge bins. The struct has a fixed size, so one per device can live in
  * static memory on a small board.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_CALIB_H
 #define TRK_CALIB_H

@@ -18,6 +18,9 @@
  *
  * Memory: everything lives in one caller workspace sized by trk_learn_ws_size(); nothing is
  * allocated, no I/O.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_LEARN_H
 #define TRK_LEARN_H

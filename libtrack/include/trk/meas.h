@@ -6,6 +6,9 @@
  * was heard by some APs with a mean RSS each. The tracker and the baselines match all
  * (tag, AP) pairs against the radio map (seed eq. 2.2 for one tag, eq. 3.4 for several).
  * The type has a fixed size (trk/tracker_opt.h), so it can live on the stack of a small board.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_MEAS_H
 #define TRK_MEAS_H

@@ -7,6 +7,9 @@
  * compiled site file, a view of the geometry stored in it (trk_site_t::plan). All arrays
  * are caller-owned. Polygons (outlines, rooms, obstacles) are runs of the shared vertex
  * array `verts` (first, count). Units: metres, dB, dBm.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_PLAN_H
 #define TRK_PLAN_H

@@ -6,6 +6,9 @@
  * numbers; trk_site_model_rss() is what the simulator calls (through cffi) to generate
  * RSS along continuous trajectories. Distances are 3-D (AP height, tag height, floor
  * elevations); walls and doors are crossed in the 2-D plan.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_RADIO_H
 #define TRK_RADIO_H

@@ -21,6 +21,9 @@
  * is only read.
  *
  * Memory alignment: every buffer passed to an init function must be aligned to TRK_ALIGN.
+ *
+ * "seed": the thesis this library implements; full citation and equation table in
+ * docs/references.md.
  */
 #ifndef TRK_TRACKER_H
 #define TRK_TRACKER_H
@@ -43,7 +46,7 @@ extern "C" {
 #define TRK_KIND_RT 0u        /**< real time: end of the best path at this update */
 #define TRK_KIND_SMOOTHED 1u  /**< smoothed: the best path L updates later (or at flush) */
 
-/** A published position: {entity, t, x, y, room, heading, kind} as in DESIGN.md, plus details. */
+/** A published position: {entity, t, x, y, room, heading, kind} (docs/output-format.md), plus details. */
 typedef struct trk_position {
     double t;          /**< time of the measurement this position belongs to [s] */
     double cost;       /**< accumulated cost [nats] (RSS and motion terms) of the best path at the time it was emitted */
