@@ -1,11 +1,17 @@
-# Publishers of trackd (JSON encoding, stdout, local socket, MQTT) and the pcapng writer.
+# Publishers of trackd (JSON encoding, stdout, local socket, MQTT, the live map over HTTP)
+# and the pcapng writer.
 # Two libraries so a CLI that only writes pcapng does not pull in libmosquitto. trkd_pcapng
 # uses the adapters' FCS (trka_crc16_kermit).
-add_library(trkd_publish STATIC publog.c json.c sink.c recfile.c out.c sockcmd.c sock.c mqtt.c mqtt_queue.c publish.c)
+add_library(trkd_publish STATIC publog.c json.c sink.c recfile.c out.c sockcmd.c sock.c mqtt.c mqtt_queue.c
+  websse.c webaps.c web.c publish.c)
 trk_host_target(trkd_publish)
 target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(trkd_publish PRIVATE TRKD_RELEASE="${PROJECT_VERSION}")
-target_link_libraries(trkd_publish PUBLIC trk_static trka_static PkgConfig::CJSON PkgConfig::MOSQUITTO m)
+# The live map's page: found next to the program when installed, else in this source tree.
+target_compile_definitions(trkd_publish PRIVATE TRKD_RELEASE="${PROJECT_VERSION}"
+  TRKD_WEB_SRC_DIR="${PROJECT_SOURCE_DIR}/daemon/web/www"
+  TRKD_WEB_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/trackd/www")
+target_link_libraries(trkd_publish PUBLIC trk_static trka_static PkgConfig::CJSON PkgConfig::MOSQUITTO
+  PkgConfig::MHD m)
 
 add_library(trkd_pcapng STATIC pcapng.c)
 trk_host_target(trkd_pcapng)

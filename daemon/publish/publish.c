@@ -11,6 +11,7 @@ struct trkd_publish {
     trkd_out_t out;
     trkd_sock_t *sock;
     trkd_mqtt_t *mqtt;
+    trkd_web_t *web;
     size_t sock_fds;
 };
 
@@ -55,6 +56,13 @@ trk_status_t trkd_publish_open(const trkd_publish_cfg_t *cfg, trkd_publish_t **o
             mc.log = cfg->log;
         st = trkd_mqtt_open(&mc, &p->mqtt);
     }
+    if (st == TRK_OK && cfg->web != NULL) {
+        trkd_web_cfg_t wc = *cfg->web;
+
+        if (wc.log.fn == NULL)
+            wc.log = cfg->log;
+        st = trkd_web_open(&wc, &p->web);
+    }
     if (st != TRK_OK) {
         trkd_publish_close(p);
         return st;
@@ -68,6 +76,7 @@ void trkd_publish_close(trkd_publish_t *p)
     if (p == NULL)
         return;
     trkd_mqtt_close(p->mqtt);
+    trkd_web_close(p->web);
     (void)trkd_sock_drain_wait(p->sock, p->close_wait_ms);
     trkd_sock_close(p->sock);
     if (p->has_out)
@@ -98,6 +107,8 @@ static trk_status_t lines(trkd_publish_t *p, const char *json, size_t len)
         st = trkd_out_line(&p->out, json, len);
     if (p->sock != NULL)
         trkd_sock_send(p->sock, json, len);
+    if (p->web != NULL)
+        trkd_web_send(p->web, json, len);
     return st;
 }
 
@@ -161,17 +172,22 @@ size_t trkd_publish_pollfds(const trkd_publish_t *p, struct pollfd *fds, size_t 
     }
     if (p->mqtt != NULL)
         n += trkd_mqtt_pollfds(p->mqtt, n < cap ? fds + n : NULL, n < cap ? cap - n : 0);
+    if (p->web != NULL)
+        n += trkd_web_pollfds(p->web, n < cap ? fds + n : NULL, n < cap ? cap - n : 0);
     return n;
 }
 
 size_t trkd_publish_max_fds(const trkd_publish_t *p)
 {
-    return p == NULL ? 0 : (size_t)p->has_out + p->sock_fds + (p->mqtt != NULL ? 1 : 0);
+    return p == NULL ? 0 : (size_t)p->has_out + p->sock_fds + (p->mqtt != NULL ? 1 : 0) + (p->web != NULL ? 1 : 0);
 }
 
 int trkd_publish_timeout_ms(const trkd_publish_t *p)
 {
-    return p != NULL && p->mqtt != NULL ? trkd_mqtt_timeout_ms(p->mqtt) : -1;
+    int t = p != NULL && p->mqtt != NULL ? trkd_mqtt_timeout_ms(p->mqtt) : -1;
+    int tw = p != NULL ? trkd_web_timeout_ms(p->web) : -1;
+
+    return tw >= 0 && (t < 0 || tw < t) ? tw : t;
 }
 
 void trkd_publish_handle(trkd_publish_t *p, const struct pollfd *fds, size_t n)
@@ -184,11 +200,24 @@ void trkd_publish_handle(trkd_publish_t *p, const struct pollfd *fds, size_t n)
         trkd_sock_handle(p->sock, fds, n);
     if (p->mqtt != NULL)
         trkd_mqtt_handle(p->mqtt, fds, n);
+    if (p->web != NULL)
+        trkd_web_handle(p->web, fds, n);
 }
 
 trkd_sock_t *trkd_publish_sock(trkd_publish_t *p)
 {
     return p != NULL ? p->sock : NULL;
+}
+
+trkd_web_t *trkd_publish_web(trkd_publish_t *p)
+{
+    return p != NULL ? p->web : NULL;
+}
+
+void trkd_publish_ap_heard(trkd_publish_t *p, uint32_t ap, int64_t t_us)
+{
+    if (p != NULL && p->web != NULL)
+        trkd_web_ap_heard(p->web, ap, t_us);
 }
 
 trkd_mqtt_t *trkd_publish_mqtt(trkd_publish_t *p)

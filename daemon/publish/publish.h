@@ -3,8 +3,9 @@
  * @brief All of trackd's publishers behind one interface: what the event loop calls.
  *
  * A trkd_publish_t fans each position (and tag status) out to the publishers the config
- * enables: JSON lines on stdout (out.h), the local socket (sock.h), MQTT (mqtt.h). The
- * JSON object is encoded once (json.h) and the same bytes go to stdout and the socket.
+ * enables: JSON lines on stdout (out.h), the local socket (sock.h), MQTT (mqtt.h), the live
+ * map's event stream (web.h). The JSON object is encoded once (json.h) and the same bytes go
+ * to stdout, the socket and the browsers.
  *
  * Event loop contract (single thread, no callbacks into the caller):
  *   n = trkd_publish_pollfds(p, fds + k, cap - k);   // after the caller's own entries
@@ -27,6 +28,7 @@
 #include "publog.h"
 #include "sock.h"
 #include "trk/status.h"
+#include "web.h"
 
 typedef struct trkd_publish_cfg {
     FILE *out;                    /**< JSON lines stream (stdout); NULL = no line output. Only
@@ -36,6 +38,7 @@ typedef struct trkd_publish_cfg {
     int close_wait_ms;            /**< trkd_publish_close(): longest wait for slow readers */
     const trkd_sock_cfg_t *sock;  /**< socket publisher settings; NULL = none */
     const trkd_mqtt_cfg_t *mqtt;  /**< MQTT publisher settings; NULL = none */
+    const trkd_web_cfg_t *web;    /**< live map server settings; NULL = none */
     trkd_pub_log_t log;           /**< used where sock/mqtt settings have no log of their own */
 } trkd_publish_cfg_t;
 
@@ -45,8 +48,8 @@ typedef struct trkd_publish trkd_publish_t;
  * @brief Open the enabled publishers.
  * @param cfg the settings.
  * @param out receives the fan-out.
- * @return TRK_OK; TRK_E_ARG on NULL; otherwise the first error of trkd_sock_open() or
- *         trkd_mqtt_open() (nothing stays open then).
+ * @return TRK_OK; TRK_E_ARG on NULL; otherwise the first error of trkd_sock_open(),
+ *         trkd_mqtt_open() or trkd_web_open() (nothing stays open then).
  */
 trk_status_t trkd_publish_open(const trkd_publish_cfg_t *cfg, trkd_publish_t **out);
 
@@ -142,6 +145,15 @@ void trkd_publish_handle(trkd_publish_t *p, const struct pollfd *fds, size_t n);
 
 /** @brief The socket publisher, or NULL when not enabled. @param p the fan-out. */
 trkd_sock_t *trkd_publish_sock(trkd_publish_t *p);
+
+/** @brief The live map server, or NULL when not enabled. @param p the fan-out. */
+trkd_web_t *trkd_publish_web(trkd_publish_t *p);
+
+/**
+ * @brief A frame of AP @p ap was heard at gateway time @p t_us (the live map's AP status).
+ * @param p the fan-out (NULL or without the live map: nothing happens).
+ */
+void trkd_publish_ap_heard(trkd_publish_t *p, uint32_t ap, int64_t t_us);
 
 /** @brief The MQTT publisher, or NULL when not enabled. @param p the fan-out. */
 trkd_mqtt_t *trkd_publish_mqtt(trkd_publish_t *p);

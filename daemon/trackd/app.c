@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "budget.h"
+#include "emitweb.h"
 #include "log.h"
 #include "siteload.h"
 #include "stats.h"
@@ -73,6 +74,7 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
         s->no_ap++;
         return;
     }
+    trkd_emit_ap_heard(&a->emit, ap, a->now_us);
     if (trkd_track_node_frame(&a->track, ap, f->tag, (float)f->rssi_dbm)) {
         s->frames++;
         a->frames_total++;
@@ -346,8 +348,9 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         trkd_log(TRKD_LOG_DEBUG, "memory bound %.1f MiB of memory_max %u MiB", (double)b.total / 1048576.0,
                  cfg->memory_max_mb);
     }
-    if (!outputs)
-        return TRK_OK;
+    a->emit.site = a->track.site;
+    if (!outputs) /* --check-config: the live map's page must be there too */
+        return trkd_emit_web_check(cfg, a->track.site);
     if (trkd_emit_open(&a->emit, cfg) != TRK_OK)
         return TRK_E_IO;
     if (cfg->record[0]) {

@@ -19,6 +19,7 @@
 #include "trk/body.h"
 #include "trk/learn.h"
 #include "trka/adapter.h"
+#include "web.h"
 
 static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture"};
 
@@ -68,6 +69,10 @@ void trkd_config_defaults(trkd_config_t *c)
     c->calib.refine_every = 60;
     c->calib.strongest = 10;
     c->calib.save_every_s = 60.0;
+    snprintf(c->web.addr, sizeof c->web.addr, "127.0.0.1");
+    c->web.port = TRKD_WEB_DEFAULT_PORT;
+    c->web.max_clients = TRKD_WEB_DEFAULT_CLIENTS;
+    c->web.client_buf = TRKD_WEB_DEFAULT_BUF;
     c->calib.sensitivity_dbm = -1000.0;
     c->calib.node_fit_every_s = 60.0;
     c->calib.node_slope = 1;
@@ -656,7 +661,7 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
 {
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
                                        "silence_timeout", "tracker", "output", "record", "learning",
-                                       "memory_max", "calibration", NULL};
+                                       "memory_max", "calibration", "web", NULL};
     static const char *const akeys[] = {"window", "grace", "duplicate_horizon", "combine", "packet_gap", NULL};
     static const char *const combines[] = {"mean", "max_per_packet", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
@@ -734,6 +739,12 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
             return st;
         snprintf(buf, sizeof buf, "%s", c->calib.state_dir);
         prv_path(c->path, buf, c->calib.state_dir, sizeof c->calib.state_dir);
+    }
+    if ((n = trkd_map_get(root, "web")) && !trkd_is_null(n)) {
+        if ((st = trkd_config_web(cx, c, n)) != TRK_OK)
+            return st;
+        snprintf(buf, sizeof buf, "%s", c->web.root);
+        prv_path(c->path, buf, c->web.root, sizeof c->web.root);
     }
     return TRK_OK;
 }

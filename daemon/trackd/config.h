@@ -81,6 +81,18 @@ typedef struct trkd_calib_cfg {
     unsigned long line;           /**< line of `calibration:`, for messages */
 } trkd_calib_cfg_t;
 
+/** `web:` (docs/config.md): the live map served over HTTP (daemon/publish/web.h). */
+typedef struct trkd_web_conf {
+    int enable;                   /**< serve the page (off by default) */
+    char addr[64];                /**< IPv4 listen address ("127.0.0.1") */
+    int port;                     /**< TCP port (8080; 0 = any free port, logged) */
+    char token[129];              /**< access token, "" = none */
+    char root[TRKD_PATH_MAX];     /**< page directory, "" = found at run time (web.h) */
+    unsigned max_clients;         /**< live map streams at once */
+    unsigned client_buf;          /**< event buffer per stream [bytes] */
+    unsigned long line;           /**< line of `web:`, for messages */
+} trkd_web_conf_t;
+
 struct trkd_ctx;
 struct trkd_node;
 
@@ -133,6 +145,7 @@ typedef struct trkd_config {
     unsigned mqtt_backoff_min_ms, mqtt_backoff_max_ms; /**< 0 = defaults (1 s, 60 s) */
     trkd_learn_cfg_t learn;
     trkd_calib_cfg_t calib;
+    trkd_web_conf_t web;
 } trkd_config_t;
 
 /** @brief Fills @p c with the defaults documented in docs/config.md. */
@@ -165,6 +178,13 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
  * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'calibration.x': ..." in the context
  */
 trk_status_t trkd_config_calibration(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n);
+
+/**
+ * @brief Parses the `web:` map @p n into c->web (config_web.c); root is stored as written
+ *        (config.c resolves it against the file's directory).
+ * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'web.x': ..." in the context
+ */
+trk_status_t trkd_config_web(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n);
 
 /** @brief Frees the heap parts. Safe on a defaulted config. */
 void trkd_config_free(trkd_config_t *c);

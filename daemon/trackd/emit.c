@@ -8,6 +8,7 @@
 #include <string.h>
 #include <syslog.h>
 
+#include "emitweb.h"
 #include "log.h"
 #include "publish.h"
 
@@ -61,9 +62,11 @@ trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
     trkd_publish_cfg_t pc;
     trkd_sock_cfg_t sc;
     trkd_mqtt_cfg_t mc;
+    trkd_emit_web_t ew;
     trk_status_t st;
 
     memset(&pc, 0, sizeof pc);
+    memset(&ew, 0, sizeof ew);
     pc.out = em->out;
     pc.out_buf = em->out_buf;
     pc.close_wait_ms = em->close_wait_ms;
@@ -80,7 +83,16 @@ trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg)
         mc.log.fn = trkd_emit_publog;
         pc.mqtt = &mc;
     }
+    if (cfg->web.enable) {
+        if ((st = trkd_emit_web_cfg(cfg, em->site, &ew)) != TRK_OK)
+            return st;
+        ew.wc.log.fn = trkd_emit_publog;
+        ew.wc.stats_fn = em->stats_fn;
+        ew.wc.stats_user = em->stats_user;
+        pc.web = &ew.wc;
+    }
     st = trkd_publish_open(&pc, &em->pub);
+    trkd_emit_web_free(&ew); /* the server copied what it needs */
     if (st != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "publishers: %s", trk_status_str(st));
         em->pub = NULL;
@@ -160,6 +172,11 @@ void trkd_emit_close(trkd_emit_t *em)
         free(em->pcap);
     }
     em->pcap = NULL;
+}
+
+void trkd_emit_ap_heard(trkd_emit_t *em, uint32_t ap, int64_t now_us)
+{
+    trkd_publish_ap_heard(em->pub, ap, now_us);
 }
 
 void trkd_emit_position(trkd_emit_t *em, const trkd_position_t *p)

@@ -18,6 +18,7 @@
 #include "registry.h"
 #include "sock.h"
 #include "trk/meas.h"
+#include "trk/site.h"
 #include "trka/frame.h"
 
 struct trkd_publish;
@@ -32,6 +33,7 @@ typedef struct trkd_emit {
     void *stats_user;
     int measurements;     /**< also write MEASUREMENT objects */
     int rt, smoothed;     /**< kinds published */
+    const trk_site_t *site; /**< the loaded site for the live map's /site.json, NULL = none */
     struct trkd_publish *pub;
     trkd_recfile_t *pcap; /**< pcapng export file, NULL = none */
     trkd_pcapng_t pcapw;  /**< its writer (formats into pcap's record stream) */
@@ -41,8 +43,8 @@ typedef struct trkd_emit {
 } trkd_emit_t;
 
 /**
- * @brief Opens the publishers the config enables and announces the configured entities
- *        (MQTT discovery).
+ * @brief Opens the publishers the config enables (the live map with em->site's geometry) and
+ *        announces the configured entities (MQTT discovery).
  * @return TRK_OK or the publisher's error (logged).
  */
 trk_status_t trkd_emit_open(trkd_emit_t *em, const trkd_config_t *cfg);
@@ -102,6 +104,9 @@ void trkd_emit_tick(trkd_emit_t *em, int64_t now_us);
 
 /** @brief Closes the publishers (MQTT says offline) and the pcapng export. */
 void trkd_emit_close(trkd_emit_t *em);
+
+/** @brief A frame of AP @p ap was heard at gateway time @p now_us (the live map's AP status). */
+void trkd_emit_ap_heard(trkd_emit_t *em, uint32_t ap, int64_t now_us);
 
 /** @brief Publishes one position (if its kind is enabled). */
 void trkd_emit_position(trkd_emit_t *em, const struct trkd_position *p);

@@ -102,6 +102,14 @@ static cJSON *prv_tree(const trkd_app_t *a)
             nums(g, k, v, sizeof v / sizeof v[0]);
         }
     }
+    if (trkd_publish_web(pub) != NULL) {
+        static const char *const k[] = {"clients", "accepted", "rejected", "requests", "refused", "events", "dropped"};
+        trkd_web_stats_t ws;
+        if (trkd_web_stats(trkd_publish_web(pub), &ws) == TRK_OK) {
+            const uint64_t v[] = {ws.clients, ws.accepted, ws.rejected, ws.requests, ws.refused, ws.events, ws.dropped};
+            nums(cJSON_AddObjectToObject(o, "web"), k, v, sizeof v / sizeof v[0]);
+        }
+    }
     if (a->record != NULL)
         sink_json(o, "record", &a->record->sink.st, trkd_recfile_on(a->record));
     if (a->emit.pcap != NULL)
@@ -153,6 +161,13 @@ void trkd_stats_log_outputs(const trkd_app_t *a)
                      " published, %zu queued, %" PRIu64 " dropped (queue full), %" PRIu64 " superseded",
                      ms.connected ? "connected" : "not connected", ms.connects, ms.disconnects, ms.published,
                      ms.queued, ms.dropped, ms.superseded);
+    }
+    if (trkd_publish_web(pub) != NULL) {
+        trkd_web_stats_t ws;
+        if (trkd_web_stats(trkd_publish_web(pub), &ws) == TRK_OK)
+            trkd_log(TRKD_LOG_INFO, "web: %zu live map clients, %" PRIu64 " requests (%" PRIu64 " refused: token), %"
+                     PRIu64 " streams (%" PRIu64 " refused: full), %" PRIu64 " events, %" PRIu64 " dropped (too slow)",
+                     ws.clients, ws.requests, ws.refused, ws.accepted, ws.rejected, ws.events, ws.dropped);
     }
     if (a->record != NULL)
         prv_log_sink("record", &a->record->sink.st);

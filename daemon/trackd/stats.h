@@ -5,7 +5,7 @@
  *
  * Every loss the daemon can have is a counter here: frames (bad, skipped, without AP id,
  * late, over the unknown-tag limit), lines (stdout dropped or stopped), socket clients
- * dropped, MQTT messages dropped from the queue, records of the recording and packets of
+ * dropped, live map events dropped for slow browsers, MQTT messages dropped from the queue, records of the recording and packets of
  * the pcapng export that were dropped, so "counts in = counts out + counted drops" can be
  * checked from outside.
  */
