@@ -76,6 +76,7 @@ void trkd_publish_close(trkd_publish_t *p)
     if (p == NULL)
         return;
     trkd_mqtt_close(p->mqtt);
+    (void)trkd_web_drain_wait(p->web, p->close_wait_ms);
     trkd_web_close(p->web);
     (void)trkd_sock_drain_wait(p->sock, p->close_wait_ms);
     trkd_sock_close(p->sock);

@@ -215,6 +215,14 @@ static enum MHD_Result prv_events(trkd_web_t *w, struct MHD_Connection *c)
     len = trkd_webaps_json(&w->aps);
     if (len > 0)
         (void)trkd_websse_event(&cl->out, w->aps.json, len);
+    {
+        /* The kernel's share bounded too: a stalled browser holds at most about twice
+         * client_buf (ours and the socket's), then its events are dropped here, counted. */
+        const union MHD_ConnectionInfo *ci = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
+        int sz = w->client_buf > INT_MAX ? INT_MAX : (int)w->client_buf;
+        if (ci != NULL)
+            (void)setsockopt(ci->connect_fd, SOL_SOCKET, SO_SNDBUF, &sz, sizeof sz);
+    }
     r = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 4096, prv_sse_read, cl, prv_sse_free);
     if (r == NULL) {
         trkd_websse_free(&cl->out);
@@ -370,6 +378,37 @@ trk_status_t trkd_web_open(const trkd_web_cfg_t *cfg, trkd_web_t **out)
     w->keepalive_ms = mono_ms() + KEEPALIVE_MS;
     *out = w;
     return TRK_OK;
+}
+
+/* Bytes not yet handed to the kernel; a parked stream has handed over everything (the
+ * server asked for more and there was none). */
+static size_t prv_undelivered(const trkd_web_t *w)
+{
+    size_t left = 0, i;
+
+    for (i = 0; i < w->max_clients; i++)
+        if (w->clients[i].conn != NULL && !w->clients[i].suspended)
+            left += trkd_websse_pending(&w->clients[i].out) + 1;
+    return left;
+}
+
+size_t trkd_web_drain_wait(trkd_web_t *w, int wait_ms)
+{
+    int64_t end = mono_ms() + (wait_ms > 0 ? wait_ms : 0);
+    size_t left;
+
+    if (w == NULL || w->d == NULL)
+        return 0;
+    while ((left = prv_undelivered(w)) > 0 && mono_ms() < end) {
+        struct pollfd p = {w->epoll_fd, POLLIN, 0};
+
+        (void)MHD_run(w->d);
+        if (prv_undelivered(w) > 0)
+            (void)poll(&p, 1, 20);
+    }
+    if (left > 0)
+        trkd_pub_logf(&w->log, LOG_WARNING, "web: about %zu bytes not delivered to browsers at exit", left);
+    return left;
 }
 
 void trkd_web_close(trkd_web_t *w)

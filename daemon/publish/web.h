@@ -77,6 +77,15 @@ typedef struct trkd_web trkd_web_t;
  */
 trk_status_t trkd_web_open(const trkd_web_cfg_t *cfg, trkd_web_t **out);
 
+/**
+ * @brief At shutdown: give the browsers at most @p wait_ms to take what is buffered for them
+ *        (a reading one gets every event up to the last; a stalled one costs the bound).
+ * @param w the server; NULL is ignored.
+ * @param wait_ms the bound.
+ * @return bytes still undelivered when the time ran out.
+ */
+size_t trkd_web_drain_wait(trkd_web_t *w, int wait_ms);
+
 /** @brief Disconnect every client and stop the server. @param w NULL is ignored. */
 void trkd_web_close(trkd_web_t *w);
 
