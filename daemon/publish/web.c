@@ -272,6 +272,14 @@ static enum MHD_Result prv_request(void *cls, struct MHD_Connection *c, const ch
     w->st.requests++;
     if (strcmp(method, MHD_HTTP_METHOD_GET) != 0 && strcmp(method, MHD_HTTP_METHOD_HEAD) != 0)
         return prv_text(c, MHD_HTTP_METHOD_NOT_ALLOWED, "only GET\n");
+    /* The page's own files are code, the same for everyone (and fetched by the browser
+     * without the query string); what the daemon knows needs the token. */
+    for (i = 0; i < sizeof w->files / sizeof w->files[0]; i++)
+        if (strcmp(url, w->files[i].url) == 0 || (i == 0 && strcmp(url, "/index.html") == 0))
+            return prv_reply(c, MHD_HTTP_OK, w->files[i].type, w->files[i].data, w->files[i].len,
+                             MHD_RESPMEM_PERSISTENT);
+    if (strcmp(url, "/events") != 0 && strcmp(url, "/stats") != 0 && strcmp(url, "/site.json") != 0)
+        return prv_text(c, MHD_HTTP_NOT_FOUND, "not found\n");
     if (!prv_authorized(w, c)) {
         w->st.refused++;
         return prv_text(c, MHD_HTTP_UNAUTHORIZED, "access token required (?token=...)\n");
@@ -280,15 +288,9 @@ static enum MHD_Result prv_request(void *cls, struct MHD_Connection *c, const ch
         return prv_events(w, c);
     if (strcmp(url, "/stats") == 0)
         return prv_stats(w, c);
-    if (strcmp(url, "/site.json") == 0)
-        return w->site_json != NULL
-                   ? prv_reply(c, MHD_HTTP_OK, "application/json", w->site_json, w->site_len, MHD_RESPMEM_PERSISTENT)
-                   : prv_text(c, MHD_HTTP_NOT_FOUND, "no site loaded\n");
-    for (i = 0; i < sizeof w->files / sizeof w->files[0]; i++)
-        if (strcmp(url, w->files[i].url) == 0 || (i == 0 && strcmp(url, "/index.html") == 0))
-            return prv_reply(c, MHD_HTTP_OK, w->files[i].type, w->files[i].data, w->files[i].len,
-                             MHD_RESPMEM_PERSISTENT);
-    return prv_text(c, MHD_HTTP_NOT_FOUND, "not found\n");
+    return w->site_json != NULL
+               ? prv_reply(c, MHD_HTTP_OK, "application/json", w->site_json, w->site_len, MHD_RESPMEM_PERSISTENT)
+               : prv_text(c, MHD_HTTP_NOT_FOUND, "no site loaded\n");
 }
 
 static trk_status_t prv_start(trkd_web_t *w, const char *addr, int port, size_t max_clients)

@@ -5,9 +5,10 @@
  *        Server-Sent Events stream (docs/trackd.md, "Live map").
  *
  * Endpoints: GET / (index.html), /app.js, /style.css, /site.json, /events (SSE), /stats
- * (the socket's STATS object). With a token set, every request must carry it, as the query
- * argument `token=` (what the page and EventSource can send) or `Authorization: Bearer`;
- * anything else is answered 401.
+ * (the socket's STATS object). With a token set, the data (/site.json, /events, /stats) is
+ * only given to a request that carries it, as the query argument `token=` (what the page and
+ * EventSource can send) or `Authorization: Bearer`; others get 401. The page's three files
+ * are the same for everyone and served without it.
  *
  * Threading: none of its own. libmicrohttpd runs in its external-polling epoll mode, so the
  * whole server is one descriptor in trackd's poll() set and every callback runs on the

@@ -46,19 +46,22 @@ def trackd(tmp_path):
 
 def test_token_is_required_and_accepted(trackd):
     base = trackd.base
-    assert get(base + "/")[0] == 401
+    # The data needs the token ...
     assert get(base + "/events")[0] == 401
     assert get(base + "/site.json?token=wrong")[0] == 401
-    assert get(base + "/", {"Authorization": "Bearer nope"})[0] == 401
-    status, body = get(f"{base}/?token={TOKEN}")
+    assert get(base + "/stats", {"Authorization": "Bearer nope"})[0] == 401
+    assert get(base + "/site.json?token=" + TOKEN[:-1])[0] == 401
+    assert get(f"{base}/site.json", {"Authorization": f"Bearer {TOKEN}"})[0] == 200
+    # ... the page's own files (code, the same for everyone) do not.
+    status, body = get(f"{base}/")
     assert status == 200 and b'<canvas id="map"' in body
-    status, body = get(base + "/app.js", {"Authorization": f"Bearer {TOKEN}"})
+    status, body = get(base + "/app.js")
     assert status == 200 and b"EventSource" in body
-    assert get(f"{base}/nothing?token={TOKEN}")[0] == 404
+    assert get(f"{base}/nothing")[0] == 404
     status, body = get(f"{base}/stats?token={TOKEN}")
     stats = json.loads(body)
     assert status == 200 and stats["class"] == "STATS"
-    assert stats["web"]["refused"] == 4 and stats["web"]["requests"] >= 8
+    assert stats["web"]["refused"] == 4 and stats["web"]["requests"] == 9
 
 
 def test_site_json_is_the_loaded_site(trackd):

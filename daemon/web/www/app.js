@@ -23,10 +23,9 @@ function withToken(url) {
 
 window.addEventListener("error", () => { state.errors++; document.body.dataset.errors = state.errors; });
 
-function colorOf(name) {
-  let h = 0;
-  for (const c of name) h = (h * 31 + c.codePointAt(0)) % 360;
-  return `hsl(${(h * 7) % 360}, 70%, 42%)`;
+// Colours by order of appearance, a golden angle apart: neighbours in the list differ most.
+function colorOf(index) {
+  return `hsl(${(215 + index * 137.5) % 360}, 70%, 42%)`;
 }
 
 // ---- geometry: site metres to canvas pixels (y north is up) ----
@@ -227,7 +226,7 @@ function onPosition(m) {
   if (m.x === undefined || m.y === undefined) return;
   let e = state.entities.get(m.entity);
   if (!e) {
-    e = { rt: [], sm: [], room: "", floor: 0, color: colorOf(m.entity), n: 0 };
+    e = { rt: [], sm: [], room: "", floor: 0, color: colorOf(state.entities.size), n: 0 };
     state.entities.set(m.entity, e);
   }
   const list = m.kind === "smoothed" ? e.sm : e.rt;
