@@ -8,13 +8,16 @@
 #                 each (default 30): executions per target and a total
 #   make coverage branch coverage of the native test suite per directory (gcovr)
 #   make install  cmake --install into $(DESTDIR)$(PREFIX)
-# Variables: BUILD (native build dir), PREFIX (/usr/local), DESTDIR, JOBS.
+#   make deb      Debian packages (CPack): trackd, libtrack0, libtrack-dev in build-deb/;
+#                 DEB_ARCH="aarch64 armhf" cross-builds arm64/armhf ones (build-deb-<arch>/)
+# Variables: BUILD (native build dir), PREFIX (/usr/local), DESTDIR, JOBS, DEB_ARCH (native).
 BUILD   ?= build
 PREFIX  ?= /usr/local
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
+DEB_ARCH ?= native
 
-.PHONY: all bootstrap bootstrap-native build demo test bench eval fuzz coverage install clean
+.PHONY: all bootstrap bootstrap-native build demo test bench eval fuzz coverage install deb clean
 
 all: build
 
@@ -49,5 +52,10 @@ coverage: bootstrap-native
 install: build
 	@DESTDIR=$(DESTDIR) cmake --install $(BUILD) --prefix $(PREFIX)
 
+# Cross packages need the ARM toolchains of the full bootstrap.
+deb: $(if $(filter-out native,$(DEB_ARCH)),bootstrap,bootstrap-native)
+	@bash scripts/deb.sh $(DEB_ARCH)
+
 clean:
-	rm -rf $(BUILD) build-asan build-aarch64 build-armhf build-cortex-m4 build-coverage build-fuzz out
+	rm -rf $(BUILD) build-asan build-aarch64 build-armhf build-cortex-m4 build-coverage build-fuzz \
+	  build-deb build-deb-aarch64 build-deb-armhf out

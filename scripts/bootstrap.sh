@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs everything the build, the demo and the tests need on Debian 12 (bookworm),
+# Installs everything the build, the demo and the tests need on Debian 12 (bookworm)
+# (chromium: the live map's browser test; lintian: the .deb check of tests/deb),
 # then creates the Python venv for tools/ from tools/pyproject.toml.
 #
 #   scripts/bootstrap.sh            native build + tests + cross/ARM toolchains + venv
@@ -14,13 +15,13 @@ want_cross=1
 
 native_pkgs=(build-essential cmake ninja-build pkg-config
   libserialport-dev libcmocka-dev libmosquitto-dev mosquitto mosquitto-clients
-  libyaml-dev libcjson-dev socat valgrind clang libfuzzer-14-dev libclang-rt-14-dev
-  tshark python3-venv gcovr)
+  libyaml-dev libcjson-dev libmicrohttpd-dev socat valgrind clang libfuzzer-14-dev libclang-rt-14-dev
+  tshark python3-venv gcovr chromium lintian)
 cross_arches=(arm64 armhf)
 cross_pkgs=(gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf qemu-user
   gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi)
 for a in "${cross_arches[@]}"; do
-  for p in libc6-dev libcmocka-dev libserialport-dev libmosquitto-dev libyaml-dev libcjson-dev; do
+  for p in libc6-dev libcmocka-dev libserialport-dev libmosquitto-dev libyaml-dev libcjson-dev libmicrohttpd-dev; do
     cross_pkgs+=("$p:$a")
   done
 done

@@ -41,6 +41,7 @@ trk_status_t trkd_emit_web_cfg(const trkd_config_t *cfg, const trk_site_t *site,
                  cfg->path, w->line);
         return TRK_E_CONFIG;
     }
+    trkd_log(TRKD_LOG_INFO, "web: page files from %s", ew->root);
     if (site != NULL) {
         prv_site_name(cfg->site, name, sizeof name);
         ew->site_json = trkd_site_json(site, name);

@@ -10,7 +10,8 @@ root=$stage$prefix
 for f in include/trk/status.h include/trka/frame.h lib/libtrack.a lib/libtrka.a \
          lib/pkgconfig/libtrack.pc lib/pkgconfig/libtrka.pc lib/cmake/libtrack/libtrackConfig.cmake \
          sbin/trackd bin/track-site bin/track-decode lib/systemd/system/trackd.service \
-         share/man/man8/trackd.8 share/doc/trackd/examples/trackd.yaml; do
+         share/man/man8/trackd.8.gz share/doc/trackd/examples/trackd.yaml \
+         share/trackd/www/index.html share/trackd/www/app.js etc/trackd/trackd.yaml; do
   [ -e "$root/$f" ] || { echo "install_consumer: missing $root/$f after cmake --install"; exit 1; }
 done
 ls "$root"/lib/libtrack.so.* >/dev/null || { echo "install_consumer: no shared libtrack installed"; exit 1; }
