@@ -170,3 +170,14 @@ calibration:
   # sensitivity: -95           # dBm: the receivers' sensitivity (readings near it are biased)
   # node_reports: true         # frames from the site's nodes (tag = AP id) fit each AP's
   # node_fit_every: 60         #   level and slope; not with learning.enable yet
+
+# The live map in the browser (docs/trackd.md, "Live map"): the floor plan with everyone's
+# position, streamed over Server-Sent Events. Off by default; loopback only by default.
+web:
+  enable: false
+  addr: 127.0.0.1              # IPv4 address; 0.0.0.0 = every interface (set a token then)
+  port: 8080                   # 0 = any free port (logged)
+  # token: change-me           # /site.json, /events, /stats need it: open http://host:8080/?token=change-me
+  # root: /usr/share/trackd/www   # the page's directory; found next to the binary when unset
+  max_clients: 8               # browsers streaming at once (1..32); one more gets 503
+  client_buf: 65536            # bytes buffered per browser; when full its new events are dropped (counted)

@@ -1,7 +1,9 @@
-# Publishers of trackd: JSON encoding, stdout, socket, MQTT (real mosquitto), pcapng (tshark).
+# Publishers of trackd: JSON encoding, stdout, socket, the live map (real libmicrohttpd),
+# MQTT (real mosquitto), pcapng (tshark).
 trk_add_host_test(test_publish_json SOURCES test_publish_json.c LIBS trkd_publish m)
 trk_add_host_test(test_publish_sink SOURCES test_publish_sink.c LIBS trkd_publish)
 trk_add_host_test(test_publish_sock SOURCES test_publish_sock.c LIBS trkd_publish)
+trk_add_host_test(test_publish_web SOURCES test_publish_web.c LIBS trkd_publish)
 trk_add_host_test(test_publish_mqtt SOURCES test_publish_mqtt.c LIBS trkd_publish)
 trk_add_host_test(test_publish_mqtt_queue SOURCES test_publish_mqtt_queue.c LIBS trkd_publish)
 trk_add_host_test(test_publish_pcapng SOURCES test_publish_pcapng.c LIBS trkd_pcapng)
