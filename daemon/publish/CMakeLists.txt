@@ -3,7 +3,7 @@
 # Two libraries so a CLI that only writes pcapng does not pull in libmosquitto. trkd_pcapng
 # uses the adapters' FCS (trka_crc16_kermit).
 add_library(trkd_publish STATIC publog.c json.c sink.c recfile.c out.c sockcmd.c sock.c mqtt.c mqtt_queue.c
-  websse.c webaps.c web.c publish.c)
+  websse.c webaps.c webpage.c web.c publish.c)
 trk_host_target(trkd_publish)
 target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The live map's page: found next to the program when installed, else in this source tree.

@@ -13,13 +13,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
-#include <sys/stat.h>
 #include <syslog.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "json.h"
 #include "webaps.h"
+#include "webpage.h"
 #include "websse.h"
 
 #ifndef TRKD_RELEASE
@@ -29,13 +28,6 @@
 #define KEEPALIVE_MS 15000
 #define DROP_LOG_MS 10000
 #define IDLE_TIMEOUT_S 60
-#define MAX_FILE (1u << 20)
-
-typedef struct web_file {
-    const char *url, *name, *type;
-    char *data;
-    size_t len;
-} web_file_t;
 
 typedef struct web_client {
     trkd_web_t *w;
@@ -48,7 +40,7 @@ struct trkd_web {
     struct MHD_Daemon *d;
     int epoll_fd, port, closing;
     char token[TRKD_WEB_TOKEN_MAX + 1];
-    web_file_t files[3];
+    trkd_webpage_t page;
     char *site_json;
     size_t site_len;
     char banner[TRKD_JSON_MAX];
@@ -84,28 +76,6 @@ static void prv_mhd_log(void *cls, const char *fmt, va_list ap)
     while (n > 0 && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))
         msg[--n] = '\0';
     trkd_pub_logf(&w->log, LOG_WARNING, "web: %s", msg);
-}
-
-static trk_status_t prv_read_file(trkd_web_t *w, const char *root, web_file_t *f)
-{
-    char path[PATH_MAX];
-    FILE *fp;
-    long n;
-
-    snprintf(path, sizeof path, "%s/%s", root, f->name);
-    fp = fopen(path, "rb");
-    if (fp == NULL || fseek(fp, 0, SEEK_END) != 0 || (n = ftell(fp)) < 0 || n > (long)MAX_FILE ||
-        fseek(fp, 0, SEEK_SET) != 0 || (f->data = malloc((size_t)n + 1)) == NULL ||
-        fread(f->data, 1, (size_t)n, fp) != (size_t)n) {
-        trkd_pub_logf(&w->log, LOG_ERR, "web: cannot read %s: %s", path,
-                      fp == NULL ? strerror(errno) : "read error or over 1 MiB");
-        if (fp != NULL)
-            fclose(fp);
-        return TRK_E_IO;
-    }
-    fclose(fp);
-    f->len = (size_t)n;
-    return TRK_OK;
 }
 
 /* Equal without a timing signal about where they differ. */
@@ -256,7 +226,7 @@ static enum MHD_Result prv_request(void *cls, struct MHD_Connection *c, const ch
 {
     static int first;
     trkd_web_t *w = cls;
-    size_t i;
+    const trkd_webfile_t *f;
 
     (void)version;
     (void)upload;
@@ -274,10 +244,8 @@ static enum MHD_Result prv_request(void *cls, struct MHD_Connection *c, const ch
         return prv_text(c, MHD_HTTP_METHOD_NOT_ALLOWED, "only GET\n");
     /* The page's own files are code, the same for everyone (and fetched by the browser
      * without the query string); what the daemon knows needs the token. */
-    for (i = 0; i < sizeof w->files / sizeof w->files[0]; i++)
-        if (strcmp(url, w->files[i].url) == 0 || (i == 0 && strcmp(url, "/index.html") == 0))
-            return prv_reply(c, MHD_HTTP_OK, w->files[i].type, w->files[i].data, w->files[i].len,
-                             MHD_RESPMEM_PERSISTENT);
+    if ((f = trkd_webpage_find(&w->page, url)) != NULL)
+        return prv_reply(c, MHD_HTTP_OK, f->type, f->data, f->len, MHD_RESPMEM_PERSISTENT);
     if (strcmp(url, "/events") != 0 && strcmp(url, "/stats") != 0 && strcmp(url, "/site.json") != 0)
         return prv_text(c, MHD_HTTP_NOT_FOUND, "not found\n");
     if (!prv_authorized(w, c)) {
@@ -328,12 +296,8 @@ static trk_status_t prv_start(trkd_web_t *w, const char *addr, int port, size_t 
 
 trk_status_t trkd_web_open(const trkd_web_cfg_t *cfg, trkd_web_t **out)
 {
-    static const web_file_t files[3] = {{"/", "index.html", "text/html; charset=utf-8", NULL, 0},
-                                        {"/app.js", "app.js", "text/javascript; charset=utf-8", NULL, 0},
-                                        {"/style.css", "style.css", "text/css; charset=utf-8", NULL, 0}};
     trkd_web_t *w;
     trk_status_t st = TRK_OK;
-    size_t i;
 
     if (cfg == NULL || out == NULL || cfg->root == NULL)
         return TRK_E_ARG;
@@ -343,7 +307,6 @@ trk_status_t trkd_web_open(const trkd_web_cfg_t *cfg, trkd_web_t **out)
     w = calloc(1, sizeof *w);
     if (w == NULL)
         return TRK_E_NOMEM;
-    memcpy(w->files, files, sizeof files);
     w->epoll_fd = w->port = -1;
     w->log = cfg->log;
     w->stats_fn = cfg->stats_fn;
@@ -356,8 +319,8 @@ trk_status_t trkd_web_open(const trkd_web_cfg_t *cfg, trkd_web_t **out)
     w->clients = calloc(w->max_clients, sizeof *w->clients);
     if (w->clients == NULL)
         st = TRK_E_NOMEM;
-    for (i = 0; st == TRK_OK && i < sizeof w->files / sizeof w->files[0]; i++)
-        st = prv_read_file(w, cfg->root, &w->files[i]);
+    if (st == TRK_OK)
+        st = trkd_webpage_load(&w->page, cfg->root, &w->log);
     if (st == TRK_OK && cfg->site_json != NULL) {
         w->site_len = strlen(cfg->site_json);
         w->site_json = malloc(w->site_len + 1);
@@ -431,8 +394,7 @@ void trkd_web_close(trkd_web_t *w)
     if (w->drops_unlogged > 0)
         trkd_pub_logf(&w->log, LOG_WARNING, "web: %" PRIu64 " events dropped for slow browsers since the last "
                       "report", w->drops_unlogged);
-    for (i = 0; i < sizeof w->files / sizeof w->files[0]; i++)
-        free(w->files[i].data);
+    trkd_webpage_free(&w->page);
     trkd_webaps_free(&w->aps);
     free(w->site_json);
     free(w->clients);
@@ -544,41 +506,4 @@ trk_status_t trkd_web_stats(const trkd_web_t *w, trkd_web_stats_t *st)
         return TRK_E_ARG;
     *st = w->st;
     return TRK_OK;
-}
-
-static int prv_has_index(const char *dir)
-{
-    char p[PATH_MAX];
-    struct stat sb;
-
-    snprintf(p, sizeof p, "%s/index.html", dir);
-    return stat(p, &sb) == 0 && S_ISREG(sb.st_mode);
-}
-
-int trkd_web_find_root(char *buf, size_t cap)
-{
-    char exe[PATH_MAX], *slash;
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-
-    if (n > 0) {
-        exe[n] = '\0';
-        slash = strrchr(exe, '/');
-        if (slash != NULL) {
-            *slash = '\0';
-            snprintf(buf, cap, "%s/../share/trackd/www", exe);
-            if (prv_has_index(buf))
-                return 0;
-        }
-    }
-#ifdef TRKD_WEB_SRC_DIR
-    snprintf(buf, cap, "%s", TRKD_WEB_SRC_DIR);
-    if (prv_has_index(buf))
-        return 0;
-#endif
-#ifdef TRKD_WEB_INSTALL_DIR
-    snprintf(buf, cap, "%s", TRKD_WEB_INSTALL_DIR);
-    if (prv_has_index(buf))
-        return 0;
-#endif
-    return -1;
 }
