@@ -10,6 +10,7 @@
 #include "app.h"
 #include "config.h"
 #include "log.h"
+#include "reload.h"
 #include "loop.h"
 #include "notify.h"
 #include "source.h"
@@ -149,6 +150,12 @@ static int prv_load(const prv_opts_t *o, trkd_config_t *c)
 
 /* Started with stdin, stdout or stderr closed, the next open() would take that number and
  * JSON lines or log lines would land in a capture, a socket or the signal pipe. */
+/* trkd_reload()'s loader: the file again, with the same command-line overrides. */
+static int prv_reload_load(void *user, trkd_config_t *c)
+{
+    return prv_load((const prv_opts_t *)user, c);
+}
+
 static void prv_std_fds(void)
 {
     for (int fd = 0; fd <= 2; fd++)
@@ -264,55 +271,10 @@ int main(int argc, char **argv)
     for (;;) {
         trkd_loop_result_t r = trkd_loop_run(app);
         if (r == TRKD_LOOP_RELOAD) {
-            trkd_config_t *nc = calloc(1, sizeof *nc);
-            trkd_app_t *na = calloc(1, sizeof *na);
-            int ok;
-            trkd_log(TRKD_LOG_INFO, "SIGHUP: reloading %s", o.config);
-            (void)trkd_notify("RELOADING=1");
-            /* Validate as --check-config does (site, capture header) before touching the
-             * running set. */
-            ok = nc && na && prv_load(&o, nc) == 0;
-            if (ok) {
-                ok = trkd_app_init(na, nc, 0) == TRK_OK;
-                trkd_app_free(na);
-                if (!ok)
-                    trkd_config_free(nc);
+            if (trkd_reload(&app, &cfg, prv_reload_load, &o, o.config) == TRKD_RELOAD_FATAL) {
+                rc = EXIT_RUNTIME;
+                break;
             }
-            if (!ok) {
-                trkd_log(TRKD_LOG_ERROR, "reload failed; keeping the running configuration");
-                (void)trkd_notify("READY=1");
-                free(nc);
-                free(na);
-                continue;
-            }
-            /* The old trackers' smoothed tails are published before the new set starts;
-             * ports and publishers are closed first so the new set can open them again. */
-            trkd_app_finish(app);
-            trkd_app_free(app);
-            trkd_log_set_level((trkd_log_level_t)nc->log_level);
-            if (trkd_app_init(na, nc, 1) != TRK_OK) {
-                trkd_app_free(na);
-                trkd_config_free(nc);
-                free(nc);
-                free(na);
-                trkd_log(TRKD_LOG_ERROR, "reload failed while opening; back to the previous configuration");
-                trkd_log_set_level((trkd_log_level_t)cfg->log_level);
-                if (trkd_app_init(app, cfg, 1) != TRK_OK) {
-                    rc = EXIT_RUNTIME;
-                    break;
-                }
-                trkd_app_open_sources(app);
-                (void)trkd_notify("READY=1");
-                continue;
-            }
-            trkd_config_free(cfg);
-            free(app);
-            free(cfg);
-            app = na;
-            cfg = nc;
-            trkd_log(TRKD_LOG_INFO, "configuration reloaded: %u sources, %u entities", app->n_sources, cfg->n_entities);
-            trkd_app_open_sources(app);
-            (void)trkd_notify("READY=1");
             continue;
         }
         if (r == TRKD_LOOP_ERROR)
