@@ -3,6 +3,7 @@ trk_add_cmocka_test(test_site_geom SOURCES test_geom.c LIBS trk_static)
 trk_add_cmocka_test(test_site_radio SOURCES test_radio.c LIBS trk_static)
 trk_add_cmocka_test(test_site_grid_reach SOURCES test_grid_reach.c LIBS trk_static)
 trk_add_cmocka_test(test_sitefile SOURCES test_sitefile.c LIBS trk_static)
+trk_add_cmocka_test(test_site_floors SOURCES test_floors.c LIBS trk_static m)
 # trk_plan_check(): every inconsistency with its status and message; compiler argument errors.
 trk_add_cmocka_test(test_site_plan_check SOURCES test_plan_check.c LIBS trk_static m)
 # Site queries, site file header damage, learned-site provenance: argument and format errors.
@@ -12,7 +13,7 @@ trk_add_cmocka_test(test_site_radio_floors SOURCES test_radio_floors.c LIBS trk_
 
 # Host side (daemon/common loaders, track-site CLI): only with the daemon layer.
 if(TARGET trkd_common)
-  trk_add_cmocka_test(test_site_load SOURCES test_load.c LIBS trkd_common trk_static)
+  trk_add_cmocka_test(test_site_load SOURCES test_load.c LIBS trkd_common trk_static m)
   trk_host_target(test_site_load)
   # One malformed site JSON per case (written by the test): status and exact message.
   trk_add_cmocka_test(test_site_load_errors SOURCES test_load_errors.c LIBS trkd_common trk_static)

@@ -64,7 +64,7 @@ check version "track-site: $OUT/v2.site: unsupported site file version 2.0 (this
     "$(T info "$OUT/v2.site" 2>&1)"
 # export to stdout, one AP; bad AP ids and unwritable outputs
 check export-stdout "0,0.500,0.500,0,12,-65.95" "$(T export "$OUT/tiny.site" --rss - --ap 12 | sed -n 2p)"
-check export-cells-stdout "0,0.500,0.500,0,0,west,6" "$(T export "$OUT/tiny.site" --cells - | sed -n 2p)"
+check export-cells-stdout "0,0.500,0.500,0,0,west,6," "$(T export "$OUT/tiny.site" --cells - | sed -n 2p)"
 check export-ap "track-site: unknown AP id '99'" "$(T export "$OUT/tiny.site" --cells "$OUT/c.csv" --ap 99 2>&1)"
 check export-unwritable "track-site: $OUT/no/c.csv: No such file or directory" \
     "$(T export "$OUT/tiny.site" --cells "$OUT/no/c.csv" 2>&1)"

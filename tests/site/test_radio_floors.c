@@ -1,6 +1,6 @@
 /* Radio models across floors and at zero distance (libtrack/src/site/radio.c): the
  * multi-wall and dominant-path models add exactly floor_loss_db per floor crossed (compared
- * with the same site at 0 dB), none on the AP's floor; the distance models (free space, two
+ * with the same site at another loss), none on the AP's floor; the distance models (free space, two
  * slope, TGn) have no floor term; a wall on another floor does not attenuate a path; the
  * distance is clamped at d_min_m, so the level at the AP itself is finite. */
 #include <math.h>
@@ -50,8 +50,10 @@ static void test_floor_loss_every_model(void **state)
         trk_site_store_t s0, s1;
         void *w0, *w1;
         float a, b, want;
-        two_floors(&f0, models[i], 0.0f);
-        two_floors(&f1, models[i], 12.5f);
+        /* Two losses above 0 (a zero slab loss makes the path a same-floor one, walls and
+         * all): their difference is the test's. */
+        two_floors(&f0, models[i], 5.0f);
+        two_floors(&f1, models[i], 17.5f);
         w0 = compile_or_die(&f0.plan, &s0);
         w1 = compile_or_die(&f1.plan, &s1);
         assert_non_null(w0);

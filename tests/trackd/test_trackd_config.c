@@ -287,7 +287,9 @@ static const cfg_case_t k_cases[] = {
     {BASE "output: {stdout: [1]}\n", TRK_E_CONFIG, ":5: key 'output.stdout': expected true or false, got 'a list'"},
     {BASE "learning: {enable: true, output: l.site, mode: [1]}\n", TRK_E_CONFIG, ":5: key 'learning.mode': expected thread or blocking"},
     {BASE "learning: {enable: true, output: l.site, max_offset: x}\n", TRK_E_CONFIG, ":5: key 'learning.max_offset': expected a number, got 'x'"},
-    {BASE "learning: {enable: true}\n", TRK_E_CONFIG, ":5: key 'learning.enable': needs learning.output (the learned site file)"},
+    {BASE "learning: {enable: true}\n", TRK_E_CONFIG,
+     ":5: key 'learning.enable': needs learning.output (the learned site file) or "
+     "calibration.state_dir (the learned map is then kept there as learned.site)"},
     {BASE "learning: {enable: true, output: l.site, min_measurements: 500, max_measurements: 100}\n", TRK_E_CONFIG, ":5: key 'learning.min_measurements': must be below max_measurements (100)"},
     {BASE "learning: {color: 1}\n", TRK_E_CONFIG, ":5: key 'learning': unknown key 'color'"},
     {BASE "site: [1]\n", TRK_E_CONFIG, ":5: key 'site': expected a string, got a list"},
