@@ -16,6 +16,8 @@ trk_add_host_test(test_trackd_config SOURCES test_trackd_config.c LIBS trkd_core
 # Site loading (JSON compiled at start, site files, errors) and body models of the tracking core.
 trk_add_host_test(test_trackd_track SOURCES test_trackd_track.c LIBS trkd_core)
 target_compile_definitions(test_trackd_track PRIVATE TRK_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# The live map's /site.json: the test site's geometry, a site without its plan, the AP ids.
+trk_add_host_test(test_trackd_sitejson SOURCES test_trackd_sitejson.c LIBS trkd_core)
 # systemd notifications: no socket, bad socket names, path and abstract sockets, the watchdog.
 trk_add_host_test(test_trackd_notify SOURCES test_trackd_notify.c LIBS trkd_core)
 target_compile_definitions(test_trackd_notify PRIVATE TRK_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
