@@ -78,5 +78,30 @@ check rss-ap "track-site: unknown AP id '99'" "$(T rss "$OUT/tiny.site" --ap 99 
 T compile "$DATA/survey_site.json" -o "$OUT/survey.site" > /dev/null 2>&1
 check survey-compile-rc 0 $?
 check survey-fit ok "$(T info "$OUT/survey.site" | grep -q '^ap 1 .*; survey fit over 60 points, rmse' && echo ok)"
+# Two floors joined by stairs: info names the slab and the connector, export selects a floor
+# (by index or name) and names the connector of each transit cell; a connector end off the
+# walkable cells and an unknown floor are errors.
+cat > "$OUT/two.json" <<'EOJ'
+{"format": "trk-site", "version": 1,
+ "floors": [{"name": "g"}, {"name": "up", "slab": 12.5}],
+ "rooms": [{"name": "a", "polygon": [[0,0],[4,0],[4,3],[0,3]]},
+           {"name": "b", "floor": "up", "polygon": [[0,0],[4,0],[4,3],[0,3]]}],
+ "aps": [{"id": 1, "x": 1, "y": 1}, {"id": 2, "x": 3, "y": 2, "floor": 1}],
+ "connectors": [{"name": "st", "from": {"floor": 0, "at": [0.5, 0.5]}, "to": {"floor": "up", "at": [3.5, 2.5]}}]}
+EOJ
+T compile "$OUT/two.json" -o "$OUT/two.site" > "$OUT/two.txt" 2>&1
+check two-compile-rc 0 $?
+check two-slab "floor 1      'up' z 3.50 m, grid 4 x 3 at (0.00, 0.00): 12 cells, 1 rooms, 1 APs, slab below 12.5 dB" \
+    "$(T info "$OUT/two.site" | grep '^floor 1')"
+check two-connector "connector    st (stairs): 'g' (0.50, 0.50) cell 0 -> 'up' (3.50, 2.50) cell 23, 11.8 s = 12 updates (11 transit cells)" \
+    "$(T info "$OUT/two.site" | grep '^connector')"
+check two-floor-name "12,0.500,0.500,1,1,b,6," "$(T export "$OUT/two.site" --cells - --floor up | sed -n 2p)"
+check two-transit 11 "$(T export "$OUT/two.site" --cells - | grep -c ',st$')"
+check two-rss-floor "12,0.500,0.500,1,2,-49.83" "$(T export "$OUT/two.site" --rss - --floor 1 --ap 2 | sed -n 2p)"
+check two-floor-unknown "track-site: --floor attic: no such floor (0..1 or a floor name)" \
+    "$(T export "$OUT/two.site" --cells - --floor attic 2>&1)"
+sed 's/"at": \[3.5, 2.5\]/"at": [9.5, 9.5]/' "$OUT/two.json" > "$OUT/offgrid.json"
+check two-bad-connector "track-site: $OUT/offgrid.json: connector 'st': an end is not on a walkable cell of its floor" \
+    "$(T compile "$OUT/offgrid.json" -o "$OUT/offgrid.site" 2>&1)"
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
