@@ -1,6 +1,7 @@
 /* Aggregator building blocks; the clock handling is explained in agg.h. */
 #include "agg.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 int64_t trkd_clocksync_map(trkd_clocksync_t *cs, int64_t dev_us, int64_t gw_us)
@@ -26,102 +27,208 @@ int64_t trkd_clocksync_map(trkd_clocksync_t *cs, int64_t dev_us, int64_t gw_us)
 int trkd_dedup_check(trkd_dedup_t *d, uint32_t ap, uint8_t seq, int64_t t_us, int64_t horizon_us)
 {
     for (unsigned i = 0; i < d->n; i++) {
-        int64_t dt = t_us - d->e[i].t_us;
+        int64_t dt = t_us - d->t_us[i];
         if (dt < 0)
             dt = -dt;
-        if (d->e[i].ap == ap && d->e[i].seq == seq && dt <= horizon_us)
+        if (d->ap[i] == ap && d->seq[i] == seq && dt <= horizon_us)
             return 1;
     }
-    d->e[d->next].ap = ap;
-    d->e[d->next].seq = seq;
-    d->e[d->next].t_us = t_us;
+    d->ap[d->next] = ap;
+    d->seq[d->next] = seq;
+    d->t_us[d->next] = t_us;
     d->next = (d->next + 1) % TRKD_DEDUP_RING;
     if (d->n < TRKD_DEDUP_RING)
         d->n++;
     return 0;
 }
 
-void trkd_aggwin_reset(trkd_aggwin_t *w, int64_t k)
+uint32_t trkd_aggpool_blocks(uint64_t n_sums)
+{
+    uint64_t b = (n_sums + TRKD_AGG_BLOCK - 1) / TRKD_AGG_BLOCK;
+    return b < 1 ? 1u : b > UINT32_MAX - 1u ? UINT32_MAX - 1u : (uint32_t)b;
+}
+
+size_t trkd_aggpool_mem(uint32_t n_blocks, int packets)
+{
+    size_t per = TRKD_AGG_BLOCK * (sizeof(trkd_aggap_t) + (packets ? sizeof(trkd_aggpkt_t) : 0)) + sizeof(uint32_t);
+    return (size_t)n_blocks * per;
+}
+
+trk_status_t trkd_aggpool_init(trkd_aggpool_t *p, uint32_t n_blocks, int packets)
+{
+    if (!p || n_blocks == 0 || n_blocks == TRKD_AGG_NOBLK)
+        return TRK_E_ARG;
+    memset(p, 0, sizeof *p);
+    /* calloc: the kernel maps pages as blocks are first used, so resident memory follows the
+     * peak use, while the bound --check-config reports is the whole pool. */
+    p->ap = calloc((size_t)n_blocks * TRKD_AGG_BLOCK, sizeof *p->ap);
+    p->pkt = packets ? calloc((size_t)n_blocks * TRKD_AGG_BLOCK, sizeof *p->pkt) : NULL;
+    p->next = malloc((size_t)n_blocks * sizeof *p->next);
+    if (!p->ap || !p->next || (packets && !p->pkt)) {
+        trkd_aggpool_free(p);
+        return TRK_E_NOMEM;
+    }
+    for (uint32_t b = 0; b < n_blocks; b++)
+        p->next[b] = b + 1 < n_blocks ? b + 1 : TRKD_AGG_NOBLK;
+    p->n_blocks = n_blocks;
+    p->free_head = 0;
+    p->n_free = p->min_free = n_blocks;
+    return TRK_OK;
+}
+
+void trkd_aggpool_free(trkd_aggpool_t *p)
+{
+    if (!p)
+        return;
+    free(p->ap);
+    free(p->pkt);
+    free(p->next);
+    memset(p, 0, sizeof *p);
+    p->free_head = TRKD_AGG_NOBLK;
+}
+
+void trkd_aggwin_init(trkd_aggwin_t *w)
+{
+    w->k = TRKD_WIN_NONE;
+    w->n_frames = 0;
+    for (unsigned i = 0; i < TRK_MAX_TAGS; i++) {
+        w->tag[i].n_aps = 0;
+        w->tag[i].head = TRKD_AGG_NOBLK;
+    }
+}
+
+void trkd_aggwin_reset(trkd_aggwin_t *w, trkd_aggpool_t *p, int64_t k)
 {
     w->k = k;
     w->n_frames = 0;
     for (unsigned i = 0; i < TRK_MAX_TAGS; i++) {
+        uint32_t b = w->tag[i].head;
+        /* The chain goes back to the front of the free list: the blocks used last are
+         * reused first, so the pages touched stay few. */
+        while (b != TRKD_AGG_NOBLK) {
+            uint32_t nb = p->next[b];
+            p->next[b] = p->free_head;
+            p->free_head = b;
+            p->n_free++;
+            b = nb;
+        }
         w->tag[i].n_aps = 0;
-        w->tag[i].overflow = 0;
+        w->tag[i].head = TRKD_AGG_NOBLK;
     }
 }
 
-/* The (slot, ap) entry, NULL if the tag has none in this window. */
-static trkd_aggap_t *prv_find(trkd_aggtag_t *t, uint32_t ap)
+/* Index in the pool of the tag's entry for ap, or TRKD_AGG_NOBLK; *last receives the tag's
+ * last block (TRKD_AGG_NOBLK for an empty tag). */
+static uint32_t prv_find(const trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32_t ap, uint32_t *last)
 {
-    for (uint32_t i = 0; i < t->n_aps; i++)
-        if (t->ap[i].ap == ap)
-            return &t->ap[i];
-    return NULL;
+    uint32_t b = t->head, i = 0;
+    *last = TRKD_AGG_NOBLK;
+    while (b != TRKD_AGG_NOBLK) {
+        const trkd_aggap_t *e = &p->ap[(size_t)b * TRKD_AGG_BLOCK];
+        for (uint32_t j = 0; j < TRKD_AGG_BLOCK && i < t->n_aps; j++, i++)
+            if (e[j].ap == ap)
+                return b * TRKD_AGG_BLOCK + j;
+        *last = b;
+        b = p->next[b];
+    }
+    return TRKD_AGG_NOBLK;
 }
 
-/* A new entry holding one packet, or NULL (counted as overflow) when the tag is full. */
-static trkd_aggap_t *prv_new(trkd_aggtag_t *t, uint32_t ap, float rss_dbm, int64_t t_us, int has_seq,
-                             uint8_t seq)
+const trkd_aggap_t *trkd_aggwin_find(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned slot, uint32_t ap)
 {
-    trkd_aggap_t *a;
-    if (t->n_aps >= TRKD_AGG_MAX_APS) {
-        t->overflow++;
+    uint32_t last, e;
+    if (slot >= TRK_MAX_TAGS)
         return NULL;
-    }
-    a = &t->ap[t->n_aps++];
-    a->ap = ap;
-    a->n = 1;
-    a->sum = rss_dbm;
-    a->pkt_t_us = t_us;
-    a->pkt_max = rss_dbm;
-    a->pkt_seq = seq;
-    a->pkt_has_seq = (uint8_t)(has_seq != 0);
-    return a;
+    e = prv_find(&w->tag[slot], p, ap, &last);
+    return e == TRKD_AGG_NOBLK ? NULL : &p->ap[e];
 }
 
-trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm)
+/* A new entry holding one packet, or TRKD_AGG_NOBLK (TRK_E_RANGE / TRK_E_NOMEM in *st) when
+ * the tag is full or the pool has no free block. last: the tag's last block. */
+static uint32_t prv_new(trkd_aggtag_t *t, trkd_aggpool_t *p, uint32_t last, uint32_t ap, float rss_dbm,
+                        int64_t t_us, int has_seq, uint8_t seq, trk_status_t *st)
 {
-    trkd_aggap_t *a;
+    uint32_t e;
+    if (t->n_aps >= TRKD_AGG_MAX_APS) {
+        *st = TRK_E_RANGE;
+        return TRKD_AGG_NOBLK;
+    }
+    if (t->n_aps % TRKD_AGG_BLOCK == 0) {
+        uint32_t b = p->free_head;
+        if (b == TRKD_AGG_NOBLK) {
+            p->n_full++;
+            *st = TRK_E_NOMEM;
+            return TRKD_AGG_NOBLK;
+        }
+        p->free_head = p->next[b];
+        if (--p->n_free < p->min_free)
+            p->min_free = p->n_free;
+        p->next[b] = TRKD_AGG_NOBLK;
+        if (last == TRKD_AGG_NOBLK)
+            t->head = b;
+        else
+            p->next[last] = b;
+        last = b;
+    }
+    e = last * TRKD_AGG_BLOCK + t->n_aps % TRKD_AGG_BLOCK;
+    t->n_aps++;
+    p->ap[e].ap = ap;
+    p->ap[e].n = 1;
+    p->ap[e].sum = rss_dbm;
+    if (p->pkt) {
+        p->pkt[e].t_us = t_us;
+        p->pkt[e].max = rss_dbm;
+        p->pkt[e].seq = seq;
+        p->pkt[e].has_seq = (uint8_t)(has_seq != 0);
+    }
+    *st = TRK_OK;
+    return e;
+}
+
+trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap, float rss_dbm)
+{
+    trk_status_t st = TRK_OK;
+    uint32_t last, e;
 
     if (slot >= TRK_MAX_TAGS)
         return TRK_E_ARG;
-    a = prv_find(&w->tag[slot], ap);
-    if (a) {
-        a->n++;
-        a->sum += rss_dbm;
-    } else if (!prv_new(&w->tag[slot], ap, rss_dbm, 0, 0, 0)) {
-        return TRK_E_RANGE;
+    e = prv_find(&w->tag[slot], p, ap, &last);
+    if (e != TRKD_AGG_NOBLK) {
+        p->ap[e].n++;
+        p->ap[e].sum += rss_dbm;
+    } else if (prv_new(&w->tag[slot], p, last, ap, rss_dbm, 0, 0, 0, &st) == TRKD_AGG_NOBLK) {
+        return st;
     }
     w->n_frames++;
     return TRK_OK;
 }
 
-/* Is a reading at t_us (seq if has_seq) another copy of a's last packet? */
-static int prv_same_packet(const trkd_aggap_t *a, int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us)
+/* Is a reading at t_us (seq if has_seq) another copy of the last packet k? */
+static int prv_same_packet(const trkd_aggpkt_t *k, int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us)
 {
-    int64_t dt = t_us - a->pkt_t_us;
-    if (has_seq && a->pkt_has_seq)
-        return seq == a->pkt_seq;
+    int64_t dt = t_us - k->t_us;
+    if (has_seq && k->has_seq)
+        return seq == k->seq;
     return (dt < 0 ? -dt : dt) <= gap_us;
 }
 
-trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm,
+trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap, float rss_dbm,
                                     int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
                                     int merge_only, int *merged)
 {
-    trkd_aggap_t *a;
+    trk_status_t st = TRK_OK;
+    uint32_t last, e;
 
     if (merged)
         *merged = 0;
-    if (slot >= TRK_MAX_TAGS)
+    if (slot >= TRK_MAX_TAGS || !p->pkt)
         return TRK_E_ARG;
-    a = prv_find(&w->tag[slot], ap);
-    if (a && prv_same_packet(a, t_us, has_seq, seq, gap_us)) {
+    e = prv_find(&w->tag[slot], p, ap, &last);
+    if (e != TRKD_AGG_NOBLK && prv_same_packet(&p->pkt[e], t_us, has_seq, seq, gap_us)) {
         /* The sum holds the packet's strongest reading so far: swap it for a stronger one. */
-        if (rss_dbm > a->pkt_max) {
-            a->sum += (double)rss_dbm - (double)a->pkt_max;
-            a->pkt_max = rss_dbm;
+        if (rss_dbm > p->pkt[e].max) {
+            p->ap[e].sum += (double)rss_dbm - (double)p->pkt[e].max;
+            p->pkt[e].max = rss_dbm;
         }
         w->n_frames++;
         if (merged)
@@ -130,21 +237,21 @@ trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, unsigned slot, uint32_t ap
     }
     if (merge_only)
         return TRK_E_NOTFOUND;
-    if (a) {
-        a->n++;
-        a->sum += rss_dbm;
-        a->pkt_t_us = t_us;
-        a->pkt_max = rss_dbm;
-        a->pkt_seq = seq;
-        a->pkt_has_seq = (uint8_t)(has_seq != 0);
-    } else if (!prv_new(&w->tag[slot], ap, rss_dbm, t_us, has_seq, seq)) {
-        return TRK_E_RANGE;
+    if (e != TRKD_AGG_NOBLK) {
+        p->ap[e].n++;
+        p->ap[e].sum += rss_dbm;
+        p->pkt[e].t_us = t_us;
+        p->pkt[e].max = rss_dbm;
+        p->pkt[e].seq = seq;
+        p->pkt[e].has_seq = (uint8_t)(has_seq != 0);
+    } else if (prv_new(&w->tag[slot], p, last, ap, rss_dbm, t_us, has_seq, seq, &st) == TRKD_AGG_NOBLK) {
+        return st;
     }
     w->n_frames++;
     return TRK_OK;
 }
 
-void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint64_t *tag_ids,
+void trkd_aggwin_meas(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned n_tags, const uint64_t *tag_ids,
                       uint32_t entity, double t_s, trk_meas_t *m)
 {
     trk_meas_clear(m, entity, t_s);
@@ -158,10 +265,13 @@ void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint64_t *t
         mt->n_aps = 0;
         /* Insertion into a list kept sorted strongest first, ties by AP id so the order
          * never depends on arrival order. */
-        for (uint32_t i = 0; i < t->n_aps; i++) {
-            float mean = (float)(t->ap[i].sum / t->ap[i].n);
-            uint32_t id = t->ap[i].ap;
+        for (uint32_t i = 0, b = t->head; i < t->n_aps; i++) {
+            const trkd_aggap_t *a = &p->ap[(size_t)b * TRKD_AGG_BLOCK + i % TRKD_AGG_BLOCK];
+            float mean = (float)(a->sum / a->n);
+            uint32_t id = a->ap;
             uint32_t pos = mt->n_aps;
+            if (i % TRKD_AGG_BLOCK == TRKD_AGG_BLOCK - 1)
+                b = p->next[b];
             while (pos > 0 && (mt->ap[pos - 1].rss_dbm < mean ||
                                (mt->ap[pos - 1].rss_dbm == mean && mt->ap[pos - 1].ap_id > id)))
                 pos--;

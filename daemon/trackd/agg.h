@@ -16,6 +16,7 @@
 #ifndef TRKD_AGG_H
 #define TRKD_AGG_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "trk/meas.h"
 #include "trk/status.h"
@@ -44,9 +45,12 @@ typedef struct trkd_clocksync {
  */
 int64_t trkd_clocksync_map(trkd_clocksync_t *cs, int64_t dev_us, int64_t gw_us);
 
-/** Duplicate filter of one tag: the same (AP, seq) within a horizon is the same packet. */
+/** Duplicate filter of one tag: the same (AP, seq) within a horizon is the same packet.
+ *  Kept as parallel arrays (424 bytes instead of 520 for an array of padded records). */
 typedef struct trkd_dedup {
-    struct { uint32_t ap; uint8_t seq; int64_t t_us; } e[TRKD_DEDUP_RING];
+    int64_t t_us[TRKD_DEDUP_RING];
+    uint32_t ap[TRKD_DEDUP_RING];
+    uint8_t seq[TRKD_DEDUP_RING];
     unsigned next;
     unsigned n;
 } trkd_dedup_t;
@@ -79,22 +83,64 @@ typedef enum trkd_combine {
     TRKD_COMBINE_MAX_PER_PACKET = 1
 } trkd_combine_t;
 
-/** Sum of one (tag, AP) pair in a window, and the packet heard last (for the max). */
+/** Sum of one (tag, AP) pair in a window. */
 typedef struct trkd_aggap {
+    double sum;
     uint32_t ap;
     uint32_t n;          /**< packets (MAX_PER_PACKET) or readings (MEAN) in the sum */
-    double sum;
-    int64_t pkt_t_us;    /**< first reading of the last packet */
-    float pkt_max;       /**< its strongest reading so far (already in sum) */
-    uint8_t pkt_seq;
-    uint8_t pkt_has_seq;
 } trkd_aggap_t;
 
-/** One tag's sums in a window. */
+/** TRKD_COMBINE_MAX_PER_PACKET only: the packet the pair heard last. */
+typedef struct trkd_aggpkt {
+    int64_t t_us;        /**< first reading of the last packet */
+    float max;           /**< its strongest reading so far (already in sum) */
+    uint8_t seq;
+    uint8_t has_seq;
+} trkd_aggpkt_t;
+
+/** Sums per pool block: a tag's sums in one window are a chain of blocks. */
+#define TRKD_AGG_BLOCK 8
+/** No block (end of a chain, empty tag). */
+#define TRKD_AGG_NOBLK UINT32_MAX
+
+/**
+ * The (tag, AP) sums of every open window of every entity, in blocks of TRKD_AGG_BLOCK taken
+ * from one free list (docs/trackd.md, "Memory"): an entity uses what it hears, not the
+ * 4 windows x 4 tags x TRKD_AGG_MAX_APS it could. Bounded: a reading that needs a new block
+ * when none is free is refused and counted (n_full), never lost silently.
+ */
+typedef struct trkd_aggpool {
+    trkd_aggap_t *ap;     /**< [n_blocks * TRKD_AGG_BLOCK] */
+    trkd_aggpkt_t *pkt;   /**< [n_blocks * TRKD_AGG_BLOCK], NULL unless made for MAX_PER_PACKET */
+    uint32_t *next;       /**< [n_blocks] next block of a chain or of the free list */
+    uint32_t n_blocks;
+    uint32_t free_head;
+    uint32_t n_free;
+    uint32_t min_free;    /**< fewest blocks free so far (the peak use is n_blocks - min_free) */
+    uint64_t n_full;      /**< readings refused because no block was free */
+} trkd_aggpool_t;
+
+/** @brief Blocks holding at least @p n_sums sums. */
+uint32_t trkd_aggpool_blocks(uint64_t n_sums);
+
+/** @brief Bytes trkd_aggpool_init() allocates for @p n_blocks blocks (@p packets: with the
+ *         MAX_PER_PACKET records). */
+size_t trkd_aggpool_mem(uint32_t n_blocks, int packets);
+
+/**
+ * @brief Allocates a pool of @p n_blocks (>= 1) blocks, all free.
+ * @param packets 1: also the packet records TRKD_COMBINE_MAX_PER_PACKET needs
+ * @return TRK_OK; TRK_E_ARG; TRK_E_NOMEM
+ */
+trk_status_t trkd_aggpool_init(trkd_aggpool_t *p, uint32_t n_blocks, int packets);
+
+/** @brief Frees the pool's arrays. Safe on a zeroed pool. */
+void trkd_aggpool_free(trkd_aggpool_t *p);
+
+/** One tag's sums in a window: a chain of pool blocks. */
 typedef struct trkd_aggtag {
     uint32_t n_aps;
-    uint32_t overflow;   /**< frames dropped because TRKD_AGG_MAX_APS was reached */
-    trkd_aggap_t ap[TRKD_AGG_MAX_APS];
+    uint32_t head;       /**< first block, TRKD_AGG_NOBLK when empty */
 } trkd_aggtag_t;
 
 /** No window: value of trkd_aggwin_t::k when the slot is free. */
@@ -107,35 +153,49 @@ typedef struct trkd_aggwin {
     trkd_aggtag_t tag[TRK_MAX_TAGS];
 } trkd_aggwin_t;
 
-/** @brief Empties @p w and gives it window index @p k (TRKD_WIN_NONE frees it). */
-void trkd_aggwin_reset(trkd_aggwin_t *w, int64_t k);
+/** @brief Makes @p w an empty free window (k = TRKD_WIN_NONE) owning no blocks; once,
+ *         before its first trkd_aggwin_reset(). */
+void trkd_aggwin_init(trkd_aggwin_t *w);
+
+/** @brief Empties @p w, giving its blocks back to @p p, and gives it window index @p k
+ *         (TRKD_WIN_NONE frees it). */
+void trkd_aggwin_reset(trkd_aggwin_t *w, trkd_aggpool_t *p, int64_t k);
+
+/**
+ * @brief Sum of (tag slot, AP) in @p w, NULL if it has none.
+ */
+const trkd_aggap_t *trkd_aggwin_find(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned slot,
+                                     uint32_t ap);
 
 /**
  * @brief Adds one RSS reading.
  * @param w    window
+ * @param p    the pool its blocks come from
  * @param slot tag slot of the entity (< TRK_MAX_TAGS)
  * @param ap   AP id
  * @param rss_dbm reading
  * @return TRK_OK; TRK_E_ARG for a bad slot; TRK_E_RANGE when the tag already has
- *         TRKD_AGG_MAX_APS APs in this window (the reading is counted as overflow).
+ *         TRKD_AGG_MAX_APS APs in this window; TRK_E_NOMEM when the reading needs a new
+ *         block and the pool has none free (counted in p->n_full). Nothing changes on error.
  */
-trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm);
+trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap, float rss_dbm);
 
 /**
  * @brief Adds one reading under TRKD_COMBINE_MAX_PER_PACKET: a new packet, or another
  *        receiver's copy of the (tag, AP) pair's last packet, which replaces that packet's
  *        value when stronger.
- * @param w, slot, ap, rss_dbm as trkd_aggwin_add()
+ * @param w, p, slot, ap, rss_dbm as trkd_aggwin_add() (@p p made with packets = 1)
  * @param t_us     reading time
  * @param has_seq  1 if @p seq is valid
  * @param seq      sequence number
  * @param gap_us   readings without sequence numbers at most this far apart are one packet
  * @param merge_only 1: only merge into the last packet, never start a new one
  * @param merged   receives 1 if the reading was another copy of the last packet (may be NULL)
- * @return TRK_OK; TRK_E_ARG; TRK_E_RANGE as trkd_aggwin_add(); TRK_E_NOTFOUND with
+ * @return TRK_OK; TRK_E_ARG (also for a pool without packet records); TRK_E_RANGE and
+ *         TRK_E_NOMEM as trkd_aggwin_add(); TRK_E_NOTFOUND with
  *         @p merge_only when it is not a copy of the last packet (nothing changed).
  */
-trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, unsigned slot, uint32_t ap, float rss_dbm,
+trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap, float rss_dbm,
                                     int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
                                     int merge_only, int *merged);
 
@@ -143,13 +203,14 @@ trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, unsigned slot, uint32_t ap
  * @brief Converts the sums into a measurement: per tag, the mean RSS per AP, strongest
  *        first, at most TRK_MAX_MEAS_APS APs (the weakest beyond that are dropped).
  * @param w       window
+ * @param p       its pool
  * @param n_tags  tag slots of the entity (<= TRK_MAX_TAGS)
  * @param tag_ids wire ids (full 64-bit tag addresses) of the slots
  * @param entity  entity id put into the measurement
  * @param t_s     measurement time [s]
  * @param m       receives the measurement; tags without readings get n_aps = 0
  */
-void trkd_aggwin_meas(const trkd_aggwin_t *w, unsigned n_tags, const uint64_t *tag_ids,
+void trkd_aggwin_meas(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned n_tags, const uint64_t *tag_ids,
                       uint32_t entity, double t_s, trk_meas_t *m);
 
 #endif /* TRKD_AGG_H */

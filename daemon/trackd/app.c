@@ -96,6 +96,12 @@ static void prv_on_frame(void *user, const trka_frame_t *f)
                      n, tag, res == TRKD_FRAME_UNKNOWN ? "; unknown_tags.track would track them"
                                                         : ": unknown_tags.max reached");
         }
+    } else if (res == TRKD_FRAME_POOL_FULL) {
+        uint64_t n = trkd_ratelimit_hit(&a->rl_pool, a->now_us);
+        if (n)
+            trkd_log(TRKD_LOG_WARN, "aggregator: the window pool (%" PRIu64 " sums) is full: %" PRIu64 " readings "
+                     "dropped since the last report; raise aggregator.aps_per_tag", (uint64_t)a->reg.pool.n_blocks *
+                     TRKD_AGG_BLOCK, n);
     }
 }
 
@@ -273,6 +279,7 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     a->replay_idx = -1;
     a->now_us = trkd_wall_us();
     trkd_ratelimit_init(&a->rl_unknown, 60000000);
+    trkd_ratelimit_init(&a->rl_pool, 60000000);
     a->emit.out = cfg->out_stdout ? stdout : NULL;
     a->emit.out_buf = cfg->out_stdout_buf;
     a->emit.close_wait_ms = (int)cfg->out_exit_wait_ms;
@@ -305,6 +312,7 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
     rc.max_unknown = cfg->max_unknown;
     rc.n_entities = cfg->n_entities;
     rc.entities = cfg->entities;
+    rc.pool_sums = trkd_budget_pool_sums(cfg);
     st = trkd_registry_init(&a->reg, &rc, prv_on_meas, prv_on_drop, a);
     if (st != TRK_OK) {
         trkd_log(TRKD_LOG_ERROR, "entity registry: %s", trk_status_str(st));
@@ -555,8 +563,9 @@ void trkd_app_stats(const trkd_app_t *a)
     }
     trkd_log(TRKD_LOG_INFO, "aggregator: %" PRIu64 " frames used, %" PRIu64 " duplicates, %" PRIu64
              " late, %" PRIu64 " unknown tags, %" PRIu64 " over the unknown-tag limit, %" PRIu64
-             " merged receiver copies; %" PRIu64 " windows; %" PRIu64 " positions", r->used, r->duplicate,
-             r->late, r->unknown_tag, r->unknown_full, r->merged, r->windows, a->emit.positions);
+             " merged receiver copies, %" PRIu64 " over the APs of a tag, %" PRIu64 " window pool full; %" PRIu64
+             " windows; %" PRIu64 " positions", r->used, r->duplicate, r->late, r->unknown_tag, r->unknown_full,
+             r->merged, r->ap_overflow, r->pool_full, r->windows, a->emit.positions);
     trkd_log(TRKD_LOG_INFO, "tracker: %" PRIu64 " updates, %" PRIu64 " implausible readings dropped, %"
              PRIu64 " clipped pairs, %" PRIu64 " errors", a->track.updates, a->track.implausible,
              a->track.clipped, a->track.errors);

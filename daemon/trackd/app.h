@@ -45,6 +45,7 @@ typedef struct trkd_app {
     int64_t replay_wall0_us;   /**< ... and the wall time it was replayed at */
     uint64_t frames_total;
     trkd_ratelimit_t rl_unknown; /**< "frames of unconfigured tags" log lines */
+    trkd_ratelimit_t rl_pool;    /**< "window pool full" log lines */
 } trkd_app_t;
 
 /**

@@ -1,6 +1,7 @@
 /* Upper bound of the memory a configuration asks for: see budget.h. */
 #include "budget.h"
 
+#include <math.h>
 #include <stdio.h>
 
 #include "mqtt_queue.h"
@@ -13,6 +14,16 @@
 /* A learner entry is a trk_meas_t plus its bookkeeping; the snapshot copies each once. */
 #define LEARN_ENTRY_OVERHEAD 64
 
+uint64_t trkd_budget_pool_sums(const trkd_config_t *c)
+{
+    size_t n_tags = 0;
+
+    for (unsigned i = 0; i < c->n_entities; i++)
+        n_tags += c->entities[i].n_tags;
+    return trkd_registry_pool_sums(n_tags, c->track_unknown ? c->max_unknown : 0, c->aps_per_tag,
+                                   (int64_t)llround(c->window_s * 1e6), (int64_t)llround(c->grace_s * 1e6));
+}
+
 void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, trkd_budget_t *b)
 {
     unsigned n_tags = 0;
@@ -23,7 +34,8 @@ void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, trkd_budge
 
     for (unsigned i = 0; i < c->n_entities; i++)
         n_tags += c->entities[i].n_tags;
-    b->registry = trkd_registry_mem(c->n_entities, n_tags, c->track_unknown, c->max_unknown);
+    b->registry = trkd_registry_mem(c->n_entities, n_tags, c->track_unknown, c->max_unknown,
+                                    trkd_budget_pool_sums(c), c->combine == TRKD_COMBINE_MAX_PER_PACKET);
     b->trackers = c->site[0] ? slots * tracker_size : 0;
     b->learner = c->learn.enable ? 2 * (size_t)c->learn.max_meas * (sizeof(trk_meas_t) + LEARN_ENTRY_OVERHEAD) : 0;
     b->mqtt = c->mqtt_host[0] ? trkd_mqtt_queue_mem(c->mqtt_queue_max ? c->mqtt_queue_max : 256) : 0;

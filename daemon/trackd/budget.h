@@ -18,7 +18,7 @@
 #include "config.h"
 
 typedef struct trkd_budget {
-    size_t registry;   /**< entity table, hash, window states */
+    size_t registry;   /**< entity table, hash, window states, the shared window pool */
     size_t trackers;   /**< one tracker per entity and unknown-tag slot (with a site) */
     size_t learner;    /**< collected measurements and the re-learning snapshot */
     size_t mqtt;       /**< the message queue */
@@ -27,10 +27,14 @@ typedef struct trkd_budget {
     size_t total;
 } trkd_budget_t;
 
+/** @brief The (tag, AP) sums of the shared window pool for a configuration (aggregator.aps_per_tag,
+ *         registry.h trkd_registry_pool_sums()). */
+uint64_t trkd_budget_pool_sums(const trkd_config_t *c);
+
 /**
  * @brief The bound for a configuration.
  * @param c the checked configuration.
- * @param tracker_size bytes of one tracker (trk_tracker_mem_size()); 0 without a site.
+ * @param tracker_size bytes of one tracker (trk_tracker_mem_size_site()); 0 without a site.
  * @param b receives the parts and the total.
  */
 void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, trkd_budget_t *b);

@@ -36,6 +36,7 @@ void trkd_config_defaults(trkd_config_t *c)
     c->dedup_s = 2.0;
     c->combine = TRKD_COMBINE_MEAN;
     c->packet_gap_s = 0.005;
+    c->aps_per_tag = TRKD_POOL_APS_PER_TAG;
     c->max_unknown = 16;
     trk_tracker_cfg_default(&c->tracker);
     c->body_model = TRK_BODY_MODEL_NONE;
@@ -657,7 +658,8 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     static const char *const keys[] = {"site", "log", "sources", "aggregator", "entities", "unknown_tags",
                                        "silence_timeout", "tracker", "output", "record", "learning",
                                        "memory_max", "calibration", NULL};
-    static const char *const akeys[] = {"window", "grace", "duplicate_horizon", "combine", "packet_gap", NULL};
+    static const char *const akeys[] = {"window", "grace", "duplicate_horizon", "combine", "packet_gap",
+                                        "aps_per_tag", NULL};
     static const char *const combines[] = {"mean", "max_per_packet", NULL};
     static const char *const ukeys[] = {"track", "max", NULL};
     static const char *const lkeys[] = {"level", NULL};
@@ -701,8 +703,10 @@ static trk_status_t prv_root(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
             (st = prv_range(cx, n, "grace", 0.0, 60.0, &c->grace_s)) != TRK_OK ||
             (st = prv_range(cx, n, "duplicate_horizon", 0.0, 20.0, &c->dedup_s)) != TRK_OK ||
             (st = prv_choice(cx, n, "combine", combines, "mean or max_per_packet", &c->combine)) != TRK_OK ||
-            (st = prv_range(cx, n, "packet_gap", 0.0, 0.1, &c->packet_gap_s)) != TRK_OK)
+            (st = prv_range(cx, n, "packet_gap", 0.0, 0.1, &c->packet_gap_s)) != TRK_OK ||
+            (st = trkd_get_int(cx, n, "aps_per_tag", 0, 1, TRKD_AGG_MAX_APS, c->aps_per_tag, &v)) != TRK_OK)
             return st;
+        c->aps_per_tag = (unsigned)v;
         if (c->grace_s >= (TRKD_AGG_NWIN - 1) * c->window_s)
             return trkd_fail(cx, trkd_map_get(n, "grace"), "must be shorter than %d windows", TRKD_AGG_NWIN - 1);
     }

@@ -97,6 +97,7 @@ typedef struct trkd_config {
     double window_s, grace_s, timeout_s, dedup_s;
     int combine;                  /**< trkd_combine_t (agg.h): aggregator.combine */
     double packet_gap_s;          /**< aggregator.packet_gap */
+    unsigned aps_per_tag;         /**< aggregator.aps_per_tag: sizes the shared window pool (registry.h) */
     trk_tracker_cfg_t tracker;
     int body_model;               /**< trk_body_model_t: none, ou, table (parametric default) */
     float body_comp_db;           /**< eq. 3.8 compensation range [dB] (model ou) */

@@ -91,13 +91,36 @@ trk_status_t trkd_tagkey_parse(const char *s, trkd_tagkey_t *key)
     return trka_tag_parse(s, strlen(s), 0, &key->tag, &key->mode) == TRK_OK ? TRK_OK : TRK_E_FORMAT;
 }
 
-static void prv_entity_clear(trkd_entity_t *e)
+static void prv_entity_clear(trkd_registry_t *r, trkd_entity_t *e)
 {
     if (!e->st)
         return;
     for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
-        trkd_aggwin_reset(&e->st->win[w], TRKD_WIN_NONE);
-    memset(e->st->dedup, 0, sizeof e->st->dedup);
+        trkd_aggwin_reset(&e->st->win[w], &r->pool, TRKD_WIN_NONE);
+    memset(e->st->dedup, 0, e->n_tags * sizeof e->st->dedup[0]);
+}
+
+static size_t prv_state_size(unsigned n_tags)
+{
+    return sizeof(trkd_entstate_t) + n_tags * sizeof(trkd_dedup_t);
+}
+
+/* A window state for n_tags tags, its windows free and owning no blocks. */
+static trkd_entstate_t *prv_state_new(unsigned n_tags)
+{
+    trkd_entstate_t *st = calloc(1, prv_state_size(n_tags));
+    if (st)
+        for (unsigned w = 0; w < TRKD_AGG_NWIN; w++)
+            trkd_aggwin_init(&st->win[w]);
+    return st;
+}
+
+uint64_t trkd_registry_pool_sums(size_t n_tags, size_t n_unknown, unsigned aps_per_tag, int64_t window_us,
+                                 int64_t grace_us)
+{
+    uint64_t open = 1 + (window_us > 0 ? (uint64_t)((grace_us + window_us - 1) / window_us) : 0);
+    uint64_t n = open * (uint64_t)aps_per_tag * ((uint64_t)n_tags + n_unknown);
+    return n > TRKD_POOL_MIN_SUMS ? n : TRKD_POOL_MIN_SUMS;
 }
 
 static size_t prv_hash_cap(size_t n_keys)
@@ -109,13 +132,15 @@ static size_t prv_hash_cap(size_t n_keys)
     return cap;
 }
 
-size_t trkd_registry_mem(unsigned n_entities, unsigned n_tags, int track_unknown, unsigned max_unknown)
+size_t trkd_registry_mem(unsigned n_entities, unsigned n_tags, int track_unknown, unsigned max_unknown,
+                         uint64_t pool_sums, int packets)
 {
     size_t n_ent = (size_t)n_entities + (track_unknown ? max_unknown : 0);
 
-    return n_ent * (sizeof(trkd_entity_t) + sizeof(trkd_entstate_t)) +
+    return n_ent * sizeof(trkd_entity_t) + n_entities * sizeof(trkd_entstate_t) + n_tags * sizeof(trkd_dedup_t) +
+           (n_ent - n_entities) * prv_state_size(1) +
            prv_hash_cap(n_tags + n_ent - n_entities) * sizeof(((trkd_registry_t *)0)->hash[0]) +
-           n_entities * sizeof(trkd_entity_cfg_t);
+           n_entities * sizeof(trkd_entity_cfg_t) + trkd_aggpool_mem(trkd_aggpool_blocks(pool_sums), packets);
 }
 
 void trkd_registry_set_tag_fn(trkd_registry_t *r, trkd_tag_fn on_tag)
@@ -171,7 +196,8 @@ static void prv_periodic(trkd_registry_t *r, int64_t now_us)
 trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
                                 trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user)
 {
-    size_t n_keys = 0, cap;
+    size_t n_keys = 0, n_tags = 0, cap;
+    uint64_t sums;
 
     if (!r || !cfg || cfg->window_us <= 0 || cfg->grace_us < 0 ||
         cfg->grace_us >= (TRKD_AGG_NWIN - 1) * cfg->window_us || cfg->timeout_us <= 0 ||
@@ -189,14 +215,18 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
             return TRK_E_ARG;
         n_keys += cfg->entities[i].n_tags;
     }
+    n_tags = n_keys;
     n_keys += r->n_ent - cfg->n_entities;
     cap = prv_hash_cap(n_keys);
     r->hash = calloc(cap, sizeof *r->hash);
     r->hash_mask = cap - 1;
     r->ent = calloc(r->n_ent ? r->n_ent : 1, sizeof *r->ent);
     r->ecfg = calloc(cfg->n_entities ? cfg->n_entities : 1, sizeof *r->ecfg);
-    r->states = calloc(cfg->n_entities ? cfg->n_entities : 1, sizeof *r->states);
-    if (!r->hash || !r->ent || !r->ecfg || !r->states) {
+    sums = cfg->pool_sums ? cfg->pool_sums
+                          : trkd_registry_pool_sums(n_tags, r->n_ent - cfg->n_entities, TRKD_POOL_APS_PER_TAG,
+                                                    cfg->window_us, cfg->grace_us);
+    if (!r->hash || !r->ent || !r->ecfg ||
+        trkd_aggpool_init(&r->pool, trkd_aggpool_blocks(sums), cfg->combine == TRKD_COMBINE_MAX_PER_PACKET) != TRK_OK) {
         trkd_registry_free(r);
         return TRK_E_NOMEM;
     }
@@ -207,9 +237,12 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
         trkd_entity_t *e = &r->ent[i];
         e->id = i;
         if (i < cfg->n_entities) {
-            e->st = &r->states[i];
-            prv_entity_clear(e);
             const trkd_entity_cfg_t *c = &cfg->entities[i];
+            e->st = prv_state_new(c->n_tags);
+            if (!e->st) {
+                trkd_registry_free(r);
+                return TRK_E_NOMEM;
+            }
             e->configured = 1;
             snprintf(e->name, sizeof e->name, "%s", c->name);
             e->n_tags = c->n_tags;
@@ -232,7 +265,7 @@ void trkd_registry_free(trkd_registry_t *r)
 {
     if (!r)
         return;
-    for (unsigned i = r->cfg.n_entities; r->ent && i < r->n_ent; i++)
+    for (unsigned i = 0; r->ent && i < r->n_ent; i++)
         free(r->ent[i].st);
     while (r->free_states) {
         trkd_entstate_t *n = r->free_states->next_free;
@@ -242,11 +275,10 @@ void trkd_registry_free(trkd_registry_t *r)
     free(r->hash);
     free(r->ent);
     free(r->ecfg);
-    free(r->states);
+    trkd_aggpool_free(&r->pool);
     r->hash = NULL;
     r->ent = NULL;
     r->ecfg = NULL;
-    r->states = NULL;
 }
 
 trkd_entity_t *trkd_registry_lookup(trkd_registry_t *r, trkd_tagkey_t key, unsigned *slot)
@@ -269,7 +301,7 @@ static trkd_entstate_t *prv_take_state(trkd_registry_t *r)
         r->free_states = st->next_free;
         return st;
     }
-    st = malloc(sizeof *st);
+    st = prv_state_new(1);
     if (st)
         r->n_unknown_states++;
     return st;
@@ -292,7 +324,7 @@ static trkd_entity_t *prv_new_unknown(trkd_registry_t *r, trkd_tagkey_t key)
             e->body[0][0] = '\0';
             trkd_tagkey_format(key, tag, sizeof tag);
             snprintf(e->name, sizeof e->name, "tag-%s", tag);
-            prv_entity_clear(e);
+            prv_entity_clear(r, e);
             prv_insert(r, key, i, 0);
             r->n_unknown++;
             return e;
@@ -323,7 +355,7 @@ static int prv_merge(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int64_
 {
     for (int64_t j = k; j >= k - 1; j--) {
         trkd_aggwin_t *w = prv_win(e, j);
-        if (w->k == j && trkd_aggwin_add_packet(w, slot, ap, rss_dbm, t_us, has_seq, seq,
+        if (w->k == j && trkd_aggwin_add_packet(w, &r->pool, slot, ap, rss_dbm, t_us, has_seq, seq,
                                                 r->cfg.packet_gap_us, 1, NULL) == TRK_OK)
             return 1;
     }
@@ -339,6 +371,7 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
     trkd_entity_t *e = trkd_registry_lookup(r, key, &slot);
     int64_t k;
     trkd_aggwin_t *w;
+    trk_status_t st;
     int dup;
 
     if (t_us > now_us)
@@ -374,14 +407,19 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
     if (w->k != k) {
         /* The slot can only hold an older window already closed by advance(): the grace
          * bound in init() guarantees windows k - NWIN + 1 .. k-1 are the only open ones. */
-        trkd_aggwin_reset(w, k);
+        trkd_aggwin_reset(w, &r->pool, k);
         if (r->kmin == TRKD_WIN_NONE || k < r->kmin)
             r->kmin = k;
     }
     prv_heard(r, e, slot, now_us);
-    if ((r->cfg.combine == TRKD_COMBINE_MAX_PER_PACKET
-             ? trkd_aggwin_add_packet(w, slot, ap, rss_dbm, t_us, has_seq, seq, r->cfg.packet_gap_us, 0, NULL)
-             : trkd_aggwin_add(w, slot, ap, rss_dbm)) != TRK_OK) {
+    st = r->cfg.combine == TRKD_COMBINE_MAX_PER_PACKET
+             ? trkd_aggwin_add_packet(w, &r->pool, slot, ap, rss_dbm, t_us, has_seq, seq, r->cfg.packet_gap_us, 0, NULL)
+             : trkd_aggwin_add(w, &r->pool, slot, ap, rss_dbm);
+    if (st == TRK_E_NOMEM) {
+        r->stats.pool_full++;
+        return TRKD_FRAME_POOL_FULL;
+    }
+    if (st != TRK_OK) {
         r->stats.ap_overflow++;
         return TRKD_FRAME_AP_OVERFLOW;
     }
@@ -397,8 +435,8 @@ static void prv_close(trkd_registry_t *r, trkd_entity_t *e, trkd_aggwin_t *w)
 
     for (unsigned t = 0; t < e->n_tags; t++)
         ids[t] = e->keys[t].tag;
-    trkd_aggwin_meas(w, e->n_tags, ids, e->id, (double)t_us / 1e6, &r->meas);
-    trkd_aggwin_reset(w, TRKD_WIN_NONE);
+    trkd_aggwin_meas(w, &r->pool, e->n_tags, ids, e->id, (double)t_us / 1e6, &r->meas);
+    trkd_aggwin_reset(w, &r->pool, TRKD_WIN_NONE);
     r->stats.windows++;
     if (r->on_meas)
         r->on_meas(r->user, e, t_us, &r->meas);
@@ -451,7 +489,7 @@ static void prv_drop(trkd_registry_t *r, trkd_entity_t *e)
     r->stats.drops++;
     e->active = 0;
     e->last_heard_us = 0;
-    prv_entity_clear(e);
+    prv_entity_clear(r, e);
     if (!e->configured) {
         prv_remove(r, e->keys[0]);
         e->n_tags = 0;

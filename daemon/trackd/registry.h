@@ -12,12 +12,15 @@
  * frees its tracker); an unknown-tag entity also gives its slot back.
  *
  * Memory: trkd_registry_init() allocates the entity table (about 300 bytes per configured
- * entity and per unknown-tag slot, plus 2 hash entries of 24 bytes per tag) and the window
- * state of the configured entities. The window state (trkd_entstate_t, about 18 KiB: window
- * sums for 4 tags x 32 APs x 4 windows and the duplicate filter) of an unknown-tag entity is
- * taken when the tag is first heard and given back to a free list when it is dropped, so an
- * idle `unknown_tags.max` of 100 000 costs about 35 MB, not 1.8 GB; at most max_unknown
- * states exist at once (trkd_registry_mem() is the bound --check-config compares).
+ * entity and per unknown-tag slot, plus 2 hash entries of 24 bytes per tag), the window
+ * state of the configured entities and the window pool. The window state (trkd_entstate_t:
+ * the open windows' heads, 192 bytes, and one 424-byte duplicate filter per tag) of an
+ * unknown-tag entity is taken when the tag is first heard and given back to a free list when
+ * it is dropped; at most max_unknown states exist at once. The (tag, AP) sums of every open
+ * window live in one pool shared by all entities (agg.h, trkd_aggpool_t), sized at init
+ * (cfg.pool_sums; trkd_registry_pool_sums() is the default): a reading that needs a sum when
+ * the pool is full is refused and counted (stats.pool_full), as one beyond TRKD_AGG_MAX_APS
+ * per tag is (stats.ap_overflow). trkd_registry_mem() is the bound --check-config compares.
  */
 #ifndef TRKD_REGISTRY_H
 #define TRKD_REGISTRY_H
@@ -61,13 +64,29 @@ typedef struct trkd_registry_cfg {
     unsigned max_unknown;   /**< at most this many at once */
     unsigned n_entities;
     const trkd_entity_cfg_t *entities; /**< copied by init */
+    uint64_t pool_sums;     /**< (tag, AP) sums the window pool holds; 0 = trkd_registry_pool_sums()
+                                 with TRKD_POOL_APS_PER_TAG */
 } trkd_registry_cfg_t;
 
-/** The bulk of an entity's memory: its open windows and its tags' duplicate filters. */
+/** Default of aggregator.aps_per_tag: APs the window pool is sized for per tag and open window. */
+#define TRKD_POOL_APS_PER_TAG 32
+/** The pool holds at least this many sums (256 KiB), so a small site never runs short. */
+#define TRKD_POOL_MIN_SUMS 16384
+
+/**
+ * @brief Sums the window pool needs so that every tag slot (@p n_tags configured tags plus
+ *        @p n_unknown unknown-tag slots) can be heard by @p aps_per_tag APs in each window
+ *        open at once (1 + ceil(grace / window)), at least TRKD_POOL_MIN_SUMS.
+ */
+uint64_t trkd_registry_pool_sums(size_t n_tags, size_t n_unknown, unsigned aps_per_tag, int64_t window_us,
+                                 int64_t grace_us);
+
+/** An entity's open windows (their sums are in the registry's pool) and its tags' duplicate
+ *  filters, one per tag (allocated with the entity's tag count). */
 typedef struct trkd_entstate {
-    trkd_dedup_t dedup[TRK_MAX_TAGS];
     trkd_aggwin_t win[TRKD_AGG_NWIN];
     struct trkd_entstate *next_free;     /**< on the registry's free list */
+    trkd_dedup_t dedup[];
 } trkd_entstate_t;
 
 typedef struct trkd_entity {
@@ -91,6 +110,7 @@ typedef struct trkd_entity {
 typedef struct trkd_registry_stats {
     uint64_t used, duplicate, late, unknown_tag, unknown_full, ap_overflow;
     uint64_t merged;        /**< MAX_PER_PACKET: another receiver's copy of a packet already counted */
+    uint64_t pool_full;     /**< dropped: the window pool had no free sum */
     uint64_t windows, drops;
 } trkd_registry_stats_t;
 
@@ -115,7 +135,7 @@ typedef struct trkd_registry {
     trkd_entity_t *ent;
     unsigned n_ent;         /**< configured + max_unknown */
     unsigned n_unknown;     /**< unknown-tag entities in use */
-    trkd_entstate_t *states;     /**< the configured entities' window states */
+    trkd_aggpool_t pool;         /**< the (tag, AP) sums of every open window */
     trkd_entstate_t *free_states; /**< unknown-tag states given back, for reuse */
     size_t n_unknown_states;     /**< unknown-tag states allocated (<= max_unknown) */
     struct trkd_slot { trkd_tagkey_t key; uint32_t ent; uint8_t tag; uint8_t used; } *hash;
@@ -142,22 +162,26 @@ typedef enum trkd_frame_result {
     TRKD_FRAME_UNKNOWN,      /**< tag not configured and unknown tags not tracked */
     TRKD_FRAME_UNKNOWN_FULL, /**< unknown tag, but max_unknown are already tracked */
     TRKD_FRAME_AP_OVERFLOW,
-    TRKD_FRAME_MERGED        /**< MAX_PER_PACKET: a copy of a packet the AP already reported */
+    TRKD_FRAME_MERGED,       /**< MAX_PER_PACKET: a copy of a packet the AP already reported */
+    TRKD_FRAME_POOL_FULL     /**< the window pool had no free sum (stats.pool_full) */
 } trkd_frame_result_t;
 
 /**
  * @brief Allocates and fills the registry.
  * @return TRK_OK; TRK_E_ARG for NULL or bad cfg values; TRK_E_CONFIG if a tag is worn by two
- *         entities; TRK_E_NOMEM if allocation fails.
+ *         entities; TRK_E_NOMEM if allocation fails (the pool: cfg.pool_sums too large).
  */
 trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
                                 trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user);
 
 /**
  * @brief The most memory a registry with these settings can use [bytes]: tables at start,
- *        plus a window state for every configured entity and every unknown-tag slot.
+ *        a window state for every configured entity and every unknown-tag slot, and the
+ *        window pool of @p pool_sums sums (@p packets: combine max_per_packet, 32 instead
+ *        of 16 bytes a sum).
  */
-size_t trkd_registry_mem(unsigned n_entities, unsigned n_tags, int track_unknown, unsigned max_unknown);
+size_t trkd_registry_mem(unsigned n_entities, unsigned n_tags, int track_unknown, unsigned max_unknown,
+                         uint64_t pool_sums, int packets);
 
 /** @brief Sets the tag status callback (optional). */
 void trkd_registry_set_tag_fn(trkd_registry_t *r, trkd_tag_fn on_tag);

@@ -78,8 +78,10 @@ static cJSON *prv_tree(const trkd_app_t *a)
         }
     }
     {
-        static const char *const k[] = {"used", "duplicate", "late", "unknown_tag", "unknown_full", "windows"};
-        const uint64_t v[] = {r->used, r->duplicate, r->late, r->unknown_tag, r->unknown_full, r->windows};
+        static const char *const k[] = {"used", "duplicate", "late", "unknown_tag", "unknown_full", "merged",
+                                        "ap_overflow", "pool_full", "windows"};
+        const uint64_t v[] = {r->used, r->duplicate, r->late, r->unknown_tag, r->unknown_full, r->merged,
+                              r->ap_overflow, r->pool_full, r->windows};
         nums(cJSON_AddObjectToObject(o, "aggregator"), k, v, sizeof v / sizeof v[0]);
     }
     num(o, "positions", a->emit.positions);

@@ -55,36 +55,83 @@ static void test_window_mean_sorted(void **st)
 {
     static trkd_aggwin_t w;
     static trk_meas_t m;
+    trkd_aggpool_t p;
     uint64_t ids[1] = {0x11f4};
     (void)st;
-    trkd_aggwin_reset(&w, 5);
-    assert_int_equal(trkd_aggwin_add(&w, 0, 12, -60.0f), TRK_OK);
-    assert_int_equal(trkd_aggwin_add(&w, 0, 12, -62.0f), TRK_OK);
-    assert_int_equal(trkd_aggwin_add(&w, 0, 11, -50.0f), TRK_OK);
-    assert_int_equal(trkd_aggwin_add(&w, 0, 13, -70.0f), TRK_OK);
-    assert_int_equal(trkd_aggwin_add(&w, TRK_MAX_TAGS, 13, -70.0f), TRK_E_ARG);
-    trkd_aggwin_meas(&w, 1, ids, 3, 12.5, &m);
+    assert_int_equal(trkd_aggpool_init(&p, 4, 0), TRK_OK);
+    trkd_aggwin_init(&w);
+    trkd_aggwin_reset(&w, &p, 5);
+    assert_int_equal(trkd_aggwin_add(&w, &p, 0, 12, -60.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, &p, 0, 12, -62.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, &p, 0, 11, -50.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, &p, 0, 13, -70.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w, &p, TRK_MAX_TAGS, 13, -70.0f), TRK_E_ARG);
+    assert_int_equal(p.n_free, 3); /* three sums of one tag: one block */
+    trkd_aggwin_meas(&w, &p, 1, ids, 3, 12.5, &m);
     assert_int_equal(m.entity, 3);
     assert_int_equal(m.n_tags, 1);
     assert_int_equal(m.tags[0].n_aps, 3);
     assert_int_equal(m.tags[0].ap[0].ap_id, 11);
     assert_true(m.tags[0].ap[1].ap_id == 12 && m.tags[0].ap[1].rss_dbm == -61.0f);
     assert_int_equal(m.tags[0].ap[2].ap_id, 13);
+    trkd_aggwin_reset(&w, &p, TRKD_WIN_NONE);
+    assert_int_equal(p.n_free, 4);
+    trkd_aggpool_free(&p);
 }
 
 static void test_window_keeps_strongest(void **st)
 {
     static trkd_aggwin_t w;
     static trk_meas_t m;
+    trkd_aggpool_t p;
     uint64_t ids[1] = {1};
     (void)st;
-    trkd_aggwin_reset(&w, 0);
+    assert_int_equal(trkd_aggpool_init(&p, trkd_aggpool_blocks(TRKD_AGG_MAX_APS), 0), TRK_OK);
+    trkd_aggwin_init(&w);
+    trkd_aggwin_reset(&w, &p, 0);
     for (uint32_t a = 0; a < TRK_MAX_MEAS_APS + 10; a++)
-        trkd_aggwin_add(&w, 0, 100 + a, -90.0f + (float)a);
-    trkd_aggwin_meas(&w, 1, ids, 0, 0, &m);
+        assert_int_equal(trkd_aggwin_add(&w, &p, 0, 100 + a, -90.0f + (float)a), TRK_OK);
+    trkd_aggwin_meas(&w, &p, 1, ids, 0, 0, &m);
     assert_int_equal(m.tags[0].n_aps, TRK_MAX_MEAS_APS);
     assert_int_equal(m.tags[0].ap[0].ap_id, 100 + TRK_MAX_MEAS_APS + 9);
     assert_int_equal(m.tags[0].ap[TRK_MAX_MEAS_APS - 1].ap_id, 110);
+    trkd_aggpool_free(&p);
+}
+
+/* The shared pool: a sum needing a block when none is free is refused and counted, the
+ * window keeps what it had, and blocks given back by a closed window are used again. */
+static void test_window_pool_full(void **st)
+{
+    static trkd_aggwin_t w1, w2;
+    static trk_meas_t m;
+    trkd_aggpool_t p;
+    uint64_t ids[2] = {1, 2};
+    (void)st;
+    assert_int_equal(trkd_aggpool_init(&p, 2, 0), TRK_OK);
+    trkd_aggwin_init(&w1);
+    trkd_aggwin_init(&w2);
+    trkd_aggwin_reset(&w1, &p, 0);
+    trkd_aggwin_reset(&w2, &p, 1);
+    for (uint32_t a = 0; a < TRKD_AGG_BLOCK; a++)
+        assert_int_equal(trkd_aggwin_add(&w1, &p, 0, a, -60.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add(&w1, &p, 1, 7, -61.0f), TRK_OK);   /* tag 2: the last block */
+    assert_int_equal(p.n_free, 0);
+    assert_int_equal(trkd_aggwin_add(&w1, &p, 0, 99, -50.0f), TRK_E_NOMEM); /* a ninth AP of tag 1 */
+    assert_int_equal(trkd_aggwin_add(&w2, &p, 0, 1, -50.0f), TRK_E_NOMEM);
+    assert_int_equal(p.n_full, 2);
+    assert_int_equal(trkd_aggwin_add(&w1, &p, 0, 3, -62.0f), TRK_OK);   /* an AP it has: no block needed */
+    assert_int_equal(w1.n_frames, 10);
+    trkd_aggwin_meas(&w1, &p, 2, ids, 0, 0.5, &m);
+    assert_int_equal(m.tags[0].n_aps, TRKD_AGG_BLOCK);
+    assert_int_equal(m.tags[1].n_aps, 1);
+    assert_null(trkd_aggwin_find(&w1, &p, 0, 99));
+    assert_true(trkd_aggwin_find(&w1, &p, 0, 3)->n == 2);
+    trkd_aggwin_reset(&w1, &p, TRKD_WIN_NONE);
+    assert_int_equal(p.n_free, 2);
+    assert_int_equal(p.min_free, 0);
+    assert_int_equal(trkd_aggwin_add(&w2, &p, 0, 1, -50.0f), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w2, &p, 0, 1, -50.0f, 0, 0, 0, 0, 0, NULL), TRK_E_ARG); /* no packet records */
+    trkd_aggpool_free(&p);
 }
 
 static void test_tagkey(void **st)
@@ -303,6 +350,7 @@ int main(void)
         cmocka_unit_test(test_dedup),
         cmocka_unit_test(test_window_mean_sorted),
         cmocka_unit_test(test_window_keeps_strongest),
+        cmocka_unit_test(test_window_pool_full),
         cmocka_unit_test(test_tagkey),
         cmocka_unit_test(test_registry_window_grace_late),
         cmocka_unit_test(test_registry_unknown_bounded),

@@ -30,67 +30,79 @@ static float prv_rss(const trk_meas_t *m, uint32_t ap)
 static void test_max_by_gap(void **st)
 {
     static trkd_aggwin_t w;
+    trkd_aggpool_t p;
     static trk_meas_t m;
     uint64_t ids[1] = {1};
     int merged = -1;
     (void)st;
-    trkd_aggwin_reset(&w, 0);
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -60.0f, 10 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggpool_init(&p, 2, 1), TRK_OK);
+    trkd_aggwin_init(&w);
+    trkd_aggwin_reset(&w, &p, 0);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 10 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 0);
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -52.0f, 12 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -52.0f, 12 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 1);   /* module 2, 2 ms later: the same packet, stronger */
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -70.0f, 14 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -70.0f, 14 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 1);   /* a weaker third copy changes nothing */
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -58.0f, 310 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -58.0f, 310 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 0);   /* the next advertising event */
     /* 6 ms after that packet's first reading: beyond the gap, a packet of its own */
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -64.0f, 316 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -64.0f, 316 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 0);
     /* another AP's copy at the same time is never merged */
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 4, -80.0f, 12 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 4, -80.0f, 12 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 0);
-    assert_int_equal(w.tag[0].ap[0].n, 3);
+    assert_int_equal(trkd_aggwin_find(&w, &p, 0, 3)->n, 3);
     assert_int_equal(w.n_frames, 6);
-    trkd_aggwin_meas(&w, 1, ids, 0, 0.5, &m);
+    trkd_aggwin_meas(&w, &p, 1, ids, 0, 0.5, &m);
     assert_int_equal(m.tags[0].n_aps, 2);
     assert_float_equal(prv_rss(&m, 3), (-52.0f - 58.0f - 64.0f) / 3.0f, 1e-4);
     assert_float_equal(prv_rss(&m, 4), -80.0f, 1e-6);
+    trkd_aggpool_free(&p);
 }
 
 /* With sequence numbers on both readings the number decides, whatever the times. */
 static void test_max_by_seq(void **st)
 {
     static trkd_aggwin_t w;
+    trkd_aggpool_t p;
     static trk_meas_t m;
     uint64_t ids[1] = {1};
     int merged = -1;
     (void)st;
-    trkd_aggwin_reset(&w, 0);
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -60.0f, 10 * MS, 1, 7, GAP, 0, &merged), TRK_OK);
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -50.0f, 40 * MS, 1, 7, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggpool_init(&p, 2, 1), TRK_OK);
+    trkd_aggwin_init(&w);
+    trkd_aggwin_reset(&w, &p, 0);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 10 * MS, 1, 7, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -50.0f, 40 * MS, 1, 7, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 1);   /* 30 ms later but the same seq: a slower receiver */
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -66.0f, 41 * MS, 1, 8, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -66.0f, 41 * MS, 1, 8, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 0);   /* 1 ms later but another seq: batched reads of two packets */
     /* a reading without a seq falls back to the gap from the last packet's first reading */
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -62.0f, 44 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -62.0f, 44 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 1);
-    trkd_aggwin_meas(&w, 1, ids, 0, 0.5, &m);
+    trkd_aggwin_meas(&w, &p, 1, ids, 0, 0.5, &m);
     assert_float_equal(prv_rss(&m, 3), (-50.0f - 62.0f) / 2.0f, 1e-4);
+    trkd_aggpool_free(&p);
 }
 
 static void test_merge_only(void **st)
 {
     static trkd_aggwin_t w;
+    trkd_aggpool_t p;
     int merged = -1;
     (void)st;
-    trkd_aggwin_reset(&w, 0);
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -60.0f, 0, 0, 0, GAP, 1, &merged), TRK_E_NOTFOUND);
+    assert_int_equal(trkd_aggpool_init(&p, 2, 1), TRK_OK);
+    trkd_aggwin_init(&w);
+    trkd_aggwin_reset(&w, &p, 0);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 0, 0, 0, GAP, 1, &merged), TRK_E_NOTFOUND);
     assert_int_equal(w.tag[0].n_aps, 0);
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -60.0f, 0, 0, 0, GAP, 0, NULL), TRK_OK);
-    assert_int_equal(trkd_aggwin_add_packet(&w, 0, 3, -61.0f, 100 * MS, 0, 0, GAP, 1, &merged), TRK_E_NOTFOUND);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 0, 0, 0, GAP, 0, NULL), TRK_OK);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -61.0f, 100 * MS, 0, 0, GAP, 1, &merged), TRK_E_NOTFOUND);
     assert_int_equal(merged, 0);
-    assert_int_equal(w.tag[0].ap[0].n, 1);
-    assert_int_equal(trkd_aggwin_add_packet(&w, TRK_MAX_TAGS, 3, -60.0f, 0, 0, 0, GAP, 0, NULL), TRK_E_ARG);
+    assert_int_equal(trkd_aggwin_find(&w, &p, 0, 3)->n, 1);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, TRK_MAX_TAGS, 3, -60.0f, 0, 0, 0, GAP, 0, NULL), TRK_E_ARG);
+    trkd_aggpool_free(&p);
 }
 
 typedef struct {
