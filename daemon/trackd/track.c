@@ -15,16 +15,29 @@
 #include "siteload.h"
 #include "trk/sitefile.h"
 
-/* Per-entity state hung on trkd_entity_t::track. */
+/* What the JSON line of a position says about its update (looked up by its time). */
+typedef struct prv_hist {
+    double t;
+    uint8_t n_tags, n_aps;
+} prv_hist_t;
+
+static size_t prv_align(size_t n)
+{
+    return (n + sizeof(max_align_t) - 1) / sizeof(max_align_t) * sizeof(max_align_t);
+}
+
+/* Per-entity state hung on trkd_entity_t::track, one allocation: this header, the tracker,
+ * the history of the last lag + 2 updates that moved the track (a smoothed position is lag
+ * updates old), and the body compensation state only for an entity that has one. */
 typedef struct prv_ent {
     trk_tracker_t *t;
-    trk_body_t body;          /* compensation state; the tracker's hook points here */
+    trk_body_t *body;         /* compensation state (the tracker's hook points here); NULL: none */
+    prv_hist_t *hist;         /* [n_hist] */
     double last_t;
-    int started;
     uint64_t n_updates;       /* since the last (re)start, for the cost per update */
-    struct { double t; uint8_t n_tags, n_aps; } hist[TRKD_HIST];
-    unsigned hist_next;
-    max_align_t buf[];        /* the tracker */
+    int started;
+    unsigned hist_next, n_hist;
+    max_align_t buf[];        /* the tracker, the history, the body state */
 } prv_ent_t;
 
 static trk_status_t prv_read_file(const char *path, void **buf, size_t *len, char *err, size_t errlen)
@@ -368,7 +381,7 @@ static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe,
         out.heading_deg = (float)h;
     }
     out.cost = pe->n_updates ? (float)(p->cost / (double)pe->n_updates) : (float)p->cost;
-    for (unsigned i = 0; i < TRKD_HIST; i++) {
+    for (unsigned i = 0; i < pe->n_hist; i++) {
         if (pe->hist[i].t == p->t) {
             out.n_tags = pe->hist[i].n_tags;
             out.n_aps = pe->hist[i].n_aps;
@@ -431,24 +444,36 @@ trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db
 
 /* Tags with a body position get compensation; the others are matched as measured. An
  * entity without any active term installs no hook (tracked bit for bit as without it). */
+/* Does the entity need body state: a tag with a body position, or a model that applies to
+ * every entity (trk_body_active()). Without, no hook is installed either way. */
+static int prv_body_needed(const trkd_track_t *tr, const trkd_entity_t *e)
+{
+    int any = tr->body_model != TRK_BODY_MODEL_NONE;
+    for (unsigned t = 0; t < e->n_tags; t++)
+        any |= e->body[t][0] != '\0';
+    return any;
+}
+
 static void prv_body_setup(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe, trk_tracker_cfg_t *cfg)
 {
-    trk_body_init(&pe->body);
-    pe->body.model = tr->body_model;
-    pe->body.comp_db = tr->body_comp_db;
+    if (!pe->body)
+        return;
+    trk_body_init(pe->body);
+    pe->body->model = tr->body_model;
+    pe->body->comp_db = tr->body_comp_db;
     for (unsigned t = 0; t < e->n_tags; t++) {
         trk_body_mount_t mt;
         uint32_t idx;
         if (!e->body[t][0] || trk_body_mount_parse(e->body[t], &mt) != TRK_OK)
             continue;
-        if (trk_body_add_tag(&pe->body, e->keys[t].tag, mt, &idx) != TRK_OK)
+        if (trk_body_add_tag(pe->body, e->keys[t].tag, mt, &idx) != TRK_OK)
             continue;
-        pe->body.tags[idx].offset_db = e->offset_db[t];
+        pe->body->tags[idx].offset_db = e->offset_db[t];
         if (tr->tables)
-            pe->body.tags[idx].table = &tr->tables[mt];
+            pe->body->tags[idx].table = &tr->tables[mt];
     }
-    pe->body.geom = tr->geom;
-    if (trk_body_install(&pe->body, cfg) != TRK_OK) {
+    pe->body->geom = tr->geom;
+    if (trk_body_install(pe->body, cfg) != TRK_OK) {
         trkd_log(TRKD_LOG_WARN, "%s: body compensation settings rejected; tracking without", e->name);
         cfg->comp_fn = NULL;
         cfg->comp_user = NULL;
@@ -488,9 +513,16 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         return;
     if (!pe) {
         trk_tracker_cfg_t cfg = tr->cfg;
-        pe = calloc(1, sizeof *pe + tr->tracker_size);
-        if (pe)
+        size_t n_hist = tr->cfg.lag + 2u, hist_off = prv_align(sizeof *pe + tr->tracker_size);
+        size_t body_off = prv_align(hist_off + n_hist * sizeof(prv_hist_t));
+        int body = prv_body_needed(tr, e);
+        pe = calloc(1, body_off + (body ? sizeof(trk_body_t) : 0));
+        if (pe) {
+            pe->hist = (prv_hist_t *)(void *)((char *)pe + hist_off);
+            pe->n_hist = (unsigned)n_hist;
+            pe->body = body ? (trk_body_t *)(void *)((char *)pe + body_off) : NULL;
             prv_body_setup(tr, e, pe, &cfg);
+        }
         if (!pe || trk_tracker_init(pe->buf, tr->tracker_size, &cfg, tr->site, &pe->t) != TRK_OK) {
             free(pe);
             tr->errors++;
@@ -535,10 +567,11 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         m = tr->cal;
     }
     m = prv_fixed_offsets(tr, e, m);
-    (void)trk_body_prepare(&pe->body, m);
+    if (pe->body)
+        (void)trk_body_prepare(pe->body, m);
     st = trk_tracker_update(pe->t, tr->scratch, m, dt, &out);
-    if (st == TRK_OK)
-        trk_body_observe(&pe->body, &out);
+    if (st == TRK_OK && pe->body)
+        trk_body_observe(pe->body, &out);
     if (st != TRK_OK) {
         tr->errors++;
         trkd_log(TRKD_LOG_WARN, "%s: tracker update failed: %s", e->name, trk_status_str(st));
@@ -553,10 +586,14 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         pe->n_updates = 0;
     for (uint32_t i = 0; i < m->n_tags; i++)
         n_tags += m->tags[i].n_aps > 0;
-    pe->hist[pe->hist_next].t = t;
-    pe->hist[pe->hist_next].n_tags = n_tags;
-    pe->hist[pe->hist_next].n_aps = (uint8_t)(out.n_pairs > 255 ? 255 : out.n_pairs);
-    pe->hist_next = (pe->hist_next + 1) % TRKD_HIST;
+    /* Only updates that moved the track publish positions (one without readings banks its
+     * time), so lag + 2 of them cover every smoothed position still to come. */
+    if (out.has_rt) {
+        pe->hist[pe->hist_next].t = t;
+        pe->hist[pe->hist_next].n_tags = n_tags;
+        pe->hist[pe->hist_next].n_aps = (uint8_t)(out.n_pairs > 255 ? 255 : out.n_pairs);
+        pe->hist_next = (pe->hist_next + 1) % pe->n_hist;
+    }
     /* Smoothed positions emitted now belong to older updates: publish them first so each
      * kind's stream stays in time order. */
     for (uint32_t i = 0; i < out.n_smoothed; i++)

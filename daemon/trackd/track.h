@@ -20,8 +20,6 @@
 #include "trk/compile.h"
 #include "trk/tracker.h"
 
-#define TRKD_HIST (TRK_TRACKER_MAX_LAG + 2)
-
 struct trkd_site_plan;
 struct trkd_relearn;
 struct trkd_tagcal;
