@@ -17,7 +17,8 @@
  * Prints: CPU seconds per simulated second in steady state (= the share of one core needed to
  * run in real time), updates/s, microseconds per update end to end, the frame generation's own
  * share (measured alone and subtracted), resident memory per entity (RSS growth over the run
- * / N) and the structure sizes behind it. Numbers only, no pass/fail. */
+ * / N) and the structure sizes behind it, the bound --check-config computes for the same
+ * settings, and the shared window pool's size and peak use. Numbers only, no pass/fail. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -28,6 +29,7 @@
 #include <unistd.h>
 
 #include "app.h"
+#include "budget.h"
 #include "log.h"
 #include "trk/site.h"
 
@@ -257,9 +259,17 @@ int main(int argc, char **argv)
         fprintf(stderr, "  %.0f updates/s of CPU, %.1f us per update end to end (aggregation + tracker + JSON); "
                 "steady updates: %" PRIu64 "\n", per_s > 0 ? (double)upd / steady : 0.0,
                 upd ? 1e6 * steady / (double)upd : 0.0, upd);
+        trkd_budget_t b;
+        const trkd_aggpool_t *pool = &app.reg.pool;
+        trkd_budget_compute(&cfg, app.track.entity_size, app.track.body_size, &b);
         fprintf(stderr, "  memory: RSS +%.1f MiB = %.1f KiB per entity (registry entity %zu B, tracker %zu B, "
                 "site and scratch shared)\n", (rss1 - rss0) / 1024.0, (double)(rss1 - rss0) / n,
                 sizeof(trkd_entity_t), app.track.tracker_size);
+        fprintf(stderr, "  bound (--check-config): registry %.1f MiB + trackers %.1f MiB = %.1f KiB per entity; "
+                "window pool %u sums (%.1f MiB), at most %u in use, %" PRIu64 " refused\n",
+                b.registry / 1048576.0, b.trackers / 1048576.0, (double)(b.registry + b.trackers) / 1024.0 / n,
+                pool->n_blocks * TRKD_AGG_BLOCK, trkd_aggpool_mem(pool->n_blocks, pool->pkt != NULL) / 1048576.0,
+                (pool->n_blocks - pool->min_free) * TRKD_AGG_BLOCK, pool->n_full);
         if (!quiet)
             fprintf(stderr, "  registry: %" PRIu64 " frames used, %" PRIu64 " late, %" PRIu64 " duplicate, "
                     "%" PRIu64 " unknown_full, %" PRIu64 " windows\n", app.reg.stats.used, app.reg.stats.late,

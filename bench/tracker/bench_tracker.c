@@ -150,7 +150,7 @@ static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, s
 
     trk_tracker_cfg_default(&cfg);
     cfg.max_paths = mp;
-    if (!best || !sorted || trk_tracker_mem_size(&cfg, &r->bytes) != TRK_OK ||
+    if (!best || !sorted || trk_tracker_mem_size_site(&cfg, site, &r->bytes) != TRK_OK ||
         trk_scratch_size(site, &r->scratch) != TRK_OK) {
         return -1;
     }
@@ -305,7 +305,7 @@ int main(int argc, char **argv)
                 "# reach_avg: mean cells reachable per step; updates: updates timed (after the start update);\n"
                 "# us_mean/us_median/us_max: microseconds per update after the start (each update: fastest of %d replays);\n"
                 "# us_start: the robust start update;\n"
-                "# tracker_bytes: trk_tracker_mem_size; scratch_bytes: trk_scratch_size;\n"
+                "# tracker_bytes: trk_tracker_mem_size_site; scratch_bytes: trk_scratch_size;\n"
                 "# err_rt_m/err_smoothed_m/err_basic_m: mean distance to the true position of RT, smoothed, basic fingerprinting.\n",
                 n_sites > 0 ? "compiled site files (examples/office via track-site)" :
                               "a synthetic office 90x17 m (57 APs, free space + 3 dB/wall)",

@@ -346,7 +346,7 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         /* In --check-config (the unit's ExecStartPre) and at every start: settings whose
          * memory could exceed the ceiling are refused, not discovered by the OOM killer. */
         trkd_budget_t b;
-        trkd_budget_compute(cfg, a->track.tracker_size, &b);
+        trkd_budget_compute(cfg, a->track.entity_size, a->track.body_size, &b);
         if (trkd_budget_check(cfg, &b, err, sizeof err) != 0) {
             trkd_log(TRKD_LOG_ERROR, "%s", err);
             return TRK_E_CONFIG;

@@ -9,10 +9,16 @@
 #include "registry.h"
 #include "sink.h"
 #include "sock.h"
+#include "trk/body.h"
 #include "trk/meas.h"
 
 /* A learner entry is a trk_meas_t plus its bookkeeping; the snapshot copies each once. */
 #define LEARN_ENTRY_OVERHEAD 64
+
+static size_t slots_of(const trkd_config_t *c)
+{
+    return c->n_entities + (c->track_unknown ? c->max_unknown : 0);
+}
 
 uint64_t trkd_budget_pool_sums(const trkd_config_t *c)
 {
@@ -24,19 +30,26 @@ uint64_t trkd_budget_pool_sums(const trkd_config_t *c)
                                    (int64_t)llround(c->window_s * 1e6), (int64_t)llround(c->grace_s * 1e6));
 }
 
-void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, trkd_budget_t *b)
+void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, size_t body_size, trkd_budget_t *b)
 {
     unsigned n_tags = 0;
-    size_t slots = c->n_entities + (c->track_unknown ? c->max_unknown : 0);
+    size_t n_body = c->body_model != TRK_BODY_MODEL_NONE ? slots_of(c) : 0;
+    size_t slots = slots_of(c);
     size_t clients = c->sock_max_clients ? c->sock_max_clients : TRKD_SOCK_DEFAULT_CLIENTS;
     size_t cbuf = c->sock_client_buf ? c->sock_client_buf : TRKD_SOCK_DEFAULT_BUF;
     size_t file_out = TRKD_SINK_DEFAULT_BUF + sizeof(trkd_recfile_t);
 
-    for (unsigned i = 0; i < c->n_entities; i++)
+    for (unsigned i = 0; i < c->n_entities; i++) {
+        int body = 0;
         n_tags += c->entities[i].n_tags;
+        for (unsigned t = 0; t < c->entities[i].n_tags; t++)
+            body |= c->entities[i].tags[t].body[0] != '\0';
+        if (c->body_model == TRK_BODY_MODEL_NONE)
+            n_body += (size_t)body;
+    }
     b->registry = trkd_registry_mem(c->n_entities, n_tags, c->track_unknown, c->max_unknown,
                                     trkd_budget_pool_sums(c), c->combine == TRKD_COMBINE_MAX_PER_PACKET);
-    b->trackers = c->site[0] ? slots * tracker_size : 0;
+    b->trackers = c->site[0] ? slots * tracker_size + n_body * body_size : 0;
     b->learner = c->learn.enable ? 2 * (size_t)c->learn.max_meas * (sizeof(trk_meas_t) + LEARN_ENTRY_OVERHEAD) : 0;
     b->mqtt = c->mqtt_host[0] ? trkd_mqtt_queue_mem(c->mqtt_queue_max ? c->mqtt_queue_max : 256) : 0;
     b->socket = c->sock_path[0] || c->sock_tcp_port > 0 ? clients * cbuf : 0;

@@ -19,7 +19,7 @@
 
 typedef struct trkd_budget {
     size_t registry;   /**< entity table, hash, window states, the shared window pool */
-    size_t trackers;   /**< one tracker per entity and unknown-tag slot (with a site) */
+    size_t trackers;   /**< one tracker (and its state) per entity and unknown-tag slot (with a site) */
     size_t learner;    /**< collected measurements and the re-learning snapshot */
     size_t mqtt;       /**< the message queue */
     size_t socket;     /**< client output buffers */
@@ -34,10 +34,13 @@ uint64_t trkd_budget_pool_sums(const trkd_config_t *c);
 /**
  * @brief The bound for a configuration.
  * @param c the checked configuration.
- * @param tracker_size bytes of one tracker (trk_tracker_mem_size_site()); 0 without a site.
+ * @param tracker_size bytes of one entity's tracking state (trkd_track_t::entity_size: the tracker
+ *        of trk_tracker_mem_size_site() and its history); 0 without a site.
+ * @param body_size bytes more for an entity with body compensation (a tag with `body`, or a
+ *        body model, which applies to every entity: trkd_track_t::body_size).
  * @param b receives the parts and the total.
  */
-void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, trkd_budget_t *b);
+void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, size_t body_size, trkd_budget_t *b);
 
 /**
  * @brief Check the bound against c->memory_max_mb.

@@ -40,6 +40,19 @@ typedef struct prv_ent {
     max_align_t buf[];        /* the tracker, the history, the body state */
 } prv_ent_t;
 
+/* Bytes of an entity's state (with body state if body), and with pe its pointers into base. */
+static size_t prv_ent_layout(const trkd_track_t *tr, int body, prv_ent_t *pe, char *base)
+{
+    size_t n_hist = tr->cfg.lag + 2u, hist_off = prv_align(sizeof(prv_ent_t) + tr->tracker_size);
+    size_t body_off = prv_align(hist_off + n_hist * sizeof(prv_hist_t));
+    if (pe) {
+        pe->hist = (prv_hist_t *)(void *)(base + hist_off);
+        pe->n_hist = (unsigned)n_hist;
+        pe->body = body ? (trk_body_t *)(void *)(base + body_off) : NULL;
+    }
+    return body_off + (body ? sizeof(trk_body_t) : 0);
+}
+
 static trk_status_t prv_read_file(const char *path, void **buf, size_t *len, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
@@ -134,7 +147,7 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
         }
     }
     tr->site = &tr->store.site;
-    st = trk_tracker_mem_size(cfg, &tr->tracker_size);
+    st = trk_tracker_mem_size_site(cfg, tr->site, &tr->tracker_size);
     if (st == TRK_OK)
         st = trk_scratch_size(tr->site, &ss);
     if (st != TRK_OK) {
@@ -150,9 +163,11 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
         trkd_track_free(tr);
         return TRK_E_NOMEM;
     }
-    trkd_log(TRKD_LOG_INFO, "site %s: %u cells, %u APs, %u rooms; tracker %zu bytes per entity",
-             site_path, (unsigned)tr->site->n_cells, (unsigned)tr->site->n_aps,
-             (unsigned)tr->site->n_rooms, tr->tracker_size);
+    tr->entity_size = prv_ent_layout(tr, 0, NULL, NULL);
+    tr->body_size = prv_ent_layout(tr, 1, NULL, NULL) - tr->entity_size;
+    trkd_log(TRKD_LOG_INFO, "site %s: %u cells, %u APs, %u rooms; tracker %zu bytes per entity (%zu with its "
+             "state)", site_path, (unsigned)tr->site->n_cells, (unsigned)tr->site->n_aps,
+             (unsigned)tr->site->n_rooms, tr->tracker_size, tr->entity_size + tr->body_size);
     return TRK_OK;
 }
 
@@ -513,14 +528,10 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         return;
     if (!pe) {
         trk_tracker_cfg_t cfg = tr->cfg;
-        size_t n_hist = tr->cfg.lag + 2u, hist_off = prv_align(sizeof *pe + tr->tracker_size);
-        size_t body_off = prv_align(hist_off + n_hist * sizeof(prv_hist_t));
         int body = prv_body_needed(tr, e);
-        pe = calloc(1, body_off + (body ? sizeof(trk_body_t) : 0));
+        pe = calloc(1, prv_ent_layout(tr, body, NULL, NULL));
         if (pe) {
-            pe->hist = (prv_hist_t *)(void *)((char *)pe + hist_off);
-            pe->n_hist = (unsigned)n_hist;
-            pe->body = body ? (trk_body_t *)(void *)((char *)pe + body_off) : NULL;
+            prv_ent_layout(tr, body, pe, (char *)pe);
             prv_body_setup(tr, e, pe, &cfg);
         }
         if (!pe || trk_tracker_init(pe->buf, tr->tracker_size, &cfg, tr->site, &pe->t) != TRK_OK) {

@@ -32,7 +32,9 @@ typedef struct trkd_track {
     void *scratch_buf;
     trk_scratch_t *scratch;
     trk_tracker_cfg_t cfg;
-    size_t tracker_size;
+    size_t tracker_size;      /**< trk_tracker_mem_size_site() */
+    size_t entity_size;       /**< an entity's tracking state: tracker and history */
+    size_t body_size;         /**< and this more for an entity with body compensation state */
     trk_position_t *sm;       /**< [sm_cap] smoothed output buffer */
     uint32_t sm_cap;
     trkd_emit_t *emit;

@@ -387,7 +387,7 @@ static void test_memory_equals_size_query(void **state)
     rng_t r = {5};
     (void)state;
     cfg_classic(&cfg);
-    assert_int_equal(trk_tracker_mem_size(&cfg, &sz), TRK_OK);
+    assert_int_equal(trk_tracker_mem_size_site(&cfg, &g->site.site, &sz), TRK_OK);
     assert_true(sz <= 16384);   /* design target: <= 16 KiB per tracker at the defaults */
     buf = malloc(sz + 256);
     memset(buf, 0xA5, sz + 256);

@@ -180,7 +180,19 @@ trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg);
 trk_status_t trk_tracker_mem_size(const trk_tracker_cfg_t *cfg, size_t *size);
 
 /**
- * @brief Creates a tracker in @p buf. The tracker uses exactly trk_tracker_mem_size() bytes.
+ * @brief Bytes a tracker with settings @p cfg needs on @p site: on a site of at most 65 535
+ *        cells the tracker keeps its cells in 16 bits (2 bytes less per path and ring slot,
+ *        6048 instead of 8048 bytes at MP 100, L 9), else the same as trk_tracker_mem_size().
+ * @param cfg   settings (checked with trk_tracker_cfg_check())
+ * @param site  the site the tracker will run on
+ * @param size  receives the size
+ * @return TRK_OK; TRK_E_ARG if @p site or @p size is NULL or @p cfg is invalid; TRK_E_RANGE.
+ */
+trk_status_t trk_tracker_mem_size_site(const trk_tracker_cfg_t *cfg, const trk_site_t *site, size_t *size);
+
+/**
+ * @brief Creates a tracker in @p buf. The tracker uses exactly trk_tracker_mem_size_site()
+ *        bytes (<= trk_tracker_mem_size(), which is enough on any site).
  * @param buf   caller memory, aligned to TRK_ALIGN, kept alive and untouched while in use
  * @param len   bytes at @p buf
  * @param cfg   settings (copied)

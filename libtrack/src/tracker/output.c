@@ -54,21 +54,23 @@ static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uin
     p->floor = c->floor;
 }
 
-/* Turns p (a cell position on the best path) into the weighted mean of cells[0..n) with
- * weights w. The mean of several modes can fall on a wall or outside the plan: it is then
+/* Turns p (a cell position on the best path) into the weighted mean of the end cells of
+ * slot's n paths with weights w. The mean of several modes can fall on a wall or outside the plan: it is then
  * placed on the nearest walkable cell's centre (same floor as the best path), so a published
  * position is always somewhere a person can be. */
-static void prv_soften(const trk_tracker_t *t, const uint32_t *cells, const float *w, uint32_t n,
+static void prv_soften(const trk_tracker_t *t, uint32_t slot, const float *w, uint32_t n,
                        trk_position_t *p)
 {
     const trk_site_t *site = t->site;
+    size_t base = (size_t)slot * t->cfg.max_paths;
     double sx = 0.0, sy = 0.0, sw = 0.0;
     uint32_t i, c;
     int inside = 0;
     for (i = 0; i < n; i++) {
         if (w[i] > 0.0f) {
-            sx += (double)w[i] * site->cells[cells[i]].x;
-            sy += (double)w[i] * site->cells[cells[i]].y;
+            const trk_cell_t *cl = &site->cells[trk_prv_ring_cell(t, base + i)];
+            sx += (double)w[i] * cl->x;
+            sy += (double)w[i] * cl->y;
             sw += (double)w[i];
         }
     }
@@ -109,7 +111,7 @@ static void prv_weights_back(trk_tracker_t *t, uint32_t slot)
         t->wb[i] = 0.0f;
     }
     for (i = 0; i < t->slot_n[slot]; i++) {
-        t->wb[t->parent[slot * mp + i]] += t->wa[i];
+        t->wb[trk_prv_parent(t, slot * mp + i)] += t->wa[i];
     }
     tmp = t->wa;
     t->wa = t->wb;
@@ -130,15 +132,15 @@ uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos)
     }
     for (d = 0; d < n; d++) {
         trk_position_t *p = &pos[n - 1u - d];
-        prv_position(t, t->cells[slot * mp + idx], t->slot_t[slot], TRK_KIND_SMOOTHED, p);
+        prv_position(t, trk_prv_ring_cell(t, slot * mp + idx), t->slot_t[slot], TRK_KIND_SMOOTHED, p);
         if (t->cfg.soft_smoothed) {
-            prv_soften(t, &t->cells[slot * mp], t->wa, t->slot_n[slot], p);
+            prv_soften(t, slot, t->wa, t->slot_n[slot], p);
         }
         if (d + 1u < n) {
             if (t->cfg.soft_smoothed) {
                 prv_weights_back(t, slot);
             }
-            idx = t->parent[slot * mp + idx];
+            idx = trk_prv_parent(t, slot * mp + idx);
             slot = prv_prev_slot(t, slot);
         }
     }
@@ -154,13 +156,13 @@ void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out)
     size_t mp = t->cfg.max_paths;
     uint32_t head = t->head;
     int weights = t->cfg.soft_rt || t->cfg.soft_smoothed;
-    prv_position(t, t->cells[head * mp + t->best], t->slot_t[head], TRK_KIND_RT, &out->best);
+    prv_position(t, trk_prv_ring_cell(t, head * mp + t->best), t->slot_t[head], TRK_KIND_RT, &out->best);
     out->rt = out->best;
     if (weights) {
         prv_head_weights(t);
     }
     if (t->cfg.soft_rt) {
-        prv_soften(t, &t->cells[head * mp], t->wa, t->slot_n[head], &out->rt);
+        prv_soften(t, head, t->wa, t->slot_n[head], &out->rt);
     }
     out->rt.heading = prv_heading_push(&t->h_rt, out->rt.x, out->rt.y);
     out->best.heading = out->rt.heading;
@@ -173,12 +175,12 @@ void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out)
             if (t->cfg.soft_smoothed) {
                 prv_weights_back(t, slot);
             }
-            idx = t->parent[slot * mp + idx];
+            idx = trk_prv_parent(t, slot * mp + idx);
             slot = prv_prev_slot(t, slot);
         }
-        prv_position(t, t->cells[slot * mp + idx], t->slot_t[slot], TRK_KIND_SMOOTHED, p);
+        prv_position(t, trk_prv_ring_cell(t, slot * mp + idx), t->slot_t[slot], TRK_KIND_SMOOTHED, p);
         if (t->cfg.soft_smoothed) {
-            prv_soften(t, &t->cells[slot * mp], t->wa, t->slot_n[slot], p);
+            prv_soften(t, slot, t->wa, t->slot_n[slot], p);
         }
         p->heading = prv_heading_push(&t->h_sm, p->x, p->y);
         t->n_pending--;

@@ -68,10 +68,12 @@ static size_t prv_round(size_t v)
     return (v + (TRK_ALIGN - 1u)) & ~(size_t)(TRK_ALIGN - 1u);
 }
 
-/* One layout for the size query and init, so "memory used == size query" by construction. */
-static size_t prv_layout(const trk_tracker_cfg_t *cfg, trk_tracker_t *t, unsigned char *base)
+/* One layout for the size query and init, so "memory used == size query" by construction.
+ * c16: cells in 16 bits (sites of at most TRK_PRV_CELL16_MAX cells). */
+static size_t prv_layout(const trk_tracker_cfg_t *cfg, int c16, trk_tracker_t *t, unsigned char *base)
 {
     size_t slots = (size_t)cfg->lag + 1u, mp = cfg->max_paths;
+    size_t cb = c16 ? sizeof(uint16_t) : sizeof(uint32_t);
     size_t off = prv_round(sizeof(trk_tracker_t));
     if (t != NULL) t->slot_t = (double *)(void *)(base + off);
     off = prv_round(off + slots * sizeof(double));
@@ -81,14 +83,24 @@ static size_t prv_layout(const trk_tracker_cfg_t *cfg, trk_tracker_t *t, unsigne
     off = prv_round(off + mp * sizeof(float));
     if (t != NULL) t->wb = (float *)(void *)(base + off);
     off = prv_round(off + mp * sizeof(float));
-    if (t != NULL) t->prev_cell = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + mp * sizeof(uint32_t));
+    if (t != NULL) {
+        t->prev32 = c16 ? NULL : (uint32_t *)(void *)(base + off);
+        t->prev16 = c16 ? (uint16_t *)(void *)(base + off) : NULL;
+    }
+    off = prv_round(off + mp * cb);
     if (t != NULL) t->slot_n = (uint32_t *)(void *)(base + off);
     off = prv_round(off + slots * sizeof(uint32_t));
-    if (t != NULL) t->cells = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + slots * mp * sizeof(uint32_t));
-    if (t != NULL) t->parent = (uint16_t *)(void *)(base + off);
-    off = prv_round(off + slots * mp * sizeof(uint16_t));
+    if (t != NULL) {
+        t->cells32 = c16 ? NULL : (uint32_t *)(void *)(base + off);
+        t->cells16 = c16 ? (uint16_t *)(void *)(base + off) : NULL;
+        t->cell16 = c16 ? 1u : 0u;
+    }
+    off = prv_round(off + slots * mp * cb);
+    if (t != NULL) {
+        t->parent8 = mp <= TRK_PRV_PARENT8_MAX_PATHS ? (uint8_t *)(void *)(base + off) : NULL;
+        t->parent16 = mp <= TRK_PRV_PARENT8_MAX_PATHS ? NULL : (uint16_t *)(void *)(base + off);
+    }
+    off = prv_round(off + slots * mp * (mp <= TRK_PRV_PARENT8_MAX_PATHS ? sizeof(uint8_t) : sizeof(uint16_t)));
     return off;
 }
 
@@ -102,7 +114,21 @@ trk_status_t trk_tracker_mem_size(const trk_tracker_cfg_t *cfg, size_t *size)
     if (st != TRK_OK) {
         return st;
     }
-    *size = prv_layout(cfg, NULL, NULL);
+    *size = prv_layout(cfg, 0, NULL, NULL);
+    return TRK_OK;
+}
+
+trk_status_t trk_tracker_mem_size_site(const trk_tracker_cfg_t *cfg, const trk_site_t *site, size_t *size)
+{
+    trk_status_t st;
+    if (size == NULL || site == NULL) {
+        return TRK_E_ARG;
+    }
+    st = trk_tracker_cfg_check(cfg);
+    if (st != TRK_OK) {
+        return st;
+    }
+    *size = prv_layout(cfg, site->n_cells <= TRK_PRV_CELL16_MAX, NULL, NULL);
     return TRK_OK;
 }
 
@@ -127,6 +153,7 @@ trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cf
 {
     trk_tracker_t *t;
     trk_status_t st;
+    int c16;
     if (buf == NULL || site == NULL || out == NULL || ((uintptr_t)buf % TRK_ALIGN) != 0 ||
         site->n_cells == 0) {
         return TRK_E_ARG;
@@ -135,13 +162,14 @@ trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cf
     if (st != TRK_OK) {
         return st;
     }
-    if (len < prv_layout(cfg, NULL, NULL)) {
+    c16 = site->n_cells <= TRK_PRV_CELL16_MAX;
+    if (len < prv_layout(cfg, c16, NULL, NULL)) {
         return TRK_E_NOMEM;
     }
     t = (trk_tracker_t *)buf;
     /* All of it, not just the header: no page faults and no stale bytes in later updates. */
-    memset(buf, 0, prv_layout(cfg, NULL, NULL));
-    prv_layout(cfg, t, (unsigned char *)buf);
+    memset(buf, 0, prv_layout(cfg, c16, NULL, NULL));
+    prv_layout(cfg, c16, t, (unsigned char *)buf);
     t->cfg = *cfg;
     t->site = site;
     t->n_slots = cfg->lag + 1u;
@@ -198,10 +226,24 @@ static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, const uint
     slot = first ? 0u : (t->head + 1u == t->n_slots ? 0u : t->head + 1u);
     base = slot * mp;
     for (i = 0; i < n; i++) {
-        t->cells[base + i] = kept[i].cell;
-        t->parent[base + i] = first ? (uint16_t)PRV_NO_PARENT : (uint16_t)kept[i].origin;
-        t->prev_cell[i] = prev[i];
+        uint32_t par = first ? PRV_NO_PARENT : kept[i].origin;
+        if (t->parent8 != NULL) {
+            t->parent8[base + i] = (uint8_t)par;
+        } else {
+            t->parent16[base + i] = (uint16_t)par;
+        }
         t->cost[i] = kept[i].cost - min_c;
+    }
+    if (t->cell16) {
+        for (i = 0; i < n; i++) {
+            t->cells16[base + i] = (uint16_t)kept[i].cell;
+            t->prev16[i] = (uint16_t)prev[i];
+        }
+    } else {
+        for (i = 0; i < n; i++) {
+            t->cells32[base + i] = kept[i].cell;
+            t->prev32[i] = prev[i];
+        }
     }
     t->slot_n[slot] = n;
     t->slot_t[slot] = time;
@@ -275,7 +317,7 @@ static void prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
     float w = (t->last_k > 0 && sk > 0.0f) ? 1.0f / (2.0f * sk * sk) : 0.0f;
     float f = t->last_k > 0 ? t->cfg.motion_persistence * (float)k / (float)t->last_k : 0.0f;
     for (i = 0; i < n; i++) {
-        const trk_cell_t *c1 = &cells[t->cells[base + i]], *c0 = &cells[t->prev_cell[i]];
+        const trk_cell_t *c1 = &cells[trk_prv_ring_cell(t, base + i)], *c0 = &cells[trk_prv_prev_cell(t, i)];
         s->pred[i].x = c1->x + f * (c1->x - c0->x);
         s->pred[i].y = c1->y + f * (c1->y - c0->y);
         s->pred[i].w = w;
@@ -385,7 +427,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     out->n_clipped = 0;
     out->n_paths = t->started ? t->slot_n[t->head] : 0u;
     np = trk_prv_readings(&t->cfg, site, m,
-                          t->started ? t->cells[(size_t)t->head * t->cfg.max_paths + t->best]
+                          t->started ? trk_prv_ring_cell(t, (size_t)t->head * t->cfg.max_paths + t->best)
                                      : TRK_CELL_NONE,
                           pairs, &unknown, &implausible);
     out->n_pairs = np;
@@ -418,7 +460,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     nin = t->slot_n[t->head];
     for (i = 0; i < nin; i++) {
         in[i].cost = t->cost[i];
-        in[i].cell = t->cells[base + i];
+        in[i].cell = trk_prv_ring_cell(t, base + i);
         in[i].origin = i;
     }
     prv_predict(t, s, k);
@@ -454,7 +496,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
             /* without a hook the kernel directly: no call and copy per candidate */
             float sse = t->cfg.comp_fn == NULL
                             ? trk_prv_sse_clip_c(site, r, pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c)
-                            : trk_prv_cost_sse(&t->cfg, site, r, t->cells[base + o], pairs, np,
+                            : trk_prv_cost_sse(&t->cfg, site, r, trk_prv_ring_cell(t, base + o), pairs, np,
                                                kc.missing_c, kc.floor_c, kc.clip2_c);
             float mse = sse * kc.to_mse;
             if (t->cfg.gate_mse_db2 > 0.0f && mse > t->cfg.gate_mse_db2) {
@@ -478,7 +520,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     keep = nc < t->cfg.max_paths ? nc : t->cfg.max_paths;
     trk_prv_select(ob, nc, keep);
     for (i = 0; i < keep; i++) {
-        s->prev[i] = t->cells[base + ob[i].origin];
+        s->prev[i] = trk_prv_ring_cell(t, base + ob[i].origin);
     }
     prv_commit(t, ob, s->prev, keep, m->t, 0);
     t->last_k = k;
@@ -486,7 +528,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
 done:
     if (t->cfg.rss_clip_sigma > 0.0f || t->cfg.rss_sigma_auto) {
         float sse = 0.0f;
-        uint32_t n = trk_prv_cost_clipped(&t->cfg, site, out->best.cell, t->prev_cell[t->best], pairs,
+        uint32_t n = trk_prv_cost_clipped(&t->cfg, site, out->best.cell, trk_prv_prev_cell(t, t->best), pairs,
                                           np, kc.missing_c, kc.floor_c, kc.clip2_c,
                                           t->cfg.rss_sigma_auto ? &sse : NULL);
         out->n_clipped = t->cfg.rss_clip_sigma > 0.0f ? n : 0u;

@@ -71,10 +71,16 @@ struct trk_tracker {
     float *cost;          /* [MP] costs of the newest slot's paths (relative) */
     float *wa;            /* [MP] soft-output weights, per path of one slot */
     float *wb;            /* [MP] the same for the slot before */
-    uint32_t *prev_cell;  /* [MP] cell of each newest path's parent (its end one update back) */
+    /* Cells are kept in 16 bits on sites of at most TRK_PRV_CELL16_MAX cells (cell16 = 1, the
+     * *16 arrays are used), else in 32 (the *32 arrays): trk_prv_ring_cell() and friends. */
+    uint32_t *prev32;     /* [MP] cell of each newest path's parent (its end one update back) */
+    uint16_t *prev16;
     uint32_t *slot_n;     /* [n_slots] paths in each slot */
-    uint32_t *cells;      /* [n_slots * MP] end cell of every kept path */
-    uint16_t *parent;     /* [n_slots * MP] index of its path in the previous slot */
+    uint32_t *cells32;    /* [n_slots * MP] end cell of every kept path */
+    uint16_t *cells16;
+    uint32_t cell16;
+    uint16_t *parent16;   /* [n_slots * MP] index of its path in the previous slot; in 8 bits */
+    uint8_t *parent8;     /* (parent8, parent16 NULL) when MP <= TRK_PRV_PARENT8_MAX_PATHS */
     uint32_t n_slots;     /* lag + 1 */
     uint32_t head;        /* newest slot */
     uint32_t best;        /* cheapest path of the newest slot */
@@ -87,6 +93,30 @@ struct trk_tracker {
     trk_prv_heading_t h_rt;
     trk_prv_heading_t h_sm;
 };
+
+/* Largest cell count whose cells the ring stores in 16 bits. */
+#define TRK_PRV_CELL16_MAX 65535u
+
+/* Largest max_paths whose parent indices the ring stores in 8 bits. */
+#define TRK_PRV_PARENT8_MAX_PATHS 255u
+
+/* Index in the previous slot of ring entry i's parent path. */
+static inline uint32_t trk_prv_parent(const trk_tracker_t *t, size_t i)
+{
+    return t->parent8 != NULL ? (uint32_t)t->parent8[i] : (uint32_t)t->parent16[i];
+}
+
+/* End cell of ring entry i (slot * MP + path). */
+static inline uint32_t trk_prv_ring_cell(const trk_tracker_t *t, size_t i)
+{
+    return t->cell16 ? (uint32_t)t->cells16[i] : t->cells32[i];
+}
+
+/* Cell of newest path i's parent. */
+static inline uint32_t trk_prv_prev_cell(const trk_tracker_t *t, size_t i)
+{
+    return t->cell16 ? (uint32_t)t->prev16[i] : t->prev32[i];
+}
 
 /* Validates counts and RSS values of a measurement. TRK_E_ARG on error. */
 trk_status_t trk_prv_meas_check(const trk_meas_t *m);
