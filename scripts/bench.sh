@@ -88,7 +88,7 @@ if [ -x "$bb" ] && command -v valgrind >/dev/null 2>&1; then
   none=$(callgrind_ir trk_tracker_update "$bb" --cost-only 0 || true)
   if [ -n "$none" ]; then
     echo "callgrind, 3 tags x 57 APs, 176 updates: none $((none / 176)) instructions/update"
-    for m in "1 o/u" "2 table" "3 table + geometry"; do
+    for m in "1 o/u" "2 table" "3 table + geometry" "4 table + fine grid"; do
       ir=$(callgrind_ir trk_tracker_update "$bb" --cost-only "${m%% *}" || true)
       [ -n "$ir" ] && echo "  ${m#* }: $((ir / 176)) instructions/update = $(awk -v a="$ir" -v b="$none" 'BEGIN { printf "%.1f", a / b }') x the no-hook cost"
     done

@@ -2,9 +2,9 @@
  * and 3 tags (all combinations of chest, back, right wrist, pooled), basic fingerprinting vs
  * the tracker, and the tracker without and with body compensation. Prints numbers only.
  * Usage: bench_body [seeds (default 5)] [noise_db (default 4)]
- *        bench_body --cost-only [0|1|2|3]   (only the cost per update: all models, or one of
- *                                            none / o/u / table / table with trk_body_geom_t,
- *                                            e.g. under callgrind) */
+ *        bench_body --cost-only [0|1|2|3|4] (only the cost per update: all models, or one of
+ *                                            none / o/u / table / table with trk_body_geom_t /
+ *                                            table with trk_body_fine_t, e.g. under callgrind) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,10 +16,10 @@
 #define MAX_SEEDS 50
 #define POOL (SIM_MAX_STEPS * MAX_SEEDS * 3)
 
-enum { S_BASIC, S_RT, S_NONE, S_OFFSET, S_OU, S_TABLE, S_TABLE_EXACT, S_COUNT };
+enum { S_BASIC, S_RT, S_NONE, S_OFFSET, S_OU, S_TABLE, S_TABLE_FINE, S_TABLE_EXACT, S_COUNT };
 static const char *const k_names[S_COUNT] = {
     "basic", "tracker RT, no comp", "tracker, no comp", "offset only", "offset + o/u (eq. 3.8)",
-    "offset + table (eq. 3.9)", "offset + table, exact heading"};
+    "offset + table (eq. 3.9)", "offset + table, fine grids", "offset + table, exact heading"};
 
 typedef struct { double mu, sd, p50, p95; uint32_t n; } stats_t;
 
@@ -74,7 +74,8 @@ static void rowimp(const stats_t *a, const stats_t *b)
  * 57 APs, MP 100), walking the corridor and back, with model NONE (no hook), o/u and table. */
 static void bench_cost(int only_model)
 {
-    static const char *const names[4] = {"none (no hook)", "o/u", "table", "table + geometry"};
+    static const char *const names[5] = {"none (no hook)", "o/u", "table", "table + geometry",
+                                         "table + fine grid"};
     static trk_body_table_t tab;
     static trk_meas_t ms[176];
     trk_position_t sm[TRK_TRACKER_DEFAULT_LAG + 1u];
@@ -99,9 +100,10 @@ static void bench_cost(int only_model)
     printf("\nCost: 3 tags hearing 57 APs (default readings), 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
            (unsigned)n);
     const trk_body_geom_t *geom = NULL;
-    void *geom_buf = NULL;
-    size_t geom_sz = 0;
-    for (model = 0; model < 4; model++) {
+    const trk_body_fine_t *fine = NULL;
+    void *geom_buf = NULL, *fine_buf = NULL;
+    size_t geom_sz = 0, fine_sz = 0;
+    for (model = 0; model < 5; model++) {
         trk_tracker_cfg_t cfg;
         if (only_model >= 0 && (uint32_t)only_model != model) continue;
         trk_body_t body;
@@ -119,7 +121,7 @@ static void bench_cost(int only_model)
             (void)trk_body_add_tag(&body, 101 + b, mounts[b], &idx);
             body.tags[idx].table = &tab;
         }
-        if (model == 3) {
+        if (model >= 3) {
             /* the mounts' two heights (chest = back, wrist), shared by all entities of a site */
             float h[2];
             h[0] = body.tags[0].height_m;
@@ -131,6 +133,18 @@ static void bench_cost(int only_model)
                 }
             }
             body.geom = geom;
+        }
+        if (model == 4 && geom != NULL) {
+            /* the one table of the three tags, resampled once for the site */
+            const trk_body_table_t *tabs[1];
+            tabs[0] = &tab;
+            if (fine_buf == NULL && trk_body_fine_size(geom, 1, &fine_sz) == TRK_OK) {
+                fine_buf = malloc(fine_sz);
+                if (fine_buf == NULL || trk_body_fine_init(fine_buf, fine_sz, geom, tabs, 1, &fine) != TRK_OK) {
+                    fine = NULL;
+                }
+            }
+            body.fine = fine;
         }
         trk_tracker_cfg_default(&cfg);
         (void)trk_body_install(&body, &cfg);
@@ -161,11 +175,13 @@ static void bench_cost(int only_model)
         us = (double)(clock() - c0) / CLOCKS_PER_SEC * 1e6 / n;
         printf("  %-16s %8.0f us/update", names[model], us);
         if (model == 3) printf("  (geometry: %.2f MB, shared by every entity on the site)", (double)geom_sz / 1e6);
+        if (model == 4) printf("  (and the grids: %.2f MB, shared)", (double)fine_sz / 1e6);
         printf("\n");
         free(tb);
         free(sb);
     }
     free(geom_buf);
+    free(fine_buf);
     synth_free(&office);
 }
 
@@ -202,6 +218,7 @@ int main(int argc, char **argv)
                     c.model = sc == S_OU ? TRK_BODY_MODEL_OU
                             : sc >= S_TABLE ? TRK_BODY_MODEL_TABLE : TRK_BODY_MODEL_NONE;
                     c.exact_heading = sc == S_TABLE_EXACT;
+                    c.fine = sc == S_TABLE_FINE;
                     if (sim_run(&site, &c, &r) != 0) {
                         fprintf(stderr, "simulation failed\n");
                         return 1;

@@ -406,95 +406,6 @@ static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe,
     trkd_emit_position(tr->emit, &out);
 }
 
-trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db)
-{
-    if (model > TRK_BODY_MODEL_TABLE || !(comp_db >= 0))
-        return TRK_E_ARG;
-    tr->body_model = model;
-    tr->body_comp_db = comp_db;
-    if (model == TRK_BODY_MODEL_TABLE && !tr->tables) {
-        tr->tables = calloc(TRK_MOUNT_COUNT, sizeof *tr->tables);
-        if (!tr->tables)
-            return TRK_E_NOMEM;
-        for (uint32_t mt = 0; mt < TRK_MOUNT_COUNT; mt++) {
-            float a_max = 8.0f;
-            trk_status_t st;
-            (void)trk_body_mount_defaults(mt, NULL, NULL, &a_max);
-            /* 10 degree azimuth steps, 30 degree elevation rows; zero mean per row so the
-             * calibration offset stays unbiased (docs/body.md). */
-            st = trk_body_table_parametric(&tr->tables[mt], a_max, 1.5f, 1.0f, 36, 7);
-            if (st == TRK_OK)
-                st = trk_body_table_normalize(&tr->tables[mt], 0.0f);
-            if (st != TRK_OK)
-                return st;
-        }
-    }
-    if (model == TRK_BODY_MODEL_TABLE && tr->site && !tr->geom_buf) {
-        /* The angles of every (cell, AP) for the mounts' heights, once for all entities: the
-         * table compensation then costs a table lookup per (cell, tag, AP), bit-identical to
-         * computing the angles each time (docs/body.md). Without memory it is computed. */
-        float h[TRK_BODY_GEOM_MAX_HEIGHTS];
-        uint32_t nh = 0;
-        size_t sz;
-        for (uint32_t mt = 0; mt < TRK_MOUNT_COUNT; mt++) {
-            float hm = 0.0f;
-            uint32_t j = 0;
-            (void)trk_body_mount_defaults(mt, NULL, &hm, NULL);
-            while (j < nh && h[j] != hm)
-                j++;
-            if (j == nh && nh < TRK_BODY_GEOM_MAX_HEIGHTS)
-                h[nh++] = hm;
-        }
-        if (nh > 0 && trk_body_geom_size(tr->site, nh, &sz) == TRK_OK) {
-            tr->geom_buf = malloc(sz);
-            if (tr->geom_buf && trk_body_geom_init(tr->geom_buf, sz, tr->site, h, nh, &tr->geom) != TRK_OK) {
-                free(tr->geom_buf);
-                tr->geom_buf = NULL;
-                tr->geom = NULL;
-            }
-        }
-    }
-    return TRK_OK;
-}
-
-/* Tags with a body position get compensation; the others are matched as measured. An
- * entity without any active term installs no hook (tracked bit for bit as without it). */
-/* Does the entity need body state: a tag with a body position, or a model that applies to
- * every entity (trk_body_active()). Without, no hook is installed either way. */
-static int prv_body_needed(const trkd_track_t *tr, const trkd_entity_t *e)
-{
-    int any = tr->body_model != TRK_BODY_MODEL_NONE;
-    for (unsigned t = 0; t < e->n_tags; t++)
-        any |= e->body[t][0] != '\0';
-    return any;
-}
-
-static void prv_body_setup(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe, trk_tracker_cfg_t *cfg)
-{
-    if (!pe->body)
-        return;
-    trk_body_init(pe->body);
-    pe->body->model = tr->body_model;
-    pe->body->comp_db = tr->body_comp_db;
-    for (unsigned t = 0; t < e->n_tags; t++) {
-        trk_body_mount_t mt;
-        uint32_t idx;
-        if (!e->body[t][0] || trk_body_mount_parse(e->body[t], &mt) != TRK_OK)
-            continue;
-        if (trk_body_add_tag(pe->body, e->keys[t].tag, mt, &idx) != TRK_OK)
-            continue;
-        pe->body->tags[idx].offset_db = e->offset_db[t];
-        if (tr->tables)
-            pe->body->tags[idx].table = &tr->tables[mt];
-    }
-    pe->body->geom = tr->geom;
-    if (trk_body_install(pe->body, cfg) != TRK_OK) {
-        trkd_log(TRKD_LOG_WARN, "%s: body compensation settings rejected; tracking without", e->name);
-        cfg->comp_fn = NULL;
-        cfg->comp_user = NULL;
-    }
-}
-
 /* A tag's configured offset reaches the tracker through its body hook when it has a body
  * position; a tag without one has no hook, so its offset is applied to the readings here,
  * before the tracker sees them (start, updates and fix alike). Slot t is entity tag t. */
@@ -528,11 +439,12 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         return;
     if (!pe) {
         trk_tracker_cfg_t cfg = tr->cfg;
-        int body = prv_body_needed(tr, e);
+        int body = trkd_track_body_needed(tr, e);
         pe = calloc(1, prv_ent_layout(tr, body, NULL, NULL));
         if (pe) {
             prv_ent_layout(tr, body, pe, (char *)pe);
-            prv_body_setup(tr, e, pe, &cfg);
+            if (pe->body)
+                trkd_track_body_setup(tr, e, pe->body, &cfg);
         }
         if (!pe || trk_tracker_init(pe->buf, tr->tracker_size, &cfg, tr->site, &pe->t) != TRK_OK) {
             free(pe);
@@ -655,11 +567,7 @@ void trkd_track_free(trkd_track_t *tr)
     free(tr->site_buf);
     free(tr->scratch_buf);
     free(tr->sm);
-    free(tr->tables);
-    tr->tables = NULL;
-    free(tr->geom_buf);
-    tr->geom_buf = NULL;
-    tr->geom = NULL;
+    trkd_track_body_free(tr);
     tr->site_buf = NULL;
     tr->scratch_buf = NULL;
     tr->sm = NULL;

@@ -43,6 +43,8 @@ typedef struct trkd_track {
     trk_body_table_t *tables; /**< [TRK_MOUNT_COUNT] parametric default tables (model table) */
     void *geom_buf;           /**< memory of geom */
     const trk_body_geom_t *geom; /**< angles of every (cell, AP) for the mounts' heights (model table), or NULL */
+    void *fine_buf;           /**< memory of fine */
+    const trk_body_fine_t *fine; /**< the mounts' tables on fine grids over geom (model table), or NULL */
     uint64_t updates, created, dropped, errors;
     uint64_t implausible;     /**< readings the trackers dropped as implausible (rss_min/rss_max) */
     uint64_t clipped;         /**< pairs whose difference at the best cell exceeded rss_clip */
@@ -81,6 +83,19 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
  * @return TRK_OK; TRK_E_ARG for a bad model or range; TRK_E_NOMEM.
  */
 trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db);
+
+/** @brief 1 if entity @p e needs body state: a tag with a body position, or a body model
+ *         (which applies to every entity, trk_body_active()). Without it no hook is installed. */
+int trkd_track_body_needed(const trkd_track_t *tr, const trkd_entity_t *e);
+
+/** @brief Fills @p body for entity @p e (its tags' mounts and offsets, the shared tables,
+ *         geometry and grids) and installs its hook into @p cfg (none if nothing is active;
+ *         settings it rejects are logged and tracked without). */
+void trkd_track_body_setup(const trkd_track_t *tr, const trkd_entity_t *e, trk_body_t *body,
+                           trk_tracker_cfg_t *cfg);
+
+/** @brief Frees the tables, geometry and grids (trkd_track_free() calls it). */
+void trkd_track_body_free(trkd_track_t *tr);
 
 /**
  * @brief Starts collecting for re-learning (docs/learning.md) after trkd_track_init(); the

@@ -4,3 +4,4 @@ trk_add_cmocka_test(test_body SOURCES test_body.c LIBS trk_static m)
 trk_add_cmocka_test(test_body_track SOURCES test_body_track.c body_sim.c
   ${CMAKE_CURRENT_SOURCE_DIR}/../tracker/synth_site.c LIBS trk_static m)
 trk_add_cmocka_test(test_body_eval SOURCES test_body_eval_ref.c ${CMAKE_CURRENT_SOURCE_DIR}/../tracker/synth_site.c LIBS trk_static m)
+trk_add_cmocka_test(test_body_fine SOURCES test_body_fine.c ${CMAKE_CURRENT_SOURCE_DIR}/../tracker/synth_site.c LIBS trk_static m)

@@ -169,6 +169,40 @@ static float dist_to(float x, float y, const float p[2])
     return sqrtf((x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]));
 }
 
+typedef struct prv_fine {
+    void *geom_buf, *fine_buf;
+} prv_fine_t;
+
+/* The geometry of the worn tags' heights and the fine grids of their tables, as trackd
+ * builds them for a site; the buffers are the caller's to free. */
+static int prv_fine(const synth_site_t *s, trk_body_t *body, prv_fine_t *f)
+{
+    const trk_body_table_t *tabs[SIM_TAGS];
+    float h[SIM_TAGS];
+    const trk_body_geom_t *g;
+    const trk_body_fine_t *fi;
+    uint32_t i, j, nh = 0;
+    size_t sz;
+    for (i = 0; i < body->n_tags; i++) {
+        tabs[i] = body->tags[i].table;
+        for (j = 0; j < nh && h[j] != body->tags[i].height_m; j++) {
+        }
+        if (j == nh) h[nh++] = body->tags[i].height_m;
+    }
+    if (body->n_tags == 0 || trk_body_geom_size(&s->site, nh, &sz) != TRK_OK || (f->geom_buf = malloc(sz)) == NULL ||
+        trk_body_geom_init(f->geom_buf, sz, &s->site, h, nh, &g) != TRK_OK ||
+        trk_body_fine_size(g, body->n_tags, &sz) != TRK_OK || (f->fine_buf = malloc(sz)) == NULL ||
+        trk_body_fine_init(f->fine_buf, sz, g, tabs, body->n_tags, &fi) != TRK_OK) {
+        free(f->geom_buf);
+        free(f->fine_buf);
+        f->geom_buf = f->fine_buf = NULL;
+        return -1;
+    }
+    body->geom = g;
+    body->fine = fi;
+    return 0;
+}
+
 int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
 {
     static trk_body_table_t tables[SIM_TAGS];
@@ -179,6 +213,7 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
     trk_tracker_t *trk;
     trk_scratch_t *scr;
     trk_body_t body;
+    prv_fine_t fine = {NULL, NULL};
     trk_meas_t m;
     size_t tsz, ssz;
     void *tbuf, *sbuf;
@@ -210,6 +245,7 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
         }
         r->offset_db[b] = body.tags[idx].offset_db;
     }
+    if (c->fine && c->model == TRK_BODY_MODEL_TABLE && prv_fine(s, &body, &fine) != 0) return -1;
     trk_tracker_cfg_default(&cfg);
     if (trk_body_install(&body, &cfg) != TRK_OK) return -1;
     if (trk_tracker_mem_size(&cfg, &tsz) != TRK_OK || trk_scratch_size(&s->site, &ssz) != TRK_OK) return -1;
@@ -263,6 +299,8 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
     r->n = n;
     free(tbuf);
     free(sbuf);
+    free(fine.geom_buf);
+    free(fine.fine_buf);
     return n > 0 ? 0 : -1;
 }
 

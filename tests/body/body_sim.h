@@ -25,6 +25,7 @@ typedef struct sim_cfg {
     int calibrate;           /* 1: per-tag offset from a simulated rotation in place */
     float comp_db;           /* body.comp_db; also the table range (0: keep the parametric A_max) */
     int exact_heading;       /* 1: give the tracker the true heading (TRK_BODY_HEADING_EXTERNAL) */
+    int fine;                /* 1 (model table): the site geometry and fine grids (trk_body_fine_init()) */
 } sim_cfg_t;
 
 typedef struct sim_result {

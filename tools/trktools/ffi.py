@@ -113,12 +113,15 @@ typedef struct trk_position {{
 }} trk_position_t;
 typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
                              uint32_t prev_cell, uint32_t tag, uint32_t ap);
+typedef struct trk_comp_pair {{ float m_c; uint16_t ap; uint16_t tag; }} trk_comp_pair_t;
+typedef void (*trk_comp_cell_fn)(void *user, const trk_site_t *site, uint32_t cell,
+                                 uint32_t prev_cell, trk_comp_pair_t *pairs, uint32_t n);
 typedef struct trk_tracker_cfg {{
     uint32_t entity; uint32_t max_paths; uint32_t lag; uint32_t n_strongest; uint32_t n_nearest; uint32_t start_levels;
     float start_spacing_m; float restart_gap_s; float gate_mse_db2; float missing_rss_dbm;
     float rss_sigma_db; uint32_t rss_sigma_auto; float rss_clip_sigma; float motion_sigma_m; float motion_persistence; float rss_min_dbm; float rss_max_dbm; float rss_span_db; float rss_floor_dbm;
     uint32_t rss_norm; uint32_t soft_rt; uint32_t soft_smoothed;
-    trk_comp_fn comp_fn; void *comp_user;
+    trk_comp_fn comp_fn; void *comp_user; trk_comp_cell_fn comp_cell_fn;
 }} trk_tracker_cfg_t;
 typedef struct trk_update_out {{
     trk_position_t rt; trk_position_t best; trk_position_t *smoothed; uint32_t smoothed_cap;
@@ -201,7 +204,8 @@ typedef struct trk_body {{
     float heading; uint32_t n_updates; uint32_t n_unknown_tags;
     uint32_t reports[{MAX_TAGS}]; uint32_t last_seen[{MAX_TAGS}]; int16_t slot_tag[{MAX_TAGS}];
     float n_cos[{MAX_TAGS}]; float n_sin[{MAX_TAGS}];
-    const void *geom;
+    const void *geom; const void *fine;
+    int16_t fine_table[{MAX_TAGS}]; uint8_t fine_h[{MAX_TAGS}]; uint16_t fine_normal[{MAX_TAGS}];
 }} trk_body_t;
 void trk_body_init(trk_body_t *b);
 const char *trk_body_mount_name(uint32_t mount);

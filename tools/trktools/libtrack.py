@@ -377,7 +377,7 @@ def _cfg(**kw):
     for k, v in kw.items():
         if v is None:
             continue
-        if not hasattr(cfg, k) or k in ("comp_fn", "comp_user"):
+        if not hasattr(cfg, k) or k in ("comp_fn", "comp_user", "comp_cell_fn"):
             raise TypeError(f"unknown tracker setting {k!r}")
         setattr(cfg, k, v)
     return cfg

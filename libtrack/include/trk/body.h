@@ -98,6 +98,10 @@ typedef struct trk_body_csv_err {
  *  read-only after init, shared by every entity on the site. Opaque. */
 typedef struct trk_body_geom trk_body_geom_t;
 
+/** Direction tables resampled on a fine grid with the site's angles quantised to it
+ *  (trk_body_fine_init()): read-only after init, shared by every entity on the site. Opaque. */
+typedef struct trk_body_fine trk_body_fine_t;
+
 /** One tag worn by the entity. Filled by trk_body_add_tag(); fields may be changed after. */
 typedef struct trk_body_tag {
     uint64_t tag_id;                 /**< wire id, all 64 bits (trk_meas_tag_t::tag_id) */
@@ -131,6 +135,12 @@ typedef struct trk_body {
     float n_sin[TRK_MAX_TAGS];        /**< ... and its sin; refreshed by prepare, observe and set_heading */
     /* ---- setting (last, so the fields above keep their offsets) ---- */
     const trk_body_geom_t *geom;      /**< optional geometry of the site (trk_body_geom_init()); NULL (default): angles computed per call */
+    const trk_body_fine_t *fine;      /**< optional fine grids of the tags' tables on that geometry (trk_body_fine_init());
+                                           NULL (default): the tables are interpolated per call */
+    /* ---- state for fine: per configured tag, refreshed by prepare, observe and set_heading ---- */
+    int16_t fine_table[TRK_MAX_TAGS]; /**< index of its table among fine's, -1: not covered */
+    uint8_t fine_h[TRK_MAX_TAGS];     /**< index of its height in geom */
+    uint16_t fine_normal[TRK_MAX_TAGS]; /**< its normal (heading + normal_deg) as a binary angle */
 } trk_body_t;
 
 /** Sets @p b to an entity with no tags, model NONE and the defaults above. @p b must not be NULL. */
@@ -237,6 +247,14 @@ float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t 
                     uint32_t tag, uint32_t ap);
 
 /**
+ * @brief The batch form of trk_body_comp() (a trk_comp_cell_fn, installed with it): shifts
+ * every pair of one cell by exactly what trk_body_comp() returns for it, with the per-tag
+ * set-up (slot, heading, geometry, grid) done once per call instead of once per pair.
+ */
+void trk_body_comp_cell(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
+                        trk_comp_pair_t *pairs, uint32_t n);
+
+/**
  * @brief Bytes trk_body_geom_init() needs: 4 x n_cells x n_aps x (1 + @p n_heights) plus a
  * header (the example office at 1 m with the two default mount heights: 0.98 MB).
  * @param site the site
@@ -265,6 +283,40 @@ trk_status_t trk_body_geom_size(const trk_site_t *site, uint32_t n_heights, size
  */
 trk_status_t trk_body_geom_init(void *buf, size_t len, const trk_site_t *site, const float *heights_m,
                                 uint32_t n_heights, const trk_body_geom_t **out);
+
+/**
+ * @brief Bytes trk_body_fine_init() needs: 741 KB per table (1024 azimuths x 181 elevations
+ * x 4 bytes) plus (3 + n_heights) bytes per (cell, AP) of the geometry's site (the example
+ * office at 1 m, 2 heights, 3 tables: 2.6 MB).
+ * @param geom the geometry the grids are for
+ * @param n_tables 1..TRK_BODY_FINE_MAX_TABLES
+ * @param bytes receives the size
+ * @return TRK_OK; TRK_E_ARG for NULL or a bad count; TRK_E_RANGE if it does not fit a size_t.
+ */
+trk_status_t trk_body_fine_size(const trk_body_geom_t *geom, uint32_t n_tables, size_t *bytes);
+
+/**
+ * @brief Resamples direction tables for the table model: each table at 1024 azimuths x 181
+ * elevations (every 0.35 and 1 degree, trk_body_table_eval() at each grid point) and the
+ * azimuth and elevation of every (cell, AP) of @p geom quantised to that grid, so the term
+ * costs a few integer operations and one load per (cell, tag, AP). The value is the table's
+ * at the nearest grid point: it differs from the bilinear trk_body_table_eval() at the exact
+ * angles by at most half a grid step times the table's slope (docs/body.md: <= 0.1 dB for
+ * the parametric tables). Set trk_body_t::fine (with trk_body_t::geom = @p geom) to use it;
+ * a tag whose table is not among @p tables, or whose height is not in @p geom, keeps the
+ * exact per-call value. The tables and the geometry must outlive the grids, unchanged.
+ * @param buf caller memory, TRK_ALIGN-aligned, at least trk_body_fine_size() bytes
+ * @param len bytes at @p buf
+ * @param geom the site geometry (trk_body_geom_init())
+ * @param tables the direction tables (checked with trk_body_table_check())
+ * @param n_tables 1..TRK_BODY_FINE_MAX_TABLES
+ * @param out receives the grids (inside @p buf)
+ * @return TRK_OK; TRK_E_ARG for NULL, misaligned @p buf or a bad count; TRK_E_FORMAT for a
+ *         bad table; TRK_E_NOMEM if @p len is too small; TRK_E_RANGE as trk_body_fine_size().
+ */
+trk_status_t trk_body_fine_init(void *buf, size_t len, const trk_body_geom_t *geom,
+                                const trk_body_table_t *const *tables, uint32_t n_tables,
+                                const trk_body_fine_t **out);
 
 /**
  * @brief Eq. 3.8: +comp_db/2 when the AP is in front of the tag (-90 < az <= 90 deg),

@@ -32,6 +32,14 @@
 #define TRK_BODY_GEOM_MAX_HEIGHTS 8
 #endif
 
+/** Most direction tables one trk_body_fine_t holds (one per mount: TRK_MOUNT_COUNT). */
+#ifndef TRK_BODY_FINE_MAX_TABLES
+#define TRK_BODY_FINE_MAX_TABLES 8
+#endif
+
+#if TRK_BODY_FINE_MAX_TABLES < 1 || TRK_BODY_FINE_MAX_TABLES > 64
+#error "TRK_BODY_FINE_MAX_TABLES must be in 1..64"
+#endif
 #if TRK_BODY_GEOM_MAX_HEIGHTS < 1 || TRK_BODY_GEOM_MAX_HEIGHTS > 64
 #error "TRK_BODY_GEOM_MAX_HEIGHTS must be in 1..64"
 #endif

@@ -73,6 +73,26 @@ typedef struct trk_position {
 typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
                              uint32_t prev_cell, uint32_t tag, uint32_t ap);
 
+/** One reading as the cost sees it (what trk_comp_cell_fn shifts). */
+typedef struct trk_comp_pair {
+    float m_c;     /**< measured RSS + the AP's offset_db [centi-dBm] (TRK_RSS_SCALE per dB) */
+    uint16_t ap;   /**< site AP index */
+    uint16_t tag;  /**< tag slot index in the measurement */
+} trk_comp_pair_t;
+
+/**
+ * Optional batch form of the compensation hook: every reading of one candidate cell in one
+ * call, so a hook with per-call set-up (the body models) pays it once per cell instead of
+ * once per reading. Used instead of comp_fn wherever the cost is evaluated, and only with
+ * comp_fn set; it must give what comp_fn gives: pairs[i].m_c -= comp_fn(user, site, cell,
+ * prev_cell, pairs[i].tag, pairs[i].ap) * (float)TRK_RSS_SCALE for i < n, nothing else.
+ * @param user, site, cell, prev_cell as trk_comp_fn
+ * @param pairs the readings (a copy the tracker owns), shifted in place
+ * @param n     number of pairs
+ */
+typedef void (*trk_comp_cell_fn)(void *user, const trk_site_t *site, uint32_t cell,
+                                 uint32_t prev_cell, trk_comp_pair_t *pairs, uint32_t n);
+
 /** Values of trk_tracker_cfg_t::rss_norm. */
 #define TRK_RSS_NORM_MEAN 0u
 #define TRK_RSS_NORM_SQRT 1u
@@ -135,7 +155,8 @@ typedef struct trk_tracker_cfg {
                                    paths' positions L updates back; 0: the best path's (default
                                    TRK_TRACKER_DEFAULT_SOFT_SMOOTHED) */
     trk_comp_fn comp_fn;      /**< compensation hook (eq. 3.9) or NULL (default) */
-    void *comp_user;          /**< passed to comp_fn */
+    void *comp_user;          /**< passed to comp_fn and comp_cell_fn */
+    trk_comp_cell_fn comp_cell_fn; /**< its batch form, or NULL (default: comp_fn per reading) */
 } trk_tracker_cfg_t;
 
 /** Results of one update. Set smoothed/smoothed_cap before the call; the rest is written. */

@@ -164,9 +164,11 @@ trk_status_t trk_body_install(trk_body_t *b, trk_tracker_cfg_t *cfg)
     }
     if (trk_body_active(b)) {
         cfg->comp_fn = trk_body_comp;
+        cfg->comp_cell_fn = trk_body_comp_cell;
         cfg->comp_user = b;
     } else {
         cfg->comp_fn = NULL;
+        cfg->comp_cell_fn = NULL;
         cfg->comp_user = NULL;
     }
     return TRK_OK;
@@ -182,6 +184,7 @@ static void prv_refresh(trk_body_t *b)
         b->n_cos[i] = cosf(a);
         b->n_sin[i] = sinf(a);
     }
+    trk_prv_fine_refresh(b);
 }
 
 trk_status_t trk_body_prepare(trk_body_t *b, const trk_meas_t *m)

@@ -39,6 +39,79 @@ struct trk_body_geom {
     const float *el;          /* [h][cell * n_aps + ap] elevation for height_m[h] */
 };
 
+/* Fine grids (fine.c): each table sampled at TRK_PRV_FINE_AZ azimuths (a power of two, so
+ * the wrap is a mask) x TRK_PRV_FINE_EL elevations (1 degree, -90..90), and the site's
+ * angles quantised to them: azimuth as a 16-bit binary angle, elevation as the grid row. */
+#define TRK_PRV_FINE_AZ 1024u
+#define TRK_PRV_FINE_EL 181u
+#define TRK_PRV_FINE_AZ_SHIFT 6u   /* 65536 / TRK_PRV_FINE_AZ = 2^6 */
+
+struct trk_body_fine {
+    const trk_body_geom_t *geom;   /* the site and heights it was built from */
+    uint32_t n_tables;
+    uint32_t n_undef;              /* (cell, AP) pairs without an azimuth (AP straight above) */
+    const trk_body_table_t *table[TRK_BODY_FINE_MAX_TABLES];
+    const float *grid[TRK_BODY_FINE_MAX_TABLES]; /* [el row * TRK_PRV_FINE_AZ + az] [dB] */
+    const uint16_t *az_q;          /* [cell * n_aps + ap] binary angle of atan2f(dy, dx) */
+    const uint8_t *el_q;           /* [h][cell * n_aps + ap] grid row of the elevation */
+    const uint8_t *undef;          /* [cell * n_aps + ap] 1: no azimuth (counts as in front) */
+};
+
+/* A binary angle (65536 per turn) of a finite angle [rad], rounded. */
+static inline uint16_t trk_prv_bang(float a_rad)
+{
+    float x = a_rad * (float)(65536.0 / (2.0 * TRK_PRV_PI));
+    if (!(fabsf(x) < 16777216.0f)) {
+        x = fmodf(x, 65536.0f);
+    }
+    return (uint16_t)(int32_t)(x < 0.0f ? x - 0.5f : x + 0.5f);
+}
+
+/* The fine grid's value for the pair at index i of the site (cell * n_aps + ap), height h,
+ * the tag's normal as a binary angle: nearest grid point. */
+static inline float trk_prv_fine_at(const trk_body_fine_t *f, const float *grid, size_t i, uint32_t h,
+                                    uint32_t n, uint16_t normal_q)
+{
+    uint32_t az = f->n_undef != 0 && f->undef[i] ? 0u : (uint32_t)(uint16_t)(f->az_q[i] - normal_q);
+    uint32_t iz = ((az + (1u << (TRK_PRV_FINE_AZ_SHIFT - 1u))) >> TRK_PRV_FINE_AZ_SHIFT) & (TRK_PRV_FINE_AZ - 1u);
+    return grid[(size_t)f->el_q[(size_t)h * n + i] * TRK_PRV_FINE_AZ + iz];
+}
+
+/* Eq. 3.8 by the side of the AP (o/u model) for a tag whose normal has direction (n_cos,
+ * n_sin): cos(alpha) = d . n, sin(alpha) = n x d; an AP straight above the tag counts as in
+ * front (alpha = 0, as atan2(0, 0)). */
+static inline float trk_prv_ou_term(const trk_site_t *site, uint32_t cell, uint32_t ap, float n_cos,
+                                    float n_sin, float comp_db)
+{
+    float dx = site->aps[ap].x - site->cells[cell].x, dy = site->aps[ap].y - site->cells[cell].y;
+    float ca = dx * n_cos + dy * n_sin, sa = n_cos * dy - n_sin * dx;
+    int front = ca > 0.0f || (ca == 0.0f && sa >= 0.0f);
+    return front ? 0.5f * comp_db : -0.5f * comp_db;
+}
+
+/* Sets b->fine_table / fine_h / fine_normal of every tag (prepare, observe, set_heading). */
+void trk_prv_fine_refresh(trk_body_t *b);
+
+/* 1 when b's fine grids apply on site (model TABLE, heading known, the geometry of this
+ * site): then a tag k with b->fine_table[k] >= 0 takes its term from them. */
+static inline int trk_prv_fine_on(const trk_body_t *b, const trk_site_t *site)
+{
+    const trk_body_fine_t *f = b->fine;
+    const trk_body_geom_t *g = b->geom;
+    return f != NULL && g != NULL && f->geom == g && b->model == TRK_BODY_MODEL_TABLE && isfinite(b->heading) &&
+           g->cells == site->cells && g->aps == site->aps && g->n_cells == site->n_cells && g->n_aps == site->n_aps;
+}
+
+/* The grid of tag k, or NULL when fine does not cover it (its refreshed index checked). */
+static inline const float *trk_prv_fine_grid(const trk_body_t *b, uint32_t k)
+{
+    int j = b->fine_table[k];
+    return j >= 0 && (uint32_t)j < b->fine->n_tables && b->fine->table[j] == b->tags[k].table &&
+                   b->fine_h[k] < b->geom->n_heights && b->geom->height_m[b->fine_h[k]] == b->tags[k].height_m
+               ? b->fine->grid[j]
+               : NULL;
+}
+
 /* The table model's term of trk_body_comp(): c + C_b(az, el), c alone when the angles are
  * undefined; the angles from b->geom where it covers the site and height (geom.c). */
 float trk_prv_body_table(const trk_body_t *b, const trk_body_tag_t *t, const trk_site_t *site,

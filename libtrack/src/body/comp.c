@@ -71,12 +71,7 @@ float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t 
         return c;
     }
     if (b->model == TRK_BODY_MODEL_OU) {
-        /* Eq. 3.8 by the side of the AP: cos(alpha) = d . n, sin(alpha) = n x d; an AP
-         * straight above the tag counts as in front (alpha = 0, as atan2(0, 0)). */
-        float dx = site->aps[ap].x - site->cells[cell].x, dy = site->aps[ap].y - site->cells[cell].y;
-        float ca = dx * b->n_cos[k] + dy * b->n_sin[k], sa = b->n_cos[k] * dy - b->n_sin[k] * dx;
-        int front = ca > 0.0f || (ca == 0.0f && sa >= 0.0f);
-        return c + (front ? 0.5f * b->comp_db : -0.5f * b->comp_db);
+        return c + trk_prv_ou_term(site, cell, ap, b->n_cos[k], b->n_sin[k], b->comp_db);
     }
     /* in geom.c: inlined here it made every call of this hook 12 instructions dearer */
     return trk_prv_body_table(b, t, site, cell, ap, c);

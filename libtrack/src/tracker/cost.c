@@ -2,6 +2,7 @@
  * pairs and the radio map, with the compensation hook (seed eq. 3.9) applied wherever the
  * measurement meets the map, so every correction reaches the start as well as the updates. */
 #include <math.h>
+#include <string.h>
 #include "tracker_int.h"
 
 /* Copies pairs with each measured value shifted by the hook at (cell, prev_cell). */
@@ -10,6 +11,11 @@ static void prv_shift(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint
                       trk_prv_pair_t *out)
 {
     uint32_t i;
+    if (cfg->comp_cell_fn != NULL) {
+        memcpy(out, pairs, np * sizeof(*out));
+        cfg->comp_cell_fn(cfg->comp_user, site, cell, prev_cell, out, np);
+        return;
+    }
     for (i = 0; i < np; i++) {
         out[i] = pairs[i];
         out[i].m_c -= cfg->comp_fn(cfg->comp_user, site, cell, prev_cell, pairs[i].tag,

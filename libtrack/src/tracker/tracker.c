@@ -34,6 +34,7 @@ void trk_tracker_cfg_default(trk_tracker_cfg_t *cfg)
     cfg->soft_rt = 1;
     cfg->soft_smoothed = TRK_TRACKER_DEFAULT_SOFT_SMOOTHED;
     cfg->comp_fn = NULL;
+    cfg->comp_cell_fn = NULL;
     cfg->comp_user = NULL;
 }
 

@@ -11,11 +11,7 @@
 /* Every (tag, AP) reading the cost is computed over. The measured value is kept in the radio
  * map's centi-dBm unit, with the site's AP offset already added, so the inner loop compares
  * it with the int16 map value directly and scales once per cell. */
-typedef struct trk_prv_pair {
-    float m_c;     /* measured RSS + AP offset [centi-dBm] */
-    uint16_t ap;   /* site AP index */
-    uint16_t tag;  /* tag slot index */
-} trk_prv_pair_t;
+typedef trk_comp_pair_t trk_prv_pair_t;
 
 #define TRK_PRV_MAX_PAIRS (TRK_MAX_TAGS * TRK_MAX_MEAS_APS)
 
