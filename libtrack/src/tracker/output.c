@@ -110,8 +110,17 @@ static void prv_weights_back(trk_tracker_t *t, uint32_t slot)
     for (i = 0; i < t->slot_n[prev]; i++) {
         t->wb[i] = 0.0f;
     }
-    for (i = 0; i < t->slot_n[slot]; i++) {
-        t->wb[trk_prv_parent(t, slot * mp + i)] += t->wa[i];
+    /* one loop per parent width: this runs L times per update over every kept path */
+    if (t->parent8 != NULL) {
+        const uint8_t *par = &t->parent8[slot * mp];
+        for (i = 0; i < t->slot_n[slot]; i++) {
+            t->wb[par[i]] += t->wa[i];
+        }
+    } else {
+        const uint16_t *par = &t->parent16[slot * mp];
+        for (i = 0; i < t->slot_n[slot]; i++) {
+            t->wb[par[i]] += t->wa[i];
+        }
     }
     tmp = t->wa;
     t->wa = t->wb;

@@ -10,5 +10,6 @@ list(APPEND TRK_LIB_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/cost.c
   ${CMAKE_CURRENT_LIST_DIR}/output.c
   ${CMAKE_CURRENT_LIST_DIR}/tracker.c
+  ${CMAKE_CURRENT_LIST_DIR}/tracker_mem.c
   ${CMAKE_CURRENT_LIST_DIR}/abi.c
 )
