@@ -121,13 +121,16 @@ void trkd_aggwin_reset(trkd_aggwin_t *w, trkd_aggpool_t *p, int64_t k)
  * last block (TRKD_AGG_NOBLK for an empty tag). */
 static uint32_t prv_find(const trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32_t ap, uint32_t *last)
 {
-    uint32_t b = t->head, i = 0;
+    uint32_t b = t->head, left = t->n_aps;
     *last = TRKD_AGG_NOBLK;
     while (b != TRKD_AGG_NOBLK) {
+        /* every block but the last is full: one bound per block, not per entry */
         const trkd_aggap_t *e = &p->ap[(size_t)b * TRKD_AGG_BLOCK];
-        for (uint32_t j = 0; j < TRKD_AGG_BLOCK && i < t->n_aps; j++, i++)
+        uint32_t m = left < TRKD_AGG_BLOCK ? left : TRKD_AGG_BLOCK;
+        for (uint32_t j = 0; j < m; j++)
             if (e[j].ap == ap)
                 return b * TRKD_AGG_BLOCK + j;
+        left -= m;
         *last = b;
         b = p->next[b];
     }
