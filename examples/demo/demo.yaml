@@ -24,7 +24,7 @@ tracker:
   # Body-worn tags under ceiling nodes: the links to far nodes run at a low elevation through
   # the wearer's torso and read several dB under the map, so readings more than 20 dB under
   # the tag's strongest are left out (docs/tracker.md, "Which readings"; measured on this
-  # capture with the per-tag calibration on: 0.93 / 0.93 m RT / smoothed with it, 1.07 /
+  # capture with the per-tag calibration on: 0.93 / 0.90 m RT / smoothed with it, 1.07 /
   # 1.12 m without; without the calibration 2.16 / 1.51 and 2.41 / 1.90 m).
   rss_span: 20
 output:

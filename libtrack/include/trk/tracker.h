@@ -3,7 +3,8 @@
  * @brief The fixed-memory Viterbi tracker (seed ch. 2, Algorithm 1) with fixed-lag smoothing.
  *
  * One tracker follows one entity. It lives entirely in a caller buffer whose size is given
- * by trk_tracker_mem_size(); it never allocates and holds no global state. Many trackers
+ * by trk_tracker_mem_size() (any site) or trk_tracker_mem_size_site() (exact for one site);
+ * it never allocates and holds no global state. Many trackers
  * share one read-only trk_site_t. Every update also needs a scratch area (trk_scratch_t),
  * sized by the site, that trackers running on the same thread share.
  *
@@ -203,7 +204,8 @@ trk_status_t trk_tracker_mem_size(const trk_tracker_cfg_t *cfg, size_t *size);
 /**
  * @brief Bytes a tracker with settings @p cfg needs on @p site: on a site of at most 65 535
  *        cells the tracker keeps its cells in 16 bits (2 bytes less per path and ring slot,
- *        6048 instead of 8048 bytes at MP 100, L 9), else the same as trk_tracker_mem_size().
+ *        4888 instead of 7088 bytes at MP 100, L 9 on x86-64), else the same as
+ *        trk_tracker_mem_size().
  * @param cfg   settings (checked with trk_tracker_cfg_check())
  * @param site  the site the tracker will run on
  * @param size  receives the size
