@@ -15,17 +15,43 @@
 #include "siteload.h"
 #include "trk/sitefile.h"
 
-/* Per-entity state hung on trkd_entity_t::track. */
+/* What the JSON line of a position says about its update (looked up by its time). */
+typedef struct prv_hist {
+    double t;
+    uint8_t n_tags, n_aps;
+} prv_hist_t;
+
+static size_t prv_align(size_t n)
+{
+    return (n + sizeof(max_align_t) - 1) / sizeof(max_align_t) * sizeof(max_align_t);
+}
+
+/* Per-entity state hung on trkd_entity_t::track, one allocation: this header, the tracker,
+ * the history of the last lag + 2 updates that moved the track (a smoothed position is lag
+ * updates old), and the body compensation state only for an entity that has one. */
 typedef struct prv_ent {
     trk_tracker_t *t;
-    trk_body_t body;          /* compensation state; the tracker's hook points here */
+    trk_body_t *body;         /* compensation state (the tracker's hook points here); NULL: none */
+    prv_hist_t *hist;         /* [n_hist] */
     double last_t;
-    int started;
     uint64_t n_updates;       /* since the last (re)start, for the cost per update */
-    struct { double t; uint8_t n_tags, n_aps; } hist[TRKD_HIST];
-    unsigned hist_next;
-    max_align_t buf[];        /* the tracker */
+    int started;
+    unsigned hist_next, n_hist;
+    max_align_t buf[];        /* the tracker, the history, the body state */
 } prv_ent_t;
+
+/* Bytes of an entity's state (with body state if body), and with pe its pointers into base. */
+static size_t prv_ent_layout(const trkd_track_t *tr, int body, prv_ent_t *pe, char *base)
+{
+    size_t n_hist = tr->cfg.lag + 2u, hist_off = prv_align(sizeof(prv_ent_t) + tr->tracker_size);
+    size_t body_off = prv_align(hist_off + n_hist * sizeof(prv_hist_t));
+    if (pe) {
+        pe->hist = (prv_hist_t *)(void *)(base + hist_off);
+        pe->n_hist = (unsigned)n_hist;
+        pe->body = body ? (trk_body_t *)(void *)(base + body_off) : NULL;
+    }
+    return body_off + (body ? sizeof(trk_body_t) : 0);
+}
 
 static trk_status_t prv_read_file(const char *path, void **buf, size_t *len, char *err, size_t errlen)
 {
@@ -126,7 +152,7 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
         }
     }
     tr->site = &tr->store.site;
-    st = trk_tracker_mem_size(cfg, &tr->tracker_size);
+    st = trk_tracker_mem_size_site(cfg, tr->site, &tr->tracker_size);
     if (st == TRK_OK)
         st = trk_scratch_size(tr->site, &ss);
     if (st != TRK_OK) {
@@ -142,9 +168,11 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
         trkd_track_free(tr);
         return TRK_E_NOMEM;
     }
-    trkd_log(TRKD_LOG_INFO, "site %s: %u cells, %u APs, %u rooms; tracker %zu bytes per entity",
-             site_path, (unsigned)tr->site->n_cells, (unsigned)tr->site->n_aps,
-             (unsigned)tr->site->n_rooms, tr->tracker_size);
+    tr->entity_size = prv_ent_layout(tr, 0, NULL, NULL);
+    tr->body_size = prv_ent_layout(tr, 1, NULL, NULL) - tr->entity_size;
+    trkd_log(TRKD_LOG_INFO, "site %s: %u cells, %u APs, %u rooms; tracker %zu bytes per entity (%zu with its "
+             "state)", site_path, (unsigned)tr->site->n_cells, (unsigned)tr->site->n_aps,
+             (unsigned)tr->site->n_rooms, tr->tracker_size, tr->entity_size + tr->body_size);
     return TRK_OK;
 }
 
@@ -220,7 +248,7 @@ static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe,
         out.heading_deg = (float)h;
     }
     out.cost = pe->n_updates ? (float)(p->cost / (double)pe->n_updates) : (float)p->cost;
-    for (unsigned i = 0; i < TRKD_HIST; i++) {
+    for (unsigned i = 0; i < pe->n_hist; i++) {
         if (pe->hist[i].t == p->t) {
             out.n_tags = pe->hist[i].n_tags;
             out.n_aps = pe->hist[i].n_aps;
@@ -228,83 +256,6 @@ static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe,
         }
     }
     trkd_emit_position(tr->emit, &out);
-}
-
-trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db)
-{
-    if (model > TRK_BODY_MODEL_TABLE || !(comp_db >= 0))
-        return TRK_E_ARG;
-    tr->body_model = model;
-    tr->body_comp_db = comp_db;
-    if (model == TRK_BODY_MODEL_TABLE && !tr->tables) {
-        tr->tables = calloc(TRK_MOUNT_COUNT, sizeof *tr->tables);
-        if (!tr->tables)
-            return TRK_E_NOMEM;
-        for (uint32_t mt = 0; mt < TRK_MOUNT_COUNT; mt++) {
-            float a_max = 8.0f;
-            trk_status_t st;
-            (void)trk_body_mount_defaults(mt, NULL, NULL, &a_max);
-            /* 10 degree azimuth steps, 30 degree elevation rows; zero mean per row so the
-             * calibration offset stays unbiased (docs/body.md). */
-            st = trk_body_table_parametric(&tr->tables[mt], a_max, 1.5f, 1.0f, 36, 7);
-            if (st == TRK_OK)
-                st = trk_body_table_normalize(&tr->tables[mt], 0.0f);
-            if (st != TRK_OK)
-                return st;
-        }
-    }
-    if (model == TRK_BODY_MODEL_TABLE && tr->site && !tr->geom_buf) {
-        /* The angles of every (cell, AP) for the mounts' heights, once for all entities: the
-         * table compensation then costs a table lookup per (cell, tag, AP), bit-identical to
-         * computing the angles each time (docs/body.md). Without memory it is computed. */
-        float h[TRK_BODY_GEOM_MAX_HEIGHTS];
-        uint32_t nh = 0;
-        size_t sz;
-        for (uint32_t mt = 0; mt < TRK_MOUNT_COUNT; mt++) {
-            float hm = 0.0f;
-            uint32_t j = 0;
-            (void)trk_body_mount_defaults(mt, NULL, &hm, NULL);
-            while (j < nh && h[j] != hm)
-                j++;
-            if (j == nh && nh < TRK_BODY_GEOM_MAX_HEIGHTS)
-                h[nh++] = hm;
-        }
-        if (nh > 0 && trk_body_geom_size(tr->site, nh, &sz) == TRK_OK) {
-            tr->geom_buf = malloc(sz);
-            if (tr->geom_buf && trk_body_geom_init(tr->geom_buf, sz, tr->site, h, nh, &tr->geom) != TRK_OK) {
-                free(tr->geom_buf);
-                tr->geom_buf = NULL;
-                tr->geom = NULL;
-            }
-        }
-    }
-    return TRK_OK;
-}
-
-/* Tags with a body position get compensation; the others are matched as measured. An
- * entity without any active term installs no hook (tracked bit for bit as without it). */
-static void prv_body_setup(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe, trk_tracker_cfg_t *cfg)
-{
-    trk_body_init(&pe->body);
-    pe->body.model = tr->body_model;
-    pe->body.comp_db = tr->body_comp_db;
-    for (unsigned t = 0; t < e->n_tags; t++) {
-        trk_body_mount_t mt;
-        uint32_t idx;
-        if (!e->body[t][0] || trk_body_mount_parse(e->body[t], &mt) != TRK_OK)
-            continue;
-        if (trk_body_add_tag(&pe->body, e->keys[t].tag, mt, &idx) != TRK_OK)
-            continue;
-        pe->body.tags[idx].offset_db = e->offset_db[t];
-        if (tr->tables)
-            pe->body.tags[idx].table = &tr->tables[mt];
-    }
-    pe->body.geom = tr->geom;
-    if (trk_body_install(&pe->body, cfg) != TRK_OK) {
-        trkd_log(TRKD_LOG_WARN, "%s: body compensation settings rejected; tracking without", e->name);
-        cfg->comp_fn = NULL;
-        cfg->comp_user = NULL;
-    }
 }
 
 /* A tag's configured offset reaches the tracker through its body hook when it has a body
@@ -340,9 +291,13 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         return;
     if (!pe) {
         trk_tracker_cfg_t cfg = tr->cfg;
-        pe = calloc(1, sizeof *pe + tr->tracker_size);
-        if (pe)
-            prv_body_setup(tr, e, pe, &cfg);
+        int body = trkd_track_body_needed(tr, e);
+        pe = calloc(1, prv_ent_layout(tr, body, NULL, NULL));
+        if (pe) {
+            prv_ent_layout(tr, body, pe, (char *)pe);
+            if (pe->body)
+                trkd_track_body_setup(tr, e, pe->body, &cfg);
+        }
         if (!pe || trk_tracker_init(pe->buf, tr->tracker_size, &cfg, tr->site, &pe->t) != TRK_OK) {
             free(pe);
             tr->errors++;
@@ -387,10 +342,11 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         m = tr->cal;
     }
     m = prv_fixed_offsets(tr, e, m);
-    (void)trk_body_prepare(&pe->body, m);
+    if (pe->body)
+        (void)trk_body_prepare(pe->body, m);
     st = trk_tracker_update(pe->t, tr->scratch, m, dt, &out);
-    if (st == TRK_OK)
-        trk_body_observe(&pe->body, &out);
+    if (st == TRK_OK && pe->body)
+        trk_body_observe(pe->body, &out);
     if (st != TRK_OK) {
         tr->errors++;
         trkd_log(TRKD_LOG_WARN, "%s: tracker update failed: %s", e->name, trk_status_str(st));
@@ -405,10 +361,14 @@ void trkd_track_meas(trkd_track_t *tr, trkd_entity_t *e, int64_t t_us, const trk
         pe->n_updates = 0;
     for (uint32_t i = 0; i < m->n_tags; i++)
         n_tags += m->tags[i].n_aps > 0;
-    pe->hist[pe->hist_next].t = t;
-    pe->hist[pe->hist_next].n_tags = n_tags;
-    pe->hist[pe->hist_next].n_aps = (uint8_t)(out.n_pairs > 255 ? 255 : out.n_pairs);
-    pe->hist_next = (pe->hist_next + 1) % TRKD_HIST;
+    /* Only updates that moved the track publish positions (one without readings banks its
+     * time), so lag + 2 of them cover every smoothed position still to come. */
+    if (out.has_rt) {
+        pe->hist[pe->hist_next].t = t;
+        pe->hist[pe->hist_next].n_tags = n_tags;
+        pe->hist[pe->hist_next].n_aps = (uint8_t)(out.n_pairs > 255 ? 255 : out.n_pairs);
+        pe->hist_next = (pe->hist_next + 1) % pe->n_hist;
+    }
     /* Smoothed positions emitted now belong to older updates: publish them first so each
      * kind's stream stays in time order. */
     for (uint32_t i = 0; i < out.n_smoothed; i++)
@@ -459,11 +419,7 @@ void trkd_track_free(trkd_track_t *tr)
     free(tr->site_buf);
     free(tr->scratch_buf);
     free(tr->sm);
-    free(tr->tables);
-    tr->tables = NULL;
-    free(tr->geom_buf);
-    tr->geom_buf = NULL;
-    tr->geom = NULL;
+    trkd_track_body_free(tr);
     tr->site_buf = NULL;
     tr->scratch_buf = NULL;
     tr->sm = NULL;

@@ -3,7 +3,8 @@
  * @brief The fixed-memory Viterbi tracker (seed ch. 2, Algorithm 1) with fixed-lag smoothing.
  *
  * One tracker follows one entity. It lives entirely in a caller buffer whose size is given
- * by trk_tracker_mem_size(); it never allocates and holds no global state. Many trackers
+ * by trk_tracker_mem_size() (any site) or trk_tracker_mem_size_site() (exact for one site);
+ * it never allocates and holds no global state. Many trackers
  * share one read-only trk_site_t. Every update also needs a scratch area (trk_scratch_t),
  * sized by the site, that trackers running on the same thread share.
  *
@@ -76,6 +77,26 @@ typedef struct trk_position {
 typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
                              uint32_t prev_cell, uint32_t tag, uint32_t ap);
 
+/** One reading as the cost sees it (what trk_comp_cell_fn shifts). */
+typedef struct trk_comp_pair {
+    float m_c;     /**< measured RSS + the AP's offset_db [centi-dBm] (TRK_RSS_SCALE per dB) */
+    uint16_t ap;   /**< site AP index */
+    uint16_t tag;  /**< tag slot index in the measurement */
+} trk_comp_pair_t;
+
+/**
+ * Optional batch form of the compensation hook: every reading of one candidate cell in one
+ * call, so a hook with per-call set-up (the body models) pays it once per cell instead of
+ * once per reading. Used instead of comp_fn wherever the cost is evaluated, and only with
+ * comp_fn set; it must give what comp_fn gives: pairs[i].m_c -= comp_fn(user, site, cell,
+ * prev_cell, pairs[i].tag, pairs[i].ap) * (float)TRK_RSS_SCALE for i < n, nothing else.
+ * @param user, site, cell, prev_cell as trk_comp_fn
+ * @param pairs the readings (a copy the tracker owns), shifted in place
+ * @param n     number of pairs
+ */
+typedef void (*trk_comp_cell_fn)(void *user, const trk_site_t *site, uint32_t cell,
+                                 uint32_t prev_cell, trk_comp_pair_t *pairs, uint32_t n);
+
 /** Values of trk_tracker_cfg_t::rss_norm. */
 #define TRK_RSS_NORM_MEAN 0u
 #define TRK_RSS_NORM_SQRT 1u
@@ -138,7 +159,8 @@ typedef struct trk_tracker_cfg {
                                    paths' positions L updates back; 0: the best path's (default
                                    TRK_TRACKER_DEFAULT_SOFT_SMOOTHED) */
     trk_comp_fn comp_fn;      /**< compensation hook (eq. 3.9) or NULL (default) */
-    void *comp_user;          /**< passed to comp_fn */
+    void *comp_user;          /**< passed to comp_fn and comp_cell_fn */
+    trk_comp_cell_fn comp_cell_fn; /**< its batch form, or NULL (default: comp_fn per reading) */
 } trk_tracker_cfg_t;
 
 /** Results of one update. Set smoothed/smoothed_cap before the call; the rest is written. */
@@ -183,7 +205,20 @@ trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg);
 trk_status_t trk_tracker_mem_size(const trk_tracker_cfg_t *cfg, size_t *size);
 
 /**
- * @brief Creates a tracker in @p buf. The tracker uses exactly trk_tracker_mem_size() bytes.
+ * @brief Bytes a tracker with settings @p cfg needs on @p site: on a site of at most 65 535
+ *        cells the tracker keeps its cells in 16 bits (2 bytes less per path and ring slot,
+ *        4888 instead of 7088 bytes at MP 100, L 9 on x86-64), else the same as
+ *        trk_tracker_mem_size().
+ * @param cfg   settings (checked with trk_tracker_cfg_check())
+ * @param site  the site the tracker will run on
+ * @param size  receives the size
+ * @return TRK_OK; TRK_E_ARG if @p site or @p size is NULL or @p cfg is invalid; TRK_E_RANGE.
+ */
+trk_status_t trk_tracker_mem_size_site(const trk_tracker_cfg_t *cfg, const trk_site_t *site, size_t *size);
+
+/**
+ * @brief Creates a tracker in @p buf. The tracker uses exactly trk_tracker_mem_size_site()
+ *        bytes (<= trk_tracker_mem_size(), which is enough on any site).
  * @param buf   caller memory, aligned to TRK_ALIGN, kept alive and untouched while in use
  * @param len   bytes at @p buf
  * @param cfg   settings (copied)

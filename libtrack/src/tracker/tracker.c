@@ -34,6 +34,7 @@ void trk_tracker_cfg_default(trk_tracker_cfg_t *cfg)
     cfg->soft_rt = 1;
     cfg->soft_smoothed = TRK_TRACKER_DEFAULT_SOFT_SMOOTHED;
     cfg->comp_fn = NULL;
+    cfg->comp_cell_fn = NULL;
     cfg->comp_user = NULL;
 }
 
@@ -60,97 +61,6 @@ trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg)
         cfg->start_levels > TRK_TRACKER_MAX_START_LEVELS) {
         return TRK_E_RANGE;
     }
-    return TRK_OK;
-}
-
-static size_t prv_round(size_t v)
-{
-    return (v + (TRK_ALIGN - 1u)) & ~(size_t)(TRK_ALIGN - 1u);
-}
-
-/* One layout for the size query and init, so "memory used == size query" by construction. */
-static size_t prv_layout(const trk_tracker_cfg_t *cfg, trk_tracker_t *t, unsigned char *base)
-{
-    size_t slots = (size_t)cfg->lag + 1u, mp = cfg->max_paths;
-    size_t off = prv_round(sizeof(trk_tracker_t));
-    if (t != NULL) t->slot_t = (double *)(void *)(base + off);
-    off = prv_round(off + slots * sizeof(double));
-    if (t != NULL) t->cost = (float *)(void *)(base + off);
-    off = prv_round(off + mp * sizeof(float));
-    if (t != NULL) t->wa = (float *)(void *)(base + off);
-    off = prv_round(off + mp * sizeof(float));
-    if (t != NULL) t->wb = (float *)(void *)(base + off);
-    off = prv_round(off + mp * sizeof(float));
-    if (t != NULL) t->prev_cell = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + mp * sizeof(uint32_t));
-    if (t != NULL) t->slot_n = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + slots * sizeof(uint32_t));
-    if (t != NULL) t->cells = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + slots * mp * sizeof(uint32_t));
-    if (t != NULL) t->parent = (uint16_t *)(void *)(base + off);
-    off = prv_round(off + slots * mp * sizeof(uint16_t));
-    return off;
-}
-
-trk_status_t trk_tracker_mem_size(const trk_tracker_cfg_t *cfg, size_t *size)
-{
-    trk_status_t st;
-    if (size == NULL) {
-        return TRK_E_ARG;
-    }
-    st = trk_tracker_cfg_check(cfg);
-    if (st != TRK_OK) {
-        return st;
-    }
-    *size = prv_layout(cfg, NULL, NULL);
-    return TRK_OK;
-}
-
-void trk_tracker_reset(trk_tracker_t *t)
-{
-    if (t == NULL) {
-        return;
-    }
-    t->started = 0;
-    t->n_pending = 0;
-    t->banked_s = 0.0;
-    t->cost_offset = 0.0;
-    t->head = 0;
-    t->best = 0;
-    t->last_k = 0;
-    trk_prv_heading_reset(&t->h_rt);
-    trk_prv_heading_reset(&t->h_sm);
-}
-
-trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cfg,
-                              const trk_site_t *site, trk_tracker_t **out)
-{
-    trk_tracker_t *t;
-    trk_status_t st;
-    if (buf == NULL || site == NULL || out == NULL || ((uintptr_t)buf % TRK_ALIGN) != 0 ||
-        site->n_cells == 0) {
-        return TRK_E_ARG;
-    }
-    st = trk_tracker_cfg_check(cfg);
-    if (st != TRK_OK) {
-        return st;
-    }
-    if (len < prv_layout(cfg, NULL, NULL)) {
-        return TRK_E_NOMEM;
-    }
-    t = (trk_tracker_t *)buf;
-    /* All of it, not just the header: no page faults and no stale bytes in later updates. */
-    memset(buf, 0, prv_layout(cfg, NULL, NULL));
-    prv_layout(cfg, t, (unsigned char *)buf);
-    t->cfg = *cfg;
-    t->site = site;
-    t->n_slots = cfg->lag + 1u;
-    t->sigma_db = cfg->rss_sigma_db;
-    /* the running residual starts where rss_sigma_db puts it */
-    t->resid_db2 = (double)(cfg->rss_sigma_db / TRK_TRACKER_SIGMA_AUTO_GAIN) *
-                   (double)(cfg->rss_sigma_db / TRK_TRACKER_SIGMA_AUTO_GAIN);
-    trk_tracker_reset(t);
-    *out = t;
     return TRK_OK;
 }
 
@@ -198,10 +108,24 @@ static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, const uint
     slot = first ? 0u : (t->head + 1u == t->n_slots ? 0u : t->head + 1u);
     base = slot * mp;
     for (i = 0; i < n; i++) {
-        t->cells[base + i] = kept[i].cell;
-        t->parent[base + i] = first ? (uint16_t)PRV_NO_PARENT : (uint16_t)kept[i].origin;
-        t->prev_cell[i] = prev[i];
+        uint32_t par = first ? PRV_NO_PARENT : kept[i].origin;
+        if (t->parent8 != NULL) {
+            t->parent8[base + i] = (uint8_t)par;
+        } else {
+            t->parent16[base + i] = (uint16_t)par;
+        }
         t->cost[i] = kept[i].cost - min_c;
+    }
+    if (t->cell16) {
+        for (i = 0; i < n; i++) {
+            t->cells16[base + i] = (uint16_t)kept[i].cell;
+            t->prev16[i] = (uint16_t)prev[i];
+        }
+    } else {
+        for (i = 0; i < n; i++) {
+            t->cells32[base + i] = kept[i].cell;
+            t->prev32[i] = prev[i];
+        }
     }
     t->slot_n[slot] = n;
     t->slot_t[slot] = time;
@@ -275,7 +199,7 @@ static void prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
     float w = (t->last_k > 0 && sk > 0.0f) ? 1.0f / (2.0f * sk * sk) : 0.0f;
     float f = t->last_k > 0 ? t->cfg.motion_persistence * (float)k / (float)t->last_k : 0.0f;
     for (i = 0; i < n; i++) {
-        const trk_cell_t *c1 = &cells[t->cells[base + i]], *c0 = &cells[t->prev_cell[i]];
+        const trk_cell_t *c1 = &cells[trk_prv_ring_cell(t, base + i)], *c0 = &cells[trk_prv_prev_cell(t, i)];
         s->pred[i].x = c1->x + f * (c1->x - c0->x);
         s->pred[i].y = c1->y + f * (c1->y - c0->y);
         s->pred[i].w = w;
@@ -385,7 +309,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     out->n_clipped = 0;
     out->n_paths = t->started ? t->slot_n[t->head] : 0u;
     np = trk_prv_readings(&t->cfg, site, m,
-                          t->started ? t->cells[(size_t)t->head * t->cfg.max_paths + t->best]
+                          t->started ? trk_prv_ring_cell(t, (size_t)t->head * t->cfg.max_paths + t->best)
                                      : TRK_CELL_NONE,
                           pairs, &unknown, &implausible);
     out->n_pairs = np;
@@ -418,8 +342,16 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     nin = t->slot_n[t->head];
     for (i = 0; i < nin; i++) {
         in[i].cost = t->cost[i];
-        in[i].cell = t->cells[base + i];
         in[i].origin = i;
+    }
+    if (t->cell16) {
+        for (i = 0; i < nin; i++) {
+            in[i].cell = t->cells16[base + i];
+        }
+    } else {
+        for (i = 0; i < nin; i++) {
+            in[i].cell = t->cells32[base + i];
+        }
     }
     prv_predict(t, s, k);
     ob = s->fb;
@@ -454,7 +386,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
             /* without a hook the kernel directly: no call and copy per candidate */
             float sse = t->cfg.comp_fn == NULL
                             ? trk_prv_sse_clip_c(site, r, pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c)
-                            : trk_prv_cost_sse(&t->cfg, site, r, t->cells[base + o], pairs, np,
+                            : trk_prv_cost_sse(&t->cfg, site, r, trk_prv_ring_cell(t, base + o), pairs, np,
                                                kc.missing_c, kc.floor_c, kc.clip2_c);
             float mse = sse * kc.to_mse;
             if (t->cfg.gate_mse_db2 > 0.0f && mse > t->cfg.gate_mse_db2) {
@@ -477,8 +409,14 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     }
     keep = nc < t->cfg.max_paths ? nc : t->cfg.max_paths;
     trk_prv_select(ob, nc, keep);
-    for (i = 0; i < keep; i++) {
-        s->prev[i] = t->cells[base + ob[i].origin];
+    if (t->cell16) {
+        for (i = 0; i < keep; i++) {
+            s->prev[i] = t->cells16[base + ob[i].origin];
+        }
+    } else {
+        for (i = 0; i < keep; i++) {
+            s->prev[i] = t->cells32[base + ob[i].origin];
+        }
     }
     prv_commit(t, ob, s->prev, keep, m->t, 0);
     t->last_k = k;
@@ -486,7 +424,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
 done:
     if (t->cfg.rss_clip_sigma > 0.0f || t->cfg.rss_sigma_auto) {
         float sse = 0.0f;
-        uint32_t n = trk_prv_cost_clipped(&t->cfg, site, out->best.cell, t->prev_cell[t->best], pairs,
+        uint32_t n = trk_prv_cost_clipped(&t->cfg, site, out->best.cell, trk_prv_prev_cell(t, t->best), pairs,
                                           np, kc.missing_c, kc.floor_c, kc.clip2_c,
                                           t->cfg.rss_sigma_auto ? &sse : NULL);
         out->n_clipped = t->cfg.rss_clip_sigma > 0.0f ? n : 0u;
