@@ -95,8 +95,22 @@ static void test_entry_points(void **state)
     assert_int_equal(trk_tracker_init(buf, sz, &cfg, &s.site, NULL), TRK_E_ARG);
     assert_int_equal(trk_tracker_init(buf + 1, sz, &cfg, &s.site, &t), TRK_E_ARG);
     assert_int_equal(trk_tracker_init(buf, sz, &cfg, &empty, &t), TRK_E_ARG);
-    assert_int_equal(trk_tracker_init(buf, sz - 1, &cfg, &s.site, &t), TRK_E_NOMEM);
-    cfg.lag = TRK_TRACKER_MAX_LAG + 1;
+    /* The exact size for this site: at most the any-site size, and one byte less is short. */
+    {
+        size_t exact = 0;
+        assert_int_equal(trk_tracker_mem_size_site(NULL, &s.site, &exact), TRK_E_ARG);
+        assert_int_equal(trk_tracker_mem_size_site(&cfg, NULL, &exact), TRK_E_ARG);
+        assert_int_equal(trk_tracker_mem_size_site(&cfg, &s.site, NULL), TRK_E_ARG);
+        assert_int_equal(trk_tracker_mem_size_site(&cfg, &s.site, &exact), TRK_OK);
+        assert_true(exact > 0 && exact <= sz);
+        assert_int_equal(trk_tracker_init(buf, exact - 1, &cfg, &s.site, &t), TRK_E_NOMEM);
+        assert_int_equal(trk_tracker_init(buf, exact, &cfg, &s.site, &t), TRK_OK);
+        cfg.max_paths = 0;
+        assert_int_equal(trk_tracker_mem_size_site(&cfg, &s.site, &exact), TRK_E_ARG);
+        trk_tracker_cfg_default(&cfg);
+        cfg.lag = TRK_TRACKER_MAX_LAG + 1;
+        assert_int_equal(trk_tracker_mem_size_site(&cfg, &s.site, &exact), TRK_E_RANGE);
+    }
     assert_int_equal(trk_tracker_init(buf, sz, &cfg, &s.site, &t), TRK_E_RANGE);
     trk_tracker_cfg_default(&cfg);
     assert_int_equal(trk_tracker_init(buf, sz, &cfg, &s.site, &t), TRK_OK);
