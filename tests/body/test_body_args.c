@@ -366,13 +366,65 @@ static void test_angles_and_hook(void **state)
     free(ws);
 }
 
+/* Fine grids (trk_body_fine_size / _init): argument, count, table-shape and size errors on a
+ * compiled site's geometry, then a grid that builds. */
+static void test_fine_args(void **state)
+{
+    static fixture_t f;
+    static trk_body_table_t good, bad;
+    trk_site_store_t st;
+    const trk_body_geom_t *g;
+    const trk_body_fine_t *fine;
+    const trk_body_table_t *tabs[2];
+    float heights[1] = {1.3f};
+    size_t gsz, fsz;
+    unsigned char *graw, *fraw, *gbuf, *fbuf;
+    void *ws;
+    (void)state;
+    fx_two_rooms(&f);
+    ws = compile_or_die(&f.plan, &st);
+    assert_non_null(ws);
+    assert_int_equal(trk_body_geom_size(&st.site, 1, &gsz), TRK_OK);
+    graw = malloc(gsz + TRK_ALIGN);
+    assert_non_null(graw);
+    gbuf = graw + (TRK_ALIGN - (uintptr_t)graw % TRK_ALIGN) % TRK_ALIGN;
+    assert_int_equal(trk_body_geom_init(gbuf, gsz, &st.site, heights, 1, &g), TRK_OK);
+    assert_int_equal(trk_body_fine_size(NULL, 1, &fsz), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_size(g, 1, NULL), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_size(g, 0, &fsz), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_size(g, TRK_BODY_FINE_MAX_TABLES + 1, &fsz), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_size(g, 1, &fsz), TRK_OK);
+    fraw = malloc(fsz + 2 * TRK_ALIGN);
+    assert_non_null(fraw);
+    fbuf = fraw + (TRK_ALIGN - (uintptr_t)fraw % TRK_ALIGN) % TRK_ALIGN;
+    assert_int_equal(trk_body_table_parametric(&good, 12.0f, 1.5f, 1.0f, 8, 3), TRK_OK);
+    flat_table(&bad, 3, 1);
+    tabs[0] = &good;
+    tabs[1] = NULL;
+    assert_int_equal(trk_body_fine_init(NULL, fsz, g, tabs, 1, &fine), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_init(fbuf, fsz, g, NULL, 1, &fine), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_init(fbuf, fsz, g, tabs, 1, NULL), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_init(fbuf + 1, fsz, g, tabs, 1, &fine), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_init(fbuf, fsz, g, tabs, 0, &fine), TRK_E_ARG);
+    assert_int_equal(trk_body_fine_init(fbuf, fsz, g, tabs, 2, &fine), TRK_E_ARG); /* NULL table */
+    tabs[0] = &bad;
+    assert_int_equal(trk_body_fine_init(fbuf, fsz, g, tabs, 1, &fine), TRK_E_FORMAT);
+    tabs[0] = &good;
+    assert_int_equal(trk_body_fine_init(fbuf, fsz - 1, g, tabs, 1, &fine), TRK_E_NOMEM);
+    assert_int_equal(trk_body_fine_init(fbuf, fsz, g, tabs, 1, &fine), TRK_OK);
+    assert_non_null(fine);
+    free(fraw);
+    free(graw);
+    free(ws);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_check),   cmocka_unit_test(test_parametric_and_normalize),
         cmocka_unit_test(test_csv_numbers),   cmocka_unit_test(test_body_settings),
         cmocka_unit_test(test_body_state_calls), cmocka_unit_test(test_geom_args),
-        cmocka_unit_test(test_angles_and_hook),
+        cmocka_unit_test(test_angles_and_hook), cmocka_unit_test(test_fine_args),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
