@@ -527,6 +527,57 @@ static void test_site_parts(void **state)
     free(zones);
 }
 
+/* Learning on the fixture's walk with every reading used (n_strongest 0), a reading from an
+ * AP the site does not know in each measurement (ignored), and offsets clamped to
+ * max_abs_db 0.5 dB; then a walk with an invalid measurement fails with the tracker's
+ * status. */
+static void test_learn_run_variants(void **state)
+{
+    const trk_site_t *s = &g_site.store.site;
+    trk_learn_cfg_t cfg;
+    trk_learn_walk_t walk;
+    trk_learn_stats_t st;
+    trk_meas_t *m = calloc(400, sizeof(trk_meas_t));
+    float off[LF_ROOMS * LF_APS];
+    int16_t *rss = malloc((size_t)s->n_cells * s->n_aps * sizeof(int16_t));
+    uint64_t *ws;
+    size_t bytes;
+    uint32_t n, i, k, at_limit = 0;
+    (void)state;
+    assert_non_null(m);
+    assert_non_null(rss);
+    n = lf_walk(s, 2, 0.0f, m, NULL, 400);
+    assert_true(n > 50);
+    for (i = 0; i < n; i++) {
+        assert_int_equal(trk_meas_add(&m[i], 0, m[i].tags[0].tag_id, 999999u, -50.0f), TRK_OK);
+    }
+    trk_learn_cfg_default(&cfg);
+    cfg.tracker.n_strongest = 0;
+    cfg.max_abs_db = 0.5f;
+    cfg.min_samples = 1;
+    assert_int_equal(trk_learn_ws_size(s, &cfg, &bytes), TRK_OK);
+    ws = malloc(bytes);
+    assert_non_null(ws);
+    memset(off, 0, sizeof(off));
+    walk.meas = m;
+    walk.n = n;
+    assert_int_equal(trk_learn_run(s, &cfg, &walk, 1, ws, bytes, off, rss, &st), TRK_OK);
+    assert_true(st.n_learned > 0);
+    for (k = 0; k < LF_ROOMS * LF_APS; k++) {
+        assert_true(fabsf(off[k]) <= 0.5f + 1e-6f);
+        at_limit += fabsf(off[k]) > 0.5f - 1e-6f;
+    }
+    assert_true(at_limit > 0); /* planted offsets reach 3 dB: some hit the clamp */
+    /* An invalid measurement (more tags than the maximum) stops the pass with its status. */
+    m[3].n_tags = TRK_MAX_TAGS + 1;
+    memset(off, 0, sizeof(off));
+    assert_int_not_equal(trk_learn_run(s, &cfg, &walk, 1, ws, bytes, off, rss, &st), TRK_OK);
+    assert_int_not_equal(trk_learn_score(s, &cfg, &walk, 1, ws, bytes, &st), TRK_OK);
+    free(ws);
+    free(rss);
+    free(m);
+}
+
 static void test_learn_cfg(void **state)
 {
     trk_learn_cfg_t cfg, bad;
@@ -638,7 +689,7 @@ int main(void)
         cmocka_unit_test(test_devcal_args),    cmocka_unit_test(test_devcal_floor),
         cmocka_unit_test(test_n2n_args),       cmocka_unit_test(test_n2n_room_offsets),
         cmocka_unit_test(test_n2n_site_parts), cmocka_unit_test(test_site_parts),
-        cmocka_unit_test(test_learn_cfg),
+        cmocka_unit_test(test_learn_cfg), cmocka_unit_test(test_learn_run_variants),
         cmocka_unit_test(test_learn_run_args), cmocka_unit_test(test_zones_args),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
