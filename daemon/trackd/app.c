@@ -13,6 +13,7 @@
 #include "emitweb.h"
 #include "log.h"
 #include "siteload.h"
+#include "srcops.h"
 #include "stats.h"
 
 int64_t trkd_wall_us(void)
@@ -138,8 +139,13 @@ static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd
 {
     memset(s, 0, sizeof *s);
     s->cfg = *c;
+    s->ops = trkd_source_ops(c->type);
     s->fd = -1;
     s->app = a;
+    if (!s->ops) {
+        trkd_log(TRKD_LOG_ERROR, "%s: a replay is not a source of its own", c->name);
+        return TRK_E_CONFIG;
+    }
     s->state = TRKD_ST_CLOSED;
     trkd_ratelimit_init(&s->rl_bad, TRKD_GARBAGE_LOG_US);
     s->adapter = trka_adapter_find(c->adapter);
@@ -205,7 +211,7 @@ static void prv_record_header(trkd_app_t *a)
         snprintf(cs->adapter, sizeof cs->adapter, "%s", s->cfg.adapter);
         cs->has_ap = s->cfg.has_ap;
         cs->ap = s->cfg.ap;
-        if (s->cfg.type != TRKD_SRC_CAPTURED && s->cfg.type != TRKD_SRC_STDIN)
+        if (s->ops->flags & TRKD_SRCF_DEVICE)
             prv_scopy(cs->device, sizeof cs->device, s->cfg.device);
         cs->baud = s->cfg.baud;
         snprintf(cs->framing, sizeof cs->framing, "%s", s->cfg.framing);
@@ -392,55 +398,15 @@ void trkd_app_record_event(trkd_app_t *a, const trkd_source_t *s, const char *ev
         (void)trkd_recfile_end(a->record);
 }
 
-/* A usb: source takes the first matching port that no other open source holds, so two
- * identical dongles configured by VID:PID alone each get one. */
-static int prv_resolve_usb(const trkd_app_t *a, trkd_source_t *s)
-{
-    char names[8][TRKD_PATH_MAX];
-    size_t n = trkd_serial_find_usb(s->cfg.usb_vid, s->cfg.usb_pid, s->cfg.usb_serial, names, 8);
-
-    for (size_t i = 0; i < n; i++) {
-        int taken = 0;
-        for (unsigned j = 0; j < a->n_sources; j++) {
-            const trkd_source_t *o = &a->src[j];
-            if (o != s && o->state == TRKD_ST_OPEN && o->cfg.type == TRKD_SRC_SERIAL &&
-                strcmp(o->cfg.usb_vid ? o->usb_dev : o->cfg.device, names[i]) == 0)
-                taken = 1;
-        }
-        if (!taken) {
-            prv_scopy(s->usb_dev, sizeof s->usb_dev, names[i]);
-            return 0;
-        }
-    }
-    return -1;
-}
-
 static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
 {
     char err[600];
     trk_status_t st;
 
     err[0] = '\0';
-    switch (s->cfg.type) {
-    case TRKD_SRC_SERIAL:
-        if (s->cfg.usb_vid && prv_resolve_usb(a, s) != 0) {
-            snprintf(err, sizeof err, "%s: no such USB serial device plugged in", s->cfg.device);
-            st = TRK_E_IO;
-            break;
-        }
-        st = trkd_serial_open(s, err, sizeof err);
-        break;
-    case TRKD_SRC_CAN:
-        st = trkd_can_open(s, err, sizeof err);
-        break;
-    case TRKD_SRC_STDIN:
-        s->fd = STDIN_FILENO;
-        s->how = "stdin";
-        st = TRK_OK;
-        break;
-    default:
-        return TRK_OK;
-    }
+    if (!s->ops->open)
+        return TRK_OK; /* fed by the replay driver */
+    st = s->ops->open(a, s, err, sizeof err);
     if (st == TRK_E_CONFIG) {
         /* Not a port at all (trkd_serial_not_port()): retrying cannot help. */
         trkd_log(TRKD_LOG_ERROR, "%s: %s; not opened", s->cfg.name, err);
@@ -455,14 +421,14 @@ static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
         return st;
     }
     s->state = TRKD_ST_OPEN;
-    if (s->cfg.type == TRKD_SRC_SERIAL)
-        trkd_serial_start(s);
+    if (s->ops->started)
+        s->ops->started(s);
     if (s->cfg.usb_vid)
         trkd_log(TRKD_LOG_INFO, "%s: %s is %s, opened (%s, adapter %s)", s->cfg.name, s->cfg.device,
                  s->usb_dev, s->how, s->cfg.adapter);
     else
         trkd_log(TRKD_LOG_INFO, "%s: %s opened (%s, adapter %s)", s->cfg.name,
-                 s->cfg.type == TRKD_SRC_STDIN ? "stdin" : s->cfg.device, s->how, s->cfg.adapter);
+                 (s->ops->flags & TRKD_SRCF_DEVICE) ? s->cfg.device : s->ops->name, s->how, s->cfg.adapter);
     trkd_app_record_event(a, s, "open", s->how);
     return TRK_OK;
 }
@@ -480,7 +446,7 @@ void trkd_app_retry(trkd_app_t *a)
 {
     for (unsigned i = 0; i < a->n_sources; i++) {
         trkd_source_t *s = &a->src[i];
-        if (s->state == TRKD_ST_RETRY && s->cfg.type != TRKD_SRC_CAPTURED && a->now_us >= s->retry_at_us)
+        if (s->state == TRKD_ST_RETRY && (s->ops->flags & TRKD_SRCF_REOPEN) && a->now_us >= s->retry_at_us)
             (void)prv_open_one(a, s, 1); /* quiet: the loss was logged once */
     }
 }
@@ -502,12 +468,7 @@ void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof)
      * dropped. The next bytes after a replug start a new stream. */
     (void)trka_parser_finish(&s->parser);
     trkd_app_record_event(a, s, "close", why);
-    if (s->cfg.type == TRKD_SRC_SERIAL)
-        trkd_serial_close(s);
-    else if (s->cfg.type == TRKD_SRC_CAN)
-        trkd_can_close(s);
-    else
-        s->fd = -1;
+    s->ops->close(s);
     if (eof) {
         s->state = TRKD_ST_EOF;
         trkd_log(TRKD_LOG_INFO, "%s: end of input (%s)", s->cfg.name, why);
@@ -579,10 +540,8 @@ void trkd_app_free(trkd_app_t *a)
 {
     for (unsigned i = 0; i < a->n_sources; i++) {
         trkd_source_t *s = &a->src[i];
-        if (s->state == TRKD_ST_OPEN && s->cfg.type == TRKD_SRC_SERIAL)
-            trkd_serial_close(s);
-        else if (s->state == TRKD_ST_OPEN && s->cfg.type == TRKD_SRC_CAN)
-            trkd_can_close(s);
+        if (s->state == TRKD_ST_OPEN && s->ops)
+            s->ops->close(s);
     }
     if (a->replay)
         trkd_capture_close(a->replay);

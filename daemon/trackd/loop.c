@@ -11,6 +11,7 @@
 
 #include "log.h"
 #include "notify.h"
+#include "srcops.h"
 
 /** Poll entries reserved for the publishers (socket listeners and clients, MQTT). */
 #define TRKD_PUB_MAX_FDS 72
@@ -203,7 +204,7 @@ static int prv_more_input(const trkd_app_t *a)
         return 1;
     for (unsigned i = 0; i < a->n_sources; i++) {
         const trkd_source_t *s = &a->src[i];
-        if (s->cfg.type != TRKD_SRC_CAPTURED && s->state != TRKD_ST_EOF)
+        if (!(s->ops->flags & TRKD_SRCF_FED) && s->state != TRKD_ST_EOF)
             return 1;
     }
     return 0;
@@ -212,30 +213,19 @@ static int prv_more_input(const trkd_app_t *a)
 static void prv_read(trkd_app_t *a, trkd_source_t *s)
 {
     uint8_t buf[4096];
+    int final_eof = (s->ops->flags & TRKD_SRCF_FINAL_EOF) != 0;
 
-    if (s->cfg.type == TRKD_SRC_CAN) {
-        /* Drain a burst, bounded so one busy bus cannot starve the other sources. */
-        for (int i = 0; i < 64; i++) {
-            ssize_t n = trkd_can_read_line(s, a->now_us, (char *)buf, sizeof buf);
-            if (n < 0) {
-                trkd_app_lost(a, s, strerror(errno), 0);
-                return;
-            }
-            if (n == 0)
-                return;
-            trkd_app_bytes(a, s, buf, (size_t)n);
-        }
-        return;
-    }
-    {
-        ssize_t n = read(s->fd, buf, sizeof buf);
+    for (unsigned i = 0; i < s->ops->burst; i++) {
+        ssize_t n = s->ops->read(s, a->now_us, buf, sizeof buf);
         if (n > 0) {
             trkd_app_bytes(a, s, buf, (size_t)n);
-        } else if (n == 0) {
-            trkd_app_lost(a, s, "end of file", s->cfg.type == TRKD_SRC_STDIN);
-        } else if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
-            trkd_app_lost(a, s, strerror(errno), s->cfg.type == TRKD_SRC_STDIN);
+            continue;
         }
+        if (n == TRKD_READ_EOF)
+            trkd_app_lost(a, s, "end of file", final_eof);
+        else if (n == TRKD_READ_ERROR)
+            trkd_app_lost(a, s, strerror(errno), final_eof);
+        return;
     }
 }
 
@@ -286,7 +276,7 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
                 fds[n].fd = s->fd;
                 fds[n].events = POLLIN;
                 idx[n++] = i;
-            } else if (s->state == TRKD_ST_RETRY && s->cfg.type != TRKD_SRC_CAPTURED) {
+            } else if (s->state == TRKD_ST_RETRY && (s->ops->flags & TRKD_SRCF_REOPEN)) {
                 deadline = prv_min(deadline, s->retry_at_us);
             }
         }
@@ -332,7 +322,7 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
                 prv_read(a, s);
             else if (fds[k].revents & (POLLHUP | POLLERR | POLLNVAL))
                 trkd_app_lost(a, s, (fds[k].revents & POLLHUP) ? "hang-up" : "device error",
-                              s->cfg.type == TRKD_SRC_STDIN);
+                              (s->ops->flags & TRKD_SRCF_FINAL_EOF) != 0);
         }
         trkd_app_retry(a);
         /* Real-speed replay: the capture's times shifted to now, scaled by the speed. */

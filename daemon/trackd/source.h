@@ -35,8 +35,11 @@ typedef enum trkd_src_state {
 /** At most one "bad data" log line per source per this period [us]. */
 #define TRKD_GARBAGE_LOG_US 10000000
 
+struct trkd_source_ops;
+
 typedef struct trkd_source {
     trkd_source_cfg_t cfg;
+    const struct trkd_source_ops *ops; /**< how this type opens, reads and closes (srcops.h) */
     const trka_adapter_t *adapter;
     trka_parser_t parser;
     int fd;                      /**< -1 when closed or not fd-based */
