@@ -11,7 +11,7 @@
 #include "autozones.h"
 #include "trka/tag.h"
 
-void trkd_relearn_logf(const trkd_relearn_t *l, int level, const char *fmt, ...)
+void trkd_relearn_logf(const trkd_relearn_t *l, trkd_log_level_t level, const char *fmt, ...)
 {
     char msg[512];
     va_list ap;
@@ -109,7 +109,7 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
         uint32_t roomless = 0;
         trk_status_t zst = trkd_autozones(base, o->zone_m, &l->zones, &l->n_zones, &roomless);
         if (zst != TRK_OK) {
-            trkd_relearn_logf(l, 0, "learning: cannot partition the grid into %.1f m zones (%s): set a larger "
+            trkd_relearn_logf(l, TRKD_LOG_ERROR, "learning: cannot partition the grid into %.1f m zones (%s): set a larger "
                   "zone size or draw rooms", (double)o->zone_m, trk_status_str(zst));
             trkd_relearn_destroy(l);
             return zst;
@@ -117,7 +117,7 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
         if (l->zones) {
             l->o.learn.zones = l->zones;
             l->o.learn.n_zones = l->n_zones;
-            trkd_relearn_logf(l, 2, "learning: %u cells outside any room are learned in %u automatic zones of "
+            trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: %u cells outside any room are learned in %u automatic zones of "
                   "%.1f m (docs/learning.md, \"Automatic zones\")", (unsigned)roomless,
                   (unsigned)(l->n_zones - base->n_rooms), (double)o->zone_m);
         }
@@ -178,7 +178,7 @@ static void update_calib(trkd_relearn_t *l, tagcal_t *tc)
     if (!tc->have || fabsf(c.b - tc->c.b) > 0.5f || fabsf(c.a - tc->c.a) > 0.02f) {
         char tag[TRKA_TAG_TEXT_MAX]; /* the canonical text (trka/tag.h) */
         (void)trka_tag_format_id(tc->id, tag, sizeof tag);
-        trkd_relearn_logf(l, 2, "calibration tag %s: rss' = %.3f * rss %+.2f dB (%u readings, quantile fit %.2f dB)",
+        trkd_relearn_logf(l, TRKD_LOG_INFO, "calibration tag %s: rss' = %.3f * rss %+.2f dB (%u readings, quantile fit %.2f dB)",
               tag, (double)c.a, (double)c.b, (unsigned)c.n, (double)c.resid_db);
     }
     tc->c = c;
@@ -281,7 +281,7 @@ trk_status_t trkd_relearn_rollback(trkd_relearn_t *l)
     memcpy(l->live_off, l->prev_off, l->n_pairs * sizeof(float));
     l->have_prev = 0;
     l->gen++;
-    trkd_relearn_logf(l, 2, "learning: previous map restored (map %u)", (unsigned)l->gen);
+    trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: previous map restored (map %u)", (unsigned)l->gen);
     return TRK_OK;
 }
 

@@ -26,6 +26,7 @@
 #include <stdint.h>
 #include "trk/calib.h"
 #include "trk/learn.h"
+#include "loglevel.h"
 #include "trk/meas.h"
 #include "trk/site.h"
 #include "trk/status.h"
@@ -41,7 +42,7 @@ typedef enum trkd_calib_method {
 } trkd_calib_method_t;
 
 /** Log sink: level as trkd_log_level_t (0 error .. 3 debug). NULL = silent. */
-typedef void (*trkd_relearn_log_fn)(void *user, int level, const char *msg);
+typedef void (*trkd_relearn_log_fn)(void *user, trkd_log_level_t level, const char *msg);
 
 /** Settings; trkd_relearn_opts_default() fills them. */
 typedef struct trkd_relearn_opts {

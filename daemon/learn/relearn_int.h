@@ -54,7 +54,7 @@ struct trkd_relearn {
 };
 
 /* Logs through opts.log (level 0 error .. 3 debug); nothing without a sink. */
-void trkd_relearn_logf(const trkd_relearn_t *l, int level, const char *fmt, ...)
+void trkd_relearn_logf(const trkd_relearn_t *l, trkd_log_level_t level, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif

@@ -195,7 +195,7 @@ static int offset_guard(const trkd_relearn_t *l, trkd_relearn_result_t *r)
     if (!what)
         return 0;
     r->guard_rejected = 1;
-    trkd_relearn_logf(l, 2, "learning: candidate rejected by the offset guard, %s |offset| %.2f dB > %.2f dB "
+    trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: candidate rejected by the offset guard, %s |offset| %.2f dB > %.2f dB "
           "(held-back score %.2f -> %.2f dB^2)", what, v, lim, r->score_live, r->score_cand);
     return 1;
 }
@@ -205,13 +205,13 @@ static void decide(trkd_relearn_t *l, job_t *j)
 {
     trkd_relearn_result_t *r = &j->res;
     if (r->status != TRK_OK) {
-        trkd_relearn_logf(l, r->status == TRK_E_EMPTY ? 3 : 1, "learning: nothing learned (%s; %u training, %u held-back measurements)",
+        trkd_relearn_logf(l, r->status == TRK_E_EMPTY ? TRKD_LOG_DEBUG : TRKD_LOG_WARN, "learning: nothing learned (%s; %u training, %u held-back measurements)",
               trk_status_str(r->status), (unsigned)r->n_train, (unsigned)r->n_valid);
         return;
     }
     if (r->learn.iterations > 0 && r->learn.n_learned == 0) {
         /* A learning run (not trkd_relearn_consider()) that learned nothing: say why and what would help, rather than a score comparison of two equal maps. */
-        trkd_relearn_logf(l, 2, "learning: nothing learned: no (zone, AP) pair got %u readings (%u positions, "
+        trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: nothing learned: no (zone, AP) pair got %u readings (%u positions, "
               "%llu readings matched, %u zones%s); more walking in the building, a lower min_samples "
               "or larger zones would help", (unsigned)l->o.learn.min_samples,
               (unsigned)r->learn.n_positions, (unsigned long long)r->learn.n_readings,
@@ -221,7 +221,7 @@ static void decide(trkd_relearn_t *l, job_t *j)
     }
     offset_stats(j->off, l->n_pairs, &r->mean_abs_off_db, &r->max_abs_off_db);
     if (!l->o.force && !(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
-        trkd_relearn_logf(l, 2, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
+        trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
               r->score_cand, r->score_live, (unsigned)r->learn.iterations);
         return;
     }
@@ -231,7 +231,7 @@ static void decide(trkd_relearn_t *l, job_t *j)
         trk_status_t st = write_site(l, j);
         if (st != TRK_OK) {
             r->status = st;
-            trkd_relearn_logf(l, 1, "learning: cannot write %s (%s); live map kept", l->out_path,
+            trkd_relearn_logf(l, TRKD_LOG_WARN, "learning: cannot write %s (%s); live map kept", l->out_path,
                   trk_status_str(st));
             return;
         }
@@ -244,7 +244,7 @@ static void decide(trkd_relearn_t *l, job_t *j)
     l->have_prev = 1;
     l->gen++;
     r->switched = 1;
-    trkd_relearn_logf(l, 2, "learning: map %u live, held-back score %.2f -> %.2f dB^2, %u (zone, AP) offsets from %u measurements, %u iterations%s%s",
+    trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: map %u live, held-back score %.2f -> %.2f dB^2, %u (zone, AP) offsets from %u measurements, %u iterations%s%s",
           (unsigned)l->gen, r->score_live, r->score_cand, (unsigned)r->learn.n_learned,
           (unsigned)r->n_train, (unsigned)r->learn.iterations,
           r->written ? ", written to " : "", r->written ? l->out_path : "");

@@ -5,7 +5,8 @@
 add_library(trkd_publish STATIC publog.c json.c sink.c recfile.c out.c sockcmd.c sock.c mqtt.c mqtt_queue.c
   websse.c webaps.c webpage.c web.c publish.c)
 trk_host_target(trkd_publish)
-target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# loglevel.h (header only): the daemon's one set of log levels.
+target_include_directories(trkd_publish PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/daemon/common)
 # The live map's page: found next to the program when installed, else in this source tree.
 target_compile_definitions(trkd_publish PRIVATE TRKD_RELEASE="${PROJECT_VERSION}"
   TRKD_WEB_SRC_DIR="${PROJECT_SOURCE_DIR}/daemon/web/www"

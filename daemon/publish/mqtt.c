@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <syslog.h>
 #include <time.h>
 
 #include "json.h"
@@ -138,11 +137,11 @@ static void log_queue(trkd_mqtt_t *m)
     if (m->queue_logged_ms != 0 && now - m->queue_logged_ms < QUEUE_LOG_MS)
         return;
     if (d > 0)
-        trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: queue full (%zu messages): %" PRIu64 " oldest messages "
+        trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: queue full (%zu messages): %" PRIu64 " oldest messages "
                       "dropped, %" PRIu64 " replaced by newer ones of their topic (reported at most every %d s)",
                       m->queue.cap, d, r, QUEUE_LOG_MS / 1000);
     else
-        trkd_pub_logf(&m->log, LOG_INFO, "mqtt: broker not taking messages: %" PRIu64 " queued retained "
+        trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: broker not taking messages: %" PRIu64 " queued retained "
                       "messages replaced by newer ones of their topic (nothing lost)", r);
     m->dropped_logged = m->queue.dropped;
     m->superseded_logged = m->queue.superseded;
@@ -156,7 +155,7 @@ static void send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload
     if (can_send(m) && m->queue.count == 0 && publish_now(m, topic, payload, len, qos, retain) == 0)
         return;
     if (trkd_mqtt_queue_push(&m->queue, topic, payload, len, qos, retain) != TRK_OK)
-        trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: message for %s too long, not sent", topic);
+        trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: message for %s too long, not sent", topic);
     log_queue(m);
 }
 
@@ -254,7 +253,7 @@ static void schedule_retry(trkd_mqtt_t *m)
     wait = m->backoff / 2 + (m->backoff / 2 ? m->rng % (m->backoff / 2 + 1) : 0);
     m->state = ST_WAIT;
     m->retry_at_ms = now_ms() + wait;
-    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: retrying in %u ms", wait);
+    trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: retrying in %u ms", wait);
     m->backoff = m->backoff >= m->backoff_max / 2 ? m->backoff_max : m->backoff * 2;
 }
 
@@ -264,7 +263,7 @@ static void on_connect(struct mosquitto *mosq, void *obj, int rc)
 
     if (rc != 0) {
         /* The library closes the socket and reports a disconnect next; only explain why. */
-        trkd_pub_logf(&m->log, LOG_ERR, "mqtt: broker refused the connection: %s",
+        trkd_pub_logf(&m->log, TRKD_LOG_ERROR, "mqtt: broker refused the connection: %s",
                       mosquitto_connack_string(rc));
         return;
     }
@@ -277,7 +276,7 @@ static void on_connect(struct mosquitto *mosq, void *obj, int rc)
      * that never comes must not close the window for good. */
     memset(m->inflight, 0, sizeof m->inflight);
     m->n_inflight = 0;
-    trkd_pub_logf(&m->log, LOG_INFO, "mqtt: connected%s", m->persistent ? " (persistent session)" : "");
+    trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: connected%s", m->persistent ? " (persistent session)" : "");
     (void)publish_now(m, m->avail_topic, "online", 6, 1, 1);
     if (m->disc[0] != '\0')
         mosquitto_subscribe(mosq, NULL, m->status_topic, 1);
@@ -294,7 +293,7 @@ static void on_disconnect(struct mosquitto *mosq, void *obj, int rc)
         return;
     m->st.connected = 0;
     m->st.disconnects++;
-    trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: connection lost (%s)",
+    trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: connection lost (%s)",
                   rc == MOSQ_ERR_ERRNO ? strerror(errno) : mosquitto_strerror(rc));
     schedule_retry(m);
 }
@@ -306,7 +305,7 @@ static void on_message(struct mosquitto *mosq, void *obj, const struct mosquitto
     (void)mosq;
     if (strcmp(msg->topic, m->status_topic) == 0 && msg->payloadlen == 6 &&
         memcmp(msg->payload, "online", 6) == 0) {
-        trkd_pub_logf(&m->log, LOG_INFO, "mqtt: Home Assistant online, resending discovery");
+        trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: Home Assistant online, resending discovery");
         send_all_discovery(m);
     }
 }
@@ -320,7 +319,7 @@ static void try_connect(trkd_mqtt_t *m, int first, const char *host, int port, i
         m->state = ST_CONNECTING;
         return;
     }
-    trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: cannot connect: %s",
+    trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: cannot connect: %s",
                   rc == MOSQ_ERR_ERRNO ? strerror(errno) : mosquitto_strerror(rc));
     schedule_retry(m);
 }
@@ -372,7 +371,7 @@ static trk_status_t configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
         if (rc == MOSQ_ERR_NOT_SUPPORTED)
             return TRK_E_UNSUPPORTED;
         if (rc != MOSQ_ERR_SUCCESS) {
-            trkd_pub_logf(&m->log, LOG_ERR, "mqtt: TLS settings rejected: %s",
+            trkd_pub_logf(&m->log, TRKD_LOG_ERROR, "mqtt: TLS settings rejected: %s",
                           mosquitto_strerror(rc));
             return TRK_E_CONFIG;
         }
@@ -416,7 +415,7 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
     }
     if (st != TRK_OK) {
         if (st == TRK_E_CONFIG)
-            trkd_pub_logf(&m->log, LOG_ERR, "mqtt: invalid settings");
+            trkd_pub_logf(&m->log, TRKD_LOG_ERROR, "mqtt: invalid settings");
         trkd_mqtt_close(m);
         return st;
     }
@@ -455,7 +454,7 @@ static void drain_bounded(trkd_mqtt_t *m)
             mosquitto_loop_write(m->mosq, 1);
     }
     if (m->queue.count > 0)
-        trkd_pub_logf(&m->log, LOG_WARNING, "mqtt: %zu queued messages not sent at exit", m->queue.count);
+        trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: %zu queued messages not sent at exit", m->queue.count);
 }
 
 /* At shutdown only: wait up to 10 x 50 ms for the socket to take what is pending. */

@@ -3,7 +3,6 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <syslog.h>
 
 struct trkd_publish {
     int has_out;
@@ -31,7 +30,7 @@ trk_status_t trkd_publish_open(const trkd_publish_cfg_t *cfg, trkd_publish_t **o
         st = trkd_out_open(&p->out, fileno(cfg->out), cfg->out_buf, &cfg->log);
         if (st == TRK_E_IO) {
             /* Started with stdout closed: the other outputs still work. */
-            trkd_pub_logf(&cfg->log, LOG_WARNING, "stdout: not open (%s); no JSON lines on stdout",
+            trkd_pub_logf(&cfg->log, TRKD_LOG_WARN, "stdout: not open (%s); no JSON lines on stdout",
                           strerror(errno));
             st = TRK_OK;
         } else if (st != TRK_OK) {

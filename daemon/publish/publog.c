@@ -3,7 +3,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-void trkd_pub_logf(const trkd_pub_log_t *log, int prio, const char *fmt, ...)
+void trkd_pub_logf(const trkd_pub_log_t *log, trkd_log_level_t level, const char *fmt, ...)
 {
     char line[512];
     va_list ap;
@@ -13,5 +13,5 @@ void trkd_pub_logf(const trkd_pub_log_t *log, int prio, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
-    log->fn(log->user, prio, line);
+    log->fn(log->user, level, line);
 }

@@ -2,20 +2,22 @@
  * @file publog.h
  * @brief How the publishers report what happens to them (client dropped, broker lost, ...).
  *
- * The publishers do not own a logger: trackd has one (levels, syslog or stderr), so each
- * publisher takes a callback and hands it finished lines. Levels are syslog's LOG_ERR ..
- * LOG_DEBUG so the daemon can pass them through unchanged.
+ * The publishers do not own a logger: trackd has one (levels, journald-aware stderr), so each
+ * publisher takes a callback and hands it finished lines, with the daemon's one set of levels
+ * (daemon/common/loglevel.h), which trackd passes through unchanged.
  */
 #ifndef TRKD_PUBLOG_H
 #define TRKD_PUBLOG_H
 
+#include "loglevel.h"
+
 /**
  * @brief Receives one log line (no trailing newline).
  * @param user the pointer given in trkd_pub_log_t.
- * @param prio syslog priority (LOG_ERR, LOG_WARNING, LOG_NOTICE, LOG_INFO, LOG_DEBUG).
+ * @param level TRKD_LOG_ERROR .. TRKD_LOG_DEBUG.
  * @param msg the message; valid only during the call.
  */
-typedef void (*trkd_pub_log_fn)(void *user, int prio, const char *msg);
+typedef void (*trkd_pub_log_fn)(void *user, trkd_log_level_t level, const char *msg);
 
 /** A log sink. fn NULL means: say nothing. */
 typedef struct trkd_pub_log {
@@ -26,10 +28,10 @@ typedef struct trkd_pub_log {
 /**
  * @brief Format and hand one line to a sink (no-op when log or log->fn is NULL).
  * @param log the sink.
- * @param prio syslog priority.
+ * @param level the line's level.
  * @param fmt printf format.
  */
-void trkd_pub_logf(const trkd_pub_log_t *log, int prio, const char *fmt, ...)
+void trkd_pub_logf(const trkd_pub_log_t *log, trkd_log_level_t level, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
 #endif /* TRKD_PUBLOG_H */

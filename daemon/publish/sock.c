@@ -10,7 +10,6 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
-#include <syslog.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -64,13 +63,13 @@ static trk_status_t clear_stale(trkd_sock_t *s, const struct sockaddr_un *sa)
     if (lstat(sa->sun_path, &sb) != 0)
         return TRK_OK;
     if (!S_ISSOCK(sb.st_mode)) {
-        trkd_pub_logf(&s->log, LOG_ERR, "socket: %s exists and is not a socket", sa->sun_path);
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: %s exists and is not a socket", sa->sun_path);
         return TRK_E_IO;
     }
     fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (fd >= 0 && connect(fd, (const struct sockaddr *)sa, sizeof *sa) == 0) {
         close(fd);
-        trkd_pub_logf(&s->log, LOG_ERR, "socket: %s is in use by another process",
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: %s is in use by another process",
                       sa->sun_path);
         return TRK_E_IO;
     }
@@ -97,12 +96,12 @@ static trk_status_t open_unix(trkd_sock_t *s, const char *path)
     if (s->unix_fd < 0 || set_nonblock(s->unix_fd) != 0 ||
         bind(s->unix_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
         listen(s->unix_fd, 8) != 0) {
-        trkd_pub_logf(&s->log, LOG_ERR, "socket: cannot listen on %s: %s", path,
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: cannot listen on %s: %s", path,
                       strerror(errno));
         return TRK_E_IO;
     }
     strcpy(s->unix_path, path);
-    trkd_pub_logf(&s->log, LOG_INFO, "socket: listening on %s", path);
+    trkd_pub_logf(&s->log, TRKD_LOG_INFO, "socket: listening on %s", path);
     return TRK_OK;
 }
 
@@ -118,7 +117,7 @@ static trk_status_t open_tcp(trkd_sock_t *s, const char *addr, int port)
     sa.sin_family = AF_INET;
     sa.sin_port = htons((uint16_t)port);
     if (inet_pton(AF_INET, addr, &sa.sin_addr) != 1) {
-        trkd_pub_logf(&s->log, LOG_ERR, "socket: bad TCP address '%s'", addr);
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: bad TCP address '%s'", addr);
         return TRK_E_CONFIG;
     }
     s->tcp_fd = socket(AF_INET, SOCK_STREAM, 0);
@@ -127,12 +126,12 @@ static trk_status_t open_tcp(trkd_sock_t *s, const char *addr, int port)
         bind(s->tcp_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
         listen(s->tcp_fd, 8) != 0 ||
         getsockname(s->tcp_fd, (struct sockaddr *)&sa, &sl) != 0) {
-        trkd_pub_logf(&s->log, LOG_ERR, "socket: cannot listen on %s:%d: %s", addr, port,
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: cannot listen on %s:%d: %s", addr, port,
                       strerror(errno));
         return TRK_E_IO;
     }
     s->tcp_port = ntohs(sa.sin_port);
-    trkd_pub_logf(&s->log, LOG_INFO, "socket: listening on %s:%d", addr, s->tcp_port);
+    trkd_pub_logf(&s->log, TRKD_LOG_INFO, "socket: listening on %s:%d", addr, s->tcp_port);
     return TRK_OK;
 }
 
@@ -184,7 +183,7 @@ trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out)
     return TRK_OK;
 }
 
-static void drop_prio(trkd_sock_t *s, client_t *c, int prio, const char *why)
+static void drop_prio(trkd_sock_t *s, client_t *c, trkd_log_level_t prio, const char *why)
 {
     trkd_pub_logf(&s->log, prio, "socket: client %d disconnected (%s)", c->fd, why);
     close(c->fd);
@@ -199,7 +198,7 @@ static void drop_prio(trkd_sock_t *s, client_t *c, int prio, const char *why)
 
 static void drop(trkd_sock_t *s, client_t *c, const char *why)
 {
-    drop_prio(s, c, LOG_INFO, why);
+    drop_prio(s, c, TRKD_LOG_INFO, why);
 }
 
 /* Write what the socket takes now; 0 on success (also when some remains), -1 on error. */
@@ -259,7 +258,7 @@ size_t trkd_sock_drain_wait(trkd_sock_t *s, int wait_ms)
     }
     for (i = 0; i < s->max_clients; i++)
         if (s->clients[i].fd >= 0 && s->clients[i].len > 0) {
-            trkd_pub_logf(&s->log, LOG_WARNING, "socket: client %d: %zu bytes not delivered at exit",
+            trkd_pub_logf(&s->log, TRKD_LOG_WARN, "socket: client %d: %zu bytes not delivered at exit",
                           s->clients[i].fd, s->clients[i].len);
             left += s->clients[i].len;
         }
@@ -299,7 +298,7 @@ static void accept_on(trkd_sock_t *s, int lfd)
                 c = &s->clients[i];
         if (c == NULL || set_nonblock(fd) != 0 || (c->buf = malloc(s->client_buf)) == NULL) {
             s->st.rejected++;
-            trkd_pub_logf(&s->log, LOG_WARNING, "socket: connection refused (%zu clients)",
+            trkd_pub_logf(&s->log, TRKD_LOG_WARN, "socket: connection refused (%zu clients)",
                           s->st.clients);
             close(fd);
             continue;
@@ -309,7 +308,7 @@ static void accept_on(trkd_sock_t *s, int lfd)
         c->len = s->banner_len;
         s->st.accepted++;
         s->st.clients++;
-        trkd_pub_logf(&s->log, LOG_INFO, "socket: client %d connected", fd);
+        trkd_pub_logf(&s->log, TRKD_LOG_INFO, "socket: client %d connected", fd);
         if (flush(c) != 0)
             drop(s, c, "write error");
     }
@@ -329,7 +328,7 @@ trk_status_t trkd_sock_send(trkd_sock_t *s, const char *line, size_t len)
             continue;
         if (c->len + len + 1 > s->client_buf) {
             s->st.dropped++;
-            drop_prio(s, c, LOG_WARNING, "too slow: its output buffer is full");
+            drop_prio(s, c, TRKD_LOG_WARN, "too slow: its output buffer is full");
             continue;
         }
         memcpy(c->buf + c->len, line, len);
@@ -479,7 +478,7 @@ void trkd_sock_handle(trkd_sock_t *s, const struct pollfd *fds, size_t n)
                 if (r > 0) {
                     /* Half-closed (or gone: the next write or POLLHUP will tell). */
                     c->rd_closed = 1;
-                    trkd_pub_logf(&s->log, LOG_DEBUG, "socket: client %d closed its input", c->fd);
+                    trkd_pub_logf(&s->log, TRKD_LOG_DEBUG, "socket: client %d closed its input", c->fd);
                 }
             }
             if (c->len > 0 && flush(c) != 0)

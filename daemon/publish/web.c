@@ -13,7 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
-#include <syslog.h>
 #include <time.h>
 
 #include "json.h"
@@ -75,7 +74,7 @@ static void prv_mhd_log(void *cls, const char *fmt, va_list ap)
     n = strlen(msg);
     while (n > 0 && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))
         msg[--n] = '\0';
-    trkd_pub_logf(&w->log, LOG_WARNING, "web: %s", msg);
+    trkd_pub_logf(&w->log, TRKD_LOG_WARN, "web: %s", msg);
 }
 
 /* Equal without a timing signal about where they differ. */
@@ -148,7 +147,7 @@ static void prv_sse_free(void *cls)
     web_client_t *cl = cls;
     trkd_web_t *w = cl->w;
 
-    trkd_pub_logf(&w->log, LOG_INFO, "web: event stream closed (%" PRIu64 " events, %" PRIu64 " dropped)",
+    trkd_pub_logf(&w->log, TRKD_LOG_INFO, "web: event stream closed (%" PRIu64 " events, %" PRIu64 " dropped)",
                   cl->out.events, cl->out.dropped);
     trkd_websse_free(&cl->out);
     cl->conn = NULL;
@@ -177,7 +176,7 @@ static enum MHD_Result prv_events(trkd_web_t *w, struct MHD_Connection *c)
             cl = &w->clients[i];
     if (cl == NULL || trkd_websse_init(&cl->out, w->client_buf) != TRK_OK) {
         w->st.rejected++;
-        trkd_pub_logf(&w->log, LOG_WARNING, "web: event stream refused (%zu clients)", w->st.clients);
+        trkd_pub_logf(&w->log, TRKD_LOG_WARN, "web: event stream refused (%zu clients)", w->st.clients);
         return prv_text(c, MHD_HTTP_SERVICE_UNAVAILABLE, "too many live map clients\n");
     }
     (void)trkd_websse_raw(&cl->out, retry, sizeof retry - 1);
@@ -207,7 +206,7 @@ static enum MHD_Result prv_events(trkd_web_t *w, struct MHD_Connection *c)
     MHD_add_response_header(r, MHD_HTTP_HEADER_CACHE_CONTROL, "no-store");
     ok = MHD_queue_response(c, MHD_HTTP_OK, r);
     MHD_destroy_response(r); /* the connection holds it; prv_sse_free() runs when it ends */
-    trkd_pub_logf(&w->log, LOG_INFO, "web: event stream opened (%zu clients)", w->st.clients);
+    trkd_pub_logf(&w->log, TRKD_LOG_INFO, "web: event stream opened (%zu clients)", w->st.clients);
     return ok;
 }
 
@@ -270,7 +269,7 @@ static trk_status_t prv_start(trkd_web_t *w, const char *addr, int port, size_t 
     sa.sin_family = AF_INET;
     sa.sin_port = htons((uint16_t)port);
     if (inet_pton(AF_INET, addr, &sa.sin_addr) != 1) {
-        trkd_pub_logf(&w->log, LOG_ERR, "web: bad listen address '%s'", addr);
+        trkd_pub_logf(&w->log, TRKD_LOG_ERROR, "web: bad listen address '%s'", addr);
         return TRK_E_CONFIG;
     }
     /* Page and site requests come on their own connections next to the streams. */
@@ -280,7 +279,7 @@ static trk_status_t prv_start(trkd_web_t *w, const char *addr, int port, size_t 
                             MHD_OPTION_CONNECTION_LIMIT, (unsigned)(max_clients + 8),
                             MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)IDLE_TIMEOUT_S, MHD_OPTION_END);
     if (w->d == NULL) {
-        trkd_pub_logf(&w->log, LOG_ERR, "web: cannot listen on %s:%d: %s", addr, port, strerror(errno));
+        trkd_pub_logf(&w->log, TRKD_LOG_ERROR, "web: cannot listen on %s:%d: %s", addr, port, strerror(errno));
         return TRK_E_IO;
     }
     di = MHD_get_daemon_info(w->d, MHD_DAEMON_INFO_EPOLL_FD);
@@ -289,7 +288,7 @@ static trk_status_t prv_start(trkd_web_t *w, const char *addr, int port, size_t 
     w->port = di != NULL ? (int)di->port : port;
     if (w->epoll_fd < 0)
         return TRK_E_IO;
-    trkd_pub_logf(&w->log, LOG_INFO, "web: live map on http://%s:%d/%s", addr, w->port,
+    trkd_pub_logf(&w->log, TRKD_LOG_INFO, "web: live map on http://%s:%d/%s", addr, w->port,
                   w->token[0] ? " (token required)" : "");
     return TRK_OK;
 }
@@ -372,7 +371,7 @@ size_t trkd_web_drain_wait(trkd_web_t *w, int wait_ms)
             (void)poll(&p, 1, 20);
     }
     if (left > 0)
-        trkd_pub_logf(&w->log, LOG_WARNING, "web: about %zu bytes not delivered to browsers at exit", left);
+        trkd_pub_logf(&w->log, TRKD_LOG_WARN, "web: about %zu bytes not delivered to browsers at exit", left);
     return left;
 }
 
@@ -392,7 +391,7 @@ void trkd_web_close(trkd_web_t *w)
         MHD_stop_daemon(w->d);
     }
     if (w->drops_unlogged > 0)
-        trkd_pub_logf(&w->log, LOG_WARNING, "web: %" PRIu64 " events dropped for slow browsers since the last "
+        trkd_pub_logf(&w->log, TRKD_LOG_WARN, "web: %" PRIu64 " events dropped for slow browsers since the last "
                       "report", w->drops_unlogged);
     trkd_webpage_free(&w->page);
     trkd_webaps_free(&w->aps);
@@ -409,7 +408,7 @@ static void prv_note_drop(trkd_web_t *w, const web_client_t *cl)
     w->drops_unlogged++;
     if (w->drop_logged_ms != 0 && now - w->drop_logged_ms < DROP_LOG_MS)
         return;
-    trkd_pub_logf(&w->log, LOG_WARNING, "web: a browser does not keep up (its %zu-byte buffer is full): %" PRIu64
+    trkd_pub_logf(&w->log, TRKD_LOG_WARN, "web: a browser does not keep up (its %zu-byte buffer is full): %" PRIu64
                   " new events dropped (reported at most every %d s; %zu bytes wait for it)", w->client_buf,
                   w->drops_unlogged, DROP_LOG_MS / 1000, trkd_websse_pending(&cl->out));
     w->drop_logged_ms = now;

@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <syslog.h>
 #include <unistd.h>
 
 #include "web.h"
@@ -23,7 +22,7 @@ static trk_status_t prv_read_file(const trkd_pub_log_t *log, const char *root, t
     if (fp == NULL || fseek(fp, 0, SEEK_END) != 0 || (n = ftell(fp)) < 0 || n > (long)TRKD_WEBPAGE_MAX_FILE ||
         fseek(fp, 0, SEEK_SET) != 0 || (f->data = malloc((size_t)n + 1)) == NULL ||
         fread(f->data, 1, (size_t)n, fp) != (size_t)n) {
-        trkd_pub_logf(log, LOG_ERR, "web: cannot read %s: %s", path,
+        trkd_pub_logf(log, TRKD_LOG_ERROR, "web: cannot read %s: %s", path,
                       fp == NULL ? strerror(errno) : "read error or over 1 MiB");
         if (fp != NULL)
             fclose(fp);

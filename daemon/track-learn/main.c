@@ -131,7 +131,7 @@ static void free_site(site_in_t *s)
     free(s->buf);
 }
 
-static void log_stderr(void *user, int level, const char *msg)
+static void log_stderr(void *user, trkd_log_level_t level, const char *msg)
 {
     (void)user;
     (void)level;

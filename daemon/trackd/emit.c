@@ -6,7 +6,6 @@
 #include <inttypes.h>
 #include <stdlib.h>
 #include <string.h>
-#include <syslog.h>
 
 #include "emitweb.h"
 #include "log.h"
@@ -14,11 +13,10 @@
 
 _Static_assert(TRKD_REG_NAME_MAX == TRKD_ENTITY_NAME_MAX, "entity name sizes differ");
 
-void trkd_emit_publog(void *user, int prio, const char *msg)
+void trkd_emit_publog(void *user, trkd_log_level_t level, const char *msg)
 {
     (void)user;
-    trkd_log(prio <= LOG_ERR ? TRKD_LOG_ERROR : prio == LOG_WARNING ? TRKD_LOG_WARN
-             : prio == LOG_DEBUG ? TRKD_LOG_DEBUG : TRKD_LOG_INFO, "%s", msg);
+    trkd_log(level, "%s", msg);
 }
 
 void trkd_emit_mqtt_cfg(const trkd_config_t *cfg, trkd_mqtt_cfg_t *mc)

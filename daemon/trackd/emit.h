@@ -94,7 +94,7 @@ void trkd_emit_frame(trkd_emit_t *em, const trka_parser_t *p, const trka_frame_t
 void trkd_emit_away(trkd_emit_t *em, const char *entity);
 
 /** @brief The publishers' log callback (publog.h) writing through trackd's logger. */
-void trkd_emit_publog(void *user, int prio, const char *msg);
+void trkd_emit_publog(void *user, trkd_log_level_t level, const char *msg);
 
 /** @brief 1 while the pcapng export takes frames. */
 int trkd_emit_pcap_on(const trkd_emit_t *em);

@@ -11,12 +11,7 @@
 
 #include <stdint.h>
 
-typedef enum trkd_log_level {
-    TRKD_LOG_ERROR = 0,
-    TRKD_LOG_WARN = 1,
-    TRKD_LOG_INFO = 2,
-    TRKD_LOG_DEBUG = 3
-} trkd_log_level_t;
+#include "loglevel.h"
 
 /** @brief Sets the most verbose level written (default TRKD_LOG_INFO). */
 void trkd_log_set_level(trkd_log_level_t level);

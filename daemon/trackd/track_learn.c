@@ -14,10 +14,10 @@
 #include "resume.h"
 #include "tagcal.h"
 
-static void prv_learn_log(void *user, int level, const char *msg)
+static void prv_learn_log(void *user, trkd_log_level_t level, const char *msg)
 {
     (void)user;
-    trkd_log((trkd_log_level_t)level, "%s", msg);
+    trkd_log(level, "%s", msg);
 }
 
 /* The CRC field of the loaded site file's header, as the learned file's provenance names its

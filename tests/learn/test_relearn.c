@@ -26,7 +26,7 @@ typedef struct ctx {
     char log[4096];
 } ctx_t;
 
-static void capture_log(void *user, int level, const char *msg)
+static void capture_log(void *user, trkd_log_level_t level, const char *msg)
 {
     ctx_t *c = user;
     size_t n = strlen(c->log);

@@ -264,7 +264,7 @@ static void pump(trkd_mqtt_t *m, sub_t *a, sub_t *b)
     } while (0)
 
 /* TRKD_TEST_VERBOSE=1 shows what the publisher logs. */
-static void log_fn(void *user, int prio, const char *msg)
+static void log_fn(void *user, trkd_log_level_t prio, const char *msg)
 {
     (void)user;
     if (getenv("TRKD_TEST_VERBOSE") != NULL)

@@ -23,7 +23,7 @@
 
 static int count_logs;
 
-static void logfn(void *user, int prio, const char *msg)
+static void logfn(void *user, trkd_log_level_t prio, const char *msg)
 {
     (void)user;
     (void)prio;
