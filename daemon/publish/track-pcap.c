@@ -23,6 +23,7 @@
 #include "pcapng.h"
 #include "siteload.h"
 #include "trka/adapter.h"
+#include "errbuf.h"
 
 enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 
@@ -175,7 +176,7 @@ static int run_capture(tool_t *t, int channel, const char *in)
     static trkd_capture_reader_t r;
     static trkd_capture_rec_t rec;
     static src_ctx_t srcs[TRKD_CAPTURE_MAX_SOURCES];
-    char err[512];
+    char err[TRKD_ERR_MAX];
     unsigned i;
     int rc = 0;
     trk_status_t st;
@@ -271,7 +272,7 @@ int main(int argc, char **argv)
     }
     memset(&t, 0, sizeof t);
     if (site_path != NULL) {
-        char err[512];
+        char err[TRKD_ERR_MAX];
         trk_status_t st = trkd_site_load(site_path, &t.site, err, sizeof err);
         if (st != TRK_OK) {
             fprintf(stderr, "track-pcap: %s\n", err);

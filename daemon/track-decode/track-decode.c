@@ -16,6 +16,7 @@
 #include "trk/status.h"
 #include "trka/adapter.h"
 #include "trka/tag.h"
+#include "errbuf.h"
 
 enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 
@@ -219,7 +220,7 @@ int main(int argc, char **argv)
         return EXIT_USAGE;
     }
     if (site_path != NULL) {
-        char err[512];
+        char err[TRKD_ERR_MAX];
         trk_status_t st = trkd_site_load(site_path, &site, err, sizeof err);
         if (st != TRK_OK) {
             fprintf(stderr, "track-decode: %s\n", err);

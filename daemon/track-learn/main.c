@@ -20,6 +20,7 @@
 #include "trka/tag.h"
 #include "trk/compile.h"
 #include "trk/sitefile.h"
+#include "errbuf.h"
 
 #define MAX_INPUTS 64
 
@@ -87,7 +88,7 @@ static void *slurp(const char *path, size_t *len)
 
 static int load_site(const char *path, site_in_t *s)
 {
-    char err[512];
+    char err[TRKD_ERR_MAX];
     trk_status_t st;
     memset(s, 0, sizeof *s);
     if (ends_with(path, ".json") || ends_with(path, ".yaml") || ends_with(path, ".yml")) {

@@ -10,6 +10,7 @@
 #include "trk/compile.h"
 #include "trk/radio.h"
 #include "trk/sitefile.h"
+#include "errbuf.h"
 
 static void usage(FILE *f)
 {
@@ -179,7 +180,7 @@ static int cmd_compile(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL, *model = NULL;
     double cell = 0;
-    char err[1024] = "";
+    char err[TRKD_ERR_MAX] = "";
     trkd_site_plan_t sp;
     trk_site_store_t store;
     trk_compile_stats_t stats;

@@ -15,6 +15,7 @@
 #include "siteload.h"
 #include "srcops.h"
 #include "stats.h"
+#include "errbuf.h"
 
 int64_t trkd_wall_us(void)
 {
@@ -224,7 +225,7 @@ static void prv_record_header(trkd_app_t *a)
 
 static trk_status_t prv_open_replay(trkd_app_t *a, const trkd_source_cfg_t *rc)
 {
-    char err[600];
+    char err[TRKD_ERR_MAX];
     trk_status_t st;
 
     a->replay = calloc(1, sizeof *a->replay);
@@ -279,7 +280,7 @@ static trk_status_t prv_open_replay(trkd_app_t *a, const trkd_source_cfg_t *rc)
 trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
 {
     trkd_registry_cfg_t rc;
-    char err[700];
+    char err[TRKD_ERR_MAX];
     trk_status_t st;
 
     memset(a, 0, sizeof *a);
@@ -400,7 +401,7 @@ void trkd_app_record_event(trkd_app_t *a, const trkd_source_t *s, const char *ev
 
 static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
 {
-    char err[600];
+    char err[TRKD_ERR_MAX];
     trk_status_t st;
 
     err[0] = '\0';

@@ -12,6 +12,7 @@
 #include "log.h"
 #include "notify.h"
 #include "srcops.h"
+#include "errbuf.h"
 
 /** Poll entries reserved for the publishers (socket listeners and clients, MQTT). */
 #define TRKD_PUB_MAX_FDS 72
@@ -94,7 +95,7 @@ static void prv_dispatch(trkd_app_t *a, const trkd_capture_rec_t *r)
 /* Reads the next record into a->rec. @return 1 read, 0 end, -1 damaged. */
 static int prv_next_rec(trkd_app_t *a)
 {
-    char err[600];
+    char err[TRKD_ERR_MAX];
     trk_status_t st = trkd_capture_next(a->replay, a->rec, err, sizeof err);
 
     if (st == TRK_OK) {

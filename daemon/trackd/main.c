@@ -14,6 +14,7 @@
 #include "loop.h"
 #include "notify.h"
 #include "source.h"
+#include "errbuf.h"
 
 #ifndef TRKD_RELEASE
 #define TRKD_RELEASE "0.0.0"
@@ -98,7 +99,7 @@ static void prv_usage(FILE *f)
 
 static int prv_load(const prv_opts_t *o, trkd_config_t *c)
 {
-    char err[1024];
+    char err[TRKD_ERR_MAX];
     trkd_log_level_t lv;
     trk_status_t st = trkd_config_load(c, o->config, err, sizeof err);
 

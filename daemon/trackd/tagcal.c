@@ -13,6 +13,7 @@
 #include "trk/devcal.h"
 #include "trk/sitefile.h"
 #include "trka/tag.h"
+#include "errbuf.h"
 
 /* A restored offset counts like a profile with this spread: firm enough to be used from the
  * first window, loose enough that a few windows move it if the tag changed. */
@@ -176,7 +177,7 @@ trk_status_t trkd_tagcal_create(const trkd_tagcal_opts_t *o, const trk_site_t *s
     c->site = site;
     c->map_crc = trkd_tagcal_map_crc(site);
     if (o->state_dir && o->state_dir[0]) {
-        char err[1200];
+        char err[TRKD_ERR_MAX];
         trk_status_t st;
         snprintf(c->path, sizeof c->path, "%s/%s", o->state_dir, TRKD_TAGCAL_FILE);
         c->o.state_dir = NULL; /* the caller's string is not kept */

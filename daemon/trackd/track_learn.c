@@ -13,6 +13,7 @@
 #include "relearn.h"
 #include "resume.h"
 #include "tagcal.h"
+#include "errbuf.h"
 
 static void prv_learn_log(void *user, trkd_log_level_t level, const char *msg)
 {
@@ -64,7 +65,7 @@ static void prv_resume(trkd_track_t *tr, const trkd_learn_cfg_t *lc)
     float *off = calloc(n_pairs ? n_pairs : 1, sizeof *off);
     double sum = 0.0;
     trk_learn_prov_t p;
-    char err[1400];
+    char err[TRKD_ERR_MAX];
     trk_status_t st;
 
     if (!off) {
