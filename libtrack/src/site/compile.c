@@ -1,10 +1,10 @@
 /* Site compiler: orchestrates grid, reachability and radio map in the caller workspace. */
 #include <math.h>
 #include <string.h>
-#include "site_internal.h"
-#include "grid_internal.h"
-#include "reach_internal.h"
-#include "connect_internal.h"
+#include "site_int.h"
+#include "grid_int.h"
+#include "reach_int.h"
+#include "connect_int.h"
 
 void *trk_arena_take(trk_arena_t *a, size_t bytes)
 {

@@ -3,8 +3,8 @@
  * on the straight line from a to b, so the tracker's k-step reach (k applications of the
  * table) needs no geometry for it, and a path changes floor nowhere else. */
 #include <math.h>
-#include "connect_internal.h"
-#include "grid_internal.h"
+#include "connect_int.h"
+#include "grid_int.h"
 
 uint32_t trk__connector_transit(const trk_connector_t *c, float dt_s)
 {

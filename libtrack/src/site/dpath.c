@@ -9,7 +9,7 @@
  * predecessor) so the interaction loss of every turn is exact. */
 #include <math.h>
 #include <string.h>
-#include "site_internal.h"
+#include "site_int.h"
 
 #define NOT_IN_HEAP 0xFFFFFFFFu
 /* Up to this many door nodes the turn losses are tabulated (n^3 floats, 1 MiB at 64). */

@@ -1,8 +1,8 @@
 /* Walkable grid: floor layout, cell classification (rooms, obstacles, occupancy map). */
 #include <math.h>
 #include <string.h>
-#include "site_internal.h"
-#include "grid_internal.h"
+#include "site_int.h"
+#include "grid_int.h"
 
 static void bbox_add(float *bb, const trk_pt_t *v)
 {

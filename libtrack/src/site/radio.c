@@ -2,7 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "trk/radio.h"
-#include "site_internal.h"
+#include "site_int.h"
 
 float trk_pl_free_space(float d_m, float freq_mhz)
 {

@@ -5,10 +5,10 @@
  * needs both orthogonal squares walkable). Dijkstra in a (2R+1)^2 window per source cell. */
 #include <math.h>
 #include <string.h>
-#include "site_internal.h"
-#include "grid_internal.h"
-#include "reach_internal.h"
-#include "connect_internal.h"
+#include "site_int.h"
+#include "grid_int.h"
+#include "reach_int.h"
+#include "connect_int.h"
 
 static const int k_dx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 static const int k_dy[8] = {0, 1, 1, 1, 0, -1, -1, -1};

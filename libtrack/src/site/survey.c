@@ -1,7 +1,7 @@
 /* Survey radio map: per-AP least-squares log-distance fit, residuals kept per point and
  * interpolated later by inverse distance weighting (radio.c). */
 #include <math.h>
-#include "site_internal.h"
+#include "site_int.h"
 
 static double pt_ap_dist(const trk_plan_t *p, const trk_ap_t *a, uint32_t i)
 {

@@ -1,6 +1,6 @@
 /* Grid helpers shared by grid.c, reach.c and compile.c. */
-#ifndef TRK_GRID_INTERNAL_H
-#define TRK_GRID_INTERNAL_H
+#ifndef TRK_GRID_INT_H
+#define TRK_GRID_INT_H
 
 #include <math.h>
 #include "trk/plan.h"

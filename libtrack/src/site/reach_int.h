@@ -1,6 +1,6 @@
 /* Reachability builder (reach.c). */
-#ifndef TRK_REACH_INTERNAL_H
-#define TRK_REACH_INTERNAL_H
+#ifndef TRK_REACH_INT_H
+#define TRK_REACH_INT_H
 
 #include <stddef.h>
 #include "trk/plan.h"

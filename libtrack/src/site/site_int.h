@@ -1,6 +1,6 @@
 /* Internal helpers shared by the site compiler's modules (not installed). */
-#ifndef TRK_SITE_INTERNAL_H
-#define TRK_SITE_INTERNAL_H
+#ifndef TRK_SITE_INT_H
+#define TRK_SITE_INT_H
 
 #include <stddef.h>
 #include <stdint.h>

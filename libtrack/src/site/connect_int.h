@@ -1,6 +1,6 @@
 /* Connectors between floors (connect.c), used by the compiler and the reach builder. */
-#ifndef TRK_CONNECT_INTERNAL_H
-#define TRK_CONNECT_INTERNAL_H
+#ifndef TRK_CONNECT_INT_H
+#define TRK_CONNECT_INT_H
 
 #include "trk/plan.h"
 
