@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "json.h"
+#include "mqtt_ha.h"
 #include "mqtt_queue.h"
 
 #ifndef TRKD_RELEASE
@@ -64,39 +65,6 @@ static int64_t now_ms(void)
 
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
-}
-
-trk_status_t trkd_mqtt_object_id(const char *entity, char *out, size_t cap)
-{
-    size_t i, n;
-
-    if (entity == NULL || out == NULL || entity[0] == '\0')
-        return TRK_E_ARG;
-    n = strlen(entity);
-    if (cap <= n)
-        return TRK_E_NOMEM;
-    for (i = 0; i < n; i++) {
-        char c = entity[i];
-        int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                 c == '_' || c == '-';
-        out[i] = ok ? c : '_';
-    }
-    out[n] = '\0';
-    return TRK_OK;
-}
-
-/* A configured id goes into topics and unique ids unchanged, so it must already be clean. */
-static int clean_id(const char *s)
-{
-    char tmp[NAME_MAX_];
-
-    return trkd_mqtt_object_id(s, tmp, sizeof tmp) == TRK_OK && strcmp(tmp, s) == 0;
-}
-
-/* A topic prefix may hold '/' levels but no wildcards. */
-static int clean_prefix(const char *s, size_t cap)
-{
-    return strlen(s) < cap && strpbrk(s, "+#") == NULL;
 }
 
 /* Hand one message to libmosquitto, remembering QoS 1 ids until the broker acknowledges. */
@@ -186,47 +154,17 @@ static void on_publish(struct mosquitto *mosq, void *obj, int mid)
 
 static void send_discovery(trkd_mqtt_t *m, const entity_t *e)
 {
-    char topic[TRKD_MQTT_TOPIC_MAX], t_state[TRKD_MQTT_TOPIC_MAX], t_attr[TRKD_MQTT_TOPIC_MAX];
-    char uid[2 * NAME_MAX_ + 2], dev_id[NAME_MAX_ + 8], dev_name[NAME_MAX_ + 8];
-    cJSON *o, *dev, *ids;
-    char *txt;
+    char topic[TRKD_MQTT_TOPIC_MAX], *txt;
+    trkd_mqtt_ha_t ha;
 
     if (m->disc[0] == '\0' || m->state != ST_CONNECTED)
         return;
-    snprintf(topic, sizeof topic, "%s/device_tracker/%s/%s/config", m->disc, m->node, e->obj);
-    snprintf(t_state, sizeof t_state, "%s/%s/state", m->base, e->obj);
-    snprintf(t_attr, sizeof t_attr, "%s/%s/attributes", m->base, e->obj);
-    snprintf(uid, sizeof uid, "%s_%s", m->node, e->obj);
-    snprintf(dev_id, sizeof dev_id, "trackd_%s", m->node);
-    snprintf(dev_name, sizeof dev_name, "trackd %s", m->node);
-    o = cJSON_CreateObject();
-    dev = cJSON_CreateObject();
-    ids = cJSON_CreateArray();
-    if (o == NULL || dev == NULL || ids == NULL) {
-        cJSON_Delete(o);
-        cJSON_Delete(dev);
-        cJSON_Delete(ids);
-        return;
-    }
-    cJSON_AddItemToArray(ids, cJSON_CreateString(dev_id));
-    cJSON_AddItemToObject(dev, "identifiers", ids);
-    cJSON_AddStringToObject(dev, "name", dev_name);
-    cJSON_AddStringToObject(dev, "model", "trackd");
-    cJSON_AddStringToObject(dev, "sw_version", m->release);
-    cJSON_AddStringToObject(o, "name", e->name);
-    cJSON_AddStringToObject(o, "unique_id", uid);
-    cJSON_AddStringToObject(o, "object_id", e->obj);
-    cJSON_AddStringToObject(o, "state_topic", t_state);
-    cJSON_AddStringToObject(o, "json_attributes_topic", t_attr);
-    cJSON_AddStringToObject(o, "availability_topic", m->avail_topic);
-    cJSON_AddStringToObject(o, "payload_available", "online");
-    cJSON_AddStringToObject(o, "payload_not_available", "offline");
-    cJSON_AddStringToObject(o, "payload_not_home", "not_home");
-    cJSON_AddStringToObject(o, "source_type", "router");
-    cJSON_AddItemToObject(o, "device", dev);
-    txt = cJSON_PrintUnformatted(o);
-    cJSON_Delete(o);
-    if (txt == NULL)
+    ha.base = m->base;
+    ha.node = m->node;
+    ha.disc = m->disc;
+    ha.release = m->release;
+    ha.avail_topic = m->avail_topic;
+    if (trkd_mqtt_ha_config(&ha, e->name, e->obj, topic, sizeof topic, &txt) != TRK_OK)
         return;
     if (publish_now(m, topic, txt, strlen(txt), 1, 1) == 0)
         m->st.discoveries++;
@@ -348,8 +286,8 @@ static trk_status_t configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
         copy_str(m->node, sizeof m->node, cfg->node_id, "trackd") != TRK_OK ||
         copy_str(m->disc, sizeof m->disc, cfg->discovery_prefix, "homeassistant") != TRK_OK ||
         copy_str(m->release, sizeof m->release, cfg->release, TRKD_RELEASE) != TRK_OK ||
-        m->base[0] == '\0' || !clean_prefix(m->base, sizeof m->base) ||
-        !clean_prefix(m->disc, sizeof m->disc) || !clean_id(m->node))
+        m->base[0] == '\0' || !trkd_mqtt_clean_prefix(m->base, sizeof m->base) ||
+        !trkd_mqtt_clean_prefix(m->disc, sizeof m->disc) || !trkd_mqtt_clean_id(m->node))
         return TRK_E_CONFIG;
     snprintf(m->avail_topic, sizeof m->avail_topic, "%s/availability", m->base);
     snprintf(m->status_topic, sizeof m->status_topic, "%s/status", m->disc);
