@@ -1,5 +1,6 @@
 /* The source types' operations (see srcops.h). */
 #include <errno.h>
+#include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -23,7 +24,9 @@ static int prv_resolve_usb(const trkd_app_t *a, trkd_source_t *s)
                 taken = 1;
         }
         if (!taken) {
-            snprintf(s->usb_dev, sizeof s->usb_dev, "%s", names[i]);
+            size_t len = strnlen(names[i], sizeof s->usb_dev - 1);
+            memcpy(s->usb_dev, names[i], len);
+            s->usb_dev[len] = '\0';
             return 0;
         }
     }
