@@ -60,6 +60,22 @@ static int prv_segment(cJSON *arr, unsigned floor, trk_pt_t a, trk_pt_t b, const
     return cJSON_AddItemToObject(o, "a", prv_pt(a)) && cJSON_AddItemToObject(o, "b", prv_pt(b));
 }
 
+/* Stairs and lifts: {"name", "kind", "a": [x, y], "floor_a", "b": [x, y], "floor_b", "travel_s"}. */
+static int prv_connectors(cJSON *root, const trk_plan_t *pl)
+{
+    cJSON *arr = cJSON_AddArrayToObject(root, "connectors"), *o;
+    int ok = arr != NULL;
+    for (uint32_t i = 0; ok && i < pl->n_connectors; i++) {
+        const trk_connector_t *c = &pl->connectors[i];
+        ok = prv_add(arr, o = cJSON_CreateObject()) && cJSON_AddStringToObject(o, "name", c->name) &&
+             cJSON_AddStringToObject(o, "kind", c->kind == TRK_CONNECTOR_LIFT ? "lift" : "stairs") &&
+             cJSON_AddItemToObject(o, "a", prv_pt(c->a)) && cJSON_AddNumberToObject(o, "floor_a", c->floor_a) &&
+             cJSON_AddItemToObject(o, "b", prv_pt(c->b)) && cJSON_AddNumberToObject(o, "floor_b", c->floor_b) &&
+             cJSON_AddItemToObject(o, "travel_s", prv_num(c->travel_s));
+    }
+    return ok;
+}
+
 static int prv_plan(cJSON *root, const trk_site_t *s, const trk_plan_t *pl)
 {
     cJSON *floors = cJSON_AddArrayToObject(root, "floors"), *walls = cJSON_AddArrayToObject(root, "walls");
@@ -89,7 +105,7 @@ static int prv_plan(cJSON *root, const trk_site_t *s, const trk_plan_t *pl)
     for (uint32_t i = 0; ok && i < pl->n_obstacles; i++)
         ok = prv_add(obst, o = cJSON_CreateObject()) && cJSON_AddNumberToObject(o, "floor", pl->obstacles[i].floor) &&
              cJSON_AddItemToObject(o, "poly", prv_poly(pl, &pl->obstacles[i]));
-    return ok;
+    return ok && prv_connectors(root, pl);
 }
 
 char *trkd_site_json(const trk_site_t *s, const char *name)

@@ -1,7 +1,8 @@
 /* The live map's /site.json (daemon/trackd/sitejson.c) for the trackd test site
  * (tests/trackd/site.json, compiled at start): name, cell size, every AP, the floor with its
  * outline and grid, the wall with its material, the door, both rooms and no obstacle, numbers
- * with 2 decimals; a site without its plan gives the APs only; the AP id list. */
+ * with 2 decimals; a site without its plan gives the APs only; the AP id list; a site of three
+ * floors with its connectors. */
 #include <cjson/cJSON.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -81,6 +82,7 @@ static void test_site_json(void **state)
                         "east");
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(a, 1), "poly")), 4);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "obstacles")), 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "connectors")), 0);
     cJSON_Delete(root);
     free(txt);
     /* Without the plan: name, cell and APs, no geometry. */
@@ -107,10 +109,45 @@ static void test_site_json(void **state)
     trkd_track_free(&tr);
 }
 
+/* Three floors joined by stairs, a lift and a ladder (tests/site/data/floors_site.json): every
+ * floor and each connector with its ends, floors, kind and travel time. */
+static void test_site_json_floors(void **state)
+{
+    trkd_track_t tr;
+    trk_tracker_cfg_t cfg;
+    char err[256], *txt;
+    cJSON *root, *a, *c;
+    (void)state;
+    trk_tracker_cfg_default(&cfg);
+    assert_int_equal(trkd_track_init(&tr, TRK_TEST_DATA_DIR "/site/data/floors_site.json", &cfg, NULL, err,
+                                     sizeof err), TRK_OK);
+    txt = trkd_site_json(tr.site, "floors");
+    assert_non_null(txt);
+    root = cJSON_Parse(txt);
+    assert_non_null(root);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "floors")), 3);
+    a = cJSON_GetObjectItemCaseSensitive(root, "connectors");
+    assert_int_equal(cJSON_GetArraySize(a), 3);
+    c = cJSON_GetArrayItem(a, 0);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(c, "name")->valuestring, "stairs");
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(c, "kind")->valuestring, "stairs");
+    expect_pt(cJSON_GetObjectItemCaseSensitive(c, "a"), 1.5, 1.5);
+    expect_pt(cJSON_GetObjectItemCaseSensitive(c, "b"), 8.5, 2.5);
+    assert_true(num(c, "floor_a") == 0 && num(c, "floor_b") == 1);
+    assert_true(num(c, "travel_s") == 16.79); /* (hypot(7, 1) + 3) / 0.6, two decimals */
+    c = cJSON_GetArrayItem(a, 1);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(c, "kind")->valuestring, "lift");
+    assert_true(num(c, "floor_b") == 2 && num(c, "travel_s") == 11.0);
+    cJSON_Delete(root);
+    free(txt);
+    trkd_track_free(&tr);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_site_json),
+        cmocka_unit_test(test_site_json_floors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -125,6 +125,18 @@ function drawPlan(v) {
     ctx.fillStyle = AP_COLORS[apClass(state.aps.get(a.id))];
     ctx.fillRect(v.px(a.x) - 4, v.py(a.y) - 4, 8, 8);
   }
+  // Stairs and lifts: their ends on this floor, named.
+  ctx.strokeStyle = "#7b3fa0";
+  ctx.fillStyle = "#7b3fa0";
+  ctx.lineWidth = 1.5;
+  ctx.textAlign = "left";
+  for (const c of site.connectors || []) {
+    for (const [p, f] of [[c.a, c.floor_a], [c.b, c.floor_b]]) {
+      if (f !== fl) continue;
+      ctx.strokeRect(v.px(p[0]) - 5, v.py(p[1]) - 5, 10, 10);
+      ctx.fillText(c.name, v.px(p[0]) + 7, v.py(p[1]) + 4);
+    }
+  }
 }
 
 function line(v, pts, color, width, dash, alpha) {
