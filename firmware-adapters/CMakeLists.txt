@@ -15,6 +15,7 @@ set(TRKA_SOURCES
   src/csv.c
   src/tag.c
   src/encode.c
+  src/start.c
 )
 
 # Absolute paths for fuzz/ (instrumented rebuild of the same sources).

@@ -243,7 +243,7 @@ static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
     /* Sniffer protocols report what they heard, not who they are: without ap: every frame
      * of the port would be dropped. The node protocol, CAN reports and CSV rows name it. */
     if (!s->has_ap && (s->type == TRKD_SRC_SERIAL || s->type == TRKD_SRC_STDIN) &&
-        strcmp(s->adapter, "node") != 0 && strcmp(s->adapter, "candump") != 0 && strcmp(s->adapter, "csv") != 0)
+        trka_adapter_find(s->adapter) && !trka_adapter_names_ap(trka_adapter_find(s->adapter)))
         return trkd_fail(cx, n, "adapter '%s' does not say which AP heard a packet: give this port's AP id (ap:)", s->adapter);
     if ((st = trkd_get_int(cx, n, "baud", 0, 50, 12000000, 0, &v)) != TRK_OK)
         return st;

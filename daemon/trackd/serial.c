@@ -13,18 +13,6 @@
 #include <termios.h>
 #include <unistd.h>
 
-/* Defaults per adapter: the baud the firmware talks at (native-USB sniffers ignore it). */
-static uint32_t prv_default_baud(const char *adapter)
-{
-    if (strcmp(adapter, "sensniff") == 0)
-        return 460800;
-    if (strcmp(adapter, "ti") == 0)
-        return 921600;
-    if (strcmp(adapter, "xbee") == 0 || strcmp(adapter, "xbee2") == 0)
-        return 9600;
-    return 115200;
-}
-
 static int prv_framing(const char *f, int *bits, char *parity, int *stop)
 {
     if (f[0] == '\0') {
@@ -186,7 +174,7 @@ size_t trkd_serial_find_usb(int vid, int pid, const char *serial, char names[][T
 
 trk_status_t trkd_serial_open(trkd_source_t *s, char *err, size_t errlen)
 {
-    uint32_t baud = s->cfg.baud ? s->cfg.baud : prv_default_baud(s->cfg.adapter);
+    uint32_t baud = s->cfg.baud ? s->cfg.baud : trka_adapter_default_baud(s->adapter);
     int bits, stop;
     char parity;
     trk_status_t st;
@@ -227,25 +215,15 @@ static void prv_write_all(int fd, const void *buf, size_t len)
 
 void trkd_serial_start(trkd_source_t *s)
 {
-    char cmd[64];
-    int ch = s->cfg.channel;
+    uint8_t cmd[TRKA_START_MAX];
+    size_t n;
 
     if (s->fd < 0)
         return;
-    if (strcmp(s->cfg.adapter, "nrf") == 0) {
-        prv_write_all(s->fd, "sleep\r\nshell echo off\r\n", 23);
-        if (ch >= 11 && ch <= 26) {
-            int n = snprintf(cmd, sizeof cmd, "channel %d\r\n", ch);
-            prv_write_all(s->fd, cmd, (size_t)n);
-        }
-        prv_write_all(s->fd, "receive\r\n", 9);
-    } else if (strcmp(s->cfg.adapter, "sensniff") == 0 && ch >= 11 && ch <= 26) {
-        uint8_t m[] = {0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x84, 0x00, 0x01, (uint8_t)ch};
-        prv_write_all(s->fd, m, sizeof m);
-    } else if (strcmp(s->cfg.adapter, "ti") == 0) {
-        static const uint8_t start[] = {0x40, 0x53, 0x41, 0x00, 0x00, 0x41, 0x40, 0x45};
-        prv_write_all(s->fd, start, sizeof start);
-    }
+    /* What to send is the adapter's knowledge (trka_adapter_start()); sending it is ours. */
+    n = trka_adapter_start(s->adapter, s->cfg.channel, cmd, sizeof cmd);
+    if (n)
+        prv_write_all(s->fd, cmd, n);
 }
 
 /* USB ids of sniffers we can name (protocols.md). Others are listed without a guess. */

@@ -22,20 +22,22 @@ static trk_status_t prv_enc_csv(const trka_frame_t *f, uint8_t *o, size_t c, siz
 }
 
 static const trka_adapter_t prv_adapters[] = {
-    {"nrf", "nRF Sniffer for 802.15.4 text lines", trka_scan_nrf_, trka_enc_nrf_},
+    {"nrf", "nRF Sniffer for 802.15.4 text lines", trka_scan_nrf_, trka_enc_nrf_, 115200, 0,
+     trka_start_nrf_},
     {"sensniff", "sensniff binary frames (version 2 and legacy \"Snif\")", trka_scan_sensniff_,
-     trka_enc_sensniff_},
-    {"ti", "TI SmartRF Packet Sniffer 2 serial packets", trka_scan_ti_, trka_enc_ti_},
+     trka_enc_sensniff_, 460800, 0, trka_start_sensniff_},
+    {"ti", "TI SmartRF Packet Sniffer 2 serial packets", trka_scan_ti_, trka_enc_ti_, 921600, 0,
+     trka_start_ti_},
     {"xbee", "XBee 802.15.4 API frames 0x80-0x83, API mode 1", trka_scan_xbee1_,
-     trka_enc_xbee1_},
+     trka_enc_xbee1_, 9600, 0, NULL},
     {"xbee2", "XBee 802.15.4 API frames 0x80-0x83, API mode 2 (escaped)", trka_scan_xbee2_,
-     trka_enc_xbee2_},
+     trka_enc_xbee2_, 9600, 0, NULL},
     {"node", "ceiling-node report protocol (docs/node-protocol.md)", trka_scan_node_,
-     prv_enc_node},
+     prv_enc_node, 115200, 1, NULL},
     {"candump", "candump log lines of CAN reports (docs/can-reports.md)", trka_scan_candump_,
-     prv_enc_candump},
+     prv_enc_candump, 115200, 1, NULL},
     {"csv", "measurement log CSV t,ap,tag,rssi[,lqi,seq,channel]", trka_scan_csv_,
-     prv_enc_csv},
+     prv_enc_csv, 115200, 1, NULL},
 };
 
 #define PRV_N_ADAPTERS (sizeof(prv_adapters) / sizeof(prv_adapters[0]))
@@ -391,4 +393,21 @@ trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t
     *n_out = p->priv.pull_n;
     p->priv.pull_out = NULL;
     return TRK_OK;
+}
+
+uint32_t trka_adapter_default_baud(const trka_adapter_t *a)
+{
+    return a != NULL ? a->default_baud : 115200u;
+}
+
+int trka_adapter_names_ap(const trka_adapter_t *a)
+{
+    return a != NULL && a->names_ap;
+}
+
+size_t trka_adapter_start(const trka_adapter_t *a, int channel, uint8_t *buf, size_t cap)
+{
+    if (a == NULL || a->start == NULL || buf == NULL)
+        return 0;
+    return a->start(channel, buf, cap);
 }

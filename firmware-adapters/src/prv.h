@@ -25,12 +25,22 @@ typedef trka_scan_t (*trka_scan_fn)(trka_parser_t *p, const uint8_t *buf, size_t
 typedef trk_status_t (*trka_encode_fn)(const trka_frame_t *frame, uint8_t *out, size_t cap,
                                        size_t *out_len);
 
+/* Bytes a host sends after opening the port (see trka_adapter_start()). */
+typedef size_t (*trka_start_fn)(int channel, uint8_t *buf, size_t cap);
+
 struct trka_adapter {
     const char *name;
     const char *description;
     trka_scan_fn scan;
     trka_encode_fn encode;
+    uint32_t default_baud;  /* the firmware's serial speed (native-USB sniffers ignore it) */
+    int names_ap;           /* 1: every frame says which AP heard it (node, CAN, CSV) */
+    trka_start_fn start;    /* NULL: nothing to send */
 };
+
+size_t trka_start_nrf_(int channel, uint8_t *buf, size_t cap);
+size_t trka_start_sensniff_(int channel, uint8_t *buf, size_t cap);
+size_t trka_start_ti_(int channel, uint8_t *buf, size_t cap);
 
 void trka_emit_(trka_parser_t *p, const trka_frame_t *f);
 /* Extend a device timestamp across 32-bit counter wraps (values above 32 bits pass through). */

@@ -410,9 +410,44 @@ static void test_xbee_frames(void **state)
     assert_int_equal(c.frames_good, 1);
 }
 
+/* What a host needs to know about a sniffer besides its wire format: the default speed,
+ * whether frames name their AP, and the bytes to send after opening the port. */
+static void test_host_facts(void **state)
+{
+    uint8_t b[TRKA_START_MAX];
+    size_t n;
+    static const uint8_t sens[] = {0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x84, 0x00, 0x01, 15};
+    static const uint8_t ti[] = {0x40, 0x53, 0x41, 0x00, 0x00, 0x41, 0x40, 0x45};
+    (void)state;
+    assert_int_equal(trka_adapter_default_baud(trka_adapter_find("sensniff")), 460800);
+    assert_int_equal(trka_adapter_default_baud(trka_adapter_find("ti")), 921600);
+    assert_int_equal(trka_adapter_default_baud(trka_adapter_find("xbee2")), 9600);
+    assert_int_equal(trka_adapter_default_baud(trka_adapter_find("nrf")), 115200);
+    assert_int_equal(trka_adapter_default_baud(NULL), 115200);
+    assert_true(trka_adapter_names_ap(trka_adapter_find("node")));
+    assert_true(trka_adapter_names_ap(trka_adapter_find("candump")));
+    assert_true(trka_adapter_names_ap(trka_adapter_find("csv")));
+    assert_false(trka_adapter_names_ap(trka_adapter_find("sensniff")));
+    assert_false(trka_adapter_names_ap(NULL));
+    n = trka_adapter_start(trka_adapter_find("nrf"), 20, b, sizeof b);
+    assert_int_equal(n, strlen("sleep\r\nshell echo off\r\nchannel 20\r\nreceive\r\n"));
+    assert_memory_equal(b, "sleep\r\nshell echo off\r\nchannel 20\r\nreceive\r\n", n);
+    n = trka_adapter_start(trka_adapter_find("nrf"), 0, b, sizeof b);
+    assert_memory_equal(b, "sleep\r\nshell echo off\r\nreceive\r\n", n);
+    assert_int_equal(trka_adapter_start(trka_adapter_find("sensniff"), 15, b, sizeof b), sizeof sens);
+    assert_memory_equal(b, sens, sizeof sens);
+    assert_int_equal(trka_adapter_start(trka_adapter_find("sensniff"), 0, b, sizeof b), 0);
+    assert_int_equal(trka_adapter_start(trka_adapter_find("ti"), 0, b, sizeof b), sizeof ti);
+    assert_memory_equal(b, ti, sizeof ti);
+    assert_int_equal(trka_adapter_start(trka_adapter_find("ti"), 0, b, 4), 0); /* short buffer */
+    assert_int_equal(trka_adapter_start(trka_adapter_find("xbee"), 15, b, sizeof b), 0);
+    assert_int_equal(trka_adapter_start(NULL, 15, b, sizeof b), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_host_facts),
         cmocka_unit_test(test_argument_checks), cmocka_unit_test(test_pull_many_per_call),
         cmocka_unit_test(test_mpdu_in_callback), cmocka_unit_test(test_wrong_adapter),
         cmocka_unit_test(test_csv_fields),      cmocka_unit_test(test_csv_wide_header),

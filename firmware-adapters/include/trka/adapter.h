@@ -148,6 +148,34 @@ const char *trka_adapter_name(const trka_adapter_t *a);
 /** @brief One-line description. @param a descriptor (NULL gives ""). @return static string. */
 const char *trka_adapter_description(const trka_adapter_t *a);
 
+/** Bytes trka_adapter_start() writes at most. */
+#define TRKA_START_MAX 64
+
+/**
+ * @brief The serial speed the sniffer's firmware talks at, for a port configured without one.
+ * @param a descriptor (NULL gives 115200)
+ * @return baud (native-USB sniffers ignore it)
+ */
+uint32_t trka_adapter_default_baud(const trka_adapter_t *a);
+
+/**
+ * @brief Whether every frame of this protocol says which AP heard it (the node protocol, CAN
+ *        reports, CSV logs); sniffer protocols report only what they heard, so a host must give
+ *        their port's AP id.
+ * @param a descriptor (NULL gives 0)
+ * @return 1 or 0
+ */
+int trka_adapter_names_ap(const trka_adapter_t *a);
+
+/**
+ * @brief What a host sends after opening the port: the nRF shell's channel and receive
+ *        commands, sensniff's set-channel command, the TI sniffer's start command.
+ * @param a descriptor; @param channel 802.15.4 channel 11..26, or 0 to leave the sniffer's
+ * @param buf receives the bytes; @param cap its size (TRKA_START_MAX is always enough)
+ * @return bytes written; 0 when there is nothing to send, @p cap is short, or @p a or @p buf is NULL
+ */
+size_t trka_adapter_start(const trka_adapter_t *a, int channel, uint8_t *buf, size_t cap);
+
 /**
  * @brief sizeof(trka_parser_t) of this build, for callers that treat the handle as opaque
  *        bytes (cffi in ABI mode); the size follows TRKA_BUF_SIZE and friends.
