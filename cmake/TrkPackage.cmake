@@ -10,7 +10,7 @@ set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME trackd)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(TRK_DEB_MAINTAINER "libtrack maintainers <trackd@localhost>" CACHE STRING
-    "Maintainer field of the Debian packages (a real address for a published package)")
+    "Maintainer field of the Debian packages (scripts/deb.sh sets it from TRK_DEB_MAINTAINER, DEBFULLNAME/DEBEMAIL or git)")
 set(CPACK_PACKAGE_CONTACT "${TRK_DEB_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
 set(CPACK_DEB_COMPONENT_INSTALL ON)

@@ -261,7 +261,7 @@ static void test_recfile_batches_and_limits(void **state)
     assert_int_equal(sb.st_size, 14);
     f = trkd_recfile_begin(&r);
     for (int i = 0; i < TRKD_RECFILE_REC_MAX / 8 + 1; i++)
-        fputs("xxxxxxx\n", f);
+        fputs("records\n", f); /* 8 bytes a line: one line more than a record may hold */
     assert_int_equal(trkd_recfile_end(&r), TRK_E_RANGE);
     assert_int_equal(r.sink.st.dropped, 1);
     assert_int_equal(trkd_recfile_close(&r, 0), -1); /* a record was lost: say so */
