@@ -46,7 +46,7 @@ int trkd_nodecal_frame(trkd_nodecal_t *n, uint32_t ap, uint64_t tag, float rss_d
     return 1;
 }
 
-int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
+int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us, int apply)
 {
     trk_n2n_cfg_t cfg;
     uint32_t fitted = 0, rooms = 0, a;
@@ -81,7 +81,8 @@ int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us)
                  (unsigned long long)n->fitted_count, (unsigned)cfg.min_nodes, (unsigned)cfg.min_reports);
         return 0;
     }
-    site->rss = n->rss;
+    if (apply)
+        site->rss = n->rss;
     trkd_log(TRKD_LOG_INFO, "node-to-node: map corrected for %u of %u APs and %u (room, AP) pairs "
              "seen through the nodes in them, from %llu readings", (unsigned)fitted,
              (unsigned)site->n_aps, (unsigned)rooms, (unsigned long long)n->fitted_count);

@@ -41,10 +41,12 @@ trk_status_t trkd_nodecal_init(trkd_nodecal_t *n, trk_site_t *site, double every
 int trkd_nodecal_frame(trkd_nodecal_t *n, uint32_t ap, uint64_t tag, float rss_dbm);
 
 /**
- * @brief Fits and switches the map when due (between two tracker updates only).
- * @return 1 when site->rss now points at a new corrected map (`rss`), 0 otherwise
+ * @brief Fits the map when due (between two tracker updates only) and, with @p apply, switches
+ *        site->rss to the corrected map; without it (a learner owns the trackers' map) the
+ *        caller takes the corrected map from n->rss.
+ * @return 1 when a new corrected map is in n->rss, 0 otherwise
  */
-int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us);
+int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us, int apply);
 
 /** @brief Frees the buffers (the caller points its site back at its own map first). */
 void trkd_nodecal_free(trkd_nodecal_t *n);

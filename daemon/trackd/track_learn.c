@@ -201,12 +201,10 @@ void trkd_track_learn_tick(trkd_track_t *tr, int64_t now_us)
     trk_status_t st;
 
     trkd_tagcal_tick(tr->tagcal, now_us, 0);
-    if (trkd_nodecal_tick(&tr->nodes, &tr->store.site, now_us) && tr->learn) {
-        /* The node-to-node correction becomes the learner's base, and the live map is that
-         * base plus the learned offsets; meanwhile the trackers stay on the learner's map. */
+    /* With a learner the node-to-node correction becomes its base (the live map is that
+     * base plus the learned offsets); meanwhile the trackers stay on the learner's map. */
+    if (trkd_nodecal_tick(&tr->nodes, &tr->store.site, now_us, tr->learn == NULL) && tr->learn)
         tr->learn_rebase = 1;
-        tr->store.site.rss = trkd_relearn_live_rss(tr->learn);
-    }
     if (!tr->learn)
         return;
     if (tr->learn_running) {

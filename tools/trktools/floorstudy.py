@@ -35,15 +35,13 @@ def _compile(work: Path) -> Path:
 
 
 def _trackd(work: Path, name: str, capture: Path, site: Path) -> List[dict]:
+    """trackd's defaults (its joint calibration included) on the capture: trk-eval's runner
+    with a config naming the walker's tag."""
     conf = work / f"{name}.yaml"
     conf.write_text("sources:\n  - {name: log0, type: replay, path: \"%s\"}\n"
                     "entities:\n  - {id: p1, tags: [%#x]}\noutput: {stdout: true}\n"
                     "log: {level: warning}\n" % (capture, TAG))
-    exe = build.artefact("daemon", "trackd", "trackd")
-    p = subprocess.run([str(exe), "-c", str(conf), "--site", str(site)], capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(f"trackd on {capture}: {p.stderr.strip()}")
-    return trkeval.load_positions(p.stdout.splitlines())
+    return trkeval.run_trackd(capture, site, config=conf)
 
 
 def run(work: Path, quick: bool) -> Dict[Tuple[str, str], Dict[str, float]]:
