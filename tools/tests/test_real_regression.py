@@ -5,12 +5,13 @@ its own times) is replayed through the real trackd binary with the survey map
 (examples/flat_ble/flat_survey.json, compiled by trackd at its 0.5 m grid) and scored against
 the LiDAR truth (positions inside truth gaps > 0.7 s are not scored).
 
-Measured at the commit that added this test (trackd defaults: MP 100, L 9, 10 strongest):
-smoothed mean 1.059 m, real-time mean 1.086 m over 56 scored positions each (the whole robot
-run: 1.20 / 1.32 m, docs/eval/real.md). Bounds: measured + 30 % (1.38 / 1.41 m), so a tracker
-change may move these a little, while the model-only map (about 2.5-2.9 m on this run) or a
-broken replay fails. Rerun `python -m trktools.realeval` and update the numbers here when a
-tracker change improves them.
+Measured on 17 Dec 2026 (commit 2c566eb, trackd defaults: tracker v2 with MP 100, L 9, the 10
+strongest plus the map's 5 nearest readings, the per-tag joint calibration on): smoothed mean
+0.916 m, real-time mean 0.866 m over 56 scored positions each (the whole robot run at 0.5 m:
+1.02 / 1.06 m, docs/eval/real.md). Bounds: measured + 30 % (1.19 / 1.13 m), so a tracker
+change may move these a little, while the model-only map (about 2.5-2.9 m on this run without
+calibration) or a broken replay fails. Rerun `python -m trktools.realeval` and update the
+numbers here when a tracker change improves them.
 """
 import csv
 
@@ -19,7 +20,7 @@ import pytest
 from trktools import build, real
 
 T0, T1 = 220.0, 280.0
-MEASURED = {"smoothed": 1.059, "rt": 1.086}
+MEASURED = {"smoothed": 0.916, "rt": 0.866}
 MARGIN = 1.30
 
 
