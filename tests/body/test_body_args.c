@@ -418,6 +418,36 @@ static void test_fine_args(void **state)
     free(ws);
 }
 
+/* The per-direction formula is the one the parametric tables sample (same doubles, so equal
+ * after the table's float rounding), and its array form checks what the scalar one does not. */
+static void test_param_gain(void **state)
+{
+    double az[3] = {0.0, 3.14159265358979, 1.5707963267949}, el[3] = {0.0, 0.0, 1.0}, out[3];
+    uint32_t i, j;
+    (void)state;
+    assert_int_equal(trk_body_table_parametric(&g_t, 12.0f, 1.5f, 1.0f, 8, 5), TRK_OK);
+    for (j = 0; j < 5; j++) {
+        for (i = 0; i < 8; i++) {
+            double a = 2.0 * 3.14159265358979323846 * (double)i / 8.0;
+            double e = (-90.0 + 45.0 * (double)j) * 3.14159265358979323846 / 180.0;
+            assert_true(g_t.gain_db[j * 8u + i] == (float)trk_body_param_gain(12.0, 1.5, 1.0, a, e));
+        }
+    }
+    assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, az, el, 3, out), TRK_OK);
+    assert_true(out[0] == 0.0);                              /* towards the normal: no loss */
+    assert_true(fabs(out[1] + 12.0) < 1e-9);                 /* straight behind: a_max */
+    assert_true(fabs(out[2] + 12.0 * pow(0.5, 1.5) * cos(1.0)) < 1e-12);
+    assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, NULL, NULL, 0, NULL), TRK_OK);
+    assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, NULL, el, 3, out), TRK_E_ARG);
+    assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, az, NULL, 3, out), TRK_E_ARG);
+    assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, az, el, 3, NULL), TRK_E_ARG);
+    assert_int_equal(trk_body_param_gains(-1.0, 1.5, 1.0, az, el, 3, out), TRK_E_ARG);
+    assert_int_equal(trk_body_param_gains(NAN, 1.5, 1.0, az, el, 3, out), TRK_E_ARG);
+    assert_int_equal(trk_body_param_gains(12.0, 0.0, 1.0, az, el, 3, out), TRK_E_ARG);
+    assert_int_equal(trk_body_param_gains(12.0, INFINITY, 1.0, az, el, 3, out), TRK_E_ARG);
+    assert_int_equal(trk_body_param_gains(12.0, 1.5, -1.0, az, el, 3, out), TRK_E_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -425,6 +455,7 @@ int main(void)
         cmocka_unit_test(test_csv_numbers),   cmocka_unit_test(test_body_settings),
         cmocka_unit_test(test_body_state_calls), cmocka_unit_test(test_geom_args),
         cmocka_unit_test(test_angles_and_hook), cmocka_unit_test(test_fine_args),
+        cmocka_unit_test(test_param_gain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -188,6 +188,9 @@ trk_status_t trk_site_apset_mask(const trk_site_t *site, const char *name, uint3
 trk_status_t trk_body_mount_parse(const char *name, int *mount);
 trk_status_t trk_body_mount_defaults(uint32_t mount, float *normal_deg, float *height_m,
                                      float *a_max_db);
+double trk_body_param_gain(double a_max_db, double k, double m, double az_rad, double el_rad);
+trk_status_t trk_body_param_gains(double a_max_db, double k, double m, const double *az_rad,
+                                  const double *el_rad, size_t n, double *out_db);
 float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a,
                             const trk_pt_t *b);
 """

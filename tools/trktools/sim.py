@@ -39,7 +39,7 @@ import numpy as np
 from . import capfile, simfield, trka
 from . import simfloors
 from .simwalk import Person, Tag, random_walk_points, waypoint_track  # noqa: F401 (sim.Person etc.)
-from .sitelib import ROOM_NONE, Site, mount_defaults
+from .sitelib import ROOM_NONE, Site, body_param_gains, mount_defaults
 
 # Adapters whose frames name the node that heard them: their capture has one shared source.
 SHARED_SOURCE = {"candump": "can0", "csv": "log0"}
@@ -107,8 +107,8 @@ def body_loss(mount: str, heading: np.ndarray, tag_xyz: np.ndarray, ap_xyz: np.n
     dz = ap_xyz[2] - tag_xyz[:, 2]
     phi = np.arctan2(dy, dx) - normal
     elev = np.arctan2(np.abs(dz), np.hypot(dx, dy))
-    return (radio.body_scale * a_max * ((1 - np.cos(phi)) / 2) ** radio.body_k
-            * np.cos(elev) ** radio.body_m)
+    # libtrack's parametric model (the tracker's default direction tables come from it).
+    return -body_param_gains(radio.body_scale * a_max, radio.body_k, radio.body_m, phi, elev)
 
 
 @dataclass

@@ -22,7 +22,6 @@ RSS_NONE = -32768
 RSS_SCALE = 100
 CELL_NONE = 0xFFFFFFFF
 CELL_TRANSIT = 0x01      # TRK_CELL_TRANSIT (trk/site.h)
-MODELS = ("free_space", "seed_two_slope", "tgn", "multi_wall", "dominant_path", "survey")
 
 # The declarations live in trktools.ffi (one cdef for the tracker and the site side, so the
 # struct layouts cannot drift between the two bindings); kept under this name for readers.
@@ -76,6 +75,22 @@ def mount_defaults(name: str) -> Tuple[float, float, float]:
     return float(out[0]), float(out[1]), float(out[2])
 
 
+
+def body_param_gains(a_max_db: float, k: float, m: float, az_rad, el_rad) -> np.ndarray:
+    """The parametric body-shadow gain [dB] (<= 0) at each (azimuth from the tag's normal,
+    elevation) [rad]: libtrack's trk_body_param_gains(), the formula its default direction
+    tables are sampled from (docs/body.md)."""
+    ffi, lib = load()
+    az = np.ascontiguousarray(az_rad, dtype=np.float64)
+    el = np.ascontiguousarray(np.broadcast_to(el_rad, az.shape), dtype=np.float64)
+    out = np.empty(az.shape, dtype=np.float64)
+    st = lib.trk_body_param_gains(a_max_db, k, m, ffi.cast("const double *", ffi.from_buffer(az)),
+                                  ffi.cast("const double *", ffi.from_buffer(el)), az.size,
+                                  ffi.cast("double *", ffi.from_buffer(out)))
+    if st != 0:
+        raise SiteError("trk_body_param_gains", st)
+    return out
+
 class Site:
     """A loaded site. Keep the object alive as long as anything uses its tables."""
 
@@ -83,7 +98,7 @@ class Site:
         self._store = store
         self._keep = keep     # memory the store points into
         self.path = path
-        ffi, _ = load()
+        ffi, lib = load()
         s = store.site
         self.c = ffi.addressof(store, "site")
         self.n_cells, self.n_aps, self.n_rooms = int(s.n_cells), int(s.n_aps), int(s.n_rooms)
@@ -105,7 +120,8 @@ class Site:
                             nx=int(f.nx), ny=int(f.ny)) for f in ffi.unpack(s.floors, self.n_floors)]
         p = s.plan
         self.rx_height_m = float(p.radio.rx_height_m)
-        self.model = MODELS[p.radio.model] if p.radio.model < len(MODELS) else str(p.radio.model)
+        # The library's own name (trk_radio_model_name(): "unknown" for a value it lacks).
+        self.model = ffi.string(lib.trk_radio_model_name(p.radio.model)).decode()
         mats = [(_name(ffi, m.name), float(m.loss_db)) for m in ffi.unpack(p.materials, p.n_materials)]
         verts = [(v.x, v.y) for v in ffi.unpack(p.verts, p.n_verts)]
 

@@ -384,6 +384,35 @@ trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, floa
                                        uint32_t n_az, uint32_t n_el);
 
 /**
+ * @brief The parametric default at one direction, the formula trk_body_table_parametric()
+ * samples: -a_max_db * ((1 - cos az) / 2)^k * max(cos el, 0)^m, in double precision. A
+ * simulator that shadows with "the product's body model" calls this rather than restating
+ * it (tools/trktools/sim.py does, through trk_body_param_gains()).
+ * @param a_max_db loss straight behind [dB]
+ * @param k        shape exponent
+ * @param m        elevation exponent
+ * @param az_rad   azimuth of the AP from the tag's normal [rad]
+ * @param el_rad   elevation of the AP seen from the tag [rad]
+ * @return the gain [dB] (<= 0 for a_max_db >= 0); the parameters are not checked (NaN in,
+ *         NaN out): trk_body_table_parametric() checks its own.
+ */
+double trk_body_param_gain(double a_max_db, double k, double m, double az_rad, double el_rad);
+
+/**
+ * @brief trk_body_param_gain() over arrays: out_db[i] = gain at (az_rad[i], el_rad[i]).
+ * @param a_max_db loss straight behind [dB], finite, >= 0
+ * @param k        shape exponent, finite, > 0
+ * @param m        elevation exponent, finite, >= 0
+ * @param az_rad   @p n azimuths [rad]
+ * @param el_rad   @p n elevations [rad]
+ * @param n        number of directions (0 allowed: nothing written)
+ * @param out_db   receives @p n gains [dB]
+ * @return TRK_OK; TRK_E_ARG for a NULL array with n > 0 or a parameter out of range.
+ */
+trk_status_t trk_body_param_gains(double a_max_db, double k, double m, const double *az_rad,
+                                  const double *el_rad, size_t n, double *out_db);
+
+/**
  * @brief Normalises a table as the seed does for its S4L patterns: every elevation row is
  * shifted to zero mean over the full rotation (so the calibration offset, itself a mean
  * over a full rotation, stays unbiased), then, if @p range_db > 0, the whole table is

@@ -108,15 +108,34 @@ trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, floa
     t->n_el = (uint16_t)n_el;
     for (j = 0; j < n_el; j++) {
         double e = -90.0 + 180.0 * (double)j / (double)(n_el - 1u);
-        double ce = cos(e * TRK_PRV_PI / 180.0);
-        double w = pow(ce < 0.0 ? 0.0 : ce, (double)m);
         t->el_deg[j] = (float)e;
         for (i = 0; i < n_az; i++) {
             double az = 2.0 * TRK_PRV_PI * (double)i / (double)n_az;
-            double s = (1.0 - cos(az)) / 2.0;
-            t->gain_db[(size_t)j * n_az + i] = (float)(-(double)a_max_db * pow(s, (double)k) * w);
+            t->gain_db[(size_t)j * n_az + i] = (float)trk_body_param_gain(
+                (double)a_max_db, (double)k, (double)m, az, e * TRK_PRV_PI / 180.0);
         }
     }
+    return TRK_OK;
+}
+
+double trk_body_param_gain(double a_max_db, double k, double m, double az_rad, double el_rad)
+{
+    double ce = cos(el_rad);
+    double w = pow(ce < 0.0 ? 0.0 : ce, m);
+    double s = (1.0 - cos(az_rad)) / 2.0;
+    return -a_max_db * pow(s, k) * w;
+}
+
+trk_status_t trk_body_param_gains(double a_max_db, double k, double m, const double *az_rad,
+                                  const double *el_rad, size_t n, double *out_db)
+{
+    size_t i;
+    if ((n > 0 && (az_rad == NULL || el_rad == NULL || out_db == NULL)) || !isfinite(a_max_db) ||
+        a_max_db < 0.0 || !isfinite(k) || k <= 0.0 || !isfinite(m) || m < 0.0) {
+        return TRK_E_ARG;
+    }
+    for (i = 0; i < n; i++)
+        out_db[i] = trk_body_param_gain(a_max_db, k, m, az_rad[i], el_rad[i]);
     return TRK_OK;
 }
 
