@@ -7,7 +7,7 @@ import math
 import pytest
 
 from trktools import eval as ev
-from trktools import sim, tinysite
+from trktools import capfile, sim, tinysite
 
 
 def _truth(path, rows):
@@ -137,10 +137,21 @@ def test_walking_noise_free_tracks_within_a_cell(tmp_path, site_file, capsys):
     assert float(rows["smoothed"]["mean"]) < 1.0
 
 
-def test_aggregator_keeps_the_64_strongest_aps_like_trackd():
-    tag = {ap: -50.0 - ap for ap in range(72)}
-    tag[71] = -50.0   # ties with AP 0: the lower id comes first
-    got = ev._strongest(tag)
-    assert len(got) == 64
-    assert list(got)[:3] == [0, 71, 1]
-    assert 63 not in got and 62 in got
+def test_windows_are_trackds_own(tmp_path, site_file):
+    """The bindings path reads its windows from trackd's aggregator (MEASUREMENT objects):
+    one per window, stamped at the window centre, at the window length asked for."""
+    cap = tmp_path / "s.trkcap"
+    assert sim.main(["--site", str(site_file), "-o", str(cap), "--walk", "p:4.5,2.5;4.5,2.5;4.5,2.5",
+                     "--pause", "20", "--noise-db", "0", "--body-scale", "0", "--quant-db", "0",
+                     "--adapter", "nrf"]) == 0
+    tags = ev.entities_from_header(capfile.read(cap)[0])
+    for window_s in (1.0, 2.0):
+        wins = ev.windows_from_capture(cap, site_file, tags, window_s)
+        assert list(wins) == ["p"]
+        ts = [t for t, _ in wins["p"]]
+        assert len(ts) == pytest.approx(20 / window_s, abs=1)
+        assert all((t / window_s) % 1 == pytest.approx(0.5) for t in ts)
+        for _, meas in wins["p"]:
+            assert len(meas) == 1 and 0 < len(meas[0]) <= 64
+    with pytest.raises(ValueError, match="tag slots"):
+        ev.windows_config(cap, {0x11: ("p", 1)}, 1.0)

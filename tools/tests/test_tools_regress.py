@@ -53,7 +53,7 @@ def test_committed_regression_captures_evaluate_through_trackd(name, trackd_site
                     "--site", str(trackd_site), "--capture", str(cap), "--format", "csv",
                     "-o", str(out)]) == 0
     via_trackd = {(r["trajectory"], r["kind"]): r for r in csv.DictReader(out.open())}
-    # The bindings path (Python aggregation, the same C tracker) agrees with trackd closely.
+    # The bindings path (trackd's windows, the bindings' tracker at lag 4) agrees with trackd closely.
     assert ev.main(["--site", str(trackd_site), "--capture", str(cap), "--format", "csv",
                     "-o", str(out), "--lag", "4"]) == 0
     via_bindings = {(r["trajectory"], r["kind"]): r for r in csv.DictReader(out.open())}

@@ -1,10 +1,10 @@
 """trk-eval: run captures through the tracker and compare with ground truth.
 
 Two ways to get positions, both the product's own code:
-  * --via bindings (default): the capture's bytes go through the C parsers (libtrka), frames
-    are summed into windows aligned to multiples of --window on the gateway clock (the record
-    times; measurement time = window centre, as trackd's registry does), and each entity's
-    measurements go through libtrack's tracker (and, with --baseline, its baselines);
+  * --via bindings (default): trackd replays the capture only for its windows (its parsers,
+    entity registry and aggregator at --window; MEASUREMENT objects, time = window centre),
+    and each entity's windows go through libtrack's tracker in the bindings (and, with
+    --baseline, its baselines);
   * --via trackd: the real daemon replays the capture (`trackd -c CONFIG --site SITE
     --replay CAPTURE`) and its POSITION JSON lines are read back;
   * or --positions FILE: POSITION JSON lines recorded earlier (docs/output-format.md).
@@ -123,49 +123,49 @@ def parse_entity_opt(specs: Sequence[str]) -> Dict[int, Tuple[str, int]]:
     return out
 
 
-def _strongest(tag: Dict[int, float]) -> Dict[int, float]:
-    """The TRK_MAX_MEAS_APS strongest readings of a tag, strongest first, ties by AP id
-    (what trackd's aggregator hands to the tracker)."""
-    from .ffi import MAX_MEAS_APS
-    return dict(sorted(tag.items(), key=lambda kv: (-kv[1], kv[0]))[:MAX_MEAS_APS])
+def windows_config(capture, tags: Dict[int, Tuple[str, int]], window_s: float) -> str:
+    """A trackd config that replays capture and prints each closed window (MEASUREMENT
+    objects) of the entities in tags (tag id -> (entity, slot)), aggregated by trackd's own
+    registry at window_s; the tracker's positions are not read, the calibration is off so the
+    windows are the readings as heard."""
+    ents: Dict[str, Dict[int, int]] = defaultdict(dict)
+    for tag, (ent, slot) in tags.items():
+        ents[ent][slot] = tag
+    lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}",
+             "aggregator:", f"  window: {window_s!r}", "entities:"]
+    for ent, slots in ents.items():
+        if sorted(slots) != list(range(len(slots))):
+            raise ValueError(f"entity {ent}: tag slots {sorted(slots)} are not 0..{len(slots) - 1}")
+        lines += [f"  - id: {json.dumps(ent)}",
+                  "    tags: [" + ", ".join(f"0x{slots[k]:x}" for k in range(len(slots))) + "]"]
+    lines += ["calibration:", "  mode: none", "output:", "  stdout: true", "  measurements: true",
+              "log:", "  level: warning"]
+    return "\n".join(lines) + "\n"
 
 
-def windows_from_capture(path, tags: Dict[int, Tuple[str, int]], window_s: float):
-    """Per entity, the windows in time order: [(t_centre, [{ap: mean rss} per tag slot])]."""
-    from . import trka
-    h, recs = capfile.read(path)
-    parsers = {s.name: trka.Parser(s.adapter) for s in h.sources}
-    fixed_ap = {s.name: s.ap for s in h.sources}
-    w_us = int(round(window_s * 1e6))
-    sums: Dict[str, Dict[int, Dict[int, Dict[int, List[float]]]]] = defaultdict(
-        lambda: defaultdict(lambda: defaultdict(lambda: defaultdict(list))))
-    unknown = set()
-
-    def add(name, t_us, frames):
-        for f in frames:
-            ap = f.ap if f.ap is not None else fixed_ap[name]
-            if ap is None or f.tag not in tags:
-                unknown.add(f.tag)
-                continue
-            ent, slot = tags[f.tag]
-            sums[ent][t_us // w_us][slot][ap].append(f.rssi_dbm)
-    last = {}
-    for r in recs:
-        if r.kind == "data":
-            add(r.source_name, r.t_us, parsers[r.source_name].feed(r.data))
-            last[r.source_name] = r.t_us
-    for name, p in parsers.items():
-        add(name, last.get(name, 0), p.finish())
-    out = {}
-    for ent, wins in sums.items():
-        seq = []
-        for k in sorted(wins):
-            n_slots = max(wins[k]) + 1
-            meas = [_strongest({ap: float(np.mean(v)) for ap, v in wins[k].get(s, {}).items()})
-                    for s in range(n_slots)]
-            seq.append(((k * w_us + w_us / 2) / 1e6, meas))
-        out[ent] = seq
-    return out, h
+def windows_from_capture(path, site_path, tags: Dict[int, Tuple[str, int]], window_s: float,
+                         trackd=None):
+    """Per entity, the windows in time order: [(t_centre, [{ap: mean rss} per tag slot])],
+    made by trackd itself replaying the capture (its parsers, entity registry and aggregator,
+    read back from its MEASUREMENT objects, RSS to 0.01 dB), so the tools carry no second
+    aggregator that could disagree with the daemon's."""
+    import tempfile
+    exe = Path(trackd) if trackd else build.artefact("daemon", "trackd", "trackd")
+    build.need(exe, "trackd")
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="trk-eval.") as conf:
+        conf.write(windows_config(Path(path).resolve(), tags, window_s))
+        conf.flush()
+        cmd = [str(exe), "-c", conf.name, "--site", str(site_path), "--replay", str(path)]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} exited with {p.returncode}: {p.stderr.strip()}")
+    out: Dict[str, list] = defaultdict(list)
+    for ln in p.stdout.splitlines():
+        o = json.loads(ln)
+        if o.get("class") == "MEASUREMENT":
+            out[o["entity"]].append((float(o["t"]), [{int(a): float(r) for a, r in t["aps"]}
+                                                     for t in o["tags"]]))
+    return dict(out)
 
 
 def tracker_site(site_path):
@@ -180,11 +180,13 @@ def tracker_site(site_path):
     return libtrack.Site(ptr, [s])
 
 
-def run_bindings(capture, site_path, tags, window_s=1.0, baselines=(), **settings) -> List[dict]:
-    """POSITION-like dicts from libtrack's tracker (and baselines) over a capture."""
+def run_bindings(capture, site_path, tags, window_s=1.0, baselines=(), trackd=None,
+                 **settings) -> List[dict]:
+    """POSITION-like dicts from libtrack's tracker (and baselines) over trackd's windows of a
+    capture."""
     from . import libtrack
     site = tracker_site(site_path)
-    wins, _ = windows_from_capture(capture, tags, window_s)
+    wins = windows_from_capture(capture, site_path, tags, window_s, trackd)
     out = []
 
     def pos(ent, kind, p_t, x, y, room):
@@ -390,7 +392,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "(default: <capture stem>.truth.csv)")
     p.add_argument("--site", help="compiled site file (needed to run a capture)")
     p.add_argument("--via", choices=("bindings", "trackd"), default="bindings",
-                   help="run captures through the libtrack bindings (default) or the trackd binary")
+                   help="track trackd's windows with the libtrack bindings (default) or run the "
+                        "trackd binary's own tracker")
     p.add_argument("--config", help="trackd config (with --via trackd; default: one made from "
                    "the capture's `entity:` header lines and the tracker options here)")
     p.add_argument("--trackd", help="trackd binary (default: <build>/daemon/trackd/trackd)")
@@ -445,7 +448,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                 tags = parse_entity_opt(args.entity) if args.entity else entities_from_header(h)
                 if not tags:
                     raise ValueError(f"{path}: no `entity:` header lines; give --entity")
-                pos = run_bindings(path, args.site, tags, args.window, args.baseline, **settings)
+                pos = run_bindings(path, args.site, tags, args.window, args.baseline, args.trackd,
+                                   **settings)
             saved += pos
             name = Path(path).name
             for suffix in (".trkcap", ".jsonl", ".json"):

@@ -143,6 +143,14 @@ def clean_rss(simsite: sitelib.Site, person: sim.Person, seed: int):
     return np.column_stack([x, y]), rss
 
 
+def _strongest(tag: Dict[int, float]) -> Dict[int, float]:
+    """The TRK_MAX_MEAS_APS strongest readings of a tag, strongest first, ties by AP id (the
+    order trackd's aggregator hands them to the tracker). The study averages its simulated
+    receptions itself (thousands of runs; a trackd replay per run would cost more than the
+    run) -- trk-eval, which evaluates captures, takes trackd's own windows."""
+    from ..ffi import MAX_MEAS_APS
+    return dict(sorted(tag.items(), key=lambda kv: (-kv[1], kv[0]))[:MAX_MEAS_APS])
+
 def windowed(simsite: sitelib.Site, person: sim.Person, radio: sim.Radio, seed: int,
              window_s: float = 1.0):
     """Full simulation (10 Hz, all effects), averaged per window, AP and tag like trackd's
@@ -159,7 +167,7 @@ def windowed(simsite: sitelib.Site, person: sim.Person, radio: sim.Radio, seed: 
     meas = [[{} for _ in person.tags] for _ in range(n_win)]
     for (k, s, a), v in acc.items():
         meas[k][s][ids[a]] = float(np.mean(v))
-    meas = [[tev._strongest(m) for m in w] for w in meas]
+    meas = [[_strongest(m) for m in w] for w in meas]
     tc = (np.arange(n_win) + 0.5) * window_s
     x, y, _ = person.at(tc)
     return np.column_stack([x, y]), meas
@@ -173,7 +181,7 @@ def noisy(clean: np.ndarray, ap_idx: Sequence[int], ap_ids: Sequence[int], noise
         sub = sub + rng.normal(0, noise_db, sub.shape)
     out = []
     for row in sub:
-        out.append(tev._strongest({int(ap_ids[a]): float(v) for a, v in zip(ap_idx, row)
+        out.append(_strongest({int(ap_ids[a]): float(v) for a, v in zip(ap_idx, row)
                                    if np.isfinite(v)}))
     return out
 
