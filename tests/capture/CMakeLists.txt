@@ -1,3 +1,6 @@
 if(TARGET trkd_capture)
   trk_add_host_test(test_capture SOURCES test_capture.c LIBS trkd_capture)
 endif()
+if(TARGET trkd_capture)
+  trk_add_host_test(test_capline SOURCES test_capline.c LIBS trkd_capture)
+endif()

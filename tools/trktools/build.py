@@ -33,3 +33,12 @@ def need(path: Path, what: str) -> Path:
             f"{what} not found at {path} (build it with `cmake -S {REPO} -B {build_dir()} -G Ninja"
             f" && cmake --build {build_dir()}`, or point TRK_BUILD_DIR at a build directory)")
     return path
+
+
+def load_library(cdef: str, *parts: str):
+    """(cffi.FFI, library) of the shared library at artefact(*parts), declared by cdef (ABI
+    mode: the caller checks the struct sizes the library reports)."""
+    import cffi
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)
+    return ffi, ffi.dlopen(str(need(artefact(*parts), parts[-1])))

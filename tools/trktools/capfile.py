@@ -1,9 +1,12 @@
-"""Reader and writer of the capture format (docs/capture-format.md), in Python.
+"""Reader and writer of the capture format (docs/capture-format.md).
 
-It follows daemon/capture/capture.c rule for rule and message for message, so a file written
-here reads the same in trackd, a file written by trackd reads the same here, and a capture
-read and written back is byte-identical.  Times are integer microseconds (never floats), for
-the same reason as in C: a float second cannot hold 1700000000.123456 exactly.
+The lines are parsed and written by trackd's own line codec (daemon/capture/capline.h,
+libtrkd_capline.so, through cffi), so a file written here reads the same in trackd, a file
+written by trackd reads the same here, every error message is the C reader's, and a capture
+read and written back is byte-identical. This module does the file handling and keeps what the
+C header struct does not: whole header values and the keys the format leaves to its writers
+(`extra`, e.g. the simulator's `entity:` lines). Times are integer microseconds (never floats),
+as in C: a float second cannot hold 1700000000.123456 exactly.
 
     with capfile.Reader("walk.trkcap") as r:
         print(r.header.sources)
@@ -14,8 +17,11 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import re
 from typing import IO, Iterator, List, Optional, Tuple, Union
+
+import cffi
+
+from . import build
 
 VERSION = 1
 MAX_SOURCES = 64
@@ -25,12 +31,84 @@ CHUNK = 64             # writers put at most this many data bytes on one line
 EVENTS = ("open", "close", "error")
 
 # trk_status_t values (libtrack/include/trk/status.h) carried by CaptureError.status.
+TRK_E_NOMEM = -2
 TRK_E_RANGE = -3
 TRK_E_FORMAT = -4
 TRK_E_VERSION = -5
 TRK_E_IO = -10
 
-_NAME_RE = re.compile(r"[A-Za-z0-9_.:\-]{1,31}\Z")
+# daemon/capture/capture_types.h and capline.h; checked against the library's own sizes at
+# load time (trkd_capline_abi_sizeof), so a drift is an error, not corrupted memory.
+CDEF = f"""
+typedef int trk_status_t;
+typedef struct trkd_capture_source {{
+    char name[{NAME_MAX}]; char adapter[{NAME_MAX}]; uint32_t ap; int has_ap; char device[256];
+    uint32_t baud; char framing[8];
+}} trkd_capture_source_t;
+typedef struct trkd_capture_header {{
+    int version; char created[64]; char command[1024]; char site[256]; char notes[1024];
+    unsigned n_sources; trkd_capture_source_t sources[{MAX_SOURCES}];
+}} trkd_capture_header_t;
+typedef struct trkd_capture_rec {{
+    int64_t t_us; unsigned source; int kind; size_t len; uint8_t data[{LINE_MAX // 2}];
+    char event[16]; char text[256]; unsigned long line;
+}} trkd_capture_rec_t;
+int trkd_capline_is_magic(const char *line);
+trk_status_t trkd_capline_magic(const char *line, int *version, char *what, size_t whatlen);
+trk_status_t trkd_capline_header(trkd_capture_header_t *h, char *line, int *other, size_t *key_off,
+                                 size_t *val_off, char *what, size_t whatlen);
+trk_status_t trkd_capline_record(const trkd_capture_header_t *h, char *line, int64_t last_t_us,
+                                 trkd_capture_rec_t *rec, char *what, size_t whatlen);
+trk_status_t trkd_capline_time(const char *text, int64_t *t_us);
+trk_status_t trkd_capline_time_text(int64_t t_us, char *buf, size_t cap);
+trk_status_t trkd_capline_header_text(const trkd_capture_header_t *h, int with_sources, char *buf,
+                                      size_t cap, size_t *len);
+trk_status_t trkd_capline_source_text(const trkd_capture_source_t *s, char *buf, size_t cap, size_t *len);
+trk_status_t trkd_capline_field_text(const char *key, const char *value, char *buf, size_t cap,
+                                     size_t *len);
+trk_status_t trkd_capline_data_text(int64_t t_us, const char *src, const uint8_t *data, size_t len,
+                                    char *buf, size_t cap, size_t *out_len);
+trk_status_t trkd_capline_event_text(int64_t t_us, const char *src, const char *event,
+                                     const char *text, char *buf, size_t cap, size_t *out_len);
+size_t trkd_capline_abi_sizeof(const char *name);
+"""
+WHAT_MAX = LINE_MAX + 128   # TRKD_CAPLINE_WHAT_MAX
+
+_ffi: Optional[cffi.FFI] = None
+_lib = None
+
+
+def _load():
+    global _ffi, _lib
+    if _lib is None:
+        ffi, lib = build.load_library(CDEF, "daemon", "capture", "libtrkd_capline.so")
+        for name, ctype in (("header", "trkd_capture_header_t"), ("source", "trkd_capture_source_t"),
+                            ("rec", "trkd_capture_rec_t")):
+            if lib.trkd_capline_abi_sizeof(name.encode()) != ffi.sizeof(ctype):
+                raise RuntimeError(f"libtrkd_capline.so: {ctype} is {lib.trkd_capline_abi_sizeof(name.encode())}"
+                                   f" bytes, trktools.capfile declares {ffi.sizeof(ctype)}: rebuild"
+                                   " or update capfile.CDEF")
+        _ffi, _lib = ffi, lib
+    return _ffi, _lib
+
+
+def _text(fn, *args) -> str:
+    """Calls a capline *_text function (..., buf, cap, &len) with a buffer that fits."""
+    ffi, _ = _load()
+    n = ffi.new("size_t *")
+    cap = 256
+    while True:
+        buf = ffi.new("char[]", cap)
+        st = fn(*args, buf, cap, n)
+        if st == 0:
+            return ffi.unpack(buf, n[0]).decode("utf-8", "surrogateescape")
+        if st != TRK_E_NOMEM:
+            raise ValueError(f"cannot write this capture line (status {st})")
+        cap = n[0] + 1
+
+
+def _enc(s: str) -> bytes:
+    return s.encode("utf-8", "surrogateescape")
 
 
 class CaptureError(Exception):
@@ -54,16 +132,20 @@ class Source:
     framing: str = ""
 
     def line(self) -> str:
-        s = f"# source: {self.name} adapter={self.adapter}"
+        """The `# source:` line (trkd_capline_source_text())."""
+        ffi, lib = _load()
+        c = ffi.new("trkd_capture_source_t *")
+        for field, value in (("name", self.name), ("adapter", self.adapter), ("device", self.device),
+                             ("framing", self.framing)):
+            raw = _enc(value)
+            if len(raw) >= len(getattr(c, field)):
+                raise ValueError(f"source {self.name}: {field} '{value}' is longer than "
+                                 f"{len(getattr(c, field)) - 1} bytes")
+            setattr(c, field, raw)
         if self.ap is not None:
-            s += f" ap={self.ap}"
-        if self.device:
-            s += f" device={self.device}"
-        if self.baud:
-            s += f" baud={self.baud}"
-        if self.framing:
-            s += f" framing={self.framing}"
-        return s
+            c.ap, c.has_ap = self.ap, 1
+        c.baud = self.baud
+        return _text(lib.trkd_capline_source_text, c).rstrip("\n")
 
 
 @dataclasses.dataclass
@@ -86,19 +168,19 @@ class Header:
         return -1
 
     def lines(self) -> List[str]:
-        out = [f"# trk-capture {VERSION}"]
-        if self.created:
-            out.append(f"# created: {self.created}")
-        if self.command:
-            out.append(f"# command: {self.command}")
-        if self.site:
-            out.append(f"# site: {self.site}")
-        for n in self.notes:
-            out.append(f"# notes: {n}")
-        for k, v in self.extra:
-            out.append(f"# {k}: {v}")
-        out.extend(s.line() for s in self.sources)
-        return out
+        """The header's lines: the magic, created, command, site, notes, the extra keys, the
+        sources (each made by the line codec, values whole)."""
+        ffi, lib = _load()
+        out = [_text(lib.trkd_capline_header_text, ffi.new("trkd_capture_header_t *"), 0)]
+        fields = [(k, getattr(self, k)) for k in ("created", "command", "site") if getattr(self, k)]
+        for k, v in fields + [("notes", n) for n in self.notes] + list(self.extra):
+            try:
+                out.append(_text(lib.trkd_capline_field_text, _enc(k), _enc(v)))
+            except ValueError:
+                raise ValueError(f"header key {k!r}: not writable as '# key: value' (empty, a "
+                                 "newline, or ': ' in the key)") from None
+        out += [s.line() + "\n" for s in self.sources]
+        return [ln.rstrip("\n") for ln in out]
 
 
 @dataclasses.dataclass
@@ -118,39 +200,17 @@ def format_time(t_us: int) -> str:
     """Microseconds since the epoch as the format writes them: seconds with 6 decimals."""
     if t_us < 0:
         raise ValueError("capture times are never negative")
-    return f"{t_us // 1000000}.{t_us % 1000000:06d}"
+    ffi, lib = _load()
+    buf = ffi.new("char[32]")
+    lib.trkd_capline_time_text(t_us, buf, 32)
+    return ffi.string(buf).decode()
 
 
 def parse_time(s: str) -> Optional[int]:
-    """"1700000000.123456" -> microseconds, or None (same rules as the C parse_time())."""
-    m = re.fullmatch(r"([0-9]{1,12})(?:\.([0-9]{1,6}))?", s)
-    if not m:
-        return None
-    frac = (m.group(2) or "").ljust(6, "0")
-    return int(m.group(1)) * 1000000 + int(frac)
-
-
-def _strtoul0(v: str) -> Optional[int]:
-    """strtoul(v, &end, 0) with the C reader's checks; None when it would reject v.
-    Negative values are rejected as on a 64-bit host (where "-1" exceeds UINT32_MAX)."""
-    m = re.fullmatch(r"\s*([+-]?)(0[xX][0-9a-fA-F]+|0[0-7]*|[1-9][0-9]*)", v)
-    if not m:
-        return None
-    body = m.group(2)
-    if body[:2].lower() == "0x":
-        n = int(body[2:], 16)
-    elif body.startswith("0"):
-        n = int(body, 8)
-    else:
-        n = int(body)
-    if m.group(1) == "-" and n:
-        return None
-    return n
-
-
-def _strtol_version(v: str) -> Optional[int]:
-    m = re.fullmatch(r"\s*([+-]?[0-9]+)", v)
-    return int(m.group(1)) if m else None
+    """"1700000000.123456" -> microseconds, or None (trkd_capline_time())."""
+    ffi, lib = _load()
+    out = ffi.new("int64_t *")
+    return int(out[0]) if lib.trkd_capline_time(_enc(s), out) == 0 else None
 
 
 class Reader:
@@ -164,8 +224,12 @@ class Reader:
         self.path = str(path)
         self.line = 0
         self._last_t = 0
-        self._pending: Optional[str] = None
+        self._pending: Optional[bytes] = None
         self._owns = False
+        self._ffi, self._lib = _load()
+        self._c = self._ffi.new("trkd_capture_header_t *")
+        self._rec = self._ffi.new("trkd_capture_rec_t *")
+        self._what = self._ffi.new("char[]", WHAT_MAX)
         if stream is not None:
             self._f = stream
         elif self.path == "-":
@@ -190,7 +254,10 @@ class Reader:
     def _fail(self, what: str, status: int = TRK_E_FORMAT) -> CaptureError:
         return CaptureError(f"{self.path}:{self.line}: {what}", status, self.path, self.line)
 
-    def _read_line(self) -> Optional[str]:
+    def _c_fail(self, status: int) -> CaptureError:
+        return self._fail(self._ffi.string(self._what).decode("utf-8", "surrogateescape"), status)
+
+    def _read_line(self) -> Optional[bytes]:
         raw = self._f.readline(LINE_MAX + 2)
         if not raw:
             return None
@@ -205,130 +272,76 @@ class Reader:
             raise self._fail(f"line longer than {LINE_MAX} characters")
         if len(raw) > LINE_MAX:
             raise self._fail(f"line longer than {LINE_MAX} characters")
+        if b"\0" in raw:
+            raise self._fail(f"NUL byte at column {raw.index(0) + 1} (a binary file, or a disk error?)")
         if raw.endswith(b"\r"):
             raw = raw[:-1]
-        return raw.decode("utf-8", "surrogateescape")
+        return raw
 
     def _read_header(self) -> None:
         first = self._read_line()
-        if first is None or not first.startswith("# trk-capture "):
-            if self.line == 0:
-                self.line = 1
-            raise self._fail("not a capture file (first line must be '# trk-capture 1')")
-        vtext = first[len("# trk-capture "):]
-        v = _strtol_version(vtext)
-        if v is None:
-            raise self._fail(f"bad version '{vtext}'")
-        if v != VERSION:
-            raise self._fail(f"capture version {v} is not supported (this reader reads {VERSION})",
-                             TRK_E_VERSION)
-        self.header.version = v
+        if self.line == 0:
+            self.line = 1
+        v = self._ffi.new("int *")
+        st = self._lib.trkd_capline_magic(first or b"", v, self._what, WHAT_MAX)
+        if st != 0:
+            raise self._c_fail(st)
+        self.header.version = v[0]
         while True:
             ln = self._read_line()
             if ln is None:
-                return
-            if ln.startswith("#"):
+                break
+            if ln.startswith(b"#"):
                 self._header_line(ln)
                 continue
-            if ln == "":
+            if ln == b"":
                 continue
             self._pending = ln
-            return
+            break
+        c = self._c
+        self.header.sources = [Source(name=self._ffi.string(s.name).decode(),
+                                      adapter=self._ffi.string(s.adapter).decode(),
+                                      ap=int(s.ap) if s.has_ap else None,
+                                      device=self._ffi.string(s.device).decode("utf-8", "surrogateescape"),
+                                      baud=int(s.baud),
+                                      framing=self._ffi.string(s.framing).decode())
+                               for s in self._ffi.unpack(c.sources, c.n_sources)]
 
-    def _header_line(self, ln: str) -> None:
-        p = ln[1:].lstrip(" ")
-        colon = p.find(": ")
-        if colon < 0:
-            return
-        key, val = p[:colon], p[colon + 2:]
+    def _header_line(self, ln: bytes) -> None:
+        buf = self._ffi.new("char[]", ln)
+        other = self._ffi.new("int *")
+        ko, vo = self._ffi.new("size_t *"), self._ffi.new("size_t *")
+        st = self._lib.trkd_capline_header(self._c, buf, other, ko, vo, self._what, WHAT_MAX)
+        if st != 0:
+            raise self._c_fail(st)
+        if not vo[0]:
+            return            # a plain comment
+        key = self._ffi.string(buf + ko[0]).decode("utf-8", "surrogateescape")
+        val = ln[vo[0]:].decode("utf-8", "surrogateescape")   # whole, not cut at the C size
         h = self.header
-        if key == "created":
-            h.created = val
-        elif key == "command":
-            h.command = val
-        elif key == "site":
-            h.site = val
+        if other[0]:
+            h.extra.append((key, val))
         elif key == "notes":
             h.notes.append(val)
-        elif key == "source":
-            self._source(val)
-        else:
-            h.extra.append((key, val))
+        elif key in ("created", "command", "site"):
+            setattr(h, key, val)
 
-    def _source(self, val: str) -> None:
-        h = self.header
-        if len(h.sources) >= MAX_SOURCES:
-            raise self._fail(f"more than {MAX_SOURCES} sources", TRK_E_RANGE)
-        toks = [t for t in re.split(r"[ \t]", val) if t]
-        name = toks[0] if toks else ""
-        if not _NAME_RE.match(name):
-            raise self._fail(f"source: bad or missing name '{name}'")
-        if h.find_source(name) >= 0:
-            raise self._fail(f"source: duplicate name '{name}'")
-        s = Source(name=name, adapter="")
-        for tok in toks[1:]:
-            if "=" not in tok:
-                raise self._fail(f"source {name}: expected key=value, got '{tok}'")
-            k, v = tok.split("=", 1)
-            if k == "adapter":
-                if not _NAME_RE.match(v):
-                    raise self._fail(f"source {name}: bad adapter name '{v}'")
-                s.adapter = v
-            elif k == "ap":
-                ap = _strtoul0(v)
-                if ap is None or ap > 0xFFFFFFFF:
-                    raise self._fail(f"source {name}: bad ap '{v}'")
-                s.ap = ap
-            elif k == "device":
-                s.device = v
-            elif k == "baud":
-                b = int(v) if re.fullmatch(r"\s*\+?[0-9]+", v) else None
-                if b is None or b == 0 or b > 100000000:
-                    raise self._fail(f"source {name}: bad baud '{v}'")
-                s.baud = b
-            elif k == "framing":
-                s.framing = v
-        if not s.adapter:
-            raise self._fail(f"source {name}: missing adapter=")
-        h.sources.append(s)
-
-    def _record(self, ln: str) -> Record:
-        sp1 = ln.find(" ")
-        if sp1 < 0:
-            raise self._fail("expected '<time> <source> <payload>'")
-        ttext = ln[:sp1]
-        t_us = parse_time(ttext)
-        if t_us is None:
-            raise self._fail(f"bad time '{ttext}' (seconds with up to 6 decimals)")
-        if t_us < self._last_t:
-            raise self._fail(f"time goes back ({ttext} s is before the previous record)")
-        rest = ln[sp1 + 1:]
-        sp2 = rest.find(" ")
-        if sp2 < 0:
-            raise self._fail(f"missing payload after source '{rest}'")
-        name = rest[:sp2]
-        src = self.header.find_source(name)
-        if src < 0:
-            raise self._fail(f"source '{name}' is not declared in the header")
-        payload = rest[sp2 + 1:]
-        rec = Record(t_us=t_us, source=src, source_name=name, kind="data", line=self.line)
-        if payload.startswith("!"):
-            ev, _, text = payload.partition(" ")
-            if ev[1:] not in EVENTS:
-                raise self._fail(f"unknown event '{ev}' (open, close, error)")
-            rec.kind, rec.event, rec.text = "event", ev[1:], text
+    def _record(self, ln: bytes) -> Record:
+        rec = self._rec
+        st = self._lib.trkd_capline_record(self._c, self._ffi.new("char[]", ln), self._last_t, rec,
+                                           self._what, WHAT_MAX)
+        if st != 0:
+            raise self._c_fail(st)
+        self._last_t = int(rec.t_us)
+        out = Record(t_us=int(rec.t_us), source=int(rec.source),
+                     source_name=self.header.sources[rec.source].name,
+                     kind="event" if rec.kind else "data", line=self.line)
+        if rec.kind:
+            out.event = self._ffi.string(rec.event).decode()
+            out.text = self._ffi.string(rec.text).decode("utf-8", "surrogateescape")
         else:
-            n = len(payload)
-            if n == 0 or n % 2:
-                raise self._fail("data must be an even, non-zero number of hex digits")
-            base = sp1 + 1 + sp2 + 1  # column offset of the payload in the line
-            for i in range(0, n, 2):
-                hi, lo = payload[i] in _HEX, payload[i + 1] in _HEX
-                if not hi or not lo:
-                    raise self._fail(f"bad hex digit at column {base + i + (1 if not hi else 2)}")
-            rec.data = bytes.fromhex(payload)
-        self._last_t = t_us
-        return rec
+            out.data = self._ffi.buffer(rec.data, rec.len)[:]
+        return out
 
     # -- public -----------------------------------------------------------------------------
     def __iter__(self) -> Iterator[Record]:
@@ -339,7 +352,7 @@ class Reader:
                 ln = self._read_line()
                 if ln is None:
                     return
-            if ln.startswith("#") or ln == "":
+            if ln.startswith(b"#") or ln == b"":
                 continue
             yield self._record(ln)
 
@@ -355,9 +368,6 @@ class Reader:
         self.close()
 
 
-_HEX = frozenset("0123456789abcdefABCDEF")
-
-
 def read(path: Union[str, os.PathLike]) -> Tuple[Header, List[Record]]:
     """The whole capture: (header, records)."""
     with Reader(path) as r:
@@ -365,7 +375,8 @@ def read(path: Union[str, os.PathLike]) -> Tuple[Header, List[Record]]:
 
 
 class Writer:
-    """Writes a capture exactly as the C writer does (header, then records in call order).
+    """Writes a capture exactly as the C writer does (header, then records in call order),
+    every line made by the line codec.
 
     f is a text file object (opened with newline="\\n") or a path; every record is flushed
     by flush() or close(), and by the caller at any time (capture flushes on every read so a
@@ -395,16 +406,16 @@ class Writer:
         self._check(t_us, src)
         if not data:
             raise ValueError("a data record needs at least one byte")
-        ts = format_time(t_us)
-        for off in range(0, len(data), CHUNK):
-            self._f.write(f"{ts} {src} {bytes(data[off:off + CHUNK]).hex()}\n")
+        _, lib = _load()
+        self._f.write(_text(lib.trkd_capline_data_text, t_us, _enc(src), bytes(data), len(data)))
 
     def event(self, t_us: int, src: str, event: str, text: str = "") -> None:
         """An event record: event is "open", "close" or "error"."""
         self._check(t_us, src)
         if event not in EVENTS:
             raise ValueError(f"unknown event '{event}' (open, close, error)")
-        self._f.write(f"{format_time(t_us)} {src} !{event}" + (f" {text}" if text else "") + "\n")
+        _, lib = _load()
+        self._f.write(_text(lib.trkd_capline_event_text, t_us, _enc(src), _enc(event), _enc(text)))
 
     def record(self, rec: Record) -> None:
         """Writes a record read from another capture."""

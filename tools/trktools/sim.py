@@ -530,7 +530,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         notes=[f"simulated: {len(people)} people, {sum(len(p.tags) for p in people)} tags, "
                f"seed {args.seed}, model RSS from the site's {site.model} model"] + args.notes,
         extra=[("entity", f"{p.name} tags=" + ",".join(f"0x{t.id:04x}" for t in p.tags)
-                + f" mounts=" + ",".join(t.mount for t in p.tags)) for p in people])
+                + " mounts=" + ",".join(t.mount for t in p.tags)) for p in people])
     truth = args.truth or (args.output[:-7] if args.output.endswith(".trkcap")
                            else args.output) + ".truth.csv"
     try:

@@ -76,11 +76,7 @@ _lib = None
 def _load():
     global _ffi, _lib
     if _lib is None:
-        ffi = cffi.FFI()
-        ffi.cdef(CDEF)
-        path = build.need(build.artefact("firmware-adapters", "libtrka.so"), "libtrka.so")
-        _lib = ffi.dlopen(str(path))
-        _ffi = ffi
+        _ffi, _lib = build.load_library(CDEF, "firmware-adapters", "libtrka.so")
     return _ffi, _lib
 
 
