@@ -500,7 +500,7 @@ trk_status_t trkd_node_bool(trkd_ctx_t *cx, const trkd_node_t *n, int *out)
                      n->kind == TRKD_SCALAR ? n->text : kind_name(n->kind));
 }
 
-static trk_status_t missing(trkd_ctx_t *cx, const trkd_node_t *map, const char *key)
+trk_status_t trkd_fail_missing(trkd_ctx_t *cx, const trkd_node_t *map, const char *key)
 {
     char *p = join_path(map->path, key, 0);
     trk_status_t st = fail_at(cx, map->line, p ? p : key, "required key missing");
@@ -514,7 +514,7 @@ trk_status_t trkd_get_double(trkd_ctx_t *cx, const trkd_node_t *map, const char 
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
         if (required)
-            return missing(cx, map, key);
+            return trkd_fail_missing(cx, map, key);
         *out = def;
         return TRK_OK;
     }
@@ -527,7 +527,7 @@ trk_status_t trkd_get_int(trkd_ctx_t *cx, const trkd_node_t *map, const char *ke
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
         if (required)
-            return missing(cx, map, key);
+            return trkd_fail_missing(cx, map, key);
         *out = def;
         return TRK_OK;
     }
@@ -540,7 +540,7 @@ trk_status_t trkd_get_string(trkd_ctx_t *cx, const trkd_node_t *map, const char 
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
         if (required)
-            return missing(cx, map, key);
+            return trkd_fail_missing(cx, map, key);
         *out = def;
         return TRK_OK;
     }
@@ -553,7 +553,7 @@ trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *k
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
         if (required)
-            return missing(cx, map, key);
+            return trkd_fail_missing(cx, map, key);
         *out = def;
         return TRK_OK;
     }
@@ -567,7 +567,7 @@ trk_status_t trkd_get_node(trkd_ctx_t *cx, const trkd_node_t *map, const char *k
     *out = NULL;
     if (trkd_is_null(n)) {
         if (required)
-            return missing(cx, map, key);
+            return trkd_fail_missing(cx, map, key);
         return TRK_OK;
     }
     if (n->kind != kind)

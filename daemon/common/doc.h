@@ -81,6 +81,9 @@ trk_status_t trkd_fail(trkd_ctx_t *cx, const trkd_node_t *n, const char *fmt, ..
 #endif
     ;
 
+/** @brief "file:line: key 'path.key': required key missing" (line of @p map). @return TRK_E_FORMAT */
+trk_status_t trkd_fail_missing(trkd_ctx_t *cx, const trkd_node_t *map, const char *key);
+
 /** @brief Require kind @p kind: "expected a map|list|scalar". */
 trk_status_t trkd_expect(trkd_ctx_t *cx, const trkd_node_t *n, trkd_node_kind_t kind);
 

@@ -27,11 +27,11 @@ void trkd_relearn_opts_default(trkd_relearn_opts_t *o)
 {
     memset(o, 0, sizeof *o);
     trk_learn_cfg_default(&o->learn);
-    o->max_meas = 36000;
-    o->chunk_s = 120.0;
-    o->holdback_every = 5;
-    o->min_gain = 0.02;
-    o->min_train_meas = 300;
+    o->max_meas = TRKD_RELEARN_DEF_MAX_MEAS;
+    o->chunk_s = TRKD_RELEARN_DEF_CHUNK_S;
+    o->holdback_every = TRKD_RELEARN_DEF_HOLDBACK;
+    o->min_gain = TRKD_RELEARN_DEF_MIN_GAIN;
+    o->min_train_meas = TRKD_RELEARN_DEF_MIN_TRAIN;
     o->calib = TRKD_CALIB_SHIFT;
     o->sensitivity_dbm = -97.0f;
     o->calib_min_count = 200;

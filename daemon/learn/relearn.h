@@ -34,6 +34,13 @@
 /** Tags whose histograms are kept; readings of further tags are not calibrated. */
 #define TRKD_RELEARN_MAX_TAGS 256
 
+/** Defaults of trkd_relearn_opts_default(), also trackd's `learning:` defaults (config_tab.c). */
+#define TRKD_RELEARN_DEF_MAX_MEAS 36000u
+#define TRKD_RELEARN_DEF_CHUNK_S 120.0
+#define TRKD_RELEARN_DEF_HOLDBACK 5u
+#define TRKD_RELEARN_DEF_MIN_GAIN 0.02
+#define TRKD_RELEARN_DEF_MIN_TRAIN 300u
+
 /** Calibration methods. */
 typedef enum trkd_calib_method {
     TRKD_CALIB_NONE = 0,   /**< readings used as they come */

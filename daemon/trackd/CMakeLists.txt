@@ -4,8 +4,8 @@
 # Uses daemon/common (document tree for the config), daemon/capture and daemon/publish,
 # which daemon/CMakeLists.txt adds before this directory.
 add_library(trkd_core STATIC
-  log.c agg.c registry.c config.c config_calib.c serial.c can.c app.c budget.c emit.c notify.c stats.c
-  track.c track_learn.c trackbody.c tagcal.c nodecal.c loop.c config_web.c sitejson.c emitweb.c reload.c
+  log.c agg.c registry.c config.c config_tab.c config_rules.c serial.c can.c app.c budget.c emit.c notify.c stats.c
+  track.c track_learn.c trackbody.c tagcal.c nodecal.c loop.c sitejson.c emitweb.c reload.c
   srcops.c)
 trk_host_target(trkd_core)
 target_include_directories(trkd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -16,6 +16,12 @@ add_executable(trackd main.c)
 trk_host_target(trackd)
 target_compile_definitions(trackd PRIVATE TRKD_RELEASE="${PROJECT_VERSION}")
 target_link_libraries(trackd PRIVATE trkd_core)
+
+# The key tables of docs/config.md printed from the parser's schema (not installed; the
+# test trkd_cfgdoc checks the doc against it, `trkd-cfgdoc --write docs/config.md` updates it).
+add_executable(trkd-cfgdoc cfgdoc.c)
+trk_host_target(trkd-cfgdoc)
+target_link_libraries(trkd-cfgdoc PRIVATE trkd_core)
 
 install(TARGETS trackd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR} COMPONENT trackd)
 # The unit names /usr/sbin/trackd (the Debian package's path); another prefix gets a copy

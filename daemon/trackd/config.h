@@ -95,9 +95,6 @@ typedef struct trkd_web_conf {
     unsigned long line;           /**< line of `web:`, for messages */
 } trkd_web_conf_t;
 
-struct trkd_ctx;
-struct trkd_node;
-
 /** The whole configuration. */
 typedef struct trkd_config {
     char path[TRKD_PATH_MAX];     /**< the file it came from */
@@ -174,20 +171,6 @@ trk_status_t trkd_config_parse(trkd_config_t *c, const char *name, const char *d
 
 /** @brief Checks cross-field rules (also after command-line overrides). Same errors. */
 trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen);
-
-/**
- * @brief Parses the `calibration:` map @p n into c->calib (config_calib.c); state_dir is
- *        stored as written (config.c resolves it against the file's directory).
- * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'calibration.x': ..." in the context
- */
-trk_status_t trkd_config_calibration(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n);
-
-/**
- * @brief Parses the `web:` map @p n into c->web (config_web.c); root is stored as written
- *        (config.c resolves it against the file's directory).
- * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'web.x': ..." in the context
- */
-trk_status_t trkd_config_web(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n);
 
 /** @brief Frees the heap parts. Safe on a defaulted config. */
 void trkd_config_free(trkd_config_t *c);

@@ -13,6 +13,8 @@ trk_add_host_test(test_trackd_combine SOURCES test_trackd_combine.c LIBS trkd_co
 trk_add_host_test(test_trackd_emit SOURCES test_trackd_emit.c LIBS trkd_core)
 # The config parser on one malformed document per range check (status and exact message).
 trk_add_host_test(test_trackd_config SOURCES test_trackd_config.c LIBS trkd_core)
+# docs/config.md's key tables are what the parser's schema prints (trkd-cfgdoc).
+add_test(NAME trkd_cfgdoc COMMAND trkd-cfgdoc --check ${PROJECT_SOURCE_DIR}/docs/config.md)
 # Site loading (JSON compiled at start, site files, errors) and body models of the tracking core.
 trk_add_host_test(test_trackd_track SOURCES test_trackd_track.c LIBS trkd_core)
 target_compile_definitions(test_trackd_track PRIVATE TRK_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
