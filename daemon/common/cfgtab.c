@@ -42,7 +42,8 @@ const char *trkd_cfg_allowed(const trkd_cfg_row_t *row, char *out, size_t cap)
         break;
     case TRKD_CFG_DOUBLE:
     case TRKD_CFG_MS:
-        snprintf(out, cap, "a value in [%g, %g]%s%s", row->min, row->max, sp, u);
+        snprintf(out, cap, "a value in %c%g, %g]%s%s", (row->flags & TRKD_CFG_MIN_OPEN) ? '(' : '[', row->min,
+                 row->max, sp, u);
         break;
     case TRKD_CFG_STRING:
     case TRKD_CFG_PATH:
@@ -118,22 +119,22 @@ static void prv_store_ms(void *field, double s)
 
 static int prv_in_range(const trkd_cfg_row_t *row, double v)
 {
-    return (v >= row->min && v <= row->max) || ((row->flags & TRKD_CFG_DEF_OK) && v == row->def);
+    int lo_ok = (row->flags & TRKD_CFG_MIN_OPEN) ? v > row->min : v >= row->min;
+    return (lo_ok && v <= row->max) || ((row->flags & TRKD_CFG_DEF_OK) && v == row->def);
 }
 
-/* A plain (unquoted) scalar as a finite number. */
-static int prv_number(const trkd_node_t *n, double *out)
+int trkd_cfg_number(const trkd_node_t *n, double *out)
 {
     char *end;
     double v;
     if (n->kind != TRKD_SCALAR || n->quoted)
-        return 0;
+        return -1;
     errno = 0;
     v = strtod(n->text, &end);
     if (end == n->text || *end || errno == ERANGE || !isfinite(v))
-        return 0;
+        return -1;
     *out = v;
-    return 1;
+    return 0;
 }
 
 static int prv_integer(const trkd_node_t *n, long long *out)
@@ -167,7 +168,7 @@ static trk_status_t prv_string(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const 
     return TRK_OK;
 }
 
-static trk_status_t prv_row(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *n, void *base)
+trk_status_t trkd_cfg_apply_value(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *n, void *base)
 {
     char *field = (char *)base + row->off;
     double d;
@@ -187,7 +188,7 @@ static trk_status_t prv_row(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trk
         return TRK_OK;
     case TRKD_CFG_DOUBLE:
     case TRKD_CFG_MS:
-        if (!prv_number(n, &d) || !prv_in_range(row, d))
+        if (trkd_cfg_number(n, &d) != 0 || !prv_in_range(row, d))
             return trkd_cfg_fail(cx, row, n);
         if (row->type == TRKD_CFG_MS)
             prv_store_ms(field, d);
@@ -210,6 +211,15 @@ static trk_status_t prv_row(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trk
         return row->fn(cx, n, base, row);
     }
     return trkd_cfg_fail(cx, row, n);
+}
+
+trk_status_t trkd_cfg_apply_row(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *map, void *base)
+{
+    const trkd_node_t *n = trkd_map_get(map, row->key);
+
+    if (trkd_is_null(n))
+        return (row->flags & TRKD_CFG_REQUIRED) ? trkd_fail_missing(cx, map, row->key) : TRK_OK;
+    return trkd_cfg_apply_value(cx, row, n, base);
 }
 
 /* "unknown key 'x' (known: a, b, c)" at the key's line, named by the section's path. */
@@ -258,7 +268,7 @@ trk_status_t trkd_cfg_apply(trkd_ctx_t *cx, const trkd_cfg_table_t *t, const trk
                 return trkd_fail_missing(cx, map, row->key);
             continue;
         }
-        if ((st = prv_row(cx, row, n, base)) != TRK_OK)
+        if ((st = trkd_cfg_apply_value(cx, row, n, base)) != TRK_OK)
             return st;
     }
     return t->check ? t->check(cx, map, base) : TRK_OK;

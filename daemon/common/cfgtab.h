@@ -41,8 +41,9 @@ enum {
     TRKD_CFG_REQUIRED = 1u << 0, /**< missing or null: "required key missing" */
     TRKD_CFG_NODEF = 1u << 1,    /**< trkd_cfg_defaults() leaves the field (set elsewhere) */
     TRKD_CFG_DEF_OK = 1u << 2,   /**< the default is accepted outside [min, max] (it means "unset") */
-    TRKD_CFG_DEF_GIVEN = 1u << 3 /**< the default applies when the section is given; without the
-                                      section the field stays 0 (the consumer's own default) */
+    TRKD_CFG_DEF_GIVEN = 1u << 3, /**< the default applies when the section is given; without the
+                                       section the field stays 0 (the consumer's own default) */
+    TRKD_CFG_MIN_OPEN = 1u << 4   /**< min itself is excluded: (min, max] */
 };
 
 struct trkd_cfg_row;
@@ -109,6 +110,19 @@ typedef struct trkd_cfg_table {
  */
 trk_status_t trkd_cfg_apply(trkd_ctx_t *cx, const trkd_cfg_table_t *t, const trkd_node_t *map, void *base);
 
+/**
+ * @brief Applies the one row @p row to its key of @p map: the way for loaders whose
+ *        structure stays code to read a scalar key with the tables' parse and message.
+ * @param cx context; @param row row (its key); @param map the map; @param base the struct
+ *        the row's offset is into (a single variable with off 0)
+ * @return TRK_OK (also when absent or null: the field keeps its value); TRK_E_FORMAT
+ *         ("required key missing" for a REQUIRED row, or the row's message)
+ */
+trk_status_t trkd_cfg_apply_row(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *map, void *base);
+
+/** @brief The same for a value node @p n itself (not null). */
+trk_status_t trkd_cfg_apply_value(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *n, void *base);
+
 /** @brief Writes every row's default into @p base (recursively; NODEF, DEF_GIVEN and CUSTOM rows are left). */
 void trkd_cfg_defaults(const trkd_cfg_table_t *t, void *base);
 
@@ -127,6 +141,13 @@ trk_status_t trkd_cfg_fail(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd
  * @return out
  */
 const char *trkd_cfg_allowed(const trkd_cfg_row_t *row, char *out, size_t cap);
+
+/**
+ * @brief A plain (unquoted) scalar as a finite number, the parse of every numeric row.
+ * @param n node; @param out receives the value
+ * @return 0, or -1 when @p n is no such number (nothing written)
+ */
+int trkd_cfg_number(const trkd_node_t *n, double *out);
 
 /**
  * @brief Makes @p p relative to the directory of @p file (absolute paths, "" and "-" as given).

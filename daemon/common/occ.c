@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfgtab.h"
 #include "doc.h"
 #include "siteload.h"
 
@@ -116,6 +117,11 @@ trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t
 
 #define TRY(x) do { trk_status_t st_ = (x); if (st_ != TRK_OK) goto fail; } while (0)
 
+/* The map's cell size, with the tables' parse and message. */
+static const trkd_cfg_row_t k_res_row = {.key = "resolution", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
+                                         .min = 0, .max = 100, .flags = TRKD_CFG_REQUIRED | TRKD_CFG_MIN_OPEN,
+                                         .unit = "m"};
+
 trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **pixels,
                            char *err, size_t errlen)
 {
@@ -147,11 +153,7 @@ trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **p
     TRY(trkd_expect(&cx, root, TRKD_MAP));
     TRY(trkd_check_keys(&cx, root, keys));
     TRY(trkd_get_string(&cx, root, "image", 1, NULL, &image));
-    TRY(trkd_get_double(&cx, root, "resolution", 1, 0, &res));
-    if (!(res > 0) || res > 100) {
-        trkd_fail(&cx, trkd_map_get(root, "resolution"), "must be in (0, 100] m, got %g", res);
-        goto fail;
-    }
+    TRY(trkd_cfg_apply_row(&cx, &k_res_row, root, &res));
     TRY(trkd_get_node(&cx, root, "origin", TRKD_SEQ, 1, &org));
     if (org->n != 3) {
         trkd_fail(&cx, org, "expected [x, y, yaw]");

@@ -1,6 +1,7 @@
 /* Named radio presets (preset.h): reference level at 1 m and slope per radio type. */
 #include <string.h>
 
+#include "cfgtab.h"
 #include "preset.h"
 
 /* 802.15.4 / ZigBee radios transmit at 0 dBm by default (CC2420, CC2538, nRF52 802.15.4):
@@ -8,6 +9,9 @@
  * power", the RSS at 1 m (iBeacon's common factory value -59 dBm); a beacon with another
  * value sets `ref_dbm` next to the preset. Slope 2 (free space) in both: walls are in the
  * plan, and the dominant-path model adds them. */
+const char *const trkd_radio_preset_words[] = {"zigbee", "802.15.4", "ble", NULL};
+
+/* In the order of trkd_radio_preset_words. */
 static const trkd_radio_preset_t k_presets[] = {
     {"zigbee", -40.05f, 2.0f, "802.15.4 / ZigBee at 0 dBm: -40.05 dBm at 1 m, slope 2"},
     {"802.15.4", -40.05f, 2.0f, "the same as zigbee"},
@@ -32,64 +36,21 @@ void trkd_radio_preset_apply(const trkd_radio_preset_t *pr, trk_radio_params_t *
     r->gamma = pr->gamma;
 }
 
-const char *trkd_radio_preset_names(void)
-{
-    return "zigbee, 802.15.4, ble";
-}
-
-trk_status_t trkd_radio_preset_load(trkd_ctx_t *cx, const trkd_node_t *r, trk_radio_params_t *p)
-{
-    const char *name = NULL;
-    const trkd_radio_preset_t *pr;
-    trk_status_t st = trkd_get_string(cx, r, "preset", 0, NULL, &name);
-    if (st != TRK_OK || !name)
-        return st;
-    pr = trkd_radio_preset_find(name);
-    if (!pr)
-        return trkd_fail(cx, trkd_map_get(r, "preset"), "unknown preset '%s' (%s)", name,
-                         trkd_radio_preset_names());
-    trkd_radio_preset_apply(pr, p);
-    return TRK_OK;
-}
-
-/* `ref_dbm` of map @p m [dBm]; *absent = 1 when it is not given. */
-static trk_status_t get_ref(trkd_ctx_t *cx, const trkd_node_t *m, double *v, int *absent)
-{
-    const trkd_node_t *n = trkd_map_get(m, "ref_dbm");
-    trk_status_t st;
-    *absent = !n || trkd_is_null(n);
-    if (*absent)
-        return TRK_OK;
-    st = trkd_get_double(cx, m, "ref_dbm", 0, 0, v);
-    if (st == TRK_OK && !(*v >= -150 && *v <= 30))
-        return trkd_fail(cx, n, "must be in [-150, 30], got %g", *v);
-    return st;
-}
-
-trk_status_t trkd_radio_ref_load(trkd_ctx_t *cx, const trkd_node_t *r, trk_radio_params_t *p)
-{
-    double v = 0;
-    int absent;
-    trk_status_t st = get_ref(cx, r, &v, &absent);
-    if (st != TRK_OK || absent)
-        return st;
-    if (trkd_map_get(r, "tx_dbm"))
-        return trkd_fail(cx, trkd_map_get(r, "ref_dbm"),
-                         "give either tx_dbm or ref_dbm (ref_dbm = tx_dbm - pl0_db)");
-    p->tx_dbm = (float)v + p->pl0_db;
-    return TRK_OK;
-}
-
 trk_status_t trkd_ap_ref_load(trkd_ctx_t *cx, const trkd_node_t *a, const trk_radio_params_t *p,
                               double *offset_db)
 {
-    double v = 0;
-    int absent;
-    trk_status_t st = get_ref(cx, a, &v, &absent);
+    static const trkd_cfg_row_t row = {.key = "ref_dbm", .type = TRKD_CFG_DOUBLE, .min = TRKD_REF_DBM_MIN,
+                                       .max = TRKD_REF_DBM_MAX, .unit = "dBm"};
+    const trkd_node_t *n = trkd_map_get(a, "ref_dbm");
+    double v;
+
+    if (trkd_is_null(n))
+        return TRK_OK;
+    if (trkd_cfg_number(n, &v) != 0 || v < row.min || v > row.max)
+        return trkd_cfg_fail(cx, &row, n);
     /* A receiver whose reference level differs from the site's (another radio, an antenna
      * gain): shifting its readings by the difference is the same as shifting its map, for
      * every model, so it folds into the AP's offset. */
-    if (st == TRK_OK && !absent)
-        *offset_db += (double)(p->tx_dbm - p->pl0_db) - v;
-    return st;
+    *offset_db += (double)(p->tx_dbm - p->pl0_db) - v;
+    return TRK_OK;
 }

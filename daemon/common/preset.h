@@ -29,26 +29,17 @@ const trkd_radio_preset_t *trkd_radio_preset_find(const char *name);
  *         tx_dbm = ref + pl0, gamma. */
 void trkd_radio_preset_apply(const trkd_radio_preset_t *pr, trk_radio_params_t *r);
 
-/** @brief "zigbee, 802.15.4, ble" (for messages). */
-const char *trkd_radio_preset_names(void);
+/** The preset names, NULL-terminated (messages: "expected zigbee, 802.15.4 or ble"). */
+extern const char *const trkd_radio_preset_words[];
 
-/**
- * @brief `radio.preset` of the site JSON's `radio` map @p r (absent: nothing), applied to
- *        @p p before the other keys are read, so keys written next to it override it.
- * @return TRK_OK; TRK_E_FORMAT "file:line: key 'radio.preset': unknown preset ..."
- */
-trk_status_t trkd_radio_preset_load(trkd_ctx_t *cx, const trkd_node_t *r, trk_radio_params_t *p);
-
-/**
- * @brief `radio.ref_dbm` (absent: nothing), after pl0_db was read: tx_dbm = ref + pl0_db.
- * @return TRK_OK; TRK_E_FORMAT for a value out of [-150, 30] or together with tx_dbm
- */
-trk_status_t trkd_radio_ref_load(trkd_ctx_t *cx, const trkd_node_t *r, trk_radio_params_t *p);
+/** The range of a reference level at 1 m (`radio.ref_dbm`, `aps[i].ref_dbm`) [dBm]. */
+#define TRKD_REF_DBM_MIN (-150.0)
+#define TRKD_REF_DBM_MAX 30.0
 
 /**
  * @brief `aps[i].ref_dbm` of AP map @p a (absent: nothing): folded into its offset,
  *        *offset_db += (site reference level) - ref.
- * @return TRK_OK; TRK_E_FORMAT for a value out of [-150, 30]
+ * @return TRK_OK; TRK_E_FORMAT "expected a value in [-150, 30] dBm, got '...'"
  */
 trk_status_t trkd_ap_ref_load(trkd_ctx_t *cx, const trkd_node_t *a, const trk_radio_params_t *p,
                               double *offset_db);

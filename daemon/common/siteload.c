@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "preset.h"
+#include "cfgtab.h"
 #include "siteload_int.h"
 
 int trkd_sl_grow(void **arr, size_t *cap, size_t elem)
@@ -111,6 +112,10 @@ trk_status_t trkd_sl_get_material(ld_t *L, const trkd_node_t *map, const char *d
     return trkd_sl_find_material(L, n ? n : map, name, m);
 }
 
+/* A material's penetration loss, the row of both of its forms. */
+static const trkd_cfg_row_t k_loss_row = {.key = "loss_db", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
+                                          .min = 0, .max = 200, .flags = TRKD_CFG_REQUIRED, .unit = "dB"};
+
 static trk_status_t load_materials(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *mm;
@@ -128,15 +133,14 @@ static trk_status_t load_materials(ld_t *L, const trkd_node_t *root)
         const trkd_node_t *v = mm->items[i];
         double loss;
         size_t k;
+        /* "name": loss, or "name": {"loss_db": loss} */
         if (v->kind == TRKD_MAP) {
             static const char *const keys[] = {"loss_db", NULL};
             TRY(trkd_check_keys(&L->cx, v, keys));
-            TRY(trkd_get_double(&L->cx, v, "loss_db", 1, 0, &loss));
+            TRY(trkd_cfg_apply_row(&L->cx, &k_loss_row, v, &loss));
         } else {
-            TRY(trkd_node_double(&L->cx, v, &loss));
+            TRY(trkd_cfg_apply_value(&L->cx, &k_loss_row, v, &loss));
         }
-        if (loss < 0 || loss > 200)
-            return trkd_fail(&L->cx, v, "loss must be in [0, 200] dB, got %g", loss);
         for (k = 0; k < L->n_mat; k++)
             if (strcmp(L->sp->materials[k].name, mm->keys[i]) == 0)
                 break;

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cfgtab.h"
 #include "siteload_int.h"
 
 /* floors[i].slab: the slab under floor i, a material name or a loss in dB (ITU-R P.1238's
@@ -107,6 +108,12 @@ static trk_status_t prv_end(ld_t *L, const trkd_node_t *c, const char *key, uint
     return trkd_sl_get_pt(L, pt, at);
 }
 
+/* A connector's speed and travel time: their defaults depend on its kind and length. */
+static const trkd_cfg_row_t k_speed_row = {.key = "speed_mps", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
+                                           .min = 0, .max = 20, .flags = TRKD_CFG_MIN_OPEN, .unit = "m/s"};
+static const trkd_cfg_row_t k_travel_row = {.key = "travel_s", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
+                                            .min = 0, .max = 600, .flags = TRKD_CFG_MIN_OPEN, .unit = "s"};
+
 trk_status_t trkd_sl_load_connectors(ld_t *L, const trkd_node_t *root)
 {
     static const char *const keys[] = {"name", "kind", "from", "to", "travel_s", "speed_mps", NULL};
@@ -147,15 +154,12 @@ trk_status_t trkd_sl_load_connectors(ld_t *L, const trkd_node_t *root)
             return trkd_fail(&L->cx, trkd_map_get(c, "to"), "a connector joins two different floors");
         /* Default travel time: stairs are walked along the flight (its run plus its rise) at
          * speed_mps; a lift takes 5 s for the doors plus the height at speed_mps. */
-        TRY(trkd_get_double(&L->cx, c, "speed_mps", 0, C->kind == TRK_CONNECTOR_LIFT ? 1.0 : 0.6, &speed));
-        if (!(speed > 0.0 && speed <= 20.0))
-            return trkd_fail(&L->cx, trkd_map_get(c, "speed_mps"), "must be in (0, 20], got %g", speed);
+        speed = C->kind == TRK_CONNECTOR_LIFT ? 1.0 : 0.6;
+        TRY(trkd_cfg_apply_row(&L->cx, &k_speed_row, c, &speed));
         dz = fabs((double)sp->floors[C->floor_b].z_m - sp->floors[C->floor_a].z_m);
         len = hypot((double)C->b.x - C->a.x, (double)C->b.y - C->a.y);
         travel = C->kind == TRK_CONNECTOR_LIFT ? 5.0 + dz / speed : (len + dz) / speed;
-        TRY(trkd_get_double(&L->cx, c, "travel_s", 0, travel, &travel));
-        if (!(travel > 0.0 && travel <= 600.0))
-            return trkd_fail(&L->cx, trkd_map_get(c, "travel_s"), "must be in (0, 600] s, got %g", travel);
+        TRY(trkd_cfg_apply_row(&L->cx, &k_travel_row, c, &travel));
         if (travel / sp->plan.grid.dt_s > TRK_MAX_TRANSIT + 1)
             return trkd_fail(&L->cx, c, "travel time %.1f s is more than %d updates of %g s (TRK_MAX_TRANSIT)",
                              travel, TRK_MAX_TRANSIT + 1, (double)sp->plan.grid.dt_s);

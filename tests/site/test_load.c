@@ -62,7 +62,7 @@ static void test_unknown_key(void **state)
 {
     (void)state;
     expect_site_error(DATA "bad_key.json", TRK_E_FORMAT,
-                      ":3: key 'grid': unknown key 'vmax'");
+                      ":3: key 'grid': unknown key 'vmax' (known: cell_m, vmax_mps, dt_s)");
 }
 
 static void test_unknown_ap_in_set(void **state)
@@ -97,15 +97,15 @@ static void test_unknown_model(void **state)
 {
     (void)state;
     expect_site_error(DATA "bad_model.json", TRK_E_FORMAT,
-                      ":3: key 'radio.model': unknown model 'whipp' (free_space, "
-                      "seed_two_slope, tgn, multi_wall, dominant_path, survey)");
+                      ":3: key 'radio.model': expected free_space, seed_two_slope, tgn, "
+                      "multi_wall, dominant_path or survey, got 'whipp'");
 }
 
 static void test_bad_cell_size(void **state)
 {
     (void)state;
     expect_site_error(DATA "bad_cell.json", TRK_E_FORMAT,
-                      ":3: key 'grid.cell_m': must be in (0, 1000], got -1");
+                      ":3: key 'grid.cell_m': expected a value in (0, 1000] m, got '-1'");
 }
 
 static void test_door_off_wall(void **state)
@@ -191,7 +191,7 @@ static void test_radio_presets(void **state)
     assert_float_equal(sp.plan.radio.gamma, 2.5f, 1e-6f);
     trkd_site_plan_free(&sp);
     expect_site_error(DATA "bad_preset.json", TRK_E_FORMAT,
-                      ":3: key 'radio.preset': unknown preset 'lora' (zigbee, 802.15.4, ble)");
+                      ":3: key 'radio.preset': expected zigbee, 802.15.4 or ble, got 'lora'");
     expect_site_error(DATA "bad_ref_tx.json", TRK_E_FORMAT,
                       ":3: key 'radio.ref_dbm': give either tx_dbm or ref_dbm (ref_dbm = tx_dbm - pl0_db)");
 }
