@@ -64,6 +64,18 @@ static const char *prv_kind(const trkd_node_t *n)
     return n->kind == TRKD_MAP ? "a map" : n->kind == TRKD_SEQ ? "a list" : "a scalar";
 }
 
+/* A quoted scalar that would be a number or a boolean without its quotes. */
+static int prv_quoted_value(const trkd_node_t *n)
+{
+    char *end;
+    if (!n->quoted)
+        return 0;
+    if (strcmp(n->text, "true") == 0 || strcmp(n->text, "false") == 0)
+        return 1;
+    (void)strtod(n->text, &end);
+    return end != n->text && *end == '\0';
+}
+
 trk_status_t trkd_cfg_fail(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *n)
 {
     char allowed[256];
@@ -71,6 +83,9 @@ trk_status_t trkd_cfg_fail(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd
     trkd_cfg_allowed(row, allowed, sizeof allowed);
     if (n->kind != TRKD_SCALAR)
         return trkd_fail(cx, n, "expected %s, got %s", allowed, prv_kind(n));
+    /* A number or a boolean in quotes is text: say so, or "got '5'" would puzzle. */
+    if (prv_quoted_value(n))
+        return trkd_fail(cx, n, "expected %s, got the string '%s'", allowed, n->text);
     return trkd_fail(cx, n, "expected %s, got '%s'", allowed, n->text);
 }
 

@@ -140,8 +140,12 @@ static void prv_default(const trkd_cfg_row_t *r, const char *base, char *out, si
             snprintf(out, cap, "none");
         break;
     case TRKD_CFG_ENUM:
+    case TRKD_CFG_CUSTOM: /* a custom row over one int field with words stores its index too */
         memcpy(&i32, f, sizeof i32);
-        snprintf(out, cap, "`%s`", r->words[i32]);
+        out[0] = '\0';
+        for (int32_t k = 0; r->words && r->size == sizeof i32 && r->words[k]; k++)
+            if (k == i32)
+                snprintf(out, cap, "`%s`", r->words[k]);
         break;
     default:
         out[0] = '\0';

@@ -25,7 +25,6 @@ static const char *const k_cmodes[] = {"none", "joint", NULL};                  
 static const trkd_cfg_row_t k_log_rows[] = {
     {.key = "level", .type = TRKD_CFG_CUSTOM, TRKD_CFG_AT(trkd_config_t, log_level),
      .fn = trkd_config_log_level, .words = k_levels,
-     .doc_def = "`info`",
      .help = "most verbose level written. `-l` overrides it."},
 };
 static const trkd_cfg_table_t k_log = TRKD_CFG_TABLE(NULL, k_log_rows, -1, NULL);

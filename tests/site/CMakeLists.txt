@@ -15,6 +15,9 @@ trk_add_cmocka_test(test_site_radio_floors SOURCES test_radio_floors.c LIBS trk_
 if(TARGET trkd_common)
   trk_add_cmocka_test(test_site_load SOURCES test_load.c LIBS trkd_common trk_static m)
   trk_host_target(test_site_load)
+  # The schema tables (cfgtab.h) the site loader and trackd's config share: every row type.
+  trk_add_cmocka_test(test_cfgtab SOURCES test_cfgtab.c LIBS trkd_common trk_static)
+  trk_host_target(test_cfgtab)
   # One malformed site JSON per case (written by the test): status and exact message.
   trk_add_cmocka_test(test_site_load_errors SOURCES test_load_errors.c LIBS trkd_common trk_static)
   trk_host_target(test_site_load_errors)
