@@ -201,7 +201,8 @@ static trk_status_t prv_source_check(trkd_ctx_t *cx, const trkd_node_t *n, void 
 
 static const trkd_cfg_row_t k_source_rows[] = {
     {.key = "name", .type = TRKD_CFG_STRING, TRKD_CFG_AT(prv_src_keys_t, s.name), .flags = TRKD_CFG_REQUIRED,
-     .doc_type = "name", .help = "1..31 of `A-Z a-z 0-9 _ . : -`, unique; names the source in logs, captures and STATS"},
+     .doc_type = "name",
+     .help = "1..31 of `A-Z a-z 0-9 _ . : -`, unique; it appears in logs and in recorded captures"},
     {.key = "type", .type = TRKD_CFG_ENUM, TRKD_CFG_AT(prv_src_keys_t, s.type), .words = k_src_types,
      .help = "what the source reads, see the table above"},
     {.key = "device", .type = TRKD_CFG_STRING, TRKD_CFG_AT(prv_src_keys_t, device),
@@ -222,7 +223,9 @@ static const trkd_cfg_row_t k_source_rows[] = {
      .doc_def = "`8N1`", .help = "`serial`: data bits, parity, stop bits"},
     {.key = "channel", .type = TRKD_CFG_INT, TRKD_CFG_AT(prv_src_keys_t, s.channel), .min = 0, .max = 26,
      .help = "radio channel sent to the sniffer at start; 0 = leave it alone"},
-    {.key = "speed", .type = TRKD_CFG_CUSTOM, .fn = prv_speed, .words = k_speeds, .doc_def = "`fast`",
+    {.key = "speed", .type = TRKD_CFG_CUSTOM, .fn = prv_speed, .words = k_speeds,
+     .doc_type = "`fast`, `real` or a factor > 0",
+     .doc_def = "`fast`",
      .help = "`replay`: as fast as possible on a virtual clock, real time, or a factor of it"},
 };
 const trkd_cfg_table_t trkd_config_source_table =
@@ -306,7 +309,8 @@ static trk_status_t prv_tags(trkd_ctx_t *cx, const trkd_node_t *n, void *base, c
     e->n_tags = (unsigned)n->n;
     for (size_t t = 0; t < n->n; t++) {
         const trkd_node_t *tn = n->items[t];
-        st = tn->kind == TRKD_SCALAR ? prv_tag_id(cx, tn, &e->tags[t], row) : trkd_cfg_apply(cx, &trkd_config_tag_table, tn, &e->tags[t]);
+        st = tn->kind == TRKD_SCALAR ? prv_tag_id(cx, tn, &e->tags[t], row)
+                                     : trkd_cfg_apply(cx, &trkd_config_tag_table, tn, &e->tags[t]);
         if (st != TRK_OK)
             return st;
     }
@@ -317,7 +321,7 @@ static const trkd_cfg_row_t k_entity_rows[] = {
     {.key = "id", .type = TRKD_CFG_STRING, TRKD_CFG_AT(trkd_entity_cfg_t, name), .flags = TRKD_CFG_REQUIRED,
      .doc_type = "name", .help = "`A-Z a-z 0-9 _ . : -`, unique; used in JSON and MQTT topics"},
     {.key = "tags", .type = TRKD_CFG_CUSTOM, .fn = prv_tags, .flags = TRKD_CFG_REQUIRED, .doc_type = "list, 1..4",
-     .help = "the tags it wears: each an address, or a map of `id`, `body`, `offset`:"},
+     .help = "the tags it wears: each an address, or a map of `id`, `body`, `offset` (the next table)"},
 };
 const trkd_cfg_table_t trkd_config_entity_table = TRKD_CFG_TABLE("entities", k_entity_rows, -1, NULL);
 
