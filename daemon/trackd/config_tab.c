@@ -1,6 +1,11 @@
 /* trackd's config schema (docs/config.md): one row per key with its type, field, range,
  * default and meaning. cfgtab.c applies the rows, trkd-cfgdoc prints them as the doc's
- * tables; the rules between keys are in config_rules.c, sources and entities in config.c. */
+ * tables; the rules between keys are in config_rules.c, sources and entities in config.c.
+ *
+ * A new section: its rows and its trkd_cfg_table_t (here, or in its own file with the table
+ * declared in config_int.h), a TRKD_CFG_SECTION row in the parent's rows, its cross-key rules
+ * as the table's check; give the table a name and add a <!-- cfgdoc:NAME --> block to
+ * docs/config.md for its own doc table (a NULL name prints its rows inline, "parent.key"). */
 #include <stddef.h>
 
 #include "agg.h"
@@ -167,11 +172,11 @@ static const trkd_cfg_row_t k_socket_rows[] = {
      .help = "IPv4 address the TCP listener binds; anything beyond loopback must be asked for here. "
              "Needs `tcp_port`."},
     {.key = "max_clients", .type = TRKD_CFG_UINT, TRKD_CFG_AT(trkd_config_t, sock_max_clients),
-     .min = 1, .max = TRKD_SOCK_MAX_CLIENTS, .def = 0, .flags = TRKD_CFG_DEF_OK,
+     .min = 1, .max = TRKD_SOCK_MAX_CLIENTS, .def = 0,
      .doc_def = "16",
      .help = "clients at once; further connections are accepted and closed at once"},
     {.key = "client_buf", .type = TRKD_CFG_UINT, TRKD_CFG_AT(trkd_config_t, sock_client_buf),
-     .min = 4096, .max = 16777216, .def = 0, .flags = TRKD_CFG_DEF_OK, .unit = "bytes",
+     .min = 4096, .max = 16777216, .def = 0, .unit = "bytes",
      .doc_def = "65536 bytes",
      .help = "bytes buffered per client; a client that falls further behind is "
              "disconnected"},

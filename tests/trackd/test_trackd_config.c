@@ -267,6 +267,11 @@ static const cfg_case_t k_cases[] = {
     {BASE "output: {socket: {path: [1]}}\n", TRK_E_CONFIG, ":5: key 'output.socket.path': expected a string, got a list"},
     {BASE "output: {socket: {tcp_port: 7000, tcp_addr: [1]}}\n", TRK_E_CONFIG, ":5: key 'output.socket.tcp_addr': expected a string, got a list"},
     {BASE "output: {socket: 3}\n", TRK_E_CONFIG, ":5: key 'output.socket': expected a map, got a scalar"},
+    /* 0 is the field's "publisher's default" before parsing, not a value one may write. */
+    {BASE "output: {socket: {max_clients: 0}}\n", TRK_E_CONFIG, ":5: key 'output.socket.max_clients': expected an integer in [1, 64], got '0'"},
+    {BASE "output: {socket: {client_buf: 0}}\n", TRK_E_CONFIG, ":5: key 'output.socket.client_buf': expected an integer in [4096, 16777216] bytes, got '0'"},
+    /* -1000, the unset sensitivity, may be written (as before the tables). */
+    {BASE "calibration: {sensitivity: -1000}\n", TRK_OK, ""},
     {BASE "output: {socket: ~, mqtt: ~, kinds: ~}\n", TRK_OK, ""},
     {BASE "output: {kinds: [[1]]}\n", TRK_E_CONFIG, ":5: key 'output.kinds[0]': expected rt or smoothed, got a list"},
     {BASE "output: {kinds: [smoothed, 3]}\n", TRK_E_CONFIG, ":5: key 'output.kinds[1]': expected rt or smoothed, got '3'"},
