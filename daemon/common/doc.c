@@ -439,8 +439,18 @@ trk_status_t trkd_check_keys(trkd_ctx_t *cx, const trkd_node_t *map, const char 
         for (k = 0; allowed[k]; k++)
             if (strcmp(map->keys[i], allowed[k]) == 0)
                 ok = 1;
-        if (!ok)
-            return fail_at(cx, map->items[i]->line, map->path, "unknown key '%s'", map->keys[i]);
+        if (!ok) {
+            char known[400];
+            size_t len = 0;
+            known[0] = '\0';
+            for (k = 0; allowed[k] && len < sizeof known; k++) {
+                int w = snprintf(known + len, sizeof known - len, "%s%s", k ? ", " : "", allowed[k]);
+                if (w < 0)
+                    break;
+                len += (size_t)w;
+            }
+            return fail_at(cx, map->items[i]->line, map->path, "unknown key '%s' (known: %s)", map->keys[i], known);
+        }
     }
     return TRK_OK;
 }

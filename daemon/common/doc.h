@@ -87,7 +87,7 @@ trk_status_t trkd_fail_missing(trkd_ctx_t *cx, const trkd_node_t *map, const cha
 /** @brief Require kind @p kind: "expected a map|list|scalar". */
 trk_status_t trkd_expect(trkd_ctx_t *cx, const trkd_node_t *n, trkd_node_kind_t kind);
 
-/** @brief Every key of @p map must be in the NULL-terminated list: "unknown key 'x'". */
+/** @brief Every key of @p map must be in the NULL-terminated list: "unknown key 'x' (known: a, b)". */
 trk_status_t trkd_check_keys(trkd_ctx_t *cx, const trkd_node_t *map, const char *const *allowed);
 
 /** @brief Scalar to finite double: "expected a number, got 'abc'". */

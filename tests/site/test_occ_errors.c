@@ -76,7 +76,7 @@ typedef struct yaml_case {
 static const yaml_case_t k_yaml[] = {
     {"image: t.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n", TRK_OK, ""},
     {"[1]\n", TRK_E_FORMAT, ":1: expected a map, got a list"},
-    {"image: t.pgm\nresolution: 0.5\norigin: [0, 0, 0]\ncolor: 1\n", TRK_E_FORMAT, ":4: unknown key 'color'"},
+    {"image: t.pgm\nresolution: 0.5\norigin: [0, 0, 0]\ncolor: 1\n", TRK_E_FORMAT, ":4: unknown key 'color' (known: image, resolution, origin, negate, occupied_thresh, free_thresh, mode)"},
     {"resolution: 0.5\norigin: [0, 0, 0]\n", TRK_E_FORMAT, ":1: key 'image': required key missing"},
     {"image: t.pgm\norigin: [0, 0, 0]\n", TRK_E_FORMAT, ":1: key 'resolution': required key missing"},
     {"image: t.pgm\nresolution: 0\norigin: [0, 0, 0]\n", TRK_E_FORMAT, ":2: key 'resolution': expected a value in (0, 100] m, got '0'"},
