@@ -165,7 +165,7 @@ static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *
     t->started = 1;
     out->restarted = 1;
     out->steps = 0;
-    trk_prv_publish(t, out);
+    trk_prv_publish(t, s, out);
 }
 
 static uint32_t prv_steps(const trk_site_t *site, double dt)
@@ -185,78 +185,6 @@ static uint32_t prv_steps(const trk_site_t *site, double dt)
         return site->n_cells;
     }
     return (uint32_t)k;
-}
-
-/* Constant-velocity predictions of the kept paths for an update of k steps: the velocity per
- * step is the path's last move over the last update's steps; the allowed miss grows with k
- * (sigma k), so a gap weakens the term instead of forcing a long straight extrapolation. */
-static void prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
-{
-    const trk_cell_t *cells = t->site->cells;
-    size_t base = (size_t)t->head * t->cfg.max_paths;
-    uint32_t i, n = t->slot_n[t->head];
-    float sk = t->cfg.motion_sigma_m * (float)k;
-    float w = (t->last_k > 0 && sk > 0.0f) ? 1.0f / (2.0f * sk * sk) : 0.0f;
-    float f = t->last_k > 0 ? t->cfg.motion_persistence * (float)k / (float)t->last_k : 0.0f;
-    for (i = 0; i < n; i++) {
-        const trk_cell_t *c1 = &cells[trk_prv_ring_cell(t, base + i)], *c0 = &cells[trk_prv_prev_cell(t, i)];
-        s->pred[i].x = c1->x + f * (c1->x - c0->x);
-        s->pred[i].y = c1->y + f * (c1->y - c0->y);
-        s->pred[i].w = w;
-    }
-}
-
-/* Applies the reach relation once to in[0..nin): per reached cell the cheapest incoming cost
- * and its origin (s->cell). With motion set, each edge also pays the origin path's miss of
- * its constant-velocity prediction (the last step of an update). Returns the reached count
- * (cells in s->touched); the caller releases them with trk_prv_scratch_release(). */
-static uint32_t prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
-                           uint32_t nin, int motion)
-{
-    uint32_t nt = 0, i;
-    uint32_t *touched = s->touched;
-    trk_prv_cell_t *cell = s->cell;
-    const uint32_t *off = site->reach_off, *idx = site->reach_idx;
-    const trk_cell_t *cells = site->cells;
-    for (i = 0; i < nin; i++) {
-        uint32_t c = in[i].cell, o = in[i].origin, j, end = off[c + 1u];
-        const float cc = in[i].cost;
-        const trk_prv_pred_t *pr = &s->pred[o];
-        if (motion && pr->w > 0.0f) {
-            /* The prediction in locals: the stores into cell[] could alias it otherwise, and
-             * every edge would reload it. Same expression as before: cc + (dx^2 + dy^2) w. */
-            const float px = pr->x, py = pr->y, w = pr->w;
-            for (j = off[c]; j < end; j++) {
-                uint32_t r = idx[j];
-                trk_prv_cell_t *p = &cell[r];
-                /* Always computed: skipping the term when cc alone does not beat the cell is
-                 * exact (the term is >= 0) and saves 8 % of the instructions, but the extra
-                 * branch mispredicts and made 0.2 m / MP 100 25 % slower (docs/tracker.md). */
-                float dx = cells[r].x - px, dy = cells[r].y - py;
-                float v = cc + (dx * dx + dy * dy) * w;
-                if (v < p->best) {
-                    if (p->best == INFINITY) {
-                        touched[nt++] = r;
-                    }
-                    p->best = v;
-                    p->from = o;
-                }
-            }
-            continue;
-        }
-        for (j = off[c]; j < end; j++) {
-            uint32_t r = idx[j];
-            trk_prv_cell_t *p = &cell[r];
-            if (cc < p->best) {
-                if (p->best == INFINITY) {
-                    touched[nt++] = r;
-                }
-                p->best = cc;
-                p->from = o;
-            }
-        }
-    }
-    return nt;
 }
 
 /* rss_sigma_auto: how far the readings are from the map where the track is tells how much
@@ -353,10 +281,10 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
             in[i].cell = t->cells32[base + i];
         }
     }
-    prv_predict(t, s, k);
+    trk_prv_predict(t, s, k);
     ob = s->fb;
     for (step = 1; step <= k; step++) {
-        uint32_t nt = prv_expand(site, s, in, nin, step == k);
+        uint32_t nt = trk_prv_expand(site, s, in, nin, step == k);
         const uint32_t *touched = s->touched;
         const trk_prv_cell_t *cell = s->cell;
         ob = (in == s->fa) ? s->fb : s->fa;
@@ -420,7 +348,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     }
     prv_commit(t, ob, s->prev, keep, m->t, 0);
     t->last_k = k;
-    trk_prv_publish(t, out);
+    trk_prv_publish(t, s, out);
 done:
     if (t->cfg.rss_clip_sigma > 0.0f || t->cfg.rss_sigma_auto) {
         float sse = 0.0f;

@@ -15,10 +15,14 @@ typedef trk_comp_pair_t trk_prv_pair_t;
 
 #define TRK_PRV_MAX_PAIRS (TRK_MAX_TAGS * TRK_MAX_MEAS_APS)
 
-/* A (cell, cost, origin) triple: a path end during expansion and selection. */
+/* A (cell, cost, origin) triple: a path end during expansion and selection. cell comes first
+ * and cost right after it, so on a little-endian machine the first 8 bytes read as one 64-bit
+ * word are the selection key (cost bits, cell) (select.c). Costs are never negative (sums of
+ * squares and motion terms, relative to the cheapest path) nor NaN, and for such floats the
+ * order of the bit patterns is the order of the values. */
 typedef struct trk_prv_entry {
-    float cost;
     uint32_t cell;
+    float cost;
     uint32_t origin;  /* index of the path at the previous update it descends from */
 } trk_prv_entry_t;
 
@@ -167,8 +171,23 @@ uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
 
 /* Output side (output.c): heading estimator, RT / best / smoothed positions, flush. */
 void trk_prv_heading_reset(trk_prv_heading_t *h);
-void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out);
+/* Publishes the newest slot (RT, best, the smoothed position when one is due); s is the
+ * scratch of the update (its candidate buffers and touched list are free by then). */
+void trk_prv_publish(trk_tracker_t *t, trk_scratch_t *s, trk_update_out_t *out);
 uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos);
+
+/* Expansion (expand.c). The constant-velocity predictions of the kept paths for an update of
+ * k steps into s->pred: the velocity per step is the path's last move over the last update's
+ * steps; the allowed miss grows with k (sigma k), so a gap weakens the term instead of forcing
+ * a long straight extrapolation. */
+void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k);
+
+/* Applies the reach relation once to in[0..nin): per reached cell the cheapest incoming cost
+ * and its origin (s->cell). With motion set, each edge also pays the origin path's miss of
+ * its constant-velocity prediction (the last step of an update). Returns the reached count
+ * (cells in s->touched); the caller releases them with trk_prv_scratch_release(). */
+uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
+                        uint32_t nin, int motion);
 
 /* Rearranges a[0..n) so that a[0..k) are the k smallest by (cost, cell). */
 void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);

@@ -1,0 +1,125 @@
+/* The expansion of the kept paths over the reach relation (docs/tracker.md, "One update",
+ * step 2): the constant-velocity predictions of the motion term and one application of the
+ * relation per call. The hottest loop of an update with the kernel of the RSS term. */
+#include <math.h>
+#include "tracker_int.h"
+
+#if TRK_PRV_SIMD && defined(__SSE2__)
+#include <emmintrin.h>
+#define PRV_EDGE_SSE2 1
+#else
+#define PRV_EDGE_SSE2 0
+#endif
+
+void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
+{
+    const trk_cell_t *cells = t->site->cells;
+    size_t base = (size_t)t->head * t->cfg.max_paths;
+    uint32_t i, n = t->slot_n[t->head];
+    float sk = t->cfg.motion_sigma_m * (float)k;
+    float w = (t->last_k > 0 && sk > 0.0f) ? 1.0f / (2.0f * sk * sk) : 0.0f;
+    float f = t->last_k > 0 ? t->cfg.motion_persistence * (float)k / (float)t->last_k : 0.0f;
+    for (i = 0; i < n; i++) {
+        const trk_cell_t *c1 = &cells[trk_prv_ring_cell(t, base + i)], *c0 = &cells[trk_prv_prev_cell(t, i)];
+        s->pred[i].x = c1->x + f * (c1->x - c0->x);
+        s->pred[i].y = c1->y + f * (c1->y - c0->y);
+        s->pred[i].w = w;
+    }
+}
+
+/* One edge into cell r with cost v from path o: the cheapest incoming cost wins, the first
+ * of equal ones (edges are offered in the order of the paths, then of the reach lists). */
+static inline uint32_t prv_relax(trk_prv_cell_t *cell, uint32_t *touched, uint32_t nt, uint32_t r,
+                                 float v, uint32_t o)
+{
+    trk_prv_cell_t *p = &cell[r];
+    if (v < p->best) {
+        if (p->best == INFINITY) {
+            touched[nt++] = r;
+        }
+        p->best = v;
+        p->from = o;
+    }
+    return nt;
+}
+
+/* The motion edges idx[j..end) of one path, one at a time (and the tail of the vector loop). */
+static uint32_t prv_edges_scalar(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
+                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
+                                 float cc, float px, float py, float w, uint32_t o)
+{
+    for (; j < end; j++) {
+        uint32_t r = idx[j];
+        /* Always computed: skipping the term when cc alone does not beat the cell is exact
+         * (the term is >= 0) and saves 8 % of the instructions, but the extra branch
+         * mispredicts and made 0.2 m / MP 100 25 % slower (docs/tracker.md). */
+        float dx = cells[r].x - px, dy = cells[r].y - py;
+        nt = prv_relax(cell, touched, nt, r, cc + (dx * dx + dy * dy) * w, o);
+    }
+    return nt;
+}
+
+#if PRV_EDGE_SSE2
+/* The motion edges of one path, four at a time: the four costs cc + (dx^2 + dy^2) w are the
+ * scalar expression lane by lane (same IEEE single operations, no contraction), and a lane
+ * whose cost is not below its cell's current best cannot win (a best only falls), so only
+ * the lanes that pass go through prv_relax(), in edge order: the result is that of the
+ * scalar loop bit for bit, including which of two equal costs is kept. Most edges fail the
+ * test (about 3 in 10 win at 1 m, MP 100), which is what the four-wide test saves. */
+static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
+                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
+                                 float cc, float px, float py, float w, uint32_t o)
+{
+    const __m128 vpx = _mm_set1_ps(px), vpy = _mm_set1_ps(py), vw = _mm_set1_ps(w);
+    const __m128 vcc = _mm_set1_ps(cc);
+    for (; j + 4u <= end; j += 4u) {
+        uint32_t r0 = idx[j], r1 = idx[j + 1u], r2 = idx[j + 2u], r3 = idx[j + 3u];
+        /* (x, y) of two cells per half: trk_cell_t starts with x then y */
+        __m128 a = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(const void *)&cells[r0].x),
+                                (const __m64 *)(const void *)&cells[r1].x);
+        __m128 b = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(const void *)&cells[r2].x),
+                                (const __m64 *)(const void *)&cells[r3].x);
+        __m128 dx = _mm_sub_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)), vpx);
+        __m128 dy = _mm_sub_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1)), vpy);
+        __m128 v = _mm_add_ps(vcc, _mm_mul_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), vw));
+        __m128 best = _mm_setr_ps(cell[r0].best, cell[r1].best, cell[r2].best, cell[r3].best);
+        int m = _mm_movemask_ps(_mm_cmplt_ps(v, best));
+        if (m != 0) {
+            float lane[4];
+            _mm_storeu_ps(lane, v);
+            if (m & 1) nt = prv_relax(cell, touched, nt, r0, lane[0], o);
+            if (m & 2) nt = prv_relax(cell, touched, nt, r1, lane[1], o);
+            if (m & 4) nt = prv_relax(cell, touched, nt, r2, lane[2], o);
+            if (m & 8) nt = prv_relax(cell, touched, nt, r3, lane[3], o);
+        }
+    }
+    return prv_edges_scalar(cells, cell, touched, nt, idx, j, end, cc, px, py, w, o);
+}
+#else
+#define prv_edges_motion prv_edges_scalar
+#endif
+
+uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
+                        uint32_t nin, int motion)
+{
+    uint32_t nt = 0, i;
+    uint32_t *touched = s->touched;
+    trk_prv_cell_t *cell = s->cell;
+    const uint32_t *off = site->reach_off, *idx = site->reach_idx;
+    const trk_cell_t *cells = site->cells;
+    for (i = 0; i < nin; i++) {
+        uint32_t c = in[i].cell, o = in[i].origin, j, end = off[c + 1u];
+        const float cc = in[i].cost;
+        const trk_prv_pred_t *pr = &s->pred[o];
+        if (motion && pr->w > 0.0f) {
+            /* The prediction in locals: the stores into cell[] could alias it otherwise, and
+             * every edge would reload it. */
+            nt = prv_edges_motion(cells, cell, touched, nt, idx, off[c], end, cc, pr->x, pr->y, pr->w, o);
+            continue;
+        }
+        for (j = off[c]; j < end; j++) {
+            nt = prv_relax(cell, touched, nt, idx[j], cc, o);
+        }
+    }
+    return nt;
+}
