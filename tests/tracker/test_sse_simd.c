@@ -1,6 +1,7 @@
-/* The vector cost kernel (libtrack/src/tracker/sse_simd.h) equals the scalar four-partial-sum
- * loop bit for bit: random rows with TRK_RSS_NONE entries, every pair count 0..64, floors and
- * clips on and off, non-integer measured values. Built against the tracker's internal header. */
+/* The vector cost kernels (libtrack/src/tracker/sse_simd.h: the plain one and, on SSE2, the
+ * packed one of the update's candidates) equal the scalar four-partial-sum loop bit for bit:
+ * random rows with TRK_RSS_NONE entries, every pair count 0..64, floors and clips on and off,
+ * non-integer measured values. Built against the tracker's internal header. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -67,6 +68,16 @@ static void test_simd_equals_scalar(void **state)
                     float a = trk_prv_sse_clip_c(&site, c, p, n, -10000.0f, floors[f], clips[k]);
                     float b = ref_sse(&site, c, p, n, -10000.0f, floors[f], clips[k]);
                     assert_memory_equal(&a, &b, sizeof(float));
+#if TRK_PRV_PACK
+                    {
+                        /* the packed kernel of the update's candidate loop */
+                        trk_prv_pack_t pk;
+                        float d;
+                        trk_prv_pack(p, n, &pk);
+                        d = trk_prv_sse_pack(site.rss + (size_t)c * N_APS, &pk, -10000.0f, floors[f], clips[k]);
+                        assert_memory_equal(&d, &b, sizeof(float));
+                    }
+#endif
                     checked++;
                 }
             }

@@ -26,12 +26,20 @@
 #define TRK_PRV_AVX2 0
 #endif
 
+/* The packed kernel trk_prv_sse_pack() for the candidates of an update: SSE2 builds without
+ * the AVX2 option (which has its own gathers). */
+#if TRK_PRV_SIMD && defined(__SSE2__) && !TRK_PRV_AVX2
+#define TRK_PRV_PACK 1
+#else
+#define TRK_PRV_PACK 0
+#endif
+
 #if TRK_PRV_SIMD && defined(__SSE2__)
 #include <emmintrin.h>
 
-/* One group of four pairs at p (row values r0..r3 already loaded) added to the lanes of acc. */
-static inline __m128 trk_prv_sse_group(__m128 acc, __m128 m, __m128i r, __m128 vmiss,
-                                       __m128 vfloor, __m128 vclip)
+/* The four terms of a group of four pairs (measured values m, row values r already loaded):
+ * trk_prv_sq_clip() lane by lane. */
+static inline __m128 trk_prv_sse_terms(__m128 m, __m128i r, __m128 vmiss, __m128 vfloor, __m128 vclip)
 {
     const __m128i vnone = _mm_set1_epi32(TRK_RSS_NONE);
     __m128 none = _mm_castsi128_ps(_mm_cmpeq_epi32(r, vnone));
@@ -39,7 +47,82 @@ static inline __m128 trk_prv_sse_group(__m128 acc, __m128 m, __m128i r, __m128 v
     __m128 d;
     ref = _mm_max_ps(ref, vfloor);  /* ref > floor ? ref : floor */
     d = _mm_sub_ps(m, ref);
-    return _mm_add_ps(acc, _mm_min_ps(_mm_mul_ps(d, d), vclip));  /* d2 < clip2 ? d2 : clip2 */
+    return _mm_min_ps(_mm_mul_ps(d, d), vclip);  /* d2 < clip2 ? d2 : clip2 */
+}
+
+/* One group of four pairs added to the lanes of acc. */
+static inline __m128 trk_prv_sse_group(__m128 acc, __m128 m, __m128i r, __m128 vmiss,
+                                       __m128 vfloor, __m128 vclip)
+{
+    return _mm_add_ps(acc, trk_prv_sse_terms(m, r, vmiss, vfloor, vclip));
+}
+
+/* The pairs of one update laid out for trk_prv_sse_pack(): the measured values in a row and
+ * the AP indices padded with AP 0 to a multiple of four, so the map values of a group are
+ * gathered with pinsrw and the last partial group needs no scalar loop. Built once per update
+ * (trk_prv_pack()), used for every candidate cell. */
+typedef struct trk_prv_pack {
+    uint32_t n;
+    float m_c[TRK_PRV_MAX_PAIRS + 4u];
+    uint16_t ap[TRK_PRV_MAX_PAIRS + 4u];
+} trk_prv_pack_t;
+
+static inline void trk_prv_pack(const trk_prv_pair_t *p, uint32_t n, trk_prv_pack_t *k)
+{
+    uint32_t i;
+    k->n = n;
+    for (i = 0; i < n; i++) {
+        k->m_c[i] = p[i].m_c;
+        k->ap[i] = p[i].ap;
+    }
+    for (; i < ((n + 3u) & ~3u); i++) {
+        k->m_c[i] = 0.0f;
+        k->ap[i] = 0;
+    }
+}
+
+/* Row values of the group of four pairs at ap, sign-extended into 32-bit lanes. */
+static inline __m128i trk_prv_gather4(const int16_t *row, const uint16_t *ap)
+{
+    __m128i g = _mm_cvtsi32_si128((uint16_t)row[ap[0]]);
+    g = _mm_insert_epi16(g, row[ap[1]], 1);
+    g = _mm_insert_epi16(g, row[ap[2]], 2);
+    g = _mm_insert_epi16(g, row[ap[3]], 3);
+    return _mm_srai_epi32(_mm_unpacklo_epi16(g, g), 16);
+}
+
+/* trk_prv_sse_clip_c() on a packed pair list, bit for bit: the full groups of four go into
+ * the four lanes in order, the last partial group's terms are computed four-wide too but
+ * added one by one to lane 0 after them, as the scalar tail is, then (s0 + s1) + (s2 + s3),
+ * all in registers. */
+static inline float trk_prv_sse_pack(const int16_t *row, const trk_prv_pack_t *k, float missing_c,
+                                     float floor_c, float clip2)
+{
+    const __m128 vmiss = _mm_set1_ps(missing_c), vfloor = _mm_set1_ps(floor_c);
+    const __m128 vclip = _mm_set1_ps(clip2);
+    uint32_t n = k->n, i;
+    __m128 acc = _mm_setzero_ps(), hi;
+    float s0;
+    for (i = 0; i + 4u <= n; i += 4u) {
+        acc = trk_prv_sse_group(acc, _mm_loadu_ps(&k->m_c[i]), trk_prv_gather4(row, &k->ap[i]), vmiss, vfloor,
+                                vclip);
+    }
+    s0 = _mm_cvtss_f32(acc);
+    if (i < n) {
+        __m128 t = trk_prv_sse_terms(_mm_loadu_ps(&k->m_c[i]), trk_prv_gather4(row, &k->ap[i]), vmiss, vfloor,
+                                     vclip);
+        s0 += _mm_cvtss_f32(t);
+        if (i + 1u < n) {
+            s0 += _mm_cvtss_f32(_mm_shuffle_ps(t, t, _MM_SHUFFLE(1, 1, 1, 1)));
+            if (i + 2u < n) {
+                s0 += _mm_cvtss_f32(_mm_movehl_ps(t, t));
+            }
+        }
+    }
+    /* lanes 1..3: s1 + (s2 + s3) is not the order; (s0 + s1) + (s2 + s3) is */
+    hi = _mm_movehl_ps(acc, acc);                                        /* s2, s3 */
+    return (s0 + _mm_cvtss_f32(_mm_shuffle_ps(acc, acc, _MM_SHUFFLE(1, 1, 1, 1)))) +
+           (_mm_cvtss_f32(hi) + _mm_cvtss_f32(_mm_shuffle_ps(hi, hi, _MM_SHUFFLE(1, 1, 1, 1))));
 }
 
 #if TRK_PRV_AVX2

@@ -210,6 +210,9 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
                                 double dt_s, trk_update_out_t *out)
 {
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
+#if TRK_PRV_PACK
+    trk_prv_pack_t pack;
+#endif
     uint32_t np, unknown = 0, implausible = 0, k, step, nin, nc = 0, i, keep;
     const trk_site_t *site;
     trk_prv_entry_t *in, *ob;
@@ -309,11 +312,22 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
             }
             continue;
         }
+#if TRK_PRV_PACK
+        if (t->cfg.comp_fn == NULL) {
+            trk_prv_pack(pairs, np, &pack);
+        }
+#endif
         for (i = 0; i < nt; i++) {
             uint32_t r = touched[i], o = cell[r].from;
             /* without a hook the kernel directly: no call and copy per candidate */
+#if TRK_PRV_PACK
+            float sse = t->cfg.comp_fn == NULL
+                            ? trk_prv_sse_pack(site->rss + (size_t)r * site->n_aps, &pack, kc.missing_c, kc.floor_c,
+                                               kc.clip2_c)
+#else
             float sse = t->cfg.comp_fn == NULL
                             ? trk_prv_sse_clip_c(site, r, pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c)
+#endif
                             : trk_prv_cost_sse(&t->cfg, site, r, trk_prv_ring_cell(t, base + o), pairs, np,
                                                kc.missing_c, kc.floor_c, kc.clip2_c);
             float mse = sse * kc.to_mse;
