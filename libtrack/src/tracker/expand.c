@@ -4,13 +4,6 @@
 #include <math.h>
 #include "tracker_int.h"
 
-#if TRK_PRV_SIMD && defined(__SSE2__)
-#include <emmintrin.h>
-#define PRV_EDGE_SSE2 1
-#else
-#define PRV_EDGE_SSE2 0
-#endif
-
 void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
 {
     const trk_cell_t *cells = t->site->cells;
@@ -28,76 +21,38 @@ void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
 }
 
 /* One edge into cell r with cost v from path o: the cheapest incoming cost wins, the first
- * of equal ones (edges are offered in the order of the paths, then of the reach lists). */
+ * of equal ones (edges are offered in the order of the paths, then of the reach lists).
+ * Without branches: about 3 edges in 10 win, in no order a predictor can learn, and the
+ * mispredicted branch cost more than the stores that are now always made (the same values
+ * when the edge loses): 9.6 -> 7.2 us per update at 1 m, MP 100. A cell not yet reached in
+ * this step has from == TRK_PRV_FROM_NONE (and best +inf, so any finite v wins). */
 static inline uint32_t prv_relax(trk_prv_cell_t *cell, uint32_t *touched, uint32_t nt, uint32_t r,
                                  float v, uint32_t o)
 {
     trk_prv_cell_t *p = &cell[r];
-    if (v < p->best) {
-        if (p->best == INFINITY) {
-            touched[nt++] = r;
-        }
-        p->best = v;
-        p->from = o;
-    }
+    float b = p->best;
+    uint32_t f = p->from, lose = (uint32_t)(v < b) - 1u;  /* all ones when the edge loses */
+    touched[nt] = r;
+    nt += (uint32_t)(f == TRK_PRV_FROM_NONE);
+    p->best = v < b ? v : b;                                /* minss */
+    p->from = o ^ ((o ^ f) & lose);
     return nt;
 }
 
-/* The motion edges idx[j..end) of one path, one at a time (and the tail of the vector loop). */
-static uint32_t prv_edges_scalar(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
+/* The motion edges idx[j..end) of one path. Tried and dropped: the costs of four edges at a
+ * time in SSE2 with a four-wide test against the cells' bests (2 % fewer instructions, 1 %
+ * slower; docs/tracker.md). */
+static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
                                  uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
                                  float cc, float px, float py, float w, uint32_t o)
 {
     for (; j < end; j++) {
         uint32_t r = idx[j];
-        /* Always computed: skipping the term when cc alone does not beat the cell is exact
-         * (the term is >= 0) and saves 8 % of the instructions, but the extra branch
-         * mispredicts and made 0.2 m / MP 100 25 % slower (docs/tracker.md). */
         float dx = cells[r].x - px, dy = cells[r].y - py;
         nt = prv_relax(cell, touched, nt, r, cc + (dx * dx + dy * dy) * w, o);
     }
     return nt;
 }
-
-#if PRV_EDGE_SSE2
-/* The motion edges of one path, four at a time: the four costs cc + (dx^2 + dy^2) w are the
- * scalar expression lane by lane (same IEEE single operations, no contraction), and a lane
- * whose cost is not below its cell's current best cannot win (a best only falls), so only
- * the lanes that pass go through prv_relax(), in edge order: the result is that of the
- * scalar loop bit for bit, including which of two equal costs is kept. Most edges fail the
- * test (about 3 in 10 win at 1 m, MP 100), which is what the four-wide test saves. */
-static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
-                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
-                                 float cc, float px, float py, float w, uint32_t o)
-{
-    const __m128 vpx = _mm_set1_ps(px), vpy = _mm_set1_ps(py), vw = _mm_set1_ps(w);
-    const __m128 vcc = _mm_set1_ps(cc);
-    for (; j + 4u <= end; j += 4u) {
-        uint32_t r0 = idx[j], r1 = idx[j + 1u], r2 = idx[j + 2u], r3 = idx[j + 3u];
-        /* (x, y) of two cells per half: trk_cell_t starts with x then y */
-        __m128 a = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(const void *)&cells[r0].x),
-                                (const __m64 *)(const void *)&cells[r1].x);
-        __m128 b = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(const void *)&cells[r2].x),
-                                (const __m64 *)(const void *)&cells[r3].x);
-        __m128 dx = _mm_sub_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)), vpx);
-        __m128 dy = _mm_sub_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1)), vpy);
-        __m128 v = _mm_add_ps(vcc, _mm_mul_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), vw));
-        __m128 best = _mm_setr_ps(cell[r0].best, cell[r1].best, cell[r2].best, cell[r3].best);
-        int m = _mm_movemask_ps(_mm_cmplt_ps(v, best));
-        if (m != 0) {
-            float lane[4];
-            _mm_storeu_ps(lane, v);
-            if (m & 1) nt = prv_relax(cell, touched, nt, r0, lane[0], o);
-            if (m & 2) nt = prv_relax(cell, touched, nt, r1, lane[1], o);
-            if (m & 4) nt = prv_relax(cell, touched, nt, r2, lane[2], o);
-            if (m & 8) nt = prv_relax(cell, touched, nt, r3, lane[3], o);
-        }
-    }
-    return prv_edges_scalar(cells, cell, touched, nt, idx, j, end, cc, px, py, w, o);
-}
-#else
-#define prv_edges_motion prv_edges_scalar
-#endif
 
 uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
                         uint32_t nin, int motion)

@@ -54,14 +54,29 @@ static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uin
     p->floor = c->floor;
 }
 
-/* Places p at the weighted mean (sx, sy) / sw of some paths' ends (sw > 0; nothing moves
- * otherwise). The mean of several modes can fall on a wall or outside the plan: it is then
+/* Turns p (a cell position on the best path) into the weighted mean of the end cells of
+ * slot's n paths with weights w, over the cells on the best path's floor only (a mean of two
+ * floors' points is on neither). The mean of several modes can fall on a wall or outside the plan: it is then
  * placed on the nearest walkable cell's centre (same floor as the best path), so a published
  * position is always somewhere a person can be. */
-static void prv_place(const trk_site_t *site, double sx, double sy, double sw, trk_position_t *p)
+static void prv_soften(const trk_tracker_t *t, uint32_t slot, const float *w, uint32_t n,
+                       trk_position_t *p)
 {
-    uint32_t c;
+    const trk_site_t *site = t->site;
+    size_t base = (size_t)slot * t->cfg.max_paths;
+    double sx = 0.0, sy = 0.0, sw = 0.0;
+    uint32_t i, c;
     int inside = 0;
+    for (i = 0; i < n; i++) {
+        if (w[i] > 0.0f) {
+            const trk_cell_t *cl = &site->cells[trk_prv_ring_cell(t, base + i)];
+            if (cl->floor != p->floor)
+                continue;
+            sx += (double)w[i] * cl->x;
+            sy += (double)w[i] * cl->y;
+            sw += (double)w[i];
+        }
+    }
     if (!(sw > 0.0)) {
         return;
     }
@@ -75,51 +90,6 @@ static void prv_place(const trk_site_t *site, double sx, double sy, double sw, t
         p->x = site->cells[c].x;
         p->y = site->cells[c].y;
     }
-}
-
-/* Turns p (a cell position on the best path) into the weighted mean of the end cells of
- * slot's n paths with weights w, over the cells on the best path's floor only (a mean of two
- * floors' points is on neither), placed by prv_place(). */
-static void prv_soften(const trk_tracker_t *t, uint32_t slot, const float *w, uint32_t n,
-                       trk_position_t *p)
-{
-    const trk_site_t *site = t->site;
-    size_t base = (size_t)slot * t->cfg.max_paths;
-    double sx = 0.0, sy = 0.0, sw = 0.0;
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        if (w[i] > 0.0f) {
-            const trk_cell_t *cl = &site->cells[trk_prv_ring_cell(t, base + i)];
-            if (cl->floor != p->floor)
-                continue;
-            sx += (double)w[i] * cl->x;
-            sy += (double)w[i] * cl->y;
-            sw += (double)w[i];
-        }
-    }
-    prv_place(site, sx, sy, sw, p);
-}
-
-/* prv_soften() over a list of the slot's paths with a weight > 0 (lst[k].cell the path, cost
- * its weight), in ascending path order: the paths a dense weight row would add, in the same
- * order, so the mean is the same bit for bit. */
-static void prv_soften_list(const trk_tracker_t *t, uint32_t slot, const trk_prv_entry_t *lst,
-                            uint32_t m, trk_position_t *p)
-{
-    const trk_site_t *site = t->site;
-    size_t base = (size_t)slot * t->cfg.max_paths;
-    double sx = 0.0, sy = 0.0, sw = 0.0;
-    uint32_t k;
-    for (k = 0; k < m; k++) {
-        const trk_cell_t *cl = &site->cells[trk_prv_ring_cell(t, base + lst[k].cell)];
-        double w = (double)lst[k].cost;
-        if (cl->floor != p->floor)
-            continue;
-        sx += w * cl->x;
-        sy += w * cl->y;
-        sw += w;
-    }
-    prv_place(site, sx, sy, sw, p);
 }
 
 /* Weights exp(-(cost - best)) of the newest slot's paths into t->wa. */
@@ -160,59 +130,6 @@ static void prv_weights_back(trk_tracker_t *t, uint32_t slot)
     t->wb = tmp;
 }
 
-/* Lowest set bit of a nonzero word. */
-static uint32_t prv_ctz(uint32_t v)
-{
-#if defined(__GNUC__)
-    return (uint32_t)__builtin_ctz(v);
-#else
-    uint32_t n = 0;
-    while (!(v & 1u)) {
-        v >>= 1;
-        n++;
-    }
-    return n;
-#endif
-}
-
-/* prv_weights_back() on a sparse row: lst[0..m) the slot's paths with a weight > 0 in
- * ascending order (cell: path, cost: weight); writes the same for the slot before into out
- * and returns its length. Per parent the weights are added in the same order as the dense
- * loop (ascending child) and the zero weights it adds change nothing (x + 0 = x for x >= 0),
- * so every weight is bit for bit the dense one; but only paths with descendants of weight are
- * visited, and the paths of a few updates back are far fewer than MP (they merge).
- * bits: a zeroed bitmap of at least slot_n[prev slot] bits, zeroed again on return. */
-static uint32_t prv_weights_back_list(trk_tracker_t *t, uint32_t slot, const trk_prv_entry_t *lst,
-                                      uint32_t m, trk_prv_entry_t *out, uint32_t *bits)
-{
-    size_t base = (size_t)slot * t->cfg.max_paths;
-    uint32_t prev = slot == 0 ? t->n_slots - 1u : slot - 1u, k, wd, n = 0;
-    uint32_t words = (t->slot_n[prev] + 31u) / 32u;
-    float *wb = t->wb;
-    for (k = 0; k < m; k++) {
-        uint32_t p = trk_prv_parent(t, base + lst[k].cell), bit = 1u << (p & 31u);
-        if (bits[p >> 5] & bit) {
-            wb[p] += lst[k].cost;
-        } else {
-            bits[p >> 5] |= bit;
-            wb[p] = lst[k].cost;
-        }
-    }
-    for (wd = 0; wd < words; wd++) {
-        uint32_t v = bits[wd];
-        while (v != 0u) {
-            uint32_t p = wd * 32u + prv_ctz(v);
-            out[n].cell = p;
-            out[n].cost = wb[p];
-            out[n].origin = 0;
-            n++;
-            v &= v - 1u;
-        }
-        bits[wd] = 0u;
-    }
-    return n;
-}
-
 static uint32_t prv_prev_slot(const trk_tracker_t *t, uint32_t slot)
 {
     return slot == 0 ? t->n_slots - 1u : slot - 1u;
@@ -246,7 +163,7 @@ uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos)
     return n;
 }
 
-void trk_prv_publish(trk_tracker_t *t, trk_scratch_t *s, trk_update_out_t *out)
+void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out)
 {
     size_t mp = t->cfg.max_paths;
     uint32_t head = t->head;
@@ -264,39 +181,18 @@ void trk_prv_publish(trk_tracker_t *t, trk_scratch_t *s, trk_update_out_t *out)
     out->has_rt = 1;
     out->n_paths = t->slot_n[head];
     if (t->n_pending > t->cfg.lag) {
-        uint32_t d, slot = head, idx = t->best, m = 0, i;
+        uint32_t d, slot = head, idx = t->best;
         trk_position_t *p = &out->smoothed[out->n_smoothed++];
-        /* The weights move back through the ring as sparse rows in the scratch's candidate
-         * buffers (free once the slot is committed; a row never holds more than a slot's
-         * paths, at most the site's cells) with the touched list as the bitmap. */
-        trk_prv_entry_t *lst = s->fa, *nxt = s->fb, *tmp;
-        if (t->cfg.soft_smoothed) {
-            uint32_t w, words = ((mp < s->cap_cells ? (uint32_t)mp : s->cap_cells) + 31u) / 32u;
-            for (w = 0; w < words; w++) {
-                s->touched[w] = 0u;
-            }
-            for (i = 0; i < t->slot_n[head]; i++) {
-                if (t->wa[i] > 0.0f) {
-                    lst[m].cell = i;
-                    lst[m].cost = t->wa[i];
-                    lst[m].origin = 0;
-                    m++;
-                }
-            }
-        }
         for (d = 0; d < t->cfg.lag; d++) {
             if (t->cfg.soft_smoothed) {
-                m = prv_weights_back_list(t, slot, lst, m, nxt, s->touched);
-                tmp = lst;
-                lst = nxt;
-                nxt = tmp;
+                prv_weights_back(t, slot);
             }
             idx = trk_prv_parent(t, slot * mp + idx);
             slot = prv_prev_slot(t, slot);
         }
         prv_position(t, trk_prv_ring_cell(t, slot * mp + idx), t->slot_t[slot], TRK_KIND_SMOOTHED, p);
         if (t->cfg.soft_smoothed) {
-            prv_soften_list(t, slot, lst, m, p);
+            prv_soften(t, slot, t->wa, t->slot_n[slot], p);
         }
         p->heading = prv_heading_push(&t->h_sm, p->x, p->y);
         t->n_pending--;

@@ -1,5 +1,5 @@
 /* The per-thread scratch area: O(n_cells) tables indexed by cell. Between expansion steps
- * every cell's best cost is +inf; a step resets only what it touched. */
+ * every cell's best cost is +inf (and its origin none); a step resets only what it touched. */
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
@@ -18,7 +18,9 @@ static size_t prv_layout(uint32_t cap, trk_scratch_t *s, unsigned char *base)
     if (s != NULL) s->cell = (trk_prv_cell_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_cell_t));
     if (s != NULL) s->touched = (uint32_t *)(void *)(base + off);
-    off = prv_round(off + n * sizeof(uint32_t));
+    /* one more than the cells: the branchless relaxation (expand.c) writes the next slot
+     * before it knows whether the cell is new */
+    off = prv_round(off + (n + 1u) * sizeof(uint32_t));
     if (s != NULL) s->fa = (trk_prv_entry_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_entry_t));
     if (s != NULL) s->fb = (trk_prv_entry_t *)(void *)(base + off);
@@ -35,7 +37,7 @@ static void prv_release_all(trk_scratch_t *s)
     uint32_t c;
     for (c = 0; c < s->cap_cells; c++) {
         s->cell[c].best = INFINITY;
-        s->cell[c].from = 0;
+        s->cell[c].from = TRK_PRV_FROM_NONE;
     }
 }
 
@@ -71,6 +73,8 @@ void trk_prv_scratch_release(trk_scratch_t *s, uint32_t n_touched)
 {
     uint32_t i;
     for (i = 0; i < n_touched; i++) {
-        s->cell[s->touched[i]].best = INFINITY;
+        trk_prv_cell_t *p = &s->cell[s->touched[i]];
+        p->best = INFINITY;
+        p->from = TRK_PRV_FROM_NONE;
     }
 }

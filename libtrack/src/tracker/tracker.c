@@ -165,7 +165,7 @@ static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *
     t->started = 1;
     out->restarted = 1;
     out->steps = 0;
-    trk_prv_publish(t, s, out);
+    trk_prv_publish(t, out);
 }
 
 static uint32_t prv_steps(const trk_site_t *site, double dt)
@@ -362,7 +362,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     }
     prv_commit(t, ob, s->prev, keep, m->t, 0);
     t->last_k = k;
-    trk_prv_publish(t, s, out);
+    trk_prv_publish(t, out);
 done:
     if (t->cfg.rss_clip_sigma > 0.0f || t->cfg.rss_sigma_auto) {
         float sse = 0.0f;

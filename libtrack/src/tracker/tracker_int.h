@@ -27,12 +27,15 @@ typedef struct trk_prv_entry {
 } trk_prv_entry_t;
 
 /* Per-cell state of one expansion step: the cheapest cost reaching the cell and its origin.
- * best is +inf for every cell outside a step; a step resets only the cells it touched, so
- * nothing proportional to the site is cleared per update. Cost and origin share a cache line. */
+ * Outside a step every cell has best +inf and from TRK_PRV_FROM_NONE; a step resets only the
+ * cells it touched, so nothing proportional to the site is cleared per update. Cost and
+ * origin share a cache line. */
 typedef struct trk_prv_cell {
     float best;
     uint32_t from;
 } trk_prv_cell_t;
+
+#define TRK_PRV_FROM_NONE 0xFFFFFFFFu
 
 /* Constant-velocity prediction of one kept path for the motion term: where it is expected
  * after this update's k steps and the weight 1 / (2 (k sigma)^2) of the squared miss
@@ -45,7 +48,7 @@ struct trk_scratch {
     uint32_t cap_cells;
     uint32_t reserved;
     trk_prv_cell_t *cell;  /* [cap] */
-    uint32_t *touched;     /* [cap] cells reached in this step, in first-touch order */
+    uint32_t *touched;     /* [cap + 1] cells reached in this step, in first-touch order */
     trk_prv_entry_t *fa;   /* [cap] frontier / candidate buffers */
     trk_prv_entry_t *fb;
     trk_prv_pred_t *pred;  /* [cap] per kept path (a slot never holds more paths than cells) */
@@ -171,9 +174,7 @@ uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
 
 /* Output side (output.c): heading estimator, RT / best / smoothed positions, flush. */
 void trk_prv_heading_reset(trk_prv_heading_t *h);
-/* Publishes the newest slot (RT, best, the smoothed position when one is due); s is the
- * scratch of the update (its candidate buffers and touched list are free by then). */
-void trk_prv_publish(trk_tracker_t *t, trk_scratch_t *s, trk_update_out_t *out);
+void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out);
 uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos);
 
 /* Expansion (expand.c). The constant-velocity predictions of the kept paths for an update of
