@@ -4,6 +4,13 @@
 #include <math.h>
 #include "tracker_int.h"
 
+#if TRK_PRV_SIMD && defined(__SSE2__)
+#include <emmintrin.h>
+#define PRV_EDGE_SSE2 1
+#else
+#define PRV_EDGE_SSE2 0
+#endif
+
 void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
 {
     const trk_cell_t *cells = t->site->cells;
@@ -39,10 +46,8 @@ static inline uint32_t prv_relax(trk_prv_cell_t *cell, uint32_t *touched, uint32
     return nt;
 }
 
-/* The motion edges idx[j..end) of one path. Tried and dropped: the costs of four edges at a
- * time in SSE2 with a four-wide test against the cells' bests (2 % fewer instructions, 1 %
- * slower; docs/tracker.md). */
-static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
+/* The motion edges idx[j..end) of one path, one at a time. */
+static uint32_t prv_edges_scalar(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
                                  uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
                                  float cc, float px, float py, float w, uint32_t o)
 {
@@ -53,6 +58,69 @@ static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, 
     }
     return nt;
 }
+
+#if PRV_EDGE_SSE2
+/* The same, four edges at a time: prv_relax() lane by lane. The costs are the scalar
+ * expression (same IEEE single operations, no contraction), minps is v < b ? v : b, the
+ * origins are selected by the same comparison, and the newly reached cells are appended in
+ * edge order, so the result is the scalar loop's bit for bit. The four cells of a group are
+ * distinct (a reach list is ascending without duplicates, trk/site.h); were they not, nt is
+ * still kept within touched[] (cap + 1 entries). cap: the scratch's cells. */
+static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
+                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
+                                 float cc, float px, float py, float w, uint32_t o, uint32_t cap)
+{
+    const __m128 vpx = _mm_set1_ps(px), vpy = _mm_set1_ps(py), vw = _mm_set1_ps(w);
+    const __m128 vcc = _mm_set1_ps(cc);
+    const __m128 vo = _mm_castsi128_ps(_mm_set1_epi32((int)o));
+    const __m128i vnone = _mm_set1_epi32((int)TRK_PRV_FROM_NONE);
+    for (; j + 4u <= end; j += 4u) {
+        uint32_t r0 = idx[j], r1 = idx[j + 1u], r2 = idx[j + 2u], r3 = idx[j + 3u];
+        /* (x, y) of two cells per half: trk_cell_t starts with x then y; likewise
+         * (best, from) of trk_prv_cell_t */
+        __m128 a = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(const void *)&cells[r0].x),
+                                (const __m64 *)(const void *)&cells[r1].x);
+        __m128 b = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(const void *)&cells[r2].x),
+                                (const __m64 *)(const void *)&cells[r3].x);
+        __m128 s01 = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(void *)&cell[r0]),
+                                  (const __m64 *)(void *)&cell[r1]);
+        __m128 s23 = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(void *)&cell[r2]),
+                                  (const __m64 *)(void *)&cell[r3]);
+        __m128 dx = _mm_sub_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)), vpx);
+        __m128 dy = _mm_sub_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1)), vpy);
+        __m128 v = _mm_add_ps(vcc, _mm_mul_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), vw));
+        __m128 best = _mm_shuffle_ps(s01, s23, _MM_SHUFFLE(2, 0, 2, 0));
+        __m128 from = _mm_shuffle_ps(s01, s23, _MM_SHUFFLE(3, 1, 3, 1));
+        __m128 win = _mm_cmplt_ps(v, best);
+        __m128 nb = _mm_min_ps(v, best);
+        __m128 nf = _mm_or_ps(_mm_and_ps(win, vo), _mm_andnot_ps(win, from));
+        int fresh = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_castps_si128(from), vnone)));
+        __m128 lo = _mm_unpacklo_ps(nb, nf), hi = _mm_unpackhi_ps(nb, nf);
+        _mm_storel_pi((__m64 *)(void *)&cell[r0], lo);
+        _mm_storeh_pi((__m64 *)(void *)&cell[r1], lo);
+        _mm_storel_pi((__m64 *)(void *)&cell[r2], hi);
+        _mm_storeh_pi((__m64 *)(void *)&cell[r3], hi);
+        touched[nt] = r0;
+        nt += (uint32_t)fresh & 1u;
+        touched[nt] = r1;
+        nt += ((uint32_t)fresh >> 1) & 1u;
+        touched[nt] = r2;
+        nt += ((uint32_t)fresh >> 2) & 1u;
+        touched[nt] = r3;
+        nt += ((uint32_t)fresh >> 3) & 1u;
+        nt = nt < cap ? nt : cap;
+    }
+    return prv_edges_scalar(cells, cell, touched, nt, idx, j, end, cc, px, py, w, o);
+}
+#else
+static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
+                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
+                                 float cc, float px, float py, float w, uint32_t o, uint32_t cap)
+{
+    (void)cap;
+    return prv_edges_scalar(cells, cell, touched, nt, idx, j, end, cc, px, py, w, o);
+}
+#endif
 
 uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
                         uint32_t nin, int motion)
@@ -69,7 +137,8 @@ uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_
         if (motion && pr->w > 0.0f) {
             /* The prediction in locals: the stores into cell[] could alias it otherwise, and
              * every edge would reload it. */
-            nt = prv_edges_motion(cells, cell, touched, nt, idx, off[c], end, cc, pr->x, pr->y, pr->w, o);
+            nt = prv_edges_motion(cells, cell, touched, nt, idx, off[c], end, cc, pr->x, pr->y, pr->w, o,
+                                  s->cap_cells);
             continue;
         }
         for (j = off[c]; j < end; j++) {
