@@ -15,20 +15,27 @@ typedef trk_comp_pair_t trk_prv_pair_t;
 
 #define TRK_PRV_MAX_PAIRS (TRK_MAX_TAGS * TRK_MAX_MEAS_APS)
 
-/* A (cell, cost, origin) triple: a path end during expansion and selection. */
+/* A (cell, cost, origin) triple: a path end during expansion and selection. cell comes first
+ * and cost right after it, so on a little-endian machine the first 8 bytes read as one 64-bit
+ * word are the selection key (cost bits, cell) (select.c). Costs are never negative (sums of
+ * squares and motion terms, relative to the cheapest path) nor NaN, and for such floats the
+ * order of the bit patterns is the order of the values. */
 typedef struct trk_prv_entry {
-    float cost;
     uint32_t cell;
+    float cost;
     uint32_t origin;  /* index of the path at the previous update it descends from */
 } trk_prv_entry_t;
 
 /* Per-cell state of one expansion step: the cheapest cost reaching the cell and its origin.
- * best is +inf for every cell outside a step; a step resets only the cells it touched, so
- * nothing proportional to the site is cleared per update. Cost and origin share a cache line. */
+ * Outside a step every cell has best +inf and from TRK_PRV_FROM_NONE; a step resets only the
+ * cells it touched, so nothing proportional to the site is cleared per update. Cost and
+ * origin share a cache line. */
 typedef struct trk_prv_cell {
     float best;
     uint32_t from;
 } trk_prv_cell_t;
+
+#define TRK_PRV_FROM_NONE 0xFFFFFFFFu
 
 /* Constant-velocity prediction of one kept path for the motion term: where it is expected
  * after this update's k steps and the weight 1 / (2 (k sigma)^2) of the squared miss
@@ -41,7 +48,7 @@ struct trk_scratch {
     uint32_t cap_cells;
     uint32_t reserved;
     trk_prv_cell_t *cell;  /* [cap] */
-    uint32_t *touched;     /* [cap] cells reached in this step, in first-touch order */
+    uint32_t *touched;     /* [cap + 1] cells reached in this step, in first-touch order */
     trk_prv_entry_t *fa;   /* [cap] frontier / candidate buffers */
     trk_prv_entry_t *fb;
     trk_prv_pred_t *pred;  /* [cap] per kept path (a slot never holds more paths than cells) */
@@ -169,6 +176,19 @@ uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
 void trk_prv_heading_reset(trk_prv_heading_t *h);
 void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out);
 uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos);
+
+/* Expansion (expand.c). The constant-velocity predictions of the kept paths for an update of
+ * k steps into s->pred: the velocity per step is the path's last move over the last update's
+ * steps; the allowed miss grows with k (sigma k), so a gap weakens the term instead of forcing
+ * a long straight extrapolation. */
+void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k);
+
+/* Applies the reach relation once to in[0..nin): per reached cell the cheapest incoming cost
+ * and its origin (s->cell). With motion set, each edge also pays the origin path's miss of
+ * its constant-velocity prediction (the last step of an update). Returns the reached count
+ * (cells in s->touched); the caller releases them with trk_prv_scratch_release(). */
+uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
+                        uint32_t nin, int motion);
 
 /* Rearranges a[0..n) so that a[0..k) are the k smallest by (cost, cell). */
 void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
