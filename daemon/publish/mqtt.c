@@ -542,6 +542,15 @@ trk_status_t trkd_mqtt_tag(trkd_mqtt_t *m, const trkd_tag_status_t *s)
     return TRK_OK;
 }
 
+trk_status_t trkd_mqtt_send(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos)
+{
+    if (m == NULL || topic == NULL || payload == NULL || qos < 0 || qos > 1 || strlen(topic) >= TRKD_MQTT_TOPIC_MAX ||
+        len > TRKD_MQTT_PAYLOAD_MAX)
+        return TRK_E_ARG;
+    send_or_queue(m, topic, (const char *)payload, len, qos, 0);
+    return TRK_OK;
+}
+
 size_t trkd_mqtt_pollfds(const trkd_mqtt_t *m, struct pollfd *fds, size_t cap)
 {
     int fd;

@@ -150,6 +150,18 @@ trk_status_t trkd_mqtt_away(trkd_mqtt_t *m, const char *entity);
 trk_status_t trkd_mqtt_tag(trkd_mqtt_t *m, const trkd_tag_status_t *s);
 
 /**
+ * @brief Publish a message that is not retained (raw reports, daemon/trackd/rawpub.h), through
+ *        the same bounded queue as positions when the broker is away.
+ * @param m the publisher.
+ * @param topic full topic (shorter than TRKD_MQTT_TOPIC_MAX).
+ * @param payload, len the message (at most TRKD_MQTT_PAYLOAD_MAX bytes).
+ * @param qos 0 or 1.
+ * @return TRK_OK (also when queued); TRK_E_ARG on NULL, a bad qos or an over-long topic or
+ *         payload.
+ */
+trk_status_t trkd_mqtt_send(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos);
+
+/**
  * @brief The pollfd entry for the broker socket (none while disconnected).
  * @param m the publisher.
  * @param fds where to write; may be NULL when cap is 0.

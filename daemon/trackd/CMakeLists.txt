@@ -6,7 +6,7 @@
 add_library(trkd_core STATIC
   log.c agg.c registry.c config.c config_calib.c serial.c can.c app.c budget.c emit.c notify.c stats.c
   track.c track_learn.c trackbody.c tagcal.c nodecal.c loop.c config_web.c sitejson.c emitweb.c reload.c
-  srcops.c)
+  srcops.c appframe.c config_mqttsrc.c gwtab.c mqttsrc.c rawpub.c)
 trk_host_target(trkd_core)
 target_include_directories(trkd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trkd_core PUBLIC trkd_capture trkd_common trkd_publish trkd_pcapng trkd_learn

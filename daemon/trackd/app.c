@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "budget.h"
+#include "publish.h"
 #include "emitweb.h"
 #include "log.h"
 #include "siteload.h"
@@ -48,65 +49,6 @@ static void prv_on_tag(void *user, const trkd_entity_t *e, unsigned slot, int st
     trkd_log(state == 0 ? TRKD_LOG_INFO : TRKD_LOG_WARN, "%s: tag %s %s", e->name, tag,
              (unsigned)state < 3 ? names[state] : "?");
     trkd_emit_tag(&a->emit, e, slot, state, now_us);
-}
-
-static void prv_on_frame(void *user, const trka_frame_t *f)
-{
-    trkd_source_t *s = user;
-    trkd_app_t *a = s->app;
-    trkd_tagkey_t key;
-    trkd_frame_result_t res;
-    uint32_t ap;
-    int64_t t;
-
-    if (trkd_emit_pcap_on(&a->emit)) {
-        /* Every decoded frame, also those no entity wears or without an AP id. */
-        trka_frame_t pf = *f;
-        if (!pf.has_ap && s->cfg.has_ap) {
-            pf.ap = s->cfg.ap;
-            pf.has_ap = 1;
-        }
-        trkd_emit_frame(&a->emit, &s->parser, &pf, a->now_us);
-    }
-    if (f->has_ap) {
-        ap = f->ap;
-    } else if (s->cfg.has_ap) {
-        ap = s->cfg.ap;
-    } else {
-        s->no_ap++;
-        return;
-    }
-    trkd_emit_ap_heard(&a->emit, ap, a->now_us);
-    if (trkd_track_node_frame(&a->track, ap, f->tag, (float)f->rssi_dbm)) {
-        s->frames++;
-        a->frames_total++;
-        return;
-    }
-    t = f->t_kind == TRKA_T_NONE ? a->now_us : trkd_clocksync_map(&s->clock, f->t, a->now_us);
-    key.tag = f->tag;
-    key.mode = f->tag_mode;
-    s->frames++;
-    a->frames_total++;
-    res = trkd_registry_frame(&a->reg, key, ap, f->has_seq, f->seq, f->rssi_dbm, t, a->now_us);
-    if (res == TRKD_FRAME_UNKNOWN || res == TRKD_FRAME_UNKNOWN_FULL) {
-        /* Name one offending tag now and then: the usual cause is a tag missing from the
-         * config, which the operator wants to hear about, but not 10 times a second. */
-        uint64_t n = trkd_ratelimit_hit(&a->rl_unknown, a->now_us);
-        if (n) {
-            char tag[32];
-            trkd_tagkey_format(key, tag, sizeof tag);
-            trkd_log(TRKD_LOG_INFO, "%s: frames of tags no entity wears are %s (%" PRIu64 " since the last "
-                     "report, e.g. %s)%s", s->cfg.name, res == TRKD_FRAME_UNKNOWN ? "ignored" : "dropped",
-                     n, tag, res == TRKD_FRAME_UNKNOWN ? "; unknown_tags.track would track them"
-                                                        : ": unknown_tags.max reached");
-        }
-    } else if (res == TRKD_FRAME_POOL_FULL) {
-        uint64_t n = trkd_ratelimit_hit(&a->rl_pool, a->now_us);
-        if (n)
-            trkd_log(TRKD_LOG_WARN, "aggregator: the window pool (%" PRIu64 " sums) is full: %" PRIu64 " readings "
-                     "dropped since the last report; raise aggregator.aps_per_tag", (uint64_t)a->reg.pool.n_blocks *
-                     TRKD_AGG_BLOCK, n);
-    }
 }
 
 /* Garbage is reported from the parser's counters after each read, at most once per
@@ -149,12 +91,14 @@ static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd
     }
     s->state = TRKD_ST_CLOSED;
     trkd_ratelimit_init(&s->rl_bad, TRKD_GARBAGE_LOG_US);
+    if (c->type == TRKD_SRC_MQTT)
+        return TRK_OK; /* decoded reports: no adapter, the parser stays unused */
     s->adapter = trka_adapter_find(c->adapter);
     if (!s->adapter) {
         trkd_log(TRKD_LOG_ERROR, "%s: unknown adapter \"%s\"", c->name, c->adapter);
         return TRK_E_CONFIG;
     }
-    trka_parser_init(&s->parser, s->adapter, prv_on_frame, s);
+    trka_parser_init(&s->parser, s->adapter, trkd_app_on_frame, s);
     if (c->channel > 0 && c->channel <= 26)
         trka_parser_set_channel(&s->parser, (uint8_t)c->channel);
     return TRK_OK;
@@ -368,6 +312,15 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         return trkd_emit_web_check(cfg, a->track.site);
     if (trkd_emit_open(&a->emit, cfg) != TRK_OK)
         return TRK_E_IO;
+    st = trkd_rawpub_init(&a->raw, cfg);
+    if (st != TRK_OK) {
+        trkd_log(TRKD_LOG_ERROR, "output.mqtt.raw_reports: %s", st == TRK_E_NOMEM ? "out of memory"
+                 : "the gateway id or the topic is invalid (too long, or characters topics do not allow)");
+        return st;
+    }
+    if (a->raw.on)
+        trkd_log(TRKD_LOG_INFO, "raw reports of gateway %s to %s%s", a->raw.gateway, a->raw.topic,
+                 a->raw.shards > 1 ? "/<shard>" : "");
     if (cfg->record[0]) {
         const trkd_pub_log_t log = {trkd_emit_publog, NULL};
         a->record = calloc(1, sizeof *a->record);
@@ -428,8 +381,9 @@ static trk_status_t prv_open_one(trkd_app_t *a, trkd_source_t *s, int quiet)
         trkd_log(TRKD_LOG_INFO, "%s: %s is %s, opened (%s, adapter %s)", s->cfg.name, s->cfg.device,
                  s->usb_dev, s->how, s->cfg.adapter);
     else
-        trkd_log(TRKD_LOG_INFO, "%s: %s opened (%s, adapter %s)", s->cfg.name,
-                 (s->ops->flags & TRKD_SRCF_DEVICE) ? s->cfg.device : s->ops->name, s->how, s->cfg.adapter);
+        trkd_log(TRKD_LOG_INFO, "%s: %s opened (%s%s%s)", s->cfg.name,
+                 (s->ops->flags & TRKD_SRCF_DEVICE) ? s->cfg.device : s->ops->name, s->how,
+                 s->cfg.adapter[0] ? ", adapter " : "", s->cfg.adapter);
     trkd_app_record_event(a, s, "open", s->how);
     return TRK_OK;
 }
@@ -489,6 +443,7 @@ void trkd_app_advance(trkd_app_t *a, int64_t now_us)
     trkd_track_learn_tick(&a->track, a->now_us);
     /* A recording should survive a crash or a power cut up to the last second or so. */
     trkd_recfile_tick(a->record, a->now_us);
+    trkd_rawpub_tick(&a->raw, trkd_publish_mqtt(a->emit.pub), a->now_us, 0);
     trkd_emit_tick(&a->emit, a->now_us);
 }
 
@@ -508,6 +463,7 @@ void trkd_app_finish(trkd_app_t *a)
     for (unsigned i = 0; i < a->n_sources; i++)
         if (a->src[i].state == TRKD_ST_OPEN)
             (void)trka_parser_finish(&a->src[i].parser);
+    trkd_rawpub_tick(&a->raw, trkd_publish_mqtt(a->emit.pub), a->now_us, 1);
     trkd_registry_finish(&a->reg);
     trkd_track_learn_finish(&a->track);
     if (trkd_recfile_on(a->record))
@@ -520,6 +476,10 @@ void trkd_app_stats(const trkd_app_t *a)
     for (unsigned i = 0; i < a->n_sources; i++) {
         const trkd_source_t *s = &a->src[i];
         trka_counters_t c;
+        if (s->ops && s->ops->stats) {
+            s->ops->stats(s);
+            continue;
+        }
         trka_parser_counters(&s->parser, &c);
         trkd_log(TRKD_LOG_INFO, "%s: %" PRIu64 " bytes, %" PRIu64 " frames, %" PRIu64 " bad, %"
                  PRIu64 " ignored, %" PRIu64 " bytes skipped, %" PRIu64 " without AP id",
@@ -543,7 +503,10 @@ void trkd_app_free(trkd_app_t *a)
         trkd_source_t *s = &a->src[i];
         if (s->state == TRKD_ST_OPEN && s->ops)
             s->ops->close(s);
+        if (s->ops && s->ops->destroy)
+            s->ops->destroy(s);
     }
+    trkd_rawpub_free(&a->raw);
     if (a->replay)
         trkd_capture_close(a->replay);
     free(a->replay);

@@ -20,6 +20,7 @@
 #include "source.h"
 #include "track.h"
 #include "emit.h"
+#include "rawpub.h"
 
 #define TRKD_APP_MAX_SOURCES (TRKD_MAX_SOURCES + TRKD_CAPTURE_MAX_SOURCES)
 
@@ -30,6 +31,7 @@ typedef struct trkd_app {
     trkd_registry_t reg;
     trkd_track_t track;
     trkd_emit_t emit;
+    trkd_rawpub_t raw;         /**< raw reports to MQTT (output.mqtt.raw_reports) */
     trkd_recfile_t *record;    /**< capture being written (bounded, non-blocking), or NULL */
     int64_t now_us;            /**< gateway clock (virtual during a fast replay) */
     int virtual_clock;         /**< 1: fast replay, the clock follows the capture */
@@ -67,6 +69,21 @@ void trkd_app_retry(trkd_app_t *a);
 
 /** @brief Handles bytes read from source @p s at the current clock. */
 void trkd_app_bytes(trkd_app_t *a, trkd_source_t *s, const uint8_t *data, size_t len);
+
+/**
+ * @brief The adapters' frame callback (appframe.c): @p user is the trkd_source_t. The frame
+ *        gets its AP id (the protocol's or the port's), its time on the gateway clock, goes
+ *        to the raw-report publisher when that is on, then to the aggregator.
+ */
+void trkd_app_on_frame(void *user, const trka_frame_t *f);
+
+/**
+ * @brief Aggregates one frame that arrives already decoded, with its time already on this
+ *        gateway's clock (an MQTT source's reports, mqttsrc.h).
+ * @param f    the frame, with f->has_ap set
+ * @param t_us its time (<= a->now_us)
+ */
+void trkd_app_report(trkd_app_t *a, trkd_source_t *s, const trka_frame_t *f, int64_t t_us);
 
 /** @brief A source went away (unplug, EOF, read error): one log line, retry unless @p eof. */
 void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof);

@@ -21,7 +21,7 @@
 #include "trka/adapter.h"
 #include "web.h"
 
-static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture"};
+static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture", "mqtt"};
 
 const char *trkd_src_type_name(trkd_src_type_t t)
 {
@@ -160,14 +160,18 @@ static trk_status_t prv_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node
 
     memset(s, 0, sizeof *s);
     s->line = n->line;
-    if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK || (st = trkd_check_keys(cx, n, keys)) != TRK_OK)
+    if ((st = trkd_expect(cx, n, TRKD_MAP)) != TRK_OK)
+        return st;
+    if ((an = trkd_map_get(n, "type")) && an->kind == TRKD_SCALAR && strcmp(an->text, "mqtt") == 0)
+        return trkd_config_mqtt_source(cx, c, n, idx); /* config_mqttsrc.c */
+    if ((st = trkd_check_keys(cx, n, keys)) != TRK_OK)
         return st;
     if ((st = prv_str(cx, n, "type", 0, type, sizeof type)) != TRK_OK)
         return st;
     for (v = 0; v < 4 && strcmp(type, type_names[v]) != 0; v++) {
     }
     if (v == 4)
-        return trkd_fail(cx, trkd_map_get(n, "type"), "unknown source type '%s' (serial, can, stdin, replay)", type);
+        return trkd_fail(cx, trkd_map_get(n, "type"), "unknown source type '%s' (serial, can, stdin, replay, mqtt)", type);
     s->type = (trkd_src_type_t)v;
     if ((st = prv_str(cx, n, "name", 1, s->name, sizeof s->name)) != TRK_OK)
         return st;
@@ -497,7 +501,7 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
     static const char *const mkeys[] = {"host", "port", "prefix", "username", "password", "cafile", "capath",
                                         "certfile", "keyfile", "discovery", "node_id", "client_id", "qos",
                                         "keepalive", "queue_max", "backoff_min", "backoff_max", "persistent",
-                                        NULL};
+                                        "raw_reports", NULL};
     int64_t v;
     trk_status_t st;
 
@@ -547,7 +551,7 @@ static trk_status_t prv_mqtt(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t
         return trkd_fail(cx, trkd_map_get(m, trkd_map_get(m, "backoff_max") ? "backoff_max" : "backoff_min"),
                          "backoff_max (%g s) is shorter than backoff_min (%g s)", c->mqtt_backoff_max_ms / 1000.0,
                          c->mqtt_backoff_min_ms / 1000.0);
-    return TRK_OK;
+    return trkd_config_raw_reports(cx, c, trkd_map_get(m, "raw_reports")); /* config_mqttsrc.c */
 }
 
 static trk_status_t prv_output(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n)

@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "config_mqtt.h"
 #include "registry.h"
 #include "trk/tracker.h"
 #include "trk/status.h"
@@ -26,7 +27,8 @@ typedef enum trkd_src_type {
     TRKD_SRC_CAN,
     TRKD_SRC_STDIN,
     TRKD_SRC_REPLAY,
-    TRKD_SRC_CAPTURED     /**< one source of a replayed capture (made at run time) */
+    TRKD_SRC_CAPTURED,    /**< one source of a replayed capture (made at run time) */
+    TRKD_SRC_MQTT         /**< raw reports of other gateways through a broker (mqttsrc.h) */
 } trkd_src_type_t;
 
 /** One entry of `sources:`. */
@@ -43,6 +45,7 @@ typedef struct trkd_source_cfg {
     char framing[8];              /**< "8N1" */
     int channel;                  /**< 0: leave the sniffer's channel alone */
     double speed;                 /**< replay: 0 = as fast as possible, 1 = real time, x = factor */
+    trkd_mqttsrc_cfg_t mqtt;      /**< type mqtt */
     unsigned long line;           /**< line of the entry in the config, for messages */
 } trkd_source_cfg_t;
 
@@ -146,6 +149,7 @@ typedef struct trkd_config {
     int mqtt_persistent;          /**< 1: clean_session false, QoS 1 messages redelivered */
     unsigned mqtt_queue_max;      /**< 0 = the publisher's default (256) */
     unsigned mqtt_backoff_min_ms, mqtt_backoff_max_ms; /**< 0 = defaults (1 s, 60 s) */
+    trkd_rawpub_cfg_t raw;        /**< output.mqtt.raw_reports */
     trkd_learn_cfg_t learn;
     trkd_calib_cfg_t calib;
     trkd_web_conf_t web;
@@ -188,6 +192,20 @@ trk_status_t trkd_config_calibration(struct trkd_ctx *cx, trkd_config_t *c, cons
  * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'web.x': ..." in the context
  */
 trk_status_t trkd_config_web(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n);
+
+/**
+ * @brief Parses a `sources:` entry of type mqtt into c->sources[idx] (config_mqttsrc.c).
+ * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'sources[i].x': ..." in the context
+ */
+trk_status_t trkd_config_mqtt_source(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n,
+                                     unsigned idx);
+
+/**
+ * @brief Parses `output.mqtt.raw_reports` (@p n may be NULL: absent) into c->raw
+ *        (config_mqttsrc.c).
+ * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'output.mqtt.raw_reports.x': ..."
+ */
+trk_status_t trkd_config_raw_reports(struct trkd_ctx *cx, trkd_config_t *c, const struct trkd_node *n);
 
 /** @brief Frees the heap parts. Safe on a defaulted config. */
 void trkd_config_free(trkd_config_t *c);

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <string.h>
@@ -194,6 +195,21 @@ static int64_t prv_due(const trkd_app_t *a, double speed)
     return a->replay_wall0_us + (int64_t)((double)(a->rec->t_us - a->replay_t0_us) / speed);
 }
 
+/* Wall time a real-speed replay starts at: now, or at speed 1 up to one window later, when
+ * the wall clock is at the capture's first record's phase within a window. Windows are cut
+ * at whole multiples of the window on the gateway clock, so the replay then cuts the same
+ * windows as a fast replay of the capture -- and replays of parts of one capture in several
+ * processes (edge gateways, docs/trackd.md) cut the same windows as one replay of it all. */
+static int64_t prv_replay_start(const trkd_app_t *a, double speed)
+{
+    int64_t now = trkd_wall_us(), w = (int64_t)llround(a->cfg.window_s * 1e6), d;
+
+    if (speed != 1.0 || w <= 0)
+        return now;
+    d = (a->replay_t0_us - now) % w;
+    return now + (d < 0 ? d + w : d);
+}
+
 static int64_t prv_min(int64_t x, int64_t y)
 {
     return x < y ? x : y;
@@ -249,7 +265,7 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
             prv_replay_end(a);
         else {
             a->replay_t0_us = a->rec->t_us;
-            a->replay_wall0_us = trkd_wall_us();
+            a->replay_wall0_us = prv_replay_start(a, speed);
         }
     }
     for (;;) {
@@ -275,8 +291,10 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
             trkd_source_t *s = &a->src[i];
             if (s->state == TRKD_ST_OPEN && s->fd >= 0) {
                 fds[n].fd = s->fd;
-                fds[n].events = POLLIN;
+                fds[n].events = s->ops->events ? s->ops->events(s) : POLLIN;
                 idx[n++] = i;
+                if (s->ops->service)
+                    deadline = prv_min(deadline, trkd_wall_us() + 1000000); /* its timers */
             } else if (s->state == TRKD_ST_RETRY && (s->ops->flags & TRKD_SRCF_REOPEN)) {
                 deadline = prv_min(deadline, s->retry_at_us);
             }
@@ -291,9 +309,11 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
         else
             timeout = (int)prv_min((deadline - now + 999) / 1000, 60000);
         {
-            int pt = trkd_emit_timeout_ms(&a->emit);
+            int pt = trkd_emit_timeout_ms(&a->emit), rt = trkd_rawpub_timeout_ms(&a->raw, now);
             if (pt >= 0 && (timeout < 0 || pt < timeout))
                 timeout = pt;
+            if (rt >= 0 && (timeout < 0 || rt < timeout))
+                timeout = rt; /* a raw-report message due */
         }
         /* A learning worker has no descriptor to wake poll(): look at it every second. */
         if (trkd_track_learn_busy(&a->track) && (timeout < 0 || timeout > 1000))
@@ -319,7 +339,11 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
             trkd_source_t *s = &a->src[idx[k]];
             if (s->state != TRKD_ST_OPEN)
                 continue;
-            if (fds[k].revents & POLLIN)
+            if (s->ops->service) {
+                const char *why = s->ops->service(s, fds[k].revents, a->now_us);
+                if (why)
+                    trkd_app_lost(a, s, why, 0);
+            } else if (fds[k].revents & POLLIN)
                 prv_read(a, s);
             else if (fds[k].revents & (POLLHUP | POLLERR | POLLNVAL))
                 trkd_app_lost(a, s, (fds[k].revents & POLLHUP) ? "hang-up" : "device error",

@@ -55,6 +55,7 @@ typedef struct trkd_source {
     uint64_t frames;             /**< frames handed to the aggregator */
     uint64_t no_ap;              /**< frames dropped: neither the protocol nor the config names the AP */
     uint64_t bytes;              /**< bytes read */
+    struct trkd_mqttsrc *mq;     /**< type mqtt: its client and gateways (mqttsrc.c) */
     struct trkd_app *app;
 } trkd_source_t;
 

@@ -54,6 +54,20 @@ typedef struct trkd_source_ops {
     ssize_t (*read)(struct trkd_source *s, int64_t now_us, uint8_t *buf, size_t cap);
     /** Closes it (s->fd becomes -1). */
     void (*close)(struct trkd_source *s);
+    /** poll() events wanted while open (a protocol with its own output: POLLOUT as well), or
+     *  NULL for POLLIN. */
+    short (*events)(const struct trkd_source *s);
+    /**
+     * Instead of read: called after every poll() return while open, with the descriptor's
+     * revents (0 on a timeout; the loop then wakes at least every second), for a protocol
+     * with timers of its own (keepalive, silent gateways). NULL for plain byte streams.
+     * @return NULL, or why the source is lost (the loop calls trkd_app_lost())
+     */
+    const char *(*service)(struct trkd_source *s, short revents, int64_t now_us);
+    /** Frees what the source keeps across reopenings (at the daemon's end), or NULL. */
+    void (*destroy)(struct trkd_source *s);
+    /** Logs the source's own counters (trkd_app_stats()), or NULL: the parser's are logged. */
+    void (*stats)(const struct trkd_source *s);
 } trkd_source_ops_t;
 
 /** @brief The operations of a source type (every trkd_src_type_t but TRKD_SRC_REPLAY, which

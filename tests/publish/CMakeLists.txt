@@ -6,6 +6,7 @@ trk_add_host_test(test_publish_sock SOURCES test_publish_sock.c LIBS trkd_publis
 trk_add_host_test(test_publish_web SOURCES test_publish_web.c LIBS trkd_publish)
 trk_add_host_test(test_publish_mqtt SOURCES test_publish_mqtt.c LIBS trkd_publish)
 trk_add_host_test(test_publish_mqtt_queue SOURCES test_publish_mqtt_queue.c LIBS trkd_publish)
+trk_add_host_test(test_publish_rawrep SOURCES test_publish_rawrep.c LIBS trkd_publish)
 trk_add_host_test(test_publish_pcapng SOURCES test_publish_pcapng.c LIBS trkd_pcapng)
 
 # pcapng export read back by tshark (runs natively; the generator runs through the emulator).

@@ -36,6 +36,7 @@ add_test(NAME trackd_replay
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
 
 trk_add_host_test(test_trackd_can SOURCES test_trackd_can.c LIBS trkd_core)
+trk_add_host_test(test_trackd_gateways SOURCES test_trackd_gateways.c LIBS trkd_core)
 trk_add_host_test(test_trackd_can_live SOURCES test_trackd_can_live.c LIBS trkd_core)
 set_tests_properties(test_trackd_can_live PROPERTIES SKIP_RETURN_CODE 77)
 
@@ -65,6 +66,11 @@ add_test(NAME trackd_mqtt_away
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_mqtt_away.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
           ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(trackd_mqtt_away PROPERTIES SKIP_RETURN_CODE 77)
+# Several gateways (issue 20): edge trackds -> mosquitto -> a tracking trackd, a gateway restarted.
+add_test(NAME trackd_mqtt_gateways
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_gateways.sh "${TRK_TEST_EMULATOR}" $<TARGET_FILE:trackd>
+          ${TRKD_TEST_SITE} ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(trackd_mqtt_gateways PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # Per-tag calibration: joint estimate, state directory, restart, corrupt state (issue 14).
 if(TARGET track-site)
   add_test(NAME trackd_calib

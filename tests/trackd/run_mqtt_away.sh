@@ -6,24 +6,12 @@
 #   run_mqtt_away.sh "<emulator>" TRACKD SITE.site TESTDIR
 # trackd runs through the emulator (qemu-user in cross builds); mosquitto runs natively.
 emu=$1 trackd=$2 site=$3 dir=$4
-broker=/usr/sbin/mosquitto
-[ -x "$broker" ] && command -v mosquitto_sub >/dev/null 2>&1 || { echo "SKIP: mosquitto or mosquitto_sub missing"; exit 77; }
-command -v python3 >/dev/null 2>&1 || { echo "SKIP: python3 missing (free port)"; exit 77; }
+. "$dir/mqtt_broker.sh"
+broker_check
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/trkd-mqtt.XXXXXX") || exit 1
 bpid=
 trap '[ -n "$bpid" ] && kill "$bpid" 2>/dev/null; rm -rf "$tmp"' EXIT
-chmod 755 "$tmp" # mosquitto started as root drops to its own user, which reads the config
-port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-printf 'listener %s 127.0.0.1\nallow_anonymous true\npersistence false\n' "$port" >"$tmp/mosquitto.conf"
-chmod 644 "$tmp/mosquitto.conf"
-"$broker" -c "$tmp/mosquitto.conf" >"$tmp/broker.log" 2>&1 &
-bpid=$!
-i=0
-until mosquitto_sub -h 127.0.0.1 -p "$port" -t probe -W 1 -C 1 >/dev/null 2>&1 || [ $? = 27 ]; do
-  i=$((i + 1))
-  [ $i -lt 50 ] || { echo "FAIL: broker did not start"; cat "$tmp/broker.log"; exit 1; }
-  sleep 0.1
-done
+broker_start
 cat >"$tmp/trackd.yaml" <<EOC
 sources: [{name: replay, type: replay, path: unused.trkcap}]
 entities:

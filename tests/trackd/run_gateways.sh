@@ -1,0 +1,120 @@
+#!/bin/sh
+# Several gateways through a real mosquitto broker (issue 20, docs/trackd.md "Several gateways"):
+# two edge trackd processes each replay half of the ports of captures/multi.trkcap at real speed
+# and publish raw reports; a tracking trackd subscribes to them (a type: mqtt source). Its
+# positions must equal those of one trackd replaying the whole capture (gateways_check.py states
+# the tolerance). At the same time, on other topics, a second tracker follows two gateways of
+# which one is killed (SIGKILL) and restarted: the tracker must log it silent, then heard again,
+# and the gateway's AP must come back in the measurements; then that site's broker is stopped
+# for 3 s and started again: the tracker must log the loss, subscribe again and go on.
+#   run_gateways.sh "<emulator>" TRACKD SITE.site TESTDIR
+emu=$1 trackd=$2 site=$3 dir=$(cd "$4" && pwd)
+. "$dir/mqtt_broker.sh"
+broker_check
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/trkd-gw.XXXXXX") || exit 1
+bpid= pids=
+trap 'for p in $pids $bpid; do kill "$p" 2>/dev/null; done; rm -rf "$tmp"' EXIT
+broker_start
+port1=$port b1=$bpid
+mkdir "$tmp/b2"
+tmp0=$tmp tmp=$tmp/b2
+broker_start # the second site's broker, restarted during the run
+tmp=$tmp0 port2=$port
+pids="$b1"
+cap=$dir/captures/multi.trkcap
+# split KEEP [SECONDS]: the capture with only the sources named in KEEP (the first SECONDS).
+split() {
+  awk -v keep="$1" -v upto="${2:-1e9}" 'BEGIN { n = split(keep, k, " "); for (i = 1; i <= n; i++) K[k[i]] = 1 }
+    /^# source: / { if ($3 in K) print; next }
+    /^#/ { print; next }
+    { if (t0 == "") t0 = $1; if (($2 in K) && $1 - t0 < upto) print }' "$cap"
+}
+split "ap11 ap12" >"$tmp/a.trkcap"
+split "ap13 node14" >"$tmp/b.trkcap"
+split "ap13 node14" 10 >"$tmp/b10.trkcap"
+# The replay regression's aggregator, entities and tracker (its sources and outputs dropped).
+common=$(sed -e '/^sources:/,/^aggregator:/{/^aggregator:/!d;}' -e '/^output:/,$d' "$dir/replay.yaml")
+# edge NAME CAPTURE PREFIX PORT: an edge-only gateway (no site, no entities).
+edge() {
+  cat >"$tmp/$1.yaml" <<EOC
+sources: [{name: replay, type: replay, path: $2, speed: real}]
+output:
+  stdout: false
+  mqtt: {host: 127.0.0.1, port: $4, prefix: $3, discovery: false, node_id: $1, backoff_min: 0.1,
+         backoff_max: 0.5, raw_reports: {batch: 0.05}}
+log: {level: info}
+EOC
+}
+edge gwa "$tmp/a.trkcap" site1 "$port1"
+edge gwb "$tmp/b.trkcap" site1 "$port1"
+edge gwc "$tmp/a.trkcap" site2 "$port2"
+edge gwd "$tmp/b10.trkcap" site2 "$port2"
+cat >"$tmp/ref.yaml" <<EOC
+sources: [{name: replay, type: replay, path: $cap}]
+$common
+output: {stdout: true}
+EOC
+cat >"$tmp/tracker.yaml" <<EOC
+sources: [{name: gateways, type: mqtt, host: 127.0.0.1, port: $port1, topic: site1/raw/+}]
+$common
+output: {stdout: true}
+log: {level: info}
+EOC
+cat >"$tmp/tracker2.yaml" <<EOC
+sources: [{name: gateways, type: mqtt, host: 127.0.0.1, port: $port2, topic: site2/raw/#, silent_after: 2, clock: synced}]
+$common
+output: {stdout: true, measurements: true}
+log: {level: info}
+EOC
+# shellcheck disable=SC2086 # the emulator is a command with arguments
+$emu "$trackd" -c "$tmp/ref.yaml" --site "$site" >"$tmp/ref.out" 2>"$tmp/ref.err" ||
+  { echo "FAIL: reference run"; cat "$tmp/ref.err"; exit 1; }
+$emu "$trackd" -c "$tmp/tracker.yaml" --site "$site" >"$tmp/tracker.out" 2>"$tmp/tracker.err" &
+t1=$!
+$emu "$trackd" -c "$tmp/tracker2.yaml" --site "$site" >"$tmp/tracker2.out" 2>"$tmp/tracker2.err" &
+t2=$!
+pids="$pids $t1 $t2"
+i=0
+until grep -q subscribed "$tmp/tracker.err" && grep -q subscribed "$tmp/tracker2.err"; do
+  i=$((i + 1))
+  [ $i -lt 100 ] || { echo "FAIL: the trackers did not subscribe"; cat "$tmp/tracker.err" "$tmp/tracker2.err"; exit 1; }
+  sleep 0.1
+done
+for g in gwa gwb gwc gwd; do
+  $emu "$trackd" -c "$tmp/$g.yaml" >"$tmp/$g.out" 2>"$tmp/$g.err" &
+  eval "p_$g=\$!"
+  pids="$pids $!"
+done
+# gwd dies 6 s into its replay and comes back 5 s later, replaying its ports again.
+sleep 6
+kill -KILL "$p_gwd"
+wait "$p_gwd" 2>/dev/null
+sleep 5
+$emu "$trackd" -c "$tmp/gwd.yaml" >"$tmp/gwd2.out" 2>"$tmp/gwd2.err" &
+p_gwd2=$!
+pids="$pids $p_gwd2"
+# The second broker goes away for 3 s: its tracker and gateways reconnect.
+sleep 3
+kill "$bpid"
+wait "$bpid" 2>/dev/null
+sleep 3
+tmp0=$tmp tmp=$tmp/b2
+broker_start "$port2"
+tmp=$tmp0
+back=$(date +%s)
+fail=0
+for p in "$p_gwa" "$p_gwb" "$p_gwc" "$p_gwd2"; do
+  wait "$p" || { echo "FAIL: an edge trackd exited with an error"; cat "$tmp"/gw*.err; fail=1; }
+done
+sleep 1 # the last messages and the last windows' grace
+kill -TERM "$t1" "$t2"
+wait "$t1" || { echo "FAIL: tracker exit status"; fail=1; }
+wait "$t2" || { echo "FAIL: tracker2 exit status"; fail=1; }
+[ $fail = 0 ] || { cat "$tmp/tracker.err" "$tmp/tracker2.err"; exit 1; }
+python3 "$dir/gateways_check.py" equal "$tmp/ref.out" "$tmp/tracker.out" ||
+  { grep -E 'gateway|aggregator' "$tmp/tracker.err"; exit 1; }
+grep -E 'gateways: [0-9]+ messages' "$tmp/tracker.err" | sed 's/^trackd: info: /tracker: /'
+python3 "$dir/gateways_check.py" restart "$tmp/tracker2.out" "$tmp/tracker2.err" gwd 13 "$back" || exit 1
+grep -E 'gateway gwd (silent|heard again)|gateways: lost|subscribed' "$tmp/tracker2.err" | sed 's/^trackd: [a-z]*: /tracker2: /'
+echo "ok   two edge gateways through mosquitto track as one trackd; a killed gateway is silent, then heard again;"
+echo "     a broker restart is survived"

@@ -1,0 +1,195 @@
+/* Unit tests of an MQTT source's per-gateway state (daemon/trackd/gwtab.h): the clock mapping
+ * of each gateway, silence and return, the table's bound, and the cross-gateway duplicate
+ * filter. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "gwtab.h"
+
+#define S 1000000 /* one second in us */
+#define T0 (INT64_C(1700000000) * S)
+
+static trkd_gwtab_t *prv_tab(int synced)
+{
+    trkd_gwtab_t *t = malloc(sizeof *t);
+    assert_non_null(t);
+    trkd_gwtab_init(t, synced, 2 * S);
+    return t;
+}
+
+static void test_clock_map_per_gateway(void **st)
+{
+    trkd_gwtab_t *t = prv_tab(0);
+    trkd_gw_t *a, *b;
+    (void)st;
+
+    a = trkd_gwtab_heard(t, "a", T0, NULL);
+    b = trkd_gwtab_heard(t, "b", T0, NULL);
+    assert_non_null(a);
+    assert_non_null(b);
+    /* gateway a's clock is 3 s behind ours, b's 1 s ahead; delivery takes 2 ms at best */
+    assert_true(trkd_gwtab_map(t, a, T0 - 3 * S, T0 + 2000) == T0 + 2000);
+    assert_true(trkd_gwtab_map(t, b, T0 + S, T0 + 2000) == T0 + 2000);
+    /* a report that waited 40 ms in a batch is placed at its own time + the best delivery */
+    /* (the estimate may creep up by TRKD_CLOCK_CREEP_PPM: 280 us over these 140 ms) */
+    assert_in_range(trkd_gwtab_map(t, a, T0 - 3 * S + 100000, T0 + 142000), T0 + 102000, T0 + 102300);
+    assert_in_range(trkd_gwtab_map(t, b, T0 + S + 100000, T0 + 142000), T0 + 102000, T0 + 102300);
+    /* a faster delivery lowers that gateway's offset only */
+    assert_true(trkd_gwtab_map(t, a, T0 - 3 * S + 200000, T0 + 201000) == T0 + 201000);
+    assert_true(trkd_gwtab_map(t, b, T0 + S + 300000, T0 + 303000) <= T0 + 303000);
+    assert_true(trkd_gwtab_map(t, b, T0 + S + 300000, T0 + 303000) >= T0 + 302000);
+    /* never later than the tracker's clock */
+    assert_true(trkd_gwtab_map(t, a, T0, T0 + 400000) <= T0 + 400000);
+    free(t);
+}
+
+static void test_clock_synced(void **st)
+{
+    trkd_gwtab_t *t = prv_tab(1);
+    trkd_gw_t *a = trkd_gwtab_heard(t, "a", T0, NULL);
+    (void)st;
+
+    /* the gateway's time as it is: relative timing of gateways stays exact */
+    assert_true(trkd_gwtab_map(t, a, T0 - 40000, T0) == T0 - 40000);
+    assert_true(trkd_gwtab_map(t, a, T0 - 900000, T0) == T0 - 900000);
+    /* a gateway clock ahead of ours is clamped */
+    assert_true(trkd_gwtab_map(t, a, T0 + 5000, T0) == T0);
+    free(t);
+}
+
+static void test_silence_and_return(void **st)
+{
+    trkd_gwtab_t *t = prv_tab(0);
+    trkd_gw_t *a, *b, *g;
+    int how = -1;
+    (void)st;
+
+    a = trkd_gwtab_heard(t, "a", T0, &how);
+    assert_int_equal(how, 2); /* new */
+    b = trkd_gwtab_heard(t, "b", T0, &how);
+    assert_null(trkd_gwtab_silence(t, T0 + S));
+    (void)trkd_gwtab_heard(t, "b", T0 + 1500000, &how);
+    assert_int_equal(how, 0);
+    /* a is silent after 2 s, reported once; b is not */
+    g = trkd_gwtab_silence(t, T0 + 2 * S);
+    assert_ptr_equal(g, a);
+    assert_null(trkd_gwtab_silence(t, T0 + 2 * S + 1));
+    assert_int_equal(a->silent, 1);
+    assert_int_equal(a->silences, 1);
+    /* b after its own 2 s */
+    assert_ptr_equal(trkd_gwtab_silence(t, T0 + 3500000), b);
+    /* a is heard again */
+    assert_ptr_equal(trkd_gwtab_heard(t, "a", T0 + 4 * S, &how), a);
+    assert_int_equal(how, 1);
+    assert_int_equal(a->silent, 0);
+    assert_int_equal(a->messages, 2);
+    assert_null(trkd_gwtab_silence(t, T0 + 5 * S));
+    assert_ptr_equal(trkd_gwtab_silence(t, T0 + 6 * S), a);
+    assert_int_equal(a->silences, 2);
+    free(t);
+}
+
+static void test_table_full(void **st)
+{
+    trkd_gwtab_t *t = prv_tab(0);
+    char id[16];
+    (void)st;
+
+    for (unsigned i = 0; i < TRKD_GW_MAX; i++) {
+        snprintf(id, sizeof id, "gw%u", i);
+        assert_non_null(trkd_gwtab_heard(t, id, T0, NULL));
+    }
+    assert_null(trkd_gwtab_heard(t, "one-more", T0, NULL));
+    assert_int_equal(t->refused, 1);
+    /* known ones are still found */
+    assert_non_null(trkd_gwtab_heard(t, "gw7", T0, NULL));
+    assert_int_equal(t->n, TRKD_GW_MAX);
+    free(t);
+}
+
+static trkd_rawrep_t prv_rep(uint32_t ap, uint64_t tag, int seq, int64_t t_dev)
+{
+    trkd_rawrep_t r;
+    memset(&r, 0, sizeof r);
+    r.ap = ap;
+    r.tag = tag;
+    r.tag_mode = 16;
+    r.rss_dbm = -60.0f;
+    r.has_seq = seq >= 0;
+    r.seq = (uint8_t)(seq >= 0 ? seq : 0);
+    r.t_kind = t_dev >= 0 ? TRKD_RAWREP_T_DEVICE : TRKD_RAWREP_T_NONE;
+    r.t_sniffer = t_dev >= 0 ? t_dev : 0;
+    return r;
+}
+
+static void test_dedup(void **st)
+{
+    trkd_xdedup_t *d = malloc(sizeof *d);
+    trkd_rawrep_t r;
+    (void)st;
+
+    assert_non_null(d);
+    trkd_xdedup_init(d, 2 * S);
+    /* the same AP's report of one packet via two gateways: sniffer time and all */
+    r = prv_rep(14, 0x11f4, 7, 4938268);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0), 0);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0 + 30000), 1);
+    /* another receiver's copy of the packet (same seq, 3 ms later on the sniffer): kept --
+     * aggregator.combine decides about those */
+    r = prv_rep(14, 0x11f4, 7, 4941268);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0 + 30000), 0);
+    /* another AP, another tag: kept */
+    r = prv_rep(13, 0x11f4, 7, 4938268);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0 + 30000), 0);
+    r = prv_rep(14, 0x2201, 7, 4938268);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0 + 30000), 0);
+    /* no sniffer time: (AP, tag, seq); consecutive sequence numbers are different packets */
+    for (int s = 0; s < 256; s++) {
+        r = prv_rep(11, 0x11f4, s, -1);
+        assert_int_equal(trkd_xdedup_check(d, &r, T0 + s * 100000 / 256), 0);
+    }
+    r = prv_rep(11, 0x11f4, 200, -1);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0 + 200000), 1);
+    /* beyond the horizon the sequence number has wrapped: a new packet */
+    assert_int_equal(trkd_xdedup_check(d, &r, T0 + 200000 + 3 * S), 0);
+    /* neither seq nor sniffer time: never called a copy */
+    r = prv_rep(11, 0x11f4, -1, -1);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0), 0);
+    assert_int_equal(trkd_xdedup_check(d, &r, T0), 0);
+    free(d);
+}
+
+/* Many distinct reports at once: a false "copy" would drop a real reading. */
+static void test_dedup_no_false_copies(void **st)
+{
+    trkd_xdedup_t *d = malloc(sizeof *d);
+    unsigned copies = 0;
+    (void)st;
+
+    assert_non_null(d);
+    trkd_xdedup_init(d, 2 * S);
+    for (uint32_t ap = 1; ap <= 20; ap++)
+        for (uint64_t tag = 1; tag <= 100; tag++)
+            for (int s = 0; s < 20; s++) {
+                trkd_rawrep_t r = prv_rep(ap, tag, s, -1);
+                copies += (unsigned)trkd_xdedup_check(d, &r, T0 + s * 100000);
+            }
+    assert_int_equal(copies, 0);
+    free(d);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_clock_map_per_gateway), cmocka_unit_test(test_clock_synced),
+        cmocka_unit_test(test_silence_and_return),    cmocka_unit_test(test_table_full),
+        cmocka_unit_test(test_dedup),                 cmocka_unit_test(test_dedup_no_false_copies),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
