@@ -15,17 +15,8 @@
 static trkd_rawrep_t prv_rec(uint32_t ap, uint64_t tag, uint8_t mode, float rss, int seq, uint8_t kind, int64_t ts,
                              int64_t tgw)
 {
-    trkd_rawrep_t r;
-    memset(&r, 0, sizeof r);
-    r.ap = ap;
-    r.tag = tag;
-    r.tag_mode = mode;
-    r.rss_dbm = rss;
-    r.has_seq = seq >= 0;
-    r.seq = (uint8_t)(seq >= 0 ? seq : 0);
-    r.t_kind = kind;
-    r.t_sniffer = ts;
-    r.t_gw_us = tgw;
+    trkd_rawrep_t r = {.ap = ap, .tag = tag, .tag_mode = mode, .rss_dbm = rss, .has_seq = seq >= 0,
+                       .seq = (uint8_t)(seq >= 0 ? seq : 0), .t_kind = kind, .t_sniffer = ts, .t_gw_us = tgw};
     return r;
 }
 

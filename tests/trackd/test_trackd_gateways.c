@@ -115,16 +115,10 @@ static void test_table_full(void **st)
 
 static trkd_rawrep_t prv_rep(uint32_t ap, uint64_t tag, int seq, int64_t t_dev)
 {
-    trkd_rawrep_t r;
-    memset(&r, 0, sizeof r);
-    r.ap = ap;
-    r.tag = tag;
-    r.tag_mode = 16;
-    r.rss_dbm = -60.0f;
-    r.has_seq = seq >= 0;
-    r.seq = (uint8_t)(seq >= 0 ? seq : 0);
-    r.t_kind = t_dev >= 0 ? TRKD_RAWREP_T_DEVICE : TRKD_RAWREP_T_NONE;
-    r.t_sniffer = t_dev >= 0 ? t_dev : 0;
+    trkd_rawrep_t r = {.ap = ap, .tag = tag, .tag_mode = 16, .rss_dbm = -60.0f, .has_seq = seq >= 0,
+                       .seq = (uint8_t)(seq >= 0 ? seq : 0),
+                       .t_kind = t_dev >= 0 ? TRKD_RAWREP_T_DEVICE : TRKD_RAWREP_T_NONE,
+                       .t_sniffer = t_dev >= 0 ? t_dev : 0};
     return r;
 }
 
