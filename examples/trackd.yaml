@@ -37,6 +37,18 @@ sources:
   - name: can0
     type: can
     interface: can0
+  # The raw reports of other gateways through a broker (docs/trackd.md "Several gateways").
+  # - name: gateways
+  #   type: mqtt
+  #   host: 192.168.1.10
+  #   port: 1883
+  #   topic: trackd/raw/+      # every gateway; one shard of sharded edges: trackd/raw/+/2
+  #   clock: map               # or synced: the gateways' clocks are ours (NTP/PTP)
+  #   silent_after: 5          # seconds before a gateway is logged silent
+  #   shard: {index: 0, count: 1}
+  #   qos: 0
+  #   keepalive: 15
+  #   username: trackd         # password: secret; cafile: ... enables TLS; client_id: ...
   # A capture replayed at real speed together with the live sources (speed: fast, the
   # virtual clock, is only allowed when the capture is the only source).
   # - name: replay
@@ -135,6 +147,11 @@ output:
   #   queue_max: 256           # messages held while the broker is away (newest per topic; oldest dropped)
   #   backoff_min: 1           # seconds before the first reconnect attempt ...
   #   backoff_max: 15          # ... doubling up to this (each wait jittered to [d/2, d])
+  #   raw_reports:             # edge gateway: every decoded frame to <prefix>/raw/<gateway> (docs/mqtt.md)
+  #     gateway: gw-east       # gateway id, default node_id (A-Z a-z 0-9 _ -)
+  #     batch: 0.1             # seconds a message waits for more reports (keep below the tracker's grace)
+  #     shards: 1              # n > 1: <prefix>/raw/<gateway>/<shard of the tag>
+  #     qos: 0
 
 # Record every byte read into a capture file (docs/capture-format.md), for replay later.
 # record: /var/lib/trackd/session.trkcap

@@ -18,3 +18,9 @@ target_compile_definitions(bench_trackd PRIVATE
 add_executable(bench_trackd_scale bench_trackd_scale.c)
 trk_host_target(bench_trackd_scale)
 target_link_libraries(bench_trackd_scale PRIVATE trkd_core m)
+
+# Raw reports of several gateways (issue 20): encode at the edges, decode and filter at the
+# tracker, CPU per report and broker traffic for N people.
+add_executable(bench_rawrep bench_rawrep.c)
+trk_host_target(bench_rawrep)
+target_link_libraries(bench_rawrep PRIVATE trkd_core)

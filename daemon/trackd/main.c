@@ -69,8 +69,9 @@ static void prv_usage(FILE *f)
 {
     fprintf(f,
             "usage: trackd [options]\n"
-            "Indoor location tracking gateway: reads sniffer reports from serial ports, CAN and\n"
-            "captures, tracks every configured entity, publishes positions (JSON lines on stdout).\n\n"
+            "Indoor location tracking gateway: reads sniffer reports from serial ports, CAN,\n"
+            "captures and other gateways over MQTT, tracks every configured entity, publishes\n"
+            "positions (JSON lines on stdout).\n\n"
             "  -c, --config FILE    configuration file (default " TRKD_DEFAULT_CONFIG ")\n"
             "      --check-config   validate the configuration, the site file, the calibration\n"
             "                       state (calibration.state_dir), the learned map a start\n"
