@@ -120,7 +120,7 @@ int main(int argc, char **argv)
                         bytes += len;
                     }
                     cur = prv_slot(&mb);
-                    if (trkd_rawrep_begin(cur, TRKD_MQTT_PAYLOAD_MAX, gw, tm, &len) != TRK_OK ||
+                    if (trkd_rawrep_header(cur, TRKD_MQTT_PAYLOAD_MAX, gw, tm, tm + 1000, &len) != TRK_OK ||
                         trkd_rawrep_append(cur, TRKD_MQTT_PAYLOAD_MAX, &len, tm, &r) != TRK_OK)
                         return 1;
                     reports++;
@@ -156,6 +156,7 @@ int main(int argc, char **argv)
             if (trkd_rawrep_open(&rd, mb.msg[m], mb.len[m], err, sizeof err) != TRK_OK)
                 return 1;
             g = trkd_gwtab_heard(gt, rd.gateway, now, NULL);
+            trkd_gwtab_sent(gt, g, rd.sent_us, now);
             while (trkd_rawrep_next(&rd, &r, err, sizeof err) == TRK_OK) {
                 decoded++;
                 if (shards > 1 && trkd_rawrep_shard(r.tag, r.tag_mode, shards) != 0)

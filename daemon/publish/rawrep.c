@@ -21,13 +21,14 @@ int trkd_rawrep_gw_ok(const char *id)
            strspn(id, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") == n;
 }
 
-trk_status_t trkd_rawrep_begin(char *buf, size_t cap, const char *gateway, int64_t t0_us, size_t *len)
+trk_status_t trkd_rawrep_header(char *buf, size_t cap, const char *gateway, int64_t t0_us, int64_t sent_us,
+                                size_t *len)
 {
     int n;
 
     if (buf == NULL || len == NULL || !trkd_rawrep_gw_ok(gateway))
         return TRK_E_ARG;
-    n = snprintf(buf, cap, "R1 %s %" PRId64 "\n", gateway, t0_us);
+    n = snprintf(buf, cap, "R1 %s %" PRId64 " %" PRId64 "\n", gateway, t0_us, sent_us);
     if (n < 0 || (size_t)n >= cap)
         return TRK_E_NOMEM;
     *len = (size_t)n;
@@ -147,8 +148,11 @@ trk_status_t trkd_rawrep_open(trkd_rawrep_reader_t *rd, const char *msg, size_t 
     PRV_NEXT(&c, f, "t0");
     if (prv_int(f, INT64_MIN / 2, INT64_MAX / 2, &rd->t0_us) != 0)
         return prv_err(&c, at, "t0", "expected microseconds since 1970", err, errlen);
+    PRV_NEXT(&c, f, "sent");
+    if (prv_int(f, INT64_MIN / 2, INT64_MAX / 2, &rd->sent_us) != 0)
+        return prv_err(&c, at, "sent", "expected microseconds since 1970", err, errlen);
     if (c.pos < c.end || (c.pos == c.end && c.end > 0 && msg[c.end - 1] == ' '))
-        return prv_err(&c, c.pos, "t0", "unexpected text after it", err, errlen);
+        return prv_err(&c, c.pos, "sent", "unexpected text after it", err, errlen);
     rd->pos = eol < len ? eol + 1 : len;
     return TRK_OK;
 }

@@ -6,13 +6,16 @@
  *
  * A message is ASCII text, one record per line ('\n'):
  *
- *     R1 <gateway> <t0>
+ *     R1 <gateway> <t0> <sent>
  *     <ap> <tag> <rss> <seq> <dt> <sniffer time>
  *     ...
  *
  * - "R1": the format and its version. A reader refuses other versions by name.
  * - gateway: the publishing trackd's id, 1..63 of [A-Za-z0-9_-].
- * - t0: gateway time of the message [us since 1970, UTC], the base of every dt.
+ * - t0: base of every dt, a gateway time [us since 1970, UTC] (its first report's).
+ * - sent: gateway time at which the message was sent [us since 1970]. A tracker compares it
+ *   with its own clock at arrival to learn the gateway's clock offset (the delay of the
+ *   broker only, not how long a report waited in its batch).
  * - ap: AP id, decimal 0..4294967295.
  * - tag: the tag address in its one text form (trka_tag_format(): "0x11f4",
  *   "0x00124b0001020304", "aa:bb:cc:dd:ee:ff").
@@ -35,6 +38,8 @@
 #define TRKD_RAWREP_GW_MAX 63
 /** One record line at most, in bytes (its newline included). */
 #define TRKD_RAWREP_LINE_MAX 112
+/** The header line at most, in bytes (its newline and the terminator included). */
+#define TRKD_RAWREP_HEADER_MAX (3 + TRKD_RAWREP_GW_MAX + 2 * 21 + 2)
 
 /** Sniffer time kinds (trka_time_kind_t values). */
 #define TRKD_RAWREP_T_NONE 0
@@ -61,20 +66,24 @@ typedef struct trkd_rawrep {
 int trkd_rawrep_gw_ok(const char *id);
 
 /**
- * @brief Starts a message in @p buf: the header line.
- * @param buf, cap caller buffer
+ * @brief Writes a message's header line into @p buf; the records (trkd_rawrep_append())
+ *        follow it in the message.
+ * @param buf, cap caller buffer (TRKD_RAWREP_HEADER_MAX bytes always suffice)
  * @param gateway gateway id (trkd_rawrep_gw_ok())
- * @param t0_us   base time of the message [us since 1970]
- * @param len     receives the message length so far
+ * @param t0_us   base time of the records' dt [us since 1970]
+ * @param sent_us gateway time the message is sent at [us since 1970]
+ * @param len     receives the header's length
  * @return TRK_OK; TRK_E_ARG (NULL, or an invalid gateway id); TRK_E_NOMEM (@p cap too small)
  */
-trk_status_t trkd_rawrep_begin(char *buf, size_t cap, const char *gateway, int64_t t0_us, size_t *len);
+trk_status_t trkd_rawrep_header(char *buf, size_t cap, const char *gateway, int64_t t0_us, int64_t sent_us,
+                                size_t *len);
 
 /**
- * @brief Appends one record to a message started with trkd_rawrep_begin().
- * @param buf, cap the message buffer
- * @param len   in: the message length; out: the new length (unchanged on error)
- * @param t0_us the base time given to trkd_rawrep_begin()
+ * @brief Appends one record line to the records of a message (a buffer of its own, or the
+ *        message after its header).
+ * @param buf, cap the buffer
+ * @param len   in: the length so far; out: the new length (unchanged on error)
+ * @param t0_us the base time the message's header gives
  * @param r     the record
  * @return TRK_OK; TRK_E_ARG (NULL, bad tag mode or time kind, non-finite rss);
  *         TRK_E_NOMEM when the record does not fit (the message is left as it was)
@@ -89,6 +98,7 @@ typedef struct trkd_rawrep_reader {
     unsigned line;      /**< 1-based number of the line last read */
     char gateway[TRKD_RAWREP_GW_MAX + 1];
     int64_t t0_us;
+    int64_t sent_us;    /**< when the gateway sent it, on its clock */
 } trkd_rawrep_reader_t;
 
 /**
@@ -96,7 +106,7 @@ typedef struct trkd_rawrep_reader {
  * @param rd the reader (caller memory); @p msg must outlive it
  * @param msg, len the message (not NUL-terminated)
  * @param err, errlen receive "line 1, byte <offset>: field '<name>': <what>" on error
- * @return TRK_OK; TRK_E_ARG for NULLs; TRK_E_FORMAT (not "R1", bad gateway id or t0);
+ * @return TRK_OK; TRK_E_ARG for NULLs; TRK_E_FORMAT (not "R1", bad gateway id, t0 or sent);
  *         TRK_E_UNSUPPORTED (an "R<n>" of another version)
  */
 trk_status_t trkd_rawrep_open(trkd_rawrep_reader_t *rd, const char *msg, size_t len, char *err, size_t errlen);

@@ -494,6 +494,10 @@ void trkd_app_stats(const trkd_app_t *a)
     trkd_log(TRKD_LOG_INFO, "tracker: %" PRIu64 " updates, %" PRIu64 " implausible readings dropped, %"
              PRIu64 " clipped pairs, %" PRIu64 " errors", a->track.updates, a->track.implausible,
              a->track.clipped, a->track.errors);
+    if (a->raw.on)
+        trkd_log(TRKD_LOG_INFO, "raw reports: %" PRIu64 " reports in %" PRIu64 " messages to %s%s, %" PRIu64
+                 " refused", a->raw.reports, a->raw.messages, a->raw.topic, a->raw.shards > 1 ? "/<shard>" : "",
+                 a->raw.refused);
     trkd_stats_log_outputs(a);
 }
 

@@ -39,11 +39,23 @@ trkd_gw_t *trkd_gwtab_heard(trkd_gwtab_t *t, const char *id, int64_t now_us, int
     return g;
 }
 
+void trkd_gwtab_sent(trkd_gwtab_t *t, trkd_gw_t *g, int64_t sent_us, int64_t now_us)
+{
+    if (!t->synced)
+        (void)trkd_clocksync_map(&g->clock, sent_us, now_us);
+}
+
 int64_t trkd_gwtab_map(trkd_gwtab_t *t, trkd_gw_t *g, int64_t t_gw_us, int64_t now_us)
 {
+    int64_t m;
+
     if (t->synced)
-        return t_gw_us < now_us ? t_gw_us : now_us;
-    return trkd_clocksync_map(&g->clock, t_gw_us, now_us);
+        m = t_gw_us;
+    else if (g->clock.init)
+        m = t_gw_us + g->clock.offset_us;
+    else
+        m = now_us;
+    return m < now_us ? m : now_us;
 }
 
 trkd_gw_t *trkd_gwtab_silence(trkd_gwtab_t *t, int64_t now_us)
@@ -83,6 +95,7 @@ int trkd_xdedup_check(trkd_xdedup_t *d, const trkd_rawrep_t *r, int64_t now_us)
 {
     uint64_t k = prv_mix(prv_mix(prv_mix(0x51ed270b27a3c5e1ull, r->tag), r->tag_mode), r->ap);
     unsigned home, victim, i;
+    int free_seen;
 
     if (r->t_kind != TRKD_RAWREP_T_NONE)
         k = prv_mix(prv_mix(k, r->t_kind), (uint64_t)r->t_sniffer);
@@ -92,18 +105,21 @@ int trkd_xdedup_check(trkd_xdedup_t *d, const trkd_rawrep_t *r, int64_t now_us)
         return 0;
     k |= 1; /* 0 marks a free slot */
     home = (unsigned)(k >> 40) & (TRKD_XDEDUP_SLOTS - 1);
+    /* The whole neighbourhood is searched before a slot is taken: an older key that expired
+     * may sit in front of this one. The slot taken is the first free or expired one, else
+     * the oldest. */
     victim = home;
-    for (i = 0; i < PRV_PROBE; i++) {
+    for (i = 0, free_seen = 0; i < PRV_PROBE; i++) {
         unsigned s = (home + i) & (TRKD_XDEDUP_SLOTS - 1);
         int fresh = d->key[s] != 0 && now_us - d->t_us[s] <= d->horizon_us;
         if (fresh && d->key[s] == k)
             return 1;
-        if (!fresh) {
+        if (!fresh && !free_seen) {
             victim = s;
-            break;
+            free_seen = 1;
+        } else if (fresh && !free_seen && d->t_us[s] < d->t_us[victim]) {
+            victim = s;
         }
-        if (d->t_us[s] < d->t_us[victim])
-            victim = s;
     }
     d->key[victim] = k;
     d->t_us[victim] = now_us;

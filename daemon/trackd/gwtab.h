@@ -5,13 +5,16 @@
  *        report heard via two gateways. Pure logic (no I/O), so it is unit-tested alone.
  *
  * Clock mapping (docs/trackd.md, "Several gateways"): a report carries the frame's time on
- * its gateway's clock. With `clock: map` each gateway gets its own trkd_clocksync_t (agg.h)
- * from gateway time to this tracker's clock: offset = the smallest (tracker - gateway)
- * difference seen, i.e. the gateway's clock offset plus the fastest delivery through the
- * broker, creeping up slowly and re-seeded after a jump (a gateway rebooted with another
- * clock). With `clock: synced` the gateways' clocks are taken as this tracker's (NTP or PTP
- * on the site's network), which keeps the relative timing of two gateways exact; a time
- * later than the tracker's clock is clamped to it, as any frame time is.
+ * its gateway's clock, and its message the gateway time it was sent at. With `clock: map`
+ * each gateway gets its own trkd_clocksync_t (agg.h) from gateway time to this tracker's
+ * clock, fed with (sent, arrival) of every message: offset = the smallest (arrival - sent)
+ * seen, i.e. the gateway's clock offset plus the fastest delivery through the broker,
+ * creeping up slowly and re-seeded after a jump (a gateway rebooted with another clock). A
+ * report is placed at its gateway time + that offset: how long it waited in its batch does
+ * not matter, so every report of a gateway keeps its timing relative to the others. With
+ * `clock: synced` the gateways' clocks are taken as this tracker's (NTP or PTP on the
+ * site's network). Either way a time later than the tracker's clock is clamped to it, as
+ * any frame time is.
  */
 #ifndef TRKD_GWTAB_H
 #define TRKD_GWTAB_H
@@ -63,7 +66,15 @@ void trkd_gwtab_init(trkd_gwtab_t *t, int synced, int64_t silent_us);
 trkd_gw_t *trkd_gwtab_heard(trkd_gwtab_t *t, const char *id, int64_t now_us, int *resumed);
 
 /**
- * @brief Tracker time of a frame stamped @p t_gw_us by gateway @p g, received at @p now_us.
+ * @brief A message of @p g sent at @p sent_us on its clock arrived at @p now_us: the clock
+ *        mapping (clock: map) learns from it. Call before mapping its reports.
+ */
+void trkd_gwtab_sent(trkd_gwtab_t *t, trkd_gw_t *g, int64_t sent_us, int64_t now_us);
+
+/**
+ * @brief Tracker time of a frame stamped @p t_gw_us by gateway @p g, received at @p now_us
+ *        (map: t_gw_us + the gateway's offset; synced: t_gw_us; before any message of @p g
+ *        was seen by trkd_gwtab_sent() under map: @p now_us).
  * @return a time <= @p now_us.
  */
 int64_t trkd_gwtab_map(trkd_gwtab_t *t, trkd_gw_t *g, int64_t t_gw_us, int64_t now_us);

@@ -138,6 +138,7 @@ static void prv_on_message(struct mosquitto *mosq, void *obj, const struct mosqu
     if (!g)
         return; /* more gateways than TRKD_GW_MAX: counted in the table */
     prv_gateway_news(s, g, how);
+    trkd_gwtab_sent(&q->gw, g, rd.sent_us, s->app->now_us);
     trkd_registry_advance(&s->app->reg, s->app->now_us);
     while ((st = trkd_rawrep_next(&rd, &r, err, sizeof err)) != TRK_E_EMPTY) {
         if (st == TRK_OK) {

@@ -31,11 +31,11 @@ trk_status_t trkd_rawpub_init(trkd_rawpub_t *rp, const trkd_config_t *cfg)
     return TRK_OK;
 }
 
-static void prv_send(trkd_rawpub_t *rp, trkd_mqtt_t *m, unsigned k)
+static void prv_send(trkd_rawpub_t *rp, trkd_mqtt_t *m, unsigned k, int64_t now_us)
 {
     trkd_rawpub_batch_t *b = &rp->b[k];
-    char topic[TRKD_MQTT_TOPIC_MAX + 8];
-    size_t n = strlen(rp->topic);
+    char topic[TRKD_MQTT_TOPIC_MAX + 8], msg[TRKD_MQTT_PAYLOAD_MAX];
+    size_t n = strlen(rp->topic), hl;
 
     if (b->len == 0)
         return;
@@ -43,8 +43,11 @@ static void prv_send(trkd_rawpub_t *rp, trkd_mqtt_t *m, unsigned k)
     memcpy(topic, rp->topic, n + 1);
     if (rp->shards > 1)
         snprintf(topic + n, sizeof topic - n, "/%u", k % 100u);
-    if (m && trkd_mqtt_send(m, topic, b->buf, b->len, rp->qos) == TRK_OK)
-        rp->messages++;
+    if (trkd_rawrep_header(msg, sizeof msg, rp->gateway, b->t0_us, now_us, &hl) == TRK_OK) {
+        memcpy(msg + hl, b->buf, b->len);
+        if (m && trkd_mqtt_send(m, topic, msg, hl + b->len, rp->qos) == TRK_OK)
+            rp->messages++;
+    }
     b->len = 0;
 }
 
@@ -59,21 +62,16 @@ void trkd_rawpub_add(trkd_rawpub_t *rp, trkd_mqtt_t *m, const trkd_rawrep_t *r, 
     k = trkd_rawrep_shard(r->tag, r->tag_mode, rp->shards);
     b = &rp->b[k];
     for (int attempt = 0; attempt < 2; attempt++) {
-        if (b->len == 0) {
+        if (b->len == 0)
             b->t0_us = now_us;
-            if (trkd_rawrep_begin(b->buf, sizeof b->buf, rp->gateway, now_us, &b->len) != TRK_OK) {
-                rp->refused++;
-                return;
-            }
-        }
         st = trkd_rawrep_append(b->buf, sizeof b->buf, &b->len, b->t0_us, r);
         if (st == TRK_OK) {
             rp->reports++;
             return;
         }
-        if (st != TRK_E_NOMEM)
+        if (st != TRK_E_NOMEM || b->len == 0)
             break;
-        prv_send(rp, m, k); /* full: this report starts the next message */
+        prv_send(rp, m, k, now_us); /* full: this report starts the next message */
     }
     rp->refused++;
 }
@@ -84,7 +82,7 @@ void trkd_rawpub_tick(trkd_rawpub_t *rp, trkd_mqtt_t *m, int64_t now_us, int all
         return;
     for (unsigned k = 0; k < rp->shards; k++)
         if (rp->b[k].len && (all || now_us - rp->b[k].t0_us >= rp->batch_us))
-            prv_send(rp, m, k);
+            prv_send(rp, m, k, now_us);
 }
 
 int trkd_rawpub_timeout_ms(const trkd_rawpub_t *rp, int64_t now_us)

@@ -20,8 +20,10 @@
 #include "mqtt_queue.h"
 #include "rawrep.h"
 
+/** The records of one message being filled; its header (with the send time) is put in front
+ *  when it is sent. */
 typedef struct trkd_rawpub_batch {
-    char buf[TRKD_MQTT_PAYLOAD_MAX];
+    char buf[TRKD_MQTT_PAYLOAD_MAX - TRKD_RAWREP_HEADER_MAX];
     size_t len;           /**< 0: no message started */
     int64_t t0_us;        /**< its base time = gateway time of its first report */
 } trkd_rawpub_batch_t;
@@ -56,7 +58,7 @@ trk_status_t trkd_rawpub_init(trkd_rawpub_t *rp, const trkd_config_t *cfg);
 void trkd_rawpub_add(trkd_rawpub_t *rp, trkd_mqtt_t *m, const trkd_rawrep_t *r, int64_t now_us);
 
 /** @brief Sends every message whose first report waited batch_us by @p now_us (all of them
- *         when @p all). */
+ *         when @p all), stamped sent at @p now_us. */
 void trkd_rawpub_tick(trkd_rawpub_t *rp, trkd_mqtt_t *m, int64_t now_us, int all);
 
 /** @brief Milliseconds until the next message is due, -1 when none waits. */

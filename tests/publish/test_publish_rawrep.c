@@ -33,7 +33,7 @@ static void test_round_trip(void **st)
     trkd_rawrep_t out;
     (void)st;
 
-    assert_int_equal(trkd_rawrep_begin(buf, sizeof buf, "gw-1_a", T0, &len), TRK_OK);
+    assert_int_equal(trkd_rawrep_header(buf, sizeof buf, "gw-1_a", T0, T0 + 80000, &len), TRK_OK);
     for (size_t i = 0; i < 3; i++)
         assert_int_equal(trkd_rawrep_append(buf, sizeof buf, &len, T0, &in[i]), TRK_OK);
     assert_int_equal(strlen(buf), len);
@@ -41,6 +41,7 @@ static void test_round_trip(void **st)
     assert_int_equal(trkd_rawrep_open(&rd, buf, len, err, sizeof err), TRK_OK);
     assert_string_equal(rd.gateway, "gw-1_a");
     assert_true(rd.t0_us == T0);
+    assert_true(rd.sent_us == T0 + 80000);
     for (size_t i = 0; i < 3; i++) {
         assert_int_equal(trkd_rawrep_next(&rd, &out, err, sizeof err), TRK_OK);
         assert_int_equal(out.ap, in[i].ap);
@@ -62,7 +63,7 @@ static void prv_bad_line(const char *line, const char *field)
     char msg[256], err[160], want[64];
     trkd_rawrep_reader_t rd;
     trkd_rawrep_t r;
-    int n = snprintf(msg, sizeof msg, "R1 gw 1700000000000000\n%s\n11 0x11f4 -45 1 0 -\n", line);
+    int n = snprintf(msg, sizeof msg, "R1 gw 1700000000000000 1700000000050000\n%s\n11 0x11f4 -45 1 0 -\n", line);
 
     assert_int_equal(trkd_rawrep_open(&rd, msg, (size_t)n, err, sizeof err), TRK_OK);
     err[0] = '\0';
@@ -117,12 +118,14 @@ static void test_header(void **st)
     (void)st;
     prv_bad_header("", TRK_E_FORMAT, "version");
     prv_bad_header("{\"class\":\"POSITION\"}\n", TRK_E_FORMAT, "version");
-    prv_bad_header("R2 gw 1\n", TRK_E_UNSUPPORTED, "version");
+    prv_bad_header("R2 gw 1 2\n", TRK_E_UNSUPPORTED, "version");
     prv_bad_header("R1\n", TRK_E_FORMAT, "gateway");
-    prv_bad_header("R1 g/w 1\n", TRK_E_FORMAT, "gateway");
+    prv_bad_header("R1 g/w 1 2\n", TRK_E_FORMAT, "gateway");
     prv_bad_header("R1 gw\n", TRK_E_FORMAT, "t0");
-    prv_bad_header("R1 gw 12ab\n", TRK_E_FORMAT, "t0");
-    prv_bad_header("R1 gw 1 2\n", TRK_E_FORMAT, "t0");
+    prv_bad_header("R1 gw 12ab 2\n", TRK_E_FORMAT, "t0");
+    prv_bad_header("R1 gw 1\n", TRK_E_FORMAT, "sent");
+    prv_bad_header("R1 gw 1 -\n", TRK_E_FORMAT, "sent");
+    prv_bad_header("R1 gw 1 2 3\n", TRK_E_FORMAT, "sent");
 }
 
 static void test_begin_append_errors(void **st)
@@ -132,10 +135,10 @@ static void test_begin_append_errors(void **st)
     trkd_rawrep_t r = prv_rec(11, 0x11f4, 16, -45.0f, 1, TRKD_RAWREP_T_NONE, 0, T0);
     (void)st;
 
-    assert_int_equal(trkd_rawrep_begin(buf, sizeof buf, "", T0, &len), TRK_E_ARG);
-    assert_int_equal(trkd_rawrep_begin(buf, sizeof buf, "a b", T0, &len), TRK_E_ARG);
-    assert_int_equal(trkd_rawrep_begin(buf, 8, "gw", T0, &len), TRK_E_NOMEM);
-    assert_int_equal(trkd_rawrep_begin(buf, sizeof buf, "gw", T0, &len), TRK_OK);
+    assert_int_equal(trkd_rawrep_header(buf, sizeof buf, "", T0, T0, &len), TRK_E_ARG);
+    assert_int_equal(trkd_rawrep_header(buf, sizeof buf, "a b", T0, T0, &len), TRK_E_ARG);
+    assert_int_equal(trkd_rawrep_header(buf, 8, "gw", T0, T0, &len), TRK_E_NOMEM);
+    assert_int_equal(trkd_rawrep_header(buf, sizeof buf, "gw", T0, T0, &len), TRK_OK);
     assert_int_equal(trkd_rawrep_append(buf, sizeof buf, &len, T0, &r), TRK_OK);
     before = len;
     /* full: the message stays as it was */
@@ -149,6 +152,18 @@ static void test_begin_append_errors(void **st)
     r.tag_mode = 16;
     r.t_kind = 9;
     assert_int_equal(trkd_rawrep_append(buf, sizeof buf, &len, T0, &r), TRK_E_ARG);
+}
+
+/* The longest header fits TRKD_RAWREP_HEADER_MAX. */
+static void test_header_max(void **st)
+{
+    char buf[TRKD_RAWREP_HEADER_MAX], gw[TRKD_RAWREP_GW_MAX + 1];
+    size_t len;
+    (void)st;
+    memset(gw, 'g', TRKD_RAWREP_GW_MAX);
+    gw[TRKD_RAWREP_GW_MAX] = '\0';
+    assert_int_equal(trkd_rawrep_header(buf, sizeof buf, gw, INT64_MIN / 2, INT64_MIN / 2, &len), TRK_OK);
+    assert_int_equal(strlen(buf), len);
 }
 
 static void test_shard(void **st)
@@ -169,7 +184,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),       cmocka_unit_test(test_malformed_fields),
         cmocka_unit_test(test_header),           cmocka_unit_test(test_begin_append_errors),
-        cmocka_unit_test(test_shard),
+        cmocka_unit_test(test_header_max),       cmocka_unit_test(test_shard),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

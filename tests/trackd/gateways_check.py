@@ -2,7 +2,8 @@
 """Checks of run_gateways.sh (issue 20): a tracker fed by two edge gateways through MQTT
 against one trackd replaying the whole capture, and a gateway killed and restarted.
 
-  gateways_check.py equal REFERENCE TRACKER   positions equal within the tolerance
+  gateways_check.py equal REFERENCE TRACKER [ENTITY...]   positions (of those entities)
+                                                          equal within the tolerance
   gateways_check.py restart TRACKER_OUT TRACKER_ERR GATEWAY AP BROKER_BACK_EPOCH
 """
 import json
@@ -21,18 +22,18 @@ TOL_M = 0.5
 SHARE = 0.95
 
 
-def positions(path):
+def positions(path, only=None):
     out = {}
     with open(path) as f:
         for line in f:
             o = json.loads(line)
-            if o.get("class") == "POSITION":
+            if o.get("class") == "POSITION" and (not only or o["entity"] in only):
                 out[(o["entity"], o["kind"], round(o["t"] * 10))] = o
     return out
 
 
-def equal(ref_path, trk_path):
-    ref, trk = positions(ref_path), positions(trk_path)
+def equal(ref_path, trk_path, only):
+    ref, trk = positions(ref_path, only), positions(trk_path)
     if not ref:
         sys.exit("FAIL: no positions in the reference run")
     # The tracker's clock is the wall clock, the reference's the capture's: they differ by a
@@ -51,10 +52,11 @@ def equal(ref_path, trk_path):
         rooms += o.get("room") == p.get("room")
     errs.sort()
     within = sum(d <= TOL_M for d in errs)
-    print("positions: %d reference, %d tracker, %d matched; distance median %.2f m, max %.2f m; "
-          "%d within %.1f m, %d in the same room" % (len(ref), len(trk), matched, errs[len(errs) // 2] if errs else
-                                                     float("nan"), errs[-1] if errs else float("nan"), within, TOL_M,
-                                                     rooms))
+    what = ", ".join(only) if only else "positions"
+    median = errs[len(errs) // 2] if errs else float("nan")
+    print("%s: %d reference, %d tracker, %d matched; distance median %.2f m, max %.2f m; %d within %.1f m, "
+          "%d in the same room" % (what, len(ref), len(trk), matched, median, errs[-1] if errs else float("nan"),
+                                   within, TOL_M, rooms))
     if matched != len(ref) or len(trk) != len(ref):
         sys.exit("FAIL: the tracker's windows are not the reference's")
     if within < SHARE * matched or rooms < SHARE * matched:
@@ -91,7 +93,7 @@ def restart(out_path, err_path, gw, ap, back):
 
 if __name__ == "__main__":
     if sys.argv[1] == "equal":
-        equal(sys.argv[2], sys.argv[3])
+        equal(sys.argv[2], sys.argv[3], sys.argv[4:])
     elif sys.argv[1] == "restart":
         restart(sys.argv[2], sys.argv[3], sys.argv[4], int(sys.argv[5]), float(sys.argv[6]))
     else:

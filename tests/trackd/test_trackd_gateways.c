@@ -33,19 +33,28 @@ static void test_clock_map_per_gateway(void **st)
     b = trkd_gwtab_heard(t, "b", T0, NULL);
     assert_non_null(a);
     assert_non_null(b);
-    /* gateway a's clock is 3 s behind ours, b's 1 s ahead; delivery takes 2 ms at best */
-    assert_true(trkd_gwtab_map(t, a, T0 - 3 * S, T0 + 2000) == T0 + 2000);
-    assert_true(trkd_gwtab_map(t, b, T0 + S, T0 + 2000) == T0 + 2000);
-    /* a report that waited 40 ms in a batch is placed at its own time + the best delivery */
-    /* (the estimate may creep up by TRKD_CLOCK_CREEP_PPM: 280 us over these 140 ms) */
+    /* before any message was sent: placed at arrival */
+    assert_true(trkd_gwtab_map(t, a, T0 - 5 * S, T0) == T0);
+    /* gateway a's clock is 3 s behind ours, b's 1 s ahead; the broker takes 2 ms at best */
+    trkd_gwtab_sent(t, a, T0 - 3 * S, T0 + 2000);
+    trkd_gwtab_sent(t, b, T0 + S, T0 + 2000);
+    /* reports of the same instant land on the same tracker time, however long each of them
+     * waited in its batch (here 60 and 10 ms before the message was sent) */
+    assert_true(trkd_gwtab_map(t, a, T0 - 3 * S - 60000, T0 + 2000) == T0 - 58000);
+    assert_true(trkd_gwtab_map(t, b, T0 + S - 60000, T0 + 2000) == T0 - 58000);
+    assert_true(trkd_gwtab_map(t, a, T0 - 3 * S - 10000, T0 + 2000) == T0 - 8000);
+    /* a slower delivery (40 ms) does not move the offset but by the creep (280 us over 140 ms) */
+    trkd_gwtab_sent(t, a, T0 - 3 * S + 100000, T0 + 142000);
     assert_in_range(trkd_gwtab_map(t, a, T0 - 3 * S + 100000, T0 + 142000), T0 + 102000, T0 + 102300);
-    assert_in_range(trkd_gwtab_map(t, b, T0 + S + 100000, T0 + 142000), T0 + 102000, T0 + 102300);
-    /* a faster delivery lowers that gateway's offset only */
+    /* a faster one (1 ms) lowers that gateway's offset only */
+    trkd_gwtab_sent(t, a, T0 - 3 * S + 200000, T0 + 201000);
     assert_true(trkd_gwtab_map(t, a, T0 - 3 * S + 200000, T0 + 201000) == T0 + 201000);
-    assert_true(trkd_gwtab_map(t, b, T0 + S + 300000, T0 + 303000) <= T0 + 303000);
-    assert_true(trkd_gwtab_map(t, b, T0 + S + 300000, T0 + 303000) >= T0 + 302000);
+    assert_true(trkd_gwtab_map(t, b, T0 + S + 200000, T0 + 210000) == T0 + 202000);
     /* never later than the tracker's clock */
     assert_true(trkd_gwtab_map(t, a, T0, T0 + 400000) <= T0 + 400000);
+    /* a gateway rebooted with a clock 1 h off: re-seeded at once */
+    trkd_gwtab_sent(t, b, T0 + INT64_C(3600) * S, T0 + 500000);
+    assert_true(trkd_gwtab_map(t, b, T0 + INT64_C(3600) * S - 20000, T0 + 500000) == T0 + 480000);
     free(t);
 }
 
@@ -55,7 +64,9 @@ static void test_clock_synced(void **st)
     trkd_gw_t *a = trkd_gwtab_heard(t, "a", T0, NULL);
     (void)st;
 
-    /* the gateway's time as it is: relative timing of gateways stays exact */
+    /* the gateway's time as it is: relative timing of gateways stays exact; the send
+     * times do not matter */
+    trkd_gwtab_sent(t, a, T0 - 3 * S, T0);
     assert_true(trkd_gwtab_map(t, a, T0 - 40000, T0) == T0 - 40000);
     assert_true(trkd_gwtab_map(t, a, T0 - 900000, T0) == T0 - 900000);
     /* a gateway clock ahead of ours is clamped */
@@ -178,12 +189,38 @@ static void test_dedup_no_false_copies(void **st)
     free(d);
 }
 
+/* A copy is found behind keys that expired in front of it in its neighbourhood. */
+static void test_dedup_behind_expired(void **st)
+{
+    trkd_xdedup_t *d = malloc(sizeof *d);
+    unsigned found = 0;
+    (void)st;
+
+    assert_non_null(d);
+    trkd_xdedup_init(d, 2 * S);
+    for (uint64_t tag = 0; tag < 6000; tag++) { /* most neighbourhoods get crowded */
+        trkd_rawrep_t r = prv_rep(1, 0x1000 + tag, 1, -1);
+        assert_int_equal(trkd_xdedup_check(d, &r, T0), 0);
+    }
+    for (uint64_t tag = 0; tag < 1500; tag++) { /* taken behind them, or over the oldest */
+        trkd_rawrep_t r = prv_rep(2, 0x1000 + tag, 1, -1);
+        assert_int_equal(trkd_xdedup_check(d, &r, T0 + 1500000), 0);
+    }
+    for (uint64_t tag = 0; tag < 1500; tag++) { /* the first 6000 expired; copies of the rest */
+        trkd_rawrep_t r = prv_rep(2, 0x1000 + tag, 1, -1);
+        found += (unsigned)trkd_xdedup_check(d, &r, T0 + 2500000);
+    }
+    assert_int_equal(found, 1500);
+    free(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_clock_map_per_gateway), cmocka_unit_test(test_clock_synced),
         cmocka_unit_test(test_silence_and_return),    cmocka_unit_test(test_table_full),
         cmocka_unit_test(test_dedup),                 cmocka_unit_test(test_dedup_no_false_copies),
+        cmocka_unit_test(test_dedup_behind_expired),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
