@@ -275,6 +275,11 @@ static void prv_stats(const trkd_source_t *s)
 static const trkd_source_ops_t k_mqtt = {"mqtt", TRKD_SRCF_REOPEN, 1, prv_open, NULL, NULL, prv_close,
                                          prv_events, prv_service, prv_destroy, prv_stats};
 
+size_t trkd_mqttsrc_mem(void)
+{
+    return sizeof(struct trkd_mqttsrc);
+}
+
 const trkd_source_ops_t *trkd_mqttsrc_ops(void)
 {
     return &k_mqtt;

@@ -14,7 +14,13 @@
 #ifndef TRKD_MQTTSRC_H
 #define TRKD_MQTTSRC_H
 
+#include <stddef.h>
+
 #include "srcops.h"
+
+/** @brief Bytes one mqtt source allocates (at its first connection): its client state, gateway
+ *         table and duplicate filter (budget.h). */
+size_t trkd_mqttsrc_mem(void);
 
 /** @brief The operations of type mqtt (srcops.h). */
 const trkd_source_ops_t *trkd_mqttsrc_ops(void);
