@@ -1,6 +1,7 @@
 /* The MQTT source: see mqttsrc.h. */
 #include "mqttsrc.h"
 
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -274,6 +275,35 @@ static void prv_stats(const trkd_source_t *s)
 
 static const trkd_source_ops_t k_mqtt = {"mqtt", TRKD_SRCF_REOPEN, 1, prv_open, NULL, NULL, prv_close,
                                          prv_events, prv_service, prv_destroy, prv_stats};
+
+void trkd_mqttsrc_json(const trkd_source_t *s, cJSON *so)
+{
+    const struct trkd_mqttsrc *q = s->mq;
+    cJSON *arr;
+
+    if (!q || !so)
+        return;
+    cJSON_AddNumberToObject(so, "messages", (double)q->messages);
+    cJSON_AddNumberToObject(so, "bad_messages", (double)q->bad_messages);
+    cJSON_AddNumberToObject(so, "bad_lines", (double)q->bad_lines);
+    cJSON_AddNumberToObject(so, "copies", (double)q->duplicates);
+    cJSON_AddNumberToObject(so, "other_shard", (double)q->other_shard);
+    arr = cJSON_AddArrayToObject(so, "gateways");
+    for (unsigned i = 0; arr && i < q->gw.n; i++) {
+        const trkd_gw_t *g = &q->gw.gw[i];
+        cJSON *go = cJSON_CreateObject();
+        if (!go || !cJSON_AddItemToArray(arr, go)) {
+            cJSON_Delete(go);
+            return;
+        }
+        cJSON_AddStringToObject(go, "id", g->id);
+        cJSON_AddBoolToObject(go, "silent", g->silent);
+        cJSON_AddNumberToObject(go, "messages", (double)g->messages);
+        cJSON_AddNumberToObject(go, "reports", (double)g->reports);
+        cJSON_AddNumberToObject(go, "copies", (double)g->duplicates);
+        cJSON_AddNumberToObject(go, "silences", (double)g->silences);
+    }
+}
 
 size_t trkd_mqttsrc_mem(void)
 {

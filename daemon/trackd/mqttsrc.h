@@ -22,6 +22,16 @@
  *         table and duplicate filter (budget.h). */
 size_t trkd_mqttsrc_mem(void);
 
+struct cJSON;
+struct trkd_source;
+
+/**
+ * @brief Adds an mqtt source's counters to its STATS entry @p so (docs/output-format.md):
+ *        `messages`, `bad_messages`, `bad_lines`, `copies`, `other_shard` and `gateways`
+ *        (per gateway: `id`, `silent`, `messages`, `reports`, `copies`, `silences`).
+ */
+void trkd_mqttsrc_json(const struct trkd_source *s, struct cJSON *so);
+
 /** @brief The operations of type mqtt (srcops.h). */
 const trkd_source_ops_t *trkd_mqttsrc_ops(void);
 

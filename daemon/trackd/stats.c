@@ -9,6 +9,7 @@
 #include "app.h"
 #include "json.h"
 #include "log.h"
+#include "mqttsrc.h"
 #include "publish.h"
 
 static const char *const g_state_names[] = {"closed", "open", "retry", "eof"};
@@ -72,10 +73,19 @@ static cJSON *prv_tree(const trkd_app_t *a)
         cJSON_AddStringToObject(so, "name", s->cfg.name);
         cJSON_AddStringToObject(so, "state", (unsigned)s->state < 4 ? g_state_names[s->state] : "?");
         {
+            /* An mqtt source's frames are the reports it handed on (no parser). */
             static const char *const k[] = {"bytes", "frames", "bad", "ignored", "skipped", "no_ap"};
-            const uint64_t v[] = {s->bytes, c.frames_good, c.frames_bad, c.frames_ignored, c.bytes_skipped, s->no_ap};
+            const uint64_t v[] = {s->bytes, s->cfg.type == TRKD_SRC_MQTT ? s->frames : c.frames_good, c.frames_bad,
+                                  c.frames_ignored, c.bytes_skipped, s->no_ap};
             nums(so, k, v, sizeof v / sizeof v[0]);
         }
+        if (s->cfg.type == TRKD_SRC_MQTT)
+            trkd_mqttsrc_json(s, so);
+    }
+    if (a->raw.on) {
+        static const char *const k[] = {"reports", "messages", "refused"};
+        const uint64_t v[] = {a->raw.reports, a->raw.messages, a->raw.refused};
+        nums(cJSON_AddObjectToObject(o, "raw_reports"), k, v, sizeof v / sizeof v[0]);
     }
     {
         static const char *const k[] = {"used", "duplicate", "late", "unknown_tag", "unknown_full", "merged",

@@ -5,10 +5,12 @@ against one trackd replaying the whole capture, and a gateway killed and restart
   gateways_check.py equal REFERENCE TRACKER [ENTITY...]   positions (of those entities)
                                                           equal within the tolerance
   gateways_check.py restart TRACKER_OUT TRACKER_ERR GATEWAY AP BROKER_BACK_EPOCH
+  gateways_check.py silent SOCKET GATEWAY   the tracker's STATS say GATEWAY is silent now
 """
 import json
 import math
 import re
+import socket
 import sys
 
 # Tolerance (docs/trackd.md, "Several gateways"): both runs cut the same windows (a real-time
@@ -85,15 +87,43 @@ def restart(out_path, err_path, gw, ap, back):
                 after += o["t"] > back + 1
     s = "".join("x" if h else "." for h in heard)
     print("alice's windows with AP %d: %s; %d windows after the broker came back" % (ap, s, after))
-    if not re.search(r"x\.{3,}x{3,}", s):
+    # (a window without it can follow later: the broker restart, when this tracker is back
+    # before that gateway is)
+    if not re.search(r"x\.{3,}x{2,}", s):
         sys.exit("FAIL: expected AP %d heard, then a gap of 3 windows or more, then heard again" % ap)
     if after < 3:
         sys.exit("FAIL: alice was not tracked after the broker came back")
 
 
+def silent(path, gw):
+    """STATS over the tracker's socket: the mqtt source lists the gateway, silent now."""
+    s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    s.settimeout(5)
+    s.connect(path)
+    s.sendall(b"STATS\n")
+    buf = b""
+    while True:
+        chunk = s.recv(65536)
+        if not chunk:
+            sys.exit("FAIL: no STATS reply")
+        buf += chunk
+        for line in buf.split(b"\n")[:-1]:
+            o = json.loads(line)
+            if o.get("class") != "STATS":
+                continue
+            src = [x for x in o["sources"] if "gateways" in x]
+            gws = {g["id"]: g for x in src for g in x["gateways"]}
+            if gw not in gws or not gws[gw]["silent"] or gws[gw]["silences"] < 1:
+                sys.exit("FAIL: STATS do not show %s silent: %s" % (gw, json.dumps(src)))
+            print("STATS: %s" % json.dumps(gws[gw]))
+            return
+
+
 if __name__ == "__main__":
     if sys.argv[1] == "equal":
         equal(sys.argv[2], sys.argv[3], sys.argv[4:])
+    elif sys.argv[1] == "silent":
+        silent(sys.argv[2], sys.argv[3])
     elif sys.argv[1] == "restart":
         restart(sys.argv[2], sys.argv[3], sys.argv[4], int(sys.argv[5]), float(sys.argv[6]))
     else:

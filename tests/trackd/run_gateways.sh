@@ -77,7 +77,8 @@ tracker shard0 "$port1" "topic: site1/raw/+/0" "" "entities: [{id: carol, tags: 
 $noent"
 tracker shard1 "$port1" "topic: site1/raw/#, shard: {index: 1, count: 2}" "" "entities: [{id: alice, tags: [0x11f4]}]
 $noent"
-tracker tracker2 "$port2" "topic: site2/raw/#, silent_after: 2, clock: synced" ", measurements: true" "$common"
+tracker tracker2 "$port2" "topic: site2/raw/#, silent_after: 2, clock: synced" \
+  ", measurements: true, socket: {path: $tmp/t2.sock}" "$common"
 # shellcheck disable=SC2086 # the emulator is a command with arguments
 $emu "$trackd" -c "$tmp/ref.yaml" --site "$site" >"$tmp/ref.out" 2>"$tmp/ref.err" ||
   { echo "FAIL: reference run"; cat "$tmp/ref.err"; exit 1; }
@@ -103,7 +104,9 @@ done
 sleep 6
 kill -KILL "$p_gwd"
 wait "$p_gwd" 2>/dev/null
-sleep 5
+sleep 4
+python3 "$dir/gateways_check.py" silent "$tmp/t2.sock" gwd || exit 1
+sleep 1
 $emu "$trackd" -c "$tmp/gwd.yaml" >"$tmp/gwd2.out" 2>"$tmp/gwd2.err" &
 p_gwd2=$!
 pids="$pids $p_gwd2"
