@@ -1,10 +1,11 @@
 # A mosquitto broker on a loopback port for the MQTT end-to-end tests (sourced; needs $tmp).
-#   broker_check          exits 77 (skip) when mosquitto, mosquitto_sub or python3 is missing
+#   broker_check          exits 77 (skip) when mosquitto, its clients or python3 is missing
 #   broker_start [PORT]   starts one (on PORT, else on a free port) and waits until it answers;
 #                         sets $port and $bpid
 broker=/usr/sbin/mosquitto
 broker_check() {
-  [ -x "$broker" ] && command -v mosquitto_sub >/dev/null 2>&1 || { echo "SKIP: mosquitto or mosquitto_sub missing"; exit 77; }
+  [ -x "$broker" ] && command -v mosquitto_sub >/dev/null 2>&1 && command -v mosquitto_pub >/dev/null 2>&1 ||
+    { echo "SKIP: mosquitto, mosquitto_sub or mosquitto_pub missing"; exit 77; }
   command -v python3 >/dev/null 2>&1 || { echo "SKIP: python3 missing (free port)"; exit 77; }
 }
 broker_start() {

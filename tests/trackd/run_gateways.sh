@@ -95,6 +95,9 @@ until grep -q subscribed "$tmp/tracker.err" && grep -q subscribed "$tmp/shard0.e
   [ $i -lt 100 ] || { echo "FAIL: the trackers did not subscribe"; cat "$tmp"/tracker*.err "$tmp"/shard*.err; exit 1; }
   sleep 0.1
 done
+# Not a valid message: logged (naming the field) and counted, nothing else changes.
+mosquitto_pub -h 127.0.0.1 -p "$port1" -t site1/raw/bogus -m 'R1 gwx 1700000000000000' ||
+  { echo "FAIL: mosquitto_pub"; exit 1; }
 for g in gwa gwa2 gwb gwc gwd; do
   $emu "$trackd" -c "$tmp/$g.yaml" >"$tmp/$g.out" 2>"$tmp/$g.err" &
   eval "p_$g=\$!"
@@ -133,6 +136,11 @@ done
 python3 "$dir/gateways_check.py" equal "$tmp/ref.out" "$tmp/tracker.out" ||
   { grep -E 'gateway|aggregator' "$tmp/tracker.err"; exit 1; }
 grep -E 'gateways: [0-9]+ messages' "$tmp/tracker.err" | sed 's/^trackd: info: /tracker: /'
+grep -q "bad raw report on site1/raw/bogus: line 1, byte 23: field 'sent': missing" "$tmp/tracker.err" ||
+  { echo "FAIL: the bad message was not reported"; grep bad "$tmp/tracker.err"; exit 1; }
+grep -q "gateways: [0-9]* messages ([0-9]* bytes, 1 bad)" "$tmp/tracker.err" ||
+  { echo "FAIL: the bad message was not counted"; exit 1; }
+echo "ok   a bad message is reported (field 'sent' missing) and counted"
 # Every report of gwa2 is a copy of one of gwa (or the other way round): all are dropped.
 sent=$(sed -n 's/.*raw reports: \([0-9]*\) reports.*/\1/p' "$tmp/gwa2.err")
 copies=$(sed -n 's/.* \([0-9]*\) copies via another gateway.*/\1/p' "$tmp/tracker.err")
