@@ -91,7 +91,7 @@ static trk_status_t prv_source_setup(trkd_app_t *a, trkd_source_t *s, const trkd
     }
     s->state = TRKD_ST_CLOSED;
     trkd_ratelimit_init(&s->rl_bad, TRKD_GARBAGE_LOG_US);
-    if (c->type == TRKD_SRC_MQTT)
+    if (s->ops->flags & TRKD_SRCF_REPORTS)
         return TRK_OK; /* decoded reports: no adapter, the parser stays unused */
     s->adapter = trka_adapter_find(c->adapter);
     if (!s->adapter) {
@@ -151,7 +151,10 @@ static void prv_record_header(trkd_app_t *a)
         snprintf(h->notes, sizeof h->notes, "recorded by trackd");
     for (unsigned i = 0; i < a->n_sources && h->n_sources < TRKD_CAPTURE_MAX_SOURCES; i++) {
         const trkd_source_t *s = &a->src[i];
-        trkd_capture_source_t *cs = &h->sources[h->n_sources++];
+        trkd_capture_source_t *cs;
+        if (s->ops->flags & TRKD_SRCF_REPORTS)
+            continue;
+        cs = &h->sources[h->n_sources++];
         snprintf(cs->name, sizeof cs->name, "%s", s->cfg.name);
         snprintf(cs->adapter, sizeof cs->adapter, "%s", s->cfg.adapter);
         cs->has_ap = s->cfg.has_ap;
@@ -346,7 +349,7 @@ static void prv_record_data(trkd_app_t *a, const trkd_source_t *s, const uint8_t
 
 void trkd_app_record_event(trkd_app_t *a, const trkd_source_t *s, const char *ev, const char *text)
 {
-    FILE *f = trkd_recfile_begin(a->record);
+    FILE *f = s->ops->flags & TRKD_SRCF_REPORTS ? NULL : trkd_recfile_begin(a->record);
 
     if (f && trkd_capture_write_event(f, a->now_us, s->cfg.name, ev, text) == TRK_OK)
         (void)trkd_recfile_end(a->record);

@@ -273,7 +273,7 @@ static void prv_stats(const trkd_source_t *s)
     }
 }
 
-static const trkd_source_ops_t k_mqtt = {"mqtt", TRKD_SRCF_REOPEN, 1, prv_open, NULL, NULL, prv_close,
+static const trkd_source_ops_t k_mqtt = {"mqtt", TRKD_SRCF_REOPEN | TRKD_SRCF_REPORTS, 1, prv_open, NULL, NULL, prv_close,
                                          prv_events, prv_service, prv_destroy, prv_stats};
 
 void trkd_mqttsrc_json(const trkd_source_t *s, cJSON *so)

@@ -27,6 +27,9 @@ struct trkd_source;
 #define TRKD_SRCF_DEVICE 0x04u
 /** trackd does not read it: the replay driver feeds its bytes (a capture's source). */
 #define TRKD_SRCF_FED 0x08u
+/** It delivers decoded reports, not bytes (an MQTT source): no adapter, and nothing of it
+ *  goes into a recording (whose sources are byte streams). */
+#define TRKD_SRCF_REPORTS 0x10u
 
 /** Result of a read that gave no byte: nothing there now (try at the next readiness). */
 #define TRKD_READ_NONE 0
