@@ -18,7 +18,7 @@
 #include "trk/body.h"
 #include "trka/adapter.h"
 
-static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture"};
+static const char *const type_names[] = {"serial", "can", "stdin", "replay", "capture", "mqtt"};
 
 const char *trkd_src_type_name(trkd_src_type_t t)
 {
@@ -35,6 +35,8 @@ void trkd_config_defaults(trkd_config_t *c)
     c->log_level = TRKD_LOG_INFO;
     c->out_rt = 1;
     c->out_smoothed = 1;
+    /* output.mqtt.raw_reports: off, its defaults from config_mqttsrc.c (no document given). */
+    (void)trkd_config_raw_reports(NULL, c, NULL);
 }
 
 void trkd_config_free(trkd_config_t *c)
@@ -89,7 +91,22 @@ typedef struct prv_src_keys {
     double speed;
 } prv_src_keys_t;
 
-static const char *const k_src_types[] = {"serial", "can", "stdin", "replay", NULL}; /* trkd_src_type_t */
+/* The types a user writes, and their trkd_src_type_t (TRKD_SRC_CAPTURED is made at run time;
+ * an mqtt entry is read by config_mqttsrc.c before this table, its word is here for the message). */
+static const char *const k_src_types[] = {"serial", "can", "stdin", "replay", "mqtt", NULL};
+static const trkd_src_type_t k_src_type_values[] = {TRKD_SRC_SERIAL, TRKD_SRC_CAN, TRKD_SRC_STDIN,
+                                                    TRKD_SRC_REPLAY, TRKD_SRC_MQTT};
+
+static trk_status_t prv_src_type(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row)
+{
+    prv_src_keys_t *k = base;
+    for (size_t i = 0; n->kind == TRKD_SCALAR && k_src_types[i]; i++)
+        if (strcmp(n->text, k_src_types[i]) == 0) {
+            k->s.type = k_src_type_values[i];
+            return TRK_OK;
+        }
+    return trkd_cfg_fail(cx, row, n);
+}
 static const char *const k_speeds[] = {"fast", "real", "a factor > 0", NULL};
 
 /* speed: fast (0), real (1) or a factor > 0. */
@@ -203,7 +220,8 @@ static const trkd_cfg_row_t k_source_rows[] = {
     {.key = "name", .type = TRKD_CFG_STRING, TRKD_CFG_AT(prv_src_keys_t, s.name), .flags = TRKD_CFG_REQUIRED,
      .doc_type = "name",
      .help = "1..31 of `A-Z a-z 0-9 _ . : -`, unique; it appears in logs and in recorded captures"},
-    {.key = "type", .type = TRKD_CFG_ENUM, TRKD_CFG_AT(prv_src_keys_t, s.type), .words = k_src_types,
+    {.key = "type", .type = TRKD_CFG_CUSTOM, .fn = prv_src_type, .words = k_src_types,
+     .doc_type = "`serial`, `can`, `stdin`, `replay` or `mqtt`", .doc_def = "`serial`",
      .help = "what the source reads, see the table above"},
     {.key = "device", .type = TRKD_CFG_STRING, TRKD_CFG_AT(prv_src_keys_t, device),
      .help = "`serial`: the port (required unless `usb` is given)"},
@@ -242,10 +260,17 @@ trk_status_t trkd_config_sources(trkd_ctx_t *cx, const trkd_node_t *n, void *bas
     if (n->n == 0 || n->n > TRKD_MAX_SOURCES)
         return trkd_fail(cx, n, "expected 1..%d sources", TRKD_MAX_SOURCES);
     for (size_t i = 0; i < n->n; i++) {
+        const trkd_node_t *tn = n->items[i]->kind == TRKD_MAP ? trkd_map_get(n->items[i], "type") : NULL;
         prv_src_keys_t k;
         memset(&k, 0, sizeof k);
-        if ((st = trkd_cfg_apply(cx, &trkd_config_source_table, n->items[i], &k)) != TRK_OK)
+        if (tn && tn->kind == TRKD_SCALAR && strcmp(tn->text, "mqtt") == 0) {
+            /* raw reports of other gateways: keys of their own (config_mqttsrc.c) */
+            if ((st = trkd_config_mqtt_source(cx, c, n->items[i], (unsigned)i)) != TRK_OK)
+                return st;
+            k.s = c->sources[i];
+        } else if ((st = trkd_cfg_apply(cx, &trkd_config_source_table, n->items[i], &k)) != TRK_OK) {
             return st;
+        }
         for (size_t j = 0; j < i; j++)
             if (strcmp(c->sources[j].name, k.s.name) == 0)
                 return trkd_fail(cx, trkd_map_get(n->items[i], "name"), "source name '%s' is used twice", k.s.name);

@@ -29,4 +29,19 @@ trk_status_t trkd_config_check_mqtt(trkd_ctx_t *cx, const trkd_node_t *map, void
 trk_status_t trkd_config_check_learning(trkd_ctx_t *cx, const trkd_node_t *map, void *base);
 trk_status_t trkd_config_check_web(trkd_ctx_t *cx, const trkd_node_t *map, void *base);
 
+/* The MQTT source's keys and output.mqtt.raw_reports (config_mqttsrc.c). */
+/**
+ * @brief Parses a `sources:` entry of type mqtt into c->sources[idx] (config_mqttsrc.c).
+ * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'sources[i].x': ..." in the context
+ */
+trk_status_t trkd_config_mqtt_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n,
+                                     unsigned idx);
+
+/**
+ * @brief Parses `output.mqtt.raw_reports` (@p n may be NULL: absent) into c->raw
+ *        (config_mqttsrc.c).
+ * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'output.mqtt.raw_reports.x': ..."
+ */
+trk_status_t trkd_config_raw_reports(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n);
+
 #endif /* TRKD_CONFIG_INT_H */

@@ -183,6 +183,13 @@ static const trkd_cfg_row_t k_socket_rows[] = {
 };
 static const trkd_cfg_table_t k_socket = TRKD_CFG_TABLE(NULL, k_socket_rows, -1, trkd_config_check_socket);
 
+/* output.mqtt.raw_reports: its own keys, parsed in config_mqttsrc.c with the MQTT source's. */
+static trk_status_t prv_raw_reports(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row)
+{
+    (void)row;
+    return trkd_config_raw_reports(cx, base, n);
+}
+
 static const trkd_cfg_row_t k_mqtt_rows[] = {
     {.key = "host", .type = TRKD_CFG_STRING, TRKD_CFG_AT(trkd_config_t, mqtt_host),
      .flags = TRKD_CFG_REQUIRED,
@@ -245,6 +252,10 @@ static const trkd_cfg_row_t k_mqtt_rows[] = {
     {.key = "backoff_max", .type = TRKD_CFG_MS, TRKD_CFG_AT(trkd_config_t, mqtt_backoff_max_ms),
      .min = 0.1, .max = 3600, .def = 15, .unit = "s", .flags = TRKD_CFG_DEF_GIVEN,
      .help = "longest reconnect delay; must not be shorter than `backoff_min`"},
+    {.key = "raw_reports", .type = TRKD_CFG_CUSTOM, .fn = prv_raw_reports,
+     .doc_type = "map", .doc_def = "off",
+     .help = "publish every decoded frame for trackers elsewhere (`enable`, `gateway`, `batch`, "
+             "`shards`, `qos`; docs/trackd.md \"Several gateways\", docs/mqtt.md \"Raw reports\")"},
 
 };
 static const trkd_cfg_table_t k_mqtt = TRKD_CFG_TABLE(NULL, k_mqtt_rows, -1, trkd_config_check_mqtt);
