@@ -10,7 +10,7 @@
 
 #include "doc.h"
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
+static void prv_set_err(char *err, size_t errlen, const char *fmt, ...)
 {
     va_list ap;
     if (!err || !errlen)
@@ -20,7 +20,7 @@ static void set_err(char *err, size_t errlen, const char *fmt, ...)
     va_end(ap);
 }
 
-static char *dupn(const char *s, size_t n)
+static char *prv_dupn(const char *s, size_t n)
 {
     char *d = malloc(n + 1);
     if (d) {
@@ -30,7 +30,7 @@ static char *dupn(const char *s, size_t n)
     return d;
 }
 
-static char *join_path(const char *parent, const char *key, long index)
+static char *prv_join_path(const char *parent, const char *key, long index)
 {
     size_t n = strlen(parent) + (key ? strlen(key) : 0) + 24;
     char *p = malloc(n);
@@ -43,13 +43,13 @@ static char *join_path(const char *parent, const char *key, long index)
     return p;
 }
 
-static void node_free(trkd_node_t *n)
+static void prv_node_free(trkd_node_t *n)
 {
     size_t i;
     if (!n)
         return;
     for (i = 0; i < n->n; i++) {
-        node_free(n->items[i]);
+        prv_node_free(n->items[i]);
         if (n->keys)
             free(n->keys[i]);
     }
@@ -77,7 +77,7 @@ typedef struct build {
     size_t nodes;
 } build_t;
 
-static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_node_t **out)
+static trk_status_t prv_build_node(build_t *b, yaml_node_t *yn, char *path, trkd_node_t **out)
 {
     trkd_node_t *n = calloc(1, sizeof *n);
     trk_status_t st = TRK_OK;
@@ -90,12 +90,12 @@ static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_nod
     n->line = (unsigned)yn->start_mark.line + 1;
     n->col = (unsigned)yn->start_mark.column + 1;
     if (++b->depth > TRKD_DOC_MAX_DEPTH) {
-        set_err(b->err, b->errlen, "%s:%u: nesting deeper than %d levels", b->name, n->line, TRKD_DOC_MAX_DEPTH);
+        prv_set_err(b->err, b->errlen, "%s:%u: nesting deeper than %d levels", b->name, n->line, TRKD_DOC_MAX_DEPTH);
         st = TRK_E_FORMAT;
         goto out;
     }
     if (++b->nodes > TRKD_DOC_MAX_NODES) {
-        set_err(b->err, b->errlen, "%s:%u: more than %d values (aliases counted at each use)", b->name,
+        prv_set_err(b->err, b->errlen, "%s:%u: more than %d values (aliases counted at each use)", b->name,
                 n->line, TRKD_DOC_MAX_NODES);
         st = TRK_E_FORMAT;
         goto out;
@@ -103,7 +103,7 @@ static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_nod
     switch (yn->type) {
     case YAML_SCALAR_NODE:
         n->kind = TRKD_SCALAR;
-        n->text = dupn((const char *)yn->data.scalar.value, yn->data.scalar.length);
+        n->text = prv_dupn((const char *)yn->data.scalar.value, yn->data.scalar.length);
         n->quoted = yn->data.scalar.style == YAML_SINGLE_QUOTED_SCALAR_STYLE ||
                     yn->data.scalar.style == YAML_DOUBLE_QUOTED_SCALAR_STYLE;
         if (!n->text)
@@ -119,12 +119,12 @@ static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_nod
             break;
         }
         for (it = yn->data.sequence.items.start; it < yn->data.sequence.items.top; it++) {
-            char *cp = join_path(n->path, NULL, (long)n->n);
+            char *cp = prv_join_path(n->path, NULL, (long)n->n);
             if (!cp) {
                 st = TRK_E_NOMEM;
                 break;
             }
-            st = build_node(b, yaml_document_get_node(b->yd, *it), cp, &n->items[n->n]);
+            st = prv_build_node(b, yaml_document_get_node(b->yd, *it), cp, &n->items[n->n]);
             if (st != TRK_OK)
                 break;
             n->n++;
@@ -145,20 +145,20 @@ static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_nod
             yaml_node_t *k = yaml_document_get_node(b->yd, pr->key);
             char *key, *cp;
             if (k->type != YAML_SCALAR_NODE) {
-                set_err(b->err, b->errlen, "%s:%u: key '%s': keys must be scalars", b->name,
+                prv_set_err(b->err, b->errlen, "%s:%u: key '%s': keys must be scalars", b->name,
                         (unsigned)k->start_mark.line + 1, n->path);
                 st = TRK_E_FORMAT;
                 break;
             }
-            key = dupn((const char *)k->data.scalar.value, k->data.scalar.length);
+            key = prv_dupn((const char *)k->data.scalar.value, k->data.scalar.length);
             if (!key) {
                 st = TRK_E_NOMEM;
                 break;
             }
             for (i = 0; i < n->n; i++) {
                 if (strcmp(n->keys[i], key) == 0) {
-                    cp = join_path(n->path, key, 0);
-                    set_err(b->err, b->errlen, "%s:%u: key '%s': duplicate key", b->name,
+                    cp = prv_join_path(n->path, key, 0);
+                    prv_set_err(b->err, b->errlen, "%s:%u: key '%s': duplicate key", b->name,
                             (unsigned)k->start_mark.line + 1, cp ? cp : key);
                     free(cp);
                     free(key);
@@ -166,14 +166,14 @@ static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_nod
                     goto out;
                 }
             }
-            cp = join_path(n->path, key, 0);
+            cp = prv_join_path(n->path, key, 0);
             if (!cp) {
                 free(key);
                 st = TRK_E_NOMEM;
                 break;
             }
             n->keys[n->n] = key;
-            st = build_node(b, yaml_document_get_node(b->yd, pr->value), cp, &n->items[n->n]);
+            st = prv_build_node(b, yaml_document_get_node(b->yd, pr->value), cp, &n->items[n->n]);
             if (st != TRK_OK) {
                 free(key);
                 n->keys[n->n] = NULL;
@@ -184,7 +184,7 @@ static trk_status_t build_node(build_t *b, yaml_node_t *yn, char *path, trkd_nod
         break;
     }
     default:
-        set_err(b->err, b->errlen, "%s:%u: empty node", b->name, n->line);
+        prv_set_err(b->err, b->errlen, "%s:%u: empty node", b->name, n->line);
         st = TRK_E_FORMAT;
         break;
     }
@@ -192,8 +192,8 @@ out:
     b->depth--;
     if (st != TRK_OK) {
         if (st == TRK_E_NOMEM)
-            set_err(b->err, b->errlen, "%s: out of memory", b->name);
-        node_free(n);
+            prv_set_err(b->err, b->errlen, "%s: out of memory", b->name);
+        prv_node_free(n);
         *out = NULL;
         return st;
     }
@@ -202,7 +202,7 @@ out:
 }
 
 /* The event pass: syntax errors and nesting, without building anything. */
-static trk_status_t prescan(const char *name, const char *data, size_t len, char *err, size_t errlen)
+static trk_status_t prv_prescan(const char *name, const char *data, size_t len, char *err, size_t errlen)
 {
     yaml_parser_t parser;
     yaml_event_t ev;
@@ -214,7 +214,7 @@ static trk_status_t prescan(const char *name, const char *data, size_t len, char
     yaml_parser_set_input_string(&parser, (const unsigned char *)data, len);
     while (!done && st == TRK_OK) {
         if (!yaml_parser_parse(&parser, &ev)) {
-            set_err(err, errlen, "%s:%u:%u: syntax error: %s%s%s", name,
+            prv_set_err(err, errlen, "%s:%u:%u: syntax error: %s%s%s", name,
                     (unsigned)parser.problem_mark.line + 1, (unsigned)parser.problem_mark.column + 1,
                     parser.problem ? parser.problem : "unknown",
                     parser.context ? " " : "", parser.context ? parser.context : "");
@@ -223,7 +223,7 @@ static trk_status_t prescan(const char *name, const char *data, size_t len, char
         }
         if (ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT) {
             if (++depth > TRKD_DOC_MAX_DEPTH) {
-                set_err(err, errlen, "%s:%u: nesting deeper than %d levels", name,
+                prv_set_err(err, errlen, "%s:%u: nesting deeper than %d levels", name,
                         (unsigned)ev.start_mark.line + 1, TRKD_DOC_MAX_DEPTH);
                 st = TRK_E_FORMAT;
             }
@@ -251,14 +251,14 @@ trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd
     if (!name || !data || !out)
         return TRK_E_ARG;
     *out = NULL;
-    st = prescan(name, data, len, err, errlen);
+    st = prv_prescan(name, data, len, err, errlen);
     if (st != TRK_OK)
         return st;
     if (!yaml_parser_initialize(&parser))
         return TRK_E_NOMEM;
     yaml_parser_set_input_string(&parser, (const unsigned char *)data, len);
     if (!yaml_parser_load(&parser, &yd)) {
-        set_err(err, errlen, "%s:%u:%u: syntax error: %s%s%s", name,
+        prv_set_err(err, errlen, "%s:%u:%u: syntax error: %s%s%s", name,
                 (unsigned)parser.problem_mark.line + 1, (unsigned)parser.problem_mark.column + 1,
                 parser.problem ? parser.problem : "unknown",
                 parser.context ? " " : "", parser.context ? parser.context : "");
@@ -267,13 +267,13 @@ trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd
     }
     root = yaml_document_get_root_node(&yd);
     if (!root) {
-        set_err(err, errlen, "%s:1: empty document", name);
+        prv_set_err(err, errlen, "%s:1: empty document", name);
         yaml_document_delete(&yd);
         yaml_parser_delete(&parser);
         return TRK_E_FORMAT;
     }
     d = calloc(1, sizeof *d);
-    if (!d || !(d->name = dupn(name, strlen(name)))) {
+    if (!d || !(d->name = prv_dupn(name, strlen(name)))) {
         free(d);
         yaml_document_delete(&yd);
         yaml_parser_delete(&parser);
@@ -285,7 +285,7 @@ trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd
     b.errlen = errlen;
     b.depth = 0;
     b.nodes = 0;
-    st = build_node(&b, root, dupn("", 0), &d->root);
+    st = prv_build_node(&b, root, prv_dupn("", 0), &d->root);
     yaml_document_delete(&yd);
     yaml_parser_delete(&parser);
     if (st != TRK_OK) {
@@ -304,7 +304,7 @@ char *trkd_read_file(const char *path, size_t *len, char *err, size_t errlen)
 
     f = fopen(path, "rb");
     if (!f) {
-        set_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        prv_set_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return NULL;
     }
     for (;;) {
@@ -312,7 +312,7 @@ char *trkd_read_file(const char *path, size_t *len, char *err, size_t errlen)
         if (cap - n < 65536) {
             char *nb = realloc(buf, cap * 2 + 65536);
             if (!nb) {
-                set_err(err, errlen, "%s: out of memory", path);
+                prv_set_err(err, errlen, "%s: out of memory", path);
                 free(buf);
                 fclose(f);
                 return NULL;
@@ -326,7 +326,7 @@ char *trkd_read_file(const char *path, size_t *len, char *err, size_t errlen)
             break;
     }
     if (ferror(f)) {
-        set_err(err, errlen, "%s: read error", path);
+        prv_set_err(err, errlen, "%s: read error", path);
         free(buf);
         fclose(f);
         return NULL;
@@ -356,7 +356,7 @@ void trkd_doc_free(trkd_doc_t *doc)
 {
     if (!doc)
         return;
-    node_free(doc->root);
+    prv_node_free(doc->root);
     free(doc->name);
     free(doc);
 }
@@ -382,15 +382,15 @@ int trkd_is_null(const trkd_node_t *n)
            strcmp(n->text, "Null") == 0 || strcmp(n->text, "NULL") == 0;
 }
 
-static trk_status_t vfail(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt,
+static trk_status_t prv_vfail(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt,
                           va_list ap)
 {
     char msg[512];
     vsnprintf(msg, sizeof msg, fmt, ap);
     if (path && path[0])
-        set_err(cx->err, cx->errlen, "%s:%u: key '%s': %s", cx->doc->name, line, path, msg);
+        prv_set_err(cx->err, cx->errlen, "%s:%u: key '%s': %s", cx->doc->name, line, path, msg);
     else
-        set_err(cx->err, cx->errlen, "%s:%u: %s", cx->doc->name, line, msg);
+        prv_set_err(cx->err, cx->errlen, "%s:%u: %s", cx->doc->name, line, msg);
     return TRK_E_FORMAT;
 }
 
@@ -399,27 +399,27 @@ trk_status_t trkd_fail(trkd_ctx_t *cx, const trkd_node_t *n, const char *fmt, ..
     va_list ap;
     trk_status_t st;
     va_start(ap, fmt);
-    st = vfail(cx, n ? n->line : 1, n ? n->path : "", fmt, ap);
+    st = prv_vfail(cx, n ? n->line : 1, n ? n->path : "", fmt, ap);
     va_end(ap);
     return st;
 }
 
-static trk_status_t fail_at(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt, ...)
+static trk_status_t prv_fail_at(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
-static trk_status_t fail_at(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt, ...)
+static trk_status_t prv_fail_at(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt, ...)
 {
     va_list ap;
     trk_status_t st;
     va_start(ap, fmt);
-    st = vfail(cx, line, path, fmt, ap);
+    st = prv_vfail(cx, line, path, fmt, ap);
     va_end(ap);
     return st;
 }
 
-static const char *kind_name(trkd_node_kind_t k)
+static const char *prv_kind_name(trkd_node_kind_t k)
 {
     return k == TRKD_MAP ? "a map" : k == TRKD_SEQ ? "a list" : "a scalar";
 }
@@ -427,7 +427,7 @@ static const char *kind_name(trkd_node_kind_t k)
 trk_status_t trkd_expect(trkd_ctx_t *cx, const trkd_node_t *n, trkd_node_kind_t kind)
 {
     if (n->kind != kind)
-        return trkd_fail(cx, n, "expected %s, got %s", kind_name(kind), kind_name(n->kind));
+        return trkd_fail(cx, n, "expected %s, got %s", prv_kind_name(kind), prv_kind_name(n->kind));
     return TRK_OK;
 }
 
@@ -449,7 +449,7 @@ trk_status_t trkd_check_keys(trkd_ctx_t *cx, const trkd_node_t *map, const char 
                     break;
                 len += (size_t)w;
             }
-            return fail_at(cx, map->items[i]->line, map->path, "unknown key '%s' (known: %s)", map->keys[i], known);
+            return prv_fail_at(cx, map->items[i]->line, map->path, "unknown key '%s' (known: %s)", map->keys[i], known);
         }
     }
     return TRK_OK;
@@ -460,7 +460,7 @@ trk_status_t trkd_node_double(trkd_ctx_t *cx, const trkd_node_t *n, double *out)
     char *end;
     double v;
     if (n->kind != TRKD_SCALAR)
-        return trkd_fail(cx, n, "expected a number, got %s", kind_name(n->kind));
+        return trkd_fail(cx, n, "expected a number, got %s", prv_kind_name(n->kind));
     errno = 0;
     v = strtod(n->text, &end);
     if (n->quoted || end == n->text || *end || errno == ERANGE || !isfinite(v))
@@ -483,13 +483,13 @@ trk_status_t trkd_node_int(trkd_ctx_t *cx, const trkd_node_t *n, int64_t lo, int
         }
     }
     return trkd_fail(cx, n, "expected an integer in [%" PRId64 ", %" PRId64 "], got '%s'", lo,
-                     hi, n->kind == TRKD_SCALAR ? n->text : kind_name(n->kind));
+                     hi, n->kind == TRKD_SCALAR ? n->text : prv_kind_name(n->kind));
 }
 
 trk_status_t trkd_node_string(trkd_ctx_t *cx, const trkd_node_t *n, const char **out)
 {
     if (n->kind != TRKD_SCALAR)
-        return trkd_fail(cx, n, "expected a string, got %s", kind_name(n->kind));
+        return trkd_fail(cx, n, "expected a string, got %s", prv_kind_name(n->kind));
     *out = n->text;
     return TRK_OK;
 }
@@ -507,13 +507,13 @@ trk_status_t trkd_node_bool(trkd_ctx_t *cx, const trkd_node_t *n, int *out)
         }
     }
     return trkd_fail(cx, n, "expected true or false, got '%s'",
-                     n->kind == TRKD_SCALAR ? n->text : kind_name(n->kind));
+                     n->kind == TRKD_SCALAR ? n->text : prv_kind_name(n->kind));
 }
 
 trk_status_t trkd_fail_missing(trkd_ctx_t *cx, const trkd_node_t *map, const char *key)
 {
-    char *p = join_path(map->path, key, 0);
-    trk_status_t st = fail_at(cx, map->line, p ? p : key, "required key missing");
+    char *p = prv_join_path(map->path, key, 0);
+    trk_status_t st = prv_fail_at(cx, map->line, p ? p : key, "required key missing");
     free(p);
     return st;
 }

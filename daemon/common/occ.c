@@ -14,7 +14,7 @@ typedef struct rd {
     size_t len, at;
 } rd_t;
 
-static void skip_ws(rd_t *r)
+static void prv_skip_ws(rd_t *r)
 {
     while (r->at < r->len) {
         unsigned char c = r->d[r->at];
@@ -29,11 +29,11 @@ static void skip_ws(rd_t *r)
     }
 }
 
-static int read_uint(rd_t *r, unsigned long *v)
+static int prv_read_uint(rd_t *r, unsigned long *v)
 {
     unsigned long x = 0;
     size_t start;
-    skip_ws(r);
+    prv_skip_ws(r);
     start = r->at;
     while (r->at < r->len && r->d[r->at] >= '0' && r->d[r->at] <= '9') {
         x = x * 10 + (unsigned long)(r->d[r->at] - '0');
@@ -63,7 +63,7 @@ trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t
         return TRK_E_FORMAT;
     }
     ascii = data[1] == '2';
-    if (!read_uint(&r, &W) || !read_uint(&r, &H) || !read_uint(&r, &maxv)) {
+    if (!prv_read_uint(&r, &W) || !prv_read_uint(&r, &H) || !prv_read_uint(&r, &maxv)) {
         snprintf(err, errlen, "%s: bad PGM header (expected width, height and maxval)", name);
         return TRK_E_FORMAT;
     }
@@ -84,7 +84,7 @@ trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t
     if (ascii) {
         for (i = 0; i < n; i++) {
             unsigned long v;
-            if (!read_uint(&r, &v) || v > maxv) {
+            if (!prv_read_uint(&r, &v) || v > maxv) {
                 snprintf(err, errlen, "%s: bad or missing pixel %zu of %zu", name, i, n);
                 free(out);
                 return TRK_E_FORMAT;

@@ -116,7 +116,7 @@ trk_status_t trkd_sl_get_material(ld_t *L, const trkd_node_t *map, const char *d
 static const trkd_cfg_row_t k_loss_row = {.key = "loss_db", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
                                           .min = 0, .max = 200, .flags = TRKD_CFG_REQUIRED, .unit = "dB"};
 
-static trk_status_t load_materials(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_materials(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *mm;
     uint32_t nd, i;
@@ -156,7 +156,7 @@ static trk_status_t load_materials(ld_t *L, const trkd_node_t *root)
 }
 
 
-static trk_status_t add_wall(ld_t *L, const trk_pt_t *a, const trk_pt_t *b, uint16_t m,
+static trk_status_t prv_add_wall(ld_t *L, const trk_pt_t *a, const trk_pt_t *b, uint16_t m,
                              uint8_t floor)
 {
     trk_wall_t *w;
@@ -171,7 +171,7 @@ static trk_status_t add_wall(ld_t *L, const trk_pt_t *a, const trk_pt_t *b, uint
     return TRK_OK;
 }
 
-static trk_status_t load_walls(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_walls(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *ws;
     size_t i, k;
@@ -199,11 +199,11 @@ static trk_status_t load_walls(ld_t *L, const trkd_node_t *root)
             a = first;
             for (k = 1; k < pts->n; k++) {
                 TRY(trkd_sl_get_pt(L, pts->items[k], &b));
-                TRY(add_wall(L, &a, &b, m, floor));
+                TRY(prv_add_wall(L, &a, &b, m, floor));
                 a = b;
             }
             if (closed)
-                TRY(add_wall(L, &a, &first, m, floor));
+                TRY(prv_add_wall(L, &a, &first, m, floor));
         } else {
             const trkd_node_t *fn, *tn;
             trk_pt_t a, b;
@@ -211,14 +211,14 @@ static trk_status_t load_walls(ld_t *L, const trkd_node_t *root)
             TRY(trkd_get_node(&L->cx, w, "to", TRKD_SEQ, 1, &tn));
             TRY(trkd_sl_get_pt(L, fn, &a));
             TRY(trkd_sl_get_pt(L, tn, &b));
-            TRY(add_wall(L, &a, &b, m, floor));
+            TRY(prv_add_wall(L, &a, &b, m, floor));
         }
     }
     return TRK_OK;
 }
 
 /* Both jambs on one wall of the door's floor: a door is an opening IN a wall. */
-static int door_on_wall(const ld_t *L, const trk_door_t *d)
+static int prv_door_on_wall(const ld_t *L, const trk_door_t *d)
 {
     size_t i;
     for (i = 0; i < L->n_walls; i++) {
@@ -230,7 +230,7 @@ static int door_on_wall(const ld_t *L, const trk_door_t *d)
     return 0;
 }
 
-static trk_status_t load_doors(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_doors(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *ds;
     size_t i;
@@ -251,7 +251,7 @@ static trk_status_t load_doors(ld_t *L, const trkd_node_t *root)
         TRY(trkd_get_node(&L->cx, d, "to", TRKD_SEQ, 1, &tn));
         TRY(trkd_sl_get_pt(L, fn, &D->a));
         TRY(trkd_sl_get_pt(L, tn, &D->b));
-        if (!door_on_wall(L, D))
+        if (!prv_door_on_wall(L, D))
             return trkd_fail(&L->cx, d, "door does not lie on a wall (within %.2f m)",
                              (double)TRK_DOOR_TOL_M);
         L->n_doors++;
@@ -259,7 +259,7 @@ static trk_status_t load_doors(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
-static trk_status_t load_rooms(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_rooms(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *rs, *os;
     size_t i, k;
@@ -308,7 +308,7 @@ static trk_status_t load_rooms(ld_t *L, const trkd_node_t *root)
 
 /* aps[].name: 1..31 bytes, unique, not starting with a digit (a CSV reader takes a field
  * that starts like a number for an id). */
-static trk_status_t get_ap_name(ld_t *L, const trkd_node_t *a)
+static trk_status_t prv_get_ap_name(ld_t *L, const trkd_node_t *a)
 {
     const char *name = NULL;
     char *dst = L->sp->ap_name_text[L->n_aps];
@@ -328,7 +328,7 @@ static trk_status_t get_ap_name(ld_t *L, const trkd_node_t *a)
 }
 
 /* The name -> id table of the named APs (after all APs are read: the texts stay put). */
-static trk_status_t index_ap_names(ld_t *L)
+static trk_status_t prv_index_ap_names(ld_t *L)
 {
     size_t i;
     L->sp->ap_names = calloc(L->n_aps ? L->n_aps : 1, sizeof *L->sp->ap_names);
@@ -344,7 +344,7 @@ static trk_status_t index_ap_names(ld_t *L)
     return TRK_OK;
 }
 
-static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_aps(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *as;
     size_t i, k;
@@ -366,7 +366,7 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
             return OOM(&L->cx);
         A = &L->sp->aps[L->n_aps];
         memset(A, 0, sizeof *A);
-        TRY(get_ap_name(L, a));
+        TRY(prv_get_ap_name(L, a));
         TRY(trkd_get_int(&L->cx, a, "id", 1, 0, 0xFFFFFFFFll, 0, &id));
         for (k = 0; k < L->n_aps; k++)
             if (L->sp->aps[k].id == (uint32_t)id)
@@ -385,10 +385,10 @@ static trk_status_t load_aps(ld_t *L, const trkd_node_t *root)
         A->offset_db = (float)off;
         L->n_aps++;
     }
-    return index_ap_names(L);
+    return prv_index_ap_names(L);
 }
 
-static trk_status_t ap_by_id(ld_t *L, const trkd_node_t *n, uint16_t *index)
+static trk_status_t prv_ap_by_id(ld_t *L, const trkd_node_t *n, uint16_t *index)
 {
     int64_t id;
     size_t k;
@@ -402,7 +402,7 @@ static trk_status_t ap_by_id(ld_t *L, const trkd_node_t *n, uint16_t *index)
     return trkd_fail(&L->cx, n, "unknown AP id %lld", (long long)id);
 }
 
-static trk_status_t load_apsets(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_apsets(ld_t *L, const trkd_node_t *root)
 {
     const trkd_node_t *ss;
     size_t i, k;
@@ -421,7 +421,7 @@ static trk_status_t load_apsets(ld_t *L, const trkd_node_t *root)
         for (k = 0; k < s->n; k++) {
             if (!GROW(L->sp->members, L->n_mem, L->c_mem))
                 return OOM(&L->cx);
-            TRY(ap_by_id(L, s->items[k], &L->sp->members[L->n_mem]));
+            TRY(prv_ap_by_id(L, s->items[k], &L->sp->members[L->n_mem]));
             L->n_mem++;
         }
         L->n_sets++;
@@ -445,7 +445,7 @@ char *trkd_sl_resolve(const char *dir, const char *rel)
     return p;
 }
 
-static trk_status_t load_occ(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_occ(ld_t *L, const trkd_node_t *root)
 {
     static const char *const keys[] = {"yaml", "floor", NULL};
     const trkd_node_t *o;
@@ -471,7 +471,7 @@ static trk_status_t load_occ(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
-static trk_status_t load_root(ld_t *L, const trkd_node_t *root)
+static trk_status_t prv_load_root(ld_t *L, const trkd_node_t *root)
 {
     static const char *const keys[] = {
         "format", "version", "name", "grid", "radio", "materials", "floors", "outline", "walls",
@@ -492,16 +492,16 @@ static trk_status_t load_root(ld_t *L, const trkd_node_t *root)
     TRY(trkd_get_string(&L->cx, root, "name", 0, "", &name));
     snprintf(L->sp->name, sizeof L->sp->name, "%s", name);
     TRY(trkd_sl_load_grid_radio(L, root));
-    TRY(load_materials(L, root));
+    TRY(prv_load_materials(L, root));
     TRY(trkd_sl_load_floors(L, root));
-    TRY(load_walls(L, root));
-    TRY(load_doors(L, root));
-    TRY(load_rooms(L, root));
-    TRY(load_aps(L, root));
+    TRY(prv_load_walls(L, root));
+    TRY(prv_load_doors(L, root));
+    TRY(prv_load_rooms(L, root));
+    TRY(prv_load_aps(L, root));
     TRY(trkd_sl_load_connectors(L, root));
-    TRY(load_apsets(L, root));
+    TRY(prv_load_apsets(L, root));
     TRY(trkd_sl_load_survey(L, root));
-    TRY(load_occ(L, root));
+    TRY(prv_load_occ(L, root));
     return TRK_OK;
 }
 
@@ -536,7 +536,7 @@ trk_status_t trkd_site_load(const char *path, trkd_site_plan_t *out, char *err, 
     L.cx.errlen = errlen;
     L.sp = out;
     L.dir = dir;
-    st = load_root(&L, doc->root);
+    st = prv_load_root(&L, doc->root);
     p = &out->plan;
     p->floors = out->floors;
     p->n_floors = (uint32_t)L.n_floors;

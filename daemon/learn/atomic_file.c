@@ -7,7 +7,7 @@
 #include <unistd.h>
 #include "relearn.h"
 
-static int write_all(int fd, const void *data, size_t len)
+static int prv_write_all(int fd, const void *data, size_t len)
 {
     const unsigned char *p = data;
     while (len) {
@@ -23,7 +23,7 @@ static int write_all(int fd, const void *data, size_t len)
     return 0;
 }
 
-static void fsync_dir_of(const char *path)
+static void prv_fsync_dir_of(const char *path)
 {
     char dir[PATH_MAX];
     const char *slash = strrchr(path, '/');
@@ -58,7 +58,7 @@ trk_status_t trkd_write_file_atomic(const char *path, const void *data, size_t l
     fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0)
         return TRK_E_IO;
-    if (write_all(fd, data, len) != 0 || fsync(fd) != 0) {
+    if (prv_write_all(fd, data, len) != 0 || fsync(fd) != 0) {
         e = errno;
         close(fd);
         unlink(tmp);
@@ -92,6 +92,6 @@ trk_status_t trkd_write_file_atomic(const char *path, const void *data, size_t l
         errno = e;
         return TRK_E_IO;
     }
-    fsync_dir_of(path);
+    prv_fsync_dir_of(path);
     return TRK_OK;
 }

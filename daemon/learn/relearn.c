@@ -38,7 +38,7 @@ void trkd_relearn_opts_default(trkd_relearn_opts_t *o)
     o->zone_m = TRK_LEARN_DEFAULT_ZONE_M;
 }
 
-static char *dup_or_null(const char *s)
+static char *prv_dup_or_null(const char *s)
 {
     char *d;
     if (!s)
@@ -95,12 +95,12 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
         return TRK_E_NOMEM;
     pthread_mutex_init(&l->mu, NULL);
     l->o = *o;
-    l->out_path = dup_or_null(o->out_path);
-    l->base_name = dup_or_null(o->base_name);
+    l->out_path = prv_dup_or_null(o->out_path);
+    l->base_name = prv_dup_or_null(o->base_name);
     l->o.out_path = l->out_path;
     l->o.base_name = l->base_name;
-    l->tool = dup_or_null(o->tool);
-    l->source = dup_or_null(o->source);
+    l->tool = prv_dup_or_null(o->tool);
+    l->source = prv_dup_or_null(o->source);
     l->o.tool = l->tool;
     l->o.source = l->source;
     l->map_len = (size_t)base->n_cells * base->n_aps;
@@ -146,7 +146,7 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     return TRK_OK;
 }
 
-static tagcal_t *find_tag(trkd_relearn_t *l, uint64_t id, int create)
+static tagcal_t *prv_find_tag(trkd_relearn_t *l, uint64_t id, int create)
 {
     uint32_t i;
     for (i = 0; i < l->n_tags; i++)
@@ -163,7 +163,7 @@ static tagcal_t *find_tag(trkd_relearn_t *l, uint64_t id, int create)
     return &l->tags[l->n_tags++];
 }
 
-static void update_calib(trkd_relearn_t *l, tagcal_t *tc)
+static void prv_update_calib(trkd_relearn_t *l, tagcal_t *tc)
 {
     trk_calib_t c;
     trk_status_t st;
@@ -198,11 +198,11 @@ trk_status_t trkd_relearn_add(trkd_relearn_t *l, const trk_meas_t *m)
         tagcal_t *tc;
         if (m->tags[t].n_aps == 0)
             continue;
-        tc = find_tag(l, m->tags[t].tag_id, 1);
+        tc = prv_find_tag(l, m->tags[t].tag_id, 1);
         if (!tc)
             continue;
         (void)trk_hist_add_meas(&tc->h, &l->base, m, t, l->o.learn.tracker.n_strongest, NULL);
-        update_calib(l, tc);
+        prv_update_calib(l, tc);
     }
     return TRK_OK;
 }

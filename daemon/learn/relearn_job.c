@@ -10,7 +10,7 @@
 #include "trk/sitefile.h"
 
 /* Snapshot of the ring (calibrated copies) split into training and held-back walks. */
-static trk_status_t snapshot(const trkd_relearn_t *l, job_t *j)
+static trk_status_t prv_snapshot(const trkd_relearn_t *l, job_t *j)
 {
     const trk_meas_t **src;
     uint32_t i, k, first = (l->head + l->o.max_meas - l->n) % l->o.max_meas;
@@ -45,7 +45,7 @@ static trk_status_t snapshot(const trkd_relearn_t *l, job_t *j)
     return TRK_OK;
 }
 
-static job_t *job_new(const trkd_relearn_t *l)
+static job_t *prv_job_new(const trkd_relearn_t *l)
 {
     job_t *j = calloc(1, sizeof *j);
     if (!j)
@@ -62,7 +62,7 @@ static job_t *job_new(const trkd_relearn_t *l)
     return j;
 }
 
-static void job_free(job_t *j)
+static void prv_job_free(job_t *j)
 {
     if (!j)
         return;
@@ -73,7 +73,7 @@ static void job_free(job_t *j)
 }
 
 /* Held-back scores of the live map and of j->rss. Reads l->base and l->live_rss only. */
-static trk_status_t validate(const trkd_relearn_t *l, job_t *j, void *ws, size_t ws_len)
+static trk_status_t prv_validate(const trkd_relearn_t *l, job_t *j, void *ws, size_t ws_len)
 {
     trk_site_t live = l->base, cand = l->base;
     trk_learn_stats_t a, b;
@@ -90,7 +90,7 @@ static trk_status_t validate(const trkd_relearn_t *l, job_t *j, void *ws, size_t
     return TRK_OK;
 }
 
-static void *alloc_ws(const trkd_relearn_t *l, size_t *len)
+static void *prv_alloc_ws(const trkd_relearn_t *l, size_t *len)
 {
     if (trk_learn_ws_size(&l->base, &l->o.learn, len) != TRK_OK)
         return NULL;
@@ -98,7 +98,7 @@ static void *alloc_ws(const trkd_relearn_t *l, size_t *len)
 }
 
 /* The heavy part: learning and validation (worker thread or caller). */
-static void compute(const trkd_relearn_t *l, job_t *j)
+static void prv_compute(const trkd_relearn_t *l, job_t *j)
 {
     size_t ws_len = 0;
     void *ws;
@@ -107,7 +107,7 @@ static void compute(const trkd_relearn_t *l, job_t *j)
         j->res.status = TRK_E_EMPTY;
         return;
     }
-    ws = alloc_ws(l, &ws_len);
+    ws = prv_alloc_ws(l, &ws_len);
     if (!ws) {
         j->res.status = TRK_E_NOMEM;
         return;
@@ -115,12 +115,12 @@ static void compute(const trkd_relearn_t *l, job_t *j)
     st = trk_learn_run(&l->base, &l->o.learn, j->split.wt, j->split.n_wt, ws, ws_len, j->off,
                        j->rss, &j->res.learn);
     if (st == TRK_OK)
-        st = validate(l, j, ws, ws_len);
+        st = prv_validate(l, j, ws, ws_len);
     free(ws);
     j->res.status = st;
 }
 
-static trk_status_t write_site(trkd_relearn_t *l, const job_t *j)
+static trk_status_t prv_write_site(trkd_relearn_t *l, const job_t *j)
 {
     trk_site_t s = l->base;
     trk_learn_prov_t p;
@@ -162,7 +162,7 @@ static trk_status_t write_site(trkd_relearn_t *l, const job_t *j)
 }
 
 /* Mean and largest magnitude of the pairs that carry an offset (unlearned pairs are 0). */
-static void offset_stats(const float *off, size_t n, double *mean, double *max)
+static void prv_offset_stats(const float *off, size_t n, double *mean, double *max)
 {
     double sum = 0.0;
     size_t i, c = 0;
@@ -179,7 +179,7 @@ static void offset_stats(const float *off, size_t n, double *mean, double *max)
 }
 
 /* The offset guards (docs/learning.md "A stricter guard"). @return 1 if one rejects (logged). */
-static int offset_guard(const trkd_relearn_t *l, trkd_relearn_result_t *r)
+static int prv_offset_guard(const trkd_relearn_t *l, trkd_relearn_result_t *r)
 {
     const char *what = NULL;
     double v = 0.0, lim = 0.0;
@@ -201,7 +201,7 @@ static int offset_guard(const trkd_relearn_t *l, trkd_relearn_result_t *r)
 }
 
 /* Caller's thread: switch if the candidate is better. */
-static void decide(trkd_relearn_t *l, job_t *j)
+static void prv_decide(trkd_relearn_t *l, job_t *j)
 {
     trkd_relearn_result_t *r = &j->res;
     if (r->status != TRK_OK) {
@@ -219,16 +219,16 @@ static void decide(trkd_relearn_t *l, job_t *j)
               "off" : "");
         return;
     }
-    offset_stats(j->off, l->n_pairs, &r->mean_abs_off_db, &r->max_abs_off_db);
+    prv_offset_stats(j->off, l->n_pairs, &r->mean_abs_off_db, &r->max_abs_off_db);
     if (!l->o.force && !(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
         trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
               r->score_cand, r->score_live, (unsigned)r->learn.iterations);
         return;
     }
-    if (!l->o.force && offset_guard(l, r))
+    if (!l->o.force && prv_offset_guard(l, r))
         return;
     if (l->out_path) {
-        trk_status_t st = write_site(l, j);
+        trk_status_t st = prv_write_site(l, j);
         if (st != TRK_OK) {
             r->status = st;
             trkd_relearn_logf(l, TRKD_LOG_WARN, "learning: cannot write %s (%s); live map kept", l->out_path,
@@ -251,16 +251,16 @@ static void decide(trkd_relearn_t *l, job_t *j)
 }
 
 /* A job with the live offsets and a snapshot of the data. */
-static trk_status_t prepare(const trkd_relearn_t *l, job_t **out)
+static trk_status_t prv_prepare(const trkd_relearn_t *l, job_t **out)
 {
-    job_t *j = job_new(l);
+    job_t *j = prv_job_new(l);
     trk_status_t st;
     *out = NULL;
     if (!j)
         return TRK_E_NOMEM;
-    st = snapshot(l, j);
+    st = prv_snapshot(l, j);
     if (st != TRK_OK) {
-        job_free(j);
+        prv_job_free(j);
         return st;
     }
     *out = j;
@@ -275,13 +275,13 @@ trk_status_t trkd_relearn_now(trkd_relearn_t *l, trkd_relearn_result_t *res)
         return TRK_E_ARG;
     if (l->running)
         return TRK_E_STATE;
-    st = prepare(l, &j);
+    st = prv_prepare(l, &j);
     if (st != TRK_OK)
         return st;
-    compute(l, j);
-    decide(l, j);
+    prv_compute(l, j);
+    prv_decide(l, j);
     *res = j->res;
-    job_free(j);
+    prv_job_free(j);
     return TRK_OK;
 }
 
@@ -296,29 +296,29 @@ trk_status_t trkd_relearn_consider(trkd_relearn_t *l, const int16_t *cand_rss,
         return TRK_E_ARG;
     if (l->running)
         return TRK_E_STATE;
-    st = prepare(l, &j);
+    st = prv_prepare(l, &j);
     if (st != TRK_OK)
         return st;
     memcpy(j->rss, cand_rss, l->map_len * sizeof(int16_t));
     if (cand_off)
         memcpy(j->off, cand_off, l->n_pairs * sizeof(float));
-    ws = alloc_ws(l, &ws_len);
+    ws = prv_alloc_ws(l, &ws_len);
     if (!ws) {
-        job_free(j);
+        prv_job_free(j);
         return TRK_E_NOMEM;
     }
-    j->res.status = j->split.n_valid ? validate(l, j, ws, ws_len) : TRK_E_EMPTY;
+    j->res.status = j->split.n_valid ? prv_validate(l, j, ws, ws_len) : TRK_E_EMPTY;
     free(ws);
-    decide(l, j);
+    prv_decide(l, j);
     *res = j->res;
-    job_free(j);
+    prv_job_free(j);
     return TRK_OK;
 }
 
-static void *worker(void *arg)
+static void *prv_worker(void *arg)
 {
     trkd_relearn_t *l = arg;
-    compute(l, l->job);
+    prv_compute(l, l->job);
     pthread_mutex_lock(&l->mu);
     l->done = 1;
     pthread_mutex_unlock(&l->mu);
@@ -333,7 +333,7 @@ trk_status_t trkd_relearn_start(trkd_relearn_t *l)
         return TRK_E_ARG;
     if (l->running)
         return TRK_E_STATE;
-    st = prepare(l, &j);
+    st = prv_prepare(l, &j);
     if (st != TRK_OK)
         return st;
     l->job = j;
@@ -345,12 +345,12 @@ trk_status_t trkd_relearn_start(trkd_relearn_t *l)
         int rc = pthread_attr_init(&at);
         if (rc == 0) {
             (void)pthread_attr_setstacksize(&at, TRKD_RELEARN_STACK);
-            rc = pthread_create(&l->th, &at, worker, l);
+            rc = pthread_create(&l->th, &at, prv_worker, l);
             pthread_attr_destroy(&at);
         }
         if (rc != 0) {
             l->job = NULL;
-            job_free(j);
+            prv_job_free(j);
             return TRK_E_IO;
         }
     }
@@ -370,10 +370,10 @@ int trkd_relearn_poll(trkd_relearn_t *l, trkd_relearn_result_t *res)
         return 0;
     pthread_join(l->th, NULL);
     l->running = 0;
-    decide(l, l->job);
+    prv_decide(l, l->job);
     if (res)
         *res = l->job->res;
-    job_free(l->job);
+    prv_job_free(l->job);
     l->job = NULL;
     return 1;
 }

@@ -10,7 +10,7 @@ typedef struct ord {
     uint8_t valid;
 } ord_t;
 
-static int cmp_ord(const void *a, const void *b)
+static int prv_cmp_ord(const void *a, const void *b)
 {
     const ord_t *x = a, *y = b;
     if (x->m->entity != y->m->entity)
@@ -31,7 +31,7 @@ void trkd_split_free(trkd_split_t *s)
     memset(s, 0, sizeof *s);
 }
 
-static void add(trk_meas_t *arr, uint32_t *n, trk_learn_walk_t *w, uint32_t *nw, int new_walk,
+static void prv_add(trk_meas_t *arr, uint32_t *n, trk_learn_walk_t *w, uint32_t *nw, int new_walk,
                 const trk_meas_t *m)
 {
     arr[*n] = *m;
@@ -60,7 +60,7 @@ trk_status_t trkd_split_build(const trk_meas_t *const *src, uint32_t n, double c
         o[i].m = src[i];
         o[i].arrival = i;
     }
-    qsort(o, n, sizeof *o, cmp_ord);
+    qsort(o, n, sizeof *o, prv_cmp_ord);
     for (i = 0; i < n; i++) {
         int cut = i == 0 || o[i].m->entity != o[i - 1].m->entity ||
                   o[i].m->t - t0 >= chunk_s || o[i].m->t - o[i - 1].m->t > gap_s;
@@ -93,9 +93,9 @@ trk_status_t trkd_split_build(const trk_meas_t *const *src, uint32_t n, double c
     for (i = 0; i < n; i++) {
         int new_walk = i == 0 || o[i].chunk != o[i - 1].chunk;
         if (o[i].valid)
-            add(out->valid, &out->n_valid, out->wv, &out->n_wv, new_walk, o[i].m);
+            prv_add(out->valid, &out->n_valid, out->wv, &out->n_wv, new_walk, o[i].m);
         else
-            add(out->train, &out->n_train, out->wt, &out->n_wt, new_walk, o[i].m);
+            prv_add(out->train, &out->n_train, out->wt, &out->n_wt, new_walk, o[i].m);
     }
     free(o);
     return TRK_OK;

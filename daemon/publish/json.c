@@ -21,7 +21,7 @@ const char *trkd_kind_name(trkd_kind_t kind)
     return NULL;
 }
 
-static const char *tag_state_name(trkd_tag_state_t st)
+static const char *prv_tag_state_name(trkd_tag_state_t st)
 {
     switch (st) {
     case TRKD_TAG_REPORTING: return "reporting";
@@ -51,7 +51,7 @@ void trkd_json_fixed_text(double v, int decimals, char *buf, size_t cap)
 }
 
 /* Microseconds to seconds with 3 decimals, rounded to the nearest millisecond. */
-static cJSON *add_time(cJSON *obj, const char *key, int64_t t_us)
+static cJSON *prv_add_time(cJSON *obj, const char *key, int64_t t_us)
 {
     char txt[TRKD_JSON_NUM_MAX];
 
@@ -60,7 +60,7 @@ static cJSON *add_time(cJSON *obj, const char *key, int64_t t_us)
 }
 
 /* A finite value with a fixed number of decimals; "-0.00" is written as "0.00". */
-static cJSON *add_fixed(cJSON *obj, const char *key, double v, int decimals)
+static cJSON *prv_add_fixed(cJSON *obj, const char *key, double v, int decimals)
 {
     char txt[TRKD_JSON_NUM_MAX];
 
@@ -68,7 +68,7 @@ static cJSON *add_fixed(cJSON *obj, const char *key, double v, int decimals)
     return cJSON_AddRawToObject(obj, key, txt);
 }
 
-static cJSON *add_uint(cJSON *obj, const char *key, unsigned v)
+static cJSON *prv_add_uint(cJSON *obj, const char *key, unsigned v)
 {
     char txt[16];
 
@@ -77,7 +77,7 @@ static cJSON *add_uint(cJSON *obj, const char *key, unsigned v)
 }
 
 /* Print obj into buf and free it. */
-static trk_status_t finish(cJSON *obj, int ok, char *buf, size_t cap, size_t *len)
+static trk_status_t prv_finish(cJSON *obj, int ok, char *buf, size_t cap, size_t *len)
 {
     trk_status_t st = TRK_OK;
 
@@ -110,21 +110,21 @@ trk_status_t trkd_json_position(const trkd_position_t *p, char *buf, size_t cap,
     o = cJSON_CreateObject();
     ok = o != NULL && cJSON_AddStringToObject(o, "class", "POSITION") != NULL &&
          cJSON_AddStringToObject(o, "entity", p->entity) != NULL &&
-         add_time(o, "t", p->t_us) != NULL &&
+         prv_add_time(o, "t", p->t_us) != NULL &&
          cJSON_AddStringToObject(o, "kind", kind) != NULL;
     if (ok && isfinite(p->x) && isfinite(p->y))
-        ok = add_fixed(o, "x", p->x, 2) != NULL && add_fixed(o, "y", p->y, 2) != NULL;
-    ok = ok && add_uint(o, "floor", p->floor) != NULL;
+        ok = prv_add_fixed(o, "x", p->x, 2) != NULL && prv_add_fixed(o, "y", p->y, 2) != NULL;
+    ok = ok && prv_add_uint(o, "floor", p->floor) != NULL;
     if (ok && p->room[0] != '\0')
         ok = cJSON_AddStringToObject(o, "room", p->room) != NULL;
     if (ok && isfinite(p->heading_deg))
-        ok = add_fixed(o, "heading", p->heading_deg, 1) != NULL;
+        ok = prv_add_fixed(o, "heading", p->heading_deg, 1) != NULL;
     if (ok && isfinite(p->cost))
-        ok = add_fixed(o, "cost", p->cost, 2) != NULL;
-    ok = ok && add_uint(o, "n_tags", p->n_tags) != NULL && add_uint(o, "n_aps", p->n_aps) != NULL;
+        ok = prv_add_fixed(o, "cost", p->cost, 2) != NULL;
+    ok = ok && prv_add_uint(o, "n_tags", p->n_tags) != NULL && prv_add_uint(o, "n_aps", p->n_aps) != NULL;
     if (o == NULL)
         return TRK_E_IO;
-    return finish(o, ok, buf, cap, len);
+    return prv_finish(o, ok, buf, cap, len);
 }
 
 trk_status_t trkd_json_version(const char *release, char *buf, size_t cap, size_t *len)
@@ -139,9 +139,9 @@ trk_status_t trkd_json_version(const char *release, char *buf, size_t cap, size_
         return TRK_E_IO;
     ok = cJSON_AddStringToObject(o, "class", "VERSION") != NULL &&
          cJSON_AddStringToObject(o, "release", release) != NULL &&
-         add_uint(o, "proto_major", TRKD_PROTO_MAJOR) != NULL &&
-         add_uint(o, "proto_minor", TRKD_PROTO_MINOR) != NULL;
-    return finish(o, ok, buf, cap, len);
+         prv_add_uint(o, "proto_major", TRKD_PROTO_MAJOR) != NULL &&
+         prv_add_uint(o, "proto_minor", TRKD_PROTO_MINOR) != NULL;
+    return prv_finish(o, ok, buf, cap, len);
 }
 
 trk_status_t trkd_json_tag(const trkd_tag_status_t *s, char *buf, size_t cap, size_t *len)
@@ -153,7 +153,7 @@ trk_status_t trkd_json_tag(const trkd_tag_status_t *s, char *buf, size_t cap, si
 
     if (s == NULL || buf == NULL || cap == 0)
         return TRK_E_ARG;
-    state = tag_state_name(s->state);
+    state = prv_tag_state_name(s->state);
     if (state == NULL || memchr(s->entity, '\0', sizeof s->entity) == NULL)
         return TRK_E_ARG;
     if (trka_tag_format(s->tag, s->tag_mode, tag, sizeof tag) != TRK_OK)
@@ -165,8 +165,8 @@ trk_status_t trkd_json_tag(const trkd_tag_status_t *s, char *buf, size_t cap, si
     if (ok && s->entity[0] != '\0')
         ok = cJSON_AddStringToObject(o, "entity", s->entity) != NULL;
     ok = ok && cJSON_AddStringToObject(o, "tag", tag) != NULL &&
-         cJSON_AddStringToObject(o, "state", state) != NULL && add_time(o, "t", s->t_us) != NULL;
+         cJSON_AddStringToObject(o, "state", state) != NULL && prv_add_time(o, "t", s->t_us) != NULL;
     if (ok && s->last_seen_us != 0)
-        ok = add_time(o, "last_seen", s->last_seen_us) != NULL;
-    return finish(o, ok, buf, cap, len);
+        ok = prv_add_time(o, "last_seen", s->last_seen_us) != NULL;
+    return prv_finish(o, ok, buf, cap, len);
 }

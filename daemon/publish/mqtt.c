@@ -59,7 +59,7 @@ struct trkd_mqtt {
     uint32_t rng;                  /* backoff jitter (xorshift; quality does not matter) */
 };
 
-static int64_t now_ms(void)
+static int64_t prv_now_ms(void)
 {
     struct timespec ts;
 
@@ -68,7 +68,7 @@ static int64_t now_ms(void)
 }
 
 /* Hand one message to libmosquitto, remembering QoS 1 ids until the broker acknowledges. */
-static int publish_now(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos,
+static int prv_publish_now(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos,
                        int retain)
 {
     int mid = 0;
@@ -89,16 +89,16 @@ static int publish_now(trkd_mqtt_t *m, const char *topic, const void *payload, s
 
 /* The connection takes a message now: connected, socket not backed up, not too many
  * unacknowledged ones (a hung broker stops acknowledging long before TCP notices). */
-static int can_send(const trkd_mqtt_t *m)
+static int prv_can_send(const trkd_mqtt_t *m)
 {
     return m->state == ST_CONNECTED && !mosquitto_want_write(m->mosq) && m->n_inflight < INFLIGHT_MAX;
 }
 
 /* Losses in the queue are logged, at most every QUEUE_LOG_MS, with the counts since. */
-static void log_queue(trkd_mqtt_t *m)
+static void prv_log_queue(trkd_mqtt_t *m)
 {
     uint64_t d = m->queue.dropped - m->dropped_logged, r = m->queue.superseded - m->superseded_logged;
-    int64_t now = now_ms();
+    int64_t now = prv_now_ms();
 
     if (d == 0 && r == 0)
         return;
@@ -117,29 +117,29 @@ static void log_queue(trkd_mqtt_t *m)
 }
 
 /* Hand a message to libmosquitto if the connection takes it now, else queue it. */
-static void send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len,
+static void prv_send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len,
                           int qos, int retain)
 {
-    if (can_send(m) && m->queue.count == 0 && publish_now(m, topic, payload, len, qos, retain) == 0)
+    if (prv_can_send(m) && m->queue.count == 0 && prv_publish_now(m, topic, payload, len, qos, retain) == 0)
         return;
     if (trkd_mqtt_queue_push(&m->queue, topic, payload, len, qos, retain) != TRK_OK)
         trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: message for %s too long, not sent", topic);
-    log_queue(m);
+    prv_log_queue(m);
 }
 
 /* Send queued messages while the connection takes them. */
-static void drain_queue(trkd_mqtt_t *m)
+static void prv_drain_queue(trkd_mqtt_t *m)
 {
     const trkd_mqtt_msg_t *q;
 
-    while (can_send(m) && (q = trkd_mqtt_queue_front(&m->queue)) != NULL) {
-        if (publish_now(m, q->topic, q->payload, q->len, q->qos, q->retain) != 0)
+    while (prv_can_send(m) && (q = trkd_mqtt_queue_front(&m->queue)) != NULL) {
+        if (prv_publish_now(m, q->topic, q->payload, q->len, q->qos, q->retain) != 0)
             return;
         trkd_mqtt_queue_pop(&m->queue);
     }
 }
 
-static void on_publish(struct mosquitto *mosq, void *obj, int mid)
+static void prv_on_publish(struct mosquitto *mosq, void *obj, int mid)
 {
     trkd_mqtt_t *m = obj;
 
@@ -152,7 +152,7 @@ static void on_publish(struct mosquitto *mosq, void *obj, int mid)
         }
 }
 
-static void send_discovery(trkd_mqtt_t *m, const entity_t *e)
+static void prv_send_discovery(trkd_mqtt_t *m, const entity_t *e)
 {
     char topic[TRKD_MQTT_TOPIC_MAX], *txt;
     trkd_mqtt_ha_t ha;
@@ -166,22 +166,22 @@ static void send_discovery(trkd_mqtt_t *m, const entity_t *e)
     ha.avail_topic = m->avail_topic;
     if (trkd_mqtt_ha_config(&ha, e->name, e->obj, topic, sizeof topic, &txt) != TRK_OK)
         return;
-    if (publish_now(m, topic, txt, strlen(txt), 1, 1) == 0)
+    if (prv_publish_now(m, topic, txt, strlen(txt), 1, 1) == 0)
         m->st.discoveries++;
     cJSON_free(txt);
 }
 
-static void send_all_discovery(trkd_mqtt_t *m)
+static void prv_send_all_discovery(trkd_mqtt_t *m)
 {
     size_t i;
 
     for (i = 0; i < m->n_entities; i++)
-        send_discovery(m, &m->entities[i]);
+        prv_send_discovery(m, &m->entities[i]);
 }
 
 /* The delay doubles up to backoff_max; each wait is drawn from [delay/2, delay] so that
  * gateways that lost the same broker do not all come back in the same millisecond. */
-static void schedule_retry(trkd_mqtt_t *m)
+static void prv_schedule_retry(trkd_mqtt_t *m)
 {
     unsigned wait;
 
@@ -190,12 +190,12 @@ static void schedule_retry(trkd_mqtt_t *m)
     m->rng ^= m->rng << 5;
     wait = m->backoff / 2 + (m->backoff / 2 ? m->rng % (m->backoff / 2 + 1) : 0);
     m->state = ST_WAIT;
-    m->retry_at_ms = now_ms() + wait;
+    m->retry_at_ms = prv_now_ms() + wait;
     trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: retrying in %u ms", wait);
     m->backoff = m->backoff >= m->backoff_max / 2 ? m->backoff_max : m->backoff * 2;
 }
 
-static void on_connect(struct mosquitto *mosq, void *obj, int rc)
+static void prv_on_connect(struct mosquitto *mosq, void *obj, int rc)
 {
     trkd_mqtt_t *m = obj;
 
@@ -215,14 +215,14 @@ static void on_connect(struct mosquitto *mosq, void *obj, int rc)
     memset(m->inflight, 0, sizeof m->inflight);
     m->n_inflight = 0;
     trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: connected%s", m->persistent ? " (persistent session)" : "");
-    (void)publish_now(m, m->avail_topic, "online", 6, 1, 1);
+    (void)prv_publish_now(m, m->avail_topic, "online", 6, 1, 1);
     if (m->disc[0] != '\0')
         mosquitto_subscribe(mosq, NULL, m->status_topic, 1);
-    send_all_discovery(m);
-    drain_queue(m);
+    prv_send_all_discovery(m);
+    prv_drain_queue(m);
 }
 
-static void on_disconnect(struct mosquitto *mosq, void *obj, int rc)
+static void prv_on_disconnect(struct mosquitto *mosq, void *obj, int rc)
 {
     trkd_mqtt_t *m = obj;
 
@@ -233,10 +233,10 @@ static void on_disconnect(struct mosquitto *mosq, void *obj, int rc)
     m->st.disconnects++;
     trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: connection lost (%s)",
                   rc == MOSQ_ERR_ERRNO ? strerror(errno) : mosquitto_strerror(rc));
-    schedule_retry(m);
+    prv_schedule_retry(m);
 }
 
-static void on_message(struct mosquitto *mosq, void *obj, const struct mosquitto_message *msg)
+static void prv_on_message(struct mosquitto *mosq, void *obj, const struct mosquitto_message *msg)
 {
     trkd_mqtt_t *m = obj;
 
@@ -244,11 +244,11 @@ static void on_message(struct mosquitto *mosq, void *obj, const struct mosquitto
     if (strcmp(msg->topic, m->status_topic) == 0 && msg->payloadlen == 6 &&
         memcmp(msg->payload, "online", 6) == 0) {
         trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: Home Assistant online, resending discovery");
-        send_all_discovery(m);
+        prv_send_all_discovery(m);
     }
 }
 
-static void try_connect(trkd_mqtt_t *m, int first, const char *host, int port, int keepalive)
+static void prv_try_connect(trkd_mqtt_t *m, int first, const char *host, int port, int keepalive)
 {
     int rc = first ? mosquitto_connect_async(m->mosq, host, port, keepalive)
                    : mosquitto_reconnect_async(m->mosq);
@@ -259,10 +259,10 @@ static void try_connect(trkd_mqtt_t *m, int first, const char *host, int port, i
     }
     trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: cannot connect: %s",
                   rc == MOSQ_ERR_ERRNO ? strerror(errno) : mosquitto_strerror(rc));
-    schedule_retry(m);
+    prv_schedule_retry(m);
 }
 
-static trk_status_t copy_str(char *dst, size_t cap, const char *src, const char *dflt)
+static trk_status_t prv_copy_str(char *dst, size_t cap, const char *src, const char *dflt)
 {
     const char *s = src != NULL ? src : dflt;
 
@@ -272,7 +272,7 @@ static trk_status_t copy_str(char *dst, size_t cap, const char *src, const char 
     return TRK_OK;
 }
 
-static trk_status_t configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
+static trk_status_t prv_configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
 {
     int tls = cfg->ca_file != NULL || cfg->ca_path != NULL;
     int rc;
@@ -282,10 +282,10 @@ static trk_status_t configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
         (cfg->password != NULL && cfg->username == NULL) ||
         (cfg->kinds & ~(TRKD_MQTT_KIND_RT | TRKD_MQTT_KIND_SMOOTHED)) != 0)
         return TRK_E_CONFIG;
-    if (copy_str(m->base, sizeof m->base, cfg->base_topic, "trackd") != TRK_OK ||
-        copy_str(m->node, sizeof m->node, cfg->node_id, "trackd") != TRK_OK ||
-        copy_str(m->disc, sizeof m->disc, cfg->discovery_prefix, "homeassistant") != TRK_OK ||
-        copy_str(m->release, sizeof m->release, cfg->release, TRKD_RELEASE) != TRK_OK ||
+    if (prv_copy_str(m->base, sizeof m->base, cfg->base_topic, "trackd") != TRK_OK ||
+        prv_copy_str(m->node, sizeof m->node, cfg->node_id, "trackd") != TRK_OK ||
+        prv_copy_str(m->disc, sizeof m->disc, cfg->discovery_prefix, "homeassistant") != TRK_OK ||
+        prv_copy_str(m->release, sizeof m->release, cfg->release, TRKD_RELEASE) != TRK_OK ||
         m->base[0] == '\0' || !trkd_mqtt_clean_prefix(m->base, sizeof m->base) ||
         !trkd_mqtt_clean_prefix(m->disc, sizeof m->disc) || !trkd_mqtt_clean_id(m->node))
         return TRK_E_CONFIG;
@@ -347,9 +347,9 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
         /* A persistent session needs the same client id at every connect: the configured
          * one, or trackd-<node_id>, never a random one. */
         m->persistent = cfg->persistent != 0;
-        m->rng = (uint32_t)now_ms() | 1u;
+        m->rng = (uint32_t)prv_now_ms() | 1u;
         m->mosq = mosquitto_new(cfg->client_id ? cfg->client_id : client_id, !m->persistent, m);
-        st = m->mosq != NULL ? configure(m, cfg) : TRK_E_NOMEM;
+        st = m->mosq != NULL ? prv_configure(m, cfg) : TRK_E_NOMEM;
     }
     if (st != TRK_OK) {
         if (st == TRK_E_CONFIG)
@@ -357,13 +357,13 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
         trkd_mqtt_close(m);
         return st;
     }
-    mosquitto_connect_callback_set(m->mosq, on_connect);
-    mosquitto_disconnect_callback_set(m->mosq, on_disconnect);
-    mosquitto_message_callback_set(m->mosq, on_message);
-    mosquitto_publish_callback_set(m->mosq, on_publish);
+    mosquitto_connect_callback_set(m->mosq, prv_on_connect);
+    mosquitto_disconnect_callback_set(m->mosq, prv_on_disconnect);
+    mosquitto_message_callback_set(m->mosq, prv_on_message);
+    mosquitto_publish_callback_set(m->mosq, prv_on_publish);
     tls = cfg->ca_file != NULL || cfg->ca_path != NULL;
     m->state = ST_WAIT;
-    try_connect(m, 1, cfg->host ? cfg->host : "127.0.0.1",
+    prv_try_connect(m, 1, cfg->host ? cfg->host : "127.0.0.1",
                 cfg->port ? cfg->port : (tls ? 8883 : 1883),
                 cfg->keepalive_s > 0 ? cfg->keepalive_s : 15);
     *out = m;
@@ -374,12 +374,12 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
  * acknowledged every QoS 1 message, for at most 10 x 50 ms; the last positions are the
  * ones a consumer keeps (retained), so they are worth this wait. (Disconnecting right after
  * the last QoS 1 PUBLISH was seen to lose it with libmosquitto 2.0.11.) */
-static void drain_bounded(trkd_mqtt_t *m)
+static void prv_drain_bounded(trkd_mqtt_t *m)
 {
     for (int i = 0; i < 10 && m->state == ST_CONNECTED; i++) {
         struct pollfd p = {mosquitto_socket(m->mosq), POLLIN, 0};
 
-        drain_queue(m);
+        prv_drain_queue(m);
         if (m->queue.count == 0 && !mosquitto_want_write(m->mosq) && m->n_inflight == 0)
             return;
         if (mosquitto_want_write(m->mosq))
@@ -396,7 +396,7 @@ static void drain_bounded(trkd_mqtt_t *m)
 }
 
 /* At shutdown only: wait up to 10 x 50 ms for the socket to take what is pending. */
-static void flush_bounded(trkd_mqtt_t *m)
+static void prv_flush_bounded(trkd_mqtt_t *m)
 {
     int i;
 
@@ -413,15 +413,15 @@ void trkd_mqtt_close(trkd_mqtt_t *m)
     if (m == NULL)
         return;
     if (m->mosq != NULL) {
-        drain_bounded(m);
+        prv_drain_bounded(m);
         if (m->state == ST_CONNECTED) {
-            (void)publish_now(m, m->avail_topic, "offline", 7, 1, 1);
+            (void)prv_publish_now(m, m->avail_topic, "offline", 7, 1, 1);
             /* Give the socket a bounded chance to take "offline" before DISCONNECT (after
              * which the broker no longer sends the will). */
-            flush_bounded(m);
+            prv_flush_bounded(m);
             m->state = ST_WAIT;
             mosquitto_disconnect(m->mosq);
-            flush_bounded(m);
+            prv_flush_bounded(m);
         }
         mosquitto_destroy(m->mosq);
     }
@@ -430,7 +430,7 @@ void trkd_mqtt_close(trkd_mqtt_t *m)
     free(m);
 }
 
-static entity_t *find_or_add(trkd_mqtt_t *m, const char *name, int *added)
+static entity_t *prv_find_or_add(trkd_mqtt_t *m, const char *name, int *added)
 {
     size_t i;
     entity_t *e;
@@ -461,16 +461,16 @@ trk_status_t trkd_mqtt_announce(trkd_mqtt_t *m, const char *entity)
     if (m == NULL || entity == NULL || entity[0] == '\0' ||
         strlen(entity) >= TRKD_ENTITY_NAME_MAX)
         return TRK_E_ARG;
-    e = find_or_add(m, entity, &added);
+    e = prv_find_or_add(m, entity, &added);
     if (e == NULL)
         return TRK_E_RANGE;
     if (added)
-        send_discovery(m, e);
+        prv_send_discovery(m, e);
     return TRK_OK;
 }
 
 /* Topic of an entity; entities beyond max_entities still get one (no discovery). */
-static trk_status_t entity_topic(trkd_mqtt_t *m, const char *entity, const char *leaf,
+static trk_status_t prv_entity_topic(trkd_mqtt_t *m, const char *entity, const char *leaf,
                                  char *topic, size_t cap)
 {
     char obj[TRKD_ENTITY_NAME_MAX];
@@ -498,14 +498,14 @@ trk_status_t trkd_mqtt_position(trkd_mqtt_t *m, const trkd_position_t *p)
         return st == TRK_E_IO ? TRK_OK : st;
     if ((m->kinds & (1u << p->kind)) == 0)
         return TRK_OK;
-    st = entity_topic(m, p->entity, "state", topic, sizeof topic);
+    st = prv_entity_topic(m, p->entity, "state", topic, sizeof topic);
     if (st != TRK_OK)
         return st;
     state = memchr(p->room, '\0', sizeof p->room) != NULL && p->room[0] != '\0' ? p->room
                                                                                 : "not_home";
-    send_or_queue(m, topic, state, strlen(state), m->qos, 1);
-    if (entity_topic(m, p->entity, "attributes", topic, sizeof topic) == TRK_OK)
-        send_or_queue(m, topic, json, len, m->qos, 1);
+    prv_send_or_queue(m, topic, state, strlen(state), m->qos, 1);
+    if (prv_entity_topic(m, p->entity, "attributes", topic, sizeof topic) == TRK_OK)
+        prv_send_or_queue(m, topic, json, len, m->qos, 1);
     return TRK_OK;
 }
 
@@ -516,9 +516,9 @@ trk_status_t trkd_mqtt_away(trkd_mqtt_t *m, const char *entity)
 
     if (m == NULL || entity == NULL)
         return TRK_E_ARG;
-    st = entity_topic(m, entity, "state", topic, sizeof topic);
+    st = prv_entity_topic(m, entity, "state", topic, sizeof topic);
     if (st == TRK_OK)
-        send_or_queue(m, topic, "not_home", 8, m->qos, 1);
+        prv_send_or_queue(m, topic, "not_home", 8, m->qos, 1);
     return st;
 }
 
@@ -535,10 +535,10 @@ trk_status_t trkd_mqtt_tag(trkd_mqtt_t *m, const trkd_tag_status_t *s)
         return st == TRK_E_IO ? TRK_OK : st;
     if (s->entity[0] == '\0')
         return TRK_OK;
-    st = entity_topic(m, s->entity, "tag", topic, sizeof topic);
+    st = prv_entity_topic(m, s->entity, "tag", topic, sizeof topic);
     if (st != TRK_OK)
         return st;
-    send_or_queue(m, topic, json, len, m->qos, 1);
+    prv_send_or_queue(m, topic, json, len, m->qos, 1);
     return TRK_OK;
 }
 
@@ -547,7 +547,7 @@ trk_status_t trkd_mqtt_send(trkd_mqtt_t *m, const char *topic, const void *paylo
     if (m == NULL || topic == NULL || payload == NULL || qos < 0 || qos > 1 || strlen(topic) >= TRKD_MQTT_TOPIC_MAX ||
         len > TRKD_MQTT_PAYLOAD_MAX)
         return TRK_E_ARG;
-    send_or_queue(m, topic, (const char *)payload, len, qos, 0);
+    prv_send_or_queue(m, topic, (const char *)payload, len, qos, 0);
     return TRK_OK;
 }
 
@@ -576,7 +576,7 @@ int trkd_mqtt_timeout_ms(const trkd_mqtt_t *m)
         return 1000;
     if (m->state != ST_WAIT)
         return 1000; /* keepalive is checked by mosquitto_loop_misc() at this pace */
-    d = m->retry_at_ms - now_ms();
+    d = m->retry_at_ms - prv_now_ms();
     return d < 0 ? 0 : d > 1000 ? 1000 : (int)d;
 }
 
@@ -588,8 +588,8 @@ void trkd_mqtt_handle(trkd_mqtt_t *m, const struct pollfd *fds, size_t n)
     if (m == NULL)
         return;
     if (m->state == ST_WAIT) {
-        if (now_ms() >= m->retry_at_ms)
-            try_connect(m, 0, NULL, 0, 0);
+        if (prv_now_ms() >= m->retry_at_ms)
+            prv_try_connect(m, 0, NULL, 0, 0);
         return;
     }
     fd = mosquitto_socket(m->mosq);
@@ -604,7 +604,7 @@ void trkd_mqtt_handle(trkd_mqtt_t *m, const struct pollfd *fds, size_t n)
     if (m->state != ST_WAIT)
         mosquitto_loop_misc(m->mosq);
     if (m->state == ST_CONNECTED)
-        drain_queue(m);
+        prv_drain_queue(m);
 }
 
 trk_status_t trkd_mqtt_stats(const trkd_mqtt_t *m, trkd_mqtt_stats_t *st)

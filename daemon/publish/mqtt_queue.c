@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static size_t index_size(size_t cap)
+static size_t prv_index_size(size_t cap)
 {
     size_t n = 16;
 
@@ -14,7 +14,7 @@ static size_t index_size(size_t cap)
 
 size_t trkd_mqtt_queue_mem(size_t cap)
 {
-    return cap * sizeof(trkd_mqtt_msg_t) + index_size(cap) * sizeof(int32_t);
+    return cap * sizeof(trkd_mqtt_msg_t) + prv_index_size(cap) * sizeof(int32_t);
 }
 
 trk_status_t trkd_mqtt_queue_init(trkd_mqtt_queue_t *q, size_t cap)
@@ -24,7 +24,7 @@ trk_status_t trkd_mqtt_queue_init(trkd_mqtt_queue_t *q, size_t cap)
     if (q == NULL || cap == 0 || cap > INT32_MAX / 2)
         return TRK_E_ARG;
     memset(q, 0, sizeof *q);
-    n = index_size(cap);
+    n = prv_index_size(cap);
     q->slots = calloc(cap, sizeof *q->slots);
     q->index = malloc(n * sizeof *q->index);
     if (q->slots == NULL || q->index == NULL) {
@@ -52,7 +52,7 @@ void trkd_mqtt_queue_free(trkd_mqtt_queue_t *q)
 }
 
 /* FNV-1a: topics differ in the entity part, which any byte hash spreads well enough. */
-static size_t topic_hash(const char *t)
+static size_t prv_topic_hash(const char *t)
 {
     uint32_t h = 2166136261u;
 
@@ -62,9 +62,9 @@ static size_t topic_hash(const char *t)
 }
 
 /* Index position of a topic: where it is, or the empty entry where it would go. */
-static size_t find(const trkd_mqtt_queue_t *q, const char *topic)
+static size_t prv_find(const trkd_mqtt_queue_t *q, const char *topic)
 {
-    size_t i = topic_hash(topic) & q->index_mask;
+    size_t i = prv_topic_hash(topic) & q->index_mask;
 
     while (q->index[i] >= 0 && strcmp(q->slots[q->index[i]].topic, topic) != 0)
         i = (i + 1) & q->index_mask;
@@ -73,9 +73,9 @@ static size_t find(const trkd_mqtt_queue_t *q, const char *topic)
 
 /* Linear probing deletion without tombstones: later entries of the run move back into the
  * hole when their home position allows it. */
-static void unindex(trkd_mqtt_queue_t *q, const char *topic)
+static void prv_unindex(trkd_mqtt_queue_t *q, const char *topic)
 {
-    size_t i = find(q, topic), j = i;
+    size_t i = prv_find(q, topic), j = i;
 
     if (q->index[i] < 0)
         return;
@@ -85,7 +85,7 @@ static void unindex(trkd_mqtt_queue_t *q, const char *topic)
         j = (j + 1) & q->index_mask;
         if (q->index[j] < 0)
             break;
-        home = topic_hash(q->slots[q->index[j]].topic) & q->index_mask;
+        home = prv_topic_hash(q->slots[q->index[j]].topic) & q->index_mask;
         /* Entry j may fill hole i unless its home lies cyclically in (i, j]. */
         if ((j > i && (home <= i || home > j)) || (j < i && home <= i && home > j)) {
             q->index[i] = q->index[j];
@@ -106,7 +106,7 @@ trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const
     if (strlen(topic) >= TRKD_MQTT_TOPIC_MAX || len > TRKD_MQTT_PAYLOAD_MAX)
         return TRK_E_RANGE;
     if (retain) {
-        at = find(q, topic);
+        at = prv_find(q, topic);
         if (q->index[at] >= 0) {
             m = &q->slots[q->index[at]];
             if (len > 0)
@@ -131,7 +131,7 @@ trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const
     m->qos = (uint8_t)qos;
     q->count++;
     if (retain)
-        q->index[find(q, topic)] = (int32_t)slot;
+        q->index[prv_find(q, topic)] = (int32_t)slot;
     return TRK_OK;
 }
 
@@ -147,7 +147,7 @@ void trkd_mqtt_queue_pop(trkd_mqtt_queue_t *q)
     if (q == NULL || q->count == 0)
         return;
     if (q->slots[q->head].retain)
-        unindex(q, q->slots[q->head].topic);
+        prv_unindex(q, q->slots[q->head].topic);
     q->head = (q->head + 1) % q->cap;
     q->count--;
 }

@@ -11,44 +11,44 @@
 
 enum { TLV_FCS = 0, TLV_RSS = 1, TLV_CHANNEL = 3, TLV_SOF_TS = 5, TLV_LQI = 10 };
 
-static void put16(uint8_t *p, uint16_t v)
+static void prv_put16(uint8_t *p, uint16_t v)
 {
     p[0] = (uint8_t)v;
     p[1] = (uint8_t)(v >> 8);
 }
 
-static void put32(uint8_t *p, uint32_t v)
+static void prv_put32(uint8_t *p, uint32_t v)
 {
-    put16(p, (uint16_t)v);
-    put16(p + 2, (uint16_t)(v >> 16));
+    prv_put16(p, (uint16_t)v);
+    prv_put16(p + 2, (uint16_t)(v >> 16));
 }
 
-static void put64(uint8_t *p, uint64_t v)
+static void prv_put64(uint8_t *p, uint64_t v)
 {
-    put32(p, (uint32_t)v);
-    put32(p + 4, (uint32_t)(v >> 32));
+    prv_put32(p, (uint32_t)v);
+    prv_put32(p + 4, (uint32_t)(v >> 32));
 }
 
-static size_t pad4(size_t n)
+static size_t prv_pad4(size_t n)
 {
     return (n + 3u) & ~(size_t)3u;
 }
 
 /* One TLV at p (value zero-padded); returns its size on the wire. */
-static size_t tlv(uint8_t *p, uint16_t type, const uint8_t *val, uint16_t len)
+static size_t prv_tlv(uint8_t *p, uint16_t type, const uint8_t *val, uint16_t len)
 {
-    size_t total = 4 + pad4(len);
+    size_t total = 4 + prv_pad4(len);
 
     memset(p, 0, total);
-    put16(p, type);
-    put16(p + 2, len);
+    prv_put16(p, type);
+    prv_put16(p + 2, len);
     memcpy(p + 4, val, len);
     return total;
 }
 
 /* Minimal 2006 data frame from the tag to broadcast (layout in pcapng.h); returns its length
  * with FCS, or 0 for a bad address mode. */
-static size_t synth_mpdu(const trka_frame_t *fr, uint8_t *out)
+static size_t prv_synth_mpdu(const trka_frame_t *fr, uint8_t *out)
 {
     size_t n = 0;
     int i;
@@ -60,19 +60,19 @@ static size_t synth_mpdu(const trka_frame_t *fr, uint8_t *out)
         fcf |= 3u << 14;
     else
         return 0;
-    put16(out, fcf);
+    prv_put16(out, fcf);
     out[2] = fr->has_seq ? fr->seq : 0;
-    put16(out + 3, fr->has_pan ? fr->pan : 0xFFFFu);
-    put16(out + 5, 0xFFFFu);
+    prv_put16(out + 3, fr->has_pan ? fr->pan : 0xFFFFu);
+    prv_put16(out + 5, 0xFFFFu);
     n = 7;
     if (fr->tag_mode == TRKA_ADDR_SHORT) {
-        put16(out + n, (uint16_t)fr->tag);
+        prv_put16(out + n, (uint16_t)fr->tag);
         n += 2;
     } else {
         for (i = 0; i < 8; i++)
             out[n++] = (uint8_t)(fr->tag >> (8 * i)); /* least significant octet first */
     }
-    put16(out + n, trka_crc16_kermit(out, n));
+    prv_put16(out + n, trka_crc16_kermit(out, n));
     return n + 2;
 }
 
@@ -86,7 +86,7 @@ trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, siz
     if (fr == NULL || out == NULL || out_len == NULL)
         return TRK_E_ARG;
     if (mpdu == NULL) {
-        mpdu_len = synth_mpdu(fr, synth);
+        mpdu_len = prv_synth_mpdu(fr, synth);
         if (mpdu_len == 0)
             return TRK_E_ARG;
         mpdu = synth;
@@ -95,26 +95,26 @@ trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, siz
         return TRK_E_ARG;
     }
     val[0] = has_fcs ? 1 : 0;
-    h += tlv(hdr + h, TLV_FCS, val, 1);
+    h += prv_tlv(hdr + h, TLV_FCS, val, 1);
     memcpy(&rss_bits, &fr->rssi_dbm, sizeof rss_bits);
-    put32(val, rss_bits);
-    h += tlv(hdr + h, TLV_RSS, val, 4);
+    prv_put32(val, rss_bits);
+    h += prv_tlv(hdr + h, TLV_RSS, val, 4);
     if (fr->has_channel) {
-        put16(val, fr->channel);
+        prv_put16(val, fr->channel);
         val[2] = 0; /* page 0: 2.4 GHz O-QPSK */
-        h += tlv(hdr + h, TLV_CHANNEL, val, 3);
+        h += prv_tlv(hdr + h, TLV_CHANNEL, val, 3);
     }
     if (fr->t_kind != TRKA_T_NONE && fr->t >= 0) {
-        put64(val, (uint64_t)fr->t * 1000u);
-        h += tlv(hdr + h, TLV_SOF_TS, val, 8);
+        prv_put64(val, (uint64_t)fr->t * 1000u);
+        h += prv_tlv(hdr + h, TLV_SOF_TS, val, 8);
     }
     if (fr->has_lqi) {
         val[0] = fr->lqi;
-        h += tlv(hdr + h, TLV_LQI, val, 1);
+        h += prv_tlv(hdr + h, TLV_LQI, val, 1);
     }
     hdr[0] = 0;
     hdr[1] = 0;
-    put16(hdr + 2, (uint16_t)h);
+    prv_put16(hdr + 2, (uint16_t)h);
     if (cap < h + mpdu_len)
         return TRK_E_NOMEM;
     memcpy(out, hdr, h);
@@ -123,7 +123,7 @@ trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, siz
     return TRK_OK;
 }
 
-static trk_status_t put_block(trkd_pcapng_t *w, const uint8_t *b, size_t n)
+static trk_status_t prv_put_block(trkd_pcapng_t *w, const uint8_t *b, size_t n)
 {
     return fwrite(b, 1, n, w->f) == n ? TRK_OK : TRK_E_IO;
 }
@@ -136,20 +136,20 @@ trk_status_t trkd_pcapng_open(trkd_pcapng_t *w, FILE *f)
         return TRK_E_ARG;
     w->f = f;
     w->packets = 0;
-    put32(shb, BT_SHB);
-    put32(shb + 4, sizeof shb);
-    put32(shb + 8, 0x1A2B3C4Du); /* byte-order magic: written LE, so the section is LE */
-    put16(shb + 12, 1);
-    put16(shb + 14, 0);
-    put64(shb + 16, UINT64_MAX); /* section length not known in advance */
-    put32(shb + 24, sizeof shb);
-    put32(idb, BT_IDB);
-    put32(idb + 4, sizeof idb);
-    put16(idb + 8, TRKD_PCAPNG_LINKTYPE_TAP);
-    put16(idb + 10, 0);
-    put32(idb + 12, 0); /* no snap length */
-    put32(idb + 16, sizeof idb);
-    if (put_block(w, shb, sizeof shb) != TRK_OK || put_block(w, idb, sizeof idb) != TRK_OK)
+    prv_put32(shb, BT_SHB);
+    prv_put32(shb + 4, sizeof shb);
+    prv_put32(shb + 8, 0x1A2B3C4Du); /* byte-order magic: written LE, so the section is LE */
+    prv_put16(shb + 12, 1);
+    prv_put16(shb + 14, 0);
+    prv_put64(shb + 16, UINT64_MAX); /* section length not known in advance */
+    prv_put32(shb + 24, sizeof shb);
+    prv_put32(idb, BT_IDB);
+    prv_put32(idb + 4, sizeof idb);
+    prv_put16(idb + 8, TRKD_PCAPNG_LINKTYPE_TAP);
+    prv_put16(idb + 10, 0);
+    prv_put32(idb + 12, 0); /* no snap length */
+    prv_put32(idb + 16, sizeof idb);
+    if (prv_put_block(w, shb, sizeof shb) != TRK_OK || prv_put_block(w, idb, sizeof idb) != TRK_OK)
         return TRK_E_IO;
     return fflush(f) == 0 ? TRK_OK : TRK_E_IO;
 }
@@ -169,30 +169,30 @@ trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const u
                             TRKD_PCAPNG_TAP_MAX + TRKD_PCAPNG_MPDU_MAX, &plen);
     if (st != TRK_OK)
         return st;
-    n = 28 + pad4(plen);
+    n = 28 + prv_pad4(plen);
     memset(blk + 28 + plen, 0, n - 28 - plen);
     if (fr->has_ap) {
         char txt[24];
         int tl = snprintf(txt, sizeof txt, "ap=%" PRIu32, fr->ap);
 
-        put16(blk + n, 1); /* opt_comment */
-        put16(blk + n + 2, (uint16_t)tl);
-        memset(blk + n + 4, 0, pad4((size_t)tl));
+        prv_put16(blk + n, 1); /* opt_comment */
+        prv_put16(blk + n + 2, (uint16_t)tl);
+        memset(blk + n + 4, 0, prv_pad4((size_t)tl));
         memcpy(blk + n + 4, txt, (size_t)tl);
-        n += 4 + pad4((size_t)tl);
-        put32(blk + n, 0); /* opt_endofopt */
+        n += 4 + prv_pad4((size_t)tl);
+        prv_put32(blk + n, 0); /* opt_endofopt */
         n += 4;
     }
     n += 4;
-    put32(blk, BT_EPB);
-    put32(blk + 4, (uint32_t)n);
-    put32(blk + 8, 0); /* interface 0 */
-    put32(blk + 12, (uint32_t)(ts >> 32));
-    put32(blk + 16, (uint32_t)ts);
-    put32(blk + 20, (uint32_t)plen);
-    put32(blk + 24, (uint32_t)plen);
-    put32(blk + n - 4, (uint32_t)n);
-    if (put_block(w, blk, n) != TRK_OK)
+    prv_put32(blk, BT_EPB);
+    prv_put32(blk + 4, (uint32_t)n);
+    prv_put32(blk + 8, 0); /* interface 0 */
+    prv_put32(blk + 12, (uint32_t)(ts >> 32));
+    prv_put32(blk + 16, (uint32_t)ts);
+    prv_put32(blk + 20, (uint32_t)plen);
+    prv_put32(blk + 24, (uint32_t)plen);
+    prv_put32(blk + n - 4, (uint32_t)n);
+    if (prv_put_block(w, blk, n) != TRK_OK)
         return TRK_E_IO;
     w->packets++;
     return TRK_OK;

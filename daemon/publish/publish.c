@@ -99,7 +99,7 @@ trk_status_t trkd_publish_away(trkd_publish_t *p, const char *entity)
 }
 
 /* The same line to the stream and the socket clients. */
-static trk_status_t lines(trkd_publish_t *p, const char *json, size_t len)
+static trk_status_t prv_lines(trkd_publish_t *p, const char *json, size_t len)
 {
     trk_status_t st = TRK_OK;
 
@@ -125,7 +125,7 @@ trk_status_t trkd_publish_position(trkd_publish_t *p, const trkd_position_t *pos
         return st;
     if (p->mqtt != NULL)
         trkd_mqtt_position(p->mqtt, pos);
-    return lines(p, json, len);
+    return prv_lines(p, json, len);
 }
 
 trk_status_t trkd_publish_line(trkd_publish_t *p, const char *line, size_t len)
@@ -155,7 +155,7 @@ trk_status_t trkd_publish_tag(trkd_publish_t *p, const trkd_tag_status_t *s)
         return st;
     if (p->mqtt != NULL)
         trkd_mqtt_tag(p->mqtt, s);
-    return lines(p, json, len);
+    return prv_lines(p, json, len);
 }
 
 size_t trkd_publish_pollfds(const trkd_publish_t *p, struct pollfd *fds, size_t cap)

@@ -14,7 +14,7 @@
 
 #define DROP_LOG_MS 10000
 
-static int64_t mono_ms(void)
+static int64_t prv_mono_ms(void)
 {
     struct timespec ts;
 
@@ -26,7 +26,7 @@ static int64_t mono_ms(void)
  * shell (or stderr, when both go to the same place) keeps blocking writes. A socket is left
  * as it is and written with MSG_DONTWAIT: under systemd stdout and stderr are one journal
  * stream socket, and a non-blocking stderr would lose log lines. */
-static void make_nonblocking(int fd, const struct stat *sb)
+static void prv_make_nonblocking(int fd, const struct stat *sb)
 {
     char path[64];
     int nfd, fl;
@@ -86,7 +86,7 @@ trk_status_t trkd_sink_init(trkd_sink_t *s, int fd, int owns_fd, const char *nam
     s->regular = S_ISREG(sb.st_mode);
     s->sock = S_ISSOCK(sb.st_mode);
     if (S_ISFIFO(sb.st_mode) || (S_ISCHR(sb.st_mode) && isatty(fd)))
-        make_nonblocking(fd, &sb);
+        prv_make_nonblocking(fd, &sb);
     s->fd = fd;
     s->owns_fd = owns_fd;
     return TRK_OK;
@@ -114,7 +114,7 @@ trk_status_t trkd_sink_create(trkd_sink_t *s, const char *path, const char *name
 }
 
 /* Records whose end has been written move the boundary up. */
-static void advance_boundary(trkd_sink_t *s)
+static void prv_advance_boundary(trkd_sink_t *s)
 {
     while (s->n_ends > 0 && s->ends[s->ends_head].end <= s->stream_off) {
         s->boundary = s->ends[s->ends_head].end;
@@ -124,7 +124,7 @@ static void advance_boundary(trkd_sink_t *s)
     }
 }
 
-static void push_end(trkd_sink_t *s, uint64_t end)
+static void prv_push_end(trkd_sink_t *s, uint64_t end)
 {
     s->pending_records++;
     if (s->n_ends == s->ends_cap) {
@@ -140,7 +140,7 @@ static void push_end(trkd_sink_t *s, uint64_t end)
     s->n_ends++;
 }
 
-static void stop(trkd_sink_t *s, int err)
+static void prv_stop(trkd_sink_t *s, int err)
 {
     /* Records not completely out; the one cut in the middle counts too. */
     uint64_t lost = s->pending_records;
@@ -172,13 +172,13 @@ int trkd_sink_flush(trkd_sink_t *s)
             s->off += (size_t)n;
             s->stream_off += (uint64_t)n;
             s->st.bytes += (uint64_t)n;
-            advance_boundary(s);
+            prv_advance_boundary(s);
         } else if (n < 0 && errno == EINTR) {
             continue;
         } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
             break;
         } else {
-            stop(s, n < 0 ? errno : EIO);
+            prv_stop(s, n < 0 ? errno : EIO);
             return -1;
         }
     }
@@ -187,9 +187,9 @@ int trkd_sink_flush(trkd_sink_t *s)
     return 0;
 }
 
-static void note_drop(trkd_sink_t *s)
+static void prv_note_drop(trkd_sink_t *s)
 {
-    int64_t now = mono_ms();
+    int64_t now = prv_mono_ms();
 
     s->st.dropped++;
     s->drops_unlogged++;
@@ -220,7 +220,7 @@ trk_status_t trkd_sink_write(trkd_sink_t *s, const void *rec, size_t len)
             s->st.dropped++;
             return TRK_E_IO;
         }
-        note_drop(s);
+        prv_note_drop(s);
         return TRK_E_NOMEM;
     }
     if (len > s->cap - s->len) {
@@ -231,7 +231,7 @@ trk_status_t trkd_sink_write(trkd_sink_t *s, const void *rec, size_t len)
     memcpy(s->buf + s->len, rec, len);
     s->len += len;
     s->st.records++;
-    push_end(s, s->stream_off + (s->len - s->off));
+    prv_push_end(s, s->stream_off + (s->len - s->off));
     /* Files we created are written in batches (a quarter buffer, or trkd_sink_flush() by the
      * caller's clock); streams get every record at once (`trackd | jq` sees each line). */
     if (!s->owns_fd || !s->regular || s->len - s->off >= s->cap / 4)
@@ -274,14 +274,14 @@ void trkd_sink_handle(trkd_sink_t *s, const struct pollfd *fds, size_t n)
 
 int trkd_sink_close(trkd_sink_t *s, int wait_ms)
 {
-    int64_t end = mono_ms() + (wait_ms > 0 ? wait_ms : 0);
+    int64_t end = prv_mono_ms() + (wait_ms > 0 ? wait_ms : 0);
     int rc = 0;
 
     if (s == NULL || s->fd < 0)
         return 0;
     (void)trkd_sink_flush(s);
     while (trkd_sink_running(s) && s->len > s->off) {
-        int64_t left = end - mono_ms();
+        int64_t left = end - prv_mono_ms();
         struct pollfd p = {s->fd, POLLOUT, 0};
 
         if (left <= 0)

@@ -44,7 +44,7 @@ struct trkd_sock {
     void *stats_user;
 };
 
-static int set_nonblock(int fd)
+static int prv_set_nonblock(int fd)
 {
     int fl = fcntl(fd, F_GETFL);
 
@@ -55,7 +55,7 @@ static int set_nonblock(int fd)
 
 /* A socket file that nobody accepts on is left over from a crash and may be replaced;
  * anything else at the path is not ours to remove. */
-static trk_status_t clear_stale(trkd_sock_t *s, const struct sockaddr_un *sa)
+static trk_status_t prv_clear_stale(trkd_sock_t *s, const struct sockaddr_un *sa)
 {
     struct stat sb;
     int fd;
@@ -79,7 +79,7 @@ static trk_status_t clear_stale(trkd_sock_t *s, const struct sockaddr_un *sa)
     return TRK_OK;
 }
 
-static trk_status_t open_unix(trkd_sock_t *s, const char *path)
+static trk_status_t prv_open_unix(trkd_sock_t *s, const char *path)
 {
     struct sockaddr_un sa;
     trk_status_t st;
@@ -89,11 +89,11 @@ static trk_status_t open_unix(trkd_sock_t *s, const char *path)
     if (strlen(path) >= sizeof sa.sun_path)
         return TRK_E_CONFIG;
     strcpy(sa.sun_path, path);
-    st = clear_stale(s, &sa);
+    st = prv_clear_stale(s, &sa);
     if (st != TRK_OK)
         return st;
     s->unix_fd = socket(AF_UNIX, SOCK_STREAM, 0);
-    if (s->unix_fd < 0 || set_nonblock(s->unix_fd) != 0 ||
+    if (s->unix_fd < 0 || prv_set_nonblock(s->unix_fd) != 0 ||
         bind(s->unix_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
         listen(s->unix_fd, 8) != 0) {
         trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: cannot listen on %s: %s", path,
@@ -105,7 +105,7 @@ static trk_status_t open_unix(trkd_sock_t *s, const char *path)
     return TRK_OK;
 }
 
-static trk_status_t open_tcp(trkd_sock_t *s, const char *addr, int port)
+static trk_status_t prv_open_tcp(trkd_sock_t *s, const char *addr, int port)
 {
     struct sockaddr_in sa;
     socklen_t sl = sizeof sa;
@@ -121,7 +121,7 @@ static trk_status_t open_tcp(trkd_sock_t *s, const char *addr, int port)
         return TRK_E_CONFIG;
     }
     s->tcp_fd = socket(AF_INET, SOCK_STREAM, 0);
-    if (s->tcp_fd < 0 || set_nonblock(s->tcp_fd) != 0 ||
+    if (s->tcp_fd < 0 || prv_set_nonblock(s->tcp_fd) != 0 ||
         setsockopt(s->tcp_fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
         bind(s->tcp_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
         listen(s->tcp_fd, 8) != 0 ||
@@ -172,9 +172,9 @@ trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out)
             st = TRK_E_ARG;
     }
     if (st == TRK_OK && want_unix)
-        st = open_unix(s, cfg->unix_path);
+        st = prv_open_unix(s, cfg->unix_path);
     if (st == TRK_OK && cfg->tcp_port >= 0)
-        st = open_tcp(s, cfg->tcp_addr ? cfg->tcp_addr : "127.0.0.1", cfg->tcp_port);
+        st = prv_open_tcp(s, cfg->tcp_addr ? cfg->tcp_addr : "127.0.0.1", cfg->tcp_port);
     if (st != TRK_OK) {
         trkd_sock_close(s);
         return st;
@@ -183,7 +183,7 @@ trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out)
     return TRK_OK;
 }
 
-static void drop_prio(trkd_sock_t *s, client_t *c, trkd_log_level_t prio, const char *why)
+static void prv_drop_prio(trkd_sock_t *s, client_t *c, trkd_log_level_t prio, const char *why)
 {
     trkd_pub_logf(&s->log, prio, "socket: client %d disconnected (%s)", c->fd, why);
     close(c->fd);
@@ -196,13 +196,13 @@ static void drop_prio(trkd_sock_t *s, client_t *c, trkd_log_level_t prio, const 
     s->st.clients--;
 }
 
-static void drop(trkd_sock_t *s, client_t *c, const char *why)
+static void prv_drop(trkd_sock_t *s, client_t *c, const char *why)
 {
-    drop_prio(s, c, TRKD_LOG_INFO, why);
+    prv_drop_prio(s, c, TRKD_LOG_INFO, why);
 }
 
 /* Write what the socket takes now; 0 on success (also when some remains), -1 on error. */
-static int flush(client_t *c)
+static int prv_flush(client_t *c)
 {
     size_t off = 0;
 
@@ -223,7 +223,7 @@ static int flush(client_t *c)
     return 0;
 }
 
-static int64_t mono_ms(void)
+static int64_t prv_mono_ms(void)
 {
     struct timespec ts;
 
@@ -233,7 +233,7 @@ static int64_t mono_ms(void)
 
 size_t trkd_sock_drain_wait(trkd_sock_t *s, int wait_ms)
 {
-    int64_t end = mono_ms() + (wait_ms > 0 ? wait_ms : 0);
+    int64_t end = prv_mono_ms() + (wait_ms > 0 ? wait_ms : 0);
     size_t left = 0, i;
 
     if (s == NULL)
@@ -241,7 +241,7 @@ size_t trkd_sock_drain_wait(trkd_sock_t *s, int wait_ms)
     for (;;) {
         struct pollfd p[64];
         size_t n = 0;
-        int64_t now = mono_ms();
+        int64_t now = prv_mono_ms();
 
         for (i = 0; i < s->max_clients && n < 64; i++)
             if (s->clients[i].fd >= 0 && s->clients[i].len > 0) {
@@ -253,8 +253,8 @@ size_t trkd_sock_drain_wait(trkd_sock_t *s, int wait_ms)
             break;
         if (poll(p, (nfds_t)n, (int)(end - now > 100 ? 100 : end - now)) > 0)
             for (i = 0; i < s->max_clients; i++)
-                if (s->clients[i].fd >= 0 && s->clients[i].len > 0 && flush(&s->clients[i]) != 0)
-                    drop(s, &s->clients[i], "write error");
+                if (s->clients[i].fd >= 0 && s->clients[i].len > 0 && prv_flush(&s->clients[i]) != 0)
+                    prv_drop(s, &s->clients[i], "write error");
     }
     for (i = 0; i < s->max_clients; i++)
         if (s->clients[i].fd >= 0 && s->clients[i].len > 0) {
@@ -273,7 +273,7 @@ void trkd_sock_close(trkd_sock_t *s)
         return;
     for (i = 0; i < s->max_clients; i++)
         if (s->clients[i].fd >= 0)
-            drop(s, &s->clients[i], "shutdown");
+            prv_drop(s, &s->clients[i], "shutdown");
     if (s->unix_fd >= 0) {
         close(s->unix_fd);
         unlink(s->unix_path);
@@ -284,7 +284,7 @@ void trkd_sock_close(trkd_sock_t *s)
     free(s);
 }
 
-static void accept_on(trkd_sock_t *s, int lfd)
+static void prv_accept_on(trkd_sock_t *s, int lfd)
 {
     for (;;) {
         client_t *c = NULL;
@@ -296,7 +296,7 @@ static void accept_on(trkd_sock_t *s, int lfd)
         for (i = 0; i < s->max_clients && c == NULL; i++)
             if (s->clients[i].fd < 0)
                 c = &s->clients[i];
-        if (c == NULL || set_nonblock(fd) != 0 || (c->buf = malloc(s->client_buf)) == NULL) {
+        if (c == NULL || prv_set_nonblock(fd) != 0 || (c->buf = malloc(s->client_buf)) == NULL) {
             s->st.rejected++;
             trkd_pub_logf(&s->log, TRKD_LOG_WARN, "socket: connection refused (%zu clients)",
                           s->st.clients);
@@ -309,8 +309,8 @@ static void accept_on(trkd_sock_t *s, int lfd)
         s->st.accepted++;
         s->st.clients++;
         trkd_pub_logf(&s->log, TRKD_LOG_INFO, "socket: client %d connected", fd);
-        if (flush(c) != 0)
-            drop(s, c, "write error");
+        if (prv_flush(c) != 0)
+            prv_drop(s, c, "write error");
     }
 }
 
@@ -328,14 +328,14 @@ trk_status_t trkd_sock_send(trkd_sock_t *s, const char *line, size_t len)
             continue;
         if (c->len + len + 1 > s->client_buf) {
             s->st.dropped++;
-            drop_prio(s, c, TRKD_LOG_WARN, "too slow: its output buffer is full");
+            prv_drop_prio(s, c, TRKD_LOG_WARN, "too slow: its output buffer is full");
             continue;
         }
         memcpy(c->buf + c->len, line, len);
         c->buf[c->len + len] = '\n';
         c->len += len + 1;
-        if (flush(c) != 0)
-            drop(s, c, "write error");
+        if (prv_flush(c) != 0)
+            prv_drop(s, c, "write error");
     }
     return TRK_OK;
 }
@@ -369,7 +369,7 @@ size_t trkd_sock_pollfds(const trkd_sock_t *s, struct pollfd *fds, size_t cap)
 
 /* Queue a reply for one client; 0, or -1 when it does not fit (the client is not dropped
  * for asking: it gets a short ERROR instead, if even that fits). */
-static int reply(client_t *c, size_t cap, const char *txt, size_t len)
+static int prv_reply(client_t *c, size_t cap, const char *txt, size_t len)
 {
     if (c->len + len + 1 > cap)
         return -1;
@@ -379,16 +379,16 @@ static int reply(client_t *c, size_t cap, const char *txt, size_t len)
     return 0;
 }
 
-static void error_reply(client_t *c, size_t cap, const char *msg)
+static void prv_error_reply(client_t *c, size_t cap, const char *msg)
 {
     char txt[160];
     int n = snprintf(txt, sizeof txt, "{\"class\":\"ERROR\",\"message\":\"%s\"}", msg);
 
     if (n > 0 && (size_t)n < sizeof txt)
-        (void)reply(c, cap, txt, (size_t)n);
+        (void)prv_reply(c, cap, txt, (size_t)n);
 }
 
-static void command(trkd_sock_t *s, client_t *c)
+static void prv_command(trkd_sock_t *s, client_t *c)
 {
     char out[16384];
     size_t n;
@@ -399,24 +399,24 @@ static void command(trkd_sock_t *s, client_t *c)
         s->st.commands--;
         return;
     case TRKD_SOCKCMD_VERSION:
-        (void)reply(c, s->client_buf, s->banner, s->banner_len - 1);
+        (void)prv_reply(c, s->client_buf, s->banner, s->banner_len - 1);
         return;
     case TRKD_SOCKCMD_STATS:
         n = s->stats_fn != NULL ? s->stats_fn(s->stats_user, out, sizeof out) : 0;
         if (n == 0)
-            error_reply(c, s->client_buf, "no statistics available");
-        else if (reply(c, s->client_buf, out, n) != 0)
-            error_reply(c, s->client_buf, "STATS does not fit the free output buffer");
+            prv_error_reply(c, s->client_buf, "no statistics available");
+        else if (prv_reply(c, s->client_buf, out, n) != 0)
+            prv_error_reply(c, s->client_buf, "STATS does not fit the free output buffer");
         return;
     default:
-        error_reply(c, s->client_buf, "unknown command (STATS, VERSION)");
+        prv_error_reply(c, s->client_buf, "unknown command (STATS, VERSION)");
         return;
     }
 }
 
 /* Read client input: command lines are answered. 0 = nothing more now; 1 = the client
  * half-closed (end of its input); -1 = error. */
-static int drain(trkd_sock_t *s, client_t *c)
+static int prv_drain(trkd_sock_t *s, client_t *c)
 {
     char in[512];
 
@@ -426,9 +426,9 @@ static int drain(trkd_sock_t *s, client_t *c)
             for (ssize_t i = 0; i < n; i++) {
                 if (in[i] == '\n') {
                     if (c->in_over)
-                        error_reply(c, s->client_buf, "command line too long");
+                        prv_error_reply(c, s->client_buf, "command line too long");
                     else
-                        command(s, c);
+                        prv_command(s, c);
                     c->in_len = 0;
                     c->in_over = 0;
                 } else if (c->in_len < sizeof c->in) {
@@ -457,7 +457,7 @@ void trkd_sock_handle(trkd_sock_t *s, const struct pollfd *fds, size_t n)
         if (fds[k].revents == 0 || fds[k].fd < 0)
             continue;
         if (fds[k].fd == s->unix_fd || fds[k].fd == s->tcp_fd) {
-            accept_on(s, fds[k].fd);
+            prv_accept_on(s, fds[k].fd);
             continue;
         }
         for (i = 0; i < s->max_clients; i++) {
@@ -466,13 +466,13 @@ void trkd_sock_handle(trkd_sock_t *s, const struct pollfd *fds, size_t n)
             if (c->fd != fds[k].fd)
                 continue;
             if (c->rd_closed && (fds[k].revents & (POLLHUP | POLLERR))) {
-                drop(s, c, "closed by peer");
+                prv_drop(s, c, "closed by peer");
                 break;
             }
             if (!c->rd_closed && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
-                int r = drain(s, c);
+                int r = prv_drain(s, c);
                 if (r < 0) {
-                    drop(s, c, "closed by peer");
+                    prv_drop(s, c, "closed by peer");
                     break;
                 }
                 if (r > 0) {
@@ -481,8 +481,8 @@ void trkd_sock_handle(trkd_sock_t *s, const struct pollfd *fds, size_t n)
                     trkd_pub_logf(&s->log, TRKD_LOG_DEBUG, "socket: client %d closed its input", c->fd);
                 }
             }
-            if (c->len > 0 && flush(c) != 0)
-                drop(s, c, "write error");
+            if (c->len > 0 && prv_flush(c) != 0)
+                prv_drop(s, c, "write error");
             break;
         }
     }

@@ -2,7 +2,7 @@
 
 #include <string.h>
 
-static int blank(char c)
+static int prv_blank(char c)
 {
     return c == ' ' || c == '\t' || c == '\r';
 }
@@ -13,9 +13,9 @@ trkd_sockcmd_t trkd_sockcmd_parse(const char *line, size_t len)
 
     if (line == NULL)
         return len == 0 ? TRKD_SOCKCMD_NONE : TRKD_SOCKCMD_UNKNOWN;
-    while (b < e && blank(line[b]))
+    while (b < e && prv_blank(line[b]))
         b++;
-    while (e > b && blank(line[e - 1]))
+    while (e > b && prv_blank(line[e - 1]))
         e--;
     if (b == e)
         return TRKD_SOCKCMD_NONE;

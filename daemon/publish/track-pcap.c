@@ -45,7 +45,7 @@ typedef struct tool {
     trkd_site_plan_t site; /* --site: AP names for CSV logs that name APs */
 } tool_t;
 
-static void usage(FILE *to)
+static void prv_usage(FILE *to)
 {
     fprintf(to,
             "usage: track-pcap [-o OUT.pcapng] CAPTURE.trkcap\n"
@@ -65,7 +65,7 @@ static void usage(FILE *to)
 
 /* Packet time of a raw-input frame: its UNIX time, or its sniffer clock anchored at the
  * start time (nrf802154_sniffer.py's correct_time() anchors at the host clock the same way). */
-static int64_t raw_time(src_ctx_t *s, const trka_frame_t *fr)
+static int64_t prv_raw_time(src_ctx_t *s, const trka_frame_t *fr)
 {
     int64_t ts = s->last_us > 0 ? s->last_us : s->tool->start_us;
 
@@ -82,7 +82,7 @@ static int64_t raw_time(src_ctx_t *s, const trka_frame_t *fr)
     return ts;
 }
 
-static void on_frame(void *user, const trka_frame_t *f)
+static void prv_on_frame(void *user, const trka_frame_t *f)
 {
     src_ctx_t *s = user;
     trka_frame_t fr = *f;
@@ -93,12 +93,12 @@ static void on_frame(void *user, const trka_frame_t *f)
         fr.has_ap = 1;
     }
     if (ts < 0)
-        ts = raw_time(s, &fr);
+        ts = prv_raw_time(s, &fr);
     if (trkd_pcapng_write_heard(&s->tool->w, &s->parser, &fr, ts) == TRK_E_IO)
         s->tool->io_error = 1;
 }
 
-static void on_error(void *user, uint64_t offset, trk_status_t why)
+static void prv_on_error(void *user, uint64_t offset, trk_status_t why)
 {
     src_ctx_t *s = user;
 
@@ -110,7 +110,7 @@ static void on_error(void *user, uint64_t offset, trk_status_t why)
 }
 
 /* After trka_parser_finish(): input of another adapter is a failure, not an empty file. */
-static int src_check(src_ctx_t *s, const char *what)
+static int prv_src_check(src_ctx_t *s, const char *what)
 {
     if (!trka_parser_wrong_adapter(&s->parser))
         return 0;
@@ -121,7 +121,7 @@ static int src_check(src_ctx_t *s, const char *what)
     return EXIT_BAD;
 }
 
-static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, int64_t ap)
+static int prv_src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, int64_t ap)
 {
     const trka_adapter_t *a = trka_adapter_find(adapter);
 
@@ -133,8 +133,8 @@ static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, i
     s->tool = t;
     s->fixed_ap = ap;
     s->t_us = -1;
-    if (trka_parser_init(&s->parser, a, on_frame, s) != TRK_OK ||
-        trka_parser_set_error_fn(&s->parser, on_error) != TRK_OK ||
+    if (trka_parser_init(&s->parser, a, prv_on_frame, s) != TRK_OK ||
+        trka_parser_set_error_fn(&s->parser, prv_on_error) != TRK_OK ||
         (channel > 0 && trka_parser_set_channel(&s->parser, (uint8_t)channel) != TRK_OK) ||
         trka_parser_set_ap_names(&s->parser, t->site.ap_names, t->site.n_ap_names) != TRK_OK) {
         fprintf(stderr, "track-pcap: bad adapter settings\n");
@@ -143,7 +143,7 @@ static int src_init(src_ctx_t *s, tool_t *t, const char *adapter, int channel, i
     return 0;
 }
 
-static int run_raw(tool_t *t, const char *adapter, int channel, int64_t ap, const char *in)
+static int prv_run_raw(tool_t *t, const char *adapter, int channel, int64_t ap, const char *in)
 {
     src_ctx_t s;
     uint8_t buf[4096];
@@ -155,7 +155,7 @@ static int run_raw(tool_t *t, const char *adapter, int channel, int64_t ap, cons
         fprintf(stderr, "track-pcap: %s: %s\n", in, strerror(errno));
         return EXIT_IO;
     }
-    rc = src_init(&s, t, adapter, channel, ap);
+    rc = prv_src_init(&s, t, adapter, channel, ap);
     while (rc == 0 && (n = fread(buf, 1, sizeof buf, f)) > 0)
         trka_parser_feed(&s.parser, buf, n);
     if (rc == 0 && ferror(f)) {
@@ -164,14 +164,14 @@ static int run_raw(tool_t *t, const char *adapter, int channel, int64_t ap, cons
     }
     if (rc == 0) {
         trka_parser_finish(&s.parser);
-        rc = src_check(&s, strcmp(in, "-") == 0 ? "<stdin>" : in);
+        rc = prv_src_check(&s, strcmp(in, "-") == 0 ? "<stdin>" : in);
     }
     if (f != stdin)
         fclose(f);
     return rc;
 }
 
-static int run_capture(tool_t *t, int channel, const char *in)
+static int prv_run_capture(tool_t *t, int channel, const char *in)
 {
     static trkd_capture_reader_t r;
     static trkd_capture_rec_t rec;
@@ -187,7 +187,7 @@ static int run_capture(tool_t *t, int channel, const char *in)
     }
     for (i = 0; i < r.hdr.n_sources && rc == 0; i++) {
         const trkd_capture_source_t *cs = &r.hdr.sources[i];
-        rc = src_init(&srcs[i], t, cs->adapter, channel, cs->has_ap ? (int64_t)cs->ap : -1);
+        rc = prv_src_init(&srcs[i], t, cs->adapter, channel, cs->has_ap ? (int64_t)cs->ap : -1);
     }
     while (rc == 0 && (st = trkd_capture_next(&r, &rec, err, sizeof err)) == TRK_OK) {
         if (rec.kind != TRKD_CAPTURE_DATA || rec.source >= r.hdr.n_sources)
@@ -205,7 +205,7 @@ static int run_capture(tool_t *t, int channel, const char *in)
         for (i = 0; i < r.hdr.n_sources; i++) {
             char what[600];
             snprintf(what, sizeof what, "%s: source %s", in, r.hdr.sources[i].name);
-            if (src_check(&srcs[i], what) != 0)
+            if (prv_src_check(&srcs[i], what) != 0)
                 rc = EXIT_BAD; /* every such source is named */
         }
     }
@@ -228,7 +228,7 @@ int main(int argc, char **argv)
         int has_val = i + 1 < argc;
 
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
+            prv_usage(stdout);
             return 0;
         } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_val) {
             out = argv[++i];
@@ -244,21 +244,21 @@ int main(int argc, char **argv)
             char *end;
             double v = strtod(argv[++i], &end);
             if (*end != '\0' || !(v >= 0 && v < 1e11)) {
-                usage(stderr);
+                prv_usage(stderr);
                 return EXIT_USAGE;
             }
             start_us = (int64_t)(v * 1e6 + 0.5);
         } else if ((a[0] != '-' || !strcmp(a, "-")) && in == NULL) {
             in = a;
         } else {
-            usage(stderr);
+            prv_usage(stderr);
             return EXIT_USAGE;
         }
     }
     if (in == NULL && adapter != NULL)
         in = "-";
     if (in == NULL || channel < 0 || channel > 26 || ap < -1 || ap > (int64_t)UINT32_MAX) {
-        usage(stderr);
+        prv_usage(stderr);
         return EXIT_USAGE;
     }
     of = out == NULL || !strcmp(out, "-") ? stdout : fopen(out, "wb");
@@ -293,7 +293,7 @@ int main(int argc, char **argv)
         trkd_site_plan_free(&t.site);
         return EXIT_IO;
     }
-    rc = adapter != NULL ? run_raw(&t, adapter, channel, ap, in) : run_capture(&t, channel, in);
+    rc = adapter != NULL ? prv_run_raw(&t, adapter, channel, ap, in) : prv_run_capture(&t, channel, in);
     trkd_site_plan_free(&t.site);
     if (fclose(of) != 0 || t.io_error) {
         fprintf(stderr, "track-pcap: write error\n");

@@ -56,7 +56,7 @@ struct trkd_web {
     trkd_pub_log_t log;
 };
 
-static int64_t mono_ms(void)
+static int64_t prv_mono_ms(void)
 {
     struct timespec ts;
 
@@ -339,7 +339,7 @@ trk_status_t trkd_web_open(const trkd_web_cfg_t *cfg, trkd_web_t **out)
         trkd_web_close(w);
         return st;
     }
-    w->keepalive_ms = mono_ms() + KEEPALIVE_MS;
+    w->keepalive_ms = prv_mono_ms() + KEEPALIVE_MS;
     *out = w;
     return TRK_OK;
 }
@@ -358,12 +358,12 @@ static size_t prv_undelivered(const trkd_web_t *w)
 
 size_t trkd_web_drain_wait(trkd_web_t *w, int wait_ms)
 {
-    int64_t end = mono_ms() + (wait_ms > 0 ? wait_ms : 0);
+    int64_t end = prv_mono_ms() + (wait_ms > 0 ? wait_ms : 0);
     size_t left;
 
     if (w == NULL || w->d == NULL)
         return 0;
-    while ((left = prv_undelivered(w)) > 0 && mono_ms() < end) {
+    while ((left = prv_undelivered(w)) > 0 && prv_mono_ms() < end) {
         struct pollfd p = {w->epoll_fd, POLLIN, 0};
 
         (void)MHD_run(w->d);
@@ -402,7 +402,7 @@ void trkd_web_close(trkd_web_t *w)
 
 static void prv_note_drop(trkd_web_t *w, const web_client_t *cl)
 {
-    int64_t now = mono_ms();
+    int64_t now = prv_mono_ms();
 
     w->st.dropped++;
     w->drops_unlogged++;
@@ -465,7 +465,7 @@ int trkd_web_timeout_ms(const trkd_web_t *w)
 
     if (w == NULL)
         return -1;
-    ka = w->keepalive_ms - mono_ms();
+    ka = w->keepalive_ms - prv_mono_ms();
     if (ka < 0)
         ka = 0;
     if (MHD_get_timeout(w->d, &t) == MHD_YES && (int64_t)t < ka)
@@ -484,8 +484,8 @@ void trkd_web_handle(trkd_web_t *w, const struct pollfd *fds, size_t n)
         return;
     /* A comment now and then: proxies keep the stream open, and a browser that left is
      * noticed (a parked connection sees no hang-up until it writes). */
-    if (mono_ms() >= w->keepalive_ms) {
-        w->keepalive_ms = mono_ms() + KEEPALIVE_MS;
+    if (prv_mono_ms() >= w->keepalive_ms) {
+        w->keepalive_ms = prv_mono_ms() + KEEPALIVE_MS;
         for (i = 0; i < w->max_clients; i++)
             if (w->clients[i].conn != NULL && trkd_websse_raw(&w->clients[i].out, ka, sizeof ka - 1) == TRK_OK)
                 prv_wake(&w->clients[i]);

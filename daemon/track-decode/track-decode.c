@@ -29,7 +29,7 @@ typedef struct ctx {
     const trka_parser_t *parser; /* for the error detail */
 } ctx_t;
 
-static void usage(FILE *to)
+static void prv_usage(FILE *to)
 {
     fprintf(to,
             "usage: track-decode -a ADAPTER [options] [FILE|-]\n"
@@ -49,7 +49,7 @@ static void usage(FILE *to)
             "2 usage error, 3 I/O error.\n");
 }
 
-static void print_json(ctx_t *c, cJSON *o)
+static void prv_print_json(ctx_t *c, cJSON *o)
 {
     char *s = cJSON_PrintUnformatted(o);
     if (s == NULL || puts(s) == EOF) {
@@ -61,26 +61,26 @@ static void print_json(ctx_t *c, cJSON *o)
 
 /* Numbers cJSON would print through a double: 64-bit microseconds lose digits or turn into
  * exponents, and a float RSS shows binary noise (-67.30000305). */
-static void add_raw(cJSON *o, const char *key, const char *fmt_buf)
+static void prv_add_raw(cJSON *o, const char *key, const char *fmt_buf)
 {
     cJSON_AddRawToObject(o, key, fmt_buf);
 }
 
-static void add_u64(cJSON *o, const char *key, uint64_t v)
+static void prv_add_u64(cJSON *o, const char *key, uint64_t v)
 {
     char buf[32];
     snprintf(buf, sizeof(buf), "%" PRIu64, v);
-    add_raw(o, key, buf);
+    prv_add_raw(o, key, buf);
 }
 
-static void add_hex(cJSON *o, const char *key, uint64_t v, int digits)
+static void prv_add_hex(cJSON *o, const char *key, uint64_t v, int digits)
 {
     char buf[24];
     snprintf(buf, sizeof(buf), "0x%0*" PRIx64, digits, v);
     cJSON_AddStringToObject(o, key, buf);
 }
 
-static void on_frame(void *user, const trka_frame_t *f)
+static void prv_on_frame(void *user, const trka_frame_t *f)
 {
     ctx_t *c = user;
     cJSON *o = cJSON_CreateObject();
@@ -107,7 +107,7 @@ static void on_frame(void *user, const trka_frame_t *f)
     {
         char buf[32];
         snprintf(buf, sizeof(buf), "%.7g", (double)f->rssi_dbm);
-        add_raw(o, "rssi_dbm", buf);
+        prv_add_raw(o, "rssi_dbm", buf);
     }
     if (f->has_lqi) {
         cJSON_AddNumberToObject(o, "lqi", f->lqi);
@@ -115,19 +115,19 @@ static void on_frame(void *user, const trka_frame_t *f)
     if (f->t_kind != TRKA_T_NONE) {
         char buf[32];
         snprintf(buf, sizeof(buf), "%" PRId64, f->t);
-        add_raw(o, "t", buf);
+        prv_add_raw(o, "t", buf);
         cJSON_AddStringToObject(o, "t_kind", f->t_kind == TRKA_T_UNIX ? "unix" : "device");
     }
     if (f->has_channel) {
         cJSON_AddNumberToObject(o, "channel", f->channel);
     }
     if (f->has_pan) {
-        add_hex(o, "pan", f->pan, 4);
+        prv_add_hex(o, "pan", f->pan, 4);
     }
-    print_json(c, o);
+    prv_print_json(c, o);
 }
 
-static void on_error(void *user, uint64_t offset, trk_status_t why)
+static void prv_on_error(void *user, uint64_t offset, trk_status_t why)
 {
     ctx_t *c = user;
     if (!c->quiet) {
@@ -138,7 +138,7 @@ static void on_error(void *user, uint64_t offset, trk_status_t why)
     }
 }
 
-static int list_adapters(void)
+static int prv_list_adapters(void)
 {
     size_t i;
     for (i = 0; i < trka_adapter_count(); i++) {
@@ -148,7 +148,7 @@ static int list_adapters(void)
     return 0;
 }
 
-static int parse_num(const char *s, long lo, long hi, long *out)
+static int prv_parse_num(const char *s, long lo, long hi, long *out)
 {
     char *end;
     long v;
@@ -178,19 +178,19 @@ int main(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         const char *s = argv[i];
         if (strcmp(s, "-h") == 0 || strcmp(s, "--help") == 0) {
-            usage(stdout);
+            prv_usage(stdout);
             return 0;
         } else if (strcmp(s, "-l") == 0 || strcmp(s, "--list") == 0) {
-            return list_adapters();
+            return prv_list_adapters();
         } else if ((strcmp(s, "-a") == 0 || strcmp(s, "--adapter") == 0) && i + 1 < argc) {
             c.adapter = argv[++i];
         } else if ((strcmp(s, "-c") == 0 || strcmp(s, "--channel") == 0) && i + 1 < argc) {
-            if (parse_num(argv[++i], 0, 26, &channel) != 0) {
+            if (prv_parse_num(argv[++i], 0, 26, &channel) != 0) {
                 fprintf(stderr, "track-decode: bad channel '%s' (0..26)\n", argv[i]);
                 return EXIT_USAGE;
             }
         } else if (strcmp(s, "--ap") == 0 && i + 1 < argc) {
-            if (parse_num(argv[++i], 0, 0x7FFFFFFFL, &c.fixed_ap) != 0) {
+            if (prv_parse_num(argv[++i], 0, 0x7FFFFFFFL, &c.fixed_ap) != 0) {
                 fprintf(stderr, "track-decode: bad AP id '%s'\n", argv[i]);
                 return EXIT_USAGE;
             }
@@ -206,7 +206,7 @@ int main(int argc, char **argv)
             file = s;
         } else {
             fprintf(stderr, "track-decode: unknown or incomplete option '%s'\n", s);
-            usage(stderr);
+            prv_usage(stderr);
             return EXIT_USAGE;
         }
     }
@@ -243,8 +243,8 @@ int main(int argc, char **argv)
     /* The parser is ~600 bytes; on the heap here only because this is a host program. */
     p = malloc(sizeof(*p));
     c.parser = p;
-    if (p == NULL || trka_parser_init(p, a, on_frame, &c) != TRK_OK ||
-        trka_parser_set_error_fn(p, on_error) != TRK_OK ||
+    if (p == NULL || trka_parser_init(p, a, prv_on_frame, &c) != TRK_OK ||
+        trka_parser_set_error_fn(p, prv_on_error) != TRK_OK ||
         trka_parser_set_options(p, options) != TRK_OK ||
         trka_parser_set_channel(p, (uint8_t)channel) != TRK_OK ||
         trka_parser_set_ap_names(p, site.ap_names, site.n_ap_names) != TRK_OK) {
@@ -274,12 +274,12 @@ int main(int argc, char **argv)
     if (o != NULL) {
         cJSON_AddStringToObject(o, "class", "COUNTERS");
         cJSON_AddStringToObject(o, "adapter", c.adapter);
-        add_u64(o, "bytes", p->offset);
-        add_u64(o, "frames_good", k.frames_good);
-        add_u64(o, "frames_bad", k.frames_bad);
-        add_u64(o, "frames_ignored", k.frames_ignored);
-        add_u64(o, "bytes_skipped", k.bytes_skipped);
-        print_json(&c, o);
+        prv_add_u64(o, "bytes", p->offset);
+        prv_add_u64(o, "frames_good", k.frames_good);
+        prv_add_u64(o, "frames_bad", k.frames_bad);
+        prv_add_u64(o, "frames_ignored", k.frames_ignored);
+        prv_add_u64(o, "bytes_skipped", k.bytes_skipped);
+        prv_print_json(&c, o);
     }
     if (in != stdin) {
         fclose(in);

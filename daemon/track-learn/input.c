@@ -16,7 +16,7 @@ typedef struct sink {
     int oom;
 } sink_t;
 
-static void on_frame(void *user, const trka_frame_t *f)
+static void prv_on_frame(void *user, const trka_frame_t *f)
 {
     sink_t *s = user;
     trkl_frames_t *fr = s->fr;
@@ -43,21 +43,21 @@ static void on_frame(void *user, const trka_frame_t *f)
     e->seq = f->has_seq ? (int16_t)f->seq : -1;
 }
 
-static trka_parser_t *new_parser(const char *adapter, sink_t *s)
+static trka_parser_t *prv_new_parser(const char *adapter, sink_t *s)
 {
     const trka_adapter_t *a = trka_adapter_find(adapter);
     trka_parser_t *p;
     if (!a)
         return NULL;
     p = malloc(trka_parser_size());
-    if (!p || trka_parser_init(p, a, on_frame, s) != TRK_OK) {
+    if (!p || trka_parser_init(p, a, prv_on_frame, s) != TRK_OK) {
         free(p);
         return NULL;
     }
     return p;
 }
 
-static void count_bad(trkl_frames_t *fr, const trka_parser_t *p)
+static void prv_count_bad(trkl_frames_t *fr, const trka_parser_t *p)
 {
     trka_counters_t c;
     if (trka_parser_counters(p, &c) == TRK_OK)
@@ -75,7 +75,7 @@ trk_status_t trkl_read_log(const char *path, trkl_frames_t *fr, char *err, size_
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
         return TRK_E_IO;
     }
-    p = new_parser("csv", &s);
+    p = prv_new_parser("csv", &s);
     if (!p) {
         fclose(f);
         snprintf(err, errlen, "csv adapter unavailable");
@@ -84,7 +84,7 @@ trk_status_t trkl_read_log(const char *path, trkl_frames_t *fr, char *err, size_
     while ((n = fread(buf, 1, sizeof buf, f)) > 0)
         (void)trka_parser_feed(p, buf, n);
     (void)trka_parser_finish(p);
-    count_bad(fr, p);
+    prv_count_bad(fr, p);
     free(p);
     fclose(f);
     if (s.oom) {
@@ -122,7 +122,7 @@ trk_status_t trkl_read_capture(const char *path, trkl_frames_t *fr, char *err, s
         s[i].fixed_ap = src->ap;
         s[i].has_fixed_ap = src->has_ap;
         s[i].oom = 0;
-        p[i] = new_parser(src->adapter, &s[i]);
+        p[i] = prv_new_parser(src->adapter, &s[i]);
         if (!p[i])
             fprintf(stderr, "track-learn: %s: source %s: unknown adapter '%s', skipped\n", path,
                     src->name, src->adapter);
@@ -136,7 +136,7 @@ trk_status_t trkl_read_capture(const char *path, trkl_frames_t *fr, char *err, s
     for (i = 0; i < r->hdr.n_sources; i++)
         if (p[i]) {
             (void)trka_parser_finish(p[i]);
-            count_bad(fr, p[i]);
+            prv_count_bad(fr, p[i]);
             if (s[i].oom)
                 st = TRK_E_NOMEM;
             free(p[i]);
@@ -148,7 +148,7 @@ trk_status_t trkl_read_capture(const char *path, trkl_frames_t *fr, char *err, s
     return st == TRK_E_EMPTY ? TRK_OK : st;
 }
 
-static int cmp_frame(const void *a, const void *b)
+static int prv_cmp_frame(const void *a, const void *b)
 {
     const trkl_frame_t *x = a, *y = b;
     if (x->tag != y->tag)
@@ -164,7 +164,7 @@ typedef struct apsum {
 
 #define WIN_APS 128
 
-static void emit(const apsum_t *a, uint32_t na, uint32_t entity, uint64_t tag, double t,
+static void prv_emit(const apsum_t *a, uint32_t na, uint32_t entity, uint64_t tag, double t,
                  trk_meas_t *m)
 {
     uint32_t used = 0, k;
@@ -192,7 +192,7 @@ size_t trkl_merge_copies(trkl_frames_t *fr, int64_t gap_us)
     uint32_t nl = 0;
     if (fr->n == 0)
         return 0;
-    qsort(fr->v, fr->n, sizeof *fr->v, cmp_frame);
+    qsort(fr->v, fr->n, sizeof *fr->v, prv_cmp_frame);
     for (i = 0; i < fr->n; i++) {
         trkl_frame_t f = fr->v[i];
         uint32_t k;
@@ -239,7 +239,7 @@ trk_status_t trkl_aggregate(trkl_frames_t *fr, double window_s, trk_meas_t **out
         return TRK_OK;
     if (w_us <= 0)
         return TRK_E_ARG;
-    qsort(fr->v, fr->n, sizeof *fr->v, cmp_frame);
+    qsort(fr->v, fr->n, sizeof *fr->v, prv_cmp_frame);
     /* Upper bound: one measurement per frame. */
     m = malloc(fr->n * sizeof *m);
     if (!m)
@@ -249,7 +249,7 @@ trk_status_t trkl_aggregate(trkl_frames_t *fr, double window_s, trk_meas_t **out
         int64_t w = f ? (f->t_us >= 0 ? f->t_us / w_us : -((-f->t_us + w_us - 1) / w_us)) : 0;
         int new_tag = i == 0 || !f || f->tag != fr->v[i - 1].tag;
         if (i > 0 && (new_tag || w != win) && na) {
-            emit(a, na, entity, fr->v[i - 1].tag, ((double)win + 0.5) * (double)w_us / 1e6,
+            prv_emit(a, na, entity, fr->v[i - 1].tag, ((double)win + 0.5) * (double)w_us / 1e6,
                  &m[cnt++]);
             na = 0;
         }

@@ -34,7 +34,7 @@ typedef struct site_in {
     uint32_t crc;
 } site_in_t;
 
-static void usage(FILE *f)
+static void prv_usage(FILE *f)
 {
     fputs("usage: track-learn learn --site SITE (--log LOG.csv | --capture CAPTURE)... -o OUT\n"
           "                         [--calib none|shift|linear] [--sensitivity DBM] [--window S]\n"
@@ -59,13 +59,13 @@ static void usage(FILE *f)
           "without it a tag whose address equals a node id is an ordinary tag).\n", f);
 }
 
-static int ends_with(const char *s, const char *suf)
+static int prv_ends_with(const char *s, const char *suf)
 {
     size_t a = strlen(s), b = strlen(suf);
     return a >= b && strcmp(s + a - b, suf) == 0;
 }
 
-static void *slurp(const char *path, size_t *len)
+static void *prv_slurp(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
     long sz;
@@ -86,12 +86,12 @@ static void *slurp(const char *path, size_t *len)
     return b;
 }
 
-static int load_site(const char *path, site_in_t *s)
+static int prv_load_site(const char *path, site_in_t *s)
 {
     char err[TRKD_ERR_MAX];
     trk_status_t st;
     memset(s, 0, sizeof *s);
-    if (ends_with(path, ".json") || ends_with(path, ".yaml") || ends_with(path, ".yml")) {
+    if (prv_ends_with(path, ".json") || prv_ends_with(path, ".yaml") || prv_ends_with(path, ".yml")) {
         size_t need = 0;
         st = trkd_site_load(path, &s->plan, err, sizeof err);
         if (st != TRK_OK) {
@@ -106,7 +106,7 @@ static int load_site(const char *path, site_in_t *s)
             st = trk_site_compile(&s->plan.plan, s->buf, need, &s->store, NULL);
     } else {
         size_t len = 0;
-        s->buf = slurp(path, &len);
+        s->buf = prv_slurp(path, &len);
         if (!s->buf) {
             fprintf(stderr, "track-learn: %s: %s\n", path, strerror(errno));
             return -1;
@@ -125,24 +125,24 @@ static int load_site(const char *path, site_in_t *s)
     return 0;
 }
 
-static void free_site(site_in_t *s)
+static void prv_free_site(site_in_t *s)
 {
     if (s->have_plan)
         trkd_site_plan_free(&s->plan);
     free(s->buf);
 }
 
-static void log_stderr(void *user, trkd_log_level_t level, const char *msg)
+static void prv_log_stderr(void *user, trkd_log_level_t level, const char *msg)
 {
     (void)user;
     (void)level;
     fprintf(stderr, "track-learn: %s\n", msg);
 }
 
-static int cmd_info(const char *path)
+static int prv_cmd_info(const char *path)
 {
     size_t len = 0;
-    void *buf = slurp(path, &len);
+    void *buf = prv_slurp(path, &len);
     trk_site_store_t st;
     trk_learn_prov_t p;
     uint32_t n_off = 0;
@@ -174,7 +174,7 @@ static int cmd_info(const char *path)
 
 /* One row per zone: rooms by name, automatic zones as zone:<index>@<x>,<y> (the centre of
  * the zone's first cell, so a user can find it on the plan). */
-static void print_offsets(const trk_site_t *s, const float *off, const uint16_t *zones,
+static void prv_print_offsets(const trk_site_t *s, const float *off, const uint16_t *zones,
                           uint32_t n_zones)
 {
     uint32_t r, a, c;
@@ -197,7 +197,7 @@ static void print_offsets(const trk_site_t *s, const float *off, const uint16_t 
     }
 }
 
-static int parse_u32(const char *s, uint32_t *v)
+static int prv_parse_u32(const char *s, uint32_t *v)
 {
     char *end;
     unsigned long x;
@@ -209,7 +209,7 @@ static int parse_u32(const char *s, uint32_t *v)
     return 0;
 }
 
-static int parse_f(const char *s, double *v)
+static int prv_parse_f(const char *s, double *v)
 {
     char *end;
     errno = 0;
@@ -218,7 +218,7 @@ static int parse_f(const char *s, double *v)
 }
 
 /* Per-tag self-calibration of the aggregated measurements, both variants. */
-static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, const trk_meas_t *m,
+static int prv_print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, const trk_meas_t *m,
                        size_t n)
 {
     trk_hist_t ref, *h;
@@ -267,7 +267,7 @@ static int print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, con
 
 enum { MODE_LEARN = 0, MODE_CALIB = 1, MODE_N2N = 2 };
 
-static int cmd_learn(int argc, char **argv, int mode)
+static int prv_cmd_learn(int argc, char **argv, int mode)
 {
     int calib_only = mode == MODE_CALIB;
     static const struct option lo[] = {
@@ -325,23 +325,23 @@ static int cmd_learn(int argc, char **argv, int mode)
             else if (!strcmp(optarg, "linear")) o.calib = TRKD_CALIB_LINEAR;
             else bad = 1;
             break;
-        case 'S': bad = parse_f(optarg, &d); o.sensitivity_dbm = (float)d; break;
-        case 'w': bad = parse_f(optarg, &window) || !(window > 0); break;
+        case 'S': bad = prv_parse_f(optarg, &d); o.sensitivity_dbm = (float)d; break;
+        case 'w': bad = prv_parse_f(optarg, &window) || !(window > 0); break;
         case 'M':
             max_per_packet = !strcmp(optarg, "max_per_packet");
             bad = !max_per_packet && strcmp(optarg, "mean") != 0;
             break;
-        case 'G': bad = parse_f(optarg, &gap) || !(gap >= 0 && gap <= 0.1); break;
-        case 'i': bad = parse_u32(optarg, &o.learn.max_iter); break;
-        case 't': bad = parse_f(optarg, &d); o.learn.tol_db = (float)d; break;
-        case 'm': bad = parse_u32(optarg, &o.learn.min_samples); break;
-        case 'p': bad = parse_u32(optarg, &o.learn.tracker.max_paths); break;
-        case 'L': bad = parse_u32(optarg, &o.learn.tracker.lag); break;
-        case 'n': bad = parse_u32(optarg, &o.learn.tracker.n_strongest); break;
-        case 'k': bad = parse_f(optarg, &o.chunk_s); break;
-        case 'H': bad = parse_u32(optarg, &o.holdback_every); break;
-        case 'g': bad = parse_f(optarg, &o.min_gain); break;
-        case 'Z': bad = parse_f(optarg, &d) || d < 0.0 || d > 1000.0; o.zone_m = (float)d; break;
+        case 'G': bad = prv_parse_f(optarg, &gap) || !(gap >= 0 && gap <= 0.1); break;
+        case 'i': bad = prv_parse_u32(optarg, &o.learn.max_iter); break;
+        case 't': bad = prv_parse_f(optarg, &d); o.learn.tol_db = (float)d; break;
+        case 'm': bad = prv_parse_u32(optarg, &o.learn.min_samples); break;
+        case 'p': bad = prv_parse_u32(optarg, &o.learn.tracker.max_paths); break;
+        case 'L': bad = prv_parse_u32(optarg, &o.learn.tracker.lag); break;
+        case 'n': bad = prv_parse_u32(optarg, &o.learn.tracker.n_strongest); break;
+        case 'k': bad = prv_parse_f(optarg, &o.chunk_s); break;
+        case 'H': bad = prv_parse_u32(optarg, &o.holdback_every); break;
+        case 'g': bad = prv_parse_f(optarg, &o.min_gain); break;
+        case 'Z': bad = prv_parse_f(optarg, &d) || d < 0.0 || d > 1000.0; o.zone_m = (float)d; break;
         case 'T': {
             char *end;
             errno = 0;
@@ -356,8 +356,8 @@ static int cmd_learn(int argc, char **argv, int mode)
         case 'f': o.force = 1; break;
         case 'N': skip_nodes = 1; break;
         case 'O': print_off = 1; break;
-        case 'h': usage(stdout); return 0;
-        default: usage(stderr); return 1;
+        case 'h': prv_usage(stdout); return 0;
+        default: prv_usage(stderr); return 1;
         }
         if (bad) {
             fprintf(stderr, "track-learn: bad value '%s'\n", optarg);
@@ -365,14 +365,14 @@ static int cmd_learn(int argc, char **argv, int mode)
         }
     }
     if (!site_path || (!out && mode != MODE_CALIB) || n_in == 0 || optind != argc) {
-        usage(stderr);
+        prv_usage(stderr);
         return 1;
     }
     if (trk_learn_cfg_check(&o.learn) != TRK_OK) {
         fprintf(stderr, "track-learn: learning settings out of range (docs/learning.md)\n");
         return 1;
     }
-    if (load_site(site_path, &site) != 0)
+    if (prv_load_site(site_path, &site) != 0)
         return 1;
     memset(&fr, 0, sizeof fr);
     for (c = 0; c < n_in; c++) {
@@ -420,7 +420,7 @@ static int cmd_learn(int argc, char **argv, int mode)
            fr.n, (unsigned long long)fr.bad, (unsigned long long)fr.no_ap, n_meas,
            (unsigned)n_tags);
     if (calib_only) {
-        rc = print_calib(&site.store.site, &o, meas, n_meas);
+        rc = prv_print_calib(&site.store.site, &o, meas, n_meas);
         goto done;
     }
     snprintf(source, sizeof source, "%s%s", inputs[0], n_in > 1 ? " (+ more)" : "");
@@ -429,7 +429,7 @@ static int cmd_learn(int argc, char **argv, int mode)
     o.base_name = site_path;
     o.base_crc = site.crc;
     o.max_meas = n_meas ? (uint32_t)n_meas : 1;
-    o.log = log_stderr;
+    o.log = prv_log_stderr;
     st = trkd_relearn_create(&o, &site.store.site, &l);
     if (st != TRK_OK) {
         fprintf(stderr, "track-learn: %s\n", trk_status_str(st));
@@ -469,7 +469,7 @@ static int cmd_learn(int argc, char **argv, int mode)
                 trkd_relearn_n_zones(l) == 0 ? " (the site has no rooms and --zone 0: draw rooms "
                 "or give --zone)" : "");
     if (print_off)
-        print_offsets(&site.store.site, trkd_relearn_live_offsets(l), trkd_relearn_zones(l),
+        prv_print_offsets(&site.store.site, trkd_relearn_live_offsets(l), trkd_relearn_zones(l),
                       trkd_relearn_n_zones(l));
     if (!res.switched) {
         fprintf(stderr, "track-learn: the learned map does not validate better; %s not written (--force writes it)\n", out);
@@ -482,24 +482,24 @@ done:
     trkd_relearn_destroy(l);
     free(meas);
     trkl_frames_free(&fr);
-    free_site(&site);
+    prv_free_site(&site);
     return rc;
 }
 
 int main(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "learn"))
-        return cmd_learn(argc - 1, argv + 1, MODE_LEARN);
+        return prv_cmd_learn(argc - 1, argv + 1, MODE_LEARN);
     if (argc >= 2 && !strcmp(argv[1], "calib"))
-        return cmd_learn(argc - 1, argv + 1, MODE_CALIB);
+        return prv_cmd_learn(argc - 1, argv + 1, MODE_CALIB);
     if (argc >= 2 && !strcmp(argv[1], "n2n"))
-        return cmd_learn(argc - 1, argv + 1, MODE_N2N);
+        return prv_cmd_learn(argc - 1, argv + 1, MODE_N2N);
     if (argc == 3 && !strcmp(argv[1], "info"))
-        return cmd_info(argv[2]);
+        return prv_cmd_info(argv[2]);
     if (argc >= 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
-        usage(stdout);
+        prv_usage(stdout);
         return 0;
     }
-    usage(stderr);
+    prv_usage(stderr);
     return 1;
 }

@@ -30,7 +30,7 @@ size_t trkl_drop_node_frames(const trk_site_t *site, trkl_frames_t *fr)
     return k;
 }
 
-static int write_file(const trk_site_t *site, const int16_t *rss, uint32_t fitted, uint64_t readings,
+static int prv_write_file(const trk_site_t *site, const int16_t *rss, uint32_t fitted, uint64_t readings,
                       const char *out, const char *base_name, uint32_t base_crc, const char *source)
 {
     trk_site_t s = *site;
@@ -113,7 +113,7 @@ int trkl_n2n(const trk_site_t *site, const trkl_frames_t *fr, const char *out,
         rc = 3;
         goto done;
     }
-    rc = write_file(site, rss, fitted, trk_n2n_count(n), out, base_name, base_crc, source);
+    rc = prv_write_file(site, rss, fitted, trk_n2n_count(n), out, base_name, base_crc, source);
     if (rc == 0)
         printf("written: %s\n", out);
 done:

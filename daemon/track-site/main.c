@@ -12,7 +12,7 @@
 #include "trk/sitefile.h"
 #include "errbuf.h"
 
-static void usage(FILE *f)
+static void prv_usage(FILE *f)
 {
     fputs("usage:\n"
           "  track-site compile SITE.json -o OUT.site [--cell M] [--model NAME]\n"
@@ -23,7 +23,7 @@ static void usage(FILE *f)
           f);
 }
 
-static double now_s(void)
+static double prv_now_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -34,7 +34,7 @@ static double now_s(void)
  * d0) and slope, or the survey fit, and the AP's offset (docs/site-format.md, presets). The
  * "reads as" level is what a reading of this AP at 1 m should be: ref - offset_db, since
  * the offset is added to readings before they meet the map. */
-static void print_ap_params(const trk_site_t *s)
+static void prv_print_ap_params(const trk_site_t *s)
 {
     const trk_plan_t *p = s->plan;
     const trk_ap_fit_t *fit = s->aux ? s->aux->fit : NULL;
@@ -65,7 +65,7 @@ static void print_ap_params(const trk_site_t *s)
 }
 
 /* One floor: its grid, what is on it, and the slab under it. */
-static void print_floor(const trk_site_t *s, uint32_t f)
+static void prv_print_floor(const trk_site_t *s, uint32_t f)
 {
     const trk_plan_t *p = s->plan;
     uint32_t c, n_cells = 0, n_rooms = 0, n_aps = 0, i;
@@ -84,7 +84,7 @@ static void print_floor(const trk_site_t *s, uint32_t f)
     printf("\n");
 }
 
-static void print_connector(const trk_site_t *s, const trk_connector_t *c)
+static void prv_print_connector(const trk_site_t *s, const trk_connector_t *c)
 {
     printf("connector    %s (%s): '%s' (%.2f, %.2f) cell %" PRIu32 " -> '%s' (%.2f, %.2f) cell %" PRIu32
            ", %.1f s = %" PRIu32 " updates (%" PRIu32 " transit cells)\n", c->name,
@@ -93,7 +93,7 @@ static void print_connector(const trk_site_t *s, const trk_connector_t *c)
            (double)c->travel_s, c->n_cells + 1u, c->n_cells);
 }
 
-static void print_tables(const trk_site_t *s, size_t file_bytes)
+static void prv_print_tables(const trk_site_t *s, size_t file_bytes)
 {
     const trk_plan_t *p = s->plan;
     size_t cells = (size_t)s->n_cells * sizeof(trk_cell_t);
@@ -104,9 +104,9 @@ static void print_tables(const trk_site_t *s, size_t file_bytes)
 
     printf("cells        %" PRIu32 " (cell %.2f m)\n", s->n_cells, (double)s->cell_size_m);
     for (f = 0; f < s->n_floors; f++)
-        print_floor(s, f);
+        prv_print_floor(s, f);
     for (f = 0; f < p->n_connectors; f++)
-        print_connector(s, &p->connectors[f]);
+        prv_print_connector(s, &p->connectors[f]);
     printf("aps          %u\n", (unsigned)s->n_aps);
     printf("rooms        %u\n", (unsigned)s->n_rooms);
     printf("ap sets     ");
@@ -116,7 +116,7 @@ static void print_tables(const trk_site_t *s, size_t file_bytes)
     printf("geometry     %" PRIu32 " walls, %" PRIu32 " doors, %" PRIu32 " obstacles, %" PRIu32
            " materials\n", p->n_walls, p->n_doors, p->n_obstacles, p->n_materials);
     printf("radio model  %s\n", trk_radio_model_name(p->radio.model));
-    print_ap_params(s);
+    prv_print_ap_params(s);
     printf("reach        step %.2f m (vmax %.2f m/s x dt %.2f s), %" PRIu32
            " entries, %.1f per cell\n", (double)s->step_m, (double)p->grid.vmax_mps,
            (double)s->dt_s, s->n_reach, s->n_cells ? (double)s->n_reach / s->n_cells : 0.0);
@@ -126,7 +126,7 @@ static void print_tables(const trk_site_t *s, size_t file_bytes)
         printf("file bytes   %zu\n", file_bytes);
 }
 
-static int load_site_file(const char *path, void **buf, trk_site_store_t *store)
+static int prv_load_site_file(const char *path, void **buf, trk_site_store_t *store)
 {
     FILE *f = fopen(path, "rb");
     long n;
@@ -176,7 +176,7 @@ static int load_site_file(const char *path, void **buf, trk_site_store_t *store)
     return -1;
 }
 
-static int cmd_compile(int argc, char **argv)
+static int prv_cmd_compile(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL, *model = NULL;
     double cell = 0;
@@ -201,12 +201,12 @@ static int cmd_compile(int argc, char **argv)
         else if (argv[i][0] != '-' && !in)
             in = argv[i];
         else {
-            usage(stderr);
+            prv_usage(stderr);
             return 2;
         }
     }
     if (!in || !out) {
-        usage(stderr);
+        prv_usage(stderr);
         return 2;
     }
     st = trkd_site_load(in, &sp, err, sizeof err);
@@ -227,7 +227,7 @@ static int cmd_compile(int argc, char **argv)
         trkd_site_plan_free(&sp);
         return 1;
     }
-    t0 = now_s();
+    t0 = prv_now_s();
     st = trk_site_compile_size(&sp.plan, &need);
     if (st != TRK_OK) {
         const char *what = "";
@@ -244,7 +244,7 @@ static int cmd_compile(int argc, char **argv)
         return 1;
     }
     st = trk_site_compile(&sp.plan, ws, need, &store, &stats);
-    t1 = now_s();
+    t1 = prv_now_s();
     if (st != TRK_OK) {
         if (stats.bad_connector)
             fprintf(stderr, "track-site: %s: connector '%s': an end is not on a walkable cell of its floor\n", in,
@@ -273,7 +273,7 @@ static int cmd_compile(int argc, char **argv)
         return 1;
     }
     printf("site         %s (%s)\n", sp.name[0] ? sp.name : "-", in);
-    print_tables(&store.site, fbytes);
+    prv_print_tables(&store.site, fbytes);
     printf("workspace    %zu bytes\n", need);
     printf("build time   %.3f s\n", t1 - t0);
     printf("wrote        %s\n", out);
@@ -283,26 +283,26 @@ static int cmd_compile(int argc, char **argv)
     return 0;
 }
 
-static int cmd_info(int argc, char **argv)
+static int prv_cmd_info(int argc, char **argv)
 {
     trk_site_store_t store;
     void *buf;
     size_t fbytes = 0;
     if (argc != 1) {
-        usage(stderr);
+        prv_usage(stderr);
         return 2;
     }
-    if (load_site_file(argv[0], &buf, &store) != 0)
+    if (prv_load_site_file(argv[0], &buf, &store) != 0)
         return 1;
     trk_sitefile_size(&store.site, &fbytes);
     printf("file         %s (format %u.%u)\n", argv[0], TRK_SITEFILE_VERSION_MAJOR,
            (unsigned)((unsigned char *)buf)[10]);
-    print_tables(&store.site, fbytes);
+    prv_print_tables(&store.site, fbytes);
     free(buf);
     return 0;
 }
 
-static int parse_ap(const trk_site_t *s, const char *arg, uint32_t *index)
+static int prv_parse_ap(const trk_site_t *s, const char *arg, uint32_t *index)
 {
     char *end;
     unsigned long id = strtoul(arg, &end, 10);
@@ -314,7 +314,7 @@ static int parse_ap(const trk_site_t *s, const char *arg, uint32_t *index)
 }
 
 /* --floor: an index or a floor's name. */
-static int parse_floor(const trk_site_t *s, const char *arg, uint32_t *out)
+static int prv_parse_floor(const trk_site_t *s, const char *arg, uint32_t *out)
 {
     char *end;
     unsigned long v = strtoul(arg, &end, 10);
@@ -334,7 +334,7 @@ static int parse_floor(const trk_site_t *s, const char *arg, uint32_t *out)
 }
 
 /* The connector a transit cell belongs to, "" for a floor's cell. */
-static const char *connector_of(const trk_site_t *s, uint32_t c)
+static const char *prv_connector_of(const trk_site_t *s, uint32_t c)
 {
     uint32_t i;
     if (!(s->cells[c].flags & TRK_CELL_TRANSIT))
@@ -347,7 +347,7 @@ static const char *connector_of(const trk_site_t *s, uint32_t c)
     return "";
 }
 
-static int cmd_export(int argc, char **argv)
+static int prv_cmd_export(int argc, char **argv)
 {
     const char *file = NULL, *cells = NULL, *rss = NULL, *ap = NULL, *floor_arg = NULL;
     trk_site_store_t store;
@@ -367,24 +367,24 @@ static int cmd_export(int argc, char **argv)
         else if (argv[i][0] != '-' && !file)
             file = argv[i];
         else {
-            usage(stderr);
+            prv_usage(stderr);
             return 2;
         }
     }
     if (!file || (!cells && !rss)) {
-        usage(stderr);
+        prv_usage(stderr);
         return 2;
     }
-    if (load_site_file(file, &buf, &store) != 0)
+    if (prv_load_site_file(file, &buf, &store) != 0)
         return 1;
     s = &store.site;
     a1 = s->n_aps;
-    if (floor_arg && parse_floor(s, floor_arg, &fl) != 0) {
+    if (floor_arg && prv_parse_floor(s, floor_arg, &fl) != 0) {
         free(buf);
         return 1;
     }
     if (ap) {
-        if (parse_ap(s, ap, &only) != 0) {
+        if (prv_parse_ap(s, ap, &only) != 0) {
             free(buf);
             return 1;
         }
@@ -406,7 +406,7 @@ static int cmd_export(int argc, char **argv)
             fprintf(f, "%" PRIu32 ",%.3f,%.3f,%u,%d,%s,%" PRIu32 ",%s\n", c, (double)e->x,
                     (double)e->y, (unsigned)e->floor, e->room == TRK_ROOM_NONE ? -1 : e->room,
                     e->room == TRK_ROOM_NONE ? "" : s->rooms[e->room].name,
-                    s->reach_off[c + 1] - s->reach_off[c], connector_of(s, c));
+                    s->reach_off[c + 1] - s->reach_off[c], prv_connector_of(s, c));
         }
         if (f != stdout && fclose(f) != 0)
             rc = 1;
@@ -438,7 +438,7 @@ static int cmd_export(int argc, char **argv)
     return rc;
 }
 
-static int cmd_rss(int argc, char **argv)
+static int prv_cmd_rss(int argc, char **argv)
 {
     trk_site_store_t store;
     void *buf;
@@ -446,12 +446,12 @@ static int cmd_rss(int argc, char **argv)
     float v;
     double z;
     if (argc < 5 || strcmp(argv[1], "--ap") != 0) {
-        usage(stderr);
+        prv_usage(stderr);
         return 2;
     }
-    if (load_site_file(argv[0], &buf, &store) != 0)
+    if (prv_load_site_file(argv[0], &buf, &store) != 0)
         return 1;
-    if (parse_ap(&store.site, argv[2], &a) != 0) {
+    if (prv_parse_ap(&store.site, argv[2], &a) != 0) {
         free(buf);
         return 1;
     }
@@ -470,21 +470,21 @@ static int cmd_rss(int argc, char **argv)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        usage(stderr);
+        prv_usage(stderr);
         return 2;
     }
     if (strcmp(argv[1], "compile") == 0)
-        return cmd_compile(argc - 2, argv + 2);
+        return prv_cmd_compile(argc - 2, argv + 2);
     if (strcmp(argv[1], "info") == 0)
-        return cmd_info(argc - 2, argv + 2);
+        return prv_cmd_info(argc - 2, argv + 2);
     if (strcmp(argv[1], "export") == 0)
-        return cmd_export(argc - 2, argv + 2);
+        return prv_cmd_export(argc - 2, argv + 2);
     if (strcmp(argv[1], "rss") == 0)
-        return cmd_rss(argc - 2, argv + 2);
+        return prv_cmd_rss(argc - 2, argv + 2);
     if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
-        usage(stdout);
+        prv_usage(stdout);
         return 0;
     }
-    usage(stderr);
+    prv_usage(stderr);
     return 2;
 }

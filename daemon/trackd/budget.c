@@ -17,7 +17,7 @@
 /* A learner entry is a trk_meas_t plus its bookkeeping; the snapshot copies each once. */
 #define LEARN_ENTRY_OVERHEAD 64
 
-static size_t slots_of(const trkd_config_t *c)
+static size_t prv_slots_of(const trkd_config_t *c)
 {
     return c->n_entities + (c->track_unknown ? c->max_unknown : 0);
 }
@@ -35,8 +35,8 @@ uint64_t trkd_budget_pool_sums(const trkd_config_t *c)
 void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, size_t body_size, trkd_budget_t *b)
 {
     unsigned n_tags = 0;
-    size_t n_body = c->body_model != TRK_BODY_MODEL_NONE ? slots_of(c) : 0;
-    size_t slots = slots_of(c);
+    size_t n_body = c->body_model != TRK_BODY_MODEL_NONE ? prv_slots_of(c) : 0;
+    size_t slots = prv_slots_of(c);
     size_t clients = c->sock_max_clients ? c->sock_max_clients : TRKD_SOCK_DEFAULT_CLIENTS;
     size_t cbuf = c->sock_client_buf ? c->sock_client_buf : TRKD_SOCK_DEFAULT_BUF;
     size_t file_out = TRKD_SINK_DEFAULT_BUF + sizeof(trkd_recfile_t);
@@ -63,7 +63,7 @@ void trkd_budget_compute(const trkd_config_t *c, size_t tracker_size, size_t bod
     b->total = b->registry + b->trackers + b->learner + b->mqtt + b->socket + b->outputs;
 }
 
-static double mib(size_t n)
+static double prv_mib(size_t n)
 {
     return (double)n / (1024.0 * 1024.0);
 }
@@ -75,7 +75,7 @@ int trkd_budget_check(const trkd_config_t *c, const trkd_budget_t *b, char *err,
     snprintf(err, errlen, "%s: the configuration needs up to %.1f MiB (entities and unknown-tag slots %.1f, "
              "trackers %.1f, learning %.1f, MQTT queue and sources %.1f, socket clients %.1f, output buffers %.1f), more than "
              "memory_max %u MiB: lower unknown_tags.max, mqtt.queue_max, socket.client_buf or "
-             "learning.max_measurements, or raise memory_max", c->path, mib(b->total), mib(b->registry),
-             mib(b->trackers), mib(b->learner), mib(b->mqtt), mib(b->socket), mib(b->outputs), c->memory_max_mb);
+             "learning.max_measurements, or raise memory_max", c->path, prv_mib(b->total), prv_mib(b->registry),
+             prv_mib(b->trackers), prv_mib(b->learner), prv_mib(b->mqtt), prv_mib(b->socket), prv_mib(b->outputs), c->memory_max_mb);
     return -1;
 }

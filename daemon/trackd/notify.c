@@ -50,7 +50,7 @@ int64_t trkd_notify_watchdog_period_us(void)
     return v > 0 ? v / 2 : 0;
 }
 
-static int64_t mono_us(void)
+static int64_t prv_mono_us(void)
 {
     struct timespec ts;
 
@@ -65,7 +65,7 @@ void trkd_notify_watchdog(void)
 
     if (period <= 0)
         return;
-    now = mono_us();
+    now = prv_mono_us();
     if (last_us != 0 && now - last_us < period)
         return;
     last_us = now;

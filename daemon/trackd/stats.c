@@ -16,19 +16,19 @@ static const char *const g_state_names[] = {"closed", "open", "retry", "eof"};
 
 /* Counters are integers; cJSON stores doubles, exact up to 2^53, which any counter here
  * stays below for centuries. */
-static void num(cJSON *o, const char *k, uint64_t v)
+static void prv_num(cJSON *o, const char *k, uint64_t v)
 {
     cJSON_AddNumberToObject(o, k, (double)v);
 }
 
 /* A group of counters: keys and values side by side, so each group is one table. */
-static void nums(cJSON *o, const char *const *keys, const uint64_t *vals, size_t n)
+static void prv_nums(cJSON *o, const char *const *keys, const uint64_t *vals, size_t n)
 {
     for (size_t i = 0; o != NULL && i < n; i++)
-        num(o, keys[i], vals[i]);
+        prv_num(o, keys[i], vals[i]);
 }
 
-static void sink_json(cJSON *parent, const char *key, const trkd_sink_stats_t *st, int on)
+static void prv_sink_json(cJSON *parent, const char *key, const trkd_sink_stats_t *st, int on)
 {
     cJSON *o = cJSON_AddObjectToObject(parent, key);
 
@@ -37,7 +37,7 @@ static void sink_json(cJSON *parent, const char *key, const trkd_sink_stats_t *s
     {
         static const char *const k[] = {"records", "dropped", "lost", "bytes", "unwritten"};
         const uint64_t v[] = {st->records, st->dropped, st->lost, st->bytes, st->unwritten};
-        nums(o, k, v, sizeof v / sizeof v[0]);
+        prv_nums(o, k, v, sizeof v / sizeof v[0]);
     }
     cJSON_AddBoolToObject(o, "running", on);
     if (st->stop_errno != 0)
@@ -77,7 +77,7 @@ static cJSON *prv_tree(const trkd_app_t *a)
             static const char *const k[] = {"bytes", "frames", "bad", "ignored", "skipped", "no_ap"};
             const uint64_t v[] = {s->bytes, s->cfg.type == TRKD_SRC_MQTT ? s->frames : c.frames_good, c.frames_bad,
                                   c.frames_ignored, c.bytes_skipped, s->no_ap};
-            nums(so, k, v, sizeof v / sizeof v[0]);
+            prv_nums(so, k, v, sizeof v / sizeof v[0]);
         }
         if (s->cfg.type == TRKD_SRC_MQTT)
             trkd_mqttsrc_json(s, so);
@@ -85,24 +85,24 @@ static cJSON *prv_tree(const trkd_app_t *a)
     if (a->raw.on) {
         static const char *const k[] = {"reports", "messages", "refused"};
         const uint64_t v[] = {a->raw.reports, a->raw.messages, a->raw.refused};
-        nums(cJSON_AddObjectToObject(o, "raw_reports"), k, v, sizeof v / sizeof v[0]);
+        prv_nums(cJSON_AddObjectToObject(o, "raw_reports"), k, v, sizeof v / sizeof v[0]);
     }
     {
         static const char *const k[] = {"used", "duplicate", "late", "unknown_tag", "unknown_full", "merged",
                                         "ap_overflow", "pool_full", "windows"};
         const uint64_t v[] = {r->used, r->duplicate, r->late, r->unknown_tag, r->unknown_full, r->merged,
                               r->ap_overflow, r->pool_full, r->windows};
-        nums(cJSON_AddObjectToObject(o, "aggregator"), k, v, sizeof v / sizeof v[0]);
+        prv_nums(cJSON_AddObjectToObject(o, "aggregator"), k, v, sizeof v / sizeof v[0]);
     }
-    num(o, "positions", a->emit.positions);
+    prv_num(o, "positions", a->emit.positions);
     if (out != NULL)
-        sink_json(o, "stdout", &out->sink.st, trkd_sink_running(&out->sink));
+        prv_sink_json(o, "stdout", &out->sink.st, trkd_sink_running(&out->sink));
     if (sock != NULL) {
         static const char *const k[] = {"clients", "accepted", "rejected", "dropped", "lines", "commands"};
         trkd_sock_stats_t ss;
         if (trkd_sock_stats(sock, &ss) == TRK_OK) {
             const uint64_t v[] = {ss.clients, ss.accepted, ss.rejected, ss.dropped, ss.lines, ss.commands};
-            nums(cJSON_AddObjectToObject(o, "socket"), k, v, sizeof v / sizeof v[0]);
+            prv_nums(cJSON_AddObjectToObject(o, "socket"), k, v, sizeof v / sizeof v[0]);
         }
     }
     if (mq != NULL) {
@@ -111,7 +111,7 @@ static cJSON *prv_tree(const trkd_app_t *a)
         if (trkd_mqtt_stats(mq, &ms) == TRK_OK && (g = cJSON_AddObjectToObject(o, "mqtt")) != NULL) {
             const uint64_t v[] = {ms.connects, ms.disconnects, ms.published, ms.queued, ms.dropped, ms.superseded};
             cJSON_AddBoolToObject(g, "connected", ms.connected);
-            nums(g, k, v, sizeof v / sizeof v[0]);
+            prv_nums(g, k, v, sizeof v / sizeof v[0]);
         }
     }
     if (trkd_publish_web(pub) != NULL) {
@@ -119,13 +119,13 @@ static cJSON *prv_tree(const trkd_app_t *a)
         trkd_web_stats_t ws;
         if (trkd_web_stats(trkd_publish_web(pub), &ws) == TRK_OK) {
             const uint64_t v[] = {ws.clients, ws.accepted, ws.rejected, ws.requests, ws.refused, ws.events, ws.dropped};
-            nums(cJSON_AddObjectToObject(o, "web"), k, v, sizeof v / sizeof v[0]);
+            prv_nums(cJSON_AddObjectToObject(o, "web"), k, v, sizeof v / sizeof v[0]);
         }
     }
     if (a->record != NULL)
-        sink_json(o, "record", &a->record->sink.st, trkd_recfile_on(a->record));
+        prv_sink_json(o, "record", &a->record->sink.st, trkd_recfile_on(a->record));
     if (a->emit.pcap != NULL)
-        sink_json(o, "pcap", &a->emit.pcap->sink.st, trkd_recfile_on(a->emit.pcap));
+        prv_sink_json(o, "pcap", &a->emit.pcap->sink.st, trkd_recfile_on(a->emit.pcap));
     return o;
 }
 

@@ -16,7 +16,7 @@
 
 int main(void);
 
-static void uart_write(const uint8_t *b, uint32_t n)
+static void prv_uart_write(const uint8_t *b, uint32_t n)
 {
     uint32_t i;
     for (i = 0; i < n; i++) {
@@ -27,7 +27,7 @@ static void uart_write(const uint8_t *b, uint32_t n)
 }
 
 /* Stand-in for the radio driver: one heard packet per call. */
-static void radio_next(trka_node_report_t *r, uint32_t k)
+static void prv_radio_next(trka_node_report_t *r, uint32_t k)
 {
     r->tag = 0x11F4u + (k & 3u);
     r->seq = (uint8_t)k;
@@ -46,10 +46,10 @@ int main(void)
 
     for (;;) {
         for (i = 0; i < 4u; i++) {
-            radio_next(&reports[i], k++);
+            prv_radio_next(&reports[i], k++);
         }
         if (trka_node_encode(NODE_ID, CHANNEL, reports, 4, packet, sizeof(packet), &n) == TRK_OK) {
-            uart_write(packet, (uint32_t)n);
+            prv_uart_write(packet, (uint32_t)n);
         }
     }
 }

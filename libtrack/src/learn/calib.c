@@ -41,7 +41,7 @@ trk_status_t trk_hist_from_map(const trk_site_t *site, uint32_t n_strongest, flo
     return h->n ? TRK_OK : TRK_E_EMPTY;
 }
 
-static trk_status_t quantiles(const trk_hist_t *ref, const trk_hist_t *meas, uint32_t min_count,
+static trk_status_t prv_quantiles(const trk_hist_t *ref, const trk_hist_t *meas, uint32_t min_count,
                               float *qr, float *qm)
 {
     uint32_t i;
@@ -62,7 +62,7 @@ static trk_status_t quantiles(const trk_hist_t *ref, const trk_hist_t *meas, uin
     return TRK_OK;
 }
 
-static float median9(const float *v)
+static float prv_median9(const float *v)
 {
     float s[TRK_CALIB_QUANTILES];
     uint32_t i, j;
@@ -76,7 +76,7 @@ static float median9(const float *v)
     return s[TRK_CALIB_QUANTILES / 2];
 }
 
-static float resid_rms(const float *qr, const float *qm, float a, float b)
+static float prv_resid_rms(const float *qr, const float *qm, float a, float b)
 {
     double acc = 0.0;
     uint32_t i;
@@ -95,14 +95,14 @@ trk_status_t trk_calib_shift(const trk_hist_t *ref, const trk_hist_t *meas, uint
     trk_status_t st;
     if (!out)
         return TRK_E_ARG;
-    st = quantiles(ref, meas, min_count, qr, qm);
+    st = prv_quantiles(ref, meas, min_count, qr, qm);
     if (st != TRK_OK)
         return st;
     for (i = 0; i < TRK_CALIB_QUANTILES; i++)
         d[i] = qr[i] - qm[i];
     out->a = 1.0f;
-    out->b = median9(d);
-    out->resid_db = resid_rms(qr, qm, 1.0f, out->b);
+    out->b = prv_median9(d);
+    out->resid_db = prv_resid_rms(qr, qm, 1.0f, out->b);
     out->n = meas->n;
     return TRK_OK;
 }
@@ -117,7 +117,7 @@ trk_status_t trk_calib_linear(const trk_hist_t *ref, const trk_hist_t *meas, uin
     float a, b;
     if (!out)
         return TRK_E_ARG;
-    st = quantiles(ref, meas, min_count, qr, qm);
+    st = prv_quantiles(ref, meas, min_count, qr, qm);
     if (st != TRK_OK)
         return st;
     for (i = 0; i < TRK_CALIB_QUANTILES; i++) {
@@ -136,7 +136,7 @@ trk_status_t trk_calib_linear(const trk_hist_t *ref, const trk_hist_t *meas, uin
     b = (float)(mr - a * mm);
     out->a = a;
     out->b = b;
-    out->resid_db = resid_rms(qr, qm, a, b);
+    out->resid_db = prv_resid_rms(qr, qm, a, b);
     out->n = meas->n;
     return TRK_OK;
 }

@@ -22,7 +22,7 @@ void trk_devcal_cfg_default(trk_devcal_cfg_t *cfg)
     cfg->forget = 1.0f;
 }
 
-static int fin(float v)
+static int prv_fin(float v)
 {
     return isfinite(v) != 0;
 }
@@ -30,10 +30,10 @@ static int fin(float v)
 trk_status_t trk_devcal_init(trk_devcal_t *d, const trk_devcal_cfg_t *cfg)
 {
     float span;
-    if (!d || !cfg || !fin(cfg->min_db) || !fin(cfg->max_db) || !(cfg->max_db > cfg->min_db) ||
-        !(cfg->step_db > 0.0f) || !fin(cfg->step_db) || !(cfg->sigma_db > 0.0f) ||
-        !fin(cfg->sigma_db) || !(cfg->clip_db >= 0.0f) || !fin(cfg->clip_db) ||
-        !fin(cfg->missing_rss_dbm) || cfg->min_pairs < 2 || !fin(cfg->floor_dbm) || !(cfg->forget > 0.0f) ||
+    if (!d || !cfg || !prv_fin(cfg->min_db) || !prv_fin(cfg->max_db) || !(cfg->max_db > cfg->min_db) ||
+        !(cfg->step_db > 0.0f) || !prv_fin(cfg->step_db) || !(cfg->sigma_db > 0.0f) ||
+        !prv_fin(cfg->sigma_db) || !(cfg->clip_db >= 0.0f) || !prv_fin(cfg->clip_db) ||
+        !prv_fin(cfg->missing_rss_dbm) || cfg->min_pairs < 2 || !prv_fin(cfg->floor_dbm) || !(cfg->forget > 0.0f) ||
         !(cfg->forget <= 1.0f))
         return TRK_E_ARG;
     span = (cfg->max_db - cfg->min_db) / cfg->step_db;
@@ -59,7 +59,7 @@ void trk_devcal_reset(trk_devcal_t *d)
 trk_status_t trk_devcal_prior(trk_devcal_t *d, float offset_db, float spread_db)
 {
     uint32_t k;
-    if (!d || !fin(offset_db) || !fin(spread_db) || !(spread_db > 0.0f))
+    if (!d || !prv_fin(offset_db) || !prv_fin(spread_db) || !(spread_db > 0.0f))
         return TRK_E_ARG;
     trk_devcal_reset(d);
     for (k = 0; k < d->n_cand; k++) {

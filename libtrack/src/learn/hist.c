@@ -9,7 +9,7 @@ void trk_hist_clear(trk_hist_t *h)
         memset(h, 0, sizeof *h);
 }
 
-static uint32_t bin_of(float dbm)
+static uint32_t prv_bin_of(float dbm)
 {
     float r = floorf(dbm + 0.5f);
     if (r <= (float)TRK_HIST_MIN_DBM)
@@ -25,7 +25,7 @@ trk_status_t trk_hist_add(trk_hist_t *h, float dbm)
         return TRK_E_ARG;
     if (h->n == UINT32_MAX)
         return TRK_E_RANGE;
-    h->count[bin_of(dbm)]++;
+    h->count[prv_bin_of(dbm)]++;
     h->n++;
     return TRK_OK;
 }
@@ -71,7 +71,7 @@ trk_status_t trk_hist_quantile(const trk_hist_t *h, float y, float *q)
     return TRK_E_EMPTY;
 }
 
-static int known_ap(const trk_site_t *site, uint32_t id, uint16_t *a)
+static int prv_known_ap(const trk_site_t *site, uint32_t id, uint16_t *a)
 {
     uint16_t i;
     for (i = 0; i < site->n_aps; i++)
@@ -102,7 +102,7 @@ trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_
         trk_status_t st;
         for (i = 0; i < na; i++) {
             if ((taken >> i) & 1u || !isfinite(tg->ap[i].rss_dbm) ||
-                !known_ap(site, tg->ap[i].ap_id, &a))
+                !prv_known_ap(site, tg->ap[i].ap_id, &a))
                 continue;
             if (best == UINT32_MAX || tg->ap[i].rss_dbm > tg->ap[best].rss_dbm) {
                 best = i;

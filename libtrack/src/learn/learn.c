@@ -9,18 +9,18 @@ typedef struct layout {
     size_t tracker_len, scratch_len;
 } layout_t;
 
-static size_t up8(size_t n)
+static size_t prv_up8(size_t n)
 {
     return (n + 7u) & ~(size_t)7u;
 }
 
 /* Zones of a learning: cfg->zones (automatic zones, trk_learn_zones()) or the rooms. */
-static uint32_t n_zones_of(const trk_site_t *site, const trk_learn_cfg_t *cfg)
+static uint32_t prv_n_zones_of(const trk_site_t *site, const trk_learn_cfg_t *cfg)
 {
     return cfg->zones ? cfg->n_zones : site->n_rooms;
 }
 
-static uint16_t zone_of(const trk_site_t *site, const trk_learn_cfg_t *cfg, uint32_t cell)
+static uint16_t prv_zone_of(const trk_site_t *site, const trk_learn_cfg_t *cfg, uint32_t cell)
 {
     return cfg->zones ? cfg->zones[cell] : site->cells[cell].room;
 }
@@ -47,7 +47,7 @@ trk_status_t trk_learn_cfg_check(const trk_learn_cfg_t *cfg)
     return trk_tracker_cfg_check(&cfg->tracker);
 }
 
-static trk_status_t plan_ws(const trk_site_t *site, const trk_learn_cfg_t *cfg, layout_t *L)
+static trk_status_t prv_plan_ws(const trk_site_t *site, const trk_learn_cfg_t *cfg, layout_t *L)
 {
     size_t n_pairs;
     trk_status_t st;
@@ -60,13 +60,13 @@ static trk_status_t plan_ws(const trk_site_t *site, const trk_learn_cfg_t *cfg, 
         st = trk_scratch_size(site, &L->scratch_len);
     if (st != TRK_OK)
         return st;
-    n_pairs = (size_t)n_zones_of(site, cfg) * site->n_aps;
+    n_pairs = (size_t)prv_n_zones_of(site, cfg) * site->n_aps;
     L->tracker = 0;
-    L->scratch = up8(L->tracker_len);
-    L->pos = L->scratch + up8(L->scratch_len);
-    L->sum = L->pos + up8(sizeof(trk_position_t) * (cfg->tracker.lag + 1u));
-    L->cnt = L->sum + up8(sizeof(double) * n_pairs);
-    L->total = L->cnt + up8(sizeof(uint32_t) * n_pairs);
+    L->scratch = prv_up8(L->tracker_len);
+    L->pos = L->scratch + prv_up8(L->scratch_len);
+    L->sum = L->pos + prv_up8(sizeof(trk_position_t) * (cfg->tracker.lag + 1u));
+    L->cnt = L->sum + prv_up8(sizeof(double) * n_pairs);
+    L->total = L->cnt + prv_up8(sizeof(uint32_t) * n_pairs);
     return TRK_OK;
 }
 
@@ -76,7 +76,7 @@ trk_status_t trk_learn_ws_size(const trk_site_t *site, const trk_learn_cfg_t *cf
     trk_status_t st;
     if (!bytes)
         return TRK_E_ARG;
-    st = plan_ws(site, cfg, &L);
+    st = prv_plan_ws(site, cfg, &L);
     if (st == TRK_OK)
         *bytes = L.total;
     return st;
@@ -100,7 +100,7 @@ typedef struct pass {
     uint32_t n_pos;
 } pass_t;
 
-static int ap_index(const trk_site_t *s, uint32_t id, uint16_t *a)
+static int prv_ap_index(const trk_site_t *s, uint32_t id, uint16_t *a)
 {
     uint16_t i;
     for (i = 0; i < s->n_aps; i++)
@@ -112,11 +112,11 @@ static int ap_index(const trk_site_t *s, uint32_t id, uint16_t *a)
 }
 
 /* The readings of one tag the tracker would match: the n_strongest (0 = all) known ones. */
-static void use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
+static void prv_use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
 {
     const trk_site_t *s = p->site;
-    uint16_t room = zone_of(s, p->cfg, cell);
-    uint32_t n_zones = n_zones_of(s, p->cfg);
+    uint16_t room = prv_zone_of(s, p->cfg, cell);
+    uint32_t n_zones = prv_n_zones_of(s, p->cfg);
     uint32_t k, n = tg->n_aps < TRK_MAX_MEAS_APS ? tg->n_aps : TRK_MAX_MEAS_APS;
     uint32_t want = p->cfg->tracker.n_strongest ? p->cfg->tracker.n_strongest : n;
     uint64_t taken = 0;
@@ -125,7 +125,7 @@ static void use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
         uint16_t a = 0, best_a = 0;
         float v, ref;
         for (i = 0; i < n; i++) {
-            if ((taken >> i) & 1u || !ap_index(s, tg->ap[i].ap_id, &a))
+            if ((taken >> i) & 1u || !prv_ap_index(s, tg->ap[i].ap_id, &a))
                 continue;
             if (best == UINT32_MAX || tg->ap[i].rss_dbm > tg->ap[best].rss_dbm) {
                 best = i;
@@ -158,7 +158,7 @@ static void use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
 }
 
 /* Positions come in time order; *cursor walks the measurements alongside. */
-static void use_positions(pass_t *p, const trk_learn_walk_t *w, uint32_t *cursor,
+static void prv_use_positions(pass_t *p, const trk_learn_walk_t *w, uint32_t *cursor,
                           const trk_position_t *pos, uint32_t n)
 {
     uint32_t i, t;
@@ -169,12 +169,12 @@ static void use_positions(pass_t *p, const trk_learn_walk_t *w, uint32_t *cursor
             continue;
         p->n_pos++;
         for (t = 0; t < w->meas[*cursor].n_tags && t < TRK_MAX_TAGS; t++)
-            use_tag(p, &w->meas[*cursor].tags[t], pos[i].cell);
+            prv_use_tag(p, &w->meas[*cursor].tags[t], pos[i].cell);
         (*cursor)++;
     }
 }
 
-static trk_status_t run_pass(pass_t *p, const layout_t *L, unsigned char *ws,
+static trk_status_t prv_run_pass(pass_t *p, const layout_t *L, unsigned char *ws,
                              const trk_learn_walk_t *walks, uint32_t n_walks)
 {
     trk_scratch_t *scr;
@@ -208,17 +208,17 @@ static trk_status_t run_pass(pass_t *p, const layout_t *L, unsigned char *ws,
             st = trk_tracker_update(tr, scr, &wk->meas[i], dt, &out);
             if (st != TRK_OK)
                 return st;
-            use_positions(p, wk, &cursor, pos, out.n_smoothed);
+            prv_use_positions(p, wk, &cursor, pos, out.n_smoothed);
         }
         st = trk_tracker_flush(tr, pos, cap, &nf);
         if (st != TRK_OK)
             return st;
-        use_positions(p, wk, &cursor, pos, nf);
+        prv_use_positions(p, wk, &cursor, pos, nf);
     }
     return TRK_OK;
 }
 
-static trk_status_t check_common(const trk_site_t *site, const trk_learn_cfg_t *cfg,
+static trk_status_t prv_check_common(const trk_site_t *site, const trk_learn_cfg_t *cfg,
                                  const trk_learn_walk_t *walks, uint32_t n_walks, void *ws,
                                  size_t ws_len, layout_t *L)
 {
@@ -230,7 +230,7 @@ static trk_status_t check_common(const trk_site_t *site, const trk_learn_cfg_t *
     for (w = 0; w < n_walks; w++)
         if (walks[w].n && !walks[w].meas)
             return TRK_E_ARG;
-    st = plan_ws(site, cfg, L);
+    st = prv_plan_ws(site, cfg, L);
     if (st != TRK_OK)
         return st;
     return ws_len < L->total ? TRK_E_NOMEM : TRK_OK;
@@ -250,13 +250,13 @@ trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
 
     if (!offsets || !rss)
         return TRK_E_ARG;
-    st = check_common(base, cfg, walks, n_walks, ws, ws_len, &L);
+    st = prv_check_common(base, cfg, walks, n_walks, ws, ws_len, &L);
     if (st != TRK_OK)
         return st;
     st = trk_learn_apply_zones(base, cfg->zones, cfg->n_zones, offsets, rss);
     if (st != TRK_OK)
         return st;
-    n_pairs = (size_t)n_zones_of(base, cfg) * base->n_aps;
+    n_pairs = (size_t)prv_n_zones_of(base, cfg) * base->n_aps;
     cur = *base;
     cur.rss = rss;
     memset(&S, 0, sizeof S);
@@ -274,7 +274,7 @@ trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
             p.sum[j] = 0.0;
             p.cnt[j] = 0;
         }
-        st = run_pass(&p, &L, b, walks, n_walks);
+        st = prv_run_pass(&p, &L, b, walks, n_walks);
         if (st != TRK_OK)
             return st;
         S.n_learned = 0;
@@ -296,7 +296,7 @@ trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
         S.n_rooms = 0;
         {
             uint32_t r, a;
-            for (r = 0; r < n_zones_of(base, cfg); r++)
+            for (r = 0; r < prv_n_zones_of(base, cfg); r++)
                 for (a = 0; a < base->n_aps; a++)
                     if (p.cnt[(size_t)r * base->n_aps + a] >= cfg->min_samples) {
                         S.n_rooms++;
@@ -330,13 +330,13 @@ trk_status_t trk_learn_score(const trk_site_t *site, const trk_learn_cfg_t *cfg,
     trk_status_t st;
     if (!stats)
         return TRK_E_ARG;
-    st = check_common(site, cfg, walks, n_walks, ws, ws_len, &L);
+    st = prv_check_common(site, cfg, walks, n_walks, ws, ws_len, &L);
     if (st != TRK_OK)
         return st;
     memset(&p, 0, sizeof p);
     p.site = site;
     p.cfg = cfg;
-    st = run_pass(&p, &L, (unsigned char *)ws, walks, n_walks);
+    st = prv_run_pass(&p, &L, (unsigned char *)ws, walks, n_walks);
     if (st != TRK_OK)
         return st;
     memset(stats, 0, sizeof *stats);

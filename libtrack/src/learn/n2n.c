@@ -78,13 +78,13 @@ uint64_t trk_n2n_count(const trk_n2n_t *n)
     return n ? n->count : 0;
 }
 
-static float ap_z(const trk_site_t *s, const trk_ap_t *a)
+static float prv_ap_z(const trk_site_t *s, const trk_ap_t *a)
 {
     return a->z + (a->floor < s->n_floors ? s->floors[a->floor].z_m : 0.0f);
 }
 
 /* log10(d / d0) of the 3-D distance, clamped as the models clamp it. */
-static float log_dist(const trk_site_t *s, float dx, float dy, float dz)
+static float prv_log_dist(const trk_site_t *s, float dx, float dy, float dz)
 {
     const trk_radio_params_t *p = &s->plan->radio;
     float d = sqrtf(dx * dx + dy * dy + dz * dz);
@@ -93,12 +93,12 @@ static float log_dist(const trk_site_t *s, float dx, float dy, float dz)
     return log10f(d / p->d0_m);
 }
 
-static float clampf(float v, float lim)
+static float prv_clampf(float v, float lim)
 {
     return v > lim ? lim : v < -lim ? -lim : v;
 }
 
-static int cfg_ok(const trk_n2n_cfg_t *cfg)
+static int prv_cfg_ok(const trk_n2n_cfg_t *cfg)
 {
     return cfg->min_reports >= 1 && cfg->min_nodes >= 1 && cfg->min_slope_nodes >= 3 &&
            cfg->min_log_spread >= 0.0f && cfg->max_dgamma >= 0.0f && cfg->max_offset_db > 0.0f;
@@ -109,7 +109,7 @@ trk_status_t trk_n2n_fit(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, trk_n2n_f
 {
     const trk_site_t *s;
     uint32_t r, t, done = 0;
-    if (!n || !cfg || !fits || !cfg_ok(cfg))
+    if (!n || !cfg || !fits || !prv_cfg_ok(cfg))
         return TRK_E_ARG;
     s = n->site;
     if (!s->plan)
@@ -134,7 +134,7 @@ trk_status_t trk_n2n_fit(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, trk_n2n_f
                 return st;
             e = p->sum / (float)p->n - model;
             /* x = -10 log10(d / d0): e = offset + dgamma * x */
-            x = -10.0f * log_dist(s, at->x - ar->x, at->y - ar->y, ap_z(s, at) - ap_z(s, ar));
+            x = -10.0f * prv_log_dist(s, at->x - ar->x, at->y - ar->y, prv_ap_z(s, at) - prv_ap_z(s, ar));
             sx += x;
             sy += e;
             sxx += (double)x * x;
@@ -154,14 +154,14 @@ trk_status_t trk_n2n_fit(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, trk_n2n_f
             double a = my, b = 0.0, res;
             /* The spread is in units of 10 log10 d. */
             if (k >= cfg->min_slope_nodes && (hi - lo) >= 10.0f * cfg->min_log_spread && vxx > 0.0) {
-                b = clampf((float)(vxy / vxx), cfg->max_dgamma);
+                b = prv_clampf((float)(vxy / vxx), cfg->max_dgamma);
                 a = my - b * mx;
                 f->slope = 1;
             }
             /* Residual of e - (a + b x) over the nodes, from the sums. */
             res = syy / k - 2.0 * a * my - 2.0 * b * (sxy / k) + a * a + 2.0 * a * b * mx + b * b * (sxx / k);
             f->rmse_db = (float)sqrt(res > 0.0 ? res : 0.0);
-            f->offset_db = clampf((float)a, cfg->max_offset_db);
+            f->offset_db = prv_clampf((float)a, cfg->max_offset_db);
             f->dgamma = (float)b;
             f->fitted = 1;
             done++;
@@ -180,7 +180,7 @@ trk_status_t trk_n2n_room_offsets(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, 
     uint16_t node_room[TRK_MAX_APS], cnt[TRK_MAX_ROOMS];
     const trk_site_t *s;
     uint32_t r, t, set = 0;
-    if (!n || !cfg || !room_off || !cfg_ok(cfg))
+    if (!n || !cfg || !room_off || !prv_cfg_ok(cfg))
         return TRK_E_ARG;
     s = n->site;
     if (!s->plan)
@@ -212,7 +212,7 @@ trk_status_t trk_n2n_room_offsets(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, 
         for (k = 0; k < s->n_rooms; k++) {
             float *o = &room_off[(size_t)k * s->n_aps + r];
             if (cnt[k]) {
-                *o = clampf(*o / (float)cnt[k], cfg->max_offset_db);
+                *o = prv_clampf(*o / (float)cnt[k], cfg->max_offset_db);
                 set++;
             } else {
                 *o = NAN;
@@ -246,8 +246,8 @@ trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits,
             if (v != TRK_RSS_NONE && (fits[a].fitted || !isnan(ro))) {
                 float corr = !isnan(ro) ? ro
                                         : fits[a].offset_db - 10.0f * fits[a].dgamma *
-                                              log_dist(site, cl->x - ap->x, cl->y - ap->y,
-                                                       cz - ap_z(site, ap));
+                                              prv_log_dist(site, cl->x - ap->x, cl->y - ap->y,
+                                                       cz - prv_ap_z(site, ap));
                 float w = floorf((float)v + corr * TRK_RSS_SCALE + 0.5f);
                 if (w > (float)INT16_MAX)
                     w = (float)INT16_MAX;

@@ -20,12 +20,12 @@
 #define H_NSEC 28u
 #define H_TABLE 32u
 
-static size_t up8(size_t n)
+static size_t prv_up8(size_t n)
 {
     return (n + 7u) & ~(size_t)7u;
 }
 
-static size_t offsets_bytes(const trk_site_t *s)
+static size_t prv_offsets_bytes(const trk_site_t *s)
 {
     return (size_t)s->n_rooms * s->n_aps * 4u;
 }
@@ -39,15 +39,15 @@ trk_status_t trk_learn_sitefile_size(const trk_site_t *site, int with_offsets, s
     st = trk_sitefile_size(site, &base);
     if (st != TRK_OK)
         return st;
-    extra = (with_offsets ? 2u : 1u) * ENTRY + up8(PROV_BYTES) +
-            (with_offsets ? up8(offsets_bytes(site)) : 0u);
+    extra = (with_offsets ? 2u : 1u) * ENTRY + prv_up8(PROV_BYTES) +
+            (with_offsets ? prv_up8(prv_offsets_bytes(site)) : 0u);
     if (base > SIZE_MAX - extra || (uint64_t)base + extra > 0xFFFFFFFFu)
         return TRK_E_RANGE;
     *bytes = base + extra;
     return TRK_OK;
 }
 
-static void put_text(unsigned char *d, const char *s)
+static void prv_put_text(unsigned char *d, const char *s)
 {
     size_t n = strlen(s);
     if (n > TRK_PROV_TEXT_MAX - 1u)
@@ -56,7 +56,7 @@ static void put_text(unsigned char *d, const char *s)
     memcpy(d, s, n);
 }
 
-static void encode_prov(const trk_learn_prov_t *p, unsigned char *d)
+static void prv_encode_prov(const trk_learn_prov_t *p, unsigned char *d)
 {
     char tmp[TRK_PROV_TEXT_MAX];
     memset(d, 0, PROV_BYTES);
@@ -76,16 +76,16 @@ static void encode_prov(const trk_learn_prov_t *p, unsigned char *d)
     /* The caller's strings may lack their NUL; never read past the field. */
     memcpy(tmp, p->tool, sizeof tmp);
     tmp[sizeof tmp - 1] = 0;
-    put_text(d + 64, tmp);
+    prv_put_text(d + 64, tmp);
     memcpy(tmp, p->base, sizeof tmp);
     tmp[sizeof tmp - 1] = 0;
-    put_text(d + 64 + TRK_PROV_TEXT_MAX, tmp);
+    prv_put_text(d + 64 + TRK_PROV_TEXT_MAX, tmp);
     memcpy(tmp, p->source, sizeof tmp);
     tmp[sizeof tmp - 1] = 0;
-    put_text(d + 64 + 2 * TRK_PROV_TEXT_MAX, tmp);
+    prv_put_text(d + 64 + 2 * TRK_PROV_TEXT_MAX, tmp);
 }
 
-static void put_entry(unsigned char *e, uint32_t id, uint32_t elem, uint64_t off, uint64_t count)
+static void prv_put_entry(unsigned char *e, uint32_t id, uint32_t elem, uint64_t off, uint64_t count)
 {
     trk_le_put32(e, id);
     trk_le_put32(e + 4, elem);
@@ -121,17 +121,17 @@ trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_pr
         trk_le_put64(e + 8, trk_le_get64(e + 8) + shift);
     }
     at = w + shift; /* w is a multiple of 8 */
-    put_entry(b + table_end, TRK_SITEFILE_SEC_LEARN_PROV, 1u, at, PROV_BYTES);
-    encode_prov(prov, b + at);
-    memset(b + at + PROV_BYTES, 0, up8(PROV_BYTES) - PROV_BYTES);
-    at += up8(PROV_BYTES);
+    prv_put_entry(b + table_end, TRK_SITEFILE_SEC_LEARN_PROV, 1u, at, PROV_BYTES);
+    prv_encode_prov(prov, b + at);
+    memset(b + at + PROV_BYTES, 0, prv_up8(PROV_BYTES) - PROV_BYTES);
+    at += prv_up8(PROV_BYTES);
     if (offsets) {
         size_t k, np = (size_t)site->n_rooms * site->n_aps;
-        put_entry(b + table_end + ENTRY, TRK_SITEFILE_SEC_LEARN_OFFSETS, 4u, at, np);
+        prv_put_entry(b + table_end + ENTRY, TRK_SITEFILE_SEC_LEARN_OFFSETS, 4u, at, np);
         for (k = 0; k < np; k++)
             trk_le_put32(b + at + 4 * k, trk_le_f2u(offsets[k]));
-        memset(b + at + 4 * np, 0, up8(4 * np) - 4 * np);
-        at += up8(4 * np);
+        memset(b + at + 4 * np, 0, prv_up8(4 * np) - 4 * np);
+        at += prv_up8(4 * np);
     }
     if (b[H_MINOR] < 1u) /* 1: learned sections; a higher minor of the base stays */
         b[H_MINOR] = 1u;
@@ -144,7 +144,7 @@ trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_pr
     return TRK_OK;
 }
 
-static void get_text(char *dst, const unsigned char *src)
+static void prv_get_text(char *dst, const unsigned char *src)
 {
     memcpy(dst, src, TRK_PROV_TEXT_MAX);
     dst[TRK_PROV_TEXT_MAX - 1] = 0;
@@ -205,9 +205,9 @@ trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *
     prov->calib_b = trk_le_u2f(trk_le_get32(pv + 52));
     prov->mse_before_db2 = trk_le_u2f(trk_le_get32(pv + 56));
     prov->mse_after_db2 = trk_le_u2f(trk_le_get32(pv + 60));
-    get_text(prov->tool, pv + 64);
-    get_text(prov->base, pv + 64 + TRK_PROV_TEXT_MAX);
-    get_text(prov->source, pv + 64 + 2 * TRK_PROV_TEXT_MAX);
+    prv_get_text(prov->tool, pv + 64);
+    prv_get_text(prov->base, pv + 64 + TRK_PROV_TEXT_MAX);
+    prv_get_text(prov->source, pv + 64 + 2 * TRK_PROV_TEXT_MAX);
     if (n_of > UINT32_MAX)
         return TRK_E_FORMAT;
     if (n_offsets)

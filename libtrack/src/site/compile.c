@@ -35,7 +35,7 @@ typedef struct sizes {
     size_t result, temp;
 } sizes_t;
 
-static trk_status_t compute_sizes(const trk_plan_t *p, trk_floor_t *fl_tmp, sizes_t *z)
+static trk_status_t prv_compute_sizes(const trk_plan_t *p, trk_floor_t *fl_tmp, sizes_t *z)
 {
     trk_status_t st;
     size_t r = 0, t1 = 0, t2 = 0, t3 = 0, np;
@@ -101,14 +101,14 @@ trk_status_t trk_site_compile_size(const trk_plan_t *plan, size_t *bytes)
     st = trk_plan_check(plan, NULL);
     if (st != TRK_OK)
         return st;
-    st = compute_sizes(plan, fl, &z);
+    st = prv_compute_sizes(plan, fl, &z);
     if (st != TRK_OK)
         return st;
     *bytes = z.result + z.temp;
     return TRK_OK;
 }
 
-static void copy_name(char *dst, const char *src)
+static void prv_copy_name(char *dst, const char *src)
 {
     size_t n = strlen(src);
     if (n >= TRK_NAME_MAX)
@@ -117,7 +117,7 @@ static void copy_name(char *dst, const char *src)
     memset(dst + n, 0, TRK_NAME_MAX - n);
 }
 
-static int16_t to_centi(float rss, float cutoff)
+static int16_t prv_to_centi(float rss, float cutoff)
 {
     double v;
     if (!(rss >= cutoff))
@@ -130,7 +130,7 @@ static int16_t to_centi(float rss, float cutoff)
     return (int16_t)v;
 }
 
-static void radio_map(const trk_site_t *s, float *leg, int16_t *rss)
+static void prv_radio_map(const trk_site_t *s, float *leg, int16_t *rss)
 {
     const trk_plan_t *p = s->plan;
     const trk_radio_params_t *r = &p->radio;
@@ -159,7 +159,7 @@ static void radio_map(const trk_site_t *s, float *leg, int16_t *rss)
                       : r->rx_height_m;
         for (a = 0; a < s->n_aps; a++) {
             float pl = trk__model_pl(s, a, &q, z, s->cells[c].floor, dp ? leg : NULL);
-            rss[(size_t)c * s->n_aps + a] = to_centi(r->tx_dbm - pl, r->none_below_dbm);
+            rss[(size_t)c * s->n_aps + a] = prv_to_centi(r->tx_dbm - pl, r->none_below_dbm);
         }
     }
 }
@@ -187,7 +187,7 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     st = trk_plan_check(plan, NULL);
     if (st != TRK_OK)
         return st;
-    st = compute_sizes(plan, fl_tmp, &z);
+    st = prv_compute_sizes(plan, fl_tmp, &z);
     if (st != TRK_OK)
         return st;
     if (ws_len < z.result + z.temp)
@@ -231,7 +231,7 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     store->plan.connectors = plan->n_connectors ? conn : NULL;
     for (i = 0; i < plan->n_rooms; i++) {
         memset(&rooms[i], 0, sizeof rooms[i]);
-        copy_name(rooms[i].name, plan->rooms[i].name);
+        prv_copy_name(rooms[i].name, plan->rooms[i].name);
         rooms[i].floor = plan->rooms[i].poly.floor;
     }
     s->n_cells = z.n_cells;
@@ -290,7 +290,7 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     if (st != TRK_OK)
         return st;
     s->n_reach = n_reach;
-    radio_map(s, (float *)temp, rss);
+    prv_radio_map(s, (float *)temp, rss);
     n_cells = z.n_cells;
     if (stats) {
         stats->bad_connector = 0;

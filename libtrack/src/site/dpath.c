@@ -45,7 +45,7 @@ size_t trk__dp_ws_bytes(const trk_plan_t *p)
     return t;
 }
 
-static void heap_swap(dp_ws_t *w, uint32_t i, uint32_t j)
+static void prv_heap_swap(dp_ws_t *w, uint32_t i, uint32_t j)
 {
     uint32_t a = w->heap[i], b = w->heap[j];
     w->heap[i] = b;
@@ -54,18 +54,18 @@ static void heap_swap(dp_ws_t *w, uint32_t i, uint32_t j)
     w->pos[a] = j;
 }
 
-static void heap_up(dp_ws_t *w, uint32_t i)
+static void prv_heap_up(dp_ws_t *w, uint32_t i)
 {
     while (i > 0) {
         uint32_t par = (i - 1) / 2;
         if (w->key[w->heap[par]] <= w->key[w->heap[i]])
             break;
-        heap_swap(w, i, par);
+        prv_heap_swap(w, i, par);
         i = par;
     }
 }
 
-static void heap_down(dp_ws_t *w, uint32_t i)
+static void prv_heap_down(dp_ws_t *w, uint32_t i)
 {
     for (;;) {
         uint32_t l = 2 * i + 1, r = l + 1, m = i;
@@ -75,34 +75,34 @@ static void heap_down(dp_ws_t *w, uint32_t i)
             m = r;
         if (m == i)
             break;
-        heap_swap(w, i, m);
+        prv_heap_swap(w, i, m);
         i = m;
     }
 }
 
-static void heap_push_or_decrease(dp_ws_t *w, uint32_t s)
+static void prv_heap_push_or_decrease(dp_ws_t *w, uint32_t s)
 {
     if (w->pos[s] == NOT_IN_HEAP) {
         w->heap[w->heap_n] = s;
         w->pos[s] = w->heap_n;
         w->heap_n++;
     }
-    heap_up(w, w->pos[s]);
+    prv_heap_up(w, w->pos[s]);
 }
 
-static uint32_t heap_pop(dp_ws_t *w)
+static uint32_t prv_heap_pop(dp_ws_t *w)
 {
     uint32_t s = w->heap[0];
     w->heap_n--;
     if (w->heap_n > 0) {
-        heap_swap(w, 0, w->heap_n);
-        heap_down(w, 0);
+        prv_heap_swap(w, 0, w->heap_n);
+        prv_heap_down(w, 0);
     }
     w->pos[s] = DONE;
     return s;
 }
 
-static void unit(float dx, float dy, float *ux, float *uy)
+static void prv_unit(float dx, float dy, float *ux, float *uy)
 {
     double l = sqrt((double)dx * dx + (double)dy * dy);
     if (l < 1e-9) {
@@ -115,20 +115,20 @@ static void unit(float dx, float dy, float *ux, float *uy)
 }
 
 /* out[m] = interaction at node for the turn from (from -> node) to (node -> door m). */
-static void turn_row(const trk_plan_t *p, float *out, trk_pt_t from, uint32_t node)
+static void prv_turn_row(const trk_plan_t *p, float *out, trk_pt_t from, uint32_t node)
 {
     trk_pt_t b = trk__door_mid(&p->doors[node]);
     float inx, iny, ox, oy;
     uint32_t m;
-    unit(b.x - from.x, b.y - from.y, &inx, &iny);
+    prv_unit(b.x - from.x, b.y - from.y, &inx, &iny);
     for (m = 0; m < p->n_doors; m++) {
         trk_pt_t c = trk__door_mid(&p->doors[m]);
-        unit(c.x - b.x, c.y - b.y, &ox, &oy);
+        prv_unit(c.x - b.x, c.y - b.y, &ox, &oy);
         out[m] = trk__interaction(&p->radio, inx, iny, ox, oy);
     }
 }
 
-static void run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, float lambda,
+static void prv_run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, float lambda,
                        trk_dp_label_t *out, uint32_t k)
 {
     const trk_radio_params_t *r = &p->radio;
@@ -152,10 +152,10 @@ static void run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, floa
         w->len[s] = (float)sqrt((double)dx * dx + (double)dy * dy);
         w->add[s] = w->ap_loss[i] + p->materials[p->doors[i].material].loss_db;
         w->key[s] = w->add[s] + lambda * w->len[s];
-        heap_push_or_decrease(w, s);
+        prv_heap_push_or_decrease(w, s);
     }
     while (w->heap_n > 0) {
-        uint32_t cur = heap_pop(w), node = cur / np1, pred = cur % np1;
+        uint32_t cur = prv_heap_pop(w), node = cur / np1, pred = cur % np1;
         trk_pt_t a, b;
         float inx, iny;
         trk_dp_label_t *lb = &out[(size_t)node * TRK_DP_LAMBDAS + k];
@@ -167,7 +167,7 @@ static void run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, floa
         } else {
             a = trk__door_mid(&p->doors[pred]);
         }
-        unit(b.x - a.x, b.y - a.y, &inx, &iny);
+        prv_unit(b.x - a.x, b.y - a.y, &inx, &iny);
         /* The first state popped for a node is its best label for this lambda. */
         if (lb->len_m < 0.0f) {
             lb->len_m = w->len[cur];
@@ -190,7 +190,7 @@ static void run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, floa
                 nadd = w->turn[((size_t)pred * n + node) * n + m];
             } else {
                 c = trk__door_mid(&p->doors[m]);
-                unit(c.x - b.x, c.y - b.y, &ox, &oy);
+                prv_unit(c.x - b.x, c.y - b.y, &ox, &oy);
                 nadd = trk__interaction(r, inx, iny, ox, oy);
             }
             nadd += w->add[cur] + ll + p->materials[p->doors[m].material].loss_db;
@@ -200,7 +200,7 @@ static void run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, floa
                 w->key[ns] = nkey;
                 w->add[ns] = nadd;
                 w->len[ns] = nlen;
-                heap_push_or_decrease(w, ns);
+                prv_heap_push_or_decrease(w, ns);
             }
         }
     }
@@ -251,7 +251,7 @@ trk_status_t trk__dp_build(const trk_plan_t *p, trk_dp_label_t *labels, void *ws
     if (w.turn) {
         for (i = 0; i < n; i++) /* pred */
             for (j = 0; j < n; j++) /* node */
-                turn_row(p, &w.turn[((size_t)i * n + j) * n], trk__door_mid(&p->doors[i]), j);
+                prv_turn_row(p, &w.turn[((size_t)i * n + j) * n], trk__door_mid(&p->doors[i]), j);
     }
     for (a = 0; a < p->n_aps; a++) {
         const trk_ap_t *ap = &p->aps[a];
@@ -272,9 +272,9 @@ trk_status_t trk__dp_build(const trk_plan_t *p, trk_dp_label_t *labels, void *ws
                                : -1.0f;
         }
         for (j = 0; j < n; j++)
-            turn_row(p, &w.ap_turn[(size_t)j * n], apt, j);
+            prv_turn_row(p, &w.ap_turn[(size_t)j * n], apt, j);
         for (k = 0; k < TRK_DP_LAMBDAS; k++)
-            run_lambda(p, ap, &w, trk__dp_lambda(&p->radio, k), out, k);
+            prv_run_lambda(p, ap, &w, trk__dp_lambda(&p->radio, k), out, k);
     }
     return TRK_OK;
 }

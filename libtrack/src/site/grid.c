@@ -4,7 +4,7 @@
 #include "site_int.h"
 #include "grid_int.h"
 
-static void bbox_add(float *bb, const trk_pt_t *v)
+static void prv_bbox_add(float *bb, const trk_pt_t *v)
 {
     if (v->x < bb[0]) bb[0] = v->x;
     if (v->y < bb[1]) bb[1] = v->y;
@@ -12,11 +12,11 @@ static void bbox_add(float *bb, const trk_pt_t *v)
     if (v->y > bb[3]) bb[3] = v->y;
 }
 
-static void bbox_poly(float *bb, const trk_plan_t *p, const trk_poly_t *g)
+static void prv_bbox_poly(float *bb, const trk_plan_t *p, const trk_poly_t *g)
 {
     uint32_t k;
     for (k = 0; k < g->count; k++)
-        bbox_add(bb, &p->verts[g->first + k]);
+        prv_bbox_add(bb, &p->verts[g->first + k]);
 }
 
 trk_status_t trk__grid_layout(const trk_plan_t *p, trk_floor_t *out, uint32_t *map_len)
@@ -30,18 +30,18 @@ trk_status_t trk__grid_layout(const trk_plan_t *p, trk_floor_t *out, uint32_t *m
         double nx, ny;
         out[f] = p->floors[f];
         if (p->floors[f].outline.count)
-            bbox_poly(bb, p, &p->floors[f].outline);
+            prv_bbox_poly(bb, p, &p->floors[f].outline);
         for (i = 0; i < p->n_rooms; i++)
             if (p->rooms[i].poly.floor == f)
-                bbox_poly(bb, p, &p->rooms[i].poly);
+                prv_bbox_poly(bb, p, &p->rooms[i].poly);
         if (p->occ && p->occ->floor == f) {
             trk_pt_t c0, c1;
             c0.x = p->occ->x0;
             c0.y = p->occ->y0;
             c1.x = p->occ->x0 + (float)p->occ->width * p->occ->resolution_m;
             c1.y = p->occ->y0 + (float)p->occ->height * p->occ->resolution_m;
-            bbox_add(bb, &c0);
-            bbox_add(bb, &c1);
+            prv_bbox_add(bb, &c0);
+            prv_bbox_add(bb, &c1);
         }
         if (!(bb[2] > bb[0]) || !(bb[3] > bb[1])) {
             out[f].x0 = out[f].y0 = 0.0f;
@@ -66,7 +66,7 @@ trk_status_t trk__grid_layout(const trk_plan_t *p, trk_floor_t *out, uint32_t *m
     return TRK_OK;
 }
 
-static int occ_free(const trk_occmap_t *o, float x, float y)
+static int prv_occ_free(const trk_occmap_t *o, float x, float y)
 {
     double cx = floor(((double)x - o->x0) / o->resolution_m);
     double cy = floor(((double)y - o->y0) / o->resolution_m);
@@ -76,7 +76,7 @@ static int occ_free(const trk_occmap_t *o, float x, float y)
 }
 
 /* Room of a point, TRK_ROOM_NONE if none; walkable flag through *ok. */
-static uint16_t classify(const trk_plan_t *p, uint32_t f, const trk_pt_t *c, int *ok)
+static uint16_t prv_classify(const trk_plan_t *p, uint32_t f, const trk_pt_t *c, int *ok)
 {
     uint32_t i;
     uint16_t room = TRK_ROOM_NONE;
@@ -91,7 +91,7 @@ static uint16_t classify(const trk_plan_t *p, uint32_t f, const trk_pt_t *c, int
             room = (uint16_t)i;
     }
     if (p->occ && p->occ->floor == f)
-        walk = occ_free(p->occ, c->x, c->y);
+        walk = prv_occ_free(p->occ, c->x, c->y);
     else if (have_rooms)
         walk = room != TRK_ROOM_NONE;
     else if (p->floors[f].outline.count)
@@ -122,7 +122,7 @@ trk_status_t trk__grid_cells(const trk_plan_t *p, const trk_floor_t *fl, uint32_
                 uint16_t room;
                 c.x = (float)((double)fl[f].x0 + (ix + 0.5) * cs);
                 c.y = (float)((double)fl[f].y0 + (iy + 0.5) * cs);
-                room = classify(p, f, &c, &ok);
+                room = prv_classify(p, f, &c, &ok);
                 if (grid_map)
                     grid_map[fl[f].map_first + iy * fl[f].nx + ix] = ok ? n : TRK_CELL_NONE;
                 if (!ok)

@@ -85,12 +85,12 @@ trk_status_t trk_radio_model_parse(const char *name, uint32_t *model)
     return TRK_E_NOTFOUND;
 }
 
-static int name_ok(const char *s)
+static int prv_name_ok(const char *s)
 {
     return memchr(s, '\0', TRK_NAME_MAX) != NULL;
 }
 
-static int poly_ok(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
+static int prv_poly_ok(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
 {
     if (g->count == 0 && allow_empty)
         return 1;
@@ -98,7 +98,7 @@ static int poly_ok(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
            g->floor < p->n_floors;
 }
 
-static int pos(float v)
+static int prv_pos(float v)
 {
     return v > 0.0f && v < 1e6f;
 }
@@ -129,20 +129,20 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
         st = TRK_E_ARG;
         FAIL("NULL array with a non-zero count");
     }
-    if (!pos(p->grid.cell_m) || !pos(p->grid.vmax_mps) || !pos(p->grid.dt_s))
+    if (!prv_pos(p->grid.cell_m) || !prv_pos(p->grid.vmax_mps) || !prv_pos(p->grid.dt_s))
         FAIL("grid settings must be positive");
-    if (!pos(p->radio.freq_mhz) || !pos(p->radio.d0_m) || !pos(p->radio.d_br_m) ||
-        !pos(p->radio.tgn_bp_m) || !pos(p->radio.d_min_m) || p->radio.gamma <= 0.0f ||
+    if (!prv_pos(p->radio.freq_mhz) || !prv_pos(p->radio.d0_m) || !prv_pos(p->radio.d_br_m) ||
+        !prv_pos(p->radio.tgn_bp_m) || !prv_pos(p->radio.d_min_m) || p->radio.gamma <= 0.0f ||
         p->radio.survey_idw_power < 0.0f || p->radio.survey_idw_radius_m <= 0.0f)
         FAIL("radio settings out of range");
     if (p->radio.model > TRK_RADIO_SURVEY)
         FAIL("unknown radio model");
     for (i = 0; i < p->n_floors; i++) {
-        if (!name_ok(p->floors[i].name) || !poly_ok(p, &p->floors[i].outline, 1))
+        if (!prv_name_ok(p->floors[i].name) || !prv_poly_ok(p, &p->floors[i].outline, 1))
             FAIL("bad floor outline");
     }
     for (i = 0; i < p->n_materials; i++) {
-        if (!name_ok(p->materials[i].name) || !(p->materials[i].loss_db >= 0.0f))
+        if (!prv_name_ok(p->materials[i].name) || !(p->materials[i].loss_db >= 0.0f))
             FAIL("bad material");
     }
     for (i = 0; i < p->n_walls; i++) {
@@ -154,11 +154,11 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
             FAIL("door material or floor out of range");
     }
     for (i = 0; i < p->n_rooms; i++) {
-        if (!name_ok(p->rooms[i].name) || !poly_ok(p, &p->rooms[i].poly, 0))
+        if (!prv_name_ok(p->rooms[i].name) || !prv_poly_ok(p, &p->rooms[i].poly, 0))
             FAIL("bad room polygon");
     }
     for (i = 0; i < p->n_obstacles; i++) {
-        if (!poly_ok(p, &p->obstacles[i], 0))
+        if (!prv_poly_ok(p, &p->obstacles[i], 0))
             FAIL("bad obstacle polygon");
     }
     for (i = 0; i < p->n_aps; i++) {
@@ -170,7 +170,7 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
         }
     }
     for (i = 0; i < p->n_apsets; i++) {
-        if (!name_ok(p->apsets[i].name) || p->apsets[i].first > p->n_apset_members ||
+        if (!prv_name_ok(p->apsets[i].name) || p->apsets[i].first > p->n_apset_members ||
             p->apsets[i].count > p->n_apset_members - p->apsets[i].first)
             FAIL("bad AP set");
     }
@@ -180,7 +180,7 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
     }
     if (p->occ) {
         const trk_occmap_t *o = p->occ;
-        if (!o->walkable || o->width == 0 || o->height == 0 || !pos(o->resolution_m) ||
+        if (!o->walkable || o->width == 0 || o->height == 0 || !prv_pos(o->resolution_m) ||
             o->floor >= p->n_floors)
             FAIL("bad occupancy map");
     }
@@ -205,8 +205,8 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
     }
     for (i = 0; i < p->n_connectors; i++) {
         const trk_connector_t *c = &p->connectors[i];
-        if (!name_ok(c->name) || c->floor_a >= p->n_floors || c->floor_b >= p->n_floors ||
-            c->floor_a == c->floor_b || c->kind > TRK_CONNECTOR_LIFT || !pos(c->travel_s) ||
+        if (!prv_name_ok(c->name) || c->floor_a >= p->n_floors || c->floor_b >= p->n_floors ||
+            c->floor_a == c->floor_b || c->kind > TRK_CONNECTOR_LIFT || !prv_pos(c->travel_s) ||
             !(c->a.x == c->a.x && c->a.y == c->a.y && c->b.x == c->b.x && c->b.y == c->b.y))
             FAIL("bad connector (floors must differ and exist, travel time > 0)");
         if (c->travel_s / p->grid.dt_s > (float)(TRK_MAX_TRANSIT + 1)) {

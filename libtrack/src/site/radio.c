@@ -50,7 +50,7 @@ int trk__in_door(const trk_plan_t *p, uint32_t floor, const trk_pt_t *q)
     return 0;
 }
 
-static int bbox_miss(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c, const trk_pt_t *d)
+static int prv_bbox_miss(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c, const trk_pt_t *d)
 {
     float ax0 = a->x < b->x ? a->x : b->x, ax1 = a->x < b->x ? b->x : a->x;
     float ay0 = a->y < b->y ? a->y : b->y, ay1 = a->y < b->y ? b->y : a->y;
@@ -61,12 +61,12 @@ static int bbox_miss(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c, co
 }
 
 /* Does a->b cross wall w outside every door opening? */
-static int wall_crossed(const trk_plan_t *p, const trk_wall_t *w, uint32_t floor,
+static int prv_wall_crossed(const trk_plan_t *p, const trk_wall_t *w, uint32_t floor,
                         const trk_pt_t *a, const trk_pt_t *b)
 {
     float u;
     trk_pt_t q;
-    if (w->floor != floor || bbox_miss(a, b, &w->a, &w->b) ||
+    if (w->floor != floor || prv_bbox_miss(a, b, &w->a, &w->b) ||
         !trk_seg_intersect(a, b, &w->a, &w->b, NULL, &u))
         return 0;
     q.x = w->a.x + u * (w->b.x - w->a.x);
@@ -81,12 +81,12 @@ float trk__segment_loss(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
     float loss = 0.0f;
 
     for (i = 0; i < p->n_walls; i++) {
-        if (wall_crossed(p, &p->walls[i], floor, a, b))
+        if (prv_wall_crossed(p, &p->walls[i], floor, a, b))
             loss += p->materials[p->walls[i].material].loss_db;
     }
     for (i = 0; i < p->n_doors; i++) {
         const trk_door_t *d = &p->doors[i];
-        if (i == skip_a || i == skip_b || d->floor != floor || bbox_miss(a, b, &d->a, &d->b))
+        if (i == skip_a || i == skip_b || d->floor != floor || prv_bbox_miss(a, b, &d->a, &d->b))
             continue;
         if (trk_seg_intersect(a, b, &d->a, &d->b, NULL, NULL))
             loss += p->materials[d->material].loss_db;
@@ -104,7 +104,7 @@ float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt
 
 /* Walk the segment through the occupancy map in steps of a quarter pixel: a move between two
  * free cell centres must not jump over a thin occupied line (a 5 cm wall in a 1 m grid). */
-static int occ_segment_blocked(const trk_occmap_t *o, const trk_pt_t *a, const trk_pt_t *b)
+static int prv_occ_segment_blocked(const trk_occmap_t *o, const trk_pt_t *a, const trk_pt_t *b)
 {
     double dx = (double)b->x - a->x, dy = (double)b->y - a->y;
     double len = sqrt(dx * dx + dy * dy), step = 0.25 * o->resolution_m;
@@ -125,11 +125,11 @@ int trk__move_blocked(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
 {
     uint32_t i, k;
 
-    if (p->occ && p->occ->floor == floor && occ_segment_blocked(p->occ, a, b))
+    if (p->occ && p->occ->floor == floor && prv_occ_segment_blocked(p->occ, a, b))
         return 1;
 
     for (i = 0; i < p->n_walls; i++) {
-        if (wall_crossed(p, &p->walls[i], floor, a, b))
+        if (prv_wall_crossed(p, &p->walls[i], floor, a, b))
             return 1;
     }
     for (i = 0; i < p->n_obstacles; i++) {
@@ -139,7 +139,7 @@ int trk__move_blocked(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
         for (k = 0; k < g->count; k++) {
             const trk_pt_t *c = &p->verts[g->first + k];
             const trk_pt_t *d = &p->verts[g->first + (k + 1) % g->count];
-            if (!bbox_miss(a, b, c, d) && trk_seg_intersect(a, b, c, d, NULL, NULL))
+            if (!prv_bbox_miss(a, b, c, d) && trk_seg_intersect(a, b, c, d, NULL, NULL))
                 return 1;
         }
     }
@@ -173,7 +173,7 @@ float trk__dp_lambda(const trk_radio_params_t *r, uint32_t k)
     return (float)(10.0 * r->gamma / log(10.0) / len);
 }
 
-static float floor_z(const trk_plan_t *p, uint32_t f)
+static float prv_floor_z(const trk_plan_t *p, uint32_t f)
 {
     return f < p->n_floors ? p->floors[f].z_m : 0.0f;
 }
@@ -187,7 +187,7 @@ float trk__slab_loss(const trk_plan_t *p, uint32_t fa, uint32_t fb)
     return sum;
 }
 
-static float survey_resid(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, uint32_t floor)
+static float prv_survey_resid(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, uint32_t floor)
 {
     const trk_radio_aux_t *ax = s->aux;
     const trk_radio_params_t *r = &s->plan->radio;
@@ -222,7 +222,7 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     const trk_ap_t *a = &s->aps[ap];
     trk_pt_t apt;
     double dx = (double)q->x - a->x, dy = (double)q->y - a->y;
-    double dz = ((double)floor_z(p, a->floor) + a->z) - ((double)floor_z(p, floor) + z);
+    double dz = ((double)prv_floor_z(p, a->floor) + a->z) - ((double)prv_floor_z(p, floor) + z);
     float d = (float)sqrt(dx * dx + dy * dy + dz * dz);
     /* Floors between AP and tag: the slabs' losses (the ray's walls on other floors are not
      * traced; seed sec. 2.5 / ITU-R P.1238's floor penetration factor). */
@@ -246,7 +246,7 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
         float pl = (float)(f->pl0_db + 10.0 * f->gamma * log10((double)d / r->d0_m));
         if (slabs > 0.0f)
             return pl + slabs; /* the fit and its residuals are of the AP's own floor */
-        return pl - survey_resid(s, ap, q, floor);
+        return pl - prv_survey_resid(s, ap, q, floor);
     }
     case TRK_RADIO_MULTI_WALL:
         if (slabs > 0.0f)

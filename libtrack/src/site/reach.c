@@ -50,7 +50,7 @@ size_t trk__reach_temp_bytes(uint32_t n_cells, float step_m, float cs)
     return t;
 }
 
-static void hpush(hent_t *h, uint32_t *n, float key, uint32_t local)
+static void prv_hpush(hent_t *h, uint32_t *n, float key, uint32_t local)
 {
     uint32_t i = (*n)++;
     while (i > 0) {
@@ -64,7 +64,7 @@ static void hpush(hent_t *h, uint32_t *n, float key, uint32_t local)
     h[i].local = local;
 }
 
-static hent_t hpop(hent_t *h, uint32_t *n)
+static hent_t prv_hpop(hent_t *h, uint32_t *n)
 {
     hent_t top = h[0], last = h[--(*n)];
     uint32_t i = 0;
@@ -83,14 +83,14 @@ static hent_t hpop(hent_t *h, uint32_t *n)
     return top;
 }
 
-static uint32_t cell_of(const trk_floor_t *f, const uint32_t *map, long gx, long gy)
+static uint32_t prv_cell_of(const trk_floor_t *f, const uint32_t *map, long gx, long gy)
 {
     if (gx < 0 || gy < 0 || gx >= (long)f->nx || gy >= (long)f->ny)
         return TRK_CELL_NONE;
     return map[f->map_first + (uint32_t)gy * f->nx + (uint32_t)gx];
 }
 
-static void move_masks(const trk_plan_t *p, const trk_floor_t *fl, const uint32_t *map,
+static void prv_move_masks(const trk_plan_t *p, const trk_floor_t *fl, const uint32_t *map,
                        const trk_cell_t *cells, uint32_t n_cells, uint8_t *mask)
 {
     uint32_t c;
@@ -103,13 +103,13 @@ static void move_masks(const trk_plan_t *p, const trk_floor_t *fl, const uint32_
         int d;
         uint8_t m = 0;
         for (d = 0; d < 8; d++) {
-            uint32_t n = cell_of(f, map, gx + k_dx[d], gy + k_dy[d]);
+            uint32_t n = prv_cell_of(f, map, gx + k_dx[d], gy + k_dy[d]);
             trk_pt_t a, b;
             if (n == TRK_CELL_NONE)
                 continue;
             if (occ_floor && k_dx[d] && k_dy[d] &&
-                (cell_of(f, map, gx + k_dx[d], gy) == TRK_CELL_NONE ||
-                 cell_of(f, map, gx, gy + k_dy[d]) == TRK_CELL_NONE))
+                (prv_cell_of(f, map, gx + k_dx[d], gy) == TRK_CELL_NONE ||
+                 prv_cell_of(f, map, gx, gy + k_dy[d]) == TRK_CELL_NONE))
                 continue;
             a.x = cells[c].x;
             a.y = cells[c].y;
@@ -165,7 +165,7 @@ trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
     uint64_t total = 0;
     uint32_t c;
 
-    move_masks(p, fl, grid_map, cells, n_grid, mask);
+    prv_move_masks(p, fl, grid_map, cells, n_grid, mask);
     for (c = 0; c < n_grid; c++) {
         const trk_floor_t *f = &fl[cells[c].floor];
         long sx = (long)floor_div(cells[c].x, f->x0, cs);
@@ -176,11 +176,11 @@ trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
         for (l = 0; l < (uint32_t)(W * W); l++)
             dist[l] = INFINITY;
         dist[R * W + R] = 0.0f;
-        hpush(heap, &hn, 0.0f, (uint32_t)(R * W + R));
+        prv_hpush(heap, &hn, 0.0f, (uint32_t)(R * W + R));
         while (hn > 0) {
-            hent_t e = hpop(heap, &hn);
+            hent_t e = prv_hpop(heap, &hn);
             long ex = (long)(e.local % (uint32_t)W), ey = (long)(e.local / (uint32_t)W);
-            uint32_t cc = cell_of(f, grid_map, sx - R + ex, sy - R + ey);
+            uint32_t cc = prv_cell_of(f, grid_map, sx - R + ex, sy - R + ey);
             int d;
             if (e.key > dist[e.local])
                 continue;
@@ -194,7 +194,7 @@ trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
                 nl = (uint32_t)(ny * W + nx);
                 if (nd <= lim && nd < dist[nl]) {
                     dist[nl] = nd;
-                    hpush(heap, &hn, nd, nl);
+                    prv_hpush(heap, &hn, nd, nl);
                 }
             }
         }
@@ -205,7 +205,7 @@ trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
                 if (dist[ly * W + lx] <= lim) {
                     if (total >= cap || total >= 0xFFFFFFFFu)
                         return TRK_E_NOMEM;
-                    idx[total++] = cell_of(f, grid_map, sx - R + lx, sy - R + ly);
+                    idx[total++] = prv_cell_of(f, grid_map, sx - R + lx, sy - R + ly);
                 }
             }
         }

@@ -64,7 +64,7 @@ uint32_t trk_crc32(uint32_t crc, const void *data, size_t n)
     return ~crc;
 }
 
-static int host_is_le(void)
+static int prv_host_is_le(void)
 {
     const uint32_t one = 1;
     return *(const unsigned char *)&one == 1;
@@ -76,7 +76,7 @@ typedef struct sec {
     uint64_t count;
 } sec_t;
 
-static uint32_t collect(const trk_site_t *s, sec_t *v)
+static uint32_t prv_collect(const trk_site_t *s, sec_t *v)
 {
     const trk_plan_t *p = s->plan;
     const trk_radio_aux_t *ax = s->aux;
@@ -114,7 +114,7 @@ static uint32_t collect(const trk_site_t *s, sec_t *v)
     return n;
 }
 
-static uint64_t layout(const sec_t *v, uint32_t n, uint64_t *offs)
+static uint64_t prv_layout(const sec_t *v, uint32_t n, uint64_t *offs)
 {
     uint64_t at = TRK_SITEFILE_HEADER_SIZE + (uint64_t)n * ENTRY_SIZE;
     uint32_t i;
@@ -132,14 +132,14 @@ trk_status_t trk_sitefile_size(const trk_site_t *site, size_t *bytes)
     uint64_t offs[SEC_COUNT], total;
     if (!site || !bytes || !site->plan)
         return TRK_E_ARG;
-    total = layout(v, collect(site, v), offs);
+    total = prv_layout(v, prv_collect(site, v), offs);
     if (total > 0xFFFFFFFFu || total > SIZE_MAX)
         return TRK_E_RANGE;
     *bytes = (size_t)total;
     return TRK_OK;
 }
 
-static void encode_meta(const trk_site_t *s, unsigned char *m)
+static void prv_encode_meta(const trk_site_t *s, unsigned char *m)
 {
     const trk_plan_t *p = s->plan;
     const trk_radio_params_t *r = &p->radio;
@@ -186,7 +186,7 @@ static void encode_meta(const trk_site_t *s, unsigned char *m)
 }
 
 /* Zero bytes that the C structs leave undefined, so equal sites give equal files. */
-static void scrub_name(unsigned char *name)
+static void prv_scrub_name(unsigned char *name)
 {
     unsigned char *z = (unsigned char *)memchr(name, 0, TRK_NAME_MAX);
     if (z)
@@ -195,41 +195,41 @@ static void scrub_name(unsigned char *name)
         name[TRK_NAME_MAX - 1] = 0;
 }
 
-static void scrub_poly(unsigned char *g)
+static void prv_scrub_poly(unsigned char *g)
 {
     memset(g + 9, 0, 3);
 }
 
-static void scrub(uint32_t id, unsigned char *d, uint64_t count)
+static void prv_scrub(uint32_t id, unsigned char *d, uint64_t count)
 {
     uint64_t i;
     for (i = 0; i < count; i++) {
         switch (id) {
         case SEC_FLOORS:
-            scrub_name(d + i * sizeof(trk_floor_t));
-            scrub_poly(d + i * sizeof(trk_floor_t) + offsetof(trk_floor_t, outline));
+            prv_scrub_name(d + i * sizeof(trk_floor_t));
+            prv_scrub_poly(d + i * sizeof(trk_floor_t) + offsetof(trk_floor_t, outline));
             break;
         case SEC_ROOMS:
-            scrub_name(d + i * sizeof(trk_room_t));
+            prv_scrub_name(d + i * sizeof(trk_room_t));
             break;
         case SEC_APS:
             memset(d + i * sizeof(trk_ap_t) + 21, 0, 3);
             break;
         case SEC_MATERIALS:
-            scrub_name(d + i * sizeof(trk_material_t));
+            prv_scrub_name(d + i * sizeof(trk_material_t));
             break;
         case SEC_ROOM_POLYS:
-            scrub_name(d + i * sizeof(trk_plan_room_t));
-            scrub_poly(d + i * sizeof(trk_plan_room_t) + offsetof(trk_plan_room_t, poly));
+            prv_scrub_name(d + i * sizeof(trk_plan_room_t));
+            prv_scrub_poly(d + i * sizeof(trk_plan_room_t) + offsetof(trk_plan_room_t, poly));
             break;
         case SEC_OBSTACLES:
-            scrub_poly(d + i * sizeof(trk_poly_t));
+            prv_scrub_poly(d + i * sizeof(trk_poly_t));
             break;
         case SEC_APSETS:
-            scrub_name(d + i * sizeof(trk_apset_t));
+            prv_scrub_name(d + i * sizeof(trk_apset_t));
             break;
         case SEC_CONNECTORS:
-            scrub_name(d + i * sizeof(trk_connector_t));
+            prv_scrub_name(d + i * sizeof(trk_connector_t));
             d[i * sizeof(trk_connector_t) + offsetof(trk_connector_t, pad)] = 0;
             break;
         default:
@@ -247,10 +247,10 @@ trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, s
 
     if (!site || !buf || !site->plan)
         return TRK_E_ARG;
-    if (!host_is_le())
+    if (!prv_host_is_le())
         return TRK_E_UNSUPPORTED;
-    n = collect(site, v);
-    total = layout(v, n, offs);
+    n = prv_collect(site, v);
+    total = prv_layout(v, n, offs);
     if (total > len)
         return TRK_E_NOMEM;
     memset(b, 0, (size_t)total);
@@ -269,10 +269,10 @@ trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, s
         trk_le_put64(e + 8, offs[i]);
         trk_le_put64(e + 16, v[i].count);
         if (v[i].id == SEC_META) {
-            encode_meta(site, b + offs[i]);
+            prv_encode_meta(site, b + offs[i]);
         } else if (bytes) {
             memcpy(b + offs[i], v[i].data, bytes);
-            scrub(v[i].id, b + offs[i], v[i].count);
+            prv_scrub(v[i].id, b + offs[i], v[i].count);
         }
     }
     trk_le_put32(b + 12, trk_crc32(0, b + 16, (size_t)total - 16));
@@ -288,7 +288,7 @@ static const size_t k_elem[SEC_COUNT + 1] = {
     sizeof(trk_ap_fit_t), sizeof(trk_pt_t), 1, 4, sizeof(trk_dp_label_t), 4, sizeof(trk_connector_t),
 };
 
-static int poly_in(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
+static int prv_poly_in(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
 {
     if (g->count == 0)
         return allow_empty;
@@ -298,14 +298,14 @@ static int poly_in(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
 
 /* Names are read as C strings (printed, compared): one without a terminator inside its
  * array would run into the next record or past the buffer. */
-static int named(const char *name)
+static int prv_named(const char *name)
 {
     return memchr(name, 0, TRK_NAME_MAX) != NULL;
 }
 
 /* The CRC only catches accidents: check every index so a crafted file cannot make the
  * tracker or the point model read out of bounds. */
-static int validate(const trk_site_store_t *st)
+static int prv_validate(const trk_site_store_t *st)
 {
     const trk_site_t *s = &st->site;
     const trk_plan_t *p = &st->plan;
@@ -314,7 +314,7 @@ static int validate(const trk_site_store_t *st)
 
     for (i = 0; i < s->n_floors; i++) {
         const trk_floor_t *f = &s->floors[i];
-        if (f->map_first != map_total || !poly_in(p, &f->outline, 1) || !named(f->name))
+        if (f->map_first != map_total || !prv_poly_in(p, &f->outline, 1) || !prv_named(f->name))
             return 0;
         map_total += (uint64_t)f->nx * f->ny;
     }
@@ -336,8 +336,8 @@ static int validate(const trk_site_store_t *st)
         if (s->aps[i].floor >= s->n_floors)
             return 0;
     for (i = 0; i < s->n_rooms; i++)
-        if (s->rooms[i].floor >= s->n_floors || !poly_in(p, &p->rooms[i].poly, 0) ||
-            !named(s->rooms[i].name) || !named(p->rooms[i].name))
+        if (s->rooms[i].floor >= s->n_floors || !prv_poly_in(p, &p->rooms[i].poly, 0) ||
+            !prv_named(s->rooms[i].name) || !prv_named(p->rooms[i].name))
             return 0;
     for (i = 0; i < p->n_walls; i++)
         if (p->walls[i].material >= p->n_materials || p->walls[i].floor >= p->n_floors)
@@ -346,13 +346,13 @@ static int validate(const trk_site_store_t *st)
         if (p->doors[i].material >= p->n_materials || p->doors[i].floor >= p->n_floors)
             return 0;
     for (i = 0; i < p->n_obstacles; i++)
-        if (!poly_in(p, &p->obstacles[i], 0))
+        if (!prv_poly_in(p, &p->obstacles[i], 0))
             return 0;
     for (i = 0; i < p->n_materials; i++)
-        if (!named(p->materials[i].name))
+        if (!prv_named(p->materials[i].name))
             return 0;
     for (i = 0; i < p->n_apsets; i++)
-        if (!named(p->apsets[i].name) || p->apsets[i].first > p->n_apset_members ||
+        if (!prv_named(p->apsets[i].name) || p->apsets[i].first > p->n_apset_members ||
             p->apsets[i].count > p->n_apset_members - p->apsets[i].first)
             return 0;
     for (i = 0; i < p->n_apset_members; i++)
@@ -366,7 +366,7 @@ static int validate(const trk_site_store_t *st)
         return 0;
     for (i = 0; i < p->n_connectors; i++) {
         const trk_connector_t *c = &p->connectors[i];
-        if (!named(c->name) || c->floor_a >= s->n_floors || c->floor_b >= s->n_floors ||
+        if (!prv_named(c->name) || c->floor_a >= s->n_floors || c->floor_b >= s->n_floors ||
             c->cell_a >= s->n_cells || c->cell_b >= s->n_cells || c->first_cell > s->n_cells ||
             c->n_cells > s->n_cells - c->first_cell)
             return 0;
@@ -386,7 +386,7 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
 
     if (!buf || !store || ((uintptr_t)buf & 7u))
         return TRK_E_ARG;
-    if (!host_is_le())
+    if (!prv_host_is_le())
         return TRK_E_UNSUPPORTED;
     if (len < 8 || memcmp(b, k_magic, 8) != 0)
         return len < 8 ? TRK_E_NOMEM : TRK_E_FORMAT;
@@ -519,7 +519,7 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
         return TRK_E_FORMAT;
     p->connectors = cnt[SEC_CONNECTORS] ? (const trk_connector_t *)ptr[SEC_CONNECTORS] : NULL;
     p->n_connectors = (uint32_t)cnt[SEC_CONNECTORS];
-    if (!validate(store)) {
+    if (!prv_validate(store)) {
         memset(store, 0, sizeof *store);
         return TRK_E_FORMAT;
     }

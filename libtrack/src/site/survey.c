@@ -3,7 +3,7 @@
 #include <math.h>
 #include "site_int.h"
 
-static double pt_ap_dist(const trk_plan_t *p, const trk_ap_t *a, uint32_t i)
+static double prv_pt_ap_dist(const trk_plan_t *p, const trk_ap_t *a, uint32_t i)
 {
     const trk_survey_t *s = p->survey;
     double dx = (double)s->pts[i].x - a->x, dy = (double)s->pts[i].y - a->y;
@@ -26,7 +26,7 @@ trk_status_t trk__survey_fit(const trk_plan_t *p, trk_ap_fit_t *fit, float *resi
             double x, y;
             if (v != v || s->floors[i] != ap->floor)
                 continue;
-            x = 10.0 * log10(pt_ap_dist(p, ap, i) / r->d0_m);
+            x = 10.0 * log10(prv_pt_ap_dist(p, ap, i) / r->d0_m);
             y = (double)r->tx_dbm - v;
             sx += x;
             sy += y;
@@ -56,7 +56,7 @@ trk_status_t trk__survey_fit(const trk_plan_t *p, trk_ap_fit_t *fit, float *resi
                 resid[(size_t)i * na + a] = NAN;
                 continue;
             }
-            pl = pl0 + 10.0 * g * log10(pt_ap_dist(p, ap, i) / r->d0_m);
+            pl = pl0 + 10.0 * g * log10(prv_pt_ap_dist(p, ap, i) / r->d0_m);
             /* RSS residual: measured minus fitted model RSS. */
             resid[(size_t)i * na + a] = (float)(v - ((double)r->tx_dbm - pl));
             se += (double)resid[(size_t)i * na + a] * resid[(size_t)i * na + a];
