@@ -41,10 +41,9 @@ static void check(int ok)
 static int same(const trka_frame_t *a, const trka_frame_t *b)
 {
     return a->tag == b->tag && a->t == b->t && a->ap == b->ap && a->pan == b->pan &&
-           a->tag_mode == b->tag_mode && a->seq == b->seq && a->lqi == b->lqi &&
-           a->channel == b->channel && a->t_kind == b->t_kind && a->has_ap == b->has_ap &&
-           a->has_seq == b->has_seq && a->has_lqi == b->has_lqi &&
-           a->has_channel == b->has_channel && a->has_pan == b->has_pan &&
+           a->tag_mode == b->tag_mode && a->seq == b->seq && a->lqi == b->lqi && a->channel == b->channel &&
+           a->t_kind == b->t_kind && a->has_ap == b->has_ap && a->has_seq == b->has_seq &&
+           a->has_lqi == b->has_lqi && a->has_channel == b->has_channel && a->has_pan == b->has_pan &&
            memcmp(&a->rssi_dbm, &b->rssi_dbm, sizeof(float)) == 0;
 }
 

@@ -151,9 +151,9 @@ static uint32_t walk(const trk_site_store_t *st)
         uint32_t c;
         for (c = 0; c < s->n_cells && c < 3u; c++) {
             float rss = 0.0f;
-            trk_status_t q = trk_site_model_rss(s, i, s->cells[c].x, s->cells[c].y, 1.0f,
-                                                s->cells[c].floor, &rss);
-            check(q == TRK_OK);   /* ap and floor are in range, the plan is there */
+            trk_status_t q =
+                trk_site_model_rss(s, i, s->cells[c].x, s->cells[c].y, 1.0f, s->cells[c].floor, &rss);
+            check(q == TRK_OK); /* ap and floor are in range, the plan is there */
         }
     }
     return acc;
@@ -188,8 +188,7 @@ static void try_load(const uint8_t *buf, size_t size)
         (void)walk(&st);
         round_trip(&st);
     } else {
-        check(q == TRK_E_FORMAT || q == TRK_E_VERSION || q == TRK_E_NOMEM ||
-              q == TRK_E_CHECKSUM);
+        check(q == TRK_E_FORMAT || q == TRK_E_VERSION || q == TRK_E_NOMEM || q == TRK_E_CHECKSUM);
     }
 }
 

@@ -15,7 +15,7 @@ want_cross=1
 
 native_pkgs=(build-essential cmake ninja-build pkg-config
   libserialport-dev libcmocka-dev libmosquitto-dev mosquitto mosquitto-clients
-  libyaml-dev libcjson-dev libmicrohttpd-dev socat valgrind clang libfuzzer-14-dev libclang-rt-14-dev
+  libyaml-dev libcjson-dev libmicrohttpd-dev socat valgrind clang clang-format libfuzzer-14-dev libclang-rt-14-dev
   tshark python3-venv gcovr chromium lintian)
 cross_arches=(arm64 armhf)
 cross_pkgs=(gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf qemu-user

@@ -46,11 +46,9 @@ static trka_frame_t make_frame(const char *name, size_t i)
     f.has_lqi = 1;
     f.ap = 1 + (uint32_t)(rnd() % 100);
     f.has_ap = 1;
-    f.t = strcmp(name, "candump") == 0 || strcmp(name, "csv") == 0
-              ? 1700000000000000 + (int64_t)i * 1000
-              : (int64_t)i * 1000;
-    f.t_kind = strcmp(name, "candump") == 0 || strcmp(name, "csv") == 0 ? TRKA_T_UNIX
-                                                                         : TRKA_T_DEVICE;
+    f.t = strcmp(name, "candump") == 0 || strcmp(name, "csv") == 0 ? 1700000000000000 + (int64_t)i * 1000
+                                                                   : (int64_t)i * 1000;
+    f.t_kind = strcmp(name, "candump") == 0 || strcmp(name, "csv") == 0 ? TRKA_T_UNIX : TRKA_T_DEVICE;
     return f;
 }
 
@@ -58,8 +56,7 @@ int main(int argc, char **argv)
 {
     size_t nframes = argc > 1 ? (size_t)strtoul(argv[1], NULL, 10) : 200000u;
     size_t ai;
-    printf("%-9s %10s %10s %12s %14s %8s\n", "adapter", "frames", "bytes", "frames/s", "MB/s",
-           "B/frame");
+    printf("%-9s %10s %10s %12s %14s %8s\n", "adapter", "frames", "bytes", "frames/s", "MB/s", "B/frame");
     for (ai = 0; ai < trka_adapter_count(); ai++) {
         const trka_adapter_t *a = trka_adapter_at(ai);
         const char *name = trka_adapter_name(a);
@@ -92,8 +89,8 @@ int main(int argc, char **argv)
         }
         trka_parser_finish(&p);
         dt = now_s() - t0;
-        printf("%-9s %10" PRIu64 " %10zu %12.0f %14.1f %8.1f\n", name, got, n,
-               (double)got / dt, (double)n / dt / 1e6, (double)n / (double)nframes);
+        printf("%-9s %10" PRIu64 " %10zu %12.0f %14.1f %8.1f\n", name, got, n, (double)got / dt,
+               (double)n / dt / 1e6, (double)n / (double)nframes);
         free(buf);
     }
     {
@@ -108,8 +105,8 @@ int main(int argc, char **argv)
         }
         dt = now_s() - t0;
         /* sink is printed so the compiler cannot drop the loop */
-        printf("%-9s %10zu %10s %12.0f %14s %8s   (MAC header decodes/s; sum %u)\n", "mac", iters,
-               "-", (double)iters / dt, "-", "-", sink);
+        printf("%-9s %10zu %10s %12.0f %14s %8s   (MAC header decodes/s; sum %u)\n", "mac", iters, "-",
+               (double)iters / dt, "-", "-", sink);
     }
     printf("reference: a 921600 baud 8N1 line carries 92160 B/s; 3 Mbaud 300000 B/s\n");
     return 0;

@@ -17,11 +17,19 @@
 #define POOL (SIM_MAX_STEPS * MAX_SEEDS * 3)
 
 enum { S_BASIC, S_RT, S_NONE, S_OFFSET, S_OU, S_TABLE, S_TABLE_FINE, S_TABLE_EXACT, S_COUNT };
-static const char *const k_names[S_COUNT] = {
-    "basic", "tracker RT, no comp", "tracker, no comp", "offset only", "offset + o/u (eq. 3.8)",
-    "offset + table (eq. 3.9)", "offset + table, fine grids", "offset + table, exact heading"};
+static const char *const k_names[S_COUNT] = {"basic",
+                                             "tracker RT, no comp",
+                                             "tracker, no comp",
+                                             "offset only",
+                                             "offset + o/u (eq. 3.8)",
+                                             "offset + table (eq. 3.9)",
+                                             "offset + table, fine grids",
+                                             "offset + table, exact heading"};
 
-typedef struct { double mu, sd, p50, p95; uint32_t n; } stats_t;
+typedef struct {
+    double mu, sd, p50, p95;
+    uint32_t n;
+} stats_t;
 
 static float g_pool[S_COUNT][4][POOL];
 static uint32_t g_n[S_COUNT][4];
@@ -40,11 +48,14 @@ static stats_t stats(float *v, uint32_t n)
     uint32_t i;
     double sum = 0, ss = 0;
     memset(&s, 0, sizeof(s));
-    if (n == 0) return s;
+    if (n == 0)
+        return s;
     qsort(v, n, sizeof(float), cmp_f);
-    for (i = 0; i < n; i++) sum += v[i];
+    for (i = 0; i < n; i++)
+        sum += v[i];
     s.mu = sum / n;
-    for (i = 0; i < n; i++) ss += (v[i] - s.mu) * (v[i] - s.mu);
+    for (i = 0; i < n; i++)
+        ss += (v[i] - s.mu) * (v[i] - s.mu);
     s.sd = n > 1 ? sqrt(ss / (n - 1)) : 0;
     s.p50 = v[(uint32_t)(0.50 * (n - 1) + 0.5)];
     s.p95 = v[(uint32_t)(0.95 * (n - 1) + 0.5)];
@@ -56,13 +67,20 @@ static void add(float *pool, uint32_t *n, const float *v, uint32_t cnt)
 {
     uint32_t i;
     for (i = 0; i < cnt; i++) {
-        if (!isnan(v[i]) && *n < POOL) pool[(*n)++] = v[i];
+        if (!isnan(v[i]) && *n < POOL)
+            pool[(*n)++] = v[i];
     }
 }
 
-static double imp(double a, double b) { return 100.0 * (a - b) / a; }
+static double imp(double a, double b)
+{
+    return 100.0 * (a - b) / a;
+}
 
-static void row4(const stats_t *s) { printf(" %5.2f %5.2f %5.2f %5.2f ", s->mu, s->sd, s->p50, s->p95); }
+static void row4(const stats_t *s)
+{
+    printf(" %5.2f %5.2f %5.2f %5.2f ", s->mu, s->sd, s->p50, s->p95);
+}
 
 static void rowimp(const stats_t *a, const stats_t *b)
 {
@@ -83,7 +101,8 @@ static void bench_cost(int only_model)
     uint32_t k, n = 0, model, b, a;
     rng_t rng;
     rng.s = 7;
-    if (synth_build_office(1.0f, &office) != 0) return;
+    if (synth_build_office(1.0f, &office) != 0)
+        return;
     for (k = 0; k < 176; k++, n++) {
         float x = k < 88 ? 1.5f + (float)k : 88.5f - (float)(k - 88);
         uint32_t c = synth_cell_at(&office, x, 7.5f);
@@ -97,15 +116,17 @@ static void bench_cost(int only_model)
     }
     (void)trk_body_table_parametric(&tab, 12.0f, 1.5f, 1.0f, 72, 19);
     (void)trk_body_table_normalize(&tab, 6.0f);
-    printf("\nCost: 3 tags hearing 57 APs (default readings), 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
-           (unsigned)n);
+    printf(
+        "\nCost: 3 tags hearing 57 APs (default readings), 90 x 17 m office, 1 m grid, MP 100, %u updates\n",
+        (unsigned)n);
     const trk_body_geom_t *geom = NULL;
     const trk_body_fine_t *fine = NULL;
     void *geom_buf = NULL, *fine_buf = NULL;
     size_t geom_sz = 0, fine_sz = 0;
     for (model = 0; model < 5; model++) {
         trk_tracker_cfg_t cfg;
-        if (only_model >= 0 && (uint32_t)only_model != model) continue;
+        if (only_model >= 0 && (uint32_t)only_model != model)
+            continue;
         trk_body_t body;
         trk_tracker_t *t;
         trk_scratch_t *s;
@@ -128,7 +149,8 @@ static void bench_cost(int only_model)
             h[1] = body.tags[2].height_m;
             if (geom_buf == NULL && trk_body_geom_size(&office.site, 2, &geom_sz) == TRK_OK) {
                 geom_buf = malloc(geom_sz);
-                if (geom_buf == NULL || trk_body_geom_init(geom_buf, geom_sz, &office.site, h, 2, &geom) != TRK_OK) {
+                if (geom_buf == NULL ||
+                    trk_body_geom_init(geom_buf, geom_sz, &office.site, h, 2, &geom) != TRK_OK) {
                     geom = NULL;
                 }
             }
@@ -140,7 +162,8 @@ static void bench_cost(int only_model)
             tabs[0] = &tab;
             if (fine_buf == NULL && trk_body_fine_size(geom, 1, &fine_sz) == TRK_OK) {
                 fine_buf = malloc(fine_sz);
-                if (fine_buf == NULL || trk_body_fine_init(fine_buf, fine_sz, geom, tabs, 1, &fine) != TRK_OK) {
+                if (fine_buf == NULL ||
+                    trk_body_fine_init(fine_buf, fine_sz, geom, tabs, 1, &fine) != TRK_OK) {
                     fine = NULL;
                 }
             }
@@ -169,13 +192,17 @@ static void bench_cost(int only_model)
                 printf("  update %u failed\n", (unsigned)k);
                 break;
             }
-            if (k + 1 == n) printf("  (last update: %u paths, error %.1f m)\n", (unsigned)out.n_paths, (double)fabsf(out.rt.x - 88.5f + (float)(k - 88)));
+            if (k + 1 == n)
+                printf("  (last update: %u paths, error %.1f m)\n", (unsigned)out.n_paths,
+                       (double)fabsf(out.rt.x - 88.5f + (float)(k - 88)));
             trk_body_observe(&body, &out);
         }
         us = (double)(clock() - c0) / CLOCKS_PER_SEC * 1e6 / n;
         printf("  %-16s %8.0f us/update", names[model], us);
-        if (model == 3) printf("  (geometry: %.2f MB, shared by every entity on the site)", (double)geom_sz / 1e6);
-        if (model == 4) printf("  (and the grids: %.2f MB, shared)", (double)fine_sz / 1e6);
+        if (model == 3)
+            printf("  (geometry: %.2f MB, shared by every entity on the site)", (double)geom_sz / 1e6);
+        if (model == 4)
+            printf("  (and the grids: %.2f MB, shared)", (double)fine_sz / 1e6);
         printf("\n");
         free(tb);
         free(sb);
@@ -215,8 +242,9 @@ int main(int argc, char **argv)
                     c.noise_db = noise;
                     c.tag_mask = masks[nt - 1][mi];
                     c.calibrate = sc >= S_OFFSET;
-                    c.model = sc == S_OU ? TRK_BODY_MODEL_OU
-                            : sc >= S_TABLE ? TRK_BODY_MODEL_TABLE : TRK_BODY_MODEL_NONE;
+                    c.model = sc == S_OU      ? TRK_BODY_MODEL_OU
+                              : sc >= S_TABLE ? TRK_BODY_MODEL_TABLE
+                                              : TRK_BODY_MODEL_NONE;
                     c.exact_heading = sc == S_TABLE_EXACT;
                     c.fine = sc == S_TABLE_FINE;
                     if (sim_run(&site, &c, &r) != 0) {
@@ -228,13 +256,15 @@ int main(int argc, char **argv)
                         add(g_pool[S_BASIC][nt], &g_n[S_BASIC][nt], r.err_basic, r.n);
                         add(g_pool[S_RT][nt], &g_n[S_RT][nt], r.err_rt, r.n);
                     }
-                    if (sc == S_TABLE) add(g_head[nt], &g_nh[nt], r.err_heading, r.n);
+                    if (sc == S_TABLE)
+                        add(g_head[nt], &g_nh[nt], r.err_heading, r.n);
                 }
             }
         }
     }
     for (sc = 0; sc < S_COUNT; sc++) {
-        for (nt = 1; nt <= 3; nt++) st[sc][nt] = stats(g_pool[sc][nt], g_n[sc][nt]);
+        for (nt = 1; nt <= 3; nt++)
+            st[sc][nt] = stats(g_pool[sc][nt], g_n[sc][nt]);
     }
     printf("simulated walk: %u m, 24 x 12 m office, 10 APs, noise %.1f dB, true body loss behind "
            "20/20/10 dB (chest/back/wrist), seeds 1..%u, all tag combinations pooled\n",
@@ -280,8 +310,8 @@ int main(int argc, char **argv)
     }
     for (nt = 1; nt <= 3; nt++) {
         stats_t h = stats(g_head[nt], g_nh[nt]);
-        printf("  median orientation error (eq. 3.7), %u tag(s): %.0f deg (sigma %.0f)\n",
-               (unsigned)nt, h.p50, h.sd);
+        printf("  median orientation error (eq. 3.7), %u tag(s): %.0f deg (sigma %.0f)\n", (unsigned)nt,
+               h.p50, h.sd);
     }
     synth_free(&site);
     bench_cost(-1);

@@ -45,9 +45,8 @@ static int run(trkd_site_plan_t *sp, float cell, uint32_t model)
     trk_sitefile_size(&st.site, &fbytes);
     printf("%6.2f  %-15s %8u %10u %6.1f %11zu %11zu %11zu %11zu %8.3f %8.3f\n", (double)cell,
            trk_radio_model_name(model), (unsigned)cs.n_cells, (unsigned)cs.n_reach,
-           cs.n_cells ? (double)cs.n_reach / cs.n_cells : 0.0,
-           (size_t)cs.n_cells * st.site.n_aps * 2u, ((size_t)cs.n_cells + 1 + cs.n_reach) * 4u,
-           cs.table_bytes, fbytes, t1 - t0, c1 - c0);
+           cs.n_cells ? (double)cs.n_reach / cs.n_cells : 0.0, (size_t)cs.n_cells * st.site.n_aps * 2u,
+           ((size_t)cs.n_cells + 1 + cs.n_reach) * 4u, cs.table_bytes, fbytes, t1 - t0, c1 - c0);
     free(ws);
     return 0;
 }
@@ -65,10 +64,10 @@ int main(int argc, char **argv)
         return 1;
     }
     model = sp.plan.radio.model;
-    printf("site %s: %u APs, %u walls, %u doors\n", path, (unsigned)sp.plan.n_aps,
-           (unsigned)sp.plan.n_walls, (unsigned)sp.plan.n_doors);
-    printf("%6s  %-15s %8s %10s %6s %11s %11s %11s %11s %8s %8s\n", "cell_m", "model", "cells",
-           "reach", "/cell", "rss_B", "reach_B", "tables_B", "file_B", "wall_s", "cpu_s");
+    printf("site %s: %u APs, %u walls, %u doors\n", path, (unsigned)sp.plan.n_aps, (unsigned)sp.plan.n_walls,
+           (unsigned)sp.plan.n_doors);
+    printf("%6s  %-15s %8s %10s %6s %11s %11s %11s %11s %8s %8s\n", "cell_m", "model", "cells", "reach",
+           "/cell", "rss_B", "reach_B", "tables_B", "file_B", "wall_s", "cpu_s");
     for (i = 0; i < 4; i++)
         if (run(&sp, cells[i], model) != 0)
             fprintf(stderr, "bench_site: compile failed at %.1f m\n", (double)cells[i]);

@@ -73,7 +73,8 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--publish") == 0)
             port = v;
         else {
-            fprintf(stderr, "usage: bench_rawrep [--people N] [--aps A] [--gateways G] [--seconds S] [--shards K] "
+            fprintf(stderr,
+                    "usage: bench_rawrep [--people N] [--aps A] [--gateways G] [--seconds S] [--shards K] "
                     "[--publish PORT]\n");
             return 2;
         }
@@ -107,9 +108,14 @@ int main(int argc, char **argv)
             snprintf(gw, sizeof gw, "gw%u", g);
             for (unsigned p = 0; p < people; p++) {
                 for (unsigned a = g; a < aps; a += gateways) {
-                    trkd_rawrep_t r = {.ap = 100 + a + (p % 50) * aps, .tag = 0x00124b0000000000ull + p, .tag_mode = 64,
-                                       .has_seq = 1, .seq = (uint8_t)s, .rss_dbm = -40.0f - (float)((p + a) % 50),
-                                       .t_kind = TRKD_RAWREP_T_DEVICE, .t_sniffer = (int64_t)s * 1000000 + p % 1000,
+                    trkd_rawrep_t r = {.ap = 100 + a + (p % 50) * aps,
+                                       .tag = 0x00124b0000000000ull + p,
+                                       .tag_mode = 64,
+                                       .has_seq = 1,
+                                       .seq = (uint8_t)s,
+                                       .rss_dbm = -40.0f - (float)((p + a) % 50),
+                                       .t_kind = TRKD_RAWREP_T_DEVICE,
+                                       .t_sniffer = (int64_t)s * 1000000 + p % 1000,
                                        .t_gw_us = tm + p % 1000};
                     if (cur && trkd_rawrep_append(cur, TRKD_MQTT_PAYLOAD_MAX, &len, tm, &r) == TRK_OK) {
                         reports++;
@@ -171,13 +177,14 @@ int main(int argc, char **argv)
         }
         dec_cpu += prv_cpu() - c;
     }
-    printf("bench_rawrep: %u people x %u APs at 1 Hz over %u gateways, %u s, %u shard(s)\n", people, aps, gateways,
-           seconds, shards);
-    printf("  reports %llu (%llu/s), messages %llu (%.0f/s, %.1f reports each), %.2f MB/s through the broker\n",
-           (unsigned long long)reports, (unsigned long long)(reports / seconds), (unsigned long long)messages,
-           (double)messages / seconds, (double)reports / (double)messages, (double)bytes / seconds / 1e6);
-    printf("  edges, encode:   %.3f us per report, %.1f %% of one core in all\n", enc_cpu / (double)reports * 1e6,
-           enc_cpu / seconds * 100.0);
+    printf("bench_rawrep: %u people x %u APs at 1 Hz over %u gateways, %u s, %u shard(s)\n", people, aps,
+           gateways, seconds, shards);
+    printf(
+        "  reports %llu (%llu/s), messages %llu (%.0f/s, %.1f reports each), %.2f MB/s through the broker\n",
+        (unsigned long long)reports, (unsigned long long)(reports / seconds), (unsigned long long)messages,
+        (double)messages / seconds, (double)reports / (double)messages, (double)bytes / seconds / 1e6);
+    printf("  edges, encode:   %.3f us per report, %.1f %% of one core in all\n",
+           enc_cpu / (double)reports * 1e6, enc_cpu / seconds * 100.0);
     printf("  tracker, decode + filters: %.3f us per report, %.1f %% of one core; %llu kept, %llu copies\n",
            dec_cpu / (double)decoded * 1e6, dec_cpu / seconds * 100.0, (unsigned long long)kept,
            (unsigned long long)copies);

@@ -28,7 +28,7 @@ typedef struct {
     double wall_s;
     uint64_t frames, positions;
     long maxrss_kb;
-    unsigned entities;     /* distinct entities with a position */
+    unsigned entities; /* distinct entities with a position */
 } run_t;
 
 static double mono_s(void)
@@ -177,8 +177,10 @@ static void bench_case(const char *title, const char *site_json, const char *sce
         printf("%s: cannot write %s\n", title, cfg);
         return;
     }
-    fprintf(f, "sources: [{name: replay, type: replay, path: %s.trkcap}]\n"
-               "unknown_tags: {track: true, max: 200}\nlog: {level: info}\n", scenario);
+    fprintf(f,
+            "sources: [{name: replay, type: replay, path: %s.trkcap}]\n"
+            "unknown_tags: {track: true, max: 200}\nlog: {level: info}\n",
+            scenario);
     fclose(f);
     span = capture_span_s(cap);
     for (int i = 0; i < runs; i++) {

@@ -43,7 +43,7 @@ typedef struct {
 typedef struct {
     const trk_site_t *site;
     uint32_t n_aps_heard;
-    uint16_t *top;      /* [n_cells * n_aps_heard] strongest APs per cell */
+    uint16_t *top; /* [n_cells * n_aps_heard] strongest APs per cell */
     uint64_t rng;
 } gen_t;
 
@@ -138,7 +138,8 @@ static uint64_t run_second(trkd_app_t *app, gen_t *g, person_t *ps, uint32_t n, 
         for (uint32_t k = 0; k < g->n_aps_heard; k++) {
             uint32_t a = top[k];
             int16_t r = g->site->rss[(size_t)p->cell * g->site->n_aps + a];
-            float rss = roundf((r == TRK_RSS_NONE ? -100.0f : (float)r / TRK_RSS_SCALE) + 4.0f * rnd_noise(g));
+            float rss =
+                roundf((r == TRK_RSS_NONE ? -100.0f : (float)r / TRK_RSS_SCALE) + 4.0f * rnd_noise(g));
             if (app)
                 (void)trkd_registry_frame(&app->reg, key, g->site->aps[a].id, 1, p->seq, rss, t, t);
             else
@@ -187,12 +188,15 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[a], "--quiet"))
             quiet = 1;
         else {
-            fprintf(stderr, "usage: bench_trackd_scale --site FILE [--entities N] [--seconds S] [--aps A] [--quiet]\n");
+            fprintf(
+                stderr,
+                "usage: bench_trackd_scale --site FILE [--entities N] [--seconds S] [--aps A] [--quiet]\n");
             return 2;
         }
     }
     if (!site || n < 1 || n > 100000 || secs < 2 || heard < 1 || heard > MAX_HEARD) {
-        fprintf(stderr, "bench_trackd_scale: --site is required; 1 <= N <= 100000, S >= 2, 1 <= A <= %d\n", MAX_HEARD);
+        fprintf(stderr, "bench_trackd_scale: --site is required; 1 <= N <= 100000, S >= 2, 1 <= A <= %d\n",
+                MAX_HEARD);
         return 2;
     }
     /* The emitter's JSON goes to stdout: formatted and written, then discarded by the kernel. */
@@ -250,30 +254,40 @@ int main(int argc, char **argv)
     {
         double steady = c2 - c1 - gen_cpu, per_s = steady / (secs - 1);
         uint64_t upd = app.track.updates - upd0;
-        fprintf(stderr, "trackd end to end: %u entities at 1 Hz, %u APs heard each, %u s simulated (%.1f s wall), "
-                "%" PRIu64 " frames, %" PRIu64 " tracker updates\n", n, g.n_aps_heard, secs,
-                (double)ts.tv_sec + ts.tv_nsec / 1e9 - w0, frames, app.track.updates);
+        fprintf(stderr,
+                "trackd end to end: %u entities at 1 Hz, %u APs heard each, %u s simulated (%.1f s wall), "
+                "%" PRIu64 " frames, %" PRIu64 " tracker updates\n",
+                n, g.n_aps_heard, secs, (double)ts.tv_sec + ts.tv_nsec / 1e9 - w0, frames, app.track.updates);
         fprintf(stderr, "  first second (robust starts): %.2f CPU s\n", c1 - c0);
-        fprintf(stderr, "  steady state: %.3f CPU s per simulated second = %.0f %% of one core at real time "
-                "(frame generation, %.3f s/s, subtracted)\n", per_s, 100.0 * per_s, gen_cpu / (secs - 1));
-        fprintf(stderr, "  %.0f updates/s of CPU, %.1f us per update end to end (aggregation + tracker + JSON); "
-                "steady updates: %" PRIu64 "\n", per_s > 0 ? (double)upd / steady : 0.0,
-                upd ? 1e6 * steady / (double)upd : 0.0, upd);
+        fprintf(stderr,
+                "  steady state: %.3f CPU s per simulated second = %.0f %% of one core at real time "
+                "(frame generation, %.3f s/s, subtracted)\n",
+                per_s, 100.0 * per_s, gen_cpu / (secs - 1));
+        fprintf(stderr,
+                "  %.0f updates/s of CPU, %.1f us per update end to end (aggregation + tracker + JSON); "
+                "steady updates: %" PRIu64 "\n",
+                per_s > 0 ? (double)upd / steady : 0.0, upd ? 1e6 * steady / (double)upd : 0.0, upd);
         trkd_budget_t b;
         const trkd_aggpool_t *pool = &app.reg.pool;
         trkd_budget_compute(&cfg, app.track.entity_size, app.track.body_size, &b);
-        fprintf(stderr, "  memory: RSS +%.1f MiB = %.1f KiB per entity (registry entity %zu B, tracker %zu B, "
-                "site and scratch shared)\n", (rss1 - rss0) / 1024.0, (double)(rss1 - rss0) / n,
-                sizeof(trkd_entity_t), app.track.tracker_size);
-        fprintf(stderr, "  bound (--check-config): registry %.1f MiB + trackers %.1f MiB = %.1f KiB per entity; "
+        fprintf(stderr,
+                "  memory: RSS +%.1f MiB = %.1f KiB per entity (registry entity %zu B, tracker %zu B, "
+                "site and scratch shared)\n",
+                (rss1 - rss0) / 1024.0, (double)(rss1 - rss0) / n, sizeof(trkd_entity_t),
+                app.track.tracker_size);
+        fprintf(stderr,
+                "  bound (--check-config): registry %.1f MiB + trackers %.1f MiB = %.1f KiB per entity; "
                 "window pool %u sums (%.1f MiB), at most %u in use, %" PRIu64 " refused\n",
-                b.registry / 1048576.0, b.trackers / 1048576.0, (double)(b.registry + b.trackers) / 1024.0 / n,
-                pool->n_blocks * TRKD_AGG_BLOCK, trkd_aggpool_mem(pool->n_blocks, pool->pkt != NULL) / 1048576.0,
+                b.registry / 1048576.0, b.trackers / 1048576.0,
+                (double)(b.registry + b.trackers) / 1024.0 / n, pool->n_blocks * TRKD_AGG_BLOCK,
+                trkd_aggpool_mem(pool->n_blocks, pool->pkt != NULL) / 1048576.0,
                 (pool->n_blocks - pool->min_free) * TRKD_AGG_BLOCK, pool->n_full);
         if (!quiet)
-            fprintf(stderr, "  registry: %" PRIu64 " frames used, %" PRIu64 " late, %" PRIu64 " duplicate, "
-                    "%" PRIu64 " unknown_full, %" PRIu64 " windows\n", app.reg.stats.used, app.reg.stats.late,
-                    app.reg.stats.duplicate, app.reg.stats.unknown_full, app.reg.stats.windows);
+            fprintf(stderr,
+                    "  registry: %" PRIu64 " frames used, %" PRIu64 " late, %" PRIu64 " duplicate, "
+                    "%" PRIu64 " unknown_full, %" PRIu64 " windows\n",
+                    app.reg.stats.used, app.reg.stats.late, app.reg.stats.duplicate,
+                    app.reg.stats.unknown_full, app.reg.stats.windows);
     }
     trkd_app_finish(&app);
     trkd_app_free(&app);

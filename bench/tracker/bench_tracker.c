@@ -30,19 +30,21 @@
  * the map's 5 nearest). */
 #define HEARD_DEFAULT 20
 static int g_heard = HEARD_DEFAULT;
-#define SIGMA 4.0  /* dB of measurement noise */
+#define SIGMA 4.0 /* dB of measurement noise */
 
-typedef struct { float x, y; } pt_t;
+typedef struct {
+    float x, y;
+} pt_t;
 
 /* Walks through corridor and rooms. Synthetic office: doors at x0+2..x0+4 of each 6 m room.
  * examples/office: corridor y 7.2..9.6, 1 m doors (S03 at x 22..23, N06 at 49..50, S12 at 85..86). */
-static const pt_t k_way_office[] = {
-    {3, 8.4f}, {22.5f, 8.4f}, {22.5f, 5}, {16, 4.5f}, {22.5f, 5}, {22.5f, 8.4f}, {49.5f, 8.4f},
-    {49.5f, 12}, {52.5f, 15.5f}, {49.5f, 12}, {49.5f, 8.4f}, {85.5f, 8.4f}, {87, 3.5f},
-    {85.5f, 6}, {85.5f, 8.4f}, {3, 8.4f}};
-static const pt_t k_way_synth[] = {
-    {3, 7}, {21, 7}, {21, 3}, {19, 1.5f}, {23, 4}, {21, 7}, {51, 7}, {51, 12}, {53, 15.5f},
-    {49, 13}, {51, 7}, {87, 7}, {87, 3}, {85, 1.5f}, {87, 7}, {3, 7}};
+static const pt_t k_way_office[] = {{3, 8.4f},      {22.5f, 8.4f}, {22.5f, 5},    {16, 4.5f},
+                                    {22.5f, 5},     {22.5f, 8.4f}, {49.5f, 8.4f}, {49.5f, 12},
+                                    {52.5f, 15.5f}, {49.5f, 12},   {49.5f, 8.4f}, {85.5f, 8.4f},
+                                    {87, 3.5f},     {85.5f, 6},    {85.5f, 8.4f}, {3, 8.4f}};
+static const pt_t k_way_synth[] = {{3, 7},  {21, 7},    {21, 3},     {19, 1.5f}, {23, 4}, {21, 7},
+                                   {51, 7}, {51, 12},   {53, 15.5f}, {49, 13},   {51, 7}, {87, 7},
+                                   {87, 3}, {85, 1.5f}, {87, 7},     {3, 7}};
 
 static uint64_t g_rng = 12345;
 
@@ -133,8 +135,8 @@ static int cmp_dbl(const void *a, const void *b)
 /* The track is replayed `repeat` times (the tracker is deterministic, so every replay does
  * the same work) and each update keeps its fastest time: a preemption by another process
  * would have to hit the same update in every replay to show. */
-static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, size_t n,
-               uint32_t mp, int timing, int repeat, result_t *r)
+static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, size_t n, uint32_t mp,
+               int timing, int repeat, result_t *r)
 {
     trk_tracker_cfg_t cfg;
     trk_update_out_t o;
@@ -159,27 +161,34 @@ static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, s
     if (!buf || !sbuf || trk_scratch_init(sbuf, r->scratch, site, &sc) != TRK_OK) {
         return -1;
     }
-    for (i = 0; i < n; i++) best[i] = INFINITY;
+    for (i = 0; i < n; i++)
+        best[i] = INFINITY;
     for (rep = 0; rep < (timing ? repeat : 1); rep++) {
-        if (trk_tracker_init(buf, r->bytes, &cfg, site, &t) != TRK_OK) return -1;
+        if (trk_tracker_init(buf, r->bytes, &cfg, site, &t) != TRK_OK)
+            return -1;
         for (i = 0; i < n; i++) {
             double t0 = 0.0, dt;
             memset(&o, 0, sizeof(o));
             o.smoothed = sm;
             o.smoothed_cap = TRK_TRACKER_MAX_LAG + 1;
-            if (timing) t0 = now_us();
-            if (trk_tracker_update(t, sc, &ms[i], 1.0, &o) != TRK_OK) return -1;
+            if (timing)
+                t0 = now_us();
+            if (trk_tracker_update(t, sc, &ms[i], 1.0, &o) != TRK_OK)
+                return -1;
             if (timing) {
                 dt = now_us() - t0;
-                if (dt < best[i]) best[i] = dt;
+                if (dt < best[i])
+                    best[i] = dt;
             }
-            if (rep > 0) continue;
+            if (rep > 0)
+                continue;
             err_rt += hypot(o.rt.x - walk[i].x, o.rt.y - walk[i].y);
             for (k = 0; k < o.n_smoothed; k++, n_sm++) {
                 err_sm += hypot(sm[k].x - walk[n_sm].x, sm[k].y - walk[n_sm].y);
             }
         }
-        if (trk_tracker_flush(t, sm, TRK_TRACKER_MAX_LAG + 1, &nf) != TRK_OK) return -1;
+        if (trk_tracker_flush(t, sm, TRK_TRACKER_MAX_LAG + 1, &nf) != TRK_OK)
+            return -1;
         for (k = 0; rep == 0 && k < nf; k++, n_sm++) {
             err_sm += hypot(sm[k].x - walk[n_sm].x, sm[k].y - walk[n_sm].y);
         }
@@ -188,7 +197,8 @@ static int run(const trk_site_t *site, const pt_t *walk, const trk_meas_t *ms, s
     r->us_start = best[0];
     for (i = 1; i < n; i++) {
         sum += best[i];
-        if (best[i] > r->us_max) r->us_max = best[i];
+        if (best[i] > r->us_max)
+            r->us_max = best[i];
         sorted[i - 1] = best[i];
     }
     if (n > 1) {
@@ -269,55 +279,71 @@ int main(int argc, char **argv)
             count_only = 1;
         } else if (strcmp(argv[a], "--repeat") == 0 && a + 1 < argc) {
             repeat = atoi(argv[++a]);
-            if (repeat < 1) repeat = 1;
+            if (repeat < 1)
+                repeat = 1;
         } else if (strcmp(argv[a], "--mp") == 0 && a + 1 < argc) {
             only_mp = atol(argv[++a]);
         } else if (strcmp(argv[a], "--heard") == 0 && a + 1 < argc) {
             g_heard = atoi(argv[++a]);
-            if (g_heard < 1) g_heard = 1;
+            if (g_heard < 1)
+                g_heard = 1;
         } else if (strcmp(argv[a], "--laps") == 0 && a + 1 < argc) {
             laps = atoi(argv[++a]);
         } else {
-            fprintf(stderr, "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--count] [--mp N] [--heard N] [--repeat R] [--laps N]\n", argv[0]);
+            fprintf(stderr,
+                    "usage: %s [--site FILE]... [--csv FILE] [--default-only] [--count] [--mp N] [--heard N] "
+                    "[--repeat R] [--laps N]\n",
+                    argv[0]);
             return 2;
         }
     }
     walk = malloc(10000 * sizeof(pt_t));
-    if (walk == NULL) return 1;
+    if (walk == NULL)
+        return 1;
     if (n_sites > 0) {
         n = make_walk(k_way_office, sizeof(k_way_office) / sizeof(k_way_office[0]), walk, 10000, laps);
     } else {
         n = make_walk(k_way_synth, sizeof(k_way_synth) / sizeof(k_way_synth[0]), walk, 10000, laps);
     }
     ms = malloc(n * sizeof(trk_meas_t));
-    if (ms == NULL) return 1;
+    if (ms == NULL)
+        return 1;
     if (csv_path != NULL) {
         csv = fopen(csv_path, "w");
         if (csv == NULL) {
             perror(csv_path);
             return 1;
         }
-        fprintf(csv,
-                "# bench_tracker on %s; walk at 1.1 m/s through corridor and rooms,\n"
-                "# 1 update/s, %d strongest APs heard per update (model RSS at the true point + %.1f dB noise, 1 dB steps),\n"
-                "# N strongest used = %d (0: every heard AP), L = %d. Columns:\n"
-                "# site: site file (or 'synthetic'); grid_m: cell pitch; mp: paths kept; n_cells: walkable cells;\n"
-                "# reach_avg: mean cells reachable per step; updates: updates timed (after the start update);\n"
-                "# us_mean/us_median/us_max: microseconds per update after the start (each update: fastest of %d replays);\n"
-                "# us_start: the robust start update;\n"
-                "# tracker_bytes: trk_tracker_mem_size_site; scratch_bytes: trk_scratch_size;\n"
-                "# err_rt_m/err_smoothed_m/err_basic_m: mean distance to the true position of RT, smoothed, basic fingerprinting.\n",
-                n_sites > 0 ? "compiled site files (examples/office via track-site)" :
-                              "a synthetic office 90x17 m (57 APs, free space + 3 dB/wall)",
-                g_heard, SIGMA, TRK_TRACKER_DEFAULT_STRONGEST, TRK_TRACKER_DEFAULT_LAG, repeat);
-        fprintf(csv, "site,grid_m,mp,n_cells,reach_avg,updates,us_mean,us_median,us_max,us_start,tracker_bytes,scratch_bytes,"
+        fprintf(
+            csv,
+            "# bench_tracker on %s; walk at 1.1 m/s through corridor and rooms,\n"
+            "# 1 update/s, %d strongest APs heard per update (model RSS at the true point + %.1f dB noise, 1 "
+            "dB steps),\n"
+            "# N strongest used = %d (0: every heard AP), L = %d. Columns:\n"
+            "# site: site file (or 'synthetic'); grid_m: cell pitch; mp: paths kept; n_cells: walkable "
+            "cells;\n"
+            "# reach_avg: mean cells reachable per step; updates: updates timed (after the start update);\n"
+            "# us_mean/us_median/us_max: microseconds per update after the start (each update: fastest of %d "
+            "replays);\n"
+            "# us_start: the robust start update;\n"
+            "# tracker_bytes: trk_tracker_mem_size_site; scratch_bytes: trk_scratch_size;\n"
+            "# err_rt_m/err_smoothed_m/err_basic_m: mean distance to the true position of RT, smoothed, "
+            "basic fingerprinting.\n",
+            n_sites > 0 ? "compiled site files (examples/office via track-site)"
+                        : "a synthetic office 90x17 m (57 APs, free space + 3 dB/wall)",
+            g_heard, SIGMA, TRK_TRACKER_DEFAULT_STRONGEST, TRK_TRACKER_DEFAULT_LAG, repeat);
+        fprintf(csv, "site,grid_m,mp,n_cells,reach_avg,updates,us_mean,us_median,us_max,us_start,tracker_"
+                     "bytes,scratch_bytes,"
                      "err_rt_m,err_smoothed_m,err_basic_m\n");
     }
     if (!default_only && !count_only) {
-        printf("tracker benchmark: %s, %zu updates, %d APs heard, default readings (10 strongest + 5 nearest), L = 9\n",
+        printf("tracker benchmark: %s, %zu updates, %d APs heard, default readings (10 strongest + 5 "
+               "nearest), L = 9\n",
                n_sites > 0 ? "examples/office (compiled site files)" : "synthetic office 90 x 17 m, 57 APs",
                n, g_heard);
-        printf("(us: per update after the start, fastest of %d replays; err: mean distance to the truth [m])\n", repeat);
+        printf(
+            "(us: per update after the start, fastest of %d replays; err: mean distance to the truth [m])\n",
+            repeat);
         printf("%6s %5s %7s %6s %9s %9s %9s %9s %8s %9s %7s %7s %7s\n", "grid", "MP", "cells", "reach",
                "us_mean", "us_med", "us_max", "us_start", "bytes", "scratch", "err_rt", "err_sm", "err_bas");
     }
@@ -330,23 +356,29 @@ int main(int argc, char **argv)
         size_t i;
         if (n_sites > 0) {
             ld = malloc(sizeof(*ld));
-            if (ld == NULL || load_site(sites[ri], ld) != 0) return 1;
+            if (ld == NULL || load_site(sites[ri], ld) != 0)
+                return 1;
             site = &ld->store.site;
         } else {
-            if (default_only && grids[ri] != 1.0f) continue;
-            if (synth_build_office(grids[ri], &syn) != 0) return 1;
+            if (default_only && grids[ri] != 1.0f)
+                continue;
+            if (synth_build_office(grids[ri], &syn) != 0)
+                return 1;
             site = &syn.site;
         }
         if (default_only && fabsf(site->cell_size_m - 1.0f) > 1e-3f) {
             continue;
         }
         g_rng = 12345;
-        for (i = 0; i < n; i++) measure(site, n_sites > 0 ? NULL : &syn, walk[i], (double)i, &ms[i]);
+        for (i = 0; i < n; i++)
+            measure(site, n_sites > 0 ? NULL : &syn, walk[i], (double)i, &ms[i]);
         for (mi = 0; mi < sizeof(mps) / sizeof(mps[0]); mi++) {
             result_t r;
             double reach = (double)site->reach_off[site->n_cells] / site->n_cells;
-            if (default_only && mps[mi] != 100) continue;
-            if (only_mp > 0 && mps[mi] != (uint32_t)only_mp) continue;
+            if (default_only && mps[mi] != 100)
+                continue;
+            if (only_mp > 0 && mps[mi] != (uint32_t)only_mp)
+                continue;
             memset(&r, 0, sizeof(r));
             if (run(site, walk, ms, n, mps[mi], !default_only && !count_only, repeat, &r) != 0) {
                 fprintf(stderr, "run failed\n");
@@ -354,18 +386,21 @@ int main(int argc, char **argv)
             }
             if (default_only || count_only) {
                 printf("%s run (%s, %.1f m, MP %u, %d APs heard): %zu updates; err rt %.3f sm %.3f\n",
-                       default_only ? "default" : "count", name, site->cell_size_m, (unsigned)mps[mi], g_heard,
-                       r.updates, r.err_rt, r.err_sm);
+                       default_only ? "default" : "count", name, site->cell_size_m, (unsigned)mps[mi],
+                       g_heard, r.updates, r.err_rt, r.err_sm);
                 continue;
             }
-            printf("%6.1f %5" PRIu32 " %7" PRIu32 " %6.1f %9.2f %9.2f %9.2f %9.2f %8zu %9zu %7.2f %7.2f %7.2f\n",
-                   site->cell_size_m, mps[mi], site->n_cells, reach, r.us_mean, r.us_median, r.us_max, r.us_start,
-                   r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
+            printf("%6.1f %5" PRIu32 " %7" PRIu32
+                   " %6.1f %9.2f %9.2f %9.2f %9.2f %8zu %9zu %7.2f %7.2f %7.2f\n",
+                   site->cell_size_m, mps[mi], site->n_cells, reach, r.us_mean, r.us_median, r.us_max,
+                   r.us_start, r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
             fflush(stdout);
             if (csv) {
-                fprintf(csv, "%s,%.1f,%" PRIu32 ",%" PRIu32 ",%.1f,%zu,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%.3f,%.3f,%.3f\n",
-                        name, site->cell_size_m, mps[mi], site->n_cells, reach, r.updates - 1, r.us_mean,
-                        r.us_median, r.us_max, r.us_start, r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
+                fprintf(
+                    csv,
+                    "%s,%.1f,%" PRIu32 ",%" PRIu32 ",%.1f,%zu,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%.3f,%.3f,%.3f\n",
+                    name, site->cell_size_m, mps[mi], site->n_cells, reach, r.updates - 1, r.us_mean,
+                    r.us_median, r.us_max, r.us_start, r.bytes, r.scratch, r.err_rt, r.err_sm, r.err_basic);
             }
         }
         if (ld != NULL) {
@@ -375,7 +410,8 @@ int main(int argc, char **argv)
             synth_free(&syn);
         }
     }
-    if (csv) fclose(csv);
+    if (csv)
+        fclose(csv);
     free(walk);
     free(ms);
     return 0;

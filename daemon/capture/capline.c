@@ -49,13 +49,15 @@ trk_status_t trkd_capline_magic(const char *line, int *version, char *what, size
     if (!line || !version)
         return TRK_E_ARG;
     if (!trkd_capline_is_magic(line))
-        return prv_fail(what, whatlen, TRK_E_FORMAT, "not a capture file (first line must be '# trk-capture 1')");
+        return prv_fail(what, whatlen, TRK_E_FORMAT,
+                        "not a capture file (first line must be '# trk-capture 1')");
     v = strtol(line + 14, &end, 10);
     if (end == line + 14 || *end)
         return prv_fail(what, whatlen, TRK_E_FORMAT, "bad version '%s'", line + 14);
     if (v != TRKD_CAPTURE_VERSION)
-        return prv_fail(what, whatlen, TRK_E_VERSION, "capture version %ld is not supported (this reader reads %d)",
-                        v, TRKD_CAPTURE_VERSION);
+        return prv_fail(what, whatlen, TRK_E_VERSION,
+                        "capture version %ld is not supported (this reader reads %d)", v,
+                        TRKD_CAPTURE_VERSION);
     *version = (int)v;
     return TRK_OK;
 }
@@ -214,8 +216,8 @@ trk_status_t trkd_capline_time(const char *text, int64_t *t_us)
 /* Hex digit value + 1 (0: not a hex digit): one lookup per character instead of three range
  * tests; a replayed capture is mostly hex (an hour of three people on 57 APs is 430 MB). */
 static const unsigned char k_hex1[256] = {
-    ['0'] = 1, ['1'] = 2, ['2'] = 3, ['3'] = 4, ['4'] = 5, ['5'] = 6, ['6'] = 7, ['7'] = 8,
-    ['8'] = 9, ['9'] = 10, ['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
+    ['0'] = 1,  ['1'] = 2,  ['2'] = 3,  ['3'] = 4,  ['4'] = 5,  ['5'] = 6,  ['6'] = 7,  ['7'] = 8,
+    ['8'] = 9,  ['9'] = 10, ['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
     ['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
 };
 
@@ -254,7 +256,8 @@ trk_status_t trkd_capline_record(const trkd_capture_header_t *h, char *line, int
     if (prv_parse_time(p, &rec->t_us) != 0)
         return prv_fail(what, whatlen, TRK_E_FORMAT, "bad time '%s' (seconds with up to 6 decimals)", p);
     if (rec->t_us < last_t_us)
-        return prv_fail(what, whatlen, TRK_E_FORMAT, "time goes back (%s s is before the previous record)", p);
+        return prv_fail(what, whatlen, TRK_E_FORMAT, "time goes back (%s s is before the previous record)",
+                        p);
     p = sp1 + 1;
     sp2 = strchr(p, ' ');
     if (!sp2)
@@ -271,7 +274,8 @@ trk_status_t trkd_capline_record(const trkd_capture_header_t *h, char *line, int
     if (n == 0 || n % 2)
         return prv_fail(what, whatlen, TRK_E_FORMAT, "data must be an even, non-zero number of hex digits");
     if (n / 2 > sizeof rec->data)
-        return prv_fail(what, whatlen, TRK_E_FORMAT, "more than %zu data bytes on one line", sizeof rec->data);
+        return prv_fail(what, whatlen, TRK_E_FORMAT, "more than %zu data bytes on one line",
+                        sizeof rec->data);
     for (i = 0; i < n / 2; i++) {
         int hi = prv_hexval(payload[2 * i]), lo = prv_hexval(payload[2 * i + 1]);
         if (hi < 0 || lo < 0)
@@ -309,7 +313,7 @@ static trk_status_t prv_done(char *buf, size_t cap, size_t pos, size_t *len)
         *len = pos;
     if (pos >= cap) {
         if (cap)
-            buf[0] = '\0';   /* nothing half-written is mistaken for a whole text */
+            buf[0] = '\0'; /* nothing half-written is mistaken for a whole text */
         return TRK_E_NOMEM;
     }
     return TRK_OK;
@@ -338,8 +342,8 @@ trk_status_t trkd_capline_source_text(const trkd_capture_source_t *s, char *buf,
     return prv_done(buf, cap, pos, len);
 }
 
-trk_status_t trkd_capline_header_text(const trkd_capture_header_t *h, int with_sources, char *buf,
-                                      size_t cap, size_t *len)
+trk_status_t trkd_capline_header_text(const trkd_capture_header_t *h, int with_sources, char *buf, size_t cap,
+                                      size_t *len)
 {
     size_t pos = 0;
     unsigned i;
@@ -382,8 +386,8 @@ trk_status_t trkd_capline_field_text(const char *key, const char *value, char *b
     return prv_done(buf, cap, pos, len);
 }
 
-trk_status_t trkd_capline_data_text(int64_t t_us, const char *src, const uint8_t *data, size_t len,
-                                    char *buf, size_t cap, size_t *out_len)
+trk_status_t trkd_capline_data_text(int64_t t_us, const char *src, const uint8_t *data, size_t len, char *buf,
+                                    size_t cap, size_t *out_len)
 {
     static const char hex[] = "0123456789abcdef";
     size_t off = 0, pos = 0, i;

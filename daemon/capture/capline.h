@@ -88,8 +88,8 @@ int trkd_capline_find_source(const trkd_capture_header_t *h, const char *name);
  *             is *len + 1)
  * @return TRK_OK; TRK_E_NOMEM when @p cap is too small; TRK_E_ARG for NULL.
  */
-trk_status_t trkd_capline_header_text(const trkd_capture_header_t *h, int with_sources, char *buf,
-                                      size_t cap, size_t *len);
+trk_status_t trkd_capline_header_text(const trkd_capture_header_t *h, int with_sources, char *buf, size_t cap,
+                                      size_t *len);
 
 /** @brief One source's header line ("# source: ..." and '\n'), as trkd_capline_header_text(). */
 trk_status_t trkd_capline_source_text(const trkd_capture_source_t *s, char *buf, size_t cap, size_t *len);
@@ -108,12 +108,14 @@ trk_status_t trkd_capline_field_text(const char *key, const char *value, char *b
  *        Needs at most TRKD_CAPLINE_DATA_MAX(len, strlen(src)) bytes.
  * @return TRK_OK; TRK_E_ARG (NULL, len 0, negative time); TRK_E_NOMEM (as above).
  */
-trk_status_t trkd_capline_data_text(int64_t t_us, const char *src, const uint8_t *data, size_t len,
-                                    char *buf, size_t cap, size_t *out_len);
+trk_status_t trkd_capline_data_text(int64_t t_us, const char *src, const uint8_t *data, size_t len, char *buf,
+                                    size_t cap, size_t *out_len);
 
 /** Bytes trkd_capline_data_text() needs at most: per line 20 (time) + 2 + name + 128 hex + 1. */
-#define TRKD_CAPLINE_DATA_MAX(len, name_len) \
-    ((((len) + TRKD_CAPTURE_CHUNK - 1) / TRKD_CAPTURE_CHUNK) * (24u + (name_len) + 2u * TRKD_CAPTURE_CHUNK) + 1u)
+#define TRKD_CAPLINE_DATA_MAX(len, name_len)                                                                 \
+    ((((len) + TRKD_CAPTURE_CHUNK - 1) / TRKD_CAPTURE_CHUNK) *                                               \
+         (24u + (name_len) + 2u * TRKD_CAPTURE_CHUNK) +                                                      \
+     1u)
 
 /**
  * @brief An event record's text ("<time> <src> !<event>[ <text>]\n").

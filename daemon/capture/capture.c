@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-trk_status_t trkd_capture_fail_(const trkd_capture_reader_t *r, char *err, size_t errlen,
-                                trk_status_t st, const char *fmt, ...)
+trk_status_t trkd_capture_fail_(const trkd_capture_reader_t *r, char *err, size_t errlen, trk_status_t st,
+                                const char *fmt, ...)
 {
     if (err && errlen) {
         int n = snprintf(err, errlen, "%s:%lu: ", r->path, r->line);
@@ -70,8 +70,8 @@ static trk_status_t prv_header_line(trkd_capture_reader_t *r, char *err, size_t 
     return st == TRK_OK ? TRK_OK : trkd_capture_fail_(r, err, errlen, st, "%s", what);
 }
 
-trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const char *name,
-                                      char *err, size_t errlen)
+trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const char *name, char *err,
+                                      size_t errlen)
 {
     int got;
     trk_status_t st;
@@ -96,12 +96,15 @@ trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const c
         if (got == 0)
             return TRK_OK;
         if (got == -1)
-            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters",
+                                      TRKD_CAPTURE_LINE_MAX);
         if (got == -2)
             return trkd_capture_fail_(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
         if (got == -3)
-            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "NUL byte at column %lu (a binary file, or a "
-                                      "disk error?)", r->nul_col);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT,
+                                      "NUL byte at column %lu (a binary file, or a "
+                                      "disk error?)",
+                                      r->nul_col);
         if (r->buf[0] == '#') {
             st = prv_header_line(r, err, errlen);
             if (st != TRK_OK)
@@ -159,8 +162,9 @@ static trk_status_t prv_record(trkd_capture_reader_t *r, trkd_capture_rec_t *rec
 static trk_status_t prv_truncated(trkd_capture_reader_t *r, char *err, size_t errlen)
 {
     r->truncated = 1;
-    (void)trkd_capture_fail_(r, err, errlen, TRK_E_EMPTY, "the capture ends in the middle of a record (cut off?); "
-               "replayed everything before this line");
+    (void)trkd_capture_fail_(r, err, errlen, TRK_E_EMPTY,
+                             "the capture ends in the middle of a record (cut off?); "
+                             "replayed everything before this line");
     return TRK_E_EMPTY;
 }
 
@@ -184,12 +188,15 @@ trk_status_t trkd_capture_next(trkd_capture_reader_t *r, trkd_capture_rec_t *rec
             if (got < 0 && got != -2 && r->unterminated)
                 return prv_truncated(r, err, errlen);
             if (got == -1)
-                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters", TRKD_CAPTURE_LINE_MAX);
+                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "line longer than %d characters",
+                                          TRKD_CAPTURE_LINE_MAX);
             if (got == -2)
                 return trkd_capture_fail_(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
             if (got == -3)
-                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "NUL byte at column %lu (a binary "
-                                          "file, or a disk error?)", r->nul_col);
+                return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT,
+                                          "NUL byte at column %lu (a binary "
+                                          "file, or a disk error?)",
+                                          r->nul_col);
         }
         if (r->buf[0] == '#' || r->buf[0] == '\0')
             continue;
@@ -251,7 +258,8 @@ trk_status_t trkd_capture_write_data(FILE *f, int64_t t_us, const char *src, con
     return st;
 }
 
-trk_status_t trkd_capture_write_event(FILE *f, int64_t t_us, const char *src, const char *event, const char *text)
+trk_status_t trkd_capture_write_event(FILE *f, int64_t t_us, const char *src, const char *event,
+                                      const char *text)
 {
     char buf[TRKD_CAPTURE_LINE_MAX + 2];
     size_t n;

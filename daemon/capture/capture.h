@@ -25,21 +25,21 @@ typedef struct trkd_capture_reader {
     char path[512];
     unsigned long line;
     int64_t last_t_us;
-    int pending;            /**< a data line was read while scanning the header */
-    int unterminated;       /**< the line in buf had no newline (the last of the file) */
-    int truncated;          /**< the file ends in the middle of a record (see _next()) */
-    unsigned long nul_col;  /**< column of a NUL byte in the line just read */
+    int pending;           /**< a data line was read while scanning the header */
+    int unterminated;      /**< the line in buf had no newline (the last of the file) */
+    int truncated;         /**< the file ends in the middle of a record (see _next()) */
+    unsigned long nul_col; /**< column of a NUL byte in the line just read */
     char buf[TRKD_CAPTURE_LINE_MAX + 2];
     trkd_capture_header_t hdr;
     /* CSV measurement log mode (csvlog.c): the file is a t,ap,tag,rssi log, not a capture. */
-    int csv;                /**< 1: each row is one record of source csv0, at the row's own t */
-    int csv_head;           /**< the CSV header line is in csv_headbuf, not yet returned */
+    int csv;      /**< 1: each row is one record of source csv0, at the row's own t */
+    int csv_head; /**< the CSV header line is in csv_headbuf, not yet returned */
     unsigned long csv_head_line;
     char csv_headbuf[TRKD_CAPTURE_LINE_MAX + 2];
-    int csv_fed;            /**< buf holds a row already fed to csv_parser (csv_t is its time) */
-    int64_t csv_t;          /**< t of the latest row's frame [us] */
-    unsigned long csv_rows; /**< rows returned so far */
-    unsigned csv_frames;    /**< frames the latest row gave */
+    int csv_fed;              /**< buf holds a row already fed to csv_parser (csv_t is its time) */
+    int64_t csv_t;            /**< t of the latest row's frame [us] */
+    unsigned long csv_rows;   /**< rows returned so far */
+    unsigned csv_frames;      /**< frames the latest row gave */
     trka_parser_t csv_parser; /**< the csv adapter, to read each row's t as trackd will */
 } trkd_capture_reader_t;
 
@@ -62,8 +62,8 @@ trk_status_t trkd_capture_open(trkd_capture_reader_t *r, const char *path, char 
 
 /** @brief Same, on an already open stream (not closed by trkd_capture_close()). @p name is
  *  used in messages. */
-trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const char *name,
-                                      char *err, size_t errlen);
+trk_status_t trkd_capture_open_stream(trkd_capture_reader_t *r, FILE *f, const char *name, char *err,
+                                      size_t errlen);
 
 /**
  * @brief Reads the next record.
@@ -91,6 +91,7 @@ trk_status_t trkd_capture_write_data(FILE *f, int64_t t_us, const char *src, con
 
 /** @brief Writes an event record ("open", "close", "error") with optional text (may be NULL).
  *  @return TRK_OK, TRK_E_ARG (unknown event), TRK_E_IO. */
-trk_status_t trkd_capture_write_event(FILE *f, int64_t t_us, const char *src, const char *event, const char *text);
+trk_status_t trkd_capture_write_event(FILE *f, int64_t t_us, const char *src, const char *event,
+                                      const char *text);
 
 #endif /* TRKD_CAPTURE_H */

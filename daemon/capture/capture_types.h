@@ -21,7 +21,7 @@
 typedef struct trkd_capture_source {
     char name[TRKD_CAPTURE_NAME_MAX];
     char adapter[TRKD_CAPTURE_NAME_MAX];
-    uint32_t ap;           /**< fixed AP id, valid when has_ap */
+    uint32_t ap; /**< fixed AP id, valid when has_ap */
     int has_ap;
     char device[256];
     uint32_t baud;
@@ -34,26 +34,23 @@ typedef struct trkd_capture_header {
     char created[64];
     char command[1024];
     char site[256];
-    char notes[1024];      /**< repeated notes lines joined with "\n" (truncated if longer) */
+    char notes[1024]; /**< repeated notes lines joined with "\n" (truncated if longer) */
     unsigned n_sources;
     trkd_capture_source_t sources[TRKD_CAPTURE_MAX_SOURCES];
 } trkd_capture_header_t;
 
-typedef enum trkd_capture_kind {
-    TRKD_CAPTURE_DATA = 0,
-    TRKD_CAPTURE_EVENT = 1
-} trkd_capture_kind_t;
+typedef enum trkd_capture_kind { TRKD_CAPTURE_DATA = 0, TRKD_CAPTURE_EVENT = 1 } trkd_capture_kind_t;
 
 /** One record. For data, data[0..len-1]; for events, event ("open", "close", "error") and text. */
 typedef struct trkd_capture_rec {
-    int64_t t_us;           /**< gateway time [microseconds since epoch], exact */
-    unsigned source;        /**< index into the header's sources */
+    int64_t t_us;    /**< gateway time [microseconds since epoch], exact */
+    unsigned source; /**< index into the header's sources */
     trkd_capture_kind_t kind;
     size_t len;
     uint8_t data[TRKD_CAPTURE_LINE_MAX / 2];
     char event[16];
     char text[256];
-    unsigned long line;     /**< line number of the record in the file */
+    unsigned long line; /**< line number of the record in the file */
 } trkd_capture_rec_t;
 
 #endif /* TRKD_CAPTURE_TYPES_H */

@@ -89,8 +89,10 @@ static trk_status_t prv_next_line(trkd_capture_reader_t *r, int *kind, char *err
         if (got == -2)
             return trkd_capture_fail_(r, err, errlen, TRK_E_IO, "read error: %s", strerror(errno));
         if (got == -3)
-            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT, "NUL byte at column %lu (a binary "
-                                      "file, or a disk error?)", r->nul_col);
+            return trkd_capture_fail_(r, err, errlen, TRK_E_FORMAT,
+                                      "NUL byte at column %lu (a binary "
+                                      "file, or a disk error?)",
+                                      r->nul_col);
         if (prv_skippable(r->buf))
             continue;
         *kind = prv_feed(r);

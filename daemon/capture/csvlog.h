@@ -16,9 +16,8 @@ trk_status_t trkd_csvlog_next(trkd_capture_reader_t *r, trkd_capture_rec_t *rec,
 
 /* Shared with capture.c: "file:line: what" into err; one line into r->buf (1 line, 0 EOF,
  * -1 too long, -2 read error). */
-trk_status_t trkd_capture_fail_(const trkd_capture_reader_t *r, char *err, size_t errlen,
-                                trk_status_t st, const char *fmt, ...)
-    __attribute__((format(printf, 5, 6)));
+trk_status_t trkd_capture_fail_(const trkd_capture_reader_t *r, char *err, size_t errlen, trk_status_t st,
+                                const char *fmt, ...) __attribute__((format(printf, 5, 6)));
 int trkd_capture_read_line_(trkd_capture_reader_t *r);
 
 #endif /* TRKD_CSVLOG_H */

@@ -33,9 +33,7 @@ const char *trkd_cfg_allowed(const trkd_cfg_row_t *row, char *out, size_t cap)
     const char *sp = row->unit ? " " : "";
 
     switch (row->type) {
-    case TRKD_CFG_BOOL:
-        snprintf(out, cap, "true or false");
-        break;
+    case TRKD_CFG_BOOL: snprintf(out, cap, "true or false"); break;
     case TRKD_CFG_INT:
     case TRKD_CFG_UINT:
         snprintf(out, cap, "an integer in [%lld, %lld]%s%s", (long long)row->min, (long long)row->max, sp, u);
@@ -46,15 +44,9 @@ const char *trkd_cfg_allowed(const trkd_cfg_row_t *row, char *out, size_t cap)
                  row->max, sp, u);
         break;
     case TRKD_CFG_STRING:
-    case TRKD_CFG_PATH:
-        snprintf(out, cap, "a string");
-        break;
-    case TRKD_CFG_SECTION:
-        snprintf(out, cap, "a map");
-        break;
-    default:
-        trkd_cfg_words(row->words, 0, out, cap);
-        break;
+    case TRKD_CFG_PATH: snprintf(out, cap, "a string"); break;
+    case TRKD_CFG_SECTION: snprintf(out, cap, "a map"); break;
+    default: trkd_cfg_words(row->words, 0, out, cap); break;
     }
     return out;
 }
@@ -191,7 +183,8 @@ trk_status_t trkd_cfg_apply_value(trkd_ctx_t *cx, const trkd_cfg_row_t *row, con
 
     switch (row->type) {
     case TRKD_CFG_BOOL:
-        if (n->kind != TRKD_SCALAR || n->quoted || (strcmp(n->text, "true") != 0 && strcmp(n->text, "false") != 0))
+        if (n->kind != TRKD_SCALAR || n->quoted ||
+            (strcmp(n->text, "true") != 0 && strcmp(n->text, "false") != 0))
             return trkd_cfg_fail(cx, row, n);
         prv_store_int(field, row->size, 1, strcmp(n->text, "true") == 0);
         return TRK_OK;
@@ -211,8 +204,7 @@ trk_status_t trkd_cfg_apply_value(trkd_ctx_t *cx, const trkd_cfg_row_t *row, con
             prv_store_double(field, row->size, d);
         return TRK_OK;
     case TRKD_CFG_STRING:
-    case TRKD_CFG_PATH:
-        return prv_string(cx, row, n, field);
+    case TRKD_CFG_PATH: return prv_string(cx, row, n, field);
     case TRKD_CFG_ENUM:
         for (i = 0; n->kind == TRKD_SCALAR && row->words[i]; i++)
             if (strcmp(n->text, row->words[i]) == 0) {
@@ -220,10 +212,8 @@ trk_status_t trkd_cfg_apply_value(trkd_ctx_t *cx, const trkd_cfg_row_t *row, con
                 return TRK_OK;
             }
         return trkd_cfg_fail(cx, row, n);
-    case TRKD_CFG_SECTION:
-        return trkd_cfg_apply(cx, row->sub, n, field);
-    case TRKD_CFG_CUSTOM:
-        return row->fn(cx, n, base, row);
+    case TRKD_CFG_SECTION: return trkd_cfg_apply(cx, row->sub, n, field);
+    case TRKD_CFG_CUSTOM: return row->fn(cx, n, base, row);
     }
     return trkd_cfg_fail(cx, row, n);
 }
@@ -294,24 +284,13 @@ void trkd_cfg_default_field(const trkd_cfg_row_t *row, void *field)
     switch (row->type) {
     case TRKD_CFG_BOOL:
     case TRKD_CFG_INT:
-    case TRKD_CFG_ENUM:
-        prv_store_int(field, row->size, 1, (long long)row->def);
-        break;
-    case TRKD_CFG_UINT:
-        prv_store_int(field, row->size, 0, (long long)row->def);
-        break;
-    case TRKD_CFG_DOUBLE:
-        prv_store_double(field, row->size, row->def);
-        break;
-    case TRKD_CFG_MS:
-        prv_store_ms(field, row->def);
-        break;
+    case TRKD_CFG_ENUM: prv_store_int(field, row->size, 1, (long long)row->def); break;
+    case TRKD_CFG_UINT: prv_store_int(field, row->size, 0, (long long)row->def); break;
+    case TRKD_CFG_DOUBLE: prv_store_double(field, row->size, row->def); break;
+    case TRKD_CFG_MS: prv_store_ms(field, row->def); break;
     case TRKD_CFG_STRING:
-    case TRKD_CFG_PATH:
-        snprintf(field, row->size, "%s", row->def_str ? row->def_str : "");
-        break;
-    default:
-        break;
+    case TRKD_CFG_PATH: snprintf(field, row->size, "%s", row->def_str ? row->def_str : ""); break;
+    default: break;
     }
 }
 

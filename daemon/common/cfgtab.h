@@ -38,9 +38,9 @@ typedef enum trkd_cfg_type {
 
 /** Row flags. */
 enum {
-    TRKD_CFG_REQUIRED = 1u << 0, /**< missing or null: "required key missing" */
-    TRKD_CFG_NODEF = 1u << 1,    /**< trkd_cfg_defaults() leaves the field (set elsewhere) */
-    TRKD_CFG_DEF_OK = 1u << 2,   /**< the default is accepted outside [min, max] (it means "unset") */
+    TRKD_CFG_REQUIRED = 1u << 0,  /**< missing or null: "required key missing" */
+    TRKD_CFG_NODEF = 1u << 1,     /**< trkd_cfg_defaults() leaves the field (set elsewhere) */
+    TRKD_CFG_DEF_OK = 1u << 2,    /**< the default is accepted outside [min, max] (it means "unset") */
     TRKD_CFG_DEF_GIVEN = 1u << 3, /**< the default applies when the section is given; without the
                                        section the field stays 0 (the consumer's own default) */
     TRKD_CFG_MIN_OPEN = 1u << 4   /**< min itself is excluded: (min, max] */
@@ -67,36 +67,39 @@ typedef trk_status_t (*trkd_cfg_check_fn)(trkd_ctx_t *cx, const trkd_node_t *map
 
 /** One key. Initialise with designated initialisers and TRKD_CFG_AT(). */
 typedef struct trkd_cfg_row {
-    const char *key;                     /**< key in the map */
+    const char *key; /**< key in the map */
     trkd_cfg_type_t type;
-    size_t off;                          /**< offsetof into the section's struct */
-    size_t size;                         /**< sizeof the field */
-    double min, max;                     /**< numeric range (STRING: max = longest text, 0 = size-1) */
-    double def;                          /**< numeric default (ENUM: index into words) */
-    const char *def_str;                 /**< STRING/PATH default, NULL = "" */
-    const char *const *words;            /**< ENUM (and CUSTOM, for messages/docs): NULL-terminated */
-    const struct trkd_cfg_table *sub;    /**< SECTION */
-    trkd_cfg_fn fn;                      /**< CUSTOM */
-    unsigned flags;                      /**< TRKD_CFG_REQUIRED, ... */
-    const char *unit;                    /**< "dB", "s", ... for messages and docs; NULL = none */
-    const char *doc_type;                /**< docs: type column when the row's own is not telling */
-    const char *doc_def;                 /**< docs: default column text instead of the value */
-    const char *help;                    /**< docs: meaning column (markdown) */
+    size_t off;                       /**< offsetof into the section's struct */
+    size_t size;                      /**< sizeof the field */
+    double min, max;                  /**< numeric range (STRING: max = longest text, 0 = size-1) */
+    double def;                       /**< numeric default (ENUM: index into words) */
+    const char *def_str;              /**< STRING/PATH default, NULL = "" */
+    const char *const *words;         /**< ENUM (and CUSTOM, for messages/docs): NULL-terminated */
+    const struct trkd_cfg_table *sub; /**< SECTION */
+    trkd_cfg_fn fn;                   /**< CUSTOM */
+    unsigned flags;                   /**< TRKD_CFG_REQUIRED, ... */
+    const char *unit;                 /**< "dB", "s", ... for messages and docs; NULL = none */
+    const char *doc_type;             /**< docs: type column when the row's own is not telling */
+    const char *doc_def;              /**< docs: default column text instead of the value */
+    const char *help;                 /**< docs: meaning column (markdown) */
 } trkd_cfg_row_t;
 
 /** A section: its rows, where its struct keeps the section's line, its cross checks. */
 typedef struct trkd_cfg_table {
-    const char *name;                    /**< docs: marker name ("tracker"); NULL: printed inline in the parent */
+    const char *name; /**< docs: marker name ("tracker"); NULL: printed inline in the parent */
     const trkd_cfg_row_t *rows;
     size_t n_rows;
-    long line_off;                       /**< offsetof an unsigned long line field, -1 = none */
-    trkd_cfg_check_fn check;             /**< NULL = none */
+    long line_off;           /**< offsetof an unsigned long line field, -1 = none */
+    trkd_cfg_check_fn check; /**< NULL = none */
 } trkd_cfg_table_t;
 
 /** Designated initialisers of a row's field: `TRKD_CFG_AT(trkd_config_t, tracker.lag)`. */
 #define TRKD_CFG_AT(T, f) .off = offsetof(T, f), .size = sizeof(((T *)0)->f)
 /** A table over a row array (not a pointer). */
-#define TRKD_CFG_TABLE(name, rows, line_off, check) {name, rows, sizeof rows / sizeof rows[0], line_off, check}
+#define TRKD_CFG_TABLE(name, rows, line_off, check)                                                          \
+    {                                                                                                        \
+        name, rows, sizeof rows / sizeof rows[0], line_off, check                                            \
+    }
 
 /**
  * @brief Applies @p t to the map @p map over the values already in @p base.
@@ -118,10 +121,12 @@ trk_status_t trkd_cfg_apply(trkd_ctx_t *cx, const trkd_cfg_table_t *t, const trk
  * @return TRK_OK (also when absent or null: the field keeps its value); TRK_E_FORMAT
  *         ("required key missing" for a REQUIRED row, or the row's message)
  */
-trk_status_t trkd_cfg_apply_row(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *map, void *base);
+trk_status_t trkd_cfg_apply_row(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *map,
+                                void *base);
 
 /** @brief The same for a value node @p n itself (not null). */
-trk_status_t trkd_cfg_apply_value(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *n, void *base);
+trk_status_t trkd_cfg_apply_value(trkd_ctx_t *cx, const trkd_cfg_row_t *row, const trkd_node_t *n,
+                                  void *base);
 
 /** @brief Writes every row's default into @p base (recursively; NODEF, DEF_GIVEN and CUSTOM rows are left). */
 void trkd_cfg_defaults(const trkd_cfg_table_t *t, void *base);

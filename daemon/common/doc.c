@@ -90,13 +90,14 @@ static trk_status_t prv_build_node(build_t *b, yaml_node_t *yn, char *path, trkd
     n->line = (unsigned)yn->start_mark.line + 1;
     n->col = (unsigned)yn->start_mark.column + 1;
     if (++b->depth > TRKD_DOC_MAX_DEPTH) {
-        prv_set_err(b->err, b->errlen, "%s:%u: nesting deeper than %d levels", b->name, n->line, TRKD_DOC_MAX_DEPTH);
+        prv_set_err(b->err, b->errlen, "%s:%u: nesting deeper than %d levels", b->name, n->line,
+                    TRKD_DOC_MAX_DEPTH);
         st = TRK_E_FORMAT;
         goto out;
     }
     if (++b->nodes > TRKD_DOC_MAX_NODES) {
         prv_set_err(b->err, b->errlen, "%s:%u: more than %d values (aliases counted at each use)", b->name,
-                n->line, TRKD_DOC_MAX_NODES);
+                    n->line, TRKD_DOC_MAX_NODES);
         st = TRK_E_FORMAT;
         goto out;
     }
@@ -146,7 +147,7 @@ static trk_status_t prv_build_node(build_t *b, yaml_node_t *yn, char *path, trkd
             char *key, *cp;
             if (k->type != YAML_SCALAR_NODE) {
                 prv_set_err(b->err, b->errlen, "%s:%u: key '%s': keys must be scalars", b->name,
-                        (unsigned)k->start_mark.line + 1, n->path);
+                            (unsigned)k->start_mark.line + 1, n->path);
                 st = TRK_E_FORMAT;
                 break;
             }
@@ -159,7 +160,7 @@ static trk_status_t prv_build_node(build_t *b, yaml_node_t *yn, char *path, trkd
                 if (strcmp(n->keys[i], key) == 0) {
                     cp = prv_join_path(n->path, key, 0);
                     prv_set_err(b->err, b->errlen, "%s:%u: key '%s': duplicate key", b->name,
-                            (unsigned)k->start_mark.line + 1, cp ? cp : key);
+                                (unsigned)k->start_mark.line + 1, cp ? cp : key);
                     free(cp);
                     free(key);
                     st = TRK_E_FORMAT;
@@ -215,16 +216,16 @@ static trk_status_t prv_prescan(const char *name, const char *data, size_t len, 
     while (!done && st == TRK_OK) {
         if (!yaml_parser_parse(&parser, &ev)) {
             prv_set_err(err, errlen, "%s:%u:%u: syntax error: %s%s%s", name,
-                    (unsigned)parser.problem_mark.line + 1, (unsigned)parser.problem_mark.column + 1,
-                    parser.problem ? parser.problem : "unknown",
-                    parser.context ? " " : "", parser.context ? parser.context : "");
+                        (unsigned)parser.problem_mark.line + 1, (unsigned)parser.problem_mark.column + 1,
+                        parser.problem ? parser.problem : "unknown", parser.context ? " " : "",
+                        parser.context ? parser.context : "");
             st = TRK_E_FORMAT;
             break;
         }
         if (ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT) {
             if (++depth > TRKD_DOC_MAX_DEPTH) {
                 prv_set_err(err, errlen, "%s:%u: nesting deeper than %d levels", name,
-                        (unsigned)ev.start_mark.line + 1, TRKD_DOC_MAX_DEPTH);
+                            (unsigned)ev.start_mark.line + 1, TRKD_DOC_MAX_DEPTH);
                 st = TRK_E_FORMAT;
             }
         } else if (ev.type == YAML_SEQUENCE_END_EVENT || ev.type == YAML_MAPPING_END_EVENT) {
@@ -238,8 +239,8 @@ static trk_status_t prv_prescan(const char *name, const char *data, size_t len, 
     return st;
 }
 
-trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd_doc_t **out,
-                            char *err, size_t errlen)
+trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd_doc_t **out, char *err,
+                            size_t errlen)
 {
     yaml_parser_t parser;
     yaml_document_t yd;
@@ -259,9 +260,9 @@ trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd
     yaml_parser_set_input_string(&parser, (const unsigned char *)data, len);
     if (!yaml_parser_load(&parser, &yd)) {
         prv_set_err(err, errlen, "%s:%u:%u: syntax error: %s%s%s", name,
-                (unsigned)parser.problem_mark.line + 1, (unsigned)parser.problem_mark.column + 1,
-                parser.problem ? parser.problem : "unknown",
-                parser.context ? " " : "", parser.context ? parser.context : "");
+                    (unsigned)parser.problem_mark.line + 1, (unsigned)parser.problem_mark.column + 1,
+                    parser.problem ? parser.problem : "unknown", parser.context ? " " : "",
+                    parser.context ? parser.context : "");
         yaml_parser_delete(&parser);
         return TRK_E_FORMAT;
     }
@@ -382,8 +383,7 @@ int trkd_is_null(const trkd_node_t *n)
            strcmp(n->text, "Null") == 0 || strcmp(n->text, "NULL") == 0;
 }
 
-static trk_status_t prv_vfail(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt,
-                          va_list ap)
+static trk_status_t prv_vfail(trkd_ctx_t *cx, unsigned line, const char *path, const char *fmt, va_list ap)
 {
     char msg[512];
     vsnprintf(msg, sizeof msg, fmt, ap);
@@ -449,7 +449,8 @@ trk_status_t trkd_check_keys(trkd_ctx_t *cx, const trkd_node_t *map, const char 
                     break;
                 len += (size_t)w;
             }
-            return prv_fail_at(cx, map->items[i]->line, map->path, "unknown key '%s' (known: %s)", map->keys[i], known);
+            return prv_fail_at(cx, map->items[i]->line, map->path, "unknown key '%s' (known: %s)",
+                               map->keys[i], known);
         }
     }
     return TRK_OK;
@@ -469,8 +470,7 @@ trk_status_t trkd_node_double(trkd_ctx_t *cx, const trkd_node_t *n, double *out)
     return TRK_OK;
 }
 
-trk_status_t trkd_node_int(trkd_ctx_t *cx, const trkd_node_t *n, int64_t lo, int64_t hi,
-                           int64_t *out)
+trk_status_t trkd_node_int(trkd_ctx_t *cx, const trkd_node_t *n, int64_t lo, int64_t hi, int64_t *out)
 {
     char *end;
     long long v;
@@ -482,8 +482,8 @@ trk_status_t trkd_node_int(trkd_ctx_t *cx, const trkd_node_t *n, int64_t lo, int
             return TRK_OK;
         }
     }
-    return trkd_fail(cx, n, "expected an integer in [%" PRId64 ", %" PRId64 "], got '%s'", lo,
-                     hi, n->kind == TRKD_SCALAR ? n->text : prv_kind_name(n->kind));
+    return trkd_fail(cx, n, "expected an integer in [%" PRId64 ", %" PRId64 "], got '%s'", lo, hi,
+                     n->kind == TRKD_SCALAR ? n->text : prv_kind_name(n->kind));
 }
 
 trk_status_t trkd_node_string(trkd_ctx_t *cx, const trkd_node_t *n, const char **out)
@@ -518,8 +518,8 @@ trk_status_t trkd_fail_missing(trkd_ctx_t *cx, const trkd_node_t *map, const cha
     return st;
 }
 
-trk_status_t trkd_get_double(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                             int required, double def, double *out)
+trk_status_t trkd_get_double(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required,
+                             double def, double *out)
 {
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
@@ -531,8 +531,8 @@ trk_status_t trkd_get_double(trkd_ctx_t *cx, const trkd_node_t *map, const char 
     return trkd_node_double(cx, n, out);
 }
 
-trk_status_t trkd_get_int(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required,
-                          int64_t lo, int64_t hi, int64_t def, int64_t *out)
+trk_status_t trkd_get_int(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required, int64_t lo,
+                          int64_t hi, int64_t def, int64_t *out)
 {
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
@@ -544,8 +544,8 @@ trk_status_t trkd_get_int(trkd_ctx_t *cx, const trkd_node_t *map, const char *ke
     return trkd_node_int(cx, n, lo, hi, out);
 }
 
-trk_status_t trkd_get_string(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                             int required, const char *def, const char **out)
+trk_status_t trkd_get_string(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required,
+                             const char *def, const char **out)
 {
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
@@ -557,8 +557,8 @@ trk_status_t trkd_get_string(trkd_ctx_t *cx, const trkd_node_t *map, const char 
     return trkd_node_string(cx, n, out);
 }
 
-trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                           int required, int def, int *out)
+trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required, int def,
+                           int *out)
 {
     const trkd_node_t *n = trkd_map_get(map, key);
     if (trkd_is_null(n)) {
@@ -570,8 +570,8 @@ trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *k
     return trkd_node_bool(cx, n, out);
 }
 
-trk_status_t trkd_get_node(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                           trkd_node_kind_t kind, int required, const trkd_node_t **out)
+trk_status_t trkd_get_node(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, trkd_node_kind_t kind,
+                           int required, const trkd_node_t **out)
 {
     const trkd_node_t *n = trkd_map_get(map, key);
     *out = NULL;

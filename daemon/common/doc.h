@@ -19,19 +19,19 @@ typedef enum trkd_node_kind { TRKD_SCALAR = 0, TRKD_SEQ = 1, TRKD_MAP = 2 } trkd
 
 typedef struct trkd_node {
     trkd_node_kind_t kind;
-    unsigned line;               /**< 1-based line of the node's start */
-    unsigned col;                /**< 1-based column */
-    char *path;                  /**< key path from the root: "walls[3].material"; "" for root */
-    char *text;                  /**< scalar: value (NUL-terminated); else NULL */
-    int quoted;                  /**< scalar: written in quotes (a JSON string) */
-    size_t n;                    /**< seq: items; map: pairs */
-    struct trkd_node **items;    /**< seq items, or map values (in document order) */
-    char **keys;                 /**< map keys (NULL for seq) */
+    unsigned line;            /**< 1-based line of the node's start */
+    unsigned col;             /**< 1-based column */
+    char *path;               /**< key path from the root: "walls[3].material"; "" for root */
+    char *text;               /**< scalar: value (NUL-terminated); else NULL */
+    int quoted;               /**< scalar: written in quotes (a JSON string) */
+    size_t n;                 /**< seq: items; map: pairs */
+    struct trkd_node **items; /**< seq items, or map values (in document order) */
+    char **keys;              /**< map keys (NULL for seq) */
 } trkd_node_t;
 
 typedef struct trkd_doc {
-    char *name;          /**< file name used in messages */
-    trkd_node_t *root;   /**< never NULL after a successful parse */
+    char *name;        /**< file name used in messages */
+    trkd_node_t *root; /**< never NULL after a successful parse */
 } trkd_doc_t;
 
 /** Error context: the document and the caller's message buffer. */
@@ -49,8 +49,8 @@ typedef struct trkd_ctx {
  * @return TRK_OK; TRK_E_ARG; TRK_E_FORMAT (syntax error, empty document, duplicate key,
  *         non-scalar key, anchors/aliases); TRK_E_NOMEM when malloc fails
  */
-trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd_doc_t **out,
-                            char *err, size_t errlen);
+trk_status_t trkd_doc_parse(const char *name, const char *data, size_t len, trkd_doc_t **out, char *err,
+                            size_t errlen);
 
 /** @brief Read and parse a file; messages name @p path. TRK_E_IO: "path: cannot open: ..." */
 trk_status_t trkd_doc_load(const char *path, trkd_doc_t **out, char *err, size_t errlen);
@@ -93,8 +93,7 @@ trk_status_t trkd_check_keys(trkd_ctx_t *cx, const trkd_node_t *map, const char 
 /** @brief Scalar to finite double: "expected a number, got 'abc'". */
 trk_status_t trkd_node_double(trkd_ctx_t *cx, const trkd_node_t *n, double *out);
 /** @brief Scalar to integer in [lo, hi]: "expected an integer in [lo, hi], got 'x'". */
-trk_status_t trkd_node_int(trkd_ctx_t *cx, const trkd_node_t *n, int64_t lo, int64_t hi,
-                           int64_t *out);
+trk_status_t trkd_node_int(trkd_ctx_t *cx, const trkd_node_t *n, int64_t lo, int64_t hi, int64_t *out);
 /** @brief Scalar text: "expected a string". */
 trk_status_t trkd_node_string(trkd_ctx_t *cx, const trkd_node_t *n, const char **out);
 /** @brief true/false: "expected true or false, got 'x'". */
@@ -104,16 +103,16 @@ trk_status_t trkd_node_bool(trkd_ctx_t *cx, const trkd_node_t *n, int *out);
  * @brief Optional/required member getters. A missing or null member gives @p def when
  *        !required, or "file:line: key 'path.key': required key missing" (line of the map).
  */
-trk_status_t trkd_get_double(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                             int required, double def, double *out);
-trk_status_t trkd_get_int(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required,
-                          int64_t lo, int64_t hi, int64_t def, int64_t *out);
-trk_status_t trkd_get_string(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                             int required, const char *def, const char **out);
-trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                           int required, int def, int *out);
+trk_status_t trkd_get_double(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required,
+                             double def, double *out);
+trk_status_t trkd_get_int(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required, int64_t lo,
+                          int64_t hi, int64_t def, int64_t *out);
+trk_status_t trkd_get_string(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required,
+                             const char *def, const char **out);
+trk_status_t trkd_get_bool(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, int required, int def,
+                           int *out);
 /** @brief Required member of a given kind (missing: "required key missing"). */
-trk_status_t trkd_get_node(trkd_ctx_t *cx, const trkd_node_t *map, const char *key,
-                           trkd_node_kind_t kind, int required, const trkd_node_t **out);
+trk_status_t trkd_get_node(trkd_ctx_t *cx, const trkd_node_t *map, const char *key, trkd_node_kind_t kind,
+                           int required, const trkd_node_t **out);
 
 #endif /* TRKD_DOC_H */

@@ -9,10 +9,10 @@
 #define TRKD_LOGLEVEL_H
 
 typedef enum trkd_log_level {
-    TRKD_LOG_ERROR = 0,  /**< something did not work (an output stopped, a file not written) */
-    TRKD_LOG_WARN = 1,   /**< degraded but going on (a port lost, drops, a guard that refused) */
-    TRKD_LOG_INFO = 2,   /**< what an operator wants to see (opened, switched, reloaded) */
-    TRKD_LOG_DEBUG = 3   /**< detail (per fit, per re-learn start) */
+    TRKD_LOG_ERROR = 0, /**< something did not work (an output stopped, a file not written) */
+    TRKD_LOG_WARN = 1,  /**< degraded but going on (a port lost, drops, a guard that refused) */
+    TRKD_LOG_INFO = 2,  /**< what an operator wants to see (opened, switched, reloaded) */
+    TRKD_LOG_DEBUG = 3  /**< detail (per fit, per re-learn start) */
 } trkd_log_level_t;
 
 #endif /* TRKD_LOGLEVEL_H */

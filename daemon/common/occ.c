@@ -45,8 +45,8 @@ static int prv_read_uint(rd_t *r, unsigned long *v)
     return r->at > start;
 }
 
-trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t len,
-                             uint32_t *w, uint32_t *h, uint8_t **pix, char *err, size_t errlen)
+trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t len, uint32_t *w,
+                             uint32_t *h, uint8_t **pix, char *err, size_t errlen)
 {
     rd_t r = {data, len, 2};
     unsigned long W, H, maxv;
@@ -93,16 +93,15 @@ trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t
         }
     } else {
         /* Exactly one whitespace byte separates maxval from the raster. */
-        if (r.at >= len || !(data[r.at] == ' ' || data[r.at] == '\n' || data[r.at] == '\r' ||
-                             data[r.at] == '\t')) {
+        if (r.at >= len ||
+            !(data[r.at] == ' ' || data[r.at] == '\n' || data[r.at] == '\r' || data[r.at] == '\t')) {
             snprintf(err, errlen, "%s: bad PGM header (no whitespace after maxval)", name);
             free(out);
             return TRK_E_FORMAT;
         }
         r.at++;
         if (len - r.at < n) {
-            snprintf(err, errlen, "%s: truncated pixel data: %zu of %zu bytes", name, len - r.at,
-                     n);
+            snprintf(err, errlen, "%s: truncated pixel data: %zu of %zu bytes", name, len - r.at, n);
             free(out);
             return TRK_E_FORMAT;
         }
@@ -115,18 +114,27 @@ trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t
     return TRK_OK;
 }
 
-#define TRY(x) do { trk_status_t st_ = (x); if (st_ != TRK_OK) goto fail; } while (0)
+#define TRY(x)                                                                                               \
+    do {                                                                                                     \
+        trk_status_t st_ = (x);                                                                              \
+        if (st_ != TRK_OK)                                                                                   \
+            goto fail;                                                                                       \
+    } while (0)
 
 /* The map's cell size, with the tables' parse and message. */
-static const trkd_cfg_row_t k_res_row = {.key = "resolution", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
-                                         .min = 0, .max = 100, .flags = TRKD_CFG_REQUIRED | TRKD_CFG_MIN_OPEN,
+static const trkd_cfg_row_t k_res_row = {.key = "resolution",
+                                         .type = TRKD_CFG_DOUBLE,
+                                         .size = sizeof(double),
+                                         .min = 0,
+                                         .max = 100,
+                                         .flags = TRKD_CFG_REQUIRED | TRKD_CFG_MIN_OPEN,
                                          .unit = "m"};
 
-trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **pixels,
-                           char *err, size_t errlen)
+trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **pixels, char *err,
+                           size_t errlen)
 {
-    static const char *const keys[] = {"image", "resolution", "origin", "negate",
-                                       "occupied_thresh", "free_thresh", "mode", NULL};
+    static const char *const keys[] = {"image",           "resolution",  "origin", "negate",
+                                       "occupied_thresh", "free_thresh", "mode",   NULL};
     trkd_doc_t *doc = NULL;
     trkd_ctx_t cx;
     const trkd_node_t *root, *org;
@@ -176,8 +184,7 @@ trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **p
     }
     TRY(trkd_get_string(&cx, root, "mode", 0, "trinary", &mode));
     if (strcmp(mode, "trinary") != 0 && strcmp(mode, "scale") != 0) {
-        trkd_fail(&cx, trkd_map_get(root, "mode"), "mode '%s' not supported (trinary, scale)",
-                  mode);
+        trkd_fail(&cx, trkd_map_get(root, "mode"), "mode '%s' not supported (trinary, scale)", mode);
         st = TRK_E_UNSUPPORTED;
         goto fail;
     }

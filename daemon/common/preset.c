@@ -15,8 +15,9 @@ const char *const trkd_radio_preset_words[] = {"zigbee", "802.15.4", "ble", NULL
 static const trkd_radio_preset_t k_presets[] = {
     {"zigbee", -40.05f, 2.0f, "802.15.4 / ZigBee at 0 dBm: -40.05 dBm at 1 m, slope 2"},
     {"802.15.4", -40.05f, 2.0f, "the same as zigbee"},
-    {"ble", -59.0f, 2.0f, "BLE beacon, measured power -59 dBm at 1 m (set ref_dbm to the "
-                          "beacon's advertised value), slope 2"},
+    {"ble", -59.0f, 2.0f,
+     "BLE beacon, measured power -59 dBm at 1 m (set ref_dbm to the "
+     "beacon's advertised value), slope 2"},
 };
 
 const trkd_radio_preset_t *trkd_radio_preset_find(const char *name)
@@ -39,8 +40,11 @@ void trkd_radio_preset_apply(const trkd_radio_preset_t *pr, trk_radio_params_t *
 trk_status_t trkd_ap_ref_load(trkd_ctx_t *cx, const trkd_node_t *a, const trk_radio_params_t *p,
                               double *offset_db)
 {
-    static const trkd_cfg_row_t row = {.key = "ref_dbm", .type = TRKD_CFG_DOUBLE, .min = TRKD_REF_DBM_MIN,
-                                       .max = TRKD_REF_DBM_MAX, .unit = "dBm"};
+    static const trkd_cfg_row_t row = {.key = "ref_dbm",
+                                       .type = TRKD_CFG_DOUBLE,
+                                       .min = TRKD_REF_DBM_MIN,
+                                       .max = TRKD_REF_DBM_MAX,
+                                       .unit = "dBm"};
     const trkd_node_t *n = trkd_map_get(a, "ref_dbm");
     double v;
 

@@ -16,10 +16,10 @@
 
 /** One preset. */
 typedef struct trkd_radio_preset {
-    const char *name;     /**< as written in the JSON */
-    float ref_dbm;        /**< RSS at 1 m [dBm] */
-    float gamma;          /**< path loss exponent */
-    const char *what;     /**< one line for messages and docs */
+    const char *name; /**< as written in the JSON */
+    float ref_dbm;    /**< RSS at 1 m [dBm] */
+    float gamma;      /**< path loss exponent */
+    const char *what; /**< one line for messages and docs */
 } trkd_radio_preset_t;
 
 /** @brief The preset called @p name, or NULL. */

@@ -113,8 +113,13 @@ trk_status_t trkd_sl_get_material(ld_t *L, const trkd_node_t *map, const char *d
 }
 
 /* A material's penetration loss, the row of both of its forms. */
-static const trkd_cfg_row_t k_loss_row = {.key = "loss_db", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
-                                          .min = 0, .max = 200, .flags = TRKD_CFG_REQUIRED, .unit = "dB"};
+static const trkd_cfg_row_t k_loss_row = {.key = "loss_db",
+                                          .type = TRKD_CFG_DOUBLE,
+                                          .size = sizeof(double),
+                                          .min = 0,
+                                          .max = 200,
+                                          .flags = TRKD_CFG_REQUIRED,
+                                          .unit = "dB"};
 
 static trk_status_t prv_load_materials(ld_t *L, const trkd_node_t *root)
 {
@@ -155,9 +160,7 @@ static trk_status_t prv_load_materials(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
-
-static trk_status_t prv_add_wall(ld_t *L, const trk_pt_t *a, const trk_pt_t *b, uint16_t m,
-                             uint8_t floor)
+static trk_status_t prv_add_wall(ld_t *L, const trk_pt_t *a, const trk_pt_t *b, uint16_t m, uint8_t floor)
 {
     trk_wall_t *w;
     if (!GROW(L->sp->walls, L->n_walls, L->c_walls))
@@ -177,8 +180,8 @@ static trk_status_t prv_load_walls(ld_t *L, const trkd_node_t *root)
     size_t i, k;
     TRY(trkd_get_node(&L->cx, root, "walls", TRKD_SEQ, 0, &ws));
     for (i = 0; ws && i < ws->n; i++) {
-        static const char *const keys[] = {"from", "to", "points", "closed", "material", "floor",
-                                           "name", NULL};
+        static const char *const keys[] = {"from",     "to",    "points", "closed",
+                                           "material", "floor", "name",   NULL};
         const trkd_node_t *w = ws->items[i], *pts;
         uint16_t m;
         uint8_t floor;
@@ -282,8 +285,7 @@ static trk_status_t prv_load_rooms(ld_t *L, const trkd_node_t *root)
         TRY(trkd_sl_copy_name(&L->cx, trkd_map_get(r, "name"), R->name, name));
         for (k = 0; k < L->n_rooms; k++)
             if (strcmp(L->sp->rooms[k].name, R->name) == 0)
-                return trkd_fail(&L->cx, trkd_map_get(r, "name"), "duplicate room name '%s'",
-                                 name);
+                return trkd_fail(&L->cx, trkd_map_get(r, "name"), "duplicate room name '%s'", name);
         TRY(trkd_sl_get_floor(L, r, &floor));
         TRY(trkd_get_node(&L->cx, r, "polygon", TRKD_SEQ, 1, &pg));
         TRY(trkd_sl_get_poly(L, pg, floor, &L->sp->rooms[L->n_rooms].poly));
@@ -350,8 +352,8 @@ static trk_status_t prv_load_aps(ld_t *L, const trkd_node_t *root)
     size_t i, k;
     TRY(trkd_get_node(&L->cx, root, "aps", TRKD_SEQ, 0, &as));
     for (i = 0; as && i < as->n; i++) {
-        static const char *const keys[] = {"id", "x", "y", "z", "floor", "offset_db", "name",
-                                           "ref_dbm", NULL};
+        static const char *const keys[] = {"id",        "x",    "y",       "z", "floor",
+                                           "offset_db", "name", "ref_dbm", NULL};
         const trkd_node_t *a = as->items[i];
         trk_ap_t *A;
         int64_t id;
@@ -370,8 +372,7 @@ static trk_status_t prv_load_aps(ld_t *L, const trkd_node_t *root)
         TRY(trkd_get_int(&L->cx, a, "id", 1, 0, 0xFFFFFFFFll, 0, &id));
         for (k = 0; k < L->n_aps; k++)
             if (L->sp->aps[k].id == (uint32_t)id)
-                return trkd_fail(&L->cx, trkd_map_get(a, "id"), "duplicate AP id %lld",
-                                 (long long)id);
+                return trkd_fail(&L->cx, trkd_map_get(a, "id"), "duplicate AP id %lld", (long long)id);
         TRY(trkd_get_double(&L->cx, a, "x", 1, 0, &x));
         TRY(trkd_get_double(&L->cx, a, "y", 1, 0, &y));
         TRY(trkd_get_double(&L->cx, a, "z", 0, 2.5, &z));
@@ -429,9 +430,6 @@ static trk_status_t prv_load_apsets(ld_t *L, const trkd_node_t *root)
     return TRK_OK;
 }
 
-
-
-
 char *trkd_sl_resolve(const char *dir, const char *rel)
 {
     size_t n;
@@ -473,18 +471,17 @@ static trk_status_t prv_load_occ(ld_t *L, const trkd_node_t *root)
 
 static trk_status_t prv_load_root(ld_t *L, const trkd_node_t *root)
 {
-    static const char *const keys[] = {
-        "format", "version", "name", "grid", "radio", "materials", "floors", "outline", "walls",
-        "doors", "rooms", "obstacles", "aps", "ap_sets", "occupancy", "survey", "connectors", "notes",
-        NULL};
+    static const char *const keys[] = {"format",    "version",    "name",    "grid",    "radio",
+                                       "materials", "floors",     "outline", "walls",   "doors",
+                                       "rooms",     "obstacles",  "aps",     "ap_sets", "occupancy",
+                                       "survey",    "connectors", "notes",   NULL};
     const char *fmt, *name;
     int64_t ver;
     TRY(trkd_expect(&L->cx, root, TRKD_MAP));
     TRY(trkd_check_keys(&L->cx, root, keys));
     TRY(trkd_get_string(&L->cx, root, "format", 0, "trk-site", &fmt));
     if (strcmp(fmt, "trk-site") != 0)
-        return trkd_fail(&L->cx, trkd_map_get(root, "format"), "expected \"trk-site\", got '%s'",
-                         fmt);
+        return trkd_fail(&L->cx, trkd_map_get(root, "format"), "expected \"trk-site\", got '%s'", fmt);
     TRY(trkd_get_int(&L->cx, root, "version", 0, 0, 1000, 1, &ver));
     if (ver != 1)
         return trkd_fail(&L->cx, trkd_map_get(root, "version"),
@@ -564,8 +561,7 @@ trk_status_t trkd_site_load(const char *path, trkd_site_plan_t *out, char *err, 
             snprintf(err, errlen, "%s: inconsistent site: %s", path, what);
     }
     if (st == TRK_OK && p->radio.model == TRK_RADIO_SURVEY && !p->survey) {
-        snprintf(err, errlen, "%s: key 'radio.model': model 'survey' needs a 'survey' section",
-                 path);
+        snprintf(err, errlen, "%s: key 'radio.model': model 'survey' needs a 'survey' section", path);
         st = TRK_E_FORMAT;
     }
     free(dir);

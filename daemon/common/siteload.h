@@ -12,8 +12,8 @@
 #include "trka/adapter.h"
 
 typedef struct trkd_site_plan {
-    trk_plan_t plan;          /**< ready for trk_site_compile() */
-    char name[64];            /**< site "name" */
+    trk_plan_t plan; /**< ready for trk_site_compile() */
+    char name[64];   /**< site "name" */
     trk_floor_t *floors;
     trk_pt_t *verts;
     trk_material_t *materials;
@@ -23,7 +23,7 @@ typedef struct trkd_site_plan {
     trk_poly_t *obstacles;
     trk_ap_t *aps;
     char (*ap_name_text)[TRK_NAME_MAX]; /**< aps[i]'s "name", "" when it has none */
-    trka_ap_name_t *ap_names; /**< the named APs, for trka_parser_set_ap_names() (CSV logs
+    trka_ap_name_t *ap_names;           /**< the named APs, for trka_parser_set_ap_names() (CSV logs
                                    may name an AP instead of giving its id) */
     size_t n_ap_names;
     trk_apset_t *apsets;
@@ -35,7 +35,7 @@ typedef struct trkd_site_plan {
     uint8_t *survey_floors;
     float *survey_rss;
     trk_connector_t *connectors; /**< stairs and lifts (plan.connectors) */
-    float *slabs;             /**< [TRK_MAX_FLOORS] slab loss under each floor, or NULL */
+    float *slabs;                /**< [TRK_MAX_FLOORS] slab loss under each floor, or NULL */
 } trkd_site_plan_t;
 
 /**
@@ -61,8 +61,8 @@ void trkd_site_plan_free(trkd_site_plan_t *sp);
  * @return TRK_OK; TRK_E_IO; TRK_E_FORMAT ("map.pgm: ..." or "map.yaml:3: key 'origin': ...");
  *         TRK_E_UNSUPPORTED for a rotated origin (yaw != 0) or mode other than trinary
  */
-trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **pixels,
-                           char *err, size_t errlen);
+trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **pixels, char *err,
+                           size_t errlen);
 
 /**
  * @brief Decode a PGM image held in memory (P5 maxval <= 255, or P2).
@@ -70,7 +70,7 @@ trk_status_t trkd_occ_load(const char *yaml_path, trk_occmap_t *occ, uint8_t **p
  * @param pix receives malloc()ed w*h bytes scaled to 0..255, top line first
  * @return TRK_OK; TRK_E_FORMAT with "name: <problem>"; TRK_E_NOMEM
  */
-trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t len,
-                             uint32_t *w, uint32_t *h, uint8_t **pix, char *err, size_t errlen);
+trk_status_t trkd_pgm_decode(const char *name, const unsigned char *data, size_t len, uint32_t *w,
+                             uint32_t *h, uint8_t **pix, char *err, size_t errlen);
 
 #endif /* TRKD_SITELOAD_H */

@@ -17,7 +17,8 @@ static trk_status_t prv_slab(ld_t *L, const trkd_node_t *f, size_t i)
     if (!n)
         return TRK_OK;
     if (i == 0)
-        return trkd_fail(&L->cx, n, "the lowest floor has no slab under it (give 'slab' on the floors above)");
+        return trkd_fail(&L->cx, n,
+                         "the lowest floor has no slab under it (give 'slab' on the floors above)");
     if (!sp->slabs) {
         size_t k;
         sp->slabs = malloc(TRK_MAX_FLOORS * sizeof *sp->slabs);
@@ -78,7 +79,8 @@ trk_status_t trkd_sl_load_floors(ld_t *L, const trkd_node_t *root)
             TRY(prv_slab(L, f, i));
             TRY(trkd_get_node(&L->cx, f, "outline", TRKD_SEQ, 0, &ol));
             if (ol)
-                TRY(trkd_sl_get_poly(L, ol, (uint8_t)(L->n_floors - 1), &L->sp->floors[L->n_floors - 1].outline));
+                TRY(trkd_sl_get_poly(L, ol, (uint8_t)(L->n_floors - 1),
+                                     &L->sp->floors[L->n_floors - 1].outline));
         }
     }
     if (L->sp->slabs) {
@@ -109,10 +111,20 @@ static trk_status_t prv_end(ld_t *L, const trkd_node_t *c, const char *key, uint
 }
 
 /* A connector's speed and travel time: their defaults depend on its kind and length. */
-static const trkd_cfg_row_t k_speed_row = {.key = "speed_mps", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
-                                           .min = 0, .max = 20, .flags = TRKD_CFG_MIN_OPEN, .unit = "m/s"};
-static const trkd_cfg_row_t k_travel_row = {.key = "travel_s", .type = TRKD_CFG_DOUBLE, .size = sizeof(double),
-                                            .min = 0, .max = 600, .flags = TRKD_CFG_MIN_OPEN, .unit = "s"};
+static const trkd_cfg_row_t k_speed_row = {.key = "speed_mps",
+                                           .type = TRKD_CFG_DOUBLE,
+                                           .size = sizeof(double),
+                                           .min = 0,
+                                           .max = 20,
+                                           .flags = TRKD_CFG_MIN_OPEN,
+                                           .unit = "m/s"};
+static const trkd_cfg_row_t k_travel_row = {.key = "travel_s",
+                                            .type = TRKD_CFG_DOUBLE,
+                                            .size = sizeof(double),
+                                            .min = 0,
+                                            .max = 600,
+                                            .flags = TRKD_CFG_MIN_OPEN,
+                                            .unit = "s"};
 
 trk_status_t trkd_sl_load_connectors(ld_t *L, const trkd_node_t *root)
 {
@@ -161,8 +173,9 @@ trk_status_t trkd_sl_load_connectors(ld_t *L, const trkd_node_t *root)
         travel = C->kind == TRK_CONNECTOR_LIFT ? 5.0 + dz / speed : (len + dz) / speed;
         TRY(trkd_cfg_apply_row(&L->cx, &k_travel_row, c, &travel));
         if (travel / sp->plan.grid.dt_s > TRK_MAX_TRANSIT + 1)
-            return trkd_fail(&L->cx, c, "travel time %.1f s is more than %d updates of %g s (TRK_MAX_TRANSIT)",
-                             travel, TRK_MAX_TRANSIT + 1, (double)sp->plan.grid.dt_s);
+            return trkd_fail(&L->cx, c,
+                             "travel time %.1f s is more than %d updates of %g s (TRK_MAX_TRANSIT)", travel,
+                             TRK_MAX_TRANSIT + 1, (double)sp->plan.grid.dt_s);
         C->travel_s = (float)travel;
         L->n_conn++;
     }

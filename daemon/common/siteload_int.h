@@ -12,15 +12,19 @@
 typedef struct ld {
     trkd_ctx_t cx;
     trkd_site_plan_t *sp;
-    const char *dir;          /* directory of the JSON, for relative paths */
+    const char *dir; /* directory of the JSON, for relative paths */
     size_t n_floors, c_floors, n_verts, c_verts, n_mat, c_mat, n_walls, c_walls;
     size_t n_doors, c_doors, n_rooms, c_rooms, n_obst, c_obst, n_aps, c_aps, c_apn;
     size_t n_sets, c_sets, n_mem, c_mem, n_conn, c_conn;
 } ld_t;
 
-#define GROW(arr, n, cap)                                                              \
-    (((n) < (cap)) ? 1 : trkd_sl_grow((void **)&(arr), &(cap), sizeof(*(arr))))
-#define TRY(x) do { trk_status_t st_ = (x); if (st_ != TRK_OK) return st_; } while (0)
+#define GROW(arr, n, cap) (((n) < (cap)) ? 1 : trkd_sl_grow((void **)&(arr), &(cap), sizeof(*(arr))))
+#define TRY(x)                                                                                               \
+    do {                                                                                                     \
+        trk_status_t st_ = (x);                                                                              \
+        if (st_ != TRK_OK)                                                                                   \
+            return st_;                                                                                      \
+    } while (0)
 #define OOM(cx) trkd_sl_oom(cx)
 
 /* Doubles *cap (from 16) and reallocates *arr; 0 when out of memory (the array is kept). */

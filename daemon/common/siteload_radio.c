@@ -7,6 +7,7 @@
 #include "preset.h"
 #include "siteload_int.h"
 
+/* clang-format off */
 static const trkd_cfg_row_t k_grid_rows[] = {
     {.key = "cell_m", .type = TRKD_CFG_DOUBLE, TRKD_CFG_AT(trk_grid_params_t, cell_m), .min = 0, .max = 1000,
      .flags = TRKD_CFG_MIN_OPEN, .unit = "m", .help = "grid pitch"},
@@ -15,6 +16,7 @@ static const trkd_cfg_row_t k_grid_rows[] = {
     {.key = "dt_s", .type = TRKD_CFG_DOUBLE, TRKD_CFG_AT(trk_grid_params_t, dt_s), .min = 0, .max = 1000,
      .flags = TRKD_CFG_MIN_OPEN, .unit = "s", .help = "update interval"},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_grid = TRKD_CFG_TABLE("grid", k_grid_rows, -1, NULL);
 
 /* The radio map as written: the model's parameters and the reference level that may stand
@@ -25,8 +27,8 @@ typedef struct prv_radio {
 } prv_radio_t;
 
 /* trk_radio_model_t order (trk_radio_model_name()). */
-static const char *const k_models[] = {"free_space", "seed_two_slope", "tgn", "multi_wall", "dominant_path",
-                                       "survey", NULL};
+static const char *const k_models[] = {"free_space",    "seed_two_slope", "tgn", "multi_wall",
+                                       "dominant_path", "survey",         NULL};
 
 /* preset: applied before the parameters (a table row before theirs), so keys written next
  * to it override it. */
@@ -48,13 +50,17 @@ static trk_status_t prv_radio_check(trkd_ctx_t *cx, const trkd_node_t *map, void
     if (trkd_is_null(trkd_map_get(map, "ref_dbm")))
         return TRK_OK;
     if (trkd_map_get(map, "tx_dbm"))
-        return trkd_fail(cx, trkd_map_get(map, "ref_dbm"), "give either tx_dbm or ref_dbm (ref_dbm = tx_dbm - pl0_db)");
+        return trkd_fail(cx, trkd_map_get(map, "ref_dbm"),
+                         "give either tx_dbm or ref_dbm (ref_dbm = tx_dbm - pl0_db)");
     r->p.tx_dbm = (float)r->ref_dbm + r->p.pl0_db;
     return TRK_OK;
 }
 
-#define RADIO(k, f, lo, hi, u) \
-    {.key = k, .type = TRKD_CFG_DOUBLE, TRKD_CFG_AT(prv_radio_t, p.f), .min = lo, .max = hi, .unit = u}
+#define RADIO(k, f, lo, hi, u)                                                                               \
+    {                                                                                                        \
+        .key = k, .type = TRKD_CFG_DOUBLE, TRKD_CFG_AT(prv_radio_t, p.f), .min = lo, .max = hi, .unit = u    \
+    }
+/* clang-format off */
 static const trkd_cfg_row_t k_radio_rows[] = {
     {.key = "model", .type = TRKD_CFG_ENUM, TRKD_CFG_AT(prv_radio_t, p.model), .words = k_models},
     {.key = "preset", .type = TRKD_CFG_CUSTOM, .fn = prv_preset, .words = trkd_radio_preset_words},
@@ -77,6 +83,7 @@ static const trkd_cfg_row_t k_radio_rows[] = {
     {.key = "ref_dbm", .type = TRKD_CFG_DOUBLE, TRKD_CFG_AT(prv_radio_t, ref_dbm), .min = TRKD_REF_DBM_MIN,
      .max = TRKD_REF_DBM_MAX, .unit = "dBm"},
 };
+/* clang-format on */
 #undef RADIO
 static const trkd_cfg_table_t k_radio = TRKD_CFG_TABLE("radio", k_radio_rows, -1, prv_radio_check);
 

@@ -45,8 +45,7 @@ static trk_status_t prv_survey_csv(ld_t *L, const char *rel)
             line[strlen(line) - 1] = 0;
         if (lineno == 1) {
             if (strcmp(line, "x,y,floor,ap,rss_dbm") != 0) {
-                snprintf(L->cx.err, L->cx.errlen,
-                         "%s:1: expected the header 'x,y,floor,ap,rss_dbm'", path);
+                snprintf(L->cx.err, L->cx.errlen, "%s:1: expected the header 'x,y,floor,ap,rss_dbm'", path);
                 st = TRK_E_FORMAT;
                 break;
             }
@@ -58,8 +57,8 @@ static trk_status_t prv_survey_csv(ld_t *L, const char *rel)
             v[k] = strtod(p, &end);
             if (end == p || (k < 4 ? *end != ',' : *end != 0)) {
                 static const char *const cols[] = {"x", "y", "floor", "ap", "rss_dbm"};
-                snprintf(L->cx.err, L->cx.errlen, "%s:%u: column '%s': expected a number",
-                         path, lineno, cols[k]);
+                snprintf(L->cx.err, L->cx.errlen, "%s:%u: column '%s': expected a number", path, lineno,
+                         cols[k]);
                 st = TRK_E_FORMAT;
                 goto done;
             }

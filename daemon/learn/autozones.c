@@ -3,8 +3,8 @@
 #include "autozones.h"
 #include "trk/learn.h"
 
-trk_status_t trkd_autozones(const trk_site_t *site, float zone_m, uint16_t **zones,
-                            uint32_t *n_zones, uint32_t *n_roomless)
+trk_status_t trkd_autozones(const trk_site_t *site, float zone_m, uint16_t **zones, uint32_t *n_zones,
+                            uint32_t *n_roomless)
 {
     uint32_t c, roomless = 0, nz = 0;
     trk_status_t st;

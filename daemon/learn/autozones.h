@@ -18,7 +18,7 @@
  * @param n_roomless receives the cells outside any room
  * @return TRK_OK; TRK_E_NOMEM; errors of trk_learn_zones() (TRK_E_RANGE: too many zones)
  */
-trk_status_t trkd_autozones(const trk_site_t *site, float zone_m, uint16_t **zones,
-                            uint32_t *n_zones, uint32_t *n_roomless);
+trk_status_t trkd_autozones(const trk_site_t *site, float zone_m, uint16_t **zones, uint32_t *n_zones,
+                            uint32_t *n_roomless);
 
 #endif /* TRKD_AUTOZONES_H */

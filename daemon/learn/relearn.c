@@ -78,8 +78,7 @@ void trkd_relearn_destroy(trkd_relearn_t *l)
     free(l);
 }
 
-trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t *base,
-                                 trkd_relearn_t **out)
+trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t *base, trkd_relearn_t **out)
 {
     trkd_relearn_t *l;
     trk_status_t st;
@@ -109,17 +108,20 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
         uint32_t roomless = 0;
         trk_status_t zst = trkd_autozones(base, o->zone_m, &l->zones, &l->n_zones, &roomless);
         if (zst != TRK_OK) {
-            trkd_relearn_logf(l, TRKD_LOG_ERROR, "learning: cannot partition the grid into %.1f m zones (%s): set a larger "
-                  "zone size or draw rooms", (double)o->zone_m, trk_status_str(zst));
+            trkd_relearn_logf(l, TRKD_LOG_ERROR,
+                              "learning: cannot partition the grid into %.1f m zones (%s): set a larger "
+                              "zone size or draw rooms",
+                              (double)o->zone_m, trk_status_str(zst));
             trkd_relearn_destroy(l);
             return zst;
         }
         if (l->zones) {
             l->o.learn.zones = l->zones;
             l->o.learn.n_zones = l->n_zones;
-            trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: %u cells outside any room are learned in %u automatic zones of "
-                  "%.1f m (docs/learning.md, \"Automatic zones\")", (unsigned)roomless,
-                  (unsigned)(l->n_zones - base->n_rooms), (double)o->zone_m);
+            trkd_relearn_logf(l, TRKD_LOG_INFO,
+                              "learning: %u cells outside any room are learned in %u automatic zones of "
+                              "%.1f m (docs/learning.md, \"Automatic zones\")",
+                              (unsigned)roomless, (unsigned)(l->n_zones - base->n_rooms), (double)o->zone_m);
         }
     }
     l->n_pairs = (size_t)l->n_zones * base->n_aps;
@@ -130,9 +132,9 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     l->prev_off = calloc(l->n_pairs ? l->n_pairs : 1, sizeof(float));
     l->ring = malloc((size_t)o->max_meas * sizeof *l->ring);
     l->tags = calloc(TRKD_RELEARN_MAX_TAGS, sizeof *l->tags);
-    if ((o->out_path && !l->out_path) || (o->base_name && !l->base_name) ||
-        (o->tool && !l->tool) || (o->source && !l->source) || !l->base_rss ||
-        !l->live_rss || !l->prev_rss || !l->live_off || !l->prev_off || !l->ring || !l->tags) {
+    if ((o->out_path && !l->out_path) || (o->base_name && !l->base_name) || (o->tool && !l->tool) ||
+        (o->source && !l->source) || !l->base_rss || !l->live_rss || !l->prev_rss || !l->live_off ||
+        !l->prev_off || !l->ring || !l->tags) {
         trkd_relearn_destroy(l);
         return TRK_E_NOMEM;
     }
@@ -140,8 +142,8 @@ trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t 
     memcpy(l->live_rss, base->rss, l->map_len * sizeof(int16_t));
     l->base = *base;
     l->base.rss = l->base_rss;
-    l->ref_ok = trk_hist_from_map(&l->base, o->learn.tracker.n_strongest, o->sensitivity_dbm,
-                                  &l->ref) == TRK_OK;
+    l->ref_ok =
+        trk_hist_from_map(&l->base, o->learn.tracker.n_strongest, o->sensitivity_dbm, &l->ref) == TRK_OK;
     *out = l;
     return TRK_OK;
 }
@@ -178,8 +180,10 @@ static void prv_update_calib(trkd_relearn_t *l, tagcal_t *tc)
     if (!tc->have || fabsf(c.b - tc->c.b) > 0.5f || fabsf(c.a - tc->c.a) > 0.02f) {
         char tag[TRKA_TAG_TEXT_MAX]; /* the canonical text (trka/tag.h) */
         (void)trka_tag_format_id(tc->id, tag, sizeof tag);
-        trkd_relearn_logf(l, TRKD_LOG_INFO, "calibration tag %s: rss' = %.3f * rss %+.2f dB (%u readings, quantile fit %.2f dB)",
-              tag, (double)c.a, (double)c.b, (unsigned)c.n, (double)c.resid_db);
+        trkd_relearn_logf(
+            l, TRKD_LOG_INFO,
+            "calibration tag %s: rss' = %.3f * rss %+.2f dB (%u readings, quantile fit %.2f dB)", tag,
+            (double)c.a, (double)c.b, (unsigned)c.n, (double)c.resid_db);
     }
     tc->c = c;
     tc->have = 1;

@@ -43,9 +43,9 @@
 
 /** Calibration methods. */
 typedef enum trkd_calib_method {
-    TRKD_CALIB_NONE = 0,   /**< readings used as they come */
-    TRKD_CALIB_SHIFT = 1,  /**< seed eq. 4.6 (default) */
-    TRKD_CALIB_LINEAR = 2  /**< Laoudias et al. slope + offset */
+    TRKD_CALIB_NONE = 0,  /**< readings used as they come */
+    TRKD_CALIB_SHIFT = 1, /**< seed eq. 4.6 (default) */
+    TRKD_CALIB_LINEAR = 2 /**< Laoudias et al. slope + offset */
 } trkd_calib_method_t;
 
 /** Log sink: level as trkd_log_level_t (0 error .. 3 debug). NULL = silent. */
@@ -53,35 +53,35 @@ typedef void (*trkd_relearn_log_fn)(void *user, trkd_log_level_t level, const ch
 
 /** Settings; trkd_relearn_opts_default() fills them. */
 typedef struct trkd_relearn_opts {
-    trk_learn_cfg_t learn;       /**< learning and tracker settings */
-    uint32_t max_meas;           /**< measurements kept (oldest dropped), default 36000 */
-    double chunk_s;              /**< chunk length of the split [s], default 120 */
-    uint32_t holdback_every;     /**< every n-th chunk is held back, >= 2, default 5 */
-    double min_gain;             /**< relative score gain needed to switch, default 0.02 */
-    uint32_t min_train_meas;     /**< no learning below this many training measurements, default 300 */
-    trkd_calib_method_t calib;   /**< default TRKD_CALIB_SHIFT */
-    float sensitivity_dbm;       /**< reference histogram cut-off [dBm], default -97 */
-    uint32_t calib_min_count;    /**< readings before a tag is calibrated, default 200 */
-    const char *out_path;        /**< learned site file (written on a switch), NULL = none */
-    const char *base_name;       /**< base site name for the provenance */
-    uint32_t base_crc;           /**< CRC field of the base site file (provenance), 0 = unknown */
-    const char *tool;            /**< provenance: writing program, NULL = "trackd" */
-    const char *source;          /**< provenance: the data, NULL = "trackd: N measurements" */
-    float max_mean_offset_db;    /**< offset guard: reject a candidate whose learned (room, AP)
+    trk_learn_cfg_t learn;     /**< learning and tracker settings */
+    uint32_t max_meas;         /**< measurements kept (oldest dropped), default 36000 */
+    double chunk_s;            /**< chunk length of the split [s], default 120 */
+    uint32_t holdback_every;   /**< every n-th chunk is held back, >= 2, default 5 */
+    double min_gain;           /**< relative score gain needed to switch, default 0.02 */
+    uint32_t min_train_meas;   /**< no learning below this many training measurements, default 300 */
+    trkd_calib_method_t calib; /**< default TRKD_CALIB_SHIFT */
+    float sensitivity_dbm;     /**< reference histogram cut-off [dBm], default -97 */
+    uint32_t calib_min_count;  /**< readings before a tag is calibrated, default 200 */
+    const char *out_path;      /**< learned site file (written on a switch), NULL = none */
+    const char *base_name;     /**< base site name for the provenance */
+    uint32_t base_crc;         /**< CRC field of the base site file (provenance), 0 = unknown */
+    const char *tool;          /**< provenance: writing program, NULL = "trackd" */
+    const char *source;        /**< provenance: the data, NULL = "trackd: N measurements" */
+    float max_mean_offset_db;  /**< offset guard: reject a candidate whose learned (room, AP)
                                       offsets average more than this in magnitude [dB]; 0 = off
                                       (default). The held-back score cannot tell a right fit
                                       from a self-consistent wrong one (docs/learning.md); a
                                       wrong reconstruction shows as implausibly large offsets. */
-    float max_abs_offset_db;     /**< offset guard: reject a candidate with any learned (room, AP)
+    float max_abs_offset_db;   /**< offset guard: reject a candidate with any learned (room, AP)
                                       offset larger than this in magnitude [dB]; 0 = off
                                       (default). Wrong reconstructions push offsets toward the
                                       clamp (learn.max_abs_db), see docs/learning.md. */
-    float zone_m;                /**< automatic zones for the cells without a room (trk_learn_zones()):
+    float zone_m;              /**< automatic zones for the cells without a room (trk_learn_zones()):
                                       square side [m]; 0 = rooms only, cells outside rooms are
                                       never learned (default TRK_LEARN_DEFAULT_ZONE_M) */
-    int force;                   /**< 1: switch even if the candidate does not validate better
+    int force;                 /**< 1: switch even if the candidate does not validate better
                                       (offline use by track-learn --force; never in trackd) */
-    trkd_relearn_log_fn log;     /**< log sink */
+    trkd_relearn_log_fn log;   /**< log sink */
     void *log_user;
 } trkd_relearn_opts_t;
 
@@ -110,8 +110,7 @@ void trkd_relearn_opts_default(trkd_relearn_opts_t *o);
  *        must outlive the module). The live map starts as the base map.
  * @return TRK_OK; TRK_E_ARG for NULL or bad options; TRK_E_NOMEM; errors of the library
  */
-trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t *base,
-                                 trkd_relearn_t **out);
+trk_status_t trkd_relearn_create(const trkd_relearn_opts_t *o, const trk_site_t *base, trkd_relearn_t **out);
 
 /** Stops a running worker (waits for it) and frees everything. NULL is ignored. */
 void trkd_relearn_destroy(trkd_relearn_t *l);
@@ -170,8 +169,8 @@ trk_status_t trkd_relearn_now(trkd_relearn_t *l, trkd_relearn_result_t *res);
  *        failed write keeps the live map). Exposed so the guard can be tested on its own.
  * @return as trkd_relearn_now()
  */
-trk_status_t trkd_relearn_consider(trkd_relearn_t *l, const int16_t *cand_rss,
-                                   const float *cand_off, trkd_relearn_result_t *res);
+trk_status_t trkd_relearn_consider(trkd_relearn_t *l, const int16_t *cand_rss, const float *cand_off,
+                                   trkd_relearn_result_t *res);
 
 /** @brief Makes the previous map live again (one level). @return TRK_OK; TRK_E_STATE if none. */
 trk_status_t trkd_relearn_rollback(trkd_relearn_t *l);

@@ -12,8 +12,8 @@
 #define TRKD_RELEARN_STACK (8u << 20)
 
 typedef struct tagcal {
-    uint64_t id;         /* the full tag address: two tags sharing the low half differ */
-    uint32_t last_n;     /* readings at the last calibration attempt */
+    uint64_t id;     /* the full tag address: two tags sharing the low half differ */
+    uint32_t last_n; /* readings at the last calibration attempt */
     int have;
     trk_calib_t c;
     trk_hist_t h;
@@ -22,10 +22,10 @@ typedef struct tagcal {
 /* One learning job: inputs snapshotted on the caller's thread, outputs read back there. */
 typedef struct job {
     trkd_split_t split;
-    float *off;          /* [n_pairs] in: live offsets, out: candidate */
-    int16_t *rss;        /* [map_len] candidate */
+    float *off;   /* [n_pairs] in: live offsets, out: candidate */
+    int16_t *rss; /* [map_len] candidate */
     trkd_relearn_result_t res;
-    trk_calib_t calib;   /* mean calibration applied (provenance) */
+    trk_calib_t calib; /* mean calibration applied (provenance) */
 } job_t;
 
 struct trkd_relearn {
@@ -33,7 +33,7 @@ struct trkd_relearn {
     char *out_path, *base_name, *tool, *source;
     trk_site_t base;
     size_t map_len, n_pairs;
-    uint16_t *zones;     /* [n_cells] automatic zones (o.learn.zones points here), or NULL */
+    uint16_t *zones; /* [n_cells] automatic zones (o.learn.zones points here), or NULL */
     uint32_t n_zones;
     int16_t *base_rss, *live_rss, *prev_rss;
     float *live_off, *prev_off;

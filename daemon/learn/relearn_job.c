@@ -22,9 +22,10 @@ static trk_status_t prv_snapshot(const trkd_relearn_t *l, job_t *j)
         return TRK_E_NOMEM;
     for (i = 0; i < l->n; i++)
         src[i] = &l->ring[(first + i) % l->o.max_meas];
-    st = trkd_split_build(src, l->n, l->o.chunk_s, (double)l->o.learn.tracker.restart_gap_s > 0
-                          ? (double)l->o.learn.tracker.restart_gap_s : 1e30,
-                          l->o.holdback_every, &j->split);
+    st = trkd_split_build(
+        src, l->n, l->o.chunk_s,
+        (double)l->o.learn.tracker.restart_gap_s > 0 ? (double)l->o.learn.tracker.restart_gap_s : 1e30,
+        l->o.holdback_every, &j->split);
     free(src);
     if (st != TRK_OK)
         return st;
@@ -112,8 +113,8 @@ static void prv_compute(const trkd_relearn_t *l, job_t *j)
         j->res.status = TRK_E_NOMEM;
         return;
     }
-    st = trk_learn_run(&l->base, &l->o.learn, j->split.wt, j->split.n_wt, ws, ws_len, j->off,
-                       j->rss, &j->res.learn);
+    st = trk_learn_run(&l->base, &l->o.learn, j->split.wt, j->split.n_wt, ws, ws_len, j->off, j->rss,
+                       &j->res.learn);
     if (st == TRK_OK)
         st = prv_validate(l, j, ws, ws_len);
     free(ws);
@@ -195,8 +196,10 @@ static int prv_offset_guard(const trkd_relearn_t *l, trkd_relearn_result_t *r)
     if (!what)
         return 0;
     r->guard_rejected = 1;
-    trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: candidate rejected by the offset guard, %s |offset| %.2f dB > %.2f dB "
-          "(held-back score %.2f -> %.2f dB^2)", what, v, lim, r->score_live, r->score_cand);
+    trkd_relearn_logf(l, TRKD_LOG_INFO,
+                      "learning: candidate rejected by the offset guard, %s |offset| %.2f dB > %.2f dB "
+                      "(held-back score %.2f -> %.2f dB^2)",
+                      what, v, lim, r->score_live, r->score_cand);
     return 1;
 }
 
@@ -205,24 +208,31 @@ static void prv_decide(trkd_relearn_t *l, job_t *j)
 {
     trkd_relearn_result_t *r = &j->res;
     if (r->status != TRK_OK) {
-        trkd_relearn_logf(l, r->status == TRK_E_EMPTY ? TRKD_LOG_DEBUG : TRKD_LOG_WARN, "learning: nothing learned (%s; %u training, %u held-back measurements)",
-              trk_status_str(r->status), (unsigned)r->n_train, (unsigned)r->n_valid);
+        trkd_relearn_logf(l, r->status == TRK_E_EMPTY ? TRKD_LOG_DEBUG : TRKD_LOG_WARN,
+                          "learning: nothing learned (%s; %u training, %u held-back measurements)",
+                          trk_status_str(r->status), (unsigned)r->n_train, (unsigned)r->n_valid);
         return;
     }
     if (r->learn.iterations > 0 && r->learn.n_learned == 0) {
         /* A learning run (not trkd_relearn_consider()) that learned nothing: say why and what would help, rather than a score comparison of two equal maps. */
-        trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: nothing learned: no (zone, AP) pair got %u readings (%u positions, "
-              "%llu readings matched, %u zones%s); more walking in the building, a lower min_samples "
-              "or larger zones would help", (unsigned)l->o.learn.min_samples,
-              (unsigned)r->learn.n_positions, (unsigned long long)r->learn.n_readings,
-              (unsigned)l->n_zones, l->n_zones == 0 ? ": the site has no rooms and automatic zones are "
-              "off" : "");
+        trkd_relearn_logf(
+            l, TRKD_LOG_INFO,
+            "learning: nothing learned: no (zone, AP) pair got %u readings (%u positions, "
+            "%llu readings matched, %u zones%s); more walking in the building, a lower min_samples "
+            "or larger zones would help",
+            (unsigned)l->o.learn.min_samples, (unsigned)r->learn.n_positions,
+            (unsigned long long)r->learn.n_readings, (unsigned)l->n_zones,
+            l->n_zones == 0 ? ": the site has no rooms and automatic zones are "
+                              "off"
+                            : "");
         return;
     }
     prv_offset_stats(j->off, l->n_pairs, &r->mean_abs_off_db, &r->max_abs_off_db);
     if (!l->o.force && !(r->score_cand < r->score_live * (1.0 - l->o.min_gain))) {
-        trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
-              r->score_cand, r->score_live, (unsigned)r->learn.iterations);
+        trkd_relearn_logf(
+            l, TRKD_LOG_INFO,
+            "learning: candidate rejected, held-back score %.2f dB^2 vs live %.2f dB^2 (%u iterations)",
+            r->score_cand, r->score_live, (unsigned)r->learn.iterations);
         return;
     }
     if (!l->o.force && prv_offset_guard(l, r))
@@ -232,7 +242,7 @@ static void prv_decide(trkd_relearn_t *l, job_t *j)
         if (st != TRK_OK) {
             r->status = st;
             trkd_relearn_logf(l, TRKD_LOG_WARN, "learning: cannot write %s (%s); live map kept", l->out_path,
-                  trk_status_str(st));
+                              trk_status_str(st));
             return;
         }
         r->written = 1;
@@ -244,10 +254,12 @@ static void prv_decide(trkd_relearn_t *l, job_t *j)
     l->have_prev = 1;
     l->gen++;
     r->switched = 1;
-    trkd_relearn_logf(l, TRKD_LOG_INFO, "learning: map %u live, held-back score %.2f -> %.2f dB^2, %u (zone, AP) offsets from %u measurements, %u iterations%s%s",
-          (unsigned)l->gen, r->score_live, r->score_cand, (unsigned)r->learn.n_learned,
-          (unsigned)r->n_train, (unsigned)r->learn.iterations,
-          r->written ? ", written to " : "", r->written ? l->out_path : "");
+    trkd_relearn_logf(l, TRKD_LOG_INFO,
+                      "learning: map %u live, held-back score %.2f -> %.2f dB^2, %u (zone, AP) offsets from "
+                      "%u measurements, %u iterations%s%s",
+                      (unsigned)l->gen, r->score_live, r->score_cand, (unsigned)r->learn.n_learned,
+                      (unsigned)r->n_train, (unsigned)r->learn.iterations, r->written ? ", written to " : "",
+                      r->written ? l->out_path : "");
 }
 
 /* A job with the live offsets and a snapshot of the data. */
@@ -285,8 +297,8 @@ trk_status_t trkd_relearn_now(trkd_relearn_t *l, trkd_relearn_result_t *res)
     return TRK_OK;
 }
 
-trk_status_t trkd_relearn_consider(trkd_relearn_t *l, const int16_t *cand_rss,
-                                   const float *cand_off, trkd_relearn_result_t *res)
+trk_status_t trkd_relearn_consider(trkd_relearn_t *l, const int16_t *cand_rss, const float *cand_off,
+                                   trkd_relearn_result_t *res)
 {
     job_t *j;
     size_t ws_len = 0;

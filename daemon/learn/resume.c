@@ -39,11 +39,12 @@ static trk_status_t prv_match(const trk_site_t *base, const trk_site_t *learned,
                 ok = *p == v - b;
             }
             if (!ok) {
-                snprintf(err, errlen, "%s: learned from another map than this site's (cell %u at "
+                snprintf(err, errlen,
+                         "%s: learned from another map than this site's (cell %u at "
                          "(%.1f, %.1f), AP %u: %.2f dBm here, %.2f dBm there); the site changed "
-                         "since: the file is not used", path, (unsigned)c, (double)base->cells[c].x,
-                         (double)base->cells[c].y, (unsigned)base->aps[a].id,
-                         (double)b / TRK_RSS_SCALE, (double)v / TRK_RSS_SCALE);
+                         "since: the file is not used",
+                         path, (unsigned)c, (double)base->cells[c].x, (double)base->cells[c].y,
+                         (unsigned)base->aps[a].id, (double)b / TRK_RSS_SCALE, (double)v / TRK_RSS_SCALE);
                 free(d);
                 return TRK_E_STATE;
             }
@@ -57,8 +58,8 @@ static trk_status_t prv_match(const trk_site_t *base, const trk_site_t *learned,
 }
 
 trk_status_t trkd_learned_read(const trk_site_t *base, uint32_t base_crc, const uint16_t *zones,
-                               uint32_t n_zones, const char *path, float *off,
-                               trk_learn_prov_t *prov, char *err, size_t errlen)
+                               uint32_t n_zones, const char *path, float *off, trk_learn_prov_t *prov,
+                               char *err, size_t errlen)
 {
     trk_site_store_t store;
     trk_learn_prov_t p;
@@ -87,21 +88,24 @@ trk_status_t trkd_learned_read(const trk_site_t *base, uint32_t base_crc, const 
     }
     st = trk_learn_prov_read(buf, len, &p, NULL, 0, NULL);
     if (st != TRK_OK) {
-        snprintf(err, errlen, "%s: %s", path, st == TRK_E_NOTFOUND
-                 ? "a compiled site file, not a learned one (no provenance section)"
-                 : "damaged provenance section");
+        snprintf(err, errlen, "%s: %s", path,
+                 st == TRK_E_NOTFOUND ? "a compiled site file, not a learned one (no provenance section)"
+                                      : "damaged provenance section");
         free(buf);
         return TRK_E_FORMAT;
     }
     if (base_crc && p.base_crc && p.base_crc != base_crc) {
-        snprintf(err, errlen, "%s: learned from another site file (base CRC 0x%08x, this site 0x%08x); "
-                 "the site changed since: the file is not used", path, (unsigned)p.base_crc,
-                 (unsigned)base_crc);
+        snprintf(err, errlen,
+                 "%s: learned from another site file (base CRC 0x%08x, this site 0x%08x); "
+                 "the site changed since: the file is not used",
+                 path, (unsigned)p.base_crc, (unsigned)base_crc);
         st = TRK_E_STATE;
     } else if (store.site.n_cells != base->n_cells || store.site.n_aps != base->n_aps) {
-        snprintf(err, errlen, "%s: learned on another grid (%u cells, %u APs; this site %u cells, %u APs): "
-                 "the file is not used", path, (unsigned)store.site.n_cells, (unsigned)store.site.n_aps,
-                 (unsigned)base->n_cells, (unsigned)base->n_aps);
+        snprintf(err, errlen,
+                 "%s: learned on another grid (%u cells, %u APs; this site %u cells, %u APs): "
+                 "the file is not used",
+                 path, (unsigned)store.site.n_cells, (unsigned)store.site.n_aps, (unsigned)base->n_cells,
+                 (unsigned)base->n_aps);
         st = TRK_E_STATE;
     } else {
         st = prv_match(base, &store.site, zones, n_zones, path, off, err, errlen);

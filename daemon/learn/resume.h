@@ -37,7 +37,7 @@
  *         TRK_E_NOMEM; TRK_E_ARG for NULL arguments.
  */
 trk_status_t trkd_learned_read(const trk_site_t *base, uint32_t base_crc, const uint16_t *zones,
-                               uint32_t n_zones, const char *path, float *off,
-                               trk_learn_prov_t *prov, char *err, size_t errlen);
+                               uint32_t n_zones, const char *path, float *off, trk_learn_prov_t *prov,
+                               char *err, size_t errlen);
 
 #endif

@@ -32,7 +32,7 @@ void trkd_split_free(trkd_split_t *s)
 }
 
 static void prv_add(trk_meas_t *arr, uint32_t *n, trk_learn_walk_t *w, uint32_t *nw, int new_walk,
-                const trk_meas_t *m)
+                    const trk_meas_t *m)
 {
     arr[*n] = *m;
     if (new_walk) {
@@ -44,8 +44,8 @@ static void prv_add(trk_meas_t *arr, uint32_t *n, trk_learn_walk_t *w, uint32_t 
     (*n)++;
 }
 
-trk_status_t trkd_split_build(const trk_meas_t *const *src, uint32_t n, double chunk_s,
-                              double gap_s, uint32_t every, trkd_split_t *out)
+trk_status_t trkd_split_build(const trk_meas_t *const *src, uint32_t n, double chunk_s, double gap_s,
+                              uint32_t every, trkd_split_t *out)
 {
     ord_t *o;
     uint32_t i, chunk = 0, nt = 0, nv = 0, ct = 0, cv = 0;
@@ -62,8 +62,8 @@ trk_status_t trkd_split_build(const trk_meas_t *const *src, uint32_t n, double c
     }
     qsort(o, n, sizeof *o, prv_cmp_ord);
     for (i = 0; i < n; i++) {
-        int cut = i == 0 || o[i].m->entity != o[i - 1].m->entity ||
-                  o[i].m->t - t0 >= chunk_s || o[i].m->t - o[i - 1].m->t > gap_s;
+        int cut = i == 0 || o[i].m->entity != o[i - 1].m->entity || o[i].m->t - t0 >= chunk_s ||
+                  o[i].m->t - o[i - 1].m->t > gap_s;
         if (cut && i) {
             chunk++;
         }

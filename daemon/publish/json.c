@@ -84,8 +84,7 @@ static trk_status_t prv_finish(cJSON *obj, int ok, char *buf, size_t cap, size_t
     buf[0] = '\0';
     if (!ok)
         st = TRK_E_IO;
-    else if (cap > (size_t)INT32_MAX ||
-             !cJSON_PrintPreallocated(obj, buf, (int)cap, 0)) {
+    else if (cap > (size_t)INT32_MAX || !cJSON_PrintPreallocated(obj, buf, (int)cap, 0)) {
         buf[0] = '\0';
         st = TRK_E_NOMEM;
     }
@@ -109,8 +108,7 @@ trk_status_t trkd_json_position(const trkd_position_t *p, char *buf, size_t cap,
         return TRK_E_ARG;
     o = cJSON_CreateObject();
     ok = o != NULL && cJSON_AddStringToObject(o, "class", "POSITION") != NULL &&
-         cJSON_AddStringToObject(o, "entity", p->entity) != NULL &&
-         prv_add_time(o, "t", p->t_us) != NULL &&
+         cJSON_AddStringToObject(o, "entity", p->entity) != NULL && prv_add_time(o, "t", p->t_us) != NULL &&
          cJSON_AddStringToObject(o, "kind", kind) != NULL;
     if (ok && isfinite(p->x) && isfinite(p->y))
         ok = prv_add_fixed(o, "x", p->x, 2) != NULL && prv_add_fixed(o, "y", p->y, 2) != NULL;

@@ -33,8 +33,8 @@ typedef struct entity {
 } entity_t;
 
 typedef enum conn_state {
-    ST_WAIT = 0,    /* no socket; next attempt at retry_at_ms */
-    ST_CONNECTING,  /* socket open, CONNACK not yet received */
+    ST_WAIT = 0,   /* no socket; next attempt at retry_at_ms */
+    ST_CONNECTING, /* socket open, CONNACK not yet received */
     ST_CONNECTED
 } conn_state_t;
 
@@ -51,12 +51,12 @@ struct trkd_mqtt {
     trkd_mqtt_queue_t queue;
     trkd_mqtt_stats_t st;
     trkd_pub_log_t log;
-    int persistent;                /* clean_session false: the broker keeps our QoS 1 messages */
-    int inflight[INFLIGHT_MAX];    /* message ids of unacknowledged QoS 1 messages; 0 = free */
+    int persistent;             /* clean_session false: the broker keeps our QoS 1 messages */
+    int inflight[INFLIGHT_MAX]; /* message ids of unacknowledged QoS 1 messages; 0 = free */
     unsigned n_inflight;
     uint64_t dropped_logged, superseded_logged; /* queue counters at the last report */
     int64_t queue_logged_ms;
-    uint32_t rng;                  /* backoff jitter (xorshift; quality does not matter) */
+    uint32_t rng; /* backoff jitter (xorshift; quality does not matter) */
 };
 
 static int64_t prv_now_ms(void)
@@ -69,7 +69,7 @@ static int64_t prv_now_ms(void)
 
 /* Hand one message to libmosquitto, remembering QoS 1 ids until the broker acknowledges. */
 static int prv_publish_now(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos,
-                       int retain)
+                           int retain)
 {
     int mid = 0;
 
@@ -105,20 +105,24 @@ static void prv_log_queue(trkd_mqtt_t *m)
     if (m->queue_logged_ms != 0 && now - m->queue_logged_ms < QUEUE_LOG_MS)
         return;
     if (d > 0)
-        trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: queue full (%zu messages): %" PRIu64 " oldest messages "
-                      "dropped, %" PRIu64 " replaced by newer ones of their topic (reported at most every %d s)",
+        trkd_pub_logf(&m->log, TRKD_LOG_WARN,
+                      "mqtt: queue full (%zu messages): %" PRIu64 " oldest messages "
+                      "dropped, %" PRIu64
+                      " replaced by newer ones of their topic (reported at most every %d s)",
                       m->queue.cap, d, r, QUEUE_LOG_MS / 1000);
     else
-        trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: broker not taking messages: %" PRIu64 " queued retained "
-                      "messages replaced by newer ones of their topic (nothing lost)", r);
+        trkd_pub_logf(&m->log, TRKD_LOG_INFO,
+                      "mqtt: broker not taking messages: %" PRIu64 " queued retained "
+                      "messages replaced by newer ones of their topic (nothing lost)",
+                      r);
     m->dropped_logged = m->queue.dropped;
     m->superseded_logged = m->queue.superseded;
     m->queue_logged_ms = now;
 }
 
 /* Hand a message to libmosquitto if the connection takes it now, else queue it. */
-static void prv_send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len,
-                          int qos, int retain)
+static void prv_send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len, int qos,
+                              int retain)
 {
     if (prv_can_send(m) && m->queue.count == 0 && prv_publish_now(m, topic, payload, len, qos, retain) == 0)
         return;
@@ -250,8 +254,8 @@ static void prv_on_message(struct mosquitto *mosq, void *obj, const struct mosqu
 
 static void prv_try_connect(trkd_mqtt_t *m, int first, const char *host, int port, int keepalive)
 {
-    int rc = first ? mosquitto_connect_async(m->mosq, host, port, keepalive)
-                   : mosquitto_reconnect_async(m->mosq);
+    int rc =
+        first ? mosquitto_connect_async(m->mosq, host, port, keepalive) : mosquitto_reconnect_async(m->mosq);
 
     if (rc == MOSQ_ERR_SUCCESS) {
         m->state = ST_CONNECTING;
@@ -304,13 +308,11 @@ static trk_status_t prv_configure(trkd_mqtt_t *m, const trkd_mqtt_cfg_t *cfg)
         mosquitto_username_pw_set(m->mosq, cfg->username, cfg->password) != MOSQ_ERR_SUCCESS)
         return TRK_E_CONFIG;
     if (tls) {
-        rc = mosquitto_tls_set(m->mosq, cfg->ca_file, cfg->ca_path, cfg->cert_file,
-                               cfg->key_file, NULL);
+        rc = mosquitto_tls_set(m->mosq, cfg->ca_file, cfg->ca_path, cfg->cert_file, cfg->key_file, NULL);
         if (rc == MOSQ_ERR_NOT_SUPPORTED)
             return TRK_E_UNSUPPORTED;
         if (rc != MOSQ_ERR_SUCCESS) {
-            trkd_pub_logf(&m->log, TRKD_LOG_ERROR, "mqtt: TLS settings rejected: %s",
-                          mosquitto_strerror(rc));
+            trkd_pub_logf(&m->log, TRKD_LOG_ERROR, "mqtt: TLS settings rejected: %s", mosquitto_strerror(rc));
             return TRK_E_CONFIG;
         }
     } else if (cfg->cert_file != NULL) {
@@ -337,8 +339,7 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
     m->log = cfg->log;
     m->max_entities = cfg->max_entities ? cfg->max_entities : 256;
     m->entities = calloc(m->max_entities, sizeof *m->entities);
-    st = m->entities != NULL ? trkd_mqtt_queue_init(&m->queue, cfg->queue_max ? cfg->queue_max
-                                                                              : 256)
+    st = m->entities != NULL ? trkd_mqtt_queue_init(&m->queue, cfg->queue_max ? cfg->queue_max : 256)
                              : TRK_E_NOMEM;
     if (st == TRK_OK) {
         mosquitto_lib_init();
@@ -363,9 +364,8 @@ trk_status_t trkd_mqtt_open(const trkd_mqtt_cfg_t *cfg, trkd_mqtt_t **out)
     mosquitto_publish_callback_set(m->mosq, prv_on_publish);
     tls = cfg->ca_file != NULL || cfg->ca_path != NULL;
     m->state = ST_WAIT;
-    prv_try_connect(m, 1, cfg->host ? cfg->host : "127.0.0.1",
-                cfg->port ? cfg->port : (tls ? 8883 : 1883),
-                cfg->keepalive_s > 0 ? cfg->keepalive_s : 15);
+    prv_try_connect(m, 1, cfg->host ? cfg->host : "127.0.0.1", cfg->port ? cfg->port : (tls ? 8883 : 1883),
+                    cfg->keepalive_s > 0 ? cfg->keepalive_s : 15);
     *out = m;
     return TRK_OK;
 }
@@ -444,8 +444,7 @@ static entity_t *prv_find_or_add(trkd_mqtt_t *m, const char *name, int *added)
         return NULL;
     }
     e = &m->entities[m->n_entities];
-    if (strlen(name) >= sizeof e->name ||
-        trkd_mqtt_object_id(name, e->obj, sizeof e->obj) != TRK_OK)
+    if (strlen(name) >= sizeof e->name || trkd_mqtt_object_id(name, e->obj, sizeof e->obj) != TRK_OK)
         return NULL;
     strcpy(e->name, name);
     m->n_entities++;
@@ -458,8 +457,7 @@ trk_status_t trkd_mqtt_announce(trkd_mqtt_t *m, const char *entity)
     entity_t *e;
     int added;
 
-    if (m == NULL || entity == NULL || entity[0] == '\0' ||
-        strlen(entity) >= TRKD_ENTITY_NAME_MAX)
+    if (m == NULL || entity == NULL || entity[0] == '\0' || strlen(entity) >= TRKD_ENTITY_NAME_MAX)
         return TRK_E_ARG;
     e = prv_find_or_add(m, entity, &added);
     if (e == NULL)
@@ -470,8 +468,8 @@ trk_status_t trkd_mqtt_announce(trkd_mqtt_t *m, const char *entity)
 }
 
 /* Topic of an entity; entities beyond max_entities still get one (no discovery). */
-static trk_status_t prv_entity_topic(trkd_mqtt_t *m, const char *entity, const char *leaf,
-                                 char *topic, size_t cap)
+static trk_status_t prv_entity_topic(trkd_mqtt_t *m, const char *entity, const char *leaf, char *topic,
+                                     size_t cap)
 {
     char obj[TRKD_ENTITY_NAME_MAX];
 
@@ -501,8 +499,7 @@ trk_status_t trkd_mqtt_position(trkd_mqtt_t *m, const trkd_position_t *p)
     st = prv_entity_topic(m, p->entity, "state", topic, sizeof topic);
     if (st != TRK_OK)
         return st;
-    state = memchr(p->room, '\0', sizeof p->room) != NULL && p->room[0] != '\0' ? p->room
-                                                                                : "not_home";
+    state = memchr(p->room, '\0', sizeof p->room) != NULL && p->room[0] != '\0' ? p->room : "not_home";
     prv_send_or_queue(m, topic, state, strlen(state), m->qos, 1);
     if (prv_entity_topic(m, p->entity, "attributes", topic, sizeof topic) == TRK_OK)
         prv_send_or_queue(m, topic, json, len, m->qos, 1);
@@ -544,8 +541,8 @@ trk_status_t trkd_mqtt_tag(trkd_mqtt_t *m, const trkd_tag_status_t *s)
 
 trk_status_t trkd_mqtt_send(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos)
 {
-    if (m == NULL || topic == NULL || payload == NULL || qos < 0 || qos > 1 || strlen(topic) >= TRKD_MQTT_TOPIC_MAX ||
-        len > TRKD_MQTT_PAYLOAD_MAX)
+    if (m == NULL || topic == NULL || payload == NULL || qos < 0 || qos > 1 ||
+        strlen(topic) >= TRKD_MQTT_TOPIC_MAX || len > TRKD_MQTT_PAYLOAD_MAX)
         return TRK_E_ARG;
     prv_send_or_queue(m, topic, (const char *)payload, len, qos, 0);
     return TRK_OK;

@@ -42,47 +42,47 @@
 #define TRKD_MQTT_KIND_SMOOTHED (1u << TRKD_KIND_SMOOTHED)
 
 typedef struct trkd_mqtt_cfg {
-    const char *host;          /**< broker host; NULL = "127.0.0.1" */
-    int port;                  /**< 0 = 1883, or 8883 with TLS */
-    const char *client_id;     /**< NULL = "trackd-<node_id>" */
-    const char *username;      /**< NULL = none */
-    const char *password;      /**< NULL = none (only with username) */
-    const char *ca_file;       /**< TLS: CA certificate file; TLS is on when ca_file or ca_path
+    const char *host;             /**< broker host; NULL = "127.0.0.1" */
+    int port;                     /**< 0 = 1883, or 8883 with TLS */
+    const char *client_id;        /**< NULL = "trackd-<node_id>" */
+    const char *username;         /**< NULL = none */
+    const char *password;         /**< NULL = none (only with username) */
+    const char *ca_file;          /**< TLS: CA certificate file; TLS is on when ca_file or ca_path
                                     is set */
-    const char *ca_path;       /**< TLS: directory of CA certificates */
-    const char *cert_file;     /**< TLS client certificate (PEM); needs key_file */
-    const char *key_file;      /**< TLS client key (PEM) */
-    const char *base_topic;    /**< NULL = "trackd" */
-    const char *node_id;       /**< gateway id in discovery topics and unique ids; NULL =
+    const char *ca_path;          /**< TLS: directory of CA certificates */
+    const char *cert_file;        /**< TLS client certificate (PEM); needs key_file */
+    const char *key_file;         /**< TLS client key (PEM) */
+    const char *base_topic;       /**< NULL = "trackd" */
+    const char *node_id;          /**< gateway id in discovery topics and unique ids; NULL =
                                     "trackd"; [A-Za-z0-9_-] */
     const char *discovery_prefix; /**< NULL = "homeassistant"; "" = no discovery */
-    int keepalive_s;           /**< 0 = 15: a dead connection is noticed within 1.5 x this */
-    int persistent;            /**< 1: clean_session false with a stable client id, so the
+    int keepalive_s;              /**< 0 = 15: a dead connection is noticed within 1.5 x this */
+    int persistent;               /**< 1: clean_session false with a stable client id, so the
                                     broker keeps (and libmosquitto resends) QoS 1 messages
                                     not yet acknowledged when the connection died */
-    int qos;                   /**< QoS of state/attributes/tag messages, 0 or 1 (0 default);
+    int qos;                      /**< QoS of state/attributes/tag messages, 0 or 1 (0 default);
                                     availability and discovery always use 1 */
-    unsigned kinds;            /**< which position kinds are published: TRKD_MQTT_KIND_* bits;
+    unsigned kinds;               /**< which position kinds are published: TRKD_MQTT_KIND_* bits;
                                     0 = RT only (Home Assistant wants the freshest room) */
-    unsigned backoff_min_ms;   /**< first reconnect delay; 0 = 1000 */
-    unsigned backoff_max_ms;   /**< delay cap; 0 = 15000. Each wait is jittered to [d/2, d] */
-    size_t queue_max;          /**< messages held while the broker is away; 0 = 256 */
-    size_t max_entities;       /**< entities remembered for discovery; 0 = 256 */
-    const char *release;       /**< sw_version in discovery; NULL = this build's */
+    unsigned backoff_min_ms;      /**< first reconnect delay; 0 = 1000 */
+    unsigned backoff_max_ms;      /**< delay cap; 0 = 15000. Each wait is jittered to [d/2, d] */
+    size_t queue_max;             /**< messages held while the broker is away; 0 = 256 */
+    size_t max_entities;          /**< entities remembered for discovery; 0 = 256 */
+    const char *release;          /**< sw_version in discovery; NULL = this build's */
     trkd_pub_log_t log;
 } trkd_mqtt_cfg_t;
 
 typedef struct trkd_mqtt_stats {
-    int connected;          /**< 1 when the broker has accepted the connection */
-    uint64_t connects;      /**< accepted connections (CONNACK 0) */
-    uint64_t disconnects;   /**< connections lost or refused */
-    uint64_t published;     /**< messages handed to libmosquitto */
-    uint64_t dropped;       /**< messages dropped from the full queue (oldest first) */
-    uint64_t superseded;    /**< queued retained messages replaced by a newer one of the
+    int connected;             /**< 1 when the broker has accepted the connection */
+    uint64_t connects;         /**< accepted connections (CONNACK 0) */
+    uint64_t disconnects;      /**< connections lost or refused */
+    uint64_t published;        /**< messages handed to libmosquitto */
+    uint64_t dropped;          /**< messages dropped from the full queue (oldest first) */
+    uint64_t superseded;       /**< queued retained messages replaced by a newer one of the
                                  same topic (not lost: the broker keeps only the last) */
-    size_t queued;          /**< messages waiting in the queue now */
-    uint64_t discoveries;   /**< discovery config messages sent */
-    size_t entities;        /**< entities known */
+    size_t queued;             /**< messages waiting in the queue now */
+    uint64_t discoveries;      /**< discovery config messages sent */
+    size_t entities;           /**< entities known */
     uint64_t entities_refused; /**< entities not remembered because max_entities was reached
                                     (their positions are still published) */
 } trkd_mqtt_stats_t;

@@ -20,8 +20,8 @@ trk_status_t trkd_mqtt_object_id(const char *entity, char *out, size_t cap)
         return TRK_E_NOMEM;
     for (i = 0; i < n; i++) {
         char c = entity[i];
-        int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                 c == '_' || c == '-';
+        int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                 c == '-';
         out[i] = ok ? c : '_';
     }
     out[n] = '\0';

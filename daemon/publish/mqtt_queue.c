@@ -95,8 +95,8 @@ static void prv_unindex(trkd_mqtt_queue_t *q, const char *topic)
     q->index[i] = -1;
 }
 
-trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const void *payload,
-                                  size_t len, int qos, int retain)
+trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const void *payload, size_t len,
+                                  int qos, int retain)
 {
     trkd_mqtt_msg_t *m;
     size_t at, slot;

@@ -64,8 +64,8 @@ void trkd_mqtt_queue_free(trkd_mqtt_queue_t *q);
  * @param retain retain flag.
  * @return TRK_OK; TRK_E_ARG on NULL; TRK_E_RANGE when topic or payload is too long.
  */
-trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const void *payload,
-                                  size_t len, int qos, int retain);
+trk_status_t trkd_mqtt_queue_push(trkd_mqtt_queue_t *q, const char *topic, const void *payload, size_t len,
+                                  int qos, int retain);
 
 /**
  * @brief The oldest message, or NULL when empty. It stays queued until trkd_mqtt_queue_pop().

@@ -25,8 +25,8 @@
 /** A line publisher on a descriptor. */
 typedef struct trkd_out {
     trkd_sink_t sink;
-    uint64_t lines;   /**< lines accepted */
-    uint64_t errors;  /**< lines lost: dropped (buffer full), output stopped, too long */
+    uint64_t lines;  /**< lines accepted */
+    uint64_t errors; /**< lines lost: dropped (buffer full), output stopped, too long */
 } trkd_out_t;
 
 /**

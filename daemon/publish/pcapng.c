@@ -76,8 +76,8 @@ static size_t prv_synth_mpdu(const trka_frame_t *fr, uint8_t *out)
     return n + 2;
 }
 
-trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, size_t mpdu_len,
-                                int has_fcs, uint8_t *out, size_t cap, size_t *out_len)
+trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, size_t mpdu_len, int has_fcs,
+                                uint8_t *out, size_t cap, size_t *out_len)
 {
     uint8_t hdr[TRKD_PCAPNG_TAP_MAX], val[8], synth[32];
     uint32_t rss_bits;
@@ -154,8 +154,8 @@ trk_status_t trkd_pcapng_open(trkd_pcapng_t *w, FILE *f)
     return fflush(f) == 0 ? TRK_OK : TRK_E_IO;
 }
 
-trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const uint8_t *mpdu,
-                               size_t mpdu_len, int has_fcs, int64_t ts_us)
+trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const uint8_t *mpdu, size_t mpdu_len,
+                               int has_fcs, int64_t ts_us)
 {
     uint8_t blk[28 + TRKD_PCAPNG_TAP_MAX + TRKD_PCAPNG_MPDU_MAX + 3 + 32 + 8];
     uint8_t *pkt = blk + 28;
@@ -165,8 +165,8 @@ trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const u
 
     if (w == NULL || w->f == NULL)
         return TRK_E_ARG;
-    st = trkd_pcapng_packet(fr, mpdu, mpdu_len, has_fcs, pkt,
-                            TRKD_PCAPNG_TAP_MAX + TRKD_PCAPNG_MPDU_MAX, &plen);
+    st = trkd_pcapng_packet(fr, mpdu, mpdu_len, has_fcs, pkt, TRKD_PCAPNG_TAP_MAX + TRKD_PCAPNG_MPDU_MAX,
+                            &plen);
     if (st != TRK_OK)
         return st;
     n = 28 + prv_pad4(plen);
@@ -198,8 +198,8 @@ trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const u
     return TRK_OK;
 }
 
-trk_status_t trkd_pcapng_write_heard(trkd_pcapng_t *w, const trka_parser_t *p,
-                                     const trka_frame_t *fr, int64_t ts_us)
+trk_status_t trkd_pcapng_write_heard(trkd_pcapng_t *w, const trka_parser_t *p, const trka_frame_t *fr,
+                                     int64_t ts_us)
 {
     const uint8_t *mpdu = NULL;
     size_t len = 0;

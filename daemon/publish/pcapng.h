@@ -46,8 +46,8 @@
 
 /** A writer on a stdio stream opened by the caller ("wb"). */
 typedef struct trkd_pcapng {
-    FILE *f;            /**< the stream; the caller closes it */
-    uint64_t packets;   /**< packets written */
+    FILE *f;          /**< the stream; the caller closes it */
+    uint64_t packets; /**< packets written */
 } trkd_pcapng_t;
 
 /**
@@ -70,8 +70,8 @@ trk_status_t trkd_pcapng_open(trkd_pcapng_t *w, FILE *f);
  * @return TRK_OK; TRK_E_ARG on NULL, a bad tag_mode when synthesising, or mpdu_len above the
  *         maximum (or below 2 with has_fcs); TRK_E_NOMEM when cap is too small.
  */
-trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, size_t mpdu_len,
-                                int has_fcs, uint8_t *out, size_t cap, size_t *out_len);
+trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, size_t mpdu_len, int has_fcs,
+                                uint8_t *out, size_t cap, size_t *out_len);
 
 /**
  * @brief Append one frame as an Enhanced Packet Block.
@@ -81,8 +81,8 @@ trk_status_t trkd_pcapng_packet(const trka_frame_t *fr, const uint8_t *mpdu, siz
  * @param ts_us packet time [us since epoch, gateway clock].
  * @return TRK_OK; the errors of trkd_pcapng_packet(); TRK_E_IO when the write fails.
  */
-trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const uint8_t *mpdu,
-                               size_t mpdu_len, int has_fcs, int64_t ts_us);
+trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const uint8_t *mpdu, size_t mpdu_len,
+                               int has_fcs, int64_t ts_us);
 
 /**
  * @brief trkd_pcapng_write() for a frame being delivered by @p p's frame callback: the MPDU
@@ -95,7 +95,7 @@ trk_status_t trkd_pcapng_write(trkd_pcapng_t *w, const trka_frame_t *fr, const u
  * @param ts_us packet time [us since epoch, gateway clock].
  * @return as trkd_pcapng_write(); TRK_E_ARG when p is NULL.
  */
-trk_status_t trkd_pcapng_write_heard(trkd_pcapng_t *w, const trka_parser_t *p,
-                                     const trka_frame_t *fr, int64_t ts_us);
+trk_status_t trkd_pcapng_write_heard(trkd_pcapng_t *w, const trka_parser_t *p, const trka_frame_t *fr,
+                                     int64_t ts_us);
 
 #endif /* TRKD_PCAPNG_H */

@@ -179,7 +179,9 @@ size_t trkd_publish_pollfds(const trkd_publish_t *p, struct pollfd *fds, size_t 
 
 size_t trkd_publish_max_fds(const trkd_publish_t *p)
 {
-    return p == NULL ? 0 : (size_t)p->has_out + p->sock_fds + (p->mqtt != NULL ? 1 : 0) + (p->web != NULL ? 1 : 0);
+    return p == NULL
+               ? 0
+               : (size_t)p->has_out + p->sock_fds + (p->mqtt != NULL ? 1 : 0) + (p->web != NULL ? 1 : 0);
 }
 
 int trkd_publish_timeout_ms(const trkd_publish_t *p)

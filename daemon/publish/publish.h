@@ -31,15 +31,15 @@
 #include "web.h"
 
 typedef struct trkd_publish_cfg {
-    FILE *out;                    /**< JSON lines stream (stdout); NULL = no line output. Only
+    FILE *out;                   /**< JSON lines stream (stdout); NULL = no line output. Only
                                        its descriptor is used (written through sink.h, not
                                        stdio) */
-    size_t out_buf;               /**< its buffer [bytes]; 0 = TRKD_SINK_DEFAULT_BUF */
-    int close_wait_ms;            /**< trkd_publish_close(): longest wait for slow readers */
-    const trkd_sock_cfg_t *sock;  /**< socket publisher settings; NULL = none */
-    const trkd_mqtt_cfg_t *mqtt;  /**< MQTT publisher settings; NULL = none */
-    const trkd_web_cfg_t *web;    /**< live map server settings; NULL = none */
-    trkd_pub_log_t log;           /**< used where sock/mqtt settings have no log of their own */
+    size_t out_buf;              /**< its buffer [bytes]; 0 = TRKD_SINK_DEFAULT_BUF */
+    int close_wait_ms;           /**< trkd_publish_close(): longest wait for slow readers */
+    const trkd_sock_cfg_t *sock; /**< socket publisher settings; NULL = none */
+    const trkd_mqtt_cfg_t *mqtt; /**< MQTT publisher settings; NULL = none */
+    const trkd_web_cfg_t *web;   /**< live map server settings; NULL = none */
+    trkd_pub_log_t log;          /**< used where sock/mqtt settings have no log of their own */
 } trkd_publish_cfg_t;
 
 typedef struct trkd_publish trkd_publish_t;

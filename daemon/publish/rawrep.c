@@ -109,10 +109,10 @@ static int prv_int(const char *s, int64_t lo, int64_t hi, int64_t *out)
 }
 
 /* Gets field @p name or fails naming it. */
-#define PRV_NEXT(c, buf, name)                                                                    \
-    do {                                                                                          \
-        if (prv_field((c), (buf), sizeof(buf), &at) == 0)                                         \
-            return prv_err((c), at, (name), "missing", err, errlen);                  \
+#define PRV_NEXT(c, buf, name)                                                                               \
+    do {                                                                                                     \
+        if (prv_field((c), (buf), sizeof(buf), &at) == 0)                                                    \
+            return prv_err((c), at, (name), "missing", err, errlen);                                         \
     } while (0)
 
 trk_status_t trkd_rawrep_open(trkd_rawrep_reader_t *rd, const char *msg, size_t len, char *err, size_t errlen)
@@ -184,7 +184,8 @@ trk_status_t trkd_rawrep_next(trkd_rawrep_reader_t *rd, trkd_rawrep_t *r, char *
     r->ap = (uint32_t)v;
     PRV_NEXT(&c, f, "tag");
     if (trka_tag_parse(f, strlen(f), 0, &r->tag, &r->tag_mode) != TRK_OK)
-        return prv_err(&c, at, "tag", "expected a tag address like 0x11f4 or 0x00124b0001020304", err, errlen);
+        return prv_err(&c, at, "tag", "expected a tag address like 0x11f4 or 0x00124b0001020304", err,
+                       errlen);
     PRV_NEXT(&c, f, "rss");
     errno = 0;
     d = strtod(f, &e);

@@ -50,13 +50,13 @@
 typedef struct trkd_rawrep {
     uint32_t ap;
     uint64_t tag;
-    uint8_t tag_mode;   /**< trka_addr_mode_t: 16, 48 or 64 */
+    uint8_t tag_mode; /**< trka_addr_mode_t: 16, 48 or 64 */
     uint8_t has_seq;
     uint8_t seq;
-    uint8_t t_kind;     /**< TRKD_RAWREP_T_* */
+    uint8_t t_kind; /**< TRKD_RAWREP_T_* */
     float rss_dbm;
-    int64_t t_sniffer;  /**< meaning by t_kind; 0 when TRKD_RAWREP_T_NONE */
-    int64_t t_gw_us;    /**< gateway time [us since 1970] */
+    int64_t t_sniffer; /**< meaning by t_kind; 0 when TRKD_RAWREP_T_NONE */
+    int64_t t_gw_us;   /**< gateway time [us since 1970] */
 } trkd_rawrep_t;
 
 /**
@@ -92,13 +92,13 @@ trk_status_t trkd_rawrep_append(char *buf, size_t cap, size_t *len, int64_t t0_u
 
 /** A message being read (trkd_rawrep_open()). */
 typedef struct trkd_rawrep_reader {
-    const char *p;      /**< the message */
+    const char *p; /**< the message */
     size_t len;
-    size_t pos;         /**< byte offset of the next line */
-    unsigned line;      /**< 1-based number of the line last read */
+    size_t pos;    /**< byte offset of the next line */
+    unsigned line; /**< 1-based number of the line last read */
     char gateway[TRKD_RAWREP_GW_MAX + 1];
     int64_t t0_us;
-    int64_t sent_us;    /**< when the gateway sent it, on its clock */
+    int64_t sent_us; /**< when the gateway sent it, on its clock */
 } trkd_rawrep_reader_t;
 
 /**
@@ -109,7 +109,8 @@ typedef struct trkd_rawrep_reader {
  * @return TRK_OK; TRK_E_ARG for NULLs; TRK_E_FORMAT (not "R1", bad gateway id, t0 or sent);
  *         TRK_E_UNSUPPORTED (an "R<n>" of another version)
  */
-trk_status_t trkd_rawrep_open(trkd_rawrep_reader_t *rd, const char *msg, size_t len, char *err, size_t errlen);
+trk_status_t trkd_rawrep_open(trkd_rawrep_reader_t *rd, const char *msg, size_t len, char *err,
+                              size_t errlen);
 
 /**
  * @brief Reads the next record. After an error the reader is at the next line, so the

@@ -22,10 +22,10 @@
 
 typedef struct trkd_recfile {
     trkd_sink_t sink;
-    FILE *mem;                         /**< NULL: not open */
+    FILE *mem; /**< NULL: not open */
     char rec[TRKD_RECFILE_REC_MAX];
-    int64_t flushed_us;                /**< caller's clock at the last flush */
-    uint64_t too_long;                 /**< records that did not fit rec (dropped, counted) */
+    int64_t flushed_us; /**< caller's clock at the last flush */
+    uint64_t too_long;  /**< records that did not fit rec (dropped, counted) */
 } trkd_recfile_t;
 
 /**

@@ -147,9 +147,10 @@ static void prv_stop(trkd_sink_t *s, int err)
 
     s->st.stop_errno = err != 0 ? err : EIO;
     if (s->regular && s->stream_off > s->boundary && ftruncate(s->fd, (off_t)s->boundary) == 0) {
-        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "%s: write failed (%s); output stopped, file cut back to the "
-                      "last complete record (%" PRIu64 " bytes)", s->name, strerror(s->st.stop_errno),
-                      s->boundary);
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR,
+                      "%s: write failed (%s); output stopped, file cut back to the "
+                      "last complete record (%" PRIu64 " bytes)",
+                      s->name, strerror(s->st.stop_errno), s->boundary);
     } else {
         trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "%s: write failed (%s); output stopped", s->name,
                       strerror(s->st.stop_errno));
@@ -194,12 +195,15 @@ static void prv_note_drop(trkd_sink_t *s)
     s->st.dropped++;
     s->drops_unlogged++;
     if (s->drop_logged_ms == 0) {
-        trkd_pub_logf(&s->log, TRKD_LOG_WARN, "%s: consumer too slow, the %zu-byte buffer is full: "
-                      "new records are dropped (reported at most every %d s)", s->name, s->cap,
-                      DROP_LOG_MS / 1000);
+        trkd_pub_logf(&s->log, TRKD_LOG_WARN,
+                      "%s: consumer too slow, the %zu-byte buffer is full: "
+                      "new records are dropped (reported at most every %d s)",
+                      s->name, s->cap, DROP_LOG_MS / 1000);
     } else if (now - s->drop_logged_ms >= DROP_LOG_MS) {
-        trkd_pub_logf(&s->log, TRKD_LOG_WARN, "%s: %" PRIu64 " records dropped since the last report "
-                      "(buffer full)", s->name, s->drops_unlogged);
+        trkd_pub_logf(&s->log, TRKD_LOG_WARN,
+                      "%s: %" PRIu64 " records dropped since the last report "
+                      "(buffer full)",
+                      s->name, s->drops_unlogged);
     } else {
         return;
     }
@@ -292,14 +296,17 @@ int trkd_sink_close(trkd_sink_t *s, int wait_ms)
     if (s->len > s->off) {
         s->st.unwritten = s->len - s->off;
         s->st.lost += s->pending_records;
-        trkd_pub_logf(&s->log, TRKD_LOG_WARN, "%s: %" PRIu64 " bytes (%" PRIu64 " records) not written at "
-                      "exit: the consumer did not read within %d ms", s->name, s->st.unwritten,
-                      s->pending_records, wait_ms);
+        trkd_pub_logf(&s->log, TRKD_LOG_WARN,
+                      "%s: %" PRIu64 " bytes (%" PRIu64 " records) not written at "
+                      "exit: the consumer did not read within %d ms",
+                      s->name, s->st.unwritten, s->pending_records, wait_ms);
         rc = -1;
     }
     if (s->drops_unlogged > 0)
-        trkd_pub_logf(&s->log, TRKD_LOG_WARN, "%s: %" PRIu64 " records dropped since the last report "
-                      "(buffer full)", s->name, s->drops_unlogged);
+        trkd_pub_logf(&s->log, TRKD_LOG_WARN,
+                      "%s: %" PRIu64 " records dropped since the last report "
+                      "(buffer full)",
+                      s->name, s->drops_unlogged);
     if (s->st.stop_errno != 0)
         rc = -1;
     if (s->owns_fd && close(s->fd) != 0 && s->st.stop_errno == 0) {

@@ -37,35 +37,38 @@
 /** Counters. Every record handed to the sink is counted once in records or dropped, and
  *  of the records, those that never reached the descriptor whole are counted in lost. */
 typedef struct trkd_sink_stats {
-    uint64_t records;        /**< records accepted into the buffer */
-    uint64_t dropped;        /**< records refused: buffer full, or the sink had stopped */
-    uint64_t lost;           /**< accepted records not written completely: cut by a write
+    uint64_t records;   /**< records accepted into the buffer */
+    uint64_t dropped;   /**< records refused: buffer full, or the sink had stopped */
+    uint64_t lost;      /**< accepted records not written completely: cut by a write
                                   error, or still buffered at close */
-    uint64_t bytes;          /**< bytes written to the descriptor */
-    uint64_t unwritten;      /**< bytes still buffered when the sink was closed */
-    int stop_errno;          /**< errno that stopped the sink; 0 while it runs */
+    uint64_t bytes;     /**< bytes written to the descriptor */
+    uint64_t unwritten; /**< bytes still buffered when the sink was closed */
+    int stop_errno;     /**< errno that stopped the sink; 0 while it runs */
 } trkd_sink_stats_t;
 
 typedef struct trkd_sink {
-    int fd;                  /**< -1: closed */
-    int owns_fd;             /**< close fd in trkd_sink_close() */
-    int regular;             /**< a regular file: never polled, truncated on error */
-    int sock;                /**< a socket: written with send(MSG_DONTWAIT), left blocking */
-    char name[32];           /**< in log lines: "stdout", "record", "pcap" */
+    int fd;        /**< -1: closed */
+    int owns_fd;   /**< close fd in trkd_sink_close() */
+    int regular;   /**< a regular file: never polled, truncated on error */
+    int sock;      /**< a socket: written with send(MSG_DONTWAIT), left blocking */
+    char name[32]; /**< in log lines: "stdout", "record", "pcap" */
     char *buf;
-    size_t cap, off, len;    /**< pending bytes are buf[off .. len) */
-    uint64_t stream_off;     /**< bytes written since open (the file offset of a new file) */
-    uint64_t boundary;       /**< stream offset after the last record written completely */
-    struct trkd_sink_end { uint64_t end; uint64_t n; } *ends;
-                             /**< ring of stream offsets where buffered records end (n: how
+    size_t cap, off, len; /**< pending bytes are buf[off .. len) */
+    uint64_t stream_off;  /**< bytes written since open (the file offset of a new file) */
+    uint64_t boundary;    /**< stream offset after the last record written completely */
+    struct trkd_sink_end {
+        uint64_t end;
+        uint64_t n;
+    } * ends;
+    /**< ring of stream offsets where buffered records end (n: how
                                   many records end there or since the entry before), oldest
                                   first: cap / 128 entries (records average over 128 bytes; if
                                   not, the newest entry is overwritten and the boundary after
                                   an error lies a little further back, still on a record) */
     size_t ends_cap, ends_head, n_ends;
     uint64_t pending_records; /**< records buffered, not yet written completely */
-    uint64_t drops_unlogged; /**< drops since the last log line */
-    int64_t drop_logged_ms;  /**< monotonic time of that line; 0: never */
+    uint64_t drops_unlogged;  /**< drops since the last log line */
+    int64_t drop_logged_ms;   /**< monotonic time of that line; 0: never */
     trkd_sink_stats_t st;
     trkd_pub_log_t log;
 } trkd_sink_t;

@@ -21,11 +21,11 @@
 #endif
 
 typedef struct client {
-    int fd;          /* -1 when the slot is free */
-    size_t len;      /* bytes pending at buf */
-    char *buf;       /* client_buf bytes */
-    int rd_closed;   /* the client shut down its writing side: no more reads, still sends */
-    int in_over;     /* the command line being read is too long: skip to its end */
+    int fd;        /* -1 when the slot is free */
+    size_t len;    /* bytes pending at buf */
+    char *buf;     /* client_buf bytes */
+    int rd_closed; /* the client shut down its writing side: no more reads, still sends */
+    int in_over;   /* the command line being read is too long: skip to its end */
     size_t in_len;
     char in[TRKD_SOCKCMD_LINE_MAX];
 } client_t;
@@ -69,8 +69,7 @@ static trk_status_t prv_clear_stale(trkd_sock_t *s, const struct sockaddr_un *sa
     fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (fd >= 0 && connect(fd, (const struct sockaddr *)sa, sizeof *sa) == 0) {
         close(fd);
-        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: %s is in use by another process",
-                      sa->sun_path);
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: %s is in use by another process", sa->sun_path);
         return TRK_E_IO;
     }
     if (fd >= 0)
@@ -94,10 +93,8 @@ static trk_status_t prv_open_unix(trkd_sock_t *s, const char *path)
         return st;
     s->unix_fd = socket(AF_UNIX, SOCK_STREAM, 0);
     if (s->unix_fd < 0 || prv_set_nonblock(s->unix_fd) != 0 ||
-        bind(s->unix_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
-        listen(s->unix_fd, 8) != 0) {
-        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: cannot listen on %s: %s", path,
-                      strerror(errno));
+        bind(s->unix_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 || listen(s->unix_fd, 8) != 0) {
+        trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: cannot listen on %s: %s", path, strerror(errno));
         return TRK_E_IO;
     }
     strcpy(s->unix_path, path);
@@ -123,8 +120,7 @@ static trk_status_t prv_open_tcp(trkd_sock_t *s, const char *addr, int port)
     s->tcp_fd = socket(AF_INET, SOCK_STREAM, 0);
     if (s->tcp_fd < 0 || prv_set_nonblock(s->tcp_fd) != 0 ||
         setsockopt(s->tcp_fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
-        bind(s->tcp_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 ||
-        listen(s->tcp_fd, 8) != 0 ||
+        bind(s->tcp_fd, (const struct sockaddr *)&sa, sizeof sa) != 0 || listen(s->tcp_fd, 8) != 0 ||
         getsockname(s->tcp_fd, (struct sockaddr *)&sa, &sl) != 0) {
         trkd_pub_logf(&s->log, TRKD_LOG_ERROR, "socket: cannot listen on %s:%d: %s", addr, port,
                       strerror(errno));
@@ -164,8 +160,8 @@ trk_status_t trkd_sock_open(const trkd_sock_cfg_t *cfg, trkd_sock_t **out)
     }
     for (i = 0; i < s->max_clients; i++)
         s->clients[i].fd = -1;
-    st = trkd_json_version(cfg->release ? cfg->release : TRKD_RELEASE, s->banner,
-                           sizeof s->banner - 1, &s->banner_len);
+    st = trkd_json_version(cfg->release ? cfg->release : TRKD_RELEASE, s->banner, sizeof s->banner - 1,
+                           &s->banner_len);
     if (st == TRK_OK) {
         s->banner[s->banner_len++] = '\n';
         if (s->banner_len > s->client_buf)
@@ -298,8 +294,7 @@ static void prv_accept_on(trkd_sock_t *s, int lfd)
                 c = &s->clients[i];
         if (c == NULL || prv_set_nonblock(fd) != 0 || (c->buf = malloc(s->client_buf)) == NULL) {
             s->st.rejected++;
-            trkd_pub_logf(&s->log, TRKD_LOG_WARN, "socket: connection refused (%zu clients)",
-                          s->st.clients);
+            trkd_pub_logf(&s->log, TRKD_LOG_WARN, "socket: connection refused (%zu clients)", s->st.clients);
             close(fd);
             continue;
         }
@@ -346,14 +341,14 @@ size_t trkd_sock_pollfds(const trkd_sock_t *s, struct pollfd *fds, size_t cap)
 
     if (s == NULL)
         return 0;
-#define TRKD_PUT(fd_, ev_)                   \
-    do {                                     \
-        if (n < cap) {                       \
-            fds[n].fd = (fd_);               \
-            fds[n].events = (short)(ev_);    \
-            fds[n].revents = 0;              \
-        }                                    \
-        n++;                                 \
+#define TRKD_PUT(fd_, ev_)                                                                                   \
+    do {                                                                                                     \
+        if (n < cap) {                                                                                       \
+            fds[n].fd = (fd_);                                                                               \
+            fds[n].events = (short)(ev_);                                                                    \
+            fds[n].revents = 0;                                                                              \
+        }                                                                                                    \
+        n++;                                                                                                 \
     } while (0)
     if (s->unix_fd >= 0)
         TRKD_PUT(s->unix_fd, POLLIN);
@@ -361,8 +356,8 @@ size_t trkd_sock_pollfds(const trkd_sock_t *s, struct pollfd *fds, size_t cap)
         TRKD_PUT(s->tcp_fd, POLLIN);
     for (i = 0; i < s->max_clients; i++)
         if (s->clients[i].fd >= 0)
-            TRKD_PUT(s->clients[i].fd, (s->clients[i].rd_closed ? 0 : POLLIN) |
-                                           (s->clients[i].len ? POLLOUT : 0));
+            TRKD_PUT(s->clients[i].fd,
+                     (s->clients[i].rd_closed ? 0 : POLLIN) | (s->clients[i].len ? POLLOUT : 0));
 #undef TRKD_PUT
     return n;
 }
@@ -395,12 +390,8 @@ static void prv_command(trkd_sock_t *s, client_t *c)
 
     s->st.commands++;
     switch (trkd_sockcmd_parse(c->in, c->in_len)) {
-    case TRKD_SOCKCMD_NONE:
-        s->st.commands--;
-        return;
-    case TRKD_SOCKCMD_VERSION:
-        (void)prv_reply(c, s->client_buf, s->banner, s->banner_len - 1);
-        return;
+    case TRKD_SOCKCMD_NONE: s->st.commands--; return;
+    case TRKD_SOCKCMD_VERSION: (void)prv_reply(c, s->client_buf, s->banner, s->banner_len - 1); return;
     case TRKD_SOCKCMD_STATS:
         n = s->stats_fn != NULL ? s->stats_fn(s->stats_user, out, sizeof out) : 0;
         if (n == 0)
@@ -408,9 +399,7 @@ static void prv_command(trkd_sock_t *s, client_t *c)
         else if (prv_reply(c, s->client_buf, out, n) != 0)
             prv_error_reply(c, s->client_buf, "STATS does not fit the free output buffer");
         return;
-    default:
-        prv_error_reply(c, s->client_buf, "unknown command (STATS, VERSION)");
-        return;
+    default: prv_error_reply(c, s->client_buf, "unknown command (STATS, VERSION)"); return;
     }
 }
 

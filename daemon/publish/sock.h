@@ -38,27 +38,27 @@
 typedef size_t (*trkd_sock_stats_fn)(void *user, char *buf, size_t cap);
 
 typedef struct trkd_sock_cfg {
-    const char *unix_path;  /**< unix socket path; NULL or "" for none. A stale socket file
+    const char *unix_path;       /**< unix socket path; NULL or "" for none. A stale socket file
                                  is replaced; a live one (another trackd) is an error. */
-    const char *tcp_addr;   /**< TCP listen address; NULL = "127.0.0.1". Anything beyond
+    const char *tcp_addr;        /**< TCP listen address; NULL = "127.0.0.1". Anything beyond
                                  loopback must be asked for explicitly. */
-    int tcp_port;           /**< TCP port; -1 = no TCP listener; 0 = any free port (tests) */
-    size_t max_clients;     /**< clients at once; 0 = TRKD_SOCK_DEFAULT_CLIENTS. Extra
+    int tcp_port;                /**< TCP port; -1 = no TCP listener; 0 = any free port (tests) */
+    size_t max_clients;          /**< clients at once; 0 = TRKD_SOCK_DEFAULT_CLIENTS. Extra
                                  connections are accepted and closed at once. */
-    size_t client_buf;      /**< output buffer per client [bytes]; 0 = TRKD_SOCK_DEFAULT_BUF */
-    const char *release;    /**< release in the VERSION banner; NULL = this build's */
-    trkd_pub_log_t log;     /**< where connects and drops are reported */
+    size_t client_buf;           /**< output buffer per client [bytes]; 0 = TRKD_SOCK_DEFAULT_BUF */
+    const char *release;         /**< release in the VERSION banner; NULL = this build's */
+    trkd_pub_log_t log;          /**< where connects and drops are reported */
     trkd_sock_stats_fn stats_fn; /**< STATS replies; NULL: STATS gets an ERROR object */
     void *stats_user;
 } trkd_sock_cfg_t;
 
 typedef struct trkd_sock_stats {
-    uint64_t accepted;   /**< connections accepted (and given a banner) */
-    uint64_t rejected;   /**< connections closed at once because max_clients were connected */
-    uint64_t dropped;    /**< clients disconnected because their buffer overflowed */
-    uint64_t lines;      /**< lines published (to however many clients) */
-    uint64_t commands;   /**< client command lines answered */
-    size_t clients;      /**< clients connected now */
+    uint64_t accepted; /**< connections accepted (and given a banner) */
+    uint64_t rejected; /**< connections closed at once because max_clients were connected */
+    uint64_t dropped;  /**< clients disconnected because their buffer overflowed */
+    uint64_t lines;    /**< lines published (to however many clients) */
+    uint64_t commands; /**< client command lines answered */
+    size_t clients;    /**< clients connected now */
 } trkd_sock_stats_t;
 
 typedef struct trkd_sock trkd_sock_t;

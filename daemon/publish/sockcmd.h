@@ -16,7 +16,7 @@
 #define TRKD_SOCKCMD_LINE_MAX 256
 
 typedef enum trkd_sockcmd {
-    TRKD_SOCKCMD_NONE = 0,   /**< empty line */
+    TRKD_SOCKCMD_NONE = 0, /**< empty line */
     TRKD_SOCKCMD_STATS,
     TRKD_SOCKCMD_VERSION,
     TRKD_SOCKCMD_UNKNOWN

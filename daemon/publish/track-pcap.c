@@ -30,37 +30,36 @@ enum { EXIT_BAD = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 typedef struct src_ctx {
     struct tool *tool;
     trka_parser_t parser;
-    int64_t fixed_ap;  /* -1: none; 64 bits so every uint32 AP id fits on 32-bit hosts */
-    int64_t t_us;      /* gateway time of the bytes being fed; -1: use the frame's */
-    int have_dev0;     /* dev0_us is set */
-    int64_t dev0_us;   /* first sniffer-clock time of this source */
-    int64_t last_us;   /* packet time of the previous frame (for frames without a time) */
+    int64_t fixed_ap; /* -1: none; 64 bits so every uint32 AP id fits on 32-bit hosts */
+    int64_t t_us;     /* gateway time of the bytes being fed; -1: use the frame's */
+    int have_dev0;    /* dev0_us is set */
+    int64_t dev0_us;  /* first sniffer-clock time of this source */
+    int64_t last_us;  /* packet time of the previous frame (for frames without a time) */
 } src_ctx_t;
 
 typedef struct tool {
     trkd_pcapng_t w;
     int io_error;
     uint64_t bad;
-    int64_t start_us;  /* wall-clock time of the first sniffer-clock frame (-a) */
+    int64_t start_us;      /* wall-clock time of the first sniffer-clock frame (-a) */
     trkd_site_plan_t site; /* --site: AP names for CSV logs that name APs */
 } tool_t;
 
 static void prv_usage(FILE *to)
 {
-    fprintf(to,
-            "usage: track-pcap [-o OUT.pcapng] CAPTURE.trkcap\n"
-            "       track-pcap -a ADAPTER [-c CHANNEL] [--ap N] [-o OUT.pcapng] [FILE|-]\n"
-            "Write the decoded frames as pcapng (link type 283, IEEE 802.15.4 TAP).\n"
-            "  -o, --output FILE   output file (default: stdout, which must not be a terminal)\n"
-            "  -a, --adapter NAME  input is raw bytes for this adapter, not a capture\n"
-            "  -c, --channel N     channel for adapters whose frames do not carry it\n"
-            "      --ap N          AP id for frames that do not name their node (with -a)\n"
-            "      --site FILE     site JSON whose aps[].name a CSV log may use for the AP\n"
-            "      --start T       with -a: packet time [s since 1970] of the first frame on a\n"
-            "                      sniffer clock (default: now); later ones follow its clock\n"
-            "  -h, --help          show this help\n"
-            "Exit status: 0 ok, 1 bad input (bad packets, or no packet at all: the wrong\n"
-            "adapter), 2 usage error, 3 I/O error.\n");
+    fprintf(to, "usage: track-pcap [-o OUT.pcapng] CAPTURE.trkcap\n"
+                "       track-pcap -a ADAPTER [-c CHANNEL] [--ap N] [-o OUT.pcapng] [FILE|-]\n"
+                "Write the decoded frames as pcapng (link type 283, IEEE 802.15.4 TAP).\n"
+                "  -o, --output FILE   output file (default: stdout, which must not be a terminal)\n"
+                "  -a, --adapter NAME  input is raw bytes for this adapter, not a capture\n"
+                "  -c, --channel N     channel for adapters whose frames do not carry it\n"
+                "      --ap N          AP id for frames that do not name their node (with -a)\n"
+                "      --site FILE     site JSON whose aps[].name a CSV log may use for the AP\n"
+                "      --start T       with -a: packet time [s since 1970] of the first frame on a\n"
+                "                      sniffer clock (default: now); later ones follow its clock\n"
+                "  -h, --help          show this help\n"
+                "Exit status: 0 ok, 1 bad input (bad packets, or no packet at all: the wrong\n"
+                "adapter), 2 usage error, 3 I/O error.\n");
 }
 
 /* Packet time of a raw-input frame: its UNIX time, or its sniffer clock anchored at the
@@ -105,8 +104,8 @@ static void prv_on_error(void *user, uint64_t offset, trk_status_t why)
     const char *d = trka_parser_error_detail(&s->parser);
 
     s->tool->bad++;
-    fprintf(stderr, "track-pcap: bad packet at byte %" PRIu64 ": %s%s%s\n", offset,
-            trk_status_str(why), d[0] ? ": " : "", d);
+    fprintf(stderr, "track-pcap: bad packet at byte %" PRIu64 ": %s%s%s\n", offset, trk_status_str(why),
+            d[0] ? ": " : "", d);
 }
 
 /* After trka_parser_finish(): input of another adapter is a failure, not an empty file. */
@@ -299,7 +298,6 @@ int main(int argc, char **argv)
         fprintf(stderr, "track-pcap: write error\n");
         return EXIT_IO;
     }
-    fprintf(stderr, "track-pcap: %" PRIu64 " frames written, %" PRIu64 " bad packets\n",
-            t.w.packets, t.bad);
+    fprintf(stderr, "track-pcap: %" PRIu64 " frames written, %" PRIu64 " bad packets\n", t.w.packets, t.bad);
     return rc != 0 ? rc : t.bad ? EXIT_BAD : 0;
 }

@@ -30,7 +30,7 @@
 
 typedef struct web_client {
     trkd_web_t *w;
-    struct MHD_Connection *conn;  /* NULL: free slot */
+    struct MHD_Connection *conn; /* NULL: free slot */
     int suspended;
     trkd_websse_t out;
 } web_client_t;
@@ -147,8 +147,9 @@ static void prv_sse_free(void *cls)
     web_client_t *cl = cls;
     trkd_web_t *w = cl->w;
 
-    trkd_pub_logf(&w->log, TRKD_LOG_INFO, "web: event stream closed (%" PRIu64 " events, %" PRIu64 " dropped)",
-                  cl->out.events, cl->out.dropped);
+    trkd_pub_logf(&w->log, TRKD_LOG_INFO,
+                  "web: event stream closed (%" PRIu64 " events, %" PRIu64 " dropped)", cl->out.events,
+                  cl->out.dropped);
     trkd_websse_free(&cl->out);
     cl->conn = NULL;
     cl->suspended = 0;
@@ -255,9 +256,9 @@ static enum MHD_Result prv_request(void *cls, struct MHD_Connection *c, const ch
         return prv_events(w, c);
     if (strcmp(url, "/stats") == 0)
         return prv_stats(w, c);
-    return w->site_json != NULL
-               ? prv_reply(c, MHD_HTTP_OK, "application/json", w->site_json, w->site_len, MHD_RESPMEM_PERSISTENT)
-               : prv_text(c, MHD_HTTP_NOT_FOUND, "no site loaded\n");
+    return w->site_json != NULL ? prv_reply(c, MHD_HTTP_OK, "application/json", w->site_json, w->site_len,
+                                            MHD_RESPMEM_PERSISTENT)
+                                : prv_text(c, MHD_HTTP_NOT_FOUND, "no site loaded\n");
 }
 
 static trk_status_t prv_start(trkd_web_t *w, const char *addr, int port, size_t max_clients)
@@ -273,13 +274,14 @@ static trk_status_t prv_start(trkd_web_t *w, const char *addr, int port, size_t 
         return TRK_E_CONFIG;
     }
     /* Page and site requests come on their own connections next to the streams. */
-    w->d = MHD_start_daemon(MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ERROR_LOG, (uint16_t)port, NULL,
-                            NULL, prv_request, w, MHD_OPTION_EXTERNAL_LOGGER, prv_mhd_log, w,
-                            MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
-                            MHD_OPTION_CONNECTION_LIMIT, (unsigned)(max_clients + 8),
-                            MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)IDLE_TIMEOUT_S, MHD_OPTION_END);
+    w->d = MHD_start_daemon(MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ERROR_LOG, (uint16_t)port,
+                            NULL, NULL, prv_request, w, MHD_OPTION_EXTERNAL_LOGGER, prv_mhd_log, w,
+                            MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa, MHD_OPTION_CONNECTION_LIMIT,
+                            (unsigned)(max_clients + 8), MHD_OPTION_CONNECTION_TIMEOUT,
+                            (unsigned)IDLE_TIMEOUT_S, MHD_OPTION_END);
     if (w->d == NULL) {
-        trkd_pub_logf(&w->log, TRKD_LOG_ERROR, "web: cannot listen on %s:%d: %s", addr, port, strerror(errno));
+        trkd_pub_logf(&w->log, TRKD_LOG_ERROR, "web: cannot listen on %s:%d: %s", addr, port,
+                      strerror(errno));
         return TRK_E_IO;
     }
     di = MHD_get_daemon_info(w->d, MHD_DAEMON_INFO_EPOLL_FD);
@@ -391,8 +393,10 @@ void trkd_web_close(trkd_web_t *w)
         MHD_stop_daemon(w->d);
     }
     if (w->drops_unlogged > 0)
-        trkd_pub_logf(&w->log, TRKD_LOG_WARN, "web: %" PRIu64 " events dropped for slow browsers since the last "
-                      "report", w->drops_unlogged);
+        trkd_pub_logf(&w->log, TRKD_LOG_WARN,
+                      "web: %" PRIu64 " events dropped for slow browsers since the last "
+                      "report",
+                      w->drops_unlogged);
     trkd_webpage_free(&w->page);
     trkd_webaps_free(&w->aps);
     free(w->site_json);
@@ -408,9 +412,10 @@ static void prv_note_drop(trkd_web_t *w, const web_client_t *cl)
     w->drops_unlogged++;
     if (w->drop_logged_ms != 0 && now - w->drop_logged_ms < DROP_LOG_MS)
         return;
-    trkd_pub_logf(&w->log, TRKD_LOG_WARN, "web: a browser does not keep up (its %zu-byte buffer is full): %" PRIu64
-                  " new events dropped (reported at most every %d s; %zu bytes wait for it)", w->client_buf,
-                  w->drops_unlogged, DROP_LOG_MS / 1000, trkd_websse_pending(&cl->out));
+    trkd_pub_logf(&w->log, TRKD_LOG_WARN,
+                  "web: a browser does not keep up (its %zu-byte buffer is full): %" PRIu64
+                  " new events dropped (reported at most every %d s; %zu bytes wait for it)",
+                  w->client_buf, w->drops_unlogged, DROP_LOG_MS / 1000, trkd_websse_pending(&cl->out));
     w->drop_logged_ms = now;
     w->drops_unlogged = 0;
 }
@@ -487,7 +492,8 @@ void trkd_web_handle(trkd_web_t *w, const struct pollfd *fds, size_t n)
     if (prv_mono_ms() >= w->keepalive_ms) {
         w->keepalive_ms = prv_mono_ms() + KEEPALIVE_MS;
         for (i = 0; i < w->max_clients; i++)
-            if (w->clients[i].conn != NULL && trkd_websse_raw(&w->clients[i].out, ka, sizeof ka - 1) == TRK_OK)
+            if (w->clients[i].conn != NULL &&
+                trkd_websse_raw(&w->clients[i].out, ka, sizeof ka - 1) == TRK_OK)
                 prv_wake(&w->clients[i]);
     }
     /* Non-blocking in this mode; cheap when nothing is ready (one epoll_wait). */

@@ -41,29 +41,29 @@
 #define TRKD_WEB_TOKEN_MAX 128
 
 typedef struct trkd_web_cfg {
-    const char *addr;          /**< IPv4 listen address; NULL = "127.0.0.1" */
-    int port;                  /**< TCP port; 0 = any free port (tests; logged) */
-    const char *token;         /**< access token; NULL or "" = none */
-    const char *root;          /**< directory with index.html, app.js, style.css */
-    size_t max_clients;        /**< SSE clients at once; 0 = TRKD_WEB_DEFAULT_CLIENTS; more get 503 */
-    size_t client_buf;         /**< event buffer per SSE client [bytes]; 0 = TRKD_WEB_DEFAULT_BUF */
-    const char *site_json;     /**< GET /site.json; NULL = 404 (no site loaded); copied */
-    const uint32_t *ap_ids;    /**< the site's AP ids, for the APS status events; copied */
+    const char *addr;       /**< IPv4 listen address; NULL = "127.0.0.1" */
+    int port;               /**< TCP port; 0 = any free port (tests; logged) */
+    const char *token;      /**< access token; NULL or "" = none */
+    const char *root;       /**< directory with index.html, app.js, style.css */
+    size_t max_clients;     /**< SSE clients at once; 0 = TRKD_WEB_DEFAULT_CLIENTS; more get 503 */
+    size_t client_buf;      /**< event buffer per SSE client [bytes]; 0 = TRKD_WEB_DEFAULT_BUF */
+    const char *site_json;  /**< GET /site.json; NULL = 404 (no site loaded); copied */
+    const uint32_t *ap_ids; /**< the site's AP ids, for the APS status events; copied */
     size_t n_aps;
-    const char *release;       /**< in the VERSION banner; NULL = this build's */
+    const char *release;         /**< in the VERSION banner; NULL = this build's */
     trkd_sock_stats_fn stats_fn; /**< GET /stats; NULL = 404 */
     void *stats_user;
     trkd_pub_log_t log;
 } trkd_web_cfg_t;
 
 typedef struct trkd_web_stats {
-    uint64_t requests;   /**< HTTP requests answered (any status) */
-    uint64_t refused;    /**< of them, refused for a missing or wrong token (401) */
-    uint64_t accepted;   /**< SSE streams started */
-    uint64_t rejected;   /**< SSE streams refused because max_clients were connected (503) */
-    uint64_t events;     /**< events published (to however many clients) */
-    uint64_t dropped;    /**< event copies dropped because a client's buffer was full */
-    size_t clients;      /**< SSE clients connected now */
+    uint64_t requests; /**< HTTP requests answered (any status) */
+    uint64_t refused;  /**< of them, refused for a missing or wrong token (401) */
+    uint64_t accepted; /**< SSE streams started */
+    uint64_t rejected; /**< SSE streams refused because max_clients were connected (503) */
+    uint64_t events;   /**< events published (to however many clients) */
+    uint64_t dropped;  /**< event copies dropped because a client's buffer was full */
+    size_t clients;    /**< SSE clients connected now */
 } trkd_web_stats_t;
 
 typedef struct trkd_web trkd_web_t;

@@ -103,7 +103,8 @@ size_t trkd_webaps_json(trkd_webaps_t *a)
             len += (size_t)snprintf(a->json + len, a->json_cap - len, ",\"last\":%s", t);
         }
         if (len < a->json_cap)
-            len += (size_t)snprintf(a->json + len, a->json_cap - len, ",\"frames\":%" PRIu64 "}", a->frames[i]);
+            len +=
+                (size_t)snprintf(a->json + len, a->json_cap - len, ",\"frames\":%" PRIu64 "}", a->frames[i]);
     }
     if (len < a->json_cap)
         len += (size_t)snprintf(a->json + len, a->json_cap - len, "]}");

@@ -16,12 +16,12 @@
 
 typedef struct trkd_webaps {
     size_t n;
-    uint32_t *ids;       /**< [n] ascending */
-    int64_t *last_us;    /**< [n] INT64_MIN: never heard */
-    uint64_t *frames;    /**< [n] */
-    int64_t now_us;      /**< newest frame time, INT64_MIN before the first */
-    int64_t sent_us;     /**< time of the last APS event that was due */
-    char *json;          /**< the object written by trkd_webaps_json() */
+    uint32_t *ids;    /**< [n] ascending */
+    int64_t *last_us; /**< [n] INT64_MIN: never heard */
+    uint64_t *frames; /**< [n] */
+    int64_t now_us;   /**< newest frame time, INT64_MIN before the first */
+    int64_t sent_us;  /**< time of the last APS event that was due */
+    char *json;       /**< the object written by trkd_webaps_json() */
     size_t json_cap;
 } trkd_webaps_t;
 

@@ -16,9 +16,9 @@
 #define TRKD_WEBPAGE_MAX_FILE (1u << 20)
 
 typedef struct trkd_webfile {
-    const char *url;   /**< request path, "/" for index.html */
-    const char *name;  /**< file name in the page directory */
-    const char *type;  /**< Content-Type */
+    const char *url;  /**< request path, "/" for index.html */
+    const char *name; /**< file name in the page directory */
+    const char *type; /**< Content-Type */
     char *data;
     size_t len;
 } trkd_webfile_t;

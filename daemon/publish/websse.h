@@ -16,9 +16,9 @@
 
 typedef struct trkd_websse {
     char *buf;
-    size_t cap, off, len;  /**< pending bytes are buf[off .. len) */
-    uint64_t events;       /**< events queued */
-    uint64_t dropped;      /**< events refused: the buffer was full */
+    size_t cap, off, len; /**< pending bytes are buf[off .. len) */
+    uint64_t events;      /**< events queued */
+    uint64_t dropped;     /**< events refused: the buffer was full */
 } trkd_websse_t;
 
 /**

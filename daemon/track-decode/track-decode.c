@@ -25,28 +25,27 @@ typedef struct ctx {
     const char *input;
     long fixed_ap; /* --ap: AP id for frames whose protocol does not name one; -1 none */
     int quiet;
-    int failed;    /* an output error happened (stdout closed) */
+    int failed;                  /* an output error happened (stdout closed) */
     const trka_parser_t *parser; /* for the error detail */
 } ctx_t;
 
 static void prv_usage(FILE *to)
 {
-    fprintf(to,
-            "usage: track-decode -a ADAPTER [options] [FILE|-]\n"
-            "       track-decode --list\n"
-            "Decode FILE (or stdin) with ADAPTER and print one JSON object per frame\n"
-            "({\"class\":\"FRAME\",...}), then {\"class\":\"COUNTERS\",...}.\n"
-            "  -a, --adapter NAME  nrf, sensniff, ti, xbee, xbee2, node, candump, csv\n"
-            "  -c, --channel N     channel to report for adapters whose frames do not say it\n"
-            "      --ap N          AP id for frames whose protocol does not name the node\n"
-            "      --site FILE     site JSON whose aps[].name a CSV log may use for the AP\n"
-            "      --no-fcs        ti: do not verify the 802.15.4 FCS\n"
-            "      --keep-bad-crc  keep frames the radio flagged with a CRC error\n"
-            "  -q, --quiet         do not report bad packets on stderr\n"
-            "  -l, --list          list the adapters and exit\n"
-            "  -h, --help          show this help\n"
-            "Exit status: 0 ok, 1 bad packets found or no packet at all (wrong adapter),\n"
-            "2 usage error, 3 I/O error.\n");
+    fprintf(to, "usage: track-decode -a ADAPTER [options] [FILE|-]\n"
+                "       track-decode --list\n"
+                "Decode FILE (or stdin) with ADAPTER and print one JSON object per frame\n"
+                "({\"class\":\"FRAME\",...}), then {\"class\":\"COUNTERS\",...}.\n"
+                "  -a, --adapter NAME  nrf, sensniff, ti, xbee, xbee2, node, candump, csv\n"
+                "  -c, --channel N     channel to report for adapters whose frames do not say it\n"
+                "      --ap N          AP id for frames whose protocol does not name the node\n"
+                "      --site FILE     site JSON whose aps[].name a CSV log may use for the AP\n"
+                "      --no-fcs        ti: do not verify the 802.15.4 FCS\n"
+                "      --keep-bad-crc  keep frames the radio flagged with a CRC error\n"
+                "  -q, --quiet         do not report bad packets on stderr\n"
+                "  -l, --list          list the adapters and exit\n"
+                "  -h, --help          show this help\n"
+                "Exit status: 0 ok, 1 bad packets found or no packet at all (wrong adapter),\n"
+                "2 usage error, 3 I/O error.\n");
 }
 
 static void prv_print_json(ctx_t *c, cJSON *o)
@@ -133,8 +132,8 @@ static void prv_on_error(void *user, uint64_t offset, trk_status_t why)
     if (!c->quiet) {
         const char *d = trka_parser_error_detail(c->parser);
         fflush(stdout); /* keep the report next to the frames around it on a terminal */
-        fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)%s%s\n",
-                c->input, offset, c->adapter, trk_status_str(why), d[0] ? ": " : "", d);
+        fprintf(stderr, "track-decode: %s: offset %" PRIu64 ": bad %s packet (%s)%s%s\n", c->input, offset,
+                c->adapter, trk_status_str(why), d[0] ? ": " : "", d);
     }
 }
 

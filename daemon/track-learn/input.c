@@ -10,7 +10,7 @@
 
 typedef struct sink {
     trkl_frames_t *fr;
-    int64_t t_us;        /* record time (captures), or INT64_MIN: use the frame's */
+    int64_t t_us; /* record time (captures), or INT64_MIN: use the frame's */
     uint32_t fixed_ap;
     int has_fixed_ap;
     int oom;
@@ -124,8 +124,8 @@ trk_status_t trkl_read_capture(const char *path, trkl_frames_t *fr, char *err, s
         s[i].oom = 0;
         p[i] = prv_new_parser(src->adapter, &s[i]);
         if (!p[i])
-            fprintf(stderr, "track-learn: %s: source %s: unknown adapter '%s', skipped\n", path,
-                    src->name, src->adapter);
+            fprintf(stderr, "track-learn: %s: source %s: unknown adapter '%s', skipped\n", path, src->name,
+                    src->adapter);
     }
     while ((st = trkd_capture_next(r, rec, err, errlen)) == TRK_OK) {
         if (rec->kind != TRKD_CAPTURE_DATA || rec->source >= r->hdr.n_sources || !p[rec->source])
@@ -164,8 +164,7 @@ typedef struct apsum {
 
 #define WIN_APS 128
 
-static void prv_emit(const apsum_t *a, uint32_t na, uint32_t entity, uint64_t tag, double t,
-                 trk_meas_t *m)
+static void prv_emit(const apsum_t *a, uint32_t na, uint32_t entity, uint64_t tag, double t, trk_meas_t *m)
 {
     uint32_t used = 0, k;
     uint8_t taken[WIN_APS];
@@ -187,7 +186,10 @@ static void prv_emit(const apsum_t *a, uint32_t na, uint32_t entity, uint64_t ta
 
 size_t trkl_merge_copies(trkl_frames_t *fr, int64_t gap_us)
 {
-    struct { uint32_t ap; size_t at; } last[WIN_APS];
+    struct {
+        uint32_t ap;
+        size_t at;
+    } last[WIN_APS];
     size_t i, w = 0;
     uint32_t nl = 0;
     if (fr->n == 0)
@@ -197,7 +199,7 @@ size_t trkl_merge_copies(trkl_frames_t *fr, int64_t gap_us)
         trkl_frame_t f = fr->v[i];
         uint32_t k;
         if (i > 0 && f.tag != fr->v[i - 1].tag)
-            nl = 0;     /* frames are grouped by tag: a new tag starts a new table */
+            nl = 0; /* frames are grouped by tag: a new tag starts a new table */
         for (k = 0; k < nl && last[k].ap != f.ap; k++)
             ;
         if (k < nl) {
@@ -213,7 +215,7 @@ size_t trkl_merge_copies(trkl_frames_t *fr, int64_t gap_us)
             last[nl].ap = f.ap;
             nl++;
         } else {
-            fr->v[w++] = f;  /* more APs than the table: kept as they are */
+            fr->v[w++] = f; /* more APs than the table: kept as they are */
             continue;
         }
         last[k].at = w;
@@ -224,8 +226,7 @@ size_t trkl_merge_copies(trkl_frames_t *fr, int64_t gap_us)
     return i;
 }
 
-trk_status_t trkl_aggregate(trkl_frames_t *fr, double window_s, trk_meas_t **out, size_t *n,
-                            uint32_t *n_tags)
+trk_status_t trkl_aggregate(trkl_frames_t *fr, double window_s, trk_meas_t **out, size_t *n, uint32_t *n_tags)
 {
     trk_meas_t *m;
     apsum_t a[WIN_APS];
@@ -249,8 +250,7 @@ trk_status_t trkl_aggregate(trkl_frames_t *fr, double window_s, trk_meas_t **out
         int64_t w = f ? (f->t_us >= 0 ? f->t_us / w_us : -((-f->t_us + w_us - 1) / w_us)) : 0;
         int new_tag = i == 0 || !f || f->tag != fr->v[i - 1].tag;
         if (i > 0 && (new_tag || w != win) && na) {
-            prv_emit(a, na, entity, fr->v[i - 1].tag, ((double)win + 0.5) * (double)w_us / 1e6,
-                 &m[cnt++]);
+            prv_emit(a, na, entity, fr->v[i - 1].tag, ((double)win + 0.5) * (double)w_us / 1e6, &m[cnt++]);
             na = 0;
         }
         if (!f)

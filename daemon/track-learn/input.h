@@ -12,14 +12,14 @@ typedef struct trkl_frame {
     int64_t t_us;
     uint32_t ap;
     float rss;
-    int16_t seq;       /* sequence number, -1 if the frame has none */
+    int16_t seq; /* sequence number, -1 if the frame has none */
 } trkl_frame_t;
 
 typedef struct trkl_frames {
     trkl_frame_t *v;
     size_t n, cap;
-    uint64_t bad;      /* packets the parsers rejected */
-    uint64_t no_ap;    /* frames without an AP id (sniffer port without a fixed AP) */
+    uint64_t bad;   /* packets the parsers rejected */
+    uint64_t no_ap; /* frames without an AP id (sniffer port without a fixed AP) */
 } trkl_frames_t;
 
 /* Appends the frames of a measurement log CSV (`t,ap,tag,rssi`, docs/adapters.md). */

@@ -56,7 +56,8 @@ static void prv_usage(FILE *f)
           "from node-to-node frames (tag address = a node's AP id), prints the fits as CSV and\n"
           "writes the corrected map as a site file (exit 3: nothing to fit). With --nodes, `learn`\n"
           "and `calib` leave node-to-node frames out (as trackd's calibration.node_reports does;\n"
-          "without it a tag whose address equals a node id is an ordinary tag).\n", f);
+          "without it a tag whose address equals a node id is an ordinary tag).\n",
+          f);
 }
 
 static int prv_ends_with(const char *s, const char *suf)
@@ -165,17 +166,15 @@ static int prv_cmd_info(const char *path)
            "calibration: rss' = %.3f * rss %+.2f dB\nvalidation: %.3f -> %.3f dB^2\n",
            path, p.tool, p.base, (unsigned)p.base_crc, p.source, (long long)p.created_unix_s,
            (unsigned)p.iterations, p.converged ? " (converged)" : "", (unsigned)p.n_walks,
-           (unsigned)p.n_positions, (unsigned long long)p.n_readings, (unsigned)p.n_learned,
-           (unsigned)n_off, (double)p.calib_a, (double)p.calib_b, (double)p.mse_before_db2,
-           (double)p.mse_after_db2);
+           (unsigned)p.n_positions, (unsigned long long)p.n_readings, (unsigned)p.n_learned, (unsigned)n_off,
+           (double)p.calib_a, (double)p.calib_b, (double)p.mse_before_db2, (double)p.mse_after_db2);
     free(buf);
     return 0;
 }
 
 /* One row per zone: rooms by name, automatic zones as zone:<index>@<x>,<y> (the centre of
  * the zone's first cell, so a user can find it on the plan). */
-static void prv_print_offsets(const trk_site_t *s, const float *off, const uint16_t *zones,
-                          uint32_t n_zones)
+static void prv_print_offsets(const trk_site_t *s, const float *off, const uint16_t *zones, uint32_t n_zones)
 {
     uint32_t r, a, c;
     printf("zone");
@@ -219,7 +218,7 @@ static int prv_parse_f(const char *s, double *v)
 
 /* Per-tag self-calibration of the aggregated measurements, both variants. */
 static int prv_print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o, const trk_meas_t *m,
-                       size_t n)
+                           size_t n)
 {
     trk_hist_t ref, *h;
     uint64_t *ids;
@@ -227,8 +226,7 @@ static int prv_print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o,
     size_t i;
     int rc = 0;
     if (trk_hist_from_map(site, o->learn.tracker.n_strongest, o->sensitivity_dbm, &ref) != TRK_OK) {
-        fprintf(stderr, "track-learn: the map has no value above %.1f dBm\n",
-                (double)o->sensitivity_dbm);
+        fprintf(stderr, "track-learn: the map has no value above %.1f dBm\n", (double)o->sensitivity_dbm);
         return 1;
     }
     h = calloc(n ? n : 1, sizeof *h);
@@ -257,8 +255,8 @@ static int prv_print_calib(const trk_site_t *site, const trkd_relearn_opts_t *o,
             rc = EXIT_NODATA;
             continue;
         }
-        printf("%s,%u,%.2f,%.2f,%.3f,%.2f,%.2f\n", tag, (unsigned)h[k].n,
-               (double)cs.b, (double)cs.resid_db, (double)cl.a, (double)cl.b, (double)cl.resid_db);
+        printf("%s,%u,%.2f,%.2f,%.3f,%.2f,%.2f\n", tag, (unsigned)h[k].n, (double)cs.b, (double)cs.resid_db,
+               (double)cl.a, (double)cl.b, (double)cl.resid_db);
     }
     free(h);
     free(ids);
@@ -270,20 +268,31 @@ enum { MODE_LEARN = 0, MODE_CALIB = 1, MODE_N2N = 2 };
 static int prv_cmd_learn(int argc, char **argv, int mode)
 {
     int calib_only = mode == MODE_CALIB;
-    static const struct option lo[] = {
-        {"site", required_argument, 0, 's'}, {"log", required_argument, 0, 'l'},
-        {"capture", required_argument, 0, 'c'}, {"output", required_argument, 0, 'o'},
-        {"calib", required_argument, 0, 'C'}, {"sensitivity", required_argument, 0, 'S'},
-        {"window", required_argument, 0, 'w'}, {"iter", required_argument, 0, 'i'},
-        {"tol", required_argument, 0, 't'}, {"min-samples", required_argument, 0, 'm'},
-        {"paths", required_argument, 0, 'p'}, {"lag", required_argument, 0, 'L'},
-        {"strongest", required_argument, 0, 'n'}, {"chunk", required_argument, 0, 'k'},
-        {"holdback-every", required_argument, 0, 'H'}, {"min-gain", required_argument, 0, 'g'},
-        {"zone", required_argument, 0, 'Z'},
-        {"tag", required_argument, 0, 'T'}, {"force", no_argument, 0, 'f'}, {"offsets", no_argument, 0, 'O'},
-        {"combine", required_argument, 0, 'M'}, {"packet-gap", required_argument, 0, 'G'},
-        {"nodes", no_argument, 0, 'N'},
-        {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
+    static const struct option lo[] = {{"site", required_argument, 0, 's'},
+                                       {"log", required_argument, 0, 'l'},
+                                       {"capture", required_argument, 0, 'c'},
+                                       {"output", required_argument, 0, 'o'},
+                                       {"calib", required_argument, 0, 'C'},
+                                       {"sensitivity", required_argument, 0, 'S'},
+                                       {"window", required_argument, 0, 'w'},
+                                       {"iter", required_argument, 0, 'i'},
+                                       {"tol", required_argument, 0, 't'},
+                                       {"min-samples", required_argument, 0, 'm'},
+                                       {"paths", required_argument, 0, 'p'},
+                                       {"lag", required_argument, 0, 'L'},
+                                       {"strongest", required_argument, 0, 'n'},
+                                       {"chunk", required_argument, 0, 'k'},
+                                       {"holdback-every", required_argument, 0, 'H'},
+                                       {"min-gain", required_argument, 0, 'g'},
+                                       {"zone", required_argument, 0, 'Z'},
+                                       {"tag", required_argument, 0, 'T'},
+                                       {"force", no_argument, 0, 'f'},
+                                       {"offsets", no_argument, 0, 'O'},
+                                       {"combine", required_argument, 0, 'M'},
+                                       {"packet-gap", required_argument, 0, 'G'},
+                                       {"nodes", no_argument, 0, 'N'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
     const char *site_path = NULL, *out = NULL, *inputs[MAX_INPUTS];
     int is_cap[MAX_INPUTS], n_in = 0, c, print_off = 0, rc = 1, n_keep = 0;
     uint64_t keep[MAX_INPUTS];
@@ -320,12 +329,19 @@ static int prv_cmd_learn(int argc, char **argv, int mode)
             break;
         case 'o': out = optarg; break;
         case 'C':
-            if (!strcmp(optarg, "none")) o.calib = TRKD_CALIB_NONE;
-            else if (!strcmp(optarg, "shift")) o.calib = TRKD_CALIB_SHIFT;
-            else if (!strcmp(optarg, "linear")) o.calib = TRKD_CALIB_LINEAR;
-            else bad = 1;
+            if (!strcmp(optarg, "none"))
+                o.calib = TRKD_CALIB_NONE;
+            else if (!strcmp(optarg, "shift"))
+                o.calib = TRKD_CALIB_SHIFT;
+            else if (!strcmp(optarg, "linear"))
+                o.calib = TRKD_CALIB_LINEAR;
+            else
+                bad = 1;
             break;
-        case 'S': bad = prv_parse_f(optarg, &d); o.sensitivity_dbm = (float)d; break;
+        case 'S':
+            bad = prv_parse_f(optarg, &d);
+            o.sensitivity_dbm = (float)d;
+            break;
         case 'w': bad = prv_parse_f(optarg, &window) || !(window > 0); break;
         case 'M':
             max_per_packet = !strcmp(optarg, "max_per_packet");
@@ -333,7 +349,10 @@ static int prv_cmd_learn(int argc, char **argv, int mode)
             break;
         case 'G': bad = prv_parse_f(optarg, &gap) || !(gap >= 0 && gap <= 0.1); break;
         case 'i': bad = prv_parse_u32(optarg, &o.learn.max_iter); break;
-        case 't': bad = prv_parse_f(optarg, &d); o.learn.tol_db = (float)d; break;
+        case 't':
+            bad = prv_parse_f(optarg, &d);
+            o.learn.tol_db = (float)d;
+            break;
         case 'm': bad = prv_parse_u32(optarg, &o.learn.min_samples); break;
         case 'p': bad = prv_parse_u32(optarg, &o.learn.tracker.max_paths); break;
         case 'L': bad = prv_parse_u32(optarg, &o.learn.tracker.lag); break;
@@ -341,7 +360,10 @@ static int prv_cmd_learn(int argc, char **argv, int mode)
         case 'k': bad = prv_parse_f(optarg, &o.chunk_s); break;
         case 'H': bad = prv_parse_u32(optarg, &o.holdback_every); break;
         case 'g': bad = prv_parse_f(optarg, &o.min_gain); break;
-        case 'Z': bad = prv_parse_f(optarg, &d) || d < 0.0 || d > 1000.0; o.zone_m = (float)d; break;
+        case 'Z':
+            bad = prv_parse_f(optarg, &d) || d < 0.0 || d > 1000.0;
+            o.zone_m = (float)d;
+            break;
         case 'T': {
             char *end;
             errno = 0;
@@ -391,7 +413,8 @@ static int prv_cmd_learn(int argc, char **argv, int mode)
     if (skip_nodes) {
         size_t dropped = trkl_drop_node_frames(&site.store.site, &fr);
         if (dropped)
-            fprintf(stderr, "track-learn: %zu node-to-node frames (tag address = a node id) left out\n", dropped);
+            fprintf(stderr, "track-learn: %zu node-to-node frames (tag address = a node id) left out\n",
+                    dropped);
     }
     if (n_keep) {
         size_t k, w = 0;
@@ -413,12 +436,12 @@ static int prv_cmd_learn(int argc, char **argv, int mode)
         goto done;
     }
     /* calib prints CSV on stdout; the summary goes to stderr then. */
-    fprintf(calib_only ? stderr : stdout, "site: %s: %u cells, %u APs, %u rooms\n", site_path, (unsigned)site.store.site.n_cells,
-           (unsigned)site.store.site.n_aps, (unsigned)site.store.site.n_rooms);
+    fprintf(calib_only ? stderr : stdout, "site: %s: %u cells, %u APs, %u rooms\n", site_path,
+            (unsigned)site.store.site.n_cells, (unsigned)site.store.site.n_aps,
+            (unsigned)site.store.site.n_rooms);
     fprintf(calib_only ? stderr : stdout,
-            "data: %zu frames (%llu bad packets, %llu without AP), %zu measurements of %u tags\n",
-           fr.n, (unsigned long long)fr.bad, (unsigned long long)fr.no_ap, n_meas,
-           (unsigned)n_tags);
+            "data: %zu frames (%llu bad packets, %llu without AP), %zu measurements of %u tags\n", fr.n,
+            (unsigned long long)fr.bad, (unsigned long long)fr.no_ap, n_meas, (unsigned)n_tags);
     if (calib_only) {
         rc = prv_print_calib(&site.store.site, &o, meas, n_meas);
         goto done;
@@ -442,10 +465,10 @@ static int prv_cmd_learn(int argc, char **argv, int mode)
         fprintf(stderr, "track-learn: %s\n", trk_status_str(st));
         goto done;
     }
-    printf("split: %u training, %u held-back measurements\n", (unsigned)res.n_train,
-           (unsigned)res.n_valid);
+    printf("split: %u training, %u held-back measurements\n", (unsigned)res.n_train, (unsigned)res.n_valid);
     if (res.status == TRK_E_EMPTY) {
-        fprintf(stderr, "track-learn: too little data (need %u training measurements and a held-back chunk)\n",
+        fprintf(stderr,
+                "track-learn: too little data (need %u training measurements and a held-back chunk)\n",
                 (unsigned)o.min_train_meas);
         rc = EXIT_NODATA;
         goto done;
@@ -456,23 +479,27 @@ static int prv_cmd_learn(int argc, char **argv, int mode)
     }
     printf("learning: %u iterations%s, last change %.3f dB, %u (zone, AP) pairs in %u zones\n",
            (unsigned)res.learn.iterations, res.learn.converged ? " (converged)" : "",
-           (double)res.learn.last_change_db, (unsigned)res.learn.n_learned,
-           (unsigned)res.learn.n_rooms);
+           (double)res.learn.last_change_db, (unsigned)res.learn.n_learned, (unsigned)res.learn.n_rooms);
     printf("validation: held-back mean squared difference %.3f -> %.3f dB^2\n", res.score_live,
            res.score_cand);
     if (res.learn.n_learned == 0)
-        fprintf(stderr, "track-learn: nothing learned: no (zone, AP) pair got %u readings along the "
+        fprintf(stderr,
+                "track-learn: nothing learned: no (zone, AP) pair got %u readings along the "
                 "reconstructed walks (%u positions, %llu readings matched to %u zones); record "
                 "longer walks through the building, lower --min-samples, or use larger --zone "
-                "squares%s\n", (unsigned)o.learn.min_samples, (unsigned)res.learn.n_positions,
+                "squares%s\n",
+                (unsigned)o.learn.min_samples, (unsigned)res.learn.n_positions,
                 (unsigned long long)res.learn.n_readings, (unsigned)trkd_relearn_n_zones(l),
                 trkd_relearn_n_zones(l) == 0 ? " (the site has no rooms and --zone 0: draw rooms "
-                "or give --zone)" : "");
+                                               "or give --zone)"
+                                             : "");
     if (print_off)
         prv_print_offsets(&site.store.site, trkd_relearn_live_offsets(l), trkd_relearn_zones(l),
-                      trkd_relearn_n_zones(l));
+                          trkd_relearn_n_zones(l));
     if (!res.switched) {
-        fprintf(stderr, "track-learn: the learned map does not validate better; %s not written (--force writes it)\n", out);
+        fprintf(stderr,
+                "track-learn: the learned map does not validate better; %s not written (--force writes it)\n",
+                out);
         rc = EXIT_REJECTED;
         goto done;
     }

@@ -31,7 +31,7 @@ size_t trkl_drop_node_frames(const trk_site_t *site, trkl_frames_t *fr)
 }
 
 static int prv_write_file(const trk_site_t *site, const int16_t *rss, uint32_t fitted, uint64_t readings,
-                      const char *out, const char *base_name, uint32_t base_crc, const char *source)
+                          const char *out, const char *base_name, uint32_t base_crc, const char *source)
 {
     trk_site_t s = *site;
     trk_learn_prov_t p;
@@ -58,14 +58,15 @@ static int prv_write_file(const trk_site_t *site, const int16_t *rss, uint32_t f
         st = trkd_write_file_atomic(out, buf, wr);
     free(buf);
     if (!buf || st != TRK_OK) {
-        fprintf(stderr, "track-learn: %s: cannot write: %s\n", out, buf ? trk_status_str(st) : "out of memory");
+        fprintf(stderr, "track-learn: %s: cannot write: %s\n", out,
+                buf ? trk_status_str(st) : "out of memory");
         return 1;
     }
     return 0;
 }
 
-int trkl_n2n(const trk_site_t *site, const trkl_frames_t *fr, const char *out,
-             const char *base_name, uint32_t base_crc, const char *source)
+int trkl_n2n(const trk_site_t *site, const trkl_frames_t *fr, const char *out, const char *base_name,
+             uint32_t base_crc, const char *source)
 {
     size_t need = 0, k, cells = (size_t)site->n_cells * site->n_aps;
     void *buf = NULL;
@@ -103,11 +104,13 @@ int trkl_n2n(const trk_site_t *site, const trkl_frames_t *fr, const char *out,
             printf("%u,%u,%.2f,%.3f,%u,%.2f\n", (unsigned)site->aps[a].id, (unsigned)fits[a].n_nodes,
                    (double)fits[a].offset_db, (double)fits[a].dgamma, (unsigned)fits[a].slope,
                    (double)fits[a].rmse_db);
-    fprintf(stderr, "track-learn: node-to-node: %llu readings, %u of %u APs fitted, %u (room, AP) pairs "
-            "seen through the nodes in them\n", (unsigned long long)trk_n2n_count(n), (unsigned)fitted,
-            (unsigned)site->n_aps, (unsigned)rooms);
+    fprintf(stderr,
+            "track-learn: node-to-node: %llu readings, %u of %u APs fitted, %u (room, AP) pairs "
+            "seen through the nodes in them\n",
+            (unsigned long long)trk_n2n_count(n), (unsigned)fitted, (unsigned)site->n_aps, (unsigned)rooms);
     if (!fitted && !rooms) {
-        fprintf(stderr, "track-learn: no AP heard %u nodes with %u readings each: the frames need "
+        fprintf(stderr,
+                "track-learn: no AP heard %u nodes with %u readings each: the frames need "
                 "the nodes' ids as tag addresses (docs/learning.md, node-to-node); nothing written\n",
                 (unsigned)cfg.min_nodes, (unsigned)cfg.min_reports);
         rc = 3;

@@ -41,8 +41,9 @@ static void prv_print_ap_params(const trk_site_t *s)
     float ref = p->radio.tx_dbm - p->radio.pl0_db;
     uint32_t a;
     printf("radio        tx %.2f dBm, pl0 %.2f dB at %.2f m, gamma %.2f: reference level %.2f dBm "
-           "at %.2f m\n", (double)p->radio.tx_dbm, (double)p->radio.pl0_db, (double)p->radio.d0_m,
-           (double)p->radio.gamma, (double)ref, (double)p->radio.d0_m);
+           "at %.2f m\n",
+           (double)p->radio.tx_dbm, (double)p->radio.pl0_db, (double)p->radio.d0_m, (double)p->radio.gamma,
+           (double)ref, (double)p->radio.d0_m);
     for (a = 0; a < s->n_aps; a++) {
         const trk_ap_t *ap = &s->aps[a];
         float r = ref, g = p->radio.gamma;
@@ -51,9 +52,9 @@ static void prv_print_ap_params(const trk_site_t *s)
             g = fit[a].gamma;
         }
         printf("ap %-9" PRIu32 " (%.2f, %.2f, %.2f) floor %u: ref %.2f dBm, gamma %.2f, offset %+.2f dB, "
-               "reads %.2f dBm at 1 m", ap->id, (double)ap->x, (double)ap->y, (double)ap->z,
-               (unsigned)ap->floor, (double)r, (double)g, (double)ap->offset_db,
-               (double)(r - ap->offset_db));
+               "reads %.2f dBm at 1 m",
+               ap->id, (double)ap->x, (double)ap->y, (double)ap->z, (unsigned)ap->floor, (double)r, (double)g,
+               (double)ap->offset_db, (double)(r - ap->offset_db));
         if (fit && fit[a].n_used)
             printf("; survey fit over %" PRIu32 " points, rmse %.2f dB\n", fit[a].n_used,
                    (double)fit[a].rmse_db);
@@ -76,21 +77,22 @@ static void prv_print_floor(const trk_site_t *s, uint32_t f)
     for (i = 0; i < s->n_aps; i++)
         n_aps += s->aps[i].floor == f;
     printf("floor %-6" PRIu32 " '%s' z %.2f m, grid %" PRIu32 " x %" PRIu32 " at (%.2f, %.2f): %" PRIu32
-           " cells, %" PRIu32 " rooms, %" PRIu32 " APs", f, s->floors[f].name, (double)s->floors[f].z_m,
-           s->floors[f].nx, s->floors[f].ny, (double)s->floors[f].x0, (double)s->floors[f].y0, n_cells, n_rooms,
-           n_aps);
+           " cells, %" PRIu32 " rooms, %" PRIu32 " APs",
+           f, s->floors[f].name, (double)s->floors[f].z_m, s->floors[f].nx, s->floors[f].ny,
+           (double)s->floors[f].x0, (double)s->floors[f].y0, n_cells, n_rooms, n_aps);
     if (f > 0)
-        printf(", slab below %.1f dB", (double)(p->slab_loss_db ? p->slab_loss_db[f] : p->radio.floor_loss_db));
+        printf(", slab below %.1f dB",
+               (double)(p->slab_loss_db ? p->slab_loss_db[f] : p->radio.floor_loss_db));
     printf("\n");
 }
 
 static void prv_print_connector(const trk_site_t *s, const trk_connector_t *c)
 {
     printf("connector    %s (%s): '%s' (%.2f, %.2f) cell %" PRIu32 " -> '%s' (%.2f, %.2f) cell %" PRIu32
-           ", %.1f s = %" PRIu32 " updates (%" PRIu32 " transit cells)\n", c->name,
-           c->kind == TRK_CONNECTOR_LIFT ? "lift" : "stairs", s->floors[c->floor_a].name, (double)c->a.x,
-           (double)c->a.y, c->cell_a, s->floors[c->floor_b].name, (double)c->b.x, (double)c->b.y, c->cell_b,
-           (double)c->travel_s, c->n_cells + 1u, c->n_cells);
+           ", %.1f s = %" PRIu32 " updates (%" PRIu32 " transit cells)\n",
+           c->name, c->kind == TRK_CONNECTOR_LIFT ? "lift" : "stairs", s->floors[c->floor_a].name,
+           (double)c->a.x, (double)c->a.y, c->cell_a, s->floors[c->floor_b].name, (double)c->b.x,
+           (double)c->b.y, c->cell_b, (double)c->travel_s, c->n_cells + 1u, c->n_cells);
 }
 
 static void prv_print_tables(const trk_site_t *s, size_t file_bytes)
@@ -114,14 +116,16 @@ static void prv_print_tables(const trk_site_t *s, size_t file_bytes)
         printf(" %s(%" PRIu32 ")", p->apsets[f].name, p->apsets[f].count);
     printf("\n");
     printf("geometry     %" PRIu32 " walls, %" PRIu32 " doors, %" PRIu32 " obstacles, %" PRIu32
-           " materials\n", p->n_walls, p->n_doors, p->n_obstacles, p->n_materials);
+           " materials\n",
+           p->n_walls, p->n_doors, p->n_obstacles, p->n_materials);
     printf("radio model  %s\n", trk_radio_model_name(p->radio.model));
     prv_print_ap_params(s);
-    printf("reach        step %.2f m (vmax %.2f m/s x dt %.2f s), %" PRIu32
-           " entries, %.1f per cell\n", (double)s->step_m, (double)p->grid.vmax_mps,
-           (double)s->dt_s, s->n_reach, s->n_cells ? (double)s->n_reach / s->n_cells : 0.0);
+    printf("reach        step %.2f m (vmax %.2f m/s x dt %.2f s), %" PRIu32 " entries, %.1f per cell\n",
+           (double)s->step_m, (double)p->grid.vmax_mps, (double)s->dt_s, s->n_reach,
+           s->n_cells ? (double)s->n_reach / s->n_cells : 0.0);
     printf("table bytes  cells %zu, rss %zu, reach_off %zu, reach_idx %zu, grid_map %zu, "
-           "total %zu\n", cells, rss, roff, ridx, gmap, cells + rss + roff + ridx + gmap);
+           "total %zu\n",
+           cells, rss, roff, ridx, gmap, cells + rss + roff + ridx + gmap);
     if (file_bytes)
         printf("file bytes   %zu\n", file_bytes);
 }
@@ -150,26 +154,23 @@ static int prv_load_site_file(const char *path, void **buf, trk_site_store_t *st
     fclose(f);
     st = trk_sitefile_load(*buf, got, store);
     switch (st) {
-    case TRK_OK:
-        return 0;
+    case TRK_OK: return 0;
     case TRK_E_FORMAT:
-        fprintf(stderr, "track-site: %s: not a valid compiled site file (bad magic or "
-                        "inconsistent sections)\n", path);
+        fprintf(stderr,
+                "track-site: %s: not a valid compiled site file (bad magic or "
+                "inconsistent sections)\n",
+                path);
         break;
     case TRK_E_VERSION:
-        fprintf(stderr, "track-site: %s: unsupported site file version %u.%u (this build "
-                        "reads %u.x)\n", path, (unsigned)((unsigned char *)*buf)[8],
-                (unsigned)((unsigned char *)*buf)[10], TRK_SITEFILE_VERSION_MAJOR);
+        fprintf(stderr,
+                "track-site: %s: unsupported site file version %u.%u (this build "
+                "reads %u.x)\n",
+                path, (unsigned)((unsigned char *)*buf)[8], (unsigned)((unsigned char *)*buf)[10],
+                TRK_SITEFILE_VERSION_MAJOR);
         break;
-    case TRK_E_CHECKSUM:
-        fprintf(stderr, "track-site: %s: checksum mismatch (file corrupted)\n", path);
-        break;
-    case TRK_E_NOMEM:
-        fprintf(stderr, "track-site: %s: truncated (%zu bytes)\n", path, got);
-        break;
-    default:
-        fprintf(stderr, "track-site: %s: %s\n", path, trk_status_str(st));
-        break;
+    case TRK_E_CHECKSUM: fprintf(stderr, "track-site: %s: checksum mismatch (file corrupted)\n", path); break;
+    case TRK_E_NOMEM: fprintf(stderr, "track-site: %s: truncated (%zu bytes)\n", path, got); break;
+    default: fprintf(stderr, "track-site: %s: %s\n", path, trk_status_str(st)); break;
     }
     free(*buf);
     *buf = NULL;
@@ -232,8 +233,7 @@ static int prv_cmd_compile(int argc, char **argv)
     if (st != TRK_OK) {
         const char *what = "";
         trk_plan_check(&sp.plan, &what);
-        fprintf(stderr, "track-site: %s: cannot compile: %s (%s)\n", in, trk_status_str(st),
-                what);
+        fprintf(stderr, "track-site: %s: cannot compile: %s (%s)\n", in, trk_status_str(st), what);
         trkd_site_plan_free(&sp);
         return 1;
     }
@@ -247,8 +247,8 @@ static int prv_cmd_compile(int argc, char **argv)
     t1 = prv_now_s();
     if (st != TRK_OK) {
         if (stats.bad_connector)
-            fprintf(stderr, "track-site: %s: connector '%s': an end is not on a walkable cell of its floor\n", in,
-                    sp.plan.connectors[stats.bad_connector - 1].name);
+            fprintf(stderr, "track-site: %s: connector '%s': an end is not on a walkable cell of its floor\n",
+                    in, sp.plan.connectors[stats.bad_connector - 1].name);
         else
             fprintf(stderr, "track-site: %s: compile failed: %s\n", in, trk_status_str(st));
         free(ws);
@@ -403,8 +403,8 @@ static int prv_cmd_export(int argc, char **argv)
             const trk_cell_t *e = &s->cells[c];
             if (fl != UINT32_MAX && e->floor != fl)
                 continue;
-            fprintf(f, "%" PRIu32 ",%.3f,%.3f,%u,%d,%s,%" PRIu32 ",%s\n", c, (double)e->x,
-                    (double)e->y, (unsigned)e->floor, e->room == TRK_ROOM_NONE ? -1 : e->room,
+            fprintf(f, "%" PRIu32 ",%.3f,%.3f,%u,%d,%s,%" PRIu32 ",%s\n", c, (double)e->x, (double)e->y,
+                    (unsigned)e->floor, e->room == TRK_ROOM_NONE ? -1 : e->room,
                     e->room == TRK_ROOM_NONE ? "" : s->rooms[e->room].name,
                     s->reach_off[c + 1] - s->reach_off[c], prv_connector_of(s, c));
         }
@@ -426,9 +426,9 @@ static int prv_cmd_export(int argc, char **argv)
                 int16_t v = trk_site_rss_raw(s, c, (uint16_t)a);
                 if (v == TRK_RSS_NONE)
                     continue;
-                fprintf(f, "%" PRIu32 ",%.3f,%.3f,%u,%" PRIu32 ",%.2f\n", c,
-                        (double)s->cells[c].x, (double)s->cells[c].y,
-                        (unsigned)s->cells[c].floor, s->aps[a].id, v / (double)TRK_RSS_SCALE);
+                fprintf(f, "%" PRIu32 ",%.3f,%.3f,%u,%" PRIu32 ",%.2f\n", c, (double)s->cells[c].x,
+                        (double)s->cells[c].y, (unsigned)s->cells[c].floor, s->aps[a].id,
+                        v / (double)TRK_RSS_SCALE);
             }
         }
         if (f != stdout && fclose(f) != 0)
@@ -456,8 +456,8 @@ static int prv_cmd_rss(int argc, char **argv)
         return 1;
     }
     z = argc > 5 ? atof(argv[5]) : (double)store.plan.radio.rx_height_m;
-    if (trk_site_model_rss(&store.site, a, (float)atof(argv[3]), (float)atof(argv[4]), (float)z,
-                           0, &v) != TRK_OK) {
+    if (trk_site_model_rss(&store.site, a, (float)atof(argv[3]), (float)atof(argv[4]), (float)z, 0, &v) !=
+        TRK_OK) {
         fprintf(stderr, "track-site: cannot evaluate the model\n");
         free(buf);
         return 1;

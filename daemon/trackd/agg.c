@@ -50,7 +50,8 @@ uint32_t trkd_aggpool_blocks(uint64_t n_sums)
 
 size_t trkd_aggpool_mem(uint32_t n_blocks, int packets)
 {
-    size_t per = TRKD_AGG_BLOCK * (sizeof(trkd_aggap_t) + (packets ? sizeof(trkd_aggpkt_t) : 0)) + sizeof(uint32_t);
+    size_t per =
+        TRKD_AGG_BLOCK * (sizeof(trkd_aggap_t) + (packets ? sizeof(trkd_aggpkt_t) : 0)) + sizeof(uint32_t);
     return (size_t)n_blocks * per;
 }
 
@@ -137,7 +138,8 @@ static uint32_t prv_find(const trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32
     return TRKD_AGG_NOBLK;
 }
 
-const trkd_aggap_t *trkd_aggwin_find(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned slot, uint32_t ap)
+const trkd_aggap_t *trkd_aggwin_find(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned slot,
+                                     uint32_t ap)
 {
     uint32_t last, e;
     if (slot >= TRK_MAX_TAGS)
@@ -215,8 +217,8 @@ static int prv_same_packet(const trkd_aggpkt_t *k, int64_t t_us, int has_seq, ui
     return (dt < 0 ? -dt : dt) <= gap_us;
 }
 
-trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap, float rss_dbm,
-                                    int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
+trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap,
+                                    float rss_dbm, int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
                                     int merge_only, int *merged)
 {
     trk_status_t st = TRK_OK;
@@ -254,8 +256,8 @@ trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigne
     return TRK_OK;
 }
 
-void trkd_aggwin_meas(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned n_tags, const uint64_t *tag_ids,
-                      uint32_t entity, double t_s, trk_meas_t *m)
+void trkd_aggwin_meas(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned n_tags,
+                      const uint64_t *tag_ids, uint32_t entity, double t_s, trk_meas_t *m)
 {
     trk_meas_clear(m, entity, t_s);
     if (n_tags > TRK_MAX_TAGS)

@@ -35,8 +35,8 @@
 /** Maps one source's device clock onto the gateway clock. Zero-initialise. */
 typedef struct trkd_clocksync {
     int init;
-    int64_t offset_us;   /**< gateway - device, smallest latency seen (creeping up slowly) */
-    int64_t last_gw_us;  /**< gateway time of the previous frame */
+    int64_t offset_us;  /**< gateway - device, smallest latency seen (creeping up slowly) */
+    int64_t last_gw_us; /**< gateway time of the previous frame */
 } trkd_clocksync_t;
 
 /**
@@ -78,22 +78,19 @@ int trkd_dedup_check(trkd_dedup_t *d, uint32_t ap, uint8_t seq, int64_t t_us, in
  *   they are at most the packet gap apart (measured from the packet's first reading).
  *   With a single receiver per AP both give the same value.
  */
-typedef enum trkd_combine {
-    TRKD_COMBINE_MEAN = 0,
-    TRKD_COMBINE_MAX_PER_PACKET = 1
-} trkd_combine_t;
+typedef enum trkd_combine { TRKD_COMBINE_MEAN = 0, TRKD_COMBINE_MAX_PER_PACKET = 1 } trkd_combine_t;
 
 /** Sum of one (tag, AP) pair in a window. */
 typedef struct trkd_aggap {
     double sum;
     uint32_t ap;
-    uint32_t n;          /**< packets (MAX_PER_PACKET) or readings (MEAN) in the sum */
+    uint32_t n; /**< packets (MAX_PER_PACKET) or readings (MEAN) in the sum */
 } trkd_aggap_t;
 
 /** TRKD_COMBINE_MAX_PER_PACKET only: the packet the pair heard last. */
 typedef struct trkd_aggpkt {
-    int64_t t_us;        /**< first reading of the last packet */
-    float max;           /**< its strongest reading so far (already in sum) */
+    int64_t t_us; /**< first reading of the last packet */
+    float max;    /**< its strongest reading so far (already in sum) */
     uint8_t seq;
     uint8_t has_seq;
 } trkd_aggpkt_t;
@@ -110,14 +107,14 @@ typedef struct trkd_aggpkt {
  * when none is free is refused and counted (n_full), never lost silently.
  */
 typedef struct trkd_aggpool {
-    trkd_aggap_t *ap;     /**< [n_blocks * TRKD_AGG_BLOCK] */
-    trkd_aggpkt_t *pkt;   /**< [n_blocks * TRKD_AGG_BLOCK], NULL unless made for MAX_PER_PACKET */
-    uint32_t *next;       /**< [n_blocks] next block of a chain or of the free list */
+    trkd_aggap_t *ap;   /**< [n_blocks * TRKD_AGG_BLOCK] */
+    trkd_aggpkt_t *pkt; /**< [n_blocks * TRKD_AGG_BLOCK], NULL unless made for MAX_PER_PACKET */
+    uint32_t *next;     /**< [n_blocks] next block of a chain or of the free list */
     uint32_t n_blocks;
     uint32_t free_head;
     uint32_t n_free;
-    uint32_t min_free;    /**< fewest blocks free so far (the peak use is n_blocks - min_free) */
-    uint64_t n_full;      /**< readings refused because no block was free */
+    uint32_t min_free; /**< fewest blocks free so far (the peak use is n_blocks - min_free) */
+    uint64_t n_full;   /**< readings refused because no block was free */
 } trkd_aggpool_t;
 
 /** @brief Blocks holding at least @p n_sums sums. */
@@ -140,7 +137,7 @@ void trkd_aggpool_free(trkd_aggpool_t *p);
 /** One tag's sums in a window: a chain of pool blocks. */
 typedef struct trkd_aggtag {
     uint32_t n_aps;
-    uint32_t head;       /**< first block, TRKD_AGG_NOBLK when empty */
+    uint32_t head; /**< first block, TRKD_AGG_NOBLK when empty */
 } trkd_aggtag_t;
 
 /** No window: value of trkd_aggwin_t::k when the slot is free. */
@@ -195,8 +192,8 @@ trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot,
  *         TRK_E_NOMEM as trkd_aggwin_add(); TRK_E_NOTFOUND with
  *         @p merge_only when it is not a copy of the last packet (nothing changed).
  */
-trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap, float rss_dbm,
-                                    int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
+trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap,
+                                    float rss_dbm, int64_t t_us, int has_seq, uint8_t seq, int64_t gap_us,
                                     int merge_only, int *merged);
 
 /**
@@ -210,7 +207,7 @@ trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigne
  * @param t_s     measurement time [s]
  * @param m       receives the measurement; tags without readings get n_aps = 0
  */
-void trkd_aggwin_meas(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned n_tags, const uint64_t *tag_ids,
-                      uint32_t entity, double t_s, trk_meas_t *m);
+void trkd_aggwin_meas(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned n_tags,
+                      const uint64_t *tag_ids, uint32_t entity, double t_s, trk_meas_t *m);
 
 #endif /* TRKD_AGG_H */

@@ -66,14 +66,15 @@ static void prv_check_garbage(trkd_source_t *s)
     n = trkd_ratelimit_hit(&s->rl_bad, s->app->now_us);
     if (!n)
         return;
-    trkd_log(TRKD_LOG_WARN, "%s: bad data: %" PRIu64 " bad packets%s%s%s%s%s, %" PRIu64 " bytes skipped%s;"
-             " reported at most every %d s", s->cfg.name, c.frames_bad - s->bad_logged,
-             c.frames_bad > s->bad_logged ? " (last: " : "",
-             c.frames_bad > s->bad_logged ? trk_status_str(s->parser.last_error) : "",
-             c.frames_bad > s->bad_logged && detail[0] ? ": " : "",
-             c.frames_bad > s->bad_logged ? detail : "",
-             c.frames_bad > s->bad_logged ? ")" : "", c.bytes_skipped - s->skipped_logged,
-             s->bad_logged || s->skipped_logged ? " since the last report" : "", TRKD_GARBAGE_LOG_US / 1000000);
+    trkd_log(
+        TRKD_LOG_WARN,
+        "%s: bad data: %" PRIu64 " bad packets%s%s%s%s%s, %" PRIu64 " bytes skipped%s;"
+        " reported at most every %d s",
+        s->cfg.name, c.frames_bad - s->bad_logged, c.frames_bad > s->bad_logged ? " (last: " : "",
+        c.frames_bad > s->bad_logged ? trk_status_str(s->parser.last_error) : "",
+        c.frames_bad > s->bad_logged && detail[0] ? ": " : "", c.frames_bad > s->bad_logged ? detail : "",
+        c.frames_bad > s->bad_logged ? ")" : "", c.bytes_skipped - s->skipped_logged,
+        s->bad_logged || s->skipped_logged ? " since the last report" : "", TRKD_GARBAGE_LOG_US / 1000000);
     s->bad_logged = c.frames_bad;
     s->skipped_logged = c.bytes_skipped;
 }
@@ -193,7 +194,8 @@ static trk_status_t prv_open_replay(trkd_app_t *a, const trkd_source_cfg_t *rc)
         for (unsigned j = 0; j < a->n_sources; j++)
             if (strcmp(a->src[j].cfg.name, cs->name) == 0) {
                 /* Names key the log and a recording's header: they must stay unique. */
-                trkd_log(TRKD_LOG_ERROR, "%s: capture source '%s' has the name of a configured source; rename one",
+                trkd_log(TRKD_LOG_ERROR,
+                         "%s: capture source '%s' has the name of a configured source; rename one",
                          rc->device, cs->name);
                 return TRK_E_CONFIG;
             }
@@ -317,8 +319,11 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         return TRK_E_IO;
     st = trkd_rawpub_init(&a->raw, cfg);
     if (st != TRK_OK) {
-        trkd_log(TRKD_LOG_ERROR, "output.mqtt.raw_reports: %s", st == TRK_E_NOMEM ? "out of memory"
-                 : "the gateway id or the topic is invalid (too long, or characters topics do not allow)");
+        trkd_log(
+            TRKD_LOG_ERROR, "output.mqtt.raw_reports: %s",
+            st == TRK_E_NOMEM
+                ? "out of memory"
+                : "the gateway id or the topic is invalid (too long, or characters topics do not allow)");
         return st;
     }
     if (a->raw.on)
@@ -328,7 +333,8 @@ trk_status_t trkd_app_init(trkd_app_t *a, const trkd_config_t *cfg, int outputs)
         const trkd_pub_log_t log = {trkd_emit_publog, NULL};
         a->record = calloc(1, sizeof *a->record);
         if (!a->record || trkd_recfile_open(a->record, cfg->record, "record", 0, &log) != TRK_OK) {
-            trkd_log(TRKD_LOG_ERROR, "record: %s: %s", cfg->record, a->record ? strerror(errno) : "out of memory");
+            trkd_log(TRKD_LOG_ERROR, "record: %s: %s", cfg->record,
+                     a->record ? strerror(errno) : "out of memory");
             free(a->record);
             a->record = NULL;
             return TRK_E_IO;
@@ -433,7 +439,8 @@ void trkd_app_lost(trkd_app_t *a, trkd_source_t *s, const char *why, int eof)
     } else {
         s->state = TRKD_ST_RETRY;
         s->retry_at_us = a->now_us + TRKD_RETRY_US;
-        trkd_log(TRKD_LOG_WARN, "%s: lost (%s); retrying every %d s", s->cfg.name, why, TRKD_RETRY_US / 1000000);
+        trkd_log(TRKD_LOG_WARN, "%s: lost (%s); retrying every %d s", s->cfg.name, why,
+                 TRKD_RETRY_US / 1000000);
     }
 }
 
@@ -484,22 +491,27 @@ void trkd_app_stats(const trkd_app_t *a)
             continue;
         }
         trka_parser_counters(&s->parser, &c);
-        trkd_log(TRKD_LOG_INFO, "%s: %" PRIu64 " bytes, %" PRIu64 " frames, %" PRIu64 " bad, %"
-                 PRIu64 " ignored, %" PRIu64 " bytes skipped, %" PRIu64 " without AP id",
-                 s->cfg.name, s->bytes, c.frames_good, c.frames_bad, c.frames_ignored,
-                 c.bytes_skipped, s->no_ap);
+        trkd_log(TRKD_LOG_INFO,
+                 "%s: %" PRIu64 " bytes, %" PRIu64 " frames, %" PRIu64 " bad, %" PRIu64 " ignored, %" PRIu64
+                 " bytes skipped, %" PRIu64 " without AP id",
+                 s->cfg.name, s->bytes, c.frames_good, c.frames_bad, c.frames_ignored, c.bytes_skipped,
+                 s->no_ap);
     }
-    trkd_log(TRKD_LOG_INFO, "aggregator: %" PRIu64 " frames used, %" PRIu64 " duplicates, %" PRIu64
-             " late, %" PRIu64 " unknown tags, %" PRIu64 " over the unknown-tag limit, %" PRIu64
-             " merged receiver copies, %" PRIu64 " over the APs of a tag, %" PRIu64 " window pool full; %" PRIu64
-             " windows; %" PRIu64 " positions", r->used, r->duplicate, r->late, r->unknown_tag, r->unknown_full,
-             r->merged, r->ap_overflow, r->pool_full, r->windows, a->emit.positions);
-    trkd_log(TRKD_LOG_INFO, "tracker: %" PRIu64 " updates, %" PRIu64 " implausible readings dropped, %"
-             PRIu64 " clipped pairs, %" PRIu64 " errors", a->track.updates, a->track.implausible,
-             a->track.clipped, a->track.errors);
+    trkd_log(TRKD_LOG_INFO,
+             "aggregator: %" PRIu64 " frames used, %" PRIu64 " duplicates, %" PRIu64 " late, %" PRIu64
+             " unknown tags, %" PRIu64 " over the unknown-tag limit, %" PRIu64
+             " merged receiver copies, %" PRIu64 " over the APs of a tag, %" PRIu64
+             " window pool full; %" PRIu64 " windows; %" PRIu64 " positions",
+             r->used, r->duplicate, r->late, r->unknown_tag, r->unknown_full, r->merged, r->ap_overflow,
+             r->pool_full, r->windows, a->emit.positions);
+    trkd_log(TRKD_LOG_INFO,
+             "tracker: %" PRIu64 " updates, %" PRIu64 " implausible readings dropped, %" PRIu64
+             " clipped pairs, %" PRIu64 " errors",
+             a->track.updates, a->track.implausible, a->track.clipped, a->track.errors);
     if (a->raw.on)
-        trkd_log(TRKD_LOG_INFO, "raw reports: %" PRIu64 " reports in %" PRIu64 " messages to %s%s, %" PRIu64
-                 " refused", a->raw.reports, a->raw.messages, a->raw.topic, a->raw.shards > 1 ? "/<shard>" : "",
+        trkd_log(TRKD_LOG_INFO,
+                 "raw reports: %" PRIu64 " reports in %" PRIu64 " messages to %s%s, %" PRIu64 " refused",
+                 a->raw.reports, a->raw.messages, a->raw.topic, a->raw.shards > 1 ? "/<shard>" : "",
                  a->raw.refused);
     trkd_stats_log_outputs(a);
 }

@@ -31,20 +31,20 @@ typedef struct trkd_app {
     trkd_registry_t reg;
     trkd_track_t track;
     trkd_emit_t emit;
-    trkd_rawpub_t raw;         /**< raw reports to MQTT (output.mqtt.raw_reports) */
-    trkd_recfile_t *record;    /**< capture being written (bounded, non-blocking), or NULL */
-    int64_t now_us;            /**< gateway clock (virtual during a fast replay) */
-    int virtual_clock;         /**< 1: fast replay, the clock follows the capture */
+    trkd_rawpub_t raw;                 /**< raw reports to MQTT (output.mqtt.raw_reports) */
+    trkd_recfile_t *record;            /**< capture being written (bounded, non-blocking), or NULL */
+    int64_t now_us;                    /**< gateway clock (virtual during a fast replay) */
+    int virtual_clock;                 /**< 1: fast replay, the clock follows the capture */
     void (*drain)(struct trkd_app *a); /**< fast replay: waits until the stdout buffer has room
                                             (set by the loop, used by trkd_app_finish()) */
     /* replay */
-    int replay_idx;            /**< index of the replay source config, -1 if none */
+    int replay_idx; /**< index of the replay source config, -1 if none */
     trkd_capture_reader_t *replay;
-    trkd_capture_rec_t *rec;   /**< the next record, when rec_pending */
+    trkd_capture_rec_t *rec; /**< the next record, when rec_pending */
     int rec_pending;
-    unsigned replay_base;      /**< src[] index of the capture's first source */
-    int64_t replay_t0_us;      /**< real-speed replay: time of the first record ... */
-    int64_t replay_wall0_us;   /**< ... and the wall time it was replayed at */
+    unsigned replay_base;    /**< src[] index of the capture's first source */
+    int64_t replay_t0_us;    /**< real-speed replay: time of the first record ... */
+    int64_t replay_wall0_us; /**< ... and the wall time it was replayed at */
     uint64_t frames_total;
     trkd_ratelimit_t rl_unknown; /**< "frames of unconfigured tags" log lines */
     trkd_ratelimit_t rl_pool;    /**< "window pool full" log lines */

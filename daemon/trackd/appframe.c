@@ -41,17 +41,20 @@ static void prv_frame(trkd_app_t *a, trkd_source_t *s, const trka_frame_t *f, ui
         if (n) {
             char tag[32];
             trkd_tagkey_format(key, tag, sizeof tag);
-            trkd_log(TRKD_LOG_INFO, "%s: frames of tags no entity wears are %s (%" PRIu64 " since the last "
-                     "report, e.g. %s)%s", s->cfg.name, res == TRKD_FRAME_UNKNOWN ? "ignored" : "dropped",
-                     n, tag, res == TRKD_FRAME_UNKNOWN ? "; unknown_tags.track would track them"
-                                                        : ": unknown_tags.max reached");
+            trkd_log(TRKD_LOG_INFO,
+                     "%s: frames of tags no entity wears are %s (%" PRIu64 " since the last "
+                     "report, e.g. %s)%s",
+                     s->cfg.name, res == TRKD_FRAME_UNKNOWN ? "ignored" : "dropped", n, tag,
+                     res == TRKD_FRAME_UNKNOWN ? "; unknown_tags.track would track them"
+                                               : ": unknown_tags.max reached");
         }
     } else if (res == TRKD_FRAME_POOL_FULL) {
         uint64_t n = trkd_ratelimit_hit(&a->rl_pool, a->now_us);
         if (n)
-            trkd_log(TRKD_LOG_WARN, "aggregator: the window pool (%" PRIu64 " sums) is full: %" PRIu64 " readings "
-                     "dropped since the last report; raise aggregator.aps_per_tag", (uint64_t)a->reg.pool.n_blocks *
-                     TRKD_AGG_BLOCK, n);
+            trkd_log(TRKD_LOG_WARN,
+                     "aggregator: the window pool (%" PRIu64 " sums) is full: %" PRIu64 " readings "
+                     "dropped since the last report; raise aggregator.aps_per_tag",
+                     (uint64_t)a->reg.pool.n_blocks * TRKD_AGG_BLOCK, n);
     }
 }
 
@@ -69,8 +72,13 @@ static void prv_pcap(trkd_app_t *a, const trkd_source_t *s, const trka_frame_t *
 /* The edge's report of a frame: its time mapped here, as the aggregator would have it. */
 static int64_t prv_raw(trkd_app_t *a, trkd_source_t *s, const trka_frame_t *f, uint32_t ap)
 {
-    trkd_rawrep_t r = {.ap = ap, .tag = f->tag, .tag_mode = f->tag_mode, .has_seq = f->has_seq, .seq = f->seq,
-                       .t_kind = f->t_kind, .rss_dbm = f->rssi_dbm};
+    trkd_rawrep_t r = {.ap = ap,
+                       .tag = f->tag,
+                       .tag_mode = f->tag_mode,
+                       .has_seq = f->has_seq,
+                       .seq = f->seq,
+                       .t_kind = f->t_kind,
+                       .rss_dbm = f->rssi_dbm};
 
     if (f->t_kind == TRKA_T_NONE) {
         r.t_gw_us = a->now_us;
@@ -107,4 +115,3 @@ void trkd_app_report(trkd_app_t *a, trkd_source_t *s, const trka_frame_t *f, int
         prv_pcap(a, s, f);
     prv_frame(a, s, f, f->ap, t_us);
 }
-

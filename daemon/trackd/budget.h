@@ -18,12 +18,12 @@
 #include "config.h"
 
 typedef struct trkd_budget {
-    size_t registry;   /**< entity table, hash, window states, the shared window pool */
-    size_t trackers;   /**< one tracker (and its state) per entity and unknown-tag slot (with a site) */
-    size_t learner;    /**< collected measurements and the re-learning snapshot */
-    size_t mqtt;       /**< the message queue, raw-report batches, MQTT sources (mqttsrc.h) */
-    size_t socket;     /**< client output buffers */
-    size_t outputs;    /**< stdout, recording and pcapng buffers */
+    size_t registry; /**< entity table, hash, window states, the shared window pool */
+    size_t trackers; /**< one tracker (and its state) per entity and unknown-tag slot (with a site) */
+    size_t learner;  /**< collected measurements and the re-learning snapshot */
+    size_t mqtt;     /**< the message queue, raw-report batches, MQTT sources (mqttsrc.h) */
+    size_t socket;   /**< client output buffers */
+    size_t outputs;  /**< stdout, recording and pcapng buffers */
     size_t total;
 } trkd_budget_t;
 

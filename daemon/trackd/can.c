@@ -106,7 +106,10 @@ trk_status_t trkd_can_open(trkd_source_t *s, char *err, size_t errlen)
 
 ssize_t trkd_can_read_line(trkd_source_t *s, int64_t now_us, char *buf, size_t cap)
 {
-    (void)s; (void)now_us; (void)buf; (void)cap;
+    (void)s;
+    (void)now_us;
+    (void)buf;
+    (void)cap;
     errno = ENOSYS;
     return -1;
 }

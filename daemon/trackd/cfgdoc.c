@@ -58,29 +58,15 @@ static void prv_type(const trkd_cfg_row_t *r, char *out, size_t cap)
     prv_num(r->min, lo, sizeof lo);
     prv_num(r->max, hi, sizeof hi);
     switch (r->type) {
-    case TRKD_CFG_BOOL:
-        snprintf(out, cap, "bool");
-        break;
+    case TRKD_CFG_BOOL: snprintf(out, cap, "bool"); break;
     case TRKD_CFG_INT:
-    case TRKD_CFG_UINT:
-        snprintf(out, cap, "integer, %s..%s%s%s", lo, hi, sp, u);
-        break;
+    case TRKD_CFG_UINT: snprintf(out, cap, "integer, %s..%s%s%s", lo, hi, sp, u); break;
     case TRKD_CFG_DOUBLE:
-    case TRKD_CFG_MS:
-        snprintf(out, cap, "number, %s..%s%s%s", lo, hi, sp, u);
-        break;
-    case TRKD_CFG_STRING:
-        snprintf(out, cap, "string");
-        break;
-    case TRKD_CFG_PATH:
-        snprintf(out, cap, "path");
-        break;
-    case TRKD_CFG_SECTION:
-        snprintf(out, cap, "map");
-        break;
-    default:
-        snprintf(out, cap, "%s", r->words ? trkd_cfg_words(r->words, 1, w, sizeof w) : "");
-        break;
+    case TRKD_CFG_MS: snprintf(out, cap, "number, %s..%s%s%s", lo, hi, sp, u); break;
+    case TRKD_CFG_STRING: snprintf(out, cap, "string"); break;
+    case TRKD_CFG_PATH: snprintf(out, cap, "path"); break;
+    case TRKD_CFG_SECTION: snprintf(out, cap, "map"); break;
+    default: snprintf(out, cap, "%s", r->words ? trkd_cfg_words(r->words, 1, w, sizeof w) : ""); break;
     }
 }
 
@@ -147,9 +133,7 @@ static void prv_default(const trkd_cfg_row_t *r, const char *base, char *out, si
             if (k == i32)
                 snprintf(out, cap, "`%s`", r->words[k]);
         break;
-    default:
-        out[0] = '\0';
-        break;
+    default: out[0] = '\0'; break;
     }
 }
 
@@ -201,7 +185,8 @@ static const char k_zero[4096];
 static size_t prv_all(const trkd_config_t *c, prv_named_t *out, size_t cap)
 {
     size_t n = prv_collect(&trkd_config_table, (const char *)c, out, 0, cap);
-    const trkd_cfg_table_t *lists[] = {&trkd_config_source_table, &trkd_config_entity_table, &trkd_config_tag_table};
+    const trkd_cfg_table_t *lists[] = {&trkd_config_source_table, &trkd_config_entity_table,
+                                       &trkd_config_tag_table};
     for (size_t i = 0; i < sizeof lists / sizeof lists[0] && n < cap; i++)
         out[n++] = (prv_named_t){lists[i], k_zero};
     return n;
@@ -275,7 +260,8 @@ int main(int argc, char **argv)
         a += strlen(open);
         prv_putn(&out, p, (size_t)(a - p));
         if (((size_t)(z - a) != gen.len || memcmp(a, gen.s, gen.len) != 0) && ++bad && !write)
-            fprintf(stderr, "trkd-cfgdoc: %s: table '%s' is not what the schema gives (run trkd-cfgdoc --write %s)\n",
+            fprintf(stderr,
+                    "trkd-cfgdoc: %s: table '%s' is not what the schema gives (run trkd-cfgdoc --write %s)\n",
                     argv[2], name, argv[2]);
         prv_put(&out, gen.s);
         free(gen.s);

@@ -82,7 +82,6 @@ static int prv_not_a_port(const char *dev)
     return strcmp(strrchr(target, '/') ? strrchr(target, '/') + 1 : target, "tty") != 0;
 }
 
-
 /* One `sources:` entry as written: the keys of every type, sorted out by prv_source_check. */
 typedef struct prv_src_keys {
     trkd_source_cfg_t s;
@@ -137,9 +136,11 @@ static trk_status_t prv_usb(trkd_ctx_t *cx, const trkd_node_t *n, prv_src_keys_t
     unsigned vid, pid;
     int used = 0;
 
-    if (sscanf(k->usb, "%4x:%4x%n", &vid, &pid, &used) != 2 || (k->usb[used] != '\0' && k->usb[used] != ':') ||
-        vid == 0 || strlen(k->usb + used) > sizeof s->usb_serial)
-        return trkd_fail(cx, un, "expected VID:PID or VID:PID:SERIAL in hex, like 1915:154b, got '%s'", k->usb);
+    if (sscanf(k->usb, "%4x:%4x%n", &vid, &pid, &used) != 2 ||
+        (k->usb[used] != '\0' && k->usb[used] != ':') || vid == 0 ||
+        strlen(k->usb + used) > sizeof s->usb_serial)
+        return trkd_fail(cx, un, "expected VID:PID or VID:PID:SERIAL in hex, like 1915:154b, got '%s'",
+                         k->usb);
     s->usb_vid = (int)vid;
     s->usb_pid = (int)pid;
     if (k->usb[used] == ':')
@@ -159,7 +160,8 @@ static trk_status_t prv_source_check(trkd_ctx_t *cx, const trkd_node_t *n, void 
     trk_status_t st;
 
     if (!prv_name_ok(s->name, sizeof s->name))
-        return trkd_fail(cx, trkd_map_get(n, "name"), "'%s' is not a valid name (1..31 of A-Z a-z 0-9 _ . : -)", s->name);
+        return trkd_fail(cx, trkd_map_get(n, "name"),
+                         "'%s' is not a valid name (1..31 of A-Z a-z 0-9 _ . : -)", s->name);
     switch (s->type) {
     case TRKD_SRC_SERIAL:
         if (k->usb[0]) {
@@ -171,7 +173,8 @@ static trk_status_t prv_source_check(trkd_ctx_t *cx, const trkd_node_t *n, void 
             return trkd_fail_missing(cx, n, "device");
         snprintf(s->device, sizeof s->device, "%s", k->device);
         if (prv_not_a_port(s->device))
-            return trkd_fail(cx, trkd_map_get(n, "device"), "%s is not a serial port (a regular file, a "
+            return trkd_fail(cx, trkd_map_get(n, "device"),
+                             "%s is not a serial port (a regular file, a "
                              "directory or a device that is no terminal); replay captures with type: replay",
                              s->device);
         break;
@@ -188,8 +191,7 @@ static trk_status_t prv_source_check(trkd_ctx_t *cx, const trkd_node_t *n, void 
         s->adapter[0] = '\0'; /* the capture's header names each source's adapter */
         s->speed = k->speed;
         break;
-    default:
-        break;
+    default: break;
     }
     if (s->type == TRKD_SRC_SERIAL || s->type == TRKD_SRC_STDIN) {
         if (!s->adapter[0])
@@ -200,22 +202,27 @@ static trk_status_t prv_source_check(trkd_ctx_t *cx, const trkd_node_t *n, void 
                 strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
                 strncat(list, trka_adapter_name(trka_adapter_at(i)), sizeof list - strlen(list) - 1);
             }
-            return trkd_fail(cx, trkd_map_get(n, "adapter"), "unknown adapter '%s' (known: %s)", s->adapter, list);
+            return trkd_fail(cx, trkd_map_get(n, "adapter"), "unknown adapter '%s' (known: %s)", s->adapter,
+                             list);
         }
     }
     s->has_ap = !trkd_is_null(trkd_map_get(n, "ap"));
     /* Sniffer protocols report what they heard, not who they are: without ap: every frame
      * of the port would be dropped. The node protocol, CAN reports and CSV rows name it. */
     ad = trka_adapter_find(s->adapter);
-    if (!s->has_ap && (s->type == TRKD_SRC_SERIAL || s->type == TRKD_SRC_STDIN) && ad && !trka_adapter_names_ap(ad))
-        return trkd_fail(cx, n, "adapter '%s' does not say which AP heard a packet: give this port's AP id (ap:)", s->adapter);
+    if (!s->has_ap && (s->type == TRKD_SRC_SERIAL || s->type == TRKD_SRC_STDIN) && ad &&
+        !trka_adapter_names_ap(ad))
+        return trkd_fail(cx, n,
+                         "adapter '%s' does not say which AP heard a packet: give this port's AP id (ap:)",
+                         s->adapter);
     if (s->framing[0] && (strlen(s->framing) != 3 || s->framing[0] < '5' || s->framing[0] > '8' ||
                           !strchr("NEO", s->framing[1]) || (s->framing[2] != '1' && s->framing[2] != '2')))
-        return trkd_fail(cx, trkd_map_get(n, "framing"), "expected data bits, parity, stop bits like 8N1, got '%s'", s->framing);
+        return trkd_fail(cx, trkd_map_get(n, "framing"),
+                         "expected data bits, parity, stop bits like 8N1, got '%s'", s->framing);
     return TRK_OK;
 }
 
-
+/* clang-format off */
 static const trkd_cfg_row_t k_source_rows[] = {
     {.key = "name", .type = TRKD_CFG_STRING, TRKD_CFG_AT(prv_src_keys_t, s.name), .flags = TRKD_CFG_REQUIRED,
      .doc_type = "name",
@@ -246,6 +253,7 @@ static const trkd_cfg_row_t k_source_rows[] = {
      .doc_def = "`fast`",
      .help = "`replay`: as fast as possible on a virtual clock, real time, or a factor of it"},
 };
+/* clang-format on */
 const trkd_cfg_table_t trkd_config_source_table =
     TRKD_CFG_TABLE("sources", k_source_rows, (long)offsetof(prv_src_keys_t, s.line), prv_source_check);
 
@@ -273,7 +281,8 @@ trk_status_t trkd_config_sources(trkd_ctx_t *cx, const trkd_node_t *n, void *bas
         }
         for (size_t j = 0; j < i; j++)
             if (strcmp(c->sources[j].name, k.s.name) == 0)
-                return trkd_fail(cx, trkd_map_get(n->items[i], "name"), "source name '%s' is used twice", k.s.name);
+                return trkd_fail(cx, trkd_map_get(n->items[i], "name"), "source name '%s' is used twice",
+                                 k.s.name);
         c->sources[i] = k.s;
         c->n_sources = (unsigned)i + 1;
     }
@@ -289,7 +298,10 @@ static trk_status_t prv_tag_id(trkd_ctx_t *cx, const trkd_node_t *n, void *base,
     if (n->kind != TRKD_SCALAR)
         return trkd_expect(cx, n, TRKD_SCALAR);
     if (trkd_tagkey_parse(n->text, &t->key) != TRK_OK)
-        return trkd_fail(cx, n, "'%s' is not a tag address (0x1234 short, 16 hex digits / 8 octets aa:bb:.. extended, 12 hex digits / 6 octets aa:bb:cc:dd:ee:ff BLE)", n->text);
+        return trkd_fail(cx, n,
+                         "'%s' is not a tag address (0x1234 short, 16 hex digits / 8 octets aa:bb:.. "
+                         "extended, 12 hex digits / 6 octets aa:bb:cc:dd:ee:ff BLE)",
+                         n->text);
     return TRK_OK;
 }
 
@@ -305,12 +317,14 @@ static trk_status_t prv_tag_body(trkd_ctx_t *cx, const trkd_node_t *n, void *bas
     if ((st = trkd_node_string(cx, n, &s)) != TRK_OK)
         return st;
     if (strlen(s) >= sizeof t->body || trk_body_mount_parse(s, &mt) != TRK_OK)
-        return trkd_fail(cx, n, "unknown body position '%s' (chest, back, right_wrist, left_wrist, hand, custom)", s);
+        return trkd_fail(
+            cx, n, "unknown body position '%s' (chest, back, right_wrist, left_wrist, hand, custom)", s);
     snprintf(t->body, sizeof t->body, "%s", s);
     return TRK_OK;
 }
 
 /* In the order the entry was always checked: the address last. */
+/* clang-format off */
 static const trkd_cfg_row_t k_tag_rows[] = {
     {.key = "body", .type = TRKD_CFG_CUSTOM, .fn = prv_tag_body, .doc_type = "body position",
      .help = "where the tag is worn, for body-shadow compensation (see above)"},
@@ -319,6 +333,7 @@ static const trkd_cfg_row_t k_tag_rows[] = {
     {.key = "id", .type = TRKD_CFG_CUSTOM, .fn = prv_tag_id, .flags = TRKD_CFG_REQUIRED, .doc_type = "tag address",
      .help = "the tag's address (see above)"},
 };
+/* clang-format on */
 const trkd_cfg_table_t trkd_config_tag_table = TRKD_CFG_TABLE("tags", k_tag_rows, -1, NULL);
 
 static trk_status_t prv_tags(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row)
@@ -342,12 +357,14 @@ static trk_status_t prv_tags(trkd_ctx_t *cx, const trkd_node_t *n, void *base, c
     return TRK_OK;
 }
 
+/* clang-format off */
 static const trkd_cfg_row_t k_entity_rows[] = {
     {.key = "id", .type = TRKD_CFG_STRING, TRKD_CFG_AT(trkd_entity_cfg_t, name), .flags = TRKD_CFG_REQUIRED,
      .doc_type = "name", .help = "`A-Z a-z 0-9 _ . : -`, unique; used in JSON and MQTT topics"},
     {.key = "tags", .type = TRKD_CFG_CUSTOM, .fn = prv_tags, .flags = TRKD_CFG_REQUIRED, .doc_type = "list, 1..4",
      .help = "the tags it wears: each an address, or a map of `id`, `body`, `offset` (the next table)"},
 };
+/* clang-format on */
 const trkd_cfg_table_t trkd_config_entity_table = TRKD_CFG_TABLE("entities", k_entity_rows, -1, NULL);
 
 /* The node of tag @p t of entity node @p en: the entry itself or its id. */
@@ -357,7 +374,8 @@ static const trkd_node_t *prv_tag_node(const trkd_node_t *en, size_t t)
     return tn->kind == TRKD_SCALAR ? tn : trkd_map_get(tn, "id");
 }
 
-trk_status_t trkd_config_entities(trkd_ctx_t *cx, const trkd_node_t *seq, void *base, const trkd_cfg_row_t *row)
+trk_status_t trkd_config_entities(trkd_ctx_t *cx, const trkd_node_t *seq, void *base,
+                                  const trkd_cfg_row_t *row)
 {
     trkd_config_t *c = base;
     trk_status_t st;
@@ -377,7 +395,8 @@ trk_status_t trkd_config_entities(trkd_ctx_t *cx, const trkd_node_t *seq, void *
         if ((st = trkd_cfg_apply(cx, &trkd_config_entity_table, en, e)) != TRK_OK)
             return st;
         if (!prv_name_ok(e->name, sizeof e->name))
-            return trkd_fail(cx, trkd_map_get(en, "id"), "'%s' is not a valid entity id (A-Z a-z 0-9 _ . : -)", e->name);
+            return trkd_fail(cx, trkd_map_get(en, "id"),
+                             "'%s' is not a valid entity id (A-Z a-z 0-9 _ . : -)", e->name);
         for (size_t j = 0; j < i; j++)
             if (strcmp(c->entities[j].name, e->name) == 0)
                 return trkd_fail(cx, trkd_map_get(en, "id"), "entity id '%s' is used twice", e->name);
@@ -391,7 +410,6 @@ trk_status_t trkd_config_entities(trkd_ctx_t *cx, const trkd_node_t *seq, void *
     }
     return TRK_OK;
 }
-
 
 /* Cross-section rule: the learned map is state like the tag offsets, so it lives in the state
  * directory unless the operator names another file. */
@@ -408,7 +426,8 @@ trk_status_t trkd_config_check_root(trkd_ctx_t *cx, const trkd_node_t *root, voi
          * separate strlen() check and fails the build with -Wformat-truncation. */
         if (snprintf(c->learn.output, sizeof c->learn.output, "%s/learned.site", c->calib.state_dir) >=
             (int)sizeof c->learn.output)
-            return trkd_fail(cx, trkd_map_get(root, "calibration"), "state_dir too long for the learned map's path");
+            return trkd_fail(cx, trkd_map_get(root, "calibration"),
+                             "state_dir too long for the learned map's path");
     }
     return TRK_OK;
 }
@@ -459,8 +478,9 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
 
     for (unsigned i = 0; i < c->n_sources; i++) {
         const trkd_source_cfg_t *s = &c->sources[i];
-        const trkd_source_cfg_t **one = s->type == TRKD_SRC_REPLAY ? &replay
-                                        : s->type == TRKD_SRC_STDIN ? &stdin_src : NULL;
+        const trkd_source_cfg_t **one = s->type == TRKD_SRC_REPLAY  ? &replay
+                                        : s->type == TRKD_SRC_STDIN ? &stdin_src
+                                                                    : NULL;
         if (s->type != TRKD_SRC_REPLAY)
             n_live++;
         if (one && *one) {
@@ -473,8 +493,10 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
     }
     /* A virtual clock that jumps to each record's time cannot serve live ports as well. */
     if (replay && replay->speed <= 0 && n_live) {
-        snprintf(err, errlen, "%s:%lu: key 'sources': a replay as fast as possible runs on a virtual clock and "
-                 "cannot be mixed with live sources (use speed: real)", c->path, replay->line);
+        snprintf(err, errlen,
+                 "%s:%lu: key 'sources': a replay as fast as possible runs on a virtual clock and "
+                 "cannot be mixed with live sources (use speed: real)",
+                 c->path, replay->line);
         return TRK_E_CONFIG;
     }
     if (c->track_unknown && c->max_unknown == 0) {
@@ -489,8 +511,8 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
         return TRK_E_CONFIG;
     }
     if (c->learn.enable && strcmp(c->learn.output, c->site) == 0) {
-        snprintf(err, errlen, "%s:%lu: key 'learning.output': must not be the site file itself (%s)",
-                 c->path, c->learn.line, c->site);
+        snprintf(err, errlen, "%s:%lu: key 'learning.output': must not be the site file itself (%s)", c->path,
+                 c->learn.line, c->site);
         return TRK_E_CONFIG;
     }
     if (trk_tracker_cfg_check(&c->tracker) != TRK_OK) {
@@ -499,4 +521,3 @@ trk_status_t trkd_config_check(const trkd_config_t *c, char *err, size_t errlen)
     }
     return TRK_OK;
 }
-

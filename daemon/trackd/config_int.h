@@ -15,9 +15,11 @@ extern const trkd_cfg_table_t trkd_config_tag_table;
 
 /* CUSTOM rows (config.c): `sources:`, `entities:`. */
 trk_status_t trkd_config_sources(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row);
-trk_status_t trkd_config_entities(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row);
+trk_status_t trkd_config_entities(trkd_ctx_t *cx, const trkd_node_t *n, void *base,
+                                  const trkd_cfg_row_t *row);
 /* CUSTOM rows (config_rules.c): `log.level` (case-insensitive, "warn" too), `output.kinds`. */
-trk_status_t trkd_config_log_level(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row);
+trk_status_t trkd_config_log_level(trkd_ctx_t *cx, const trkd_node_t *n, void *base,
+                                   const trkd_cfg_row_t *row);
 trk_status_t trkd_config_kinds(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row);
 
 /* Cross-key rules of the sections (config_rules.c; config.c for the top level). */
@@ -34,8 +36,7 @@ trk_status_t trkd_config_check_web(trkd_ctx_t *cx, const trkd_node_t *map, void 
  * @brief Parses a `sources:` entry of type mqtt into c->sources[idx] (config_mqttsrc.c).
  * @return TRK_OK; TRK_E_FORMAT with "file:line: key 'sources[i].x': ..." in the context
  */
-trk_status_t trkd_config_mqtt_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n,
-                                     unsigned idx);
+trk_status_t trkd_config_mqtt_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n, unsigned idx);
 
 /**
  * @brief Parses `output.mqtt.raw_reports` (@p n may be NULL: absent) into c->raw

@@ -76,8 +76,9 @@ static trk_status_t prv_shard(trkd_ctx_t *cx, trkd_mqttsrc_cfg_t *m, const trkd_
 
 trk_status_t trkd_config_mqtt_source(trkd_ctx_t *cx, trkd_config_t *c, const trkd_node_t *n, unsigned idx)
 {
-    static const char *const keys[] = {"name", "type", "host", "port", "topic", "username", "password", "cafile",
-                                       "client_id", "qos", "keepalive", "clock", "silent_after", "shard", NULL};
+    static const char *const keys[] = {"name",      "type",     "host",         "port",      "topic",
+                                       "username",  "password", "cafile",       "client_id", "qos",
+                                       "keepalive", "clock",    "silent_after", "shard",     NULL};
     trkd_source_cfg_t *s = &c->sources[idx];
     trkd_mqttsrc_cfg_t *m = &s->mqtt;
     const trkd_node_t *k;
@@ -91,11 +92,13 @@ trk_status_t trkd_config_mqtt_source(trkd_ctx_t *cx, trkd_config_t *c, const trk
     snprintf(m->topic, sizeof m->topic, "trackd/raw/#");
     m->silent_s = 5.0;
     m->shard_count = 1;
-    if ((st = trkd_check_keys(cx, n, keys)) != TRK_OK || (st = trkd_get_string(cx, n, "name", 1, NULL, &name)) != TRK_OK ||
+    if ((st = trkd_check_keys(cx, n, keys)) != TRK_OK ||
+        (st = trkd_get_string(cx, n, "name", 1, NULL, &name)) != TRK_OK ||
         (st = prv_copy(cx, n, "name", s->name, sizeof s->name)) != TRK_OK)
         return st;
     if (!prv_source_name_ok(s->name))
-        return trkd_fail(cx, trkd_map_get(n, "name"), "'%s' is not a valid name (1..31 of A-Z a-z 0-9 _ . : -)", s->name);
+        return trkd_fail(cx, trkd_map_get(n, "name"),
+                         "'%s' is not a valid name (1..31 of A-Z a-z 0-9 _ . : -)", s->name);
     for (unsigned i = 0; i < idx; i++)
         if (strcmp(c->sources[i].name, s->name) == 0)
             return trkd_fail(cx, trkd_map_get(n, "name"), "source name '%s' is used twice", s->name);
@@ -144,7 +147,8 @@ trk_status_t trkd_config_raw_reports(trkd_ctx_t *cx, trkd_config_t *c, const trk
         (st = prv_copy(cx, n, "gateway", r->gateway, sizeof r->gateway)) != TRK_OK)
         return st;
     if (r->gateway[0] && !trkd_rawrep_gw_ok(r->gateway))
-        return trkd_fail(cx, trkd_map_get(n, "gateway"), "'%s': expected 1..63 of A-Z a-z 0-9 _ -", r->gateway);
+        return trkd_fail(cx, trkd_map_get(n, "gateway"), "'%s': expected 1..63 of A-Z a-z 0-9 _ -",
+                         r->gateway);
     /* Reports wait at most this long at the gateway; the tracker's aggregator.grace must
      * cover it plus the broker's delay, or the last reports of a window arrive late. */
     if ((st = prv_seconds(cx, n, "batch", 0.0, 10.0, &batch)) != TRK_OK)

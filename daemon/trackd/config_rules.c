@@ -10,7 +10,8 @@
 #include "config_int.h"
 #include "log.h"
 
-trk_status_t trkd_config_log_level(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row)
+trk_status_t trkd_config_log_level(trkd_ctx_t *cx, const trkd_node_t *n, void *base,
+                                   const trkd_cfg_row_t *row)
 {
     trkd_log_level_t l;
 
@@ -45,14 +46,16 @@ trk_status_t trkd_config_check_aggregator(trkd_ctx_t *cx, const trkd_node_t *map
     const trkd_config_t *c = base;
 
     if (c->grace_s >= (TRKD_AGG_NWIN - 1) * c->window_s)
-        return trkd_fail(cx, trkd_map_get(map, "grace"), "must be shorter than %d windows", TRKD_AGG_NWIN - 1);
+        return trkd_fail(cx, trkd_map_get(map, "grace"), "must be shorter than %d windows",
+                         TRKD_AGG_NWIN - 1);
     return TRK_OK;
 }
 
 trk_status_t trkd_config_check_tracker(trkd_ctx_t *cx, const trkd_node_t *map, void *base)
 {
     const trkd_config_t *c = base;
-    const trkd_node_t *at = trkd_map_get(map, "rss_min") ? trkd_map_get(map, "rss_min") : trkd_map_get(map, "rss_max");
+    const trkd_node_t *at =
+        trkd_map_get(map, "rss_min") ? trkd_map_get(map, "rss_min") : trkd_map_get(map, "rss_max");
 
     if (c->tracker.rss_min_dbm >= c->tracker.rss_max_dbm)
         return trkd_fail(cx, at, "expected rss_min < rss_max, got %g >= %g", (double)c->tracker.rss_min_dbm,
@@ -72,8 +75,8 @@ trk_status_t trkd_config_check_socket(trkd_ctx_t *cx, const trkd_node_t *map, vo
     const trkd_config_t *c = base;
 
     if (c->sock_tcp_addr[0] && !prv_ipv4(c->sock_tcp_addr))
-        return trkd_fail(cx, trkd_map_get(map, "tcp_addr"), "expected an IPv4 address like 127.0.0.1, got '%s'",
-                         c->sock_tcp_addr);
+        return trkd_fail(cx, trkd_map_get(map, "tcp_addr"),
+                         "expected an IPv4 address like 127.0.0.1, got '%s'", c->sock_tcp_addr);
     if (c->sock_tcp_addr[0] && c->sock_tcp_port == 0)
         return trkd_fail(cx, trkd_map_get(map, "tcp_addr"), "tcp_addr needs tcp_port");
     return TRK_OK;
@@ -96,7 +99,8 @@ trk_status_t trkd_config_check_mqtt(trkd_ctx_t *cx, const trkd_node_t *m, void *
         return trkd_fail(cx, trkd_map_get(m, c->mqtt_certfile[0] ? "certfile" : "keyfile"),
                          "a TLS client certificate needs both certfile and keyfile");
     if (c->mqtt_certfile[0] && !c->mqtt_cafile[0] && !c->mqtt_capath[0])
-        return trkd_fail(cx, trkd_map_get(m, "certfile"), "a client certificate needs TLS: give cafile or capath");
+        return trkd_fail(cx, trkd_map_get(m, "certfile"),
+                         "a client certificate needs TLS: give cafile or capath");
     if (c->mqtt_password[0] && !c->mqtt_user[0])
         return trkd_fail(cx, trkd_map_get(m, "password"), "a password needs a username");
     if (c->mqtt_node_id[0] && !prv_node_id_ok(c->mqtt_node_id))
@@ -104,8 +108,8 @@ trk_status_t trkd_config_check_mqtt(trkd_ctx_t *cx, const trkd_node_t *m, void *
                          c->mqtt_node_id);
     if (c->mqtt_backoff_max_ms < c->mqtt_backoff_min_ms)
         return trkd_fail(cx, trkd_map_get(m, trkd_map_get(m, "backoff_max") ? "backoff_max" : "backoff_min"),
-                         "backoff_max (%g s) is shorter than backoff_min (%g s)", c->mqtt_backoff_max_ms / 1000.0,
-                         c->mqtt_backoff_min_ms / 1000.0);
+                         "backoff_max (%g s) is shorter than backoff_min (%g s)",
+                         c->mqtt_backoff_max_ms / 1000.0, c->mqtt_backoff_min_ms / 1000.0);
     return TRK_OK;
 }
 
@@ -124,9 +128,12 @@ trk_status_t trkd_config_check_web(trkd_ctx_t *cx, const trkd_node_t *map, void 
     const trkd_web_conf_t *w = base;
 
     if (!prv_ipv4(w->addr))
-        return trkd_fail(cx, trkd_map_get(map, "addr"), "expected an IPv4 address like 127.0.0.1, got '%s'", w->addr);
+        return trkd_fail(cx, trkd_map_get(map, "addr"), "expected an IPv4 address like 127.0.0.1, got '%s'",
+                         w->addr);
     /* It travels in a URL (?token=): only characters that need no escaping. */
-    if (strspn(w->token, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-._~") != strlen(w->token))
-        return trkd_fail(cx, trkd_map_get(map, "token"), "use letters, digits and -._~ only (it goes into a URL)");
+    if (strspn(w->token, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-._~") !=
+        strlen(w->token))
+        return trkd_fail(cx, trkd_map_get(map, "token"),
+                         "use letters, digits and -._~ only (it goes into a URL)");
     return TRK_OK;
 }

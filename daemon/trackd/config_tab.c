@@ -20,20 +20,23 @@
 /* Word lists in the order of the values they stand for (an ENUM stores the index). */
 static const char *const k_levels[] = {"error", "warning", "info", "debug", NULL}; /* trkd_log_level_t */
 static const char *const k_combines[] = {"mean", "max_per_packet", NULL};          /* trkd_combine_t */
-static const char *const k_norms[] = {"mean", "sqrt", "sum", NULL};                 /* TRK_RSS_NORM_* */
-static const char *const k_models[] = {"none", "ou", "table", NULL};                /* trk_body_model_t */
+static const char *const k_norms[] = {"mean", "sqrt", "sum", NULL};                /* TRK_RSS_NORM_* */
+static const char *const k_models[] = {"none", "ou", "table", NULL};               /* trk_body_model_t */
 static const char *const k_kinds[] = {"rt", "smoothed", NULL};
-static const char *const k_modes[] = {"thread", "blocking", NULL};                  /* learn.blocking */
-static const char *const k_calibs[] = {"none", "shift", "linear", NULL};            /* trkd_calib_method_t */
-static const char *const k_cmodes[] = {"none", "joint", NULL};                      /* calib.joint */
+static const char *const k_modes[] = {"thread", "blocking", NULL};       /* learn.blocking */
+static const char *const k_calibs[] = {"none", "shift", "linear", NULL}; /* trkd_calib_method_t */
+static const char *const k_cmodes[] = {"none", "joint", NULL};           /* calib.joint */
 
+/* clang-format off */
 static const trkd_cfg_row_t k_log_rows[] = {
     {.key = "level", .type = TRKD_CFG_CUSTOM, TRKD_CFG_AT(trkd_config_t, log_level),
      .fn = trkd_config_log_level, .words = k_levels,
      .help = "most verbose level written. `-l` overrides it."},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_log = TRKD_CFG_TABLE(NULL, k_log_rows, -1, NULL);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_aggregator_rows[] = {
     {.key = "window", .type = TRKD_CFG_DOUBLE, TRKD_CFG_AT(trkd_config_t, window_s),
      .min = 0.05, .max = 60, .def = 1.0, .unit = "s",
@@ -61,9 +64,11 @@ static const trkd_cfg_row_t k_aggregator_rows[] = {
              "those heard by fewer. A reading that finds the pool full is dropped and counted "
              "(`pool_full`, warned about once a minute). 16 bytes per sum (32 with `max_per_packet`)"},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_aggregator =
     TRKD_CFG_TABLE("aggregator", k_aggregator_rows, -1, trkd_config_check_aggregator);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_unknown_rows[] = {
     {.key = "track", .type = TRKD_CFG_BOOL, TRKD_CFG_AT(trkd_config_t, track_unknown),
      .def = 0,
@@ -75,8 +80,10 @@ static const trkd_cfg_row_t k_unknown_rows[] = {
              "plus one tracker (about 5 KiB) per unknown tag actually being tracked, and its share of "
              "the window pool (see \"Memory\")"},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_unknown = TRKD_CFG_TABLE(NULL, k_unknown_rows, -1, NULL);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_tracker_rows[] = {
     {.key = "max_paths", .type = TRKD_CFG_UINT, TRKD_CFG_AT(trkd_config_t, tracker.max_paths),
      .min = 1, .max = TRK_TRACKER_MAX_PATHS, .flags = TRKD_CFG_NODEF,
@@ -158,8 +165,11 @@ static const trkd_cfg_row_t k_tracker_rows[] = {
      .min = 0, .max = 60, .def = TRK_BODY_DEFAULT_COMP_DB, .unit = "dB",
      .help = "the eq. 3.8 compensation range (model `ou`)"},
 };
-static const trkd_cfg_table_t k_tracker = TRKD_CFG_TABLE("tracker", k_tracker_rows, -1, trkd_config_check_tracker);
+/* clang-format on */
+static const trkd_cfg_table_t k_tracker =
+    TRKD_CFG_TABLE("tracker", k_tracker_rows, -1, trkd_config_check_tracker);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_socket_rows[] = {
     {.key = "path", .type = TRKD_CFG_STRING, TRKD_CFG_AT(trkd_config_t, sock_path),
      .help = "unix socket streaming the same JSON, VERSION banner first"},
@@ -181,15 +191,18 @@ static const trkd_cfg_row_t k_socket_rows[] = {
      .help = "bytes buffered per client; a client that falls further behind is "
              "disconnected"},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_socket = TRKD_CFG_TABLE(NULL, k_socket_rows, -1, trkd_config_check_socket);
 
 /* output.mqtt.raw_reports: its own keys, parsed in config_mqttsrc.c with the MQTT source's. */
-static trk_status_t prv_raw_reports(trkd_ctx_t *cx, const trkd_node_t *n, void *base, const trkd_cfg_row_t *row)
+static trk_status_t prv_raw_reports(trkd_ctx_t *cx, const trkd_node_t *n, void *base,
+                                    const trkd_cfg_row_t *row)
 {
     (void)row;
     return trkd_config_raw_reports(cx, base, n);
 }
 
+/* clang-format off */
 static const trkd_cfg_row_t k_mqtt_rows[] = {
     {.key = "host", .type = TRKD_CFG_STRING, TRKD_CFG_AT(trkd_config_t, mqtt_host),
      .flags = TRKD_CFG_REQUIRED,
@@ -258,8 +271,10 @@ static const trkd_cfg_row_t k_mqtt_rows[] = {
              "`shards`, `qos`; docs/trackd.md \"Several gateways\", docs/mqtt.md \"Raw reports\")"},
 
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_mqtt = TRKD_CFG_TABLE(NULL, k_mqtt_rows, -1, trkd_config_check_mqtt);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_output_rows[] = {
     {.key = "stdout", .type = TRKD_CFG_BOOL, TRKD_CFG_AT(trkd_config_t, out_stdout),
      .def = 1,
@@ -290,8 +305,10 @@ static const trkd_cfg_row_t k_output_rows[] = {
     {.key = "mqtt", .type = TRKD_CFG_SECTION,
      .sub = &k_mqtt},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_output = TRKD_CFG_TABLE("output", k_output_rows, -1, NULL);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_learning_rows[] = {
     {.key = "enable", .type = TRKD_CFG_BOOL, TRKD_CFG_AT(trkd_learn_cfg_t, enable),
      .def = 0,
@@ -358,9 +375,11 @@ static const trkd_cfg_row_t k_learning_rows[] = {
              "zones: squares of this side on each floor's grid (docs/learning.md, \"Automatic zones\"); 0 "
              "= such cells are never learned"},
 };
-static const trkd_cfg_table_t k_learning =
-    TRKD_CFG_TABLE("learning", k_learning_rows, (long)offsetof(trkd_learn_cfg_t, line), trkd_config_check_learning);
+/* clang-format on */
+static const trkd_cfg_table_t k_learning = TRKD_CFG_TABLE(
+    "learning", k_learning_rows, (long)offsetof(trkd_learn_cfg_t, line), trkd_config_check_learning);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_calibration_rows[] = {
     {.key = "mode", .type = TRKD_CFG_ENUM, TRKD_CFG_AT(trkd_calib_cfg_t, joint),
      .def = 1, .words = k_cmodes,
@@ -416,9 +435,11 @@ static const trkd_cfg_row_t k_calibration_rows[] = {
      .help = "also fit each AP's slope (needs 5 nodes heard over distances a factor 2 apart); "
              "`false`: levels only"},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_calibration =
     TRKD_CFG_TABLE("calibration", k_calibration_rows, (long)offsetof(trkd_calib_cfg_t, line), NULL);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_web_rows[] = {
     {.key = "enable", .type = TRKD_CFG_BOOL, TRKD_CFG_AT(trkd_web_conf_t, enable),
      .def = 0,
@@ -447,9 +468,11 @@ static const trkd_cfg_row_t k_web_rows[] = {
              "buffer); an event that does not fit is dropped for that browser and counted (STATS "
              "`web.dropped`)"},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_web =
     TRKD_CFG_TABLE("web", k_web_rows, (long)offsetof(trkd_web_conf_t, line), trkd_config_check_web);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_root_rows[] = {
     {.key = "site", .type = TRKD_CFG_PATH, TRKD_CFG_AT(trkd_config_t, site),
      .help = "compiled site file (`track-site compile`), or a site JSON (`.json`/`.yaml`) compiled at "
@@ -497,4 +520,5 @@ static const trkd_cfg_row_t k_root_rows[] = {
      .doc_def = "off",
      .help = "the live map in the browser, see below"},
 };
+/* clang-format on */
 const trkd_cfg_table_t trkd_config_table = TRKD_CFG_TABLE("top", k_root_rows, -1, trkd_config_check_root);

@@ -131,8 +131,7 @@ int trkd_emit_pcap_on(const trkd_emit_t *em)
     return trkd_recfile_on(em->pcap);
 }
 
-void trkd_emit_frame(trkd_emit_t *em, const trka_parser_t *p, const trka_frame_t *f,
-                     int64_t now_us)
+void trkd_emit_frame(trkd_emit_t *em, const trka_parser_t *p, const trka_frame_t *f, int64_t now_us)
 {
     trk_status_t st;
     FILE *mem = trkd_recfile_begin(em->pcap);
@@ -240,8 +239,9 @@ static cJSON *prv_meas_json(const trkd_entity_t *e, int64_t t_us, const trk_meas
     int ok;
 
     trkd_json_time_text(t_us, num, sizeof num);
-    ok = o && cJSON_AddStringToObject(o, "class", "MEASUREMENT") && cJSON_AddStringToObject(o, "entity", e->name) &&
-         prv_add_num(o, "t", num) && (tags = cJSON_AddArrayToObject(o, "tags")) != NULL;
+    ok = o && cJSON_AddStringToObject(o, "class", "MEASUREMENT") &&
+         cJSON_AddStringToObject(o, "entity", e->name) && prv_add_num(o, "t", num) &&
+         (tags = cJSON_AddArrayToObject(o, "tags")) != NULL;
     for (uint32_t i = 0; ok && i < m->n_tags && i < e->n_tags; i++) {
         cJSON *t = cJSON_CreateObject(), *aps;
         char tag[32];

@@ -25,14 +25,14 @@ struct trkd_publish;
 struct trkd_position;
 
 typedef struct trkd_emit {
-    FILE *out;            /**< JSON lines stream (stdout), NULL = no stdout output; written
+    FILE *out;                   /**< JSON lines stream (stdout), NULL = no stdout output; written
                                through the publishers' bounded buffer, never blocking */
-    size_t out_buf;       /**< that buffer [bytes] (output.stdout_buffer); 0 = default */
-    int close_wait_ms;    /**< at exit, the longest wait for slow readers of each output */
+    size_t out_buf;              /**< that buffer [bytes] (output.stdout_buffer); 0 = default */
+    int close_wait_ms;           /**< at exit, the longest wait for slow readers of each output */
     trkd_sock_stats_fn stats_fn; /**< the socket's STATS replies (stats.h), NULL = none */
     void *stats_user;
-    int measurements;     /**< also write MEASUREMENT objects */
-    int rt, smoothed;     /**< kinds published */
+    int measurements;       /**< also write MEASUREMENT objects */
+    int rt, smoothed;       /**< kinds published */
     const trk_site_t *site; /**< the loaded site for the live map's /site.json, NULL = none */
     struct trkd_publish *pub;
     trkd_recfile_t *pcap; /**< pcapng export file, NULL = none */
@@ -83,8 +83,7 @@ trk_status_t trkd_emit_pcap_open(trkd_emit_t *em, const char *path);
  * @param f      the frame as decoded, with the port's fixed AP filled in when it has one
  * @param now_us gateway time [us since epoch]
  */
-void trkd_emit_frame(trkd_emit_t *em, const trka_parser_t *p, const trka_frame_t *f,
-                     int64_t now_us);
+void trkd_emit_frame(trkd_emit_t *em, const trka_parser_t *p, const trka_frame_t *f, int64_t now_us);
 
 /**
  * @brief An entity's tracker was dropped after the silence timeout: MQTT state not_home.

@@ -32,13 +32,16 @@ trk_status_t trkd_emit_web_cfg(const trkd_config_t *cfg, const trk_site_t *site,
         snprintf(ew->root, sizeof ew->root, "%s", w->root);
         snprintf(index, sizeof index, "%s/index.html", w->root);
         if (stat(index, &sb) != 0) {
-            trkd_log(TRKD_LOG_ERROR, "%s:%lu: key 'web.root': %s has no index.html", cfg->path, w->line, w->root);
+            trkd_log(TRKD_LOG_ERROR, "%s:%lu: key 'web.root': %s has no index.html", cfg->path, w->line,
+                     w->root);
             return TRK_E_CONFIG;
         }
     } else if (trkd_web_find_root(ew->root, sizeof ew->root) != 0) {
-        trkd_log(TRKD_LOG_ERROR, "%s:%lu: key 'web': the live map's page was not found (looked next to the "
-                 "program in ../share/trackd/www, in the source tree and in the install prefix); set web.root",
-                 cfg->path, w->line);
+        trkd_log(
+            TRKD_LOG_ERROR,
+            "%s:%lu: key 'web': the live map's page was not found (looked next to the "
+            "program in ../share/trackd/www, in the source tree and in the install prefix); set web.root",
+            cfg->path, w->line);
         return TRK_E_CONFIG;
     }
     trkd_log(TRKD_LOG_INFO, "web: page files from %s", ew->root);

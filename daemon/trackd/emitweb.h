@@ -13,10 +13,10 @@
 #include "web.h"
 
 typedef struct trkd_emit_web {
-    trkd_web_cfg_t wc;          /**< ready for trkd_web_open() (log and stats not set) */
-    char root[TRKD_PATH_MAX];   /**< the page directory wc.root points at */
-    char *site_json;            /**< wc.site_json (NULL without a site) */
-    uint32_t *ap_ids;           /**< wc.ap_ids */
+    trkd_web_cfg_t wc;        /**< ready for trkd_web_open() (log and stats not set) */
+    char root[TRKD_PATH_MAX]; /**< the page directory wc.root points at */
+    char *site_json;          /**< wc.site_json (NULL without a site) */
+    uint32_t *ap_ids;         /**< wc.ap_ids */
 } trkd_emit_web_t;
 
 /**

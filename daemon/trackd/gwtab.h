@@ -32,20 +32,20 @@
 typedef struct trkd_gw {
     char id[TRKD_RAWREP_GW_MAX + 1];
     trkd_clocksync_t clock;
-    int64_t last_us;       /**< tracker time of its last message */
-    int silent;            /**< 1 after trkd_gwtab_silence() reported it, until it is heard again */
-    uint64_t messages;     /**< messages received */
-    uint64_t reports;      /**< records handed on */
-    uint64_t duplicates;   /**< records dropped as another gateway's copy */
-    uint64_t silences;     /**< times it went silent */
+    int64_t last_us;     /**< tracker time of its last message */
+    int silent;          /**< 1 after trkd_gwtab_silence() reported it, until it is heard again */
+    uint64_t messages;   /**< messages received */
+    uint64_t reports;    /**< records handed on */
+    uint64_t duplicates; /**< records dropped as another gateway's copy */
+    uint64_t silences;   /**< times it went silent */
 } trkd_gw_t;
 
 typedef struct trkd_gwtab {
     trkd_gw_t gw[TRKD_GW_MAX];
     unsigned n;
-    int synced;            /**< 1: clock: synced */
-    int64_t silent_us;     /**< a gateway unheard this long is silent */
-    uint64_t refused;      /**< messages of gateways beyond TRKD_GW_MAX */
+    int synced;        /**< 1: clock: synced */
+    int64_t silent_us; /**< a gateway unheard this long is silent */
+    uint64_t refused;  /**< messages of gateways beyond TRKD_GW_MAX */
 } trkd_gwtab_t;
 
 /**

@@ -23,9 +23,12 @@ trkd_log_level_t trkd_log_get_level(void)
 
 int trkd_log_parse_level(const char *s, trkd_log_level_t *out)
 {
-    static const struct { const char *name; trkd_log_level_t level; } names[] = {
-        {"error", TRKD_LOG_ERROR}, {"warn", TRKD_LOG_WARN}, {"warning", TRKD_LOG_WARN},
-        {"info", TRKD_LOG_INFO}, {"debug", TRKD_LOG_DEBUG},
+    static const struct {
+        const char *name;
+        trkd_log_level_t level;
+    } names[] = {
+        {"error", TRKD_LOG_ERROR}, {"warn", TRKD_LOG_WARN},   {"warning", TRKD_LOG_WARN},
+        {"info", TRKD_LOG_INFO},   {"debug", TRKD_LOG_DEBUG},
     };
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         if (s && strcasecmp(s, names[i].name) == 0) {

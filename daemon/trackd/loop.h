@@ -10,10 +10,10 @@
 #include "app.h"
 
 typedef enum trkd_loop_result {
-    TRKD_LOOP_DONE = 0,    /**< all input ended (replay, stdin) */
-    TRKD_LOOP_STOP,        /**< SIGTERM / SIGINT */
-    TRKD_LOOP_RELOAD,      /**< SIGHUP */
-    TRKD_LOOP_ERROR        /**< a damaged capture, or poll() failed */
+    TRKD_LOOP_DONE = 0, /**< all input ended (replay, stdin) */
+    TRKD_LOOP_STOP,     /**< SIGTERM / SIGINT */
+    TRKD_LOOP_RELOAD,   /**< SIGHUP */
+    TRKD_LOOP_ERROR     /**< a damaged capture, or poll() failed */
 } trkd_loop_result_t;
 
 /** @brief Installs the signal handlers (TERM, INT, HUP, USR1 = log the counters; PIPE

@@ -34,7 +34,7 @@ typedef struct prv_opts {
     const char *site;
     int measurements;
     int check;
-    char command[1024];   /**< argv joined, for a recording's header */
+    char command[1024]; /**< argv joined, for a recording's header */
 } prv_opts_t;
 
 /* argv as one shell-readable line: words with anything but safe characters are quoted. */
@@ -46,7 +46,7 @@ static void prv_command_line(int argc, char **argv, char *out, size_t cap)
     for (int i = 0; i < argc && n + 1 < cap; i++) {
         const char *w = argv[i];
         int plain = w[0] != '\0' && strspn(w, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                               "0123456789_-+=./:,@%") == strlen(w);
+                                              "0123456789_-+=./:,@%") == strlen(w);
         if (i && n + 1 < cap)
             out[n++] = ' ';
         if (!plain && n + 1 < cap)
@@ -67,35 +67,34 @@ static void prv_command_line(int argc, char **argv, char *out, size_t cap)
 
 static void prv_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: trackd [options]\n"
-            "Indoor location tracking gateway: reads sniffer reports from serial ports, CAN,\n"
-            "captures and other gateways over MQTT, tracks every configured entity, publishes\n"
-            "positions (JSON lines on stdout).\n\n"
-            "  -c, --config FILE    configuration file (default " TRKD_DEFAULT_CONFIG ")\n"
-            "      --check-config   validate the configuration, the site file, the calibration\n"
-            "                       state (calibration.state_dir), the learned map a start\n"
-            "                       would resume (learning.output) and the memory bound\n"
-            "                       (memory_max), then exit\n"
-            "  -r, --replay FILE    replay a capture (trk-capture), or a CSV log t,ap,tag,rssi on its\n"
-            "                       own clock, instead of the configured sources\n"
-            "      --speed S        replay speed: fast (virtual clock, default), real, or a factor\n"
-            "      --record FILE    record every byte read into a capture file\n"
-            "      --pcap FILE      export every decoded frame as pcapng (link type 283, Wireshark)\n"
-            "      --site FILE      compiled site file (overrides the config's site)\n"
-            "      --measurements   also print the aggregator's MEASUREMENT objects\n"
-            "  -l, --log-level L    error, warning, info (default) or debug\n"
-            "  -N, --foreground     stay in the foreground (trackd never forks; accepted for habit)\n"
-            "      --list-ports     list serial ports, USB VID:PID and recognised sniffers\n"
-            "      --list-adapters  list the adapters (sniffer protocols)\n"
-            "  -V, --version        print the version\n"
-            "  -h, --help           this help\n\n"
-            "Signals: SIGHUP reloads the configuration; SIGUSR1 logs the counters (inputs, losses,\n"
-            "outputs); SIGTERM/SIGINT flush the smoothed output and exit 0, waiting at most\n"
-            "output.exit_wait per slow reader. No output blocks trackd: each has a bounded buffer\n"
-            "(stdout: new lines are dropped and counted when it is full). Socket clients may send\n"
-            "STATS for the counters. "
-            "Exit status: 0 ok, 1 configuration error, 2 usage, 3 runtime error.\n");
+    fprintf(f, "usage: trackd [options]\n"
+               "Indoor location tracking gateway: reads sniffer reports from serial ports, CAN,\n"
+               "captures and other gateways over MQTT, tracks every configured entity, publishes\n"
+               "positions (JSON lines on stdout).\n\n"
+               "  -c, --config FILE    configuration file (default " TRKD_DEFAULT_CONFIG ")\n"
+               "      --check-config   validate the configuration, the site file, the calibration\n"
+               "                       state (calibration.state_dir), the learned map a start\n"
+               "                       would resume (learning.output) and the memory bound\n"
+               "                       (memory_max), then exit\n"
+               "  -r, --replay FILE    replay a capture (trk-capture), or a CSV log t,ap,tag,rssi on its\n"
+               "                       own clock, instead of the configured sources\n"
+               "      --speed S        replay speed: fast (virtual clock, default), real, or a factor\n"
+               "      --record FILE    record every byte read into a capture file\n"
+               "      --pcap FILE      export every decoded frame as pcapng (link type 283, Wireshark)\n"
+               "      --site FILE      compiled site file (overrides the config's site)\n"
+               "      --measurements   also print the aggregator's MEASUREMENT objects\n"
+               "  -l, --log-level L    error, warning, info (default) or debug\n"
+               "  -N, --foreground     stay in the foreground (trackd never forks; accepted for habit)\n"
+               "      --list-ports     list serial ports, USB VID:PID and recognised sniffers\n"
+               "      --list-adapters  list the adapters (sniffer protocols)\n"
+               "  -V, --version        print the version\n"
+               "  -h, --help           this help\n\n"
+               "Signals: SIGHUP reloads the configuration; SIGUSR1 logs the counters (inputs, losses,\n"
+               "outputs); SIGTERM/SIGINT flush the smoothed output and exit 0, waiting at most\n"
+               "output.exit_wait per slow reader. No output blocks trackd: each has a bounded buffer\n"
+               "(stdout: new lines are dropped and counted when it is full). Socket clients may send\n"
+               "STATS for the counters. "
+               "Exit status: 0 ok, 1 configuration error, 2 usage, 3 runtime error.\n");
 }
 
 static int prv_load(const prv_opts_t *o, trkd_config_t *c)
@@ -168,12 +167,21 @@ static void prv_std_fds(void)
 int main(int argc, char **argv)
 {
     static const struct option longopts[] = {
-        {"config", required_argument, NULL, 'c'}, {"check-config", no_argument, NULL, 'C'},
-        {"replay", required_argument, NULL, 'r'}, {"speed", required_argument, NULL, 'S'},
-        {"record", required_argument, NULL, 'R'}, {"pcap", required_argument, NULL, 'p'}, {"site", required_argument, NULL, 's'}, {"measurements", no_argument, NULL, 'M'},
-        {"log-level", required_argument, NULL, 'l'}, {"foreground", no_argument, NULL, 'N'},
-        {"list-ports", no_argument, NULL, 'P'}, {"list-adapters", no_argument, NULL, 'A'},
-        {"version", no_argument, NULL, 'V'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0},
+        {"config", required_argument, NULL, 'c'},
+        {"check-config", no_argument, NULL, 'C'},
+        {"replay", required_argument, NULL, 'r'},
+        {"speed", required_argument, NULL, 'S'},
+        {"record", required_argument, NULL, 'R'},
+        {"pcap", required_argument, NULL, 'p'},
+        {"site", required_argument, NULL, 's'},
+        {"measurements", no_argument, NULL, 'M'},
+        {"log-level", required_argument, NULL, 'l'},
+        {"foreground", no_argument, NULL, 'N'},
+        {"list-ports", no_argument, NULL, 'P'},
+        {"list-adapters", no_argument, NULL, 'A'},
+        {"version", no_argument, NULL, 'V'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
     };
     prv_opts_t o;
     trkd_config_t *cfg;
@@ -254,7 +262,8 @@ int main(int argc, char **argv)
         rc = trkd_app_init(app, cfg, 0) == TRK_OK ? 0 : EXIT_CONFIG;
         trkd_app_free(app);
         if (rc == 0)
-            printf("%s: configuration ok (%u sources, %u entities)\n", o.config, cfg->n_sources, cfg->n_entities);
+            printf("%s: configuration ok (%u sources, %u entities)\n", o.config, cfg->n_sources,
+                   cfg->n_entities);
         trkd_config_free(cfg);
         free(cfg);
         free(app);
@@ -267,7 +276,8 @@ int main(int argc, char **argv)
         free(app);
         return EXIT_CONFIG;
     }
-    trkd_log(TRKD_LOG_INFO, "trackd %s started: %u sources, %u entities", TRKD_RELEASE, app->n_sources, cfg->n_entities);
+    trkd_log(TRKD_LOG_INFO, "trackd %s started: %u sources, %u entities", TRKD_RELEASE, app->n_sources,
+             cfg->n_entities);
     trkd_app_open_sources(app);
     (void)trkd_notify("READY=1");
     for (;;) {

@@ -20,10 +20,10 @@
 
 struct trkd_mqttsrc {
     struct mosquitto *mosq;
-    int connected;            /* CONNACK 0 seen on this connection */
-    const char *lost;         /* why the connection ended, NULL while it lives */
+    int connected;    /* CONNACK 0 seen on this connection */
+    const char *lost; /* why the connection ended, NULL while it lives */
     char lost_buf[128];
-    char how[300];            /* "broker <host>:<port>" for the log */
+    char how[300]; /* "broker <host>:<port>" for the log */
     trkd_gwtab_t gw;
     trkd_xdedup_t dd;
     trkd_ratelimit_t rl_bad;
@@ -45,7 +45,8 @@ static void prv_on_connect(struct mosquitto *mosq, void *obj, int rc)
     struct trkd_mqttsrc *q = s->mq;
 
     if (rc != 0) {
-        snprintf(q->lost_buf, sizeof q->lost_buf, "broker refused the connection: %s", mosquitto_connack_string(rc));
+        snprintf(q->lost_buf, sizeof q->lost_buf, "broker refused the connection: %s",
+                 mosquitto_connack_string(rc));
         q->lost = q->lost_buf;
         return;
     }
@@ -112,8 +113,10 @@ static void prv_bad(trkd_source_t *s, const char *topic, const char *err)
     uint64_t n = trkd_ratelimit_hit(&q->rl_bad, s->app->now_us);
 
     if (n)
-        trkd_log(TRKD_LOG_WARN, "%s: bad raw report on %s: %s (%" PRIu64 " bad lines or messages since the last "
-                 "report; reported at most every %d s)", s->cfg.name, topic, err, n, TRKD_GARBAGE_LOG_US / 1000000);
+        trkd_log(TRKD_LOG_WARN,
+                 "%s: bad raw report on %s: %s (%" PRIu64 " bad lines or messages since the last "
+                 "report; reported at most every %d s)",
+                 s->cfg.name, topic, err, n, TRKD_GARBAGE_LOG_US / 1000000);
 }
 
 static void prv_on_message(struct mosquitto *mosq, void *obj, const struct mosquitto_message *msg)
@@ -130,7 +133,8 @@ static void prv_on_message(struct mosquitto *mosq, void *obj, const struct mosqu
     (void)mosq;
     q->messages++;
     s->bytes += (uint64_t)msg->payloadlen;
-    if (trkd_rawrep_open(&rd, msg->payload ? msg->payload : "", (size_t)msg->payloadlen, err, sizeof err) != TRK_OK) {
+    if (trkd_rawrep_open(&rd, msg->payload ? msg->payload : "", (size_t)msg->payloadlen, err, sizeof err) !=
+        TRK_OK) {
         q->bad_messages++;
         prv_bad(s, msg->topic, err);
         return;
@@ -185,8 +189,9 @@ static trk_status_t prv_open(trkd_app_t *a, trkd_source_t *s, char *err, size_t 
     /* MQTT 5 is what $share/<group>/<topic> subscriptions are specified for (mosquitto
      * >= 1.6 also serves them to 3.1.1 clients); nothing here needs v5 properties. */
     mosquitto_int_option(q->mosq, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V311);
-    rc = mc->username[0] ? mosquitto_username_pw_set(q->mosq, mc->username, mc->password[0] ? mc->password : NULL)
-                         : MOSQ_ERR_SUCCESS;
+    rc = mc->username[0]
+             ? mosquitto_username_pw_set(q->mosq, mc->username, mc->password[0] ? mc->password : NULL)
+             : MOSQ_ERR_SUCCESS;
     if (rc == MOSQ_ERR_SUCCESS && mc->cafile[0])
         rc = mosquitto_tls_set(q->mosq, mc->cafile, NULL, NULL, NULL, NULL);
     if (rc == MOSQ_ERR_SUCCESS)
@@ -261,20 +266,28 @@ static void prv_stats(const trkd_source_t *s)
 
     if (!q)
         return;
-    trkd_log(TRKD_LOG_INFO, "%s: %" PRIu64 " messages (%" PRIu64 " bytes, %" PRIu64 " bad), %" PRIu64 " reports, %"
-             PRIu64 " bad lines, %" PRIu64 " copies via another gateway, %" PRIu64 " of other shards; %u gateways (%"
-             PRIu64 " refused)", s->cfg.name, q->messages, s->bytes, q->bad_messages, q->reports, q->bad_lines,
-             q->duplicates, q->other_shard, q->gw.n, q->gw.refused);
+    trkd_log(TRKD_LOG_INFO,
+             "%s: %" PRIu64 " messages (%" PRIu64 " bytes, %" PRIu64 " bad), %" PRIu64 " reports, %" PRIu64
+             " bad lines, %" PRIu64 " copies via another gateway, %" PRIu64
+             " of other shards; %u gateways (%" PRIu64 " refused)",
+             s->cfg.name, q->messages, s->bytes, q->bad_messages, q->reports, q->bad_lines, q->duplicates,
+             q->other_shard, q->gw.n, q->gw.refused);
     for (unsigned i = 0; i < q->gw.n; i++) {
         const trkd_gw_t *g = &q->gw.gw[i];
-        trkd_log(TRKD_LOG_INFO, "%s: gateway %s: %" PRIu64 " messages, %" PRIu64 " reports, %" PRIu64 " copies, %"
-                 PRIu64 " silences%s", s->cfg.name, g->id, g->messages, g->reports, g->duplicates, g->silences,
+        trkd_log(TRKD_LOG_INFO,
+                 "%s: gateway %s: %" PRIu64 " messages, %" PRIu64 " reports, %" PRIu64 " copies, %" PRIu64
+                 " silences%s",
+                 s->cfg.name, g->id, g->messages, g->reports, g->duplicates, g->silences,
                  g->silent ? " (silent now)" : "");
     }
 }
 
-static const trkd_source_ops_t k_mqtt = {"mqtt", TRKD_SRCF_REOPEN | TRKD_SRCF_REPORTS, 1, prv_open, NULL, NULL, prv_close,
-                                         prv_events, prv_service, prv_destroy, prv_stats};
+static const trkd_source_ops_t k_mqtt = {"mqtt",      TRKD_SRCF_REOPEN | TRKD_SRCF_REPORTS,
+                                         1,           prv_open,
+                                         NULL,        NULL,
+                                         prv_close,   prv_events,
+                                         prv_service, prv_destroy,
+                                         prv_stats};
 
 void trkd_mqttsrc_json(const trkd_source_t *s, cJSON *so)
 {

@@ -83,9 +83,10 @@ int trkd_nodecal_tick(trkd_nodecal_t *n, trk_site_t *site, int64_t now_us, int a
     }
     if (apply)
         site->rss = n->rss;
-    trkd_log(TRKD_LOG_INFO, "node-to-node: map corrected for %u of %u APs and %u (room, AP) pairs "
-             "seen through the nodes in them, from %llu readings", (unsigned)fitted,
-             (unsigned)site->n_aps, (unsigned)rooms, (unsigned long long)n->fitted_count);
+    trkd_log(TRKD_LOG_INFO,
+             "node-to-node: map corrected for %u of %u APs and %u (room, AP) pairs "
+             "seen through the nodes in them, from %llu readings",
+             (unsigned)fitted, (unsigned)site->n_aps, (unsigned)rooms, (unsigned long long)n->fitted_count);
     for (a = 0; a < site->n_aps; a++)
         if (n->fits[a].fitted)
             trkd_log(TRKD_LOG_DEBUG, "node-to-node: AP %u: %+.1f dB, gamma %+.2f%s (%u nodes, rmse %.1f dB)",

@@ -16,17 +16,17 @@
 #include "trk/status.h"
 
 typedef struct trkd_nodecal {
-    const trk_site_t *site;   /**< the trackers' site (its rss is switched to `rss`) */
-    const int16_t *base_rss;  /**< the map before any correction */
+    const trk_site_t *site;  /**< the trackers' site (its rss is switched to `rss`) */
+    const int16_t *base_rss; /**< the map before any correction */
     void *buf;
     trk_n2n_t *acc;
-    int16_t *rss;             /**< [n_cells * n_aps] the corrected map, once fitted */
-    trk_n2n_fit_t *fits;      /**< [n_aps] the live fits */
-    float *room_off;          /**< [n_rooms * n_aps] room residuals (trk_n2n_room_offsets()) */
-    int slope;                /**< 1: fit the slope too (trk_n2n_cfg_t defaults), 0: levels only */
+    int16_t *rss;        /**< [n_cells * n_aps] the corrected map, once fitted */
+    trk_n2n_fit_t *fits; /**< [n_aps] the live fits */
+    float *room_off;     /**< [n_rooms * n_aps] room residuals (trk_n2n_room_offsets()) */
+    int slope;           /**< 1: fit the slope too (trk_n2n_cfg_t defaults), 0: levels only */
     int64_t every_us, next_us;
-    uint64_t fitted_count;    /**< readings behind the live fits */
-    uint64_t readings;        /**< node-to-node readings taken */
+    uint64_t fitted_count; /**< readings behind the live fits */
+    uint64_t readings;     /**< node-to-node readings taken */
 } trkd_nodecal_t;
 
 /**

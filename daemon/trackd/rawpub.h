@@ -24,8 +24,8 @@
  *  when it is sent. */
 typedef struct trkd_rawpub_batch {
     char buf[TRKD_MQTT_PAYLOAD_MAX - TRKD_RAWREP_HEADER_MAX];
-    size_t len;           /**< 0: no message started */
-    int64_t t0_us;        /**< its base time = gateway time of its first report */
+    size_t len;    /**< 0: no message started */
+    int64_t t0_us; /**< its base time = gateway time of its first report */
 } trkd_rawpub_batch_t;
 
 typedef struct trkd_rawpub {
@@ -36,9 +36,9 @@ typedef struct trkd_rawpub {
     int64_t batch_us;
     int qos;
     trkd_rawpub_batch_t *b; /**< [shards], heap */
-    uint64_t reports;     /**< reports put into messages */
-    uint64_t messages;    /**< messages handed to the publisher */
-    uint64_t refused;     /**< reports the codec refused (a tag mode it cannot write) */
+    uint64_t reports;       /**< reports put into messages */
+    uint64_t messages;      /**< messages handed to the publisher */
+    uint64_t refused;       /**< reports the codec refused (a tag mode it cannot write) */
 } trkd_rawpub_t;
 
 /**

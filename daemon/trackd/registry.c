@@ -137,8 +137,8 @@ size_t trkd_registry_mem(unsigned n_entities, unsigned n_tags, int track_unknown
 {
     size_t n_ent = (size_t)n_entities + (track_unknown ? max_unknown : 0);
 
-    return n_ent * sizeof(trkd_entity_t) + n_entities * sizeof(trkd_entstate_t) + n_tags * sizeof(trkd_dedup_t) +
-           (n_ent - n_entities) * prv_state_size(1) +
+    return n_ent * sizeof(trkd_entity_t) + n_entities * sizeof(trkd_entstate_t) +
+           n_tags * sizeof(trkd_dedup_t) + (n_ent - n_entities) * prv_state_size(1) +
            prv_hash_cap(n_tags + n_ent - n_entities) * sizeof(((trkd_registry_t *)0)->hash[0]) +
            n_entities * sizeof(trkd_entity_cfg_t) + trkd_aggpool_mem(trkd_aggpool_blocks(pool_sums), packets);
 }
@@ -193,8 +193,8 @@ static void prv_periodic(trkd_registry_t *r, int64_t now_us)
     }
 }
 
-trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
-                                trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user)
+trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg, trkd_meas_fn on_meas,
+                                trkd_drop_fn on_drop, void *user)
 {
     size_t n_keys = 0, n_tags = 0, cap;
     uint64_t sums;
@@ -226,7 +226,8 @@ trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *c
                           : trkd_registry_pool_sums(n_tags, r->n_ent - cfg->n_entities, TRKD_POOL_APS_PER_TAG,
                                                     cfg->window_us, cfg->grace_us);
     if (!r->hash || !r->ent || !r->ecfg ||
-        trkd_aggpool_init(&r->pool, trkd_aggpool_blocks(sums), cfg->combine == TRKD_COMBINE_MAX_PER_PACKET) != TRK_OK) {
+        trkd_aggpool_init(&r->pool, trkd_aggpool_blocks(sums), cfg->combine == TRKD_COMBINE_MAX_PER_PACKET) !=
+            TRK_OK) {
         trkd_registry_free(r);
         return TRK_E_NOMEM;
     }
@@ -350,8 +351,8 @@ static void prv_heard(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int64
 /* MAX_PER_PACKET: merges a copy of the AP's last packet of this tag, in window k or, for a
  * packet whose copies straddle the boundary, in window k - 1 while that is still open.
  * Returns 1 if merged. Never opens a window. */
-static int prv_merge(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int64_t k, uint32_t ap,
-                     int has_seq, uint8_t seq, float rss_dbm, int64_t t_us)
+static int prv_merge(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int64_t k, uint32_t ap, int has_seq,
+                     uint8_t seq, float rss_dbm, int64_t t_us)
 {
     for (int64_t j = k; j >= k - 1; j--) {
         trkd_aggwin_t *w = prv_win(e, j);
@@ -362,9 +363,8 @@ static int prv_merge(trkd_registry_t *r, trkd_entity_t *e, unsigned slot, int64_
     return 0;
 }
 
-trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, uint32_t ap,
-                                        int has_seq, uint8_t seq, float rss_dbm, int64_t t_us,
-                                        int64_t now_us)
+trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, uint32_t ap, int has_seq,
+                                        uint8_t seq, float rss_dbm, int64_t t_us, int64_t now_us)
 {
     const int64_t W = r->cfg.window_us;
     unsigned slot = 0;
@@ -394,7 +394,8 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
         slot = 0;
     }
     dup = has_seq && trkd_dedup_check(&e->st->dedup[slot], ap, seq, t_us, r->cfg.dedup_us);
-    if (r->cfg.combine == TRKD_COMBINE_MAX_PER_PACKET && prv_merge(r, e, slot, k, ap, has_seq, seq, rss_dbm, t_us)) {
+    if (r->cfg.combine == TRKD_COMBINE_MAX_PER_PACKET &&
+        prv_merge(r, e, slot, k, ap, has_seq, seq, rss_dbm, t_us)) {
         prv_heard(r, e, slot, now_us);
         r->stats.merged++;
         return TRKD_FRAME_MERGED;
@@ -413,7 +414,8 @@ trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, u
     }
     prv_heard(r, e, slot, now_us);
     st = r->cfg.combine == TRKD_COMBINE_MAX_PER_PACKET
-             ? trkd_aggwin_add_packet(w, &r->pool, slot, ap, rss_dbm, t_us, has_seq, seq, r->cfg.packet_gap_us, 0, NULL)
+             ? trkd_aggwin_add_packet(w, &r->pool, slot, ap, rss_dbm, t_us, has_seq, seq,
+                                      r->cfg.packet_gap_us, 0, NULL)
              : trkd_aggwin_add(w, &r->pool, slot, ap, rss_dbm);
     if (st == TRK_E_NOMEM) {
         r->stats.pool_full++;

@@ -43,8 +43,8 @@ typedef struct trkd_tagkey {
 
 typedef struct trkd_tag_cfg {
     trkd_tagkey_t key;
-    char body[TRKD_BODY_MAX];   /**< body mount (trk_body_mount_parse() name), "" if not given */
-    float offset_db;            /**< calibration offset of the tag (seed sec. 3.6.2.2) [dB] */
+    char body[TRKD_BODY_MAX]; /**< body mount (trk_body_mount_parse() name), "" if not given */
+    float offset_db;          /**< calibration offset of the tag (seed sec. 3.6.2.2) [dB] */
 } trkd_tag_cfg_t;
 
 typedef struct trkd_entity_cfg {
@@ -54,17 +54,17 @@ typedef struct trkd_entity_cfg {
 } trkd_entity_cfg_t;
 
 typedef struct trkd_registry_cfg {
-    int64_t window_us;      /**< W, > 0 */
-    int64_t grace_us;       /**< 0 .. (TRKD_AGG_NWIN - 1) * W - 1 */
-    int64_t timeout_us;     /**< silence after which an entity is dropped, > 0 */
-    int64_t dedup_us;       /**< duplicate horizon */
-    int combine;            /**< trkd_combine_t: several receivers' copies of one packet (agg.h) */
-    int64_t packet_gap_us;  /**< MAX_PER_PACKET: copies without sequence numbers within this are one packet */
-    int track_unknown;      /**< 1: unknown tags become entities */
-    unsigned max_unknown;   /**< at most this many at once */
+    int64_t window_us;     /**< W, > 0 */
+    int64_t grace_us;      /**< 0 .. (TRKD_AGG_NWIN - 1) * W - 1 */
+    int64_t timeout_us;    /**< silence after which an entity is dropped, > 0 */
+    int64_t dedup_us;      /**< duplicate horizon */
+    int combine;           /**< trkd_combine_t: several receivers' copies of one packet (agg.h) */
+    int64_t packet_gap_us; /**< MAX_PER_PACKET: copies without sequence numbers within this are one packet */
+    int track_unknown;     /**< 1: unknown tags become entities */
+    unsigned max_unknown;  /**< at most this many at once */
     unsigned n_entities;
     const trkd_entity_cfg_t *entities; /**< copied by init */
-    uint64_t pool_sums;     /**< (tag, AP) sums the window pool holds; 0 = trkd_registry_pool_sums()
+    uint64_t pool_sums; /**< (tag, AP) sums the window pool holds; 0 = trkd_registry_pool_sums()
                                  with TRKD_POOL_APS_PER_TAG */
 } trkd_registry_cfg_t;
 
@@ -85,32 +85,32 @@ uint64_t trkd_registry_pool_sums(size_t n_tags, size_t n_unknown, unsigned aps_p
  *  filters, one per tag (allocated with the entity's tag count). */
 typedef struct trkd_entstate {
     trkd_aggwin_t win[TRKD_AGG_NWIN];
-    struct trkd_entstate *next_free;     /**< on the registry's free list */
+    struct trkd_entstate *next_free; /**< on the registry's free list */
     trkd_dedup_t dedup[];
 } trkd_entstate_t;
 
 typedef struct trkd_entity {
-    uint32_t id;            /**< index in the registry */
+    uint32_t id; /**< index in the registry */
     char name[TRKD_REG_NAME_MAX];
     int configured;
-    int active;             /**< heard since the last drop */
+    int active; /**< heard since the last drop */
     unsigned n_tags;
     trkd_tagkey_t keys[TRK_MAX_TAGS];
     char body[TRK_MAX_TAGS][TRKD_BODY_MAX];
     float offset_db[TRK_MAX_TAGS];
-    int64_t tag_seen_us[TRK_MAX_TAGS];   /**< last time each tag was heard, 0 = never */
-    uint8_t tag_state[TRK_MAX_TAGS];     /**< trkd_tag_state_t last reported, TRKD_TAG_UNREPORTED before */
-    struct trkd_entstate *st;            /**< window sums and duplicate filter; NULL for a
+    int64_t tag_seen_us[TRK_MAX_TAGS]; /**< last time each tag was heard, 0 = never */
+    uint8_t tag_state[TRK_MAX_TAGS];   /**< trkd_tag_state_t last reported, TRKD_TAG_UNREPORTED before */
+    struct trkd_entstate *st;          /**< window sums and duplicate filter; NULL for a
                                               free unknown-tag slot */
     int64_t last_heard_us;
-    void *track;            /**< owned by the tracking glue */
+    void *track; /**< owned by the tracking glue */
 } trkd_entity_t;
 
 /** Registry-wide frame counters. */
 typedef struct trkd_registry_stats {
     uint64_t used, duplicate, late, unknown_tag, unknown_full, ap_overflow;
-    uint64_t merged;        /**< MAX_PER_PACKET: another receiver's copy of a packet already counted */
-    uint64_t pool_full;     /**< dropped: the window pool had no free sum */
+    uint64_t merged;    /**< MAX_PER_PACKET: another receiver's copy of a packet already counted */
+    uint64_t pool_full; /**< dropped: the window pool had no free sum */
     uint64_t windows, drops;
 } trkd_registry_stats_t;
 
@@ -133,12 +133,17 @@ typedef struct trkd_registry {
     trkd_registry_cfg_t cfg;
     trkd_entity_cfg_t *ecfg;
     trkd_entity_t *ent;
-    unsigned n_ent;         /**< configured + max_unknown */
-    unsigned n_unknown;     /**< unknown-tag entities in use */
-    trkd_aggpool_t pool;         /**< the (tag, AP) sums of every open window */
+    unsigned n_ent;               /**< configured + max_unknown */
+    unsigned n_unknown;           /**< unknown-tag entities in use */
+    trkd_aggpool_t pool;          /**< the (tag, AP) sums of every open window */
     trkd_entstate_t *free_states; /**< unknown-tag states given back, for reuse */
-    size_t n_unknown_states;     /**< unknown-tag states allocated (<= max_unknown) */
-    struct trkd_slot { trkd_tagkey_t key; uint32_t ent; uint8_t tag; uint8_t used; } *hash;
+    size_t n_unknown_states;      /**< unknown-tag states allocated (<= max_unknown) */
+    struct trkd_slot {
+        trkd_tagkey_t key;
+        uint32_t ent;
+        uint8_t tag;
+        uint8_t used;
+    } * hash;
     size_t hash_mask;
     trkd_meas_fn on_meas;
     trkd_drop_fn on_drop;
@@ -147,11 +152,11 @@ typedef struct trkd_registry {
                                              (the windows' close, each entity's drop), e.g. to let a
                                              slow reader catch up during a fast replay */
     void *user;
-    int64_t start_us;       /* first clock value seen by advance(), 0 before */
-    int64_t next_check_us;  /* next pass over tags and silence timeouts */
-    int64_t kmin;           /* smallest open window index of any entity, or TRKD_WIN_NONE */
+    int64_t start_us;      /* first clock value seen by advance(), 0 before */
+    int64_t next_check_us; /* next pass over tags and silence timeouts */
+    int64_t kmin;          /* smallest open window index of any entity, or TRKD_WIN_NONE */
     trkd_registry_stats_t stats;
-    trk_meas_t meas;        /* scratch, too large for small stacks */
+    trk_meas_t meas; /* scratch, too large for small stacks */
 } trkd_registry_t;
 
 /** Outcome of one frame. */
@@ -162,8 +167,8 @@ typedef enum trkd_frame_result {
     TRKD_FRAME_UNKNOWN,      /**< tag not configured and unknown tags not tracked */
     TRKD_FRAME_UNKNOWN_FULL, /**< unknown tag, but max_unknown are already tracked */
     TRKD_FRAME_AP_OVERFLOW,
-    TRKD_FRAME_MERGED,       /**< MAX_PER_PACKET: a copy of a packet the AP already reported */
-    TRKD_FRAME_POOL_FULL     /**< the window pool had no free sum (stats.pool_full) */
+    TRKD_FRAME_MERGED,   /**< MAX_PER_PACKET: a copy of a packet the AP already reported */
+    TRKD_FRAME_POOL_FULL /**< the window pool had no free sum (stats.pool_full) */
 } trkd_frame_result_t;
 
 /**
@@ -171,8 +176,8 @@ typedef enum trkd_frame_result {
  * @return TRK_OK; TRK_E_ARG for NULL or bad cfg values; TRK_E_CONFIG if a tag is worn by two
  *         entities; TRK_E_NOMEM if allocation fails (the pool: cfg.pool_sums too large).
  */
-trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg,
-                                trkd_meas_fn on_meas, trkd_drop_fn on_drop, void *user);
+trk_status_t trkd_registry_init(trkd_registry_t *r, const trkd_registry_cfg_t *cfg, trkd_meas_fn on_meas,
+                                trkd_drop_fn on_drop, void *user);
 
 /**
  * @brief The most memory a registry with these settings can use [bytes]: tables at start,
@@ -204,9 +209,8 @@ void trkd_registry_free(trkd_registry_t *r);
  * @param t_us    frame time on the gateway clock (<= now)
  * @param now_us  gateway clock
  */
-trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, uint32_t ap,
-                                        int has_seq, uint8_t seq, float rss_dbm, int64_t t_us,
-                                        int64_t now_us);
+trkd_frame_result_t trkd_registry_frame(trkd_registry_t *r, trkd_tagkey_t key, uint32_t ap, int has_seq,
+                                        uint8_t seq, float rss_dbm, int64_t t_us, int64_t now_us);
 
 /** @brief Closes every window whose grace ended by @p now_us, then drops silent entities. */
 void trkd_registry_advance(trkd_registry_t *r, int64_t now_us);

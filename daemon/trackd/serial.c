@@ -31,10 +31,13 @@ static int prv_framing(const char *f, int *bits, char *parity, int *stop)
 
 static speed_t prv_speed(uint32_t baud)
 {
-    static const struct { uint32_t b; speed_t s; } t[] = {
-        {9600, B9600}, {19200, B19200}, {38400, B38400}, {57600, B57600}, {115200, B115200},
-        {230400, B230400}, {460800, B460800}, {921600, B921600}, {1000000, B1000000},
-        {2000000, B2000000}, {3000000, B3000000},
+    static const struct {
+        uint32_t b;
+        speed_t s;
+    } t[] = {
+        {9600, B9600},       {19200, B19200},     {38400, B38400},     {57600, B57600},
+        {115200, B115200},   {230400, B230400},   {460800, B460800},   {921600, B921600},
+        {1000000, B1000000}, {2000000, B2000000}, {3000000, B3000000},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
         if (t[i].b == baud)
@@ -48,8 +51,8 @@ static const char *prv_dev(const trkd_source_t *s)
     return s->cfg.usb_vid ? s->usb_dev : s->cfg.device;
 }
 
-static trk_status_t prv_open_sp(trkd_source_t *s, uint32_t baud, int bits, char parity, int stop,
-                                char *err, size_t errlen)
+static trk_status_t prv_open_sp(trkd_source_t *s, uint32_t baud, int bits, char parity, int stop, char *err,
+                                size_t errlen)
 {
     struct sp_port *p = NULL;
     int fd = -1;
@@ -64,9 +67,12 @@ static trk_status_t prv_open_sp(trkd_source_t *s, uint32_t baud, int bits, char 
         return TRK_E_IO;
     }
     if (sp_set_baudrate(p, (int)baud) != SP_OK || sp_set_bits(p, bits) != SP_OK ||
-        sp_set_parity(p, parity == 'N' ? SP_PARITY_NONE : parity == 'E' ? SP_PARITY_EVEN : SP_PARITY_ODD) != SP_OK ||
+        sp_set_parity(p, parity == 'N'   ? SP_PARITY_NONE
+                         : parity == 'E' ? SP_PARITY_EVEN
+                                         : SP_PARITY_ODD) != SP_OK ||
         sp_set_stopbits(p, stop) != SP_OK || sp_set_flowcontrol(p, SP_FLOWCONTROL_NONE) != SP_OK) {
-        snprintf(err, errlen, "%s: cannot set %u baud %d%c%d", s->cfg.device, (unsigned)baud, bits, parity, stop);
+        snprintf(err, errlen, "%s: cannot set %u baud %d%c%d", s->cfg.device, (unsigned)baud, bits, parity,
+                 stop);
         sp_close(p);
         sp_free_port(p);
         return TRK_E_IO;
@@ -95,9 +101,13 @@ int trkd_serial_not_port(int fd, char *err, size_t errlen, const char *name)
         return 0;
     /* A regular file reads to its end at once and /dev/null reads nothing: both look like
      * a sniffer that was unplugged immediately, every 2 s, which helps nobody. */
-    snprintf(err, errlen, "%s is not a serial port (%s); give the sniffer's tty, or replay a capture with "
-             "type: replay", name, S_ISREG(sb.st_mode) ? "a regular file" : S_ISDIR(sb.st_mode) ? "a directory"
-             : "a device that is not a terminal");
+    snprintf(err, errlen,
+             "%s is not a serial port (%s); give the sniffer's tty, or replay a capture with "
+             "type: replay",
+             name,
+             S_ISREG(sb.st_mode)   ? "a regular file"
+             : S_ISDIR(sb.st_mode) ? "a directory"
+                                   : "a device that is not a terminal");
     return -1;
 }
 
@@ -114,7 +124,7 @@ static trk_status_t prv_open_termios(trkd_source_t *s, uint32_t baud, int bits, 
     }
     if (tcgetattr(fd, &tio) == 0) {
         cfmakeraw(&tio);
-        tio.c_cflag &= (tcflag_t)~(CSIZE | PARENB | PARODD | CSTOPB | CRTSCTS);
+        tio.c_cflag &= (tcflag_t) ~(CSIZE | PARENB | PARODD | CSTOPB | CRTSCTS);
         tio.c_cflag |= CLOCAL | CREAD;
         tio.c_cflag |= bits == 5 ? CS5 : bits == 6 ? CS6 : bits == 7 ? CS7 : CS8;
         if (parity != 'N')
@@ -227,7 +237,11 @@ void trkd_serial_start(trkd_source_t *s)
 }
 
 /* USB ids of sniffers we can name (protocols.md). Others are listed without a guess. */
-static const struct { int vid, pid; const char *adapter; const char *what; } known[] = {
+static const struct {
+    int vid, pid;
+    const char *adapter;
+    const char *what;
+} known[] = {
     {0x1915, 0x154B, "nrf", "Nordic nRF52840 dongle, 802.15.4 sniffer firmware"},
     {0x0451, 0xBEF3, "ti", "TI XDS110 LaunchPad (Packet Sniffer 2 firmware, or sensniff)"},
     {0x0403, 0x6015, "xbee", "FTDI FT231X, as on Digi XBee USB boards"},

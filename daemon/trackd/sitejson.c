@@ -69,8 +69,10 @@ static int prv_connectors(cJSON *root, const trk_plan_t *pl)
         const trk_connector_t *c = &pl->connectors[i];
         ok = prv_add(arr, o = cJSON_CreateObject()) && cJSON_AddStringToObject(o, "name", c->name) &&
              cJSON_AddStringToObject(o, "kind", c->kind == TRK_CONNECTOR_LIFT ? "lift" : "stairs") &&
-             cJSON_AddItemToObject(o, "a", prv_pt(c->a)) && cJSON_AddNumberToObject(o, "floor_a", c->floor_a) &&
-             cJSON_AddItemToObject(o, "b", prv_pt(c->b)) && cJSON_AddNumberToObject(o, "floor_b", c->floor_b) &&
+             cJSON_AddItemToObject(o, "a", prv_pt(c->a)) &&
+             cJSON_AddNumberToObject(o, "floor_a", c->floor_a) &&
+             cJSON_AddItemToObject(o, "b", prv_pt(c->b)) &&
+             cJSON_AddNumberToObject(o, "floor_b", c->floor_b) &&
              cJSON_AddItemToObject(o, "travel_s", prv_num(c->travel_s));
     }
     return ok;
@@ -99,11 +101,13 @@ static int prv_plan(cJSON *root, const trk_site_t *s, const trk_plan_t *pl)
     for (uint32_t i = 0; ok && i < pl->n_doors; i++)
         ok = prv_segment(doors, pl->doors[i].floor, pl->doors[i].a, pl->doors[i].b, NULL);
     for (uint32_t i = 0; ok && i < pl->n_rooms; i++)
-        ok = prv_add(rooms, o = cJSON_CreateObject()) && cJSON_AddStringToObject(o, "name", pl->rooms[i].name) &&
+        ok = prv_add(rooms, o = cJSON_CreateObject()) &&
+             cJSON_AddStringToObject(o, "name", pl->rooms[i].name) &&
              cJSON_AddNumberToObject(o, "floor", pl->rooms[i].poly.floor) &&
              cJSON_AddItemToObject(o, "poly", prv_poly(pl, &pl->rooms[i].poly));
     for (uint32_t i = 0; ok && i < pl->n_obstacles; i++)
-        ok = prv_add(obst, o = cJSON_CreateObject()) && cJSON_AddNumberToObject(o, "floor", pl->obstacles[i].floor) &&
+        ok = prv_add(obst, o = cJSON_CreateObject()) &&
+             cJSON_AddNumberToObject(o, "floor", pl->obstacles[i].floor) &&
              cJSON_AddItemToObject(o, "poly", prv_poly(pl, &pl->obstacles[i]));
     return ok && prv_connectors(root, pl);
 }

@@ -24,10 +24,10 @@ struct sp_port;
 struct trkd_app;
 
 typedef enum trkd_src_state {
-    TRKD_ST_CLOSED = 0,  /**< not opened yet */
+    TRKD_ST_CLOSED = 0, /**< not opened yet */
     TRKD_ST_OPEN,
-    TRKD_ST_RETRY,       /**< lost (unplugged); reopened every TRKD_RETRY_US */
-    TRKD_ST_EOF          /**< stdin or a capture ended: never reopened */
+    TRKD_ST_RETRY, /**< lost (unplugged); reopened every TRKD_RETRY_US */
+    TRKD_ST_EOF    /**< stdin or a capture ended: never reopened */
 } trkd_src_state_t;
 
 /** Interval of reopen attempts of a lost port [us] (as gpsd). */
@@ -42,20 +42,20 @@ typedef struct trkd_source {
     const struct trkd_source_ops *ops; /**< how this type opens, reads and closes (srcops.h) */
     const trka_adapter_t *adapter;
     trka_parser_t parser;
-    int fd;                      /**< -1 when closed or not fd-based */
-    struct sp_port *sp;          /**< libserialport handle when that path is used */
+    int fd;             /**< -1 when closed or not fd-based */
+    struct sp_port *sp; /**< libserialport handle when that path is used */
     trkd_src_state_t state;
     int64_t retry_at_us;
     const char *how;             /**< which open path is in use, for the log */
     char usb_dev[TRKD_PATH_MAX]; /**< device a usb: source resolved to at its last open */
     trkd_clocksync_t clock;
     trkd_ratelimit_t rl_bad;
-    uint64_t bad_logged;         /**< frames_bad at the last bad-data log line */
-    uint64_t skipped_logged;     /**< bytes_skipped at the last bad-data log line */
-    uint64_t frames;             /**< frames handed to the aggregator */
-    uint64_t no_ap;              /**< frames dropped: neither the protocol nor the config names the AP */
-    uint64_t bytes;              /**< bytes read */
-    struct trkd_mqttsrc *mq;     /**< type mqtt: its client and gateways (mqttsrc.c) */
+    uint64_t bad_logged;     /**< frames_bad at the last bad-data log line */
+    uint64_t skipped_logged; /**< bytes_skipped at the last bad-data log line */
+    uint64_t frames;         /**< frames handed to the aggregator */
+    uint64_t no_ap;          /**< frames dropped: neither the protocol nor the config names the AP */
+    uint64_t bytes;          /**< bytes read */
+    struct trkd_mqttsrc *mq; /**< type mqtt: its client and gateways (mqttsrc.c) */
     struct trkd_app *app;
 } trkd_source_t;
 

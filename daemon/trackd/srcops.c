@@ -83,30 +83,42 @@ static void prv_fd_forget(trkd_source_t *s)
     s->fd = -1; /* stdin is not ours to close */
 }
 
-static const trkd_source_ops_t k_serial = {"serial", TRKD_SRCF_REOPEN | TRKD_SRCF_DEVICE, 1,
-                                           prv_serial_open, trkd_serial_start, prv_fd_read, trkd_serial_close,
-                                           NULL, NULL, NULL, NULL};
-static const trkd_source_ops_t k_can = {"can", TRKD_SRCF_REOPEN | TRKD_SRCF_DEVICE, 64,
-                                        prv_can_open, NULL, prv_can_read, trkd_can_close, NULL, NULL, NULL, NULL};
-static const trkd_source_ops_t k_stdin = {"stdin", TRKD_SRCF_FINAL_EOF, 1,
-                                          prv_stdin_open, NULL, prv_fd_read, prv_fd_forget, NULL, NULL, NULL, NULL};
-static const trkd_source_ops_t k_captured = {"capture", TRKD_SRCF_FED, 0, NULL, NULL, NULL, prv_fd_forget,
-                                             NULL, NULL, NULL, NULL};
+static const trkd_source_ops_t k_serial = {"serial",
+                                           TRKD_SRCF_REOPEN | TRKD_SRCF_DEVICE,
+                                           1,
+                                           prv_serial_open,
+                                           trkd_serial_start,
+                                           prv_fd_read,
+                                           trkd_serial_close,
+                                           NULL,
+                                           NULL,
+                                           NULL,
+                                           NULL};
+static const trkd_source_ops_t k_can = {"can",
+                                        TRKD_SRCF_REOPEN | TRKD_SRCF_DEVICE,
+                                        64,
+                                        prv_can_open,
+                                        NULL,
+                                        prv_can_read,
+                                        trkd_can_close,
+                                        NULL,
+                                        NULL,
+                                        NULL,
+                                        NULL};
+static const trkd_source_ops_t k_stdin = {"stdin",     TRKD_SRCF_FINAL_EOF, 1,    prv_stdin_open, NULL,
+                                          prv_fd_read, prv_fd_forget,       NULL, NULL,           NULL,
+                                          NULL};
+static const trkd_source_ops_t k_captured = {"capture",     TRKD_SRCF_FED, 0,    NULL, NULL, NULL,
+                                             prv_fd_forget, NULL,          NULL, NULL, NULL};
 
 const trkd_source_ops_t *trkd_source_ops(trkd_src_type_t type)
 {
     switch (type) {
-    case TRKD_SRC_SERIAL:
-        return &k_serial;
-    case TRKD_SRC_CAN:
-        return &k_can;
-    case TRKD_SRC_STDIN:
-        return &k_stdin;
-    case TRKD_SRC_CAPTURED:
-        return &k_captured;
-    case TRKD_SRC_MQTT:
-        return trkd_mqttsrc_ops();
-    default:
-        return NULL;
+    case TRKD_SRC_SERIAL: return &k_serial;
+    case TRKD_SRC_CAN: return &k_can;
+    case TRKD_SRC_STDIN: return &k_stdin;
+    case TRKD_SRC_CAPTURED: return &k_captured;
+    case TRKD_SRC_MQTT: return trkd_mqttsrc_ops();
+    default: return NULL;
     }
 }

@@ -39,9 +39,9 @@ struct trkd_source;
 #define TRKD_READ_EOF (-2)
 
 typedef struct trkd_source_ops {
-    const char *name;      /**< the type as the log names it: "serial", "can", "stdin", "capture" */
-    unsigned flags;        /**< TRKD_SRCF_* */
-    unsigned burst;        /**< reads per readiness at most (a busy CAN bus cannot starve the rest) */
+    const char *name; /**< the type as the log names it: "serial", "can", "stdin", "capture" */
+    unsigned flags;   /**< TRKD_SRCF_* */
+    unsigned burst;   /**< reads per readiness at most (a busy CAN bus cannot starve the rest) */
     /**
      * Opens the input and sets s->fd (and s->how). NULL for fed sources.
      * @return TRK_OK; TRK_E_IO (retried if TRKD_SRCF_REOPEN); TRK_E_CONFIG (never retried:

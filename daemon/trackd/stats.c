@@ -75,8 +75,9 @@ static cJSON *prv_tree(const trkd_app_t *a)
         {
             /* An mqtt source's frames are the reports it handed on (no parser). */
             static const char *const k[] = {"bytes", "frames", "bad", "ignored", "skipped", "no_ap"};
-            const uint64_t v[] = {s->bytes, s->cfg.type == TRKD_SRC_MQTT ? s->frames : c.frames_good, c.frames_bad,
-                                  c.frames_ignored, c.bytes_skipped, s->no_ap};
+            const uint64_t v[] = {s->bytes,        s->cfg.type == TRKD_SRC_MQTT ? s->frames : c.frames_good,
+                                  c.frames_bad,    c.frames_ignored,
+                                  c.bytes_skipped, s->no_ap};
             prv_nums(so, k, v, sizeof v / sizeof v[0]);
         }
         if (s->cfg.type == TRKD_SRC_MQTT)
@@ -88,10 +89,10 @@ static cJSON *prv_tree(const trkd_app_t *a)
         prv_nums(cJSON_AddObjectToObject(o, "raw_reports"), k, v, sizeof v / sizeof v[0]);
     }
     {
-        static const char *const k[] = {"used", "duplicate", "late", "unknown_tag", "unknown_full", "merged",
-                                        "ap_overflow", "pool_full", "windows"};
-        const uint64_t v[] = {r->used, r->duplicate, r->late, r->unknown_tag, r->unknown_full, r->merged,
-                              r->ap_overflow, r->pool_full, r->windows};
+        static const char *const k[] = {"used",   "duplicate",   "late",      "unknown_tag", "unknown_full",
+                                        "merged", "ap_overflow", "pool_full", "windows"};
+        const uint64_t v[] = {r->used,   r->duplicate,   r->late,      r->unknown_tag, r->unknown_full,
+                              r->merged, r->ap_overflow, r->pool_full, r->windows};
         prv_nums(cJSON_AddObjectToObject(o, "aggregator"), k, v, sizeof v / sizeof v[0]);
     }
     prv_num(o, "positions", a->emit.positions);
@@ -106,19 +107,23 @@ static cJSON *prv_tree(const trkd_app_t *a)
         }
     }
     if (mq != NULL) {
-        static const char *const k[] = {"connects", "disconnects", "published", "queued", "dropped", "superseded"};
+        static const char *const k[] = {"connects", "disconnects", "published",
+                                        "queued",   "dropped",     "superseded"};
         trkd_mqtt_stats_t ms;
         if (trkd_mqtt_stats(mq, &ms) == TRK_OK && (g = cJSON_AddObjectToObject(o, "mqtt")) != NULL) {
-            const uint64_t v[] = {ms.connects, ms.disconnects, ms.published, ms.queued, ms.dropped, ms.superseded};
+            const uint64_t v[] = {ms.connects, ms.disconnects, ms.published,
+                                  ms.queued,   ms.dropped,     ms.superseded};
             cJSON_AddBoolToObject(g, "connected", ms.connected);
             prv_nums(g, k, v, sizeof v / sizeof v[0]);
         }
     }
     if (trkd_publish_web(pub) != NULL) {
-        static const char *const k[] = {"clients", "accepted", "rejected", "requests", "refused", "events", "dropped"};
+        static const char *const k[] = {"clients", "accepted", "rejected", "requests",
+                                        "refused", "events",   "dropped"};
         trkd_web_stats_t ws;
         if (trkd_web_stats(trkd_publish_web(pub), &ws) == TRK_OK) {
-            const uint64_t v[] = {ws.clients, ws.accepted, ws.rejected, ws.requests, ws.refused, ws.events, ws.dropped};
+            const uint64_t v[] = {ws.clients, ws.accepted, ws.rejected, ws.requests,
+                                  ws.refused, ws.events,   ws.dropped};
             prv_nums(cJSON_AddObjectToObject(o, "web"), k, v, sizeof v / sizeof v[0]);
         }
     }
@@ -132,7 +137,8 @@ static cJSON *prv_tree(const trkd_app_t *a)
 size_t trkd_stats_json(const trkd_app_t *a, char *buf, size_t cap)
 {
     cJSON *o = prv_tree(a);
-    int ok = o != NULL && cap > 0 && cJSON_PrintPreallocated(o, buf, (int)(cap > 1u << 30 ? 1u << 30 : cap), 0);
+    int ok =
+        o != NULL && cap > 0 && cJSON_PrintPreallocated(o, buf, (int)(cap > 1u << 30 ? 1u << 30 : cap), 0);
 
     cJSON_Delete(o);
     return ok ? strlen(buf) : 0;
@@ -145,9 +151,11 @@ size_t trkd_stats_sock_fn(void *user, char *buf, size_t cap)
 
 static void prv_log_sink(const char *name, const trkd_sink_stats_t *st)
 {
-    trkd_log(TRKD_LOG_INFO, "%s: %" PRIu64 " records, %" PRIu64 " dropped (buffer full or stopped), %" PRIu64
-             " lost (write error); %" PRIu64 " bytes written%s%s", name, st->records, st->dropped, st->lost,
-             st->bytes, st->stop_errno ? "; stopped: " : "", st->stop_errno ? strerror(st->stop_errno) : "");
+    trkd_log(TRKD_LOG_INFO,
+             "%s: %" PRIu64 " records, %" PRIu64 " dropped (buffer full or stopped), %" PRIu64
+             " lost (write error); %" PRIu64 " bytes written%s%s",
+             name, st->records, st->dropped, st->lost, st->bytes, st->stop_errno ? "; stopped: " : "",
+             st->stop_errno ? strerror(st->stop_errno) : "");
 }
 
 void trkd_stats_log_outputs(const trkd_app_t *a)
@@ -162,14 +170,16 @@ void trkd_stats_log_outputs(const trkd_app_t *a)
     if (sock != NULL) {
         trkd_sock_stats_t ss;
         if (trkd_sock_stats(sock, &ss) == TRK_OK)
-            trkd_log(TRKD_LOG_INFO, "socket: %zu clients, %" PRIu64 " accepted, %" PRIu64 " rejected, %" PRIu64
-                     " dropped (too slow), %" PRIu64 " lines", ss.clients, ss.accepted, ss.rejected, ss.dropped,
-                     ss.lines);
+            trkd_log(TRKD_LOG_INFO,
+                     "socket: %zu clients, %" PRIu64 " accepted, %" PRIu64 " rejected, %" PRIu64
+                     " dropped (too slow), %" PRIu64 " lines",
+                     ss.clients, ss.accepted, ss.rejected, ss.dropped, ss.lines);
     }
     if (mq != NULL) {
         trkd_mqtt_stats_t ms;
         if (trkd_mqtt_stats(mq, &ms) == TRK_OK)
-            trkd_log(TRKD_LOG_INFO, "mqtt: %s, %" PRIu64 " connects, %" PRIu64 " disconnects, %" PRIu64
+            trkd_log(TRKD_LOG_INFO,
+                     "mqtt: %s, %" PRIu64 " connects, %" PRIu64 " disconnects, %" PRIu64
                      " published, %zu queued, %" PRIu64 " dropped (queue full), %" PRIu64 " superseded",
                      ms.connected ? "connected" : "not connected", ms.connects, ms.disconnects, ms.published,
                      ms.queued, ms.dropped, ms.superseded);
@@ -177,8 +187,10 @@ void trkd_stats_log_outputs(const trkd_app_t *a)
     if (trkd_publish_web(pub) != NULL) {
         trkd_web_stats_t ws;
         if (trkd_web_stats(trkd_publish_web(pub), &ws) == TRK_OK)
-            trkd_log(TRKD_LOG_INFO, "web: %zu live map clients, %" PRIu64 " requests (%" PRIu64 " refused: token), %"
-                     PRIu64 " streams (%" PRIu64 " refused: full), %" PRIu64 " events, %" PRIu64 " dropped (too slow)",
+            trkd_log(TRKD_LOG_INFO,
+                     "web: %zu live map clients, %" PRIu64 " requests (%" PRIu64 " refused: token), %" PRIu64
+                     " streams (%" PRIu64 " refused: full), %" PRIu64 " events, %" PRIu64
+                     " dropped (too slow)",
                      ws.clients, ws.requests, ws.refused, ws.accepted, ws.rejected, ws.events, ws.dropped);
     }
     if (a->record != NULL)

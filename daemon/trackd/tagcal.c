@@ -26,19 +26,19 @@
 #define PRV_WARM 30u
 
 typedef struct prv_tag {
-    uint64_t id;         /* the full address: two tags sharing their low half keep two offsets */
-    uint32_t seen;       /* windows of this tag, for refine_every */
+    uint64_t id;   /* the full address: two tags sharing their low half keep two offsets */
+    uint32_t seen; /* windows of this tag, for refine_every */
     uint8_t used;
-    uint8_t logged;      /* an estimate was logged (logged_db) */
-    uint8_t warned;      /* the mismatch check ran */
-    uint8_t restored;    /* started from the state file */
+    uint8_t logged;   /* an estimate was logged (logged_db) */
+    uint8_t warned;   /* the mismatch check ran */
+    uint8_t restored; /* started from the state file */
     float logged_db;
     trk_devcal_t est;
 } prv_tag_t;
 
 struct trkd_tagcal {
     trkd_tagcal_opts_t o;
-    char path[1024];          /* state file, "" = none */
+    char path[1024]; /* state file, "" = none */
     const trk_site_t *site;
     uint32_t map_crc;
     int dirty;
@@ -75,8 +75,7 @@ static prv_tag_t *prv_find(trkd_tagcal_t *c, uint64_t id, int create)
 
 /* One state line per call; the file is short (one line per tag), so it is parsed twice at
  * most (check, then restore) without keeping it. `c` NULL: check only. */
-static trk_status_t prv_parse(const char *path, uint32_t map_crc, trkd_tagcal_t *c, char *err,
-                              size_t errlen)
+static trk_status_t prv_parse(const char *path, uint32_t map_crc, trkd_tagcal_t *c, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "r");
     char line[256];
@@ -113,18 +112,21 @@ static trk_status_t prv_parse(const char *path, uint32_t map_crc, trkd_tagcal_t 
                 snprintf(err, errlen, "%s:2: expected 'map 0x<CRC-32 of the radio map>'", path);
                 st = TRK_E_FORMAT;
             } else if ((uint32_t)crc != map_crc) {
-                snprintf(err, errlen, "%s:2: estimated against another radio map (0x%08lX, this site's is "
-                         "0x%08X): the site or its radio settings changed", path, crc, (unsigned)map_crc);
+                snprintf(err, errlen,
+                         "%s:2: estimated against another radio map (0x%08lX, this site's is "
+                         "0x%08X): the site or its radio settings changed",
+                         path, crc, (unsigned)map_crc);
                 st = TRK_E_STATE;
             }
         } else if (sscanf(line, "tag %63s %f %f %u %c", idtext, &off, &sp, &n, &extra) != 4 ||
-                   trka_tag_parse(idtext, strlen(idtext), 0, &id, &mode) != TRK_OK ||
-                   !isfinite(off) || fabsf(off) > 100.0f || !(sp > 0.0f) || !isfinite(sp)) {
+                   trka_tag_parse(idtext, strlen(idtext), 0, &id, &mode) != TRK_OK || !isfinite(off) ||
+                   fabsf(off) > 100.0f || !(sp > 0.0f) || !isfinite(sp)) {
             snprintf(err, errlen, "%s:%lu: expected 'tag <id> <offset dB> <spread dB> <windows>'", path, ln);
             st = TRK_E_FORMAT;
         } else if (c) {
             prv_tag_t *t = prv_find(c, id, 1);
-            if (t && trk_devcal_prior(&t->est, off, sp > PRV_PRIOR_SPREAD_DB ? sp : PRV_PRIOR_SPREAD_DB) == TRK_OK) {
+            if (t && trk_devcal_prior(&t->est, off, sp > PRV_PRIOR_SPREAD_DB ? sp : PRV_PRIOR_SPREAD_DB) ==
+                         TRK_OK) {
                 t->restored = 1;
                 t->warned = 1;
                 t->logged = 1;
@@ -157,8 +159,7 @@ trk_status_t trkd_tagcal_check_state(const char *dir, uint32_t map_crc, char *er
     return prv_parse(path, map_crc, NULL, err, errlen);
 }
 
-trk_status_t trkd_tagcal_create(const trkd_tagcal_opts_t *o, const trk_site_t *site,
-                                trkd_tagcal_t **out)
+trk_status_t trkd_tagcal_create(const trkd_tagcal_opts_t *o, const trk_site_t *site, trkd_tagcal_t **out)
 {
     trkd_tagcal_t *c;
     trk_devcal_cfg_t dc;
@@ -187,8 +188,10 @@ trk_status_t trkd_tagcal_create(const trkd_tagcal_opts_t *o, const trk_site_t *s
         if (st != TRK_OK) {
             /* Refused as a whole: half a state would mix two calibrations. */
             c->n_tags = 0;
-            trkd_log(TRKD_LOG_ERROR, "calibration: %s; starting uncalibrated (the file is replaced "
-                     "at the next save)", err);
+            trkd_log(TRKD_LOG_ERROR,
+                     "calibration: %s; starting uncalibrated (the file is replaced "
+                     "at the next save)",
+                     err);
         } else if (c->n_tags) {
             trkd_log(TRKD_LOG_INFO, "calibration: %u tag offsets restored from %s", c->n_tags, c->path);
         }
@@ -204,17 +207,20 @@ static void prv_warn(const trkd_tagcal_t *c, const prv_tag_t *t, const trk_devca
                                  : "no correction is applied (calibration.mode: joint corrects it on line)";
     (void)trka_tag_format_id(t->id, id, sizeof id);
     if (e->at_edge) {
-        trkd_log(TRKD_LOG_WARN, "calibration: tag %s: the readings fit the radio map at no offset within "
+        trkd_log(TRKD_LOG_WARN,
+                 "calibration: tag %s: the readings fit the radio map at no offset within "
                  "+-40 dB after %u windows: wrong site, AP ids or AP positions? (%s)",
                  id, (unsigned)e->n_windows, fix);
     } else if (e->offset_db > c->o.warn_db) {
-        trkd_log(TRKD_LOG_WARN, "calibration: tag %s: readings are %.1f dB weaker than the radio map over "
+        trkd_log(TRKD_LOG_WARN,
+                 "calibration: tag %s: readings are %.1f dB weaker than the radio map over "
                  "the first %u windows: the map's reference level is too high for this radio (BLE tags "
                  "transmit at their 'measured power', often -12..-20 dB below the model's 0 dBm: set the "
                  "site's radio.preset or tx_dbm, or the tag's offset); %s",
                  id, e->offset_db, (unsigned)e->n_windows, fix);
     } else if (e->offset_db < -c->o.warn_db) {
-        trkd_log(TRKD_LOG_WARN, "calibration: tag %s: readings are %.1f dB stronger than the radio map over "
+        trkd_log(TRKD_LOG_WARN,
+                 "calibration: tag %s: readings are %.1f dB stronger than the radio map over "
                  "the first %u windows: the map's reference level is too low (a radio.preset or tx_dbm "
                  "for a weaker radio, receivers with a gain: the APs' offset_db); %s",
                  id, -e->offset_db, (unsigned)e->n_windows, fix);
@@ -241,8 +247,8 @@ uint32_t trkd_tagcal_apply(trkd_tagcal_t *c, trk_meas_t *m, uint32_t skip_mask)
          * PRV_WARM windows it only drifts (temperature, a battery), so every refine_every-th
          * window refines it: the steady cost per tag is 1/refine_every of a pass. */
         t->seen++;
-        if ((c->o.joint && (t->seen <= PRV_WARM || c->o.refine_every <= 1 ||
-                            t->seen % c->o.refine_every == 0)) ||
+        if ((c->o.joint &&
+             (t->seen <= PRV_WARM || c->o.refine_every <= 1 || t->seen % c->o.refine_every == 0)) ||
             (!c->o.joint && !t->warned))
             (void)trk_devcal_add(&t->est, c->site, m, s, &used);
         if (trk_devcal_get(&t->est, &e) != TRK_OK)
@@ -259,8 +265,8 @@ uint32_t trkd_tagcal_apply(trkd_tagcal_t *c, trk_meas_t *m, uint32_t skip_mask)
                 (!t->logged || fabsf(e.offset_db - t->logged_db) > PRV_LOG_MOVE_DB)) {
                 char id[TRKA_TAG_TEXT_MAX];
                 (void)trka_tag_format_id(t->id, id, sizeof id);
-                trkd_log(TRKD_LOG_INFO, "calibration: tag %s: offset %+.1f dB (+-%.1f dB, %u windows%s)",
-                         id, e.offset_db, e.spread_db, (unsigned)e.n_windows,
+                trkd_log(TRKD_LOG_INFO, "calibration: tag %s: offset %+.1f dB (+-%.1f dB, %u windows%s)", id,
+                         e.offset_db, e.spread_db, (unsigned)e.n_windows,
                          t->restored ? ", refined from the saved state" : "");
                 t->logged = 1;
                 t->logged_db = e.offset_db;
@@ -309,8 +315,8 @@ static trk_status_t prv_save(trkd_tagcal_t *c)
             continue;
         char id[TRKA_TAG_TEXT_MAX];
         (void)trka_tag_format_id(c->tags[i].id, id, sizeof id);
-        len += (size_t)snprintf(buf + len, cap - len, "tag %s %.2f %.2f %u\n", id,
-                                e.offset_db, e.spread_db, (unsigned)e.n_windows);
+        len += (size_t)snprintf(buf + len, cap - len, "tag %s %.2f %.2f %u\n", id, e.offset_db, e.spread_db,
+                                (unsigned)e.n_windows);
     }
     st = trkd_write_file_atomic(c->path, buf, len);
     free(buf);

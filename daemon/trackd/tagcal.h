@@ -39,15 +39,15 @@
 
 /** Settings (config `calibration:`). */
 typedef struct trkd_tagcal_opts {
-    int joint;                /**< 1: estimate and correct (mode joint); 0: estimate the first
+    int joint;             /**< 1: estimate and correct (mode joint); 0: estimate the first
                                    warn_windows windows for the warning only (mode none) */
-    const char *state_dir;    /**< directory of the state file, NULL or "" = not persisted */
-    double warn_db;           /**< warn when |offset| exceeds this after warn_windows windows [dB] */
-    unsigned warn_windows;    /**< windows before the warning is decided, >= 1 */
-    double save_every_s;      /**< state written at most this often while it changes [s] */
-    float sensitivity_dbm;    /**< trk_devcal_cfg_t::floor_dbm (-1000 = off) */
-    unsigned strongest;       /**< trk_devcal_cfg_t::n_strongest (0 = all) */
-    unsigned refine_every;    /**< mode joint: after a tag's first 30 windows, only every this many
+    const char *state_dir; /**< directory of the state file, NULL or "" = not persisted */
+    double warn_db;        /**< warn when |offset| exceeds this after warn_windows windows [dB] */
+    unsigned warn_windows; /**< windows before the warning is decided, >= 1 */
+    double save_every_s;   /**< state written at most this often while it changes [s] */
+    float sensitivity_dbm; /**< trk_devcal_cfg_t::floor_dbm (-1000 = off) */
+    unsigned strongest;    /**< trk_devcal_cfg_t::n_strongest (0 = all) */
+    unsigned refine_every; /**< mode joint: after a tag's first 30 windows, only every this many
                                    windows refine its estimate (1 = every window) */
 } trkd_tagcal_opts_t;
 
@@ -59,8 +59,7 @@ typedef struct trkd_tagcal trkd_tagcal_t;
  *        be used is logged as an error naming file:line, and the tags start uncalibrated.
  * @return TRK_OK; TRK_E_ARG for NULL or bad options; TRK_E_NOMEM
  */
-trk_status_t trkd_tagcal_create(const trkd_tagcal_opts_t *o, const trk_site_t *site,
-                                trkd_tagcal_t **out);
+trk_status_t trkd_tagcal_create(const trkd_tagcal_opts_t *o, const trk_site_t *site, trkd_tagcal_t **out);
 
 /** Writes the state one last time (if it changed) and frees everything. NULL is ignored. */
 void trkd_tagcal_destroy(trkd_tagcal_t *c);

@@ -31,13 +31,13 @@ static size_t prv_align(size_t n)
  * updates old), and the body compensation state only for an entity that has one. */
 typedef struct prv_ent {
     trk_tracker_t *t;
-    trk_body_t *body;         /* compensation state (the tracker's hook points here); NULL: none */
-    prv_hist_t *hist;         /* [n_hist] */
+    trk_body_t *body; /* compensation state (the tracker's hook points here); NULL: none */
+    prv_hist_t *hist; /* [n_hist] */
     double last_t;
-    uint64_t n_updates;       /* since the last (re)start, for the cost per update */
+    uint64_t n_updates; /* since the last (re)start, for the cost per update */
     int started;
     unsigned hist_next, n_hist;
-    max_align_t buf[];        /* the tracker, the history, the body state */
+    max_align_t buf[]; /* the tracker, the history, the body state */
 } prv_ent_t;
 
 /* Bytes of an entity's state (with body state if body), and with pe its pointers into base. */
@@ -163,21 +163,24 @@ trk_status_t trkd_track_init(trkd_track_t *tr, const char *site_path, const trk_
     tr->scratch_buf = malloc(ss ? ss : 1);
     tr->sm_cap = cfg->lag + 1;
     tr->sm = calloc(tr->sm_cap, sizeof *tr->sm);
-    if (!tr->scratch_buf || !tr->sm || trk_scratch_init(tr->scratch_buf, ss, tr->site, &tr->scratch) != TRK_OK) {
+    if (!tr->scratch_buf || !tr->sm ||
+        trk_scratch_init(tr->scratch_buf, ss, tr->site, &tr->scratch) != TRK_OK) {
         snprintf(err, errlen, "cannot allocate the tracker scratch area (%zu bytes)", ss);
         trkd_track_free(tr);
         return TRK_E_NOMEM;
     }
     tr->entity_size = prv_ent_layout(tr, 0, NULL, NULL);
     tr->body_size = prv_ent_layout(tr, 1, NULL, NULL) - tr->entity_size;
-    trkd_log(TRKD_LOG_INFO, "site %s: %u cells, %u APs, %u rooms; tracker %zu bytes per entity (%zu with its "
-             "state)", site_path, (unsigned)tr->site->n_cells, (unsigned)tr->site->n_aps,
-             (unsigned)tr->site->n_rooms, tr->tracker_size, tr->entity_size + tr->body_size);
+    trkd_log(TRKD_LOG_INFO,
+             "site %s: %u cells, %u APs, %u rooms; tracker %zu bytes per entity (%zu with its "
+             "state)",
+             site_path, (unsigned)tr->site->n_cells, (unsigned)tr->site->n_aps, (unsigned)tr->site->n_rooms,
+             tr->tracker_size, tr->entity_size + tr->body_size);
     return TRK_OK;
 }
 
-trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create,
-                                   char *err, size_t errlen)
+trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create, char *err,
+                                   size_t errlen)
 {
     trkd_tagcal_opts_t o;
     trk_status_t st;
@@ -211,8 +214,10 @@ trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc,
             snprintf(err, errlen, "calibration: node-to-node: cannot start: %s", trk_status_str(st));
             return st;
         }
-        trkd_log(TRKD_LOG_INFO, "node-to-node: frames from the site's %u nodes are calibration readings, "
-                 "fitted every %.0f s", (unsigned)tr->site->n_aps, cc->node_fit_every_s);
+        trkd_log(TRKD_LOG_INFO,
+                 "node-to-node: frames from the site's %u nodes are calibration readings, "
+                 "fitted every %.0f s",
+                 (unsigned)tr->site->n_aps, cc->node_fit_every_s);
     }
     if (cc->joint)
         trkd_log(TRKD_LOG_INFO, "calibration: joint (each tag's offset estimated with its position)%s%s",
@@ -261,8 +266,7 @@ static void prv_publish(trkd_track_t *tr, const trkd_entity_t *e, prv_ent_t *pe,
 /* A tag's configured offset reaches the tracker through its body hook when it has a body
  * position; a tag without one has no hook, so its offset is applied to the readings here,
  * before the tracker sees them (start, updates and fix alike). Slot t is entity tag t. */
-static const trk_meas_t *prv_fixed_offsets(trkd_track_t *tr, const trkd_entity_t *e,
-                                           const trk_meas_t *m)
+static const trk_meas_t *prv_fixed_offsets(trkd_track_t *tr, const trkd_entity_t *e, const trk_meas_t *m)
 {
     int any = 0;
     for (unsigned t = 0; t < e->n_tags && t < m->n_tags; t++)

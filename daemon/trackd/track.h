@@ -28,43 +28,44 @@ typedef struct trkd_track {
     void *site_buf;
     struct trkd_site_plan *plan; /**< site JSON compiled at start: the plan the tables point into */
     trk_site_store_t store;
-    const trk_site_t *site;   /**< NULL: no tracking */
+    const trk_site_t *site; /**< NULL: no tracking */
     void *scratch_buf;
     trk_scratch_t *scratch;
     trk_tracker_cfg_t cfg;
-    size_t tracker_size;      /**< trk_tracker_mem_size_site() */
-    size_t entity_size;       /**< an entity's tracking state: tracker and history */
-    size_t body_size;         /**< and this more for an entity with body compensation state */
-    trk_position_t *sm;       /**< [sm_cap] smoothed output buffer */
+    size_t tracker_size; /**< trk_tracker_mem_size_site() */
+    size_t entity_size;  /**< an entity's tracking state: tracker and history */
+    size_t body_size;    /**< and this more for an entity with body compensation state */
+    trk_position_t *sm;  /**< [sm_cap] smoothed output buffer */
     uint32_t sm_cap;
     trkd_emit_t *emit;
-    uint32_t body_model;      /**< trk_body_model_t for every entity */
+    uint32_t body_model; /**< trk_body_model_t for every entity */
     float body_comp_db;
     trk_body_table_t *tables; /**< [TRK_MOUNT_COUNT] parametric default tables (model table) */
     void *geom_buf;           /**< memory of geom */
-    const trk_body_geom_t *geom; /**< angles of every (cell, AP) for the mounts' heights (model table), or NULL */
-    void *fine_buf;           /**< memory of fine */
+    const trk_body_geom_t
+        *geom;      /**< angles of every (cell, AP) for the mounts' heights (model table), or NULL */
+    void *fine_buf; /**< memory of fine */
     const trk_body_fine_t *fine; /**< the mounts' tables on fine grids over geom (model table), or NULL */
     uint64_t updates, created, dropped, errors;
-    uint64_t implausible;     /**< readings the trackers dropped as implausible (rss_min/rss_max) */
-    uint64_t clipped;         /**< pairs whose difference at the best cell exceeded rss_clip */
-    trk_meas_t adj;           /**< a measurement with the fixed offsets of tags without a body applied */
-    unsigned live;            /**< trackers allocated now */
-    size_t site_len;          /**< bytes of a loaded site file (0: compiled from JSON) */
+    uint64_t implausible;          /**< readings the trackers dropped as implausible (rss_min/rss_max) */
+    uint64_t clipped;              /**< pairs whose difference at the best cell exceeded rss_clip */
+    trk_meas_t adj;                /**< a measurement with the fixed offsets of tags without a body applied */
+    unsigned live;                 /**< trackers allocated now */
+    size_t site_len;               /**< bytes of a loaded site file (0: compiled from JSON) */
     char site_name[TRKD_PATH_MAX]; /**< the site path, for the learned file's provenance */
     /* learning (trkd_track_learn_init); NULL learn = off */
     struct trkd_relearn *learn;
-    trk_meas_t *cal;          /**< the calibrated copy handed to the trackers */
+    trk_meas_t *cal; /**< the calibrated copy handed to the trackers */
     int64_t learn_every_us, learn_next_us;
     int learn_blocking;
-    int learn_running;        /**< a worker is learning */
-    int learn_rebase;         /**< a node-to-node correction waits for the worker to finish */
+    int learn_running; /**< a worker is learning */
+    int learn_rebase;  /**< a node-to-node correction waits for the worker to finish */
     uint64_t relearns, switches;
     /* per-tag calibration (trkd_track_calib_init); NULL = no site */
     struct trkd_tagcal *tagcal;
-    trk_meas_t *tcm;          /**< the tag-calibrated copy */
-    int calib_joint;          /**< readings are corrected by tagcal (learning calibrates none) */
-    trkd_nodecal_t nodes;     /**< node-to-node calibration (nodes.acc NULL = off) */
+    trk_meas_t *tcm;      /**< the tag-calibrated copy */
+    int calib_joint;      /**< readings are corrected by tagcal (learning calibrates none) */
+    trkd_nodecal_t nodes; /**< node-to-node calibration (nodes.acc NULL = off) */
 } trkd_track_t;
 
 /**
@@ -106,8 +107,8 @@ void trkd_track_body_free(trkd_track_t *tr);
  * @param create 0: only check that learning can run on this site (--check-config)
  * @return TRK_OK; TRK_E_ARG (settings the module rejects); TRK_E_NOMEM. A message is in err.
  */
-trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc, int create,
-                                   char *err, size_t errlen);
+trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc, int create, char *err,
+                                   size_t errlen);
 
 /**
  * @brief Sets up the per-tag calibration (config `calibration:`, tagcal.h) after
@@ -118,8 +119,8 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
  * @return TRK_OK; TRK_E_IO, TRK_E_FORMAT, TRK_E_VERSION, TRK_E_STATE (check only, see
  *         trkd_tagcal_check_state()); TRK_E_NOMEM. A message is in err.
  */
-trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create,
-                                   char *err, size_t errlen);
+trk_status_t trkd_track_calib_init(trkd_track_t *tr, const trkd_calib_cfg_t *cc, int create, char *err,
+                                   size_t errlen);
 
 /**
  * @brief A decoded frame: 1 if it is a node-to-node reading (calibration.node_reports: its

@@ -69,7 +69,8 @@ static void prv_resume(trkd_track_t *tr, const trkd_learn_cfg_t *lc)
     trk_status_t st;
 
     if (!off) {
-        trkd_log(TRKD_LOG_ERROR, "learning: out of memory reading %s; starting from the site's map", lc->output);
+        trkd_log(TRKD_LOG_ERROR, "learning: out of memory reading %s; starting from the site's map",
+                 lc->output);
         return;
     }
     st = trkd_learned_read(tr->site, prv_base_crc(tr), trkd_relearn_zones(tr->learn),
@@ -83,21 +84,22 @@ static void prv_resume(trkd_track_t *tr, const trkd_learn_cfg_t *lc)
                 n_set++;
             }
         tr->store.site.rss = trkd_relearn_live_rss(tr->learn);
-        trkd_log(TRKD_LOG_INFO, "learning: resumed the learned map %s (%s, %llu readings, held-back score "
-                 "%.2f -> %.2f dB^2): %zu (zone, AP) offsets, mean |offset| %.2f dB", lc->output, p.tool,
-                 (unsigned long long)p.n_readings, (double)p.mse_before_db2, (double)p.mse_after_db2, n_set,
-                 n_set ? sum / (double)n_set : 0.0);
+        trkd_log(TRKD_LOG_INFO,
+                 "learning: resumed the learned map %s (%s, %llu readings, held-back score "
+                 "%.2f -> %.2f dB^2): %zu (zone, AP) offsets, mean |offset| %.2f dB",
+                 lc->output, p.tool, (unsigned long long)p.n_readings, (double)p.mse_before_db2,
+                 (double)p.mse_after_db2, n_set, n_set ? sum / (double)n_set : 0.0);
     } else if (st == TRK_E_NOTFOUND) {
         trkd_log(TRKD_LOG_INFO, "learning: %s; starting from the site's map", err);
     } else {
-        trkd_log(st == TRK_E_STATE ? TRKD_LOG_WARN : TRKD_LOG_ERROR, "learning: %s; starting from the site's map",
-                 err);
+        trkd_log(st == TRK_E_STATE ? TRKD_LOG_WARN : TRKD_LOG_ERROR,
+                 "learning: %s; starting from the site's map", err);
     }
     free(off);
 }
 
-trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc, int create,
-                                   char *err, size_t errlen)
+trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc, int create, char *err,
+                                   size_t errlen)
 {
     trkd_relearn_opts_t o;
     char guard[96];
@@ -156,11 +158,15 @@ trk_status_t trkd_track_learn_init(trkd_track_t *tr, const trkd_learn_cfg_t *lc,
     if (lc->max_mean_offset_db > 0)
         snprintf(guard + strlen(guard), sizeof guard - strlen(guard), " and mean |offset| <= %.1f dB",
                  lc->max_mean_offset_db);
-    trkd_log(TRKD_LOG_INFO, "learning: every %.0f s (%s), %u..%u measurements, every %u-th %.0f s chunk "
+    trkd_log(TRKD_LOG_INFO,
+             "learning: every %.0f s (%s), %u..%u measurements, every %u-th %.0f s chunk "
              "held back, switch on %.1f %% gain%s, calibration %s, learned site %s",
              lc->every_s, lc->blocking ? "blocking" : "worker thread", lc->min_meas, lc->max_meas,
              lc->holdback_every, lc->chunk_s, lc->min_gain * 100.0, guard,
-             tr->calib_joint ? "joint (calibration:)" : lc->calib == 0 ? "none" : lc->calib == 1 ? "shift" : "linear",
+             tr->calib_joint  ? "joint (calibration:)"
+             : lc->calib == 0 ? "none"
+             : lc->calib == 1 ? "shift"
+                              : "linear",
              lc->output);
     return TRK_OK;
 }
@@ -175,9 +181,10 @@ static void prv_learn_result(trkd_track_t *tr, const trkd_relearn_result_t *r)
      * pointer is only refreshed in case the module ever moves it. */
     tr->store.site.rss = trkd_relearn_live_rss(tr->learn);
     tr->switches++;
-    trkd_log(TRKD_LOG_INFO, "learning: trackers switched to map %u (held-back score %.2f -> %.2f dB^2, "
-             "%u live trackers)", (unsigned)trkd_relearn_generation(tr->learn), r->score_live,
-             r->score_cand, tr->live);
+    trkd_log(TRKD_LOG_INFO,
+             "learning: trackers switched to map %u (held-back score %.2f -> %.2f dB^2, "
+             "%u live trackers)",
+             (unsigned)trkd_relearn_generation(tr->learn), r->score_live, r->score_cand, tr->live);
 }
 
 /* Only while no worker runs: the worker reads the learner's base. */
@@ -191,8 +198,10 @@ static void prv_rebase(trkd_track_t *tr)
         return;
     }
     tr->store.site.rss = trkd_relearn_live_rss(tr->learn);
-    trkd_log(TRKD_LOG_INFO, "learning: the node-to-node correction is the learner's base now (map %u: "
-             "corrected base + learned offsets)", (unsigned)trkd_relearn_generation(tr->learn));
+    trkd_log(TRKD_LOG_INFO,
+             "learning: the node-to-node correction is the learner's base now (map %u: "
+             "corrected base + learned offsets)",
+             (unsigned)trkd_relearn_generation(tr->learn));
 }
 
 void trkd_track_learn_tick(trkd_track_t *tr, int64_t now_us)
@@ -226,7 +235,8 @@ void trkd_track_learn_tick(trkd_track_t *tr, int64_t now_us)
     /* A clock that jumped far ahead does not run the missed re-learns one by one. */
     while (tr->learn_next_us <= now_us)
         tr->learn_next_us += tr->learn_every_us;
-    trkd_log(TRKD_LOG_DEBUG, "learning: re-learning from %u measurements", (unsigned)trkd_relearn_count(tr->learn));
+    trkd_log(TRKD_LOG_DEBUG, "learning: re-learning from %u measurements",
+             (unsigned)trkd_relearn_count(tr->learn));
     if (tr->learn_blocking) {
         memset(&r, 0, sizeof r);
         st = trkd_relearn_now(tr->learn, &r);
@@ -261,4 +271,3 @@ int trkd_track_learn_busy(const trkd_track_t *tr)
 {
     return tr->learn_running;
 }
-

@@ -62,14 +62,17 @@ trk_status_t trkd_track_set_body(trkd_track_t *tr, uint32_t model, float comp_db
         size_t sz;
         for (uint32_t mt = 0; mt < TRK_MOUNT_COUNT; mt++)
             tabs[mt] = &tr->tables[mt];
-        if (trk_body_fine_size(tr->geom, TRK_MOUNT_COUNT, &sz) == TRK_OK && (tr->fine_buf = malloc(sz)) != NULL) {
+        if (trk_body_fine_size(tr->geom, TRK_MOUNT_COUNT, &sz) == TRK_OK &&
+            (tr->fine_buf = malloc(sz)) != NULL) {
             if (trk_body_fine_init(tr->fine_buf, sz, tr->geom, tabs, TRK_MOUNT_COUNT, &tr->fine) != TRK_OK) {
                 free(tr->fine_buf);
                 tr->fine_buf = NULL;
                 tr->fine = NULL;
             } else {
-                trkd_log(TRKD_LOG_INFO, "body compensation: direction tables of %u mounts on fine grids, %.1f MB "
-                         "with the site's angles", (unsigned)TRK_MOUNT_COUNT, (double)sz / 1e6);
+                trkd_log(TRKD_LOG_INFO,
+                         "body compensation: direction tables of %u mounts on fine grids, %.1f MB "
+                         "with the site's angles",
+                         (unsigned)TRK_MOUNT_COUNT, (double)sz / 1e6);
             }
         }
     }
@@ -100,7 +103,8 @@ int trkd_track_body_needed(const trkd_track_t *tr, const trkd_entity_t *e)
     return any;
 }
 
-void trkd_track_body_setup(const trkd_track_t *tr, const trkd_entity_t *e, trk_body_t *body, trk_tracker_cfg_t *cfg)
+void trkd_track_body_setup(const trkd_track_t *tr, const trkd_entity_t *e, trk_body_t *body,
+                           trk_tracker_cfg_t *cfg)
 {
     trk_body_init(body);
     body->model = tr->body_model;
@@ -125,4 +129,3 @@ void trkd_track_body_setup(const trkd_track_t *tr, const trkd_entity_t *e, trk_b
         cfg->comp_user = NULL;
     }
 }
-

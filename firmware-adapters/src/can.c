@@ -118,8 +118,8 @@ trk_status_t trka_can_encode(const trka_frame_t *frame, trka_can_msg_t *msg)
         }
     } else {
         msg->ext = 1;
-        msg->id = (uint32_t)TRKA_CAN_LONG_MARK << 23 | frame->ap << 16 | (uint32_t)frame->seq << 8 |
-                  (uint8_t)rssi;
+        msg->id =
+            (uint32_t)TRKA_CAN_LONG_MARK << 23 | frame->ap << 16 | (uint32_t)frame->seq << 8 | (uint8_t)rssi;
         for (i = 0; i < 8; i++) {
             msg->data[i] = (uint8_t)(frame->tag >> (8u * i));
         }

@@ -129,8 +129,8 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
     return TRKA_SCAN_DONE;
 }
 
-trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int eof,
-                               size_t *used, trk_status_t *why)
+trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                               trk_status_t *why)
 {
     size_t len = 0, k = 0;
     int r = trka_line_(p, b, n, eof, &len, used);

@@ -160,14 +160,12 @@ static int prv_ap_name(const trka_parser_t *p, const uint8_t *s, size_t n, uint6
 static const char *const prv_col_name[] = {"", "t", "ap", "tag", "rssi", "lqi", "seq", "channel"};
 
 /* "column 3 (tag): 'zz'" (value cut at 20 bytes) into the parser's error detail. */
-static trka_scan_t prv_bad_field(trka_parser_t *p, size_t col, uint8_t kind, const uint8_t *v,
-                                 size_t vn)
+static trka_scan_t prv_bad_field(trka_parser_t *p, size_t col, uint8_t kind, const uint8_t *v, size_t vn)
 {
     uint8_t *out = (uint8_t *)p->priv.detail;
     size_t pos = 0, i, cap = sizeof(p->priv.detail) - 1;
     (void)(trka_put_str_(out, cap, &pos, "column ") || trka_put_u64_(out, cap, &pos, col + 1) ||
-           trka_put_str_(out, cap, &pos, " (") ||
-           trka_put_str_(out, cap, &pos, prv_col_name[kind]) ||
+           trka_put_str_(out, cap, &pos, " (") || trka_put_str_(out, cap, &pos, prv_col_name[kind]) ||
            trka_put_str_(out, cap, &pos, "): '"));
     for (i = 0; i < vn && i < 20; i++) {
         (void)trka_put_char_(out, cap, &pos, (char)(v[i] >= 0x20 && v[i] < 0x7F ? v[i] : '?'));
@@ -229,8 +227,7 @@ static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
             }
             break;
         case COL_RSSI:
-            if (trka_parse_micro_(v, vn, &i, &m) != 0 || i != vn || m < -200000000 ||
-                m > 100000000) {
+            if (trka_parse_micro_(v, vn, &i, &m) != 0 || i != vn || m < -200000000 || m > 100000000) {
                 return prv_bad_field(p, c, k, v, vn);
             }
             f.rssi_dbm = (float)((double)m / 1e6);
@@ -252,8 +249,7 @@ static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
                 f.has_channel = 1;
             }
             break;
-        default:
-            break;
+        default: break;
         }
         seen |= 1u << k;
     }
@@ -268,8 +264,7 @@ static trka_scan_t prv_row(trka_parser_t *p, const uint8_t *s, size_t n)
 trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
                            trk_status_t *why)
 {
-    static const uint8_t defaults[7] = {COL_T, COL_AP, COL_TAG, COL_RSSI, COL_LQI, COL_SEQ,
-                                        COL_CHANNEL};
+    static const uint8_t defaults[7] = {COL_T, COL_AP, COL_TAG, COL_RSSI, COL_LQI, COL_SEQ, COL_CHANNEL};
     size_t len = 0, k = 0, i;
     int r = trka_line_(p, b, n, eof, &len, used);
     *why = TRK_E_FORMAT;

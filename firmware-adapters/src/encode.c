@@ -51,8 +51,8 @@ static trk_status_t prv_sniff_begin(prv_sniff_t *s, const trka_frame_t *f, const
     return prv_round_i8(f->rssi_dbm, &s->rssi);
 }
 
-trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
-                             uint8_t *out, size_t cap, size_t *out_len)
+trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len, uint8_t *out,
+                             size_t cap, size_t *out_len)
 {
     prv_sniff_t sn;
     size_t pos = 0, i;
@@ -74,8 +74,8 @@ trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, siz
     /* The two bytes where the FCS was: this driver's copy of RSSI and LQI. */
     if (trka_put_hex_(out, cap, &pos, (uint8_t)sn.rssi, 2, 0) != 0 ||
         trka_put_hex_(out, cap, &pos, frame->lqi, 2, 0) != 0 ||
-        trka_put_str_(out, cap, &pos, " power: ") != 0 ||
-        trka_put_i64_(out, cap, &pos, sn.rssi) != 0 || trka_put_str_(out, cap, &pos, " lqi: ") != 0 ||
+        trka_put_str_(out, cap, &pos, " power: ") != 0 || trka_put_i64_(out, cap, &pos, sn.rssi) != 0 ||
+        trka_put_str_(out, cap, &pos, " lqi: ") != 0 ||
         trka_put_u64_(out, cap, &pos, frame->has_lqi ? frame->lqi : 0) != 0 ||
         trka_put_str_(out, cap, &pos, " time: ") != 0 ||
         trka_put_u64_(out, cap, &pos, frame->t_kind != TRKA_T_NONE ? (uint64_t)frame->t : 0) != 0 ||
@@ -86,8 +86,8 @@ trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, siz
     return TRK_OK;
 }
 
-static trk_status_t prv_sensniff(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
-                                 int legacy, uint8_t *out, size_t cap, size_t *out_len)
+static trk_status_t prv_sensniff(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len, int legacy,
+                                 uint8_t *out, size_t cap, size_t *out_len)
 {
     static const uint8_t m2[8] = {0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x00, 0x00, 0x00};
     static const uint8_t m1[4] = {'S', 'n', 'i', 'f'};
@@ -128,15 +128,14 @@ trk_status_t trka_encode_sensniff(const trka_frame_t *frame, const uint8_t *mpdu
     return prv_sensniff(frame, mpdu, mpdu_len, 0, out, cap, out_len);
 }
 
-trk_status_t trka_encode_sensniff_legacy(const trka_frame_t *frame, const uint8_t *mpdu,
-                                         size_t mpdu_len, uint8_t *out, size_t cap,
-                                         size_t *out_len)
+trk_status_t trka_encode_sensniff_legacy(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
+                                         uint8_t *out, size_t cap, size_t *out_len)
 {
     return prv_sensniff(frame, mpdu, mpdu_len, 1, out, cap, out_len);
 }
 
-trk_status_t trka_encode_ti(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
-                            uint8_t *out, size_t cap, size_t *out_len)
+trk_status_t trka_encode_ti(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len, uint8_t *out,
+                            size_t cap, size_t *out_len)
 {
     prv_sniff_t sn;
     size_t phr, len, i;
@@ -187,9 +186,8 @@ static int prv_xbee_put(uint8_t *out, size_t cap, size_t *pos, uint8_t c, int es
     return trka_put_char_(out, cap, pos, (char)c);
 }
 
-trk_status_t trka_encode_xbee(const trka_frame_t *frame, const uint8_t *payload,
-                              size_t payload_len, int escaped, uint8_t *out, size_t cap,
-                              size_t *out_len)
+trk_status_t trka_encode_xbee(const trka_frame_t *frame, const uint8_t *payload, size_t payload_len,
+                              int escaped, uint8_t *out, size_t cap, size_t *out_len)
 {
     uint8_t d[200];
     size_t alen, n = 0, i, pos = 0;
@@ -238,8 +236,7 @@ trk_status_t trka_encode_xbee(const trka_frame_t *frame, const uint8_t *payload,
     return TRK_OK;
 }
 
-trk_status_t trka_encode_candump(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                                 size_t *out_len)
+trk_status_t trka_encode_candump(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len)
 {
     trka_can_msg_t m;
     size_t pos = 0, i;
@@ -301,8 +298,7 @@ static int prv_put_rssi(uint8_t *out, size_t cap, size_t *pos, float v)
     return 0;
 }
 
-trk_status_t trka_encode_csv(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                             size_t *out_len)
+trk_status_t trka_encode_csv(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len)
 {
     size_t pos = 0;
     char tag[TRKA_TAG_TEXT_MAX];
@@ -318,12 +314,9 @@ trk_status_t trka_encode_csv(const trka_frame_t *frame, uint8_t *out, size_t cap
         return TRK_E_RANGE;
     }
     if (trka_put_micro_(out, cap, &pos, frame->t_kind != TRKA_T_NONE ? frame->t : 0) != 0 ||
-        trka_put_char_(out, cap, &pos, ',') != 0 ||
-        trka_put_u64_(out, cap, &pos, frame->ap) != 0 ||
-        trka_put_char_(out, cap, &pos, ',') != 0 ||
-        trka_put_str_(out, cap, &pos, tag) != 0 ||
-        trka_put_char_(out, cap, &pos, ',') != 0 ||
-        prv_put_rssi(out, cap, &pos, frame->rssi_dbm) != 0 ||
+        trka_put_char_(out, cap, &pos, ',') != 0 || trka_put_u64_(out, cap, &pos, frame->ap) != 0 ||
+        trka_put_char_(out, cap, &pos, ',') != 0 || trka_put_str_(out, cap, &pos, tag) != 0 ||
+        trka_put_char_(out, cap, &pos, ',') != 0 || prv_put_rssi(out, cap, &pos, frame->rssi_dbm) != 0 ||
         trka_put_char_(out, cap, &pos, ',') != 0 ||
         (frame->has_lqi && trka_put_u64_(out, cap, &pos, frame->lqi) != 0) ||
         trka_put_char_(out, cap, &pos, ',') != 0 ||
@@ -337,8 +330,7 @@ trk_status_t trka_encode_csv(const trka_frame_t *frame, uint8_t *out, size_t cap
     return TRK_OK;
 }
 
-trk_status_t trka_encode_node(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                              size_t *out_len)
+trk_status_t trka_encode_node(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len)
 {
     trka_node_report_t r;
     trk_status_t st;
@@ -361,8 +353,7 @@ trk_status_t trka_encode_node(const trka_frame_t *frame, uint8_t *out, size_t ca
     r.seq = frame->has_seq ? frame->seq : 0;
     r.lqi = frame->has_lqi ? frame->lqi : 0;
     r.t_us = (uint32_t)(uint64_t)frame->t;
-    return trka_node_encode(frame->ap, frame->has_channel ? frame->channel : 0, &r, 1, out, cap,
-                            out_len);
+    return trka_node_encode(frame->ap, frame->has_channel ? frame->channel : 0, &r, 1, out, cap, out_len);
 }
 
 trk_status_t trka_enc_nrf_(const trka_frame_t *f, uint8_t *out, size_t cap, size_t *len)

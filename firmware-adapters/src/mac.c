@@ -77,8 +77,8 @@ static trk_status_t prv_aux_sec(const uint8_t *m, size_t len, size_t *pos, trka_
     return TRK_OK;
 }
 
-static trk_status_t prv_addresses(const uint8_t *m, size_t len, size_t *pos, trka_mac_hdr_t *h,
-                                  uint8_t dpan, uint8_t span)
+static trk_status_t prv_addresses(const uint8_t *m, size_t len, size_t *pos, trka_mac_hdr_t *h, uint8_t dpan,
+                                  uint8_t span)
 {
     size_t dl = prv_addr_len(h->dst_mode);
     size_t sl = prv_addr_len(h->src_mode);
@@ -231,9 +231,8 @@ uint16_t trka_crc16_kermit(const uint8_t *data, size_t len)
 {
     /* Nibble table of the reflected polynomial 0x8408: half the work of the bit loop and only
      * 32 bytes of flash. */
-    static const uint16_t tab[16] = {
-        0x0000, 0x1081, 0x2102, 0x3183, 0x4204, 0x5285, 0x6306, 0x7387,
-        0x8408, 0x9489, 0xA50A, 0xB58B, 0xC60C, 0xD68D, 0xE70E, 0xF78F};
+    static const uint16_t tab[16] = {0x0000, 0x1081, 0x2102, 0x3183, 0x4204, 0x5285, 0x6306, 0x7387,
+                                     0x8408, 0x9489, 0xA50A, 0xB58B, 0xC60C, 0xD68D, 0xE70E, 0xF78F};
     uint16_t crc = 0;
     size_t i;
 
@@ -259,8 +258,7 @@ trk_status_t trka_mac_check_fcs(const uint8_t *mpdu, size_t len)
     return trka_crc16_kermit(mpdu, len - 2) == fcs ? TRK_OK : TRK_E_CHECKSUM;
 }
 
-trk_status_t trka_mac_build_data(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                                 size_t *out_len)
+trk_status_t trka_mac_build_data(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len)
 {
     uint16_t pan;
     size_t alen, n, i;

@@ -58,8 +58,7 @@ static trka_scan_t prv_line(trka_parser_t *p, const uint8_t *s, size_t n, trk_st
         return TRKA_SCAN_BAD;
     }
     trka_skip_sp_(s, n, &i);
-    if (trka_parse_i64_(s, n, &i, &power) != 0 || power < -128 || power > 127 ||
-        !prv_field_end(s, n, i)) {
+    if (trka_parse_i64_(s, n, &i, &power) != 0 || power < -128 || power > 127 || !prv_field_end(s, n, i)) {
         return TRKA_SCAN_BAD;
     }
     f.rssi_dbm = (float)power;

@@ -22,22 +22,21 @@ static trk_status_t prv_enc_csv(const trka_frame_t *f, uint8_t *o, size_t c, siz
 }
 
 static const trka_adapter_t prv_adapters[] = {
-    {"nrf", "nRF Sniffer for 802.15.4 text lines", trka_scan_nrf_, trka_enc_nrf_, 115200, 0,
-     trka_start_nrf_},
+    {"nrf", "nRF Sniffer for 802.15.4 text lines", trka_scan_nrf_, trka_enc_nrf_, 115200, 0, trka_start_nrf_},
     {"sensniff", "sensniff binary frames (version 2 and legacy \"Snif\")", trka_scan_sensniff_,
      trka_enc_sensniff_, 460800, 0, trka_start_sensniff_},
     {"ti", "TI SmartRF Packet Sniffer 2 serial packets", trka_scan_ti_, trka_enc_ti_, 921600, 0,
      trka_start_ti_},
-    {"xbee", "XBee 802.15.4 API frames 0x80-0x83, API mode 1", trka_scan_xbee1_,
-     trka_enc_xbee1_, 9600, 0, NULL},
-    {"xbee2", "XBee 802.15.4 API frames 0x80-0x83, API mode 2 (escaped)", trka_scan_xbee2_,
-     trka_enc_xbee2_, 9600, 0, NULL},
-    {"node", "ceiling-node report protocol (docs/node-protocol.md)", trka_scan_node_,
-     prv_enc_node, 115200, 1, NULL},
-    {"candump", "candump log lines of CAN reports (docs/can-reports.md)", trka_scan_candump_,
-     prv_enc_candump, 115200, 1, NULL},
-    {"csv", "measurement log CSV t,ap,tag,rssi[,lqi,seq,channel]", trka_scan_csv_,
-     prv_enc_csv, 115200, 1, NULL},
+    {"xbee", "XBee 802.15.4 API frames 0x80-0x83, API mode 1", trka_scan_xbee1_, trka_enc_xbee1_, 9600, 0,
+     NULL},
+    {"xbee2", "XBee 802.15.4 API frames 0x80-0x83, API mode 2 (escaped)", trka_scan_xbee2_, trka_enc_xbee2_,
+     9600, 0, NULL},
+    {"node", "ceiling-node report protocol (docs/node-protocol.md)", trka_scan_node_, prv_enc_node, 115200, 1,
+     NULL},
+    {"candump", "candump log lines of CAN reports (docs/can-reports.md)", trka_scan_candump_, prv_enc_candump,
+     115200, 1, NULL},
+    {"csv", "measurement log CSV t,ap,tag,rssi[,lqi,seq,channel]", trka_scan_csv_, prv_enc_csv, 115200, 1,
+     NULL},
 };
 
 #define PRV_N_ADAPTERS (sizeof(prv_adapters) / sizeof(prv_adapters[0]))
@@ -76,8 +75,8 @@ const char *trka_adapter_description(const trka_adapter_t *a)
     return a != NULL ? a->description : "";
 }
 
-trk_status_t trka_encode(const trka_adapter_t *a, const trka_frame_t *frame, uint8_t *out,
-                         size_t cap, size_t *out_len)
+trk_status_t trka_encode(const trka_adapter_t *a, const trka_frame_t *frame, uint8_t *out, size_t cap,
+                         size_t *out_len)
 {
     if (a == NULL || frame == NULL || out == NULL || out_len == NULL) {
         return TRK_E_ARG;
@@ -116,8 +115,7 @@ trka_scan_t trka_emit_mpdu_(trka_parser_t *p, trka_frame_t *f, const uint8_t *mp
     return TRKA_SCAN_DONE;
 }
 
-trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len,
-                              int *has_fcs)
+trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len, int *has_fcs)
 {
     if (p == NULL || mpdu == NULL || len == NULL || has_fcs == NULL) {
         return TRK_E_ARG;
@@ -136,8 +134,7 @@ size_t trka_parser_size(void)
     return sizeof(trka_parser_t);
 }
 
-trk_status_t trka_parser_init(trka_parser_t *p, const trka_adapter_t *a, trka_frame_fn on_frame,
-                              void *user)
+trk_status_t trka_parser_init(trka_parser_t *p, const trka_adapter_t *a, trka_frame_fn on_frame, void *user)
 {
     if (p == NULL || a == NULL) {
         return TRK_E_ARG;
@@ -261,8 +258,7 @@ static void prv_run(trka_parser_t *p, int eof)
         trk_status_t why = TRK_E_FORMAT;
         trka_scan_t r;
 
-        if (p->priv.pull_out != NULL &&
-            p->priv.pull_cap - p->priv.pull_n < TRKA_MAX_FRAMES_PER_PACKET) {
+        if (p->priv.pull_out != NULL && p->priv.pull_cap - p->priv.pull_n < TRKA_MAX_FRAMES_PER_PACKET) {
             break;
         }
         p->priv.detail[0] = '\0';
@@ -286,9 +282,7 @@ static void prv_run(trka_parser_t *p, int eof)
         }
         p->priv.line_scanned = 0; /* the next unit starts elsewhere */
         switch (r) {
-        case TRKA_SCAN_SKIP:
-            p->counters.bytes_skipped += used;
-            break;
+        case TRKA_SCAN_SKIP: p->counters.bytes_skipped += used; break;
         case TRKA_SCAN_BAD:
             p->counters.frames_bad++;
             /* The first byte counts as the bad packet; bytes after it are rescanned and
@@ -301,12 +295,9 @@ static void prv_run(trka_parser_t *p, int eof)
                 p->priv.on_error(p->priv.user, base + pos, why);
             }
             break;
-        case TRKA_SCAN_IGNORED:
-            p->counters.frames_ignored++;
-            break;
+        case TRKA_SCAN_IGNORED: p->counters.frames_ignored++; break;
         case TRKA_SCAN_DONE:
-        case TRKA_SCAN_NEED:
-            break;
+        case TRKA_SCAN_NEED: break;
         }
         pos += used;
     }
@@ -331,8 +322,7 @@ static size_t prv_take(trka_parser_t *p, const uint8_t *data, size_t len)
         p->offset += n;
         taken += n;
         prv_run(p, 0);
-        if (p->priv.pull_out != NULL &&
-            p->priv.pull_cap - p->priv.pull_n < TRKA_MAX_FRAMES_PER_PACKET) {
+        if (p->priv.pull_out != NULL && p->priv.pull_cap - p->priv.pull_n < TRKA_MAX_FRAMES_PER_PACKET) {
             break;
         }
     }
@@ -354,8 +344,8 @@ trk_status_t trka_parser_feed(trka_parser_t *p, const uint8_t *data, size_t len)
 trk_status_t trka_parser_pull(trka_parser_t *p, const uint8_t *data, size_t len, size_t *consumed,
                               trka_frame_t *out, size_t cap, size_t *n_out)
 {
-    if (p == NULL || (data == NULL && len > 0) || consumed == NULL || out == NULL ||
-        n_out == NULL || cap < TRKA_MAX_FRAMES_PER_PACKET) {
+    if (p == NULL || (data == NULL && len > 0) || consumed == NULL || out == NULL || n_out == NULL ||
+        cap < TRKA_MAX_FRAMES_PER_PACKET) {
         return TRK_E_ARG;
     }
     p->priv.pull_out = out;
@@ -380,8 +370,7 @@ trk_status_t trka_parser_finish(trka_parser_t *p)
     return TRK_OK;
 }
 
-trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t cap,
-                                     size_t *n_out)
+trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t cap, size_t *n_out)
 {
     if (p == NULL || out == NULL || n_out == NULL || cap < TRKA_MAX_FRAMES_PER_PACKET) {
         return TRK_E_ARG;

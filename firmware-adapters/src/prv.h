@@ -19,11 +19,10 @@ typedef enum trka_scan {
 /* Scan the buffered bytes. eof is 1 when no more bytes will come (text adapters then treat
  * the rest as a last line). *used must be >= 1 for every result but NEED. On BAD, *why says
  * what failed. Frames go out through trka_emit_(). */
-typedef trka_scan_t (*trka_scan_fn)(trka_parser_t *p, const uint8_t *buf, size_t len, int eof,
-                                    size_t *used, trk_status_t *why);
+typedef trka_scan_t (*trka_scan_fn)(trka_parser_t *p, const uint8_t *buf, size_t len, int eof, size_t *used,
+                                    trk_status_t *why);
 
-typedef trk_status_t (*trka_encode_fn)(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                                       size_t *out_len);
+typedef trk_status_t (*trka_encode_fn)(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len);
 
 /* Bytes a host sends after opening the port (see trka_adapter_start()). */
 typedef size_t (*trka_start_fn)(int channel, uint8_t *buf, size_t cap);
@@ -33,9 +32,9 @@ struct trka_adapter {
     const char *description;
     trka_scan_fn scan;
     trka_encode_fn encode;
-    uint32_t default_baud;  /* the firmware's serial speed (native-USB sniffers ignore it) */
-    int names_ap;           /* 1: every frame says which AP heard it (node, CAN, CSV) */
-    trka_start_fn start;    /* NULL: nothing to send */
+    uint32_t default_baud; /* the firmware's serial speed (native-USB sniffers ignore it) */
+    int names_ap;          /* 1: every frame says which AP heard it (node, CAN, CSV) */
+    trka_start_fn start;   /* NULL: nothing to send */
 };
 
 size_t trka_start_nrf_(int channel, uint8_t *buf, size_t cap);
@@ -50,8 +49,8 @@ void trka_frame_clear_(trka_frame_t *f);
 /* Scanners (one file each). */
 trka_scan_t trka_scan_nrf_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
                            trk_status_t *why);
-trka_scan_t trka_scan_sensniff_(trka_parser_t *p, const uint8_t *b, size_t n, int eof,
-                                size_t *used, trk_status_t *why);
+trka_scan_t trka_scan_sensniff_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                                trk_status_t *why);
 trka_scan_t trka_scan_ti_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
                           trk_status_t *why);
 trka_scan_t trka_scan_xbee1_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
@@ -60,8 +59,8 @@ trka_scan_t trka_scan_xbee2_(trka_parser_t *p, const uint8_t *b, size_t n, int e
                              trk_status_t *why);
 trka_scan_t trka_scan_node_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
                             trk_status_t *why);
-trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int eof,
-                               size_t *used, trk_status_t *why);
+trka_scan_t trka_scan_candump_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                               trk_status_t *why);
 trka_scan_t trka_scan_csv_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
                            trk_status_t *why);
 
@@ -74,8 +73,7 @@ int trka_hexval_(uint8_t c);
  * A partial line is not searched again from its start when more bytes arrive (one byte per
  * feed would otherwise cost a full rescan each time). */
 enum { TRKA_LINE_OK, TRKA_LINE_NEED, TRKA_LINE_LONG };
-int trka_line_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *len,
-               size_t *used);
+int trka_line_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *len, size_t *used);
 int trka_parse_u64_(const uint8_t *s, size_t n, size_t *i, uint64_t *v);
 int trka_parse_i64_(const uint8_t *s, size_t n, size_t *i, int64_t *v);
 /* Decimal number with up to 6 fractional digits, as an integer in millionths. */

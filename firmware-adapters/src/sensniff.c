@@ -51,8 +51,7 @@ static trka_scan_t prv_frame(trka_parser_t *p, const uint8_t *d, size_t len, trk
     return trka_emit_mpdu_(p, &f, d, len - 2, 0, why);
 }
 
-static trka_scan_t prv_v2(trka_parser_t *p, const uint8_t *b, size_t n, size_t *used,
-                          trk_status_t *why)
+static trka_scan_t prv_v2(trka_parser_t *p, const uint8_t *b, size_t n, size_t *used, trk_status_t *why)
 {
     size_t len, total;
     uint8_t cmd;
@@ -92,8 +91,7 @@ static trka_scan_t prv_v2(trka_parser_t *p, const uint8_t *b, size_t n, size_t *
     return TRKA_SCAN_IGNORED;
 }
 
-static trka_scan_t prv_legacy(trka_parser_t *p, const uint8_t *b, size_t n, size_t *used,
-                              trk_status_t *why)
+static trka_scan_t prv_legacy(trka_parser_t *p, const uint8_t *b, size_t n, size_t *used, trk_status_t *why)
 {
     size_t len = b[4], total = 5 + len;
     trka_scan_t r;
@@ -106,8 +104,8 @@ static trka_scan_t prv_legacy(trka_parser_t *p, const uint8_t *b, size_t n, size
     return r;
 }
 
-trka_scan_t trka_scan_sensniff_(trka_parser_t *p, const uint8_t *b, size_t n, int eof,
-                                size_t *used, trk_status_t *why)
+trka_scan_t trka_scan_sensniff_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *used,
+                                trk_status_t *why)
 {
     size_t k;
     (void)eof;

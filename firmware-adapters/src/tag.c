@@ -77,8 +77,7 @@ static unsigned prv_hex_run(const char *s, size_t n, int sep, uint64_t *v)
     return nd;
 }
 
-trk_status_t trka_tag_parse(const char *s, size_t n, unsigned flags, uint64_t *tag,
-                            uint8_t *mode)
+trk_status_t trka_tag_parse(const char *s, size_t n, unsigned flags, uint64_t *tag, uint8_t *mode)
 {
     int loose = (flags & TRKA_TAG_LOOSE) != 0;
     uint64_t v = 0;

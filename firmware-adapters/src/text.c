@@ -15,8 +15,7 @@ int trka_hexval_(uint8_t c)
     return -1;
 }
 
-int trka_line_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *len,
-               size_t *used)
+int trka_line_(trka_parser_t *p, const uint8_t *b, size_t n, int eof, size_t *len, size_t *used)
 {
     size_t lim = n < TRKA_LINE_MAX + 1u ? n : TRKA_LINE_MAX + 1u, i, l;
     i = p->priv.line_scanned < lim ? p->priv.line_scanned : 0;
@@ -204,8 +203,7 @@ int trka_put_micro_(uint8_t *out, size_t cap, size_t *pos, int64_t v)
     if (v < 0 && trka_put_char_(out, cap, pos, '-') != 0) {
         return -1;
     }
-    if (trka_put_u64_(out, cap, pos, u / 1000000u) != 0 ||
-        trka_put_char_(out, cap, pos, '.') != 0) {
+    if (trka_put_u64_(out, cap, pos, u / 1000000u) != 0 || trka_put_char_(out, cap, pos, '.') != 0) {
         return -1;
     }
     for (k = 5; k >= 0; k--) {

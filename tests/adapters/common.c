@@ -17,8 +17,8 @@ void sink_fn(void *user, const trka_frame_t *f)
     s->n++;
 }
 
-static trka_counters_t prv_run(const char *adapter, const uint8_t *in, size_t len, size_t cut,
-                               size_t chunk, sink_t *s)
+static trka_counters_t prv_run(const char *adapter, const uint8_t *in, size_t len, size_t cut, size_t chunk,
+                               sink_t *s)
 {
     const trka_adapter_t *a = trka_adapter_find(adapter);
     trka_parser_t p;
@@ -33,8 +33,7 @@ static trka_counters_t prv_run(const char *adapter, const uint8_t *in, size_t le
         assert_int_equal(trka_parser_feed(&p, in + cut, len - cut), TRK_OK);
     } else {
         for (i = 0; i < len; i += chunk) {
-            assert_int_equal(trka_parser_feed(&p, in + i, len - i < chunk ? len - i : chunk),
-                             TRK_OK);
+            assert_int_equal(trka_parser_feed(&p, in + i, len - i < chunk ? len - i : chunk), TRK_OK);
         }
     }
     assert_int_equal(trka_parser_finish(&p), TRK_OK);
@@ -43,14 +42,12 @@ static trka_counters_t prv_run(const char *adapter, const uint8_t *in, size_t le
     return c;
 }
 
-trka_counters_t run_chunked(const char *adapter, const uint8_t *in, size_t len, size_t chunk,
-                            sink_t *s)
+trka_counters_t run_chunked(const char *adapter, const uint8_t *in, size_t len, size_t chunk, sink_t *s)
 {
     return prv_run(adapter, in, len, len, chunk, s);
 }
 
-trka_counters_t run_split(const char *adapter, const uint8_t *in, size_t len, size_t cut,
-                          sink_t *s)
+trka_counters_t run_split(const char *adapter, const uint8_t *in, size_t len, size_t cut, sink_t *s)
 {
     return prv_run(adapter, in, len, cut, 0, s);
 }

@@ -17,7 +17,11 @@
 typedef struct ccase {
     const char *in;
     uint64_t good, bad;
-    struct { uint64_t tag; uint8_t mode; uint32_t ap; } w[MAXF];
+    struct {
+        uint64_t tag;
+        uint8_t mode;
+        uint32_t ap;
+    } w[MAXF];
     const char *detail; /* trka_parser_error_detail() after the input, "" when none */
 } ccase_t;
 
@@ -26,14 +30,19 @@ static const trka_ap_name_t k_names[] = {{"hall-north", 12}, {"kitchen", 14}};
 static const ccase_t k_cases[] = {
     {"t,ap,tag,rssi\n1,kitchen,aa:bb:cc:dd:ee:ff,-50\n2,hall-north,AABBCCDDEE01,-51\n"
      "3,13,0x11f4,-52\n",
-     3, 0, {{0xAABBCCDDEEFFu, 48, 14}, {0xAABBCCDDEE01u, 48, 12}, {0x11F4, 16, 13}}, ""},
-    {"t,ap,tag,rssi\n1,attic,0x1,-50\n2,12,0x2,-50\n", 1, 1, {{0x2, 16, 12}},
-     "column 2 (ap): 'attic'"},
+     3,
+     0,
+     {{0xAABBCCDDEEFFu, 48, 14}, {0xAABBCCDDEE01u, 48, 12}, {0x11F4, 16, 13}},
+     ""},
+    {"t,ap,tag,rssi\n1,attic,0x1,-50\n2,12,0x2,-50\n", 1, 1, {{0x2, 16, 12}}, "column 2 (ap): 'attic'"},
     {"t,ap,tag,rssi\n1,Kitchen,0x1,-50\n", 0, 1, {{0}}, "column 2 (ap): 'Kitchen'"},
     {"tag,rssi,t,ap\naa:bb:cc:dd:ee,-50,1,12\n", 0, 1, {{0}}, "column 1 (tag): 'aa:bb:cc:dd:ee'"},
     {"t,ap,tag,rssi\n1,12,0x1,loud\n", 0, 1, {{0}}, "column 4 (rssi): 'loud'"},
     {"t,ap,tag,rssi\n1,12,,-50\n", 0, 1, {{0}}, "no value in column tag"},
-    {"t,ap,tag,rssi\n1,12,0x123456789abcdef0123456789,-50\n", 0, 1, {{0}},
+    {"t,ap,tag,rssi\n1,12,0x123456789abcdef0123456789,-50\n",
+     0,
+     1,
+     {{0}},
      "column 3 (tag): '0x123456789abcdef012...'"},
 };
 

@@ -64,16 +64,15 @@ static size_t check_caps(enc_fn enc, const trka_frame_t *f, uint8_t *want)
     return n;
 }
 
-static trk_status_t enc_by_name(const char *name, const trka_frame_t *f, uint8_t *out, size_t cap,
-                                size_t *n)
+static trk_status_t enc_by_name(const char *name, const trka_frame_t *f, uint8_t *out, size_t cap, size_t *n)
 {
     return trka_encode(trka_adapter_find(name), f, out, cap, n);
 }
 
-#define ADAPTER_ENC(id, name)                                                                    \
-    static trk_status_t enc_##id(const trka_frame_t *f, uint8_t *o, size_t c, size_t *n)         \
-    {                                                                                            \
-        return enc_by_name(name, f, o, c, n);                                                    \
+#define ADAPTER_ENC(id, name)                                                                                \
+    static trk_status_t enc_##id(const trka_frame_t *f, uint8_t *o, size_t c, size_t *n)                     \
+    {                                                                                                        \
+        return enc_by_name(name, f, o, c, n);                                                                \
     }
 ADAPTER_ENC(nrf, "nrf")
 ADAPTER_ENC(sensniff, "sensniff")
@@ -91,8 +90,8 @@ static trk_status_t enc_legacy(const trka_frame_t *f, uint8_t *o, size_t c, size
 
 static void test_every_capacity(void **state)
 {
-    static const enc_fn all[] = {enc_nrf,  enc_sensniff, enc_legacy, enc_ti, enc_xbee,
-                                 enc_xbee2, enc_node,    enc_candump, enc_csv};
+    static const enc_fn all[] = {enc_nrf,   enc_sensniff, enc_legacy,  enc_ti, enc_xbee,
+                                 enc_xbee2, enc_node,     enc_candump, enc_csv};
     uint8_t want[TRKA_BUF_SIZE];
     trka_frame_t f[3];
     size_t i, k;
@@ -167,8 +166,7 @@ static void test_sniffer_args(void **state)
     assert_int_equal(trka_encode_sensniff_legacy(&f, NULL, 0, out, sizeof(out), &n), TRK_OK);
     assert_int_equal(out[n - 1], 0xFF);
     f.lqi = 128;
-    assert_int_equal(trka_encode_sensniff_legacy(&f, NULL, 0, out, sizeof(out), &n),
-                     TRK_E_RANGE);
+    assert_int_equal(trka_encode_sensniff_legacy(&f, NULL, 0, out, sizeof(out), &n), TRK_E_RANGE);
     /* Without LQI the status byte is CRC OK alone, whatever lqi holds. */
     f.has_lqi = 0;
     assert_int_equal(trka_encode_sensniff(&f, NULL, 0, out, sizeof(out), &n), TRK_OK);
@@ -228,8 +226,7 @@ static void test_xbee_limits(void **state)
 static void test_xbee_escapes(void **state)
 {
     /* Address 0x7D13, RSSI -17 (0x11): three bytes that mode 2 escapes (and 0x11 ^ 0x20). */
-    static const uint8_t want[] = {0x7E, 0x00, 0x05, 0x81, 0x7D, 0x5D, 0x7D, 0x33,
-                                   0x7D, 0x31, 0x00, 0xDD};
+    static const uint8_t want[] = {0x7E, 0x00, 0x05, 0x81, 0x7D, 0x5D, 0x7D, 0x33, 0x7D, 0x31, 0x00, 0xDD};
     uint8_t out[64];
     trka_frame_t f = short_frame();
     size_t n, cap;

@@ -44,18 +44,15 @@ static void test_exact_sensniff(void **state)
     uint8_t out[64];
     size_t n;
     (void)state;
-    assert_int_equal(trka_encode_sensniff(&f, sn_mpdu, sizeof(sn_mpdu), out, sizeof(out), &n),
-                     TRK_OK);
+    assert_int_equal(trka_encode_sensniff(&f, sn_mpdu, sizeof(sn_mpdu), out, sizeof(out), &n), TRK_OK);
     assert_int_equal(n, sizeof(want));
     assert_memory_equal(out, want, n);
     /* NULL MPDU: the synthesized data frame of the same tag is this very MPDU */
     assert_int_equal(trka_encode(trka_adapter_find("sensniff"), &f, out, sizeof(out), &n), TRK_OK);
     assert_memory_equal(out, want, n);
-    assert_int_equal(trka_encode_sensniff(&f, sn_mpdu, sizeof(sn_mpdu), out, n - 1, &n),
-                     TRK_E_NOMEM);
+    assert_int_equal(trka_encode_sensniff(&f, sn_mpdu, sizeof(sn_mpdu), out, n - 1, &n), TRK_E_NOMEM);
     f.lqi = 200;
-    assert_int_equal(trka_encode_sensniff(&f, sn_mpdu, sizeof(sn_mpdu), out, sizeof(out), &n),
-                     TRK_E_RANGE);
+    assert_int_equal(trka_encode_sensniff(&f, sn_mpdu, sizeof(sn_mpdu), out, sizeof(out), &n), TRK_E_RANGE);
 }
 
 static void test_exact_ti(void **state)
@@ -78,8 +75,8 @@ static void test_exact_xbee(void **state)
 {
     const uint8_t want1[] = {0x7E, 0x00, 0x0D, 0x81, 0x01, 0x02, 0x55, 0x00, 0x7B,
                              0x74, 0x65, 0x73, 0x74, 0x3D, 0x31, 0x7D, 0x00};
-    const uint8_t want2[] = {0x7E, 0x00, 0x0D, 0x81, 0x01, 0x02, 0x55, 0x00, 0x7B, 0x74,
-                             0x65, 0x73, 0x74, 0x3D, 0x31, 0x7D, 0x5D, 0x00};
+    const uint8_t want2[] = {0x7E, 0x00, 0x0D, 0x81, 0x01, 0x02, 0x55, 0x00, 0x7B,
+                             0x74, 0x65, 0x73, 0x74, 0x3D, 0x31, 0x7D, 0x5D, 0x00};
     const uint8_t data[] = "{test=1}";
     trka_frame_t f = base_frame();
     uint8_t out[64];
@@ -100,11 +97,10 @@ static void test_exact_xbee(void **state)
 static void test_exact_node(void **state)
 {
     /* Same packet as tests/adapters/test_adapters.c nd1, computed there independently. */
-    const uint8_t want[] = {
-        0xA5, 0x5A, 0x01, 0x28, 0x07, 0x00, 0x00, 0x00, 0x0F, 0x02, 0x00, 0x00, 0x0E, 0x5D,
-        0xC4, 0x69, 0x5F, 0x6F, 0xF1, 0x00, 0xF4, 0x11, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-        0x09, 0x12, 0xB8, 0x00, 0x00, 0x00, 0x00, 0x00, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22,
-        0x11, 0x00, 0xEE, 0xF9};
+    const uint8_t want[] = {0xA5, 0x5A, 0x01, 0x28, 0x07, 0x00, 0x00, 0x00, 0x0F, 0x02, 0x00, 0x00,
+                            0x0E, 0x5D, 0xC4, 0x69, 0x5F, 0x6F, 0xF1, 0x00, 0xF4, 0x11, 0x00, 0x00,
+                            0x00, 0x00, 0x00, 0x00, 0x09, 0x12, 0xB8, 0x00, 0x00, 0x00, 0x00, 0x00,
+                            0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11, 0x00, 0xEE, 0xF9};
     trka_node_report_t r[2];
     trka_node_report_t many[TRKA_NODE_MAX_REPORTS + 1];
     uint8_t out[TRKA_NODE_PACKET_SIZE(TRKA_NODE_MAX_REPORTS)];
@@ -128,8 +124,7 @@ static void test_exact_node(void **state)
     assert_int_equal(trka_node_encode(7, 15, r, 2, out, n - 1, &n), TRK_E_NOMEM);
     assert_int_equal(trka_node_encode(7, 15, r, 0, out, sizeof(out), &n), TRK_E_ARG);
     memset(many, 0, sizeof(many));
-    assert_int_equal(trka_node_encode(7, 15, many, TRKA_NODE_MAX_REPORTS, out, sizeof(out), &n),
-                     TRK_OK);
+    assert_int_equal(trka_node_encode(7, 15, many, TRKA_NODE_MAX_REPORTS, out, sizeof(out), &n), TRK_OK);
     assert_int_equal(n, 254);
     assert_int_equal(trka_node_encode(7, 15, many, N(many), out, sizeof(out), &n), TRK_E_RANGE);
     r[0].flags = 0x80;
@@ -291,8 +286,7 @@ static void test_round_trips(void **state)
         assert_int_equal(got, N(want));
         assert_int_equal(p.counters.frames_bad, 0);
         assert_int_equal(p.counters.bytes_skipped, 0);
-        print_message("%-8s %u frames, %u bytes round-tripped\n", names[ai], (unsigned)got,
-                      (unsigned)n);
+        print_message("%-8s %u frames, %u bytes round-tripped\n", names[ai], (unsigned)got, (unsigned)n);
     }
 }
 

@@ -152,26 +152,47 @@ static void run_table(const hcase_t *t, size_t n)
 #define NRF_HEX "41885d3412ffff010068690000"
 #define NRF_MPDU "41885d3412ffff01006869"
 static const hcase_t nrf_cases[] = {
-    {"signed time masked to 32 bits", "nrf",
-     T("received: " NRF_HEX " power: -60 lqi: 1 time: -2147483000\n"), 1, 0, 0,
+    {"signed time masked to 32 bits",
+     "nrf",
+     T("received: " NRF_HEX " power: -60 lqi: 1 time: -2147483000\n"),
+     1,
+     0,
+     0,
      {{0x0001, 16, 2147484296, TRKA_T_DEVICE, -1, 11, 0, NRF_MPDU}}},
-    {"signed counter runs on through its sign change and wraps", "nrf",
+    {"signed counter runs on through its sign change and wraps",
+     "nrf",
      T("received: " NRF_HEX " power: -60 time: 2147483000\n"
        "received: " NRF_HEX " power: -60 time: -2147483000\n"
        "received: " NRF_HEX " power: -60 time: -1\n"
        "received: " NRF_HEX " power: -60 time: 5\n"),
-     4, 0, 0,
+     4,
+     0,
+     0,
      {{0x0001, 16, 2147483000, TRKA_T_DEVICE, -1, 11, 0, NULL},
       {0x0001, 16, 2147484296, TRKA_T_DEVICE, -1, 11, 0, NULL},
       {0x0001, 16, 4294967295, TRKA_T_DEVICE, -1, 11, 0, NULL},
       {0x0001, 16, 4294967301, TRKA_T_DEVICE, -1, 11, 0, NULL}}},
-    {"text after the fields", "nrf",
-     T("received: " NRF_HEX " power: -60 lqi: 7 time: 15 crc: ok extra\r\n"), 1, 0, 0,
+    {"text after the fields",
+     "nrf",
+     T("received: " NRF_HEX " power: -60 lqi: 7 time: 15 crc: ok extra\r\n"),
+     1,
+     0,
+     0,
      {{0x0001, 16, 15, TRKA_T_DEVICE, -1, 11, 0, NRF_MPDU}}},
-    {"below the signed 32-bit range", "nrf",
-     T("received: " NRF_HEX " power: -60 time: -2147483649\n"), 0, 1, 0, {{0}}},
-    {"a number glued to text is no number", "nrf",
-     T("received: " NRF_HEX " power: -60 lqi: 1 time: 15us\n"), 0, 1, 0, {{0}}},
+    {"below the signed 32-bit range",
+     "nrf",
+     T("received: " NRF_HEX " power: -60 time: -2147483649\n"),
+     0,
+     1,
+     0,
+     {{0}}},
+    {"a number glued to text is no number",
+     "nrf",
+     T("received: " NRF_HEX " power: -60 lqi: 1 time: 15us\n"),
+     0,
+     1,
+     0,
+     {{0}}},
 };
 
 /* ---- sensniff ---- */
@@ -191,34 +212,63 @@ static const uint8_t sn_snif_v2[] = {'S',  'n',  'i',  'f',  0x02, 0x00, 0x00, 0
                                      0x34, 0x12, 0xFF, 0xFF, 0x01, 0x00, 0x68, 0x69, 0xC4, 0xE9};
 /* ERR_NOT_SUPPORTED (no data follows its header), CHANNEL_MIN 11, an unknown response code,
  * then a frame */
-static const uint8_t sn_responses[] = {
-    0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x7F, 0x00, 0x00, 0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x02,
-    0x00, 0x01, 0x0B, 0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x10, 0x00, 0x01, 0x00, 0xC1, 0x1F,
-    0xFE, 0x72, 0x02, 0x00, 0x00, 0x0D, 0x41, 0x88, 0x5D, 0x34, 0x12, 0xFF, 0xFF, 0x01,
-    0x00, 0x68, 0x69, 0xC4, 0xE9};
+static const uint8_t sn_responses[] = {0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x7F, 0x00, 0x00, 0xC1, 0x1F, 0xFE, 0x72,
+                                       0x02, 0x02, 0x00, 0x01, 0x0B, 0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x10, 0x00,
+                                       0x01, 0x00, 0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x00, 0x00, 0x0D, 0x41, 0x88,
+                                       0x5D, 0x34, 0x12, 0xFF, 0xFF, 0x01, 0x00, 0x68, 0x69, 0xC4, 0xE9};
 /* a FRAME longer than any 802.15.4 frame: bad, the frame after it is found */
 static const uint8_t sn_too_long[] = {0xC1, 0x1F, 0xFE, 0x72, 0x02, 0x00, 0x00, 0x82, 0xC1, 0x1F,
                                       0xFE, 0x72, 0x02, 0x00, 0x00, 0x0D, 0x41, 0x88, 0x5D, 0x34,
                                       0x12, 0xFF, 0xFF, 0x01, 0x00, 0x68, 0x69, 0xC4, 0xE9};
 static const hcase_t sn_cases[] = {
-    {"magic inside the payload", "sensniff", B(sn_magic_in_payload), 1, 0, 0,
+    {"magic inside the payload",
+     "sensniff",
+     B(sn_magic_in_payload),
+     1,
+     0,
+     0,
      {{0x0001, 16, 0, TRKA_T_NONE, -1, 13, 0, "41885d3412ffff0100c11ffe72"}}},
-    {"Snif inside the payload", "sensniff", B(sn_snif_in_payload), 1, 0, 0,
+    {"Snif inside the payload",
+     "sensniff",
+     B(sn_snif_in_payload),
+     1,
+     0,
+     0,
      {{0x0001, 16, 0, TRKA_T_NONE, -1, 13, 0, "41885d3412ffff0100536e6966"}}},
-    {"v2 magic with another version byte is a legacy length", "sensniff", B(sn_v2magic_legacy), 1,
-     0, 0, {{0x0001, 16, 0, TRKA_T_NONE, -1, 11, 0, NRF_MPDU}}},
-    {"legacy magic with version 2 is a v2 header", "sensniff", B(sn_snif_v2), 1, 0, 0,
+    {"v2 magic with another version byte is a legacy length",
+     "sensniff",
+     B(sn_v2magic_legacy),
+     1,
+     0,
+     0,
      {{0x0001, 16, 0, TRKA_T_NONE, -1, 11, 0, NRF_MPDU}}},
-    {"responses and ERR_NOT_SUPPORTED", "sensniff", B(sn_responses), 1, 0, 3,
+    {"legacy magic with version 2 is a v2 header",
+     "sensniff",
+     B(sn_snif_v2),
+     1,
+     0,
+     0,
      {{0x0001, 16, 0, TRKA_T_NONE, -1, 11, 0, NRF_MPDU}}},
-    {"length beyond any frame", "sensniff", B(sn_too_long), 1, 1, 0,
+    {"responses and ERR_NOT_SUPPORTED",
+     "sensniff",
+     B(sn_responses),
+     1,
+     0,
+     3,
+     {{0x0001, 16, 0, TRKA_T_NONE, -1, 11, 0, NRF_MPDU}}},
+    {"length beyond any frame",
+     "sensniff",
+     B(sn_too_long),
+     1,
+     1,
+     0,
      {{0x0001, 16, 0, TRKA_T_NONE, -1, 11, 0, NRF_MPDU}}},
 };
 
 /* ---- ti ---- */
-#define TI_DATA                                                                                \
-    0x40, 0x53, 0xC0, 0x16, 0x00, 0x00, 0x01, 0x02, 0x03, 0x04, 0x05, 0x0D, 0x41, 0x88, 0x5D,  \
-        0x34, 0x12, 0xFF, 0xFF, 0x01, 0x00, 0x68, 0x69, 0xD3, 0x7F, 0xC4, 0x80, 0x40, 0x45
+#define TI_DATA                                                                                              \
+    0x40, 0x53, 0xC0, 0x16, 0x00, 0x00, 0x01, 0x02, 0x03, 0x04, 0x05, 0x0D, 0x41, 0x88, 0x5D, 0x34, 0x12,    \
+        0xFF, 0xFF, 0x01, 0x00, 0x68, 0x69, 0xD3, 0x7F, 0xC4, 0x80, 0x40, 0x45
 #define TI_ERROR 0x40, 0x53, 0xC1, 0x01, 0x00, 0x01, 0x40, 0x45 /* error 1, no FCS byte */
 #define TI_FREQ(lo, hi, flo, fhi, sum) 0x40, 0x53, 0x45, 0x04, 0x00, lo, hi, flo, fhi, sum, 0x40, 0x45
 static const uint8_t ti_error[] = {TI_ERROR, TI_DATA, TI_ERROR};
@@ -227,7 +277,12 @@ static const uint8_t ti_f2404_99[] = {TI_FREQ(0x64, 0x09, 0xFF, 0xFF, 0xB4), TI_
 static const uint8_t ti_f868_3[] = {TI_FREQ(0x64, 0x03, 0xCC, 0x4C, 0xC8), TI_DATA};
 static const uint8_t ti_f2480_then_2430_5[] = {TI_FREQ(0xB0, 0x09, 0x00, 0x00, 0x02),
                                                TI_FREQ(0x7E, 0x09, 0x00, 0x80, 0x50), TI_DATA};
-#define TI_W(ch) {{0x0001, 16, 0x050403020100, TRKA_T_DEVICE, ch, 13, 1, NRF_MPDU "d37f"}}
+#define TI_W(ch)                                                                                             \
+    {                                                                                                        \
+        {                                                                                                    \
+            0x0001, 16, 0x050403020100, TRKA_T_DEVICE, ch, 13, 1, NRF_MPDU "d37f"                            \
+        }                                                                                                    \
+    }
 static const hcase_t ti_cases[] = {
     {"error packets are ignored, not bad", "ti", B(ti_error), 1, 0, 2, TI_W(-1)},
     {"2405 MHz", "ti", B(ti_f2405), 1, 0, 1, TI_W(11)},
@@ -239,26 +294,44 @@ static const hcase_t ti_cases[] = {
 /* ---- candump ---- */
 #define CD_T 1700000000123456
 static const hcase_t cd_cases[] = {
-    {"-x direction R", "candump", T("(1700000000.123456) can0 481#F4115DC469 R\n"), 1, 0, 0,
+    {"-x direction R",
+     "candump",
+     T("(1700000000.123456) can0 481#F4115DC469 R\n"),
+     1,
+     0,
+     0,
      {{0x11F4, 16, CD_T, TRKA_T_UNIX, -1, 0, 0, NULL}}},
-    {"-x direction T", "candump", T("(1700000000.123456) can0 481#F4115DC469 T\n"), 1, 0, 0,
+    {"-x direction T",
+     "candump",
+     T("(1700000000.123456) can0 481#F4115DC469 T\n"),
+     1,
+     0,
+     0,
      {{0x11F4, 16, CD_T, TRKA_T_UNIX, -1, 0, 0, NULL}}},
-    {"'.' separators", "candump", T("(1700000000.123456) can0 481#F4.11.5D.C4.69\n"), 1, 0, 0,
+    {"'.' separators",
+     "candump",
+     T("(1700000000.123456) can0 481#F4.11.5D.C4.69\n"),
+     1,
+     0,
+     0,
      {{0x11F4, 16, CD_T, TRKA_T_UNIX, -1, 0, 0, NULL}}},
-    {"raw DLC of an 8-byte frame", "candump",
-     T("(1700000000.223456) can0 0A825DC4#77.66.55.44.33.22.11.00_9 R\n"), 1, 0, 0,
+    {"raw DLC of an 8-byte frame",
+     "candump",
+     T("(1700000000.223456) can0 0A825DC4#77.66.55.44.33.22.11.00_9 R\n"),
+     1,
+     0,
+     0,
      {{0x0011223344556677u, 64, 1700000000223456, TRKA_T_UNIX, -1, 0, 0, NULL}}},
-    {"zero-based -t z log", "candump",
-     T("(0000000000.000000) can0 481#F4115DC469\n(0000000012.500000) can0 481#F4115DC469\n"), 2,
-     0, 0,
-     {{0x11F4, 16, 0, TRKA_T_DEVICE, -1, 0, 0, NULL},
-      {0x11F4, 16, 12500000, TRKA_T_DEVICE, -1, 0, 0, NULL}}},
-    {"error frame", "candump", T("(1700000000.123456) can0 20000080#0000000000000000\n"), 0, 0, 1,
-     {{0}}},
-    {"a raw DLC needs 8 bytes", "candump", T("(1700000000.123456) can0 481#F4115DC469_9\n"), 0, 1,
-     0, {{0}}},
-    {"an unknown suffix", "candump", T("(1700000000.123456) can0 481#F4115DC469 X\n"), 0, 1, 0,
-     {{0}}},
+    {"zero-based -t z log",
+     "candump",
+     T("(0000000000.000000) can0 481#F4115DC469\n(0000000012.500000) can0 481#F4115DC469\n"),
+     2,
+     0,
+     0,
+     {{0x11F4, 16, 0, TRKA_T_DEVICE, -1, 0, 0, NULL}, {0x11F4, 16, 12500000, TRKA_T_DEVICE, -1, 0, 0, NULL}}},
+    {"error frame", "candump", T("(1700000000.123456) can0 20000080#0000000000000000\n"), 0, 0, 1, {{0}}},
+    {"a raw DLC needs 8 bytes", "candump", T("(1700000000.123456) can0 481#F4115DC469_9\n"), 0, 1, 0, {{0}}},
+    {"an unknown suffix", "candump", T("(1700000000.123456) can0 481#F4115DC469 X\n"), 0, 1, 0, {{0}}},
 };
 
 static void test_nrf_host_rules(void **state)
@@ -289,7 +362,13 @@ static void test_candump_host_rules(void **state)
 static void test_mpdu_absent(void **state)
 {
     static const uint8_t line[] = "(1700000000.123456) can0 481#F4115DC469\n";
-    hcase_t c = {"candump has no MPDU", "candump", line, sizeof line - 1, 1, 0, 0,
+    hcase_t c = {"candump has no MPDU",
+                 "candump",
+                 line,
+                 sizeof line - 1,
+                 1,
+                 0,
+                 0,
                  {{0x11F4, 16, CD_T, TRKA_T_UNIX, -1, 0, 0, NULL}}};
     trka_parser_t p;
     const uint8_t *m;
@@ -305,8 +384,8 @@ static void test_mpdu_absent(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_nrf_host_rules),   cmocka_unit_test(test_sensniff_host_rules),
-        cmocka_unit_test(test_ti_host_rules),    cmocka_unit_test(test_candump_host_rules),
+        cmocka_unit_test(test_nrf_host_rules), cmocka_unit_test(test_sensniff_host_rules),
+        cmocka_unit_test(test_ti_host_rules),  cmocka_unit_test(test_candump_host_rules),
         cmocka_unit_test(test_mpdu_absent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -13,11 +13,10 @@
 #include "trka/node.h"
 
 /* nRF Sniffer README frame (hex without its last 2 bytes). */
-static const uint8_t nrf_mpdu[] = {
-    0x49, 0xa8, 0x5d, 0x41, 0xa5, 0xff, 0xff, 0xf4, 0x11, 0x0f, 0x10, 0x27, 0x00, 0x00, 0x36,
-    0x97, 0x56, 0xe6, 0x56, 0x19, 0xd0, 0x94, 0x28, 0xa0, 0x4b, 0x30, 0x19, 0x51, 0x82, 0x1d,
-    0xb2, 0x34, 0x46, 0x0a, 0xa5, 0xec, 0x4f, 0xf5, 0x06, 0x63, 0x1e, 0xf8, 0xad, 0xb2, 0x26,
-    0x74, 0x68};
+static const uint8_t nrf_mpdu[] = {0x49, 0xa8, 0x5d, 0x41, 0xa5, 0xff, 0xff, 0xf4, 0x11, 0x0f, 0x10, 0x27,
+                                   0x00, 0x00, 0x36, 0x97, 0x56, 0xe6, 0x56, 0x19, 0xd0, 0x94, 0x28, 0xa0,
+                                   0x4b, 0x30, 0x19, 0x51, 0x82, 0x1d, 0xb2, 0x34, 0x46, 0x0a, 0xa5, 0xec,
+                                   0x4f, 0xf5, 0x06, 0x63, 0x1e, 0xf8, 0xad, 0xb2, 0x26, 0x74, 0x68};
 /* sensniff example MPDU (protocols.md). */
 static const uint8_t sn_mpdu[] = {0x41, 0x88, 0x5D, 0x34, 0x12, 0xFF, 0xFF, 0x01, 0x00, 0x68, 0x69};
 
@@ -75,18 +74,16 @@ typedef struct pan_row {
 /* Versions 0 and 1 (IEEE 802.15.4-2006 7.2.1.1.5): compression only drops the source PAN
  * when both addresses are present; a lone address always carries its PAN. */
 static const pan_row_t pan_v01[] = {
-    {0, 0, 0, 0, 0}, {0, 0, 1, 0, 0}, {2, 0, 0, 1, 0}, {2, 0, 1, 1, 0}, {3, 0, 0, 1, 0},
-    {3, 0, 1, 1, 0}, {0, 2, 0, 0, 1}, {0, 2, 1, 0, 1}, {0, 3, 0, 0, 1}, {0, 3, 1, 0, 1},
-    {2, 2, 0, 1, 1}, {2, 2, 1, 1, 0}, {2, 3, 0, 1, 1}, {2, 3, 1, 1, 0}, {3, 2, 0, 1, 1},
-    {3, 2, 1, 1, 0}, {3, 3, 0, 1, 1}, {3, 3, 1, 1, 0},
+    {0, 0, 0, 0, 0}, {0, 0, 1, 0, 0}, {2, 0, 0, 1, 0}, {2, 0, 1, 1, 0}, {3, 0, 0, 1, 0}, {3, 0, 1, 1, 0},
+    {0, 2, 0, 0, 1}, {0, 2, 1, 0, 1}, {0, 3, 0, 0, 1}, {0, 3, 1, 0, 1}, {2, 2, 0, 1, 1}, {2, 2, 1, 1, 0},
+    {2, 3, 0, 1, 1}, {2, 3, 1, 1, 0}, {3, 2, 0, 1, 1}, {3, 2, 1, 1, 0}, {3, 3, 0, 1, 1}, {3, 3, 1, 1, 0},
 };
 
 /* Version 2: IEEE 802.15.4-2015 table 7-2, row by row. */
 static const pan_row_t pan_v2[] = {
-    {0, 0, 0, 0, 0}, {0, 0, 1, 1, 0}, {2, 0, 0, 1, 0}, {3, 0, 0, 1, 0}, {2, 0, 1, 0, 0},
-    {3, 0, 1, 0, 0}, {0, 2, 0, 0, 1}, {0, 3, 0, 0, 1}, {0, 2, 1, 0, 0}, {0, 3, 1, 0, 0},
-    {3, 3, 0, 1, 0}, {3, 3, 1, 0, 0}, {2, 2, 0, 1, 1}, {2, 3, 0, 1, 1}, {3, 2, 0, 1, 1},
-    {2, 3, 1, 1, 0}, {3, 2, 1, 1, 0}, {2, 2, 1, 1, 0},
+    {0, 0, 0, 0, 0}, {0, 0, 1, 1, 0}, {2, 0, 0, 1, 0}, {3, 0, 0, 1, 0}, {2, 0, 1, 0, 0}, {3, 0, 1, 0, 0},
+    {0, 2, 0, 0, 1}, {0, 3, 0, 0, 1}, {0, 2, 1, 0, 0}, {0, 3, 1, 0, 0}, {3, 3, 0, 1, 0}, {3, 3, 1, 0, 0},
+    {2, 2, 0, 1, 1}, {2, 3, 0, 1, 1}, {3, 2, 0, 1, 1}, {2, 3, 1, 1, 0}, {3, 2, 1, 1, 0}, {2, 2, 1, 1, 0},
 };
 
 static const uint64_t DST_S = 0x1234, DST_E = 0x0102030405060708u;
@@ -104,8 +101,8 @@ static size_t put_le(uint8_t *b, uint64_t v, size_t n)
 /* Build the MPDU the row describes; returns its header length (2 payload bytes follow). */
 static size_t build(uint8_t *b, unsigned ver, const pan_row_t *r)
 {
-    uint16_t fcf = (uint16_t)(1u | (unsigned)r->comp << 6 | (unsigned)r->dm << 10 | ver << 12 |
-                              (unsigned)r->sm << 14);
+    uint16_t fcf =
+        (uint16_t)(1u | (unsigned)r->comp << 6 | (unsigned)r->dm << 10 | ver << 12 | (unsigned)r->sm << 14);
     size_t n = 0;
     n += put_le(b + n, fcf, 2);
     b[n++] = 0x42;
@@ -355,12 +352,18 @@ static void test_build_data(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_real_nrf_frame),   cmocka_unit_test(test_real_sensniff_frame),
-        cmocka_unit_test(test_addressing_v0),    cmocka_unit_test(test_addressing_v1),
-        cmocka_unit_test(test_addressing_v2),    cmocka_unit_test(test_seq_suppression),
-        cmocka_unit_test(test_security_header),  cmocka_unit_test(test_reserved_values),
-        cmocka_unit_test(test_frame_types),      cmocka_unit_test(test_multipurpose),
-        cmocka_unit_test(test_crcs),             cmocka_unit_test(test_build_data),
+        cmocka_unit_test(test_real_nrf_frame),
+        cmocka_unit_test(test_real_sensniff_frame),
+        cmocka_unit_test(test_addressing_v0),
+        cmocka_unit_test(test_addressing_v1),
+        cmocka_unit_test(test_addressing_v2),
+        cmocka_unit_test(test_seq_suppression),
+        cmocka_unit_test(test_security_header),
+        cmocka_unit_test(test_reserved_values),
+        cmocka_unit_test(test_frame_types),
+        cmocka_unit_test(test_multipurpose),
+        cmocka_unit_test(test_crcs),
+        cmocka_unit_test(test_build_data),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -183,8 +183,7 @@ static void run_cases(const char *adapter, const line_case_t *cs, size_t n)
     size_t i;
     for (i = 0; i < n; i++) {
         trka_counters_t c = parse_str(adapter, cs[i].in);
-        if (c.frames_good != cs[i].good || c.frames_bad != cs[i].bad ||
-            c.frames_ignored != cs[i].ignored) {
+        if (c.frames_good != cs[i].good || c.frames_bad != cs[i].bad || c.frames_ignored != cs[i].ignored) {
             fail_msg("%s case %zu '%s': good %u bad %u ignored %u", adapter, i, cs[i].in,
                      (unsigned)c.frames_good, (unsigned)c.frames_bad, (unsigned)c.frames_ignored);
         }
@@ -280,9 +279,9 @@ static void test_candump_lines(void **state)
         {"(1.000000) can0 487\n", 0, 1, 0, TRK_E_FORMAT, NULL},
         {"(1.000000) can0 800#00\n", 0, 1, 0, TRK_E_FORMAT, NULL},
         {"(1.000000) can0 4FFFFFFF#00\n", 0, 1, 0, TRK_E_FORMAT, NULL},
-        {"(1.000000) can0 20000001#00\n", 0, 0, 1, TRK_OK, NULL},   /* error frame */
+        {"(1.000000) can0 20000001#00\n", 0, 0, 1, TRK_OK, NULL},      /* error frame */
         {"(1.000000) can0 487##1020100C400\n", 0, 0, 1, TRK_OK, NULL}, /* CAN FD */
-        {"(1.000000) can0 487#R\n", 0, 0, 1, TRK_OK, NULL},        /* remote request */
+        {"(1.000000) can0 487#R\n", 0, 0, 1, TRK_OK, NULL},            /* remote request */
         {"(1.000000) can0 487#r5\n", 0, 0, 1, TRK_OK, NULL},
         {"(1.000000) can0 487#0201\n", 0, 1, 0, TRK_E_FORMAT, NULL}, /* too short a report */
         {"(1.000000) can0 487#02010\n", 0, 1, 0, TRK_E_FORMAT, NULL},
@@ -292,8 +291,7 @@ static void test_candump_lines(void **state)
         {"(1.000000) can0 0A8700C4#0807060504030201_\n", 0, 1, 0, TRK_E_FORMAT, NULL},
         {"(1.000000) can0 0A8700C4#0807060504030201_x\n", 0, 1, 0, TRK_E_FORMAT, NULL},
         /* a line cut by the next '(' ends there, trailing blanks dropped */
-        {"(1.000000) can0 487#020100C400  (2.000000) can0 487#020100C400\n", 2, 0, 0, TRK_OK,
-         NULL},
+        {"(1.000000) can0 487#020100C400  (2.000000) can0 487#020100C400\n", 2, 0, 0, TRK_OK, NULL},
         {"  (1.000000) can0 487#020100C400\n", 1, 0, 0, TRK_OK, NULL},
         {"# comment\n\n", 0, 0, 0, TRK_OK, NULL},
     };
@@ -318,21 +316,14 @@ static void test_candump_lines(void **state)
 static void test_nrf_lines(void **state)
 {
     static const line_case_t cs[] = {
-        {"received: 41885d3412ffff01006869c469 power: -60 lqi: 105 time: 1\n", 1, 0, 0, TRK_OK,
-         NULL},
-        {"received: 41885d3412ffff01006869c469\tpower: -60\tlqi: 105\ttime: 1  \n", 1, 0, 0,
-         TRK_OK, NULL},
-        {"received: 41885d3412ffff01006869c469 power: -129 lqi: 105 time: 1\n", 0, 1, 0,
-         TRK_E_FORMAT, NULL},
-        {"received: 41885d3412ffff01006869c469 power: 128 lqi: 105 time: 1\n", 0, 1, 0,
-         TRK_E_FORMAT, NULL},
-        {"received: 41885d3412ffff01006869c469 power: -60 lqi: 256 time: 1\n", 0, 1, 0,
-         TRK_E_FORMAT, NULL},
-        {"received: 41885d3412ffff01006869c469 power: -60x lqi: 1 time: 1\n", 0, 1, 0,
-         TRK_E_FORMAT, NULL},
+        {"received: 41885d3412ffff01006869c469 power: -60 lqi: 105 time: 1\n", 1, 0, 0, TRK_OK, NULL},
+        {"received: 41885d3412ffff01006869c469\tpower: -60\tlqi: 105\ttime: 1  \n", 1, 0, 0, TRK_OK, NULL},
+        {"received: 41885d3412ffff01006869c469 power: -129 lqi: 105 time: 1\n", 0, 1, 0, TRK_E_FORMAT, NULL},
+        {"received: 41885d3412ffff01006869c469 power: 128 lqi: 105 time: 1\n", 0, 1, 0, TRK_E_FORMAT, NULL},
+        {"received: 41885d3412ffff01006869c469 power: -60 lqi: 256 time: 1\n", 0, 1, 0, TRK_E_FORMAT, NULL},
+        {"received: 41885d3412ffff01006869c469 power: -60x lqi: 1 time: 1\n", 0, 1, 0, TRK_E_FORMAT, NULL},
         {"received: 4188 power: -60 lqi: 1 time: 1\n", 0, 1, 0, TRK_E_FORMAT, NULL},
-        {"received: 41885d3412ffff01006869c469x power: -60 lqi: 1 time: 1\n", 0, 1, 0,
-         TRK_E_FORMAT, NULL},
+        {"received: 41885d3412ffff01006869c469x power: -60 lqi: 1 time: 1\n", 0, 1, 0, TRK_E_FORMAT, NULL},
     };
     char line[600];
     size_t pos, i;
@@ -447,12 +438,11 @@ static void test_host_facts(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_host_facts),
-        cmocka_unit_test(test_argument_checks), cmocka_unit_test(test_pull_many_per_call),
-        cmocka_unit_test(test_mpdu_in_callback), cmocka_unit_test(test_wrong_adapter),
-        cmocka_unit_test(test_csv_fields),      cmocka_unit_test(test_csv_wide_header),
-        cmocka_unit_test(test_candump_lines),   cmocka_unit_test(test_nrf_lines),
-        cmocka_unit_test(test_xbee_frames),
+        cmocka_unit_test(test_host_facts),         cmocka_unit_test(test_argument_checks),
+        cmocka_unit_test(test_pull_many_per_call), cmocka_unit_test(test_mpdu_in_callback),
+        cmocka_unit_test(test_wrong_adapter),      cmocka_unit_test(test_csv_fields),
+        cmocka_unit_test(test_csv_wide_header),    cmocka_unit_test(test_candump_lines),
+        cmocka_unit_test(test_nrf_lines),          cmocka_unit_test(test_xbee_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,21 +10,20 @@
 
 /* Corridor y in [5, 7] along the whole 24 m, four 6 m rooms on each side, 1 m doors. */
 static const synth_wall_t k_walls[] = {
-    {0, 5, 2, 5}, {3, 5, 8, 5}, {9, 5, 14, 5}, {15, 5, 20, 5}, {21, 5, 24, 5},
-    {0, 7, 2, 7}, {3, 7, 8, 7}, {9, 7, 14, 7}, {15, 7, 20, 7}, {21, 7, 24, 7},
-    {6, 0, 6, 5}, {12, 0, 12, 5}, {18, 0, 18, 5},
-    {6, 7, 6, 12}, {12, 7, 12, 12}, {18, 7, 18, 12},
+    {0, 5, 2, 5},   {3, 5, 8, 5},  {9, 5, 14, 5},   {15, 5, 20, 5},  {21, 5, 24, 5}, {0, 7, 2, 7},
+    {3, 7, 8, 7},   {9, 7, 14, 7}, {15, 7, 20, 7},  {21, 7, 24, 7},  {6, 0, 6, 5},   {12, 0, 12, 5},
+    {18, 0, 18, 5}, {6, 7, 6, 12}, {12, 7, 12, 12}, {18, 7, 18, 12},
 };
 static const float k_aps[10][2] = {
-    {3, 2.5f}, {9, 2.5f}, {15, 2.5f}, {21, 2.5f}, {3, 9.5f},
-    {9, 9.5f}, {15, 9.5f}, {21, 9.5f}, {6, 6}, {18, 6},
+    {3, 2.5f}, {9, 2.5f},  {15, 2.5f}, {21, 2.5f}, {3, 9.5f},
+    {9, 9.5f}, {15, 9.5f}, {21, 9.5f}, {6, 6},     {18, 6},
 };
 /* Through every door of the east half, into four rooms and back, with 90 and 180 deg turns. */
 static const float k_walk[][2] = {
-    {1.0f, 6.0f}, {8.5f, 6.0f}, {8.5f, 2.0f}, {11.0f, 2.0f}, {11.0f, 4.0f}, {8.5f, 4.0f},
-    {8.5f, 6.0f}, {14.5f, 6.0f}, {14.5f, 10.5f}, {17.0f, 10.5f}, {17.0f, 8.5f}, {14.5f, 8.5f},
-    {14.5f, 6.0f}, {20.5f, 6.0f}, {20.5f, 2.0f}, {23.0f, 2.0f}, {23.0f, 4.0f}, {20.5f, 4.0f},
-    {20.5f, 6.0f}, {2.5f, 6.0f}, {2.5f, 10.0f}, {5.0f, 10.0f},
+    {1.0f, 6.0f},  {8.5f, 6.0f},  {8.5f, 2.0f},   {11.0f, 2.0f},  {11.0f, 4.0f}, {8.5f, 4.0f},
+    {8.5f, 6.0f},  {14.5f, 6.0f}, {14.5f, 10.5f}, {17.0f, 10.5f}, {17.0f, 8.5f}, {14.5f, 8.5f},
+    {14.5f, 6.0f}, {20.5f, 6.0f}, {20.5f, 2.0f},  {23.0f, 2.0f},  {23.0f, 4.0f}, {20.5f, 4.0f},
+    {20.5f, 6.0f}, {2.5f, 6.0f},  {2.5f, 10.0f},  {5.0f, 10.0f},
 };
 #define WALK_N (sizeof(k_walk) / sizeof(k_walk[0]))
 static const uint32_t k_tag_ids[SIM_TAGS] = {101, 102, 103};
@@ -36,8 +35,10 @@ static const uint32_t k_mounts[SIM_TAGS] = {TRK_MOUNT_CHEST, TRK_MOUNT_BACK, TRK
 static uint16_t room_of(float x, float y)
 {
     uint16_t col = (uint16_t)(x < 6 ? 0 : x < 12 ? 1 : x < 18 ? 2 : 3);
-    if (y < 5.0f) return col;
-    if (y > 7.0f) return (uint16_t)(4u + col);
+    if (y < 5.0f)
+        return col;
+    if (y > 7.0f)
+        return (uint16_t)(4u + col);
     return 8;
 }
 
@@ -87,7 +88,8 @@ static int walk_at(double t, float *x, float *y, float *h)
         double dx = k_walk[i + 1][0] - k_walk[i][0], dy = k_walk[i + 1][1] - k_walk[i][1];
         double len = sqrt(dx * dx + dy * dy);
         if (left <= len || i + 2 == WALK_N) {
-            if (left > len + 1e-9) return 0;
+            if (left > len + 1e-9)
+                return 0;
             *x = (float)(k_walk[i][0] + dx * left / len);
             *y = (float)(k_walk[i][1] + dy * left / len);
             *h = (float)atan2(dy, dx);
@@ -99,8 +101,8 @@ static int walk_at(double t, float *x, float *y, float *h)
 }
 
 /* The true body gain of tag b at (x, y) facing h, towards AP a. */
-static float true_gain(const synth_site_t *s, const sim_cfg_t *c, uint32_t b, float x, float y,
-                       float h, uint32_t a)
+static float true_gain(const synth_site_t *s, const sim_cfg_t *c, uint32_t b, float x, float y, float h,
+                       uint32_t a)
 {
     float normal, height, dx, dy, az, el, sh;
     (void)trk_body_mount_defaults(k_mounts[b], &normal, &height, NULL);
@@ -113,13 +115,14 @@ static float true_gain(const synth_site_t *s, const sim_cfg_t *c, uint32_t b, fl
 }
 
 /* The measurement of the worn tags at (x, y) facing h. */
-static void measure(const synth_site_t *s, const sim_cfg_t *c, float x, float y, float h,
-                    rng_t *r, double t, trk_meas_t *m)
+static void measure(const synth_site_t *s, const sim_cfg_t *c, float x, float y, float h, rng_t *r, double t,
+                    trk_meas_t *m)
 {
     uint32_t b, a, slot = 0;
     trk_meas_clear(m, 7, t);
     for (b = 0; b < SIM_TAGS; b++) {
-        if (!(c->tag_mask & (1u << b))) continue;
+        if (!(c->tag_mask & (1u << b)))
+            continue;
         for (a = 0; a < s->site.n_aps; a++) {
             float v = synth_rss_dbm(s, a, x, y) + true_gain(s, c, b, x, y, h, a) +
                       c->noise_db * (float)rng_gauss(r);
@@ -155,7 +158,8 @@ uint32_t sim_walk_meas(const synth_site_t *s, const sim_cfg_t *c, trk_meas_t *m,
     rng.s = c->seed * 0x9E3779B97F4A7C15ull + 12345u;
     for (k = 0; k < cap; k++) {
         float x, y, h;
-        if (!walk_at((double)k, &x, &y, &h)) break;
+        if (!walk_at((double)k, &x, &y, &h))
+            break;
         measure(s, c, x, y, h, &rng, (double)k, &m[k]);
         truth[k][0] = x;
         truth[k][1] = y;
@@ -187,9 +191,11 @@ static int prv_fine(const synth_site_t *s, trk_body_t *body, prv_fine_t *f)
         tabs[i] = body->tags[i].table;
         for (j = 0; j < nh && h[j] != body->tags[i].height_m; j++) {
         }
-        if (j == nh) h[nh++] = body->tags[i].height_m;
+        if (j == nh)
+            h[nh++] = body->tags[i].height_m;
     }
-    if (body->n_tags == 0 || trk_body_geom_size(&s->site, nh, &sz) != TRK_OK || (f->geom_buf = malloc(sz)) == NULL ||
+    if (body->n_tags == 0 || trk_body_geom_size(&s->site, nh, &sz) != TRK_OK ||
+        (f->geom_buf = malloc(sz)) == NULL ||
         trk_body_geom_init(f->geom_buf, sz, &s->site, h, nh, &g) != TRK_OK ||
         trk_body_fine_size(g, body->n_tags, &sz) != TRK_OK || (f->fine_buf = malloc(sz)) == NULL ||
         trk_body_fine_init(f->fine_buf, sz, g, tabs, body->n_tags, &fi) != TRK_OK) {
@@ -228,12 +234,15 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
     trk_body_init(&body);
     body.model = c->model;
     body.comp_db = c->comp_db;
-    if (c->exact_heading) body.heading_src = TRK_BODY_HEADING_EXTERNAL;
+    if (c->exact_heading)
+        body.heading_src = TRK_BODY_HEADING_EXTERNAL;
     for (b = 0; b < SIM_TAGS; b++) {
         uint32_t idx;
         float a_max;
-        if (!(c->tag_mask & (1u << b))) continue;
-        if (trk_body_add_tag(&body, k_tag_ids[b], k_mounts[b], &idx) != TRK_OK) return -1;
+        if (!(c->tag_mask & (1u << b)))
+            continue;
+        if (trk_body_add_tag(&body, k_tag_ids[b], k_mounts[b], &idx) != TRK_OK)
+            return -1;
         (void)trk_body_mount_defaults(k_mounts[b], NULL, NULL, &a_max);
         if (trk_body_table_parametric(&tables[b], a_max, 1.5f, 1.0f, 72, 19) != TRK_OK ||
             trk_body_table_normalize(&tables[b], c->comp_db) != TRK_OK) {
@@ -245,14 +254,16 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
         }
         r->offset_db[b] = body.tags[idx].offset_db;
     }
-    if (c->fine && c->model == TRK_BODY_MODEL_TABLE && prv_fine(s, &body, &fine) != 0) return -1;
+    if (c->fine && c->model == TRK_BODY_MODEL_TABLE && prv_fine(s, &body, &fine) != 0)
+        return -1;
     trk_tracker_cfg_default(&cfg);
-    if (trk_body_install(&body, &cfg) != TRK_OK) return -1;
-    if (trk_tracker_mem_size(&cfg, &tsz) != TRK_OK || trk_scratch_size(&s->site, &ssz) != TRK_OK) return -1;
+    if (trk_body_install(&body, &cfg) != TRK_OK)
+        return -1;
+    if (trk_tracker_mem_size(&cfg, &tsz) != TRK_OK || trk_scratch_size(&s->site, &ssz) != TRK_OK)
+        return -1;
     tbuf = malloc(tsz);
     sbuf = malloc(ssz);
-    if (tbuf == NULL || sbuf == NULL ||
-        trk_tracker_init(tbuf, tsz, &cfg, &s->site, &trk) != TRK_OK ||
+    if (tbuf == NULL || sbuf == NULL || trk_tracker_init(tbuf, tsz, &cfg, &s->site, &trk) != TRK_OK ||
         trk_scratch_init(sbuf, ssz, &s->site, &scr) != TRK_OK) {
         free(tbuf);
         free(sbuf);
@@ -263,12 +274,14 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
         float x, y, h;
         trk_update_out_t out;
         trk_fix_t fix;
-        if (!walk_at((double)k, &x, &y, &h)) break;
+        if (!walk_at((double)k, &x, &y, &h))
+            break;
         truth[k][0] = x;
         truth[k][1] = y;
         th[k] = h;
         measure(s, c, x, y, h, &rng, (double)k, &m);
-        if (c->exact_heading) (void)trk_body_set_heading(&body, h);
+        if (c->exact_heading)
+            (void)trk_body_set_heading(&body, h);
         r->err_heading[k] = isfinite(body.heading) || c->exact_heading
                                 ? trk_body_orientation_error_deg(body.heading * 57.2957795f, h * 57.2957795f)
                                 : NAN;
@@ -276,12 +289,14 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
         memset(&out, 0, sizeof(out));
         out.smoothed = sm;
         out.smoothed_cap = cfg.lag + 1u;
-        if (trk_tracker_update(trk, scr, &m, 1.0, &out) != TRK_OK || !out.has_rt) break;
+        if (trk_tracker_update(trk, scr, &m, 1.0, &out) != TRK_OK || !out.has_rt)
+            break;
         trk_body_observe(&body, &out);
         r->err_rt[k] = dist_to(out.rt.x, out.rt.y, truth[k]);
         for (i = 0; i < out.n_smoothed; i++) {
             uint32_t j = (uint32_t)sm[i].t;
-            if (j < SIM_MAX_STEPS) r->err_sm[j] = dist_to(sm[i].x, sm[i].y, truth[j]);
+            if (j < SIM_MAX_STEPS)
+                r->err_sm[j] = dist_to(sm[i].x, sm[i].y, truth[j]);
         }
         if (trk_baseline_basic(&s->site, &bcfg, &m, &fix) == TRK_OK) {
             r->err_basic[k] = dist_to(fix.x, fix.y, truth[k]);
@@ -292,7 +307,8 @@ int sim_run(const synth_site_t *s, const sim_cfg_t *c, sim_result_t *r)
         uint32_t q;
         for (q = 0; q < i; q++) {
             uint32_t j = (uint32_t)sm[q].t;
-            if (j < SIM_MAX_STEPS) r->err_sm[j] = dist_to(sm[q].x, sm[q].y, truth[j]);
+            if (j < SIM_MAX_STEPS)
+                r->err_sm[j] = dist_to(sm[q].x, sm[q].y, truth[j]);
         }
     }
     (void)th;
@@ -342,9 +358,11 @@ double sim_pct(const float *v, uint32_t n, double p)
     uint32_t i, c = 0;
     double pos;
     for (i = 0; i < n && c < SIM_MAX_STEPS; i++) {
-        if (!isnan(v[i])) tmp[c++] = v[i];
+        if (!isnan(v[i]))
+            tmp[c++] = v[i];
     }
-    if (c == 0) return NAN;
+    if (c == 0)
+        return NAN;
     qsort(tmp, c, sizeof(float), cmp_f);
     pos = p / 100.0 * (c - 1);
     i = (uint32_t)pos;

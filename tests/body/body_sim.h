@@ -17,15 +17,15 @@
 /* What is simulated ("truth") and how it is tracked. */
 typedef struct sim_cfg {
     uint64_t seed;
-    float noise_db;          /* std of the per-(tag, AP, update) noise [dB] */
+    float noise_db;             /* std of the per-(tag, AP, update) noise [dB] */
     float true_a_max[SIM_TAGS]; /* true loss straight behind per tag (chest, back, wrist) [dB] */
-    float true_k, true_m;    /* shape exponents of the true model */
-    uint32_t tag_mask;       /* which of the three tags are worn (bit 0 chest, 1 back, 2 wrist) */
-    uint32_t model;          /* trk_body_model_t used by the tracker */
-    int calibrate;           /* 1: per-tag offset from a simulated rotation in place */
-    float comp_db;           /* body.comp_db; also the table range (0: keep the parametric A_max) */
-    int exact_heading;       /* 1: give the tracker the true heading (TRK_BODY_HEADING_EXTERNAL) */
-    int fine;                /* 1 (model table): the site geometry and fine grids (trk_body_fine_init()) */
+    float true_k, true_m;       /* shape exponents of the true model */
+    uint32_t tag_mask;          /* which of the three tags are worn (bit 0 chest, 1 back, 2 wrist) */
+    uint32_t model;             /* trk_body_model_t used by the tracker */
+    int calibrate;              /* 1: per-tag offset from a simulated rotation in place */
+    float comp_db;              /* body.comp_db; also the table range (0: keep the parametric A_max) */
+    int exact_heading;          /* 1: give the tracker the true heading (TRK_BODY_HEADING_EXTERNAL) */
+    int fine;                   /* 1 (model table): the site geometry and fine grids (trk_body_fine_init()) */
 } sim_cfg_t;
 
 typedef struct sim_result {

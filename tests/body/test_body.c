@@ -91,8 +91,8 @@ static void test_ou_sign_and_zero_mean(void **state)
     double sum = 0.0;
     int i;
     (void)state;
-    assert_true(trk_body_ou(0.0f, 6.0f) == 3.0f);          /* AP straight in front: overestimate */
-    assert_true(trk_body_ou(PI_F, 6.0f) == -3.0f);         /* behind the body: underestimate */
+    assert_true(trk_body_ou(0.0f, 6.0f) == 3.0f);  /* AP straight in front: overestimate */
+    assert_true(trk_body_ou(PI_F, 6.0f) == -3.0f); /* behind the body: underestimate */
     assert_true(trk_body_ou(89.0f * DEG, 6.0f) == 3.0f);
     assert_true(trk_body_ou(91.0f * DEG, 6.0f) == -3.0f);
     assert_true(trk_body_ou(-89.0f * DEG, 6.0f) == 3.0f);
@@ -127,7 +127,7 @@ static void test_table_sign_zero_mean_range(void **state)
             hi = fmaxf(hi, v);
         }
         assert_true(fabs(sum / 720.0) < 1e-3); /* zero mean over a full rotation at every elevation */
-        assert_true(trk_body_table_eval(&t, 0.0f, (float)e * DEG) > 0.0f);  /* facing: positive */
+        assert_true(trk_body_table_eval(&t, 0.0f, (float)e * DEG) > 0.0f); /* facing: positive */
         assert_true(trk_body_table_eval(&t, PI_F, (float)e * DEG) < 0.0f); /* shadowed: negative */
     }
     assert_true(hi - lo <= 6.0f + 1e-3f && hi - lo > 5.0f);
@@ -137,7 +137,8 @@ static void test_table_sign_zero_mean_range(void **state)
                       trk_body_table_eval(&t, 1.0f + 2.0f * PI_F, 0.3f)) < 1e-3f);
     assert_int_equal(trk_body_table_normalize(&t, -1.0f), TRK_E_ARG);
     assert_int_equal(trk_body_table_parametric(&t, 12.0f, 1.5f, 1.0f, 3, 19), TRK_E_ARG);
-    assert_int_equal(trk_body_table_parametric(&t, 12.0f, 1.5f, 1.0f, 72, TRK_BODY_TABLE_MAX_EL + 1), TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&t, 12.0f, 1.5f, 1.0f, 72, TRK_BODY_TABLE_MAX_EL + 1),
+                     TRK_E_ARG);
     t.el_deg[3] = t.el_deg[2];
     assert_int_equal(trk_body_table_check(&t), TRK_E_FORMAT);
 }
@@ -151,8 +152,14 @@ static void test_table_interpolation(void **state)
     t.n_el = 2;
     t.el_deg[0] = 0.0f;
     t.el_deg[1] = 40.0f;
-    t.gain_db[0] = 4.0f; t.gain_db[1] = 0.0f; t.gain_db[2] = -4.0f; t.gain_db[3] = 0.0f;
-    t.gain_db[4] = 2.0f; t.gain_db[5] = 0.0f; t.gain_db[6] = -2.0f; t.gain_db[7] = 0.0f;
+    t.gain_db[0] = 4.0f;
+    t.gain_db[1] = 0.0f;
+    t.gain_db[2] = -4.0f;
+    t.gain_db[3] = 0.0f;
+    t.gain_db[4] = 2.0f;
+    t.gain_db[5] = 0.0f;
+    t.gain_db[6] = -2.0f;
+    t.gain_db[7] = 0.0f;
     assert_true(fabsf(trk_body_table_eval(&t, 45.0f * DEG, 0.0f) - 2.0f) < 1e-4f);
     assert_true(fabsf(trk_body_table_eval(&t, -45.0f * DEG, 0.0f) - 2.0f) < 1e-4f); /* 315 -> 0 */
     assert_true(fabsf(trk_body_table_eval(&t, 0.0f, 20.0f * DEG) - 3.0f) < 1e-4f);
@@ -164,9 +171,9 @@ static void test_table_interpolation(void **state)
 static void test_orientation_error(void **state)
 {
     (void)state;
-    assert_true(trk_body_orientation_error_deg(10.0f, 350.0f) == 20.0f);   /* across 0/360 */
+    assert_true(trk_body_orientation_error_deg(10.0f, 350.0f) == 20.0f); /* across 0/360 */
     assert_true(trk_body_orientation_error_deg(350.0f, 10.0f) == 20.0f);
-    assert_true(trk_body_orientation_error_deg(0.0f, 180.0f) == 180.0f);   /* worst case */
+    assert_true(trk_body_orientation_error_deg(0.0f, 180.0f) == 180.0f); /* worst case */
     assert_true(trk_body_orientation_error_deg(90.0f, 271.0f) == 179.0f);
     assert_true(trk_body_orientation_error_deg(-170.0f, 170.0f) == 20.0f); /* (-180, 180] headings */
     assert_true(trk_body_orientation_error_deg(725.0f, 0.0f) == 5.0f);
@@ -176,13 +183,12 @@ static void test_orientation_error(void **state)
 
 /* ---- CSV ---- */
 
-static const char k_csv_ok[] =
-    "# a 4 x 2 table\r\n"
-    "\n"
-    " azimuth_deg , elevation_deg , gain_db\n"
-    "0,0,4\n90,0,0\n180,0,-4\n270,0,0\n"
-    "# the second row, in another order, with a closing 360 column\n"
-    "-90,40,0\n0,40,2.0\n90,40,0\n180,40,-2e0\n360,40,2\n360,0,4.01\n";
+static const char k_csv_ok[] = "# a 4 x 2 table\r\n"
+                               "\n"
+                               " azimuth_deg , elevation_deg , gain_db\n"
+                               "0,0,4\n90,0,0\n180,0,-4\n270,0,0\n"
+                               "# the second row, in another order, with a closing 360 column\n"
+                               "-90,40,0\n0,40,2.0\n90,40,0\n180,40,-2e0\n360,40,2\n360,0,4.01\n";
 
 static void test_csv_ok(void **state)
 {
@@ -201,7 +207,12 @@ static void test_csv_ok(void **state)
     }
 }
 
-typedef struct { const char *text; trk_status_t st; uint32_t line; const char *msg; } csv_case_t;
+typedef struct {
+    const char *text;
+    trk_status_t st;
+    uint32_t line;
+    const char *msg;
+} csv_case_t;
 
 static void test_csv_errors(void **state)
 {
@@ -272,7 +283,8 @@ static void test_example_tables(void **state)
         trk_body_csv_err_t err;
         snprintf(path, sizeof(path), "%s/../examples/body/%s.csv", TRK_TEST_DATA_DIR, files[i]);
         f = fopen(path, "rb");
-        if (f == NULL) fail_msg("cannot open %s", path);
+        if (f == NULL)
+            fail_msg("cannot open %s", path);
         n = fread(buf, 1, sizeof(buf), f);
         fclose(f);
         if (trk_body_table_parse_csv(buf, n, &t, &err) != TRK_OK) {
@@ -401,8 +413,9 @@ static void test_hook_value(void **state)
                 for (a = 0; a < 2; a++) {
                     for (slot = 0; slot < 2; slot++) {
                         const trk_body_tag_t *tg = &b.tags[b.slot_tag[slot]];
-                        assert_int_equal(trk_body_angles(&site, c, a, hd + tg->normal_deg * DEG,
-                                                         tg->height_m, &az, &el), TRK_OK);
+                        assert_int_equal(
+                            trk_body_angles(&site, c, a, hd + tg->normal_deg * DEG, tg->height_m, &az, &el),
+                            TRK_OK);
                         assert_true(trk_body_comp(&b, &site, c, c, slot, a) ==
                                     tg->offset_db + trk_body_ou(az, b.comp_db));
                     }
@@ -418,7 +431,8 @@ static void test_hook_value(void **state)
     assert_int_equal(trk_body_table_normalize(&tab, 6.0f), TRK_OK);
     b.model = TRK_BODY_MODEL_TABLE;
     b.tags[0].table = &tab; /* the chest tag (id 11, slot 1) */
-    assert_true(fabsf(trk_body_comp(&b, &site, 0, 0, 1, 0) - (-2.0f + trk_body_table_eval(&tab, 0.0f, 0.0f))) < 1e-5f);
+    assert_true(fabsf(trk_body_comp(&b, &site, 0, 0, 1, 0) -
+                      (-2.0f + trk_body_table_eval(&tab, 0.0f, 0.0f))) < 1e-5f);
     assert_true(trk_body_comp(&b, &site, 0, 0, 0, 0) == -5.0f); /* back tag has no table */
 
     /* No RT position: the heading stays; a restart forgets it. */

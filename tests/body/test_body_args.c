@@ -79,11 +79,9 @@ static void test_parametric_and_normalize(void **state)
     assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, -1, 8, 3), TRK_E_ARG);
     assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, NAN, 8, 3), TRK_E_ARG);
     assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 3, 3), TRK_E_ARG);
-    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, TRK_BODY_TABLE_MAX_AZ + 1, 3),
-                     TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, TRK_BODY_TABLE_MAX_AZ + 1, 3), TRK_E_ARG);
     assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 8, 1), TRK_E_ARG);
-    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 8, TRK_BODY_TABLE_MAX_EL + 1),
-                     TRK_E_ARG);
+    assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 8, TRK_BODY_TABLE_MAX_EL + 1), TRK_E_ARG);
     assert_int_equal(trk_body_table_parametric(&g_t, 10, 1.5f, 1, 8, 3), TRK_OK);
     assert_true(fabsf(g_t.gain_db[8 + 4] - (-10.0f)) < 1e-4f); /* behind, at 0 deg elevation */
     assert_int_equal(trk_body_table_normalize(NULL, 1.0f), TRK_E_ARG);
@@ -122,8 +120,8 @@ static void test_csv_numbers(void **state)
     static const struct {
         const char *text;
         float want;
-    } ok[] = {{"+2.5", 2.5f}, {"-1e1", -10.0f}, {"1E+1", 10.0f}, {"25e-1", 2.5f}, {".5", 0.5f},
-              {"3.", 3.0f},   {" 4\t", 4.0f},  {"1e0999", 0.0f}};
+    } ok[] = {{"+2.5", 2.5f}, {"-1e1", -10.0f}, {"1E+1", 10.0f}, {"25e-1", 2.5f},
+              {".5", 0.5f},   {"3.", 3.0f},     {" 4\t", 4.0f},  {"1e0999", 0.0f}};
     static const char *bad[] = {"1e", "1e+", "e5", "-", "1e40", "1x", "", "+"};
     trk_body_csv_err_t err;
     size_t i;
@@ -137,10 +135,8 @@ static void test_csv_numbers(void **state)
     /* An exponent with too many digits is out of range, not wrapped to a small one. */
     assert_int_equal(parse_gain("1e0999", &err), TRK_E_FORMAT);
     for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
-        if (parse_gain(bad[i], &err) != TRK_E_FORMAT || err.line != 3 ||
-            strstr(err.msg, "gain_db") == NULL) {
-            fail_msg("'%s' accepted or misreported: line %u %s", bad[i], (unsigned)err.line,
-                     err.msg);
+        if (parse_gain(bad[i], &err) != TRK_E_FORMAT || err.line != 3 || strstr(err.msg, "gain_db") == NULL) {
+            fail_msg("'%s' accepted or misreported: line %u %s", bad[i], (unsigned)err.line, err.msg);
         }
     }
     /* Negative azimuths are taken modulo 360; beyond +-360 they are refused. */
@@ -208,11 +204,11 @@ static void test_body_settings(void **state)
     }
     assert_int_equal(trk_body_add_tag(&b, 999, TRK_MOUNT_HAND, NULL), TRK_E_RANGE);
     assert_int_equal(trk_body_check(&b), TRK_OK);
-#define BAD(stmt, want)                                                                          \
-    do {                                                                                         \
-        trk_body_t c = b;                                                                        \
-        c.stmt;                                                                                  \
-        assert_int_equal(trk_body_check(&c), want);                                              \
+#define BAD(stmt, want)                                                                                      \
+    do {                                                                                                     \
+        trk_body_t c = b;                                                                                    \
+        c.stmt;                                                                                              \
+        assert_int_equal(trk_body_check(&c), want);                                                          \
     } while (0)
     BAD(model = TRK_BODY_MODEL_TABLE + 1, TRK_E_ARG);
     BAD(heading_src = TRK_BODY_HEADING_EXTERNAL + 1, TRK_E_ARG);
@@ -298,8 +294,7 @@ static void test_geom_args(void **state)
     assert_int_equal(trk_body_geom_init(NULL, sizeof(buf), &s, heights, 1, &g), TRK_E_ARG);
     assert_int_equal(trk_body_geom_init(buf, sizeof(buf), &s, NULL, 1, &g), TRK_E_ARG);
     assert_int_equal(trk_body_geom_init(buf, sizeof(buf), &s, heights, 1, NULL), TRK_E_ARG);
-    assert_int_equal(trk_body_geom_init((char *)buf + 1, sizeof(buf) - 1, &s, heights, 1, &g),
-                     TRK_E_ARG);
+    assert_int_equal(trk_body_geom_init((char *)buf + 1, sizeof(buf) - 1, &s, heights, 1, &g), TRK_E_ARG);
     heights[0] = NAN;
     assert_int_equal(trk_body_geom_init(buf, sizeof(buf), &s, heights, 1, &g), TRK_E_ARG);
     assert_int_equal(trk_body_angles(NULL, 0, 0, 0.0f, 1.0f, &az, &el), TRK_E_ARG);
@@ -350,7 +345,7 @@ static void test_angles_and_hook(void **state)
     assert_int_equal(trk_body_prepare(&b, &m), TRK_OK);
     assert_true(trk_body_comp(NULL, s, c, c, 0, 0) == 0.0f);
     assert_true(trk_body_comp(&b, s, c, c, TRK_MAX_TAGS, 0) == 0.0f);
-    assert_true(trk_body_comp(&b, s, c, c, 1, 0) == 0.0f);   /* slot 1 is not bound */
+    assert_true(trk_body_comp(&b, s, c, c, 1, 0) == 0.0f); /* slot 1 is not bound */
     /* Heading unknown: the offset alone. */
     assert_true(trk_body_comp(&b, s, c, c, 0, 0) == 2.0f);
     assert_int_equal(trk_body_set_heading(&b, 0.0f), TRK_OK);
@@ -434,8 +429,8 @@ static void test_param_gain(void **state)
         }
     }
     assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, az, el, 3, out), TRK_OK);
-    assert_true(out[0] == 0.0);                              /* towards the normal: no loss */
-    assert_true(fabs(out[1] + 12.0) < 1e-9);                 /* straight behind: a_max */
+    assert_true(out[0] == 0.0);              /* towards the normal: no loss */
+    assert_true(fabs(out[1] + 12.0) < 1e-9); /* straight behind: a_max */
     assert_true(fabs(out[2] + 12.0 * pow(0.5, 1.5) * cos(1.0)) < 1e-12);
     assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, NULL, NULL, 0, NULL), TRK_OK);
     assert_int_equal(trk_body_param_gains(12.0, 1.5, 1.0, NULL, el, 3, out), TRK_E_ARG);
@@ -451,10 +446,10 @@ static void test_param_gain(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_table_check),   cmocka_unit_test(test_parametric_and_normalize),
-        cmocka_unit_test(test_csv_numbers),   cmocka_unit_test(test_body_settings),
+        cmocka_unit_test(test_table_check),      cmocka_unit_test(test_parametric_and_normalize),
+        cmocka_unit_test(test_csv_numbers),      cmocka_unit_test(test_body_settings),
         cmocka_unit_test(test_body_state_calls), cmocka_unit_test(test_geom_args),
-        cmocka_unit_test(test_angles_and_hook), cmocka_unit_test(test_fine_args),
+        cmocka_unit_test(test_angles_and_hook),  cmocka_unit_test(test_fine_args),
         cmocka_unit_test(test_param_gain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -58,7 +58,7 @@ static void check_table(const trk_body_table_t *t)
 {
     int i, e;
     for (i = -1500; i <= 1500; i++) {
-        float az = (float)i * 0.0071f;  /* about +-10.6 rad: several turns, both signs */
+        float az = (float)i * 0.0071f; /* about +-10.6 rad: several turns, both signs */
         for (e = -95; e <= 95; e++) {
             float el = (float)e * REF_DEG, a = trk_body_table_eval(t, az, el), b = ref_eval(t, az, el);
             assert_memory_equal(&a, &b, sizeof a);
@@ -119,7 +119,7 @@ static void test_geom_equals_per_call(void **state)
     fast = plain;
     fast.geom = g;
     for (k = 0; k < 40; k++) {
-        plain.heading = fast.heading = -7.0f + 0.37f * (float)k;  /* several turns, both signs */
+        plain.heading = fast.heading = -7.0f + 0.37f * (float)k; /* several turns, both signs */
         for (c = 0; c < office.site.n_cells; c++) {
             for (a = 0; a < office.site.n_aps; a++) {
                 for (b = 0; b < 3; b++) {

@@ -93,7 +93,8 @@ static void check_batch(trk_body_t *b)
         memcpy(q, p, n * sizeof(p[0]));
         trk_body_comp_cell(b, &g_office.site, c, c, q, n);
         for (i = 0; i < n; i++) {
-            float want = p[i].m_c - trk_body_comp(b, &g_office.site, c, c, p[i].tag, p[i].ap) * (float)TRK_RSS_SCALE;
+            float want =
+                p[i].m_c - trk_body_comp(b, &g_office.site, c, c, p[i].tag, p[i].ap) * (float)TRK_RSS_SCALE;
             assert_memory_equal(&q[i].m_c, &want, sizeof want);
             assert_int_equal(q[i].ap, p[i].ap);
             assert_int_equal(q[i].tag, p[i].tag);
@@ -171,9 +172,9 @@ static void test_fine_close_to_exact(void **state)
     print_message("fine grids vs the exact term: max %.4f dB, mean %.5f dB over %lu terms\n", max_d,
                   sum_d / (double)n, (unsigned long)n);
     assert_true(n > 100000);
-    assert_true(max_d <= 0.1);          /* docs/body.md */
+    assert_true(max_d <= 0.1); /* docs/body.md */
     assert_true(sum_d / (double)n < 0.02);
-    assert_true(max_d > 0.0);           /* the grid is used: it is not the exact term */
+    assert_true(max_d > 0.0); /* the grid is used: it is not the exact term */
 }
 
 /* A tag whose table is not among the grids' keeps the exact term. */
@@ -298,10 +299,8 @@ static void test_tracker_batch_equals_per_pair(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_batch_equals_per_pair),
-        cmocka_unit_test(test_fine_close_to_exact),
-        cmocka_unit_test(test_uncovered_table_exact),
-        cmocka_unit_test(test_fine_args),
+        cmocka_unit_test(test_batch_equals_per_pair),         cmocka_unit_test(test_fine_close_to_exact),
+        cmocka_unit_test(test_uncovered_table_exact),         cmocka_unit_test(test_fine_args),
         cmocka_unit_test(test_tracker_batch_equals_per_pair),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -62,9 +62,11 @@ static void run(const trk_tracker_cfg_t *cfg, trk_body_t *body, uint32_t n, run_
         memset(&out, 0, sizeof(out));
         out.smoothed = &o->sm[o->n_sm];
         out.smoothed_cap = cfg->lag + 1u;
-        if (body != NULL) assert_int_equal(trk_body_prepare(body, &g_meas[k]), TRK_OK);
+        if (body != NULL)
+            assert_int_equal(trk_body_prepare(body, &g_meas[k]), TRK_OK);
         assert_int_equal(trk_tracker_update(t, s, &g_meas[k], 1.0, &out), TRK_OK);
-        if (body != NULL) trk_body_observe(body, &out);
+        if (body != NULL)
+            trk_body_observe(body, &out);
         assert_true(out.has_rt);
         o->rt[o->n_rt++] = out.rt;
         o->n_sm += out.n_smoothed;
@@ -154,7 +156,8 @@ static void test_missing_and_silent_tags(void **state)
     n = sim_walk_meas(&g_site, &sc, g_meas, g_truth, SIM_MAX_STEPS);
     /* The wrist tag (slot 2) drops out for 20 updates; the back tag (slot 1) misses every
      * third update, its slot taken by the wrist tag so slots do not keep their tags. */
-    for (k = 20; k < 40; k++) g_meas[k].n_tags = 2;
+    for (k = 20; k < 40; k++)
+        g_meas[k].n_tags = 2;
     for (k = 0; k < n; k += 3) {
         g_meas[k].tags[1] = g_meas[k].tags[2];
         g_meas[k].n_tags = 2;
@@ -202,7 +205,8 @@ static double scenario(uint32_t mask, uint32_t model, int calibrate, double *hea
         s += sim_mean(r.err_sm, r.n);
         h += sim_pct(r.err_heading, r.n, 50.0);
     }
-    if (heading_med != NULL) *heading_med = h / N_SEEDS;
+    if (heading_med != NULL)
+        *heading_med = h / N_SEEDS;
     return s / N_SEEDS;
 }
 
@@ -218,12 +222,12 @@ static void test_ordering(void **state)
     print_message("mean error [m]: 1 tag %.2f, 3 tags %.2f; compensated: 1 tag %.2f (offset only %.2f),"
                   " 3 tags %.2f; median heading error %.0f deg\n",
                   one_none, three_none, one_comp, one_off, three_comp, hmed);
-    assert_true(three_none < one_none);   /* seed sec. 3.6.1 */
+    assert_true(three_none < one_none); /* seed sec. 3.6.1 */
     assert_true(three_comp < one_comp);
-    assert_true(one_comp < one_none);     /* seed sec. 3.6.2 */
+    assert_true(one_comp < one_none); /* seed sec. 3.6.2 */
     assert_true(three_comp < three_none);
-    assert_true(one_comp < one_off);      /* the orientation term itself helps */
-    assert_true(hmed < 70.0);             /* eq. 3.5 beats a random heading (median 90 deg) */
+    assert_true(one_comp < one_off); /* the orientation term itself helps */
+    assert_true(hmed < 70.0);        /* eq. 3.5 beats a random heading (median 90 deg) */
 }
 
 /* Eq. 3.5/3.6 on the tracker's own positions: walking east gives heading 0 once K positions
@@ -235,10 +239,9 @@ static void test_heading_from_positions(void **state)
     trk_tracker_cfg_t cfg;
     trk_body_t body;
     uint32_t k, n = 0, a;
-    float path[][2] = {{1.5f, 6.5f}, {2.5f, 6.5f}, {3.5f, 6.5f}, {4.5f, 6.5f}, {5.5f, 6.5f},
-                       {6.5f, 6.5f}, {6.5f, 6.5f}, {6.5f, 6.5f}, {6.5f, 6.5f}, {6.5f, 6.5f},
-                       {8.5f, 6.5f}, {8.5f, 7.5f}, {8.5f, 8.5f}, {8.5f, 9.5f}, {8.5f, 10.5f},
-                       {8.5f, 11.5f}};
+    float path[][2] = {{1.5f, 6.5f}, {2.5f, 6.5f}, {3.5f, 6.5f},  {4.5f, 6.5f}, {5.5f, 6.5f}, {6.5f, 6.5f},
+                       {6.5f, 6.5f}, {6.5f, 6.5f}, {6.5f, 6.5f},  {6.5f, 6.5f}, {8.5f, 6.5f}, {8.5f, 7.5f},
+                       {8.5f, 8.5f}, {8.5f, 9.5f}, {8.5f, 10.5f}, {8.5f, 11.5f}};
     (void)state;
     for (k = 0; k < sizeof(path) / sizeof(path[0]); k++) {
         uint32_t c = synth_cell_at(&g_site, path[k][0], path[k][1]);

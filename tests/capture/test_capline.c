@@ -142,7 +142,7 @@ static void test_header_offsets(void **state)
     memset(line + 11, 'c', 2000);
     assert_int_equal(trkd_capline_header(&h, line, &other, &k, &v, g_what, sizeof g_what), TRK_OK);
     assert_int_equal(other, 0);
-    assert_int_equal(strlen(line + v), 2000);               /* whole at the offset */
+    assert_int_equal(strlen(line + v), 2000);                  /* whole at the offset */
     assert_int_equal(strlen(h.command), sizeof h.command - 1); /* cut in the struct */
     snprintf(line, sizeof line, "# a plain comment");
     assert_int_equal(trkd_capline_header(&h, line, &other, &k, &v, g_what, sizeof g_what), TRK_OK);

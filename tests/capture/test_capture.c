@@ -105,7 +105,8 @@ static void test_errors_name_file_and_line(void **state)
                  "bad.trkcap:1: not a capture file (first line must be '# trk-capture 1')");
     expect_error("# trk-capture 2\n", TRK_E_VERSION,
                  "bad.trkcap:1: capture version 2 is not supported (this reader reads 1)");
-    expect_error("# trk-capture 1\n# source: p0\n", TRK_E_FORMAT, "bad.trkcap:2: source p0: missing adapter=");
+    expect_error("# trk-capture 1\n# source: p0\n", TRK_E_FORMAT,
+                 "bad.trkcap:2: source p0: missing adapter=");
     expect_error("# trk-capture 1\n# source: p0 adapter=nrf\n# source: p0 adapter=ti\n", TRK_E_FORMAT,
                  "bad.trkcap:3: source: duplicate name 'p0'");
     expect_error(HDR "1.5 p1 00\n", TRK_E_FORMAT, "bad.trkcap:3: source 'p1' is not declared in the header");
@@ -116,7 +117,8 @@ static void test_errors_name_file_and_line(void **state)
                  "bad.trkcap:4: time goes back (1.9 s is before the previous record)");
     expect_error(HDR "1.1234567 p0 00\n", TRK_E_FORMAT,
                  "bad.trkcap:3: bad time '1.1234567' (seconds with up to 6 decimals)");
-    expect_error(HDR "1.0 p0 !unplug\n", TRK_E_FORMAT, "bad.trkcap:3: unknown event '!unplug' (open, close, error)");
+    expect_error(HDR "1.0 p0 !unplug\n", TRK_E_FORMAT,
+                 "bad.trkcap:3: unknown event '!unplug' (open, close, error)");
 }
 
 static void test_comments_and_blank_lines_are_skipped(void **state)
@@ -183,8 +185,9 @@ static void test_truncated_capture_reads_up_to_the_cut(void **state)
 {
     static trkd_capture_reader_t r;
     static trkd_capture_rec_t rec;
-    static const char *const cuts[] = {HDR "1 p0 0102\n2 p0 0304\n3 p0 05", HDR "1 p0 0102\n2 p0 0304\n3 p0 !clo",
-                                       HDR "1 p0 0102\n2 p0 0304\n3.", HDR "1 p0 0102\n2 p0 0304\n3 p0 0"};
+    static const char *const cuts[] = {HDR "1 p0 0102\n2 p0 0304\n3 p0 05",
+                                       HDR "1 p0 0102\n2 p0 0304\n3 p0 !clo", HDR "1 p0 0102\n2 p0 0304\n3.",
+                                       HDR "1 p0 0102\n2 p0 0304\n3 p0 0"};
     (void)state;
     for (size_t i = 0; i < sizeof cuts / sizeof cuts[0]; i++) {
         char err[256] = "";
@@ -244,18 +247,25 @@ static void test_every_check(void **state)
         {"# trk-capture x\n", TRK_E_FORMAT, ":1: bad version 'x'"},
         {"# trk-capture 1x\n", TRK_E_FORMAT, ":1: bad version '1x'"},
         {"# trk-capture 1\n# source: \n", TRK_E_FORMAT, ":2: source: bad or missing name ''"},
-        {"# trk-capture 1\n# source: p/0 adapter=nrf\n", TRK_E_FORMAT, ":2: source: bad or missing name 'p/0'"},
-        {"# trk-capture 1\n# source: p0 adapter\n", TRK_E_FORMAT, ":2: source p0: expected key=value, got 'adapter'"},
-        {"# trk-capture 1\n# source: p0 adapter=n/rf\n", TRK_E_FORMAT, ":2: source p0: bad adapter name 'n/rf'"},
+        {"# trk-capture 1\n# source: p/0 adapter=nrf\n", TRK_E_FORMAT,
+         ":2: source: bad or missing name 'p/0'"},
+        {"# trk-capture 1\n# source: p0 adapter\n", TRK_E_FORMAT,
+         ":2: source p0: expected key=value, got 'adapter'"},
+        {"# trk-capture 1\n# source: p0 adapter=n/rf\n", TRK_E_FORMAT,
+         ":2: source p0: bad adapter name 'n/rf'"},
         {"# trk-capture 1\n# source: p0 adapter=nrf ap=x\n", TRK_E_FORMAT, ":2: source p0: bad ap 'x'"},
-        {"# trk-capture 1\n# source: p0 adapter=nrf ap=99999999999\n", TRK_E_FORMAT, ":2: source p0: bad ap '99999999999'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf ap=99999999999\n", TRK_E_FORMAT,
+         ":2: source p0: bad ap '99999999999'"},
         {"# trk-capture 1\n# source: p0 adapter=nrf baud=0\n", TRK_E_FORMAT, ":2: source p0: bad baud '0'"},
-        {"# trk-capture 1\n# source: p0 adapter=nrf baud=fast\n", TRK_E_FORMAT, ":2: source p0: bad baud 'fast'"},
-        {"# trk-capture 1\n# source: p0 adapter=nrf baud=200000000\n", TRK_E_FORMAT, ":2: source p0: bad baud '200000000'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf baud=fast\n", TRK_E_FORMAT,
+         ":2: source p0: bad baud 'fast'"},
+        {"# trk-capture 1\n# source: p0 adapter=nrf baud=200000000\n", TRK_E_FORMAT,
+         ":2: source p0: bad baud '200000000'"},
         {"# trk-capture 1\n# source: p0 adapter=nrf colour=red device=/dev/x framing=8N1\n"
          "# site: office.site\n# notes: a\n# notes: b\n#\n# plain comment\n",
          TRK_E_EMPTY, ""},
-        {HDR "1234567890123.0 p0 00\n", TRK_E_FORMAT, ":3: bad time '1234567890123.0' (seconds with up to 6 decimals)"},
+        {HDR "1234567890123.0 p0 00\n", TRK_E_FORMAT,
+         ":3: bad time '1234567890123.0' (seconds with up to 6 decimals)"},
         {HDR ".5 p0 00\n", TRK_E_FORMAT, ":3: bad time '.5' (seconds with up to 6 decimals)"},
         {HDR "1. p0 00\n", TRK_E_FORMAT, ":3: bad time '1.' (seconds with up to 6 decimals)"},
         {HDR "1.5x p0 00\n", TRK_E_FORMAT, ":3: bad time '1.5x' (seconds with up to 6 decimals)"},

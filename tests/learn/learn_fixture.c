@@ -16,14 +16,22 @@ static void wall(float ax, float ay, float bx, float by)
 {
     trk_wall_t *w = &g_walls[g_plan.n_walls++];
     memset(w, 0, sizeof *w);
-    w->a.x = ax; w->a.y = ay; w->b.x = bx; w->b.y = by; w->material = 1;
+    w->a.x = ax;
+    w->a.y = ay;
+    w->b.x = bx;
+    w->b.y = by;
+    w->material = 1;
 }
 
 static void door(float ax, float ay, float bx, float by)
 {
     trk_door_t *d = &g_doors[g_plan.n_doors++];
     memset(d, 0, sizeof *d);
-    d->a.x = ax; d->a.y = ay; d->b.x = bx; d->b.y = by; d->material = 0;
+    d->a.x = ax;
+    d->a.y = ay;
+    d->b.x = bx;
+    d->b.y = by;
+    d->material = 0;
 }
 
 static void room(const char *name, float x0, float y0, float x1, float y1)
@@ -32,10 +40,14 @@ static void room(const char *name, float x0, float y0, float x1, float y1)
     uint32_t f = g_plan.n_verts;
     memset(r, 0, sizeof *r);
     strcpy(r->name, name);
-    g_verts[f].x = x0; g_verts[f].y = y0;
-    g_verts[f + 1].x = x1; g_verts[f + 1].y = y0;
-    g_verts[f + 2].x = x1; g_verts[f + 2].y = y1;
-    g_verts[f + 3].x = x0; g_verts[f + 3].y = y1;
+    g_verts[f].x = x0;
+    g_verts[f].y = y0;
+    g_verts[f + 1].x = x1;
+    g_verts[f + 1].y = y0;
+    g_verts[f + 2].x = x1;
+    g_verts[f + 2].y = y1;
+    g_verts[f + 3].x = x0;
+    g_verts[f + 3].y = y1;
     g_plan.n_verts += 4;
     r->poly.first = f;
     r->poly.count = 4;
@@ -45,7 +57,10 @@ static void ap(uint32_t id, float x, float y)
 {
     trk_ap_t *a = &g_aps[g_plan.n_aps++];
     memset(a, 0, sizeof *a);
-    a->id = id; a->x = x; a->y = y; a->z = 2.5f;
+    a->id = id;
+    a->x = x;
+    a->y = y;
+    a->z = 2.5f;
 }
 
 static int build(lf_site_t *s, int open);
@@ -85,10 +100,14 @@ static int build(lf_site_t *s, int open)
     if (open) {
         /* The same walls, no rooms: the floor outline is the walkable area. */
         uint32_t f = g_plan.n_verts;
-        g_verts[f].x = 0; g_verts[f].y = 0;
-        g_verts[f + 1].x = 12; g_verts[f + 1].y = 0;
-        g_verts[f + 2].x = 12; g_verts[f + 2].y = 8;
-        g_verts[f + 3].x = 0; g_verts[f + 3].y = 8;
+        g_verts[f].x = 0;
+        g_verts[f].y = 0;
+        g_verts[f + 1].x = 12;
+        g_verts[f + 1].y = 0;
+        g_verts[f + 2].x = 12;
+        g_verts[f + 2].y = 8;
+        g_verts[f + 3].x = 0;
+        g_verts[f + 3].y = 8;
         g_plan.n_verts += 4;
         g_floors[0].outline.first = f;
         g_floors[0].outline.count = 4;
@@ -131,13 +150,13 @@ float lf_planted(uint32_t r, uint32_t a)
 
 /* Room centres and door centres, visited in order (a -> b -> d -> b -> a). */
 static const float k_route[][2] = {
-    {1.5f, 1.5f}, {4.5f, 2.5f}, {6.0f, 2.0f}, {9.0f, 1.5f}, {11.0f, 3.0f}, {9.0f, 4.0f},
-    {9.5f, 6.0f}, {11.0f, 7.0f}, {7.5f, 7.5f}, {7.0f, 5.0f}, {9.0f, 4.0f}, {8.0f, 2.5f},
-    {6.0f, 2.0f}, {3.0f, 3.0f}, {1.0f, 0.5f},
+    {1.5f, 1.5f}, {4.5f, 2.5f}, {6.0f, 2.0f},  {9.0f, 1.5f}, {11.0f, 3.0f},
+    {9.0f, 4.0f}, {9.5f, 6.0f}, {11.0f, 7.0f}, {7.5f, 7.5f}, {7.0f, 5.0f},
+    {9.0f, 4.0f}, {8.0f, 2.5f}, {6.0f, 2.0f},  {3.0f, 3.0f}, {1.0f, 0.5f},
 };
 
-uint32_t lf_walk(const trk_site_t *site, uint32_t loops, float bias_db, trk_meas_t *m,
-                 uint32_t *cells, uint32_t cap)
+uint32_t lf_walk(const trk_site_t *site, uint32_t loops, float bias_db, trk_meas_t *m, uint32_t *cells,
+                 uint32_t cap)
 {
     const uint32_t nr = sizeof k_route / sizeof k_route[0];
     uint32_t n = 0, l, k;
@@ -148,8 +167,7 @@ uint32_t lf_walk(const trk_site_t *site, uint32_t loops, float bias_db, trk_meas
             uint32_t steps = (uint32_t)ceilf(len), s;
             for (s = 0; s < steps && n < cap; s++) {
                 float f = (float)s / (float)steps;
-                uint32_t c = trk_site_cell_at(site, 0, k_route[k][0] + f * dx,
-                                              k_route[k][1] + f * dy);
+                uint32_t c = trk_site_cell_at(site, 0, k_route[k][0] + f * dx, k_route[k][1] + f * dy);
                 uint16_t a;
                 if (c == TRK_CELL_NONE)
                     continue;
@@ -160,8 +178,8 @@ uint32_t lf_walk(const trk_site_t *site, uint32_t loops, float bias_db, trk_meas
                     if (v == TRK_RSS_NONE)
                         continue;
                     trk_meas_add(&m[n], 0, 7, site->aps[a].id,
-                                 (float)v / TRK_RSS_SCALE +
-                                     (rm == TRK_ROOM_NONE ? 0.0f : lf_planted(rm, a)) - bias_db);
+                                 (float)v / TRK_RSS_SCALE + (rm == TRK_ROOM_NONE ? 0.0f : lf_planted(rm, a)) -
+                                     bias_db);
                 }
                 if (cells)
                     cells[n] = c;

@@ -13,7 +13,7 @@
 
 typedef struct lf_site {
     trk_site_store_t store;
-    void *ws;            /* compile workspace (malloc) */
+    void *ws; /* compile workspace (malloc) */
 } lf_site_t;
 
 /* Compiles the site; returns 0 on success. */
@@ -28,7 +28,7 @@ float lf_planted(uint32_t room, uint32_t ap);
 /* A walk through rooms a, b, d (never c), `loops` times, 1 m/s, one measurement per second.
  * Each reading is the base map plus the planted offset of the TRUE cell's room, plus
  * `bias_db`. Writes at most cap measurements and their true cells; returns the count. */
-uint32_t lf_walk(const trk_site_t *site, uint32_t loops, float bias_db, trk_meas_t *m,
-                 uint32_t *cells, uint32_t cap);
+uint32_t lf_walk(const trk_site_t *site, uint32_t loops, float bias_db, trk_meas_t *m, uint32_t *cells,
+                 uint32_t cap);
 
 #endif

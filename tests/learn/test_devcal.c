@@ -76,8 +76,8 @@ static void test_converges_within_20_windows(void **state)
 /* Mean tracking error [m] over windows [from, n) with a calibration per window: mode 0 none,
  * 1 the true offset, 2 the online estimate (what trackd does: each window is corrected with
  * the estimate that includes it). */
-static double track_err(const trk_site_t *site, const trk_meas_t *m, const uint32_t *cells,
-                        uint32_t n, uint32_t from, int mode)
+static double track_err(const trk_site_t *site, const trk_meas_t *m, const uint32_t *cells, uint32_t n,
+                        uint32_t from, int mode)
 {
     trk_tracker_cfg_t tc;
     size_t tn, sn;
@@ -147,7 +147,8 @@ static void test_tracking_as_with_known_offset(void **state)
     e_known = track_err(&s.store.site, m, cells, n, 20, 1);
     e_est = track_err(&s.store.site, m, cells, n, 20, 2);
     print_message("mean error from window 20: uncalibrated %.2f m, known offset %.2f m, "
-                  "online estimate %.2f m\n", e_none, e_known, e_est);
+                  "online estimate %.2f m\n",
+                  e_none, e_known, e_est);
     /* The setup must show the problem: uncalibrated is clearly worse. */
     assert_true(e_none > e_known * 1.3);
     assert_true(e_est <= e_known * 1.10 + 0.05);

@@ -81,8 +81,7 @@ static void test_recovers_planted_offsets(void **state)
     trk_learn_stats_t st;
     uint32_t r, a;
     memset(c->off, 0, sizeof c->off);
-    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st),
-                     TRK_OK);
+    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st), TRK_OK);
     for (r = 0; r < LF_ROOMS; r++) {
         if (r == 2)
             continue;
@@ -106,8 +105,7 @@ static void test_room_without_data_untouched(void **state)
         c->off[a] = 0.0f;
     for (a = 0; a < LF_APS; a++)
         c->off[2 * LF_APS + a] = 1.25f * (float)a - 2.0f; /* an earlier learning of room c */
-    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, NULL),
-                     TRK_OK);
+    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, NULL), TRK_OK);
     for (a = 0; a < LF_APS; a++)
         assert_true(c->off[2 * LF_APS + a] == 1.25f * (float)a - 2.0f);
     /* The map of room c is base + its old offsets, nothing else. */
@@ -132,8 +130,7 @@ static void test_no_walks_changes_nothing(void **state)
     trk_learn_stats_t st;
     uint32_t i;
     memset(c->off, 0, sizeof c->off);
-    assert_int_equal(trk_learn_run(s, &c->cfg, NULL, 0, c->ws, ws_len(c), c->off, c->rss, &st),
-                     TRK_OK);
+    assert_int_equal(trk_learn_run(s, &c->cfg, NULL, 0, c->ws, ws_len(c), c->off, c->rss, &st), TRK_OK);
     assert_int_equal(st.iterations, 1);
     assert_int_equal(st.converged, 1);
     assert_int_equal(st.n_learned, 0);
@@ -150,25 +147,22 @@ static void test_stops_on_convergence(void **state)
     trk_learn_stats_t st, st1;
     float off1[LF_ROOMS * LF_APS];
     memset(c->off, 0, sizeof c->off);
-    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st),
-                     TRK_OK);
-    print_message("walk %u updates: %u iterations, last change %.3f dB, mse %.4f dB^2\n",
-                  c->n, st.iterations, (double)st.last_change_db, st.mse_db2);
+    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st), TRK_OK);
+    print_message("walk %u updates: %u iterations, last change %.3f dB, mse %.4f dB^2\n", c->n, st.iterations,
+                  (double)st.last_change_db, st.mse_db2);
     assert_int_equal(st.converged, 1);
-    assert_true(st.iterations >= 2);  /* the first change is the planted offsets */
+    assert_true(st.iterations >= 2); /* the first change is the planted offsets */
     assert_true(st.iterations < c->cfg.max_iter);
     assert_true(st.last_change_db <= c->cfg.tol_db);
     /* A second run starting from the result converges at once and keeps it. */
     memcpy(off1, c->off, sizeof off1);
-    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st1),
-                     TRK_OK);
+    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st1), TRK_OK);
     assert_int_equal(st1.iterations, 1);
     assert_int_equal(st1.converged, 1);
     /* max_iter bounds the loop. */
     memset(c->off, 0, sizeof c->off);
     c->cfg.max_iter = 1;
-    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st1),
-                     TRK_OK);
+    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, &st1), TRK_OK);
     c->cfg.max_iter = TRK_LEARN_DEFAULT_MAX_ITER;
     assert_int_equal(st1.iterations, 1);
     assert_int_equal(st1.converged, 0);
@@ -182,17 +176,15 @@ static void test_score_prefers_learned_map(void **state)
     trk_learn_walk_t w = {c->meas, c->n};
     trk_learn_stats_t before, after;
     memset(c->off, 0, sizeof c->off);
-    assert_int_equal(trk_learn_run(&c->s.store.site, &c->cfg, &w, 1, c->ws, ws_len(c), c->off,
-                                   c->rss, NULL), TRK_OK);
-    learned.rss = c->rss;
-    assert_int_equal(trk_learn_score(&c->s.store.site, &c->cfg, &w, 1, c->ws, ws_len(c), &before),
+    assert_int_equal(trk_learn_run(&c->s.store.site, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, NULL),
                      TRK_OK);
+    learned.rss = c->rss;
+    assert_int_equal(trk_learn_score(&c->s.store.site, &c->cfg, &w, 1, c->ws, ws_len(c), &before), TRK_OK);
     assert_int_equal(trk_learn_score(&learned, &c->cfg, &w, 1, c->ws, ws_len(c), &after), TRK_OK);
     assert_true(before.mse_db2 > 1.0);
     assert_true(after.mse_db2 < 0.05);
     assert_int_equal(before.n_readings, after.n_readings);
-    assert_int_equal(trk_learn_score(&learned, &c->cfg, NULL, 0, c->ws, ws_len(c), &after),
-                     TRK_E_EMPTY);
+    assert_int_equal(trk_learn_score(&learned, &c->cfg, NULL, 0, c->ws, ws_len(c), &after), TRK_E_EMPTY);
 }
 
 static void test_args(void **state)
@@ -202,10 +194,9 @@ static void test_args(void **state)
     trk_learn_walk_t w = {c->meas, c->n};
     trk_learn_cfg_t bad = c->cfg;
     size_t need = ws_len(c);
-    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, need - 8, c->off, c->rss, NULL),
-                     TRK_E_NOMEM);
-    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, (char *)c->ws + 4, need, c->off, c->rss,
-                                   NULL), TRK_E_ARG);
+    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, c->ws, need - 8, c->off, c->rss, NULL), TRK_E_NOMEM);
+    assert_int_equal(trk_learn_run(s, &c->cfg, &w, 1, (char *)c->ws + 4, need, c->off, c->rss, NULL),
+                     TRK_E_ARG);
     bad.max_iter = 0;
     assert_int_equal(trk_learn_cfg_check(&bad), TRK_E_ARG);
     bad = c->cfg;
@@ -229,8 +220,8 @@ static void test_sitefile_provenance(void **state)
     float offs[LF_ROOMS * LF_APS];
     uint32_t n_off = 0;
     memset(c->off, 0, sizeof c->off);
-    assert_int_equal(trk_learn_run(&c->s.store.site, &c->cfg, &w, 1, c->ws, ws_len(c), c->off,
-                                   c->rss, NULL), TRK_OK);
+    assert_int_equal(trk_learn_run(&c->s.store.site, &c->cfg, &w, 1, c->ws, ws_len(c), c->off, c->rss, NULL),
+                     TRK_OK);
     learned.rss = c->rss;
     memset(&prov, 0, sizeof prov);
     prov.base_crc = 0x12345678u;
@@ -251,8 +242,7 @@ static void test_sitefile_provenance(void **state)
     assert_true(need > plain);
     buf = calloc(need / 8 + 1, 8);
     assert_non_null(buf);
-    assert_int_equal(trk_learn_sitefile_write(&learned, &prov, c->off, buf, need - 1, &wr),
-                     TRK_E_NOMEM);
+    assert_int_equal(trk_learn_sitefile_write(&learned, &prov, c->off, buf, need - 1, &wr), TRK_E_NOMEM);
     assert_int_equal(trk_learn_sitefile_write(&learned, &prov, c->off, buf, need, &wr), TRK_OK);
     assert_int_equal(wr, need);
     /* The ordinary loader accepts it and maps the learned map. */
@@ -260,8 +250,7 @@ static void test_sitefile_provenance(void **state)
     assert_int_equal(st.site.n_cells, learned.n_cells);
     assert_memory_equal(st.site.rss, c->rss, (size_t)learned.n_cells * LF_APS * sizeof(int16_t));
     assert_int_equal(((const unsigned char *)buf)[10], 1); /* minor version 1 */
-    assert_int_equal(trk_learn_prov_read(buf, wr, &back, offs, LF_ROOMS * LF_APS, &n_off),
-                     TRK_OK);
+    assert_int_equal(trk_learn_prov_read(buf, wr, &back, offs, LF_ROOMS * LF_APS, &n_off), TRK_OK);
     assert_int_equal(n_off, LF_ROOMS * LF_APS);
     assert_memory_equal(offs, c->off, sizeof offs);
     assert_int_equal(back.base_crc, 0x12345678u);

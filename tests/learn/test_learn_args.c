@@ -133,10 +133,10 @@ static void test_calib_args(void **state)
 }
 
 typedef void (*devcal_mut)(trk_devcal_cfg_t *c);
-#define DMUT(id, body)                                                                           \
-    static void dm_##id(trk_devcal_cfg_t *c)                                                     \
-    {                                                                                            \
-        body;                                                                                    \
+#define DMUT(id, body)                                                                                       \
+    static void dm_##id(trk_devcal_cfg_t *c)                                                                 \
+    {                                                                                                        \
+        body;                                                                                                \
     }
 DMUT(min_nan, c->min_db = NAN)
 DMUT(max_inf, c->max_db = INFINITY)
@@ -154,10 +154,9 @@ DMUT(forget_big, c->forget = 1.01f)
 
 static void test_devcal_args(void **state)
 {
-    static const devcal_mut bad[] = {dm_min_nan, dm_max_inf,   dm_max_le_min, dm_step0,
-                                     dm_sigma0,  dm_sigma_inf, dm_clip_neg,   dm_clip_inf,
-                                     dm_missing_nan, dm_pairs1, dm_floor_nan, dm_forget0,
-                                     dm_forget_big};
+    static const devcal_mut bad[] = {dm_min_nan,   dm_max_inf,  dm_max_le_min, dm_step0,       dm_sigma0,
+                                     dm_sigma_inf, dm_clip_neg, dm_clip_inf,   dm_missing_nan, dm_pairs1,
+                                     dm_floor_nan, dm_forget0,  dm_forget_big};
     trk_devcal_cfg_t cfg;
     trk_devcal_t d;
     trk_devcal_est_t e;
@@ -372,12 +371,11 @@ static void test_n2n_room_offsets(void **state)
                 if (r == t) {
                     continue;
                 }
-                assert_int_equal(trk_site_model_rss(s, r, s->aps[t].x, s->aps[t].y, s->aps[t].z,
-                                                    s->aps[t].floor, &model),
-                                 TRK_OK);
+                assert_int_equal(
+                    trk_site_model_rss(s, r, s->aps[t].x, s->aps[t].y, s->aps[t].z, s->aps[t].floor, &model),
+                    TRK_OK);
                 for (k = 0; k < cfg.min_reports; k++) {
-                    assert_int_equal(trk_n2n_add(n, s->aps[r].id, s->aps[t].id, model + extra),
-                                     TRK_OK);
+                    assert_int_equal(trk_n2n_add(n, s->aps[r].id, s->aps[t].id, model + extra), TRK_OK);
                 }
             }
         }
@@ -588,10 +586,10 @@ static void test_learn_cfg(void **state)
     trk_learn_cfg_default(&cfg);
     assert_int_equal(trk_learn_cfg_check(&cfg), TRK_OK);
     assert_int_equal(trk_learn_cfg_check(NULL), TRK_E_ARG);
-#define BAD(field, value)                                                                        \
-    bad = cfg;                                                                                   \
-    bad.field = value;                                                                           \
-    assert_int_equal(trk_learn_cfg_check(&bad), TRK_E_ARG);                                      \
+#define BAD(field, value)                                                                                    \
+    bad = cfg;                                                                                               \
+    bad.field = value;                                                                                       \
+    assert_int_equal(trk_learn_cfg_check(&bad), TRK_E_ARG);                                                  \
     assert_int_equal(trk_learn_ws_size(&g_site.store.site, &bad, &bytes), TRK_E_ARG)
     BAD(max_iter, 0);
     BAD(max_iter, TRK_LEARN_MAX_ITER + 1);
@@ -636,8 +634,7 @@ static void test_learn_run_args(void **state)
     assert_int_equal(trk_learn_run(s, &cfg, NULL, 1, ws, bytes, off, rss, &st), TRK_E_ARG);
     assert_int_equal(trk_learn_run(s, &cfg, &walk, 1, ws, bytes, off, rss, &st), TRK_E_ARG);
     assert_int_equal(trk_learn_run(s, &cfg, NULL, 0, NULL, bytes, off, rss, &st), TRK_E_ARG);
-    assert_int_equal(trk_learn_run(s, &cfg, NULL, 0, (char *)ws + 4, bytes, off, rss, &st),
-                     TRK_E_ARG);
+    assert_int_equal(trk_learn_run(s, &cfg, NULL, 0, (char *)ws + 4, bytes, off, rss, &st), TRK_E_ARG);
     assert_int_equal(trk_learn_run(s, &cfg, NULL, 0, ws, bytes - 1, off, rss, &st), TRK_E_NOMEM);
     assert_int_equal(trk_learn_run(s, &cfg, NULL, 0, ws, bytes, NULL, rss, &st), TRK_E_ARG);
     assert_int_equal(trk_learn_run(s, &cfg, NULL, 0, ws, bytes, off, NULL, &st), TRK_E_ARG);
@@ -689,7 +686,7 @@ int main(void)
         cmocka_unit_test(test_devcal_args),    cmocka_unit_test(test_devcal_floor),
         cmocka_unit_test(test_n2n_args),       cmocka_unit_test(test_n2n_room_offsets),
         cmocka_unit_test(test_n2n_site_parts), cmocka_unit_test(test_site_parts),
-        cmocka_unit_test(test_learn_cfg), cmocka_unit_test(test_learn_run_variants),
+        cmocka_unit_test(test_learn_cfg),      cmocka_unit_test(test_learn_run_variants),
         cmocka_unit_test(test_learn_run_args), cmocka_unit_test(test_zones_args),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -120,7 +120,8 @@ static void test_recovers_planted_parameters(void **state)
         uint32_t t;
         for (t = 0; t < 4; t++)
             mean += (k_off[4] - 10.0f * k_dg[4] *
-                     log10f(dist3(site, 4, site->aps[t].x, site->aps[t].y, site->aps[t].z))) / 4.0f;
+                                    log10f(dist3(site, 4, site->aps[t].x, site->aps[t].y, site->aps[t].z))) /
+                    4.0f;
         assert_int_equal(fit[4].slope, 0);
         assert_true(fabsf(fit[4].offset_db - mean) < 0.3f);
     }
@@ -209,7 +210,8 @@ static void test_room_offsets(void **state)
             uint16_t rm = site->cells[c].room;
             /* Room b seen by AP 105 (index 4): node 102 sits there. */
             if (rm == 1) {
-                float got = (float)(rss[(size_t)c * LF_APS + 4] - trk_site_rss_raw(site, c, 4)) / TRK_RSS_SCALE;
+                float got =
+                    (float)(rss[(size_t)c * LF_APS + 4] - trk_site_rss_raw(site, c, 4)) / TRK_RSS_SCALE;
                 assert_true(fabsf(got - lf_planted(1, 4)) <= 0.011f);
             }
             /* Room a seen by AP 101 itself: no other node there, the AP's fit applies. */

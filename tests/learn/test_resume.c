@@ -21,8 +21,8 @@
 #define BASE_CRC 0x12345678u
 
 typedef struct ctx {
-    lf_site_t s;              /* the open site: no rooms, every cell in an automatic zone */
-    trkd_relearn_t *l;        /* learned and switched once */
+    lf_site_t s;       /* the open site: no rooms, every cell in an automatic zone */
+    trkd_relearn_t *l; /* learned and switched once */
     char dir[64], path[128], err[1400];
 } ctx_t;
 
@@ -117,8 +117,8 @@ static void test_roundtrip(void **state)
     assert_int_equal(c->s.store.site.n_rooms, 0);
     assert_true(trkd_relearn_n_zones(c->l) > 1);
     assert_int_equal(trkd_learned_read(&c->s.store.site, BASE_CRC, trkd_relearn_zones(c->l),
-                                       trkd_relearn_n_zones(c->l), c->path, off, &p, c->err,
-                                       sizeof c->err), TRK_OK);
+                                       trkd_relearn_n_zones(c->l), c->path, off, &p, c->err, sizeof c->err),
+                     TRK_OK);
     assert_int_equal(p.base_crc, BASE_CRC);
     assert_string_equal(p.base, "open fixture");
     for (i = 0; i < np; i++) {
@@ -150,8 +150,10 @@ static void test_other_base(void **state)
     assert_non_null(rss);
     assert_int_equal(trkd_learned_read(&c->s.store.site, BASE_CRC + 1, trkd_relearn_zones(c->l),
                                        trkd_relearn_n_zones(c->l), c->path, NULL, NULL, c->err,
-                                       sizeof c->err), TRK_E_STATE);
-    assert_non_null(strstr(c->err, "learned from another site file (base CRC 0x12345678, this site 0x12345679)"));
+                                       sizeof c->err),
+                     TRK_E_STATE);
+    assert_non_null(
+        strstr(c->err, "learned from another site file (base CRC 0x12345678, this site 0x12345679)"));
     /* The same CRC unknown (a site compiled from JSON): the map itself tells. One cell's
      * value changed by 2 dB breaks the one-difference-per-(zone, AP) pattern. */
     memcpy(rss, c->s.store.site.rss, map_bytes(c));
@@ -160,15 +162,17 @@ static void test_other_base(void **state)
     rss[k] = (int16_t)(rss[k] + 200);
     edited.rss = rss;
     assert_int_equal(trkd_learned_read(&edited, 0, trkd_relearn_zones(c->l), trkd_relearn_n_zones(c->l),
-                                       c->path, NULL, NULL, c->err, sizeof c->err), TRK_E_STATE);
+                                       c->path, NULL, NULL, c->err, sizeof c->err),
+                     TRK_E_STATE);
     assert_non_null(strstr(c->err, "learned from another map than this site's (cell "));
     assert_non_null(strstr(c->err, c->path));
     /* Other zones (a 100 m square: one zone) do not fit either. */
     {
         uint16_t *one = calloc(c->s.store.site.n_cells, sizeof *one);
         assert_non_null(one);
-        assert_int_equal(trkd_learned_read(&c->s.store.site, BASE_CRC, one, 1, c->path, NULL, NULL,
-                                           c->err, sizeof c->err), TRK_E_STATE);
+        assert_int_equal(
+            trkd_learned_read(&c->s.store.site, BASE_CRC, one, 1, c->path, NULL, NULL, c->err, sizeof c->err),
+            TRK_E_STATE);
         free(one);
     }
     free(rss);
@@ -183,8 +187,9 @@ static void test_bad_files(void **state)
     long n;
     FILE *f;
     snprintf(p, sizeof p, "%s/none.site", c->dir);
-    assert_int_equal(trkd_learned_read(&c->s.store.site, BASE_CRC, NULL, 0, p, NULL, NULL, c->err,
-                                       sizeof c->err), TRK_E_NOTFOUND);
+    assert_int_equal(
+        trkd_learned_read(&c->s.store.site, BASE_CRC, NULL, 0, p, NULL, NULL, c->err, sizeof c->err),
+        TRK_E_NOTFOUND);
     assert_non_null(strstr(c->err, "no learned map yet"));
     /* A copy with one byte changed: the CRC no longer matches. */
     f = fopen(c->path, "rb");
@@ -203,8 +208,8 @@ static void test_bad_files(void **state)
     assert_int_equal(fwrite(buf, 1, (size_t)n, f), (size_t)n);
     fclose(f);
     assert_int_equal(trkd_learned_read(&c->s.store.site, BASE_CRC, trkd_relearn_zones(c->l),
-                                       trkd_relearn_n_zones(c->l), p, NULL, NULL, c->err,
-                                       sizeof c->err), TRK_E_CHECKSUM);
+                                       trkd_relearn_n_zones(c->l), p, NULL, NULL, c->err, sizeof c->err),
+                     TRK_E_CHECKSUM);
     assert_non_null(strstr(c->err, "damaged learned site file (checksum mismatch)"));
     /* Cut short. */
     f = fopen(p, "wb");
@@ -212,8 +217,8 @@ static void test_bad_files(void **state)
     buf[n / 2] ^= 0x40;
     assert_int_equal(fwrite(buf, 1, 100, f), 100);
     fclose(f);
-    assert_int_not_equal(trkd_learned_read(&c->s.store.site, BASE_CRC, NULL, 0, p, NULL, NULL, c->err,
-                                           sizeof c->err), TRK_OK);
+    assert_int_not_equal(
+        trkd_learned_read(&c->s.store.site, BASE_CRC, NULL, 0, p, NULL, NULL, c->err, sizeof c->err), TRK_OK);
     assert_non_null(strstr(c->err, "damaged learned site file"));
     unlink(p);
     free(buf);

@@ -25,12 +25,11 @@ int main(int argc, char **argv)
     f = frame_ext();
     bad |= trkd_pcapng_write(&w, &f, NULL, 0, 0, INT64_C(1765615384200000)) != TRK_OK;
     f = frame_ref();
-    bad |= trkd_pcapng_write(&w, &f, k_ref_mpdu, sizeof k_ref_mpdu, 1,
-                             INT64_C(1765615384300000)) != TRK_OK;
+    bad |= trkd_pcapng_write(&w, &f, k_ref_mpdu, sizeof k_ref_mpdu, 1, INT64_C(1765615384300000)) != TRK_OK;
     /* the same MPDU as a sniffer that strips the FCS reports it */
     f.has_ap = 0;
-    bad |= trkd_pcapng_write(&w, &f, k_ref_mpdu, sizeof k_ref_mpdu - 2, 0,
-                             INT64_C(1765615384400000)) != TRK_OK;
+    bad |=
+        trkd_pcapng_write(&w, &f, k_ref_mpdu, sizeof k_ref_mpdu - 2, 0, INT64_C(1765615384400000)) != TRK_OK;
     bad |= fclose(out) != 0;
     return bad ? 1 : 0;
 }

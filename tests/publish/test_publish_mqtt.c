@@ -197,8 +197,7 @@ static sub_t *sub_new_opts(const char *id, const char *ca, const char *user, con
     mosquitto_disconnect_callback_set(s->mosq, sub_on_disconnect);
     mosquitto_message_callback_set(s->mosq, sub_on_message);
     if (ca != NULL)
-        assert_int_equal(mosquitto_tls_set(s->mosq, ca, NULL, NULL, NULL, NULL),
-                         MOSQ_ERR_SUCCESS);
+        assert_int_equal(mosquitto_tls_set(s->mosq, ca, NULL, NULL, NULL, NULL), MOSQ_ERR_SUCCESS);
     if (user != NULL)
         assert_int_equal(mosquitto_username_pw_set(s->mosq, user, pw), MOSQ_ERR_SUCCESS);
     assert_int_equal(mosquitto_connect(s->mosq, "127.0.0.1", g_port, 30), MOSQ_ERR_SUCCESS);
@@ -255,12 +254,12 @@ static void pump(trkd_mqtt_t *m, sub_t *a, sub_t *b)
         mosquitto_loop(b->mosq, 0, 1);
 }
 
-#define WAIT_UNTIL(cond, m, a, b)                                 \
-    do {                                                          \
-        int r_;                                                   \
-        for (r_ = 0; r_ < WAIT_ROUNDS && !(cond); r_++)           \
-            pump((m), (a), (b));                                  \
-        assert_true(cond);                                        \
+#define WAIT_UNTIL(cond, m, a, b)                                                                            \
+    do {                                                                                                     \
+        int r_;                                                                                              \
+        for (r_ = 0; r_ < WAIT_ROUNDS && !(cond); r_++)                                                      \
+            pump((m), (a), (b));                                                                             \
+        assert_true(cond);                                                                                   \
     } while (0)
 
 /* TRKD_TEST_VERBOSE=1 shows what the publisher logs. */
@@ -301,12 +300,10 @@ static void check_discovery(const char *payload)
     cJSON *o = cJSON_Parse(payload);
 
     assert_non_null(o);
-    assert_string_equal(cJSON_GetObjectItem(o, "state_topic")->valuestring,
-                        "trackd/alice/state");
+    assert_string_equal(cJSON_GetObjectItem(o, "state_topic")->valuestring, "trackd/alice/state");
     assert_string_equal(cJSON_GetObjectItem(o, "json_attributes_topic")->valuestring,
                         "trackd/alice/attributes");
-    assert_string_equal(cJSON_GetObjectItem(o, "availability_topic")->valuestring,
-                        "trackd/availability");
+    assert_string_equal(cJSON_GetObjectItem(o, "availability_topic")->valuestring, "trackd/availability");
     assert_string_equal(cJSON_GetObjectItem(o, "unique_id")->valuestring, "testgw_alice");
     assert_string_equal(cJSON_GetObjectItem(o, "name")->valuestring, "alice");
     assert_string_equal(cJSON_GetObjectItem(o, "payload_not_home")->valuestring, "not_home");
@@ -346,13 +343,11 @@ static void test_mqtt_broker_roundtrip(void **state)
 
     /* retained availability and discovery reach a subscriber that comes later */
     a = sub_new("test-sub-a");
-    WAIT_UNTIL(sub_find(a, 0, T_AVAIL, "online") >= 0 && sub_find(a, 0, T_CONF, NULL) >= 0, m,
-               a, NULL);
+    WAIT_UNTIL(sub_find(a, 0, T_AVAIL, "online") >= 0 && sub_find(a, 0, T_CONF, NULL) >= 0, m, a, NULL);
     check_discovery(a->msgs[sub_find(a, 0, T_CONF, NULL)].payload);
     /* a may have subscribed before they arrived; once a has them the broker retains them */
     b = sub_new("test-sub-r");
-    WAIT_UNTIL(sub_find(b, 0, T_AVAIL, "online") >= 0 && sub_find(b, 0, T_CONF, NULL) >= 0, m,
-               a, b);
+    WAIT_UNTIL(sub_find(b, 0, T_AVAIL, "online") >= 0 && sub_find(b, 0, T_CONF, NULL) >= 0, m, a, b);
     assert_true(b->msgs[sub_find(b, 0, T_AVAIL, "online")].retain);
     assert_true(b->msgs[sub_find(b, 0, T_CONF, NULL)].retain);
     sub_free(b);
@@ -370,8 +365,7 @@ static void test_mqtt_broker_roundtrip(void **state)
     p = pos("Bob Smith", "", TRKD_KIND_RT);
     assert_int_equal(trkd_mqtt_position(m, &p), TRK_OK);
     WAIT_UNTIL(sub_find(a, 0, "trackd/Bob_Smith/state", "not_home") >= 0 &&
-                   sub_find(a, 0, "homeassistant/device_tracker/testgw/Bob_Smith/config",
-                            NULL) >= 0,
+                   sub_find(a, 0, "homeassistant/device_tracker/testgw/Bob_Smith/config", NULL) >= 0,
                m, a, NULL);
     assert_int_equal(stats(m).entities, 2);
     assert_int_equal(stats(m).superseded, 0);
@@ -398,8 +392,8 @@ static void test_mqtt_broker_roundtrip(void **state)
     assert_int_equal(trkd_mqtt_pollfds(m, &fd, 1), 1);
     shutdown(fd.fd, SHUT_RDWR);
     WAIT_UNTIL(sub_find(a, mark, T_AVAIL, "offline") >= 0, m, a, NULL);
-    WAIT_UNTIL(sub_find(a, (size_t)sub_find(a, mark, T_AVAIL, "offline"), T_AVAIL, "online") >= 0,
-               m, a, NULL);
+    WAIT_UNTIL(sub_find(a, (size_t)sub_find(a, mark, T_AVAIL, "offline"), T_AVAIL, "online") >= 0, m, a,
+               NULL);
     assert_true(stats(m).connects >= 2);
     assert_true(stats(m).disconnects >= 1);
     sub_free(a);
@@ -436,8 +430,7 @@ static void test_mqtt_broker_roundtrip(void **state)
                    sub_find(a, 0, "trackd/carol/state", "c0") >= 0 &&
                    sub_find(a, 0, T_AVAIL, "online") >= 0 && sub_find(a, 0, T_CONF, NULL) >= 0 &&
                    /* still known: its discovery was sent to the new broker */
-                   sub_find(a, 0, "homeassistant/device_tracker/testgw/Bob_Smith/config",
-                            NULL) >= 0,
+                   sub_find(a, 0, "homeassistant/device_tracker/testgw/Bob_Smith/config", NULL) >= 0,
                m, a, NULL);
     assert_int_equal(sub_find(a, 0, "trackd/Bob_Smith/state", "b0"), -1); /* dropped */
 
@@ -502,8 +495,9 @@ static void test_mqtt_tls_password(void **state)
     chmod(pwfile, 0644);
     f = fopen(g_conf, "w");
     assert_non_null(f);
-    fprintf(f, "listener %d 127.0.0.1\ncafile %s\ncertfile %s\nkeyfile %s\n"
-               "allow_anonymous false\npassword_file %s\npersistence false\n",
+    fprintf(f,
+            "listener %d 127.0.0.1\ncafile %s\ncertfile %s\nkeyfile %s\n"
+            "allow_anonymous false\npassword_file %s\npersistence false\n",
             g_port, ca, ca, key, pwfile);
     fclose(f);
     start_broker();

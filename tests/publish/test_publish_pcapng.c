@@ -19,12 +19,11 @@ static uint32_t le32(const uint8_t *p)
 
 static void test_header_blocks(void **state)
 {
-    static const uint8_t want[] = {
-        /* SHB */
-        0x0A, 0x0D, 0x0D, 0x0A, 28, 0, 0, 0, 0x4D, 0x3C, 0x2B, 0x1A, 1, 0, 0, 0,
-        0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 28, 0, 0, 0,
-        /* IDB: link type 283 = 0x011B, no snap length */
-        1, 0, 0, 0, 20, 0, 0, 0, 0x1B, 0x01, 0, 0, 0, 0, 0, 0, 20, 0, 0, 0};
+    static const uint8_t want[] = {/* SHB */
+                                   0x0A, 0x0D, 0x0D, 0x0A, 28, 0, 0, 0, 0x4D, 0x3C, 0x2B, 0x1A, 1, 0, 0, 0,
+                                   0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 28, 0, 0, 0,
+                                   /* IDB: link type 283 = 0x011B, no snap length */
+                                   1, 0, 0, 0, 20, 0, 0, 0, 0x1B, 0x01, 0, 0, 0, 0, 0, 0, 20, 0, 0, 0};
     uint8_t got[64];
     trkd_pcapng_t w;
     FILE *f = tmpfile();
@@ -42,14 +41,12 @@ static void test_header_blocks(void **state)
 static void test_tap_short_synthesised(void **state)
 {
     static const uint8_t want_hdr[] = {
-        0, 0, 48, 0,
-        0, 0, 1, 0, 1, 0, 0, 0,                           /* FCS type 16-bit */
-        1, 0, 4, 0, 0x00, 0x00, 0x87, 0xC2,               /* RSS -67.5 */
-        3, 0, 3, 0, 15, 0, 0, 0,                          /* channel 15, page 0 */
-        5, 0, 8, 0, 0x00, 0xBA, 0xA4, 0x54, 0xD6, 0xB9, 0x80, 0x18, /* 1765615384123456000 */
-        10, 0, 1, 0, 200, 0, 0, 0};                       /* LQI */
-    static const uint8_t want_mpdu[] = {0x41, 0x98, 0x5D, 0x34, 0x12, 0xFF, 0xFF,
-                                        0x34, 0x12};
+        0,  0, 48, 0, 0,    0,    1,    0,    1,    0,    0,    0,    /* FCS type 16-bit */
+        1,  0, 4,  0, 0x00, 0x00, 0x87, 0xC2,                         /* RSS -67.5 */
+        3,  0, 3,  0, 15,   0,    0,    0,                            /* channel 15, page 0 */
+        5,  0, 8,  0, 0x00, 0xBA, 0xA4, 0x54, 0xD6, 0xB9, 0x80, 0x18, /* 1765615384123456000 */
+        10, 0, 1,  0, 200,  0,    0,    0};                           /* LQI */
+    static const uint8_t want_mpdu[] = {0x41, 0x98, 0x5D, 0x34, 0x12, 0xFF, 0xFF, 0x34, 0x12};
     uint8_t pkt[TRKD_PCAPNG_TAP_MAX + TRKD_PCAPNG_MPDU_MAX];
     size_t len = 0;
     trka_frame_t fr = frame_short();
@@ -66,11 +63,10 @@ static void test_tap_short_synthesised(void **state)
 static void test_tap_ext_minimal(void **state)
 {
     static const uint8_t want[] = {
-        0, 0, 32, 0,
-        0, 0, 1, 0, 1, 0, 0, 0,
-        1, 0, 4, 0, 0x00, 0x80, 0xA0, 0xC2,               /* RSS -80.25 */
-        5, 0, 8, 0, 0x00, 0xF2, 0x05, 0x2A, 0x01, 0, 0, 0, /* 5 s on the sniffer clock */
-        0x41, 0xD8, 0x07, 0xFF, 0xFF, 0xFF, 0xFF,         /* no PAN known: 0xFFFF */
+        0,    0,    32,   0,    0,    0,    1,    0,    1,    0, 0, 0,
+        1,    0,    4,    0,    0x00, 0x80, 0xA0, 0xC2,                /* RSS -80.25 */
+        5,    0,    8,    0,    0x00, 0xF2, 0x05, 0x2A, 0x01, 0, 0, 0, /* 5 s on the sniffer clock */
+        0x41, 0xD8, 0x07, 0xFF, 0xFF, 0xFF, 0xFF,                      /* no PAN known: 0xFFFF */
         0x04, 0x03, 0x02, 0x01, 0x00, 0x4B, 0x12, 0x00};
     uint8_t pkt[TRKD_PCAPNG_TAP_MAX + TRKD_PCAPNG_MPDU_MAX];
     size_t len = 0;
@@ -95,16 +91,14 @@ static void test_tap_given_mpdu(void **state)
     trka_frame_t fr = frame_ref();
 
     (void)state;
-    assert_int_equal(
-        trkd_pcapng_packet(&fr, k_ref_mpdu, sizeof k_ref_mpdu, 1, pkt, sizeof pkt, &len),
-        TRK_OK);
+    assert_int_equal(trkd_pcapng_packet(&fr, k_ref_mpdu, sizeof k_ref_mpdu, 1, pkt, sizeof pkt, &len),
+                     TRK_OK);
     assert_int_equal(pkt[2], 4 + 8 + 8 + 8 + 8);
     assert_int_equal(pkt[8], 1); /* FCS type 16-bit */
     assert_int_equal(len, pkt[2] + sizeof k_ref_mpdu);
     assert_memory_equal(pkt + pkt[2], k_ref_mpdu, sizeof k_ref_mpdu);
-    assert_int_equal(
-        trkd_pcapng_packet(&fr, k_ref_mpdu, sizeof k_ref_mpdu - 2, 0, pkt, sizeof pkt, &len),
-        TRK_OK);
+    assert_int_equal(trkd_pcapng_packet(&fr, k_ref_mpdu, sizeof k_ref_mpdu - 2, 0, pkt, sizeof pkt, &len),
+                     TRK_OK);
     assert_int_equal(pkt[8], 0); /* no FCS */
     memset(big, 0, sizeof big);
     assert_int_equal(trkd_pcapng_packet(&fr, big, 128, 0, pkt, sizeof pkt, &len), TRK_E_ARG);
@@ -145,7 +139,10 @@ static void test_file_framing(void **state)
                 assert_int_equal(((uint64_t)ts_hi << 32 | ts_lo), UINT64_C(1765615384123456));
                 /* options after the padded packet: comment "ap=3", end of options */
                 assert_memory_equal(buf + off + 28 + ((cap + 3) & ~3u),
-                                    "\x01\x00\x04\x00" "ap=3" "\x00\x00\x00\x00", 12);
+                                    "\x01\x00\x04\x00"
+                                    "ap=3"
+                                    "\x00\x00\x00\x00",
+                                    12);
                 found_comment = 1;
             } else {
                 assert_int_equal(ts_lo, 1);
@@ -163,10 +160,8 @@ static void test_file_framing(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_header_blocks),
-        cmocka_unit_test(test_tap_short_synthesised),
-        cmocka_unit_test(test_tap_ext_minimal),
-        cmocka_unit_test(test_tap_given_mpdu),
+        cmocka_unit_test(test_header_blocks),   cmocka_unit_test(test_tap_short_synthesised),
+        cmocka_unit_test(test_tap_ext_minimal), cmocka_unit_test(test_tap_given_mpdu),
         cmocka_unit_test(test_file_framing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -12,11 +12,18 @@
 
 #define T0 INT64_C(1700000000000000)
 
-static trkd_rawrep_t prv_rec(uint32_t ap, uint64_t tag, uint8_t mode, float rss, int seq, uint8_t kind, int64_t ts,
-                             int64_t tgw)
+static trkd_rawrep_t prv_rec(uint32_t ap, uint64_t tag, uint8_t mode, float rss, int seq, uint8_t kind,
+                             int64_t ts, int64_t tgw)
 {
-    trkd_rawrep_t r = {.ap = ap, .tag = tag, .tag_mode = mode, .rss_dbm = rss, .has_seq = seq >= 0,
-                       .seq = (uint8_t)(seq >= 0 ? seq : 0), .t_kind = kind, .t_sniffer = ts, .t_gw_us = tgw};
+    trkd_rawrep_t r = {.ap = ap,
+                       .tag = tag,
+                       .tag_mode = mode,
+                       .rss_dbm = rss,
+                       .has_seq = seq >= 0,
+                       .seq = (uint8_t)(seq >= 0 ? seq : 0),
+                       .t_kind = kind,
+                       .t_sniffer = ts,
+                       .t_gw_us = tgw};
     return r;
 }
 
@@ -24,7 +31,8 @@ static void test_round_trip(void **st)
 {
     const trkd_rawrep_t in[] = {
         prv_rec(11, 0x11f4, 16, -45.0f, 1, TRKD_RAWREP_T_NONE, 0, T0),
-        prv_rec(4294967295u, 0x00124b0001020304ull, 64, -67.25f, 255, TRKD_RAWREP_T_DEVICE, 2469134, T0 + 51000),
+        prv_rec(4294967295u, 0x00124b0001020304ull, 64, -67.25f, 255, TRKD_RAWREP_T_DEVICE, 2469134,
+                T0 + 51000),
         prv_rec(0, 0xaabbccddeeffull, 48, -101.7f, -1, TRKD_RAWREP_T_UNIX, T0 - 3000, T0 - 20),
     };
     char buf[1024], err[128];
@@ -63,7 +71,8 @@ static void prv_bad_line(const char *line, const char *field)
     char msg[256], err[160], want[64];
     trkd_rawrep_reader_t rd;
     trkd_rawrep_t r;
-    int n = snprintf(msg, sizeof msg, "R1 gw 1700000000000000 1700000000050000\n%s\n11 0x11f4 -45 1 0 -\n", line);
+    int n =
+        snprintf(msg, sizeof msg, "R1 gw 1700000000000000 1700000000050000\n%s\n11 0x11f4 -45 1 0 -\n", line);
 
     assert_int_equal(trkd_rawrep_open(&rd, msg, (size_t)n, err, sizeof err), TRK_OK);
     err[0] = '\0';
@@ -172,7 +181,8 @@ static void test_shard(void **st)
     (void)st;
     assert_int_equal(trkd_rawrep_shard(0x11f4, 16, 1), 0);
     /* the same tag always lands in the same shard; 1000 tags spread over all four */
-    assert_int_equal(trkd_rawrep_shard(0x00124b0001020304ull, 64, 4), trkd_rawrep_shard(0x00124b0001020304ull, 64, 4));
+    assert_int_equal(trkd_rawrep_shard(0x00124b0001020304ull, 64, 4),
+                     trkd_rawrep_shard(0x00124b0001020304ull, 64, 4));
     for (uint64_t t = 0; t < 1000; t++)
         count[trkd_rawrep_shard(0x00124b0000000000ull + t, 64, 4)]++;
     for (int i = 0; i < 4; i++)
@@ -182,9 +192,9 @@ static void test_shard(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_round_trip),       cmocka_unit_test(test_malformed_fields),
-        cmocka_unit_test(test_header),           cmocka_unit_test(test_begin_append_errors),
-        cmocka_unit_test(test_header_max),       cmocka_unit_test(test_shard),
+        cmocka_unit_test(test_round_trip), cmocka_unit_test(test_malformed_fields),
+        cmocka_unit_test(test_header),     cmocka_unit_test(test_begin_append_errors),
+        cmocka_unit_test(test_header_max), cmocka_unit_test(test_shard),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -35,8 +35,8 @@ static void test_websse_whole_events_and_drops(void **state)
 
     (void)state;
     assert_int_equal(trkd_websse_init(&c, 128), TRK_OK);
-    assert_int_equal(trkd_websse_event(&c, ev, sizeof ev - 1), TRK_OK);   /* 54 bytes */
-    assert_int_equal(trkd_websse_event(&c, ev, sizeof ev - 1), TRK_OK);   /* 108 */
+    assert_int_equal(trkd_websse_event(&c, ev, sizeof ev - 1), TRK_OK); /* 54 bytes */
+    assert_int_equal(trkd_websse_event(&c, ev, sizeof ev - 1), TRK_OK); /* 108 */
     assert_int_equal(trkd_websse_event(&c, ev, sizeof ev - 1), TRK_E_NOMEM);
     assert_int_equal(c.dropped, 1);
     assert_int_equal(c.events, 2);
@@ -73,14 +73,15 @@ static void test_webaps_status_and_rate(void **state)
     assert_string_equal(a.json, "{\"class\":\"APS\",\"aps\":[{\"id\":3,\"frames\":0},{\"id\":5,\"frames\":0},"
                                 "{\"id\":9,\"frames\":0}]}");
     assert_int_equal(len, strlen(a.json));
-    assert_int_equal(trkd_webaps_heard(&a, 7, 500000), 0);     /* not a site AP */
-    assert_int_equal(trkd_webaps_heard(&a, 3, 1000000), 1);    /* the first: an event is due */
-    assert_int_equal(trkd_webaps_heard(&a, 9, 1500000), 0);    /* within a second of it */
+    assert_int_equal(trkd_webaps_heard(&a, 7, 500000), 0);  /* not a site AP */
+    assert_int_equal(trkd_webaps_heard(&a, 3, 1000000), 1); /* the first: an event is due */
+    assert_int_equal(trkd_webaps_heard(&a, 9, 1500000), 0); /* within a second of it */
     assert_int_equal(trkd_webaps_heard(&a, 3, 1200000), 0);
     assert_int_equal(trkd_webaps_heard(&a, 5, 2000000), 1);
     len = trkd_webaps_json(&a);
-    assert_string_equal(a.json, "{\"class\":\"APS\",\"t\":2.000,\"aps\":[{\"id\":3,\"last\":1.200,\"frames\":2},"
-                                "{\"id\":5,\"last\":2.000,\"frames\":1},{\"id\":9,\"last\":1.500,\"frames\":1}]}");
+    assert_string_equal(a.json,
+                        "{\"class\":\"APS\",\"t\":2.000,\"aps\":[{\"id\":3,\"last\":1.200,\"frames\":2},"
+                        "{\"id\":5,\"last\":2.000,\"frames\":1},{\"id\":9,\"last\":1.500,\"frames\":1}]}");
     assert_int_equal(len, strlen(a.json));
     trkd_webaps_free(&a);
     assert_int_equal(trkd_webaps_init(&a, NULL, 0), TRK_OK);
@@ -168,20 +169,23 @@ static trkd_web_t *open_web(const char *token, size_t client_buf)
 static void test_web_token_page_and_stream(void **state)
 {
     static char buf[65536];
-    const char pos[] = "{\"class\":\"POSITION\",\"entity\":\"bob\",\"t\":5.000,\"kind\":\"rt\",\"x\":1.00,\"y\":2.00}";
+    const char pos[] =
+        "{\"class\":\"POSITION\",\"entity\":\"bob\",\"t\":5.000,\"kind\":\"rt\",\"x\":1.00,\"y\":2.00}";
     trkd_web_t *w = open_web("tok", 0);
     int port = trkd_web_port(w), fd;
     trkd_web_stats_t st;
     size_t n;
 
     (void)state;
-    request(w, port, "GET /events HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", buf, sizeof buf, "\r\n\r\n");
+    request(w, port, "GET /events HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", buf, sizeof buf,
+            "\r\n\r\n");
     assert_non_null(strstr(buf, "HTTP/1.1 401"));
-    request(w, port, "GET /site.json?token=tok HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", buf, sizeof buf,
-            "\"aps\":[]}");
+    request(w, port, "GET /site.json?token=tok HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", buf,
+            sizeof buf, "\"aps\":[]}");
     assert_non_null(strstr(buf, "HTTP/1.1 200"));
     assert_non_null(strstr(buf, "application/json"));
-    request(w, port, "GET /stats HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer tok\r\nConnection: close\r\n\r\n", buf,
+    request(w, port,
+            "GET /stats HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer tok\r\nConnection: close\r\n\r\n", buf,
             sizeof buf, "\r\n\r\n");
     assert_non_null(strstr(buf, "HTTP/1.1 404")); /* no STATS callback configured */
     request(w, port, "GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", buf, sizeof buf, "</html>");
@@ -232,7 +236,8 @@ static void test_web_stalled_client_is_dropped_not_waited_for(void **state)
     /* 2000 events of ~290 bytes (580 kB) while one client never reads: each call returns at
      * once, the reader gets every event, the stalled client's copies are dropped. */
     for (i = 0; i < 2000; i++) {
-        int len = snprintf(ev, sizeof ev, "{\"class\":\"POSITION\",\"entity\":\"e\",\"n\":%d,\"pad\":\"%0240d\"}", i, 0);
+        int len = snprintf(ev, sizeof ev,
+                           "{\"class\":\"POSITION\",\"entity\":\"e\",\"n\":%d,\"pad\":\"%0240d\"}", i, 0);
         assert_int_equal(trkd_web_send(w, ev, (size_t)len), TRK_OK);
         pump(w, 0);
         while (1) {

@@ -24,10 +24,14 @@ typedef struct fixture {
 static inline uint32_t fx_rect(fixture_t *f, float x0, float y0, float x1, float y1)
 {
     uint32_t first = f->plan.n_verts;
-    f->verts[first + 0].x = x0; f->verts[first + 0].y = y0;
-    f->verts[first + 1].x = x1; f->verts[first + 1].y = y0;
-    f->verts[first + 2].x = x1; f->verts[first + 2].y = y1;
-    f->verts[first + 3].x = x0; f->verts[first + 3].y = y1;
+    f->verts[first + 0].x = x0;
+    f->verts[first + 0].y = y0;
+    f->verts[first + 1].x = x1;
+    f->verts[first + 1].y = y0;
+    f->verts[first + 2].x = x1;
+    f->verts[first + 2].y = y1;
+    f->verts[first + 3].x = x0;
+    f->verts[first + 3].y = y1;
     f->plan.n_verts += 4;
     return first;
 }
@@ -36,14 +40,22 @@ static inline void fx_wall(fixture_t *f, float ax, float ay, float bx, float by,
 {
     trk_wall_t *w = &f->walls[f->plan.n_walls++];
     memset(w, 0, sizeof *w);
-    w->a.x = ax; w->a.y = ay; w->b.x = bx; w->b.y = by; w->material = m;
+    w->a.x = ax;
+    w->a.y = ay;
+    w->b.x = bx;
+    w->b.y = by;
+    w->material = m;
 }
 
 static inline void fx_door(fixture_t *f, float ax, float ay, float bx, float by, uint16_t m)
 {
     trk_door_t *d = &f->doors[f->plan.n_doors++];
     memset(d, 0, sizeof *d);
-    d->a.x = ax; d->a.y = ay; d->b.x = bx; d->b.y = by; d->material = m;
+    d->a.x = ax;
+    d->a.y = ay;
+    d->b.x = bx;
+    d->b.y = by;
+    d->material = m;
 }
 
 static inline void fx_room(fixture_t *f, const char *name, float x0, float y0, float x1, float y1)
@@ -59,7 +71,10 @@ static inline void fx_ap(fixture_t *f, uint32_t id, float x, float y, float z)
 {
     trk_ap_t *a = &f->aps[f->plan.n_aps++];
     memset(a, 0, sizeof *a);
-    a->id = id; a->x = x; a->y = y; a->z = z;
+    a->id = id;
+    a->x = x;
+    a->y = y;
+    a->z = z;
 }
 
 /* Materials: 0 air, 1 thick (40 dB), 2 wood (3 dB), 3 drywall (7.3 dB). */

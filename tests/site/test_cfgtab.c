@@ -49,13 +49,16 @@ static trk_status_t custom(trkd_ctx_t *cx, const trkd_node_t *n, void *base, con
     return TRK_OK;
 }
 
+/* clang-format off */
 static const trkd_cfg_row_t k_sub_rows[] = {
     {.key = "on", .type = TRKD_CFG_BOOL, TRKD_CFG_AT(sub_t, on), .def = 1},
     {.key = "n", .type = TRKD_CFG_UINT, TRKD_CFG_AT(sub_t, n), .min = 1, .max = 9, .def = 4,
      .flags = TRKD_CFG_DEF_GIVEN},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_sub = TRKD_CFG_TABLE("sub", k_sub_rows, (long)offsetof(sub_t, line), NULL);
 
+/* clang-format off */
 static const trkd_cfg_row_t k_rows[] = {
     {.key = "b", .type = TRKD_CFG_BOOL, TRKD_CFG_AT(all_t, b)},
     {.key = "i", .type = TRKD_CFG_INT, TRKD_CFG_AT(all_t, i), .min = -5, .max = 5, .def = -2},
@@ -75,6 +78,7 @@ static const trkd_cfg_row_t k_rows[] = {
     {.key = "c", .type = TRKD_CFG_CUSTOM, .fn = custom, .words = k_words},
     {.key = "sub", .type = TRKD_CFG_SECTION, TRKD_CFG_AT(all_t, sub), .sub = &k_sub},
 };
+/* clang-format on */
 static const trkd_cfg_table_t k_table = TRKD_CFG_TABLE("all", k_rows, -1, NULL);
 
 /* Applies @p text (named "dir/t.yaml") over the defaults; the message after "dir/t.yaml". */
@@ -174,7 +178,8 @@ static void test_messages(void **state)
         {"p: q\nsub: 3\n", ":2: key 'sub': expected a map, got a scalar"},
         {"p: q\nsub: {n: 0}\n", ":2: key 'sub.n': expected an integer in [1, 9], got '0'"},
         {"p: q\nsub: {m: 0}\n", ":2: key 'sub': unknown key 'm' (known: on, n)"},
-        {"p: q\nzz: 1\n", ":2: unknown key 'zz' (known: b, i, u, i64, u64, d, f, open, unset, ms, s, p, e, c, sub)"},
+        {"p: q\nzz: 1\n",
+         ":2: unknown key 'zz' (known: b, i, u, i64, u64, d, f, open, unset, ms, s, p, e, c, sub)"},
         {"i: 1\n", ":1: key 'p': required key missing"},
         {"- 1\n", ":1: expected a map, got a list"},
     };
@@ -194,8 +199,13 @@ static void test_messages(void **state)
 /* One row on its own, as the structural loaders use it. */
 static void test_single_row(void **state)
 {
-    static const trkd_cfg_row_t row = {.key = "loss", .type = TRKD_CFG_DOUBLE, .size = sizeof(double), .min = 0,
-                                       .max = 200, .flags = TRKD_CFG_REQUIRED, .unit = "dB"};
+    static const trkd_cfg_row_t row = {.key = "loss",
+                                       .type = TRKD_CFG_DOUBLE,
+                                       .size = sizeof(double),
+                                       .min = 0,
+                                       .max = 200,
+                                       .flags = TRKD_CFG_REQUIRED,
+                                       .unit = "dB"};
     char err[512] = "";
     const char *text = "m: {loss: 12.5}\nn: {}\nk: 300\n";
     trkd_doc_t *doc = NULL;

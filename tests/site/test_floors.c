@@ -229,7 +229,8 @@ static void test_slab_loss(void **state)
      * floor 1 hears it better than the cell of floor 0 below it, and not much better than
      * the cell above it. */
     up = trk_site_cell_at(&st.site, 1, 5.0f, 2.0f);
-    assert_true(trk_site_rss_raw(&st.site, 81, 4) > trk_site_rss_raw(&st.site, trk_site_cell_at(&st.site, 0, 5.0f, 2.0f), 4));
+    assert_true(trk_site_rss_raw(&st.site, 81, 4) >
+                trk_site_rss_raw(&st.site, trk_site_cell_at(&st.site, 0, 5.0f, 2.0f), 4));
     assert_true(trk_site_rss_raw(&st.site, 81, 4) < trk_site_rss_raw(&st.site, up, 4) + 100);
     t.slabs[1] = -1.0f;
     assert_int_equal(trk_plan_check(&t.f.plan, NULL), TRK_E_FORMAT);
@@ -348,10 +349,10 @@ static void test_errors(void **state)
  * leaves floor 0. */
 #define N_UPD 30
 typedef struct climb {
-    uint32_t first_up;     /* first update whose best (RT) position is upstairs */
-    int chain_at;          /* smoothed index of the stairs' lower end before the climb, or -1 */
-    int other_jumps;       /* floor changes of the smoothed path outside the chain */
-    float final_err_m;     /* distance of the last best position to the person */
+    uint32_t first_up; /* first update whose best (RT) position is upstairs */
+    int chain_at;      /* smoothed index of the stairs' lower end before the climb, or -1 */
+    int other_jumps;   /* floor changes of the smoothed path outside the chain */
+    float final_err_m; /* distance of the last best position to the person */
 } climb_t;
 
 static void climb(const trk_plan_t *plan, climb_t *r)

@@ -82,12 +82,9 @@ static void test_door_replaces_wall_loss(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_segments_cross),
-        cmocka_unit_test(test_segments_miss_and_parallel),
-        cmocka_unit_test(test_touching_end_counts),
-        cmocka_unit_test(test_point_in_polygon),
-        cmocka_unit_test(test_point_segment_distance),
-        cmocka_unit_test(test_door_replaces_wall_loss),
+        cmocka_unit_test(test_segments_cross),         cmocka_unit_test(test_segments_miss_and_parallel),
+        cmocka_unit_test(test_touching_end_counts),    cmocka_unit_test(test_point_in_polygon),
+        cmocka_unit_test(test_point_segment_distance), cmocka_unit_test(test_door_replaces_wall_loss),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -66,15 +66,16 @@ static void check_reach(const trk_site_t *s, const fixture_t *f)
             if (k > s->reach_off[c])
                 assert_true(r > s->reach_idx[k - 1]); /* sorted, no duplicates */
             self |= r == c;
-            assert_true(dist <= s->step_m + 1e-4f);   /* bounded by vmax * dt */
-            assert_true(reaches(s, r, c));            /* walking is symmetric */
+            assert_true(dist <= s->step_m + 1e-4f); /* bounded by vmax * dt */
+            assert_true(reaches(s, r, c));          /* walking is symmetric */
             if (a->room != b->room) {
                 /* Crossing the wall: only through the door, so the walk is at least
                  * dist(a, door) + dist(door, b). */
-                pa.x = a->x; pa.y = a->y;
-                pb.x = b->x; pb.y = b->y;
-                assert_true(trk_point_seg_dist(&pa, &d->a, &d->b) +
-                                trk_point_seg_dist(&pb, &d->a, &d->b) <=
+                pa.x = a->x;
+                pa.y = a->y;
+                pb.x = b->x;
+                pb.y = b->y;
+                assert_true(trk_point_seg_dist(&pa, &d->a, &d->b) + trk_point_seg_dist(&pb, &d->a, &d->b) <=
                             s->step_m + 1e-4f);
             }
         }

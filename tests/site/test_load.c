@@ -47,8 +47,7 @@ static void test_syntax_error(void **state)
 static void test_missing_key(void **state)
 {
     (void)state;
-    expect_site_error(DATA "bad_missing.json", TRK_E_FORMAT,
-                      ":4: key 'doors[0].to': required key missing");
+    expect_site_error(DATA "bad_missing.json", TRK_E_FORMAT, ":4: key 'doors[0].to': required key missing");
 }
 
 static void test_not_a_number(void **state)
@@ -68,8 +67,7 @@ static void test_unknown_key(void **state)
 static void test_unknown_ap_in_set(void **state)
 {
     (void)state;
-    expect_site_error(DATA "bad_apset.json", TRK_E_FORMAT,
-                      ":4: key 'ap_sets.few[1]': unknown AP id 99");
+    expect_site_error(DATA "bad_apset.json", TRK_E_FORMAT, ":4: key 'ap_sets.few[1]': unknown AP id 99");
 }
 
 /* AP names (aps[].name): kept with their ids for CSV logs that name APs; unique; never
@@ -135,17 +133,17 @@ static void test_pgm_errors(void **state)
     assert_int_equal(trkd_pgm_decode("m.pgm", p6, sizeof p6 - 1, &w, &h, &pix, err, sizeof err),
                      TRK_E_FORMAT);
     assert_string_equal(err, "m.pgm: not a PGM file (magic 'P6', expected 'P5' or 'P2')");
-    assert_int_equal(trkd_pgm_decode("m.pgm", deep, sizeof deep - 1, &w, &h, &pix, err,
-                                     sizeof err), TRK_E_FORMAT);
+    assert_int_equal(trkd_pgm_decode("m.pgm", deep, sizeof deep - 1, &w, &h, &pix, err, sizeof err),
+                     TRK_E_FORMAT);
     assert_string_equal(err, "m.pgm: maxval 65535 not supported (8-bit PGM only)");
-    assert_int_equal(trkd_pgm_decode("m.pgm", trunc, sizeof trunc - 1, &w, &h, &pix, err,
-                                     sizeof err), TRK_E_FORMAT);
+    assert_int_equal(trkd_pgm_decode("m.pgm", trunc, sizeof trunc - 1, &w, &h, &pix, err, sizeof err),
+                     TRK_E_FORMAT);
     assert_string_equal(err, "m.pgm: truncated pixel data: 3 of 16 bytes");
-    assert_int_equal(trkd_pgm_decode("m.pgm", nohdr, sizeof nohdr - 1, &w, &h, &pix, err,
-                                     sizeof err), TRK_E_FORMAT);
+    assert_int_equal(trkd_pgm_decode("m.pgm", nohdr, sizeof nohdr - 1, &w, &h, &pix, err, sizeof err),
+                     TRK_E_FORMAT);
     assert_string_equal(err, "m.pgm: bad PGM header (expected width, height and maxval)");
-    assert_int_equal(trkd_pgm_decode("m.pgm", ascii, sizeof ascii - 1, &w, &h, &pix, err,
-                                     sizeof err), TRK_OK);
+    assert_int_equal(trkd_pgm_decode("m.pgm", ascii, sizeof ascii - 1, &w, &h, &pix, err, sizeof err),
+                     TRK_OK);
     assert_int_equal(w, 2);
     assert_int_equal(h, 1);
     assert_int_equal(pix[0], 0);
@@ -159,12 +157,10 @@ static void test_occ_yaml_errors(void **state)
     uint8_t *pix = NULL;
     char err[256];
     (void)state;
-    assert_int_equal(trkd_occ_load(DATA "occ_rotated.yaml", &occ, &pix, err, sizeof err),
-                     TRK_E_UNSUPPORTED);
+    assert_int_equal(trkd_occ_load(DATA "occ_rotated.yaml", &occ, &pix, err, sizeof err), TRK_E_UNSUPPORTED);
     assert_string_equal(err, DATA "occ_rotated.yaml:3: key 'origin[2]': rotated maps "
                                   "(yaw 0.5) are not supported");
-    assert_int_equal(trkd_occ_load(DATA "occ_trunc.yaml", &occ, &pix, err, sizeof err),
-                     TRK_E_FORMAT);
+    assert_int_equal(trkd_occ_load(DATA "occ_trunc.yaml", &occ, &pix, err, sizeof err), TRK_E_FORMAT);
     assert_string_equal(err, DATA "trunc.pgm: truncated pixel data: 100 of 240 bytes");
     assert_null(pix);
 }
@@ -270,8 +266,7 @@ static void test_survey_csv(void **state)
     assert_float_equal(st.aux.fit[1].gamma, 3.3f, 0.001f);
     free(ws);
     trkd_site_plan_free(&sp);
-    assert_int_equal(trkd_site_load(DATA "survey_bad_site.json", &sp, err, sizeof err),
-                     TRK_E_FORMAT);
+    assert_int_equal(trkd_site_load(DATA "survey_bad_site.json", &sp, err, sizeof err), TRK_E_FORMAT);
     assert_string_equal(err, DATA "survey_bad.csv:3: column 'rss_dbm': expected a number");
     trkd_site_plan_free(&sp);
 }
@@ -288,8 +283,8 @@ static void test_floors_and_connectors(void **state)
     assert_int_equal(trkd_site_load(DATA "floors_site.json", &sp, err, sizeof err), TRK_OK);
     assert_int_equal(sp.plan.n_floors, 3);
     assert_non_null(sp.plan.slab_loss_db);
-    assert_float_equal(sp.plan.slab_loss_db[1], 22.0f, 0);       /* a material */
-    assert_float_equal(sp.plan.slab_loss_db[2], 12.5f, 0);       /* dB */
+    assert_float_equal(sp.plan.slab_loss_db[1], 22.0f, 0); /* a material */
+    assert_float_equal(sp.plan.slab_loss_db[2], 12.5f, 0); /* dB */
     assert_int_equal(sp.plan.n_connectors, 3);
     c = sp.plan.connectors;
     assert_string_equal(c[0].name, "stairs");
@@ -364,8 +359,7 @@ static void test_doc_tree_yaml_and_getters(void **state)
     assert_int_equal(trkd_node_double(&cx, trkd_map_get(d->root, "b"), &v), TRK_E_FORMAT);
     assert_string_equal(err, "t.yaml:3: key 'b': expected a number, got a list");
     trkd_doc_free(d);
-    assert_int_equal(trkd_doc_parse("t.yaml", "a: 1\na: 2\n", 10, &d, err, sizeof err),
-                     TRK_E_FORMAT);
+    assert_int_equal(trkd_doc_parse("t.yaml", "a: 1\na: 2\n", 10, &d, err, sizeof err), TRK_E_FORMAT);
     assert_string_equal(err, "t.yaml:2: key 'a': duplicate key");
 }
 

@@ -32,10 +32,10 @@ static trk_pt_t g_spts[2];
 static uint8_t g_sfloors[2];
 static float g_srss[4];
 
-#define MUT(id, ...)                                                                             \
-    static void mut_##id(fixture_t *f)                                                           \
-    {                                                                                            \
-        __VA_ARGS__;                                                                             \
+#define MUT(id, ...)                                                                                         \
+    static void mut_##id(fixture_t *f)                                                                       \
+    {                                                                                                        \
+        __VA_ARGS__;                                                                                         \
     }
 MUT(no_floor, f->plan.n_floors = 0)
 MUT(floors_null, f->plan.floors = NULL)
@@ -93,14 +93,14 @@ MUT(occ_height, g_occ = (trk_occmap_t){2, 0, 1.0f, 0, 0, 0, {0}, g_walk}; f->pla
 MUT(occ_res, g_occ = (trk_occmap_t){2, 2, 0.0f, 0, 0, 0, {0}, g_walk}; f->plan.occ = &g_occ)
 MUT(occ_floor, g_occ = (trk_occmap_t){2, 2, 1.0f, 0, 0, 1, {0}, g_walk}; f->plan.occ = &g_occ)
 MUT(survey_none, f->plan.radio.model = TRK_RADIO_SURVEY)
-MUT(survey_empty, g_survey = (trk_survey_t){0, g_spts, g_sfloors, g_srss};
-    f->plan.survey = &g_survey; f->plan.radio.model = TRK_RADIO_SURVEY)
-MUT(survey_pts, g_survey = (trk_survey_t){2, NULL, g_sfloors, g_srss};
-    f->plan.survey = &g_survey; f->plan.radio.model = TRK_RADIO_SURVEY)
-MUT(survey_rss, g_survey = (trk_survey_t){2, g_spts, g_sfloors, NULL};
-    f->plan.survey = &g_survey; f->plan.radio.model = TRK_RADIO_SURVEY)
-MUT(survey_floors, g_survey = (trk_survey_t){2, g_spts, NULL, g_srss};
-    f->plan.survey = &g_survey; f->plan.radio.model = TRK_RADIO_SURVEY)
+MUT(survey_empty, g_survey = (trk_survey_t){0, g_spts, g_sfloors, g_srss}; f->plan.survey = &g_survey;
+    f->plan.radio.model = TRK_RADIO_SURVEY)
+MUT(survey_pts, g_survey = (trk_survey_t){2, NULL, g_sfloors, g_srss}; f->plan.survey = &g_survey;
+    f->plan.radio.model = TRK_RADIO_SURVEY)
+MUT(survey_rss, g_survey = (trk_survey_t){2, g_spts, g_sfloors, NULL}; f->plan.survey = &g_survey;
+    f->plan.radio.model = TRK_RADIO_SURVEY)
+MUT(survey_floors, g_survey = (trk_survey_t){2, g_spts, NULL, g_srss}; f->plan.survey = &g_survey;
+    f->plan.radio.model = TRK_RADIO_SURVEY)
 MUT(survey_floor, g_sfloors[1] = 1; g_survey = (trk_survey_t){2, g_spts, g_sfloors, g_srss};
     f->plan.survey = &g_survey)
 MUT(no_area, f->plan.n_rooms = 0)
@@ -166,8 +166,7 @@ static const bad_case_t k_bad[] = {
     {"survey rss", mut_survey_rss, TRK_E_FORMAT, "survey model without survey points"},
     {"survey floors", mut_survey_floors, TRK_E_FORMAT, "survey model without survey points"},
     {"survey floor", mut_survey_floor, TRK_E_FORMAT, "survey point floor out of range"},
-    {"no area", mut_no_area, TRK_E_FORMAT,
-     "no walkable area: no rooms, no outline, no occupancy map"},
+    {"no area", mut_no_area, TRK_E_FORMAT, "no walkable area: no rooms, no outline, no occupancy map"},
 };
 
 static void test_each_inconsistency(void **state)
@@ -188,8 +187,8 @@ static void test_each_inconsistency(void **state)
         what = NULL;
         if (trk_plan_check(&f.plan, &what) != k_bad[i].st || what == NULL ||
             strcmp(what, k_bad[i].what) != 0) {
-            fail_msg("case '%s': status %d, '%s'", k_bad[i].name,
-                     (int)trk_plan_check(&f.plan, NULL), what ? what : "(null)");
+            fail_msg("case '%s': status %d, '%s'", k_bad[i].name, (int)trk_plan_check(&f.plan, NULL),
+                     what ? what : "(null)");
         }
         /* The compiler refuses the plan with the same status, before touching memory. */
         assert_int_equal(trk_site_compile_size(&f.plan, &bytes), k_bad[i].st);
@@ -305,9 +304,12 @@ static void test_compile_limits(void **state)
     free(ws);
     /* Survey: AP 1 heard at three points, AP 2 at one (and then at none). */
     fx_two_rooms(&f);
-    rss[0] = -40.0f; rss[1] = -70.0f;
-    rss[2] = -50.0f; rss[3] = NAN;
-    rss[4] = -60.0f; rss[5] = NAN;
+    rss[0] = -40.0f;
+    rss[1] = -70.0f;
+    rss[2] = -50.0f;
+    rss[3] = NAN;
+    rss[4] = -60.0f;
+    rss[5] = NAN;
     sv.n_points = 3;
     sv.pts = pts;
     sv.floors = floors;

@@ -81,10 +81,9 @@ static void test_radio_map_matches_point_model(void **state)
     for (c = 0; c < st.site.n_cells; c++) {
         for (a = 0; a < st.site.n_aps; a++) {
             float v;
-            assert_int_equal(trk_site_model_rss(&st.site, a, st.site.cells[c].x,
-                                                st.site.cells[c].y, 1.5f, 0, &v), TRK_OK);
-            assert_int_equal(trk_site_rss_raw(&st.site, c, (uint16_t)a),
-                             (int16_t)floor(v * 100.0 + 0.5));
+            assert_int_equal(
+                trk_site_model_rss(&st.site, a, st.site.cells[c].x, st.site.cells[c].y, 1.5f, 0, &v), TRK_OK);
+            assert_int_equal(trk_site_rss_raw(&st.site, c, (uint16_t)a), (int16_t)floor(v * 100.0 + 0.5));
         }
     }
     free(ws);
@@ -132,8 +131,10 @@ static double path_pl(const fixture_t *f, const trk_pt_t *pts, int n, double add
         if (i > 0) {
             double ax = pts[i].x - pts[i - 1].x, ay = pts[i].y - pts[i - 1].y;
             double c = (ax * dx + ay * dy) / (sqrt(ax * ax + ay * ay) * sqrt(dx * dx + dy * dy));
-            if (c > 1) c = 1;
-            if (c < -1) c = -1;
+            if (c > 1)
+                c = 1;
+            if (c < -1)
+                c = -1;
             loss += f->plan.radio.interaction_db_per_90 * acos(c) * 2.0 / 3.14159265358979;
         }
     }
@@ -164,11 +165,15 @@ static void test_dominant_path_two_doors_global_minimum(void **state)
     f.plan.radio.model = TRK_RADIO_DOMINANT_PATH;
     ws = compile_or_die(&f.plan, &st);
     assert_non_null(ws);
-    seq[0].x = 2.5f; seq[0].y = 3.0f;
-    seq[1].x = 5.0f; seq[1].y = 5.0f;
-    seq[2].x = 10.0f; seq[2].y = 1.0f;
-    seq[3].x = 12.5f; seq[3].y = 3.0f;
-    best = path_pl(&f, seq, 4, 6.0);        /* both doors */
+    seq[0].x = 2.5f;
+    seq[0].y = 3.0f;
+    seq[1].x = 5.0f;
+    seq[1].y = 5.0f;
+    seq[2].x = 10.0f;
+    seq[2].y = 1.0f;
+    seq[3].x = 12.5f;
+    seq[3].y = 3.0f;
+    best = path_pl(&f, seq, 4, 6.0); /* both doors */
     {
         trk_pt_t direct[2];
         direct[0] = seq[0];
@@ -222,8 +227,8 @@ static void test_survey_reproduces_planted_model(void **state)
     assert_int_equal(st.aux.fit[1].n_used, 59);
     for (c = 0; c < st.site.n_cells; c++) {
         for (a = 0; a < 2; a++) {
-            double d = sqrt(pow(st.site.cells[c].x - f.aps[a].x, 2) +
-                            pow(st.site.cells[c].y - f.aps[a].y, 2));
+            double d =
+                sqrt(pow(st.site.cells[c].x - f.aps[a].x, 2) + pow(st.site.cells[c].y - f.aps[a].y, 2));
             double want = -(pl0[a] + 10.0 * g[a] * log10(d < 0.1 ? 0.1 : d));
             assert_float_equal(trk_site_rss_raw(&st.site, c, (uint16_t)a) / 100.0, want, 0.02);
         }

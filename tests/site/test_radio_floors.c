@@ -40,9 +40,8 @@ static float rss_at(const trk_site_t *s, uint32_t ap, float x, float y, float z,
 
 static void test_floor_loss_every_model(void **state)
 {
-    static const uint32_t models[] = {TRK_RADIO_FREE_SPACE, TRK_RADIO_SEED_TWO_SLOPE,
-                                      TRK_RADIO_TGN, TRK_RADIO_MULTI_WALL,
-                                      TRK_RADIO_DOMINANT_PATH};
+    static const uint32_t models[] = {TRK_RADIO_FREE_SPACE, TRK_RADIO_SEED_TWO_SLOPE, TRK_RADIO_TGN,
+                                      TRK_RADIO_MULTI_WALL, TRK_RADIO_DOMINANT_PATH};
     size_t i;
     (void)state;
     for (i = 0; i < sizeof(models) / sizeof(models[0]); i++) {
@@ -60,8 +59,7 @@ static void test_floor_loss_every_model(void **state)
         assert_non_null(w1);
         /* AP 2 (floor 1) heard on floor 0, one floor down: 12.5 dB more loss with a floor
          * term, the same level without. */
-        want = models[i] == TRK_RADIO_MULTI_WALL || models[i] == TRK_RADIO_DOMINANT_PATH ? 12.5f
-                                                                                       : 0.0f;
+        want = models[i] == TRK_RADIO_MULTI_WALL || models[i] == TRK_RADIO_DOMINANT_PATH ? 12.5f : 0.0f;
         a = rss_at(&s0.site, 1, 2.0f, 3.0f, 1.5f, 0);
         b = rss_at(&s1.site, 1, 2.0f, 3.0f, 1.5f, 0);
         if (fabsf((a - b) - want) > 1e-3f) {
@@ -80,8 +78,7 @@ static void test_floor_loss_every_model(void **state)
         {
             uint32_t c = trk_site_cell_at(&s1.site, 0, 2.5f, 3.5f);
             assert_int_not_equal(c, TRK_CELL_NONE);
-            b = rss_at(&s1.site, 1, s1.site.cells[c].x, s1.site.cells[c].y,
-                       f1.plan.radio.rx_height_m, 0);
+            b = rss_at(&s1.site, 1, s1.site.cells[c].x, s1.site.cells[c].y, f1.plan.radio.rx_height_m, 0);
             assert_true(fabsf(trk_site_rss_raw(&s1.site, c, 1) / 100.0f - b) <= 0.006f);
         }
         free(w0);

@@ -105,11 +105,11 @@ static void test_sitefile_damage(void **state)
     assert_int_equal(trk_sitefile_load(buf, 12, &back), TRK_E_NOMEM);
     assert_int_equal(trk_sitefile_load(buf, need - 1, &back), TRK_E_NOMEM);
     b = (unsigned char *)copy;
-#define DAMAGE(off, val, want)                                                                   \
-    do {                                                                                         \
-        memcpy(copy, buf, need);                                                                 \
-        b[off] = (unsigned char)(val);                                                           \
-        assert_int_equal(trk_sitefile_load(copy, need, &back), want);                            \
+#define DAMAGE(off, val, want)                                                                               \
+    do {                                                                                                     \
+        memcpy(copy, buf, need);                                                                             \
+        b[off] = (unsigned char)(val);                                                                       \
+        assert_int_equal(trk_sitefile_load(copy, need, &back), want);                                        \
     } while (0)
     DAMAGE(0, 'X', TRK_E_FORMAT);                         /* magic */
     DAMAGE(8, b[8] + 1, TRK_E_VERSION);                   /* major version */
@@ -162,10 +162,8 @@ static void test_prov_roundtrip(void **state)
     assert_non_null(buf);
     assert_int_equal(trk_learn_sitefile_write(NULL, &prov, off, buf, need, &wrote), TRK_E_ARG);
     assert_int_equal(trk_learn_sitefile_write(&st.site, NULL, off, buf, need, &wrote), TRK_E_ARG);
-    assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, NULL, need, &wrote),
-                     TRK_E_ARG);
-    assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, buf, need - 1, &wrote),
-                     TRK_E_NOMEM);
+    assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, NULL, need, &wrote), TRK_E_ARG);
+    assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, buf, need - 1, &wrote), TRK_E_NOMEM);
     assert_int_equal(trk_learn_sitefile_write(&st.site, &prov, off, buf, need, NULL), TRK_OK);
     assert_int_equal(trk_learn_prov_read(buf, need, &back, got, 4, &n), TRK_OK);
     assert_int_equal(n, 4);
@@ -181,8 +179,21 @@ static void test_prov_roundtrip(void **state)
 }
 
 /* Section ids of the site file format (docs/site-format.md), as the loader numbers them. */
-enum { S_META = 1, S_FLOORS, S_GRID_MAP, S_CELLS, S_ROOMS, S_APS, S_RSS, S_REACH_OFF,
-       S_REACH_IDX, S_VERTS, S_MATERIALS, S_WALLS, S_DOORS };
+enum {
+    S_META = 1,
+    S_FLOORS,
+    S_GRID_MAP,
+    S_CELLS,
+    S_ROOMS,
+    S_APS,
+    S_RSS,
+    S_REACH_OFF,
+    S_REACH_IDX,
+    S_VERTS,
+    S_MATERIALS,
+    S_WALLS,
+    S_DOORS
+};
 
 static uint32_t get32(const unsigned char *p)
 {
@@ -223,10 +234,10 @@ static void reseal(unsigned char *b, size_t total)
 }
 
 typedef void (*damage_fn)(unsigned char *b);
-#define DMG(id, body)                                                                            \
-    static void dmg_##id(unsigned char *b)                                                       \
-    {                                                                                            \
-        body;                                                                                    \
+#define DMG(id, body)                                                                                        \
+    static void dmg_##id(unsigned char *b)                                                                   \
+    {                                                                                                        \
+        body;                                                                                                \
     }
 DMG(table_off, put32(b + 24, 0))
 DMG(table_end, put32(b + 32, 7))
@@ -264,12 +275,12 @@ DMG(floor_name, memset(section(b, S_FLOORS), 'f', TRK_NAME_MAX))
 static void test_sitefile_resealed(void **state)
 {
     static const damage_fn dmg[] = {
-        dmg_table_off, dmg_table_end, dmg_n_entries, dmg_elem, dmg_misaligned, dmg_off_past,
-        dmg_count_past, dmg_no_meta, dmg_meta_twice, dmg_w_cells, dmg_w_aps, dmg_w_rooms,
-        dmg_w_floors0, dmg_w_reach, dmg_w_map, dmg_w_dp_nodes, dmg_w_lambdas, dmg_w_survey,
-        dmg_w_model, dmg_w_survey_model, dmg_w_cell_size, dmg_reach_off0, dmg_reach_idx,
-        dmg_map_cell, dmg_ap_floor, dmg_cell_floor, dmg_room_floor, dmg_room_name,
-        dmg_wall_mat, dmg_door_floor, dmg_mat_name, dmg_floor_name};
+        dmg_table_off,  dmg_table_end,      dmg_n_entries,   dmg_elem,       dmg_misaligned, dmg_off_past,
+        dmg_count_past, dmg_no_meta,        dmg_meta_twice,  dmg_w_cells,    dmg_w_aps,      dmg_w_rooms,
+        dmg_w_floors0,  dmg_w_reach,        dmg_w_map,       dmg_w_dp_nodes, dmg_w_lambdas,  dmg_w_survey,
+        dmg_w_model,    dmg_w_survey_model, dmg_w_cell_size, dmg_reach_off0, dmg_reach_idx,  dmg_map_cell,
+        dmg_ap_floor,   dmg_cell_floor,     dmg_room_floor,  dmg_room_name,  dmg_wall_mat,   dmg_door_floor,
+        dmg_mat_name,   dmg_floor_name};
     fixture_t f;
     trk_site_store_t st, back;
     size_t need = 0, i;
@@ -300,7 +311,7 @@ static void test_sitefile_resealed(void **state)
     }
     /* A section of a newer minor version (unknown id) is skipped. */
     memcpy(copy, buf, need);
-    put32(entry_of((unsigned char *)copy, 17u) , 200u);
+    put32(entry_of((unsigned char *)copy, 17u), 200u);
     reseal((unsigned char *)copy, need);
     assert_int_equal(trk_sitefile_load(copy, need, &back), TRK_OK);
     free(copy);
@@ -318,10 +329,10 @@ static void test_pl_formulas(void **state)
     assert_true(trk_pl_free_space(0.0f, 2400.0f) == trk_pl_free_space(1e-4f, 2400.0f));
     assert_true(trk_pl_seed_two_slope(0.0f, &r) == trk_pl_seed_two_slope(1e-4f, &r));
     assert_true(trk_pl_log_distance(0.0f, &r) == trk_pl_log_distance(1e-4f, &r));
-    assert_true(fabsf(trk_pl_seed_two_slope(r.d_br_m, &r) -
-                      trk_pl_seed_two_slope(r.d_br_m * 1.0001f, &r)) < 0.01f);
-    assert_true(fabsf((trk_pl_seed_two_slope(10.0f * r.d_br_m, &r) -
-                       trk_pl_seed_two_slope(r.d_br_m, &r)) - 10.0f * r.n2) < 1e-3f);
+    assert_true(fabsf(trk_pl_seed_two_slope(r.d_br_m, &r) - trk_pl_seed_two_slope(r.d_br_m * 1.0001f, &r)) <
+                0.01f);
+    assert_true(fabsf((trk_pl_seed_two_slope(10.0f * r.d_br_m, &r) - trk_pl_seed_two_slope(r.d_br_m, &r)) -
+                      10.0f * r.n2) < 1e-3f);
     bp = r.tgn_bp_m;
     assert_true(trk_pl_tgn(bp, &r) == trk_pl_free_space(bp, r.freq_mhz));
     assert_true(fabsf((trk_pl_tgn(10.0f * bp, &r) - trk_pl_tgn(bp, &r)) - 35.0f) < 1e-3f);
@@ -366,12 +377,9 @@ static void test_query_edges(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_queries),
-        cmocka_unit_test(test_sitefile_damage),
-        cmocka_unit_test(test_prov_roundtrip),
-        cmocka_unit_test(test_sitefile_resealed),
-        cmocka_unit_test(test_pl_formulas),
-        cmocka_unit_test(test_query_edges),
+        cmocka_unit_test(test_queries),        cmocka_unit_test(test_sitefile_damage),
+        cmocka_unit_test(test_prov_roundtrip), cmocka_unit_test(test_sitefile_resealed),
+        cmocka_unit_test(test_pl_formulas),    cmocka_unit_test(test_query_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -27,32 +27,38 @@
 #define MAX_PORTS 8
 #define MAX_TAGS 128
 
-typedef struct { float x, y; } pt_t;
+typedef struct {
+    float x, y;
+} pt_t;
 
 typedef struct {
     uint16_t tag;
-    int path;          /* index into paths */
-    float body_db;     /* constant extra loss of this tag (worn on the back, say) */
+    int path;      /* index into paths */
+    float body_db; /* constant extra loss of this tag (worn on the back, say) */
 } tag_t;
 
 typedef struct {
     const char *name, *adapter;
-    uint32_t ap;       /* AP served; 0 = a node port carrying every AP (has_ap in protocol) */
-    int64_t boot_us;   /* device clock = gateway time - boot_us */
-    uint8_t buf[262144];  /* one read's bytes; a node line with 57 APs and 100 tags needs ~50 KB */
+    uint32_t ap;         /* AP served; 0 = a node port carrying every AP (has_ap in protocol) */
+    int64_t boot_us;     /* device clock = gateway time - boot_us */
+    uint8_t buf[262144]; /* one read's bytes; a node line with 57 APs and 100 tags needs ~50 KB */
     size_t len;
     int64_t gap_from, gap_to; /* unplugged between these times (0 = never) */
-    int garbage;       /* inject garbage bursts */
-    int dup;           /* report every packet twice (two radios behind one AP id) */
+    int garbage;              /* inject garbage bursts */
+    int dup;                  /* report every packet twice (two radios behind one AP id) */
     trka_node_report_t pend[TRKA_NODE_MAX_REPORTS];
     uint32_t pend_ap;
     size_t n_pend;
 } port_t;
 
 static const pt_t paths[][5] = {
-    {{1.5f, 2.5f}, {5.0f, 2.5f}, {8.0f, 2.5f}, {10.5f, 4.0f}, {10.5f, 1.0f}}, /* west -> east through the door */
-    {{10.5f, 1.5f}, {7.5f, 2.5f}, {4.0f, 2.5f}, {2.0f, 4.5f}, {1.5f, 1.5f}},  /* east -> west */
-    {{3.0f, 4.0f}, {3.0f, 1.5f}, {4.5f, 1.5f}, {4.5f, 4.5f}, {3.0f, 4.0f}},    /* loops in the west room */
+    {{1.5f, 2.5f},
+     {5.0f, 2.5f},
+     {8.0f, 2.5f},
+     {10.5f, 4.0f},
+     {10.5f, 1.0f}}, /* west -> east through the door */
+    {{10.5f, 1.5f}, {7.5f, 2.5f}, {4.0f, 2.5f}, {2.0f, 4.5f}, {1.5f, 1.5f}}, /* east -> west */
+    {{3.0f, 4.0f}, {3.0f, 1.5f}, {4.5f, 1.5f}, {4.5f, 4.5f}, {3.0f, 4.0f}},  /* loops in the west room */
 };
 
 static uint64_t g_rng = 0x9E3779B97F4A7C15u;
@@ -184,7 +190,8 @@ static int prv_scenario(scen_t *s, const char *name)
         prv_port(s, "ap14", name, 14);
         s->tags[s->n_tags++] = (tag_t){0x11f4, 0, 0};
     } else if (strcmp(name, "node") == 0) {
-        s->notes = "one person (tag 0x11f4) walks west to east; four ceiling nodes report over one serial line";
+        s->notes =
+            "one person (tag 0x11f4) walks west to east; four ceiling nodes report over one serial line";
         prv_port(s, "bus", "node", 0);
         s->tags[s->n_tags++] = (tag_t){0x11f4, 0, 0};
     } else if (strcmp(name, "candump") == 0) {
@@ -210,7 +217,8 @@ static int prv_scenario(scen_t *s, const char *name)
         s->tags[s->n_tags++] = (tag_t){0x3301, 2, 0};
         s->tags[s->n_tags++] = (tag_t){0x7777, 2, 0};
     } else if (strcmp(name, "garbage") == 0) {
-        s->notes = "one person (tag 0x11f4); port ap11 (sensniff) carries bursts of random bytes between packets";
+        s->notes =
+            "one person (tag 0x11f4); port ap11 (sensniff) carries bursts of random bytes between packets";
         prv_port(s, "ap11", "sensniff", 11);
         prv_port(s, "ap12", "nrf", 12);
         prv_port(s, "ap13", "sensniff", 13);
@@ -220,14 +228,16 @@ static int prv_scenario(scen_t *s, const char *name)
         s->tags[s->n_tags++] = (tag_t){0x11f4, 0, 0};
     } else if (strcmp(name, "crowd-node") == 0) {
         /* Benchmark input for any site: 100 people, one node line reporting every AP. */
-        s->notes = "100 people (tags 0x5000..0x5063) heard by every AP of the site, reported on one node line, 60 s";
+        s->notes =
+            "100 people (tags 0x5000..0x5063) heard by every AP of the site, reported on one node line, 60 s";
         s->seconds = 60;
         prv_port(s, "bus", "node", 0);
         for (int i = 0; i < 100; i++)
             s->tags[s->n_tags++] = (tag_t){(uint16_t)(0x5000 + i), i % 3, 0};
     } else if (strcmp(name, "hour3") == 0) {
         /* Benchmark input (issue 15): an hour of three people, one node line reporting every AP. */
-        s->notes = "3 people (tags 0x5000..0x5002) heard by every AP of the site, reported on one node line, 1 h";
+        s->notes =
+            "3 people (tags 0x5000..0x5002) heard by every AP of the site, reported on one node line, 1 h";
         s->seconds = 3600;
         prv_port(s, "bus", "node", 0);
         for (int i = 0; i < 3; i++)
@@ -292,7 +302,8 @@ int main(int argc, char **argv)
         return 1;
     hdr.version = 1;
     snprintf(hdr.created, sizeof hdr.created, "2023-11-14T22:13:20Z");
-    snprintf(hdr.command, sizeof hdr.command, "trkd-gen-capture tests/trackd/site.json(compiled) %s %s (scripts/regen-expected.sh --captures)",
+    snprintf(hdr.command, sizeof hdr.command,
+             "trkd-gen-capture tests/trackd/site.json(compiled) %s %s (scripts/regen-expected.sh --captures)",
              sc.name, "tests/trackd/captures/<scenario>.trkcap");
     snprintf(hdr.site, sizeof hdr.site, "tests/trackd/site.json");
     snprintf(hdr.notes, sizeof hdr.notes, "%s", sc.notes);

@@ -45,8 +45,8 @@ static void test_dedup(void **st)
     (void)st;
     memset(&d, 0, sizeof d);
     assert_int_equal(trkd_dedup_check(&d, 11, 7, T0, 2 * S), 0);
-    assert_int_equal(trkd_dedup_check(&d, 11, 7, T0 + 3000, 2 * S), 1);  /* same packet again */
-    assert_int_equal(trkd_dedup_check(&d, 12, 7, T0 + 3000, 2 * S), 0);  /* another AP heard it */
+    assert_int_equal(trkd_dedup_check(&d, 11, 7, T0 + 3000, 2 * S), 1); /* same packet again */
+    assert_int_equal(trkd_dedup_check(&d, 12, 7, T0 + 3000, 2 * S), 0); /* another AP heard it */
     assert_int_equal(trkd_dedup_check(&d, 11, 8, T0 + 100000, 2 * S), 0);
     assert_int_equal(trkd_dedup_check(&d, 11, 7, T0 + 26 * S, 2 * S), 0); /* seq wrapped: new packet */
 }
@@ -114,12 +114,12 @@ static void test_window_pool_full(void **st)
     trkd_aggwin_reset(&w2, &p, 1);
     for (uint32_t a = 0; a < TRKD_AGG_BLOCK; a++)
         assert_int_equal(trkd_aggwin_add(&w1, &p, 0, a, -60.0f), TRK_OK);
-    assert_int_equal(trkd_aggwin_add(&w1, &p, 1, 7, -61.0f), TRK_OK);   /* tag 2: the last block */
+    assert_int_equal(trkd_aggwin_add(&w1, &p, 1, 7, -61.0f), TRK_OK); /* tag 2: the last block */
     assert_int_equal(p.n_free, 0);
     assert_int_equal(trkd_aggwin_add(&w1, &p, 0, 99, -50.0f), TRK_E_NOMEM); /* a ninth AP of tag 1 */
     assert_int_equal(trkd_aggwin_add(&w2, &p, 0, 1, -50.0f), TRK_E_NOMEM);
     assert_int_equal(p.n_full, 2);
-    assert_int_equal(trkd_aggwin_add(&w1, &p, 0, 3, -62.0f), TRK_OK);   /* an AP it has: no block needed */
+    assert_int_equal(trkd_aggwin_add(&w1, &p, 0, 3, -62.0f), TRK_OK); /* an AP it has: no block needed */
     assert_int_equal(w1.n_frames, 10);
     trkd_aggwin_meas(&w1, &p, 2, ids, 0, 0.5, &m);
     assert_int_equal(m.tags[0].n_aps, TRKD_AGG_BLOCK);
@@ -130,7 +130,8 @@ static void test_window_pool_full(void **st)
     assert_int_equal(p.n_free, 2);
     assert_int_equal(p.min_free, 0);
     assert_int_equal(trkd_aggwin_add(&w2, &p, 0, 1, -50.0f), TRK_OK);
-    assert_int_equal(trkd_aggwin_add_packet(&w2, &p, 0, 1, -50.0f, 0, 0, 0, 0, 0, NULL), TRK_E_ARG); /* no packet records */
+    assert_int_equal(trkd_aggwin_add_packet(&w2, &p, 0, 1, -50.0f, 0, 0, 0, 0, 0, NULL),
+                     TRK_E_ARG); /* no packet records */
     trkd_aggpool_free(&p);
 }
 
@@ -144,7 +145,7 @@ static void test_tagkey(void **st)
     assert_int_equal(trkd_tagkey_parse("00:12:4b:00:01:02:03:04", &k), TRK_OK);
     assert_true(k.mode == 64 && k.tag == UINT64_C(0x00124b0001020304));
     trkd_tagkey_format(k, buf, sizeof buf);
-    assert_string_equal(buf, "0x00124b0001020304"); /* the one text form (trka/tag.h) */
+    assert_string_equal(buf, "0x00124b0001020304");                       /* the one text form (trka/tag.h) */
     assert_int_equal(trkd_tagkey_parse("AA:bb:cc:dd:ee:0f", &k), TRK_OK); /* BLE */
     assert_true(k.mode == 48 && k.tag == UINT64_C(0xaabbccddee0f));
     trkd_tagkey_format(k, buf, sizeof buf);
@@ -153,7 +154,7 @@ static void test_tagkey(void **st)
     assert_true(k.mode == 48 && k.tag == UINT64_C(0xaabbccddee0f));
     assert_int_equal(trkd_tagkey_parse("00124B0001020304", &k), TRK_OK);
     assert_int_equal(k.mode, 64);
-    assert_int_equal(trkd_tagkey_parse("1234", &k), TRK_E_FORMAT);     /* ambiguous without 0x */
+    assert_int_equal(trkd_tagkey_parse("1234", &k), TRK_E_FORMAT); /* ambiguous without 0x */
     assert_int_equal(trkd_tagkey_parse("0x12345", &k), TRK_E_FORMAT);
     assert_int_equal(trkd_tagkey_parse("0:12:4b:00:01:02:03:04", &k), TRK_E_FORMAT);
     assert_int_equal(trkd_tagkey_parse("0xzz", &k), TRK_E_FORMAT);
@@ -219,14 +220,19 @@ static void test_registry_window_grace_late(void **st)
     memset(&s, 0, sizeof s);
     prv_cfg(&c, &e, 0, 0);
     assert_int_equal(trkd_registry_init(&r, &c, on_meas, on_drop, &s), TRK_OK);
-    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0 + 100000, T0 + 100000), TRKD_FRAME_USED);
-    assert_int_equal(trkd_registry_frame(&r, K(0x2202), 11, 1, 1, -70, T0 + 200000, T0 + 200000), TRKD_FRAME_USED);
-    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0 + 200000, T0 + 200000), TRKD_FRAME_DUPLICATE);
-    assert_int_equal(trkd_registry_frame(&r, K(0x9999), 11, 1, 1, -50, T0 + 200000, T0 + 200000), TRKD_FRAME_UNKNOWN);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0 + 100000, T0 + 100000),
+                     TRKD_FRAME_USED);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2202), 11, 1, 1, -70, T0 + 200000, T0 + 200000),
+                     TRKD_FRAME_USED);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0 + 200000, T0 + 200000),
+                     TRKD_FRAME_DUPLICATE);
+    assert_int_equal(trkd_registry_frame(&r, K(0x9999), 11, 1, 1, -50, T0 + 200000, T0 + 200000),
+                     TRKD_FRAME_UNKNOWN);
     /* window [T0, T0+1s) is still open during the grace: a late frame of it still counts */
     trkd_registry_advance(&r, T0 + S + 200000);
     assert_int_equal(s.n_meas, 0);
-    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 12, 1, 2, -60, T0 + 900000, T0 + S + 200000), TRKD_FRAME_USED);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 12, 1, 2, -60, T0 + 900000, T0 + S + 200000),
+                     TRKD_FRAME_USED);
     trkd_registry_advance(&r, T0 + S + 300000);
     assert_int_equal(s.n_meas, 1);
     assert_string_equal(s.last_entity, "bob");
@@ -235,7 +241,8 @@ static void test_registry_window_grace_late(void **st)
     assert_int_equal(s.last.tags[0].n_aps, 2);
     assert_int_equal(s.last.tags[1].n_aps, 1);
     /* after the grace the same window is closed: late */
-    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 13, 1, 3, -60, T0 + 950000, T0 + S + 400000), TRKD_FRAME_LATE);
+    assert_int_equal(trkd_registry_frame(&r, K(0x2201), 13, 1, 3, -60, T0 + 950000, T0 + S + 400000),
+                     TRKD_FRAME_LATE);
     assert_int_equal(r.stats.late, 1);
     /* silence: dropped after the timeout */
     trkd_registry_advance(&r, T0 + 10 * S);
@@ -266,7 +273,8 @@ static void test_registry_unknown_bounded(void **st)
     assert_int_equal(s.n_drop, 3);
     assert_int_equal(r.n_unknown, 0);
     assert_null(trkd_registry_lookup(&r, K(0x5000), NULL));
-    assert_int_equal(trkd_registry_frame(&r, K(0x6000), 11, 1, 1, -50, T0 + 10 * S, T0 + 10 * S), TRKD_FRAME_USED);
+    assert_int_equal(trkd_registry_frame(&r, K(0x6000), 11, 1, 1, -50, T0 + 10 * S, T0 + 10 * S),
+                     TRKD_FRAME_USED);
     assert_non_null(trkd_registry_lookup(&r, K(0x6000), NULL));
     /* the configured tags are still found after the deletions (hash backward shift) */
     assert_non_null(trkd_registry_lookup(&r, K(0x2201), NULL));
@@ -314,7 +322,10 @@ static void test_registry_finish_order(void **st)
 static int g_tag_events[3];
 static void on_tag(void *u, const trkd_entity_t *e, unsigned slot, int state, int64_t now)
 {
-    (void)u; (void)e; (void)slot; (void)now;
+    (void)u;
+    (void)e;
+    (void)slot;
+    (void)now;
     g_tag_events[state]++;
 }
 
@@ -331,14 +342,14 @@ static void test_registry_tag_states(void **st)
     trkd_registry_advance(&r, T0);
     trkd_registry_frame(&r, K(0x2201), 11, 1, 1, -50, T0, T0);
     trkd_registry_frame(&r, K(0x2201), 11, 1, 2, -50, T0 + 100000, T0 + 100000);
-    assert_int_equal(g_tag_events[0], 1);   /* reporting, once */
-    trkd_registry_advance(&r, T0 + 6 * S);  /* timeout 5 s: 0x2201 silent, 0x2202 never seen */
+    assert_int_equal(g_tag_events[0], 1);  /* reporting, once */
+    trkd_registry_advance(&r, T0 + 6 * S); /* timeout 5 s: 0x2201 silent, 0x2202 never seen */
     assert_int_equal(g_tag_events[1], 1);
     assert_int_equal(g_tag_events[2], 1);
-    trkd_registry_advance(&r, T0 + 8 * S);  /* no repeats */
+    trkd_registry_advance(&r, T0 + 8 * S); /* no repeats */
     assert_int_equal(g_tag_events[1] + g_tag_events[2], 2);
     trkd_registry_frame(&r, K(0x2201), 11, 1, 3, -50, T0 + 9 * S, T0 + 9 * S);
-    assert_int_equal(g_tag_events[0], 2);   /* reporting again */
+    assert_int_equal(g_tag_events[0], 2); /* reporting again */
     trkd_registry_free(&r);
 }
 

@@ -41,11 +41,11 @@ static void test_max_by_gap(void **st)
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 10 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 0);
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -52.0f, 12 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
-    assert_int_equal(merged, 1);   /* module 2, 2 ms later: the same packet, stronger */
+    assert_int_equal(merged, 1); /* module 2, 2 ms later: the same packet, stronger */
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -70.0f, 14 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
-    assert_int_equal(merged, 1);   /* a weaker third copy changes nothing */
+    assert_int_equal(merged, 1); /* a weaker third copy changes nothing */
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -58.0f, 310 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
-    assert_int_equal(merged, 0);   /* the next advertising event */
+    assert_int_equal(merged, 0); /* the next advertising event */
     /* 6 ms after that packet's first reading: beyond the gap, a packet of its own */
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -64.0f, 316 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 0);
@@ -75,9 +75,9 @@ static void test_max_by_seq(void **st)
     trkd_aggwin_reset(&w, &p, 0);
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 10 * MS, 1, 7, GAP, 0, &merged), TRK_OK);
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -50.0f, 40 * MS, 1, 7, GAP, 0, &merged), TRK_OK);
-    assert_int_equal(merged, 1);   /* 30 ms later but the same seq: a slower receiver */
+    assert_int_equal(merged, 1); /* 30 ms later but the same seq: a slower receiver */
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -66.0f, 41 * MS, 1, 8, GAP, 0, &merged), TRK_OK);
-    assert_int_equal(merged, 0);   /* 1 ms later but another seq: batched reads of two packets */
+    assert_int_equal(merged, 0); /* 1 ms later but another seq: batched reads of two packets */
     /* a reading without a seq falls back to the gap from the last packet's first reading */
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -62.0f, 44 * MS, 0, 0, GAP, 0, &merged), TRK_OK);
     assert_int_equal(merged, 1);
@@ -98,10 +98,12 @@ static void test_merge_only(void **st)
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 0, 0, 0, GAP, 1, &merged), TRK_E_NOTFOUND);
     assert_int_equal(w.tag[0].n_aps, 0);
     assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -60.0f, 0, 0, 0, GAP, 0, NULL), TRK_OK);
-    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -61.0f, 100 * MS, 0, 0, GAP, 1, &merged), TRK_E_NOTFOUND);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, 0, 3, -61.0f, 100 * MS, 0, 0, GAP, 1, &merged),
+                     TRK_E_NOTFOUND);
     assert_int_equal(merged, 0);
     assert_int_equal(trkd_aggwin_find(&w, &p, 0, 3)->n, 1);
-    assert_int_equal(trkd_aggwin_add_packet(&w, &p, TRK_MAX_TAGS, 3, -60.0f, 0, 0, 0, GAP, 0, NULL), TRK_E_ARG);
+    assert_int_equal(trkd_aggwin_add_packet(&w, &p, TRK_MAX_TAGS, 3, -60.0f, 0, 0, 0, GAP, 0, NULL),
+                     TRK_E_ARG);
     trkd_aggpool_free(&p);
 }
 
@@ -167,7 +169,8 @@ static void test_registry_combine(void **st)
         assert_int_equal(prv_frame(&r, 0, 0, -50, T0 + 1500 * MS), TRKD_FRAME_USED);
         trkd_registry_finish(&r);
         assert_int_equal(s.n_meas, 2);
-        assert_float_equal(prv_rss(&s.meas[0], 3), max ? (-60.0f - 64.0f) / 2 : (-70.0f - 60.0f - 66.0f) / 3, 1e-4);
+        assert_float_equal(prv_rss(&s.meas[0], 3), max ? (-60.0f - 64.0f) / 2 : (-70.0f - 60.0f - 66.0f) / 3,
+                           1e-4);
         assert_float_equal(prv_rss(&s.meas[1], 3), max ? -50.0f : (-64.0f - 50.0f) / 2, 1e-4);
         assert_int_equal(r.stats.merged, max ? 2 : 0);
         assert_int_equal(r.stats.used, max ? 3 : 5);
@@ -205,10 +208,8 @@ static void test_registry_seq_copies(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_max_by_gap),
-        cmocka_unit_test(test_max_by_seq),
-        cmocka_unit_test(test_merge_only),
-        cmocka_unit_test(test_registry_combine),
+        cmocka_unit_test(test_max_by_gap),          cmocka_unit_test(test_max_by_seq),
+        cmocka_unit_test(test_merge_only),          cmocka_unit_test(test_registry_combine),
         cmocka_unit_test(test_registry_seq_copies),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -48,7 +48,8 @@ static void test_config_publisher_keys(void **state)
     char err[1024];
 
     (void)state;
-    assert_int_equal(trkd_config_load(&c, TRK_TEST_DATA_DIR "/trackd/emit/publishers.yaml", err, sizeof err), TRK_OK);
+    assert_int_equal(trkd_config_load(&c, TRK_TEST_DATA_DIR "/trackd/emit/publishers.yaml", err, sizeof err),
+                     TRK_OK);
     trkd_emit_mqtt_cfg(&c, &mc);
     assert_string_equal(mc.host, "broker.example");
     assert_int_equal(mc.port, 8883);

@@ -126,7 +126,11 @@ static void test_table_full(void **st)
 
 static trkd_rawrep_t prv_rep(uint32_t ap, uint64_t tag, int seq, int64_t t_dev)
 {
-    trkd_rawrep_t r = {.ap = ap, .tag = tag, .tag_mode = 16, .rss_dbm = -60.0f, .has_seq = seq >= 0,
+    trkd_rawrep_t r = {.ap = ap,
+                       .tag = tag,
+                       .tag_mode = 16,
+                       .rss_dbm = -60.0f,
+                       .has_seq = seq >= 0,
                        .seq = (uint8_t)(seq >= 0 ? seq : 0),
                        .t_kind = t_dev >= 0 ? TRKD_RAWREP_T_DEVICE : TRKD_RAWREP_T_NONE,
                        .t_sniffer = t_dev >= 0 ? t_dev : 0};
@@ -217,9 +221,12 @@ static void test_dedup_behind_expired(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_clock_map_per_gateway), cmocka_unit_test(test_clock_synced),
-        cmocka_unit_test(test_silence_and_return),    cmocka_unit_test(test_table_full),
-        cmocka_unit_test(test_dedup),                 cmocka_unit_test(test_dedup_no_false_copies),
+        cmocka_unit_test(test_clock_map_per_gateway),
+        cmocka_unit_test(test_clock_synced),
+        cmocka_unit_test(test_silence_and_return),
+        cmocka_unit_test(test_table_full),
+        cmocka_unit_test(test_dedup),
+        cmocka_unit_test(test_dedup_no_false_copies),
         cmocka_unit_test(test_dedup_behind_expired),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -80,7 +80,8 @@ static void test_site_json(void **state)
     assert_int_equal(cJSON_GetArraySize(a), 2);
     assert_string_equal(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(a, 1), "name")->valuestring,
                         "east");
-    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(a, 1), "poly")), 4);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(a, 1), "poly")),
+                     4);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "obstacles")), 0);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "connectors")), 0);
     cJSON_Delete(root);
@@ -119,8 +120,9 @@ static void test_site_json_floors(void **state)
     cJSON *root, *a, *c;
     (void)state;
     trk_tracker_cfg_default(&cfg);
-    assert_int_equal(trkd_track_init(&tr, TRK_TEST_DATA_DIR "/site/data/floors_site.json", &cfg, NULL, err,
-                                     sizeof err), TRK_OK);
+    assert_int_equal(
+        trkd_track_init(&tr, TRK_TEST_DATA_DIR "/site/data/floors_site.json", &cfg, NULL, err, sizeof err),
+        TRK_OK);
     txt = trkd_site_json(tr.site, "floors");
     assert_non_null(txt);
     root = cJSON_Parse(txt);

@@ -46,8 +46,7 @@ static void test_site_forms(void **state)
     snprintf(path, sizeof path, "%s/bad_site.json", TRK_TEST_BUILD_DIR);
     write_file(path, "{\"format\": \"trk-site\", \"version\": 3}\n");
     assert_int_equal(trkd_track_init(&tr, path, &cfg, NULL, err, sizeof err), TRK_E_FORMAT);
-    snprintf(want, sizeof want, "%s:1: key 'version': unsupported version 3 (this build reads 1)",
-             path);
+    snprintf(want, sizeof want, "%s:1: key 'version': unsupported version 3 (this build reads 1)", path);
     assert_string_equal(err, want);
     /* A JSON site that loads but does not compile (no walkable cell). */
     snprintf(path, sizeof path, "%s/empty_site.yaml", TRK_TEST_BUILD_DIR);

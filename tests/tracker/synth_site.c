@@ -16,14 +16,18 @@ int synth_crosses_wall(const synth_spec_t *spec, float ax, float ay, float bx, f
         const synth_wall_t *s = &spec->walls[w];
         if (s->y0 == s->y1) {
             float wy = s->y0, lo = fminf(s->x0, s->x1), hi = fmaxf(s->x0, s->x1), x;
-            if ((ay - wy) * (by - wy) >= 0.0f) continue;
+            if ((ay - wy) * (by - wy) >= 0.0f)
+                continue;
             x = ax + (bx - ax) * (wy - ay) / (by - ay);
-            if (x >= lo - 1e-5f && x <= hi + 1e-5f) return 1;
+            if (x >= lo - 1e-5f && x <= hi + 1e-5f)
+                return 1;
         } else {
             float wx = s->x0, lo = fminf(s->y0, s->y1), hi = fmaxf(s->y0, s->y1), y;
-            if ((ax - wx) * (bx - wx) >= 0.0f) continue;
+            if ((ax - wx) * (bx - wx) >= 0.0f)
+                continue;
             y = ay + (by - ay) * (wx - ax) / (bx - ax);
-            if (y >= lo - 1e-5f && y <= hi + 1e-5f) return 1;
+            if (y >= lo - 1e-5f && y <= hi + 1e-5f)
+                return 1;
         }
     }
     return 0;
@@ -54,10 +58,14 @@ float synth_rss_dbm(const synth_site_t *s, uint32_t a, float x, float y)
 uint32_t synth_cell_at(const synth_site_t *s, float x, float y)
 {
     long ix = (long)floorf(x / s->spec.pitch), iy = (long)floorf(y / s->spec.pitch);
-    if (ix < 0) ix = 0;
-    if (iy < 0) iy = 0;
-    if (ix >= (long)s->nx) ix = (long)s->nx - 1;
-    if (iy >= (long)s->ny) iy = (long)s->ny - 1;
+    if (ix < 0)
+        ix = 0;
+    if (iy < 0)
+        iy = 0;
+    if (ix >= (long)s->nx)
+        ix = (long)s->nx - 1;
+    if (iy >= (long)s->ny)
+        iy = (long)s->ny - 1;
     return (uint32_t)iy * s->nx + (uint32_t)ix;
 }
 
@@ -65,20 +73,25 @@ int synth_reachable(const synth_site_t *s, uint32_t a, uint32_t b)
 {
     uint32_t j;
     for (j = s->reach_off[a]; j < s->reach_off[a + 1]; j++) {
-        if (s->reach_idx[j] == b) return 1;
+        if (s->reach_idx[j] == b)
+            return 1;
     }
     return 0;
 }
 
 /* ---- bounded Dijkstra over the 8-connected grid ---- */
-typedef struct { float d; uint32_t w; } hent_t;
+typedef struct {
+    float d;
+    uint32_t w;
+} hent_t;
 
 static void heap_push(hent_t *h, uint32_t *n, hent_t e)
 {
     uint32_t i = (*n)++;
     while (i > 0) {
         uint32_t p = (i - 1) / 2;
-        if (h[p].d <= e.d) break;
+        if (h[p].d <= e.d)
+            break;
         h[i] = h[p];
         i = p;
     }
@@ -91,9 +104,12 @@ static hent_t heap_pop(hent_t *h, uint32_t *n)
     uint32_t i = 0;
     for (;;) {
         uint32_t c = 2 * i + 1;
-        if (c >= *n) break;
-        if (c + 1 < *n && h[c + 1].d < h[c].d) c++;
-        if (last.d <= h[c].d) break;
+        if (c >= *n)
+            break;
+        if (c + 1 < *n && h[c + 1].d < h[c].d)
+            c++;
+        if (last.d <= h[c].d)
+            break;
         h[i] = h[c];
         i = c;
     }
@@ -118,14 +134,15 @@ static int build_reach(synth_site_t *s)
     uint32_t *list = malloc((size_t)W * W * sizeof(uint32_t));
     s->reach_off = malloc((size_t)(n + 1) * sizeof(uint32_t));
     s->reach_idx = malloc((size_t)cap * sizeof(uint32_t));
-    if (!blocked || !dist || !heap || !list || !s->reach_off || !s->reach_idx) return -1;
+    if (!blocked || !dist || !heap || !list || !s->reach_off || !s->reach_idx)
+        return -1;
     for (c = 0; c < n; c++) {
         int k;
         for (k = 0; k < 8; k++) {
             int ix = (int)(c % s->nx) + k_dx[k], iy = (int)(c / s->nx) + k_dy[k];
             if (ix < 0 || iy < 0 || ix >= (int)s->nx || iy >= (int)s->ny ||
-                synth_crosses_wall(sp, s->cells[c].x, s->cells[c].y,
-                                   (float)(ix + 0.5) * sp->pitch, (float)(iy + 0.5) * sp->pitch)) {
+                synth_crosses_wall(sp, s->cells[c].x, s->cells[c].y, (float)(ix + 0.5) * sp->pitch,
+                                   (float)(iy + 0.5) * sp->pitch)) {
                 blocked[c] |= (uint8_t)(1u << k);
             }
         }
@@ -134,7 +151,8 @@ static int build_reach(synth_site_t *s)
         int cx = (int)(c % s->nx), cy = (int)(c / s->nx), i;
         uint32_t hn = 0, nl = 0;
         hent_t e;
-        for (i = 0; i < W * W; i++) dist[i] = INFINITY;
+        for (i = 0; i < W * W; i++)
+            dist[i] = INFINITY;
         e.d = 0.0f;
         e.w = (uint32_t)(R * W + R);
         dist[e.w] = 0.0f;
@@ -143,15 +161,19 @@ static int build_reach(synth_site_t *s)
             hent_t cur = heap_pop(heap, &hn);
             int wx = (int)(cur.w % (uint32_t)W), wy = (int)(cur.w / (uint32_t)W), k;
             uint32_t gc = (uint32_t)(cy + wy - R) * s->nx + (uint32_t)(cx + wx - R);
-            if (cur.d > dist[cur.w]) continue;
+            if (cur.d > dist[cur.w])
+                continue;
             list[nl++] = gc;
             for (k = 0; k < 8; k++) {
                 int nx = wx + k_dx[k], ny = wy + k_dy[k];
                 float nd = cur.d + sp->pitch * (k < 4 ? 1.0f : 1.41421356f);
                 uint32_t nw;
-                if (blocked[gc] & (1u << k)) continue;
-                if (nx < 0 || ny < 0 || nx >= W || ny >= W) continue;
-                if (nd > sp->step_m + 1e-4f) continue;
+                if (blocked[gc] & (1u << k))
+                    continue;
+                if (nx < 0 || ny < 0 || nx >= W || ny >= W)
+                    continue;
+                if (nd > sp->step_m + 1e-4f)
+                    continue;
                 nw = (uint32_t)(ny * W + nx);
                 if (nd < dist[nw]) {
                     hent_t ne;
@@ -167,7 +189,8 @@ static int build_reach(synth_site_t *s)
             uint32_t *grown;
             cap = (used + nl) * 2u;
             grown = realloc(s->reach_idx, (size_t)cap * sizeof(uint32_t));
-            if (!grown) return -1;
+            if (!grown)
+                return -1;
             s->reach_idx = grown;
         }
         s->reach_off[c] = used;
@@ -194,7 +217,8 @@ int synth_build(const synth_spec_t *spec, synth_site_t *s)
     s->aps = calloc(spec->n_aps, sizeof(trk_ap_t));
     s->rooms = calloc(spec->n_rooms ? spec->n_rooms : 1, sizeof(trk_room_t));
     s->rss = malloc((size_t)n * spec->n_aps * sizeof(int16_t));
-    if (!s->cells || !s->aps || !s->rooms || !s->rss) return -1;
+    if (!s->cells || !s->aps || !s->rooms || !s->rss)
+        return -1;
     for (c = 0; c < n; c++) {
         trk_cell_t *cl = &s->cells[c];
         cl->x = ((float)(c % s->nx) + 0.5f) * spec->pitch;
@@ -216,7 +240,8 @@ int synth_build(const synth_spec_t *spec, synth_site_t *s)
             s->rss[(size_t)c * spec->n_aps + a] = (int16_t)lrintf(v * (float)TRK_RSS_SCALE);
         }
     }
-    if (build_reach(s) != 0) return -1;
+    if (build_reach(s) != 0)
+        return -1;
     s->site.n_cells = n;
     s->site.n_aps = (uint16_t)spec->n_aps;
     s->site.n_rooms = spec->n_rooms ? spec->n_rooms : 1;
@@ -246,8 +271,8 @@ void synth_free(synth_site_t *s)
 
 /* ---- the two standard sites ---- */
 static const synth_wall_t k_test_walls[] = {{5.0f, 1.0f, 5.0f, 6.0f}};
-static const float k_test_aps[6][2] = {
-    {0.5f, 0.5f}, {9.5f, 0.7f}, {0.8f, 5.5f}, {9.2f, 5.4f}, {3.1f, 3.3f}, {7.3f, 2.6f}};
+static const float k_test_aps[6][2] = {{0.5f, 0.5f}, {9.5f, 0.7f}, {0.8f, 5.5f},
+                                       {9.2f, 5.4f}, {3.1f, 3.3f}, {7.3f, 2.6f}};
 
 static uint16_t test_room(float x, float y)
 {
@@ -282,8 +307,10 @@ static float g_office_aps[57][2];
 static uint16_t office_room(float x, float y)
 {
     int i = (int)(x / 6.0f);
-    if (i >= OFFICE_ROOMS) i = OFFICE_ROOMS - 1;
-    if (y >= 6.0f && y < 8.0f) return 0;
+    if (i >= OFFICE_ROOMS)
+        i = OFFICE_ROOMS - 1;
+    if (y >= 6.0f && y < 8.0f)
+        return 0;
     return (uint16_t)(y < 6.0f ? 1 + i : 1 + OFFICE_ROOMS + i);
 }
 
@@ -320,7 +347,7 @@ int synth_build_office(float pitch, synth_site_t *out)
     sp.dt_s = 1.0f;
     sp.walls = g_office_walls;
     sp.n_walls = nw;
-    sp.ap_xy = (const float (*)[2])g_office_aps;
+    sp.ap_xy = (const float(*)[2])g_office_aps;
     sp.n_aps = 57;
     sp.ap_z = 1.0f;
     sp.wall_loss_db = 3.0f;

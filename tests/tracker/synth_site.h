@@ -14,17 +14,17 @@ typedef struct synth_wall {
 typedef uint16_t (*synth_room_fn)(float x, float y);
 
 typedef struct synth_spec {
-    float width, height;     /* [m] */
-    float pitch;             /* grid size [m] */
-    float step_m;            /* vmax * dt [m] */
-    float dt_s;              /* nominal update interval [s] */
+    float width, height; /* [m] */
+    float pitch;         /* grid size [m] */
+    float step_m;        /* vmax * dt [m] */
+    float dt_s;          /* nominal update interval [s] */
     const synth_wall_t *walls;
     uint32_t n_walls;
     const float (*ap_xy)[2]; /* AP positions */
     uint32_t n_aps;
-    float ap_z;              /* AP height above the tag [m] */
-    float wall_loss_db;      /* loss per wall crossed by the straight line */
-    synth_room_fn room_of;   /* room of a point, or NULL: room 0 */
+    float ap_z;            /* AP height above the tag [m] */
+    float wall_loss_db;    /* loss per wall crossed by the straight line */
+    synth_room_fn room_of; /* room of a point, or NULL: room 0 */
     uint16_t n_rooms;
 } synth_spec_t;
 

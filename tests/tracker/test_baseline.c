@@ -55,10 +55,12 @@ static void test_cost_values(void **state)
     /* every AP 3 dB too strong: MSE 9 at the true cell, and no cell is better for a uniform shift
      * of a free-space map on this site */
     meas_cell(&g_site, c, 0.0, &m);
-    for (a = 0; a < m.tags[0].n_aps; a++) m.tags[0].ap[a].rss_dbm += 3.0f;
+    for (a = 0; a < m.tags[0].n_aps; a++)
+        m.tags[0].ap[a].rss_dbm += 3.0f;
     assert_int_equal(trk_baseline_basic(&g_site.site, NULL, &m, &f), TRK_OK);
     assert_true(f.cost <= 9.0 + 1e-3);
-    for (a = 0; a < m.tags[0].n_aps; a++) wsum += 9.0 / fabs(m.tags[0].ap[a].rss_dbm);
+    for (a = 0; a < m.tags[0].n_aps; a++)
+        wsum += 9.0 / fabs(m.tags[0].ap[a].rss_dbm);
     assert_int_equal(trk_baseline_wls(&g_site.site, NULL, &m, &f), TRK_OK);
     assert_true(f.cost <= sqrt(wsum) + 1e-3);
 }
@@ -74,8 +76,9 @@ static void test_weighting_prefers_strong(void **state)
     assert_int_equal(cfg.n_strongest, 10);
     /* with one AP only both baselines minimise the same single error */
     trk_meas_clear(&m, 1, 0.0);
-    assert_int_equal(trk_meas_add(&m, 0, 1, g_site.aps[4].id,
-                                  g_site.rss[(size_t)c * g_site.site.n_aps + 4] / 100.0f), TRK_OK);
+    assert_int_equal(
+        trk_meas_add(&m, 0, 1, g_site.aps[4].id, g_site.rss[(size_t)c * g_site.site.n_aps + 4] / 100.0f),
+        TRK_OK);
     assert_int_equal(trk_baseline_basic(&g_site.site, &cfg, &m, &fb), TRK_OK);
     assert_int_equal(trk_baseline_wls(&g_site.site, &cfg, &m, &fw), TRK_OK);
     assert_int_equal(fb.cell, fw.cell);

@@ -13,8 +13,8 @@
 #include "tracker_int.h"
 
 /* The scalar reference: the loop trk_prv_sse_clip_c runs without vectors. */
-static float ref_sse(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p, uint32_t n,
-                     float missing_c, float floor_c, float clip2)
+static float ref_sse(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p, uint32_t n, float missing_c,
+                     float floor_c, float clip2)
 {
     const int16_t *row = site->rss + (size_t)c * site->n_aps;
     float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
@@ -74,7 +74,8 @@ static void test_simd_equals_scalar(void **state)
                         trk_prv_pack_t pk;
                         float d;
                         trk_prv_pack(p, n, &pk);
-                        d = trk_prv_sse_pack(site.rss + (size_t)c * N_APS, &pk, -10000.0f, floors[f], clips[k]);
+                        d = trk_prv_sse_pack(site.rss + (size_t)c * N_APS, &pk, -10000.0f, floors[f],
+                                             clips[k]);
                         assert_memory_equal(&d, &b, sizeof(float));
                     }
 #endif

@@ -46,7 +46,7 @@ static void test_grid_snap_equals_scan(void **state)
     assert_non_null(ws);
     assert_non_null(st.site.grid_map);
     scan = st.site;
-    scan.grid_map = NULL;  /* forces the linear scan */
+    scan.grid_map = NULL; /* forces the linear scan */
     trk_tracker_cfg_default(&cfg);
     for (k = 0; k < 6; k++) {
         cfg.start_spacing_m = spacing[k];
@@ -56,7 +56,8 @@ static void test_grid_snap_equals_scan(void **state)
             assert_int_equal(trk_tracker_start_cells(&st.site, &cfg, &m, a, 64, &na), TRK_OK);
             assert_int_equal(trk_tracker_start_cells(&scan, &cfg, &m, b, 64, &nb), TRK_OK);
             assert_int_equal(na, nb);
-            for (i = 0; i < na; i++) assert_int_equal(a[i], b[i]);
+            for (i = 0; i < na; i++)
+                assert_int_equal(a[i], b[i]);
             checked++;
         }
     }

@@ -28,10 +28,13 @@ static int setup(void **state)
 {
     size_t sz;
     g = calloc(1, sizeof(*g));
-    if (g == NULL || synth_build_test_site(&g->site) != 0) return -1;
-    if (trk_scratch_size(&g->site.site, &sz) != TRK_OK) return -1;
+    if (g == NULL || synth_build_test_site(&g->site) != 0)
+        return -1;
+    if (trk_scratch_size(&g->site.site, &sz) != TRK_OK)
+        return -1;
     g->scratch_buf = malloc(sz);
-    if (trk_scratch_init(g->scratch_buf, sz, &g->site.site, &g->scratch) != TRK_OK) return -1;
+    if (trk_scratch_init(g->scratch_buf, sz, &g->site.site, &g->scratch) != TRK_OK)
+        return -1;
     *state = g;
     return 0;
 }
@@ -71,9 +74,9 @@ static uint32_t cell(float x, float y)
 }
 
 /* A walk through the door: west room top, down to the door (y 0.5), into the east room. */
-static const float k_walk[][2] = {
-    {1.5f, 4.5f}, {2.5f, 3.5f}, {3.5f, 2.5f}, {3.5f, 1.5f}, {4.5f, 0.5f}, {5.5f, 0.5f},
-    {6.5f, 1.5f}, {7.5f, 2.5f}, {8.5f, 3.5f}, {8.5f, 4.5f}, {7.5f, 5.5f}, {6.5f, 5.5f}};
+static const float k_walk[][2] = {{1.5f, 4.5f}, {2.5f, 3.5f}, {3.5f, 2.5f}, {3.5f, 1.5f},
+                                  {4.5f, 0.5f}, {5.5f, 0.5f}, {6.5f, 1.5f}, {7.5f, 2.5f},
+                                  {8.5f, 3.5f}, {8.5f, 4.5f}, {7.5f, 5.5f}, {6.5f, 5.5f}};
 #define WALK_N (sizeof(k_walk) / sizeof(k_walk[0]))
 
 static void test_noiseless_walk_exact(void **state)
@@ -122,24 +125,29 @@ static void offline_viterbi(const trk_meas_t *ms, uint32_t T, const uint32_t *st
     uint32_t n = s->n_cells, t, c, j;
     double *cost = malloc(n * sizeof(double)), *nc = malloc(n * sizeof(double));
     uint32_t *bp = malloc((size_t)T * n * sizeof(uint32_t));
-    for (c = 0; c < n; c++) cost[c] = INFINITY;
+    for (c = 0; c < n; c++)
+        cost[c] = INFINITY;
     for (t = 0; t < T; t++) {
         const trk_meas_tag_t *tg = &ms[t].tags[0];
         double *e = malloc(n * sizeof(double));
         for (c = 0; c < n; c++) {
             double sum = 0.0;
             for (j = 0; j < tg->n_aps; j++) {
-                double d = tg->ap[j].rss_dbm - s->rss[(size_t)c * s->n_aps + (tg->ap[j].ap_id - 1000u)] / 100.0;
+                double d =
+                    tg->ap[j].rss_dbm - s->rss[(size_t)c * s->n_aps + (tg->ap[j].ap_id - 1000u)] / 100.0;
                 sum += d * d;
             }
             e[c] = sum / tg->n_aps;
         }
         if (t == 0) {
-            for (j = 0; j < ns; j++) cost[start[j]] = e[start[j]];
+            for (j = 0; j < ns; j++)
+                cost[start[j]] = e[start[j]];
         } else {
-            for (c = 0; c < n; c++) nc[c] = INFINITY;
+            for (c = 0; c < n; c++)
+                nc[c] = INFINITY;
             for (c = 0; c < n; c++) {
-                if (!isfinite(cost[c])) continue;
+                if (!isfinite(cost[c]))
+                    continue;
                 for (j = s->reach_off[c]; j < s->reach_off[c + 1]; j++) {
                     uint32_t r = s->reach_idx[j];
                     if (cost[c] + e[r] < nc[r]) {
@@ -153,10 +161,13 @@ static void offline_viterbi(const trk_meas_t *ms, uint32_t T, const uint32_t *st
         free(e);
     }
     c = 0;
-    for (j = 1; j < n; j++) if (cost[j] < cost[c]) c = j;
+    for (j = 1; j < n; j++)
+        if (cost[j] < cost[c])
+            c = j;
     for (t = T; t-- > 0;) {
         path[t] = c;
-        if (t > 0) c = bp[(size_t)t * n + c];
+        if (t > 0)
+            c = bp[(size_t)t * n + c];
     }
     free(cost);
     free(nc);
@@ -233,7 +244,8 @@ static void test_paths_respect_walls_and_vmax(void **state)
                 float yd, via = INFINITY;
                 for (yd = 0.0f; yd <= 1.0f; yd += 0.01f) {
                     float v = hypotf(a->x - 5.0f, a->y - yd) + hypotf(b->x - 5.0f, b->y - yd);
-                    if (v < via) via = v;
+                    if (v < via)
+                        via = v;
                 }
                 assert_true(via <= g->site.site.step_m + 1e-3f);
                 crossings++;
@@ -277,7 +289,8 @@ static void test_robust_start_recovers_wrong_room(void **state)
         assert_int_equal(trk_tracker_flush(g->t, fl, TRK_TRACKER_MAX_LAG + 1, &n), TRK_OK);
         assert_int_equal(n, 8);
         if (levels == 5) {
-            for (i = 1; i < 8; i++) assert_int_equal(fl[i].room, 0);
+            for (i = 1; i < 8; i++)
+                assert_int_equal(fl[i].room, 0);
         }
     }
 }
@@ -388,12 +401,13 @@ static void test_memory_equals_size_query(void **state)
     (void)state;
     cfg_classic(&cfg);
     assert_int_equal(trk_tracker_mem_size_site(&cfg, &g->site.site, &sz), TRK_OK);
-    assert_true(sz <= 16384);   /* design target: <= 16 KiB per tracker at the defaults */
+    assert_true(sz <= 16384); /* design target: <= 16 KiB per tracker at the defaults */
     buf = malloc(sz + 256);
     memset(buf, 0xA5, sz + 256);
     assert_int_equal(trk_tracker_init(buf, sz - 1, &cfg, &g->site.site, &t), TRK_E_NOMEM);
     assert_int_equal(trk_tracker_init(buf + 4, sz, &cfg, &g->site.site, &t), TRK_E_ARG);
-    for (i = 0; i < sz + 256; i++) assert_int_equal(buf[i], 0xA5);
+    for (i = 0; i < sz + 256; i++)
+        assert_int_equal(buf[i], 0xA5);
     assert_int_equal(trk_tracker_init(buf, sz, &cfg, &g->site.site, &t), TRK_OK);
     for (k = 0; k < 60; k++) {
         meas_at(&g->site, k_walk[k % WALK_N][0], k_walk[k % WALK_N][1], 4.0, &r, k, &m);
@@ -403,7 +417,8 @@ static void test_memory_equals_size_query(void **state)
         assert_int_equal(trk_tracker_update(t, g->scratch, &m, 1.0, &o), TRK_OK);
     }
     assert_int_equal(trk_tracker_flush(t, g->sm, cfg.lag + 1, &k), TRK_OK);
-    for (i = sz; i < sz + 256; i++) assert_int_equal(buf[i], 0xA5);
+    for (i = sz; i < sz + 256; i++)
+        assert_int_equal(buf[i], 0xA5);
     free(buf);
     /* and sizes grow with MP and L as documented */
     {
@@ -537,7 +552,8 @@ static void test_unknown_aps_and_single_ap(void **state)
     trk_meas_clear(&m2, 7, 2.0);
     a = 4;
     assert_int_equal(trk_meas_add(&m2, 0, 1, g->site.aps[a].id,
-                                  (float)g->site.rss[(size_t)c * g->site.site.n_aps + a] / 100.0f), TRK_OK);
+                                  (float)g->site.rss[(size_t)c * g->site.site.n_aps + a] / 100.0f),
+                     TRK_OK);
     upd(&m2, 1.0, &o);
     assert_true(o.has_rt);
     assert_int_equal(o.n_pairs, 1);
@@ -577,7 +593,8 @@ static void test_long_silence_restarts(void **state)
     assert_int_equal(o.rt.cell, cell(8.5f, 5.5f));
     /* banked empty windows count as silence too */
     trk_meas_clear(&m, 7, 21.0);
-    for (i = 0; i < 10; i++) upd(&m, 1.0, &o);
+    for (i = 0; i < 10; i++)
+        upd(&m, 1.0, &o);
     meas_cell(&g->site, cell(1.5f, 1.5f), 31.0, &m);
     upd(&m, 1.0, &o);
     assert_true(o.restarted);
@@ -601,7 +618,8 @@ static void test_no_survivor_restarts(void **state)
     }
     /* a window that matches no reachable cell (every AP 25 dB too strong) */
     meas_cell(&g->site, cell(8.5f, 1.5f), 3.0, &m);
-    for (a = 0; a < m.tags[0].n_aps; a++) m.tags[0].ap[a].rss_dbm += 25.0f;
+    for (a = 0; a < m.tags[0].n_aps; a++)
+        m.tags[0].ap[a].rss_dbm += 25.0f;
     upd(&m, 1.0, &o);
     assert_true(o.restarted);
     assert_int_equal(o.n_smoothed, 3);
@@ -647,7 +665,11 @@ static void test_fixed_lag_emission(void **state)
 static float comp_const(void *user, const trk_site_t *site, uint32_t c, uint32_t prev, uint32_t tag,
                         uint32_t ap)
 {
-    (void)site; (void)c; (void)prev; (void)tag; (void)ap;
+    (void)site;
+    (void)c;
+    (void)prev;
+    (void)tag;
+    (void)ap;
     return *(const float *)user;
 }
 
@@ -668,7 +690,8 @@ static void test_compensation_hook(void **state)
         cfg.comp_fn = comp_const;
         cfg.comp_user = &shift;
         make(&cfg);
-        for (a = 0; a < m.tags[0].n_aps; a++) m.tags[0].ap[a].rss_dbm += shift;
+        for (a = 0; a < m.tags[0].n_aps; a++)
+            m.tags[0].ap[a].rss_dbm += shift;
         upd(&m, 1.0, &o2);
         assert_int_equal(o1.rt.cell, o2.rt.cell);
         assert_float_equal(o2.rt.cost, o1.rt.cost, 1e-3);
@@ -736,31 +759,44 @@ static void test_bad_arguments(void **state)
     make(&cfg);
     assert_int_equal(trk_tracker_cfg_check(NULL), TRK_E_ARG);
     assert_int_equal(trk_tracker_mem_size(&cfg, NULL), TRK_E_ARG);
-    bad = cfg; bad.max_paths = 0;
+    bad = cfg;
+    bad.max_paths = 0;
     assert_int_equal(trk_tracker_mem_size(&bad, &sz), TRK_E_ARG);
-    bad = cfg; bad.max_paths = TRK_TRACKER_MAX_PATHS + 1u;
+    bad = cfg;
+    bad.max_paths = TRK_TRACKER_MAX_PATHS + 1u;
     assert_int_equal(trk_tracker_mem_size(&bad, &sz), TRK_E_RANGE);
-    bad = cfg; bad.lag = TRK_TRACKER_MAX_LAG + 1u;
+    bad = cfg;
+    bad.lag = TRK_TRACKER_MAX_LAG + 1u;
     assert_int_equal(trk_tracker_mem_size(&bad, &sz), TRK_E_RANGE);
-    bad = cfg; bad.start_levels = TRK_TRACKER_MAX_START_LEVELS + 1u;
+    bad = cfg;
+    bad.start_levels = TRK_TRACKER_MAX_START_LEVELS + 1u;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_RANGE);
-    bad = cfg; bad.rss_sigma_db = 0.0f;
+    bad = cfg;
+    bad.rss_sigma_db = 0.0f;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.motion_sigma_m = -1.0f;
+    bad = cfg;
+    bad.motion_sigma_m = -1.0f;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.rss_clip_sigma = NAN;
+    bad = cfg;
+    bad.rss_clip_sigma = NAN;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.rss_min_dbm = bad.rss_max_dbm;
+    bad = cfg;
+    bad.rss_min_dbm = bad.rss_max_dbm;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.rss_norm = TRK_RSS_NORM_SUM + 1u;
+    bad = cfg;
+    bad.rss_norm = TRK_RSS_NORM_SUM + 1u;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.soft_rt = 2;
+    bad = cfg;
+    bad.soft_rt = 2;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.start_spacing_m = 0.0f;
+    bad = cfg;
+    bad.start_spacing_m = 0.0f;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.gate_mse_db2 = -1.0f;
+    bad = cfg;
+    bad.gate_mse_db2 = -1.0f;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
-    bad = cfg; bad.missing_rss_dbm = NAN;
+    bad = cfg;
+    bad.missing_rss_dbm = NAN;
     assert_int_equal(trk_tracker_cfg_check(&bad), TRK_E_ARG);
     assert_int_equal(trk_tracker_init(NULL, 100, &cfg, &g->site.site, &g->t), TRK_E_ARG);
     assert_int_equal(trk_tracker_init(g->buf, 100000, &cfg, NULL, &g->t), TRK_E_ARG);
@@ -844,7 +880,8 @@ static void test_start_cells_geometry(void **state)
     assert_int_equal(trk_tracker_start_cells(&g->site.site, &cfg, &m, cells, 64, &n), TRK_OK);
     assert_int_equal(cells[0], fix);
     for (i = 0; i < n; i++)
-        for (j = i + 1; j < n; j++) assert_int_not_equal(cells[i], cells[j]);
+        for (j = i + 1; j < n; j++)
+            assert_int_not_equal(cells[i], cells[j]);
     /* on a large site all 41 starts (5 levels x 8 + fix) are distinct cells */
     assert_int_equal(synth_build_office(0.5f, &office), 0);
     fix = synth_cell_at(&office, 45.25f, 7.25f);

@@ -14,14 +14,14 @@
 #include "synth_site.h"
 #include "trk/tracker.h"
 
-#define BAD(field, value, want)                                                                  \
-    do {                                                                                         \
-        trk_tracker_cfg_t c = def;                                                               \
-        c.field = value;                                                                         \
-        if (trk_tracker_cfg_check(&c) != (want)) {                                               \
-            fail_msg("%s = %s: %d", #field, #value, (int)trk_tracker_cfg_check(&c));            \
-        }                                                                                        \
-        assert_int_equal(trk_tracker_mem_size(&c, &sz), want);                                   \
+#define BAD(field, value, want)                                                                              \
+    do {                                                                                                     \
+        trk_tracker_cfg_t c = def;                                                                           \
+        c.field = value;                                                                                     \
+        if (trk_tracker_cfg_check(&c) != (want)) {                                                           \
+            fail_msg("%s = %s: %d", #field, #value, (int)trk_tracker_cfg_check(&c));                         \
+        }                                                                                                    \
+        assert_int_equal(trk_tracker_mem_size(&c, &sz), want);                                               \
     } while (0)
 
 static void test_cfg_fields(void **state)
@@ -200,8 +200,7 @@ static void test_run_variants(void **state)
             for (a = 0; a < s.site.n_aps; a++) {
                 int16_t v = s.site.rss[(size_t)c * s.site.n_aps + a];
                 if (v != TRK_RSS_NONE) {
-                    assert_int_equal(trk_meas_add(&m, 0, 1, s.site.aps[a].id, (float)v / 100.0f),
-                                     TRK_OK);
+                    assert_int_equal(trk_meas_add(&m, 0, 1, s.site.aps[a].id, (float)v / 100.0f), TRK_OK);
                 }
             }
             assert_int_equal(trk_tracker_update(t, sc, &m, c ? 1.0 : 0.0, &out), TRK_OK);

@@ -59,10 +59,9 @@ static void upd(trk_tracker_t *t, const trk_meas_t *m, double dt, trk_update_out
 }
 
 /* East along y = 3.5 in the west room, three stops there, back west: 1 m per update. */
-static const float k_back[][2] = {
-    {0.5f, 3.5f}, {1.5f, 3.5f}, {2.5f, 3.5f}, {3.5f, 3.5f}, {3.5f, 3.5f}, {3.5f, 3.5f},
-    {3.5f, 3.5f}, {2.5f, 3.5f}, {1.5f, 3.5f}, {0.5f, 3.5f}, {0.5f, 3.5f}, {1.5f, 3.5f},
-    {2.5f, 3.5f}, {3.5f, 3.5f}};
+static const float k_back[][2] = {{0.5f, 3.5f}, {1.5f, 3.5f}, {2.5f, 3.5f}, {3.5f, 3.5f}, {3.5f, 3.5f},
+                                  {3.5f, 3.5f}, {3.5f, 3.5f}, {2.5f, 3.5f}, {1.5f, 3.5f}, {0.5f, 3.5f},
+                                  {0.5f, 3.5f}, {1.5f, 3.5f}, {2.5f, 3.5f}, {3.5f, 3.5f}};
 #define BACK_N (sizeof(k_back) / sizeof(k_back[0]))
 
 static void test_defaults_are_v2(void **state)
@@ -70,10 +69,10 @@ static void test_defaults_are_v2(void **state)
     trk_tracker_cfg_t cfg;
     (void)state;
     trk_tracker_cfg_default(&cfg);
-    assert_int_equal(cfg.n_strongest, 10);         /* the 10 strongest readings ... */
-    assert_int_equal(cfg.n_nearest, 5);            /* ... and the map's 5 strongest at the track */
-    assert_true(cfg.motion_sigma_m > 0.0f);        /* constant-velocity term on */
-    assert_true(cfg.rss_clip_sigma > 0.0f);           /* bounded per-reading penalty */
+    assert_int_equal(cfg.n_strongest, 10);  /* the 10 strongest readings ... */
+    assert_int_equal(cfg.n_nearest, 5);     /* ... and the map's 5 strongest at the track */
+    assert_true(cfg.motion_sigma_m > 0.0f); /* constant-velocity term on */
+    assert_true(cfg.rss_clip_sigma > 0.0f); /* bounded per-reading penalty */
     assert_int_equal(cfg.soft_rt, 1);
     assert_int_equal(cfg.rss_norm, TRK_RSS_NORM_SUM);
     assert_int_equal(trk_tracker_cfg_check(&cfg), TRK_OK);
@@ -91,7 +90,7 @@ static void test_single_outlier_moves_rt_at_most_a_cell(void **state)
     trk_tracker_cfg_default(&cfg);
     a = make(&cfg, &ba);
     b = make(&cfg, &bb);
-    for (k = 0; k < 6; k++) {   /* the outlier on each AP in turn, at update 5 */
+    for (k = 0; k < 6; k++) { /* the outlier on each AP in turn, at update 5 */
         rng_t ra = {11u + k}, rb = {11u + k};
         trk_tracker_reset(a);
         trk_tracker_reset(b);
@@ -124,8 +123,8 @@ static void test_implausible_reading_dropped_and_counted(void **state)
     trk_tracker_cfg_default(&cfg);
     t = make(&cfg, &buf);
     meas_cell(&g_site, synth_cell_at(&g_site, 2.5f, 2.5f), 0.0, &m);
-    m.tags[0].ap[1].rss_dbm = 45.0f;                 /* above rss_max_dbm (10) */
-    m.tags[0].ap[2].rss_dbm = -150.0f;               /* below rss_min_dbm (-120) */
+    m.tags[0].ap[1].rss_dbm = 45.0f;   /* above rss_max_dbm (10) */
+    m.tags[0].ap[2].rss_dbm = -150.0f; /* below rss_min_dbm (-120) */
     upd(t, &m, 1.0, &o);
     assert_int_equal(o.n_implausible, 2);
     assert_int_equal(o.n_pairs, g_site.site.n_aps - 2u);
@@ -227,7 +226,7 @@ static void test_gap_with_velocity(void **state)
         meas_at(&g_site, 0.5f + (float)i, 4.5f, 2.0, &r, (double)i, &m);
         upd(t, &m, 1.0, &o);
     }
-    meas_at(&g_site, 4.5f, 4.5f, 2.0, &r, 4.0, &m);   /* 2 s later, 2 m further east */
+    meas_at(&g_site, 4.5f, 4.5f, 2.0, &r, 4.0, &m); /* 2 s later, 2 m further east */
     upd(t, &m, 2.0, &o);
     assert_int_equal(o.steps, 2);
     assert_int_equal(o.restarted, 0);
@@ -272,7 +271,7 @@ static void test_tag_offset_reaches_the_start(void **state)
         assert_int_equal(o.best.cell, c);
         free(buf);
     }
-    assert_true(moved >= 1);  /* the offset matters for the start on this site */
+    assert_true(moved >= 1); /* the offset matters for the start on this site */
 }
 
 /* n_nearest alone takes the APs the map puts strongest where the track is, not the strongest
@@ -302,7 +301,7 @@ static void test_nearest_ignores_a_strong_far_reading(void **state)
     bb = malloc(sz);
     assert_int_equal(trk_tracker_init(ba, sz, &cfg, &office.site, &a), TRK_OK);
     assert_int_equal(trk_tracker_init(bb, sz, &cfg, &office.site, &b), TRK_OK);
-    for (i = 0; i < office.site.n_aps && i < TRK_MAX_MEAS_APS; i++) {   /* the AP farthest from x 10 */
+    for (i = 0; i < office.site.n_aps && i < TRK_MAX_MEAS_APS; i++) { /* the AP farthest from x 10 */
         float d = fabsf(office.site.aps[i].x - 10.0f);
         if (d > best_d) {
             best_d = d;

@@ -8,7 +8,9 @@
 #include "trk/tracker.h"
 #include "synth_site.h"
 
-typedef struct { uint64_t s; } rng_t;
+typedef struct {
+    uint64_t s;
+} rng_t;
 
 static inline double rng_u01(rng_t *r)
 {
@@ -23,8 +25,8 @@ static inline double rng_gauss(rng_t *r)
 }
 
 /* A measurement of one tag at point (x, y): the model RSS of every AP plus noise. */
-static inline void meas_at(const synth_site_t *s, float x, float y, double sigma, rng_t *r,
-                           double t, trk_meas_t *m)
+static inline void meas_at(const synth_site_t *s, float x, float y, double sigma, rng_t *r, double t,
+                           trk_meas_t *m)
 {
     uint32_t a;
     trk_meas_clear(m, 7, t);

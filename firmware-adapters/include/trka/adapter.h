@@ -92,11 +92,11 @@ typedef void (*trka_error_fn)(void *user, uint64_t offset, trk_status_t why);
 
 /** Parser handle: caller-allocated; fields under priv are private. */
 typedef struct trka_parser {
-    const trka_adapter_t *adapter; /**< the adapter this parser runs */
-    trka_counters_t counters;      /**< read with trka_parser_counters() */
-    uint64_t offset;               /**< bytes fed since init */
-    trk_status_t last_error;       /**< why the latest bad packet was bad (TRK_OK if none) */
-    uint64_t last_error_offset;    /**< stream offset of the latest bad packet */
+    const trka_adapter_t *adapter;           /**< the adapter this parser runs */
+    trka_counters_t counters;                /**< read with trka_parser_counters() */
+    uint64_t offset;                         /**< bytes fed since init */
+    trk_status_t last_error;                 /**< why the latest bad packet was bad (TRK_OK if none) */
+    uint64_t last_error_offset;              /**< stream offset of the latest bad packet */
     char last_error_detail[TRKA_DETAIL_MAX]; /**< trka_parser_error_detail() */
     struct {
         trka_frame_fn on_frame;
@@ -105,21 +105,21 @@ typedef struct trka_parser {
         trka_frame_t *pull_out;
         size_t pull_cap;
         size_t pull_n;
-        size_t len;               /* bytes in buf */
-        size_t line_scanned;      /* bytes of a partial line already known to hold no '\n' */
+        size_t len;          /* bytes in buf */
+        size_t line_scanned; /* bytes of a partial line already known to hold no '\n' */
         uint32_t options;
         const trka_ap_name_t *ap_names; /* caller's table for named APs (csv), may be NULL */
         size_t n_ap_names;
-        uint8_t channel;          /* current channel, valid when has_channel */
-        uint8_t has_channel;      /* 0: unknown (channel 0, 868.3 MHz, is a real one) */
-        uint8_t csv_ncols;        /* 0 until the header (or first row) fixed the columns */
+        uint8_t channel;     /* current channel, valid when has_channel */
+        uint8_t has_channel; /* 0: unknown (channel 0, 868.3 MHz, is a real one) */
+        uint8_t csv_ncols;   /* 0 until the header (or first row) fixed the columns */
         uint8_t csv_col[TRKA_CSV_MAX_COLS];
-        uint32_t t_last;          /* last raw 32-bit device timestamp */
-        uint64_t t_high;          /* added to raw device timestamps (counter wraps) */
+        uint32_t t_last; /* last raw 32-bit device timestamp */
+        uint64_t t_high; /* added to raw device timestamps (counter wraps) */
         uint8_t t_seen;
-        uint8_t mpdu_len;         /* bytes at mpdu during a frame callback, 0 = none */
-        uint8_t mpdu_fcs;         /* 1 when the last 2 of them are the FCS as heard */
-        const uint8_t *mpdu;      /* the MPDU being emitted (in buf or on the scanner's stack) */
+        uint8_t mpdu_len;             /* bytes at mpdu during a frame callback, 0 = none */
+        uint8_t mpdu_fcs;             /* 1 when the last 2 of them are the FCS as heard */
+        const uint8_t *mpdu;          /* the MPDU being emitted (in buf or on the scanner's stack) */
         char detail[TRKA_DETAIL_MAX]; /* what the unit being scanned got wrong, "" if unknown */
         uint8_t buf[TRKA_BUF_SIZE];
     } priv;
@@ -191,8 +191,7 @@ size_t trka_parser_size(void);
  * @param user passed to the callbacks.
  * @return TRK_OK; TRK_E_ARG if p or a is NULL.
  */
-trk_status_t trka_parser_init(trka_parser_t *p, const trka_adapter_t *a, trka_frame_fn on_frame,
-                              void *user);
+trk_status_t trka_parser_init(trka_parser_t *p, const trka_adapter_t *a, trka_frame_fn on_frame, void *user);
 
 /**
  * @brief Set the error callback (optional, NULL to remove).
@@ -268,8 +267,7 @@ trk_status_t trka_parser_pull(trka_parser_t *p, const uint8_t *data, size_t len,
  * @param n_out receives the number of frames written; call again until it is 0.
  * @return TRK_OK; TRK_E_ARG on NULL pointers or cap < TRKA_MAX_FRAMES_PER_PACKET.
  */
-trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t cap,
-                                     size_t *n_out);
+trk_status_t trka_parser_pull_finish(trka_parser_t *p, trka_frame_t *out, size_t cap, size_t *n_out);
 
 /**
  * @brief Signal the end of the stream: a last text line without a terminator is decoded;
@@ -306,8 +304,7 @@ const char *trka_parser_error_detail(const trka_parser_t *p);
  * @return TRK_OK; TRK_E_EMPTY outside a frame callback, in pull mode, or when the adapter
  *         gives decoded fields only; TRK_E_ARG on NULL pointers.
  */
-trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len,
-                              int *has_fcs);
+trk_status_t trka_parser_mpdu(const trka_parser_t *p, const uint8_t **mpdu, size_t *len, int *has_fcs);
 
 /**
  * @brief Read the counters.
@@ -340,8 +337,8 @@ int trka_parser_wrong_adapter(const trka_parser_t *p);
  *         tag in a candump standard-id report is fine, but has_ap = 0 in `node` is not);
  *         TRK_E_NOMEM when cap is too small; TRK_E_RANGE when a value does not fit the format.
  */
-trk_status_t trka_encode(const trka_adapter_t *a, const trka_frame_t *frame, uint8_t *out,
-                         size_t cap, size_t *out_len);
+trk_status_t trka_encode(const trka_adapter_t *a, const trka_frame_t *frame, uint8_t *out, size_t cap,
+                         size_t *out_len);
 
 #ifdef __cplusplus
 }

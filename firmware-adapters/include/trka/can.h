@@ -36,11 +36,11 @@ extern "C" {
 
 /** A CAN frame in portable form. */
 typedef struct trka_can_msg {
-    uint32_t id;      /**< 11- or 29-bit identifier, without flags */
-    uint8_t ext;      /**< 1 for an extended (29-bit) id */
-    uint8_t rtr;      /**< 1 for a remote request */
-    uint8_t dlc;      /**< 0..8 */
-    uint8_t data[8];  /**< payload */
+    uint32_t id;     /**< 11- or 29-bit identifier, without flags */
+    uint8_t ext;     /**< 1 for an extended (29-bit) id */
+    uint8_t rtr;     /**< 1 for a remote request */
+    uint8_t dlc;     /**< 0..8 */
+    uint8_t data[8]; /**< payload */
 } trka_can_msg_t;
 
 /**

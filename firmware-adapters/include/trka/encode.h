@@ -28,8 +28,8 @@ extern "C" {
  * @param mpdu MPDU without FCS or NULL. @param mpdu_len its length.
  * @param out buffer. @param cap capacity. @param out_len receives the length (no NUL written).
  */
-trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
-                             uint8_t *out, size_t cap, size_t *out_len);
+trk_status_t trka_encode_nrf(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len, uint8_t *out,
+                             size_t cap, size_t *out_len);
 
 /**
  * @brief sensniff version 2 FRAME message.
@@ -46,9 +46,8 @@ trk_status_t trka_encode_sensniff(const trka_frame_t *frame, const uint8_t *mpdu
  * @param mpdu MPDU without FCS or NULL. @param mpdu_len its length.
  * @param out buffer. @param cap capacity. @param out_len receives the length.
  */
-trk_status_t trka_encode_sensniff_legacy(const trka_frame_t *frame, const uint8_t *mpdu,
-                                         size_t mpdu_len, uint8_t *out, size_t cap,
-                                         size_t *out_len);
+trk_status_t trka_encode_sensniff_legacy(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
+                                         uint8_t *out, size_t cap, size_t *out_len);
 
 /**
  * @brief TI Packet Sniffer 2 data packet (type 0xC0) with timestamp, PHR, MPDU + its FCS
@@ -57,8 +56,8 @@ trk_status_t trka_encode_sensniff_legacy(const trka_frame_t *frame, const uint8_
  * @param mpdu MPDU without FCS or NULL. @param mpdu_len its length.
  * @param out buffer. @param cap capacity. @param out_len receives the length.
  */
-trk_status_t trka_encode_ti(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len,
-                            uint8_t *out, size_t cap, size_t *out_len);
+trk_status_t trka_encode_ti(const trka_frame_t *frame, const uint8_t *mpdu, size_t mpdu_len, uint8_t *out,
+                            size_t cap, size_t *out_len);
 
 /**
  * @brief XBee RX frame: 0x81 (16-bit source) or 0x80 (64-bit), RSSI magnitude, options 0.
@@ -67,9 +66,8 @@ trk_status_t trka_encode_ti(const trka_frame_t *frame, const uint8_t *mpdu, size
  * @param escaped 1 for API mode 2 escaping, 0 for mode 1.
  * @param out buffer. @param cap capacity. @param out_len receives the length.
  */
-trk_status_t trka_encode_xbee(const trka_frame_t *frame, const uint8_t *payload,
-                              size_t payload_len, int escaped, uint8_t *out, size_t cap,
-                              size_t *out_len);
+trk_status_t trka_encode_xbee(const trka_frame_t *frame, const uint8_t *payload, size_t payload_len,
+                              int escaped, uint8_t *out, size_t cap, size_t *out_len);
 
 /**
  * @brief candump log line `(sec.usec) can0 ID#DATA\n` of the CAN report for the frame.
@@ -77,8 +75,7 @@ trk_status_t trka_encode_xbee(const trka_frame_t *frame, const uint8_t *payload,
  *        time as a zero-based log's relative time), else 0.
  * @param out buffer. @param cap capacity. @param out_len receives the length.
  */
-trk_status_t trka_encode_candump(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                                 size_t *out_len);
+trk_status_t trka_encode_candump(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len);
 
 /**
  * @brief CSV data row `t,ap,tag,rssi,lqi,seq,channel\n` matching trka_csv_header() (absent
@@ -86,8 +83,7 @@ trk_status_t trka_encode_candump(const trka_frame_t *frame, uint8_t *out, size_t
  * @param frame needs has_ap.
  * @param out buffer. @param cap capacity. @param out_len receives the length.
  */
-trk_status_t trka_encode_csv(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                             size_t *out_len);
+trk_status_t trka_encode_csv(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len);
 
 /** @brief The CSV header line the csv encoder writes rows for. @return static string. */
 const char *trka_csv_header(void);
@@ -97,8 +93,7 @@ const char *trka_csv_header(void);
  * @param frame needs has_ap; seq, lqi and t (low 32 bits) when present.
  * @param out buffer. @param cap capacity. @param out_len receives the length.
  */
-trk_status_t trka_encode_node(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                              size_t *out_len);
+trk_status_t trka_encode_node(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len);
 
 #ifdef __cplusplus
 }

@@ -33,34 +33,30 @@ enum {
 };
 
 /** Addressing modes as coded on the air (frame control bits 10..11 / 14..15). */
-enum {
-    TRKA_MAC_AM_NONE = 0,
-    TRKA_MAC_AM_SHORT = 2,
-    TRKA_MAC_AM_EXT = 3
-};
+enum { TRKA_MAC_AM_NONE = 0, TRKA_MAC_AM_SHORT = 2, TRKA_MAC_AM_EXT = 3 };
 
 /** A decoded MAC header. Absent fields are 0 with their has_ flag 0. */
 typedef struct trka_mac_hdr {
-    uint64_t dst_addr;     /**< destination address (short in the low 16 bits) */
-    uint64_t src_addr;     /**< source address (short in the low 16 bits) */
-    uint16_t fcf;          /**< raw frame control (1 byte for short multipurpose FCF) */
-    uint16_t dst_pan;      /**< destination PAN id; valid when has_dst_pan */
-    uint16_t src_pan;      /**< source PAN id as carried or implied by compression;
+    uint64_t dst_addr;       /**< destination address (short in the low 16 bits) */
+    uint64_t src_addr;       /**< source address (short in the low 16 bits) */
+    uint16_t fcf;            /**< raw frame control (1 byte for short multipurpose FCF) */
+    uint16_t dst_pan;        /**< destination PAN id; valid when has_dst_pan */
+    uint16_t src_pan;        /**< source PAN id as carried or implied by compression;
                                 valid when has_src_pan */
-    uint8_t type;          /**< TRKA_MAC_BEACON.. */
-    uint8_t version;       /**< 0 (2003), 1 (2006), 2 (2015) */
-    uint8_t security;      /**< security enabled bit */
-    uint8_t pan_compress;  /**< PAN-ID compression bit (multipurpose: PAN-ID present bit) */
-    uint8_t ie_present;    /**< IE present bit (version 2) */
-    uint8_t has_seq;       /**< 0 when the sequence number is suppressed (version 2) */
-    uint8_t seq;           /**< sequence number; valid when has_seq */
-    uint8_t dst_mode;      /**< TRKA_MAC_AM_* */
-    uint8_t src_mode;      /**< TRKA_MAC_AM_* */
-    uint8_t has_dst_pan;   /**< 1 when the dst PAN id field is present */
-    uint8_t has_src_pan;   /**< 1 when src_pan is known (carried, or equal to dst PAN) */
+    uint8_t type;            /**< TRKA_MAC_BEACON.. */
+    uint8_t version;         /**< 0 (2003), 1 (2006), 2 (2015) */
+    uint8_t security;        /**< security enabled bit */
+    uint8_t pan_compress;    /**< PAN-ID compression bit (multipurpose: PAN-ID present bit) */
+    uint8_t ie_present;      /**< IE present bit (version 2) */
+    uint8_t has_seq;         /**< 0 when the sequence number is suppressed (version 2) */
+    uint8_t seq;             /**< sequence number; valid when has_seq */
+    uint8_t dst_mode;        /**< TRKA_MAC_AM_* */
+    uint8_t src_mode;        /**< TRKA_MAC_AM_* */
+    uint8_t has_dst_pan;     /**< 1 when the dst PAN id field is present */
+    uint8_t has_src_pan;     /**< 1 when src_pan is known (carried, or equal to dst PAN) */
     uint8_t src_pan_carried; /**< 1 when the src PAN id field itself is present */
-    uint8_t sec_len;       /**< length of the auxiliary security header (0 when none) */
-    uint8_t hdr_len;       /**< bytes from the frame control up to the end of the auxiliary
+    uint8_t sec_len;         /**< length of the auxiliary security header (0 when none) */
+    uint8_t hdr_len;         /**< bytes from the frame control up to the end of the auxiliary
                                 security header (header IEs, if any, follow) */
 } trka_mac_hdr_t;
 
@@ -114,8 +110,7 @@ trk_status_t trka_mac_check_fcs(const uint8_t *mpdu, size_t len);
  * @param out_len receives the MPDU length.
  * @return TRK_OK; TRK_E_ARG on NULL or bad tag_mode; TRK_E_NOMEM if cap is too small.
  */
-trk_status_t trka_mac_build_data(const trka_frame_t *frame, uint8_t *out, size_t cap,
-                                 size_t *out_len);
+trk_status_t trka_mac_build_data(const trka_frame_t *frame, uint8_t *out, size_t cap, size_t *out_len);
 
 #ifdef __cplusplus
 }

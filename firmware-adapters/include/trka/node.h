@@ -24,12 +24,12 @@
 extern "C" {
 #endif
 
-#define TRKA_NODE_SYNC0 0xA5u      /**< first sync byte */
-#define TRKA_NODE_SYNC1 0x5Au      /**< second sync byte */
-#define TRKA_NODE_VERSION 1u       /**< protocol version this code speaks */
-#define TRKA_NODE_MAX_REPORTS 15u  /**< reports per packet (len fits one byte) */
-#define TRKA_NODE_REPORT_SIZE 16u  /**< bytes per report */
-#define TRKA_NODE_OVERHEAD 14u     /**< sync 2 + version + len + 8-byte body header + CRC 2 */
+#define TRKA_NODE_SYNC0 0xA5u     /**< first sync byte */
+#define TRKA_NODE_SYNC1 0x5Au     /**< second sync byte */
+#define TRKA_NODE_VERSION 1u      /**< protocol version this code speaks */
+#define TRKA_NODE_MAX_REPORTS 15u /**< reports per packet (len fits one byte) */
+#define TRKA_NODE_REPORT_SIZE 16u /**< bytes per report */
+#define TRKA_NODE_OVERHEAD 14u    /**< sync 2 + version + len + 8-byte body header + CRC 2 */
 /** Bytes of a packet with n reports. */
 #define TRKA_NODE_PACKET_SIZE(n) (TRKA_NODE_OVERHEAD + TRKA_NODE_REPORT_SIZE * (n))
 
@@ -43,12 +43,12 @@ enum {
 
 /** One heard packet, as the node firmware fills it in. */
 typedef struct trka_node_report {
-    uint64_t tag;     /**< source address of the tag (short address in the low 16 bits) */
-    uint32_t t_us;    /**< node clock in microseconds when the packet was received (wraps) */
-    int8_t rssi_dbm;  /**< RSS in dBm */
-    uint8_t seq;      /**< 802.15.4 sequence number */
-    uint8_t lqi;      /**< LQI 0..255 */
-    uint8_t flags;    /**< TRKA_NODE_F_* */
+    uint64_t tag;    /**< source address of the tag (short address in the low 16 bits) */
+    uint32_t t_us;   /**< node clock in microseconds when the packet was received (wraps) */
+    int8_t rssi_dbm; /**< RSS in dBm */
+    uint8_t seq;     /**< 802.15.4 sequence number */
+    uint8_t lqi;     /**< LQI 0..255 */
+    uint8_t flags;   /**< TRKA_NODE_F_* */
 } trka_node_report_t;
 
 /**
@@ -73,8 +73,8 @@ uint16_t trka_crc16_ccitt(uint16_t crc, const uint8_t *data, size_t len);
  *         n > TRKA_NODE_MAX_REPORTS, or a short tag does not fit 16 bits; TRK_E_NOMEM if cap
  *         is too small.
  */
-trk_status_t trka_node_encode(uint32_t node_id, uint8_t channel, const trka_node_report_t *reports,
-                              size_t n, uint8_t *out, size_t cap, size_t *out_len);
+trk_status_t trka_node_encode(uint32_t node_id, uint8_t channel, const trka_node_report_t *reports, size_t n,
+                              uint8_t *out, size_t cap, size_t *out_len);
 
 #ifdef __cplusplus
 }

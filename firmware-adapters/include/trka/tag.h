@@ -71,8 +71,7 @@ trk_status_t trka_tag_format_id(uint64_t id, char *buf, size_t cap);
  * @return TRK_OK; TRK_E_ARG for NULL pointers; TRK_E_FORMAT when the text is no tag address
  *         (then *tag and *mode are unchanged).
  */
-trk_status_t trka_tag_parse(const char *s, size_t n, unsigned flags, uint64_t *tag,
-                            uint8_t *mode);
+trk_status_t trka_tag_parse(const char *s, size_t n, unsigned flags, uint64_t *tag, uint8_t *mode);
 
 #ifdef __cplusplus
 }

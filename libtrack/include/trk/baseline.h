@@ -24,8 +24,8 @@ extern "C" {
 
 /** Settings of the baselines. */
 typedef struct trk_baseline_cfg {
-    uint32_t n_strongest;   /**< APs used per tag (strongest first); 0 = all heard (default 10, the seed's) */
-    float missing_rss_dbm;  /**< reference where the radio map has TRK_RSS_NONE (default -100) */
+    uint32_t n_strongest;  /**< APs used per tag (strongest first); 0 = all heard (default 10, the seed's) */
+    float missing_rss_dbm; /**< reference where the radio map has TRK_RSS_NONE (default -100) */
 } trk_baseline_cfg_t;
 
 /** The result of a baseline: the best cell and its cost. */
@@ -53,8 +53,8 @@ void trk_baseline_cfg_default(trk_baseline_cfg_t *cfg);
  * @return TRK_OK; TRK_E_ARG for NULL pointers, an empty site, invalid cfg or measurement
  *         (RSS NaN or beyond TRK_MEAS_MAX_ABS_DBM, counts above the maxima); TRK_E_EMPTY if no pair is usable.
  */
-trk_status_t trk_baseline_basic(const trk_site_t *site, const trk_baseline_cfg_t *cfg,
-                                const trk_meas_t *m, trk_fix_t *out);
+trk_status_t trk_baseline_basic(const trk_site_t *site, const trk_baseline_cfg_t *cfg, const trk_meas_t *m,
+                                trk_fix_t *out);
 
 /**
  * @brief Weighted least squares (eq. 4.17): argmin over cells of
@@ -62,8 +62,8 @@ trk_status_t trk_baseline_basic(const trk_site_t *site, const trk_baseline_cfg_t
  * seed's rule for negative dBm values (stronger signals weigh more).
  * @return as trk_baseline_basic().
  */
-trk_status_t trk_baseline_wls(const trk_site_t *site, const trk_baseline_cfg_t *cfg,
-                              const trk_meas_t *m, trk_fix_t *out);
+trk_status_t trk_baseline_wls(const trk_site_t *site, const trk_baseline_cfg_t *cfg, const trk_meas_t *m,
+                              trk_fix_t *out);
 
 #ifdef __cplusplus
 }

@@ -48,12 +48,12 @@ extern "C" {
 
 /** Where a tag is worn. The numeric values are stable (they may appear in configs and logs). */
 typedef enum trk_body_mount {
-    TRK_MOUNT_CHEST = 0,        /**< centre of the chest, facing forward (normal 0 deg) */
-    TRK_MOUNT_BACK = 1,         /**< centre of the back (normal 180 deg) */
-    TRK_MOUNT_RIGHT_WRIST = 2,  /**< right wrist, like a watch (normal -90 deg: the right side) */
-    TRK_MOUNT_LEFT_WRIST = 3,   /**< left wrist (normal +90 deg) */
-    TRK_MOUNT_HAND = 4,         /**< held in front of the body (normal 0 deg) */
-    TRK_MOUNT_CUSTOM = 5        /**< any normal angle: set trk_body_tag_t::normal_deg */
+    TRK_MOUNT_CHEST = 0,       /**< centre of the chest, facing forward (normal 0 deg) */
+    TRK_MOUNT_BACK = 1,        /**< centre of the back (normal 180 deg) */
+    TRK_MOUNT_RIGHT_WRIST = 2, /**< right wrist, like a watch (normal -90 deg: the right side) */
+    TRK_MOUNT_LEFT_WRIST = 3,  /**< left wrist (normal +90 deg) */
+    TRK_MOUNT_HAND = 4,        /**< held in front of the body (normal 0 deg) */
+    TRK_MOUNT_CUSTOM = 5       /**< any normal angle: set trk_body_tag_t::normal_deg */
 } trk_body_mount_t;
 
 /** Number of trk_body_mount_t values. */
@@ -61,20 +61,22 @@ typedef enum trk_body_mount {
 
 /** Compensation models (trk_body_t::model). */
 typedef enum trk_body_model {
-    TRK_BODY_MODEL_NONE = 0,   /**< no orientation term (the calibration offset still applies) */
-    TRK_BODY_MODEL_OU = 1,     /**< over/under estimation, eq. 3.8: +comp/2 in front, -comp/2 behind */
-    TRK_BODY_MODEL_TABLE = 2   /**< direction table C_b(azimuth, elevation) of each tag, eq. 3.9 */
+    TRK_BODY_MODEL_NONE = 0, /**< no orientation term (the calibration offset still applies) */
+    TRK_BODY_MODEL_OU = 1,   /**< over/under estimation, eq. 3.8: +comp/2 in front, -comp/2 behind */
+    TRK_BODY_MODEL_TABLE = 2 /**< direction table C_b(azimuth, elevation) of each tag, eq. 3.9 */
 } trk_body_model_t;
 
 /** Where the heading used by the compensation comes from (trk_body_t::heading_src). */
 typedef enum trk_body_heading_src {
-    TRK_BODY_HEADING_TRACKER = 0,  /**< the tracker's published RT heading (eq. 3.5/3.6), via trk_body_observe() */
-    TRK_BODY_HEADING_EXTERNAL = 1  /**< set by the caller (compass, gyroscope, ground truth) with trk_body_set_heading() */
+    TRK_BODY_HEADING_TRACKER =
+        0, /**< the tracker's published RT heading (eq. 3.5/3.6), via trk_body_observe() */
+    TRK_BODY_HEADING_EXTERNAL =
+        1 /**< set by the caller (compass, gyroscope, ground truth) with trk_body_set_heading() */
 } trk_body_heading_src_t;
 
 /** Flags of a configured tag (trk_body_tag_flags()). */
-#define TRK_BODY_TAG_NEVER 0x1u    /**< has not reported once in trk_body_t::never_after updates or more */
-#define TRK_BODY_TAG_MISSING 0x2u  /**< absent from (or empty in) the latest prepared measurement */
+#define TRK_BODY_TAG_NEVER 0x1u   /**< has not reported once in trk_body_t::never_after updates or more */
+#define TRK_BODY_TAG_MISSING 0x2u /**< absent from (or empty in) the latest prepared measurement */
 
 /**
  * A direction table: the body's effect on one tag as a function of the direction from the
@@ -85,16 +87,16 @@ typedef enum trk_body_heading_src {
  * elevation is clamped to the first/last row).
  */
 typedef struct trk_body_table {
-    uint16_t n_az;                                           /**< azimuth samples, 4..TRK_BODY_TABLE_MAX_AZ */
-    uint16_t n_el;                                           /**< elevation rows, 1..TRK_BODY_TABLE_MAX_EL */
-    float el_deg[TRK_BODY_TABLE_MAX_EL];                     /**< row elevations [deg] */
+    uint16_t n_az;                       /**< azimuth samples, 4..TRK_BODY_TABLE_MAX_AZ */
+    uint16_t n_el;                       /**< elevation rows, 1..TRK_BODY_TABLE_MAX_EL */
+    float el_deg[TRK_BODY_TABLE_MAX_EL]; /**< row elevations [deg] */
     float gain_db[TRK_BODY_TABLE_MAX_EL * TRK_BODY_TABLE_MAX_AZ]; /**< [row * n_az + i] */
 } trk_body_table_t;
 
 /** Where a CSV parse failed: the 1-based line (0: the file as a whole) and why. */
 typedef struct trk_body_csv_err {
-    uint32_t line;  /**< line of the error, 0 when it concerns the whole table (e.g. a missing value) */
-    char msg[96];   /**< NUL-terminated message, without the file name (callers prefix "file:line: ") */
+    uint32_t line; /**< line of the error, 0 when it concerns the whole table (e.g. a missing value) */
+    char msg[96];  /**< NUL-terminated message, without the file name (callers prefix "file:line: ") */
 } trk_body_csv_err_t;
 
 /** Precomputed geometry of one site for the direction-table model (trk_body_geom_init()):
@@ -107,12 +109,12 @@ typedef struct trk_body_fine trk_body_fine_t;
 
 /** One tag worn by the entity. Filled by trk_body_add_tag(); fields may be changed after. */
 typedef struct trk_body_tag {
-    uint64_t tag_id;                 /**< wire id, all 64 bits (trk_meas_tag_t::tag_id) */
-    uint8_t mount;                   /**< trk_body_mount_t */
-    float normal_deg;                /**< outward normal relative to the walking direction [deg], CCW */
-    float height_m;                  /**< height of the tag above the floor [m] (elevation angle) */
-    float offset_db;                 /**< calibration offset (sec. 3.6.2.2), subtracted from its RSS [dB] */
-    const trk_body_table_t *table;   /**< table for TRK_BODY_MODEL_TABLE; NULL: no orientation term */
+    uint64_t tag_id;               /**< wire id, all 64 bits (trk_meas_tag_t::tag_id) */
+    uint8_t mount;                 /**< trk_body_mount_t */
+    float normal_deg;              /**< outward normal relative to the walking direction [deg], CCW */
+    float height_m;                /**< height of the tag above the floor [m] (elevation angle) */
+    float offset_db;               /**< calibration offset (sec. 3.6.2.2), subtracted from its RSS [dB] */
+    const trk_body_table_t *table; /**< table for TRK_BODY_MODEL_TABLE; NULL: no orientation term */
 } trk_body_tag_t;
 
 /**
@@ -121,28 +123,30 @@ typedef struct trk_body_tag {
  */
 typedef struct trk_body {
     /* ---- settings ---- */
-    uint32_t model;          /**< trk_body_model_t (default NONE) */
-    float comp_db;           /**< eq. 3.8 "compensation" [dB], >= 0 (default TRK_BODY_DEFAULT_COMP_DB) */
-    uint32_t heading_src;    /**< trk_body_heading_src_t (default TRACKER) */
-    uint32_t never_after;    /**< updates after which a silent tag is flagged NEVER, >= 1 (default 10) */
-    uint32_t n_tags;         /**< configured tags */
+    uint32_t model;       /**< trk_body_model_t (default NONE) */
+    float comp_db;        /**< eq. 3.8 "compensation" [dB], >= 0 (default TRK_BODY_DEFAULT_COMP_DB) */
+    uint32_t heading_src; /**< trk_body_heading_src_t (default TRACKER) */
+    uint32_t never_after; /**< updates after which a silent tag is flagged NEVER, >= 1 (default 10) */
+    uint32_t n_tags;      /**< configured tags */
     trk_body_tag_t tags[TRK_MAX_TAGS];
     /* ---- state ---- */
-    float heading;           /**< heading used at the next update [rad], NaN while unknown */
-    uint32_t n_updates;      /**< measurements prepared */
-    uint32_t n_unknown_tags; /**< tag ids seen in the latest measurement that are not configured */
+    float heading;                    /**< heading used at the next update [rad], NaN while unknown */
+    uint32_t n_updates;               /**< measurements prepared */
+    uint32_t n_unknown_tags;          /**< tag ids seen in the latest measurement that are not configured */
     uint32_t reports[TRK_MAX_TAGS];   /**< per configured tag: measurements it appeared in */
     uint32_t last_seen[TRK_MAX_TAGS]; /**< per configured tag: n_updates when it last appeared (0: never) */
     int16_t slot_tag[TRK_MAX_TAGS];   /**< measurement slot -> configured tag index, or -1 */
-    float n_cos[TRK_MAX_TAGS];        /**< per configured tag: cos of its normal's direction (heading + normal) */
-    float n_sin[TRK_MAX_TAGS];        /**< ... and its sin; refreshed by prepare, observe and set_heading */
+    float n_cos[TRK_MAX_TAGS]; /**< per configured tag: cos of its normal's direction (heading + normal) */
+    float n_sin[TRK_MAX_TAGS]; /**< ... and its sin; refreshed by prepare, observe and set_heading */
     /* ---- setting (last, so the fields above keep their offsets) ---- */
-    const trk_body_geom_t *geom;      /**< optional geometry of the site (trk_body_geom_init()); NULL (default): angles computed per call */
-    const trk_body_fine_t *fine;      /**< optional fine grids of the tags' tables on that geometry (trk_body_fine_init());
+    const trk_body_geom_t *
+        geom; /**< optional geometry of the site (trk_body_geom_init()); NULL (default): angles computed per call */
+    const trk_body_fine_t
+        *fine; /**< optional fine grids of the tags' tables on that geometry (trk_body_fine_init());
                                            NULL (default): the tables are interpolated per call */
     /* ---- state for fine: per configured tag, refreshed by prepare, observe and set_heading ---- */
-    int16_t fine_table[TRK_MAX_TAGS]; /**< index of its table among fine's, -1: not covered */
-    uint8_t fine_h[TRK_MAX_TAGS];     /**< index of its height in geom */
+    int16_t fine_table[TRK_MAX_TAGS];   /**< index of its table among fine's, -1: not covered */
+    uint8_t fine_h[TRK_MAX_TAGS];       /**< index of its height in geom */
     uint16_t fine_normal[TRK_MAX_TAGS]; /**< its normal (heading + normal_deg) as a binary angle */
 } trk_body_t;
 
@@ -159,8 +163,7 @@ void trk_body_init(trk_body_t *b);
  * @param a_max_db   receives the parametric amplitude (may be NULL)
  * @return TRK_OK; TRK_E_ARG if @p mount is not a trk_body_mount_t.
  */
-trk_status_t trk_body_mount_defaults(uint32_t mount, float *normal_deg, float *height_m,
-                                     float *a_max_db);
+trk_status_t trk_body_mount_defaults(uint32_t mount, float *normal_deg, float *height_m, float *a_max_db);
 
 /**
  * @brief Mount from its name: "chest", "back", "right_wrist", "left_wrist", "hand"
@@ -246,8 +249,8 @@ uint32_t trk_body_tag_flags(const trk_body_t *b, uint32_t index);
  * elevation) from the tag at @p cell towards AP @p ap. Installed by trk_body_install().
  * @return the term [dB] subtracted from the measured RSS; 0 for unknown slots.
  */
-float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
-                    uint32_t tag, uint32_t ap);
+float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell, uint32_t tag,
+                    uint32_t ap);
 
 /**
  * @brief The batch form of trk_body_comp() (a trk_comp_cell_fn, installed with it): shifts
@@ -338,8 +341,8 @@ float trk_body_ou(float az_rad, float comp_db);
  * @param el_rad receives the elevation, in [-pi/2, pi/2]
  * @return TRK_OK; TRK_E_ARG for NULL pointers, out-of-range indices or a non-finite angle.
  */
-trk_status_t trk_body_angles(const trk_site_t *site, uint32_t cell, uint32_t ap,
-                             float normal_rad, float height_m, float *az_rad, float *el_rad);
+trk_status_t trk_body_angles(const trk_site_t *site, uint32_t cell, uint32_t ap, float normal_rad,
+                             float height_m, float *az_rad, float *el_rad);
 
 /**
  * @brief Orientation error of eq. 3.7: |est - exact| wrapped to [0, 180] degrees.
@@ -380,8 +383,8 @@ float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad)
  * @param n_el     elevation rows from -90 to 90 deg, 2..TRK_BODY_TABLE_MAX_EL
  * @return TRK_OK; TRK_E_ARG for a NULL @p t or a parameter out of range.
  */
-trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, float k, float m,
-                                       uint32_t n_az, uint32_t n_el);
+trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, float k, float m, uint32_t n_az,
+                                       uint32_t n_el);
 
 /**
  * @brief The parametric default at one direction, the formula trk_body_table_parametric()

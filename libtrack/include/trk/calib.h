@@ -46,16 +46,16 @@ extern "C" {
 
 /** A 1 dB histogram of RSS values. Zero-initialise or trk_hist_clear(). */
 typedef struct trk_hist {
-    uint32_t n;                      /**< values counted */
-    uint32_t count[TRK_HIST_BINS];   /**< count[i]: values rounding to TRK_HIST_MIN_DBM + i */
+    uint32_t n;                    /**< values counted */
+    uint32_t count[TRK_HIST_BINS]; /**< count[i]: values rounding to TRK_HIST_MIN_DBM + i */
 } trk_hist_t;
 
 /** Result of a calibration: calibrated RSS = a * RSS + b. */
 typedef struct trk_calib {
-    float a;          /**< slope (1 for the shift calibration) */
-    float b;          /**< offset [dB] (the bias of eq. 4.6 for the shift calibration) */
-    float resid_db;   /**< RMS over the nine quantiles of Q_ref - (a Q_meas + b) [dB] */
-    uint32_t n;       /**< readings the measured histogram held */
+    float a;        /**< slope (1 for the shift calibration) */
+    float b;        /**< offset [dB] (the bias of eq. 4.6 for the shift calibration) */
+    float resid_db; /**< RMS over the nine quantiles of Q_ref - (a Q_meas + b) [dB] */
+    uint32_t n;     /**< readings the measured histogram held */
 } trk_calib_t;
 
 /** @brief Empties @p h. NULL is ignored. */
@@ -93,8 +93,8 @@ trk_status_t trk_hist_quantile(const trk_hist_t *h, float y, float *q);
  * @param n_added if not NULL, receives the readings counted
  * @return TRK_OK; TRK_E_ARG for NULL or tag >= m->n_tags; TRK_E_RANGE on count overflow
  */
-trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_meas_t *m,
-                               uint32_t tag, uint32_t n_strongest, uint32_t *n_added);
+trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_meas_t *m, uint32_t tag,
+                               uint32_t n_strongest, uint32_t *n_added);
 
 /**
  * @brief Reference histogram: the radio map values a receiver could report.
@@ -107,8 +107,7 @@ trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_
  * @param min_dbm sensitivity [dBm] (e.g. -97 for a CC2538); @param h receives the histogram
  * @return TRK_OK; TRK_E_ARG for NULL or a non-finite min_dbm; TRK_E_EMPTY if nothing counted
  */
-trk_status_t trk_hist_from_map(const trk_site_t *site, uint32_t n_strongest, float min_dbm,
-                               trk_hist_t *h);
+trk_status_t trk_hist_from_map(const trk_site_t *site, uint32_t n_strongest, float min_dbm, trk_hist_t *h);
 
 /**
  * @brief Shift calibration (seed eq. 4.6): out->a = 1, out->b = median_y(Q_ref - Q_meas).

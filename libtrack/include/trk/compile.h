@@ -25,10 +25,10 @@ extern "C" {
  * `survey` of the same store, so a store must not be copied or moved after filling.
  */
 typedef struct trk_site_store {
-    trk_site_t site;      /**< the tracker's view */
-    trk_plan_t plan;      /**< geometry (arrays in the plan or in the file buffer) */
-    trk_radio_aux_t aux;  /**< model state for trk_site_model_rss() */
-    trk_survey_t survey;  /**< survey points (survey model only) */
+    trk_site_t site;     /**< the tracker's view */
+    trk_plan_t plan;     /**< geometry (arrays in the plan or in the file buffer) */
+    trk_radio_aux_t aux; /**< model state for trk_site_model_rss() */
+    trk_survey_t survey; /**< survey points (survey model only) */
 } trk_site_store_t;
 
 /** Figures of one compile, for the CLI and the benchmark. */
@@ -66,8 +66,8 @@ trk_status_t trk_site_compile_size(const trk_plan_t *plan, size_t *bytes);
  *         at one distance only keeps the site's gamma (the intercept is fitted), an AP no
  *         point heard keeps the site's pl0_db and gamma (its fit has n_used 0)
  */
-trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
-                              trk_site_store_t *store, trk_compile_stats_t *stats);
+trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len, trk_site_store_t *store,
+                              trk_compile_stats_t *stats);
 
 /**
  * @brief Cell containing point (x, y) on @p floor, via the grid map.

@@ -66,11 +66,11 @@ typedef struct trk_devcal_cfg {
 /** Estimator state of one device (tag). Treat as opaque except through the calls below. */
 typedef struct trk_devcal {
     trk_devcal_cfg_t cfg;
-    uint32_t n_cand;                    /**< candidates on the grid */
-    uint32_t n_windows;                 /**< windows used */
-    uint32_t n_skipped;                 /**< windows skipped (fewer than min_pairs known APs) */
-    uint8_t has_prior;                  /**< 1 after trk_devcal_prior() */
-    float prof[TRK_DEVCAL_MAX_CAND];    /**< accumulated profile [nats] per candidate */
+    uint32_t n_cand;                 /**< candidates on the grid */
+    uint32_t n_windows;              /**< windows used */
+    uint32_t n_skipped;              /**< windows skipped (fewer than min_pairs known APs) */
+    uint8_t has_prior;               /**< 1 after trk_devcal_prior() */
+    float prof[TRK_DEVCAL_MAX_CAND]; /**< accumulated profile [nats] per candidate */
 } trk_devcal_t;
 
 /** Result of trk_devcal_get(). calibrated RSS = RSS + offset_db. */
@@ -119,8 +119,8 @@ trk_status_t trk_devcal_prior(trk_devcal_t *d, float offset_db, float spread_db)
  * @return TRK_OK; TRK_E_ARG for NULL, tag >= m->n_tags, n_aps > TRK_MAX_MEAS_APS, a
  *         non-finite reading or a site without cells or map
  */
-trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_meas_t *m,
-                            uint32_t tag, uint8_t *used);
+trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_meas_t *m, uint32_t tag,
+                            uint8_t *used);
 
 /**
  * @brief The current estimate.

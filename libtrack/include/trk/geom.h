@@ -32,8 +32,8 @@ typedef struct trk_pt {
  * @param u   if not NULL, receives the parameter along cd
  * @return 1 if they intersect, 0 otherwise
  */
-int trk_seg_intersect(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c,
-                      const trk_pt_t *d, float *t, float *u);
+int trk_seg_intersect(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c, const trk_pt_t *d, float *t,
+                      float *u);
 
 /**
  * @brief Point in polygon (even-odd rule, crossing number).

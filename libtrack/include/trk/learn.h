@@ -65,20 +65,20 @@ typedef struct trk_learn_cfg {
 
 /** One unlabeled walk: measurements of one entity in time order (dt = t[i] - t[i-1]). */
 typedef struct trk_learn_walk {
-    const trk_meas_t *meas;  /**< [n] */
-    uint32_t n;              /**< count */
+    const trk_meas_t *meas; /**< [n] */
+    uint32_t n;             /**< count */
 } trk_learn_walk_t;
 
 /** Figures of a learning run or a scoring pass. */
 typedef struct trk_learn_stats {
-    uint32_t iterations;   /**< iterations run (0 for a scoring pass) */
-    uint8_t converged;     /**< 1 if the last iteration moved no offset more than tol_db */
-    float last_change_db;  /**< max |offset change| of the last iteration [dB] */
-    uint32_t n_positions;  /**< smoothed positions of the last pass */
-    uint64_t n_readings;   /**< readings matched in the last pass (room and map value known) */
-    uint32_t n_learned;    /**< (room, AP) pairs whose offset was set by the last iteration */
-    uint32_t n_rooms;      /**< rooms (zones, with cfg.zones) with at least one learned pair */
-    double mse_db2;        /**< mean (meas - map)^2 over the readings of the last pass, on the
+    uint32_t iterations;  /**< iterations run (0 for a scoring pass) */
+    uint8_t converged;    /**< 1 if the last iteration moved no offset more than tol_db */
+    float last_change_db; /**< max |offset change| of the last iteration [dB] */
+    uint32_t n_positions; /**< smoothed positions of the last pass */
+    uint64_t n_readings;  /**< readings matched in the last pass (room and map value known) */
+    uint32_t n_learned;   /**< (room, AP) pairs whose offset was set by the last iteration */
+    uint32_t n_rooms;     /**< rooms (zones, with cfg.zones) with at least one learned pair */
+    double mse_db2;       /**< mean (meas - map)^2 over the readings of the last pass, on the
                                 map the pass ran with [dB^2]; NaN without readings */
 } trk_learn_stats_t;
 
@@ -94,8 +94,7 @@ typedef struct trk_learn_stats {
  * @return TRK_OK; TRK_E_ARG for NULL, a bad zone_m or a site without floors; TRK_E_RANGE if
  *         more than TRK_MAX_ROOMS zones would result (choose a larger zone_m)
  */
-trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zone_of_cell,
-                             uint32_t *n_zones);
+trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zone_of_cell, uint32_t *n_zones);
 
 /**
  * @brief trk_learn_apply() over zones: rss[c][a] = base[c][a] + offsets[zones[c]][a].
@@ -104,8 +103,8 @@ trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zon
  * @param rss [n_cells * n_aps] output (may not alias base->rss)
  * @return TRK_OK; TRK_E_ARG for NULL, aliasing, a zone >= n_zones or a non-finite offset
  */
-trk_status_t trk_learn_apply_zones(const trk_site_t *base, const uint16_t *zones,
-                                   uint32_t n_zones, const float *offsets, int16_t *rss);
+trk_status_t trk_learn_apply_zones(const trk_site_t *base, const uint16_t *zones, uint32_t n_zones,
+                                   const float *offsets, int16_t *rss);
 
 /** Fills @p cfg with the defaults listed in trk_learn_cfg_t. NULL is ignored. */
 void trk_learn_cfg_default(trk_learn_cfg_t *cfg);
@@ -151,9 +150,9 @@ trk_status_t trk_learn_apply(const trk_site_t *base, const float *offsets, int16
  *         short; errors of trk_tracker_update() for an invalid measurement (offsets and rss
  *         are then unspecified)
  */
-trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
-                           const trk_learn_walk_t *walks, uint32_t n_walks, void *ws,
-                           size_t ws_len, float *offsets, int16_t *rss, trk_learn_stats_t *stats);
+trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg, const trk_learn_walk_t *walks,
+                           uint32_t n_walks, void *ws, size_t ws_len, float *offsets, int16_t *rss,
+                           trk_learn_stats_t *stats);
 
 /**
  * @brief Validation score of a map: reconstructs the walks with @p site's map and returns
@@ -167,8 +166,8 @@ trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
  *         matched (no score)
  */
 trk_status_t trk_learn_score(const trk_site_t *site, const trk_learn_cfg_t *cfg,
-                             const trk_learn_walk_t *walks, uint32_t n_walks, void *ws,
-                             size_t ws_len, trk_learn_stats_t *stats);
+                             const trk_learn_walk_t *walks, uint32_t n_walks, void *ws, size_t ws_len,
+                             trk_learn_stats_t *stats);
 
 /* ---------------------------------------------------------------------------------------- */
 /* Learned site file: a compiled site file (trk/sitefile.h) with two extra sections that    */
@@ -182,20 +181,20 @@ trk_status_t trk_learn_score(const trk_site_t *site, const trk_learn_cfg_t *cfg,
 
 /** Where a learned map came from. Text fields are NUL-terminated UTF-8 (truncated). */
 typedef struct trk_learn_prov {
-    uint32_t base_crc;        /**< CRC field of the base site file (0 = unknown) */
-    uint32_t iterations;      /**< learning iterations run */
-    uint32_t converged;       /**< 1 if learning stopped on convergence */
-    uint32_t n_walks;         /**< walks learned from */
-    uint32_t n_positions;     /**< smoothed positions of the last pass */
-    uint32_t n_learned;       /**< (room, AP) pairs learned */
-    uint64_t n_readings;      /**< readings of the last pass */
-    int64_t created_unix_s;   /**< creation time (UTC seconds; 0 = unknown) */
-    float calib_a, calib_b;   /**< self-calibration applied to the data (1, 0 = none) */
-    float mse_before_db2;     /**< validation score of the base map (NaN = not validated) */
-    float mse_after_db2;      /**< validation score of the learned map (NaN = not validated) */
-    char tool[TRK_PROV_TEXT_MAX];    /**< program and version that wrote the file */
-    char base[TRK_PROV_TEXT_MAX];    /**< the base site (file name) */
-    char source[TRK_PROV_TEXT_MAX];  /**< the data learned from (file names, "trackd") */
+    uint32_t base_crc;              /**< CRC field of the base site file (0 = unknown) */
+    uint32_t iterations;            /**< learning iterations run */
+    uint32_t converged;             /**< 1 if learning stopped on convergence */
+    uint32_t n_walks;               /**< walks learned from */
+    uint32_t n_positions;           /**< smoothed positions of the last pass */
+    uint32_t n_learned;             /**< (room, AP) pairs learned */
+    uint64_t n_readings;            /**< readings of the last pass */
+    int64_t created_unix_s;         /**< creation time (UTC seconds; 0 = unknown) */
+    float calib_a, calib_b;         /**< self-calibration applied to the data (1, 0 = none) */
+    float mse_before_db2;           /**< validation score of the base map (NaN = not validated) */
+    float mse_after_db2;            /**< validation score of the learned map (NaN = not validated) */
+    char tool[TRK_PROV_TEXT_MAX];   /**< program and version that wrote the file */
+    char base[TRK_PROV_TEXT_MAX];   /**< the base site (file name) */
+    char source[TRK_PROV_TEXT_MAX]; /**< the data learned from (file names, "trackd") */
 } trk_learn_prov_t;
 
 /**
@@ -217,8 +216,7 @@ trk_status_t trk_learn_sitefile_size(const trk_site_t *site, int with_offsets, s
  *         trk_sitefile_write()
  */
 trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_prov_t *prov,
-                                      const float *offsets, void *buf, size_t len,
-                                      size_t *written);
+                                      const float *offsets, void *buf, size_t len, size_t *written);
 
 /**
  * @brief Reads the provenance (and offsets) of a site file that trk_sitefile_load() accepted.
@@ -229,8 +227,8 @@ trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_pr
  *         TRK_E_NOTFOUND if the file carries no provenance (a compiled, not learned, site);
  *         TRK_E_NOMEM if cap is smaller than the stored offsets (prov is still filled)
  */
-trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *prov,
-                                 float *offsets, uint32_t cap, uint32_t *n_offsets);
+trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *prov, float *offsets,
+                                 uint32_t cap, uint32_t *n_offsets);
 
 #ifdef __cplusplus
 }

@@ -27,24 +27,26 @@ extern "C" {
 
 /** The mean RSS of one tag at one AP during the update window. */
 typedef struct trk_meas_ap {
-    uint32_t ap_id;  /**< AP id as on the wire (trk_ap_t::id); ids unknown to the site are ignored and counted */
-    float rss_dbm;   /**< mean RSS [dBm]; finite with |rss_dbm| <= TRK_MEAS_MAX_ABS_DBM */
+    uint32_t
+        ap_id; /**< AP id as on the wire (trk_ap_t::id); ids unknown to the site are ignored and counted */
+    float rss_dbm; /**< mean RSS [dBm]; finite with |rss_dbm| <= TRK_MEAS_MAX_ABS_DBM */
 } trk_meas_ap_t;
 
 /** What the APs heard from one tag. */
 typedef struct trk_meas_tag {
-    uint64_t tag_id;                      /**< tag address as on the wire, all 64 bits (an EUI-64,
+    uint64_t tag_id; /**< tag address as on the wire, all 64 bits (an EUI-64,
                                                a BLE MAC or a short address): keys the per-tag
                                                calibration and the body binding */
-    uint32_t n_aps;                       /**< valid entries of ap[], <= TRK_MAX_MEAS_APS */
-    trk_meas_ap_t ap[TRK_MAX_MEAS_APS];   /**< any order; the strongest are selected by the user of the measurement */
+    uint32_t n_aps;  /**< valid entries of ap[], <= TRK_MAX_MEAS_APS */
+    trk_meas_ap_t
+        ap[TRK_MAX_MEAS_APS]; /**< any order; the strongest are selected by the user of the measurement */
 } trk_meas_tag_t;
 
 /** One measurement of one entity. n_tags == 0 (or no known AP at all) is an empty measurement. */
 typedef struct trk_meas {
-    uint32_t entity;                 /**< entity id (informative; positions carry the tracker's entity) */
-    uint32_t n_tags;                 /**< valid entries of tags[], <= TRK_MAX_TAGS */
-    double t;                        /**< time of the window [s], copied to the positions */
+    uint32_t entity; /**< entity id (informative; positions carry the tracker's entity) */
+    uint32_t n_tags; /**< valid entries of tags[], <= TRK_MAX_TAGS */
+    double t;        /**< time of the window [s], copied to the positions */
     trk_meas_tag_t tags[TRK_MAX_TAGS];
 } trk_meas_t;
 

@@ -49,12 +49,12 @@ typedef struct trk_n2n_cfg {
 
 /** Fit of one AP. */
 typedef struct trk_n2n_fit {
-    float offset_db;    /**< level correction [dB] (0 when not fitted) */
-    float dgamma;       /**< slope correction (0 when not fitted or no slope fit) */
-    float rmse_db;      /**< RMS residual of the fit over the nodes heard [dB] (NaN: no fit) */
-    uint32_t n_nodes;   /**< nodes heard with >= min_reports readings */
-    uint8_t fitted;     /**< 1 if the AP has a fit (n_nodes >= min_nodes) */
-    uint8_t slope;      /**< 1 if dgamma was fitted */
+    float offset_db;  /**< level correction [dB] (0 when not fitted) */
+    float dgamma;     /**< slope correction (0 when not fitted or no slope fit) */
+    float rmse_db;    /**< RMS residual of the fit over the nodes heard [dB] (NaN: no fit) */
+    uint32_t n_nodes; /**< nodes heard with >= min_reports readings */
+    uint8_t fitted;   /**< 1 if the AP has a fit (n_nodes >= min_nodes) */
+    uint8_t slope;    /**< 1 if dgamma was fitted */
 } trk_n2n_fit_t;
 
 /** Opaque accumulator; lives at the start of the caller's buffer. */
@@ -119,8 +119,8 @@ trk_status_t trk_n2n_room_offsets(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, 
  * @param rss [n_cells * n_aps], must not alias site->rss
  * @return TRK_OK; TRK_E_ARG for NULL, aliasing or a non-finite fit
  */
-trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits,
-                           const float *room_off, int16_t *rss);
+trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits, const float *room_off,
+                           int16_t *rss);
 
 #ifdef __cplusplus
 }

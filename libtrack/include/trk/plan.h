@@ -43,10 +43,10 @@ typedef struct trk_material {
 
 /** A wall segment. */
 typedef struct trk_wall {
-    trk_pt_t a, b;      /**< end points [m] */
-    uint16_t material;  /**< index into trk_plan_t::materials */
-    uint8_t floor;      /**< floor index */
-    uint8_t flags;      /**< reserved, 0 */
+    trk_pt_t a, b;     /**< end points [m] */
+    uint16_t material; /**< index into trk_plan_t::materials */
+    uint8_t floor;     /**< floor index */
+    uint8_t flags;     /**< reserved, 0 */
 } trk_wall_t;
 
 /**
@@ -55,10 +55,10 @@ typedef struct trk_wall {
  * door segment passes through the door instead (door material loss, walking allowed).
  */
 typedef struct trk_door {
-    trk_pt_t a, b;      /**< jambs [m] */
-    uint16_t material;  /**< door leaf material (its loss replaces the wall's) */
-    uint8_t floor;      /**< floor index */
-    uint8_t flags;      /**< reserved, 0 */
+    trk_pt_t a, b;     /**< jambs [m] */
+    uint16_t material; /**< door leaf material (its loss replaces the wall's) */
+    uint8_t floor;     /**< floor index */
+    uint8_t flags;     /**< reserved, 0 */
 } trk_door_t;
 
 /** Distance within which a wall crossing counts as passing through a door [m]. */
@@ -66,10 +66,10 @@ typedef struct trk_door {
 
 /** A polygon: a run of trk_plan_t::verts. */
 typedef struct trk_poly {
-    uint32_t first;     /**< index of the first vertex */
-    uint32_t count;     /**< number of vertices (>= 3) */
-    uint8_t floor;      /**< floor index */
-    uint8_t pad[3];     /**< 0 */
+    uint32_t first; /**< index of the first vertex */
+    uint32_t count; /**< number of vertices (>= 3) */
+    uint8_t floor;  /**< floor index */
+    uint8_t pad[3]; /**< 0 */
 } trk_poly_t;
 
 /** A named room (walkable area). */
@@ -94,8 +94,8 @@ typedef struct trk_floor {
 
 /** Kinds of connector between floors (trk_connector_t::kind). */
 typedef enum trk_connector_kind {
-    TRK_CONNECTOR_STAIRS = 0,  /**< walked: default travel time from its length and speed */
-    TRK_CONNECTOR_LIFT = 1     /**< ridden: default travel time from the height and the lift's speed */
+    TRK_CONNECTOR_STAIRS = 0, /**< walked: default travel time from its length and speed */
+    TRK_CONNECTOR_LIFT = 1    /**< ridden: default travel time from the height and the lift's speed */
 } trk_connector_kind_t;
 
 /**
@@ -107,15 +107,15 @@ typedef enum trk_connector_kind {
  * a connector and takes at least that many updates (docs/site.md "Floors and connectors").
  */
 typedef struct trk_connector {
-    char name[TRK_NAME_MAX]; /**< NUL-terminated name, unique in the site */
-    trk_pt_t a, b;           /**< end points on floor_a and floor_b [m] */
-    float travel_s;          /**< time from a to b [s], > 0 */
-    uint32_t cell_a, cell_b; /**< [compiled] end cells (grid cells containing a and b) */
-    uint32_t first_cell;     /**< [compiled] first transit cell */
-    uint32_t n_cells;        /**< [compiled] transit cells, first_cell .. first_cell + n_cells - 1 */
-    uint8_t floor_a, floor_b;/**< floors of the ends (different) */
-    uint8_t kind;            /**< trk_connector_kind_t */
-    uint8_t pad;             /**< 0 */
+    char name[TRK_NAME_MAX];  /**< NUL-terminated name, unique in the site */
+    trk_pt_t a, b;            /**< end points on floor_a and floor_b [m] */
+    float travel_s;           /**< time from a to b [s], > 0 */
+    uint32_t cell_a, cell_b;  /**< [compiled] end cells (grid cells containing a and b) */
+    uint32_t first_cell;      /**< [compiled] first transit cell */
+    uint32_t n_cells;         /**< [compiled] transit cells, first_cell .. first_cell + n_cells - 1 */
+    uint8_t floor_a, floor_b; /**< floors of the ends (different) */
+    uint8_t kind;             /**< trk_connector_kind_t */
+    uint8_t pad;              /**< 0 */
 } trk_connector_t;
 
 /** A named AP set: indices (not ids) of APs, trk_plan_t::apset_members[first .. first+count-1]. */
@@ -147,9 +147,9 @@ typedef struct trk_radio_params {
 
 /** Grid and motion settings (site JSON `grid`). */
 typedef struct trk_grid_params {
-    float cell_m;    /**< grid pitch; default 1 m */
-    float vmax_mps;  /**< maximum walking speed; default 2 m/s */
-    float dt_s;      /**< update interval; default 1 s. step_m = vmax_mps * dt_s */
+    float cell_m;   /**< grid pitch; default 1 m */
+    float vmax_mps; /**< maximum walking speed; default 2 m/s */
+    float dt_s;     /**< update interval; default 1 s. step_m = vmax_mps * dt_s */
 } trk_grid_params_t;
 
 /**
@@ -159,39 +159,50 @@ typedef struct trk_grid_params {
  * [x0 + col*res, x0 + (col+1)*res) x [y0 + row*res, y0 + (row+1)*res).
  */
 typedef struct trk_occmap {
-    uint32_t width, height;    /**< pixels */
-    float resolution_m;        /**< pixel size [m] */
-    float x0, y0;              /**< lower-left corner of pixel (0, 0) [m] (ROS `origin`) */
-    uint8_t floor;             /**< floor the map belongs to */
-    uint8_t pad[3];            /**< 0 */
-    const uint8_t *walkable;   /**< [width * height] */
+    uint32_t width, height;  /**< pixels */
+    float resolution_m;      /**< pixel size [m] */
+    float x0, y0;            /**< lower-left corner of pixel (0, 0) [m] (ROS `origin`) */
+    uint8_t floor;           /**< floor the map belongs to */
+    uint8_t pad[3];          /**< 0 */
+    const uint8_t *walkable; /**< [width * height] */
 } trk_occmap_t;
 
 /** A survey point: mean measured RSS per AP, rss[p * n_aps + a]; NaN = AP not heard. */
 typedef struct trk_survey {
-    uint32_t n_points;       /**< number of points */
-    const trk_pt_t *pts;     /**< [n_points] positions */
-    const uint8_t *floors;   /**< [n_points] floor of each point */
-    const float *rss;        /**< [n_points * n_aps] dBm, NaN for missing */
+    uint32_t n_points;     /**< number of points */
+    const trk_pt_t *pts;   /**< [n_points] positions */
+    const uint8_t *floors; /**< [n_points] floor of each point */
+    const float *rss;      /**< [n_points * n_aps] dBm, NaN for missing */
 } trk_survey_t;
 
 /** The site model. Every array is caller-owned; counts may be 0 where an array is optional. */
 typedef struct trk_plan {
-    const trk_floor_t *floors;        uint32_t n_floors;    /**< >= 1 */
-    const trk_pt_t *verts;            uint32_t n_verts;     /**< polygon vertices */
-    const trk_material_t *materials;  uint32_t n_materials;
-    const trk_wall_t *walls;          uint32_t n_walls;
-    const trk_door_t *doors;          uint32_t n_doors;
-    const trk_plan_room_t *rooms;     uint32_t n_rooms;     /**< walkable areas */
-    const trk_poly_t *obstacles;      uint32_t n_obstacles; /**< non-walkable areas */
-    const trk_ap_t *aps;              uint32_t n_aps;
-    const trk_apset_t *apsets;        uint32_t n_apsets;
-    const uint16_t *apset_members;    uint32_t n_apset_members;
-    const trk_occmap_t *occ;          /**< optional walkable bitmap (NULL: rooms define it) */
-    const trk_survey_t *survey;       /**< optional survey (required for TRK_RADIO_SURVEY) */
-    trk_grid_params_t grid;           /**< grid and motion settings */
-    trk_radio_params_t radio;         /**< radio model settings */
-    const trk_connector_t *connectors; uint32_t n_connectors; /**< stairs and lifts between floors */
+    const trk_floor_t *floors;
+    uint32_t n_floors; /**< >= 1 */
+    const trk_pt_t *verts;
+    uint32_t n_verts; /**< polygon vertices */
+    const trk_material_t *materials;
+    uint32_t n_materials;
+    const trk_wall_t *walls;
+    uint32_t n_walls;
+    const trk_door_t *doors;
+    uint32_t n_doors;
+    const trk_plan_room_t *rooms;
+    uint32_t n_rooms; /**< walkable areas */
+    const trk_poly_t *obstacles;
+    uint32_t n_obstacles; /**< non-walkable areas */
+    const trk_ap_t *aps;
+    uint32_t n_aps;
+    const trk_apset_t *apsets;
+    uint32_t n_apsets;
+    const uint16_t *apset_members;
+    uint32_t n_apset_members;
+    const trk_occmap_t *occ;    /**< optional walkable bitmap (NULL: rooms define it) */
+    const trk_survey_t *survey; /**< optional survey (required for TRK_RADIO_SURVEY) */
+    trk_grid_params_t grid;     /**< grid and motion settings */
+    trk_radio_params_t radio;   /**< radio model settings */
+    const trk_connector_t *connectors;
+    uint32_t n_connectors; /**< stairs and lifts between floors */
     /** [n_floors] loss of the slab under each floor [dB] (entry 0 unused): a path between
      *  floors fa < fb loses slab_loss_db[fa+1] + ... + slab_loss_db[fb] (ITU-R P.1238's floor
      *  penetration per floor crossed, one material per slab); NULL: radio.floor_loss_db each */

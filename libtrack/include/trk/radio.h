@@ -38,19 +38,19 @@ typedef struct trk_ap_fit {
  * node found when minimising additive loss + lambda * length.
  */
 typedef struct trk_dp_label {
-    float len_m;   /**< path length [m] (2-D), or < 0 if unreachable */
-    float add_db;  /**< wall + interaction losses along the path [dB] */
-    float dir_x;   /**< unit direction of the last leg (for the next interaction) */
+    float len_m;  /**< path length [m] (2-D), or < 0 if unreachable */
+    float add_db; /**< wall + interaction losses along the path [dB] */
+    float dir_x;  /**< unit direction of the last leg (for the next interaction) */
     float dir_y;
 } trk_dp_label_t;
 
 /** Model state needed by trk_site_model_rss() besides the geometry. */
 typedef struct trk_radio_aux {
-    const trk_ap_fit_t *fit;          /**< [n_aps] survey fits (survey model), else NULL */
-    const trk_survey_t *survey;       /**< survey points (survey model), else NULL */
-    const float *resid;               /**< [n_points * n_aps] fit residual [dB], NaN = none */
-    uint32_t n_dp_nodes;              /**< dominant path: door nodes (= plan doors) */
-    const trk_dp_label_t *dp_labels;  /**< [n_aps * n_dp_nodes * TRK_DP_LAMBDAS] or NULL */
+    const trk_ap_fit_t *fit;         /**< [n_aps] survey fits (survey model), else NULL */
+    const trk_survey_t *survey;      /**< survey points (survey model), else NULL */
+    const float *resid;              /**< [n_points * n_aps] fit residual [dB], NaN = none */
+    uint32_t n_dp_nodes;             /**< dominant path: door nodes (= plan doors) */
+    const trk_dp_label_t *dp_labels; /**< [n_aps * n_dp_nodes * TRK_DP_LAMBDAS] or NULL */
 } trk_radio_aux_t;
 
 /** @brief Free-space path loss (seed eq. 2.5) [dB]; d clamped to >= 1e-3 m. */
@@ -77,8 +77,7 @@ float trk_pl_log_distance(float d_m, const trk_radio_params_t *p);
  * @param plan the geometry; @param floor floor index; @param a,b end points
  * @return loss [dB] (0 if nothing is crossed)
  */
-float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a,
-                            const trk_pt_t *b);
+float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a, const trk_pt_t *b);
 
 /**
  * @brief Model RSS of AP @p ap at an arbitrary point, from a loaded or compiled site.
@@ -91,8 +90,8 @@ float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt
  * @param rss_dbm receives the RSS [dBm] (may be below none_below_dbm; no cut-off applied)
  * @return TRK_OK; TRK_E_ARG for NULL, ap or floor out of range, or a site without geometry
  */
-trk_status_t trk_site_model_rss(const trk_site_t *site, uint32_t ap, float x, float y,
-                                float z, uint32_t floor, float *rss_dbm);
+trk_status_t trk_site_model_rss(const trk_site_t *site, uint32_t ap, float x, float y, float z,
+                                uint32_t floor, float *rss_dbm);
 
 #ifdef __cplusplus
 }

@@ -35,11 +35,11 @@ struct trk_radio_aux;
 
 /** One walkable grid cell (a candidate position of the tracker). */
 typedef struct trk_cell {
-    float x;          /**< centre x [m] */
-    float y;          /**< centre y [m] */
-    uint16_t room;    /**< index into trk_site_t::rooms, or TRK_ROOM_NONE */
-    uint8_t floor;    /**< index into the site's floors */
-    uint8_t flags;    /**< TRK_CELL_TRANSIT or 0 */
+    float x;       /**< centre x [m] */
+    float y;       /**< centre y [m] */
+    uint16_t room; /**< index into trk_site_t::rooms, or TRK_ROOM_NONE */
+    uint8_t floor; /**< index into the site's floors */
+    uint8_t flags; /**< TRK_CELL_TRANSIT or 0 */
 } trk_cell_t;
 
 /**
@@ -52,10 +52,10 @@ typedef struct trk_cell {
 
 /** One access point / ceiling node. */
 typedef struct trk_ap {
-    uint32_t id;      /**< node id as reported on the wire (adapter frames' `ap`) */
-    float x, y, z;    /**< position [m]; z is height above the floor */
-    float offset_db;  /**< per-AP offset added to measured RSS before matching [dB] */
-    uint8_t floor;    /**< floor index */
+    uint32_t id;     /**< node id as reported on the wire (adapter frames' `ap`) */
+    float x, y, z;   /**< position [m]; z is height above the floor */
+    float offset_db; /**< per-AP offset added to measured RSS before matching [dB] */
+    uint8_t floor;   /**< floor index */
 } trk_ap_t;
 
 /** One named room. */
@@ -88,12 +88,12 @@ typedef struct trk_site {
     const uint32_t *reach_idx; /**< [reach_off[n_cells]] */
 
     /* ---- Added by the site compiler (fields above are the tracker contract). ---- */
-    uint32_t n_reach;                  /**< reach_off[n_cells]: entries of reach_idx */
-    const struct trk_floor *floors;    /**< [n_floors] floors with their grid layout (trk/plan.h) */
-    const uint32_t *grid_map;          /**< [grid_map_len] grid square -> cell index or TRK_CELL_NONE */
-    uint32_t grid_map_len;             /**< sum over floors of nx * ny */
-    const struct trk_plan *plan;       /**< geometry, AP sets, radio settings (trk/plan.h) */
-    const struct trk_radio_aux *aux;   /**< model state for point queries (trk/radio.h) */
+    uint32_t n_reach;                /**< reach_off[n_cells]: entries of reach_idx */
+    const struct trk_floor *floors;  /**< [n_floors] floors with their grid layout (trk/plan.h) */
+    const uint32_t *grid_map;        /**< [grid_map_len] grid square -> cell index or TRK_CELL_NONE */
+    uint32_t grid_map_len;           /**< sum over floors of nx * ny */
+    const struct trk_plan *plan;     /**< geometry, AP sets, radio settings (trk/plan.h) */
+    const struct trk_radio_aux *aux; /**< model state for point queries (trk/radio.h) */
 } trk_site_t;
 
 /** grid_map value of a grid square that holds no walkable cell. */

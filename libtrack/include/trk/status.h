@@ -15,18 +15,18 @@ extern "C" {
 #endif
 
 typedef enum trk_status {
-    TRK_OK = 0,            /**< success */
-    TRK_E_ARG = -1,        /**< invalid argument: a caller bug (NULL, out of range, bad size) */
-    TRK_E_NOMEM = -2,      /**< the caller-provided buffer is too small */
-    TRK_E_RANGE = -3,      /**< a value exceeds a compile-time maximum (trk/opt.h) */
-    TRK_E_FORMAT = -4,     /**< malformed input data */
-    TRK_E_VERSION = -5,    /**< unsupported format version */
-    TRK_E_CHECKSUM = -6,   /**< checksum / CRC mismatch */
-    TRK_E_STATE = -7,      /**< call not valid in the object's current state */
-    TRK_E_NOTFOUND = -8,   /**< a named item (AP, room, tag, key) does not exist */
-    TRK_E_EMPTY = -9,      /**< no data: nothing to output, or no candidate survived */
-    TRK_E_IO = -10,        /**< operating-system I/O error (daemon and CLIs only) */
-    TRK_E_CONFIG = -11,    /**< invalid configuration (daemon and CLIs only) */
+    TRK_OK = 0,             /**< success */
+    TRK_E_ARG = -1,         /**< invalid argument: a caller bug (NULL, out of range, bad size) */
+    TRK_E_NOMEM = -2,       /**< the caller-provided buffer is too small */
+    TRK_E_RANGE = -3,       /**< a value exceeds a compile-time maximum (trk/opt.h) */
+    TRK_E_FORMAT = -4,      /**< malformed input data */
+    TRK_E_VERSION = -5,     /**< unsupported format version */
+    TRK_E_CHECKSUM = -6,    /**< checksum / CRC mismatch */
+    TRK_E_STATE = -7,       /**< call not valid in the object's current state */
+    TRK_E_NOTFOUND = -8,    /**< a named item (AP, room, tag, key) does not exist */
+    TRK_E_EMPTY = -9,       /**< no data: nothing to output, or no candidate survived */
+    TRK_E_IO = -10,         /**< operating-system I/O error (daemon and CLIs only) */
+    TRK_E_CONFIG = -11,     /**< invalid configuration (daemon and CLIs only) */
     TRK_E_UNSUPPORTED = -12 /**< valid request that this build or platform cannot serve */
 } trk_status_t;
 

@@ -44,21 +44,22 @@ extern "C" {
 #define TRK_ALIGN 8u
 
 /** Kinds of published positions (the `kind` field). */
-#define TRK_KIND_RT 0u        /**< real time: end of the best path at this update */
-#define TRK_KIND_SMOOTHED 1u  /**< smoothed: the best path L updates later (or at flush) */
+#define TRK_KIND_RT 0u       /**< real time: end of the best path at this update */
+#define TRK_KIND_SMOOTHED 1u /**< smoothed: the best path L updates later (or at flush) */
 
 /** A published position: {entity, t, x, y, room, heading, kind} (docs/output-format.md), plus details. */
 typedef struct trk_position {
-    double t;          /**< time of the measurement this position belongs to [s] */
-    double cost;       /**< accumulated cost [nats] (RSS and motion terms) of the best path at the time it was emitted */
-    uint32_t entity;   /**< trk_tracker_cfg_t::entity */
-    uint32_t cell;     /**< site cell index (the cell holding x, y) */
-    float x;           /**< [m], site coordinates: the cell centre, or the soft (cost-weighted) mean */
-    float y;           /**< [m] */
-    float heading;     /**< [rad] counter-clockwise from +x, in (-pi, pi]; NaN while unknown (seed eq. 3.5) */
-    uint16_t room;     /**< site room index or TRK_ROOM_NONE */
-    uint8_t kind;      /**< TRK_KIND_RT or TRK_KIND_SMOOTHED */
-    uint8_t floor;     /**< site floor index */
+    double t; /**< time of the measurement this position belongs to [s] */
+    double
+        cost; /**< accumulated cost [nats] (RSS and motion terms) of the best path at the time it was emitted */
+    uint32_t entity; /**< trk_tracker_cfg_t::entity */
+    uint32_t cell;   /**< site cell index (the cell holding x, y) */
+    float x;         /**< [m], site coordinates: the cell centre, or the soft (cost-weighted) mean */
+    float y;         /**< [m] */
+    float heading;   /**< [rad] counter-clockwise from +x, in (-pi, pi]; NaN while unknown (seed eq. 3.5) */
+    uint16_t room;   /**< site room index or TRK_ROOM_NONE */
+    uint8_t kind;    /**< TRK_KIND_RT or TRK_KIND_SMOOTHED */
+    uint8_t floor;   /**< site floor index */
 } trk_position_t;
 
 /**
@@ -74,14 +75,14 @@ typedef struct trk_position {
  * @param ap         site AP index
  * @return the compensation [dB]
  */
-typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell,
-                             uint32_t prev_cell, uint32_t tag, uint32_t ap);
+typedef float (*trk_comp_fn)(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
+                             uint32_t tag, uint32_t ap);
 
 /** One reading as the cost sees it (what trk_comp_cell_fn shifts). */
 typedef struct trk_comp_pair {
-    float m_c;     /**< measured RSS + the AP's offset_db [centi-dBm] (TRK_RSS_SCALE per dB) */
-    uint16_t ap;   /**< site AP index */
-    uint16_t tag;  /**< tag slot index in the measurement */
+    float m_c;    /**< measured RSS + the AP's offset_db [centi-dBm] (TRK_RSS_SCALE per dB) */
+    uint16_t ap;  /**< site AP index */
+    uint16_t tag; /**< tag slot index in the measurement */
 } trk_comp_pair_t;
 
 /**
@@ -94,8 +95,8 @@ typedef struct trk_comp_pair {
  * @param pairs the readings (a copy the tracker owns), shifted in place
  * @param n     number of pairs
  */
-typedef void (*trk_comp_cell_fn)(void *user, const trk_site_t *site, uint32_t cell,
-                                 uint32_t prev_cell, trk_comp_pair_t *pairs, uint32_t n);
+typedef void (*trk_comp_cell_fn)(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
+                                 trk_comp_pair_t *pairs, uint32_t n);
 
 /** Values of trk_tracker_cfg_t::rss_norm. */
 #define TRK_RSS_NORM_MEAN 0u
@@ -110,23 +111,23 @@ typedef void (*trk_comp_cell_fn)(void *user, const trk_site_t *site, uint32_t ce
  * x_pred the constant-velocity prediction of the path over its k reach steps. See
  * docs/tracker.md ("The cost"). */
 typedef struct trk_tracker_cfg {
-    uint32_t entity;          /**< copied into every position */
-    uint32_t max_paths;       /**< MP, 1..TRK_TRACKER_MAX_PATHS (default 100) */
-    uint32_t lag;             /**< L, smoothing delay in updates, 0..TRK_TRACKER_MAX_LAG (default 9) */
-    uint32_t n_strongest;     /**< per tag and update, the N strongest readings by their measured value;
+    uint32_t entity;       /**< copied into every position */
+    uint32_t max_paths;    /**< MP, 1..TRK_TRACKER_MAX_PATHS (default 100) */
+    uint32_t lag;          /**< L, smoothing delay in updates, 0..TRK_TRACKER_MAX_LAG (default 9) */
+    uint32_t n_strongest;  /**< per tag and update, the N strongest readings by their measured value;
                                    0 = no such selection (default 10) */
-    uint32_t n_nearest;       /**< per tag, the readings of the N APs the radio map puts strongest at
+    uint32_t n_nearest;    /**< per tag, the readings of the N APs the radio map puts strongest at
                                    the track's best cell (the previous update's); with n_strongest
                                    as well, the union of both sets; 0 with n_strongest 0 = every
                                    heard AP up to TRK_MAX_MEAS_APS. A start (no track yet) takes the
                                    max(N, n_strongest) strongest readings (default 5) */
-    uint32_t start_levels;    /**< robust start circles, 0..TRK_TRACKER_MAX_START_LEVELS (default 5) */
-    float start_spacing_m;    /**< distance between robust start circles [m], > 0 (default 1) */
-    float restart_gap_s;      /**< a silence >= this restarts with the robust start; 0 = never (default 10) */
-    float gate_mse_db2;       /**< candidates whose mean (clipped) squared RSS difference [dB^2] exceeds
+    uint32_t start_levels; /**< robust start circles, 0..TRK_TRACKER_MAX_START_LEVELS (default 5) */
+    float start_spacing_m; /**< distance between robust start circles [m], > 0 (default 1) */
+    float restart_gap_s;   /**< a silence >= this restarts with the robust start; 0 = never (default 10) */
+    float gate_mse_db2;    /**< candidates whose mean (clipped) squared RSS difference [dB^2] exceeds
                                    this are dropped; 0 = off (default) */
-    float missing_rss_dbm;    /**< reference used where the radio map holds TRK_RSS_NONE (default -100) */
-    float rss_sigma_db;       /**< RSS noise of one reading [dB], > 0 (default TRK_TRACKER_DEFAULT_RSS_SIGMA_DB);
+    float missing_rss_dbm; /**< reference used where the radio map holds TRK_RSS_NONE (default -100) */
+    float rss_sigma_db;    /**< RSS noise of one reading [dB], > 0 (default TRK_TRACKER_DEFAULT_RSS_SIGMA_DB);
                                    with rss_sigma_auto the starting value and the upper bound */
     uint32_t rss_sigma_auto;  /**< 1: the sigma used follows the readings: TRK_TRACKER_SIGMA_AUTO_GAIN
                                    times the RMS difference at the best path's end (a running
@@ -165,19 +166,21 @@ typedef struct trk_tracker_cfg {
 
 /** Results of one update. Set smoothed/smoothed_cap before the call; the rest is written. */
 typedef struct trk_update_out {
-    trk_position_t rt;         /**< real-time position; valid only if has_rt */
-    trk_position_t best;       /**< the end of the single cheapest path (== rt when soft_rt is 0); valid only if has_rt */
-    trk_position_t *smoothed;  /**< caller array receiving the smoothed positions emitted now */
-    uint32_t smoothed_cap;     /**< its capacity; lag + 1 is always enough */
-    uint32_t n_smoothed;       /**< entries written, in time order */
-    uint32_t n_pairs;          /**< (tag, AP) pairs matched in this update */
-    uint32_t n_unknown_aps;    /**< readings ignored because their AP id is not in the site */
-    uint32_t n_implausible;    /**< readings dropped: outside [rss_min_dbm, rss_max_dbm] */
-    uint32_t n_clipped;        /**< pairs whose difference at the best path's end exceeded the clip (rss_clip_sigma) */
-    uint32_t steps;            /**< reach steps k of this update; 0 at the first update and after a silence restart */
-    uint32_t n_paths;          /**< paths kept after this update */
-    uint8_t has_rt;            /**< 1 if rt is valid; 0 for an empty measurement (time is only banked) */
-    uint8_t restarted;         /**< 1 if this update (re)started the track with the robust start */
+    trk_position_t rt; /**< real-time position; valid only if has_rt */
+    trk_position_t
+        best; /**< the end of the single cheapest path (== rt when soft_rt is 0); valid only if has_rt */
+    trk_position_t *smoothed; /**< caller array receiving the smoothed positions emitted now */
+    uint32_t smoothed_cap;    /**< its capacity; lag + 1 is always enough */
+    uint32_t n_smoothed;      /**< entries written, in time order */
+    uint32_t n_pairs;         /**< (tag, AP) pairs matched in this update */
+    uint32_t n_unknown_aps;   /**< readings ignored because their AP id is not in the site */
+    uint32_t n_implausible;   /**< readings dropped: outside [rss_min_dbm, rss_max_dbm] */
+    uint32_t
+        n_clipped;    /**< pairs whose difference at the best path's end exceeded the clip (rss_clip_sigma) */
+    uint32_t steps;   /**< reach steps k of this update; 0 at the first update and after a silence restart */
+    uint32_t n_paths; /**< paths kept after this update */
+    uint8_t has_rt;   /**< 1 if rt is valid; 0 for an empty measurement (time is only banked) */
+    uint8_t restarted; /**< 1 if this update (re)started the track with the robust start */
 } trk_update_out_t;
 
 /** Opaque tracker; lives at the start of the caller's buffer. */
@@ -227,8 +230,8 @@ trk_status_t trk_tracker_mem_size_site(const trk_tracker_cfg_t *cfg, const trk_s
  * @return TRK_OK; TRK_E_ARG for NULL pointers, a misaligned @p buf, an invalid @p cfg or an
  *         empty site; TRK_E_RANGE (see cfg_check); TRK_E_NOMEM if @p len is too small.
  */
-trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cfg,
-                              const trk_site_t *site, trk_tracker_t **out);
+trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cfg, const trk_site_t *site,
+                              trk_tracker_t **out);
 
 /** Forgets the track: the next update starts again with the robust start. NULL is ignored. */
 void trk_tracker_reset(trk_tracker_t *t);
@@ -269,8 +272,8 @@ trk_status_t trk_scratch_init(void *buf, size_t len, const trk_site_t *site, trk
  *         n_tags > TRK_MAX_TAGS or n_aps > TRK_MAX_MEAS_APS; TRK_E_NOMEM if the scratch area is
  *         smaller than the site or out->smoothed_cap < lag + 1. On error the tracker is unchanged.
  */
-trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_meas_t *m,
-                                double dt_s, trk_update_out_t *out);
+trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_meas_t *m, double dt_s,
+                                trk_update_out_t *out);
 
 /**
  * @brief End of stream: emits the best path for the updates not yet emitted, then resets.
@@ -297,8 +300,7 @@ trk_status_t trk_tracker_flush(trk_tracker_t *t, trk_position_t *pos, uint32_t c
  *         has no usable pair; TRK_E_NOMEM if @p cap is too small.
  */
 trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_cfg_t *cfg,
-                                     const trk_meas_t *m, uint32_t *cells, uint32_t cap,
-                                     uint32_t *n);
+                                     const trk_meas_t *m, uint32_t *cells, uint32_t cap, uint32_t *n);
 
 /** Sizes of the public structs, so bindings (cffi ABI mode) can check their declarations. */
 size_t trk_abi_sizeof(const char *type_name);

@@ -14,12 +14,8 @@ typedef struct prv_mount {
 
 /* Indexed by trk_body_mount_t. Normals follow trk-sim's mounts; A_max: the parametric default of docs/body.md (an estimate). */
 static const prv_mount_t k_mounts[TRK_MOUNT_COUNT] = {
-    {"chest", 0.0f, 1.3f, 12.0f},
-    {"back", 180.0f, 1.3f, 12.0f},
-    {"right_wrist", -90.0f, 1.0f, 6.0f},
-    {"left_wrist", 90.0f, 1.0f, 6.0f},
-    {"hand", 0.0f, 1.1f, 8.0f},
-    {"custom", 0.0f, 1.2f, 8.0f},
+    {"chest", 0.0f, 1.3f, 12.0f},      {"back", 180.0f, 1.3f, 12.0f}, {"right_wrist", -90.0f, 1.0f, 6.0f},
+    {"left_wrist", 90.0f, 1.0f, 6.0f}, {"hand", 0.0f, 1.1f, 8.0f},    {"custom", 0.0f, 1.2f, 8.0f},
 };
 
 void trk_body_init(trk_body_t *b)
@@ -36,15 +32,17 @@ void trk_body_init(trk_body_t *b)
     }
 }
 
-trk_status_t trk_body_mount_defaults(uint32_t mount, float *normal_deg, float *height_m,
-                                     float *a_max_db)
+trk_status_t trk_body_mount_defaults(uint32_t mount, float *normal_deg, float *height_m, float *a_max_db)
 {
     if (mount >= TRK_MOUNT_COUNT) {
         return TRK_E_ARG;
     }
-    if (normal_deg != NULL) *normal_deg = k_mounts[mount].normal_deg;
-    if (height_m != NULL) *height_m = k_mounts[mount].height_m;
-    if (a_max_db != NULL) *a_max_db = k_mounts[mount].a_max_db;
+    if (normal_deg != NULL)
+        *normal_deg = k_mounts[mount].normal_deg;
+    if (height_m != NULL)
+        *height_m = k_mounts[mount].height_m;
+    if (a_max_db != NULL)
+        *a_max_db = k_mounts[mount].a_max_db;
     return TRK_OK;
 }
 

@@ -31,12 +31,12 @@ static inline float trk_prv_wrap_pi(float a)
 
 /* The precomputed geometry (geom.c). */
 struct trk_body_geom {
-    const trk_cell_t *cells;  /* the site it was built for: its cells and APs arrays */
+    const trk_cell_t *cells; /* the site it was built for: its cells and APs arrays */
     const trk_ap_t *aps;
     uint32_t n_cells, n_aps, n_heights, reserved;
     float height_m[TRK_BODY_GEOM_MAX_HEIGHTS];
-    const float *az;          /* [cell * n_aps + ap] atan2f(dy, dx); NaN where dx == dy == 0 */
-    const float *el;          /* [h][cell * n_aps + ap] elevation for height_m[h] */
+    const float *az; /* [cell * n_aps + ap] atan2f(dy, dx); NaN where dx == dy == 0 */
+    const float *el; /* [h][cell * n_aps + ap] elevation for height_m[h] */
 };
 
 /* Fine grids (fine.c): each table sampled at TRK_PRV_FINE_AZ azimuths (a power of two, so
@@ -44,17 +44,17 @@ struct trk_body_geom {
  * angles quantised to them: azimuth as a 16-bit binary angle, elevation as the grid row. */
 #define TRK_PRV_FINE_AZ 1024u
 #define TRK_PRV_FINE_EL 181u
-#define TRK_PRV_FINE_AZ_SHIFT 6u   /* 65536 / TRK_PRV_FINE_AZ = 2^6 */
+#define TRK_PRV_FINE_AZ_SHIFT 6u /* 65536 / TRK_PRV_FINE_AZ = 2^6 */
 
 struct trk_body_fine {
-    const trk_body_geom_t *geom;   /* the site and heights it was built from */
+    const trk_body_geom_t *geom; /* the site and heights it was built from */
     uint32_t n_tables;
-    uint32_t n_undef;              /* (cell, AP) pairs without an azimuth (AP straight above) */
+    uint32_t n_undef; /* (cell, AP) pairs without an azimuth (AP straight above) */
     const trk_body_table_t *table[TRK_BODY_FINE_MAX_TABLES];
     const float *grid[TRK_BODY_FINE_MAX_TABLES]; /* [el row * TRK_PRV_FINE_AZ + az] [dB] */
-    const uint16_t *az_q;          /* [cell * n_aps + ap] binary angle of atan2f(dy, dx) */
-    const uint8_t *el_q;           /* [h][cell * n_aps + ap] grid row of the elevation */
-    const uint8_t *undef;          /* [cell * n_aps + ap] 1: no azimuth (counts as in front) */
+    const uint16_t *az_q;                        /* [cell * n_aps + ap] binary angle of atan2f(dy, dx) */
+    const uint8_t *el_q;                         /* [h][cell * n_aps + ap] grid row of the elevation */
+    const uint8_t *undef;                        /* [cell * n_aps + ap] 1: no azimuth (counts as in front) */
 };
 
 /* A binary angle (65536 per turn) of a finite angle [rad], rounded. */
@@ -73,7 +73,8 @@ static inline float trk_prv_fine_at(const trk_body_fine_t *f, const float *grid,
                                     uint32_t n, uint16_t normal_q)
 {
     uint32_t az = f->n_undef != 0 && f->undef[i] ? 0u : (uint32_t)(uint16_t)(f->az_q[i] - normal_q);
-    uint32_t iz = ((az + (1u << (TRK_PRV_FINE_AZ_SHIFT - 1u))) >> TRK_PRV_FINE_AZ_SHIFT) & (TRK_PRV_FINE_AZ - 1u);
+    uint32_t iz =
+        ((az + (1u << (TRK_PRV_FINE_AZ_SHIFT - 1u))) >> TRK_PRV_FINE_AZ_SHIFT) & (TRK_PRV_FINE_AZ - 1u);
     return grid[(size_t)f->el_q[(size_t)h * n + i] * TRK_PRV_FINE_AZ + iz];
 }
 
@@ -98,8 +99,9 @@ static inline int trk_prv_fine_on(const trk_body_t *b, const trk_site_t *site)
 {
     const trk_body_fine_t *f = b->fine;
     const trk_body_geom_t *g = b->geom;
-    return f != NULL && g != NULL && f->geom == g && b->model == TRK_BODY_MODEL_TABLE && isfinite(b->heading) &&
-           g->cells == site->cells && g->aps == site->aps && g->n_cells == site->n_cells && g->n_aps == site->n_aps;
+    return f != NULL && g != NULL && f->geom == g && b->model == TRK_BODY_MODEL_TABLE &&
+           isfinite(b->heading) && g->cells == site->cells && g->aps == site->aps &&
+           g->n_cells == site->n_cells && g->n_aps == site->n_aps;
 }
 
 /* The grid of tag k, or NULL when fine does not cover it (its refreshed index checked). */
@@ -114,7 +116,7 @@ static inline const float *trk_prv_fine_grid(const trk_body_t *b, uint32_t k)
 
 /* The table model's term of trk_body_comp(): c + C_b(az, el), c alone when the angles are
  * undefined; the angles from b->geom where it covers the site and height (geom.c). */
-float trk_prv_body_table(const trk_body_t *b, const trk_body_tag_t *t, const trk_site_t *site,
-                         uint32_t cell, uint32_t ap, float c);
+float trk_prv_body_table(const trk_body_t *b, const trk_body_tag_t *t, const trk_site_t *site, uint32_t cell,
+                         uint32_t ap, float c);
 
 #endif /* TRK_BODY_INT_H */

@@ -13,17 +13,17 @@ float trk_body_ou(float az_rad, float comp_db)
     a = trk_prv_wrap_pi(az_rad);
     /* (-90, 90] is "in front"; exactly -90 belongs to the back half, as in eq. 3.8. */
     return (a > -(float)(TRK_PRV_PI / 2.0) && a <= (float)(TRK_PRV_PI / 2.0)) ? 0.5f * comp_db
-                                                                             : -0.5f * comp_db;
+                                                                              : -0.5f * comp_db;
 }
 
-trk_status_t trk_body_angles(const trk_site_t *site, uint32_t cell, uint32_t ap,
-                             float normal_rad, float height_m, float *az_rad, float *el_rad)
+trk_status_t trk_body_angles(const trk_site_t *site, uint32_t cell, uint32_t ap, float normal_rad,
+                             float height_m, float *az_rad, float *el_rad)
 {
     const trk_cell_t *c;
     const trk_ap_t *a;
     float dx, dy;
-    if (site == NULL || az_rad == NULL || el_rad == NULL || cell >= site->n_cells ||
-        ap >= site->n_aps || !isfinite(normal_rad) || !isfinite(height_m)) {
+    if (site == NULL || az_rad == NULL || el_rad == NULL || cell >= site->n_cells || ap >= site->n_aps ||
+        !isfinite(normal_rad) || !isfinite(height_m)) {
         return TRK_E_ARG;
     }
     c = &site->cells[cell];
@@ -47,8 +47,8 @@ float trk_body_orientation_error_deg(float est_deg, float exact_deg)
     return d > 180.0f ? 360.0f - d : d;
 }
 
-float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
-                    uint32_t tag, uint32_t ap)
+float trk_body_comp(void *user, const trk_site_t *site, uint32_t cell, uint32_t prev_cell, uint32_t tag,
+                    uint32_t ap)
 {
     const trk_body_t *b = (const trk_body_t *)user;
     const trk_body_tag_t *t;

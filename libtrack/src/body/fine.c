@@ -126,7 +126,8 @@ void trk_prv_fine_refresh(trk_body_t *b)
         b->fine_table[i] = -1;
         b->fine_h[i] = 0;
         b->fine_normal[i] = 0;
-        if (f == NULL || g == NULL || f->geom != g || i >= b->n_tags || t->table == NULL || !isfinite(normal_rad)) {
+        if (f == NULL || g == NULL || f->geom != g || i >= b->n_tags || t->table == NULL ||
+            !isfinite(normal_rad)) {
             continue;
         }
         for (h = 0; h < g->n_heights && g->height_m[h] != t->height_m; h++) {

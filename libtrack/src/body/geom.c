@@ -86,8 +86,8 @@ trk_status_t trk_body_geom_init(void *buf, size_t len, const trk_site_t *site, c
 /* trk_body_angles() from the precomputed geometry: 1 with *az_rad and *el_rad set to exactly
  * what it would compute, 0 when the geometry does not cover this site or height (the caller
  * computes them then; a non-finite normal makes both paths leave the term out). */
-static int prv_geom_angles(const trk_body_geom_t *g, const trk_site_t *site, uint32_t cell,
-                           uint32_t ap, float normal_rad, float height_m, float *az_rad, float *el_rad)
+static int prv_geom_angles(const trk_body_geom_t *g, const trk_site_t *site, uint32_t cell, uint32_t ap,
+                           float normal_rad, float height_m, float *az_rad, float *el_rad)
 {
     size_t i;
     uint32_t h;
@@ -108,8 +108,8 @@ static int prv_geom_angles(const trk_body_geom_t *g, const trk_site_t *site, uin
     return 1;
 }
 
-float trk_prv_body_table(const trk_body_t *b, const trk_body_tag_t *t, const trk_site_t *site,
-                            uint32_t cell, uint32_t ap, float c)
+float trk_prv_body_table(const trk_body_t *b, const trk_body_tag_t *t, const trk_site_t *site, uint32_t cell,
+                         uint32_t ap, float c)
 {
     float az, el, normal_rad = b->heading + t->normal_deg * TRK_PRV_DEG;
     uint32_t k = (uint32_t)(t - b->tags);

@@ -10,8 +10,7 @@ trk_status_t trk_body_table_check(const trk_body_table_t *t)
     if (t == NULL) {
         return TRK_E_ARG;
     }
-    if (t->n_az < 4 || t->n_az > TRK_BODY_TABLE_MAX_AZ || t->n_el < 1 ||
-        t->n_el > TRK_BODY_TABLE_MAX_EL) {
+    if (t->n_az < 4 || t->n_az > TRK_BODY_TABLE_MAX_AZ || t->n_el < 1 || t->n_el > TRK_BODY_TABLE_MAX_EL) {
         return TRK_E_FORMAT;
     }
     for (j = 0; j < t->n_el; j++) {
@@ -95,13 +94,12 @@ float trk_body_table_eval(const trk_body_table_t *t, float az_rad, float el_rad)
     return r0 + f * (prv_row(t, lo + 1u, a) - r0);
 }
 
-trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, float k, float m,
-                                       uint32_t n_az, uint32_t n_el)
+trk_status_t trk_body_table_parametric(trk_body_table_t *t, float a_max_db, float k, float m, uint32_t n_az,
+                                       uint32_t n_el)
 {
     uint32_t i, j;
-    if (t == NULL || !isfinite(a_max_db) || a_max_db < 0.0f || !isfinite(k) || k <= 0.0f ||
-        !isfinite(m) || m < 0.0f || n_az < 4 || n_az > TRK_BODY_TABLE_MAX_AZ || n_el < 2 ||
-        n_el > TRK_BODY_TABLE_MAX_EL) {
+    if (t == NULL || !isfinite(a_max_db) || a_max_db < 0.0f || !isfinite(k) || k <= 0.0f || !isfinite(m) ||
+        m < 0.0f || n_az < 4 || n_az > TRK_BODY_TABLE_MAX_AZ || n_el < 2 || n_el > TRK_BODY_TABLE_MAX_EL) {
         return TRK_E_ARG;
     }
     t->n_az = (uint16_t)n_az;

@@ -7,8 +7,8 @@
 #include "trk/body.h"
 
 #define PRV_HEADER "azimuth_deg,elevation_deg,gain_db"
-#define PRV_AXIS_EPS 1e-3f  /* [deg] two axis values closer than this are the same */
-#define PRV_DUP_EPS 0.05f   /* [dB] a repeated sample may differ by this much (export rounding) */
+#define PRV_AXIS_EPS 1e-3f /* [deg] two axis values closer than this are the same */
+#define PRV_DUP_EPS 0.05f  /* [dB] a repeated sample may differ by this much (export rounding) */
 
 typedef struct prv_line {
     const char *p;
@@ -53,8 +53,7 @@ static void prv_app_num(char *dst, float v)
     prv_app(dst, &buf[i]);
 }
 
-static trk_status_t prv_fail(trk_body_csv_err_t *err, trk_status_t st, uint32_t line,
-                             const char *what)
+static trk_status_t prv_fail(trk_body_csv_err_t *err, trk_status_t st, uint32_t line, const char *what)
 {
     if (err != NULL) {
         err->line = line;

@@ -7,8 +7,7 @@
 #define SLOPE_MIN 0.5f
 #define SLOPE_MAX 2.0f
 
-trk_status_t trk_hist_from_map(const trk_site_t *site, uint32_t n_strongest, float min_dbm,
-                               trk_hist_t *h)
+trk_status_t trk_hist_from_map(const trk_site_t *site, uint32_t n_strongest, float min_dbm, trk_hist_t *h)
 {
     uint32_t c;
     if (!site || !h || !isfinite(min_dbm) || (site->n_cells && !site->rss))
@@ -42,7 +41,7 @@ trk_status_t trk_hist_from_map(const trk_site_t *site, uint32_t n_strongest, flo
 }
 
 static trk_status_t prv_quantiles(const trk_hist_t *ref, const trk_hist_t *meas, uint32_t min_count,
-                              float *qr, float *qm)
+                                  float *qr, float *qm)
 {
     uint32_t i;
     if (!ref || !meas)
@@ -145,8 +144,7 @@ trk_status_t trk_calib_apply(const trk_calib_t *c, trk_meas_t *m, uint32_t tag)
 {
     trk_meas_tag_t *tg;
     uint32_t i;
-    if (!c || !m || tag >= m->n_tags || tag >= TRK_MAX_TAGS || !isfinite(c->a) ||
-        !isfinite(c->b))
+    if (!c || !m || tag >= m->n_tags || tag >= TRK_MAX_TAGS || !isfinite(c->a) || !isfinite(c->b))
         return TRK_E_ARG;
     tg = &m->tags[tag];
     for (i = 0; i < tg->n_aps && i < TRK_MAX_MEAS_APS; i++) {

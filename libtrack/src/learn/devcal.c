@@ -33,8 +33,8 @@ trk_status_t trk_devcal_init(trk_devcal_t *d, const trk_devcal_cfg_t *cfg)
     if (!d || !cfg || !prv_fin(cfg->min_db) || !prv_fin(cfg->max_db) || !(cfg->max_db > cfg->min_db) ||
         !(cfg->step_db > 0.0f) || !prv_fin(cfg->step_db) || !(cfg->sigma_db > 0.0f) ||
         !prv_fin(cfg->sigma_db) || !(cfg->clip_db >= 0.0f) || !prv_fin(cfg->clip_db) ||
-        !prv_fin(cfg->missing_rss_dbm) || cfg->min_pairs < 2 || !prv_fin(cfg->floor_dbm) || !(cfg->forget > 0.0f) ||
-        !(cfg->forget <= 1.0f))
+        !prv_fin(cfg->missing_rss_dbm) || cfg->min_pairs < 2 || !prv_fin(cfg->floor_dbm) ||
+        !(cfg->forget > 0.0f) || !(cfg->forget <= 1.0f))
         return TRK_E_ARG;
     span = (cfg->max_db - cfg->min_db) / cfg->step_db;
     if (!(span < (float)TRK_DEVCAL_MAX_CAND - 0.5f))
@@ -70,8 +70,8 @@ trk_status_t trk_devcal_prior(trk_devcal_t *d, float offset_db, float spread_db)
     return TRK_OK;
 }
 
-trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_meas_t *m,
-                            uint32_t tag, uint8_t *used)
+trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_meas_t *m, uint32_t tag,
+                            uint8_t *used)
 {
     float rss[TRK_MAX_MEAS_APS], best[TRK_DEVCAL_MAX_CAND];
     uint16_t ap[TRK_MAX_MEAS_APS];
@@ -80,8 +80,7 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
     float clip2, inv;
     int floor_on;
 
-    if (!d || !site || !m || tag >= m->n_tags || tag >= TRK_MAX_TAGS || !site->rss ||
-        site->n_cells == 0)
+    if (!d || !site || !m || tag >= m->n_tags || tag >= TRK_MAX_TAGS || !site->rss || site->n_cells == 0)
         return TRK_E_ARG;
     tg = &m->tags[tag];
     if (tg->n_aps > TRK_MAX_MEAS_APS)
@@ -119,7 +118,7 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
     for (k = 0; k < d->n_cand; k++)
         best[k] = INFINITY;
     for (c = 0; c < site->n_cells; c++) {
-            float diff[TRK_MAX_MEAS_APS], ref[TRK_MAX_MEAS_APS];
+        float diff[TRK_MAX_MEAS_APS], ref[TRK_MAX_MEAS_APS];
         double s1 = 0.0, s2 = 0.0;
         for (i = 0; i < n; i++) {
             int16_t v = trk_site_rss_raw(site, c, ap[i]);

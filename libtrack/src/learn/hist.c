@@ -82,8 +82,8 @@ static int prv_known_ap(const trk_site_t *site, uint32_t id, uint16_t *a)
     return 0;
 }
 
-trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_meas_t *m,
-                               uint32_t tag, uint32_t n_strongest, uint32_t *n_added)
+trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_meas_t *m, uint32_t tag,
+                               uint32_t n_strongest, uint32_t *n_added)
 {
     const trk_meas_tag_t *tg;
     uint32_t taken = 0, n = 0, k, na;
@@ -101,8 +101,7 @@ trk_status_t trk_hist_add_meas(trk_hist_t *h, const trk_site_t *site, const trk_
         uint16_t a = 0, best_a = 0;
         trk_status_t st;
         for (i = 0; i < na; i++) {
-            if ((taken >> i) & 1u || !isfinite(tg->ap[i].rss_dbm) ||
-                !prv_known_ap(site, tg->ap[i].ap_id, &a))
+            if ((taken >> i) & 1u || !isfinite(tg->ap[i].rss_dbm) || !prv_known_ap(site, tg->ap[i].ap_id, &a))
                 continue;
             if (best == UINT32_MAX || tg->ap[i].rss_dbm > tg->ap[best].rss_dbm) {
                 best = i;

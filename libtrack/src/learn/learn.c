@@ -39,10 +39,9 @@ void trk_learn_cfg_default(trk_learn_cfg_t *cfg)
 
 trk_status_t trk_learn_cfg_check(const trk_learn_cfg_t *cfg)
 {
-    if (!cfg || cfg->max_iter < 1 || cfg->max_iter > TRK_LEARN_MAX_ITER ||
-        !(cfg->tol_db >= 0.0f) || !isfinite(cfg->tol_db) || cfg->min_samples < 1 ||
-        !(cfg->max_abs_db > 0.0f) || !isfinite(cfg->max_abs_db) ||
-        (cfg->zones && cfg->n_zones > TRK_MAX_ROOMS))
+    if (!cfg || cfg->max_iter < 1 || cfg->max_iter > TRK_LEARN_MAX_ITER || !(cfg->tol_db >= 0.0f) ||
+        !isfinite(cfg->tol_db) || cfg->min_samples < 1 || !(cfg->max_abs_db > 0.0f) ||
+        !isfinite(cfg->max_abs_db) || (cfg->zones && cfg->n_zones > TRK_MAX_ROOMS))
         return TRK_E_ARG;
     return trk_tracker_cfg_check(&cfg->tracker);
 }
@@ -140,8 +139,7 @@ static void prv_use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
             int16_t b = trk_site_rss_raw(p->base, cell, best_a);
             int16_t cur = trk_site_rss_raw(s, cell, best_a);
             size_t j;
-            if (room == TRK_ROOM_NONE || room >= n_zones || b == TRK_RSS_NONE ||
-                cur == TRK_RSS_NONE)
+            if (room == TRK_ROOM_NONE || room >= n_zones || b == TRK_RSS_NONE || cur == TRK_RSS_NONE)
                 continue;
             j = (size_t)room * s->n_aps + best_a;
             p->sum[j] += (double)v - (double)b / TRK_RSS_SCALE;
@@ -149,8 +147,7 @@ static void prv_use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
             ref = (float)cur / TRK_RSS_SCALE;
         } else {
             int16_t cur = trk_site_rss_raw(s, cell, best_a);
-            ref = cur == TRK_RSS_NONE ? p->cfg->tracker.missing_rss_dbm
-                                      : (float)cur / TRK_RSS_SCALE;
+            ref = cur == TRK_RSS_NONE ? p->cfg->tracker.missing_rss_dbm : (float)cur / TRK_RSS_SCALE;
         }
         p->sq += ((double)v - ref) * ((double)v - ref);
         p->n_read++;
@@ -159,7 +156,7 @@ static void prv_use_tag(pass_t *p, const trk_meas_tag_t *tg, uint32_t cell)
 
 /* Positions come in time order; *cursor walks the measurements alongside. */
 static void prv_use_positions(pass_t *p, const trk_learn_walk_t *w, uint32_t *cursor,
-                          const trk_position_t *pos, uint32_t n)
+                              const trk_position_t *pos, uint32_t n)
 {
     uint32_t i, t;
     for (i = 0; i < n; i++) {
@@ -175,7 +172,7 @@ static void prv_use_positions(pass_t *p, const trk_learn_walk_t *w, uint32_t *cu
 }
 
 static trk_status_t prv_run_pass(pass_t *p, const layout_t *L, unsigned char *ws,
-                             const trk_learn_walk_t *walks, uint32_t n_walks)
+                                 const trk_learn_walk_t *walks, uint32_t n_walks)
 {
     trk_scratch_t *scr;
     trk_position_t *pos = (trk_position_t *)(void *)(ws + L->pos);
@@ -219,8 +216,8 @@ static trk_status_t prv_run_pass(pass_t *p, const layout_t *L, unsigned char *ws
 }
 
 static trk_status_t prv_check_common(const trk_site_t *site, const trk_learn_cfg_t *cfg,
-                                 const trk_learn_walk_t *walks, uint32_t n_walks, void *ws,
-                                 size_t ws_len, layout_t *L)
+                                     const trk_learn_walk_t *walks, uint32_t n_walks, void *ws, size_t ws_len,
+                                     layout_t *L)
 {
     uint32_t w;
     trk_status_t st;
@@ -236,9 +233,9 @@ static trk_status_t prv_check_common(const trk_site_t *site, const trk_learn_cfg
     return ws_len < L->total ? TRK_E_NOMEM : TRK_OK;
 }
 
-trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
-                           const trk_learn_walk_t *walks, uint32_t n_walks, void *ws,
-                           size_t ws_len, float *offsets, int16_t *rss, trk_learn_stats_t *stats)
+trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg, const trk_learn_walk_t *walks,
+                           uint32_t n_walks, void *ws, size_t ws_len, float *offsets, int16_t *rss,
+                           trk_learn_stats_t *stats)
 {
     layout_t L;
     trk_site_t cur;
@@ -322,8 +319,8 @@ trk_status_t trk_learn_run(const trk_site_t *base, const trk_learn_cfg_t *cfg,
 }
 
 trk_status_t trk_learn_score(const trk_site_t *site, const trk_learn_cfg_t *cfg,
-                             const trk_learn_walk_t *walks, uint32_t n_walks, void *ws,
-                             size_t ws_len, trk_learn_stats_t *stats)
+                             const trk_learn_walk_t *walks, uint32_t n_walks, void *ws, size_t ws_len,
+                             trk_learn_stats_t *stats)
 {
     layout_t L;
     pass_t p;

@@ -9,7 +9,7 @@
 #include "trk/radio.h"
 
 typedef struct pair_acc {
-    float sum;     /* sum of readings [dBm]; the fit needs only the pair's mean */
+    float sum; /* sum of readings [dBm]; the fit needs only the pair's mean */
     uint32_t n;
 } pair_acc_t;
 
@@ -224,8 +224,8 @@ trk_status_t trk_n2n_room_offsets(const trk_n2n_t *n, const trk_n2n_cfg_t *cfg, 
     return TRK_OK;
 }
 
-trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits,
-                           const float *room_off, int16_t *rss)
+trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits, const float *room_off,
+                           int16_t *rss)
 {
     uint32_t c, a;
     if (!site || !fits || !rss || !site->rss || rss == site->rss || !site->plan || !site->floors)
@@ -235,19 +235,20 @@ trk_status_t trk_n2n_apply(const trk_site_t *site, const trk_n2n_fit_t *fits,
             return TRK_E_ARG;
     for (c = 0; c < site->n_cells; c++) {
         const trk_cell_t *cl = &site->cells[c];
-        float cz = site->plan->radio.rx_height_m +
-                   (cl->floor < site->n_floors ? site->floors[cl->floor].z_m : 0.0f);
+        float cz =
+            site->plan->radio.rx_height_m + (cl->floor < site->n_floors ? site->floors[cl->floor].z_m : 0.0f);
         for (a = 0; a < site->n_aps; a++) {
             size_t i = (size_t)c * site->n_aps + a;
             int16_t v = site->rss[i];
             const trk_ap_t *ap = &site->aps[a];
-            float ro = room_off && cl->room < site->n_rooms
-                           ? room_off[(size_t)cl->room * site->n_aps + a] : NAN;
+            float ro =
+                room_off && cl->room < site->n_rooms ? room_off[(size_t)cl->room * site->n_aps + a] : NAN;
             if (v != TRK_RSS_NONE && (fits[a].fitted || !isnan(ro))) {
-                float corr = !isnan(ro) ? ro
-                                        : fits[a].offset_db - 10.0f * fits[a].dgamma *
-                                              prv_log_dist(site, cl->x - ap->x, cl->y - ap->y,
-                                                       cz - prv_ap_z(site, ap));
+                float corr = !isnan(ro)
+                                 ? ro
+                                 : fits[a].offset_db - 10.0f * fits[a].dgamma *
+                                                           prv_log_dist(site, cl->x - ap->x, cl->y - ap->y,
+                                                                        cz - prv_ap_z(site, ap));
                 float w = floorf((float)v + corr * TRK_RSS_SCALE + 0.5f);
                 if (w > (float)INT16_MAX)
                     w = (float)INT16_MAX;

@@ -94,8 +94,7 @@ static void prv_put_entry(unsigned char *e, uint32_t id, uint32_t elem, uint64_t
 }
 
 trk_status_t trk_learn_sitefile_write(const trk_site_t *site, const trk_learn_prov_t *prov,
-                                      const float *offsets, void *buf, size_t len,
-                                      size_t *written)
+                                      const float *offsets, void *buf, size_t len, size_t *written)
 {
     unsigned char *b = (unsigned char *)buf;
     size_t need = 0, w = 0, table_end, shift, at;
@@ -150,8 +149,8 @@ static void prv_get_text(char *dst, const unsigned char *src)
     dst[TRK_PROV_TEXT_MAX - 1] = 0;
 }
 
-trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *prov,
-                                 float *offsets, uint32_t cap, uint32_t *n_offsets)
+trk_status_t trk_learn_prov_read(const void *buf, size_t len, trk_learn_prov_t *prov, float *offsets,
+                                 uint32_t cap, uint32_t *n_offsets)
 {
     const unsigned char *b = (const unsigned char *)buf;
     const unsigned char *pv = NULL, *of = NULL;

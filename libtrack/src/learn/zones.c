@@ -5,8 +5,7 @@
 #include "trk/learn.h"
 #include "trk/plan.h"
 
-trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zone_of_cell,
-                             uint32_t *n_zones)
+trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zone_of_cell, uint32_t *n_zones)
 {
     /* The square of each automatic zone so far (zones >= n_rooms): at most TRK_MAX_ROOMS
      * zones in all, so a fixed table (2 KiB of stack, once per site) finds a square's zone
@@ -29,8 +28,7 @@ trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zon
             return TRK_E_ARG;
         fl = &site->floors[cl->floor];
         cols = (uint32_t)ceilf((float)fl->nx * site->cell_size_m / zone_m) + 1u;
-        sq = (uint32_t)floorf((cl->y - fl->y0) / zone_m) * cols +
-             (uint32_t)floorf((cl->x - fl->x0) / zone_m);
+        sq = (uint32_t)floorf((cl->y - fl->y0) / zone_m) * cols + (uint32_t)floorf((cl->x - fl->x0) / zone_m);
         /* The floor goes into the key: squares of two floors are two zones. */
         sq = sq * TRK_MAX_FLOORS + cl->floor;
         for (k = site->n_rooms; k < n && sq_of[k] != sq; k++)
@@ -46,8 +44,8 @@ trk_status_t trk_learn_zones(const trk_site_t *site, float zone_m, uint16_t *zon
     return TRK_OK;
 }
 
-trk_status_t trk_learn_apply_zones(const trk_site_t *base, const uint16_t *zones,
-                                   uint32_t n_zones, const float *offsets, int16_t *rss)
+trk_status_t trk_learn_apply_zones(const trk_site_t *base, const uint16_t *zones, uint32_t n_zones,
+                                   const float *offsets, int16_t *rss)
 {
     uint32_t c, a;
     size_t i, n_pairs;

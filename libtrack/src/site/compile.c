@@ -56,8 +56,8 @@ static trk_status_t prv_compute_sizes(const trk_plan_t *p, trk_floor_t *fl_tmp, 
          * entry in each end cell's row. */
         uint32_t nt = trk__connectors_cells(p);
         z->n_cells = z->n_grid + nt;
-        z->reach_cap = (uint64_t)z->n_grid * trk__reach_bound(step, p->grid.cell_m) +
-                       3u * (uint64_t)nt + 2u * (uint64_t)p->n_connectors;
+        z->reach_cap = (uint64_t)z->n_grid * trk__reach_bound(step, p->grid.cell_m) + 3u * (uint64_t)nt +
+                       2u * (uint64_t)p->n_connectors;
     }
     if (z->reach_cap > 0xFFFFFFFFu || z->reach_cap > SIZE_MAX / 4)
         return TRK_E_RANGE;
@@ -153,10 +153,10 @@ static void prv_radio_map(const trk_site_t *s, float *leg, int16_t *rss)
         }
         /* A transit cell is between its floors: the tag is higher or lower than on the
          * cell's floor by the share of the climb done. */
-        float z = (s->cells[c].flags & TRK_CELL_TRANSIT)
-                      ? trk__connector_z(p, p->connectors, p->n_connectors, c, r->rx_height_m,
-                                         s->cells[c].floor)
-                      : r->rx_height_m;
+        float z =
+            (s->cells[c].flags & TRK_CELL_TRANSIT)
+                ? trk__connector_z(p, p->connectors, p->n_connectors, c, r->rx_height_m, s->cells[c].floor)
+                : r->rx_height_m;
         for (a = 0; a < s->n_aps; a++) {
             float pl = trk__model_pl(s, a, &q, z, s->cells[c].floor, dp ? leg : NULL);
             rss[(size_t)c * s->n_aps + a] = prv_to_centi(r->tx_dbm - pl, r->none_below_dbm);
@@ -164,8 +164,8 @@ static void prv_radio_map(const trk_site_t *s, float *leg, int16_t *rss)
     }
 }
 
-trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
-                              trk_site_store_t *store, trk_compile_stats_t *stats)
+trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len, trk_site_store_t *store,
+                              trk_compile_stats_t *stats)
 {
     trk_floor_t fl_tmp[TRK_MAX_FLOORS];
     trk_arena_t ar;
@@ -209,8 +209,7 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     off = (uint32_t *)trk_arena_take(&ar, ((size_t)z.n_cells + 1) * sizeof(uint32_t));
     idx = (uint32_t *)trk_arena_take(&ar, (size_t)z.reach_cap * sizeof(uint32_t));
     if (!floors || !map || !cells || (plan->n_rooms && !rooms) || !off || !idx ||
-        (plan->n_connectors && !conn) ||
-        (z.n_cells && plan->n_aps && !rss))
+        (plan->n_connectors && !conn) || (z.n_cells && plan->n_aps && !rss))
         return TRK_E_NOMEM;
     memcpy(floors, fl_tmp, plan->n_floors * sizeof(trk_floor_t));
     store->plan.floors = floors;
@@ -269,8 +268,8 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
     }
     mark = ar.used;
     if (plan->radio.model == TRK_RADIO_DOMINANT_PATH) {
-        trk_dp_label_t *lab = (trk_dp_label_t *)trk_arena_take(
-            &ar, (size_t)plan->n_aps * plan->n_doors * TRK_DP_LAMBDAS * sizeof *lab);
+        trk_dp_label_t *lab = (trk_dp_label_t *)trk_arena_take(&ar, (size_t)plan->n_aps * plan->n_doors *
+                                                                        TRK_DP_LAMBDAS * sizeof *lab);
         mark = ar.used;
         temp = trk_arena_take(&ar, z.temp);
         if ((plan->n_aps && plan->n_doors && !lab) || !temp)
@@ -285,8 +284,8 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
         if (!temp)
             return TRK_E_NOMEM;
     }
-    st = trk__reach_build(plan, floors, map, cells, n_cells, conn, plan->n_connectors, z.n_cells, step,
-                          temp, off, idx, z.reach_cap, &n_reach);
+    st = trk__reach_build(plan, floors, map, cells, n_cells, conn, plan->n_connectors, z.n_cells, step, temp,
+                          off, idx, z.reach_cap, &n_reach);
     if (st != TRK_OK)
         return st;
     s->n_reach = n_reach;
@@ -298,8 +297,8 @@ trk_status_t trk_site_compile(const trk_plan_t *plan, void *ws, size_t ws_len,
         stats->n_reach = n_reach;
         stats->ws_used = mark + z.temp;
         stats->table_bytes = (size_t)n_cells * sizeof(trk_cell_t) +
-                             (size_t)n_cells * plan->n_aps * sizeof(int16_t) +
-                             ((size_t)n_cells + 1) * 4u + (size_t)n_reach * 4u;
+                             (size_t)n_cells * plan->n_aps * sizeof(int16_t) + ((size_t)n_cells + 1) * 4u +
+                             (size_t)n_reach * 4u;
     }
     return TRK_OK;
 }

@@ -29,8 +29,7 @@ static uint32_t prv_cell_at(const trk_floor_t *f, const uint32_t *map, float cs,
 }
 
 trk_status_t trk__connectors_place(const trk_plan_t *p, const trk_floor_t *fl, const uint32_t *map,
-                                   trk_cell_t *cells, uint32_t n_grid, trk_connector_t *conn,
-                                   uint32_t *bad)
+                                   trk_cell_t *cells, uint32_t n_grid, trk_connector_t *conn, uint32_t *bad)
 {
     const float cs = p->grid.cell_m;
     uint32_t i, k, next = n_grid;
@@ -70,8 +69,8 @@ static uint32_t prv_first_step(const trk_connector_t *c, int from_a)
     return from_a ? c->first_cell : c->first_cell + c->n_cells - 1u;
 }
 
-uint32_t trk__connector_links(const trk_connector_t *conn, uint32_t n_conn, uint32_t cell,
-                              uint32_t *out, uint32_t cap)
+uint32_t trk__connector_links(const trk_connector_t *conn, uint32_t n_conn, uint32_t cell, uint32_t *out,
+                              uint32_t cap)
 {
     uint32_t i, n = 0;
     for (i = 0; i < n_conn; i++) {

@@ -17,12 +17,12 @@
 #define DONE 0xFFFFFFFEu
 
 typedef struct dp_ws {
-    uint32_t n;        /* door nodes */
-    float *leg_loss;   /* [n*n] loss of the leg i->j, excluding doors i and j; <0: other floor */
-    float *leg_len;    /* [n*n] */
-    float *ap_loss;    /* [n] */
-    float *turn;       /* [n*n*n] interaction pred->node->next, or NULL (n > TURN_MAX) */
-    float *ap_turn;    /* [n*n] interaction AP->node->next for the current AP */
+    uint32_t n;             /* door nodes */
+    float *leg_loss;        /* [n*n] loss of the leg i->j, excluding doors i and j; <0: other floor */
+    float *leg_len;         /* [n*n] */
+    float *ap_loss;         /* [n] */
+    float *turn;            /* [n*n*n] interaction pred->node->next, or NULL (n > TURN_MAX) */
+    float *ap_turn;         /* [n*n] interaction AP->node->next for the current AP */
     float *key, *add, *len; /* [S] */
     uint32_t *heap, *pos;   /* [S] */
     uint32_t heap_n;
@@ -129,7 +129,7 @@ static void prv_turn_row(const trk_plan_t *p, float *out, trk_pt_t from, uint32_
 }
 
 static void prv_run_lambda(const trk_plan_t *p, const trk_ap_t *ap, dp_ws_t *w, float lambda,
-                       trk_dp_label_t *out, uint32_t k)
+                           trk_dp_label_t *out, uint32_t k)
 {
     const trk_radio_params_t *r = &p->radio;
     uint32_t n = w->n, np1 = n + 1, s, i, m;
@@ -213,21 +213,24 @@ trk_status_t trk__dp_build(const trk_plan_t *p, trk_dp_label_t *labels, void *ws
     uint32_t n = p->n_doors, i, j, a, k;
     size_t S = (size_t)n * (n + 1), off = 0;
 
-#define TAKE(ptr, type, cnt) do { ptr = (type *)(void *)(b + off); \
-        off += (((cnt) * sizeof(type)) + 7u) & ~(size_t)7u; } while (0)
+#define TAKE(ptr, type, cnt)                                                                                 \
+    do {                                                                                                     \
+        ptr = (type *)(void *)(b + off);                                                                     \
+        off += (((cnt) * sizeof(type)) + 7u) & ~(size_t)7u;                                                  \
+    } while (0)
     w.n = n;
-    TAKE(w.leg_loss, float, (size_t)n * n);
-    TAKE(w.leg_len, float, (size_t)n * n);
+    TAKE(w.leg_loss, float, (size_t)n *n);
+    TAKE(w.leg_len, float, (size_t)n *n);
     TAKE(w.ap_loss, float, (size_t)n);
     TAKE(w.key, float, S);
     TAKE(w.add, float, S);
     TAKE(w.len, float, S);
     TAKE(w.heap, uint32_t, S);
     TAKE(w.pos, uint32_t, S);
-    TAKE(w.ap_turn, float, (size_t)n * n);
+    TAKE(w.ap_turn, float, (size_t)n *n);
     w.turn = NULL;
     if (n <= TURN_MAX)
-        TAKE(w.turn, float, (size_t)n * n * n);
+        TAKE(w.turn, float, (size_t)n *n *n);
 #undef TAKE
     for (i = 0; i < n; i++) {
         trk_pt_t mi = trk__door_mid(&p->doors[i]);
@@ -249,7 +252,7 @@ trk_status_t trk__dp_build(const trk_plan_t *p, trk_dp_label_t *labels, void *ws
         }
     }
     if (w.turn) {
-        for (i = 0; i < n; i++) /* pred */
+        for (i = 0; i < n; i++)     /* pred */
             for (j = 0; j < n; j++) /* node */
                 prv_turn_row(p, &w.turn[((size_t)i * n + j) * n], trk__door_mid(&p->doors[i]), j);
     }

@@ -3,9 +3,8 @@
 #include <math.h>
 #include "trk/geom.h"
 
-
-int trk_seg_intersect(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c,
-                      const trk_pt_t *d, float *t, float *u)
+int trk_seg_intersect(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c, const trk_pt_t *d, float *t,
+                      float *u)
 {
     double rx = (double)b->x - a->x, ry = (double)b->y - a->y;
     double sx = (double)d->x - c->x, sy = (double)d->y - c->y;
@@ -38,8 +37,7 @@ int trk_point_in_poly(const trk_pt_t *p, const trk_pt_t *v, uint32_t n)
     for (i = 0, j = n - 1; i < n; j = i++) {
         const trk_pt_t *a = &v[i], *b = &v[j];
         if ((a->y > p->y) != (b->y > p->y)) {
-            double xc = (double)a->x + ((double)p->y - a->y) * ((double)b->x - a->x) /
-                                           ((double)b->y - a->y);
+            double xc = (double)a->x + ((double)p->y - a->y) * ((double)b->x - a->x) / ((double)b->y - a->y);
             if ((double)p->x < xc)
                 inside = !inside;
         }

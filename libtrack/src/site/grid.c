@@ -6,10 +6,14 @@
 
 static void prv_bbox_add(float *bb, const trk_pt_t *v)
 {
-    if (v->x < bb[0]) bb[0] = v->x;
-    if (v->y < bb[1]) bb[1] = v->y;
-    if (v->x > bb[2]) bb[2] = v->x;
-    if (v->y > bb[3]) bb[3] = v->y;
+    if (v->x < bb[0])
+        bb[0] = v->x;
+    if (v->y < bb[1])
+        bb[1] = v->y;
+    if (v->x > bb[2])
+        bb[2] = v->x;
+    if (v->y > bb[3])
+        bb[3] = v->y;
 }
 
 static void prv_bbox_poly(float *bb, const trk_plan_t *p, const trk_poly_t *g)
@@ -95,8 +99,7 @@ static uint16_t prv_classify(const trk_plan_t *p, uint32_t f, const trk_pt_t *c,
     else if (have_rooms)
         walk = room != TRK_ROOM_NONE;
     else if (p->floors[f].outline.count)
-        walk = trk_point_in_poly(c, &p->verts[p->floors[f].outline.first],
-                                 p->floors[f].outline.count);
+        walk = trk_point_in_poly(c, &p->verts[p->floors[f].outline.first], p->floors[f].outline.count);
     else
         walk = 0;
     for (i = 0; walk && i < p->n_obstacles; i++) {

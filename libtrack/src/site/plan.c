@@ -111,7 +111,11 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
 
     if (!p)
         return TRK_E_ARG;
-#define FAIL(msg) do { w = (msg); goto out; } while (0)
+#define FAIL(msg)                                                                                            \
+    do {                                                                                                     \
+        w = (msg);                                                                                           \
+        goto out;                                                                                            \
+    } while (0)
     if (p->n_floors < 1 || !p->floors)
         FAIL("no floor");
     if (p->n_floors > TRK_MAX_FLOORS || p->n_aps > TRK_MAX_APS || p->n_rooms > TRK_MAX_ROOMS) {
@@ -123,9 +127,9 @@ trk_status_t trk_plan_check(const trk_plan_t *p, const char **what)
         FAIL("too many materials or AP sets");
     }
     if ((p->n_verts && !p->verts) || (p->n_walls && !p->walls) || (p->n_doors && !p->doors) ||
-        (p->n_rooms && !p->rooms) || (p->n_obstacles && !p->obstacles) ||
-        (p->n_aps && !p->aps) || (p->n_apsets && !p->apsets) ||
-        (p->n_apset_members && !p->apset_members) || (p->n_materials && !p->materials)) {
+        (p->n_rooms && !p->rooms) || (p->n_obstacles && !p->obstacles) || (p->n_aps && !p->aps) ||
+        (p->n_apsets && !p->apsets) || (p->n_apset_members && !p->apset_members) ||
+        (p->n_materials && !p->materials)) {
         st = TRK_E_ARG;
         FAIL("NULL array with a non-zero count");
     }

@@ -23,8 +23,7 @@ float trk_pl_tgn(float d_m, const trk_radio_params_t *p)
 {
     if (d_m <= p->tgn_bp_m)
         return trk_pl_free_space(d_m, p->freq_mhz);
-    return (float)(trk_pl_free_space(p->tgn_bp_m, p->freq_mhz) +
-                   35.0 * log10((double)d_m / p->tgn_bp_m));
+    return (float)(trk_pl_free_space(p->tgn_bp_m, p->freq_mhz) + 35.0 * log10((double)d_m / p->tgn_bp_m));
 }
 
 float trk_pl_log_distance(float d_m, const trk_radio_params_t *p)
@@ -41,8 +40,7 @@ int trk__in_door(const trk_plan_t *p, uint32_t floor, const trk_pt_t *q)
         const float t = TRK_DOOR_TOL_M;
         if (d->floor != floor || q->x < (d->a.x < d->b.x ? d->a.x : d->b.x) - t ||
             q->x > (d->a.x > d->b.x ? d->a.x : d->b.x) + t ||
-            q->y < (d->a.y < d->b.y ? d->a.y : d->b.y) - t ||
-            q->y > (d->a.y > d->b.y ? d->a.y : d->b.y) + t)
+            q->y < (d->a.y < d->b.y ? d->a.y : d->b.y) - t || q->y > (d->a.y > d->b.y ? d->a.y : d->b.y) + t)
             continue;
         if (trk_point_seg_dist(q, &d->a, &d->b) <= t)
             return 1;
@@ -61,8 +59,8 @@ static int prv_bbox_miss(const trk_pt_t *a, const trk_pt_t *b, const trk_pt_t *c
 }
 
 /* Does a->b cross wall w outside every door opening? */
-static int prv_wall_crossed(const trk_plan_t *p, const trk_wall_t *w, uint32_t floor,
-                        const trk_pt_t *a, const trk_pt_t *b)
+static int prv_wall_crossed(const trk_plan_t *p, const trk_wall_t *w, uint32_t floor, const trk_pt_t *a,
+                            const trk_pt_t *b)
 {
     float u;
     trk_pt_t q;
@@ -74,8 +72,8 @@ static int prv_wall_crossed(const trk_plan_t *p, const trk_wall_t *w, uint32_t f
     return !trk__in_door(p, floor, &q);
 }
 
-float trk__segment_loss(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
-                        const trk_pt_t *b, uint32_t skip_a, uint32_t skip_b)
+float trk__segment_loss(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a, const trk_pt_t *b,
+                        uint32_t skip_a, uint32_t skip_b)
 {
     uint32_t i;
     float loss = 0.0f;
@@ -94,8 +92,7 @@ float trk__segment_loss(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
     return loss;
 }
 
-float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a,
-                            const trk_pt_t *b)
+float trk_plan_segment_loss(const trk_plan_t *plan, uint32_t floor, const trk_pt_t *a, const trk_pt_t *b)
 {
     if (!plan || !a || !b)
         return 0.0f;
@@ -120,8 +117,7 @@ static int prv_occ_segment_blocked(const trk_occmap_t *o, const trk_pt_t *a, con
     return 0;
 }
 
-int trk__move_blocked(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
-                      const trk_pt_t *b)
+int trk__move_blocked(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a, const trk_pt_t *b)
 {
     uint32_t i, k;
 
@@ -214,8 +210,8 @@ static float prv_survey_resid(const trk_site_t *s, uint32_t ap, const trk_pt_t *
     return sw > 0.0 ? (float)(swr / sw) : 0.0f;
 }
 
-float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z,
-                    uint32_t floor, const float *leg_loss)
+float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z, uint32_t floor,
+                    const float *leg_loss)
 {
     const trk_plan_t *p = s->plan;
     const trk_radio_params_t *r = &p->radio;
@@ -235,12 +231,9 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     apt.x = a->x;
     apt.y = a->y;
     switch (r->model) {
-    case TRK_RADIO_FREE_SPACE:
-        return trk_pl_free_space(d, r->freq_mhz);
-    case TRK_RADIO_SEED_TWO_SLOPE:
-        return trk_pl_seed_two_slope(d, r);
-    case TRK_RADIO_TGN:
-        return trk_pl_tgn(d, r);
+    case TRK_RADIO_FREE_SPACE: return trk_pl_free_space(d, r->freq_mhz);
+    case TRK_RADIO_SEED_TWO_SLOPE: return trk_pl_seed_two_slope(d, r);
+    case TRK_RADIO_TGN: return trk_pl_tgn(d, r);
     case TRK_RADIO_SURVEY: {
         const trk_ap_fit_t *f = &s->aux->fit[ap];
         float pl = (float)(f->pl0_db + 10.0 * f->gamma * log10((double)d / r->d0_m));
@@ -251,10 +244,8 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     case TRK_RADIO_MULTI_WALL:
         if (slabs > 0.0f)
             return trk_pl_log_distance(d, r) + slabs;
-        return trk_pl_log_distance(d, r) +
-               trk__segment_loss(p, floor, &apt, q, TRK_NO_DOOR, TRK_NO_DOOR);
-    default:
-        break;
+        return trk_pl_log_distance(d, r) + trk__segment_loss(p, floor, &apt, q, TRK_NO_DOOR, TRK_NO_DOOR);
+    default: break;
     }
     /* Dominant path: the direct ray, or a bent path through door nodes; every leg, the last
      * one included, may pass walls (see docs/site.md). */
@@ -307,12 +298,11 @@ float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z
     return best;
 }
 
-trk_status_t trk_site_model_rss(const trk_site_t *site, uint32_t ap, float x, float y,
-                                float z, uint32_t floor, float *rss_dbm)
+trk_status_t trk_site_model_rss(const trk_site_t *site, uint32_t ap, float x, float y, float z,
+                                uint32_t floor, float *rss_dbm)
 {
     trk_pt_t q;
-    if (!site || !rss_dbm || !site->plan || !site->aps || ap >= site->n_aps ||
-        floor >= site->n_floors)
+    if (!site || !rss_dbm || !site->plan || !site->aps || ap >= site->n_aps || floor >= site->n_floors)
         return TRK_E_ARG;
     if (site->plan->radio.model == TRK_RADIO_SURVEY && (!site->aux || !site->aux->fit))
         return TRK_E_ARG;

@@ -91,7 +91,7 @@ static uint32_t prv_cell_of(const trk_floor_t *f, const uint32_t *map, long gx, 
 }
 
 static void prv_move_masks(const trk_plan_t *p, const trk_floor_t *fl, const uint32_t *map,
-                       const trk_cell_t *cells, uint32_t n_cells, uint8_t *mask)
+                           const trk_cell_t *cells, uint32_t n_cells, uint8_t *mask)
 {
     uint32_t c;
     const float cs = p->grid.cell_m;
@@ -124,8 +124,8 @@ static void prv_move_masks(const trk_plan_t *p, const trk_floor_t *fl, const uin
 
 /* Appends cell c's connector links to its row idx[from .. *total) and keeps the row sorted
  * ascending without duplicates (the documented CSR contract). */
-static trk_status_t prv_add_links(const trk_connector_t *conn, uint32_t n_conn, uint32_t c,
-                                  uint32_t *idx, uint64_t from, uint64_t *total, uint64_t cap)
+static trk_status_t prv_add_links(const trk_connector_t *conn, uint32_t n_conn, uint32_t c, uint32_t *idx,
+                                  uint64_t from, uint64_t *total, uint64_t cap)
 {
     uint32_t links[3u * TRK_MAX_CONNECTORS + 2u], n, i;
     n = trk__connector_links(conn, n_conn, c, links, (uint32_t)(sizeof links / sizeof links[0]));
@@ -148,10 +148,9 @@ static trk_status_t prv_add_links(const trk_connector_t *conn, uint32_t n_conn, 
     return TRK_OK;
 }
 
-trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
-                              const uint32_t *grid_map, const trk_cell_t *cells,
-                              uint32_t n_grid, const trk_connector_t *conn, uint32_t n_conn,
-                              uint32_t n_cells, float step_m, void *temp, uint32_t *off,
+trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl, const uint32_t *grid_map,
+                              const trk_cell_t *cells, uint32_t n_grid, const trk_connector_t *conn,
+                              uint32_t n_conn, uint32_t n_cells, float step_m, void *temp, uint32_t *off,
                               uint32_t *idx, uint64_t cap, uint32_t *n_reach)
 {
     const float cs = p->grid.cell_m;
@@ -159,8 +158,8 @@ trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
     unsigned char *t = (unsigned char *)temp;
     uint8_t *mask = t;
     float *dist = (float *)(void *)(t + ((n_cells + 7u) & ~7u));
-    hent_t *heap = (hent_t *)(void *)((unsigned char *)dist +
-                                      (((size_t)W * W * sizeof(float) + 7u) & ~(size_t)7u));
+    hent_t *heap =
+        (hent_t *)(void *)((unsigned char *)dist + (((size_t)W * W * sizeof(float) + 7u) & ~(size_t)7u));
     const float diag = (float)(cs * sqrt(2.0)), lim = step_m + DIST_EPS * cs;
     uint64_t total = 0;
     uint32_t c;

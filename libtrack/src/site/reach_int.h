@@ -13,10 +13,9 @@ uint32_t trk__reach_bound(float step_m, float cs);
 size_t trk__reach_temp_bytes(uint32_t n_cells, float step_m, float cs);
 /* Build the CSR table; cap = entries available in idx. Cells [0, n_grid) are the floors'
  * grid cells, [n_grid, n_cells) the connectors' transit cells (conn: compiled connectors). */
-trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl,
-                              const uint32_t *grid_map, const trk_cell_t *cells,
-                              uint32_t n_grid, const trk_connector_t *conn, uint32_t n_conn,
-                              uint32_t n_cells, float step_m, void *temp, uint32_t *off,
+trk_status_t trk__reach_build(const trk_plan_t *p, const trk_floor_t *fl, const uint32_t *grid_map,
+                              const trk_cell_t *cells, uint32_t n_grid, const trk_connector_t *conn,
+                              uint32_t n_conn, uint32_t n_cells, float step_m, void *temp, uint32_t *off,
                               uint32_t *idx, uint64_t cap, uint32_t *n_reach);
 
 #endif

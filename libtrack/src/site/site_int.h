@@ -24,11 +24,10 @@ int trk_size_add(size_t *total, size_t count, size_t elem);
 
 /* Loss of the straight segment a->b on floor, ignoring the doors skip_a/skip_b (the
  * dominant path's own door nodes at the leg's ends). */
-float trk__segment_loss(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
-                        const trk_pt_t *b, uint32_t skip_a, uint32_t skip_b);
+float trk__segment_loss(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a, const trk_pt_t *b,
+                        uint32_t skip_a, uint32_t skip_b);
 /* Does a walking move a->b pass a wall outside every door, or an obstacle edge? */
-int trk__move_blocked(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a,
-                      const trk_pt_t *b);
+int trk__move_blocked(const trk_plan_t *p, uint32_t floor, const trk_pt_t *a, const trk_pt_t *b);
 /* Is point q on floor inside a door opening (within TRK_DOOR_TOL_M)? */
 int trk__in_door(const trk_plan_t *p, uint32_t floor, const trk_pt_t *q);
 
@@ -45,8 +44,8 @@ float trk__slab_loss(const trk_plan_t *p, uint32_t fa, uint32_t fb);
 
 /* Evaluate the model at a point; leg_loss[n] (wall loss of door node n -> q) may be NULL to
  * compute it on the fly. Returns path loss [dB]. */
-float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z,
-                    uint32_t floor, const float *leg_loss);
+float trk__model_pl(const trk_site_t *s, uint32_t ap, const trk_pt_t *q, float z, uint32_t floor,
+                    const float *leg_loss);
 
 /* Survey fit + residuals (survey.c). resid: [n_points * n_aps]. */
 trk_status_t trk__survey_fit(const trk_plan_t *p, trk_ap_fit_t *fit, float *resid);

@@ -21,15 +21,34 @@ TRK_STATIC_ASSERT(fit, sizeof(trk_ap_fit_t) == 16);
 TRK_STATIC_ASSERT(dpl, sizeof(trk_dp_label_t) == 16);
 TRK_STATIC_ASSERT(flt, sizeof(float) == 4);
 TRK_STATIC_ASSERT(conn, sizeof(trk_connector_t) == TRK_NAME_MAX + 40 &&
-                        offsetof(trk_connector_t, floor_a) == TRK_NAME_MAX + 36);
+                            offsetof(trk_connector_t, floor_a) == TRK_NAME_MAX + 36);
 
 enum {
-    SEC_META = 1, SEC_FLOORS, SEC_GRID_MAP, SEC_CELLS, SEC_ROOMS, SEC_APS, SEC_RSS,
-    SEC_REACH_OFF, SEC_REACH_IDX, SEC_VERTS, SEC_MATERIALS, SEC_WALLS, SEC_DOORS,
-    SEC_ROOM_POLYS, SEC_OBSTACLES, SEC_APSETS, SEC_APSET_MEMBERS, SEC_AP_FIT,
-    SEC_SURVEY_PTS, SEC_SURVEY_FLOORS, SEC_SURVEY_RESID, SEC_DP_LABELS,
+    SEC_META = 1,
+    SEC_FLOORS,
+    SEC_GRID_MAP,
+    SEC_CELLS,
+    SEC_ROOMS,
+    SEC_APS,
+    SEC_RSS,
+    SEC_REACH_OFF,
+    SEC_REACH_IDX,
+    SEC_VERTS,
+    SEC_MATERIALS,
+    SEC_WALLS,
+    SEC_DOORS,
+    SEC_ROOM_POLYS,
+    SEC_OBSTACLES,
+    SEC_APSETS,
+    SEC_APSET_MEMBERS,
+    SEC_AP_FIT,
+    SEC_SURVEY_PTS,
+    SEC_SURVEY_FLOORS,
+    SEC_SURVEY_RESID,
+    SEC_DP_LABELS,
     /* minor version 2: floors joined by connectors, per-floor slab losses */
-    SEC_SLABS, SEC_CONNECTORS,
+    SEC_SLABS,
+    SEC_CONNECTORS,
     SEC_COUNT = SEC_CONNECTORS
 };
 
@@ -41,15 +60,14 @@ static unsigned char prv_minor(const trk_site_t *s)
     return (s->plan->n_connectors || s->plan->slab_loss_db) ? 2u : 0u;
 }
 
-#define META_WORDS 32u          /* 128-byte META record of u32/f32 words */
+#define META_WORDS 32u /* 128-byte META record of u32/f32 words */
 #define ENTRY_SIZE 24u
 
 static const unsigned char k_magic[8] = {'T', 'R', 'K', 'S', 'I', 'T', 'E', 0};
 
 static const uint32_t k_crc_nibble[16] = {
-    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u,
-    0x4DB26158u, 0x5005713Cu, 0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
-    0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu,
+    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u, 0x4DB26158u, 0x5005713Cu,
+    0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu, 0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu,
 };
 
 uint32_t trk_crc32(uint32_t crc, const void *data, size_t n)
@@ -81,8 +99,14 @@ static uint32_t prv_collect(const trk_site_t *s, sec_t *v)
     const trk_plan_t *p = s->plan;
     const trk_radio_aux_t *ax = s->aux;
     uint32_t n = 0, np = (ax && ax->survey) ? ax->survey->n_points : 0;
-#define ADD(i, e, d, c) do { v[n].id = (i); v[n].elem = (e); v[n].data = (d); \
-        v[n].count = (c); n++; } while (0)
+#define ADD(i, e, d, c)                                                                                      \
+    do {                                                                                                     \
+        v[n].id = (i);                                                                                       \
+        v[n].elem = (e);                                                                                     \
+        v[n].data = (d);                                                                                     \
+        v[n].count = (c);                                                                                    \
+        n++;                                                                                                 \
+    } while (0)
     ADD(SEC_META, META_WORDS * 4u, NULL, 1);
     ADD(SEC_FLOORS, sizeof(trk_floor_t), s->floors, s->n_floors);
     ADD(SEC_GRID_MAP, 4, s->grid_map, s->grid_map_len);
@@ -209,31 +233,20 @@ static void prv_scrub(uint32_t id, unsigned char *d, uint64_t count)
             prv_scrub_name(d + i * sizeof(trk_floor_t));
             prv_scrub_poly(d + i * sizeof(trk_floor_t) + offsetof(trk_floor_t, outline));
             break;
-        case SEC_ROOMS:
-            prv_scrub_name(d + i * sizeof(trk_room_t));
-            break;
-        case SEC_APS:
-            memset(d + i * sizeof(trk_ap_t) + 21, 0, 3);
-            break;
-        case SEC_MATERIALS:
-            prv_scrub_name(d + i * sizeof(trk_material_t));
-            break;
+        case SEC_ROOMS: prv_scrub_name(d + i * sizeof(trk_room_t)); break;
+        case SEC_APS: memset(d + i * sizeof(trk_ap_t) + 21, 0, 3); break;
+        case SEC_MATERIALS: prv_scrub_name(d + i * sizeof(trk_material_t)); break;
         case SEC_ROOM_POLYS:
             prv_scrub_name(d + i * sizeof(trk_plan_room_t));
             prv_scrub_poly(d + i * sizeof(trk_plan_room_t) + offsetof(trk_plan_room_t, poly));
             break;
-        case SEC_OBSTACLES:
-            prv_scrub_poly(d + i * sizeof(trk_poly_t));
-            break;
-        case SEC_APSETS:
-            prv_scrub_name(d + i * sizeof(trk_apset_t));
-            break;
+        case SEC_OBSTACLES: prv_scrub_poly(d + i * sizeof(trk_poly_t)); break;
+        case SEC_APSETS: prv_scrub_name(d + i * sizeof(trk_apset_t)); break;
         case SEC_CONNECTORS:
             prv_scrub_name(d + i * sizeof(trk_connector_t));
             d[i * sizeof(trk_connector_t) + offsetof(trk_connector_t, pad)] = 0;
             break;
-        default:
-            return;
+        default: return;
         }
     }
 }
@@ -282,10 +295,31 @@ trk_status_t trk_sitefile_write(const trk_site_t *site, void *buf, size_t len, s
 }
 
 static const size_t k_elem[SEC_COUNT + 1] = {
-    0, META_WORDS * 4u, sizeof(trk_floor_t), 4, sizeof(trk_cell_t), sizeof(trk_room_t),
-    sizeof(trk_ap_t), 2, 4, 4, sizeof(trk_pt_t), sizeof(trk_material_t), sizeof(trk_wall_t),
-    sizeof(trk_door_t), sizeof(trk_plan_room_t), sizeof(trk_poly_t), sizeof(trk_apset_t), 2,
-    sizeof(trk_ap_fit_t), sizeof(trk_pt_t), 1, 4, sizeof(trk_dp_label_t), 4, sizeof(trk_connector_t),
+    0,
+    META_WORDS * 4u,
+    sizeof(trk_floor_t),
+    4,
+    sizeof(trk_cell_t),
+    sizeof(trk_room_t),
+    sizeof(trk_ap_t),
+    2,
+    4,
+    4,
+    sizeof(trk_pt_t),
+    sizeof(trk_material_t),
+    sizeof(trk_wall_t),
+    sizeof(trk_door_t),
+    sizeof(trk_plan_room_t),
+    sizeof(trk_poly_t),
+    sizeof(trk_apset_t),
+    2,
+    sizeof(trk_ap_fit_t),
+    sizeof(trk_pt_t),
+    1,
+    4,
+    sizeof(trk_dp_label_t),
+    4,
+    sizeof(trk_connector_t),
 };
 
 static int prv_poly_in(const trk_plan_t *p, const trk_poly_t *g, int allow_empty)
@@ -402,7 +436,8 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
     if (trk_le_get32(b + 12) != trk_crc32(0, b + 16, (size_t)total - 16))
         return TRK_E_CHECKSUM;
     n = trk_le_get32(b + 28);
-    if (trk_le_get32(b + 24) != TRK_SITEFILE_HEADER_SIZE || trk_le_get32(b + 32) != TRK_SITEFILE_HEADER_SIZE ||
+    if (trk_le_get32(b + 24) != TRK_SITEFILE_HEADER_SIZE ||
+        trk_le_get32(b + 32) != TRK_SITEFILE_HEADER_SIZE ||
         (uint64_t)n * ENTRY_SIZE > total - TRK_SITEFILE_HEADER_SIZE)
         return TRK_E_FORMAT;
     memset(ptr, 0, sizeof ptr);
@@ -414,8 +449,7 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
         /* Unknown sections of a newer minor version are skipped. */
         if (id == 0 || id > SEC_COUNT)
             continue;
-        if (elem != k_elem[id] || (off & 7u) || off > total ||
-            (elem && count > (total - off) / elem))
+        if (elem != k_elem[id] || (off & 7u) || off > total || (elem && count > (total - off) / elem))
             return TRK_E_FORMAT;
         ptr[id] = b + off;
         cnt[id] = count;
@@ -426,10 +460,9 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
         w[i] = trk_le_get32((const unsigned char *)ptr[SEC_META] + 4 * i);
     if (cnt[SEC_FLOORS] != w[3] || w[3] < 1 || cnt[SEC_CELLS] != w[0] || cnt[SEC_APS] != w[1] ||
         cnt[SEC_ROOMS] != w[2] || cnt[SEC_RSS] != (uint64_t)w[0] * w[1] ||
-        cnt[SEC_REACH_OFF] != (uint64_t)w[0] + 1 || cnt[SEC_REACH_IDX] != w[7] ||
-        cnt[SEC_GRID_MAP] != w[8] || w[10] != TRK_DP_LAMBDAS ||
-        cnt[SEC_ROOM_POLYS] != w[2] || w[1] > TRK_MAX_APS || w[2] > TRK_MAX_ROOMS ||
-        w[3] > TRK_MAX_FLOORS || cnt[SEC_SURVEY_PTS] != w[11] ||
+        cnt[SEC_REACH_OFF] != (uint64_t)w[0] + 1 || cnt[SEC_REACH_IDX] != w[7] || cnt[SEC_GRID_MAP] != w[8] ||
+        w[10] != TRK_DP_LAMBDAS || cnt[SEC_ROOM_POLYS] != w[2] || w[1] > TRK_MAX_APS ||
+        w[2] > TRK_MAX_ROOMS || w[3] > TRK_MAX_FLOORS || cnt[SEC_SURVEY_PTS] != w[11] ||
         cnt[SEC_SURVEY_FLOORS] != w[11] || cnt[SEC_SURVEY_RESID] != (uint64_t)w[11] * w[1] ||
         (cnt[SEC_DP_LABELS] && cnt[SEC_DP_LABELS] != (uint64_t)w[1] * w[9] * TRK_DP_LAMBDAS) ||
         (cnt[SEC_AP_FIT] && cnt[SEC_AP_FIT] != w[1]) || w[9] > cnt[SEC_DOORS])
@@ -464,8 +497,11 @@ trk_status_t trk_sitefile_load(const void *buf, size_t len, trk_site_store_t *st
     s->aux = &store->aux;
     p->floors = s->floors;
     p->n_floors = w[3];
-#define GEOM(field, nfield, sec, type) do { p->field = (const type *)ptr[sec]; \
-        p->nfield = (uint32_t)cnt[sec]; } while (0)
+#define GEOM(field, nfield, sec, type)                                                                       \
+    do {                                                                                                     \
+        p->field = (const type *)ptr[sec];                                                                   \
+        p->nfield = (uint32_t)cnt[sec];                                                                      \
+    } while (0)
     GEOM(verts, n_verts, SEC_VERTS, trk_pt_t);
     GEOM(materials, n_materials, SEC_MATERIALS, trk_material_t);
     GEOM(walls, n_walls, SEC_WALLS, trk_wall_t);

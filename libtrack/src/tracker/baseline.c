@@ -9,8 +9,8 @@ void trk_baseline_cfg_default(trk_baseline_cfg_t *cfg)
     cfg->missing_rss_dbm = TRK_TRACKER_DEFAULT_MISSING_RSS_DBM;
 }
 
-uint32_t trk_prv_basic_cell(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n,
-                            float missing_c, double *mse)
+uint32_t trk_prv_basic_cell(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n, float missing_c,
+                            double *mse)
 {
     uint32_t c, best = 0;
     float best_sse = INFINITY;
@@ -25,9 +25,8 @@ uint32_t trk_prv_basic_cell(const trk_site_t *site, const trk_prv_pair_t *pairs,
     return best;
 }
 
-static trk_status_t prv_prepare(const trk_site_t *site, const trk_baseline_cfg_t *cfg,
-                                const trk_meas_t *m, trk_fix_t *out, trk_baseline_cfg_t *use,
-                                trk_prv_pair_t *pairs, uint32_t *np)
+static trk_status_t prv_prepare(const trk_site_t *site, const trk_baseline_cfg_t *cfg, const trk_meas_t *m,
+                                trk_fix_t *out, trk_baseline_cfg_t *use, trk_prv_pair_t *pairs, uint32_t *np)
 {
     uint32_t implausible = 0;
     trk_status_t st;
@@ -66,8 +65,8 @@ static void prv_fill(const trk_site_t *site, uint32_t cell, double cost, trk_fix
     out->reserved = 0;
 }
 
-trk_status_t trk_baseline_basic(const trk_site_t *site, const trk_baseline_cfg_t *cfg,
-                                const trk_meas_t *m, trk_fix_t *out)
+trk_status_t trk_baseline_basic(const trk_site_t *site, const trk_baseline_cfg_t *cfg, const trk_meas_t *m,
+                                trk_fix_t *out)
 {
     trk_baseline_cfg_t use;
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
@@ -82,8 +81,8 @@ trk_status_t trk_baseline_basic(const trk_site_t *site, const trk_baseline_cfg_t
     return TRK_OK;
 }
 
-trk_status_t trk_baseline_wls(const trk_site_t *site, const trk_baseline_cfg_t *cfg,
-                              const trk_meas_t *m, trk_fix_t *out)
+trk_status_t trk_baseline_wls(const trk_site_t *site, const trk_baseline_cfg_t *cfg, const trk_meas_t *m,
+                              trk_fix_t *out)
 {
     trk_baseline_cfg_t use;
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];

@@ -6,9 +6,8 @@
 #include "tracker_int.h"
 
 /* Copies pairs with each measured value shifted by the hook at (cell, prev_cell). */
-static void prv_shift(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
-                      uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np,
-                      trk_prv_pair_t *out)
+static void prv_shift(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell, uint32_t prev_cell,
+                      const trk_prv_pair_t *pairs, uint32_t np, trk_prv_pair_t *out)
 {
     uint32_t i;
     if (cfg->comp_cell_fn != NULL) {
@@ -18,14 +17,14 @@ static void prv_shift(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint
     }
     for (i = 0; i < np; i++) {
         out[i] = pairs[i];
-        out[i].m_c -= cfg->comp_fn(cfg->comp_user, site, cell, prev_cell, pairs[i].tag,
-                                   pairs[i].ap) * (float)TRK_RSS_SCALE;
+        out[i].m_c -= cfg->comp_fn(cfg->comp_user, site, cell, prev_cell, pairs[i].tag, pairs[i].ap) *
+                      (float)TRK_RSS_SCALE;
     }
 }
 
 float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
-                       uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np,
-                       float missing_c, float floor_c, float clip2_c)
+                       uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
+                       float floor_c, float clip2_c)
 {
     trk_prv_pair_t shifted[TRK_PRV_MAX_PAIRS];
     if (cfg->comp_fn == NULL) {
@@ -35,10 +34,9 @@ float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uin
     return trk_prv_sse_clip_c(site, cell, shifted, np, missing_c, floor_c, clip2_c);
 }
 
-uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
-                              uint32_t cell, uint32_t prev_cell, const trk_prv_pair_t *pairs,
-                              uint32_t np, float missing_c, float floor_c, float clip2_c,
-                              float *sse)
+uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
+                              uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
+                              float floor_c, float clip2_c, float *sse)
 {
     trk_prv_pair_t shifted[TRK_PRV_MAX_PAIRS];
     const trk_prv_pair_t *p = pairs;
@@ -58,9 +56,8 @@ uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *si
     return n;
 }
 
-uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
-                          const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
-                          float floor_c, float clip2_c)
+uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site, const trk_prv_pair_t *pairs,
+                          uint32_t np, float missing_c, float floor_c, float clip2_c)
 {
     uint32_t c, best = 0;
     float best_sse = INFINITY;

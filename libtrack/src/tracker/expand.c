@@ -33,23 +33,23 @@ void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k)
  * mispredicted branch cost more than the stores that are now always made (the same values
  * when the edge loses): 9.6 -> 7.2 us per update at 1 m, MP 100. A cell not yet reached in
  * this step has from == TRK_PRV_FROM_NONE (and best +inf, so any finite v wins). */
-static inline uint32_t prv_relax(trk_prv_cell_t *cell, uint32_t *touched, uint32_t nt, uint32_t r,
-                                 float v, uint32_t o)
+static inline uint32_t prv_relax(trk_prv_cell_t *cell, uint32_t *touched, uint32_t nt, uint32_t r, float v,
+                                 uint32_t o)
 {
     trk_prv_cell_t *p = &cell[r];
     float b = p->best;
-    uint32_t f = p->from, lose = (uint32_t)(v < b) - 1u;  /* all ones when the edge loses */
+    uint32_t f = p->from, lose = (uint32_t)(v < b) - 1u; /* all ones when the edge loses */
     touched[nt] = r;
     nt += (uint32_t)(f == TRK_PRV_FROM_NONE);
-    p->best = v < b ? v : b;                                /* minss */
+    p->best = v < b ? v : b; /* minss */
     p->from = o ^ ((o ^ f) & lose);
     return nt;
 }
 
 /* The motion edges idx[j..end) of one path, one at a time. */
 static uint32_t prv_edges_scalar(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
-                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
-                                 float cc, float px, float py, float w, uint32_t o)
+                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end, float cc,
+                                 float px, float py, float w, uint32_t o)
 {
     for (; j < end; j++) {
         uint32_t r = idx[j];
@@ -67,8 +67,8 @@ static uint32_t prv_edges_scalar(const trk_cell_t *cells, trk_prv_cell_t *cell, 
  * distinct (a reach list is ascending without duplicates, trk/site.h); were they not, nt is
  * still kept within touched[] (cap + 1 entries). cap: the scratch's cells. */
 static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
-                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
-                                 float cc, float px, float py, float w, uint32_t o, uint32_t cap)
+                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end, float cc,
+                                 float px, float py, float w, uint32_t o, uint32_t cap)
 {
     const __m128 vpx = _mm_set1_ps(px), vpy = _mm_set1_ps(py), vw = _mm_set1_ps(w);
     const __m128 vcc = _mm_set1_ps(cc);
@@ -114,16 +114,16 @@ static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, 
 }
 #else
 static uint32_t prv_edges_motion(const trk_cell_t *cells, trk_prv_cell_t *cell, uint32_t *touched,
-                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end,
-                                 float cc, float px, float py, float w, uint32_t o, uint32_t cap)
+                                 uint32_t nt, const uint32_t *idx, uint32_t j, uint32_t end, float cc,
+                                 float px, float py, float w, uint32_t o, uint32_t cap)
 {
     (void)cap;
     return prv_edges_scalar(cells, cell, touched, nt, idx, j, end, cc, px, py, w, o);
 }
 #endif
 
-uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
-                        uint32_t nin, int motion)
+uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in, uint32_t nin,
+                        int motion)
 {
     uint32_t nt = 0, i;
     uint32_t *touched = s->touched;

@@ -38,8 +38,7 @@ static float prv_heading_push(trk_prv_heading_t *h, float x, float y)
     return h->h;
 }
 
-static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uint8_t kind,
-                         trk_position_t *p)
+static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uint8_t kind, trk_position_t *p)
 {
     const trk_cell_t *c = &t->site->cells[cell];
     p->t = time;
@@ -59,8 +58,7 @@ static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uin
  * floors' points is on neither). The mean of several modes can fall on a wall or outside the plan: it is then
  * placed on the nearest walkable cell's centre (same floor as the best path), so a published
  * position is always somewhere a person can be. */
-static void prv_soften(const trk_tracker_t *t, uint32_t slot, const float *w, uint32_t n,
-                       trk_position_t *p)
+static void prv_soften(const trk_tracker_t *t, uint32_t slot, const float *w, uint32_t n, trk_position_t *p)
 {
     const trk_site_t *site = t->site;
     size_t base = (size_t)slot * t->cfg.max_paths;
@@ -97,7 +95,7 @@ static void prv_head_weights(trk_tracker_t *t)
 {
     uint32_t i, n = t->slot_n[t->head];
     for (i = 0; i < n; i++) {
-        float c = t->cost[i];  /* relative to the best: >= 0 */
+        float c = t->cost[i]; /* relative to the best: >= 0 */
         t->wa[i] = c < PRV_SOFT_MAX_NATS ? expf(-c) : 0.0f;
     }
 }

@@ -44,9 +44,9 @@ static int prv_ap_index(const trk_site_t *site, uint32_t id)
     return -1;
 }
 
-uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest,
-                             float rss_min, float rss_max, float span_db, trk_prv_pair_t *pairs,
-                             uint32_t *n_unknown, uint32_t *n_implausible)
+uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest, float rss_min,
+                             float rss_max, float span_db, trk_prv_pair_t *pairs, uint32_t *n_unknown,
+                             uint32_t *n_implausible)
 {
     uint32_t b, i, np = 0, unknown = 0, implausible = 0;
     for (b = 0; b < m->n_tags; b++) {

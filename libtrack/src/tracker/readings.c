@@ -21,9 +21,9 @@ static uint32_t prv_nearest(const trk_tracker_cfg_t *cfg, const trk_site_t *site
             j++;
         }
         for (a = i; a < j; a++) {
-            keep[a - i] = (a - i) < cfg->n_strongest;  /* bit 0: among the strongest */
+            keep[a - i] = (a - i) < cfg->n_strongest; /* bit 0: among the strongest */
         }
-        for (k = 0; k < cfg->n_nearest; k++) {         /* bit 1: k-th strongest by the map */
+        for (k = 0; k < cfg->n_nearest; k++) { /* bit 1: k-th strongest by the map */
             uint32_t best = j;
             for (a = i; a < j; a++) {
                 if (!(keep[a - i] & 2u) && (best == j || row[pairs[a].ap] > row[pairs[best].ap])) {
@@ -71,8 +71,7 @@ uint32_t trk_prv_readings(const trk_tracker_cfg_t *cfg, const trk_site_t *site, 
 {
     int started = best_cell != TRK_CELL_NONE;
     uint32_t np = trk_prv_pairs_build(site, m, prv_first_n(cfg, (uint32_t)started), cfg->rss_min_dbm,
-                                      cfg->rss_max_dbm, prv_span(cfg), pairs, n_unknown,
-                                      n_implausible);
+                                      cfg->rss_max_dbm, prv_span(cfg), pairs, n_unknown, n_implausible);
     if (cfg->n_nearest && started) {
         np = prv_nearest(cfg, site, best_cell, pairs, np);
     }

@@ -15,19 +15,25 @@ static size_t prv_layout(uint32_t cap, trk_scratch_t *s, unsigned char *base)
 {
     size_t off = prv_round(sizeof(trk_scratch_t));
     size_t n = cap;
-    if (s != NULL) s->cell = (trk_prv_cell_t *)(void *)(base + off);
+    if (s != NULL)
+        s->cell = (trk_prv_cell_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_cell_t));
-    if (s != NULL) s->touched = (uint32_t *)(void *)(base + off);
+    if (s != NULL)
+        s->touched = (uint32_t *)(void *)(base + off);
     /* one more than the cells: the branchless relaxation (expand.c) writes the next slot
      * before it knows whether the cell is new */
     off = prv_round(off + (n + 1u) * sizeof(uint32_t));
-    if (s != NULL) s->fa = (trk_prv_entry_t *)(void *)(base + off);
+    if (s != NULL)
+        s->fa = (trk_prv_entry_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_entry_t));
-    if (s != NULL) s->fb = (trk_prv_entry_t *)(void *)(base + off);
+    if (s != NULL)
+        s->fb = (trk_prv_entry_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_entry_t));
-    if (s != NULL) s->pred = (trk_prv_pred_t *)(void *)(base + off);
+    if (s != NULL)
+        s->pred = (trk_prv_pred_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(trk_prv_pred_t));
-    if (s != NULL) s->prev = (uint32_t *)(void *)(base + off);
+    if (s != NULL)
+        s->prev = (uint32_t *)(void *)(base + off);
     off = prv_round(off + n * sizeof(uint32_t));
     return off;
 }

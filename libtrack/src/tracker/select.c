@@ -11,7 +11,7 @@ static uint64_t prv_key(const trk_prv_entry_t *e)
 {
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
     uint64_t k;
-    memcpy(&k, e, sizeof(k));  /* cell in the low word, cost in the high word */
+    memcpy(&k, e, sizeof(k)); /* cell in the low word, cost in the high word */
     return k;
 #else
     uint32_t c;
@@ -39,9 +39,12 @@ void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k)
         uint32_t mid = lo + (hi - lo) / 2, i, store;
         uint64_t pivot;
         /* Median of three against sorted or constant runs. */
-        if (prv_key(&a[mid]) < prv_key(&a[lo])) prv_swap(&a[mid], &a[lo]);
-        if (prv_key(&a[hi]) < prv_key(&a[lo])) prv_swap(&a[hi], &a[lo]);
-        if (prv_key(&a[hi]) < prv_key(&a[mid])) prv_swap(&a[hi], &a[mid]);
+        if (prv_key(&a[mid]) < prv_key(&a[lo]))
+            prv_swap(&a[mid], &a[lo]);
+        if (prv_key(&a[hi]) < prv_key(&a[lo]))
+            prv_swap(&a[hi], &a[lo]);
+        if (prv_key(&a[hi]) < prv_key(&a[mid]))
+            prv_swap(&a[hi], &a[mid]);
         prv_swap(&a[mid], &a[hi]);
         pivot = prv_key(&a[hi]);
         store = lo;

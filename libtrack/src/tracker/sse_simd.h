@@ -45,14 +45,14 @@ static inline __m128 trk_prv_sse_terms(__m128 m, __m128i r, __m128 vmiss, __m128
     __m128 none = _mm_castsi128_ps(_mm_cmpeq_epi32(r, vnone));
     __m128 ref = _mm_or_ps(_mm_and_ps(none, vmiss), _mm_andnot_ps(none, _mm_cvtepi32_ps(r)));
     __m128 d;
-    ref = _mm_max_ps(ref, vfloor);  /* ref > floor ? ref : floor */
+    ref = _mm_max_ps(ref, vfloor); /* ref > floor ? ref : floor */
     d = _mm_sub_ps(m, ref);
-    return _mm_min_ps(_mm_mul_ps(d, d), vclip);  /* d2 < clip2 ? d2 : clip2 */
+    return _mm_min_ps(_mm_mul_ps(d, d), vclip); /* d2 < clip2 ? d2 : clip2 */
 }
 
 /* One group of four pairs added to the lanes of acc. */
-static inline __m128 trk_prv_sse_group(__m128 acc, __m128 m, __m128i r, __m128 vmiss,
-                                       __m128 vfloor, __m128 vclip)
+static inline __m128 trk_prv_sse_group(__m128 acc, __m128 m, __m128i r, __m128 vmiss, __m128 vfloor,
+                                       __m128 vclip)
 {
     return _mm_add_ps(acc, trk_prv_sse_terms(m, r, vmiss, vfloor, vclip));
 }
@@ -120,7 +120,7 @@ static inline float trk_prv_sse_pack(const int16_t *row, const trk_prv_pack_t *k
         }
     }
     /* lanes 1..3: s1 + (s2 + s3) is not the order; (s0 + s1) + (s2 + s3) is */
-    hi = _mm_movehl_ps(acc, acc);                                        /* s2, s3 */
+    hi = _mm_movehl_ps(acc, acc); /* s2, s3 */
     return (s0 + _mm_cvtss_f32(_mm_shuffle_ps(acc, acc, _MM_SHUFFLE(1, 1, 1, 1)))) +
            (_mm_cvtss_f32(hi) + _mm_cvtss_f32(_mm_shuffle_ps(hi, hi, _MM_SHUFFLE(1, 1, 1, 1))));
 }
@@ -138,9 +138,8 @@ __attribute__((target("avx2"))) static inline __m128i trk_prv_lo16(__m128i g)
  * then the scalar tail into lane 0 and (s0 + s1) + (s2 + s3): the scalar order throughout.
  * A gather reads 4 bytes at each value, so the caller uses this only where another map value
  * follows (not on the site's last cell). */
-__attribute__((target("avx2"))) static float trk_prv_sse_avx2(const int16_t *row,
-                                                              const trk_prv_pair_t *p, uint32_t n,
-                                                              float missing_c, float floor_c,
+__attribute__((target("avx2"))) static float trk_prv_sse_avx2(const int16_t *row, const trk_prv_pair_t *p,
+                                                              uint32_t n, float missing_c, float floor_c,
                                                               float clip2)
 {
     const __m128 vmiss = _mm_set1_ps(missing_c), vfloor = _mm_set1_ps(floor_c);
@@ -158,7 +157,8 @@ __attribute__((target("avx2"))) static float trk_prv_sse_avx2(const int16_t *row
         __m256i idx = _mm256_and_si256(_mm256_castps_si256(_mm256_permute2f128_ps(w0, w1, 0x31)), vmask);
         __m256i g = _mm256_i32gather_epi32(base, idx, 2);
         __m256i r = _mm256_srai_epi32(_mm256_slli_epi32(g, 16), 16);
-        acc = trk_prv_sse_group(acc, _mm256_castps256_ps128(m), _mm256_castsi256_si128(r), vmiss, vfloor, vclip);
+        acc = trk_prv_sse_group(acc, _mm256_castps256_ps128(m), _mm256_castsi256_si128(r), vmiss, vfloor,
+                                vclip);
         acc = trk_prv_sse_group(acc, _mm256_extractf128_ps(m, 1), _mm256_extracti128_si256(r, 1), vmiss,
                                 vfloor, vclip);
     }
@@ -167,8 +167,8 @@ __attribute__((target("avx2"))) static float trk_prv_sse_avx2(const int16_t *row
         __m128 m = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0));
         __m128i idx = _mm_and_si128(_mm_castps_si128(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))),
                                     _mm_set1_epi32(0xFFFF));
-        acc = trk_prv_sse_group(acc, m, trk_prv_lo16(_mm_i32gather_epi32(base, idx, 2)), vmiss, vfloor,
-                                vclip);
+        acc =
+            trk_prv_sse_group(acc, m, trk_prv_lo16(_mm_i32gather_epi32(base, idx, 2)), vmiss, vfloor, vclip);
         i += 4u;
     }
     _mm_storeu_ps(lane, acc);
@@ -182,8 +182,8 @@ __attribute__((target("avx2"))) static float trk_prv_sse_avx2(const int16_t *row
 
 /* lane[j] = sum over groups g of min((m - max(ref, floor))^2, clip2) for pair 4g + j, n4 a
  * multiple of 4; ref is the map value, missing_c where it is TRK_RSS_NONE. */
-static inline void trk_prv_sse4(const int16_t *row, const trk_prv_pair_t *p, uint32_t n4,
-                                float missing_c, float floor_c, float clip2, float *lane)
+static inline void trk_prv_sse4(const int16_t *row, const trk_prv_pair_t *p, uint32_t n4, float missing_c,
+                                float floor_c, float clip2, float *lane)
 {
     const __m128 vmiss = _mm_set1_ps(missing_c), vfloor = _mm_set1_ps(floor_c);
     const __m128 vclip = _mm_set1_ps(clip2);
@@ -201,8 +201,8 @@ static inline void trk_prv_sse4(const int16_t *row, const trk_prv_pair_t *p, uin
 #elif TRK_PRV_SIMD
 #include <arm_neon.h>
 
-static inline void trk_prv_sse4(const int16_t *row, const trk_prv_pair_t *p, uint32_t n4,
-                                float missing_c, float floor_c, float clip2, float *lane)
+static inline void trk_prv_sse4(const int16_t *row, const trk_prv_pair_t *p, uint32_t n4, float missing_c,
+                                float floor_c, float clip2, float *lane)
 {
     const float32x4_t vmiss = vdupq_n_f32(missing_c), vfloor = vdupq_n_f32(floor_c);
     const float32x4_t vclip = vdupq_n_f32(clip2);

@@ -28,8 +28,8 @@ static uint32_t prv_snap_scan(const trk_site_t *site, float x, float y, uint8_t 
 }
 
 /* Distance^2 from (x, y) to the cell in grid square (ix, iy), or -1 if none is there. */
-static float prv_square_d2(const trk_site_t *site, const trk_floor_t *f, long ix, long iy,
-                           float x, float y, uint32_t *cell)
+static float prv_square_d2(const trk_site_t *site, const trk_floor_t *f, long ix, long iy, float x, float y,
+                           uint32_t *cell)
 {
     uint32_t c;
     float dx, dy;
@@ -78,10 +78,14 @@ static uint32_t prv_snap(const trk_site_t *site, float x, float y, uint8_t floor
             /* the ring's four sides; corners are visited twice, which is harmless */
             long sx[4], sy[4];
             int e;
-            sx[0] = ix + k; sy[0] = iy - d;
-            sx[1] = ix + k; sy[1] = iy + d;
-            sx[2] = ix - d; sy[2] = iy + k;
-            sx[3] = ix + d; sy[3] = iy + k;
+            sx[0] = ix + k;
+            sy[0] = iy - d;
+            sx[1] = ix + k;
+            sy[1] = iy + d;
+            sx[2] = ix - d;
+            sy[2] = iy + k;
+            sx[3] = ix + d;
+            sy[3] = iy + k;
             for (e = 0; e < 4; e++) {
                 uint32_t c = 0;
                 float d2 = prv_square_d2(site, f, sx[e], sy[e], x, y, &c);
@@ -111,14 +115,13 @@ uint32_t trk_prv_locate(const trk_site_t *site, float x, float y, uint8_t floor,
     return c;
 }
 
-uint32_t trk_prv_start_around(const trk_site_t *site, uint32_t fix, uint32_t levels,
-                              float spacing_m, uint32_t *cells)
+uint32_t trk_prv_start_around(const trk_site_t *site, uint32_t fix, uint32_t levels, float spacing_m,
+                              uint32_t *cells)
 {
     /* cos/sin of k * 45 degrees, exact to float precision. */
     static const float dir[8][2] = {
-        {1.0f, 0.0f}, {0.70710678f, 0.70710678f}, {0.0f, 1.0f}, {-0.70710678f, 0.70710678f},
-        {-1.0f, 0.0f}, {-0.70710678f, -0.70710678f}, {0.0f, -1.0f}, {0.70710678f, -0.70710678f}
-    };
+        {1.0f, 0.0f},  {0.70710678f, 0.70710678f},   {0.0f, 1.0f},  {-0.70710678f, 0.70710678f},
+        {-1.0f, 0.0f}, {-0.70710678f, -0.70710678f}, {0.0f, -1.0f}, {0.70710678f, -0.70710678f}};
     const trk_cell_t *fc = &site->cells[fix];
     uint32_t count = 0, lv, k, j;
     cells[count++] = fix;

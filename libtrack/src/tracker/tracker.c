@@ -40,21 +40,17 @@ void trk_tracker_cfg_default(trk_tracker_cfg_t *cfg)
 
 trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg)
 {
-    if (cfg == NULL || cfg->max_paths == 0 || cfg->soft_rt > 1u || cfg->soft_smoothed > 1u || cfg->rss_sigma_auto > 1u ||
-        cfg->rss_norm > TRK_RSS_NORM_SUM) {
+    if (cfg == NULL || cfg->max_paths == 0 || cfg->soft_rt > 1u || cfg->soft_smoothed > 1u ||
+        cfg->rss_sigma_auto > 1u || cfg->rss_norm > TRK_RSS_NORM_SUM) {
         return TRK_E_ARG;
     }
-    if (!isfinite(cfg->start_spacing_m) || cfg->start_spacing_m <= 0.0f ||
-        !isfinite(cfg->restart_gap_s) || cfg->restart_gap_s < 0.0f ||
-        !isfinite(cfg->gate_mse_db2) || cfg->gate_mse_db2 < 0.0f ||
-        !isfinite(cfg->missing_rss_dbm) ||
-        !isfinite(cfg->rss_sigma_db) || cfg->rss_sigma_db <= 0.0f ||
-        !isfinite(cfg->rss_clip_sigma) || cfg->rss_clip_sigma < 0.0f ||
-        !isfinite(cfg->motion_sigma_m) || cfg->motion_sigma_m < 0.0f ||
-        !(cfg->motion_persistence >= 0.0f && cfg->motion_persistence <= 1.0f) ||
-        !isfinite(cfg->rss_min_dbm) || !isfinite(cfg->rss_max_dbm) ||
-        !isfinite(cfg->rss_floor_dbm) || !isfinite(cfg->rss_span_db) || cfg->rss_span_db < 0.0f ||
-        cfg->rss_min_dbm >= cfg->rss_max_dbm) {
+    if (!isfinite(cfg->start_spacing_m) || cfg->start_spacing_m <= 0.0f || !isfinite(cfg->restart_gap_s) ||
+        cfg->restart_gap_s < 0.0f || !isfinite(cfg->gate_mse_db2) || cfg->gate_mse_db2 < 0.0f ||
+        !isfinite(cfg->missing_rss_dbm) || !isfinite(cfg->rss_sigma_db) || cfg->rss_sigma_db <= 0.0f ||
+        !isfinite(cfg->rss_clip_sigma) || cfg->rss_clip_sigma < 0.0f || !isfinite(cfg->motion_sigma_m) ||
+        cfg->motion_sigma_m < 0.0f || !(cfg->motion_persistence >= 0.0f && cfg->motion_persistence <= 1.0f) ||
+        !isfinite(cfg->rss_min_dbm) || !isfinite(cfg->rss_max_dbm) || !isfinite(cfg->rss_floor_dbm) ||
+        !isfinite(cfg->rss_span_db) || cfg->rss_span_db < 0.0f || cfg->rss_min_dbm >= cfg->rss_max_dbm) {
         return TRK_E_ARG;
     }
     if (cfg->max_paths > TRK_TRACKER_MAX_PATHS || cfg->lag > TRK_TRACKER_MAX_LAG ||
@@ -68,11 +64,11 @@ trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg)
 
 /* The per-update constants of the cost (docs/tracker.md, "The cost"). */
 typedef struct prv_costs {
-    float missing_c;  /* missing_rss_dbm [centi-dBm] */
-    float floor_c;    /* rss_floor_dbm [centi-dBm] (-inf: no floor) */
-    float clip2_c;    /* (rss_clip_sigma sigma)^2 [centi-dB^2], +inf without clipping */
-    float to_mse;     /* sum of squares [centi-dB^2] -> mean [dB^2] */
-    float to_nats;    /* mean [dB^2] -> nats: 1 / (2 sigma^2) */
+    float missing_c; /* missing_rss_dbm [centi-dBm] */
+    float floor_c;   /* rss_floor_dbm [centi-dBm] (-inf: no floor) */
+    float clip2_c;   /* (rss_clip_sigma sigma)^2 [centi-dB^2], +inf without clipping */
+    float to_mse;    /* sum of squares [centi-dB^2] -> mean [dB^2] */
+    float to_nats;   /* mean [dB^2] -> nats: 1 / (2 sigma^2) */
 } prv_costs_t;
 
 static void prv_costs(const trk_tracker_cfg_t *cfg, float sigma_db, uint32_t np, prv_costs_t *c)
@@ -92,8 +88,8 @@ static void prv_costs(const trk_tracker_cfg_t *cfg, float sigma_db, uint32_t np,
 
 /* Makes the first kept[0..n) candidates the newest ring slot (n <= MP, already selected).
  * prev[i] is the cell of candidate i's parent (the cell itself at a start). */
-static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, const uint32_t *prev,
-                       uint32_t n, double time, int first)
+static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, const uint32_t *prev, uint32_t n,
+                       double time, int first)
 {
     size_t mp = t->cfg.max_paths, base;
     uint32_t i, best = 0, slot;
@@ -135,8 +131,8 @@ static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, const uint
     t->n_pending++;
 }
 
-static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *pairs,
-                      uint32_t np, double time, trk_update_out_t *out)
+static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *pairs, uint32_t np,
+                      double time, trk_update_out_t *out)
 {
     uint32_t cells[PRV_MAX_START], n, i, keep, fix;
     trk_prv_entry_t *e = s->fa;
@@ -149,7 +145,9 @@ static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *
     for (i = 0; i < n; i++) {
         e[i].cell = cells[i];
         e[i].origin = 0;
-        e[i].cost = trk_prv_cost_sse(&t->cfg, t->site, cells[i], cells[i], pairs, np, k.missing_c, k.floor_c, k.clip2_c) * k.to_mse * k.to_nats;
+        e[i].cost = trk_prv_cost_sse(&t->cfg, t->site, cells[i], cells[i], pairs, np, k.missing_c, k.floor_c,
+                                     k.clip2_c) *
+                    k.to_mse * k.to_nats;
     }
     keep = n < t->cfg.max_paths ? n : t->cfg.max_paths;
     trk_prv_select(e, n, keep);
@@ -206,8 +204,8 @@ static void prv_sigma_follow(trk_tracker_t *t, float sse, const prv_costs_t *kc)
     t->sigma_db = s < t->cfg.rss_sigma_db ? s : t->cfg.rss_sigma_db;
 }
 
-trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_meas_t *m,
-                                double dt_s, trk_update_out_t *out)
+trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_meas_t *m, double dt_s,
+                                trk_update_out_t *out)
 {
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
 #if TRK_PRV_PACK
@@ -322,8 +320,8 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
             /* without a hook the kernel directly: no call and copy per candidate */
 #if TRK_PRV_PACK
             float sse = t->cfg.comp_fn == NULL
-                            ? trk_prv_sse_pack(site->rss + (size_t)r * site->n_aps, &pack, kc.missing_c, kc.floor_c,
-                                               kc.clip2_c)
+                            ? trk_prv_sse_pack(site->rss + (size_t)r * site->n_aps, &pack, kc.missing_c,
+                                               kc.floor_c, kc.clip2_c)
 #else
             float sse = t->cfg.comp_fn == NULL
                             ? trk_prv_sse_clip_c(site, r, pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c)
@@ -366,9 +364,9 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
 done:
     if (t->cfg.rss_clip_sigma > 0.0f || t->cfg.rss_sigma_auto) {
         float sse = 0.0f;
-        uint32_t n = trk_prv_cost_clipped(&t->cfg, site, out->best.cell, trk_prv_prev_cell(t, t->best), pairs,
-                                          np, kc.missing_c, kc.floor_c, kc.clip2_c,
-                                          t->cfg.rss_sigma_auto ? &sse : NULL);
+        uint32_t n =
+            trk_prv_cost_clipped(&t->cfg, site, out->best.cell, trk_prv_prev_cell(t, t->best), pairs, np,
+                                 kc.missing_c, kc.floor_c, kc.clip2_c, t->cfg.rss_sigma_auto ? &sse : NULL);
         out->n_clipped = t->cfg.rss_clip_sigma > 0.0f ? n : 0u;
         if (t->cfg.rss_sigma_auto) {
             prv_sigma_follow(t, sse, &kc);
@@ -391,8 +389,7 @@ trk_status_t trk_tracker_flush(trk_tracker_t *t, trk_position_t *pos, uint32_t c
 }
 
 trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_cfg_t *cfg,
-                                     const trk_meas_t *m, uint32_t *cells, uint32_t cap,
-                                     uint32_t *n)
+                                     const trk_meas_t *m, uint32_t *cells, uint32_t cap, uint32_t *n)
 {
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
     uint32_t tmp[PRV_MAX_START], np, unknown, implausible, cnt, i, fix;

@@ -23,7 +23,7 @@ typedef trk_comp_pair_t trk_prv_pair_t;
 typedef struct trk_prv_entry {
     uint32_t cell;
     float cost;
-    uint32_t origin;  /* index of the path at the previous update it descends from */
+    uint32_t origin; /* index of the path at the previous update it descends from */
 } trk_prv_entry_t;
 
 /* Per-cell state of one expansion step: the cheapest cost reaching the cell and its origin.
@@ -47,12 +47,12 @@ typedef struct trk_prv_pred {
 struct trk_scratch {
     uint32_t cap_cells;
     uint32_t reserved;
-    trk_prv_cell_t *cell;  /* [cap] */
-    uint32_t *touched;     /* [cap + 1] cells reached in this step, in first-touch order */
-    trk_prv_entry_t *fa;   /* [cap] frontier / candidate buffers */
+    trk_prv_cell_t *cell; /* [cap] */
+    uint32_t *touched;    /* [cap + 1] cells reached in this step, in first-touch order */
+    trk_prv_entry_t *fa;  /* [cap] frontier / candidate buffers */
     trk_prv_entry_t *fb;
-    trk_prv_pred_t *pred;  /* [cap] per kept path (a slot never holds more paths than cells) */
-    uint32_t *prev;        /* [cap] per newly kept path: the cell of its parent */
+    trk_prv_pred_t *pred; /* [cap] per kept path (a slot never holds more paths than cells) */
+    uint32_t *prev;       /* [cap] per newly kept path: the cell of its parent */
 };
 
 /* Heading from the last estimates (seed eq. 3.5): current position minus the mean of the
@@ -68,31 +68,31 @@ typedef struct trk_prv_heading {
 struct trk_tracker {
     trk_tracker_cfg_t cfg;
     const trk_site_t *site;
-    double cost_offset;   /* the stored costs are relative to this, so float keeps precision */
-    double banked_s;      /* silence banked by empty updates, applied at the next real one */
-    double *slot_t;       /* [n_slots] time of the update held by each ring slot */
-    float *cost;          /* [MP] costs of the newest slot's paths (relative) */
-    float *wa;            /* [MP] soft-output weights, per path of one slot */
-    float *wb;            /* [MP] the same for the slot before */
+    double cost_offset; /* the stored costs are relative to this, so float keeps precision */
+    double banked_s;    /* silence banked by empty updates, applied at the next real one */
+    double *slot_t;     /* [n_slots] time of the update held by each ring slot */
+    float *cost;        /* [MP] costs of the newest slot's paths (relative) */
+    float *wa;          /* [MP] soft-output weights, per path of one slot */
+    float *wb;          /* [MP] the same for the slot before */
     /* Cells are kept in 16 bits on sites of at most TRK_PRV_CELL16_MAX cells (cell16 = 1, the
      * *16 arrays are used), else in 32 (the *32 arrays): trk_prv_ring_cell() and friends. */
-    uint32_t *prev32;     /* [MP] cell of each newest path's parent (its end one update back) */
+    uint32_t *prev32; /* [MP] cell of each newest path's parent (its end one update back) */
     uint16_t *prev16;
-    uint32_t *slot_n;     /* [n_slots] paths in each slot */
-    uint32_t *cells32;    /* [n_slots * MP] end cell of every kept path */
+    uint32_t *slot_n;  /* [n_slots] paths in each slot */
+    uint32_t *cells32; /* [n_slots * MP] end cell of every kept path */
     uint16_t *cells16;
     uint32_t cell16;
-    uint16_t *parent16;   /* [n_slots * MP] index of its path in the previous slot; in 8 bits */
-    uint8_t *parent8;     /* (parent8, parent16 NULL) when MP <= TRK_PRV_PARENT8_MAX_PATHS */
-    uint32_t n_slots;     /* lag + 1 */
-    uint32_t head;        /* newest slot */
-    uint32_t best;        /* cheapest path of the newest slot */
-    uint32_t n_pending;   /* updates whose smoothed position has not been emitted */
+    uint16_t *parent16; /* [n_slots * MP] index of its path in the previous slot; in 8 bits */
+    uint8_t *parent8;   /* (parent8, parent16 NULL) when MP <= TRK_PRV_PARENT8_MAX_PATHS */
+    uint32_t n_slots;   /* lag + 1 */
+    uint32_t head;      /* newest slot */
+    uint32_t best;      /* cheapest path of the newest slot */
+    uint32_t n_pending; /* updates whose smoothed position has not been emitted */
     uint32_t started;
-    uint32_t last_k;      /* reach steps of the newest update; 0 right after a start */
-    float sigma_db;       /* the RSS sigma in use (rss_sigma_auto: follows the readings) */
-    double resid_db2;     /* running mean of the per-reading squared difference at the best end */
-    uint32_t n_resid;     /* updates in resid_db2, at most 10 */
+    uint32_t last_k;  /* reach steps of the newest update; 0 right after a start */
+    float sigma_db;   /* the RSS sigma in use (rss_sigma_auto: follows the readings) */
+    double resid_db2; /* running mean of the per-reading squared difference at the best end */
+    uint32_t n_resid; /* updates in resid_db2, at most 10 */
     trk_prv_heading_t h_rt;
     trk_prv_heading_t h_sm;
 };
@@ -128,9 +128,9 @@ trk_status_t trk_prv_meas_check(const trk_meas_t *m);
  * *n_implausible) and keeps the n_strongest (0 = all) readings of every tag that lie within
  * span_db of its strongest (+inf: all).
  * Returns the number of pairs written to pairs[TRK_PRV_MAX_PAIRS]. */
-uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest,
-                             float rss_min, float rss_max, float span_db, trk_prv_pair_t *pairs,
-                             uint32_t *n_unknown, uint32_t *n_implausible);
+uint32_t trk_prv_pairs_build(const trk_site_t *site, const trk_meas_t *m, uint32_t n_strongest, float rss_min,
+                             float rss_max, float span_db, trk_prv_pair_t *pairs, uint32_t *n_unknown,
+                             uint32_t *n_implausible);
 
 /* The pairs an update matches: trk_prv_pairs_build() with the tracker's settings, then the
  * n_nearest choice at best_cell (TRK_CELL_NONE: no track yet, a start's choice). */
@@ -139,13 +139,13 @@ uint32_t trk_prv_readings(const trk_tracker_cfg_t *cfg, const trk_site_t *site, 
                           uint32_t *n_implausible);
 
 /* Basic fingerprinting over all cells; returns the best cell, its MSE [dB^2] in *mse. */
-uint32_t trk_prv_basic_cell(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n,
-                            float missing_c, double *mse);
+uint32_t trk_prv_basic_cell(const trk_site_t *site, const trk_prv_pair_t *pairs, uint32_t n, float missing_c,
+                            double *mse);
 
 /* Robust start cells around the cell fix (deduplicated, fix first); returns the count.
  * cells must hold 1 + 8 * levels entries. */
-uint32_t trk_prv_start_around(const trk_site_t *site, uint32_t fix, uint32_t levels,
-                              float spacing_m, uint32_t *cells);
+uint32_t trk_prv_start_around(const trk_site_t *site, uint32_t fix, uint32_t levels, float spacing_m,
+                              uint32_t *cells);
 
 /* Nearest cell of the floor to (x, y) (ties to the lowest index). *inside is 1 if the point
  * lies in that cell's grid square (sites without a grid map: within half a cell of its
@@ -155,22 +155,20 @@ uint32_t trk_prv_locate(const trk_site_t *site, float x, float y, uint8_t floor,
 /* Sum over pairs of min(d^2, clip2_c) [centi-dB^2] at cell c, the measured values shifted
  * by the compensation hook of cfg (evaluated at cell, prev_cell). */
 float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
-                       uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np,
-                       float missing_c, float floor_c, float clip2_c);
+                       uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
+                       float floor_c, float clip2_c);
 
 /* Pairs whose squared difference at cell exceeds clip2_c (compensated like the cost), and
  * in *sse (when not NULL) the trk_prv_cost_sse() of the same cell: one compensation pass
  * for both statistics of the best end. */
-uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
-                              uint32_t cell, uint32_t prev_cell, const trk_prv_pair_t *pairs,
-                              uint32_t np, float missing_c, float floor_c, float clip2_c,
-                              float *sse);
+uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
+                              uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
+                              float floor_c, float clip2_c, float *sse);
 
 /* The cell minimising trk_prv_cost_sse over the whole site, the compensation hook evaluated
  * with prev_cell == cell (ties to the lowest index): the basic fix every correction reaches. */
-uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site,
-                          const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
-                          float floor_c, float clip2_c);
+uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site, const trk_prv_pair_t *pairs,
+                          uint32_t np, float missing_c, float floor_c, float clip2_c);
 
 /* Output side (output.c): heading estimator, RT / best / smoothed positions, flush. */
 void trk_prv_heading_reset(trk_prv_heading_t *h);
@@ -187,8 +185,8 @@ void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k);
  * and its origin (s->cell). With motion set, each edge also pays the origin path's miss of
  * its constant-velocity prediction (the last step of an update). Returns the reached count
  * (cells in s->touched); the caller releases them with trk_prv_scratch_release(). */
-uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in,
-                        uint32_t nin, int motion);
+uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in, uint32_t nin,
+                        int motion);
 
 /* Rearranges a[0..n) so that a[0..k) are the k smallest by (cost, cell). */
 void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
@@ -270,8 +268,8 @@ static inline float trk_prv_sse_clip_c(const trk_site_t *site, uint32_t c, const
 /* Sum of squared differences [centi-dB^2] between the pairs and the radio map at cell c.
  * Four partial sums: one running sum would make every pair wait for the previous addition
  * (latency-bound); this is the hottest loop of the tracker. */
-static inline float trk_prv_sse_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p,
-                                  uint32_t n, float missing_c)
+static inline float trk_prv_sse_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p, uint32_t n,
+                                  float missing_c)
 {
     const int16_t *row = site->rss + (size_t)c * site->n_aps;
     float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;

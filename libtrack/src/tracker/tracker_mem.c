@@ -16,20 +16,25 @@ static size_t prv_layout(const trk_tracker_cfg_t *cfg, int c16, trk_tracker_t *t
     size_t slots = (size_t)cfg->lag + 1u, mp = cfg->max_paths;
     size_t cb = c16 ? sizeof(uint16_t) : sizeof(uint32_t);
     size_t off = prv_round(sizeof(trk_tracker_t));
-    if (t != NULL) t->slot_t = (double *)(void *)(base + off);
+    if (t != NULL)
+        t->slot_t = (double *)(void *)(base + off);
     off = prv_round(off + slots * sizeof(double));
-    if (t != NULL) t->cost = (float *)(void *)(base + off);
+    if (t != NULL)
+        t->cost = (float *)(void *)(base + off);
     off = prv_round(off + mp * sizeof(float));
-    if (t != NULL) t->wa = (float *)(void *)(base + off);
+    if (t != NULL)
+        t->wa = (float *)(void *)(base + off);
     off = prv_round(off + mp * sizeof(float));
-    if (t != NULL) t->wb = (float *)(void *)(base + off);
+    if (t != NULL)
+        t->wb = (float *)(void *)(base + off);
     off = prv_round(off + mp * sizeof(float));
     if (t != NULL) {
         t->prev32 = c16 ? NULL : (uint32_t *)(void *)(base + off);
         t->prev16 = c16 ? (uint16_t *)(void *)(base + off) : NULL;
     }
     off = prv_round(off + mp * cb);
-    if (t != NULL) t->slot_n = (uint32_t *)(void *)(base + off);
+    if (t != NULL)
+        t->slot_n = (uint32_t *)(void *)(base + off);
     off = prv_round(off + slots * sizeof(uint32_t));
     if (t != NULL) {
         t->cells32 = c16 ? NULL : (uint32_t *)(void *)(base + off);
@@ -41,7 +46,8 @@ static size_t prv_layout(const trk_tracker_cfg_t *cfg, int c16, trk_tracker_t *t
         t->parent8 = mp <= TRK_PRV_PARENT8_MAX_PATHS ? (uint8_t *)(void *)(base + off) : NULL;
         t->parent16 = mp <= TRK_PRV_PARENT8_MAX_PATHS ? NULL : (uint16_t *)(void *)(base + off);
     }
-    off = prv_round(off + slots * mp * (mp <= TRK_PRV_PARENT8_MAX_PATHS ? sizeof(uint8_t) : sizeof(uint16_t)));
+    off =
+        prv_round(off + slots * mp * (mp <= TRK_PRV_PARENT8_MAX_PATHS ? sizeof(uint8_t) : sizeof(uint16_t)));
     return off;
 }
 
@@ -89,8 +95,8 @@ void trk_tracker_reset(trk_tracker_t *t)
     trk_prv_heading_reset(&t->h_sm);
 }
 
-trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cfg,
-                              const trk_site_t *site, trk_tracker_t **out)
+trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cfg, const trk_site_t *site,
+                              trk_tracker_t **out)
 {
     trk_tracker_t *t;
     trk_status_t st;
@@ -122,4 +128,3 @@ trk_status_t trk_tracker_init(void *buf, size_t len, const trk_tracker_cfg_t *cf
     *out = t;
     return TRK_OK;
 }
-
