@@ -87,7 +87,9 @@ static trk_status_t prv_source_key(trkd_capture_source_t *s, char *tok, char *wh
         unsigned long ap;
         errno = 0;
         ap = strtoul(v, &end, 0);
-        if (errno || *end || end == v || ap > UINT32_MAX)
+        /* strtoul takes "-1" as ULONG_MAX: out of range on a 64-bit host, a valid 32-bit id on
+         * a 32-bit one; a sign is refused on both. */
+        if (errno || *end || end == v || ap > UINT32_MAX || strchr(v, '-'))
             return prv_fail(what, whatlen, TRK_E_FORMAT, "source %s: bad ap '%s'", s->name, v);
         s->ap = (uint32_t)ap;
         s->has_ap = 1;

@@ -7,6 +7,8 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/trkd-sig.XXXXXX") || exit 1
 tpid=
 trap '[ -n "$tpid" ] && kill "$tpid" 2>/dev/null; rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; echo "--- stderr"; cat "$tmp/err"; echo "--- stdout"; head -n 5 "$tmp/out"; exit 1; }
+# Waits (up to 20 s: qemu on a busy machine is slow) until the pattern is in trackd's stderr.
+wait_err() { i=0; while ! grep -q "$1" "$tmp/err"; do i=$((i + 1)); [ $i -gt 200 ] && return 1; sleep 0.1; done; }
 
 # The raw bytes of port ap11 of a capture (sensniff), as a sniffer would send them.
 python3 - "$dir/captures/sensniff.trkcap" "$tmp/ap11.bin" <<'EOP'
@@ -41,20 +43,20 @@ mkfifo "$tmp/fifo"
 $emu "$trackd" -c "$tmp/c.yaml" --site "$site" <"$tmp/fifo" >"$tmp/out" 2>"$tmp/err" &
 tpid=$!
 exec 3>"$tmp/fifo"
-sleep 1
+wait_err "in: stdin opened" || fail "trackd did not start"   # its signal handlers are set by then
 echo "sources: [{name: in, type: stdin, adapter: nosuch}]" >"$tmp/c.yaml"
-kill -HUP "$tpid"; sleep 1
+kill -HUP "$tpid"
+wait_err "reload failed; keeping the running configuration" || fail "invalid reload not refused"
 grep -q "c.yaml:1: key 'sources\[0\].adapter': unknown adapter 'nosuch'" "$tmp/err" || fail "no message for the invalid reload"
-grep -q "reload failed; keeping the running configuration" "$tmp/err" || fail "invalid reload not refused"
 kill -0 "$tpid" 2>/dev/null || fail "trackd died on an invalid reload"
 cat >"$tmp/c.yaml" <<EOC
 sources: [{name: in, type: stdin, adapter: sensniff, ap: 11}]
 entities: [{id: alice, tags: [0x11f4]}, {id: bob, tags: [0x2201]}]
 EOC
-kill -HUP "$tpid"; sleep 1
-grep -q "configuration reloaded: 1 sources, 2 entities" "$tmp/err" || fail "valid reload not applied"
-kill -USR1 "$tpid"; sleep 1
-grep -q "aggregator: .* frames used" "$tmp/err" || fail "SIGUSR1 did not log the counters"
+kill -HUP "$tpid"
+wait_err "configuration reloaded: 1 sources, 2 entities" || fail "valid reload not applied"
+kill -USR1 "$tpid"
+wait_err "aggregator: .* frames used" || fail "SIGUSR1 did not log the counters"
 kill -TERM "$tpid"
 wait "$tpid"; rc=$?; tpid=
 exec 3>&-
