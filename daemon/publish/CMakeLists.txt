@@ -2,7 +2,7 @@
 # and the pcapng writer.
 # Two libraries so a CLI that only writes pcapng does not pull in libmosquitto. trkd_pcapng
 # uses the adapters' FCS (trka_crc16_kermit).
-add_library(trkd_publish STATIC publog.c json.c rawrep.c sink.c recfile.c out.c sockcmd.c sock.c mqtt.c mqtt_ha.c mqtt_queue.c
+add_library(trkd_publish STATIC publog.c json.c rawrep.c sink.c recfile.c out.c sockcmd.c sock.c mqtt.c mqtt_entity.c mqtt_ha.c mqtt_queue.c
   websse.c webaps.c webpage.c web.c publish.c)
 trk_host_target(trkd_publish)
 # loglevel.h (header only): the daemon's one set of log levels.

@@ -1,6 +1,5 @@
 #include "mqtt.h"
 
-#include <cjson/cJSON.h>
 #include <errno.h>
 #include <inttypes.h>
 #include <mosquitto.h>
@@ -10,54 +9,11 @@
 #include <time.h>
 
 #include "json.h"
-#include "mqtt_ha.h"
-#include "mqtt_queue.h"
+#include "mqtt_int.h"
 
 #ifndef TRKD_RELEASE
 #define TRKD_RELEASE "unknown"
 #endif
-
-#define NAME_MAX_ 64
-/** QoS 1 messages handed to libmosquitto and not yet acknowledged, at most: beyond this
- * they wait in our bounded queue, since libmosquitto's own queue has no bound (a broker that
- * hangs without closing the connection would otherwise grow it without limit). */
-#define INFLIGHT_MAX 64
-/** Queue drops and replacements are reported at most this often. */
-#define QUEUE_LOG_MS 10000
-
-_Static_assert(TRKD_MQTT_PAYLOAD_MAX >= TRKD_JSON_MAX, "a published object must fit a queue slot");
-
-typedef struct entity {
-    char name[TRKD_ENTITY_NAME_MAX];
-    char obj[TRKD_ENTITY_NAME_MAX];
-} entity_t;
-
-typedef enum conn_state {
-    ST_WAIT = 0,   /* no socket; next attempt at retry_at_ms */
-    ST_CONNECTING, /* socket open, CONNACK not yet received */
-    ST_CONNECTED
-} conn_state_t;
-
-struct trkd_mqtt {
-    struct mosquitto *mosq;
-    char base[96], node[NAME_MAX_], disc[96], release[32];
-    char avail_topic[TRKD_MQTT_TOPIC_MAX], status_topic[TRKD_MQTT_TOPIC_MAX];
-    int qos;
-    unsigned kinds, backoff_min, backoff_max, backoff;
-    int64_t retry_at_ms;
-    conn_state_t state;
-    entity_t *entities;
-    size_t n_entities, max_entities;
-    trkd_mqtt_queue_t queue;
-    trkd_mqtt_stats_t st;
-    trkd_pub_log_t log;
-    int persistent;             /* clean_session false: the broker keeps our QoS 1 messages */
-    int inflight[INFLIGHT_MAX]; /* message ids of unacknowledged QoS 1 messages; 0 = free */
-    unsigned n_inflight;
-    uint64_t dropped_logged, superseded_logged; /* queue counters at the last report */
-    int64_t queue_logged_ms;
-    uint32_t rng; /* backoff jitter (xorshift; quality does not matter) */
-};
 
 static int64_t prv_now_ms(void)
 {
@@ -68,7 +24,7 @@ static int64_t prv_now_ms(void)
 }
 
 /* Hand one message to libmosquitto, remembering QoS 1 ids until the broker acknowledges. */
-static int prv_publish_now(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos,
+int trkd_mqtt_publish_now_(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos,
                            int retain)
 {
     int mid = 0;
@@ -121,10 +77,11 @@ static void prv_log_queue(trkd_mqtt_t *m)
 }
 
 /* Hand a message to libmosquitto if the connection takes it now, else queue it. */
-static void prv_send_or_queue(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len, int qos,
+void trkd_mqtt_send_or_queue_(trkd_mqtt_t *m, const char *topic, const char *payload, size_t len, int qos,
                               int retain)
 {
-    if (prv_can_send(m) && m->queue.count == 0 && prv_publish_now(m, topic, payload, len, qos, retain) == 0)
+    if (prv_can_send(m) && m->queue.count == 0 &&
+        trkd_mqtt_publish_now_(m, topic, payload, len, qos, retain) == 0)
         return;
     if (trkd_mqtt_queue_push(&m->queue, topic, payload, len, qos, retain) != TRK_OK)
         trkd_pub_logf(&m->log, TRKD_LOG_WARN, "mqtt: message for %s too long, not sent", topic);
@@ -137,7 +94,7 @@ static void prv_drain_queue(trkd_mqtt_t *m)
     const trkd_mqtt_msg_t *q;
 
     while (prv_can_send(m) && (q = trkd_mqtt_queue_front(&m->queue)) != NULL) {
-        if (prv_publish_now(m, q->topic, q->payload, q->len, q->qos, q->retain) != 0)
+        if (trkd_mqtt_publish_now_(m, q->topic, q->payload, q->len, q->qos, q->retain) != 0)
             return;
         trkd_mqtt_queue_pop(&m->queue);
     }
@@ -154,33 +111,6 @@ static void prv_on_publish(struct mosquitto *mosq, void *obj, int mid)
             m->n_inflight--;
             return;
         }
-}
-
-static void prv_send_discovery(trkd_mqtt_t *m, const entity_t *e)
-{
-    char topic[TRKD_MQTT_TOPIC_MAX], *txt;
-    trkd_mqtt_ha_t ha;
-
-    if (m->disc[0] == '\0' || m->state != ST_CONNECTED)
-        return;
-    ha.base = m->base;
-    ha.node = m->node;
-    ha.disc = m->disc;
-    ha.release = m->release;
-    ha.avail_topic = m->avail_topic;
-    if (trkd_mqtt_ha_config(&ha, e->name, e->obj, topic, sizeof topic, &txt) != TRK_OK)
-        return;
-    if (prv_publish_now(m, topic, txt, strlen(txt), 1, 1) == 0)
-        m->st.discoveries++;
-    cJSON_free(txt);
-}
-
-static void prv_send_all_discovery(trkd_mqtt_t *m)
-{
-    size_t i;
-
-    for (i = 0; i < m->n_entities; i++)
-        prv_send_discovery(m, &m->entities[i]);
 }
 
 /* The delay doubles up to backoff_max; each wait is drawn from [delay/2, delay] so that
@@ -219,10 +149,10 @@ static void prv_on_connect(struct mosquitto *mosq, void *obj, int rc)
     memset(m->inflight, 0, sizeof m->inflight);
     m->n_inflight = 0;
     trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: connected%s", m->persistent ? " (persistent session)" : "");
-    (void)prv_publish_now(m, m->avail_topic, "online", 6, 1, 1);
+    (void)trkd_mqtt_publish_now_(m, m->avail_topic, "online", 6, 1, 1);
     if (m->disc[0] != '\0')
         mosquitto_subscribe(mosq, NULL, m->status_topic, 1);
-    prv_send_all_discovery(m);
+    trkd_mqtt_send_all_discovery_(m);
     prv_drain_queue(m);
 }
 
@@ -248,7 +178,7 @@ static void prv_on_message(struct mosquitto *mosq, void *obj, const struct mosqu
     if (strcmp(msg->topic, m->status_topic) == 0 && msg->payloadlen == 6 &&
         memcmp(msg->payload, "online", 6) == 0) {
         trkd_pub_logf(&m->log, TRKD_LOG_INFO, "mqtt: Home Assistant online, resending discovery");
-        prv_send_all_discovery(m);
+        trkd_mqtt_send_all_discovery_(m);
     }
 }
 
@@ -415,7 +345,7 @@ void trkd_mqtt_close(trkd_mqtt_t *m)
     if (m->mosq != NULL) {
         prv_drain_bounded(m);
         if (m->state == ST_CONNECTED) {
-            (void)prv_publish_now(m, m->avail_topic, "offline", 7, 1, 1);
+            (void)trkd_mqtt_publish_now_(m, m->avail_topic, "offline", 7, 1, 1);
             /* Give the socket a bounded chance to take "offline" before DISCONNECT (after
              * which the broker no longer sends the will). */
             prv_flush_bounded(m);
@@ -430,121 +360,12 @@ void trkd_mqtt_close(trkd_mqtt_t *m)
     free(m);
 }
 
-static entity_t *prv_find_or_add(trkd_mqtt_t *m, const char *name, int *added)
-{
-    size_t i;
-    entity_t *e;
-
-    *added = 0;
-    for (i = 0; i < m->n_entities; i++)
-        if (strcmp(m->entities[i].name, name) == 0)
-            return &m->entities[i];
-    if (m->n_entities == m->max_entities) {
-        m->st.entities_refused++;
-        return NULL;
-    }
-    e = &m->entities[m->n_entities];
-    if (strlen(name) >= sizeof e->name || trkd_mqtt_object_id(name, e->obj, sizeof e->obj) != TRK_OK)
-        return NULL;
-    strcpy(e->name, name);
-    m->n_entities++;
-    *added = 1;
-    return e;
-}
-
-trk_status_t trkd_mqtt_announce(trkd_mqtt_t *m, const char *entity)
-{
-    entity_t *e;
-    int added;
-
-    if (m == NULL || entity == NULL || entity[0] == '\0' || strlen(entity) >= TRKD_ENTITY_NAME_MAX)
-        return TRK_E_ARG;
-    e = prv_find_or_add(m, entity, &added);
-    if (e == NULL)
-        return TRK_E_RANGE;
-    if (added)
-        prv_send_discovery(m, e);
-    return TRK_OK;
-}
-
-/* Topic of an entity; entities beyond max_entities still get one (no discovery). */
-static trk_status_t prv_entity_topic(trkd_mqtt_t *m, const char *entity, const char *leaf, char *topic,
-                                     size_t cap)
-{
-    char obj[TRKD_ENTITY_NAME_MAX];
-
-    if (memchr(entity, '\0', TRKD_ENTITY_NAME_MAX) == NULL || entity[0] == '\0')
-        return TRK_E_ARG;
-    (void)trkd_mqtt_announce(m, entity);
-    if (trkd_mqtt_object_id(entity, obj, sizeof obj) != TRK_OK)
-        return TRK_E_ARG;
-    snprintf(topic, cap, "%s/%s/%s", m->base, obj, leaf);
-    return TRK_OK;
-}
-
-trk_status_t trkd_mqtt_position(trkd_mqtt_t *m, const trkd_position_t *p)
-{
-    char topic[TRKD_MQTT_TOPIC_MAX], json[TRKD_JSON_MAX];
-    const char *state;
-    size_t len;
-    trk_status_t st;
-
-    if (m == NULL || p == NULL)
-        return TRK_E_ARG;
-    st = trkd_json_position(p, json, sizeof json, &len);
-    if (st != TRK_OK)
-        return st == TRK_E_IO ? TRK_OK : st;
-    if ((m->kinds & (1u << p->kind)) == 0)
-        return TRK_OK;
-    st = prv_entity_topic(m, p->entity, "state", topic, sizeof topic);
-    if (st != TRK_OK)
-        return st;
-    state = memchr(p->room, '\0', sizeof p->room) != NULL && p->room[0] != '\0' ? p->room : "not_home";
-    prv_send_or_queue(m, topic, state, strlen(state), m->qos, 1);
-    if (prv_entity_topic(m, p->entity, "attributes", topic, sizeof topic) == TRK_OK)
-        prv_send_or_queue(m, topic, json, len, m->qos, 1);
-    return TRK_OK;
-}
-
-trk_status_t trkd_mqtt_away(trkd_mqtt_t *m, const char *entity)
-{
-    char topic[TRKD_MQTT_TOPIC_MAX];
-    trk_status_t st;
-
-    if (m == NULL || entity == NULL)
-        return TRK_E_ARG;
-    st = prv_entity_topic(m, entity, "state", topic, sizeof topic);
-    if (st == TRK_OK)
-        prv_send_or_queue(m, topic, "not_home", 8, m->qos, 1);
-    return st;
-}
-
-trk_status_t trkd_mqtt_tag(trkd_mqtt_t *m, const trkd_tag_status_t *s)
-{
-    char topic[TRKD_MQTT_TOPIC_MAX], json[TRKD_JSON_MAX];
-    size_t len;
-    trk_status_t st;
-
-    if (m == NULL || s == NULL)
-        return TRK_E_ARG;
-    st = trkd_json_tag(s, json, sizeof json, &len);
-    if (st != TRK_OK)
-        return st == TRK_E_IO ? TRK_OK : st;
-    if (s->entity[0] == '\0')
-        return TRK_OK;
-    st = prv_entity_topic(m, s->entity, "tag", topic, sizeof topic);
-    if (st != TRK_OK)
-        return st;
-    prv_send_or_queue(m, topic, json, len, m->qos, 1);
-    return TRK_OK;
-}
-
 trk_status_t trkd_mqtt_send(trkd_mqtt_t *m, const char *topic, const void *payload, size_t len, int qos)
 {
     if (m == NULL || topic == NULL || payload == NULL || qos < 0 || qos > 1 ||
         strlen(topic) >= TRKD_MQTT_TOPIC_MAX || len > TRKD_MQTT_PAYLOAD_MAX)
         return TRK_E_ARG;
-    prv_send_or_queue(m, topic, (const char *)payload, len, qos, 0);
+    trkd_mqtt_send_or_queue_(m, topic, (const char *)payload, len, qos, 0);
     return TRK_OK;
 }
 
