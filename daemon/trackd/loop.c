@@ -61,6 +61,20 @@ int trkd_loop_signals(void)
     return sigaction(SIGPIPE, &sa, NULL) != 0 || sigaction(SIGXFSZ, &sa, NULL) != 0 ? -1 : 0;
 }
 
+/* poll(), where an interruption by a signal is "nothing ready": poll() then writes no
+ * revents, and acting on the stale ones hung trackd in a blocking stdin read (qemu-aarch64).
+ * @return poll()'s result, 0 after EINTR; -1 on another error (errno set). */
+static int prv_poll(struct pollfd *fds, nfds_t n, int timeout)
+{
+    int r = poll(fds, n, timeout);
+    if (r < 0 && errno == EINTR) {
+        for (nfds_t k = 0; k < n; k++)
+            fds[k].revents = 0;
+        r = 0;
+    }
+    return r;
+}
+
 static void prv_drain_pipe(void)
 {
     char b[64];
@@ -141,7 +155,7 @@ static int prv_wait_for_reader(trkd_app_t *a)
         fds[0].events = POLLIN;
         fds[0].revents = 0;
         n = 1 + trkd_emit_pollfds(&a->emit, fds + 1, TRKD_PUB_MAX_FDS);
-        if (poll(fds, (nfds_t)n, 1000) < 0 && errno != EINTR)
+        if (prv_poll(fds, (nfds_t)n, 1000) < 0)
             return 0;
         trkd_notify_watchdog();
         if (fds[0].revents)
@@ -326,7 +340,7 @@ trkd_loop_result_t trkd_loop_run(trkd_app_t *a)
         }
         n_own = n;
         n += (nfds_t)trkd_emit_pollfds(&a->emit, fds + n, TRKD_PUB_MAX_FDS);
-        if (poll(fds, n, timeout) < 0 && errno != EINTR) {
+        if (prv_poll(fds, n, timeout) < 0) {
             trkd_log(TRKD_LOG_ERROR, "poll: %s", strerror(errno));
             return TRKD_LOOP_ERROR;
         }
