@@ -123,6 +123,16 @@ def parse_entity_opt(specs: Sequence[str]) -> Dict[int, Tuple[str, int]]:
     return out
 
 
+# A fast replay of one capture, as trk-eval gives it to trackd; the tail turns the per-tag
+# calibration off (the windows and the tracker see the readings as heard) and ends in the
+# `output:` map, so a caller can add output keys after it.
+def _replay_head(capture) -> List[str]:
+    return ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}"]
+
+
+_REPLAY_TAIL = ["calibration:", "  mode: none", "log:", "  level: warning", "output:", "  stdout: true"]
+
+
 def windows_config(capture, tags: Dict[int, Tuple[str, int]], window_s: float) -> str:
     """A trackd config that replays capture and prints each closed window (MEASUREMENT
     objects) of the entities in tags (tag id -> (entity, slot)), aggregated by trackd's own
@@ -131,16 +141,32 @@ def windows_config(capture, tags: Dict[int, Tuple[str, int]], window_s: float) -
     ents: Dict[str, Dict[int, int]] = defaultdict(dict)
     for tag, (ent, slot) in tags.items():
         ents[ent][slot] = tag
-    lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}",
-             "aggregator:", f"  window: {window_s!r}", "entities:"]
+    lines = _replay_head(capture) + ["aggregator:", f"  window: {window_s!r}", "entities:"]
     for ent, slots in ents.items():
         if sorted(slots) != list(range(len(slots))):
             raise ValueError(f"entity {ent}: tag slots {sorted(slots)} are not 0..{len(slots) - 1}")
         lines += [f"  - id: {json.dumps(ent)}",
                   "    tags: [" + ", ".join(f"0x{slots[k]:x}" for k in range(len(slots))) + "]"]
-    lines += ["calibration:", "  mode: none", "output:", "  stdout: true", "  measurements: true",
-              "log:", "  level: warning"]
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + _REPLAY_TAIL + ["  measurements: true"]) + "\n"
+
+
+def _replay(capture, site_path, config_text: Optional[str] = None, config=None,
+            trackd=None) -> List[str]:
+    """stdout lines of the real trackd replaying capture as fast as possible, with the config
+    file given or one written from config_text."""
+    import tempfile
+    exe = Path(trackd) if trackd else build.artefact("daemon", "trackd", "trackd")
+    build.need(exe, "trackd")
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="trk-eval.") as tmp:
+        if config is None:
+            tmp.write(config_text or "")
+            tmp.flush()
+            config = tmp.name
+        cmd = [str(exe), "-c", str(config), "--site", str(site_path), "--replay", str(capture)]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} exited with {p.returncode}: {p.stderr.strip()}")
+    return p.stdout.splitlines()
 
 
 def windows_from_capture(path, site_path, tags: Dict[int, Tuple[str, int]], window_s: float,
@@ -149,18 +175,9 @@ def windows_from_capture(path, site_path, tags: Dict[int, Tuple[str, int]], wind
     made by trackd itself replaying the capture (its parsers, entity registry and aggregator,
     read back from its MEASUREMENT objects, RSS to 0.01 dB), so the tools carry no second
     aggregator that could disagree with the daemon's."""
-    import tempfile
-    exe = Path(trackd) if trackd else build.artefact("daemon", "trackd", "trackd")
-    build.need(exe, "trackd")
-    with tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="trk-eval.") as conf:
-        conf.write(windows_config(Path(path).resolve(), tags, window_s))
-        conf.flush()
-        cmd = [str(exe), "-c", conf.name, "--site", str(site_path), "--replay", str(path)]
-        p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} exited with {p.returncode}: {p.stderr.strip()}")
+    lines = _replay(path, site_path, windows_config(Path(path).resolve(), tags, window_s), trackd=trackd)
     out: Dict[str, list] = defaultdict(list)
-    for ln in p.stdout.splitlines():
+    for ln in lines:
         o = json.loads(ln)
         if o.get("class") == "MEASUREMENT":
             out[o["entity"]].append((float(o["t"]), [{int(a): float(r) for a, r in t["aps"]}
@@ -222,8 +239,7 @@ def trackd_config(capture, header: capfile.Header, settings: Dict[str, int]) -> 
     their body mounts) from the `entity:` header lines, the tracker settings given. trackd's
     per-tag calibration is off, so trackd and `--via bindings` run the same tracker on the
     same windows (give --config to evaluate trackd's defaults)."""
-    lines = ["sources:", "  - name: replay", "    type: replay", f"    path: {json.dumps(str(capture))}",
-             "entities:"]
+    lines = _replay_head(capture) + ["entities:"]
     n = 0
     for k, v in header.extra:
         if k != "entity":
@@ -243,34 +259,18 @@ def trackd_config(capture, header: capfile.Header, settings: Dict[str, int]) -> 
     if settings:
         lines.append("tracker:")
         lines += [f"  {keys[k]}: {v}" for k, v in settings.items()]
-    lines += ["calibration:", "  mode: none",
-              "output:", "  stdout: true", "log:", "  level: warning"]
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + _REPLAY_TAIL) + "\n"
 
 
 def run_trackd(capture, site_path, config=None, trackd=None,
                settings: Optional[Dict[str, int]] = None) -> List[dict]:
     """POSITION objects from the real trackd replaying the capture as fast as possible;
     without config, one is made from the capture's header (trackd_config())."""
-    import tempfile
-    exe = Path(trackd) if trackd else build.artefact("daemon", "trackd", "trackd")
-    build.need(exe, "trackd")
-    tmp = None
+    text = None
     if config is None:
         h, _ = capfile.read(capture)
-        tmp = tempfile.NamedTemporaryFile("w", suffix=".yaml", prefix="trk-eval.", delete=False)
-        tmp.write(trackd_config(Path(capture).resolve(), h, settings or {}))
-        tmp.close()
-        config = tmp.name
-    cmd = [str(exe), "-c", str(config), "--site", str(site_path), "--replay", str(capture)]
-    try:
-        p = subprocess.run(cmd, capture_output=True, text=True)
-    finally:
-        if tmp:
-            os.unlink(tmp.name)
-    if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} exited with {p.returncode}: {p.stderr.strip()}")
-    return load_positions(p.stdout.splitlines())
+        text = trackd_config(Path(capture).resolve(), h, settings or {})
+    return load_positions(_replay(capture, site_path, text, config, trackd))
 
 
 # -- comparison ---------------------------------------------------------------------------
