@@ -4,7 +4,7 @@
 #include <math.h>
 #include "tracker_int.h"
 
-#if TRK_PRV_SIMD && defined(__SSE2__)
+#if !defined(TRK_NO_SIMD) && defined(__SSE2__)
 #include <emmintrin.h>
 #define PRV_EDGE_SSE2 1
 #else

@@ -54,26 +54,26 @@ static void prv_position(const trk_tracker_t *t, uint32_t cell, double time, uin
 }
 
 /* Turns p (a cell position on the best path) into the weighted mean of the end cells of
- * slot's n paths with weights w, over the cells on the best path's floor only (a mean of two
- * floors' points is on neither). The mean of several modes can fall on a wall or outside the plan: it is then
- * placed on the nearest walkable cell's centre (same floor as the best path), so a published
- * position is always somewhere a person can be. */
-static void prv_soften(const trk_tracker_t *t, uint32_t slot, const float *w, uint32_t n, trk_position_t *p)
+ * slot's paths t->widx[0..n_w) with weights t->wa, over the cells on the best path's floor only
+ * (a mean of two floors' points is on neither). The mean of several modes can fall on a wall or
+ * outside the plan: it is then placed on the nearest walkable cell's centre (same floor as the
+ * best path), so a published position is always somewhere a person can be. */
+static void prv_soften(const trk_tracker_t *t, uint32_t slot, trk_position_t *p)
 {
     const trk_site_t *site = t->site;
     size_t base = (size_t)slot * t->cfg.max_paths;
+    const uint16_t *idx = t->widx;
+    const float *w = t->wa;
     double sx = 0.0, sy = 0.0, sw = 0.0;
-    uint32_t i, c;
+    uint32_t j, c, n = t->n_w;
     int inside = 0;
-    for (i = 0; i < n; i++) {
-        if (w[i] > 0.0f) {
-            const trk_cell_t *cl = &site->cells[trk_prv_ring_cell(t, base + i)];
-            if (cl->floor != p->floor)
-                continue;
-            sx += (double)w[i] * cl->x;
-            sy += (double)w[i] * cl->y;
-            sw += (double)w[i];
-        }
+    for (j = 0; j < n; j++) {
+        const trk_cell_t *cl = &site->cells[trk_prv_ring_cell(t, base + idx[j])];
+        if (cl->floor != p->floor)
+            continue;
+        sx += (double)w[j] * cl->x;
+        sy += (double)w[j] * cl->y;
+        sw += (double)w[j];
     }
     if (!(sw > 0.0)) {
         return;
@@ -90,42 +90,43 @@ static void prv_soften(const trk_tracker_t *t, uint32_t slot, const float *w, ui
     }
 }
 
-/* Weights exp(-(cost - best)) of the newest slot's paths into t->wa. */
+/* The weights exp(-(cost - best)) of the newest slot's paths that count (the others weigh less
+ * than 1e-13), in path order: t->wa, t->widx, t->n_w. */
 static void prv_head_weights(trk_tracker_t *t)
 {
-    uint32_t i, n = t->slot_n[t->head];
+    uint32_t i, n = t->slot_n[t->head], k = 0;
     for (i = 0; i < n; i++) {
         float c = t->cost[i]; /* relative to the best: >= 0 */
-        t->wa[i] = c < PRV_SOFT_MAX_NATS ? expf(-c) : 0.0f;
+        if (c < PRV_SOFT_MAX_NATS) {
+            t->wa[k] = expf(-c);
+            t->widx[k++] = (uint16_t)i;
+        }
     }
+    t->n_w = k;
 }
 
-/* Moves the weights of slot's paths (in t->wa) to their parents in the slot before (t->wa
- * again afterwards): the weight of a position d updates back is the sum over the paths
- * descending from it. */
+/* Moves the weighted paths of slot to their parents in the slot before: a position d updates
+ * back weighs the paths descending from it. Each entry keeps its own weight (a parent with
+ * several weighted children appears once per child): one lookup per entry, instead of clearing
+ * and summing per path of every slot back. Merging the entries that reach the same parent
+ * shrinks the list as the paths coalesce (82 000 instead of 84 600 instructions per update),
+ * but its branch mispredicts: 6.9 instead of 6.2 us (docs/tracker.md, "Fourth round"). */
 static void prv_weights_back(trk_tracker_t *t, uint32_t slot)
 {
-    size_t mp = t->cfg.max_paths;
-    uint32_t prev = slot == 0 ? t->n_slots - 1u : slot - 1u, i;
-    float *tmp;
-    for (i = 0; i < t->slot_n[prev]; i++) {
-        t->wb[i] = 0.0f;
-    }
-    /* one loop per parent width: this runs L times per update over every kept path */
+    size_t base = (size_t)slot * t->cfg.max_paths;
+    uint16_t *idx = t->widx; /* a local: a store through it could alias the uint8 parents */
+    uint32_t j, n = t->n_w;
     if (t->parent8 != NULL) {
-        const uint8_t *par = &t->parent8[slot * mp];
-        for (i = 0; i < t->slot_n[slot]; i++) {
-            t->wb[par[i]] += t->wa[i];
+        const uint8_t *par = &t->parent8[base];
+        for (j = 0; j < n; j++) {
+            idx[j] = par[idx[j]];
         }
     } else {
-        const uint16_t *par = &t->parent16[slot * mp];
-        for (i = 0; i < t->slot_n[slot]; i++) {
-            t->wb[par[i]] += t->wa[i];
+        const uint16_t *par = &t->parent16[base];
+        for (j = 0; j < n; j++) {
+            idx[j] = par[idx[j]];
         }
     }
-    tmp = t->wa;
-    t->wa = t->wb;
-    t->wb = tmp;
 }
 
 static uint32_t prv_prev_slot(const trk_tracker_t *t, uint32_t slot)
@@ -144,7 +145,7 @@ uint32_t trk_prv_flush_into(trk_tracker_t *t, trk_position_t *pos)
         trk_position_t *p = &pos[n - 1u - d];
         prv_position(t, trk_prv_ring_cell(t, slot * mp + idx), t->slot_t[slot], TRK_KIND_SMOOTHED, p);
         if (t->cfg.soft_smoothed) {
-            prv_soften(t, slot, t->wa, t->slot_n[slot], p);
+            prv_soften(t, slot, p);
         }
         if (d + 1u < n) {
             if (t->cfg.soft_smoothed) {
@@ -172,7 +173,7 @@ void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out)
         prv_head_weights(t);
     }
     if (t->cfg.soft_rt) {
-        prv_soften(t, head, t->wa, t->slot_n[head], &out->rt);
+        prv_soften(t, head, &out->rt);
     }
     out->rt.heading = prv_heading_push(&t->h_rt, out->rt.x, out->rt.y);
     out->best.heading = out->rt.heading;
@@ -190,7 +191,7 @@ void trk_prv_publish(trk_tracker_t *t, trk_update_out_t *out)
         }
         prv_position(t, trk_prv_ring_cell(t, slot * mp + idx), t->slot_t[slot], TRK_KIND_SMOOTHED, p);
         if (t->cfg.soft_smoothed) {
-            prv_soften(t, slot, t->wa, t->slot_n[slot], p);
+            prv_soften(t, slot, p);
         }
         p->heading = prv_heading_push(&t->h_sm, p->x, p->y);
         t->n_pending--;

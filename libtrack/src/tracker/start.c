@@ -48,12 +48,15 @@ static float prv_square_d2(const trk_site_t *site, const trk_floor_t *f, long ix
 
 /* Nearest cell through the compiled grid map: squares in growing rings around the point,
  * stopping once a ring cannot hold anything nearer. Same answer as the scan (ties to the
- * lowest index), without touching every cell: a start at 0.2 m stays cheap. */
+ * lowest index), without touching every cell: a start at 0.2 m stays cheap. A square of ring d
+ * is at least (d - 1) cell sizes plus the point's distance to the edge of its own square
+ * away, so a point well inside a square with a cell is done after ring 0 (the soft outputs
+ * place their means this way twice per update). */
 static uint32_t prv_snap(const trk_site_t *site, float x, float y, uint8_t floor)
 {
     const trk_floor_t *f;
     float p = site->cell_size_m, best_d = INFINITY;
-    float gx, gy;
+    float gx, gy, edge;
     long ix, iy, d, dmax;
     uint32_t best = TRK_CELL_NONE;
     if (site->floors == NULL || site->grid_map == NULL || floor >= site->n_floors || !(p > 0.0f)) {
@@ -68,10 +71,17 @@ static uint32_t prv_snap(const trk_site_t *site, float x, float y, uint8_t floor
     }
     ix = (long)gx;
     iy = (long)gy;
+    {
+        float fx = x - (f->x0 + gx * p), fy = y - (f->y0 + gy * p);
+        float ex = fx < p - fx ? fx : p - fx, ey = fy < p - fy ? fy : p - fy;
+        /* less a margin for the rounding of the above: the bound must never exclude a tie */
+        edge = (ex < ey ? ex : ey) - 1e-3f * p;
+        edge = edge > 0.0f ? edge : 0.0f;
+    }
     dmax = (long)(f->nx > f->ny ? f->nx : f->ny) + (ix < 0 ? -ix : ix) + (iy < 0 ? -iy : iy);
     for (d = 0; d <= dmax; d++) {
         long k;
-        if (best != TRK_CELL_NONE && ((float)d - 1.0f) * p > sqrtf(best_d)) {
+        if (best != TRK_CELL_NONE && d > 0 && ((float)d - 1.0f) * p + edge > sqrtf(best_d)) {
             break;
         }
         for (k = -d; k <= d; k++) {

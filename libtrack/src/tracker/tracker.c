@@ -62,21 +62,15 @@ trk_status_t trk_tracker_cfg_check(const trk_tracker_cfg_t *cfg)
 
 /* ---- the update ------------------------------------------------------------------------------ */
 
-/* The per-update constants of the cost (docs/tracker.md, "The cost"). */
+/* The per-update scales of the cost (docs/tracker.md, "The cost"); the RSS term's own
+ * constants are in the query (cost.c). */
 typedef struct prv_costs {
-    float missing_c; /* missing_rss_dbm [centi-dBm] */
-    float floor_c;   /* rss_floor_dbm [centi-dBm] (-inf: no floor) */
-    float clip2_c;   /* (rss_clip_sigma sigma)^2 [centi-dB^2], +inf without clipping */
-    float to_mse;    /* sum of squares [centi-dB^2] -> mean [dB^2] */
-    float to_nats;   /* mean [dB^2] -> nats: 1 / (2 sigma^2) */
+    float to_mse;  /* sum of squares [centi-dB^2] -> mean [dB^2] */
+    float to_nats; /* mean [dB^2] -> nats: 1 / (2 sigma^2) */
 } prv_costs_t;
 
 static void prv_costs(const trk_tracker_cfg_t *cfg, float sigma_db, uint32_t np, prv_costs_t *c)
 {
-    float clip_c = cfg->rss_clip_sigma * sigma_db * (float)TRK_RSS_SCALE;
-    c->missing_c = cfg->missing_rss_dbm * (float)TRK_RSS_SCALE;
-    c->floor_c = cfg->rss_floor_dbm > -1000.0f ? cfg->rss_floor_dbm * (float)TRK_RSS_SCALE : -INFINITY;
-    c->clip2_c = cfg->rss_clip_sigma > 0.0f ? clip_c * clip_c : INFINITY;
     c->to_mse = 1.0f / ((float)TRK_RSS_SCALE * (float)TRK_RSS_SCALE * (float)np);
     c->to_nats = 1.0f / (2.0f * sigma_db * sigma_db);
     if (cfg->rss_norm == TRK_RSS_NORM_SQRT) {
@@ -131,23 +125,21 @@ static void prv_commit(trk_tracker_t *t, const trk_prv_entry_t *kept, const uint
     t->n_pending++;
 }
 
-static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *pairs, uint32_t np,
-                      double time, trk_update_out_t *out)
+static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *pairs,
+                      const trk_prv_query_t *q, double time, trk_update_out_t *out)
 {
     uint32_t cells[PRV_MAX_START], n, i, keep, fix;
     trk_prv_entry_t *e = s->fa;
     prv_costs_t k;
-    prv_costs(&t->cfg, t->sigma_db, np, &k);
+    prv_costs(&t->cfg, t->sigma_db, q->np, &k);
     /* The fix sees the same corrected, robust cost as the updates: a tag offset or a body
      * model that moves the track must move its start too. */
-    fix = trk_prv_cost_fix(&t->cfg, t->site, pairs, np, k.missing_c, k.floor_c, k.clip2_c);
+    fix = trk_prv_cost_fix(&t->cfg, t->site, pairs, q);
     n = trk_prv_start_around(t->site, fix, t->cfg.start_levels, t->cfg.start_spacing_m, cells);
     for (i = 0; i < n; i++) {
         e[i].cell = cells[i];
         e[i].origin = 0;
-        e[i].cost = trk_prv_cost_sse(&t->cfg, t->site, cells[i], cells[i], pairs, np, k.missing_c, k.floor_c,
-                                     k.clip2_c) *
-                    k.to_mse * k.to_nats;
+        e[i].cost = trk_prv_cost_sse(&t->cfg, t->site, cells[i], cells[i], pairs, q) * k.to_mse * k.to_nats;
     }
     keep = n < t->cfg.max_paths ? n : t->cfg.max_paths;
     trk_prv_select(e, n, keep);
@@ -208,9 +200,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
                                 trk_update_out_t *out)
 {
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
-#if TRK_PRV_PACK
-    trk_prv_pack_t pack;
-#endif
+    trk_prv_query_t q;
     uint32_t np, unknown = 0, implausible = 0, k, step, nin, nc = 0, i, keep;
     const trk_site_t *site;
     trk_prv_entry_t *in, *ob;
@@ -252,14 +242,15 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
         return TRK_OK;
     }
     prv_costs(&t->cfg, t->sigma_db, np, &kc);
+    trk_prv_query_build(&t->cfg, t->sigma_db, pairs, np, &q);
     if (!t->started) {
-        prv_start(t, s, pairs, np, m->t, out);
+        prv_start(t, s, pairs, &q, m->t, out);
         goto done;
     }
     total = t->banked_s + dt_s;
     if (t->cfg.restart_gap_s > 0.0f && total >= (double)t->cfg.restart_gap_s) {
         out->n_smoothed = trk_prv_flush_into(t, out->smoothed);
-        prv_start(t, s, pairs, np, m->t, out);
+        prv_start(t, s, pairs, &q, m->t, out);
         goto done;
     }
     t->banked_s = 0.0;
@@ -310,24 +301,12 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
             }
             continue;
         }
-#if TRK_PRV_PACK
-        if (t->cfg.comp_fn == NULL) {
-            trk_prv_pack(pairs, np, &pack);
-        }
-#endif
         for (i = 0; i < nt; i++) {
             uint32_t r = touched[i], o = cell[r].from;
             /* without a hook the kernel directly: no call and copy per candidate */
-#if TRK_PRV_PACK
             float sse = t->cfg.comp_fn == NULL
-                            ? trk_prv_sse_pack(site->rss + (size_t)r * site->n_aps, &pack, kc.missing_c,
-                                               kc.floor_c, kc.clip2_c)
-#else
-            float sse = t->cfg.comp_fn == NULL
-                            ? trk_prv_sse_clip_c(site, r, pairs, np, kc.missing_c, kc.floor_c, kc.clip2_c)
-#endif
-                            : trk_prv_cost_sse(&t->cfg, site, r, trk_prv_ring_cell(t, base + o), pairs, np,
-                                               kc.missing_c, kc.floor_c, kc.clip2_c);
+                            ? trk_prv_term_cell(site, r, &q)
+                            : trk_prv_cost_sse(&t->cfg, site, r, trk_prv_ring_cell(t, base + o), pairs, &q);
             float mse = sse * kc.to_mse;
             if (t->cfg.gate_mse_db2 > 0.0f && mse > t->cfg.gate_mse_db2) {
                 continue;
@@ -343,7 +322,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
     if (nc == 0) {
         /* No path survived the gate: the track is lost, start over from this measurement. */
         out->n_smoothed = trk_prv_flush_into(t, out->smoothed);
-        prv_start(t, s, pairs, np, m->t, out);
+        prv_start(t, s, pairs, &q, m->t, out);
         out->steps = k;
         goto done;
     }
@@ -364,9 +343,8 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
 done:
     if (t->cfg.rss_clip_sigma > 0.0f || t->cfg.rss_sigma_auto) {
         float sse = 0.0f;
-        uint32_t n =
-            trk_prv_cost_clipped(&t->cfg, site, out->best.cell, trk_prv_prev_cell(t, t->best), pairs, np,
-                                 kc.missing_c, kc.floor_c, kc.clip2_c, t->cfg.rss_sigma_auto ? &sse : NULL);
+        uint32_t n = trk_prv_cost_clipped(&t->cfg, site, out->best.cell, trk_prv_prev_cell(t, t->best), pairs,
+                                          &q, t->cfg.rss_sigma_auto ? &sse : NULL);
         out->n_clipped = t->cfg.rss_clip_sigma > 0.0f ? n : 0u;
         if (t->cfg.rss_sigma_auto) {
             prv_sigma_follow(t, sse, &kc);
@@ -392,8 +370,8 @@ trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_c
                                      const trk_meas_t *m, uint32_t *cells, uint32_t cap, uint32_t *n)
 {
     trk_prv_pair_t pairs[TRK_PRV_MAX_PAIRS];
+    trk_prv_query_t q;
     uint32_t tmp[PRV_MAX_START], np, unknown, implausible, cnt, i, fix;
-    prv_costs_t k;
     trk_status_t st;
     if (site == NULL || m == NULL || cells == NULL || n == NULL || site->n_cells == 0) {
         return TRK_E_ARG;
@@ -410,8 +388,8 @@ trk_status_t trk_tracker_start_cells(const trk_site_t *site, const trk_tracker_c
     if (np == 0) {
         return TRK_E_EMPTY;
     }
-    prv_costs(cfg, cfg->rss_sigma_db, np, &k);
-    fix = trk_prv_cost_fix(cfg, site, pairs, np, k.missing_c, k.floor_c, k.clip2_c);
+    trk_prv_query_build(cfg, cfg->rss_sigma_db, pairs, np, &q);
+    fix = trk_prv_cost_fix(cfg, site, pairs, &q);
     cnt = trk_prv_start_around(site, fix, cfg->start_levels, cfg->start_spacing_m, tmp);
     if (cap < cnt) {
         return TRK_E_NOMEM;

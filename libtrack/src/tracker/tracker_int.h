@@ -15,6 +15,8 @@ typedef trk_comp_pair_t trk_prv_pair_t;
 
 #define TRK_PRV_MAX_PAIRS (TRK_MAX_TAGS * TRK_MAX_MEAS_APS)
 
+#include "rss_term.h"
+
 /* A (cell, cost, origin) triple: a path end during expansion and selection. cell comes first
  * and cost right after it, so on a little-endian machine the first 8 bytes read as one 64-bit
  * word are the selection key (cost bits, cell) (select.c). Costs are never negative (sums of
@@ -72,8 +74,9 @@ struct trk_tracker {
     double banked_s;    /* silence banked by empty updates, applied at the next real one */
     double *slot_t;     /* [n_slots] time of the update held by each ring slot */
     float *cost;        /* [MP] costs of the newest slot's paths (relative) */
-    float *wa;          /* [MP] soft-output weights, per path of one slot */
-    float *wb;          /* [MP] the same for the slot before */
+    float *wa;          /* [MP] soft-output weights of the paths in widx (n_w of them) */
+    uint16_t *widx;     /* [MP] index in its slot of each weighted path or of its ancestor */
+    uint32_t n_w;       /* weighted paths: the newest slot's within PRV_SOFT_MAX_NATS of the best */
     /* Cells are kept in 16 bits on sites of at most TRK_PRV_CELL16_MAX cells (cell16 = 1, the
      * *16 arrays are used), else in 32 (the *32 arrays): trk_prv_ring_cell() and friends. */
     uint32_t *prev32; /* [MP] cell of each newest path's parent (its end one update back) */
@@ -152,23 +155,27 @@ uint32_t trk_prv_start_around(const trk_site_t *site, uint32_t fix, uint32_t lev
  * centre in x and y). */
 uint32_t trk_prv_locate(const trk_site_t *site, float x, float y, uint8_t floor, int *inside);
 
-/* Sum over pairs of min(d^2, clip2_c) [centi-dB^2] at cell c, the measured values shifted
- * by the compensation hook of cfg (evaluated at cell, prev_cell). */
-float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
-                       uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
-                       float floor_c, float clip2_c);
+/* Prepares the readings of one update for the kernels (rss_term.h): the term's constants from
+ * cfg at the RSS sigma in use, the rounded values, the groups of the packed kernel. */
+void trk_prv_query_build(const trk_tracker_cfg_t *cfg, float sigma_db, const trk_prv_pair_t *pairs,
+                         uint32_t np, trk_prv_query_t *q);
 
-/* Pairs whose squared difference at cell exceeds clip2_c (compensated like the cost), and
- * in *sse (when not NULL) the trk_prv_cost_sse() of the same cell: one compensation pass
- * for both statistics of the best end. */
+/* The RSS term [centi-dB^2] at cell: the query's sum, or with a compensation hook in cfg the
+ * sum over pairs (q->np of them) shifted by the hook at (cell, prev_cell). */
+float trk_prv_cost_sse(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
+                       uint32_t prev_cell, const trk_prv_pair_t *pairs, const trk_prv_query_t *q);
+
+/* Readings whose difference at cell is beyond the clip (compensated like the cost), and in
+ * *sse (when not NULL) the trk_prv_cost_sse() of the same cell: one compensation pass for
+ * both statistics of the best end. */
 uint32_t trk_prv_cost_clipped(const trk_tracker_cfg_t *cfg, const trk_site_t *site, uint32_t cell,
-                              uint32_t prev_cell, const trk_prv_pair_t *pairs, uint32_t np, float missing_c,
-                              float floor_c, float clip2_c, float *sse);
+                              uint32_t prev_cell, const trk_prv_pair_t *pairs, const trk_prv_query_t *q,
+                              float *sse);
 
 /* The cell minimising trk_prv_cost_sse over the whole site, the compensation hook evaluated
  * with prev_cell == cell (ties to the lowest index): the basic fix every correction reaches. */
 uint32_t trk_prv_cost_fix(const trk_tracker_cfg_t *cfg, const trk_site_t *site, const trk_prv_pair_t *pairs,
-                          uint32_t np, float missing_c, float floor_c, float clip2_c);
+                          const trk_prv_query_t *q);
 
 /* Output side (output.c): heading estimator, RT / best / smoothed positions, flush. */
 void trk_prv_heading_reset(trk_prv_heading_t *h);
@@ -200,69 +207,6 @@ static inline float trk_prv_sq(const int16_t *row, const trk_prv_pair_t *p, floa
     int16_t r = row[p->ap];
     float d = p->m_c - ((r == TRK_RSS_NONE) ? missing_c : (float)r);
     return d * d;
-}
-
-/* The tracker's squared difference: the reference is raised to the floor first. A radio hears
- * a tag near its sensitivity only when the packet happens to arrive stronger than average,
- * so a weak reading says "about the floor or below", not "exactly the map's value". */
-static inline float trk_prv_sq_floor(const int16_t *row, const trk_prv_pair_t *p, float missing_c,
-                                     float floor_c)
-{
-    int16_t r = row[p->ap];
-    float ref = (r == TRK_RSS_NONE) ? missing_c : (float)r;
-    float d = p->m_c - (ref > floor_c ? ref : floor_c);
-    return d * d;
-}
-
-/* The same, truncated at clip2 (a bounded penalty: one wild reading cannot dominate). */
-static inline float trk_prv_sq_clip(const int16_t *row, const trk_prv_pair_t *p, float missing_c,
-                                    float floor_c, float clip2)
-{
-    float d2 = trk_prv_sq_floor(row, p, missing_c, floor_c);
-    return d2 < clip2 ? d2 : clip2;
-}
-
-#include "sse_simd.h"
-
-/* Sum of truncated squared differences at cell c, four partial sums as trk_prv_sse_c. With SSE2
- * (every x86-64) or NEON (aarch64) the four partial sums are the four lanes of one vector:
- * lane j adds pairs j, j + 4, j + 8, ... in the same order as the scalar s_j, with the same
- * IEEE single operations (convert, select, max, subtract, multiply, min, add), and the tail
- * and the final (s0 + s1) + (s2 + s3) are scalar as before, so the result is bit-identical to
- * the scalar loop (tests/tracker compare both); only the arithmetic is done 4 at a time. */
-static inline float trk_prv_sse_clip_c(const trk_site_t *site, uint32_t c, const trk_prv_pair_t *p,
-                                       uint32_t n, float missing_c, float floor_c, float clip2)
-{
-    const int16_t *row = site->rss + (size_t)c * site->n_aps;
-    float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f, s3 = 0.0f;
-    uint32_t i = 0;
-#if TRK_PRV_AVX2
-    if (c + 1u < site->n_cells && __builtin_cpu_supports("avx2")) {
-        return trk_prv_sse_avx2(row, p, n, missing_c, floor_c, clip2);
-    }
-#endif
-#if TRK_PRV_SIMD
-    if (n >= 4u) {
-        float lane[4];
-        trk_prv_sse4(row, p, n & ~3u, missing_c, floor_c, clip2, lane);
-        s0 = lane[0];
-        s1 = lane[1];
-        s2 = lane[2];
-        s3 = lane[3];
-        i = n & ~3u;
-    }
-#else
-    for (; i + 4u <= n; i += 4u) {
-        s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
-        s1 += trk_prv_sq_clip(row, &p[i + 1u], missing_c, floor_c, clip2);
-        s2 += trk_prv_sq_clip(row, &p[i + 2u], missing_c, floor_c, clip2);
-        s3 += trk_prv_sq_clip(row, &p[i + 3u], missing_c, floor_c, clip2);
-    }
-#endif
-    for (; i < n; i++) {
-        s0 += trk_prv_sq_clip(row, &p[i], missing_c, floor_c, clip2);
-    }
-    return (s0 + s1) + (s2 + s3);
 }
 
 /* Sum of squared differences [centi-dB^2] between the pairs and the radio map at cell c.

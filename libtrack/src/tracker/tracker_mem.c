@@ -26,8 +26,8 @@ static size_t prv_layout(const trk_tracker_cfg_t *cfg, int c16, trk_tracker_t *t
         t->wa = (float *)(void *)(base + off);
     off = prv_round(off + mp * sizeof(float));
     if (t != NULL)
-        t->wb = (float *)(void *)(base + off);
-    off = prv_round(off + mp * sizeof(float));
+        t->widx = (uint16_t *)(void *)(base + off);
+    off = prv_round(off + mp * sizeof(uint16_t));
     if (t != NULL) {
         t->prev32 = c16 ? NULL : (uint32_t *)(void *)(base + off);
         t->prev16 = c16 ? (uint16_t *)(void *)(base + off) : NULL;
