@@ -9,3 +9,6 @@ trk_add_cmocka_test(test_tracker_cells SOURCES test_tracker_cells.c synth_site.c
 # tracker's internal header).
 trk_add_cmocka_test(test_rss_term SOURCES test_rss_term.c LIBS trk_static m)
 target_include_directories(test_rss_term PRIVATE ${PROJECT_SOURCE_DIR}/libtrack/src/tracker)
+# The soft outputs' exp(-c) against exp() and its four-lane form against the scalar one.
+trk_add_cmocka_test(test_exp_neg SOURCES test_exp_neg.c LIBS m)
+target_include_directories(test_exp_neg PRIVATE ${PROJECT_SOURCE_DIR}/libtrack/src/tracker)

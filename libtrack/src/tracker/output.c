@@ -3,6 +3,7 @@
  * smoothed position read back through the ring of backpointers. */
 #include <math.h>
 #include "tracker_int.h"
+#include "exp_neg.h"
 
 /* Paths more than this many nats above the best weigh < 1e-13 in a soft mean: skipped. */
 #define PRV_SOFT_MAX_NATS 30.0f
@@ -91,14 +92,25 @@ static void prv_soften(const trk_tracker_t *t, uint32_t slot, trk_position_t *p)
 }
 
 /* The weights exp(-(cost - best)) of the newest slot's paths that count (the others weigh less
- * than 1e-13), in path order: t->wa, t->widx, t->n_w. */
+ * than 1e-13), in path order: t->wa, t->widx, t->n_w. All weights first (four at a time where
+ * there are vectors; the costs clamped to the range trk_prv_exp_neg() takes), then the list. */
 static void prv_head_weights(trk_tracker_t *t)
 {
-    uint32_t i, n = t->slot_n[t->head], k = 0;
+    uint32_t i = 0, n = t->slot_n[t->head], k = 0;
+    const float *cost = t->cost; /* relative to the best: >= 0 */
+    float *w = t->wa;
+#if TRK_PRV_EXP4
+    for (; i + 4u <= n; i += 4u) {
+        __m128 c = _mm_min_ps(_mm_loadu_ps(&cost[i]), _mm_set1_ps(PRV_SOFT_MAX_NATS));
+        _mm_storeu_ps(&w[i], trk_prv_exp_neg4(c));
+    }
+#endif
+    for (; i < n; i++) {
+        w[i] = trk_prv_exp_neg(cost[i] < PRV_SOFT_MAX_NATS ? cost[i] : PRV_SOFT_MAX_NATS);
+    }
     for (i = 0; i < n; i++) {
-        float c = t->cost[i]; /* relative to the best: >= 0 */
-        if (c < PRV_SOFT_MAX_NATS) {
-            t->wa[k] = expf(-c);
+        if (cost[i] < PRV_SOFT_MAX_NATS) {
+            w[k] = w[i]; /* k <= i: in place */
             t->widx[k++] = (uint16_t)i;
         }
     }
