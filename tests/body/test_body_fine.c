@@ -202,6 +202,31 @@ static void test_uncovered_table_exact(void **state)
     }
 }
 
+/* Distinct elevation rows (nearest whole degree) from the office's cells to its APs for the
+ * two mount heights of setup(). */
+static uint32_t office_rows(void)
+{
+    uint8_t used[181] = {0};
+    uint32_t c, a, h, n = 0;
+    float hm[2];
+    (void)trk_body_mount_defaults(TRK_MOUNT_CHEST, NULL, &hm[0], NULL);
+    (void)trk_body_mount_defaults(TRK_MOUNT_RIGHT_WRIST, NULL, &hm[1], NULL);
+    for (c = 0; c < g_office.site.n_cells; c++) {
+        for (a = 0; a < g_office.site.n_aps; a++) {
+            for (h = 0; h < 2; h++) {
+                float az, el, r;
+                assert_int_equal(trk_body_angles(&g_office.site, c, a, 0.0f, hm[h], &az, &el), TRK_OK);
+                r = el / (float)(3.14159265358979323846 / 180.0) + 90.0f + 0.5f;
+                used[r <= 0.0f ? 0 : r >= 180.0f ? 180 : (uint32_t)r] = 1;
+            }
+        }
+    }
+    for (c = 0; c < 181; c++) {
+        n += used[c];
+    }
+    return n;
+}
+
 static void test_fine_args(void **state)
 {
     const trk_body_table_t *tabs[2] = {&g_tab[0], NULL};
@@ -213,7 +238,10 @@ static void test_fine_args(void **state)
     (void)state;
     assert_int_equal(trk_body_fine_size(g_geom, 1, &sz1), TRK_OK);
     assert_int_equal(trk_body_fine_size(g_geom, 2, &sz2), TRK_OK);
-    assert_true(sz2 - sz1 == 1024u * 181u * sizeof(float));
+    /* a table stores the elevation rows (whole degrees) the site's (cell, AP, height) fall
+     * on, 2 x 1024 values each */
+    assert_true(sz2 - sz1 == office_rows() * 2048u * sizeof(float));
+    assert_true(office_rows() < 181u);
     assert_int_equal(trk_body_fine_size(NULL, 1, &sz1), TRK_E_ARG);
     assert_int_equal(trk_body_fine_size(g_geom, 0, &sz1), TRK_E_ARG);
     assert_int_equal(trk_body_fine_size(g_geom, TRK_BODY_FINE_MAX_TABLES + 1, &sz1), TRK_E_ARG);

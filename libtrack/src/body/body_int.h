@@ -39,22 +39,31 @@ struct trk_body_geom {
     const float *el; /* [h][cell * n_aps + ap] elevation for height_m[h] */
 };
 
-/* Fine grids (fine.c): each table sampled at TRK_PRV_FINE_AZ azimuths (a power of two, so
- * the wrap is a mask) x TRK_PRV_FINE_EL elevations (1 degree, -90..90), and the site's
- * angles quantised to them: azimuth as a 16-bit binary angle, elevation as the grid row. */
+/* Fine grids (fine.c): each table sampled at TRK_PRV_FINE_AZ azimuths (a power of two) x
+ * TRK_PRV_FINE_EL elevations (1 degree, -90..90), and the site's angles quantised to them.
+ * Only the elevation rows some (cell, AP, height) of the site falls on are stored, each
+ * twice over (TRK_PRV_FINE_ROW values: azimuth bin j mod TRK_PRV_FINE_AZ at j), so that the
+ * wrap of the azimuth needs no mask: one word w per (height, cell, AP) holds the stored row
+ * and the azimuth as a binary angle, w = row * 2^17 + 2^16 + az, and the grid index of a tag
+ * whose normal is nq = normal - 2^5 (a binary angle, trk_prv_fine_nq()) is (w - nq) >> 6:
+ * row * TRK_PRV_FINE_ROW + j, j = (2^16 + az - nq) >> 6 < TRK_PRV_FINE_ROW, whose value is
+ * that of bin ((uint16_t)(az - normal) + 2^5) >> 6 mod TRK_PRV_FINE_AZ -- the nearest bin. */
 #define TRK_PRV_FINE_AZ 1024u
 #define TRK_PRV_FINE_EL 181u
 #define TRK_PRV_FINE_AZ_SHIFT 6u /* 65536 / TRK_PRV_FINE_AZ = 2^6 */
+#define TRK_PRV_FINE_ROW (2u * TRK_PRV_FINE_AZ)
+#define TRK_PRV_FINE_W_ROW_SHIFT 17u /* log2(TRK_PRV_FINE_ROW) + TRK_PRV_FINE_AZ_SHIFT */
 
 struct trk_body_fine {
     const trk_body_geom_t *geom; /* the site and heights it was built from */
     uint32_t n_tables;
     uint32_t n_undef; /* (cell, AP) pairs without an azimuth (AP straight above) */
+    uint32_t n_rows;  /* stored elevation rows */
     const trk_body_table_t *table[TRK_BODY_FINE_MAX_TABLES];
-    const float *grid[TRK_BODY_FINE_MAX_TABLES]; /* [el row * TRK_PRV_FINE_AZ + az] [dB] */
-    const uint16_t *az_q;                        /* [cell * n_aps + ap] binary angle of atan2f(dy, dx) */
-    const uint8_t *el_q;                         /* [h][cell * n_aps + ap] grid row of the elevation */
-    const uint8_t *undef;                        /* [cell * n_aps + ap] 1: no azimuth (counts as in front) */
+    const float *grid[TRK_BODY_FINE_MAX_TABLES];  /* [stored row * TRK_PRV_FINE_ROW + j] [dB] */
+    const uint32_t *w[TRK_BODY_GEOM_MAX_HEIGHTS]; /* h < geom->n_heights: [cell * n_aps + ap] row and
+                                                      azimuth, as above; NULL beyond */
+    const uint8_t *undef;                         /* [cell * n_aps + ap] 1: no azimuth (counts as in front) */
 };
 
 /* A binary angle (65536 per turn) of a finite angle [rad], rounded. */
@@ -67,15 +76,22 @@ static inline uint16_t trk_prv_bang(float a_rad)
     return (uint16_t)(int32_t)(x < 0.0f ? x - 0.5f : x + 0.5f);
 }
 
-/* The fine grid's value for the pair at index i of the site (cell * n_aps + ap), height h,
- * the tag's normal as a binary angle: nearest grid point. */
-static inline float trk_prv_fine_at(const trk_body_fine_t *f, const float *grid, size_t i, uint32_t h,
-                                    uint32_t n, uint16_t normal_q)
+/* The subtrahend of a tag's grid indices for its normal as a binary angle: the normal less
+ * half a bin, so that the shift rounds to the nearest bin. */
+static inline uint32_t trk_prv_fine_nq(uint16_t normal_q)
 {
-    uint32_t az = f->n_undef != 0 && f->undef[i] ? 0u : (uint32_t)(uint16_t)(f->az_q[i] - normal_q);
-    uint32_t iz =
-        ((az + (1u << (TRK_PRV_FINE_AZ_SHIFT - 1u))) >> TRK_PRV_FINE_AZ_SHIFT) & (TRK_PRV_FINE_AZ - 1u);
-    return grid[(size_t)f->el_q[(size_t)h * n + i] * TRK_PRV_FINE_AZ + iz];
+    return (uint16_t)(normal_q - (1u << (TRK_PRV_FINE_AZ_SHIFT - 1u)));
+}
+
+/* The fine grid's value for the pair at index i of the site (cell * n_aps + ap), height h,
+ * the tag's normal as a binary angle: nearest grid point. An undefined azimuth is bin 0. */
+static inline float trk_prv_fine_at(const trk_body_fine_t *f, const float *grid, size_t i, uint32_t h,
+                                    uint16_t normal_q)
+{
+    uint32_t w = f->w[h][i];
+    uint32_t j = f->n_undef != 0 && f->undef[i] ? (w >> TRK_PRV_FINE_W_ROW_SHIFT) * TRK_PRV_FINE_ROW
+                                                : (w - trk_prv_fine_nq(normal_q)) >> TRK_PRV_FINE_AZ_SHIFT;
+    return grid[j];
 }
 
 /* Eq. 3.8 by the side of the AP (o/u model) for a tag whose normal has direction (n_cos,
@@ -104,12 +120,14 @@ static inline int trk_prv_fine_on(const trk_body_t *b, const trk_site_t *site)
            g->n_cells == site->n_cells && g->n_aps == site->n_aps;
 }
 
-/* The grid of tag k, or NULL when fine does not cover it (its refreshed index checked). */
+/* The grid of tag k, or NULL when fine does not cover it. trk_prv_fine_refresh() matched the
+ * tag's table and height to the grids; the bounds keep a b->fine swapped since inside its
+ * arrays. */
 static inline const float *trk_prv_fine_grid(const trk_body_t *b, uint32_t k)
 {
     int j = b->fine_table[k];
-    return j >= 0 && (uint32_t)j < b->fine->n_tables && b->fine->table[j] == b->tags[k].table &&
-                   b->fine_h[k] < b->geom->n_heights && b->geom->height_m[b->fine_h[k]] == b->tags[k].height_m
+    uint32_t h = b->fine_h[k];
+    return j >= 0 && (uint32_t)j < b->fine->n_tables && h < TRK_BODY_GEOM_MAX_HEIGHTS && b->fine->w[h] != NULL
                ? b->fine->grid[j]
                : NULL;
 }

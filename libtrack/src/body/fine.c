@@ -12,30 +12,6 @@ static size_t prv_round(size_t v)
     return (v + (TRK_ALIGN - 1u)) & ~(size_t)(TRK_ALIGN - 1u);
 }
 
-/* Bytes of the per-(cell, AP) part: azimuth (2), "undefined" flag (1), a row per height (1 each). */
-static size_t prv_site_bytes(const trk_body_geom_t *g)
-{
-    size_t n = (size_t)g->n_cells * g->n_aps;
-    return prv_round(n * sizeof(uint16_t)) + prv_round(n) + prv_round(n * g->n_heights);
-}
-
-trk_status_t trk_body_fine_size(const trk_body_geom_t *geom, uint32_t n_tables, size_t *bytes)
-{
-    size_t n, grid = prv_round((size_t)TRK_PRV_FINE_AZ * TRK_PRV_FINE_EL * sizeof(float));
-    if (geom == NULL || bytes == NULL || n_tables == 0 || n_tables > TRK_BODY_FINE_MAX_TABLES) {
-        return TRK_E_ARG;
-    }
-    n = (size_t)geom->n_cells * geom->n_aps;
-    if (geom->n_aps != 0 && n / geom->n_aps != geom->n_cells) {
-        return TRK_E_RANGE;
-    }
-    if (n > ((size_t)-1 - 64u - grid * n_tables) / (3u + geom->n_heights)) {
-        return TRK_E_RANGE;
-    }
-    *bytes = prv_round(sizeof(trk_body_fine_t)) + grid * n_tables + prv_site_bytes(geom);
-    return TRK_OK;
-}
-
 /* Grid row of an elevation [rad] in [-pi/2, pi/2]: the nearest whole degree. */
 static uint8_t prv_el_row(float el_rad)
 {
@@ -46,14 +22,64 @@ static uint8_t prv_el_row(float el_rad)
     return r >= (float)(TRK_PRV_FINE_EL - 1u) ? (uint8_t)(TRK_PRV_FINE_EL - 1u) : (uint8_t)(uint32_t)r;
 }
 
+/* Marks the elevation rows some (height, cell, AP) of geom falls on; returns their number. */
+static uint32_t prv_rows(const trk_body_geom_t *g, uint8_t used[TRK_PRV_FINE_EL])
+{
+    size_t i, n = (size_t)g->n_cells * g->n_aps * g->n_heights;
+    uint32_t e, k = 0;
+    memset(used, 0, TRK_PRV_FINE_EL);
+    for (i = 0; i < n; i++) {
+        used[prv_el_row(g->el[i])] = 1;
+    }
+    for (e = 0; e < TRK_PRV_FINE_EL; e++) {
+        k += used[e];
+    }
+    return k;
+}
+
+/* Bytes of one table's grid with n_rows stored rows. */
+static size_t prv_grid_bytes(uint32_t n_rows)
+{
+    return prv_round((size_t)n_rows * TRK_PRV_FINE_ROW * sizeof(float));
+}
+
+/* Bytes of the per-(cell, AP) part: a word per height (4 each) and the "undefined" flag (1). */
+static size_t prv_site_bytes(const trk_body_geom_t *g)
+{
+    size_t n = (size_t)g->n_cells * g->n_aps;
+    return prv_round(n * g->n_heights * sizeof(uint32_t)) + prv_round(n);
+}
+
+trk_status_t trk_body_fine_size(const trk_body_geom_t *geom, uint32_t n_tables, size_t *bytes)
+{
+    uint8_t used[TRK_PRV_FINE_EL];
+    size_t n, grid;
+    if (geom == NULL || bytes == NULL || n_tables == 0 || n_tables > TRK_BODY_FINE_MAX_TABLES) {
+        return TRK_E_ARG;
+    }
+    n = (size_t)geom->n_cells * geom->n_aps;
+    if (geom->n_aps != 0 && n / geom->n_aps != geom->n_cells) {
+        return TRK_E_RANGE;
+    }
+    grid = prv_grid_bytes(TRK_PRV_FINE_EL);
+    if (n > ((size_t)-1 - 64u - grid * n_tables) / (1u + sizeof(uint32_t) * geom->n_heights)) {
+        return TRK_E_RANGE;
+    }
+    /* the geometry exists, so its arrays fit: scanning them is safe */
+    grid = prv_grid_bytes(prv_rows(geom, used));
+    *bytes = prv_round(sizeof(trk_body_fine_t)) + grid * n_tables + prv_site_bytes(geom);
+    return TRK_OK;
+}
+
 trk_status_t trk_body_fine_init(void *buf, size_t len, const trk_body_geom_t *geom,
                                 const trk_body_table_t *const *tables, uint32_t n_tables,
                                 const trk_body_fine_t **out)
 {
     trk_body_fine_t *f;
     unsigned char *p;
+    uint8_t used[TRK_PRV_FINE_EL], row[TRK_PRV_FINE_EL];
     size_t need, n, i;
-    uint32_t k, e, a, h;
+    uint32_t k, e, a, h, r;
     trk_status_t st;
     if (buf == NULL || tables == NULL || out == NULL || ((uintptr_t)buf % TRK_ALIGN) != 0) {
         return TRK_E_ARG;
@@ -77,39 +103,47 @@ trk_status_t trk_body_fine_init(void *buf, size_t len, const trk_body_geom_t *ge
     memset(f, 0, sizeof(*f));
     f->geom = geom;
     f->n_tables = n_tables;
+    f->n_rows = prv_rows(geom, used);
+    for (e = 0, r = 0; e < TRK_PRV_FINE_EL; e++) {
+        row[e] = (uint8_t)r;
+        r += used[e];
+    }
     p = (unsigned char *)buf + prv_round(sizeof(trk_body_fine_t));
     for (k = 0; k < n_tables; k++) {
         float *grid = (float *)(void *)p;
         for (e = 0; e < TRK_PRV_FINE_EL; e++) {
-            float el = ((float)e - 90.0f) * TRK_PRV_DEG;
+            float el = ((float)e - 90.0f) * TRK_PRV_DEG, *g = grid + (size_t)row[e] * TRK_PRV_FINE_ROW;
+            if (!used[e]) {
+                continue;
+            }
             for (a = 0; a < TRK_PRV_FINE_AZ; a++) {
                 float az = (float)a * (float)(2.0 * TRK_PRV_PI / (double)TRK_PRV_FINE_AZ);
-                grid[(size_t)e * TRK_PRV_FINE_AZ + a] = trk_body_table_eval(tables[k], az, el);
+                g[a] = g[a + TRK_PRV_FINE_AZ] = trk_body_table_eval(tables[k], az, el);
             }
         }
         f->table[k] = tables[k];
         f->grid[k] = grid;
-        p += prv_round((size_t)TRK_PRV_FINE_AZ * TRK_PRV_FINE_EL * sizeof(float));
+        p += prv_grid_bytes(f->n_rows);
     }
     n = (size_t)geom->n_cells * geom->n_aps;
     {
-        uint16_t *az_q = (uint16_t *)(void *)p;
-        uint8_t *undef = p + prv_round(n * sizeof(uint16_t));
-        uint8_t *el_q = undef + prv_round(n);
+        uint32_t *w = (uint32_t *)(void *)p;
+        uint8_t *undef = p + prv_round(n * geom->n_heights * sizeof(uint32_t));
+        for (h = 0; h < geom->n_heights; h++) {
+            f->w[h] = w + (size_t)h * n;
+        }
         for (i = 0; i < n; i++) {
             float a0 = geom->az[i];
+            uint32_t az = isnan(a0) ? 0u : trk_prv_bang(a0);
             undef[i] = (uint8_t)isnan(a0);
             f->n_undef += undef[i];
-            az_q[i] = undef[i] ? 0u : trk_prv_bang(a0);
-        }
-        for (h = 0; h < geom->n_heights; h++) {
-            for (i = 0; i < n; i++) {
-                el_q[(size_t)h * n + i] = prv_el_row(geom->el[(size_t)h * n + i]);
+            for (h = 0; h < geom->n_heights; h++) {
+                w[(size_t)h * n + i] =
+                    ((uint32_t)row[prv_el_row(geom->el[(size_t)h * n + i])] << TRK_PRV_FINE_W_ROW_SHIFT) +
+                    65536u + az;
             }
         }
-        f->az_q = az_q;
         f->undef = undef;
-        f->el_q = el_q;
     }
     *out = f;
     return TRK_OK;
@@ -142,25 +176,19 @@ void trk_prv_fine_refresh(trk_body_t *b)
     }
 }
 
-/* How trk_body_comp_cell() treats one measurement slot: the term is c + the grid value (the
- * fine path; az and el are the grid's rows for the cell), c + the o/u term, c + the table
- * term computed per pair, c alone, or nothing (an unknown slot): the cases of trk_body_comp()
- * with the same arithmetic. */
-enum { PRV_FINE, PRV_OU, PRV_TABLE, PRV_OFFSET, PRV_ZERO };
+/* How trk_body_comp_cell() treats a slot the fine grids do not cover: c + the o/u term, c +
+ * the table term computed per pair, c alone, or nothing (an unknown slot): the cases of
+ * trk_body_comp() with the same arithmetic. */
+enum { PRV_OU, PRV_TABLE, PRV_OFFSET, PRV_ZERO };
 
 typedef struct prv_slot {
-    const float *grid;
-    const uint16_t *az;
-    const uint8_t *el;
     const trk_body_tag_t *tag;
     float c, n_cos, n_sin;
-    uint16_t normal;
     uint8_t kind;
 } prv_slot_t;
 
-/* The case of trk_body_comp() for slot tg at cell (fine: the grids apply on this site). */
-static void prv_slot(const trk_body_t *b, const trk_site_t *site, uint32_t cell, uint32_t tg, int fine,
-                     prv_slot_t *q)
+/* The case of trk_body_comp() for slot tg at cell. */
+static void prv_slot(const trk_body_t *b, const trk_site_t *site, uint32_t cell, uint32_t tg, prv_slot_t *q)
 {
     int k = tg < TRK_MAX_TAGS ? b->slot_tag[tg] : -1;
     memset(q, 0, sizeof(*q));
@@ -176,16 +204,74 @@ static void prv_slot(const trk_body_t *b, const trk_site_t *site, uint32_t cell,
         q->kind = PRV_OU;
         q->n_cos = b->n_cos[k];
         q->n_sin = b->n_sin[k];
-    } else if (fine && (q->grid = trk_prv_fine_grid(b, (uint32_t)k)) != NULL) {
-        size_t base = (size_t)cell * site->n_aps;
-        q->kind = PRV_FINE;
-        q->az = b->fine->az_q + base;
-        q->el = b->fine->el_q + (size_t)b->fine_h[k] * site->n_cells * site->n_aps + base;
-        q->normal = b->fine_normal[k];
     } else {
         /* tags the grids do not cover, sites with an AP straight above a cell centre: the
-         * table term per pair, with the geometry where it applies */
+         * table term per pair (with the grids, the geometry or neither, as trk_body_comp()) */
         q->kind = PRV_TABLE;
+    }
+}
+
+/* The run of equal slots from pairs[i] by the general case: returns the index after it. */
+static uint32_t prv_run(const trk_body_t *b, const trk_site_t *site, uint32_t cell, trk_comp_pair_t *pairs,
+                        uint32_t i, uint32_t n)
+{
+    uint32_t tg = pairs[i].tag, n_aps = site != NULL ? site->n_aps : 0u;
+    prv_slot_t q;
+    prv_slot(b, site, cell, tg, &q);
+    for (; i < n && pairs[i].tag == tg; i++) {
+        uint32_t ap = pairs[i].ap;
+        float c = q.c;
+        if (q.kind == PRV_ZERO) {
+            continue;
+        }
+        if (q.kind == PRV_OU && ap < n_aps) {
+            c = q.c + trk_prv_ou_term(site, cell, ap, q.n_cos, q.n_sin, b->comp_db);
+        } else if (q.kind == PRV_TABLE && ap < n_aps) {
+            c = trk_prv_body_table(b, q.tag, site, cell, ap, q.c);
+        }
+        pairs[i].m_c -= c * (float)TRK_RSS_SCALE;
+    }
+    return i;
+}
+
+/* Every pair of a cell on the fine grids (they apply on site, cell is on it), a run of equal
+ * slots at a time; a slot they do not cover goes to prv_run(). Per pair the slot and the AP
+ * are checked in one comparison: (tag << 16 | ap) - (tg << 16) is the AP index for the
+ * run's slot and >= 65536 > n_aps (a uint16_t) for any other. */
+static void prv_fine_cell(const trk_body_t *b, const trk_site_t *site, uint32_t cell, trk_comp_pair_t *pairs,
+                          uint32_t n)
+{
+    const trk_body_fine_t *f = b->fine;
+    uint32_t n_aps = site->n_aps;
+    size_t off = (size_t)cell * n_aps;
+    trk_comp_pair_t *p = pairs, *end = pairs + n;
+    while (p < end) {
+        uint32_t tg = p->tag, key = tg << 16, nq;
+        int k = tg < TRK_MAX_TAGS ? b->slot_tag[tg] : -1;
+        const float *grid;
+        const uint32_t *w;
+        float c;
+        if (k < 0 || (uint32_t)k >= b->n_tags || (grid = trk_prv_fine_grid(b, (uint32_t)k)) == NULL) {
+            p = pairs + prv_run(b, site, cell, pairs, (uint32_t)(p - pairs), n);
+            continue;
+        }
+        w = f->w[b->fine_h[k]] + off;
+        nq = trk_prv_fine_nq(b->fine_normal[k]);
+        c = b->tags[k].offset_db;
+        for (;;) {
+            for (; p < end; p++) {
+                uint32_t d = ((uint32_t)p->tag << 16 | p->ap) - key;
+                if (d >= n_aps) {
+                    break;
+                }
+                p->m_c -= (c + grid[(w[d] - nq) >> TRK_PRV_FINE_AZ_SHIFT]) * (float)TRK_RSS_SCALE;
+            }
+            if (p == end || p->tag != tg) {
+                break;
+            }
+            p->m_c -= c * (float)TRK_RSS_SCALE; /* an AP outside the site: the offset alone */
+            p++;
+        }
     }
 }
 
@@ -193,46 +279,18 @@ void trk_body_comp_cell(void *user, const trk_site_t *site, uint32_t cell, uint3
                         trk_comp_pair_t *pairs, uint32_t n)
 {
     const trk_body_t *b = (const trk_body_t *)user;
-    uint32_t i, n_aps;
-    int fine;
+    uint32_t i;
     (void)prev_cell; /* as in trk_body_comp(): the models do not use it */
     if (b == NULL) {
         return; /* trk_body_comp() is 0 everywhere: nothing moves */
     }
-    fine = site != NULL && cell < site->n_cells && trk_prv_fine_on(b, site) && b->fine->n_undef == 0;
-    n_aps = site != NULL ? site->n_aps : 0u;
     /* The tracker lists a tag's readings together: the slot's case is decided once per run
      * of equal slots, and the fine path's loop is then a handful of integer operations. */
+    if (site != NULL && cell < site->n_cells && trk_prv_fine_on(b, site) && b->fine->n_undef == 0) {
+        prv_fine_cell(b, site, cell, pairs, n);
+        return;
+    }
     for (i = 0; i < n;) {
-        uint32_t tg = pairs[i].tag;
-        prv_slot_t q;
-        prv_slot(b, site, cell, tg, fine, &q);
-        if (q.kind == PRV_FINE) {
-            for (; i < n && pairs[i].tag == tg; i++) {
-                uint32_t ap = pairs[i].ap;
-                float c = q.c;
-                if (ap < n_aps) {
-                    uint32_t az = (uint16_t)(q.az[ap] - q.normal);
-                    uint32_t iz = ((az + (1u << (TRK_PRV_FINE_AZ_SHIFT - 1u))) >> TRK_PRV_FINE_AZ_SHIFT) &
-                                  (TRK_PRV_FINE_AZ - 1u);
-                    c = q.c + q.grid[(size_t)q.el[ap] * TRK_PRV_FINE_AZ + iz];
-                }
-                pairs[i].m_c -= c * (float)TRK_RSS_SCALE;
-            }
-            continue;
-        }
-        for (; i < n && pairs[i].tag == tg; i++) {
-            uint32_t ap = pairs[i].ap;
-            float c = q.c;
-            if (q.kind == PRV_ZERO) {
-                continue;
-            }
-            if (q.kind == PRV_OU && ap < n_aps) {
-                c = q.c + trk_prv_ou_term(site, cell, ap, q.n_cos, q.n_sin, b->comp_db);
-            } else if (q.kind == PRV_TABLE && ap < n_aps) {
-                c = trk_prv_body_table(b, q.tag, site, cell, ap, q.c);
-            }
-            pairs[i].m_c -= c * (float)TRK_RSS_SCALE;
-        }
+        i = prv_run(b, site, cell, pairs, i, n);
     }
 }

@@ -117,7 +117,7 @@ float trk_prv_body_table(const trk_body_t *b, const trk_body_tag_t *t, const trk
     if (trk_prv_fine_on(b, site) && (grid = trk_prv_fine_grid(b, k)) != NULL) {
         /* the value trk_body_comp_cell() uses, so the two hooks agree bit for bit */
         return c + trk_prv_fine_at(b->fine, grid, (size_t)cell * site->n_aps + ap, b->fine_h[k],
-                                   site->n_cells * site->n_aps, b->fine_normal[k]);
+                                   b->fine_normal[k]);
     }
     if (b->geom != NULL && prv_geom_angles(b->geom, site, cell, ap, normal_rad, t->height_m, &az, &el)) {
         return c + trk_body_table_eval(t->table, az, el);
