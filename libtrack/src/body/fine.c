@@ -7,6 +7,16 @@
 #include <string.h>
 #include "body_int.h"
 
+/* SSE2 (every x86-64) shifts four pairs of a run at once; TRK_NO_SIMD forces the scalar loop.
+ * The vector operations are the scalar ones lane by lane (IEEE single add, multiply and
+ * subtract), so the result is bit-identical either way (tests/body/test_body_fine.c). */
+#if !defined(TRK_NO_SIMD) && defined(__SSE2__)
+#define PRV_SIMD 1
+#include <emmintrin.h>
+#else
+#define PRV_SIMD 0
+#endif
+
 static size_t prv_round(size_t v)
 {
     return (v + (TRK_ALIGN - 1u)) & ~(size_t)(TRK_ALIGN - 1u);
@@ -218,12 +228,22 @@ static uint32_t prv_run(const trk_body_t *b, const trk_site_t *site, uint32_t ce
     uint32_t tg = pairs[i].tag, n_aps = site != NULL ? site->n_aps : 0u;
     prv_slot_t q;
     prv_slot(b, site, cell, tg, &q);
+    if (q.kind == PRV_ZERO) {
+        for (; i < n && pairs[i].tag == tg; i++) {
+        }
+        return i;
+    }
+    if (q.kind == PRV_OFFSET) {
+        /* the offset alone: the start's scan of every cell before a heading is known */
+        float s = q.c * (float)TRK_RSS_SCALE;
+        for (; i < n && pairs[i].tag == tg; i++) {
+            pairs[i].m_c -= s;
+        }
+        return i;
+    }
     for (; i < n && pairs[i].tag == tg; i++) {
         uint32_t ap = pairs[i].ap;
         float c = q.c;
-        if (q.kind == PRV_ZERO) {
-            continue;
-        }
         if (q.kind == PRV_OU && ap < n_aps) {
             c = q.c + trk_prv_ou_term(site, cell, ap, q.n_cos, q.n_sin, b->comp_db);
         } else if (q.kind == PRV_TABLE && ap < n_aps) {
@@ -233,6 +253,39 @@ static uint32_t prv_run(const trk_body_t *b, const trk_site_t *site, uint32_t ce
     }
     return i;
 }
+
+#if PRV_SIMD
+/* The pair layout the vector loop reads: m_c, then ap | tag << 16 as one little-endian word. */
+typedef char prv_pair_is_8_bytes[sizeof(trk_comp_pair_t) == 8u && offsetof(trk_comp_pair_t, ap) == 4u &&
+                                         offsetof(trk_comp_pair_t, tag) == 6u
+                                     ? 1
+                                     : -1];
+
+/* Pairs p[0..3] as prv_fine_cell() shifts them when all four are of the run's slot with an
+ * AP on the site: then 1, else 0 with nothing written. keyx: the run's tg << 16 with the sign
+ * bit flipped, napx: n_aps with the sign bit flipped (so that the signed comparison of the
+ * difference is the unsigned d < n_aps of the scalar loop, and its low 16 bits are d). */
+static int prv_fine4(trk_comp_pair_t *p, __m128i keyx, __m128i napx, const uint32_t *w, uint32_t nq,
+                     const float *grid, __m128 c4, __m128 s4)
+{
+    __m128 v0 = _mm_loadu_ps(&p[0].m_c), v1 = _mm_loadu_ps(&p[2].m_c);
+    __m128 m = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(2, 0, 2, 0)),
+           kf = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(3, 1, 3, 1));
+    __m128i d = _mm_sub_epi32(_mm_castps_si128(kf), keyx);
+    __m128 g, r;
+    if (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(napx, d))) != 15) {
+        return 0;
+    }
+    g = _mm_setr_ps(grid[(w[_mm_extract_epi16(d, 0)] - nq) >> TRK_PRV_FINE_AZ_SHIFT],
+                    grid[(w[_mm_extract_epi16(d, 2)] - nq) >> TRK_PRV_FINE_AZ_SHIFT],
+                    grid[(w[_mm_extract_epi16(d, 4)] - nq) >> TRK_PRV_FINE_AZ_SHIFT],
+                    grid[(w[_mm_extract_epi16(d, 6)] - nq) >> TRK_PRV_FINE_AZ_SHIFT]);
+    r = _mm_sub_ps(m, _mm_mul_ps(_mm_add_ps(c4, g), s4));
+    _mm_storeu_ps(&p[0].m_c, _mm_unpacklo_ps(r, kf));
+    _mm_storeu_ps(&p[2].m_c, _mm_unpackhi_ps(r, kf));
+    return 1;
+}
+#endif
 
 /* Every pair of a cell on the fine grids (they apply on site, cell is on it), a run of equal
  * slots at a time; a slot they do not cover goes to prv_run(). Per pair the slot and the AP
@@ -245,6 +298,10 @@ static void prv_fine_cell(const trk_body_t *b, const trk_site_t *site, uint32_t 
     uint32_t n_aps = site->n_aps;
     size_t off = (size_t)cell * n_aps;
     trk_comp_pair_t *p = pairs, *end = pairs + n;
+#if PRV_SIMD
+    __m128i napx = _mm_set1_epi32((int32_t)(n_aps ^ 0x80000000u));
+    __m128 s4 = _mm_set1_ps((float)TRK_RSS_SCALE);
+#endif
     while (p < end) {
         uint32_t tg = p->tag, key = tg << 16, nq;
         int k = tg < TRK_MAX_TAGS ? b->slot_tag[tg] : -1;
@@ -258,6 +315,15 @@ static void prv_fine_cell(const trk_body_t *b, const trk_site_t *site, uint32_t 
         w = f->w[b->fine_h[k]] + off;
         nq = trk_prv_fine_nq(b->fine_normal[k]);
         c = b->tags[k].offset_db;
+#if PRV_SIMD
+        if (end - p >= 4) {
+            __m128i keyx = _mm_set1_epi32((int32_t)(key ^ 0x80000000u));
+            __m128 c4 = _mm_set1_ps(c);
+            while (end - p >= 4 && prv_fine4(p, keyx, napx, w, nq, grid, c4, s4)) {
+                p += 4;
+            }
+        }
+#endif
         for (;;) {
             for (; p < end; p++) {
                 uint32_t d = ((uint32_t)p->tag << 16 | p->ap) - key;
