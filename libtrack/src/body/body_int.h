@@ -125,11 +125,9 @@ static inline int trk_prv_fine_on(const trk_body_t *b, const trk_site_t *site)
  * arrays. */
 static inline const float *trk_prv_fine_grid(const trk_body_t *b, uint32_t k)
 {
-    int j = b->fine_table[k];
-    uint32_t h = b->fine_h[k];
-    return j >= 0 && (uint32_t)j < b->fine->n_tables && h < TRK_BODY_GEOM_MAX_HEIGHTS && b->fine->w[h] != NULL
-               ? b->fine->grid[j]
-               : NULL;
+    uint32_t j = (uint32_t)(int32_t)b->fine_table[k], h = b->fine_h[k]; /* -1: not covered */
+    return j < b->fine->n_tables && h < TRK_BODY_GEOM_MAX_HEIGHTS && b->fine->w[h] != NULL ? b->fine->grid[j]
+                                                                                           : NULL;
 }
 
 /* The table model's term of trk_body_comp(): c + C_b(az, el), c alone when the angles are

@@ -261,30 +261,30 @@ typedef char prv_pair_is_8_bytes[sizeof(trk_comp_pair_t) == 8u && offsetof(trk_c
                                      ? 1
                                      : -1];
 
+/* Lane i's grid value: its AP is the low 16 bits of lane i of kf. */
+#define PRV_G(i) grid[(w[_mm_extract_epi16(_mm_castps_si128(kf), 2 * (i))] - nq) >> TRK_PRV_FINE_AZ_SHIFT]
+
 /* Pairs p[0..3] as prv_fine_cell() shifts them when all four are of the run's slot with an
  * AP on the site: then 1, else 0 with nothing written. keyx: the run's tg << 16 with the sign
- * bit flipped, napx: n_aps with the sign bit flipped (so that the signed comparison of the
- * difference is the unsigned d < n_aps of the scalar loop, and its low 16 bits are d). */
-static int prv_fine4(trk_comp_pair_t *p, __m128i keyx, __m128i napx, const uint32_t *w, uint32_t nq,
+ * bit flipped, lastx: n_aps - 1 with the sign bit flipped (so that the signed comparison of
+ * the difference is the unsigned d >= n_aps of the scalar loop). */
+static int prv_fine4(trk_comp_pair_t *p, __m128i keyx, __m128i lastx, const uint32_t *w, uint32_t nq,
                      const float *grid, __m128 c4, __m128 s4)
 {
     __m128 v0 = _mm_loadu_ps(&p[0].m_c), v1 = _mm_loadu_ps(&p[2].m_c);
     __m128 m = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(2, 0, 2, 0)),
            kf = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(3, 1, 3, 1));
     __m128i d = _mm_sub_epi32(_mm_castps_si128(kf), keyx);
-    __m128 g, r;
-    if (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(napx, d))) != 15) {
+    __m128 r;
+    if (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(d, lastx))) != 0) {
         return 0;
     }
-    g = _mm_setr_ps(grid[(w[_mm_extract_epi16(d, 0)] - nq) >> TRK_PRV_FINE_AZ_SHIFT],
-                    grid[(w[_mm_extract_epi16(d, 2)] - nq) >> TRK_PRV_FINE_AZ_SHIFT],
-                    grid[(w[_mm_extract_epi16(d, 4)] - nq) >> TRK_PRV_FINE_AZ_SHIFT],
-                    grid[(w[_mm_extract_epi16(d, 6)] - nq) >> TRK_PRV_FINE_AZ_SHIFT]);
-    r = _mm_sub_ps(m, _mm_mul_ps(_mm_add_ps(c4, g), s4));
+    r = _mm_sub_ps(m, _mm_mul_ps(_mm_add_ps(c4, _mm_setr_ps(PRV_G(0), PRV_G(1), PRV_G(2), PRV_G(3))), s4));
     _mm_storeu_ps(&p[0].m_c, _mm_unpacklo_ps(r, kf));
     _mm_storeu_ps(&p[2].m_c, _mm_unpackhi_ps(r, kf));
     return 1;
 }
+#undef PRV_G
 #endif
 
 /* Every pair of a cell on the fine grids (they apply on site, cell is on it), a run of equal
@@ -299,7 +299,7 @@ static void prv_fine_cell(const trk_body_t *b, const trk_site_t *site, uint32_t 
     size_t off = (size_t)cell * n_aps;
     trk_comp_pair_t *p = pairs, *end = pairs + n;
 #if PRV_SIMD
-    __m128i napx = _mm_set1_epi32((int32_t)(n_aps ^ 0x80000000u));
+    __m128i lastx = _mm_set1_epi32((int32_t)((n_aps - 1u) ^ 0x80000000u)); /* n_aps >= 1 here */
     __m128 s4 = _mm_set1_ps((float)TRK_RSS_SCALE);
 #endif
     while (p < end) {
@@ -319,7 +319,7 @@ static void prv_fine_cell(const trk_body_t *b, const trk_site_t *site, uint32_t 
         if (end - p >= 4) {
             __m128i keyx = _mm_set1_epi32((int32_t)(key ^ 0x80000000u));
             __m128 c4 = _mm_set1_ps(c);
-            while (end - p >= 4 && prv_fine4(p, keyx, napx, w, nq, grid, c4, s4)) {
+            while (end - p >= 4 && prv_fine4(p, keyx, lastx, w, nq, grid, c4, s4)) {
                 p += 4;
             }
         }
@@ -352,7 +352,8 @@ void trk_body_comp_cell(void *user, const trk_site_t *site, uint32_t cell, uint3
     }
     /* The tracker lists a tag's readings together: the slot's case is decided once per run
      * of equal slots, and the fine path's loop is then a handful of integer operations. */
-    if (site != NULL && cell < site->n_cells && trk_prv_fine_on(b, site) && b->fine->n_undef == 0) {
+    if (site != NULL && cell < site->n_cells && site->n_aps != 0 && trk_prv_fine_on(b, site) &&
+        b->fine->n_undef == 0) {
         prv_fine_cell(b, site, cell, pairs, n);
         return;
     }
