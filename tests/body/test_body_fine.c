@@ -74,27 +74,38 @@ static void body3(trk_body_t *b, uint32_t model, int geom, int fine)
     b->fine = fine ? g_fine : NULL;
 }
 
-/* Every cell, a reading of every AP for each slot 0..3 in slot order: the batch hook's shift
- * equals the per-pair hook's, bit for bit. */
+/* Every third cell, readings of the APs for each slot 0..3 in slot order (runs of every
+ * length, an AP index outside the site in slot 1's run, a slot beyond TRK_MAX_TAGS), then the
+ * same readings interleaved (no runs): the batch hook's shift equals the per-pair hook's, bit
+ * for bit. */
 static void check_batch(trk_body_t *b)
 {
-    static trk_comp_pair_t p[4 * 64], q[4 * 64];
-    uint32_t c, a, s, n, i, na = g_office.site.n_aps < 64 ? g_office.site.n_aps : 64;
-    for (c = 0; c < g_office.site.n_cells; c += 3) {
+    static trk_comp_pair_t p[5 * 64], q[5 * 64];
+    uint32_t c, a, s, n, i, j, na = g_office.site.n_aps < 64 ? g_office.site.n_aps : 64;
+    for (c = 0; c < 2 * g_office.site.n_cells; c += 3) {
+        uint32_t cell = c % g_office.site.n_cells;
         n = 0;
-        for (s = 0; s < 4; s++) {
-            for (a = 0; a < na; a += 1 + (c + s) % 3) {
+        for (s = 0; s < 5; s++) {
+            uint32_t slot = s < 4 ? s : TRK_MAX_TAGS + 1u;
+            for (a = 0, j = 0; a < na; a += 1 + (c + s) % 3 + (c % 7 == 0 ? c % 11 : 0), j++) {
                 p[n].m_c = -6000.0f - 10.0f * (float)a;
-                p[n].ap = (uint16_t)a;
-                p[n].tag = (uint16_t)s;
+                p[n].ap = (uint16_t)(s == 1 && j == 2 ? g_office.site.n_aps + 2u : a);
+                p[n].tag = (uint16_t)slot;
                 n++;
             }
         }
+        if (c >= g_office.site.n_cells && n % 7u != 0) {
+            /* interleaved: pair (i * 7) mod n of the list above at i (a permutation, 7 and n coprime) */
+            memcpy(q, p, n * sizeof(p[0]));
+            for (i = 0; i < n; i++) {
+                p[i] = q[(i * 7u) % n];
+            }
+        }
         memcpy(q, p, n * sizeof(p[0]));
-        trk_body_comp_cell(b, &g_office.site, c, c, q, n);
+        trk_body_comp_cell(b, &g_office.site, cell, cell, q, n);
         for (i = 0; i < n; i++) {
-            float want =
-                p[i].m_c - trk_body_comp(b, &g_office.site, c, c, p[i].tag, p[i].ap) * (float)TRK_RSS_SCALE;
+            float want = p[i].m_c - trk_body_comp(b, &g_office.site, cell, cell, p[i].tag, p[i].ap) *
+                                        (float)TRK_RSS_SCALE;
             assert_memory_equal(&q[i].m_c, &want, sizeof want);
             assert_int_equal(q[i].ap, p[i].ap);
             assert_int_equal(q[i].tag, p[i].tag);
