@@ -143,7 +143,10 @@ typedef struct trk_body {
         geom; /**< optional geometry of the site (trk_body_geom_init()); NULL (default): angles computed per call */
     const trk_body_fine_t
         *fine; /**< optional fine grids of the tags' tables on that geometry (trk_body_fine_init());
-                                           NULL (default): the tables are interpolated per call */
+                                           NULL (default): the tables are interpolated per call. A
+                                           tag's table and height are matched to the grids when
+                                           prepare, observe or set_heading refresh the state:
+                                           change them (or this) before one of those */
     /* ---- state for fine: per configured tag, refreshed by prepare, observe and set_heading ---- */
     int16_t fine_table[TRK_MAX_TAGS];   /**< index of its table among fine's, -1: not covered */
     uint8_t fine_h[TRK_MAX_TAGS];       /**< index of its height in geom */
@@ -291,9 +294,11 @@ trk_status_t trk_body_geom_init(void *buf, size_t len, const trk_site_t *site, c
                                 uint32_t n_heights, const trk_body_geom_t **out);
 
 /**
- * @brief Bytes trk_body_fine_init() needs: 741 KB per table (1024 azimuths x 181 elevations
- * x 4 bytes) plus (3 + n_heights) bytes per (cell, AP) of the geometry's site (the example
- * office at 1 m, 2 heights, 3 tables: 2.6 MB).
+ * @brief Bytes trk_body_fine_init() needs: per table 8 KiB (2 x 1024 azimuths x 4 bytes) per
+ * elevation row (whole degree) that some (cell, AP, height) of the geometry falls on, at most
+ * 181 rows (1.48 MB), plus (1 + 4 x n_heights) bytes per (cell, AP) of the geometry's site
+ * (the example office at 1 m: 1.00 MB with one table and 2 heights, 2.96 MB with six tables
+ * and 4 heights). The geometry's angles are scanned for the rows.
  * @param geom the geometry the grids are for
  * @param n_tables 1..TRK_BODY_FINE_MAX_TABLES
  * @param bytes receives the size
@@ -303,9 +308,10 @@ trk_status_t trk_body_fine_size(const trk_body_geom_t *geom, uint32_t n_tables, 
 
 /**
  * @brief Resamples direction tables for the table model: each table at 1024 azimuths x 181
- * elevations (every 0.35 and 1 degree, trk_body_table_eval() at each grid point) and the
- * azimuth and elevation of every (cell, AP) of @p geom quantised to that grid, so the term
- * costs a few integer operations and one load per (cell, tag, AP). The value is the table's
+ * elevations (every 0.35 and 1 degree, trk_body_table_eval() at each grid point; only the
+ * rows the site uses are stored) and the azimuth and elevation of every (cell, AP) of @p geom
+ * quantised to that grid, one 32-bit word per (height, cell, AP), so the term costs two
+ * integer operations and two loads per (cell, tag, AP). The value is the table's
  * at the nearest grid point: it differs from the bilinear trk_body_table_eval() at the exact
  * angles by at most half a grid step times the table's slope (docs/body.md: <= 0.1 dB for
  * the parametric tables). Set trk_body_t::fine (with trk_body_t::geom = @p geom) to use it;

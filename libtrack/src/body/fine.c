@@ -1,7 +1,7 @@
 /* Fine grids for the direction-table model, and the batch hook: the table term of a (cell,
- * tag, AP) becomes a 16-bit subtraction, a shift and one load, where trk_body_table_eval()
+ * tag, AP) becomes a load, a subtraction, a shift and a load, where trk_body_table_eval()
  * needs an angle wrap, two divisions, a row search and a bilinear interpolation. The tracker
- * evaluates it for every reading of every candidate cell (about 5 000 times an update with
+ * evaluates it for every reading of every candidate cell (about 5 300 times an update with
  * three tags), so this is what decides the cost of the compensation (docs/body.md). */
 #include <math.h>
 #include <string.h>
