@@ -9,6 +9,9 @@ trk_add_cmocka_test(test_tracker_cells SOURCES test_tracker_cells.c synth_site.c
 # tracker's internal header).
 trk_add_cmocka_test(test_rss_term SOURCES test_rss_term.c LIBS trk_static m)
 target_include_directories(test_rss_term PRIVATE ${PROJECT_SOURCE_DIR}/libtrack/src/tracker)
+# The selection of the kept paths against a sort, with and without the spare buffer.
+trk_add_cmocka_test(test_select SOURCES test_select.c LIBS trk_static m)
+target_include_directories(test_select PRIVATE ${PROJECT_SOURCE_DIR}/libtrack/src/tracker)
 # The soft outputs' exp(-c) against exp() and its four-lane form against the scalar one.
 trk_add_cmocka_test(test_exp_neg SOURCES test_exp_neg.c LIBS m)
 target_include_directories(test_exp_neg PRIVATE ${PROJECT_SOURCE_DIR}/libtrack/src/tracker)

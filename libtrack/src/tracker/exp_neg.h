@@ -6,7 +6,7 @@
 
 #include <stdint.h>
 
-/* exp(-c) for 0 <= c <= 30 (relative error ~1e-7; tests/tracker/test_exp_neg.c): c = k ln2 - r with the
+/* exp(-c) for 0 <= c <= 30 (the soft outputs use up to 12; relative error ~1e-7; tests/tracker/test_exp_neg.c): c = k ln2 - r with the
  * Cody-Waite split of ln2, e^r by the Cephes polynomial, 2^-k into the exponent bits. Every
  * step is one IEEE single operation in a statement of its own (no contraction), so the SSE2
  * lanes below give the scalar values bit for bit. */
@@ -14,7 +14,7 @@
 #define PRV_LN2_HI 0.693359375f
 #define PRV_LN2_LO -2.12194440e-4f
 static const float trk_prv_exp_p[6] = {1.9875691500e-4f, 1.3981999507e-3f, 8.3334519073e-3f,
-                                 4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f};
+                                       4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f};
 
 static inline float trk_prv_exp_neg(float c)
 {

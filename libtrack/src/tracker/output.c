@@ -5,8 +5,10 @@
 #include "tracker_int.h"
 #include "exp_neg.h"
 
-/* Paths more than this many nats above the best weigh < 1e-13 in a soft mean: skipped. */
-#define PRV_SOFT_MAX_NATS 30.0f
+/* Paths more than this many nats above the best weigh < 6.2e-6 of it in a soft mean: skipped.
+ * The ~50 such paths of a typical update (of 100) would move a mean over 10 m by at most
+ * 3 mm, and skipping them halves the work of both soft outputs (30 nats before: 97 paths). */
+#define PRV_SOFT_MAX_NATS 12.0f
 
 void trk_prv_heading_reset(trk_prv_heading_t *h)
 {
@@ -92,7 +94,7 @@ static void prv_soften(const trk_tracker_t *t, uint32_t slot, trk_position_t *p)
 }
 
 /* The weights exp(-(cost - best)) of the newest slot's paths that count (the others weigh less
- * than 1e-13), in path order: t->wa, t->widx, t->n_w. All weights first (four at a time where
+ * than 6.2e-6 of the best), in path order: t->wa, t->widx, t->n_w. All weights first (four at a time where
  * there are vectors; the costs clamped to the range trk_prv_exp_neg() takes), then the list. */
 static void prv_head_weights(trk_tracker_t *t)
 {

@@ -142,7 +142,7 @@ static void prv_start(trk_tracker_t *t, trk_scratch_t *s, const trk_prv_pair_t *
         e[i].cost = trk_prv_cost_sse(&t->cfg, t->site, cells[i], cells[i], pairs, q) * k.to_mse * k.to_nats;
     }
     keep = n < t->cfg.max_paths ? n : t->cfg.max_paths;
-    trk_prv_select(e, n, keep);
+    e = trk_prv_select(e, n, keep, s->fb);
     for (i = 0; i < keep; i++) {
         s->prev[i] = e[i].cell;
     }
@@ -327,7 +327,7 @@ trk_status_t trk_tracker_update(trk_tracker_t *t, trk_scratch_t *s, const trk_me
         goto done;
     }
     keep = nc < t->cfg.max_paths ? nc : t->cfg.max_paths;
-    trk_prv_select(ob, nc, keep);
+    ob = trk_prv_select(ob, nc, keep, ob == s->fa ? s->fb : s->fa);
     if (t->cell16) {
         for (i = 0; i < keep; i++) {
             s->prev[i] = t->cells16[base + ob[i].origin];

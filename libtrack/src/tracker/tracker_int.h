@@ -195,8 +195,9 @@ void trk_prv_predict(const trk_tracker_t *t, trk_scratch_t *s, uint32_t k);
 uint32_t trk_prv_expand(const trk_site_t *site, trk_scratch_t *s, const trk_prv_entry_t *in, uint32_t nin,
                         int motion);
 
-/* Rearranges a[0..n) so that a[0..k) are the k smallest by (cost, cell). */
-void trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k);
+/* The k smallest of a[0..n) by (cost, cell) as the first k entries of the returned buffer: a
+ * rearranged in place, or tmp (n spare entries; NULL: always in place) filled from a. */
+trk_prv_entry_t *trk_prv_select(trk_prv_entry_t *a, uint32_t n, uint32_t k, trk_prv_entry_t *tmp);
 
 /* Puts the touched cells of a step back to +inf. */
 void trk_prv_scratch_release(trk_scratch_t *s, uint32_t n_touched);
