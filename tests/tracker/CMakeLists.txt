@@ -1,4 +1,9 @@
-trk_add_cmocka_test(test_tracker SOURCES test_tracker.c synth_site.c LIBS trk_static m)
+# The tracker on the synthetic test site with the seed's settings (tracker_fixture.c): contracts,
+# paths, time handling, measurements.
+trk_add_cmocka_test(test_tracker SOURCES test_tracker.c tracker_fixture.c synth_site.c LIBS trk_static m)
+trk_add_cmocka_test(test_tracker_paths SOURCES test_tracker_paths.c tracker_fixture.c synth_site.c LIBS trk_static m)
+trk_add_cmocka_test(test_tracker_time SOURCES test_tracker_time.c tracker_fixture.c synth_site.c LIBS trk_static m)
+trk_add_cmocka_test(test_tracker_meas SOURCES test_tracker_meas.c tracker_fixture.c synth_site.c LIBS trk_static m)
 trk_add_cmocka_test(test_baseline SOURCES test_baseline.c synth_site.c LIBS trk_static m)
 trk_add_cmocka_test(test_start_grid SOURCES test_start_grid.c LIBS trk_static m)
 # Configuration checks field by field and the entry points' argument errors.
