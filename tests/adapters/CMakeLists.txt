@@ -1,7 +1,10 @@
 # firmware-adapters tests: MAC decoder, every adapter (real examples, every split, garbage),
 # encoders (round trips), and the replay of the fuzz seed corpora.
 trk_add_cmocka_test(test_adapters_mac SOURCES test_mac.c LIBS trka_static)
-trk_add_cmocka_test(test_adapters_parsers SOURCES test_adapters.c common.c LIBS trka_static)
+trk_add_cmocka_test(test_adapters_parsers SOURCES test_adapters.c examples.c common.c LIBS trka_static)
+# Adapter-specific behaviour on altered examples; the parser driver (options, pull mode, table).
+trk_add_cmocka_test(test_adapters_specific SOURCES test_specific.c examples.c common.c LIBS trka_static)
+trk_add_cmocka_test(test_adapters_driver SOURCES test_driver.c examples.c common.c LIBS trka_static)
 trk_add_cmocka_test(test_adapters_encoders SOURCES test_encoders.c common.c LIBS trka_static)
 # Encoder contracts: every short capacity, argument and range errors, optional fields.
 trk_add_cmocka_test(test_adapters_encode_limits SOURCES test_encode_limits.c LIBS trka_static)
