@@ -4,8 +4,10 @@ trk_add_cmocka_test(test_calib SOURCES test_calib.c learn_fixture.c LIBS trk_sta
 trk_add_cmocka_test(test_devcal SOURCES test_devcal.c learn_fixture.c LIBS trk_static m)
 trk_add_cmocka_test(test_zones SOURCES test_zones.c learn_fixture.c LIBS trk_static m)
 trk_add_cmocka_test(test_n2n SOURCES test_n2n.c learn_fixture.c LIBS trk_static m)
-# Argument contracts and edge behaviours of the learning API (hist, calib, devcal, n2n, learn).
-trk_add_cmocka_test(test_learn_args SOURCES test_learn_args.c learn_fixture.c LIBS trk_static m)
+# Argument contracts and edge behaviours of the learning API: learn, hist/calib/devcal, n2n.
+trk_add_cmocka_test(test_learn_args SOURCES test_learn_args.c args_fixture.c learn_fixture.c LIBS trk_static m)
+trk_add_cmocka_test(test_calib_args SOURCES test_calib_args.c args_fixture.c learn_fixture.c LIBS trk_static m)
+trk_add_cmocka_test(test_n2n_args SOURCES test_n2n_args.c args_fixture.c learn_fixture.c LIBS trk_static m)
 
 # The daemon's learning module (host code: threads, files).
 if(TARGET trkd_learn)
