@@ -6,8 +6,8 @@ trk_add_cmocka_test(test_zones SOURCES test_zones.c learn_fixture.c LIBS trk_sta
 trk_add_cmocka_test(test_n2n SOURCES test_n2n.c learn_fixture.c LIBS trk_static m)
 # Argument contracts and edge behaviours of the learning API: learn, hist/calib/devcal, n2n.
 trk_add_cmocka_test(test_learn_args SOURCES test_learn_args.c args_fixture.c learn_fixture.c LIBS trk_static m)
-trk_add_cmocka_test(test_calib_args SOURCES test_calib_args.c args_fixture.c learn_fixture.c LIBS trk_static m)
-trk_add_cmocka_test(test_n2n_args SOURCES test_n2n_args.c args_fixture.c learn_fixture.c LIBS trk_static m)
+trk_add_cmocka_test(test_learn_args_calib SOURCES test_learn_args_calib.c args_fixture.c learn_fixture.c LIBS trk_static m)
+trk_add_cmocka_test(test_learn_args_n2n SOURCES test_learn_args_n2n.c args_fixture.c learn_fixture.c LIBS trk_static m)
 
 # The daemon's learning module (host code: threads, files).
 if(TARGET trkd_learn)

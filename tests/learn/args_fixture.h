@@ -1,5 +1,5 @@
-/* The fixture of the learning API's argument tests (test_learn_args.c, test_calib_args.c,
- * test_n2n_args.c): the four-room site of learn_fixture.h, built once per group. */
+/* The fixture of the learning API's argument tests (test_learn_args.c, test_learn_args_calib.c,
+ * test_learn_args_n2n.c): the four-room site of learn_fixture.h, built once per group. */
 #ifndef TRK_TEST_LEARN_ARGS_FIXTURE_H
 #define TRK_TEST_LEARN_ARGS_FIXTURE_H
 
