@@ -101,6 +101,7 @@ static void prv_head_weights(trk_tracker_t *t)
     uint32_t i = 0, n = t->slot_n[t->head], k = 0;
     const float *cost = t->cost; /* relative to the best: >= 0 */
     float *w = t->wa;
+    uint16_t *idx = t->widx;
 #if TRK_PRV_EXP4
     for (; i + 4u <= n; i += 4u) {
         __m128 c = _mm_min_ps(_mm_loadu_ps(&cost[i]), _mm_set1_ps(PRV_SOFT_MAX_NATS));
@@ -111,10 +112,11 @@ static void prv_head_weights(trk_tracker_t *t)
         w[i] = trk_prv_exp_neg(cost[i] < PRV_SOFT_MAX_NATS ? cost[i] : PRV_SOFT_MAX_NATS);
     }
     for (i = 0; i < n; i++) {
-        if (cost[i] < PRV_SOFT_MAX_NATS) {
-            w[k] = w[i]; /* k <= i: in place */
-            t->widx[k++] = (uint16_t)i;
-        }
+        /* always written, kept by the count: about half the paths weigh, in no order a
+         * predictor could learn (k <= i: in place) */
+        w[k] = w[i];
+        idx[k] = (uint16_t)i;
+        k += (uint32_t)(cost[i] < PRV_SOFT_MAX_NATS);
     }
     t->n_w = k;
 }
