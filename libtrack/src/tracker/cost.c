@@ -30,8 +30,9 @@ static void prv_pack(trk_prv_query_t *q)
     q->vmiss = _mm_set1_epi16((int16_t)q->k.miss);
     q->vfloor = _mm_set1_epi16((int16_t)q->k.floor);
     q->vclip = _mm_set1_epi16((int16_t)q->k.clip);
-    /* each group adds at most 2 clip^2 to a 32-bit lane */
-    q->wide = (uint64_t)q->n_groups * 2u * (uint64_t)q->k.clip * (uint64_t)q->k.clip > UINT32_MAX;
+    /* each group adds at most 2 clip^2 to a 32-bit lane, and the four lanes are summed in
+     * 32 bits: the total, at most 8 clip^2 a group, must fit */
+    q->wide = (uint64_t)q->n_groups * 8u * (uint64_t)q->k.clip * (uint64_t)q->k.clip > UINT32_MAX;
 }
 #endif
 

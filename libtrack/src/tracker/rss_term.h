@@ -112,22 +112,23 @@ static inline int64_t trk_prv_term_packed_m(const int16_t *row, const trk_prv_qu
     const __m128i zero = _mm_setzero_si128();
     __m128i acc = zero;
     uint32_t g;
-    uint64_t lane[2];
-    if (q->wide) {
-        for (g = 0; g < q->n_groups; g++) {
-            __m128i sq = trk_prv_term_group(row, q, gm, g);
-            acc =
-                _mm_add_epi64(acc, _mm_add_epi64(_mm_unpacklo_epi32(sq, zero), _mm_unpackhi_epi32(sq, zero)));
-        }
-    } else {
+    if (!q->wide) {
+        /* four unsigned 32-bit lanes whose total the query checked fits 32 bits */
         for (g = 0; g < q->n_groups; g++) {
             acc = _mm_add_epi32(acc, trk_prv_term_group(row, q, gm, g));
         }
-        /* four unsigned 32-bit lanes (the query checked they cannot wrap) into two 64-bit ones */
-        acc = _mm_add_epi64(_mm_unpacklo_epi32(acc, zero), _mm_unpackhi_epi32(acc, zero));
+        acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(1, 0, 3, 2)));
+        acc = _mm_add_epi32(acc, _mm_shuffle_epi32(acc, _MM_SHUFFLE(2, 3, 0, 1)));
+        return (int64_t)(uint32_t)_mm_cvtsi128_si32(acc);
+    } else {
+        uint64_t lane[2];
+        for (g = 0; g < q->n_groups; g++) {
+            __m128i sq = trk_prv_term_group(row, q, gm, g);
+            acc = _mm_add_epi64(acc, _mm_add_epi64(_mm_unpacklo_epi32(sq, zero), _mm_unpackhi_epi32(sq, zero)));
+        }
+        _mm_storeu_si128((__m128i *)(void *)lane, acc);
+        return (int64_t)(lane[0] + lane[1]);
     }
-    _mm_storeu_si128((__m128i *)(void *)lane, acc);
-    return (int64_t)(lane[0] + lane[1]);
 }
 
 static inline int64_t trk_prv_term_packed(const int16_t *row, const trk_prv_query_t *q)
