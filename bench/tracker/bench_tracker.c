@@ -10,8 +10,8 @@
  * Measurements come from the site's own radio model at the true (continuous) position
  * (trk_site_model_rss), so every grid sees the same signals. --default-only runs only MP 100
  * on the 1 m site (what scripts/bench.sh runs under callgrind); --count runs every selected
- * configuration once, untimed and without the baseline (for callgrind on the other sizes).
- * Prints numbers only. */
+ * configuration once, untimed and without the baseline (for callgrind on the other sizes);
+ * --mp N runs MP N alone, any value. Prints numbers only. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -258,10 +258,11 @@ static int load_site(const char *path, loaded_t *l)
 int main(int argc, char **argv)
 {
     static const float grids[] = {0.2f, 0.5f, 1.0f, 2.0f};
-    static const uint32_t mps[] = {10, 100, 1000};
+    uint32_t mps[] = {10, 100, 1000};
     const char *csv_path = NULL, *sites[8];
     int default_only = 0, count_only = 0, laps = 2, a, n_sites = 0, n_runs, ri;
     long only_mp = 0;
+    size_t n_mps = sizeof(mps) / sizeof(mps[0]);
     int repeat = 3;
     FILE *csv = NULL;
     size_t mi, n;
@@ -372,12 +373,15 @@ int main(int argc, char **argv)
         g_rng = 12345;
         for (i = 0; i < n; i++)
             measure(site, n_sites > 0 ? NULL : &syn, walk[i], (double)i, &ms[i]);
-        for (mi = 0; mi < sizeof(mps) / sizeof(mps[0]); mi++) {
+        if (only_mp > 0) {
+            /* --mp N: that MP alone, any value (to size a board between the table's rows) */
+            mps[0] = (uint32_t)only_mp;
+            n_mps = 1;
+        }
+        for (mi = 0; mi < n_mps; mi++) {
             result_t r;
             double reach = (double)site->reach_off[site->n_cells] / site->n_cells;
             if (default_only && mps[mi] != 100)
-                continue;
-            if (only_mp > 0 && mps[mi] != (uint32_t)only_mp)
                 continue;
             memset(&r, 0, sizeof(r));
             if (run(site, walk, ms, n, mps[mi], !default_only && !count_only, repeat, &r) != 0) {
