@@ -124,7 +124,8 @@ static inline int64_t trk_prv_term_packed_m(const int16_t *row, const trk_prv_qu
         uint64_t lane[2];
         for (g = 0; g < q->n_groups; g++) {
             __m128i sq = trk_prv_term_group(row, q, gm, g);
-            acc = _mm_add_epi64(acc, _mm_add_epi64(_mm_unpacklo_epi32(sq, zero), _mm_unpackhi_epi32(sq, zero)));
+            acc =
+                _mm_add_epi64(acc, _mm_add_epi64(_mm_unpacklo_epi32(sq, zero), _mm_unpackhi_epi32(sq, zero)));
         }
         _mm_storeu_si128((__m128i *)(void *)lane, acc);
         return (int64_t)(lane[0] + lane[1]);
