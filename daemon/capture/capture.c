@@ -26,31 +26,63 @@ trk_status_t trkd_capture_fail_(const trkd_capture_reader_t *r, char *err, size_
     return st;
 }
 
+/* Length of what fgets() wrote into b (cap bytes, the rest of it filler that is neither '\n'
+ * nor NUL): up to its newline, else up to its terminator, the last NUL in b. */
+static size_t prv_chunk_len(const char *b, size_t cap)
+{
+    const char *nl = memchr(b, '\n', cap - 1);
+    size_t k = cap - 1;
+    if (nl)
+        return (size_t)(nl - b) + 1;
+    while (k > 0 && b[k] != '\0')
+        k--;
+    return k;
+}
+
 /* Reads one line into r->buf without its newline. 1 = got a line, 0 = EOF, -1 = too long,
  * -2 = read error, -3 = a NUL byte (r->nul_col: its column). A last line without newline
- * sets r->unterminated. getc_unlocked rather than fgets: fgets cannot tell a NUL byte from
- * the end of the line. */
+ * sets r->unterminated. fgets() finds the newline a block at a time (getc per byte was ~19 %
+ * of an hour's replay), but cannot say how much it read when the line holds a NUL byte: so it
+ * reads into r->chunk, whose bytes it did not write are a filler that is neither '\n' nor
+ * NUL, and the end of what it wrote is its newline or else its terminator. */
 int trkd_capture_read_line_(trkd_capture_reader_t *r)
 {
-    size_t n = 0;
-    int c, nul = 0;
+    size_t n = 0; /* characters of the line so far, its newline included */
+    int nl = 0, nul = 0;
 
     r->unterminated = 0;
-    while ((c = getc_unlocked(r->f)) != EOF && c != '\n') {
-        if (c == '\0' && !nul) {
+    if (!r->chunk_ready) {
+        memset(r->chunk, TRKD_CAPTURE_FILLER, sizeof r->chunk);
+        r->chunk_ready = 1;
+    }
+    while (!nl) {
+        size_t k, z;
+        if (!fgets(r->chunk, (int)sizeof r->chunk, r->f))
+            break;
+        k = prv_chunk_len(r->chunk, sizeof r->chunk);
+        nl = r->chunk[k - 1] == '\n';
+        z = strlen(r->chunk);
+        if (z < k && !nul) {
             nul = 1;
-            r->nul_col = (unsigned long)n + 1;
+            r->nul_col = (unsigned long)(n + z) + 1;
         }
         if (n < TRKD_CAPTURE_LINE_MAX)
-            r->buf[n] = (char)c;
-        n++;
+            memcpy(r->buf + n, r->chunk, k < TRKD_CAPTURE_LINE_MAX - n ? k : TRKD_CAPTURE_LINE_MAX - n);
+        n += k;
+        memset(r->chunk, TRKD_CAPTURE_FILLER, k + 1);
+        if (!nl && k + 1 < sizeof r->chunk)
+            break; /* short of a full chunk without a newline: the end of the file, or an error */
     }
-    if (c == EOF && ferror(r->f))
+    if (!nl && ferror(r->f)) {
+        r->chunk_ready = 0; /* fgets() may have written anything */
         return -2;
-    if (c == EOF && n == 0)
+    }
+    if (!nl && n == 0)
         return 0;
     r->line++;
-    if (c == EOF)
+    if (nl)
+        n--;
+    else
         r->unterminated = 1;
     if (n > TRKD_CAPTURE_LINE_MAX)
         return -1;

@@ -19,6 +19,9 @@
 /** Name of the one source a CSV measurement log is read as (adapter csv). */
 #define TRKD_CAPTURE_CSV_SOURCE "csv0"
 
+/** Byte the line reader keeps in the unwritten part of its chunk: neither '\n' nor NUL. */
+#define TRKD_CAPTURE_FILLER 0x01
+
 typedef struct trkd_capture_reader {
     FILE *f;
     int owns_f;
@@ -30,6 +33,9 @@ typedef struct trkd_capture_reader {
     int truncated;         /**< the file ends in the middle of a record (see _next()) */
     unsigned long nul_col; /**< column of a NUL byte in the line just read */
     char buf[TRKD_CAPTURE_LINE_MAX + 2];
+    /* fgets() target of the line reader (capture.c): where it wrote nothing, the filler. */
+    char chunk[TRKD_CAPTURE_LINE_MAX + 2];
+    int chunk_ready; /**< chunk holds only the filler (0 after open: it gets filled first) */
     trkd_capture_header_t hdr;
     /* CSV measurement log mode (csvlog.c): the file is a t,ap,tag,rssi log, not a capture. */
     int csv;      /**< 1: each row is one record of source csv0, at the row's own t */
