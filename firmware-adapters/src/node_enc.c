@@ -34,10 +34,26 @@ static const uint16_t crc16_tab[256] = {
     0x3EB2u, 0x0ED1u, 0x1EF0u,
 };
 
+#if TRKA_NODE_CRC_TABLE == 8
+#include "node_crc_slice.h"
+#endif
+
 uint16_t trka_crc16_ccitt(uint16_t crc, const uint8_t *data, size_t len)
 {
-    size_t i;
-    for (i = 0; i < len; i++) {
+    size_t i = 0;
+#if TRKA_NODE_CRC_TABLE == 8
+    /* Slicing by 8: the CRC is linear, so 8 bytes are 8 independent lookups, the register's
+     * two bytes folded into the first two; one lookup per byte left one dependent chain of
+     * ~7 cycles per byte (the CRC was ~19 % of an hour's replay on one node line). */
+    for (; len - i >= 8; i += 8) {
+        const uint8_t *d = data + i;
+        crc = (uint16_t)(crc16_slice[6][((unsigned)crc >> 8 ^ d[0]) & 0xFFu] ^
+                         crc16_slice[5][((unsigned)crc ^ d[1]) & 0xFFu] ^ crc16_slice[4][d[2]] ^
+                         crc16_slice[3][d[3]] ^ crc16_slice[2][d[4]] ^ crc16_slice[1][d[5]] ^
+                         crc16_slice[0][d[6]] ^ crc16_tab[d[7]]);
+    }
+#endif
+    for (; i < len; i++) {
         crc = (uint16_t)(((unsigned)crc << 8) ^ crc16_tab[((unsigned)crc >> 8 ^ data[i]) & 0xFFu]);
     }
     return crc;

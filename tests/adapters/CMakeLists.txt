@@ -16,8 +16,9 @@ trk_add_cmocka_test(test_adapters_host_rules SOURCES test_host_rules.c LIBS trka
 trk_add_cmocka_test(test_adapters_tag SOURCES test_tag.c LIBS trka_static)
 # csv ids: BLE tags, named APs, bad rows naming column and value.
 trk_add_cmocka_test(test_adapters_csv_ids SOURCES test_csv_ids.c LIBS trka_static)
-# The node CRC in both variants (table, and bitwise for flash-tight firmware), node_enc.c alone.
-foreach(_v table:1 bitwise:0)
+# The node CRC in every variant (slicing by 8, one table, and bitwise for flash-tight
+# firmware), node_enc.c alone.
+foreach(_v slice8:8 table:1 bitwise:0)
   string(REPLACE ":" ";" _p ${_v})
   list(GET _p 0 _n)
   list(GET _p 1 _d)

@@ -1,6 +1,6 @@
 /* trka_crc16_ccitt() against a plain bit-at-a-time reference, linked alone from node_enc.c:
- * built once with the lookup table (the default) and once without (TRKA_NODE_CRC_TABLE=0),
- * so both variants node firmware may choose are checked. */
+ * built with slicing by 8 (the default), with one lookup table (TRKA_NODE_CRC_TABLE=1) and
+ * without (=0), so every variant a gateway or node firmware may choose is checked. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -51,6 +51,32 @@ static void test_every_byte_from_every_start(void **state)
     }
 }
 
+static void test_every_byte_at_every_lane(void **state)
+{
+    /* Each byte value at each of the 8 positions of a block (and of a block and a tail), from
+     * registers whose two bytes take every value against it: every entry of every slicing
+     * table, and the fold of the register into the first two lookups. */
+    static const uint16_t starts[] = {0xFFFFu, 0x0000u, 0x1D0Fu, 0x8001u, 0x5AA5u};
+    uint8_t m[11];
+    size_t s, j, n;
+    unsigned v;
+    (void)state;
+    for (s = 0; s < sizeof(starts) / sizeof(starts[0]); s++) {
+        for (n = 8; n <= sizeof(m); n += 3) {
+            for (j = 0; j < n; j++) {
+                for (v = 0; v < 256; v++) {
+                    size_t i;
+                    for (i = 0; i < n; i++) {
+                        m[i] = (uint8_t)(i * 37u + 11u);
+                    }
+                    m[j] = (uint8_t)v;
+                    assert_int_equal(trka_crc16_ccitt(starts[s], m, n), reference(starts[s], m, n));
+                }
+            }
+        }
+    }
+}
+
 static void test_long_messages(void **state)
 {
     uint8_t m[TRKA_NODE_PACKET_SIZE(TRKA_NODE_MAX_REPORTS)];
@@ -61,7 +87,7 @@ static void test_long_messages(void **state)
         x = x * 1664525u + 1013904223u;
         m[i] = (uint8_t)(x >> 24);
     }
-    for (n = 0; n <= sizeof(m); n += 7) {
+    for (n = 0; n <= sizeof(m); n += 3) {
         assert_int_equal(trka_crc16_ccitt(0xFFFF, m, n), reference(0xFFFF, m, n));
     }
 }
@@ -71,6 +97,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_check_value),
         cmocka_unit_test(test_every_byte_from_every_start),
+        cmocka_unit_test(test_every_byte_at_every_lane),
         cmocka_unit_test(test_long_messages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

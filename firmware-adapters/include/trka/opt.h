@@ -33,18 +33,22 @@
 #endif
 
 /**
- * CRC-16 of the node protocol (trka_crc16_ccitt()): 1 = a 256-entry constant table (512 bytes
- * of read-only data; the gateway's node decoder ran 4x to 9x faster in bench_adapters), 0 = the bitwise loop without a
- * table. The default is the table, except on Cortex-M (M-profile ARM), where the CRC only
- * covers the node's own few packets per second and the table would add ~500 bytes of flash
- * for no gain. docs/node-protocol.md has the measurements.
+ * CRC-16 of the node protocol (trka_crc16_ccitt()): 8 = slicing by 8, eight 256-entry
+ * constant tables (4096 bytes of read-only data; the node decoder ~2x faster than with one
+ * table in bench_adapters), 1 = one 256-entry table (512 bytes; 4x to 9x faster than bitwise),
+ * 0 = the bitwise loop without a table. The default is 8, except on Cortex-M (M-profile ARM),
+ * where the CRC only covers the node's own few packets per second and a table would add
+ * flash for no gain. docs/node-protocol.md has the measurements.
  */
 #ifndef TRKA_NODE_CRC_TABLE
 #if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
 #define TRKA_NODE_CRC_TABLE 0
 #else
-#define TRKA_NODE_CRC_TABLE 1
+#define TRKA_NODE_CRC_TABLE 8
 #endif
+#endif
+#if TRKA_NODE_CRC_TABLE != 0 && TRKA_NODE_CRC_TABLE != 1 && TRKA_NODE_CRC_TABLE != 8
+#error "TRKA_NODE_CRC_TABLE must be 0 (bitwise), 1 (one table) or 8 (slicing by 8)"
 #endif
 
 #if TRKA_BUF_SIZE < 300
