@@ -26,7 +26,12 @@ int64_t trkd_clocksync_map(trkd_clocksync_t *cs, int64_t dev_us, int64_t gw_us)
 
 int trkd_dedup_check(trkd_dedup_t *d, uint32_t ap, uint8_t seq, int64_t t_us, int64_t horizon_us)
 {
-    for (unsigned i = 0; i < d->n; i++) {
+    unsigned any = 0;
+    /* A packet mostly matches no remembered AP: one pass over the AP ids alone, the whole
+     * (zero-initialised) ring, a fixed count the compiler vectorises, rules that out first. */
+    for (unsigned i = 0; i < TRKD_DEDUP_RING; i++)
+        any |= d->ap[i] == ap;
+    for (unsigned i = 0; any && i < d->n; i++) {
         int64_t dt = t_us - d->t_us[i];
         if (dt < 0)
             dt = -dt;
@@ -95,6 +100,8 @@ void trkd_aggwin_init(trkd_aggwin_t *w)
     for (unsigned i = 0; i < TRK_MAX_TAGS; i++) {
         w->tag[i].n_aps = 0;
         w->tag[i].head = TRKD_AGG_NOBLK;
+        w->tag[i].next_pos = 0;
+        w->tag[i].next_e = TRKD_AGG_NOBLK;
     }
 }
 
@@ -115,22 +122,32 @@ void trkd_aggwin_reset(trkd_aggwin_t *w, trkd_aggpool_t *p, int64_t k)
         }
         w->tag[i].n_aps = 0;
         w->tag[i].head = TRKD_AGG_NOBLK;
+        w->tag[i].next_pos = 0;
+        w->tag[i].next_e = TRKD_AGG_NOBLK;
     }
 }
 
-/* Index in the pool of the tag's entry for ap, or TRKD_AGG_NOBLK; *last receives the tag's
- * last block (TRKD_AGG_NOBLK for an empty tag). */
-static uint32_t prv_find(const trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32_t ap, uint32_t *last)
+/* Index in the pool of the tag's entry for ap, or TRKD_AGG_NOBLK; *pos receives its position
+ * in the tag's list, *last the tag's last block (TRKD_AGG_NOBLK for an empty tag) when there
+ * is no entry. The entry after the one used last is tried first (next_e). */
+static uint32_t prv_find(const trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32_t ap, uint32_t *last,
+                         uint32_t *pos)
 {
     uint32_t b = t->head, left = t->n_aps;
+    if (t->next_pos < t->n_aps && p->ap[t->next_e].ap == ap) {
+        *pos = t->next_pos;
+        return t->next_e;
+    }
     *last = TRKD_AGG_NOBLK;
     while (b != TRKD_AGG_NOBLK) {
         /* every block but the last is full: one bound per block, not per entry */
         const trkd_aggap_t *e = &p->ap[(size_t)b * TRKD_AGG_BLOCK];
         uint32_t m = left < TRKD_AGG_BLOCK ? left : TRKD_AGG_BLOCK;
         for (uint32_t j = 0; j < m; j++)
-            if (e[j].ap == ap)
+            if (e[j].ap == ap) {
+                *pos = t->n_aps - left + j;
                 return b * TRKD_AGG_BLOCK + j;
+            }
         left -= m;
         *last = b;
         b = p->next[b];
@@ -138,13 +155,27 @@ static uint32_t prv_find(const trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32
     return TRKD_AGG_NOBLK;
 }
 
+/* The tag's entry e at position pos took a reading: the next one is the guess for the next
+ * reading (one line reports its APs in the same order packet after packet, so the search
+ * through the tag's list, up to 57 entries here, mostly ends at the first look). A guess that
+ * misses costs one comparison. */
+static void prv_used(trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32_t e, uint32_t pos)
+{
+    uint32_t nb = p->next[e / TRKD_AGG_BLOCK];
+    t->next_pos = pos + 1;
+    if ((e + 1) % TRKD_AGG_BLOCK != 0)
+        t->next_e = e + 1;
+    else
+        t->next_e = nb == TRKD_AGG_NOBLK ? TRKD_AGG_NOBLK : nb * TRKD_AGG_BLOCK;
+}
+
 const trkd_aggap_t *trkd_aggwin_find(const trkd_aggwin_t *w, const trkd_aggpool_t *p, unsigned slot,
                                      uint32_t ap)
 {
-    uint32_t last, e;
+    uint32_t last, pos, e;
     if (slot >= TRK_MAX_TAGS)
         return NULL;
-    e = prv_find(&w->tag[slot], p, ap, &last);
+    e = prv_find(&w->tag[slot], p, ap, &last, &pos);
     return e == TRKD_AGG_NOBLK ? NULL : &p->ap[e];
 }
 
@@ -193,17 +224,22 @@ static uint32_t prv_new(trkd_aggtag_t *t, trkd_aggpool_t *p, uint32_t last, uint
 trk_status_t trkd_aggwin_add(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigned slot, uint32_t ap, float rss_dbm)
 {
     trk_status_t st = TRK_OK;
-    uint32_t last, e;
+    trkd_aggtag_t *t;
+    uint32_t last, pos, e;
 
     if (slot >= TRK_MAX_TAGS)
         return TRK_E_ARG;
-    e = prv_find(&w->tag[slot], p, ap, &last);
+    t = &w->tag[slot];
+    e = prv_find(t, p, ap, &last, &pos);
     if (e != TRKD_AGG_NOBLK) {
         p->ap[e].n++;
         p->ap[e].sum += rss_dbm;
-    } else if (prv_new(&w->tag[slot], p, last, ap, rss_dbm, 0, 0, 0, &st) == TRKD_AGG_NOBLK) {
+    } else if ((e = prv_new(t, p, last, ap, rss_dbm, 0, 0, 0, &st)) == TRKD_AGG_NOBLK) {
         return st;
+    } else {
+        pos = t->n_aps - 1;
     }
+    prv_used(t, p, e, pos);
     w->n_frames++;
     return TRK_OK;
 }
@@ -222,19 +258,22 @@ trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigne
                                     int merge_only, int *merged)
 {
     trk_status_t st = TRK_OK;
-    uint32_t last, e;
+    trkd_aggtag_t *t;
+    uint32_t last, pos, e;
 
     if (merged)
         *merged = 0;
     if (slot >= TRK_MAX_TAGS || !p->pkt)
         return TRK_E_ARG;
-    e = prv_find(&w->tag[slot], p, ap, &last);
+    t = &w->tag[slot];
+    e = prv_find(t, p, ap, &last, &pos);
     if (e != TRKD_AGG_NOBLK && prv_same_packet(&p->pkt[e], t_us, has_seq, seq, gap_us)) {
         /* The sum holds the packet's strongest reading so far: swap it for a stronger one. */
         if (rss_dbm > p->pkt[e].max) {
             p->ap[e].sum += (double)rss_dbm - (double)p->pkt[e].max;
             p->pkt[e].max = rss_dbm;
         }
+        prv_used(t, p, e, pos);
         w->n_frames++;
         if (merged)
             *merged = 1;
@@ -249,9 +288,12 @@ trk_status_t trkd_aggwin_add_packet(trkd_aggwin_t *w, trkd_aggpool_t *p, unsigne
         p->pkt[e].max = rss_dbm;
         p->pkt[e].seq = seq;
         p->pkt[e].has_seq = (uint8_t)(has_seq != 0);
-    } else if (prv_new(&w->tag[slot], p, last, ap, rss_dbm, t_us, has_seq, seq, &st) == TRKD_AGG_NOBLK) {
+    } else if ((e = prv_new(t, p, last, ap, rss_dbm, t_us, has_seq, seq, &st)) == TRKD_AGG_NOBLK) {
         return st;
+    } else {
+        pos = t->n_aps - 1;
     }
+    prv_used(t, p, e, pos);
     w->n_frames++;
     return TRK_OK;
 }

@@ -137,7 +137,9 @@ void trkd_aggpool_free(trkd_aggpool_t *p);
 /** One tag's sums in a window: a chain of pool blocks. */
 typedef struct trkd_aggtag {
     uint32_t n_aps;
-    uint32_t head; /**< first block, TRKD_AGG_NOBLK when empty */
+    uint32_t head;     /**< first block, TRKD_AGG_NOBLK when empty */
+    uint32_t next_pos; /**< position of the entry after the one used last (none if >= n_aps) */
+    uint32_t next_e;   /**< its index in the pool, valid when next_pos < n_aps */
 } trkd_aggtag_t;
 
 /** No window: value of trkd_aggwin_t::k when the slot is free. */

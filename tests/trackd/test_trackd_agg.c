@@ -51,6 +51,77 @@ static void test_dedup(void **st)
     assert_int_equal(trkd_dedup_check(&d, 11, 7, T0 + 26 * S, 2 * S), 0); /* seq wrapped: new packet */
 }
 
+/* Every ring position is checked, also after the ring wrapped, and the zeroed slots of a
+ * fresh filter are no packets (AP id 0 among them). */
+static void test_dedup_whole_ring(void **st)
+{
+    trkd_dedup_t d;
+    (void)st;
+    memset(&d, 0, sizeof d);
+    assert_int_equal(trkd_dedup_check(&d, 0, 0, T0, 2 * S), 0);
+    assert_int_equal(trkd_dedup_check(&d, 0, 0, T0 + 1000, 2 * S), 1);
+    for (uint32_t a = 1; a < 2 * TRKD_DEDUP_RING + 5; a++)
+        assert_int_equal(trkd_dedup_check(&d, a, (uint8_t)a, T0 + a * 1000, 2 * S), 0);
+    for (uint32_t a = TRKD_DEDUP_RING + 5; a < 2 * TRKD_DEDUP_RING + 5; a++)
+        assert_int_equal(trkd_dedup_check(&d, a, (uint8_t)a, T0 + 100000, 2 * S), 1);
+    assert_int_equal(trkd_dedup_check(&d, TRKD_DEDUP_RING + 4, TRKD_DEDUP_RING + 4, T0 + 100000, 2 * S),
+                     0); /* pushed out of the ring */
+    assert_int_equal(trkd_dedup_check(&d, 2 * TRKD_DEDUP_RING + 4, 1, T0 + 100000, 2 * S), 0); /* other seq */
+}
+
+/* The sums do not depend on the order the APs come in: the same order packet after packet
+ * (the guess of the next entry hits), another order (it misses), two tags interleaved, and a
+ * window reused, whose recycled blocks still hold the old AP ids. */
+static void test_window_any_order(void **st)
+{
+    static trkd_aggwin_t w;
+    trkd_aggpool_t p;
+    enum { N_AP = 3 * TRKD_AGG_BLOCK - 3 };
+    uint32_t n[2][N_AP];
+    double sum[2][N_AP];
+    (void)st;
+    memset(n, 0, sizeof n);
+    memset(sum, 0, sizeof sum);
+    assert_int_equal(trkd_aggpool_init(&p, 8, 0), TRK_OK);
+    trkd_aggwin_init(&w);
+    trkd_aggwin_reset(&w, &p, 0);
+    for (uint32_t r = 0; r < 6; r++) {
+        for (uint32_t i = 0; i < N_AP; i++) {
+            /* in order twice, reversed, a stride of 7, then every other AP */
+            uint32_t a = r < 2 ? i : r == 2 ? N_AP - 1 - i : r == 3 ? (i * 7) % N_AP : (2 * i + r) % N_AP;
+            unsigned slot = (i + r) % 3 == 0;
+            float v = -40.0f - (float)((a * 13 + r * 5) % 50);
+            assert_int_equal(trkd_aggwin_add(&w, &p, slot, 100 + a, v), TRK_OK);
+            n[slot][a]++;
+            sum[slot][a] += v;
+        }
+    }
+    for (unsigned slot = 0; slot < 2; slot++)
+        for (uint32_t a = 0; a < N_AP; a++) {
+            const trkd_aggap_t *e = trkd_aggwin_find(&w, &p, slot, 100 + a);
+            if (n[slot][a] == 0) {
+                assert_null(e);
+                continue;
+            }
+            assert_non_null(e);
+            assert_int_equal(e->n, n[slot][a]);
+            assert_true(e->sum == sum[slot][a]);
+        }
+    trkd_aggwin_reset(&w, &p, 1);
+    for (uint32_t r = 0; r < 2; r++)
+        for (uint32_t a = 5; a < N_AP; a += 2)
+            assert_int_equal(trkd_aggwin_add(&w, &p, 0, 100 + a, -50.0f), TRK_OK);
+    for (uint32_t a = 0; a < N_AP; a++) {
+        const trkd_aggap_t *e = trkd_aggwin_find(&w, &p, 0, 100 + a);
+        if (a >= 5 && a % 2 == 1)
+            assert_true(e != NULL && e->n == 2 && e->sum == -100.0);
+        else
+            assert_null(e);
+    }
+    assert_int_equal(w.tag[0].n_aps, (N_AP - 5 + 1) / 2);
+    trkd_aggpool_free(&p);
+}
+
 static void test_window_mean_sorted(void **st)
 {
     static trkd_aggwin_t w;
@@ -359,6 +430,8 @@ int main(void)
         cmocka_unit_test(test_clock_min_latency),
         cmocka_unit_test(test_clock_reseed),
         cmocka_unit_test(test_dedup),
+        cmocka_unit_test(test_dedup_whole_ring),
+        cmocka_unit_test(test_window_any_order),
         cmocka_unit_test(test_window_mean_sorted),
         cmocka_unit_test(test_window_keeps_strongest),
         cmocka_unit_test(test_window_pool_full),
