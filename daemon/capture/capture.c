@@ -42,39 +42,41 @@ static size_t prv_chunk_len(const char *b, size_t cap)
 /* Reads one line into r->buf without its newline. 1 = got a line, 0 = EOF, -1 = too long,
  * -2 = read error, -3 = a NUL byte (r->nul_col: its column). A last line without newline
  * sets r->unterminated. fgets() finds the newline a block at a time (getc per byte was ~19 %
- * of an hour's replay), but cannot say how much it read when the line holds a NUL byte: so it
- * reads into r->chunk, whose bytes it did not write are a filler that is neither '\n' nor
- * NUL, and the end of what it wrote is its newline or else its terminator. */
+ * of an hour's replay), but cannot say how much it read when the line holds a NUL byte: so
+ * the bytes of r->buf it does not write are a filler that is neither '\n' nor NUL, and the
+ * end of what it wrote is its newline or else its terminator. The filler is put back over
+ * the previous line (r->buf_used bytes) first. */
 int trkd_capture_read_line_(trkd_capture_reader_t *r)
 {
     size_t n = 0; /* characters of the line so far, its newline included */
     int nl = 0, nul = 0;
 
     r->unterminated = 0;
-    if (!r->chunk_ready) {
-        memset(r->chunk, TRKD_CAPTURE_FILLER, sizeof r->chunk);
-        r->chunk_ready = 1;
+    if (!r->buf_ready) {
+        r->buf_used = sizeof r->buf;
+        r->buf_ready = 1;
     }
     while (!nl) {
         size_t k, z;
-        if (!fgets(r->chunk, (int)sizeof r->chunk, r->f))
+        memset(r->buf, TRKD_CAPTURE_FILLER, r->buf_used);
+        r->buf_used = 0;
+        if (!fgets(r->buf, (int)sizeof r->buf, r->f))
             break;
-        k = prv_chunk_len(r->chunk, sizeof r->chunk);
-        nl = r->chunk[k - 1] == '\n';
-        z = strlen(r->chunk);
+        k = prv_chunk_len(r->buf, sizeof r->buf);
+        r->buf_used = k + 1;
+        nl = r->buf[k - 1] == '\n';
+        z = strlen(r->buf);
         if (z < k && !nul) {
             nul = 1;
             r->nul_col = (unsigned long)(n + z) + 1;
         }
-        if (n < TRKD_CAPTURE_LINE_MAX)
-            memcpy(r->buf + n, r->chunk, k < TRKD_CAPTURE_LINE_MAX - n ? k : TRKD_CAPTURE_LINE_MAX - n);
         n += k;
-        memset(r->chunk, TRKD_CAPTURE_FILLER, k + 1);
-        if (!nl && k + 1 < sizeof r->chunk)
-            break; /* short of a full chunk without a newline: the end of the file, or an error */
+        if (!nl && k + 1 < sizeof r->buf)
+            break; /* short of a full buffer without a newline: the end of the file, or an error */
+        /* else a line longer than the buffer: read on to its end, it is refused below */
     }
     if (!nl && ferror(r->f)) {
-        r->chunk_ready = 0; /* fgets() may have written anything */
+        r->buf_ready = 0; /* fgets() may have written anything */
         return -2;
     }
     if (!nl && n == 0)

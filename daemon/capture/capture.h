@@ -19,7 +19,7 @@
 /** Name of the one source a CSV measurement log is read as (adapter csv). */
 #define TRKD_CAPTURE_CSV_SOURCE "csv0"
 
-/** Byte the line reader keeps in the unwritten part of its chunk: neither '\n' nor NUL. */
+/** Byte the line reader keeps in the unused part of buf: neither '\n' nor NUL. */
 #define TRKD_CAPTURE_FILLER 0x01
 
 typedef struct trkd_capture_reader {
@@ -32,10 +32,11 @@ typedef struct trkd_capture_reader {
     int unterminated;      /**< the line in buf had no newline (the last of the file) */
     int truncated;         /**< the file ends in the middle of a record (see _next()) */
     unsigned long nul_col; /**< column of a NUL byte in the line just read */
+    /** The line just read. Its reader may change it up to its terminator, not beyond: the
+     *  line reader (capture.c) keeps TRKD_CAPTURE_FILLER in the rest. */
     char buf[TRKD_CAPTURE_LINE_MAX + 2];
-    /* fgets() target of the line reader (capture.c): where it wrote nothing, the filler. */
-    char chunk[TRKD_CAPTURE_LINE_MAX + 2];
-    int chunk_ready; /**< chunk holds only the filler (0 after open: it gets filled first) */
+    size_t buf_used; /**< bytes of buf from 0 that may hold other than the filler */
+    int buf_ready;   /**< 0 after open: buf gets the filler in full first */
     trkd_capture_header_t hdr;
     /* CSV measurement log mode (csvlog.c): the file is a t,ap,tag,rssi log, not a capture. */
     int csv;      /**< 1: each row is one record of source csv0, at the row's own t */
