@@ -240,12 +240,105 @@ static void test_grid_edge_forget_and_args(void **state)
     free(m);
 }
 
+/* The profile by its definition, one candidate at a time, every sum in full: the estimator
+ * (candidates in groups, sums stopped once no candidate of a group can improve) must give
+ * the same floats, bit for bit, for the same readings. */
+static void ref_add(const trk_devcal_t *d, const trk_site_t *site, const trk_meas_tag_t *tg, float *prof)
+{
+    float rss[TRK_MAX_MEAS_APS], clip2 = d->cfg.clip_db * d->cfg.clip_db;
+    uint16_t ap[TRK_MAX_MEAS_APS];
+    uint32_t n = 0, i, k, c;
+    for (i = 0; i < tg->n_aps; i++) {
+        uint32_t a, j;
+        float v;
+        if (trk_site_ap_index(site, tg->ap[i].ap_id, &a) != TRK_OK)
+            continue;
+        v = tg->ap[i].rss_dbm + site->aps[a].offset_db;
+        for (j = n; j > 0 && rss[j - 1] < v; j--) {
+            rss[j] = rss[j - 1];
+            ap[j] = ap[j - 1];
+        }
+        rss[j] = v;
+        ap[j] = (uint16_t)a;
+        n++;
+    }
+    if (d->cfg.n_strongest && n > d->cfg.n_strongest)
+        n = d->cfg.n_strongest;
+    if (n < d->cfg.min_pairs)
+        return;
+    for (k = 0; k < d->n_cand; k++) {
+        float b = d->cfg.min_db + (float)k * d->cfg.step_db, best = INFINITY;
+        for (c = 0; c < site->n_cells; c++) {
+            float cost = 0.0f;
+            for (i = 0; i < n; i++) {
+                int16_t v = trk_site_rss_raw(site, c, ap[i]);
+                float ref = v == TRK_RSS_NONE ? d->cfg.missing_rss_dbm : (float)v / TRK_RSS_SCALE, e;
+                if (d->cfg.floor_dbm > -1000.0f) {
+                    float fl = d->cfg.floor_dbm + b;
+                    e = rss[i] + b - (ref > fl ? ref : fl);
+                    e *= e;
+                    cost += clip2 > 0.0f && e > clip2 ? clip2 : e;
+                } else {
+                    e = (rss[i] - ref) + b;
+                    e *= e;
+                    cost += e < clip2 ? e : clip2;
+                }
+            }
+            if (cost < best)
+                best = cost;
+        }
+        prof[k] = prof[k] * d->cfg.forget + best * (1.0f / (2.0f * d->cfg.sigma_db * d->cfg.sigma_db));
+    }
+}
+
+static void test_profile_as_defined(void **state)
+{
+    lf_site_t s;
+    trk_meas_t *m = calloc(WALK_CAP, sizeof *m);
+    uint32_t n, i, v;
+    (void)state;
+    assert_non_null(m);
+    assert_int_equal(lf_site_build(&s), 0);
+    n = weak_walk(&s.store.site, m, NULL);
+    assert_true(n > 40);
+    /* the default; a grid of 29 candidates (not whole groups) with forgetting; the floor with
+     * and without the clip; the 3 strongest readings only */
+    for (v = 0; v < 5; v++) {
+        trk_devcal_t d;
+        trk_devcal_cfg_t cfg;
+        float prof[TRK_DEVCAL_MAX_CAND];
+        trk_devcal_cfg_default(&cfg);
+        if (v == 1) {
+            cfg.min_db = -10.0f;
+            cfg.max_db = 10.0f;
+            cfg.step_db = 0.7f;
+            cfg.forget = 0.9f;
+        }
+        if (v == 2 || v == 3)
+            cfg.floor_dbm = -80.0f;
+        if (v == 3)
+            cfg.clip_db = 0.0f;
+        if (v == 4)
+            cfg.n_strongest = 3;
+        assert_int_equal(trk_devcal_init(&d, &cfg), TRK_OK);
+        memset(prof, 0, sizeof prof);
+        for (i = 0; i < 40; i++) {
+            assert_int_equal(trk_devcal_add(&d, &s.store.site, &m[i], 0, NULL), TRK_OK);
+            ref_add(&d, &s.store.site, &m[i].tags[0], prof);
+        }
+        assert_memory_equal(d.prof, prof, d.n_cand * sizeof prof[0]);
+    }
+    lf_site_free(&s);
+    free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_converges_within_20_windows),
         cmocka_unit_test(test_tracking_as_with_known_offset),
         cmocka_unit_test(test_grid_edge_forget_and_args),
+        cmocka_unit_test(test_profile_as_defined),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -70,13 +70,75 @@ trk_status_t trk_devcal_prior(trk_devcal_t *d, float offset_db, float spread_db)
     return TRK_OK;
 }
 
+/* Candidates are scored PRV_GROUP at a time, a fixed count the compiler turns into vector
+ * lanes; PRV_LANES: the grid rounded up to whole groups. */
+#define PRV_GROUP 8u
+#define PRV_LANES ((TRK_DEVCAL_MAX_CAND + PRV_GROUP - 1u) / PRV_GROUP * PRV_GROUP)
+
+/* A group of PRV_GROUP candidates is scored together: best[j] = min(best[j], one cell's
+ * clipped cost at the candidate b[j]), each lane the same float operations, in the same
+ * order, as one candidate at a time. The group's sums run term by term, in registers, until
+ * none is below its best[j] (checked every 4 terms): a sum stopped there ends >= best[j]
+ * anyway, as the terms are >= 0, so best[] ends as the minimum a sum per candidate, stopped
+ * as soon as it reaches best[k], gives. */
+static int prv_open(const float *acc, const float *best)
+{
+    int open = 0;
+    for (uint32_t j = 0; j < PRV_GROUP; j++)
+        open |= acc[j] < best[j];
+    return open;
+}
+
+static void prv_keep(const float *acc, float *best)
+{
+    for (uint32_t j = 0; j < PRV_GROUP; j++)
+        best[j] = acc[j] < best[j] ? acc[j] : best[j];
+}
+
+/* The cost without a floor: sum of min((diff_i + b)^2, clip2). */
+static void prv_group_clip(const float *diff, uint32_t n, float clip2, const float *restrict b,
+                           float *restrict best)
+{
+    float acc[PRV_GROUP] = {0.0f};
+    for (uint32_t i = 0; i < n; i++) {
+        float df = diff[i];
+        for (uint32_t j = 0; j < PRV_GROUP; j++) {
+            float e = df + b[j];
+            e *= e;
+            acc[j] += e < clip2 ? e : clip2;
+        }
+        if (i % 4u == 3u && i + 1 < n && !prv_open(acc, best))
+            return;
+    }
+    prv_keep(acc, best);
+}
+
+/* With the floor: the reference of candidate b is max(ref, floor_dbm + b). */
+static void prv_group_floor(const float *rss, const float *ref, uint32_t n, float floor_dbm, float clip2,
+                            const float *restrict b, float *restrict best)
+{
+    float acc[PRV_GROUP] = {0.0f};
+    for (uint32_t i = 0; i < n; i++) {
+        float r = rss[i], f = ref[i];
+        for (uint32_t j = 0; j < PRV_GROUP; j++) {
+            float fl = floor_dbm + b[j];
+            float e = r + b[j] - (f > fl ? f : fl);
+            e *= e;
+            acc[j] += clip2 > 0.0f && e > clip2 ? clip2 : e;
+        }
+        if (i % 4u == 3u && i + 1 < n && !prv_open(acc, best))
+            return;
+    }
+    prv_keep(acc, best);
+}
+
 trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_meas_t *m, uint32_t tag,
                             uint8_t *used)
 {
-    float rss[TRK_MAX_MEAS_APS], best[TRK_DEVCAL_MAX_CAND];
+    float rss[TRK_MAX_MEAS_APS], best[PRV_LANES], b_k[PRV_LANES];
     uint16_t ap[TRK_MAX_MEAS_APS];
     const trk_meas_tag_t *tg;
-    uint32_t i, k, c, n = 0;
+    uint32_t i, k, c, n = 0, n_groups;
     float clip2, inv;
     int floor_on;
 
@@ -117,6 +179,14 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
     floor_on = d->cfg.floor_dbm > -1000.0f;
     for (k = 0; k < d->n_cand; k++)
         best[k] = INFINITY;
+    /* Lanes past the grid: a finite offset, and a best no sum goes below, so they never count
+     * as open and never take a value. */
+    for (k = 0; k < PRV_LANES; k++) {
+        b_k[k] = d->cfg.min_db + (float)(k < d->n_cand ? k : 0u) * d->cfg.step_db;
+        if (k >= d->n_cand)
+            best[k] = -INFINITY;
+    }
+    n_groups = (d->n_cand + PRV_GROUP - 1u) / PRV_GROUP;
     for (c = 0; c < site->n_cells; c++) {
         float diff[TRK_MAX_MEAS_APS], ref[TRK_MAX_MEAS_APS];
         double s1 = 0.0, s2 = 0.0;
@@ -127,29 +197,20 @@ trk_status_t trk_devcal_add(trk_devcal_t *d, const trk_site_t *site, const trk_m
             s1 += diff[i];
             s2 += (double)diff[i] * diff[i];
         }
-        for (k = 0; k < d->n_cand; k++) {
-            float b = d->cfg.min_db + (float)k * d->cfg.step_db, cost;
-            if (floor_on) {
-                float fl = d->cfg.floor_dbm + b;
-                cost = 0.0f;
-                for (i = 0; i < n && cost < best[k]; i++) {
-                    float e = rss[i] + b - (ref[i] > fl ? ref[i] : fl);
-                    e *= e;
-                    cost += clip2 > 0.0f && e > clip2 ? clip2 : e;
-                }
-            } else if (clip2 > 0.0f) {
-                cost = 0.0f;
-                for (i = 0; i < n && cost < best[k]; i++) {
-                    float e = diff[i] + b;
-                    e *= e;
-                    cost += e < clip2 ? e : clip2;
-                }
-            } else {
-                /* sum (diff + b)^2 = S2 + 2 b S1 + n b^2: O(1) per candidate. */
-                cost = (float)(s2 + 2.0 * b * s1 + (double)n * b * b);
+        if (floor_on || clip2 > 0.0f) {
+            for (k = 0; k < n_groups * PRV_GROUP; k += PRV_GROUP) {
+                if (floor_on)
+                    prv_group_floor(rss, ref, n, d->cfg.floor_dbm, clip2, b_k + k, best + k);
+                else
+                    prv_group_clip(diff, n, clip2, b_k + k, best + k);
             }
-            if (cost < best[k])
-                best[k] = cost;
+            continue;
+        }
+        for (k = 0; k < d->n_cand; k++) {
+            /* sum (diff + b)^2 = S2 + 2 b S1 + n b^2: O(1) per candidate. */
+            float b = b_k[k], cost1 = (float)(s2 + 2.0 * b * s1 + (double)n * b * b);
+            if (cost1 < best[k])
+                best[k] = cost1;
         }
     }
     inv = 1.0f / (2.0f * d->cfg.sigma_db * d->cfg.sigma_db);
