@@ -9,6 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if !defined(TRK_NO_SIMD) && defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 static trk_status_t prv_fail(char *what, size_t whatlen, trk_status_t st, const char *fmt, ...)
 {
@@ -215,17 +218,63 @@ trk_status_t trkd_capline_time(const char *text, int64_t *t_us)
     return prv_parse_time(text, t_us) == 0 ? TRK_OK : TRK_E_FORMAT;
 }
 
-/* Hex digit value + 1 (0: not a hex digit): one lookup per character instead of three range
- * tests; a replayed capture is mostly hex (an hour of three people on 57 APs is 430 MB). */
-static const unsigned char k_hex1[256] = {
-    ['0'] = 1,  ['1'] = 2,  ['2'] = 3,  ['3'] = 4,  ['4'] = 5,  ['5'] = 6,  ['6'] = 7,  ['7'] = 8,
-    ['8'] = 9,  ['9'] = 10, ['a'] = 11, ['b'] = 12, ['c'] = 13, ['d'] = 14, ['e'] = 15, ['f'] = 16,
-    ['A'] = 11, ['B'] = 12, ['C'] = 13, ['D'] = 14, ['E'] = 15, ['F'] = 16,
+/* Hex digit value with bit 4 set (0: not a hex digit): one lookup per character instead of
+ * three range tests, and no test per character at all, as the digits of a line are checked
+ * together (the AND of every lookup keeps bit 4 only if all are digits); a replayed capture is
+ * mostly hex (an hour of three people on 57 APs is 430 MB). */
+static const unsigned char k_hex[256] = {
+    ['0'] = 0x10, ['1'] = 0x11, ['2'] = 0x12, ['3'] = 0x13, ['4'] = 0x14, ['5'] = 0x15,
+    ['6'] = 0x16, ['7'] = 0x17, ['8'] = 0x18, ['9'] = 0x19, ['a'] = 0x1A, ['b'] = 0x1B,
+    ['c'] = 0x1C, ['d'] = 0x1D, ['e'] = 0x1E, ['f'] = 0x1F, ['A'] = 0x1A, ['B'] = 0x1B,
+    ['C'] = 0x1C, ['D'] = 0x1D, ['E'] = 0x1E, ['F'] = 0x1F,
 };
 
-static int prv_hexval(char c)
+/* Column (1-based, in the line) of the first character of hex that is not a hex digit. */
+static size_t prv_bad_hex_col(const char *line, const char *hex)
 {
-    return (int)k_hex1[(unsigned char)c] - 1;
+    size_t i = 0;
+    while (k_hex[(unsigned char)hex[i]])
+        i++;
+    return (size_t)(hex - line) + i + 1;
+}
+
+#if !defined(TRK_NO_SIMD) && defined(__SSE2__)
+/* 16 hex digits -> 8 bytes in SSE2; 0 if one of the 16 is not a hex digit. A digit is c - '0'
+ * below 10, a letter (c | 0x20) - 'a' below 6 (unsigned, as min(x, 9) == x), the rest is
+ * neither; the two digits of a byte are the two bytes of a 16-bit lane. */
+static int prv_unhex16(const char *hex, uint8_t *out)
+{
+    const __m128i v = _mm_loadu_si128((const __m128i *)(const void *)hex);
+    const __m128i d = _mm_sub_epi8(v, _mm_set1_epi8('0'));
+    const __m128i l = _mm_sub_epi8(_mm_or_si128(v, _mm_set1_epi8(0x20)), _mm_set1_epi8('a'));
+    const __m128i is_d = _mm_cmpeq_epi8(_mm_min_epu8(d, _mm_set1_epi8(9)), d);
+    const __m128i is_l = _mm_cmpeq_epi8(_mm_min_epu8(l, _mm_set1_epi8(5)), l);
+    const __m128i val =
+        _mm_or_si128(_mm_and_si128(is_d, d), _mm_and_si128(is_l, _mm_add_epi8(l, _mm_set1_epi8(10))));
+    const __m128i hi = _mm_slli_epi16(_mm_and_si128(val, _mm_set1_epi16(0xFF)), 4);
+    const __m128i b = _mm_or_si128(hi, _mm_srli_epi16(val, 8));
+    _mm_storel_epi64((__m128i *)(void *)out, _mm_packus_epi16(b, b));
+    return _mm_movemask_epi8(_mm_or_si128(is_d, is_l)) == 0xFFFF;
+}
+#endif
+
+/* n bytes from 2 n hex digits; 0 if a character is not a hex digit (out then unspecified). */
+static int prv_unhex(const char *hex, size_t n, uint8_t *out)
+{
+    unsigned digits = 0x10u;
+    size_t i = 0;
+#if !defined(TRK_NO_SIMD) && defined(__SSE2__)
+    for (; n - i >= 8; i += 8)
+        if (!prv_unhex16(hex + 2 * i, out + i))
+            return 0;
+#endif
+    for (; i < n; i++) {
+        unsigned hi = k_hex[(unsigned char)hex[2 * i]], lo = k_hex[(unsigned char)hex[2 * i + 1]];
+        digits &= hi & lo;
+        /* (0x10 | h) << 4 ^ (0x10 | l) ^ 0x10 is 0x100 | h << 4 | l */
+        out[i] = (uint8_t)(hi << 4 ^ lo ^ 0x10u);
+    }
+    return digits != 0;
 }
 
 static trk_status_t prv_event(char *payload, trkd_capture_rec_t *rec, char *what, size_t whatlen)
@@ -247,7 +296,7 @@ trk_status_t trkd_capline_record(const trkd_capture_header_t *h, char *line, int
 {
     char *p = line, *sp1, *sp2, *payload;
     int src;
-    size_t i, n;
+    size_t n;
 
     if (!h || !line || !rec)
         return TRK_E_ARG;
@@ -278,13 +327,9 @@ trk_status_t trkd_capline_record(const trkd_capture_header_t *h, char *line, int
     if (n / 2 > sizeof rec->data)
         return prv_fail(what, whatlen, TRK_E_FORMAT, "more than %zu data bytes on one line",
                         sizeof rec->data);
-    for (i = 0; i < n / 2; i++) {
-        int hi = prv_hexval(payload[2 * i]), lo = prv_hexval(payload[2 * i + 1]);
-        if (hi < 0 || lo < 0)
-            return prv_fail(what, whatlen, TRK_E_FORMAT, "bad hex digit at column %zu",
-                            (size_t)(payload - line) + 2 * i + (hi < 0 ? 1 : 2));
-        rec->data[i] = (uint8_t)(hi << 4 | lo);
-    }
+    if (!prv_unhex(payload, n / 2, rec->data))
+        return prv_fail(what, whatlen, TRK_E_FORMAT, "bad hex digit at column %zu",
+                        prv_bad_hex_col(line, payload));
     rec->kind = TRKD_CAPTURE_DATA;
     rec->len = n / 2;
     rec->event[0] = rec->text[0] = '\0';

@@ -203,6 +203,52 @@ static void test_parsers(void **state)
     assert_int_equal(trkd_capline_abi_sizeof("other"), 0);
 }
 
+/* Data records of every length up to 40 bytes (the 16-digit blocks and the rest), every
+ * byte value in both cases of hex, and every character that is not a hex digit at every
+ * position: the bytes, or the error naming that column. */
+static void test_hex_data(void **state)
+{
+    static const char lower[] = "0123456789abcdef", upper[] = "0123456789ABCDEF";
+    trkd_capture_header_t h;
+    trkd_capture_rec_t rec;
+    char line[128];
+    size_t n, i, pos;
+    (void)state;
+    memset(&h, 0, sizeof h);
+    snprintf(line, sizeof line, "# source: p0 adapter=nrf");
+    assert_int_equal(trkd_capline_header(&h, line, NULL, NULL, NULL, g_what, sizeof g_what), TRK_OK);
+    for (n = 1; n <= 40; n++) {
+        for (unsigned v0 = 0; v0 < 256; v0 += 7) {
+            const char *digits = (v0 / 7) % 2 ? upper : lower;
+            memcpy(line, "1.5 p0 ", 7);
+            for (i = 0; i < n; i++) {
+                unsigned v = (v0 + 37 * i) & 0xFFu;
+                line[7 + 2 * i] = digits[v >> 4];
+                line[8 + 2 * i] = digits[v & 15u];
+            }
+            line[7 + 2 * n] = '\0';
+            assert_int_equal(trkd_capline_record(&h, line, 0, &rec, g_what, sizeof g_what), TRK_OK);
+            assert_int_equal(rec.len, n);
+            for (i = 0; i < n; i++)
+                assert_int_equal(rec.data[i], (v0 + 37 * i) & 0xFFu);
+        }
+    }
+    for (pos = 0; pos < 40; pos++) {
+        for (unsigned c = 1; c < 256; c++) {
+            char want[64];
+            if (strchr("0123456789abcdefABCDEF", (int)c) || (pos == 0 && c == '!')) /* '!': an event */
+                continue;
+            memcpy(line, "1.5 p0 ", 7);
+            memset(line + 7, 'e', 40);
+            line[7 + 40] = '\0';
+            line[7 + pos] = (char)c;
+            assert_int_equal(trkd_capline_record(&h, line, 0, &rec, g_what, sizeof g_what), TRK_E_FORMAT);
+            snprintf(want, sizeof want, "bad hex digit at column %zu", 8 + pos);
+            assert_string_equal(g_what, want);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -210,6 +256,7 @@ int main(void)
         cmocka_unit_test(test_text_args),
         cmocka_unit_test(test_header_offsets),
         cmocka_unit_test(test_parsers),
+        cmocka_unit_test(test_hex_data),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
