@@ -162,7 +162,7 @@ static uint32_t prv_find(const trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32
 static void prv_used(trkd_aggtag_t *t, const trkd_aggpool_t *p, uint32_t e, uint32_t pos)
 {
     uint32_t nb = p->next[e / TRKD_AGG_BLOCK];
-    t->next_pos = pos + 1;
+    t->next_pos = (uint16_t)(pos + 1);
     if ((e + 1) % TRKD_AGG_BLOCK != 0)
         t->next_e = e + 1;
     else

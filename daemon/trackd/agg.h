@@ -135,12 +135,17 @@ trk_status_t trkd_aggpool_init(trkd_aggpool_t *p, uint32_t n_blocks, int packets
 void trkd_aggpool_free(trkd_aggpool_t *p);
 
 /** One tag's sums in a window: a chain of pool blocks. */
+/** A tag's sums in one window: a chain of pool blocks, and where its next reading most likely
+ *  goes. 16-bit counts (at most TRKD_AGG_MAX_APS): 12 bytes, 4 windows x 4 tags per entity. */
 typedef struct trkd_aggtag {
-    uint32_t n_aps;
     uint32_t head;     /**< first block, TRKD_AGG_NOBLK when empty */
-    uint32_t next_pos; /**< position of the entry after the one used last (none if >= n_aps) */
-    uint32_t next_e;   /**< its index in the pool, valid when next_pos < n_aps */
+    uint32_t next_e;   /**< pool index of the entry after the one used last, when next_pos < n_aps */
+    uint16_t n_aps;    /**< entries in the chain */
+    uint16_t next_pos; /**< that entry's position in the chain (none if >= n_aps) */
 } trkd_aggtag_t;
+#if TRKD_AGG_MAX_APS > 65535
+#error "TRKD_AGG_MAX_APS must fit trkd_aggtag_t's 16-bit counts"
+#endif
 
 /** No window: value of trkd_aggwin_t::k when the slot is free. */
 #define TRKD_WIN_NONE INT64_MIN
