@@ -26,31 +26,65 @@ trk_status_t trkd_capture_fail_(const trkd_capture_reader_t *r, char *err, size_
     return st;
 }
 
+/* Length of what fgets() wrote into b (cap bytes, the rest of it filler that is neither '\n'
+ * nor NUL): up to its newline, else up to its terminator, the last NUL in b. */
+static size_t prv_chunk_len(const char *b, size_t cap)
+{
+    const char *nl = memchr(b, '\n', cap - 1);
+    size_t k = cap - 1;
+    if (nl)
+        return (size_t)(nl - b) + 1;
+    while (k > 0 && b[k] != '\0')
+        k--;
+    return k;
+}
+
 /* Reads one line into r->buf without its newline. 1 = got a line, 0 = EOF, -1 = too long,
  * -2 = read error, -3 = a NUL byte (r->nul_col: its column). A last line without newline
- * sets r->unterminated. getc_unlocked rather than fgets: fgets cannot tell a NUL byte from
- * the end of the line. */
+ * sets r->unterminated. fgets() finds the newline a block at a time (getc per byte was ~19 %
+ * of an hour's replay), but cannot say how much it read when the line holds a NUL byte: so
+ * the bytes of r->buf it does not write are a filler that is neither '\n' nor NUL, and the
+ * end of what it wrote is its newline or else its terminator. The filler is put back over
+ * the previous line (r->buf_used bytes) first. */
 int trkd_capture_read_line_(trkd_capture_reader_t *r)
 {
-    size_t n = 0;
-    int c, nul = 0;
+    size_t n = 0; /* characters of the line so far, its newline included */
+    int nl = 0, nul = 0;
 
     r->unterminated = 0;
-    while ((c = getc_unlocked(r->f)) != EOF && c != '\n') {
-        if (c == '\0' && !nul) {
-            nul = 1;
-            r->nul_col = (unsigned long)n + 1;
-        }
-        if (n < TRKD_CAPTURE_LINE_MAX)
-            r->buf[n] = (char)c;
-        n++;
+    if (!r->buf_ready) {
+        r->buf_used = sizeof r->buf;
+        r->buf_ready = 1;
     }
-    if (c == EOF && ferror(r->f))
+    while (!nl) {
+        size_t k, z;
+        memset(r->buf, TRKD_CAPTURE_FILLER, r->buf_used);
+        r->buf_used = 0;
+        if (!fgets(r->buf, (int)sizeof r->buf, r->f))
+            break;
+        k = prv_chunk_len(r->buf, sizeof r->buf);
+        r->buf_used = k + 1;
+        nl = r->buf[k - 1] == '\n';
+        z = strlen(r->buf);
+        if (z < k && !nul) {
+            nul = 1;
+            r->nul_col = (unsigned long)(n + z) + 1;
+        }
+        n += k;
+        if (!nl && k + 1 < sizeof r->buf)
+            break; /* short of a full buffer without a newline: the end of the file, or an error */
+        /* else a line longer than the buffer: read on to its end, it is refused below */
+    }
+    if (!nl && ferror(r->f)) {
+        r->buf_ready = 0; /* fgets() may have written anything */
         return -2;
-    if (c == EOF && n == 0)
+    }
+    if (!nl && n == 0)
         return 0;
     r->line++;
-    if (c == EOF)
+    if (nl)
+        n--;
+    else
         r->unterminated = 1;
     if (n > TRKD_CAPTURE_LINE_MAX)
         return -1;
