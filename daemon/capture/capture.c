@@ -45,7 +45,9 @@ static size_t prv_chunk_len(const char *b, size_t cap)
  * of an hour's replay), but cannot say how much it read when the line holds a NUL byte: so
  * the bytes of r->buf it does not write are a filler that is neither '\n' nor NUL, and the
  * end of what it wrote is its newline or else its terminator. The filler is put back over
- * the previous line (r->buf_used bytes) first. */
+ * the previous line (r->buf_used bytes) first. Not fread() into a buffer of our own: on a pipe
+ * (trackd reading a live capture from stdin) fread() waits for a whole block, fgets() returns
+ * each line as it arrives. */
 int trkd_capture_read_line_(trkd_capture_reader_t *r)
 {
     size_t n = 0; /* characters of the line so far, its newline included */
